@@ -1,0 +1,242 @@
+"""The animation bilateral filter (Kwon & Lee 2011): a bilateral filter over *time*.
+
+For every time t the filter averages the neighbouring times s, each weighted by how close it is
+in time, Gσs(t − s), and by how close its pose is, Gσv(‖x(t) − x(s)‖):
+
+    t'(t) = Σ_s Gσs(t − s) Gσv(‖x(t) − x(s)‖) s  /  Σ_s Gσs(t − s) Gσv(‖x(t) − x(s)‖)
+    x̃(t)  = x(t'(t))
+
+Where the motion lingers, many neighbours share the pose, so t' is pulled toward those moments:
+the retimed motion slows in, holds and slows out, and every pose it shows is an original pose.
+
+Implementation notes:
+
+* The sum runs on a uniform time grid (step h) laid over the piecewise-linear motion. The sum is
+  then a quadrature of the integral form of Eq. (2), so irregular input timestamps give the same
+  warp as a uniform sampling of the same motion (property P7).
+* The poses are mirrored at both ends (times keep running linearly). At the first and last time
+  the neighbourhood is then symmetric, so t'(start) = start and t'(end) = end (P2); with σv → ∞
+  the filter is an ordinary Gaussian average of a linear function, the identity (P4).
+* Eq. (2) can run backwards (large σs, paths that revisit a pose). The warp is clipped to
+  [start, end] and projected onto non-decreasing functions by isotonic regression (P3).
+* Work is O(N·W·D) with W = 2K + 1 taps, K = ⌈3σs/h⌉. The pose distance for offset k is shared
+  by the +k and −k taps, and memory stays O(N·D): rows are processed in blocks.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.optimize import isotonic_regression
+
+from holdframe.core.errors import HoldframeError
+from holdframe.core.trajectory import FloatArray, Trajectory
+
+#: Grid points processed together; bounds temporary memory to about BLOCK × D floats per array.
+BLOCK = 32768
+#: The internal grid never has more than this many points per input sample (plus a margin).
+MAX_GRID_PER_SAMPLE = 8
+#: Upper bound of taps on each side; σs much longer than the motion gains nothing past this.
+MAX_HALF_WINDOW = 4096
+
+
+@dataclass(frozen=True)
+class FilterParams:
+    """What the user sets.
+
+    Attributes:
+        sigma_s: temporal reach of a hold, seconds (> 0).
+        sigma_v: which poses count as "the same pose", space units (> 0), or None for automatic
+            (0.5 · median speed · σs, see `auto_sigma_v`).
+        passes: how many times the filter is applied (≥ 1); more passes, stronger holds.
+        strength: blend α of the warp, t + α·(t' − t); 0 is the identity, 1 the full filter,
+            up to 2 to exaggerate (the result is kept monotone).
+    """
+
+    sigma_s: float = 0.15
+    sigma_v: float | None = None
+    passes: int = 1
+    strength: float = 1.0
+
+    def __post_init__(self) -> None:
+        check_positive("sigma_s", self.sigma_s)
+        if self.sigma_v is not None:
+            check_positive("sigma_v", self.sigma_v)
+        if isinstance(self.passes, bool) or not isinstance(self.passes, int | np.integer):
+            raise HoldframeError(f"passes: must be a whole number, got {self.passes!r}")
+        if not 1 <= self.passes <= 20:
+            raise HoldframeError(f"passes: must be between 1 and 20, got {self.passes}")
+        if not (isinstance(self.strength, int | float) and 0.0 <= self.strength <= 2.0):
+            raise HoldframeError(f"strength: must be between 0 and 2, got {self.strength!r}")
+
+
+def check_positive(name: str, value: object) -> None:
+    """Raise `HoldframeError` unless ``value`` is a finite number > 0."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
+        raise HoldframeError(f"{name}: must be a number, got {value!r}")
+    if not math.isfinite(value) or value <= 0:
+        raise HoldframeError(f"{name}: must be a positive finite number, got {value!r}")
+
+
+@dataclass(frozen=True)
+class RetimeResult:
+    """The filter's output.
+
+    Attributes:
+        original: the input motion.
+        retimed: the retimed motion at the original sample times: points x(t'(t)).
+        source_t: t'(t) at the original sample times, seconds.
+        grid_t, grid_warp: the warp on the internal uniform grid, seconds (finer than needed for
+            plotting; `warp` interpolates it).
+        params: the parameters used, with ``sigma_v`` resolved to the number used.
+    """
+
+    original: Trajectory
+    retimed: Trajectory
+    source_t: FloatArray
+    grid_t: FloatArray
+    grid_warp: FloatArray
+    params: FilterParams = field(default_factory=FilterParams)
+
+    def warp(self, times: ArrayLike) -> FloatArray:
+        """t'(t) at arbitrary times (seconds): the original time whose pose is shown at t."""
+        q = np.atleast_1d(np.asarray(times, dtype=np.float64))
+        return np.interp(q, self.grid_t, self.grid_warp)
+
+    def retimed_at(self, times: ArrayLike) -> FloatArray:
+        """Retimed poses x(t'(t)) at arbitrary times, shape (M, D)."""
+        return self.original.at(self.warp(times))
+
+    def sampled(self, times: ArrayLike) -> tuple[Trajectory, FloatArray]:
+        """The retimed motion at ``times`` and the source times t' of each sample."""
+        q = np.asarray(times, dtype=np.float64)
+        src = self.warp(q)
+        return Trajectory(q, self.original.at(src), field="retimed"), src
+
+
+def grid_step(traj: Trajectory, sigma_s: float) -> float:
+    """Step h (seconds) of the internal grid for ``traj`` and temporal reach ``sigma_s``.
+
+    Fine enough to resolve both the input samples (the median interval) and the kernel (at
+    least 12 taps per σs), but never more than a few grid points per input sample.
+    """
+    steps = np.diff(traj.t)
+    h = min(float(np.median(steps)), sigma_s / 12.0)
+    floor = traj.duration / (MAX_GRID_PER_SAMPLE * len(traj) + 1024)
+    return max(h, floor)
+
+
+def uniform_grid(traj: Trajectory, h: float) -> FloatArray:
+    """Uniform times from start to end with step close to ``h``, ends included exactly."""
+    count = max(math.ceil(traj.duration / h - 1e-9), 1) + 1
+    grid = np.linspace(traj.start, traj.end, count)
+    grid[-1] = traj.end
+    return grid
+
+
+def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
+    """The data-derived σv: 0.5 · median speed · σs, space units.
+
+    The median is taken over time (on a uniform grid), so a dense cluster of input events does not
+    count more than a sparse one. If the motion rests most of the time the mean speed is used; a
+    motion that never moves gets 1.0 (the value then does not matter).
+    """
+    grid = uniform_grid(traj, grid_step(traj, sigma_s))
+    pts = traj.at(grid)
+    speed = np.linalg.norm(np.diff(pts, axis=0), axis=1) / np.diff(grid)
+    typical = float(np.median(speed))
+    if typical <= 0.0:
+        typical = traj.length() / traj.duration
+    return 0.5 * typical * sigma_s if typical > 0 else 1.0
+
+
+def _bilateral_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: float) -> FloatArray:
+    """Eq. (2) on a uniform grid: the weighted mean time offset (seconds) at every grid point.
+
+    ``poses`` is the motion on the grid, shape (M, D). Returns Σ w_k·k·h / Σ w_k for each point,
+    with w_k = Gσs(k·h)·Gσv(‖x_i − x_{i+k}‖), over mirrored poses at both ends.
+    """
+    m = len(poses)
+    half = min(math.ceil(3.0 * sigma_s / h), MAX_HALF_WINDOW)
+    if half < 1:
+        return np.zeros(m)
+    padded = _mirror_pad(poses, half)
+    taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
+    inv_two_var = -0.5 / (sigma_v * sigma_v)
+    offsets = np.empty(m)
+    columns = [np.ascontiguousarray(padded[:, j]) for j in range(padded.shape[1])]
+    for a in range(0, m, BLOCK):
+        b = min(a + BLOCK, m)
+        n = b - a
+        num = np.zeros(n)
+        den = np.ones(n)  # the k = 0 tap has weight 1
+        for k in range(1, half + 1):
+            # dist2[j] = ‖x(a−k+j) − x(a+j)‖² for j in 0 .. n+k−1, in padded indices.
+            lo = a + half - k
+            d2 = np.zeros(n + k)
+            for col in columns:
+                diff = col[lo + k : lo + k + n + k] - col[lo : lo + n + k]
+                d2 += diff * diff
+            w = np.exp(d2 * inv_two_var)
+            w *= taps[k - 1]
+            forward = w[k:]  # pairs (i, i + k)
+            backward = w[:n]  # pairs (i − k, i)
+            num += k * (forward - backward)
+            den += forward
+            den += backward
+        offsets[a:b] = num / den
+    return offsets * h
+
+
+def _mirror_pad(poses: FloatArray, half: int) -> FloatArray:
+    """Mirror ``poses`` about both ends as often as needed to add ``half`` rows on each side."""
+    m = len(poses)
+    if m == 1:
+        return np.repeat(poses, 2 * half + 1, axis=0)
+    period = 2 * (m - 1)
+    idx = np.arange(-half, m + half) % period
+    idx = np.where(idx >= m, period - idx, idx)
+    return poses[idx]
+
+
+def monotone_warp(warp: FloatArray, start: float, end: float) -> FloatArray:
+    """Clip ``warp`` to [start, end] and make it non-decreasing, ends pinned exactly.
+
+    Clipping first matters: isotonic regression pools neighbouring values, and after the clip no
+    pool can pull the first value below ``start`` or the last above ``end``.
+    """
+    out = np.clip(warp, start, end)
+    if np.any(np.diff(out) < 0):
+        # pooled means can round a hair past the bounds; clipping again keeps the order
+        out = np.clip(isotonic_regression(out).x, start, end)
+    out[0] = start
+    out[-1] = end
+    return out
+
+
+def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult:
+    """Re-time ``traj`` with the animation bilateral filter.
+
+    Each pass filters the motion produced by the previous one; the warps compose, so the result is
+    always x(t'(t)) of the original motion. Strength blends the composed warp with the identity.
+    """
+    params = params or FilterParams()
+    sigma_v = params.sigma_v if params.sigma_v is not None else auto_sigma_v(traj, params.sigma_s)
+    grid = uniform_grid(traj, grid_step(traj, params.sigma_s))
+    h = float(grid[1] - grid[0])
+    warp = grid.copy()
+    current = traj.at(grid)
+    for _ in range(params.passes):
+        offsets = _bilateral_offsets(current, h, params.sigma_s, sigma_v)
+        step_warp = monotone_warp(grid + offsets, traj.start, traj.end)
+        warp = np.interp(step_warp, grid, warp)  # t'_total(t) = t'_prev(t'_this(t))
+        current = traj.at(warp)
+    if params.strength != 1.0:
+        warp = monotone_warp(grid + params.strength * (warp - grid), traj.start, traj.end)
+    source_t = np.interp(traj.t, grid, warp)
+    retimed = Trajectory(traj.t, traj.at(source_t), field="retimed")
+    used = replace(params, sigma_v=float(sigma_v))
+    return RetimeResult(traj, retimed, source_t, grid, warp, used)

@@ -1,0 +1,341 @@
+"""The timed-path JSON format, version 1 (see README, "File format").
+
+    {"format": "holdframe.timed-path", "version": 1, "units": {"time": "s", "space": "px"},
+     "original": {"t": [...], "points": [[x, y], ...]},
+     "retimed":  {"t": [...], "points": [...], "source_t": [...]},      # optional on input
+     "filter":   {"method": "animation-bilateral", "sigma_s": 0.15, "sigma_v": 12.0,
+                  "passes": 1, "strength": 1.0}}                        # optional on input
+
+Readers ignore unknown keys (so later tools can add their own), refuse a newer version, and name
+the field and index of anything wrong. Writers go through `write_text_atomic`, so a failed write
+never leaves a half-written file or clobbers the old one.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import os
+import sys
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from holdframe.core.bilateral import FilterParams, RetimeResult
+from holdframe.core.errors import HoldframeError
+from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, uniform_times
+
+FORMAT_NAME = "holdframe.timed-path"
+FORMAT_VERSION = 1
+#: Refuse files larger than this: a long sketch is a few MB; anything beyond is not a timed path.
+MAX_FILE_BYTES = 64 * 1024 * 1024
+
+
+@dataclass
+class TimedPath:
+    """The contents of a timed-path file.
+
+    Attributes:
+        original: the recorded or generated motion.
+        filter: filter settings, if the file has them.
+        retimed: the retimed motion stored in the file, if any.
+        source_t: ``retimed.source_t``, seconds, if any.
+        units: time and space units, e.g. ``{"time": "s", "space": "px"}``.
+        extra: top-level keys this reader does not know, kept so a re-save does not drop them.
+    """
+
+    original: Trajectory
+    filter: FilterParams | None = None
+    retimed: Trajectory | None = None
+    source_t: FloatArray | None = None
+    units: dict[str, str] = field(default_factory=lambda: {"time": "s", "space": "px"})
+    extra: dict[str, Any] = field(default_factory=dict)
+
+
+# -- reading ----------------------------------------------------------------------------------
+
+
+def _reject_constant(name: str) -> float:
+    raise HoldframeError(f"{name} is not allowed in a timed-path file (numbers must be finite)")
+
+
+def parse_json_text(text: str, source: str = "input") -> Any:
+    """Parse JSON text, turning syntax errors into one-line `HoldframeError`s."""
+    try:
+        return json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as exc:
+        raise HoldframeError(
+            f"{source}: not valid JSON ({exc.msg} at line {exc.lineno}, column {exc.colno})"
+        ) from None
+    except RecursionError:
+        raise HoldframeError(f"{source}: JSON is nested too deeply") from None
+
+
+def read_text(path: str | Path) -> str:
+    """Read a text file (``-`` is stdin), refusing files larger than `MAX_FILE_BYTES`."""
+    if str(path) == "-":
+        data = sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
+        name = "stdin"
+    else:
+        name = str(path)
+        try:
+            size = os.path.getsize(path)
+            if size > MAX_FILE_BYTES:
+                raise HoldframeError(
+                    f"{name}: file is {size / 2**20:.0f} MiB, larger than any timed path "
+                    f"(limit {MAX_FILE_BYTES // 2**20} MiB)"
+                )
+            with open(path, "rb") as fh:
+                data = fh.read(MAX_FILE_BYTES + 1)
+        except FileNotFoundError:
+            raise HoldframeError(f"{name}: no such file") from None
+        except IsADirectoryError:
+            raise HoldframeError(f"{name}: is a folder, not a file") from None
+        except PermissionError:
+            raise HoldframeError(f"{name}: permission denied") from None
+    if len(data) > MAX_FILE_BYTES:
+        limit = MAX_FILE_BYTES // 2**20
+        raise HoldframeError(f"{name}: input is larger than the {limit} MiB limit")
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise HoldframeError(f"{name}: not UTF-8 text (byte {exc.start})") from None
+
+
+def _require(obj: dict[str, Any], key: str, where: str) -> Any:
+    if key not in obj:
+        raise HoldframeError(f"{where}{key}: missing")
+    return obj[key]
+
+
+def _number_list(value: Any, where: str) -> FloatArray:
+    if not isinstance(value, list):
+        raise HoldframeError(f"{where}: must be a list of numbers")
+    for i, v in enumerate(value):
+        if isinstance(v, bool) or not isinstance(v, int | float):
+            raise HoldframeError(f"{where}[{i}]: must be a number, got {json.dumps(v)[:40]}")
+    return np.asarray(value, dtype=np.float64)
+
+
+def _point_rows(value: Any, where: str) -> FloatArray:
+    if not isinstance(value, list):
+        raise HoldframeError(f"{where}: must be a list of points")
+    if not value:
+        return np.zeros((0, 1))
+    dim = None
+    for i, row in enumerate(value):
+        if not isinstance(row, list) or not row:
+            raise HoldframeError(f"{where}[{i}]: must be a non-empty list of numbers")
+        if dim is None:
+            dim = len(row)
+        elif len(row) != dim:
+            raise HoldframeError(
+                f"{where}[{i}]: has {len(row)} coordinates but {where}[0] has {dim}"
+            )
+        for j, v in enumerate(row):
+            if isinstance(v, bool) or not isinstance(v, int | float):
+                raise HoldframeError(
+                    f"{where}[{i}][{j}]: must be a number, got {json.dumps(v)[:40]}"
+                )
+    return np.asarray(value, dtype=np.float64)
+
+
+def _trajectory(obj: Any, name: str) -> tuple[Trajectory, dict[str, Any]]:
+    if not isinstance(obj, dict):
+        raise HoldframeError(f"{name}: must be an object with 't' and 'points'")
+    t = _number_list(_require(obj, "t", name + "."), name + ".t")
+    p = _point_rows(_require(obj, "points", name + "."), name + ".points")
+    check_samples(t, p, name)
+    return Trajectory(t, p, field=name), obj
+
+
+def _filter_params(obj: Any) -> FilterParams:
+    if not isinstance(obj, dict):
+        raise HoldframeError("filter: must be an object")
+    method = obj.get("method", "animation-bilateral")
+    if method != "animation-bilateral":
+        raise HoldframeError(f"filter.method: unknown method {json.dumps(method)[:60]}")
+    kwargs: dict[str, Any] = {}
+    for key in ("sigma_s", "passes", "strength"):
+        if key in obj:
+            kwargs[key] = obj[key]
+    sigma_v = obj.get("sigma_v")
+    if obj.get("sigma_v_auto") is True or sigma_v in (None, "auto"):
+        kwargs["sigma_v"] = None
+    else:
+        kwargs["sigma_v"] = sigma_v
+    try:
+        return FilterParams(**kwargs)
+    except HoldframeError as exc:
+        raise HoldframeError(f"filter.{exc}") from None
+
+
+def timed_path_from_json(data: Any) -> TimedPath:
+    """Validate parsed JSON ``data`` and build a `TimedPath`; errors name the field at fault."""
+    if not isinstance(data, dict):
+        raise HoldframeError("top level: must be a JSON object")
+    fmt = _require(data, "format", "")
+    if fmt != FORMAT_NAME:
+        raise HoldframeError(f"format: expected {FORMAT_NAME!r}, got {json.dumps(fmt)[:60]}")
+    version = _require(data, "version", "")
+    if isinstance(version, bool) or not isinstance(version, int):
+        raise HoldframeError(f"version: must be a whole number, got {json.dumps(version)[:40]}")
+    if version > FORMAT_VERSION:
+        raise HoldframeError(
+            f"version: file is version {version}, newer than this Holdframe reads "
+            f"(up to {FORMAT_VERSION}); update Holdframe"
+        )
+    if version < 1:
+        raise HoldframeError(f"version: must be 1 or more, got {version}")
+    units = data.get("units", {"time": "s", "space": "px"})
+    if not isinstance(units, dict) or not all(isinstance(v, str) for v in units.values()):
+        raise HoldframeError("units: must be an object of unit names")
+    if units.get("time", "s") != "s":
+        raise HoldframeError(f"units.time: only seconds ('s') are supported, got {units['time']!r}")
+    original, _ = _trajectory(_require(data, "original", ""), "original")
+    doc = TimedPath(original=original, units=dict(units))
+    if "filter" in data:
+        doc.filter = _filter_params(data["filter"])
+    if "retimed" in data:
+        retimed, obj = _trajectory(data["retimed"], "retimed")
+        if retimed.dim != original.dim:
+            raise HoldframeError(
+                f"retimed.points: have {retimed.dim} coordinates but original has {original.dim}"
+            )
+        if "source_t" in obj:
+            src = _number_list(obj["source_t"], "retimed.source_t")
+            if len(src) != len(retimed):
+                raise HoldframeError(
+                    f"retimed.source_t: has {len(src)} times but retimed.t has {len(retimed)}"
+                )
+            bad = np.flatnonzero(~np.isfinite(src))
+            if bad.size:
+                raise HoldframeError(f"retimed.source_t[{bad[0]}]: must be finite")
+            doc.source_t = src
+        doc.retimed = retimed
+    known = {"format", "version", "units", "original", "retimed", "filter"}
+    doc.extra = {k: v for k, v in data.items() if k not in known}
+    return doc
+
+
+def load_timed_path(path: str | Path) -> TimedPath:
+    """Read and validate a timed-path file (``-`` reads stdin)."""
+    name = "stdin" if str(path) == "-" else str(path)
+    return timed_path_from_json(parse_json_text(read_text(path), name))
+
+
+# -- writing ----------------------------------------------------------------------------------
+
+
+def _rows(points: FloatArray) -> list[list[float]]:
+    return points.tolist()
+
+
+def filter_json(params: FilterParams, auto_sigma_v: bool = False) -> dict[str, Any]:
+    """The ``filter`` object for ``params`` (σv must be resolved to a number)."""
+    out: dict[str, Any] = {
+        "method": "animation-bilateral",
+        "sigma_s": float(params.sigma_s),
+        "sigma_v": None if params.sigma_v is None else float(params.sigma_v),
+        "passes": int(params.passes),
+        "strength": float(params.strength),
+    }
+    if out["sigma_v"] is None:
+        out["sigma_v"] = "auto"
+    if auto_sigma_v:
+        out["sigma_v_auto"] = True
+    return out
+
+
+def timed_path_json(
+    original: Trajectory,
+    result: RetimeResult | None = None,
+    *,
+    fps: float | None = None,
+    auto_sigma_v: bool = False,
+    units: dict[str, str] | None = None,
+    extra: dict[str, Any] | None = None,
+) -> dict[str, Any]:
+    """Build the JSON object of a timed-path file.
+
+    With ``result``, ``retimed`` and ``filter`` are included; ``fps`` samples ``retimed`` at exactly
+    that many frames per second from the first to the last time instead of at the original times.
+    """
+    data: dict[str, Any] = {
+        "format": FORMAT_NAME,
+        "version": FORMAT_VERSION,
+        "units": dict(units or {"time": "s", "space": "px"}),
+        "original": {"t": original.t.tolist(), "points": _rows(original.points)},
+    }
+    if result is not None:
+        if fps is None:
+            retimed, src = result.retimed, result.source_t
+        else:
+            retimed, src = result.sampled(uniform_times(original.start, original.end, fps))
+        data["retimed"] = {
+            "t": retimed.t.tolist(),
+            "points": _rows(retimed.points),
+            "source_t": np.asarray(src).tolist(),
+        }
+        if fps is not None:
+            data["retimed"]["fps"] = float(fps)
+        data["filter"] = filter_json(result.params, auto_sigma_v)
+    for key, value in (extra or {}).items():
+        data.setdefault(key, value)
+    return data
+
+
+def dumps(data: dict[str, Any]) -> str:
+    """Serialise a timed-path object; refuses NaN and infinity."""
+    return json.dumps(data, allow_nan=False, separators=(",", ":")) + "\n"
+
+
+def write_text_atomic(path: str | Path, text: str) -> None:
+    """Write ``text`` to ``path`` atomically: a temporary file in the same folder, then rename.
+
+    ``-`` writes to stdout. On any failure the temporary file is removed and ``path`` is left as
+    it was (absent, or with its old contents).
+    """
+    if str(path) == "-":
+        sys.stdout.write(text)
+        sys.stdout.flush()
+        return
+    target = Path(path)
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise HoldframeError(f"{target}: folder {folder} does not exist")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+    except PermissionError:
+        raise HoldframeError(f"{target}: permission denied") from None
+    try:
+        os.chmod(tmp, _mode_for(target))
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            fh.write(text)
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, target)
+    except BaseException as exc:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise HoldframeError(f"{target}: could not write ({exc.strerror})") from None
+        raise
+
+
+def _mode_for(target: Path) -> int:
+    """Keep an existing file's permissions; a new file gets the usual ones (0666 less umask)."""
+    try:
+        return target.stat().st_mode & 0o7777
+    except FileNotFoundError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
+
+
+def save_timed_path(path: str | Path, data: dict[str, Any]) -> None:
+    """Serialise and atomically write a timed-path object."""
+    write_text_atomic(path, dumps(data))

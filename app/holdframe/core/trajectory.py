@@ -1,0 +1,195 @@
+"""A motion sampled in time: strictly increasing times (seconds) and one pose per time.
+
+A pose is a point in D ≥ 1 dimensions: (x, y) in pixels for a sketch, a pose vector for motion
+capture, position and scaled orientation for a rigid body. Between samples the motion is the
+piecewise-linear interpolant, so "the path" is the polyline through the samples.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from holdframe.core.errors import HoldframeError
+
+FloatArray = NDArray[np.float64]
+
+
+def _as_times(times: ArrayLike, field: str) -> FloatArray:
+    try:
+        t = np.asarray(times, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise HoldframeError(f"{field}: times must be numbers ({exc})") from None
+    if t.ndim != 1:
+        raise HoldframeError(f"{field}: times must be a flat list, got shape {t.shape}")
+    return t
+
+
+def _as_points(points: ArrayLike, field: str) -> FloatArray:
+    try:
+        p = np.asarray(points, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise HoldframeError(
+            f"{field}: points must be rows of numbers, all of one length"
+        ) from None
+    if p.ndim == 1:
+        p = p[:, None]
+    if p.ndim != 2 or p.shape[1] < 1:
+        raise HoldframeError(f"{field}: points must be an N × D table, got shape {p.shape}")
+    return p
+
+
+def check_samples(t: FloatArray, p: FloatArray, field: str = "trajectory") -> None:
+    """Raise `HoldframeError` naming the first bad sample of times ``t`` and points ``p``."""
+    if len(t) < 2:
+        raise HoldframeError(f"{field}.t: needs at least two samples, got {len(t)}")
+    if len(p) != len(t):
+        raise HoldframeError(f"{field}.points: has {len(p)} rows but {field}.t has {len(t)} times")
+    bad_t = np.flatnonzero(~np.isfinite(t))
+    if bad_t.size:
+        raise HoldframeError(f"{field}.t[{bad_t[0]}]: must be finite, got {t[bad_t[0]]}")
+    bad_p = np.argwhere(~np.isfinite(p))
+    if bad_p.size:
+        i, j = bad_p[0]
+        raise HoldframeError(f"{field}.points[{i}][{j}]: must be finite, got {p[i, j]}")
+    steps = np.diff(t)
+    bad_step = np.flatnonzero(steps <= 0)
+    if bad_step.size:
+        i = bad_step[0] + 1
+        kind = "repeats" if steps[i - 1] == 0 else "goes back from"
+        raise HoldframeError(
+            f"{field}.t[{i}]: times must strictly increase, but {t[i]:g} {kind} {t[i - 1]:g}"
+        )
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """Sample times ``t`` (seconds, shape N) and poses ``points`` (shape N × D).
+
+    Construction validates the data: at least two samples, finite values, strictly increasing
+    times. The arrays are made read-only so a trajectory can be shared between views safely.
+    """
+
+    t: FloatArray
+    points: FloatArray
+
+    def __init__(self, t: ArrayLike, points: ArrayLike, *, field: str = "trajectory") -> None:
+        times = _as_times(t, field + ".t")
+        pts = _as_points(points, field + ".points")
+        check_samples(times, pts, field)
+        times = times.copy()
+        pts = np.ascontiguousarray(pts, dtype=np.float64).copy()
+        times.flags.writeable = False
+        pts.flags.writeable = False
+        object.__setattr__(self, "t", times)
+        object.__setattr__(self, "points", pts)
+
+    # -- basic facts ---------------------------------------------------------------------------
+    def __len__(self) -> int:
+        return len(self.t)
+
+    @property
+    def dim(self) -> int:
+        """Number of pose dimensions D."""
+        return self.points.shape[1]
+
+    @property
+    def start(self) -> float:
+        return float(self.t[0])
+
+    @property
+    def end(self) -> float:
+        return float(self.t[-1])
+
+    @property
+    def duration(self) -> float:
+        """End time minus start time, seconds."""
+        return float(self.t[-1] - self.t[0])
+
+    # -- evaluation ----------------------------------------------------------------------------
+    def at(self, times: ArrayLike) -> FloatArray:
+        """Poses at arbitrary ``times`` (seconds) on the piecewise-linear path, shape (M, D).
+
+        Times outside [start, end] are clamped to the first or last pose.
+        """
+        q = np.atleast_1d(np.asarray(times, dtype=np.float64))
+        idx = np.searchsorted(self.t, q, side="right") - 1
+        idx = np.clip(idx, 0, len(self.t) - 2)
+        t0 = self.t[idx]
+        span = self.t[idx + 1] - t0
+        u = np.clip((q - t0) / span, 0.0, 1.0)[:, None]
+        return self.points[idx] * (1.0 - u) + self.points[idx + 1] * u
+
+    def resampled(self, rate: float) -> Trajectory:
+        """The same motion sampled uniformly at ``rate`` samples per second, ends included."""
+        times = uniform_times(self.start, self.end, rate)
+        return Trajectory(times, self.at(times))
+
+    def segment_lengths(self) -> FloatArray:
+        """Length of each polyline segment, space units, shape N − 1."""
+        return np.linalg.norm(np.diff(self.points, axis=0), axis=1)
+
+    def arc_length(self) -> FloatArray:
+        """Cumulative path length at each sample, space units, starting at 0."""
+        return np.concatenate([[0.0], np.cumsum(self.segment_lengths())])
+
+    def length(self) -> float:
+        """Total path length, space units."""
+        return float(self.segment_lengths().sum())
+
+    def speed(self) -> FloatArray:
+        """Speed at each sample, space units per second (central differences, one-sided at ends)."""
+        seg = self.segment_lengths() / np.diff(self.t)
+        out = np.empty(len(self.t))
+        out[0] = seg[0]
+        out[-1] = seg[-1]
+        out[1:-1] = 0.5 * (seg[:-1] + seg[1:])
+        return out
+
+
+def uniform_times(start: float, end: float, rate: float) -> FloatArray:
+    """Times from ``start`` to ``end`` (seconds) at exactly ``rate`` per second.
+
+    The last time is ``end`` itself when the duration is a whole number of frames; otherwise the
+    frames stop at the last whole frame and ``end`` is appended so the motion ends where it ends.
+    """
+    if not np.isfinite(rate) or rate <= 0:
+        raise HoldframeError(f"frame rate must be a positive number, got {rate}")
+    count = int(np.floor((end - start) * rate + 1e-9)) + 1
+    times = start + np.arange(count) / rate
+    if end - times[-1] > 1e-9:
+        times = np.append(times, end)
+    else:
+        times[-1] = end
+    return times
+
+
+def from_events(times: ArrayLike, points: ArrayLike, *, hold_gap: float = 0.05) -> Trajectory:
+    """A trajectory from raw input events (times in seconds, positions in pixels).
+
+    Input devices report nothing while the pointer rests, so a pause shows up as a long gap
+    between two events. A gap longer than ``hold_gap`` seconds becomes a hold: the resting pose
+    is repeated just before the next event, so the pause stays a pause instead of turning into a
+    slow glide. Events that share a timestamp keep the last position. Times are shifted so the
+    motion starts at 0.
+    """
+    t = _as_times(times, "events")
+    p = _as_points(points, "events")
+    if len(t) != len(p):
+        raise HoldframeError(f"events: {len(t)} times but {len(p)} positions")
+    if len(t) == 0:
+        raise HoldframeError("events: no samples were recorded")
+    order = np.argsort(t, kind="stable")
+    t, p = t[order], p[order]
+    last_of_time = np.append(np.diff(t) > 0, True)
+    t, p = t[last_of_time], p[last_of_time]
+    steps = np.diff(t)
+    typical = float(np.median(steps)) if steps.size else 0.0
+    typical = min(max(typical, 1e-3), hold_gap / 2)
+    gaps = np.flatnonzero(steps > hold_gap)
+    if gaps.size:
+        t = np.insert(t, gaps + 1, t[gaps + 1] - typical)
+        p = np.insert(p, gaps + 1, p[gaps], axis=0)
+    return Trajectory(t - t[0], p, field="events")

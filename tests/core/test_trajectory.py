@@ -1,0 +1,78 @@
+import numpy as np
+import pytest
+
+from holdframe.core.errors import HoldframeError
+from holdframe.core.trajectory import Trajectory, from_events, uniform_times
+
+
+def test_at_interpolates_linearly_and_clamps():
+    traj = Trajectory([0.0, 1.0, 3.0], [[0, 0], [10, 0], [10, 20]])
+    got = traj.at([0.5, 2.0, -1.0, 9.0])
+    np.testing.assert_allclose(got, [[5, 0], [10, 10], [0, 0], [10, 20]])
+
+
+def test_one_dimensional_points_become_a_column():
+    traj = Trajectory([0, 1], [3.0, 5.0])
+    assert traj.dim == 1
+    np.testing.assert_allclose(traj.at(0.25), [[3.5]])
+
+
+def test_length_arc_length_and_speed():
+    traj = Trajectory([0, 1, 2], [[0, 0], [3, 4], [3, 10]])
+    assert traj.length() == pytest.approx(11.0)
+    np.testing.assert_allclose(traj.arc_length(), [0, 5, 11])
+    np.testing.assert_allclose(traj.speed(), [5, 5.5, 6])
+
+
+def test_resampled_hits_exact_rate_and_both_ends():
+    traj = Trajectory([0.0, 0.013, 1.0], [[0, 0], [1, 1], [2, 0]])
+    r = traj.resampled(10)
+    assert len(r) == 11
+    assert r.t[0] == 0.0 and r.t[-1] == 1.0
+    np.testing.assert_allclose(np.diff(r.t), 0.1)
+
+
+def test_uniform_times_appends_the_end_when_not_whole_frames():
+    t = uniform_times(0.0, 1.03, 10)
+    assert t[-1] == 1.03
+    np.testing.assert_allclose(t[:-1], np.arange(11) / 10)
+
+
+@pytest.mark.parametrize(
+    ("t", "p", "message"),
+    [
+        ([0.0], [[0, 0]], "at least two samples"),
+        ([0.0, 1.0, 1.0], [[0, 0]] * 3, r"t\[2\]: times must strictly increase.*repeats"),
+        ([0.0, 2.0, 1.0], [[0, 0]] * 3, r"t\[2\]: times must strictly increase.*goes back"),
+        ([0.0, np.nan], [[0, 0]] * 2, r"t\[1\]: must be finite"),
+        ([0.0, 1.0], [[0, 0], [np.inf, 0]], r"points\[1\]\[0\]: must be finite"),
+        ([0.0, 1.0], [[0, 0]], "has 1 rows"),
+    ],
+)
+def test_bad_samples_name_the_field_and_index(t, p, message):
+    with pytest.raises(HoldframeError, match=message):
+        Trajectory(t, p)
+
+
+def test_trajectory_arrays_are_read_only():
+    traj = Trajectory([0, 1], [[0, 0], [1, 1]])
+    with pytest.raises(ValueError):
+        traj.points[0, 0] = 5
+
+
+def test_from_events_turns_a_pause_into_a_hold():
+    # events every 10 ms, then the pointer rests for 0.5 s and moves on
+    t = [0.00, 0.01, 0.02, 0.52, 0.53]
+    p = [[0, 0], [1, 0], [2, 0], [3, 0], [4, 0]]
+    traj = from_events(t, p)
+    # a hold sample at the resting pose, one typical interval before movement resumes
+    assert len(traj) == 6
+    np.testing.assert_allclose(traj.at(0.3), [[2, 0]])
+    np.testing.assert_allclose(traj.at(0.50), [[2, 0]])
+    assert traj.at(0.515)[0, 0] > 2
+
+
+def test_from_events_keeps_the_last_of_events_sharing_a_timestamp_and_starts_at_zero():
+    traj = from_events([5.0, 5.01, 5.01, 5.02], [[0, 0], [1, 0], [2, 0], [3, 0]])
+    np.testing.assert_allclose(traj.t, [0.0, 0.01, 0.02])
+    np.testing.assert_allclose(traj.points[:, 0], [0, 2, 3])

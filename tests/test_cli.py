@@ -1,0 +1,154 @@
+"""The installed `holdframe` command, run as a user would run it."""
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import jsonschema
+import numpy as np
+import pytest
+
+from holdframe.resources import asset
+
+SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
+
+
+def holdframe_command() -> list[str]:
+    exe = shutil.which("holdframe") or str(Path(sys.executable).with_name("holdframe"))
+    assert Path(exe).exists(), "the holdframe console script is not installed"
+    return [exe]
+
+
+def run(*args, stdin=None, cwd=None):
+    env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
+    return subprocess.run(
+        [*holdframe_command(), *map(str, args)],
+        input=stdin, capture_output=True, text=True, cwd=cwd, env=env, timeout=120,
+    )
+
+
+def test_retime_an_example_writes_a_valid_retimed_file(tmp_path):
+    out = tmp_path / "wave-retimed.json"
+    proc = run("retime", asset("examples/wave.json"), "-o", out, "--sigma-s", "0.2")
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(out.read_text())
+    jsonschema.validate(data, SCHEMA)
+    assert data["filter"]["sigma_s"] == 0.2
+    assert data["filter"]["sigma_v_auto"] is True
+    src = np.array(data["retimed"]["source_t"])
+    assert np.all(np.diff(src) >= 0)
+    assert src[0] == data["original"]["t"][0] and src[-1] == data["original"]["t"][-1]
+    assert data["retimed"]["t"] == data["original"]["t"]
+
+
+def test_retime_options_reach_the_filter(tmp_path):
+    out = tmp_path / "o.json"
+    proc = run("retime", asset("examples/stroke.json"), "-o", out, "--sigma-v", "7.5",
+               "--passes", "2", "--strength", "0.5", "--sigma-s", "0.1")
+    assert proc.returncode == 0, proc.stderr
+    assert json.loads(out.read_text())["filter"] == {
+        "method": "animation-bilateral", "sigma_s": 0.1, "sigma_v": 7.5, "passes": 2,
+        "strength": 0.5,
+    }
+
+
+def test_retime_fps_gives_exact_frames(tmp_path):
+    out = tmp_path / "o.json"
+    assert run("retime", asset("examples/bounce.json"), "-o", out, "--fps", "24").returncode == 0
+    t = np.array(json.loads(out.read_text())["retimed"]["t"])
+    np.testing.assert_allclose(np.diff(t), 1 / 24, atol=1e-12)
+    assert t[0] == 0.0 and t[-1] == pytest.approx(3.0)
+
+
+def test_stdin_to_stdout():
+    text = asset("examples/wave.json").read_text()
+    proc = run("retime", "-", "-o", "-", stdin=text)
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(proc.stdout)
+    jsonschema.validate(data, SCHEMA)
+
+
+def test_python_dash_m_is_the_same_command(tmp_path):
+    out = tmp_path / "o.json"
+    proc = subprocess.run(
+        [sys.executable, "-m", "holdframe", "retime", asset("examples/wave.json"), "-o", out],
+        capture_output=True, text=True, timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "retimed" in json.loads(out.read_text())
+
+
+BAD_INPUTS = {
+    "not-json": ("{oops", "not valid JSON"),
+    "wrong-format": ('{"format": "x", "version": 1}', "format: expected"),
+    "newer": ('{"format": "holdframe.timed-path", "version": 9}', "version: file is version 9"),
+    "missing": ('{"format": "holdframe.timed-path", "version": 1}', "original: missing"),
+    "nan": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0,NaN],'
+            '"points":[[0],[1]]}}', "NaN"),
+    "infinite": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0,1],'
+                 '"points":[[0],[1e400]]}}', r"original.points[1][0]: must be finite"),
+    "one-sample": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0],'
+                   '"points":[[0,0]]}}', "at least two samples"),
+    "repeated": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0,1,1],'
+                 '"points":[[0],[1],[2]]}}', "original.t[2]"),
+    "decreasing": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0,2,1],'
+                   '"points":[[0],[1],[2]]}}', "original.t[2]"),
+    "ragged": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0,1],'
+               '"points":[[0,1],[1]]}}', "original.points[1]"),
+}
+
+
+@pytest.mark.parametrize("case", sorted(BAD_INPUTS))
+def test_bad_input_is_one_line_exit_2_and_output_untouched(tmp_path, case):
+    text, fragment = BAD_INPUTS[case]
+    src = tmp_path / "in.json"
+    src.write_text(text)
+    out = tmp_path / "out.json"
+    out.write_text("precious")
+    proc = run("retime", src, "-o", out)
+    assert proc.returncode == 2
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1, proc.stderr
+    assert lines[0].startswith("holdframe: error: ")
+    assert fragment in lines[0]
+    assert "Traceback" not in proc.stderr
+    assert out.read_text() == "precious"
+
+
+@pytest.mark.parametrize(
+    ("option", "value"),
+    [("--sigma-s", "0"), ("--sigma-s", "-1"), ("--sigma-v", "nan"), ("--passes", "0"),
+     ("--strength", "5"), ("--fps", "0")],
+)
+def test_nonsense_parameters_are_refused_and_nothing_is_created(tmp_path, option, value):
+    out = tmp_path / "never.json"
+    proc = run("retime", asset("examples/wave.json"), "-o", out, option, value)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("holdframe: error: ") and option in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_missing_input_file_and_missing_output_folder(tmp_path):
+    proc = run("retime", tmp_path / "nope.json", "-o", tmp_path / "o.json")
+    assert proc.returncode == 2 and "no such file" in proc.stderr
+    proc = run("retime", asset("examples/wave.json"), "-o", tmp_path / "no" / "o.json")
+    assert proc.returncode == 2 and "does not exist" in proc.stderr
+
+
+def test_file_far_larger_than_any_sketch_is_refused(tmp_path):
+    big = tmp_path / "big.json"
+    with open(big, "wb") as fh:
+        fh.truncate(65 * 1024 * 1024)
+    out = tmp_path / "o.json"
+    proc = run("retime", big, "-o", out)
+    assert proc.returncode == 2 and "larger than any timed path" in proc.stderr
+    assert not out.exists()
+
+
+def test_help_lists_retime():
+    proc = run("--help")
+    assert proc.returncode == 0 and "retime" in proc.stdout
