@@ -26,7 +26,12 @@ def run(*args, stdin=None, cwd=None):
     env = dict(os.environ, QT_QPA_PLATFORM="offscreen")
     return subprocess.run(
         [*holdframe_command(), *map(str, args)],
-        input=stdin, capture_output=True, text=True, cwd=cwd, env=env, timeout=120,
+        input=stdin,
+        capture_output=True,
+        text=True,
+        cwd=cwd,
+        env=env,
+        timeout=120,
     )
 
 
@@ -46,11 +51,26 @@ def test_retime_an_example_writes_a_valid_retimed_file(tmp_path):
 
 def test_retime_options_reach_the_filter(tmp_path):
     out = tmp_path / "o.json"
-    proc = run("retime", asset("examples/stroke.json"), "-o", out, "--sigma-v", "7.5",
-               "--passes", "2", "--strength", "0.5", "--sigma-s", "0.1")
+    proc = run(
+        "retime",
+        asset("examples/stroke.json"),
+        "-o",
+        out,
+        "--sigma-v",
+        "7.5",
+        "--passes",
+        "2",
+        "--strength",
+        "0.5",
+        "--sigma-s",
+        "0.1",
+    )
     assert proc.returncode == 0, proc.stderr
     assert json.loads(out.read_text())["filter"] == {
-        "method": "animation-bilateral", "sigma_s": 0.1, "sigma_v": 7.5, "passes": 2,
+        "method": "animation-bilateral",
+        "sigma_s": 0.1,
+        "sigma_v": 7.5,
+        "passes": 2,
         "strength": 0.5,
     }
 
@@ -75,7 +95,9 @@ def test_python_dash_m_is_the_same_command(tmp_path):
     out = tmp_path / "o.json"
     proc = subprocess.run(
         [sys.executable, "-m", "holdframe", "retime", asset("examples/wave.json"), "-o", out],
-        capture_output=True, text=True, timeout=120,
+        capture_output=True,
+        text=True,
+        timeout=120,
     )
     assert proc.returncode == 0, proc.stderr
     assert "retimed" in json.loads(out.read_text())
@@ -86,18 +108,33 @@ BAD_INPUTS = {
     "wrong-format": ('{"format": "x", "version": 1}', "format: expected"),
     "newer": ('{"format": "holdframe.timed-path", "version": 9}', "version: file is version 9"),
     "missing": ('{"format": "holdframe.timed-path", "version": 1}', "original: missing"),
-    "nan": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0,NaN],'
-            '"points":[[0],[1]]}}', "NaN"),
-    "infinite": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0,1],'
-                 '"points":[[0],[1e400]]}}', r"original.points[1][0]: must be finite"),
-    "one-sample": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0],'
-                   '"points":[[0,0]]}}', "at least two samples"),
-    "repeated": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0,1,1],'
-                 '"points":[[0],[1],[2]]}}', "original.t[2]"),
-    "decreasing": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0,2,1],'
-                   '"points":[[0],[1],[2]]}}', "original.t[2]"),
-    "ragged": ('{"format":"holdframe.timed-path","version":1,"original":{"t":[0,1],'
-               '"points":[[0,1],[1]]}}', "original.points[1]"),
+    "nan": (
+        '{"format":"holdframe.timed-path","version":1,"original":{"t":[0,NaN],"points":[[0],[1]]}}',
+        "NaN",
+    ),
+    "infinite": (
+        '{"format":"holdframe.timed-path","version":1,"original":{"t":[0,1],'
+        '"points":[[0],[1e400]]}}',
+        r"original.points[1][0]: must be finite",
+    ),
+    "one-sample": (
+        '{"format":"holdframe.timed-path","version":1,"original":{"t":[0],"points":[[0,0]]}}',
+        "at least two samples",
+    ),
+    "repeated": (
+        '{"format":"holdframe.timed-path","version":1,"original":{"t":[0,1,1],'
+        '"points":[[0],[1],[2]]}}',
+        "original.t[2]",
+    ),
+    "decreasing": (
+        '{"format":"holdframe.timed-path","version":1,"original":{"t":[0,2,1],'
+        '"points":[[0],[1],[2]]}}',
+        "original.t[2]",
+    ),
+    "ragged": (
+        '{"format":"holdframe.timed-path","version":1,"original":{"t":[0,1],"points":[[0,1],[1]]}}',
+        "original.points[1]",
+    ),
 }
 
 
@@ -120,8 +157,14 @@ def test_bad_input_is_one_line_exit_2_and_output_untouched(tmp_path, case):
 
 @pytest.mark.parametrize(
     ("option", "value"),
-    [("--sigma-s", "0"), ("--sigma-s", "-1"), ("--sigma-v", "nan"), ("--passes", "0"),
-     ("--strength", "5"), ("--fps", "0")],
+    [
+        ("--sigma-s", "0"),
+        ("--sigma-s", "-1"),
+        ("--sigma-v", "nan"),
+        ("--passes", "0"),
+        ("--strength", "5"),
+        ("--fps", "0"),
+    ],
 )
 def test_nonsense_parameters_are_refused_and_nothing_is_created(tmp_path, option, value):
     out = tmp_path / "never.json"

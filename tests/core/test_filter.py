@@ -169,7 +169,8 @@ def test_p5_automatic_sigma_v_scales_with_space():
     scaled = Trajectory(traj.t, traj.points * 3)
     assert auto_sigma_v(scaled, 0.2) == pytest.approx(3 * auto_sigma_v(traj, 0.2))
     np.testing.assert_allclose(
-        retime(scaled, FilterParams(0.2)).source_t, retime(traj, FilterParams(0.2)).source_t,
+        retime(scaled, FilterParams(0.2)).source_t,
+        retime(traj, FilterParams(0.2)).source_t,
         atol=1e-9,
     )
 
@@ -191,8 +192,9 @@ def test_p6_more_passes_and_more_strength_hold_longer():
     amplitude = 100.0
     traj = sinusoid(amplitude)
     shares = [
-        share_near_extremes(retime(traj, FilterParams(0.2, 20.0, passes, strength))
-                            .retimed.points[:, 0], amplitude)
+        share_near_extremes(
+            retime(traj, FilterParams(0.2, 20.0, passes, strength)).retimed.points[:, 0], amplitude
+        )
         for passes, strength in [(1, 0.5), (1, 1.0), (3, 1.0)]
     ]
     assert shares[0] < shares[1] < shares[2]

@@ -35,8 +35,8 @@ from scipy.optimize import isotonic_regression
 from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import FloatArray, Trajectory
 
-#: Grid points processed together; bounds temporary memory to about BLOCK × D floats per array.
-BLOCK = 32768
+#: Grid points × dimensions processed together; bounds the temporaries (and keeps them in cache).
+BLOCK_ELEMENTS = 1 << 16
 #: The internal grid never has more than this many points per input sample (plus a margin).
 MAX_GRID_PER_SAMPLE = 8
 #: Upper bound of taps on each side; σs much longer than the motion gains nothing past this.
@@ -159,35 +159,41 @@ def _bilateral_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: flo
     ``poses`` is the motion on the grid, shape (M, D). Returns Σ w_k·k·h / Σ w_k for each point,
     with w_k = Gσs(k·h)·Gσv(‖x_i − x_{i+k}‖), over mirrored poses at both ends.
     """
-    m = len(poses)
-    half = min(math.ceil(3.0 * sigma_s / h), MAX_HALF_WINDOW)
+    m, dim = poses.shape
+    half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
     if half < 1:
         return np.zeros(m)
     padded = _mirror_pad(poses, half)
+    # Few dimensions: one contiguous array per coordinate (no D-wide temporaries). Many: rows.
+    columns = [np.ascontiguousarray(padded[:, j]) for j in range(dim)] if dim <= 4 else None
     taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
     inv_two_var = -0.5 / (sigma_v * sigma_v)
+    block = max(1024, BLOCK_ELEMENTS // dim)
     offsets = np.empty(m)
-    columns = [np.ascontiguousarray(padded[:, j]) for j in range(padded.shape[1])]
-    for a in range(0, m, BLOCK):
-        b = min(a + BLOCK, m)
-        n = b - a
+    for a in range(0, m, block):
+        n = min(a + block, m) - a
         num = np.zeros(n)
         den = np.ones(n)  # the k = 0 tap has weight 1
         for k in range(1, half + 1):
-            # dist2[j] = ‖x(a−k+j) − x(a+j)‖² for j in 0 .. n+k−1, in padded indices.
+            # w[j] is the weight of the pair (a−k+j, a+j), j = 0 .. n+k−1 (padded: + half)
             lo = a + half - k
-            d2 = np.zeros(n + k)
-            for col in columns:
-                diff = col[lo + k : lo + k + n + k] - col[lo : lo + n + k]
-                d2 += diff * diff
-            w = np.exp(d2 * inv_two_var)
+            if columns is not None:
+                w = np.zeros(n + k)
+                for col in columns:
+                    diff = col[lo + k : lo + 2 * k + n] - col[lo : lo + k + n]
+                    w += diff * diff
+            else:
+                diff = padded[lo + k : lo + 2 * k + n] - padded[lo : lo + k + n]
+                w = np.einsum("ij,ij->i", diff, diff)
+            w *= inv_two_var
+            np.exp(w, out=w)
             w *= taps[k - 1]
             forward = w[k:]  # pairs (i, i + k)
             backward = w[:n]  # pairs (i − k, i)
-            num += k * (forward - backward)
             den += forward
             den += backward
-        offsets[a:b] = num / den
+            num += k * (forward - backward)
+        offsets[a : a + n] = num / den
     return offsets * h
 
 

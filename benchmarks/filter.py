@@ -1,0 +1,118 @@
+"""Speed of the animation bilateral filter.
+
+    python benchmarks/filter.py [--quick]
+
+N samples at 120 Hz, σs = 0.2 s (W = 145 taps), D = 2 (a sketch) and D = 93 (a 31-joint pose).
+For each size: milliseconds per call, nanoseconds per (sample, neighbour) pair, peak extra memory
+(tracemalloc, which sees numpy's buffers), and the speed-up over a plain per-sample Python loop of
+Eq. (2) measured in this same run (on the sizes where that loop finishes in reasonable time). The
+machine is shared and noisy, so the loop, not the wall clock, is the figure to compare across runs.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+import tracemalloc
+
+import numpy as np
+
+from holdframe.core.bilateral import FilterParams, retime
+from holdframe.core.trajectory import Trajectory
+
+RATE = 120.0
+SIGMA_S = 0.2
+
+
+def motion(n: int, dim: int, seed: int = 0) -> Trajectory:
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) / RATE
+    if dim == 2:
+        pts = np.c_[300 * np.sin(0.7 * t) + 40 * np.sin(3.1 * t), 200 * np.cos(1.3 * t)]
+    else:
+        phase = rng.uniform(0, 2 * np.pi, dim)
+        freq = rng.uniform(0.3, 3.0, dim)
+        pts = 10 * np.sin(np.outer(t, freq) + phase)
+    return Trajectory(t, pts)
+
+
+def python_loop_warp(traj: Trajectory, sigma_s: float, sigma_v: float) -> list[float]:
+    """Eq. (2) written as the textbook double loop (uniform samples, mirrored ends)."""
+    t = traj.t.tolist()
+    x = traj.points.tolist()
+    n = len(t)
+    h = t[1] - t[0]
+    half = math.ceil(3 * sigma_s / h - 1e-9)
+    out = []
+    for i in range(n):
+        num = den = 0.0
+        for k in range(-half, half + 1):
+            j = i + k
+            m = -j if j < 0 else (2 * (n - 1) - j if j >= n else j)
+            d2 = sum((a - b) ** 2 for a, b in zip(x[i], x[m], strict=True))
+            w = math.exp(-0.5 * (k * h / sigma_s) ** 2 - 0.5 * d2 / sigma_v**2)
+            num += w * (t[i] + k * h)
+            den += w
+        out.append(num / den)
+    return out
+
+
+def best_of(fn, repeats: int) -> float:
+    best = math.inf
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - start)
+    return best
+
+
+def peak_memory(fn) -> int:
+    tracemalloc.start()
+    fn()
+    _, peak = tracemalloc.get_traced_memory()
+    tracemalloc.stop()
+    return peak
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--quick", action="store_true", help="skip N = 10⁶")
+    args = ap.parse_args()
+    sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
+    half = math.ceil(3 * SIGMA_S * RATE - 1e-9)
+    width = 2 * half + 1
+    print(f"σs = {SIGMA_S} s at {RATE:g} Hz: W = {width} taps\n")
+    print("| D | N | ms / call | ns / pair | peak extra memory | input size | vs Python loop |")
+    print("|---|---|---|---|---|---|---|")
+    for dim in (2, 93):
+        for n in sizes:
+            traj = motion(n, dim)
+            params = FilterParams(SIGMA_S, sigma_v=25.0 if dim == 2 else 20.0)
+            repeats = 5 if n <= 10_000 else (3 if n <= 100_000 else 1)
+            retime(traj, params)  # warm-up
+            seconds = best_of(lambda traj=traj, params=params: retime(traj, params), repeats)
+            peak = peak_memory(lambda traj=traj, params=params: retime(traj, params))
+            pairs = n * width
+            loop = ""
+            if n <= (10_000 if dim == 2 else 1_000):
+                ref = best_of(
+                    lambda traj=traj, params=params: python_loop_warp(
+                        traj, params.sigma_s, params.sigma_v
+                    ),
+                    1,
+                )
+                loop = f"{ref / seconds:,.0f}× faster"
+            print(
+                f"| {dim} | {n:,} | {seconds * 1e3:,.1f} | {seconds / pairs * 1e9:.1f} | "
+                f"{peak / 2**20:,.1f} MiB | {traj.points.nbytes / 2**20:,.1f} MiB | {loop} |",
+                flush=True,
+            )
+    sketch = motion(5_000, 2)
+    params = FilterParams(SIGMA_S, sigma_v=25.0)
+    ms = best_of(lambda: retime(sketch, params), 20) * 1e3
+    print(f"\n5,000-sample 2-D sketch: {ms:.2f} ms per call (target ≤ 8 ms)")
+
+
+if __name__ == "__main__":
+    main()
