@@ -1,0 +1,114 @@
+"""Figures that describe a motion's timing, measured the same way for every method.
+
+All shares are shares of *time* (the motion is resampled uniformly before counting), so a dense
+burst of input events does not count more than a sparse stretch.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from scipy.ndimage import uniform_filter1d
+from scipy.signal import argrelmin
+
+from holdframe.core.trajectory import FloatArray, Trajectory
+
+#: Samples per second used to measure shares of time.
+MEASURE_RATE = 240.0
+#: A pose is "near" an extreme pose within this share of the path's bounding-box diagonal.
+NEAR_FRACTION = 0.05
+
+
+def _measure_grid(traj: Trajectory) -> FloatArray:
+    count = max(int(traj.duration * MEASURE_RATE) + 1, 2)
+    return np.linspace(traj.start, traj.end, count)
+
+
+def extreme_poses(traj: Trajectory) -> FloatArray:
+    """The extreme poses of a motion, shape (K, D): where it starts, stops, turns or rests.
+
+    These are the first and last pose and the local minima of (lightly smoothed) speed below the
+    median speed: reversals, sharp turns and pauses, the poses slow-in and slow-out should hold.
+    """
+    grid = _measure_grid(traj)
+    pts = traj.at(grid)
+    speed = np.linalg.norm(np.gradient(pts, grid, axis=0), axis=1)
+    smooth = uniform_filter1d(speed, size=max(3, int(0.03 * MEASURE_RATE)), mode="nearest")
+    (minima,) = argrelmin(np.r_[np.inf, smooth, np.inf], order=3, mode="clip")
+    minima = minima - 1
+    minima = minima[(minima >= 0) & (minima < len(grid))]
+    minima = minima[smooth[minima] < np.median(smooth)]
+    idx = np.unique(np.r_[0, minima, len(grid) - 1])
+    return pts[idx]
+
+
+def near_radius(traj: Trajectory) -> float:
+    """Distance (space units) within which a pose counts as near an extreme pose."""
+    diag = float(np.linalg.norm(np.ptp(traj.points, axis=0)))
+    return NEAR_FRACTION * diag if diag > 0 else 1.0
+
+
+def share_near(traj: Trajectory, poses: FloatArray, radius: float) -> float:
+    """Share of time (0..1) that ``traj`` spends within ``radius`` of any of ``poses``."""
+    pts = traj.at(_measure_grid(traj))
+    d2 = ((pts[:, None, :] - poses[None, :, :]) ** 2).sum(-1).min(axis=1)
+    return float(np.mean(d2 <= radius * radius))
+
+
+def peak_speed(traj: Trajectory) -> float:
+    """Largest speed, space units per second, measured on the uniform grid."""
+    grid = _measure_grid(traj)
+    pts = traj.at(grid)
+    return float((np.linalg.norm(np.diff(pts, axis=0), axis=1) / np.diff(grid)).max())
+
+
+def distance_to_path(points: FloatArray, path: FloatArray, chunk: int = 256) -> FloatArray:
+    """Smallest distance from each of ``points`` (M × D) to the polyline ``path`` (N × D)."""
+    a = path[:-1]
+    ab = path[1:] - a
+    denom = np.maximum((ab * ab).sum(-1), 1e-300)
+    out = np.empty(len(points))
+    for s in range(0, len(points), chunk):
+        p = points[s : s + chunk, None, :]
+        u = np.clip(((p - a) * ab).sum(-1) / denom, 0.0, 1.0)[..., None]
+        out[s : s + chunk] = np.sqrt(((p - (a + u * ab)) ** 2).sum(-1)).min(axis=1)
+    return out
+
+
+@dataclass(frozen=True)
+class TimingFigures:
+    """Timing figures of one result against its original (space units, seconds)."""
+
+    duration: float
+    samples: int
+    share_near_extremes_before: float
+    share_near_extremes_after: float
+    peak_speed_before: float
+    peak_speed_after: float
+    path_deviation: float
+    runs_backwards: bool
+
+
+def timing_figures(
+    original: Trajectory, result: Trajectory, source_t: FloatArray | None = None
+) -> TimingFigures:
+    """Measure ``result`` against ``original``: holds, peak speed, distance from the path.
+
+    ``source_t`` (the warp at the result's times, if the method has one) decides whether time
+    ever runs backwards; without it the result's own times are checked.
+    """
+    poses = extreme_poses(original)
+    radius = near_radius(original)
+    deviation = float(distance_to_path(result.points, original.points).max())
+    backwards = bool(source_t is not None and np.any(np.diff(source_t) < 0))
+    return TimingFigures(
+        duration=result.duration,
+        samples=len(result),
+        share_near_extremes_before=share_near(original, poses, radius),
+        share_near_extremes_after=share_near(result, poses, radius),
+        peak_speed_before=peak_speed(original),
+        peak_speed_after=peak_speed(result),
+        path_deviation=deviation,
+        runs_backwards=backwards,
+    )

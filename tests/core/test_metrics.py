@@ -1,0 +1,48 @@
+import numpy as np
+import pytest
+
+from holdframe.core.bilateral import FilterParams, retime
+from holdframe.core.metrics import (
+    distance_to_path,
+    extreme_poses,
+    peak_speed,
+    share_near,
+    timing_figures,
+)
+from holdframe.core.trajectory import Trajectory
+
+
+def sine(amplitude=100.0):
+    t = np.arange(0, 4 + 1e-9, 1 / 120)
+    return Trajectory(t, np.c_[amplitude * np.sin(np.pi * t), np.zeros_like(t)])
+
+
+def test_extreme_poses_of_a_sinusoid_are_its_peaks_and_ends():
+    poses = extreme_poses(sine())
+    # in order: the start, peak, trough, peak, trough, the end
+    np.testing.assert_allclose(poses[:, 0], [0, 100, -100, 100, -100, 0], atol=1e-6)
+
+
+def test_share_near_counts_time_not_samples():
+    # dense samples in the first half, sparse in the second: half the *time* is near x = 0
+    t = np.r_[np.linspace(0, 1, 1000), np.linspace(1.01, 2, 10)]
+    x = np.where(t <= 1, 0.0, 50.0)
+    traj = Trajectory(t, np.c_[x, 0 * x])
+    assert share_near(traj, np.array([[0.0, 0.0]]), 1.0) == pytest.approx(0.5, abs=0.02)
+
+
+def test_peak_speed_and_distance_to_path():
+    traj = Trajectory([0, 1, 2], [[0, 0], [10, 0], [10, 30]])
+    assert peak_speed(traj) == pytest.approx(30.0)
+    d = distance_to_path(np.array([[5.0, 3.0], [12.0, 15.0]]), traj.points)
+    np.testing.assert_allclose(d, [3.0, 2.0])
+
+
+def test_figures_show_the_hold_and_no_deviation_for_the_bilateral_filter():
+    traj = sine()
+    result = retime(traj, FilterParams(0.2, 20.0))
+    figures = timing_figures(traj, result.retimed, result.source_t)
+    assert figures.share_near_extremes_after > figures.share_near_extremes_before + 0.1
+    assert figures.path_deviation < 1e-9
+    assert not figures.runs_backwards
+    assert figures.peak_speed_after > figures.peak_speed_before
