@@ -91,16 +91,21 @@ class TimingFigures:
 
 
 def timing_figures(
-    original: Trajectory, result: Trajectory, source_t: FloatArray | None = None
+    original: Trajectory,
+    result: Trajectory,
+    source_t: FloatArray | None = None,
+    *,
+    on_path: bool = False,
 ) -> TimingFigures:
     """Measure ``result`` against ``original``: holds, peak speed, distance from the path.
 
     ``source_t`` (the warp at the result's times, if the method has one) decides whether time
-    ever runs backwards; without it the result's own times are checked.
+    ever runs backwards. ``on_path=True`` states that every result pose is an original pose (a
+    pure retiming), which skips the O(N²) distance measurement and reports 0.
     """
     poses = extreme_poses(original)
     radius = near_radius(original)
-    deviation = float(distance_to_path(result.points, original.points).max())
+    deviation = 0.0 if on_path else float(distance_to_path(result.points, original.points).max())
     backwards = bool(source_t is not None and np.any(np.diff(source_t) < 0))
     return TimingFigures(
         duration=result.duration,

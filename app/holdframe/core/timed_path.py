@@ -43,6 +43,7 @@ class TimedPath:
         filter: filter settings, if the file has them.
         retimed: the retimed motion stored in the file, if any.
         source_t: ``retimed.source_t``, seconds, if any.
+        pressure: pen pressure per original sample (0..1), if recorded with a tablet.
         units: time and space units, e.g. ``{"time": "s", "space": "px"}``.
         extra: top-level keys this reader does not know, kept so a re-save does not drop them.
     """
@@ -51,6 +52,7 @@ class TimedPath:
     filter: FilterParams | None = None
     retimed: Trajectory | None = None
     source_t: FloatArray | None = None
+    pressure: FloatArray | None = None
     units: dict[str, str] = field(default_factory=lambda: {"time": "s", "space": "px"})
     extra: dict[str, Any] = field(default_factory=dict)
 
@@ -195,8 +197,15 @@ def timed_path_from_json(data: Any) -> TimedPath:
         raise HoldframeError("units: must be an object of unit names")
     if units.get("time", "s") != "s":
         raise HoldframeError(f"units.time: only seconds ('s') are supported, got {units['time']!r}")
-    original, _ = _trajectory(_require(data, "original", ""), "original")
+    original, original_obj = _trajectory(_require(data, "original", ""), "original")
     doc = TimedPath(original=original, units=dict(units))
+    if "pressure" in original_obj:
+        pressure = _number_list(original_obj["pressure"], "original.pressure")
+        if len(pressure) != len(original):
+            raise HoldframeError(
+                f"original.pressure: has {len(pressure)} values but original.t has {len(original)}"
+            )
+        doc.pressure = pressure
     if "filter" in data:
         doc.filter = _filter_params(data["filter"])
     if "retimed" in data:
@@ -258,6 +267,7 @@ def timed_path_json(
     auto_sigma_v: bool = False,
     units: dict[str, str] | None = None,
     extra: dict[str, Any] | None = None,
+    pressure: FloatArray | None = None,
 ) -> dict[str, Any]:
     """Build the JSON object of a timed-path file.
 
@@ -270,6 +280,8 @@ def timed_path_json(
         "units": dict(units or {"time": "s", "space": "px"}),
         "original": {"t": original.t.tolist(), "points": _rows(original.points)},
     }
+    if pressure is not None:
+        data["original"]["pressure"] = np.asarray(pressure, dtype=float).tolist()
     if result is not None:
         if fps is None:
             retimed, src = result.retimed, result.source_t

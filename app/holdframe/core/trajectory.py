@@ -139,9 +139,13 @@ class Trajectory:
         """Total path length, space units."""
         return float(self.segment_lengths().sum())
 
+    def segment_speeds(self) -> FloatArray:
+        """Speed along each segment between samples, space units per second, shape N − 1."""
+        return self.segment_lengths() / np.diff(self.t)
+
     def speed(self) -> FloatArray:
         """Speed at each sample, space units per second (central differences, one-sided at ends)."""
-        seg = self.segment_lengths() / np.diff(self.t)
+        seg = self.segment_speeds()
         out = np.empty(len(self.t))
         out[0] = seg[0]
         out[-1] = seg[-1]

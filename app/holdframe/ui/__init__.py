@@ -1,0 +1,1 @@
+"""The Holdframe editor (PySide6 + pyqtgraph). Views observe `document.Document`."""

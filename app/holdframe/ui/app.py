@@ -1,0 +1,42 @@
+"""Start the editor."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+from PySide6.QtCore import QCoreApplication, Qt, QTimer
+from PySide6.QtWidgets import QApplication
+
+
+def make_application(argv: list[str] | None = None) -> QApplication:
+    """The QApplication, with input-event compression off so no samples are merged away."""
+    QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_CompressHighFrequencyEvents, False)
+    QCoreApplication.setAttribute(Qt.ApplicationAttribute.AA_CompressTabletEvents, False)
+    app = QApplication.instance() or QApplication(argv or [sys.argv[0]])
+    app.setApplicationName("Holdframe")
+    app.setOrganizationName("Holdframe")
+    app.setApplicationDisplayName("Holdframe")
+    return app
+
+
+def run_editor(file: str | None = None) -> int:
+    """Open the editor (on ``file`` if given) and run until it closes; returns the exit status."""
+    app = make_application()
+    from holdframe.ui.main_window import MainWindow
+
+    window = MainWindow()
+    window.show()
+
+    def start() -> None:
+        if window.offer_recovery():
+            return
+        if file is not None:
+            if not window.open_file(Path(file), ask=False):
+                window.doc.new()
+            return
+        window.open_example("stroke")  # a newcomer sees slow-in and slow-out right away
+        window.player.play()
+
+    QTimer.singleShot(0, start)
+    return app.exec()

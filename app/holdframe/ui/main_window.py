@@ -1,0 +1,504 @@
+"""The editor's main window: canvas, filter panel and player around one document."""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+from PySide6.QtCore import QStandardPaths, Qt, QTimer
+from PySide6.QtGui import (
+    QAction,
+    QActionGroup,
+    QCloseEvent,
+    QDragEnterEvent,
+    QDropEvent,
+    QKeySequence,
+)
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QDialog,
+    QDialogButtonBox,
+    QDoubleSpinBox,
+    QFileDialog,
+    QHBoxLayout,
+    QMainWindow,
+    QMessageBox,
+    QSplitter,
+    QVBoxLayout,
+    QWidget,
+)
+
+from holdframe.core.errors import HoldframeError
+from holdframe.core.timed_path import dumps, load_timed_path, write_text_atomic
+from holdframe.resources import asset
+from holdframe.ui.canvas import MotionCanvas
+from holdframe.ui.document import Document
+from holdframe.ui.panel import FilterPanel
+from holdframe.ui.player import SPEEDS, Player
+from holdframe.ui.sprite import Sprite, sprite_file_filter
+from holdframe.ui.transport import TransportBar
+
+JSON_FILTER = "Timed paths (*.json);;All files (*)"
+AUTOSAVE_SECONDS = 5
+AUTOSAVE_KEY = "holdframe_autosave"
+MAX_RECENT = 8
+
+
+def default_data_dir() -> Path:
+    """Where autosaves and the recent-files list live (``HOLDFRAME_DATA_DIR`` overrides)."""
+    override = os.environ.get("HOLDFRAME_DATA_DIR")
+    if override:
+        return Path(override)
+    location = QStandardPaths.writableLocation(QStandardPaths.StandardLocation.AppDataLocation)
+    return Path(location or Path.home() / ".holdframe")
+
+
+class ExportDialog(QDialog):
+    """Ask whether to export at a fixed frame rate."""
+
+    def __init__(self, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.setWindowTitle("Export Timed Path")
+        layout = QVBoxLayout(self)
+        row = QHBoxLayout()
+        self.fixed = QCheckBox("Sample the retimed motion at a fixed frame rate")
+        self.fixed.setChecked(True)
+        self.fps = QDoubleSpinBox()
+        self.fps.setRange(1, 240)
+        self.fps.setDecimals(2)
+        self.fps.setValue(24)
+        self.fps.setSuffix(" fps")
+        self.fixed.toggled.connect(self.fps.setEnabled)
+        row.addWidget(self.fixed)
+        row.addWidget(self.fps)
+        layout.addLayout(row)
+        buttons = QDialogButtonBox(
+            QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel
+        )
+        buttons.accepted.connect(self.accept)
+        buttons.rejected.connect(self.reject)
+        layout.addWidget(buttons)
+
+    def frame_rate(self) -> float | None:
+        return self.fps.value() if self.fixed.isChecked() else None
+
+
+class MainWindow(QMainWindow):
+    """Holdframe's window. ``data_dir`` holds the autosave and the recent-files list."""
+
+    def __init__(self, data_dir: Path | None = None, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.data_dir = Path(data_dir) if data_dir else default_data_dir()
+        self.doc = Document(self)
+        self.player = Player(self.doc, self)
+        self.canvas = MotionCanvas(self.doc)
+        self.panel = FilterPanel(self.doc)
+        self.transport = TransportBar(self.doc, self.player)
+        self.example_name: str | None = None
+
+        left = QWidget()
+        left_layout = QVBoxLayout(left)
+        left_layout.setContentsMargins(0, 0, 0, 0)
+        left_layout.addWidget(self.canvas, 1)
+        left_layout.addWidget(self.transport)
+        splitter = QSplitter(Qt.Orientation.Horizontal)
+        splitter.addWidget(left)
+        splitter.addWidget(self.panel)
+        splitter.setStretchFactor(0, 3)
+        splitter.setStretchFactor(1, 2)
+        splitter.setSizes([760, 560])
+        self.setCentralWidget(splitter)
+        self.setAcceptDrops(True)
+        self.resize(1400, 860)
+
+        self._build_menus()
+        self.doc.fileChanged.connect(self._update_title)
+        self.doc.undo_stack.indexChanged.connect(self._edited)
+        self.canvas.recordingChanged.connect(self._recording_changed)
+        self._autosave_pending = False
+        self._autosave_timer = QTimer(self)
+        self._autosave_timer.setInterval(AUTOSAVE_SECONDS * 1000)
+        self._autosave_timer.timeout.connect(self.autosave_now)
+        self._autosave_timer.start()
+        self._update_title()
+
+    # -- menus ---------------------------------------------------------------------------------
+    def _action(self, menu, text: str, slot, shortcut=None, checkable=False, checked=False):
+        action = QAction(text, self)
+        if shortcut is not None:
+            action.setShortcut(QKeySequence(shortcut))
+        if checkable:
+            action.setCheckable(True)
+            action.setChecked(checked)
+            action.toggled.connect(slot)
+        else:
+            action.triggered.connect(slot)
+        menu.addAction(action)
+        self.addAction(action)  # shortcuts work even with menus hidden
+        return action
+
+    def _build_menus(self) -> None:
+        bar = self.menuBar()
+        file_menu = bar.addMenu("&File")
+        self._action(file_menu, "&New", self.new_document, QKeySequence.StandardKey.New)
+        self._action(file_menu, "&Open…", self.open_dialog, QKeySequence.StandardKey.Open)
+        self.recent_menu = file_menu.addMenu("Open &Recent")
+        self._action(file_menu, "Open &Example", self.open_example)
+        file_menu.addSeparator()
+        self._action(file_menu, "&Save", self.save, QKeySequence.StandardKey.Save)
+        self._action(file_menu, "Save &As…", self.save_as_dialog, QKeySequence.StandardKey.SaveAs)
+        self._action(file_menu, "&Export…", self.export_dialog, "Ctrl+E")
+        file_menu.addSeparator()
+        self._action(file_menu, "Load S&prite…", self.load_sprite_dialog)
+        file_menu.addSeparator()
+        self._action(file_menu, "&Quit", self.close, QKeySequence.StandardKey.Quit)
+        self._refresh_recent_menu()
+
+        edit = bar.addMenu("&Edit")
+        undo = self.doc.undo_stack.createUndoAction(self, "&Undo")
+        undo.setShortcut(QKeySequence.StandardKey.Undo)
+        redo = self.doc.undo_stack.createRedoAction(self, "&Redo")
+        redo.setShortcuts([QKeySequence(QKeySequence.StandardKey.Redo), QKeySequence("Ctrl+Y")])
+        edit.addAction(undo)
+        edit.addAction(redo)
+        self.addAction(undo)
+        self.addAction(redo)
+        self.undo_action, self.redo_action = undo, redo
+        edit.addSeparator()
+        self._action(edit, "&Clear Motion", self.doc.clear_motion, "Ctrl+Backspace")
+
+        view = bar.addMenu("&View")
+        c = self.canvas
+        self._action(view, "Show &Path", self._set_view("show_path"), None, True, c.show_path)
+        self._action(
+            view,
+            "Show &Original Frames",
+            self._set_view("show_original_ticks"),
+            None,
+            True,
+            c.show_original_ticks,
+        )
+        self._action(
+            view,
+            "Show &Retimed Frames",
+            self._set_view("show_retimed_ticks"),
+            None,
+            True,
+            c.show_retimed_ticks,
+        )
+        self._action(
+            view,
+            "Show Original &Sprite",
+            self._set_view("show_original_sprite"),
+            None,
+            True,
+            c.show_original_sprite,
+        )
+
+        play = bar.addMenu("&Playback")
+        self._action(play, "&Play / Pause", self.player.toggle, "Space")
+        self.loop_action = self._action(play, "&Loop", self._set_loop, "L", True, self.player.loop)
+        play.addSeparator()
+        self._action(play, "Previous &Frame", lambda: self.player.step(-1), "Left")
+        self._action(play, "&Next Frame", lambda: self.player.step(1), "Right")
+        self._action(play, "Go to &Start", self.player.to_start, "Home")
+        self._action(play, "Go to &End", self.player.to_end, "End")
+        speed_menu = play.addMenu("&Speed")
+        group = QActionGroup(self)
+        for s in SPEEDS:
+            act = QAction(f"{s:g}×", self, checkable=True, checked=s == 1.0)
+            act.triggered.connect(lambda _=False, s=s: self._set_speed(s))
+            group.addAction(act)
+            speed_menu.addAction(act)
+
+        help_menu = bar.addMenu("&Help")
+        self._action(
+            help_menu, "&Quick Start", self.show_quick_start, QKeySequence.StandardKey.HelpContents
+        )
+        self._action(help_menu, "&About Holdframe", self.show_about)
+
+    def _set_view(self, attribute: str):
+        def apply(on: bool) -> None:
+            setattr(self.canvas, attribute, on)
+            self.canvas.update()
+
+        return apply
+
+    def _set_loop(self, on: bool) -> None:
+        self.player.set_loop(on)
+        self.transport.loop_button.setChecked(on)
+
+    def _set_speed(self, speed: float) -> None:
+        self.transport.speed_box.setCurrentIndex(SPEEDS.index(speed))
+
+    # -- title and state -----------------------------------------------------------------------
+    def _update_title(self) -> None:
+        name = self.doc.title if self.doc.path or not self.example_name else self.example_name
+        self.setWindowTitle(f"{name}[*] — Holdframe")
+        self.setWindowModified(self.doc.is_modified)
+
+    def _edited(self, _index: int) -> None:
+        self._autosave_pending = True
+        self._update_title()
+
+    def _recording_changed(self, recording: bool) -> None:
+        if recording:
+            self.player.pause()
+        else:
+            o = self.doc.original
+            if o is not None:
+                self.statusBar().showMessage(
+                    f"Recorded {len(o):,} samples over {o.duration:.2f} s", 4000
+                )
+
+    # -- documents -----------------------------------------------------------------------------
+    def maybe_save(self) -> bool:
+        """Ask about unsaved changes; True when it is fine to replace or close the document."""
+        if not self.doc.is_modified or self.doc.original is None:
+            return True
+        answer = QMessageBox.question(
+            self,
+            "Unsaved changes",
+            f"Save the changes to {self.doc.title}?",
+            QMessageBox.StandardButton.Save
+            | QMessageBox.StandardButton.Discard
+            | QMessageBox.StandardButton.Cancel,
+            QMessageBox.StandardButton.Save,
+        )
+        if answer == QMessageBox.StandardButton.Save:
+            return self.save()
+        return answer == QMessageBox.StandardButton.Discard
+
+    def new_document(self) -> None:
+        if self.maybe_save():
+            self.player.pause()
+            self.example_name = None
+            self.doc.new()
+            self.remove_autosave()
+
+    def open_dialog(self) -> None:
+        if not self.maybe_save():
+            return
+        path, _ = QFileDialog.getOpenFileName(self, "Open Timed Path", "", JSON_FILTER)
+        if path:
+            self.open_file(path, ask=False)
+
+    def open_file(self, path: str | Path, ask: bool = True) -> bool:
+        """Open ``path``; a file that cannot be read leaves the document as it was."""
+        if ask and not self.maybe_save():
+            return False
+        try:
+            self.player.pause()
+            self.doc.load(path)
+        except HoldframeError as exc:
+            self.show_error("Cannot open file", str(exc))
+            return False
+        self.example_name = None
+        self._update_title()
+        self.add_recent(Path(path))
+        self.remove_autosave()
+        self.statusBar().showMessage(f"Opened {path}", 4000)
+        return True
+
+    def open_example(self, name: str = "stroke") -> None:
+        if not self.maybe_save():
+            return
+        doc = load_timed_path(asset(f"examples/{name}.json"))
+        self.player.pause()
+        self.doc.replace_with(doc, None)
+        self.example_name = f"Example: {name}"
+        self._update_title()
+
+    def save(self) -> bool:
+        if self.doc.path is None:
+            return self.save_as_dialog()
+        return self.save_to(self.doc.path)
+
+    def save_as_dialog(self) -> bool:
+        if self.doc.original is None:
+            self.show_error("Nothing to save", "Draw or open a motion first.")
+            return False
+        suggested = str(self.doc.path or Path.home() / "motion.json")
+        path, _ = QFileDialog.getSaveFileName(self, "Save Timed Path", suggested, JSON_FILTER)
+        return self.save_to(path) if path else False
+
+    def save_to(self, path: str | Path) -> bool:
+        try:
+            self.doc.save(path)
+        except (HoldframeError, ValueError) as exc:
+            self.show_error("Cannot save", str(exc))
+            return False
+        self.example_name = None
+        self._update_title()
+        self.add_recent(Path(path))
+        self.remove_autosave()
+        self.statusBar().showMessage(f"Saved {path}", 4000)
+        return True
+
+    def export_dialog(self) -> None:
+        if self.doc.original is None:
+            self.show_error("Nothing to export", "Draw or open a motion first.")
+            return
+        dialog = ExportDialog(self)
+        if dialog.exec() != QDialog.DialogCode.Accepted:
+            return
+        base = self.doc.path.with_suffix("") if self.doc.path else Path.home() / "motion"
+        suggested = f"{base}-retimed.json"
+        path, _ = QFileDialog.getSaveFileName(self, "Export Timed Path", suggested, JSON_FILTER)
+        if path:
+            self.export_to(path, dialog.frame_rate())
+
+    def export_to(self, path: str | Path, fps: float | None) -> bool:
+        try:
+            self.doc.export(path, fps)
+        except (HoldframeError, ValueError) as exc:
+            self.show_error("Cannot export", str(exc))
+            return False
+        rate = f" at {fps:g} fps" if fps else ""
+        self.statusBar().showMessage(f"Exported {path}{rate}", 4000)
+        return True
+
+    def load_sprite_dialog(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(self, "Load Sprite", "", sprite_file_filter())
+        if path:
+            self.load_sprite(path)
+
+    def load_sprite(self, path: str | Path) -> bool:
+        try:
+            self.canvas.sprite = Sprite(path)
+        except HoldframeError as exc:
+            self.show_error("Cannot load sprite", str(exc))
+            return False
+        self.canvas.update()
+        return True
+
+    def show_error(self, title: str, message: str) -> None:
+        QMessageBox.warning(self, title, message)
+
+    # -- recent files --------------------------------------------------------------------------
+    def recent_files(self) -> list[Path]:
+        try:
+            items = json.loads((self.data_dir / "recent.json").read_text())
+            return [Path(p) for p in items if isinstance(p, str)][:MAX_RECENT]
+        except (OSError, ValueError):
+            return []
+
+    def add_recent(self, path: Path) -> None:
+        path = path.resolve()
+        items = [path, *(p for p in self.recent_files() if p != path)][:MAX_RECENT]
+        try:
+            self.data_dir.mkdir(parents=True, exist_ok=True)
+            write_text_atomic(self.data_dir / "recent.json", json.dumps([str(p) for p in items]))
+        except (OSError, HoldframeError):
+            pass  # a missing recent list is not worth an error dialog
+        self._refresh_recent_menu()
+
+    def _refresh_recent_menu(self) -> None:
+        self.recent_menu.clear()
+        files = self.recent_files()
+        for path in files:
+            act = self.recent_menu.addAction(path.name)
+            act.setToolTip(str(path))
+            act.triggered.connect(lambda _=False, p=path: self.open_file(p))
+        self.recent_menu.setEnabled(bool(files))
+
+    # -- autosave ------------------------------------------------------------------------------
+    @property
+    def autosave_path(self) -> Path:
+        return self.data_dir / "autosave.json"
+
+    def autosave_now(self) -> None:
+        """Write the autosave if there are unsaved changes since the last one."""
+        if not self._autosave_pending:
+            return
+        self._autosave_pending = False
+        if not self.doc.is_modified or self.doc.original is None or self.canvas.is_recording:
+            if not self.doc.is_modified:
+                self.remove_autosave()
+            return
+        data = self.doc.to_json()
+        data[AUTOSAVE_KEY] = {"path": str(self.doc.path) if self.doc.path else None}
+        try:
+            self.data_dir.mkdir(parents=True, exist_ok=True)
+            write_text_atomic(self.autosave_path, dumps(data))
+        except (OSError, HoldframeError) as exc:
+            self.statusBar().showMessage(f"Autosave failed: {exc}", 6000)
+
+    def remove_autosave(self) -> None:
+        self._autosave_pending = False
+        try:
+            self.autosave_path.unlink()
+        except FileNotFoundError:
+            pass
+        except OSError:
+            pass
+
+    def offer_recovery(self) -> bool:
+        """If an autosave survived a crash, offer to restore it. True when restored."""
+        if not self.autosave_path.is_file():
+            return False
+        answer = QMessageBox.question(
+            self,
+            "Restore unsaved work?",
+            "Holdframe did not close normally last time. Restore the unsaved motion?",
+            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
+            QMessageBox.StandardButton.Yes,
+        )
+        if answer != QMessageBox.StandardButton.Yes:
+            self.remove_autosave()
+            return False
+        try:
+            restored = load_timed_path(self.autosave_path)
+        except HoldframeError as exc:
+            self.show_error("Cannot restore", str(exc))
+            return False
+        info = restored.extra.pop(AUTOSAVE_KEY, {}) or {}
+        path = info.get("path") if isinstance(info, dict) else None
+        self.doc.replace_with(restored, Path(path) if path else None, modified=True)
+        self._autosave_pending = True
+        self._update_title()
+        return True
+
+    # -- window events -------------------------------------------------------------------------
+    def closeEvent(self, event: QCloseEvent) -> None:
+        if self.maybe_save():
+            self.player.pause()
+            self.remove_autosave()
+            event.accept()
+        else:
+            event.ignore()
+
+    def dragEnterEvent(self, event: QDragEnterEvent) -> None:
+        urls = event.mimeData().urls()
+        if urls and urls[0].isLocalFile():
+            event.acceptProposedAction()
+
+    def dropEvent(self, event: QDropEvent) -> None:
+        urls = event.mimeData().urls()
+        if urls and urls[0].isLocalFile():
+            event.acceptProposedAction()
+            self.open_file(urls[0].toLocalFile())
+
+    # -- help ----------------------------------------------------------------------------------
+    def show_quick_start(self) -> None:
+        QMessageBox.information(
+            self,
+            "Quick start",
+            "<p><b>Draw:</b> press and drag on the canvas; release to finish. "
+            "Pause while dragging to make a hold.</p>"
+            "<p><b>Tune:</b> move the filter controls on the right; the plots and the canvas "
+            "follow. Orange is the retimed motion, blue the original.</p>"
+            "<p><b>Watch:</b> Space plays and pauses, ←/→ step a frame, Home/End jump.</p>"
+            "<p><b>Keep:</b> Ctrl+S saves, Ctrl+E exports the retimed motion as JSON.</p>",
+        )
+
+    def show_about(self) -> None:
+        from holdframe import __version__
+
+        QMessageBox.about(
+            self,
+            "About Holdframe",
+            f"<p><b>Holdframe {__version__}</b></p><p>Slow-in and slow-out for sketched motion "
+            "with the animation bilateral filter of Kwon &amp; Lee (Graphical Models, 2011).</p>",
+        )

@@ -1,0 +1,36 @@
+import os
+
+import pytest
+
+os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+
+
+@pytest.fixture(scope="session")
+def qapp_cls():
+    from PySide6.QtWidgets import QApplication
+
+    from holdframe.ui.app import make_application
+
+    make_application()
+    return QApplication
+
+
+@pytest.fixture
+def window(qtbot, tmp_path, monkeypatch):
+    # dialogs must never block a test: fail loudly if one is opened unexpectedly
+    from PySide6.QtWidgets import QMessageBox
+
+    from holdframe.ui.main_window import MainWindow
+
+    def unexpected(*args, **kwargs):
+        raise AssertionError(f"unexpected dialog: {args[1:3]}")
+
+    monkeypatch.setattr(QMessageBox, "question", unexpected)
+    monkeypatch.setattr(QMessageBox, "warning", unexpected)
+    w = MainWindow(data_dir=tmp_path / "data")
+    w.show()
+    qtbot.waitExposed(w)
+    yield w
+    w.doc.undo_stack.setClean()  # no close prompt at teardown
+    w.close()
+    w.deleteLater()
