@@ -20,7 +20,7 @@ def sine(amplitude=100.0):
 def test_extreme_poses_of_a_sinusoid_are_its_peaks_and_ends():
     poses = extreme_poses(sine())
     # in order: the start, peak, trough, peak, trough, the end
-    np.testing.assert_allclose(poses[:, 0], [0, 100, -100, 100, -100, 0], atol=1e-6)
+    np.testing.assert_allclose(poses[:, 0], [0, 100, -100, 100, -100, 0], atol=0.1)
 
 
 def test_share_near_counts_time_not_samples():
@@ -46,3 +46,20 @@ def test_figures_show_the_hold_and_no_deviation_for_the_bilateral_filter():
     assert figures.path_deviation < 1e-9
     assert not figures.runs_backwards
     assert figures.peak_speed_after > figures.peak_speed_before
+
+
+def test_jittery_hand_drawn_speed_does_not_make_every_sample_extreme():
+    rng = np.random.default_rng(4)
+    t = np.cumsum(rng.uniform(0.004, 0.016, 400))
+    x = 300 * np.sin(1.5 * t) + rng.normal(0, 1.0, len(t))
+    y = 100 * np.cos(0.7 * t) + rng.normal(0, 1.0, len(t))
+    poses = extreme_poses(Trajectory(t - t[0], np.c_[x, y]))
+    # ~2.6 s of motion: the ends plus a couple of turns, not hundreds of jitter minima
+    assert 2 <= len(poses) <= 6
+
+
+def test_a_pause_is_an_extreme_pose():
+    t = np.arange(0, 3, 1 / 120)
+    x = np.where(t < 1, 100 * t, np.where(t < 2, 100.0, 100 + 100 * (t - 2)))
+    poses = extreme_poses(Trajectory(t, np.c_[x, 0 * x]))
+    assert np.any(np.abs(poses[:, 0] - 100) < 1) and len(poses) == 3

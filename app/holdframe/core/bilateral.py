@@ -138,19 +138,22 @@ def uniform_grid(traj: Trajectory, h: float) -> FloatArray:
 
 
 def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
-    """The data-derived σv: 0.5 · median speed · σs, space units.
+    """The data-derived σv: 0.5 · typical speed · σs, space units.
 
-    The median is taken over time (on a uniform grid), so a dense cluster of input events does not
-    count more than a sparse one. If the motion rests most of the time the mean speed is used; a
-    motion that never moves gets 1.0 (the value then does not matter).
+    The typical speed is the median over the time the motion moves (on a uniform grid, so a dense
+    cluster of input events does not count more than a sparse one; holds are left out, so a
+    motion that rests a lot still gets a σv that suits its movement). A motion that never moves
+    gets 1.0 (the value then does not matter).
     """
     grid = uniform_grid(traj, grid_step(traj, sigma_s))
     pts = traj.at(grid)
     speed = np.linalg.norm(np.diff(pts, axis=0), axis=1) / np.diff(grid)
-    typical = float(np.median(speed))
-    if typical <= 0.0:
-        typical = traj.length() / traj.duration
-    return 0.5 * typical * sigma_s if typical > 0 else 1.0
+    mean = traj.length() / traj.duration
+    if mean <= 0.0:
+        return 1.0
+    moving = speed[speed > 0.05 * mean]
+    typical = float(np.median(moving)) if moving.size else mean
+    return 0.5 * typical * sigma_s
 
 
 def _bilateral_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: float) -> FloatArray:

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.ndimage import uniform_filter1d
-from scipy.signal import argrelmin
+from scipy.signal import find_peaks
 
 from holdframe.core.trajectory import FloatArray, Trajectory
 
@@ -28,17 +28,20 @@ def _measure_grid(traj: Trajectory) -> FloatArray:
 def extreme_poses(traj: Trajectory) -> FloatArray:
     """The extreme poses of a motion, shape (K, D): where it starts, stops, turns or rests.
 
-    These are the first and last pose and the local minima of (lightly smoothed) speed below the
-    median speed: reversals, sharp turns and pauses, the poses slow-in and slow-out should hold.
+    These are the first and last pose and the clear minima of speed (smoothed over 0.1 s):
+    reversals, sharp turns and pauses, the poses slow-in and slow-out should hold. A minimum
+    counts when it is deeper than 0.3 of the median moving speed and lies at least 0.15 s
+    from the next one, so the jitter of hand-drawn input does not make every sample an extreme.
     """
     grid = _measure_grid(traj)
     pts = traj.at(grid)
     speed = np.linalg.norm(np.gradient(pts, grid, axis=0), axis=1)
-    smooth = uniform_filter1d(speed, size=max(3, int(0.03 * MEASURE_RATE)), mode="nearest")
-    (minima,) = argrelmin(np.r_[np.inf, smooth, np.inf], order=3, mode="clip")
-    minima = minima - 1
-    minima = minima[(minima >= 0) & (minima < len(grid))]
-    minima = minima[smooth[minima] < np.median(smooth)]
+    smooth = uniform_filter1d(speed, size=max(3, int(0.1 * MEASURE_RATE)), mode="nearest")
+    moving = smooth[smooth > 0.05 * smooth.mean()] if smooth.mean() > 0 else smooth
+    typical = float(np.median(moving)) if moving.size else 0.0
+    minima, _ = find_peaks(
+        -smooth, prominence=max(0.3 * typical, 1e-12), distance=max(1, int(0.15 * MEASURE_RATE))
+    )
     idx = np.unique(np.r_[0, minima, len(grid) - 1])
     return pts[idx]
 

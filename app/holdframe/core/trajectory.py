@@ -170,7 +170,7 @@ def uniform_times(start: float, end: float, rate: float) -> FloatArray:
     return times
 
 
-def from_events(times: ArrayLike, points: ArrayLike, *, hold_gap: float = 0.05) -> Trajectory:
+def from_events(times: ArrayLike, points: ArrayLike, *, hold_gap: float = 0.1) -> Trajectory:
     """A trajectory from raw input events (times in seconds, positions in pixels).
 
     Input devices report nothing while the pointer rests, so a pause shows up as a long gap

@@ -123,11 +123,11 @@ class MotionCanvas(QWidget):
 
     def _finish(self) -> None:
         recorder, self._recorder = self._recorder, None
-        self.recordingChanged.emit(False)
         if recorder is not None:
             motion = recorder.motion()
             if motion is not None:
                 self.doc.set_motion(motion, "Record Motion")
+        self.recordingChanged.emit(False)
         self.update()
 
     def mousePressEvent(self, event: QMouseEvent) -> None:

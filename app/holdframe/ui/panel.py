@@ -171,7 +171,7 @@ class FilterPanel(QWidget):
         self.sigma_s = SliderSpin(10, 1500, 5, 0, "ms")
         self.sigma_s.setToolTip("σs: how far in time a hold reaches")
         form.addRow("Hold reach σs", self.sigma_s)
-        self.sigma_v = SliderSpin(0.5, 400, 0.5, 1, "px")
+        self.sigma_v = SliderSpin(0.5, 1000, 0.5, 1, "px")
         self.sigma_v.setToolTip("σv: how close two poses must be to count as the same pose")
         self.sigma_v_auto = QCheckBox("auto")
         self.sigma_v_auto.setToolTip("σv = 0.5 · median speed · σs")
