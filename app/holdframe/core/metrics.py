@@ -93,29 +93,47 @@ class TimingFigures:
     runs_backwards: bool
 
 
+@dataclass(frozen=True)
+class TimingReference:
+    """What the figures compare against, measured once per original motion."""
+
+    poses: FloatArray
+    radius: float
+    share_near_extremes: float
+    peak_speed: float
+
+
+def timing_reference(original: Trajectory) -> TimingReference:
+    """Extreme poses, the "near" radius, and the original's own share and peak speed."""
+    poses = extreme_poses(original)
+    radius = near_radius(original)
+    return TimingReference(poses, radius, share_near(original, poses, radius), peak_speed(original))
+
+
 def timing_figures(
     original: Trajectory,
     result: Trajectory,
     source_t: FloatArray | None = None,
     *,
     on_path: bool = False,
+    reference: TimingReference | None = None,
 ) -> TimingFigures:
     """Measure ``result`` against ``original``: holds, peak speed, distance from the path.
 
     ``source_t`` (the warp at the result's times, if the method has one) decides whether time
     ever runs backwards. ``on_path=True`` states that every result pose is an original pose (a
-    pure retiming), which skips the O(N²) distance measurement and reports 0.
+    pure retiming), which skips the O(N²) distance measurement and reports 0. ``reference``
+    (from `timing_reference`) saves re-measuring the original for every result.
     """
-    poses = extreme_poses(original)
-    radius = near_radius(original)
+    ref = reference or timing_reference(original)
     deviation = 0.0 if on_path else float(distance_to_path(result.points, original.points).max())
     backwards = bool(source_t is not None and np.any(np.diff(source_t) < 0))
     return TimingFigures(
         duration=result.duration,
         samples=len(result),
-        share_near_extremes_before=share_near(original, poses, radius),
-        share_near_extremes_after=share_near(result, poses, radius),
-        peak_speed_before=peak_speed(original),
+        share_near_extremes_before=ref.share_near_extremes,
+        share_near_extremes_after=share_near(result, ref.poses, ref.radius),
+        peak_speed_before=ref.peak_speed,
         peak_speed_after=peak_speed(result),
         path_deviation=deviation,
         runs_backwards=backwards,

@@ -17,6 +17,7 @@ from PySide6.QtGui import (
     QPainterPath,
     QPaintEvent,
     QPen,
+    QPixmap,
     QTabletEvent,
 )
 from PySide6.QtWidgets import QSizePolicy, QWidget
@@ -33,6 +34,10 @@ RETIMED_COLOUR = QColor("#e8641b")
 PATH_COLOUR = QColor("#9aa3ad")
 INK_COLOUR = QColor("#2b2b2b")
 PAPER_COLOUR = QColor("#fbfaf6")
+# Qt's raster engine strokes round joins and caps of wide antialiased pens 20–40× slower than
+# bevel joins and flat caps, which at these widths look the same.
+PATH_PEN = (Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap, Qt.PenJoinStyle.BevelJoin)
+TICK_PEN = (Qt.PenStyle.SolidLine, Qt.PenCapStyle.FlatCap, Qt.PenJoinStyle.BevelJoin)
 
 
 class Recorder:
@@ -84,8 +89,11 @@ class MotionCanvas(QWidget):
         self.setMouseTracking(False)
         self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent)
         self.setCursor(Qt.CursorShape.CrossCursor)
-        for signal in (doc.motionChanged, doc.resultChanged, doc.playheadChanged):
-            signal.connect(self.update)
+        self._base: QPixmap | None = None
+        self._retimed_ticks: QPainterPath | None = None
+        doc.motionChanged.connect(self.invalidate)
+        doc.resultChanged.connect(self._result_changed)
+        doc.playheadChanged.connect(self.update)
 
     # -- geometry ------------------------------------------------------------------------------
     def sheet_rect(self) -> QRectF:
@@ -181,71 +189,103 @@ class MotionCanvas(QWidget):
         s = self.scale()
         return pg.arrayToQPath(r.left() + points[:, 0] * s, r.top() + points[:, 1] * s)
 
-    def _draw_ticks(
-        self, painter: QPainter, poses: FloatArray, colour: QColor, side: float
-    ) -> None:
-        """Frame ticks across the path; ``side`` (+1/−1) puts them on one side of it."""
-        if len(poses) < 2:
-            return
-        tangent = np.gradient(poses, axis=0)
-        norm = np.linalg.norm(tangent, axis=1, keepdims=True)
-        # where the motion holds, the tangent vanishes: borrow the path's overall direction
-        fallback = poses[-1] - poses[0]
-        fallback = fallback / (np.linalg.norm(fallback) or 1.0)
-        tangent = np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), fallback)
-        normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
-        s = self.scale()
-        painter.setPen(QPen(colour, 2.0, Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
-        length = 9.0 / max(s, 1e-6)
-        for p, n in zip(poses, normal, strict=True):
-            a = self.to_widget(*(p + n * 2.0 / max(s, 1e-6)))
-            b = self.to_widget(*(p + n * length))
-            painter.drawLine(a, b)
+    def _tick_path(self, source_times: FloatArray, side: float) -> QPainterPath:
+        """Frame ticks across the path at the original poses of ``source_times`` (seconds).
 
-    def paintEvent(self, event: QPaintEvent) -> None:
-        painter = QPainter(self)
+        ``side`` (+1/−1) puts them on one side of the path. Each tick is perpendicular to the
+        drawn path where its pose lies (not to the spacing of frames, which vanishes in a hold).
+        """
+        traj = self.doc.original
+        if traj is None or len(source_times) == 0:
+            return QPainterPath()
+        poses = traj.at(source_times)
+        tangent = np.zeros_like(poses)
+        for delta in (0.01, 0.05, 0.2):  # widen the look-around where the motion rests
+            missing = np.linalg.norm(tangent, axis=1) < 1e-9
+            if not missing.any():
+                break
+            src = source_times[missing]
+            tangent[missing] = traj.at(src + delta) - traj.at(src - delta)
+        norm = np.linalg.norm(tangent, axis=1, keepdims=True)
+        tangent = np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), [1.0, 0.0])
+        normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
+        r = self.sheet_rect()
+        s = self.scale()
+        centre = np.c_[r.left() + poses[:, 0] * s, r.top() + poses[:, 1] * s]
+        inner = centre + normal * 2.0
+        outer = centre + normal * 9.0
+        ends = np.empty((2 * len(poses), 2))
+        ends[0::2] = inner
+        ends[1::2] = outer
+        return pg.arrayToQPath(ends[:, 0], ends[:, 1], connect="pairs")
+
+    def invalidate(self) -> None:
+        """Forget the cached drawing (after a new motion, a resize or a view toggle)."""
+        self._base = None
+        self._retimed_ticks = None
+        self.update()
+
+    def _result_changed(self) -> None:
+        self._retimed_ticks = None  # the path and the original's ticks stay as they are
+        self.update()
+
+    def resizeEvent(self, event) -> None:
+        self._base = None
+        self._retimed_ticks = None
+        super().resizeEvent(event)
+
+    def _base_layer(self) -> QPixmap:
+        """Paper, path, the original's timing ticks and legend, cached until the motion changes.
+
+        Stroking a wide antialiased path of thousands of points is the slowest thing the canvas
+        draws (≈ 20 ms for 5,000 points), so it is done once per motion, not per frame.
+        """
+        if self._base is not None:
+            return self._base
+        ratio = self.devicePixelRatioF()
+        pixmap = QPixmap(round(self.width() * ratio), round(self.height() * ratio))
+        pixmap.setDevicePixelRatio(ratio)
+        painter = QPainter(pixmap)
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         painter.fillRect(self.rect(), QColor("#d9dcdf"))
         sheet = self.sheet_rect()
         painter.fillRect(sheet, PAPER_COLOUR)
         painter.setPen(QPen(QColor("#b9bec4"), 1))
         painter.drawRect(sheet)
-        doc = self.doc
-        traj = doc.original
-        if self._recorder is not None and len(self._recorder.points) > 1:
-            painter.setPen(
-                QPen(
-                    INK_COLOUR,
-                    3.0,
-                    Qt.PenStyle.SolidLine,
-                    Qt.PenCapStyle.RoundCap,
-                    Qt.PenJoinStyle.RoundJoin,
-                )
-            )
-            painter.drawPath(self._polyline(np.asarray(self._recorder.points)))
-            self._draw_caption(painter, "Recording… release to finish", sheet)
-            return
+        traj = self.doc.original
         if traj is None or traj.dim != 2:
             self._draw_hint(painter, sheet, traj is not None)
+        else:
+            if self.show_path:
+                painter.setPen(QPen(PATH_COLOUR, 3.0, *PATH_PEN))
+                painter.drawPath(self._polyline(traj.points))
+            if self.show_original_ticks:
+                painter.setPen(QPen(ORIGINAL_COLOUR, 2.0, *TICK_PEN))
+                painter.drawPath(self._tick_path(self.doc.chart_times(), -1.0))
+            self._draw_legend(painter, sheet)
+        painter.end()
+        self._base = pixmap
+        return pixmap
+
+    def paintEvent(self, event: QPaintEvent) -> None:
+        painter = QPainter(self)
+        painter.drawPixmap(0, 0, self._base_layer())
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        if self._recorder is not None and len(self._recorder.points) > 1:
+            painter.fillRect(self.sheet_rect(), PAPER_COLOUR)
+            painter.setPen(QPen(INK_COLOUR, 3.0, *PATH_PEN))
+            painter.drawPath(self._polyline(np.asarray(self._recorder.points)))
+            self._draw_caption(painter, "Recording… release to finish", self.sheet_rect())
             return
-        if self.show_path:
-            painter.setPen(
-                QPen(
-                    PATH_COLOUR,
-                    3.0,
-                    Qt.PenStyle.SolidLine,
-                    Qt.PenCapStyle.RoundCap,
-                    Qt.PenJoinStyle.RoundJoin,
-                )
-            )
-            painter.drawPath(self._polyline(traj.points))
-        frames = doc.chart_times()
-        if self.show_original_ticks:
-            self._draw_ticks(painter, traj.at(frames), ORIGINAL_COLOUR, -1.0)
-        if self.show_retimed_ticks and doc.result is not None:
-            self._draw_ticks(painter, doc.result.retimed_at(frames), RETIMED_COLOUR, +1.0)
+        doc = self.doc
+        if doc.original is None or doc.original.dim != 2 or doc.result is None:
+            return
+        if self.show_retimed_ticks:
+            if self._retimed_ticks is None:
+                self._retimed_ticks = self._tick_path(doc.result.warp(doc.chart_times()), +1.0)
+            painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
+            painter.drawPath(self._retimed_ticks)
         self._draw_sprites(painter)
-        self._draw_legend(painter, sheet)
 
     def sprite_poses(self) -> tuple[FloatArray, FloatArray] | None:
         """Where the two sprites are at the playhead, sheet pixels: (original, retimed)."""

@@ -16,7 +16,12 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from holdframe.core.bilateral import FilterParams, RetimeResult, retime
-from holdframe.core.metrics import TimingFigures, timing_figures
+from holdframe.core.metrics import (
+    TimingFigures,
+    TimingReference,
+    timing_figures,
+    timing_reference,
+)
 from holdframe.core.timed_path import (
     TimedPath,
     dumps,
@@ -106,6 +111,7 @@ class Document(QObject):
         self.params = FilterParams()
         self.result: RetimeResult | None = None
         self.figures: TimingFigures | None = None
+        self._reference: TimingReference | None = None
         self.path: Path | None = None
         self.extra: dict[str, Any] = {}
         self.units: dict[str, str] = {"time": "s", "space": "px"}
@@ -161,6 +167,7 @@ class Document(QObject):
     # -- applying (called by undo commands) ----------------------------------------------------
     def _apply_motion(self, motion: Motion | None) -> None:
         self.motion = motion
+        self._reference = timing_reference(motion.trajectory) if motion else None
         self.motionChanged.emit()
         self._refilter()
         start, end = self.time_range()
@@ -178,7 +185,11 @@ class Document(QObject):
         else:
             self.result = retime(self.original, self.params)
             self.figures = timing_figures(
-                self.original, self.result.retimed, self.result.source_t, on_path=True
+                self.original,
+                self.result.retimed,
+                self.result.source_t,
+                on_path=True,
+                reference=self._reference,
             )
         self.resultChanged.emit()
 

@@ -221,7 +221,7 @@ class MainWindow(QMainWindow):
     def _set_view(self, attribute: str):
         def apply(on: bool) -> None:
             setattr(self.canvas, attribute, on)
-            self.canvas.update()
+            self.canvas.invalidate()
 
         return apply
 

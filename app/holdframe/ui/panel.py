@@ -255,6 +255,9 @@ class FilterPanel(QWidget):
                     plot.setLabel("bottom", "time (s)")
                 is_speed = row == len(labels) - 1
                 curve = plot.plot(pen=pg.mkPen(**pen), stepMode="center" if is_speed else None)
+                if not is_speed:  # peak downsampling keeps a long sketch cheap to redraw
+                    curve.setDownsampling(auto=True, method="peak")
+                curve.setSkipFiniteCheck(True)
                 pair.append(curve)
                 self._add_playhead(plot)
             self._rows.append((pair[0], pair[1]))
@@ -315,7 +318,7 @@ class FilterPanel(QWidget):
         """Time axis over the motion; each row's value axis over both of its curves."""
         self._row_plots[0].setXRange(start, end, padding=0.02)
         for plot, (left, right) in zip(self._row_plots, self._rows, strict=True):
-            values = [c.getData()[1] for c in (left, right)]
+            values = [c.getOriginalDataset()[1] for c in (left, right)]
             lo = min(float(np.min(v)) for v in values if v is not None and len(v))
             hi = max(float(np.max(v)) for v in values if v is not None and len(v))
             if hi - lo < 1e-9:
@@ -352,9 +355,9 @@ class FilterPanel(QWidget):
         """The plotted data by name: 'original i', 'retimed i' (coordinates, speed last), 'warp'."""
         out: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         for i, (left, right) in enumerate(self._rows):
-            out[f"original {i}"] = left.getData()
-            out[f"retimed {i}"] = right.getData()
-        out["warp"] = self.warp_curve.getData()
+            out[f"original {i}"] = left.getOriginalDataset()
+            out[f"retimed {i}"] = right.getOriginalDataset()
+        out["warp"] = self.warp_curve.getOriginalDataset()
         return out
 
     def playhead_positions(self) -> list[float]:
