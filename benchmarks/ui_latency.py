@@ -92,8 +92,9 @@ def main() -> None:
     frame = 1000 / 60
     late = int(np.sum(intervals > 1.5 * frame))
     if os.environ.get("HOLDFRAME_BENCH_DEBUG"):
+        is_late = intervals > 1.5 * frame
         offsets = stamps[1:] - stamps[0]
-        for at, dt in zip(offsets[intervals > 1.5 * frame], intervals[intervals > 1.5 * frame]):
+        for at, dt in zip(offsets[is_late], intervals[is_late], strict=True):
             print(f"late frame at {at:.2f} s: {dt:.1f} ms")
     duration = window.doc.original.duration
     played = (window.doc.playhead - start_head) % duration
