@@ -26,6 +26,7 @@ Implementation notes:
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -156,27 +157,29 @@ def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
     return 0.5 * typical * sigma_s
 
 
-def _bilateral_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: float) -> FloatArray:
-    """Eq. (2) on a uniform grid: the weighted mean time offset (seconds) at every grid point.
+def _bilateral_weights(
+    poses: FloatArray, h: float, sigma_s: float, sigma_v: float
+) -> Iterator[tuple[int, int, int, FloatArray, FloatArray]]:
+    """The bilateral weights on a uniform grid, block by block, offset by offset.
 
-    ``poses`` is the motion on the grid, shape (M, D). Returns Σ w_k·k·h / Σ w_k for each point,
-    with w_k = Gσs(k·h)·Gσv(‖x_i − x_{i+k}‖), over mirrored poses at both ends.
+    ``poses`` is the motion on the grid, shape (M, D), mirrored at both ends. For each block of
+    grid points [a, a + n) and each offset k = 1 … K, yields ``(a, n, k, forward, backward)``:
+    forward[j] = w(a+j, a+j+k) and backward[j] = w(a+j, a+j−k), with
+    w(i, j) = Gσs((i − j)·h) · Gσv(‖x_i − x_j‖). The k = 0 weight is 1. The pose distance of a
+    pair is computed once and serves both of its taps.
     """
     m, dim = poses.shape
     half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
     if half < 1:
-        return np.zeros(m)
+        return
     padded = _mirror_pad(poses, half)
     # Few dimensions: one contiguous array per coordinate (no D-wide temporaries). Many: rows.
     columns = [np.ascontiguousarray(padded[:, j]) for j in range(dim)] if dim <= 4 else None
     taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
     inv_two_var = -0.5 / (sigma_v * sigma_v)
     block = max(1024, BLOCK_ELEMENTS // dim)
-    offsets = np.empty(m)
     for a in range(0, m, block):
         n = min(a + block, m) - a
-        num = np.zeros(n)
-        den = np.ones(n)  # the k = 0 tap has weight 1
         for k in range(1, half + 1):
             # w[j] is the weight of the pair (a−k+j, a+j), j = 0 .. n+k−1 (padded: + half)
             lo = a + half - k
@@ -191,13 +194,47 @@ def _bilateral_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: flo
             w *= inv_two_var
             np.exp(w, out=w)
             w *= taps[k - 1]
-            forward = w[k:]  # pairs (i, i + k)
-            backward = w[:n]  # pairs (i − k, i)
-            den += forward
-            den += backward
-            num += k * (forward - backward)
-        offsets[a : a + n] = num / den
-    return offsets * h
+            yield a, n, k, w[k:], w[:n]
+
+
+def _bilateral_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: float) -> FloatArray:
+    """Eq. (2) on a uniform grid: the weighted mean time offset (seconds) at every grid point.
+
+    Returns Σ_k w_k·k·h / Σ_k w_k for each point (the times run on linearly past both ends).
+    """
+    m = len(poses)
+    num = np.zeros(m)
+    den = np.ones(m)  # the k = 0 tap has weight 1
+    for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v):
+        den[a : a + n] += forward
+        den[a : a + n] += backward
+        num[a : a + n] += k * (forward - backward)
+    return num / den * h
+
+
+def bilateral_values(
+    poses: FloatArray, values: FloatArray, h: float, sigma_s: float, sigma_v: float
+) -> FloatArray:
+    """Eq. (1), the image bilateral filter, on a uniform grid: averaged ``values`` (M × V).
+
+    Weighted by the same kernel as the animation filter (time and pose distance), but averaging
+    the values themselves, mirrored at both ends like the poses. With ``values = poses`` this is
+    the image bilateral filter applied to a motion: it slows at extremes too, but the averaged
+    poses leave the drawn path.
+    """
+    m = len(poses)
+    half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
+    padded = _mirror_pad(values, max(half, 1))
+    offset = max(half, 1)
+    num = values.astype(np.float64, copy=True)
+    den = np.ones(m)
+    for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v):
+        rows = slice(a, a + n)
+        den[rows] += forward
+        den[rows] += backward
+        num[rows] += forward[:, None] * padded[offset + a + k : offset + a + k + n]
+        num[rows] += backward[:, None] * padded[offset + a - k : offset + a - k + n]
+    return num / den[:, None]
 
 
 def _mirror_pad(poses: FloatArray, half: int) -> FloatArray:

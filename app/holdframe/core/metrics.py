@@ -26,7 +26,12 @@ def _measure_grid(traj: Trajectory) -> FloatArray:
 
 
 def extreme_poses(traj: Trajectory) -> FloatArray:
-    """The extreme poses of a motion, shape (K, D): where it starts, stops, turns or rests.
+    """The extreme poses of a motion, shape (K, D); see `extreme_times`."""
+    return traj.at(extreme_times(traj))
+
+
+def extreme_times(traj: Trajectory) -> FloatArray:
+    """Times (seconds) of the extreme poses: where the motion starts, stops, turns or rests.
 
     These are the first and last pose and the clear minima of speed (smoothed over 0.1 s):
     reversals, sharp turns and pauses, the poses slow-in and slow-out should hold. A minimum
@@ -43,7 +48,7 @@ def extreme_poses(traj: Trajectory) -> FloatArray:
         -smooth, prominence=max(0.3 * typical, 1e-12), distance=max(1, int(0.15 * MEASURE_RATE))
     )
     idx = np.unique(np.r_[0, minima, len(grid) - 1])
-    return pts[idx]
+    return grid[idx]
 
 
 def near_radius(traj: Trajectory) -> float:
@@ -76,6 +81,32 @@ def distance_to_path(points: FloatArray, path: FloatArray, chunk: int = 256) -> 
         p = points[s : s + chunk, None, :]
         u = np.clip(((p - a) * ab).sum(-1) / denom, 0.0, 1.0)[..., None]
         out[s : s + chunk] = np.sqrt(((p - (a + u * ab)) ** 2).sum(-1)).min(axis=1)
+    return out
+
+
+def path_times(result: Trajectory, original: Trajectory, window: float = 0.5) -> FloatArray:
+    """For each pose of ``result``, the time of the nearest point of ``original``'s path.
+
+    The search is limited to ±``window`` seconds around the pose's own time, so a path that
+    crosses itself does not make the match jump to the other pass. Seconds, shape len(result).
+    """
+    a = original.points[:-1]
+    ab = original.points[1:] - a
+    denom = np.maximum((ab * ab).sum(-1), 1e-300)
+    seg_start, seg_end = original.t[:-1], original.t[1:]
+    out = np.empty(len(result))
+    chunk = 256
+    for s in range(0, len(result), chunk):
+        tq = result.t[s : s + chunk]
+        lo = np.searchsorted(seg_end, tq[0] - window)
+        hi = max(np.searchsorted(seg_start, tq[-1] + window, side="right"), lo + 1)
+        p = result.points[s : s + chunk, None, :]
+        u = np.clip(((p - a[lo:hi]) * ab[lo:hi]).sum(-1) / denom[lo:hi], 0.0, 1.0)
+        d2 = ((p - (a[lo:hi] + u[..., None] * ab[lo:hi])) ** 2).sum(-1)
+        seg_t = seg_start[lo:hi] + u * (seg_end[lo:hi] - seg_start[lo:hi])
+        d2 = np.where(np.abs(seg_t - tq[:, None]) <= window, d2, np.inf)
+        best = np.argmin(d2, axis=1)
+        out[s : s + chunk] = seg_t[np.arange(len(tq)), best]
     return out
 
 
@@ -120,14 +151,21 @@ def timing_figures(
 ) -> TimingFigures:
     """Measure ``result`` against ``original``: holds, peak speed, distance from the path.
 
-    ``source_t`` (the warp at the result's times, if the method has one) decides whether time
-    ever runs backwards. ``on_path=True`` states that every result pose is an original pose (a
-    pure retiming), which skips the O(N²) distance measurement and reports 0. ``reference``
-    (from `timing_reference`) saves re-measuring the original for every result.
+    Time runs backwards when the source time of some pose comes before that of the pose before
+    it: ``source_t`` for a retiming method, otherwise the time of the nearest point on the
+    original path (`path_times`), with a tolerance of one sample interval.
+
+    ``on_path=True`` states that every result pose is an original pose (a pure retiming), which
+    skips the O(N²) distance measurement and reports 0. ``reference`` (from `timing_reference`)
+    saves re-measuring the original for every result.
     """
     ref = reference or timing_reference(original)
     deviation = 0.0 if on_path else float(distance_to_path(result.points, original.points).max())
-    backwards = bool(source_t is not None and np.any(np.diff(source_t) < 0))
+    if source_t is not None:
+        backwards = bool(np.any(np.diff(source_t) < 0))
+    else:
+        tolerance = float(np.median(np.diff(original.t)))
+        backwards = bool(np.any(np.diff(path_times(result, original)) < -tolerance))
     return TimingFigures(
         duration=result.duration,
         samples=len(result),

@@ -1,0 +1,273 @@
+"""The animation bilateral filter and the methods it is compared with, behind one interface.
+
+    animation-bilateral  Eq. (2)–(3): a bilateral filter over time; every pose stays on the path.
+    image-bilateral      Eq. (1) on the poses: slows at extremes too, but moves poses off the path.
+    keyframe-ease        find the extreme poses, ease every segment between them (cosine or
+                         cubic Bézier ease-in-out), as keyframe systems and time-warping do.
+    cartoon              the cartoon animation filter (Wang et al. 2006), x − A·σ²·(x ⊛ G″σ):
+                         anticipation and follow-through, which change the path.
+
+Each method takes a trajectory and a dict of parameters and returns a `MethodResult`, which can
+be evaluated at any time (for the player) and measured with the same figures.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+from scipy.ndimage import gaussian_filter1d
+
+from holdframe.core.bilateral import (
+    FilterParams,
+    auto_sigma_v,
+    bilateral_values,
+    check_positive,
+    grid_step,
+    retime,
+    uniform_grid,
+)
+from holdframe.core.errors import HoldframeError
+from holdframe.core.metrics import TimingFigures, extreme_times, timing_figures, timing_reference
+from holdframe.core.trajectory import FloatArray, Trajectory
+
+
+@dataclass(frozen=True)
+class Param:
+    """One control of a method: a number in [minimum, maximum], or one of ``choices``.
+
+    ``auto`` allows None ("automatic", e.g. σv from the data).
+    """
+
+    key: str
+    label: str
+    unit: str
+    default: Any
+    minimum: float = 0.0
+    maximum: float = 1.0
+    step: float = 0.01
+    decimals: int = 2
+    integer: bool = False
+    auto: bool = False
+    choices: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Method:
+    name: str
+    label: str
+    description: str
+    params: tuple[Param, ...]
+    retimes: bool  # True when every output pose is an original pose (a pure retiming)
+
+    def defaults(self) -> dict[str, Any]:
+        return {p.key: p.default for p in self.params}
+
+    def validate(self, values: dict[str, Any]) -> dict[str, Any]:
+        """Defaults filled in, unknown keys refused, each value checked against its range."""
+        unknown = set(values) - {p.key for p in self.params}
+        if unknown:
+            raise HoldframeError(f"{self.name}: unknown parameter {sorted(unknown)[0]!r}")
+        out = self.defaults()
+        for p in self.params:
+            if p.key not in values:
+                continue
+            v = values[p.key]
+            if p.choices:
+                if v not in p.choices:
+                    raise HoldframeError(f"{self.name}.{p.key}: must be one of {list(p.choices)}")
+            elif v is None and p.auto:
+                pass
+            else:
+                if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                    raise HoldframeError(f"{self.name}.{p.key}: must be a number, got {v!r}")
+                if p.integer and v != int(v):
+                    raise HoldframeError(f"{self.name}.{p.key}: must be a whole number")
+                if not p.minimum <= v <= p.maximum:
+                    raise HoldframeError(
+                        f"{self.name}.{p.key}: must be between {p.minimum:g} and {p.maximum:g}, "
+                        f"got {v:g}"
+                    )
+                v = int(v) if p.integer else float(v)
+            out[p.key] = v
+        return out
+
+
+SIGMA_S = Param("sigma_s", "Hold reach σs", "s", 0.15, 0.01, 1.5, 0.005, 3)
+SIGMA_V = Param("sigma_v", "Same pose σv", "space", None, 0.05, 10000, 0.5, 1, auto=True)
+
+METHODS: dict[str, Method] = {
+    m.name: m
+    for m in (
+        Method(
+            "animation-bilateral",
+            "Animation bilateral filter",
+            "Kwon & Lee 2011: re-times the motion; every pose stays on the drawn path.",
+            (
+                SIGMA_S,
+                SIGMA_V,
+                Param("passes", "Passes", "", 1, 1, 20, 1, 0, integer=True),
+                Param("strength", "Strength", "", 1.0, 0.0, 2.0, 0.05, 2),
+            ),
+            retimes=True,
+        ),
+        Method(
+            "image-bilateral",
+            "Image bilateral filter (Eq. 1)",
+            "Averages the poses themselves: slows at extremes, but poses leave the path.",
+            (SIGMA_S, SIGMA_V),
+            retimes=False,
+        ),
+        Method(
+            "keyframe-ease",
+            "Keyframe ease",
+            "Finds the extreme poses and eases in and out of each one with a timing curve.",
+            (
+                Param("curve", "Timing curve", "", "cosine", choices=("cosine", "cubic")),
+                Param("strength", "Strength", "", 1.0, 0.0, 1.0, 0.05, 2),
+            ),
+            retimes=True,
+        ),
+        Method(
+            "cartoon",
+            "Cartoon animation filter",
+            "Wang et al. 2006: x − A·(x ⊛ LoG) adds anticipation and follow-through.",
+            (
+                Param("sigma", "Kernel width σ", "s", 0.1, 0.01, 1.0, 0.005, 3),
+                Param("amount", "Amount A", "", 1.0, 0.0, 5.0, 0.05, 2),
+            ),
+            retimes=False,
+        ),
+    )
+}
+
+
+def method(name: str) -> Method:
+    try:
+        return METHODS[name]
+    except KeyError:
+        raise HoldframeError(f"unknown method {name!r}; choose from {', '.join(METHODS)}") from None
+
+
+@dataclass(frozen=True)
+class MethodResult:
+    """One method's output on one motion.
+
+    Attributes:
+        name: the method's name.
+        original: the input motion.
+        motion: the output at the original sample times.
+        grid: the output on a fine uniform grid (seconds, poses), for evaluation at any time.
+        source_t: for retiming methods, t'(t) at the original times, else None.
+        params: the parameters used (automatic values resolved).
+    """
+
+    name: str
+    original: Trajectory
+    motion: Trajectory
+    grid: Trajectory
+    source_t: FloatArray | None
+    grid_warp: FloatArray | None = None
+    params: dict[str, Any] = field(default_factory=dict)
+
+    def at(self, times: ArrayLike) -> FloatArray:
+        """Output poses at any times (seconds), shape (M, D)."""
+        q = np.atleast_1d(np.asarray(times, dtype=np.float64))
+        if self.grid_warp is not None:
+            return self.original.at(np.interp(q, self.grid.t, self.grid_warp))
+        return self.grid.at(q)
+
+    def warp(self, times: ArrayLike) -> FloatArray | None:
+        """t'(t) at any times for a retiming method, else None."""
+        if self.grid_warp is None:
+            return None
+        return np.interp(np.atleast_1d(np.asarray(times, dtype=float)), self.grid.t, self.grid_warp)
+
+
+def _from_warp(
+    name: str, traj: Trajectory, grid: FloatArray, warp: FloatArray, params
+) -> MethodResult:
+    source_t = np.interp(traj.t, grid, warp)
+    motion = Trajectory(traj.t, traj.at(source_t), field="result")
+    on_grid = Trajectory(grid, traj.at(warp), field="result")
+    return MethodResult(name, traj, motion, on_grid, source_t, warp, params)
+
+
+def _from_poses(name: str, traj: Trajectory, grid: FloatArray, poses: FloatArray, params):
+    on_grid = Trajectory(grid, poses, field="result")
+    motion = Trajectory(traj.t, on_grid.at(traj.t), field="result")
+    return MethodResult(name, traj, motion, on_grid, None, None, params)
+
+
+def ease_curve(u: FloatArray, curve: str) -> FloatArray:
+    """An ease-in-out timing curve on [0, 1]: 'cosine' or 'cubic' (Bézier 0.42, 0, 0.58, 1)."""
+    u = np.clip(u, 0.0, 1.0)
+    if curve == "cosine":
+        return 0.5 - 0.5 * np.cos(np.pi * u)
+    # cubic Bézier with control points (0.42, 0) and (0.58, 1), as CSS "ease-in-out": solve
+    # x(s) = u for s on a dense table (x is monotone), then evaluate y(s)
+    s = np.linspace(0.0, 1.0, 2049)
+    x = 3 * (1 - s) ** 2 * s * 0.42 + 3 * (1 - s) * s**2 * 0.58 + s**3
+    y = 3 * (1 - s) * s**2 + s**3
+    return np.interp(u, x, y)
+
+
+def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None) -> MethodResult:
+    """Run method ``name`` on ``traj`` with parameter ``values`` (defaults for missing ones)."""
+    spec = method(name)
+    p = spec.validate(values or {})
+    if name == "animation-bilateral":
+        result = retime(traj, FilterParams(p["sigma_s"], p["sigma_v"], p["passes"], p["strength"]))
+        used = {**p, "sigma_v": result.params.sigma_v}
+        grid = Trajectory(result.grid_t, traj.at(result.grid_warp), field="result")
+        return MethodResult(
+            name, traj, result.retimed, grid, result.source_t, result.grid_warp, used
+        )
+    if name == "image-bilateral":
+        sigma_s = p["sigma_s"]
+        sigma_v = p["sigma_v"] if p["sigma_v"] is not None else auto_sigma_v(traj, sigma_s)
+        grid = uniform_grid(traj, grid_step(traj, sigma_s))
+        poses = traj.at(grid)
+        out = bilateral_values(poses, poses, float(grid[1] - grid[0]), sigma_s, sigma_v)
+        return _from_poses(name, traj, grid, out, {**p, "sigma_v": sigma_v})
+    if name == "keyframe-ease":
+        keys = extreme_times(traj)
+        grid = uniform_grid(traj, min(float(np.median(np.diff(traj.t))), 1 / 120))
+        seg = np.clip(np.searchsorted(keys, grid, side="right") - 1, 0, len(keys) - 2)
+        a, b = keys[seg], keys[seg + 1]
+        eased = a + (b - a) * ease_curve((grid - a) / np.maximum(b - a, 1e-12), p["curve"])
+        warp = grid + p["strength"] * (eased - grid)
+        warp[0], warp[-1] = traj.start, traj.end
+        return _from_warp(
+            name, traj, grid, np.maximum.accumulate(warp), {**p, "keys": keys.tolist()}
+        )
+    if name == "cartoon":
+        sigma, amount = p["sigma"], p["amount"]
+        check_positive("cartoon.sigma", sigma)
+        grid = uniform_grid(traj, min(float(np.median(np.diff(traj.t))), sigma / 12))
+        h = float(grid[1] - grid[0])
+        poses = traj.at(grid)
+        # σ²·(x ⊛ G″σ) is dimensionless in time, so A means the same at any frame rate
+        second = gaussian_filter1d(poses, sigma / h, axis=0, order=2, mode="nearest") / h**2
+        return _from_poses(name, traj, grid, poses - amount * sigma**2 * second, p)
+    raise HoldframeError(f"unknown method {name!r}")  # pragma: no cover - METHODS is closed
+
+
+def compare(
+    traj: Trajectory, settings: dict[str, dict[str, Any]] | None = None
+) -> dict[str, tuple[MethodResult, TimingFigures]]:
+    """Every method on one motion with ``settings[name]`` (defaults otherwise), measured alike.
+
+    Distances from the path are measured for every method, the pure retimings included.
+    """
+    settings = settings or {}
+    reference = timing_reference(traj)
+    out = {}
+    for name in METHODS:
+        result = run_method(name, traj, settings.get(name))
+        figures = timing_figures(traj, result.motion, result.source_t, reference=reference)
+        out[name] = (result, figures)
+    return out
