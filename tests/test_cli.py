@@ -195,3 +195,140 @@ def test_file_far_larger_than_any_sketch_is_refused(tmp_path):
 def test_help_lists_retime():
     proc = run("--help")
     assert proc.returncode == 0 and "retime" in proc.stdout
+
+
+# -- simulate, compare, motion capture --------------------------------------------------------
+
+WALK = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
+
+
+def test_simulate_list_names_every_scene():
+    proc = run("simulate", "--list")
+    assert proc.returncode == 0
+    for name in ("bounce", "tumble", "pendulum"):
+        assert name in proc.stdout
+
+
+def test_simulate_bounce_writes_a_retimed_rigid_body_motion(tmp_path):
+    out = tmp_path / "bounce.json"
+    proc = run(
+        "simulate",
+        "bounce",
+        "-o",
+        out,
+        "--speed",
+        "800",
+        "--bounciness",
+        "0.7",
+        "--angle-scale",
+        "40",
+        "--sigma-s",
+        "0.2",
+    )
+    assert proc.returncode == 0, proc.stderr
+    data = json.loads(out.read_text())
+    jsonschema.validate(data, SCHEMA)
+    assert data["units"]["pose"] == "rigid-2d"
+    assert data["rigid_body"]["scene"] == "bounce"
+    assert data["rigid_body"]["params"]["bounciness"] == 0.7
+    assert data["rigid_body"]["angle_scale"] == 40
+    assert len(data["original"]["points"][0]) == 3
+    assert data["filter"]["sigma_s"] == 0.2
+    assert np.all(np.diff(data["retimed"]["source_t"]) >= 0)
+
+
+@pytest.mark.parametrize(
+    ("args", "fragment"),
+    [
+        (["simulate", "bounce", "--bounciness", "7"], "bounciness: must be between 0 and 1"),
+        (["simulate", "tumble", "--angle", "10"], "has no option --angle"),
+        (["simulate", "volcano"], "unknown scene 'volcano'"),
+        (["simulate", "bounce", "--duration", "nan"], "--duration"),
+        (["simulate"], "name a SCENE"),
+    ],
+)
+def test_simulate_nonsense_is_one_line_and_writes_nothing(tmp_path, args, fragment):
+    out = tmp_path / "sim.json"
+    proc = run(*args, "-o", out)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith("holdframe: error: ") and fragment in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+    assert not out.exists()
+
+
+def test_compare_writes_every_method_with_the_same_figures(tmp_path):
+    out = tmp_path / "report.json"
+    proc = run(
+        "compare",
+        asset("examples/wave.json"),
+        "-o",
+        out,
+        "--set",
+        "cartoon.amount=2",
+        "--set",
+        "keyframe-ease.curve=cubic",
+    )
+    assert proc.returncode == 0, proc.stderr
+    report = json.loads(out.read_text())
+    methods = report["methods"]
+    assert set(methods) == {"animation-bilateral", "image-bilateral", "keyframe-ease", "cartoon"}
+    for entry in methods.values():
+        assert set(entry["figures"]) == {
+            "path_deviation",
+            "share_near_extremes_before",
+            "share_near_extremes_after",
+            "peak_speed_before",
+            "peak_speed_after",
+            "runs_backwards",
+        }
+    assert methods["cartoon"]["params"]["amount"] == 2
+    assert methods["keyframe-ease"]["params"]["curve"] == "cubic"
+    assert methods["animation-bilateral"]["figures"]["path_deviation"] < 1e-9
+    assert methods["image-bilateral"]["figures"]["path_deviation"] > 1
+
+
+def test_compare_bad_setting_is_refused(tmp_path):
+    out = tmp_path / "r.json"
+    proc = run("compare", asset("examples/wave.json"), "-o", out, "--set", "cartoon.colour=2")
+    assert proc.returncode == 2 and "no parameter 'colour'" in proc.stderr
+    assert not out.exists()
+
+
+def test_retime_bvh_writes_bvh_with_the_same_hierarchy_and_rate(tmp_path):
+    out = tmp_path / "walk-retimed.bvh"
+    proc = run("retime", WALK, "-o", out, "--sigma-s", "0.2")
+    assert proc.returncode == 0, proc.stderr
+    from holdframe.sources.bvh import load_bvh
+
+    before, after = load_bvh(WALK), load_bvh(out)
+    assert [j.name for j in after.joints] == [j.name for j in before.joints]
+    assert after.frame_time == pytest.approx(before.frame_time)
+    assert after.frames.shape == before.frames.shape
+    np.testing.assert_allclose(after.frames[0], before.frames[0], atol=1e-5)
+    np.testing.assert_allclose(after.frames[-1], before.frames[-1], atol=1e-4)
+
+
+def test_retime_bvh_from_stdin_to_stdout():
+    proc = run("retime", "-", "-o", "-", stdin=WALK.read_text())
+    assert proc.returncode == 0, proc.stderr
+    assert proc.stdout.startswith("HIERARCHY") and "Frames: 994" in proc.stdout
+
+
+@pytest.mark.parametrize(
+    ("edit", "fragment"),
+    [
+        (lambda t: t.replace("Frame Time: .0083333", "Frame Time: 0"), "Frame Time must be"),
+        (lambda t: t.replace("ROOT Hips", "ROOT"), "expected ROOT"),
+        (lambda t: t.rstrip("\n") + " 1.0\n", "values, the hierarchy has 96 channels"),
+        (lambda t: t.replace("JOINT LeftKnee", "JOIN LeftKnee"), "unexpected 'JOIN LeftKnee'"),
+    ],
+)
+def test_broken_bvh_is_one_line_and_keeps_the_output(tmp_path, edit, fragment):
+    src = tmp_path / "broken.bvh"
+    src.write_text(edit(WALK.read_text()))
+    out = tmp_path / "out.bvh"
+    out.write_text("precious")
+    proc = run("retime", src, "-o", out)
+    assert proc.returncode == 2
+    assert len(proc.stderr.strip().splitlines()) == 1 and fragment in proc.stderr
+    assert out.read_text() == "precious"

@@ -1,7 +1,9 @@
 """The `holdframe` command: the editor, and headless subcommands for batch use.
 
-    holdframe [FILE.json]                 open the editor (optionally on a file)
-    holdframe retime IN -o OUT [options]  retime a motion file (animation bilateral filter)
+    holdframe [FILE]                      open the editor (optionally on a .json or .bvh file)
+    holdframe retime IN -o OUT [options]  retime a motion file (timed-path JSON or BVH)
+    holdframe simulate SCENE -o OUT.json  record a rigid-body simulation (and retime it)
+    holdframe compare IN -o REPORT.json   every method on one motion, measured alike
 
 Bad input exits with status 2 and one line on stderr: ``holdframe: error: <what is wrong>``.
 """
@@ -114,18 +116,77 @@ def build_parser() -> argparse.ArgumentParser:
         description="Read the 'original' motion of IN, retime it, and write OUT with 'original', "
         "'retimed' (with 'source_t') and 'filter'. '-' is stdin or stdout.",
     )
-    retime.add_argument("input", metavar="IN", help="timed-path JSON file, or - for stdin")
     retime.add_argument(
-        "-o", "--output", metavar="OUT", required=True, help="output file, or - for stdout"
+        "input", metavar="IN", help="timed-path JSON or BVH motion capture, or - for stdin"
+    )
+    retime.add_argument(
+        "-o",
+        "--output",
+        metavar="OUT",
+        required=True,
+        help="output file, or - for stdout; a BVH input writes BVH unless OUT ends in .json",
     )
     add_filter_options(retime)
     retime.add_argument(
         "--fps",
         type=_positive_float,
         metavar="F",
-        help="sample 'retimed' at exactly F frames per second instead of at the original times",
+        help="sample the retimed motion at exactly F frames per second (BVH: the new frame rate)",
+    )
+
+    from holdframe.sources.physics import COMMON, SCENES
+
+    simulate = sub.add_parser(
+        "simulate",
+        help="record a rigid-body simulation",
+        description="Simulate a scene with the pymunk physics engine and write the body's "
+        "motion (x, y, angle · L) as a timed path, retimed with the filter options.",
+    )
+    simulate.add_argument("scene", metavar="SCENE", nargs="?", help="scene name (see --list)")
+    simulate.add_argument("--list", action="store_true", help="list the scenes and exit")
+    simulate.add_argument("-o", "--output", metavar="OUT", help="output file, or - for stdout")
+    seen: set[str] = set()
+    for spec in [*SCENES.values()]:
+        for p in spec.params + COMMON:
+            if p.key in seen:
+                continue
+            seen.add(p.key)
+            simulate.add_argument(
+                "--" + p.key.replace("_", "-"),
+                type=_finite_float,
+                metavar="X",
+                help=f"{p.label} ({p.unit}; scene default)" if p.unit else f"{p.label}",
+            )
+    simulate.add_argument("--no-retime", action="store_true", help="write only the original motion")
+    add_filter_options(simulate)
+
+    compare = sub.add_parser(
+        "compare",
+        help="compare the retiming methods on one motion",
+        description="Run every method on IN and write their figures, measured the same way: "
+        "largest distance from the original path, share of time near extreme poses, peak "
+        "speed, and whether time ever runs backwards.",
+    )
+    compare.add_argument("input", metavar="IN", help="timed-path JSON or BVH, or - for stdin")
+    compare.add_argument("-o", "--output", metavar="OUT", required=True, help="report JSON")
+    compare.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="METHOD.KEY=VALUE",
+        help="a method's parameter, e.g. --set cartoon.amount=2 (repeatable)",
     )
     return parser
+
+
+def _finite_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+    return value
 
 
 def params_from_args(args: argparse.Namespace, base: FilterParams | None) -> FilterParams:
@@ -139,11 +200,61 @@ def params_from_args(args: argparse.Namespace, base: FilterParams | None) -> Fil
     )
 
 
+def _is_bvh(path: str, text: str) -> bool:
+    if path.lower().endswith(".bvh"):
+        return True
+    return text.lstrip()[:9].upper() == "HIERARCHY"
+
+
+def _read_motion(path: str):  # -> TimedPath | BVH
+    """Read IN as a timed path or a BVH capture, by its name or, for stdin, its contents."""
+    from holdframe.core.timed_path import parse_json_text, read_text, timed_path_from_json
+    from holdframe.sources.bvh import parse_bvh
+
+    text = read_text(path)
+    name = "stdin" if path == "-" else path
+    if _is_bvh(path, text):
+        return parse_bvh(text, name)
+    return timed_path_from_json(parse_json_text(text, name))
+
+
+def _retime_bvh(args: argparse.Namespace, bvh) -> int:
+    from holdframe.core.bilateral import retime
+    from holdframe.core.timed_path import save_timed_path, timed_path_json, write_text_atomic
+    from holdframe.core.trajectory import uniform_times
+    from holdframe.sources.bvh import bvh_text, bvh_trajectory, frames_at
+
+    params = params_from_args(args, None)
+    motion = bvh_trajectory(bvh)
+    result = retime(motion, params)
+    if args.output.lower().endswith(".json"):
+        data = timed_path_json(
+            motion,
+            result,
+            fps=args.fps,
+            auto_sigma_v=params.sigma_v is None,
+            units={"time": "s", "space": "bvh", "pose": "bvh-joints"},
+        )
+        save_timed_path(args.output, data)
+        return 0
+    if args.fps is None:
+        out = bvh.with_frames(frames_at(bvh, result.source_t))
+    else:
+        times = uniform_times(0.0, motion.end, args.fps)
+        out = bvh.with_frames(frames_at(bvh, result.warp(times)))
+        out.frame_time = 1.0 / args.fps
+    write_text_atomic(args.output, bvh_text(out))
+    return 0
+
+
 def cmd_retime(args: argparse.Namespace) -> int:
     from holdframe.core.bilateral import retime
-    from holdframe.core.timed_path import load_timed_path, save_timed_path, timed_path_json
+    from holdframe.core.timed_path import save_timed_path, timed_path_json
+    from holdframe.sources.bvh import BVH
 
-    doc = load_timed_path(args.input)
+    doc = _read_motion(args.input)
+    if isinstance(doc, BVH):
+        return _retime_bvh(args, doc)
     params = params_from_args(args, doc.filter)
     result = retime(doc.original, params)
     data = timed_path_json(
@@ -158,6 +269,100 @@ def cmd_retime(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_simulate(args: argparse.Namespace) -> int:
+    from holdframe.core.bilateral import retime
+    from holdframe.core.timed_path import save_timed_path, timed_path_json
+    from holdframe.sources.physics import COMMON, SCENES, rigid_body_info, scene, simulate
+
+    if args.list:
+        for spec in SCENES.values():
+            keys = ", ".join(p.key.replace("_", "-") for p in spec.params + COMMON)
+            print(f"{spec.name:10s} {spec.description} (options: {keys})")
+        return 0
+    if not args.scene:
+        fail("simulate: name a SCENE (see holdframe simulate --list)")
+    if not args.output:
+        fail("simulate: -o OUT is required")
+    spec = scene(args.scene)
+    values = {}
+    for p in spec.params + COMMON:
+        value = getattr(args, p.key)
+        if value is not None:
+            values[p.key] = value
+    for key in {p.key for s in SCENES.values() for p in s.params} - set(values):
+        if getattr(args, key, None) is not None:
+            fail(f"simulate: scene {spec.name!r} has no option --{key.replace('_', '-')}")
+    sim = simulate(spec.name, values)
+    motion = sim.trajectory()
+    params = params_from_args(args, None)
+    result = None if args.no_retime else retime(motion, params)
+    data = timed_path_json(
+        motion,
+        result,
+        auto_sigma_v=params.sigma_v is None,
+        units={"time": "s", "space": "px", "pose": "rigid-2d"},
+        extra={"rigid_body": rigid_body_info(sim)},
+    )
+    save_timed_path(args.output, data)
+    return 0
+
+
+def cmd_compare(args: argparse.Namespace) -> int:
+    import json
+
+    from holdframe.core.methods import compare, method
+    from holdframe.core.timed_path import write_text_atomic
+    from holdframe.sources.bvh import BVH, bvh_trajectory
+
+    settings: dict[str, dict[str, object]] = {}
+    for item in args.set:
+        name, _, rest = item.partition(".")
+        key, eq, value = rest.partition("=")
+        if not (name and key and eq):
+            fail(f"--set {item!r}: expected METHOD.KEY=VALUE")
+        spec = method(name)
+        param = next((p for p in spec.params if p.key == key), None)
+        if param is None:
+            fail(f"--set {item!r}: {name} has no parameter {key!r}")
+        if param.choices:
+            parsed: object = value
+        elif param.auto and value.lower() == "auto":
+            parsed = None
+        else:
+            try:
+                parsed = float(value)
+            except ValueError:
+                fail(f"--set {item!r}: {value!r} is not a number")
+        settings.setdefault(name, {})[key] = parsed
+    doc = _read_motion(args.input)
+    motion = bvh_trajectory(doc) if isinstance(doc, BVH) else doc.original
+    report = compare(motion, settings)
+    data = {
+        "format": "holdframe.comparison",
+        "version": 1,
+        "input": "stdin" if args.input == "-" else args.input,
+        "samples": len(motion),
+        "duration": motion.duration,
+        "methods": {
+            name: {
+                "label": method(name).label,
+                "params": result.params,
+                "figures": {
+                    "path_deviation": figures.path_deviation,
+                    "share_near_extremes_before": figures.share_near_extremes_before,
+                    "share_near_extremes_after": figures.share_near_extremes_after,
+                    "peak_speed_before": figures.peak_speed_before,
+                    "peak_speed_after": figures.peak_speed_after,
+                    "runs_backwards": figures.runs_backwards,
+                },
+            }
+            for name, (result, figures) in report.items()
+        },
+    }
+    write_text_atomic(args.output, json.dumps(data, indent=2, allow_nan=False) + "\n")
+    return 0
+
+
 def cmd_edit(file: str | None) -> int:
     try:
         from holdframe.ui.app import run_editor
@@ -166,7 +371,7 @@ def cmd_edit(file: str | None) -> int:
     return run_editor(file)
 
 
-COMMANDS = {"retime": cmd_retime}
+COMMANDS = {"retime": cmd_retime, "simulate": cmd_simulate, "compare": cmd_compare}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

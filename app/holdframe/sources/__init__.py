@@ -1,0 +1,1 @@
+"""What turns other data into a Trajectory: keyframes, physics, motion capture."""

@@ -1,0 +1,217 @@
+"""Rigid-body scenes simulated with a real 2-D physics engine (pymunk / Chipmunk2D).
+
+Each scene records one body's position and rotation at `RECORD_RATE` frames per second as a
+motion in sheet pixels (y down, like the canvas). The pose is (x, y, angle · L): the rotation in
+radians scaled by a length L in pixels, so that the filter's pose distance weighs a turn of the
+body like a move of a point on its rim (L = the body's size is a good start).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import pymunk
+
+from holdframe.core.errors import HoldframeError
+from holdframe.core.trajectory import FloatArray, Trajectory
+
+SHEET_WIDTH = 960.0
+SHEET_HEIGHT = 640.0
+RECORD_RATE = 120.0
+SUBSTEPS = 4
+GRAVITY = 900.0  # px/s², pymunk's y axis points up
+
+
+@dataclass(frozen=True)
+class SceneParam:
+    key: str
+    label: str
+    unit: str
+    default: float
+    minimum: float
+    maximum: float
+
+
+COMMON = (
+    SceneParam("duration", "Duration", "s", 4.0, 0.5, 30.0),
+    SceneParam("angle_scale", "Orientation scale L", "px", 30.0, 0.0, 1000.0),
+)
+
+
+@dataclass(frozen=True)
+class Scene:
+    name: str
+    description: str
+    params: tuple[SceneParam, ...]
+    build: Callable[[pymunk.Space, dict[str, float]], pymunk.Body]
+
+    def validate(self, values: dict[str, Any]) -> dict[str, float]:
+        known = {p.key: p for p in self.params + COMMON}
+        unknown = set(values) - set(known)
+        if unknown:
+            raise HoldframeError(f"{self.name}: unknown parameter {sorted(unknown)[0]!r}")
+        out = {p.key: p.default for p in known.values()}
+        for key, value in values.items():
+            p = known[key]
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise HoldframeError(f"{self.name}.{key}: must be a number, got {value!r}")
+            if not math.isfinite(value) or not p.minimum <= value <= p.maximum:
+                raise HoldframeError(
+                    f"{self.name}.{key}: must be between {p.minimum:g} and {p.maximum:g}"
+                    f"{' ' + p.unit if p.unit else ''}, got {value:g}"
+                )
+            out[key] = float(value)
+        return out
+
+
+def _walls(space: pymunk.Space, elasticity: float, friction: float) -> None:
+    w, h = SHEET_WIDTH, SHEET_HEIGHT
+    for a, b in (((0, 20), (w, 20)), ((0, 0), (0, h * 3)), ((w, 0), (w, h * 3))):
+        seg = pymunk.Segment(space.static_body, a, b, 4)
+        seg.elasticity = elasticity
+        seg.friction = friction
+        space.add(seg)
+
+
+def _bounce(space: pymunk.Space, p: dict[str, float]) -> pymunk.Body:
+    _walls(space, 1.0, 0.6)
+    radius = 24.0
+    body = pymunk.Body(1.0, pymunk.moment_for_circle(1.0, 0, radius))
+    body.position = (80.0, 420.0)
+    a = math.radians(p["angle"])
+    body.velocity = (p["speed"] * math.cos(a), p["speed"] * math.sin(a))
+    body.angular_velocity = -p["spin"]
+    shape = pymunk.Circle(body, radius)
+    shape.elasticity = p["bounciness"]
+    shape.friction = 0.6
+    space.add(body, shape)
+    return body
+
+
+def _tumble(space: pymunk.Space, p: dict[str, float]) -> pymunk.Body:
+    _walls(space, 0.3, 0.8)
+    steps, width, rise = 7, 100.0, 70.0
+    top = 20 + steps * rise
+    for i in range(steps):  # a staircase falling to the right
+        x0, y = 40 + i * width, top - i * rise
+        for a, b in (((x0, y), (x0 + width, y)), ((x0 + width, y), (x0 + width, y - rise))):
+            seg = pymunk.Segment(space.static_body, a, b, 3)
+            seg.elasticity = p["bounciness"]
+            seg.friction = 0.8
+            space.add(seg)
+    size = 44.0
+    body = pymunk.Body(1.0, pymunk.moment_for_box(1.0, (size, size)))
+    body.position = (150.0, top + size / 2 + 2)
+    body.velocity = (p["speed"], 0.0)
+    body.angular_velocity = -p["spin"]
+    shape = pymunk.Poly.create_box(body, (size, size))
+    shape.elasticity = p["bounciness"]
+    shape.friction = 0.8
+    space.add(body, shape)
+    return body
+
+
+def _pendulum(space: pymunk.Space, p: dict[str, float]) -> pymunk.Body:
+    pivot = (SHEET_WIDTH / 2, SHEET_HEIGHT - 60)
+    length = 300.0
+    a = math.radians(p["angle"])
+    body = pymunk.Body(1.0, pymunk.moment_for_box(1.0, (40, 40)))
+    body.position = (pivot[0] + length * math.sin(a), pivot[1] - length * math.cos(a))
+    shape = pymunk.Poly.create_box(body, (40, 40))
+    # a pivot (not a pin) holds the body rigidly at the rod's end: it turns as it swings
+    joint = pymunk.PivotJoint(space.static_body, body, pivot)
+    space.add(body, shape, joint)
+    body.velocity = (p["speed"] * math.cos(a), p["speed"] * math.sin(a))
+    return body
+
+
+SCENES: dict[str, Scene] = {
+    s.name: s
+    for s in (
+        Scene(
+            "bounce",
+            "a ball thrown across the floor, bouncing off it and the walls",
+            (
+                SceneParam("speed", "Throw speed", "px/s", 650.0, 0.0, 5000.0),
+                SceneParam("angle", "Throw angle", "°", 35.0, -90.0, 90.0),
+                SceneParam("bounciness", "Bounciness", "", 0.8, 0.0, 1.0),
+                SceneParam("spin", "Spin", "rad/s", 2.0, -50.0, 50.0),
+            ),
+            _bounce,
+        ),
+        Scene(
+            "tumble",
+            "a box pushed off the top of a staircase, tumbling down the steps",
+            (
+                SceneParam("speed", "Push speed", "px/s", 380.0, 0.0, 3000.0),
+                SceneParam("bounciness", "Bounciness", "", 0.3, 0.0, 1.0),
+                SceneParam("spin", "Spin", "rad/s", 1.0, -50.0, 50.0),
+            ),
+            _tumble,
+        ),
+        Scene(
+            "pendulum",
+            "a box swinging on a rod: slow at the top of each swing, fast through the bottom",
+            (
+                SceneParam("angle", "Start angle", "°", 70.0, -170.0, 170.0),
+                SceneParam("speed", "Start speed", "px/s", 0.0, -3000.0, 3000.0),
+            ),
+            _pendulum,
+        ),
+    )
+}
+
+
+def scene(name: str) -> Scene:
+    try:
+        return SCENES[name]
+    except KeyError:
+        raise HoldframeError(f"unknown scene {name!r}; choose from {', '.join(SCENES)}") from None
+
+
+@dataclass(frozen=True)
+class Simulation:
+    """A recorded body: times (s), positions (sheet px, y down) and angles (radians, clockwise)."""
+
+    scene: str
+    params: dict[str, float]
+    t: FloatArray
+    xy: FloatArray
+    angle: FloatArray
+
+    def trajectory(self, angle_scale: float | None = None) -> Trajectory:
+        """The motion as poses (x, y, angle · L), L in px (default: the scene's setting)."""
+        scale = self.params["angle_scale"] if angle_scale is None else angle_scale
+        return Trajectory(self.t, np.c_[self.xy, self.angle * scale], field="simulation")
+
+
+def simulate(name: str, values: dict[str, Any] | None = None) -> Simulation:
+    """Run scene ``name`` with parameter ``values`` and record its body."""
+    spec = scene(name)
+    p = spec.validate(values or {})
+    space = pymunk.Space()
+    space.gravity = (0.0, -GRAVITY)
+    body = spec.build(space, p)
+    frames = round(p["duration"] * RECORD_RATE) + 1
+    xy = np.empty((frames, 2))
+    angle = np.empty(frames)
+    dt = 1.0 / (RECORD_RATE * SUBSTEPS)
+    for i in range(frames):
+        if i:
+            for _ in range(SUBSTEPS):
+                space.step(dt)
+        x, y = body.position
+        xy[i] = (x, SHEET_HEIGHT - y)  # sheet pixels are y-down
+        angle[i] = -body.angle  # and so clockwise on screen is positive
+    if not np.all(np.isfinite(xy)):
+        raise HoldframeError(f"{name}: the simulation blew up; try gentler parameters")
+    return Simulation(name, p, np.arange(frames) / RECORD_RATE, xy, np.unwrap(angle))
+
+
+def rigid_body_info(sim: Simulation) -> dict[str, Any]:
+    """The ``rigid_body`` entry saved with a simulated motion (readers may ignore it)."""
+    return {"scene": sim.scene, "params": sim.params, "angle_scale": sim.params["angle_scale"]}
