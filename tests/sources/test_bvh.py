@@ -95,7 +95,7 @@ def test_retimed_capture_keeps_hierarchy_rate_and_shows_original_poses():
 def test_the_walk_capture_holds_its_start_and_stop_longer():
     bvh = load_bvh(WALK)
     motion = bvh_trajectory(bvh)
-    out, result = retime_bvh(bvh, FilterParams(sigma_s=0.25))
+    out, _ = retime_bvh(bvh, FilterParams(sigma_s=0.25))
     speed_before = np.linalg.norm(np.diff(motion.points, axis=0), axis=1)
     retimed = bvh_trajectory(out)
     speed_after = np.linalg.norm(np.diff(retimed.points, axis=0), axis=1)
