@@ -63,7 +63,7 @@ def main() -> None:
             retime(traj, window.doc.params)
             filter_ms.append((time.perf_counter() - start) * 1e3)
             start = time.perf_counter()
-            window.panel.sigma_s.slider.setValue(value)
+            window.panel.sigma_s.spin.setValue(value)
             window.panel.plots.repaint()
             window.canvas.repaint()
             redraw_ms.append((time.perf_counter() - start) * 1e3)

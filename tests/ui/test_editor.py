@@ -58,7 +58,7 @@ def test_a_click_without_movement_records_nothing(window):
 def test_moving_a_control_refilters_and_the_plots_show_what_the_core_computes(window):
     window.open_example("wave")
     panel = window.panel
-    panel.sigma_s.slider.setValue(300)  # ms
+    panel.sigma_s.spin.setValue(300)  # ms
     assert window.doc.params.sigma_s == pytest.approx(0.3)
     expected = retime(window.doc.original, FilterParams(sigma_s=0.3))
     data = panel.curve_data()
@@ -83,7 +83,8 @@ def test_playheads_follow_the_document_and_clicking_a_plot_scrubs(window, qtbot)
     assert all(p == pytest.approx(1.25) for p in window.panel.playhead_positions())
     plot = window.panel._row_plots[0]
     vb = plot.getViewBox()
-    scene_pos = vb.mapViewToScene(QPointF(2.5, 0))
+    (_, _), (y_low, y_high) = vb.viewRange()
+    scene_pos = vb.mapViewToScene(QPointF(2.5, (y_low + y_high) / 2))
     view = window.panel.plots
     widget_pos = view.mapFromScene(scene_pos)
     qtbot.mouseClick(view.viewport(), Qt.MouseButton.LeftButton, pos=widget_pos)
@@ -187,8 +188,8 @@ def test_undo_and_redo_cover_recording_parameters_and_clearing(window):
     points, times = zigzag()
     draw_stroke(window.canvas, points, times)
     recorded = window.doc.original
-    window.panel.sigma_s.slider.setValue(400)
-    window.panel.sigma_s.slider.setValue(450)  # one drag: merges into one step
+    window.panel.sigma_s.spin.setValue(400)
+    window.panel.sigma_s.spin.setValue(450)  # one edit: merges into one step
     window.doc.seal_edits()
     window.panel.passes.setValue(3)
     window.doc.clear_motion()

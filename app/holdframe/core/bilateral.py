@@ -111,6 +111,13 @@ class RetimeResult:
         """Retimed poses x(t'(t)) at arbitrary times, shape (M, D)."""
         return self.original.at(self.warp(times))
 
+    at = retimed_at  # the interface every method's result shares (see core.methods)
+
+    @property
+    def motion(self) -> Trajectory:
+        """The retimed motion at the original sample times."""
+        return self.retimed
+
     def sampled(self, times: ArrayLike) -> tuple[Trajectory, FloatArray]:
         """The retimed motion at ``times`` and the source times t' of each sample."""
         q = np.asarray(times, dtype=np.float64)

@@ -26,6 +26,7 @@ import numpy as np
 
 from holdframe.core.bilateral import FilterParams, RetimeResult
 from holdframe.core.errors import HoldframeError
+from holdframe.core.methods import METHODS, MethodResult
 from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, uniform_times
 
 FORMAT_NAME = "holdframe.timed-path"
@@ -154,10 +155,13 @@ def _trajectory(obj: Any, name: str) -> tuple[Trajectory, dict[str, Any]]:
     return Trajectory(t, p, field=name), obj
 
 
-def _filter_params(obj: Any) -> FilterParams:
+def _filter_params(obj: Any) -> FilterParams | None:
+    """The animation bilateral filter's settings; None for another known method's."""
     if not isinstance(obj, dict):
         raise HoldframeError("filter: must be an object")
     method = obj.get("method", "animation-bilateral")
+    if method in METHODS and method != "animation-bilateral":
+        return None
     if method != "animation-bilateral":
         raise HoldframeError(f"filter.method: unknown method {json.dumps(method)[:60]}")
     kwargs: dict[str, Any] = {}
@@ -259,9 +263,19 @@ def filter_json(params: FilterParams, auto_sigma_v: bool = False) -> dict[str, A
     return out
 
 
+def _filter_of(result: RetimeResult | MethodResult, auto_sigma_v: bool) -> dict[str, Any]:
+    if isinstance(result, RetimeResult):
+        return filter_json(result.params, auto_sigma_v)
+    if result.name == "animation-bilateral":
+        p = result.params
+        params = FilterParams(p["sigma_s"], p["sigma_v"], p["passes"], p["strength"])
+        return filter_json(params, auto_sigma_v)
+    return {"method": result.name, **result.params}
+
+
 def timed_path_json(
     original: Trajectory,
-    result: RetimeResult | None = None,
+    result: RetimeResult | MethodResult | None = None,
     *,
     fps: float | None = None,
     auto_sigma_v: bool = False,
@@ -271,8 +285,10 @@ def timed_path_json(
 ) -> dict[str, Any]:
     """Build the JSON object of a timed-path file.
 
-    With ``result``, ``retimed`` and ``filter`` are included; ``fps`` samples ``retimed`` at exactly
-    that many frames per second from the first to the last time instead of at the original times.
+    With ``result`` (the animation bilateral filter's, or any method's), ``retimed`` and
+    ``filter`` are included; ``retimed.source_t`` only for methods that retime (the others move
+    poses off the path, so no original time shows). ``fps`` samples ``retimed`` at exactly that
+    many frames per second from the first to the last time instead of at the original times.
     """
     data: dict[str, Any] = {
         "format": FORMAT_NAME,
@@ -284,17 +300,16 @@ def timed_path_json(
         data["original"]["pressure"] = np.asarray(pressure, dtype=float).tolist()
     if result is not None:
         if fps is None:
-            retimed, src = result.retimed, result.source_t
+            times, points, src = original.t, result.motion.points, result.source_t
         else:
-            retimed, src = result.sampled(uniform_times(original.start, original.end, fps))
-        data["retimed"] = {
-            "t": retimed.t.tolist(),
-            "points": _rows(retimed.points),
-            "source_t": np.asarray(src).tolist(),
-        }
+            times = uniform_times(original.start, original.end, fps)
+            points, src = result.at(times), result.warp(times)
+        data["retimed"] = {"t": times.tolist(), "points": _rows(points)}
+        if src is not None:
+            data["retimed"]["source_t"] = np.asarray(src).tolist()
         if fps is not None:
             data["retimed"]["fps"] = float(fps)
-        data["filter"] = filter_json(result.params, auto_sigma_v)
+        data["filter"] = _filter_of(result, auto_sigma_v)
     for key, value in (extra or {}).items():
         data.setdefault(key, value)
     return data

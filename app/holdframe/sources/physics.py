@@ -182,6 +182,8 @@ class Simulation:
     t: FloatArray
     xy: FloatArray
     angle: FloatArray
+    #: the scene's fixed geometry as segments (x1, y1, x2, y2) in sheet pixels, for drawing
+    segments: tuple[tuple[float, float, float, float], ...] = ()
 
     def trajectory(self, angle_scale: float | None = None) -> Trajectory:
         """The motion as poses (x, y, angle · L), L in px (default: the scene's setting)."""
@@ -209,9 +211,20 @@ def simulate(name: str, values: dict[str, Any] | None = None) -> Simulation:
         angle[i] = -body.angle  # and so clockwise on screen is positive
     if not np.all(np.isfinite(xy)):
         raise HoldframeError(f"{name}: the simulation blew up; try gentler parameters")
-    return Simulation(name, p, np.arange(frames) / RECORD_RATE, xy, np.unwrap(angle))
+    segments = tuple(
+        (s.a.x, SHEET_HEIGHT - s.a.y, s.b.x, SHEET_HEIGHT - s.b.y)
+        for s in space.shapes
+        if isinstance(s, pymunk.Segment) and s.body is space.static_body
+    )
+    times = np.arange(frames) / RECORD_RATE
+    return Simulation(name, p, times, xy, np.unwrap(angle), segments)
 
 
 def rigid_body_info(sim: Simulation) -> dict[str, Any]:
     """The ``rigid_body`` entry saved with a simulated motion (readers may ignore it)."""
-    return {"scene": sim.scene, "params": sim.params, "angle_scale": sim.params["angle_scale"]}
+    return {
+        "scene": sim.scene,
+        "params": sim.params,
+        "angle_scale": sim.params["angle_scale"],
+        "segments": [list(seg) for seg in sim.segments],
+    }

@@ -1,7 +1,8 @@
-"""The canvas: record a motion by dragging, see its path, its timing chart and the sprites.
+"""The canvas: record a motion by dragging or by keyframes, and watch it played.
 
-Coordinates: motions live in *scene pixels* of a fixed sheet (`SHEET_WIDTH` × `SHEET_HEIGHT`,
-y down, as on screen); the sheet is scaled uniformly to fit the widget.
+Coordinates: motions live in *sheet pixels* of a fixed sheet (`SHEET_WIDTH` × `SHEET_HEIGHT`,
+y down, as on screen); the sheet is scaled uniformly to fit the widget. Motion capture is drawn
+as two stick figures side by side, projected from the front or the side.
 """
 
 from __future__ import annotations
@@ -12,6 +13,7 @@ from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QColor,
     QFont,
+    QKeyEvent,
     QMouseEvent,
     QPainter,
     QPainterPath,
@@ -28,12 +30,15 @@ from holdframe.ui.sprite import Sprite
 
 SHEET_WIDTH = 960.0
 SHEET_HEIGHT = 640.0
+#: How close (widget px) a click must be to a keyframe to pick it up.
+PICK_RADIUS = 12.0
 
 ORIGINAL_COLOUR = QColor("#2f7fd0")
 RETIMED_COLOUR = QColor("#e8641b")
 PATH_COLOUR = QColor("#9aa3ad")
 INK_COLOUR = QColor("#2b2b2b")
 PAPER_COLOUR = QColor("#fbfaf6")
+KEY_COLOUR = QColor("#6a3fb5")
 # Qt's raster engine strokes round joins and caps of wide antialiased pens 20–40× slower than
 # bevel joins and flat caps, which at these widths look the same.
 PATH_PEN = (Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap, Qt.PenJoinStyle.BevelJoin)
@@ -62,18 +67,28 @@ class Recorder:
         traj = from_events(self.times, data)
         path = Trajectory(traj.t, traj.points[:, :2])
         pressure = traj.points[:, 2] if self.tablet else None
-        return Motion(path, pressure)
+        return Motion(path, "sketch", pressure=pressure)
+
+
+def skeleton_positions(poses: FloatArray) -> FloatArray:
+    """Joint positions (M × J × 3) from motion-capture pose vectors (root-relative + root)."""
+    poses = np.atleast_2d(poses)
+    root = poses[:, -3:]
+    relative = poses[:, :-3].reshape(len(poses), -1, 3)
+    return np.concatenate([root[:, None, :], relative + root[:, None, :]], axis=1)
 
 
 class MotionCanvas(QWidget):
-    """Draw-to-record canvas and the player's stage.
+    """Draw-to-record canvas, keyframe editor and the player's stage.
 
     Press, drag and release records one motion from the input events' own timestamps
-    (`QInputEvent.timestamp()`); a tablet pen works too and its pressure is kept. While the
-    player runs, one sprite follows the original motion and another the retimed one.
+    (`QInputEvent.timestamp()`); a tablet pen works too and its pressure is kept. In keyframe
+    mode a click adds a key, dragging moves one, Delete removes the selected one. While the
+    player runs, one sprite follows the original motion and another the result.
     """
 
     recordingChanged = Signal(bool)
+    keyframeModeChanged = Signal(bool)
 
     def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -83,15 +98,21 @@ class MotionCanvas(QWidget):
         self.show_original_ticks = True
         self.show_retimed_ticks = True
         self.show_original_sprite = True
+        self.side_view = False  # motion capture: project onto (z, y) instead of (x, y)
+        self.keyframe_mode = False
+        self.pending_keys: list[tuple[float, float]] = []  # a first key, before there is a motion
+        self.selected_key: int | None = None
+        self._drag_keys: FloatArray | None = None  # keys while one is being dragged
         self._recorder: Recorder | None = None
+        self._skeleton_box: tuple[FloatArray, FloatArray] | None = None
         self.setMinimumSize(480, 320)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
-        self.setMouseTracking(False)
         self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent)
+        self.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
         self.setCursor(Qt.CursorShape.CrossCursor)
         self._base: QPixmap | None = None
         self._retimed_ticks: QPainterPath | None = None
-        doc.motionChanged.connect(self.invalidate)
+        doc.motionChanged.connect(self._motion_changed)
         doc.resultChanged.connect(self._result_changed)
         doc.playheadChanged.connect(self.update)
 
@@ -124,7 +145,75 @@ class MotionCanvas(QWidget):
     def is_recording(self) -> bool:
         return self._recorder is not None
 
-    # -- recording -----------------------------------------------------------------------------
+    @property
+    def draws_path(self) -> bool:
+        """True when the motion is a path on the sheet (sketch, keyframes, rigid body)."""
+        return self.doc.motion is not None and self.doc.motion.kind != "mocap"
+
+    # -- keyframes -----------------------------------------------------------------------------
+    def set_keyframe_mode(self, on: bool) -> None:
+        self.keyframe_mode = bool(on)
+        self.selected_key = None
+        self.pending_keys = []
+        self.setCursor(Qt.CursorShape.PointingHandCursor if on else Qt.CursorShape.CrossCursor)
+        self.keyframeModeChanged.emit(self.keyframe_mode)
+        self.invalidate()
+
+    def keys(self) -> FloatArray:
+        """The keyframes shown: being dragged, of the motion, or the first one placed (K × 2)."""
+        if self._drag_keys is not None:
+            return self._drag_keys
+        m = self.doc.motion
+        if m is not None and m.kind == "keyframes":
+            return m.keys
+        return np.asarray(self.pending_keys, dtype=float).reshape(-1, 2)
+
+    def _key_at(self, pos: QPointF) -> int | None:
+        keys = self.keys()
+        if not len(keys):
+            return None
+        widget = np.array([[self.to_widget(*k).x(), self.to_widget(*k).y()] for k in keys])
+        d = np.hypot(widget[:, 0] - pos.x(), widget[:, 1] - pos.y())
+        i = int(np.argmin(d))
+        return i if d[i] <= PICK_RADIUS else None
+
+    def _commit_keys(self, keys: FloatArray, text: str) -> None:
+        motion = Motion.from_keys(keys, self._spacing())
+        if motion is None:
+            self.pending_keys = [tuple(k) for k in keys]
+            if self.doc.motion is not None and self.doc.motion.kind == "keyframes":
+                self.doc.set_motion(None, text)
+            self.invalidate()
+            return
+        self.pending_keys = []
+        self.doc.set_motion(motion, text)
+
+    def _spacing(self) -> float:
+        m = self.doc.motion
+        return m.spacing if m is not None and m.kind == "keyframes" else 0.5
+
+    def add_key(self, x: float, y: float) -> None:
+        """Append a keyframe at sheet position (x, y)."""
+        keys = np.vstack([self.keys(), [[x, y]]])
+        self.selected_key = len(keys) - 1
+        self._commit_keys(keys, "Add Keyframe")
+
+    def move_key(self, index: int, x: float, y: float) -> None:
+        keys = self.keys().copy()
+        keys[index] = (x, y)
+        self._commit_keys(keys, "Move Keyframe")
+
+    def delete_selected_key(self) -> bool:
+        """Remove the selected keyframe; False when none is selected."""
+        keys = self.keys()
+        if self.selected_key is None or not 0 <= self.selected_key < len(keys):
+            return False
+        keys = np.delete(keys, self.selected_key, axis=0)
+        self.selected_key = min(self.selected_key, len(keys) - 1) if len(keys) else None
+        self._commit_keys(keys, "Delete Keyframe")
+        return True
+
+    # -- input ---------------------------------------------------------------------------------
     def _begin(self) -> None:
         self._recorder = Recorder()
         self.recordingChanged.emit(True)
@@ -141,13 +230,29 @@ class MotionCanvas(QWidget):
     def mousePressEvent(self, event: QMouseEvent) -> None:
         if event.button() != Qt.MouseButton.LeftButton:
             return super().mousePressEvent(event)
+        event.accept()
+        if self.keyframe_mode:
+            hit = self._key_at(event.position())
+            if hit is None:
+                p = self.to_scene(event.position())
+                self.add_key(p.x(), p.y())
+            else:
+                self.selected_key = hit
+                self._drag_keys = self.keys().copy()
+                self.update()
+            return None
         self._begin()
         self._recorder.add(event.timestamp(), self.to_scene(event.position()))
         self.update()
-        event.accept()
         return None
 
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
+        if self.keyframe_mode and self._drag_keys is not None and self.selected_key is not None:
+            p = self.to_scene(event.position())
+            self._drag_keys[self.selected_key] = (p.x(), p.y())
+            self.invalidate()
+            event.accept()
+            return None
         if self._recorder is None:
             return super().mouseMoveEvent(event)
         self._recorder.add(event.timestamp(), self.to_scene(event.position()))
@@ -156,14 +261,36 @@ class MotionCanvas(QWidget):
         return None
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
-        if self._recorder is None or event.button() != Qt.MouseButton.LeftButton:
+        if event.button() != Qt.MouseButton.LeftButton:
+            return super().mouseReleaseEvent(event)
+        if self.keyframe_mode:
+            if self._drag_keys is not None and self.selected_key is not None:
+                keys, self._drag_keys = self._drag_keys, None
+                p = self.to_scene(event.position())
+                keys[self.selected_key] = (p.x(), p.y())
+                if not np.array_equal(keys, self.keys()):
+                    self._commit_keys(keys, "Move Keyframe")
+            self._drag_keys = None
+            event.accept()
+            return None
+        if self._recorder is None:
             return super().mouseReleaseEvent(event)
         self._recorder.add(event.timestamp(), self.to_scene(event.position()))
         self._finish()
         event.accept()
         return None
 
+    def keyPressEvent(self, event: QKeyEvent) -> None:
+        deleting = event.key() in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace)
+        if self.keyframe_mode and deleting and self.delete_selected_key():
+            event.accept()
+            return
+        super().keyPressEvent(event)
+
     def tabletEvent(self, event: QTabletEvent) -> None:
+        if self.keyframe_mode:
+            event.ignore()  # the pen then arrives as mouse events
+            return
         kind = event.type()
         pos = self.to_scene(event.position())
         if kind == QEvent.Type.TabletPress:
@@ -181,49 +308,16 @@ class MotionCanvas(QWidget):
         self.update()
         event.accept()  # no synthesized mouse events follow
 
-    # -- painting ------------------------------------------------------------------------------
-    def _polyline(self, points: FloatArray) -> QPainterPath:
-        if len(points) == 0:
-            return QPainterPath()
-        r = self.sheet_rect()
-        s = self.scale()
-        return pg.arrayToQPath(r.left() + points[:, 0] * s, r.top() + points[:, 1] * s)
-
-    def _tick_path(self, source_times: FloatArray, side: float) -> QPainterPath:
-        """Frame ticks across the path at the original poses of ``source_times`` (seconds).
-
-        ``side`` (+1/−1) puts them on one side of the path. Each tick is perpendicular to the
-        drawn path where its pose lies (not to the spacing of frames, which vanishes in a hold).
-        """
-        traj = self.doc.original
-        if traj is None or len(source_times) == 0:
-            return QPainterPath()
-        poses = traj.at(source_times)
-        tangent = np.zeros_like(poses)
-        for delta in (0.01, 0.05, 0.2):  # widen the look-around where the motion rests
-            missing = np.linalg.norm(tangent, axis=1) < 1e-9
-            if not missing.any():
-                break
-            src = source_times[missing]
-            tangent[missing] = traj.at(src + delta) - traj.at(src - delta)
-        norm = np.linalg.norm(tangent, axis=1, keepdims=True)
-        tangent = np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), [1.0, 0.0])
-        normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
-        r = self.sheet_rect()
-        s = self.scale()
-        centre = np.c_[r.left() + poses[:, 0] * s, r.top() + poses[:, 1] * s]
-        inner = centre + normal * 2.0
-        outer = centre + normal * 9.0
-        ends = np.empty((2 * len(poses), 2))
-        ends[0::2] = inner
-        ends[1::2] = outer
-        return pg.arrayToQPath(ends[:, 0], ends[:, 1], connect="pairs")
-
+    # -- caching -------------------------------------------------------------------------------
     def invalidate(self) -> None:
         """Forget the cached drawing (after a new motion, a resize or a view toggle)."""
         self._base = None
         self._retimed_ticks = None
         self.update()
+
+    def _motion_changed(self) -> None:
+        self._skeleton_box = None
+        self.invalidate()
 
     def _result_changed(self) -> None:
         self._retimed_ticks = None  # the path and the original's ticks stay as they are
@@ -234,11 +328,54 @@ class MotionCanvas(QWidget):
         self._retimed_ticks = None
         super().resizeEvent(event)
 
+    # -- painting helpers ----------------------------------------------------------------------
+    def _polyline(self, points: FloatArray) -> QPainterPath:
+        if len(points) == 0:
+            return QPainterPath()
+        r = self.sheet_rect()
+        s = self.scale()
+        return pg.arrayToQPath(r.left() + points[:, 0] * s, r.top() + points[:, 1] * s)
+
+    def _tick_path(self, pose_at, times: FloatArray, side: float) -> QPainterPath:
+        """Frame ticks across the path at ``pose_at(times)``; ``side`` (±1) picks the side.
+
+        Each tick is perpendicular to the path where its pose lies; in a hold, where the motion
+        does not move, the look-around widens until it finds the path's direction.
+        """
+        if len(times) == 0:
+            return QPainterPath()
+        poses = pose_at(times)[:, :2]
+        tangent = np.zeros_like(poses)
+        for delta in (0.01, 0.05, 0.2, 1.0):
+            missing = np.linalg.norm(tangent, axis=1) < 1e-9
+            if not missing.any():
+                break
+            t = times[missing]
+            tangent[missing] = pose_at(t + delta)[:, :2] - pose_at(t - delta)[:, :2]
+        norm = np.linalg.norm(tangent, axis=1, keepdims=True)
+        tangent = np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), [1.0, 0.0])
+        normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
+        r = self.sheet_rect()
+        s = self.scale()
+        centre = np.c_[r.left() + poses[:, 0] * s, r.top() + poses[:, 1] * s]
+        ends = np.empty((2 * len(poses), 2))
+        ends[0::2] = centre + normal * 2.0
+        ends[1::2] = centre + normal * 9.0
+        return pg.arrayToQPath(ends[:, 0], ends[:, 1], connect="pairs")
+
+    def _result_ticks(self) -> QPainterPath:
+        doc = self.doc
+        frames = doc.chart_times()
+        warp = doc.result.warp(frames)
+        if warp is not None:  # a retiming: ticks at the original poses of the source times
+            return self._tick_path(doc.original.at, warp, +1.0)
+        return self._tick_path(doc.result.at, frames, +1.0)
+
     def _base_layer(self) -> QPixmap:
-        """Paper, path, the original's timing ticks and legend, cached until the motion changes.
+        """Paper, path, the original's timing ticks, keys and legend, cached per motion.
 
         Stroking a wide antialiased path of thousands of points is the slowest thing the canvas
-        draws (≈ 20 ms for 5,000 points), so it is done once per motion, not per frame.
+        draws (≈ 10 ms for 5,000 points), so it is done once per motion, not per frame.
         """
         if self._base is not None:
             return self._base
@@ -252,17 +389,36 @@ class MotionCanvas(QWidget):
         painter.fillRect(sheet, PAPER_COLOUR)
         painter.setPen(QPen(QColor("#b9bec4"), 1))
         painter.drawRect(sheet)
-        traj = self.doc.original
-        if traj is None or traj.dim != 2:
-            self._draw_hint(painter, sheet, traj is not None)
-        else:
+        doc = self.doc
+        if self.keyframe_mode and self._drag_keys is not None and len(self._drag_keys) >= 2:
+            from holdframe.sources.keyframes import keyframe_trajectory
+
+            preview = keyframe_trajectory(self._drag_keys, self._spacing(), rate=60)
+            painter.setPen(QPen(PATH_COLOUR, 3.0, *PATH_PEN))
+            painter.drawPath(self._polyline(preview.points))
+        elif doc.motion is None:
+            if not self.pending_keys:
+                self._draw_hint(painter, sheet)
+        elif self.draws_path:
+            traj = doc.original
+            if doc.motion.kind == "rigid":
+                self._draw_scene(painter, doc.motion.rigid.get("segments") or [])
             if self.show_path:
                 painter.setPen(QPen(PATH_COLOUR, 3.0, *PATH_PEN))
                 painter.drawPath(self._polyline(traj.points))
             if self.show_original_ticks:
                 painter.setPen(QPen(ORIGINAL_COLOUR, 2.0, *TICK_PEN))
-                painter.drawPath(self._tick_path(self.doc.chart_times(), -1.0))
+                painter.drawPath(self._tick_path(traj.at, doc.chart_times(), -1.0))
+        if self.keyframe_mode or (doc.motion is not None and doc.motion.kind == "keyframes"):
+            self._draw_keys(painter)
+        if doc.motion is not None:
             self._draw_legend(painter, sheet)
+        elif self.keyframe_mode:
+            self._draw_caption(
+                painter,
+                "Keyframe mode: click to add keys, drag to move, Delete removes the selected key",
+                sheet,
+            )
         painter.end()
         self._base = pixmap
         return pixmap
@@ -278,32 +434,55 @@ class MotionCanvas(QWidget):
             self._draw_caption(painter, "Recording… release to finish", self.sheet_rect())
             return
         doc = self.doc
-        if doc.original is None or doc.original.dim != 2 or doc.result is None:
+        if doc.motion is None or doc.result is None or self._drag_keys is not None:
+            return
+        if doc.motion.kind == "mocap":
+            self._draw_skeletons(painter)
             return
         if self.show_retimed_ticks:
             if self._retimed_ticks is None:
-                self._retimed_ticks = self._tick_path(doc.result.warp(doc.chart_times()), +1.0)
+                self._retimed_ticks = self._result_ticks()
             painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
             painter.drawPath(self._retimed_ticks)
         self._draw_sprites(painter)
 
+    # -- sprites -------------------------------------------------------------------------------
     def sprite_poses(self) -> tuple[FloatArray, FloatArray] | None:
-        """Where the two sprites are at the playhead, sheet pixels: (original, retimed)."""
+        """Where the two sprites are at the playhead: (original, result) poses."""
         doc = self.doc
         if doc.original is None or doc.result is None:
             return None
         tau = doc.playhead
-        return doc.original.at(tau)[0], doc.result.retimed_at(tau)[0]
+        return doc.original.at(tau)[0], doc.result.at(tau)[0]
+
+    def sprite_angles(self) -> tuple[float, float]:
+        """Rotation of the two sprites at the playhead, degrees clockwise (rigid bodies)."""
+        m = self.doc.motion
+        if m is None or m.kind != "rigid" or self.doc.result is None:
+            return 0.0, 0.0
+        tau = self.doc.playhead
+        angle = m.rigid["angle"]
+
+        def at(source: float) -> float:
+            return float(np.degrees(np.interp(source, m.trajectory.t, angle)))
+
+        warp = self.doc.result.warp(tau)
+        if warp is not None:
+            return at(tau), at(float(warp[0]))
+        scale = m.rigid.get("angle_scale", 0.0)
+        if scale > 0:  # a method that filters the scaled angle itself
+            return at(tau), float(np.degrees(self.doc.result.at(tau)[0, 2] / scale))
+        return at(tau), at(tau)
 
     def _draw_sprites(self, painter: QPainter) -> None:
         poses = self.sprite_poses()
         if poses is None:
             return
-        ghost, shown = poses
+        angles = self.sprite_angles()
         size = self.sprite.size * min(max(self.scale(), 0.6), 1.6)
-        for pose, colour, opacity in (
-            (ghost, ORIGINAL_COLOUR, 0.55),
-            (shown, RETIMED_COLOUR, 1.0),
+        for pose, angle, colour, opacity in (
+            (poses[0], angles[0], ORIGINAL_COLOUR, 0.55),
+            (poses[1], angles[1], RETIMED_COLOUR, 1.0),
         ):
             if colour is ORIGINAL_COLOUR and not self.show_original_sprite:
                 continue
@@ -312,8 +491,92 @@ class MotionCanvas(QWidget):
             painter.setPen(QPen(colour, 3.0))
             painter.setBrush(Qt.BrushStyle.NoBrush)
             painter.drawEllipse(centre, size * 0.58, size * 0.58)
-            self.sprite.draw(painter, centre, size)
+            self.sprite.draw(painter, centre, size, angle)
             painter.setOpacity(1.0)
+
+    # -- motion capture ------------------------------------------------------------------------
+    def _projection(self) -> tuple[int, int]:
+        return (2, 1) if self.side_view else (0, 1)
+
+    def skeleton_layout(self) -> tuple[FloatArray, FloatArray]:
+        """(low corner, high corner) of the capture's projected joints over all frames."""
+        if self._skeleton_box is None:
+            joints = skeleton_positions(self.doc.original.points[::4])
+            h, v = self._projection()
+            flat = joints[..., [h, v]].reshape(-1, 2)
+            self._skeleton_box = (flat.min(axis=0), flat.max(axis=0))
+        return self._skeleton_box
+
+    def skeleton_points(self, pose: FloatArray, half: int) -> FloatArray:
+        """Widget positions (J × 2) of one pose's joints in the left (0) or right (1) half."""
+        low, high = self.skeleton_layout()
+        h, v = self._projection()
+        joints = skeleton_positions(pose)[0][:, [h, v]]
+        sheet = self.sheet_rect()
+        box_w, box_h = sheet.width() / 2 - 30, sheet.height() - 90
+        span = np.maximum(high - low, 1e-9)
+        s = min(box_w / span[0], box_h / span[1])
+        left = sheet.left() + half * sheet.width() / 2 + 15 + (box_w - span[0] * s) / 2
+        bottom = sheet.bottom() - 40
+        x = left + (joints[:, 0] - low[0]) * s
+        y = bottom - (joints[:, 1] - low[1]) * s
+        return np.c_[x, y]
+
+    def _draw_skeletons(self, painter: QPainter) -> None:
+        doc = self.doc
+        bvh = doc.motion.bvh
+        parents = [j.parent for j in bvh.joints]
+        sheet = self.sheet_rect()
+        tau = doc.playhead
+        for half, pose, colour, label in (
+            (0, doc.original.at(tau)[0], ORIGINAL_COLOUR, "original"),
+            (1, doc.result.at(tau)[0], RETIMED_COLOUR, "result"),
+        ):
+            pts = self.skeleton_points(pose, half)
+            painter.setPen(QPen(QColor("#c9ccd0"), 2))
+            ground = sheet.bottom() - 38
+            x0 = sheet.left() + half * sheet.width() / 2 + 10
+            painter.drawLine(QPointF(x0, ground), QPointF(x0 + sheet.width() / 2 - 20, ground))
+            painter.setPen(QPen(colour, 3.0, *PATH_PEN))
+            for j, p in enumerate(parents):
+                if p >= 0:
+                    painter.drawLine(QPointF(*pts[p]), QPointF(*pts[j]))
+            painter.setPen(INK_COLOUR)
+            painter.drawText(QPointF(x0 + 6, sheet.top() + 20), label)
+        view = "side" if self.side_view else "front"
+        painter.setPen(QColor("#6b7178"))
+        painter.drawText(
+            QPointF(sheet.left() + 12, sheet.bottom() - 12),
+            f"motion capture, {view} view (View ▸ Side View)",
+        )
+
+    # -- decorations ---------------------------------------------------------------------------
+    def _draw_scene(self, painter: QPainter, segments: list) -> None:
+        """The fixed geometry of a physics scene (floor, walls, steps)."""
+        painter.save()
+        painter.setClipRect(self.sheet_rect())
+        painter.setPen(QPen(QColor("#b8aa92"), 4.0, *PATH_PEN))
+        for seg in segments:
+            if len(seg) == 4:
+                painter.drawLine(self.to_widget(seg[0], seg[1]), self.to_widget(seg[2], seg[3]))
+        painter.restore()
+
+    def _draw_keys(self, painter: QPainter) -> None:
+        keys = self.keys()
+        font = QFont(self.font())
+        font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
+        painter.setFont(font)
+        for i, k in enumerate(keys):
+            c = self.to_widget(*k)
+            selected = i == self.selected_key
+            painter.setPen(QPen(QColor("white"), 2))
+            painter.setBrush(KEY_COLOUR if not selected else QColor("#e8641b"))
+            painter.drawEllipse(c, 7.5, 7.5)
+            painter.setPen(QColor("white"))
+            painter.drawText(
+                QRectF(c.x() - 8, c.y() - 8, 16, 16), Qt.AlignmentFlag.AlignCenter, str(i + 1)
+            )
+        painter.setBrush(Qt.BrushStyle.NoBrush)
 
     def _draw_legend(self, painter: QPainter, sheet: QRectF) -> None:
         font = QFont(self.font())
@@ -321,20 +584,23 @@ class MotionCanvas(QWidget):
         painter.setFont(font)
         x = sheet.left() + 12
         y = sheet.top() + 20
-        for label, colour in (("original", ORIGINAL_COLOUR), ("retimed", RETIMED_COLOUR)):
+        if self.doc.motion is not None and self.doc.motion.kind == "mocap":
+            return
+        for label, colour in (("original", ORIGINAL_COLOUR), ("result", RETIMED_COLOUR)):
             painter.setPen(Qt.PenStyle.NoPen)
             painter.setBrush(colour)
             painter.drawEllipse(QPointF(x + 5, y - 4), 5, 5)
             painter.setPen(INK_COLOUR)
             painter.drawText(QPointF(x + 15, y), label)
             x += 15 + painter.fontMetrics().horizontalAdvance(label) + 18
+        painter.setBrush(Qt.BrushStyle.NoBrush)
         painter.setPen(QColor("#6b7178"))
         painter.drawText(QPointF(x, y), "ticks: one per frame at 24 fps")
 
-    def _draw_hint(self, painter: QPainter, sheet: QRectF, unsupported: bool) -> None:
+    def _draw_hint(self, painter: QPainter, sheet: QRectF) -> None:
         text = (
-            "This motion is not a 2-D path; see the plots on the right."
-            if unsupported
+            "Click to place keyframes; drag a key to move it."
+            if self.keyframe_mode
             else "Press and drag to draw a motion.\nPause while dragging to make a hold."
         )
         painter.setPen(QColor("#7a8088"))

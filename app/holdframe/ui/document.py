@@ -1,13 +1,15 @@
 """The editor's document: the one source of truth that every view observes.
 
-It holds the original motion, the filter parameters and the current filter result, the playhead
-and the file it belongs to. Every edit goes through the undo stack. Views never run the filter;
-they listen to the signals and read the state.
+It holds the original motion, the selected method and every method's settings, the current
+result, the playhead and the file it belongs to. Every edit goes through the undo stack. Views
+never run a filter; they listen to the signals and read the state.
 """
 
 from __future__ import annotations
 
-from dataclasses import replace
+import contextlib
+import copy
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -15,7 +17,9 @@ import numpy as np
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
-from holdframe.core.bilateral import FilterParams, RetimeResult, retime
+from holdframe.core.bilateral import FilterParams
+from holdframe.core.errors import HoldframeError
+from holdframe.core.methods import METHODS, MethodResult, method, run_method
 from holdframe.core.metrics import (
     TimingFigures,
     TimingReference,
@@ -26,31 +30,97 @@ from holdframe.core.timed_path import (
     TimedPath,
     dumps,
     load_timed_path,
+    read_text,
     timed_path_json,
     write_text_atomic,
 )
 from holdframe.core.trajectory import FloatArray, Trajectory
+from holdframe.sources.bvh import BVH, bvh_text, bvh_trajectory, frames_at, parse_bvh
+from holdframe.sources.keyframes import DEFAULT_SPACING, check_keys, keyframe_trajectory
 
 #: Frames per second of the animator's timing chart and of frame stepping.
 CHART_FPS = 24.0
+ABF = "animation-bilateral"
+EDITOR_KEY = "holdframe_editor"
 
 
+@dataclass(frozen=True)
 class Motion:
-    """An original motion with what was recorded alongside it (pen pressure)."""
+    """An original motion and what it was made from.
 
-    def __init__(self, trajectory: Trajectory, pressure: FloatArray | None = None) -> None:
-        self.trajectory = trajectory
-        self.pressure = pressure
+    Attributes:
+        trajectory: the motion the methods work on.
+        kind: 'sketch' (drawn), 'keyframes', 'rigid' (physics) or 'mocap'.
+        pressure: pen pressure per sample (sketches drawn with a tablet).
+        keys, spacing: the keyframes (K × 2, sheet px) and seconds between them.
+        rigid: for a simulated body, {'scene', 'params', 'angle_scale', 'angle' (radians)}.
+        bvh: for motion capture, the parsed capture.
+    """
+
+    trajectory: Trajectory
+    kind: str = "sketch"
+    pressure: FloatArray | None = None
+    keys: FloatArray | None = None
+    spacing: float = DEFAULT_SPACING
+    rigid: dict[str, Any] = field(default_factory=dict)
+    bvh: BVH | None = None
+
+    @staticmethod
+    def from_keys(keys: FloatArray, spacing: float = DEFAULT_SPACING) -> Motion | None:
+        """The in-betweened motion of ``keys`` (None with fewer than two keys)."""
+        k = np.asarray(keys, dtype=np.float64).reshape(-1, 2)
+        if len(k) < 2:
+            return None
+        return Motion(keyframe_trajectory(k, spacing), "keyframes", keys=k, spacing=spacing)
+
+    @staticmethod
+    def from_rigid(angle: FloatArray, xy: FloatArray, t: FloatArray, info: dict) -> Motion:
+        scale = float(info.get("angle_scale", 30.0))
+        traj = Trajectory(t, np.c_[xy, np.asarray(angle) * scale], field="simulation")
+        rigid = {**info, "angle": np.asarray(angle), "angle_scale": scale}
+        return Motion(traj, "rigid", rigid=rigid)
+
+    def with_angle_scale(self, scale: float) -> Motion:
+        """The same rigid-body motion with orientation scaled by ``scale`` px."""
+        xy = self.trajectory.points[:, :2]
+        return Motion.from_rigid(
+            self.rigid["angle"], xy, self.trajectory.t, {**self.rigid, "angle_scale": scale}
+        )
+
+    @staticmethod
+    def from_bvh(bvh: BVH) -> Motion:
+        return Motion(bvh_trajectory(bvh), "mocap", bvh=bvh)
+
+
+def default_settings() -> dict[str, dict[str, Any]]:
+    return {name: spec.defaults() for name, spec in METHODS.items()}
 
 
 class SetMotionCommand(QUndoCommand):
-    """Replace the original motion (recording, clearing, generating)."""
+    """Replace the original motion (recording, clearing, keyframe edits, simulating).
 
-    def __init__(self, doc: Document, motion: Motion | None, text: str) -> None:
+    Commands with the same ``merge`` key in one interactive edit merge into one undo step.
+    """
+
+    ID = 1002
+
+    def __init__(
+        self, doc: Document, motion: Motion | None, text: str, merge: str | None = None
+    ) -> None:
         super().__init__(text)
         self._doc = doc
         self._new = motion
         self._old = doc.motion
+        self._merge = (merge, doc.edit_serial) if merge else None
+
+    def id(self) -> int:
+        return self.ID if self._merge else -1
+
+    def mergeWith(self, other: QUndoCommand) -> bool:
+        if not isinstance(other, SetMotionCommand) or other._merge != self._merge:
+            return False
+        self._new = other._new
+        return True
 
     def redo(self) -> None:
         self._doc._apply_motion(self._new)
@@ -59,41 +129,41 @@ class SetMotionCommand(QUndoCommand):
         self._doc._apply_motion(self._old)
 
 
-class SetParamsCommand(QUndoCommand):
-    """Change filter parameters. Consecutive changes of the same control merge into one step."""
+class SetSettingsCommand(QUndoCommand):
+    """Change the method or its parameters. Changes of one control in one drag merge."""
 
     ID = 1001
 
-    def __init__(self, doc: Document, new: FilterParams, key: str) -> None:
+    def __init__(self, doc: Document, method_name: str, settings: dict, key: str) -> None:
         super().__init__(f"Change {key}")
         self._doc = doc
-        self._old = doc.params
-        self._new = new
+        self._old = (doc.method, copy.deepcopy(doc.settings))
+        self._new = (method_name, settings)
         self._key = (key, doc.edit_serial)
 
     def id(self) -> int:
         return self.ID
 
     def mergeWith(self, other: QUndoCommand) -> bool:
-        if not isinstance(other, SetParamsCommand) or other._key != self._key:
+        if not isinstance(other, SetSettingsCommand) or other._key != self._key:
             return False
         self._new = other._new
         return True
 
     def redo(self) -> None:
-        self._doc._apply_params(self._new)
+        self._doc._apply_settings(*self._new)
 
     def undo(self) -> None:
-        self._doc._apply_params(self._old)
+        self._doc._apply_settings(*self._old)
 
 
 class Document(QObject):
-    """The open motion, its filter settings and result, the playhead and the file.
+    """The open motion, the methods' settings and result, the playhead and the file.
 
     Signals:
         motionChanged: the original motion was replaced (or cleared).
-        paramsChanged: a filter parameter changed.
-        resultChanged: the filter result (and figures) were recomputed.
+        paramsChanged: the method or a parameter changed.
+        resultChanged: the result (and figures) were recomputed.
         playheadChanged(float): the playhead moved, seconds.
         fileChanged: the file path or the modified state changed.
     """
@@ -108,11 +178,14 @@ class Document(QObject):
         super().__init__(parent)
         self.undo_stack = QUndoStack(self)
         self.motion: Motion | None = None
-        self.params = FilterParams()
-        self.result: RetimeResult | None = None
+        self.method = ABF
+        self.settings = default_settings()
+        self.result: MethodResult | None = None
         self.figures: TimingFigures | None = None
         self._reference: TimingReference | None = None
         self.path: Path | None = None
+        #: the capture a BVH document was opened from (saving never writes over it)
+        self.source_path: Path | None = None
         self.extra: dict[str, Any] = {}
         self.units: dict[str, str] = {"time": "s", "space": "px"}
         self.playhead = 0.0
@@ -124,6 +197,16 @@ class Document(QObject):
     @property
     def original(self) -> Trajectory | None:
         return self.motion.trajectory if self.motion else None
+
+    @property
+    def kind(self) -> str | None:
+        return self.motion.kind if self.motion else None
+
+    @property
+    def params(self) -> FilterParams:
+        """The animation bilateral filter's settings."""
+        p = self.settings[ABF]
+        return FilterParams(p["sigma_s"], p["sigma_v"], p["passes"], p["strength"])
 
     @property
     def is_modified(self) -> bool:
@@ -140,18 +223,36 @@ class Document(QObject):
         return self.original.start, self.original.end
 
     # -- edits (all undoable) ------------------------------------------------------------------
-    def set_motion(self, motion: Motion | None, text: str = "Record Motion") -> None:
-        self.undo_stack.push(SetMotionCommand(self, motion, text))
+    def set_motion(
+        self, motion: Motion | None, text: str = "Record Motion", merge: str | None = None
+    ) -> None:
+        """Replace the motion (undoable); ``merge`` names a control whose drag is one step."""
+        self.undo_stack.push(SetMotionCommand(self, motion, text, merge))
 
     def clear_motion(self) -> None:
         if self.motion is not None:
             self.set_motion(None, "Clear Motion")
 
     def set_params(self, key: str, **changes: Any) -> None:
-        """Change filter parameters by field name (``sigma_s=0.2``); ``key`` names the control."""
-        new = replace(self.params, **changes)
-        if new != self.params:
-            self.undo_stack.push(SetParamsCommand(self, new, key))
+        """Change the animation bilateral filter's parameters (``sigma_s=0.2``)."""
+        self.set_method_params(ABF, key, **changes)
+
+    def set_method_params(self, name: str, key: str, **changes: Any) -> None:
+        """Change parameters of method ``name``; ``key`` names the control (for undo merging)."""
+        new = copy.deepcopy(self.settings)
+        new[name] = method(name).validate({**self.settings[name], **changes})
+        if new != self.settings:
+            self.undo_stack.push(SetSettingsCommand(self, self.method, new, key))
+
+    def set_method(self, name: str) -> None:
+        """Show method ``name``'s result (undoable)."""
+        method(name)
+        if name != self.method:
+            self.seal_edits()
+            self.undo_stack.push(
+                SetSettingsCommand(self, name, copy.deepcopy(self.settings), "Method")
+            )
+            self.seal_edits()
 
     def seal_edits(self) -> None:
         """End the current interactive change: the next parameter change starts a new undo step."""
@@ -168,13 +269,20 @@ class Document(QObject):
     def _apply_motion(self, motion: Motion | None) -> None:
         self.motion = motion
         self._reference = timing_reference(motion.trajectory) if motion else None
+        if motion is not None and motion.kind == "rigid":
+            self.units = {"time": "s", "space": "px", "pose": "rigid-2d"}
+        elif motion is not None and motion.kind == "mocap":
+            self.units = {"time": "s", "space": "bvh", "pose": "bvh-joints"}
+        elif motion is not None:
+            self.units = {"time": "s", "space": "px"}
         self.motionChanged.emit()
         self._refilter()
         start, end = self.time_range()
         self.set_playhead(min(max(self.playhead, start), end))
 
-    def _apply_params(self, params: FilterParams) -> None:
-        self.params = params
+    def _apply_settings(self, method_name: str, settings: dict) -> None:
+        self.method = method_name
+        self.settings = copy.deepcopy(settings)
         self.paramsChanged.emit()
         self._refilter()
 
@@ -183,62 +291,115 @@ class Document(QObject):
             self.result = None
             self.figures = None
         else:
-            self.result = retime(self.original, self.params)
+            self.result = run_method(self.method, self.original, self.settings[self.method])
             self.figures = timing_figures(
                 self.original,
-                self.result.retimed,
+                self.result.motion,
                 self.result.source_t,
-                on_path=True,
+                on_path=method(self.method).retimes,
                 reference=self._reference,
             )
         self.resultChanged.emit()
 
     # -- files ---------------------------------------------------------------------------------
-    def to_json(self, fps: float | None = None) -> dict[str, Any]:
-        """The document as a timed-path object (with ``retimed`` and ``filter``)."""
+    def _extra_json(self) -> dict[str, Any]:
+        extra = {
+            k: v
+            for k, v in self.extra.items()
+            if k not in ("keyframes", "rigid_body", "mocap", EDITOR_KEY)
+        }
+        m = self.motion
+        if m is not None and m.kind == "keyframes":
+            extra["keyframes"] = {"keys": m.keys.tolist(), "spacing": m.spacing}
+        if m is not None and m.kind == "rigid":
+            info = {k: v for k, v in m.rigid.items() if k != "angle"}
+            extra["rigid_body"] = {**info, "angle": np.asarray(m.rigid["angle"]).tolist()}
+        if m is not None and m.kind == "mocap":
+            extra["mocap"] = {"bvh": bvh_text(m.bvh)}
+        others = {k: v for k, v in self.settings.items() if k != ABF}
+        extra[EDITOR_KEY] = {"method": self.method, "settings": others}
+        return extra
+
+    def to_json(self, fps: float | None = None, result: str | None = None) -> dict[str, Any]:
+        """The document as a timed-path object.
+
+        ``retimed`` and ``filter`` hold the animation bilateral filter's result for a save, or
+        the shown method's (``result="shown"``) for an export.
+        """
         if self.original is None:
-            raise ValueError("there is no motion to save")
+            raise HoldframeError("there is no motion to save")
+        if result == "shown" or self.method == ABF:
+            shown = self.result
+        else:
+            shown = run_method(ABF, self.original, self.settings[ABF])
         return timed_path_json(
             self.original,
-            self.result,
+            shown,
             fps=fps,
-            auto_sigma_v=self.params.sigma_v is None,
+            auto_sigma_v=self.settings[shown.name].get("sigma_v", 0) is None,
             units=self.units,
-            extra=self.extra,
+            extra=self._extra_json(),
             pressure=self.motion.pressure if self.motion else None,
         )
 
     def load(self, path: str | Path) -> None:
-        """Replace the document with a file's contents. Raises `HoldframeError`, unchanged then."""
-        doc = load_timed_path(path)
-        self.replace_with(doc, Path(path))
+        """Replace the document with a file's contents (timed-path JSON or BVH).
+
+        Raises `HoldframeError` naming what is wrong; the document is unchanged then.
+        """
+        path = Path(path)
+        if path.suffix.lower() == ".bvh":
+            bvh = parse_bvh(read_text(path), str(path))
+            self._replace(Motion.from_bvh(bvh), None, {}, path)
+            self.path = None  # saving writes a timed path, never over the capture
+            self.source_path = path
+            self.fileChanged.emit()
+            return
+        self.replace_with(load_timed_path(path), path)
 
     def replace_with(self, doc: TimedPath, path: Path | None, modified: bool = False) -> None:
         """Replace everything with ``doc`` (a fresh history); ``modified`` marks it unsaved."""
-        self.undo_stack.clear()
-        self.path = path
+        motion = motion_from_timed_path(doc)
+        settings = default_settings()
+        if doc.filter is not None:
+            f = doc.filter
+            settings[ABF] = {
+                "sigma_s": f.sigma_s,
+                "sigma_v": f.sigma_v,
+                "passes": f.passes,
+                "strength": f.strength,
+            }
+        editor = doc.extra.get(EDITOR_KEY, {})
+        method_name = ABF
+        if isinstance(editor, dict):
+            for name, values in (editor.get("settings") or {}).items():
+                if name in METHODS and isinstance(values, dict):
+                    # a bad stored setting falls back to the default
+                    with contextlib.suppress(HoldframeError):
+                        settings[name] = method(name).validate(values)
+            if editor.get("method") in METHODS:
+                method_name = editor["method"]
+        self._replace(motion, method_name, settings, path)
         self.extra = dict(doc.extra)
-        self.units = dict(doc.units)
-        self.params = doc.filter or FilterParams()
-        self.paramsChanged.emit()
-        self.playhead = doc.original.start
-        self._apply_motion(Motion(doc.original, doc.pressure))
-        self.playheadChanged.emit(self.playhead)
         if modified:
             self.undo_stack.resetClean()  # unsaved until the next save, nothing to undo
+
+    def _replace(self, motion: Motion | None, method_name, settings, path: Path | None) -> None:
+        self.undo_stack.clear()
+        self.path = path
+        self.source_path = None
+        self.extra = {}
+        self.method = method_name or ABF
+        self.settings = settings or default_settings()
+        self.paramsChanged.emit()
+        self.playhead = motion.trajectory.start if motion else 0.0
+        self._apply_motion(motion)
+        self.playheadChanged.emit(self.playhead)
         self.fileChanged.emit()
 
     def new(self) -> None:
-        """An empty, untitled document with default parameters."""
-        self.undo_stack.clear()
-        self.path = None
-        self.extra = {}
-        self.units = {"time": "s", "space": "px"}
-        self.params = FilterParams()
-        self.paramsChanged.emit()
-        self.playhead = 0.0
-        self._apply_motion(None)
-        self.fileChanged.emit()
+        """An empty, untitled document with default settings."""
+        self._replace(None, ABF, default_settings(), None)
 
     def save(self, path: str | Path) -> None:
         """Write the document atomically to ``path`` and mark it saved."""
@@ -248,8 +409,27 @@ class Document(QObject):
         self.fileChanged.emit()
 
     def export(self, path: str | Path, fps: float | None) -> None:
-        """Write the retimed motion, optionally at a fixed frame rate; the document is unchanged."""
-        write_text_atomic(path, dumps(self.to_json(fps)))
+        """Write the shown result, optionally at a fixed frame rate; a .bvh path writes BVH."""
+        if str(path).lower().endswith(".bvh"):
+            if self.motion is None or self.motion.kind != "mocap" or self.result is None:
+                raise HoldframeError("only motion capture can be exported as BVH")
+            if self.result.source_t is None:
+                raise HoldframeError(
+                    f"{method(self.method).label} makes new poses; BVH export needs a retiming "
+                    "method (animation bilateral filter or keyframe ease)"
+                )
+            bvh = self.motion.bvh
+            if fps is None:
+                out = bvh.with_frames(frames_at(bvh, self.result.source_t))
+            else:
+                from holdframe.core.trajectory import uniform_times
+
+                times = uniform_times(0.0, self.original.end, fps)
+                out = bvh.with_frames(frames_at(bvh, self.result.warp(times)))
+                out.frame_time = 1.0 / fps
+            write_text_atomic(path, bvh_text(out))
+            return
+        write_text_atomic(path, dumps(self.to_json(fps, result="shown")))
 
     # -- frames --------------------------------------------------------------------------------
     def chart_times(self) -> FloatArray:
@@ -258,3 +438,31 @@ class Document(QObject):
         if end <= start:
             return np.zeros(0)
         return start + np.arange(int((end - start) * CHART_FPS + 1e-9) + 1) / CHART_FPS
+
+
+def motion_from_timed_path(doc: TimedPath) -> Motion:
+    """Rebuild a document's motion, with its keyframes, rigid body or capture if it has them."""
+    extra = doc.extra
+    if isinstance(extra.get("mocap"), dict) and isinstance(extra["mocap"].get("bvh"), str):
+        return Motion.from_bvh(parse_bvh(extra["mocap"]["bvh"], "mocap.bvh"))
+    keys = extra.get("keyframes")
+    if isinstance(keys, dict) and "keys" in keys:
+        spacing = keys.get("spacing", DEFAULT_SPACING)
+        try:
+            k = check_keys(keys["keys"], float(spacing))
+        except (HoldframeError, TypeError, ValueError) as exc:
+            raise HoldframeError(f"keyframes: {exc}") from None
+        motion = Motion.from_keys(k, float(spacing))
+        if motion is not None:
+            return motion
+    rigid = extra.get("rigid_body")
+    if doc.units.get("pose") == "rigid-2d" and doc.original.dim == 3 and isinstance(rigid, dict):
+        scale = float(rigid.get("angle_scale", 30.0) or 0.0)
+        angle = rigid.get("angle")
+        if isinstance(angle, list) and len(angle) == len(doc.original):
+            angle = np.asarray(angle, dtype=float)
+        else:
+            angle = doc.original.points[:, 2] / scale if scale > 0 else np.zeros(len(doc.original))
+        info = {k: v for k, v in rigid.items() if k != "angle"}
+        return Motion.from_rigid(angle, doc.original.points[:, :2], doc.original.t, info)
+    return Motion(doc.original, "sketch", pressure=doc.pressure)

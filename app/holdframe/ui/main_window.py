@@ -32,14 +32,18 @@ from PySide6.QtWidgets import (
 from holdframe.core.errors import HoldframeError
 from holdframe.core.timed_path import dumps, load_timed_path, write_text_atomic
 from holdframe.resources import asset
+from holdframe.sources.physics import rigid_body_info, simulate
 from holdframe.ui.canvas import MotionCanvas
-from holdframe.ui.document import Document
+from holdframe.ui.dialogs import CompareWindow, SimulateDialog
+from holdframe.ui.document import Document, Motion
 from holdframe.ui.panel import FilterPanel
 from holdframe.ui.player import SPEEDS, Player
 from holdframe.ui.sprite import Sprite, sprite_file_filter
 from holdframe.ui.transport import TransportBar
 
 JSON_FILTER = "Timed paths (*.json);;All files (*)"
+OPEN_FILTER = "Motions (*.json *.bvh);;Timed paths (*.json);;Motion capture (*.bvh);;All files (*)"
+BVH_FILTER = "Motion capture (*.bvh);;Timed paths (*.json);;All files (*)"
 AUTOSAVE_SECONDS = 5
 AUTOSAVE_KEY = "holdframe_autosave"
 MAX_RECENT = 8
@@ -96,6 +100,7 @@ class MainWindow(QMainWindow):
         self.panel = FilterPanel(self.doc)
         self.transport = TransportBar(self.doc, self.player)
         self.example_name: str | None = None
+        self.compare_window: CompareWindow | None = None
 
         left = QWidget()
         left_layout = QVBoxLayout(left)
@@ -144,7 +149,14 @@ class MainWindow(QMainWindow):
         self._action(file_menu, "&New", self.new_document, QKeySequence.StandardKey.New)
         self._action(file_menu, "&Open…", self.open_dialog, QKeySequence.StandardKey.Open)
         self.recent_menu = file_menu.addMenu("Open &Recent")
-        self._action(file_menu, "Open &Example", self.open_example)
+        examples = file_menu.addMenu("Open &Example")
+        for name in ("stroke", "wave", "bounce"):
+            examples.addAction(name, lambda name=name: self.open_example(name))
+        examples.addAction("motion capture: walk", lambda: self.open_capture_example("walk"))
+        examples.addAction("motion capture: hop", lambda: self.open_capture_example("hop"))
+        file_menu.addSeparator()
+        self._action(file_menu, "New &Keyframe Animation", self.new_keyframes, "Ctrl+Shift+K")
+        self._action(file_menu, "Si&mulate Rigid Body…", self.simulate_dialog, "Ctrl+Shift+M")
         file_menu.addSeparator()
         self._action(file_menu, "&Save", self.save, QKeySequence.StandardKey.Save)
         self._action(file_menu, "Save &As…", self.save_as_dialog, QKeySequence.StandardKey.SaveAs)
@@ -167,6 +179,12 @@ class MainWindow(QMainWindow):
         self.undo_action, self.redo_action = undo, redo
         edit.addSeparator()
         self._action(edit, "&Clear Motion", self.doc.clear_motion, "Ctrl+Backspace")
+        edit.addSeparator()
+        self.keyframe_action = self._action(
+            edit, "&Keyframe Mode", self.canvas.set_keyframe_mode, "K", True, False
+        )
+        self.canvas.keyframeModeChanged.connect(self.keyframe_action.setChecked)
+        self._action(edit, "&Delete Keyframe", self.canvas.delete_selected_key, "Delete")
 
         view = bar.addMenu("&View")
         c = self.canvas
@@ -221,6 +239,7 @@ class MainWindow(QMainWindow):
     def _set_view(self, attribute: str):
         def apply(on: bool) -> None:
             setattr(self.canvas, attribute, on)
+            self.canvas._skeleton_box = None
             self.canvas.invalidate()
 
         return apply
@@ -234,7 +253,12 @@ class MainWindow(QMainWindow):
 
     # -- title and state -----------------------------------------------------------------------
     def _update_title(self) -> None:
-        name = self.doc.title if self.doc.path or not self.example_name else self.example_name
+        if self.doc.path or not self.example_name:
+            name = self.doc.title
+            if self.doc.path is None and self.doc.source_path is not None:
+                name = f"{self.doc.source_path.name} (capture)"
+        else:
+            name = self.example_name
         self.setWindowTitle(f"{name}[*] — Holdframe")
         self.setWindowModified(self.doc.is_modified)
 
@@ -280,7 +304,7 @@ class MainWindow(QMainWindow):
     def open_dialog(self) -> None:
         if not self.maybe_save():
             return
-        path, _ = QFileDialog.getOpenFileName(self, "Open Timed Path", "", JSON_FILTER)
+        path, _ = QFileDialog.getOpenFileName(self, "Open Motion", "", OPEN_FILTER)
         if path:
             self.open_file(path, ask=False)
 
@@ -294,12 +318,58 @@ class MainWindow(QMainWindow):
         except HoldframeError as exc:
             self.show_error("Cannot open file", str(exc))
             return False
+        self.canvas.set_keyframe_mode(self.doc.kind == "keyframes")
         self.example_name = None
         self._update_title()
         self.add_recent(Path(path))
         self.remove_autosave()
         self.statusBar().showMessage(f"Opened {path}", 4000)
         return True
+
+    def open_capture_example(self, which: str) -> None:
+        names = {"walk": "cmu_131_01_start_walk_stop.bvh", "hop": "cmu_131_03_start_hop_stop.bvh"}
+        if self.maybe_save() and self.open_file(asset(f"examples/mocap/{names[which]}"), False):
+            self.example_name = f"Example: {which} (CMU mocap)"
+            self._update_title()
+
+    def new_keyframes(self) -> None:
+        """An empty document in keyframe mode."""
+        if self.maybe_save():
+            self.player.pause()
+            self.example_name = None
+            self.doc.new()
+            self.canvas.set_keyframe_mode(True)
+
+    def simulate_dialog(self) -> None:
+        m = self.doc.motion
+        scene, values = "bounce", {}
+        if m is not None and m.kind == "rigid":
+            scene, values = m.rigid.get("scene", "bounce"), dict(m.rigid.get("params", {}))
+        dialog = SimulateDialog(self, scene, values)
+        if dialog.exec() == QDialog.DialogCode.Accepted:
+            self.simulate(dialog.scene(), dialog.values())
+
+    def simulate(self, scene: str, values: dict[str, float]) -> bool:
+        """Run a physics scene and make its body's motion the document's (undoable)."""
+        try:
+            sim = simulate(scene, values)
+        except HoldframeError as exc:
+            self.show_error("Cannot simulate", str(exc))
+            return False
+        self.canvas.set_keyframe_mode(False)
+        info = rigid_body_info(sim)
+        self.doc.set_motion(Motion.from_rigid(sim.angle, sim.xy, sim.t, info), f"Simulate {scene}")
+        self.doc.set_playhead(0.0)
+        self.statusBar().showMessage(
+            f"Simulated {scene}: {len(sim.t):,} frames over {sim.t[-1]:.2f} s", 4000
+        )
+        return True
+
+    def show_compare(self) -> None:
+        if self.compare_window is None:
+            self.compare_window = CompareWindow(self.doc, self)
+        self.compare_window.show()
+        self.compare_window.raise_()
 
     def open_example(self, name: str = "stroke") -> None:
         if not self.maybe_save():
@@ -344,8 +414,11 @@ class MainWindow(QMainWindow):
         if dialog.exec() != QDialog.DialogCode.Accepted:
             return
         base = self.doc.path.with_suffix("") if self.doc.path else Path.home() / "motion"
-        suggested = f"{base}-retimed.json"
-        path, _ = QFileDialog.getSaveFileName(self, "Export Timed Path", suggested, JSON_FILTER)
+        mocap = self.doc.kind == "mocap"
+        suggested = f"{base}-retimed.{'bvh' if mocap else 'json'}"
+        path, _ = QFileDialog.getSaveFileName(
+            self, "Export", suggested, BVH_FILTER if mocap else JSON_FILTER
+        )
         if path:
             self.export_to(path, dialog.frame_rate())
 

@@ -1,19 +1,22 @@
-"""The filter panel: the filter's controls, the original and retimed signals, and figures.
+"""The filter panel: the method and its controls, the original and result signals, and figures.
 
-Plots (pyqtgraph), original on the left and retimed on the right on shared axes: each coordinate
+Plots (pyqtgraph), original on the left and result on the right on shared axes: each coordinate
 against time and the speed, then the warp t'(t) against the identity. A playhead line in every
 plot follows the player; clicking or dragging in a plot scrubs.
 """
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import (
     QCheckBox,
+    QComboBox,
     QDoubleSpinBox,
     QFormLayout,
     QGroupBox,
@@ -21,12 +24,14 @@ from PySide6.QtWidgets import (
     QLabel,
     QSlider,
     QSpinBox,
+    QStackedWidget,
     QVBoxLayout,
     QWidget,
 )
 
-from holdframe.core.trajectory import Trajectory
-from holdframe.ui.document import Document
+from holdframe.core.methods import METHODS, Param, method
+from holdframe.core.trajectory import FloatArray, Trajectory
+from holdframe.ui.document import ABF, Document
 
 ORIGINAL_PEN = {"color": "#2f7fd0", "width": 2}
 RETIMED_PEN = {"color": "#e8641b", "width": 2}
@@ -35,7 +40,10 @@ PLAYHEAD_PEN = {"color": "#2b2b2b", "width": 1.5}
 
 
 class SliderSpin(QWidget):
-    """A slider and a spin box showing one value, in ``unit``; emits ``valueChanged`` live."""
+    """A slider and a spin box showing one value, in ``unit``; emits ``valueChanged`` live.
+
+    With ``log=True`` the slider moves on a logarithmic scale (for ranges over decades).
+    """
 
     valueChanged = Signal(float)
     #: a drag or a typed edit ended (one undo step per edit)
@@ -49,20 +57,22 @@ class SliderSpin(QWidget):
         decimals: int,
         unit: str,
         parent: QWidget | None = None,
+        log: bool = False,
     ) -> None:
         super().__init__(parent)
-        self._scale = 10**decimals
+        self._log = log and minimum > 0
+        self._min, self._max = minimum, maximum
+        self._steps = 1000 if self._log else max(1, round((maximum - minimum) / step))
         self.slider = QSlider(Qt.Orientation.Horizontal)
-        self.slider.setRange(round(minimum * self._scale), round(maximum * self._scale))
-        self.slider.setSingleStep(max(1, round(step * self._scale)))
-        self.slider.setPageStep(max(1, round(step * self._scale * 10)))
+        self.slider.setRange(0, self._steps)
+        self.slider.setPageStep(max(1, self._steps // 20))
         self.spin = QDoubleSpinBox()
         self.spin.setRange(minimum, maximum)
         self.spin.setDecimals(decimals)
         self.spin.setSingleStep(step)
         self.spin.setSuffix(f" {unit}" if unit else "")
         self.spin.setKeyboardTracking(False)
-        self.spin.setMinimumWidth(96)
+        self.spin.setMinimumWidth(100)
         layout = QHBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.slider, 1)
@@ -72,6 +82,19 @@ class SliderSpin(QWidget):
         self.slider.sliderReleased.connect(self.editFinished)
         self.spin.editingFinished.connect(self.editFinished)
 
+    def _to_position(self, value: float) -> int:
+        if self._log:
+            u = math.log(max(value, self._min) / self._min) / math.log(self._max / self._min)
+        else:
+            u = (value - self._min) / (self._max - self._min)
+        return round(min(max(u, 0.0), 1.0) * self._steps)
+
+    def _to_value(self, position: int) -> float:
+        u = position / self._steps
+        if self._log:
+            return self._min * (self._max / self._min) ** u
+        return self._min + u * (self._max - self._min)
+
     def value(self) -> float:
         return self.spin.value()
 
@@ -80,7 +103,7 @@ class SliderSpin(QWidget):
         for w in (self.slider, self.spin):
             w.blockSignals(True)
         self.spin.setValue(value)
-        self.slider.setValue(round(value * self._scale))
+        self.slider.setValue(self._to_position(value))
         for w in (self.slider, self.spin):
             w.blockSignals(False)
 
@@ -88,16 +111,15 @@ class SliderSpin(QWidget):
         self.slider.setEnabled(enabled)
         self.spin.setEnabled(enabled)
 
-    def _from_slider(self, raw: int) -> None:
-        value = raw / self._scale
+    def _from_slider(self, position: int) -> None:
         self.spin.blockSignals(True)
-        self.spin.setValue(value)
+        self.spin.setValue(self._to_value(position))
         self.spin.blockSignals(False)
-        self.valueChanged.emit(value)
+        self.valueChanged.emit(self.spin.value())
 
     def _from_spin(self, value: float) -> None:
         self.slider.blockSignals(True)
-        self.slider.setValue(round(value * self._scale))
+        self.slider.setValue(self._to_position(value))
         self.slider.blockSignals(False)
         self.valueChanged.emit(value)
 
@@ -127,18 +149,124 @@ class ScrubViewBox(pg.ViewBox):
             super().mouseDragEvent(ev, axis)
 
 
-def coordinate_names(traj: Trajectory, units: dict[str, str]) -> list[str]:
-    """Axis labels of the coordinates to plot (at most three)."""
-    space = units.get("space", "px")
-    if traj.dim == 2:
-        return [f"x ({space})", f"y ({space})"]
-    if traj.dim == 3 and units.get("pose") == "rigid-2d":
-        return [f"x ({space})", f"y ({space})", f"angle·L ({space})"]
-    return [f"coordinate {i + 1}" for i in range(min(traj.dim, 2))]
+class MethodControls(QWidget):
+    """One method's controls, built from its parameter specs; edits go to the document.
+
+    Times in seconds are shown in milliseconds; space units are the document's.
+    """
+
+    def __init__(self, doc: Document, name: str, space: str = "px") -> None:
+        super().__init__()
+        self.doc = doc
+        self.name = name
+        self.spec = method(name)
+        self.widgets: dict[str, Any] = {}
+        self.auto_boxes: dict[str, QCheckBox] = {}
+        form = QFormLayout(self)
+        form.setContentsMargins(0, 0, 0, 0)
+        form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
+        for p in self.spec.params:
+            form.addRow(p.label, self._make(p, space))
+        note = QLabel(self.spec.description)
+        note.setWordWrap(True)
+        note.setStyleSheet("color: #6b7178;")
+        form.addRow(note)
+
+    def _make(self, p: Param, space: str) -> QWidget:
+        if p.choices:
+            box = QComboBox()
+            for c in p.choices:
+                box.addItem(c, c)
+            box.currentIndexChanged.connect(
+                lambda i, p=p, box=box: self.doc.set_method_params(
+                    self.name, p.key, **{p.key: box.itemData(i)}
+                )
+            )
+            self.widgets[p.key] = box
+            return box
+        if p.integer:
+            spin = QSpinBox()
+            spin.setRange(int(p.minimum), min(int(p.maximum), 10))
+            spin.valueChanged.connect(
+                lambda v, p=p: self.doc.set_method_params(self.name, p.key, **{p.key: int(v)})
+            )
+            self.widgets[p.key] = spin
+            return spin
+        seconds = p.unit == "s"
+        factor = 1000.0 if seconds else 1.0
+        unit = "ms" if seconds else (space if p.unit == "space" else p.unit)
+        maximum = min(p.maximum, 2000.0) if p.unit == "space" else p.maximum
+        control = SliderSpin(
+            p.minimum * factor,
+            maximum * factor,
+            p.step * factor,
+            0 if seconds else (2 if p.unit == "space" else p.decimals),
+            unit,
+            log=p.unit == "space",
+        )
+        control.valueChanged.connect(
+            lambda v, p=p, f=factor: self.doc.set_method_params(self.name, p.key, **{p.key: v / f})
+        )
+        control.editFinished.connect(self.doc.seal_edits)
+        control.factor = factor
+        self.widgets[p.key] = control
+        if not p.auto:
+            return control
+        auto = QCheckBox("auto")
+        auto.setToolTip("from the data: 0.5 · typical moving speed · σs")
+        auto.toggled.connect(lambda on, p=p, c=control: self._auto_toggled(p, c, on))
+        self.auto_boxes[p.key] = auto
+        row = QWidget()
+        layout = QHBoxLayout(row)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(control, 1)
+        layout.addWidget(auto)
+        return row
+
+    def _auto_toggled(self, p: Param, control: SliderSpin, on: bool) -> None:
+        value = None if on else max(control.value() / control.factor, p.minimum)
+        self.doc.set_method_params(self.name, p.key, **{p.key: value})
+
+    def show_values(self, values: dict[str, Any], resolved: dict[str, Any] | None) -> None:
+        """Show the document's values (``resolved`` holds automatic values as computed)."""
+        for p in self.spec.params:
+            w = self.widgets[p.key]
+            value = values[p.key]
+            w.blockSignals(True)
+            if p.choices:
+                w.setCurrentIndex(p.choices.index(value))
+            elif p.integer:
+                w.setValue(int(value))
+            w.blockSignals(False)
+            if isinstance(w, SliderSpin):
+                auto = p.auto and value is None
+                if p.key in self.auto_boxes:
+                    box = self.auto_boxes[p.key]
+                    box.blockSignals(True)
+                    box.setChecked(auto)
+                    box.blockSignals(False)
+                w.setEnabled(not auto)
+                shown = (resolved or {}).get(p.key) if auto else value
+                if shown is not None:
+                    w.set_value(shown * w.factor)
+
+
+def plot_columns(doc: Document, traj: Trajectory) -> list[tuple[str, int]]:
+    """(axis label, pose column) of the coordinates to plot for the document's kind of motion."""
+    space = doc.units.get("space", "px")
+    kind = doc.kind
+    if kind == "mocap":
+        d = traj.dim
+        return [("root x", d - 3), ("root height", d - 2)]
+    if kind == "rigid":
+        return [(f"x ({space})", 0), (f"y ({space})", 1), (f"θ·L ({space})", 2)]
+    if traj.dim == 1:
+        return [("value", 0)]
+    return [(f"x ({space})", 0), (f"y ({space})", 1)]
 
 
 class FilterPanel(QWidget):
-    """Controls, plots and figures of the animation bilateral filter for one document."""
+    """Method controls, plots and figures for one document."""
 
     def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -155,94 +283,107 @@ class FilterPanel(QWidget):
         self.figures.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         layout.addWidget(self.figures)
         self._rows: list[tuple[pg.PlotDataItem, pg.PlotDataItem]] = []
+        self._row_plots: list[pg.PlotItem] = []
+        self._columns: list[int] = []
         self._playheads: list[pg.InfiniteLine] = []
         self._layout_key: tuple | None = None
         doc.paramsChanged.connect(self._show_params)
         doc.resultChanged.connect(self.refresh)
+        doc.motionChanged.connect(self._rebuild_controls_units)
         doc.playheadChanged.connect(self._move_playhead)
         self._show_params()
         self.refresh()
 
     # -- controls ------------------------------------------------------------------------------
     def _build_controls(self) -> QWidget:
-        box = QGroupBox("Animation bilateral filter")
-        form = QFormLayout(box)
-        form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
-        self.sigma_s = SliderSpin(10, 1500, 5, 0, "ms")
-        self.sigma_s.setToolTip("σs: how far in time a hold reaches")
-        form.addRow("Hold reach σs", self.sigma_s)
-        self.sigma_v = SliderSpin(0.5, 1000, 0.5, 1, "px")
-        self.sigma_v.setToolTip("σv: how close two poses must be to count as the same pose")
-        self.sigma_v_auto = QCheckBox("auto")
-        self.sigma_v_auto.setToolTip("σv = 0.5 · median speed · σs")
-        row = QHBoxLayout()
-        row.setContentsMargins(0, 0, 0, 0)
-        row.addWidget(self.sigma_v, 1)
-        row.addWidget(self.sigma_v_auto)
-        holder = QWidget()
-        holder.setLayout(row)
-        form.addRow("Same pose σv", holder)
-        self.passes = QSpinBox()
-        self.passes.setRange(1, 10)
-        self.passes.setToolTip("apply the filter again for a stronger effect")
-        form.addRow("Passes", self.passes)
-        self.strength = SliderSpin(0, 2, 0.05, 2, "")
-        self.strength.setToolTip("0 leaves the timing alone, 1 is the full filter, 2 exaggerates")
-        form.addRow("Strength", self.strength)
-        self.sigma_s.valueChanged.connect(lambda ms: self.doc.set_params("σs", sigma_s=ms / 1000.0))
-        self.sigma_v.valueChanged.connect(lambda px: self.doc.set_params("σv", sigma_v=px))
-        for control in (self.sigma_s, self.sigma_v, self.strength):
-            control.editFinished.connect(self.doc.seal_edits)
-        self.sigma_v_auto.toggled.connect(self._auto_toggled)
-        self.passes.valueChanged.connect(lambda n: self.doc.set_params("passes", passes=n))
-        self.strength.valueChanged.connect(
-            lambda a: self.doc.set_params("strength", strength=float(a))
+        box = QGroupBox("Method")
+        outer = QVBoxLayout(box)
+        self.method_box = QComboBox()
+        for name, spec in METHODS.items():
+            self.method_box.addItem(spec.label, name)
+        self.method_box.setToolTip(
+            "The animation bilateral filter, or a method it is compared with"
         )
+        self.method_box.currentIndexChanged.connect(
+            lambda i: self.doc.set_method(self.method_box.itemData(i))
+        )
+        outer.addWidget(self.method_box)
+        self.pages = QStackedWidget()
+        self.controls: dict[str, MethodControls] = {}
+        for name in METHODS:
+            page = MethodControls(self.doc, name)
+            self.controls[name] = page
+            self.pages.addWidget(page)
+        outer.addWidget(self.pages)
+        self.rigid_box = QGroupBox("Rigid body")
+        rigid_form = QFormLayout(self.rigid_box)
+        self.angle_scale = SliderSpin(0, 300, 1, 0, "px")
+        self.angle_scale.setToolTip(
+            "L: the pose distance counts a turn of θ radians like a move of θ · L pixels"
+        )
+        self.angle_scale.valueChanged.connect(self._angle_scale_changed)
+        self.angle_scale.editFinished.connect(self.doc.seal_edits)
+        rigid_form.addRow("Orientation scale L", self.angle_scale)
+        self.rigid_box.setVisible(False)
+        outer.addWidget(self.rigid_box)
+        abf = self.controls[ABF].widgets
+        # the animation bilateral filter's controls by name (menus, tests and shortcuts use them)
+        self.sigma_s: SliderSpin = abf["sigma_s"]
+        self.sigma_v: SliderSpin = abf["sigma_v"]
+        self.sigma_v_auto: QCheckBox = self.controls[ABF].auto_boxes["sigma_v"]
+        self.passes: QSpinBox = abf["passes"]
+        self.strength: SliderSpin = abf["strength"]
         return box
 
-    def _auto_toggled(self, auto: bool) -> None:
-        if auto:
-            self.doc.set_params("σv", sigma_v=None)
-        else:
-            self.doc.set_params("σv", sigma_v=max(self.sigma_v.value(), 0.5))
+    def _angle_scale_changed(self, value: float) -> None:
+        m = self.doc.motion
+        if m is not None and m.kind == "rigid" and value != m.rigid["angle_scale"]:
+            self.doc.set_motion(
+                m.with_angle_scale(value), "Change Orientation Scale", merge="angle_scale"
+            )
+
+    def _rebuild_controls_units(self) -> None:
+        m = self.doc.motion
+        self.rigid_box.setVisible(m is not None and m.kind == "rigid")
+        if m is not None and m.kind == "rigid":
+            self.angle_scale.set_value(m.rigid["angle_scale"])
+        space = self.doc.units.get("space", "px")
+        for page in self.controls.values():
+            for p in page.spec.params:
+                w = page.widgets[p.key]
+                if isinstance(w, SliderSpin) and p.unit == "space":
+                    w.spin.setSuffix(f" {space}")
 
     def _show_params(self) -> None:
-        p = self.doc.params
-        self.sigma_s.set_value(p.sigma_s * 1000.0)
-        self.passes.blockSignals(True)
-        self.passes.setValue(p.passes)
-        self.passes.blockSignals(False)
-        self.strength.set_value(p.strength)
-        auto = p.sigma_v is None
-        self.sigma_v_auto.blockSignals(True)
-        self.sigma_v_auto.setChecked(auto)
-        self.sigma_v_auto.blockSignals(False)
-        self.sigma_v.setEnabled(not auto)
-        if not auto:
-            self.sigma_v.set_value(p.sigma_v)
+        doc = self.doc
+        index = list(METHODS).index(doc.method)
+        self.method_box.blockSignals(True)
+        self.method_box.setCurrentIndex(index)
+        self.method_box.blockSignals(False)
+        self.pages.setCurrentIndex(index)
+        resolved = doc.result.params if doc.result is not None else None
+        for name, page in self.controls.items():
+            page.show_values(doc.settings[name], resolved if name == doc.method else None)
 
     # -- plots ---------------------------------------------------------------------------------
-    def _build_plots(self, names: list[str]) -> None:
+    def _build_plots(self, labels: list[str], retimes: bool) -> None:
         self.plots.clear()
         self._rows = []
-        self._row_plots: list[pg.PlotItem] = []
+        self._row_plots = []
         self._playheads = []
         first: pg.PlotItem | None = None
-        labels = [*names, "speed (px/s)" if self.doc.units.get("space", "px") == "px" else "speed"]
+        space = self.doc.units.get("space", "px")
+        labels = [*labels, f"speed ({space}/s)"]
         for row, label in enumerate(labels):
             pair = []
             left_plot = None
-            for col, (title, pen) in enumerate(
-                (("Original", ORIGINAL_PEN), ("Retimed", RETIMED_PEN))
-            ):
+            for col, pen in enumerate((ORIGINAL_PEN, RETIMED_PEN)):
                 plot = self.plots.addPlot(
                     row=row, col=col, viewBox=ScrubViewBox(self.doc.set_playhead)
                 )
                 plot.showGrid(x=True, y=True, alpha=0.15)
-                if row == 0:
-                    plot.setTitle(title, color="#2f7fd0" if col == 0 else "#e8641b")
                 if col == 0:
-                    plot.setLabel("left", label)
+                    plot.setLabel("left", label, **{"font-size": "8pt"})
                     left_plot = plot
                     self._row_plots.append(plot)
                 else:
@@ -261,6 +402,9 @@ class FilterPanel(QWidget):
                 pair.append(curve)
                 self._add_playhead(plot)
             self._rows.append((pair[0], pair[1]))
+        layout = self.plots.ci.layout
+        layout.setColumnStretchFactor(0, 1)  # equal widths, so x-linked axes show equal spans
+        layout.setColumnStretchFactor(1, 1)
         warp = self.plots.addPlot(
             row=len(labels), col=0, colspan=2, viewBox=ScrubViewBox(self.doc.set_playhead)
         )
@@ -268,11 +412,6 @@ class FilterPanel(QWidget):
         warp.setLabel("bottom", "time t (s)")
         warp.showGrid(x=True, y=True, alpha=0.15)
         # not x-linked: pyqtgraph links by pixel scale, and this plot is twice as wide
-        warp.setTitle(
-            "warp t'(t): <span style='color:#e8641b'>retimed</span> vs "
-            "<span style='color:#9aa3ad'>identity (dashed)</span>; flat = hold",
-            size="9pt",
-        )
         self.identity_curve = warp.plot(pen=pg.mkPen(**IDENTITY_PEN))
         self.warp_curve = warp.plot(pen=pg.mkPen(**RETIMED_PEN))
         self._add_playhead(warp)
@@ -290,28 +429,46 @@ class FilterPanel(QWidget):
         traj, result = doc.original, doc.result
         if traj is None or result is None:
             self.plots.clear()
+            self._rows, self._row_plots, self._playheads = [], [], []
             self._layout_key = None
             self.figures.setText("<i>No motion yet: draw one on the canvas.</i>")
+            self._show_params()
             return
-        names = coordinate_names(traj, doc.units)
-        key = (tuple(names), doc.units.get("space"))
+        columns = plot_columns(doc, traj)
+        retimes = result.source_t is not None
+        key = (tuple(columns), doc.units.get("space"))
         if key != self._layout_key:
-            self._build_plots(names)
+            self._build_plots([label for label, _ in columns], retimes)
             self._layout_key = key
-        retimed = result.retimed
-        for i, (left, right) in enumerate(self._rows[:-1]):
-            left.setData(traj.t, traj.points[:, i])
-            right.setData(retimed.t, retimed.points[:, i])
+        self._columns = [c for _, c in columns]
+        label = method(doc.method).label
+        self._row_plots[0].setTitle("Original", color="#2f7fd0")
+        self.plots.getItem(0, 1).setTitle("Result", color="#e8641b")
+        motion = result.motion
+        for (left, right), c in zip(self._rows[:-1], self._columns, strict=True):
+            left.setData(traj.t, traj.points[:, c])
+            right.setData(motion.t, motion.points[:, c])
         speed_left, speed_right = self._rows[-1]
         # speed is constant along each segment between samples: drawn as steps
         speed_left.setData(traj.t, traj.segment_speeds())
-        speed_right.setData(retimed.t, retimed.segment_speeds())
+        speed_right.setData(motion.t, motion.segment_speeds())
         self.identity_curve.setData([traj.start, traj.end], [traj.start, traj.end])
-        self.warp_curve.setData(result.grid_t, result.grid_warp)
+        if result.grid_warp is not None:
+            self.warp_curve.setData(result.grid.t, result.grid_warp)
+            self.warp_plot.setTitle(
+                "warp t'(t): <span style='color:#e8641b'>result</span> vs "
+                "<span style='color:#9aa3ad'>identity (dashed)</span>; flat = hold",
+                size="9pt",
+            )
+        else:
+            self.warp_curve.setData([], [])
+            self.warp_plot.setTitle(
+                f"{label} makes new poses: no warp of time (see the distance from the path)",
+                size="9pt",
+            )
         self._fit_ranges(traj.start, traj.end)
         self._move_playhead(doc.playhead)
-        if doc.params.sigma_v is None:
-            self.sigma_v.set_value(result.params.sigma_v)
+        self._show_params()
         self._show_figures()
 
     def _fit_ranges(self, start: float, end: float) -> None:
@@ -337,6 +494,12 @@ class FilterPanel(QWidget):
         if f is None:
             return
         space = self.doc.units.get("space", "px")
+        off_path = (
+            ""
+            if self.doc.result.source_t is not None
+            else f"<tr><td>Largest distance from the path</td><td colspan='3'>"
+            f"<b style='color:#c0392b'>{f.path_deviation:,.1f} {space}</b></td></tr>"
+        )
         self.figures.setText(
             "<table cellspacing='6'>"
             f"<tr><td>Duration</td><td><b>{f.duration:.2f} s</b></td>"
@@ -347,13 +510,13 @@ class FilterPanel(QWidget):
             f"<tr><td>Peak speed</td><td colspan='3'>"
             f"<b>{f.peak_speed_before:,.0f}</b> → "
             f"<b style='color:#e8641b'>{f.peak_speed_after:,.0f}</b> {space}/s</td></tr>"
-            "</table>"
+            f"{off_path}</table>"
         )
 
     # -- for tests and benchmarks --------------------------------------------------------------
-    def curve_data(self) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    def curve_data(self) -> dict[str, tuple[FloatArray, FloatArray]]:
         """The plotted data by name: 'original i', 'retimed i' (coordinates, speed last), 'warp'."""
-        out: dict[str, tuple[np.ndarray, np.ndarray]] = {}
+        out: dict[str, tuple[FloatArray, FloatArray]] = {}
         for i, (left, right) in enumerate(self._rows):
             out[f"original {i}"] = left.getOriginalDataset()
             out[f"retimed {i}"] = right.getOriginalDataset()

@@ -1,0 +1,236 @@
+"""The paper's full scope in the editor: keyframes, rigid bodies, motion capture, comparison."""
+
+import json
+
+import jsonschema
+import numpy as np
+import pytest
+from PySide6.QtCore import Qt
+from PySide6.QtWidgets import QMessageBox
+
+from holdframe.core.methods import METHODS, compare, run_method
+from holdframe.resources import asset
+from holdframe.sources.bvh import frames_at, joint_positions, load_bvh
+from holdframe.sources.keyframes import keyframe_trajectory
+from holdframe.sources.physics import simulate
+
+SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
+WALK = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
+
+
+def click(qtbot, canvas, x, y):
+    qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=canvas.to_widget(x, y).toPoint())
+
+
+# -- keyframes --------------------------------------------------------------------------------
+
+
+def test_keyframe_mode_places_moves_and_deletes_keys(window, qtbot):
+    canvas = window.canvas
+    qtbot.keyClick(window, Qt.Key.Key_K)
+    assert canvas.keyframe_mode
+    for x, y in [(100, 400), (300, 200), (500, 400)]:
+        click(qtbot, canvas, x, y)
+    motion = window.doc.motion
+    assert motion.kind == "keyframes" and len(motion.keys) == 3
+    expected = keyframe_trajectory([[100, 400], [300, 200], [500, 400]], 0.5)
+    np.testing.assert_allclose(window.doc.original.points, expected.points, atol=0.6)
+    # drag key 2 to a new place
+    start = canvas.to_widget(300, 200).toPoint()
+    end = canvas.to_widget(320, 150).toPoint()
+    qtbot.mousePress(canvas, Qt.MouseButton.LeftButton, pos=start)
+    qtbot.mouseMove(canvas, end)
+    qtbot.mouseRelease(canvas, Qt.MouseButton.LeftButton, pos=end)
+    np.testing.assert_allclose(window.doc.motion.keys[1], [320, 150], atol=1.0)
+    assert window.doc.undo_stack.undoText() == "Move Keyframe"
+    # delete the selected key (the one just dragged)
+    qtbot.keyClick(window, Qt.Key.Key_Delete)
+    np.testing.assert_allclose(window.doc.motion.keys, [[100, 400], [500, 400]], atol=1.0)
+    window.doc.undo_stack.undo()
+    assert len(window.doc.motion.keys) == 3
+
+
+def test_keyframes_are_retimed_and_save_and_load(window, tmp_path):
+    window.canvas.set_keyframe_mode(True)
+    for x, y in [(100, 400), (300, 200), (500, 400), (700, 250)]:
+        window.canvas.add_key(x, y)
+    result = window.doc.result
+    assert result.source_t is not None
+    assert np.all(np.diff(result.source_t) >= 0)
+    path = tmp_path / "keys.json"
+    assert window.save_to(path)
+    data = json.loads(path.read_text())
+    jsonschema.validate(data, SCHEMA)
+    assert data["keyframes"]["keys"] == [[100, 400], [300, 200], [500, 400], [700, 250]]
+    window.new_document()
+    assert window.open_file(path)
+    assert window.doc.kind == "keyframes"
+    np.testing.assert_allclose(window.doc.motion.keys[3], [700, 250])
+    assert window.canvas.keyframe_mode
+
+
+# -- rigid bodies -----------------------------------------------------------------------------
+
+
+def test_simulating_a_scene_gives_a_rigid_motion_whose_sprite_turns(window):
+    assert window.simulate("tumble", {"speed": 380, "duration": 3})
+    doc = window.doc
+    assert doc.kind == "rigid" and doc.original.dim == 3
+    sim = simulate("tumble", {"speed": 380, "duration": 3})
+    np.testing.assert_allclose(doc.original.points[:, :2], sim.xy)
+    doc.set_playhead(2.0)
+    original_angle, retimed_angle = window.canvas.sprite_angles()
+    assert original_angle == pytest.approx(np.degrees(np.interp(2.0, sim.t, sim.angle)))
+    src = doc.result.warp(2.0)[0]
+    assert retimed_angle == pytest.approx(np.degrees(np.interp(src, sim.t, sim.angle)))
+
+
+def test_orientation_scale_changes_what_counts_as_the_same_pose(window):
+    window.simulate("tumble", {})
+    before = window.doc.result.source_t.copy()
+    window.panel.angle_scale.spin.setValue(150)
+    assert window.doc.motion.rigid["angle_scale"] == 150
+    np.testing.assert_allclose(
+        window.doc.original.points[:, 2], 150 * window.doc.motion.rigid["angle"]
+    )
+    assert np.max(np.abs(window.doc.result.source_t - before)) > 1e-3
+    window.doc.undo_stack.undo()
+    assert window.doc.motion.rigid["angle_scale"] == 30
+
+
+def test_bad_scene_parameters_get_a_dialog_and_change_nothing(window, monkeypatch):
+    shown = []
+    monkeypatch.setattr(QMessageBox, "warning", lambda *a: shown.append(a[2]))
+    assert not window.simulate("bounce", {"bounciness": 5})
+    assert window.doc.motion is None
+    assert shown and "bounciness" in shown[0]
+
+
+def test_rigid_body_export_keeps_orientation(window, tmp_path):
+    window.simulate("bounce", {})
+    out = tmp_path / "bounce.json"
+    assert window.export_to(out, 24)
+    data = json.loads(out.read_text())
+    jsonschema.validate(data, SCHEMA)
+    assert data["units"]["pose"] == "rigid-2d" and len(data["retimed"]["points"][0]) == 3
+    assert data["rigid_body"]["scene"] == "bounce"
+
+
+# -- motion capture ---------------------------------------------------------------------------
+
+
+def test_opening_a_capture_shows_two_figures_playing_original_and_result(window):
+    assert window.open_file(WALK)
+    doc = window.doc
+    assert doc.kind == "mocap" and len(doc.original) == 994
+    bvh = load_bvh(WALK)
+    doc.set_playhead(3.0)
+    canvas = window.canvas
+    left = canvas.skeleton_points(doc.original.at(3.0)[0], 0)
+    right = canvas.skeleton_points(doc.result.at(3.0)[0], 1)
+    assert left.shape == right.shape == (len(bvh.joints), 2)
+    assert left[:, 0].max() < canvas.sheet_rect().center().x() < right[:, 0].min()
+    # the result figure shows the original pose at t'(3.0); between two frames the view blends
+    # joint positions and the BVH export blends joint angles, which differ by a hair at 120 Hz
+    src = doc.result.warp(3.0)[0]
+    expected = joint_positions(bvh, frames_at(bvh, [src]))[0]
+    from holdframe.ui.canvas import skeleton_positions
+
+    shown = skeleton_positions(doc.result.at(3.0)[0])[0]
+    np.testing.assert_allclose(shown, expected, atol=0.01)
+    image = canvas.grab().toImage()
+    assert not image.isNull()
+
+
+def test_capture_exports_as_bvh_with_the_same_hierarchy(window, tmp_path):
+    window.open_file(WALK)
+    out = tmp_path / "walk-retimed.bvh"
+    assert window.export_to(out, None)
+    retimed = load_bvh(out)
+    original = load_bvh(WALK)
+    assert [j.name for j in retimed.joints] == [j.name for j in original.joints]
+    assert retimed.frames.shape == original.frames.shape
+
+
+def test_broken_capture_gets_a_dialog_and_keeps_the_document(window, tmp_path, monkeypatch):
+    window.open_example("wave")
+    before = window.doc.original
+    shown = []
+    monkeypatch.setattr(QMessageBox, "warning", lambda *a: shown.append(a[2]))
+    bad = tmp_path / "bad.bvh"
+    bad.write_text(WALK.read_text().replace("Frame Time: .0083333", "Frame Time: 0"))
+    assert not window.open_file(bad)
+    assert window.doc.original is before
+    assert "Frame Time must be positive" in shown[0]
+
+
+def test_capture_saves_as_a_timed_path_and_reopens(window, tmp_path):
+    window.open_file(WALK)
+    path = tmp_path / "walk.json"
+    assert window.save_to(path)
+    window.new_document()
+    assert window.open_file(path)
+    assert window.doc.kind == "mocap"
+    assert len(window.doc.motion.bvh.joints) == len(load_bvh(WALK).joints)
+
+
+# -- methods and comparison -------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("name", sorted(METHODS))
+def test_each_method_can_be_chosen_and_runs_live(window, name):
+    window.open_example("wave")
+    index = window.panel.method_box.findData(name)
+    window.panel.method_box.setCurrentIndex(index)
+    assert window.doc.method == name
+    assert window.panel.pages.currentWidget() is window.panel.controls[name]
+    expected = run_method(name, window.doc.original, window.doc.settings[name])
+    np.testing.assert_allclose(
+        window.panel.curve_data()["retimed 0"][1], expected.motion.points[:, 0]
+    )
+    pose = window.canvas.sprite_poses()[1]
+    np.testing.assert_allclose(pose, expected.at(window.doc.playhead)[0])
+
+
+def test_method_controls_change_their_method(window):
+    window.open_example("wave")
+    window.doc.set_method("cartoon")
+    amount = window.panel.controls["cartoon"].widgets["amount"]
+    amount.spin.setValue(2.5)
+    assert window.doc.settings["cartoon"]["amount"] == 2.5
+    expected = run_method("cartoon", window.doc.original, {"sigma": 0.1, "amount": 2.5})
+    np.testing.assert_allclose(window.doc.result.motion.points, expected.motion.points)
+    curve = window.panel.controls["keyframe-ease"].widgets["curve"]
+    window.doc.set_method("keyframe-ease")
+    curve.setCurrentIndex(curve.findData("cubic"))
+    assert window.doc.settings["keyframe-ease"]["curve"] == "cubic"
+    window.doc.undo_stack.undo()
+    assert window.doc.settings["keyframe-ease"]["curve"] == "cosine"
+
+
+def test_comparison_view_shows_every_method_measured_alike(window, qtbot):
+    window.open_example("bounce")
+    window.show_compare()
+    table = window.compare_window.figures_table()
+    assert [row[0] for row in table] == ["Original motion"] + [m.label for m in METHODS.values()]
+    report = compare(window.doc.original, window.doc.settings)
+    for row, (name, (_, figures)) in zip(table[1:], report.items(), strict=True):
+        assert row[2] == f"{100 * figures.share_near_extremes_after:.0f}%", name
+        assert row[4] == ("yes" if figures.runs_backwards else "no")
+    by_name = dict(zip(METHODS, table[1:], strict=True))
+    assert by_name["animation-bilateral"][1] == "0"
+    assert by_name["cartoon"][1] != "0"
+    # it follows the document
+    window.doc.set_method_params("cartoon", "amount", amount=3.0)
+    qtbot.waitUntil(lambda: window.compare_window.report["cartoon"][0].params["amount"] == 3.0)
+    window.compare_window.close()
+
+
+def test_side_view_projects_the_capture_differently(window):
+    window.open_file(WALK)
+    pose = window.doc.original.at(2.0)[0]
+    front = window.canvas.skeleton_points(pose, 0)
+    window.canvas.side_view = True
+    window.canvas._skeleton_box = None
+    side = window.canvas.skeleton_points(pose, 0)
+    assert not np.allclose(front[:, 0], side[:, 0])
