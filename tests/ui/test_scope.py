@@ -1,6 +1,7 @@
 """The paper's full scope in the editor: keyframes, rigid bodies, motion capture, comparison."""
 
 import json
+import math
 
 import jsonschema
 import numpy as np
@@ -192,7 +193,7 @@ def test_each_method_can_be_chosen_and_runs_live(window, name):
     np.testing.assert_allclose(pose, expected.at(window.doc.playhead)[0])
 
 
-def test_method_controls_change_their_method(window):
+def test_method_controls_change_their_method(window, qtbot):
     window.open_example("wave")
     window.doc.set_method("cartoon")
     amount = window.panel.controls["cartoon"].widgets["amount"]
@@ -200,6 +201,11 @@ def test_method_controls_change_their_method(window):
     assert window.doc.settings["cartoon"]["amount"] == 2.5
     expected = run_method("cartoon", window.doc.original, {"sigma": 0.1, "amount": 2.5})
     np.testing.assert_allclose(window.doc.result.motion.points, expected.motion.points)
+    # the distance from the path is measured once the control rests, and then shown
+    qtbot.waitUntil(lambda: not math.isnan(window.doc.figures.path_deviation))
+    full = compare(window.doc.original, window.doc.settings)["cartoon"][1]
+    assert window.doc.figures.path_deviation == pytest.approx(full.path_deviation)
+    assert f"{full.path_deviation:,.1f}" in window.panel.figures.text()
     curve = window.panel.controls["keyframe-ease"].widgets["curve"]
     window.doc.set_method("keyframe-ease")
     curve.setCurrentIndex(curve.findData("cubic"))

@@ -6,11 +6,13 @@ burst of input events does not count more than a sparse stretch.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 from scipy.ndimage import uniform_filter1d
 from scipy.signal import find_peaks
+from scipy.spatial import cKDTree
 
 from holdframe.core.trajectory import FloatArray, Trajectory
 
@@ -71,43 +73,82 @@ def peak_speed(traj: Trajectory) -> float:
     return float((np.linalg.norm(np.diff(pts, axis=0), axis=1) / np.diff(grid)).max())
 
 
-def distance_to_path(points: FloatArray, path: FloatArray, chunk: int = 256) -> FloatArray:
-    """Smallest distance from each of ``points`` (M × D) to the polyline ``path`` (N × D)."""
-    a = path[:-1]
-    ab = path[1:] - a
+def _segment_distances(points: FloatArray, a: FloatArray, ab: FloatArray) -> FloatArray:
+    """Distances from points (M × D) to segments a + u·ab (M × K × D, or K × D), shape (M, K)."""
+    p = points[:, None, :]
     denom = np.maximum((ab * ab).sum(-1), 1e-300)
-    out = np.empty(len(points))
-    for s in range(0, len(points), chunk):
-        p = points[s : s + chunk, None, :]
-        u = np.clip(((p - a) * ab).sum(-1) / denom, 0.0, 1.0)[..., None]
-        out[s : s + chunk] = np.sqrt(((p - (a + u * ab)) ** 2).sum(-1)).min(axis=1)
-    return out
+    u = np.clip(((p - a) * ab).sum(-1) / denom, 0.0, 1.0)[..., None]
+    return np.sqrt(((p - (a + u * ab)) ** 2).sum(-1))
 
 
-def path_times(result: Trajectory, original: Trajectory, window: float = 0.5) -> FloatArray:
+def distance_to_path(points: FloatArray, path: FloatArray) -> FloatArray:
+    """Smallest distance from each of ``points`` (M × D) to the polyline ``path`` (N × D).
+
+    Exact, without comparing every point with every segment: long segments are first split (the
+    polyline stays the same), then each point is measured against the segments whose midpoints
+    are nearest (a k-d tree). That answer is certified exact when no other segment can be closer
+    — its midpoint is farther than the best distance plus half the longest segment — and the few
+    points that are not certified are measured against every segment.
+    """
+    a, b = path[:-1], path[1:]
+    length = np.linalg.norm(b - a, axis=1)
+    cap = max(2.0 * float(np.median(length)), 1e-12)
+    pieces = np.maximum(np.ceil(length / cap).astype(int), 1)
+    seg = np.repeat(np.arange(len(a)), pieces)
+    start = np.concatenate([[0], np.cumsum(pieces)[:-1]])
+    u0 = (np.arange(len(seg)) - np.repeat(start, pieces)) / np.repeat(pieces, pieces)
+    u1 = u0 + 1.0 / np.repeat(pieces, pieces)
+    ab_full = b - a
+    sa = a[seg] + u0[:, None] * ab_full[seg]
+    sab = (u1 - u0)[:, None] * ab_full[seg]
+    half = float(np.linalg.norm(sab, axis=1).max()) / 2
+    tree = cKDTree(sa + sab / 2)
+    best = np.full(len(points), np.inf)
+    unsure = np.arange(len(points))
+    for k in (16, 128):  # few neighbours settle most points; more settle nearly all the rest
+        k = min(k, len(sa))
+        mid_dist, idx = tree.query(points[unsure], k=k)
+        mid_dist = mid_dist.reshape(len(unsure), k)
+        idx = idx.reshape(len(unsure), k)
+        best[unsure] = _segment_distances(points[unsure], sa[idx], sab[idx]).min(axis=1)
+        if k == len(sa):
+            return best
+        unsure = unsure[best[unsure] + half > mid_dist[:, -1]]
+        if not unsure.size:
+            return best
+    for s in range(0, len(unsure), 64):
+        rows = unsure[s : s + 64]
+        best[rows] = _segment_distances(points[rows], sa, sab).min(axis=1)
+    return best
+
+
+def path_times(result: Trajectory, original: Trajectory, window: float = 0.25) -> FloatArray:
     """For each pose of ``result``, the time of the nearest point of ``original``'s path.
 
-    The search is limited to ±``window`` seconds around the pose's own time, so a path that
-    crosses itself does not make the match jump to the other pass. Seconds, shape len(result).
+    The search is limited to segments within about ±``window`` seconds of the pose's own time, so
+    a path that crosses itself does not make the match jump to the other pass. Seconds, shape
+    len(result). Runs as a band: one vectorised step per segment offset, not per pose.
     """
     a = original.points[:-1]
     ab = original.points[1:] - a
     denom = np.maximum((ab * ab).sum(-1), 1e-300)
     seg_start, seg_end = original.t[:-1], original.t[1:]
-    out = np.empty(len(result))
-    chunk = 256
-    for s in range(0, len(result), chunk):
-        tq = result.t[s : s + chunk]
-        lo = np.searchsorted(seg_end, tq[0] - window)
-        hi = max(np.searchsorted(seg_start, tq[-1] + window, side="right"), lo + 1)
-        p = result.points[s : s + chunk, None, :]
-        u = np.clip(((p - a[lo:hi]) * ab[lo:hi]).sum(-1) / denom[lo:hi], 0.0, 1.0)
-        d2 = ((p - (a[lo:hi] + u[..., None] * ab[lo:hi])) ** 2).sum(-1)
-        seg_t = seg_start[lo:hi] + u * (seg_end[lo:hi] - seg_start[lo:hi])
-        d2 = np.where(np.abs(seg_t - tq[:, None]) <= window, d2, np.inf)
-        best = np.argmin(d2, axis=1)
-        out[s : s + chunk] = seg_t[np.arange(len(tq)), best]
-    return out
+    base = np.clip(np.searchsorted(seg_start, result.t, side="right") - 1, 0, len(a) - 1)
+    reach = min(math.ceil(window / max(float(np.median(np.diff(original.t))), 1e-9)), 512)
+    best_d2 = np.full(len(result), np.inf)
+    best_t = result.t.astype(float, copy=True)
+    p = result.points
+    for offset in range(-reach, reach + 1):
+        j = base + offset
+        valid = (j >= 0) & (j < len(a))
+        j = np.clip(j, 0, len(a) - 1)
+        u = np.clip(((p - a[j]) * ab[j]).sum(-1) / denom[j], 0.0, 1.0)
+        d2 = ((p - (a[j] + u[:, None] * ab[j])) ** 2).sum(-1)
+        seg_t = seg_start[j] + u * (seg_end[j] - seg_start[j])
+        better = valid & (d2 < best_d2)
+        best_d2 = np.where(better, d2, best_d2)
+        best_t = np.where(better, seg_t, best_t)
+    return best_t
 
 
 @dataclass(frozen=True)
@@ -120,8 +161,8 @@ class TimingFigures:
     share_near_extremes_after: float
     peak_speed_before: float
     peak_speed_after: float
-    path_deviation: float
-    runs_backwards: bool
+    path_deviation: float  # NaN: not measured yet
+    runs_backwards: bool | None  # None: not measured yet
 
 
 @dataclass(frozen=True)
@@ -148,6 +189,7 @@ def timing_figures(
     *,
     on_path: bool = False,
     reference: TimingReference | None = None,
+    measure_path: bool = True,
 ) -> TimingFigures:
     """Measure ``result`` against ``original``: holds, peak speed, distance from the path.
 
@@ -156,13 +198,23 @@ def timing_figures(
     original path (`path_times`), with a tolerance of one sample interval.
 
     ``on_path=True`` states that every result pose is an original pose (a pure retiming), which
-    skips the O(N²) distance measurement and reports 0. ``reference`` (from `timing_reference`)
-    saves re-measuring the original for every result.
+    skips the distance measurement and reports 0. ``measure_path=False`` skips the distance and
+    the backwards test of a method that moves poses (they are NaN and None then: "not measured
+    yet", for live previews). ``reference`` (from `timing_reference`) saves re-measuring the
+    original for every result.
     """
     ref = reference or timing_reference(original)
-    deviation = 0.0 if on_path else float(distance_to_path(result.points, original.points).max())
+    backwards: bool | None
+    if on_path:
+        deviation = 0.0
+    elif measure_path:
+        deviation = float(distance_to_path(result.points, original.points).max())
+    else:
+        deviation = math.nan
     if source_t is not None:
         backwards = bool(np.any(np.diff(source_t) < 0))
+    elif not measure_path:
+        backwards = None
     else:
         tolerance = float(np.median(np.diff(original.t)))
         backwards = bool(np.any(np.diff(path_times(result, original)) < -tolerance))

@@ -9,12 +9,13 @@ from __future__ import annotations
 
 import contextlib
 import copy
+import math
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QObject, Signal
+from PySide6.QtCore import QObject, QTimer, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from holdframe.core.bilateral import FilterParams
@@ -41,6 +42,8 @@ from holdframe.sources.keyframes import DEFAULT_SPACING, check_keys, keyframe_tr
 #: Frames per second of the animator's timing chart and of frame stepping.
 CHART_FPS = 24.0
 ABF = "animation-bilateral"
+#: Quiet time (ms) after the last change before a method that moves poses is measured.
+FIGURES_DELAY_MS = 120
 EDITOR_KEY = "holdframe_editor"
 
 
@@ -163,7 +166,9 @@ class Document(QObject):
     Signals:
         motionChanged: the original motion was replaced (or cleared).
         paramsChanged: the method or a parameter changed.
-        resultChanged: the result (and figures) were recomputed.
+        resultChanged: the result (and its quick figures) were recomputed.
+        figuresChanged: the figures were completed (a method that moves poses off the path is
+            measured against the path shortly after the last change, not during a drag).
         playheadChanged(float): the playhead moved, seconds.
         fileChanged: the file path or the modified state changed.
     """
@@ -171,6 +176,7 @@ class Document(QObject):
     motionChanged = Signal()
     paramsChanged = Signal()
     resultChanged = Signal()
+    figuresChanged = Signal()
     playheadChanged = Signal(float)
     fileChanged = Signal()
 
@@ -192,6 +198,10 @@ class Document(QObject):
         #: bumped when a drag or edit of a control ends, so the next change is its own undo step
         self.edit_serial = 0
         self.undo_stack.cleanChanged.connect(lambda _clean: self.fileChanged.emit())
+        self._figures_timer = QTimer(self)
+        self._figures_timer.setSingleShot(True)
+        self._figures_timer.setInterval(FIGURES_DELAY_MS)
+        self._figures_timer.timeout.connect(self.complete_figures)
 
     # -- reading state -------------------------------------------------------------------------
     @property
@@ -292,14 +302,30 @@ class Document(QObject):
             self.figures = None
         else:
             self.result = run_method(self.method, self.original, self.settings[self.method])
+            retimes = method(self.method).retimes
             self.figures = timing_figures(
                 self.original,
                 self.result.motion,
                 self.result.source_t,
-                on_path=method(self.method).retimes,
+                on_path=retimes,
                 reference=self._reference,
+                measure_path=retimes,
             )
+            if not retimes:
+                self._figures_timer.start()
         self.resultChanged.emit()
+
+    def complete_figures(self) -> None:
+        """Measure the shown result's distance from the path and whether it runs backwards."""
+        self._figures_timer.stop()
+        if self.result is None or self.original is None:
+            return
+        if self.figures is not None and not math.isnan(self.figures.path_deviation):
+            return
+        self.figures = timing_figures(
+            self.original, self.result.motion, self.result.source_t, reference=self._reference
+        )
+        self.figuresChanged.emit()
 
     # -- files ---------------------------------------------------------------------------------
     def _extra_json(self) -> dict[str, Any]:

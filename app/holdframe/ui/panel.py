@@ -291,6 +291,7 @@ class FilterPanel(QWidget):
         doc.resultChanged.connect(self.refresh)
         doc.motionChanged.connect(self._rebuild_controls_units)
         doc.playheadChanged.connect(self._move_playhead)
+        doc.figuresChanged.connect(self._show_figures)
         self._show_params()
         self.refresh()
 
@@ -494,12 +495,17 @@ class FilterPanel(QWidget):
         if f is None:
             return
         space = self.doc.units.get("space", "px")
-        off_path = (
-            ""
-            if self.doc.result.source_t is not None
-            else f"<tr><td>Largest distance from the path</td><td colspan='3'>"
-            f"<b style='color:#c0392b'>{f.path_deviation:,.1f} {space}</b></td></tr>"
-        )
+        if self.doc.result.source_t is not None:
+            off_path = ""
+        else:
+            measured = not math.isnan(f.path_deviation)
+            distance = f"{f.path_deviation:,.1f} {space}" if measured else "measuring…"
+            backwards = {True: "yes", False: "no", None: "…"}[f.runs_backwards]
+            off_path = (
+                f"<tr><td>Largest distance from the path</td><td colspan='3'>"
+                f"<b style='color:#c0392b'>{distance}</b> · time runs backwards: "
+                f"<b>{backwards}</b></td></tr>"
+            )
         self.figures.setText(
             "<table cellspacing='6'>"
             f"<tr><td>Duration</td><td><b>{f.duration:.2f} s</b></td>"
