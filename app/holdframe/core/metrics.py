@@ -59,17 +59,26 @@ def near_radius(traj: Trajectory) -> float:
     return NEAR_FRACTION * diag if diag > 0 else 1.0
 
 
-def share_near(traj: Trajectory, poses: FloatArray, radius: float) -> float:
-    """Share of time (0..1) that ``traj`` spends within ``radius`` of any of ``poses``."""
-    pts = traj.at(_measure_grid(traj))
-    d2 = ((pts[:, None, :] - poses[None, :, :]) ** 2).sum(-1).min(axis=1)
-    return float(np.mean(d2 <= radius * radius))
-
-
-def peak_speed(traj: Trajectory) -> float:
-    """Largest speed, space units per second, measured on the uniform grid."""
+def _sampled(traj: Trajectory) -> tuple[FloatArray, FloatArray]:
     grid = _measure_grid(traj)
-    pts = traj.at(grid)
+    return grid, traj.at(grid)
+
+
+def share_near(
+    traj: Trajectory,
+    poses: FloatArray,
+    radius: float,
+    sampled: tuple[FloatArray, FloatArray] | None = None,
+) -> float:
+    """Share of time (0..1) that ``traj`` spends within ``radius`` of any of ``poses``."""
+    _, pts = sampled or _sampled(traj)
+    distance, _ = cKDTree(poses).query(pts, distance_upper_bound=radius * (1 + 1e-12))
+    return float(np.mean(np.isfinite(distance)))
+
+
+def peak_speed(traj: Trajectory, sampled: tuple[FloatArray, FloatArray] | None = None) -> float:
+    """Largest speed, space units per second, measured on the uniform grid."""
+    grid, pts = sampled or _sampled(traj)
     return float((np.linalg.norm(np.diff(pts, axis=0), axis=1) / np.diff(grid)).max())
 
 
@@ -204,6 +213,7 @@ def timing_figures(
     original for every result.
     """
     ref = reference or timing_reference(original)
+    sampled = _sampled(result)
     backwards: bool | None
     if on_path:
         deviation = 0.0
@@ -222,9 +232,9 @@ def timing_figures(
         duration=result.duration,
         samples=len(result),
         share_near_extremes_before=ref.share_near_extremes,
-        share_near_extremes_after=share_near(result, ref.poses, ref.radius),
+        share_near_extremes_after=share_near(result, ref.poses, ref.radius, sampled),
         peak_speed_before=ref.peak_speed,
-        peak_speed_after=peak_speed(result),
+        peak_speed_after=peak_speed(result, sampled),
         path_deviation=deviation,
         runs_backwards=backwards,
     )
