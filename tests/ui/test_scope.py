@@ -7,6 +7,7 @@ import jsonschema
 import numpy as np
 import pytest
 from PySide6.QtCore import Qt
+from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QMessageBox
 
 from holdframe.core.methods import METHODS, compare, run_method
@@ -236,7 +237,19 @@ def test_side_view_projects_the_capture_differently(window):
     window.open_file(WALK)
     pose = window.doc.original.at(2.0)[0]
     front = window.canvas.skeleton_points(pose, 0)
-    window.canvas.side_view = True
-    window.canvas._skeleton_box = None
+    window.canvas.set_view_option("side_view", True)
     side = window.canvas.skeleton_points(pose, 0)
     assert not np.allclose(front[:, 0], side[:, 0])
+
+
+def test_menus_offer_every_kind_of_motion_and_the_comparison(window):
+    texts = {a.text() for a in window.findChildren(QAction)}
+    for wanted in (
+        "New &Keyframe Animation",
+        "Si&mulate Rigid Body…",
+        "&Compare Methods…",
+        "Motion Capture Si&de View",
+        "&Keyframe Mode",
+        "&Delete Keyframe",
+    ):
+        assert wanted in texts

@@ -315,6 +315,12 @@ class MotionCanvas(QWidget):
         self._retimed_ticks = None
         self.update()
 
+    def set_view_option(self, name: str, on: bool) -> None:
+        """Turn a view option on or off: show_path, show_*_ticks, show_original_sprite, side_view."""
+        setattr(self, name, bool(on))
+        self._skeleton_box = None  # the projection may have changed
+        self.invalidate()
+
     def _motion_changed(self) -> None:
         self._skeleton_box = None
         self.invalidate()

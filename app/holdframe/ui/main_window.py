@@ -199,7 +199,7 @@ class MainWindow(QMainWindow):
         )
         self._action(
             view,
-            "Show &Retimed Frames",
+            "Show &Result Frames",
             self._set_view("show_retimed_ticks"),
             None,
             True,
@@ -213,6 +213,11 @@ class MainWindow(QMainWindow):
             True,
             c.show_original_sprite,
         )
+        self._action(
+            view, "Motion Capture Si&de View", self._set_view("side_view"), None, True, False
+        )
+        view.addSeparator()
+        self._action(view, "&Compare Methods…", self.show_compare, "Ctrl+M")
 
         play = bar.addMenu("&Playback")
         self._action(play, "&Play / Pause", self.player.toggle, "Space")
@@ -237,12 +242,7 @@ class MainWindow(QMainWindow):
         self._action(help_menu, "&About Holdframe", self.show_about)
 
     def _set_view(self, attribute: str):
-        def apply(on: bool) -> None:
-            setattr(self.canvas, attribute, on)
-            self.canvas._skeleton_box = None
-            self.canvas.invalidate()
-
-        return apply
+        return lambda on: self.canvas.set_view_option(attribute, on)
 
     def _set_loop(self, on: bool) -> None:
         self.player.set_loop(on)
