@@ -316,7 +316,7 @@ class MotionCanvas(QWidget):
         self.update()
 
     def set_view_option(self, name: str, on: bool) -> None:
-        """Turn a view option on or off: show_path, show_*_ticks, show_original_sprite, side_view."""
+        """Turn a view option on or off (show_path, show_*_ticks, show_original_sprite, …)."""
         setattr(self, name, bool(on))
         self._skeleton_box = None  # the projection may have changed
         self.invalidate()
