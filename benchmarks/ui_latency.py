@@ -83,11 +83,11 @@ def main() -> None:
     player.frame_log = []
     clock = QElapsedTimer()
     clock.start()
-    start_head = window.doc.playhead
     while clock.elapsed() < args.seconds * 1000:
         app.processEvents()
     player.pause()
-    stamps = np.asarray(player.frame_log)
+    log = np.asarray(player.frame_log)
+    stamps, heads = log[:, 0], log[:, 1]
     intervals = np.diff(stamps) * 1e3
     frame = 1000 / 60
     late = int(np.sum(intervals > 1.5 * frame))
@@ -96,16 +96,19 @@ def main() -> None:
         offsets = stamps[1:] - stamps[0]
         for at, dt in zip(offsets[is_late], intervals[is_late], strict=True):
             print(f"late frame at {at:.2f} s: {dt:.1f} ms")
+    # how far each shown position is from where the wall clock says it should be (looping)
     duration = window.doc.original.duration
-    played = (window.doc.playhead - start_head) % duration
-    wall = clock.elapsed() / 1000 % duration
-    drift = abs(played - wall)
-    drift = min(drift, duration - drift) * 1e3
+    error = (heads - heads[0]) - (stamps - stamps[0])
+    error = (error + duration / 2) % duration - duration / 2
+    drift = float(np.max(np.abs(error))) * 1e3
+    if os.environ.get("HOLDFRAME_BENCH_DEBUG"):
+        worst = int(np.argmax(np.abs(error)))
+        print("worst error at frame", worst, "of", len(error), error[max(worst - 3, 0) : worst + 3])
     print(
         f"\nplayback, 5,000 samples, {args.seconds:g} s: {len(stamps)} frames, interval mean "
         f"{intervals.mean():.1f} ms, 95th pct {np.percentile(intervals, 95):.1f} ms, "
         f"max {intervals.max():.1f} ms, late (> {1.5 * frame:.0f} ms) {late}, "
-        f"playhead vs wall clock {drift:.1f} ms"
+        f"largest playhead error vs the wall clock {drift:.2f} ms"
     )
     window.doc.undo_stack.setClean()
     window.close()

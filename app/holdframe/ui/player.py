@@ -35,8 +35,8 @@ class Player(QObject):
         self._timer.setTimerType(Qt.TimerType.PreciseTimer)
         self._timer.setInterval(16)  # about 60 frames per second
         self._timer.timeout.connect(self._tick)
-        #: when set to a list, wall-clock times (s) of each frame shown are appended (benchmarks)
-        self.frame_log: list[float] | None = None
+        #: when set to a list, (wall-clock time, playhead) in seconds is appended per frame
+        self.frame_log: list[tuple[float, float]] | None = None
         doc.motionChanged.connect(self._motion_changed)
 
     @property
@@ -100,6 +100,8 @@ class Player(QObject):
 
     def _tick(self) -> None:
         elapsed = self._clock.nsecsElapsed() / 1e9
+        if self.frame_log is not None:  # when this frame's position was taken
+            self.frame_log.append((time.perf_counter(), self.position_at(elapsed)))
         _, end = self.doc.time_range()
         tau = self.position_at(elapsed)
         if not self.loop and tau >= end:
@@ -110,8 +112,6 @@ class Player(QObject):
                 self._anchor_time = tau
                 self._clock.start()
             self.doc.set_playhead(tau)
-        if self.frame_log is not None:
-            self.frame_log.append(time.perf_counter())
 
     def _motion_changed(self) -> None:
         if self.doc.original is None:
