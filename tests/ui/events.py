@@ -31,3 +31,50 @@ def draw_stroke(widget: QWidget, points: list[tuple[float, float]], times_ms: li
     for p, t in zip(points[1:-1], times_ms[1:-1], strict=True):
         send_mouse(widget, QEvent.Type.MouseMove, QPointF(*p), t)
     send_mouse(widget, QEvent.Type.MouseButtonRelease, QPointF(*points[-1]), times_ms[-1])
+
+
+def pen_device():
+    from PySide6.QtGui import QInputDevice, QPointingDevice
+
+    caps = QInputDevice.Capability.Position | QInputDevice.Capability.Pressure
+    return QPointingDevice(
+        "test pen",
+        4242,
+        QInputDevice.DeviceType.Stylus,
+        QPointingDevice.PointerType.Pen,
+        caps,
+        1,
+        2,
+    )
+
+
+def draw_pen_stroke(widget: QWidget, points, times_ms, pressures) -> None:
+    """A tablet stroke: press, moves and release, each with its timestamp and pressure."""
+    from PySide6.QtGui import QTabletEvent
+
+    device = pen_device()
+    kinds = (
+        [QEvent.Type.TabletPress]
+        + [QEvent.Type.TabletMove] * (len(points) - 2)
+        + [QEvent.Type.TabletRelease]
+    )
+    for kind, p, t, pressure in zip(kinds, points, times_ms, pressures, strict=True):
+        pos = QPointF(*p)
+        button = Qt.MouseButton.LeftButton
+        event = QTabletEvent(
+            kind,
+            device,
+            pos,
+            widget.mapToGlobal(pos),
+            pressure,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            0.0,
+            Qt.KeyboardModifier.NoModifier,
+            button,
+            button,
+        )
+        event.setTimestamp(t)
+        QApplication.sendEvent(widget, event)

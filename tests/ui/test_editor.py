@@ -14,7 +14,7 @@ from holdframe.core.bilateral import FilterParams, retime
 from holdframe.core.timed_path import load_timed_path
 from holdframe.resources import asset
 
-from .events import draw_stroke
+from .events import draw_pen_stroke, draw_stroke, send_mouse
 
 SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
 
@@ -37,6 +37,35 @@ def test_a_stroke_of_real_mouse_events_is_recorded_with_their_timestamps(window)
     np.testing.assert_allclose(traj.points, [[p.x(), p.y()] for p in expected], atol=1e-9)
     assert window.doc.result is not None  # retimed at once
     assert window.doc.undo_stack.undoText() == "Record Motion"
+
+
+def test_a_tablet_pen_stroke_keeps_its_pressure_and_timestamps(window, tmp_path):
+    points = [(100 + 8 * i, 300 - 3 * i) for i in range(30)]
+    times = [50_000 + 5 * i for i in range(30)]
+    pressures = [0.2 + 0.02 * i for i in range(30)]
+    draw_pen_stroke(window.canvas, points, times, pressures)
+    motion = window.doc.motion
+    assert motion is not None and len(motion.trajectory) == 30
+    np.testing.assert_allclose(motion.trajectory.t, (np.array(times) - times[0]) / 1000)
+    np.testing.assert_allclose(motion.pressure, pressures)
+    path = tmp_path / "pen.json"
+    window.save_to(path)
+    assert json.loads(path.read_text())["original"]["pressure"] == pytest.approx(pressures)
+
+
+def test_the_stroke_draws_itself_while_it_is_recorded(window):
+    from PySide6.QtCore import QEvent
+
+    canvas = window.canvas
+    send_mouse(canvas, QEvent.Type.MouseButtonPress, QPointF(100, 200), 1000)
+    for i in range(1, 20):
+        send_mouse(canvas, QEvent.Type.MouseMove, QPointF(100 + 10 * i, 200), 1000 + 8 * i)
+    assert canvas.is_recording
+    image = canvas.grab().toImage()
+    ink = QColor(image.pixel(150, 200))
+    assert ink.red() < 90 and ink.green() < 90 and ink.blue() < 90  # dark ink under the stroke
+    send_mouse(canvas, QEvent.Type.MouseButtonRelease, QPointF(300, 200), 1200)
+    assert not canvas.is_recording and window.doc.original is not None
 
 
 def test_a_pause_while_dragging_becomes_a_hold(window):
@@ -322,3 +351,22 @@ def test_dropping_a_json_file_opens_it(window, tmp_path):
     window.dropEvent(event)
     expected = load_timed_path(asset("examples/bounce.json")).original
     np.testing.assert_array_equal(window.doc.original.points, expected.points)
+
+
+def test_first_start_shows_the_example_retimed_and_playing(window, qtbot):
+    window.start(None)
+    assert window.doc.original is not None and window.doc.result is not None
+    assert "Example" in window.windowTitle()
+    assert window.player.is_playing
+    qtbot.waitUntil(lambda: window.doc.playhead > 0.1)
+    window.player.pause()
+
+
+def test_start_on_a_file_opens_it_and_a_bad_one_explains(window, tmp_path, monkeypatch):
+    window.start(asset("examples/bounce.json"))
+    assert len(window.doc.original) == len(load_timed_path(asset("examples/bounce.json")).original)
+    shown = []
+    monkeypatch.setattr(QMessageBox, "warning", lambda *a: shown.append(a[2]))
+    window.start(tmp_path / "missing.json")
+    assert shown and "no such file" in shown[0]
+    assert window.doc.original is None

@@ -27,16 +27,5 @@ def run_editor(file: str | None = None) -> int:
 
     window = MainWindow()
     window.show()
-
-    def start() -> None:
-        if window.offer_recovery():
-            return
-        if file is not None:
-            if not window.open_file(Path(file), ask=False):
-                window.doc.new()
-            return
-        window.open_example("stroke")  # a newcomer sees slow-in and slow-out right away
-        window.player.play()
-
-    QTimer.singleShot(0, start)
+    QTimer.singleShot(0, lambda: window.start(Path(file) if file else None))
     return app.exec()

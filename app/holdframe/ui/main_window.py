@@ -276,6 +276,21 @@ class MainWindow(QMainWindow):
                     f"Recorded {len(o):,} samples over {o.duration:.2f} s", 4000
                 )
 
+    def start(self, file: Path | None = None) -> None:
+        """What the editor does once its window is up.
+
+        A crash's autosave is offered first; else ``file`` is opened; else the example stroke is
+        shown already retimed and playing, so a newcomer sees slow-in and slow-out at once.
+        """
+        if self.offer_recovery():
+            return
+        if file is not None:
+            if not self.open_file(file, ask=False):
+                self.doc.new()
+            return
+        self.open_example("stroke")
+        self.player.play()
+
     # -- documents -----------------------------------------------------------------------------
     def maybe_save(self) -> bool:
         """Ask about unsaved changes; True when it is fine to replace or close the document."""
