@@ -370,3 +370,21 @@ def test_start_on_a_file_opens_it_and_a_bad_one_explains(window, tmp_path, monke
     window.start(tmp_path / "missing.json")
     assert shown and "no such file" in shown[0]
     assert window.doc.original is None
+
+
+def test_a_one_dimensional_motion_opens_and_plays(window, tmp_path):
+    path = tmp_path / "one.json"
+    t = np.linspace(0, 2, 241)
+    path.write_text(
+        json.dumps(
+            {
+                "format": "holdframe.timed-path",
+                "version": 1,
+                "original": {"t": t.tolist(), "points": [[v] for v in np.sin(3 * t)]},
+            }
+        )
+    )
+    assert window.open_file(path)
+    window.doc.set_playhead(1.0)
+    assert not window.canvas.grab().toImage().isNull()
+    assert window.panel.curve_data()["retimed 0"][1].shape == (241,)

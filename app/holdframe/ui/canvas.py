@@ -148,7 +148,8 @@ class MotionCanvas(QWidget):
     @property
     def draws_path(self) -> bool:
         """True when the motion is a path on the sheet (sketch, keyframes, rigid body)."""
-        return self.doc.motion is not None and self.doc.motion.kind != "mocap"
+        m = self.doc.motion
+        return m is not None and m.kind != "mocap" and m.trajectory.dim >= 2
 
     # -- keyframes -----------------------------------------------------------------------------
     def set_keyframe_mode(self, on: bool) -> None:
@@ -405,6 +406,8 @@ class MotionCanvas(QWidget):
         elif doc.motion is None:
             if not self.pending_keys:
                 self._draw_hint(painter, sheet)
+        elif not self.draws_path and doc.motion.kind != "mocap":
+            self._draw_hint(painter, sheet, "This motion has one coordinate: see its plots.")
         elif self.draws_path:
             traj = doc.original
             if doc.motion.kind == "rigid":
@@ -444,6 +447,8 @@ class MotionCanvas(QWidget):
             return
         if doc.motion.kind == "mocap":
             self._draw_skeletons(painter)
+            return
+        if not self.draws_path:
             return
         if self.show_retimed_ticks:
             if self._retimed_ticks is None:
@@ -603,12 +608,13 @@ class MotionCanvas(QWidget):
         painter.setPen(QColor("#6b7178"))
         painter.drawText(QPointF(x, y), "ticks: one per frame at 24 fps")
 
-    def _draw_hint(self, painter: QPainter, sheet: QRectF) -> None:
-        text = (
-            "Click to place keyframes; drag a key to move it."
-            if self.keyframe_mode
-            else "Press and drag to draw a motion.\nPause while dragging to make a hold."
-        )
+    def _draw_hint(self, painter: QPainter, sheet: QRectF, text: str | None = None) -> None:
+        if text is None:
+            text = (
+                "Click to place keyframes; drag a key to move it."
+                if self.keyframe_mode
+                else "Press and drag to draw a motion.\nPause while dragging to make a hold."
+            )
         painter.setPen(QColor("#7a8088"))
         font = QFont(self.font())
         font.setPointSizeF(font.pointSizeF() * 1.4)
