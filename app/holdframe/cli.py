@@ -13,7 +13,7 @@ from __future__ import annotations
 import argparse
 import math
 import sys
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import NoReturn
 
 from holdframe import __version__
@@ -36,40 +36,43 @@ def fail(message: str) -> NoReturn:
     sys.exit(2)
 
 
-def _positive_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not math.isfinite(value) or value <= 0:
-        raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
-    return value
+def _number(
+    whole: bool = False,
+    positive: bool = False,
+    minimum: float | None = None,
+    maximum: float | None = None,
+) -> Callable[[str], float]:
+    """An argparse type: a finite number, optionally whole, positive or within [min, max]."""
+
+    def parse(text: str) -> float:
+        try:
+            value = int(text) if whole else float(text)
+        except ValueError:
+            kind = "a whole number" if whole else "a number"
+            raise argparse.ArgumentTypeError(f"must be {kind}, got {text!r}") from None
+        if not math.isfinite(value):
+            raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
+        if positive and value <= 0:
+            raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
+        if (minimum is not None and value < minimum) or (maximum is not None and value > maximum):
+            raise argparse.ArgumentTypeError(
+                f"must be between {minimum:g} and {maximum:g}, got {text!r}"
+            )
+        return value
+
+    return parse
+
+
+_positive_float = _number(positive=True)
+_finite_float = _number()
+_passes = _number(whole=True, minimum=1, maximum=20)
+_strength = _number(minimum=0.0, maximum=2.0)
 
 
 def _sigma_v(text: str) -> float | None:
     if text.strip().lower() == "auto":
         return None
     return _positive_float(text)
-
-
-def _passes(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a whole number, got {text!r}") from None
-    if not 1 <= value <= 20:
-        raise argparse.ArgumentTypeError(f"must be between 1 and 20, got {text!r}")
-    return value
-
-
-def _strength(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not (math.isfinite(value) and 0.0 <= value <= 2.0):
-        raise argparse.ArgumentTypeError(f"must be between 0 and 2, got {text!r}")
-    return value
 
 
 def add_filter_options(parser: argparse.ArgumentParser) -> None:
@@ -177,16 +180,6 @@ def build_parser() -> argparse.ArgumentParser:
         help="a method's parameter, e.g. --set cartoon.amount=2 (repeatable)",
     )
     return parser
-
-
-def _finite_float(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"must be a finite number, got {text!r}")
-    return value
 
 
 def params_from_args(args: argparse.Namespace, base: FilterParams | None) -> FilterParams:
