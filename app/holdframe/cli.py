@@ -214,8 +214,7 @@ def _read_motion(path: str):  # -> TimedPath | BVH
 def _retime_bvh(args: argparse.Namespace, bvh) -> int:
     from holdframe.core.bilateral import retime
     from holdframe.core.timed_path import save_timed_path, timed_path_json, write_text_atomic
-    from holdframe.core.trajectory import uniform_times
-    from holdframe.sources.bvh import bvh_text, bvh_trajectory, frames_at
+    from holdframe.sources.bvh import bvh_text, bvh_trajectory, through_warp
 
     params = params_from_args(args, None)
     motion = bvh_trajectory(bvh)
@@ -230,13 +229,7 @@ def _retime_bvh(args: argparse.Namespace, bvh) -> int:
         )
         save_timed_path(args.output, data)
         return 0
-    if args.fps is None:
-        out = bvh.with_frames(frames_at(bvh, result.source_t))
-    else:
-        times = uniform_times(0.0, motion.end, args.fps)
-        out = bvh.with_frames(frames_at(bvh, result.warp(times)))
-        out.frame_time = 1.0 / args.fps
-    write_text_atomic(args.output, bvh_text(out))
+    write_text_atomic(args.output, bvh_text(through_warp(bvh, result, args.fps)))
     return 0
 
 

@@ -118,12 +118,6 @@ class RetimeResult:
         """The retimed motion at the original sample times."""
         return self.retimed
 
-    def sampled(self, times: ArrayLike) -> tuple[Trajectory, FloatArray]:
-        """The retimed motion at ``times`` and the source times t' of each sample."""
-        q = np.asarray(times, dtype=np.float64)
-        src = self.warp(q)
-        return Trajectory(q, self.original.at(src), field="retimed"), src
-
 
 def grid_step(traj: Trajectory, sigma_s: float) -> float:
     """Step h (seconds) of the internal grid for ``traj`` and temporal reach ``sigma_s``.

@@ -25,7 +25,6 @@ from holdframe.core.bilateral import (
     FilterParams,
     auto_sigma_v,
     bilateral_values,
-    check_positive,
     grid_step,
     retime,
     uniform_grid,
@@ -246,7 +245,6 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
         )
     if name == "cartoon":
         sigma, amount = p["sigma"], p["amount"]
-        check_positive("cartoon.sigma", sigma)
         grid = uniform_grid(traj, min(float(np.median(np.diff(traj.t))), sigma / 12))
         h = float(grid[1] - grid[0])
         poses = traj.at(grid)

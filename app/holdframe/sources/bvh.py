@@ -21,7 +21,7 @@ import numpy as np
 from holdframe.core.bilateral import FilterParams, RetimeResult, retime
 from holdframe.core.errors import HoldframeError
 from holdframe.core.timed_path import read_text
-from holdframe.core.trajectory import FloatArray, Trajectory
+from holdframe.core.trajectory import FloatArray, Trajectory, uniform_times
 
 POSITION_CHANNELS = ("Xposition", "Yposition", "Zposition")
 ROTATION_CHANNELS = ("Xrotation", "Yrotation", "Zrotation")
@@ -291,10 +291,20 @@ def frames_at(bvh: BVH, source_times: FloatArray) -> FloatArray:
     return out
 
 
+def through_warp(bvh: BVH, result, fps: float | None = None) -> BVH:
+    """The capture played through a retiming ``result`` (anything with ``source_t`` and
+    ``warp(times)``): same hierarchy; frame i is the original pose at t'(t_i). ``fps`` resamples
+    to exactly that many frames per second; otherwise the frame rate stays."""
+    if fps is None:
+        return bvh.with_frames(frames_at(bvh, result.source_t))
+    times = uniform_times(0.0, bvh.duration, fps)
+    return replace(bvh.with_frames(frames_at(bvh, result.warp(times))), frame_time=1.0 / fps)
+
+
 def retime_bvh(bvh: BVH, params: FilterParams) -> tuple[BVH, RetimeResult]:
     """Retime a capture: same hierarchy and frame rate, frame i = original pose at t'(t_i)."""
     result = retime(bvh_trajectory(bvh), params)
-    return bvh.with_frames(frames_at(bvh, result.source_t)), result
+    return through_warp(bvh, result), result
 
 
 def _format(value: float) -> str:

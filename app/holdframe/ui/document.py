@@ -36,7 +36,7 @@ from holdframe.core.timed_path import (
     write_text_atomic,
 )
 from holdframe.core.trajectory import FloatArray, Trajectory
-from holdframe.sources.bvh import BVH, bvh_text, bvh_trajectory, frames_at, parse_bvh
+from holdframe.sources.bvh import BVH, bvh_text, bvh_trajectory, parse_bvh, through_warp
 from holdframe.sources.keyframes import DEFAULT_SPACING, check_keys, keyframe_trajectory
 
 #: Frames per second of the animator's timing chart and of frame stepping.
@@ -444,16 +444,7 @@ class Document(QObject):
                     f"{method(self.method).label} makes new poses; BVH export needs a retiming "
                     "method (animation bilateral filter or keyframe ease)"
                 )
-            bvh = self.motion.bvh
-            if fps is None:
-                out = bvh.with_frames(frames_at(bvh, self.result.source_t))
-            else:
-                from holdframe.core.trajectory import uniform_times
-
-                times = uniform_times(0.0, self.original.end, fps)
-                out = bvh.with_frames(frames_at(bvh, self.result.warp(times)))
-                out.frame_time = 1.0 / fps
-            write_text_atomic(path, bvh_text(out))
+            write_text_atomic(path, bvh_text(through_warp(self.motion.bvh, self.result, fps)))
             return
         write_text_atomic(path, dumps(self.to_json(fps, result="shown")))
 
