@@ -89,7 +89,7 @@ def add_filter_options(parser: argparse.ArgumentParser) -> None:
         type=_sigma_v,
         metavar="V|auto",
         default=argparse.SUPPRESS,
-        help="pose similarity, space units, or 'auto' = 0.5 · median speed · σs (default)",
+        help="pose similarity, space units, or 'auto' = 0.5 · median moving speed · σs (default)",
     )
     group.add_argument(
         "--passes", type=_passes, metavar="N", help="apply the filter N times (default 1)"
@@ -158,7 +158,7 @@ def build_parser() -> argparse.ArgumentParser:
                 "--" + p.key.replace("_", "-"),
                 type=_finite_float,
                 metavar="X",
-                help=f"{p.label} ({p.unit}; scene default)" if p.unit else f"{p.label}",
+                help=f"scene parameter, {p.unit}" if p.unit else "scene parameter",
             )
     simulate.add_argument("--no-retime", action="store_true", help="write only the original motion")
     add_filter_options(simulate)
@@ -262,8 +262,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
 
     if args.list:
         for spec in SCENES.values():
-            keys = ", ".join(p.key.replace("_", "-") for p in spec.params + COMMON)
-            print(f"{spec.name:10s} {spec.description} (options: {keys})")
+            print(f"{spec.name:10s} {spec.description}")
+            for p in spec.params + COMMON:
+                unit = f" {p.unit}" if p.unit else ""
+                print(
+                    f"{'':10s}   --{p.key.replace('_', '-'):12s} {p.label}, {p.minimum:g} to "
+                    f"{p.maximum:g}{unit} (default {p.default:g})"
+                )
         return 0
     if not args.scene:
         fail("simulate: name a SCENE (see holdframe simulate --list)")
