@@ -144,12 +144,19 @@ def test_player_keeps_real_time(window, qtbot):
     player.set_loop(False)
     window.doc.set_playhead(0.0)
     player.set_speed(2.0)
+    player.frame_log = []
     player.play()
     qtbot.wait(100)
     time.sleep(0.3)  # the event loop stalls: no timer ticks, frames are late
-    qtbot.wait(50)
+    qtbot.wait(60)
     player.pause()
-
+    log = np.asarray(player.frame_log)
+    wall, shown = log[:, 0], log[:, 1]
+    assert np.diff(wall).max() > 0.25  # the stall is in the log
+    # every frame shows where 2× the wall clock says, the one after the stall included
+    np.testing.assert_allclose(shown - shown[0], 2 * (wall - wall[0]), atol=0.005)
+    assert window.doc.playhead == pytest.approx(shown[-1])
+    assert shown[-1] > 0.75  # 0.46 s of wall clock at 2×, whatever the timer delivered
     player._restart_clock()
     assert player.position_at(0.5) == pytest.approx(window.doc.playhead + 1.0)
 
