@@ -116,3 +116,16 @@ def test_path_times_follow_a_self_crossing_path_without_jumping():
 def test_bad_method_parameters_are_named(name, values, message):
     with pytest.raises(HoldframeError, match=message):
         run_method(name, wave(), values)
+
+
+@pytest.mark.parametrize(
+    "t", [[0.0, 1e-9], [0.0, 1e6], [0.0, 0.5, 1.0, 1.0 + 1e-9]], ids=["1ns", "11days", "crowded"]
+)
+def test_every_method_copes_with_extreme_durations_in_bounded_memory(t):
+    rng = np.random.default_rng(1)
+    traj = Trajectory(t, rng.normal(0, 100, (len(t), 2)))
+    report = compare(traj)
+    for result, figures in report.values():
+        assert len(result.grid) < 20_000  # grids are bounded by the samples, not the duration
+        assert np.all(np.isfinite(result.motion.points))
+        assert np.isfinite(figures.share_near_extremes_after)

@@ -47,6 +47,8 @@ def test_uniform_times_appends_the_end_when_not_whole_frames():
         ([0.0, np.nan], [[0, 0]] * 2, r"t\[1\]: must be finite"),
         ([0.0, 1.0], [[0, 0], [np.inf, 0]], r"points\[1\]\[0\]: must be finite"),
         ([0.0, 1.0], [[0, 0]], "has 1 rows"),
+        ([0.0, 1.0], [[0, 0], [1e300, 0]], r"points\[1\]\[0\]: 1e\+300 is out of range"),
+        ([0.0, 1e300], [[0, 0], [1, 0]], r"t\[1\]: 1e\+300 s is out of range"),
     ],
 )
 def test_bad_samples_name_the_field_and_index(t, p, message):

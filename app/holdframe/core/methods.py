@@ -234,7 +234,7 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
         return _from_poses(name, traj, grid, out, {**p, "sigma_v": sigma_v})
     if name == "keyframe-ease":
         keys = extreme_times(traj)
-        grid = uniform_grid(traj, min(float(np.median(np.diff(traj.t))), 1 / 120))
+        grid = uniform_grid(traj, grid_step(traj, 12 / 120))  # at least 120 per second
         seg = np.clip(np.searchsorted(keys, grid, side="right") - 1, 0, len(keys) - 2)
         a, b = keys[seg], keys[seg + 1]
         eased = a + (b - a) * ease_curve((grid - a) / np.maximum(b - a, 1e-12), p["curve"])
@@ -245,11 +245,17 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
         )
     if name == "cartoon":
         sigma, amount = p["sigma"], p["amount"]
-        grid = uniform_grid(traj, min(float(np.median(np.diff(traj.t))), sigma / 12))
+        grid = uniform_grid(traj, grid_step(traj, sigma))
         h = float(grid[1] - grid[0])
         poses = traj.at(grid)
-        # σ²·(x ⊛ G″σ) is dimensionless in time, so A means the same at any frame rate
-        second = gaussian_filter1d(poses, sigma / h, axis=0, order=2, mode="nearest") / h**2
+        # σ²·(x ⊛ G″σ) is dimensionless in time, so A means the same at any frame rate. A kernel
+        # far longer than the motion is cut at the motion's length (it is flat there anyway).
+        width = sigma / h
+        truncate = min(4.0, max(len(grid) / width, 1e-3))
+        second = (
+            gaussian_filter1d(poses, width, axis=0, order=2, mode="nearest", truncate=truncate)
+            / h**2
+        )
         return _from_poses(name, traj, grid, poses - amount * sigma**2 * second, p)
     raise HoldframeError(f"unknown method {name!r}")  # pragma: no cover - METHODS is closed
 

@@ -23,8 +23,9 @@ NEAR_FRACTION = 0.05
 
 
 def _measure_grid(traj: Trajectory) -> FloatArray:
-    count = max(int(traj.duration * MEASURE_RATE) + 1, 2)
-    return np.linspace(traj.start, traj.end, count)
+    """`MEASURE_RATE` per second, but never more than a few points per sample of the motion."""
+    count = min(int(traj.duration * MEASURE_RATE) + 1, 8 * len(traj) + 4096)
+    return np.linspace(traj.start, traj.end, max(count, 2))
 
 
 def extreme_poses(traj: Trajectory) -> FloatArray:
@@ -43,11 +44,13 @@ def extreme_times(traj: Trajectory) -> FloatArray:
     grid = _measure_grid(traj)
     pts = traj.at(grid)
     speed = np.linalg.norm(np.gradient(pts, grid, axis=0), axis=1)
-    smooth = uniform_filter1d(speed, size=max(3, int(0.1 * MEASURE_RATE)), mode="nearest")
+    rate = (len(grid) - 1) / traj.duration
+    size = min(max(3, int(0.1 * rate)), len(grid))
+    smooth = uniform_filter1d(speed, size=size, mode="nearest")
     moving = smooth[smooth > 0.05 * smooth.mean()] if smooth.mean() > 0 else smooth
     typical = float(np.median(moving)) if moving.size else 0.0
     minima, _ = find_peaks(
-        -smooth, prominence=max(0.3 * typical, 1e-12), distance=max(1, int(0.15 * MEASURE_RATE))
+        -smooth, prominence=max(0.3 * typical, 1e-12), distance=max(1, int(0.15 * rate))
     )
     idx = np.unique(np.r_[0, minima, len(grid) - 1])
     return grid[idx]

@@ -15,6 +15,11 @@ from numpy.typing import ArrayLike, NDArray
 from holdframe.core.errors import HoldframeError
 
 FloatArray = NDArray[np.float64]
+#: The most frames a fixed-rate sampling may produce.
+MAX_FRAMES = 10_000_000
+#: Largest time (s) and coordinate magnitude accepted; beyond these squared distances overflow.
+MAX_TIME = 1e12
+MAX_COORDINATE = 1e100
 
 
 def _as_times(times: ArrayLike, field: str) -> FloatArray:
@@ -54,6 +59,16 @@ def check_samples(t: FloatArray, p: FloatArray, field: str = "trajectory") -> No
     if bad_p.size:
         i, j = bad_p[0]
         raise HoldframeError(f"{field}.points[{i}][{j}]: must be finite, got {p[i, j]}")
+    big_t = np.flatnonzero(np.abs(t) > MAX_TIME)
+    if big_t.size:
+        i = big_t[0]
+        raise HoldframeError(f"{field}.t[{i}]: {t[i]:g} s is out of range (at most {MAX_TIME:g})")
+    big_p = np.argwhere(np.abs(p) > MAX_COORDINATE)
+    if big_p.size:
+        i, j = big_p[0]
+        raise HoldframeError(
+            f"{field}.points[{i}][{j}]: {p[i, j]:g} is out of range (at most {MAX_COORDINATE:g})"
+        )
     steps = np.diff(t)
     bad_step = np.flatnonzero(steps <= 0)
     if bad_step.size:
@@ -161,7 +176,13 @@ def uniform_times(start: float, end: float, rate: float) -> FloatArray:
     """
     if not np.isfinite(rate) or rate <= 0:
         raise HoldframeError(f"frame rate must be a positive number, got {rate}")
-    count = int(np.floor((end - start) * rate + 1e-9)) + 1
+    frames = (end - start) * rate
+    if frames > MAX_FRAMES:
+        raise HoldframeError(
+            f"{rate:g} frames per second over {end - start:g} s would be {frames:,.0f} frames "
+            f"(at most {MAX_FRAMES:,})"
+        )
+    count = int(np.floor(frames + 1e-9)) + 1
     times = start + np.arange(count) / rate
     if end - times[-1] > 1e-9:
         times = np.append(times, end)

@@ -14,6 +14,8 @@ from holdframe.core.trajectory import FloatArray, Trajectory
 
 SAMPLE_RATE = 120.0
 DEFAULT_SPACING = 0.5
+MIN_SPACING = 0.01
+MAX_SPACING = 60.0
 
 
 def check_keys(keys: ArrayLike, spacing: float) -> FloatArray:
