@@ -3,6 +3,8 @@ import json
 import jsonschema
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from holdframe.core.bilateral import FilterParams, retime
 from holdframe.core.errors import HoldframeError
@@ -159,3 +161,40 @@ def test_examples_shipped_are_valid_timed_paths():
 def test_stroke_example_has_irregular_timestamps():
     steps = np.diff(load_timed_path(asset("examples/stroke.json")).original.t)
     assert steps.std() / steps.mean() > 0.2
+
+
+json_values = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(-10, 10)
+    | st.floats(allow_nan=False)
+    | st.text(max_size=5),
+    lambda children: (
+        st.lists(children, max_size=4)
+        | st.dictionaries(st.sampled_from(["t", "points", "source_t", "x"]), children, max_size=3)
+    ),
+    max_leaves=12,
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    original=json_values,
+    retimed=json_values,
+    filt=json_values,
+    version=st.sampled_from([1, 2, 0, "1", None]),
+)
+def test_any_json_either_reads_or_gets_a_named_error(original, retimed, filt, version):
+    data = {
+        "format": "holdframe.timed-path",
+        "version": version,
+        "original": original,
+        "retimed": retimed,
+        "filter": filt,
+    }
+    try:
+        doc = timed_path_from_json(data)
+    except HoldframeError as exc:
+        assert str(exc) and "\n" not in str(exc)
+    else:
+        assert len(doc.original) >= 2
