@@ -5,6 +5,7 @@ from __future__ import annotations
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, QTimer
 from PySide6.QtWidgets import (
+    QApplication,
     QComboBox,
     QDialog,
     QDialogButtonBox,
@@ -148,7 +149,11 @@ class CompareWindow(QDialog):
             self.note.setText("No motion: draw, open or simulate one first.")
             return
         traj = doc.original
-        self.report = compare(traj, doc.settings)
+        QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
+        try:
+            self.report = compare(traj, doc.settings)
+        finally:
+            QApplication.restoreOverrideCursor()
         ref = next(iter(self.report.values()))[1]
         space = doc.units.get("space", "px")
         path_like = doc.kind != "mocap" and traj.dim >= 2

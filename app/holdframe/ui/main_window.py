@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
+from collections.abc import Iterator
 from pathlib import Path
 
 from PySide6.QtCore import QStandardPaths, Qt, QTimer
@@ -16,6 +18,7 @@ from PySide6.QtGui import (
     QKeySequence,
 )
 from PySide6.QtWidgets import (
+    QApplication,
     QCheckBox,
     QDialog,
     QDialogButtonBox,
@@ -47,6 +50,16 @@ BVH_FILTER = "Motion capture (*.bvh);;Timed paths (*.json);;All files (*)"
 AUTOSAVE_SECONDS = 5
 AUTOSAVE_KEY = "holdframe_autosave"
 MAX_RECENT = 8
+
+
+@contextlib.contextmanager
+def busy_cursor() -> Iterator[None]:
+    """Show the wait cursor while something slow (reading a capture, comparing) runs."""
+    QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
+    try:
+        yield
+    finally:
+        QApplication.restoreOverrideCursor()
 
 
 def default_data_dir() -> Path:
@@ -329,7 +342,8 @@ class MainWindow(QMainWindow):
             return False
         try:
             self.player.pause()
-            self.doc.load(path)
+            with busy_cursor():
+                self.doc.load(path)
         except HoldframeError as exc:
             self.show_error("Cannot open file", str(exc))
             return False
