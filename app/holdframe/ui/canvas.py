@@ -558,7 +558,7 @@ class MotionCanvas(QWidget):
         painter.setPen(QColor("#6b7178"))
         painter.drawText(
             QPointF(sheet.left() + 12, sheet.bottom() - 12),
-            f"motion capture, {view} view (View ▸ Side View)",
+            f"motion capture, {view} view (View ▸ Motion Capture Side View)",
         )
 
     # -- decorations ---------------------------------------------------------------------------
