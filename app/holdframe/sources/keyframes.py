@@ -19,7 +19,7 @@ MAX_SPACING = 60.0
 
 
 def check_keys(keys: ArrayLike, spacing: float) -> FloatArray:
-    """Keys as an (K × D) array; at least two, finite; ``spacing`` (s) positive."""
+    """Keys as a (K × D) array: at least two, finite; ``spacing`` within 0.01–60 s."""
     try:
         k = np.asarray(keys, dtype=np.float64)
     except (TypeError, ValueError):
