@@ -159,31 +159,42 @@ class MethodResult:
         name: the method's name.
         original: the input motion.
         motion: the output at the original sample times.
-        grid: the output on a fine uniform grid (seconds, poses), for evaluation at any time.
         source_t: for retiming methods, t'(t) at the original times, else None.
+        grid_t: the fine uniform grid (seconds) the method ran on.
+        grid_warp: for retiming methods, t' on that grid; the output is then x(t') of the
+            original, so no poses are stored for it.
+        grid_motion: for methods that make new poses, the output on that grid.
         params: the parameters used (automatic values resolved).
     """
 
     name: str
     original: Trajectory
     motion: Trajectory
-    grid: Trajectory
     source_t: FloatArray | None
+    grid_t: FloatArray
     grid_warp: FloatArray | None = None
+    grid_motion: Trajectory | None = None
     params: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def grid(self) -> Trajectory:
+        """The output on the method's grid (derived from the warp for a retiming)."""
+        if self.grid_motion is not None:
+            return self.grid_motion
+        return Trajectory(self.grid_t, self.original.at(self.grid_warp), field="result")
 
     def at(self, times: ArrayLike) -> FloatArray:
         """Output poses at any times (seconds), shape (M, D)."""
-        q = np.atleast_1d(np.asarray(times, dtype=np.float64))
-        if self.grid_warp is not None:
-            return self.original.at(np.interp(q, self.grid.t, self.grid_warp))
-        return self.grid.at(q)
+        warp = self.warp(times)
+        if warp is not None:
+            return self.original.at(warp)
+        return self.grid_motion.at(times)
 
     def warp(self, times: ArrayLike) -> FloatArray | None:
         """t'(t) at any times for a retiming method, else None."""
         if self.grid_warp is None:
             return None
-        return np.interp(np.atleast_1d(np.asarray(times, dtype=float)), self.grid.t, self.grid_warp)
+        return np.interp(np.atleast_1d(np.asarray(times, dtype=float)), self.grid_t, self.grid_warp)
 
 
 def _from_warp(
@@ -191,14 +202,13 @@ def _from_warp(
 ) -> MethodResult:
     source_t = np.interp(traj.t, grid, warp)
     motion = Trajectory(traj.t, traj.at(source_t), field="result")
-    on_grid = Trajectory(grid, traj.at(warp), field="result")
-    return MethodResult(name, traj, motion, on_grid, source_t, warp, params)
+    return MethodResult(name, traj, motion, source_t, grid, warp, params=params)
 
 
 def _from_poses(name: str, traj: Trajectory, grid: FloatArray, poses: FloatArray, params):
     on_grid = Trajectory(grid, poses, field="result")
     motion = Trajectory(traj.t, on_grid.at(traj.t), field="result")
-    return MethodResult(name, traj, motion, on_grid, None, None, params)
+    return MethodResult(name, traj, motion, None, grid, grid_motion=on_grid, params=params)
 
 
 def ease_curve(u: FloatArray, curve: str) -> FloatArray:
@@ -221,9 +231,14 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
     if name == "animation-bilateral":
         result = retime(traj, FilterParams(p["sigma_s"], p["sigma_v"], p["passes"], p["strength"]))
         used = {**p, "sigma_v": result.params.sigma_v}
-        grid = Trajectory(result.grid_t, traj.at(result.grid_warp), field="result")
         return MethodResult(
-            name, traj, result.retimed, grid, result.source_t, result.grid_warp, used
+            name,
+            traj,
+            result.retimed,
+            result.source_t,
+            result.grid_t,
+            result.grid_warp,
+            params=used,
         )
     if name == "image-bilateral":
         sigma_s = p["sigma_s"]

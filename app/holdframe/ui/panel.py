@@ -455,7 +455,7 @@ class FilterPanel(QWidget):
         speed_right.setData(motion.t, motion.segment_speeds())
         self.identity_curve.setData([traj.start, traj.end], [traj.start, traj.end])
         if result.grid_warp is not None:
-            self.warp_curve.setData(result.grid.t, result.grid_warp)
+            self.warp_curve.setData(result.grid_t, result.grid_warp)
             self.warp_plot.setTitle(
                 "warp t'(t): <span style='color:#e8641b'>result</span> vs "
                 "<span style='color:#9aa3ad'>identity (dashed)</span>; flat = hold",
