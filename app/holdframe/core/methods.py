@@ -13,7 +13,6 @@ be evaluated at any time (for the player) and measured with the same figures.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -31,27 +30,8 @@ from holdframe.core.bilateral import (
 )
 from holdframe.core.errors import HoldframeError
 from holdframe.core.metrics import TimingFigures, extreme_times, timing_figures, timing_reference
+from holdframe.core.params import Param, validate_params
 from holdframe.core.trajectory import FloatArray, Trajectory
-
-
-@dataclass(frozen=True)
-class Param:
-    """One control of a method: a number in [minimum, maximum], or one of ``choices``.
-
-    ``auto`` allows None ("automatic", e.g. σv from the data).
-    """
-
-    key: str
-    label: str
-    unit: str
-    default: Any
-    minimum: float = 0.0
-    maximum: float = 1.0
-    step: float = 0.01
-    decimals: int = 2
-    integer: bool = False
-    auto: bool = False
-    choices: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -67,32 +47,7 @@ class Method:
 
     def validate(self, values: dict[str, Any]) -> dict[str, Any]:
         """Defaults filled in, unknown keys refused, each value checked against its range."""
-        unknown = set(values) - {p.key for p in self.params}
-        if unknown:
-            raise HoldframeError(f"{self.name}: unknown parameter {sorted(unknown)[0]!r}")
-        out = self.defaults()
-        for p in self.params:
-            if p.key not in values:
-                continue
-            v = values[p.key]
-            if p.choices:
-                if v not in p.choices:
-                    raise HoldframeError(f"{self.name}.{p.key}: must be one of {list(p.choices)}")
-            elif v is None and p.auto:
-                pass
-            else:
-                if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-                    raise HoldframeError(f"{self.name}.{p.key}: must be a number, got {v!r}")
-                if p.integer and v != int(v):
-                    raise HoldframeError(f"{self.name}.{p.key}: must be a whole number")
-                if not p.minimum <= v <= p.maximum:
-                    raise HoldframeError(
-                        f"{self.name}.{p.key}: must be between {p.minimum:g} and {p.maximum:g}, "
-                        f"got {v:g}"
-                    )
-                v = int(v) if p.integer else float(v)
-            out[p.key] = v
-        return out
+        return validate_params(self.name, self.params, values)
 
 
 SIGMA_S = Param("sigma_s", "Hold reach σs", "s", 0.15, 0.01, 1.5, 0.005, 3)

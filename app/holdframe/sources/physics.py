@@ -17,6 +17,7 @@ import numpy as np
 import pymunk
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.params import Param, validate_params
 from holdframe.core.trajectory import FloatArray, Trajectory
 
 SHEET_WIDTH = 960.0
@@ -26,19 +27,9 @@ SUBSTEPS = 4
 GRAVITY = 900.0  # px/s², pymunk's y axis points up
 
 
-@dataclass(frozen=True)
-class SceneParam:
-    key: str
-    label: str
-    unit: str
-    default: float
-    minimum: float
-    maximum: float
-
-
 COMMON = (
-    SceneParam("duration", "Duration", "s", 4.0, 0.5, 30.0),
-    SceneParam("angle_scale", "Orientation scale L", "px", 30.0, 0.0, 1000.0),
+    Param("duration", "Duration", "s", 4.0, 0.5, 30.0),
+    Param("angle_scale", "Orientation scale L", "px", 30.0, 0.0, 1000.0),
 )
 
 
@@ -46,26 +37,12 @@ COMMON = (
 class Scene:
     name: str
     description: str
-    params: tuple[SceneParam, ...]
+    params: tuple[Param, ...]
     build: Callable[[pymunk.Space, dict[str, float]], pymunk.Body]
 
     def validate(self, values: dict[str, Any]) -> dict[str, float]:
-        known = {p.key: p for p in self.params + COMMON}
-        unknown = set(values) - set(known)
-        if unknown:
-            raise HoldframeError(f"{self.name}: unknown parameter {sorted(unknown)[0]!r}")
-        out = {p.key: p.default for p in known.values()}
-        for key, value in values.items():
-            p = known[key]
-            if isinstance(value, bool) or not isinstance(value, int | float):
-                raise HoldframeError(f"{self.name}.{key}: must be a number, got {value!r}")
-            if not math.isfinite(value) or not p.minimum <= value <= p.maximum:
-                raise HoldframeError(
-                    f"{self.name}.{key}: must be between {p.minimum:g} and {p.maximum:g}"
-                    f"{' ' + p.unit if p.unit else ''}, got {value:g}"
-                )
-            out[key] = float(value)
-        return out
+        """The scene's parameters (its own and `COMMON`), defaults filled in, ranges checked."""
+        return validate_params(self.name, self.params + COMMON, values)
 
 
 def _walls(space: pymunk.Space, elasticity: float, friction: float) -> None:
@@ -136,10 +113,10 @@ SCENES: dict[str, Scene] = {
             "bounce",
             "a ball thrown across the floor, bouncing off it and the walls",
             (
-                SceneParam("speed", "Throw speed", "px/s", 650.0, 0.0, 5000.0),
-                SceneParam("angle", "Throw angle", "°", 35.0, -90.0, 90.0),
-                SceneParam("bounciness", "Bounciness", "", 0.8, 0.0, 1.0),
-                SceneParam("spin", "Spin", "rad/s", 2.0, -50.0, 50.0),
+                Param("speed", "Throw speed", "px/s", 650.0, 0.0, 5000.0),
+                Param("angle", "Throw angle", "°", 35.0, -90.0, 90.0),
+                Param("bounciness", "Bounciness", "", 0.8, 0.0, 1.0),
+                Param("spin", "Spin", "rad/s", 2.0, -50.0, 50.0),
             ),
             _bounce,
         ),
@@ -147,9 +124,9 @@ SCENES: dict[str, Scene] = {
             "tumble",
             "a box pushed off the top of a staircase, tumbling down the steps",
             (
-                SceneParam("speed", "Push speed", "px/s", 380.0, 0.0, 3000.0),
-                SceneParam("bounciness", "Bounciness", "", 0.3, 0.0, 1.0),
-                SceneParam("spin", "Spin", "rad/s", 1.0, -50.0, 50.0),
+                Param("speed", "Push speed", "px/s", 380.0, 0.0, 3000.0),
+                Param("bounciness", "Bounciness", "", 0.3, 0.0, 1.0),
+                Param("spin", "Spin", "rad/s", 1.0, -50.0, 50.0),
             ),
             _tumble,
         ),
@@ -157,8 +134,8 @@ SCENES: dict[str, Scene] = {
             "pendulum",
             "a box swinging on a rod: slow at the top of each swing, fast through the bottom",
             (
-                SceneParam("angle", "Start angle", "°", 70.0, -170.0, 170.0),
-                SceneParam("speed", "Start speed", "px/s", 0.0, -3000.0, 3000.0),
+                Param("angle", "Start angle", "°", 70.0, -170.0, 170.0),
+                Param("speed", "Start speed", "px/s", 0.0, -3000.0, 3000.0),
             ),
             _pendulum,
         ),

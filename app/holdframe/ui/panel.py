@@ -29,7 +29,8 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from holdframe.core.methods import METHODS, Param, method
+from holdframe.core.methods import METHODS, method
+from holdframe.core.params import Param
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.ui.document import ABF, Document
 

@@ -1,0 +1,67 @@
+"""Parameters a user can set (a method's or a scene's): their ranges and one validator."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from holdframe.core.errors import HoldframeError
+
+
+@dataclass(frozen=True)
+class Param:
+    """One control: a number in [minimum, maximum], or one of ``choices``.
+
+    ``unit`` is a unit name ("s", "px/s", …), "" for none, or "space" for the motion's own space
+    unit. ``auto`` allows None ("automatic", e.g. σv from the data).
+    """
+
+    key: str
+    label: str
+    unit: str
+    default: Any
+    minimum: float = 0.0
+    maximum: float = 1.0
+    step: float = 0.01
+    decimals: int = 2
+    integer: bool = False
+    auto: bool = False
+    choices: tuple[str, ...] = ()
+
+
+def validate_params(
+    owner: str, params: tuple[Param, ...], values: dict[str, Any]
+) -> dict[str, Any]:
+    """``values`` with defaults filled in; unknown keys and out-of-range values refused.
+
+    Errors name ``owner.key`` and what is wrong, in one line.
+    """
+    known = {p.key for p in params}
+    unknown = set(values) - known
+    if unknown:
+        raise HoldframeError(f"{owner}: unknown parameter {sorted(unknown)[0]!r}")
+    out = {p.key: p.default for p in params}
+    for p in params:
+        if p.key not in values:
+            continue
+        v = values[p.key]
+        if p.choices:
+            if v not in p.choices:
+                raise HoldframeError(f"{owner}.{p.key}: must be one of {list(p.choices)}")
+        elif v is None and p.auto:
+            pass
+        else:
+            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+                raise HoldframeError(f"{owner}.{p.key}: must be a number, got {v!r}")
+            if p.integer and v != int(v):
+                raise HoldframeError(f"{owner}.{p.key}: must be a whole number")
+            if not p.minimum <= v <= p.maximum:
+                unit = f" {p.unit}" if p.unit not in ("", "space") else ""
+                raise HoldframeError(
+                    f"{owner}.{p.key}: must be between {p.minimum:g} and {p.maximum:g}{unit}, "
+                    f"got {v:g}"
+                )
+            v = int(v) if p.integer else float(v)
+        out[p.key] = v
+    return out
