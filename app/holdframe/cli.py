@@ -17,7 +17,7 @@ from collections.abc import Callable, Sequence
 from typing import NoReturn
 
 from holdframe import __version__
-from holdframe.core.bilateral import FilterParams
+from holdframe.core.bilateral import MAX_PASSES, MAX_STRENGTH, FilterParams
 from holdframe.core.errors import HoldframeError
 
 PROG = "holdframe"
@@ -65,8 +65,8 @@ def _number(
 
 _positive_float = _number(positive=True)
 _finite_float = _number()
-_passes = _number(whole=True, minimum=1, maximum=20)
-_strength = _number(minimum=0.0, maximum=2.0)
+_passes = _number(whole=True, minimum=1, maximum=MAX_PASSES)
+_strength = _number(minimum=0.0, maximum=MAX_STRENGTH)
 
 
 def _sigma_v(text: str) -> float | None:

@@ -40,6 +40,9 @@ from holdframe.core.trajectory import FloatArray, Trajectory
 BLOCK_ELEMENTS = 1 << 16
 #: The internal grid never has more than this many points per input sample (plus a margin).
 MAX_GRID_PER_SAMPLE = 8
+#: Most passes and strongest blend a user may ask for (the CLI and the editor use these too).
+MAX_PASSES = 20
+MAX_STRENGTH = 2.0
 #: Upper bound of taps on each side; σs much longer than the motion gains nothing past this.
 MAX_HALF_WINDOW = 4096
 
@@ -68,9 +71,9 @@ class FilterParams:
             check_positive("sigma_v", self.sigma_v)
         if isinstance(self.passes, bool) or not isinstance(self.passes, int | np.integer):
             raise HoldframeError(f"passes: must be a whole number, got {self.passes!r}")
-        if not 1 <= self.passes <= 20:
-            raise HoldframeError(f"passes: must be between 1 and 20, got {self.passes}")
-        if not (isinstance(self.strength, int | float) and 0.0 <= self.strength <= 2.0):
+        if not 1 <= self.passes <= MAX_PASSES:
+            raise HoldframeError(f"passes: must be between 1 and {MAX_PASSES}, got {self.passes}")
+        if not (isinstance(self.strength, int | float) and 0.0 <= self.strength <= MAX_STRENGTH):
             raise HoldframeError(f"strength: must be between 0 and 2, got {self.strength!r}")
 
 

@@ -21,6 +21,8 @@ from numpy.typing import ArrayLike
 from scipy.ndimage import gaussian_filter1d
 
 from holdframe.core.bilateral import (
+    MAX_PASSES,
+    MAX_STRENGTH,
     FilterParams,
     auto_sigma_v,
     bilateral_values,
@@ -63,8 +65,8 @@ METHODS: dict[str, Method] = {
             (
                 SIGMA_S,
                 SIGMA_V,
-                Param("passes", "Passes", "", 1, 1, 20, 1, 0, integer=True),
-                Param("strength", "Strength", "", 1.0, 0.0, 2.0, 0.05, 2),
+                Param("passes", "Passes", "", 1, 1, MAX_PASSES, 1, 0, integer=True),
+                Param("strength", "Strength", "", 1.0, 0.0, MAX_STRENGTH, 0.05, 2),
             ),
             retimes=True,
         ),
