@@ -288,7 +288,8 @@ class FilterPanel(QWidget):
         self._columns: list[int] = []
         self._playheads: list[pg.InfiniteLine] = []
         self._layout_key: tuple | None = None
-        doc.paramsChanged.connect(self._show_params)
+        # a parameter change is always followed by resultChanged: refresh shows the values then,
+        # with automatic ones as resolved
         doc.resultChanged.connect(self.refresh)
         doc.motionChanged.connect(self._rebuild_controls_units)
         doc.playheadChanged.connect(self._move_playhead)
