@@ -13,7 +13,6 @@ from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QColor,
     QFont,
-    QKeyEvent,
     QMouseEvent,
     QPainter,
     QPainterPath,
@@ -280,13 +279,6 @@ class MotionCanvas(QWidget):
         self._finish()
         event.accept()
         return None
-
-    def keyPressEvent(self, event: QKeyEvent) -> None:
-        deleting = event.key() in (Qt.Key.Key_Delete, Qt.Key.Key_Backspace)
-        if self.keyframe_mode and deleting and self.delete_selected_key():
-            event.accept()
-            return
-        super().keyPressEvent(event)
 
     def tabletEvent(self, event: QTabletEvent) -> None:
         if self.keyframe_mode:
