@@ -1,3 +1,36 @@
-"""Holdframe: slow-in and slow-out for sketched motion with the animation bilateral filter."""
+"""Holdframe: slow-in and slow-out for sketched motion with the animation bilateral filter.
+
+The pipeline API (numpy arrays in, numpy arrays out; never Qt):
+
+* `retime` — the animation bilateral filter on (t, points);
+* `run` and `methods` — every method of the registry (the filter and the ones it is compared
+  with);
+* `frame_times` — exact frame times at a frame rate;
+* `HoldframeError` — the one error type, with a one-line message naming what is wrong.
+
+They are imported on first use, so ``import holdframe`` (and the command line) stays fast.
+"""
+
+from __future__ import annotations
+
+from typing import Any
 
 __version__ = "0.1.0"
+
+_API = {
+    "retime": "holdframe.api",
+    "run": "holdframe.api",
+    "methods": "holdframe.api",
+    "frame_times": "holdframe.api",
+    "Retimed": "holdframe.api",
+    "HoldframeError": "holdframe.core.errors",
+}
+__all__ = ["__version__", *_API]
+
+
+def __getattr__(name: str) -> Any:
+    if name in _API:
+        import importlib
+
+        return getattr(importlib.import_module(_API[name]), name)
+    raise AttributeError(f"module 'holdframe' has no attribute {name!r}")

@@ -1,0 +1,156 @@
+"""The Python API for pipelines: ``import holdframe`` and call these with plain arrays.
+
+Everything here is a thin, documented front of the core (numpy and scipy only, never Qt), so a
+pipeline script pays no editor start-up.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from holdframe.core.trajectory import FloatArray, Trajectory
+
+
+@dataclass(frozen=True)
+class Retimed:
+    """A retimed motion as arrays.
+
+    Attributes
+    ----------
+    t : ndarray, shape (N,)
+        Output times, seconds (the input's times, or frames at ``fps``).
+    points : ndarray, shape (N, D)
+        The pose shown at each time, in the input's space units; every row is a pose of the
+        original path.
+    source_t : ndarray, shape (N,)
+        t'(t): the original time (seconds) whose pose is shown at each time; non-decreasing.
+    sigma_v : float
+        The σv used, space units (resolved when it was automatic).
+    """
+
+    t: FloatArray
+    points: FloatArray
+    source_t: FloatArray
+    sigma_v: float
+
+
+def retime(
+    t: ArrayLike,
+    points: ArrayLike,
+    *,
+    sigma_s: float = 0.15,
+    sigma_v: float | None = None,
+    passes: int = 1,
+    strength: float = 1.0,
+    fps: float | None = None,
+    **options: Any,
+) -> Retimed:
+    """Re-time a motion with the animation bilateral filter (Kwon & Lee 2011).
+
+    Parameters
+    ----------
+    t : array_like, shape (N,)
+        Sample times in seconds, strictly increasing, N ≥ 2 (irregular spacing is fine).
+    points : array_like, shape (N, D) or (N,)
+        The pose at each time: (x, y) in pixels for a sketch, any pose vector otherwise.
+    sigma_s : float, optional
+        How far in time a hold reaches, seconds (> 0).
+    sigma_v : float or None, optional
+        Which poses count as the same pose, space units (> 0); None chooses it from the data.
+    passes : int, optional
+        How many times the filter is applied (1–20); more passes hold more.
+    strength : float, optional
+        Blend α of the warp, t + α·(t' − t), 0–2.
+    fps : float or None, optional
+        Sample the result at exactly ``fps`` frames per second instead of at ``t``.
+    **options
+        Further `holdframe.core.bilateral.FilterParams` fields (e.g. ``ease`` in seconds).
+
+    Returns
+    -------
+    Retimed
+        Output times, poses and source times as numpy arrays.
+
+    Raises
+    ------
+    holdframe.HoldframeError
+        With a one-line message naming the bad argument or sample.
+
+    Examples
+    --------
+    >>> import numpy as np, holdframe
+    >>> t = np.linspace(0.0, 2.0, 241)
+    >>> x = np.c_[100 * np.sin(np.pi * t), np.zeros_like(t)]
+    >>> out = holdframe.retime(t, x, sigma_s=0.2)
+    >>> bool(np.all(np.diff(out.source_t) >= 0)), out.points.shape
+    (True, (241, 2))
+    """
+    from holdframe.core.bilateral import FilterParams
+    from holdframe.core.bilateral import retime as run_filter
+
+    traj = Trajectory(t, points, field="input")
+    result = run_filter(traj, FilterParams(sigma_s, sigma_v, passes, strength, **options))
+    if fps is None:
+        times, source_t = traj.t, result.source_t
+    else:
+        times = frame_times(traj.start, traj.end, fps)
+        source_t = result.warp(times)
+    return Retimed(times, traj.at(source_t), source_t, float(result.params.sigma_v))
+
+
+def frame_times(start: float, end: float, fps: float) -> FloatArray:
+    """Frame times (seconds) every 1/``fps`` from ``start``; the last is the first ≥ ``end``."""
+    from holdframe.core.trajectory import uniform_times
+
+    return uniform_times(start, end, fps)
+
+
+def methods() -> dict[str, str]:
+    """The method registry: name → one-line description of every method `run` accepts.
+
+    Examples
+    --------
+    >>> import holdframe
+    >>> sorted(holdframe.methods())[:2]
+    ['animation-bilateral', 'cartoon']
+    """
+    from holdframe.core.methods import METHODS
+
+    return {name: spec.description for name, spec in METHODS.items()}
+
+
+def run(name: str, t: ArrayLike, points: ArrayLike, **params: Any) -> tuple[FloatArray, FloatArray]:
+    """Run one method of the registry (see `methods`) and return its output poses.
+
+    Parameters
+    ----------
+    name : str
+        A method's name, e.g. ``"image-bilateral"`` or ``"keyframe-ease"``.
+    t, points : array_like
+        As for `retime`.
+    **params
+        The method's parameters by key (seconds for times, space units for distances);
+        missing ones take their defaults.
+
+    Returns
+    -------
+    (t, points) : tuple of ndarray
+        The input times and the method's pose at each, shape (N,) and (N, D).
+
+    Examples
+    --------
+    >>> import numpy as np, holdframe
+    >>> t = np.linspace(0.0, 1.0, 121)
+    >>> _, p = holdframe.run("cartoon", t, np.c_[t * 100, t * 0], amount=1.0)
+    >>> p.shape
+    (121, 2)
+    """
+    from holdframe.core.methods import run_method
+
+    traj = Trajectory(t, points, field="input")
+    result = run_method(name, traj, params)
+    return np.asarray(result.motion.t), np.asarray(result.motion.points)
