@@ -11,6 +11,7 @@ import jsonschema
 import numpy as np
 import pytest
 
+from holdframe.core.limits import MAX_FILE_BYTES
 from holdframe.resources import asset
 
 SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
@@ -185,7 +186,7 @@ def test_missing_input_file_and_missing_output_folder(tmp_path):
 def test_file_far_larger_than_any_sketch_is_refused(tmp_path):
     big = tmp_path / "big.json"
     with open(big, "wb") as fh:
-        fh.truncate(65 * 1024 * 1024)
+        fh.truncate(MAX_FILE_BYTES + 1)
     out = tmp_path / "o.json"
     proc = run("retime", big, "-o", out)
     assert proc.returncode == 2 and "larger than any timed path" in proc.stderr

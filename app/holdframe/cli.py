@@ -11,14 +11,26 @@ Bad input exits with status 2 and one line on stderr: ``holdframe: error: <what 
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import os
+import signal
 import sys
 from collections.abc import Callable, Sequence
 from typing import NoReturn
 
 from holdframe import __version__
-from holdframe.core.bilateral import MAX_PASSES, MAX_STRENGTH, FilterParams
+from holdframe.core.bilateral import FilterParams
 from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import (
+    MAX_FPS,
+    MAX_PASSES,
+    MAX_STRENGTH,
+    SIGMA_S_MAX,
+    SIGMA_S_MIN,
+    SIGMA_V_MAX,
+    SIGMA_V_MIN,
+)
 
 PROG = "holdframe"
 
@@ -31,9 +43,16 @@ class _Parser(argparse.ArgumentParser):
 
 
 def fail(message: str) -> NoReturn:
-    """Print the one-line error and exit with status 2."""
-    sys.stderr.write(f"{PROG}: error: {message}\n")
+    """Print the one-line error and exit with status 2 (also when stderr is closed or full)."""
+    line = " ".join(f"{PROG}: error: {message}".split())  # one line, whatever the message
+    with contextlib.suppress(Exception):  # a closed or full stderr must not change the status
+        sys.stderr.write(line + "\n")
+        sys.stderr.flush()
     sys.exit(2)
+
+
+class Terminated(BaseException):
+    """SIGTERM arrived: unwind like Ctrl+C, so temporaries are removed on the way out."""
 
 
 def _number(
@@ -55,6 +74,8 @@ def _number(
         if positive and value <= 0:
             raise argparse.ArgumentTypeError(f"must be a positive number, got {text!r}")
         if (minimum is not None and value < minimum) or (maximum is not None and value > maximum):
+            if minimum is None:
+                raise argparse.ArgumentTypeError(f"must be at most {maximum:g}, got {text!r}")
             raise argparse.ArgumentTypeError(
                 f"must be between {minimum:g} and {maximum:g}, got {text!r}"
             )
@@ -67,12 +88,15 @@ _positive_float = _number(positive=True)
 _finite_float = _number()
 _passes = _number(whole=True, minimum=1, maximum=MAX_PASSES)
 _strength = _number(minimum=0.0, maximum=MAX_STRENGTH)
+_sigma_s = _number(minimum=SIGMA_S_MIN, maximum=SIGMA_S_MAX)
+_fps = _number(positive=True, maximum=MAX_FPS)
+_sigma_v_number = _number(minimum=SIGMA_V_MIN, maximum=SIGMA_V_MAX)
 
 
 def _sigma_v(text: str) -> float | None:
     if text.strip().lower() == "auto":
         return None
-    return _positive_float(text)
+    return _sigma_v_number(text)
 
 
 def add_filter_options(parser: argparse.ArgumentParser) -> None:
@@ -80,19 +104,24 @@ def add_filter_options(parser: argparse.ArgumentParser) -> None:
     group = parser.add_argument_group("filter")
     group.add_argument(
         "--sigma-s",
-        type=_positive_float,
+        type=_sigma_s,
         metavar="S",
-        help="temporal reach of a hold, seconds (default: the file's, else 0.15)",
+        help=f"temporal reach of a hold, {SIGMA_S_MIN:g} to {SIGMA_S_MAX:g} seconds "
+        "(default: the file's, else 0.15)",
     )
     group.add_argument(
         "--sigma-v",
         type=_sigma_v,
         metavar="V|auto",
         default=argparse.SUPPRESS,
-        help="pose similarity, space units, or 'auto' = 0.5 · median moving speed · σs (default)",
+        help=f"pose similarity, {SIGMA_V_MIN:g} to {SIGMA_V_MAX:g} space units, or 'auto' = "
+        "0.5 · median moving speed · σs (default)",
     )
     group.add_argument(
-        "--passes", type=_passes, metavar="N", help="apply the filter N times (default 1)"
+        "--passes",
+        type=_passes,
+        metavar="N",
+        help=f"apply the filter N times, 1 to {MAX_PASSES} (default 1)",
     )
     group.add_argument(
         "--strength",
@@ -132,7 +161,7 @@ def build_parser() -> argparse.ArgumentParser:
     add_filter_options(retime)
     retime.add_argument(
         "--fps",
-        type=_positive_float,
+        type=_fps,
         metavar="F",
         help="sample the retimed motion at exactly F frames per second (BVH: the new frame rate)",
     )
@@ -217,6 +246,11 @@ def _retime_bvh(args: argparse.Namespace, bvh) -> int:
     from holdframe.sources.bvh import bvh_text, bvh_trajectory, through_warp
 
     params = params_from_args(args, None)
+    if not args.output.lower().endswith(".json") and _same_file(args.input, args.output):
+        fail(
+            f"{args.output}: is the capture IN; the retimed BVH would replace the original "
+            "capture (write to another file, or to a .json, which keeps both)"
+        )
     motion = bvh_trajectory(bvh)
     result = retime(motion, params)
     if args.output.lower().endswith(".json"):
@@ -231,6 +265,16 @@ def _retime_bvh(args: argparse.Namespace, bvh) -> int:
         return 0
     write_text_atomic(args.output, bvh_text(through_warp(bvh, result, args.fps)))
     return 0
+
+
+def _same_file(a: str, b: str) -> bool:
+    """True when paths ``a`` and ``b`` name one existing file (links followed)."""
+    if "-" in (a, b):
+        return False
+    try:
+        return os.path.samefile(a, b)
+    except (OSError, ValueError):
+        return False
 
 
 def cmd_retime(args: argparse.Namespace) -> int:
@@ -373,15 +417,58 @@ def main(argv: Sequence[str] | None = None) -> int:
     if first not in {"edit", *COMMANDS} and not first.startswith("-"):
         args_list.insert(0, "edit")
     args = parser.parse_args(args_list)
+    if args.command in (None, "edit"):
+        return cmd_edit(getattr(args, "file", None))
+    with _terminate_like_interrupt():
+        try:
+            with np_errstate():
+                return COMMANDS[args.command](args)
+        except HoldframeError as exc:
+            fail(str(exc))
+        except MemoryError:
+            fail(f"{args.command}: out of memory; the input is too large for this machine")
+        except RecursionError:
+            fail(f"{args.command}: the input is nested too deeply")
+        except OSError as exc:  # one that no reader or writer turned into a clear message
+            fail(f"{getattr(exc, 'filename', None) or args.command}: {exc.strerror or exc}")
+        except KeyboardInterrupt:
+            _stderr_line(f"{PROG}: interrupted")
+            return 130
+        except Terminated:
+            _stderr_line(f"{PROG}: terminated")
+            return 128 + signal.SIGTERM
+
+
+def _stderr_line(line: str) -> None:
+    with contextlib.suppress(Exception):
+        sys.stderr.write(line + "\n")
+        sys.stderr.flush()
+
+
+@contextlib.contextmanager
+def _terminate_like_interrupt():
+    """While a command runs, SIGTERM raises `Terminated` (so writes clean up as on Ctrl+C)."""
+    import threading
+
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def on_term(_signum, _frame):
+        raise Terminated
+
+    previous = signal.signal(signal.SIGTERM, on_term)
     try:
-        if args.command in (None, "edit"):
-            return cmd_edit(getattr(args, "file", None))
-        return COMMANDS[args.command](args)
-    except HoldframeError as exc:
-        fail(str(exc))
-    except KeyboardInterrupt:
-        sys.stderr.write(f"{PROG}: interrupted\n")
-        return 130
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def np_errstate():
+    """Numerical warnings are not messages for the user: results are checked for finiteness."""
+    import numpy as np
+
+    return np.errstate(all="ignore")
 
 
 if __name__ == "__main__":

@@ -124,7 +124,7 @@ def test_angles_are_unwrapped_before_interpolating():
         (TINY.replace("Zrotation Yrotation\n", "Zrotation Wrotation\n"), "unknown channel"),
         (TINY.split("MOTION")[0], "ends before 'MOTION'"),
         (TINY.replace("0 0 0 0 0 0 0 90 0", "0 0 0 0 0 0 0 90"), "has 8 values"),
-        (TINY.replace("Frame Time: .5", "Frame Time: 0"), "Frame Time must be positive"),
+        (TINY.replace("Frame Time: .5", "Frame Time: 0"), "Frame Time must be between"),
         (TINY.replace("Frames: 3", "Frames: 4"), "Frames says 4"),
         (TINY.replace("1 2 3 90", "1 2 x 90"), "'x' is not a number"),
         (TINY.replace("}\n}\nMOTION", "}\nMOTION"), "line"),

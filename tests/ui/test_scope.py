@@ -163,7 +163,7 @@ def test_broken_capture_gets_a_dialog_and_keeps_the_document(window, tmp_path, m
     bad.write_text(WALK.read_text().replace("Frame Time: .0083333", "Frame Time: 0"))
     assert not window.open_file(bad)
     assert window.doc.original is before
-    assert "Frame Time must be positive" in shown[0]
+    assert "Frame Time must be between" in shown[0]
 
 
 def test_capture_saves_as_a_timed_path_and_reopens(window, tmp_path):

@@ -34,15 +34,21 @@ from numpy.typing import ArrayLike
 from scipy.optimize import isotonic_regression
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import (
+    MAX_PASSES,
+    MAX_STRENGTH,
+    SIGMA_S_MAX,
+    SIGMA_S_MIN,
+    SIGMA_V_MAX,
+    SIGMA_V_MIN,
+)
 from holdframe.core.trajectory import FloatArray, Trajectory
 
 #: Grid points × dimensions processed together; bounds the temporaries (and keeps them in cache).
 BLOCK_ELEMENTS = 1 << 16
 #: The internal grid never has more than this many points per input sample (plus a margin).
 MAX_GRID_PER_SAMPLE = 8
-#: Most passes and strongest blend a user may ask for (the CLI and the editor use these too).
-MAX_PASSES = 20
-MAX_STRENGTH = 2.0
+# MAX_PASSES and MAX_STRENGTH are defined in core.limits and still importable from here.
 #: Upper bound of taps on each side; σs much longer than the motion gains nothing past this.
 MAX_HALF_WINDOW = 4096
 
@@ -52,9 +58,9 @@ class FilterParams:
     """What the user sets.
 
     Attributes:
-        sigma_s: temporal reach of a hold, seconds (> 0).
-        sigma_v: which poses count as "the same pose", space units (> 0), or None for automatic
-            (0.5 · median speed · σs, see `auto_sigma_v`).
+        sigma_s: temporal reach of a hold, seconds (`SIGMA_S_MIN` … `SIGMA_S_MAX`).
+        sigma_v: which poses count as "the same pose", space units (`SIGMA_V_MIN` …
+            `SIGMA_V_MAX`), or None for automatic (0.5 · median speed · σs, see `auto_sigma_v`).
         passes: how many times the filter is applied (≥ 1); more passes, stronger holds.
         strength: blend α of the warp, t + α·(t' − t); 0 is the identity, 1 the full filter,
             up to 2 to exaggerate (the result is kept monotone).
@@ -67,22 +73,37 @@ class FilterParams:
 
     def __post_init__(self) -> None:
         check_positive("sigma_s", self.sigma_s)
+        check_range("sigma_s", self.sigma_s, SIGMA_S_MIN, SIGMA_S_MAX, " s")
         if self.sigma_v is not None:
             check_positive("sigma_v", self.sigma_v)
+            check_range("sigma_v", self.sigma_v, SIGMA_V_MIN, SIGMA_V_MAX)
         if isinstance(self.passes, bool) or not isinstance(self.passes, int | np.integer):
             raise HoldframeError(f"passes: must be a whole number, got {self.passes!r}")
         if not 1 <= self.passes <= MAX_PASSES:
             raise HoldframeError(f"passes: must be between 1 and {MAX_PASSES}, got {self.passes}")
-        if not (isinstance(self.strength, int | float) and 0.0 <= self.strength <= MAX_STRENGTH):
-            raise HoldframeError(f"strength: must be between 0 and 2, got {self.strength!r}")
+        strength = self.strength
+        if isinstance(strength, bool) or not isinstance(strength, int | float | np.floating):
+            raise HoldframeError(f"strength: must be a number, got {strength!r}")
+        if not 0.0 <= strength <= MAX_STRENGTH:  # (NaN fails this too)
+            raise HoldframeError(
+                f"strength: must be between 0 and {MAX_STRENGTH:g}, got {self.strength!r}"
+            )
 
 
 def check_positive(name: str, value: object) -> None:
     """Raise `HoldframeError` unless ``value`` is a finite number > 0."""
     if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
         raise HoldframeError(f"{name}: must be a number, got {value!r}")
+    if isinstance(value, int) and abs(value) > 1e308:
+        raise HoldframeError(f"{name}: {str(value)[:12]}… is beyond the range of numbers")
     if not math.isfinite(value) or value <= 0:
         raise HoldframeError(f"{name}: must be a positive finite number, got {value!r}")
+
+
+def check_range(name: str, value: float, low: float, high: float, unit: str = "") -> None:
+    """Raise `HoldframeError` unless ``low <= value <= high`` (the message names the range)."""
+    if not low <= value <= high:
+        raise HoldframeError(f"{name}: must be between {low:g} and {high:g}{unit}, got {value:g}")
 
 
 @dataclass(frozen=True)
@@ -148,7 +169,8 @@ def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
     The typical speed is the median over the time the motion moves (on a uniform grid, so a dense
     cluster of input events does not count more than a sparse one; holds are left out, so a
     motion that rests a lot still gets a σv that suits its movement). A motion that never moves
-    gets 1.0 (the value then does not matter).
+    gets 1.0 (the value then does not matter). The value is kept within
+    `SIGMA_V_MIN` … `SIGMA_V_MAX`.
     """
     grid = uniform_grid(traj, grid_step(traj, sigma_s))
     pts = traj.at(grid)
@@ -158,7 +180,8 @@ def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
         return 1.0
     moving = speed[speed > 0.05 * mean]
     typical = float(np.median(moving)) if moving.size else mean
-    return 0.5 * typical * sigma_s
+    # kept within the σv range (so it is a value a file and the panel can hold)
+    return min(max(0.5 * typical * sigma_s, SIGMA_V_MIN), SIGMA_V_MAX)
 
 
 def _bilateral_weights(

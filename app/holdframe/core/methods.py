@@ -31,6 +31,7 @@ from holdframe.core.bilateral import (
     uniform_grid,
 )
 from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import SIGMA_S_MAX, SIGMA_S_MIN, SIGMA_V_MAX, SIGMA_V_MIN
 from holdframe.core.metrics import TimingFigures, extreme_times, timing_figures, timing_reference
 from holdframe.core.params import Param, validate_params
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -52,8 +53,10 @@ class Method:
         return validate_params(self.name, self.params, values)
 
 
-SIGMA_S = Param("sigma_s", "Hold reach σs", "s", 0.15, 0.01, 1.5, 0.005, 3)
-SIGMA_V = Param("sigma_v", "Same pose σv", "space", None, 0.05, 10000, 0.5, 1, auto=True)
+SIGMA_S = Param("sigma_s", "Hold reach σs", "s", 0.15, SIGMA_S_MIN, SIGMA_S_MAX, 0.005, 3)
+SIGMA_V = Param(
+    "sigma_v", "Same pose σv", "space", None, SIGMA_V_MIN, SIGMA_V_MAX, 0.5, 4, auto=True
+)
 
 METHODS: dict[str, Method] = {
     m.name: m

@@ -37,8 +37,10 @@ def validate_params(
 
     Errors name ``owner.key`` and what is wrong, in one line.
     """
+    if not isinstance(values, dict):
+        raise HoldframeError(f"{owner}: settings must be an object, got {_repr(values)}")
     known = {p.key for p in params}
-    unknown = set(values) - known
+    unknown = {str(k) for k in values} - known
     if unknown:
         raise HoldframeError(f"{owner}: unknown parameter {sorted(unknown)[0]!r}")
     out = {p.key: p.default for p in params}
@@ -48,12 +50,18 @@ def validate_params(
         v = values[p.key]
         if p.choices:
             if v not in p.choices:
-                raise HoldframeError(f"{owner}.{p.key}: must be one of {list(p.choices)}")
+                raise HoldframeError(
+                    f"{owner}.{p.key}: must be one of {list(p.choices)}, got {_repr(v)}"
+                )
         elif v is None and p.auto:
             pass
         else:
-            if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
-                raise HoldframeError(f"{owner}.{p.key}: must be a number, got {v!r}")
+            if isinstance(v, bool) or not isinstance(v, int | float):
+                raise HoldframeError(f"{owner}.{p.key}: must be a number, got {_repr(v)}")
+            if isinstance(v, int) and abs(v) > 1e308:
+                raise HoldframeError(f"{owner}.{p.key}: {str(v)[:12]}… is out of range")
+            if not math.isfinite(v):
+                raise HoldframeError(f"{owner}.{p.key}: must be a finite number, got {v!r}")
             if p.integer and v != int(v):
                 raise HoldframeError(f"{owner}.{p.key}: must be a whole number")
             if not p.minimum <= v <= p.maximum:
@@ -65,3 +73,9 @@ def validate_params(
             v = int(v) if p.integer else float(v)
         out[p.key] = v
     return out
+
+
+def _repr(value: Any) -> str:
+    """A short one-line representation of a bad value for an error message."""
+    text = repr(value).replace("\n", " ")
+    return text if len(text) <= 40 else text[:37] + "…"

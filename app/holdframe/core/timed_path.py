@@ -16,8 +16,10 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import stat
 import sys
 import tempfile
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -26,13 +28,16 @@ import numpy as np
 
 from holdframe.core.bilateral import FilterParams, RetimeResult
 from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import MAX_FILE_BYTES, MAX_VALUES
 from holdframe.core.methods import METHODS, MethodResult
 from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, uniform_times
 
 FORMAT_NAME = "holdframe.timed-path"
 FORMAT_VERSION = 1
-#: Refuse files larger than this: a long sketch is a few MB; anything beyond is not a timed path.
-MAX_FILE_BYTES = 64 * 1024 * 1024
+#: Longest integer literal read (digits); longer ones are far beyond the float range anyway.
+MAX_INT_DIGITS = 400
+#: Largest finite double: integers beyond it cannot be a coordinate or a time.
+_FLOAT_MAX = sys.float_info.max
 
 
 @dataclass
@@ -65,10 +70,22 @@ def _reject_constant(name: str) -> float:
     raise HoldframeError(f"{name} is not allowed in a timed-path file (numbers must be finite)")
 
 
+def _parse_int(text: str) -> int:
+    digits = len(text.lstrip("-"))
+    if digits > MAX_INT_DIGITS:
+        raise HoldframeError(
+            f"an integer of {digits:,} digits is far beyond the range of numbers "
+            f"(at most {MAX_INT_DIGITS} digits are read)"
+        )
+    return int(text)
+
+
 def parse_json_text(text: str, source: str = "input") -> Any:
     """Parse JSON text, turning syntax errors into one-line `HoldframeError`s."""
     try:
-        return json.loads(text, parse_constant=_reject_constant)
+        return json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
+    except HoldframeError as exc:
+        raise HoldframeError(f"{source}: {exc}") from None
     except json.JSONDecodeError as exc:
         raise HoldframeError(
             f"{source}: not valid JSON ({exc.msg} at line {exc.lineno}, column {exc.colno})"
@@ -80,8 +97,15 @@ def parse_json_text(text: str, source: str = "input") -> Any:
 def read_text(path: str | Path) -> str:
     """Read a text file (``-`` is stdin), refusing files larger than `MAX_FILE_BYTES`."""
     if str(path) == "-":
-        data = sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
         name = "stdin"
+        if sys.stdin is None:
+            raise HoldframeError("stdin: is closed; give IN as a file name")
+        try:
+            data = sys.stdin.buffer.read(MAX_FILE_BYTES + 1)
+        except OSError as exc:
+            raise HoldframeError(f"stdin: could not read ({exc.strerror or exc})") from None
+        except ValueError:  # a closed stream
+            raise HoldframeError("stdin: is closed; give IN as a file name") from None
     else:
         name = str(path)
         try:
@@ -93,12 +117,18 @@ def read_text(path: str | Path) -> str:
                 )
             with open(path, "rb") as fh:
                 data = fh.read(MAX_FILE_BYTES + 1)
+        except HoldframeError:
+            raise
         except FileNotFoundError:
             raise HoldframeError(f"{name}: no such file") from None
         except IsADirectoryError:
             raise HoldframeError(f"{name}: is a folder, not a file") from None
         except PermissionError:
             raise HoldframeError(f"{name}: permission denied") from None
+        except OSError as exc:
+            raise HoldframeError(f"{name}: could not read ({exc.strerror or exc})") from None
+        except ValueError:  # e.g. a NUL byte in the name
+            raise HoldframeError(f"{name!r}: not a valid file name") from None
     if len(data) > MAX_FILE_BYTES:
         limit = MAX_FILE_BYTES // 2**20
         raise HoldframeError(f"{name}: input is larger than the {limit} MiB limit")
@@ -120,7 +150,14 @@ def _number_list(value: Any, where: str) -> FloatArray:
     for i, v in enumerate(value):
         if isinstance(v, bool) or not isinstance(v, int | float):
             raise HoldframeError(f"{where}[{i}]: must be a number, got {json.dumps(v)[:40]}")
+        if isinstance(v, int) and not -_FLOAT_MAX <= v <= _FLOAT_MAX:
+            raise HoldframeError(f"{where}[{i}]: {_short(v)} is beyond the range of numbers")
     return np.asarray(value, dtype=np.float64)
+
+
+def _short(v: int) -> str:
+    text = str(v)
+    return text if len(text) <= 20 else f"{text[:8]}…({len(text)} digits)"
 
 
 def _point_rows(value: Any, where: str) -> FloatArray:
@@ -143,7 +180,34 @@ def _point_rows(value: Any, where: str) -> FloatArray:
                 raise HoldframeError(
                     f"{where}[{i}][{j}]: must be a number, got {json.dumps(v)[:40]}"
                 )
+            if isinstance(v, int) and not -_FLOAT_MAX <= v <= _FLOAT_MAX:
+                raise HoldframeError(
+                    f"{where}[{i}][{j}]: {_short(v)} is beyond the range of numbers"
+                )
     return np.asarray(value, dtype=np.float64)
+
+
+def check_value_count(count: int, what: str) -> None:
+    """Refuse a motion file of more than `MAX_VALUES` numbers (the memory budget)."""
+    if count > MAX_VALUES:
+        raise HoldframeError(
+            f"{what} would hold {count:,} numbers, more than a motion file may "
+            f"({MAX_VALUES:,}); use fewer samples or a lower frame rate"
+        )
+
+
+def _count_numbers(obj: Any) -> int:
+    """How many numbers the ``t``, ``points`` and ``source_t`` lists of ``obj`` hold (cheaply)."""
+    if not isinstance(obj, dict):
+        return 0
+    count = 0
+    for key in ("t", "source_t", "pressure"):
+        if isinstance(obj.get(key), list):
+            count += len(obj[key])
+    points = obj.get("points")
+    if isinstance(points, list) and points and isinstance(points[0], list):
+        count += len(points) * len(points[0])
+    return count
 
 
 def _trajectory(obj: Any, name: str) -> tuple[Trajectory, dict[str, Any]]:
@@ -201,6 +265,9 @@ def timed_path_from_json(data: Any) -> TimedPath:
         raise HoldframeError("units: must be an object of unit names")
     if units.get("time", "s") != "s":
         raise HoldframeError(f"units.time: only seconds ('s') are supported, got {units['time']!r}")
+    check_value_count(
+        _count_numbers(data.get("original")) + _count_numbers(data.get("retimed")), "the file"
+    )
     original, original_obj = _trajectory(_require(data, "original", ""), "original")
     doc = TimedPath(original=original, units=dict(units))
     if "pressure" in original_obj:
@@ -290,6 +357,13 @@ def timed_path_json(
     poses off the path, so no original time shows). ``fps`` samples ``retimed`` at exactly that
     many frames per second from the first to the last time instead of at the original times.
     """
+    count = len(original) * (original.dim + 1) + (0 if pressure is None else len(original))
+    if result is not None:
+        frames = len(original) if fps is None else None
+        if frames is None:
+            frames = len(uniform_times(original.start, original.end, fps, original.dim + 2))
+        count += frames * (original.dim + 2)
+    check_value_count(count, "the output")
     data: dict[str, Any] = {
         "format": FORMAT_NAME,
         "version": FORMAT_VERSION,
@@ -302,7 +376,7 @@ def timed_path_json(
         if fps is None:
             times, points, src = original.t, result.motion.points, result.source_t
         else:
-            times = uniform_times(original.start, original.end, fps)
+            times = uniform_times(original.start, original.end, fps, original.dim + 2)
             points, src = result.at(times), result.warp(times)
         data["retimed"] = {"t": times.tolist(), "points": _rows(points)}
         if src is not None:
@@ -316,41 +390,177 @@ def timed_path_json(
 
 
 def dumps(data: dict[str, Any]) -> str:
-    """Serialise a timed-path object; refuses NaN and infinity."""
-    return json.dumps(data, allow_nan=False, separators=(",", ":")) + "\n"
+    """Serialise a timed-path object; refuses NaN and infinity (`HoldframeError`)."""
+    try:
+        return json.dumps(data, allow_nan=False, separators=(",", ":")) + "\n"
+    except ValueError as exc:
+        raise HoldframeError(f"cannot write a number that is not finite ({exc})") from None
+
+
+#: Temporaries are named ``.<OUT name, shortened>.<pid>.<random>.tmp`` next to OUT.
+_TMP_NAME_CHARS = 80
+#: A leftover temporary without a readable owner is removed once it is this old, seconds.
+_STALE_SECONDS = 600.0
 
 
 def write_text_atomic(path: str | Path, text: str) -> None:
     """Write ``text`` to ``path`` atomically: a temporary file in the same folder, then rename.
 
-    ``-`` writes to stdout. On any failure the temporary file is removed and ``path`` is left as
-    it was (absent, or with its old contents).
+    ``-`` writes to stdout; a closed pipe or a full device there is a `HoldframeError`, never a
+    silent truncation. A symbolic link is written through (its target is replaced, the link
+    stays); a FIFO, a device or a socket is refused, since replacing it would destroy it and
+    writing into it could not be atomic. On any failure the temporary file is removed and
+    ``path`` is left as it was (absent, or with its old contents). Leftover temporaries of
+    earlier runs that were killed are removed. Output larger than the readers accept
+    (`MAX_FILE_BYTES`) is refused, so every file written reads back.
     """
+    data = text.encode("utf-8")
+    if len(data) > MAX_FILE_BYTES:
+        raise HoldframeError(
+            f"{'stdout' if str(path) == '-' else path}: the output would be "
+            f"{len(data) / 2**20:,.0f} MiB, more than Holdframe reads back "
+            f"({MAX_FILE_BYTES // 2**20} MiB)"
+        )
     if str(path) == "-":
-        sys.stdout.write(text)
-        sys.stdout.flush()
+        write_stdout(data)
         return
-    target = Path(path)
-    folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise HoldframeError(f"{target}: folder {folder} does not exist")
+    target = _regular_target(Path(path))
+    folder = target.parent
+    remove_stale_temporaries(target)
     try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=folder)
+        fd, tmp = tempfile.mkstemp(
+            prefix=f".{target.name[:_TMP_NAME_CHARS]}.{os.getpid()}.", suffix=".tmp", dir=folder
+        )
     except PermissionError:
-        raise HoldframeError(f"{target}: permission denied") from None
+        raise HoldframeError(f"{path}: permission denied") from None
+    except OSError as exc:
+        raise HoldframeError(f"{path}: could not write ({exc.strerror or exc})") from None
     try:
         os.chmod(tmp, _mode_for(target))
-        with os.fdopen(fd, "w", encoding="utf-8") as fh:
-            fh.write(text)
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
         os.replace(tmp, target)
     except BaseException as exc:
-        with contextlib.suppress(FileNotFoundError):
+        with contextlib.suppress(OSError):
             os.unlink(tmp)
+        if isinstance(exc, PermissionError):
+            raise HoldframeError(f"{path}: permission denied") from None
         if isinstance(exc, OSError):
-            raise HoldframeError(f"{target}: could not write ({exc.strerror})") from None
+            raise HoldframeError(f"{path}: could not write ({exc.strerror or exc})") from None
         raise
+
+
+def _regular_target(path: Path) -> Path:
+    """The file a write to ``path`` replaces: a symlink's final target; refuses special files."""
+    if "\0" in str(path):
+        raise HoldframeError(f"{str(path)!r}: not a valid file name")
+    real = Path(os.path.realpath(path)) if path.is_symlink() else path
+    try:
+        info: os.stat_result | None = os.stat(real)
+    except FileNotFoundError:
+        info = None  # a new file (or a dangling link: its target is created)
+    except OSError as exc:
+        raise HoldframeError(f"{path}: cannot write there ({exc.strerror or exc})") from None
+    if info is not None:
+        if stat.S_ISDIR(info.st_mode):
+            raise HoldframeError(f"{path}: is a folder, not a file")
+        if not stat.S_ISREG(info.st_mode):
+            kind = (
+                "a FIFO"
+                if stat.S_ISFIFO(info.st_mode)
+                else "a socket"
+                if stat.S_ISSOCK(info.st_mode)
+                else "a device"
+            )
+            raise HoldframeError(
+                f"{path}: is {kind}, not a regular file; Holdframe only writes files "
+                "(use -o - and redirect to write into it)"
+            )
+    folder = real.parent if str(real.parent) else Path(".")
+    if not folder.is_dir():
+        raise HoldframeError(f"{path}: folder {folder} does not exist")
+    return real
+
+
+def remove_stale_temporaries(target: Path) -> list[Path]:
+    """Remove temporaries of earlier writes to ``target`` whose process is gone (a kill).
+
+    A temporary names its writer's process id, so one of a write still running elsewhere is left
+    alone; one without a readable id is removed once it is `_STALE_SECONDS` old. Returns the
+    removed paths.
+    """
+    folder = target.parent if str(target.parent) else Path(".")
+    prefix = f".{target.name[:_TMP_NAME_CHARS]}."
+    removed: list[Path] = []
+    try:
+        names = [n for n in os.listdir(folder) if n.startswith(prefix) and n.endswith(".tmp")]
+    except OSError:
+        return removed
+    for name in names:
+        middle = name[len(prefix) : -len(".tmp")]
+        pid_text = middle.split(".", 1)[0]
+        leftover = folder / name
+        if pid_text.isdigit() and "." in middle:
+            pid = int(pid_text)
+            if pid == os.getpid() or _alive(pid):
+                continue
+        else:
+            try:
+                if time.time() - leftover.stat().st_mtime < _STALE_SECONDS:
+                    continue
+            except OSError:
+                continue
+        with contextlib.suppress(OSError):
+            leftover.unlink()
+            removed.append(leftover)
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, OSError):
+        return True
+    return True
+
+
+def write_stdout(data: bytes) -> None:
+    """Write ``data`` to stdout and flush; a closed pipe, a full device or a closed stdout is a
+    `HoldframeError` naming how much was written, never a silent truncation."""
+    out = sys.stdout
+    if out is None:
+        raise HoldframeError("stdout: is closed; give -o a file name")
+    try:
+        buffer = getattr(out, "buffer", None)
+        if buffer is not None:
+            out.flush()
+            buffer.write(data)
+            buffer.flush()
+        else:
+            out.write(data.decode("utf-8"))
+            out.flush()
+    except BrokenPipeError:
+        _silence_stdout()
+        raise HoldframeError(
+            f"stdout: the reader closed the pipe before the end ({len(data):,} bytes to write)"
+        ) from None
+    except OSError as exc:
+        _silence_stdout()
+        raise HoldframeError(f"stdout: could not write ({exc.strerror or exc})") from None
+    except ValueError:  # I/O on a closed file
+        raise HoldframeError("stdout: is closed; give -o a file name") from None
+
+
+def _silence_stdout() -> None:
+    """After a failed write, point stdout at /dev/null so the exit flush does not fail again."""
+    with contextlib.suppress(Exception):
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
 
 
 def _mode_for(target: Path) -> int:

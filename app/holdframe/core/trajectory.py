@@ -13,13 +13,16 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import (
+    MAX_COORDINATE,
+    MAX_FPS,
+    MAX_FRAMES,
+    MAX_TIME,
+    MAX_VALUES,
+    MIN_TIME_STEP,
+)
 
 FloatArray = NDArray[np.float64]
-#: The most frames a fixed-rate sampling may produce.
-MAX_FRAMES = 10_000_000
-#: Largest time (s) and coordinate magnitude accepted; beyond these squared distances overflow.
-MAX_TIME = 1e12
-MAX_COORDINATE = 1e100
 
 
 def _as_times(times: ArrayLike, field: str) -> FloatArray:
@@ -76,6 +79,13 @@ def check_samples(t: FloatArray, p: FloatArray, field: str = "trajectory") -> No
         kind = "repeats" if steps[i - 1] == 0 else "goes back from"
         raise HoldframeError(
             f"{field}.t[{i}]: times must strictly increase, but {t[i]:g} {kind} {t[i - 1]:g}"
+        )
+    tiny = np.flatnonzero(steps < MIN_TIME_STEP)
+    if tiny.size:
+        i = tiny[0] + 1
+        raise HoldframeError(
+            f"{field}.t[{i}]: {t[i]:.17g} is only {steps[i - 1]:.3g} s after {t[i - 1]:.17g} "
+            f"(samples must be at least {MIN_TIME_STEP:g} s apart)"
         )
 
 
@@ -168,19 +178,24 @@ class Trajectory:
         return out
 
 
-def uniform_times(start: float, end: float, rate: float) -> FloatArray:
+def uniform_times(start: float, end: float, rate: float, values_per_frame: int = 1) -> FloatArray:
     """Times from ``start`` to ``end`` (seconds) at exactly ``rate`` per second.
 
     The last time is ``end`` itself when the duration is a whole number of frames; otherwise the
     frames stop at the last whole frame and ``end`` is appended so the motion ends where it ends.
+    Refused up front (`HoldframeError`) when the frames × ``values_per_frame`` numbers they lead
+    to would exceed the memory budget `MAX_VALUES`, or ``rate`` exceeds `MAX_FPS`.
     """
     if not np.isfinite(rate) or rate <= 0:
         raise HoldframeError(f"frame rate must be a positive number, got {rate}")
+    if rate > MAX_FPS:
+        raise HoldframeError(f"frame rate {rate:g} fps is above the highest, {MAX_FPS:g} fps")
     frames = (end - start) * rate
-    if frames > MAX_FRAMES:
+    if frames > MAX_FRAMES or (frames + 2) * values_per_frame > MAX_VALUES:
         raise HoldframeError(
             f"{rate:g} frames per second over {end - start:g} s would be {frames:,.0f} frames "
-            f"(at most {MAX_FRAMES:,})"
+            f"of {values_per_frame} numbers, more than the {MAX_VALUES:,} numbers a motion "
+            "file may hold; choose a lower frame rate"
         )
     count = int(np.floor(frames + 1e-9)) + 1
     times = start + np.arange(count) / rate

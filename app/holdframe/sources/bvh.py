@@ -20,6 +20,7 @@ import numpy as np
 
 from holdframe.core.bilateral import FilterParams, RetimeResult, retime
 from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import MAX_BVH_DEPTH, MAX_TIME, MAX_VALUES, MIN_TIME_STEP
 from holdframe.core.timed_path import read_text
 from holdframe.core.trajectory import FloatArray, Trajectory, uniform_times
 
@@ -92,7 +93,19 @@ def _number(word: str, tokens: _Tokens, what: str) -> float:
     return float(word)
 
 
-def _parse_joint(tokens: _Tokens, joints: list[Joint], name: str, parent: int, end: bool) -> None:
+def _count(word: str, tokens: _Tokens, what: str, most: int) -> int:
+    """A whole number 0 … ``most`` (a channel or frame count)."""
+    value = _number(word, tokens, what)
+    if not (0 <= value <= most and value == int(value)):
+        raise tokens.error(f"{what} must be a whole number from 0 to {most:,}, got {word[:20]!r}")
+    return int(value)
+
+
+def _parse_joint(
+    tokens: _Tokens, joints: list[Joint], name: str, parent: int, end: bool, depth: int = 0
+) -> None:
+    if depth > MAX_BVH_DEPTH:
+        raise tokens.error(f"the hierarchy is nested deeper than {MAX_BVH_DEPTH} joints")
     if tokens.next_line() != ["{"]:
         raise tokens.error(f"expected '{{' after joint {name!r}")
     joint = Joint(name=name, parent=parent, offset=np.zeros(3), end_site=end)
@@ -114,7 +127,7 @@ def _parse_joint(tokens: _Tokens, joints: list[Joint], name: str, parent: int, e
         elif key == "CHANNELS" and not end:
             if len(words) < 2:
                 raise tokens.error("CHANNELS needs a count")
-            count = int(_number(words[1], tokens, "channel count"))
+            count = _count(words[1], tokens, "channel count", 6)
             names = words[2:]
             if len(names) != count:
                 raise tokens.error(f"CHANNELS says {count} but lists {len(names)}")
@@ -125,9 +138,9 @@ def _parse_joint(tokens: _Tokens, joints: list[Joint], name: str, parent: int, e
         elif key == "JOINT" and not end:
             if len(words) < 2:
                 raise tokens.error("JOINT needs a name")
-            _parse_joint(tokens, joints, " ".join(words[1:]), index, False)
+            _parse_joint(tokens, joints, " ".join(words[1:]), index, False, depth + 1)
         elif key == "END" and not end:
-            _parse_joint(tokens, joints, f"{name}_end", index, True)
+            _parse_joint(tokens, joints, f"{name}_end", index, True, depth + 1)
         else:
             raise tokens.error(f"unexpected {' '.join(words)[:40]!r} in joint {name!r}")
 
@@ -162,10 +175,20 @@ def parse_bvh(text: str, source: str = "input") -> BVH:
 
     header("MOTION")
     frames_text = header("Frames:")
-    count = int(_number(frames_text, tokens, "Frames")) if frames_text else -1
+    most_frames = MAX_VALUES // max(channel, 3 * len(joints))
+    count = _count(frames_text, tokens, "Frames", most_frames) if frames_text else -1
     frame_time = _number(header("Frame Time:"), tokens, "Frame Time")
-    if not frame_time > 0:
-        raise tokens.error(f"Frame Time must be positive, got {frame_time:g}")
+    if not MIN_TIME_STEP <= frame_time <= MAX_TIME:
+        raise tokens.error(
+            f"Frame Time must be between {MIN_TIME_STEP:g} and {MAX_TIME:g} s, got {frame_time:g}"
+        )
+    if (len(tokens.lines) - tokens.row) > most_frames:
+        raise HoldframeError(
+            f"{source}: more than {most_frames:,} frames of {channel} channels "
+            f"({MAX_VALUES:,} numbers at most)"
+        )
+    if frame_time * (max(count, len(tokens.lines) - tokens.row) - 1) > MAX_TIME:
+        raise HoldframeError(f"{source}: the capture is longer than {MAX_TIME:g} s")
     rows = []
     for row in range(tokens.row, len(tokens.lines)):
         words = tokens.lines[row].split()
@@ -297,7 +320,7 @@ def through_warp(bvh: BVH, result, fps: float | None = None) -> BVH:
     to exactly that many frames per second; otherwise the frame rate stays."""
     if fps is None:
         return bvh.with_frames(frames_at(bvh, result.source_t))
-    times = uniform_times(0.0, bvh.duration, fps)
+    times = uniform_times(0.0, bvh.duration, fps, max(bvh.channel_count, 3 * len(bvh.joints)))
     return replace(bvh.with_frames(frames_at(bvh, result.warp(times))), frame_time=1.0 / fps)
 
 
@@ -305,6 +328,12 @@ def retime_bvh(bvh: BVH, params: FilterParams) -> tuple[BVH, RetimeResult]:
     """Retime a capture: same hierarchy and frame rate, frame i = original pose at t'(t_i)."""
     result = retime(bvh_trajectory(bvh), params)
     return through_warp(bvh, result), result
+
+
+def _exact(value: float) -> str:
+    """The shortest text that reads back as exactly ``value``."""
+    text = repr(float(value))
+    return "0" if text in ("0.0", "-0.0") else text
 
 
 def _format(value: float) -> str:
@@ -327,7 +356,7 @@ def bvh_text(bvh: BVH) -> str:
         else:
             out.append(f"{pad}{'ROOT' if j.parent < 0 else 'JOINT'} {j.name}")
         out.append(f"{pad}{{")
-        out.append(f"{pad}\tOFFSET " + " ".join(f"{v:.6f}" for v in j.offset))
+        out.append(f"{pad}\tOFFSET " + " ".join(_exact(v) for v in j.offset))
         if not j.end_site:
             out.append(f"{pad}\tCHANNELS {len(j.channels)} " + " ".join(j.channels))
         for c in children.get(i, []):
@@ -337,7 +366,7 @@ def bvh_text(bvh: BVH) -> str:
     emit(0, 0)
     out.append("MOTION")
     out.append(f"Frames: {len(bvh.frames)}")
-    out.append(f"Frame Time: {bvh.frame_time:.7f}")
+    out.append(f"Frame Time: {float(bvh.frame_time)!r}")  # every digit: it reads back exactly
     for row in bvh.frames:
         out.append(" ".join(_format(v) for v in row))
     return "\n".join(out) + "\n"

@@ -10,6 +10,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import MAX_COORDINATE, MAX_VALUES
 from holdframe.core.trajectory import FloatArray, Trajectory
 
 SAMPLE_RATE = 120.0
@@ -22,15 +23,26 @@ def check_keys(keys: ArrayLike, spacing: float) -> FloatArray:
     """Keys as a (K × D) array: at least two, finite; ``spacing`` within 0.01–60 s."""
     try:
         k = np.asarray(keys, dtype=np.float64)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise HoldframeError("keyframes: must be rows of numbers") from None
     if k.ndim != 2 or len(k) < 2 or k.shape[1] < 1:
         raise HoldframeError("keyframes: need at least two keys of one dimension")
     if not np.all(np.isfinite(k)):
         raise HoldframeError("keyframes: coordinates must be finite")
-    if not (np.isfinite(spacing) and spacing > 0):
+    if np.abs(k).max() > MAX_COORDINATE:
+        raise HoldframeError(f"keyframes: coordinates must be at most {MAX_COORDINATE:g}")
+    if isinstance(spacing, bool) or not isinstance(spacing, int | float | np.floating):
+        raise HoldframeError(f"keyframes: spacing must be a number of seconds, got {spacing!r}")
+    if not (np.isfinite(spacing) and MIN_SPACING <= spacing <= MAX_SPACING):
         raise HoldframeError(
-            f"keyframes: spacing must be a positive number of seconds, got {spacing}"
+            f"keyframes: spacing must be between {MIN_SPACING:g} and {MAX_SPACING:g} s, "
+            f"got {spacing:g}"
+        )
+    samples = (len(k) - 1) * spacing * SAMPLE_RATE
+    if samples * (k.shape[1] + 1) > MAX_VALUES:
+        raise HoldframeError(
+            f"keyframes: {len(k):,} keys {spacing:g} s apart are {samples:,.0f} samples, "
+            f"more than a motion may hold"
         )
     return k
 

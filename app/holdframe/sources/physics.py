@@ -17,6 +17,7 @@ import numpy as np
 import pymunk
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import ANGLE_SCALE_MAX
 from holdframe.core.params import Param, validate_params
 from holdframe.core.trajectory import FloatArray, Trajectory
 
@@ -29,7 +30,7 @@ GRAVITY = 900.0  # px/s², pymunk's y axis points up
 
 COMMON = (
     Param("duration", "Duration", "s", 4.0, 0.5, 30.0),
-    Param("angle_scale", "Orientation scale L", "px", 30.0, 0.0, 1000.0),
+    Param("angle_scale", "Orientation scale L", "px", 30.0, 0.0, ANGLE_SCALE_MAX),
 )
 
 

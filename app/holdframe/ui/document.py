@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import copy
 import math
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -93,6 +94,45 @@ class Motion:
     @staticmethod
     def from_bvh(bvh: BVH) -> Motion:
         return Motion(bvh_trajectory(bvh), "mocap", bvh=bvh)
+
+
+@dataclass(frozen=True)
+class _Opened:
+    """A document's new contents, decoded, validated and computed, not yet shown."""
+
+    motion: Motion | None
+    method: str
+    settings: dict[str, dict[str, Any]]
+    result: MethodResult | None
+    figures: TimingFigures | None
+    reference: TimingReference | None
+
+
+def _units_for(motion: Motion | None, current: dict[str, str]) -> dict[str, str]:
+    """The units a document of ``motion`` writes (``current`` without a motion)."""
+    if motion is None:
+        return current
+    if motion.kind == "rigid":
+        return {"time": "s", "space": "px", "pose": "rigid-2d"}
+    if motion.kind == "mocap":
+        return {"time": "s", "space": "bvh", "pose": "bvh-joints"}
+    return {"time": "s", "space": "px"}
+
+
+@contextlib.contextmanager
+def _as_holdframe_error(name: str) -> Iterator[None]:
+    """Failures of reading a file that are not `HoldframeError` (memory, deep nesting, an
+    operating-system error) become one: the editor shows them in its dialog like any other."""
+    try:
+        yield
+    except HoldframeError:
+        raise
+    except MemoryError:
+        raise HoldframeError(f"{name}: too large to open (out of memory)") from None
+    except RecursionError:
+        raise HoldframeError(f"{name}: nested too deeply") from None
+    except OSError as exc:
+        raise HoldframeError(f"{name}: could not read ({exc.strerror or exc})") from None
 
 
 def default_settings() -> dict[str, dict[str, Any]]:
@@ -279,12 +319,7 @@ class Document(QObject):
     def _apply_motion(self, motion: Motion | None) -> None:
         self.motion = motion
         self._reference = timing_reference(motion.trajectory) if motion else None
-        if motion is not None and motion.kind == "rigid":
-            self.units = {"time": "s", "space": "px", "pose": "rigid-2d"}
-        elif motion is not None and motion.kind == "mocap":
-            self.units = {"time": "s", "space": "bvh", "pose": "bvh-joints"}
-        elif motion is not None:
-            self.units = {"time": "s", "space": "px"}
+        self.units = _units_for(motion, self.units)
         self.motionChanged.emit()
         self._refilter()
         start, end = self.time_range()
@@ -322,9 +357,12 @@ class Document(QObject):
             return
         if self.figures is not None and not math.isnan(self.figures.path_deviation):
             return
-        self.figures = timing_figures(
-            self.original, self.result.motion, self.result.source_t, reference=self._reference
-        )
+        try:
+            self.figures = timing_figures(
+                self.original, self.result.motion, self.result.source_t, reference=self._reference
+            )
+        except (HoldframeError, MemoryError):
+            return  # the figures stay "not measured"; the result itself is shown
         self.figuresChanged.emit()
 
     # -- files ---------------------------------------------------------------------------------
@@ -371,57 +409,124 @@ class Document(QObject):
     def load(self, path: str | Path) -> None:
         """Replace the document with a file's contents (timed-path JSON or BVH).
 
-        Raises `HoldframeError` naming what is wrong; the document is unchanged then.
+        A transaction: the file is read, decoded and validated completely and its result
+        computed before anything changes. On any failure it raises `HoldframeError` naming
+        what is wrong, and the document, its path, its undo history and its modified state
+        are exactly as they were.
         """
         path = Path(path)
-        if path.suffix.lower() == ".bvh":
-            bvh = parse_bvh(read_text(path), str(path))
-            self._replace(Motion.from_bvh(bvh), None, {}, path)
-            self.path = None  # saving writes a timed path, never over the capture
-            self.source_path = path
-            self.fileChanged.emit()
-            return
-        self.replace_with(load_timed_path(path), path)
+        with _as_holdframe_error(path.name):
+            if path.suffix.lower() == ".bvh":
+                bvh = parse_bvh(read_text(path), str(path))
+                # saving writes a timed path, never over the capture: no path, only a source
+                opened = self._prepare(Motion.from_bvh(bvh), ABF, default_settings())
+                self._commit(opened, None, {}, source_path=path)
+                return
+            doc = load_timed_path(path)
+            opened = self._prepare_timed_path(doc)
+        self._commit(opened, path, dict(doc.extra))
 
     def replace_with(self, doc: TimedPath, path: Path | None, modified: bool = False) -> None:
-        """Replace everything with ``doc`` (a fresh history); ``modified`` marks it unsaved."""
+        """Replace everything with ``doc`` (a fresh history); ``modified`` marks it unsaved.
+
+        Validated and computed completely first: a `HoldframeError` leaves everything as it was.
+        """
+        with _as_holdframe_error(path.name if path else "file"):
+            opened = self._prepare_timed_path(doc)
+        self._commit(opened, path, dict(doc.extra))
+        if modified:
+            self.undo_stack.resetClean()  # unsaved until the next save, nothing to undo
+
+    def _prepare_timed_path(self, doc: TimedPath) -> _Opened:
+        """Decode a timed path's motion, method and every method's settings, and run it."""
         motion = motion_from_timed_path(doc)
         settings = default_settings()
         if doc.filter is not None:
             f = doc.filter
-            settings[ABF] = {
-                "sigma_s": f.sigma_s,
-                "sigma_v": f.sigma_v,
-                "passes": f.passes,
-                "strength": f.strength,
-            }
-        editor = doc.extra.get(EDITOR_KEY, {})
+            settings[ABF] = method(ABF).validate(
+                {
+                    "sigma_s": f.sigma_s,
+                    "sigma_v": f.sigma_v,
+                    "passes": f.passes,
+                    "strength": f.strength,
+                }
+            )
         method_name = ABF
-        if isinstance(editor, dict):
-            for name, values in (editor.get("settings") or {}).items():
-                if name in METHODS and isinstance(values, dict):
-                    # a bad stored setting falls back to the default
-                    with contextlib.suppress(HoldframeError):
-                        settings[name] = method(name).validate(values)
-            if editor.get("method") in METHODS:
-                method_name = editor["method"]
-        self._replace(motion, method_name, settings, path)
-        self.extra = dict(doc.extra)
-        if modified:
-            self.undo_stack.resetClean()  # unsaved until the next save, nothing to undo
+        if EDITOR_KEY in doc.extra:
+            editor = doc.extra[EDITOR_KEY]
+            if not isinstance(editor, dict):
+                raise HoldframeError(f"{EDITOR_KEY}: must be an object")
+            stored = editor.get("settings", {})
+            if stored is None:
+                stored = {}
+            if not isinstance(stored, dict):
+                raise HoldframeError(f"{EDITOR_KEY}.settings: must be an object of methods")
+            for name, values in stored.items():
+                if name not in METHODS:
+                    continue  # a method of a later version: ignored, like unknown keys
+                try:
+                    settings[name] = method(name).validate(values)
+                except HoldframeError as exc:
+                    raise HoldframeError(f"{EDITOR_KEY}.settings.{exc}") from None
+            chosen = editor.get("method", ABF)
+            if chosen is not None and chosen not in METHODS:
+                raise HoldframeError(
+                    f"{EDITOR_KEY}.method: unknown method {str(chosen)[:40]!r}; "
+                    f"choose from {', '.join(METHODS)}"
+                )
+            method_name = chosen or ABF
+        return self._prepare(motion, method_name, settings)
 
-    def _replace(self, motion: Motion | None, method_name, settings, path: Path | None) -> None:
+    def _prepare(self, motion: Motion | None, method_name: str, settings: dict) -> _Opened:
+        """Everything a new document shows, computed without touching this one."""
+        if motion is None:
+            return _Opened(None, method_name, settings, None, None, None)
+        reference = timing_reference(motion.trajectory)
+        result = run_method(method_name, motion.trajectory, settings[method_name])
+        retimes = method(method_name).retimes
+        figures = timing_figures(
+            motion.trajectory,
+            result.motion,
+            result.source_t,
+            on_path=retimes,
+            reference=reference,
+            measure_path=retimes,
+        )
+        return _Opened(motion, method_name, settings, result, figures, reference)
+
+    def _commit(
+        self,
+        opened: _Opened,
+        path: Path | None,
+        extra: dict[str, Any],
+        source_path: Path | None = None,
+    ) -> None:
+        """Make ``opened`` the document (nothing here can fail on the file's contents)."""
+        self._figures_timer.stop()
         self.undo_stack.clear()
         self.path = path
-        self.source_path = None
-        self.extra = {}
-        self.method = method_name or ABF
-        self.settings = settings or default_settings()
+        self.source_path = source_path
+        self.extra = extra
+        self.method = opened.method
+        self.settings = opened.settings
+        self.motion = opened.motion
+        self._reference = opened.reference
+        self.result = opened.result
+        self.figures = opened.figures
+        self.units = _units_for(opened.motion, self.units)
+        self.playhead = opened.motion.trajectory.start if opened.motion else 0.0
         self.paramsChanged.emit()
-        self.playhead = motion.trajectory.start if motion else 0.0
-        self._apply_motion(motion)
+        self.motionChanged.emit()
+        self.resultChanged.emit()
+        if opened.result is not None and not method(opened.method).retimes:
+            self._figures_timer.start()
         self.playheadChanged.emit(self.playhead)
         self.fileChanged.emit()
+
+    def _replace(self, motion: Motion | None, method_name, settings, path: Path | None) -> None:
+        self._commit(
+            self._prepare(motion, method_name or ABF, settings or default_settings()), path, {}
+        )
 
     def new(self) -> None:
         """An empty, untitled document with default settings."""
@@ -458,28 +563,82 @@ class Document(QObject):
 
 
 def motion_from_timed_path(doc: TimedPath) -> Motion:
-    """Rebuild a document's motion, with its keyframes, rigid body or capture if it has them."""
+    """Rebuild a document's motion, with its keyframes, rigid body or capture if it has them.
+
+    Every extra key the editor reads is validated here; errors name the field (`HoldframeError`).
+    """
     extra = doc.extra
-    if isinstance(extra.get("mocap"), dict) and isinstance(extra["mocap"].get("bvh"), str):
-        return Motion.from_bvh(parse_bvh(extra["mocap"]["bvh"], "mocap.bvh"))
+    mocap = extra.get("mocap")
+    if mocap is not None:
+        if not isinstance(mocap, dict) or not isinstance(mocap.get("bvh"), str):
+            raise HoldframeError("mocap: must be an object with the capture's text in 'bvh'")
+        return Motion.from_bvh(parse_bvh(mocap["bvh"], "mocap.bvh"))
     keys = extra.get("keyframes")
-    if isinstance(keys, dict) and "keys" in keys:
+    if keys is not None:
+        if not isinstance(keys, dict) or "keys" not in keys:
+            raise HoldframeError("keyframes: must be an object with 'keys' and 'spacing'")
         spacing = keys.get("spacing", DEFAULT_SPACING)
+        if isinstance(spacing, bool) or not isinstance(spacing, int | float):
+            raise HoldframeError(f"keyframes.spacing: must be a number of seconds, got {spacing!r}")
+        if not isinstance(keys["keys"], list) or not all(
+            isinstance(row, list)
+            and all(isinstance(v, int | float) and not isinstance(v, bool) for v in row)
+            for row in keys["keys"]
+        ):
+            raise HoldframeError("keyframes.keys: must be rows of numbers")
         try:
             k = check_keys(keys["keys"], float(spacing))
-        except (HoldframeError, TypeError, ValueError) as exc:
-            raise HoldframeError(f"keyframes: {exc}") from None
+        except OverflowError:
+            raise HoldframeError("keyframes: a number is beyond the range of numbers") from None
+        if k.shape[1] != 2:
+            raise HoldframeError(f"keyframes.keys: must be (x, y) rows, got {k.shape[1]} columns")
         motion = Motion.from_keys(k, float(spacing))
         if motion is not None:
             return motion
     rigid = extra.get("rigid_body")
-    if doc.units.get("pose") == "rigid-2d" and doc.original.dim == 3 and isinstance(rigid, dict):
-        scale = float(rigid.get("angle_scale", 30.0) or 0.0)
-        angle = rigid.get("angle")
-        if isinstance(angle, list) and len(angle) == len(doc.original):
-            angle = np.asarray(angle, dtype=float)
-        else:
-            angle = doc.original.points[:, 2] / scale if scale > 0 else np.zeros(len(doc.original))
-        info = {k: v for k, v in rigid.items() if k != "angle"}
-        return Motion.from_rigid(angle, doc.original.points[:, :2], doc.original.t, info)
+    if doc.units.get("pose") == "rigid-2d" and doc.original.dim == 3 and rigid is not None:
+        return _rigid_motion(doc, rigid)
     return Motion(doc.original, "sketch", pressure=doc.pressure)
+
+
+def _rigid_motion(doc: TimedPath, rigid: Any) -> Motion:
+    """A simulated body's motion from ``rigid_body`` (validated: scene, L, angles)."""
+    from holdframe.core.limits import ANGLE_SCALE_MAX
+
+    if not isinstance(rigid, dict):
+        raise HoldframeError("rigid_body: must be an object")
+    scale = rigid.get("angle_scale", 30.0)
+    if (
+        isinstance(scale, bool)
+        or not isinstance(scale, int | float)
+        or not (0.0 <= scale <= ANGLE_SCALE_MAX)
+    ):
+        raise HoldframeError(
+            f"rigid_body.angle_scale: must be a number from 0 to {ANGLE_SCALE_MAX:g} px, "
+            f"got {str(scale)[:40]!r}"
+        )
+    scale = float(scale)
+    for key, kind in (("scene", str), ("params", dict), ("segments", list)):
+        if key in rigid and not isinstance(rigid[key], kind):
+            raise HoldframeError(f"rigid_body.{key}: must be a {kind.__name__}")
+    angle = rigid.get("angle")
+    if angle is not None:
+        if not isinstance(angle, list) or len(angle) != len(doc.original):
+            raise HoldframeError(
+                f"rigid_body.angle: must be a list of {len(doc.original)} angles (radians)"
+            )
+        for i, v in enumerate(angle):
+            if isinstance(v, bool) or not isinstance(v, int | float):
+                raise HoldframeError(
+                    f"rigid_body.angle[{i}]: must be a number, got {str(v)[:40]!r}"
+                )
+            if not ((isinstance(v, int) and abs(v) <= 1e6) or isinstance(v, float)):
+                raise HoldframeError(f"rigid_body.angle[{i}]: is out of range")
+        a = np.asarray(angle, dtype=float)
+        if not np.all(np.isfinite(a)) or np.abs(a).max() > 1e6:
+            raise HoldframeError("rigid_body.angle: angles must be finite radians (at most 1e6)")
+    else:
+        a = doc.original.points[:, 2] / scale if scale > 0 else np.zeros(len(doc.original))
+    info = {k: v for k, v in rigid.items() if k != "angle"}
+    info["angle_scale"] = scale
+    return Motion.from_rigid(a, doc.original.points[:, :2], doc.original.t, info)

@@ -343,7 +343,7 @@ class MainWindow(QMainWindow):
         try:
             self.player.pause()
             with busy_cursor():
-                self.doc.load(path)
+                self.doc.load(path)  # a transaction: on failure nothing has changed
         except HoldframeError as exc:
             self.show_error("Cannot open file", str(exc))
             return False

@@ -29,6 +29,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from holdframe.core.limits import ANGLE_SCALE_MAX
 from holdframe.core.methods import METHODS, method
 from holdframe.core.params import Param
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -187,7 +188,7 @@ class MethodControls(QWidget):
             return box
         if p.integer:
             spin = QSpinBox()
-            spin.setRange(int(p.minimum), min(int(p.maximum), 10))
+            spin.setRange(int(p.minimum), int(p.maximum))  # exactly what files and CLI allow
             spin.valueChanged.connect(
                 lambda v, p=p: self.doc.set_method_params(self.name, p.key, **{p.key: int(v)})
             )
@@ -196,14 +197,14 @@ class MethodControls(QWidget):
         seconds = p.unit == "s"
         factor = 1000.0 if seconds else 1.0
         unit = "ms" if seconds else (space if p.unit == "space" else p.unit)
-        maximum = min(p.maximum, 2000.0) if p.unit == "space" else p.maximum
+        # the full range of the parameter (core.limits): any value a file holds can be shown
         control = SliderSpin(
             p.minimum * factor,
-            maximum * factor,
+            p.maximum * factor,
             p.step * factor,
-            0 if seconds else (2 if p.unit == "space" else p.decimals),
+            0 if seconds else p.decimals,
             unit,
-            log=p.unit == "space",
+            log=p.unit == "space" or (seconds and p.maximum / p.minimum > 100),
         )
         control.valueChanged.connect(
             lambda v, p=p, f=factor: self.doc.set_method_params(self.name, p.key, **{p.key: v / f})
@@ -320,7 +321,7 @@ class FilterPanel(QWidget):
         outer.addWidget(self.pages)
         self.rigid_box = QGroupBox("Rigid body")
         rigid_form = QFormLayout(self.rigid_box)
-        self.angle_scale = SliderSpin(0, 300, 1, 0, "px")
+        self.angle_scale = SliderSpin(0, ANGLE_SCALE_MAX, 1, 0, "px")
         self.angle_scale.setToolTip(
             "L: the pose distance counts a turn of θ radians like a move of θ · L pixels"
         )
