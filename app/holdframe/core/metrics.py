@@ -6,6 +6,7 @@ burst of input events does not count more than a sparse stretch.
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import dataclass
 
@@ -93,45 +94,129 @@ def _segment_distances(points: FloatArray, a: FloatArray, ab: FloatArray) -> Flo
     return np.sqrt(((p - (a + u * ab)) ** 2).sum(-1))
 
 
-def distance_to_path(points: FloatArray, path: FloatArray) -> FloatArray:
+#: Long segments are split so that there are at most this many pieces per segment in all.
+SPLIT_BUDGET = 2
+#: Segments are grouped by length, each group 4× shorter than the one before, down to this many
+#: groups (the last one holds every shorter segment, also the zero-length ones).
+LENGTH_GROUPS = 12
+#: Pairs (point, segment) measured at once; bounds the temporaries to a few tens of MB.
+PAIR_BLOCK = 1 << 16
+
+
+def distance_to_path(
+    points: FloatArray, path: FloatArray, hint: np.ndarray | None = None
+) -> FloatArray:
     """Smallest distance from each of ``points`` (M × D) to the polyline ``path`` (N × D).
 
-    Exact, without comparing every point with every segment: long segments are first split (the
-    polyline stays the same), then each point is measured against the segments whose midpoints
-    are nearest (a k-d tree). That answer is certified exact when no other segment can be closer
-    — its midpoint is farther than the best distance plus half the longest segment — and the few
-    points that are not certified are measured against every segment.
+    Exact, and near-linear in M + N for paths as they come (drawn, simulated, captured),
+    including paths of mostly zero-length segments and paths with a far outlier:
+
+    1. Long segments are split (the polyline stays the same; at most `SPLIT_BUDGET` × N pieces,
+       so one huge segment cannot explode the count).
+    2. An upper bound per point: the distance to the pieces at its nearest piece ends (k-d
+       trees), and to the segments ``hint[i] − 1 … hint[i] + 1`` of ``path`` if given (the
+       segment a pose came from, e.g. by its time: a tight bound makes step 3 cheap).
+    3. The pieces are grouped by length (typical ones together, longer ones in groups 4× apart,
+       `LENGTH_GROUPS` at most). A piece of group g with
+       half-length ≤ h_g can only beat the bound b if its midpoint lies within b + h_g, so a ball
+       query per group finds every candidate; each is measured exactly.
     """
+    points = np.asarray(points, dtype=np.float64)
+    path = np.asarray(path, dtype=np.float64)
+    if len(path) == 1 or len(points) == 0:
+        return np.linalg.norm(points - path[0], axis=1)
+    bound = np.full(len(points), np.inf)
+    if hint is not None:
+        a, ab = path[:-1], np.diff(path, axis=0)
+        every = np.arange(len(points))
+        for shift in (-1, 0, 1):
+            j = np.clip(np.asarray(hint, dtype=np.int64) + shift, 0, len(a) - 1)
+            bound = np.minimum(bound, _pair_distances(points, a, ab, every, j))
+    sa, sab = _split_segments(path)
+    # repeated pieces (a hold is many copies of one zero-length segment) are measured once
+    _, keep = np.unique(np.hstack([sa, sab]), axis=0, return_index=True)
+    keep.sort()
+    sa, sab = sa[keep], sab[keep]
+    # 2. upper bound from the nearest piece start (and the nearest piece end)
+    every = np.arange(len(points))
+    _, near_start = cKDTree(sa).query(points, k=1)
+    _, near_end = cKDTree(sa + sab).query(points, k=1)
+    best = np.minimum.reduce(
+        [
+            bound,
+            _pair_distances(points, sa, sab, every, np.asarray(near_start).reshape(-1)),
+            _pair_distances(points, sa, sab, every, np.asarray(near_end).reshape(-1)),
+        ]
+    )
+    # 3. every piece that could be closer, group by group
+    half = np.linalg.norm(sab, axis=1) / 2
+    top = float(half.max())
+    if top == 0.0:
+        return best
+    # group 0: pieces up to twice the typical length (all of them, on most paths); longer ones
+    # 4× apart, so a few long pieces do not widen the search around every point
+    base = max(2.0 * float(np.median(half)), top * 4.0 ** -(LENGTH_GROUPS - 1))
+    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+        group = np.ceil(np.log(np.maximum(half, base) / base) / np.log(4.0))
+    group = np.clip(np.nan_to_num(group, nan=0.0), 0, LENGTH_GROUPS - 1).astype(int)
+    mids = sa + sab / 2
+    for g in np.unique(group):
+        members = np.flatnonzero(group == g)
+        reach = float(half[members].max())
+        tree = cKDTree(mids[members])
+        radius = best * (1 + 1e-12) + reach * (1 + 1e-12) + 1e-300
+        for lo in range(0, len(points), 4096):
+            rows = np.arange(lo, min(lo + 4096, len(points)))
+            found = tree.query_ball_point(points[rows], radius[rows], return_sorted=False)
+            sizes = np.fromiter(map(len, found), dtype=np.int64, count=len(found))
+            if not sizes.sum():
+                continue
+            pi = np.repeat(rows, sizes)
+            flat = np.fromiter(itertools.chain.from_iterable(found), np.int64, int(sizes.sum()))
+            si = members[flat]
+            for c in range(0, len(pi), PAIR_BLOCK):
+                p_rows, s_rows = pi[c : c + PAIR_BLOCK], si[c : c + PAIR_BLOCK]
+                d = _pair_distances(points, sa, sab, p_rows, s_rows)
+                starts = np.flatnonzero(np.r_[True, p_rows[1:] != p_rows[:-1]])  # rows sorted
+                who = p_rows[starts]
+                best[who] = np.minimum(best[who], np.minimum.reduceat(d, starts))
+    return best
+
+
+def _split_segments(path: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The polyline's segments as pieces a + u·ab, long ones split (`SPLIT_BUDGET` · N at most)."""
     a, b = path[:-1], path[1:]
-    length = np.linalg.norm(b - a, axis=1)
-    cap = max(2.0 * float(np.median(length)), 1e-12)
-    pieces = np.maximum(np.ceil(length / cap).astype(int), 1)
+    ab = b - a
+    length = np.linalg.norm(ab, axis=1)
+    finite = length[np.isfinite(length)]
+    total = float(finite.sum()) if finite.size else 0.0
+    cap = max(
+        2.0 * float(np.median(finite)) if finite.size else 0.0, total / (SPLIT_BUDGET * len(a))
+    )
+    if not cap > 0:
+        return a, ab
+    pieces = np.clip(np.ceil(np.minimum(length / cap, SPLIT_BUDGET * len(a))), 1, None)
+    pieces = pieces.astype(np.int64)
     seg = np.repeat(np.arange(len(a)), pieces)
     start = np.concatenate([[0], np.cumsum(pieces)[:-1]])
     u0 = (np.arange(len(seg)) - np.repeat(start, pieces)) / np.repeat(pieces, pieces)
-    u1 = u0 + 1.0 / np.repeat(pieces, pieces)
-    ab_full = b - a
-    sa = a[seg] + u0[:, None] * ab_full[seg]
-    sab = (u1 - u0)[:, None] * ab_full[seg]
-    half = float(np.linalg.norm(sab, axis=1).max()) / 2
-    tree = cKDTree(sa + sab / 2)
-    best = np.full(len(points), np.inf)
-    unsure = np.arange(len(points))
-    for k in (16, 128):  # few neighbours settle most points; more settle nearly all the rest
-        k = min(k, len(sa))
-        mid_dist, idx = tree.query(points[unsure], k=k)
-        mid_dist = mid_dist.reshape(len(unsure), k)
-        idx = idx.reshape(len(unsure), k)
-        best[unsure] = _segment_distances(points[unsure], sa[idx], sab[idx]).min(axis=1)
-        if k == len(sa):
-            return best
-        unsure = unsure[best[unsure] + half > mid_dist[:, -1]]
-        if not unsure.size:
-            return best
-    for s in range(0, len(unsure), 64):
-        rows = unsure[s : s + 64]
-        best[rows] = _segment_distances(points[rows], sa, sab).min(axis=1)
-    return best
+    step = 1.0 / np.repeat(pieces, pieces)
+    return a[seg] + u0[:, None] * ab[seg], step[:, None] * ab[seg]
+
+
+def _pair_distances(
+    points: FloatArray, sa: FloatArray, sab: FloatArray, p_rows: np.ndarray, s_rows: np.ndarray
+) -> FloatArray:
+    """Distance from points[p_rows[i]] to piece s_rows[i] (a + u·ab, u ∈ [0, 1])."""
+    p = points[p_rows]
+    a = sa[s_rows]
+    ab = sab[s_rows]
+    denom = np.einsum("ij,ij->i", ab, ab)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = np.einsum("ij,ij->i", p - a, ab) / denom
+    u = np.clip(np.nan_to_num(u, nan=0.0, posinf=1.0, neginf=0.0), 0.0, 1.0)
+    diff = p - (a + u[:, None] * ab)
+    return np.sqrt(np.einsum("ij,ij->i", diff, diff))
 
 
 def path_times(result: Trajectory, original: Trajectory, window: float = 0.25) -> FloatArray:
@@ -221,7 +306,10 @@ def timing_figures(
     if on_path:
         deviation = 0.0
     elif measure_path:
-        deviation = float(distance_to_path(result.points, original.points).max())
+        # hint: the segment each pose's own time (or source time) falls in
+        times = result.t if source_t is None else source_t
+        hint = np.searchsorted(original.t, times, side="right") - 1
+        deviation = float(distance_to_path(result.points, original.points, hint).max())
     else:
         deviation = math.nan
     if source_t is not None:
