@@ -26,6 +26,7 @@ from holdframe.core.limits import (
     MAX_FPS,
     MAX_PASSES,
     MAX_STRENGTH,
+    MIN_FPS,
     SIGMA_S_MAX,
     SIGMA_S_MIN,
     SIGMA_V_MAX,
@@ -89,7 +90,7 @@ _finite_float = _number()
 _passes = _number(whole=True, minimum=1, maximum=MAX_PASSES)
 _strength = _number(minimum=0.0, maximum=MAX_STRENGTH)
 _sigma_s = _number(minimum=SIGMA_S_MIN, maximum=SIGMA_S_MAX)
-_fps = _number(positive=True, maximum=MAX_FPS)
+_fps = _number(minimum=MIN_FPS, maximum=MAX_FPS)
 _sigma_v_number = _number(minimum=SIGMA_V_MIN, maximum=SIGMA_V_MAX)
 
 

@@ -32,6 +32,8 @@ MAX_COORDINATE = 1e100
 #: Highest fixed frame rate: a frame every 10 `MIN_TIME_STEP` (rounding never makes a step
 #: shorter than `MIN_TIME_STEP`).
 MAX_FPS = 0.1 / MIN_TIME_STEP
+#: Lowest fixed frame rate: one frame per `MAX_TIME` (a BVH frame time reads back).
+MIN_FPS = 1.0 / MAX_TIME
 
 #: The memory budget, as numbers in one motion file (times, coordinates, source times, BVH
 #: channel values). A writer refuses up front to produce more; every file within it reads back.

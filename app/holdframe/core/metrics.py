@@ -12,7 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.ndimage import uniform_filter1d
-from scipy.signal import find_peaks
 from scipy.spatial import cKDTree
 
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -50,6 +49,8 @@ def extreme_times(traj: Trajectory) -> FloatArray:
     smooth = uniform_filter1d(speed, size=size, mode="nearest")
     moving = smooth[smooth > 0.05 * smooth.mean()] if smooth.mean() > 0 else smooth
     typical = float(np.median(moving)) if moving.size else 0.0
+    from scipy.signal import find_peaks  # here: importing scipy.signal takes ~1 s
+
     minima, _ = find_peaks(
         -smooth, prominence=max(0.3 * typical, 1e-12), distance=max(1, int(0.15 * rate))
     )

@@ -144,9 +144,27 @@ def _require(obj: dict[str, Any], key: str, where: str) -> Any:
     return obj[key]
 
 
+def _fast_numbers(value: list, ndim: int) -> FloatArray | None:
+    """``value`` as floats when it is plainly ``ndim``-D numbers (no bools); else None, and the
+    caller's element-by-element check names what is wrong."""
+    try:
+        arr = np.array(value)
+    except (ValueError, OverflowError):
+        return None
+    if arr.ndim != ndim or arr.dtype.kind not in "iuf" or arr.size == 0:
+        return None
+    flat = value if ndim == 1 else (v for row in value for v in row)
+    if any(v is True or v is False for v in flat):
+        return None
+    return arr.astype(np.float64, copy=False)
+
+
 def _number_list(value: Any, where: str) -> FloatArray:
     if not isinstance(value, list):
         raise HoldframeError(f"{where}: must be a list of numbers")
+    fast = _fast_numbers(value, 1)
+    if fast is not None:
+        return fast
     for i, v in enumerate(value):
         if isinstance(v, bool) or not isinstance(v, int | float):
             raise HoldframeError(f"{where}[{i}]: must be a number, got {json.dumps(v)[:40]}")
@@ -165,6 +183,9 @@ def _point_rows(value: Any, where: str) -> FloatArray:
         raise HoldframeError(f"{where}: must be a list of points")
     if not value:
         return np.zeros((0, 1))
+    fast = _fast_numbers(value, 2)
+    if fast is not None and fast.shape[1] > 0:
+        return fast
     dim = None
     for i, row in enumerate(value):
         if not isinstance(row, list) or not row:
@@ -529,28 +550,41 @@ def _alive(pid: int) -> bool:
 
 
 def write_stdout(data: bytes) -> None:
-    """Write ``data`` to stdout and flush; a closed pipe, a full device or a closed stdout is a
-    `HoldframeError` naming how much was written, never a silent truncation."""
+    """Write all of ``data`` to stdout and flush; a closed pipe, a full device or a closed stdout
+    is a `HoldframeError` naming how much was written, never a silent truncation.
+
+    A large write to a pipe can return early (only part written) when the reader goes away, so
+    every return value is checked and the rest is written again until done or refused.
+    """
     out = sys.stdout
     if out is None:
         raise HoldframeError("stdout: is closed; give -o a file name")
+    written = 0
     try:
+        out.flush()
         buffer = getattr(out, "buffer", None)
-        if buffer is not None:
-            out.flush()
-            buffer.write(data)
-            buffer.flush()
-        else:
+        if buffer is None:  # a text stream without bytes underneath (tests, IDEs)
             out.write(data.decode("utf-8"))
             out.flush()
+            return
+        view = memoryview(data)
+        while written < len(data):
+            count = buffer.write(view[written:])
+            if not count:
+                raise BrokenPipeError
+            written += count
+        buffer.flush()
     except BrokenPipeError:
         _silence_stdout()
         raise HoldframeError(
-            f"stdout: the reader closed the pipe before the end ({len(data):,} bytes to write)"
+            f"stdout: the reader closed the pipe after {written:,} of {len(data):,} bytes"
         ) from None
     except OSError as exc:
         _silence_stdout()
-        raise HoldframeError(f"stdout: could not write ({exc.strerror or exc})") from None
+        raise HoldframeError(
+            f"stdout: could not write ({exc.strerror or exc}) after {written:,} of "
+            f"{len(data):,} bytes"
+        ) from None
     except ValueError:  # I/O on a closed file
         raise HoldframeError("stdout: is closed; give -o a file name") from None
 

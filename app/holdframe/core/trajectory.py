@@ -19,6 +19,7 @@ from holdframe.core.limits import (
     MAX_FRAMES,
     MAX_TIME,
     MAX_VALUES,
+    MIN_FPS,
     MIN_TIME_STEP,
 )
 
@@ -188,8 +189,10 @@ def uniform_times(start: float, end: float, rate: float, values_per_frame: int =
     """
     if not np.isfinite(rate) or rate <= 0:
         raise HoldframeError(f"frame rate must be a positive number, got {rate}")
-    if rate > MAX_FPS:
-        raise HoldframeError(f"frame rate {rate:g} fps is above the highest, {MAX_FPS:g} fps")
+    if not MIN_FPS <= rate <= MAX_FPS:
+        raise HoldframeError(
+            f"frame rate must be between {MIN_FPS:g} and {MAX_FPS:g} fps, got {rate:g}"
+        )
     frames = (end - start) * rate
     if frames > MAX_FRAMES or (frames + 2) * values_per_frame > MAX_VALUES:
         raise HoldframeError(
