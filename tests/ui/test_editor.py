@@ -271,9 +271,11 @@ def test_autosave_and_recovery_after_a_crash(window, qtbot, tmp_path, monkeypatc
     draw_stroke(window.canvas, points, times)
     window.panel.passes.setValue(2)
     window.autosave_now()
+    assert window.autosaver.wait()
     assert window.autosave_path.is_file()
     recorded = window.doc.original
-    # the "crashed" window is gone without closing; a new one starts on the same data folder
+    # the "crashed" window is gone without closing (the OS drops its lock); a new one starts
+    window.autosaver.release_lock()
     monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Yes)
     fresh = MainWindow(data_dir=window.data_dir)
     try:
@@ -290,8 +292,10 @@ def test_saving_removes_the_autosave(window, tmp_path):
     points, times = zigzag()
     draw_stroke(window.canvas, points, times)
     window.autosave_now()
+    assert window.autosaver.wait()
     assert window.autosave_path.is_file()
     window.save_to(tmp_path / "x.json")
+    assert window.autosaver.wait()
     assert not window.autosave_path.exists()
 
 

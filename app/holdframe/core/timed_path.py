@@ -411,11 +411,35 @@ def timed_path_json(
 
 
 def dumps(data: dict[str, Any]) -> str:
-    """Serialise a timed-path object; refuses NaN and infinity (`HoldframeError`)."""
+    """Serialise a timed-path object; refuses NaN and infinity (`HoldframeError`).
+
+    Long lists are encoded a slice at a time (the same text as one `json.dumps`): the C encoder
+    holds the GIL for a whole call, and short calls let the GUI thread run while another thread
+    encodes an autosave.
+    """
     try:
-        return json.dumps(data, allow_nan=False, separators=(",", ":")) + "\n"
+        return _encode(data) + "\n"
     except ValueError as exc:
         raise HoldframeError(f"cannot write a number that is not finite ({exc})") from None
+
+
+#: Elements of a list encoded per call of the C encoder (see `dumps`).
+_ENCODE_SLICE = 2048
+
+
+def _encode(value: Any) -> str:
+    if isinstance(value, dict):
+        return "{" + ",".join(f"{_encode(str(k))}:{_encode(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, list) and value:
+        row = len(value[0]) if isinstance(value[0], list) else 1
+        step = max(1, _ENCODE_SLICE // max(row, 1))  # rows of a table: a slice of ~2048 numbers
+        if len(value) > step:
+            parts = (
+                json.dumps(value[i : i + step], allow_nan=False, separators=(",", ":"))[1:-1]
+                for i in range(0, len(value), step)
+            )
+            return "[" + ",".join(parts) + "]"
+    return json.dumps(value, allow_nan=False, separators=(",", ":"))
 
 
 #: Temporaries are named ``.<OUT name, shortened>.<pid>.<random>.tmp`` next to OUT.

@@ -97,6 +97,64 @@ class Motion:
 
 
 @dataclass(frozen=True)
+class DocumentSnapshot:
+    """A document's saved contents at one moment (see `Document.snapshot`)."""
+
+    motion: Motion | None
+    method: str
+    settings: dict[str, dict[str, Any]]
+    result: MethodResult | None
+    units: dict[str, str]
+    extra: dict[str, Any]
+    path: Path | None
+
+
+def _extra_json(snap: DocumentSnapshot) -> dict[str, Any]:
+    extra = {
+        k: v
+        for k, v in snap.extra.items()
+        if k not in ("keyframes", "rigid_body", "mocap", EDITOR_KEY)
+    }
+    m = snap.motion
+    if m is not None and m.kind == "keyframes":
+        extra["keyframes"] = {"keys": m.keys.tolist(), "spacing": m.spacing}
+    if m is not None and m.kind == "rigid":
+        info = {k: v for k, v in m.rigid.items() if k != "angle"}
+        extra["rigid_body"] = {**info, "angle": np.asarray(m.rigid["angle"]).tolist()}
+    if m is not None and m.kind == "mocap":
+        extra["mocap"] = {"bvh": bvh_text(m.bvh)}
+    others = {k: v for k, v in snap.settings.items() if k != ABF}
+    extra[EDITOR_KEY] = {"method": snap.method, "settings": others}
+    return extra
+
+
+def snapshot_json(
+    snap: DocumentSnapshot, fps: float | None = None, result: str | None = None
+) -> dict[str, Any]:
+    """A snapshot as a timed-path object (a pure function: safe on any thread).
+
+    ``retimed`` and ``filter`` hold the animation bilateral filter's result for a save, or
+    the shown method's (``result="shown"``) for an export.
+    """
+    if snap.motion is None or snap.result is None:
+        raise HoldframeError("there is no motion to save")
+    original = snap.motion.trajectory
+    if result == "shown" or snap.method == ABF:
+        shown = snap.result
+    else:
+        shown = run_method(ABF, original, snap.settings[ABF])
+    return timed_path_json(
+        original,
+        shown,
+        fps=fps,
+        auto_sigma_v=snap.settings[shown.name].get("sigma_v", 0) is None,
+        units=snap.units,
+        extra=_extra_json(snap),
+        pressure=snap.motion.pressure,
+    )
+
+
+@dataclass(frozen=True)
 class _Opened:
     """A document's new contents, decoded, validated and computed, not yet shown."""
 
@@ -366,23 +424,19 @@ class Document(QObject):
         self.figuresChanged.emit()
 
     # -- files ---------------------------------------------------------------------------------
-    def _extra_json(self) -> dict[str, Any]:
-        extra = {
-            k: v
-            for k, v in self.extra.items()
-            if k not in ("keyframes", "rigid_body", "mocap", EDITOR_KEY)
-        }
-        m = self.motion
-        if m is not None and m.kind == "keyframes":
-            extra["keyframes"] = {"keys": m.keys.tolist(), "spacing": m.spacing}
-        if m is not None and m.kind == "rigid":
-            info = {k: v for k, v in m.rigid.items() if k != "angle"}
-            extra["rigid_body"] = {**info, "angle": np.asarray(m.rigid["angle"]).tolist()}
-        if m is not None and m.kind == "mocap":
-            extra["mocap"] = {"bvh": bvh_text(m.bvh)}
-        others = {k: v for k, v in self.settings.items() if k != ABF}
-        extra[EDITOR_KEY] = {"method": self.method, "settings": others}
-        return extra
+    def snapshot(self) -> DocumentSnapshot:
+        """What a save writes, taken cheaply (no encoding): the motion, result and arrays are
+        immutable and shared; settings and the extra keys are copied. Encode it anywhere, even
+        on another thread, with `snapshot_json`."""
+        return DocumentSnapshot(
+            motion=self.motion,
+            method=self.method,
+            settings=copy.deepcopy(self.settings),
+            result=self.result,
+            units=dict(self.units),
+            extra=dict(self.extra),
+            path=self.path,
+        )
 
     def to_json(self, fps: float | None = None, result: str | None = None) -> dict[str, Any]:
         """The document as a timed-path object.
@@ -390,21 +444,7 @@ class Document(QObject):
         ``retimed`` and ``filter`` hold the animation bilateral filter's result for a save, or
         the shown method's (``result="shown"``) for an export.
         """
-        if self.original is None:
-            raise HoldframeError("there is no motion to save")
-        if result == "shown" or self.method == ABF:
-            shown = self.result
-        else:
-            shown = run_method(ABF, self.original, self.settings[ABF])
-        return timed_path_json(
-            self.original,
-            shown,
-            fps=fps,
-            auto_sigma_v=self.settings[shown.name].get("sigma_v", 0) is None,
-            units=self.units,
-            extra=self._extra_json(),
-            pressure=self.motion.pressure if self.motion else None,
-        )
+        return snapshot_json(self.snapshot(), fps, result)
 
     def load(self, path: str | Path) -> None:
         """Replace the document with a file's contents (timed-path JSON or BVH).

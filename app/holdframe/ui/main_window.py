@@ -8,7 +8,7 @@ import os
 from collections.abc import Iterator
 from pathlib import Path
 
-from PySide6.QtCore import QStandardPaths, Qt, QTimer
+from PySide6.QtCore import QStandardPaths, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
     QActionGroup,
@@ -33,12 +33,13 @@ from PySide6.QtWidgets import (
 )
 
 from holdframe.core.errors import HoldframeError
-from holdframe.core.timed_path import dumps, load_timed_path, write_text_atomic
+from holdframe.core.timed_path import load_timed_path, write_text_atomic
 from holdframe.resources import asset
 from holdframe.sources.physics import rigid_body_info, simulate
+from holdframe.ui.autosave import Autosaver, orphaned_autosaves, remove_orphan
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.dialogs import CompareWindow, SimulateDialog
-from holdframe.ui.document import Document, Motion
+from holdframe.ui.document import Document, DocumentSnapshot, Motion, snapshot_json
 from holdframe.ui.panel import FilterPanel
 from holdframe.ui.player import SPEEDS, Player
 from holdframe.ui.sprite import Sprite, sprite_file_filter
@@ -101,12 +102,28 @@ class ExportDialog(QDialog):
         return self.fps.value() if self.fixed.isChecked() else None
 
 
+def _autosave_json(item: tuple[DocumentSnapshot, str | None]) -> dict:
+    """The autosave object of a snapshot (runs on the autosave thread)."""
+    snapshot, path = item
+    return {**snapshot_json(snapshot), AUTOSAVE_KEY: {"path": path}}
+
+
 class MainWindow(QMainWindow):
-    """Holdframe's window. ``data_dir`` holds the autosave and the recent-files list."""
+    """Holdframe's window. ``data_dir`` holds the autosaves and the recent-files list.
+
+    Each window has its own autosave (`autosave.Autosaver`), written off the GUI thread.
+    """
+
+    #: an autosave failed (emitted from the autosave thread; shown in the status bar)
+    autosaveFailed = Signal(str)
 
     def __init__(self, data_dir: Path | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.data_dir = Path(data_dir) if data_dir else default_data_dir()
+        self.autosaver = Autosaver(self.data_dir, _autosave_json, self.autosaveFailed.emit)
+        self.autosaveFailed.connect(
+            lambda message: self.statusBar().showMessage(f"Autosave failed: {message}", 6000)
+        )
         self.doc = Document(self)
         self.player = Player(self.doc, self)
         self.canvas = MotionCanvas(self.doc)
@@ -508,10 +525,15 @@ class MainWindow(QMainWindow):
     # -- autosave ------------------------------------------------------------------------------
     @property
     def autosave_path(self) -> Path:
-        return self.data_dir / "autosave.json"
+        """This window's autosave file (no other window writes or removes it)."""
+        return self.autosaver.path
 
     def autosave_now(self) -> None:
-        """Write the autosave if there are unsaved changes since the last one."""
+        """Autosave if there are unsaved changes since the last one.
+
+        Only a snapshot is taken here (cheap); encoding and the atomic write run on the
+        autosave thread, and a newer snapshot supersedes one still waiting.
+        """
         if not self._autosave_pending:
             return
         self._autosave_pending = False
@@ -519,27 +541,22 @@ class MainWindow(QMainWindow):
             if not self.doc.is_modified:
                 self.remove_autosave()
             return
-        data = self.doc.to_json()
-        data[AUTOSAVE_KEY] = {"path": str(self.doc.path) if self.doc.path else None}
-        try:
-            self.data_dir.mkdir(parents=True, exist_ok=True)
-            write_text_atomic(self.autosave_path, dumps(data))
-        except (OSError, HoldframeError) as exc:
-            self.statusBar().showMessage(f"Autosave failed: {exc}", 6000)
+        path = str(self.doc.path) if self.doc.path else None
+        self.autosaver.submit((self.doc.snapshot(), path))
 
     def remove_autosave(self) -> None:
         self._autosave_pending = False
-        try:
-            self.autosave_path.unlink()
-        except FileNotFoundError:
-            pass
-        except OSError:
-            pass
+        self.autosaver.discard()
 
     def offer_recovery(self) -> bool:
-        """If an autosave survived a crash, offer to restore it. True when restored."""
-        if not self.autosave_path.is_file():
+        """If an autosave survived a crash (its window is gone), offer to restore it.
+
+        True when restored. Autosaves of windows still open are never offered or removed.
+        """
+        orphans = orphaned_autosaves(self.data_dir, own=self.autosaver)
+        if not orphans:
             return False
+        newest = orphans[0]
         answer = QMessageBox.question(
             self,
             "Restore unsaved work?",
@@ -548,16 +565,19 @@ class MainWindow(QMainWindow):
             QMessageBox.StandardButton.Yes,
         )
         if answer != QMessageBox.StandardButton.Yes:
-            self.remove_autosave()
+            remove_orphan(newest)
             return False
         try:
-            restored = load_timed_path(self.autosave_path)
+            restored = load_timed_path(newest)
+            info = restored.extra.pop(AUTOSAVE_KEY, {}) or {}
+            path = info.get("path") if isinstance(info, dict) else None
+            self.doc.replace_with(
+                restored, Path(path) if isinstance(path, str) else None, modified=True
+            )
         except HoldframeError as exc:
             self.show_error("Cannot restore", str(exc))
             return False
-        info = restored.extra.pop(AUTOSAVE_KEY, {}) or {}
-        path = info.get("path") if isinstance(info, dict) else None
-        self.doc.replace_with(restored, Path(path) if path else None, modified=True)
+        remove_orphan(newest)  # this window autosaves the restored work under its own name
         self._autosave_pending = True
         self._update_title()
         return True
@@ -566,7 +586,8 @@ class MainWindow(QMainWindow):
     def closeEvent(self, event: QCloseEvent) -> None:
         if self.maybe_save():
             self.player.pause()
-            self.remove_autosave()
+            self._autosave_timer.stop()
+            self.autosaver.close()  # only this window's autosave
             event.accept()
         else:
             event.ignore()

@@ -1,0 +1,152 @@
+"""One autosave per window, written off the GUI thread (issues 10 and 11)."""
+
+import json
+import threading
+import time
+
+import pytest
+from PySide6.QtCore import QElapsedTimer, QTimer
+from PySide6.QtWidgets import QMessageBox
+
+from holdframe.core.timed_path import load_timed_path
+from holdframe.resources import asset
+from holdframe.ui.autosave import orphaned_autosaves
+from holdframe.ui.main_window import MainWindow
+
+from .test_editor import draw_stroke, zigzag
+
+WALK = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
+
+
+@pytest.fixture
+def second(qtbot, window):
+    w = MainWindow(data_dir=window.data_dir)
+    w.show()
+    qtbot.waitExposed(w)
+    yield w
+    w.doc.undo_stack.setClean()
+    w.close()
+    w.deleteLater()
+
+
+def edit(window):
+    points, times = zigzag()
+    draw_stroke(window.canvas, points, times)
+    window.autosave_now()
+    assert window.autosaver.wait()
+    assert window.autosave_path.is_file()
+
+
+def test_two_windows_keep_two_autosaves_and_closing_one_keeps_the_other(window, second):
+    edit(window)
+    edit(second)
+    assert window.autosave_path != second.autosave_path
+    second.doc.undo_stack.setClean()
+    second.close()  # closing the second window removes only its own autosave
+    assert window.autosave_path.is_file() and not second.autosave_path.exists()
+    assert load_timed_path(window.autosave_path).original is not None
+
+
+def test_only_the_autosave_of_a_crashed_window_is_offered(window, second, monkeypatch, qtbot):
+    edit(window)
+    asked = []
+    monkeypatch.setattr(
+        QMessageBox, "question", lambda *a, **k: asked.append(a) or QMessageBox.StandardButton.No
+    )
+    assert orphaned_autosaves(window.data_dir, own=second.autosaver) == []
+    assert not second.offer_recovery() and asked == []  # the first window is alive: not offered
+    assert window.autosave_path.is_file()
+    window.autosaver.release_lock()  # the first window's process dies: the OS drops its lock
+    assert orphaned_autosaves(window.data_dir, own=second.autosaver) == [window.autosave_path]
+
+
+def test_autosave_encodes_and_writes_off_the_gui_thread(window, monkeypatch):
+    from holdframe.core import timed_path
+
+    threads = []
+    real = timed_path.write_text_atomic
+
+    def spy(path, text):
+        threads.append(threading.current_thread())
+        real(path, text)
+
+    monkeypatch.setattr("holdframe.ui.autosave.write_text_atomic", spy)
+    edit(window)
+    assert threads and all(t is not threading.main_thread() for t in threads)
+
+
+def test_superseded_snapshots_are_coalesced(window, monkeypatch):
+    from holdframe.core.timed_path import write_text_atomic
+
+    edit(window)
+    gate, written = threading.Event(), []
+
+    def slow_write(path, text):  # the first write is still running while edits go on
+        gate.wait(10)
+        written.append(json.loads(text)["filter"]["sigma_s"])
+        write_text_atomic(path, text)
+
+    monkeypatch.setattr("holdframe.ui.autosave.write_text_atomic", slow_write)
+    for value in range(300, 700, 20):  # 20 edits, each autosaved at once
+        window.panel.sigma_s.spin.setValue(value)
+        window.doc.seal_edits()
+        window.autosave_now()
+    gate.set()
+    assert window.autosaver.wait()
+    assert written == [pytest.approx(0.3), pytest.approx(0.68)]  # the rest was superseded
+    assert load_timed_path(window.autosave_path).filter.sigma_s == pytest.approx(0.68)
+
+
+def test_the_autosave_is_never_half_written(window):
+    edit(window)
+    seen_bad, stop = [], threading.Event()
+
+    def reader():  # reads the autosave while it is rewritten: always a whole file
+        while not stop.is_set():
+            try:
+                json.loads(window.autosave_path.read_text())
+            except FileNotFoundError:
+                pass
+            except ValueError as exc:
+                seen_bad.append(exc)
+
+    thread = threading.Thread(target=reader)
+    thread.start()
+    for value in range(300, 500, 20):
+        window.panel.sigma_s.spin.setValue(value)
+        window.doc.seal_edits()
+        window.autosave_now()
+        assert window.autosaver.wait()
+    stop.set()
+    thread.join()
+    assert seen_bad == []
+
+
+def test_gui_thread_block_during_an_autosave_of_the_walk(window, qtbot, capsys):
+    assert window.open_file(WALK, ask=False)
+    window.panel.sigma_s.spin.setValue(250)  # unsaved: an autosave is due
+    gaps, clock = [], QElapsedTimer()
+    ticker = QTimer()
+    ticker.setInterval(1)
+    ticker.timeout.connect(lambda: gaps.append(clock.restart()))
+
+    clock.start()
+    ticker.start()
+    qtbot.wait(400)  # the event loop's own gaps on this machine, without an autosave
+    baseline = max(gaps[1:], default=0)
+    gaps.clear()
+    started = time.perf_counter()
+    window.autosave_now()
+    gui_call_ms = (time.perf_counter() - started) * 1000
+    qtbot.waitUntil(lambda: window.autosaver.wait(0.0), timeout=30_000)
+    qtbot.wait(20)
+    ticker.stop()
+    worst = max(gaps, default=0)
+    with capsys.disabled():
+        print(
+            f"\nautosave of the {len(window.doc.original)}-frame walk: "
+            f"GUI call {gui_call_ms:.1f} ms,"
+            f" largest GUI-thread gap {worst} ms (idle baseline {baseline} ms)"
+        )
+    assert gui_call_ms < 50
+    assert load_timed_path(window.autosave_path).original is not None
