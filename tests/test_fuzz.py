@@ -106,15 +106,16 @@ SLOTS = [
 def replaced(doc, slot, value):
     """``doc`` with the value at ``slot`` replaced (nothing, where an earlier one removed it)."""
     node = doc
-    for key in slot[:-1]:
-        if not isinstance(node, dict | list):
+    for depth, key in enumerate(slot):
+        fits = (isinstance(node, dict) and isinstance(key, str)) or (
+            isinstance(node, list) and isinstance(key, int) and key < len(node)
+        )
+        if not fits:
+            return doc  # an earlier replacement removed this place
+        if depth == len(slot) - 1:
+            node[key] = value
             return doc
-        try:
-            node = node[key]
-        except (KeyError, IndexError):
-            return doc
-    if isinstance(node, dict) or (isinstance(node, list) and slot[-1] < len(node)):
-        node[slot[-1]] = value
+        node = node[key]
     return doc
 
 

@@ -244,9 +244,12 @@ def _read_motion(path: str):  # -> TimedPath | BVH
 def _retime_bvh(args: argparse.Namespace, bvh) -> int:
     from holdframe.core.bilateral import retime
     from holdframe.core.timed_path import save_timed_path, timed_path_json, write_text_atomic
+    from holdframe.core.trajectory import uniform_times
     from holdframe.sources.bvh import bvh_text, bvh_trajectory, through_warp
 
     params = params_from_args(args, None)
+    if args.fps is not None:  # the frame budget, before any work
+        uniform_times(0.0, bvh.duration, args.fps, max(bvh.channel_count, 3 * len(bvh.joints)))
     if not args.output.lower().endswith(".json") and _same_file(args.input, args.output):
         fail(
             f"{args.output}: is the capture IN; the retimed BVH would replace the original "
@@ -280,13 +283,14 @@ def _same_file(a: str, b: str) -> bool:
 
 def cmd_retime(args: argparse.Namespace) -> int:
     from holdframe.core.bilateral import retime
-    from holdframe.core.timed_path import save_timed_path, timed_path_json
+    from holdframe.core.timed_path import check_output_budget, save_timed_path, timed_path_json
     from holdframe.sources.bvh import BVH
 
     doc = _read_motion(args.input)
     if isinstance(doc, BVH):
         return _retime_bvh(args, doc)
     params = params_from_args(args, doc.filter)
+    check_output_budget(doc.original, True, args.fps)  # before any work
     result = retime(doc.original, params)
     data = timed_path_json(
         doc.original,
@@ -395,7 +399,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
             for name, (result, figures) in report.items()
         },
     }
-    write_text_atomic(args.output, json.dumps(data, indent=2, allow_nan=False) + "\n")
+    try:
+        text = json.dumps(data, indent=2, allow_nan=False) + "\n"
+    except ValueError:
+        fail("compare: a figure is not a finite number; the input is too extreme to measure")
+    write_text_atomic(args.output, text)
     return 0
 
 

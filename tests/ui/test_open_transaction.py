@@ -113,6 +113,14 @@ ESCAPES = {
     ),
     "angle_scale abc": (json.dumps(_rigid({"rigid_body": {"angle_scale": "abc"}})), "angle_scale"),
     "angle of strings": (json.dumps(_rigid({"rigid_body": {"angle": ["a", "b", "c"]}})), "angle"),
+    "scene segments of strings": (
+        json.dumps(_rigid({"rigid_body": {"segments": [["a", "b", "c", "d"]]}})),
+        "segments[0]",
+    ),
+    "scene params of strings": (
+        json.dumps(_rigid({"rigid_body": {"params": {"speed": "fast"}}})),
+        "params.speed",
+    ),
     "keyframe spacing 1e308": (
         json.dumps(_stroke(keyframes={"keys": [[0, 0], [1, 1]], "spacing": 1e308})),
         "spacing",

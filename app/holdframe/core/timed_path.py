@@ -361,6 +361,22 @@ def _filter_of(result: RetimeResult | MethodResult, auto_sigma_v: bool) -> dict[
     return {"method": result.name, **result.params}
 
 
+def check_output_budget(
+    original: Trajectory, retimed: bool = True, fps: float | None = None, pressure: bool = False
+) -> None:
+    """Refuse up front (`HoldframeError`) a timed-path output beyond the memory budget
+    `MAX_VALUES`: ``original``, plus a retimed motion at its times or at ``fps``."""
+    count = len(original) * (original.dim + 1) + (len(original) if pressure else 0)
+    if retimed:
+        if fps is None:
+            frames = len(original)
+        else:
+            uniform_times(original.start, original.end, fps, original.dim + 2)  # checks the rate
+            frames = int((original.end - original.start) * fps) + 2
+        count += frames * (original.dim + 2)
+    check_value_count(count, "the output")
+
+
 def timed_path_json(
     original: Trajectory,
     result: RetimeResult | MethodResult | None = None,
@@ -378,13 +394,7 @@ def timed_path_json(
     poses off the path, so no original time shows). ``fps`` samples ``retimed`` at exactly that
     many frames per second from the first to the last time instead of at the original times.
     """
-    count = len(original) * (original.dim + 1) + (0 if pressure is None else len(original))
-    if result is not None:
-        frames = len(original) if fps is None else None
-        if frames is None:
-            frames = len(uniform_times(original.start, original.end, fps, original.dim + 2))
-        count += frames * (original.dim + 2)
-    check_value_count(count, "the output")
+    check_output_budget(original, result is not None, fps, pressure is not None)
     data: dict[str, Any] = {
         "format": FORMAT_NAME,
         "version": FORMAT_VERSION,

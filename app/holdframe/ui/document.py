@@ -661,6 +661,21 @@ def _rigid_motion(doc: TimedPath, rigid: Any) -> Motion:
     for key, kind in (("scene", str), ("params", dict), ("segments", list)):
         if key in rigid and not isinstance(rigid[key], kind):
             raise HoldframeError(f"rigid_body.{key}: must be a {kind.__name__}")
+
+    def number(v: Any) -> bool:
+        return (
+            isinstance(v, int | float)
+            and not isinstance(v, bool)
+            and math.isfinite(v if isinstance(v, float) else 0.0)
+            and abs(v) <= 1e100
+        )
+
+    for key, value in (rigid.get("params") or {}).items():
+        if not number(value):
+            raise HoldframeError(f"rigid_body.params.{key}: must be a number")
+    for i, seg in enumerate(rigid.get("segments") or []):
+        if not (isinstance(seg, list) and len(seg) == 4 and all(number(v) for v in seg)):
+            raise HoldframeError(f"rigid_body.segments[{i}]: must be 4 numbers (x0, y0, x1, y1)")
     angle = rigid.get("angle")
     if angle is not None:
         if not isinstance(angle, list) or len(angle) != len(doc.original):
