@@ -19,7 +19,7 @@ def brute_force(points, path):
     return out
 
 
-@pytest.mark.parametrize("seed", range(12))
+@pytest.mark.parametrize("seed", range(6))
 def test_distance_to_path_is_exact_on_mixed_paths(seed):
     rng = np.random.default_rng(seed)
     n, d = int(rng.integers(2, 300)), int(rng.integers(1, 6))

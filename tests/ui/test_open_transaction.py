@@ -135,27 +135,22 @@ ESCAPES = {
 }
 
 
-@pytest.mark.parametrize("name", list(ESCAPES))
-def test_each_bad_file_gets_the_dialog_and_changes_nothing(window, tmp_path, dialogs, name):
-    text, fragment = ESCAPES[name]
+def test_each_bad_file_gets_the_dialog_and_changes_nothing(window, tmp_path, dialogs):
     _edited_document(window, tmp_path)
     before = _state(window)
-    bad = tmp_path / "bad.json"
-    bad.write_text(text)
-    assert not window.open_file(bad, ask=False)
-    assert len(dialogs) == 1 and fragment in dialogs[0] and "\n" not in dialogs[0]
-    assert _state(window) == before
-
-
-@pytest.mark.parametrize("text", [DEEP_BVH, FRAMES_1E400])
-def test_bad_captures_get_the_dialog(window, tmp_path, dialogs, text):
-    _edited_document(window, tmp_path)
-    before = _state(window)
-    bad = tmp_path / "bad.bvh"
-    bad.write_text(text)
-    assert not window.open_file(bad, ask=False)
-    assert len(dialogs) == 1
-    assert _state(window) == before
+    cases = [(name, text, fragment, "bad.json") for name, (text, fragment) in ESCAPES.items()]
+    cases += [
+        ("deep BVH", DEEP_BVH, "nested", "bad.bvh"),
+        ("Frames", FRAMES_1E400, "Frames", "b.bvh"),
+    ]
+    for name, text, fragment, file_name in cases:
+        dialogs.clear()
+        bad = tmp_path / file_name
+        bad.write_text(text)
+        assert not window.open_file(bad, ask=False), name
+        assert len(dialogs) == 1 and fragment in dialogs[0], (name, dialogs)
+        assert "\n" not in dialogs[0], name
+        assert _state(window) == before, name
 
 
 def test_the_delayed_figures_of_a_far_outlier_are_measured(window, tmp_path, qtbot):
@@ -198,19 +193,17 @@ def test_the_panel_allows_exactly_the_ranges_of_files_and_cli(window):
     assert panel.angle_scale.spin.maximum() == limits.ANGLE_SCALE_MAX
 
 
-@pytest.mark.parametrize(
-    ("option", "inside", "outside"),
-    [
+def test_what_the_cli_accepts_the_editor_opens(window, tmp_path, capsys):
+    cases = [
         ("--sigma-s", limits.SIGMA_S_MAX, limits.SIGMA_S_MAX * 1.01),
         ("--sigma-v", limits.SIGMA_V_MIN, limits.SIGMA_V_MIN / 2),
         ("--passes", limits.MAX_PASSES, limits.MAX_PASSES + 1),
-    ],
-)
-def test_what_the_cli_accepts_the_editor_opens(window, tmp_path, capsys, option, inside, outside):
-    out = tmp_path / "o.json"
-    assert main(["retime", str(STROKE), "-o", str(out), option, f"{inside!r}"]) == 0
-    assert window.open_file(out, ask=False)
-    with pytest.raises(SystemExit) as exc:
-        main(["retime", str(STROKE), "-o", str(tmp_path / "x.json"), option, f"{outside!r}"])
-    assert exc.value.code == 2
-    assert "must be between" in capsys.readouterr().err
+    ]
+    for option, inside, outside in cases:
+        out = tmp_path / "o.json"
+        assert main(["retime", str(STROKE), "-o", str(out), option, f"{inside!r}"]) == 0
+        assert window.open_file(out, ask=False), option
+        with pytest.raises(SystemExit) as exc:
+            main(["retime", str(STROKE), "-o", str(tmp_path / "x.json"), option, f"{outside!r}"])
+        assert exc.value.code == 2
+        assert "must be between" in capsys.readouterr().err
