@@ -2,7 +2,7 @@ import numpy as np
 import pytest
 
 from holdframe.core.errors import HoldframeError
-from holdframe.core.trajectory import Trajectory, from_events, uniform_times
+from holdframe.core.trajectory import Trajectory, frame_times, from_events
 
 
 def test_at_interpolates_linearly_and_clamps():
@@ -32,10 +32,26 @@ def test_resampled_hits_exact_rate_and_both_ends():
     np.testing.assert_allclose(np.diff(r.t), 0.1)
 
 
-def test_uniform_times_appends_the_end_when_not_whole_frames():
-    t = uniform_times(0.0, 1.03, 10)
-    assert t[-1] == 1.03
-    np.testing.assert_allclose(t[:-1], np.arange(11) / 10)
+def test_frame_times_are_exactly_uniform_and_end_at_or_after_the_end():
+    # 1.03 s at 10 fps: frames 0, 0.1, …, 1.1; the last is the first at or after the end.
+    t = frame_times(0.0, 1.03, 10)
+    assert len(t) == 12
+    assert t[-1] == pytest.approx(1.1) and t[-2] < 1.03 <= t[-1]
+    np.testing.assert_allclose(np.diff(t), 0.1, rtol=0, atol=1e-12)
+
+
+def test_frame_times_of_a_whole_number_of_frames_end_on_the_end():
+    t = frame_times(0.5, 2.5, 24)
+    assert len(t) == 49
+    assert t[-1] == pytest.approx(2.5, abs=1e-12)
+    np.testing.assert_allclose(np.diff(t), 1 / 24, rtol=0, atol=1e-12)
+
+
+def test_a_stroke_at_24_fps_has_no_short_last_frame():
+    # The example: the old sampling appended the end as a 0.019 s last frame.
+    t = frame_times(0.0, 1.0 + 0.022, 24)
+    np.testing.assert_allclose(np.diff(t), 1 / 24, rtol=0, atol=1e-12)
+    assert t[-1] >= 1.022 > t[-2]
 
 
 @pytest.mark.parametrize(

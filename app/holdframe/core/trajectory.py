@@ -168,27 +168,29 @@ class Trajectory:
         return out
 
 
-def uniform_times(start: float, end: float, rate: float) -> FloatArray:
-    """Times from ``start`` to ``end`` (seconds) at exactly ``rate`` per second.
+def frame_times(start: float, end: float, fps: float) -> FloatArray:
+    """Frame times at exactly ``fps`` frames per second from ``start`` (seconds).
 
-    The last time is ``end`` itself when the duration is a whole number of frames; otherwise the
-    frames stop at the last whole frame and ``end`` is appended so the motion ends where it ends.
+    Frame k is at ``start + k / fps``: every frame is exactly 1/fps after the one before, and the
+    last frame is the first at or after ``end`` (a motion evaluated there shows its end pose,
+    since evaluation clamps to the last pose). A duration that is a whole number of frames (to
+    within 1 ns) ends exactly at ``end``. This is the one source of frame times for ``--fps``,
+    BVH and every export.
     """
-    if not np.isfinite(rate) or rate <= 0:
-        raise HoldframeError(f"frame rate must be a positive number, got {rate}")
-    frames = (end - start) * rate
+    if not np.isfinite(fps) or fps <= 0:
+        raise HoldframeError(f"frame rate must be a positive number, got {fps}")
+    frames = (end - start) * fps
     if frames > MAX_FRAMES:
         raise HoldframeError(
-            f"{rate:g} frames per second over {end - start:g} s would be {frames:,.0f} frames "
+            f"{fps:g} frames per second over {end - start:g} s would be {frames:,.0f} frames "
             f"(at most {MAX_FRAMES:,})"
         )
-    count = int(np.floor(frames + 1e-9)) + 1
-    times = start + np.arange(count) / rate
-    if end - times[-1] > 1e-9:
-        times = np.append(times, end)
-    else:
-        times[-1] = end
-    return times
+    count = int(np.ceil(frames - 1e-9 * fps)) + 1
+    return start + np.arange(max(count, 1)) / fps
+
+
+#: The former name; the frames are now always uniform (see `frame_times`).
+uniform_times = frame_times
 
 
 def from_events(times: ArrayLike, points: ArrayLike, *, hold_gap: float = 0.1) -> Trajectory:
