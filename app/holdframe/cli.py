@@ -14,6 +14,7 @@ import argparse
 import math
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import NoReturn
 
 from holdframe import __version__
@@ -127,7 +128,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--output",
         metavar="OUT",
         required=True,
-        help="output file, or - for stdout; a BVH input writes BVH unless OUT ends in .json",
+        help="output file, or - for stdout; its suffix chooses the format (see --format); a BVH "
+        "input writes BVH unless OUT ends in another format's suffix",
+    )
+    retime.add_argument(
+        "--format",
+        metavar="NAME",
+        help="write in this format whatever OUT's suffix: "
+        + ", ".join(io_format_names())
+        + " (see README, Formats)",
     )
     add_filter_options(retime)
     retime.add_argument(
@@ -193,65 +202,41 @@ def params_from_args(args: argparse.Namespace, base: FilterParams | None) -> Fil
     )
 
 
-def _is_bvh(path: str, text: str) -> bool:
-    if path.lower().endswith(".bvh"):
-        return True
-    return text.lstrip()[:9].upper() == "HIERARCHY"
+def io_format_names() -> list[str]:
+    """The names in the format table (holdframe.io), for --help."""
+    from holdframe import io
+
+    return list(io.FORMATS)
 
 
 def _read_motion(path: str):  # -> TimedPath | BVH
     """Read IN as a timed path or a BVH capture, by its name or, for stdin, its contents."""
-    from holdframe.core.timed_path import parse_json_text, read_text, timed_path_from_json
-    from holdframe.sources.bvh import parse_bvh
+    from holdframe import io
 
-    text = read_text(path)
-    name = "stdin" if path == "-" else path
-    if _is_bvh(path, text):
-        return parse_bvh(text, name)
-    return timed_path_from_json(parse_json_text(text, name))
-
-
-def _retime_bvh(args: argparse.Namespace, bvh) -> int:
-    from holdframe.core.bilateral import retime
-    from holdframe.core.timed_path import save_timed_path, timed_path_json, write_text_atomic
-    from holdframe.sources.bvh import bvh_text, bvh_trajectory, through_warp
-
-    params = params_from_args(args, None)
-    motion = bvh_trajectory(bvh)
-    result = retime(motion, params)
-    if args.output.lower().endswith(".json"):
-        data = timed_path_json(
-            motion,
-            result,
-            fps=args.fps,
-            auto_sigma_v=params.sigma_v is None,
-            units={"time": "s", "space": "bvh", "pose": "bvh-joints"},
-        )
-        save_timed_path(args.output, data)
-        return 0
-    write_text_atomic(args.output, bvh_text(through_warp(bvh, result, args.fps)))
-    return 0
+    return io.read(path)
 
 
 def cmd_retime(args: argparse.Namespace) -> int:
+    """Retime IN and write OUT in the format the table (holdframe.io) picks for it."""
+    from holdframe import io
     from holdframe.core.bilateral import retime
-    from holdframe.core.timed_path import save_timed_path, timed_path_json
-    from holdframe.sources.bvh import BVH
+    from holdframe.sources.bvh import BVH, bvh_trajectory
 
     doc = _read_motion(args.input)
-    if isinstance(doc, BVH):
-        return _retime_bvh(args, doc)
-    params = params_from_args(args, doc.filter)
-    result = retime(doc.original, params)
-    data = timed_path_json(
-        doc.original,
-        result,
-        fps=args.fps,
-        auto_sigma_v=params.sigma_v is None,
-        units=doc.units,
-        extra=doc.extra,
-    )
-    save_timed_path(args.output, data)
+    mocap = isinstance(doc, BVH)
+    fmt = io.writer_for(args.output, args.format, default="bvh" if mocap else "json")
+    if mocap:
+        params = params_from_args(args, None)
+        motion = bvh_trajectory(doc)
+        result = retime(motion, params)
+        units = {"time": "s", "space": "bvh", "pose": "bvh-joints"}
+        export = io.Export(motion, result, args.fps, units, bvh=doc)
+    else:
+        params = params_from_args(args, doc.filter)
+        result = retime(doc.original, params)
+        export = io.export_of(doc, result, args.fps)
+    export = replace(export, auto_sigma_v=params.sigma_v is None)
+    fmt.write(export, args.output)
     return 0
 
 

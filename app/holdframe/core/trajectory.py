@@ -15,6 +15,8 @@ from numpy.typing import ArrayLike, NDArray
 from holdframe.core.errors import HoldframeError
 
 FloatArray = NDArray[np.float64]
+#: Frames per second of the animator's timing chart: frame stepping and the exports' default rate.
+CHART_FPS = 24.0
 #: The most frames a fixed-rate sampling may produce.
 MAX_FRAMES = 10_000_000
 #: Largest time (s) and coordinate magnitude accepted; beyond these squared distances overflow.

@@ -1,0 +1,335 @@
+"""Holdframe's file formats: one table of readers and writers, shared by the CLI and the editor.
+
+Each `Format` has a name, the file-name suffixes it is chosen by (longest match first), a
+reader and/or a writer, the Qt file-dialog filter string and a suggested file name. The CLI's
+``holdframe retime IN -o OUT`` (and ``--format NAME``) and the editor's File ▸ Open and
+File ▸ Export look formats up here, so a format registered with `register` appears in both.
+
+Writers take an `Export`: the original motion, a method's result (anything with ``at(times)``,
+``warp(times)`` and ``source_t``), the frame rate and what the motion was made from. Every
+fixed-rate writer samples at `Export.frame_times`, i.e. `holdframe.core.trajectory.frame_times`.
+
+No Qt here: the editor imports this package, never the other way round.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+import sys
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from holdframe.core.errors import HoldframeError
+from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory, frame_times
+
+#: Two frames whose poses differ by at most this (space units) are one held pose in exports.
+HOLD_TOLERANCE = 1e-6
+
+
+@dataclass(frozen=True)
+class Export:
+    """Everything a writer may write.
+
+    Attributes:
+        original: the motion before retiming (times in seconds, poses in space units).
+        result: the shown method's result (``at(times)``, ``warp(times)``, ``source_t``,
+            ``motion``, ``name``), or None to write the original motion only.
+        fps: frames per second asked for, or None (timed-path JSON and BVH then keep the
+            original times; the frame exports use `CHART_FPS`).
+        units: the timed path's ``units`` object.
+        extra: the timed path's extra top-level keys (keyframes, rigid_body, …).
+        pressure: pen pressure per original sample, 0–1, if any.
+        auto_sigma_v: whether σv was chosen automatically (recorded in ``filter``).
+        angle_scale: for a rigid body (``units.pose == "rigid-2d"``), L in px per radian: the
+            third pose coordinate is angle · L.
+        bvh: for motion capture, the parsed capture (the BVH writer needs it).
+    """
+
+    original: Trajectory
+    result: Any = None
+    fps: float | None = None
+    units: dict[str, str] = field(default_factory=lambda: {"time": "s", "space": "px"})
+    extra: dict[str, Any] = field(default_factory=dict)
+    pressure: FloatArray | None = None
+    auto_sigma_v: bool = False
+    angle_scale: float | None = None
+    bvh: Any = None
+
+    @property
+    def rate(self) -> float:
+        """The frame rate of the frame exports, frames per second."""
+        return float(self.fps) if self.fps is not None else CHART_FPS
+
+    def frame_times(self) -> FloatArray:
+        """Frame times (seconds) at `rate` from the motion's start: exactly 1/rate apart, the
+        last the first at or after the end."""
+        return frame_times(self.original.start, self.original.end, self.rate)
+
+    def _require_result(self, what: str) -> Any:
+        if self.result is None:
+            raise HoldframeError(f"{what} export needs a retimed motion")
+        return self.result
+
+    def planar(self, which: str = "retimed") -> tuple[FloatArray, FloatArray, FloatArray | None]:
+        """Frame times (s, from 0), positions (F × 2, px) and angles (radians, clockwise on a
+        y-down sheet; None unless a rigid body) of the ``"retimed"`` or ``"original"`` motion.
+
+        Consecutive frames within `HOLD_TOLERANCE` of each other are made exactly equal, so a
+        hold is exactly still in every player.
+        """
+        dim = self.original.dim
+        rigid = self.angle_scale is not None and dim == 3
+        if dim != 2 and not rigid:
+            raise HoldframeError(
+                f"this export needs a 2-D motion (x, y) or a rigid body; this one has {dim} "
+                "coordinates per pose (write .json, .csv or .bvh instead)"
+            )
+        times = self.frame_times()
+        if which == "original":
+            poses = self.original.at(times)
+        else:
+            poses = np.asarray(self._require_result("this").at(times), dtype=np.float64)
+        poses = snap_holds(poses)
+        angles = poses[:, 2] / self.angle_scale if rigid else None
+        return times - times[0], poses[:, :2], angles
+
+
+def snap_holds(poses: FloatArray, tolerance: float = HOLD_TOLERANCE) -> FloatArray:
+    """Copy of ``poses`` (F × D) where each frame within ``tolerance`` (every coordinate) of the
+    frame before repeats it exactly."""
+    out = np.array(poses, dtype=np.float64, copy=True)
+    for k in range(1, len(out)):
+        if np.all(np.abs(out[k] - out[k - 1]) <= tolerance):
+            out[k] = out[k - 1]
+    return out
+
+
+def rigid_angle_scale(units: dict[str, str], extra: dict[str, Any], dim: int) -> float | None:
+    """L (px per radian) of a rigid body's timed path (``units.pose == "rigid-2d"``, 3-D poses),
+    from ``rigid_body.angle_scale``; None for any other motion. A bad value is a one-line
+    `HoldframeError` naming the key."""
+    if units.get("pose") != "rigid-2d" or dim != 3:
+        return None
+    rigid = extra.get("rigid_body", {})
+    if not isinstance(rigid, dict):
+        raise HoldframeError("rigid_body: must be an object")
+    value = rigid.get("angle_scale", 30.0)
+    if (
+        isinstance(value, bool)
+        or not isinstance(value, int | float)
+        or not (math.isfinite(value) and value > 0)
+    ):
+        raise HoldframeError(
+            f"rigid_body.angle_scale: must be a positive number (px), got {value!r:.40}"
+        )
+    return float(value)
+
+
+def export_of(
+    doc: Any,
+    result: Any,
+    fps: float | None = None,
+    auto_sigma_v: bool = False,
+) -> Export:
+    """The `Export` of a timed path ``doc`` (`TimedPath`) and a retiming ``result``."""
+    return Export(
+        original=doc.original,
+        result=result,
+        fps=fps,
+        units=dict(doc.units),
+        extra=dict(doc.extra),
+        pressure=doc.pressure,
+        auto_sigma_v=auto_sigma_v,
+        angle_scale=rigid_angle_scale(doc.units, doc.extra, doc.original.dim),
+    )
+
+
+Reader = Callable[[str, str], Any]
+Writer = Callable[[Export, str], None]
+
+
+@dataclass(frozen=True)
+class Format:
+    """One file format.
+
+    Attributes:
+        name: the ``--format`` name, e.g. ``"lottie"``.
+        label: what the file dialog calls it, e.g. ``"Lottie animation"``.
+        suffixes: file-name endings it is chosen by, lower case with the dot, the first the
+            suggested one (``(".lottie.json",)``).
+        write: ``write(export, path)`` writes the file atomically (``-`` is stdout), or None.
+        read: ``read(text, source_name)`` returns a `TimedPath` or a `BVH`, or None.
+        sniff: ``sniff(text)`` is True when stdin text is in this format (readers only).
+        needs: what the writer needs, for the editor to offer it: ``"any"``, ``"planar"``
+            (2-D or rigid body) or ``"mocap"``.
+    """
+
+    name: str
+    label: str
+    suffixes: tuple[str, ...]
+    write: Writer | None = None
+    read: Reader | None = None
+    sniff: Callable[[str], bool] | None = None
+    needs: str = "any"
+
+    @property
+    def file_filter(self) -> str:
+        """The Qt file-dialog filter, e.g. ``"Lottie animation (*.lottie.json)"``."""
+        return f"{self.label} ({' '.join('*' + s for s in self.suffixes)})"
+
+    def suggested_name(self, stem: str | Path) -> str:
+        """``stem`` with this format's first suffix, e.g. ``motion-retimed.svg``."""
+        return f"{stem}{self.suffixes[0]}"
+
+
+#: The table, in the order the file dialogs list them.
+FORMATS: dict[str, Format] = {}
+
+
+def register(fmt: Format) -> Format:
+    """Add (or replace) a format in the table; returns it."""
+    FORMATS[fmt.name] = fmt
+    return fmt
+
+
+def unregister(name: str) -> None:
+    """Remove a format from the table (tests adding a fake one clean up with this)."""
+    FORMATS.pop(name, None)
+
+
+def format_named(name: str) -> Format:
+    """The format called ``name``; a `HoldframeError` listing the names otherwise."""
+    key = name.strip().lower()
+    if key in FORMATS:
+        return FORMATS[key]
+    names = ", ".join(FORMATS)
+    raise HoldframeError(f"unknown format {name!r} (one of: {names})")
+
+
+def format_for_path(path: str | Path, default: str | None = None) -> Format | None:
+    """The format whose suffix ends ``path`` (longest suffix first), else ``default``'s."""
+    name = str(path).lower()
+    best: tuple[int, Format] | None = None
+    for fmt in FORMATS.values():
+        for suffix in fmt.suffixes:
+            if name.endswith(suffix) and (best is None or len(suffix) > best[0]):
+                best = (len(suffix), fmt)
+    if best is not None:
+        return best[1]
+    return FORMATS.get(default) if default else None
+
+
+def writer_for(path: str | Path, explicit: str | None = None, default: str = "json") -> Format:
+    """The format to write ``path`` in: ``explicit`` (``--format``), else by suffix, else
+    ``default``. Raises `HoldframeError` if that format cannot be written."""
+    fmt = format_named(explicit) if explicit else format_for_path(path, default)
+    if fmt is None or fmt.write is None:
+        raise HoldframeError(f"format {fmt.name if fmt else path!r} cannot be written")
+    return fmt
+
+
+def reader_for(path: str | Path, text: str, explicit: str | None = None) -> Format:
+    """The format to read ``path`` (text ``text``) as: ``explicit``, else by suffix, else by
+    content (stdin or an unknown suffix), else timed-path JSON."""
+    if explicit:
+        fmt = format_named(explicit)
+    else:
+        fmt = None if str(path) == "-" else format_for_path(path)
+        if fmt is None or fmt.read is None:
+            fmt = next(
+                (f for f in FORMATS.values() if f.read and f.sniff and f.sniff(text)),
+                FORMATS["json"],
+            )
+    if fmt.read is None:
+        raise HoldframeError(f"format {fmt.name!r} cannot be read")
+    return fmt
+
+
+def read(path: str | Path, explicit: str | None = None) -> Any:
+    """Read a motion file (``-`` is stdin): a `TimedPath` or a `BVH`."""
+    from holdframe.core.timed_path import read_text
+
+    text = read_text(path)
+    fmt = reader_for(path, text, explicit)
+    return fmt.read(text, "stdin" if str(path) == "-" else str(path))
+
+
+def write(export: Export, path: str | Path, explicit: str | None = None) -> Format:
+    """Write ``export`` to ``path`` in ``explicit``'s format or the one its suffix names."""
+    fmt = writer_for(path, explicit)
+    fmt.write(export, str(path))
+    return fmt
+
+
+def writable(needs_ok: Callable[[str], bool] | None = None) -> list[Format]:
+    """Formats that can be written (and, with ``needs_ok``, whose ``needs`` it accepts)."""
+    return [f for f in FORMATS.values() if f.write and (needs_ok is None or needs_ok(f.needs))]
+
+
+def file_filters(formats: list[Format], all_files: bool = True) -> str:
+    """A Qt file-dialog filter string listing ``formats`` (then "All files")."""
+    parts = [f.file_filter for f in formats]
+    if all_files:
+        parts.append("All files (*)")
+    return ";;".join(parts)
+
+
+def open_filter() -> str:
+    """The File ▸ Open filter: every readable format together, then each on its own."""
+    readable = [f for f in FORMATS.values() if f.read]
+    patterns = " ".join("*" + s for f in readable for s in f.suffixes)
+    return ";;".join([f"Motions ({patterns})", *(f.file_filter for f in readable), "All files (*)"])
+
+
+def write_bytes_atomic(path: str | Path, data: bytes) -> None:
+    """Write ``data`` atomically (temporary file in the same folder, then rename); ``-`` is
+    stdout. On failure ``path`` is left as it was."""
+    if str(path) == "-":
+        sys.stdout.buffer.write(data)
+        sys.stdout.flush()
+        return
+    with atomic_path(path) as tmp:
+        Path(tmp).write_bytes(data)
+
+
+@contextlib.contextmanager
+def atomic_path(path: str | Path):
+    """A temporary file name beside ``path`` (same suffix) to write to; renamed onto ``path``
+    when the block ends without an error, removed otherwise."""
+    target = Path(path)
+    folder = target.parent if str(target.parent) else Path(".")
+    if not folder.is_dir():
+        raise HoldframeError(f"{target}: folder {folder} does not exist")
+    try:
+        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=folder)
+    except PermissionError:
+        raise HoldframeError(f"{target}: permission denied") from None
+    os.close(fd)
+    try:
+        yield tmp
+        os.chmod(tmp, 0o666 & ~_umask())
+        os.replace(tmp, target)
+    except BaseException as exc:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        if isinstance(exc, OSError):
+            raise HoldframeError(f"{target}: could not write ({exc.strerror})") from None
+        raise
+
+
+def _umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+from holdframe.io import formats as _formats  # noqa: E402  (fills the table)
+
+_formats.register_all()

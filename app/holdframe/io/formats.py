@@ -1,0 +1,506 @@
+"""The formats in Holdframe's table: timed-path JSON and BVH (the existing reader and writer),
+and the exports — Lottie, SVG (SMIL), CSS @keyframes, Web Animations, CSV, a frame list, GIF and
+MP4 previews.
+
+Every frame export samples the motion at `Export.frame_times` (exactly 1/F apart; F = the
+export's frame rate, else the timing chart's 24 fps), with holds made exactly still.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from typing import Any
+
+import numpy as np
+
+from holdframe.core.errors import HoldframeError
+from holdframe.io import Export, Format, atomic_path, register, write_bytes_atomic
+
+#: Margin (px) around the motion's bounding box in the web exports and previews.
+MARGIN = 40.0
+#: The sprite's diameter (px) in the exports that draw one.
+SPRITE_SIZE = 24.0
+RETIMED_RGB = (0.93, 0.45, 0.13)
+ORIGINAL_RGB = (0.22, 0.46, 0.80)
+
+
+def _text_writer(fn):
+    """A writer from ``fn(export) -> str``: the text is written atomically."""
+
+    def write(export: Export, path: str) -> None:
+        from holdframe.core.timed_path import write_text_atomic
+
+        write_text_atomic(path, fn(export))
+
+    write.__doc__ = fn.__doc__
+    return write
+
+
+def _num(value: float, places: int = 6) -> str:
+    text = f"{value:.{places}f}".rstrip("0").rstrip(".")
+    return "0" if text in ("-0", "", "-") else text
+
+
+# -- timed-path JSON and BVH: the existing functions ------------------------------------------
+
+
+def _read_json(text: str, source: str):
+    from holdframe.core.timed_path import parse_json_text, timed_path_from_json
+
+    return timed_path_from_json(parse_json_text(text, source))
+
+
+def _write_json(export: Export, path: str) -> None:
+    from holdframe.core.timed_path import save_timed_path, timed_path_json
+
+    data = timed_path_json(
+        export.original,
+        export.result,
+        fps=export.fps,
+        auto_sigma_v=export.auto_sigma_v,
+        units=export.units,
+        extra=export.extra,
+        pressure=export.pressure,
+    )
+    save_timed_path(path, data)
+
+
+def _read_bvh(text: str, source: str):
+    from holdframe.sources.bvh import parse_bvh
+
+    return parse_bvh(text, source)
+
+
+def _write_bvh(export: Export, path: str) -> None:
+    from holdframe.core.timed_path import write_text_atomic
+    from holdframe.sources.bvh import bvh_text, through_warp
+
+    if export.bvh is None or export.result is None:
+        raise HoldframeError("only motion capture can be exported as BVH")
+    if export.result.source_t is None:
+        raise HoldframeError(
+            "this method makes new poses; BVH export needs a retiming method "
+            "(animation bilateral filter or keyframe ease)"
+        )
+    write_text_atomic(path, bvh_text(through_warp(export.bvh, export.result, export.fps)))
+
+
+# -- geometry shared by the web exports and previews ------------------------------------------
+
+
+def _bounds(export: Export) -> tuple[float, float, float, float]:
+    """x0, y0, width, height (px) of a box holding both motions with `MARGIN` around."""
+    pts = np.vstack([export.original.points[:, :2], export.planar()[1]])
+    lo = np.floor(pts.min(axis=0) - MARGIN)
+    hi = np.ceil(pts.max(axis=0) + MARGIN)
+    return float(lo[0]), float(lo[1]), float(hi[0] - lo[0]), float(hi[1] - lo[1])
+
+
+# -- Lottie -----------------------------------------------------------------------------------
+
+
+def lottie_json(export: Export) -> dict[str, Any]:
+    """A Lottie animation: a null layer "sheet" placing the sheet's origin, and the sprite (a
+    shape layer, parented to it) with one position key (and rotation key, for a rigid body) per
+    frame at the export's rate; a frame the next one repeats is a hold key. The sprite layer's
+    position is the retimed pose in sheet px."""
+    times, xy, angle = export.planar()
+    x0, y0, w, h = _bounds(export)
+    n = len(times)
+    fr = export.rate
+    holds = np.r_[np.all(xy[1:] == xy[:-1], axis=1), False]
+    if angle is not None:
+        holds &= np.r_[angle[1:] == angle[:-1], False]
+
+    def keys(values: list[list[float]]) -> list[dict[str, Any]]:
+        out = []
+        for k, v in enumerate(values):
+            key: dict[str, Any] = {"t": k, "s": v}
+            if k < n - 1:
+                if holds[k]:
+                    key["h"] = 1
+                else:
+                    key["o"] = {"x": [0.0], "y": [0.0]}
+                    key["i"] = {"x": [1.0], "y": [1.0]}
+            out.append(key)
+        return out
+
+    ks: dict[str, Any] = {
+        "a": {"a": 0, "k": [0, 0]},
+        "p": {"a": 1, "k": keys([[round(float(a), 6), round(float(b), 6)] for a, b in xy])},
+        "s": {"a": 0, "k": [100, 100]},
+        "o": {"a": 0, "k": 100},
+        "r": {"a": 0, "k": 0},
+    }
+    if angle is not None:
+        ks["r"] = {"a": 1, "k": keys([[round(math.degrees(float(a)), 6)] for a in angle])}
+    d = SPRITE_SIZE
+    sprite_shapes = [
+        {
+            "ty": "gr",
+            "nm": "sprite",
+            "it": [
+                {"ty": "el", "nm": "body", "p": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [d, d]}},
+                # a notch so the turn of a rigid body shows
+                {
+                    "ty": "rc",
+                    "nm": "notch",
+                    "p": {"a": 0, "k": [d / 4, 0]},
+                    "s": {"a": 0, "k": [d / 2, d / 6]},
+                    "r": {"a": 0, "k": 0},
+                },
+                {
+                    "ty": "fl",
+                    "nm": "fill",
+                    "c": {"a": 0, "k": [*RETIMED_RGB, 1]},
+                    "o": {"a": 0, "k": 100},
+                },
+                {
+                    "ty": "tr",
+                    "a": {"a": 0, "k": [0, 0]},
+                    "p": {"a": 0, "k": [0, 0]},
+                    "s": {"a": 0, "k": [100, 100]},
+                    "r": {"a": 0, "k": 0},
+                    "o": {"a": 0, "k": 100},
+                },
+            ],
+        }
+    ]
+    still = {"a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]}, "o": {"a": 0, "k": 100}}
+    return {
+        "v": "5.7.0",
+        "nm": "Holdframe retimed motion",
+        "fr": fr,
+        "ip": 0,
+        "op": n,
+        "w": int(w),
+        "h": int(h),
+        "ddd": 0,
+        "assets": [],
+        "layers": [
+            {
+                "ty": 4,
+                "nm": "sprite",
+                "ind": 2,
+                "parent": 1,
+                "ip": 0,
+                "op": n,
+                "st": 0,
+                "ks": ks,
+                "shapes": sprite_shapes,
+            },
+            {
+                "ty": 3,
+                "nm": "sheet",
+                "ind": 1,
+                "ip": 0,
+                "op": n,
+                "st": 0,
+                "ks": {**still, "p": {"a": 0, "k": [-x0, -y0]}, "r": {"a": 0, "k": 0}},
+            },
+        ],
+    }
+
+
+def _lottie(export: Export) -> str:
+    return json.dumps(lottie_json(export), separators=(",", ":")) + "\n"
+
+
+# -- SVG with SMIL ----------------------------------------------------------------------------
+
+
+def _svg(export: Export) -> str:
+    """SVG whose sprite moves by SMIL ``<animateMotion>`` (``calcMode="linear"`` with one
+    ``keyTimes`` entry per frame; rigid bodies add an ``<animateTransform type="rotate">``).
+    User units are sheet px; the viewBox starts at the box's corner."""
+    times, xy, angle = export.planar()
+    x0, y0, w, h = _bounds(export)
+    dur = float(times[-1])
+    key_times = ";".join(_num(t / dur, 9) for t in times)
+    values = ";".join(f"{_num(a)},{_num(b)}" for a, b in xy)
+    r = SPRITE_SIZE / 2
+    fill = "#" + "".join(f"{round(c * 255):02x}" for c in RETIMED_RGB)
+    rotate = ""
+    if angle is not None:
+        degs = ";".join(_num(math.degrees(a)) for a in angle)
+        rotate = (
+            '\n      <animateTransform attributeName="transform" type="rotate"'
+            f' dur="{_num(dur, 9)}s" calcMode="linear" keyTimes="{key_times}"'
+            f' values="{degs}" fill="freeze"/>'
+        )
+    return (
+        '<?xml version="1.0" encoding="UTF-8"?>\n'
+        f'<svg xmlns="http://www.w3.org/2000/svg" width="{_num(w)}" height="{_num(h)}" '
+        f'viewBox="{_num(x0)} {_num(y0)} {_num(w)} {_num(h)}">\n'
+        f"  <title>Holdframe retimed motion, {export.rate:g} fps, {len(times)} frames</title>\n"
+        f'  <g id="sprite">\n'
+        f'    <animateMotion dur="{_num(dur, 9)}s" calcMode="linear" keyTimes="{key_times}" '
+        f'values="{values}" fill="freeze"/>\n'
+        f'    <g id="body">{rotate}\n'
+        f'      <circle r="{_num(r)}" fill="{fill}"/>\n'
+        f'      <rect x="0" y="{_num(-r / 6)}" width="{_num(r)}" height="{_num(r / 3)}" '
+        'fill="#fff"/>\n'
+        "    </g>\n"
+        "  </g>\n"
+        "</svg>\n"
+    )
+
+
+# -- CSS @keyframes and Web Animations ---------------------------------------------------------
+
+
+def _transforms(export: Export) -> tuple[Any, list[str]]:
+    times, xy, angle = export.planar()
+    out = []
+    for k, (a, b) in enumerate(xy):
+        tf = f"translate({_num(a)}px, {_num(b)}px)"
+        if angle is not None:
+            tf += f" rotate({_num(math.degrees(angle[k]))}deg)"
+        out.append(tf)
+    return times, out
+
+
+def _css(export: Export) -> str:
+    """A CSS snippet: ``@keyframes holdframe-motion`` with one keyframe per frame and the
+    ``.holdframe-sprite`` rule playing it with ``linear`` timing (CSS's default ``ease`` would
+    distort the timing). The transform is the pose in sheet px; put the element's centre at
+    its origin."""
+    times, tfs = _transforms(export)
+    dur = float(times[-1])
+    lines = [
+        f"/* Holdframe retimed motion: {len(times)} frames at {export.rate:g} fps; "
+        "transform = the pose in sheet px (centre the element on its origin). */",
+        "@keyframes holdframe-motion {",
+    ]
+    lines += [
+        f"  {_num(100 * t / dur, 7)}% {{ transform: {tf}; }}"
+        for t, tf in zip(times, tfs, strict=True)
+    ]
+    lines += [
+        "}",
+        ".holdframe-sprite {",
+        f"  animation: holdframe-motion {_num(dur * 1000, 6)}ms linear 0s 1 normal both;",
+        "}",
+    ]
+    return "\n".join(lines) + "\n"
+
+
+def waapi_keyframes(export: Export) -> dict[str, Any]:
+    """``{"keyframes": [{"offset", "transform"}, …], "timing": {…}}`` for
+    ``element.animate(keyframes, timing)`` (duration in ms, linear easing)."""
+    times, tfs = _transforms(export)
+    dur = float(times[-1])
+    return {
+        "keyframes": [
+            {"offset": round(float(t / dur), 12), "transform": tf}
+            for t, tf in zip(times, tfs, strict=True)
+        ],
+        "timing": {"duration": dur * 1000, "easing": "linear", "fill": "both", "iterations": 1},
+        "fps": export.rate,
+    }
+
+
+def _waapi_json(export: Export) -> str:
+    return json.dumps(waapi_keyframes(export), indent=1) + "\n"
+
+
+def _waapi_js(export: Export) -> str:
+    data = waapi_keyframes(export)
+    return (
+        f"// Holdframe retimed motion: {len(data['keyframes'])} frames at {export.rate:g} fps.\n"
+        "// animateHoldframe(element) plays it with the Web Animations API; the transform is\n"
+        "// the pose in sheet px (centre the element on its origin).\n"
+        f"export const keyframes = {json.dumps(data['keyframes'])};\n"
+        f"export const timing = {json.dumps(data['timing'])};\n"
+        "export function animateHoldframe(element) {\n"
+        "  return element.animate(keyframes, timing);\n"
+        "}\n"
+    )
+
+
+# -- CSV and the frame list --------------------------------------------------------------------
+
+
+def _columns(export: Export) -> tuple[list[str], np.ndarray]:
+    result = export._require_result("CSV")
+    times = export.frame_times()
+    from holdframe.io import snap_holds
+
+    poses = snap_holds(np.asarray(result.at(times), dtype=np.float64))
+    space = export.units.get("space", "px")
+    if export.angle_scale is not None and export.original.dim == 3:
+        names = [f"x_{space}", f"y_{space}", "angle_rad"]
+        poses = np.c_[poses[:, :2], poses[:, 2] / export.angle_scale]
+    elif export.original.dim == 2:
+        names = [f"x_{space}", f"y_{space}"]
+    else:
+        names = [f"p{i}_{space}" for i in range(export.original.dim)]
+    warp = result.warp(times)
+    cols = ["frame", "t_s", *names]
+    table = np.c_[np.arange(len(times)), times, poses]
+    if warp is not None:
+        cols.append("source_t_s")
+        table = np.c_[table, warp]
+    return cols, table
+
+
+def _csv(export: Export) -> str:
+    """CSV: ``frame,t_s,x_px,y_px[,angle_rad],source_t_s`` — one row per frame at the export's
+    rate; the header names each column's unit."""
+    cols, table = _columns(export)
+    rows = [",".join(cols)]
+    for row in table:
+        rows.append(",".join([str(int(row[0]))] + [repr(float(v)) for v in row[1:]]))
+    return "\n".join(rows) + "\n"
+
+
+def _frames(export: Export) -> str:
+    """A plain frame list: a comment header, then one line per frame: the pose's coordinates
+    (space units; angle in radians for a rigid body), separated by spaces."""
+    cols, table = _columns(export)
+    head = [
+        f"# holdframe frame list: {len(table)} frames at {export.rate:g} fps "
+        f"(frame k at {_num(export.original.start)} + k/{export.rate:g} s)",
+        "# " + " ".join(cols[2 : 2 + table.shape[1] - 2 - (cols[-1] == "source_t_s")]),
+    ]
+    width = len(head[1].split()) - 1
+    lines = [" ".join(repr(float(v)) for v in row[2 : 2 + width]) for row in table]
+    return "\n".join(head + lines) + "\n"
+
+
+# -- GIF and MP4 previews ----------------------------------------------------------------------
+
+
+def gif_delays(count: int, fps: float) -> list[int]:
+    """Per-frame GIF delays in whole centiseconds whose running sum stays within half a
+    centisecond of k/fps (24 fps: 4, 4, 5, 4, 4, 5, …), so the total duration is exact."""
+    ends = np.round(np.arange(1, count + 1) * 100.0 / fps).astype(int)
+    return np.diff(np.r_[0, ends]).tolist()
+
+
+def preview_layout(export: Export) -> dict[str, Any]:
+    """Where the previews draw: each motion in its own panel of ``width`` × ``height`` px
+    (original left, retimed right); sheet point (x, y) is at pixel (x − x0 + panel·width, y − y0).
+    """
+    x0, y0, w, h = _bounds(export)
+    w, h = int(w) + int(w) % 2, int(h) + int(h) % 2
+    return {"x0": x0, "y0": y0, "width": w, "height": h, "radius": SPRITE_SIZE / 2}
+
+
+def preview_frames(export: Export):
+    """The preview's frames as RGB arrays (H × 2W × 3, uint8), one per frame."""
+    from PIL import Image, ImageDraw
+
+    layout = preview_layout(export)
+    w, h, r = layout["width"], layout["height"], layout["radius"]
+    _, orig, oa = export.planar("original")
+    _, ret, ra = export.planar("retimed")
+    colours = [tuple(round(c * 255) for c in rgb) for rgb in (ORIGINAL_RGB, RETIMED_RGB)]
+    s = 4  # supersampling, for sub-pixel positions
+    for k in range(len(orig)):
+        img = Image.new("RGB", (2 * w * s, h * s), (255, 255, 255))
+        draw = ImageDraw.Draw(img)
+        draw.line([(w * s, 0), (w * s, h * s)], fill=(200, 200, 200), width=s)
+        for panel, (poses, angles, colour) in enumerate(
+            ((orig, oa, colours[0]), (ret, ra, colours[1]))
+        ):
+            cx = (poses[k, 0] - layout["x0"] + panel * w) * s
+            cy = (poses[k, 1] - layout["y0"]) * s
+            draw.ellipse([cx - r * s, cy - r * s, cx + r * s, cy + r * s], fill=colour)
+            if angles is not None:
+                a = angles[k]
+                draw.line(
+                    [(cx, cy), (cx + r * s * math.cos(a), cy + r * s * math.sin(a))],
+                    fill=colour,
+                    width=s,
+                )
+        yield np.asarray(img.resize((2 * w, h), Image.Resampling.BOX))
+
+
+def _write_gif(export: Export, path: str) -> None:
+    """An animated GIF of both motions side by side, looping, delays as `gif_delays`."""
+    import io as _io
+
+    from PIL import Image
+
+    frames = [Image.fromarray(f) for f in preview_frames(export)]
+    delays = gif_delays(len(frames), export.rate)
+    buf = _io.BytesIO()
+    frames[0].save(
+        buf,
+        format="GIF",
+        save_all=True,
+        append_images=frames[1:],
+        duration=[d * 10 for d in delays],
+        loop=0,
+        disposal=1,
+        optimize=False,
+    )
+    write_bytes_atomic(path, buf.getvalue())
+
+
+def _write_mp4(export: Export, path: str) -> None:
+    """An H.264 MP4 (yuv420p) of both motions side by side at exactly the export's rate."""
+    import imageio_ffmpeg
+
+    if path == "-":
+        raise HoldframeError("an MP4 cannot be written to stdout; name a file")
+    layout = preview_layout(export)
+    size = (2 * layout["width"], layout["height"])
+    fps = export.rate
+    with atomic_path(path) as tmp:
+        writer = imageio_ffmpeg.write_frames(
+            tmp,
+            size,
+            fps=fps,
+            codec="libx264",
+            pix_fmt_in="rgb24",
+            pix_fmt_out="yuv420p",
+            macro_block_size=2,
+            quality=None,
+            ffmpeg_log_level="error",
+            output_params=["-crf", "18", "-f", "mp4"],
+        )
+        writer.send(None)
+        try:
+            for frame in preview_frames(export):
+                writer.send(np.ascontiguousarray(frame))
+        finally:
+            writer.close()
+
+
+# -- the table ---------------------------------------------------------------------------------
+
+
+def _is_bvh(text: str) -> bool:
+    return text.lstrip()[:9].upper() == "HIERARCHY"
+
+
+def _is_json(text: str) -> bool:
+    return text.lstrip()[:1] == "{"
+
+
+def register_all() -> None:
+    """Fill `holdframe.io.FORMATS` with the built-in formats, in file-dialog order."""
+    text = _text_writer
+    for fmt in (
+        Format("json", "Timed paths", (".json",), _write_json, _read_json, _is_json),
+        Format("bvh", "Motion capture (BVH)", (".bvh",), _write_bvh, _read_bvh, _is_bvh, "mocap"),
+        Format("lottie", "Lottie animation", (".lottie.json",), text(_lottie), needs="planar"),
+        Format("svg", "SVG with SMIL animation", (".svg",), text(_svg), needs="planar"),
+        Format("css", "CSS @keyframes", (".css",), text(_css), needs="planar"),
+        Format("waapi", "Web Animations (JavaScript)", (".js",), text(_waapi_js), needs="planar"),
+        Format(
+            "waapi-json",
+            "Web Animations keyframes (JSON)",
+            (".waapi.json",),
+            text(_waapi_json),
+            needs="planar",
+        ),
+        Format("csv", "CSV table", (".csv",), text(_csv)),
+        Format("frames", "Frame list", (".frames.txt",), text(_frames)),
+        Format("gif", "GIF preview", (".gif",), _write_gif, needs="planar"),
+        Format("mp4", "MP4 preview", (".mp4",), _write_mp4, needs="planar"),
+    ):
+        register(fmt)

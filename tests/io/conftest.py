@@ -1,0 +1,193 @@
+"""Motions the export tests play back: a sketch with a hold, a tumbling rigid body (rotation) and
+a keyframe animation, each retimed by the CLI; and the real players (headless Chromium)."""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from holdframe.cli import main
+from holdframe.core.trajectory import from_events
+from holdframe.sources.keyframes import keyframe_trajectory
+
+FPS = 24.0
+PLAYERS = Path(__file__).resolve().parents[1] / "players"
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--headless",
+    "--disable-gpu",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+
+
+@dataclass
+class Case:
+    """One motion: its input file and the retimed motion at every 1/24 s frame (the reference
+    the exports are compared with), as the timed-path JSON the CLI writes with --fps 24."""
+
+    name: str
+    source: Path
+    t: np.ndarray  # frame times, s, from the motion's start
+    xy: np.ndarray  # F × 2, px
+    angle: np.ndarray | None  # radians, rigid body only
+
+    def holds(self) -> np.ndarray:
+        """Indices k ≥ 1 of frames that repeat frame k − 1 (to 1e-6 px and rad)."""
+        same = np.all(np.abs(np.diff(self.xy, axis=0)) <= 1e-6, axis=1)
+        if self.angle is not None:
+            same &= np.abs(np.diff(self.angle)) <= 1e-6
+        return np.flatnonzero(same) + 1
+
+
+def write_timed_path(path: Path, t, points, **extra) -> Path:
+    data = {
+        "format": "holdframe.timed-path",
+        "version": 1,
+        "units": {"time": "s", "space": "px"},
+        "original": {"t": list(map(float, t)), "points": np.asarray(points).tolist()},
+        **extra,
+    }
+    path.write_text(json.dumps(data))
+    return path
+
+
+def _make_sources(folder: Path) -> dict[str, Path]:
+    # A sketch: right for 0.6 s, a 0.5 s pause (a hold), then down and left.
+    t1 = np.linspace(0.0, 0.6, 37)
+    t2 = np.linspace(1.1, 1.7, 37)
+    xs = np.r_[100 + 400 * (t1 / 0.6) ** 2, 500 - 200 * ((t2 - 1.1) / 0.6)]
+    ys = np.r_[150 + 30 * np.sin(t1 * 5), 150 + 30 * np.sin(3.0) + 250 * ((t2 - 1.1) / 0.6)]
+    sketch = from_events(np.r_[t1, t2], np.c_[xs, ys])
+    paths = {
+        "sketch": write_timed_path(folder / "sketch.json", sketch.t, sketch.points),
+    }
+    keys = np.array([[80, 300], [300, 120], [520, 320], [400, 420], [150, 380]], float)
+    kf = keyframe_trajectory(keys, 0.5)
+    paths["keyframes"] = write_timed_path(
+        folder / "keyframes.json",
+        kf.t,
+        kf.points,
+        keyframes={"keys": keys.tolist(), "spacing": 0.5},
+    )
+    rigid = folder / "tumble.json"
+    assert main(["simulate", "tumble", "--no-retime", "-o", str(rigid)]) == 0
+    paths["rigid"] = rigid
+    return paths
+
+
+@pytest.fixture(scope="session")
+def cases(tmp_path_factory) -> dict[str, Case]:
+    folder = tmp_path_factory.mktemp("motions")
+    out = {}
+    for name, source in _make_sources(folder).items():
+        ref = folder / f"{name}-ref.json"
+        assert main(["retime", str(source), "-o", str(ref), "--fps", str(FPS)]) == 0
+        data = json.loads(ref.read_text())
+        t = np.asarray(data["retimed"]["t"])
+        p = np.asarray(data["retimed"]["points"])
+        angle = None
+        if data["units"].get("pose") == "rigid-2d":
+            angle = p[:, 2] / data["rigid_body"]["angle_scale"]
+        out[name] = Case(name, source, t - t[0], p[:, :2], angle)
+    return out
+
+
+@pytest.fixture(scope="session")
+def exported(cases, tmp_path_factory):
+    """``exported(case_name, suffix_or_format)``: the path of that motion exported by the CLI
+    (cached per session)."""
+    folder = tmp_path_factory.mktemp("exports")
+    made: dict[tuple[str, str], Path] = {}
+
+    def export(name: str, suffix: str, *options: str) -> Path:
+        key = (name, suffix + "".join(options))
+        if key not in made:
+            out = folder / f"{name}-{len(made)}{suffix}"
+            argv = ["retime", str(cases[name].source), "-o", str(out), *options]
+            assert main(argv) == 0
+            made[key] = out
+        return made[key]
+
+    return export
+
+
+def expected_frame_count(duration: float, fps: float = FPS) -> int:
+    """Frames 0, 1/F, … up to the first at or after the end (computed here, independently)."""
+    k = 0
+    while k / fps < duration - 1e-9:
+        k += 1
+    return k + 1
+
+
+@pytest.fixture(scope="session")
+def browser():
+    """Headless Chromium driven by playwright; skips only when chromium is not installed."""
+    if not Path(CHROMIUM).exists():
+        pytest.skip(f"chromium is not installed ({CHROMIUM}); .ci/run installs it with apt-get")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as pw:
+        b = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True)
+        yield b
+        b.close()
+
+
+@pytest.fixture
+def page(browser):
+    p = browser.new_page()
+    yield p
+    p.close()
+
+
+def half_frames(case: Case) -> np.ndarray:
+    """Times (s) of every frame and of the middle between frames: 0, ½/F, 1/F, …"""
+    return np.arange(2 * len(case.t) - 1) / (2 * FPS)
+
+
+def assert_plays_like(case: Case, xy, angle_deg=None, hold_slack=None) -> None:
+    """Player positions ``xy`` (px) at `half_frames`: at every frame within 0.5 px of the
+    retimed motion and hold frames exactly still (or within ``hold_slack[k]`` px); between two
+    frames, within 0.5 px of their midpoint (linear timing, not an ease); rotation within 0.05°.
+    """
+    both = np.asarray(xy, dtype=float)
+    assert len(both) == 2 * len(case.xy) - 1, f"{case.name}: {len(both)} samples"
+    xy, mid = both[::2], both[1::2]
+    err = np.linalg.norm(xy - case.xy, axis=1)
+    assert err.max() <= 0.5, f"{case.name}: frame {err.argmax()} is {err.max():.3f} px off"
+    mid_err = np.linalg.norm(mid - (case.xy[1:] + case.xy[:-1]) / 2, axis=1)
+    assert mid_err.max() <= 0.5, f"{case.name}: between frames {mid_err.argmax()} and the next"
+    holds = case.holds()
+    if case.name == "sketch":
+        assert len(holds) >= 5, "the sketch must hold for several frames"
+    moved = np.linalg.norm(xy[holds] - xy[holds - 1], axis=1)
+    slack = np.zeros(len(holds)) if hold_slack is None else np.asarray(hold_slack)[holds]
+    assert np.all(moved <= slack), f"{case.name}: a hold frame moves by {moved.max():g} px"
+    if case.angle is not None:
+        assert angle_deg is not None, "a rigid body's export must turn the sprite"
+        diff = (np.asarray(angle_deg)[::2] - np.degrees(case.angle) + 180) % 360 - 180
+        assert np.abs(diff).max() <= 0.05
+        assert np.ptp(np.degrees(case.angle)) > 30, "the tumble must turn"
+
+
+def smil_slack(case: Case) -> np.ndarray:
+    """Chromium's SMIL clock is good to about 1 µs, so a frame next to a moving one may be off
+    by speed × 1 µs: allow speed × 2 µs (the fastest segment touching frames k − 1 or k)."""
+    seg = np.linalg.norm(np.diff(case.xy, axis=0), axis=1) * FPS  # seg[j]: frame j to j + 1
+    pad = np.r_[0.0, 0.0, seg, 0.0]  # pad[k + 2] = seg[k]
+    n = len(case.xy)
+    # frames k − 1 and k touch segments k − 2, k − 1 and k
+    near = np.max([pad[0:n], pad[1 : n + 1], pad[2 : n + 2]], axis=0)
+    return near * 2e-6
+
+
+def degrees_of(a: float, b: float) -> float:
+    return math.degrees(math.atan2(b, a))

@@ -1,0 +1,169 @@
+"""Lottie (lottie-web), SVG SMIL, CSS @keyframes and Web Animations exports played in headless
+Chromium: the sprite's position (and rotation) at every frame against the retimed motion."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+
+import numpy as np
+import pytest
+
+from tests.io.conftest import (
+    FPS,
+    PLAYERS,
+    assert_plays_like,
+    degrees_of,
+    half_frames,
+    smil_slack,
+)
+
+CASES = ["sketch", "rigid", "keyframes"]
+LOTTIE_JS = PLAYERS / "node_modules" / "lottie-web" / "build" / "player" / "lottie_svg.min.js"
+VALIDATOR = (
+    PLAYERS
+    / "node_modules"
+    / "@lottie-animation-community"
+    / "lottie-specs"
+    / "bin"
+    / "validate.js"
+)
+
+pytestmark = pytest.mark.browser
+
+
+def _need(path):
+    if not path.exists():
+        pytest.skip(f"{path.name} is missing: run `npm ci` in tests/players (.ci/run does)")
+
+
+def _matrices(page, count: int, js_frame: str) -> np.ndarray:
+    """Evaluate ``js_frame`` (JS taking k, returning [a, b, c, d, e, f]) for k = 0 … count − 1."""
+    got = page.evaluate(
+        f"(n) => {{ const f = {js_frame}; const out = []; for (let k = 0; k < n; k++) "
+        "out.push(f(k)); return out; }",
+        count,
+    )
+    return np.asarray(got, dtype=float)
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_lottie_plays_in_lottie_web(page, cases, exported, name):
+    _need(LOTTIE_JS)
+    case = cases[name]
+    path = exported(name, ".json", "--format", "lottie")
+    data = json.loads(path.read_text())
+    assert data["fr"] == FPS and data["op"] == len(case.t)
+    page.set_content(f'<div id="c" style="width:{data["w"]}px;height:{data["h"]}px"></div>')
+    page.add_script_tag(path=str(LOTTIE_JS))
+    page.evaluate(
+        """(data) => { window.anim = lottie.loadAnimation({container: document.getElementById('c'),
+             renderer: 'svg', loop: false, autoplay: false, animationData: data}); }""",
+        data,
+    )
+    m = _matrices(
+        page,
+        2 * len(case.t) - 1,
+        """(k) => { anim.goToAndStop(k / 2, true);
+             const el = anim.renderer.elements.find(e => e && e.data.nm === 'sprite');
+             const p = el.finalTransform.mProp.p.v, r = el.finalTransform.mProp.r.v;
+             const ctm = el.layerElement.getCTM();
+             return [p[0], p[1], r * 180 / Math.PI, ctm.a, ctm.b, ctm.e, ctm.f]; }""",
+    )
+    assert_plays_like(case, m[:, :2], m[:, 2])
+    # What is drawn: the layer's on-screen matrix is the same pose moved by the sheet's offset.
+    sheet = next(layer for layer in data["layers"] if layer["nm"] == "sheet")
+    offset = np.asarray(sheet["ks"]["p"]["k"][:2], dtype=float)
+    np.testing.assert_allclose(m[::2, 5:7], case.xy + offset, atol=0.5)
+    if case.angle is not None:
+        drawn = [degrees_of(a, b) for a, b in m[::2, 3:5]]
+        diff = (np.asarray(drawn) - np.degrees(case.angle) + 180) % 360 - 180
+        assert np.abs(diff).max() < 0.05
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_lottie_validates_against_the_community_schema(exported, name):
+    _need(VALIDATOR)
+    path = exported(name, ".lottie.json")
+    run = subprocess.run(
+        ["node", str(VALIDATOR), str(path)], capture_output=True, text=True, timeout=60
+    )
+    issues = json.loads(run.stdout)
+    errors = [i for i in issues if i["type"] == "error"]
+    assert run.returncode == 0 and not errors, errors[:3]
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_svg_smil_plays_in_chromium(page, cases, exported, name):
+    case = cases[name]
+    path = exported(name, ".svg")
+    page.set_content(path.read_text().split("?>", 1)[1])
+    page.evaluate("() => document.querySelector('svg').pauseAnimations()")
+    times = json.dumps(half_frames(case).tolist())
+    m = _matrices(
+        page,
+        2 * len(case.t) - 1,
+        f"""(k) => {{ const svg = document.querySelector('svg'); svg.setCurrentTime({times}[k]);
+             const body = document.getElementById('body');
+             const m = svg.getScreenCTM().inverse().multiply(body.getScreenCTM());
+             return [m.e, m.f, Math.atan2(m.b, m.a) * 180 / Math.PI]; }}""",
+    )
+    assert_plays_like(case, m[:, :2], m[:, 2], hold_slack=smil_slack(case))
+
+
+def _css_page(page, html_head: str) -> None:
+    page.set_content(
+        f"<html><head>{html_head}</head><body>"
+        '<div id="s" class="holdframe-sprite" style="position:absolute;left:0;top:0;'
+        'width:10px;height:10px;transform-origin:0 0"></div></body></html>'
+    )
+
+
+def _computed_transforms(page, case, setup: str) -> np.ndarray:
+    page.evaluate(f"() => {{ {setup}; window.a.pause(); }}")
+    times = json.dumps((half_frames(case) * 1000).tolist())
+    return _matrices(
+        page,
+        2 * len(case.t) - 1,
+        f"""(k) => {{ window.a.currentTime = {times}[k];
+             const tf = getComputedStyle(document.getElementById('s')).transform;
+             const v = tf === 'none' ? [1, 0, 0, 1, 0, 0]
+                 : tf.slice(tf.indexOf('(') + 1, -1).split(',').map(Number);
+             return [v[4], v[5], Math.atan2(v[1], v[0]) * 180 / Math.PI]; }}""",
+    )
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_css_keyframes_play_in_chromium(page, cases, exported, name):
+    case = cases[name]
+    css = exported(name, ".css").read_text()
+    _css_page(page, f"<style>{css}</style>")
+    m = _computed_transforms(page, case, "window.a = document.getAnimations()[0]")
+    assert_plays_like(case, m[:, :2], m[:, 2])
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_waapi_module_plays_in_chromium(page, cases, exported, name):
+    case = cases[name]
+    js = exported(name, ".js").read_text()
+    _css_page(page, "")
+    page.add_script_tag(content=js + "\nwindow.hf = {animateHoldframe};\n", type="module")
+    page.wait_for_function("() => window.hf !== undefined")
+    m = _computed_transforms(
+        page, case, "window.a = window.hf.animateHoldframe(document.getElementById('s'))"
+    )
+    assert_plays_like(case, m[:, :2], m[:, 2])
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_waapi_keyframe_list_plays_in_chromium(page, cases, exported, name):
+    case = cases[name]
+    data = json.loads(exported(name, ".waapi.json").read_text())
+    _css_page(page, "")
+    page.evaluate("(d) => { window.d = d; }", data)
+    m = _computed_transforms(
+        page,
+        case,
+        "window.a = document.getElementById('s').animate(window.d.keyframes, window.d.timing)",
+    )
+    assert_plays_like(case, m[:, :2], m[:, 2])
