@@ -402,6 +402,12 @@ def preview_frames(export: Export):
         img = Image.new("RGB", (2 * w * s, h * s), (255, 255, 255))
         draw = ImageDraw.Draw(img)
         draw.line([(w * s, 0), (w * s, h * s)], fill=(200, 200, 200), width=s)
+        # the frame number in grey bits at the bottom left: every frame differs from the last,
+        # so encoders keep held frames as frames of their own
+        for bit in range(max(len(orig) - 1, 1).bit_length()):
+            if (k >> bit) & 1:
+                x = (4 + 4 * bit) * s
+                draw.rectangle([x, (h - 6) * s, x + 3 * s - 1, (h - 3) * s - 1], fill=(160,) * 3)
         for panel, (poses, angles, colour) in enumerate(
             ((orig, oa, colours[0]), (ret, ra, colours[1]))
         ):

@@ -1,0 +1,150 @@
+"""CSV, frame list, GIF and MP4 previews decoded again, and BVH read by an independent reader
+(bvhio): frame counts, rates and positions against the retimed motion."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+from PIL import Image
+
+from holdframe.cli import main
+from holdframe.resources import asset
+from tests.io.conftest import FPS, expected_frame_count
+
+CASES = ["sketch", "rigid", "keyframes"]
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_csv_has_a_row_per_frame_with_units_in_the_header(cases, exported, name):
+    case = cases[name]
+    with exported(name, ".csv").open(newline="") as fh:
+        rows = list(csv.reader(fh))
+    header, body = rows[0], np.asarray(rows[1:], dtype=float)
+    expected = ["frame", "t_s", "x_px", "y_px"]
+    if case.angle is not None:
+        expected.append("angle_rad")
+    assert header == [*expected, "source_t_s"]
+    assert len(body) == len(case.t)
+    np.testing.assert_array_equal(body[:, 0], np.arange(len(case.t)))
+    np.testing.assert_allclose(np.diff(body[:, 1]), 1 / FPS, rtol=0, atol=1e-12)
+    np.testing.assert_allclose(body[:, 2:4], case.xy, atol=1e-9)
+    if case.angle is not None:
+        np.testing.assert_allclose(body[:, 4], case.angle, atol=1e-9)
+    holds = case.holds()
+    np.testing.assert_array_equal(body[holds, 2:4], body[holds - 1, 2:4])
+
+
+@pytest.mark.parametrize("name", CASES)
+def test_frame_list_has_one_line_per_frame_at_the_chart_rate(cases, exported, name):
+    case = cases[name]
+    lines = exported(name, ".frames.txt").read_text().splitlines()
+    assert lines[0].startswith("#") and "24 fps" in lines[0]
+    values = np.asarray([line.split() for line in lines if not line.startswith("#")], float)
+    assert len(values) == len(case.t)
+    np.testing.assert_allclose(values[:, :2], case.xy, atol=1e-9)
+
+
+def test_csv_at_another_rate_keeps_exact_frame_steps(cases, exported):
+    case = cases["sketch"]
+    with exported("sketch", ".csv", "--fps", "30").open() as fh:
+        body = np.asarray(list(csv.reader(fh))[1:], dtype=float)
+    duration = case.t[-1] - 0.0  # at least the motion's length
+    assert len(body) == expected_frame_count(float(body[-1, 1]), 30)
+    np.testing.assert_allclose(np.diff(body[:, 1]), 1 / 30, rtol=0, atol=1e-12)
+    assert body[-1, 1] >= duration - 1 / 24
+
+
+def _sprite_centres(frame: np.ndarray) -> np.ndarray:
+    """Centroids (px) of the coloured sprite in the left and right halves of an RGB frame."""
+    rgb = frame[..., :3].astype(float)
+    coloured = (rgb.max(axis=2) - rgb.min(axis=2)) > 80
+    half = frame.shape[1] // 2
+    out = []
+    for lo, hi in ((0, half), (half, frame.shape[1])):
+        ys, xs = np.nonzero(coloured[:, lo:hi])
+        assert xs.size > 50, "no sprite found"
+        out.append([xs.mean(), ys.mean()])
+    return np.asarray(out)
+
+
+def _check_preview(case, frames: list[np.ndarray]) -> None:
+    """Frame count, and both sprites' moves from frame 0 against the motions, in every frame."""
+    assert len(frames) == len(case.t)
+    centres = np.asarray([_sprite_centres(f) for f in frames])  # F × 2 panels × 2
+    # frame 0: both motions start on the same pose, at the same place in their panels
+    np.testing.assert_allclose(centres[0, 0], centres[0, 1], atol=0.5)
+    moved = centres[:, 1] - centres[0, 1]
+    np.testing.assert_allclose(moved, case.xy - case.xy[0], atol=1.0)
+    # the left panel plays the original timing, so the two part somewhere
+    assert np.abs(centres[:, 0] - centres[:, 1]).max() > 5
+
+
+@pytest.mark.parametrize("name", ["sketch", "rigid"])
+def test_gif_preview_decodes_with_exact_timing(cases, exported, name):
+    case = cases[name]
+    with Image.open(exported(name, ".gif")) as gif:
+        assert gif.n_frames == len(case.t)
+        frames, delays = [], []
+        for k in range(gif.n_frames):
+            gif.seek(k)
+            delays.append(gif.info["duration"])
+            frames.append(np.asarray(gif.convert("RGB")))
+    assert set(delays) <= {40, 50}
+    # every frame ends within 5 ms (half a centisecond) of k/24 s: the total is exact
+    ends = np.cumsum(delays) / 1000
+    np.testing.assert_allclose(ends, np.arange(1, len(delays) + 1) / FPS, atol=0.005 + 1e-9)
+    _check_preview(case, frames)
+
+
+@pytest.mark.parametrize("name", ["sketch", "keyframes"])
+def test_mp4_preview_decodes_at_the_frame_rate(cases, exported, name):
+    import imageio_ffmpeg
+
+    case = cases[name]
+    path = exported(name, ".mp4")
+    reader = imageio_ffmpeg.read_frames(str(path))
+    meta = next(reader)
+    assert meta["fps"] == FPS
+    w, h = meta["size"]
+    frames = [np.frombuffer(b, np.uint8).reshape(h, w, 3) for b in reader]
+    _check_preview(case, frames)
+
+
+def test_bvh_export_reads_in_bvhio_at_exact_frames(tmp_path):
+    import bvhio
+
+    source = asset("examples/mocap/cmu_131_03_start_hop_stop.bvh")
+    out, ref = tmp_path / "hop.bvh", tmp_path / "hop.json"
+    assert main(["retime", str(source), "-o", str(out), "--fps", "24"]) == 0
+    assert main(["retime", str(source), "-o", str(ref), "--fps", "24"]) == 0
+    original = bvhio.readAsBvh(str(source))
+    exported = bvhio.readAsBvh(str(out))
+    duration = (original.FrameCount - 1) * original.FrameTime
+    assert exported.FrameCount == expected_frame_count(duration)
+    assert exported.FrameTime == pytest.approx(1 / 24, abs=1e-7)
+    names = [(j.Name, j.Channels) for j, *_ in exported.Root.layout()]
+    assert names == [(j.Name, j.Channels) for j, *_ in original.Root.layout()]
+    # frame k shows the original capture at t'(k/24): compare the root's travel with the
+    # original's, interpolated here at the warp the timed-path export records
+    warp = np.asarray(json.loads(ref.read_text())["retimed"]["source_t"])
+    assert len(warp) == exported.FrameCount
+    times = np.arange(original.FrameCount) * original.FrameTime
+    root = np.asarray([list(k.Position) for k in original.Root.Keyframes])
+    expected = np.c_[[np.interp(warp, times, root[:, i]) for i in range(3)]].T
+    got = np.asarray([list(k.Position) for k in exported.Root.Keyframes])
+    np.testing.assert_allclose(got, expected, atol=1e-3)
+
+
+def test_json_fps_frames_are_exactly_uniform(cases, tmp_path):
+    out = tmp_path / "r.json"
+    assert main(["retime", str(cases["sketch"].source), "-o", str(out), "--fps", "24"]) == 0
+    data = json.loads(out.read_text())
+    t = np.asarray(data["retimed"]["t"])
+    end = data["original"]["t"][-1]
+    np.testing.assert_allclose(np.diff(t), 1 / 24, rtol=0, atol=1e-12)
+    assert t[-2] < end <= t[-1]
+    # the last frame shows the end pose
+    np.testing.assert_allclose(data["retimed"]["points"][-1], data["original"]["points"][-1])
