@@ -50,6 +50,8 @@ class Export:
         angle_scale: for a rigid body (``units.pose == "rigid-2d"``), L in px per radian: the
             third pose coordinate is angle · L.
         bvh: for motion capture, the parsed capture (the BVH writer needs it).
+        angle: for a rigid body, its angle (radians) at each original sample, if known; else
+            the angle is the third coordinate / ``angle_scale``.
     """
 
     original: Trajectory
@@ -61,6 +63,7 @@ class Export:
     auto_sigma_v: bool = False
     angle_scale: float | None = None
     bvh: Any = None
+    angle: FloatArray | None = None
 
     @property
     def rate(self) -> float:
@@ -77,6 +80,11 @@ class Export:
             raise HoldframeError(f"{what} export needs a retimed motion")
         return self.result
 
+    @property
+    def rigid(self) -> bool:
+        """Whether the motion is a rigid body: poses (x, y, angle · L)."""
+        return self.original.dim == 3 and (self.angle_scale is not None or self.angle is not None)
+
     def planar(self, which: str = "retimed") -> tuple[FloatArray, FloatArray, FloatArray | None]:
         """Frame times (s, from 0), positions (F × 2, px) and angles (radians, clockwise on a
         y-down sheet; None unless a rigid body) of the ``"retimed"`` or ``"original"`` motion.
@@ -85,20 +93,29 @@ class Export:
         hold is exactly still in every player.
         """
         dim = self.original.dim
-        rigid = self.angle_scale is not None and dim == 3
-        if dim != 2 and not rigid:
+        if dim != 2 and not self.rigid:
             raise HoldframeError(
                 f"this export needs a 2-D motion (x, y) or a rigid body; this one has {dim} "
                 "coordinates per pose (write .json, .csv or .bvh instead)"
             )
         times = self.frame_times()
         if which == "original":
-            poses = self.original.at(times)
+            poses, source = self.original.at(times), times
         else:
-            poses = np.asarray(self._require_result("this").at(times), dtype=np.float64)
-        poses = snap_holds(poses)
-        angles = poses[:, 2] / self.angle_scale if rigid else None
-        return times - times[0], poses[:, :2], angles
+            result = self._require_result("this")
+            poses, source = np.asarray(result.at(times), dtype=np.float64), result.warp(times)
+        columns = [poses[:, 0], poses[:, 1]]
+        if self.rigid:
+            if self.angle is not None and source is not None:
+                # the body's own angle at the original time shown (exact whatever L is)
+                columns.append(np.interp(source, self.original.t, self.angle))
+            elif self.angle_scale:
+                columns.append(poses[:, 2] / self.angle_scale)
+            else:
+                columns.append(np.zeros(len(times)))
+        snapped = snap_holds(np.column_stack(columns))
+        angles = snapped[:, 2] if self.rigid else None
+        return times - times[0], snapped[:, :2], angles
 
 
 def snap_holds(poses: FloatArray, tolerance: float = HOLD_TOLERANCE) -> FloatArray:

@@ -325,18 +325,20 @@ def _waapi_js(export: Export) -> str:
 def _columns(export: Export) -> tuple[list[str], np.ndarray]:
     result = export._require_result("CSV")
     times = export.frame_times()
-    from holdframe.io import snap_holds
-
-    poses = snap_holds(np.asarray(result.at(times), dtype=np.float64))
     space = export.units.get("space", "px")
-    if export.angle_scale is not None and export.original.dim == 3:
-        names = [f"x_{space}", f"y_{space}", "angle_rad"]
-        poses = np.c_[poses[:, :2], poses[:, 2] / export.angle_scale]
-    elif export.original.dim == 2:
-        names = [f"x_{space}", f"y_{space}"]
-    else:
-        names = [f"p{i}_{space}" for i in range(export.original.dim)]
     warp = result.warp(times)
+    if export.original.dim == 2 or export.rigid:
+        _, xy, angle = export.planar()
+        names = [f"x_{space}", f"y_{space}"]
+        poses = xy
+        if angle is not None:
+            names.append("angle_rad")
+            poses = np.c_[xy, angle]
+    else:
+        from holdframe.io import snap_holds
+
+        poses = snap_holds(np.asarray(result.at(times), dtype=np.float64))
+        names = [f"p{i}_{space}" for i in range(export.original.dim)]
     cols = ["frame", "t_s", *names]
     table = np.c_[np.arange(len(times)), times, poses]
     if warp is not None:

@@ -35,12 +35,10 @@ from holdframe.core.timed_path import (
     timed_path_json,
     write_text_atomic,
 )
-from holdframe.core.trajectory import FloatArray, Trajectory
-from holdframe.sources.bvh import BVH, bvh_text, bvh_trajectory, parse_bvh, through_warp
+from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory, frame_times
+from holdframe.sources.bvh import BVH, bvh_text, bvh_trajectory, parse_bvh
 from holdframe.sources.keyframes import DEFAULT_SPACING, check_keys, keyframe_trajectory
 
-#: Frames per second of the animator's timing chart and of frame stepping.
-CHART_FPS = 24.0
 ABF = "animation-bilateral"
 #: Quiet time (ms) after the last change before a method that moves poses is measured.
 FIGURES_DELAY_MS = 120
@@ -434,19 +432,33 @@ class Document(QObject):
         self.undo_stack.setClean()
         self.fileChanged.emit()
 
-    def export(self, path: str | Path, fps: float | None) -> None:
-        """Write the shown result, optionally at a fixed frame rate; a .bvh path writes BVH."""
-        if str(path).lower().endswith(".bvh"):
-            if self.motion is None or self.motion.kind != "mocap" or self.result is None:
-                raise HoldframeError("only motion capture can be exported as BVH")
-            if self.result.source_t is None:
-                raise HoldframeError(
-                    f"{method(self.method).label} makes new poses; BVH export needs a retiming "
-                    "method (animation bilateral filter or keyframe ease)"
-                )
-            write_text_atomic(path, bvh_text(through_warp(self.motion.bvh, self.result, fps)))
-            return
-        write_text_atomic(path, dumps(self.to_json(fps, result="shown")))
+    def export(self, path: str | Path, fps: float | None, format: str | None = None) -> None:
+        """Write the shown result in ``format`` (a name in `holdframe.io.FORMATS`; else the one
+        ``path``'s suffix names), optionally at a fixed frame rate."""
+        from holdframe import io
+
+        io.write(self.export_data(fps), path, format)
+
+    def export_data(self, fps: float | None = None) -> Any:
+        """The shown result as a `holdframe.io.Export`."""
+        from holdframe import io
+
+        m = self.motion
+        if self.original is None or self.result is None or m is None:
+            raise HoldframeError("there is no motion to export")
+        rigid = m.kind == "rigid"
+        return io.Export(
+            original=self.original,
+            result=self.result,
+            fps=fps,
+            units=dict(self.units),
+            extra=self._extra_json(),
+            pressure=m.pressure,
+            auto_sigma_v=self.settings[self.result.name].get("sigma_v", 0) is None,
+            angle_scale=float(m.rigid.get("angle_scale", 0.0)) if rigid else None,
+            angle=np.asarray(m.rigid["angle"], dtype=float) if rigid else None,
+            bvh=m.bvh,
+        )
 
     # -- frames --------------------------------------------------------------------------------
     def chart_times(self) -> FloatArray:
@@ -454,7 +466,7 @@ class Document(QObject):
         start, end = self.time_range()
         if end <= start:
             return np.zeros(0)
-        return start + np.arange(int((end - start) * CHART_FPS + 1e-9) + 1) / CHART_FPS
+        return frame_times(start, end, CHART_FPS)
 
 
 def motion_from_timed_path(doc: TimedPath) -> Motion:

@@ -20,11 +20,13 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import (
     QApplication,
     QCheckBox,
+    QComboBox,
     QDialog,
     QDialogButtonBox,
     QDoubleSpinBox,
     QFileDialog,
     QHBoxLayout,
+    QLabel,
     QMainWindow,
     QMessageBox,
     QSplitter,
@@ -32,6 +34,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from holdframe import io
 from holdframe.core.errors import HoldframeError
 from holdframe.core.timed_path import dumps, load_timed_path, write_text_atomic
 from holdframe.resources import asset
@@ -45,8 +48,6 @@ from holdframe.ui.sprite import Sprite, sprite_file_filter
 from holdframe.ui.transport import TransportBar
 
 JSON_FILTER = "Timed paths (*.json);;All files (*)"
-OPEN_FILTER = "Motions (*.json *.bvh);;Timed paths (*.json);;Motion capture (*.bvh);;All files (*)"
-BVH_FILTER = "Motion capture (*.bvh);;Timed paths (*.json);;All files (*)"
 AUTOSAVE_SECONDS = 5
 AUTOSAVE_KEY = "holdframe_autosave"
 MAX_RECENT = 8
@@ -71,13 +72,33 @@ def default_data_dir() -> Path:
     return Path(location or Path.home() / ".holdframe")
 
 
-class ExportDialog(QDialog):
-    """Ask whether to export at a fixed frame rate."""
+def export_formats(kind: str | None) -> list[io.Format]:
+    """The formats File ▸ Export offers for a motion of ``kind`` (from `holdframe.io`)."""
 
-    def __init__(self, parent: QWidget | None = None) -> None:
+    def fits(needs: str) -> bool:
+        return {"mocap": kind == "mocap", "planar": kind != "mocap"}.get(needs, True)
+
+    return io.writable(fits)
+
+
+class ExportDialog(QDialog):
+    """Ask for the export's format (from the format table) and whether to sample it at a
+    fixed frame rate."""
+
+    def __init__(
+        self, parent: QWidget | None = None, formats: list[io.Format] | None = None
+    ) -> None:
         super().__init__(parent)
-        self.setWindowTitle("Export Timed Path")
+        self.setWindowTitle("Export")
+        self.formats = list(formats if formats is not None else io.writable())
         layout = QVBoxLayout(self)
+        self.format = QComboBox()
+        for fmt in self.formats:
+            self.format.addItem(fmt.file_filter, fmt.name)
+        format_row = QHBoxLayout()
+        format_row.addWidget(QLabel("Format"))
+        format_row.addWidget(self.format, 1)
+        layout.addLayout(format_row)
         row = QHBoxLayout()
         self.fixed = QCheckBox("Sample the retimed motion at a fixed frame rate")
         self.fixed.setChecked(True)
@@ -99,6 +120,9 @@ class ExportDialog(QDialog):
 
     def frame_rate(self) -> float | None:
         return self.fps.value() if self.fixed.isChecked() else None
+
+    def chosen_format(self) -> io.Format:
+        return io.format_named(self.format.currentData())
 
 
 class MainWindow(QMainWindow):
@@ -332,7 +356,7 @@ class MainWindow(QMainWindow):
     def open_dialog(self) -> None:
         if not self.maybe_save():
             return
-        path, _ = QFileDialog.getOpenFileName(self, "Open Motion", "", OPEN_FILTER)
+        path, _ = QFileDialog.getOpenFileName(self, "Open Motion", "", io.open_filter())
         if path:
             self.open_file(path, ask=False)
 
@@ -439,21 +463,25 @@ class MainWindow(QMainWindow):
         if self.doc.original is None:
             self.show_error("Nothing to export", "Draw or open a motion first.")
             return
-        dialog = ExportDialog(self)
+        formats = export_formats(self.doc.kind)
+        dialog = ExportDialog(self, formats)
+        default = "bvh" if self.doc.kind == "mocap" else "json"
+        dialog.format.setCurrentIndex(max(dialog.format.findData(default), 0))
         if dialog.exec() != QDialog.DialogCode.Accepted:
             return
+        fmt = dialog.chosen_format()
         base = self.doc.path.with_suffix("") if self.doc.path else Path.home() / "motion"
-        mocap = self.doc.kind == "mocap"
-        suggested = f"{base}-retimed.{'bvh' if mocap else 'json'}"
+        others = [f for f in formats if f is not fmt]
         path, _ = QFileDialog.getSaveFileName(
-            self, "Export", suggested, BVH_FILTER if mocap else JSON_FILTER
+            self, "Export", fmt.suggested_name(f"{base}-retimed"), io.file_filters([fmt, *others])
         )
         if path:
-            self.export_to(path, dialog.frame_rate())
+            self.export_to(path, dialog.frame_rate(), fmt.name)
 
-    def export_to(self, path: str | Path, fps: float | None) -> bool:
+    def export_to(self, path: str | Path, fps: float | None, format: str | None = None) -> bool:
         try:
-            self.doc.export(path, fps)
+            with busy_cursor():
+                self.doc.export(path, fps, format)
         except (HoldframeError, ValueError) as exc:
             self.show_error("Cannot export", str(exc))
             return False

@@ -1,0 +1,79 @@
+"""One table of formats for the CLI and the editor: a fake format added to it shows in both."""
+
+from __future__ import annotations
+
+import pytest
+from PySide6.QtWidgets import QDialog, QFileDialog
+
+from holdframe import io
+from holdframe.cli import main
+from holdframe.core.timed_path import write_text_atomic
+from holdframe.resources import asset
+from holdframe.ui import main_window
+from holdframe.ui.main_window import ExportDialog, export_formats
+
+
+def _write_fake(export: io.Export, path: str) -> None:
+    times = export.planar()[0]
+    write_text_atomic(path, f"FAKE {len(times)} frames at {export.rate:g} fps\n")
+
+
+@pytest.fixture
+def fake_format():
+    fmt = io.register(io.Format("fake", "Fake frames", (".fake.txt",), _write_fake, needs="planar"))
+    yield fmt
+    io.unregister("fake")
+
+
+def test_a_fake_format_reaches_the_cli(fake_format, tmp_path, capsys):
+    stroke = str(asset("examples/stroke.json"))
+    assert main(["retime", stroke, "-o", str(tmp_path / "a.fake.txt")]) == 0
+    assert (tmp_path / "a.fake.txt").read_text().startswith("FAKE ")
+    assert main(["retime", stroke, "-o", str(tmp_path / "b.out"), "--format", "fake"]) == 0
+    assert (tmp_path / "b.out").read_text().endswith("at 24 fps\n")
+    with pytest.raises(SystemExit):
+        main(["retime", "--help"])
+    assert "fake" in capsys.readouterr().out
+
+
+def test_a_fake_format_reaches_file_export(fake_format, window, tmp_path, monkeypatch):
+    window.doc.load(asset("examples/stroke.json"))
+    assert fake_format in export_formats(window.doc.kind)
+    seen = {}
+
+    def exec_dialog(dialog: ExportDialog) -> int:
+        seen["items"] = [dialog.format.itemText(i) for i in range(dialog.format.count())]
+        dialog.format.setCurrentIndex(dialog.format.findData("fake"))
+        dialog.fps.setValue(12)
+        return QDialog.DialogCode.Accepted
+
+    def save_name(parent, caption, suggested, filters):
+        seen["suggested"], seen["filters"] = suggested, filters
+        return str(tmp_path / "out.fake.txt"), filters.split(";;")[0]
+
+    monkeypatch.setattr(ExportDialog, "exec", exec_dialog)
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", save_name)
+    window.export_dialog()
+    assert "Fake frames (*.fake.txt)" in seen["items"]
+    assert seen["filters"].split(";;")[0] == "Fake frames (*.fake.txt)"
+    assert seen["suggested"].endswith("stroke-retimed.fake.txt")
+    assert (tmp_path / "out.fake.txt").read_text().endswith("at 12 fps\n")
+
+
+def test_export_offers_the_formats_that_fit_the_motion(window):
+    window.doc.load(asset("examples/stroke.json"))
+    names = [f.name for f in export_formats(window.doc.kind)]
+    assert {"lottie", "svg", "css", "waapi", "csv", "gif", "mp4"} <= set(names)
+    assert "bvh" not in names
+    window.doc.load(asset("examples/mocap/cmu_131_03_start_hop_stop.bvh"))
+    names = [f.name for f in export_formats(window.doc.kind)]
+    assert "bvh" in names and "svg" not in names and "csv" in names
+
+
+def test_editor_export_by_suffix_writes_each_format(window, tmp_path):
+    window.doc.load(asset("examples/stroke.json"))
+    for suffix, starts in ((".svg", "<?xml"), (".lottie.json", '{"v":'), (".csv", "frame,")):
+        out = tmp_path / f"x{suffix}"
+        assert window.export_to(out, 24)
+        assert out.read_text().startswith(starts)
+    assert main_window.io is io
