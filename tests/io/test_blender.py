@@ -1,0 +1,87 @@
+"""tools/blender_import.py run in Blender itself (headless): one key per frame at the chart rate,
+positions against the retimed motion. Marked `blender`: `pytest -m blender` runs these."""
+
+from __future__ import annotations
+
+import json
+import shutil
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from holdframe.cli import main
+from holdframe.resources import asset
+from tests.io.conftest import FPS, expected_frame_count
+
+pytestmark = pytest.mark.blender
+TOOL = Path(__file__).resolve().parents[2] / "tools" / "blender_import.py"
+SCALE = 0.01  # m per px, the tool's default
+
+
+def _blender(path: Path, tmp_path: Path) -> dict:
+    exe = shutil.which("blender")
+    if exe is None:
+        pytest.skip("blender is not installed (Debian: apt-get install blender)")
+    dump = tmp_path / f"{path.stem}-blender.json"
+    run = subprocess.run(
+        [
+            exe,
+            "-b",
+            "--factory-startup",
+            "--python",
+            str(TOOL),
+            "--",
+            str(path),
+            "--dump",
+            str(dump),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert run.returncode == 0 and dump.exists(), run.stdout[-2000:] + run.stderr[-2000:]
+    return json.loads(dump.read_text())
+
+
+@pytest.mark.parametrize("name", ["sketch", "rigid", "keyframes"])
+def test_timed_path_imports_with_a_key_per_frame(cases, tmp_path, name):
+    case = cases[name]
+    path = tmp_path / f"{name}.json"
+    assert main(["retime", str(case.source), "-o", str(path), "--fps", "24"]) == 0
+    got = _blender(path, tmp_path)
+    assert got["fps"] == FPS and got["frame_start"] == 1
+    assert got["frame_end"] == len(case.t)
+    loc = np.asarray([f["location"] for f in got["frames"]])
+    xy = np.c_[loc[:, 0], -loc[:, 2]] / SCALE
+    angle = np.degrees([f["rotation"][1] for f in got["frames"]])
+    err = np.linalg.norm(xy - case.xy, axis=1)
+    assert err.max() <= 0.5, f"frame {err.argmax()} is {err.max():.3f} px off"
+    holds = case.holds()
+    np.testing.assert_array_equal(xy[holds], xy[holds - 1])
+    if case.angle is not None:
+        diff = (angle - np.degrees(case.angle) + 180) % 360 - 180
+        assert np.abs(diff).max() <= 0.05
+
+
+def test_bvh_imports_as_an_armature_at_its_frame_rate(tmp_path):
+    import bvhio
+
+    source = asset("examples/mocap/cmu_131_03_start_hop_stop.bvh")
+    out, ref = tmp_path / "hop.bvh", tmp_path / "hop.json"
+    assert main(["retime", str(source), "-o", str(out), "--fps", "24"]) == 0
+    assert main(["retime", str(source), "-o", str(ref), "--fps", "24"]) == 0
+    got = _blender(out, tmp_path)
+    original = bvhio.readAsBvh(str(source))
+    duration = (original.FrameCount - 1) * original.FrameTime
+    assert got["type"] == "ARMATURE" and got["bones"][0] == original.Root.Name
+    assert got["fps"] == FPS and got["frame_start"] == 1
+    assert got["frame_end"] == expected_frame_count(duration)
+    warp = np.asarray(json.loads(ref.read_text())["retimed"]["source_t"])
+    times = np.arange(original.FrameCount) * original.FrameTime
+    root = np.asarray([list(k.Position) for k in original.Root.Keyframes])
+    expected = np.c_[[np.interp(warp, times, root[:, i]) for i in range(3)]].T
+    # BVH is Y-up; Blender is Z-up: (x, y, z) → (x, −z, y), scaled
+    head = np.asarray(got["root_head"]) / SCALE
+    np.testing.assert_allclose(np.c_[head[:, 0], head[:, 2], -head[:, 1]], expected, atol=0.05)
