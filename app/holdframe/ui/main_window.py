@@ -620,7 +620,8 @@ class MainWindow(QMainWindow):
             "<p><b>Tune:</b> move the filter controls on the right; the plots and the canvas "
             "follow. Orange is the retimed motion, blue the original.</p>"
             "<p><b>Watch:</b> Space plays and pauses, ←/→ step a frame, Home/End jump.</p>"
-            "<p><b>Keep:</b> Ctrl+S saves, Ctrl+E exports the retimed motion as JSON.</p>",
+            "<p><b>Keep:</b> Ctrl+S saves, Ctrl+E exports the retimed motion (JSON, BVH, "
+            "Lottie, SVG, CSS, CSV, GIF, MP4…).</p>",
         )
 
     def show_about(self) -> None:
