@@ -48,19 +48,18 @@ def test_frame_list_has_one_line_per_frame_at_the_chart_rate(cases, exported, na
 
 
 def test_csv_at_another_rate_keeps_exact_frame_steps(cases, exported):
-    case = cases["sketch"]
+    t = json.loads(cases["sketch"].source.read_text())["original"]["t"]
     with exported("sketch", ".csv", "--fps", "30").open() as fh:
         body = np.asarray(list(csv.reader(fh))[1:], dtype=float)
-    duration = case.t[-1] - 0.0  # at least the motion's length
-    assert len(body) == expected_frame_count(float(body[-1, 1]), 30)
+    assert len(body) == expected_frame_count(t[-1] - t[0], 30)
     np.testing.assert_allclose(np.diff(body[:, 1]), 1 / 30, rtol=0, atol=1e-12)
-    assert body[-1, 1] >= duration - 1 / 24
+    assert body[-2, 1] < t[-1] <= body[-1, 1]
 
 
 def _sprite_centres(frame: np.ndarray) -> np.ndarray:
     """Centroids (px) of the coloured sprite in the left and right halves of an RGB frame."""
-    rgb = frame[..., :3].astype(float)
-    coloured = (rgb.max(axis=2) - rgb.min(axis=2)) > 80
+    r, g, b = (frame[..., i].astype(np.int16) for i in range(3))
+    coloured = (np.maximum(np.maximum(r, g), b) - np.minimum(np.minimum(r, g), b)) > 80
     half = frame.shape[1] // 2
     out = []
     for lo, hi in ((0, half), (half, frame.shape[1])):

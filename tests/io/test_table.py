@@ -3,11 +3,14 @@ the CLI writes every format; bad requests are one-line errors that leave OUT alo
 
 from __future__ import annotations
 
+import io as _io
 import json
+import sys
 
 import pytest
 
 from holdframe import io
+from holdframe.cli import main
 from holdframe.resources import asset
 from tests.test_cli import run
 
@@ -47,24 +50,53 @@ def test_stdin_is_read_by_content():
     assert io.reader_for("-", STROKE.read_text()).name == "json"
 
 
-@pytest.mark.parametrize(
-    ("suffix", "starts"),
-    [(".svg", b"<?xml"), (".lottie.json", b'{"v":'), (".gif", b"GIF89a"), (".css", b"/*")],
-)
-def test_the_installed_command_writes_each_suffix(tmp_path, suffix, starts):
-    out = tmp_path / f"stroke{suffix}"
+class Cli:
+    """The `holdframe` command run in this process: status, stdout and stderr."""
+
+    def __init__(self, capsys, monkeypatch):
+        self.capsys, self.monkeypatch = capsys, monkeypatch
+
+    def __call__(self, *args, stdin: str | None = None) -> tuple[int, str, str]:
+        if stdin is not None:
+            stream = _io.TextIOWrapper(_io.BytesIO(stdin.encode()), encoding="utf-8")
+            self.monkeypatch.setattr(sys, "stdin", stream)
+        try:
+            code = main([str(a) for a in args])
+        except SystemExit as exc:
+            code = exc.code
+        out = self.capsys.readouterr()
+        return code, out.out, out.err
+
+
+@pytest.fixture
+def cli(capsys, monkeypatch):
+    return Cli(capsys, monkeypatch)
+
+
+def test_the_installed_command_writes_by_suffix(tmp_path):
+    out = tmp_path / "stroke.svg"
     proc = run("retime", STROKE, "-o", out)
     assert proc.returncode == 0, proc.stderr
+    assert out.read_bytes().startswith(b"<?xml")
+
+
+@pytest.mark.parametrize(
+    ("suffix", "starts"),
+    [(".lottie.json", b'{"v":'), (".gif", b"GIF89a"), (".css", b"/*"), (".js", b"// ")],
+)
+def test_retime_writes_each_suffix(cli, tmp_path, suffix, starts):
+    out = tmp_path / f"stroke{suffix}"
+    assert cli("retime", STROKE, "-o", out)[0] == 0
     assert out.read_bytes().startswith(starts)
 
 
-def test_format_option_overrides_the_suffix_and_stdout_works(tmp_path):
-    proc = run("retime", STROKE, "-o", "-", "--format", "lottie")
-    assert proc.returncode == 0, proc.stderr
-    assert json.loads(proc.stdout)["fr"] == 24
-    proc = run("retime", "-", "-o", "-", "--format", "csv", stdin=HOP.read_text())
-    assert proc.returncode == 0, proc.stderr
-    assert proc.stdout.startswith("frame,t_s,p0_bvh,")
+def test_format_option_overrides_the_suffix_and_stdout_works(cli):
+    code, out, err = cli("retime", STROKE, "-o", "-", "--format", "lottie")
+    assert code == 0, err
+    assert json.loads(out)["fr"] == 24
+    code, out, err = cli("retime", "-", "-o", "-", "--format", "csv", stdin=HOP.read_text())
+    assert code == 0, err
+    assert out.startswith("frame,t_s,p0_bvh,")
 
 
 @pytest.mark.parametrize(
@@ -74,28 +106,30 @@ def test_format_option_overrides_the_suffix_and_stdout_works(tmp_path):
         ((), "this export needs a 2-D motion"),
     ],
 )
-def test_bad_export_requests_are_one_line_errors_and_write_nothing(tmp_path, args, message):
+def test_bad_export_requests_are_one_line_errors_and_write_nothing(cli, tmp_path, args, message):
     out = tmp_path / "hop.svg"
-    proc = run("retime", HOP, "-o", out, *args)
-    assert proc.returncode == 2
-    assert proc.stderr.count("\n") == 1 and message in proc.stderr, proc.stderr
+    code, _, err = cli("retime", HOP, "-o", out, *args)
+    assert code == 2
+    assert err.count("\n") == 1 and message in err, err
     assert not out.exists() and list(tmp_path.iterdir()) == []
 
 
-def test_a_bad_angle_scale_is_a_one_line_error(tmp_path):
+def test_a_bad_angle_scale_is_a_one_line_error(cli, tmp_path):
     src = tmp_path / "tumble.json"
-    assert run("simulate", "tumble", "--no-retime", "-o", src).returncode == 0
+    assert cli("simulate", "tumble", "--no-retime", "-o", src)[0] == 0
     data = json.loads(src.read_text())
     data["rigid_body"]["angle_scale"] = "abc"
     src.write_text(json.dumps(data))
-    proc = run("retime", src, "-o", tmp_path / "t.svg")
-    assert proc.returncode == 2
-    assert proc.stderr == (
+    code, _, err = cli("retime", src, "-o", tmp_path / "t.svg")
+    assert code == 2
+    assert err == (
         "holdframe: error: rigid_body.angle_scale: must be a positive number (px), got 'abc'\n"
     )
+    assert not (tmp_path / "t.svg").exists()
 
 
-def test_bvh_to_json_still_writes_a_timed_path(tmp_path):
+def test_bvh_to_json_still_writes_a_timed_path(cli, tmp_path):
     out = tmp_path / "hop.json"
-    assert run("retime", HOP, "-o", out, "--fps", "30").returncode == 0
-    assert json.loads(out.read_text())["units"]["pose"] == "bvh-joints"
+    assert cli("retime", HOP, "-o", out, "--fps", "30")[0] == 0
+    data = json.loads(out.read_text())
+    assert data["units"]["pose"] == "bvh-joints" and data["retimed"]["fps"] == 30

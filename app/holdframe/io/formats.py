@@ -391,39 +391,62 @@ def preview_layout(export: Export) -> dict[str, Any]:
 
 
 def preview_frames(export: Export):
-    """The preview's frames as RGB arrays (H × 2W × 3, uint8), one per frame."""
-    from PIL import Image, ImageDraw
-
+    """The preview's frames as RGB arrays (H × 2W × 3, uint8), one per frame: each sprite an
+    anti-aliased disc (coverage from the exact distance to its centre, so its centroid is the
+    pose to a fraction of a pixel), a rigid body's with a white stripe along its angle."""
     layout = preview_layout(export)
     w, h, r = layout["width"], layout["height"], layout["radius"]
     _, orig, oa = export.planar("original")
     _, ret, ra = export.planar("retimed")
-    colours = [tuple(round(c * 255) for c in rgb) for rgb in (ORIGINAL_RGB, RETIMED_RGB)]
-    s = 4  # supersampling, for sub-pixel positions
+    colours = [
+        np.asarray([round(c * 255) for c in rgb], float) for rgb in (ORIGINAL_RGB, RETIMED_RGB)
+    ]
+    background = np.full((h, 2 * w, 3), 255, dtype=np.uint8)
+    background[:, w - 1 : w + 1] = 200
+    bits = max(len(orig) - 1, 1).bit_length()
+    size = math.ceil(r) + 2
     for k in range(len(orig)):
-        img = Image.new("RGB", (2 * w * s, h * s), (255, 255, 255))
-        draw = ImageDraw.Draw(img)
-        draw.line([(w * s, 0), (w * s, h * s)], fill=(200, 200, 200), width=s)
+        img = background.copy()
         # the frame number in grey bits at the bottom left: every frame differs from the last,
         # so encoders keep held frames as frames of their own
-        for bit in range(max(len(orig) - 1, 1).bit_length()):
+        for bit in range(bits):
             if (k >> bit) & 1:
-                x = (4 + 4 * bit) * s
-                draw.rectangle([x, (h - 6) * s, x + 3 * s - 1, (h - 3) * s - 1], fill=(160,) * 3)
+                img[h - 6 : h - 3, 4 + 4 * bit : 7 + 4 * bit] = 160
         for panel, (poses, angles, colour) in enumerate(
             ((orig, oa, colours[0]), (ret, ra, colours[1]))
         ):
-            cx = (poses[k, 0] - layout["x0"] + panel * w) * s
-            cy = (poses[k, 1] - layout["y0"]) * s
-            draw.ellipse([cx - r * s, cy - r * s, cx + r * s, cy + r * s], fill=colour)
-            if angles is not None:
+            cx = poses[k, 0] - layout["x0"] + panel * w
+            cy = poses[k, 1] - layout["y0"]
+            x_lo, y_lo = max(int(cx) - size, 0), max(int(cy) - size, 0)
+            x_hi, y_hi = min(int(cx) + size + 1, 2 * w), min(int(cy) + size + 1, h)
+            # pixel (i, j) covers [i, i + 1) × [j, j + 1): its centre is at (i + ½, j + ½)
+            xs = np.arange(x_lo, x_hi) + 0.5 - cx
+            ys = np.arange(y_lo, y_hi)[:, None] + 0.5 - cy
+            cover = np.clip(r + 0.5 - np.hypot(xs, ys), 0.0, 1.0)
+            if angles is not None:  # a stripe through the centre, so the centroid stays put
                 a = angles[k]
-                draw.line(
-                    [(cx, cy), (cx + r * s * math.cos(a), cy + r * s * math.sin(a))],
-                    fill=colour,
-                    width=s,
-                )
-        yield np.asarray(img.resize((2 * w, h), Image.Resampling.BOX))
+                across = np.abs(-xs * math.sin(a) + ys * math.cos(a))
+                cover = cover * np.clip(across - r / 6 + 0.5, 0.0, 1.0)
+            patch = img[y_lo:y_hi, x_lo:x_hi].astype(np.float64)
+            patch += (colour - patch) * cover[..., None]
+            img[y_lo:y_hi, x_lo:x_hi] = np.round(patch).astype(np.uint8)
+        yield img
+
+
+def _gif_palette() -> Any:
+    """A fixed palette: white, the greys, and each sprite colour blended with white in 32 steps
+    (the anti-aliased edges), so frames map to it quickly and every frame shares it."""
+    from PIL import Image
+
+    colours = [(255, 255, 255), (200, 200, 200), (160, 160, 160)]
+    for rgb in (ORIGINAL_RGB, RETIMED_RGB):
+        full = np.asarray([round(c * 255) for c in rgb], dtype=float)
+        for u in np.linspace(0.0, 1.0, 32)[1:]:
+            colours.append(tuple(round(v) for v in 255 + (full - 255) * u))
+    flat = [v for c in colours for v in c]
+    palette = Image.new("P", (1, 1))
+    palette.putpalette(flat + flat[:3] * (256 - len(colours)))
+    return palette
 
 
 def _write_gif(export: Export, path: str) -> None:
@@ -432,7 +455,11 @@ def _write_gif(export: Export, path: str) -> None:
 
     from PIL import Image
 
-    frames = [Image.fromarray(f) for f in preview_frames(export)]
+    palette = _gif_palette()
+    frames = [
+        Image.fromarray(f).quantize(palette=palette, dither=Image.Dither.NONE)
+        for f in preview_frames(export)
+    ]
     delays = gif_delays(len(frames), export.rate)
     buf = _io.BytesIO()
     frames[0].save(
