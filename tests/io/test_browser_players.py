@@ -54,6 +54,11 @@ def test_lottie_plays_in_lottie_web(page, cases, exported, name):
     path = exported(name, ".json", "--format", "lottie")
     data = json.loads(path.read_text())
     assert data["fr"] == FPS and data["op"] == len(case.t)
+    # holds are hold keys: the key before each held frame says "h": 1
+    sprite = next(layer for layer in data["layers"] if layer["nm"] == "sprite")
+    keys = sprite["ks"]["p"]["k"]
+    assert [k["t"] for k in keys] == list(range(len(case.t)))
+    assert all(keys[k - 1].get("h") == 1 for k in case.holds())
     page.set_content(f'<div id="c" style="width:{data["w"]}px;height:{data["h"]}px"></div>')
     page.add_script_tag(path=str(LOTTIE_JS))
     page.evaluate(

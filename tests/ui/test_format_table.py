@@ -77,3 +77,14 @@ def test_editor_export_by_suffix_writes_each_format(window, tmp_path):
         assert window.export_to(out, 24)
         assert out.read_text().startswith(starts)
     assert main_window.io is io
+
+
+def test_a_method_that_makes_new_poses_exports_to_the_web_formats(window, tmp_path):
+    window.doc.load(asset("examples/wave.json"))
+    window.doc.set_method("cartoon")
+    assert window.doc.result.source_t is None
+    out = tmp_path / "wave.csv"
+    assert window.export_to(out, 30)
+    header, first = out.read_text().splitlines()[:2]
+    assert header == "frame,t_s,x_px,y_px" and first.startswith("0,0.0,")
+    assert window.export_to(tmp_path / "wave.svg", None)

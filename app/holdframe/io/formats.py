@@ -176,7 +176,6 @@ def lottie_json(export: Export) -> dict[str, Any]:
         "op": n,
         "w": int(w),
         "h": int(h),
-        "ddd": 0,
         "assets": [],
         "layers": [
             {
