@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -132,7 +133,10 @@ def expected_frame_count(duration: float, fps: float = FPS) -> int:
 def browser():
     """Headless Chromium driven by playwright; skips only when chromium is not installed."""
     if not Path(CHROMIUM).exists():
-        pytest.skip(f"chromium is not installed ({CHROMIUM}); .ci/run installs it with apt-get")
+        missing = f"chromium is not installed ({CHROMIUM}); .ci/run installs it with apt-get"
+        if os.environ.get("CI"):
+            pytest.fail(missing + ", so on CI it must be there")
+        pytest.skip(missing)
     from playwright.sync_api import sync_playwright
 
     with sync_playwright() as pw:

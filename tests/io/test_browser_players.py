@@ -4,6 +4,7 @@ Chromium: the sprite's position (and rotation) at every frame against the retime
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 
 import numpy as np
@@ -34,7 +35,10 @@ pytestmark = pytest.mark.browser
 
 def _need(path):
     if not path.exists():
-        pytest.skip(f"{path.name} is missing: run `npm ci` in tests/players (.ci/run does)")
+        missing = f"{path.name} is missing: run `npm ci` in tests/players (.ci/run does)"
+        if os.environ.get("CI"):
+            pytest.fail(missing)
+        pytest.skip(missing)
 
 
 def _matrices(page, count: int, js_frame: str) -> np.ndarray:

@@ -360,13 +360,13 @@ def _frames(export: Export) -> str:
     """A plain frame list: a comment header, then one line per frame: the pose's coordinates
     (space units; angle in radians for a rigid body), separated by spaces."""
     cols, table = _columns(export)
+    names = [c for c in cols[2:] if c != "source_t_s"]
     head = [
         f"# holdframe frame list: {len(table)} frames at {export.rate:g} fps "
         f"(frame k at {_num(export.original.start)} + k/{export.rate:g} s)",
-        "# " + " ".join(cols[2 : 2 + table.shape[1] - 2 - (cols[-1] == "source_t_s")]),
+        "# " + " ".join(names),
     ]
-    width = len(head[1].split()) - 1
-    lines = [" ".join(repr(float(v)) for v in row[2 : 2 + width]) for row in table]
+    lines = [" ".join(repr(float(v)) for v in row[2 : 2 + len(names)]) for row in table]
     return "\n".join(head + lines) + "\n"
 
 
