@@ -117,8 +117,10 @@ def build_parser() -> argparse.ArgumentParser:
     retime = sub.add_parser(
         "retime",
         help="retime a motion file",
-        description="Read the 'original' motion of IN, retime it, and write OUT with 'original', "
-        "'retimed' (with 'source_t') and 'filter'. '-' is stdin or stdout.",
+        description="Read the 'original' motion of IN, retime it, and write OUT in the format "
+        "its suffix (or --format) names: a timed path with 'original', 'retimed' (with "
+        "'source_t') and 'filter', BVH, or an export (Lottie, SVG, CSS, WAAPI, CSV, frame list, "
+        "GIF, MP4). '-' is stdin or stdout.",
     )
     retime.add_argument(
         "input", metavar="IN", help="timed-path JSON or BVH motion capture, or - for stdin"
