@@ -104,9 +104,9 @@ def retime(
 
 def frame_times(start: float, end: float, fps: float) -> FloatArray:
     """Frame times (seconds) every 1/``fps`` from ``start``; the last is the first ≥ ``end``."""
-    from holdframe.core.trajectory import uniform_times
+    from holdframe.core.trajectory import frame_times as exact_frame_times
 
-    return uniform_times(start, end, fps)
+    return exact_frame_times(start, end, fps)
 
 
 def methods() -> dict[str, str]:

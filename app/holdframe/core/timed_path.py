@@ -30,7 +30,7 @@ from holdframe.core.bilateral import FilterParams, RetimeResult
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import MAX_FILE_BYTES, MAX_VALUES
 from holdframe.core.methods import METHODS, MethodResult
-from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, uniform_times
+from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, frame_times
 
 FORMAT_NAME = "holdframe.timed-path"
 FORMAT_VERSION = 1
@@ -371,7 +371,7 @@ def check_output_budget(
         if fps is None:
             frames = len(original)
         else:
-            uniform_times(original.start, original.end, fps, original.dim + 2)  # checks the rate
+            frame_times(original.start, original.end, fps, original.dim + 2)  # checks the rate
             frames = int((original.end - original.start) * fps) + 2
         count += frames * (original.dim + 2)
     check_value_count(count, "the output")
@@ -407,7 +407,7 @@ def timed_path_json(
         if fps is None:
             times, points, src = original.t, result.motion.points, result.source_t
         else:
-            times = uniform_times(original.start, original.end, fps, original.dim + 2)
+            times = frame_times(original.start, original.end, fps, original.dim + 2)
             points, src = result.at(times), result.warp(times)
         data["retimed"] = {"t": times.tolist(), "points": _rows(points)}
         if src is not None:

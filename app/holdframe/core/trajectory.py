@@ -24,6 +24,8 @@ from holdframe.core.limits import (
 )
 
 FloatArray = NDArray[np.float64]
+#: Frames per second of the animator's timing chart: frame stepping and the exports' default rate.
+CHART_FPS = 24.0
 
 
 def _as_times(times: ArrayLike, field: str) -> FloatArray:
@@ -149,8 +151,8 @@ class Trajectory:
         return self.points[idx] * (1.0 - u) + self.points[idx + 1] * u
 
     def resampled(self, rate: float) -> Trajectory:
-        """The same motion sampled uniformly at ``rate`` samples per second, ends included."""
-        times = uniform_times(self.start, self.end, rate)
+        """The motion at exactly ``rate`` samples per second (`frame_times`), showing both ends."""
+        times = frame_times(self.start, self.end, rate)
         return Trajectory(times, self.at(times))
 
     def segment_lengths(self) -> FloatArray:
@@ -179,34 +181,32 @@ class Trajectory:
         return out
 
 
-def uniform_times(start: float, end: float, rate: float, values_per_frame: int = 1) -> FloatArray:
-    """Times from ``start`` to ``end`` (seconds) at exactly ``rate`` per second.
+def frame_times(start: float, end: float, fps: float, values_per_frame: int = 1) -> FloatArray:
+    """Frame times at exactly ``fps`` frames per second from ``start`` (seconds).
 
-    The last time is ``end`` itself when the duration is a whole number of frames; otherwise the
-    frames stop at the last whole frame and ``end`` is appended so the motion ends where it ends.
-    Refused up front (`HoldframeError`) when the frames × ``values_per_frame`` numbers they lead
-    to would exceed the memory budget `MAX_VALUES`, or ``rate`` exceeds `MAX_FPS`.
+    Frame k is at ``start + k / fps``: every frame is exactly 1/fps after the one before, and the
+    last frame is the first at or after ``end`` (a motion evaluated there shows its end pose,
+    since evaluation clamps to the last pose). A duration that is a whole number of frames (to
+    within 1 ns) ends exactly at ``end``. This is the one source of frame times for ``--fps``,
+    BVH and every export. Refused up front (`HoldframeError`) when the frames ×
+    ``values_per_frame`` numbers they lead to would exceed the memory budget `MAX_VALUES`, or
+    ``fps`` lies outside `MIN_FPS` … `MAX_FPS`.
     """
-    if not np.isfinite(rate) or rate <= 0:
-        raise HoldframeError(f"frame rate must be a positive number, got {rate}")
-    if not MIN_FPS <= rate <= MAX_FPS:
+    if not np.isfinite(fps) or fps <= 0:
+        raise HoldframeError(f"frame rate must be a positive number, got {fps}")
+    if not MIN_FPS <= fps <= MAX_FPS:
         raise HoldframeError(
-            f"frame rate must be between {MIN_FPS:g} and {MAX_FPS:g} fps, got {rate:g}"
+            f"frame rate must be between {MIN_FPS:g} and {MAX_FPS:g} fps, got {fps:g}"
         )
-    frames = (end - start) * rate
+    frames = (end - start) * fps
     if frames > MAX_FRAMES or (frames + 2) * values_per_frame > MAX_VALUES:
         raise HoldframeError(
-            f"{rate:g} frames per second over {end - start:g} s would be {frames:,.0f} frames "
+            f"{fps:g} frames per second over {end - start:g} s would be {frames:,.0f} frames "
             f"of {values_per_frame} numbers, more than the {MAX_VALUES:,} numbers a motion "
             "file may hold; choose a lower frame rate"
         )
-    count = int(np.floor(frames + 1e-9)) + 1
-    times = start + np.arange(count) / rate
-    if end - times[-1] > 1e-9:
-        times = np.append(times, end)
-    else:
-        times[-1] = end
-    return times
+    count = int(np.ceil(frames - 1e-9 * fps)) + 1
+    return start + np.arange(max(count, 1)) / fps
 
 
 def from_events(times: ArrayLike, points: ArrayLike, *, hold_gap: float = 0.1) -> Trajectory:

@@ -22,7 +22,7 @@ from holdframe.core.bilateral import FilterParams, RetimeResult, retime
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import MAX_BVH_DEPTH, MAX_TIME, MAX_VALUES, MIN_TIME_STEP
 from holdframe.core.timed_path import read_text
-from holdframe.core.trajectory import FloatArray, Trajectory, uniform_times
+from holdframe.core.trajectory import FloatArray, Trajectory, frame_times
 
 POSITION_CHANNELS = ("Xposition", "Yposition", "Zposition")
 ROTATION_CHANNELS = ("Xrotation", "Yrotation", "Zrotation")
@@ -320,7 +320,7 @@ def through_warp(bvh: BVH, result, fps: float | None = None) -> BVH:
     to exactly that many frames per second; otherwise the frame rate stays."""
     if fps is None:
         return bvh.with_frames(frames_at(bvh, result.source_t))
-    times = uniform_times(0.0, bvh.duration, fps, max(bvh.channel_count, 3 * len(bvh.joints)))
+    times = frame_times(0.0, bvh.duration, fps, max(bvh.channel_count, 3 * len(bvh.joints)))
     return replace(bvh.with_frames(frames_at(bvh, result.warp(times))), frame_time=1.0 / fps)
 
 
