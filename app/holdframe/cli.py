@@ -272,8 +272,9 @@ def cmd_retime(args: argparse.Namespace) -> int:
     if fmt.name != "json" and _same_file(args.input, args.output):
         # only a timed path keeps the original beside the result
         fail(
-            f"{args.output}: is IN; writing {fmt.name} there would replace the original motion "
-            "(write to another file, or to a .json, which keeps both)"
+            f"{args.output}: is IN; writing {fmt.name} there would replace the original "
+            f"{'capture' if mocap else 'motion'} (write to another file, or to a .json, which "
+            "keeps both)"
         )
     if mocap:
         if args.fps is not None:  # the frame budget, before any work

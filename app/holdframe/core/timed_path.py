@@ -20,6 +20,7 @@ import stat
 import sys
 import tempfile
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -476,25 +477,44 @@ def write_text_atomic(path: str | Path, text: str) -> None:
             f"{len(data) / 2**20:,.0f} MiB, more than Holdframe reads back "
             f"({MAX_FILE_BYTES // 2**20} MiB)"
         )
+    write_bytes_atomic(path, data)
+
+
+def write_bytes_atomic(path: str | Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically, with the promises of `write_text_atomic`."""
     if str(path) == "-":
         write_stdout(data)
         return
+    with atomic_file(path) as tmp, open(tmp, "wb") as fh:
+        fh.write(data)
+
+
+@contextlib.contextmanager
+def atomic_file(path: str | Path) -> Iterator[Path]:
+    """A temporary file beside ``path`` for a writer (an encoder, ffmpeg) to fill.
+
+    When the block ends without an error the temporary is synced to disk and renamed onto
+    ``path`` (a symlink's target); on any error, or an interrupt, it is removed and ``path`` is
+    left as it was. Special files are refused and leftovers of killed runs removed, as in
+    `write_text_atomic`.
+    """
     target = _regular_target(Path(path))
-    folder = target.parent
     remove_stale_temporaries(target)
     try:
         fd, tmp = tempfile.mkstemp(
-            prefix=f".{target.name[:_TMP_NAME_CHARS]}.{os.getpid()}.", suffix=".tmp", dir=folder
+            prefix=f".{target.name[:_TMP_NAME_CHARS]}.{os.getpid()}.",
+            suffix=".tmp",
+            dir=target.parent,
         )
     except PermissionError:
         raise HoldframeError(f"{path}: permission denied") from None
     except OSError as exc:
         raise HoldframeError(f"{path}: could not write ({exc.strerror or exc})") from None
+    os.close(fd)
     try:
         os.chmod(tmp, _mode_for(target))
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
+        yield Path(tmp)
+        with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, target)
     except BaseException as exc:

@@ -14,11 +14,7 @@ No Qt here: the editor imports this package, never the other way round.
 
 from __future__ import annotations
 
-import contextlib
 import math
-import os
-import sys
-import tempfile
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -27,6 +23,7 @@ from typing import Any
 import numpy as np
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.timed_path import atomic_file, write_bytes_atomic  # noqa: F401 (writers)
 from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory, frame_times
 
 #: Two frames whose poses differ by at most this (space units) are one held pose in exports.
@@ -303,48 +300,6 @@ def open_filter() -> str:
     readable = [f for f in FORMATS.values() if f.read]
     patterns = " ".join("*" + s for f in readable for s in f.suffixes)
     return ";;".join([f"Motions ({patterns})", *(f.file_filter for f in readable), "All files (*)"])
-
-
-def write_bytes_atomic(path: str | Path, data: bytes) -> None:
-    """Write ``data`` atomically (temporary file in the same folder, then rename); ``-`` is
-    stdout. On failure ``path`` is left as it was."""
-    if str(path) == "-":
-        sys.stdout.buffer.write(data)
-        sys.stdout.flush()
-        return
-    with atomic_path(path) as tmp:
-        Path(tmp).write_bytes(data)
-
-
-@contextlib.contextmanager
-def atomic_path(path: str | Path):
-    """A temporary file name beside ``path`` (same suffix) to write to; renamed onto ``path``
-    when the block ends without an error, removed otherwise."""
-    target = Path(path)
-    folder = target.parent if str(target.parent) else Path(".")
-    if not folder.is_dir():
-        raise HoldframeError(f"{target}: folder {folder} does not exist")
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=target.suffix, dir=folder)
-    except PermissionError:
-        raise HoldframeError(f"{target}: permission denied") from None
-    os.close(fd)
-    try:
-        yield tmp
-        os.chmod(tmp, 0o666 & ~_umask())
-        os.replace(tmp, target)
-    except BaseException as exc:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        if isinstance(exc, OSError):
-            raise HoldframeError(f"{target}: could not write ({exc.strerror})") from None
-        raise
-
-
-def _umask() -> int:
-    mask = os.umask(0)
-    os.umask(mask)
-    return mask
 
 
 from holdframe.io import formats as _formats  # noqa: E402  (fills the table)

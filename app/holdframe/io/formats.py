@@ -15,7 +15,7 @@ from typing import Any
 import numpy as np
 
 from holdframe.core.errors import HoldframeError
-from holdframe.io import Export, Format, atomic_path, register, write_bytes_atomic
+from holdframe.io import Export, Format, atomic_file, register, write_bytes_atomic
 
 #: Margin (px) around the motion's bounding box in the web exports and previews.
 MARGIN = 40.0
@@ -483,7 +483,7 @@ def _write_mp4(export: Export, path: str) -> None:
     layout = preview_layout(export)
     size = (2 * layout["width"], layout["height"])
     fps = export.rate
-    with atomic_path(path) as tmp:
+    with atomic_file(path) as tmp:
         writer = imageio_ffmpeg.write_frames(
             tmp,
             size,
