@@ -597,7 +597,7 @@ class Document(QObject):
             result=self.result,
             fps=fps,
             units=dict(self.units),
-            extra=self._extra_json(),
+            extra=_extra_json(self.snapshot()),
             pressure=m.pressure,
             auto_sigma_v=self.settings[self.result.name].get("sigma_v", 0) is None,
             angle_scale=float(m.rigid.get("angle_scale", 0.0)) if rigid else None,
