@@ -1,0 +1,144 @@
+"""Direct timing (core.timing): hold weights, inserted holds and pins keep the filter's promises."""
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from holdframe.core.bilateral import FilterParams, retime
+from holdframe.core.errors import HoldframeError
+from holdframe.core.metrics import extreme_times
+from holdframe.core.timing import TimingEdits, apply_timing, find_holds, frames_in
+from holdframe.core.trajectory import Trajectory
+
+from .helpers import distance_to_polyline
+
+FPS = 24.0
+
+
+def back_and_forth(duration=3.0, period=1.5, amplitude=200.0, rate=240.0):
+    """x = A sin(2πt/P): four extremes inside, each a slow turn the filter holds."""
+    t = np.linspace(0.0, duration, int(duration * rate) + 1)
+    return Trajectory(t, np.c_[amplitude * np.sin(2 * np.pi * t / period), 0.3 * t])
+
+
+def line(duration=2.0, speed=300.0, rate=240.0):
+    t = np.linspace(0.0, duration, int(duration * rate) + 1)
+    return Trajectory(t, np.c_[speed * t, 0.5 * speed * t])
+
+
+def frames(traj):
+    return np.arange(0.0, traj.end + 1e-9, 1.0 / FPS)
+
+
+def retimed(traj):
+    result = retime(traj, FilterParams(sigma_s=0.15))
+    return result.grid_t, result.grid_warp, extreme_times(traj)
+
+
+def counts(holds, start=0.0):
+    return [frames_in(h, start, FPS) for h in holds]
+
+
+def test_no_edits_is_the_filter():
+    traj = back_and_forth()
+    grid, warp, extremes = retimed(traj)
+    out = apply_timing(traj, grid, warp, TimingEdits(), extremes=extremes, fps=FPS)
+    np.testing.assert_array_equal(out.warp, warp)
+
+
+def test_lengthening_one_hold_keeps_the_others():
+    traj = back_and_forth()
+    grid, warp, extremes = retimed(traj)
+    before = find_holds(traj, grid, warp, extremes)
+    inner = [h for h in before if h.length > 0]
+    assert len(inner) == 4 and all(frames_in(h, 0.0, FPS) >= 2 for h in inner)
+    target = inner[1]
+    edits = TimingEdits(weights=((target.source, 3.0),))
+    after = apply_timing(traj, grid, warp, edits, extremes=extremes, fps=FPS).holds
+    by_source = {round(h.source, 6): frames_in(h, 0.0, FPS) for h in after}
+    for hold in inner:
+        n_before = frames_in(hold, 0.0, FPS)
+        n_after = by_source[round(hold.source, 6)]
+        if hold is target:
+            assert n_after >= 2 * n_before
+        else:
+            assert n_after == n_before
+
+
+def test_weight_zero_shortens_the_hold_and_weights_order_the_lengths():
+    traj = back_and_forth()
+    grid, warp, extremes = retimed(traj)
+    target = next(h for h in find_holds(traj, grid, warp, extremes) if h.length > 0)
+    lengths = []
+    for weight in (0.0, 0.5, 1.0, 2.0, 3.0):
+        edits = TimingEdits(weights=((target.source, weight),))
+        holds = apply_timing(traj, grid, warp, edits, extremes=extremes, fps=FPS).holds
+        lengths.append(next(h.length for h in holds if abs(h.source - target.source) < 1e-9))
+    assert lengths == sorted(lengths) and lengths[0] < 0.5 * lengths[2] < lengths[4] / 2
+
+
+@pytest.mark.parametrize("n", [1, 5, 12])
+def test_inserted_hold_lasts_the_asked_frames(n):
+    traj = line()
+    grid, warp, extremes = retimed(traj)
+    source = 0.8
+    edits = TimingEdits(inserted=((source, n),))
+    out = apply_timing(traj, grid, warp, edits, extremes=extremes, fps=FPS)
+    shown = traj.at(out.at(frames(traj)))
+    held = np.all(np.abs(shown - traj.at([source])[0]) < 1e-9, axis=1)
+    assert held.sum() == n
+    run = np.flatnonzero(held)
+    assert np.all(np.diff(run) == 1)  # consecutive frames
+
+
+def test_pinned_frame_shows_its_pose_and_survives_a_new_sigma_s():
+    traj = back_and_forth()
+    edits = TimingEdits(pins=((1.0, 0.62),))
+    for sigma_s in (0.1, 0.3):
+        result = retime(traj, FilterParams(sigma_s=sigma_s))
+        extremes = extreme_times(traj)
+        out = apply_timing(traj, result.grid_t, result.grid_warp, edits, extremes=extremes)
+        assert out.at([1.0])[0] == pytest.approx(0.62, abs=1e-9)
+        assert np.all(np.diff(out.warp) >= 0)
+
+
+def test_bad_edits_are_named():
+    with pytest.raises(HoldframeError, match="hold weight must be between 0 and 3"):
+        TimingEdits(weights=((0.5, 4.0),))
+    with pytest.raises(HoldframeError, match=r"timing\.inserted: frames"):
+        TimingEdits(inserted=((0.5, 0),))
+    with pytest.raises(HoldframeError, match=r"timing\.pins: times must be finite"):
+        TimingEdits(pins=((float("nan"), 0.2),))
+
+
+@st.composite
+def edits_for(draw, duration):
+    times = st.floats(0.0, duration, allow_nan=False)
+    weights = draw(st.lists(st.tuples(times, st.floats(0.0, 3.0)), max_size=4))
+    inserted = draw(st.lists(st.tuples(times, st.integers(1, 30)), max_size=3))
+    pins = draw(st.lists(st.tuples(times, times), max_size=4))
+    return TimingEdits(tuple(weights), tuple(inserted), tuple(pins))
+
+
+@settings(max_examples=60, deadline=None)
+@given(data=st.data(), kind=st.sampled_from(["turns", "line"]), sigma_s=st.floats(0.05, 0.4))
+def test_any_edits_stay_on_the_path_monotone_with_ends_kept(data, kind, sigma_s):
+    traj = back_and_forth() if kind == "turns" else line()
+    result = retime(traj, FilterParams(sigma_s=sigma_s))
+    edits = data.draw(edits_for(traj.duration))
+    # weights on the real extremes too, so they take effect
+    extremes = extreme_times(traj)
+    picked = data.draw(st.lists(st.sampled_from(list(extremes)), max_size=3))
+    edits = TimingEdits(
+        edits.weights + tuple((e, data.draw(st.floats(0.0, 3.0))) for e in picked),
+        edits.inserted,
+        edits.pins,
+    )
+    out = apply_timing(traj, result.grid_t, result.grid_warp, edits, extremes=extremes)
+    assert np.all(np.diff(out.grid_t) > 0)
+    assert np.all(np.diff(out.warp) >= 0)
+    assert out.warp[0] == traj.start and out.warp[-1] == traj.end
+    assert out.grid_t[0] == traj.start and out.grid_t[-1] == traj.end
+    poses = traj.at(out.at(np.linspace(traj.start, traj.end, 997)))
+    assert distance_to_polyline(poses, traj.points).max() <= 1e-6
