@@ -121,7 +121,7 @@ def edits_for(draw, duration):
     return TimingEdits(tuple(weights), tuple(inserted), tuple(pins))
 
 
-@settings(max_examples=60, deadline=None)
+@settings(max_examples=100, deadline=None)
 @given(data=st.data(), kind=st.sampled_from(["turns", "line"]), sigma_s=st.floats(0.05, 0.4))
 def test_any_edits_stay_on_the_path_monotone_with_ends_kept(data, kind, sigma_s):
     traj = back_and_forth() if kind == "turns" else line()

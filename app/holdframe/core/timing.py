@@ -39,6 +39,9 @@ MAX_HOLD_WEIGHT = 3.0
 MAX_INSERTED_FRAMES = 10_000
 #: Holds never take more than this share of the duration; the rest is left for moving.
 MAX_HOLD_SHARE = 0.9
+#: Knots of the remap closer than this share of the duration are one knot (a steeper slope
+#: than that is a jump to the eye anyway, and it keeps the cubic's slopes finite).
+KNOT_GAP = 1e-7
 #: Chart rates (frames per second) the editor offers; any positive rate works in the core.
 CHART_RATES = (12.0, 24.0, 25.0, 30.0, 60.0)
 DEFAULT_CHART_RATE = 24.0
@@ -345,6 +348,7 @@ def _knots(
     A held stretch starts on its phase of the frame grid (the nearest such time), the moving
     stretch after it giving or taking the difference, so an untouched hold keeps its frames.
     """
+    gap = KNOT_GAP * (end - start)
     lengths = [s.new_length for s in stretches]
     starts: list[float] = []
     x = start
@@ -365,20 +369,20 @@ def _knots(
     for s, a, length in zip(stretches, starts, lengths, strict=True):
         b = min(a + length, end)
         if s.held:
-            _knot(xs, ys, a, s.old_start)
+            _knot(xs, ys, a, s.old_start, gap)
             holds.append(Hold(float(s.source), a, b))
-        _knot(xs, ys, b, s.old_end)
-    if xs[-1] < end:
+        _knot(xs, ys, b, s.old_end, gap)
+    if xs[-1] < end - gap:
         xs.append(end)
         ys.append(end)
     xs[-1], ys[-1] = end, end
     return xs, ys, holds
 
 
-def _knot(xs: list[float], ys: list[float], x: float, y: float) -> None:
-    """Add a knot, keeping new times strictly and old times weakly increasing."""
+def _knot(xs: list[float], ys: list[float], x: float, y: float, gap: float) -> None:
+    """Add a knot, keeping new times apart by ``gap`` and old times weakly increasing."""
     y = max(y, ys[-1])
-    if x > xs[-1] + 1e-12:
+    if x > xs[-1] + gap:
         xs.append(x)
         ys.append(y)
     elif len(xs) > 1:  # the same new time: the later old time wins
@@ -398,15 +402,16 @@ def _add_pins(
     (the ends are always pinned to the first and last pose).
     """
     start, end = xs[0], xs[-1]
+    gap = KNOT_GAP * (end - start)
     knots = list(zip(xs, ys, [False] * len(xs), strict=True))
     for out_t, source in pins:
-        if not start < out_t < end:
+        if not start + gap < out_t < end - gap:
             continue
         y = _output_time_of(float(np.clip(source, warp[0], warp[-1])), grid_t, warp)
         kept = [
             (x, yy, pin)
             for x, yy, pin in knots
-            if x in (start, end) or (x < out_t and yy <= y) or (x > out_t and yy >= y)
+            if x in (start, end) or (x < out_t - gap and yy <= y) or (x > out_t + gap and yy >= y)
         ]
         knots = sorted([*kept, (out_t, y, True)])
     return [k[0] for k in knots], [k[1] for k in knots]
