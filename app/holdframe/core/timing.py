@@ -275,7 +275,8 @@ def apply_timing(
     stretches = _stretches(original, base_holds, edits, grid_t, warp, 1.0 / fps)
     xs, ys, holds = _knots(stretches, start, end, 1.0 / fps)
     xs, ys = _add_pins(xs, ys, edits.pins, grid_t, warp)
-    remap = PchipInterpolator(np.asarray(xs), np.asarray(ys))
+    with np.errstate(over="ignore", divide="ignore"):  # denormal slopes: pchip's slope is 0 then
+        remap = PchipInterpolator(np.asarray(xs), np.asarray(ys))
     out_t = np.union1d(grid_t, xs)
     old_t = np.maximum.accumulate(np.clip(remap(out_t), start, end))  # absorbs rounding only
     new_warp = np.interp(old_t, grid_t, warp)
