@@ -332,3 +332,28 @@ def test_broken_bvh_is_one_line_and_keeps_the_output(tmp_path, edit, fragment):
     assert proc.returncode == 2
     assert len(proc.stderr.strip().splitlines()) == 1 and fragment in proc.stderr
     assert out.read_text() == "precious"
+
+
+def test_retime_applies_a_files_timing_edits_and_names_a_bad_one(tmp_path):
+    data = json.loads(asset("examples/stroke.json").read_text())
+    t = data["original"]["t"]
+    pin = [21 / 12, t[0] + 0.1 * (t[-1] - t[0])]  # frame 21 at 12 fps: an early pose
+    data["timing"] = {"chart_fps": 12, "pins": [pin], "inserted": [[t[-1] * 0.8, 6]]}
+    source = tmp_path / "timed.json"
+    source.write_text(json.dumps(data))
+    out = tmp_path / "out.json"
+    proc = run("retime", source, "-o", out, "--fps", "12")
+    assert proc.returncode == 0, proc.stderr
+    written = json.loads(out.read_text())
+    jsonschema.validate(written, SCHEMA)
+    assert written["timing"]["pins"] == [pin] and written["timing"]["chart_fps"] == 12
+    assert written["retimed"]["t"][21] == pytest.approx(pin[0])
+    assert written["retimed"]["source_t"][21] == pytest.approx(pin[1], abs=1e-9)
+    assert np.all(np.diff(written["retimed"]["source_t"]) >= 0)
+    data["timing"]["pins"] = [[1.0, "late"]]
+    source.write_text(json.dumps(data))
+    out.unlink()
+    proc = run("retime", source, "-o", out)
+    assert proc.returncode == 2
+    assert proc.stderr.strip().count("\n") == 0 and "timing.pins[0][1]" in proc.stderr
+    assert not out.exists()

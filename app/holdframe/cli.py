@@ -241,15 +241,23 @@ def cmd_retime(args: argparse.Namespace) -> int:
     doc = _read_motion(args.input)
     if isinstance(doc, BVH):
         return _retime_bvh(args, doc)
+    from holdframe.core.metrics import extreme_times
+    from holdframe.core.timing import TIMING_KEY, timed_result, timing_from_json, timing_json
+
+    edits, chart_fps = timing_from_json(doc.extra.get(TIMING_KEY))
     params = params_from_args(args, doc.filter)
     result = retime(doc.original, params)
+    extra = dict(doc.extra)
+    if TIMING_KEY in extra:  # the file's hold weights, inserted holds and pins apply too
+        result, _ = timed_result(result, edits, extremes=extreme_times(doc.original), fps=chart_fps)
+        extra[TIMING_KEY] = timing_json(edits, chart_fps)
     data = timed_path_json(
         doc.original,
         result,
         fps=args.fps,
         auto_sigma_v=params.sigma_v is None,
         units=doc.units,
-        extra=doc.extra,
+        extra=extra,
     )
     save_timed_path(args.output, data)
     return 0

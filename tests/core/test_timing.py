@@ -142,3 +142,73 @@ def test_any_edits_stay_on_the_path_monotone_with_ends_kept(data, kind, sigma_s)
     assert out.grid_t[0] == traj.start and out.grid_t[-1] == traj.end
     poses = traj.at(out.at(np.linspace(traj.start, traj.end, 997)))
     assert distance_to_polyline(poses, traj.points).max() <= 1e-6
+
+
+# -- the file format ---------------------------------------------------------------------------
+
+
+def test_timing_json_round_trips_and_the_schema_describes_it():
+    import json
+
+    import jsonschema
+
+    from holdframe.core.timing import timing_from_json, timing_json
+    from holdframe.resources import asset
+
+    edits = TimingEdits(weights=((0.75, 2.5),), inserted=((1.1, 18),), pins=((0.5, 0.4),))
+    obj = json.loads(json.dumps(timing_json(edits, 30.0)))
+    assert obj == {
+        "chart_fps": 30.0,
+        "weights": [[0.75, 2.5]],
+        "inserted": [[1.1, 18]],
+        "pins": [[0.5, 0.4]],
+    }
+    assert timing_from_json(obj) == (edits, 30.0)
+    assert timing_from_json(None) == (TimingEdits(), 24.0)
+    schema = json.loads(asset("timed-path.schema.json").read_text())
+    doc = {"format": "holdframe.timed-path", "version": 1, "timing": obj}
+    doc["original"] = {"t": [0, 1], "points": [[0, 0], [1, 1]]}
+    jsonschema.Draft202012Validator(schema).validate(doc)
+    bad = {**doc, "timing": {**obj, "weights": [[0.75, 4]]}}
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.Draft202012Validator(schema).validate(bad)
+
+
+@pytest.mark.parametrize(
+    ("obj", "message"),
+    [
+        ([], "timing: must be an object"),
+        ({"chart_fps": 0}, "timing.chart_fps: must be above 0"),
+        ({"chart_fps": "24"}, "timing.chart_fps: must be a number"),
+        ({"weights": {}}, "timing.weights: must be a list"),
+        ({"weights": [[1.0]]}, "timing.weights[0]: must be a [time, value] pair"),
+        ({"weights": [[1.0, 1], [2.0, 3.5]]}, "timing.weights[1][1]: a hold weight must be"),
+        ({"inserted": [[1.0, 2.5]]}, "timing.inserted[0][1]: frames must be a whole number"),
+        ({"inserted": [[1.0, 0]]}, "timing.inserted[0][1]: frames must be between 1"),
+        ({"pins": [[1.0, None]]}, "timing.pins[0][1]: must be a number"),
+        ({"pins": [[1e400, 1.0]]}, "timing.pins[0][0]: must be finite"),
+    ],
+)
+def test_bad_timing_objects_get_a_named_one_line_error(obj, message):
+    from holdframe.core.timing import timing_from_json
+
+    with pytest.raises(HoldframeError) as info:
+        timing_from_json(obj)
+    assert str(info.value).startswith(message)
+    assert "\n" not in str(info.value)
+
+
+def test_timed_result_replaces_warp_motion_and_source_times():
+    from holdframe.core.timing import timed_result
+
+    traj = back_and_forth()
+    result = retime(traj, FilterParams(sigma_s=0.15))
+    extremes = extreme_times(traj)
+    pin = (1.0, 0.2)
+    out, _ = timed_result(result, TimingEdits(pins=(pin,)), extremes=extremes, fps=FPS)
+    assert out.warp([pin[0]])[0] == pytest.approx(pin[1], abs=1e-9)
+    np.testing.assert_allclose(out.motion.points, traj.at(out.source_t))
+    assert np.all(np.diff(out.source_t) >= 0)
+    assert out.params["sigma_s"] == 0.15
+    same, _ = timed_result(result, TimingEdits(), extremes=extremes, fps=FPS)
+    np.testing.assert_array_equal(same.grid_warp, result.grid_warp)

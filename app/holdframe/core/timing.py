@@ -198,6 +198,11 @@ def _disjoint(holds: list[Hold]) -> list[Hold]:
     return out
 
 
+def source_tolerance(original: Trajectory) -> float:
+    """How far (s) two original times may be apart and name the same extreme: half a sample."""
+    return 0.5 * float(np.median(np.diff(original.t)))
+
+
 def weight_of(hold: Hold, weights: tuple[tuple[float, float], ...], tolerance: float) -> float:
     """The weight set for ``hold`` (matched by the original time of its extreme), else 1."""
     for source, weight in weights:
@@ -294,7 +299,7 @@ def _stretches(
 ) -> list[_Stretch]:
     """Held and moving stretches of output time, in order, with their lengths after the edits."""
     start, end = float(grid_t[0]), float(grid_t[-1])
-    tolerance = 0.5 * float(np.median(np.diff(original.t)))
+    tolerance = source_tolerance(original)
     speed = typical_speed(original)
     arc = _arc(original)
     held: list[list] = []  # [old_start, old_end, new_length, source, phase]
@@ -416,3 +421,174 @@ def _add_pins(
         ]
         knots = sorted([*kept, (out_t, y, True)])
     return [k[0] for k in knots], [k[1] for k in knots]
+
+
+# -- results and files ------------------------------------------------------------------------
+
+#: The top-level key of a timed-path file that holds the timing edits (additive, version 1).
+TIMING_KEY = "timing"
+#: Largest chart rate a file may ask for, frames per second.
+MAX_CHART_RATE = 1000.0
+
+
+def timed_result(result, edits: TimingEdits, *, extremes: FloatArray, fps: float):
+    """``result`` (a retiming: `MethodResult` or `bilateral.RetimeResult`) with ``edits`` applied.
+
+    Returns ``(MethodResult, holds)``: the result whose warp (on its grid, seconds), motion and
+    ``source_t`` are the edited ones, and the holds after the edits. Parameters are kept.
+    """
+    from holdframe.core.bilateral import RetimeResult
+    from holdframe.core.methods import MethodResult
+
+    original = result.original
+    if isinstance(result, RetimeResult):
+        p = result.params
+        params = {
+            "sigma_s": p.sigma_s,
+            "sigma_v": p.sigma_v,
+            "passes": p.passes,
+            "strength": p.strength,
+        }
+        result = MethodResult(
+            "animation-bilateral",
+            original,
+            result.retimed,
+            result.source_t,
+            result.grid_t,
+            result.grid_warp,
+            params=params,
+        )
+    if result.grid_warp is None:
+        raise HoldframeError(f"{result.name}: timing edits need a retiming method")
+    timed = apply_timing(
+        original, result.grid_t, result.grid_warp, edits, extremes=extremes, fps=fps
+    )
+    if edits.empty:
+        return result, timed.holds
+    source_t = timed.at(original.t)
+    motion = Trajectory(original.t, original.at(source_t), field="result")
+    out = MethodResult(
+        result.name,
+        original,
+        motion,
+        source_t,
+        timed.grid_t,
+        timed.warp,
+        params=result.params,
+    )
+    return out, timed.holds
+
+
+def _pairs(value: object, where: str) -> list[tuple[object, object]]:
+    if not isinstance(value, list):
+        raise HoldframeError(f"{where}: must be a list of [time, value] pairs")
+    out = []
+    for i, item in enumerate(value):
+        if not (isinstance(item, list) and len(item) == 2):
+            raise HoldframeError(f"{where}[{i}]: must be a [time, value] pair")
+        out.append((item[0], item[1]))
+    return out
+
+
+def _number(value: object, where: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise HoldframeError(f"{where}: must be a number, got {str(value)[:40]!r}")
+    if not math.isfinite(value):
+        raise HoldframeError(f"{where}: must be finite")
+    return float(value)
+
+
+def timing_from_json(obj: object) -> tuple[TimingEdits, float]:
+    """Read a file's ``timing`` object: ``(edits, chart rate in frames per second)``.
+
+    ``None`` (no key) gives no edits at the default chart rate. Anything wrong raises a one-line
+    `HoldframeError` naming the field and index, e.g. ``timing.weights[2][1]: …``.
+    """
+    if obj is None:
+        return TimingEdits(), DEFAULT_CHART_RATE
+    if not isinstance(obj, dict):
+        raise HoldframeError("timing: must be an object")
+    fps = obj.get("chart_fps", DEFAULT_CHART_RATE)
+    fps = _number(fps, "timing.chart_fps")
+    if not 0 < fps <= MAX_CHART_RATE:
+        raise HoldframeError(
+            f"timing.chart_fps: must be above 0 and at most {MAX_CHART_RATE:g}, got {fps:g}"
+        )
+    weights = []
+    for i, (source, weight) in enumerate(_pairs(obj.get("weights", []), "timing.weights")):
+        where = f"timing.weights[{i}]"
+        s, w = _number(source, f"{where}[0]"), _number(weight, f"{where}[1]")
+        if not MIN_HOLD_WEIGHT <= w <= MAX_HOLD_WEIGHT:
+            raise HoldframeError(
+                f"{where}[1]: a hold weight must be between {MIN_HOLD_WEIGHT:g} and "
+                f"{MAX_HOLD_WEIGHT:g}, got {w:g}"
+            )
+        weights.append((s, w))
+    inserted = []
+    for i, (source, frames) in enumerate(_pairs(obj.get("inserted", []), "timing.inserted")):
+        where = f"timing.inserted[{i}]"
+        s = _number(source, f"{where}[0]")
+        if isinstance(frames, bool) or not isinstance(frames, int):
+            raise HoldframeError(f"{where}[1]: frames must be a whole number, got {frames!r}")
+        if not 1 <= frames <= MAX_INSERTED_FRAMES:
+            raise HoldframeError(
+                f"{where}[1]: frames must be between 1 and {MAX_INSERTED_FRAMES}, got {frames}"
+            )
+        inserted.append((s, frames))
+    pins = []
+    for i, (out_t, source) in enumerate(_pairs(obj.get("pins", []), "timing.pins")):
+        where = f"timing.pins[{i}]"
+        pins.append((_number(out_t, f"{where}[0]"), _number(source, f"{where}[1]")))
+    edits = TimingEdits(tuple(weights), tuple(inserted), tuple(pins))
+    return edits, fps
+
+
+def timing_json(edits: TimingEdits, chart_fps: float) -> dict:
+    """The ``timing`` object of a timed-path file (see `timing_from_json`)."""
+    return {
+        "chart_fps": float(chart_fps),
+        "weights": [[float(s), float(w)] for s, w in edits.weights],
+        "inserted": [[float(s), int(n)] for s, n in edits.inserted],
+        "pins": [[float(t), float(s)] for t, s in edits.pins],
+    }
+
+
+def with_weight(edits: TimingEdits, source: float, weight: float, tolerance: float) -> TimingEdits:
+    """``edits`` with the hold at original time ``source`` (± ``tolerance`` s) set to ``weight``."""
+    weight = float(min(max(weight, MIN_HOLD_WEIGHT), MAX_HOLD_WEIGHT))
+    kept = tuple((s, w) for s, w in edits.weights if abs(s - source) > tolerance)
+    return TimingEdits((*kept, (float(source), weight)), edits.inserted, edits.pins)
+
+
+def with_pin(edits: TimingEdits, out_t: float, source: float, tolerance: float) -> TimingEdits:
+    """``edits`` with the frame at output time ``out_t`` pinned to original time ``source``."""
+    kept = tuple((t, s) for t, s in edits.pins if abs(t - out_t) > tolerance)
+    pins = tuple(sorted((*kept, (float(out_t), float(source)))))
+    return TimingEdits(edits.weights, edits.inserted, pins)
+
+
+def without_pin(edits: TimingEdits, out_t: float, tolerance: float) -> TimingEdits:
+    """``edits`` without the pin at output time ``out_t`` (± ``tolerance`` s)."""
+    pins = tuple((t, s) for t, s in edits.pins if abs(t - out_t) > tolerance)
+    return TimingEdits(edits.weights, edits.inserted, pins)
+
+
+def with_inserted(edits: TimingEdits, source: float, frames: int) -> TimingEdits:
+    """``edits`` with a hold of ``frames`` frames inserted at original time ``source``."""
+    inserted = (*edits.inserted, (float(source), int(frames)))
+    return TimingEdits(edits.weights, inserted, edits.pins)
+
+
+def pin_bounds(edits: TimingEdits, out_t: float, start: float, end: float) -> tuple[float, float]:
+    """Original times (s) a pin at ``out_t`` may show without time running backwards.
+
+    Between the sources of the nearest pins before and after ``out_t`` (the motion's ``start``
+    and ``end`` when there are none).
+    """
+    lo, hi = start, end
+    for t, s in edits.pins:
+        if t < out_t - 1e-9:
+            lo = max(lo, s)
+        elif t > out_t + 1e-9:
+            hi = min(hi, s)
+    return lo, max(lo, hi)

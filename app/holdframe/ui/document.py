@@ -24,6 +24,7 @@ from holdframe.core.methods import METHODS, MethodResult, method, run_method
 from holdframe.core.metrics import (
     TimingFigures,
     TimingReference,
+    extreme_times,
     timing_figures,
     timing_reference,
 )
@@ -35,12 +36,27 @@ from holdframe.core.timed_path import (
     timed_path_json,
     write_text_atomic,
 )
+from holdframe.core.timing import (
+    DEFAULT_CHART_RATE,
+    TIMING_KEY,
+    Hold,
+    TimingEdits,
+    frames_in,
+    source_tolerance,
+    timed_result,
+    timing_from_json,
+    timing_json,
+    with_inserted,
+    with_pin,
+    with_weight,
+    without_pin,
+)
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.sources.bvh import BVH, bvh_text, bvh_trajectory, parse_bvh, through_warp
 from holdframe.sources.keyframes import DEFAULT_SPACING, check_keys, keyframe_trajectory
 
-#: Frames per second of the animator's timing chart and of frame stepping.
-CHART_FPS = 24.0
+#: Default frames per second of the animator's timing chart (the document's ``chart_fps``).
+CHART_FPS = DEFAULT_CHART_RATE
 ABF = "animation-bilateral"
 #: Quiet time (ms) after the last change before a method that moves poses is measured.
 FIGURES_DELAY_MS = 120
@@ -108,12 +124,20 @@ class SetMotionCommand(QUndoCommand):
     ID = 1002
 
     def __init__(
-        self, doc: Document, motion: Motion | None, text: str, merge: str | None = None
+        self,
+        doc: Document,
+        motion: Motion | None,
+        text: str,
+        merge: str | None = None,
+        keep_timing: bool = False,
     ) -> None:
         super().__init__(text)
         self._doc = doc
         self._new = motion
         self._old = doc.motion
+        self._old_timing = doc.timing
+        # a new motion starts with no timing edits (they name poses of the old one)
+        self._new_timing = doc.timing if keep_timing else TimingEdits()
         self._merge = (merge, doc.edit_serial) if merge else None
 
     def id(self) -> int:
@@ -126,10 +150,42 @@ class SetMotionCommand(QUndoCommand):
         return True
 
     def redo(self) -> None:
+        self._doc.timing = self._new_timing
         self._doc._apply_motion(self._new)
 
     def undo(self) -> None:
+        self._doc.timing = self._old_timing
         self._doc._apply_motion(self._old)
+
+
+class SetTimingCommand(QUndoCommand):
+    """Change the timing edits or the chart rate. Changes with one ``merge`` key merge."""
+
+    ID = 1003
+
+    def __init__(
+        self, doc: Document, edits: TimingEdits, fps: float, text: str, merge: str | None
+    ) -> None:
+        super().__init__(text)
+        self._doc = doc
+        self._old = (doc.timing, doc.chart_fps)
+        self._new = (edits, float(fps))
+        self._merge = (merge, doc.edit_serial) if merge else None
+
+    def id(self) -> int:
+        return self.ID if self._merge else -1
+
+    def mergeWith(self, other: QUndoCommand) -> bool:
+        if not isinstance(other, SetTimingCommand) or other._merge != self._merge:
+            return False
+        self._new = other._new
+        return True
+
+    def redo(self) -> None:
+        self._doc._apply_timing(*self._new)
+
+    def undo(self) -> None:
+        self._doc._apply_timing(*self._old)
 
 
 class SetSettingsCommand(QUndoCommand):
@@ -166,6 +222,7 @@ class Document(QObject):
     Signals:
         motionChanged: the original motion was replaced (or cleared).
         paramsChanged: the method or a parameter changed.
+        timingChanged: the timing edits or the chart rate changed (resultChanged follows).
         resultChanged: the result (and its quick figures) were recomputed.
         figuresChanged: the figures were completed (a method that moves poses off the path is
             measured against the path shortly after the last change, not during a drag).
@@ -175,6 +232,7 @@ class Document(QObject):
 
     motionChanged = Signal()
     paramsChanged = Signal()
+    timingChanged = Signal()
     resultChanged = Signal()
     figuresChanged = Signal()
     playheadChanged = Signal(float)
@@ -187,6 +245,16 @@ class Document(QObject):
         self.method = ABF
         self.settings = default_settings()
         self.result: MethodResult | None = None
+        #: the animator's hold weights, inserted holds and pinned frames (retiming methods)
+        self.timing = TimingEdits()
+        #: frames per second of ticks, onion skin, frame stepping and export
+        self.chart_fps = float(CHART_FPS)
+        #: the holds of the shown result after the timing edits (empty for other methods)
+        self.holds: tuple[Hold, ...] = ()
+        #: original times (s) of the motion's extreme poses
+        self.extremes: FloatArray = np.zeros(0)
+        self._base_result: MethodResult | None = None  # the method's result before the edits
+        self._base_key: tuple | None = None
         self.figures: TimingFigures | None = None
         self._reference: TimingReference | None = None
         self.path: Path | None = None
@@ -234,10 +302,19 @@ class Document(QObject):
 
     # -- edits (all undoable) ------------------------------------------------------------------
     def set_motion(
-        self, motion: Motion | None, text: str = "Record Motion", merge: str | None = None
+        self,
+        motion: Motion | None,
+        text: str = "Record Motion",
+        merge: str | None = None,
+        keep_timing: bool | None = None,
     ) -> None:
-        """Replace the motion (undoable); ``merge`` names a control whose drag is one step."""
-        self.undo_stack.push(SetMotionCommand(self, motion, text, merge))
+        """Replace the motion (undoable); ``merge`` names a control whose drag is one step.
+
+        The timing edits are cleared with it unless ``keep_timing`` (default: kept while one
+        control is dragged, i.e. when ``merge`` is given).
+        """
+        keep = merge is not None if keep_timing is None else keep_timing
+        self.undo_stack.push(SetMotionCommand(self, motion, text, merge, keep))
 
     def clear_motion(self) -> None:
         if self.motion is not None:
@@ -264,6 +341,68 @@ class Document(QObject):
             )
             self.seal_edits()
 
+    # -- timing edits (undoable) ---------------------------------------------------------------
+    @property
+    def retimes(self) -> bool:
+        """True when the shown method is a retiming (timing edits apply to it)."""
+        return method(self.method).retimes
+
+    def set_timing(
+        self,
+        edits: TimingEdits,
+        text: str = "Change Timing",
+        merge: str | None = None,
+        fps: float | None = None,
+    ) -> None:
+        """Replace the timing edits (and the chart rate with ``fps``), undoable."""
+        fps = self.chart_fps if fps is None else float(fps)
+        if edits != self.timing or fps != self.chart_fps:
+            self.undo_stack.push(SetTimingCommand(self, edits, fps, text, merge))
+
+    def set_chart_fps(self, fps: float) -> None:
+        """Frames per second of the timing chart (undoable)."""
+        self.set_timing(self.timing, f"Chart Rate {fps:g} fps", fps=fps)
+
+    def _tolerance(self) -> float:
+        return source_tolerance(self.original) if self.original is not None else 1e-6
+
+    def set_hold_weight(self, source: float, weight: float, merge: str | None = None) -> None:
+        """Weight (0–3) of the hold at the extreme at original time ``source`` (s)."""
+        edits = with_weight(self.timing, source, weight, self._tolerance())
+        self.set_timing(edits, "Change Hold Weight", merge)
+
+    def hold_weight(self, source: float) -> float:
+        """The weight set for the extreme at original time ``source`` (1 when none is set)."""
+        for s, w in self.timing.weights:
+            if abs(s - source) <= self._tolerance():
+                return float(w)
+        return 1.0
+
+    def insert_hold(self, source: float, frames: int) -> None:
+        """Hold the pose at original time ``source`` (s) for ``frames`` frames."""
+        self.set_timing(with_inserted(self.timing, source, frames), f"Insert Hold ×{frames}")
+
+    def remove_inserted(self, index: int) -> None:
+        inserted = tuple(x for i, x in enumerate(self.timing.inserted) if i != index)
+        edits = TimingEdits(self.timing.weights, inserted, self.timing.pins)
+        self.set_timing(edits, "Remove Inserted Hold")
+
+    def pin_frame(self, out_t: float, source: float, merge: str | None = None) -> None:
+        """Make the frame at output time ``out_t`` show the pose at original time ``source``."""
+        tolerance = 0.25 / self.chart_fps
+        self.set_timing(with_pin(self.timing, out_t, source, tolerance), "Drag Frame", merge)
+
+    def unpin_frame(self, out_t: float) -> bool:
+        """Remove the pin of the frame at ``out_t``; False when it has none."""
+        edits = without_pin(self.timing, out_t, 0.25 / self.chart_fps)
+        if edits == self.timing:
+            return False
+        self.set_timing(edits, "Remove Pin")
+        return True
+
+    def clear_timing(self) -> None:
+        self.set_timing(TimingEdits(), "Reset Timing")
+
     def seal_edits(self) -> None:
         """End the current interactive change: the next parameter change starts a new undo step."""
         self.edit_serial += 1
@@ -279,6 +418,8 @@ class Document(QObject):
     def _apply_motion(self, motion: Motion | None) -> None:
         self.motion = motion
         self._reference = timing_reference(motion.trajectory) if motion else None
+        self.extremes = extreme_times(motion.trajectory) if motion else np.zeros(0)
+        self._base_key = None
         if motion is not None and motion.kind == "rigid":
             self.units = {"time": "s", "space": "px", "pose": "rigid-2d"}
         elif motion is not None and motion.kind == "mocap":
@@ -290,6 +431,12 @@ class Document(QObject):
         start, end = self.time_range()
         self.set_playhead(min(max(self.playhead, start), end))
 
+    def _apply_timing(self, edits: TimingEdits, fps: float) -> None:
+        self.timing = edits
+        self.chart_fps = float(fps)
+        self.timingChanged.emit()
+        self._refilter()
+
     def _apply_settings(self, method_name: str, settings: dict) -> None:
         self.method = method_name
         self.settings = copy.deepcopy(settings)
@@ -300,9 +447,23 @@ class Document(QObject):
         if self.original is None:
             self.result = None
             self.figures = None
+            self.holds = ()
         else:
-            self.result = run_method(self.method, self.original, self.settings[self.method])
+            key = (self.method, repr(self.settings[self.method]), id(self.original))
+            if self._base_key != key:  # a timing edit alone does not re-run the method
+                self._base_result = run_method(
+                    self.method, self.original, self.settings[self.method]
+                )
+                self._base_key = key
+            result = self._base_result
             retimes = method(self.method).retimes
+            self.holds = ()
+            if retimes:
+                result, holds = timed_result(
+                    result, self.timing, extremes=self.extremes, fps=self.chart_fps
+                )
+                self.holds = tuple(holds)
+            self.result = result
             self.figures = timing_figures(
                 self.original,
                 self.result.motion,
@@ -332,8 +493,10 @@ class Document(QObject):
         extra = {
             k: v
             for k, v in self.extra.items()
-            if k not in ("keyframes", "rigid_body", "mocap", EDITOR_KEY)
+            if k not in ("keyframes", "rigid_body", "mocap", EDITOR_KEY, TIMING_KEY)
         }
+        if not self.timing.empty or self.chart_fps != CHART_FPS:
+            extra[TIMING_KEY] = timing_json(self.timing, self.chart_fps)
         m = self.motion
         if m is not None and m.kind == "keyframes":
             extra["keyframes"] = {"keys": m.keys.tolist(), "spacing": m.spacing}
@@ -357,7 +520,12 @@ class Document(QObject):
         if result == "shown" or self.method == ABF:
             shown = self.result
         else:
-            shown = run_method(ABF, self.original, self.settings[ABF])
+            shown, _ = timed_result(
+                run_method(ABF, self.original, self.settings[ABF]),
+                self.timing,
+                extremes=self.extremes,
+                fps=self.chart_fps,
+            )
         return timed_path_json(
             self.original,
             shown,
@@ -395,6 +563,7 @@ class Document(QObject):
                 "passes": f.passes,
                 "strength": f.strength,
             }
+        timing, chart_fps = timing_from_json(doc.extra.get(TIMING_KEY))
         editor = doc.extra.get(EDITOR_KEY, {})
         method_name = ABF
         if isinstance(editor, dict):
@@ -405,13 +574,22 @@ class Document(QObject):
                         settings[name] = method(name).validate(values)
             if editor.get("method") in METHODS:
                 method_name = editor["method"]
-        self._replace(motion, method_name, settings, path)
+        self._replace(motion, method_name, settings, path, (timing, chart_fps))
         self.extra = dict(doc.extra)
         if modified:
             self.undo_stack.resetClean()  # unsaved until the next save, nothing to undo
 
-    def _replace(self, motion: Motion | None, method_name, settings, path: Path | None) -> None:
+    def _replace(
+        self,
+        motion: Motion | None,
+        method_name,
+        settings,
+        path: Path | None,
+        timing: tuple[TimingEdits, float] | None = None,
+    ) -> None:
         self.undo_stack.clear()
+        self.timing, self.chart_fps = timing or (TimingEdits(), float(CHART_FPS))
+        self.timingChanged.emit()
         self.path = path
         self.source_path = None
         self.extra = {}
@@ -450,11 +628,20 @@ class Document(QObject):
 
     # -- frames --------------------------------------------------------------------------------
     def chart_times(self) -> FloatArray:
-        """Frame times of the timing chart (every 1/24 s from the start), seconds."""
+        """Frame times of the timing chart (every 1/``chart_fps`` s from the start), seconds."""
         start, end = self.time_range()
         if end <= start:
             return np.zeros(0)
-        return start + np.arange(int((end - start) * CHART_FPS + 1e-9) + 1) / CHART_FPS
+        fps = self.chart_fps
+        return start + np.arange(int((end - start) * fps + 1e-9) + 1) / fps
+
+    def frame_of(self, seconds: float) -> int:
+        """The chart frame nearest to ``seconds`` (0 at the start)."""
+        return round((seconds - self.time_range()[0]) * self.chart_fps)
+
+    def hold_frames(self, hold: Hold) -> int:
+        """How many chart frames the shown result rests in ``hold``."""
+        return frames_in(hold, self.time_range()[0], self.chart_fps)
 
 
 def motion_from_timed_path(doc: TimedPath) -> Motion:

@@ -6,11 +6,12 @@ playback keeps real time even when a frame is late.
 
 from __future__ import annotations
 
+import math
 import time
 
 from PySide6.QtCore import QElapsedTimer, QObject, Qt, QTimer, Signal
 
-from holdframe.ui.document import CHART_FPS, Document
+from holdframe.ui.document import Document
 
 SPEEDS = (0.25, 0.5, 1.0, 1.5, 2.0)
 
@@ -29,8 +30,11 @@ class Player(QObject):
         self.doc = doc
         self.loop = True
         self.speed = 1.0
+        #: 0 plays continuously; n > 0 shows a new drawing every n frames of the chart rate
+        self.stepping = 0
         self._clock = QElapsedTimer()
         self._anchor_time = 0.0  # playhead (s) when the clock was last started
+        self._last_tau = 0.0  # the clock's position at the last frame (before stepping)
         self._timer = QTimer(self)
         self._timer.setTimerType(Qt.TimerType.PreciseTimer)
         self._timer.setInterval(16)  # about 60 frames per second
@@ -70,11 +74,25 @@ class Player(QObject):
         self.loop = bool(loop)
 
     def step(self, frames: int) -> None:
-        """Pause and move by whole frames of the timing chart (1/24 s)."""
+        """Pause and move by whole frames of the timing chart (1/``doc.chart_fps`` s)."""
         self.pause()
         start, _ = self.doc.time_range()
-        frame = round((self.doc.playhead - start) * CHART_FPS) + frames
-        self.doc.set_playhead(start + frame / CHART_FPS)
+        fps = self.doc.chart_fps
+        frame = round((self.doc.playhead - start) * fps) + frames
+        self.doc.set_playhead(start + frame / fps)
+
+    def set_stepping(self, frames: int) -> None:
+        """Play continuously (0, "on ones" at the screen's rate) or hold each drawing for
+        ``frames`` frames of the chart rate (1 = every chart frame, 2 = "on twos", 3, 4)."""
+        self.stepping = max(0, int(frames))
+
+    def shown_position(self, tau: float) -> float:
+        """The playhead (s) shown at clock position ``tau``: stepped to the chart when asked."""
+        if self.stepping <= 0:
+            return tau
+        start, end = self.doc.time_range()
+        step = self.stepping / self.doc.chart_fps
+        return min(start + math.floor((tau - start) / step + 1e-9) * step, end)
 
     def to_start(self) -> None:
         self.doc.set_playhead(self.doc.time_range()[0])
@@ -96,6 +114,7 @@ class Player(QObject):
 
     def _restart_clock(self) -> None:
         self._anchor_time = self.doc.playhead
+        self._last_tau = self._anchor_time
         self._clock.start()
 
     def _tick(self) -> None:
@@ -108,10 +127,11 @@ class Player(QObject):
             self.doc.set_playhead(end)
             self.pause()
         else:
-            if tau < self.doc.playhead:  # wrapped around: re-anchor to keep numbers small
+            if tau < self._last_tau:  # wrapped around: re-anchor to keep numbers small
                 self._anchor_time = tau
                 self._clock.start()
-            self.doc.set_playhead(tau)
+            self._last_tau = tau
+            self.doc.set_playhead(self.shown_position(tau))
 
     def _motion_changed(self) -> None:
         if self.doc.original is None:
