@@ -26,6 +26,18 @@ from PySide6.QtWidgets import QSizePolicy, QWidget
 from holdframe.core.trajectory import FloatArray, Trajectory, from_events
 from holdframe.ui.document import Document, Motion
 from holdframe.ui.sprite import Sprite
+from holdframe.ui.timing_overlay import (
+    MIN_STROKE_PX,
+    WEIGHT_PER_PX,
+    draw_frame_handles,
+    draw_hold_leaders,
+    draw_hold_markers,
+    draw_onion_skin,
+    handle_at,
+    hold_markers,
+    marker_at,
+    project_on_path,
+)
 
 SHEET_WIDTH = 960.0
 SHEET_HEIGHT = 640.0
@@ -58,9 +70,12 @@ class Recorder:
         self.points.append((pos.x(), pos.y()))
         self.pressure.append(pressure)
 
-    def motion(self) -> Motion | None:
-        """The recorded motion, or None for a click without movement."""
+    def motion(self, min_distance: float = 0.0) -> Motion | None:
+        """The recorded motion, or None for a click or a slip of under ``min_distance`` px."""
         if len(set(self.times)) < 2:
+            return None
+        pts = np.asarray(self.points)
+        if float(np.max(np.hypot(*(pts - pts[0]).T))) < min_distance:
             return None
         data = np.c_[np.asarray(self.points), np.asarray(self.pressure)]
         traj = from_events(self.times, data)
@@ -88,6 +103,11 @@ class MotionCanvas(QWidget):
 
     recordingChanged = Signal(bool)
     keyframeModeChanged = Signal(bool)
+    retimeModeChanged = Signal(bool)
+    #: a hold marker was picked: the original time (s) of its pose
+    holdSelected = Signal(float)
+    #: the point picked for Insert Hold was used (or the pick was cancelled)
+    insertPickChanged = Signal(bool)
 
     def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -99,6 +119,18 @@ class MotionCanvas(QWidget):
         self.show_original_sprite = True
         self.side_view = False  # motion capture: project onto (z, y) instead of (x, y)
         self.keyframe_mode = False
+        #: Retime mode: the result's frame ticks are handles that pin frames to poses
+        self.retime_mode = False
+        self.onion_skin = False
+        self.onion_every = 2  # chart frames between ghosts
+        self.onion_count = 3  # ghosts on each side of the playhead
+        self.selected_hold: float | None = None  # original time of the selected hold's pose
+        self.selected_pin: float | None = None  # output time of the selected pinned frame
+        #: frames of a hold to insert at the next point picked on the path (None: not picking)
+        self.insert_frames: int | None = None
+        self._weight_drag: tuple[float, float, float] | None = None  # (source, press y, weight)
+        self._frame_drag: tuple[float, float, float] | None = None  # (frame time, lo, hi)
+        self._base_fps: float | None = None
         self.pending_keys: list[tuple[float, float]] = []  # a first key, before there is a motion
         self.selected_key: int | None = None
         self._drag_keys: FloatArray | None = None  # keys while one is being dragged
@@ -151,7 +183,35 @@ class MotionCanvas(QWidget):
         return m is not None and m.kind != "mocap" and m.trajectory.dim >= 2
 
     # -- keyframes -----------------------------------------------------------------------------
+    def set_retime_mode(self, on: bool) -> None:
+        """Retime mode: drag the result's frames along the path; nothing is recorded."""
+        on = bool(on)
+        if on and self.keyframe_mode:
+            self.set_keyframe_mode(False)
+        changed = on != self.retime_mode
+        self.retime_mode = on
+        self.selected_pin = None
+        self.setCursor(Qt.CursorShape.OpenHandCursor if on else Qt.CursorShape.CrossCursor)
+        if changed:
+            self.retimeModeChanged.emit(on)
+        self.update()
+
+    def begin_insert_pick(self, frames: int) -> None:
+        """The next click on the path inserts a hold of ``frames`` chart frames there."""
+        self.insert_frames = int(frames)
+        self.setCursor(Qt.CursorShape.PointingHandCursor)
+        self.insertPickChanged.emit(True)
+
+    def _end_insert_pick(self) -> None:
+        self.insert_frames = None
+        self.setCursor(
+            Qt.CursorShape.OpenHandCursor if self.retime_mode else Qt.CursorShape.CrossCursor
+        )
+        self.insertPickChanged.emit(False)
+
     def set_keyframe_mode(self, on: bool) -> None:
+        if on and self.retime_mode:
+            self.set_retime_mode(False)
         self.keyframe_mode = bool(on)
         self.selected_key = None
         self.pending_keys = []
@@ -186,7 +246,7 @@ class MotionCanvas(QWidget):
             self.invalidate()
             return
         self.pending_keys = []
-        self.doc.set_motion(motion, text)
+        self.doc.set_motion(motion, text, keep_timing=False)
 
     def _spacing(self) -> float:
         m = self.doc.motion
@@ -221,16 +281,108 @@ class MotionCanvas(QWidget):
     def _finish(self) -> None:
         recorder, self._recorder = self._recorder, None
         if recorder is not None:
-            motion = recorder.motion()
+            motion = recorder.motion(MIN_STROKE_PX / max(self.scale(), 1e-9))
             if motion is not None:
                 self.doc.set_motion(motion, "Record Motion")
         self.recordingChanged.emit(False)
         self.update()
 
+    def delete_selected(self) -> bool:
+        """Delete the selected pin (Retime mode) or keyframe; False when nothing is selected."""
+        if self.retime_mode and self.selected_pin is not None:
+            removed = self.doc.unpin_frame(self.selected_pin)
+            self.selected_pin = None
+            self.update()
+            return removed
+        return self.delete_selected_key()
+
+    def _timing_press(self, event: QMouseEvent) -> bool:
+        """Presses on hold markers, frame handles and Insert Hold picks; True when handled."""
+        pos = event.position()
+        doc = self.doc
+        if doc.original is None or not self.draws_path:
+            return False
+        if event.button() == Qt.MouseButton.RightButton:
+            marker = marker_at(hold_markers(self), pos)
+            if marker is not None and marker.inserted is not None:
+                doc.remove_inserted(marker.inserted)
+                return True
+            if self.retime_mode:
+                out_t = handle_at(self, pos)
+                if out_t is not None:
+                    doc.unpin_frame(out_t)
+                return True
+            return False
+        if event.button() != Qt.MouseButton.LeftButton:
+            return False
+        if self.insert_frames is not None:
+            p = self.to_scene(pos)
+            source = project_on_path(
+                doc.original, np.array([p.x(), p.y()]), doc.original.start, doc.original.end
+            )
+            frames = self.insert_frames
+            self._end_insert_pick()
+            doc.insert_hold(source, frames)
+            self.selected_hold = source
+            self.holdSelected.emit(source)
+            return True
+        marker = marker_at(hold_markers(self), pos)
+        if marker is not None:
+            self.selected_hold = marker.hold.source
+            self.holdSelected.emit(marker.hold.source)
+            if marker.inserted is None and doc.retimes:
+                doc.seal_edits()
+                w = doc.hold_weight(marker.hold.source)
+                self._weight_drag = (marker.hold.source, pos.y(), w)
+            self.update()
+            return True
+        if self.retime_mode:
+            out_t = handle_at(self, pos)
+            if out_t is not None:
+                from holdframe.core.timing import pin_bounds
+
+                lo, hi = pin_bounds(doc.timing, out_t, doc.original.start, doc.original.end)
+                doc.seal_edits()
+                self._frame_drag = (out_t, lo, hi)
+                self.selected_pin = out_t
+                doc.set_playhead(out_t)
+                self.setCursor(Qt.CursorShape.ClosedHandCursor)
+            return True  # Retime mode never records
+        return False
+
+    def _timing_move(self, event: QMouseEvent) -> bool:
+        pos = event.position()
+        if self._weight_drag is not None:
+            source, y0, w0 = self._weight_drag
+            self.doc.set_hold_weight(source, w0 + (y0 - pos.y()) * WEIGHT_PER_PX, "hold-weight")
+            return True
+        if self._frame_drag is not None:
+            out_t, lo, hi = self._frame_drag
+            p = self.to_scene(pos)
+            source = project_on_path(self.doc.original, np.array([p.x(), p.y()]), lo, hi)
+            self.doc.pin_frame(out_t, source, "drag-frame")
+            self.doc.set_playhead(out_t)
+            return True
+        return False
+
+    def _timing_release(self) -> bool:
+        if self._weight_drag is None and self._frame_drag is None:
+            return False
+        self._weight_drag = self._frame_drag = None
+        self.doc.seal_edits()
+        if self.retime_mode:
+            self.setCursor(Qt.CursorShape.OpenHandCursor)
+        return True
+
     def mousePressEvent(self, event: QMouseEvent) -> None:
+        if self._timing_press(event):
+            event.accept()
+            return None
         if event.button() != Qt.MouseButton.LeftButton:
             return super().mousePressEvent(event)
         event.accept()
+        if self.retime_mode:
+            return None
         if self.keyframe_mode:
             hit = self._key_at(event.position())
             if hit is None:
@@ -247,6 +399,9 @@ class MotionCanvas(QWidget):
         return None
 
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
+        if self._timing_move(event):
+            event.accept()
+            return None
         if self.keyframe_mode and self._drag_keys is not None and self.selected_key is not None:
             p = self.to_scene(event.position())
             self._drag_keys[self.selected_key] = (p.x(), p.y())
@@ -261,6 +416,9 @@ class MotionCanvas(QWidget):
         return None
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
+        if self._timing_release():
+            event.accept()
+            return None
         if event.button() != Qt.MouseButton.LeftButton:
             return super().mouseReleaseEvent(event)
         if self.keyframe_mode:
@@ -281,7 +439,7 @@ class MotionCanvas(QWidget):
         return None
 
     def tabletEvent(self, event: QTabletEvent) -> None:
-        if self.keyframe_mode:
+        if self.keyframe_mode or self.retime_mode or self.insert_frames is not None:
             event.ignore()  # the pen then arrives as mouse events
             return
         kind = event.type()
@@ -376,8 +534,9 @@ class MotionCanvas(QWidget):
         Stroking a wide antialiased path of thousands of points is the slowest thing the canvas
         draws (≈ 10 ms for 5,000 points), so it is done once per motion, not per frame.
         """
-        if self._base is not None:
+        if self._base is not None and self._base_fps == self.doc.chart_fps:
             return self._base
+        self._base_fps = self.doc.chart_fps
         ratio = self.devicePixelRatioF()
         pixmap = QPixmap(round(self.width() * ratio), round(self.height() * ratio))
         pixmap.setDevicePixelRatio(ratio)
@@ -447,7 +606,22 @@ class MotionCanvas(QWidget):
                 self._retimed_ticks = self._result_ticks()
             painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
             painter.drawPath(self._retimed_ticks)
+        if self.onion_skin:
+            draw_onion_skin(painter, self, {"original": ORIGINAL_COLOUR, "result": RETIMED_COLOUR})
+        markers = hold_markers(self)
+        draw_hold_leaders(painter, markers)
         self._draw_sprites(painter)
+        # above the sprites, so a hold is visible when the playhead rests in it
+        draw_frame_handles(painter, self, self.retime_mode)
+        draw_hold_markers(painter, self, markers, self.selected_hold)
+        if self.retime_mode or self.insert_frames is not None:
+            text = (
+                f"Insert Hold: click the path where the {self.insert_frames}-frame hold goes"
+                if self.insert_frames is not None
+                else "Retime mode: drag a frame along the path; right-click or Delete unpins"
+            )
+            sheet = self.sheet_rect()
+            self._draw_caption(painter, text, sheet.adjusted(0, sheet.height() - 34, 0, 0))
 
     # -- sprites -------------------------------------------------------------------------------
     def sprite_poses(self) -> tuple[FloatArray, FloatArray] | None:
@@ -598,7 +772,7 @@ class MotionCanvas(QWidget):
             x += 15 + painter.fontMetrics().horizontalAdvance(label) + 18
         painter.setBrush(Qt.BrushStyle.NoBrush)
         painter.setPen(QColor("#6b7178"))
-        painter.drawText(QPointF(x, y), "ticks: one per frame at 24 fps")
+        painter.drawText(QPointF(x, y), f"ticks: one per frame at {self.doc.chart_fps:g} fps")
 
     def _draw_hint(self, painter: QPainter, sheet: QRectF, text: str | None = None) -> None:
         if text is None:

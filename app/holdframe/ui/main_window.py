@@ -25,6 +25,7 @@ from PySide6.QtWidgets import (
     QDoubleSpinBox,
     QFileDialog,
     QHBoxLayout,
+    QLabel,
     QMainWindow,
     QMessageBox,
     QSplitter,
@@ -42,6 +43,7 @@ from holdframe.ui.document import Document, Motion
 from holdframe.ui.panel import FilterPanel
 from holdframe.ui.player import SPEEDS, Player
 from holdframe.ui.sprite import Sprite, sprite_file_filter
+from holdframe.ui.timing_panel import STEPPING, TimingPanel
 from holdframe.ui.transport import TransportBar
 
 JSON_FILTER = "Timed paths (*.json);;All files (*)"
@@ -112,6 +114,7 @@ class MainWindow(QMainWindow):
         self.canvas = MotionCanvas(self.doc)
         self.panel = FilterPanel(self.doc)
         self.transport = TransportBar(self.doc, self.player)
+        self.timing_panel = TimingPanel(self.doc, self.canvas, self.player)
         self.example_name: str | None = None
         self.compare_window: CompareWindow | None = None
 
@@ -120,6 +123,7 @@ class MainWindow(QMainWindow):
         left_layout.setContentsMargins(0, 0, 0, 0)
         left_layout.addWidget(self.canvas, 1)
         left_layout.addWidget(self.transport)
+        left_layout.addWidget(self.timing_panel)  # under the canvas: it keeps its width
         splitter = QSplitter(Qt.Orientation.Horizontal)
         splitter.addWidget(left)
         splitter.addWidget(self.panel)
@@ -127,6 +131,9 @@ class MainWindow(QMainWindow):
         splitter.setStretchFactor(1, 2)
         splitter.setSizes([760, 560])
         self.setCentralWidget(splitter)
+        self.mode_label = QLabel()
+        self.mode_label.setToolTip("The canvas mode (Edit ▸ Keyframe Mode / Retime Mode)")
+        self.statusBar().addPermanentWidget(self.mode_label)
         self.setAcceptDrops(True)
         self.resize(1400, 860)
 
@@ -134,6 +141,9 @@ class MainWindow(QMainWindow):
         self.doc.fileChanged.connect(self._update_title)
         self.doc.undo_stack.indexChanged.connect(self._edited)
         self.canvas.recordingChanged.connect(self._recording_changed)
+        self.canvas.keyframeModeChanged.connect(self._show_mode)
+        self.canvas.retimeModeChanged.connect(self._show_mode)
+        self._show_mode()
         self._autosave_pending = False
         self._autosave_timer = QTimer(self)
         self._autosave_timer.setInterval(AUTOSAVE_SECONDS * 1000)
@@ -197,7 +207,18 @@ class MainWindow(QMainWindow):
             edit, "&Keyframe Mode", self.canvas.set_keyframe_mode, "K", True, False
         )
         self.canvas.keyframeModeChanged.connect(self.keyframe_action.setChecked)
-        self._action(edit, "&Delete Keyframe", self.canvas.delete_selected_key, "Delete")
+        self.retime_action = self._action(
+            edit, "&Retime Mode", self.canvas.set_retime_mode, "R", True, False
+        )
+        self.retime_action.setToolTip("Drag the result's frames along the path to pin them")
+        self.canvas.retimeModeChanged.connect(self.retime_action.setChecked)
+        self._action(edit, "&Delete Keyframe", self.canvas.delete_selected, "Delete")
+        edit.addSeparator()
+        self._action(edit, "Reset &Timing", self.doc.clear_timing)
+        self.mode_bar = self.addToolBar("Mode")
+        self.mode_bar.setObjectName("mode")
+        self.mode_bar.addAction(self.keyframe_action)
+        self.mode_bar.addAction(self.retime_action)
 
         view = bar.addMenu("&View")
         c = self.canvas
@@ -229,6 +250,11 @@ class MainWindow(QMainWindow):
         self._action(
             view, "Motion Capture Si&de View", self._set_view("side_view"), None, True, False
         )
+        self.onion_action = self._action(
+            view, "O&nion Skin", self.timing_panel.onion.setChecked, "O", True, False
+        )
+        self.timing_panel.onion.toggled.connect(self.onion_action.setChecked)
+        self._action(view, "&Timing Inspector", self.timing_panel.setVisible, "Ctrl+T", True, True)
         view.addSeparator()
         self._action(view, "&Compare Methods…", self.show_compare, "Ctrl+M")
 
@@ -240,6 +266,18 @@ class MainWindow(QMainWindow):
         self._action(play, "&Next Frame", lambda: self.player.step(1), "Right")
         self._action(play, "Go to &Start", self.player.to_start, "Home")
         self._action(play, "Go to &End", self.player.to_end, "End")
+        stepping_menu = play.addMenu("S&tepping")
+        stepping_group = QActionGroup(self)
+        for i, (label, _frames) in enumerate(STEPPING):
+            act = QAction(label, self, checkable=True, checked=i == 0)
+            act.triggered.connect(
+                lambda _=False, i=i: self.timing_panel.stepping.setCurrentIndex(i)
+            )
+            self.timing_panel.stepping.currentIndexChanged.connect(
+                lambda j, act=act, i=i: act.setChecked(i == j)
+            )
+            stepping_group.addAction(act)
+            stepping_menu.addAction(act)
         speed_menu = play.addMenu("&Speed")
         group = QActionGroup(self)
         for s in SPEEDS:
@@ -263,6 +301,14 @@ class MainWindow(QMainWindow):
 
     def _set_speed(self, speed: float) -> None:
         self.transport.speed_box.setCurrentIndex(SPEEDS.index(speed))
+
+    def _show_mode(self, *_args) -> None:
+        if self.canvas.retime_mode:
+            self.mode_label.setText("<b style='color:#e8641b'>Retime mode</b>")
+        elif self.canvas.keyframe_mode:
+            self.mode_label.setText("<b style='color:#6a3fb5'>Keyframe mode</b>")
+        else:
+            self.mode_label.setText("Record mode")
 
     # -- title and state -----------------------------------------------------------------------
     def _update_title(self) -> None:
@@ -440,6 +486,7 @@ class MainWindow(QMainWindow):
             self.show_error("Nothing to export", "Draw or open a motion first.")
             return
         dialog = ExportDialog(self)
+        dialog.fps.setValue(self.doc.chart_fps)
         if dialog.exec() != QDialog.DialogCode.Accepted:
             return
         base = self.doc.path.with_suffix("") if self.doc.path else Path.home() / "motion"

@@ -1,0 +1,259 @@
+"""What the canvas draws and picks for direct timing: hold markers, frame handles, pins, onion skin.
+
+Holds are drawn as diamonds *above* the pose they rest at (offset by `MARKER_OFFSET`, joined to
+the pose by a short leader), so the sprite never hides them, each labelled with its length in
+chart frames ("×18"). Dragging a marker up or down sets the hold's weight. In Retime mode each
+frame tick of the result is a handle: dragging it along the path pins that frame to a pose.
+All positions here are widget pixels unless named otherwise; times are seconds.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPolygonF
+
+from holdframe.core.timing import Hold
+from holdframe.core.trajectory import FloatArray, Trajectory
+
+if TYPE_CHECKING:
+    from holdframe.ui.canvas import MotionCanvas
+
+#: How far (widget px) above its pose a hold marker sits.
+MARKER_OFFSET = 42.0
+#: Half the width of a hold marker's diamond (widget px).
+MARKER_SIZE = 7.0
+#: Hold weight gained per widget pixel of upward drag (60 px = one step of weight).
+WEIGHT_PER_PX = 1.0 / 60.0
+#: A press in Record mode must move at least this far (widget px) to record a motion.
+MIN_STROKE_PX = 4.0
+#: How close (widget px) a press must be to a frame handle or marker to pick it.
+HANDLE_RADIUS = 9.0
+
+HOLD_COLOUR = QColor("#c0392b")
+INSERTED_COLOUR = QColor("#8e44ad")
+PIN_COLOUR = QColor("#1e8449")
+HANDLE_COLOUR = QColor("#e8641b")
+
+
+@dataclass(frozen=True)
+class HoldMarker:
+    """One hold of the shown result as the canvas draws it.
+
+    Attributes:
+        hold: the hold (output times, original time of its pose).
+        anchor: the held pose, widget px.
+        at: the marker's centre, widget px.
+        frames: chart frames the result rests there.
+        inserted: index into ``doc.timing.inserted`` for an inserted hold, else None.
+    """
+
+    hold: Hold
+    anchor: QPointF
+    at: QPointF
+    frames: int
+    inserted: int | None
+
+
+def hold_markers(canvas: MotionCanvas) -> list[HoldMarker]:
+    """The markers of the document's holds (those lasting at least one chart frame)."""
+    doc = canvas.doc
+    if doc.original is None or not canvas.draws_path:
+        return []
+    markers = []
+    sheet = canvas.sheet_rect()
+    tolerance = doc._tolerance()
+    for hold in doc.holds:
+        frames = doc.hold_frames(hold)
+        if frames < 1:
+            continue
+        pose = doc.original.at(hold.source)[0]
+        anchor = canvas.to_widget(pose[0], pose[1])
+        above = anchor.y() - MARKER_OFFSET > sheet.top() + MARKER_SIZE
+        at = QPointF(anchor.x(), anchor.y() + (-MARKER_OFFSET if above else MARKER_OFFSET))
+        inserted = None
+        for i, (source, _n) in enumerate(doc.timing.inserted):
+            if abs(source - hold.source) <= tolerance:
+                inserted = i
+        markers.append(HoldMarker(hold, anchor, at, frames, inserted))
+    return markers
+
+
+def marker_at(markers: list[HoldMarker], pos: QPointF) -> HoldMarker | None:
+    """The marker under ``pos`` (widget px), if any."""
+    best, best_d = None, HANDLE_RADIUS
+    for m in markers:
+        d = float(np.hypot(m.at.x() - pos.x(), m.at.y() - pos.y()))
+        if d <= best_d:
+            best, best_d = m, d
+    return best
+
+
+def frame_handles(canvas: MotionCanvas) -> tuple[FloatArray, FloatArray]:
+    """Output times of the result's chart frames and their poses (N × 2, widget px)."""
+    doc = canvas.doc
+    frames = doc.chart_times()
+    if doc.result is None or doc.original is None or not len(frames):
+        return np.zeros(0), np.zeros((0, 2))
+    warp = doc.result.warp(frames)
+    if warp is None:
+        return np.zeros(0), np.zeros((0, 2))
+    poses = doc.original.at(warp)[:, :2]
+    r, s = canvas.sheet_rect(), canvas.scale()
+    return frames, np.c_[r.left() + poses[:, 0] * s, r.top() + poses[:, 1] * s]
+
+
+def handle_at(canvas: MotionCanvas, pos: QPointF) -> float | None:
+    """Output time of the frame handle under ``pos``; in a hold, the one nearest the playhead."""
+    times, xy = frame_handles(canvas)
+    if not len(times):
+        return None
+    d = np.hypot(xy[:, 0] - pos.x(), xy[:, 1] - pos.y())
+    near = np.flatnonzero(d <= HANDLE_RADIUS)
+    if not near.size:
+        return None
+    pinned = [i for i in near if any(abs(times[i] - t) < 1e-6 for t, _ in canvas.doc.timing.pins)]
+    pool = np.asarray(pinned) if pinned else near
+    return float(times[pool[np.argmin(np.abs(times[pool] - canvas.doc.playhead))]])
+
+
+def project_on_path(original: Trajectory, point: FloatArray, lo: float, hi: float) -> float:
+    """The original time (s, within [lo, hi]) of the path's point nearest ``point`` (sheet px).
+
+    Exact on the drawn polyline: every segment between samples in the window is tried.
+    """
+    t = original.t
+    inside = t[(t > lo) & (t < hi)]
+    ts = np.concatenate([[lo], inside, [hi]])
+    pts = original.at(ts)[:, :2]
+    if len(ts) < 2 or hi <= lo:
+        return float(lo)
+    a, b = pts[:-1], pts[1:]
+    ab = b - a
+    denom = np.maximum((ab * ab).sum(1), 1e-300)
+    u = np.clip(((point - a) * ab).sum(1) / denom, 0.0, 1.0)
+    d = np.linalg.norm(a + u[:, None] * ab - point, axis=1)
+    k = int(np.argmin(d))
+    return float(ts[k] + u[k] * (ts[k + 1] - ts[k]))
+
+
+def _diamond(c: QPointF, r: float) -> QPolygonF:
+    return QPolygonF(
+        [QPointF(c.x(), c.y() - r), QPointF(c.x() + r, c.y()), QPointF(c.x(), c.y() + r),
+         QPointF(c.x() - r, c.y())]
+    )  # fmt: skip
+
+
+def draw_hold_markers(
+    painter: QPainter, canvas: MotionCanvas, markers: list[HoldMarker], selected: float | None
+) -> None:
+    """Diamonds above the held poses with their length in frames and weight."""
+    font = QFont(canvas.font())
+    font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
+    font.setBold(True)
+    painter.setFont(font)
+    doc = canvas.doc
+    for m in markers:
+        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
+        is_selected = selected is not None and abs(m.hold.source - selected) <= doc._tolerance()
+        painter.setPen(QPen(QColor("white") if not is_selected else QColor("#2b2b2b"), 2))
+        painter.setBrush(colour)
+        painter.drawPolygon(_diamond(m.at, MARKER_SIZE + (2 if is_selected else 0)))
+        label = f"×{m.frames}"
+        if m.inserted is None:
+            weight = doc.hold_weight(m.hold.source)
+            if weight != 1.0:
+                label += f"  w{weight:.1f}"
+        box = QRectF(m.at.x() + MARKER_SIZE + 3, m.at.y() - 9, 90, 18)
+        painter.setPen(QColor("white"))
+        for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1)):  # a halo keeps it readable on ink
+            painter.drawText(box.translated(dx, dy), Qt.AlignmentFlag.AlignVCenter, label)
+        painter.setPen(colour)
+        painter.drawText(box, Qt.AlignmentFlag.AlignVCenter, label)
+    painter.setBrush(Qt.BrushStyle.NoBrush)
+
+
+def draw_hold_leaders(painter: QPainter, markers: list[HoldMarker]) -> None:
+    """Dashed leaders from each held pose to its marker (drawn under the sprites)."""
+    for m in markers:
+        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
+        painter.setPen(QPen(colour, 1.5, Qt.PenStyle.DashLine))
+        painter.drawLine(m.anchor, m.at)
+
+
+def draw_frame_handles(painter: QPainter, canvas: MotionCanvas, retime_mode: bool) -> None:
+    """Pinned frames as green squares; in Retime mode every frame as a small round handle."""
+    doc = canvas.doc
+    times, xy = frame_handles(canvas)
+    if not len(times):
+        return
+    if retime_mode:
+        painter.setPen(QPen(HANDLE_COLOUR, 1.5))
+        painter.setBrush(QColor("white"))
+        for x, y in xy:
+            painter.drawEllipse(QPointF(x, y), 3.5, 3.5)
+    painter.setPen(QPen(QColor("white"), 1.5))
+    painter.setBrush(PIN_COLOUR)
+    for out_t, _source in doc.timing.pins:
+        i = int(np.argmin(np.abs(times - out_t)))
+        painter.drawRect(QRectF(xy[i, 0] - 5, xy[i, 1] - 5, 10, 10))
+    painter.setBrush(Qt.BrushStyle.NoBrush)
+
+
+def onion_frames(canvas: MotionCanvas) -> list[tuple[str, float, float, int]]:
+    """The onion skin's ghosts: (which, output time, opacity, frames held) per ghost.
+
+    Every ``onion_every``-th chart frame, ``onion_count`` before and after the playhead, of the
+    original and of the result, fading with distance. Result frames inside one hold are one
+    ghost with the hold's length in frames (the original never holds: 1).
+    """
+    doc = canvas.doc
+    frames = doc.chart_times()
+    if not len(frames) or doc.result is None:
+        return []
+    every, count = max(1, canvas.onion_every), max(0, canvas.onion_count)
+    now = doc.frame_of(doc.playhead)
+    out: list[tuple[str, float, float, int]] = []
+    seen_holds: set[int] = set()
+    for j in range(1, count + 1):
+        opacity = 0.45 * (1.0 - (j - 1) / count)
+        for k in (now - j * every, now + j * every):
+            if not 0 <= k < len(frames):
+                continue
+            t = float(frames[k])
+            out.append(("original", t, opacity, 1))
+            hold = next(
+                (i for i, h in enumerate(doc.holds) if h.start - 1e-9 <= t <= h.end + 1e-9), None
+            )
+            if hold is None:
+                out.append(("result", t, opacity, 1))
+            elif hold not in seen_holds:
+                seen_holds.add(hold)
+                out.append(("result", t, opacity, max(1, doc.hold_frames(doc.holds[hold]))))
+    return out
+
+
+def draw_onion_skin(painter: QPainter, canvas: MotionCanvas, colours: dict[str, QColor]) -> None:
+    """Ghost sprites of the frames `onion_frames` names; a held ghost is labelled "×N"."""
+    doc = canvas.doc
+    size = canvas.sprite.size * min(max(canvas.scale(), 0.6), 1.6) * 0.8
+    for which, t, opacity, held in onion_frames(canvas):
+        if which == "original":
+            if not canvas.show_original_sprite:
+                continue
+            pose = doc.original.at(t)[0]
+        else:
+            pose = doc.result.at(t)[0]
+        centre = canvas.to_widget(pose[0], pose[1])
+        painter.setOpacity(opacity)
+        painter.setPen(QPen(colours[which], 2.0))
+        painter.drawEllipse(centre, size * 0.5, size * 0.5)
+        canvas.sprite.draw(painter, centre, size)
+        if held > 1:
+            painter.setOpacity(min(1.0, opacity + 0.4))
+            painter.setPen(colours[which])
+            painter.drawText(QPointF(centre.x() + size * 0.5, centre.y() + size * 0.5), f"×{held}")
+    painter.setOpacity(1.0)

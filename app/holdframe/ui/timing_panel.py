@@ -1,0 +1,266 @@
+"""The Timing inspector: chart rate, the selected hold's weight and length, Insert Hold, pins,
+playback stepping and onion skin. Every edit goes to the document (undoable); it only shows."""
+
+from __future__ import annotations
+
+from PySide6.QtWidgets import (
+    QCheckBox,
+    QComboBox,
+    QDoubleSpinBox,
+    QGridLayout,
+    QGroupBox,
+    QHBoxLayout,
+    QLabel,
+    QPushButton,
+    QSpinBox,
+    QWidget,
+)
+
+from holdframe.core.timing import CHART_RATES, MAX_HOLD_WEIGHT, MAX_INSERTED_FRAMES, MIN_HOLD_WEIGHT
+from holdframe.ui.canvas import MotionCanvas
+from holdframe.ui.document import Document
+from holdframe.ui.player import Player
+
+#: Playback choices: (label, frames each drawing is held; 0 = continuous).
+STEPPING = (
+    ("Play continuously", 0),
+    ("Play on ones", 1),
+    ("Play on twos", 2),
+    ("Play on threes", 3),
+)
+
+
+class _Row(QHBoxLayout):
+    """A group's controls on one line: ``addRow(label, widget)`` puts a label before it."""
+
+    def __init__(self, parent: QWidget) -> None:
+        super().__init__(parent)
+        self.setContentsMargins(6, 2, 6, 2)
+
+    def addRow(self, label, widget: QWidget | None = None) -> None:
+        if widget is None:
+            self.addWidget(label)
+            return
+        if label:
+            self.addWidget(QLabel(label))
+        self.addWidget(widget)
+
+
+class TimingPanel(QWidget):
+    """Direct timing controls for one document, its canvas and its player."""
+
+    def __init__(
+        self, doc: Document, canvas: MotionCanvas, player: Player, parent: QWidget | None = None
+    ) -> None:
+        super().__init__(parent)
+        self.doc, self.canvas, self.player = doc, canvas, player
+        layout = QGridLayout(self)  # four compact groups, two by two, under the canvas
+        layout.setContentsMargins(4, 0, 4, 2)
+        layout.setSpacing(4)
+
+        chart = QGroupBox("Chart")
+        form = _Row(chart)
+        self.chart_rate = QComboBox()
+        for fps in CHART_RATES:
+            self.chart_rate.addItem(f"{fps:g} fps", fps)
+        self.chart_rate.setToolTip("Frames per second of ticks, onion skin, stepping and export")
+        self.chart_rate.activated.connect(lambda i: doc.set_chart_fps(self.chart_rate.itemData(i)))
+        form.addRow("", self.chart_rate)
+        self.stepping = QComboBox()
+        for label, frames in STEPPING:
+            self.stepping.addItem(label, frames)
+        self.stepping.setToolTip(
+            "Continuously at the screen's rate, or stepped: a new drawing every 1, 2 or 3 "
+            "frames of the chart rate"
+        )
+        self.stepping.currentIndexChanged.connect(
+            lambda i: player.set_stepping(self.stepping.itemData(i))
+        )
+        form.addRow("", self.stepping)
+        layout.addWidget(chart, 0, 0)
+
+        hold = QGroupBox("Hold")
+        form = _Row(hold)
+        self.hold_box = QComboBox()
+        self.hold_box.setToolTip("The holds of the result; click a marker on the canvas to pick")
+        self.hold_box.currentIndexChanged.connect(self._hold_picked)
+        form.addRow("Hold", self.hold_box)
+        self.weight = QDoubleSpinBox()
+        self.weight.setRange(MIN_HOLD_WEIGHT, MAX_HOLD_WEIGHT)
+        self.weight.setSingleStep(0.1)
+        self.weight.setDecimals(2)
+        self.weight.setKeyboardTracking(False)
+        self.weight.setToolTip("0 = no hold, 1 = as the filter makes it, 3 = exaggerated")
+        self.weight.valueChanged.connect(self._weight_changed)
+        self.weight.editingFinished.connect(doc.seal_edits)
+        form.addRow("Weight", self.weight)
+        self.length = QLabel()
+        form.addRow("Length", self.length)
+        row = QWidget()
+        h = QHBoxLayout(row)
+        h.setContentsMargins(0, 0, 0, 0)
+        self.insert_frames = QSpinBox()
+        self.insert_frames.setRange(1, MAX_INSERTED_FRAMES)
+        self.insert_frames.setValue(12)
+        self.insert_frames.setSuffix(" frames")
+        self.insert_button = QPushButton("Insert Hold…")
+        self.insert_button.setToolTip("Then click the point of the path to hold")
+        self.insert_button.setCheckable(True)
+        self.insert_button.clicked.connect(self._insert_clicked)
+        canvas.insertPickChanged.connect(self.insert_button.setChecked)
+        h.addWidget(self.insert_frames)
+        h.addWidget(self.insert_button)
+        form.addRow("New hold", row)
+        layout.addWidget(hold, 1, 0, 1, 3)
+
+        pins = QGroupBox("Frames")
+        form = _Row(pins)
+        self.pins_label = QLabel()
+        form.addRow("", self.pins_label)
+        buttons = QWidget()
+        h = QHBoxLayout(buttons)
+        h.setContentsMargins(0, 0, 0, 0)
+        self.clear_pins = QPushButton("Clear Pins")
+        self.clear_pins.clicked.connect(self._clear_pins)
+        self.reset = QPushButton("Reset Timing")
+        self.reset.setToolTip("Drop every hold weight, inserted hold and pin")
+        self.reset.clicked.connect(doc.clear_timing)
+        h.addWidget(self.clear_pins)
+        h.addWidget(self.reset)
+        form.addRow(buttons)
+        layout.addWidget(pins, 0, 1)
+
+        onion = QGroupBox("Onion skin")
+        form = _Row(onion)
+        self.onion = QCheckBox("Show")
+        self.onion.toggled.connect(self._onion_changed)
+        form.addRow(self.onion)
+        self.onion_every = QSpinBox()
+        self.onion_every.setRange(1, 24)
+        self.onion_every.setValue(canvas.onion_every)
+        self.onion_every.setPrefix("every ")
+        self.onion_every.setSuffix(" fr")
+        self.onion_every.valueChanged.connect(self._onion_changed)
+        form.addRow("", self.onion_every)
+        self.onion_count = QSpinBox()
+        self.onion_count.setRange(1, 12)
+        self.onion_count.setValue(canvas.onion_count)
+        self.onion_count.setSuffix(" ghosts")
+        self.onion_count.valueChanged.connect(self._onion_changed)
+        form.addRow("", self.onion_count)
+        layout.addWidget(onion, 0, 2)
+
+        doc.resultChanged.connect(self.refresh)
+        doc.timingChanged.connect(self.refresh)
+        canvas.holdSelected.connect(self.select_hold)
+        self.refresh()
+
+    # -- showing -------------------------------------------------------------------------------
+    def refresh(self) -> None:
+        doc = self.doc
+        index = self.chart_rate.findData(doc.chart_fps)
+        if index < 0:  # a file's own rate
+            self.chart_rate.addItem(f"{doc.chart_fps:g} fps", doc.chart_fps)
+            index = self.chart_rate.count() - 1
+        self.chart_rate.blockSignals(True)
+        self.chart_rate.setCurrentIndex(index)
+        self.chart_rate.blockSignals(False)
+        self.hold_box.blockSignals(True)
+        self.hold_box.clear()
+        for hold in doc.holds:
+            frames = doc.hold_frames(hold)
+            if frames >= 1:
+                self.hold_box.addItem(f"at {hold.source:.2f} s (×{frames})", hold.source)
+        selected = self.canvas.selected_hold
+        pick = self._index_of(selected) if selected is not None else -1
+        if pick < 0 and self.hold_box.count():
+            pick = 0
+        self.hold_box.setCurrentIndex(pick)
+        self.hold_box.blockSignals(False)
+        self._show_hold()
+        self.pins_label.setText(f"{len(doc.timing.pins)} pinned")
+        self.clear_pins.setEnabled(bool(doc.timing.pins))
+        self.reset.setEnabled(not doc.timing.empty)
+        self.setEnabled(doc.original is not None and doc.retimes)
+
+    def _index_of(self, source: float) -> int:
+        tol = self.doc._tolerance()
+        for i in range(self.hold_box.count()):
+            if abs(self.hold_box.itemData(i) - source) <= tol:
+                return i
+        return -1
+
+    def select_hold(self, source: float) -> None:
+        """Show the hold at the extreme at original time ``source`` (s)."""
+        self.canvas.selected_hold = source
+        i = self._index_of(source)
+        if i >= 0:
+            self.hold_box.blockSignals(True)
+            self.hold_box.setCurrentIndex(i)
+            self.hold_box.blockSignals(False)
+        self._show_hold()
+
+    def selected_source(self) -> float | None:
+        i = self.hold_box.currentIndex()
+        return None if i < 0 else float(self.hold_box.itemData(i))
+
+    def _hold(self):
+        source = self.selected_source()
+        if source is None:
+            return None
+        tol = self.doc._tolerance()
+        return next((h for h in self.doc.holds if abs(h.source - source) <= tol), None)
+
+    def _is_inserted(self, source: float) -> bool:
+        tol = self.doc._tolerance()
+        return any(abs(s - source) <= tol for s, _ in self.doc.timing.inserted)
+
+    def _show_hold(self) -> None:
+        hold = self._hold()
+        self.weight.blockSignals(True)
+        if hold is None:
+            self.weight.setEnabled(False)
+            self.length.setText("—")
+        else:
+            inserted = self._is_inserted(hold.source)
+            self.weight.setEnabled(not inserted)
+            self.weight.setValue(self.doc.hold_weight(hold.source))
+            frames = self.doc.hold_frames(hold)
+            kind = "inserted, " if inserted else ""
+            self.length.setText(
+                f"<b>{frames} frames</b> ({kind}{hold.length:.2f} s at {self.doc.chart_fps:g} fps)"
+            )
+        self.weight.blockSignals(False)
+
+    # -- editing -------------------------------------------------------------------------------
+    def _hold_picked(self, _index: int) -> None:
+        source = self.selected_source()
+        self.canvas.selected_hold = source
+        self.canvas.update()
+        self._show_hold()
+
+    def _weight_changed(self, value: float) -> None:
+        source = self.selected_source()
+        if source is not None:
+            self.doc.set_hold_weight(source, value, merge="weight-box")
+
+    def _insert_clicked(self, on: bool) -> None:
+        if on:
+            self.canvas.begin_insert_pick(self.insert_frames.value())
+        else:
+            self.canvas._end_insert_pick()
+        self.canvas.update()
+
+    def _clear_pins(self) -> None:
+        from holdframe.core.timing import TimingEdits
+
+        t = self.doc.timing
+        self.doc.set_timing(TimingEdits(t.weights, t.inserted, ()), "Clear Pins")
+
+    def _onion_changed(self, *_args) -> None:
+        self.canvas.onion_skin = self.onion.isChecked()
+        self.canvas.onion_every = self.onion_every.value()
+        self.canvas.onion_count = self.onion_count.value()
+        self.canvas.update()
+        self.onion_every.setEnabled(self.onion.isChecked())
+        self.onion_count.setEnabled(self.onion.isChecked())
