@@ -212,3 +212,23 @@ def test_timed_result_replaces_warp_motion_and_source_times():
     assert out.params["sigma_s"] == 0.15
     same, _ = timed_result(result, TimingEdits(), extremes=extremes, fps=FPS)
     np.testing.assert_array_equal(same.grid_warp, result.grid_warp)
+
+
+def test_a_passing_extreme_weighted_above_one_gets_a_hold_and_others_stay_listed():
+    from holdframe.core.timing import EXTREME_HOLD_FRAMES
+
+    traj = line(duration=2.0)
+    t = traj.t
+    # a sharp turn at 1 s that the filter passes: the path doubles back at full speed
+    pts = np.c_[300 * np.where(t < 1, t, 2 - t), 10 * t]
+    traj = Trajectory(t, pts)
+    grid, warp, extremes = retimed(traj)
+    base = find_holds(traj, grid, warp, extremes)
+    turn = min(base, key=lambda h: abs(h.source - 1.0))
+    assert turn.length == 0 or frames_in(turn, 0.0, FPS) <= 1
+    edits = TimingEdits(weights=((turn.source, 3.0),))
+    out = apply_timing(traj, grid, warp, edits, extremes=extremes, fps=FPS)
+    held = min(out.holds, key=lambda h: abs(h.source - turn.source))
+    assert frames_in(held, 0.0, FPS) == 2 * EXTREME_HOLD_FRAMES + 1
+    np.testing.assert_allclose(out.at([held.start, held.end]), turn.source, atol=1e-6)
+    assert len(out.holds) == len(base)  # the ends are still listed

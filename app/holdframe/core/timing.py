@@ -35,6 +35,9 @@ HOLD_SPEED_FRACTION = 0.1
 #: Hold weights a user may set: 0 = no hold, 1 = as the filter makes it, 3 = exaggerated.
 MIN_HOLD_WEIGHT = 0.0
 MAX_HOLD_WEIGHT = 3.0
+#: An extreme the filter passes without resting gets a hold of this many chart frames per unit
+#: of weight above 1 (so weight 3 holds it for 8 frames); at or below 1 it stays a passing pose.
+EXTREME_HOLD_FRAMES = 4
 #: Most frames one inserted hold may last.
 MAX_INSERTED_FRAMES = 10_000
 #: Holds never take more than this share of the duration; the rest is left for moving.
@@ -286,6 +289,13 @@ def apply_timing(
     old_t = np.maximum.accumulate(np.clip(remap(out_t), start, end))  # absorbs rounding only
     new_warp = np.interp(old_t, grid_t, warp)
     new_warp[0], new_warp[-1] = warp[0], warp[-1]
+    # extremes still passed without a rest keep a zero-length hold, where the remap moved them
+    tolerance = source_tolerance(original)
+    for hold in base_holds:
+        if hold.length <= 0 and all(abs(h.source - hold.source) > tolerance for h in holds):
+            at = float(np.interp(hold.start, old_t, out_t))
+            holds.append(Hold(hold.source, at, at))
+    holds.sort(key=lambda h: (h.start, h.end))
     return TimedWarp(out_t, new_warp, tuple(holds))
 
 
@@ -306,6 +316,9 @@ def _stretches(
     for hold in base_holds:
         weight = weight_of(hold, edits.weights, tolerance)
         if hold.length <= 0:
+            if weight > 1.0:  # exaggerate a passing extreme: hold it, on the frame grid
+                length = (weight - 1.0) * EXTREME_HOLD_FRAMES * frame
+                held.append([hold.start, hold.start, length, hold.source, start])
             continue
         shown = np.interp([hold.start, hold.end], grid_t, warp)
         covered = float(abs(np.diff(np.interp(shown, original.t, arc))[0]))

@@ -58,22 +58,37 @@ class HoldMarker:
     inserted: int | None
 
 
+def shown_holds(doc) -> list[Hold]:
+    """The holds shown as objects: every extreme inside the motion, the ends when they rest."""
+    if doc.original is None:
+        return []
+    tolerance = doc._tolerance()
+    start, end = doc.original.start, doc.original.end
+    return [h for h in doc.holds if h.length > 0 or start + tolerance < h.source < end - tolerance]
+
+
 def hold_markers(canvas: MotionCanvas) -> list[HoldMarker]:
-    """The markers of the document's holds (those lasting at least one chart frame)."""
+    """The markers of the document's holds (`shown_holds`), at the poses they rest at."""
     doc = canvas.doc
     if doc.original is None or not canvas.draws_path:
         return []
     markers = []
     sheet = canvas.sheet_rect()
     tolerance = doc._tolerance()
-    for hold in doc.holds:
+    for hold in shown_holds(doc):
         frames = doc.hold_frames(hold)
-        if frames < 1:
-            continue
         pose = doc.original.at(hold.source)[0]
         anchor = canvas.to_widget(pose[0], pose[1])
         above = anchor.y() - MARKER_OFFSET > sheet.top() + MARKER_SIZE
         at = QPointF(anchor.x(), anchor.y() + (-MARKER_OFFSET if above else MARKER_OFFSET))
+        for _ in range(len(markers)):  # markers of poses at one place stack upwards
+            if not any(
+                abs(m.at.x() - at.x()) < 2 * MARKER_SIZE
+                and abs(m.at.y() - at.y()) < 2 * MARKER_SIZE
+                for m in markers
+            ):
+                break
+            at = QPointF(at.x(), at.y() - 2.5 * MARKER_SIZE)
         inserted = None
         for i, (source, _n) in enumerate(doc.timing.inserted):
             if abs(source - hold.source) <= tolerance:

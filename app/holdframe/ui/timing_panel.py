@@ -20,6 +20,7 @@ from holdframe.core.timing import CHART_RATES, MAX_HOLD_WEIGHT, MAX_INSERTED_FRA
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.document import Document
 from holdframe.ui.player import Player
+from holdframe.ui.timing_overlay import shown_holds
 
 #: Playback choices: (label, frames each drawing is held; 0 = continuous).
 STEPPING = (
@@ -167,10 +168,9 @@ class TimingPanel(QWidget):
         self.chart_rate.blockSignals(False)
         self.hold_box.blockSignals(True)
         self.hold_box.clear()
-        for hold in doc.holds:
+        for hold in shown_holds(doc):
             frames = doc.hold_frames(hold)
-            if frames >= 1:
-                self.hold_box.addItem(f"at {hold.source:.2f} s (×{frames})", hold.source)
+            self.hold_box.addItem(f"at {hold.source:.2f} s (×{frames})", hold.source)
         selected = self.canvas.selected_hold
         pick = self._index_of(selected) if selected is not None else -1
         if pick < 0 and self.hold_box.count():

@@ -7,13 +7,13 @@ from PySide6.QtWidgets import (
     QComboBox,
     QHBoxLayout,
     QLabel,
-    QSlider,
     QToolButton,
     QWidget,
 )
 
 from holdframe.ui.document import Document
 from holdframe.ui.player import SPEEDS, Player
+from holdframe.ui.timeline import JumpSlider
 
 TIMELINE_STEPS = 10_000
 
@@ -50,7 +50,7 @@ class TransportBar(QWidget):
             lambda i: player.set_speed(self.speed_box.itemData(i))
         )
         layout.addWidget(self.speed_box)
-        self.timeline = QSlider(Qt.Orientation.Horizontal)
+        self.timeline = JumpSlider()  # a click on the groove jumps there
         self.timeline.setRange(0, TIMELINE_STEPS)
         self.timeline.setToolTip("Scrub (←/→ step a frame, Home/End)")
         self.timeline.valueChanged.connect(self._scrubbed)
@@ -62,6 +62,7 @@ class TransportBar(QWidget):
         layout.addWidget(self.time_label)
         doc.playheadChanged.connect(self._show_time)
         doc.motionChanged.connect(lambda: self._show_time(doc.playhead))
+        doc.timingChanged.connect(lambda: self._show_time(doc.playhead))
         player.playingChanged.connect(self._show_playing)
         self._show_time(doc.playhead)
 
@@ -76,8 +77,12 @@ class TransportBar(QWidget):
         self.timeline.blockSignals(True)
         self.timeline.setValue(round(fraction * TIMELINE_STEPS))
         self.timeline.blockSignals(False)
-        frame = round((seconds - start) * 24)
-        self.time_label.setText(f"{seconds - start:5.2f} / {end - start:.2f} s  ·  f{frame}")
+        fps = self.doc.chart_fps
+        frame = round((seconds - start) * fps)
+        last = round((end - start) * fps)
+        self.time_label.setText(
+            f"{seconds - start:5.2f} / {end - start:.2f} s  ·  f{frame} / {last}"
+        )
         self.setEnabled(end > start)
 
     def _show_playing(self, playing: bool) -> None:

@@ -1,0 +1,262 @@
+"""Direct timing in the editor (issue 8), driven offscreen with real Qt mouse events."""
+
+import json
+
+import jsonschema
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, QPointF, Qt
+
+from holdframe.core.timing import frames_in
+from holdframe.resources import asset
+from holdframe.ui.timing_overlay import WEIGHT_PER_PX, frame_handles, hold_markers
+
+from .events import draw_stroke, send_mouse
+
+SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
+
+
+def two_pause_stroke(window):
+    """Draw left to right with two pauses of 0.5 s (at x = 250 and x = 450 widget px)."""
+    points, times = [], []
+    t = 10_000
+    x = 100.0
+    for rests_at in (250.0, 450.0, 650.0):
+        while x < rests_at:
+            points.append((x, 300.0 + 0.05 * x))
+            times.append(t)
+            x += 6.0
+            t += 12
+        if rests_at < 650:
+            for _ in range(25):  # the pointer rests: the same place, time goes on
+                points.append((x, 300.0 + 0.05 * x))
+                times.append(t)
+                t += 20
+    draw_stroke(window.canvas, points, times)
+    assert window.doc.original is not None
+
+
+def press_move_release(canvas, start: QPointF, path: list[QPointF], t0=500_000):
+    send_mouse(canvas, QEvent.Type.MouseButtonPress, start, t0)
+    for i, p in enumerate(path):
+        send_mouse(canvas, QEvent.Type.MouseMove, p, t0 + 16 * (i + 1))
+    send_mouse(canvas, QEvent.Type.MouseButtonRelease, path[-1], t0 + 16 * (len(path) + 1))
+
+
+def held_frames(doc):
+    """{original time of the held pose: frames at the chart rate} of the shown result."""
+    return {round(h.source, 3): frames_in(h, 0.0, doc.chart_fps) for h in doc.holds}
+
+
+def inner_holds(doc):
+    return sorted(
+        (h for h in doc.holds if h.length > 0 and 0.1 < h.source < doc.original.end - 0.1),
+        key=lambda h: h.source,
+    )
+
+
+def test_dragging_a_hold_marker_up_lengthens_that_hold_only(window):
+    two_pause_stroke(window)
+    doc, canvas = window.doc, window.canvas
+    first, second = inner_holds(doc)
+    before = held_frames(doc)
+    assert before[round(first.source, 3)] >= 8 and before[round(second.source, 3)] >= 8
+    marker = next(m for m in hold_markers(canvas) if m.hold.source == first.source)
+    steps = [QPointF(marker.at.x(), marker.at.y() - 10 * i) for i in range(1, 7)]  # 60 px up
+    press_move_release(canvas, marker.at, steps)
+    assert doc.hold_weight(first.source) == pytest.approx(1 + 60 * WEIGHT_PER_PX)
+    after = held_frames(doc)
+    assert after[round(first.source, 3)] >= before[round(first.source, 3)] + 4
+    assert after[round(second.source, 3)] == before[round(second.source, 3)]
+    assert doc.original is not None and doc.undo_stack.undoText() == "Change Hold Weight"
+    # the result still shows only poses of the path, never runs backwards, keeps its ends
+    t = np.linspace(0, doc.original.end, 2000)
+    warp = doc.result.warp(t)
+    assert np.all(np.diff(warp) >= 0) and warp[0] == 0 and warp[-1] == doc.original.end
+    # the drag is one undo step; undo and redo
+    doc.undo_stack.undo()
+    assert held_frames(doc) == before and doc.hold_weight(first.source) == 1.0
+    doc.undo_stack.redo()
+    assert held_frames(doc) == after
+    # the marker moved nothing else: no stroke was recorded over the motion
+    assert doc.undo_stack.count() == 2
+
+
+def test_the_inspector_weight_box_sets_the_selected_hold(window, qtbot):
+    two_pause_stroke(window)
+    doc, panel = window.doc, window.timing_panel
+    first, second = inner_holds(doc)
+    marker = next(m for m in hold_markers(window.canvas) if m.hold.source == second.source)
+    qtbot.mouseClick(window.canvas, Qt.MouseButton.LeftButton, pos=marker.at.toPoint())
+    assert panel.selected_source() == second.source
+    before = held_frames(doc)
+    panel.weight.setValue(0.0)  # no hold
+    after = held_frames(doc)
+    assert after[round(second.source, 3)] < before[round(second.source, 3)] - 4
+    assert after[round(first.source, 3)] == before[round(first.source, 3)]
+    assert f"{after[round(second.source, 3)]} frames" in panel.length.text()
+
+
+def test_insert_hold_at_a_picked_pose_lasts_the_asked_frames(window, qtbot):
+    window.open_example("wave")
+    doc, canvas, panel = window.doc, window.canvas, window.timing_panel
+    source = 1.0  # a moving pose, no extreme near
+    pose = doc.original.at(source)[0]
+    panel.insert_frames.setValue(18)
+    qtbot.mouseClick(panel.insert_button, Qt.MouseButton.LeftButton)
+    assert canvas.insert_frames == 18
+    count = doc.undo_stack.count()
+    qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=canvas.to_widget(*pose).toPoint())
+    assert canvas.insert_frames is None and doc.undo_stack.count() == count + 1
+    assert doc.motion is not None and len(doc.timing.inserted) == 1
+    picked, frames = doc.timing.inserted[0]
+    assert frames == 18 and picked == pytest.approx(source, abs=0.02)
+    # 18 chart frames show the picked pose, the next ones move on
+    chart = doc.chart_times()
+    shown = doc.result.warp(chart)
+    on_pose = np.flatnonzero(np.abs(shown - picked) < 1e-9)
+    assert len(on_pose) == 18 and np.all(np.diff(on_pose) == 1)
+    hold = next(h for h in doc.holds if abs(h.source - picked) < 1e-6)
+    assert doc.hold_frames(hold) == 18
+    marker = next(m for m in hold_markers(canvas) if m.inserted == 0)
+    assert marker.frames == 18
+    doc.undo_stack.undo()
+    assert not doc.timing.inserted
+    assert not np.any(np.abs(doc.result.warp(chart) - picked) < 1e-9)
+    doc.undo_stack.redo()
+    assert len(np.flatnonzero(np.abs(doc.result.warp(chart) - picked) < 1e-9)) == 18
+
+
+def test_a_dragged_frame_shows_the_pose_it_was_dragged_to(window, qtbot):
+    window.open_example("wave")
+    doc, canvas = window.doc, window.canvas
+    qtbot.keyClick(window, Qt.Key.Key_R)
+    assert canvas.retime_mode and window.retime_action.isChecked()
+    times, xy = frame_handles(canvas)
+    k = 30  # frame 30 at 24 fps (1.25 s)
+    target_source = float(doc.result.warp(times[k])[0]) + 0.3  # a later pose of the path
+    target = doc.original.at(target_source)[0]
+    end = canvas.to_widget(*target)
+    start = QPointF(*xy[k])
+    path = [start + (end - start) * (i / 8) for i in range(1, 9)]
+    count = doc.undo_stack.count()
+    press_move_release(canvas, start, path)
+    assert doc.undo_stack.count() == count + 1 and doc.undo_stack.undoText() == "Drag Frame"
+    assert len(doc.timing.pins) == 1 and doc.timing.pins[0][0] == pytest.approx(times[k])
+    shown = doc.result.at(times[k])[0]
+    np.testing.assert_allclose(shown, target, atol=1.0 / canvas.scale())  # within a widget px
+    assert doc.playhead == pytest.approx(times[k])
+    # the frames around it stay on the path and run forwards
+    warp = doc.result.warp(times)
+    assert np.all(np.diff(warp) >= 0)
+    np.testing.assert_allclose(doc.result.at(times), doc.original.at(warp))
+    # nothing was recorded: the motion is the example's
+    assert doc.original.duration == pytest.approx(4.0)
+    doc.undo_stack.undo()
+    assert not doc.timing.pins
+    doc.undo_stack.redo()
+    assert len(doc.timing.pins) == 1
+    # a pin survives a change of σs
+    window.panel.sigma_s.spin.setValue(300)
+    np.testing.assert_allclose(doc.result.at(times[k])[0], target, atol=1.0 / canvas.scale())
+    # right-click removes it
+    pinned = QPointF(*frame_handles(canvas)[1][k])
+    qtbot.mouseClick(canvas, Qt.MouseButton.RightButton, pos=pinned.toPoint())
+    assert not doc.timing.pins
+
+
+def test_a_pin_cannot_make_time_run_backwards(window):
+    window.open_example("wave")
+    doc, canvas = window.doc, window.canvas
+    canvas.set_retime_mode(True)
+    times, xy = frame_handles(canvas)
+    doc.pin_frame(float(times[40]), 2.0)
+    times, xy = frame_handles(canvas)
+    # drag frame 20 (before the pin) towards a pose after the pin's: it stops at the pin's pose
+    late = canvas.to_widget(*doc.original.at(3.0)[0])
+    press_move_release(canvas, QPointF(*xy[20]), [late])
+    pins = dict(doc.timing.pins)
+    assert pins[float(times[20])] <= 2.0 + 1e-9
+    assert np.all(np.diff(doc.result.warp(times)) >= 0)
+
+
+def test_a_small_slip_in_record_mode_records_nothing(window):
+    window.open_example("stroke")
+    doc, canvas = window.doc, window.canvas
+    before = doc.original
+    count = doc.undo_stack.count()
+    draw_stroke(canvas, [(300, 300), (301, 301), (302, 301)], [1000, 1040, 1100])  # 2 px
+    assert doc.original is before and doc.undo_stack.count() == count
+    # keyframe and retime modes never record a stroke
+    for mode in (canvas.set_retime_mode, canvas.set_keyframe_mode):
+        mode(True)
+        draw_stroke(canvas, [(200, 200), (260, 300), (400, 320)], [2000, 2100, 2200])
+        assert doc.motion is None or doc.motion.kind != "sketch" or doc.original is before
+        mode(False)
+    canvas.set_keyframe_mode(False)
+    window.doc.undo_stack.setClean()
+
+
+def test_timing_edits_survive_save_and_reopen(window, tmp_path):
+    two_pause_stroke(window)
+    doc = window.doc
+    first, _second = inner_holds(doc)
+    doc.set_hold_weight(first.source, 2.5)
+    doc.insert_hold(0.2, 6)
+    doc.pin_frame(1.5, 1.2)
+    doc.set_chart_fps(30.0)
+    edits, shown = doc.timing, doc.result.warp(doc.chart_times())
+    path = tmp_path / "timed.json"
+    assert window.save_to(path)
+    data = json.loads(path.read_text())
+    jsonschema.validate(data, SCHEMA)
+    assert data["timing"]["chart_fps"] == 30.0 and data["timing"]["pins"] == [[1.5, 1.2]]
+    np.testing.assert_allclose(
+        np.interp(1.5, data["retimed"]["t"], data["retimed"]["source_t"]), 1.2, atol=0.05
+    )
+    window.new_document()
+    assert doc.timing.empty and doc.chart_fps == 24.0
+    assert window.open_file(path, ask=False)
+    assert doc.timing == edits and doc.chart_fps == 30.0
+    np.testing.assert_allclose(doc.result.warp(doc.chart_times()), shown)
+    assert window.timing_panel.chart_rate.currentText() == "30 fps"
+
+
+def test_a_bad_timing_key_is_refused_with_its_name(window, tmp_path, monkeypatch):
+    data = json.loads(asset("examples/wave.json").read_text())
+    data["timing"] = {"weights": [[0.5, 7]]}
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(data))
+    shown = []
+    monkeypatch.setattr(window, "show_error", lambda title, message: shown.append(message))
+    assert not window.open_file(path, ask=False)
+    assert shown and shown[0].startswith("timing.weights[0][1]")
+
+
+def test_chart_rate_drives_ticks_stepping_and_the_timeline(window, qtbot):
+    window.open_example("wave")
+    doc, panel = window.doc, window.timing_panel
+    panel.chart_rate.setCurrentIndex(panel.chart_rate.findData(12.0))
+    panel.chart_rate.activated.emit(panel.chart_rate.currentIndex())
+    assert doc.chart_fps == 12.0 and doc.undo_stack.undoText() == "Chart Rate 12 fps"
+    assert len(doc.chart_times()) == 4 * 12 + 1
+    doc.set_playhead(1.0)
+    qtbot.keyClick(window, Qt.Key.Key_Right)
+    assert doc.playhead == pytest.approx(1.0 + 1 / 12)
+    assert "f13" in window.transport.time_label.text()
+    window.player.set_stepping(2)  # on twos: a new drawing every 2 frames of 12 fps
+    assert window.player.shown_position(1.3) == pytest.approx(8 / 6 - 1 / 6)
+    doc.undo_stack.undo()
+    assert doc.chart_fps == 24.0
+
+
+def test_clicking_the_timeline_groove_jumps_there(window, qtbot):
+    window.open_example("wave")
+    doc, timeline = window.doc, window.transport.timeline
+    doc.set_playhead(0.0)
+    x = next(x for x in range(timeline.width()) if timeline.value_at(x) >= 0.75 * 10_000)
+    qtbot.mouseClick(
+        timeline, Qt.MouseButton.LeftButton, pos=QPointF(x, timeline.height() / 2).toPoint()
+    )
+    assert doc.playhead == pytest.approx(3.0, abs=0.05)  # not one page step
+    assert f"f{round(doc.playhead * 24)} / 96" in window.transport.time_label.text()
