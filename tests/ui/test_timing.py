@@ -260,3 +260,33 @@ def test_clicking_the_timeline_groove_jumps_there(window, qtbot):
     )
     assert doc.playhead == pytest.approx(3.0, abs=0.05)  # not one page step
     assert f"f{round(doc.playhead * 24)} / 96" in window.transport.time_label.text()
+
+
+def test_onion_skin_shows_a_hold_as_one_labelled_ghost(window, qtbot):
+    from holdframe.ui.timing_overlay import onion_frames
+
+    two_pause_stroke(window)
+    doc, canvas, panel = window.doc, window.canvas, window.timing_panel
+    first, _second = inner_holds(doc)
+    doc.set_playhead(first.start - 2 / 24)  # two frames before the hold begins
+    off = canvas.grab().toImage()
+    qtbot.keyClick(window, Qt.Key.Key_O)
+    assert panel.onion.isChecked() and canvas.onion_skin
+    panel.onion_every.setValue(1)
+    panel.onion_count.setValue(12)
+    ghosts = onion_frames(canvas)
+    result = [g for g in ghosts if g[0] == "result"]
+    in_hold = [g for g in result if first.start - 1e-9 <= g[1] <= first.end + 1e-9]
+    assert len(in_hold) == 1 and in_hold[0][3] == doc.hold_frames(first) >= 8
+    now = doc.frame_of(doc.playhead)
+    chart = doc.chart_times()
+    expected = [chart[k] for k in range(now - 12, now + 13) if k != now and 0 <= k < len(chart)]
+    assert sorted(g[1] for g in ghosts if g[0] == "original") == pytest.approx(expected)
+    opacities = [g[2] for g in result if g[1] < doc.playhead]
+    assert opacities == sorted(opacities, reverse=True)  # fading with distance
+    on = canvas.grab().toImage()
+    # the ghost two frames after the playhead is drawn where the result's pose is
+    t = doc.playhead + 3 / 24
+    pose = canvas.to_widget(*doc.result.at(t)[0])
+    x, y = round(pose.x()), round(pose.y())
+    assert on.pixel(x, y) != off.pixel(x, y)
