@@ -5,9 +5,10 @@
 For sketches of 1,000, 5,000 and 20,000 samples (120 Hz), moves the σs slider and times until the
 filter has re-run and the plots and the canvas have repainted (`repaint()` paints synchronously).
 The baseline, measured in the same run, is the filter call alone: the ratio shows what the views
-add. Then plays the 5,000-sample sketch for the given seconds and reports frame intervals (mean,
-95th percentile, frames later than 1.5 × the 60 Hz frame time) and how far the playhead drifted
-from the wall clock.
+add. A hold-weight drag (direct timing) is timed the same way, within the same budget. Then plays
+the 5,000-sample sketch for the given seconds and reports frame intervals (mean, 95th
+percentile, frames later than 1.5 × the 60 Hz frame time) and how far the playhead drifted from
+the wall clock.
 """
 
 from __future__ import annotations
@@ -71,6 +72,27 @@ def main() -> None:
         p95 = float(np.percentile(redraw_ms, 95))
         base = statistics.median(filter_ms)
         print(f"| {n:,} | {base:.1f} | {med:.1f} | {p95:.1f} | {med / base:.1f}× |", flush=True)
+
+    # a hold-weight drag: the marker moves, the edited warp is applied, plots and canvas redraw
+    # (the filter does not re-run: only the timing changed). Same budget as a σs change.
+    print("\n| samples | hold-weight drag → redrawn (ms), median | 95th pct |")
+    print("|---|---|---|")
+    for n in (1_000, 5_000, 20_000):
+        window.doc.set_motion(Motion(sketch(n)), "bench")
+        app.processEvents()
+        doc = window.doc
+        inner = [h.source for h in doc.holds if doc.original.start < h.source < doc.original.end]
+        source = inner[len(inner) // 2]
+        drag_ms = []
+        for i in range(30):
+            start = time.perf_counter()
+            doc.set_hold_weight(source, 1.0 + 0.05 * (i % 20), merge="bench")
+            window.panel.plots.repaint()
+            window.canvas.repaint()
+            drag_ms.append((time.perf_counter() - start) * 1e3)
+        med = statistics.median(drag_ms)
+        p95 = float(np.percentile(drag_ms, 95))
+        print(f"| {n:,} | {med:.1f} | {p95:.1f} |", flush=True)
 
     window.doc.set_motion(Motion(sketch(5_000)), "bench")
     player = window.player

@@ -255,6 +255,7 @@ class Document(QObject):
         self.extremes: FloatArray = np.zeros(0)
         self._base_result: MethodResult | None = None  # the method's result before the edits
         self._base_key: tuple | None = None
+        self._source_tolerance = 1e-6
         self.figures: TimingFigures | None = None
         self._reference: TimingReference | None = None
         self.path: Path | None = None
@@ -364,7 +365,8 @@ class Document(QObject):
         self.set_timing(self.timing, f"Chart Rate {fps:g} fps", fps=fps)
 
     def _tolerance(self) -> float:
-        return source_tolerance(self.original) if self.original is not None else 1e-6
+        """How far (s) two original times may be apart and name the same pose."""
+        return self._source_tolerance
 
     def set_hold_weight(self, source: float, weight: float, merge: str | None = None) -> None:
         """Weight (0–3) of the hold at the extreme at original time ``source`` (s)."""
@@ -419,6 +421,7 @@ class Document(QObject):
         self.motion = motion
         self._reference = timing_reference(motion.trajectory) if motion else None
         self.extremes = extreme_times(motion.trajectory) if motion else np.zeros(0)
+        self._source_tolerance = source_tolerance(motion.trajectory) if motion else 1e-6
         self._base_key = None
         if motion is not None and motion.kind == "rigid":
             self.units = {"time": "s", "space": "px", "pose": "rigid-2d"}
