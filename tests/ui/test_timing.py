@@ -290,3 +290,19 @@ def test_onion_skin_shows_a_hold_as_one_labelled_ghost(window, qtbot):
     pose = canvas.to_widget(*doc.result.at(t)[0])
     x, y = round(pose.x()), round(pose.y())
     assert on.pixel(x, y) != off.pixel(x, y)
+
+
+def test_the_warp_plot_marks_each_hold_where_the_warp_rests(window):
+    two_pause_stroke(window)
+    doc = window.doc
+    first, second = inner_holds(doc)
+    x, y = window.hold_plot_markers.data()
+    for hold in (first, second):
+        i = int(np.argmin(np.abs(x - 0.5 * (hold.start + hold.end))))
+        assert x[i] == pytest.approx(0.5 * (hold.start + hold.end))
+        assert y[i] == pytest.approx(doc.result.warp(x[i])[0])  # on the warp curve
+        lo, hi = doc.result.warp([hold.start, hold.end])
+        assert lo <= y[i] <= hi
+    doc.set_hold_weight(first.source, 3.0)
+    x2, _ = window.hold_plot_markers.data()
+    assert not np.allclose(np.sort(x2), np.sort(x))  # the markers follow the edit

@@ -40,6 +40,7 @@ from holdframe.sources.physics import rigid_body_info, simulate
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.dialogs import CompareWindow, SimulateDialog
 from holdframe.ui.document import Document, Motion
+from holdframe.ui.hold_plots import HoldPlotMarkers
 from holdframe.ui.panel import FilterPanel
 from holdframe.ui.player import SPEEDS, Player
 from holdframe.ui.sprite import Sprite, sprite_file_filter
@@ -115,6 +116,7 @@ class MainWindow(QMainWindow):
         self.panel = FilterPanel(self.doc)
         self.transport = TransportBar(self.doc, self.player)
         self.timing_panel = TimingPanel(self.doc, self.canvas, self.player)
+        self.hold_plot_markers = HoldPlotMarkers(self.doc, self.panel)
         self.example_name: str | None = None
         self.compare_window: CompareWindow | None = None
 

@@ -176,7 +176,12 @@ def draw_hold_markers(
         is_selected = selected is not None and abs(m.hold.source - selected) <= doc._tolerance()
         painter.setPen(QPen(QColor("white") if not is_selected else QColor("#2b2b2b"), 2))
         painter.setBrush(colour)
+        if m.frames == 0:  # an extreme passed without a rest: hollow, drag up to hold it
+            painter.setPen(QPen(colour, 2))
+            painter.setBrush(QColor("white"))
         painter.drawPolygon(_diamond(m.at, MARKER_SIZE + (2 if is_selected else 0)))
+        if m.frames == 0 and not is_selected:
+            continue
         label = f"×{m.frames}"
         if m.inserted is None:
             weight = doc.hold_weight(m.hold.source)

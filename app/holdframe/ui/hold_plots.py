@@ -1,0 +1,71 @@
+"""Hold markers on the panel's plots: on the warp (where it is flat) and on the result's rows.
+
+Each hold of the shown result is a diamond at the middle of its output-time run, at the original
+time shown there (warp plot) or at the held pose's coordinate (result plots), labelled with its
+length in chart frames. The panel rebuilds its plots when the kind of motion changes, so the
+markers are re-attached after every refresh.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pyqtgraph as pg
+
+from holdframe.ui.document import Document
+from holdframe.ui.timing_overlay import shown_holds
+
+BRUSH = pg.mkBrush("#c0392b")
+PEN = pg.mkPen("w", width=1)
+
+
+class HoldPlotMarkers:
+    """Keeps one scatter of hold markers in the warp plot and in each result row of ``panel``."""
+
+    def __init__(self, doc: Document, panel) -> None:
+        self.doc = doc
+        self.panel = panel
+        self.items: dict[int, pg.ScatterPlotItem] = {}
+        self.labels: list[pg.TextItem] = []
+        doc.resultChanged.connect(self.refresh)
+        self.refresh()
+
+    def _scatter(self, plot) -> pg.ScatterPlotItem:
+        item = self.items.get(id(plot))
+        if item is None or item.scene() is not plot.scene():
+            item = pg.ScatterPlotItem(symbol="d", size=11, brush=BRUSH, pen=PEN)
+            plot.addItem(item, ignoreBounds=True)
+            self.items[id(plot)] = item
+        return item
+
+    def refresh(self) -> None:
+        doc, panel = self.doc, self.panel
+        for label in self.labels:
+            if label.scene() is not None:
+                label.scene().removeItem(label)
+        self.labels = []
+        if doc.original is None or doc.result is None or not getattr(panel, "_rows", None):
+            return
+        holds = shown_holds(doc)
+        mid = np.array([0.5 * (h.start + h.end) for h in holds])
+        # on the warp curve itself (a hold's warp creeps near its extreme's time)
+        source = doc.result.warp(mid) if len(mid) else np.zeros(0)
+        warp = self._scatter(panel.warp_plot)
+        warp.setData(mid, source)
+        for h, x, y in zip(holds, mid, source, strict=True):
+            frames = doc.hold_frames(h)
+            if frames >= 2:
+                text = pg.TextItem(f"×{frames}", color="#c0392b", anchor=(0, 1))
+                text.setPos(x, y)
+                panel.warp_plot.addItem(text, ignoreBounds=True)
+                self.labels.append(text)
+        poses = doc.original.at(source) if len(source) else np.zeros((0, doc.original.dim))
+        for row, column in enumerate(panel._columns):
+            plot = panel.plots.getItem(row, 1)
+            if plot is None:
+                continue
+            self._scatter(plot).setData(mid, poses[:, column] if len(poses) else [])
+
+    def data(self) -> tuple[np.ndarray, np.ndarray]:
+        """The warp plot's markers (output time, original time), for tests."""
+        item = self.items.get(id(self.panel.warp_plot))
+        return item.getData() if item is not None else (np.zeros(0), np.zeros(0))
