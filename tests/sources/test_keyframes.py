@@ -38,3 +38,34 @@ def test_catmull_rom_is_smooth_across_keys():
 def test_bad_keys_are_refused(keys, spacing, message):
     with pytest.raises(HoldframeError, match=message):
         keyframe_trajectory(keys, spacing)
+
+
+def test_each_key_has_its_own_time_and_can_be_held():
+    keys = [[0, 0], [100, 0], [100, 100], [0, 100]]
+    times, holds = [0.0, 0.3, 1.5, 2.0], [0.0, 0.4, 0.0, 0.0]
+    traj = keyframe_trajectory(keys, times=times, holds=holds)
+    assert traj.duration == pytest.approx(2.0)
+    np.testing.assert_allclose(traj.at([0.0, 0.3, 1.5, 2.0]), keys, atol=1e-9)
+    # key 2 is held from 0.3 s to 0.7 s, then the motion moves on
+    np.testing.assert_allclose(traj.at(np.linspace(0.3, 0.7, 9)), [[100, 0]] * 9, atol=1e-9)
+    assert np.linalg.norm(traj.at(0.8)[0] - [100, 0]) > 1.0
+    # times alone, no holds: the same as even spacing when the times are even
+    even = keyframe_trajectory(keys, spacing=0.5)
+    same = keyframe_trajectory(keys, times=[0, 0.5, 1.0, 1.5])
+    np.testing.assert_allclose(same.at(even.t), even.points, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("times", "holds", "message"),
+    [
+        ([0, 1], None, "has 2 times for 3 keys"),
+        ([0.1, 1, 2], None, r"keyframes.times\[0\]: the first key is at 0 s"),
+        ([0, 1, 1], None, r"keyframes.times\[2\]: must come at least"),
+        ([0, 1, 2], [0, 1.5, 0], r"keyframes.times\[2\]: must come at least"),
+        ([0, 1, 2], [0, -1, 0], r"keyframes.holds\[1\]: must be 0 or more"),
+        ([0, np.inf, 2], None, "finite"),
+    ],
+)
+def test_bad_key_times_are_refused(times, holds, message):
+    with pytest.raises(HoldframeError, match=message):
+        keyframe_trajectory([[0, 0], [1, 1], [2, 0]], times=times, holds=holds)

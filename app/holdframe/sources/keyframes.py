@@ -1,7 +1,9 @@
 """Keyframe animation: poses placed by hand, in-betweened by a Catmull-Rom spline at even timing.
 
-Key i is shown at time i · spacing. Between keys the spline's parameter advances uniformly with
-time: the flat, even in-betweening that slow-in and slow-out are meant to fix.
+Key i is shown at its own time tᵢ (seconds; by default i · spacing, as older files store it),
+and may be *held* for hᵢ seconds: it is shown from tᵢ to tᵢ + hᵢ, then the motion moves on to
+reach key i + 1 at tᵢ₊₁. Between keys the spline's parameter advances uniformly with time: the
+flat, even in-betweening that slow-in and slow-out are meant to fix.
 """
 
 from __future__ import annotations
@@ -35,6 +37,43 @@ def check_keys(keys: ArrayLike, spacing: float) -> FloatArray:
     return k
 
 
+def default_times(count: int, spacing: float = DEFAULT_SPACING) -> FloatArray:
+    """Key times (s) of ``count`` evenly spaced keys: 0, spacing, 2 · spacing, …"""
+    return np.arange(count, dtype=np.float64) * spacing
+
+
+def check_timing(
+    times: ArrayLike, holds: ArrayLike | None, count: int
+) -> tuple[FloatArray, FloatArray]:
+    """Per-key times and holds (s) checked: one each per key, the first time 0, times strictly
+    increasing by at least `MIN_SPACING` after each key's hold, all finite, holds ≥ 0."""
+    try:
+        t = np.asarray(times, dtype=np.float64).reshape(-1)
+        h = np.zeros(count) if holds is None else np.asarray(holds, dtype=np.float64).reshape(-1)
+    except (TypeError, ValueError):
+        raise HoldframeError("keyframes.times: must be a list of numbers") from None
+    if len(t) != count:
+        raise HoldframeError(f"keyframes.times: has {len(t)} times for {count} keys")
+    if len(h) != count:
+        raise HoldframeError(f"keyframes.holds: has {len(h)} holds for {count} keys")
+    if not (np.all(np.isfinite(t)) and np.all(np.isfinite(h))):
+        raise HoldframeError("keyframes.times: times and holds must be finite")
+    if t[0] != 0:
+        raise HoldframeError(f"keyframes.times[0]: the first key is at 0 s, got {t[0]:g}")
+    if np.any(h < 0):
+        raise HoldframeError(f"keyframes.holds[{int(np.argmax(h < 0))}]: must be 0 or more")
+    gaps = np.diff(t) - h[:-1]
+    if np.any(gaps < MIN_SPACING - 1e-12):
+        i = int(np.argmax(gaps < MIN_SPACING - 1e-12)) + 1
+        raise HoldframeError(
+            f"keyframes.times[{i}]: must come at least {MIN_SPACING:g} s after key {i - 1} "
+            "and its hold"
+        )
+    if t[-1] + h[-1] > MAX_SPACING * max(count - 1, 1):
+        raise HoldframeError(f"keyframes.times: at most {MAX_SPACING:g} s per key")
+    return t, h
+
+
 def catmull_rom(keys: ArrayLike, u: ArrayLike) -> FloatArray:
     """The uniform Catmull-Rom spline through ``keys`` at parameters ``u`` in [0, K − 1].
 
@@ -55,11 +94,29 @@ def catmull_rom(keys: ArrayLike, u: ArrayLike) -> FloatArray:
 
 
 def keyframe_trajectory(
-    keys: ArrayLike, spacing: float = DEFAULT_SPACING, rate: float = SAMPLE_RATE
+    keys: ArrayLike,
+    spacing: float = DEFAULT_SPACING,
+    rate: float = SAMPLE_RATE,
+    times: ArrayLike | None = None,
+    holds: ArrayLike | None = None,
 ) -> Trajectory:
-    """The in-betweened motion: key i at i · spacing seconds, sampled at ``rate`` per second."""
+    """The in-betweened motion, sampled at ``rate`` per second.
+
+    Key i at ``times[i]`` seconds (default i · spacing), held ``holds[i]`` seconds (default 0).
+    """
     k = check_keys(keys, spacing)
-    duration = (len(k) - 1) * spacing
+    if times is None and holds is None:
+        t_keys, h_keys = default_times(len(k), spacing), np.zeros(len(k))
+    else:
+        t_keys, h_keys = check_timing(
+            default_times(len(k), spacing) if times is None else times, holds, len(k)
+        )
+    # the parameter u(t): i at the key's time, i until its hold ends, then linear to i + 1
+    knots_t = np.empty(2 * len(k))
+    knots_t[0::2], knots_t[1::2] = t_keys, t_keys + h_keys
+    knots_u = np.repeat(np.arange(len(k), dtype=np.float64), 2)
+    duration = float(knots_t[-1])
     count = max(round(duration * rate), 1) + 1
-    t = np.linspace(0.0, duration, count)
-    return Trajectory(t, catmull_rom(k, t / spacing), field="keyframes")
+    t = np.union1d(np.linspace(0.0, duration, count), knots_t)
+    u = np.interp(t, knots_t, knots_u)
+    return Trajectory(t, catmull_rom(k, u), field="keyframes")

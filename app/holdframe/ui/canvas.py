@@ -237,8 +237,32 @@ class MotionCanvas(QWidget):
         i = int(np.argmin(d))
         return i if d[i] <= PICK_RADIUS else None
 
-    def _commit_keys(self, keys: FloatArray, text: str) -> None:
-        motion = Motion.from_keys(keys, self._spacing())
+    def key_timing(self) -> tuple[FloatArray, FloatArray]:
+        """Per-key times and holds (s) of the keyframe motion (even spacing before there is one)."""
+        m = self.doc.motion
+        if m is not None and m.kind == "keyframes" and m.key_times is not None:
+            return m.key_times, m.key_holds
+        count = len(self.keys())
+        return np.arange(count) * self._spacing(), np.zeros(count)
+
+    def _commit_keys(
+        self,
+        keys: FloatArray,
+        text: str,
+        times: FloatArray | None = None,
+        holds: FloatArray | None = None,
+    ) -> None:
+        if times is None:  # keys kept or one appended: the others keep their times
+            old_t, old_h = self.key_timing()
+            n = len(keys)
+            if n <= len(old_t):
+                times, holds = old_t[:n], old_h[:n]
+            else:
+                last = old_t[-1] + old_h[-1] if len(old_t) else -self._spacing()
+                extra = last + self._spacing() * np.arange(1, n - len(old_t) + 1)
+                times = np.r_[old_t, extra]
+                holds = np.r_[old_h, np.zeros(n - len(old_h))]
+        motion = Motion.from_keys(keys, self._spacing(), times, holds)
         if motion is None:
             self.pending_keys = [tuple(k) for k in keys]
             if self.doc.motion is not None and self.doc.motion.kind == "keyframes":
@@ -268,9 +292,14 @@ class MotionCanvas(QWidget):
         keys = self.keys()
         if self.selected_key is None or not 0 <= self.selected_key < len(keys):
             return False
-        keys = np.delete(keys, self.selected_key, axis=0)
-        self.selected_key = min(self.selected_key, len(keys) - 1) if len(keys) else None
-        self._commit_keys(keys, "Delete Keyframe")
+        times, holds = self.key_timing()
+        index = self.selected_key
+        keys = np.delete(keys, index, axis=0)
+        times, holds = np.delete(times, index), np.delete(holds, index)
+        if len(times):
+            times = times - times[0]  # the first key stays at 0 s
+        self.selected_key = min(index, len(keys) - 1) if len(keys) else None
+        self._commit_keys(keys, "Delete Keyframe", times, holds)
         return True
 
     # -- input ---------------------------------------------------------------------------------
@@ -551,7 +580,8 @@ class MotionCanvas(QWidget):
         if self.keyframe_mode and self._drag_keys is not None and len(self._drag_keys) >= 2:
             from holdframe.sources.keyframes import keyframe_trajectory
 
-            preview = keyframe_trajectory(self._drag_keys, self._spacing(), rate=60)
+            times, holds = self.key_timing()
+            preview = keyframe_trajectory(self._drag_keys, self._spacing(), 60, times, holds)
             painter.setPen(QPen(PATH_COLOUR, 3.0, *PATH_PEN))
             painter.drawPath(self._polyline(preview.points))
         elif doc.motion is None:

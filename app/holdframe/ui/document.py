@@ -53,7 +53,14 @@ from holdframe.core.timing import (
 )
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.sources.bvh import BVH, bvh_text, bvh_trajectory, parse_bvh, through_warp
-from holdframe.sources.keyframes import DEFAULT_SPACING, check_keys, keyframe_trajectory
+from holdframe.sources.keyframes import (
+    DEFAULT_SPACING,
+    MIN_SPACING,
+    check_keys,
+    check_timing,
+    default_times,
+    keyframe_trajectory,
+)
 
 #: Default frames per second of the animator's timing chart (the document's ``chart_fps``).
 CHART_FPS = DEFAULT_CHART_RATE
@@ -71,7 +78,8 @@ class Motion:
         trajectory: the motion the methods work on.
         kind: 'sketch' (drawn), 'keyframes', 'rigid' (physics) or 'mocap'.
         pressure: pen pressure per sample (sketches drawn with a tablet).
-        keys, spacing: the keyframes (K × 2, sheet px) and seconds between them.
+        keys, spacing: the keyframes (K × 2, sheet px) and the seconds between new keys.
+        key_times, key_holds: each key's time and how long it is held (s), for keyframes.
         rigid: for a simulated body, {'scene', 'params', 'angle_scale', 'angle' (radians)}.
         bvh: for motion capture, the parsed capture.
     """
@@ -81,16 +89,46 @@ class Motion:
     pressure: FloatArray | None = None
     keys: FloatArray | None = None
     spacing: float = DEFAULT_SPACING
+    key_times: FloatArray | None = None
+    key_holds: FloatArray | None = None
     rigid: dict[str, Any] = field(default_factory=dict)
     bvh: BVH | None = None
 
     @staticmethod
-    def from_keys(keys: FloatArray, spacing: float = DEFAULT_SPACING) -> Motion | None:
-        """The in-betweened motion of ``keys`` (None with fewer than two keys)."""
+    def from_keys(
+        keys: FloatArray,
+        spacing: float = DEFAULT_SPACING,
+        times: FloatArray | None = None,
+        holds: FloatArray | None = None,
+    ) -> Motion | None:
+        """The in-betweened motion of ``keys`` (None with fewer than two keys).
+
+        Key i at ``times[i]`` s held ``holds[i]`` s (default: every ``spacing`` s, no holds).
+        """
         k = np.asarray(keys, dtype=np.float64).reshape(-1, 2)
         if len(k) < 2:
             return None
-        return Motion(keyframe_trajectory(k, spacing), "keyframes", keys=k, spacing=spacing)
+        t = default_times(len(k), spacing) if times is None else np.asarray(times, dtype=float)
+        h = np.zeros(len(k)) if holds is None else np.asarray(holds, dtype=float)
+        traj = keyframe_trajectory(k, spacing, times=t, holds=h)
+        return Motion(traj, "keyframes", keys=k, spacing=spacing, key_times=t, key_holds=h)
+
+    def with_key_timing(self, index: int, time: float | None, hold: float | None) -> Motion:
+        """This keyframe motion with key ``index`` at ``time`` s and/or held ``hold`` s.
+
+        A time is clamped between its neighbours (and their holds); raises `HoldframeError`
+        for a timing the keys cannot have.
+        """
+        times, holds = self.key_times.copy(), self.key_holds.copy()
+        if hold is not None:
+            holds[index] = max(0.0, float(hold))
+        if time is not None and index > 0:
+            lo = times[index - 1] + holds[index - 1] + MIN_SPACING
+            hi = times[index + 1] - holds[index] - MIN_SPACING if index + 1 < len(times) else None
+            times[index] = max(float(time), lo) if hi is None else min(max(float(time), lo), hi)
+        motion = Motion.from_keys(self.keys, self.spacing, times, holds)
+        assert motion is not None
+        return motion
 
     @staticmethod
     def from_rigid(angle: FloatArray, xy: FloatArray, t: FloatArray, info: dict) -> Motion:
@@ -502,7 +540,12 @@ class Document(QObject):
             extra[TIMING_KEY] = timing_json(self.timing, self.chart_fps)
         m = self.motion
         if m is not None and m.kind == "keyframes":
-            extra["keyframes"] = {"keys": m.keys.tolist(), "spacing": m.spacing}
+            extra["keyframes"] = {
+                "keys": m.keys.tolist(),
+                "spacing": m.spacing,
+                "times": np.asarray(m.key_times).tolist(),
+                "holds": np.asarray(m.key_holds).tolist(),
+            }
         if m is not None and m.kind == "rigid":
             info = {k: v for k, v in m.rigid.items() if k != "angle"}
             extra["rigid_body"] = {**info, "angle": np.asarray(m.rigid["angle"]).tolist()}
@@ -657,9 +700,19 @@ def motion_from_timed_path(doc: TimedPath) -> Motion:
         spacing = keys.get("spacing", DEFAULT_SPACING)
         try:
             k = check_keys(keys["keys"], float(spacing))
+            times = keys.get("times")  # files before per-key times have only the spacing
+            holds = keys.get("holds")
+            if times is not None or holds is not None:
+                times, holds = check_timing(
+                    default_times(len(k), float(spacing)) if times is None else times,
+                    holds,
+                    len(k),
+                )
         except (HoldframeError, TypeError, ValueError) as exc:
-            raise HoldframeError(f"keyframes: {exc}") from None
-        motion = Motion.from_keys(k, float(spacing))
+            message = str(exc)
+            prefix = "" if message.startswith("keyframes") else "keyframes: "
+            raise HoldframeError(f"{prefix}{message}") from None
+        motion = Motion.from_keys(k, float(spacing), times, holds)
         if motion is not None:
             return motion
     rigid = extra.get("rigid_body")
