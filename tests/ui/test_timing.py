@@ -306,3 +306,56 @@ def test_the_warp_plot_marks_each_hold_where_the_warp_rests(window):
     doc.set_hold_weight(first.source, 3.0)
     x2, _ = window.hold_plot_markers.data()
     assert not np.allclose(np.sort(x2), np.sort(x))  # the markers follow the edit
+
+
+def test_keyframe_times_drag_on_the_strip_type_a_hold_save_and_reopen(window, qtbot, tmp_path):
+    canvas, doc, panel = window.canvas, window.doc, window.timing_panel
+    canvas.set_keyframe_mode(True)
+    for x, y in [(100, 400), (300, 200), (500, 400)]:
+        qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=canvas.to_widget(x, y).toPoint())
+    m = doc.motion
+    np.testing.assert_allclose(m.key_times, [0.0, 0.5, 1.0])  # even spacing to start with
+    assert panel.keys_box.isVisible()
+    strip = panel.key_strip
+    start = QPointF(strip.x_of(0.5), strip.height() / 2)
+    end = QPointF(strip.x_of(0.8), strip.height() / 2)
+    press_move_release(strip, start, [start + (end - start) * (i / 4) for i in range(1, 5)])
+    m = doc.motion
+    assert m.key_times[1] == pytest.approx(0.8, abs=0.02)
+    assert doc.undo_stack.undoText() == "Key Time"
+    np.testing.assert_allclose(doc.original.at(m.key_times[1])[0], m.keys[1], atol=1e-9)
+    # a key cannot pass its neighbour
+    start = QPointF(strip.x_of(m.key_times[1]), strip.height() / 2)
+    press_move_release(strip, start, [QPointF(strip.x_of(1.4), strip.height() / 2)])
+    assert doc.motion.key_times[1] < doc.motion.key_times[2]
+    doc.undo_stack.undo()
+    # type a hold of 12 frames for key 2
+    panel.key_index.setValue(2)
+    panel.key_hold.setValue(12)
+    m = doc.motion
+    assert m.key_holds[1] == pytest.approx(0.5)
+    t = m.key_times[1]
+    np.testing.assert_allclose(doc.original.at(np.linspace(t, t + 0.5, 7)), [m.keys[1]] * 7)
+    path = tmp_path / "keys.json"
+    assert window.save_to(path)
+    stored = json.loads(path.read_text())["keyframes"]
+    assert stored["times"][1] == pytest.approx(t) and stored["holds"][1] == pytest.approx(0.5)
+    window.new_document()
+    assert window.open_file(path, ask=False)
+    np.testing.assert_allclose(doc.motion.key_times, m.key_times)
+    np.testing.assert_allclose(doc.motion.key_holds, m.key_holds)
+    doc.undo_stack.setClean()
+
+
+def test_keyframe_files_with_only_a_spacing_still_open(window, tmp_path):
+    data = {
+        "format": "holdframe.timed-path",
+        "version": 1,
+        "original": {"t": [0, 1], "points": [[0, 0], [1, 1]]},
+        "keyframes": {"keys": [[100, 100], [300, 200], [500, 100]], "spacing": 0.75},
+    }
+    path = tmp_path / "old.json"
+    path.write_text(json.dumps(data))
+    assert window.open_file(path, ask=False)
+    np.testing.assert_allclose(window.doc.motion.key_times, [0.0, 0.75, 1.5])
+    np.testing.assert_allclose(window.doc.motion.key_holds, 0.0)

@@ -116,12 +116,16 @@ class Motion:
     def with_key_timing(self, index: int, time: float | None, hold: float | None) -> Motion:
         """This keyframe motion with key ``index`` at ``time`` s and/or held ``hold`` s.
 
-        A time is clamped between its neighbours (and their holds); raises `HoldframeError`
-        for a timing the keys cannot have.
+        A time is clamped between its neighbours (and their holds); a hold that reaches the
+        next key pushes it and the keys after it later. Raises `HoldframeError` for a timing
+        the keys cannot have (longer than `MAX_SPACING` per key).
         """
         times, holds = self.key_times.copy(), self.key_holds.copy()
         if hold is not None:
             holds[index] = max(0.0, float(hold))
+            if index + 1 < len(times):  # a longer hold pushes the later keys later
+                need = times[index] + holds[index] + MIN_SPACING - times[index + 1]
+                times[index + 1 :] += max(0.0, need)
         if time is not None and index > 0:
             lo = times[index - 1] + holds[index - 1] + MIN_SPACING
             hi = times[index + 1] - holds[index] - MIN_SPACING if index + 1 < len(times) else None
@@ -442,6 +446,21 @@ class Document(QObject):
 
     def clear_timing(self) -> None:
         self.set_timing(TimingEdits(), "Reset Timing")
+
+    def set_key_timing(
+        self, index: int, time: float | None = None, hold: float | None = None
+    ) -> None:
+        """Key ``index``'s time and/or hold (s) in a keyframe motion; one drag is one step."""
+        m = self.motion
+        if m is None or m.kind != "keyframes" or not 0 <= index < len(m.keys):
+            return
+        motion = m.with_key_timing(index, time, hold)
+        if not (
+            np.array_equal(motion.key_times, m.key_times)
+            and np.array_equal(motion.key_holds, m.key_holds)
+        ):
+            what = "Key Time" if time is not None else "Key Hold"
+            self.set_motion(motion, what, merge=f"key-{what}-{index}")
 
     def seal_edits(self) -> None:
         """End the current interactive change: the next parameter change starts a new undo step."""

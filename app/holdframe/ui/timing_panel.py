@@ -16,9 +16,17 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from holdframe.core.timing import CHART_RATES, MAX_HOLD_WEIGHT, MAX_INSERTED_FRAMES, MIN_HOLD_WEIGHT
+from holdframe.core.errors import HoldframeError
+from holdframe.core.timing import (
+    CHART_RATES,
+    MAX_HOLD_WEIGHT,
+    MAX_INSERTED_FRAMES,
+    MIN_HOLD_WEIGHT,
+    TimingEdits,
+)
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.document import Document
+from holdframe.ui.key_strip import KeyStrip
 from holdframe.ui.player import Player
 from holdframe.ui.timing_overlay import shown_holds
 
@@ -151,10 +159,42 @@ class TimingPanel(QWidget):
         form.addRow("", self.onion_count)
         layout.addWidget(onion, 0, 2)
 
+        keys = QGroupBox("Keyframe timing")
+        form = _Row(keys)
+        self.key_index = QSpinBox()
+        self.key_index.setPrefix("key ")
+        self.key_index.setMinimum(1)
+        self.key_index.valueChanged.connect(self._key_picked)
+        form.addRow("", self.key_index)
+        self.key_time = QDoubleSpinBox()
+        self.key_time.setRange(0.0, 3600.0)
+        self.key_time.setDecimals(3)
+        self.key_time.setSingleStep(1 / 24)
+        self.key_time.setSuffix(" s")
+        self.key_time.setKeyboardTracking(False)
+        self.key_time.valueChanged.connect(lambda v: self._set_key(time=v))
+        self.key_time.editingFinished.connect(doc.seal_edits)
+        form.addRow("at", self.key_time)
+        self.key_hold = QSpinBox()
+        self.key_hold.setRange(0, MAX_INSERTED_FRAMES)
+        self.key_hold.setSuffix(" frames")
+        self.key_hold.setToolTip("Hold this key for this many chart frames (0: no hold)")
+        self.key_hold.setKeyboardTracking(False)
+        self.key_hold.valueChanged.connect(lambda n: self._set_key(hold=n / doc.chart_fps))
+        self.key_hold.editingFinished.connect(doc.seal_edits)
+        form.addRow("hold", self.key_hold)
+        self.key_strip = KeyStrip(doc)
+        self.key_strip.keySelected.connect(lambda i: self.key_index.setValue(i + 1))
+        form.addWidget(self.key_strip, 1)
+        self.keys_box = keys
+        layout.addWidget(keys, 2, 0, 1, 3)
+
+        doc.motionChanged.connect(self._show_keys)
         doc.resultChanged.connect(self.refresh)
         doc.timingChanged.connect(self.refresh)
         canvas.holdSelected.connect(self.select_hold)
         self.refresh()
+        self._show_keys()
 
     # -- showing -------------------------------------------------------------------------------
     def refresh(self) -> None:
@@ -232,6 +272,34 @@ class TimingPanel(QWidget):
             )
         self.weight.blockSignals(False)
 
+    def _show_keys(self) -> None:
+        m = self.doc.motion
+        keyframes = m is not None and m.kind == "keyframes" and m.key_times is not None
+        self.keys_box.setVisible(keyframes)
+        if not keyframes:
+            return
+        for w in (self.key_index, self.key_time, self.key_hold):
+            w.blockSignals(True)
+        self.key_index.setMaximum(len(m.keys))
+        i = self.key_index.value() - 1
+        self.key_time.setValue(float(m.key_times[i]))
+        self.key_time.setEnabled(i > 0)
+        self.key_hold.setValue(round(float(m.key_holds[i]) * self.doc.chart_fps))
+        for w in (self.key_index, self.key_time, self.key_hold):
+            w.blockSignals(False)
+        self.key_strip.selected = i
+        self.key_strip.update()
+
+    def _set_key(self, time: float | None = None, hold: float | None = None) -> None:
+        try:
+            self.doc.set_key_timing(self.key_index.value() - 1, time=time, hold=hold)
+        except HoldframeError as exc:  # too long: say so, keep the keys as they are
+            self.key_hold.setToolTip(str(exc))
+        self._show_keys()
+
+    def _key_picked(self, _value: int) -> None:
+        self._show_keys()
+
     # -- editing -------------------------------------------------------------------------------
     def _hold_picked(self, _index: int) -> None:
         source = self.selected_source()
@@ -252,8 +320,6 @@ class TimingPanel(QWidget):
         self.canvas.update()
 
     def _clear_pins(self) -> None:
-        from holdframe.core.timing import TimingEdits
-
         t = self.doc.timing
         self.doc.set_timing(TimingEdits(t.weights, t.inserted, ()), "Clear Pins")
 
