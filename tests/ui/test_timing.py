@@ -359,3 +359,17 @@ def test_keyframe_files_with_only_a_spacing_still_open(window, tmp_path):
     assert window.open_file(path, ask=False)
     np.testing.assert_allclose(window.doc.motion.key_times, [0.0, 0.75, 1.5])
     np.testing.assert_allclose(window.doc.motion.key_holds, 0.0)
+
+
+def test_projection_onto_the_path_follows_the_stretch_being_dragged():
+    from holdframe.core.trajectory import Trajectory
+    from holdframe.ui.timing_overlay import project_on_path
+
+    t = np.linspace(0, 2, 201)  # out along y = 0, back along y = 2
+    x = np.where(t < 1, 100 * t, 100 * (2 - t))
+    path = Trajectory(t, np.c_[x, np.where(t < 1, 0.0, 2.0)])
+    point = np.array([50.0, 1.2])  # nearer the way back
+    assert project_on_path(path, point, 0, 2) == pytest.approx(1.5, abs=1e-9)
+    assert project_on_path(path, point, 0, 2, near=0.4, slack=5) == pytest.approx(0.5, abs=1e-9)
+    assert project_on_path(path, point, 0, 2, near=1.7, slack=5) == pytest.approx(1.5, abs=1e-9)
+    assert project_on_path(path, point, 0, 0.3) == pytest.approx(0.3)  # held in its window

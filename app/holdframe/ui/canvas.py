@@ -131,6 +131,8 @@ class MotionCanvas(QWidget):
         self._weight_drag: tuple[float, float, float] | None = None  # (source, press y, weight)
         self._frame_drag: tuple[float, float, float] | None = None  # (frame time, lo, hi)
         self._base_fps: float | None = None
+        #: whether the last press in Record mode recorded a motion (a click or slip does not)
+        self.recorded = False
         self.pending_keys: list[tuple[float, float]] = []  # a first key, before there is a motion
         self.selected_key: int | None = None
         self._drag_keys: FloatArray | None = None  # keys while one is being dragged
@@ -309,8 +311,10 @@ class MotionCanvas(QWidget):
 
     def _finish(self) -> None:
         recorder, self._recorder = self._recorder, None
+        self.recorded = False
         if recorder is not None:
             motion = recorder.motion(MIN_STROKE_PX / max(self.scale(), 1e-9))
+            self.recorded = motion is not None
             if motion is not None:
                 self.doc.set_motion(motion, "Record Motion")
         self.recordingChanged.emit(False)
@@ -388,7 +392,11 @@ class MotionCanvas(QWidget):
         if self._frame_drag is not None:
             out_t, lo, hi = self._frame_drag
             p = self.to_scene(pos)
-            source = project_on_path(self.doc.original, np.array([p.x(), p.y()]), lo, hi)
+            shown = float(self.doc.result.warp(out_t)[0])  # follow the stretch it is on
+            slack = 12.0 / max(self.scale(), 1e-9)
+            source = project_on_path(
+                self.doc.original, np.array([p.x(), p.y()]), lo, hi, shown, slack
+            )
             self.doc.pin_frame(out_t, source, "drag-frame")
             self.doc.set_playhead(out_t)
             return True

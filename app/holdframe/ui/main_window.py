@@ -332,7 +332,7 @@ class MainWindow(QMainWindow):
             self.player.pause()
         else:
             o = self.doc.original
-            if o is not None:
+            if o is not None and self.canvas.recorded:
                 self.statusBar().showMessage(
                     f"Recorded {len(o):,} samples over {o.duration:.2f} s", 4000
                 )

@@ -135,10 +135,20 @@ def handle_at(canvas: MotionCanvas, pos: QPointF) -> float | None:
     return float(times[pool[np.argmin(np.abs(times[pool] - canvas.doc.playhead))]])
 
 
-def project_on_path(original: Trajectory, point: FloatArray, lo: float, hi: float) -> float:
+def project_on_path(
+    original: Trajectory,
+    point: FloatArray,
+    lo: float,
+    hi: float,
+    near: float | None = None,
+    slack: float = 0.0,
+) -> float:
     """The original time (s, within [lo, hi]) of the path's point nearest ``point`` (sheet px).
 
-    Exact on the drawn polyline: every segment between samples in the window is tried.
+    Exact on the drawn polyline: every segment between samples in the window is tried. With
+    ``near`` (s), of the stretches of path passing within ``slack`` px of the nearest distance
+    the one closest in time to ``near`` wins (its nearest point), so a drag follows the
+    stretch of path it is on where the path crosses or doubles back on itself.
     """
     t = original.t
     inside = t[(t > lo) & (t < hi)]
@@ -151,8 +161,13 @@ def project_on_path(original: Trajectory, point: FloatArray, lo: float, hi: floa
     denom = np.maximum((ab * ab).sum(1), 1e-300)
     u = np.clip(((point - a) * ab).sum(1) / denom, 0.0, 1.0)
     d = np.linalg.norm(a + u[:, None] * ab - point, axis=1)
-    k = int(np.argmin(d))
-    return float(ts[k] + u[k] * (ts[k + 1] - ts[k]))
+    times = ts[:-1] + u * (ts[1:] - ts[:-1])
+    if near is None:
+        return float(times[int(np.argmin(d))])
+    # one candidate per stretch of path passing the pointer: the local minima of distance
+    padded = np.r_[np.inf, d, np.inf]
+    minima = np.flatnonzero((d <= padded[:-2]) & (d <= padded[2:]) & (d <= d.min() + slack))
+    return float(times[minima[np.argmin(np.abs(times[minima] - near))]])
 
 
 def _diamond(c: QPointF, r: float) -> QPolygonF:
