@@ -185,8 +185,10 @@ def test_a_small_slip_in_record_mode_records_nothing(window):
     doc, canvas = window.doc, window.canvas
     before = doc.original
     count = doc.undo_stack.count()
+    window.statusBar().clearMessage()
     draw_stroke(canvas, [(300, 300), (301, 301), (302, 301)], [1000, 1040, 1100])  # 2 px
     assert doc.original is before and doc.undo_stack.count() == count
+    assert "Recorded" not in window.statusBar().currentMessage()
     # keyframe and retime modes never record a stroke
     for mode in (canvas.set_retime_mode, canvas.set_keyframe_mode):
         mode(True)
@@ -373,3 +375,35 @@ def test_projection_onto_the_path_follows_the_stretch_being_dragged():
     assert project_on_path(path, point, 0, 2, near=0.4, slack=5) == pytest.approx(0.5, abs=1e-9)
     assert project_on_path(path, point, 0, 2, near=1.7, slack=5) == pytest.approx(1.5, abs=1e-9)
     assert project_on_path(path, point, 0, 0.3) == pytest.approx(0.3)  # held in its window
+
+
+def test_delete_removes_the_selected_pin_in_retime_mode(window, qtbot):
+    window.open_example("wave")
+    doc, canvas = window.doc, window.canvas
+    canvas.set_retime_mode(True)
+    times, xy = frame_handles(canvas)
+    doc.set_playhead(times[50])  # where the path overlaps itself, the frame nearest the playhead
+    start = QPointF(*xy[50])
+    press_move_release(canvas, start, [start + QPointF(6, 0), start + QPointF(12, 0)])
+    assert len(doc.timing.pins) == 1 and canvas.selected_pin == pytest.approx(times[50])
+    qtbot.keyClick(window, Qt.Key.Key_Delete)
+    assert not doc.timing.pins
+    doc.undo_stack.undo()
+    assert len(doc.timing.pins) == 1
+
+
+def test_stepped_playback_shows_whole_drawings_of_the_chart(window, qtbot):
+    window.open_example("wave")
+    doc, player = window.doc, window.player
+    index = window.timing_panel.stepping.findData(2)
+    window.timing_panel.stepping.setCurrentIndex(index)  # on twos at 24 fps
+    assert player.stepping == 2
+    shown = []
+    doc.playheadChanged.connect(shown.append)
+    doc.set_playhead(0.0)
+    player.play()
+    qtbot.waitUntil(lambda: len(shown) >= 3, timeout=3000)
+    player.pause()
+    frames = np.asarray(shown) * 12  # drawings every 2/24 s
+    assert len(frames) >= 2 and np.allclose(frames, np.round(frames), atol=1e-6)
+    assert len(set(np.round(frames).tolist())) >= 2  # it moved on

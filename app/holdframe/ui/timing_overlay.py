@@ -222,6 +222,8 @@ def draw_hold_leaders(painter: QPainter, markers: list[HoldMarker]) -> None:
 def draw_frame_handles(painter: QPainter, canvas: MotionCanvas, retime_mode: bool) -> None:
     """Pinned frames as green squares; in Retime mode every frame as a small round handle."""
     doc = canvas.doc
+    if not retime_mode and not doc.timing.pins:
+        return
     times, xy = frame_handles(canvas)
     if not len(times):
         return
