@@ -407,3 +407,17 @@ def test_stepped_playback_shows_whole_drawings_of_the_chart(window, qtbot):
     frames = np.asarray(shown) * 12  # drawings every 2/24 s
     assert len(frames) >= 2 and np.allclose(frames, np.round(frames), atol=1e-6)
     assert len(set(np.round(frames).tolist())) >= 2  # it moved on
+
+
+def test_a_pen_press_on_a_hold_marker_records_no_stroke(window):
+    from .events import draw_pen_stroke
+
+    two_pause_stroke(window)
+    doc, canvas = window.doc, window.canvas
+    before, count = doc.original, doc.undo_stack.count()
+    first, _ = inner_holds(doc)
+    marker = next(m for m in hold_markers(canvas) if m.hold.source == first.source)
+    x, y = marker.at.x(), marker.at.y()
+    points = [(x, y - 10 * i) for i in range(8)]
+    draw_pen_stroke(canvas, points, [9000 + 15 * i for i in range(8)], [0.5] * 8)
+    assert doc.original is before and doc.undo_stack.count() == count

@@ -481,6 +481,12 @@ class MotionCanvas(QWidget):
             return
         kind = event.type()
         pos = self.to_scene(event.position())
+        grabs_marker = kind == QEvent.Type.TabletPress and (
+            self.draws_path and marker_at(hold_markers(self), event.position()) is not None
+        )
+        if grabs_marker or self._weight_drag is not None:
+            event.ignore()  # a hold marker: the pen drags it as a mouse would
+            return
         if kind == QEvent.Type.TabletPress:
             self._begin()
             self._recorder.tablet = True
