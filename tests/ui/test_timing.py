@@ -421,3 +421,20 @@ def test_a_pen_press_on_a_hold_marker_records_no_stroke(window):
     points = [(x, y - 10 * i) for i in range(8)]
     draw_pen_stroke(canvas, points, [9000 + 15 * i for i in range(8)], [0.5] * 8)
     assert doc.original is before and doc.undo_stack.count() == count
+
+
+def test_dragging_an_inserted_holds_marker_sets_its_frames(window):
+    from holdframe.ui.timing_overlay import PX_PER_FRAME
+
+    window.open_example("wave")
+    doc, canvas = window.doc, window.canvas
+    doc.insert_hold(1.0, 6)
+    marker = next(m for m in hold_markers(canvas) if m.inserted == 0)
+    assert marker.frames == 6
+    up = [QPointF(marker.at.x(), marker.at.y() - PX_PER_FRAME * i) for i in range(1, 5)]
+    press_move_release(canvas, marker.at, up)
+    assert doc.timing.inserted[0][1] == 10 and doc.undo_stack.undoText() == "Change Inserted Hold"
+    hold = next(h for h in doc.holds if abs(h.source - doc.timing.inserted[0][0]) < 1e-6)
+    assert doc.hold_frames(hold) == 10
+    doc.undo_stack.undo()
+    assert doc.timing.inserted[0][1] == 6

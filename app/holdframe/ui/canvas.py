@@ -28,6 +28,7 @@ from holdframe.ui.document import Document, Motion
 from holdframe.ui.sprite import Sprite
 from holdframe.ui.timing_overlay import (
     MIN_STROKE_PX,
+    PX_PER_FRAME,
     WEIGHT_PER_PX,
     draw_frame_handles,
     draw_hold_leaders,
@@ -129,6 +130,7 @@ class MotionCanvas(QWidget):
         #: frames of a hold to insert at the next point picked on the path (None: not picking)
         self.insert_frames: int | None = None
         self._weight_drag: tuple[float, float, float] | None = None  # (source, press y, weight)
+        self._frames_drag: tuple[int, float, int] | None = None  # (inserted index, y, frames)
         self._frame_drag: tuple[float, float, float] | None = None  # (frame time, lo, hi)
         self._base_fps: float | None = None
         #: whether the last press in Record mode recorded a motion (a click or slip does not)
@@ -363,7 +365,11 @@ class MotionCanvas(QWidget):
         if marker is not None:
             self.selected_hold = marker.hold.source
             self.holdSelected.emit(marker.hold.source)
-            if marker.inserted is None and doc.retimes:
+            if marker.inserted is not None:  # an inserted hold: the drag sets its frames
+                doc.seal_edits()
+                frames = doc.timing.inserted[marker.inserted][1]
+                self._frames_drag = (marker.inserted, pos.y(), frames)
+            elif doc.retimes:
                 doc.seal_edits()
                 w = doc.hold_weight(marker.hold.source)
                 self._weight_drag = (marker.hold.source, pos.y(), w)
@@ -389,6 +395,11 @@ class MotionCanvas(QWidget):
             source, y0, w0 = self._weight_drag
             self.doc.set_hold_weight(source, w0 + (y0 - pos.y()) * WEIGHT_PER_PX, "hold-weight")
             return True
+        if self._frames_drag is not None:
+            index, y0, n0 = self._frames_drag
+            frames = n0 + round((y0 - pos.y()) / PX_PER_FRAME)
+            self.doc.set_inserted_frames(index, frames, "inserted-frames")
+            return True
         if self._frame_drag is not None:
             out_t, lo, hi = self._frame_drag
             p = self.to_scene(pos)
@@ -403,9 +414,9 @@ class MotionCanvas(QWidget):
         return False
 
     def _timing_release(self) -> bool:
-        if self._weight_drag is None and self._frame_drag is None:
+        if self._weight_drag is None and self._frame_drag is None and self._frames_drag is None:
             return False
-        self._weight_drag = self._frame_drag = None
+        self._weight_drag = self._frame_drag = self._frames_drag = None
         self.doc.seal_edits()
         if self.retime_mode:
             self.setCursor(Qt.CursorShape.OpenHandCursor)
@@ -484,7 +495,7 @@ class MotionCanvas(QWidget):
         grabs_marker = kind == QEvent.Type.TabletPress and (
             self.draws_path and marker_at(hold_markers(self), event.position()) is not None
         )
-        if grabs_marker or self._weight_drag is not None:
+        if grabs_marker or self._weight_drag is not None or self._frames_drag is not None:
             event.ignore()  # a hold marker: the pen drags it as a mouse would
             return
         if kind == QEvent.Type.TabletPress:

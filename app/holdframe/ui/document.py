@@ -38,6 +38,7 @@ from holdframe.core.timed_path import (
 )
 from holdframe.core.timing import (
     DEFAULT_CHART_RATE,
+    MAX_INSERTED_FRAMES,
     TIMING_KEY,
     Hold,
     TimingEdits,
@@ -425,6 +426,15 @@ class Document(QObject):
     def insert_hold(self, source: float, frames: int) -> None:
         """Hold the pose at original time ``source`` (s) for ``frames`` frames."""
         self.set_timing(with_inserted(self.timing, source, frames), f"Insert Hold ×{frames}")
+
+    def set_inserted_frames(self, index: int, frames: int, merge: str | None = None) -> None:
+        """Make inserted hold ``index`` last ``frames`` chart frames (1–`MAX_INSERTED_FRAMES`)."""
+        frames = int(min(max(frames, 1), MAX_INSERTED_FRAMES))
+        inserted = tuple(
+            (s, frames if i == index else n) for i, (s, n) in enumerate(self.timing.inserted)
+        )
+        edits = TimingEdits(self.timing.weights, inserted, self.timing.pins)
+        self.set_timing(edits, "Change Inserted Hold", merge)
 
     def remove_inserted(self, index: int) -> None:
         inserted = tuple(x for i, x in enumerate(self.timing.inserted) if i != index)

@@ -2,7 +2,8 @@
 
 Holds are drawn as diamonds *above* the pose they rest at (offset by `MARKER_OFFSET`, joined to
 the pose by a short leader), so the sprite never hides them, each labelled with its length in
-chart frames ("×18"). Dragging a marker up or down sets the hold's weight. In Retime mode each
+chart frames ("×18"). Dragging a marker up or down sets the hold's weight (an inserted hold's
+marker: its length in frames). In Retime mode each
 frame tick of the result is a handle: dragging it along the path pins that frame to a pose.
 All positions here are widget pixels unless named otherwise; times are seconds.
 """
@@ -28,6 +29,8 @@ MARKER_OFFSET = 42.0
 MARKER_SIZE = 7.0
 #: Hold weight gained per widget pixel of upward drag (60 px = one step of weight).
 WEIGHT_PER_PX = 1.0 / 60.0
+#: Widget pixels of vertical drag per frame of an inserted hold.
+PX_PER_FRAME = 6.0
 #: A press in Record mode must move at least this far (widget px) to record a motion.
 MIN_STROKE_PX = 4.0
 #: How close (widget px) a press must be to a frame handle or marker to pick it.
