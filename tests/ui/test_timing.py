@@ -438,3 +438,22 @@ def test_dragging_an_inserted_holds_marker_sets_its_frames(window):
     assert doc.hold_frames(hold) == 10
     doc.undo_stack.undo()
     assert doc.timing.inserted[0][1] == 6
+
+
+def test_export_writes_the_edited_timing_at_the_chart_rate(window, tmp_path):
+    window.open_example("wave")
+    doc = window.doc
+    doc.set_chart_fps(12.0)
+    doc.insert_hold(1.0, 9)
+    doc.pin_frame(3.0, 3.4)
+    path = tmp_path / "export.json"
+    assert window.export_to(path, doc.chart_fps)
+    data = json.loads(path.read_text())
+    jsonschema.validate(data, SCHEMA)
+    t = np.asarray(data["retimed"]["t"])
+    np.testing.assert_allclose(t, doc.chart_times())
+    src = np.asarray(data["retimed"]["source_t"])
+    np.testing.assert_allclose(src, doc.result.warp(t))
+    assert np.sum(np.abs(src - doc.timing.inserted[0][0]) < 1e-9) == 9  # the inserted hold
+    assert src[36] == pytest.approx(3.4)  # frame 36 at 12 fps is the pinned 3.0 s
+    assert data["timing"]["inserted"] == [[doc.timing.inserted[0][0], 9]]
