@@ -457,3 +457,13 @@ def test_export_writes_the_edited_timing_at_the_chart_rate(window, tmp_path):
     assert np.sum(np.abs(src - doc.timing.inserted[0][0]) < 1e-9) == 9  # the inserted hold
     assert src[36] == pytest.approx(3.4)  # frame 36 at 12 fps is the pinned 3.0 s
     assert data["timing"]["inserted"] == [[doc.timing.inserted[0][0], 9]]
+
+
+def test_the_cursor_shows_a_marker_can_be_dragged(window, qtbot):
+    two_pause_stroke(window)
+    canvas = window.canvas
+    marker = hold_markers(canvas)[0]
+    qtbot.mouseMove(canvas, marker.at.toPoint())
+    assert canvas.cursor().shape() == Qt.CursorShape.SizeVerCursor
+    qtbot.mouseMove(canvas, (marker.at + QPointF(0, 200)).toPoint())
+    assert canvas.cursor().shape() == Qt.CursorShape.CrossCursor

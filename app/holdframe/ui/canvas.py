@@ -145,6 +145,7 @@ class MotionCanvas(QWidget):
         self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent)
         self.setFocusPolicy(Qt.FocusPolicy.ClickFocus)
         self.setCursor(Qt.CursorShape.CrossCursor)
+        self.setMouseTracking(True)  # the cursor shows what a press on a marker or frame does
         self._base: QPixmap | None = None
         self._retimed_ticks: QPainterPath | None = None
         doc.motionChanged.connect(self._motion_changed)
@@ -446,10 +447,29 @@ class MotionCanvas(QWidget):
         self.update()
         return None
 
+    def _hover(self, pos: QPointF) -> None:
+        """The cursor says what a press would do: drag a hold marker or a frame handle."""
+        if self.doc.original is None or not self.draws_path or self.insert_frames is not None:
+            return
+        if marker_at(hold_markers(self), pos) is not None:
+            shape = Qt.CursorShape.SizeVerCursor
+        elif self.retime_mode:
+            on_handle = handle_at(self, pos) is not None
+            shape = Qt.CursorShape.OpenHandCursor if on_handle else Qt.CursorShape.ArrowCursor
+        elif self.keyframe_mode:
+            shape = Qt.CursorShape.PointingHandCursor
+        else:
+            shape = Qt.CursorShape.CrossCursor
+        if self.cursor().shape() != shape:
+            self.setCursor(shape)
+
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
         if self._timing_move(event):
             event.accept()
             return None
+        if event.buttons() == Qt.MouseButton.NoButton and self._recorder is None:
+            self._hover(event.position())
+            return super().mouseMoveEvent(event)
         if self.keyframe_mode and self._drag_keys is not None and self.selected_key is not None:
             p = self.to_scene(event.position())
             self._drag_keys[self.selected_key] = (p.x(), p.y())
