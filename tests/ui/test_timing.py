@@ -467,3 +467,14 @@ def test_the_cursor_shows_a_marker_can_be_dragged(window, qtbot):
     assert canvas.cursor().shape() == Qt.CursorShape.SizeVerCursor
     qtbot.mouseMove(canvas, (marker.at + QPointF(0, 200)).toPoint())
     assert canvas.cursor().shape() == Qt.CursorShape.CrossCursor
+
+
+def test_holds_and_pins_are_for_retimings_the_chart_for_every_method(window):
+    window.open_example("wave")
+    panel = window.timing_panel
+    window.doc.set_method("cartoon")
+    assert not window.doc.holds and not hold_markers(window.canvas)
+    assert not panel.hold_group.isEnabled() and not panel.pins_group.isEnabled()
+    assert panel.chart_group.isEnabled() and panel.onion_group.isEnabled()
+    window.doc.set_method("keyframe-ease")  # a retiming: its holds are objects too
+    assert window.doc.holds and panel.hold_group.isEnabled()

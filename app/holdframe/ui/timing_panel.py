@@ -87,6 +87,7 @@ class TimingPanel(QWidget):
         )
         form.addRow("", self.stepping)
         layout.addWidget(chart, 0, 0)
+        self.chart_group = chart
 
         hold = QGroupBox("Hold")
         form = _Row(hold)
@@ -121,6 +122,7 @@ class TimingPanel(QWidget):
         h.addWidget(self.insert_button)
         form.addRow("New hold", row)
         layout.addWidget(hold, 1, 0, 1, 3)
+        self.hold_group = hold
 
         pins = QGroupBox("Frames")
         form = _Row(pins)
@@ -138,6 +140,7 @@ class TimingPanel(QWidget):
         h.addWidget(self.reset)
         form.addRow(buttons)
         layout.addWidget(pins, 0, 1)
+        self.pins_group = pins
 
         onion = QGroupBox("Onion skin")
         form = _Row(onion)
@@ -158,6 +161,7 @@ class TimingPanel(QWidget):
         self.onion_count.valueChanged.connect(self._onion_changed)
         form.addRow("", self.onion_count)
         layout.addWidget(onion, 0, 2)
+        self.onion_group = onion
 
         keys = QGroupBox("Keyframe timing")
         form = _Row(keys)
@@ -221,7 +225,12 @@ class TimingPanel(QWidget):
         self.pins_label.setText(f"{len(doc.timing.pins)} pinned")
         self.clear_pins.setEnabled(bool(doc.timing.pins))
         self.reset.setEnabled(not doc.timing.empty)
-        self.setEnabled(doc.original is not None and doc.retimes)
+        # holds and pins edit a retiming; the chart, onion skin and keys work for every method
+        has_motion = doc.original is not None
+        for box in (self.hold_group, self.pins_group):
+            box.setEnabled(has_motion and doc.retimes)
+        for box in (self.chart_group, self.onion_group):
+            box.setEnabled(has_motion)
 
     def _index_of(self, source: float) -> int:
         tol = self.doc._tolerance()
