@@ -25,6 +25,7 @@ from holdframe.core.methods import METHODS, MethodResult, method, run_method
 from holdframe.core.metrics import (
     TimingFigures,
     TimingReference,
+    extreme_times,
     timing_figures,
     timing_reference,
 )
@@ -36,9 +37,31 @@ from holdframe.core.timed_path import (
     timed_path_json,
     write_text_atomic,
 )
+from holdframe.core.timing import (
+    MAX_INSERTED_FRAMES,
+    TIMING_KEY,
+    Hold,
+    TimingEdits,
+    frames_in,
+    source_tolerance,
+    timed_result,
+    timing_from_json,
+    timing_json,
+    with_inserted,
+    with_pin,
+    with_weight,
+    without_pin,
+)
 from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory, frame_times
 from holdframe.sources.bvh import BVH, bvh_text, bvh_trajectory, parse_bvh
-from holdframe.sources.keyframes import DEFAULT_SPACING, check_keys, keyframe_trajectory
+from holdframe.sources.keyframes import (
+    DEFAULT_SPACING,
+    MIN_SPACING,
+    check_keys,
+    check_timing,
+    default_times,
+    keyframe_trajectory,
+)
 
 ABF = "animation-bilateral"
 #: Quiet time (ms) after the last change before a method that moves poses is measured.
@@ -54,7 +77,8 @@ class Motion:
         trajectory: the motion the methods work on.
         kind: 'sketch' (drawn), 'keyframes', 'rigid' (physics) or 'mocap'.
         pressure: pen pressure per sample (sketches drawn with a tablet).
-        keys, spacing: the keyframes (K × 2, sheet px) and seconds between them.
+        keys, spacing: the keyframes (K × 2, sheet px) and the seconds between new keys.
+        key_times, key_holds: each key's time and how long it is held (s), for keyframes.
         rigid: for a simulated body, {'scene', 'params', 'angle_scale', 'angle' (radians)}.
         bvh: for motion capture, the parsed capture.
     """
@@ -64,16 +88,50 @@ class Motion:
     pressure: FloatArray | None = None
     keys: FloatArray | None = None
     spacing: float = DEFAULT_SPACING
+    key_times: FloatArray | None = None
+    key_holds: FloatArray | None = None
     rigid: dict[str, Any] = field(default_factory=dict)
     bvh: BVH | None = None
 
     @staticmethod
-    def from_keys(keys: FloatArray, spacing: float = DEFAULT_SPACING) -> Motion | None:
-        """The in-betweened motion of ``keys`` (None with fewer than two keys)."""
+    def from_keys(
+        keys: FloatArray,
+        spacing: float = DEFAULT_SPACING,
+        times: FloatArray | None = None,
+        holds: FloatArray | None = None,
+    ) -> Motion | None:
+        """The in-betweened motion of ``keys`` (None with fewer than two keys).
+
+        Key i at ``times[i]`` s held ``holds[i]`` s (default: every ``spacing`` s, no holds).
+        """
         k = np.asarray(keys, dtype=np.float64).reshape(-1, 2)
         if len(k) < 2:
             return None
-        return Motion(keyframe_trajectory(k, spacing), "keyframes", keys=k, spacing=spacing)
+        t = default_times(len(k), spacing) if times is None else np.asarray(times, dtype=float)
+        h = np.zeros(len(k)) if holds is None else np.asarray(holds, dtype=float)
+        traj = keyframe_trajectory(k, spacing, times=t, holds=h)
+        return Motion(traj, "keyframes", keys=k, spacing=spacing, key_times=t, key_holds=h)
+
+    def with_key_timing(self, index: int, time: float | None, hold: float | None) -> Motion:
+        """This keyframe motion with key ``index`` at ``time`` s and/or held ``hold`` s.
+
+        A time is clamped between its neighbours (and their holds); a hold that reaches the
+        next key pushes it and the keys after it later. Raises `HoldframeError` for a timing
+        the keys cannot have (longer than `MAX_SPACING` per key).
+        """
+        times, holds = self.key_times.copy(), self.key_holds.copy()
+        if hold is not None:
+            holds[index] = max(0.0, float(hold))
+            if index + 1 < len(times):  # a longer hold pushes the later keys later
+                need = times[index] + holds[index] + MIN_SPACING - times[index + 1]
+                times[index + 1 :] += max(0.0, need)
+        if time is not None and index > 0:
+            lo = times[index - 1] + holds[index - 1] + MIN_SPACING
+            hi = times[index + 1] - holds[index] - MIN_SPACING if index + 1 < len(times) else None
+            times[index] = max(float(time), lo) if hi is None else min(max(float(time), lo), hi)
+        motion = Motion.from_keys(self.keys, self.spacing, times, holds)
+        assert motion is not None
+        return motion
 
     @staticmethod
     def from_rigid(angle: FloatArray, xy: FloatArray, t: FloatArray, info: dict) -> Motion:
@@ -105,17 +163,27 @@ class DocumentSnapshot:
     units: dict[str, str]
     extra: dict[str, Any]
     path: Path | None
+    timing: TimingEdits = field(default_factory=TimingEdits)
+    chart_fps: float = CHART_FPS
+    extremes: FloatArray = field(default_factory=lambda: np.zeros(0))
 
 
 def _extra_json(snap: DocumentSnapshot) -> dict[str, Any]:
     extra = {
         k: v
         for k, v in snap.extra.items()
-        if k not in ("keyframes", "rigid_body", "mocap", EDITOR_KEY)
+        if k not in ("keyframes", "rigid_body", "mocap", EDITOR_KEY, TIMING_KEY)
     }
+    if not snap.timing.empty or snap.chart_fps != CHART_FPS:
+        extra[TIMING_KEY] = timing_json(snap.timing, snap.chart_fps)
     m = snap.motion
     if m is not None and m.kind == "keyframes":
-        extra["keyframes"] = {"keys": m.keys.tolist(), "spacing": m.spacing}
+        extra["keyframes"] = {
+            "keys": m.keys.tolist(),
+            "spacing": m.spacing,
+            "times": np.asarray(m.key_times).tolist(),
+            "holds": np.asarray(m.key_holds).tolist(),
+        }
     if m is not None and m.kind == "rigid":
         info = {k: v for k, v in m.rigid.items() if k != "angle"}
         extra["rigid_body"] = {**info, "angle": np.asarray(m.rigid["angle"]).tolist()}
@@ -139,8 +207,13 @@ def snapshot_json(
     original = snap.motion.trajectory
     if result == "shown" or snap.method == ABF:
         shown = snap.result
-    else:
-        shown = run_method(ABF, original, snap.settings[ABF])
+    else:  # a save keeps the filter's result, with the animator's timing
+        shown, _ = timed_result(
+            run_method(ABF, original, snap.settings[ABF]),
+            snap.timing,
+            extremes=snap.extremes,
+            fps=snap.chart_fps,
+        )
     return timed_path_json(
         original,
         shown,
@@ -162,6 +235,11 @@ class _Opened:
     result: MethodResult | None
     figures: TimingFigures | None
     reference: TimingReference | None
+    timing: TimingEdits = field(default_factory=TimingEdits)
+    chart_fps: float = CHART_FPS
+    base_result: MethodResult | None = None  # the method's result before the timing edits
+    holds: tuple[Hold, ...] = ()
+    extremes: FloatArray = field(default_factory=lambda: np.zeros(0))
 
 
 def _units_for(motion: Motion | None, current: dict[str, str]) -> dict[str, str]:
@@ -204,12 +282,20 @@ class SetMotionCommand(QUndoCommand):
     ID = 1002
 
     def __init__(
-        self, doc: Document, motion: Motion | None, text: str, merge: str | None = None
+        self,
+        doc: Document,
+        motion: Motion | None,
+        text: str,
+        merge: str | None = None,
+        keep_timing: bool = False,
     ) -> None:
         super().__init__(text)
         self._doc = doc
         self._new = motion
         self._old = doc.motion
+        self._old_timing = doc.timing
+        # a new motion starts with no timing edits (they name poses of the old one)
+        self._new_timing = doc.timing if keep_timing else TimingEdits()
         self._merge = (merge, doc.edit_serial) if merge else None
 
     def id(self) -> int:
@@ -222,10 +308,42 @@ class SetMotionCommand(QUndoCommand):
         return True
 
     def redo(self) -> None:
+        self._doc.timing = self._new_timing
         self._doc._apply_motion(self._new)
 
     def undo(self) -> None:
+        self._doc.timing = self._old_timing
         self._doc._apply_motion(self._old)
+
+
+class SetTimingCommand(QUndoCommand):
+    """Change the timing edits or the chart rate. Changes with one ``merge`` key merge."""
+
+    ID = 1003
+
+    def __init__(
+        self, doc: Document, edits: TimingEdits, fps: float, text: str, merge: str | None
+    ) -> None:
+        super().__init__(text)
+        self._doc = doc
+        self._old = (doc.timing, doc.chart_fps)
+        self._new = (edits, float(fps))
+        self._merge = (merge, doc.edit_serial) if merge else None
+
+    def id(self) -> int:
+        return self.ID if self._merge else -1
+
+    def mergeWith(self, other: QUndoCommand) -> bool:
+        if not isinstance(other, SetTimingCommand) or other._merge != self._merge:
+            return False
+        self._new = other._new
+        return True
+
+    def redo(self) -> None:
+        self._doc._apply_timing(*self._new)
+
+    def undo(self) -> None:
+        self._doc._apply_timing(*self._old)
 
 
 class SetSettingsCommand(QUndoCommand):
@@ -262,6 +380,7 @@ class Document(QObject):
     Signals:
         motionChanged: the original motion was replaced (or cleared).
         paramsChanged: the method or a parameter changed.
+        timingChanged: the timing edits or the chart rate changed (resultChanged follows).
         resultChanged: the result (and its quick figures) were recomputed.
         figuresChanged: the figures were completed (a method that moves poses off the path is
             measured against the path shortly after the last change, not during a drag).
@@ -271,6 +390,7 @@ class Document(QObject):
 
     motionChanged = Signal()
     paramsChanged = Signal()
+    timingChanged = Signal()
     resultChanged = Signal()
     figuresChanged = Signal()
     playheadChanged = Signal(float)
@@ -283,6 +403,17 @@ class Document(QObject):
         self.method = ABF
         self.settings = default_settings()
         self.result: MethodResult | None = None
+        #: the animator's hold weights, inserted holds and pinned frames (retiming methods)
+        self.timing = TimingEdits()
+        #: frames per second of ticks, onion skin, frame stepping and export
+        self.chart_fps = float(CHART_FPS)
+        #: the holds of the shown result after the timing edits (empty for other methods)
+        self.holds: tuple[Hold, ...] = ()
+        #: original times (s) of the motion's extreme poses
+        self.extremes: FloatArray = np.zeros(0)
+        self._base_result: MethodResult | None = None  # the method's result before the edits
+        self._base_key: tuple | None = None
+        self._source_tolerance = 1e-6
         self.figures: TimingFigures | None = None
         self._reference: TimingReference | None = None
         self.path: Path | None = None
@@ -330,10 +461,19 @@ class Document(QObject):
 
     # -- edits (all undoable) ------------------------------------------------------------------
     def set_motion(
-        self, motion: Motion | None, text: str = "Record Motion", merge: str | None = None
+        self,
+        motion: Motion | None,
+        text: str = "Record Motion",
+        merge: str | None = None,
+        keep_timing: bool | None = None,
     ) -> None:
-        """Replace the motion (undoable); ``merge`` names a control whose drag is one step."""
-        self.undo_stack.push(SetMotionCommand(self, motion, text, merge))
+        """Replace the motion (undoable); ``merge`` names a control whose drag is one step.
+
+        The timing edits are cleared with it unless ``keep_timing`` (default: kept while one
+        control is dragged, i.e. when ``merge`` is given).
+        """
+        keep = merge is not None if keep_timing is None else keep_timing
+        self.undo_stack.push(SetMotionCommand(self, motion, text, merge, keep))
 
     def clear_motion(self) -> None:
         if self.motion is not None:
@@ -360,6 +500,93 @@ class Document(QObject):
             )
             self.seal_edits()
 
+    # -- timing edits (undoable) ---------------------------------------------------------------
+    @property
+    def retimes(self) -> bool:
+        """True when the shown method is a retiming (timing edits apply to it)."""
+        return method(self.method).retimes
+
+    def set_timing(
+        self,
+        edits: TimingEdits,
+        text: str = "Change Timing",
+        merge: str | None = None,
+        fps: float | None = None,
+    ) -> None:
+        """Replace the timing edits (and the chart rate with ``fps``), undoable."""
+        fps = self.chart_fps if fps is None else float(fps)
+        if edits != self.timing or fps != self.chart_fps:
+            self.undo_stack.push(SetTimingCommand(self, edits, fps, text, merge))
+
+    def set_chart_fps(self, fps: float) -> None:
+        """Frames per second of the timing chart (undoable)."""
+        self.set_timing(self.timing, f"Chart Rate {fps:g} fps", fps=fps)
+
+    def _tolerance(self) -> float:
+        """How far (s) two original times may be apart and name the same pose."""
+        return self._source_tolerance
+
+    def set_hold_weight(self, source: float, weight: float, merge: str | None = None) -> None:
+        """Weight (0–3) of the hold at the extreme at original time ``source`` (s)."""
+        edits = with_weight(self.timing, source, weight, self._tolerance())
+        self.set_timing(edits, "Change Hold Weight", merge)
+
+    def hold_weight(self, source: float) -> float:
+        """The weight set for the extreme at original time ``source`` (1 when none is set)."""
+        for s, w in self.timing.weights:
+            if abs(s - source) <= self._tolerance():
+                return float(w)
+        return 1.0
+
+    def insert_hold(self, source: float, frames: int) -> None:
+        """Hold the pose at original time ``source`` (s) for ``frames`` frames."""
+        self.set_timing(with_inserted(self.timing, source, frames), f"Insert Hold ×{frames}")
+
+    def set_inserted_frames(self, index: int, frames: int, merge: str | None = None) -> None:
+        """Make inserted hold ``index`` last ``frames`` chart frames (1–`MAX_INSERTED_FRAMES`)."""
+        frames = int(min(max(frames, 1), MAX_INSERTED_FRAMES))
+        inserted = tuple(
+            (s, frames if i == index else n) for i, (s, n) in enumerate(self.timing.inserted)
+        )
+        edits = TimingEdits(self.timing.weights, inserted, self.timing.pins)
+        self.set_timing(edits, "Change Inserted Hold", merge)
+
+    def remove_inserted(self, index: int) -> None:
+        inserted = tuple(x for i, x in enumerate(self.timing.inserted) if i != index)
+        edits = TimingEdits(self.timing.weights, inserted, self.timing.pins)
+        self.set_timing(edits, "Remove Inserted Hold")
+
+    def pin_frame(self, out_t: float, source: float, merge: str | None = None) -> None:
+        """Make the frame at output time ``out_t`` show the pose at original time ``source``."""
+        tolerance = 0.25 / self.chart_fps
+        self.set_timing(with_pin(self.timing, out_t, source, tolerance), "Drag Frame", merge)
+
+    def unpin_frame(self, out_t: float) -> bool:
+        """Remove the pin of the frame at ``out_t``; False when it has none."""
+        edits = without_pin(self.timing, out_t, 0.25 / self.chart_fps)
+        if edits == self.timing:
+            return False
+        self.set_timing(edits, "Remove Pin")
+        return True
+
+    def clear_timing(self) -> None:
+        self.set_timing(TimingEdits(), "Reset Timing")
+
+    def set_key_timing(
+        self, index: int, time: float | None = None, hold: float | None = None
+    ) -> None:
+        """Key ``index``'s time and/or hold (s) in a keyframe motion; one drag is one step."""
+        m = self.motion
+        if m is None or m.kind != "keyframes" or not 0 <= index < len(m.keys):
+            return
+        motion = m.with_key_timing(index, time, hold)
+        if not (
+            np.array_equal(motion.key_times, m.key_times)
+            and np.array_equal(motion.key_holds, m.key_holds)
+        ):
+            what = "Key Time" if time is not None else "Key Hold"
+            self.set_motion(motion, what, merge=f"key-{what}-{index}")
+
     def seal_edits(self) -> None:
         """End the current interactive change: the next parameter change starts a new undo step."""
         self.edit_serial += 1
@@ -375,11 +602,20 @@ class Document(QObject):
     def _apply_motion(self, motion: Motion | None) -> None:
         self.motion = motion
         self._reference = timing_reference(motion.trajectory) if motion else None
+        self.extremes = extreme_times(motion.trajectory) if motion else np.zeros(0)
+        self._source_tolerance = source_tolerance(motion.trajectory) if motion else 1e-6
+        self._base_key = None
         self.units = _units_for(motion, self.units)
         self.motionChanged.emit()
         self._refilter()
         start, end = self.time_range()
         self.set_playhead(min(max(self.playhead, start), end))
+
+    def _apply_timing(self, edits: TimingEdits, fps: float) -> None:
+        self.timing = edits
+        self.chart_fps = float(fps)
+        self.timingChanged.emit()
+        self._refilter()
 
     def _apply_settings(self, method_name: str, settings: dict) -> None:
         self.method = method_name
@@ -391,9 +627,23 @@ class Document(QObject):
         if self.original is None:
             self.result = None
             self.figures = None
+            self.holds = ()
         else:
-            self.result = run_method(self.method, self.original, self.settings[self.method])
+            key = (self.method, repr(self.settings[self.method]), id(self.original))
+            if self._base_key != key:  # a timing edit alone does not re-run the method
+                self._base_result = run_method(
+                    self.method, self.original, self.settings[self.method]
+                )
+                self._base_key = key
+            result = self._base_result
             retimes = method(self.method).retimes
+            self.holds = ()
+            if retimes:
+                result, holds = timed_result(
+                    result, self.timing, extremes=self.extremes, fps=self.chart_fps
+                )
+                self.holds = tuple(holds)
+            self.result = result
             self.figures = timing_figures(
                 self.original,
                 self.result.motion,
@@ -434,6 +684,9 @@ class Document(QObject):
             units=dict(self.units),
             extra=dict(self.extra),
             path=self.path,
+            timing=self.timing,
+            chart_fps=self.chart_fps,
+            extremes=self.extremes,
         )
 
     def to_json(self, fps: float | None = None, result: str | None = None) -> dict[str, Any]:
@@ -513,15 +766,27 @@ class Document(QObject):
                     f"choose from {', '.join(METHODS)}"
                 )
             method_name = chosen or ABF
-        return self._prepare(motion, method_name, settings)
+        timing = timing_from_json(doc.extra.get(TIMING_KEY))
+        return self._prepare(motion, method_name, settings, timing)
 
-    def _prepare(self, motion: Motion | None, method_name: str, settings: dict) -> _Opened:
+    def _prepare(
+        self,
+        motion: Motion | None,
+        method_name: str,
+        settings: dict,
+        timing: tuple[TimingEdits, float] | None = None,
+    ) -> _Opened:
         """Everything a new document shows, computed without touching this one."""
+        edits, chart_fps = timing or (TimingEdits(), CHART_FPS)
         if motion is None:
-            return _Opened(None, method_name, settings, None, None, None)
+            return _Opened(None, method_name, settings, None, None, None, edits, chart_fps)
         reference = timing_reference(motion.trajectory)
-        result = run_method(method_name, motion.trajectory, settings[method_name])
+        extremes = extreme_times(motion.trajectory)
+        base = run_method(method_name, motion.trajectory, settings[method_name])
+        result, holds = base, ()
         retimes = method(method_name).retimes
+        if retimes:
+            result, holds = timed_result(base, edits, extremes=extremes, fps=chart_fps)
         figures = timing_figures(
             motion.trajectory,
             result.motion,
@@ -530,7 +795,19 @@ class Document(QObject):
             reference=reference,
             measure_path=retimes,
         )
-        return _Opened(motion, method_name, settings, result, figures, reference)
+        return _Opened(
+            motion,
+            method_name,
+            settings,
+            result,
+            figures,
+            reference,
+            edits,
+            chart_fps,
+            base,
+            tuple(holds),
+            extremes,
+        )
 
     def _commit(
         self,
@@ -542,6 +819,17 @@ class Document(QObject):
         """Make ``opened`` the document (nothing here can fail on the file's contents)."""
         self._figures_timer.stop()
         self.undo_stack.clear()
+        self.timing, self.chart_fps = opened.timing, float(opened.chart_fps)
+        self._base_result, self.holds = opened.base_result, opened.holds
+        self.extremes = opened.extremes
+        motion = opened.motion
+        self._source_tolerance = source_tolerance(motion.trajectory) if motion else 1e-6
+        self._base_key = (
+            (opened.method, repr(opened.settings[opened.method]), id(motion.trajectory))
+            if motion
+            else None
+        )
+        self.timingChanged.emit()
         self.path = path
         self.source_path = source_path
         self.extra = extra
@@ -607,11 +895,19 @@ class Document(QObject):
 
     # -- frames --------------------------------------------------------------------------------
     def chart_times(self) -> FloatArray:
-        """Frame times of the timing chart (every 1/24 s from the start), seconds."""
+        """Frame times of the timing chart (every 1/``chart_fps`` s from the start), seconds."""
         start, end = self.time_range()
         if end <= start:
             return np.zeros(0)
-        return frame_times(start, end, CHART_FPS)
+        return frame_times(start, end, self.chart_fps)
+
+    def frame_of(self, seconds: float) -> int:
+        """The chart frame nearest to ``seconds`` (0 at the start)."""
+        return round((seconds - self.time_range()[0]) * self.chart_fps)
+
+    def hold_frames(self, hold: Hold) -> int:
+        """How many chart frames the shown result rests in ``hold``."""
+        return frames_in(hold, self.time_range()[0], self.chart_fps)
 
 
 def motion_from_timed_path(doc: TimedPath) -> Motion:
@@ -640,11 +936,23 @@ def motion_from_timed_path(doc: TimedPath) -> Motion:
             raise HoldframeError("keyframes.keys: must be rows of numbers")
         try:
             k = check_keys(keys["keys"], float(spacing))
+            times = keys.get("times")  # files before per-key times have only the spacing
+            holds = keys.get("holds")
+            if times is not None or holds is not None:
+                times, holds = check_timing(
+                    default_times(len(k), float(spacing)) if times is None else times,
+                    holds,
+                    len(k),
+                )
         except OverflowError:
             raise HoldframeError("keyframes: a number is beyond the range of numbers") from None
+        except (HoldframeError, TypeError, ValueError) as exc:
+            message = str(exc)
+            prefix = "" if message.startswith("keyframes") else "keyframes: "
+            raise HoldframeError(f"{prefix}{message}") from None
         if k.shape[1] != 2:
             raise HoldframeError(f"keyframes.keys: must be (x, y) rows, got {k.shape[1]} columns")
-        motion = Motion.from_keys(k, float(spacing))
+        motion = Motion.from_keys(k, float(spacing), times, holds)
         if motion is not None:
             return motion
     rigid = extra.get("rigid_body")

@@ -43,9 +43,11 @@ from holdframe.ui.autosave import Autosaver, orphaned_autosaves, remove_orphan
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.dialogs import CompareWindow, SimulateDialog
 from holdframe.ui.document import Document, DocumentSnapshot, Motion, snapshot_json
+from holdframe.ui.hold_plots import HoldPlotMarkers
 from holdframe.ui.panel import FilterPanel
 from holdframe.ui.player import SPEEDS, Player
 from holdframe.ui.sprite import Sprite, sprite_file_filter
+from holdframe.ui.timing_panel import STEPPING, TimingPanel
 from holdframe.ui.transport import TransportBar
 
 JSON_FILTER = "Timed paths (*.json);;All files (*)"
@@ -153,6 +155,8 @@ class MainWindow(QMainWindow):
         self.canvas = MotionCanvas(self.doc)
         self.panel = FilterPanel(self.doc)
         self.transport = TransportBar(self.doc, self.player)
+        self.timing_panel = TimingPanel(self.doc, self.canvas, self.player)
+        self.hold_plot_markers = HoldPlotMarkers(self.doc, self.panel)
         self.example_name: str | None = None
         self.compare_window: CompareWindow | None = None
 
@@ -161,6 +165,7 @@ class MainWindow(QMainWindow):
         left_layout.setContentsMargins(0, 0, 0, 0)
         left_layout.addWidget(self.canvas, 1)
         left_layout.addWidget(self.transport)
+        left_layout.addWidget(self.timing_panel)  # under the canvas: it keeps its width
         splitter = QSplitter(Qt.Orientation.Horizontal)
         splitter.addWidget(left)
         splitter.addWidget(self.panel)
@@ -168,6 +173,9 @@ class MainWindow(QMainWindow):
         splitter.setStretchFactor(1, 2)
         splitter.setSizes([760, 560])
         self.setCentralWidget(splitter)
+        self.mode_label = QLabel()
+        self.mode_label.setToolTip("The canvas mode (Edit ▸ Keyframe Mode / Retime Mode)")
+        self.statusBar().addPermanentWidget(self.mode_label)
         self.setAcceptDrops(True)
         self.resize(1400, 860)
 
@@ -175,6 +183,9 @@ class MainWindow(QMainWindow):
         self.doc.fileChanged.connect(self._update_title)
         self.doc.undo_stack.indexChanged.connect(self._edited)
         self.canvas.recordingChanged.connect(self._recording_changed)
+        self.canvas.keyframeModeChanged.connect(self._show_mode)
+        self.canvas.retimeModeChanged.connect(self._show_mode)
+        self._show_mode()
         self._autosave_pending = False
         self._autosave_timer = QTimer(self)
         self._autosave_timer.setInterval(AUTOSAVE_SECONDS * 1000)
@@ -238,7 +249,18 @@ class MainWindow(QMainWindow):
             edit, "&Keyframe Mode", self.canvas.set_keyframe_mode, "K", True, False
         )
         self.canvas.keyframeModeChanged.connect(self.keyframe_action.setChecked)
-        self._action(edit, "&Delete Keyframe", self.canvas.delete_selected_key, "Delete")
+        self.retime_action = self._action(
+            edit, "&Retime Mode", self.canvas.set_retime_mode, "R", True, False
+        )
+        self.retime_action.setToolTip("Drag the result's frames along the path to pin them")
+        self.canvas.retimeModeChanged.connect(self.retime_action.setChecked)
+        self._action(edit, "&Delete Keyframe", self.canvas.delete_selected, "Delete")
+        edit.addSeparator()
+        self._action(edit, "Reset &Timing", self.doc.clear_timing)
+        self.mode_bar = self.addToolBar("Mode")
+        self.mode_bar.setObjectName("mode")
+        self.mode_bar.addAction(self.keyframe_action)
+        self.mode_bar.addAction(self.retime_action)
 
         view = bar.addMenu("&View")
         c = self.canvas
@@ -270,6 +292,11 @@ class MainWindow(QMainWindow):
         self._action(
             view, "Motion Capture Si&de View", self._set_view("side_view"), None, True, False
         )
+        self.onion_action = self._action(
+            view, "O&nion Skin", self.timing_panel.onion.setChecked, "O", True, False
+        )
+        self.timing_panel.onion.toggled.connect(self.onion_action.setChecked)
+        self._action(view, "&Timing Inspector", self.timing_panel.setVisible, "Ctrl+T", True, True)
         view.addSeparator()
         self._action(view, "&Compare Methods…", self.show_compare, "Ctrl+M")
 
@@ -281,6 +308,18 @@ class MainWindow(QMainWindow):
         self._action(play, "&Next Frame", lambda: self.player.step(1), "Right")
         self._action(play, "Go to &Start", self.player.to_start, "Home")
         self._action(play, "Go to &End", self.player.to_end, "End")
+        stepping_menu = play.addMenu("S&tepping")
+        stepping_group = QActionGroup(self)
+        for i, (label, _frames) in enumerate(STEPPING):
+            act = QAction(label, self, checkable=True, checked=i == 0)
+            act.triggered.connect(
+                lambda _=False, i=i: self.timing_panel.stepping.setCurrentIndex(i)
+            )
+            self.timing_panel.stepping.currentIndexChanged.connect(
+                lambda j, act=act, i=i: act.setChecked(i == j)
+            )
+            stepping_group.addAction(act)
+            stepping_menu.addAction(act)
         speed_menu = play.addMenu("&Speed")
         group = QActionGroup(self)
         for s in SPEEDS:
@@ -305,6 +344,14 @@ class MainWindow(QMainWindow):
     def _set_speed(self, speed: float) -> None:
         self.transport.speed_box.setCurrentIndex(SPEEDS.index(speed))
 
+    def _show_mode(self, *_args) -> None:
+        if self.canvas.retime_mode:
+            self.mode_label.setText("<b style='color:#e8641b'>Retime mode</b>")
+        elif self.canvas.keyframe_mode:
+            self.mode_label.setText("<b style='color:#6a3fb5'>Keyframe mode</b>")
+        else:
+            self.mode_label.setText("Record mode")
+
     # -- title and state -----------------------------------------------------------------------
     def _update_title(self) -> None:
         if self.doc.path or not self.example_name:
@@ -325,7 +372,7 @@ class MainWindow(QMainWindow):
             self.player.pause()
         else:
             o = self.doc.original
-            if o is not None:
+            if o is not None and self.canvas.recorded:
                 self.statusBar().showMessage(
                     f"Recorded {len(o):,} samples over {o.duration:.2f} s", 4000
                 )
@@ -484,6 +531,7 @@ class MainWindow(QMainWindow):
         dialog = ExportDialog(self, formats)
         default = "bvh" if self.doc.kind == "mocap" else "json"
         dialog.format.setCurrentIndex(max(dialog.format.findData(default), 0))
+        dialog.fps.setValue(self.doc.chart_fps)
         if dialog.exec() != QDialog.DialogCode.Accepted:
             return
         fmt = dialog.chosen_format()
