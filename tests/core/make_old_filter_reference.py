@@ -1,9 +1,8 @@
 """Write tests/core/data/old_filter.npz: the filter's warps before the ease stage existed.
 
-Run once, at the commit before issue 7 (the output is checked in); `test_ease_zero_is_the_old_filter`
-compares today's filter with ease 0 against it. Each case is a motion from the examples or a
-fixed formula and a parameter set; σv is automatic only at σs = 0.15 s, where the old and the new
-automatic rule agree.
+Run once, at the commit before issue 7 (the output is checked in); a test compares today's
+filter with ease 0 against it. Each case is an example motion and a parameter set; σv is
+automatic only at σs = 0.15 s, where the old and the new automatic rule agree.
 """
 
 from pathlib import Path

@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from holdframe.core.bilateral import FilterParams, auto_sigma_v, retime
+from holdframe.core.bilateral import MAX_EASE, FilterParams, auto_sigma_v, retime
 from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import Trajectory
 
@@ -51,6 +51,7 @@ params_strategy = st.builds(
     sigma_v=st.one_of(st.none(), st.floats(0.01, 1000)),
     passes=st.integers(1, 3),
     strength=st.floats(0.0, 2.0),
+    ease=st.one_of(st.just(0.0), st.floats(0.0, MAX_EASE)),
 )
 
 
@@ -111,9 +112,9 @@ def test_p2_ends_are_not_dragged_inward_near_the_ends():
 
 
 @settings(max_examples=40, deadline=None)
-@given(random_paths(), st.floats(0.01, 1.0))
-def test_p4_strength_zero_is_the_identity(traj, sigma_s):
-    result = retime(traj, FilterParams(sigma_s=sigma_s, strength=0.0))
+@given(random_paths(), st.floats(0.01, 1.0), st.floats(0.0, MAX_EASE))
+def test_p4_strength_zero_is_the_identity(traj, sigma_s, ease):
+    result = retime(traj, FilterParams(sigma_s=sigma_s, strength=0.0, ease=ease))
     np.testing.assert_allclose(result.source_t, traj.t, rtol=0, atol=1e-9)
     np.testing.assert_allclose(result.retimed.points, traj.points, atol=1e-9)
 
@@ -122,16 +123,35 @@ def test_p4_constant_speed_straight_line_is_unchanged_in_the_interior():
     t = np.arange(0, 3 + 1e-9, 1 / RATE)
     traj = Trajectory(t, np.c_[50 * t + 10, -20 * t])
     sigma_s = 0.2
-    result = retime(traj, FilterParams(sigma_s=sigma_s, sigma_v=5.0))
+    result = retime(traj, FilterParams(sigma_s=sigma_s, sigma_v=5.0, ease=0.0))
     interior = (t > 3 * sigma_s) & (t < t[-1] - 3 * sigma_s)
     np.testing.assert_allclose(result.source_t[interior], t[interior], atol=1e-9)
+
+
+@pytest.mark.parametrize("ease", [0.03, 0.06, MAX_EASE])
+def test_p4_with_ease_a_constant_speed_line_is_unchanged_everywhere(ease):
+    # point-reflected ends: the line runs on through its ends, so not even the ends are held
+    t = np.arange(0, 3 + 1e-9, 1 / RATE)
+    traj = Trajectory(t, np.c_[50 * t + 10, -20 * t])
+    result = retime(traj, FilterParams(sigma_s=0.2, sigma_v=5.0, ease=ease))
+    np.testing.assert_allclose(result.source_t, t, atol=1e-9)
 
 
 @settings(max_examples=40, deadline=None)
 @given(random_paths(), st.floats(0.01, 0.5))
 def test_p4_huge_sigma_v_is_the_identity(traj, sigma_s):
-    result = retime(traj, FilterParams(sigma_s=sigma_s, sigma_v=1e12))
+    result = retime(traj, FilterParams(sigma_s=sigma_s, sigma_v=1e12, ease=0.0))
     np.testing.assert_allclose(result.source_t, traj.t, atol=1e-9 * max(1.0, traj.duration))
+
+
+@pytest.mark.parametrize("ease", [0.03, 0.06])
+def test_p4_with_ease_huge_sigma_v_leaves_evenly_spaced_motion_alone(ease):
+    # σv → ∞ makes the bilateral stage the identity; the ease then only smooths the spacing,
+    # which on a circle at constant speed is already smooth: nothing changes, ends included
+    t = np.arange(0, 2 + 1e-9, 1 / RATE)
+    traj = Trajectory(t, np.c_[100 * np.cos(3 * t), 100 * np.sin(3 * t)])
+    result = retime(traj, FilterParams(sigma_s=0.2, sigma_v=1e12, ease=ease))
+    np.testing.assert_allclose(result.source_t, t, atol=1e-7)
 
 
 # -- P5: a filter on motion, not on coordinates -----------------------------------------------
@@ -178,14 +198,16 @@ def test_p5_automatic_sigma_v_scales_with_space():
 # -- P6: the hold grows -----------------------------------------------------------------------
 
 
-def test_p6_sinusoid_spends_more_time_near_its_extremes():
+@pytest.mark.parametrize(("ease", "gain"), [(0.0, 0.1), (0.06, 0.08)])
+def test_p6_sinusoid_spends_more_time_near_its_extremes(ease, gain):
+    # the ease smooths the spacing, so it gives back a little of the hold (default: 0.06 s)
     amplitude = 100.0
     traj = sinusoid(amplitude)
     before = share_near_extremes(traj.points[:, 0], amplitude)
-    result = retime(traj, FilterParams(sigma_s=0.2, sigma_v=0.2 * amplitude))
+    result = retime(traj, FilterParams(sigma_s=0.2, sigma_v=0.2 * amplitude, ease=ease))
     after = share_near_extremes(result.retimed.points[:, 0], amplitude)
     assert before == pytest.approx(0.29, abs=0.02)  # the geometry of a sine: 2·acos(0.9)/π
-    assert after > before + 0.1
+    assert after > before + gain
 
 
 def test_p6_more_passes_and_more_strength_hold_longer():
@@ -200,14 +222,15 @@ def test_p6_more_passes_and_more_strength_hold_longer():
     assert shares[0] < shares[1] < shares[2]
 
 
-def test_p6_corner_of_a_constant_speed_path_slows_down():
+@pytest.mark.parametrize(("ease", "factor"), [(0.0, 0.8), (0.06, 0.9)])
+def test_p6_corner_of_a_constant_speed_path_slows_down(ease, factor):
     traj = corner(speed=100.0)
-    result = retime(traj, FilterParams(sigma_s=0.2))
+    result = retime(traj, FilterParams(sigma_s=0.2, ease=ease))
     at_corner = np.argmin(np.abs(traj.t - 1.0))
     speed_before = traj.speed()[at_corner]
     speed_after = result.retimed.speed()[at_corner]
     assert speed_before == pytest.approx(100.0)
-    assert speed_after < 0.8 * speed_before
+    assert speed_after < factor * speed_before
     # and the legs away from the corner and the ends are traversed faster to keep the duration
     mid_leg = np.argmin(np.abs(traj.t - 0.5))
     assert result.retimed.speed()[mid_leg] > speed_before
@@ -261,6 +284,10 @@ def test_p7_irregular_timestamps_match_a_uniform_sampling(seed):
         ({"passes": 1.5}, "passes"),
         ({"strength": -0.1}, "strength"),
         ({"strength": 3}, "strength"),
+        ({"ease": -0.01}, "ease"),
+        ({"ease": MAX_EASE + 0.01}, "ease"),
+        ({"ease": float("nan")}, "ease"),
+        ({"ease": "0.1"}, "ease"),
     ],
 )
 def test_nonsense_parameters_are_refused_by_name(kwargs, message):
@@ -269,12 +296,13 @@ def test_nonsense_parameters_are_refused_by_name(kwargs, message):
 
 
 def test_auto_sigma_v_follows_the_documented_rule():
-    # constant speed 50 px/s: 0.5 · 50 · σs
+    # constant speed 50 px/s: the distance covered in 75 ms, whatever σs
     t = np.arange(0, 2 + 1e-9, 0.01)
     traj = Trajectory(t, np.c_[50 * t, 0 * t])
-    assert auto_sigma_v(traj, 0.2) == pytest.approx(5.0)
+    for sigma_s in (0.05, 0.15, 0.2, 0.8):
+        assert auto_sigma_v(traj, sigma_s) == pytest.approx(3.75)
     result = retime(traj, FilterParams(sigma_s=0.2))
-    assert result.params.sigma_v == pytest.approx(5.0)
+    assert result.params.sigma_v == pytest.approx(3.75)
 
 
 def test_high_dimensional_poses_are_filtered():

@@ -21,17 +21,29 @@ Implementation notes:
   [start, end] and projected onto non-decreasing functions by isotonic regression (P3).
 * Work is O(N·W·D) with W = 2K + 1 taps, K = ⌈3σs/h⌉. The pose distance for offset k is shared
   by the +k and −k taps, and memory stays O(N·D): rows are processed in blocks.
+
+Beyond the paper, with ``ease`` > 0 (the default; ``ease`` = 0 is the paper's filter exactly as
+Holdframe had it before):
+
+* The ends are point-reflected (the motion continues through its first and last pose), not
+  mirrored: a mirror makes every start and end look like a reversal and holds it, however fast
+  the motion moves there (a looping wave stutters at its seam). t'(start) = start still holds.
+* The pose distance also counts the path between the two poses, PATH_GATE · |S(t) − S(s)| with S
+  the arc length: a later pass through the same pose (a loop, a return, the next cycle) is not
+  the same moment, so a long σs reaches further instead of mixing cycles.
+* The spacing is eased into and out of every hold (`ease_warp`).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 
 import numpy as np
-from numpy.typing import ArrayLike
+from numpy.typing import ArrayLike, NDArray
 from scipy.optimize import isotonic_regression
+from scipy.signal import oaconvolve
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -45,6 +57,21 @@ MAX_PASSES = 20
 MAX_STRENGTH = 2.0
 #: Upper bound of taps on each side; σs much longer than the motion gains nothing past this.
 MAX_HALF_WINDOW = 4096
+#: Longest ease σe a user may ask for, seconds (the CLI and the editor use it too), and its default.
+MAX_EASE = 0.5
+DEFAULT_EASE = 0.06
+#: Automatic σv is the distance the motion covers at its typical moving speed in this time (s).
+SIGMA_V_TIME = 0.075
+#: Weight of the path length between two poses in their distance (with ease on).
+PATH_GATE = 0.25
+#: The ease kernel is a Gaussian cut at this many σe (the hold it protects erodes exactly that far).
+EASE_TRUNCATE = 2.5
+#: A pose rests while it moves slower than this share of the typical moving speed.
+REST_FRACTION = 1e-3
+#: Shortest drawn pause the ease keeps as a hold, seconds (one frame at 24 fps).
+MIN_HOLD = 1 / 24
+#: A move next to a hold is played at most this many times faster to make room for the ease.
+MAX_SQUEEZE = 4.0
 
 
 @dataclass(frozen=True)
@@ -58,12 +85,15 @@ class FilterParams:
         passes: how many times the filter is applied (≥ 1); more passes, stronger holds.
         strength: blend α of the warp, t + α·(t' − t); 0 is the identity, 1 the full filter,
             up to 2 to exaggerate (the result is kept monotone).
+        ease: σe, seconds (0 … `MAX_EASE`): how long the motion takes to slow into a hold and
+            speed out of it (`ease_warp`). 0 is the paper's filter as Holdframe had it before.
     """
 
     sigma_s: float = 0.15
     sigma_v: float | None = None
     passes: int = 1
     strength: float = 1.0
+    ease: float = DEFAULT_EASE
 
     def __post_init__(self) -> None:
         check_positive("sigma_s", self.sigma_s)
@@ -75,6 +105,11 @@ class FilterParams:
             raise HoldframeError(f"passes: must be between 1 and {MAX_PASSES}, got {self.passes}")
         if not (isinstance(self.strength, int | float) and 0.0 <= self.strength <= MAX_STRENGTH):
             raise HoldframeError(f"strength: must be between 0 and 2, got {self.strength!r}")
+        ease = self.ease
+        if isinstance(ease, bool) or not isinstance(ease, int | float | np.floating):
+            raise HoldframeError(f"ease: must be a number of seconds, got {ease!r}")
+        if not (math.isfinite(ease) and 0.0 <= ease <= MAX_EASE):
+            raise HoldframeError(f"ease: must be between 0 and {MAX_EASE:g} s, got {ease!r}")
 
 
 def check_positive(name: str, value: object) -> None:
@@ -143,14 +178,19 @@ def uniform_grid(traj: Trajectory, h: float) -> FloatArray:
 
 
 def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
-    """The data-derived σv: 0.5 · typical speed · σs, space units.
+    """The data-derived σv: typical moving speed · `SIGMA_V_TIME` (75 ms), space units.
+
+    σv is a pose scale: how far apart two poses may be and still count as the same pose. It does
+    not depend on σs, so a longer σs reaches further without also blurring which poses are alike
+    (with σv ∝ σs, as before, a growing σs made every pose look alike and weakened the holds).
+    At the default σs = 0.15 s it equals the former rule, 0.5 · typical speed · σs.
 
     The typical speed is the median over the time the motion moves (on a uniform grid, so a dense
     cluster of input events does not count more than a sparse one; holds are left out, so a
     motion that rests a lot still gets a σv that suits its movement). A motion that never moves
-    gets 1.0 (the value then does not matter).
+    gets 1.0 (the value then does not matter). ``sigma_s`` is not used (kept for callers).
     """
-    grid = uniform_grid(traj, grid_step(traj, sigma_s))
+    grid = uniform_grid(traj, grid_step(traj, 2 * SIGMA_V_TIME))
     pts = traj.at(grid)
     speed = np.linalg.norm(np.diff(pts, axis=0), axis=1) / np.diff(grid)
     mean = traj.length() / traj.duration
@@ -158,7 +198,7 @@ def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
         return 1.0
     moving = speed[speed > 0.05 * mean]
     typical = float(np.median(moving)) if moving.size else mean
-    return 0.5 * typical * sigma_s
+    return typical * SIGMA_V_TIME
 
 
 def _bilateral_weights(
@@ -267,23 +307,186 @@ def monotone_warp(warp: FloatArray, start: float, end: float) -> FloatArray:
     return out
 
 
+def _point_pad(values: FloatArray, half: int) -> FloatArray:
+    """``values`` (M × D) continued ``half`` rows past both ends by point reflection.
+
+    Row −k is 2·v₀ − v_k and row M−1+k is 2·v_end − v_{M−1−k}: the motion runs on through its
+    first and last pose (repeated, with the drift that implies, for very short motions).
+    """
+    m = len(values)
+    if m == 1:
+        return np.repeat(values, 2 * half + 1, axis=0)
+    period = 2 * (m - 1)
+    q, r = np.divmod(np.arange(-half, m + half), period)
+    first, last = values[0], values[-1]
+    inside = (r <= m - 1)[:, None]
+    base = np.where(
+        inside, values[np.minimum(r, m - 1)], 2 * last - values[np.clip(period - r, 0, m - 1)]
+    )
+    return base + (2 * q)[:, None] * (last - first)
+
+
+def _point_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: float) -> FloatArray:
+    """`_bilateral_offsets` with the poses point-reflected at both ends instead of mirrored."""
+    half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
+    if half < 1:
+        return np.zeros(len(poses))
+    padded = _point_pad(poses, half)
+    return _bilateral_offsets(padded, h, sigma_s, sigma_v)[half : half + len(poses)]
+
+
+def _gated_poses(traj: Trajectory) -> Callable[[FloatArray], FloatArray]:
+    """Poses at given times with one more coordinate, `PATH_GATE` · arc length (space units).
+
+    The distance of two poses then grows with the path travelled between them, so a later pass
+    through the same place is not taken for the same moment.
+    """
+    arc = traj.arc_length()
+
+    def poses(times: FloatArray) -> FloatArray:
+        return np.column_stack([traj.at(times), PATH_GATE * np.interp(times, traj.t, arc)])
+
+    return poses
+
+
+def _runs(mask: NDArray[np.bool_]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
+    """Start and stop (exclusive) indices of the runs of True in ``mask``."""
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    return np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+
+
+def _make_room_for_holds(
+    spacing: FloatArray,
+    traj: Trajectory,
+    arc: FloatArray,
+    grid: FloatArray,
+    warp: FloatArray,
+    reach: float,
+) -> FloatArray:
+    """The output arc length ``spacing`` (on ``grid``) with every drawn hold widened by what the
+    ease will take from it, so that after easing each hold lasts at least as long as drawn.
+
+    A hold is a run of the grid where the output rests (slower than `REST_FRACTION` of its typical
+    moving speed) on a pose where the original rested for at least `MIN_HOLD`. The ease kernel
+    eats exactly ``reach`` seconds into each side of a hold that borders motion; where the filter
+    already made the hold longer than drawn, that extra time is used first, and the rest is taken
+    from the neighbouring moves, which are played proportionally faster (at most `MAX_SQUEEZE`
+    times), so their own timing — slow parts and all — keeps its shape.
+    """
+    m = len(grid)
+    duration = traj.duration
+    speed = np.diff(spacing) / np.diff(grid)
+    mean = float(arc[-1]) / duration
+    moving = speed[speed > 0.05 * mean]
+    typical = float(np.median(moving)) if moving.size else mean
+    starts, stops = _runs(speed <= REST_FRACTION * typical)
+    tol = REST_FRACTION * typical * (grid[1] - grid[0])
+    holds = []  # [first grid index, last grid index, room wanted before, room wanted after]
+    for i0, i1 in zip(starts.tolist(), stops.tolist(), strict=True):
+        level = np.interp(warp[[i0, i1]], traj.t, arc)
+        j0 = int(np.searchsorted(arc, level[0] - tol, "left"))
+        j1 = int(np.searchsorted(arc, level[1] + tol, "right")) - 1
+        drawn = float(traj.t[j1] - traj.t[j0]) if j1 > j0 else 0.0
+        sides = (i0 > 0) + (i1 < m - 1)
+        if drawn < MIN_HOLD or sides == 0:
+            continue
+        room = max(0.0, reach - (grid[i1] - grid[i0] - drawn) / sides)
+        holds.append([i0, i1, room if i0 > 0 else 0.0, room if i1 < m - 1 else 0.0])
+    if not holds:
+        return spacing
+    # each move between two holds (or a hold and an end) gives up at most 1 − 1/MAX_SQUEEZE
+    for k in range(len(holds) + 1):
+        lo = grid[holds[k - 1][1]] if k > 0 else grid[0]
+        hi = grid[holds[k][0]] if k < len(holds) else grid[-1]
+        give = (holds[k - 1][3] if k > 0 else 0.0) + (holds[k][2] if k < len(holds) else 0.0)
+        limit = (hi - lo) * (1.0 - 1.0 / MAX_SQUEEZE)
+        if give > limit:
+            scale = limit / give
+            if k > 0:
+                holds[k - 1][3] *= scale
+            if k < len(holds):
+                holds[k][2] *= scale
+    new_t, old_t = [grid[0]], [grid[0]]
+    for i0, i1, before, after in holds:
+        for new, old in ((grid[i0] - before, grid[i0]), (grid[i1] + after, grid[i1])):
+            if old_t[-1] < old < grid[-1]:
+                new_t.append(new)
+                old_t.append(old)
+    new_t.append(grid[-1])
+    old_t.append(grid[-1])
+    return np.interp(np.interp(grid, new_t, old_t), grid, spacing)
+
+
+def _smooth_point_reflected(values: FloatArray, sigma: float, radius: int) -> FloatArray:
+    """Gaussian of ``sigma`` samples cut at ``radius``, values point-reflected at both ends.
+
+    A straight line stays exactly a straight line, and the first and last values are kept.
+    """
+    taps = np.exp(-0.5 * (np.arange(-radius, radius + 1) / sigma) ** 2)
+    taps /= taps.sum()
+    padded = _point_pad(values[:, None], radius)[:, 0]
+    if radius > 64:
+        return oaconvolve(padded, taps, mode="valid")
+    return np.convolve(padded, taps, mode="valid")
+
+
+def ease_warp(traj: Trajectory, grid: FloatArray, warp: FloatArray, sigma_e: float) -> FloatArray:
+    """Ease the warp ``warp`` (t' on the uniform ``grid``) into and out of every hold.
+
+    The spacing of the retimed motion is its arc length as a function of output time,
+    s(t) = S(t'(t)) with S the original's arc length: non-decreasing, flat where it holds. It is
+    smoothed by a Gaussian of width ``sigma_e`` seconds (cut at `EASE_TRUNCATE` σe, point-reflected
+    at both ends so the first and last pose stay put), and mapped back to original times through
+    S: t''(t) = S⁻¹(s̃(t)). The result is again a warp of the original, so every pose stays on the
+    path and time never runs backwards; a stop that was abrupt now slows in over a few frames,
+    and isolated speed spikes (from noise in the pose distances or plateaus of the monotone
+    projection) are smoothed away. Before smoothing, each drawn hold is widened by what the
+    smoothing will take from it (`_make_room_for_holds`), so no hold ends up shorter than drawn.
+    """
+    arc = traj.arc_length()
+    total = float(arc[-1])
+    m = len(grid)
+    if sigma_e <= 0 or m < 3 or not total > 0:
+        return warp
+    h = (grid[-1] - grid[0]) / (m - 1)
+    radius = int(EASE_TRUNCATE * sigma_e / h + 0.5)
+    if radius < 1:
+        return warp
+    # arc length that creeps by a hair while resting: strictly increasing, so S⁻¹ is one-valued
+    # and walks through a rest at the pace the warp gave it
+    arc_up = arc + (1e-9 * total / traj.duration) * (traj.t - traj.start)
+    spacing = np.interp(warp, traj.t, arc_up)
+    spacing = _make_room_for_holds(spacing, traj, arc, grid, warp, radius * h)
+    smooth = _smooth_point_reflected(spacing, sigma_e / h, radius)
+    smooth = np.clip(np.maximum.accumulate(smooth), arc_up[0], arc_up[-1])
+    return monotone_warp(np.interp(smooth, arc_up, traj.t), traj.start, traj.end)
+
+
 def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult:
     """Re-time ``traj`` with the animation bilateral filter.
 
     Each pass filters the motion produced by the previous one; the warps compose, so the result is
-    always x(t'(t)) of the original motion. Strength blends the composed warp with the identity.
+    always x(t'(t)) of the original motion. With ``ease`` > 0 the passes use point-reflected ends
+    and path-gated pose distances, and the composed warp is eased (`ease_warp`). Strength then
+    blends the warp with the identity.
     """
     params = params or FilterParams()
     sigma_v = params.sigma_v if params.sigma_v is not None else auto_sigma_v(traj, params.sigma_s)
     grid = uniform_grid(traj, grid_step(traj, params.sigma_s))
     h = float(grid[1] - grid[0])
+    eased = params.ease > 0
+    poses_at = _gated_poses(traj) if eased else traj.at
+    offsets_of = _point_offsets if eased else _bilateral_offsets
     warp = grid.copy()
-    current = traj.at(grid)
-    for _ in range(params.passes):
-        offsets = _bilateral_offsets(current, h, params.sigma_s, sigma_v)
+    current = poses_at(grid)
+    for n in range(params.passes):
+        offsets = offsets_of(current, h, params.sigma_s, sigma_v)
         step_warp = monotone_warp(grid + offsets, traj.start, traj.end)
         warp = np.interp(step_warp, grid, warp)  # t'_total(t) = t'_prev(t'_this(t))
-        current = traj.at(warp)
+        if n + 1 < params.passes:
+            current = poses_at(warp)
+    if eased:
+        warp = ease_warp(traj, grid, warp, params.ease)
     if params.strength != 1.0:
         warp = monotone_warp(grid + params.strength * (warp - grid), traj.start, traj.end)
     source_t = np.interp(traj.t, grid, warp)
