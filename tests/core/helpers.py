@@ -20,3 +20,25 @@ def distance_to_polyline(points: np.ndarray, polyline: np.ndarray) -> np.ndarray
 def share_near_extremes(values: np.ndarray, amplitude: float, centre: float = 0.0) -> float:
     """Share of samples whose value is within 10 % of the amplitude from ±amplitude."""
     return float(np.mean(np.abs(values - centre) > 0.9 * amplitude))
+
+
+def spike_share(times: np.ndarray, poses: np.ndarray, window: float = 0.25) -> float:
+    """Share of frames faster than twice the median speed of the frames within ±window seconds.
+
+    ``times`` must be uniform. Frames that barely move (under 1 % of the median moving speed)
+    never count, so rounding noise inside a hold is not a spike.
+    """
+    speed = np.linalg.norm(np.diff(poses, axis=0), axis=1) / np.diff(times)
+    half = round(window / (times[1] - times[0]))
+    padded = np.concatenate([np.full(half, speed[0]), speed, np.full(half, speed[-1])])
+    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1)
+    local = np.median(windows, axis=1)
+    moving = speed[speed > 0.05 * speed.mean()]
+    floor = 0.01 * np.median(moving)
+    return float(np.mean((speed > 2 * local) & (speed > floor)))
+
+
+def frame_spacing(at, start: float, end: float, fps: float = 24.0, phase: float = 0.0):
+    """Distance moved in each frame (fps, frames starting ``phase`` frames after ``start``)."""
+    t = np.arange(start + phase / fps, end + 1e-9, 1 / fps)
+    return np.linalg.norm(np.diff(at(t), axis=0), axis=1)

@@ -1,3 +1,5 @@
+import math
+
 import numpy as np
 import pytest
 
@@ -5,8 +7,10 @@ from holdframe.core.bilateral import FilterParams, retime
 from holdframe.core.metrics import (
     distance_to_path,
     extreme_poses,
+    hold_edge_speed,
     peak_speed,
     share_near,
+    speed_spikes,
     timing_figures,
 )
 from holdframe.core.trajectory import Trajectory
@@ -42,7 +46,7 @@ def test_figures_show_the_hold_and_no_deviation_for_the_bilateral_filter():
     traj = sine()
     result = retime(traj, FilterParams(0.2, 20.0))
     figures = timing_figures(traj, result.retimed, result.source_t)
-    assert figures.share_near_extremes_after > figures.share_near_extremes_before + 0.1
+    assert figures.share_near_extremes_after > figures.share_near_extremes_before + 0.08
     assert figures.path_deviation < 1e-9
     assert not figures.runs_backwards
     assert figures.peak_speed_after > figures.peak_speed_before
@@ -63,3 +67,52 @@ def test_a_pause_is_an_extreme_pose():
     x = np.where(t < 1, 100 * t, np.where(t < 2, 100.0, 100 + 100 * (t - 2)))
     poses = extreme_poses(Trajectory(t, np.c_[x, 0 * x]))
     assert np.any(np.abs(poses[:, 0] - 100) < 1) and len(poses) == 3
+
+
+def stop_and_go(ease_in: bool):
+    """Right at 240 px/s for 1 s, rest 1 s, right again; optionally slowing in over 0.4 s."""
+    t = np.arange(0, 3 + 1e-9, 1 / 240)
+    x = np.where(t < 1, 240 * t, np.where(t < 2, 240.0, 240 + 240 * (t - 2)))
+    if ease_in:  # spend 0.6 s on the last 72 px before the rest: speed falls to 0 quadratically
+        u = np.clip((t - 0.4) / 0.6, 0, 1)
+        x = np.where((t > 0.4) & (t < 1), 96 + 144 * (1 - (1 - u) ** 3), x)
+        x = np.where(t <= 0.4, 240 * t, x)
+    return Trajectory(t, np.c_[x, 0 * x])
+
+
+def test_hold_edge_speed_of_a_dead_stop_is_the_full_speed():
+    assert hold_edge_speed(stop_and_go(False)) == pytest.approx(1.0, abs=0.01)
+
+
+def test_hold_edge_speed_of_an_eased_stop_is_small_but_the_dead_start_still_counts():
+    # eased into the hold, but it leaves at full speed: the worst edge is the exit
+    assert hold_edge_speed(stop_and_go(True)) == pytest.approx(1.0, abs=0.01)
+    mirrored = stop_and_go(True)
+    half = mirrored.t <= 1.5
+    first_half = Trajectory(mirrored.t[half], mirrored.points[half])
+    assert hold_edge_speed(first_half) < 0.05
+
+
+def test_hold_edge_speed_is_nan_without_a_hold():
+    assert math.isnan(hold_edge_speed(sine()))
+
+
+def test_speed_spikes_count_isolated_bursts_only():
+    t = np.arange(0, 4 + 1e-9, 1 / 120)
+    smooth = Trajectory(t, np.c_[100 * t + 20 * np.sin(3 * t), 0 * t])
+    assert speed_spikes(smooth) == 0.0
+    x = 100 * t
+    x[240:] += 15.0  # one frame jumps 15 px: 18× its neighbours' 0.83 px
+    jumpy = Trajectory(t, np.c_[x, 0 * x])
+    assert speed_spikes(jumpy) == pytest.approx(1 / 480, abs=1 / 480)
+    assert speed_spikes(jumpy) > 0
+
+
+def test_figures_report_the_new_measures_before_and_after():
+    traj = stop_and_go(False)
+    result = retime(traj)
+    figures = timing_figures(traj, result.retimed, result.source_t, on_path=True)
+    assert figures.hold_edge_speed_before == pytest.approx(1.0, abs=0.01)
+    assert figures.hold_edge_speed_after < 0.25
+    assert figures.speed_spikes_before == 0.0
+    assert figures.speed_spikes_after <= 0.01

@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy.ndimage import uniform_filter1d
+from scipy.ndimage import median_filter, uniform_filter1d
 from scipy.signal import find_peaks
 from scipy.spatial import cKDTree
 
@@ -20,6 +20,17 @@ from holdframe.core.trajectory import FloatArray, Trajectory
 MEASURE_RATE = 240.0
 #: A pose is "near" an extreme pose within this share of the path's bounding-box diagonal.
 NEAR_FRACTION = 0.05
+#: Frames per second of the animator's timing chart (the figures that look at single frames).
+CHART_RATE = 24.0
+#: A chart frame rests when it moves less than this share of the typical moving spacing; a hold
+#: is at least `HOLD_FRAMES` resting frames in a row.
+REST_SPACING = 0.01
+HOLD_FRAMES = 2
+#: Speed spikes: frames (at `SPIKE_RATE` per second) faster than `SPIKE_FACTOR` × the median
+#: speed of the frames within ±`SPIKE_WINDOW` seconds.
+SPIKE_RATE = 120.0
+SPIKE_WINDOW = 0.25
+SPIKE_FACTOR = 2.0
 
 
 def _measure_grid(traj: Trajectory) -> FloatArray:
@@ -83,6 +94,65 @@ def peak_speed(traj: Trajectory, sampled: tuple[FloatArray, FloatArray] | None =
     """Largest speed, space units per second, measured on the uniform grid."""
     grid, pts = sampled or _sampled(traj)
     return float((np.linalg.norm(np.diff(pts, axis=0), axis=1) / np.diff(grid)).max())
+
+
+def _typical(spacing: FloatArray) -> float:
+    """Median of the values above 5 % of their mean (the typical moving value); 0 if none."""
+    mean = float(spacing.mean()) if spacing.size else 0.0
+    moving = spacing[spacing > 0.05 * mean]
+    return float(np.median(moving)) if mean > 0 and moving.size else 0.0
+
+
+def _rest_runs(mask: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    return np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+
+
+def hold_edge_speed(traj: Trajectory) -> float:
+    """Speed at hold edges: the largest spacing of a frame next to a hold, as a share of the
+    typical moving spacing (1.0: the motion stops dead at full speed; an eased stop is a few %).
+
+    Frames are those of the timing chart (`CHART_RATE`); a hold is `HOLD_FRAMES` or more frames
+    in a row that move less than `REST_SPACING` of the typical spacing. The frames are laid at
+    four phases (0, ¼, ½, ¾ of a frame) and the worst is reported, so where the hold falls
+    between two frames does not decide the figure. NaN when the motion has no hold.
+    """
+    frame = 1.0 / CHART_RATE
+    worst = math.nan
+    for phase in (0.0, 0.25, 0.5, 0.75):
+        t = np.arange(traj.start + phase * frame, traj.end + 1e-9, frame)
+        if len(t) < HOLD_FRAMES + 2:
+            continue
+        spacing = np.linalg.norm(np.diff(traj.at(t), axis=0), axis=1)
+        typical = _typical(spacing)
+        if typical <= 0:
+            continue
+        starts, stops = _rest_runs(spacing <= REST_SPACING * typical)
+        for a, b in zip(starts.tolist(), stops.tolist(), strict=True):
+            if b - a < HOLD_FRAMES:
+                continue
+            for edge in (a - 1, b):
+                if 0 <= edge < len(spacing):
+                    share = float(spacing[edge]) / typical
+                    worst = share if math.isnan(worst) else max(worst, share)
+    return worst
+
+
+def speed_spikes(traj: Trajectory) -> float:
+    """Share of frames (0..1) faster than twice the median speed of their surrounding ±0.25 s.
+
+    Frames at `SPIKE_RATE` per second (fewer for very long motions, like the other measures);
+    a frame must also move more than `REST_SPACING` of the typical speed to count, so rounding
+    noise in a hold is not a spike.
+    """
+    count = max(min(int(traj.duration * SPIKE_RATE) + 1, 8 * len(traj) + 4096), 3)
+    t = np.linspace(traj.start, traj.end, count)
+    speed = np.linalg.norm(np.diff(traj.at(t), axis=0), axis=1) / np.diff(t)
+    rate = (count - 1) / traj.duration
+    half = max(1, round(SPIKE_WINDOW * rate))
+    local = median_filter(speed, size=2 * half + 1, mode="nearest")
+    floor = REST_SPACING * _typical(speed)
+    return float(np.mean((speed > SPIKE_FACTOR * local) & (speed > floor)))
 
 
 def _segment_distances(points: FloatArray, a: FloatArray, ab: FloatArray) -> FloatArray:
@@ -175,6 +245,10 @@ class TimingFigures:
     peak_speed_after: float
     path_deviation: float  # NaN: not measured yet
     runs_backwards: bool | None  # None: not measured yet
+    hold_edge_speed_before: float  # share of the typical moving spacing; NaN: no hold
+    hold_edge_speed_after: float
+    speed_spikes_before: float  # share of frames
+    speed_spikes_after: float
 
 
 @dataclass(frozen=True)
@@ -185,13 +259,22 @@ class TimingReference:
     radius: float
     share_near_extremes: float
     peak_speed: float
+    hold_edge_speed: float
+    speed_spikes: float
 
 
 def timing_reference(original: Trajectory) -> TimingReference:
-    """Extreme poses, the "near" radius, and the original's own share and peak speed."""
+    """Extreme poses, the "near" radius, and the original's own figures."""
     poses = extreme_poses(original)
     radius = near_radius(original)
-    return TimingReference(poses, radius, share_near(original, poses, radius), peak_speed(original))
+    return TimingReference(
+        poses,
+        radius,
+        share_near(original, poses, radius),
+        peak_speed(original),
+        hold_edge_speed(original),
+        speed_spikes(original),
+    )
 
 
 def timing_figures(
@@ -203,7 +286,7 @@ def timing_figures(
     reference: TimingReference | None = None,
     measure_path: bool = True,
 ) -> TimingFigures:
-    """Measure ``result`` against ``original``: holds, peak speed, distance from the path.
+    """Measure ``result`` against ``original``: holds, speeds, spikes, distance from the path.
 
     Time runs backwards when the source time of some pose comes before that of the pose before
     it: ``source_t`` for a retiming method, otherwise the time of the nearest point on the
@@ -240,4 +323,8 @@ def timing_figures(
         peak_speed_after=peak_speed(result, sampled),
         path_deviation=deviation,
         runs_backwards=backwards,
+        hold_edge_speed_before=ref.hold_edge_speed,
+        hold_edge_speed_after=hold_edge_speed(result),
+        speed_spikes_before=ref.speed_spikes,
+        speed_spikes_after=speed_spikes(result),
     )

@@ -1,0 +1,171 @@
+"""Issue 7: the ease (P8), smooth spacing (P9), a σs that reaches further, ease 0 = old filter."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from holdframe.core.bilateral import DEFAULT_EASE, FilterParams, retime
+from holdframe.core.metrics import share_near, timing_reference
+from holdframe.core.timed_path import load_timed_path
+from holdframe.core.trajectory import Trajectory
+from holdframe.sources.bvh import bvh_trajectory, parse_bvh
+
+from .helpers import distance_to_polyline, frame_spacing, spike_share
+from .make_old_filter_reference import CASES
+
+EXAMPLES = Path(__file__).resolve().parents[2] / "assets" / "examples"
+RATE = 120.0
+
+
+def move_pause_move(speed=600.0, leg=1.0, rest=0.8, rate=RATE):
+    """Constant speed to the right, an abrupt stop, a rest, and constant speed back."""
+    t = np.arange(0, 2 * leg + rest + 1e-9, 1 / rate)
+    far = speed * leg
+    x = np.where(t < leg, speed * t, np.where(t < leg + rest, far, far - speed * (t - leg - rest)))
+    return Trajectory(t, np.c_[x, 0.3 * x])
+
+
+def hold_duration(at, rest_pose, start, end, step=1e-3):
+    """Seconds during which the motion ``at`` shows exactly (≤ 1e-6) the resting pose."""
+    t = np.arange(start, end, step)
+    at_rest = np.linalg.norm(at(t) - rest_pose, axis=1) <= 1e-6
+    return float(at_rest.sum() * step)
+
+
+def example(name):
+    return load_timed_path(EXAMPLES / f"{name}.json").original
+
+
+def capture(name):
+    path = EXAMPLES / "mocap" / name
+    return bvh_trajectory(parse_bvh(path.read_text(), str(path)))
+
+
+# -- P8: ease into and out of a drawn hold ----------------------------------------------------
+
+
+@pytest.mark.parametrize("phase", [0.0, 1 / 3, 2 / 3])
+def test_move_pause_move_eases_into_and_out_of_the_hold(phase):
+    traj = move_pause_move()
+    result = retime(traj)  # default settings: ease on
+    assert result.params.ease == DEFAULT_EASE > 0
+    spacing = frame_spacing(result.retimed_at, traj.start, traj.end, phase=phase)
+    typical = 600.0 * np.hypot(1, 0.3) / 24  # the drawn spacing while moving
+    resting = spacing <= 1e-6
+    hold = np.flatnonzero(resting)
+    first, last = hold[0], hold[-1]
+    assert np.all(resting[first : last + 1])  # one hold
+    before = spacing[first - 4 : first]  # the frame before the 3 frames, and the 3 frames
+    after = spacing[last + 1 : last + 5]
+    assert np.all(np.diff(before) < 0), before  # each of the 3 frames moves less than the last
+    assert np.all(np.diff(after) > 0), after
+    assert spacing[first - 1] <= 0.25 * typical
+    assert spacing[last + 1] <= 0.25 * typical
+    moving = spacing[spacing > 1e-6]
+    assert spacing[first - 1] <= 0.25 * np.median(moving)
+    assert spacing[last + 1] <= 0.25 * np.median(moving)
+
+
+def test_move_pause_move_keeps_the_drawn_hold_the_path_and_the_ends():
+    traj = move_pause_move()
+    result = retime(traj)
+    rest_pose = traj.at([1.4])[0]
+    drawn = hold_duration(traj.at, rest_pose, traj.start, traj.end)
+    assert drawn == pytest.approx(0.8, abs=0.01)
+    assert hold_duration(result.retimed_at, rest_pose, traj.start, traj.end) >= drawn - 1e-3
+    dense = np.linspace(traj.start, traj.end, 5000)
+    assert distance_to_polyline(result.retimed_at(dense), traj.points).max() <= 1e-6
+    assert result.source_t[0] == traj.start and result.source_t[-1] == traj.end
+    assert np.all(np.diff(result.grid_warp) >= 0)
+    assert np.all(np.diff(result.source_t) >= 0)
+
+
+def test_without_ease_the_same_motion_stops_dead():
+    # the contrast the ease removes: the plain filter arrives at full speed (issue 7)
+    traj = move_pause_move()
+    result = retime(traj, FilterParams(ease=0.0))
+    worst = 0.0
+    for phase in (0.0, 1 / 3, 2 / 3):
+        spacing = frame_spacing(result.retimed_at, traj.start, traj.end, phase=phase)
+        first = np.flatnonzero(spacing <= 1e-6)[0]
+        worst = max(worst, spacing[first - 1] / (600.0 * np.hypot(1, 0.3) / 24))
+    assert worst > 0.5
+
+
+@settings(max_examples=25, deadline=None)
+@given(
+    speed=st.floats(50, 3000),
+    leg=st.floats(0.3, 1.5),
+    rest=st.floats(0.1, 1.2),
+    sigma_s=st.floats(0.03, 0.5),
+    ease_share=st.floats(0.05, 1.0),
+    strength=st.floats(0.5, 1.0),
+)
+def test_a_drawn_hold_is_never_shorter_than_drawn(speed, leg, rest, sigma_s, ease_share, strength):
+    # the guarantee holds while the move next to the hold lasts at least 7 σe (README)
+    ease = ease_share * leg / 7
+    traj = move_pause_move(speed, leg, rest)
+    result = retime(traj, FilterParams(sigma_s=sigma_s, ease=ease, strength=strength))
+    rest_pose = traj.at([leg + rest / 2])[0]
+    drawn = hold_duration(traj.at, rest_pose, traj.start, traj.end)
+    assert hold_duration(result.retimed_at, rest_pose, traj.start, traj.end) >= drawn - 1e-3
+    assert np.all(np.diff(result.source_t) >= 0)
+
+
+# -- P9: smooth spacing on capture data -------------------------------------------------------
+
+
+@pytest.mark.parametrize(
+    "name", ["cmu_131_01_start_walk_stop.bvh", "cmu_131_03_start_hop_stop.bvh"]
+)
+def test_capture_retimed_with_defaults_has_no_speed_spikes_and_holds_longer(name):
+    traj = capture(name)
+    result = retime(traj)
+    frames = np.linspace(traj.start, traj.end, int(traj.duration * RATE) + 1)
+    assert spike_share(frames, traj.at(frames)) <= 0.01  # the capture itself is smooth
+    assert spike_share(frames, result.retimed_at(frames)) <= 0.01
+    plain = retime(traj, FilterParams(ease=0.0))
+    assert spike_share(frames, plain.retimed_at(frames)) > 0.03  # what the ease fixes
+    ref = timing_reference(traj)
+    assert share_near(result.retimed, ref.poses, ref.radius) > ref.share_near_extremes
+
+
+# -- σs reaches further ----------------------------------------------------------------------
+
+
+def zig_zag(rate=RATE):
+    """A hand-drawn zig-zag: five strokes, each slowing into its corner."""
+    t = np.arange(0, 4 + 1e-9, 1 / rate)
+    leg = 0.5
+    k = np.floor(t / leg)
+    u = t / leg - k
+    s = k + u - 0.7 * np.sin(2 * np.pi * u) / (2 * np.pi)
+    x = 60 * s
+    y = np.where(k % 2 == 0, 200 * (s - k), 200 * (1 - (s - k)))
+    return Trajectory(t, np.c_[x, y])
+
+
+@pytest.mark.parametrize("name", ["wave", "stroke", "zig-zag"])
+def test_time_near_extremes_does_not_fall_as_sigma_s_grows(name):
+    traj = zig_zag() if name == "zig-zag" else example(name)
+    ref = timing_reference(traj)
+    shares = [
+        share_near(retime(traj, FilterParams(sigma_s)).retimed, ref.poses, ref.radius)
+        for sigma_s in (0.05, 0.1, 0.2, 0.4, 0.8)
+    ]
+    assert np.all(np.diff(shares) >= 0), shares
+    assert shares[-1] > ref.share_near_extremes
+
+
+# -- ease 0 is the filter as it was -----------------------------------------------------------
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_ease_zero_reproduces_the_filter_before_the_ease(case):
+    reference = np.load(Path(__file__).parent / "data" / "old_filter.npz")[case]
+    name, kwargs = CASES[case]
+    result = retime(example(name), FilterParams(**kwargs, ease=0.0))
+    np.testing.assert_allclose(result.source_t, reference, rtol=0, atol=1e-12)
