@@ -117,7 +117,8 @@ def hold_edge_speed(traj: Trajectory) -> float:
     four phases (0, ¼, ½, ¾ of a frame) and the worst is reported, so where the hold falls
     between two frames does not decide the figure. NaN when the motion has no hold.
     """
-    frame = 1.0 / CHART_RATE
+    # never more frames than the other measures use (very long motions get longer frames)
+    frame = max(1.0 / CHART_RATE, traj.duration / (8 * len(traj) + 4096))
     worst = math.nan
     for phase in (0.0, 0.25, 0.5, 0.75):
         t = np.arange(traj.start + phase * frame, traj.end + 1e-9, frame)
@@ -149,7 +150,7 @@ def speed_spikes(traj: Trajectory) -> float:
     t = np.linspace(traj.start, traj.end, count)
     speed = np.linalg.norm(np.diff(traj.at(t), axis=0), axis=1) / np.diff(t)
     rate = (count - 1) / traj.duration
-    half = max(1, round(SPIKE_WINDOW * rate))
+    half = min(max(1, round(SPIKE_WINDOW * rate)), len(speed))
     local = median_filter(speed, size=2 * half + 1, mode="nearest")
     floor = REST_SPACING * _typical(speed)
     return float(np.mean((speed > SPIKE_FACTOR * local) & (speed > floor)))
