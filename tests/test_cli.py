@@ -11,6 +11,8 @@ import jsonschema
 import numpy as np
 import pytest
 
+from holdframe.core.bilateral import FilterParams, retime
+from holdframe.core.timed_path import load_timed_path
 from holdframe.resources import asset
 
 SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
@@ -64,6 +66,8 @@ def test_retime_options_reach_the_filter(tmp_path):
         "0.5",
         "--sigma-s",
         "0.1",
+        "--ease",
+        "0.12",
     )
     assert proc.returncode == 0, proc.stderr
     assert json.loads(out.read_text())["filter"] == {
@@ -72,7 +76,38 @@ def test_retime_options_reach_the_filter(tmp_path):
         "sigma_v": 7.5,
         "passes": 2,
         "strength": 0.5,
+        "ease": 0.12,
     }
+
+
+def test_ease_defaults_on_and_a_file_without_it_replays_without_it(tmp_path):
+    fresh = tmp_path / "fresh.json"
+    assert run("retime", asset("examples/stroke.json"), "-o", fresh).returncode == 0
+    data = json.loads(fresh.read_text())
+    assert data["filter"]["ease"] == 0.06
+    jsonschema.validate(data, SCHEMA)
+    # a file written before the ease existed: its filter has no "ease", so it means ease 0
+    old = tmp_path / "old.json"
+    del data["filter"]["ease"]
+    data["filter"]["sigma_v_auto"] = False
+    data["filter"]["sigma_v"] = 20.0
+    old.write_text(json.dumps(data))
+    again = tmp_path / "again.json"
+    assert run("retime", old, "-o", again).returncode == 0
+    replay = json.loads(again.read_text())
+    assert replay["filter"]["ease"] == 0.0
+    doc = load_timed_path(asset("examples/stroke.json"))
+    plain = retime(doc.original, FilterParams(0.15, 20.0, ease=0.0))
+    np.testing.assert_allclose(replay["retimed"]["source_t"], plain.source_t, atol=1e-12)
+
+
+@pytest.mark.parametrize("value", ["-0.1", "0.6", "nan", "soon"])
+def test_bad_ease_is_refused_in_one_line(tmp_path, value):
+    out = tmp_path / "o.json"
+    proc = run("retime", asset("examples/stroke.json"), "-o", out, f"--ease={value}")
+    assert proc.returncode == 2
+    assert proc.stderr.count("\n") == 1 and "--ease" in proc.stderr
+    assert not out.exists()
 
 
 def test_retime_fps_gives_exact_frames(tmp_path):
@@ -280,11 +315,40 @@ def test_compare_writes_every_method_with_the_same_figures(tmp_path):
             "peak_speed_before",
             "peak_speed_after",
             "runs_backwards",
+            "hold_edge_speed_before",
+            "hold_edge_speed_after",
+            "speed_spikes_before",
+            "speed_spikes_after",
         }
     assert methods["cartoon"]["params"]["amount"] == 2
     assert methods["keyframe-ease"]["params"]["curve"] == "cubic"
     assert methods["animation-bilateral"]["figures"]["path_deviation"] < 1e-9
     assert methods["image-bilateral"]["figures"]["path_deviation"] > 1
+
+
+def test_compare_reports_the_eased_hold_and_the_dead_stop_without_ease(tmp_path):
+    reports = {}
+    for ease in ("0.06", "0"):
+        out = tmp_path / f"report-{ease}.json"
+        proc = run(
+            "compare",
+            asset("examples/stroke.json"),
+            "-o",
+            out,
+            "--set",
+            f"animation-bilateral.ease={ease}",
+        )
+        assert proc.returncode == 0, proc.stderr
+        reports[ease] = json.loads(out.read_text())["methods"]["animation-bilateral"]["figures"]
+    eased, plain = reports["0.06"], reports["0"]
+    assert eased["hold_edge_speed_before"] > 1  # the stroke pauses mid-arc, at full speed
+    assert eased["hold_edge_speed_after"] < 0.25
+    assert plain["hold_edge_speed_after"] > 1
+    assert eased["speed_spikes_after"] < plain["speed_spikes_after"]
+    out = tmp_path / "wave.json"
+    assert run("compare", asset("examples/wave.json"), "-o", out).returncode == 0
+    figures = json.loads(out.read_text())["methods"]["animation-bilateral"]["figures"]
+    assert figures["hold_edge_speed_before"] is None  # no hold: null, not NaN
 
 
 def test_compare_bad_setting_is_refused(tmp_path):

@@ -17,7 +17,7 @@ from collections.abc import Callable, Sequence
 from typing import NoReturn
 
 from holdframe import __version__
-from holdframe.core.bilateral import MAX_PASSES, MAX_STRENGTH, FilterParams
+from holdframe.core.bilateral import DEFAULT_EASE, MAX_EASE, MAX_PASSES, MAX_STRENGTH, FilterParams
 from holdframe.core.errors import HoldframeError
 
 PROG = "holdframe"
@@ -67,6 +67,7 @@ _positive_float = _number(positive=True)
 _finite_float = _number()
 _passes = _number(whole=True, minimum=1, maximum=MAX_PASSES)
 _strength = _number(minimum=0.0, maximum=MAX_STRENGTH)
+_ease = _number(minimum=0.0, maximum=MAX_EASE)
 
 
 def _sigma_v(text: str) -> float | None:
@@ -99,6 +100,13 @@ def add_filter_options(parser: argparse.ArgumentParser) -> None:
         type=_strength,
         metavar="A",
         help="blend of the warp, 0 (none) to 1 (full) and up to 2 (default 1)",
+    )
+    group.add_argument(
+        "--ease",
+        type=_ease,
+        metavar="S",
+        help=f"how long the motion slows into and out of a hold, seconds, 0 to {MAX_EASE:g} "
+        f"(default: the file's, else {DEFAULT_EASE:g}; 0 is the paper's filter without the ease)",
     )
 
 
@@ -168,7 +176,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="compare the retiming methods on one motion",
         description="Run every method on IN and write their figures, measured the same way: "
         "largest distance from the original path, share of time near extreme poses, peak "
-        "speed, and whether time ever runs backwards.",
+        "speed, whether time ever runs backwards, speed at hold edges and speed spikes.",
     )
     compare.add_argument("input", metavar="IN", help="timed-path JSON or BVH, or - for stdin")
     compare.add_argument("-o", "--output", metavar="OUT", required=True, help="report JSON")
@@ -190,6 +198,7 @@ def params_from_args(args: argparse.Namespace, base: FilterParams | None) -> Fil
         sigma_v=args.sigma_v if hasattr(args, "sigma_v") else base.sigma_v,
         passes=args.passes if args.passes is not None else base.passes,
         strength=args.strength if args.strength is not None else base.strength,
+        ease=args.ease if args.ease is not None else base.ease,
     )
 
 
@@ -345,6 +354,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
                     "peak_speed_before": figures.peak_speed_before,
                     "peak_speed_after": figures.peak_speed_after,
                     "runs_backwards": figures.runs_backwards,
+                    "hold_edge_speed_before": _finite_or_none(figures.hold_edge_speed_before),
+                    "hold_edge_speed_after": _finite_or_none(figures.hold_edge_speed_after),
+                    "speed_spikes_before": figures.speed_spikes_before,
+                    "speed_spikes_after": figures.speed_spikes_after,
                 },
             }
             for name, (result, figures) in report.items()
@@ -352,6 +365,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
     }
     write_text_atomic(args.output, json.dumps(data, indent=2, allow_nan=False) + "\n")
     return 0
+
+
+def _finite_or_none(value: float) -> float | None:
+    """``value``, or None (JSON null) when it is NaN: a figure that does not apply."""
+    return None if math.isnan(value) else value
 
 
 def cmd_edit(file: str | None) -> int:

@@ -6,7 +6,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from holdframe.core.bilateral import FilterParams, retime
+from holdframe.core.bilateral import MAX_EASE, FilterParams, retime
 from holdframe.core.errors import HoldframeError
 from holdframe.core.timed_path import (
     load_timed_path,
@@ -52,6 +52,28 @@ def test_round_trip_keeps_times_points_and_filter(tmp_path):
     np.testing.assert_array_equal(doc.retimed.points, result.retimed.points)
     np.testing.assert_array_equal(doc.source_t, result.source_t)
     assert doc.filter == FilterParams(sigma_s=0.1, sigma_v=4.0, passes=2, strength=0.7)
+
+
+def test_ease_round_trips_and_a_filter_without_it_means_ease_zero():
+    traj = small()
+    result = retime(traj, FilterParams(sigma_s=0.1, sigma_v=4.0, ease=0.2))
+    data = timed_path_json(traj, result)
+    validate(data)
+    assert data["filter"]["ease"] == 0.2
+    assert timed_path_from_json(data).filter.ease == 0.2
+    del data["filter"]["ease"]  # as written before the ease existed
+    assert timed_path_from_json(data).filter.ease == 0.0
+
+
+@pytest.mark.parametrize("value", [-1, 0.51, "0.1", None, True])
+def test_bad_ease_in_a_file_is_named(value):
+    with pytest.raises(HoldframeError, match=r"^filter\.ease"):
+        timed_path_from_json(minimal(filter={"sigma_s": 0.1, "ease": value}))
+
+
+def test_schema_states_the_ease_range_the_core_uses():
+    ease = SCHEMA["properties"]["filter"]["properties"]["ease"]
+    assert (ease["minimum"], ease["maximum"]) == (0, MAX_EASE)
 
 
 def test_auto_sigma_v_round_trips_as_auto():

@@ -106,6 +106,30 @@ def test_moving_a_control_refilters_and_the_plots_show_what_the_core_computes(wi
     assert "→" in panel.figures.text()
 
 
+def test_the_ease_control_refilters_live_in_milliseconds(window, qtbot):
+    window.open_example("stroke")  # the first-start example: it pauses halfway
+    panel = window.panel
+    ease = panel.controls["animation-bilateral"].widgets["ease"]
+    assert ease.spin.suffix() == " ms" and ease.value() == pytest.approx(60)
+    assert window.doc.params.ease == pytest.approx(0.06)
+    eased = window.doc.figures.hold_edge_speed_after
+    assert eased < 0.25
+    assert "Speed at hold edges" in panel.figures.text()
+    # dragging the slider to 0 ms: the stop snaps again, and plots and figures follow at once
+    ease.slider.setValue(0)
+    assert window.doc.params.ease == 0.0
+    expected = retime(window.doc.original, FilterParams(ease=0.0))
+    np.testing.assert_allclose(panel.curve_data()["warp"][1], expected.grid_warp)
+    assert window.doc.figures.hold_edge_speed_after > 1
+    ease.editFinished.emit()  # the drag ends: the next change is its own undo step
+    ease.spin.setValue(120)
+    assert window.doc.params.ease == pytest.approx(0.12)
+    expected = retime(window.doc.original, FilterParams(ease=0.12))
+    np.testing.assert_allclose(panel.curve_data()["warp"][1], expected.grid_warp)
+    window.doc.undo_stack.undo()
+    assert window.doc.params.ease == 0.0
+
+
 def test_playheads_follow_the_document_and_clicking_a_plot_scrubs(window, qtbot):
     window.open_example("wave")
     window.doc.set_playhead(1.25)

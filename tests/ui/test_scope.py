@@ -223,7 +223,9 @@ def test_comparison_view_shows_every_method_measured_alike(window, qtbot):
     report = compare(window.doc.original, window.doc.settings)
     for row, (name, (_, figures)) in zip(table[1:], report.items(), strict=True):
         assert row[2] == f"{100 * figures.share_near_extremes_after:.0f}%", name
-        assert row[4] == ("yes" if figures.runs_backwards else "no")
+        assert row[4] == "no hold"  # a bouncing ball never rests
+        assert row[5] == f"{100 * figures.speed_spikes_after:.1f}%", name
+        assert row[6] == ("yes" if figures.runs_backwards else "no")
     by_name = dict(zip(METHODS, table[1:], strict=True))
     assert by_name["animation-bilateral"][1] == "0"
     assert by_name["cartoon"][1] != "0"

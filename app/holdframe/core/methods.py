@@ -21,6 +21,8 @@ from numpy.typing import ArrayLike
 from scipy.ndimage import gaussian_filter1d
 
 from holdframe.core.bilateral import (
+    DEFAULT_EASE,
+    MAX_EASE,
     MAX_PASSES,
     MAX_STRENGTH,
     FilterParams,
@@ -54,6 +56,7 @@ class Method:
 
 SIGMA_S = Param("sigma_s", "Hold reach σs", "s", 0.15, 0.01, 1.5, 0.005, 3)
 SIGMA_V = Param("sigma_v", "Same pose σv", "space", None, 0.05, 10000, 0.5, 1, auto=True)
+EASE = Param("ease", "Ease", "s", DEFAULT_EASE, 0.0, MAX_EASE, 0.005, 3)
 
 METHODS: dict[str, Method] = {
     m.name: m
@@ -67,6 +70,7 @@ METHODS: dict[str, Method] = {
                 SIGMA_V,
                 Param("passes", "Passes", "", 1, 1, MAX_PASSES, 1, 0, integer=True),
                 Param("strength", "Strength", "", 1.0, 0.0, MAX_STRENGTH, 0.05, 2),
+                EASE,
             ),
             retimes=True,
         ),
@@ -181,12 +185,19 @@ def ease_curve(u: FloatArray, curve: str) -> FloatArray:
     return np.interp(u, x, y)
 
 
+def filter_params(values: dict[str, Any]) -> FilterParams:
+    """The animation bilateral filter's `FilterParams` from its validated settings."""
+    return FilterParams(
+        values["sigma_s"], values["sigma_v"], values["passes"], values["strength"], values["ease"]
+    )
+
+
 def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None) -> MethodResult:
     """Run method ``name`` on ``traj`` with parameter ``values`` (defaults for missing ones)."""
     spec = method(name)
     p = spec.validate(values or {})
     if name == "animation-bilateral":
-        result = retime(traj, FilterParams(p["sigma_s"], p["sigma_v"], p["passes"], p["strength"]))
+        result = retime(traj, filter_params(p))
         used = {**p, "sigma_v": result.params.sigma_v}
         return MethodResult(
             name,

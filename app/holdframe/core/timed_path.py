@@ -4,7 +4,7 @@
      "original": {"t": [...], "points": [[x, y], ...]},
      "retimed":  {"t": [...], "points": [...], "source_t": [...]},      # optional on input
      "filter":   {"method": "animation-bilateral", "sigma_s": 0.15, "sigma_v": 12.0,
-                  "passes": 1, "strength": 1.0}}                        # optional on input
+                  "passes": 1, "strength": 1.0, "ease": 0.06}}          # optional on input
 
 Readers ignore unknown keys (so later tools can add their own), refuse a newer version, and name
 the field and index of anything wrong. Writers go through `write_text_atomic`, so a failed write
@@ -26,7 +26,7 @@ import numpy as np
 
 from holdframe.core.bilateral import FilterParams, RetimeResult
 from holdframe.core.errors import HoldframeError
-from holdframe.core.methods import METHODS, MethodResult
+from holdframe.core.methods import METHODS, MethodResult, filter_params
 from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, uniform_times
 
 FORMAT_NAME = "holdframe.timed-path"
@@ -156,7 +156,11 @@ def _trajectory(obj: Any, name: str) -> tuple[Trajectory, dict[str, Any]]:
 
 
 def _filter_params(obj: Any) -> FilterParams | None:
-    """The animation bilateral filter's settings; None for another known method's."""
+    """The animation bilateral filter's settings; None for another known method's.
+
+    A ``filter`` without ``ease`` was written before the ease existed: it means ease 0, the
+    filter it was made with, so the file replays as it did.
+    """
     if not isinstance(obj, dict):
         raise HoldframeError("filter: must be an object")
     method = obj.get("method", "animation-bilateral")
@@ -168,6 +172,7 @@ def _filter_params(obj: Any) -> FilterParams | None:
     for key in ("sigma_s", "passes", "strength"):
         if key in obj:
             kwargs[key] = obj[key]
+    kwargs["ease"] = obj.get("ease", 0.0)
     sigma_v = obj.get("sigma_v")
     if obj.get("sigma_v_auto") is True or sigma_v in (None, "auto"):
         kwargs["sigma_v"] = None
@@ -255,6 +260,7 @@ def filter_json(params: FilterParams, auto_sigma_v: bool = False) -> dict[str, A
         "sigma_v": None if params.sigma_v is None else float(params.sigma_v),
         "passes": int(params.passes),
         "strength": float(params.strength),
+        "ease": float(params.ease),
     }
     if out["sigma_v"] is None:
         out["sigma_v"] = "auto"
@@ -267,9 +273,7 @@ def _filter_of(result: RetimeResult | MethodResult, auto_sigma_v: bool) -> dict[
     if isinstance(result, RetimeResult):
         return filter_json(result.params, auto_sigma_v)
     if result.name == "animation-bilateral":
-        p = result.params
-        params = FilterParams(p["sigma_s"], p["sigma_v"], p["passes"], p["strength"])
-        return filter_json(params, auto_sigma_v)
+        return filter_json(filter_params(result.params), auto_sigma_v)
     return {"method": result.name, **result.params}
 
 

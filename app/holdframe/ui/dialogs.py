@@ -22,6 +22,7 @@ from PySide6.QtWidgets import (
 from holdframe.core.methods import METHODS, compare
 from holdframe.sources.physics import COMMON, SCENES
 from holdframe.ui.document import Document
+from holdframe.ui.panel import hold_edge_text
 
 METHOD_COLOURS = {
     "animation-bilateral": "#e8641b",
@@ -92,6 +93,8 @@ FIGURE_COLUMNS = (
     ("Largest distance\nfrom the path", "path_deviation"),
     ("Time near\nextremes", "share_near_extremes_after"),
     ("Peak speed", "peak_speed_after"),
+    ("Speed at\nhold edges", "hold_edge_speed_after"),
+    ("Speed\nspikes", "speed_spikes_after"),
     ("Time runs\nbackwards", "runs_backwards"),
 )
 
@@ -197,6 +200,8 @@ class CompareWindow(QDialog):
                     "0",
                     f"{100 * f.share_near_extremes_before:.0f}%",
                     f"{f.peak_speed_before:,.0f} {space}/s",
+                    hold_edge_text(f.hold_edge_speed_before),
+                    f"{100 * f.speed_spikes_before:.1f}%",
                     "no",
                 ]
             else:
@@ -205,6 +210,8 @@ class CompareWindow(QDialog):
                     f"{f.path_deviation:,.2f} {space}" if f.path_deviation > 1e-6 else "0",
                     f"{100 * f.share_near_extremes_after:.0f}%",
                     f"{f.peak_speed_after:,.0f} {space}/s",
+                    hold_edge_text(f.hold_edge_speed_after),
+                    f"{100 * f.speed_spikes_after:.1f}%",
                     "yes" if f.runs_backwards else "no",
                 ]
             for c, text in enumerate(cells):
@@ -217,9 +224,11 @@ class CompareWindow(QDialog):
         self.note.setText(
             "Each method runs with its settings from the panel. Time near extreme poses counts "
             "the share of time within 5 % of the path's size of a pose where the original "
-            "starts, stops or turns. Time runs backwards when a pose comes from an earlier "
-            "original time than the pose before it (a retiming's warp; otherwise the nearest "
-            "point of the original path)."
+            "starts, stops or turns. Speed at hold edges is the largest spacing of a frame "
+            "(24 fps) next to a hold, as a share of the moving spacing; speed spikes are frames "
+            "faster than twice the median speed of their ±0.25 s. Time runs backwards when a "
+            "pose comes from an earlier original time than the pose before it (a retiming's "
+            "warp; otherwise the nearest point of the original path)."
         )
 
     def figures_table(self) -> list[list[str]]:

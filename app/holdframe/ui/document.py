@@ -20,7 +20,7 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from holdframe.core.bilateral import FilterParams
 from holdframe.core.errors import HoldframeError
-from holdframe.core.methods import METHODS, MethodResult, method, run_method
+from holdframe.core.methods import METHODS, MethodResult, filter_params, method, run_method
 from holdframe.core.metrics import (
     TimingFigures,
     TimingReference,
@@ -215,8 +215,7 @@ class Document(QObject):
     @property
     def params(self) -> FilterParams:
         """The animation bilateral filter's settings."""
-        p = self.settings[ABF]
-        return FilterParams(p["sigma_s"], p["sigma_v"], p["passes"], p["strength"])
+        return filter_params(self.settings[ABF])
 
     @property
     def is_modified(self) -> bool:
@@ -394,12 +393,15 @@ class Document(QObject):
                 "sigma_v": f.sigma_v,
                 "passes": f.passes,
                 "strength": f.strength,
+                "ease": f.ease,
             }
         editor = doc.extra.get(EDITOR_KEY, {})
         method_name = ABF
         if isinstance(editor, dict):
             for name, values in (editor.get("settings") or {}).items():
                 if name in METHODS and isinstance(values, dict):
+                    if name == ABF and "ease" not in values:  # saved before the ease existed
+                        values = {**values, "ease": settings[ABF].get("ease", 0.0)}
                     # a bad stored setting falls back to the default
                     with contextlib.suppress(HoldframeError):
                         settings[name] = method(name).validate(values)

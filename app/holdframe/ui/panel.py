@@ -252,6 +252,11 @@ class MethodControls(QWidget):
                     w.set_value(shown * w.factor)
 
 
+def hold_edge_text(share: float) -> str:
+    """Speed at hold edges as shown: a percentage, or "no hold"."""
+    return "no hold" if math.isnan(share) else f"{100 * share:.0f}%"
+
+
 def plot_columns(doc: Document, traj: Trajectory) -> list[tuple[str, int]]:
     """(axis label, pose column) of the coordinates to plot for the document's kind of motion."""
     space = doc.units.get("space", "px")
@@ -518,6 +523,13 @@ class FilterPanel(QWidget):
             f"<tr><td>Peak speed</td><td colspan='3'>"
             f"<b>{f.peak_speed_before:,.0f}</b> → "
             f"<b style='color:#e8641b'>{f.peak_speed_after:,.0f}</b> {space}/s</td></tr>"
+            f"<tr><td>Speed at hold edges</td><td colspan='3'>"
+            f"<b>{hold_edge_text(f.hold_edge_speed_before)}</b> → "
+            f"<b style='color:#e8641b'>{hold_edge_text(f.hold_edge_speed_after)}</b>"
+            f" of the moving speed</td></tr>"
+            f"<tr><td>Speed spikes</td><td colspan='3'>"
+            f"<b>{100 * f.speed_spikes_before:.1f}%</b> → "
+            f"<b style='color:#e8641b'>{100 * f.speed_spikes_after:.1f}%</b> of frames</td></tr>"
             f"{off_path}</table>"
         )
 
