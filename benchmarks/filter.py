@@ -3,10 +3,13 @@
     python benchmarks/filter.py [--quick]
 
 N samples at 120 Hz, σs = 0.2 s (W = 145 taps), D = 2 (a sketch) and D = 93 (a 31-joint pose).
-For each size: milliseconds per call, nanoseconds per (sample, neighbour) pair, peak extra memory
-(tracemalloc, which sees numpy's buffers), and the speed-up over a plain per-sample Python loop of
-Eq. (2) measured in this same run (on the sizes where that loop finishes in reasonable time). The
-machine is shared and noisy, so the loop, not the wall clock, is the figure to compare across runs.
+For each size: milliseconds per call of the paper's filter (ease 0) and of the default filter
+(ease 0.06 s: point-reflected ends, path-gated distances, the ease stage), nanoseconds per
+(sample, neighbour) pair of the plain filter, peak extra memory of the default filter
+(tracemalloc, which sees numpy's buffers), and the plain filter's speed-up over a per-sample
+Python loop of Eq. (2) measured in this same run (on the sizes where that loop finishes in
+reasonable time). The machine is shared and noisy, so the loop, not the wall clock, is the figure
+to compare across runs.
 """
 
 from __future__ import annotations
@@ -15,10 +18,11 @@ import argparse
 import math
 import time
 import tracemalloc
+from dataclasses import replace
 
 import numpy as np
 
-from holdframe.core.bilateral import FilterParams, retime
+from holdframe.core.bilateral import FilterParams, ease_warp, retime
 from holdframe.core.trajectory import Trajectory
 
 RATE = 120.0
@@ -83,16 +87,21 @@ def main() -> None:
     half = math.ceil(3 * SIGMA_S * RATE - 1e-9)
     width = 2 * half + 1
     print(f"σs = {SIGMA_S} s at {RATE:g} Hz: W = {width} taps\n")
-    print("| D | N | ms / call | ns / pair | peak extra memory | input size | vs Python loop |")
-    print("|---|---|---|---|---|---|---|")
+    print(
+        "| D | N | ms / call, ease 0 | ms / call, default | ns / pair | peak extra memory | "
+        "input size | vs Python loop |"
+    )
+    print("|---|---|---|---|---|---|---|---|")
     for dim in (2, 93):
         for n in sizes:
             traj = motion(n, dim)
-            params = FilterParams(SIGMA_S, sigma_v=25.0 if dim == 2 else 20.0)
+            eased = FilterParams(SIGMA_S, sigma_v=25.0 if dim == 2 else 20.0)
+            params = replace(eased, ease=0.0)
             repeats = 5 if n <= 10_000 else (3 if n <= 100_000 else 1)
             retime(traj, params)  # warm-up
             seconds = best_of(lambda traj=traj, params=params: retime(traj, params), repeats)
-            peak = peak_memory(lambda traj=traj, params=params: retime(traj, params))
+            with_ease = best_of(lambda traj=traj, eased=eased: retime(traj, eased), repeats)
+            peak = peak_memory(lambda traj=traj, eased=eased: retime(traj, eased))
             pairs = n * width
             loop = ""
             if n <= (10_000 if dim == 2 else 1_000):
@@ -104,14 +113,22 @@ def main() -> None:
                 )
                 loop = f"{ref / seconds:,.0f}× faster"
             print(
-                f"| {dim} | {n:,} | {seconds * 1e3:,.1f} | {seconds / pairs * 1e9:.1f} | "
+                f"| {dim} | {n:,} | {seconds * 1e3:,.1f} | {with_ease * 1e3:,.1f} | "
+                f"{seconds / pairs * 1e9:.1f} | "
                 f"{peak / 2**20:,.1f} MiB | {traj.points.nbytes / 2**20:,.1f} MiB | {loop} |",
                 flush=True,
             )
     sketch = motion(5_000, 2)
-    params = FilterParams(SIGMA_S, sigma_v=25.0)
-    ms = best_of(lambda: retime(sketch, params), 20) * 1e3
-    print(f"\n5,000-sample 2-D sketch: {ms:.2f} ms per call (target ≤ 8 ms)")
+    eased = FilterParams(SIGMA_S, sigma_v=25.0)
+    plain = replace(eased, ease=0.0)
+    ms = best_of(lambda: retime(sketch, eased), 20) * 1e3
+    ms_plain = best_of(lambda: retime(sketch, plain), 20) * 1e3
+    grid = retime(sketch, eased)
+    stage = best_of(lambda: ease_warp(sketch, grid.grid_t, grid.grid_warp, eased.ease), 20) * 1e3
+    print(
+        f"\n5,000-sample 2-D sketch: {ms:.2f} ms per call with the default ease "
+        f"(target ≤ 8 ms); {ms_plain:.2f} ms with ease 0; the ease stage alone {stage:.2f} ms"
+    )
 
 
 if __name__ == "__main__":

@@ -90,7 +90,7 @@ def add_filter_options(parser: argparse.ArgumentParser) -> None:
         type=_sigma_v,
         metavar="V|auto",
         default=argparse.SUPPRESS,
-        help="pose similarity, space units, or 'auto' = 0.5 · median moving speed · σs (default)",
+        help="pose similarity, space units, or 'auto' = typical moving speed × 75 ms (default)",
     )
     group.add_argument(
         "--passes", type=_passes, metavar="N", help="apply the filter N times (default 1)"

@@ -81,7 +81,7 @@ class FilterParams:
     Attributes:
         sigma_s: temporal reach of a hold, seconds (> 0).
         sigma_v: which poses count as "the same pose", space units (> 0), or None for automatic
-            (0.5 · median speed · σs, see `auto_sigma_v`).
+            (typical moving speed · 75 ms, see `auto_sigma_v`).
         passes: how many times the filter is applied (≥ 1); more passes, stronger holds.
         strength: blend α of the warp, t + α·(t' − t); 0 is the identity, 1 the full filter,
             up to 2 to exaggerate (the result is kept monotone).

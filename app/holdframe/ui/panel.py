@@ -214,7 +214,7 @@ class MethodControls(QWidget):
         if not p.auto:
             return control
         auto = QCheckBox("auto")
-        auto.setToolTip("from the data: 0.5 · typical moving speed · σs")
+        auto.setToolTip("from the data: the distance the motion covers in 75 ms (not tied to σs)")
         auto.toggled.connect(lambda on, p=p, c=control: self._auto_toggled(p, c, on))
         self.auto_boxes[p.key] = auto
         row = QWidget()
