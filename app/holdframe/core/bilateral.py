@@ -316,14 +316,21 @@ def _point_pad(values: FloatArray, half: int) -> FloatArray:
     m = len(values)
     if m == 1:
         return np.repeat(values, 2 * half + 1, axis=0)
+    out = np.empty((m + 2 * half, values.shape[1]))
+    out[half : half + m] = values
+    if half == 0:
+        return out
     period = 2 * (m - 1)
-    q, r = np.divmod(np.arange(-half, m + half), period)
+    q, r = np.divmod(np.r_[np.arange(-half, 0), np.arange(m, m + half)], period)
     first, last = values[0], values[-1]
     inside = (r <= m - 1)[:, None]
     base = np.where(
         inside, values[np.minimum(r, m - 1)], 2 * last - values[np.clip(period - r, 0, m - 1)]
     )
-    return base + (2 * q)[:, None] * (last - first)
+    rows = base + (2 * q)[:, None] * (last - first)
+    out[:half] = rows[:half]
+    out[half + m :] = rows[half:]
+    return out
 
 
 def _point_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: float) -> FloatArray:
