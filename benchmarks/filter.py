@@ -84,6 +84,17 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="skip N = 10⁶")
     args = ap.parse_args()
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
+    sketch = motion(5_000, 2)
+    eased = FilterParams(SIGMA_S, sigma_v=25.0)
+    plain = replace(eased, ease=0.0)
+    ms = best_of(lambda: retime(sketch, eased), 20) * 1e3
+    ms_plain = best_of(lambda: retime(sketch, plain), 20) * 1e3
+    grid = retime(sketch, eased)
+    stage = best_of(lambda: ease_warp(sketch, grid.grid_t, grid.grid_warp, eased.ease), 20) * 1e3
+    print(
+        f"5,000-sample 2-D sketch: {ms:.2f} ms per call with the default ease "
+        f"(target ≤ 8 ms); {ms_plain:.2f} ms with ease 0; the ease stage alone {stage:.2f} ms\n"
+    )
     half = math.ceil(3 * SIGMA_S * RATE - 1e-9)
     width = 2 * half + 1
     print(f"σs = {SIGMA_S} s at {RATE:g} Hz: W = {width} taps\n")
@@ -118,17 +129,6 @@ def main() -> None:
                 f"{peak / 2**20:,.1f} MiB | {traj.points.nbytes / 2**20:,.1f} MiB | {loop} |",
                 flush=True,
             )
-    sketch = motion(5_000, 2)
-    eased = FilterParams(SIGMA_S, sigma_v=25.0)
-    plain = replace(eased, ease=0.0)
-    ms = best_of(lambda: retime(sketch, eased), 20) * 1e3
-    ms_plain = best_of(lambda: retime(sketch, plain), 20) * 1e3
-    grid = retime(sketch, eased)
-    stage = best_of(lambda: ease_warp(sketch, grid.grid_t, grid.grid_warp, eased.ease), 20) * 1e3
-    print(
-        f"\n5,000-sample 2-D sketch: {ms:.2f} ms per call with the default ease "
-        f"(target ≤ 8 ms); {ms_plain:.2f} ms with ease 0; the ease stage alone {stage:.2f} ms"
-    )
 
 
 if __name__ == "__main__":
