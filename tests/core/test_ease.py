@@ -12,6 +12,8 @@ from holdframe.core.metrics import share_near, timing_reference
 from holdframe.core.timed_path import load_timed_path
 from holdframe.core.trajectory import Trajectory
 from holdframe.sources.bvh import bvh_trajectory, parse_bvh
+from holdframe.sources.keyframes import keyframe_trajectory
+from holdframe.sources.physics import simulate
 
 from .helpers import distance_to_polyline, frame_spacing, spike_share
 from .make_old_filter_reference import CASES
@@ -133,6 +135,29 @@ def test_capture_retimed_with_defaults_has_no_speed_spikes_and_holds_longer(name
     assert share_near(result.retimed, ref.poses, ref.radius) > ref.share_near_extremes
 
 
+@pytest.mark.parametrize("kind", ["sketch", "keyframes", "rigid body", "motion capture"])
+def test_every_kind_of_motion_is_eased_on_its_path_without_new_spikes(kind):
+    if kind == "sketch":
+        traj = example("stroke")
+    elif kind == "keyframes":
+        keys = np.array([[100, 100], [300, 120], [320, 300], [150, 320], [400, 400]], float)
+        traj = keyframe_trajectory(keys, 0.5)
+    elif kind == "rigid body":
+        traj = simulate("tumble", {}).trajectory()
+    else:
+        traj = capture("cmu_131_03_start_hop_stop.bvh")
+    result = retime(traj)
+    assert result.params.ease > 0
+    assert np.all(np.diff(result.grid_warp) >= 0)
+    assert result.source_t[0] == traj.start and result.source_t[-1] == traj.end
+    sample = np.linspace(traj.start, traj.end, 400 if traj.dim <= 3 else 40)  # bounded memory
+    scale = max(float(np.ptp(traj.points)), 1.0)
+    assert distance_to_polyline(result.retimed_at(sample), traj.points).max() <= 1e-9 * scale
+    frames = np.linspace(traj.start, traj.end, int(traj.duration * RATE) + 1)
+    before = spike_share(frames, traj.at(frames))
+    assert spike_share(frames, result.retimed_at(frames)) <= max(before, 0.01)
+
+
 # -- σs reaches further ----------------------------------------------------------------------
 
 
@@ -148,13 +173,18 @@ def zig_zag(rate=RATE):
     return Trajectory(t, np.c_[x, y])
 
 
-@pytest.mark.parametrize("name", ["wave", "stroke", "zig-zag"])
+@pytest.mark.parametrize(
+    "name", ["wave", "stroke", "bounce", "zig-zag", "cmu_131_01_start_walk_stop.bvh"]
+)
 def test_time_near_extremes_does_not_fall_as_sigma_s_grows(name):
-    traj = zig_zag() if name == "zig-zag" else example(name)
+    if name == "zig-zag":
+        traj = zig_zag()
+    else:
+        traj = capture(name) if name.endswith(".bvh") else example(name)
     ref = timing_reference(traj)
     shares = [
         share_near(retime(traj, FilterParams(sigma_s)).retimed, ref.poses, ref.radius)
-        for sigma_s in (0.05, 0.1, 0.2, 0.4, 0.8)
+        for sigma_s in (0.05, 0.1, 0.2, 0.4, 0.8, 1.0)
     ]
     assert np.all(np.diff(shares) >= 0), shares
     assert shares[-1] > ref.share_near_extremes
