@@ -199,3 +199,13 @@ def test_ease_zero_reproduces_the_filter_before_the_ease(case):
     name, kwargs = CASES[case]
     result = retime(example(name), FilterParams(**kwargs, ease=0.0))
     np.testing.assert_allclose(result.source_t, reference, rtol=0, atol=1e-12)
+
+
+def test_the_wave_still_loops_seamlessly():
+    # the wave ends where and as it starts; mirrored ends held both (first frame 7 px, not 36)
+    traj = example("wave")
+    drawn = frame_spacing(traj.at, traj.start, traj.end)
+    for ease, seamless in ((DEFAULT_EASE, True), (0.0, False)):
+        spacing = frame_spacing(retime(traj, FilterParams(ease=ease)).retimed_at, 0, traj.end)
+        ends = spacing[[0, 1, -2, -1]] / drawn[[0, 1, -2, -1]]
+        assert np.all(np.abs(ends - 1) < 0.1) == seamless, ends
