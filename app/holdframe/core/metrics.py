@@ -119,12 +119,15 @@ def hold_edge_speed(traj: Trajectory) -> float:
     """
     # never more frames than the other measures use (very long motions get longer frames)
     frame = max(1.0 / CHART_RATE, traj.duration / (8 * len(traj) + 4096))
+    phases = [
+        np.arange(traj.start + p * frame, traj.end + 1e-9, frame) for p in (0, 0.25, 0.5, 0.75)
+    ]
+    poses = np.split(traj.at(np.concatenate(phases)), np.cumsum([len(t) for t in phases])[:-1])
     worst = math.nan
-    for phase in (0.0, 0.25, 0.5, 0.75):
-        t = np.arange(traj.start + phase * frame, traj.end + 1e-9, frame)
+    for t, pts in zip(phases, poses, strict=True):
         if len(t) < HOLD_FRAMES + 2:
             continue
-        spacing = np.linalg.norm(np.diff(traj.at(t), axis=0), axis=1)
+        spacing = np.linalg.norm(np.diff(pts, axis=0), axis=1)
         typical = _typical(spacing)
         if typical <= 0:
             continue
