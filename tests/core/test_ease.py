@@ -174,11 +174,14 @@ def zig_zag(rate=RATE):
 
 
 @pytest.mark.parametrize(
-    "name", ["wave", "stroke", "bounce", "zig-zag", "cmu_131_01_start_walk_stop.bvh"]
+    "name",
+    ["wave", "stroke", "bounce", "zig-zag", "move-pause-move", "cmu_131_01_start_walk_stop.bvh"],
 )
 def test_time_near_extremes_does_not_fall_as_sigma_s_grows(name):
     if name == "zig-zag":
         traj = zig_zag()
+    elif name == "move-pause-move":
+        traj = move_pause_move()
     else:
         traj = capture(name) if name.endswith(".bvh") else example(name)
     ref = timing_reference(traj)

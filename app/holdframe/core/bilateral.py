@@ -375,10 +375,12 @@ def _make_room_for_holds(
 
     A hold is a run of the grid where the output rests (slower than `REST_FRACTION` of its typical
     moving speed) on a pose where the original rested for at least `MIN_HOLD`. The ease kernel
-    eats exactly ``reach`` seconds into each side of a hold that borders motion; where the filter
-    already made the hold longer than drawn, that extra time is used first, and the rest is taken
-    from the neighbouring moves, which are played proportionally faster (at most `MAX_SQUEEZE`
-    times), so their own timing — slow parts and all — keeps its shape.
+    eats exactly ``reach`` seconds into each side of a hold that borders motion, so each such
+    side is first widened by ``reach`` (and by what the hold lacks of its drawn length, should the
+    filter have shortened it): after easing the hold lasts as long as the filter made it, and
+    never less than drawn. The time comes from the neighbouring moves, which are played
+    proportionally faster (at most `MAX_SQUEEZE` times), so their own timing — slow parts and
+    all — keeps its shape.
     """
     m = len(grid)
     duration = traj.duration
@@ -387,7 +389,8 @@ def _make_room_for_holds(
     moving = speed[speed > 0.05 * mean]
     typical = float(np.median(moving)) if moving.size else mean
     starts, stops = _runs(speed <= REST_FRACTION * typical)
-    tol = REST_FRACTION * typical * (grid[1] - grid[0])
+    step = float(grid[1] - grid[0])
+    tol = REST_FRACTION * typical * step
     holds = []  # [first grid index, last grid index, room wanted before, room wanted after]
     for i0, i1 in zip(starts.tolist(), stops.tolist(), strict=True):
         level = np.interp(warp[[i0, i1]], traj.t, arc)
@@ -397,7 +400,8 @@ def _make_room_for_holds(
         sides = (i0 > 0) + (i1 < m - 1)
         if drawn < MIN_HOLD or sides == 0:
             continue
-        room = max(0.0, reach - (grid[i1] - grid[i0] - drawn) / sides)
+        # one grid step more: the kernel works on grid points, the widened edges fall between
+        room = reach + step + max(0.0, drawn - (grid[i1] - grid[i0])) / sides
         holds.append([i0, i1, room if i0 > 0 else 0.0, room if i1 < m - 1 else 0.0])
     if not holds:
         return spacing
