@@ -49,3 +49,7 @@ BYTES_PER_VALUE = 28
 MAX_FILE_BYTES = BYTES_PER_VALUE * MAX_VALUES + 32 * 2**20
 #: Deepest BVH joint hierarchy (real skeletons have fewer than 20 levels).
 MAX_BVH_DEPTH = 200
+
+#: Longest ease σe a user may ask for, seconds (core, CLI and panel), and its default.
+MAX_EASE = 0.5
+DEFAULT_EASE = 0.06

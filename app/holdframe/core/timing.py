@@ -21,8 +21,9 @@ first and last pose, and shows only original poses (every pose stays on the path
 
 from __future__ import annotations
 
+
 import math
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 from scipy.interpolate import PchipInterpolator
@@ -455,13 +456,7 @@ def timed_result(result, edits: TimingEdits, *, extremes: FloatArray, fps: float
 
     original = result.original
     if isinstance(result, RetimeResult):
-        p = result.params
-        params = {
-            "sigma_s": p.sigma_s,
-            "sigma_v": p.sigma_v,
-            "passes": p.passes,
-            "strength": p.strength,
-        }
+        params = asdict(result.params)  # every filter setting, the ease included
         result = MethodResult(
             "animation-bilateral",
             original,

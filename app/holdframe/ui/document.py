@@ -21,7 +21,7 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from holdframe.core.bilateral import FilterParams
 from holdframe.core.errors import HoldframeError
-from holdframe.core.methods import METHODS, MethodResult, method, run_method
+from holdframe.core.methods import METHODS, MethodResult, filter_params, method, run_method
 from holdframe.core.metrics import (
     TimingFigures,
     TimingReference,
@@ -442,8 +442,7 @@ class Document(QObject):
     @property
     def params(self) -> FilterParams:
         """The animation bilateral filter's settings."""
-        p = self.settings[ABF]
-        return FilterParams(p["sigma_s"], p["sigma_v"], p["passes"], p["strength"])
+        return filter_params(self.settings[ABF])
 
     @property
     def is_modified(self) -> bool:
@@ -740,6 +739,7 @@ class Document(QObject):
                     "sigma_v": f.sigma_v,
                     "passes": f.passes,
                     "strength": f.strength,
+                    "ease": f.ease,
                 }
             )
         method_name = ABF
@@ -755,6 +755,8 @@ class Document(QObject):
             for name, values in stored.items():
                 if name not in METHODS:
                     continue  # a method of a later version: ignored, like unknown keys
+                if name == ABF and isinstance(values, dict) and "ease" not in values:
+                    values = {**values, "ease": settings[ABF].get("ease", 0.0)}  # saved before
                 try:
                     settings[name] = method(name).validate(values)
                 except HoldframeError as exc:
