@@ -21,7 +21,6 @@ first and last pose, and shows only original poses (every pose stays on the path
 
 from __future__ import annotations
 
-
 import math
 from dataclasses import asdict, dataclass, field
 
