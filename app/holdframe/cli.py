@@ -294,7 +294,6 @@ def cmd_retime(args: argparse.Namespace) -> int:
         units = {"time": "s", "space": "bvh", "pose": "bvh-joints"}
         export = io.Export(motion, result, args.fps, units, bvh=doc)
     else:
-        from holdframe.core.metrics import extreme_times
         from holdframe.core.timing import TIMING_KEY, timed_result, timing_from_json, timing_json
 
         edits, chart_fps = timing_from_json(doc.extra.get(TIMING_KEY))
@@ -302,6 +301,8 @@ def cmd_retime(args: argparse.Namespace) -> int:
         check_output_budget(doc.original, True, args.fps)  # before any work
         result = retime(doc.original, params)
         if TIMING_KEY in doc.extra:  # the file's hold weights, inserted holds and pins apply too
+            from holdframe.core.metrics import extreme_times
+
             extremes = extreme_times(doc.original)
             result, _ = timed_result(result, edits, extremes=extremes, fps=chart_fps)
             doc = replace(doc, extra={**doc.extra, TIMING_KEY: timing_json(edits, chart_fps)})

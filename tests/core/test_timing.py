@@ -32,7 +32,8 @@ def frames(traj):
 
 
 def retimed(traj):
-    result = retime(traj, FilterParams(sigma_s=0.15))
+    # without the ease the filter's holds on soft turns are clearer (3 frames, not 1)
+    result = retime(traj, FilterParams(sigma_s=0.15, ease=0.0))
     return result.grid_t, result.grid_warp, extreme_times(traj)
 
 

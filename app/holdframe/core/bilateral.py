@@ -42,8 +42,6 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
-from scipy.optimize import isotonic_regression
-from scipy.signal import oaconvolve
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import (
@@ -325,6 +323,8 @@ def monotone_warp(warp: FloatArray, start: float, end: float) -> FloatArray:
     out = np.clip(warp, start, end)
     if np.any(np.diff(out) < 0):
         # pooled means can round a hair past the bounds; clipping again keeps the order
+        from scipy.optimize import isotonic_regression  # on first need: a slow import
+
         out = np.clip(isotonic_regression(out).x, start, end)
     out[0] = start
     out[-1] = end
@@ -461,6 +461,8 @@ def _smooth_point_reflected(values: FloatArray, sigma: float, radius: int) -> Fl
     taps /= taps.sum()
     padded = _point_pad(values[:, None], radius)[:, 0]
     if radius > 64:
+        from scipy.signal import oaconvolve  # on first need: a slow import
+
         return oaconvolve(padded, taps, mode="valid")
     return np.convolve(padded, taps, mode="valid")
 

@@ -14,11 +14,10 @@ be evaluated at any time (for the player) and measured with the same figures.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.ndimage import gaussian_filter1d
 
 from holdframe.core.bilateral import (
     DEFAULT_EASE,
@@ -34,9 +33,11 @@ from holdframe.core.bilateral import (
 )
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import SIGMA_S_MAX, SIGMA_S_MIN, SIGMA_V_MAX, SIGMA_V_MIN
-from holdframe.core.metrics import TimingFigures, extreme_times, timing_figures, timing_reference
 from holdframe.core.params import Param, validate_params
 from holdframe.core.trajectory import FloatArray, Trajectory
+
+if TYPE_CHECKING:
+    from holdframe.core.metrics import TimingFigures
 
 
 @dataclass(frozen=True)
@@ -219,6 +220,8 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
         out = bilateral_values(poses, poses, float(grid[1] - grid[0]), sigma_s, sigma_v)
         return _from_poses(name, traj, grid, out, {**p, "sigma_v": sigma_v})
     if name == "keyframe-ease":
+        from holdframe.core.metrics import extreme_times
+
         keys = extreme_times(traj)
         grid = uniform_grid(traj, grid_step(traj, 12 / 120))  # at least 120 per second
         seg = np.clip(np.searchsorted(keys, grid, side="right") - 1, 0, len(keys) - 2)
@@ -230,6 +233,8 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
             name, traj, grid, np.maximum.accumulate(warp), {**p, "keys": keys.tolist()}
         )
     if name == "cartoon":
+        from scipy.ndimage import gaussian_filter1d
+
         sigma, amount = p["sigma"], p["amount"]
         grid = uniform_grid(traj, grid_step(traj, sigma))
         h = float(grid[1] - grid[0])
@@ -254,6 +259,8 @@ def compare(
     Distances from the path are measured for every method, the pure retimings included.
     """
     settings = settings or {}
+    from holdframe.core.metrics import timing_figures, timing_reference
+
     reference = timing_reference(traj)
     out = {}
     for name in METHODS:

@@ -25,7 +25,6 @@ import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory
@@ -283,6 +282,8 @@ def apply_timing(
     stretches = _stretches(original, base_holds, edits, grid_t, warp, 1.0 / fps)
     xs, ys, holds = _knots(stretches, start, end, 1.0 / fps)
     xs, ys = _add_pins(xs, ys, edits.pins, grid_t, warp)
+    from scipy.interpolate import PchipInterpolator  # on first need: a slow import
+
     with np.errstate(over="ignore", divide="ignore"):  # denormal slopes: pchip's slope is 0 then
         remap = PchipInterpolator(np.asarray(xs), np.asarray(ys))
     out_t = np.union1d(grid_t, xs)

@@ -11,15 +11,17 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pymunk
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import ANGLE_SCALE_MAX
 from holdframe.core.params import Param, validate_params
 from holdframe.core.trajectory import FloatArray, Trajectory
+
+if TYPE_CHECKING:  # the engine is imported when a scene runs, not for --help
+    import pymunk
 
 SHEET_WIDTH = 960.0
 SHEET_HEIGHT = 640.0
@@ -47,6 +49,8 @@ class Scene:
 
 
 def _walls(space: pymunk.Space, elasticity: float, friction: float) -> None:
+    import pymunk
+
     w, h = SHEET_WIDTH, SHEET_HEIGHT
     for a, b in (((0, 20), (w, 20)), ((0, 0), (0, h * 3)), ((w, 0), (w, h * 3))):
         seg = pymunk.Segment(space.static_body, a, b, 4)
@@ -56,6 +60,8 @@ def _walls(space: pymunk.Space, elasticity: float, friction: float) -> None:
 
 
 def _bounce(space: pymunk.Space, p: dict[str, float]) -> pymunk.Body:
+    import pymunk
+
     _walls(space, 1.0, 0.6)
     radius = 24.0
     body = pymunk.Body(1.0, pymunk.moment_for_circle(1.0, 0, radius))
@@ -71,6 +77,8 @@ def _bounce(space: pymunk.Space, p: dict[str, float]) -> pymunk.Body:
 
 
 def _tumble(space: pymunk.Space, p: dict[str, float]) -> pymunk.Body:
+    import pymunk
+
     _walls(space, 0.3, 0.8)
     steps, width, rise = 7, 100.0, 70.0
     top = 20 + steps * rise
@@ -94,6 +102,8 @@ def _tumble(space: pymunk.Space, p: dict[str, float]) -> pymunk.Body:
 
 
 def _pendulum(space: pymunk.Space, p: dict[str, float]) -> pymunk.Body:
+    import pymunk
+
     pivot = (SHEET_WIDTH / 2, SHEET_HEIGHT - 60)
     length = 300.0
     a = math.radians(p["angle"])
@@ -171,6 +181,8 @@ class Simulation:
 
 def simulate(name: str, values: dict[str, Any] | None = None) -> Simulation:
     """Run scene ``name`` with parameter ``values`` and record its body."""
+    import pymunk
+
     spec = scene(name)
     p = spec.validate(values or {})
     space = pymunk.Space()

@@ -204,7 +204,7 @@ class MethodControls(QWidget):
             p.step * factor,
             0 if seconds else p.decimals,
             unit,
-            log=p.unit == "space" or (seconds and p.maximum / p.minimum > 100),
+            log=p.unit == "space" or (seconds and p.minimum > 0 and p.maximum / p.minimum > 100),
         )
         control.valueChanged.connect(
             lambda v, p=p, f=factor: self.doc.set_method_params(self.name, p.key, **{p.key: v / f})
