@@ -59,7 +59,22 @@ def test_run_and_methods_cover_the_registry():
 
 def test_docstring_examples_run():
     failures, tried = doctest.testmod(holdframe.api)
-    assert tried >= 4 and failures == 0
+    assert tried >= 6 and failures == 0
+
+
+def test_write_then_read_round_trips_a_timed_path_and_writes_exports(tmp_path):
+    t, pts = sketch()
+    assert holdframe.write(tmp_path / "s.json", t, pts, sigma_s=0.2) == "json"
+    doc = holdframe.read(tmp_path / "s.json")
+    np.testing.assert_allclose(doc.original.points, pts)
+    expected = holdframe.retime(t, pts, sigma_s=0.2)
+    np.testing.assert_allclose(doc.retimed.points, expected.points, atol=1e-9)
+    assert holdframe.write(tmp_path / "s.csv", t, pts, fps=24) == "csv"
+    rows = (tmp_path / "s.csv").read_text().splitlines()
+    assert len(rows) == 1 + len(holdframe.frame_times(t[0], t[-1], 24))
+    with pytest.raises(holdframe.HoldframeError):
+        holdframe.write(tmp_path / "s.nope", t, pts, format="nope")
+    assert not (tmp_path / "s.nope").exists()
 
 
 def test_import_holdframe_loads_no_scipy_or_qt():

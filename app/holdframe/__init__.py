@@ -6,6 +6,8 @@ The pipeline API (numpy arrays in, numpy arrays out; never Qt):
 * `run` and `methods` — every method of the registry (the filter and the ones it is compared
   with);
 * `frame_times` — exact frame times at a frame rate;
+* `read` and `write` — any file format of the table (`holdframe.io`): timed paths, BVH, Lottie,
+  SVG, CSS, WAAPI, CSV, frame lists, GIF and MP4;
 * `HoldframeError` — the one error type, with a one-line message naming what is wrong.
 
 They are imported on first use, so ``import holdframe`` (and the command line) stays fast.
@@ -23,6 +25,8 @@ _API = {
     "methods": "holdframe.api",
     "frame_times": "holdframe.api",
     "Retimed": "holdframe.api",
+    "read": "holdframe.api",
+    "write": "holdframe.api",
     "HoldframeError": "holdframe.core.errors",
 }
 __all__ = ["__version__", *_API]

@@ -7,6 +7,7 @@ pipeline script pays no editor start-up.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -154,3 +155,86 @@ def run(name: str, t: ArrayLike, points: ArrayLike, **params: Any) -> tuple[Floa
     traj = Trajectory(t, points, field="input")
     result = run_method(name, traj, params)
     return np.asarray(result.motion.t), np.asarray(result.motion.points)
+
+
+def read(path: str | Path, format: str | None = None) -> Any:
+    """Read a motion file through the format table (`holdframe.io`).
+
+    Parameters
+    ----------
+    path : str or Path
+        A timed-path JSON file or a BVH capture (``"-"`` reads stdin, by content).
+    format : str or None, optional
+        A format name of the table (``"json"``, ``"bvh"``) instead of the suffix.
+
+    Returns
+    -------
+    TimedPath or BVH
+        A timed path: ``.original.t`` (s) and ``.original.points`` as arrays, ``.retimed``,
+        ``.filter`` and the extra keys; a capture: the parsed hierarchy and frames.
+
+    Examples
+    --------
+    >>> import holdframe
+    >>> from holdframe.resources import asset
+    >>> doc = holdframe.read(asset("examples/wave.json"))
+    >>> doc.original.points.shape[1]
+    2
+    """
+    from holdframe import io
+
+    return io.read(path, format)
+
+
+def write(
+    path: str | Path,
+    t: ArrayLike,
+    points: ArrayLike,
+    *,
+    format: str | None = None,
+    fps: float | None = None,
+    sigma_s: float = 0.15,
+    sigma_v: float | None = None,
+    passes: int = 1,
+    strength: float = 1.0,
+    **options: Any,
+) -> str:
+    """Retime a motion and write it in any format of the table, atomically.
+
+    Parameters
+    ----------
+    path : str or Path
+        The output file; its suffix picks the format (``.json`` timed path, ``.lottie.json``,
+        ``.svg``, ``.css``, ``.js``, ``.csv``, ``.frames.txt``, ``.gif``, ``.mp4``), or ``"-"``
+        for stdout.
+    t, points : array_like
+        As for `retime` (seconds; space units).
+    format : str or None, optional
+        A format name (see ``holdframe.io.FORMATS``) instead of the suffix.
+    fps : float or None, optional
+        Frames per second of the frame exports and of ``retimed`` in a timed path.
+    sigma_s, sigma_v, passes, strength, **options
+        The filter's settings, as for `retime`.
+
+    Returns
+    -------
+    str
+        The name of the format written.
+
+    Examples
+    --------
+    >>> import numpy as np, holdframe, tempfile, os
+    >>> t = np.linspace(0.0, 1.0, 121)
+    >>> out = os.path.join(tempfile.mkdtemp(), "dot.svg")
+    >>> holdframe.write(out, t, np.c_[200 * t, 50 * np.sin(6 * t)], fps=24)
+    'svg'
+    """
+    from holdframe import io
+    from holdframe.core.bilateral import FilterParams
+    from holdframe.core.bilateral import retime as run_filter
+
+    traj = Trajectory(t, points, field="input")
+    params = FilterParams(sigma_s, sigma_v, passes, strength, **options)
+    result = run_filter(traj, params)
+    export = io.Export(traj, result, fps, auto_sigma_v=sigma_v is None)
+    return io.write(export, path, format).name
