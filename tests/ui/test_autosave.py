@@ -64,29 +64,29 @@ def test_autosave_encodes_and_writes_off_the_gui_thread(window, monkeypatch):
     from holdframe.core import timed_path
 
     threads = []
-    real = timed_path.write_text_atomic
+    real = timed_path.write_json_atomic
 
-    def spy(path, text):
+    def spy(path, data):
         threads.append(threading.current_thread())
-        real(path, text)
+        real(path, data)
 
-    monkeypatch.setattr("holdframe.ui.autosave.write_text_atomic", spy)
+    monkeypatch.setattr("holdframe.ui.autosave.write_json_atomic", spy)
     edit(window)
     assert threads and all(t is not threading.main_thread() for t in threads)
 
 
 def test_superseded_snapshots_are_coalesced(window, monkeypatch):
-    from holdframe.core.timed_path import write_text_atomic
+    from holdframe.core.timed_path import write_json_atomic
 
     edit(window)
     gate, written = threading.Event(), []
 
-    def slow_write(path, text):  # the first write is still running while edits go on
+    def slow_write(path, data):  # the first write is still running while edits go on
         gate.wait(10)
-        written.append(json.loads(text)["filter"]["sigma_s"])
-        write_text_atomic(path, text)
+        written.append(data["filter"]["sigma_s"])
+        write_json_atomic(path, data)
 
-    monkeypatch.setattr("holdframe.ui.autosave.write_text_atomic", slow_write)
+    monkeypatch.setattr("holdframe.ui.autosave.write_json_atomic", slow_write)
     for value in range(300, 700, 20):  # 20 edits, each autosaved at once
         window.panel.sigma_s.spin.setValue(value)
         window.doc.seal_edits()

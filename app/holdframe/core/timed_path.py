@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import contextlib
 import json
+import math
 import os
 import stat
 import sys
@@ -426,35 +427,76 @@ def timed_path_json(
 
 
 def dumps(data: dict[str, Any]) -> str:
-    """Serialise a timed-path object; refuses NaN and infinity (`HoldframeError`).
+    """Serialise a timed-path object as JSON text; refuses NaN and infinity (`HoldframeError`)."""
+    return encode(data).decode("utf-8")
 
-    Long lists are encoded a slice at a time (the same text as one `json.dumps`): the C encoder
-    holds the GIL for a whole call, and short calls let the GUI thread run while another thread
-    encodes an autosave.
+
+def encode(data: dict[str, Any]) -> bytes:
+    """Serialise a timed-path object as UTF-8 JSON bytes, one line; refuses NaN and infinity.
+
+    Numbers are written in their shortest form that reads back exactly (orjson's, like Python's
+    ``repr``). Long lists are encoded a slice at a time: the encoder holds the GIL for a whole
+    call, and short calls let the GUI thread run while another thread encodes an autosave.
     """
     try:
-        return _encode(data) + "\n"
+        return _encode(data) + b"\n"
     except ValueError as exc:
         raise HoldframeError(f"cannot write a number that is not finite ({exc})") from None
 
 
-#: Elements of a list encoded per call of the C encoder (see `dumps`).
+#: Elements of a list encoded per call of the encoder (see `encode`).
 _ENCODE_SLICE = 2048
 
 
-def _encode(value: Any) -> str:
+def _encode(value: Any) -> bytes:
     if isinstance(value, dict):
-        return "{" + ",".join(f"{_encode(str(k))}:{_encode(v)}" for k, v in value.items()) + "}"
+        items = (_encode(str(k)) + b":" + _encode(v) for k, v in value.items())
+        return b"{" + b",".join(items) + b"}"
     if isinstance(value, list) and value:
         row = len(value[0]) if isinstance(value[0], list) else 1
         step = max(1, _ENCODE_SLICE // max(row, 1))  # rows of a table: a slice of ~2048 numbers
         if len(value) > step:
-            parts = (
-                json.dumps(value[i : i + step], allow_nan=False, separators=(",", ":"))[1:-1]
-                for i in range(0, len(value), step)
-            )
-            return "[" + ",".join(parts) + "]"
-    return json.dumps(value, allow_nan=False, separators=(",", ":"))
+            parts = (_encode_leaf(value[i : i + step])[1:-1] for i in range(0, len(value), step))
+            return b"[" + b",".join(parts) + b"]"
+        if any(isinstance(v, dict | list) and not _is_numbers(v) for v in value):
+            return b"[" + b",".join(_encode(v) for v in value) + b"]"
+    return _encode_leaf(value)
+
+
+def _is_numbers(value: Any) -> bool:
+    return all(isinstance(v, int | float) for v in value) if isinstance(value, list) else False
+
+
+def _encode_leaf(value: Any) -> bytes:
+    """One JSON value without dicts inside (numbers, strings, lists of them)."""
+    import orjson  # on first need
+
+    _check_finite(value)
+    try:
+        return orjson.dumps(value)
+    except (orjson.JSONEncodeError, TypeError):  # integers beyond 64 bits, exotic types
+        return json.dumps(value, allow_nan=False, separators=(",", ":")).encode("utf-8")
+
+
+def _check_finite(value: Any) -> None:
+    """orjson writes NaN and infinity as null; a timed path must never hold them."""
+    if isinstance(value, float):
+        if not math.isfinite(value):
+            raise ValueError(f"{value!r}")
+    elif isinstance(value, list) and value:
+        try:
+            numbers = np.asarray(value, dtype=np.float64)
+        except (TypeError, ValueError, OverflowError):
+            for v in value:
+                _check_finite(v)
+            return
+        if not np.isfinite(numbers).all():
+            raise ValueError(f"{numbers[~np.isfinite(numbers)].flat[0]!r}")
+
+
+def write_json_atomic(path: str | Path, data: dict[str, Any]) -> None:
+    """`encode` ``data`` and write it with the promises of `write_text_atomic`."""
+    _write_checked(path, encode(data))
 
 
 #: Temporaries are named ``.<OUT name, shortened>.<pid>.<random>.tmp`` next to OUT.
@@ -474,7 +516,11 @@ def write_text_atomic(path: str | Path, text: str) -> None:
     earlier runs that were killed are removed. Output larger than the readers accept
     (`MAX_FILE_BYTES`) is refused, so every file written reads back.
     """
-    data = text.encode("utf-8")
+    _write_checked(path, text.encode("utf-8"))
+
+
+def _write_checked(path: str | Path, data: bytes) -> None:
+    """Write ``data`` atomically unless it is larger than Holdframe reads back."""
     if len(data) > MAX_FILE_BYTES:
         raise HoldframeError(
             f"{'stdout' if str(path) == '-' else path}: the output would be "
@@ -667,4 +713,4 @@ def _mode_for(target: Path) -> int:
 
 def save_timed_path(path: str | Path, data: dict[str, Any]) -> None:
     """Serialise and atomically write a timed-path object."""
-    write_text_atomic(path, dumps(data))
+    write_json_atomic(path, data)

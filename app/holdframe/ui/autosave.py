@@ -22,7 +22,7 @@ from pathlib import Path
 from typing import Any
 
 from holdframe.core.errors import HoldframeError
-from holdframe.core.timed_path import dumps, write_text_atomic
+from holdframe.core.timed_path import write_json_atomic
 
 try:
     import fcntl
@@ -148,7 +148,7 @@ class Autosaver:
     def _write(self, snapshot: Any) -> str:
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
-            write_text_atomic(self.path, dumps(self._encode(snapshot)))
+            write_json_atomic(self.path, self._encode(snapshot))
         except (HoldframeError, OSError, MemoryError) as exc:
             return str(exc)
         self.writes += 1

@@ -31,11 +31,10 @@ from holdframe.core.metrics import (
 )
 from holdframe.core.timed_path import (
     TimedPath,
-    dumps,
     load_timed_path,
     read_text,
     timed_path_json,
-    write_text_atomic,
+    write_json_atomic,
 )
 from holdframe.core.timing import (
     MAX_INSERTED_FRAMES,
@@ -862,7 +861,7 @@ class Document(QObject):
 
     def save(self, path: str | Path) -> None:
         """Write the document atomically to ``path`` and mark it saved."""
-        write_text_atomic(path, dumps(self.to_json()))
+        write_json_atomic(path, self.to_json())
         self.path = Path(path)
         self.undo_stack.setClean()
         self.fileChanged.emit()
