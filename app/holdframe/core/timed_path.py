@@ -83,7 +83,18 @@ def _parse_int(text: str) -> int:
 
 
 def parse_json_text(text: str, source: str = "input") -> Any:
-    """Parse JSON text, turning syntax errors into one-line `HoldframeError`s."""
+    """Parse JSON text, turning syntax errors into one-line `HoldframeError`s.
+
+    orjson parses valid files several times faster and with less memory; anything it refuses
+    (a syntax error, NaN, a number beyond the range of floats, deep nesting) is parsed again by
+    the standard library, whose errors name the line and column.
+    """
+    import orjson  # on first need
+
+    try:
+        return orjson.loads(text)
+    except orjson.JSONDecodeError:
+        pass
     try:
         return json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
     except HoldframeError as exc:
@@ -338,10 +349,6 @@ def load_timed_path(path: str | Path) -> TimedPath:
 # -- writing ----------------------------------------------------------------------------------
 
 
-def _rows(points: FloatArray) -> list[list[float]]:
-    return points.tolist()
-
-
 def filter_json(params: FilterParams, auto_sigma_v: bool = False) -> dict[str, Any]:
     """The ``filter`` object for ``params`` (σv must be resolved to a number)."""
     out: dict[str, Any] = {
@@ -392,8 +399,13 @@ def timed_path_json(
     units: dict[str, str] | None = None,
     extra: dict[str, Any] | None = None,
     pressure: FloatArray | None = None,
+    arrays: bool = False,
 ) -> dict[str, Any]:
     """Build the JSON object of a timed-path file.
+
+    ``arrays=True`` keeps the times and points as numpy arrays (for `encode`, which writes them
+    without a Python object per number: a third of the memory on large motions); otherwise they
+    are lists, a plain JSON object.
 
     With ``result`` (the animation bilateral filter's, or any method's), ``retimed`` and
     ``filter`` are included; ``retimed.source_t`` only for methods that retime (the others move
@@ -401,23 +413,27 @@ def timed_path_json(
     many frames per second from the first to the last time instead of at the original times.
     """
     check_output_budget(original, result is not None, fps, pressure is not None)
+
+    def listed(values: FloatArray) -> FloatArray | list:
+        return np.asarray(values, dtype=np.float64) if arrays else values.tolist()
+
     data: dict[str, Any] = {
         "format": FORMAT_NAME,
         "version": FORMAT_VERSION,
         "units": dict(units or {"time": "s", "space": "px"}),
-        "original": {"t": original.t.tolist(), "points": _rows(original.points)},
+        "original": {"t": listed(original.t), "points": listed(original.points)},
     }
     if pressure is not None:
-        data["original"]["pressure"] = np.asarray(pressure, dtype=float).tolist()
+        data["original"]["pressure"] = listed(np.asarray(pressure, dtype=float))
     if result is not None:
         if fps is None:
             times, points, src = original.t, result.motion.points, result.source_t
         else:
             times = frame_times(original.start, original.end, fps, original.dim + 2)
             points, src = result.at(times), result.warp(times)
-        data["retimed"] = {"t": times.tolist(), "points": _rows(points)}
+        data["retimed"] = {"t": listed(times), "points": listed(points)}
         if src is not None:
-            data["retimed"]["source_t"] = np.asarray(src).tolist()
+            data["retimed"]["source_t"] = listed(np.asarray(src, dtype=float))
         if fps is not None:
             data["retimed"]["fps"] = float(fps)
         data["filter"] = _filter_of(result, auto_sigma_v)
@@ -435,32 +451,74 @@ def encode(data: dict[str, Any]) -> bytes:
     """Serialise a timed-path object as UTF-8 JSON bytes, one line; refuses NaN and infinity.
 
     Numbers are written in their shortest form that reads back exactly (orjson's, like Python's
-    ``repr``). Long lists are encoded a slice at a time: the encoder holds the GIL for a whole
-    call, and short calls let the GUI thread run while another thread encodes an autosave.
+    ``repr``). See `encode_chunks`.
+    """
+    return b"".join(encode_chunks(data))
+
+
+def encode_chunks(data: dict[str, Any]) -> Iterator[bytes]:
+    """`encode`, as pieces of at most a few thousand numbers each (joined, the same bytes).
+
+    Writing the pieces as they come keeps no second copy of a large file in memory, and short
+    encoder calls (each holds the GIL) let the GUI thread run while another thread encodes an
+    autosave. A non-finite number is a `HoldframeError` when it is reached.
     """
     try:
-        return _encode(data) + b"\n"
+        yield from _chunks(data)
+        yield b"\n"
     except ValueError as exc:
         raise HoldframeError(f"cannot write a number that is not finite ({exc})") from None
 
 
-#: Elements of a list encoded per call of the encoder (see `encode`).
+#: Elements of a list encoded per call of the encoder (see `encode_chunks`).
 _ENCODE_SLICE = 2048
 
 
-def _encode(value: Any) -> bytes:
-    if isinstance(value, dict):
-        items = (_encode(str(k)) + b":" + _encode(v) for k, v in value.items())
-        return b"{" + b",".join(items) + b"}"
-    if isinstance(value, list) and value:
+def _chunks(value: Any) -> Iterator[bytes]:
+    if isinstance(value, np.ndarray):
+        yield from _array_chunks(value)
+    elif isinstance(value, dict):
+        yield b"{"
+        for i, (k, v) in enumerate(value.items()):
+            yield (b"," if i else b"") + _encode_leaf(str(k)) + b":"
+            yield from _chunks(v)
+        yield b"}"
+    elif isinstance(value, list) and value and _is_table(value):
         row = len(value[0]) if isinstance(value[0], list) else 1
         step = max(1, _ENCODE_SLICE // max(row, 1))  # rows of a table: a slice of ~2048 numbers
-        if len(value) > step:
-            parts = (_encode_leaf(value[i : i + step])[1:-1] for i in range(0, len(value), step))
-            return b"[" + b",".join(parts) + b"]"
-        if any(isinstance(v, dict | list) and not _is_numbers(v) for v in value):
-            return b"[" + b",".join(_encode(v) for v in value) + b"]"
-    return _encode_leaf(value)
+        yield b"["
+        for i in range(0, len(value), step):
+            yield (b"," if i else b"") + _encode_leaf(value[i : i + step])[1:-1]
+        yield b"]"
+    elif isinstance(value, list) and value:
+        yield b"["
+        for i, v in enumerate(value):
+            if i:
+                yield b","
+            yield from _chunks(v)
+        yield b"]"
+    else:
+        yield _encode_leaf(value)
+
+
+def _is_table(value: list) -> bool:
+    """A list of numbers, or of lists of numbers: encoded in slices, with no recursion."""
+    return all(isinstance(v, int | float) or _is_numbers(v) for v in value)
+
+
+def _array_chunks(values: FloatArray) -> Iterator[bytes]:
+    """A float array as JSON numbers (rows as lists), a slice at a time, refusing non-finite."""
+    import orjson  # on first need
+
+    if not np.isfinite(values).all():
+        raise ValueError(f"{values[~np.isfinite(values)].flat[0]!r}")
+    flat = np.ascontiguousarray(values, dtype=np.float64)
+    step = max(1, _ENCODE_SLICE // max(int(np.prod(flat.shape[1:])), 1))
+    yield b"["
+    for i in range(0, len(flat), step):
+        piece = orjson.dumps(flat[i : i + step], option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
+        yield (b"," if i else b"") + piece
+    yield b"]"
 
 
 def _is_numbers(value: Any) -> bool:
@@ -495,8 +553,21 @@ def _check_finite(value: Any) -> None:
 
 
 def write_json_atomic(path: str | Path, data: dict[str, Any]) -> None:
-    """`encode` ``data`` and write it with the promises of `write_text_atomic`."""
-    _write_checked(path, encode(data))
+    """`encode` ``data`` and write it with the promises of `write_text_atomic`.
+
+    A file is written piece by piece as it is encoded (no whole copy in memory); past
+    `MAX_FILE_BYTES` the write stops and the file is left as it was.
+    """
+    if str(path) == "-":
+        _write_checked(path, encode(data))
+        return
+    written = 0
+    with atomic_file(path) as tmp, open(tmp, "wb") as fh:
+        for chunk in encode_chunks(data):
+            written += len(chunk)
+            if written > MAX_FILE_BYTES:
+                raise _too_large(path, written, more=True)
+            fh.write(chunk)
 
 
 #: Temporaries are named ``.<OUT name, shortened>.<pid>.<random>.tmp`` next to OUT.
@@ -522,12 +593,16 @@ def write_text_atomic(path: str | Path, text: str) -> None:
 def _write_checked(path: str | Path, data: bytes) -> None:
     """Write ``data`` atomically unless it is larger than Holdframe reads back."""
     if len(data) > MAX_FILE_BYTES:
-        raise HoldframeError(
-            f"{'stdout' if str(path) == '-' else path}: the output would be "
-            f"{len(data) / 2**20:,.0f} MiB, more than Holdframe reads back "
-            f"({MAX_FILE_BYTES // 2**20} MiB)"
-        )
+        raise _too_large(path, len(data))
     write_bytes_atomic(path, data)
+
+
+def _too_large(path: str | Path, size: int, more: bool = False) -> HoldframeError:
+    return HoldframeError(
+        f"{'stdout' if str(path) == '-' else path}: the output would be "
+        f"{'more than ' if more else ''}{size / 2**20:,.0f} MiB, more than Holdframe reads back "
+        f"({MAX_FILE_BYTES // 2**20} MiB)"
+    )
 
 
 def write_bytes_atomic(path: str | Path, data: bytes) -> None:

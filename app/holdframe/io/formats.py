@@ -62,6 +62,7 @@ def _write_json(export: Export, path: str) -> None:
         units=export.units,
         extra=export.extra,
         pressure=export.pressure,
+        arrays=True,
     )
     save_timed_path(path, data)
 
