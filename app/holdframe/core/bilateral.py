@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike
 from scipy.optimize import isotonic_regression
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.pair_cache import PairDistances, grid_distances
 from holdframe.core.trajectory import FloatArray, Trajectory
 
 #: Grid points × dimensions processed together; bounds the temporaries (and keeps them in cache).
@@ -162,7 +163,11 @@ def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
 
 
 def _bilateral_weights(
-    poses: FloatArray, h: float, sigma_s: float, sigma_v: float
+    poses: FloatArray,
+    h: float,
+    sigma_s: float,
+    sigma_v: float,
+    distances: PairDistances | None = None,
 ) -> Iterator[tuple[int, int, int, FloatArray, FloatArray]]:
     """The bilateral weights on a uniform grid, block by block, offset by offset.
 
@@ -171,16 +176,27 @@ def _bilateral_weights(
     forward[j] = w(a+j, a+j+k) and backward[j] = w(a+j, a+j−k), with
     w(i, j) = Gσs((i − j)·h) · Gσv(‖x_i − x_j‖). The k = 0 weight is 1. The pose distance of a
     pair is computed once and serves both of its taps.
+
+    ``distances`` (`pair_cache.PairDistances` of these same poses) supplies the squared
+    distances instead of computing them: then all M points form one block, and only the
+    exponentials are left per pair (same values either way).
     """
     m, dim = poses.shape
     half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
     if half < 1:
         return
+    taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
+    inv_two_var = -0.5 / (sigma_v * sigma_v)
+    if distances is not None and distances.fits(half):
+        for k, table in enumerate(distances.tables(half), start=1):
+            w = table * inv_two_var
+            np.exp(w, out=w)
+            w *= taps[k - 1]
+            yield 0, m, k, w[k:], w[:m]
+        return
     padded = _mirror_pad(poses, half)
     # Few dimensions: one contiguous array per coordinate (no D-wide temporaries). Many: rows.
     columns = [np.ascontiguousarray(padded[:, j]) for j in range(dim)] if dim <= 4 else None
-    taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
-    inv_two_var = -0.5 / (sigma_v * sigma_v)
     block = max(1024, BLOCK_ELEMENTS // dim)
     for a in range(0, m, block):
         n = min(a + block, m) - a
@@ -201,15 +217,22 @@ def _bilateral_weights(
             yield a, n, k, w[k:], w[:n]
 
 
-def _bilateral_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: float) -> FloatArray:
+def _bilateral_offsets(
+    poses: FloatArray,
+    h: float,
+    sigma_s: float,
+    sigma_v: float,
+    distances: PairDistances | None = None,
+) -> FloatArray:
     """Eq. (2) on a uniform grid: the weighted mean time offset (seconds) at every grid point.
 
     Returns Σ_k w_k·k·h / Σ_k w_k for each point (the times run on linearly past both ends).
+    ``distances`` optionally holds the poses' cached pair distances (see `_bilateral_weights`).
     """
     m = len(poses)
     num = np.zeros(m)
     den = np.ones(m)  # the k = 0 tap has weight 1
-    for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v):
+    for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v, distances):
         den[a : a + n] += forward
         den[a : a + n] += backward
         num[a : a + n] += k * (forward - backward)
@@ -217,14 +240,19 @@ def _bilateral_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: flo
 
 
 def bilateral_values(
-    poses: FloatArray, values: FloatArray, h: float, sigma_s: float, sigma_v: float
+    poses: FloatArray,
+    values: FloatArray,
+    h: float,
+    sigma_s: float,
+    sigma_v: float,
+    distances: PairDistances | None = None,
 ) -> FloatArray:
     """Eq. (1), the image bilateral filter, on a uniform grid: averaged ``values`` (M × V).
 
     Weighted by the same kernel as the animation filter (time and pose distance), but averaging
     the values themselves, mirrored at both ends like the poses. With ``values = poses`` this is
     the image bilateral filter applied to a motion: it slows at extremes too, but the averaged
-    poses leave the drawn path.
+    poses leave the drawn path. ``distances``: the poses' cached pair distances, if any.
     """
     m = len(poses)
     half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
@@ -232,7 +260,7 @@ def bilateral_values(
     offset = max(half, 1)
     num = values.astype(np.float64, copy=True)
     den = np.ones(m)
-    for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v):
+    for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v, distances):
         rows = slice(a, a + n)
         den[rows] += forward
         den[rows] += backward
@@ -278,15 +306,18 @@ def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult
     grid = uniform_grid(traj, grid_step(traj, params.sigma_s))
     h = float(grid[1] - grid[0])
     warp = grid.copy()
-    current = traj.at(grid)
-    for _ in range(params.passes):
-        offsets = _bilateral_offsets(current, h, params.sigma_s, sigma_v)
+    cached = grid_distances(traj, grid)  # the first pass's poses and pair distances, per motion
+    current = cached.poses
+    for done in range(1, params.passes + 1):
+        first = cached if done == 1 else None
+        offsets = _bilateral_offsets(current, h, params.sigma_s, sigma_v, first)
         step_warp = monotone_warp(grid + offsets, traj.start, traj.end)
         warp = np.interp(step_warp, grid, warp)  # t'_total(t) = t'_prev(t'_this(t))
-        current = traj.at(warp)
+        if done < params.passes:
+            current = traj.at(warp)
     if params.strength != 1.0:
         warp = monotone_warp(grid + params.strength * (warp - grid), traj.start, traj.end)
     source_t = np.interp(traj.t, grid, warp)
-    retimed = Trajectory(traj.t, traj.at(source_t), field="retimed")
+    retimed = Trajectory.derived(traj.t, traj.at(source_t))  # poses of traj: valid already
     used = replace(params, sigma_v=float(sigma_v))
     return RetimeResult(traj, retimed, source_t, grid, warp, used)

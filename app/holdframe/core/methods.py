@@ -32,6 +32,7 @@ from holdframe.core.bilateral import (
 )
 from holdframe.core.errors import HoldframeError
 from holdframe.core.metrics import TimingFigures, extreme_times, timing_figures, timing_reference
+from holdframe.core.pair_cache import grid_distances
 from holdframe.core.params import Param, validate_params
 from holdframe.core.trajectory import FloatArray, Trajectory
 
@@ -201,8 +202,9 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
         sigma_s = p["sigma_s"]
         sigma_v = p["sigma_v"] if p["sigma_v"] is not None else auto_sigma_v(traj, sigma_s)
         grid = uniform_grid(traj, grid_step(traj, sigma_s))
-        poses = traj.at(grid)
-        out = bilateral_values(poses, poses, float(grid[1] - grid[0]), sigma_s, sigma_v)
+        cached = grid_distances(traj, grid)  # poses and pair distances kept per motion
+        h = float(grid[1] - grid[0])
+        out = bilateral_values(cached.poses, cached.poses, h, sigma_s, sigma_v, cached)
         return _from_poses(name, traj, grid, out, {**p, "sigma_v": sigma_v})
     if name == "keyframe-ease":
         keys = extreme_times(traj)

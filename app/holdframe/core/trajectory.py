@@ -20,6 +20,9 @@ MAX_FRAMES = 10_000_000
 #: Largest time (s) and coordinate magnitude accepted; beyond these squared distances overflow.
 MAX_TIME = 1e12
 MAX_COORDINATE = 1e100
+#: `Trajectory.at` remembers this many recent queries of at least this many values (times × D).
+MEMO_QUERIES = 3
+MEMO_MIN_ELEMENTS = 1 << 15
 
 
 def _as_times(times: ArrayLike, field: str) -> FloatArray:
@@ -100,6 +103,25 @@ class Trajectory:
         pts.flags.writeable = False
         object.__setattr__(self, "t", times)
         object.__setattr__(self, "points", pts)
+        object.__setattr__(self, "_memo", [])
+
+    @classmethod
+    def derived(cls, t: FloatArray, points: FloatArray) -> Trajectory:
+        """A trajectory from arrays already known to be valid, without checking or copying them.
+
+        For results computed from a valid trajectory (e.g. its poses at increasing times inside
+        its range): re-validating 7,200 poses of 114 values costs milliseconds on every change.
+        The caller hands the arrays over; they are made read-only.
+        """
+        self = cls.__new__(cls)
+        times = np.asarray(t, dtype=np.float64)
+        pts = np.ascontiguousarray(points, dtype=np.float64)
+        times.flags.writeable = False
+        pts.flags.writeable = False
+        object.__setattr__(self, "t", times)
+        object.__setattr__(self, "points", pts)
+        object.__setattr__(self, "_memo", [])
+        return self
 
     # -- basic facts ---------------------------------------------------------------------------
     def __len__(self) -> int:
@@ -127,15 +149,32 @@ class Trajectory:
     def at(self, times: ArrayLike) -> FloatArray:
         """Poses at arbitrary ``times`` (seconds) on the piecewise-linear path, shape (M, D).
 
-        Times outside [start, end] are clamped to the first or last pose.
+        Times outside [start, end] are clamped to the first or last pose. The last few large
+        queries are remembered (a trajectory never changes), so sampling one motion on the same
+        grid again — the filter, σv and the figures all use the filter's grid — costs a copy.
         """
         q = np.atleast_1d(np.asarray(times, dtype=np.float64))
+        big = q.ndim == 1 and q.size * self.dim >= MEMO_MIN_ELEMENTS
+        if big:
+            for known, poses in self._memo:
+                if known.shape == q.shape and np.array_equal(known, q):
+                    return poses.copy()
         idx = np.searchsorted(self.t, q, side="right") - 1
         idx = np.clip(idx, 0, len(self.t) - 2)
         t0 = self.t[idx]
         span = self.t[idx + 1] - t0
         u = np.clip((q - t0) / span, 0.0, 1.0)[:, None]
-        return self.points[idx] * (1.0 - u) + self.points[idx + 1] * u
+        # a·(1 − u) + b·u, in place (same values as the plain expression, a third of the time)
+        out = self.points.take(idx, axis=0)
+        out *= 1.0 - u
+        b = self.points.take(idx + 1, axis=0)
+        b *= u
+        out += b
+        if big:
+            # replaced, never changed in place: a reader on another thread sees a whole list
+            memo = [(q.copy(), out.copy()), *self._memo][:MEMO_QUERIES]
+            object.__setattr__(self, "_memo", memo)
+        return out
 
     def resampled(self, rate: float) -> Trajectory:
         """The same motion sampled uniformly at ``rate`` samples per second, ends included."""

@@ -1,0 +1,109 @@
+"""What the animation bilateral filter can keep per motion while its controls move.
+
+The first pass of the filter runs on the original motion sampled on a uniform grid. Neither
+those poses nor the squared distances ‖x_i − x_{i+k}‖² between grid points k apart depend on σv
+or on the strength, and σs changes only how many offsets k are used (the grid step changes only
+below σs = 12 · the input's sample interval). So they are computed once per (motion, grid) and
+kept: a control change then costs one exponential per pair instead of a D-dimensional distance
+(for a 31-joint capture, D = 114). The values are computed exactly as the uncached kernel
+computes them, so cached and uncached results are identical.
+
+Entries follow the trajectory's lifetime (a weak reference) and the cache holds a few grids per
+motion; a grid whose distance table would exceed `MAX_CACHED_PAIRS` values is not cached.
+"""
+
+from __future__ import annotations
+
+import threading
+import weakref
+
+import numpy as np
+
+from holdframe.core.trajectory import FloatArray, Trajectory
+
+#: Largest distance table kept for one grid, in values (float64: 8 bytes each; 64 MiB).
+MAX_CACHED_PAIRS = 8_000_000
+#: Grids kept per motion (σs below 12 × the sample interval changes the grid).
+GRIDS_PER_MOTION = 2
+
+
+class PairDistances:
+    """Squared pose distances on one uniform grid, for offsets k = 1 … K (grown on demand).
+
+    The table for offset k has length M + k; element j is ‖x_j − x_{j−k}‖² (space units²),
+    the poses mirrored about both ends as the filter does. So ``[k:]`` holds the pairs
+    (i, i + k) and ``[:M]`` the pairs (i − k, i) for i = 0 … M − 1.
+    """
+
+    def __init__(self, poses: FloatArray) -> None:
+        poses.flags.writeable = False
+        self.poses = poses
+        self._tables: list[FloatArray] = []
+        self._lock = threading.Lock()
+
+    @property
+    def size(self) -> int:
+        """Values held, all offsets together."""
+        return sum(len(t) for t in self._tables)
+
+    def fits(self, half: int) -> bool:
+        """Whether offsets up to ``half`` stay within `MAX_CACHED_PAIRS`."""
+        m = len(self.poses)
+        return half * m + half * (half + 1) // 2 <= MAX_CACHED_PAIRS
+
+    def tables(self, half: int) -> list[FloatArray]:
+        """The tables for k = 1 … ``half`` (computing the missing ones)."""
+        with self._lock:
+            if len(self._tables) < half:
+                self._grow(half)
+            return self._tables[:half]
+
+    def _grow(self, half: int) -> None:
+        from holdframe.core.bilateral import _mirror_pad
+
+        m, dim = self.poses.shape
+        padded = _mirror_pad(self.poses, half)
+        columns = [np.ascontiguousarray(padded[:, j]) for j in range(dim)] if dim <= 4 else None
+        for k in range(len(self._tables) + 1, half + 1):
+            # the same arithmetic as the uncached kernel (one block of all M points)
+            lo = half - k
+            if columns is not None:
+                w = np.zeros(m + k)
+                for col in columns:
+                    diff = col[lo + k : lo + 2 * k + m] - col[lo : lo + k + m]
+                    w += diff * diff
+            else:
+                diff = padded[lo + k : lo + 2 * k + m] - padded[lo : lo + k + m]
+                w = np.einsum("ij,ij->i", diff, diff)
+            w.flags.writeable = False
+            self._tables.append(w)
+
+
+_lock = threading.Lock()
+_by_motion: dict[int, tuple[weakref.ref, list[tuple[tuple, PairDistances]]]] = {}
+
+
+def _forget(key: int) -> None:
+    with _lock:
+        _by_motion.pop(key, None)
+
+
+def grid_distances(traj: Trajectory, grid: FloatArray) -> PairDistances:
+    """The cached poses and distances of ``traj`` on the uniform ``grid`` (seconds)."""
+    key = (len(grid), float(grid[0]), float(grid[-1]))
+    with _lock:
+        ident = id(traj)
+        entry = _by_motion.get(ident)
+        if entry is None or entry[0]() is not traj:
+            entry = (weakref.ref(traj, lambda _ref: _forget(ident)), [])
+            _by_motion[ident] = entry
+        grids = entry[1]
+        for i, (known, found) in enumerate(grids):
+            if known == key:
+                grids.insert(0, grids.pop(i))
+                return found
+    found = PairDistances(traj.at(grid))
+    with _lock:
+        grids.insert(0, (key, found))
+        del grids[GRIDS_PER_MOTION:]
+    return found
