@@ -152,8 +152,7 @@ def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
     gets 1.0 (the value then does not matter).
     """
     grid = uniform_grid(traj, grid_step(traj, sigma_s))
-    pts = traj.at(grid)
-    speed = np.linalg.norm(np.diff(pts, axis=0), axis=1) / np.diff(grid)
+    speed = grid_distances(traj, grid).speeds()  # kept per motion and grid
     mean = traj.length() / traj.duration
     if mean <= 0.0:
         return 1.0

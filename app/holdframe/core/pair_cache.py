@@ -35,11 +35,21 @@ class PairDistances:
     (i, i + k) and ``[:M]`` the pairs (i − k, i) for i = 0 … M − 1.
     """
 
-    def __init__(self, poses: FloatArray) -> None:
+    def __init__(self, grid: FloatArray, poses: FloatArray) -> None:
         poses.flags.writeable = False
+        self.grid = grid
         self.poses = poses
         self._tables: list[FloatArray] = []
+        self._speeds: FloatArray | None = None
         self._lock = threading.Lock()
+
+    def speeds(self) -> FloatArray:
+        """Speed between neighbouring grid points, space units per second, shape M − 1."""
+        if self._speeds is None:
+            diff = np.diff(self.poses, axis=0)
+            self._speeds = np.linalg.norm(diff, axis=1) / np.diff(self.grid)
+            self._speeds.flags.writeable = False
+        return self._speeds
 
     @property
     def size(self) -> int:
@@ -102,7 +112,7 @@ def grid_distances(traj: Trajectory, grid: FloatArray) -> PairDistances:
             if known == key:
                 grids.insert(0, grids.pop(i))
                 return found
-    found = PairDistances(traj.at(grid))
+    found = PairDistances(np.array(grid), traj.at(grid))
     with _lock:
         grids.insert(0, (key, found))
         del grids[GRIDS_PER_MOTION:]

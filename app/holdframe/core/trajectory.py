@@ -20,9 +20,6 @@ MAX_FRAMES = 10_000_000
 #: Largest time (s) and coordinate magnitude accepted; beyond these squared distances overflow.
 MAX_TIME = 1e12
 MAX_COORDINATE = 1e100
-#: `Trajectory.at` remembers this many recent queries of at least this many values (times × D).
-MEMO_QUERIES = 3
-MEMO_MIN_ELEMENTS = 1 << 15
 
 
 def _as_times(times: ArrayLike, field: str) -> FloatArray:
@@ -103,7 +100,6 @@ class Trajectory:
         pts.flags.writeable = False
         object.__setattr__(self, "t", times)
         object.__setattr__(self, "points", pts)
-        object.__setattr__(self, "_memo", [])
 
     @classmethod
     def derived(cls, t: FloatArray, points: FloatArray) -> Trajectory:
@@ -120,7 +116,6 @@ class Trajectory:
         pts.flags.writeable = False
         object.__setattr__(self, "t", times)
         object.__setattr__(self, "points", pts)
-        object.__setattr__(self, "_memo", [])
         return self
 
     # -- basic facts ---------------------------------------------------------------------------
@@ -149,16 +144,9 @@ class Trajectory:
     def at(self, times: ArrayLike) -> FloatArray:
         """Poses at arbitrary ``times`` (seconds) on the piecewise-linear path, shape (M, D).
 
-        Times outside [start, end] are clamped to the first or last pose. The last few large
-        queries are remembered (a trajectory never changes), so sampling one motion on the same
-        grid again — the filter, σv and the figures all use the filter's grid — costs a copy.
+        Times outside [start, end] are clamped to the first or last pose.
         """
         q = np.atleast_1d(np.asarray(times, dtype=np.float64))
-        big = q.ndim == 1 and q.size * self.dim >= MEMO_MIN_ELEMENTS
-        if big:
-            for known, poses in self._memo:
-                if known.shape == q.shape and np.array_equal(known, q):
-                    return poses.copy()
         idx = np.searchsorted(self.t, q, side="right") - 1
         idx = np.clip(idx, 0, len(self.t) - 2)
         t0 = self.t[idx]
@@ -170,10 +158,6 @@ class Trajectory:
         b = self.points.take(idx + 1, axis=0)
         b *= u
         out += b
-        if big:
-            # replaced, never changed in place: a reader on another thread sees a whole list
-            memo = [(q.copy(), out.copy()), *self._memo][:MEMO_QUERIES]
-            object.__setattr__(self, "_memo", memo)
         return out
 
     def resampled(self, rate: float) -> Trajectory:
@@ -182,8 +166,13 @@ class Trajectory:
         return Trajectory(times, self.at(times))
 
     def segment_lengths(self) -> FloatArray:
-        """Length of each polyline segment, space units, shape N − 1."""
-        return np.linalg.norm(np.diff(self.points, axis=0), axis=1)
+        """Length of each polyline segment, space units, shape N − 1 (computed once)."""
+        lengths = self.__dict__.get("_lengths")
+        if lengths is None:
+            lengths = np.linalg.norm(np.diff(self.points, axis=0), axis=1)
+            lengths.flags.writeable = False
+            object.__setattr__(self, "_lengths", lengths)
+        return lengths.copy()
 
     def arc_length(self) -> FloatArray:
         """Cumulative path length at each sample, space units, starting at 0."""

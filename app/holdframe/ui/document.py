@@ -38,12 +38,16 @@ from holdframe.core.timed_path import (
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.sources.bvh import BVH, bvh_text, bvh_trajectory, parse_bvh, through_warp
 from holdframe.sources.keyframes import DEFAULT_SPACING, check_keys, keyframe_trajectory
+from holdframe.ui.background import LatestJob
 
 #: Frames per second of the animator's timing chart and of frame stepping.
 CHART_FPS = 24.0
 ABF = "animation-bilateral"
 #: Quiet time (ms) after the last change before a method that moves poses is measured.
 FIGURES_DELAY_MS = 120
+#: Poses × dimensions above which even the quick figures are measured off the GUI thread
+#: (a 114-value capture pose makes the "near an extreme pose" test a 114-D k-d tree query).
+LIVE_FIGURES_MAX_VALUES = 150_000
 EDITOR_KEY = "holdframe_editor"
 
 
@@ -202,6 +206,7 @@ class Document(QObject):
         self._figures_timer.setSingleShot(True)
         self._figures_timer.setInterval(FIGURES_DELAY_MS)
         self._figures_timer.timeout.connect(self.complete_figures)
+        self.figures_job = LatestJob(self)
 
     # -- reading state -------------------------------------------------------------------------
     @property
@@ -297,35 +302,70 @@ class Document(QObject):
         self._refilter()
 
     def _refilter(self) -> None:
+        self.figures_job.cancel()
         if self.original is None:
             self.result = None
             self.figures = None
         else:
             self.result = run_method(self.method, self.original, self.settings[self.method])
             retimes = method(self.method).retimes
-            self.figures = timing_figures(
-                self.original,
-                self.result.motion,
-                self.result.source_t,
-                on_path=retimes,
-                reference=self._reference,
-                measure_path=retimes,
-            )
-            if not retimes:
+            if self.figures_are_heavy():
+                # shown as "measuring…" until the background measurement arrives
+                self.figures = pending_figures(self.original, self._reference)
                 self._figures_timer.start()
+            else:
+                self.figures = timing_figures(
+                    self.original,
+                    self.result.motion,
+                    self.result.source_t,
+                    on_path=retimes,
+                    reference=self._reference,
+                    measure_path=retimes,
+                )
+                if not retimes:
+                    self._figures_timer.start()
         self.resultChanged.emit()
+
+    def figures_are_heavy(self) -> bool:
+        """Whether measuring the figures would take more than a frame (large or high-D motions)."""
+        o = self.original
+        return o is not None and len(o) * o.dim > LIVE_FIGURES_MAX_VALUES
 
     def complete_figures(self) -> None:
         """Measure the shown result's distance from the path and whether it runs backwards."""
         self._figures_timer.stop()
         if self.result is None or self.original is None:
             return
-        if self.figures is not None and not math.isnan(self.figures.path_deviation):
+        if self.figures is not None and not figures_pending(self.figures):
             return
-        self.figures = timing_figures(
-            self.original, self.result.motion, self.result.source_t, reference=self._reference
-        )
-        self.figuresChanged.emit()
+        self._measure_in_background()
+
+    def _measure_in_background(self) -> None:
+        """Every figure of the current result, measured off the GUI thread (superseded: dropped)."""
+        result, original, reference = self.result, self.original, self._reference
+        on_path = method(self.method).retimes
+
+        def measure(_report, _cancelled) -> TimingFigures:
+            return timing_figures(
+                original, result.motion, result.source_t, on_path=on_path, reference=reference
+            )
+
+        def done(figures: TimingFigures) -> None:
+            if self.result is result:
+                self.figures = figures
+                self.figuresChanged.emit()
+
+        self.figures_job.submit(measure, done)
+
+    def wait_for_figures(self, msecs: int = 30_000) -> None:
+        """Block until background figures have arrived (tests, benchmarks)."""
+        from PySide6.QtCore import QCoreApplication
+
+        if self._figures_timer.isActive():
+            self.complete_figures()
+        while self.figures_job.busy:
+            self.figures_job.wait(msecs)
+            QCoreApplication.processEvents()
 
     # -- files ---------------------------------------------------------------------------------
     def _extra_json(self) -> dict[str, Any]:
@@ -455,6 +495,25 @@ class Document(QObject):
         if end <= start:
             return np.zeros(0)
         return start + np.arange(int((end - start) * CHART_FPS + 1e-9) + 1) / CHART_FPS
+
+
+def figures_pending(f: TimingFigures) -> bool:
+    """Whether some of the figures are still to be measured."""
+    return math.isnan(f.share_near_extremes_after) or math.isnan(f.path_deviation)
+
+
+def pending_figures(original: Trajectory, reference: TimingReference) -> TimingFigures:
+    """The original's figures, with the result's still to be measured (NaN and None)."""
+    return TimingFigures(
+        duration=original.duration,
+        samples=len(original),
+        share_near_extremes_before=reference.share_near_extremes,
+        share_near_extremes_after=math.nan,
+        peak_speed_before=reference.peak_speed,
+        peak_speed_after=math.nan,
+        path_deviation=math.nan,
+        runs_backwards=None,
+    )
 
 
 def motion_from_timed_path(doc: TimedPath) -> Motion:

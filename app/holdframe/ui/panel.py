@@ -31,6 +31,7 @@ from PySide6.QtWidgets import (
 
 from holdframe.core.methods import METHODS, method
 from holdframe.core.params import Param
+from holdframe.core.speed import retimed_speed_curve, speed_curve
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.ui.document import ABF, Document
 
@@ -397,10 +398,9 @@ class FilterPanel(QWidget):
                     plot.setXLink(first)
                 if row == len(labels) - 1:
                     plot.setLabel("bottom", "time (s)")
-                is_speed = row == len(labels) - 1
-                curve = plot.plot(pen=pg.mkPen(**pen), stepMode="center" if is_speed else None)
-                if not is_speed:  # peak downsampling keeps a long sketch cheap to redraw
-                    curve.setDownsampling(auto=True, method="peak")
+                curve = plot.plot(pen=pg.mkPen(**pen))
+                # peak downsampling keeps a long sketch cheap to redraw
+                curve.setDownsampling(auto=True, method="peak")
                 curve.setSkipFiniteCheck(True)
                 pair.append(curve)
                 self._add_playhead(plot)
@@ -452,9 +452,12 @@ class FilterPanel(QWidget):
             left.setData(traj.t, traj.points[:, c])
             right.setData(motion.t, motion.points[:, c])
         speed_left, speed_right = self._rows[-1]
-        # speed is constant along each segment between samples: drawn as steps
-        speed_left.setData(traj.t, traj.segment_speeds())
-        speed_right.setData(motion.t, motion.segment_speeds())
+        # measured on a uniform grid and smoothed (raw input events make jagged steps)
+        speed_left.setData(*speed_curve(traj))
+        if result.grid_warp is not None:
+            speed_right.setData(*retimed_speed_curve(traj, result.grid_t, result.grid_warp))
+        else:
+            speed_right.setData(*speed_curve(result.grid))
         self.identity_curve.setData([traj.start, traj.end], [traj.start, traj.end])
         if result.grid_warp is not None:
             self.warp_curve.setData(result.grid_t, result.grid_warp)
@@ -508,16 +511,20 @@ class FilterPanel(QWidget):
                 f"<b style='color:#c0392b'>{distance}</b> · time runs backwards: "
                 f"<b>{backwards}</b></td></tr>"
             )
+        share = f.share_near_extremes_after
+        share_after = "…" if math.isnan(share) else f"{100 * share:.0f}%"
+        peak = f.peak_speed_after
+        peak_after = "…" if math.isnan(peak) else f"{peak:,.0f}"
         self.figures.setText(
             "<table cellspacing='6'>"
             f"<tr><td>Duration</td><td><b>{f.duration:.2f} s</b></td>"
             f"<td>Samples</td><td><b>{f.samples:,}</b></td></tr>"
             f"<tr><td>Time near extreme poses</td><td colspan='3'>"
             f"<b>{100 * f.share_near_extremes_before:.0f}%</b> → "
-            f"<b style='color:#e8641b'>{100 * f.share_near_extremes_after:.0f}%</b></td></tr>"
+            f"<b style='color:#e8641b'>{share_after}</b></td></tr>"
             f"<tr><td>Peak speed</td><td colspan='3'>"
             f"<b>{f.peak_speed_before:,.0f}</b> → "
-            f"<b style='color:#e8641b'>{f.peak_speed_after:,.0f}</b> {space}/s</td></tr>"
+            f"<b style='color:#e8641b'>{peak_after}</b> {space}/s</td></tr>"
             f"{off_path}</table>"
         )
 
