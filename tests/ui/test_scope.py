@@ -218,6 +218,7 @@ def test_method_controls_change_their_method(window, qtbot):
 def test_comparison_view_shows_every_method_measured_alike(window, qtbot):
     window.open_example("bounce")
     window.show_compare()
+    window.compare_window.wait_until_done()
     table = window.compare_window.figures_table()
     assert [row[0] for row in table] == ["Original motion"] + [m.label for m in METHODS.values()]
     report = compare(window.doc.original, window.doc.settings)

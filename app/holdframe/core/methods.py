@@ -13,6 +13,7 @@ be evaluated at any time (for the player) and measured with the same figures.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -241,11 +242,16 @@ def compare(
 
     Distances from the path are measured for every method, the pure retimings included.
     """
+    return {name: pair for name, *pair in compare_each(traj, settings)}
+
+
+def compare_each(
+    traj: Trajectory, settings: dict[str, dict[str, Any]] | None = None
+) -> Iterator[tuple[str, MethodResult, TimingFigures]]:
+    """`compare` one method at a time: yields (name, result, figures) as each is measured."""
     settings = settings or {}
     reference = timing_reference(traj)
-    out = {}
     for name in METHODS:
         result = run_method(name, traj, settings.get(name))
         figures = timing_figures(traj, result.motion, result.source_t, reference=reference)
-        out[name] = (result, figures)
-    return out
+        yield name, result, figures

@@ -8,6 +8,7 @@ steps). Only the newest job's results reach the GUI thread, through queued signa
 
 from __future__ import annotations
 
+import contextlib
 import threading
 from collections.abc import Callable
 from typing import Any
@@ -26,14 +27,16 @@ class _Runnable(QRunnable):
 
         def report(value: Any) -> None:
             if not stop.is_set():
-                self._owner._progress.emit(serial, value)
+                with contextlib.suppress(RuntimeError):  # the owner was deleted meanwhile
+                    self._owner._progress.emit(serial, value)
 
         try:
             value = self._fn(report, stop.is_set)
             error = None
         except Exception as exc:  # handed to the GUI thread, never lost
             value, error = None, exc
-        self._owner._done.emit(serial, value, error)
+        with contextlib.suppress(RuntimeError):
+            self._owner._done.emit(serial, value, error)
 
 
 class LatestJob(QObject):

@@ -19,9 +19,11 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from holdframe.core.methods import METHODS, compare
+from holdframe.core.methods import METHODS, compare_each
+from holdframe.core.metrics import timing_reference
 from holdframe.sources.physics import COMMON, SCENES
-from holdframe.ui.document import Document
+from holdframe.ui.background import LatestJob
+from holdframe.ui.document import Document, mocap_column_label, mocap_forward_column
 
 METHOD_COLOURS = {
     "animation-bilateral": "#e8641b",
@@ -100,7 +102,9 @@ class CompareWindow(QDialog):
     """Every method's result on the document's motion, with figures measured the same way.
 
     Each method runs with its settings from the panel. The window follows the document while it
-    is open (recomputed shortly after the last change, so dragging a control stays smooth).
+    is open: shortly after the last change the methods run again off the GUI thread, one at a
+    time, and each row and curve is updated as its method finishes (a newer change cancels the
+    run in progress), so neither the editor nor this window waits for a capture to be compared.
     """
 
     def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
@@ -124,13 +128,30 @@ class CompareWindow(QDialog):
         self.note.setWordWrap(True)
         self.note.setStyleSheet("color: #6b7178;")
         layout.addWidget(self.note)
+        self.note.setText(
+            "Each method runs with its settings from the panel. Time near extreme poses counts "
+            "the share of time within 5 % of the path's size of a pose where the original "
+            "starts, stops or turns. Time runs backwards when a pose comes from an earlier "
+            "original time than the pose before it (a retiming's warp; otherwise the nearest "
+            "point of the original path)."
+        )
+        #: each method's latest result on the current motion: name → (result, figures)
         self.report: dict = {}
+        self.job = LatestJob(self)
+        self._curves: dict[str, pg.PlotDataItem] = {}
+        self._original_curve: pg.PlotDataItem | None = None
+        self._plot_key: tuple | None = None
         self._timer = QTimer(self)
         self._timer.setSingleShot(True)
         self._timer.setInterval(150)
         self._timer.timeout.connect(self.refresh)
         for signal in (doc.resultChanged, doc.motionChanged):
             signal.connect(self._schedule)
+
+    @property
+    def busy(self) -> bool:
+        """Whether a comparison is waiting or running."""
+        return self._timer.isActive() or self.job.busy
 
     def _schedule(self) -> None:
         if self.isVisible():
@@ -140,87 +161,143 @@ class CompareWindow(QDialog):
         super().showEvent(event)
         self.refresh()
 
+    def hideEvent(self, event) -> None:
+        self._timer.stop()
+        self.job.cancel()
+        super().hideEvent(event)
+
     def refresh(self) -> None:
+        """Show the original now and start comparing the methods in the background."""
+        self._timer.stop()
         doc = self.doc
-        self.plot.clear()
-        if doc.original is None:
+        traj = doc.original
+        if traj is None:
+            self.job.cancel()
             self.report = {}
+            self.plot.clear()
+            self._curves, self._original_curve, self._plot_key = {}, None, None
             self.table.clearContents()
             self.note.setText("No motion: draw, open or simulate one first.")
             return
-        traj = doc.original
-        QApplication.setOverrideCursor(Qt.CursorShape.WaitCursor)
-        try:
-            self.report = compare(traj, doc.settings)
-        finally:
-            QApplication.restoreOverrideCursor()
-        ref = next(iter(self.report.values()))[1]
+        self._show_original(traj)
+        for r, name in enumerate(METHODS, start=1):  # stale rows are marked until replaced
+            item = self.table.item(r, 0)
+            if item is None:
+                self._set_row(r, name, [METHODS[name].label, "…", "…", "…", "…"])
+            else:
+                item.setToolTip("being measured again…")
+        settings = {k: dict(v) for k, v in doc.settings.items()}
+        if self.report and next(iter(self.report.values()))[0].original is not traj:
+            self.report = {}
+
+        def run(report, cancelled):
+            for name, result, figures in compare_each(traj, settings):
+                report((name, result, figures))
+                if cancelled():
+                    return None
+            return True
+
+        def progress(item) -> None:
+            name, result, figures = item
+            self.report[name] = (result, figures)
+            self._show_method(name, result, figures)
+
+        self.job.submit(run, on_progress=progress)
+
+    def wait_until_done(self, msecs: int = 60_000) -> None:
+        """Block until the comparison in progress has finished (tests, benchmarks)."""
+        if self._timer.isActive():
+            self.refresh()
+        while self.job.busy:
+            self.job.wait(msecs)
+            QApplication.processEvents()
+
+    # -- drawing -------------------------------------------------------------------------------
+    def _column(self) -> int:
+        traj = self.doc.original
+        return mocap_forward_column(traj) if self.doc.kind == "mocap" else 0
+
+    def _path_like(self) -> bool:
+        return self.doc.kind != "mocap" and self.doc.original.dim >= 2
+
+    def _show_original(self, traj) -> None:
+        doc = self.doc
         space = doc.units.get("space", "px")
-        path_like = doc.kind != "mocap" and traj.dim >= 2
+        path_like = self._path_like()
+        key = (path_like, doc.kind, space, id(traj))
+        if key == self._plot_key:
+            return
+        self._plot_key = key
+        self.plot.clear()
+        self._curves = {}
+        ref = doc.reference or timing_reference(traj)
         if path_like:
             self.plot.setLabel("left", f"y ({space})")
             self.plot.setLabel("bottom", f"x ({space})")
             self.plot.getViewBox().invertY(True)
             self.plot.setAspectLocked(True)
-            self.plot.plot(
+            self._original_curve = self.plot.plot(
                 traj.points[:, 0],
                 traj.points[:, 1],
                 name="original path",
                 pen=pg.mkPen("#9aa3ad", width=4),
             )
         else:
-            column = traj.dim - 2 if doc.kind == "mocap" else 0
+            column = self._column()
             self.plot.getViewBox().invertY(False)
             self.plot.setAspectLocked(False)
-            self.plot.setLabel("left", "root height" if doc.kind == "mocap" else "value")
+            label = mocap_column_label(traj, column) if doc.kind == "mocap" else "value"
+            self.plot.setLabel("left", label)
             self.plot.setLabel("bottom", "time (s)")
-            self.plot.plot(
+            self._original_curve = self.plot.plot(
                 traj.t, traj.points[:, column], name="original", pen=pg.mkPen("#2f7fd0", width=2)
             )
-        rows = [("original", None, ref)]
-        for name, (result, figures) in self.report.items():
-            pen = pg.mkPen(METHOD_COLOURS[name], width=2)
-            label = METHODS[name].label
-            if path_like:
-                self.plot.plot(
-                    result.motion.points[:, 0], result.motion.points[:, 1], name=label, pen=pen
-                )
-            else:
-                self.plot.plot(
-                    result.motion.t, result.motion.points[:, column], name=label, pen=pen
-                )
-            rows.append((name, result, figures))
-        for r, (name, _, f) in enumerate(rows):
-            if name == "original":
-                cells = [
-                    "Original motion",
-                    "0",
-                    f"{100 * f.share_near_extremes_before:.0f}%",
-                    f"{f.peak_speed_before:,.0f} {space}/s",
-                    "no",
-                ]
-            else:
-                cells = [
-                    METHODS[name].label,
-                    f"{f.path_deviation:,.2f} {space}" if f.path_deviation > 1e-6 else "0",
-                    f"{100 * f.share_near_extremes_after:.0f}%",
-                    f"{f.peak_speed_after:,.0f} {space}/s",
-                    "yes" if f.runs_backwards else "no",
-                ]
-            for c, text in enumerate(cells):
-                item = QTableWidgetItem(text)
-                if c:
-                    item.setTextAlignment(Qt.AlignmentFlag.AlignCenter)
-                if name in METHOD_COLOURS and c == 0:
-                    item.setForeground(pg.mkColor(METHOD_COLOURS[name]))
-                self.table.setItem(r, c, item)
-        self.note.setText(
-            "Each method runs with its settings from the panel. Time near extreme poses counts "
-            "the share of time within 5 % of the path's size of a pose where the original "
-            "starts, stops or turns. Time runs backwards when a pose comes from an earlier "
-            "original time than the pose before it (a retiming's warp; otherwise the nearest "
-            "point of the original path)."
+        for name, spec in METHODS.items():
+            curve = self.plot.plot(
+                [], [], name=spec.label, pen=pg.mkPen(METHOD_COLOURS[name], width=2)
+            )
+            curve.setDownsampling(auto=True, method="peak")
+            self._curves[name] = curve
+        self._set_row(
+            0,
+            "original",
+            [
+                "Original motion",
+                "0",
+                f"{100 * ref.share_near_extremes:.0f}%",
+                f"{ref.peak_speed:,.0f} {space}/s",
+                "no",
+            ],
         )
+
+    def _show_method(self, name: str, result, f) -> None:
+        space = self.doc.units.get("space", "px")
+        motion = result.motion
+        if self._path_like():
+            self._curves[name].setData(motion.points[:, 0], motion.points[:, 1])
+        else:
+            self._curves[name].setData(motion.t, motion.points[:, self._column()])
+        r = list(METHODS).index(name) + 1
+        self._set_row(
+            r,
+            name,
+            [
+                METHODS[name].label,
+                f"{f.path_deviation:,.2f} {space}" if f.path_deviation > 1e-6 else "0",
+                f"{100 * f.share_near_extremes_after:.0f}%",
+                f"{f.peak_speed_after:,.0f} {space}/s",
+                "yes" if f.runs_backwards else "no",
+            ],
+        )
+
+    def _set_row(self, r: int, name: str, cells: list[str]) -> None:
+        for c, text in enumerate(cells):
+            item = QTableWidgetItem(text)
+            if c:
+                item.setTextAlignment(Qt.AlignmentFlag.AlignCenter)
+            if name in METHOD_COLOURS and c == 0:
+                item.setForeground(pg.mkColor(METHOD_COLOURS[name]))
+            self.table.setItem(r, c, item)
 
     def figures_table(self) -> list[list[str]]:
         """The table's text, row by row (for tests)."""

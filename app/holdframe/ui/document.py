@@ -214,6 +214,11 @@ class Document(QObject):
         return self.motion.trajectory if self.motion else None
 
     @property
+    def reference(self) -> TimingReference | None:
+        """The original motion's own figures (extreme poses, share near them, peak speed)."""
+        return self._reference
+
+    @property
     def kind(self) -> str | None:
         return self.motion.kind if self.motion else None
 
@@ -495,6 +500,24 @@ class Document(QObject):
         if end <= start:
             return np.zeros(0)
         return start + np.arange(int((end - start) * CHART_FPS + 1e-9) + 1) / CHART_FPS
+
+
+def mocap_forward_column(traj: Trajectory) -> int:
+    """The pose column of the root's horizontal coordinate (x or z) that travels farthest.
+
+    A capture's pose vector ends with the root position (x, height y, z; BVH is y-up), and a walk
+    may go along either horizontal axis (the CMU walk goes along z).
+    """
+    d = traj.dim
+    x, z = d - 3, d - 1
+    span = np.ptp(traj.points[:, [x, z]], axis=0)
+    return x if span[0] >= span[1] else z
+
+
+def mocap_column_label(traj: Trajectory, column: int) -> str:
+    """'root x', 'root height' or 'root z' for the root's columns of a capture pose."""
+    names = {traj.dim - 3: "root x", traj.dim - 2: "root height", traj.dim - 1: "root z"}
+    return names.get(column, f"pose value {column}")
 
 
 def figures_pending(f: TimingFigures) -> bool:

@@ -567,6 +567,9 @@ class MainWindow(QMainWindow):
         if self.maybe_save():
             self.player.pause()
             self.remove_autosave()
+            self.doc.figures_job.cancel()
+            if self.compare_window is not None:
+                self.compare_window.job.cancel()
             event.accept()
         else:
             event.ignore()

@@ -33,7 +33,7 @@ from holdframe.core.methods import METHODS, method
 from holdframe.core.params import Param
 from holdframe.core.speed import retimed_speed_curve, speed_curve
 from holdframe.core.trajectory import FloatArray, Trajectory
-from holdframe.ui.document import ABF, Document
+from holdframe.ui.document import ABF, Document, mocap_column_label, mocap_forward_column
 
 ORIGINAL_PEN = {"color": "#2f7fd0", "width": 2}
 RETIMED_PEN = {"color": "#e8641b", "width": 2}
@@ -257,9 +257,12 @@ def plot_columns(doc: Document, traj: Trajectory) -> list[tuple[str, int]]:
     """(axis label, pose column) of the coordinates to plot for the document's kind of motion."""
     space = doc.units.get("space", "px")
     kind = doc.kind
-    if kind == "mocap":
-        d = traj.dim
-        return [("root x", d - 3), ("root height", d - 2)]
+    if kind == "mocap":  # the direction the root travels, and its height
+        forward = mocap_forward_column(traj)
+        return [
+            (f"{mocap_column_label(traj, forward)} ({space})", forward),
+            (f"root height ({space})", traj.dim - 2),
+        ]
     if kind == "rigid":
         return [(f"x ({space})", 0), (f"y ({space})", 1), (f"θ·L ({space})", 2)]
     if traj.dim == 1:

@@ -1,0 +1,97 @@
+"""Live at every size: cached kernels, figures and comparisons off the GUI thread."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+
+from holdframe.core.methods import METHODS, compare
+from holdframe.resources import asset
+from holdframe.sources.bvh import load_bvh
+from holdframe.ui.document import Motion
+
+WALK = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
+
+
+@pytest.fixture(scope="module")
+def long_capture() -> Motion:
+    """The CMU walk played forwards and backwards: 3,000 frames of 31 joints at 120 Hz."""
+    walk = load_bvh(WALK)
+    frames = np.concatenate([walk.frames, walk.frames[::-1]] * 2)[:3000]
+    return Motion.from_bvh(walk.with_frames(frames))
+
+
+def test_capture_figures_follow_off_the_gui_thread_and_match_the_core(window, qtbot, long_capture):
+    doc = window.doc
+    doc.set_motion(long_capture, "capture")
+    doc.wait_for_figures()
+    window.panel.sigma_s.spin.setValue(210)
+    # right after the change the hold share is still being measured …
+    assert math.isnan(doc.figures.share_near_extremes_after)
+    assert "…" in window.panel.figures.text()
+    # … and arrives a moment later, equal to the core's measurement
+    qtbot.waitUntil(lambda: not math.isnan(doc.figures.share_near_extremes_after), timeout=10_000)
+    expected = compare(doc.original, doc.settings)["animation-bilateral"][1]
+    assert doc.figures.share_near_extremes_after == pytest.approx(
+        expected.share_near_extremes_after
+    )
+    assert doc.figures.peak_speed_after == pytest.approx(expected.peak_speed_after)
+    assert f"{100 * expected.share_near_extremes_after:.0f}%" in window.panel.figures.text()
+
+
+def test_a_superseded_figure_measurement_never_shows(window, qtbot, long_capture):
+    doc = window.doc
+    doc.set_motion(long_capture, "capture")
+    doc.wait_for_figures()
+    window.panel.sigma_s.spin.setValue(300)
+    doc.complete_figures()  # a measurement starts for σs = 300 ms …
+    window.panel.sigma_s.spin.setValue(120)  # … and is superseded at once
+    shown = []
+    doc.figuresChanged.connect(lambda: shown.append(doc.result.params["sigma_s"]))
+    doc.wait_for_figures()
+    assert shown == [pytest.approx(0.12)]
+
+
+def test_compare_window_runs_off_the_gui_thread_and_fills_in_incrementally(
+    window, qtbot, long_capture
+):
+    doc = window.doc
+    doc.set_motion(long_capture, "capture")
+    start = time.perf_counter()
+    window.show_compare()
+    opened = time.perf_counter() - start
+    compare_window = window.compare_window
+    # the methods are still running: the window is up with the original row and placeholders
+    assert compare_window.busy
+    table = compare_window.figures_table()
+    assert table[0][0] == "Original motion"
+    assert any("…" in row for row in table[1:])
+    seen = []
+    compare_window.job._progress.connect(lambda _serial, item: seen.append(item[0]))
+    compare_window.wait_until_done()
+    assert seen == list(METHODS)  # one row at a time
+    report = compare(doc.original, doc.settings)
+    table = compare_window.figures_table()
+    for row, (name, (_, figures)) in zip(table[1:], report.items(), strict=True):
+        assert row[0] == METHODS[name].label
+        assert row[2] == f"{100 * figures.share_near_extremes_after:.0f}%", name
+    # comparing took far longer than opening the window did
+    assert opened < 0.25
+
+
+def test_compare_window_keeps_only_the_newest_settings(window, qtbot):
+    window.open_example("wave")
+    window.show_compare()
+    compare_window = window.compare_window
+    for amount in (1.5, 2.0, 2.5, 3.0):
+        window.doc.set_method_params("cartoon", "amount", amount=amount)
+        compare_window.refresh()
+    compare_window.wait_until_done()
+    assert compare_window.report["cartoon"][0].params["amount"] == 3.0
+    expected = compare(window.doc.original, window.doc.settings)["cartoon"][1]
+    row = compare_window.figures_table()[list(METHODS).index("cartoon") + 1]
+    assert row[1] == f"{expected.path_deviation:,.2f} px"
+    compare_window.close()
