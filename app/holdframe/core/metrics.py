@@ -19,6 +19,10 @@ from holdframe.core.trajectory import FloatArray, Trajectory
 
 #: Samples per second used to measure shares of time.
 MEASURE_RATE = 240.0
+#: A corner: the direction of motion turns by more than this many degrees …
+CORNER_DEGREES = 60.0
+#: … between the displacement over this many seconds before a moment and after it.
+CORNER_SECONDS = 0.06
 #: A pose is "near" an extreme pose within this share of the path's bounding-box diagonal.
 NEAR_FRACTION = 0.05
 
@@ -37,11 +41,22 @@ def extreme_poses(traj: Trajectory) -> FloatArray:
 def extreme_times(traj: Trajectory) -> FloatArray:
     """Times (seconds) of the extreme poses: where the motion starts, stops, turns or rests.
 
-    These are the first and last pose and the clear minima of speed (smoothed over 0.1 s):
-    reversals, sharp turns and pauses, the poses slow-in and slow-out should hold. A minimum
-    counts when it is deeper than 0.3 of the median moving speed and lies at least 0.15 s
-    from the next one, so the jitter of hand-drawn input does not make every sample an extreme.
+    These are the first and last pose, the clear minima of speed (smoothed over 0.1 s) —
+    reversals, stops and pauses — and the corners: where the direction of motion turns by more
+    than `CORNER_DEGREES` within ±`CORNER_SECONDS` (a zig-zag drawn at an even pace has corners
+    but no dip in speed). A minimum counts when it is deeper than 0.3 of the median moving speed,
+    and minima and corners lie at least 0.15 s apart, so the jitter of hand-drawn input does not
+    make every sample an extreme. Computed once per motion.
     """
+    known = traj.__dict__.get("_extreme_times")
+    if known is None:
+        known = _extreme_times(traj)
+        known.flags.writeable = False
+        object.__setattr__(traj, "_extreme_times", known)
+    return known.copy()
+
+
+def _extreme_times(traj: Trajectory) -> FloatArray:
     grid = _measure_grid(traj)
     pts = traj.at(grid)
     speed = np.linalg.norm(np.gradient(pts, grid, axis=0), axis=1)
@@ -50,11 +65,31 @@ def extreme_times(traj: Trajectory) -> FloatArray:
     smooth = uniform_filter1d(speed, size=size, mode="nearest")
     moving = smooth[smooth > 0.05 * smooth.mean()] if smooth.mean() > 0 else smooth
     typical = float(np.median(moving)) if moving.size else 0.0
-    minima, _ = find_peaks(
-        -smooth, prominence=max(0.3 * typical, 1e-12), distance=max(1, int(0.15 * rate))
-    )
-    idx = np.unique(np.r_[0, minima, len(grid) - 1])
+    apart = max(1, int(0.15 * rate))
+    minima, _ = find_peaks(-smooth, prominence=max(0.3 * typical, 1e-12), distance=apart)
+    idx = np.unique(np.r_[0, minima, _corners(pts, rate, typical, apart), len(grid) - 1])
+    if len(idx) > 2:  # a corner right beside a speed minimum is the same extreme
+        keep = np.r_[True, np.diff(idx) >= apart // 2]
+        keep[-1] = True
+        idx = idx[keep]
     return grid[idx]
+
+
+def _corners(pts: FloatArray, rate: float, typical: float, apart: int) -> FloatArray:
+    """Grid indices where the direction of motion turns sharply while moving."""
+    reach = max(1, int(CORNER_SECONDS * rate))
+    if len(pts) <= 2 * reach + 2 or typical <= 0:
+        return np.zeros(0, dtype=int)
+    before = pts[reach:-reach] - pts[: -2 * reach]  # displacement over the last CORNER_SECONDS
+    after = pts[2 * reach :] - pts[reach:-reach]  # … and over the next
+    nb = np.linalg.norm(before, axis=1)
+    na = np.linalg.norm(after, axis=1)
+    moving = np.minimum(nb, na) > 0.25 * typical * CORNER_SECONDS
+    cos = np.einsum("ij,ij->i", before, after) / np.maximum(nb * na, 1e-300)
+    turn = np.where(moving, 1.0 - cos, 0.0)  # 0 straight on, 2 straight back
+    threshold = 1.0 - math.cos(math.radians(CORNER_DEGREES))
+    peaks, _ = find_peaks(turn, height=threshold, distance=apart)
+    return peaks + reach
 
 
 def near_radius(traj: Trajectory) -> float:

@@ -93,9 +93,15 @@ def _tumble(space: pymunk.Space, p: dict[str, float]) -> pymunk.Body:
     return body
 
 
+#: The pendulum's pivot (pymunk coordinates, y up) and rod length, px: the pivot sits at the
+#: sheet's centre and the whole circle a swing can reach stays on the sheet.
+PENDULUM_PIVOT = (SHEET_WIDTH / 2, SHEET_HEIGHT / 2)
+PENDULUM_LENGTH = 240.0
+
+
 def _pendulum(space: pymunk.Space, p: dict[str, float]) -> pymunk.Body:
-    pivot = (SHEET_WIDTH / 2, SHEET_HEIGHT - 60)
-    length = 300.0
+    pivot = PENDULUM_PIVOT
+    length = PENDULUM_LENGTH
     a = math.radians(p["angle"])
     body = pymunk.Body(1.0, pymunk.moment_for_box(1.0, (40, 40)))
     body.position = (pivot[0] + length * math.sin(a), pivot[1] - length * math.cos(a))
@@ -162,6 +168,8 @@ class Simulation:
     angle: FloatArray
     #: the scene's fixed geometry as segments (x1, y1, x2, y2) in sheet pixels, for drawing
     segments: tuple[tuple[float, float, float, float], ...] = ()
+    #: where a rod holds the body (sheet pixels), for drawing the pivot and the rod
+    pivot: tuple[float, float] | None = None
 
     def trajectory(self, angle_scale: float | None = None) -> Trajectory:
         """The motion as poses (x, y, angle · L), L in px (default: the scene's setting)."""
@@ -195,7 +203,13 @@ def simulate(name: str, values: dict[str, Any] | None = None) -> Simulation:
         if isinstance(s, pymunk.Segment) and s.body is space.static_body
     )
     times = np.arange(frames) / RECORD_RATE
-    return Simulation(name, p, times, xy, np.unwrap(angle), segments)
+    pivots = [
+        (float(c.anchor_a.x), SHEET_HEIGHT - float(c.anchor_a.y))
+        for c in space.constraints
+        if isinstance(c, pymunk.PivotJoint) and c.a is space.static_body
+    ]
+    pivot = pivots[0] if pivots else None
+    return Simulation(name, p, times, xy, np.unwrap(angle), segments, pivot)
 
 
 def rigid_body_info(sim: Simulation) -> dict[str, Any]:
@@ -205,4 +219,5 @@ def rigid_body_info(sim: Simulation) -> dict[str, Any]:
         "params": sim.params,
         "angle_scale": sim.params["angle_scale"],
         "segments": [list(seg) for seg in sim.segments],
+        **({"pivot": list(sim.pivot)} if sim.pivot is not None else {}),
     }

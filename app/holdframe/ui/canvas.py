@@ -37,6 +37,8 @@ RETIMED_COLOUR = QColor("#e8641b")
 PATH_COLOUR = QColor("#9aa3ad")
 INK_COLOUR = QColor("#2b2b2b")
 PAPER_COLOUR = QColor("#fbfaf6")
+#: A pendulum's rod and pivot.
+ROD_COLOUR = QColor("#5b5f66")
 KEY_COLOUR = QColor("#6a3fb5")
 # Qt's raster engine strokes round joins and caps of wide antialiased pens 20–40× slower than
 # bevel joins and flat caps, which at these widths look the same.
@@ -483,6 +485,24 @@ class MotionCanvas(QWidget):
             return
         angles = self.sprite_angles()
         size = self.sprite.size * min(max(self.scale(), 0.6), 1.6)
+        m = self.doc.motion
+        pivot = m.rigid.get("pivot") if m is not None and m.kind == "rigid" else None
+        if pivot is not None and len(pivot) == 2:  # a pendulum: its rod and pivot
+            hub = self.to_widget(float(pivot[0]), float(pivot[1]))
+            for pose, colour, opacity in (
+                (poses[0], ORIGINAL_COLOUR, 0.45),
+                (poses[1], ROD_COLOUR, 1.0),
+            ):
+                if colour is ORIGINAL_COLOUR and not self.show_original_sprite:
+                    continue
+                painter.setOpacity(opacity)
+                painter.setPen(QPen(colour, 3.0))
+                painter.drawLine(hub, self.to_widget(pose[0], pose[1]))
+            painter.setOpacity(1.0)
+            painter.setPen(QPen(ROD_COLOUR, 2.0))
+            painter.setBrush(PAPER_COLOUR)
+            painter.drawEllipse(hub, 6.0, 6.0)
+            painter.setBrush(Qt.BrushStyle.NoBrush)
         for pose, angle, colour, opacity in (
             (poses[0], angles[0], ORIGINAL_COLOUR, 0.55),
             (poses[1], angles[1], RETIMED_COLOUR, 1.0),
@@ -502,11 +522,18 @@ class MotionCanvas(QWidget):
         return (2, 1) if self.side_view else (0, 1)
 
     def skeleton_layout(self) -> tuple[FloatArray, FloatArray]:
-        """(low corner, high corner) of the capture's projected joints over all frames."""
+        """(low corner, high corner) of the capture's projected joints over all frames.
+
+        Horizontally relative to the root: the figure stays in its half and is drawn at the size
+        of the body, not of the distance it walks (a walk along the view's axis would otherwise
+        shrink it to a few pixels at one side); the plots show the root's travel.
+        """
         if self._skeleton_box is None:
             joints = skeleton_positions(self.doc.original.points[::4])
             h, v = self._projection()
-            flat = joints[..., [h, v]].reshape(-1, 2)
+            flat = joints[..., [h, v]]
+            flat[..., 0] -= joints[:, :1, h]
+            flat = flat.reshape(-1, 2)
             self._skeleton_box = (flat.min(axis=0), flat.max(axis=0))
         return self._skeleton_box
 
@@ -515,6 +542,7 @@ class MotionCanvas(QWidget):
         low, high = self.skeleton_layout()
         h, v = self._projection()
         joints = skeleton_positions(pose)[0][:, [h, v]]
+        joints[:, 0] -= joints[0, 0]  # root-relative across, as in the layout
         sheet = self.sheet_rect()
         box_w, box_h = sheet.width() / 2 - 30, sheet.height() - 90
         span = np.maximum(high - low, 1e-9)

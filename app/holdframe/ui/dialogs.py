@@ -61,7 +61,9 @@ class SimulateDialog(QDialog):
         buttons.rejected.connect(self.reject)
         layout.addWidget(buttons)
         self.spins: dict[str, QDoubleSpinBox] = {}
+        # the given values belong to the given scene; another scene starts from its defaults
         self._values = dict(values or {})
+        self._values_scene = scene
         self.scene_box.currentIndexChanged.connect(self._build)
         self.scene_box.setCurrentIndex(list(SCENES).index(scene) if scene in SCENES else 0)
         self._build()
@@ -70,13 +72,15 @@ class SimulateDialog(QDialog):
         while self.form.rowCount():
             self.form.removeRow(0)
         self.spins = {}
-        spec = SCENES[self.scene_box.currentData()]
+        name = self.scene_box.currentData()
+        spec = SCENES[name]
+        values = self._values if name == self._values_scene else {}
         for p in spec.params + COMMON:
             spin = QDoubleSpinBox()
             spin.setRange(p.minimum, p.maximum)
             spin.setDecimals(2)
             spin.setSingleStep((p.maximum - p.minimum) / 100)
-            spin.setValue(self._values.get(p.key, p.default))
+            spin.setValue(values.get(p.key, p.default))
             if p.unit:
                 spin.setSuffix(f" {p.unit}")
             self.spins[p.key] = spin

@@ -548,6 +548,7 @@ class Document(QObject):
     ) -> None:
         """Make ``opened`` the document (nothing here can fail on the file's contents)."""
         self._figures_timer.stop()
+        self.figures_job.cancel()
         self.undo_stack.clear()
         self.path = path
         self.source_path = source_path
@@ -558,7 +559,8 @@ class Document(QObject):
         self._reference = opened.reference
         self.result = opened.result
         self.figures = opened.figures
-        self.units = _units_for(opened.motion, self.units)
+        # a new document starts in sheet pixels, not in the previous document's units
+        self.units = _units_for(opened.motion, {"time": "s", "space": "px"})
         self.playhead = opened.motion.trajectory.start if opened.motion else 0.0
         self.paramsChanged.emit()
         self.motionChanged.emit()

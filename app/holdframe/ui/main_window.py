@@ -131,6 +131,8 @@ class MainWindow(QMainWindow):
         self.resize(1400, 860)
 
         self._build_menus()
+        # Enter in a number box: the keyboard goes back to the canvas (Space plays, ←/→ step)
+        self.panel.entered.connect(lambda: self.canvas.setFocus(Qt.FocusReason.OtherFocusReason))
         self.doc.fileChanged.connect(self._update_title)
         self.doc.undo_stack.indexChanged.connect(self._edited)
         self.canvas.recordingChanged.connect(self._recording_changed)
@@ -242,11 +244,16 @@ class MainWindow(QMainWindow):
         self._action(play, "Go to &End", self.player.to_end, "End")
         speed_menu = play.addMenu("&Speed")
         group = QActionGroup(self)
+        self.speed_actions: dict[float, QAction] = {}
         for s in SPEEDS:
             act = QAction(f"{s:g}×", self, checkable=True, checked=s == 1.0)
             act.triggered.connect(lambda _=False, s=s: self._set_speed(s))
             group.addAction(act)
             speed_menu.addAction(act)
+            self.speed_actions[s] = act
+        # the player is the one source: the menu follows changes made on the transport bar
+        self.player.loopChanged.connect(self.loop_action.setChecked)
+        self.player.speedChanged.connect(self._speed_changed)
 
         help_menu = bar.addMenu("&Help")
         self._action(
@@ -264,15 +271,23 @@ class MainWindow(QMainWindow):
     def _set_speed(self, speed: float) -> None:
         self.transport.speed_box.setCurrentIndex(SPEEDS.index(speed))
 
+    def _speed_changed(self, speed: float) -> None:
+        act = self.speed_actions.get(speed)
+        if act is not None:
+            act.setChecked(True)
+
     # -- title and state -----------------------------------------------------------------------
-    def _update_title(self) -> None:
+    def display_name(self) -> str:
+        """What the window calls the document: its file, its capture or its example."""
         if self.doc.path or not self.example_name:
             name = self.doc.title
             if self.doc.path is None and self.doc.source_path is not None:
                 name = f"{self.doc.source_path.name} (capture)"
-        else:
-            name = self.example_name
-        self.setWindowTitle(f"{name}[*] — Holdframe")
+            return name
+        return self.example_name
+
+    def _update_title(self) -> None:
+        self.setWindowTitle(f"{self.display_name()}[*] — Holdframe")
         self.setWindowModified(self.doc.is_modified)
 
     def _edited(self, _index: int) -> None:
@@ -312,7 +327,7 @@ class MainWindow(QMainWindow):
         answer = QMessageBox.question(
             self,
             "Unsaved changes",
-            f"Save the changes to {self.doc.title}?",
+            f"Save the changes to {self.display_name()}?",
             QMessageBox.StandardButton.Save
             | QMessageBox.StandardButton.Discard
             | QMessageBox.StandardButton.Cancel,
@@ -442,7 +457,9 @@ class MainWindow(QMainWindow):
         dialog = ExportDialog(self)
         if dialog.exec() != QDialog.DialogCode.Accepted:
             return
-        base = self.doc.path.with_suffix("") if self.doc.path else Path.home() / "motion"
+        # next to the document's file, or the capture it was opened from
+        origin = self.doc.path or self.doc.source_path
+        base = origin.with_suffix("") if origin else Path.home() / "motion"
         mocap = self.doc.kind == "mocap"
         suggested = f"{base}-retimed.{'bvh' if mocap else 'json'}"
         path, _ = QFileDialog.getSaveFileName(

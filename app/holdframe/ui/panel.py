@@ -15,6 +15,7 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import (
+    QAbstractSpinBox,
     QCheckBox,
     QComboBox,
     QDoubleSpinBox,
@@ -22,6 +23,7 @@ from PySide6.QtWidgets import (
     QGroupBox,
     QHBoxLayout,
     QLabel,
+    QLineEdit,
     QSlider,
     QSpinBox,
     QStackedWidget,
@@ -40,6 +42,8 @@ ORIGINAL_PEN = {"color": "#2f7fd0", "width": 2}
 RETIMED_PEN = {"color": "#e8641b", "width": 2}
 IDENTITY_PEN = {"color": "#9aa3ad", "width": 1.5, "style": Qt.PenStyle.DashLine}
 PLAYHEAD_PEN = {"color": "#2b2b2b", "width": 1.5}
+#: The warp plot's least height, px: its flat parts (the holds) must be visible.
+WARP_MIN_HEIGHT = 150
 
 
 class SliderSpin(QWidget):
@@ -251,7 +255,11 @@ class MethodControls(QWidget):
                 w.setEnabled(not auto)
                 shown = (resolved or {}).get(p.key) if auto else value
                 if shown is not None:
+                    w.spin.setSpecialValueText("")
                     w.set_value(shown * w.factor)
+                else:  # automatic, but nothing to derive it from: never a stale number
+                    w.spin.setSpecialValueText("auto")
+                    w.set_value(w.spin.minimum())
 
 
 def plot_columns(doc: Document, traj: Trajectory) -> list[tuple[str, int]]:
@@ -264,15 +272,22 @@ def plot_columns(doc: Document, traj: Trajectory) -> list[tuple[str, int]]:
             (f"{mocap_column_label(traj, forward)} ({space})", forward),
             (f"root height ({space})", traj.dim - 2),
         ]
-    if kind == "rigid":
-        return [(f"x ({space})", 0), (f"y ({space})", 1), (f"θ·L ({space})", 2)]
+    if kind == "rigid":  # height and turn; the speed row covers the horizontal travel
+        return [(f"y ({space})", 1), (f"θ·L ({space})", 2)]
     if traj.dim == 1:
         return [("value", 0)]
     return [(f"x ({space})", 0), (f"y ({space})", 1)]
 
 
 class FilterPanel(QWidget):
-    """Method controls, plots and figures for one document."""
+    """Method controls, plots and figures for one document.
+
+    Signals:
+        entered: Enter was pressed in one of its number boxes (the value is taken); the window
+            gives the keyboard back to the player then, so Space and ←/→ play and step.
+    """
+
+    entered = Signal()
 
     def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -301,6 +316,10 @@ class FilterPanel(QWidget):
         doc.figuresChanged.connect(self._show_figures)
         self._show_params()
         self.refresh()
+        for spin in self.findChildren(QAbstractSpinBox):
+            edit = spin.findChild(QLineEdit)
+            if edit is not None:
+                edit.returnPressed.connect(self.entered)
 
     # -- controls ------------------------------------------------------------------------------
     def _build_controls(self) -> QWidget:
@@ -417,6 +436,11 @@ class FilterPanel(QWidget):
         )
         warp.setLabel("left", "source t' (s)")
         warp.setLabel("bottom", "time t (s)")
+        # tall enough to see the holds (its flat parts): as much as two other rows
+        layout.setRowStretchFactor(len(labels), 2)
+        for row in range(len(labels)):
+            layout.setRowStretchFactor(row, 1)
+        warp.setMinimumHeight(WARP_MIN_HEIGHT)
         warp.showGrid(x=True, y=True, alpha=0.15)
         # not x-linked: pyqtgraph links by pixel scale, and this plot is twice as wide
         self.identity_curve = warp.plot(pen=pg.mkPen(**IDENTITY_PEN))
@@ -448,7 +472,6 @@ class FilterPanel(QWidget):
             self._build_plots([label for label, _ in columns], retimes)
             self._layout_key = key
         self._columns = [c for _, c in columns]
-        label = method(doc.method).label
         self._row_plots[0].setTitle("Original", color="#2f7fd0")
         self.plots.getItem(0, 1).setTitle("Result", color="#e8641b")
         motion = result.motion
@@ -466,16 +489,13 @@ class FilterPanel(QWidget):
         if result.grid_warp is not None:
             self.warp_curve.setData(result.grid_t, result.grid_warp)
             self.warp_plot.setTitle(
-                "warp t'(t): <span style='color:#e8641b'>result</span> vs "
-                "<span style='color:#9aa3ad'>identity (dashed)</span>; flat = hold",
+                "warp t'(t) <span style='color:#e8641b'>result</span> · "
+                "<span style='color:#9aa3ad'>identity</span> · flat = hold",
                 size="9pt",
             )
-        else:
+        else:  # a short title: a long one widens the layout past the panel
             self.warp_curve.setData([], [])
-            self.warp_plot.setTitle(
-                f"{label} makes new poses: no warp of time (see the distance from the path)",
-                size="9pt",
-            )
+            self.warp_plot.setTitle("no warp: this method makes new poses", size="9pt")
         self._fit_ranges(traj.start, traj.end)
         self._move_playhead(doc.playhead)
         self._show_params()

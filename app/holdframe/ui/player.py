@@ -20,9 +20,13 @@ class Player(QObject):
 
     Signals:
         playingChanged(bool): playback started or stopped.
+        loopChanged(bool): looping was switched on or off (from any control).
+        speedChanged(float): the playback rate changed (from any control).
     """
 
     playingChanged = Signal(bool)
+    loopChanged = Signal(bool)
+    speedChanged = Signal(float)
 
     def __init__(self, doc: Document, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -63,11 +67,17 @@ class Player(QObject):
 
     def set_speed(self, speed: float) -> None:
         """Playback rate, 0.25× to 2×; the playhead does not jump."""
-        self.speed = min(max(float(speed), 0.25), 2.0)
+        speed = min(max(float(speed), 0.25), 2.0)
+        changed = speed != self.speed
+        self.speed = speed
         self._restart_clock()
+        if changed:
+            self.speedChanged.emit(speed)
 
     def set_loop(self, loop: bool) -> None:
-        self.loop = bool(loop)
+        if bool(loop) != self.loop:
+            self.loop = bool(loop)
+            self.loopChanged.emit(self.loop)
 
     def step(self, frames: int) -> None:
         """Pause and move by whole frames of the timing chart (1/24 s)."""

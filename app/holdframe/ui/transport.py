@@ -63,6 +63,12 @@ class TransportBar(QWidget):
         doc.playheadChanged.connect(self._show_time)
         doc.motionChanged.connect(lambda: self._show_time(doc.playhead))
         player.playingChanged.connect(self._show_playing)
+        player.loopChanged.connect(self.loop_button.setChecked)
+        player.speedChanged.connect(
+            lambda speed: (
+                self.speed_box.setCurrentIndex(SPEEDS.index(speed)) if speed in SPEEDS else None
+            )
+        )
         self._show_time(doc.playhead)
 
     def _scrubbed(self, value: int) -> None:
