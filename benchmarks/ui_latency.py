@@ -1,20 +1,34 @@
 """Editor latency, offscreen: a control change to the finished redraw, and playback frame times.
 
-    python benchmarks/ui_latency.py [--seconds 10]
+    python benchmarks/ui_latency.py [--seconds 10] [--drag-seconds 10] [--json]
 
-For sketches of 1,000, 5,000 and 20,000 samples (120 Hz), moves the σs slider and times until the
-filter has re-run and the plots and the canvas have repainted (`repaint()` paints synchronously).
-The baseline, measured in the same run, is the filter call alone: the ratio shows what the views
-add. Then plays the 5,000-sample sketch for the given seconds and reports frame intervals (mean,
-95th percentile, frames later than 1.5 × the 60 Hz frame time) and how far the playhead drifted
-from the wall clock.
+Cases (rows keyed by case in ``--json``):
+
+* sketches of 1,000, 5,000 and 20,000 samples (120 Hz), and the 20,000-sample sketch with the
+  Compare Methods window open;
+* motion captures of 1,000 and 7,200 frames (the CMU walk, 31 joints, 114 values a pose, played
+  forwards and backwards; 7,200 frames is one minute at 120 Hz).
+
+Each moves the σs control and times until the filter has re-run and the plots and the canvas
+have repainted (`repaint()` paints synchronously). The baseline, measured in the same run, is
+the filter call alone: the ratio shows what the views add. Figures that follow a moment later
+(off the GUI thread) are not part of a change.
+
+Then a drag: σs moved every 16 ms for ``--drag-seconds`` on the 7,200-frame capture with the
+compare window open, while the event loop runs; reports the largest block of the GUI thread
+(the longest gap between two 1 ms timer ticks). ``--autosave`` adds the same drag with the
+autosave timer running every second (the row ``drag-capture-7200-compare-autosave``). Then plays the
+5,000-sample sketch for ``--seconds`` and reports frame intervals (mean, 95th percentile, frames
+later than 1.5 × the 60 Hz frame time) and how far the playhead drifted from the wall clock.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import os
 import statistics
+import sys
 import tempfile
 import time
 from pathlib import Path
@@ -22,10 +36,12 @@ from pathlib import Path
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 
 import numpy as np
-from PySide6.QtCore import QElapsedTimer
+from PySide6.QtCore import QElapsedTimer, QTimer
 
-from holdframe.core.bilateral import retime
+from holdframe.core.methods import run_method
 from holdframe.core.trajectory import Trajectory
+from holdframe.resources import asset
+from holdframe.sources.bvh import load_bvh
 from holdframe.ui.app import make_application
 from holdframe.ui.document import Motion
 
@@ -38,41 +54,109 @@ def sketch(n: int) -> Trajectory:
     return Trajectory(t, np.c_[x, y])
 
 
-def main() -> None:
-    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--seconds", type=float, default=10.0, help="playback time to measure")
-    args = ap.parse_args()
-    app = make_application()
-    from holdframe.ui.main_window import MainWindow
+def capture(frames: int) -> Motion:
+    """The CMU walk played forwards and backwards until it has ``frames`` frames."""
+    walk = load_bvh(asset("examples/mocap/cmu_131_01_start_walk_stop.bvh"))
+    reps = frames // (2 * len(walk.frames)) + 1
+    looped = np.concatenate([walk.frames, walk.frames[::-1]] * reps)[:frames]
+    return Motion.from_bvh(walk.with_frames(looped))
 
-    window = MainWindow(data_dir=Path(tempfile.mkdtemp(prefix="holdframe-bench-")))
-    window.resize(1400, 860)
-    window.show()
-    app.processEvents()
 
-    print("| samples | filter alone (ms) | control → redrawn (ms), median | 95th pct | × filter |")
-    print("|---|---|---|---|---|")
-    for n in (1_000, 5_000, 20_000):
-        traj = sketch(n)
-        window.doc.set_motion(Motion(traj), "bench")
+def settle(app, window, ms: int = 0) -> None:
+    """Let background work finish (figures, the comparison) so it does not overlap a change."""
+    clock = QElapsedTimer()
+    clock.start()
+    while True:
         app.processEvents()
-        filter_ms, redraw_ms = [], []
-        for i in range(30):
-            value = 150 + (i % 2) * 40  # σs alternating 150 / 190 ms
-            start = time.perf_counter()
-            retime(traj, window.doc.params)
-            filter_ms.append((time.perf_counter() - start) * 1e3)
-            start = time.perf_counter()
-            window.panel.sigma_s.spin.setValue(value)
-            window.panel.plots.repaint()
-            window.canvas.repaint()
-            redraw_ms.append((time.perf_counter() - start) * 1e3)
-        med = statistics.median(redraw_ms)
-        p95 = float(np.percentile(redraw_ms, 95))
-        base = statistics.median(filter_ms)
-        print(f"| {n:,} | {base:.1f} | {med:.1f} | {p95:.1f} | {med / base:.1f}× |", flush=True)
+        busy = window.doc.figures_job.busy or window.doc._figures_timer.isActive()
+        if window.compare_window is not None and window.compare_window.isVisible():
+            busy = busy or window.compare_window.busy
+        if not busy and clock.elapsed() >= ms:
+            return
+        time.sleep(0.002)
 
+
+def control_latency(app, window, motion: Motion, repeats: int, with_compare: bool) -> dict:
+    """Median and 95th percentile of σs change → redrawn, and the filter alone (ms)."""
+    window.doc.set_motion(motion, "bench")
+    if with_compare:
+        window.show_compare()
+    settle(app, window)
+    filter_ms, redraw_ms = [], []
+    for i in range(repeats):
+        value = 150 + (i % 2) * 40  # σs alternating 150 / 190 ms
+        settings = dict(window.doc.settings["animation-bilateral"], sigma_s=value / 1000)
+        start = time.perf_counter()
+        run_method("animation-bilateral", motion.trajectory, settings)
+        filter_ms.append((time.perf_counter() - start) * 1e3)
+        start = time.perf_counter()
+        window.panel.sigma_s.spin.setValue(value)
+        window.panel.plots.repaint()
+        window.canvas.repaint()
+        redraw_ms.append((time.perf_counter() - start) * 1e3)
+        settle(app, window)
+    if with_compare:
+        window.compare_window.close()
+    # the first two changes fill the per-motion caches (one per σs value)
+    filter_ms, redraw_ms = filter_ms[2:], redraw_ms[2:]
+    med = statistics.median(redraw_ms)
+    base = statistics.median(filter_ms)
+    return {
+        "samples": len(motion.trajectory),
+        "dim": motion.trajectory.dim,
+        "filter_ms": round(base, 2),
+        "redrawn_median_ms": round(med, 2),
+        "redrawn_p95_ms": round(float(np.percentile(redraw_ms, 95)), 2),
+        "ratio_to_filter": round(med / base, 2),
+    }
+
+
+def drag_block(app, window, motion: Motion, seconds: float, autosave: bool) -> dict:
+    """Largest GUI-thread block (ms) while σs is dragged with the compare window open.
+
+    ``autosave``: the editor's autosave timer runs too, every second (else it is stopped).
+    """
+    window.doc.set_motion(motion, "bench")
+    window.show_compare()
+    settle(app, window)
+    window._bench_autosaves = 0
+    if autosave:
+        window._autosave_timer.setInterval(1000)
+        window._autosave_timer.start()
+    else:
+        window._autosave_timer.stop()
+    ticks: list[float] = []
+    heartbeat = QTimer()
+    heartbeat.setInterval(1)
+    heartbeat.timeout.connect(lambda: ticks.append(time.perf_counter()))
+    heartbeat.start()
+    step = QTimer()
+    step.setInterval(16)
+    values = iter(np.tile(np.r_[np.linspace(120, 300, 40), np.linspace(300, 120, 40)], 1000))
+    step.timeout.connect(lambda: window.panel.sigma_s.spin.setValue(float(next(values))))
+    step.start()
+    clock = QElapsedTimer()
+    clock.start()
+    while clock.elapsed() < seconds * 1000:
+        app.processEvents()
+    step.stop()
+    heartbeat.stop()
+    window._autosave_timer.stop()
+    window.compare_window.close()
+    settle(app, window)
+    gaps = np.diff(ticks) * 1e3
+    return {
+        "seconds": seconds,
+        "samples": len(motion.trajectory),
+        "largest_block_ms": round(float(gaps.max()), 1),
+        "p99_block_ms": round(float(np.percentile(gaps, 99)), 1),
+        "autosaves": int(window._bench_autosaves),
+    }
+
+
+def playback(app, window, seconds: float) -> dict:
     window.doc.set_motion(Motion(sketch(5_000)), "bench")
+    settle(app, window)
     player = window.player
     player.set_loop(True)
     player.play()
@@ -83,33 +167,105 @@ def main() -> None:
     player.frame_log = []
     clock = QElapsedTimer()
     clock.start()
-    while clock.elapsed() < args.seconds * 1000:
+    while clock.elapsed() < seconds * 1000:
         app.processEvents()
     player.pause()
     log = np.asarray(player.frame_log)
     stamps, heads = log[:, 0], log[:, 1]
     intervals = np.diff(stamps) * 1e3
     frame = 1000 / 60
-    late = int(np.sum(intervals > 1.5 * frame))
-    if os.environ.get("HOLDFRAME_BENCH_DEBUG"):
-        is_late = intervals > 1.5 * frame
-        offsets = stamps[1:] - stamps[0]
-        for at, dt in zip(offsets[is_late], intervals[is_late], strict=True):
-            print(f"late frame at {at:.2f} s: {dt:.1f} ms")
     # how far each shown position is from where the wall clock says it should be (looping)
     duration = window.doc.original.duration
     error = (heads - heads[0]) - (stamps - stamps[0])
     error = (error + duration / 2) % duration - duration / 2
-    drift = float(np.max(np.abs(error))) * 1e3
-    if os.environ.get("HOLDFRAME_BENCH_DEBUG"):
-        worst = int(np.argmax(np.abs(error)))
-        print("worst error at frame", worst, "of", len(error), error[max(worst - 3, 0) : worst + 3])
-    print(
-        f"\nplayback, 5,000 samples, {args.seconds:g} s: {len(stamps)} frames, interval mean "
-        f"{intervals.mean():.1f} ms, 95th pct {np.percentile(intervals, 95):.1f} ms, "
-        f"max {intervals.max():.1f} ms, late (> {1.5 * frame:.0f} ms) {late}, "
-        f"largest playhead error vs the wall clock {drift:.2f} ms"
+    return {
+        "seconds": seconds,
+        "frames": len(stamps),
+        "interval_mean_ms": round(float(intervals.mean()), 1),
+        "interval_p95_ms": round(float(np.percentile(intervals, 95)), 1),
+        "interval_max_ms": round(float(intervals.max()), 1),
+        "late_frames": int(np.sum(intervals > 1.5 * frame)),
+        "largest_playhead_error_ms": round(float(np.max(np.abs(error))) * 1e3, 2),
+    }
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--seconds", type=float, default=10.0, help="playback time to measure")
+    ap.add_argument("--drag-seconds", type=float, default=10.0, help="drag time to measure")
+    ap.add_argument("--repeats", type=int, default=22, help="σs changes per case")
+    ap.add_argument("--json", action="store_true", help="print one JSON object instead")
+    ap.add_argument(
+        "--autosave",
+        action="store_true",
+        help="also drag with the autosave timer running (every 1 s)",
     )
+    args = ap.parse_args()
+    app = make_application()
+    from holdframe.ui.main_window import MainWindow
+
+    window = MainWindow(data_dir=Path(tempfile.mkdtemp(prefix="holdframe-bench-")))
+    window.resize(1400, 860)
+    window.show()
+    app.processEvents()
+    window._bench_autosaves = 0
+    autosave = window.autosave_now
+
+    def counted_autosave() -> None:
+        window._bench_autosaves += 1
+        autosave()
+
+    window._autosave_timer.timeout.disconnect()
+    window._autosave_timer.timeout.connect(counted_autosave)
+    out = sys.stdout if not args.json else open(os.devnull, "w")  # noqa: SIM115
+    cases = {
+        "sketch-1000": (Motion(sketch(1_000)), False),
+        "sketch-5000": (Motion(sketch(5_000)), False),
+        "sketch-20000": (Motion(sketch(20_000)), False),
+        "sketch-20000-compare-open": (Motion(sketch(20_000)), True),
+        "capture-1000": (capture(1_000), False),
+        "capture-7200": (capture(7_200), False),
+    }
+    rows = {}
+    print(
+        "| case | samples × D | filter alone (ms) | control → redrawn (ms), median | 95th pct "
+        "| × filter |",
+        file=out,
+    )
+    print("|---|---|---|---|---|---|", file=out)
+    for name, (motion, with_compare) in cases.items():
+        row = control_latency(app, window, motion, args.repeats, with_compare)
+        rows[name] = row
+        print(
+            f"| {name} | {row['samples']:,} × {row['dim']} | {row['filter_ms']:.1f} "
+            f"| {row['redrawn_median_ms']:.1f} | {row['redrawn_p95_ms']:.1f} "
+            f"| {row['ratio_to_filter']:.1f}× |",
+            file=out,
+            flush=True,
+        )
+    for autosave in (False, True) if args.autosave else (False,):
+        drag = drag_block(app, window, cases["capture-7200"][0], args.drag_seconds, autosave)
+        key = "drag-capture-7200-compare" + ("-autosave" if autosave else "")
+        rows[key] = drag
+        saving = f", autosave every 1 s ({drag['autosaves']} ticks)" if autosave else ""
+        print(
+            f"\ndrag σs for {drag['seconds']:g} s on the 7,200-frame capture, compare window "
+            f"open{saving}: largest GUI-thread block {drag['largest_block_ms']:.1f} ms, "
+            f"99th pct {drag['p99_block_ms']:.1f} ms",
+            file=out,
+            flush=True,
+        )
+    play = playback(app, window, args.seconds)
+    rows["playback-5000"] = play
+    print(
+        f"\nplayback, 5,000 samples, {play['seconds']:g} s: {play['frames']} frames, interval "
+        f"mean {play['interval_mean_ms']:.1f} ms, 95th pct {play['interval_p95_ms']:.1f} ms, "
+        f"max {play['interval_max_ms']:.1f} ms, late (> 25 ms) {play['late_frames']}, "
+        f"largest playhead error vs the wall clock {play['largest_playhead_error_ms']:.2f} ms",
+        file=out,
+    )
+    if args.json:
+        print(json.dumps({"unit": "ms", "cases": rows}, indent=2))
     window.doc.undo_stack.setClean()
     window.close()
 
