@@ -48,7 +48,7 @@ ABF = "animation-bilateral"
 FIGURES_DELAY_MS = 120
 #: Poses × dimensions above which even the quick figures are measured off the GUI thread
 #: (a 114-value capture pose makes the "near an extreme pose" test a 114-D k-d tree query).
-LIVE_FIGURES_MAX_VALUES = 150_000
+LIVE_FIGURES_MAX_VALUES = 30_000
 EDITOR_KEY = "holdframe_editor"
 
 

@@ -308,6 +308,7 @@ class FilterPanel(QWidget):
         self._columns: list[int] = []
         self._playheads: list[pg.InfiniteLine] = []
         self._layout_key: tuple | None = None
+        self._titled: tuple | None = None
         # a parameter change is always followed by resultChanged: refresh shows the values then,
         # with automatic ones as resolved
         doc.resultChanged.connect(self.refresh)
@@ -395,6 +396,7 @@ class FilterPanel(QWidget):
     # -- plots ---------------------------------------------------------------------------------
     def _build_plots(self, labels: list[str], retimes: bool) -> None:
         self.plots.clear()
+        self._titled = None
         self._rows = []
         self._row_plots = []
         self._playheads = []
@@ -472,8 +474,10 @@ class FilterPanel(QWidget):
             self._build_plots([label for label, _ in columns], retimes)
             self._layout_key = key
         self._columns = [c for _, c in columns]
-        self._row_plots[0].setTitle("Original", color="#2f7fd0")
-        self.plots.getItem(0, 1).setTitle("Result", color="#e8641b")
+        if self._layout_key != self._titled:  # titles re-lay out: once
+            self._row_plots[0].setTitle("Original", color="#2f7fd0")
+            self.plots.getItem(0, 1).setTitle("Result", color="#e8641b")
+            self._titled = self._layout_key
         motion = result.motion
         for (left, right), c in zip(self._rows[:-1], self._columns, strict=True):
             left.setData(traj.t, traj.points[:, c])
@@ -488,14 +492,15 @@ class FilterPanel(QWidget):
         self.identity_curve.setData([traj.start, traj.end], [traj.start, traj.end])
         if result.grid_warp is not None:
             self.warp_curve.setData(result.grid_t, result.grid_warp)
-            self.warp_plot.setTitle(
+            title = (
                 "warp t'(t) <span style='color:#e8641b'>result</span> · "
-                "<span style='color:#9aa3ad'>identity</span> · flat = hold",
-                size="9pt",
+                "<span style='color:#9aa3ad'>identity</span> · flat = hold"
             )
         else:  # a short title: a long one widens the layout past the panel
             self.warp_curve.setData([], [])
-            self.warp_plot.setTitle("no warp: this method makes new poses", size="9pt")
+            title = "no warp: this method makes new poses"
+        if self.warp_plot.titleLabel.text != title:
+            self.warp_plot.setTitle(title, size="9pt")
         self._fit_ranges(traj.start, traj.end)
         self._move_playhead(doc.playhead)
         self._show_params()

@@ -1,0 +1,82 @@
+"""The per-motion cache of the filter's first pass: same results, computed once."""
+
+from __future__ import annotations
+
+import gc
+
+import numpy as np
+import pytest
+
+from holdframe.core import bilateral, pair_cache
+from holdframe.core.bilateral import FilterParams, grid_step, retime, uniform_grid
+from holdframe.core.methods import run_method
+from holdframe.core.trajectory import Trajectory
+
+
+def motion(dim: int, n: int = 900, seed: int = 0) -> Trajectory:
+    rng = np.random.default_rng(seed)
+    t = np.cumsum(rng.uniform(0.004, 0.012, n))
+    return Trajectory(t, np.cumsum(rng.normal(size=(n, dim)), axis=0))
+
+
+def uncached_offsets(traj: Trajectory, sigma_s: float, sigma_v: float) -> np.ndarray:
+    grid = uniform_grid(traj, grid_step(traj, sigma_s))
+    h = float(grid[1] - grid[0])
+    return bilateral._bilateral_offsets(traj.at(grid), h, sigma_s, sigma_v)
+
+
+@pytest.mark.parametrize("dim", [1, 2, 3, 6, 114])
+def test_cached_first_pass_is_bit_identical_to_the_direct_kernel(dim):
+    traj = motion(dim)
+    # σs small, then larger (the table grows), then small again (a prefix of it)
+    for sigma_s in (0.12, 0.3, 0.15):
+        grid = uniform_grid(traj, grid_step(traj, sigma_s))
+        h = float(grid[1] - grid[0])
+        cached = pair_cache.grid_distances(traj, grid)
+        got = bilateral._bilateral_offsets(cached.poses, h, sigma_s, 2.5, cached)
+        np.testing.assert_array_equal(got, uncached_offsets(traj, sigma_s, 2.5))
+        poses = traj.at(grid)
+        np.testing.assert_array_equal(
+            bilateral.bilateral_values(poses, poses, h, sigma_s, 2.5, cached),
+            bilateral.bilateral_values(poses, poses, h, sigma_s, 2.5),
+        )
+
+
+def test_a_control_change_reuses_the_distances(monkeypatch):
+    traj = motion(114)
+    first = retime(traj, FilterParams(0.2, 3.0))
+    grid = first.grid_t
+    cached = pair_cache.grid_distances(traj, grid)
+    tables = cached.tables(1)
+    computed = []
+    monkeypatch.setattr(np, "einsum", lambda *a, **k: computed.append(1) or 0.0)
+    for sigma_v, strength, sigma_s in ((1.0, 1.0, 0.2), (7.0, 0.5, 0.2), (2.0, 1.5, 0.18)):
+        retime(traj, FilterParams(sigma_s, sigma_v, 1, strength))
+    assert computed == []  # no pose distance was computed again
+    assert cached.tables(1)[0] is tables[0]
+
+
+def test_passes_and_strength_match_a_reference_without_the_cache(monkeypatch):
+    traj = motion(4, seed=2)
+    params = FilterParams(0.25, 1.5, 3, 1.4)
+    cached = retime(traj, params)
+    monkeypatch.setattr(
+        bilateral, "grid_distances", lambda t, g: pair_cache.PairDistances(g, t.at(g))
+    )
+    monkeypatch.setattr(pair_cache.PairDistances, "fits", lambda self, half: False)
+    direct = retime(traj, params)
+    np.testing.assert_array_equal(cached.grid_warp, direct.grid_warp)
+    np.testing.assert_array_equal(cached.retimed.points, direct.retimed.points)
+    a = run_method("image-bilateral", traj, {"sigma_s": 0.2, "sigma_v": 2.0})
+    b = run_method("image-bilateral", motion(4, seed=2), {"sigma_s": 0.2, "sigma_v": 2.0})
+    np.testing.assert_array_equal(a.motion.points, b.motion.points)
+
+
+def test_entries_go_with_their_motion():
+    traj = motion(2, seed=5)
+    retime(traj, FilterParams(0.2))
+    key = id(traj)
+    assert key in pair_cache._by_motion
+    del traj
+    gc.collect()
+    assert key not in pair_cache._by_motion
