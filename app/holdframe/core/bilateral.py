@@ -43,7 +43,7 @@ from holdframe.core.limits import (
     SIGMA_V_MIN,
 )
 from holdframe.core.pair_cache import PairDistances, grid_distances
-from holdframe.core.trajectory import FloatArray, Trajectory
+from holdframe.core.trajectory import FloatArray, ResampledTrajectory, Trajectory
 
 #: Grid points × dimensions processed together; bounds the temporaries (and keeps them in cache).
 BLOCK_ELEMENTS = 1 << 16
@@ -340,6 +340,6 @@ def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult
     if params.strength != 1.0:
         warp = monotone_warp(grid + params.strength * (warp - grid), traj.start, traj.end)
     source_t = np.interp(traj.t, grid, warp)
-    retimed = Trajectory.derived(traj.t, traj.at(source_t))  # poses of traj: valid already
+    retimed = ResampledTrajectory(traj.t, traj, source_t)  # poses computed when first read
     used = replace(params, sigma_v=float(sigma_v))
     return RetimeResult(traj, retimed, source_t, grid, warp, used)

@@ -36,7 +36,7 @@ from holdframe.core.limits import SIGMA_S_MAX, SIGMA_S_MIN, SIGMA_V_MAX, SIGMA_V
 from holdframe.core.metrics import TimingFigures, extreme_times, timing_figures, timing_reference
 from holdframe.core.pair_cache import grid_distances
 from holdframe.core.params import Param, validate_params
-from holdframe.core.trajectory import FloatArray, Trajectory
+from holdframe.core.trajectory import FloatArray, ResampledTrajectory, Trajectory
 
 
 @dataclass(frozen=True)
@@ -163,7 +163,7 @@ def _from_warp(
     name: str, traj: Trajectory, grid: FloatArray, warp: FloatArray, params
 ) -> MethodResult:
     source_t = np.interp(traj.t, grid, warp)
-    motion = Trajectory(traj.t, traj.at(source_t), field="result")
+    motion = ResampledTrajectory(traj.t, traj, source_t)  # poses computed when first read
     return MethodResult(name, traj, motion, source_t, grid, warp, params=params)
 
 

@@ -111,23 +111,6 @@ class Trajectory:
         object.__setattr__(self, "t", times)
         object.__setattr__(self, "points", pts)
 
-    @classmethod
-    def derived(cls, t: FloatArray, points: FloatArray) -> Trajectory:
-        """A trajectory from arrays already known to be valid, without checking or copying them.
-
-        For results computed from a valid trajectory (e.g. its poses at increasing times inside
-        its range): re-validating 7,200 poses of 114 values costs milliseconds on every change.
-        The caller hands the arrays over; they are made read-only.
-        """
-        self = cls.__new__(cls)
-        times = np.asarray(t, dtype=np.float64)
-        pts = np.ascontiguousarray(points, dtype=np.float64)
-        times.flags.writeable = False
-        pts.flags.writeable = False
-        object.__setattr__(self, "t", times)
-        object.__setattr__(self, "points", pts)
-        return self
-
     # -- basic facts ---------------------------------------------------------------------------
     def __len__(self) -> int:
         return len(self.t)
@@ -136,6 +119,10 @@ class Trajectory:
     def dim(self) -> int:
         """Number of pose dimensions D."""
         return self.points.shape[1]
+
+    def column(self, j: int) -> FloatArray:
+        """Coordinate ``j`` of every pose, shape N."""
+        return self.points[:, j]
 
     @property
     def start(self) -> float:
@@ -204,6 +191,49 @@ class Trajectory:
         out[-1] = seg[-1]
         out[1:-1] = 0.5 * (seg[:-1] + seg[1:])
         return out
+
+
+class ResampledTrajectory(Trajectory):
+    """``source`` shown at ``source_times``, one pose per time ``t``: a retiming x(t'(t)).
+
+    The poses are computed when first needed, and one coordinate can be read without the
+    others: a live view of a 114-value capture pose plots two coordinates on every change and
+    never needs the other 112 (the figures, measured off the GUI thread, read them all).
+    Valid by construction: poses of a valid trajectory at increasing times ``t``.
+    """
+
+    def __init__(self, t: FloatArray, source: Trajectory, source_times: FloatArray) -> None:
+        times = np.asarray(t, dtype=np.float64)
+        times.flags.writeable = False
+        object.__setattr__(self, "t", times)
+        object.__setattr__(self, "_source", source)
+        object.__setattr__(self, "_source_times", np.asarray(source_times, dtype=np.float64))
+
+    @property
+    def points(self) -> FloatArray:  # type: ignore[override]
+        pts = self.__dict__.get("_points")
+        if pts is None:
+            pts = self._source.at(self._source_times)
+            pts.flags.writeable = False
+            object.__setattr__(self, "_points", pts)
+        return pts
+
+    @property
+    def dim(self) -> int:
+        return self._source.dim
+
+    def column(self, j: int) -> FloatArray:
+        """Coordinate ``j`` (the same values as ``points[:, j]``, without the others)."""
+        pts = self.__dict__.get("_points")
+        if pts is not None:
+            return pts[:, j]
+        src = self._source
+        q = self._source_times
+        idx = np.clip(np.searchsorted(src.t, q, side="right") - 1, 0, len(src.t) - 2)
+        t0 = src.t[idx]
+        u = np.clip((q - t0) / (src.t[idx + 1] - t0), 0.0, 1.0)
+        values = src.points[:, j]
+        return values[idx] * (1.0 - u) + values[idx + 1] * u
 
 
 def uniform_times(start: float, end: float, rate: float, values_per_frame: int = 1) -> FloatArray:

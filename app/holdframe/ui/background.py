@@ -1,7 +1,8 @@
 """Work over a frame, off the GUI thread: one latest job at a time, superseded jobs dropped.
 
-`LatestJob` runs a function on Qt's global thread pool. Submitting while a job runs does not
-queue another: the newest request waits and replaces any older waiting one (coalescing), and
+`LatestJob` runs a function on a Qt thread pool of its own (one thread). Submitting while a
+job runs does not queue another: the newest request waits and replaces any older waiting one
+(coalescing), and
 the running job is asked to stop (its ``cancelled()`` turns true, which long jobs check between
 steps). Only the newest job's results reach the GUI thread, through queued signals.
 """
@@ -61,6 +62,9 @@ class LatestJob(QObject):
         self._stop = threading.Event()
         self._waiting: tuple | None = None
         self._handlers: dict[int, tuple] = {}
+        # its own thread: a long job elsewhere (a comparison) never delays this one
+        self._pool = QThreadPool(self)
+        self._pool.setMaxThreadCount(1)
         self._progress.connect(self._on_progress)
         self._done.connect(self._on_done)
 
@@ -91,15 +95,15 @@ class LatestJob(QObject):
         self._stop.set()
 
     def wait(self, msecs: int = 30_000) -> bool:
-        """Block until the pool is idle (for tests, benchmarks and closing). True when idle."""
-        return QThreadPool.globalInstance().waitForDone(msecs)
+        """Block until the running job has ended (tests, benchmarks). True when it has."""
+        return self._pool.waitForDone(msecs)
 
     def _start(self, job: tuple) -> None:
         serial, fn, on_done, on_progress, on_error = job
         self._stop = threading.Event()
         self._running = serial
         self._handlers[serial] = (on_done, on_progress, on_error)
-        QThreadPool.globalInstance().start(_Runnable(self, serial, fn, self._stop))
+        self._pool.start(_Runnable(self, serial, fn, self._stop))
 
     def _current(self, serial: int) -> bool:
         return serial == self._serial

@@ -278,9 +278,9 @@ class CompareWindow(QDialog):
         space = self.doc.units.get("space", "px")
         motion = result.motion
         if self._path_like():
-            self._curves[name].setData(motion.points[:, 0], motion.points[:, 1])
+            self._curves[name].setData(motion.column(0), motion.column(1))
         else:
-            self._curves[name].setData(motion.t, motion.points[:, self._column()])
+            self._curves[name].setData(motion.t, motion.column(self._column()))
         r = list(METHODS).index(name) + 1
         self._set_row(
             r,

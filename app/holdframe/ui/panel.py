@@ -309,6 +309,9 @@ class FilterPanel(QWidget):
         self._playheads: list[pg.InfiniteLine] = []
         self._layout_key: tuple | None = None
         self._titled: tuple | None = None
+        self._shown_original: tuple | None = None
+        self._shown_traj: Trajectory | None = None
+        self._original_ranges: list = []
         # a parameter change is always followed by resultChanged: refresh shows the values then,
         # with automatic ones as resolved
         doc.resultChanged.connect(self.refresh)
@@ -397,6 +400,7 @@ class FilterPanel(QWidget):
     def _build_plots(self, labels: list[str], retimes: bool) -> None:
         self.plots.clear()
         self._titled = None
+        self._shown_original = None
         self._rows = []
         self._row_plots = []
         self._playheads = []
@@ -479,12 +483,19 @@ class FilterPanel(QWidget):
             self.plots.getItem(0, 1).setTitle("Result", color="#e8641b")
             self._titled = self._layout_key
         motion = result.motion
+        # the original's curves change only with the motion (not on every control change)
+        new_original = self._shown_original != (id(traj), self._layout_key)
         for (left, right), c in zip(self._rows[:-1], self._columns, strict=True):
-            left.setData(traj.t, traj.points[:, c])
-            right.setData(motion.t, motion.points[:, c])
+            if new_original:
+                left.setData(traj.t, traj.points[:, c])
+            right.setData(motion.t, motion.column(c))
         speed_left, speed_right = self._rows[-1]
         # measured on a uniform grid and smoothed (raw input events make jagged steps)
-        speed_left.setData(*speed_curve(traj))
+        if new_original:
+            speed_left.setData(*speed_curve(traj))
+            self._original_ranges = [self._data_range(left) for left, _ in self._rows]
+            self._shown_original = (id(traj), self._layout_key)
+            self._shown_traj = traj  # keeps id(traj) from being reused while shown
         if result.grid_warp is not None:
             speed_right.setData(*retimed_speed_curve(traj, result.grid_t, result.grid_warp))
         else:
@@ -509,14 +520,24 @@ class FilterPanel(QWidget):
     def _fit_ranges(self, start: float, end: float) -> None:
         """Time axis over the motion; each row's value axis over both of its curves."""
         self._row_plots[0].setXRange(start, end, padding=0.02)
-        for plot, (left, right) in zip(self._row_plots, self._rows, strict=True):
-            values = [c.getOriginalDataset()[1] for c in (left, right)]
-            lo = min(float(np.min(v)) for v in values if v is not None and len(v))
-            hi = max(float(np.max(v)) for v in values if v is not None and len(v))
+        for plot, (_, right), known in zip(
+            self._row_plots, self._rows, self._original_ranges, strict=True
+        ):
+            ranges = [r for r in (known, self._data_range(right)) if r is not None]
+            lo = min(r[0] for r in ranges)
+            hi = max(r[1] for r in ranges)
             if hi - lo < 1e-9:
                 lo, hi = lo - 1.0, hi + 1.0
             plot.setYRange(lo, hi, padding=0.08)
         self.warp_plot.setRange(xRange=(start, end), yRange=(start, end), padding=0.02)
+
+    @staticmethod
+    def _data_range(curve: pg.PlotDataItem) -> tuple[float, float] | None:
+        """Smallest and largest value of a curve's data (None when empty)."""
+        values = curve.getOriginalDataset()[1]
+        if values is None or not len(values):
+            return None
+        return float(np.min(values)), float(np.max(values))
 
     def _move_playhead(self, seconds: float) -> None:
         for line in self._playheads:
