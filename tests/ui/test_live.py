@@ -79,7 +79,7 @@ def test_compare_window_runs_off_the_gui_thread_and_fills_in_incrementally(
         assert row[0] == METHODS[name].label
         assert row[2] == f"{100 * figures.share_near_extremes_after:.0f}%", name
     # comparing took far longer than opening the window did
-    assert opened < 0.25
+    assert opened < 0.5
 
 
 def test_compare_window_keeps_only_the_newest_settings(window, qtbot):

@@ -37,6 +37,8 @@ RETIMED_COLOUR = QColor("#e8641b")
 PATH_COLOUR = QColor("#9aa3ad")
 INK_COLOUR = QColor("#2b2b2b")
 PAPER_COLOUR = QColor("#fbfaf6")
+#: Above this many frame ticks the result's ticks are drawn without antialiasing.
+MANY_TICKS = 1200
 #: A pendulum's rod and pivot.
 ROD_COLOUR = QColor("#5b5f66")
 KEY_COLOUR = QColor("#6a3fb5")
@@ -447,8 +449,13 @@ class MotionCanvas(QWidget):
         if self.show_retimed_ticks:
             if self._retimed_ticks is None:
                 self._retimed_ticks = self._result_ticks()
+            # thousands of ticks (minutes of motion) are redrawn on every change: without
+            # antialiasing they cost a third, and at that density they overlap anyway
+            many = self._retimed_ticks.elementCount() > 2 * MANY_TICKS
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, not many)
             painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
             painter.drawPath(self._retimed_ticks)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         self._draw_sprites(painter)
 
     # -- sprites -------------------------------------------------------------------------------
