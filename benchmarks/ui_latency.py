@@ -17,9 +17,11 @@ the filter call alone: the ratio shows what the views add. Figures that follow a
 Then a drag: σs moved every 16 ms for ``--drag-seconds`` on the 7,200-frame capture with the
 compare window open, while the event loop runs; reports the largest block of the GUI thread
 (the longest gap between two 1 ms timer ticks). ``--autosave`` adds the same drag with the
-autosave timer running every second (the row ``drag-capture-7200-compare-autosave``). Then plays the
-5,000-sample sketch for ``--seconds`` and reports frame intervals (mean, 95th percentile, frames
-later than 1.5 × the 60 Hz frame time) and how far the playhead drifted from the wall clock.
+autosave timer running every second (row ``drag-capture-7200-compare-autosave``). A hold-weight
+drag (direct timing) is timed like a σs change, within the same budget (rows
+``hold-weight-N``). Then plays the 5,000-sample sketch for ``--seconds`` and reports frame
+intervals (mean, 95th percentile, frames later than 1.5 × the 60 Hz frame time) and how far the
+playhead drifted from the wall clock.
 """
 
 from __future__ import annotations
@@ -154,6 +156,31 @@ def drag_block(app, window, motion: Motion, seconds: float, autosave: bool) -> d
     }
 
 
+def hold_weight_latency(app, window, n: int) -> dict:
+    """A hold-weight drag: the edited warp is applied, plots and canvas redraw (ms).
+
+    The filter does not re-run: only the timing changed. Same budget as a σs change.
+    """
+    window.doc.set_motion(Motion(sketch(n)), "bench")
+    settle(app, window)
+    doc = window.doc
+    inner = [h.source for h in doc.holds if doc.original.start < h.source < doc.original.end]
+    source = inner[len(inner) // 2]
+    drag_ms = []
+    for i in range(30):
+        start = time.perf_counter()
+        doc.set_hold_weight(source, 1.0 + 0.05 * (i % 20), merge="bench")
+        window.panel.plots.repaint()
+        window.canvas.repaint()
+        drag_ms.append((time.perf_counter() - start) * 1e3)
+        app.processEvents()
+    return {
+        "samples": n,
+        "redrawn_median_ms": round(statistics.median(drag_ms), 2),
+        "redrawn_p95_ms": round(float(np.percentile(drag_ms, 95)), 2),
+    }
+
+
 def playback(app, window, seconds: float) -> dict:
     window.doc.set_motion(Motion(sketch(5_000)), "bench")
     settle(app, window)
@@ -240,6 +267,16 @@ def main() -> None:
             f"| {name} | {row['samples']:,} × {row['dim']} | {row['filter_ms']:.1f} "
             f"| {row['redrawn_median_ms']:.1f} | {row['redrawn_p95_ms']:.1f} "
             f"| {row['ratio_to_filter']:.1f}× |",
+            file=out,
+            flush=True,
+        )
+    print("\n| samples | hold-weight drag → redrawn (ms), median | 95th pct |", file=out)
+    print("|---|---|---|", file=out)
+    for n in (1_000, 5_000, 20_000):
+        row = hold_weight_latency(app, window, n)
+        rows[f"hold-weight-{n}"] = row
+        print(
+            f"| {n:,} | {row['redrawn_median_ms']:.1f} | {row['redrawn_p95_ms']:.1f} |",
             file=out,
             flush=True,
         )

@@ -17,6 +17,7 @@ import os
 import signal
 import sys
 from collections.abc import Callable, Sequence
+from dataclasses import replace
 from typing import NoReturn
 
 from holdframe import __version__
@@ -26,6 +27,7 @@ from holdframe.core.limits import (
     MAX_FPS,
     MAX_PASSES,
     MAX_STRENGTH,
+    MIN_FPS,
     SIGMA_S_MAX,
     SIGMA_S_MIN,
     SIGMA_V_MAX,
@@ -89,7 +91,7 @@ _finite_float = _number()
 _passes = _number(whole=True, minimum=1, maximum=MAX_PASSES)
 _strength = _number(minimum=0.0, maximum=MAX_STRENGTH)
 _sigma_s = _number(minimum=SIGMA_S_MIN, maximum=SIGMA_S_MAX)
-_fps = _number(positive=True, maximum=MAX_FPS)
+_fps = _number(minimum=MIN_FPS, maximum=MAX_FPS)
 _sigma_v_number = _number(minimum=SIGMA_V_MIN, maximum=SIGMA_V_MAX)
 
 
@@ -145,8 +147,10 @@ def build_parser() -> argparse.ArgumentParser:
     retime = sub.add_parser(
         "retime",
         help="retime a motion file",
-        description="Read the 'original' motion of IN, retime it, and write OUT with 'original', "
-        "'retimed' (with 'source_t') and 'filter'. '-' is stdin or stdout.",
+        description="Read the 'original' motion of IN, retime it, and write OUT in the format "
+        "its suffix (or --format) names: a timed path with 'original', 'retimed' (with "
+        "'source_t') and 'filter', BVH, or an export (Lottie, SVG, CSS, WAAPI, CSV, frame list, "
+        "GIF, MP4). '-' is stdin or stdout.",
     )
     retime.add_argument(
         "input", metavar="IN", help="timed-path JSON or BVH motion capture, or - for stdin"
@@ -156,7 +160,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--output",
         metavar="OUT",
         required=True,
-        help="output file, or - for stdout; a BVH input writes BVH unless OUT ends in .json",
+        help="output file, or - for stdout; its suffix chooses the format (see --format); a BVH "
+        "input writes BVH unless OUT ends in another format's suffix",
+    )
+    retime.add_argument(
+        "--format",
+        metavar="NAME",
+        help="write in this format whatever OUT's suffix: "
+        + ", ".join(io_format_names())
+        + " (see README, Formats)",
     )
     add_filter_options(retime)
     retime.add_argument(
@@ -222,49 +234,18 @@ def params_from_args(args: argparse.Namespace, base: FilterParams | None) -> Fil
     )
 
 
-def _is_bvh(path: str, text: str) -> bool:
-    if path.lower().endswith(".bvh"):
-        return True
-    return text.lstrip()[:9].upper() == "HIERARCHY"
+def io_format_names() -> list[str]:
+    """The names in the format table (holdframe.io), for --help."""
+    from holdframe import io
+
+    return list(io.FORMATS)
 
 
 def _read_motion(path: str):  # -> TimedPath | BVH
     """Read IN as a timed path or a BVH capture, by its name or, for stdin, its contents."""
-    from holdframe.core.timed_path import parse_json_text, read_text, timed_path_from_json
-    from holdframe.sources.bvh import parse_bvh
+    from holdframe import io
 
-    text = read_text(path)
-    name = "stdin" if path == "-" else path
-    if _is_bvh(path, text):
-        return parse_bvh(text, name)
-    return timed_path_from_json(parse_json_text(text, name))
-
-
-def _retime_bvh(args: argparse.Namespace, bvh) -> int:
-    from holdframe.core.bilateral import retime
-    from holdframe.core.timed_path import save_timed_path, timed_path_json, write_text_atomic
-    from holdframe.sources.bvh import bvh_text, bvh_trajectory, through_warp
-
-    params = params_from_args(args, None)
-    if not args.output.lower().endswith(".json") and _same_file(args.input, args.output):
-        fail(
-            f"{args.output}: is the capture IN; the retimed BVH would replace the original "
-            "capture (write to another file, or to a .json, which keeps both)"
-        )
-    motion = bvh_trajectory(bvh)
-    result = retime(motion, params)
-    if args.output.lower().endswith(".json"):
-        data = timed_path_json(
-            motion,
-            result,
-            fps=args.fps,
-            auto_sigma_v=params.sigma_v is None,
-            units={"time": "s", "space": "bvh", "pose": "bvh-joints"},
-        )
-        save_timed_path(args.output, data)
-        return 0
-    write_text_atomic(args.output, bvh_text(through_warp(bvh, result, args.fps)))
-    return 0
+    return io.read(path)
 
 
 def _same_file(a: str, b: str) -> bool:
@@ -278,24 +259,46 @@ def _same_file(a: str, b: str) -> bool:
 
 
 def cmd_retime(args: argparse.Namespace) -> int:
+    """Retime IN and write OUT in the format the table (holdframe.io) picks for it."""
+    from holdframe import io
     from holdframe.core.bilateral import retime
-    from holdframe.core.timed_path import save_timed_path, timed_path_json
-    from holdframe.sources.bvh import BVH
+    from holdframe.core.timed_path import check_output_budget
+    from holdframe.core.trajectory import frame_times
+    from holdframe.sources.bvh import BVH, bvh_trajectory
 
     doc = _read_motion(args.input)
-    if isinstance(doc, BVH):
-        return _retime_bvh(args, doc)
-    params = params_from_args(args, doc.filter)
-    result = retime(doc.original, params)
-    data = timed_path_json(
-        doc.original,
-        result,
-        fps=args.fps,
-        auto_sigma_v=params.sigma_v is None,
-        units=doc.units,
-        extra=doc.extra,
-    )
-    save_timed_path(args.output, data)
+    mocap = isinstance(doc, BVH)
+    fmt = io.writer_for(args.output, args.format, default="bvh" if mocap else "json")
+    if fmt.name != "json" and _same_file(args.input, args.output):
+        # only a timed path keeps the original beside the result
+        fail(
+            f"{args.output}: is IN; writing {fmt.name} there would replace the original "
+            f"{'capture' if mocap else 'motion'} (write to another file, or to a .json, which "
+            "keeps both)"
+        )
+    if mocap:
+        if args.fps is not None:  # the frame budget, before any work
+            frame_times(0.0, doc.duration, args.fps, max(doc.channel_count, 3 * len(doc.joints)))
+        params = params_from_args(args, None)
+        motion = bvh_trajectory(doc)
+        result = retime(motion, params)
+        units = {"time": "s", "space": "bvh", "pose": "bvh-joints"}
+        export = io.Export(motion, result, args.fps, units, bvh=doc)
+    else:
+        from holdframe.core.metrics import extreme_times
+        from holdframe.core.timing import TIMING_KEY, timed_result, timing_from_json, timing_json
+
+        edits, chart_fps = timing_from_json(doc.extra.get(TIMING_KEY))
+        params = params_from_args(args, doc.filter)
+        check_output_budget(doc.original, True, args.fps)  # before any work
+        result = retime(doc.original, params)
+        if TIMING_KEY in doc.extra:  # the file's hold weights, inserted holds and pins apply too
+            extremes = extreme_times(doc.original)
+            result, _ = timed_result(result, edits, extremes=extremes, fps=chart_fps)
+            doc = replace(doc, extra={**doc.extra, TIMING_KEY: timing_json(edits, chart_fps)})
+        export = io.export_of(doc, result, args.fps)
+    export = replace(export, auto_sigma_v=params.sigma_v is None)
+    fmt.write(export, args.output)
     return 0
 
 
@@ -394,7 +397,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
             for name, (result, figures) in report.items()
         },
     }
-    write_text_atomic(args.output, json.dumps(data, indent=2, allow_nan=False) + "\n")
+    try:
+        text = json.dumps(data, indent=2, allow_nan=False) + "\n"
+    except ValueError:
+        fail("compare: a figure is not a finite number; the input is too extreme to measure")
+    write_text_atomic(args.output, text)
     return 0
 
 

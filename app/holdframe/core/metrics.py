@@ -12,7 +12,6 @@ from dataclasses import dataclass
 
 import numpy as np
 from scipy.ndimage import uniform_filter1d
-from scipy.signal import find_peaks
 from scipy.spatial import cKDTree
 
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -65,6 +64,8 @@ def _extreme_times(traj: Trajectory) -> FloatArray:
     smooth = uniform_filter1d(speed, size=size, mode="nearest")
     moving = smooth[smooth > 0.05 * smooth.mean()] if smooth.mean() > 0 else smooth
     typical = float(np.median(moving)) if moving.size else 0.0
+    from scipy.signal import find_peaks  # here: importing scipy.signal takes ~1 s
+
     apart = max(1, int(0.15 * rate))
     minima, _ = find_peaks(-smooth, prominence=max(0.3 * typical, 1e-12), distance=apart)
     idx = np.unique(np.r_[0, minima, _corners(pts, rate, typical, apart), len(grid) - 1])
@@ -77,6 +78,8 @@ def _extreme_times(traj: Trajectory) -> FloatArray:
 
 def _corners(pts: FloatArray, rate: float, typical: float, apart: int) -> FloatArray:
     """Grid indices where the direction of motion turns sharply while moving."""
+    from scipy.signal import find_peaks
+
     reach = max(1, int(CORNER_SECONDS * rate))
     if len(pts) <= 2 * reach + 2 or typical <= 0:
         return np.zeros(0, dtype=int)

@@ -20,6 +20,7 @@ import stat
 import sys
 import tempfile
 import time
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -30,7 +31,7 @@ from holdframe.core.bilateral import FilterParams, RetimeResult
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import MAX_FILE_BYTES, MAX_VALUES
 from holdframe.core.methods import METHODS, MethodResult
-from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, uniform_times
+from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, frame_times
 
 FORMAT_NAME = "holdframe.timed-path"
 FORMAT_VERSION = 1
@@ -144,9 +145,27 @@ def _require(obj: dict[str, Any], key: str, where: str) -> Any:
     return obj[key]
 
 
+def _fast_numbers(value: list, ndim: int) -> FloatArray | None:
+    """``value`` as floats when it is plainly ``ndim``-D numbers (no bools); else None, and the
+    caller's element-by-element check names what is wrong."""
+    try:
+        arr = np.array(value)
+    except (ValueError, OverflowError):
+        return None
+    if arr.ndim != ndim or arr.dtype.kind not in "iuf" or arr.size == 0:
+        return None
+    flat = value if ndim == 1 else (v for row in value for v in row)
+    if any(v is True or v is False for v in flat):
+        return None
+    return arr.astype(np.float64, copy=False)
+
+
 def _number_list(value: Any, where: str) -> FloatArray:
     if not isinstance(value, list):
         raise HoldframeError(f"{where}: must be a list of numbers")
+    fast = _fast_numbers(value, 1)
+    if fast is not None:
+        return fast
     for i, v in enumerate(value):
         if isinstance(v, bool) or not isinstance(v, int | float):
             raise HoldframeError(f"{where}[{i}]: must be a number, got {json.dumps(v)[:40]}")
@@ -165,6 +184,9 @@ def _point_rows(value: Any, where: str) -> FloatArray:
         raise HoldframeError(f"{where}: must be a list of points")
     if not value:
         return np.zeros((0, 1))
+    fast = _fast_numbers(value, 2)
+    if fast is not None and fast.shape[1] > 0:
+        return fast
     dim = None
     for i, row in enumerate(value):
         if not isinstance(row, list) or not row:
@@ -340,6 +362,22 @@ def _filter_of(result: RetimeResult | MethodResult, auto_sigma_v: bool) -> dict[
     return {"method": result.name, **result.params}
 
 
+def check_output_budget(
+    original: Trajectory, retimed: bool = True, fps: float | None = None, pressure: bool = False
+) -> None:
+    """Refuse up front (`HoldframeError`) a timed-path output beyond the memory budget
+    `MAX_VALUES`: ``original``, plus a retimed motion at its times or at ``fps``."""
+    count = len(original) * (original.dim + 1) + (len(original) if pressure else 0)
+    if retimed:
+        if fps is None:
+            frames = len(original)
+        else:
+            frame_times(original.start, original.end, fps, original.dim + 2)  # checks the rate
+            frames = int((original.end - original.start) * fps) + 2
+        count += frames * (original.dim + 2)
+    check_value_count(count, "the output")
+
+
 def timed_path_json(
     original: Trajectory,
     result: RetimeResult | MethodResult | None = None,
@@ -357,13 +395,7 @@ def timed_path_json(
     poses off the path, so no original time shows). ``fps`` samples ``retimed`` at exactly that
     many frames per second from the first to the last time instead of at the original times.
     """
-    count = len(original) * (original.dim + 1) + (0 if pressure is None else len(original))
-    if result is not None:
-        frames = len(original) if fps is None else None
-        if frames is None:
-            frames = len(uniform_times(original.start, original.end, fps, original.dim + 2))
-        count += frames * (original.dim + 2)
-    check_value_count(count, "the output")
+    check_output_budget(original, result is not None, fps, pressure is not None)
     data: dict[str, Any] = {
         "format": FORMAT_NAME,
         "version": FORMAT_VERSION,
@@ -376,7 +408,7 @@ def timed_path_json(
         if fps is None:
             times, points, src = original.t, result.motion.points, result.source_t
         else:
-            times = uniform_times(original.start, original.end, fps, original.dim + 2)
+            times = frame_times(original.start, original.end, fps, original.dim + 2)
             points, src = result.at(times), result.warp(times)
         data["retimed"] = {"t": times.tolist(), "points": _rows(points)}
         if src is not None:
@@ -390,11 +422,35 @@ def timed_path_json(
 
 
 def dumps(data: dict[str, Any]) -> str:
-    """Serialise a timed-path object; refuses NaN and infinity (`HoldframeError`)."""
+    """Serialise a timed-path object; refuses NaN and infinity (`HoldframeError`).
+
+    Long lists are encoded a slice at a time (the same text as one `json.dumps`): the C encoder
+    holds the GIL for a whole call, and short calls let the GUI thread run while another thread
+    encodes an autosave.
+    """
     try:
-        return json.dumps(data, allow_nan=False, separators=(",", ":")) + "\n"
+        return _encode(data) + "\n"
     except ValueError as exc:
         raise HoldframeError(f"cannot write a number that is not finite ({exc})") from None
+
+
+#: Elements of a list encoded per call of the C encoder (see `dumps`).
+_ENCODE_SLICE = 2048
+
+
+def _encode(value: Any) -> str:
+    if isinstance(value, dict):
+        return "{" + ",".join(f"{_encode(str(k))}:{_encode(v)}" for k, v in value.items()) + "}"
+    if isinstance(value, list) and value:
+        row = len(value[0]) if isinstance(value[0], list) else 1
+        step = max(1, _ENCODE_SLICE // max(row, 1))  # rows of a table: a slice of ~2048 numbers
+        if len(value) > step:
+            parts = (
+                json.dumps(value[i : i + step], allow_nan=False, separators=(",", ":"))[1:-1]
+                for i in range(0, len(value), step)
+            )
+            return "[" + ",".join(parts) + "]"
+    return json.dumps(value, allow_nan=False, separators=(",", ":"))
 
 
 #: Temporaries are named ``.<OUT name, shortened>.<pid>.<random>.tmp`` next to OUT.
@@ -421,25 +477,44 @@ def write_text_atomic(path: str | Path, text: str) -> None:
             f"{len(data) / 2**20:,.0f} MiB, more than Holdframe reads back "
             f"({MAX_FILE_BYTES // 2**20} MiB)"
         )
+    write_bytes_atomic(path, data)
+
+
+def write_bytes_atomic(path: str | Path, data: bytes) -> None:
+    """Write ``data`` to ``path`` atomically, with the promises of `write_text_atomic`."""
     if str(path) == "-":
         write_stdout(data)
         return
+    with atomic_file(path) as tmp, open(tmp, "wb") as fh:
+        fh.write(data)
+
+
+@contextlib.contextmanager
+def atomic_file(path: str | Path) -> Iterator[Path]:
+    """A temporary file beside ``path`` for a writer (an encoder, ffmpeg) to fill.
+
+    When the block ends without an error the temporary is synced to disk and renamed onto
+    ``path`` (a symlink's target); on any error, or an interrupt, it is removed and ``path`` is
+    left as it was. Special files are refused and leftovers of killed runs removed, as in
+    `write_text_atomic`.
+    """
     target = _regular_target(Path(path))
-    folder = target.parent
     remove_stale_temporaries(target)
     try:
         fd, tmp = tempfile.mkstemp(
-            prefix=f".{target.name[:_TMP_NAME_CHARS]}.{os.getpid()}.", suffix=".tmp", dir=folder
+            prefix=f".{target.name[:_TMP_NAME_CHARS]}.{os.getpid()}.",
+            suffix=".tmp",
+            dir=target.parent,
         )
     except PermissionError:
         raise HoldframeError(f"{path}: permission denied") from None
     except OSError as exc:
         raise HoldframeError(f"{path}: could not write ({exc.strerror or exc})") from None
+    os.close(fd)
     try:
         os.chmod(tmp, _mode_for(target))
-        with os.fdopen(fd, "wb") as fh:
-            fh.write(data)
-            fh.flush()
+        yield Path(tmp)
+        with open(tmp, "rb+") as fh:
             os.fsync(fh.fileno())
         os.replace(tmp, target)
     except BaseException as exc:
@@ -529,28 +604,41 @@ def _alive(pid: int) -> bool:
 
 
 def write_stdout(data: bytes) -> None:
-    """Write ``data`` to stdout and flush; a closed pipe, a full device or a closed stdout is a
-    `HoldframeError` naming how much was written, never a silent truncation."""
+    """Write all of ``data`` to stdout and flush; a closed pipe, a full device or a closed stdout
+    is a `HoldframeError` naming how much was written, never a silent truncation.
+
+    A large write to a pipe can return early (only part written) when the reader goes away, so
+    every return value is checked and the rest is written again until done or refused.
+    """
     out = sys.stdout
     if out is None:
         raise HoldframeError("stdout: is closed; give -o a file name")
+    written = 0
     try:
+        out.flush()
         buffer = getattr(out, "buffer", None)
-        if buffer is not None:
-            out.flush()
-            buffer.write(data)
-            buffer.flush()
-        else:
+        if buffer is None:  # a text stream without bytes underneath (tests, IDEs)
             out.write(data.decode("utf-8"))
             out.flush()
+            return
+        view = memoryview(data)
+        while written < len(data):
+            count = buffer.write(view[written:])
+            if not count:
+                raise BrokenPipeError
+            written += count
+        buffer.flush()
     except BrokenPipeError:
         _silence_stdout()
         raise HoldframeError(
-            f"stdout: the reader closed the pipe before the end ({len(data):,} bytes to write)"
+            f"stdout: the reader closed the pipe after {written:,} of {len(data):,} bytes"
         ) from None
     except OSError as exc:
         _silence_stdout()
-        raise HoldframeError(f"stdout: could not write ({exc.strerror or exc})") from None
+        raise HoldframeError(
+            f"stdout: could not write ({exc.strerror or exc}) after {written:,} of "
+            f"{len(data):,} bytes"
+        ) from None
     except ValueError:  # I/O on a closed file
         raise HoldframeError("stdout: is closed; give -o a file name") from None
 

@@ -8,7 +8,7 @@ import os
 from collections.abc import Iterator
 from pathlib import Path
 
-from PySide6.QtCore import QStandardPaths, Qt, QTimer
+from PySide6.QtCore import QStandardPaths, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
     QActionGroup,
@@ -20,11 +20,13 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import (
     QApplication,
     QCheckBox,
+    QComboBox,
     QDialog,
     QDialogButtonBox,
     QDoubleSpinBox,
     QFileDialog,
     QHBoxLayout,
+    QLabel,
     QMainWindow,
     QMessageBox,
     QSplitter,
@@ -32,21 +34,23 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from holdframe import io
 from holdframe.core.errors import HoldframeError
-from holdframe.core.timed_path import dumps, load_timed_path, write_text_atomic
+from holdframe.core.timed_path import load_timed_path, write_text_atomic
 from holdframe.resources import asset
 from holdframe.sources.physics import rigid_body_info, simulate
+from holdframe.ui.autosave import Autosaver, orphaned_autosaves, remove_orphan
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.dialogs import CompareWindow, SimulateDialog
-from holdframe.ui.document import Document, Motion
+from holdframe.ui.document import Document, DocumentSnapshot, Motion, snapshot_json
+from holdframe.ui.hold_plots import HoldPlotMarkers
 from holdframe.ui.panel import FilterPanel
 from holdframe.ui.player import SPEEDS, Player
 from holdframe.ui.sprite import Sprite, sprite_file_filter
+from holdframe.ui.timing_panel import STEPPING, TimingPanel
 from holdframe.ui.transport import TransportBar
 
 JSON_FILTER = "Timed paths (*.json);;All files (*)"
-OPEN_FILTER = "Motions (*.json *.bvh);;Timed paths (*.json);;Motion capture (*.bvh);;All files (*)"
-BVH_FILTER = "Motion capture (*.bvh);;Timed paths (*.json);;All files (*)"
 AUTOSAVE_SECONDS = 5
 AUTOSAVE_KEY = "holdframe_autosave"
 MAX_RECENT = 8
@@ -71,13 +75,33 @@ def default_data_dir() -> Path:
     return Path(location or Path.home() / ".holdframe")
 
 
-class ExportDialog(QDialog):
-    """Ask whether to export at a fixed frame rate."""
+def export_formats(kind: str | None) -> list[io.Format]:
+    """The formats File ▸ Export offers for a motion of ``kind`` (from `holdframe.io`)."""
 
-    def __init__(self, parent: QWidget | None = None) -> None:
+    def fits(needs: str) -> bool:
+        return {"mocap": kind == "mocap", "planar": kind != "mocap"}.get(needs, True)
+
+    return io.writable(fits)
+
+
+class ExportDialog(QDialog):
+    """Ask for the export's format (from the format table) and whether to sample it at a
+    fixed frame rate."""
+
+    def __init__(
+        self, parent: QWidget | None = None, formats: list[io.Format] | None = None
+    ) -> None:
         super().__init__(parent)
-        self.setWindowTitle("Export Timed Path")
+        self.setWindowTitle("Export")
+        self.formats = list(formats if formats is not None else io.writable())
         layout = QVBoxLayout(self)
+        self.format = QComboBox()
+        for fmt in self.formats:
+            self.format.addItem(fmt.file_filter, fmt.name)
+        format_row = QHBoxLayout()
+        format_row.addWidget(QLabel("Format"))
+        format_row.addWidget(self.format, 1)
+        layout.addLayout(format_row)
         row = QHBoxLayout()
         self.fixed = QCheckBox("Sample the retimed motion at a fixed frame rate")
         self.fixed.setChecked(True)
@@ -100,18 +124,39 @@ class ExportDialog(QDialog):
     def frame_rate(self) -> float | None:
         return self.fps.value() if self.fixed.isChecked() else None
 
+    def chosen_format(self) -> io.Format:
+        return io.format_named(self.format.currentData())
+
+
+def _autosave_json(item: tuple[DocumentSnapshot, str | None]) -> dict:
+    """The autosave object of a snapshot (runs on the autosave thread)."""
+    snapshot, path = item
+    return {**snapshot_json(snapshot), AUTOSAVE_KEY: {"path": path}}
+
 
 class MainWindow(QMainWindow):
-    """Holdframe's window. ``data_dir`` holds the autosave and the recent-files list."""
+    """Holdframe's window. ``data_dir`` holds the autosaves and the recent-files list.
+
+    Each window has its own autosave (`autosave.Autosaver`), written off the GUI thread.
+    """
+
+    #: an autosave failed (emitted from the autosave thread; shown in the status bar)
+    autosaveFailed = Signal(str)
 
     def __init__(self, data_dir: Path | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.data_dir = Path(data_dir) if data_dir else default_data_dir()
+        self.autosaver = Autosaver(self.data_dir, _autosave_json, self.autosaveFailed.emit)
+        self.autosaveFailed.connect(
+            lambda message: self.statusBar().showMessage(f"Autosave failed: {message}", 6000)
+        )
         self.doc = Document(self)
         self.player = Player(self.doc, self)
         self.canvas = MotionCanvas(self.doc)
         self.panel = FilterPanel(self.doc)
         self.transport = TransportBar(self.doc, self.player)
+        self.timing_panel = TimingPanel(self.doc, self.canvas, self.player)
+        self.hold_plot_markers = HoldPlotMarkers(self.doc, self.panel)
         self.example_name: str | None = None
         self.compare_window: CompareWindow | None = None
 
@@ -120,6 +165,7 @@ class MainWindow(QMainWindow):
         left_layout.setContentsMargins(0, 0, 0, 0)
         left_layout.addWidget(self.canvas, 1)
         left_layout.addWidget(self.transport)
+        left_layout.addWidget(self.timing_panel)  # under the canvas: it keeps its width
         splitter = QSplitter(Qt.Orientation.Horizontal)
         splitter.addWidget(left)
         splitter.addWidget(self.panel)
@@ -127,6 +173,9 @@ class MainWindow(QMainWindow):
         splitter.setStretchFactor(1, 2)
         splitter.setSizes([760, 560])
         self.setCentralWidget(splitter)
+        self.mode_label = QLabel()
+        self.mode_label.setToolTip("The canvas mode (Edit ▸ Keyframe Mode / Retime Mode)")
+        self.statusBar().addPermanentWidget(self.mode_label)
         self.setAcceptDrops(True)
         self.resize(1400, 860)
 
@@ -136,6 +185,9 @@ class MainWindow(QMainWindow):
         self.doc.fileChanged.connect(self._update_title)
         self.doc.undo_stack.indexChanged.connect(self._edited)
         self.canvas.recordingChanged.connect(self._recording_changed)
+        self.canvas.keyframeModeChanged.connect(self._show_mode)
+        self.canvas.retimeModeChanged.connect(self._show_mode)
+        self._show_mode()
         self._autosave_pending = False
         self._autosave_timer = QTimer(self)
         self._autosave_timer.setInterval(AUTOSAVE_SECONDS * 1000)
@@ -199,7 +251,18 @@ class MainWindow(QMainWindow):
             edit, "&Keyframe Mode", self.canvas.set_keyframe_mode, "K", True, False
         )
         self.canvas.keyframeModeChanged.connect(self.keyframe_action.setChecked)
-        self._action(edit, "&Delete Keyframe", self.canvas.delete_selected_key, "Delete")
+        self.retime_action = self._action(
+            edit, "&Retime Mode", self.canvas.set_retime_mode, "R", True, False
+        )
+        self.retime_action.setToolTip("Drag the result's frames along the path to pin them")
+        self.canvas.retimeModeChanged.connect(self.retime_action.setChecked)
+        self._action(edit, "&Delete Keyframe", self.canvas.delete_selected, "Delete")
+        edit.addSeparator()
+        self._action(edit, "Reset &Timing", self.doc.clear_timing)
+        self.mode_bar = self.addToolBar("Mode")
+        self.mode_bar.setObjectName("mode")
+        self.mode_bar.addAction(self.keyframe_action)
+        self.mode_bar.addAction(self.retime_action)
 
         view = bar.addMenu("&View")
         c = self.canvas
@@ -231,6 +294,11 @@ class MainWindow(QMainWindow):
         self._action(
             view, "Motion Capture Si&de View", self._set_view("side_view"), None, True, False
         )
+        self.onion_action = self._action(
+            view, "O&nion Skin", self.timing_panel.onion.setChecked, "O", True, False
+        )
+        self.timing_panel.onion.toggled.connect(self.onion_action.setChecked)
+        self._action(view, "&Timing Inspector", self.timing_panel.setVisible, "Ctrl+T", True, True)
         view.addSeparator()
         self._action(view, "&Compare Methods…", self.show_compare, "Ctrl+M")
 
@@ -242,6 +310,18 @@ class MainWindow(QMainWindow):
         self._action(play, "&Next Frame", lambda: self.player.step(1), "Right")
         self._action(play, "Go to &Start", self.player.to_start, "Home")
         self._action(play, "Go to &End", self.player.to_end, "End")
+        stepping_menu = play.addMenu("S&tepping")
+        stepping_group = QActionGroup(self)
+        for i, (label, _frames) in enumerate(STEPPING):
+            act = QAction(label, self, checkable=True, checked=i == 0)
+            act.triggered.connect(
+                lambda _=False, i=i: self.timing_panel.stepping.setCurrentIndex(i)
+            )
+            self.timing_panel.stepping.currentIndexChanged.connect(
+                lambda j, act=act, i=i: act.setChecked(i == j)
+            )
+            stepping_group.addAction(act)
+            stepping_menu.addAction(act)
         speed_menu = play.addMenu("&Speed")
         group = QActionGroup(self)
         self.speed_actions: dict[float, QAction] = {}
@@ -276,6 +356,14 @@ class MainWindow(QMainWindow):
         if act is not None:
             act.setChecked(True)
 
+    def _show_mode(self, *_args) -> None:
+        if self.canvas.retime_mode:
+            self.mode_label.setText("<b style='color:#e8641b'>Retime mode</b>")
+        elif self.canvas.keyframe_mode:
+            self.mode_label.setText("<b style='color:#6a3fb5'>Keyframe mode</b>")
+        else:
+            self.mode_label.setText("Record mode")
+
     # -- title and state -----------------------------------------------------------------------
     def display_name(self) -> str:
         """What the window calls the document: its file, its capture or its example."""
@@ -299,7 +387,7 @@ class MainWindow(QMainWindow):
             self.player.pause()
         else:
             o = self.doc.original
-            if o is not None:
+            if o is not None and self.canvas.recorded:
                 self.statusBar().showMessage(
                     f"Recorded {len(o):,} samples over {o.duration:.2f} s", 4000
                 )
@@ -347,7 +435,7 @@ class MainWindow(QMainWindow):
     def open_dialog(self) -> None:
         if not self.maybe_save():
             return
-        path, _ = QFileDialog.getOpenFileName(self, "Open Motion", "", OPEN_FILTER)
+        path, _ = QFileDialog.getOpenFileName(self, "Open Motion", "", io.open_filter())
         if path:
             self.open_file(path, ask=False)
 
@@ -454,23 +542,28 @@ class MainWindow(QMainWindow):
         if self.doc.original is None:
             self.show_error("Nothing to export", "Draw or open a motion first.")
             return
-        dialog = ExportDialog(self)
+        formats = export_formats(self.doc.kind)
+        dialog = ExportDialog(self, formats)
+        default = "bvh" if self.doc.kind == "mocap" else "json"
+        dialog.format.setCurrentIndex(max(dialog.format.findData(default), 0))
+        dialog.fps.setValue(self.doc.chart_fps)
         if dialog.exec() != QDialog.DialogCode.Accepted:
             return
+        fmt = dialog.chosen_format()
         # next to the document's file, or the capture it was opened from
         origin = self.doc.path or self.doc.source_path
         base = origin.with_suffix("") if origin else Path.home() / "motion"
-        mocap = self.doc.kind == "mocap"
-        suggested = f"{base}-retimed.{'bvh' if mocap else 'json'}"
+        others = [f for f in formats if f is not fmt]
         path, _ = QFileDialog.getSaveFileName(
-            self, "Export", suggested, BVH_FILTER if mocap else JSON_FILTER
+            self, "Export", fmt.suggested_name(f"{base}-retimed"), io.file_filters([fmt, *others])
         )
         if path:
-            self.export_to(path, dialog.frame_rate())
+            self.export_to(path, dialog.frame_rate(), fmt.name)
 
-    def export_to(self, path: str | Path, fps: float | None) -> bool:
+    def export_to(self, path: str | Path, fps: float | None, format: str | None = None) -> bool:
         try:
-            self.doc.export(path, fps)
+            with busy_cursor():
+                self.doc.export(path, fps, format)
         except (HoldframeError, ValueError) as exc:
             self.show_error("Cannot export", str(exc))
             return False
@@ -525,10 +618,15 @@ class MainWindow(QMainWindow):
     # -- autosave ------------------------------------------------------------------------------
     @property
     def autosave_path(self) -> Path:
-        return self.data_dir / "autosave.json"
+        """This window's autosave file (no other window writes or removes it)."""
+        return self.autosaver.path
 
     def autosave_now(self) -> None:
-        """Write the autosave if there are unsaved changes since the last one."""
+        """Autosave if there are unsaved changes since the last one.
+
+        Only a snapshot is taken here (cheap); encoding and the atomic write run on the
+        autosave thread, and a newer snapshot supersedes one still waiting.
+        """
         if not self._autosave_pending:
             return
         self._autosave_pending = False
@@ -536,27 +634,22 @@ class MainWindow(QMainWindow):
             if not self.doc.is_modified:
                 self.remove_autosave()
             return
-        data = self.doc.to_json()
-        data[AUTOSAVE_KEY] = {"path": str(self.doc.path) if self.doc.path else None}
-        try:
-            self.data_dir.mkdir(parents=True, exist_ok=True)
-            write_text_atomic(self.autosave_path, dumps(data))
-        except (OSError, HoldframeError) as exc:
-            self.statusBar().showMessage(f"Autosave failed: {exc}", 6000)
+        path = str(self.doc.path) if self.doc.path else None
+        self.autosaver.submit((self.doc.snapshot(), path))
 
     def remove_autosave(self) -> None:
         self._autosave_pending = False
-        try:
-            self.autosave_path.unlink()
-        except FileNotFoundError:
-            pass
-        except OSError:
-            pass
+        self.autosaver.discard()
 
     def offer_recovery(self) -> bool:
-        """If an autosave survived a crash, offer to restore it. True when restored."""
-        if not self.autosave_path.is_file():
+        """If an autosave survived a crash (its window is gone), offer to restore it.
+
+        True when restored. Autosaves of windows still open are never offered or removed.
+        """
+        orphans = orphaned_autosaves(self.data_dir, own=self.autosaver)
+        if not orphans:
             return False
+        newest = orphans[0]
         answer = QMessageBox.question(
             self,
             "Restore unsaved work?",
@@ -565,16 +658,19 @@ class MainWindow(QMainWindow):
             QMessageBox.StandardButton.Yes,
         )
         if answer != QMessageBox.StandardButton.Yes:
-            self.remove_autosave()
+            remove_orphan(newest)
             return False
         try:
-            restored = load_timed_path(self.autosave_path)
+            restored = load_timed_path(newest)
+            info = restored.extra.pop(AUTOSAVE_KEY, {}) or {}
+            path = info.get("path") if isinstance(info, dict) else None
+            self.doc.replace_with(
+                restored, Path(path) if isinstance(path, str) else None, modified=True
+            )
         except HoldframeError as exc:
             self.show_error("Cannot restore", str(exc))
             return False
-        info = restored.extra.pop(AUTOSAVE_KEY, {}) or {}
-        path = info.get("path") if isinstance(info, dict) else None
-        self.doc.replace_with(restored, Path(path) if path else None, modified=True)
+        remove_orphan(newest)  # this window autosaves the restored work under its own name
         self._autosave_pending = True
         self._update_title()
         return True
@@ -583,7 +679,8 @@ class MainWindow(QMainWindow):
     def closeEvent(self, event: QCloseEvent) -> None:
         if self.maybe_save():
             self.player.pause()
-            self.remove_autosave()
+            self._autosave_timer.stop()
+            self.autosaver.close()  # only this window's autosave
             self.doc.figures_job.cancel()
             if self.compare_window is not None:
                 self.compare_window.job.cancel()
@@ -612,7 +709,8 @@ class MainWindow(QMainWindow):
             "<p><b>Tune:</b> move the filter controls on the right; the plots and the canvas "
             "follow. Orange is the retimed motion, blue the original.</p>"
             "<p><b>Watch:</b> Space plays and pauses, ←/→ step a frame, Home/End jump.</p>"
-            "<p><b>Keep:</b> Ctrl+S saves, Ctrl+E exports the retimed motion as JSON.</p>",
+            "<p><b>Keep:</b> Ctrl+S saves, Ctrl+E exports the retimed motion (JSON, BVH, "
+            "Lottie, SVG, CSS, CSV, GIF, MP4…).</p>",
         )
 
     def show_about(self) -> None:

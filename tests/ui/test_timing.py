@@ -1,0 +1,480 @@
+"""Direct timing in the editor (issue 8), driven offscreen with real Qt mouse events."""
+
+import json
+
+import jsonschema
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, QPointF, Qt
+
+from holdframe.core.timing import frames_in
+from holdframe.resources import asset
+from holdframe.ui.timing_overlay import WEIGHT_PER_PX, frame_handles, hold_markers
+
+from .events import draw_stroke, send_mouse
+
+SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
+
+
+def two_pause_stroke(window):
+    """Draw left to right with two pauses of 0.5 s (at x = 250 and x = 450 widget px)."""
+    points, times = [], []
+    t = 10_000
+    x = 100.0
+    for rests_at in (250.0, 450.0, 650.0):
+        while x < rests_at:
+            points.append((x, 300.0 + 0.05 * x))
+            times.append(t)
+            x += 6.0
+            t += 12
+        if rests_at < 650:
+            for _ in range(25):  # the pointer rests: the same place, time goes on
+                points.append((x, 300.0 + 0.05 * x))
+                times.append(t)
+                t += 20
+    draw_stroke(window.canvas, points, times)
+    assert window.doc.original is not None
+
+
+def press_move_release(canvas, start: QPointF, path: list[QPointF], t0=500_000):
+    send_mouse(canvas, QEvent.Type.MouseButtonPress, start, t0)
+    for i, p in enumerate(path):
+        send_mouse(canvas, QEvent.Type.MouseMove, p, t0 + 16 * (i + 1))
+    send_mouse(canvas, QEvent.Type.MouseButtonRelease, path[-1], t0 + 16 * (len(path) + 1))
+
+
+def held_frames(doc):
+    """{original time of the held pose: frames at the chart rate} of the shown result."""
+    return {round(h.source, 3): frames_in(h, 0.0, doc.chart_fps) for h in doc.holds}
+
+
+def inner_holds(doc):
+    return sorted(
+        (h for h in doc.holds if h.length > 0 and 0.1 < h.source < doc.original.end - 0.1),
+        key=lambda h: h.source,
+    )
+
+
+def test_dragging_a_hold_marker_up_lengthens_that_hold_only(window):
+    two_pause_stroke(window)
+    doc, canvas = window.doc, window.canvas
+    first, second = inner_holds(doc)
+    before = held_frames(doc)
+    assert before[round(first.source, 3)] >= 8 and before[round(second.source, 3)] >= 8
+    marker = next(m for m in hold_markers(canvas) if m.hold.source == first.source)
+    steps = [QPointF(marker.at.x(), marker.at.y() - 10 * i) for i in range(1, 7)]  # 60 px up
+    press_move_release(canvas, marker.at, steps)
+    assert doc.hold_weight(first.source) == pytest.approx(1 + 60 * WEIGHT_PER_PX)
+    after = held_frames(doc)
+    assert after[round(first.source, 3)] >= before[round(first.source, 3)] + 4
+    assert after[round(second.source, 3)] == before[round(second.source, 3)]
+    assert doc.original is not None and doc.undo_stack.undoText() == "Change Hold Weight"
+    # the result still shows only poses of the path, never runs backwards, keeps its ends
+    t = np.linspace(0, doc.original.end, 2000)
+    warp = doc.result.warp(t)
+    assert np.all(np.diff(warp) >= 0) and warp[0] == 0 and warp[-1] == doc.original.end
+    # the drag is one undo step; undo and redo
+    doc.undo_stack.undo()
+    assert held_frames(doc) == before and doc.hold_weight(first.source) == 1.0
+    doc.undo_stack.redo()
+    assert held_frames(doc) == after
+    # the marker moved nothing else: no stroke was recorded over the motion
+    assert doc.undo_stack.count() == 2
+
+
+def test_the_inspector_weight_box_sets_the_selected_hold(window, qtbot):
+    two_pause_stroke(window)
+    doc, panel = window.doc, window.timing_panel
+    first, second = inner_holds(doc)
+    marker = next(m for m in hold_markers(window.canvas) if m.hold.source == second.source)
+    qtbot.mouseClick(window.canvas, Qt.MouseButton.LeftButton, pos=marker.at.toPoint())
+    assert panel.selected_source() == second.source
+    before = held_frames(doc)
+    panel.weight.setValue(0.0)  # no hold
+    after = held_frames(doc)
+    assert after[round(second.source, 3)] < before[round(second.source, 3)] - 4
+    assert after[round(first.source, 3)] == before[round(first.source, 3)]
+    assert f"{after[round(second.source, 3)]} frames" in panel.length.text()
+
+
+def test_insert_hold_at_a_picked_pose_lasts_the_asked_frames(window, qtbot):
+    window.open_example("wave")
+    doc, canvas, panel = window.doc, window.canvas, window.timing_panel
+    source = 1.0  # a moving pose, no extreme near
+    pose = doc.original.at(source)[0]
+    panel.insert_frames.setValue(18)
+    qtbot.mouseClick(panel.insert_button, Qt.MouseButton.LeftButton)
+    assert canvas.insert_frames == 18
+    count = doc.undo_stack.count()
+    qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=canvas.to_widget(*pose).toPoint())
+    assert canvas.insert_frames is None and doc.undo_stack.count() == count + 1
+    assert doc.motion is not None and len(doc.timing.inserted) == 1
+    picked, frames = doc.timing.inserted[0]
+    assert frames == 18 and picked == pytest.approx(source, abs=0.02)
+    # 18 chart frames show the picked pose, the next ones move on
+    chart = doc.chart_times()
+    shown = doc.result.warp(chart)
+    on_pose = np.flatnonzero(np.abs(shown - picked) < 1e-9)
+    assert len(on_pose) == 18 and np.all(np.diff(on_pose) == 1)
+    hold = next(h for h in doc.holds if abs(h.source - picked) < 1e-6)
+    assert doc.hold_frames(hold) == 18
+    marker = next(m for m in hold_markers(canvas) if m.inserted == 0)
+    assert marker.frames == 18
+    doc.undo_stack.undo()
+    assert not doc.timing.inserted
+    assert not np.any(np.abs(doc.result.warp(chart) - picked) < 1e-9)
+    doc.undo_stack.redo()
+    assert len(np.flatnonzero(np.abs(doc.result.warp(chart) - picked) < 1e-9)) == 18
+
+
+def test_a_dragged_frame_shows_the_pose_it_was_dragged_to(window, qtbot):
+    window.open_example("wave")
+    doc, canvas = window.doc, window.canvas
+    qtbot.keyClick(window, Qt.Key.Key_R)
+    assert canvas.retime_mode and window.retime_action.isChecked()
+    times, xy = frame_handles(canvas)
+    k = 30  # frame 30 at 24 fps (1.25 s)
+    target_source = float(doc.result.warp(times[k])[0]) + 0.3  # a later pose of the path
+    target = doc.original.at(target_source)[0]
+    end = canvas.to_widget(*target)
+    start = QPointF(*xy[k])
+    path = [start + (end - start) * (i / 8) for i in range(1, 9)]
+    count = doc.undo_stack.count()
+    press_move_release(canvas, start, path)
+    assert doc.undo_stack.count() == count + 1 and doc.undo_stack.undoText() == "Drag Frame"
+    assert len(doc.timing.pins) == 1 and doc.timing.pins[0][0] == pytest.approx(times[k])
+    shown = doc.result.at(times[k])[0]
+    np.testing.assert_allclose(shown, target, atol=1.0 / canvas.scale())  # within a widget px
+    assert doc.playhead == pytest.approx(times[k])
+    # the frames around it stay on the path and run forwards
+    warp = doc.result.warp(times)
+    assert np.all(np.diff(warp) >= 0)
+    np.testing.assert_allclose(doc.result.at(times), doc.original.at(warp))
+    # nothing was recorded: the motion is the example's
+    assert doc.original.duration == pytest.approx(4.0)
+    doc.undo_stack.undo()
+    assert not doc.timing.pins
+    doc.undo_stack.redo()
+    assert len(doc.timing.pins) == 1
+    # a pin survives a change of σs
+    window.panel.sigma_s.spin.setValue(300)
+    np.testing.assert_allclose(doc.result.at(times[k])[0], target, atol=1.0 / canvas.scale())
+    # right-click removes it
+    pinned = QPointF(*frame_handles(canvas)[1][k])
+    qtbot.mouseClick(canvas, Qt.MouseButton.RightButton, pos=pinned.toPoint())
+    assert not doc.timing.pins
+
+
+def test_a_pin_cannot_make_time_run_backwards(window):
+    window.open_example("wave")
+    doc, canvas = window.doc, window.canvas
+    canvas.set_retime_mode(True)
+    times, xy = frame_handles(canvas)
+    doc.pin_frame(float(times[40]), 2.0)
+    times, xy = frame_handles(canvas)
+    # drag frame 20 (before the pin) towards a pose after the pin's: it stops at the pin's pose
+    late = canvas.to_widget(*doc.original.at(3.0)[0])
+    press_move_release(canvas, QPointF(*xy[20]), [late])
+    pins = dict(doc.timing.pins)
+    assert pins[float(times[20])] <= 2.0 + 1e-9
+    assert np.all(np.diff(doc.result.warp(times)) >= 0)
+
+
+def test_a_small_slip_in_record_mode_records_nothing(window):
+    window.open_example("stroke")
+    doc, canvas = window.doc, window.canvas
+    before = doc.original
+    count = doc.undo_stack.count()
+    window.statusBar().clearMessage()
+    draw_stroke(canvas, [(300, 300), (301, 301), (302, 301)], [1000, 1040, 1100])  # 2 px
+    assert doc.original is before and doc.undo_stack.count() == count
+    assert "Recorded" not in window.statusBar().currentMessage()
+    # keyframe and retime modes never record a stroke
+    for mode in (canvas.set_retime_mode, canvas.set_keyframe_mode):
+        mode(True)
+        draw_stroke(canvas, [(200, 200), (260, 300), (400, 320)], [2000, 2100, 2200])
+        assert doc.motion is None or doc.motion.kind != "sketch" or doc.original is before
+        mode(False)
+    canvas.set_keyframe_mode(False)
+    window.doc.undo_stack.setClean()
+
+
+def test_timing_edits_survive_save_and_reopen(window, tmp_path):
+    two_pause_stroke(window)
+    doc = window.doc
+    first, _second = inner_holds(doc)
+    doc.set_hold_weight(first.source, 2.5)
+    doc.insert_hold(0.2, 6)
+    doc.pin_frame(1.5, 1.2)
+    doc.set_chart_fps(30.0)
+    edits, shown = doc.timing, doc.result.warp(doc.chart_times())
+    path = tmp_path / "timed.json"
+    assert window.save_to(path)
+    data = json.loads(path.read_text())
+    jsonschema.validate(data, SCHEMA)
+    assert data["timing"]["chart_fps"] == 30.0 and data["timing"]["pins"] == [[1.5, 1.2]]
+    np.testing.assert_allclose(
+        np.interp(1.5, data["retimed"]["t"], data["retimed"]["source_t"]), 1.2, atol=0.05
+    )
+    window.new_document()
+    assert doc.timing.empty and doc.chart_fps == 24.0
+    assert window.open_file(path, ask=False)
+    assert doc.timing == edits and doc.chart_fps == 30.0
+    np.testing.assert_allclose(doc.result.warp(doc.chart_times()), shown)
+    assert window.timing_panel.chart_rate.currentText() == "30 fps"
+
+
+def test_a_bad_timing_key_is_refused_with_its_name(window, tmp_path, monkeypatch):
+    data = json.loads(asset("examples/wave.json").read_text())
+    data["timing"] = {"weights": [[0.5, 7]]}
+    path = tmp_path / "bad.json"
+    path.write_text(json.dumps(data))
+    shown = []
+    monkeypatch.setattr(window, "show_error", lambda title, message: shown.append(message))
+    assert not window.open_file(path, ask=False)
+    assert shown and shown[0].startswith("timing.weights[0][1]")
+
+
+def test_chart_rate_drives_ticks_stepping_and_the_timeline(window, qtbot):
+    window.open_example("wave")
+    doc, panel = window.doc, window.timing_panel
+    panel.chart_rate.setCurrentIndex(panel.chart_rate.findData(12.0))
+    panel.chart_rate.activated.emit(panel.chart_rate.currentIndex())
+    assert doc.chart_fps == 12.0 and doc.undo_stack.undoText() == "Chart Rate 12 fps"
+    assert len(doc.chart_times()) == 4 * 12 + 1
+    doc.set_playhead(1.0)
+    qtbot.keyClick(window, Qt.Key.Key_Right)
+    assert doc.playhead == pytest.approx(1.0 + 1 / 12)
+    assert "f13" in window.transport.time_label.text()
+    window.player.set_stepping(2)  # on twos: a new drawing every 2 frames of 12 fps
+    assert window.player.shown_position(1.3) == pytest.approx(8 / 6 - 1 / 6)
+    doc.undo_stack.undo()
+    assert doc.chart_fps == 24.0
+
+
+def test_clicking_the_timeline_groove_jumps_there(window, qtbot):
+    window.open_example("wave")
+    doc, timeline = window.doc, window.transport.timeline
+    doc.set_playhead(0.0)
+    x = next(x for x in range(timeline.width()) if timeline.value_at(x) >= 0.75 * 10_000)
+    qtbot.mouseClick(
+        timeline, Qt.MouseButton.LeftButton, pos=QPointF(x, timeline.height() / 2).toPoint()
+    )
+    assert doc.playhead == pytest.approx(3.0, abs=0.05)  # not one page step
+    assert f"f{round(doc.playhead * 24)} / 96" in window.transport.time_label.text()
+
+
+def test_onion_skin_shows_a_hold_as_one_labelled_ghost(window, qtbot):
+    from holdframe.ui.timing_overlay import onion_frames
+
+    two_pause_stroke(window)
+    doc, canvas, panel = window.doc, window.canvas, window.timing_panel
+    first, _second = inner_holds(doc)
+    doc.set_playhead(first.start - 2 / 24)  # two frames before the hold begins
+    off = canvas.grab().toImage()
+    qtbot.keyClick(window, Qt.Key.Key_O)
+    assert panel.onion.isChecked() and canvas.onion_skin
+    panel.onion_every.setValue(1)
+    panel.onion_count.setValue(12)
+    ghosts = onion_frames(canvas)
+    result = [g for g in ghosts if g[0] == "result"]
+    in_hold = [g for g in result if first.start - 1e-9 <= g[1] <= first.end + 1e-9]
+    assert len(in_hold) == 1 and in_hold[0][3] == doc.hold_frames(first) >= 8
+    now = doc.frame_of(doc.playhead)
+    chart = doc.chart_times()
+    expected = [chart[k] for k in range(now - 12, now + 13) if k != now and 0 <= k < len(chart)]
+    assert sorted(g[1] for g in ghosts if g[0] == "original") == pytest.approx(expected)
+    opacities = [g[2] for g in result if g[1] < doc.playhead]
+    assert opacities == sorted(opacities, reverse=True)  # fading with distance
+    on = canvas.grab().toImage()
+    # the ghost two frames after the playhead is drawn where the result's pose is
+    t = doc.playhead + 3 / 24
+    pose = canvas.to_widget(*doc.result.at(t)[0])
+    x, y = round(pose.x()), round(pose.y())
+    assert on.pixel(x, y) != off.pixel(x, y)
+
+
+def test_the_warp_plot_marks_each_hold_where_the_warp_rests(window):
+    two_pause_stroke(window)
+    doc = window.doc
+    first, second = inner_holds(doc)
+    x, y = window.hold_plot_markers.data()
+    for hold in (first, second):
+        i = int(np.argmin(np.abs(x - 0.5 * (hold.start + hold.end))))
+        assert x[i] == pytest.approx(0.5 * (hold.start + hold.end))
+        assert y[i] == pytest.approx(doc.result.warp(x[i])[0])  # on the warp curve
+        lo, hi = doc.result.warp([hold.start, hold.end])
+        assert lo <= y[i] <= hi
+    doc.set_hold_weight(first.source, 3.0)
+    x2, _ = window.hold_plot_markers.data()
+    assert not np.allclose(np.sort(x2), np.sort(x))  # the markers follow the edit
+
+
+def test_keyframe_times_drag_on_the_strip_type_a_hold_save_and_reopen(window, qtbot, tmp_path):
+    canvas, doc, panel = window.canvas, window.doc, window.timing_panel
+    canvas.set_keyframe_mode(True)
+    for x, y in [(100, 400), (300, 200), (500, 400)]:
+        qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=canvas.to_widget(x, y).toPoint())
+    m = doc.motion
+    np.testing.assert_allclose(m.key_times, [0.0, 0.5, 1.0])  # even spacing to start with
+    assert panel.keys_box.isVisible()
+    strip = panel.key_strip
+    start = QPointF(strip.x_of(0.5), strip.height() / 2)
+    end = QPointF(strip.x_of(0.8), strip.height() / 2)
+    press_move_release(strip, start, [start + (end - start) * (i / 4) for i in range(1, 5)])
+    m = doc.motion
+    assert m.key_times[1] == pytest.approx(0.8, abs=0.02)
+    assert doc.undo_stack.undoText() == "Key Time"
+    np.testing.assert_allclose(doc.original.at(m.key_times[1])[0], m.keys[1], atol=1e-9)
+    # a key cannot pass its neighbour
+    start = QPointF(strip.x_of(m.key_times[1]), strip.height() / 2)
+    press_move_release(strip, start, [QPointF(strip.x_of(1.4), strip.height() / 2)])
+    assert doc.motion.key_times[1] < doc.motion.key_times[2]
+    doc.undo_stack.undo()
+    # type a hold of 12 frames for key 2
+    panel.key_index.setValue(2)
+    panel.key_hold.setValue(12)
+    m = doc.motion
+    assert m.key_holds[1] == pytest.approx(0.5)
+    t = m.key_times[1]
+    np.testing.assert_allclose(doc.original.at(np.linspace(t, t + 0.5, 7)), [m.keys[1]] * 7)
+    path = tmp_path / "keys.json"
+    assert window.save_to(path)
+    stored = json.loads(path.read_text())["keyframes"]
+    assert stored["times"][1] == pytest.approx(t) and stored["holds"][1] == pytest.approx(0.5)
+    window.new_document()
+    assert window.open_file(path, ask=False)
+    np.testing.assert_allclose(doc.motion.key_times, m.key_times)
+    np.testing.assert_allclose(doc.motion.key_holds, m.key_holds)
+    doc.undo_stack.setClean()
+
+
+def test_keyframe_files_with_only_a_spacing_still_open(window, tmp_path):
+    data = {
+        "format": "holdframe.timed-path",
+        "version": 1,
+        "original": {"t": [0, 1], "points": [[0, 0], [1, 1]]},
+        "keyframes": {"keys": [[100, 100], [300, 200], [500, 100]], "spacing": 0.75},
+    }
+    path = tmp_path / "old.json"
+    path.write_text(json.dumps(data))
+    assert window.open_file(path, ask=False)
+    np.testing.assert_allclose(window.doc.motion.key_times, [0.0, 0.75, 1.5])
+    np.testing.assert_allclose(window.doc.motion.key_holds, 0.0)
+
+
+def test_projection_onto_the_path_follows_the_stretch_being_dragged():
+    from holdframe.core.trajectory import Trajectory
+    from holdframe.ui.timing_overlay import project_on_path
+
+    t = np.linspace(0, 2, 201)  # out along y = 0, back along y = 2
+    x = np.where(t < 1, 100 * t, 100 * (2 - t))
+    path = Trajectory(t, np.c_[x, np.where(t < 1, 0.0, 2.0)])
+    point = np.array([50.0, 1.2])  # nearer the way back
+    assert project_on_path(path, point, 0, 2) == pytest.approx(1.5, abs=1e-9)
+    assert project_on_path(path, point, 0, 2, near=0.4, slack=5) == pytest.approx(0.5, abs=1e-9)
+    assert project_on_path(path, point, 0, 2, near=1.7, slack=5) == pytest.approx(1.5, abs=1e-9)
+    assert project_on_path(path, point, 0, 0.3) == pytest.approx(0.3)  # held in its window
+
+
+def test_delete_removes_the_selected_pin_in_retime_mode(window, qtbot):
+    window.open_example("wave")
+    doc, canvas = window.doc, window.canvas
+    canvas.set_retime_mode(True)
+    times, xy = frame_handles(canvas)
+    doc.set_playhead(times[50])  # where the path overlaps itself, the frame nearest the playhead
+    start = QPointF(*xy[50])
+    press_move_release(canvas, start, [start + QPointF(6, 0), start + QPointF(12, 0)])
+    assert len(doc.timing.pins) == 1 and canvas.selected_pin == pytest.approx(times[50])
+    qtbot.keyClick(window, Qt.Key.Key_Delete)
+    assert not doc.timing.pins
+    doc.undo_stack.undo()
+    assert len(doc.timing.pins) == 1
+
+
+def test_stepped_playback_shows_whole_drawings_of_the_chart(window, qtbot):
+    window.open_example("wave")
+    doc, player = window.doc, window.player
+    index = window.timing_panel.stepping.findData(2)
+    window.timing_panel.stepping.setCurrentIndex(index)  # on twos at 24 fps
+    assert player.stepping == 2
+    shown = []
+    doc.playheadChanged.connect(shown.append)
+    doc.set_playhead(0.0)
+    player.play()
+    qtbot.waitUntil(lambda: len(shown) >= 3, timeout=3000)
+    player.pause()
+    frames = np.asarray(shown) * 12  # drawings every 2/24 s
+    assert len(frames) >= 2 and np.allclose(frames, np.round(frames), atol=1e-6)
+    assert len(set(np.round(frames).tolist())) >= 2  # it moved on
+
+
+def test_a_pen_press_on_a_hold_marker_records_no_stroke(window):
+    from .events import draw_pen_stroke
+
+    two_pause_stroke(window)
+    doc, canvas = window.doc, window.canvas
+    before, count = doc.original, doc.undo_stack.count()
+    first, _ = inner_holds(doc)
+    marker = next(m for m in hold_markers(canvas) if m.hold.source == first.source)
+    x, y = marker.at.x(), marker.at.y()
+    points = [(x, y - 10 * i) for i in range(8)]
+    draw_pen_stroke(canvas, points, [9000 + 15 * i for i in range(8)], [0.5] * 8)
+    assert doc.original is before and doc.undo_stack.count() == count
+
+
+def test_dragging_an_inserted_holds_marker_sets_its_frames(window):
+    from holdframe.ui.timing_overlay import PX_PER_FRAME
+
+    window.open_example("wave")
+    doc, canvas = window.doc, window.canvas
+    doc.insert_hold(1.0, 6)
+    marker = next(m for m in hold_markers(canvas) if m.inserted == 0)
+    assert marker.frames == 6
+    up = [QPointF(marker.at.x(), marker.at.y() - PX_PER_FRAME * i) for i in range(1, 5)]
+    press_move_release(canvas, marker.at, up)
+    assert doc.timing.inserted[0][1] == 10 and doc.undo_stack.undoText() == "Change Inserted Hold"
+    hold = next(h for h in doc.holds if abs(h.source - doc.timing.inserted[0][0]) < 1e-6)
+    assert doc.hold_frames(hold) == 10
+    doc.undo_stack.undo()
+    assert doc.timing.inserted[0][1] == 6
+
+
+def test_export_writes_the_edited_timing_at_the_chart_rate(window, tmp_path):
+    window.open_example("wave")
+    doc = window.doc
+    doc.set_chart_fps(12.0)
+    doc.insert_hold(1.0, 9)
+    doc.pin_frame(3.0, 3.4)
+    path = tmp_path / "export.json"
+    assert window.export_to(path, doc.chart_fps)
+    data = json.loads(path.read_text())
+    jsonschema.validate(data, SCHEMA)
+    t = np.asarray(data["retimed"]["t"])
+    np.testing.assert_allclose(t, doc.chart_times())
+    src = np.asarray(data["retimed"]["source_t"])
+    np.testing.assert_allclose(src, doc.result.warp(t))
+    assert np.sum(np.abs(src - doc.timing.inserted[0][0]) < 1e-9) == 9  # the inserted hold
+    assert src[36] == pytest.approx(3.4)  # frame 36 at 12 fps is the pinned 3.0 s
+    assert data["timing"]["inserted"] == [[doc.timing.inserted[0][0], 9]]
+
+
+def test_the_cursor_shows_a_marker_can_be_dragged(window, qtbot):
+    two_pause_stroke(window)
+    canvas = window.canvas
+    marker = hold_markers(canvas)[0]
+    qtbot.mouseMove(canvas, marker.at.toPoint())
+    assert canvas.cursor().shape() == Qt.CursorShape.SizeVerCursor
+    qtbot.mouseMove(canvas, (marker.at + QPointF(0, 200)).toPoint())
+    assert canvas.cursor().shape() == Qt.CursorShape.CrossCursor
+
+
+def test_holds_and_pins_are_for_retimings_the_chart_for_every_method(window):
+    window.open_example("wave")
+    panel = window.timing_panel
+    window.doc.set_method("cartoon")
+    assert not window.doc.holds and not hold_markers(window.canvas)
+    assert not panel.hold_group.isEnabled() and not panel.pins_group.isEnabled()
+    assert panel.chart_group.isEnabled() and panel.onion_group.isEnabled()
+    window.doc.set_method("keyframe-ease")  # a retiming: its holds are objects too
+    assert window.doc.holds and panel.hold_group.isEnabled()
