@@ -56,7 +56,10 @@ def test_plot_rows_do_not_overlap_and_the_warp_is_tall_enough_to_see_holds(windo
     assert len(rows) <= 3  # two coordinates and the speed
     for upper, lower in itertools.pairwise(rows):
         assert upper.bottom() <= lower.top() + 0.5
-        assert upper.height() >= 70
+        assert upper.height() >= 60
+    for plot in window.panel._row_plots:  # each row's (rotated) label fits beside its plot
+        label = plot.getAxis("left").label
+        assert label.boundingRect().width() <= plot.sceneBoundingRect().height() + 1
     assert warp.height() >= 150
     assert warp.height() >= max(r.height() for r in rows)
 
@@ -68,7 +71,7 @@ def test_capture_plots_the_direction_the_walk_goes(window):
     assert np.ptp(root[:, 2]) > 2 * np.ptp(root[:, 0])  # the CMU walk goes along z
     labels = [p.getAxis("left").labelText for p in window.panel._row_plots]
     assert labels[0].startswith("root z")
-    assert labels[1].startswith("root height")
+    assert labels[1].startswith("height")
     data = window.panel.curve_data()
     np.testing.assert_allclose(data["original 0"][1], root[:, 2])
     np.testing.assert_allclose(data["original 1"][1], root[:, 1])

@@ -270,7 +270,7 @@ def plot_columns(doc: Document, traj: Trajectory) -> list[tuple[str, int]]:
         forward = mocap_forward_column(traj)
         return [
             (f"{mocap_column_label(traj, forward)} ({space})", forward),
-            (f"root height ({space})", traj.dim - 2),
+            (f"height ({space})", traj.dim - 2),  # short: the label fits beside its row
         ]
     if kind == "rigid":  # height and turn; the speed row covers the horizontal travel
         return [(f"y ({space})", 1), (f"θ·L ({space})", 2)]
