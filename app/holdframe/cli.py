@@ -21,7 +21,7 @@ from dataclasses import replace
 from typing import NoReturn
 
 from holdframe import __version__
-from holdframe.core.bilateral import FilterParams
+from holdframe.core.bilateral import DEFAULT_EASE, MAX_EASE, FilterParams
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import (
     MAX_FPS,
@@ -93,6 +93,7 @@ _strength = _number(minimum=0.0, maximum=MAX_STRENGTH)
 _sigma_s = _number(minimum=SIGMA_S_MIN, maximum=SIGMA_S_MAX)
 _fps = _number(minimum=MIN_FPS, maximum=MAX_FPS)
 _sigma_v_number = _number(minimum=SIGMA_V_MIN, maximum=SIGMA_V_MAX)
+_ease = _number(minimum=0.0, maximum=MAX_EASE)
 
 
 def _sigma_v(text: str) -> float | None:
@@ -117,7 +118,7 @@ def add_filter_options(parser: argparse.ArgumentParser) -> None:
         metavar="V|auto",
         default=argparse.SUPPRESS,
         help=f"pose similarity, {SIGMA_V_MIN:g} to {SIGMA_V_MAX:g} space units, or 'auto' = "
-        "0.5 · median moving speed · σs (default)",
+        "typical moving speed × 75 ms (default)",
     )
     group.add_argument(
         "--passes",
@@ -130,6 +131,13 @@ def add_filter_options(parser: argparse.ArgumentParser) -> None:
         type=_strength,
         metavar="A",
         help="blend of the warp, 0 (none) to 1 (full) and up to 2 (default 1)",
+    )
+    group.add_argument(
+        "--ease",
+        type=_ease,
+        metavar="S",
+        help=f"how long the motion slows into and out of a hold, seconds, 0 to {MAX_EASE:g} "
+        f"(default: the file's, else {DEFAULT_EASE:g}; 0 is the paper's filter without the ease)",
     )
 
 
@@ -209,7 +217,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="compare the retiming methods on one motion",
         description="Run every method on IN and write their figures, measured the same way: "
         "largest distance from the original path, share of time near extreme poses, peak "
-        "speed, and whether time ever runs backwards.",
+        "speed, whether time ever runs backwards, speed at hold edges and speed spikes.",
     )
     compare.add_argument("input", metavar="IN", help="timed-path JSON or BVH, or - for stdin")
     compare.add_argument("-o", "--output", metavar="OUT", required=True, help="report JSON")
@@ -231,6 +239,7 @@ def params_from_args(args: argparse.Namespace, base: FilterParams | None) -> Fil
         sigma_v=args.sigma_v if hasattr(args, "sigma_v") else base.sigma_v,
         passes=args.passes if args.passes is not None else base.passes,
         strength=args.strength if args.strength is not None else base.strength,
+        ease=args.ease if args.ease is not None else base.ease,
     )
 
 
@@ -285,7 +294,6 @@ def cmd_retime(args: argparse.Namespace) -> int:
         units = {"time": "s", "space": "bvh", "pose": "bvh-joints"}
         export = io.Export(motion, result, args.fps, units, bvh=doc)
     else:
-        from holdframe.core.metrics import extreme_times
         from holdframe.core.timing import TIMING_KEY, timed_result, timing_from_json, timing_json
 
         edits, chart_fps = timing_from_json(doc.extra.get(TIMING_KEY))
@@ -293,6 +301,8 @@ def cmd_retime(args: argparse.Namespace) -> int:
         check_output_budget(doc.original, True, args.fps)  # before any work
         result = retime(doc.original, params)
         if TIMING_KEY in doc.extra:  # the file's hold weights, inserted holds and pins apply too
+            from holdframe.core.metrics import extreme_times
+
             extremes = extreme_times(doc.original)
             result, _ = timed_result(result, edits, extremes=extremes, fps=chart_fps)
             doc = replace(doc, extra={**doc.extra, TIMING_KEY: timing_json(edits, chart_fps)})
@@ -392,6 +402,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
                     "peak_speed_before": figures.peak_speed_before,
                     "peak_speed_after": figures.peak_speed_after,
                     "runs_backwards": figures.runs_backwards,
+                    "hold_edge_speed_before": _finite_or_none(figures.hold_edge_speed_before),
+                    "hold_edge_speed_after": _finite_or_none(figures.hold_edge_speed_after),
+                    "speed_spikes_before": figures.speed_spikes_before,
+                    "speed_spikes_after": figures.speed_spikes_after,
                 },
             }
             for name, (result, figures) in report.items()
@@ -403,6 +417,11 @@ def cmd_compare(args: argparse.Namespace) -> int:
         fail("compare: a figure is not a finite number; the input is too extreme to measure")
     write_text_atomic(args.output, text)
     return 0
+
+
+def _finite_or_none(value: float) -> float | None:
+    """``value``, or None (JSON null) when it is NaN: a figure that does not apply."""
+    return None if math.isnan(value) else value
 
 
 def cmd_edit(file: str | None) -> int:

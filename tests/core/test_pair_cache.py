@@ -44,25 +44,30 @@ def test_cached_first_pass_is_bit_identical_to_the_direct_kernel(dim):
 
 def test_a_control_change_reuses_the_distances(monkeypatch):
     traj = motion(114)
-    first = retime(traj, FilterParams(0.2, 3.0))
+    first = retime(traj, FilterParams(0.2, 3.0, ease=0.0))
     grid = first.grid_t
     cached = pair_cache.grid_distances(traj, grid)
     tables = cached.tables(1)
+    eased = pair_cache.grid_distances(traj, grid, "point-gated")
     computed = []
     monkeypatch.setattr(np, "einsum", lambda *a, **k: computed.append(1) or 0.0)
     for sigma_v, strength, sigma_s in ((1.0, 1.0, 0.2), (7.0, 0.5, 0.2), (2.0, 1.5, 0.18)):
-        retime(traj, FilterParams(sigma_s, sigma_v, 1, strength))
+        retime(traj, FilterParams(sigma_s, sigma_v, 1, strength, 0.0))
     assert computed == []  # no pose distance was computed again
     assert cached.tables(1)[0] is tables[0]
+    assert eased is not cached  # the eased filter's point-reflected distances are kept apart
 
 
-def test_passes_and_strength_match_a_reference_without_the_cache(monkeypatch):
+@pytest.mark.parametrize("ease", [0.0, 0.08])
+def test_passes_strength_and_ease_match_the_filter_without_the_cache(monkeypatch, ease):
     traj = motion(4, seed=2)
-    params = FilterParams(0.25, 1.5, 3, 1.4)
+    params = FilterParams(0.25, 1.5, 3, 1.4, ease)
     cached = retime(traj, params)
-    monkeypatch.setattr(
-        bilateral, "grid_distances", lambda t, g: pair_cache.PairDistances(g, t.at(g))
-    )
+
+    def uncached(t, g, kind="mirror", poses_at=None):
+        return pair_cache.PairDistances(g, (poses_at or t.at)(g), kind)
+
+    monkeypatch.setattr(bilateral, "grid_distances", uncached)
     monkeypatch.setattr(pair_cache.PairDistances, "fits", lambda self, half: False)
     direct = retime(traj, params)
     np.testing.assert_array_equal(cached.grid_warp, direct.grid_warp)

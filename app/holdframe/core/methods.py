@@ -15,13 +15,14 @@ from __future__ import annotations
 
 from collections.abc import Iterator
 from dataclasses import dataclass, field
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.ndimage import gaussian_filter1d
 
 from holdframe.core.bilateral import (
+    DEFAULT_EASE,
+    MAX_EASE,
     MAX_PASSES,
     MAX_STRENGTH,
     FilterParams,
@@ -33,10 +34,12 @@ from holdframe.core.bilateral import (
 )
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import SIGMA_S_MAX, SIGMA_S_MIN, SIGMA_V_MAX, SIGMA_V_MIN
-from holdframe.core.metrics import TimingFigures, extreme_times, timing_figures, timing_reference
 from holdframe.core.pair_cache import grid_distances
 from holdframe.core.params import Param, validate_params
 from holdframe.core.trajectory import FloatArray, ResampledTrajectory, Trajectory
+
+if TYPE_CHECKING:
+    from holdframe.core.metrics import TimingFigures
 
 
 @dataclass(frozen=True)
@@ -59,6 +62,7 @@ SIGMA_S = Param("sigma_s", "Hold reach σs", "s", 0.15, SIGMA_S_MIN, SIGMA_S_MAX
 SIGMA_V = Param(
     "sigma_v", "Same pose σv", "space", None, SIGMA_V_MIN, SIGMA_V_MAX, 0.5, 4, auto=True
 )
+EASE = Param("ease", "Ease", "s", DEFAULT_EASE, 0.0, MAX_EASE, 0.005, 3)
 
 METHODS: dict[str, Method] = {
     m.name: m
@@ -72,6 +76,7 @@ METHODS: dict[str, Method] = {
                 SIGMA_V,
                 Param("passes", "Passes", "", 1, 1, MAX_PASSES, 1, 0, integer=True),
                 Param("strength", "Strength", "", 1.0, 0.0, MAX_STRENGTH, 0.05, 2),
+                EASE,
             ),
             retimes=True,
         ),
@@ -186,12 +191,19 @@ def ease_curve(u: FloatArray, curve: str) -> FloatArray:
     return np.interp(u, x, y)
 
 
+def filter_params(values: dict[str, Any]) -> FilterParams:
+    """The animation bilateral filter's `FilterParams` from its validated settings."""
+    return FilterParams(
+        values["sigma_s"], values["sigma_v"], values["passes"], values["strength"], values["ease"]
+    )
+
+
 def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None) -> MethodResult:
     """Run method ``name`` on ``traj`` with parameter ``values`` (defaults for missing ones)."""
     spec = method(name)
     p = spec.validate(values or {})
     if name == "animation-bilateral":
-        result = retime(traj, FilterParams(p["sigma_s"], p["sigma_v"], p["passes"], p["strength"]))
+        result = retime(traj, filter_params(p))
         used = {**p, "sigma_v": result.params.sigma_v}
         return MethodResult(
             name,
@@ -211,6 +223,8 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
         out = bilateral_values(cached.poses, cached.poses, h, sigma_s, sigma_v, cached)
         return _from_poses(name, traj, grid, out, {**p, "sigma_v": sigma_v})
     if name == "keyframe-ease":
+        from holdframe.core.metrics import extreme_times
+
         keys = extreme_times(traj)
         grid = uniform_grid(traj, grid_step(traj, 12 / 120))  # at least 120 per second
         seg = np.clip(np.searchsorted(keys, grid, side="right") - 1, 0, len(keys) - 2)
@@ -222,6 +236,8 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
             name, traj, grid, np.maximum.accumulate(warp), {**p, "keys": keys.tolist()}
         )
     if name == "cartoon":
+        from scipy.ndimage import gaussian_filter1d
+
         sigma, amount = p["sigma"], p["amount"]
         grid = uniform_grid(traj, grid_step(traj, sigma))
         h = float(grid[1] - grid[0])
@@ -253,6 +269,8 @@ def compare_each(
 ) -> Iterator[tuple[str, MethodResult, TimingFigures]]:
     """`compare` one method at a time: yields (name, result, figures) as each is measured."""
     settings = settings or {}
+    from holdframe.core.metrics import timing_figures, timing_reference
+
     reference = timing_reference(traj)
     for name in METHODS:
         result = run_method(name, traj, settings.get(name))

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import threading
 import weakref
+from collections.abc import Callable
 
 import numpy as np
 
@@ -35,10 +36,13 @@ class PairDistances:
     (i, i + k) and ``[:M]`` the pairs (i − k, i) for i = 0 … M − 1.
     """
 
-    def __init__(self, grid: FloatArray, poses: FloatArray) -> None:
+    def __init__(self, grid: FloatArray, poses: FloatArray, kind: str = "mirror") -> None:
         poses.flags.writeable = False
         self.grid = grid
         self.poses = poses
+        #: how the poses continue past both ends: "mirror" (`_mirror_pad`) or "point-gated"
+        #: (`_point_pad`, the eased filter's point reflection)
+        self.kind = kind
         self._tables: list[FloatArray] = []
         self._speeds: FloatArray | None = None
         self._lock = threading.Lock()
@@ -69,10 +73,11 @@ class PairDistances:
             return self._tables[:half]
 
     def _grow(self, half: int) -> None:
-        from holdframe.core.bilateral import _mirror_pad
+        from holdframe.core.bilateral import _mirror_pad, _point_pad
 
         m, dim = self.poses.shape
-        padded = _mirror_pad(self.poses, half)
+        pad = _point_pad if self.kind == "point-gated" else _mirror_pad
+        padded = pad(self.poses, half)
         columns = [np.ascontiguousarray(padded[:, j]) for j in range(dim)] if dim <= 4 else None
         for k in range(len(self._tables) + 1, half + 1):
             # the same arithmetic as the uncached kernel (one block of all M points)
@@ -98,9 +103,18 @@ def _forget(key: int) -> None:
         _by_motion.pop(key, None)
 
 
-def grid_distances(traj: Trajectory, grid: FloatArray) -> PairDistances:
-    """The cached poses and distances of ``traj`` on the uniform ``grid`` (seconds)."""
-    key = (len(grid), float(grid[0]), float(grid[-1]))
+def grid_distances(
+    traj: Trajectory,
+    grid: FloatArray,
+    kind: str = "mirror",
+    poses_at: Callable[[FloatArray], FloatArray] | None = None,
+) -> PairDistances:
+    """The cached poses and distances of ``traj`` on the uniform ``grid`` (seconds).
+
+    ``kind`` names the padding (see `PairDistances.kind`); ``poses_at`` computes the poses at
+    given times (default ``traj.at``; the eased filter adds its path-gate coordinate).
+    """
+    key = (len(grid), float(grid[0]), float(grid[-1]), kind)
     with _lock:
         ident = id(traj)
         entry = _by_motion.get(ident)
@@ -112,7 +126,7 @@ def grid_distances(traj: Trajectory, grid: FloatArray) -> PairDistances:
             if known == key:
                 grids.insert(0, grids.pop(i))
                 return found
-    found = PairDistances(np.array(grid), traj.at(grid))
+    found = PairDistances(np.array(grid), (poses_at or traj.at)(grid), kind)
     with _lock:
         grids.insert(0, (key, found))
         del grids[GRIDS_PER_MOTION:]

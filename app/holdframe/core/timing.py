@@ -22,10 +22,9 @@ first and last pose, and shows only original poses (every pose stays on the path
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
-from scipy.interpolate import PchipInterpolator
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory
@@ -283,6 +282,8 @@ def apply_timing(
     stretches = _stretches(original, base_holds, edits, grid_t, warp, 1.0 / fps)
     xs, ys, holds = _knots(stretches, start, end, 1.0 / fps)
     xs, ys = _add_pins(xs, ys, edits.pins, grid_t, warp)
+    from scipy.interpolate import PchipInterpolator  # on first need: a slow import
+
     with np.errstate(over="ignore", divide="ignore"):  # denormal slopes: pchip's slope is 0 then
         remap = PchipInterpolator(np.asarray(xs), np.asarray(ys))
     out_t = np.union1d(grid_t, xs)
@@ -455,13 +456,7 @@ def timed_result(result, edits: TimingEdits, *, extremes: FloatArray, fps: float
 
     original = result.original
     if isinstance(result, RetimeResult):
-        p = result.params
-        params = {
-            "sigma_s": p.sigma_s,
-            "sigma_v": p.sigma_v,
-            "passes": p.passes,
-            "strength": p.strength,
-        }
+        params = asdict(result.params)  # every filter setting, the ease included
         result = MethodResult(
             "animation-bilateral",
             original,

@@ -24,6 +24,7 @@ from holdframe.core.metrics import timing_reference
 from holdframe.sources.physics import COMMON, SCENES
 from holdframe.ui.background import LatestJob
 from holdframe.ui.document import Document, mocap_column_label, mocap_forward_column
+from holdframe.ui.panel import hold_edge_text
 
 METHOD_COLOURS = {
     "animation-bilateral": "#e8641b",
@@ -98,6 +99,8 @@ FIGURE_COLUMNS = (
     ("Largest distance\nfrom the path", "path_deviation"),
     ("Time near\nextremes", "share_near_extremes_after"),
     ("Peak speed", "peak_speed_after"),
+    ("Speed at\nhold edges", "hold_edge_speed_after"),
+    ("Speed\nspikes", "speed_spikes_after"),
     ("Time runs\nbackwards", "runs_backwards"),
 )
 
@@ -135,9 +138,11 @@ class CompareWindow(QDialog):
         self.note.setText(
             "Each method runs with its settings from the panel. Time near extreme poses counts "
             "the share of time within 5 % of the path's size of a pose where the original "
-            "starts, stops or turns. Time runs backwards when a pose comes from an earlier "
-            "original time than the pose before it (a retiming's warp; otherwise the nearest "
-            "point of the original path)."
+            "starts, stops or turns. Speed at hold edges is the largest spacing of a frame "
+            "(24 fps) next to a hold, as a share of the moving spacing; speed spikes are frames "
+            "faster than twice the median speed of their ±0.25 s. Time runs backwards when a "
+            "pose comes from an earlier original time than the pose before it (a retiming's "
+            "warp; otherwise the nearest point of the original path)."
         )
         #: each method's latest result on the current motion: name → (result, figures)
         self.report: dict = {}
@@ -187,7 +192,7 @@ class CompareWindow(QDialog):
         for r, name in enumerate(METHODS, start=1):  # stale rows are marked until replaced
             item = self.table.item(r, 0)
             if item is None:
-                self._set_row(r, name, [METHODS[name].label, "…", "…", "…", "…"])
+                self._set_row(r, name, [METHODS[name].label] + ["…"] * (len(FIGURE_COLUMNS) - 1))
             else:
                 item.setToolTip("being measured again…")
         settings = {k: dict(v) for k, v in doc.settings.items()}
@@ -270,6 +275,8 @@ class CompareWindow(QDialog):
                 "0",
                 f"{100 * ref.share_near_extremes:.0f}%",
                 f"{ref.peak_speed:,.0f} {space}/s",
+                hold_edge_text(ref.hold_edge_speed),
+                f"{100 * ref.speed_spikes:.1f}%",
                 "no",
             ],
         )
@@ -290,6 +297,8 @@ class CompareWindow(QDialog):
                 f"{f.path_deviation:,.2f} {space}" if f.path_deviation > 1e-6 else "0",
                 f"{100 * f.share_near_extremes_after:.0f}%",
                 f"{f.peak_speed_after:,.0f} {space}/s",
+                hold_edge_text(f.hold_edge_speed_after),
+                f"{100 * f.speed_spikes_after:.1f}%",
                 "yes" if f.runs_backwards else "no",
             ],
         )

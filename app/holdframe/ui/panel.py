@@ -44,6 +44,9 @@ IDENTITY_PEN = {"color": "#9aa3ad", "width": 1.5, "style": Qt.PenStyle.DashLine}
 PLAYHEAD_PEN = {"color": "#2b2b2b", "width": 1.5}
 #: The warp plot's least height, px: its flat parts (the holds) must be visible.
 WARP_MIN_HEIGHT = 150
+#: Each signal row's least height, px: its rotated axis label must fit beside it. When the panel
+#: is shorter than its controls and plots, it scrolls (the main window puts it in a scroll area).
+ROW_MIN_HEIGHT = 95
 
 
 class SliderSpin(QWidget):
@@ -209,7 +212,7 @@ class MethodControls(QWidget):
             p.step * factor,
             0 if seconds else p.decimals,
             unit,
-            log=p.unit == "space" or (seconds and p.maximum / p.minimum > 100),
+            log=p.unit == "space" or (seconds and p.minimum > 0 and p.maximum / p.minimum > 100),
         )
         control.valueChanged.connect(
             lambda v, p=p, f=factor: self.doc.set_method_params(self.name, p.key, **{p.key: v / f})
@@ -220,7 +223,7 @@ class MethodControls(QWidget):
         if not p.auto:
             return control
         auto = QCheckBox("auto")
-        auto.setToolTip("from the data: 0.5 · typical moving speed · σs")
+        auto.setToolTip("from the data: the distance the motion covers in 75 ms (not tied to σs)")
         auto.toggled.connect(lambda on, p=p, c=control: self._auto_toggled(p, c, on))
         self.auto_boxes[p.key] = auto
         row = QWidget()
@@ -260,6 +263,11 @@ class MethodControls(QWidget):
                 else:  # automatic, but nothing to derive it from: never a stale number
                     w.spin.setSpecialValueText("auto")
                     w.set_value(w.spin.minimum())
+
+
+def hold_edge_text(share: float) -> str:
+    """Speed at hold edges as shown: a percentage, or "no hold"."""
+    return "no hold" if math.isnan(share) else f"{100 * share:.0f}%"
 
 
 def plot_columns(doc: Document, traj: Trajectory) -> list[tuple[str, int]]:
@@ -447,6 +455,7 @@ class FilterPanel(QWidget):
         for row in range(len(labels)):
             layout.setRowStretchFactor(row, 1)
         warp.setMinimumHeight(WARP_MIN_HEIGHT)
+        self.plots.setMinimumHeight(len(labels) * ROW_MIN_HEIGHT + WARP_MIN_HEIGHT + 60)
         warp.showGrid(x=True, y=True, alpha=0.15)
         # not x-linked: pyqtgraph links by pixel scale, and this plot is twice as wide
         self.identity_curve = warp.plot(pen=pg.mkPen(**IDENTITY_PEN))
@@ -565,6 +574,9 @@ class FilterPanel(QWidget):
         share_after = "…" if math.isnan(share) else f"{100 * share:.0f}%"
         peak = f.peak_speed_after
         peak_after = "…" if math.isnan(peak) else f"{peak:,.0f}"
+        pending = math.isnan(share)  # measured off the GUI thread, arriving shortly
+        edge_after = "…" if pending else hold_edge_text(f.hold_edge_speed_after)
+        spikes_after = "…" if pending else f"{100 * f.speed_spikes_after:.1f}%"
         self.figures.setText(
             "<table cellspacing='6'>"
             f"<tr><td>Duration</td><td><b>{f.duration:.2f} s</b></td>"
@@ -575,6 +587,13 @@ class FilterPanel(QWidget):
             f"<tr><td>Peak speed</td><td colspan='3'>"
             f"<b>{f.peak_speed_before:,.0f}</b> → "
             f"<b style='color:#e8641b'>{peak_after}</b> {space}/s</td></tr>"
+            f"<tr><td>Speed at hold edges</td><td colspan='3'>"
+            f"<b>{hold_edge_text(f.hold_edge_speed_before)}</b> → "
+            f"<b style='color:#e8641b'>{edge_after}</b>"
+            f" of the moving speed</td></tr>"
+            f"<tr><td>Speed spikes</td><td colspan='3'>"
+            f"<b>{100 * f.speed_spikes_before:.1f}%</b> → "
+            f"<b style='color:#e8641b'>{spikes_after}</b> of frames</td></tr>"
             f"{off_path}</table>"
         )
 
