@@ -164,7 +164,8 @@ def test_the_delayed_figures_of_a_far_outlier_are_measured(window, tmp_path, qtb
     }
     path.write_text(json.dumps(data))
     assert window.open_file(path, ask=False)
-    window.doc.complete_figures()
+    window.doc.complete_figures()  # measured off the GUI thread
+    window.doc.wait_for_figures()
     assert np.isfinite(window.doc.figures.path_deviation)
 
 

@@ -54,7 +54,8 @@ from holdframe.core.limits import (
     SIGMA_V_MAX,
     SIGMA_V_MIN,
 )
-from holdframe.core.trajectory import FloatArray, Trajectory
+from holdframe.core.pair_cache import PairDistances, grid_distances
+from holdframe.core.trajectory import FloatArray, ResampledTrajectory, Trajectory
 
 #: Grid points × dimensions processed together; bounds the temporaries (and keeps them in cache).
 BLOCK_ELEMENTS = 1 << 16
@@ -212,8 +213,7 @@ def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
     value is kept within `SIGMA_V_MIN` … `SIGMA_V_MAX`.
     """
     grid = uniform_grid(traj, grid_step(traj, 2 * SIGMA_V_TIME))
-    pts = traj.at(grid)
-    speed = np.linalg.norm(np.diff(pts, axis=0), axis=1) / np.diff(grid)
+    speed = grid_distances(traj, grid).speeds()  # kept per motion and grid
     mean = traj.length() / traj.duration
     if mean <= 0.0:
         return 1.0
@@ -224,7 +224,11 @@ def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
 
 
 def _bilateral_weights(
-    poses: FloatArray, h: float, sigma_s: float, sigma_v: float
+    poses: FloatArray,
+    h: float,
+    sigma_s: float,
+    sigma_v: float,
+    distances: PairDistances | None = None,
 ) -> Iterator[tuple[int, int, int, FloatArray, FloatArray]]:
     """The bilateral weights on a uniform grid, block by block, offset by offset.
 
@@ -233,16 +237,27 @@ def _bilateral_weights(
     forward[j] = w(a+j, a+j+k) and backward[j] = w(a+j, a+j−k), with
     w(i, j) = Gσs((i − j)·h) · Gσv(‖x_i − x_j‖). The k = 0 weight is 1. The pose distance of a
     pair is computed once and serves both of its taps.
+
+    ``distances`` (`pair_cache.PairDistances` of these same poses) supplies the squared
+    distances instead of computing them: then all M points form one block, and only the
+    exponentials are left per pair (same values either way).
     """
     m, dim = poses.shape
     half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
     if half < 1:
         return
+    taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
+    inv_two_var = -0.5 / (sigma_v * sigma_v)
+    if distances is not None and distances.fits(half):
+        for k, table in enumerate(distances.tables(half), start=1):
+            w = table * inv_two_var
+            np.exp(w, out=w)
+            w *= taps[k - 1]
+            yield 0, m, k, w[k:], w[:m]
+        return
     padded = _mirror_pad(poses, half)
     # Few dimensions: one contiguous array per coordinate (no D-wide temporaries). Many: rows.
     columns = [np.ascontiguousarray(padded[:, j]) for j in range(dim)] if dim <= 4 else None
-    taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
-    inv_two_var = -0.5 / (sigma_v * sigma_v)
     block = max(1024, BLOCK_ELEMENTS // dim)
     for a in range(0, m, block):
         n = min(a + block, m) - a
@@ -263,15 +278,22 @@ def _bilateral_weights(
             yield a, n, k, w[k:], w[:n]
 
 
-def _bilateral_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: float) -> FloatArray:
+def _bilateral_offsets(
+    poses: FloatArray,
+    h: float,
+    sigma_s: float,
+    sigma_v: float,
+    distances: PairDistances | None = None,
+) -> FloatArray:
     """Eq. (2) on a uniform grid: the weighted mean time offset (seconds) at every grid point.
 
     Returns Σ_k w_k·k·h / Σ_k w_k for each point (the times run on linearly past both ends).
+    ``distances`` optionally holds the poses' cached pair distances (see `_bilateral_weights`).
     """
     m = len(poses)
     num = np.zeros(m)
     den = np.ones(m)  # the k = 0 tap has weight 1
-    for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v):
+    for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v, distances):
         den[a : a + n] += forward
         den[a : a + n] += backward
         num[a : a + n] += k * (forward - backward)
@@ -279,14 +301,19 @@ def _bilateral_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: flo
 
 
 def bilateral_values(
-    poses: FloatArray, values: FloatArray, h: float, sigma_s: float, sigma_v: float
+    poses: FloatArray,
+    values: FloatArray,
+    h: float,
+    sigma_s: float,
+    sigma_v: float,
+    distances: PairDistances | None = None,
 ) -> FloatArray:
     """Eq. (1), the image bilateral filter, on a uniform grid: averaged ``values`` (M × V).
 
     Weighted by the same kernel as the animation filter (time and pose distance), but averaging
     the values themselves, mirrored at both ends like the poses. With ``values = poses`` this is
     the image bilateral filter applied to a motion: it slows at extremes too, but the averaged
-    poses leave the drawn path.
+    poses leave the drawn path. ``distances``: the poses' cached pair distances, if any.
     """
     m = len(poses)
     half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
@@ -294,7 +321,7 @@ def bilateral_values(
     offset = max(half, 1)
     num = values.astype(np.float64, copy=True)
     den = np.ones(m)
-    for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v):
+    for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v, distances):
         rows = slice(a, a + n)
         den[rows] += forward
         den[rows] += backward
@@ -357,11 +384,22 @@ def _point_pad(values: FloatArray, half: int) -> FloatArray:
     return out
 
 
-def _point_offsets(poses: FloatArray, h: float, sigma_s: float, sigma_v: float) -> FloatArray:
-    """`_bilateral_offsets` with the poses point-reflected at both ends instead of mirrored."""
+def _point_offsets(
+    poses: FloatArray,
+    h: float,
+    sigma_s: float,
+    sigma_v: float,
+    distances: PairDistances | None = None,
+) -> FloatArray:
+    """`_bilateral_offsets` with the poses point-reflected at both ends instead of mirrored.
+
+    ``distances``: the cached pair distances of these poses, point-reflected (same values).
+    """
     half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
     if half < 1:
         return np.zeros(len(poses))
+    if distances is not None and distances.fits(half):
+        return _bilateral_offsets(poses, h, sigma_s, sigma_v, distances)
     padded = _point_pad(poses, half)
     return _bilateral_offsets(padded, h, sigma_s, sigma_v)[half : half + len(poses)]
 
@@ -515,9 +553,13 @@ def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult
     poses_at = _gated_poses(traj) if eased else traj.at
     offsets_of = _point_offsets if eased else _bilateral_offsets
     warp = grid.copy()
-    current = poses_at(grid)
+    # the first pass's poses and pair distances are kept per motion (core.pair_cache)
+    kind = "point-gated" if eased else "mirror"
+    cached = grid_distances(traj, grid, kind, poses_at)
+    current = cached.poses
     for n in range(params.passes):
-        offsets = offsets_of(current, h, params.sigma_s, sigma_v)
+        first = cached if n == 0 else None
+        offsets = offsets_of(current, h, params.sigma_s, sigma_v, first)
         step_warp = monotone_warp(grid + offsets, traj.start, traj.end)
         warp = np.interp(step_warp, grid, warp)  # t'_total(t) = t'_prev(t'_this(t))
         if n + 1 < params.passes:
@@ -527,6 +569,6 @@ def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult
     if params.strength != 1.0:
         warp = monotone_warp(grid + params.strength * (warp - grid), traj.start, traj.end)
     source_t = np.interp(traj.t, grid, warp)
-    retimed = Trajectory(traj.t, traj.at(source_t), field="retimed")
+    retimed = ResampledTrajectory(traj.t, traj, source_t)  # poses computed when first read
     used = replace(params, sigma_v=float(sigma_v))
     return RetimeResult(traj, retimed, source_t, grid, warp, used)

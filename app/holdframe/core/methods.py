@@ -13,6 +13,7 @@ be evaluated at any time (for the player) and measured with the same figures.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -33,8 +34,9 @@ from holdframe.core.bilateral import (
 )
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import SIGMA_S_MAX, SIGMA_S_MIN, SIGMA_V_MAX, SIGMA_V_MIN
+from holdframe.core.pair_cache import grid_distances
 from holdframe.core.params import Param, validate_params
-from holdframe.core.trajectory import FloatArray, Trajectory
+from holdframe.core.trajectory import FloatArray, ResampledTrajectory, Trajectory
 
 if TYPE_CHECKING:
     from holdframe.core.metrics import TimingFigures
@@ -166,7 +168,7 @@ def _from_warp(
     name: str, traj: Trajectory, grid: FloatArray, warp: FloatArray, params
 ) -> MethodResult:
     source_t = np.interp(traj.t, grid, warp)
-    motion = Trajectory(traj.t, traj.at(source_t), field="result")
+    motion = ResampledTrajectory(traj.t, traj, source_t)  # poses computed when first read
     return MethodResult(name, traj, motion, source_t, grid, warp, params=params)
 
 
@@ -216,8 +218,9 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
         sigma_s = p["sigma_s"]
         sigma_v = p["sigma_v"] if p["sigma_v"] is not None else auto_sigma_v(traj, sigma_s)
         grid = uniform_grid(traj, grid_step(traj, sigma_s))
-        poses = traj.at(grid)
-        out = bilateral_values(poses, poses, float(grid[1] - grid[0]), sigma_s, sigma_v)
+        cached = grid_distances(traj, grid)  # poses and pair distances kept per motion
+        h = float(grid[1] - grid[0])
+        out = bilateral_values(cached.poses, cached.poses, h, sigma_s, sigma_v, cached)
         return _from_poses(name, traj, grid, out, {**p, "sigma_v": sigma_v})
     if name == "keyframe-ease":
         from holdframe.core.metrics import extreme_times
@@ -258,13 +261,18 @@ def compare(
 
     Distances from the path are measured for every method, the pure retimings included.
     """
+    return {name: pair for name, *pair in compare_each(traj, settings)}
+
+
+def compare_each(
+    traj: Trajectory, settings: dict[str, dict[str, Any]] | None = None
+) -> Iterator[tuple[str, MethodResult, TimingFigures]]:
+    """`compare` one method at a time: yields (name, result, figures) as each is measured."""
     settings = settings or {}
     from holdframe.core.metrics import timing_figures, timing_reference
 
     reference = timing_reference(traj)
-    out = {}
     for name in METHODS:
         result = run_method(name, traj, settings.get(name))
         figures = timing_figures(traj, result.motion, result.source_t, reference=reference)
-        out[name] = (result, figures)
-    return out
+        yield name, result, figures

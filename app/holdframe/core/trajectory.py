@@ -123,6 +123,10 @@ class Trajectory:
         """Number of pose dimensions D."""
         return self.points.shape[1]
 
+    def column(self, j: int) -> FloatArray:
+        """Coordinate ``j`` of every pose, shape N."""
+        return self.points[:, j]
+
     @property
     def start(self) -> float:
         return float(self.t[0])
@@ -148,7 +152,13 @@ class Trajectory:
         t0 = self.t[idx]
         span = self.t[idx + 1] - t0
         u = np.clip((q - t0) / span, 0.0, 1.0)[:, None]
-        return self.points[idx] * (1.0 - u) + self.points[idx + 1] * u
+        # a·(1 − u) + b·u, in place (same values as the plain expression, a third of the time)
+        out = self.points.take(idx, axis=0)
+        out *= 1.0 - u
+        b = self.points.take(idx + 1, axis=0)
+        b *= u
+        out += b
+        return out
 
     def resampled(self, rate: float) -> Trajectory:
         """The motion at exactly ``rate`` samples per second (`frame_times`), showing both ends."""
@@ -156,8 +166,13 @@ class Trajectory:
         return Trajectory(times, self.at(times))
 
     def segment_lengths(self) -> FloatArray:
-        """Length of each polyline segment, space units, shape N − 1."""
-        return np.linalg.norm(np.diff(self.points, axis=0), axis=1)
+        """Length of each polyline segment, space units, shape N − 1 (computed once)."""
+        lengths = self.__dict__.get("_lengths")
+        if lengths is None:
+            lengths = np.linalg.norm(np.diff(self.points, axis=0), axis=1)
+            lengths.flags.writeable = False
+            object.__setattr__(self, "_lengths", lengths)
+        return lengths.copy()
 
     def arc_length(self) -> FloatArray:
         """Cumulative path length at each sample, space units, starting at 0."""
@@ -179,6 +194,49 @@ class Trajectory:
         out[-1] = seg[-1]
         out[1:-1] = 0.5 * (seg[:-1] + seg[1:])
         return out
+
+
+class ResampledTrajectory(Trajectory):
+    """``source`` shown at ``source_times``, one pose per time ``t``: a retiming x(t'(t)).
+
+    The poses are computed when first needed, and one coordinate can be read without the
+    others: a live view of a 114-value capture pose plots two coordinates on every change and
+    never needs the other 112 (the figures, measured off the GUI thread, read them all).
+    Valid by construction: poses of a valid trajectory at increasing times ``t``.
+    """
+
+    def __init__(self, t: FloatArray, source: Trajectory, source_times: FloatArray) -> None:
+        times = np.asarray(t, dtype=np.float64)
+        times.flags.writeable = False
+        object.__setattr__(self, "t", times)
+        object.__setattr__(self, "_source", source)
+        object.__setattr__(self, "_source_times", np.asarray(source_times, dtype=np.float64))
+
+    @property
+    def points(self) -> FloatArray:  # type: ignore[override]
+        pts = self.__dict__.get("_points")
+        if pts is None:
+            pts = self._source.at(self._source_times)
+            pts.flags.writeable = False
+            object.__setattr__(self, "_points", pts)
+        return pts
+
+    @property
+    def dim(self) -> int:
+        return self._source.dim
+
+    def column(self, j: int) -> FloatArray:
+        """Coordinate ``j`` (the same values as ``points[:, j]``, without the others)."""
+        pts = self.__dict__.get("_points")
+        if pts is not None:
+            return pts[:, j]
+        src = self._source
+        q = self._source_times
+        idx = np.clip(np.searchsorted(src.t, q, side="right") - 1, 0, len(src.t) - 2)
+        t0 = src.t[idx]
+        u = np.clip((q - t0) / (src.t[idx + 1] - t0), 0.0, 1.0)
+        values = src.points[:, j]
+        return values[idx] * (1.0 - u) + values[idx + 1] * u
 
 
 def frame_times(start: float, end: float, fps: float, values_per_frame: int = 1) -> FloatArray:

@@ -61,10 +61,14 @@ from holdframe.sources.keyframes import (
     default_times,
     keyframe_trajectory,
 )
+from holdframe.ui.background import LatestJob
 
 ABF = "animation-bilateral"
 #: Quiet time (ms) after the last change before a method that moves poses is measured.
 FIGURES_DELAY_MS = 120
+#: Poses × dimensions above which even the quick figures are measured off the GUI thread
+#: (a 114-value capture pose makes the "near an extreme pose" test a 114-D k-d tree query).
+LIVE_FIGURES_MAX_VALUES = 30_000
 EDITOR_KEY = "holdframe_editor"
 
 
@@ -428,11 +432,17 @@ class Document(QObject):
         self._figures_timer.setSingleShot(True)
         self._figures_timer.setInterval(FIGURES_DELAY_MS)
         self._figures_timer.timeout.connect(self.complete_figures)
+        self.figures_job = LatestJob(self)
 
     # -- reading state -------------------------------------------------------------------------
     @property
     def original(self) -> Trajectory | None:
         return self.motion.trajectory if self.motion else None
+
+    @property
+    def reference(self) -> TimingReference | None:
+        """The original motion's own figures (extreme poses, share near them, peak speed)."""
+        return self._reference
 
     @property
     def kind(self) -> str | None:
@@ -622,6 +632,7 @@ class Document(QObject):
         self._refilter()
 
     def _refilter(self) -> None:
+        self.figures_job.cancel()
         if self.original is None:
             self.result = None
             self.figures = None
@@ -642,32 +653,66 @@ class Document(QObject):
                 )
                 self.holds = tuple(holds)
             self.result = result
-            self.figures = timing_figures(
-                self.original,
-                self.result.motion,
-                self.result.source_t,
-                on_path=retimes,
-                reference=self._reference,
-                measure_path=retimes,
-            )
-            if not retimes:
+            if self.figures_are_heavy():
+                # shown as "measuring…" until the background measurement arrives
+                self.figures = pending_figures(self.original, self._reference)
                 self._figures_timer.start()
+            else:
+                self.figures = timing_figures(
+                    self.original,
+                    self.result.motion,
+                    self.result.source_t,
+                    on_path=retimes,
+                    reference=self._reference,
+                    measure_path=retimes,
+                )
+                if not retimes:
+                    self._figures_timer.start()
         self.resultChanged.emit()
+
+    def figures_are_heavy(self) -> bool:
+        """Whether measuring the figures would take more than a frame (large or high-D motions)."""
+        o = self.original
+        return o is not None and len(o) * o.dim > LIVE_FIGURES_MAX_VALUES
 
     def complete_figures(self) -> None:
         """Measure the shown result's distance from the path and whether it runs backwards."""
         self._figures_timer.stop()
         if self.result is None or self.original is None:
             return
-        if self.figures is not None and not math.isnan(self.figures.path_deviation):
+        if self.figures is not None and not figures_pending(self.figures):
             return
-        try:
-            self.figures = timing_figures(
-                self.original, self.result.motion, self.result.source_t, reference=self._reference
-            )
-        except (HoldframeError, MemoryError):
-            return  # the figures stay "not measured"; the result itself is shown
-        self.figuresChanged.emit()
+        self._measure_in_background()
+
+    def _measure_in_background(self) -> None:
+        """Every figure of the current result, measured off the GUI thread (superseded: dropped)."""
+        result, original, reference = self.result, self.original, self._reference
+        on_path = method(self.method).retimes
+
+        def measure(_report, _cancelled) -> TimingFigures | None:
+            try:
+                return timing_figures(
+                    original, result.motion, result.source_t, on_path=on_path, reference=reference
+                )
+            except (HoldframeError, MemoryError):
+                return None  # the figures stay "not measured"; the result itself is shown
+
+        def done(figures: TimingFigures | None) -> None:
+            if figures is not None and self.result is result:
+                self.figures = figures
+                self.figuresChanged.emit()
+
+        self.figures_job.submit(measure, done)
+
+    def wait_for_figures(self, msecs: int = 30_000) -> None:
+        """Block until background figures have arrived (tests, benchmarks)."""
+        from PySide6.QtCore import QCoreApplication
+
+        if self._figures_timer.isActive():
+            self.complete_figures()
+        while self.figures_job.busy:
+            self.figures_job.wait(msecs)
+            QCoreApplication.processEvents()
 
     # -- files ---------------------------------------------------------------------------------
     def snapshot(self) -> DocumentSnapshot:
@@ -819,6 +864,7 @@ class Document(QObject):
     ) -> None:
         """Make ``opened`` the document (nothing here can fail on the file's contents)."""
         self._figures_timer.stop()
+        self.figures_job.cancel()
         self.undo_stack.clear()
         self.timing, self.chart_fps = opened.timing, float(opened.chart_fps)
         self._base_result, self.holds = opened.base_result, opened.holds
@@ -840,7 +886,8 @@ class Document(QObject):
         self._reference = opened.reference
         self.result = opened.result
         self.figures = opened.figures
-        self.units = _units_for(opened.motion, self.units)
+        # a new document starts in sheet pixels, not in the previous document's units
+        self.units = _units_for(opened.motion, {"time": "s", "space": "px"})
         self.playhead = opened.motion.trajectory.start if opened.motion else 0.0
         self.paramsChanged.emit()
         self.motionChanged.emit()
@@ -909,6 +956,47 @@ class Document(QObject):
     def hold_frames(self, hold: Hold) -> int:
         """How many chart frames the shown result rests in ``hold``."""
         return frames_in(hold, self.time_range()[0], self.chart_fps)
+
+
+def mocap_forward_column(traj: Trajectory) -> int:
+    """The pose column of the root's horizontal coordinate (x or z) that travels farthest.
+
+    A capture's pose vector ends with the root position (x, height y, z; BVH is y-up), and a walk
+    may go along either horizontal axis (the CMU walk goes along z).
+    """
+    d = traj.dim
+    x, z = d - 3, d - 1
+    span = np.ptp(traj.points[:, [x, z]], axis=0)
+    return x if span[0] >= span[1] else z
+
+
+def mocap_column_label(traj: Trajectory, column: int) -> str:
+    """'root x', 'root height' or 'root z' for the root's columns of a capture pose."""
+    names = {traj.dim - 3: "root x", traj.dim - 2: "root height", traj.dim - 1: "root z"}
+    return names.get(column, f"pose value {column}")
+
+
+def figures_pending(f: TimingFigures) -> bool:
+    """Whether some of the figures are still to be measured."""
+    return math.isnan(f.share_near_extremes_after) or math.isnan(f.path_deviation)
+
+
+def pending_figures(original: Trajectory, reference: TimingReference) -> TimingFigures:
+    """The original's figures, with the result's still to be measured (NaN and None)."""
+    return TimingFigures(
+        duration=original.duration,
+        samples=len(original),
+        share_near_extremes_before=reference.share_near_extremes,
+        share_near_extremes_after=math.nan,
+        peak_speed_before=reference.peak_speed,
+        peak_speed_after=math.nan,
+        path_deviation=math.nan,
+        runs_backwards=None,
+        hold_edge_speed_before=reference.hold_edge_speed,
+        hold_edge_speed_after=math.nan,
+        speed_spikes_before=reference.speed_spikes,
+        speed_spikes_after=math.nan,
+    )
 
 
 def motion_from_timed_path(doc: TimedPath) -> Motion:

@@ -29,6 +29,7 @@ from PySide6.QtWidgets import (
     QLabel,
     QMainWindow,
     QMessageBox,
+    QScrollArea,
     QSplitter,
     QVBoxLayout,
     QWidget,
@@ -168,7 +169,13 @@ class MainWindow(QMainWindow):
         left_layout.addWidget(self.timing_panel)  # under the canvas: it keeps its width
         splitter = QSplitter(Qt.Orientation.Horizontal)
         splitter.addWidget(left)
-        splitter.addWidget(self.panel)
+        # the panel scrolls when the window is too short for its controls and readable plots
+        self.panel_scroll = QScrollArea()
+        self.panel_scroll.setWidgetResizable(True)
+        self.panel_scroll.setFrameShape(QScrollArea.Shape.NoFrame)
+        self.panel_scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.panel_scroll.setWidget(self.panel)
+        splitter.addWidget(self.panel_scroll)
         splitter.setStretchFactor(0, 3)
         splitter.setStretchFactor(1, 2)
         splitter.setSizes([760, 560])
@@ -180,6 +187,8 @@ class MainWindow(QMainWindow):
         self.resize(1400, 860)
 
         self._build_menus()
+        # Enter in a number box: the keyboard goes back to the canvas (Space plays, ←/→ step)
+        self.panel.entered.connect(lambda: self.canvas.setFocus(Qt.FocusReason.OtherFocusReason))
         self.doc.fileChanged.connect(self._update_title)
         self.doc.undo_stack.indexChanged.connect(self._edited)
         self.canvas.recordingChanged.connect(self._recording_changed)
@@ -322,11 +331,16 @@ class MainWindow(QMainWindow):
             stepping_menu.addAction(act)
         speed_menu = play.addMenu("&Speed")
         group = QActionGroup(self)
+        self.speed_actions: dict[float, QAction] = {}
         for s in SPEEDS:
             act = QAction(f"{s:g}×", self, checkable=True, checked=s == 1.0)
             act.triggered.connect(lambda _=False, s=s: self._set_speed(s))
             group.addAction(act)
             speed_menu.addAction(act)
+            self.speed_actions[s] = act
+        # the player is the one source: the menu follows changes made on the transport bar
+        self.player.loopChanged.connect(self.loop_action.setChecked)
+        self.player.speedChanged.connect(self._speed_changed)
 
         help_menu = bar.addMenu("&Help")
         self._action(
@@ -344,6 +358,11 @@ class MainWindow(QMainWindow):
     def _set_speed(self, speed: float) -> None:
         self.transport.speed_box.setCurrentIndex(SPEEDS.index(speed))
 
+    def _speed_changed(self, speed: float) -> None:
+        act = self.speed_actions.get(speed)
+        if act is not None:
+            act.setChecked(True)
+
     def _show_mode(self, *_args) -> None:
         if self.canvas.retime_mode:
             self.mode_label.setText("<b style='color:#e8641b'>Retime mode</b>")
@@ -353,14 +372,17 @@ class MainWindow(QMainWindow):
             self.mode_label.setText("Record mode")
 
     # -- title and state -----------------------------------------------------------------------
-    def _update_title(self) -> None:
+    def display_name(self) -> str:
+        """What the window calls the document: its file, its capture or its example."""
         if self.doc.path or not self.example_name:
             name = self.doc.title
             if self.doc.path is None and self.doc.source_path is not None:
                 name = f"{self.doc.source_path.name} (capture)"
-        else:
-            name = self.example_name
-        self.setWindowTitle(f"{name}[*] — Holdframe")
+            return name
+        return self.example_name
+
+    def _update_title(self) -> None:
+        self.setWindowTitle(f"{self.display_name()}[*] — Holdframe")
         self.setWindowModified(self.doc.is_modified)
 
     def _edited(self, _index: int) -> None:
@@ -400,7 +422,7 @@ class MainWindow(QMainWindow):
         answer = QMessageBox.question(
             self,
             "Unsaved changes",
-            f"Save the changes to {self.doc.title}?",
+            f"Save the changes to {self.display_name()}?",
             QMessageBox.StandardButton.Save
             | QMessageBox.StandardButton.Discard
             | QMessageBox.StandardButton.Cancel,
@@ -535,7 +557,9 @@ class MainWindow(QMainWindow):
         if dialog.exec() != QDialog.DialogCode.Accepted:
             return
         fmt = dialog.chosen_format()
-        base = self.doc.path.with_suffix("") if self.doc.path else Path.home() / "motion"
+        # next to the document's file, or the capture it was opened from
+        origin = self.doc.path or self.doc.source_path
+        base = origin.with_suffix("") if origin else Path.home() / "motion"
         others = [f for f in formats if f is not fmt]
         path, _ = QFileDialog.getSaveFileName(
             self, "Export", fmt.suggested_name(f"{base}-retimed"), io.file_filters([fmt, *others])
@@ -664,6 +688,9 @@ class MainWindow(QMainWindow):
             self.player.pause()
             self._autosave_timer.stop()
             self.autosaver.close()  # only this window's autosave
+            self.doc.figures_job.cancel()
+            if self.compare_window is not None:
+                self.compare_window.job.cancel()
             event.accept()
         else:
             event.ignore()

@@ -15,6 +15,7 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import (
+    QAbstractSpinBox,
     QCheckBox,
     QComboBox,
     QDoubleSpinBox,
@@ -22,6 +23,7 @@ from PySide6.QtWidgets import (
     QGroupBox,
     QHBoxLayout,
     QLabel,
+    QLineEdit,
     QSlider,
     QSpinBox,
     QStackedWidget,
@@ -32,13 +34,19 @@ from PySide6.QtWidgets import (
 from holdframe.core.limits import ANGLE_SCALE_MAX
 from holdframe.core.methods import METHODS, method
 from holdframe.core.params import Param
+from holdframe.core.speed import retimed_speed_curve, speed_curve
 from holdframe.core.trajectory import FloatArray, Trajectory
-from holdframe.ui.document import ABF, Document
+from holdframe.ui.document import ABF, Document, mocap_column_label, mocap_forward_column
 
 ORIGINAL_PEN = {"color": "#2f7fd0", "width": 2}
 RETIMED_PEN = {"color": "#e8641b", "width": 2}
 IDENTITY_PEN = {"color": "#9aa3ad", "width": 1.5, "style": Qt.PenStyle.DashLine}
 PLAYHEAD_PEN = {"color": "#2b2b2b", "width": 1.5}
+#: The warp plot's least height, px: its flat parts (the holds) must be visible.
+WARP_MIN_HEIGHT = 150
+#: Each signal row's least height, px: its rotated axis label must fit beside it. When the panel
+#: is shorter than its controls and plots, it scrolls (the main window puts it in a scroll area).
+ROW_MIN_HEIGHT = 95
 
 
 class SliderSpin(QWidget):
@@ -250,7 +258,11 @@ class MethodControls(QWidget):
                 w.setEnabled(not auto)
                 shown = (resolved or {}).get(p.key) if auto else value
                 if shown is not None:
+                    w.spin.setSpecialValueText("")
                     w.set_value(shown * w.factor)
+                else:  # automatic, but nothing to derive it from: never a stale number
+                    w.spin.setSpecialValueText("auto")
+                    w.set_value(w.spin.minimum())
 
 
 def hold_edge_text(share: float) -> str:
@@ -262,18 +274,28 @@ def plot_columns(doc: Document, traj: Trajectory) -> list[tuple[str, int]]:
     """(axis label, pose column) of the coordinates to plot for the document's kind of motion."""
     space = doc.units.get("space", "px")
     kind = doc.kind
-    if kind == "mocap":
-        d = traj.dim
-        return [("root x", d - 3), ("root height", d - 2)]
-    if kind == "rigid":
-        return [(f"x ({space})", 0), (f"y ({space})", 1), (f"θ·L ({space})", 2)]
+    if kind == "mocap":  # the direction the root travels, and its height
+        forward = mocap_forward_column(traj)
+        return [
+            (f"{mocap_column_label(traj, forward)} ({space})", forward),
+            (f"height ({space})", traj.dim - 2),  # short: the label fits beside its row
+        ]
+    if kind == "rigid":  # height and turn; the speed row covers the horizontal travel
+        return [(f"y ({space})", 1), (f"θ·L ({space})", 2)]
     if traj.dim == 1:
         return [("value", 0)]
     return [(f"x ({space})", 0), (f"y ({space})", 1)]
 
 
 class FilterPanel(QWidget):
-    """Method controls, plots and figures for one document."""
+    """Method controls, plots and figures for one document.
+
+    Signals:
+        entered: Enter was pressed in one of its number boxes (the value is taken); the window
+            gives the keyboard back to the player then, so Space and ←/→ play and step.
+    """
+
+    entered = Signal()
 
     def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -294,6 +316,10 @@ class FilterPanel(QWidget):
         self._columns: list[int] = []
         self._playheads: list[pg.InfiniteLine] = []
         self._layout_key: tuple | None = None
+        self._titled: tuple | None = None
+        self._shown_original: tuple | None = None
+        self._shown_traj: Trajectory | None = None
+        self._original_ranges: list = []
         # a parameter change is always followed by resultChanged: refresh shows the values then,
         # with automatic ones as resolved
         doc.resultChanged.connect(self.refresh)
@@ -302,6 +328,10 @@ class FilterPanel(QWidget):
         doc.figuresChanged.connect(self._show_figures)
         self._show_params()
         self.refresh()
+        for spin in self.findChildren(QAbstractSpinBox):
+            edit = spin.findChild(QLineEdit)
+            if edit is not None:
+                edit.returnPressed.connect(self.entered)
 
     # -- controls ------------------------------------------------------------------------------
     def _build_controls(self) -> QWidget:
@@ -377,6 +407,8 @@ class FilterPanel(QWidget):
     # -- plots ---------------------------------------------------------------------------------
     def _build_plots(self, labels: list[str], retimes: bool) -> None:
         self.plots.clear()
+        self._titled = None
+        self._shown_original = None
         self._rows = []
         self._row_plots = []
         self._playheads = []
@@ -403,10 +435,9 @@ class FilterPanel(QWidget):
                     plot.setXLink(first)
                 if row == len(labels) - 1:
                     plot.setLabel("bottom", "time (s)")
-                is_speed = row == len(labels) - 1
-                curve = plot.plot(pen=pg.mkPen(**pen), stepMode="center" if is_speed else None)
-                if not is_speed:  # peak downsampling keeps a long sketch cheap to redraw
-                    curve.setDownsampling(auto=True, method="peak")
+                curve = plot.plot(pen=pg.mkPen(**pen))
+                # peak downsampling keeps a long sketch cheap to redraw
+                curve.setDownsampling(auto=True, method="peak")
                 curve.setSkipFiniteCheck(True)
                 pair.append(curve)
                 self._add_playhead(plot)
@@ -419,6 +450,12 @@ class FilterPanel(QWidget):
         )
         warp.setLabel("left", "source t' (s)")
         warp.setLabel("bottom", "time t (s)")
+        # tall enough to see the holds (its flat parts): as much as two other rows
+        layout.setRowStretchFactor(len(labels), 2)
+        for row in range(len(labels)):
+            layout.setRowStretchFactor(row, 1)
+        warp.setMinimumHeight(WARP_MIN_HEIGHT)
+        self.plots.setMinimumHeight(len(labels) * ROW_MIN_HEIGHT + WARP_MIN_HEIGHT + 60)
         warp.showGrid(x=True, y=True, alpha=0.15)
         # not x-linked: pyqtgraph links by pixel scale, and this plot is twice as wide
         self.identity_curve = warp.plot(pen=pg.mkPen(**IDENTITY_PEN))
@@ -450,31 +487,40 @@ class FilterPanel(QWidget):
             self._build_plots([label for label, _ in columns], retimes)
             self._layout_key = key
         self._columns = [c for _, c in columns]
-        label = method(doc.method).label
-        self._row_plots[0].setTitle("Original", color="#2f7fd0")
-        self.plots.getItem(0, 1).setTitle("Result", color="#e8641b")
+        if self._layout_key != self._titled:  # titles re-lay out: once
+            self._row_plots[0].setTitle("Original", color="#2f7fd0")
+            self.plots.getItem(0, 1).setTitle("Result", color="#e8641b")
+            self._titled = self._layout_key
         motion = result.motion
+        # the original's curves change only with the motion (not on every control change)
+        new_original = self._shown_original != (id(traj), self._layout_key)
         for (left, right), c in zip(self._rows[:-1], self._columns, strict=True):
-            left.setData(traj.t, traj.points[:, c])
-            right.setData(motion.t, motion.points[:, c])
+            if new_original:
+                left.setData(traj.t, traj.points[:, c])
+            right.setData(motion.t, motion.column(c))
         speed_left, speed_right = self._rows[-1]
-        # speed is constant along each segment between samples: drawn as steps
-        speed_left.setData(traj.t, traj.segment_speeds())
-        speed_right.setData(motion.t, motion.segment_speeds())
+        # measured on a uniform grid and smoothed (raw input events make jagged steps)
+        if new_original:
+            speed_left.setData(*speed_curve(traj))
+            self._original_ranges = [self._data_range(left) for left, _ in self._rows]
+            self._shown_original = (id(traj), self._layout_key)
+            self._shown_traj = traj  # keeps id(traj) from being reused while shown
+        if result.grid_warp is not None:
+            speed_right.setData(*retimed_speed_curve(traj, result.grid_t, result.grid_warp))
+        else:
+            speed_right.setData(*speed_curve(result.grid))
         self.identity_curve.setData([traj.start, traj.end], [traj.start, traj.end])
         if result.grid_warp is not None:
             self.warp_curve.setData(result.grid_t, result.grid_warp)
-            self.warp_plot.setTitle(
-                "warp t'(t): <span style='color:#e8641b'>result</span> vs "
-                "<span style='color:#9aa3ad'>identity (dashed)</span>; flat = hold",
-                size="9pt",
+            title = (
+                "warp t'(t) <span style='color:#e8641b'>result</span> · "
+                "<span style='color:#9aa3ad'>identity</span> · flat = hold"
             )
-        else:
+        else:  # a short title: a long one widens the layout past the panel
             self.warp_curve.setData([], [])
-            self.warp_plot.setTitle(
-                f"{label} makes new poses: no warp of time (see the distance from the path)",
-                size="9pt",
-            )
+            title = "no warp: this method makes new poses"
+        if self.warp_plot.titleLabel.text != title:
+            self.warp_plot.setTitle(title, size="9pt")
         self._fit_ranges(traj.start, traj.end)
         self._move_playhead(doc.playhead)
         self._show_params()
@@ -483,14 +529,24 @@ class FilterPanel(QWidget):
     def _fit_ranges(self, start: float, end: float) -> None:
         """Time axis over the motion; each row's value axis over both of its curves."""
         self._row_plots[0].setXRange(start, end, padding=0.02)
-        for plot, (left, right) in zip(self._row_plots, self._rows, strict=True):
-            values = [c.getOriginalDataset()[1] for c in (left, right)]
-            lo = min(float(np.min(v)) for v in values if v is not None and len(v))
-            hi = max(float(np.max(v)) for v in values if v is not None and len(v))
+        for plot, (_, right), known in zip(
+            self._row_plots, self._rows, self._original_ranges, strict=True
+        ):
+            ranges = [r for r in (known, self._data_range(right)) if r is not None]
+            lo = min(r[0] for r in ranges)
+            hi = max(r[1] for r in ranges)
             if hi - lo < 1e-9:
                 lo, hi = lo - 1.0, hi + 1.0
             plot.setYRange(lo, hi, padding=0.08)
         self.warp_plot.setRange(xRange=(start, end), yRange=(start, end), padding=0.02)
+
+    @staticmethod
+    def _data_range(curve: pg.PlotDataItem) -> tuple[float, float] | None:
+        """Smallest and largest value of a curve's data (None when empty)."""
+        values = curve.getOriginalDataset()[1]
+        if values is None or not len(values):
+            return None
+        return float(np.min(values)), float(np.max(values))
 
     def _move_playhead(self, seconds: float) -> None:
         for line in self._playheads:
@@ -514,23 +570,30 @@ class FilterPanel(QWidget):
                 f"<b style='color:#c0392b'>{distance}</b> · time runs backwards: "
                 f"<b>{backwards}</b></td></tr>"
             )
+        share = f.share_near_extremes_after
+        share_after = "…" if math.isnan(share) else f"{100 * share:.0f}%"
+        peak = f.peak_speed_after
+        peak_after = "…" if math.isnan(peak) else f"{peak:,.0f}"
+        pending = math.isnan(share)  # measured off the GUI thread, arriving shortly
+        edge_after = "…" if pending else hold_edge_text(f.hold_edge_speed_after)
+        spikes_after = "…" if pending else f"{100 * f.speed_spikes_after:.1f}%"
         self.figures.setText(
             "<table cellspacing='6'>"
             f"<tr><td>Duration</td><td><b>{f.duration:.2f} s</b></td>"
             f"<td>Samples</td><td><b>{f.samples:,}</b></td></tr>"
             f"<tr><td>Time near extreme poses</td><td colspan='3'>"
             f"<b>{100 * f.share_near_extremes_before:.0f}%</b> → "
-            f"<b style='color:#e8641b'>{100 * f.share_near_extremes_after:.0f}%</b></td></tr>"
+            f"<b style='color:#e8641b'>{share_after}</b></td></tr>"
             f"<tr><td>Peak speed</td><td colspan='3'>"
             f"<b>{f.peak_speed_before:,.0f}</b> → "
-            f"<b style='color:#e8641b'>{f.peak_speed_after:,.0f}</b> {space}/s</td></tr>"
+            f"<b style='color:#e8641b'>{peak_after}</b> {space}/s</td></tr>"
             f"<tr><td>Speed at hold edges</td><td colspan='3'>"
             f"<b>{hold_edge_text(f.hold_edge_speed_before)}</b> → "
-            f"<b style='color:#e8641b'>{hold_edge_text(f.hold_edge_speed_after)}</b>"
+            f"<b style='color:#e8641b'>{edge_after}</b>"
             f" of the moving speed</td></tr>"
             f"<tr><td>Speed spikes</td><td colspan='3'>"
             f"<b>{100 * f.speed_spikes_before:.1f}%</b> → "
-            f"<b style='color:#e8641b'>{100 * f.speed_spikes_after:.1f}%</b> of frames</td></tr>"
+            f"<b style='color:#e8641b'>{spikes_after}</b> of frames</td></tr>"
             f"{off_path}</table>"
         )
 
