@@ -22,6 +22,7 @@ first and last pose, and shows only original poses (every pose stays on the path
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -124,31 +125,55 @@ def _check_finite(where: str, value: object) -> None:
 
 def typical_speed(original: Trajectory) -> float:
     """Median speed (space units per second) of ``original`` while it moves; 0 if it never does."""
-    speed = np.linalg.norm(np.diff(original.points, axis=0), axis=1) / np.diff(original.t)
-    mean = original.length() / original.duration
-    moving = speed[speed > 0.05 * mean] if mean > 0 else speed[:0]
-    return float(np.median(moving)) if moving.size else 0.0
+    return _facts(original)[1]
 
 
 def _arc(original: Trajectory) -> FloatArray:
     """Arc length (space units) of ``original`` at each of its samples."""
+    return _facts(original)[0]
+
+
+#: Per-motion arc lengths and typical speeds, kept for the last few motions: every timing edit
+#: and every control change asks for them again.
+_FACTS: dict[int, tuple[weakref.ref, FloatArray, float]] = {}
+_FACTS_KEPT = 4
+
+
+def _facts(original: Trajectory) -> tuple[FloatArray, float]:
+    kept = _FACTS.get(id(original))
+    if kept is not None and kept[0]() is original:
+        return kept[1], kept[2]
     steps = np.linalg.norm(np.diff(original.points, axis=0), axis=1)
-    return np.concatenate([[0.0], np.cumsum(steps)])
+    arc = np.concatenate([[0.0], np.cumsum(steps)])
+    speed = steps / np.diff(original.t)
+    mean = arc[-1] / original.duration
+    moving = speed[speed > 0.05 * mean] if mean > 0 else speed[:0]
+    typical = float(np.median(moving)) if moving.size else 0.0
+    while len(_FACTS) >= _FACTS_KEPT:
+        _FACTS.pop(next(iter(_FACTS)))
+    _FACTS[id(original)] = (weakref.ref(original), arc, typical)
+    return arc, typical
+
+
+def _output_times_of(sources: FloatArray, grid_t: FloatArray, warp: FloatArray) -> FloatArray:
+    """Output times at which ``warp`` shows original times ``sources`` (the middle of a rest)."""
+    lo = np.searchsorted(warp, sources, side="left")
+    hi = np.searchsorted(warp, sources, side="right")
+    last = len(warp) - 1
+    lo_c, hi_c = np.minimum(lo, last), np.clip(hi - 1, 0, last)
+    rest = 0.5 * (grid_t[lo_c] + grid_t[hi_c])  # the warp rests exactly at the source
+    prev = np.maximum(lo - 1, 0)
+    w0, w1 = warp[prev], warp[lo_c]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.where(w1 > w0, (sources - w0) / (w1 - w0), 0.0)
+    between = grid_t[prev] + u * (grid_t[lo_c] - grid_t[prev])
+    out = np.where(hi > lo, rest, np.where(lo == 0, grid_t[0], between))
+    return np.where(lo >= len(warp), grid_t[-1], out)
 
 
 def _output_time_of(source: float, grid_t: FloatArray, warp: FloatArray) -> float:
     """An output time at which ``warp`` shows original time ``source`` (the middle of a rest)."""
-    lo = int(np.searchsorted(warp, source, side="left"))
-    hi = int(np.searchsorted(warp, source, side="right"))
-    if lo >= len(warp):
-        return float(grid_t[-1])
-    if hi > lo:  # the warp rests exactly at ``source``
-        return float(0.5 * (grid_t[lo] + grid_t[hi - 1]))
-    if lo == 0:
-        return float(grid_t[0])
-    w0, w1 = warp[lo - 1], warp[lo]
-    u = (source - w0) / (w1 - w0) if w1 > w0 else 0.0
-    return float(grid_t[lo - 1] + u * (grid_t[lo] - grid_t[lo - 1]))
+    return float(_output_times_of(np.array([source]), grid_t, warp)[0])
 
 
 def find_holds(
@@ -161,27 +186,30 @@ def find_holds(
     `HOLD_SPEED_FRACTION` × the original's typical speed. Extremes that share a run share one
     hold (the first one names it).
     """
+    sources = np.asarray(extremes, dtype=np.float64)
+    if not len(sources):
+        return []
     arc = np.interp(warp, original.t, _arc(original))
     speed = np.abs(np.diff(arc)) / np.diff(grid_t)
     slow = speed < HOLD_SPEED_FRACTION * typical_speed(original)
+    # runs of equal `slow`: each step's run, and each run's first and last step
+    change = np.r_[True, slow[1:] != slow[:-1]]
+    run_of = np.cumsum(change) - 1
+    run_first = np.flatnonzero(change)
+    run_last = np.r_[run_first[1:], len(slow)] - 1
+    at = _output_times_of(sources, grid_t, warp)
+    seg = np.clip(np.searchsorted(grid_t, at, side="right") - 1, 0, len(slow) - 1)
+    # passing through: a hold of length zero unless the step next to it rests
+    before = (seg > 0) & slow[np.maximum(seg - 1, 0)]
+    after = (seg + 1 < len(slow)) & slow[np.minimum(seg + 1, len(slow) - 1)]
+    step = np.where(slow[seg], seg, np.where(before, seg - 1, np.where(after, seg + 1, -1)))
     holds: list[Hold] = []
-    for source in np.asarray(extremes, dtype=np.float64):
-        at = _output_time_of(float(source), grid_t, warp)
-        seg = int(np.clip(np.searchsorted(grid_t, at, side="right") - 1, 0, len(slow) - 1))
-        if not slow[seg]:
-            # passing through: a hold of length zero unless the step next to it rests
-            neighbours = [s for s in (seg - 1, seg + 1) if 0 <= s < len(slow) and slow[s]]
-            if not neighbours:
-                holds.append(Hold(float(source), at, at))
-                continue
-            seg = neighbours[0]
-        first = seg
-        while first > 0 and slow[first - 1]:
-            first -= 1
-        last = seg
-        while last + 1 < len(slow) and slow[last + 1]:
-            last += 1
-        start, end = float(grid_t[first]), float(grid_t[last + 1])
+    for source, t_at, s in zip(sources, at, step, strict=True):
+        if s < 0:
+            holds.append(Hold(float(source), float(t_at), float(t_at)))
+            continue
+        run = run_of[s]
+        start, end = float(grid_t[run_first[run]]), float(grid_t[run_last[run] + 1])
         if holds and holds[-1].start == start and holds[-1].end == end:
             continue
         holds.append(Hold(float(source), start, end))

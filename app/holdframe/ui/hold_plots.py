@@ -40,12 +40,11 @@ class HoldPlotMarkers:
 
     def refresh(self) -> None:
         doc, panel = self.doc, self.panel
-        for label in self.labels:
-            # a rebuilt panel (another kind of motion) has deleted its old plots' items
-            if shiboken6.isValid(label) and label.scene() is not None:
-                label.scene().removeItem(label)
-        self.labels = []
+        # a rebuilt panel (another kind of motion) has deleted its old plots' items
+        self.labels = [t for t in self.labels if shiboken6.isValid(t) and t.scene() is not None]
         if doc.original is None or doc.result is None or not getattr(panel, "_rows", None):
+            for label in self.labels:
+                label.hide()
             return
         holds = shown_holds(doc)
         mid = np.array([0.5 * (h.start + h.end) for h in holds])
@@ -53,13 +52,22 @@ class HoldPlotMarkers:
         source = doc.result.warp(mid) if len(mid) else np.zeros(0)
         warp = self._scatter(panel.warp_plot)
         warp.setData(mid, source)
-        for h, x, y in zip(holds, mid, source, strict=True):
-            frames = doc.hold_frames(h)
-            if frames >= 2:
-                text = pg.TextItem(f"×{frames}", color="#c0392b", anchor=(0, 1))
-                text.setPos(x, y)
-                panel.warp_plot.addItem(text, ignoreBounds=True)
-                self.labels.append(text)
+        shown = [
+            (f"×{frames}", x, y)
+            for h, x, y in zip(holds, mid, source, strict=True)
+            if (frames := doc.hold_frames(h)) >= 2
+        ]
+        # labels are kept and reused: making and removing items costs more than the drawing
+        while len(self.labels) < len(shown):
+            text = pg.TextItem("", color="#c0392b", anchor=(0, 1))
+            panel.warp_plot.addItem(text, ignoreBounds=True)
+            self.labels.append(text)
+        for label, (caption, x, y) in zip(self.labels, shown, strict=False):
+            label.setText(caption)
+            label.setPos(x, y)
+            label.show()
+        for label in self.labels[len(shown) :]:
+            label.hide()
         poses = doc.original.at(source) if len(source) else np.zeros((0, doc.original.dim))
         for row, column in enumerate(panel._columns):
             plot = panel.plots.getItem(row, 1)
