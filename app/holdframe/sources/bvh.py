@@ -336,11 +336,6 @@ def _exact(value: float) -> str:
     return "0" if text in ("0.0", "-0.0") else text
 
 
-def _format(value: float) -> str:
-    text = f"{value:.6f}".rstrip("0").rstrip(".")
-    return "0" if text in ("-0", "") else text
-
-
 def bvh_text(bvh: BVH) -> str:
     """The BVH file text of ``bvh``."""
     out = ["HIERARCHY"]
@@ -368,5 +363,5 @@ def bvh_text(bvh: BVH) -> str:
     out.append(f"Frames: {len(bvh.frames)}")
     out.append(f"Frame Time: {float(bvh.frame_time)!r}")  # every digit: it reads back exactly
     for row in bvh.frames:
-        out.append(" ".join(_format(v) for v in row))
+        out.append(" ".join(map(_exact, row)))  # every digit: each value reads back exactly
     return "\n".join(out) + "\n"
