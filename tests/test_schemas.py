@@ -196,24 +196,29 @@ def editor_files(qapp, cli_files, tmp_path_factory) -> dict[str, Path]:
 
     d = tmp_path_factory.mktemp("editor")
     out: dict[str, Path] = {}
+    docs: list[Document] = []
 
     doc = Document()
+    docs.append(doc)
     keys = np.array([[100.0, 400.0], [300.0, 150.0], [520.0, 380.0]])
     doc.set_motion(Motion.from_keys(keys, 0.4, np.array([0.0, 0.5, 1.4]), np.array([0, 0.3, 0])))
     out["keyframes"] = d / "keyframes.json"
     doc.save(out["keyframes"])
 
     doc = Document()
+    docs.append(doc)
     doc.load(cli_files["rigid"])
     out["rigid"] = d / "rigid.json"
     doc.save(out["rigid"])
 
     doc = Document()
+    docs.append(doc)
     doc.load(CAPTURE)
     out["capture"] = d / "capture.json"
     doc.save(out["capture"])
 
     doc = Document()
+    docs.append(doc)
     stroke = load_timed_path(asset("examples/stroke.json")).original
     pressure = np.linspace(0.2, 0.9, len(stroke))
     doc.set_motion(Motion(stroke, "sketch", pressure=pressure))
@@ -221,6 +226,7 @@ def editor_files(qapp, cli_files, tmp_path_factory) -> dict[str, Path]:
     doc.save(out["pressure"])
 
     doc = Document()
+    docs.append(doc)
     doc.replace_with(load_timed_path(asset("examples/stroke.json")), None)
     doc.set_chart_fps(30.0)
     doc.set_hold_weight(float(doc.extremes[1]), 2.5)
@@ -230,6 +236,13 @@ def editor_files(qapp, cli_files, tmp_path_factory) -> dict[str, Path]:
     doc.set_method("keyframe-ease")
     out["timing"] = d / "timing.json"
     doc.save(out["timing"])
+    out["export-keyframe-ease"] = d / "export-keyframe-ease.json"
+    doc.export(out["export-keyframe-ease"], 24.0)  # File > Export: the shown method's result
+    doc.set_method("cartoon")
+    out["export-cartoon"] = d / "export-cartoon.json"
+    doc.export(out["export-cartoon"], None)
+    for doc in docs:  # no clean-state signal from a document being torn down at exit
+        doc.undo_stack.clear()
     return out
 
 
@@ -277,6 +290,14 @@ def test_the_editor_saves_timing_edits_that_validate(editor_files):
     assert [w for _, w in data["timing"]["weights"]] == [2.5]
     assert data["holdframe_editor"]["method"] == "keyframe-ease"
     assert data["holdframe_editor"]["settings"]["cartoon"]["amount"] == 2.5
+
+
+@pytest.mark.parametrize("name", ["keyframe-ease", "cartoon"])
+def test_the_editor_exports_another_methods_result_that_validates(editor_files, name):
+    data = read(editor_files[f"export-{name}"])
+    valid(data)
+    assert data["filter"]["method"] == name
+    assert ("source_t" in data["retimed"]) == METHODS[name].retimes
 
 
 # A wrong value in each extra key: (file, where, value, whether the program's reader checks it).
@@ -377,3 +398,10 @@ def test_unknown_keys_stay_allowed(editor_files):
     data["holdframe_editor"]["settings"]["a-later-method"] = {"anything": True}
     data["holdframe_editor"]["zoom"] = 2
     valid(data)
+
+
+@pytest.mark.parametrize("value", ["24", 0, -24.0, 1e9, None])
+def test_the_schema_rejects_a_wrong_frame_rate_of_a_fixed_rate_export(cli_files, value):
+    data = set_at(read(cli_files["fps"]), "retimed.fps", value)
+    with pytest.raises(jsonschema.ValidationError):
+        valid(data)
