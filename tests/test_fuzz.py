@@ -22,7 +22,7 @@ from holdframe.sources.bvh import load_bvh
 
 SENTINEL = "the old contents\n"
 FUZZ = settings(
-    max_examples=450,
+    max_examples=800,
     deadline=None,
     derandomize=True,  # the same cases on every run: a failure reproduces
     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large],

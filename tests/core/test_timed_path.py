@@ -220,3 +220,10 @@ def test_any_json_either_reads_or_gets_a_named_error(original, retimed, filt, ve
         assert str(exc) and "\n" not in str(exc)
     else:
         assert len(doc.original) >= 2
+
+
+@pytest.mark.parametrize("value", [[], {}, 3, None])
+def test_a_filter_method_that_is_not_a_name_is_named(value):
+    # found by the fuzz at 800 examples: a list here was a TypeError traceback
+    with pytest.raises(HoldframeError, match=r"^filter\.method: must be a method's name"):
+        timed_path_from_json(minimal(filter={"method": value, "sigma_s": 0.1}))

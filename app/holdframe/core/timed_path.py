@@ -262,6 +262,10 @@ def _filter_params(obj: Any) -> FilterParams | None:
     if not isinstance(obj, dict):
         raise HoldframeError("filter: must be an object")
     method = obj.get("method", "animation-bilateral")
+    if not isinstance(method, str):
+        raise HoldframeError(
+            f"filter.method: must be a method's name, got {json.dumps(method)[:60]}"
+        )
     if method in METHODS and method != "animation-bilateral":
         return None
     if method != "animation-bilateral":
