@@ -31,7 +31,6 @@ from holdframe.core.metrics import (
 )
 from holdframe.core.timed_path import (
     TimedPath,
-    load_timed_path,
     read_text,
     timed_path_json,
     write_json_atomic,
@@ -52,15 +51,18 @@ from holdframe.core.timing import (
     without_pin,
 )
 from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory, frame_times
-from holdframe.sources.bvh import BVH, bvh_text, bvh_trajectory, parse_bvh
-from holdframe.sources.keyframes import (
-    DEFAULT_SPACING,
-    MIN_SPACING,
-    check_keys,
-    check_timing,
-    default_times,
-    keyframe_trajectory,
+from holdframe.motion import (  # noqa: F401  (Motion and the mocap helpers re-exported)
+    RIGID,
+    Motion,
+    MotionKind,
+    kind_extra,
+    kind_keys,
+    kind_named,
+    mocap_column_label,
+    mocap_forward_column,
+    motion_from_timed_path,
 )
+from holdframe.sources.bvh import BVH
 from holdframe.ui.background import LatestJob
 
 ABF = "animation-bilateral"
@@ -70,89 +72,6 @@ FIGURES_DELAY_MS = 120
 #: (a 114-value capture pose makes the "near an extreme pose" test a 114-D k-d tree query).
 LIVE_FIGURES_MAX_VALUES = 30_000
 EDITOR_KEY = "holdframe_editor"
-
-
-@dataclass(frozen=True)
-class Motion:
-    """An original motion and what it was made from.
-
-    Attributes:
-        trajectory: the motion the methods work on.
-        kind: 'sketch' (drawn), 'keyframes', 'rigid' (physics) or 'mocap'.
-        pressure: pen pressure per sample (sketches drawn with a tablet).
-        keys, spacing: the keyframes (K × 2, sheet px) and the seconds between new keys.
-        key_times, key_holds: each key's time and how long it is held (s), for keyframes.
-        rigid: for a simulated body, {'scene', 'params', 'angle_scale', 'angle' (radians)}.
-        bvh: for motion capture, the parsed capture.
-    """
-
-    trajectory: Trajectory
-    kind: str = "sketch"
-    pressure: FloatArray | None = None
-    keys: FloatArray | None = None
-    spacing: float = DEFAULT_SPACING
-    key_times: FloatArray | None = None
-    key_holds: FloatArray | None = None
-    rigid: dict[str, Any] = field(default_factory=dict)
-    bvh: BVH | None = None
-
-    @staticmethod
-    def from_keys(
-        keys: FloatArray,
-        spacing: float = DEFAULT_SPACING,
-        times: FloatArray | None = None,
-        holds: FloatArray | None = None,
-    ) -> Motion | None:
-        """The in-betweened motion of ``keys`` (None with fewer than two keys).
-
-        Key i at ``times[i]`` s held ``holds[i]`` s (default: every ``spacing`` s, no holds).
-        """
-        k = np.asarray(keys, dtype=np.float64).reshape(-1, 2)
-        if len(k) < 2:
-            return None
-        t = default_times(len(k), spacing) if times is None else np.asarray(times, dtype=float)
-        h = np.zeros(len(k)) if holds is None else np.asarray(holds, dtype=float)
-        traj = keyframe_trajectory(k, spacing, times=t, holds=h)
-        return Motion(traj, "keyframes", keys=k, spacing=spacing, key_times=t, key_holds=h)
-
-    def with_key_timing(self, index: int, time: float | None, hold: float | None) -> Motion:
-        """This keyframe motion with key ``index`` at ``time`` s and/or held ``hold`` s.
-
-        A time is clamped between its neighbours (and their holds); a hold that reaches the
-        next key pushes it and the keys after it later. Raises `HoldframeError` for a timing
-        the keys cannot have (longer than `MAX_SPACING` per key).
-        """
-        times, holds = self.key_times.copy(), self.key_holds.copy()
-        if hold is not None:
-            holds[index] = max(0.0, float(hold))
-            if index + 1 < len(times):  # a longer hold pushes the later keys later
-                need = times[index] + holds[index] + MIN_SPACING - times[index + 1]
-                times[index + 1 :] += max(0.0, need)
-        if time is not None and index > 0:
-            lo = times[index - 1] + holds[index - 1] + MIN_SPACING
-            hi = times[index + 1] - holds[index] - MIN_SPACING if index + 1 < len(times) else None
-            times[index] = max(float(time), lo) if hi is None else min(max(float(time), lo), hi)
-        motion = Motion.from_keys(self.keys, self.spacing, times, holds)
-        assert motion is not None
-        return motion
-
-    @staticmethod
-    def from_rigid(angle: FloatArray, xy: FloatArray, t: FloatArray, info: dict) -> Motion:
-        scale = float(info.get("angle_scale", 30.0))
-        traj = Trajectory(t, np.c_[xy, np.asarray(angle) * scale], field="simulation")
-        rigid = {**info, "angle": np.asarray(angle), "angle_scale": scale}
-        return Motion(traj, "rigid", rigid=rigid)
-
-    def with_angle_scale(self, scale: float) -> Motion:
-        """The same rigid-body motion with orientation scaled by ``scale`` px."""
-        xy = self.trajectory.points[:, :2]
-        return Motion.from_rigid(
-            self.rigid["angle"], xy, self.trajectory.t, {**self.rigid, "angle_scale": scale}
-        )
-
-    @staticmethod
-    def from_bvh(bvh: BVH) -> Motion:
-        return Motion(bvh_trajectory(bvh), "mocap", bvh=bvh)
 
 
 @dataclass(frozen=True)
@@ -175,23 +94,11 @@ def _extra_json(snap: DocumentSnapshot) -> dict[str, Any]:
     extra = {
         k: v
         for k, v in snap.extra.items()
-        if k not in ("keyframes", "rigid_body", "mocap", EDITOR_KEY, TIMING_KEY)
+        if k not in (*kind_keys(), EDITOR_KEY, TIMING_KEY)
     }
     if not snap.timing.empty or snap.chart_fps != CHART_FPS:
         extra[TIMING_KEY] = timing_json(snap.timing, snap.chart_fps)
-    m = snap.motion
-    if m is not None and m.kind == "keyframes":
-        extra["keyframes"] = {
-            "keys": m.keys.tolist(),
-            "spacing": m.spacing,
-            "times": np.asarray(m.key_times).tolist(),
-            "holds": np.asarray(m.key_holds).tolist(),
-        }
-    if m is not None and m.kind == "rigid":
-        info = {k: v for k, v in m.rigid.items() if k != "angle"}
-        extra["rigid_body"] = {**info, "angle": np.asarray(m.rigid["angle"]).tolist()}
-    if m is not None and m.kind == "mocap":
-        extra["mocap"] = {"bvh": bvh_text(m.bvh)}
+    extra.update(kind_extra(snap.motion))
     others = {k: v for k, v in snap.settings.items() if k != ABF}
     extra[EDITOR_KEY] = {"method": snap.method, "settings": others}
     return extra
@@ -247,13 +154,7 @@ class _Opened:
 
 def _units_for(motion: Motion | None, current: dict[str, str]) -> dict[str, str]:
     """The units a document of ``motion`` writes (``current`` without a motion)."""
-    if motion is None:
-        return current
-    if motion.kind == "rigid":
-        return {"time": "s", "space": "px", "pose": "rigid-2d"}
-    if motion.kind == "mocap":
-        return {"time": "s", "space": "bvh", "pose": "bvh-joints"}
-    return {"time": "s", "space": "px"}
+    return current if motion is None else motion.spec.units
 
 
 @contextlib.contextmanager
@@ -446,7 +347,13 @@ class Document(QObject):
 
     @property
     def kind(self) -> str | None:
+        """The name of the motion's kind (`Motion.kind`), None without a motion."""
         return self.motion.kind if self.motion else None
+
+    @property
+    def spec(self) -> MotionKind:
+        """The motion's kind (`holdframe.motion.KINDS`); a sketch's without a motion."""
+        return kind_named(self.kind)
 
     @property
     def params(self) -> FilterParams:
@@ -585,7 +492,7 @@ class Document(QObject):
     ) -> None:
         """Key ``index``'s time and/or hold (s) in a keyframe motion; one drag is one step."""
         m = self.motion
-        if m is None or m.kind != "keyframes" or not 0 <= index < len(m.keys):
+        if m is None or not m.spec.keyed or not 0 <= index < len(m.keys):
             return
         motion = m.with_key_timing(index, time, hold)
         if not (
@@ -748,15 +655,21 @@ class Document(QObject):
         what is wrong, and the document, its path, its undo history and its modified state
         are exactly as they were.
         """
+        from holdframe import io
+
         path = Path(path)
         with _as_holdframe_error(path.name):
-            if path.suffix.lower() == ".bvh":
-                bvh = parse_bvh(read_text(path), str(path))
+            text = read_text(path)
+            fmt = io.reader_for(path, text)  # by suffix, else by content (the format table)
+            data = fmt.read(text, str(path))
+            if isinstance(data, BVH):
                 # saving writes a timed path, never over the capture: no path, only a source
-                opened = self._prepare(Motion.from_bvh(bvh), ABF, default_settings())
+                opened = self._prepare(Motion.from_bvh(data), ABF, default_settings())
                 self._commit(opened, None, {}, source_path=path)
                 return
-            doc = load_timed_path(path)
+            if not isinstance(data, TimedPath):
+                raise HoldframeError(f"{path.name}: {fmt.label} cannot be opened in the editor")
+            doc = data
             opened = self._prepare_timed_path(doc)
         self._commit(opened, path, dict(doc.extra))
 
@@ -927,7 +840,7 @@ class Document(QObject):
         m = self.motion
         if self.original is None or self.result is None or m is None:
             raise HoldframeError("there is no motion to export")
-        rigid = m.kind == "rigid"
+        rigid = m.spec is RIGID
         return io.Export(
             original=self.original,
             result=self.result,
@@ -958,24 +871,6 @@ class Document(QObject):
         return frames_in(hold, self.time_range()[0], self.chart_fps)
 
 
-def mocap_forward_column(traj: Trajectory) -> int:
-    """The pose column of the root's horizontal coordinate (x or z) that travels farthest.
-
-    A capture's pose vector ends with the root position (x, height y, z; BVH is y-up), and a walk
-    may go along either horizontal axis (the CMU walk goes along z).
-    """
-    d = traj.dim
-    x, z = d - 3, d - 1
-    span = np.ptp(traj.points[:, [x, z]], axis=0)
-    return x if span[0] >= span[1] else z
-
-
-def mocap_column_label(traj: Trajectory, column: int) -> str:
-    """'root x', 'root height' or 'root z' for the root's columns of a capture pose."""
-    names = {traj.dim - 3: "root x", traj.dim - 2: "root height", traj.dim - 1: "root z"}
-    return names.get(column, f"pose value {column}")
-
-
 def figures_pending(f: TimingFigures) -> bool:
     """Whether some of the figures are still to be measured."""
     return math.isnan(f.share_near_extremes_after) or math.isnan(f.path_deviation)
@@ -997,112 +892,3 @@ def pending_figures(original: Trajectory, reference: TimingReference) -> TimingF
         speed_spikes_before=reference.speed_spikes,
         speed_spikes_after=math.nan,
     )
-
-
-def motion_from_timed_path(doc: TimedPath) -> Motion:
-    """Rebuild a document's motion, with its keyframes, rigid body or capture if it has them.
-
-    Every extra key the editor reads is validated here; errors name the field (`HoldframeError`).
-    """
-    extra = doc.extra
-    mocap = extra.get("mocap")
-    if mocap is not None:
-        if not isinstance(mocap, dict) or not isinstance(mocap.get("bvh"), str):
-            raise HoldframeError("mocap: must be an object with the capture's text in 'bvh'")
-        return Motion.from_bvh(parse_bvh(mocap["bvh"], "mocap.bvh"))
-    keys = extra.get("keyframes")
-    if keys is not None:
-        if not isinstance(keys, dict) or "keys" not in keys:
-            raise HoldframeError("keyframes: must be an object with 'keys' and 'spacing'")
-        spacing = keys.get("spacing", DEFAULT_SPACING)
-        if isinstance(spacing, bool) or not isinstance(spacing, int | float):
-            raise HoldframeError(f"keyframes.spacing: must be a number of seconds, got {spacing!r}")
-        if not isinstance(keys["keys"], list) or not all(
-            isinstance(row, list)
-            and all(isinstance(v, int | float) and not isinstance(v, bool) for v in row)
-            for row in keys["keys"]
-        ):
-            raise HoldframeError("keyframes.keys: must be rows of numbers")
-        try:
-            k = check_keys(keys["keys"], float(spacing))
-            times = keys.get("times")  # files before per-key times have only the spacing
-            holds = keys.get("holds")
-            if times is not None or holds is not None:
-                times, holds = check_timing(
-                    default_times(len(k), float(spacing)) if times is None else times,
-                    holds,
-                    len(k),
-                )
-        except OverflowError:
-            raise HoldframeError("keyframes: a number is beyond the range of numbers") from None
-        except (HoldframeError, TypeError, ValueError) as exc:
-            message = str(exc)
-            prefix = "" if message.startswith("keyframes") else "keyframes: "
-            raise HoldframeError(f"{prefix}{message}") from None
-        if k.shape[1] != 2:
-            raise HoldframeError(f"keyframes.keys: must be (x, y) rows, got {k.shape[1]} columns")
-        motion = Motion.from_keys(k, float(spacing), times, holds)
-        if motion is not None:
-            return motion
-    rigid = extra.get("rigid_body")
-    if doc.units.get("pose") == "rigid-2d" and doc.original.dim == 3 and rigid is not None:
-        return _rigid_motion(doc, rigid)
-    return Motion(doc.original, "sketch", pressure=doc.pressure)
-
-
-def _rigid_motion(doc: TimedPath, rigid: Any) -> Motion:
-    """A simulated body's motion from ``rigid_body`` (validated: scene, L, angles)."""
-    from holdframe.core.limits import ANGLE_SCALE_MAX
-
-    if not isinstance(rigid, dict):
-        raise HoldframeError("rigid_body: must be an object")
-    scale = rigid.get("angle_scale", 30.0)
-    if (
-        isinstance(scale, bool)
-        or not isinstance(scale, int | float)
-        or not (0.0 <= scale <= ANGLE_SCALE_MAX)
-    ):
-        raise HoldframeError(
-            f"rigid_body.angle_scale: must be a number from 0 to {ANGLE_SCALE_MAX:g} px, "
-            f"got {str(scale)[:40]!r}"
-        )
-    scale = float(scale)
-    for key, kind in (("scene", str), ("params", dict), ("segments", list)):
-        if key in rigid and not isinstance(rigid[key], kind):
-            raise HoldframeError(f"rigid_body.{key}: must be a {kind.__name__}")
-
-    def number(v: Any) -> bool:
-        return (
-            isinstance(v, int | float)
-            and not isinstance(v, bool)
-            and math.isfinite(v if isinstance(v, float) else 0.0)
-            and abs(v) <= 1e100
-        )
-
-    for key, value in (rigid.get("params") or {}).items():
-        if not number(value):
-            raise HoldframeError(f"rigid_body.params.{key}: must be a number")
-    for i, seg in enumerate(rigid.get("segments") or []):
-        if not (isinstance(seg, list) and len(seg) == 4 and all(number(v) for v in seg)):
-            raise HoldframeError(f"rigid_body.segments[{i}]: must be 4 numbers (x0, y0, x1, y1)")
-    angle = rigid.get("angle")
-    if angle is not None:
-        if not isinstance(angle, list) or len(angle) != len(doc.original):
-            raise HoldframeError(
-                f"rigid_body.angle: must be a list of {len(doc.original)} angles (radians)"
-            )
-        for i, v in enumerate(angle):
-            if isinstance(v, bool) or not isinstance(v, int | float):
-                raise HoldframeError(
-                    f"rigid_body.angle[{i}]: must be a number, got {str(v)[:40]!r}"
-                )
-            if not ((isinstance(v, int) and abs(v) <= 1e6) or isinstance(v, float)):
-                raise HoldframeError(f"rigid_body.angle[{i}]: is out of range")
-        a = np.asarray(angle, dtype=float)
-        if not np.all(np.isfinite(a)) or np.abs(a).max() > 1e6:
-            raise HoldframeError("rigid_body.angle: angles must be finite radians (at most 1e6)")
-    else:
-        a = doc.original.points[:, 2] / scale if scale > 0 else np.zeros(len(doc.original))
-    info = {k: v for k, v in rigid.items() if k != "angle"}
-    info["angle_scale"] = scale
-    return Motion.from_rigid(a, doc.original.points[:, :2], doc.original.t, info)
