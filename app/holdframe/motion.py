@@ -49,6 +49,8 @@ class Motion:
         key_times, key_holds: each key's time and how long it is held (s), for keyframes.
         rigid: for a simulated body, {'scene', 'params', 'angle_scale', 'angle' (radians)}.
         bvh: for motion capture, the parsed capture.
+        data: what a kind without fields of its own here was made from (its decoded extra key;
+            see `MotionKind`), so that a new kind needs nothing but its `MotionKind`.
     """
 
     trajectory: Trajectory
@@ -60,6 +62,7 @@ class Motion:
     key_holds: FloatArray | None = None
     rigid: dict[str, Any] = field(default_factory=dict)
     bvh: BVH | None = None
+    data: dict[str, Any] = field(default_factory=dict)
 
     @property
     def spec(self) -> MotionKind:

@@ -189,7 +189,7 @@ class MotionCanvas(QWidget):
     def draws_path(self) -> bool:
         """True when the motion is a path on the sheet (sketch, keyframes, rigid body)."""
         m = self.doc.motion
-        return m is not None and m.kind != "mocap" and m.trajectory.dim >= 2
+        return m is not None and m.spec.draws_path and m.trajectory.dim >= 2
 
     # -- keyframes -----------------------------------------------------------------------------
     def set_retime_mode(self, on: bool) -> None:
@@ -233,7 +233,7 @@ class MotionCanvas(QWidget):
         if self._drag_keys is not None:
             return self._drag_keys
         m = self.doc.motion
-        if m is not None and m.kind == "keyframes":
+        if m is not None and m.spec.keyed:
             return m.keys
         return np.asarray(self.pending_keys, dtype=float).reshape(-1, 2)
 
@@ -249,7 +249,7 @@ class MotionCanvas(QWidget):
     def key_timing(self) -> tuple[FloatArray, FloatArray]:
         """Per-key times and holds (s) of the keyframe motion (even spacing before there is one)."""
         m = self.doc.motion
-        if m is not None and m.kind == "keyframes" and m.key_times is not None:
+        if m is not None and m.spec.keyed and m.key_times is not None:
             return m.key_times, m.key_holds
         count = len(self.keys())
         return np.arange(count) * self._spacing(), np.zeros(count)
@@ -274,7 +274,7 @@ class MotionCanvas(QWidget):
         motion = Motion.from_keys(keys, self._spacing(), times, holds)
         if motion is None:
             self.pending_keys = [tuple(k) for k in keys]
-            if self.doc.motion is not None and self.doc.motion.kind == "keyframes":
+            if self.doc.motion is not None and self.doc.motion.spec.keyed:
                 self.doc.set_motion(None, text)
             self.invalidate()
             return
@@ -283,7 +283,7 @@ class MotionCanvas(QWidget):
 
     def _spacing(self) -> float:
         m = self.doc.motion
-        return m.spacing if m is not None and m.kind == "keyframes" else 0.5
+        return m.spacing if m is not None and m.spec.keyed else 0.5
 
     def add_key(self, x: float, y: float) -> None:
         """Append a keyframe at sheet position (x, y)."""
@@ -636,11 +636,11 @@ class MotionCanvas(QWidget):
         elif doc.motion is None:
             if not self.pending_keys:
                 self._draw_hint(painter, sheet)
-        elif not self.draws_path and doc.motion.kind != "mocap":
+        elif not self.draws_path and not doc.motion.spec.draws_skeleton:
             self._draw_hint(painter, sheet, "This motion has one coordinate: see its plots.")
         elif self.draws_path:
             traj = doc.original
-            if doc.motion.kind == "rigid":
+            if doc.motion.spec.turns:  # a rigid body: its scene
                 self._draw_scene(painter, doc.motion.rigid.get("segments") or [])
             if self.show_path:
                 painter.setPen(QPen(PATH_COLOUR, 3.0, *PATH_PEN))
@@ -648,7 +648,7 @@ class MotionCanvas(QWidget):
             if self.show_original_ticks:
                 painter.setPen(QPen(ORIGINAL_COLOUR, 2.0, *TICK_PEN))
                 painter.drawPath(self._tick_path(traj.at, doc.chart_times(), -1.0))
-        if self.keyframe_mode or (doc.motion is not None and doc.motion.kind == "keyframes"):
+        if self.keyframe_mode or (doc.motion is not None and doc.motion.spec.keyed):
             self._draw_keys(painter)
         if doc.motion is not None:
             self._draw_legend(painter, sheet)
@@ -675,7 +675,7 @@ class MotionCanvas(QWidget):
         doc = self.doc
         if doc.motion is None or doc.result is None or self._drag_keys is not None:
             return
-        if doc.motion.kind == "mocap":
+        if doc.motion.spec.draws_skeleton:
             self._draw_skeletons(painter)
             return
         if not self.draws_path:
@@ -719,7 +719,7 @@ class MotionCanvas(QWidget):
     def sprite_angles(self) -> tuple[float, float]:
         """Rotation of the two sprites at the playhead, degrees clockwise (rigid bodies)."""
         m = self.doc.motion
-        if m is None or m.kind != "rigid" or self.doc.result is None:
+        if m is None or not m.spec.turns or self.doc.result is None:
             return 0.0, 0.0
         tau = self.doc.playhead
         angle = m.rigid["angle"]
@@ -742,7 +742,7 @@ class MotionCanvas(QWidget):
         angles = self.sprite_angles()
         size = self.sprite.size * min(max(self.scale(), 0.6), 1.6)
         m = self.doc.motion
-        pivot = m.rigid.get("pivot") if m is not None and m.kind == "rigid" else None
+        pivot = m.rigid.get("pivot") if m is not None and m.spec.turns else None
         if pivot is not None and len(pivot) == 2:  # a pendulum: its rod and pivot
             hub = self.to_widget(float(pivot[0]), float(pivot[1]))
             for pose, colour, opacity in (
@@ -871,7 +871,7 @@ class MotionCanvas(QWidget):
         painter.setFont(font)
         x = sheet.left() + 12
         y = sheet.top() + 20
-        if self.doc.motion is not None and self.doc.motion.kind == "mocap":
+        if self.doc.motion is not None and self.doc.motion.spec.draws_skeleton:
             return
         for label, colour in (("original", ORIGINAL_COLOUR), ("result", RETIMED_COLOUR)):
             painter.setPen(Qt.PenStyle.NoPen)

@@ -23,7 +23,7 @@ from holdframe.core.methods import METHODS, compare_each
 from holdframe.core.metrics import timing_reference
 from holdframe.sources.physics import COMMON, SCENES
 from holdframe.ui.background import LatestJob
-from holdframe.ui.document import Document, mocap_column_label, mocap_forward_column
+from holdframe.ui.document import Document
 from holdframe.ui.panel import hold_edge_text
 
 METHOD_COLOURS = {
@@ -224,10 +224,10 @@ class CompareWindow(QDialog):
     # -- drawing -------------------------------------------------------------------------------
     def _column(self) -> int:
         traj = self.doc.original
-        return mocap_forward_column(traj) if self.doc.kind == "mocap" else 0
+        return self.doc.spec.value_column(traj)
 
     def _path_like(self) -> bool:
-        return self.doc.kind != "mocap" and self.doc.original.dim >= 2
+        return self.doc.spec.draws_path and self.doc.original.dim >= 2
 
     def _show_original(self, traj) -> None:
         doc = self.doc
@@ -255,7 +255,7 @@ class CompareWindow(QDialog):
             column = self._column()
             self.plot.getViewBox().invertY(False)
             self.plot.setAspectLocked(False)
-            label = mocap_column_label(traj, column) if doc.kind == "mocap" else "value"
+            label = doc.spec.column_label(traj, column)
             self.plot.setLabel("left", label)
             self.plot.setLabel("bottom", "time (s)")
             self._original_curve = self.plot.plot(

@@ -91,11 +91,7 @@ class DocumentSnapshot:
 
 
 def _extra_json(snap: DocumentSnapshot) -> dict[str, Any]:
-    extra = {
-        k: v
-        for k, v in snap.extra.items()
-        if k not in (*kind_keys(), EDITOR_KEY, TIMING_KEY)
-    }
+    extra = {k: v for k, v in snap.extra.items() if k not in (*kind_keys(), EDITOR_KEY, TIMING_KEY)}
     if not snap.timing.empty or snap.chart_fps != CHART_FPS:
         extra[TIMING_KEY] = timing_json(snap.timing, snap.chart_fps)
     extra.update(kind_extra(snap.motion))

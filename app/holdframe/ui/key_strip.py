@@ -36,7 +36,7 @@ class KeyStrip(QWidget):
 
     def _timing(self):
         m = self.doc.motion
-        if m is None or m.kind != "keyframes" or m.key_times is None:
+        if m is None or not m.spec.keyed or m.key_times is None:
             return None
         return m.key_times, m.key_holds
 

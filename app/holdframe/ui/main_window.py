@@ -38,6 +38,7 @@ from PySide6.QtWidgets import (
 from holdframe import io
 from holdframe.core.errors import HoldframeError
 from holdframe.core.timed_path import load_timed_path, write_text_atomic
+from holdframe.motion import RIGID, kind_named
 from holdframe.resources import asset
 from holdframe.sources.physics import rigid_body_info, simulate
 from holdframe.ui.autosave import Autosaver, orphaned_autosaves, remove_orphan
@@ -77,12 +78,9 @@ def default_data_dir() -> Path:
 
 
 def export_formats(kind: str | None) -> list[io.Format]:
-    """The formats File ▸ Export offers for a motion of ``kind`` (from `holdframe.io`)."""
-
-    def fits(needs: str) -> bool:
-        return {"mocap": kind == "mocap", "planar": kind != "mocap"}.get(needs, True)
-
-    return io.writable(fits)
+    """The formats File ▸ Export offers for a motion of ``kind`` (a `holdframe.motion.KINDS`
+    name; None without a motion), from `holdframe.io`."""
+    return io.writable(kind_named(kind).fits)
 
 
 class ExportDialog(QDialog):
@@ -457,7 +455,7 @@ class MainWindow(QMainWindow):
         except HoldframeError as exc:
             self.show_error("Cannot open file", str(exc))
             return False
-        self.canvas.set_keyframe_mode(self.doc.kind == "keyframes")
+        self.canvas.set_keyframe_mode(self.doc.spec.keyed)
         self.example_name = None
         self._update_title()
         self.add_recent(Path(path))
@@ -482,7 +480,7 @@ class MainWindow(QMainWindow):
     def simulate_dialog(self) -> None:
         m = self.doc.motion
         scene, values = "bounce", {}
-        if m is not None and m.kind == "rigid":
+        if m is not None and m.spec is RIGID:
             scene, values = m.rigid.get("scene", "bounce"), dict(m.rigid.get("params", {}))
         dialog = SimulateDialog(self, scene, values)
         if dialog.exec() == QDialog.DialogCode.Accepted:
@@ -551,7 +549,7 @@ class MainWindow(QMainWindow):
             return
         formats = export_formats(self.doc.kind)
         dialog = ExportDialog(self, formats)
-        default = "bvh" if self.doc.kind == "mocap" else "json"
+        default = self.doc.spec.default_export
         dialog.format.setCurrentIndex(max(dialog.format.findData(default), 0))
         dialog.fps.setValue(self.doc.chart_fps)
         if dialog.exec() != QDialog.DialogCode.Accepted:

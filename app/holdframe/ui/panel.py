@@ -36,7 +36,8 @@ from holdframe.core.methods import METHODS, method
 from holdframe.core.params import Param
 from holdframe.core.speed import retimed_speed_curve, speed_curve
 from holdframe.core.trajectory import FloatArray, Trajectory
-from holdframe.ui.document import ABF, Document, mocap_column_label, mocap_forward_column
+from holdframe.motion import RIGID
+from holdframe.ui.document import ABF, Document
 
 ORIGINAL_PEN = {"color": "#2f7fd0", "width": 2}
 RETIMED_PEN = {"color": "#e8641b", "width": 2}
@@ -272,19 +273,7 @@ def hold_edge_text(share: float) -> str:
 
 def plot_columns(doc: Document, traj: Trajectory) -> list[tuple[str, int]]:
     """(axis label, pose column) of the coordinates to plot for the document's kind of motion."""
-    space = doc.units.get("space", "px")
-    kind = doc.kind
-    if kind == "mocap":  # the direction the root travels, and its height
-        forward = mocap_forward_column(traj)
-        return [
-            (f"{mocap_column_label(traj, forward)} ({space})", forward),
-            (f"height ({space})", traj.dim - 2),  # short: the label fits beside its row
-        ]
-    if kind == "rigid":  # height and turn; the speed row covers the horizontal travel
-        return [(f"y ({space})", 1), (f"θ·L ({space})", 2)]
-    if traj.dim == 1:
-        return [("value", 0)]
-    return [(f"x ({space})", 0), (f"y ({space})", 1)]
+    return doc.spec.plot_columns(traj, doc.units.get("space", "px"))
 
 
 class FilterPanel(QWidget):
@@ -376,15 +365,15 @@ class FilterPanel(QWidget):
 
     def _angle_scale_changed(self, value: float) -> None:
         m = self.doc.motion
-        if m is not None and m.kind == "rigid" and value != m.rigid["angle_scale"]:
+        if m is not None and m.spec is RIGID and value != m.rigid["angle_scale"]:
             self.doc.set_motion(
                 m.with_angle_scale(value), "Change Orientation Scale", merge="angle_scale"
             )
 
     def _rebuild_controls_units(self) -> None:
         m = self.doc.motion
-        self.rigid_box.setVisible(m is not None and m.kind == "rigid")
-        if m is not None and m.kind == "rigid":
+        self.rigid_box.setVisible(m is not None and m.spec is RIGID)
+        if m is not None and m.spec is RIGID:
             self.angle_scale.set_value(m.rigid["angle_scale"])
         space = self.doc.units.get("space", "px")
         for page in self.controls.values():

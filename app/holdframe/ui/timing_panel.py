@@ -283,7 +283,7 @@ class TimingPanel(QWidget):
 
     def _show_keys(self) -> None:
         m = self.doc.motion
-        keyframes = m is not None and m.kind == "keyframes" and m.key_times is not None
+        keyframes = m is not None and m.spec.keyed and m.key_times is not None
         self.keys_box.setVisible(keyframes)
         if not keyframes:
             return
