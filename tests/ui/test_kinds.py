@@ -104,3 +104,41 @@ def test_the_built_in_kinds_answer_what_the_views_ask():
     assert not MOCAP.fits("planar") and MOCAP.fits("mocap") and not SKETCH.fits("mocap")
     traj = Trajectory([0.0, 1.0], [[0.0, 5.0, 2.0], [1.0, 7.0, 4.0]])
     assert RIGID.plot_columns(traj, "px") == [("y (px)", 1), ("θ·L (px)", 2)]
+
+
+def test_open_and_drop_choose_the_reader_from_the_format_table(window, tmp_path):
+    from PySide6.QtCore import QMimeData, QPointF, Qt, QUrl
+    from PySide6.QtGui import QDropEvent
+
+    from holdframe import io
+    from holdframe.core.timed_path import load_timed_path, parse_json_text, timed_path_from_json
+    from holdframe.resources import asset
+
+    def read_wrapped(text: str, source: str):
+        header, _, body = text.partition("\n")
+        if header != "WRAPPED":
+            raise HoldframeError(f"{source}: not a wrapped file")
+        return timed_path_from_json(parse_json_text(body, source))
+
+    stroke = asset("examples/bounce.json")
+    wrapped = tmp_path / "bounce.wrapped"
+    wrapped.write_text("WRAPPED\n" + stroke.read_text())
+    io.register(io.Format("wrapped", "Wrapped timed paths", (".wrapped",), read=read_wrapped))
+    try:
+        assert window.open_file(wrapped, ask=False)  # File ▸ Open's path
+        expected = load_timed_path(stroke).original.points
+        np.testing.assert_array_equal(window.doc.original.points, expected)
+        window.doc.new()
+        mime = QMimeData()
+        mime.setUrls([QUrl.fromLocalFile(str(wrapped))])
+        event = QDropEvent(
+            QPointF(10, 10),
+            Qt.DropAction.CopyAction,
+            mime,
+            Qt.MouseButton.LeftButton,
+            Qt.KeyboardModifier.NoModifier,
+        )
+        window.dropEvent(event)
+        np.testing.assert_array_equal(window.doc.original.points, expected)
+    finally:
+        io.unregister("wrapped")
