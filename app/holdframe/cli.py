@@ -291,8 +291,9 @@ def cmd_retime(args: argparse.Namespace) -> int:
         params = params_from_args(args, None)
         motion = bvh_trajectory(doc)
         result = retime(motion, params)
-        units = {"time": "s", "space": "bvh", "pose": "bvh-joints"}
-        export = io.Export(motion, result, args.fps, units, bvh=doc)
+        from holdframe.motion import MOCAP
+
+        export = io.Export(motion, result, args.fps, MOCAP.units, bvh=doc)
     else:
         from holdframe.core.timing import TIMING_KEY, timed_result, timing_from_json, timing_json
 
@@ -315,6 +316,7 @@ def cmd_retime(args: argparse.Namespace) -> int:
 def cmd_simulate(args: argparse.Namespace) -> int:
     from holdframe.core.bilateral import retime
     from holdframe.core.timed_path import save_timed_path, timed_path_json
+    from holdframe.motion import RIGID
     from holdframe.sources.physics import COMMON, SCENES, rigid_body_info, scene, simulate
 
     if args.list:
@@ -348,8 +350,8 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         motion,
         result,
         auto_sigma_v=params.sigma_v is None,
-        units={"time": "s", "space": "px", "pose": "rigid-2d"},
-        extra={"rigid_body": rigid_body_info(sim)},
+        units=RIGID.units,
+        extra={RIGID.extra_key: rigid_body_info(sim)},
     )
     save_timed_path(args.output, data)
     return 0
