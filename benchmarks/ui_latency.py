@@ -236,11 +236,11 @@ def main() -> None:
     window.show()
     app.processEvents()
     window._bench_autosaves = 0
-    autosave = window.autosave_now
+    save_now = window.autosave_now
 
     def counted_autosave() -> None:
         window._bench_autosaves += 1
-        autosave()
+        save_now()
 
     window._autosave_timer.timeout.disconnect()
     window._autosave_timer.timeout.connect(counted_autosave)
