@@ -249,8 +249,12 @@ def _bilateral_weights(
     taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
     inv_two_var = -0.5 / (sigma_v * sigma_v)
     if distances is not None and distances.fits(half):
+        # one buffer for every offset (the caller uses each yield before asking for the next):
+        # the same operations as below, without allocating M + k values per offset
+        buffer = np.empty(m + half)
         for k, table in enumerate(distances.tables(half), start=1):
-            w = table * inv_two_var
+            w = buffer[: m + k]
+            np.multiply(table, inv_two_var, out=w)
             np.exp(w, out=w)
             w *= taps[k - 1]
             yield 0, m, k, w[k:], w[:m]
@@ -293,10 +297,13 @@ def _bilateral_offsets(
     m = len(poses)
     num = np.zeros(m)
     den = np.ones(m)  # the k = 0 tap has weight 1
+    scratch = np.empty(m)
     for a, n, k, forward, backward in _bilateral_weights(poses, h, sigma_s, sigma_v, distances):
         den[a : a + n] += forward
         den[a : a + n] += backward
-        num[a : a + n] += k * (forward - backward)
+        diff = np.subtract(forward, backward, out=scratch[:n])
+        diff *= k  # k · (forward − backward), as one expression would, without temporaries
+        num[a : a + n] += diff
     return num / den * h
 
 
