@@ -78,6 +78,19 @@ def settle(app, window, ms: int = 0) -> None:
         time.sleep(0.002)
 
 
+def repaint(window) -> None:
+    """Paint the plots and the canvas now, each once, as the event loop would after a change.
+
+    ``repaint()`` of the plots flushes the whole window's pending updates, the canvas's too;
+    the canvas is repainted here only if that did not paint it (an earlier version of this
+    benchmark painted it twice per change, which the editor never does).
+    """
+    painted = window.canvas.paint_count
+    window.panel.plots.repaint()
+    if window.canvas.paint_count == painted:
+        window.canvas.repaint()
+
+
 def control_latency(app, window, motion: Motion, repeats: int, with_compare: bool) -> dict:
     """Median and 95th percentile of σs change → redrawn, and the filter alone (ms)."""
     window.doc.set_motion(motion, "bench")
@@ -93,8 +106,7 @@ def control_latency(app, window, motion: Motion, repeats: int, with_compare: boo
         filter_ms.append((time.perf_counter() - start) * 1e3)
         start = time.perf_counter()
         window.panel.sigma_s.spin.setValue(value)
-        window.panel.plots.repaint()
-        window.canvas.repaint()
+        repaint(window)
         redraw_ms.append((time.perf_counter() - start) * 1e3)
         settle(app, window)
     if with_compare:
@@ -170,8 +182,7 @@ def hold_weight_latency(app, window, n: int) -> dict:
     for i in range(30):
         start = time.perf_counter()
         doc.set_hold_weight(source, 1.0 + 0.05 * (i % 20), merge="bench")
-        window.panel.plots.repaint()
-        window.canvas.repaint()
+        repaint(window)
         drag_ms.append((time.perf_counter() - start) * 1e3)
         app.processEvents()
     return {

@@ -95,3 +95,52 @@ def test_compare_window_keeps_only_the_newest_settings(window, qtbot):
     row = compare_window.figures_table()[list(METHODS).index("cartoon") + 1]
     assert row[1] == f"{expected.path_deviation:,.2f} px"
     compare_window.close()
+
+
+def _shown_y(panel, row: int) -> tuple[float, float]:
+    y0, y1 = panel._row_plots[row].viewRange()[1]
+    return y0, y1
+
+
+def test_a_control_change_refits_only_the_ranges_that_changed(window, qtbot, monkeypatch):
+    """Setting a range re-lays out the linked plots: skipped when it would not change."""
+    import pyqtgraph as pg
+
+    window.open_example("wave")
+    panel = window.panel
+    panel.sigma_s.spin.setValue(150)
+    calls = []
+    real = pg.ViewBox.setRange
+
+    def spy(vb, *args, **kwargs):
+        calls.append(vb)
+        return real(vb, *args, **kwargs)
+
+    monkeypatch.setattr(pg.ViewBox, "setRange", spy)
+    panel.sigma_s.spin.setValue(190)
+    # the coordinates of a retiming stay within the original's: their rows keep their range
+    coordinate_views = [plot.getViewBox() for plot in panel._row_plots[:-1]]
+    assert not any(vb in calls for vb in coordinate_views)
+    # every row still shows all of both of its curves, the speed row the new result's peak too
+    data = panel.curve_data()
+    for row in range(len(panel._row_plots)):
+        lo, hi = _shown_y(panel, row)
+        for name in (f"original {row}", f"retimed {row}"):
+            values = data[name][1]
+            assert lo < values.min() and values.max() < hi, name
+    # a range the user moved is fitted again by the next change
+    panel._row_plots[0].setYRange(-5000.0, -4000.0, padding=0)
+    panel.sigma_s.spin.setValue(150)
+    lo, hi = _shown_y(panel, 0)
+    assert lo < data["original 0"][1].min() and data["original 0"][1].max() < hi
+
+
+def test_a_control_change_paints_the_canvas_once(window, qtbot):
+    window.open_example("wave")
+    qtbot.wait(50)
+    canvas = window.canvas
+    before = canvas.paint_count
+    window.panel.sigma_s.spin.setValue(230)
+    qtbot.waitUntil(lambda: canvas.paint_count > before, timeout=2_000)
+    qtbot.wait(50)
+    assert canvas.paint_count == before + 1

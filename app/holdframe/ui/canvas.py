@@ -152,6 +152,8 @@ class MotionCanvas(QWidget):
         self.setMouseTracking(True)  # the cursor shows what a press on a marker or frame does
         self._base: QPixmap | None = None
         self._retimed_ticks: QPainterPath | None = None
+        #: paint events handled so far (tests and benchmarks: a change is painted once)
+        self.paint_count = 0
         doc.motionChanged.connect(self._motion_changed)
         doc.resultChanged.connect(self._result_changed)
         doc.playheadChanged.connect(self.update)
@@ -663,6 +665,7 @@ class MotionCanvas(QWidget):
         return pixmap
 
     def paintEvent(self, event: QPaintEvent) -> None:
+        self.paint_count += 1
         painter = QPainter(self)
         painter.drawPixmap(0, 0, self._base_layer())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)

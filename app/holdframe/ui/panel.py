@@ -309,6 +309,7 @@ class FilterPanel(QWidget):
         self._shown_original: tuple | None = None
         self._shown_traj: Trajectory | None = None
         self._original_ranges: list = []
+        self._fitted: dict | None = None  # per plot: (fitted range, its view range after fitting)
         # a parameter change is always followed by resultChanged: refresh shows the values then,
         # with automatic ones as resolved
         doc.resultChanged.connect(self.refresh)
@@ -398,6 +399,7 @@ class FilterPanel(QWidget):
         self.plots.clear()
         self._titled = None
         self._shown_original = None
+        self._fitted = None
         self._rows = []
         self._row_plots = []
         self._playheads = []
@@ -516,18 +518,46 @@ class FilterPanel(QWidget):
         self._show_figures()
 
     def _fit_ranges(self, start: float, end: float) -> None:
-        """Time axis over the motion; each row's value axis over both of its curves."""
-        self._row_plots[0].setXRange(start, end, padding=0.02)
-        for plot, (_, right), known in zip(
-            self._row_plots, self._rows, self._original_ranges, strict=True
-        ):
+        """Time axis over the motion; each row's value axis over both of its curves.
+
+        Setting a range re-lays out every linked view (≈ 4 ms a change on a long motion), so it
+        is skipped when the fitted ranges are what was set last and the views still show them
+        (a σs move on a retiming: the result's values stay within the original's).
+        """
+        targets = [(start, end)]
+        for known, (_, right) in zip(self._original_ranges, self._rows, strict=True):
             ranges = [r for r in (known, self._data_range(right)) if r is not None]
             lo = min(r[0] for r in ranges)
             hi = max(r[1] for r in ranges)
             if hi - lo < 1e-9:
                 lo, hi = lo - 1.0, hi + 1.0
-            plot.setYRange(lo, hi, padding=0.08)
-        self.warp_plot.setRange(xRange=(start, end), yRange=(start, end), padding=0.02)
+            targets.append((lo, hi))
+        fitted = self._fitted or {}
+        now: dict[int, tuple] = {}
+
+        def fit(index: int, plot: pg.PlotItem, target: tuple, apply: Callable[[], None]) -> None:
+            """Set one plot's range unless it was fitted to the same target and not moved."""
+            if fitted.get(index) != (target, plot.viewRange()):
+                apply()
+            now[index] = (target, plot.viewRange())
+
+        x0 = self._row_plots[0]  # the rows are x-linked to it
+        fit(-1, x0, targets[0], lambda: x0.setXRange(start, end, padding=0.02))
+        for i, (plot, (lo, hi)) in enumerate(zip(self._row_plots, targets[1:], strict=True)):
+            fit(i, plot, (lo, hi), lambda p=plot, a=lo, b=hi: p.setYRange(a, b, padding=0.08))
+        warp = self.warp_plot
+        fit(
+            -2,
+            warp,
+            targets[0],
+            lambda: warp.setRange(xRange=(start, end), yRange=(start, end), padding=0.02),
+        )
+        # the rows' x ranges follow the first one's: read them after all were set
+        self._fitted = {i: (t, self._plot_of(i).viewRange()) for i, (t, _) in now.items()}
+
+    def _plot_of(self, index: int) -> pg.PlotItem:
+        """The plot `_fit_ranges` keys by ``index``: a row, −1 the first row's x, −2 the warp."""
+        return self.warp_plot if index == -2 else self._row_plots[max(index, 0)]
 
     @staticmethod
     def _data_range(curve: pg.PlotDataItem) -> tuple[float, float] | None:
