@@ -54,7 +54,12 @@ from holdframe.core.limits import (
     SIGMA_V_MAX,
     SIGMA_V_MIN,
 )
-from holdframe.core.pair_cache import PairDistances, grid_distances
+from holdframe.core.pair_cache import (
+    PairDistances,
+    grid_distances,
+    offset_squared_distances,
+    pose_columns,
+)
 from holdframe.core.trajectory import FloatArray, ResampledTrajectory, Trajectory
 
 #: Grid points × dimensions processed together; bounds the temporaries (and keeps them in cache).
@@ -260,22 +265,13 @@ def _bilateral_weights(
             yield 0, m, k, w[k:], w[:m]
         return
     padded = _mirror_pad(poses, half)
-    # Few dimensions: one contiguous array per coordinate (no D-wide temporaries). Many: rows.
-    columns = [np.ascontiguousarray(padded[:, j]) for j in range(dim)] if dim <= 4 else None
+    columns = pose_columns(padded)
     block = max(1024, BLOCK_ELEMENTS // dim)
     for a in range(0, m, block):
         n = min(a + block, m) - a
         for k in range(1, half + 1):
             # w[j] is the weight of the pair (a−k+j, a+j), j = 0 .. n+k−1 (padded: + half)
-            lo = a + half - k
-            if columns is not None:
-                w = np.zeros(n + k)
-                for col in columns:
-                    diff = col[lo + k : lo + 2 * k + n] - col[lo : lo + k + n]
-                    w += diff * diff
-            else:
-                diff = padded[lo + k : lo + 2 * k + n] - padded[lo : lo + k + n]
-                w = np.einsum("ij,ij->i", diff, diff)
+            w = offset_squared_distances(padded, columns, a + half - k, k, n)
             w *= inv_two_var
             np.exp(w, out=w)
             w *= taps[k - 1]

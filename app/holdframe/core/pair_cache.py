@@ -22,6 +22,31 @@ import numpy as np
 
 from holdframe.core.trajectory import FloatArray, Trajectory
 
+
+def pose_columns(padded: FloatArray) -> list[FloatArray] | None:
+    """Few dimensions: one contiguous array per coordinate (no D-wide temporaries); many: None."""
+    dim = padded.shape[1]
+    return [np.ascontiguousarray(padded[:, j]) for j in range(dim)] if dim <= 4 else None
+
+
+def offset_squared_distances(
+    padded: FloatArray, columns: list[FloatArray] | None, lo: int, k: int, n: int
+) -> FloatArray:
+    """Squared pose distances of the pairs k rows apart: ‖x[lo+k+j] − x[lo+j]‖², j < n + k.
+
+    ``padded`` holds the (mirrored) poses, ``columns`` its `pose_columns`. The one formula of
+    the kernel, cached or not, so both give bit-identical weights.
+    """
+    if columns is not None:
+        w = np.zeros(n + k)
+        for col in columns:
+            diff = col[lo + k : lo + 2 * k + n] - col[lo : lo + k + n]
+            w += diff * diff
+        return w
+    diff = padded[lo + k : lo + 2 * k + n] - padded[lo : lo + k + n]
+    return np.einsum("ij,ij->i", diff, diff)
+
+
 #: Largest distance table kept for one grid, in values (float64: 8 bytes each; 64 MiB).
 MAX_CACHED_PAIRS = 8_000_000
 #: Grids kept per motion (σs below 12 × the sample interval changes the grid).
@@ -75,21 +100,13 @@ class PairDistances:
     def _grow(self, half: int) -> None:
         from holdframe.core.bilateral import _mirror_pad, _point_pad
 
-        m, dim = self.poses.shape
+        m = len(self.poses)
         pad = _point_pad if self.kind == "point-gated" else _mirror_pad
         padded = pad(self.poses, half)
-        columns = [np.ascontiguousarray(padded[:, j]) for j in range(dim)] if dim <= 4 else None
+        columns = pose_columns(padded)
         for k in range(len(self._tables) + 1, half + 1):
             # the same arithmetic as the uncached kernel (one block of all M points)
-            lo = half - k
-            if columns is not None:
-                w = np.zeros(m + k)
-                for col in columns:
-                    diff = col[lo + k : lo + 2 * k + m] - col[lo : lo + k + m]
-                    w += diff * diff
-            else:
-                diff = padded[lo + k : lo + 2 * k + m] - padded[lo : lo + k + m]
-                w = np.einsum("ij,ij->i", diff, diff)
+            w = offset_squared_distances(padded, columns, half - k, k, m)
             w.flags.writeable = False
             self._tables.append(w)
 
