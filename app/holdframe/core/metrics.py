@@ -198,14 +198,6 @@ def speed_spikes(traj: Trajectory) -> float:
     return float(np.mean((speed > SPIKE_FACTOR * local) & (speed > floor)))
 
 
-def _segment_distances(points: FloatArray, a: FloatArray, ab: FloatArray) -> FloatArray:
-    """Distances from points (M × D) to segments a + u·ab (M × K × D, or K × D), shape (M, K)."""
-    p = points[:, None, :]
-    denom = np.maximum((ab * ab).sum(-1), 1e-300)
-    u = np.clip(((p - a) * ab).sum(-1) / denom, 0.0, 1.0)[..., None]
-    return np.sqrt(((p - (a + u * ab)) ** 2).sum(-1))
-
-
 #: Long segments are split so that there are at most this many pieces per segment in all.
 SPLIT_BUDGET = 2
 #: Segments are grouped by length, each group 4× shorter than the one before, down to this many

@@ -47,7 +47,6 @@ MAX_HOLD_SHARE = 0.9
 KNOT_GAP = 1e-7
 #: Chart rates (frames per second) the editor offers; any positive rate works in the core.
 CHART_RATES = (12.0, 24.0, 25.0, 30.0, 60.0)
-DEFAULT_CHART_RATE = CHART_FPS
 
 
 @dataclass(frozen=True)
@@ -290,7 +289,7 @@ def apply_timing(
     edits: TimingEdits,
     *,
     extremes: FloatArray,
-    fps: float = DEFAULT_CHART_RATE,
+    fps: float = CHART_FPS,
 ) -> TimedWarp:
     """Apply ``edits`` to the warp ``warp`` (on output times ``grid_t``) of ``original``.
 
@@ -541,10 +540,10 @@ def timing_from_json(obj: object) -> tuple[TimingEdits, float]:
     `HoldframeError` naming the field and index, e.g. ``timing.weights[2][1]: …``.
     """
     if obj is None:
-        return TimingEdits(), DEFAULT_CHART_RATE
+        return TimingEdits(), CHART_FPS
     if not isinstance(obj, dict):
         raise HoldframeError("timing: must be an object")
-    fps = obj.get("chart_fps", DEFAULT_CHART_RATE)
+    fps = obj.get("chart_fps", CHART_FPS)
     fps = _number(fps, "timing.chart_fps")
     if not 0 < fps <= MAX_CHART_RATE:
         raise HoldframeError(
