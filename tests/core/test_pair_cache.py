@@ -26,7 +26,8 @@ def uncached_offsets(traj: Trajectory, sigma_s: float, sigma_v: float) -> np.nda
 
 
 @pytest.mark.parametrize("dim", [1, 2, 3, 6, 114])
-def test_cached_first_pass_is_bit_identical_to_the_direct_kernel(dim):
+def test_cached_first_pass_matches_the_direct_kernel(dim):
+    """The cached kernel sums the same weights in another order (matrix–vector products)."""
     traj = motion(dim)
     # σs small, then larger (the table grows), then small again (a prefix of it)
     for sigma_s in (0.12, 0.3, 0.15):
@@ -34,7 +35,9 @@ def test_cached_first_pass_is_bit_identical_to_the_direct_kernel(dim):
         h = float(grid[1] - grid[0])
         cached = pair_cache.grid_distances(traj, grid)
         got = bilateral._bilateral_offsets(cached.poses, h, sigma_s, 2.5, cached)
-        np.testing.assert_array_equal(got, uncached_offsets(traj, sigma_s, 2.5))
+        np.testing.assert_allclose(
+            got, uncached_offsets(traj, sigma_s, 2.5), rtol=1e-12, atol=1e-15
+        )
         poses = traj.at(grid)
         np.testing.assert_array_equal(
             bilateral.bilateral_values(poses, poses, h, sigma_s, 2.5, cached),
@@ -70,11 +73,27 @@ def test_passes_strength_and_ease_match_the_filter_without_the_cache(monkeypatch
     monkeypatch.setattr(bilateral, "grid_distances", uncached)
     monkeypatch.setattr(pair_cache.PairDistances, "fits", lambda self, half: False)
     direct = retime(traj, params)
-    np.testing.assert_array_equal(cached.grid_warp, direct.grid_warp)
-    np.testing.assert_array_equal(cached.retimed.points, direct.retimed.points)
+    np.testing.assert_allclose(cached.grid_warp, direct.grid_warp, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(cached.retimed.points, direct.retimed.points, rtol=0, atol=1e-7)
     a = run_method("image-bilateral", traj, {"sigma_s": 0.2, "sigma_v": 2.0})
     b = run_method("image-bilateral", motion(4, seed=2), {"sigma_s": 0.2, "sigma_v": 2.0})
     np.testing.assert_array_equal(a.motion.points, b.motion.points)
+
+
+def test_a_sigma_s_change_computes_no_range_weight_again(monkeypatch):
+    """σs changes only the temporal taps: the range weights of the pairs are kept per σv."""
+    traj = motion(114, n=600)
+    retime(traj, FilterParams(0.3, 4.0, ease=0.05))  # fills the rows up to σs = 0.3 s
+    m = len(pair_cache.grid_distances(traj, retime(traj, FilterParams(0.3, 4.0)).grid_t).poses)
+    sizes = []
+    real = np.exp
+    monkeypatch.setattr(np, "exp", lambda x, *a, **k: sizes.append(np.size(x)) or real(x, *a, **k))
+    for sigma_s in (0.2, 0.25, 0.15):
+        retime(traj, FilterParams(sigma_s, 4.0, ease=0.05))
+    assert sizes and max(sizes) < m  # only the taps (one per offset) and the ease's kernel
+    sizes.clear()
+    retime(traj, FilterParams(0.2, 5.0, ease=0.05))  # a new σv: the weights are recomputed
+    assert max(sizes) >= m
 
 
 def test_entries_go_with_their_motion():

@@ -60,33 +60,39 @@ def test_only_the_autosave_of_a_crashed_window_is_offered(window, second, monkey
     assert orphaned_autosaves(window.data_dir, own=second.autosaver) == [window.autosave_path]
 
 
-def test_autosave_encodes_and_writes_off_the_gui_thread(window, monkeypatch):
-    from holdframe.core import timed_path
+def encode_with_pid(item):
+    """The autosave object and the id of the process that encoded it (picklable: module-level)."""
+    import os
 
-    threads = []
-    real = timed_path.write_json_atomic
+    from holdframe.snapshot import autosave_json
 
-    def spy(path, data):
-        threads.append(threading.current_thread())
-        real(path, data)
+    return {**autosave_json(item), "encoded_by": os.getpid()}
 
-    monkeypatch.setattr("holdframe.ui.autosave.write_json_atomic", spy)
+
+def test_autosave_encodes_and_writes_in_another_process(window):
+    """Encoding in a thread of the editor's process took the GIL from the GUI for up to 1 s."""
+    import os
+
+    window.autosaver._encode = encode_with_pid
     edit(window)
-    assert threads and all(t is not threading.main_thread() for t in threads)
+    written = json.loads(window.autosave_path.read_text())
+    assert written["encoded_by"] != os.getpid()
+    assert threading.current_thread() is threading.main_thread()
 
 
 def test_superseded_snapshots_are_coalesced(window, monkeypatch):
-    from holdframe.core.timed_path import write_json_atomic
+    from holdframe.ui import autosave
 
     edit(window)
     gate, written = threading.Event(), []
+    real = autosave.run_in_worker
 
-    def slow_write(path, data):  # the first write is still running while edits go on
+    def slow_write(fn, path, encode, item):  # the first write is still running while edits go on
         gate.wait(10)
-        written.append(data["filter"]["sigma_s"])
-        write_json_atomic(path, data)
+        written.append(item[0].settings["animation-bilateral"]["sigma_s"])
+        real(fn, path, encode, item)
 
-    monkeypatch.setattr("holdframe.ui.autosave.write_json_atomic", slow_write)
+    monkeypatch.setattr(autosave, "run_in_worker", slow_write)
     for value in range(300, 700, 20):  # 20 edits, each autosaved at once
         window.panel.sigma_s.spin.setValue(value)
         window.doc.seal_edits()

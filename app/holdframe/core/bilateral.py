@@ -291,6 +291,17 @@ def _bilateral_offsets(
     ``distances`` optionally holds the poses' cached pair distances (see `_bilateral_weights`).
     """
     m = len(poses)
+    half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
+    combined = (
+        distances.range_sums(half, sigma_v)
+        if distances is not None and half >= 1 and distances.fits(half)
+        else None
+    )
+    if combined is not None:
+        # the same sums as below, ordered as two matrix–vector products over the offsets
+        sums, diffs = combined
+        taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
+        return (taps @ diffs) / (1.0 + taps @ sums) * h
     num = np.zeros(m)
     den = np.ones(m)  # the k = 0 tap has weight 1
     scratch = np.empty(m)

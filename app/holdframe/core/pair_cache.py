@@ -49,6 +49,8 @@ def offset_squared_distances(
 
 #: Largest distance table kept for one grid, in values (float64: 8 bytes each; 64 MiB).
 MAX_CACHED_PAIRS = 8_000_000
+#: Offsets the range-weight rows are grown to ahead of need (a σs drag grows them step by step).
+MAX_HALF_ROWS = 1024
 #: Grids kept per motion (σs below 12 × the sample interval changes the grid).
 GRIDS_PER_MOTION = 2
 
@@ -70,6 +72,8 @@ class PairDistances:
         self.kind = kind
         self._tables: list[FloatArray] = []
         self._speeds: FloatArray | None = None
+        # range weights for one σv: (σv, sums, differences, rows filled) — see `range_sums`
+        self._range: tuple[float, FloatArray, FloatArray, int] | None = None
         self._lock = threading.Lock()
 
     def speeds(self) -> FloatArray:
@@ -96,6 +100,47 @@ class PairDistances:
             if len(self._tables) < half:
                 self._grow(half)
             return self._tables[:half]
+
+    def range_sums(self, half: int, sigma_v: float) -> tuple[FloatArray, FloatArray] | None:
+        """The range weights r = exp(−d² / 2σv²) of both taps of every offset, combined.
+
+        Returns ``(sums, diffs)``, each of shape (``half``, M): row k − 1 holds
+        r(i, i + k) + r(i, i − k) and k · (r(i, i + k) − r(i, i − k)) for i = 0 … M − 1. The
+        kernel's temporal taps then apply as one matrix–vector product each, so a σs change
+        costs no exponential at all (the rows are kept for the last σv and grown on demand).
+        None when both would exceed `MAX_CACHED_PAIRS` values.
+        """
+        m = len(self.poses)
+        if 2 * half * m > MAX_CACHED_PAIRS:
+            return None
+        tables = self.tables(half)
+        with self._lock:
+            known = self._range
+            if known is None or known[0] != sigma_v or known[1].shape[0] < half:
+                rows = min(max(half, 2 * (known[1].shape[0] if known else 0)), MAX_HALF_ROWS)
+                rows = max(rows, half)
+                if 2 * rows * m > MAX_CACHED_PAIRS:
+                    rows = half
+                sums, diffs = np.empty((rows, m)), np.empty((rows, m))
+                filled = 0
+                if known is not None and known[0] == sigma_v:
+                    filled = known[3]
+                    sums[:filled], diffs[:filled] = known[1][:filled], known[2][:filled]
+                known = (sigma_v, sums, diffs, filled)
+            sigma_v, sums, diffs, filled = known
+            if filled < half:
+                inv_two_var = -0.5 / (sigma_v * sigma_v)
+                w = np.empty(m + half)
+                for k in range(filled + 1, half + 1):
+                    r = w[: m + k]
+                    np.multiply(tables[k - 1], inv_two_var, out=r)
+                    np.exp(r, out=r)
+                    np.add(r[k:], r[:m], out=sums[k - 1])
+                    np.subtract(r[k:], r[:m], out=diffs[k - 1])
+                    diffs[k - 1] *= k
+                filled = half
+            self._range = (sigma_v, sums, diffs, filled)
+            return sums[:half], diffs[:half]
 
     def _grow(self, half: int) -> None:
         from holdframe.core.bilateral import _mirror_pad, _point_pad

@@ -6,9 +6,11 @@ offers it. After a crash the operating system drops the lock; the next start fin
 autosave unlocked and offers it.
 
 The GUI thread only takes a snapshot of the document (`Document.snapshot`: references to
-immutable arrays and a copy of the small settings); a worker thread encodes and writes it
-atomically. A snapshot submitted while another is being written supersedes any still waiting
-(only the newest is written).
+immutable arrays and a copy of the small settings). A worker thread hands it to a worker
+process (`holdframe.workers`), which encodes and writes it atomically: encoding is Python work,
+and in a thread of the editor's own process it would take the GIL from the GUI thread for up
+to a second on a long capture. A snapshot submitted while another is being written supersedes
+any still waiting (only the newest is written).
 """
 
 from __future__ import annotations
@@ -23,6 +25,7 @@ from typing import Any
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.timed_path import write_json_atomic
+from holdframe.workers import run_in_worker
 
 try:
     import fcntl
@@ -50,8 +53,9 @@ def _try_lock(path: Path) -> int | None:
 class Autosaver:
     """The autosave of one window: ``submit`` a snapshot, ``discard`` it, ``wait`` for the disk.
 
-    ``encode(snapshot)`` turns a snapshot into the JSON object to write; it runs on the worker
-    thread. ``on_error(message)`` is called on the worker thread when a write fails.
+    ``encode(snapshot)`` turns a snapshot into the JSON object to write; it runs in a worker
+    process when it and the snapshot can be pickled (a module-level function), else on the
+    worker thread. ``on_error(message)`` is called on the worker thread when a write fails.
     """
 
     def __init__(
@@ -148,7 +152,7 @@ class Autosaver:
     def _write(self, snapshot: Any) -> str:
         try:
             self.folder.mkdir(parents=True, exist_ok=True)
-            write_json_atomic(self.path, self._encode(snapshot))
+            run_in_worker(encode_and_write, self.path, self._encode, snapshot)
         except (HoldframeError, OSError, MemoryError) as exc:
             return str(exc)
         self.writes += 1
@@ -163,6 +167,11 @@ class Autosaver:
             with contextlib.suppress(OSError):
                 self.folder.mkdir(parents=True, exist_ok=True)
                 self._lock_fd = _try_lock(self.lock_path)
+
+
+def encode_and_write(path: Path, encode: Callable[[Any], dict[str, Any]], snapshot: Any) -> None:
+    """Write ``encode(snapshot)`` to ``path`` atomically (in a worker process)."""
+    write_json_atomic(path, encode(snapshot))
 
 
 def orphaned_autosaves(folder: Path, own: Autosaver | None = None) -> list[Path]:

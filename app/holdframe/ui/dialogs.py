@@ -24,7 +24,7 @@ from holdframe.core.metrics import timing_reference
 from holdframe.sources.physics import COMMON, SCENES
 from holdframe.ui.background import LatestJob
 from holdframe.ui.document import Document
-from holdframe.ui.panel import hold_edge_text
+from holdframe.ui.panel import cache_axes, fast_curve, hold_edge_text
 
 METHOD_COLOURS = {
     "animation-bilateral": "#e8641b",
@@ -123,6 +123,7 @@ class CompareWindow(QDialog):
         self.plot = pg.PlotWidget(background="w")
         self.plot.addLegend(offset=(10, 10))
         self.plot.showGrid(x=True, y=True, alpha=0.15)
+        cache_axes(self.plot.getPlotItem())
         layout.addWidget(self.plot, 1)
         self.table = QTableWidget(len(METHODS) + 1, len(FIGURE_COLUMNS))
         self.table.setHorizontalHeaderLabels([c for c, _ in FIGURE_COLUMNS])
@@ -265,8 +266,8 @@ class CompareWindow(QDialog):
             curve = self.plot.plot(
                 [], [], name=spec.label, pen=pg.mkPen(METHOD_COLOURS[name], width=2)
             )
-            curve.setDownsampling(auto=True, method="peak")
-            self._curves[name] = curve
+            # a path's x is not time: binning it by x would tear the path apart
+            self._curves[name] = curve if path_like else fast_curve(curve)
         self._set_row(
             0,
             "original",

@@ -32,7 +32,6 @@ from holdframe.core.metrics import (
 from holdframe.core.timed_path import (
     TimedPath,
     read_text,
-    timed_path_json,
     write_json_atomic,
 )
 from holdframe.core.timing import (
@@ -44,7 +43,6 @@ from holdframe.core.timing import (
     source_tolerance,
     timed_result,
     timing_from_json,
-    timing_json,
     with_inserted,
     with_pin,
     with_weight,
@@ -62,73 +60,15 @@ from holdframe.motion import (  # noqa: F401  (Motion and the mocap helpers re-e
     mocap_forward_column,
     motion_from_timed_path,
 )
+from holdframe.snapshot import ABF, EDITOR_KEY, DocumentSnapshot, extra_json, snapshot_json
 from holdframe.sources.bvh import BVH
 from holdframe.ui.background import LatestJob
 
-ABF = "animation-bilateral"
 #: Quiet time (ms) after the last change before a method that moves poses is measured.
 FIGURES_DELAY_MS = 120
 #: Poses × dimensions above which even the quick figures are measured off the GUI thread
 #: (a 114-value capture pose makes the "near an extreme pose" test a 114-D k-d tree query).
 LIVE_FIGURES_MAX_VALUES = 30_000
-EDITOR_KEY = "holdframe_editor"
-
-
-@dataclass(frozen=True)
-class DocumentSnapshot:
-    """A document's saved contents at one moment (see `Document.snapshot`)."""
-
-    motion: Motion | None
-    method: str
-    settings: dict[str, dict[str, Any]]
-    result: MethodResult | None
-    units: dict[str, str]
-    extra: dict[str, Any]
-    path: Path | None
-    timing: TimingEdits = field(default_factory=TimingEdits)
-    chart_fps: float = CHART_FPS
-    extremes: FloatArray = field(default_factory=lambda: np.zeros(0))
-
-
-def _extra_json(snap: DocumentSnapshot) -> dict[str, Any]:
-    extra = {k: v for k, v in snap.extra.items() if k not in (*kind_keys(), EDITOR_KEY, TIMING_KEY)}
-    if not snap.timing.empty or snap.chart_fps != CHART_FPS:
-        extra[TIMING_KEY] = timing_json(snap.timing, snap.chart_fps)
-    extra.update(kind_extra(snap.motion))
-    others = {k: v for k, v in snap.settings.items() if k != ABF}
-    extra[EDITOR_KEY] = {"method": snap.method, "settings": others}
-    return extra
-
-
-def snapshot_json(
-    snap: DocumentSnapshot, fps: float | None = None, result: str | None = None
-) -> dict[str, Any]:
-    """A snapshot as a timed-path object (a pure function: safe on any thread).
-
-    ``retimed`` and ``filter`` hold the animation bilateral filter's result for a save, or
-    the shown method's (``result="shown"``) for an export.
-    """
-    if snap.motion is None or snap.result is None:
-        raise HoldframeError("there is no motion to save")
-    original = snap.motion.trajectory
-    if result == "shown" or snap.method == ABF:
-        shown = snap.result
-    else:  # a save keeps the filter's result, with the animator's timing
-        shown, _ = timed_result(
-            run_method(ABF, original, snap.settings[ABF]),
-            snap.timing,
-            extremes=snap.extremes,
-            fps=snap.chart_fps,
-        )
-    return timed_path_json(
-        original,
-        shown,
-        fps=fps,
-        auto_sigma_v=snap.settings[shown.name].get("sigma_v", 0) is None,
-        units=snap.units,
-        extra=_extra_json(snap),
-        pressure=snap.motion.pressure,
-    )
 
 
 @dataclass(frozen=True)
@@ -842,7 +782,7 @@ class Document(QObject):
             result=self.result,
             fps=fps,
             units=dict(self.units),
-            extra=_extra_json(self.snapshot()),
+            extra=extra_json(self.snapshot()),
             pressure=m.pressure,
             auto_sigma_v=self.settings[self.result.name].get("sigma_v", 0) is None,
             angle_scale=float(m.rigid.get("angle_scale", 0.0)) if rigid else None,

@@ -40,11 +40,12 @@ from holdframe.core.errors import HoldframeError
 from holdframe.core.timed_path import load_timed_path, write_text_atomic
 from holdframe.motion import RIGID, kind_named
 from holdframe.resources import asset
+from holdframe.snapshot import AUTOSAVE_KEY, autosave_json
 from holdframe.sources.physics import rigid_body_info, simulate
 from holdframe.ui.autosave import Autosaver, orphaned_autosaves, remove_orphan
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.dialogs import CompareWindow, SimulateDialog
-from holdframe.ui.document import Document, DocumentSnapshot, Motion, snapshot_json
+from holdframe.ui.document import Document, Motion
 from holdframe.ui.hold_plots import HoldPlotMarkers
 from holdframe.ui.panel import FilterPanel
 from holdframe.ui.player import SPEEDS, Player
@@ -54,7 +55,6 @@ from holdframe.ui.transport import TransportBar
 
 JSON_FILTER = "Timed paths (*.json);;All files (*)"
 AUTOSAVE_SECONDS = 5
-AUTOSAVE_KEY = "holdframe_autosave"
 MAX_RECENT = 8
 
 
@@ -127,12 +127,6 @@ class ExportDialog(QDialog):
         return io.format_named(self.format.currentData())
 
 
-def _autosave_json(item: tuple[DocumentSnapshot, str | None]) -> dict:
-    """The autosave object of a snapshot (runs on the autosave thread)."""
-    snapshot, path = item
-    return {**snapshot_json(snapshot), AUTOSAVE_KEY: {"path": path}}
-
-
 class MainWindow(QMainWindow):
     """Holdframe's window. ``data_dir`` holds the autosaves and the recent-files list.
 
@@ -145,7 +139,7 @@ class MainWindow(QMainWindow):
     def __init__(self, data_dir: Path | None = None, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.data_dir = Path(data_dir) if data_dir else default_data_dir()
-        self.autosaver = Autosaver(self.data_dir, _autosave_json, self.autosaveFailed.emit)
+        self.autosaver = Autosaver(self.data_dir, autosave_json, self.autosaveFailed.emit)
         self.autosaveFailed.connect(
             lambda message: self.statusBar().showMessage(f"Autosave failed: {message}", 6000)
         )

@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (
     QComboBox,
     QDoubleSpinBox,
     QFormLayout,
+    QGraphicsItem,
     QGroupBox,
     QHBoxLayout,
     QLabel,
@@ -48,6 +49,29 @@ WARP_MIN_HEIGHT = 150
 #: Each signal row's least height, px: its rotated axis label must fit beside it. When the panel
 #: is shorter than its controls and plots, it scrolls (the main window puts it in a scroll area).
 ROW_MIN_HEIGHT = 95
+#: Points drawn per pixel of a plot's width (peak downsampling: each bin keeps its least and
+#: greatest value, so nothing narrow is lost). pyqtgraph's default, 5, strokes 2.5× more
+#: segments than a pixel can show; wide pens cost most of a redraw.
+SAMPLES_PER_PIXEL = 1.0
+
+
+def fast_curve(curve: pg.PlotDataItem) -> pg.PlotDataItem:
+    """Set ``curve`` to draw about `SAMPLES_PER_PIXEL` peak-preserving samples per pixel."""
+    curve.setDownsampling(auto=True, method="peak")
+    curve.opts["autoDownsampleFactor"] = SAMPLES_PER_PIXEL  # no setter in pyqtgraph 0.14
+    curve.setSkipFiniteCheck(True)
+    return curve
+
+
+def cache_axes(plot: pg.PlotItem) -> None:
+    """Keep each axis of ``plot`` (ticks, labels and its grid lines) as a cached pixmap.
+
+    With a grid, an axis covers its whole plot, so any curve update repainted every axis's text
+    and lines (≈ 2 ms an axis, 60 % of a panel redraw); cached, it is re-rendered only when its
+    range changes.
+    """
+    for name in ("left", "bottom", "top", "right"):
+        plot.getAxis(name).setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
 
 
 class SliderSpin(QWidget):
@@ -414,6 +438,7 @@ class FilterPanel(QWidget):
                     row=row, col=col, viewBox=ScrubViewBox(self.doc.set_playhead)
                 )
                 plot.showGrid(x=True, y=True, alpha=0.15)
+                cache_axes(plot)
                 if col == 0:
                     plot.setLabel("left", label, **{"font-size": "8pt"})
                     left_plot = plot
@@ -426,11 +451,7 @@ class FilterPanel(QWidget):
                     plot.setXLink(first)
                 if row == len(labels) - 1:
                     plot.setLabel("bottom", "time (s)")
-                curve = plot.plot(pen=pg.mkPen(**pen))
-                # peak downsampling keeps a long sketch cheap to redraw
-                curve.setDownsampling(auto=True, method="peak")
-                curve.setSkipFiniteCheck(True)
-                pair.append(curve)
+                pair.append(fast_curve(plot.plot(pen=pg.mkPen(**pen))))
                 self._add_playhead(plot)
             self._rows.append((pair[0], pair[1]))
         layout = self.plots.ci.layout
@@ -448,9 +469,10 @@ class FilterPanel(QWidget):
         warp.setMinimumHeight(WARP_MIN_HEIGHT)
         self.plots.setMinimumHeight(len(labels) * ROW_MIN_HEIGHT + WARP_MIN_HEIGHT + 60)
         warp.showGrid(x=True, y=True, alpha=0.15)
+        cache_axes(warp)
         # not x-linked: pyqtgraph links by pixel scale, and this plot is twice as wide
         self.identity_curve = warp.plot(pen=pg.mkPen(**IDENTITY_PEN))
-        self.warp_curve = warp.plot(pen=pg.mkPen(**RETIMED_PEN))
+        self.warp_curve = fast_curve(warp.plot(pen=pg.mkPen(**RETIMED_PEN)))
         self._add_playhead(warp)
         self.warp_plot = warp
 

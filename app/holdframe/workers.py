@@ -1,0 +1,93 @@
+"""Work that must not share the editor's interpreter lock, run in worker processes (no Qt).
+
+Python threads take turns holding the GIL. A thread that encodes a 30 MB autosave or compares
+every method in Python code makes the GUI thread wait up to the switch interval (5 ms) at every
+hand-over, hundreds of times a change: a σs drag on a capture stalled for up to a second while
+an autosave was written. `run_in_worker` runs such a function in another interpreter; the
+calling background thread only waits for its result (without holding the GIL).
+
+The processes are spawned (not forked: forking a process that runs Qt threads is unsafe) on
+first need and kept for the next job. When the arguments cannot be pickled (a kind registered
+at run time, a test's local function) or no process can be started, the function runs in the
+calling thread as before.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import pickle
+import threading
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
+from typing import Any, TypeVar
+
+#: Worker processes: an autosave and a comparison can run at the same time.
+WORKERS = 2
+
+T = TypeVar("T")
+
+_lock = threading.Lock()
+_pool: ProcessPoolExecutor | None = None
+_unavailable = False
+
+
+def _get_pool() -> ProcessPoolExecutor | None:
+    global _pool, _unavailable
+    with _lock:
+        if _pool is None and not _unavailable:
+            try:
+                spawn = multiprocessing.get_context("spawn")
+                _pool = ProcessPoolExecutor(WORKERS, mp_context=spawn)
+            except (OSError, ValueError, ImportError):
+                _unavailable = True  # e.g. no semaphores in a sandbox: run in the thread
+        return _pool
+
+
+def _drop(pool: ProcessPoolExecutor) -> None:
+    """Forget a broken pool (a worker was killed); the next job starts a new one."""
+    global _pool
+    with _lock:
+        if _pool is pool:
+            _pool = None
+    pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _call(payload: bytes) -> Any:
+    fn, args = pickle.loads(payload)
+    return fn(*args)
+
+
+def run_in_worker(fn: Callable[..., T], *args: Any) -> T:
+    """``fn(*args)`` in a worker process; blocks the calling thread until it returns.
+
+    Exceptions raised by ``fn`` are raised here. Call it from a background thread, never from
+    the GUI thread. Falls back to calling ``fn`` here when it or its arguments cannot be pickled,
+    or when no worker process can run.
+    """
+    try:
+        payload = pickle.dumps((fn, args), protocol=pickle.HIGHEST_PROTOCOL)
+    except (pickle.PicklingError, AttributeError, TypeError):
+        return fn(*args)
+    pool = _get_pool()
+    if pool is None:
+        return fn(*args)
+    try:
+        future = pool.submit(_call, payload)
+    except (BrokenProcessPool, RuntimeError):  # broken, or shut down at exit
+        _drop(pool)
+        return fn(*args)
+    try:
+        return future.result()
+    except BrokenProcessPool:
+        _drop(pool)
+        return fn(*args)
+
+
+def shutdown() -> None:
+    """Stop the worker processes (they are started again on the next job)."""
+    global _pool
+    with _lock:
+        pool, _pool = _pool, None
+    if pool is not None:
+        pool.shutdown(wait=True, cancel_futures=True)
