@@ -10,13 +10,15 @@ Cases (rows keyed by case in ``--json``):
   forwards and backwards; 7,200 frames is one minute at 120 Hz).
 
 Each moves the σs control and times until the filter has re-run and the plots and the canvas
-have repainted (`repaint()` paints synchronously). The baseline, measured in the same run, is
-the filter call alone: the ratio shows what the views add. Figures that follow a moment later
-(off the GUI thread) are not part of a change.
+have repainted (the event loop runs until both have painted). The baseline, measured in the
+same run, is the filter call alone: the ratio shows what the views add. Figures that follow a
+moment later (off the GUI thread) are not part of a change.
 
 Then a drag: σs moved every 16 ms for ``--drag-seconds`` on the 7,200-frame capture with the
-compare window open, while the event loop runs; reports the largest block of the GUI thread
-(the longest gap between two 1 ms timer ticks). ``--autosave`` adds the same drag with the
+compare window open, resting 0.4 s every 1.5 s, while the event loop runs; reports the largest
+block of the GUI thread (the longest gap between two 1 ms timer ticks). The same measure of an
+idle event loop, in the same run, shows how much of that is the machine's own stalls (row
+``idle-event-loop``). ``--autosave`` adds the same drag with the
 autosave timer running every second (row ``drag-capture-7200-compare-autosave``). A hold-weight
 drag (direct timing) is timed like a σs change, within the same budget (rows
 ``hold-weight-N``). Then plays the 5,000-sample sketch for ``--seconds`` and reports frame
@@ -78,17 +80,21 @@ def settle(app, window, ms: int = 0) -> None:
         time.sleep(0.002)
 
 
-def repaint(window) -> None:
-    """Paint the plots and the canvas now, each once, as the event loop would after a change.
+def repaint(app, window) -> None:
+    """Run the event loop until the plots and the canvas have painted the change, as the editor
+    does.
 
-    ``repaint()`` of the plots flushes the whole window's pending updates, the canvas's too;
-    the canvas is repainted here only if that did not paint it (an earlier version of this
-    benchmark painted it twice per change, which the editor never does).
+    The plots are a graphics scene: a change to its items is processed in a queued call and
+    then painted, so a synchronous ``repaint()`` right after the change would miss it (an
+    earlier version of this benchmark did, and left the plots' painting out of the figure).
     """
-    painted = window.canvas.paint_count
-    window.panel.plots.repaint()
-    if window.canvas.paint_count == painted:
-        window.canvas.repaint()
+    canvas, plots = window.canvas.paint_count, window.panel.plots.paint_count
+    clock = QElapsedTimer()
+    clock.start()
+    while clock.elapsed() < 2000 and (
+        window.canvas.paint_count == canvas or window.panel.plots.paint_count == plots
+    ):
+        app.processEvents()
 
 
 def control_latency(app, window, motion: Motion, repeats: int, with_compare: bool) -> dict:
@@ -106,7 +112,7 @@ def control_latency(app, window, motion: Motion, repeats: int, with_compare: boo
         filter_ms.append((time.perf_counter() - start) * 1e3)
         start = time.perf_counter()
         window.panel.sigma_s.spin.setValue(value)
-        repaint(window)
+        repaint(app, window)
         redraw_ms.append((time.perf_counter() - start) * 1e3)
         settle(app, window)
     if with_compare:
@@ -125,10 +131,43 @@ def control_latency(app, window, motion: Motion, repeats: int, with_compare: boo
     }
 
 
+def _largest_gaps(app, seconds: float, during: QTimer | None = None) -> np.ndarray:
+    """Gaps (ms) between the ticks of a 1 ms timer while the event loop runs for ``seconds``."""
+    ticks: list[float] = []
+    heartbeat = QTimer()
+    heartbeat.setInterval(1)
+    heartbeat.timeout.connect(lambda: ticks.append(time.perf_counter()))
+    heartbeat.start()
+    if during is not None:
+        during.start()
+    clock = QElapsedTimer()
+    clock.start()
+    while clock.elapsed() < seconds * 1000:
+        app.processEvents()
+    if during is not None:
+        during.stop()
+    heartbeat.stop()
+    return np.diff(ticks) * 1e3
+
+
+def idle_block(app, seconds: float) -> dict:
+    """The same measure with nothing to do: how long this machine stalls an idle event loop."""
+    gaps = _largest_gaps(app, seconds)
+    return {
+        "seconds": seconds,
+        "largest_block_ms": round(float(gaps.max()), 1),
+        "p99_block_ms": round(float(np.percentile(gaps, 99)), 1),
+        "blocks_over_50_ms": int(np.sum(gaps > 50)),
+    }
+
+
 def drag_block(app, window, motion: Motion, seconds: float, autosave: bool) -> dict:
     """Largest GUI-thread block (ms) while σs is dragged with the compare window open.
 
-    ``autosave``: the editor's autosave timer runs too, every second (else it is stopped).
+    σs moves every 16 ms, and every 1.5 s the drag rests for 0.4 s, as a hand does: long enough
+    for the compare window (150 ms) and the figures (120 ms) to start their background work,
+    which the next move supersedes. ``autosave``: the editor's autosave timer runs too, every
+    second (else it is stopped).
     """
     window.doc.set_motion(motion, "bench")
     window.show_compare()
@@ -139,31 +178,27 @@ def drag_block(app, window, motion: Motion, seconds: float, autosave: bool) -> d
         window._autosave_timer.start()
     else:
         window._autosave_timer.stop()
-    ticks: list[float] = []
-    heartbeat = QTimer()
-    heartbeat.setInterval(1)
-    heartbeat.timeout.connect(lambda: ticks.append(time.perf_counter()))
-    heartbeat.start()
     step = QTimer()
     step.setInterval(16)
     values = iter(np.tile(np.r_[np.linspace(120, 300, 40), np.linspace(300, 120, 40)], 1000))
-    step.timeout.connect(lambda: window.panel.sigma_s.spin.setValue(float(next(values))))
-    step.start()
     clock = QElapsedTimer()
     clock.start()
-    while clock.elapsed() < seconds * 1000:
-        app.processEvents()
-    step.stop()
-    heartbeat.stop()
+
+    def move() -> None:
+        if clock.elapsed() % 1500 < 1100:  # else the hand rests
+            window.panel.sigma_s.spin.setValue(float(next(values)))
+
+    step.timeout.connect(move)
+    gaps = _largest_gaps(app, seconds, step)
     window._autosave_timer.stop()
     window.compare_window.close()
     settle(app, window)
-    gaps = np.diff(ticks) * 1e3
     return {
         "seconds": seconds,
         "samples": len(motion.trajectory),
         "largest_block_ms": round(float(gaps.max()), 1),
         "p99_block_ms": round(float(np.percentile(gaps, 99)), 1),
+        "blocks_over_50_ms": int(np.sum(gaps > 50)),
         "autosaves": int(window._bench_autosaves),
     }
 
@@ -182,7 +217,7 @@ def hold_weight_latency(app, window, n: int) -> dict:
     for i in range(30):
         start = time.perf_counter()
         doc.set_hold_weight(source, 1.0 + 0.05 * (i % 20), merge="bench")
-        repaint(window)
+        repaint(app, window)
         drag_ms.append((time.perf_counter() - start) * 1e3)
         app.processEvents()
     return {
@@ -291,6 +326,15 @@ def main() -> None:
             file=out,
             flush=True,
         )
+    idle = idle_block(app, args.drag_seconds)
+    rows["idle-event-loop"] = idle
+    print(
+        f"\nidle event loop for {idle['seconds']:g} s (this machine's own stalls): largest block "
+        f"{idle['largest_block_ms']:.1f} ms, 99th pct {idle['p99_block_ms']:.1f} ms, "
+        f"{idle['blocks_over_50_ms']} over 50 ms",
+        file=out,
+        flush=True,
+    )
     for autosave in (False, True) if args.autosave else (False,):
         drag = drag_block(app, window, cases["capture-7200"][0], args.drag_seconds, autosave)
         key = "drag-capture-7200-compare" + ("-autosave" if autosave else "")
@@ -299,7 +343,7 @@ def main() -> None:
         print(
             f"\ndrag σs for {drag['seconds']:g} s on the 7,200-frame capture, compare window "
             f"open{saving}: largest GUI-thread block {drag['largest_block_ms']:.1f} ms, "
-            f"99th pct {drag['p99_block_ms']:.1f} ms",
+            f"99th pct {drag['p99_block_ms']:.1f} ms, {drag['blocks_over_50_ms']} over 50 ms",
             file=out,
             flush=True,
         )

@@ -54,34 +54,34 @@ def _drop(pool: ProcessPoolExecutor) -> None:
 
 
 def _call(payload: bytes) -> Any:
-    fn, args = pickle.loads(payload)
-    return fn(*args)
+    fn, args, kwargs = pickle.loads(payload)
+    return fn(*args, **kwargs)
 
 
-def run_in_worker(fn: Callable[..., T], *args: Any) -> T:
-    """``fn(*args)`` in a worker process; blocks the calling thread until it returns.
+def run_in_worker(fn: Callable[..., T], *args: Any, **kwargs: Any) -> T:
+    """``fn(*args, **kwargs)`` in a worker process; blocks the calling thread until it returns.
 
     Exceptions raised by ``fn`` are raised here. Call it from a background thread, never from
     the GUI thread. Falls back to calling ``fn`` here when it or its arguments cannot be pickled,
     or when no worker process can run.
     """
     try:
-        payload = pickle.dumps((fn, args), protocol=pickle.HIGHEST_PROTOCOL)
+        payload = pickle.dumps((fn, args, kwargs), protocol=pickle.HIGHEST_PROTOCOL)
     except (pickle.PicklingError, AttributeError, TypeError):
-        return fn(*args)
+        return fn(*args, **kwargs)
     pool = _get_pool()
     if pool is None:
-        return fn(*args)
+        return fn(*args, **kwargs)
     try:
         future = pool.submit(_call, payload)
     except (BrokenProcessPool, RuntimeError):  # broken, or shut down at exit
         _drop(pool)
-        return fn(*args)
+        return fn(*args, **kwargs)
     try:
         return future.result()
     except BrokenProcessPool:
         _drop(pool)
-        return fn(*args)
+        return fn(*args, **kwargs)
 
 
 def shutdown() -> None:

@@ -82,6 +82,25 @@ def test_compare_window_runs_off_the_gui_thread_and_fills_in_incrementally(
     assert opened < 0.5
 
 
+def test_compare_window_measures_each_method_in_a_worker_process(window, qtbot, monkeypatch):
+    """In a thread of the editor, comparing took the GUI thread's GIL for seconds on a capture."""
+    from holdframe.ui import dialogs
+
+    sent, real = [], dialogs.run_in_worker
+
+    def spy(fn, *args, **kwargs):
+        sent.append((fn, args[1] if len(args) > 1 else None))
+        return real(fn, *args, **kwargs)
+
+    monkeypatch.setattr(dialogs, "run_in_worker", spy)
+    window.open_example("wave")
+    window.show_compare()
+    window.compare_window.wait_until_done()
+    assert [name for fn, name in sent if fn is dialogs.compare_one] == list(METHODS)
+    assert dialogs.compare_one.__module__ == "holdframe.core.methods"  # picklable by name
+    window.compare_window.close()
+
+
 def test_compare_window_keeps_only_the_newest_settings(window, qtbot):
     window.open_example("wave")
     window.show_compare()
@@ -133,6 +152,47 @@ def test_a_control_change_refits_only_the_ranges_that_changed(window, qtbot, mon
     panel.sigma_s.spin.setValue(150)
     lo, hi = _shown_y(panel, 0)
     assert lo < data["original 0"][1].min() and data["original 0"][1].max() < hi
+
+
+def test_a_value_range_is_kept_while_the_data_fit_it_and_grows_with_room():
+    from holdframe.ui.panel import GROWN_MARGIN, RANGE_MARGIN, stable_range
+
+    fresh = stable_range(None, 0.0, 100.0)
+    assert fresh == pytest.approx((-100 * RANGE_MARGIN, 100 + 100 * RANGE_MARGIN))
+    assert stable_range(fresh, 0.0, 90.0) == fresh  # inside and filling it: kept
+    grown = stable_range(fresh, 0.0, 120.0)  # outgrown: refitted with room to grow on
+    assert grown == pytest.approx((-120 * GROWN_MARGIN, 120 + 120 * GROWN_MARGIN))
+    assert stable_range(grown, 0.0, 125.0) == grown
+    shrunk = stable_range(grown, 0.0, 40.0)  # fills less than MIN_RANGE_FILL: refitted tight
+    assert shrunk == pytest.approx((-40 * RANGE_MARGIN, 40 + 40 * RANGE_MARGIN))
+    assert stable_range(None, 5.0, 5.0) == pytest.approx(
+        (4.0 - 2 * RANGE_MARGIN, 6.0 + 2 * RANGE_MARGIN)
+    )
+
+
+def test_a_sigma_s_drag_back_and_forth_sets_no_range_after_the_first_steps(
+    window, qtbot, monkeypatch
+):
+    """Every range change re-rendered the linked rows' axes (≈ 6 ms a σs step)."""
+    import pyqtgraph as pg
+
+    window.open_example("stroke")
+    panel = window.panel
+    for value in (120, 300, 120):  # the range settles to what the drag covers
+        panel.sigma_s.spin.setValue(value)
+    calls = []
+    real = pg.ViewBox.setRange
+    monkeypatch.setattr(
+        pg.ViewBox, "setRange", lambda vb, *a, **k: calls.append(vb) or real(vb, *a, **k)
+    )
+    for value in (150, 200, 250, 300, 250, 200, 150, 120):
+        panel.sigma_s.spin.setValue(value)
+    assert calls == []
+    data = panel.curve_data()  # and the speed row still shows the whole of both curves
+    lo, hi = _shown_y(panel, len(panel._row_plots) - 1)
+    speeds = len(panel._row_plots) - 1
+    for name in (f"original {speeds}", f"retimed {speeds}"):
+        assert lo < data[name][1].min() and data[name][1].max() < hi
 
 
 def test_a_control_change_paints_the_canvas_once(window, qtbot):

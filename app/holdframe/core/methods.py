@@ -39,7 +39,7 @@ from holdframe.core.params import Param, validate_params
 from holdframe.core.trajectory import FloatArray, ResampledTrajectory, Trajectory
 
 if TYPE_CHECKING:
-    from holdframe.core.metrics import TimingFigures
+    from holdframe.core.metrics import TimingFigures, TimingReference
 
 
 @dataclass(frozen=True)
@@ -264,15 +264,29 @@ def compare(
     return {name: pair for name, *pair in compare_each(traj, settings)}
 
 
+def compare_one(
+    traj: Trajectory,
+    name: str,
+    settings: dict[str, Any] | None = None,
+    reference: TimingReference | None = None,
+) -> tuple[MethodResult, TimingFigures]:
+    """Run method ``name`` on ``traj`` and measure its result (``reference``: the original's
+    figures, measured here when not given)."""
+    from holdframe.core.metrics import timing_figures, timing_reference
+
+    reference = reference or timing_reference(traj)
+    result = run_method(name, traj, settings)
+    return result, timing_figures(traj, result.motion, result.source_t, reference=reference)
+
+
 def compare_each(
     traj: Trajectory, settings: dict[str, dict[str, Any]] | None = None
 ) -> Iterator[tuple[str, MethodResult, TimingFigures]]:
     """`compare` one method at a time: yields (name, result, figures) as each is measured."""
     settings = settings or {}
-    from holdframe.core.metrics import timing_figures, timing_reference
+    from holdframe.core.metrics import timing_reference
 
     reference = timing_reference(traj)
     for name in METHODS:
-        result = run_method(name, traj, settings.get(name))
-        figures = timing_figures(traj, result.motion, result.source_t, reference=reference)
+        result, figures = compare_one(traj, name, settings.get(name), reference)
         yield name, result, figures

@@ -19,12 +19,13 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from holdframe.core.methods import METHODS, compare_each
+from holdframe.core.methods import METHODS, compare_one
 from holdframe.core.metrics import timing_reference
 from holdframe.sources.physics import COMMON, SCENES
 from holdframe.ui.background import LatestJob
 from holdframe.ui.document import Document
 from holdframe.ui.panel import cache_axes, fast_curve, hold_edge_text
+from holdframe.workers import run_in_worker
 
 METHOD_COLOURS = {
     "animation-bilateral": "#e8641b",
@@ -147,6 +148,7 @@ class CompareWindow(QDialog):
         )
         #: each method's latest result on the current motion: name → (result, figures)
         self.report: dict = {}
+        self._report_of = None  # the motion ``report`` was measured on
         self.job = LatestJob(self)
         self._curves: dict[str, pg.PlotDataItem] = {}
         self._original_curve: pg.PlotDataItem | None = None
@@ -197,11 +199,22 @@ class CompareWindow(QDialog):
             else:
                 item.setToolTip("being measured again…")
         settings = {k: dict(v) for k, v in doc.settings.items()}
-        if self.report and next(iter(self.report.values()))[0].original is not traj:
+        if self._report_of is not traj:  # the results are copies: the motion is kept here
             self.report = {}
+            self._report_of = traj
+        reference = doc.reference
 
         def run(report, cancelled):
-            for name, result, figures in compare_each(traj, settings):
+            # in a worker process: comparing is Python work that would take the GIL from the
+            # GUI thread for seconds on a capture (each method is one job; a newer change
+            # cancels between methods)
+            nonlocal reference
+            if reference is None:
+                reference = run_in_worker(timing_reference, traj)
+            for name in METHODS:
+                result, figures = run_in_worker(
+                    compare_one, traj, name, settings.get(name), reference
+                )
                 report((name, result, figures))
                 if cancelled():
                     return None

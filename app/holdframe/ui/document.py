@@ -63,6 +63,7 @@ from holdframe.motion import (  # noqa: F401  (Motion and the mocap helpers re-e
 from holdframe.snapshot import ABF, EDITOR_KEY, DocumentSnapshot, extra_json, snapshot_json
 from holdframe.sources.bvh import BVH
 from holdframe.ui.background import LatestJob
+from holdframe.workers import run_in_worker
 
 #: Quiet time (ms) after the last change before a method that moves poses is measured.
 FIGURES_DELAY_MS = 120
@@ -533,9 +534,14 @@ class Document(QObject):
         on_path = method(self.method).retimes
 
         def measure(_report, _cancelled) -> TimingFigures | None:
-            try:
-                return timing_figures(
-                    original, result.motion, result.source_t, on_path=on_path, reference=reference
+            try:  # in a worker process: a 114-D k-d tree query would take the GUI's GIL
+                return run_in_worker(
+                    timing_figures,
+                    original,
+                    result.motion,
+                    result.source_t,
+                    on_path=on_path,
+                    reference=reference,
                 )
             except (HoldframeError, MemoryError):
                 return None  # the figures stay "not measured"; the result itself is shown

@@ -74,6 +74,48 @@ def cache_axes(plot: pg.PlotItem) -> None:
         plot.getAxis(name).setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
 
 
+#: A row keeps its value range while its data stay inside and fill at least this share of it, so
+#: a σs drag does not re-scale (and re-draw the axes of) a row on every step.
+MIN_RANGE_FILL = 0.6
+#: Margin of a fitted value range, as a share of the data's span on each side; a row fitted again
+#: because its data outgrew the range gets `GROWN_MARGIN`, room for the drag to go on.
+RANGE_MARGIN = 0.08
+GROWN_MARGIN = 0.2
+
+
+def stable_range(shown: tuple[float, float] | None, lo: float, hi: float) -> tuple[float, float]:
+    """The value range to show for data spanning [``lo``, ``hi``].
+
+    The range ``shown`` is kept while it holds the data and the data fill at least
+    `MIN_RANGE_FILL` of it. Otherwise the data's range with `RANGE_MARGIN` on both sides, or
+    `GROWN_MARGIN` when the data outgrew ``shown`` (they are likely to grow on).
+    """
+    if hi - lo < 1e-9:
+        lo, hi = lo - 1.0, hi + 1.0
+    margin = RANGE_MARGIN
+    if shown is not None:
+        a, b = shown
+        if a <= lo and hi <= b:
+            if hi - lo >= MIN_RANGE_FILL * (b - a):
+                return shown
+        else:
+            margin = GROWN_MARGIN
+    pad = margin * (hi - lo)
+    return lo - pad, hi + pad
+
+
+class PlotGrid(pg.GraphicsLayoutWidget):
+    """The panel's plots; counts its paints (benchmarks time a change until they are done)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.paint_count = 0
+
+    def paintEvent(self, event) -> None:
+        self.paint_count += 1
+        super().paintEvent(event)
+
+
 class SliderSpin(QWidget):
     """A slider and a spin box showing one value, in ``unit``; emits ``valueChanged`` live.
 
@@ -316,7 +358,7 @@ class FilterPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(6, 6, 6, 6)
         layout.addWidget(self._build_controls())
-        self.plots = pg.GraphicsLayoutWidget()
+        self.plots = PlotGrid()
         self.plots.setBackground("w")
         self.plots.setMinimumHeight(360)
         layout.addWidget(self.plots, 1)
@@ -514,6 +556,7 @@ class FilterPanel(QWidget):
         speed_left, speed_right = self._rows[-1]
         # measured on a uniform grid and smoothed (raw input events make jagged steps)
         if new_original:
+            self._fitted = None  # a new motion's ranges are fitted afresh
             speed_left.setData(*speed_curve(traj))
             self._original_ranges = [self._data_range(left) for left, _ in self._rows]
             self._shown_original = (id(traj), self._layout_key)
@@ -542,19 +585,22 @@ class FilterPanel(QWidget):
     def _fit_ranges(self, start: float, end: float) -> None:
         """Time axis over the motion; each row's value axis over both of its curves.
 
-        Setting a range re-lays out every linked view (≈ 4 ms a change on a long motion), so it
-        is skipped when the fitted ranges are what was set last and the views still show them
-        (a σs move on a retiming: the result's values stay within the original's).
+        A row's value range follows its data with hysteresis (`stable_range`), and a range is
+        set only when it changed or the user moved the view: setting one re-lays out every
+        linked view and re-renders their axes (≈ 6 ms a change), which a σs drag would
+        otherwise pay on every step.
         """
+        fitted = self._fitted or {}
         targets = [(start, end)]
-        for known, (_, right) in zip(self._original_ranges, self._rows, strict=True):
+        for i, (known, (_, right)) in enumerate(
+            zip(self._original_ranges, self._rows, strict=True)
+        ):
             ranges = [r for r in (known, self._data_range(right)) if r is not None]
             lo = min(r[0] for r in ranges)
             hi = max(r[1] for r in ranges)
-            if hi - lo < 1e-9:
-                lo, hi = lo - 1.0, hi + 1.0
-            targets.append((lo, hi))
-        fitted = self._fitted or {}
+            shown = fitted.get(i)
+            moved = shown is not None and shown[1] != self._plot_of(i).viewRange()
+            targets.append(stable_range(None if moved else shown and shown[0], lo, hi))
         now: dict[int, tuple] = {}
 
         def fit(index: int, plot: pg.PlotItem, target: tuple, apply: Callable[[], None]) -> None:
@@ -566,7 +612,7 @@ class FilterPanel(QWidget):
         x0 = self._row_plots[0]  # the rows are x-linked to it
         fit(-1, x0, targets[0], lambda: x0.setXRange(start, end, padding=0.02))
         for i, (plot, (lo, hi)) in enumerate(zip(self._row_plots, targets[1:], strict=True)):
-            fit(i, plot, (lo, hi), lambda p=plot, a=lo, b=hi: p.setYRange(a, b, padding=0.08))
+            fit(i, plot, (lo, hi), lambda p=plot, a=lo, b=hi: p.setYRange(a, b, padding=0))
         warp = self.warp_plot
         fit(
             -2,

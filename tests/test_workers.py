@@ -1,0 +1,22 @@
+"""Worker processes for work that must not hold the editor's GIL (holdframe.workers)."""
+
+import os
+
+import pytest
+
+from holdframe.workers import run_in_worker
+
+
+def test_a_job_runs_in_another_process_and_returns_its_value():
+    assert run_in_worker(os.getpid) != os.getpid()
+    assert run_in_worker(divmod, 17, 5) == (3, 2)
+
+
+def test_a_jobs_exception_is_raised_in_the_caller():
+    with pytest.raises(ValueError, match="invalid literal"):
+        run_in_worker(int, "seven")
+
+
+def test_a_job_that_cannot_be_pickled_runs_in_the_calling_thread():
+    here = os.getpid()
+    assert run_in_worker(lambda: os.getpid()) == here
