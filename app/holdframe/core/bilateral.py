@@ -218,14 +218,18 @@ def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
     value is kept within `SIGMA_V_MIN` … `SIGMA_V_MAX`.
     """
     grid = uniform_grid(traj, grid_step(traj, 2 * SIGMA_V_TIME))
-    speed = grid_distances(traj, grid).speeds()  # kept per motion and grid
-    mean = traj.length() / traj.duration
-    if mean <= 0.0:
-        return 1.0
-    moving = speed[speed > 0.05 * mean]
-    typical = float(np.median(moving)) if moving.size else mean
-    # kept within the σv range (so it is a value a file and the panel can hold)
-    return min(max(typical * SIGMA_V_TIME, SIGMA_V_MIN), SIGMA_V_MAX)
+    cached = grid_distances(traj, grid)  # kept per motion and grid, and so is the value
+    if cached.auto_sigma_v is None:
+        speed = cached.speeds()
+        mean = traj.length() / traj.duration
+        if mean <= 0.0:
+            cached.auto_sigma_v = 1.0
+        else:
+            moving = speed[speed > 0.05 * mean]
+            typical = float(np.median(moving)) if moving.size else mean
+            # kept within the σv range (so it is a value a file and the panel can hold)
+            cached.auto_sigma_v = min(max(typical * SIGMA_V_TIME, SIGMA_V_MIN), SIGMA_V_MAX)
+    return cached.auto_sigma_v
 
 
 def _bilateral_weights(

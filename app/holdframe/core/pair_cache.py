@@ -72,6 +72,8 @@ class PairDistances:
         self.kind = kind
         self._tables: list[FloatArray] = []
         self._speeds: FloatArray | None = None
+        #: `bilateral.auto_sigma_v` of the motion, once computed on this grid
+        self.auto_sigma_v: float | None = None
         # range weights for one σv: (σv, sums, differences, rows filled) — see `range_sums`
         self._range: tuple[float, FloatArray, FloatArray, int] | None = None
         self._lock = threading.Lock()

@@ -20,6 +20,8 @@ class Sprite:
         self.size = size
         self._svg: QSvgRenderer | None = None
         self._image: QImage | None = None
+        self._raster_image: QImage | None = None
+        self._raster_key: tuple | None = None
         if self.path.suffix.lower() == ".svg":
             renderer = QSvgRenderer(str(self.path))
             if not renderer.isValid():
@@ -36,6 +38,21 @@ class Sprite:
         scale = size / max(w, h)
         self.width, self.height = w * scale, h * scale
 
+    def _raster(self, w: float, h: float, ratio: float) -> QImage:
+        """The SVG rendered at ``w`` × ``h`` px (device pixels: × ``ratio``), kept per size."""
+        key = (round(w, 1), round(h, 1), ratio)
+        if self._raster_key != key:
+            size = (max(1, round(w * ratio)), max(1, round(h * ratio)))
+            image = QImage(*size, QImage.Format.Format_ARGB32_Premultiplied)
+            image.fill(0)
+            p = QPainter(image)
+            p.setRenderHint(QPainter.RenderHint.Antialiasing)
+            self._svg.render(p, QRectF(0, 0, image.width(), image.height()))
+            p.end()
+            image.setDevicePixelRatio(ratio)
+            self._raster_image, self._raster_key = image, key
+        return self._raster_image
+
     def draw(
         self, painter: QPainter, centre: QPointF, size: float | None = None, angle_deg: float = 0.0
     ) -> None:
@@ -48,7 +65,10 @@ class Sprite:
         w, h = self.width * k, self.height * k
         target = QRectF(-w / 2, -h / 2, w, h)
         if self._svg is not None:
-            self._svg.render(painter, target)
+            # rendering the SVG on every paint cost ~0.2 ms a sprite: it is rasterised once
+            # per size and pixel ratio
+            painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform)
+            painter.drawImage(target, self._raster(w, h, painter.device().devicePixelRatioF()))
         elif self._image is not None:
             painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform)
             painter.drawImage(target, self._image)
