@@ -103,22 +103,23 @@ def control_latency(app, window, motion: Motion, repeats: int, with_compare: boo
     if with_compare:
         window.show_compare()
     settle(app, window)
-    filter_ms, redraw_ms = [], []
+    filter_ms, redraw_ms, cpu_ms = [], [], []
     for i in range(repeats):
         value = 150 + (i % 2) * 40  # σs alternating 150 / 190 ms
         settings = dict(window.doc.settings["animation-bilateral"], sigma_s=value / 1000)
         start = time.perf_counter()
         run_method("animation-bilateral", motion.trajectory, settings)
         filter_ms.append((time.perf_counter() - start) * 1e3)
-        start = time.perf_counter()
+        start, cpu = time.perf_counter(), time.thread_time()
         window.panel.sigma_s.spin.setValue(value)
         repaint(app, window)
         redraw_ms.append((time.perf_counter() - start) * 1e3)
+        cpu_ms.append((time.thread_time() - cpu) * 1e3)
         settle(app, window)
     if with_compare:
         window.compare_window.close()
     # the first two changes fill the per-motion caches (one per σs value)
-    filter_ms, redraw_ms = filter_ms[2:], redraw_ms[2:]
+    filter_ms, redraw_ms, cpu_ms = filter_ms[2:], redraw_ms[2:], cpu_ms[2:]
     med = statistics.median(redraw_ms)
     base = statistics.median(filter_ms)
     return {
@@ -128,6 +129,9 @@ def control_latency(app, window, motion: Motion, repeats: int, with_compare: boo
         "redrawn_median_ms": round(med, 2),
         "redrawn_p95_ms": round(float(np.percentile(redraw_ms, 95)), 2),
         "ratio_to_filter": round(med / base, 2),
+        # the GUI thread's own CPU time for the same span: what the editor spends, without
+        # the time this shared machine gives to others
+        "gui_cpu_median_ms": round(statistics.median(cpu_ms), 2),
     }
 
 
@@ -302,17 +306,17 @@ def main() -> None:
     rows = {}
     print(
         "| case | samples × D | filter alone (ms) | control → redrawn (ms), median | 95th pct "
-        "| × filter |",
+        "| × filter | GUI-thread CPU (ms), median |",
         file=out,
     )
-    print("|---|---|---|---|---|---|", file=out)
+    print("|---|---|---|---|---|---|---|", file=out)
     for name, (motion, with_compare) in cases.items():
         row = control_latency(app, window, motion, args.repeats, with_compare)
         rows[name] = row
         print(
             f"| {name} | {row['samples']:,} × {row['dim']} | {row['filter_ms']:.1f} "
             f"| {row['redrawn_median_ms']:.1f} | {row['redrawn_p95_ms']:.1f} "
-            f"| {row['ratio_to_filter']:.1f}× |",
+            f"| {row['ratio_to_filter']:.1f}× | {row['gui_cpu_median_ms']:.1f} |",
             file=out,
             flush=True,
         )

@@ -204,3 +204,36 @@ def test_a_control_change_paints_the_canvas_once(window, qtbot):
     qtbot.waitUntil(lambda: canvas.paint_count > before, timeout=2_000)
     qtbot.wait(50)
     assert canvas.paint_count == before + 1
+
+
+def test_peak_decimation_keeps_every_runs_extremes_in_time_order():
+    from holdframe.ui.panel import peak_decimated
+
+    rng = np.random.default_rng(3)
+    x = np.cumsum(rng.uniform(0.001, 0.01, 20_003))
+    y = np.cumsum(rng.normal(size=x.size))
+    y[12_345] = 1e6  # a one-sample spike survives
+    dx, dy = peak_decimated(x, y, 500)
+    assert len(dx) <= 2 * 500 + 4 and np.all(np.diff(dx) > 0)
+    assert dy.max() == 1e6 and dy.min() == y.min()
+    assert (dx[0], dx[-1]) == (x[0], x[-1])
+    assert set(dx) <= set(x)  # real samples, not made-up points
+    short = np.arange(10.0)
+    np.testing.assert_array_equal(peak_decimated(short, short, 500)[0], short)  # short: whole
+
+
+def test_a_long_result_is_plotted_decimated_but_read_back_whole(window, qtbot):
+    from holdframe.core.trajectory import Trajectory
+    from holdframe.motion import Motion
+
+    t = np.arange(20_000) / 120.0
+    points = np.c_[400 + 300 * np.sin(t), 300 + 200 * np.cos(3 * t)]
+    window.doc.set_motion(Motion(Trajectory(t, points)), "long")
+    panel = window.panel
+    right = panel._rows[0][1]
+    shown_x, shown_y = right.getOriginalDataset()
+    assert len(shown_x) < 5_000  # what pyqtgraph copies and measures on every change
+    whole_x, whole_y = panel.curve_data()["retimed 0"]
+    assert len(whole_x) == 20_000
+    np.testing.assert_array_equal(whole_y, window.doc.result.motion.column(0))
+    assert shown_y.max() == whole_y.max() and shown_y.min() == whole_y.min()

@@ -55,6 +55,37 @@ ROW_MIN_HEIGHT = 95
 SAMPLES_PER_PIXEL = 1.0
 
 
+#: Least number of bins a long curve is reduced to before it is plotted (see `peak_decimated`).
+MIN_DISPLAY_BINS = 600
+
+
+def peak_decimated(x: FloatArray, y: FloatArray, bins: int) -> tuple[FloatArray, FloatArray]:
+    """Samples of the curve (``x`` increasing) that keep each of ``bins`` equal runs' least and
+    greatest ``y``, in time order, and both ends: at most 2 · ``bins`` + 2 of them.
+
+    Plotted, it looks the same as the whole curve at ``bins`` pixels wide, but pyqtgraph
+    copies, measures and downsamples a tenth of the points on every change of a long motion.
+    """
+    x, y = np.asarray(x), np.asarray(y)
+    n = len(x)
+    if n <= 2 * bins + 2:
+        return x, y
+    size = n // bins
+    used = size * bins
+    runs = y[:used].reshape(bins, size)
+    low, high = runs.argmin(axis=1), runs.argmax(axis=1)
+    start = np.arange(bins) * size
+    keep = np.empty(2 * bins + 2, dtype=np.intp)
+    keep[1:-1:2] = start + np.minimum(low, high)
+    keep[2:-1:2] = start + np.maximum(low, high)
+    keep[0], keep[-1] = 0, n - 1
+    if used < n:  # the last partial run: its extremes too
+        tail = y[used:]
+        extra = used + np.array([int(tail.argmin()), int(tail.argmax())])
+        keep = np.concatenate([keep[:-1], np.sort(extra), keep[-1:]])
+    return x[keep], y[keep]
+
+
 def fast_curve(curve: pg.PlotDataItem) -> pg.PlotDataItem:
     """Set ``curve`` to draw about `SAMPLES_PER_PIXEL` peak-preserving samples per pixel."""
     curve.setDownsampling(auto=True, method="peak")
@@ -367,6 +398,8 @@ class FilterPanel(QWidget):
         self.figures.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
         layout.addWidget(self.figures)
         self._rows: list[tuple[pg.PlotDataItem, pg.PlotDataItem]] = []
+        #: each curve's whole data (it is plotted peak-decimated)
+        self._full: dict[pg.PlotDataItem, tuple[FloatArray, FloatArray]] = {}
         self._row_plots: list[pg.PlotItem] = []
         self._columns: list[int] = []
         self._playheads: list[pg.InfiniteLine] = []
@@ -467,6 +500,7 @@ class FilterPanel(QWidget):
         self._shown_original = None
         self._fitted = None
         self._rows = []
+        self._full = {}
         self._row_plots = []
         self._playheads = []
         first: pg.PlotItem | None = None
@@ -549,31 +583,32 @@ class FilterPanel(QWidget):
         motion = result.motion
         # the original's curves change only with the motion (not on every control change)
         new_original = self._shown_original != (id(traj), self._layout_key)
+        show = self._show_curve
         for (left, right), c in zip(self._rows[:-1], self._columns, strict=True):
             if new_original:
-                left.setData(traj.t, traj.points[:, c])
-            right.setData(motion.t, motion.column(c))
+                show(left, traj.t, traj.points[:, c])
+            show(right, motion.t, motion.column(c))
         speed_left, speed_right = self._rows[-1]
         # measured on a uniform grid and smoothed (raw input events make jagged steps)
         if new_original:
             self._fitted = None  # a new motion's ranges are fitted afresh
-            speed_left.setData(*speed_curve(traj))
+            show(speed_left, *speed_curve(traj))
             self._original_ranges = [self._data_range(left) for left, _ in self._rows]
             self._shown_original = (id(traj), self._layout_key)
             self._shown_traj = traj  # keeps id(traj) from being reused while shown
         if result.grid_warp is not None:
-            speed_right.setData(*retimed_speed_curve(traj, result.grid_t, result.grid_warp))
+            show(speed_right, *retimed_speed_curve(traj, result.grid_t, result.grid_warp))
         else:
-            speed_right.setData(*speed_curve(result.grid))
+            show(speed_right, *speed_curve(result.grid))
         self.identity_curve.setData([traj.start, traj.end], [traj.start, traj.end])
         if result.grid_warp is not None:
-            self.warp_curve.setData(result.grid_t, result.grid_warp)
+            show(self.warp_curve, result.grid_t, result.grid_warp)
             title = (
                 "warp t'(t) <span style='color:#e8641b'>result</span> · "
                 "<span style='color:#9aa3ad'>identity</span> · flat = hold"
             )
         else:  # a short title: a long one widens the layout past the panel
-            self.warp_curve.setData([], [])
+            show(self.warp_curve, np.zeros(0), np.zeros(0))
             title = "no warp: this method makes new poses"
         if self.warp_plot.titleLabel.text != title:
             self.warp_plot.setTitle(title, size="9pt")
@@ -581,6 +616,14 @@ class FilterPanel(QWidget):
         self._move_playhead(doc.playhead)
         self._show_params()
         self._show_figures()
+
+    def _show_curve(self, curve: pg.PlotDataItem, x: FloatArray, y: FloatArray) -> None:
+        """Plot ``(x, y)`` on ``curve``, peak-decimated to its plot's width (`peak_decimated`);
+        the whole data stay readable through `curve_data`."""
+        self._full[curve] = (np.asarray(x), np.asarray(y))
+        view = curve.getViewBox()
+        bins = max(MIN_DISPLAY_BINS, int(view.width()) if view is not None else 0)
+        curve.setData(*peak_decimated(x, y, bins))
 
     def _fit_ranges(self, start: float, end: float) -> None:
         """Time axis over the motion; each row's value axis over both of its curves.
@@ -689,9 +732,9 @@ class FilterPanel(QWidget):
         """The plotted data by name: 'original i', 'retimed i' (coordinates, speed last), 'warp'."""
         out: dict[str, tuple[FloatArray, FloatArray]] = {}
         for i, (left, right) in enumerate(self._rows):
-            out[f"original {i}"] = left.getOriginalDataset()
-            out[f"retimed {i}"] = right.getOriginalDataset()
-        out["warp"] = self.warp_curve.getOriginalDataset()
+            out[f"original {i}"] = self._full.get(left, left.getOriginalDataset())
+            out[f"retimed {i}"] = self._full.get(right, right.getOriginalDataset())
+        out["warp"] = self._full.get(self.warp_curve, self.warp_curve.getOriginalDataset())
         return out
 
     def playhead_positions(self) -> list[float]:
