@@ -237,3 +237,19 @@ def test_a_long_result_is_plotted_decimated_but_read_back_whole(window, qtbot):
     assert len(whole_x) == 20_000
     np.testing.assert_array_equal(whole_y, window.doc.result.motion.column(0))
     assert shown_y.max() == whole_y.max() and shown_y.min() == whole_y.min()
+
+
+def test_path_decimation_keeps_the_path_and_its_ends():
+    from holdframe.ui.panel import path_decimated
+
+    u = np.linspace(0, 2 * np.pi, 20_000)
+    x, y = 400 + 300 * np.cos(3 * u), 300 + 200 * np.sin(2 * u)
+    x[5_000:6_000], y[5_000:6_000] = x[5_000], y[5_000]  # a rest: many samples, one place
+    dx, dy = path_decimated(x, y, 1_200)
+    assert len(dx) <= 4 * 1_200 + 1 and (dx[0], dy[0], dx[-1], dy[-1]) == (x[0], y[0], x[-1], y[-1])
+    # every original sample lies within a hair of the decimated polyline's vertices
+    extent = np.hypot(np.ptp(x), np.ptp(y))
+    sx, sy = x[::50, None], y[::50, None]
+    nearest = np.min(np.hypot(sx - dx[None, :], sy - dy[None, :]), axis=1)
+    length = np.sum(np.hypot(np.diff(x), np.diff(y)))
+    assert nearest.max() < 2 * max(extent / 1_200, length / 4_800)

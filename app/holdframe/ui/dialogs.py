@@ -24,7 +24,7 @@ from holdframe.core.metrics import timing_reference
 from holdframe.sources.physics import COMMON, SCENES
 from holdframe.ui.background import LatestJob
 from holdframe.ui.document import Document
-from holdframe.ui.panel import cache_axes, fast_curve, hold_edge_text
+from holdframe.ui.panel import cache_axes, fast_curve, hold_edge_text, path_decimated
 from holdframe.workers import run_in_worker
 
 METHOD_COLOURS = {
@@ -260,8 +260,7 @@ class CompareWindow(QDialog):
             self.plot.getViewBox().invertY(True)
             self.plot.setAspectLocked(True)
             self._original_curve = self.plot.plot(
-                traj.points[:, 0],
-                traj.points[:, 1],
+                *path_decimated(traj.points[:, 0], traj.points[:, 1]),
                 name="original path",
                 pen=pg.mkPen("#9aa3ad", width=4),
             )
@@ -272,8 +271,13 @@ class CompareWindow(QDialog):
             label = doc.spec.column_label(traj, column)
             self.plot.setLabel("left", label)
             self.plot.setLabel("bottom", "time (s)")
-            self._original_curve = self.plot.plot(
-                traj.t, traj.points[:, column], name="original", pen=pg.mkPen("#2f7fd0", width=2)
+            self._original_curve = fast_curve(
+                self.plot.plot(
+                    traj.t,
+                    traj.points[:, column],
+                    name="original",
+                    pen=pg.mkPen("#2f7fd0", width=2),
+                )
             )
         for name, spec in METHODS.items():
             curve = self.plot.plot(
@@ -299,7 +303,8 @@ class CompareWindow(QDialog):
         space = self.doc.units.get("space", "px")
         motion = result.motion
         if self._path_like():
-            self._curves[name].setData(motion.column(0), motion.column(1))
+            # thousands of samples a pixel apart cost a 20,000-sample sketch ~15 ms a paint
+            self._curves[name].setData(*path_decimated(motion.column(0), motion.column(1)))
         else:
             self._curves[name].setData(motion.t, motion.column(self._column()))
         r = list(METHODS).index(name) + 1

@@ -86,6 +86,32 @@ def peak_decimated(x: FloatArray, y: FloatArray, bins: int) -> tuple[FloatArray,
     return x[keep], y[keep]
 
 
+def path_decimated(
+    x: FloatArray, y: FloatArray, points: int = 2 * MIN_DISPLAY_BINS
+) -> tuple[FloatArray, FloatArray]:
+    """Samples of the path (``x``, ``y``) at least 1/``points`` of its extent apart along it
+    (at most 4 · ``points`` of them), and both ends: a plot of the path looks the same, at a
+    fraction of the points.
+
+    For a path plotted in space (x is not time, so `peak_decimated` does not apply): the kept
+    samples are real ones, spaced by arc length, so a rest collapses into one point and a
+    dense stretch is thinned, while every stretch longer than the spacing keeps its samples.
+    """
+    x, y = np.asarray(x), np.asarray(y)
+    if len(x) <= points:
+        return x, y
+    extent = float(np.hypot(np.ptp(x), np.ptp(y)))
+    if not extent > 0:
+        return x[[0, -1]], y[[0, -1]]
+    arc = np.concatenate([[0.0], np.cumsum(np.hypot(np.diff(x), np.diff(y)))])
+    # a path that winds over itself keeps at most 4 · points samples
+    spacing = max(extent / points, float(arc[-1]) / (4 * points))
+    cell = np.floor(arc / spacing)
+    keep = np.flatnonzero(np.diff(cell, prepend=-1.0) > 0)
+    keep = np.union1d(keep, [len(x) - 1])
+    return x[keep], y[keep]
+
+
 def fast_curve(curve: pg.PlotDataItem) -> pg.PlotDataItem:
     """Set ``curve`` to draw about `SAMPLES_PER_PIXEL` peak-preserving samples per pixel."""
     curve.setDownsampling(auto=True, method="peak")
