@@ -66,16 +66,23 @@ def capture(frames: int) -> Motion:
     return Motion.from_bvh(walk.with_frames(looped))
 
 
-def settle(app, window, ms: int = 0) -> None:
-    """Let background work finish (figures, the comparison) so it does not overlap a change."""
+def settle(app, window, ms: int = 30) -> None:
+    """Let background work finish (figures, the comparison) so it does not overlap a change.
+
+    And ``ms`` more of the event loop after it: the paint of what arrived last is a posted
+    update request, which would otherwise land in (and be timed with) the next change.
+    """
     clock = QElapsedTimer()
-    clock.start()
     while True:
         app.processEvents()
         busy = window.doc.figures_job.busy or window.doc._figures_timer.isActive()
         if window.compare_window is not None and window.compare_window.isVisible():
             busy = busy or window.compare_window.busy
-        if not busy and clock.elapsed() >= ms:
+        if busy:
+            clock.invalidate()
+        elif not clock.isValid():
+            clock.start()
+        elif clock.elapsed() >= ms:
             return
         time.sleep(0.002)
 

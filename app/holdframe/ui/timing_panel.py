@@ -211,10 +211,18 @@ class TimingPanel(QWidget):
         self.chart_rate.setCurrentIndex(index)
         self.chart_rate.blockSignals(False)
         self.hold_box.blockSignals(True)
-        self.hold_box.clear()
-        for hold in shown_holds(doc):
-            frames = doc.hold_frames(hold)
-            self.hold_box.addItem(f"at {hold.source:.2f} s (×{frames})", hold.source)
+        items = [
+            (f"at {h.source:.2f} s (×{doc.hold_frames(h)})", h.source) for h in shown_holds(doc)
+        ]
+        if len(items) != self.hold_box.count():  # else edited in place: no re-layout per change
+            self.hold_box.clear()
+            for text, source in items:
+                self.hold_box.addItem(text, source)
+        else:
+            for i, (text, source) in enumerate(items):
+                if self.hold_box.itemText(i) != text or self.hold_box.itemData(i) != source:
+                    self.hold_box.setItemText(i, text)
+                    self.hold_box.setItemData(i, source)
         selected = self.canvas.selected_hold
         pick = self._index_of(selected) if selected is not None else -1
         if pick < 0 and self.hold_box.count():
