@@ -53,7 +53,10 @@ def test_a_control_change_reuses_the_distances(monkeypatch):
     tables = cached.tables(1)
     eased = pair_cache.grid_distances(traj, grid, "point-gated")
     computed = []
-    monkeypatch.setattr(np, "einsum", lambda *a, **k: computed.append(1) or 0.0)
+    for module in (bilateral, pair_cache):
+        monkeypatch.setattr(
+            module, "offset_squared_distances", lambda *a, **k: computed.append(1) or 0.0
+        )
     for sigma_v, strength, sigma_s in ((1.0, 1.0, 0.2), (7.0, 0.5, 0.2), (2.0, 1.5, 0.18)):
         retime(traj, FilterParams(sigma_s, sigma_v, 1, strength, 0.0))
     assert computed == []  # no pose distance was computed again

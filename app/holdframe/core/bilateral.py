@@ -302,10 +302,13 @@ def _bilateral_offsets(
         else None
     )
     if combined is not None:
-        # the same sums as below, ordered as two matrix–vector products over the offsets
+        # the same sums as below, ordered as two matrix–vector products over the offsets; einsum,
+        # not BLAS: BLAS splits them over threads, and with a worker process busy on the other
+        # core one product took 10–20 ms instead of 0.3
         sums, diffs = combined
         taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
-        return (taps @ diffs) / (1.0 + taps @ sums) * h
+        num = np.einsum("k,km->m", taps, diffs)
+        return num / (1.0 + np.einsum("k,km->m", taps, sums)) * h
     num = np.zeros(m)
     den = np.ones(m)  # the k = 0 tap has weight 1
     scratch = np.empty(m)
