@@ -20,6 +20,7 @@ from PySide6.QtWidgets import (
     QComboBox,
     QDoubleSpinBox,
     QFormLayout,
+    QFrame,
     QGraphicsItem,
     QGroupBox,
     QHBoxLayout,
@@ -28,6 +29,7 @@ from PySide6.QtWidgets import (
     QSlider,
     QSpinBox,
     QStackedWidget,
+    QTextEdit,
     QVBoxLayout,
     QWidget,
 )
@@ -159,6 +161,47 @@ def stable_range(shown: tuple[float, float] | None, lo: float, hi: float) -> tup
             margin = GROWN_MARGIN
     pad = margin * (hi - lo)
     return lo - pad, hi + pad
+
+
+class FiguresView(QTextEdit):
+    """The figures table: read-only rich text that can be selected and copied.
+
+    A QLabel re-laid out the whole panel on every change (its size hint follows its text,
+    ≈ 1.4 ms a σs step); here the height changes only when the number of lines does.
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.setReadOnly(True)
+        self.setFrameShape(QFrame.Shape.NoFrame)
+        self.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.setVerticalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
+        self.viewport().setAutoFillBackground(False)
+        self.setStyleSheet("QTextEdit { background: transparent; }")
+        self.document().setDocumentMargin(2)
+        self._html = ""
+
+    def setText(self, html: str) -> None:
+        if html == self._html:
+            return
+        self._html = html
+        self.setHtml(html)
+        self._fit_height()
+
+    def text(self) -> str:
+        """The shown text (plain)."""
+        return self.toPlainText()
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        self._fit_height()
+
+    def _fit_height(self) -> None:
+        doc = self.document()
+        doc.setTextWidth(self.viewport().width())
+        height = math.ceil(doc.size().height()) + 2 * self.frameWidth()
+        if height != self.height():
+            self.setFixedHeight(height)
 
 
 class PlotGrid(pg.GraphicsLayoutWidget):
@@ -419,9 +462,7 @@ class FilterPanel(QWidget):
         self.plots.setBackground("w")
         self.plots.setMinimumHeight(360)
         layout.addWidget(self.plots, 1)
-        self.figures = QLabel()
-        self.figures.setTextFormat(Qt.TextFormat.RichText)
-        self.figures.setTextInteractionFlags(Qt.TextInteractionFlag.TextSelectableByMouse)
+        self.figures = FiguresView()
         layout.addWidget(self.figures)
         self._rows: list[tuple[pg.PlotDataItem, pg.PlotDataItem]] = []
         #: each curve's whole data (it is plotted peak-decimated)
