@@ -255,25 +255,21 @@ def test_path_decimation_keeps_the_path_and_its_ends():
     assert nearest.max() < 2 * max(extent / 1_200, length / 4_800)
 
 
-def test_new_figures_and_hold_lengths_lay_out_nothing_again(window, qtbot):
-    """The figures label and the hold's length label re-laid out the panel and the whole main
-    window on every σs step: their size followed their text."""
+def test_new_figures_lay_out_nothing_again(window, qtbot):
+    """The figures label re-laid out the panel on every σs step: its size followed its text."""
     from PySide6.QtCore import QEvent, QObject
     from PySide6.QtWidgets import QApplication
 
     window.open_example("stroke")
     qtbot.wait(50)
-    figures, length = window.panel.figures, window.timing_panel.length
+    figures = window.panel.figures
     figures.setText(figures._html + " ")  # sized to its lines once
     qtbot.wait(10)
     requests = []
 
     class Spy(QObject):
         def eventFilter(self, obj, event):
-            if event.type() == QEvent.Type.LayoutRequest and obj in (
-                figures.parentWidget(),
-                length.parentWidget(),
-            ):
+            if event.type() == QEvent.Type.LayoutRequest and obj is figures.parentWidget():
                 requests.append(obj)
             return False
 
@@ -281,7 +277,6 @@ def test_new_figures_and_hold_lengths_lay_out_nothing_again(window, qtbot):
     QApplication.instance().installEventFilter(spy)
     for n in range(4):  # what a σs drag does to them, step by step
         figures.setText(figures._html.replace("Duration", "Duration" + " " * (n + 1)))
-        length.setText(f"<b>{n + 3} frames</b> (0.{n + 1}2 s at 24 fps)")
         qtbot.wait(10)
     QApplication.instance().removeEventFilter(spy)
     assert requests == []

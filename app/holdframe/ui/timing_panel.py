@@ -3,7 +3,6 @@ playback stepping and onion skin. Every edit goes to the document (undoable); it
 
 from __future__ import annotations
 
-from PySide6.QtGui import QFont, QFontMetrics
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -106,14 +105,6 @@ class TimingPanel(QWidget):
         self.weight.editingFinished.connect(doc.seal_edits)
         form.addRow("Weight", self.weight)
         self.length = QLabel()
-        # one size for every text it shows: a label whose size follows its text re-laid out
-        # the whole main window on every σs step (the hold's length changes with it)
-        bold = QFont(self.length.font())
-        bold.setBold(True)
-        widest = QFontMetrics(bold).horizontalAdvance(
-            "99999 frames (inserted, 9999.99 s at 120 fps)"
-        )
-        self.length.setFixedSize(widest, self.length.sizeHint().height())
         form.addRow("Length", self.length)
         row = QWidget()
         h = QHBoxLayout(row)
