@@ -292,3 +292,29 @@ def test_the_figures_grow_to_show_every_line(window, qtbot):
     qtbot.waitUntil(lambda: "Largest distance from the path" in figures.text())
     assert figures.height() > short
     assert figures.height() >= figures.document().size().height()
+
+
+def test_a_new_hold_length_lays_out_nothing_again(window, qtbot):
+    """The hold's length was a label whose size followed its text: each σs step that changed
+    it re-laid out the whole main window."""
+    from PySide6.QtCore import QEvent, QObject
+    from PySide6.QtWidgets import QApplication
+
+    window.open_example("wave")
+    qtbot.wait(50)
+    length = window.timing_panel.length
+    requests = []
+
+    class Spy(QObject):
+        def eventFilter(self, obj, event):
+            if event.type() == QEvent.Type.LayoutRequest and obj is length.parentWidget():
+                requests.append(obj)
+            return False
+
+    spy = Spy()
+    QApplication.instance().installEventFilter(spy)
+    for n in (3, 12, 140, 7):
+        length.setText(f"{n} frames (0.{n}2 s at 24 fps)")
+        qtbot.wait(10)
+    QApplication.instance().removeEventFilter(spy)
+    assert requests == []

@@ -3,6 +3,7 @@ playback stepping and onion skin. Every edit goes to the document (undoable); it
 
 from __future__ import annotations
 
+from PySide6.QtCore import Qt
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -11,6 +12,7 @@ from PySide6.QtWidgets import (
     QGroupBox,
     QHBoxLayout,
     QLabel,
+    QLineEdit,
     QPushButton,
     QSpinBox,
     QWidget,
@@ -104,7 +106,13 @@ class TimingPanel(QWidget):
         self.weight.valueChanged.connect(self._weight_changed)
         self.weight.editingFinished.connect(doc.seal_edits)
         form.addRow("Weight", self.weight)
-        self.length = QLabel()
+        # a read-only line, not a label: a label's size follows its text, and a new length on
+        # every σs step re-laid out the whole main window
+        self.length = QLineEdit()
+        self.length.setReadOnly(True)
+        self.length.setFrame(False)
+        self.length.setFocusPolicy(Qt.FocusPolicy.NoFocus)
+        self.length.setStyleSheet("QLineEdit { background: transparent; }")
         form.addRow("Length", self.length)
         row = QWidget()
         h = QHBoxLayout(row)
@@ -285,7 +293,7 @@ class TimingPanel(QWidget):
             frames = self.doc.hold_frames(hold)
             kind = "inserted, " if inserted else ""
             self.length.setText(
-                f"<b>{frames} frames</b> ({kind}{hold.length:.2f} s at {self.doc.chart_fps:g} fps)"
+                f"{frames} frames ({kind}{hold.length:.2f} s at {self.doc.chart_fps:g} fps)"
             )
         self.weight.blockSignals(False)
 
