@@ -255,31 +255,38 @@ def test_path_decimation_keeps_the_path_and_its_ends():
     assert nearest.max() < 2 * max(extent / 1_200, length / 4_800)
 
 
-def test_new_figures_lay_out_nothing_again(window, qtbot):
-    """The figures label re-laid out the panel on every σs step: its size followed its text."""
+def layout_requests(qtbot, widget, texts) -> int:
+    """Layout requests that reach ``widget``'s parent while it is given each of ``texts``."""
     from PySide6.QtCore import QEvent, QObject
     from PySide6.QtWidgets import QApplication
 
-    window.open_example("stroke")
-    qtbot.wait(50)
-    figures = window.panel.figures
-    figures.setText(figures._html + " ")  # sized to its lines once
-    qtbot.wait(10)
     requests = []
 
     class Spy(QObject):
         def eventFilter(self, obj, event):
-            if event.type() == QEvent.Type.LayoutRequest and obj is figures.parentWidget():
+            if event.type() == QEvent.Type.LayoutRequest and obj is widget.parentWidget():
                 requests.append(obj)
             return False
 
     spy = Spy()
     QApplication.instance().installEventFilter(spy)
-    for n in range(4):  # what a σs drag does to them, step by step
-        figures.setText(figures._html.replace("Duration", "Duration" + " " * (n + 1)))
+    for text in texts:
+        widget.setText(text)
         qtbot.wait(10)
     QApplication.instance().removeEventFilter(spy)
-    assert requests == []
+    return len(requests)
+
+
+def test_new_figures_lay_out_nothing_again(window, qtbot):
+    """The figures label re-laid out the panel on every σs step: its size followed its text."""
+    window.open_example("stroke")
+    qtbot.wait(50)
+    figures = window.panel.figures
+    figures.setText(figures._html + " ")  # sized to its lines once
+    qtbot.wait(10)
+    # what a σs drag does to it, step by step: new figures, as many lines
+    steps = [figures._html.replace("Duration", "Duration" + " " * n) for n in range(1, 5)]
+    assert layout_requests(qtbot, figures, steps) == 0
     assert "Time near extreme poses" in figures.text()
 
 
@@ -297,24 +304,7 @@ def test_the_figures_grow_to_show_every_line(window, qtbot):
 def test_a_new_hold_length_lays_out_nothing_again(window, qtbot):
     """The hold's length was a label whose size followed its text: each σs step that changed
     it re-laid out the whole main window."""
-    from PySide6.QtCore import QEvent, QObject
-    from PySide6.QtWidgets import QApplication
-
     window.open_example("wave")
     qtbot.wait(50)
-    length = window.timing_panel.length
-    requests = []
-
-    class Spy(QObject):
-        def eventFilter(self, obj, event):
-            if event.type() == QEvent.Type.LayoutRequest and obj is length.parentWidget():
-                requests.append(obj)
-            return False
-
-    spy = Spy()
-    QApplication.instance().installEventFilter(spy)
-    for n in (3, 12, 140, 7):
-        length.setText(f"{n} frames (0.{n}2 s at 24 fps)")
-        qtbot.wait(10)
-    QApplication.instance().removeEventFilter(spy)
-    assert requests == []
+    steps = [f"{n} frames (0.{n}2 s at 24 fps)" for n in (3, 12, 140, 7)]
+    assert layout_requests(qtbot, window.timing_panel.length, steps) == 0
