@@ -118,6 +118,8 @@ class PairDistances:
         tables = self.tables(half)
         with self._lock:
             known = self._range
+            # new buffers for a new σv, never the old ones overwritten: another thread may
+            # still be reading rows returned before
             if known is None or known[0] != sigma_v or known[1].shape[0] < half:
                 rows = min(max(half, 2 * (known[1].shape[0] if known else 0)), MAX_HALF_ROWS)
                 rows = max(rows, half)
