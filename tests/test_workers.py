@@ -20,3 +20,20 @@ def test_a_jobs_exception_is_raised_in_the_caller():
 def test_a_job_that_cannot_be_pickled_runs_in_the_calling_thread():
     here = os.getpid()
     assert run_in_worker(lambda: os.getpid()) == here
+
+
+def exit_unless_in(pid: int) -> str:
+    """Kills a worker process; returns in the process ``pid``."""
+    if os.getpid() != pid:
+        os._exit(3)
+    return "ran in the caller"
+
+
+def test_a_worker_that_dies_falls_back_to_the_calling_thread(monkeypatch):
+    from holdframe import workers
+
+    monkeypatch.setattr(workers, "_broken", 0)  # restored after: other tests keep their pool
+    monkeypatch.setattr(workers, "_unavailable", False)
+    assert run_in_worker(exit_unless_in, os.getpid()) == "ran in the caller"
+    assert workers._broken == 1
+    assert run_in_worker(os.getpid) != os.getpid()  # a new pool serves the next job

@@ -44,12 +44,20 @@ def _get_pool() -> ProcessPoolExecutor | None:
         return _pool
 
 
+#: Broken pools (a worker died) after which jobs stay in the calling thread: a worker that cannot
+#: start at all (say, a main module it cannot import) would otherwise be spawned for every job.
+MAX_BROKEN_POOLS = 2
+_broken = 0
+
+
 def _drop(pool: ProcessPoolExecutor) -> None:
     """Forget a broken pool (a worker was killed); the next job starts a new one."""
-    global _pool
+    global _pool, _broken, _unavailable
     with _lock:
         if _pool is pool:
             _pool = None
+            _broken += 1
+            _unavailable = _broken >= MAX_BROKEN_POOLS
     pool.shutdown(wait=False, cancel_futures=True)
 
 

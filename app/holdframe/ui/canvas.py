@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QEvent, QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QEvent, QLineF, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QColor,
     QFont,
@@ -828,9 +828,9 @@ class MotionCanvas(QWidget):
             x0 = sheet.left() + half * sheet.width() / 2 + 10
             painter.drawLine(QPointF(x0, ground), QPointF(x0 + sheet.width() / 2 - 20, ground))
             painter.setPen(QPen(colour, 3.0, *PATH_PEN))
-            for j, p in enumerate(parents):
-                if p >= 0:
-                    painter.drawLine(QPointF(*pts[p]), QPointF(*pts[j]))
+            # one call for all bones (one per bone cost ~1 ms a paint for two skeletons)
+            bones = [(pts[p], pts[j]) for j, p in enumerate(parents) if p >= 0]
+            painter.drawLines([QLineF(QPointF(*a), QPointF(*b)) for a, b in bones])
             painter.setPen(INK_COLOUR)
             painter.drawText(QPointF(x0 + 6, sheet.top() + 20), label)
         view = "side" if self.side_view else "front"

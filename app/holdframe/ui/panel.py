@@ -424,11 +424,13 @@ class MethodControls(QWidget):
                     box.blockSignals(False)
                 w.setEnabled(not auto)
                 shown = (resolved or {}).get(p.key) if auto else value
+                # set only when it changes: a spin box's special text re-lays out the window
+                special = "" if shown is not None else "auto"
+                if w.spin.specialValueText() != special:
+                    w.spin.setSpecialValueText(special)
                 if shown is not None:
-                    w.spin.setSpecialValueText("")
                     w.set_value(shown * w.factor)
                 else:  # automatic, but nothing to derive it from: never a stale number
-                    w.spin.setSpecialValueText("auto")
                     w.set_value(w.spin.minimum())
 
 
@@ -546,8 +548,10 @@ class FilterPanel(QWidget):
         for page in self.controls.values():
             for p in page.spec.params:
                 w = page.widgets[p.key]
-                if isinstance(w, SliderSpin) and p.unit == "space":
-                    w.spin.setSuffix(f" {space}")
+                suffix = f" {space}"
+                # set only when it changes: a new suffix re-lays out the window
+                if isinstance(w, SliderSpin) and p.unit == "space" and w.spin.suffix() != suffix:
+                    w.spin.setSuffix(suffix)
 
     def _show_params(self) -> None:
         doc = self.doc
@@ -555,7 +559,8 @@ class FilterPanel(QWidget):
         self.method_box.blockSignals(True)
         self.method_box.setCurrentIndex(index)
         self.method_box.blockSignals(False)
-        self.pages.setCurrentIndex(index)
+        if self.pages.currentIndex() != index:
+            self.pages.setCurrentIndex(index)
         resolved = doc.result.params if doc.result is not None else None
         for name, page in self.controls.items():
             page.show_values(doc.settings[name], resolved if name == doc.method else None)
