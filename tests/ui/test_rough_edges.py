@@ -176,6 +176,19 @@ def test_after_enter_in_a_spin_box_space_and_arrows_go_to_the_player(window, qtb
     window.player.pause()
 
 
+def test_a_click_on_the_figures_or_the_hold_length_keeps_the_keys_for_the_player(window, qtbot):
+    window.open_example("wave")
+    for field in (window.panel.figures.viewport(), window.timing_panel.length):
+        qtbot.mouseClick(field, Qt.MouseButton.LeftButton)
+        focus = QApplication.focusWidget() or window
+        window.doc.set_playhead(1.0)
+        qtbot.keyClick(focus, Qt.Key.Key_Right)
+        assert window.doc.playhead == pytest.approx(1.0 + 1 / 24)
+        qtbot.keyClick(QApplication.focusWidget() or window, Qt.Key.Key_Space)
+        assert window.player.is_playing
+        window.player.pause()
+
+
 def test_loop_and_speed_on_the_transport_reach_the_playback_menu(window, qtbot):
     window.open_example("wave")
     transport = window.transport
