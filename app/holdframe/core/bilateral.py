@@ -232,6 +232,16 @@ def auto_sigma_v(traj: Trajectory, sigma_s: float) -> float:
     return cached.auto_sigma_v
 
 
+def _half_window(h: float, sigma_s: float) -> int:
+    """Offsets k the kernel reaches on a grid of step ``h``: 3σs, at most `MAX_HALF_WINDOW`."""
+    return min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
+
+
+def _temporal_taps(half: int, h: float, sigma_s: float) -> FloatArray:
+    """Gσs(k·h) for k = 1 … ``half`` (the k = 0 tap is 1)."""
+    return np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
+
+
 def _bilateral_weights(
     poses: FloatArray,
     h: float,
@@ -252,10 +262,10 @@ def _bilateral_weights(
     exponentials are left per pair (same values either way).
     """
     m, dim = poses.shape
-    half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
+    half = _half_window(h, sigma_s)
     if half < 1:
         return
-    taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
+    taps = _temporal_taps(half, h, sigma_s)
     inv_two_var = -0.5 / (sigma_v * sigma_v)
     if distances is not None and distances.fits(half):
         # one buffer for every offset (the caller uses each yield before asking for the next):
@@ -295,7 +305,7 @@ def _bilateral_offsets(
     ``distances`` optionally holds the poses' cached pair distances (see `_bilateral_weights`).
     """
     m = len(poses)
-    half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
+    half = _half_window(h, sigma_s)
     combined = (
         distances.range_sums(half, sigma_v)
         if distances is not None and half >= 1 and distances.fits(half)
@@ -306,7 +316,7 @@ def _bilateral_offsets(
         # not BLAS: BLAS splits them over threads, and with a worker process busy on the other
         # core one product took 10–20 ms instead of 0.3
         sums, diffs = combined
-        taps = np.exp(-0.5 * (np.arange(1, half + 1) * h / sigma_s) ** 2)
+        taps = _temporal_taps(half, h, sigma_s)
         num = np.einsum("k,km->m", taps, diffs)
         return num / (1.0 + np.einsum("k,km->m", taps, sums)) * h
     num = np.zeros(m)
@@ -337,7 +347,7 @@ def bilateral_values(
     poses leave the drawn path. ``distances``: the poses' cached pair distances, if any.
     """
     m = len(poses)
-    half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
+    half = _half_window(h, sigma_s)
     padded = _mirror_pad(values, max(half, 1))
     offset = max(half, 1)
     num = values.astype(np.float64, copy=True)
@@ -416,7 +426,7 @@ def _point_offsets(
 
     ``distances``: the cached pair distances of these poses, point-reflected (same values).
     """
-    half = min(math.ceil(3.0 * sigma_s / h - 1e-9), MAX_HALF_WINDOW)
+    half = _half_window(h, sigma_s)
     if half < 1:
         return np.zeros(len(poses))
     if distances is not None and distances.fits(half):
