@@ -715,9 +715,11 @@ class FilterPanel(QWidget):
             ranges = [r for r in (known, self._data_range(right)) if r is not None]
             lo = min(r[0] for r in ranges)
             hi = max(r[1] for r in ranges)
-            shown = fitted.get(i)
-            moved = shown is not None and shown[1] != self._plot_of(i).viewRange()
-            targets.append(stable_range(None if moved else shown and shown[0], lo, hi))
+            # the range set last, unless the user has moved the view since
+            kept = fitted.get(i)
+            if kept is not None and kept[1] != self._plot_of(i).viewRange():
+                kept = None
+            targets.append(stable_range(kept[0] if kept else None, lo, hi))
         now: dict[int, tuple] = {}
 
         def fit(index: int, plot: pg.PlotItem, target: tuple, apply: Callable[[], None]) -> None:
@@ -744,10 +746,9 @@ class FilterPanel(QWidget):
         """The plot `_fit_ranges` keys by ``index``: a row, −1 the first row's x, −2 the warp."""
         return self.warp_plot if index == -2 else self._row_plots[max(index, 0)]
 
-    @staticmethod
-    def _data_range(curve: pg.PlotDataItem) -> tuple[float, float] | None:
-        """Smallest and largest value of a curve's data (None when empty)."""
-        values = curve.getOriginalDataset()[1]
+    def _data_range(self, curve: pg.PlotDataItem) -> tuple[float, float] | None:
+        """Smallest and largest value of a curve's whole data (None when empty)."""
+        values = self._full.get(curve, curve.getOriginalDataset())[1]
         if values is None or not len(values):
             return None
         return float(np.min(values)), float(np.max(values))
