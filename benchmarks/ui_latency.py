@@ -161,15 +161,18 @@ def _largest_gaps(app, seconds: float, during: QTimer | None = None) -> np.ndarr
     return np.diff(ticks) * 1e3
 
 
-def idle_block(app, seconds: float) -> dict:
-    """The same measure with nothing to do: how long this machine stalls an idle event loop."""
-    gaps = _largest_gaps(app, seconds)
+def _block_figures(gaps: np.ndarray) -> dict:
+    """The largest gap, the 99th percentile and the gaps over 50 ms (ms)."""
     return {
-        "seconds": seconds,
         "largest_block_ms": round(float(gaps.max()), 1),
         "p99_block_ms": round(float(np.percentile(gaps, 99)), 1),
         "blocks_over_50_ms": int(np.sum(gaps > 50)),
     }
+
+
+def idle_block(app, seconds: float) -> dict:
+    """The same measure with nothing to do: how long this machine stalls an idle event loop."""
+    return {"seconds": seconds, **_block_figures(_largest_gaps(app, seconds))}
 
 
 def drag_block(app, window, motion: Motion, seconds: float, autosave: bool) -> dict:
@@ -207,9 +210,7 @@ def drag_block(app, window, motion: Motion, seconds: float, autosave: bool) -> d
     return {
         "seconds": seconds,
         "samples": len(motion.trajectory),
-        "largest_block_ms": round(float(gaps.max()), 1),
-        "p99_block_ms": round(float(np.percentile(gaps, 99)), 1),
-        "blocks_over_50_ms": int(np.sum(gaps > 50)),
+        **_block_figures(gaps),
         "autosaves": int(window._bench_autosaves),
     }
 
