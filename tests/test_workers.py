@@ -12,6 +12,15 @@ def test_a_job_runs_in_another_process_and_returns_its_value():
     assert run_in_worker(divmod, 17, 5) == (3, 2)
 
 
+@pytest.mark.skipif(not hasattr(os, "nice"), reason="Unix niceness")
+def test_workers_run_at_a_lower_priority_than_the_editor():
+    from holdframe.workers import WORKER_NICENESS
+
+    editor = os.nice(0)  # adds nothing: reads this process's niceness
+    assert run_in_worker(os.nice, 0) == min(19, editor + WORKER_NICENESS)
+    assert os.nice(0) == editor  # the editor's own priority is untouched
+
+
 def test_a_jobs_exception_is_raised_in_the_caller():
     with pytest.raises(ValueError, match="invalid literal"):
         run_in_worker(int, "seven")

@@ -14,7 +14,9 @@ calling thread as before.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
+import os
 import pickle
 import threading
 from collections.abc import Callable
@@ -24,6 +26,11 @@ from typing import Any, TypeVar
 
 #: Worker processes: an autosave and a comparison can run at the same time.
 WORKERS = 2
+#: How much lower the workers' scheduling priority is than the editor's (Unix niceness, 0–19).
+#: On a machine with as many busy workers as cores, a worker at the editor's priority takes
+#: half the GUI thread's CPU time, and a change that takes 15 ms takes 30–60 ms; at this
+#: niceness the scheduler gives the editor what it asks for first, and the workers the rest.
+WORKER_NICENESS = 15
 
 T = TypeVar("T")
 
@@ -38,7 +45,7 @@ def _get_pool() -> ProcessPoolExecutor | None:
         if _pool is None and not _unavailable:
             try:
                 spawn = multiprocessing.get_context("spawn")
-                _pool = ProcessPoolExecutor(WORKERS, mp_context=spawn)
+                _pool = ProcessPoolExecutor(WORKERS, mp_context=spawn, initializer=_lower_priority)
             except (OSError, ValueError, ImportError):
                 _unavailable = True  # e.g. no semaphores in a sandbox: run in the thread
         return _pool
@@ -59,6 +66,13 @@ def _drop(pool: ProcessPoolExecutor) -> None:
             _broken += 1
             _unavailable = _broken >= MAX_BROKEN_POOLS
     pool.shutdown(wait=False, cancel_futures=True)
+
+
+def _lower_priority() -> None:
+    """Run in each worker as it starts: yield the CPU to the editor (`WORKER_NICENESS`)."""
+    if hasattr(os, "nice"):  # Unix; elsewhere the workers keep the default priority
+        with contextlib.suppress(OSError):  # not allowed here: keep the default
+            os.nice(WORKER_NICENESS)
 
 
 def _call(payload: bytes) -> Any:
