@@ -120,6 +120,7 @@ def test_the_ease_control_refilters_live_in_milliseconds(window, qtbot):
     assert window.doc.params.ease == 0.0
     expected = retime(window.doc.original, FilterParams(ease=0.0))
     np.testing.assert_allclose(panel.curve_data()["warp"][1], expected.grid_warp)
+    qtbot.waitUntil(lambda: window.doc.figures_current, timeout=1000)  # right after the frame
     assert window.doc.figures.hold_edge_speed_after > 1
     ease.editFinished.emit()  # the drag ends: the next change is its own undo step
     ease.spin.setValue(120)

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 
 import numpy as np
@@ -12,6 +11,7 @@ from holdframe.core.methods import METHODS, compare
 from holdframe.resources import asset
 from holdframe.sources.bvh import load_bvh
 from holdframe.ui.document import Motion
+from holdframe.ui.panel import STALE_FIGURE_COLOUR
 
 WALK = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
 
@@ -28,18 +28,41 @@ def test_capture_figures_follow_off_the_gui_thread_and_match_the_core(window, qt
     doc = window.doc
     doc.set_motion(long_capture, "capture")
     doc.wait_for_figures()
+    before = doc.figures
     window.panel.sigma_s.spin.setValue(210)
-    # right after the change the hold share is still being measured …
-    assert math.isnan(doc.figures.share_near_extremes_after)
-    assert "…" in window.panel.figures.text()
+    # right after the change the last result's figures stay, grey, while the new are measured …
+    assert not doc.figures_current and doc.figures is before
+    assert STALE_FIGURE_COLOUR in window.panel.figures.html()
     # … and arrives a moment later, equal to the core's measurement
-    qtbot.waitUntil(lambda: not math.isnan(doc.figures.share_near_extremes_after), timeout=10_000)
+    qtbot.waitUntil(lambda: doc.figures_current, timeout=10_000)
+    assert STALE_FIGURE_COLOUR not in window.panel.figures.html()
     expected = compare(doc.original, doc.settings)["animation-bilateral"][1]
     assert doc.figures.share_near_extremes_after == pytest.approx(
         expected.share_near_extremes_after
     )
     assert doc.figures.peak_speed_after == pytest.approx(expected.peak_speed_after)
     assert f"{100 * expected.share_near_extremes_after:.0f}%" in window.panel.figures.text()
+
+
+def test_a_change_is_redrawn_before_its_figures_are_measured(window, qtbot):
+    window.open_example("stroke")
+    doc = window.doc
+    doc.wait_for_figures()
+    measured = []
+    doc.figuresChanged.connect(lambda: measured.append(doc.figures))
+    for value in (165, 185, 205, 225):  # a drag: four steps within one frame
+        window.panel.sigma_s.spin.setValue(value)
+        # the plots already show the new result; its figures are not measured in the change
+        np.testing.assert_allclose(window.panel.curve_data()["warp"][1], doc.result.grid_warp)
+        assert not doc.figures_current
+    qtbot.waitUntil(lambda: doc.figures_current, timeout=1000)
+    assert len(measured) == 1  # the drag's steps were measured once, the last one's
+    expected = compare(doc.original, doc.settings)["animation-bilateral"][1]
+    assert doc.figures.share_near_extremes_after == pytest.approx(
+        expected.share_near_extremes_after
+    )
+    assert doc.figures.peak_speed_after == pytest.approx(expected.peak_speed_after)
+    assert f"{expected.peak_speed_after:,.0f}" in window.panel.figures.text()
 
 
 def test_a_superseded_figure_measurement_never_shows(window, qtbot, long_capture):

@@ -203,7 +203,9 @@ def test_method_controls_change_their_method(window, qtbot):
     expected = run_method("cartoon", window.doc.original, {"sigma": 0.1, "amount": 2.5})
     np.testing.assert_allclose(window.doc.result.motion.points, expected.motion.points)
     # the distance from the path is measured once the control rests, and then shown
-    qtbot.waitUntil(lambda: not math.isnan(window.doc.figures.path_deviation))
+    qtbot.waitUntil(
+        lambda: window.doc.figures_current and not math.isnan(window.doc.figures.path_deviation)
+    )
     full = compare(window.doc.original, window.doc.settings)["cartoon"][1]
     assert window.doc.figures.path_deviation == pytest.approx(full.path_deviation)
     assert f"{full.path_deviation:,.1f}" in window.panel.figures.text()

@@ -67,6 +67,10 @@ from holdframe.workers import run_in_worker
 
 #: Quiet time (ms) after the last change before a method that moves poses is measured.
 FIGURES_DELAY_MS = 120
+#: Time (ms) after a change before its quick figures are measured: the curves and the canvas are
+#: redrawn first, within the frame, and the figures follow; a drag measures them at most this
+#: often (the last change's figures always are).
+QUICK_FIGURES_DELAY_MS = 30
 #: Poses × dimensions above which even the quick figures are measured off the GUI thread
 #: (a 114-value capture pose makes the "near an extreme pose" test a 114-D k-d tree query).
 LIVE_FIGURES_MAX_VALUES = 30_000
@@ -222,9 +226,12 @@ class Document(QObject):
         motionChanged: the original motion was replaced (or cleared).
         paramsChanged: the method or a parameter changed.
         timingChanged: the timing edits or the chart rate changed (resultChanged follows).
-        resultChanged: the result (and its quick figures) were recomputed.
-        figuresChanged: the figures were completed (a method that moves poses off the path is
-            measured against the path shortly after the last change, not during a drag).
+        resultChanged: the result was recomputed. Its figures follow: until then `figures`
+            still holds the last result's (a new motion's are pending).
+        figuresChanged: the figures were measured (the quick ones `QUICK_FIGURES_DELAY_MS`
+            after a change; a method that moves poses off the path, or a motion too large to
+            measure within a frame, is measured off the GUI thread shortly after the last
+            change, not during a drag).
         playheadChanged(float): the playhead moved, seconds.
         fileChanged: the file path or the modified state changed.
     """
@@ -256,6 +263,10 @@ class Document(QObject):
         self._base_key: tuple | None = None
         self._source_tolerance = 1e-6
         self.figures: TimingFigures | None = None
+        #: what `figures` measure: the result, and the motion and method (whose last figures
+        #: are shown for a moment while the next result's are measured)
+        self._figures_result: MethodResult | None = None
+        self._figures_of: tuple[Trajectory, str] | None = None
         self._reference: TimingReference | None = None
         self.path: Path | None = None
         #: the capture a BVH document was opened from (saving never writes over it)
@@ -270,6 +281,10 @@ class Document(QObject):
         self._figures_timer.setSingleShot(True)
         self._figures_timer.setInterval(FIGURES_DELAY_MS)
         self._figures_timer.timeout.connect(self.complete_figures)
+        self._quick_figures_timer = QTimer(self)
+        self._quick_figures_timer.setSingleShot(True)
+        self._quick_figures_timer.setInterval(QUICK_FIGURES_DELAY_MS)
+        self._quick_figures_timer.timeout.connect(self._measure_quick_figures)
         self.figures_job = LatestJob(self)
 
     # -- reading state -------------------------------------------------------------------------
@@ -479,7 +494,8 @@ class Document(QObject):
         self.figures_job.cancel()
         if self.original is None:
             self.result = None
-            self.figures = None
+            self.figures = self._figures_result = self._figures_of = None
+            self._quick_figures_timer.stop()
             self.holds = ()
         else:
             key = (self.method, repr(self.settings[self.method]), id(self.original))
@@ -497,22 +513,41 @@ class Document(QObject):
                 )
                 self.holds = tuple(holds)
             self.result = result
-            if self.figures_are_heavy():
-                # shown as "measuring…" until the background measurement arrives
+            kept = self._figures_of  # the last figures stay for the same motion and method
+            if kept is None or kept[0] is not self.original or kept[1] != self.method:
+                # a new motion's (or method's) figures show as "measuring…" until measured
                 self.figures = pending_figures(self.original, self._reference)
-                self._figures_timer.start()
-            else:
-                self.figures = timing_figures(
-                    self.original,
-                    self.result.motion,
-                    self.result.source_t,
-                    on_path=retimes,
-                    reference=self._reference,
-                    measure_path=retimes,
-                )
-                if not retimes:
-                    self._figures_timer.start()
+                self._figures_of, self._figures_result = (self.original, self.method), None
+            if self.figures_are_heavy():
+                self._figures_timer.start()  # restarted: measured when the hand rests
+            elif not self._quick_figures_timer.isActive():
+                self._quick_figures_timer.start()  # not restarted: they follow a drag
         self.resultChanged.emit()
+
+    def _measure_quick_figures(self) -> None:
+        """The shown result's figures, but for its distance from the path (a method that moves
+        poses has that measured off the GUI thread, a moment later)."""
+        if self.result is None or self.original is None:
+            return
+        retimes = method(self.method).retimes
+        self.figures = timing_figures(
+            self.original,
+            self.result.motion,
+            self.result.source_t,
+            on_path=retimes,
+            reference=self._reference,
+            measure_path=retimes,
+        )
+        self._figures_result = self.result
+        self.figuresChanged.emit()
+        if not retimes:
+            self._figures_timer.start()
+
+    @property
+    def figures_current(self) -> bool:
+        """Whether `figures` measure the shown result (else they are the last result's, or
+        pending, until this one's are measured)."""
+        return self.result is not None and self._figures_result is self.result
 
     def figures_are_heavy(self) -> bool:
         """Whether measuring the figures would take more than a frame (large or high-D motions)."""
@@ -524,7 +559,8 @@ class Document(QObject):
         self._figures_timer.stop()
         if self.result is None or self.original is None:
             return
-        if self.figures is not None and not figures_pending(self.figures):
+        measured = self._figures_result is self.result and self.figures is not None
+        if measured and not figures_pending(self.figures):
             return
         self._measure_in_background()
 
@@ -548,7 +584,7 @@ class Document(QObject):
 
         def done(figures: TimingFigures | None) -> None:
             if figures is not None and self.result is result:
-                self.figures = figures
+                self.figures, self._figures_result = figures, result
                 self.figuresChanged.emit()
 
         self.figures_job.submit(measure, done)
@@ -557,6 +593,9 @@ class Document(QObject):
         """Block until background figures have arrived (tests, benchmarks)."""
         from PySide6.QtCore import QCoreApplication
 
+        if self._quick_figures_timer.isActive():
+            self._quick_figures_timer.stop()
+            self._measure_quick_figures()
         if self._figures_timer.isActive():
             self.complete_figures()
         while self.figures_job.busy:
@@ -719,6 +758,7 @@ class Document(QObject):
     ) -> None:
         """Make ``opened`` the document (nothing here can fail on the file's contents)."""
         self._figures_timer.stop()
+        self._quick_figures_timer.stop()
         self.figures_job.cancel()
         self.undo_stack.clear()
         self.timing, self.chart_fps = opened.timing, float(opened.chart_fps)
@@ -741,6 +781,8 @@ class Document(QObject):
         self._reference = opened.reference
         self.result = opened.result
         self.figures = opened.figures
+        self._figures_result = opened.result
+        self._figures_of = (opened.motion.trajectory, opened.method) if opened.motion else None
         # a new document starts in sheet pixels, not in the previous document's units
         self.units = _units_for(opened.motion, {"time": "s", "space": "px"})
         self.playhead = opened.motion.trajectory.start if opened.motion else 0.0

@@ -46,6 +46,8 @@ ORIGINAL_PEN = {"color": "#2f7fd0", "width": 2}
 RETIMED_PEN = {"color": "#e8641b", "width": 2}
 IDENTITY_PEN = {"color": "#9aa3ad", "width": 1.5, "style": Qt.PenStyle.DashLine}
 PLAYHEAD_PEN = {"color": "#2b2b2b", "width": 1.5}
+#: The result's figures while they are the last result's, shown until the new ones are measured.
+STALE_FIGURE_COLOUR = "#9aa3ad"
 #: The warp plot's least height, px: its flat parts (the holds) must be visible.
 WARP_MIN_HEIGHT = 150
 #: Each signal row's least height, px: its rotated axis label must fit beside it. When the panel
@@ -193,6 +195,10 @@ class FiguresView(QTextEdit):
     def text(self) -> str:
         """The shown text (plain)."""
         return self.toPlainText()
+
+    def html(self) -> str:
+        """The shown text as it was set (HTML)."""
+        return self._html
 
     def resizeEvent(self, event) -> None:
         super().resizeEvent(event)
@@ -770,9 +776,10 @@ class FilterPanel(QWidget):
             measured = not math.isnan(f.path_deviation)
             distance = f"{f.path_deviation:,.1f} {space}" if measured else "measuring…"
             backwards = {True: "yes", False: "no", None: "…"}[f.runs_backwards]
+            colour = "#c0392b" if self.doc.figures_current else STALE_FIGURE_COLOUR
             off_path = (
                 f"<tr><td>Largest distance from the path</td><td colspan='3'>"
-                f"<b style='color:#c0392b'>{distance}</b> · time runs backwards: "
+                f"<b style='color:{colour}'>{distance}</b> · time runs backwards: "
                 f"<b>{backwards}</b></td></tr>"
             )
         share = f.share_near_extremes_after
@@ -782,23 +789,27 @@ class FilterPanel(QWidget):
         pending = math.isnan(share)  # measured off the GUI thread, arriving shortly
         edge_after = "…" if pending else hold_edge_text(f.hold_edge_speed_after)
         spikes_after = "…" if pending else f"{100 * f.speed_spikes_after:.1f}%"
+        # the last result's figures, grey while this one's are measured in the background (the
+        # quick ones follow within a frame or two, too soon to be worth a grey flash)
+        stale = not self.doc.figures_current and self.doc.figures_are_heavy()
+        after = STALE_FIGURE_COLOUR if stale else "#e8641b"
         self.figures.setText(
             "<table cellspacing='6'>"
             f"<tr><td>Duration</td><td><b>{f.duration:.2f} s</b></td>"
             f"<td>Samples</td><td><b>{f.samples:,}</b></td></tr>"
             f"<tr><td>Time near extreme poses</td><td colspan='3'>"
             f"<b>{100 * f.share_near_extremes_before:.0f}%</b> → "
-            f"<b style='color:#e8641b'>{share_after}</b></td></tr>"
+            f"<b style='color:{after}'>{share_after}</b></td></tr>"
             f"<tr><td>Peak speed</td><td colspan='3'>"
             f"<b>{f.peak_speed_before:,.0f}</b> → "
-            f"<b style='color:#e8641b'>{peak_after}</b> {space}/s</td></tr>"
+            f"<b style='color:{after}'>{peak_after}</b> {space}/s</td></tr>"
             f"<tr><td>Speed at hold edges</td><td colspan='3'>"
             f"<b>{hold_edge_text(f.hold_edge_speed_before)}</b> → "
-            f"<b style='color:#e8641b'>{edge_after}</b>"
+            f"<b style='color:{after}'>{edge_after}</b>"
             f" of the moving speed</td></tr>"
             f"<tr><td>Speed spikes</td><td colspan='3'>"
             f"<b>{100 * f.speed_spikes_before:.1f}%</b> → "
-            f"<b style='color:#e8641b'>{spikes_after}</b> of frames</td></tr>"
+            f"<b style='color:{after}'>{spikes_after}</b> of frames</td></tr>"
             f"{off_path}</table>"
         )
 
