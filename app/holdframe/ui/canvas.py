@@ -30,6 +30,7 @@ from holdframe.ui.timing_overlay import (
     MIN_STROKE_PX,
     PX_PER_FRAME,
     WEIGHT_PER_PX,
+    HoldMarker,
     draw_frame_handles,
     draw_hold_leaders,
     draw_hold_markers,
@@ -152,6 +153,7 @@ class MotionCanvas(QWidget):
         self.setMouseTracking(True)  # the cursor shows what a press on a marker or frame does
         self._base: QPixmap | None = None
         self._retimed_ticks: QPainterPath | None = None
+        self._markers: list[HoldMarker] | None = None
         #: paint events handled so far (tests and benchmarks: a change is painted once)
         self.paint_count = 0
         doc.motionChanged.connect(self._motion_changed)
@@ -345,7 +347,7 @@ class MotionCanvas(QWidget):
         if doc.original is None or not self.draws_path:
             return False
         if event.button() == Qt.MouseButton.RightButton:
-            marker = marker_at(hold_markers(self), pos)
+            marker = marker_at(self.markers(), pos)
             if marker is not None and marker.inserted is not None:
                 doc.remove_inserted(marker.inserted)
                 return True
@@ -368,7 +370,7 @@ class MotionCanvas(QWidget):
             self.selected_hold = source
             self.holdSelected.emit(source)
             return True
-        marker = marker_at(hold_markers(self), pos)
+        marker = marker_at(self.markers(), pos)
         if marker is not None:
             self.selected_hold = marker.hold.source
             self.holdSelected.emit(marker.hold.source)
@@ -457,7 +459,7 @@ class MotionCanvas(QWidget):
         """The cursor says what a press would do: drag a hold marker or a frame handle."""
         if self.doc.original is None or not self.draws_path or self.insert_frames is not None:
             return
-        if marker_at(hold_markers(self), pos) is not None:
+        if marker_at(self.markers(), pos) is not None:
             shape = Qt.CursorShape.SizeVerCursor
         elif self.retime_mode:
             on_handle = handle_at(self, pos) is not None
@@ -519,7 +521,7 @@ class MotionCanvas(QWidget):
         kind = event.type()
         pos = self.to_scene(event.position())
         grabs_marker = kind == QEvent.Type.TabletPress and (
-            self.draws_path and marker_at(hold_markers(self), event.position()) is not None
+            self.draws_path and marker_at(self.markers(), event.position()) is not None
         )
         if grabs_marker or self._weight_drag is not None or self._frames_drag is not None:
             event.ignore()  # a hold marker: the pen drags it as a mouse would
@@ -543,7 +545,7 @@ class MotionCanvas(QWidget):
     def invalidate(self) -> None:
         """Forget the cached drawing (after a new motion, a resize or a view toggle)."""
         self._base = None
-        self._retimed_ticks = None
+        self._retimed_ticks = self._markers = None
         self.update()
 
     def set_view_option(self, name: str, on: bool) -> None:
@@ -557,13 +559,21 @@ class MotionCanvas(QWidget):
         self.invalidate()
 
     def _result_changed(self) -> None:
-        self._retimed_ticks = None  # the path and the original's ticks stay as they are
+        # the path and the original's ticks stay as they are
+        self._retimed_ticks = self._markers = None
         self.update()
 
     def resizeEvent(self, event) -> None:
         self._base = None
-        self._retimed_ticks = None
+        self._retimed_ticks = self._markers = None
         super().resizeEvent(event)
+
+    def markers(self) -> list[HoldMarker]:
+        """The hold markers (`hold_markers`), kept until the result, the view or the size
+        changes: every paint and every hover over the canvas asks for them."""
+        if self._markers is None:
+            self._markers = hold_markers(self)
+        return self._markers
 
     # -- painting helpers ----------------------------------------------------------------------
     def _polyline(self, points: FloatArray) -> QPainterPath:
@@ -695,7 +705,7 @@ class MotionCanvas(QWidget):
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         if self.onion_skin:
             draw_onion_skin(painter, self, {"original": ORIGINAL_COLOUR, "result": RETIMED_COLOUR})
-        markers = hold_markers(self)
+        markers = self.markers()
         draw_hold_leaders(painter, markers)
         self._draw_sprites(painter)
         # above the sprites, so a hold is visible when the playhead rests in it

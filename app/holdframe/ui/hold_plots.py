@@ -63,7 +63,8 @@ class HoldPlotMarkers:
             panel.warp_plot.addItem(text, ignoreBounds=True)
             self.labels.append(text)
         for label, (caption, x, y) in zip(self.labels, shown, strict=False):
-            label.setText(caption)
+            if label.toPlainText() != caption:  # setting a text lays it out again
+                label.setText(caption)
             label.setPos(x, y)
             label.show()
         for label in self.labels[len(shown) :]:

@@ -15,7 +15,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPolygonF
+from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
 
 from holdframe.core.timing import Hold
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -205,13 +205,38 @@ def draw_hold_markers(
             weight = doc.hold_weight(m.hold.source)
             if weight != 1.0:
                 label += f"  w{weight:.1f}"
-        box = QRectF(m.at.x() + MARKER_SIZE + 3, m.at.y() - 9, 90, 18)
-        painter.setPen(QColor("white"))
-        for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1)):  # a halo keeps it readable on ink
-            painter.drawText(box.translated(dx, dy), Qt.AlignmentFlag.AlignVCenter, label)
-        painter.setPen(colour)
-        painter.drawText(box, Qt.AlignmentFlag.AlignVCenter, label)
+        image = _label_image(label, colour, font, painter.device().devicePixelRatioF())
+        painter.drawPixmap(QPointF(m.at.x() + MARKER_SIZE + 2, m.at.y() - 10), image)
     painter.setBrush(Qt.BrushStyle.NoBrush)
+
+
+#: Hold labels drawn so far, by text, colour, font and pixel ratio (a drag repaints them often).
+_label_images: dict[tuple, QPixmap] = {}
+
+
+def _label_image(text: str, colour: QColor, font: QFont, ratio: float) -> QPixmap:
+    """A hold's label, in ``colour`` with a white halo that keeps it readable on ink; drawn
+    once (five text draws each) and then reused."""
+    key = (text, colour.rgba(), font.key(), ratio)
+    image = _label_images.get(key)
+    if image is None:
+        if len(_label_images) > 512:
+            _label_images.clear()
+        image = QPixmap(round(92 * ratio), round(20 * ratio))
+        image.setDevicePixelRatio(ratio)
+        image.fill(Qt.GlobalColor.transparent)
+        p = QPainter(image)
+        p.setRenderHint(QPainter.RenderHint.Antialiasing)
+        p.setFont(font)
+        box = QRectF(1, 1, 90, 18)
+        p.setPen(QColor("white"))
+        for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+            p.drawText(box.translated(dx, dy), Qt.AlignmentFlag.AlignVCenter, text)
+        p.setPen(colour)
+        p.drawText(box, Qt.AlignmentFlag.AlignVCenter, text)
+        p.end()
+        _label_images[key] = image
+    return image
 
 
 def draw_hold_leaders(painter: QPainter, markers: list[HoldMarker]) -> None:
