@@ -28,11 +28,13 @@ def test_capture_figures_follow_off_the_gui_thread_and_match_the_core(window, qt
     doc = window.doc
     doc.set_motion(long_capture, "capture")
     doc.wait_for_figures()
-    before = doc.figures
+    before, shown = doc.figures, window.panel.figures.html()
     window.panel.sigma_s.spin.setValue(210)
-    # right after the change the last result's figures stay, grey, while the new are measured …
+    # right after the change the last result's figures stay while the new are measured …
     assert not doc.figures_current and doc.figures is before
-    assert STALE_FIGURE_COLOUR in window.panel.figures.html()
+    assert window.panel.figures.html() == shown  # the change lays out no text
+    # … turning grey a moment later …
+    qtbot.waitUntil(lambda: STALE_FIGURE_COLOUR in window.panel.figures.html(), timeout=1000)
     # … and arrives a moment later, equal to the core's measurement
     qtbot.waitUntil(lambda: doc.figures_current, timeout=10_000)
     assert STALE_FIGURE_COLOUR not in window.panel.figures.html()

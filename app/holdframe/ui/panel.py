@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import Qt, QTimer, Signal
 from PySide6.QtWidgets import (
     QAbstractSpinBox,
     QCheckBox,
@@ -48,6 +48,9 @@ IDENTITY_PEN = {"color": "#9aa3ad", "width": 1.5, "style": Qt.PenStyle.DashLine}
 PLAYHEAD_PEN = {"color": "#2b2b2b", "width": 1.5}
 #: The result's figures while they are the last result's, shown until the new ones are measured.
 STALE_FIGURE_COLOUR = "#9aa3ad"
+#: How long (ms) after a change the last result's figures turn grey if the new ones have not
+#: arrived (quick figures arrive sooner, and would only flash grey).
+STALE_FIGURES_GREY_MS = 60
 #: The warp plot's least height, px: its flat parts (the holds) must be visible.
 WARP_MIN_HEIGHT = 150
 #: Each signal row's least height, px: its rotated axis label must fit beside it. When the panel
@@ -486,6 +489,12 @@ class FilterPanel(QWidget):
         self._shown_traj: Trajectory | None = None
         self._original_ranges: list = []
         self._fitted: dict | None = None  # per plot: (fitted range, its view range after fitting)
+        #: whether the figures show grey (the last result's, while the new are measured)
+        self._figures_grey = False
+        self._grey_timer = QTimer(self)
+        self._grey_timer.setSingleShot(True)
+        self._grey_timer.setInterval(STALE_FIGURES_GREY_MS)
+        self._grey_timer.timeout.connect(self._show_figures)
         # a parameter change is always followed by resultChanged: refresh shows the values then,
         # with automatic ones as resolved
         doc.resultChanged.connect(self.refresh)
@@ -695,7 +704,11 @@ class FilterPanel(QWidget):
         self._fit_ranges(traj.start, traj.end)
         self._move_playhead(doc.playhead)
         self._show_params()
-        self._show_figures()
+        # not greyed within the change (a text layout, ≈ 1.5 ms): a moment later, if the new
+        # figures are not there by then
+        self._show_figures(keep_grey=True)
+        if not doc.figures_current:
+            self._grey_timer.start()
 
     def _show_curve(self, curve: pg.PlotDataItem, x: FloatArray, y: FloatArray) -> None:
         """Plot ``(x, y)`` on ``curve``, peak-decimated to its plot's width (`peak_decimated`);
@@ -765,10 +778,17 @@ class FilterPanel(QWidget):
             line.setValue(seconds)
             line.blockSignals(False)
 
-    def _show_figures(self) -> None:
+    def _show_figures(self, keep_grey: bool = False) -> None:
+        """Show the document's figures; grey when they are the last result's and the new ones
+        are measured in the background (``keep_grey``: as grey as they were)."""
         f = self.doc.figures
         if f is None:
             return
+        doc = self.doc
+        # the off-path distance, and a large motion's figures, are measured in the background
+        slow = doc.figures_are_heavy() or doc.result.source_t is None
+        grey = self._figures_grey if keep_grey else not doc.figures_current and slow
+        self._figures_grey = grey
         space = self.doc.units.get("space", "px")
         if self.doc.result.source_t is not None:
             off_path = ""
@@ -776,7 +796,7 @@ class FilterPanel(QWidget):
             measured = not math.isnan(f.path_deviation)
             distance = f"{f.path_deviation:,.1f} {space}" if measured else "measuring…"
             backwards = {True: "yes", False: "no", None: "…"}[f.runs_backwards]
-            colour = "#c0392b" if self.doc.figures_current else STALE_FIGURE_COLOUR
+            colour = STALE_FIGURE_COLOUR if grey else "#c0392b"
             off_path = (
                 f"<tr><td>Largest distance from the path</td><td colspan='3'>"
                 f"<b style='color:{colour}'>{distance}</b> · time runs backwards: "
@@ -789,10 +809,7 @@ class FilterPanel(QWidget):
         pending = math.isnan(share)  # measured off the GUI thread, arriving shortly
         edge_after = "…" if pending else hold_edge_text(f.hold_edge_speed_after)
         spikes_after = "…" if pending else f"{100 * f.speed_spikes_after:.1f}%"
-        # the last result's figures, grey while this one's are measured in the background (the
-        # quick ones follow within a frame or two, too soon to be worth a grey flash)
-        stale = not self.doc.figures_current and self.doc.figures_are_heavy()
-        after = STALE_FIGURE_COLOUR if stale else "#e8641b"
+        after = STALE_FIGURE_COLOUR if grey else "#e8641b"
         self.figures.setText(
             "<table cellspacing='6'>"
             f"<tr><td>Duration</td><td><b>{f.duration:.2f} s</b></td>"
