@@ -94,3 +94,20 @@ def test_from_events_keeps_the_last_of_events_sharing_a_timestamp_and_starts_at_
     traj = from_events([5.0, 5.01, 5.01, 5.02], [[0, 0], [1, 0], [2, 0], [3, 0]])
     np.testing.assert_allclose(traj.t, [0.0, 0.01, 0.02])
     np.testing.assert_allclose(traj.points[:, 0], [0, 2, 3])
+
+
+def test_a_retimed_motions_columns_are_its_poses_whichever_is_read_first():
+    from holdframe.core.trajectory import ResampledTrajectory
+
+    rng = np.random.default_rng(3)
+    source = Trajectory(np.cumsum(rng.uniform(0.005, 0.02, 300)), rng.normal(size=(300, 3)))
+    times = np.sort(rng.uniform(source.start - 0.1, source.end + 0.1, 500))
+    output = np.linspace(0.0, 5.0, 500)
+    columns_first = ResampledTrajectory(output, source, times)
+    cols = [columns_first.column(j) for j in range(3)] + [columns_first.column(1)]
+    expected = source.at(times)
+    for j in range(3):
+        np.testing.assert_allclose(cols[j], expected[:, j], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(cols[3], cols[1])  # read again: the same values
+    np.testing.assert_allclose(columns_first.points, expected, rtol=0, atol=1e-12)
+    assert columns_first.median_interval() == pytest.approx(np.median(np.diff(output)))

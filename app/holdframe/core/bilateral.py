@@ -189,8 +189,7 @@ def grid_step(traj: Trajectory, sigma_s: float) -> float:
     Fine enough to resolve both the input samples (the median interval) and the kernel (at
     least 12 taps per σs), but never more than a few grid points per input sample.
     """
-    steps = np.diff(traj.t)
-    h = min(float(np.median(steps)), sigma_s / 12.0)
+    h = min(traj.median_interval(), sigma_s / 12.0)
     floor = traj.duration / (MAX_GRID_PER_SAMPLE * len(traj) + 1024)
     return max(h, floor)
 

@@ -174,6 +174,14 @@ class Trajectory:
             object.__setattr__(self, "_lengths", lengths)
         return lengths.copy()
 
+    def median_interval(self) -> float:
+        """The median time between samples, seconds (computed once)."""
+        step = self.__dict__.get("_median_interval")
+        if step is None:
+            step = float(np.median(np.diff(self.t)))
+            object.__setattr__(self, "_median_interval", step)
+        return step
+
     def arc_length(self) -> FloatArray:
         """Cumulative path length at each sample, space units, starting at 0."""
         return np.concatenate([[0.0], np.cumsum(self.segment_lengths())])
@@ -230,13 +238,21 @@ class ResampledTrajectory(Trajectory):
         pts = self.__dict__.get("_points")
         if pts is not None:
             return pts[:, j]
-        src = self._source
-        q = self._source_times
-        idx = np.clip(np.searchsorted(src.t, q, side="right") - 1, 0, len(src.t) - 2)
-        t0 = src.t[idx]
-        u = np.clip((q - t0) / (src.t[idx + 1] - t0), 0.0, 1.0)
-        values = src.points[:, j]
+        idx, u = self._interpolation()
+        values = self._source.points[:, j]
         return values[idx] * (1.0 - u) + values[idx + 1] * u
+
+    def _interpolation(self) -> tuple[np.ndarray, FloatArray]:
+        """Each pose's segment of the source and its share along it (found once)."""
+        found = self.__dict__.get("_found")
+        if found is None:
+            src, q = self._source, self._source_times
+            idx = np.clip(np.searchsorted(src.t, q, side="right") - 1, 0, len(src.t) - 2)
+            t0 = src.t[idx]
+            u = np.clip((q - t0) / (src.t[idx + 1] - t0), 0.0, 1.0)
+            found = (idx, u)
+            object.__setattr__(self, "_found", found)
+        return found
 
 
 def frame_times(start: float, end: float, fps: float, values_per_frame: int = 1) -> FloatArray:
