@@ -47,6 +47,7 @@ from holdframe.core.trajectory import Trajectory
 from holdframe.resources import asset
 from holdframe.sources.bvh import load_bvh
 from holdframe.ui.app import make_application
+from holdframe.ui.collector import QuietCollector
 from holdframe.ui.document import Motion
 
 
@@ -290,6 +291,7 @@ def main() -> None:
     from holdframe.ui.main_window import MainWindow
 
     window = MainWindow(data_dir=Path(tempfile.mkdtemp(prefix="holdframe-bench-")))
+    QuietCollector(window.doc, window)  # as `holdframe` does
     window.resize(1400, 860)
     window.show()
     app.processEvents()

@@ -23,9 +23,11 @@ def make_application(argv: list[str] | None = None) -> QApplication:
 def run_editor(file: str | None = None) -> int:
     """Open the editor (on ``file`` if given) and run until it closes; returns the exit status."""
     app = make_application()
+    from holdframe.ui.collector import QuietCollector
     from holdframe.ui.main_window import MainWindow
 
     window = MainWindow()
+    QuietCollector(window.doc, window)  # full collections when a document opens, not in a drag
     window.show()
     QTimer.singleShot(0, lambda: window.start(Path(file) if file else None))
     return app.exec()
