@@ -107,3 +107,49 @@ def test_entries_go_with_their_motion():
     del traj
     gc.collect()
     assert key not in pair_cache._by_motion
+
+
+@pytest.mark.parametrize("ease", [0.0, 0.06])
+def test_distances_prepared_ahead_serve_a_larger_sigma_s_unchanged(monkeypatch, ease):
+    traj = motion(114, seed=4)
+    retime(traj, FilterParams(0.15, 3.0, ease=ease))
+    bilateral.prepare_pairs(traj, FilterParams(0.15, 3.0, ease=ease), 0.3)
+    computed = []
+    real = pair_cache.offset_squared_distances
+
+    def counted(*args, **kwargs):
+        computed.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(pair_cache, "offset_squared_distances", counted)
+    for sigma_s in (0.2, 0.25, 0.3):  # a drag upwards: every offset was computed ahead
+        prepared = retime(traj, FilterParams(sigma_s, 3.0, ease=ease))
+        assert computed == []
+        fresh = retime(Trajectory(traj.t, traj.points), FilterParams(sigma_s, 3.0, ease=ease))
+        computed.clear()  # the fresh motion's own distances
+        np.testing.assert_allclose(prepared.grid_warp, fresh.grid_warp, rtol=0, atol=1e-12)
+
+
+def test_tables_grown_by_two_threads_at_once_are_the_tables_grown_by_one():
+    import threading
+
+    traj = motion(114, seed=5)
+    grid = uniform_grid(traj, grid_step(traj, 0.2))
+    alone = pair_cache.PairDistances(grid, traj.at(grid)).tables(60)
+    shared = pair_cache.PairDistances(grid, traj.at(grid))
+    start = threading.Barrier(3)
+    got: list = []
+
+    def grow(half: int) -> None:
+        start.wait()
+        got.append(shared.tables(half))
+
+    threads = [threading.Thread(target=grow, args=(h,)) for h in (35, 60, 48)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(shared.tables(60)) == 60  # each offset once, in order
+    for table, expected in zip(shared.tables(60), alone, strict=True):
+        np.testing.assert_array_equal(table, expected)
+    assert sorted(len(tables) for tables in got) == [35, 48, 60]

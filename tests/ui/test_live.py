@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 import time
 
 import numpy as np
@@ -333,3 +334,27 @@ def test_a_new_hold_length_lays_out_nothing_again(window, qtbot):
     qtbot.wait(50)
     steps = [f"{n} frames (0.{n}2 s at 24 fps)" for n in (3, 12, 140, 7)]
     assert layout_requests(qtbot, window.timing_panel.length, steps) == 0
+
+
+def test_a_sigma_s_drag_upwards_finds_the_distances_computed_ahead(
+    window, qtbot, long_capture, monkeypatch
+):
+    from holdframe.core import pair_cache
+
+    doc = window.doc
+    doc.set_motion(long_capture, "capture")
+    qtbot.waitUntil(lambda: not doc.prepare_job.busy, timeout=20_000)
+    computed = []
+    real = pair_cache.offset_squared_distances
+
+    def counted(*args, **kwargs):
+        if threading.current_thread() is threading.main_thread():  # not the preparing ahead
+            computed.append(1)
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(pair_cache, "offset_squared_distances", counted)
+    start = doc.params.sigma_s
+    for step in range(1, 6):  # up to twice the reach the capture opened with
+        window.panel.sigma_s.spin.setValue(1000 * start * (1 + step / 5))
+        assert computed == []  # no offset computed in a change on the GUI thread
+    assert doc.params.sigma_s == pytest.approx(2 * start)

@@ -567,6 +567,24 @@ def ease_warp(traj: Trajectory, grid: FloatArray, warp: FloatArray, sigma_e: flo
     return monotone_warp(np.interp(smooth, arc_up, traj.t), traj.start, traj.end)
 
 
+def prepare_pairs(traj: Trajectory, params: FilterParams, sigma_s: float) -> None:
+    """Compute ahead what `retime` keeps for ``traj`` (`core.pair_cache`), for any σs up to
+    ``sigma_s`` (seconds) with ``params``' ease, so a later change of σs finds it computed.
+
+    Meant for a background thread: it is safe from any thread, and its work is numpy arithmetic
+    that mostly runs without the GIL. Does nothing when the distances would not be kept.
+    """
+    sigma_s = float(sigma_s)
+    grid = uniform_grid(traj, grid_step(traj, sigma_s))
+    h = float(grid[1] - grid[0])
+    eased = params.ease > 0
+    kind = "point-gated" if eased else "mirror"
+    cached = grid_distances(traj, grid, kind, _gated_poses(traj) if eased else traj.at)
+    half = _half_window(h, sigma_s)
+    if half >= 1 and cached.fits(half):
+        cached.tables(half)
+
+
 def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult:
     """Re-time ``traj`` with the animation bilateral filter.
 

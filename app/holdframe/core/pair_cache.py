@@ -97,10 +97,21 @@ class PairDistances:
         return half * m + half * (half + 1) // 2 <= MAX_CACHED_PAIRS
 
     def tables(self, half: int) -> list[FloatArray]:
-        """The tables for k = 1 … ``half`` (computing the missing ones)."""
+        """The tables for k = 1 … ``half`` (computing the missing ones).
+
+        Safe from any thread. The missing tables are computed without holding the lock (a
+        background thread preparing tables ahead never makes the GUI thread wait for it); each
+        is the same whichever thread computes it, and the first to finish keeps its own.
+        """
         with self._lock:
-            if len(self._tables) < half:
-                self._grow(half)
+            have = len(self._tables)
+            if have >= half:
+                return self._tables[:half]
+        grown = self._compute(have, half)
+        with self._lock:
+            for k, table in enumerate(grown, start=have + 1):
+                if k == len(self._tables) + 1:
+                    self._tables.append(table)
             return self._tables[:half]
 
     def range_sums(self, half: int, sigma_v: float) -> tuple[FloatArray, FloatArray] | None:
@@ -146,18 +157,21 @@ class PairDistances:
             self._range = (sigma_v, sums, diffs, filled)
             return sums[:half], diffs[:half]
 
-    def _grow(self, half: int) -> None:
+    def _compute(self, have: int, half: int) -> list[FloatArray]:
+        """The tables for k = ``have`` + 1 … ``half``."""
         from holdframe.core.bilateral import _mirror_pad, _point_pad
 
         m = len(self.poses)
         pad = _point_pad if self.kind == "point-gated" else _mirror_pad
         padded = pad(self.poses, half)
         columns = pose_columns(padded)
-        for k in range(len(self._tables) + 1, half + 1):
+        grown = []
+        for k in range(have + 1, half + 1):
             # the same arithmetic as the uncached kernel (one block of all M points)
             w = offset_squared_distances(padded, columns, half - k, k, m)
             w.flags.writeable = False
-            self._tables.append(w)
+            grown.append(w)
+        return grown
 
 
 _lock = threading.Lock()

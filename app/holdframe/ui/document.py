@@ -19,8 +19,9 @@ import numpy as np
 from PySide6.QtCore import QObject, QTimer, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
-from holdframe.core.bilateral import FilterParams
+from holdframe.core.bilateral import FilterParams, prepare_pairs
 from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import SIGMA_S_MAX
 from holdframe.core.methods import METHODS, MethodResult, filter_params, method, run_method
 from holdframe.core.metrics import (
     TimingFigures,
@@ -71,6 +72,10 @@ FIGURES_DELAY_MS = 120
 #: redrawn first, within the frame, and the figures follow; a drag measures them at most this
 #: often (the last change's figures always are).
 QUICK_FIGURES_DELAY_MS = 30
+#: The filter's kept pair distances are computed ahead, off the GUI thread, for σs up to this
+#: multiple of the current σs: a σs drag upwards then finds them ready instead of computing
+#: each new offset in the drag (≈ 1 ms an offset on a 114-value capture, 60–160 ms a step).
+PREPARE_AHEAD = 2.0
 #: Poses × dimensions above which even the quick figures are measured off the GUI thread
 #: (a 114-value capture pose makes the "near an extreme pose" test a 114-D k-d tree query).
 LIVE_FIGURES_MAX_VALUES = 30_000
@@ -286,6 +291,8 @@ class Document(QObject):
         self._quick_figures_timer.setInterval(QUICK_FIGURES_DELAY_MS)
         self._quick_figures_timer.timeout.connect(self._measure_quick_figures)
         self.figures_job = LatestJob(self)
+        self.prepare_job = LatestJob(self)
+        self._prepared: tuple[Trajectory, bool, float] | None = None
 
     # -- reading state -------------------------------------------------------------------------
     @property
@@ -513,6 +520,8 @@ class Document(QObject):
                 )
                 self.holds = tuple(holds)
             self.result = result
+            if self.method == ABF:
+                self._prepare_ahead()
             kept = self._figures_of  # the last figures stay for the same motion and method
             if kept is None or kept[0] is not self.original or kept[1] != self.method:
                 # a new motion's (or method's) figures show as "measuring…" until measured
@@ -523,6 +532,20 @@ class Document(QObject):
             elif not self._quick_figures_timer.isActive():
                 self._quick_figures_timer.start()  # not restarted: they follow a drag
         self.resultChanged.emit()
+
+    def _prepare_ahead(self) -> None:
+        """Compute the filter's pair distances for σs up to `PREPARE_AHEAD` × the current one,
+        in the background (once per motion, ease on or off, and reach)."""
+        traj, params = self.original, self.params
+        target = min(SIGMA_S_MAX, PREPARE_AHEAD * params.sigma_s)
+        known = self._prepared
+        if known and known[0] is traj and known[1] == (params.ease > 0) and known[2] >= target:
+            return
+        self._prepared = (traj, params.ease > 0, target)
+        self.prepare_job.submit(
+            lambda _report, _cancelled: prepare_pairs(traj, params, target),
+            on_error=lambda _error: None,  # only a head start: the change computes what it needs
+        )
 
     def _measure_quick_figures(self) -> None:
         """The shown result's figures, but for its distance from the path (a method that moves
