@@ -75,7 +75,10 @@ QUICK_FIGURES_DELAY_MS = 30
 #: The filter's kept pair distances are computed ahead, off the GUI thread, for σs up to this
 #: multiple of the current σs: a σs drag upwards then finds them ready instead of computing
 #: each new offset in the drag (≈ 1 ms an offset on a 114-value capture, 60–160 ms a step).
+#: They are prepared again once σs passes `PREPARE_AGAIN` × the σs prepared for (in jumps,
+#: not on every step of the drag).
 PREPARE_AHEAD = 2.0
+PREPARE_AGAIN = 0.75
 #: Poses × dimensions above which even the quick figures are measured off the GUI thread
 #: (a 114-value capture pose makes the "near an extreme pose" test a 114-D k-d tree query).
 LIVE_FIGURES_MAX_VALUES = 30_000
@@ -539,7 +542,8 @@ class Document(QObject):
         traj, params = self.original, self.params
         target = min(SIGMA_S_MAX, PREPARE_AHEAD * params.sigma_s)
         known = self._prepared
-        if known and known[0] is traj and known[1] == (params.ease > 0) and known[2] >= target:
+        same = known is not None and known[0] is traj and known[1] == (params.ease > 0)
+        if same and params.sigma_s <= PREPARE_AGAIN * known[2]:
             return
         self._prepared = (traj, params.ease > 0, target)
         self.prepare_job.submit(
