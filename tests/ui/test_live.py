@@ -358,3 +358,44 @@ def test_a_sigma_s_drag_upwards_finds_the_distances_computed_ahead(
         window.panel.sigma_s.spin.setValue(1000 * start * (1 + step / 5))
         assert computed == []  # no offset computed in a change on the GUI thread
     assert doc.params.sigma_s == pytest.approx(2 * start)
+
+
+def test_a_slider_drag_applies_the_newest_position_once_per_pass_of_the_event_loop(window, qtbot):
+    from PySide6.QtCore import QPoint, QPointF, Qt
+    from PySide6.QtGui import QMouseEvent
+    from PySide6.QtWidgets import QApplication, QStyle, QStyleOptionSlider
+
+    window.open_example("stroke")
+    doc = window.doc
+    slider = window.panel.sigma_s.slider
+    option = QStyleOptionSlider()
+    slider.initStyleOption(option)
+    handle = slider.style().subControlRect(
+        QStyle.ComplexControl.CC_Slider, option, QStyle.SubControl.SC_SliderHandle, slider
+    )
+    refilters = []
+    doc.resultChanged.connect(lambda: refilters.append(doc.params.sigma_s))
+
+    def send(kind, x: int, buttons) -> None:
+        at = QPointF(QPoint(x, handle.center().y()))
+        event = QMouseEvent(
+            kind, at, slider.mapToGlobal(at), Qt.MouseButton.LeftButton, buttons,
+            Qt.KeyboardModifier.NoModifier,
+        )  # fmt: skip
+        QApplication.sendEvent(slider, event)
+
+    x = handle.center().x()
+    send(QMouseEvent.Type.MouseButtonPress, x, Qt.MouseButton.LeftButton)
+    for dx in (10, 20, 30, 40, 50):  # five moves queued before the editor gets to run
+        send(QMouseEvent.Type.MouseMove, x + dx, Qt.MouseButton.LeftButton)
+    assert refilters == []
+    shown = window.panel.sigma_s.value()  # the spin box follows the hand at once
+    assert shown > 1000 * doc.params.sigma_s
+    qtbot.waitUntil(lambda: len(refilters) == 1, timeout=1000)
+    assert refilters == [pytest.approx(shown / 1000)]  # the newest one, once
+    send(QMouseEvent.Type.MouseMove, x + 60, Qt.MouseButton.LeftButton)
+    send(QMouseEvent.Type.MouseButtonRelease, x + 60, Qt.MouseButton.NoButton)
+    # released before the event loop ran: the last position is applied on release
+    assert len(refilters) == 2
+    assert doc.params.sigma_s == pytest.approx(window.panel.sigma_s.value() / 1000)
+    assert doc.params.sigma_s > refilters[0]

@@ -265,9 +265,16 @@ class SliderSpin(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.slider, 1)
         layout.addWidget(self.spin)
+        # a mouse drag's moves arrive faster than a change is redrawn (input events are not
+        # compressed, so the canvas records every sample): the newest position is applied
+        # once the queued moves have been read, not every one of them in turn
+        self._dragged = QTimer(self)
+        self._dragged.setSingleShot(True)
+        self._dragged.setInterval(0)
+        self._dragged.timeout.connect(self._apply_dragged)
         self.slider.valueChanged.connect(self._from_slider)
         self.spin.valueChanged.connect(self._from_spin)
-        self.slider.sliderReleased.connect(self.editFinished)
+        self.slider.sliderReleased.connect(self._release)
         self.spin.editingFinished.connect(self.editFinished)
 
     def _to_position(self, value: float) -> int:
@@ -303,7 +310,22 @@ class SliderSpin(QWidget):
         self.spin.blockSignals(True)
         self.spin.setValue(self._to_value(position))
         self.spin.blockSignals(False)
+        if self.slider.isSliderDown():
+            self._dragged.start()
+        else:  # a click, a key or a wheel step: at once
+            self.valueChanged.emit(self.spin.value())
+
+    def _apply_dragged(self) -> None:
+        """Emit the value a slider drag moved to last (the event loop has read the queued
+        moves)."""
         self.valueChanged.emit(self.spin.value())
+
+    def _release(self) -> None:
+        """The drag ends: its last value is applied before the edit is finished."""
+        if self._dragged.isActive():
+            self._dragged.stop()
+            self._apply_dragged()
+        self.editFinished.emit()
 
     def _from_spin(self, value: float) -> None:
         self.slider.blockSignals(True)
