@@ -399,3 +399,32 @@ def test_a_slider_drag_applies_the_newest_position_once_per_pass_of_the_event_lo
     assert len(refilters) == 2
     assert doc.params.sigma_s == pytest.approx(window.panel.sigma_s.value() / 1000)
     assert doc.params.sigma_s > refilters[0]
+
+
+def test_result_ticks_point_across_the_path_from_directions_found_once_per_motion(
+    window, qtbot, monkeypatch
+):
+    from holdframe.ui import canvas as canvas_module
+
+    window.open_example("stroke")
+    canvas, doc = window.canvas, window.doc
+    looked = []
+    real = canvas_module.path_directions
+
+    def counted(pose_at, times):
+        looked.append(len(times))
+        return real(pose_at, times)
+
+    monkeypatch.setattr(canvas_module, "path_directions", counted)
+    for value in (170, 230):
+        window.panel.sigma_s.spin.setValue(value)
+        canvas.repaint()
+    samples = len(doc.original)
+    assert looked.count(samples) <= 1  # the original's own directions, once
+    assert sum(n for n in looked if n != samples) < len(doc.chart_times())  # cusps only
+    source = doc.result.warp(doc.chart_times())
+    kept = canvas._original_directions(source)
+    direct = real(doc.original.at, source)
+    cosine = np.abs(np.sum(kept * direct, axis=1))
+    np.testing.assert_allclose(np.linalg.norm(kept, axis=1), 1.0)
+    assert np.median(cosine) > 0.999 and np.mean(cosine > 0.98) > 0.95

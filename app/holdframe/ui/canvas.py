@@ -7,6 +7,8 @@ as two stick figures side by side, projected from the front or the side.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QLineF, QPointF, QRectF, Qt, Signal
@@ -98,6 +100,24 @@ def skeleton_positions(poses: FloatArray) -> FloatArray:
     return np.concatenate([root[:, None, :], relative + root[:, None, :]], axis=1)
 
 
+def path_directions(pose_at: Callable[[FloatArray], FloatArray], times: FloatArray) -> FloatArray:
+    """Unit direction (N × 2) of the path through ``pose_at`` at ``times`` (seconds).
+
+    Where the motion does not move (a hold) the look-around widens until it finds the path's
+    direction; a motion that never moves points along x.
+    """
+    poses = pose_at(times)[:, :2]
+    tangent = np.zeros_like(poses)
+    for delta in (0.01, 0.05, 0.2, 1.0):
+        missing = np.linalg.norm(tangent, axis=1) < 1e-9
+        if not missing.any():
+            break
+        t = times[missing]
+        tangent[missing] = pose_at(t + delta)[:, :2] - pose_at(t - delta)[:, :2]
+    norm = np.linalg.norm(tangent, axis=1, keepdims=True)
+    return np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), [1.0, 0.0])
+
+
 class MotionCanvas(QWidget):
     """Draw-to-record canvas, keyframe editor and the player's stage.
 
@@ -154,6 +174,8 @@ class MotionCanvas(QWidget):
         self._base: QPixmap | None = None
         self._retimed_ticks: QPainterPath | None = None
         self._markers: list[HoldMarker] | None = None
+        #: the original's unit direction at each of its samples (`_original_directions`)
+        self._directions: tuple[Trajectory, FloatArray] | None = None
         #: paint events handled so far (tests and benchmarks: a change is painted once)
         self.paint_count = 0
         doc.motionChanged.connect(self._motion_changed)
@@ -583,24 +605,22 @@ class MotionCanvas(QWidget):
         s = self.scale()
         return pg.arrayToQPath(r.left() + points[:, 0] * s, r.top() + points[:, 1] * s)
 
-    def _tick_path(self, pose_at, times: FloatArray, side: float) -> QPainterPath:
+    def _tick_path(
+        self,
+        pose_at: Callable[[FloatArray], FloatArray],
+        times: FloatArray,
+        side: float,
+        tangent_at: Callable[[FloatArray], FloatArray] | None = None,
+    ) -> QPainterPath:
         """Frame ticks across the path at ``pose_at(times)``; ``side`` (±1) picks the side.
 
-        Each tick is perpendicular to the path where its pose lies; in a hold, where the motion
-        does not move, the look-around widens until it finds the path's direction.
+        Each tick is perpendicular to the path where its pose lies (`path_directions`, or
+        ``tangent_at(times)`` when given: unit directions, N × 2).
         """
         if len(times) == 0:
             return QPainterPath()
         poses = pose_at(times)[:, :2]
-        tangent = np.zeros_like(poses)
-        for delta in (0.01, 0.05, 0.2, 1.0):
-            missing = np.linalg.norm(tangent, axis=1) < 1e-9
-            if not missing.any():
-                break
-            t = times[missing]
-            tangent[missing] = pose_at(t + delta)[:, :2] - pose_at(t - delta)[:, :2]
-        norm = np.linalg.norm(tangent, axis=1, keepdims=True)
-        tangent = np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), [1.0, 0.0])
+        tangent = (tangent_at or (lambda t: path_directions(pose_at, t)))(times)
         normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
         r = self.sheet_rect()
         s = self.scale()
@@ -615,8 +635,26 @@ class MotionCanvas(QWidget):
         frames = doc.chart_times()
         warp = doc.result.warp(frames)
         if warp is not None:  # a retiming: ticks at the original poses of the source times
-            return self._tick_path(doc.original.at, warp, +1.0)
+            return self._tick_path(doc.original.at, warp, +1.0, self._original_directions)
         return self._tick_path(doc.result.at, frames, +1.0)
+
+    def _original_directions(self, times: FloatArray) -> FloatArray:
+        """`path_directions` of the original at ``times`` (seconds), interpolated between its
+        samples' directions, which are found once per motion (a change redraws thousands of
+        ticks on the original path, and only their times change)."""
+        traj = self.doc.original
+        known = self._directions
+        if known is None or known[0] is not traj:
+            known = (traj, path_directions(traj.at, traj.t))
+            self._directions = known
+        table = known[1]
+        tangent = np.column_stack([np.interp(times, traj.t, table[:, j]) for j in (0, 1)])
+        norm = np.linalg.norm(tangent, axis=1, keepdims=True)
+        turning = norm[:, 0] < 0.1  # between samples that point apart (a cusp): look there
+        if turning.any():
+            tangent[turning] = path_directions(traj.at, times[turning])
+            norm[turning] = 1.0
+        return tangent / norm
 
     def _base_layer(self) -> QPixmap:
         """Paper, path, the original's timing ticks, keys and legend, cached per motion.
@@ -659,7 +697,8 @@ class MotionCanvas(QWidget):
                 painter.drawPath(self._polyline(traj.points))
             if self.show_original_ticks:
                 painter.setPen(QPen(ORIGINAL_COLOUR, 2.0, *TICK_PEN))
-                painter.drawPath(self._tick_path(traj.at, doc.chart_times(), -1.0))
+                ticks = self._tick_path(traj.at, doc.chart_times(), -1.0, self._original_directions)
+                painter.drawPath(ticks)
         if self.keyframe_mode or (doc.motion is not None and doc.motion.spec.keyed):
             self._draw_keys(painter)
         if doc.motion is not None:
