@@ -46,3 +46,56 @@ def test_a_worker_that_dies_falls_back_to_the_calling_thread(monkeypatch):
     assert run_in_worker(exit_unless_in, os.getpid()) == "ran in the caller"
     assert workers._broken == 1
     assert run_in_worker(os.getpid) != os.getpid()  # a new pool serves the next job
+
+
+ORPHANING_EDITOR = """
+import multiprocessing
+import os
+import threading
+import time
+
+from holdframe.workers import run_in_worker
+
+
+def slow_and_large():
+    time.sleep(1.0)
+    return b"x" * 50_000_000  # more than a pipe holds: handing it back waits for a reader
+
+
+if __name__ == "__main__":
+    run_in_worker(os.getpid)
+    threading.Thread(target=run_in_worker, args=(slow_and_large,), daemon=True).start()
+    time.sleep(0.3)
+    print(" ".join(str(p.pid) for p in multiprocessing.active_children()), flush=True)
+    os._exit(0)  # as a killed editor would: the pool is never shut down, the job still runs
+"""
+
+
+def _running(pid: int) -> bool:
+    """Whether process ``pid`` exists and is not a zombie waiting to be reaped."""
+    try:
+        with open(f"/proc/{pid}/stat") as stat:
+            return stat.read().rsplit(")", 1)[1].split()[0] != "Z"
+    except FileNotFoundError:
+        return False
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="reads /proc")
+def test_workers_end_when_their_editor_ends_without_stopping_them(tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    from holdframe.workers import PARENT_CHECK_SECONDS
+
+    script = tmp_path / "editor.py"
+    script.write_text(ORPHANING_EDITOR)
+    done = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, timeout=30, check=True
+    )
+    workers = [int(pid) for pid in done.stdout.split()]
+    assert workers
+    deadline = time.monotonic() + 1.0 + 3 * PARENT_CHECK_SECONDS + 5
+    while any(map(_running, workers)) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not any(map(_running, workers))

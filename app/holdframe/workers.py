@@ -19,6 +19,7 @@ import multiprocessing
 import os
 import pickle
 import threading
+import time
 from collections.abc import Callable
 from concurrent.futures import ProcessPoolExecutor
 from concurrent.futures.process import BrokenProcessPool
@@ -45,7 +46,7 @@ def _get_pool() -> ProcessPoolExecutor | None:
         if _pool is None and not _unavailable:
             try:
                 spawn = multiprocessing.get_context("spawn")
-                _pool = ProcessPoolExecutor(WORKERS, mp_context=spawn, initializer=_lower_priority)
+                _pool = ProcessPoolExecutor(WORKERS, mp_context=spawn, initializer=_start_worker)
             except (OSError, ValueError, ImportError):
                 _unavailable = True  # e.g. no semaphores in a sandbox: run in the thread
         return _pool
@@ -68,11 +69,28 @@ def _drop(pool: ProcessPoolExecutor) -> None:
     pool.shutdown(wait=False, cancel_futures=True)
 
 
-def _lower_priority() -> None:
-    """Run in each worker as it starts: yield the CPU to the editor (`WORKER_NICENESS`)."""
+#: How often (seconds) a worker checks that the editor that started it is still running.
+PARENT_CHECK_SECONDS = 1.0
+
+
+def _start_worker() -> None:
+    """Run in each worker as it starts: yield the CPU to the editor (`WORKER_NICENESS`), and
+    end with the editor.
+
+    A worker whose editor was killed (or ended without shutting the pool down) would otherwise
+    finish its job and then wait forever to hand back the result, holding its memory.
+    """
     if hasattr(os, "nice"):  # Unix; elsewhere the workers keep the default priority
         with contextlib.suppress(OSError):  # not allowed here: keep the default
             os.nice(WORKER_NICENESS)
+    editor = os.getppid()
+
+    def end_with_the_editor() -> None:
+        while os.getppid() == editor:
+            time.sleep(PARENT_CHECK_SECONDS)
+        os._exit(0)
+
+    threading.Thread(target=end_with_the_editor, name="end with the editor", daemon=True).start()
 
 
 def _call(payload: bytes) -> Any:
