@@ -96,7 +96,7 @@ def test_compare_window_runs_off_the_gui_thread_and_fills_in_incrementally(
     assert table[0][0] == "Original motion"
     assert any("…" in row for row in table[1:])
     seen = []
-    compare_window.job._progress.connect(lambda _serial, item: seen.append(item[0]))
+    compare_window.job._progress.connect(lambda _serial, summary: seen.append(summary.name))
     compare_window.wait_until_done()
     assert seen == list(METHODS)  # one row at a time
     report = compare(doc.original, doc.settings)
@@ -122,8 +122,36 @@ def test_compare_window_measures_each_method_in_a_worker_process(window, qtbot, 
     window.open_example("wave")
     window.show_compare()
     window.compare_window.wait_until_done()
-    assert [name for fn, name in sent if fn is dialogs.compare_one] == list(METHODS)
-    assert dialogs.compare_one.__module__ == "holdframe.core.methods"  # picklable by name
+    assert [name for fn, name in sent if fn is dialogs.compare_summary] == list(METHODS)
+    assert dialogs.compare_summary.__module__ == "holdframe.core.methods"  # picklable by name
+    window.compare_window.close()
+
+
+def test_a_capture_comparison_hands_back_only_what_it_shows(
+    window, qtbot, monkeypatch, long_capture
+):
+    """A capture's whole result is tens of MB: unpickling it held the GUI process's GIL."""
+    import pickle
+
+    from holdframe.ui import dialogs
+
+    returned, real = [], dialogs.run_in_worker
+
+    def spy(fn, *args, **kwargs):
+        value = real(fn, *args, **kwargs)
+        returned.append(len(pickle.dumps(value, protocol=pickle.HIGHEST_PROTOCOL)))
+        return value
+
+    monkeypatch.setattr(dialogs, "run_in_worker", spy)
+    window.doc.set_motion(long_capture, "capture")
+    window.show_compare()
+    window.compare_window.wait_until_done()
+    capture = len(pickle.dumps(long_capture.trajectory, protocol=pickle.HIGHEST_PROTOCOL))
+    assert len(returned) >= len(METHODS)
+    assert max(returned) < capture / 20  # one plotted column and the figures
+    shown = window.compare_window.report["animation-bilateral"]
+    column = window.doc.spec.value_column(window.doc.original)
+    np.testing.assert_array_equal(shown.columns[column], window.doc.result.motion.column(column))
     window.compare_window.close()
 
 
@@ -135,7 +163,7 @@ def test_compare_window_keeps_only_the_newest_settings(window, qtbot):
         window.doc.set_method_params("cartoon", "amount", amount=amount)
         compare_window.refresh()
     compare_window.wait_until_done()
-    assert compare_window.report["cartoon"][0].params["amount"] == 3.0
+    assert compare_window.report["cartoon"].params["amount"] == 3.0
     expected = compare(window.doc.original, window.doc.settings)["cartoon"][1]
     row = compare_window.figures_table()[list(METHODS).index("cartoon") + 1]
     assert row[1] == f"{expected.path_deviation:,.2f} px"

@@ -279,6 +279,43 @@ def compare_one(
     return result, timing_figures(traj, result.motion, result.source_t, reference=reference)
 
 
+@dataclass(frozen=True)
+class MethodSummary:
+    """One method's result as a comparison shows it, small enough to hand between processes.
+
+    Attributes:
+        name: the method's name.
+        params: the parameters used (automatic values resolved).
+        t: the output's sample times, seconds.
+        columns: the shown coordinates of the output at those times, by pose column.
+        figures: the result's timing figures.
+    """
+
+    name: str
+    params: dict[str, Any]
+    t: FloatArray
+    columns: dict[int, FloatArray]
+    figures: TimingFigures
+
+
+def compare_summary(
+    traj: Trajectory,
+    name: str,
+    columns: tuple[int, ...],
+    settings: dict[str, Any] | None = None,
+    reference: TimingReference | None = None,
+) -> MethodSummary:
+    """`compare_one`, keeping of the result only its pose ``columns`` and its figures.
+
+    A comparison in a worker process hands back this, not the result: a capture's result is
+    tens of MB, and unpickling it holds the receiving process's interpreter lock throughout.
+    """
+    result, figures = compare_one(traj, name, settings, reference)
+    motion = result.motion
+    shown = {c: np.array(motion.column(c)) for c in columns}
+    return MethodSummary(name, dict(result.params), np.array(motion.t), shown, figures)
+
+
 def compare_each(
     traj: Trajectory, settings: dict[str, dict[str, Any]] | None = None
 ) -> Iterator[tuple[str, MethodResult, TimingFigures]]:

@@ -19,7 +19,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from holdframe.core.methods import METHODS, compare_one
+from holdframe.core.methods import METHODS, MethodSummary, compare_summary
 from holdframe.core.metrics import timing_reference
 from holdframe.sources.physics import COMMON, SCENES
 from holdframe.ui.background import LatestJob
@@ -147,7 +147,7 @@ class CompareWindow(QDialog):
             "warp; otherwise the nearest point of the original path)."
         )
         #: each method's latest result on the current motion: name → (result, figures)
-        self.report: dict = {}
+        self.report: dict[str, MethodSummary] = {}  # by method name
         self._report_of = None  # the motion ``report`` was measured on
         self.job = LatestJob(self)
         self._curves: dict[str, pg.PlotDataItem] = {}
@@ -203,27 +203,28 @@ class CompareWindow(QDialog):
             self.report = {}
             self._report_of = traj
         reference = doc.reference
+        columns = (0, 1) if self._path_like() else (self._column(),)
 
         def run(report, cancelled):
             # in a worker process: comparing is Python work that would take the GIL from the
             # GUI thread for seconds on a capture (each method is one job; a newer change
-            # cancels between methods)
+            # cancels between methods); what comes back is only what is shown
             nonlocal reference
             if reference is None:
                 reference = run_in_worker(timing_reference, traj)
             for name in METHODS:
-                result, figures = run_in_worker(
-                    compare_one, traj, name, settings.get(name), reference
+                report(
+                    run_in_worker(
+                        compare_summary, traj, name, columns, settings.get(name), reference
+                    )
                 )
-                report((name, result, figures))
                 if cancelled():
                     return None
             return True
 
-        def progress(item) -> None:
-            name, result, figures = item
-            self.report[name] = (result, figures)
-            self._show_method(name, result, figures)
+        def progress(summary: MethodSummary) -> None:
+            self.report[summary.name] = summary
+            self._show_method(summary)
 
         self.job.submit(run, on_progress=progress)
 
@@ -299,14 +300,15 @@ class CompareWindow(QDialog):
             ],
         )
 
-    def _show_method(self, name: str, result, f) -> None:
+    def _show_method(self, summary: MethodSummary) -> None:
+        name, f = summary.name, summary.figures
         space = self.doc.units.get("space", "px")
-        motion = result.motion
-        if self._path_like():
+        columns = summary.columns
+        if self._path_like() and 0 in columns and 1 in columns:
             # thousands of samples a pixel apart cost a 20,000-sample sketch ~15 ms a paint
-            self._curves[name].setData(*path_decimated(motion.column(0), motion.column(1)))
-        else:
-            self._curves[name].setData(motion.t, motion.column(self._column()))
+            self._curves[name].setData(*path_decimated(columns[0], columns[1]))
+        elif self._column() in columns:
+            self._curves[name].setData(summary.t, columns[self._column()])
         r = list(METHODS).index(name) + 1
         self._set_row(
             r,
