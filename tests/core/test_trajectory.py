@@ -111,3 +111,21 @@ def test_a_retimed_motions_columns_are_its_poses_whichever_is_read_first():
     np.testing.assert_array_equal(cols[3], cols[1])  # read again: the same values
     np.testing.assert_allclose(columns_first.points, expected, rtol=0, atol=1e-12)
     assert columns_first.median_interval() == pytest.approx(np.median(np.diff(output)))
+
+
+def test_a_retimed_motion_is_pickled_without_its_computed_poses():
+    import pickle
+
+    from holdframe.core.trajectory import ResampledTrajectory
+
+    rng = np.random.default_rng(8)
+    source = Trajectory(np.cumsum(rng.uniform(0.005, 0.02, 2000)), rng.normal(size=(2000, 60)))
+    times = np.sort(rng.uniform(source.start, source.end, 2000))
+    retimed = ResampledTrajectory(np.linspace(0.0, 9.0, 2000), source, times)
+    before = len(pickle.dumps(retimed))
+    expected = retimed.points.copy()  # computed and kept
+    sent = pickle.dumps(retimed)
+    assert len(sent) < 1.05 * before  # the kept poses are not sent
+    back = pickle.loads(sent)
+    np.testing.assert_array_equal(back.points, expected)
+    np.testing.assert_array_equal(back.t, retimed.t)

@@ -233,6 +233,11 @@ class ResampledTrajectory(Trajectory):
     def dim(self) -> int:
         return self._source.dim
 
+    def __reduce__(self):
+        # what it is, not what it has computed: handed to a worker process, the cached poses
+        # would double what is copied (holding the interpreter lock while it is)
+        return (ResampledTrajectory, (self.t, self._source, self._source_times))
+
     def column(self, j: int) -> FloatArray:
         """Coordinate ``j`` (the same values as ``points[:, j]``, without the others)."""
         pts = self.__dict__.get("_points")
