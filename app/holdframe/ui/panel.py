@@ -640,6 +640,10 @@ class FilterPanel(QWidget):
                     plot.setLabel("bottom", "time (s)")
                 pair.append(fast_curve(plot.plot(pen=pg.mkPen(**pen))))
                 self._add_playhead(plot)
+            # the original's curve changes only with the motion, but every change of the
+            # result repaints it (the warp plot spans both columns, so the repainted area
+            # does too): kept as a pixmap, it is copied instead of stroked
+            pair[0].curve.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
             self._rows.append((pair[0], pair[1]))
         layout = self.plots.ci.layout
         layout.setColumnStretchFactor(0, 1)  # equal widths, so x-linked axes show equal spans
