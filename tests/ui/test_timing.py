@@ -310,6 +310,28 @@ def test_the_warp_plot_marks_each_hold_where_the_warp_rests(window):
     assert not np.allclose(np.sort(x2), np.sort(x))  # the markers follow the edit
 
 
+def test_the_hold_markers_are_painted_where_their_holds_are(window, qtbot):
+    two_pause_stroke(window)
+    panel = window.panel
+    qtbot.waitUntil(lambda: panel.plots.paint_count > 0)
+    image = panel.plots.grab().toImage()
+    x, y = window.hold_plot_markers.data()
+    assert len(x) >= 2
+    view = panel.warp_plot.getViewBox()
+
+    def pixel(data_x: float, data_y: float, dx: int = 0):
+        at = panel.plots.mapFromScene(view.mapViewToScene(QPointF(data_x, data_y)))
+        return image.pixelColor(at.x() + dx, at.y())
+
+    def is_marker(colour) -> bool:  # the diamonds' fill, #c0392b (the curve is #e8641b)
+        rgb = (colour.red(), colour.green(), colour.blue())
+        return sum(abs(a - b) for a, b in zip(rgb, (0xC0, 0x39, 0x2B), strict=True)) < 40
+
+    for mx, my in zip(x, y, strict=True):
+        assert is_marker(pixel(mx, my)), pixel(mx, my).name()
+        assert not is_marker(pixel(mx, my, dx=-12))  # past its 11 px: the curve or the grid
+
+
 def test_keyframe_times_drag_on_the_strip_type_a_hold_save_and_reopen(window, qtbot, tmp_path):
     canvas, doc, panel = window.canvas, window.doc, window.timing_panel
     canvas.set_keyframe_mode(True)

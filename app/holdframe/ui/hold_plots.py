@@ -11,12 +11,92 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 import shiboken6
+from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtGui import QPainter, QPixmap, QPolygonF
 
 from holdframe.ui.document import Document
 from holdframe.ui.timing_overlay import shown_holds
 
 BRUSH = pg.mkBrush("#c0392b")
 PEN = pg.mkPen("w", width=1)
+#: A marker's height and width (device pixels).
+MARKER_PX = 11
+
+
+class Diamonds(pg.GraphicsObject):
+    """Diamonds of `MARKER_PX` pixels at data points: what the hold markers need of pyqtgraph's
+    `ScatterPlotItem`, which keeps and re-measures a record per spot on every ``setData``
+    (≈ 1 ms a change over the rows of a capture with dozens of holds).
+
+    The diamond is drawn once as a pixmap and copied to each point.
+    """
+
+    def __init__(self) -> None:
+        super().__init__()
+        self._x = self._y = np.zeros(0)
+        self._pixmap: QPixmap | None = None
+
+    def setData(self, x, y) -> None:
+        self.prepareGeometryChange()
+        self._x = np.asarray(x, dtype=np.float64)
+        self._y = np.asarray(y, dtype=np.float64)
+        self.update()
+
+    def getData(self) -> tuple[np.ndarray, np.ndarray]:
+        return self._x, self._y
+
+    def viewTransformChanged(self) -> None:
+        self.prepareGeometryChange()  # the pixel margin of the bounds is another length
+        super().viewTransformChanged()
+
+    def boundingRect(self) -> QRectF:
+        if not len(self._x):
+            return QRectF()
+        half_w = (self.pixelWidth() or 0.0) * MARKER_PX
+        half_h = (self.pixelHeight() or 0.0) * MARKER_PX
+        x0, x1 = float(self._x.min()), float(self._x.max())
+        y0, y1 = float(self._y.min()), float(self._y.max())
+        return QRectF(x0 - half_w, y0 - half_h, x1 - x0 + 2 * half_w, y1 - y0 + 2 * half_h)
+
+    def _marker(self, ratio: float) -> QPixmap:
+        if self._pixmap is None or self._pixmap.devicePixelRatio() != ratio:
+            side = MARKER_PX + 2
+            pixmap = QPixmap(round(side * ratio), round(side * ratio))
+            pixmap.setDevicePixelRatio(ratio)
+            pixmap.fill(Qt.GlobalColor.transparent)
+            painter = QPainter(pixmap)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            painter.setPen(PEN)
+            painter.setBrush(BRUSH)
+            c, h = side / 2, MARKER_PX / 2  # pyqtgraph's "d": 0.8 as wide as high
+            painter.drawPolygon(
+                QPolygonF(
+                    [
+                        QPointF(c, c - h),
+                        QPointF(c - 0.8 * h, c),
+                        QPointF(c, c + h),
+                        QPointF(c + 0.8 * h, c),
+                    ]
+                )
+            )
+            painter.end()
+            self._pixmap = pixmap
+        return self._pixmap
+
+    def paint(self, painter: QPainter, *args) -> None:
+        if not len(self._x):
+            return
+        t = painter.transform()  # data → device
+        x = t.m11() * self._x + t.m21() * self._y + t.dx()
+        y = t.m12() * self._x + t.m22() * self._y + t.dy()
+        ratio = painter.device().devicePixelRatioF() if painter.device() else 1.0
+        pixmap = self._marker(ratio)
+        half = (MARKER_PX + 2) / 2
+        painter.save()
+        painter.resetTransform()
+        for px, py in zip(x.tolist(), y.tolist(), strict=True):
+            painter.drawPixmap(QPointF(px - half, py - half), pixmap)
+        painter.restore()
 
 
 class HoldPlotMarkers:
@@ -25,15 +105,15 @@ class HoldPlotMarkers:
     def __init__(self, doc: Document, panel) -> None:
         self.doc = doc
         self.panel = panel
-        self.items: dict[int, pg.ScatterPlotItem] = {}
+        self.items: dict[int, Diamonds] = {}
         self.labels: list[pg.TextItem] = []
         doc.resultChanged.connect(self.refresh)
         self.refresh()
 
-    def _scatter(self, plot) -> pg.ScatterPlotItem:
+    def _scatter(self, plot) -> Diamonds:
         item = self.items.get(id(plot))
         if item is None or not shiboken6.isValid(item) or item.scene() is not plot.scene():
-            item = pg.ScatterPlotItem(symbol="d", size=11, brush=BRUSH, pen=PEN)
+            item = Diamonds()
             plot.addItem(item, ignoreBounds=True)
             self.items[id(plot)] = item
         return item
