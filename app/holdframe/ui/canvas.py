@@ -878,8 +878,8 @@ class MotionCanvas(QWidget):
             painter.drawLine(QPointF(x0, ground), QPointF(x0 + sheet.width() / 2 - 20, ground))
             painter.setPen(QPen(colour, 3.0, *PATH_PEN))
             # one call for all bones (one per bone cost ~1 ms a paint for two skeletons)
-            bones = [(pts[p], pts[j]) for j, p in enumerate(parents) if p >= 0]
-            painter.drawLines([QLineF(QPointF(*a), QPointF(*b)) for a, b in bones])
+            xy = pts.tolist()  # Python floats: building the lines from numpy scalars is slower
+            painter.drawLines([QLineF(*xy[p], *xy[j]) for j, p in enumerate(parents) if p >= 0])
             painter.setPen(INK_COLOUR)
             painter.drawText(QPointF(x0 + 6, sheet.top() + 20), label)
         view = "side" if self.side_view else "front"

@@ -35,11 +35,13 @@ class Diamonds(pg.GraphicsObject):
         super().__init__()
         self._x = self._y = np.zeros(0)
         self._pixmap: QPixmap | None = None
+        self._bounds: QRectF | None = None  # the scene asks for them a dozen times a change
 
     def setData(self, x, y) -> None:
         self.prepareGeometryChange()
         self._x = np.asarray(x, dtype=np.float64)
         self._y = np.asarray(y, dtype=np.float64)
+        self._bounds = None
         self.update()
 
     def getData(self) -> tuple[np.ndarray, np.ndarray]:
@@ -47,9 +49,15 @@ class Diamonds(pg.GraphicsObject):
 
     def viewTransformChanged(self) -> None:
         self.prepareGeometryChange()  # the pixel margin of the bounds is another length
+        self._bounds = None
         super().viewTransformChanged()
 
     def boundingRect(self) -> QRectF:
+        if self._bounds is None:
+            self._bounds = self._measure()
+        return self._bounds
+
+    def _measure(self) -> QRectF:
         if not len(self._x):
             return QRectF()
         half_w = (self.pixelWidth() or 0.0) * MARKER_PX
