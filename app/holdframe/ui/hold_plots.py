@@ -60,11 +60,12 @@ class Diamonds(pg.GraphicsObject):
     def _measure(self) -> QRectF:
         if not len(self._x):
             return QRectF()
-        half_w = (self.pixelWidth() or 0.0) * MARKER_PX
-        half_h = (self.pixelHeight() or 0.0) * MARKER_PX
+        # a whole marker's size on each side, in data units: its half and the antialiased pen
+        margin_x = (self.pixelWidth() or 0.0) * MARKER_PX
+        margin_y = (self.pixelHeight() or 0.0) * MARKER_PX
         x0, x1 = float(self._x.min()), float(self._x.max())
         y0, y1 = float(self._y.min()), float(self._y.max())
-        return QRectF(x0 - half_w, y0 - half_h, x1 - x0 + 2 * half_w, y1 - y0 + 2 * half_h)
+        return QRectF(x0 - margin_x, y0 - margin_y, x1 - x0 + 2 * margin_x, y1 - y0 + 2 * margin_y)
 
     def _marker(self, ratio: float) -> QPixmap:
         if self._pixmap is None or self._pixmap.devicePixelRatio() != ratio:
@@ -94,7 +95,7 @@ class Diamonds(pg.GraphicsObject):
     def paint(self, painter: QPainter, *args) -> None:
         if not len(self._x):
             return
-        t = painter.transform()  # data → device
+        t = painter.transform()  # data → the view's pixels
         x = t.m11() * self._x + t.m21() * self._y + t.dx()
         y = t.m12() * self._x + t.m22() * self._y + t.dy()
         ratio = painter.device().devicePixelRatioF() if painter.device() else 1.0
