@@ -285,12 +285,32 @@ def test_a_long_result_is_plotted_decimated_but_read_back_whole(window, qtbot):
     window.doc.set_motion(Motion(Trajectory(t, points)), "long")
     panel = window.panel
     right = panel._rows[0][1]
-    shown_x, shown_y = right.getOriginalDataset()
+    shown_x, shown_y = right.getData()
     assert len(shown_x) < 5_000  # what pyqtgraph copies and measures on every change
     whole_x, whole_y = panel.curve_data()["retimed 0"]
     assert len(whole_x) == 20_000
     np.testing.assert_array_equal(whole_y, window.doc.result.motion.column(0))
     assert shown_y.max() == whole_y.max() and shown_y.min() == whole_y.min()
+    # what is drawn runs to both ends (pyqtgraph's own downsampling dropped the tail)
+    speed_x, _ = panel._rows[-1][1].getData()
+    whole_speed_x, _ = panel.curve_data()[f"retimed {len(panel._rows) - 1}"]
+    assert (speed_x[0], speed_x[-1]) == (whole_speed_x[0], whole_speed_x[-1])
+
+
+def test_a_wider_plot_is_handed_more_of_a_long_curve(window, qtbot):
+    from holdframe.core.trajectory import Trajectory
+    from holdframe.motion import Motion
+
+    t = np.arange(20_000) / 120.0
+    window.doc.set_motion(Motion(Trajectory(t, np.c_[400 + 300 * np.sin(t), 300 + t])), "long")
+    panel = window.panel
+    right = panel._rows[0][1]
+    view = right.getViewBox()
+    narrow = len(right.getData()[0])
+    assert narrow <= 2 * view.width() + 4  # about two samples a pixel: least and greatest
+    window.resize(window.width() + 600, window.height())
+    qtbot.waitUntil(lambda: view.width() > 0 and len(right.getData()[0]) > narrow)
+    assert len(right.getData()[0]) <= 2 * view.width() + 4
 
 
 def test_path_decimation_keeps_the_path_and_its_ends():

@@ -62,7 +62,8 @@ ROW_MIN_HEIGHT = 95
 SAMPLES_PER_PIXEL = 1.0
 
 
-#: Least number of bins a long curve is reduced to before it is plotted (see `peak_decimated`).
+#: Bins a long curve is reduced to before it is plotted (see `peak_decimated`) while its plot has
+#: no width yet; then the panel's curves get one bin per pixel of it.
 MIN_DISPLAY_BINS = 600
 
 
@@ -499,9 +500,11 @@ class FilterPanel(QWidget):
         layout.addWidget(self.plots, 1)
         self.figures = FiguresView()
         layout.addWidget(self.figures)
-        self._rows: list[tuple[pg.PlotDataItem, pg.PlotDataItem]] = []
-        #: each curve's whole data (it is plotted peak-decimated)
-        self._full: dict[pg.PlotDataItem, tuple[FloatArray, FloatArray]] = {}
+        self._rows: list[tuple[pg.PlotCurveItem, pg.PlotCurveItem]] = []
+        #: each curve's whole data (it is plotted peak-decimated, `_decimate`)
+        self._full: dict[pg.PlotCurveItem, tuple[FloatArray, FloatArray]] = {}
+        #: the curves of each plot's view (reduced again when it is resized or moved)
+        self._view_curves: dict[pg.ViewBox, list[pg.PlotCurveItem]] = {}
         self._row_plots: list[pg.PlotItem] = []
         self._columns: list[int] = []
         self._playheads: list[pg.InfiniteLine] = []
@@ -612,6 +615,7 @@ class FilterPanel(QWidget):
         self._fitted = None
         self._rows = []
         self._full = {}
+        self._view_curves = {}
         self._row_plots = []
         self._playheads = []
         first: pg.PlotItem | None = None
@@ -638,12 +642,12 @@ class FilterPanel(QWidget):
                     plot.setXLink(first)
                 if row == len(labels) - 1:
                     plot.setLabel("bottom", "time (s)")
-                pair.append(fast_curve(plot.plot(pen=pg.mkPen(**pen))))
+                pair.append(self._add_curve(plot, pen))
                 self._add_playhead(plot)
             # the original's curve changes only with the motion, but every change of the
             # result repaints it (the warp plot spans both columns, so the repainted area
             # does too): kept as a pixmap, it is copied instead of stroked
-            pair[0].curve.setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
+            pair[0].setCacheMode(QGraphicsItem.CacheMode.DeviceCoordinateCache)
             self._rows.append((pair[0], pair[1]))
         layout = self.plots.ci.layout
         layout.setColumnStretchFactor(0, 1)  # equal widths, so x-linked axes show equal spans
@@ -663,9 +667,31 @@ class FilterPanel(QWidget):
         cache_axes(warp)
         # not x-linked: pyqtgraph links by pixel scale, and this plot is twice as wide
         self.identity_curve = warp.plot(pen=pg.mkPen(**IDENTITY_PEN))
-        self.warp_curve = fast_curve(warp.plot(pen=pg.mkPen(**RETIMED_PEN)))
+        self.warp_curve = self._add_curve(warp, RETIMED_PEN)
         self._add_playhead(warp)
         self.warp_plot = warp
+
+    def _add_curve(self, plot: pg.PlotItem, pen: dict) -> pg.PlotCurveItem:
+        """A curve of ``plot``, handed its data already reduced to the plot's pixels.
+
+        A bare `PlotCurveItem`, not the `PlotDataItem` of ``plot.plot()``, whose own
+        downsampling and bookkeeping cost ≈ 0.25 ms a curve on every change; it is reduced
+        again when the plot's width or shown range change.
+        """
+        curve = pg.PlotCurveItem(pen=pg.mkPen(**pen), skipFiniteCheck=True)
+        plot.addItem(curve)
+        view = plot.getViewBox()
+        if view not in self._view_curves:
+            self._view_curves[view] = []
+            view.sigResized.connect(lambda v: self._redecimate(v))
+            view.sigXRangeChanged.connect(lambda v, _range: self._redecimate(v))
+        self._view_curves[view].append(curve)
+        return curve
+
+    def _redecimate(self, view: pg.ViewBox) -> None:
+        for curve in self._view_curves.get(view, ()):
+            if curve in self._full:
+                self._decimate(curve)
 
     def _add_playhead(self, plot: pg.PlotItem) -> None:
         line = pg.InfiniteLine(angle=90, movable=True, pen=pg.mkPen(**PLAYHEAD_PEN))
@@ -715,7 +741,8 @@ class FilterPanel(QWidget):
             show(speed_right, *retimed_speed_curve(traj, result.grid_t, result.grid_warp))
         else:
             show(speed_right, *speed_curve(result.grid))
-        self.identity_curve.setData([traj.start, traj.end], [traj.start, traj.end])
+        if new_original:  # the identity changes only with the motion
+            self.identity_curve.setData([traj.start, traj.end], [traj.start, traj.end])
         if result.grid_warp is not None:
             show(self.warp_curve, result.grid_t, result.grid_warp)
             title = (
@@ -736,12 +763,24 @@ class FilterPanel(QWidget):
         if not doc.figures_current:
             self._grey_timer.start()
 
-    def _show_curve(self, curve: pg.PlotDataItem, x: FloatArray, y: FloatArray) -> None:
-        """Plot ``(x, y)`` on ``curve``, peak-decimated to its plot's width (`peak_decimated`);
-        the whole data stay readable through `curve_data`."""
+    def _show_curve(self, curve: pg.PlotCurveItem, x: FloatArray, y: FloatArray) -> None:
+        """Plot ``(x, y)`` (``x`` increasing) on ``curve``, peak-decimated (`_decimate`); the
+        whole data stay readable through `curve_data`."""
         self._full[curve] = (np.asarray(x), np.asarray(y))
+        self._decimate(curve)
+
+    def _decimate(self, curve: pg.PlotCurveItem) -> None:
+        """Hand ``curve`` the part of its whole data in its plot's shown time range, reduced to
+        each pixel's least and greatest value (`peak_decimated`), and the samples just outside."""
+        x, y = self._full[curve]
         view = curve.getViewBox()
-        bins = max(MIN_DISPLAY_BINS, int(view.width()) if view is not None else 0)
+        width = int(view.width()) if view is not None else 0
+        bins = width if width > 0 else MIN_DISPLAY_BINS
+        if view is not None and len(x) > 2 * bins + 2:
+            (x0, x1), _ = view.viewRange()
+            i0 = max(int(np.searchsorted(x, x0)) - 1, 0)
+            i1 = min(int(np.searchsorted(x, x1, side="right")) + 1, len(x))
+            x, y = x[i0:i1], y[i0:i1]
         curve.setData(*peak_decimated(x, y, bins))
 
     def _fit_ranges(self, start: float, end: float) -> None:
@@ -793,7 +832,7 @@ class FilterPanel(QWidget):
 
     def _data_range(self, curve: pg.PlotDataItem) -> tuple[float, float] | None:
         """Smallest and largest value of a curve's whole data (None when empty)."""
-        values = self._full.get(curve, curve.getOriginalDataset())[1]
+        values = self._full[curve][1] if curve in self._full else None
         if values is None or not len(values):
             return None
         return float(np.min(values)), float(np.max(values))
@@ -861,9 +900,9 @@ class FilterPanel(QWidget):
         """The plotted data by name: 'original i', 'retimed i' (coordinates, speed last), 'warp'."""
         out: dict[str, tuple[FloatArray, FloatArray]] = {}
         for i, (left, right) in enumerate(self._rows):
-            out[f"original {i}"] = self._full.get(left, left.getOriginalDataset())
-            out[f"retimed {i}"] = self._full.get(right, right.getOriginalDataset())
-        out["warp"] = self._full.get(self.warp_curve, self.warp_curve.getOriginalDataset())
+            out[f"original {i}"] = self._full.get(left, (np.zeros(0), np.zeros(0)))
+            out[f"retimed {i}"] = self._full.get(right, (np.zeros(0), np.zeros(0)))
+        out["warp"] = self._full.get(self.warp_curve, (np.zeros(0), np.zeros(0)))
         return out
 
     def playhead_positions(self) -> list[float]:
