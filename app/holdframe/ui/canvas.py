@@ -876,10 +876,14 @@ class MotionCanvas(QWidget):
             ground = sheet.bottom() - 38
             x0 = sheet.left() + half * sheet.width() / 2 + 10
             painter.drawLine(QPointF(x0, ground), QPointF(x0 + sheet.width() / 2 - 20, ground))
-            painter.setPen(QPen(colour, 3.0, *PATH_PEN))
-            # one call for all bones (one per bone cost ~1 ms a paint for two skeletons)
+            # one call for all bones (one per bone cost ~1 ms a paint for two skeletons), with
+            # flat ends and a round dot on every joint: the same shape as round-capped bones,
+            # at a third of their cost
             xy = pts.tolist()  # Python floats: building the lines from numpy scalars is slower
+            painter.setPen(QPen(colour, 3.0, *TICK_PEN))
             painter.drawLines([QLineF(*xy[p], *xy[j]) for j, p in enumerate(parents) if p >= 0])
+            painter.setPen(QPen(colour, 3.0, *PATH_PEN))
+            painter.drawPoints([QPointF(x, y) for x, y in xy])
             painter.setPen(INK_COLOUR)
             painter.drawText(QPointF(x0 + 6, sheet.top() + 20), label)
         view = "side" if self.side_view else "front"

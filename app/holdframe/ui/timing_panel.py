@@ -94,6 +94,8 @@ class TimingPanel(QWidget):
         hold = QGroupBox("Hold")
         form = _Row(hold)
         self.hold_box = QComboBox()
+        #: the hold box's items as (text, original time of the hold's pose, s), as last shown
+        self._shown_items: list[tuple[str, float]] = []
         self.hold_box.setToolTip("The holds of the result; click a marker on the canvas to pick")
         self.hold_box.currentIndexChanged.connect(self._hold_picked)
         form.addRow("Hold", self.hold_box)
@@ -226,11 +228,12 @@ class TimingPanel(QWidget):
             self.hold_box.clear()
             for text, source in items:
                 self.hold_box.addItem(text, source)
-        else:
+        elif items != self._shown_items:  # a capture has dozens of holds: not each asked again
             for i, (text, source) in enumerate(items):
                 if self.hold_box.itemText(i) != text or self.hold_box.itemData(i) != source:
                     self.hold_box.setItemText(i, text)
                     self.hold_box.setItemData(i, source)
+        self._shown_items = items
         selected = self.canvas.selected_hold
         pick = self._index_of(selected) if selected is not None else -1
         if pick < 0 and self.hold_box.count():
@@ -250,8 +253,8 @@ class TimingPanel(QWidget):
 
     def _index_of(self, source: float) -> int:
         tol = self.doc._tolerance()
-        for i in range(self.hold_box.count()):
-            if abs(self.hold_box.itemData(i) - source) <= tol:
+        for i, (_, shown) in enumerate(self._shown_items):  # what the hold box holds
+            if abs(shown - source) <= tol:
                 return i
         return -1
 
