@@ -18,12 +18,14 @@ Then a drag: σs moved every 16 ms for ``--drag-seconds`` on the 7,200-frame cap
 compare window open, resting 0.4 s every 1.5 s, while the event loop runs; reports the largest
 block of the GUI thread (the longest gap between two 1 ms timer ticks). The same measure of an
 idle event loop, in the same run, shows how much of that is the machine's own stalls (row
-``idle-event-loop``). ``--autosave`` adds the same drag with the
-autosave timer running every second (row ``drag-capture-7200-compare-autosave``). A hold-weight
-drag (direct timing) is timed like a σs change, within the same budget (rows
-``hold-weight-N``). Then plays the 5,000-sample sketch for ``--seconds`` and reports frame
-intervals (mean, 95th percentile, frames later than 1.5 × the 60 Hz frame time) and how far the
-playhead drifted from the wall clock.
+``idle-event-loop``). On Linux these rows also give the host's steal time during them
+(``steal_ms``: CPU time of this virtual machine given to another guest, all CPUs) and the
+largest block with no steal in it (``largest_block_without_steal_ms``): the editor's own.
+``--autosave`` adds the same drag with the autosave timer running every second (row
+``drag-capture-7200-compare-autosave``). A hold-weight drag (direct timing) is timed like a
+σs change, within the same budget (rows ``hold-weight-N``). Then plays the 5,000-sample
+sketch for ``--seconds`` and reports frame intervals (mean, 95th percentile, frames later
+than 1.5 × the 60 Hz frame time) and how far the playhead drifted from the wall clock.
 """
 
 from __future__ import annotations
@@ -34,6 +36,7 @@ import os
 import statistics
 import sys
 import tempfile
+import threading
 import time
 from pathlib import Path
 
@@ -143,9 +146,61 @@ def control_latency(app, window, motion: Motion, repeats: int, with_compare: boo
     }
 
 
-def _largest_gaps(app, seconds: float, during: QTimer | None = None) -> np.ndarray:
-    """Gaps (ms) between the ticks of a 1 ms timer while the event loop runs for ``seconds``."""
-    ticks: list[float] = []
+class StealSampler:
+    """The host's steal time (Linux ``/proc/stat``, all CPUs) sampled every 5 ms in a thread.
+
+    On a virtual machine the host sometimes runs another guest on our CPU: the editor's thread
+    stops for that long without having done anything. A block of the GUI thread with steal in
+    it is (partly) the machine's; one without is the editor's own. Elsewhere it measures nothing.
+    """
+
+    #: /proc/stat counts in these units (USER_HZ), seconds
+    TICK = 1.0 / (os.sysconf("SC_CLK_TCK") if hasattr(os, "sysconf") else 100)
+
+    def __init__(self) -> None:
+        self.samples: list[tuple[float, int]] = []
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    @staticmethod
+    def _steal() -> int | None:
+        try:
+            with open("/proc/stat") as f:
+                return int(f.readline().split()[8])
+        except (OSError, IndexError, ValueError):
+            return None
+
+    def _run(self) -> None:
+        while not self._stop.wait(0.005):
+            value = self._steal()
+            if value is None:
+                return
+            self.samples.append((time.perf_counter(), value))
+
+    def __enter__(self) -> StealSampler:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *_exc) -> None:
+        self._stop.set()
+        self._thread.join()
+
+    @property
+    def available(self) -> bool:
+        return len(self.samples) > 1
+
+    def steal_ms(self, start: float, end: float) -> float:
+        """Steal counted between ``start`` and ``end`` (perf_counter seconds), ms, all CPUs."""
+        inside = [v for t, v in self.samples if start - 0.006 <= t <= end + 0.006]
+        return (max(inside) - min(inside)) * self.TICK * 1e3 if len(inside) > 1 else 0.0
+
+
+def _largest_gaps(
+    app, seconds: float, during: QTimer | None = None, ticks: list[float] | None = None
+) -> np.ndarray:
+    """Gaps (ms) between the ticks of a 1 ms timer while the event loop runs for ``seconds``
+    (the tick times, perf_counter seconds, are appended to ``ticks`` when given)."""
+    ticks = [] if ticks is None else ticks
     heartbeat = QTimer()
     heartbeat.setInterval(1)
     heartbeat.timeout.connect(lambda: ticks.append(time.perf_counter()))
@@ -162,18 +217,35 @@ def _largest_gaps(app, seconds: float, during: QTimer | None = None) -> np.ndarr
     return np.diff(ticks) * 1e3
 
 
-def _block_figures(gaps: np.ndarray) -> dict:
-    """The largest gap, the 99th percentile and the gaps over 50 ms (ms)."""
-    return {
+def _block_figures(gaps: np.ndarray, ticks: list[float], steal: StealSampler) -> dict:
+    """The largest gap, the 99th percentile and the gaps over 50 ms (ms); with the host's steal
+    time sampled: the steal during the run and the largest gap with none in it."""
+    figures = {
         "largest_block_ms": round(float(gaps.max()), 1),
         "p99_block_ms": round(float(np.percentile(gaps, 99)), 1),
         "blocks_over_50_ms": int(np.sum(gaps > 50)),
     }
+    if steal.available:
+        figures["steal_ms"] = round(steal.steal_ms(ticks[0], ticks[-1]), 1)
+        own = next(
+            (gaps[i] for i in np.argsort(gaps)[::-1] if not steal.steal_ms(ticks[i], ticks[i + 1])),
+            0.0,
+        )
+        figures["largest_block_without_steal_ms"] = round(float(own), 1)
+    return figures
+
+
+def blocks(app, seconds: float, during: QTimer | None = None) -> dict:
+    """`_block_figures` of the event loop run for ``seconds`` (with ``during`` running)."""
+    ticks: list[float] = []
+    with StealSampler() as steal:
+        gaps = _largest_gaps(app, seconds, during, ticks)
+    return _block_figures(gaps, ticks, steal)
 
 
 def idle_block(app, seconds: float) -> dict:
     """The same measure with nothing to do: how long this machine stalls an idle event loop."""
-    return {"seconds": seconds, **_block_figures(_largest_gaps(app, seconds))}
+    return {"seconds": seconds, **blocks(app, seconds)}
 
 
 def drag_block(app, window, motion: Motion, seconds: float, autosave: bool) -> dict:
@@ -204,14 +276,14 @@ def drag_block(app, window, motion: Motion, seconds: float, autosave: bool) -> d
             window.panel.sigma_s.spin.setValue(float(next(values)))
 
     step.timeout.connect(move)
-    gaps = _largest_gaps(app, seconds, step)
+    figures = blocks(app, seconds, step)
     window._autosave_timer.stop()
     window.compare_window.close()
     settle(app, window)
     return {
         "seconds": seconds,
         "samples": len(motion.trajectory),
-        **_block_figures(gaps),
+        **figures,
         "autosaves": int(window._bench_autosaves),
     }
 
@@ -273,6 +345,15 @@ def playback(app, window, seconds: float) -> dict:
         "late_frames": int(np.sum(intervals > 1.5 * frame)),
         "largest_playhead_error_ms": round(float(np.max(np.abs(error))) * 1e3, 2),
     }
+
+
+def _steal_text(row: dict) -> str:
+    if "steal_ms" not in row:
+        return ""
+    return (
+        f"; the host stole {row['steal_ms']:.0f} ms of CPU meanwhile, the largest block "
+        f"without steal in it {row['largest_block_without_steal_ms']:.1f} ms"
+    )
 
 
 def main() -> None:
@@ -345,7 +426,7 @@ def main() -> None:
     print(
         f"\nidle event loop for {idle['seconds']:g} s (this machine's own stalls): largest block "
         f"{idle['largest_block_ms']:.1f} ms, 99th pct {idle['p99_block_ms']:.1f} ms, "
-        f"{idle['blocks_over_50_ms']} over 50 ms",
+        f"{idle['blocks_over_50_ms']} over 50 ms{_steal_text(idle)}",
         file=out,
         flush=True,
     )
@@ -357,7 +438,8 @@ def main() -> None:
         print(
             f"\ndrag σs for {drag['seconds']:g} s on the 7,200-frame capture, compare window "
             f"open{saving}: largest GUI-thread block {drag['largest_block_ms']:.1f} ms, "
-            f"99th pct {drag['p99_block_ms']:.1f} ms, {drag['blocks_over_50_ms']} over 50 ms",
+            f"99th pct {drag['p99_block_ms']:.1f} ms, {drag['blocks_over_50_ms']} over 50 ms"
+            f"{_steal_text(drag)}",
             file=out,
             flush=True,
         )
