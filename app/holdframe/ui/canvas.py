@@ -176,6 +176,8 @@ class MotionCanvas(QWidget):
         self._markers: list[HoldMarker] | None = None
         #: the original's unit direction at each of its samples (`_original_directions`)
         self._directions: tuple[Trajectory, FloatArray] | None = None
+        #: the sprites' rings, rendered once per colour, radius and pixel ratio (`_ring`)
+        self._rings: dict[tuple, QPixmap] = {}
         #: paint events handled so far (tests and benchmarks: a change is painted once)
         self.paint_count = 0
         doc.motionChanged.connect(self._motion_changed)
@@ -819,11 +821,32 @@ class MotionCanvas(QWidget):
                 continue
             centre = self.to_widget(pose[0], pose[1])
             painter.setOpacity(opacity)
-            painter.setPen(QPen(colour, 3.0))
-            painter.setBrush(Qt.BrushStyle.NoBrush)
-            painter.drawEllipse(centre, size * 0.58, size * 0.58)
+            ring = self._ring(colour, size * 0.58)
+            half = ring.width() / ring.devicePixelRatio() / 2
+            painter.drawPixmap(QPointF(centre.x() - half, centre.y() - half), ring)
             self.sprite.draw(painter, centre, size, angle)
             painter.setOpacity(1.0)
+
+    def _ring(self, colour: QColor, radius: float) -> QPixmap:
+        """The 3-px antialiased ring around a sprite, ``radius`` px, as a pixmap: stroking it
+        cost ≈ 0.2 ms a sprite on every paint (each playback frame, each change)."""
+        ratio = self.devicePixelRatioF()
+        key = (colour.rgba(), round(radius, 2), ratio)
+        ring = self._rings.get(key)
+        if ring is None:
+            side = 2 * radius + 6
+            ring = QPixmap(round(side * ratio), round(side * ratio))
+            ring.setDevicePixelRatio(ratio)
+            ring.fill(Qt.GlobalColor.transparent)
+            painter = QPainter(ring)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            painter.setPen(QPen(colour, 3.0))
+            painter.drawEllipse(QPointF(side / 2, side / 2), radius, radius)
+            painter.end()
+            if len(self._rings) >= 8:  # sizes change with the window: keep a few
+                self._rings.clear()
+            self._rings[key] = ring
+        return ring
 
     # -- motion capture ------------------------------------------------------------------------
     def _projection(self) -> tuple[int, int]:
