@@ -476,3 +476,21 @@ def test_result_ticks_point_across_the_path_from_directions_found_once_per_motio
     cosine = np.abs(np.sum(kept * direct, axis=1))
     np.testing.assert_allclose(np.linalg.norm(kept, axis=1), 1.0)
     assert np.median(cosine) > 0.999 and np.mean(cosine > 0.98) > 0.95
+
+
+def test_the_result_ticks_are_painted_where_they_are_found(window, qtbot):
+    window.open_example("stroke")
+    canvas = window.canvas
+    canvas.repaint()
+    ticks = canvas._retimed_ticks
+    assert ticks is not None and ticks.count == len(window.doc.chart_times())
+    on = canvas.grab().toImage()
+    canvas.set_view_option("show_retimed_ticks", False)
+    off = canvas.grab().toImage()
+    mids = 0.5 * (ticks.segments[:, :2] + ticks.segments[:, 2:])
+    changed = [
+        on.pixel(round(x), round(y)) != off.pixel(round(x), round(y))
+        for x, y in mids
+        if 0 <= x < canvas.width() and 0 <= y < canvas.height()
+    ]
+    assert len(changed) > 20 and np.mean(changed) > 0.9  # a few hide under a sprite or marker

@@ -26,6 +26,11 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from holdframe.core.trajectory import FloatArray, Trajectory, from_events
+
+try:  # pyqtgraph's buffer of Qt lines, drawn in one call (its curves draw wide pens from it)
+    from pyqtgraph.Qt.internals import PrimitiveArray
+except ImportError:  # another pyqtgraph: ticks are painter paths, as before
+    PrimitiveArray = None
 from holdframe.ui.document import Document, Motion
 from holdframe.ui.sprite import Sprite
 from holdframe.ui.timing_overlay import (
@@ -118,6 +123,33 @@ def path_directions(pose_at: Callable[[FloatArray], FloatArray], times: FloatArr
     return np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), [1.0, 0.0])
 
 
+class TickLines:
+    """Frame ticks, one line each, from ``segments`` (N × 4: x0, y0, x1, y1, widget pixels).
+
+    Drawn in one call from a buffer filled straight from the array: building a painter path of
+    the 4,000 ticks of a 3-minute motion took ≈ 0.7 ms on every change.
+    """
+
+    def __init__(self, segments: FloatArray) -> None:
+        self.segments = segments
+        self.count = len(segments)
+        self._path: QPainterPath | None = None
+        if PrimitiveArray is None:
+            ends = segments.reshape(-1, 2)
+            self._path = pg.arrayToQPath(ends[:, 0], ends[:, 1], connect="pairs")
+        else:
+            self._lines = PrimitiveArray(QLineF, 4)
+            self._lines.resize(self.count)
+            if self.count:
+                self._lines.ndarray()[:] = segments
+
+    def draw(self, painter: QPainter) -> None:
+        if self._path is not None:
+            painter.drawPath(self._path)
+        elif self.count:
+            painter.drawLines(*self._lines.drawargs())
+
+
 class MotionCanvas(QWidget):
     """Draw-to-record canvas, keyframe editor and the player's stage.
 
@@ -172,7 +204,7 @@ class MotionCanvas(QWidget):
         self.setCursor(Qt.CursorShape.CrossCursor)
         self.setMouseTracking(True)  # the cursor shows what a press on a marker or frame does
         self._base: QPixmap | None = None
-        self._retimed_ticks: QPainterPath | None = None
+        self._retimed_ticks: TickLines | None = None
         self._markers: list[HoldMarker] | None = None
         #: the original's unit direction at each of its samples (`_original_directions`)
         self._directions: tuple[Trajectory, FloatArray] | None = None
@@ -607,38 +639,35 @@ class MotionCanvas(QWidget):
         s = self.scale()
         return pg.arrayToQPath(r.left() + points[:, 0] * s, r.top() + points[:, 1] * s)
 
-    def _tick_path(
+    def _ticks(
         self,
         pose_at: Callable[[FloatArray], FloatArray],
         times: FloatArray,
         side: float,
         tangent_at: Callable[[FloatArray], FloatArray] | None = None,
-    ) -> QPainterPath:
+    ) -> TickLines:
         """Frame ticks across the path at ``pose_at(times)``; ``side`` (±1) picks the side.
 
         Each tick is perpendicular to the path where its pose lies (`path_directions`, or
         ``tangent_at(times)`` when given: unit directions, N × 2).
         """
         if len(times) == 0:
-            return QPainterPath()
+            return TickLines(np.zeros((0, 4)))
         poses = pose_at(times)[:, :2]
         tangent = (tangent_at or (lambda t: path_directions(pose_at, t)))(times)
         normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
         r = self.sheet_rect()
         s = self.scale()
         centre = np.c_[r.left() + poses[:, 0] * s, r.top() + poses[:, 1] * s]
-        ends = np.empty((2 * len(poses), 2))
-        ends[0::2] = centre + normal * 2.0
-        ends[1::2] = centre + normal * 9.0
-        return pg.arrayToQPath(ends[:, 0], ends[:, 1], connect="pairs")
+        return TickLines(np.hstack([centre + normal * 2.0, centre + normal * 9.0]))
 
-    def _result_ticks(self) -> QPainterPath:
+    def _result_ticks(self) -> TickLines:
         doc = self.doc
         frames = doc.chart_times()
         warp = doc.result.warp(frames)
         if warp is not None:  # a retiming: ticks at the original poses of the source times
-            return self._tick_path(doc.original.at, warp, +1.0, self._original_directions)
-        return self._tick_path(doc.result.at, frames, +1.0)
+            return self._ticks(doc.original.at, warp, +1.0, self._original_directions)
+        return self._ticks(doc.result.at, frames, +1.0)
 
     def _original_directions(self, times: FloatArray) -> FloatArray:
         """`path_directions` of the original at ``times`` (seconds), interpolated between its
@@ -699,8 +728,8 @@ class MotionCanvas(QWidget):
                 painter.drawPath(self._polyline(traj.points))
             if self.show_original_ticks:
                 painter.setPen(QPen(ORIGINAL_COLOUR, 2.0, *TICK_PEN))
-                ticks = self._tick_path(traj.at, doc.chart_times(), -1.0, self._original_directions)
-                painter.drawPath(ticks)
+                ticks = self._ticks(traj.at, doc.chart_times(), -1.0, self._original_directions)
+                ticks.draw(painter)
         if self.keyframe_mode or (doc.motion is not None and doc.motion.spec.keyed):
             self._draw_keys(painter)
         if doc.motion is not None:
@@ -739,10 +768,10 @@ class MotionCanvas(QWidget):
                 self._retimed_ticks = self._result_ticks()
             # thousands of ticks (minutes of motion) are redrawn on every change: without
             # antialiasing they cost a third, and at that density they overlap anyway
-            many = self._retimed_ticks.elementCount() > 2 * MANY_TICKS
+            many = self._retimed_ticks.count > MANY_TICKS
             painter.setRenderHint(QPainter.RenderHint.Antialiasing, not many)
             painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
-            painter.drawPath(self._retimed_ticks)
+            self._retimed_ticks.draw(painter)
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         if self.onion_skin:
             draw_onion_skin(painter, self, {"original": ORIGINAL_COLOUR, "result": RETIMED_COLOUR})
