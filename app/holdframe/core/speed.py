@@ -21,8 +21,12 @@ from holdframe.core.trajectory import FloatArray, Trajectory
 
 #: Speed curves sample at most this many points per second …
 RATE = 240.0
-#: … and never more than this many per sample of the motion (plus a margin).
+#: … and never more than this many per sample of the motion (plus a margin) …
 PER_SAMPLE = 4
+#: … nor more than this many in all: a curve is drawn a pixel per bin of a plot a few hundred
+#: pixels wide, and a 3-minute motion's 43,000 points cost ≈ 0.7 ms more on every change. Up to
+#: 68 s every 50 ms average still spans 12 points; at 3 minutes, 4.
+MAX_POINTS = 16_384
 #: Width of the moving average, seconds.
 SMOOTH_SECONDS = 0.05
 
@@ -32,7 +36,7 @@ _curves: dict[int, tuple[FloatArray, FloatArray]] = {}
 
 
 def _grid(start: float, end: float, samples: int) -> FloatArray:
-    count = min(int((end - start) * RATE) + 1, PER_SAMPLE * samples + 1024)
+    count = min(int((end - start) * RATE) + 1, PER_SAMPLE * samples + 1024, MAX_POINTS)
     return np.linspace(start, end, max(count, 3))
 
 
