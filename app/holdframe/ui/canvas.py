@@ -26,11 +26,6 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from holdframe.core.trajectory import FloatArray, Trajectory, from_events
-
-try:  # pyqtgraph's buffer of Qt lines, drawn in one call (its curves draw wide pens from it)
-    from pyqtgraph.Qt.internals import PrimitiveArray
-except ImportError:  # another pyqtgraph: ticks are painter paths, as before
-    PrimitiveArray = None
 from holdframe.ui.document import Document, Motion
 from holdframe.ui.sprite import Sprite
 from holdframe.ui.timing_overlay import (
@@ -47,6 +42,11 @@ from holdframe.ui.timing_overlay import (
     marker_at,
     project_on_path,
 )
+
+try:  # pyqtgraph's buffer of Qt lines, drawn in one call (its curves draw wide pens from it)
+    from pyqtgraph.Qt.internals import PrimitiveArray
+except ImportError:  # another pyqtgraph: ticks are painter paths, as before
+    PrimitiveArray = None
 
 SHEET_WIDTH = 960.0
 SHEET_HEIGHT = 640.0
