@@ -295,7 +295,13 @@ class SliderSpin(QWidget):
         return self.spin.value()
 
     def set_value(self, value: float) -> None:
-        """Show ``value`` without emitting ``valueChanged``."""
+        """Show ``value`` without emitting ``valueChanged``.
+
+        Nothing when it is already shown: a spin box repaints on every ``setValue``, and the
+        panel shows all its values after each change (five spin boxes repainted per σs step).
+        """
+        if self.spin.value() == round(value, self.spin.decimals()):
+            return
         for w in (self.slider, self.spin):
             w.blockSignals(True)
         self.spin.setValue(value)
@@ -446,7 +452,7 @@ class MethodControls(QWidget):
             w.blockSignals(True)
             if p.choices:
                 w.setCurrentIndex(p.choices.index(value))
-            elif p.integer:
+            elif p.integer and w.value() != int(value):  # a spin box repaints on setValue
                 w.setValue(int(value))
             w.blockSignals(False)
             if isinstance(w, SliderSpin):

@@ -292,12 +292,14 @@ class TimingPanel(QWidget):
         else:
             inserted = self._is_inserted(hold.source)
             self.weight.setEnabled(not inserted)
-            self.weight.setValue(self.doc.hold_weight(hold.source))
+            weight = round(self.doc.hold_weight(hold.source), self.weight.decimals())
+            if self.weight.value() != weight:  # a spin box repaints on every setValue
+                self.weight.setValue(weight)
             frames = self.doc.hold_frames(hold)
             kind = "inserted, " if inserted else ""
-            self.length.setText(
-                f"{frames} frames ({kind}{hold.length:.2f} s at {self.doc.chart_fps:g} fps)"
-            )
+            text = f"{frames} frames ({kind}{hold.length:.2f} s at {self.doc.chart_fps:g} fps)"
+            if self.length.text() != text:
+                self.length.setText(text)
         self.weight.blockSignals(False)
 
     def _show_keys(self) -> None:
