@@ -71,6 +71,21 @@ if __name__ == "__main__":
 """
 
 
+#: An editor that dies right after its first job is handed to a new worker, before the worker
+#: has even started (the worker then has another parent from its first moment).
+EDITOR_GONE_AT_ONCE = """
+import multiprocessing
+import os
+
+from holdframe import workers
+
+if __name__ == "__main__":
+    workers._get_pool().submit(os.getpid)
+    print(" ".join(str(p.pid) for p in multiprocessing.active_children()), flush=True)
+    os._exit(0)
+"""
+
+
 def _running(pid: int) -> bool:
     """Whether process ``pid`` exists and is not a zombie waiting to be reaped."""
     try:
@@ -96,6 +111,27 @@ def test_workers_end_when_their_editor_ends_without_stopping_them(tmp_path):
     workers = [int(pid) for pid in done.stdout.split()]
     assert workers
     deadline = time.monotonic() + 1.0 + 3 * PARENT_CHECK_SECONDS + 5
+    while any(map(_running, workers)) and time.monotonic() < deadline:
+        time.sleep(0.1)
+    assert not any(map(_running, workers))
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="reads /proc")
+def test_a_worker_started_after_its_editor_died_ends_too(tmp_path):
+    import subprocess
+    import sys
+    import time
+
+    from holdframe.workers import PARENT_CHECK_SECONDS
+
+    script = tmp_path / "editor.py"
+    script.write_text(EDITOR_GONE_AT_ONCE)
+    done = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, timeout=30, check=True
+    )
+    workers = [int(pid) for pid in done.stdout.split()]
+    assert workers
+    deadline = time.monotonic() + 3 * PARENT_CHECK_SECONDS + 10  # a worker imports for ≈ 1 s
     while any(map(_running, workers)) and time.monotonic() < deadline:
         time.sleep(0.1)
     assert not any(map(_running, workers))

@@ -46,7 +46,9 @@ def _get_pool() -> ProcessPoolExecutor | None:
         if _pool is None and not _unavailable:
             try:
                 spawn = multiprocessing.get_context("spawn")
-                _pool = ProcessPoolExecutor(WORKERS, mp_context=spawn, initializer=_start_worker)
+                _pool = ProcessPoolExecutor(
+                    WORKERS, mp_context=spawn, initializer=_start_worker, initargs=(os.getpid(),)
+                )
             except (OSError, ValueError, ImportError):
                 _unavailable = True  # e.g. no semaphores in a sandbox: run in the thread
         return _pool
@@ -73,17 +75,18 @@ def _drop(pool: ProcessPoolExecutor) -> None:
 PARENT_CHECK_SECONDS = 1.0
 
 
-def _start_worker() -> None:
+def _start_worker(editor: int) -> None:
     """Run in each worker as it starts: yield the CPU to the editor (`WORKER_NICENESS`), and
-    end with the editor.
+    end with the editor, whose process id is ``editor``.
 
     A worker whose editor was killed (or ended without shutting the pool down) would otherwise
-    finish its job and then wait forever to hand back the result, holding its memory.
+    finish its job and then wait forever to hand back the result, holding its memory. The
+    editor passes its id: a worker that starts only after its editor has died (importing takes
+    a second) would read its new parent's id instead and wait for that one.
     """
     if hasattr(os, "nice"):  # Unix; elsewhere the workers keep the default priority
         with contextlib.suppress(OSError):  # not allowed here: keep the default
             os.nice(WORKER_NICENESS)
-    editor = os.getppid()
 
     def end_with_the_editor() -> None:
         while os.getppid() == editor:
