@@ -95,43 +95,37 @@ def _running(pid: int) -> bool:
         return False
 
 
-@pytest.mark.skipif(not os.path.isdir("/proc"), reason="reads /proc")
-def test_workers_end_when_their_editor_ends_without_stopping_them(tmp_path):
+def _workers_left_running(editor_script: str, tmp_path, wait_seconds: float) -> list[int]:
+    """Run ``editor_script`` (it prints its workers' ids and ends without stopping them), wait
+    up to ``wait_seconds`` for those workers to end, and return the ids of any still running."""
     import subprocess
     import sys
     import time
 
-    from holdframe.workers import PARENT_CHECK_SECONDS
-
     script = tmp_path / "editor.py"
-    script.write_text(ORPHANING_EDITOR)
+    script.write_text(editor_script)
     done = subprocess.run(
         [sys.executable, str(script)], capture_output=True, text=True, timeout=30, check=True
     )
     workers = [int(pid) for pid in done.stdout.split()]
     assert workers
-    deadline = time.monotonic() + 1.0 + 3 * PARENT_CHECK_SECONDS + 5
+    deadline = time.monotonic() + wait_seconds
     while any(map(_running, workers)) and time.monotonic() < deadline:
         time.sleep(0.1)
-    assert not any(map(_running, workers))
+    return [pid for pid in workers if _running(pid)]
+
+
+@pytest.mark.skipif(not os.path.isdir("/proc"), reason="reads /proc")
+def test_workers_end_when_their_editor_ends_without_stopping_them(tmp_path):
+    from holdframe.workers import PARENT_CHECK_SECONDS
+
+    wait = 1.0 + 3 * PARENT_CHECK_SECONDS + 5
+    assert not _workers_left_running(ORPHANING_EDITOR, tmp_path, wait)
 
 
 @pytest.mark.skipif(not os.path.isdir("/proc"), reason="reads /proc")
 def test_a_worker_started_after_its_editor_died_ends_too(tmp_path):
-    import subprocess
-    import sys
-    import time
-
     from holdframe.workers import PARENT_CHECK_SECONDS
 
-    script = tmp_path / "editor.py"
-    script.write_text(EDITOR_GONE_AT_ONCE)
-    done = subprocess.run(
-        [sys.executable, str(script)], capture_output=True, text=True, timeout=30, check=True
-    )
-    workers = [int(pid) for pid in done.stdout.split()]
-    assert workers
-    deadline = time.monotonic() + 3 * PARENT_CHECK_SECONDS + 10  # a worker imports for ≈ 1 s
-    while any(map(_running, workers)) and time.monotonic() < deadline:
-        time.sleep(0.1)
-    assert not any(map(_running, workers))
+    wait = 3 * PARENT_CHECK_SECONDS + 10  # a worker imports for ≈ 1 s
+    assert not _workers_left_running(EDITOR_GONE_AT_ONCE, tmp_path, wait)
