@@ -119,7 +119,7 @@ class HoldPlotMarkers:
         doc.resultChanged.connect(self.refresh)
         self.refresh()
 
-    def _scatter(self, plot) -> Diamonds:
+    def _markers_of(self, plot) -> Diamonds:
         item = self.items.get(id(plot))
         if item is None or not shiboken6.isValid(item) or item.scene() is not plot.scene():
             item = Diamonds()
@@ -139,7 +139,7 @@ class HoldPlotMarkers:
         mid = np.array([0.5 * (h.start + h.end) for h in holds])
         # on the warp curve itself (a hold's warp creeps near its extreme's time)
         source = doc.result.warp(mid) if len(mid) else np.zeros(0)
-        warp = self._scatter(panel.warp_plot)
+        warp = self._markers_of(panel.warp_plot)
         warp.setData(mid, source)
         shown = [
             (f"×{frames}", x, y)
@@ -163,7 +163,7 @@ class HoldPlotMarkers:
             plot = panel.plots.getItem(row, 1)
             if plot is None:
                 continue
-            self._scatter(plot).setData(mid, poses[:, column] if len(poses) else [])
+            self._markers_of(plot).setData(mid, poses[:, column] if len(poses) else [])
 
     def data(self) -> tuple[np.ndarray, np.ndarray]:
         """The warp plot's markers (output time, original time), for tests."""

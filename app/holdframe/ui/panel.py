@@ -128,6 +128,14 @@ def fast_curve(curve: pg.PlotDataItem) -> pg.PlotDataItem:
     return curve
 
 
+def shows(spin: QSpinBox | QDoubleSpinBox, value: float) -> bool:
+    """Whether ``spin`` already shows ``value`` (at its decimals). A spin box repaints on every
+    ``setValue``, even of the value it shows, and views show their values after each change."""
+    if isinstance(spin, QDoubleSpinBox):
+        return spin.value() == round(value, spin.decimals())
+    return spin.value() == int(value)
+
+
 def cache_axes(plot: pg.PlotItem) -> None:
     """Keep each axis of ``plot`` (ticks, labels and its grid lines) as a cached pixmap.
 
@@ -297,10 +305,10 @@ class SliderSpin(QWidget):
     def set_value(self, value: float) -> None:
         """Show ``value`` without emitting ``valueChanged``.
 
-        Nothing when it is already shown: a spin box repaints on every ``setValue``, and the
-        panel shows all its values after each change (five spin boxes repainted per σs step).
+        Nothing when it is already shown (`shows`): the panel shows all its values after each
+        change, which repainted five spin boxes per σs step.
         """
-        if self.spin.value() == round(value, self.spin.decimals()):
+        if shows(self.spin, value):
             return
         for w in (self.slider, self.spin):
             w.blockSignals(True)
@@ -452,7 +460,7 @@ class MethodControls(QWidget):
             w.blockSignals(True)
             if p.choices:
                 w.setCurrentIndex(p.choices.index(value))
-            elif p.integer and w.value() != int(value):  # a spin box repaints on setValue
+            elif p.integer and not shows(w, value):
                 w.setValue(int(value))
             w.blockSignals(False)
             if isinstance(w, SliderSpin):
@@ -836,7 +844,7 @@ class FilterPanel(QWidget):
         """The plot `_fit_ranges` keys by ``index``: a row, −1 the first row's x, −2 the warp."""
         return self.warp_plot if index == -2 else self._row_plots[max(index, 0)]
 
-    def _data_range(self, curve: pg.PlotDataItem) -> tuple[float, float] | None:
+    def _data_range(self, curve: pg.PlotCurveItem) -> tuple[float, float] | None:
         """Smallest and largest value of a curve's whole data (None when empty)."""
         values = self._full[curve][1] if curve in self._full else None
         if values is None or not len(values):

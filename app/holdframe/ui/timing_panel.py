@@ -29,6 +29,7 @@ from holdframe.core.timing import (
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.document import Document
 from holdframe.ui.key_strip import KeyStrip
+from holdframe.ui.panel import shows
 from holdframe.ui.player import Player
 from holdframe.ui.timing_overlay import shown_holds
 
@@ -292,8 +293,8 @@ class TimingPanel(QWidget):
         else:
             inserted = self._is_inserted(hold.source)
             self.weight.setEnabled(not inserted)
-            weight = round(self.doc.hold_weight(hold.source), self.weight.decimals())
-            if self.weight.value() != weight:  # a spin box repaints on every setValue
+            weight = self.doc.hold_weight(hold.source)
+            if not shows(self.weight, weight):
                 self.weight.setValue(weight)
             frames = self.doc.hold_frames(hold)
             kind = "inserted, " if inserted else ""
