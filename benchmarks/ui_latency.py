@@ -195,12 +195,10 @@ class StealSampler:
         return (max(inside) - min(inside)) * self.TICK * 1e3 if len(inside) > 1 else 0.0
 
 
-def _largest_gaps(
-    app, seconds: float, during: QTimer | None = None, ticks: list[float] | None = None
-) -> np.ndarray:
-    """Gaps (ms) between the ticks of a 1 ms timer while the event loop runs for ``seconds``
-    (the tick times, perf_counter seconds, are appended to ``ticks`` when given)."""
-    ticks = [] if ticks is None else ticks
+def _ticks(app, seconds: float, during: QTimer | None = None) -> list[float]:
+    """Times (perf_counter seconds) of the ticks of a 1 ms timer while the event loop runs for
+    ``seconds`` (with the timer ``during`` running)."""
+    ticks: list[float] = []
     heartbeat = QTimer()
     heartbeat.setInterval(1)
     heartbeat.timeout.connect(lambda: ticks.append(time.perf_counter()))
@@ -214,7 +212,7 @@ def _largest_gaps(
     if during is not None:
         during.stop()
     heartbeat.stop()
-    return np.diff(ticks) * 1e3
+    return ticks
 
 
 def _block_figures(gaps: np.ndarray, ticks: list[float], steal: StealSampler) -> dict:
@@ -237,10 +235,9 @@ def _block_figures(gaps: np.ndarray, ticks: list[float], steal: StealSampler) ->
 
 def blocks(app, seconds: float, during: QTimer | None = None) -> dict:
     """`_block_figures` of the event loop run for ``seconds`` (with ``during`` running)."""
-    ticks: list[float] = []
     with StealSampler() as steal:
-        gaps = _largest_gaps(app, seconds, during, ticks)
-    return _block_figures(gaps, ticks, steal)
+        ticks = _ticks(app, seconds, during)
+    return _block_figures(np.diff(ticks) * 1e3, ticks, steal)
 
 
 def idle_block(app, seconds: float) -> dict:
