@@ -27,7 +27,8 @@ def uncached_offsets(traj: Trajectory, sigma_s: float, sigma_v: float) -> np.nda
 
 @pytest.mark.parametrize("dim", [1, 2, 3, 6, 114])
 def test_cached_first_pass_matches_the_direct_kernel(dim):
-    """The cached kernel sums the same weights in another order (matrix–vector products)."""
+    """The cached kernel sums the same weights in another order (matrix–vector products), kept
+    as float32 (`pair_cache.RANGE_ROW_DTYPE`): offsets within 1 µs of the float64 kernel's."""
     traj = motion(dim)
     # σs small, then larger (the table grows), then small again (a prefix of it)
     for sigma_s in (0.12, 0.3, 0.15):
@@ -35,9 +36,7 @@ def test_cached_first_pass_matches_the_direct_kernel(dim):
         h = float(grid[1] - grid[0])
         cached = pair_cache.grid_distances(traj, grid)
         got = bilateral._bilateral_offsets(cached.poses, h, sigma_s, 2.5, cached)
-        np.testing.assert_allclose(
-            got, uncached_offsets(traj, sigma_s, 2.5), rtol=1e-12, atol=1e-15
-        )
+        np.testing.assert_allclose(got, uncached_offsets(traj, sigma_s, 2.5), rtol=0, atol=1e-6)
         poses = traj.at(grid)
         np.testing.assert_array_equal(
             bilateral.bilateral_values(poses, poses, h, sigma_s, 2.5, cached),
@@ -76,8 +75,9 @@ def test_passes_strength_and_ease_match_the_filter_without_the_cache(monkeypatch
     monkeypatch.setattr(bilateral, "grid_distances", uncached)
     monkeypatch.setattr(pair_cache.PairDistances, "fits", lambda self, half: False)
     direct = retime(traj, params)
-    np.testing.assert_allclose(cached.grid_warp, direct.grid_warp, rtol=0, atol=1e-9)
-    np.testing.assert_allclose(cached.retimed.points, direct.retimed.points, rtol=0, atol=1e-7)
+    # within a microsecond (the cached range weights are float32), a ten-thousandth of a unit
+    np.testing.assert_allclose(cached.grid_warp, direct.grid_warp, rtol=0, atol=1e-6)
+    np.testing.assert_allclose(cached.retimed.points, direct.retimed.points, rtol=0, atol=1e-4)
     a = run_method("image-bilateral", traj, {"sigma_s": 0.2, "sigma_v": 2.0})
     b = run_method("image-bilateral", motion(4, seed=2), {"sigma_s": 0.2, "sigma_v": 2.0})
     np.testing.assert_array_equal(a.motion.points, b.motion.points)

@@ -315,8 +315,8 @@ def _bilateral_offsets(
         # not BLAS: BLAS splits them over threads, and with a worker process busy on the other
         # core one product took 10–20 ms instead of 0.3
         sums, diffs = combined
-        taps = _temporal_taps(half, h, sigma_s)
-        num = np.einsum("k,km->m", taps, diffs)
+        taps = _temporal_taps(half, h, sigma_s).astype(sums.dtype)
+        num = np.einsum("k,km->m", taps, diffs).astype(np.float64)
         return num / (1.0 + np.einsum("k,km->m", taps, sums)) * h
     num = np.zeros(m)
     den = np.ones(m)  # the k = 0 tap has weight 1

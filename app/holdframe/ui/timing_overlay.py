@@ -78,9 +78,10 @@ def hold_markers(canvas: MotionCanvas) -> list[HoldMarker]:
     markers = []
     sheet = canvas.sheet_rect()
     tolerance = doc._tolerance()
-    for hold in shown_holds(doc):
+    holds = shown_holds(doc)
+    poses = doc.original.at(np.array([h.source for h in holds])) if holds else []
+    for hold, pose in zip(holds, poses, strict=True):
         frames = doc.hold_frames(hold)
-        pose = doc.original.at(hold.source)[0]
         anchor = canvas.to_widget(pose[0], pose[1])
         above = anchor.y() - MARKER_OFFSET > sheet.top() + MARKER_SIZE
         at = QPointF(anchor.x(), anchor.y() + (-MARKER_OFFSET if above else MARKER_OFFSET))
