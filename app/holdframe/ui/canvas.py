@@ -27,6 +27,7 @@ from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from holdframe.core.trajectory import FloatArray, Trajectory, from_events
 from holdframe.ui.document import Document, Motion
+from holdframe.ui.lines import LineSegments
 from holdframe.ui.sprite import Sprite
 from holdframe.ui.timing_overlay import (
     MIN_STROKE_PX,
@@ -42,11 +43,6 @@ from holdframe.ui.timing_overlay import (
     marker_at,
     project_on_path,
 )
-
-try:  # pyqtgraph's buffer of Qt lines, drawn in one call (its curves draw wide pens from it)
-    from pyqtgraph.Qt.internals import PrimitiveArray
-except ImportError:  # another pyqtgraph: ticks are painter paths, as before
-    PrimitiveArray = None
 
 SHEET_WIDTH = 960.0
 SHEET_HEIGHT = 640.0
@@ -123,33 +119,6 @@ def path_directions(pose_at: Callable[[FloatArray], FloatArray], times: FloatArr
     return np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), [1.0, 0.0])
 
 
-class TickLines:
-    """Frame ticks, one line each, from ``segments`` (N × 4: x0, y0, x1, y1, widget pixels).
-
-    Drawn in one call from a buffer filled straight from the array: building a painter path of
-    the 4,000 ticks of a 3-minute motion took ≈ 0.7 ms on every change.
-    """
-
-    def __init__(self, segments: FloatArray) -> None:
-        self.segments = segments
-        self.count = len(segments)
-        self._path: QPainterPath | None = None
-        if PrimitiveArray is None:
-            ends = segments.reshape(-1, 2)
-            self._path = pg.arrayToQPath(ends[:, 0], ends[:, 1], connect="pairs")
-        else:
-            self._lines = PrimitiveArray(QLineF, 4)
-            self._lines.resize(self.count)
-            if self.count:
-                self._lines.ndarray()[:] = segments
-
-    def draw(self, painter: QPainter) -> None:
-        if self._path is not None:
-            painter.drawPath(self._path)
-        elif self.count:
-            painter.drawLines(*self._lines.drawargs())
-
-
 class MotionCanvas(QWidget):
     """Draw-to-record canvas, keyframe editor and the player's stage.
 
@@ -204,7 +173,7 @@ class MotionCanvas(QWidget):
         self.setCursor(Qt.CursorShape.CrossCursor)
         self.setMouseTracking(True)  # the cursor shows what a press on a marker or frame does
         self._base: QPixmap | None = None
-        self._retimed_ticks: TickLines | None = None
+        self._retimed_ticks: LineSegments | None = None
         self._markers: list[HoldMarker] | None = None
         #: the original's unit direction at each of its samples (`_original_directions`)
         self._directions: tuple[Trajectory, FloatArray] | None = None
@@ -645,23 +614,23 @@ class MotionCanvas(QWidget):
         times: FloatArray,
         side: float,
         tangent_at: Callable[[FloatArray], FloatArray] | None = None,
-    ) -> TickLines:
+    ) -> LineSegments:
         """Frame ticks across the path at ``pose_at(times)``; ``side`` (±1) picks the side.
 
         Each tick is perpendicular to the path where its pose lies (`path_directions`, or
         ``tangent_at(times)`` when given: unit directions, N × 2).
         """
         if len(times) == 0:
-            return TickLines(np.zeros((0, 4)))
+            return LineSegments(np.zeros((0, 4)))
         poses = pose_at(times)[:, :2]
         tangent = (tangent_at or (lambda t: path_directions(pose_at, t)))(times)
         normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
         r = self.sheet_rect()
         s = self.scale()
         centre = np.c_[r.left() + poses[:, 0] * s, r.top() + poses[:, 1] * s]
-        return TickLines(np.hstack([centre + normal * 2.0, centre + normal * 9.0]))
+        return LineSegments(np.hstack([centre + normal * 2.0, centre + normal * 9.0]))
 
-    def _result_ticks(self) -> TickLines:
+    def _result_ticks(self) -> LineSegments:
         doc = self.doc
         frames = doc.chart_times()
         warp = doc.result.warp(frames)

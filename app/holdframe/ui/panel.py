@@ -41,6 +41,7 @@ from holdframe.core.speed import retimed_speed_curve, speed_curve
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.motion import RIGID
 from holdframe.ui.document import ABF, Document
+from holdframe.ui.lines import Curve
 
 ORIGINAL_PEN = {"color": "#2f7fd0", "width": 2}
 RETIMED_PEN = {"color": "#e8641b", "width": 2}
@@ -514,11 +515,11 @@ class FilterPanel(QWidget):
         layout.addWidget(self.plots, 1)
         self.figures = FiguresView()
         layout.addWidget(self.figures)
-        self._rows: list[tuple[pg.PlotCurveItem, pg.PlotCurveItem]] = []
+        self._rows: list[tuple[Curve, Curve]] = []
         #: each curve's whole data (it is plotted peak-decimated, `_decimate`)
-        self._full: dict[pg.PlotCurveItem, tuple[FloatArray, FloatArray]] = {}
+        self._full: dict[Curve, tuple[FloatArray, FloatArray]] = {}
         #: the curves of each plot's view (reduced again when it is resized or moved)
-        self._view_curves: dict[pg.ViewBox, list[pg.PlotCurveItem]] = {}
+        self._view_curves: dict[pg.ViewBox, list[Curve]] = {}
         self._row_plots: list[pg.PlotItem] = []
         self._columns: list[int] = []
         self._playheads: list[pg.InfiniteLine] = []
@@ -685,14 +686,14 @@ class FilterPanel(QWidget):
         self._add_playhead(warp)
         self.warp_plot = warp
 
-    def _add_curve(self, plot: pg.PlotItem, pen: dict) -> pg.PlotCurveItem:
+    def _add_curve(self, plot: pg.PlotItem, pen: dict) -> Curve:
         """A curve of ``plot``, handed its data already reduced to the plot's pixels.
 
-        A bare `PlotCurveItem`, not the `PlotDataItem` of ``plot.plot()``, whose own
-        downsampling and bookkeeping cost ≈ 0.25 ms a curve on every change; it is reduced
-        again when the plot's width or shown range change.
+        A light `lines.Curve`, not the `PlotDataItem` of ``plot.plot()``, whose own
+        downsampling and bookkeeping cost ≈ 0.25 ms a curve on every change (and ≈ 0.3 ms more
+        in `PlotCurveItem`'s); it is reduced again when the plot's width or shown range change.
         """
-        curve = pg.PlotCurveItem(pen=pg.mkPen(**pen), skipFiniteCheck=True)
+        curve = Curve(pg.mkPen(**pen))
         plot.addItem(curve)
         view = plot.getViewBox()
         if view not in self._view_curves:
@@ -777,13 +778,13 @@ class FilterPanel(QWidget):
         if not doc.figures_current:
             self._grey_timer.start()
 
-    def _show_curve(self, curve: pg.PlotCurveItem, x: FloatArray, y: FloatArray) -> None:
+    def _show_curve(self, curve: Curve, x: FloatArray, y: FloatArray) -> None:
         """Plot ``(x, y)`` (``x`` increasing) on ``curve``, peak-decimated (`_decimate`); the
         whole data stay readable through `curve_data`."""
         self._full[curve] = (np.asarray(x), np.asarray(y))
         self._decimate(curve)
 
-    def _decimate(self, curve: pg.PlotCurveItem) -> None:
+    def _decimate(self, curve: Curve) -> None:
         """Hand ``curve`` the part of its whole data in its plot's shown time range, reduced to
         each pixel's least and greatest value (`peak_decimated`), and the samples just outside."""
         x, y = self._full[curve]
@@ -844,7 +845,7 @@ class FilterPanel(QWidget):
         """The plot `_fit_ranges` keys by ``index``: a row, −1 the first row's x, −2 the warp."""
         return self.warp_plot if index == -2 else self._row_plots[max(index, 0)]
 
-    def _data_range(self, curve: pg.PlotCurveItem) -> tuple[float, float] | None:
+    def _data_range(self, curve: Curve) -> tuple[float, float] | None:
         """Smallest and largest value of a curve's whole data (None when empty)."""
         values = self._full[curve][1] if curve in self._full else None
         if values is None or not len(values):
