@@ -1,0 +1,53 @@
+"""The panel's light curve item draws what pyqtgraph's PlotCurveItem drew, and bounds it."""
+
+from __future__ import annotations
+
+import numpy as np
+import pyqtgraph as pg
+import pytest
+from PySide6.QtGui import QImage
+
+from holdframe.ui.lines import Curve, LineSegments
+
+
+def rendered(qtbot, make_item, x, y) -> np.ndarray:
+    plot = pg.PlotWidget(background="w")
+    qtbot.addWidget(plot)
+    plot.resize(420, 260)
+    item = make_item()
+    item.setData(x, y)
+    plot.addItem(item)
+    plot.setRange(xRange=(0, 10), yRange=(-1.5, 1.5), padding=0)
+    plot.show()
+    qtbot.waitExposed(plot)
+    image = plot.grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
+    return np.frombuffer(image.constBits(), np.uint8).reshape(image.height(), -1).copy()
+
+
+@pytest.mark.parametrize("width", [2, 3])  # the panel's pens (pyqtgraph joins thinner ones)
+def test_a_curve_draws_the_pixels_of_pyqtgraphs_curve(qtbot, width):
+    x = np.linspace(0, 10, 700)
+    y = np.sin(3 * x) + 0.2 * np.cos(17 * x)
+    pen = pg.mkPen(color="#e8641b", width=width)
+    ours = rendered(qtbot, lambda: Curve(pen), x, y)
+    theirs = rendered(qtbot, lambda: pg.PlotCurveItem(pen=pen), x, y)
+    assert (ours != 255).any()  # something was drawn
+    np.testing.assert_array_equal(ours, theirs)
+
+
+def test_a_curve_reports_its_data_and_bounds(qtbot):
+    curve = Curve(pg.mkPen(width=2))
+    assert curve.dataBounds(0) == (None, None) and curve.boundingRect().isNull()
+    curve.setData([1.0, 2.0, 4.0], [5.0, -1.0, 3.0])
+    assert curve.dataBounds(0) == (1.0, 4.0) and curve.dataBounds(1) == (-1.0, 5.0)
+    x, y = curve.getData()
+    np.testing.assert_array_equal(x, [1.0, 2.0, 4.0])
+    np.testing.assert_array_equal(y, [5.0, -1.0, 3.0])
+    rect = curve.boundingRect()  # no view yet: the data's own extent
+    assert (rect.left(), rect.right(), rect.top(), rect.bottom()) == (1.0, 4.0, -1.0, 5.0)
+
+
+def test_line_segments_join_consecutive_points():
+    lines = LineSegments.polyline(np.array([0.0, 1.0, 3.0]), np.array([0.0, 2.0, 2.0]))
+    np.testing.assert_array_equal(lines.segments, [[0, 0, 1, 2], [1, 2, 3, 2]])
+    assert LineSegments.polyline(np.zeros(1), np.zeros(1)).count == 0
