@@ -471,7 +471,8 @@ def test_result_ticks_point_across_the_path_from_directions_found_once_per_motio
     assert looked.count(samples) <= 1  # the original's own directions, once
     assert sum(n for n in looked if n != samples) < len(doc.chart_times())  # cusps only
     source = doc.result.warp(doc.chart_times())
-    kept = canvas._original_directions(source)
+    poses, kept = canvas._on_original(source)
+    np.testing.assert_array_equal(poses, doc.original.at(source)[:, :2])  # Trajectory.at's own
     direct = real(doc.original.at, source)
     cosine = np.abs(np.sum(kept * direct, axis=1))
     np.testing.assert_allclose(np.linalg.norm(kept, axis=1), 1.0)

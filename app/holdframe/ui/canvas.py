@@ -175,8 +175,8 @@ class MotionCanvas(QWidget):
         self._base: QPixmap | None = None
         self._retimed_ticks: LineSegments | None = None
         self._markers: list[HoldMarker] | None = None
-        #: the original's unit direction at each of its samples (`_original_directions`)
-        self._directions: tuple[Trajectory, FloatArray] | None = None
+        #: the original's position and unit direction at each of its samples (`_on_original`)
+        self._samples: tuple[Trajectory, FloatArray] | None = None
         #: the sprites' rings, rendered once per colour, radius and pixel ratio (`_ring`)
         self._rings: dict[tuple, QPixmap] = {}
         #: paint events handled so far (tests and benchmarks: a change is painted once)
@@ -608,22 +608,11 @@ class MotionCanvas(QWidget):
         s = self.scale()
         return pg.arrayToQPath(r.left() + points[:, 0] * s, r.top() + points[:, 1] * s)
 
-    def _ticks(
-        self,
-        pose_at: Callable[[FloatArray], FloatArray],
-        times: FloatArray,
-        side: float,
-        tangent_at: Callable[[FloatArray], FloatArray] | None = None,
-    ) -> LineSegments:
-        """Frame ticks across the path at ``pose_at(times)``; ``side`` (±1) picks the side.
-
-        Each tick is perpendicular to the path where its pose lies (`path_directions`, or
-        ``tangent_at(times)`` when given: unit directions, N × 2).
-        """
-        if len(times) == 0:
+    def _ticks(self, poses: FloatArray, tangent: FloatArray, side: float) -> LineSegments:
+        """Frame ticks across the path at ``poses`` (N × D, sheet px), perpendicular to the unit
+        directions ``tangent`` (N × 2); ``side`` (±1) picks the side."""
+        if len(poses) == 0:
             return LineSegments(np.zeros((0, 4)))
-        poses = pose_at(times)[:, :2]
-        tangent = (tangent_at or (lambda t: path_directions(pose_at, t)))(times)
         normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
         r = self.sheet_rect()
         s = self.scale()
@@ -635,26 +624,40 @@ class MotionCanvas(QWidget):
         frames = doc.chart_times()
         warp = doc.result.warp(frames)
         if warp is not None:  # a retiming: ticks at the original poses of the source times
-            return self._ticks(doc.original.at, warp, +1.0, self._original_directions)
-        return self._ticks(doc.result.at, frames, +1.0)
+            return self._ticks(*self._on_original(warp), +1.0)
+        return self._ticks(doc.result.at(frames), path_directions(doc.result.at, frames), +1.0)
 
-    def _original_directions(self, times: FloatArray) -> FloatArray:
-        """`path_directions` of the original at ``times`` (seconds), interpolated between its
-        samples' directions, which are found once per motion (a change redraws thousands of
-        ticks on the original path, and only their times change)."""
+    def _on_original(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The original's poses (N × 2, sheet px) and unit directions (`path_directions`) at
+        ``times`` (seconds).
+
+        Both are interpolated between the samples' own, found once per motion: a change redraws
+        thousands of ticks on the original path, and only their times change. The poses are
+        those of `Trajectory.at` (the same arithmetic, one lookup for both).
+        """
         traj = self.doc.original
-        known = self._directions
+        if len(traj) < 2:
+            return traj.at(times)[:, :2], path_directions(traj.at, times)
+        known = self._samples
         if known is None or known[0] is not traj:
-            known = (traj, path_directions(traj.at, traj.t))
-            self._directions = known
+            known = (traj, np.hstack([traj.points[:, :2], path_directions(traj.at, traj.t)]))
+            self._samples = known
         table = known[1]
-        tangent = np.column_stack([np.interp(times, traj.t, table[:, j]) for j in (0, 1)])
+        idx = np.clip(np.searchsorted(traj.t, times, side="right") - 1, 0, len(traj.t) - 2)
+        t0 = traj.t[idx]
+        u = np.clip((times - t0) / (traj.t[idx + 1] - t0), 0.0, 1.0)[:, None]
+        rows = table.take(idx, axis=0)
+        rows *= 1.0 - u
+        after = table.take(idx + 1, axis=0)
+        after *= u
+        rows += after
+        poses, tangent = rows[:, :2], rows[:, 2:]
         norm = np.linalg.norm(tangent, axis=1, keepdims=True)
         turning = norm[:, 0] < 0.1  # between samples that point apart (a cusp): look there
         if turning.any():
             tangent[turning] = path_directions(traj.at, times[turning])
             norm[turning] = 1.0
-        return tangent / norm
+        return poses, tangent / norm
 
     def _base_layer(self) -> QPixmap:
         """Paper, path, the original's timing ticks, keys and legend, cached per motion.
@@ -697,7 +700,7 @@ class MotionCanvas(QWidget):
                 painter.drawPath(self._polyline(traj.points))
             if self.show_original_ticks:
                 painter.setPen(QPen(ORIGINAL_COLOUR, 2.0, *TICK_PEN))
-                ticks = self._ticks(traj.at, doc.chart_times(), -1.0, self._original_directions)
+                ticks = self._ticks(*self._on_original(doc.chart_times()), -1.0)
                 ticks.draw(painter)
         if self.keyframe_mode or (doc.motion is not None and doc.motion.spec.keyed):
             self._draw_keys(painter)
