@@ -175,6 +175,7 @@ class MotionCanvas(QWidget):
         self._base: QPixmap | None = None
         self._retimed_ticks: LineSegments | None = None
         self._markers: list[HoldMarker] | None = None
+        self._sheet: tuple[tuple[int, int], QRectF] | None = None  # `sheet_rect`, per size
         #: the original's position and unit direction at each of its samples (`_on_original`)
         self._samples: tuple[Trajectory, FloatArray] | None = None
         #: the sprites' rings, rendered once per colour, radius and pixel ratio (`_ring`)
@@ -187,13 +188,17 @@ class MotionCanvas(QWidget):
 
     # -- geometry ------------------------------------------------------------------------------
     def sheet_rect(self) -> QRectF:
-        """Where the sheet sits in the widget, widget pixels."""
-        margin = 8.0
-        avail_w = max(self.width() - 2 * margin, 1.0)
-        avail_h = max(self.height() - 2 * margin, 1.0)
-        scale = min(avail_w / SHEET_WIDTH, avail_h / SHEET_HEIGHT)
-        w, h = SHEET_WIDTH * scale, SHEET_HEIGHT * scale
-        return QRectF((self.width() - w) / 2, (self.height() - h) / 2, w, h)
+        """Where the sheet sits in the widget, widget pixels (found once per widget size: a
+        change's paint asks for it two dozen times)."""
+        size = (self.width(), self.height())
+        if self._sheet is None or self._sheet[0] != size:
+            margin = 8.0
+            avail_w = max(size[0] - 2 * margin, 1.0)
+            avail_h = max(size[1] - 2 * margin, 1.0)
+            scale = min(avail_w / SHEET_WIDTH, avail_h / SHEET_HEIGHT)
+            w, h = SHEET_WIDTH * scale, SHEET_HEIGHT * scale
+            self._sheet = (size, QRectF((size[0] - w) / 2, (size[1] - h) / 2, w, h))
+        return QRectF(self._sheet[1])  # a copy: a caller may adjust it
 
     def scale(self) -> float:
         return self.sheet_rect().width() / SHEET_WIDTH

@@ -8,7 +8,6 @@ never run a filter; they listen to the signals and read the state.
 from __future__ import annotations
 
 import contextlib
-import copy
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass, field
@@ -126,6 +125,13 @@ def default_settings() -> dict[str, dict[str, Any]]:
     return {name: spec.defaults() for name, spec in METHODS.items()}
 
 
+def copy_settings(settings: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
+    """A copy of per-method settings (each method's a flat dict of numbers, strings and None,
+    as its parameters validate them): what undo keeps, without ``copy.deepcopy``'s bookkeeping
+    per value on every step of a drag."""
+    return {name: dict(values) for name, values in settings.items()}
+
+
 class SetMotionCommand(QUndoCommand):
     """Replace the original motion (recording, clearing, keyframe edits, simulating).
 
@@ -207,7 +213,7 @@ class SetSettingsCommand(QUndoCommand):
     def __init__(self, doc: Document, method_name: str, settings: dict, key: str) -> None:
         super().__init__(f"Change {key}")
         self._doc = doc
-        self._old = (doc.method, copy.deepcopy(doc.settings))
+        self._old = (doc.method, copy_settings(doc.settings))
         self._new = (method_name, settings)
         self._key = (key, doc.edit_serial)
 
@@ -362,7 +368,7 @@ class Document(QObject):
 
     def set_method_params(self, name: str, key: str, **changes: Any) -> None:
         """Change parameters of method ``name``; ``key`` names the control (for undo merging)."""
-        new = copy.deepcopy(self.settings)
+        new = copy_settings(self.settings)
         new[name] = method(name).validate({**self.settings[name], **changes})
         if new != self.settings:
             self.undo_stack.push(SetSettingsCommand(self, self.method, new, key))
@@ -373,7 +379,7 @@ class Document(QObject):
         if name != self.method:
             self.seal_edits()
             self.undo_stack.push(
-                SetSettingsCommand(self, name, copy.deepcopy(self.settings), "Method")
+                SetSettingsCommand(self, name, copy_settings(self.settings), "Method")
             )
             self.seal_edits()
 
@@ -496,7 +502,7 @@ class Document(QObject):
 
     def _apply_settings(self, method_name: str, settings: dict) -> None:
         self.method = method_name
-        self.settings = copy.deepcopy(settings)
+        self.settings = copy_settings(settings)
         self.paramsChanged.emit()
         self._refilter()
 
@@ -637,7 +643,7 @@ class Document(QObject):
         return DocumentSnapshot(
             motion=self.motion,
             method=self.method,
-            settings=copy.deepcopy(self.settings),
+            settings=copy_settings(self.settings),
             result=self.result,
             units=dict(self.units),
             extra=dict(self.extra),
