@@ -153,3 +153,42 @@ def test_tables_grown_by_two_threads_at_once_are_the_tables_grown_by_one():
     for table, expected in zip(shared.tables(60), alone, strict=True):
         np.testing.assert_array_equal(table, expected)
     assert sorted(len(tables) for tables in got) == [35, 48, 60]
+
+
+# -- a long reach takes a coarser grid -----------------------------------------------------------
+
+
+def sampled(rate: float, seconds: float) -> Trajectory:
+    t = np.arange(int(rate * seconds)) / rate
+    return Trajectory(t, np.c_[300 * np.sin(t), 200 * np.sin(0.7 * t) ** 3])
+
+
+@pytest.mark.parametrize("rate", [60.0, 120.0, 240.0])
+def test_a_long_reach_spans_at_most_max_kernel_offsets_on_a_grid_coarser_by_powers_of_two(rate):
+    traj = sampled(rate, 40.0)
+    interval = 1.0 / rate
+    for sigma_s in (0.05, 0.2, 0.5, 1.0, 2.5, 6.0, 10.0):
+        h = grid_step(traj, sigma_s)
+        offsets = bilateral._half_window(h, sigma_s)
+        assert offsets <= bilateral.MAX_KERNEL_OFFSETS
+        if 3 * sigma_s <= bilateral.MAX_KERNEL_OFFSETS * interval:  # as before: the input's
+            assert h == pytest.approx(min(interval, sigma_s / 12), rel=1e-12)
+        else:  # the coarsest it needs, in powers of two of the input's interval
+            doublings = np.log2(h / interval)
+            assert doublings == pytest.approx(round(doublings), abs=1e-9)
+            assert offsets > bilateral.MAX_KERNEL_OFFSETS // 2
+            assert sigma_s / h >= 42  # still 42 taps or more per σs
+
+
+def test_the_coarser_grid_keeps_the_warp_of_the_fine_one(monkeypatch):
+    """σs = 1.5 s on a 120 Hz capture-like motion: 4× coarser grid, nearly the same timing."""
+    from tests.core.test_ease import capture
+
+    traj = capture("cmu_131_01_start_walk_stop.bvh")
+    coarse = retime(traj, FilterParams(1.5))
+    monkeypatch.setattr(bilateral, "MAX_KERNEL_OFFSETS", 1 << 30)
+    fine = retime(traj, FilterParams(1.5))
+    assert coarse.grid_t[1] - coarse.grid_t[0] > 3 * (fine.grid_t[1] - fine.grid_t[0])
+    gap = np.abs(coarse.source_t - fine.source_t)
+    moved = np.abs(fine.source_t - traj.t).max()  # how far the filter moves time at all
+    assert np.median(gap) < 0.002 and gap.max() < 0.1 * moved

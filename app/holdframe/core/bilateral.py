@@ -70,6 +70,9 @@ MAX_GRID_PER_SAMPLE = 8
 # importable from here).
 #: Upper bound of taps on each side; σs much longer than the motion gains nothing past this.
 MAX_HALF_WINDOW = 4096
+#: A reach 3σs longer than this many input samples coarsens the grid (by a power of two, see
+#: `grid_step`), so the kernel spans at most this many grid points on each side.
+MAX_KERNEL_OFFSETS = 256
 #: Automatic σv is the distance the motion covers at its typical moving speed in this time (s).
 SIGMA_V_TIME = 0.075
 #: Weight of the path length between two poses in their distance (with ease on).
@@ -187,9 +190,17 @@ def grid_step(traj: Trajectory, sigma_s: float) -> float:
     """Step h (seconds) of the internal grid for ``traj`` and temporal reach ``sigma_s``.
 
     Fine enough to resolve both the input samples (the median interval) and the kernel (at
-    least 12 taps per σs), but never more than a few grid points per input sample.
+    least 12 taps per σs), but never more than a few grid points per input sample. A long reach
+    takes a coarser grid: the step doubles until the kernel's 3σs spans at most
+    `MAX_KERNEL_OFFSETS` steps (still 42 or more taps per σs). The cost of a change grows with
+    the offsets, and a σs of seconds on a 120 Hz capture would span thousands (4 s a change at
+    σs = 4 s on a one-minute capture, 24 s at 10 s); in powers of two, a σs drag changes the
+    grid only at a few steps, and the kept distances of each grid serve the rest.
     """
     h = min(traj.median_interval(), sigma_s / 12.0)
+    coarsest_needed = 3.0 * sigma_s / MAX_KERNEL_OFFSETS
+    if coarsest_needed > h:
+        h *= 2.0 ** math.ceil(math.log2(coarsest_needed / h) - 1e-9)
     floor = traj.duration / (MAX_GRID_PER_SAMPLE * len(traj) + 1024)
     return max(h, floor)
 
