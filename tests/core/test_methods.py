@@ -129,3 +129,19 @@ def test_every_method_copes_with_extreme_durations_in_bounded_memory(t):
         assert len(result.grid) < 20_000  # grids are bounded by the samples, not the duration
         assert np.all(np.isfinite(result.motion.points))
         assert np.isfinite(figures.share_near_extremes_after)
+
+
+def test_fresh_work_counts_what_no_kept_distance_saves():
+    from holdframe.core.bilateral import FilterParams, retime
+    from holdframe.core.methods import fresh_work
+
+    t = np.arange(600) / 120.0
+    traj = Trajectory(t, np.c_[np.sin(3 * t), np.cos(2 * t), t])
+    size = len(traj) * traj.dim
+    assert fresh_work("animation-bilateral", traj, {"sigma_s": 0.2}) == size  # nothing kept yet
+    retime(traj, FilterParams(0.2))  # keeps the first pass's distances
+    assert fresh_work("animation-bilateral", traj, {"sigma_s": 0.2}) == 0
+    assert fresh_work("animation-bilateral", traj, {"sigma_s": 0.15}) == 0  # fewer offsets
+    assert fresh_work("animation-bilateral", traj, {"sigma_s": 0.2, "passes": 3}) == 2 * size
+    assert fresh_work("animation-bilateral", traj, {"sigma_s": 0.4}) == size  # more offsets
+    assert fresh_work("cartoon", traj) == fresh_work("image-bilateral", traj) == size

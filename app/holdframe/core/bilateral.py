@@ -57,6 +57,7 @@ from holdframe.core.limits import (
 from holdframe.core.pair_cache import (
     PairDistances,
     grid_distances,
+    kept_distances,
     offset_squared_distances,
     pose_columns,
 )
@@ -594,6 +595,16 @@ def prepare_pairs(traj: Trajectory, params: FilterParams, sigma_s: float) -> Non
     half = _half_window(h, sigma_s)
     if half >= 1 and cached.fits(half):
         cached.tables(half)
+
+
+def pairs_kept(traj: Trajectory, params: FilterParams) -> bool:
+    """Whether `retime` would find its first pass's pair distances kept (`core.pair_cache`),
+    so that it computes no pose distance (computes nothing itself)."""
+    grid = uniform_grid(traj, grid_step(traj, params.sigma_s))
+    h = float(grid[1] - grid[0])
+    half = _half_window(h, params.sigma_s)
+    kept = kept_distances(traj, grid, "point-gated" if params.ease > 0 else "mirror")
+    return half < 1 or (kept is not None and kept.fits(half) and kept.has(half))
 
 
 def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult:

@@ -29,6 +29,7 @@ from holdframe.core.bilateral import (
     auto_sigma_v,
     bilateral_values,
     grid_step,
+    pairs_kept,
     retime,
     uniform_grid,
 )
@@ -196,6 +197,23 @@ def filter_params(values: dict[str, Any]) -> FilterParams:
     return FilterParams(
         values["sigma_s"], values["sigma_v"], values["passes"], values["strength"], values["ease"]
     )
+
+
+def fresh_work(name: str, traj: Trajectory, values: dict[str, Any] | None = None) -> int:
+    """How much `run_method` would compute from scratch: samples × pose values × passes that
+    find nothing kept per motion (`core.pair_cache`). A measure of its time for the editor,
+    which runs larger work off the GUI thread.
+
+    The animation bilateral filter's first pass costs nothing here when its pair distances are
+    kept (a σs or σv change); each further pass re-measures every pair. The other methods
+    count one pass over the motion.
+    """
+    p = method(name).validate(values or {})
+    size = len(traj) * traj.dim
+    if name == "animation-bilateral":
+        params = filter_params(p)
+        return size * (p["passes"] - 1 + (0 if pairs_kept(traj, params) else 1))
+    return size
 
 
 def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None) -> MethodResult:

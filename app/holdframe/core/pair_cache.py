@@ -93,6 +93,11 @@ class PairDistances:
         """Values held, all offsets together."""
         return sum(len(t) for t in self._tables)
 
+    def has(self, half: int) -> bool:
+        """Whether the tables for offsets up to ``half`` are computed."""
+        with self._lock:
+            return len(self._tables) >= half
+
     def fits(self, half: int) -> bool:
         """Whether offsets up to ``half`` stay within `MAX_CACHED_PAIRS`."""
         m = len(self.poses)
@@ -191,6 +196,18 @@ _by_motion: dict[int, tuple[weakref.ref, list[tuple[tuple, PairDistances]]]] = {
 def _forget(key: int) -> None:
     with _lock:
         _by_motion.pop(key, None)
+
+
+def kept_distances(
+    traj: Trajectory, grid: FloatArray, kind: str = "mirror"
+) -> PairDistances | None:
+    """The distances `grid_distances` keeps for ``traj`` on ``grid``, if any (computing none)."""
+    key = (len(grid), float(grid[0]), float(grid[-1]), kind)
+    with _lock:
+        entry = _by_motion.get(id(traj))
+        if entry is None or entry[0]() is not traj:
+            return None
+        return next((found for known, found in entry[1] if known == key), None)
 
 
 def grid_distances(

@@ -21,7 +21,14 @@ from PySide6.QtGui import QUndoCommand, QUndoStack
 from holdframe.core.bilateral import FilterParams, prepare_pairs
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import SIGMA_S_MAX
-from holdframe.core.methods import METHODS, MethodResult, filter_params, method, run_method
+from holdframe.core.methods import (
+    METHODS,
+    MethodResult,
+    filter_params,
+    fresh_work,
+    method,
+    run_method,
+)
 from holdframe.core.metrics import (
     TimingFigures,
     TimingReference,
@@ -81,6 +88,11 @@ PREPARE_AGAIN = 0.75
 #: Poses × dimensions above which even the quick figures are measured off the GUI thread
 #: (a 114-value capture pose makes the "near an extreme pose" test a 114-D k-d tree query).
 LIVE_FIGURES_MAX_VALUES = 30_000
+#: Work (`methods.fresh_work`: samples × pose values × passes computed from scratch) above which
+#: a change runs its method off the GUI thread, the last result staying shown until the new
+#: one arrives: 10 passes on the one-minute capture took 0.5 s a change, the image bilateral
+#: filter 0.15 s. A 20,000-sample sketch's second pass (40,000) still runs within the change.
+LIVE_WORK_MAX_VALUES = 40_000
 
 
 @dataclass(frozen=True)
@@ -242,6 +254,8 @@ class Document(QObject):
         timingChanged: the timing edits or the chart rate changed (resultChanged follows).
         resultChanged: the result was recomputed. Its figures follow: until then `figures`
             still holds the last result's (a new motion's are pending).
+        filteringChanged(bool): a change's method started (True) or finished (False) running
+            off the GUI thread (`filtering`); meanwhile the last result stays shown.
         figuresChanged: the figures were measured (the quick ones `QUICK_FIGURES_DELAY_MS`
             after a change; a method that moves poses off the path, or a motion too large to
             measure within a frame, is measured off the GUI thread shortly after the last
@@ -254,6 +268,7 @@ class Document(QObject):
     paramsChanged = Signal()
     timingChanged = Signal()
     resultChanged = Signal()
+    filteringChanged = Signal(bool)
     figuresChanged = Signal()
     playheadChanged = Signal(float)
     fileChanged = Signal()
@@ -275,6 +290,9 @@ class Document(QObject):
         self.extremes: FloatArray = np.zeros(0)
         self._base_result: MethodResult | None = None  # the method's result before the edits
         self._base_key: tuple | None = None
+        #: the key (as `_base_key`) of the method run off the GUI thread, while it runs
+        self._pending_key: tuple | None = None
+        self.filter_job = LatestJob(self)
         self._source_tolerance = 1e-6
         self.figures: TimingFigures | None = None
         #: what `figures` measure: the result, and the motion and method (whose last figures
@@ -506,40 +524,105 @@ class Document(QObject):
         self.paramsChanged.emit()
         self._refilter()
 
+    @property
+    def filtering(self) -> bool:
+        """Whether the method of the last change is still running off the GUI thread (the
+        result shown is then the one before it)."""
+        return self._pending_key is not None
+
+    def _method_key(self) -> tuple:
+        return (self.method, repr(self.settings[self.method]), id(self.original))
+
     def _refilter(self) -> None:
         self.figures_job.cancel()
         if self.original is None:
+            self._stop_filtering()
             self.result = None
             self.figures = self._figures_result = self._figures_of = None
             self._quick_figures_timer.stop()
             self.holds = ()
+            self.resultChanged.emit()
+            return
+        key = self._method_key()
+        if self._base_key != key:  # a timing edit alone does not re-run the method
+            if key == self._pending_key:
+                return  # already running: its result shows the timing edits as they are then
+            same_motion = self._base_key is not None and self._base_key[2] == key[2]
+            values = dict(self.settings[self.method])
+            work = fresh_work(self.method, self.original, values)
+            if same_motion and work > LIVE_WORK_MAX_VALUES:
+                self._filter_in_background(key, values)
+                return
+            self._stop_filtering()
+            self._base_result = run_method(self.method, self.original, values)
+            self._base_key = key
         else:
-            key = (self.method, repr(self.settings[self.method]), id(self.original))
-            if self._base_key != key:  # a timing edit alone does not re-run the method
-                self._base_result = run_method(
-                    self.method, self.original, self.settings[self.method]
-                )
-                self._base_key = key
-            result = self._base_result
-            retimes = method(self.method).retimes
-            self.holds = ()
-            if retimes:
-                result, holds = timed_result(
-                    result, self.timing, extremes=self.extremes, fps=self.chart_fps
-                )
-                self.holds = tuple(holds)
-            self.result = result
-            if self.method == ABF:
-                self._prepare_ahead()
-            kept = self._figures_of  # the last figures stay for the same motion and method
-            if kept is None or kept[0] is not self.original or kept[1] != self.method:
-                # a new motion's (or method's) figures show as "measuring…" until measured
-                self.figures = pending_figures(self.original, self._reference)
-                self._figures_of, self._figures_result = (self.original, self.method), None
-            if self.figures_are_heavy():
-                self._figures_timer.start()  # restarted: measured when the hand rests
-            elif not self._quick_figures_timer.isActive():
-                self._quick_figures_timer.start()  # not restarted: they follow a drag
+            self._stop_filtering()  # back to what is shown (an undo): the run is not needed
+        self._show_base_result()
+
+    def _filter_in_background(self, key: tuple, values: dict[str, Any]) -> None:
+        """Run the method for ``key`` off the GUI thread; a newer change supersedes it."""
+        name, traj = self.method, self.original
+        started = self._pending_key is None
+        self._pending_key = key
+
+        def done(result: MethodResult) -> None:
+            if self._pending_key == key and self.original is traj:
+                self._pending_key = None
+                self._base_result, self._base_key = result, key
+                self.filteringChanged.emit(False)
+                self._show_base_result()
+
+        def failed(error: Exception) -> None:
+            if self._pending_key == key:
+                self._stop_filtering()
+            raise error
+
+        self.filter_job.submit(
+            lambda _report, _cancelled: run_method(name, traj, values), done, on_error=failed
+        )
+        if started:
+            self.filteringChanged.emit(True)
+
+    def _stop_filtering(self) -> None:
+        if self._pending_key is not None:
+            self._pending_key = None
+            self.filter_job.cancel()
+            self.filteringChanged.emit(False)
+
+    def finish_filtering(self) -> None:
+        """Compute the last change's result now if it is still running off the GUI thread, so
+        what is saved, exported or compared is the result of the settings shown."""
+        if self._pending_key is None:
+            return
+        key = self._pending_key
+        self._stop_filtering()
+        self._base_result = run_method(self.method, self.original, self.settings[self.method])
+        self._base_key = key
+        self._show_base_result()
+
+    def _show_base_result(self) -> None:
+        """The method's result with the timing edits applied becomes the shown result."""
+        result = self._base_result
+        retimes = method(self.method).retimes
+        self.holds = ()
+        if retimes:
+            result, holds = timed_result(
+                result, self.timing, extremes=self.extremes, fps=self.chart_fps
+            )
+            self.holds = tuple(holds)
+        self.result = result
+        if self.method == ABF:
+            self._prepare_ahead()
+        kept = self._figures_of  # the last figures stay for the same motion and method
+        if kept is None or kept[0] is not self.original or kept[1] != self.method:
+            # a new motion's (or method's) figures show as "measuring…" until measured
+            self.figures = pending_figures(self.original, self._reference)
+            self._figures_of, self._figures_result = (self.original, self.method), None
+        if self.figures_are_heavy():
+            self._figures_timer.start()  # restarted: measured when the hand rests
+        elif not self._quick_figures_timer.isActive():
+            self._quick_figures_timer.start()  # not restarted: they follow a drag
         self.resultChanged.emit()
 
     def _prepare_ahead(self) -> None:
@@ -623,9 +706,13 @@ class Document(QObject):
         self.figures_job.submit(measure, done)
 
     def wait_for_figures(self, msecs: int = 30_000) -> None:
-        """Block until background figures have arrived (tests, benchmarks)."""
+        """Block until a change filtering off the GUI thread and then the background figures
+        have arrived (tests, benchmarks)."""
         from PySide6.QtCore import QCoreApplication
 
+        while self.filter_job.busy:
+            self.filter_job.wait(msecs)
+            QCoreApplication.processEvents()
         if self._quick_figures_timer.isActive():
             self._quick_figures_timer.stop()
             self._measure_quick_figures()
@@ -639,7 +726,9 @@ class Document(QObject):
     def snapshot(self) -> DocumentSnapshot:
         """What a save writes, taken cheaply (no encoding): the motion, result and arrays are
         immutable and shared; settings and the extra keys are copied. Encode it anywhere, even
-        on another thread, with `snapshot_json`."""
+        on another thread, with `snapshot_json`. A change still filtering off the GUI thread
+        is finished first, so the result saved is that of the settings saved."""
+        self.finish_filtering()
         return DocumentSnapshot(
             motion=self.motion,
             method=self.method,
@@ -790,6 +879,7 @@ class Document(QObject):
         source_path: Path | None = None,
     ) -> None:
         """Make ``opened`` the document (nothing here can fail on the file's contents)."""
+        self._stop_filtering()
         self._figures_timer.stop()
         self._quick_figures_timer.stop()
         self.figures_job.cancel()
@@ -851,9 +941,11 @@ class Document(QObject):
         io.write(self.export_data(fps), path, format)
 
     def export_data(self, fps: float | None = None) -> Any:
-        """The shown result as a `holdframe.io.Export`."""
+        """The shown result as a `holdframe.io.Export` (of the settings shown: a change still
+        filtering off the GUI thread is finished first)."""
         from holdframe import io
 
+        self.finish_filtering()
         m = self.motion
         if self.original is None or self.result is None or m is None:
             raise HoldframeError("there is no motion to export")

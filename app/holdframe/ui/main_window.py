@@ -144,6 +144,7 @@ class MainWindow(QMainWindow):
             lambda message: self.statusBar().showMessage(f"Autosave failed: {message}", 6000)
         )
         self.doc = Document(self)
+        self.doc.filteringChanged.connect(self._show_filtering)
         self.player = Player(self.doc, self)
         self.canvas = MotionCanvas(self.doc)
         self.panel = FilterPanel(self.doc)
@@ -511,6 +512,16 @@ class MainWindow(QMainWindow):
         self.example_name = f"Example: {name}"
         self._update_title()
 
+    #: The status bar's message while a change's method runs off the GUI thread.
+    FILTERING_MESSAGE = "Filtering… the result follows"
+
+    def _show_filtering(self, running: bool) -> None:
+        bar = self.statusBar()
+        if running:
+            bar.showMessage(self.FILTERING_MESSAGE)
+        elif bar.currentMessage() == self.FILTERING_MESSAGE:
+            bar.clearMessage()
+
     def save(self) -> bool:
         if self.doc.path is None:
             return self.save_as_dialog()
@@ -626,8 +637,8 @@ class MainWindow(QMainWindow):
         Only a snapshot is taken here (cheap); encoding and the atomic write run on the
         autosave thread, and a newer snapshot supersedes one still waiting.
         """
-        if not self._autosave_pending:
-            return
+        if not self._autosave_pending or self.doc.filtering:
+            return  # (while a change filters off the GUI thread: at the next tick, not waiting)
         self._autosave_pending = False
         if not self.doc.is_modified or self.doc.original is None or self.canvas.is_recording:
             if not self.doc.is_modified:

@@ -1,0 +1,93 @@
+"""A change whose method would take longer than a frame runs off the GUI thread (issue 10)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+from holdframe.core.methods import fresh_work, run_method
+from holdframe.resources import asset
+from holdframe.sources.bvh import load_bvh
+from holdframe.ui.document import LIVE_WORK_MAX_VALUES, Motion
+
+WALK = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
+
+
+@pytest.fixture
+def walk(window):
+    """The editor with the 1,000-frame CMU walk open (114 values a pose)."""
+    window.doc.set_motion(Motion.from_bvh(load_bvh(WALK)), "walk")
+    window.doc.wait_for_figures()
+    return window
+
+
+def settings_with(doc, **changes):
+    return {**doc.settings["animation-bilateral"], **changes}
+
+
+def test_more_passes_on_a_capture_filter_off_the_gui_thread_and_then_show(walk, qtbot):
+    doc, panel = walk.doc, walk.panel
+    before = doc.result
+    assert fresh_work("animation-bilateral", doc.original, settings_with(doc, passes=4)) > (
+        LIVE_WORK_MAX_VALUES
+    )
+    shown = []
+    doc.resultChanged.connect(lambda: shown.append(doc.result))
+    panel.passes.setValue(4)  # the Passes control, as a user sets it
+    # the change returned at once: the last result stays shown while the method runs
+    assert doc.filtering and doc.result is before and shown == []
+    assert walk.statusBar().currentMessage() == walk.FILTERING_MESSAGE
+    qtbot.waitUntil(lambda: not doc.filtering, timeout=20_000)
+    assert len(shown) == 1 and doc.result.params["passes"] == 4
+    expected = run_method("animation-bilateral", doc.original, settings_with(doc))
+    np.testing.assert_array_equal(doc.result.grid_warp, expected.grid_warp)
+    assert walk.statusBar().currentMessage() == ""
+
+
+def test_a_newer_change_supersedes_one_still_filtering(walk, qtbot):
+    doc, panel = walk.doc, walk.panel
+    shown = []
+    doc.resultChanged.connect(lambda: shown.append(doc.result.params["passes"]))
+    for passes in (3, 5, 6):
+        panel.passes.setValue(passes)
+    qtbot.waitUntil(lambda: not doc.filtering, timeout=30_000)
+    doc.filter_job.wait()
+    qtbot.wait(50)  # anything superseded would have arrived by now
+    assert shown == [6]  # the runs overtaken (running or waiting) never showed
+
+
+def test_undo_while_filtering_returns_to_the_shown_result(walk, qtbot):
+    doc, panel = walk.doc, walk.panel
+    before = doc.result
+    panel.passes.setValue(4)
+    assert doc.filtering
+    doc.undo_stack.undo()
+    assert not doc.filtering and doc.result.params["passes"] == 1
+    doc.filter_job.wait()
+    qtbot.wait(50)
+    assert doc.result.params["passes"] == 1  # the run that was under way never shows
+    np.testing.assert_array_equal(doc.result.grid_warp, before.grid_warp)
+
+
+def test_saving_while_filtering_saves_the_result_of_the_settings_saved(walk, qtbot, tmp_path):
+    doc, panel = walk.doc, walk.panel
+    panel.passes.setValue(4)
+    assert doc.filtering
+    path = tmp_path / "walk.json"
+    assert walk.save_to(path)
+    assert not doc.filtering and doc.result.params["passes"] == 4
+    saved = json.loads(path.read_text())
+    expected = run_method("animation-bilateral", doc.original, settings_with(doc))
+    assert saved["filter"]["passes"] == 4
+    np.testing.assert_allclose(saved["retimed"]["source_t"], expected.source_t, rtol=0, atol=1e-9)
+
+
+def test_a_kept_sigma_s_change_and_a_small_motion_stay_within_the_change(window):
+    window.open_example("stroke")  # small: every method runs within the change
+    doc = window.doc
+    window.panel.passes.setValue(5)
+    assert not doc.filtering and doc.result.params["passes"] == 5
+    doc.set_method("image-bilateral")
+    assert not doc.filtering and doc.result.name == "image-bilateral"
