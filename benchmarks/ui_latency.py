@@ -71,7 +71,8 @@ def capture(frames: int) -> Motion:
 
 
 def settle(app, window, ms: int = 30) -> None:
-    """Let background work finish (figures, the comparison) so it does not overlap a change.
+    """Let background work finish (figures, the comparison, a change filtering off the GUI
+    thread, the distances prepared ahead) so it does not overlap a change.
 
     And ``ms`` more of the event loop after it: the paint of what arrived last is a posted
     update request, which would otherwise land in (and be timed with) the next change.
@@ -79,7 +80,10 @@ def settle(app, window, ms: int = 30) -> None:
     clock = QElapsedTimer()
     while True:
         app.processEvents()
-        busy = window.doc.figures_job.busy or window.doc._figures_timer.isActive()
+        doc = window.doc
+        busy = doc.figures_job.busy or doc._figures_timer.isActive()
+        # a change filtering off the GUI thread, and the pair distances prepared ahead
+        busy = busy or doc.filter_job.busy or doc.prepare_job.busy
         if window.compare_window is not None and window.compare_window.isVisible():
             busy = busy or window.compare_window.busy
         if busy:
