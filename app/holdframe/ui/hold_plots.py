@@ -11,10 +11,11 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 import shiboken6
-from PySide6.QtCore import QPointF, QRectF, Qt
+from PySide6.QtCore import QPointF, Qt
 from PySide6.QtGui import QPainter, QPixmap, QPolygonF
 
 from holdframe.ui.document import Document
+from holdframe.ui.lines import DataItem
 from holdframe.ui.timing_overlay import shown_holds
 
 BRUSH = pg.mkBrush("#c0392b")
@@ -23,7 +24,7 @@ PEN = pg.mkPen("w", width=1)
 MARKER_PX = 11
 
 
-class Diamonds(pg.GraphicsObject):
+class Diamonds(DataItem):
     """Diamonds of `MARKER_PX` pixels at data points: what the hold markers need of pyqtgraph's
     `ScatterPlotItem`, which keeps and re-measures a record per spot on every ``setData``
     (≈ 1 ms a change over the rows of a capture with dozens of holds).
@@ -33,39 +34,10 @@ class Diamonds(pg.GraphicsObject):
 
     def __init__(self) -> None:
         super().__init__()
-        self._x = self._y = np.zeros(0)
         self._pixmap: QPixmap | None = None
-        self._bounds: QRectF | None = None  # the scene asks for them a dozen times a change
 
-    def setData(self, x, y) -> None:
-        self.prepareGeometryChange()
-        self._x = np.asarray(x, dtype=np.float64)
-        self._y = np.asarray(y, dtype=np.float64)
-        self._bounds = None
-        self.update()
-
-    def getData(self) -> tuple[np.ndarray, np.ndarray]:
-        return self._x, self._y
-
-    def viewTransformChanged(self) -> None:
-        self.prepareGeometryChange()  # the pixel margin of the bounds is another length
-        self._bounds = None
-        super().viewTransformChanged()
-
-    def boundingRect(self) -> QRectF:
-        if self._bounds is None:
-            self._bounds = self._measure()
-        return self._bounds
-
-    def _measure(self) -> QRectF:
-        if not len(self._x):
-            return QRectF()
-        # a whole marker's size on each side, in data units: its half and the antialiased pen
-        margin_x = (self.pixelWidth() or 0.0) * MARKER_PX
-        margin_y = (self.pixelHeight() or 0.0) * MARKER_PX
-        x0, x1 = float(self._x.min()), float(self._x.max())
-        y0, y1 = float(self._y.min()), float(self._y.max())
-        return QRectF(x0 - margin_x, y0 - margin_y, x1 - x0 + 2 * margin_x, y1 - y0 + 2 * margin_y)
+    def margin_px(self) -> float:
+        return MARKER_PX  # a whole marker on each side: its half and the antialiased pen
 
     def _marker(self, ratio: float) -> QPixmap:
         if self._pixmap is None or self._pixmap.devicePixelRatio() != ratio:

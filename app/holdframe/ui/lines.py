@@ -53,33 +53,26 @@ class LineSegments:
             painter.drawLines(*self._lines.drawargs())
 
 
-class Curve(pg.GraphicsObject):
-    """A plot's polyline through (x, y) in data units, with a cosmetic pen: what the panel's
-    curves need of pyqtgraph's `PlotCurveItem`.
+class DataItem(pg.GraphicsObject):
+    """A plot item drawn at data points (x, y), data units, whose bounds — the points' extent
+    and `margin_px` device pixels around it — are measured once per data and per view scale.
 
-    That item re-measures its data, re-checks its options and pads its bounds in Python on
-    every change and paint (≈ 0.3 ms a curve per change, five curves redrawn on every change).
-    This one measures its bounds once per data and per view scale and draws its segments in one
-    call; like `PlotCurveItem` with a solid pen over 1 px and no antialiasing, it draws each
-    segment as a line of its own.
+    The scene asks for an item's bounds a dozen times a change; pyqtgraph's own items measure
+    them in Python each time.
     """
 
-    def __init__(self, pen: QPen) -> None:
+    def __init__(self) -> None:
         super().__init__()
-        self._pen = QPen(pen)
-        self._pen.setCosmetic(True)
         self._x = self._y = np.zeros(0)
-        self._lines = LineSegments(np.zeros((0, 4)))
-        self._data_bounds: tuple[tuple[float, float], tuple[float, float]] | None = None
-        self._bounds: QRectF | None = None  # the scene asks for them a dozen times a change
+        self._extent: tuple[tuple[float, float], tuple[float, float]] | None = None
+        self._bounds: QRectF | None = None
 
     def setData(self, x, y) -> None:
         """Show the points (``x``, ``y``), data units (both of one length)."""
         self.prepareGeometryChange()
         self._x = np.asarray(x, dtype=np.float64)
         self._y = np.asarray(y, dtype=np.float64)
-        self._lines = LineSegments.polyline(self._x, self._y)
-        self._data_bounds = (
+        self._extent = (
             (
                 (float(self._x.min()), float(self._x.max())),
                 (float(self._y.min()), float(self._y.max())),
@@ -88,24 +81,21 @@ class Curve(pg.GraphicsObject):
             else None
         )
         self._bounds = None
-        self.informViewBoundsChanged()
+        self._data_changed()
         self.update()
+
+    def _data_changed(self) -> None:
+        """What a subclass derives from new data."""
 
     def getData(self) -> tuple[FloatArray, FloatArray]:
         return self._x, self._y
 
-    def dataBounds(self, ax: int, frac: float = 1.0, orthoRange=None) -> tuple:
-        """Least and greatest value along axis ``ax`` (0: x, 1: y), for the view's auto-range."""
-        if self._data_bounds is None:
-            return None, None
-        return self._data_bounds[ax]
-
-    def pixelPadding(self) -> float:
-        """How far (px) the pen reaches past the data, for the view's auto-range."""
-        return self._pen.widthF() * 0.7072
+    def margin_px(self) -> float:
+        """How far (device px) the drawing reaches past the points."""
+        return 0.0
 
     def viewTransformChanged(self) -> None:
-        self.prepareGeometryChange()  # the pen's margin in data units is another length
+        self.prepareGeometryChange()  # the margin in data units is another length
         self._bounds = None
         super().viewTransformChanged()
 
@@ -115,13 +105,48 @@ class Curve(pg.GraphicsObject):
         return self._bounds
 
     def _measure(self) -> QRectF:
-        if self._data_bounds is None:
+        if self._extent is None:
             return QRectF()
-        (x0, x1), (y0, y1) = self._data_bounds
-        pad = self.pixelPadding()
-        margin_x = (self.pixelWidth() or 0.0) * pad
-        margin_y = (self.pixelHeight() or 0.0) * pad
+        (x0, x1), (y0, y1) = self._extent
+        margin = self.margin_px()
+        margin_x = (self.pixelWidth() or 0.0) * margin
+        margin_y = (self.pixelHeight() or 0.0) * margin
         return QRectF(x0 - margin_x, y0 - margin_y, x1 - x0 + 2 * margin_x, y1 - y0 + 2 * margin_y)
+
+
+class Curve(DataItem):
+    """A plot's polyline through (x, y) in data units, with a cosmetic pen: what the panel's
+    curves need of pyqtgraph's `PlotCurveItem`.
+
+    That item re-measures its data, re-checks its options and pads its bounds in Python on
+    every change and paint (≈ 0.3 ms a curve per change, and four are redrawn on every change).
+    This one measures its bounds once per data and per view scale (`DataItem`) and draws its
+    segments in one call; like `PlotCurveItem` with a solid pen over 1 px and no antialiasing,
+    it draws each segment as a line of its own.
+    """
+
+    def __init__(self, pen: QPen) -> None:
+        super().__init__()
+        self._pen = QPen(pen)
+        self._pen.setCosmetic(True)
+        self._lines = LineSegments(np.zeros((0, 4)))
+
+    def _data_changed(self) -> None:
+        self._lines = LineSegments.polyline(self._x, self._y)
+        self.informViewBoundsChanged()
+
+    def dataBounds(self, ax: int, frac: float = 1.0, orthoRange=None) -> tuple:
+        """Least and greatest value along axis ``ax`` (0: x, 1: y), for the view's auto-range."""
+        if self._extent is None:
+            return None, None
+        return self._extent[ax]
+
+    def margin_px(self) -> float:
+        return self._pen.widthF() * 0.7072  # half the pen's diagonal, as pyqtgraph pads
+
+    def pixelPadding(self) -> float:
+        """How far (px) the pen reaches past the data, for the view's auto-range."""
+        return self.margin_px()
 
     def paint(self, painter: QPainter, *args) -> None:
         if self._lines.count:
