@@ -280,3 +280,22 @@ def test_bvh_export_suggests_a_name_next_to_the_capture(window, tmp_path, monkey
     monkeypatch.setattr(QDialog, "exec", lambda self: QDialog.DialogCode.Accepted)
     window.export_dialog()
     assert suggested == [str(tmp_path / "takes" / "walk-retimed.bvh")]
+
+
+def test_hold_labels_on_the_warp_plot_never_overlap_and_keep_the_longest(window):
+    # 60 moves of 0.25 s with a 0.25 s rest after each: dozens of short holds on one plot
+    rate, steps = 120.0, 60
+    t = np.arange(int(rate * 0.5 * steps)) / rate
+    phase = np.minimum((t % 0.5) / 0.25, 1.0)  # moving, then resting
+    x = 100 + 12 * (np.floor(t / 0.5) + phase)
+    window.doc.set_motion(Motion(Trajectory(t, np.c_[x, 300 + 0 * x])), "many holds")
+    QApplication.processEvents()
+    markers, doc = window.hold_plot_markers, window.doc
+    holds = [h for h in doc.holds if doc.hold_frames(h) >= 2]
+    assert len(holds) > 30
+    seconds_per_px = window.panel.warp_plot.getViewBox().viewPixelSize()[0]
+    shown = sorted(label.pos().x() for label in markers.labels if label.isVisible())
+    assert 3 <= len(shown) < len(holds)  # some left out, not all
+    assert np.all(np.diff(shown) / seconds_per_px >= 30 - 1e-6)
+    longest = max(holds, key=doc.hold_frames)
+    assert any(abs(x - 0.5 * (longest.start + longest.end)) < 1e-9 for x in shown)

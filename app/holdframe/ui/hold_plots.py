@@ -22,6 +22,9 @@ BRUSH = pg.mkBrush("#c0392b")
 PEN = pg.mkPen("w", width=1)
 #: A marker's height and width (device pixels).
 MARKER_PX = 11
+#: Room a hold's label ("×18") takes along the warp plot's time axis, device pixels: of labels
+#: closer than this the longer hold's is shown (dozens of short holds made an unreadable row).
+LABEL_ROOM_PX = 30
 
 
 class Diamonds(DataItem):
@@ -113,17 +116,19 @@ class HoldPlotMarkers:
         source = doc.result.warp(mid) if len(mid) else np.zeros(0)
         warp = self._markers_of(panel.warp_plot)
         warp.setData(mid, source)
-        shown = [
-            (f"×{frames}", x, y)
-            for h, x, y in zip(holds, mid, source, strict=True)
-            if (frames := doc.hold_frames(h)) >= 2
-        ]
+        shown = self._apart(
+            [
+                (f"×{frames}", x, y, frames)
+                for h, x, y in zip(holds, mid, source, strict=True)
+                if (frames := doc.hold_frames(h)) >= 2
+            ]
+        )
         # labels are kept and reused: making and removing items costs more than the drawing
         while len(self.labels) < len(shown):
             text = pg.TextItem("", color="#c0392b", anchor=(0, 1))
             panel.warp_plot.addItem(text, ignoreBounds=True)
             self.labels.append(text)
-        for label, (caption, x, y) in zip(self.labels, shown, strict=False):
+        for label, (caption, x, y, _frames) in zip(self.labels, shown, strict=False):
             if label.toPlainText() != caption:  # setting a text lays it out again
                 label.setText(caption)
             label.setPos(x, y)
@@ -136,6 +141,19 @@ class HoldPlotMarkers:
             if plot is None:
                 continue
             self._markers_of(plot).setData(mid, poses[:, column] if len(poses) else [])
+
+    def _apart(self, labels: list[tuple[str, float, float, int]]) -> list:
+        """Of ``labels`` (caption, output time, source time, frames), those at least
+        `LABEL_ROOM_PX` apart on the warp plot, the longer holds first; in time order."""
+        seconds_per_px = self.panel.warp_plot.getViewBox().viewPixelSize()[0]
+        if not seconds_per_px > 0 or len(labels) < 2:
+            return labels
+        room = LABEL_ROOM_PX * seconds_per_px
+        kept: list[tuple[str, float, float, int]] = []
+        for label in sorted(labels, key=lambda one: -one[3]):
+            if all(abs(label[1] - other[1]) >= room for other in kept):
+                kept.append(label)
+        return sorted(kept, key=lambda one: one[1])
 
     def data(self) -> tuple[np.ndarray, np.ndarray]:
         """The warp plot's markers (output time, original time), for tests."""
