@@ -91,3 +91,24 @@ def test_a_kept_sigma_s_change_and_a_small_motion_stay_within_the_change(window)
     assert not doc.filtering and doc.result.params["passes"] == 5
     doc.set_method("image-bilateral")
     assert not doc.filtering and doc.result.name == "image-bilateral"
+
+
+def test_a_run_under_way_never_shows_on_another_document_or_method(walk, qtbot):
+    doc, panel = walk.doc, walk.panel
+    panel.passes.setValue(4)
+    assert doc.filtering
+    doc.set_method("cartoon")  # another method (itself heavy on a capture: in the background)
+    qtbot.waitUntil(lambda: not doc.filtering, timeout=20_000)
+    doc.filter_job.wait()
+    qtbot.wait(50)
+    assert doc.result.name == "cartoon"
+    doc.set_method("animation-bilateral")
+    panel.passes.setValue(6)
+    assert doc.filtering
+    doc.undo_stack.setClean()  # (no "save the changes?" prompt)
+    walk.open_example("stroke")  # a new document while the capture's run is under way
+    assert not doc.filtering
+    stroke = doc.result
+    doc.filter_job.wait()
+    qtbot.wait(50)
+    assert doc.result is stroke and doc.result.original is doc.original
