@@ -631,7 +631,8 @@ def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult
         first = cached if n == 0 else None
         offsets = offsets_of(current, h, params.sigma_s, sigma_v, first)
         step_warp = monotone_warp(grid + offsets, traj.start, traj.end)
-        warp = np.interp(step_warp, grid, warp)  # t'_total(t) = t'_prev(t'_this(t))
+        # t'_total(t) = t'_prev(t'_this(t)); the first pass's t'_prev is the identity
+        warp = step_warp if n == 0 else np.interp(step_warp, grid, warp)
         if n + 1 < params.passes:
             current = poses_at(warp)
     if eased:
