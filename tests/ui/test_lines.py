@@ -1,4 +1,4 @@
-"""The panel's light curve item draws what pyqtgraph's PlotCurveItem drew, and bounds it."""
+"""The panel's light items draw and bound what pyqtgraph's own did."""
 
 from __future__ import annotations
 
@@ -6,6 +6,7 @@ import numpy as np
 import pyqtgraph as pg
 import pytest
 from PySide6.QtGui import QImage
+from PySide6.QtWidgets import QApplication
 
 from holdframe.ui.lines import Curve, LineSegments
 
@@ -51,3 +52,31 @@ def test_line_segments_join_consecutive_points():
     lines = LineSegments.polyline(np.array([0.0, 1.0, 3.0]), np.array([0.0, 2.0, 2.0]))
     np.testing.assert_array_equal(lines.segments, [[0, 0, 1, 2], [1, 2, 3, 2]])
     assert LineSegments.polyline(np.zeros(1), np.zeros(1)).count == 0
+
+
+def test_a_grid_axis_keeps_the_bounds_pyqtgraph_measures_through_layout_changes(qtbot):
+    from holdframe.ui.panel import grid_axes
+
+    widget = pg.GraphicsLayoutWidget()
+    qtbot.addWidget(widget)
+    plot = widget.addPlot(axisItems=grid_axes())
+    plot.showGrid(x=True, y=True, alpha=0.15)
+    widget.resize(400, 300)
+    widget.show()
+    qtbot.waitExposed(widget)
+
+    def same() -> bool:
+        return all(
+            plot.getAxis(name).boundingRect() == pg.AxisItem.boundingRect(plot.getAxis(name))
+            for name in ("left", "bottom")
+        )
+
+    assert same()
+    widget.resize(640, 220)  # the view and the axes move and grow
+    qtbot.waitUntil(lambda: plot.getViewBox().width() > 500)
+    assert same()
+    plot.showGrid(x=False, y=False)  # without a grid the bounds are the axis's own
+    assert same()
+    plot.setLabel("left", "a label")  # the layout makes room
+    QApplication.processEvents()
+    assert same()

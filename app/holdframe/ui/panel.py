@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import Qt, QTimer, Signal
+from PySide6.QtCore import QRectF, Qt, QTimer, Signal
 from PySide6.QtWidgets import (
     QAbstractSpinBox,
     QCheckBox,
@@ -135,6 +135,39 @@ def shows(spin: QSpinBox | QDoubleSpinBox, value: float) -> bool:
     if isinstance(spin, QDoubleSpinBox):
         return spin.value() == round(value, spin.decimals())
     return spin.value() == int(value)
+
+
+class GridAxis(pg.AxisItem):
+    """An axis whose bounds are measured once per layout, not on each of the scene's requests.
+
+    With a grid an axis's bounds cover its linked view, and pyqtgraph maps that view's rect into
+    the axis in Python every time (≈ 13 µs, thirty requests a change across the panel's axes).
+    The bounds depend only on both items' geometry and the axis's style, so they are kept
+    until one of those changes.
+    """
+
+    def __init__(self, orientation: str) -> None:
+        super().__init__(orientation)
+        self._bounds_of: tuple | None = None
+        self._bounds = QRectF()
+
+    def boundingRect(self) -> QRectF:
+        view = self.linkedView()
+        key = (
+            self.geometry(),
+            None if view is None else view.geometry(),
+            self.grid,
+            self.style["tickLength"],
+            self.style["hideOverlappingLabels"],
+        )
+        if key != self._bounds_of:
+            self._bounds_of, self._bounds = key, super().boundingRect()
+        return QRectF(self._bounds)
+
+
+def grid_axes() -> dict[str, GridAxis]:
+    """The axes `addPlot` takes for a plot with a grid (left and bottom)."""
+    return {"left": GridAxis("left"), "bottom": GridAxis("bottom")}
 
 
 def cache_axes(plot: pg.PlotItem) -> None:
@@ -641,7 +674,10 @@ class FilterPanel(QWidget):
             left_plot = None
             for col, pen in enumerate((ORIGINAL_PEN, RETIMED_PEN)):
                 plot = self.plots.addPlot(
-                    row=row, col=col, viewBox=ScrubViewBox(self.doc.set_playhead)
+                    row=row,
+                    col=col,
+                    viewBox=ScrubViewBox(self.doc.set_playhead),
+                    axisItems=grid_axes(),
                 )
                 plot.showGrid(x=True, y=True, alpha=0.15)
                 cache_axes(plot)
@@ -668,7 +704,11 @@ class FilterPanel(QWidget):
         layout.setColumnStretchFactor(0, 1)  # equal widths, so x-linked axes show equal spans
         layout.setColumnStretchFactor(1, 1)
         warp = self.plots.addPlot(
-            row=len(labels), col=0, colspan=2, viewBox=ScrubViewBox(self.doc.set_playhead)
+            row=len(labels),
+            col=0,
+            colspan=2,
+            viewBox=ScrubViewBox(self.doc.set_playhead),
+            axisItems=grid_axes(),
         )
         warp.setLabel("left", "source t' (s)")
         warp.setLabel("bottom", "time t (s)")
