@@ -198,11 +198,16 @@ def _forget(key: int) -> None:
         _by_motion.pop(key, None)
 
 
+def _grid_key(grid: FloatArray, kind: str) -> tuple:
+    """What names a uniform grid (and padding) among a motion's kept entries."""
+    return (len(grid), float(grid[0]), float(grid[-1]), kind)
+
+
 def kept_distances(
     traj: Trajectory, grid: FloatArray, kind: str = "mirror"
 ) -> PairDistances | None:
     """The distances `grid_distances` keeps for ``traj`` on ``grid``, if any (computing none)."""
-    key = (len(grid), float(grid[0]), float(grid[-1]), kind)
+    key = _grid_key(grid, kind)
     with _lock:
         entry = _by_motion.get(id(traj))
         if entry is None or entry[0]() is not traj:
@@ -221,7 +226,7 @@ def grid_distances(
     ``kind`` names the padding (see `PairDistances.kind`); ``poses_at`` computes the poses at
     given times (default ``traj.at``; the eased filter adds its path-gate coordinate).
     """
-    key = (len(grid), float(grid[0]), float(grid[-1]), kind)
+    key = _grid_key(grid, kind)
     with _lock:
         ident = id(traj)
         entry = _by_motion.get(ident)
