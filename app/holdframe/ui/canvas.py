@@ -177,7 +177,7 @@ class MotionCanvas(QWidget):
         self._markers: list[HoldMarker] | None = None
         self._sheet: tuple[tuple[int, int], QRectF] | None = None  # `sheet_rect`, per size
         #: the original's position and unit direction at each of its samples (`_on_original`)
-        self._samples: tuple[Trajectory, FloatArray] | None = None
+        self._samples: tuple[Trajectory, Trajectory] | None = None
         #: the sprites' rings, rendered once per colour, radius and pixel ratio (`_ring`)
         self._rings: dict[tuple, QPixmap] = {}
         #: paint events handled so far (tests and benchmarks: a change is painted once)
@@ -637,25 +637,18 @@ class MotionCanvas(QWidget):
         ``times`` (seconds).
 
         Both are interpolated between the samples' own, found once per motion: a change redraws
-        thousands of ticks on the original path, and only their times change. The poses are
-        those of `Trajectory.at` (the same arithmetic, one lookup for both).
+        thousands of ticks on the original path, and only their times change. They are read
+        from one trajectory of both (`Trajectory.at`: one lookup, the original's own poses).
         """
         traj = self.doc.original
         if len(traj) < 2:
             return traj.at(times)[:, :2], path_directions(traj.at, times)
         known = self._samples
         if known is None or known[0] is not traj:
-            known = (traj, np.hstack([traj.points[:, :2], path_directions(traj.at, traj.t)]))
+            table = np.hstack([traj.points[:, :2], path_directions(traj.at, traj.t)])
+            known = (traj, Trajectory(traj.t, table, field="tick samples"))
             self._samples = known
-        table = known[1]
-        idx = np.clip(np.searchsorted(traj.t, times, side="right") - 1, 0, len(traj.t) - 2)
-        t0 = traj.t[idx]
-        u = np.clip((times - t0) / (traj.t[idx + 1] - t0), 0.0, 1.0)[:, None]
-        rows = table.take(idx, axis=0)
-        rows *= 1.0 - u
-        after = table.take(idx + 1, axis=0)
-        after *= u
-        rows += after
+        rows = known[1].at(times)
         poses, tangent = rows[:, :2], rows[:, 2:]
         norm = np.linalg.norm(tangent, axis=1, keepdims=True)
         turning = norm[:, 0] < 0.1  # between samples that point apart (a cusp): look there
