@@ -553,9 +553,7 @@ class Document(QObject):
             if same_motion and work > LIVE_WORK_MAX_VALUES:
                 self._filter_in_background(key, values)
                 return
-            self._stop_filtering()
-            self._base_result = run_method(self.method, self.original, values)
-            self._base_key = key
+            self._filter_now(key)
         else:
             self._stop_filtering()  # back to what is shown (an undo): the run is not needed
         self._show_base_result()
@@ -593,13 +591,16 @@ class Document(QObject):
     def finish_filtering(self) -> None:
         """Compute the last change's result now if it is still running off the GUI thread, so
         what is saved, exported or compared is the result of the settings shown."""
-        if self._pending_key is None:
-            return
-        key = self._pending_key
+        if self._pending_key is not None:
+            self._filter_now(self._pending_key)
+            self._show_base_result()
+
+    def _filter_now(self, key: tuple) -> None:
+        """Run the method for ``key`` (the current settings) here, superseding any run off the
+        GUI thread."""
         self._stop_filtering()
         self._base_result = run_method(self.method, self.original, self.settings[self.method])
         self._base_key = key
-        self._show_base_result()
 
     def _show_base_result(self) -> None:
         """The method's result with the timing edits applied becomes the shown result."""
