@@ -107,11 +107,13 @@ CATEGORIES = {
     ),
     "fps over the memory budget": (["--fps", "1e6"], None, ".json", "numbers"),
     "fps above the highest": (["--fps", "1e300"], None, ".json", "--fps"),
+    # the CLI reads a file's extra keys with the editor's validators (one per value), so a file
+    # it writes is one the editor opens
     "keyframe spacing 1e308": (
         [],
         stroke_with(keyframes={"keys": [[0, 0], [1, 1]], "spacing": 1e308}),
         ".json",
-        None,
+        "keyframes: spacing",
     ),
 }
 
@@ -126,10 +128,6 @@ def test_each_failure_category_is_one_line_and_leaves_out_untouched(tmp_path, na
     out = tmp_path / f"out{suffix}"
     out.write_text(SENTINEL)
     status, err = cli("retime", source, "-o", out, *options)
-    if fragment is None:  # the CLI ignores editor keys: a valid retiming, and it reads back
-        assert status == 0, err
-        load_timed_path(out)
-        return
     assert_one_line_error(status, err, fragment)
     assert out.read_text() == SENTINEL
     expected = {"out" + suffix} | ({source.name} if source.parent == tmp_path else set())
@@ -215,11 +213,12 @@ def test_bvh_in_equal_to_out_keeps_the_capture(tmp_path):
     link = tmp_path / "same.bvh"
     link.symlink_to(capture)
     for out in (capture, link):
-        status, err = cli("retime", capture, "-o", out)
-        assert_one_line_error(status, err, "original capture")
+        for options in ([], ["--format", "json"], ["--format", "csv"]):
+            status, err = cli("retime", capture, "-o", out, *options)
+            assert_one_line_error(status, err, "replace the input")
     assert capture.read_bytes() == HOP.read_bytes()
     json_out = tmp_path / "hop.json"
-    assert cli("retime", capture, "-o", json_out) == (0, "")  # JSON keeps both
+    assert cli("retime", capture, "-o", json_out) == (0, "")
 
 
 # -- temporaries: SIGTERM, and leftovers of a kill ----------------------------------------------

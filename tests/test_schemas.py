@@ -53,7 +53,15 @@ def holdframe(*args: Any) -> None:
 
 
 def read(path: Path) -> dict:
-    return json.loads(path.read_text())
+    """A written file (validated whole) as the version-1 object of its motion: a scene's one
+    track (the editor saves version 2), or a version-1 file as it is."""
+    from holdframe.core.timed_path import only_track
+
+    data = json.loads(path.read_text())
+    if data.get("format") != "holdframe.timed-path":
+        return data  # a comparison report
+    valid(data)
+    return only_track(data) if data.get("version") == 2 else data
 
 
 def test_both_schemas_are_valid_draft_2020_12_schemas():
@@ -62,7 +70,7 @@ def test_both_schemas_are_valid_draft_2020_12_schemas():
 
 
 def test_the_schema_ranges_are_the_limits_the_code_enforces():
-    props = TIMED["properties"]
+    props = TIMED["$defs"]["track"]["properties"]
     rigid = props["rigid_body"]["properties"]
     assert rigid["angle_scale"]["maximum"] == ANGLE_SCALE_MAX
     assert rigid["params"]["additionalProperties"]["maximum"] == MAX_COORDINATE
@@ -88,7 +96,7 @@ def test_the_schema_ranges_are_the_limits_the_code_enforces():
                 number = described.get("oneOf", [described])[0]
                 assert number["type"] == ("integer" if p.integer else "number")
                 assert (number["minimum"], number["maximum"]) == (p.minimum, p.maximum), p.key
-    assert set(TIMED["properties"]["holdframe_editor"]["properties"]["method"]["enum"]) == {
+    assert set(props["holdframe_editor"]["properties"]["method"]["enum"]) == {
         *METHODS,
         None,
     }

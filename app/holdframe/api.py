@@ -90,17 +90,27 @@ def retime(
     >>> bool(np.all(np.diff(out.source_t) >= 0)), out.points.shape
     (True, (241, 2))
     """
-    from holdframe.core.bilateral import FilterParams
-    from holdframe.core.bilateral import retime as run_filter
+    from holdframe.scene.pipeline import evaluate
 
     traj = Trajectory(t, points, field="input")
-    result = run_filter(traj, FilterParams(sigma_s, sigma_v, passes, strength, **options))
+    settings = dict(sigma_s=sigma_s, sigma_v=sigma_v, passes=passes, strength=strength, **options)
+    result = evaluate(_sketch_track(traj, settings)).result
     if fps is None:
         times, source_t = traj.t, result.source_t
     else:
         times = frame_times(traj.start, traj.end, fps)
         source_t = result.warp(times)
-    return Retimed(times, traj.at(source_t), source_t, float(result.params.sigma_v))
+    return Retimed(times, traj.at(source_t), source_t, float(result.params["sigma_v"]))
+
+
+def _sketch_track(traj: Trajectory, settings: dict[str, Any]):
+    """A one-track scene's track for a motion given as arrays, with the animation bilateral
+    filter's ``settings`` (validated like the panel's and the command line's)."""
+    from holdframe.motion import Motion
+    from holdframe.scene.model import Track
+
+    track = Track(name="motion", motion=Motion(traj, "sketch"))
+    return track.with_settings("animation-bilateral", **settings)
 
 
 def frame_times(start: float, end: float, fps: float) -> FloatArray:
@@ -230,11 +240,10 @@ def write(
     'svg'
     """
     from holdframe import io
-    from holdframe.core.bilateral import FilterParams
-    from holdframe.core.bilateral import retime as run_filter
+    from holdframe.scene.pipeline import evaluate, track_export
 
     traj = Trajectory(t, points, field="input")
-    params = FilterParams(sigma_s, sigma_v, passes, strength, **options)
-    result = run_filter(traj, params)
-    export = io.Export(traj, result, fps, auto_sigma_v=sigma_v is None)
+    settings = dict(sigma_s=sigma_s, sigma_v=sigma_v, passes=passes, strength=strength, **options)
+    track = _sketch_track(traj, settings)
+    export = track_export(track, evaluate(track).result, fps)
     return io.write(export, path, format).name

@@ -17,22 +17,14 @@ import os
 import signal
 import sys
 from collections.abc import Callable, Sequence
-from dataclasses import replace
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from holdframe import __version__
-from holdframe.core.bilateral import DEFAULT_EASE, MAX_EASE, FilterParams
 from holdframe.core.errors import HoldframeError
-from holdframe.core.limits import (
-    MAX_FPS,
-    MAX_PASSES,
-    MAX_STRENGTH,
-    MIN_FPS,
-    SIGMA_S_MAX,
-    SIGMA_S_MIN,
-    SIGMA_V_MAX,
-    SIGMA_V_MIN,
-)
+from holdframe.core.limits import MAX_FPS, MIN_FPS
+from holdframe.core.params import Param, validate_params
+
+ABF = "animation-bilateral"
 
 PROG = "holdframe"
 
@@ -86,59 +78,87 @@ def _number(
     return parse
 
 
-_positive_float = _number(positive=True)
 _finite_float = _number()
-_passes = _number(whole=True, minimum=1, maximum=MAX_PASSES)
-_strength = _number(minimum=0.0, maximum=MAX_STRENGTH)
-_sigma_s = _number(minimum=SIGMA_S_MIN, maximum=SIGMA_S_MAX)
 _fps = _number(minimum=MIN_FPS, maximum=MAX_FPS)
-_sigma_v_number = _number(minimum=SIGMA_V_MIN, maximum=SIGMA_V_MAX)
-_ease = _number(minimum=0.0, maximum=MAX_EASE)
 
 
-def _sigma_v(text: str) -> float | None:
-    if text.strip().lower() == "auto":
-        return None
-    return _sigma_v_number(text)
+def _param_type(owner: str, param: Param) -> Callable[[str], Any]:
+    """An argparse type for a method's parameter, checked by that parameter's one validator
+    (`core.params.validate_params`), so the command line accepts exactly what a file and the
+    editor's panel accept."""
+
+    def parse(text: str) -> Any:
+        value: Any
+        if param.choices:
+            value = text.strip().lower()
+        elif param.auto and text.strip().lower() == "auto":
+            value = None
+        else:
+            try:
+                value = float(text)
+            except ValueError:
+                raise argparse.ArgumentTypeError(f"must be a number, got {text!r}") from None
+            if param.integer and math.isfinite(value) and value == int(value):
+                value = int(value)
+        try:
+            return validate_params(owner, (param,), {param.key: value})[param.key]
+        except HoldframeError as exc:
+            message = str(exc).removeprefix(f"{owner}.{param.key}: ")
+            raise argparse.ArgumentTypeError(message) from None
+
+    return parse
+
+
+def _param_help(param: Param) -> str:
+    if param.choices:
+        return (
+            f"{param.label}: {', '.join(param.choices)} (default: the file's, else {param.default})"
+        )
+    unit = "" if param.unit in ("", "space") else f" {param.unit}"
+    space = " space units" if param.unit == "space" else ""
+    auto = " or 'auto'" if param.auto else ""
+    default = "auto" if param.default is None else f"{param.default:g}"
+    return (
+        f"{param.label}, {param.minimum:g} to {param.maximum:g}{unit}{space}{auto} "
+        f"(default: the file's, else {default})"
+    )
+
+
+def _metavar(param: Param) -> str:
+    if param.choices:
+        return "|".join(param.choices)
+    return "V|auto" if param.auto else "N" if param.integer else "X"
+
+
+def filter_options() -> tuple[Param, ...]:
+    """The animation bilateral filter's parameters: each is a command-line option."""
+    from holdframe.core.methods import METHODS
+
+    return METHODS[ABF].params
 
 
 def add_filter_options(parser: argparse.ArgumentParser) -> None:
-    """The animation bilateral filter's options, shared by every subcommand that retimes."""
-    group = parser.add_argument_group("filter")
-    group.add_argument(
-        "--sigma-s",
-        type=_sigma_s,
-        metavar="S",
-        help=f"temporal reach of a hold, {SIGMA_S_MIN:g} to {SIGMA_S_MAX:g} seconds "
-        "(default: the file's, else 0.15)",
-    )
-    group.add_argument(
-        "--sigma-v",
-        type=_sigma_v,
-        metavar="V|auto",
-        default=argparse.SUPPRESS,
-        help=f"pose similarity, {SIGMA_V_MIN:g} to {SIGMA_V_MAX:g} space units, or 'auto' = "
-        "typical moving speed × 75 ms (default)",
-    )
-    group.add_argument(
-        "--passes",
-        type=_passes,
-        metavar="N",
-        help=f"apply the filter N times, 1 to {MAX_PASSES} (default 1)",
-    )
-    group.add_argument(
-        "--strength",
-        type=_strength,
-        metavar="A",
-        help="blend of the warp, 0 (none) to 1 (full) and up to 2 (default 1)",
-    )
-    group.add_argument(
-        "--ease",
-        type=_ease,
-        metavar="S",
-        help=f"how long the motion slows into and out of a hold, seconds, 0 to {MAX_EASE:g} "
-        f"(default: the file's, else {DEFAULT_EASE:g}; 0 is the paper's filter without the ease)",
-    )
+    """The animation bilateral filter's options, one per parameter of the method (the same
+    ranges as the panel and the file), shared by every subcommand that retimes."""
+    group = parser.add_argument_group("filter (the animation bilateral filter's settings)")
+    for param in filter_options():
+        group.add_argument(
+            "--" + param.key.replace("_", "-"),
+            dest=f"filter_{param.key}",
+            type=_param_type(ABF, param),
+            metavar=_metavar(param),
+            default=argparse.SUPPRESS,
+            help=_param_help(param),
+        )
+
+
+def filter_changes(args: argparse.Namespace) -> dict[str, Any]:
+    """The filter settings given on the command line, by parameter key."""
+    return {
+        p.key: getattr(args, f"filter_{p.key}")
+        for p in filter_options()
+        if hasattr(args, f"filter_{p.key}")
+    }
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -155,10 +175,11 @@ def build_parser() -> argparse.ArgumentParser:
     retime = sub.add_parser(
         "retime",
         help="retime a motion file",
-        description="Read the 'original' motion of IN, retime it, and write OUT in the format "
-        "its suffix (or --format) names: a timed path with 'original', 'retimed' (with "
-        "'source_t') and 'filter', BVH, or an export (Lottie, SVG, CSS, WAAPI, CSV, frame list, "
-        "GIF, MP4). '-' is stdin or stdout.",
+        description="Read every track of IN (a timed path of any version, or a BVH capture), "
+        "retime each exactly as it would be alone, and write OUT in the format its suffix (or "
+        "--format) names: a timed path with 'original', 'retimed' (with 'source_t') and "
+        "'filter' per track, BVH, or an export (Lottie, SVG, CSS, WAAPI, CSV, frame list, GIF, "
+        "MP4). '-' is stdin or stdout. OUT is never one of the inputs.",
     )
     retime.add_argument(
         "input", metavar="IN", help="timed-path JSON or BVH motion capture, or - for stdin"
@@ -177,6 +198,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="write in this format whatever OUT's suffix: "
         + ", ".join(io_format_names())
         + " (see README, Formats)",
+    )
+    retime.add_argument(
+        "--method",
+        metavar="NAME",
+        help="time every track with this method (default: each track's own, else the animation "
+        "bilateral filter; the filter options below choose it)",
     )
     add_filter_options(retime)
     retime.add_argument(
@@ -222,6 +249,9 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("input", metavar="IN", help="timed-path JSON or BVH, or - for stdin")
     compare.add_argument("-o", "--output", metavar="OUT", required=True, help="report JSON")
     compare.add_argument(
+        "--track", metavar="NAME", help="the track to compare (default: the first)"
+    )
+    compare.add_argument(
         "--set",
         action="append",
         default=[],
@@ -231,18 +261,6 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def params_from_args(args: argparse.Namespace, base: FilterParams | None) -> FilterParams:
-    """Filter parameters from the command line, falling back to ``base`` (a file's settings)."""
-    base = base or FilterParams()
-    return FilterParams(
-        sigma_s=args.sigma_s if args.sigma_s is not None else base.sigma_s,
-        sigma_v=args.sigma_v if hasattr(args, "sigma_v") else base.sigma_v,
-        passes=args.passes if args.passes is not None else base.passes,
-        strength=args.strength if args.strength is not None else base.strength,
-        ease=args.ease if args.ease is not None else base.ease,
-    )
-
-
 def io_format_names() -> list[str]:
     """The names in the format table (holdframe.io), for --help."""
     from holdframe import io
@@ -250,73 +268,105 @@ def io_format_names() -> list[str]:
     return list(io.FORMATS)
 
 
-def _read_motion(path: str):  # -> TimedPath | BVH
-    """Read IN as a timed path or a BVH capture, by its name or, for stdin, its contents."""
-    from holdframe import io
+def refuse_overwriting_inputs(inputs: Sequence[str], output: str) -> None:
+    """Refuse (`HoldframeError`) an output that is one of the inputs, whatever the name: the
+    same path, a link to it, a hard link, or a file that standard input is redirected from.
 
-    return io.read(path)
-
-
-def _same_file(a: str, b: str) -> bool:
-    """True when paths ``a`` and ``b`` name one existing file (links followed)."""
-    if "-" in (a, b):
-        return False
+    No command ever replaces what it reads: a timed path written over its own input would
+    still hold the original motion, but a capture, a report or an export would not, and a
+    failure half-way would leave neither.
+    """
+    if output == "-":
+        return
     try:
-        return os.path.samefile(a, b)
+        out = os.stat(output)
     except (OSError, ValueError):
-        return False
+        return  # a new file: nothing to lose
+    for name in inputs:
+        try:
+            info = os.fstat(sys.stdin.fileno()) if name == "-" else os.stat(name)
+        except (OSError, ValueError, AttributeError):
+            continue
+        if (info.st_dev, info.st_ino) == (out.st_dev, out.st_ino):
+            what = "standard input's file" if name == "-" else "IN"
+            raise HoldframeError(
+                f"{output}: is {what}; writing there would replace the input (write to "
+                "another file)"
+            )
+
+
+def _apply_options(track, args: argparse.Namespace):
+    """``track`` with the command line's method and filter settings (validated)."""
+    from dataclasses import replace
+
+    from holdframe.core.methods import method
+
+    changes = filter_changes(args)
+    chosen = getattr(args, "method", None)
+    if changes:
+        track = track.with_settings(ABF, **changes)
+        chosen = chosen or ABF  # the filter's options ask for the filter
+    if chosen:
+        method(chosen)
+        track = replace(track, method=chosen)
+    return track
 
 
 def cmd_retime(args: argparse.Namespace) -> int:
-    """Retime IN and write OUT in the format the table (holdframe.io) picks for it."""
+    """Retime every track of IN and write OUT in the format the table (holdframe.io) picks."""
     from holdframe import io
-    from holdframe.core.bilateral import retime
-    from holdframe.core.timed_path import check_output_budget
-    from holdframe.core.trajectory import frame_times
-    from holdframe.sources.bvh import BVH, bvh_trajectory
+    from holdframe.scene.file import read_scene, scene_json
+    from holdframe.scene.pipeline import edits_allowed, evaluate, track_export
 
-    doc = _read_motion(args.input)
-    mocap = isinstance(doc, BVH)
-    fmt = io.writer_for(args.output, args.format, default="bvh" if mocap else "json")
-    if fmt.name != "json" and _same_file(args.input, args.output):
-        # only a timed path keeps the original beside the result
-        fail(
-            f"{args.output}: is IN; writing {fmt.name} there would replace the original "
-            f"{'capture' if mocap else 'motion'} (write to another file, or to a .json, which "
-            "keeps both)"
+    refuse_overwriting_inputs([args.input], args.output)
+    read = read_scene(args.input)
+    scene = read.scene
+    fmt = io.writer_for(args.output, args.format, default="bvh" if read.capture else "json")
+    tracks = [_apply_options(t, args) for t in scene.tracks]
+    for track in tracks:
+        edits_allowed(track)
+        _check_budget(track, args.fps)  # before any work
+    results = {t.id: evaluate(t, scene.chart_fps).result for t in tracks}
+    from dataclasses import replace
+
+    scene = replace(scene, tracks=tuple(tracks))
+    if fmt.name == "json":
+        version = 1 if read.version < 2 and len(tracks) == 1 else 2
+        from holdframe.core.timed_path import write_json_atomic
+
+        data = scene_json(scene, results, fps=args.fps, version=version, arrays=True)
+        write_json_atomic(args.output, data)
+        return 0
+    if len(tracks) != 1:
+        names = ", ".join(t.name for t in tracks)
+        raise HoldframeError(
+            f"{args.output}: {fmt.label} holds one track and this scene has {len(tracks)} "
+            f"({names}); write .json, or one file per track"
         )
-    if mocap:
-        if args.fps is not None:  # the frame budget, before any work
-            frame_times(0.0, doc.duration, args.fps, max(doc.channel_count, 3 * len(doc.joints)))
-        params = params_from_args(args, None)
-        motion = bvh_trajectory(doc)
-        result = retime(motion, params)
-        from holdframe.motion import MOCAP
-
-        export = io.Export(motion, result, args.fps, MOCAP.units, bvh=doc)
-    else:
-        from holdframe.core.timing import TIMING_KEY, timed_result, timing_from_json, timing_json
-
-        edits, chart_fps = timing_from_json(doc.extra.get(TIMING_KEY))
-        params = params_from_args(args, doc.filter)
-        check_output_budget(doc.original, True, args.fps)  # before any work
-        result = retime(doc.original, params)
-        if TIMING_KEY in doc.extra:  # the file's hold weights, inserted holds and pins apply too
-            from holdframe.core.metrics import extreme_times
-
-            extremes = extreme_times(doc.original)
-            result, _ = timed_result(result, edits, extremes=extremes, fps=chart_fps)
-            doc = replace(doc, extra={**doc.extra, TIMING_KEY: timing_json(edits, chart_fps)})
-        export = io.export_of(doc, result, args.fps)
-    export = replace(export, auto_sigma_v=params.sigma_v is None)
-    fmt.write(export, args.output)
+    track = tracks[0]
+    fmt.write(track_export(track, results[track.id], args.fps, scene.chart_fps), args.output)
     return 0
 
 
+def _check_budget(track, fps: float | None) -> None:
+    """Refuse up front an output beyond the memory budget (`core.limits.MAX_VALUES`)."""
+    from holdframe.core.timed_path import check_output_budget
+    from holdframe.core.trajectory import frame_times
+
+    motion = track.motion
+    if motion.bvh is not None and fps is not None:
+        bvh = motion.bvh
+        frame_times(0.0, bvh.duration, fps, max(bvh.channel_count, 3 * len(bvh.joints)))
+    elif motion.bvh is None:
+        check_output_budget(motion.trajectory, True, fps)
+
+
 def cmd_simulate(args: argparse.Namespace) -> int:
-    from holdframe.core.bilateral import retime
-    from holdframe.core.timed_path import save_timed_path, timed_path_json
-    from holdframe.motion import RIGID
+    from holdframe.core.timed_path import write_json_atomic
+    from holdframe.motion import Motion
+    from holdframe.scene.file import scene_json
+    from holdframe.scene.model import Scene, Track
+    from holdframe.scene.pipeline import evaluate
     from holdframe.sources.physics import COMMON, SCENES, rigid_body_info, scene, simulate
 
     if args.list:
@@ -342,18 +392,13 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     for key in {p.key for s in SCENES.values() for p in s.params} - set(values):
         if getattr(args, key, None) is not None:
             fail(f"simulate: scene {spec.name!r} has no option --{key.replace('_', '-')}")
+    refuse_overwriting_inputs([], args.output)
     sim = simulate(spec.name, values)
-    motion = sim.trajectory()
-    params = params_from_args(args, None)
-    result = None if args.no_retime else retime(motion, params)
-    data = timed_path_json(
-        motion,
-        result,
-        auto_sigma_v=params.sigma_v is None,
-        units=RIGID.units,
-        extra={RIGID.extra_key: rigid_body_info(sim)},
-    )
-    save_timed_path(args.output, data)
+    body = Motion.from_rigid(sim.angle, sim.xy, sim.t, rigid_body_info(sim))
+    track = _apply_options(Track(name=spec.name, motion=body), args)
+    results = {} if args.no_retime else {track.id: evaluate(track).result}
+    data = scene_json(Scene((track,)), results, version=1, arrays=True)
+    write_json_atomic(args.output, data)
     return 0
 
 
@@ -362,7 +407,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
     from holdframe.core.methods import compare, method
     from holdframe.core.timed_path import write_text_atomic
-    from holdframe.sources.bvh import BVH, bvh_trajectory
+    from holdframe.scene.file import read_scene
 
     settings: dict[str, dict[str, object]] = {}
     for item in args.set:
@@ -384,13 +429,16 @@ def cmd_compare(args: argparse.Namespace) -> int:
             except ValueError:
                 fail(f"--set {item!r}: {value!r} is not a number")
         settings.setdefault(name, {})[key] = parsed
-    doc = _read_motion(args.input)
-    motion = bvh_trajectory(doc) if isinstance(doc, BVH) else doc.original
+    refuse_overwriting_inputs([args.input], args.output)
+    scene = read_scene(args.input).scene
+    track = scene.named(args.track) if args.track else scene.tracks[0]
+    motion = track.motion.trajectory
     report = compare(motion, settings)
     data = {
         "format": "holdframe.comparison",
         "version": 1,
         "input": "stdin" if args.input == "-" else args.input,
+        "track": track.name,
         "samples": len(motion),
         "duration": motion.duration,
         "methods": {

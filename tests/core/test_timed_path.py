@@ -72,7 +72,7 @@ def test_bad_ease_in_a_file_is_named(value):
 
 
 def test_schema_states_the_ease_range_the_core_uses():
-    ease = SCHEMA["properties"]["filter"]["properties"]["ease"]
+    ease = SCHEMA["$defs"]["track"]["properties"]["filter"]["properties"]["ease"]
     assert (ease["minimum"], ease["maximum"]) == (0, MAX_EASE)
 
 
@@ -111,7 +111,8 @@ def test_unknown_keys_are_ignored_and_kept():
     [
         ([1, 2], "top level: must be a JSON object"),
         (minimal(format="other"), "format: expected"),
-        (minimal(version=2), "version: file is version 2, newer"),
+        (minimal(version=3), "version: file is version 3, newer"),
+        (minimal(version=2), "tracks: must be a list"),
         (minimal(version="1"), "version: must be a whole number"),
         ({"format": "holdframe.timed-path", "version": 1}, "original: missing"),
         (minimal(original={"t": [0, 1]}), "original.points: missing"),

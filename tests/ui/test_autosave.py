@@ -84,19 +84,25 @@ def test_superseded_snapshots_are_coalesced(window, monkeypatch):
     from holdframe.ui import autosave
 
     edit(window)
-    gate, written = threading.Event(), []
+    gate, started, written = threading.Event(), threading.Event(), []
     real = autosave.run_in_worker
 
     def slow_write(fn, path, encode, item):  # the first write is still running while edits go on
+        started.set()
         gate.wait(10)
-        written.append(item[0].settings["animation-bilateral"]["sigma_s"])
+        written.append(item[0].scene.tracks[0].settings["animation-bilateral"]["sigma_s"])
         real(fn, path, encode, item)
 
-    monkeypatch.setattr(autosave, "run_in_worker", slow_write)
-    for value in range(300, 700, 20):  # 20 edits, each autosaved at once
+    def autosave_at(value):
         window.panel.sigma_s.spin.setValue(value)
         window.doc.seal_edits()
         window.autosave_now()
+
+    monkeypatch.setattr(autosave, "run_in_worker", slow_write)
+    autosave_at(300)
+    assert started.wait(10)  # the writer holds the first snapshot (no race with the next ones)
+    for value in range(320, 700, 20):  # 19 more edits, each autosaved at once
+        autosave_at(value)
     gate.set()
     assert window.autosaver.wait()
     assert written == [pytest.approx(0.3), pytest.approx(0.68)]  # the rest was superseded

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 from holdframe.core.methods import fresh_work, run_method
+from holdframe.core.timed_path import only_track
 from holdframe.resources import asset
 from holdframe.sources.bvh import load_bvh
 from holdframe.ui.document import LIVE_WORK_MAX_VALUES, Motion
@@ -78,7 +79,7 @@ def test_saving_while_filtering_saves_the_result_of_the_settings_saved(walk, qtb
     path = tmp_path / "walk.json"
     assert walk.save_to(path)
     assert not doc.filtering and doc.result.params["passes"] == 4
-    saved = json.loads(path.read_text())
+    saved = only_track(json.loads(path.read_text()))  # the one track of the scene
     expected = run_method("animation-bilateral", doc.original, settings_with(doc))
     assert saved["filter"]["passes"] == 4
     np.testing.assert_allclose(saved["retimed"]["source_t"], expected.source_t, rtol=0, atol=1e-9)

@@ -11,7 +11,7 @@ from PySide6.QtGui import QColor
 from PySide6.QtWidgets import QMessageBox
 
 from holdframe.core.bilateral import FilterParams, retime
-from holdframe.core.timed_path import load_timed_path
+from holdframe.core.timed_path import load_timed_path, only_track
 from holdframe.resources import asset
 
 from .events import draw_pen_stroke, draw_stroke, send_mouse
@@ -50,7 +50,9 @@ def test_a_tablet_pen_stroke_keeps_its_pressure_and_timestamps(window, tmp_path)
     np.testing.assert_allclose(motion.pressure, pressures)
     path = tmp_path / "pen.json"
     window.save_to(path)
-    assert json.loads(path.read_text())["original"]["pressure"] == pytest.approx(pressures)
+    assert only_track(json.loads(path.read_text()))["original"]["pressure"] == pytest.approx(
+        pressures
+    )
 
 
 def test_the_stroke_draws_itself_while_it_is_recorded(window):

@@ -7,6 +7,7 @@ import pytest
 from PySide6.QtWidgets import QMessageBox
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.timed_path import only_track
 from holdframe.core.trajectory import Trajectory
 from holdframe.motion import (
     KINDS,
@@ -59,7 +60,7 @@ def test_a_registered_kind_saves_and_opens_through_the_document(window, pulse, t
     assert window.doc.spec is pulse
     path = tmp_path / "pulse.json"
     window.doc.save(path)
-    data = json.loads(path.read_text())
+    data = only_track(json.loads(path.read_text()))
     assert data["pulse"] == {"label": "beat"}  # its extra key, encoded by the kind
     assert data["units"] == {"time": "s", "space": "px", "pose": "pulse-2d"}
     for key in ("keyframes", "rigid_body", "mocap"):
@@ -85,13 +86,13 @@ def test_a_bad_value_in_a_new_kinds_key_is_the_one_line_dialog(
     window.doc.save(good)
     bad = tmp_path / "bad.json"
     data = json.loads(good.read_text())
-    data["pulse"] = {"label": 5}
+    data["tracks"][0]["pulse"] = {"label": 5}
     bad.write_text(json.dumps(data))
     shown: list[str] = []
     monkeypatch.setattr(QMessageBox, "warning", lambda *a, **k: shown.append(a[2]))
     before = window.doc.motion
     assert not window.open_file(bad, ask=False)
-    assert shown == ["pulse.label: must be text"]
+    assert shown == ["tracks[0].pulse.label: must be text"]
     assert window.doc.motion is before and window.doc.path == good
 
 

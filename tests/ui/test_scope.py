@@ -11,6 +11,7 @@ from PySide6.QtGui import QAction
 from PySide6.QtWidgets import QMessageBox
 
 from holdframe.core.methods import METHODS, compare, run_method
+from holdframe.core.timed_path import only_track
 from holdframe.resources import asset
 from holdframe.sources.bvh import frames_at, joint_positions, load_bvh
 from holdframe.sources.keyframes import keyframe_trajectory
@@ -63,6 +64,7 @@ def test_keyframes_are_retimed_and_save_and_load(window, tmp_path):
     assert window.save_to(path)
     data = json.loads(path.read_text())
     jsonschema.validate(data, SCHEMA)
+    data = only_track(data)
     assert data["keyframes"]["keys"] == [[100, 400], [300, 200], [500, 400], [700, 250]]
     window.new_document()
     assert window.open_file(path)

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QEvent, QPointF, Qt
 
+from holdframe.core.timed_path import only_track
 from holdframe.core.timing import frames_in
 from holdframe.resources import asset
 from holdframe.ui.timing_overlay import WEIGHT_PER_PX, frame_handles, hold_markers
@@ -212,6 +213,8 @@ def test_timing_edits_survive_save_and_reopen(window, tmp_path):
     assert window.save_to(path)
     data = json.loads(path.read_text())
     jsonschema.validate(data, SCHEMA)
+    assert data["chart_fps"] == 30.0
+    data = only_track(data)
     assert data["timing"]["chart_fps"] == 30.0 and data["timing"]["pins"] == [[1.5, 1.2]]
     np.testing.assert_allclose(
         np.interp(1.5, data["retimed"]["t"], data["retimed"]["source_t"]), 1.2, atol=0.05
@@ -362,7 +365,7 @@ def test_keyframe_times_drag_on_the_strip_type_a_hold_save_and_reopen(window, qt
     np.testing.assert_allclose(doc.original.at(np.linspace(t, t + 0.5, 7)), [m.keys[1]] * 7)
     path = tmp_path / "keys.json"
     assert window.save_to(path)
-    stored = json.loads(path.read_text())["keyframes"]
+    stored = only_track(json.loads(path.read_text()))["keyframes"]
     assert stored["times"][1] == pytest.approx(t) and stored["holds"][1] == pytest.approx(0.5)
     window.new_document()
     assert window.open_file(path, ask=False)

@@ -35,7 +35,13 @@ from holdframe.core.methods import METHODS, MethodResult, filter_params
 from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, frame_times
 
 FORMAT_NAME = "holdframe.timed-path"
+#: The version of a one-motion file (a track of a scene file holds the same keys).
 FORMAT_VERSION = 1
+#: The newest version this reader reads: version 2 is a scene of tracks (`holdframe.scene`);
+#: this reader reads a version-2 file of one track as that track.
+NEWEST_VERSION = 2
+#: The keys a track of a version-2 file has besides the version-1 ones.
+TRACK_KEYS = ("name", "offset", "visible", "locked", "solo")
 #: Longest integer literal read (digits); longer ones are far beyond the float range anyway.
 MAX_INT_DIGITS = 400
 #: Largest finite double: integers beyond it cannot be a coordinate or a time.
@@ -289,13 +295,15 @@ def timed_path_from_json(data: Any) -> TimedPath:
     version = _require(data, "version", "")
     if isinstance(version, bool) or not isinstance(version, int):
         raise HoldframeError(f"version: must be a whole number, got {json.dumps(version)[:40]}")
-    if version > FORMAT_VERSION:
+    if version > NEWEST_VERSION:
         raise HoldframeError(
             f"version: file is version {version}, newer than this Holdframe reads "
-            f"(up to {FORMAT_VERSION}); update Holdframe"
+            f"(up to {NEWEST_VERSION}); update Holdframe"
         )
     if version < 1:
         raise HoldframeError(f"version: must be 1 or more, got {version}")
+    if version == 2:
+        return timed_path_from_json(only_track(data))
     units = data.get("units", {"time": "s", "space": "px"})
     if not isinstance(units, dict) or not all(isinstance(v, str) for v in units.values()):
         raise HoldframeError("units: must be an object of unit names")
@@ -335,6 +343,26 @@ def timed_path_from_json(data: Any) -> TimedPath:
     known = {"format", "version", "units", "original", "retimed", "filter"}
     doc.extra = {k: v for k, v in data.items() if k not in known}
     return doc
+
+
+def only_track(data: dict[str, Any]) -> dict[str, Any]:
+    """A version-2 file of exactly one track as the version-1 object of that track (the scene's
+    chart rate goes into its ``timing``); `HoldframeError` for any other number of tracks."""
+    tracks = data.get("tracks")
+    if not isinstance(tracks, list) or not tracks:
+        raise HoldframeError("tracks: must be a list of at least one track")
+    if len(tracks) != 1:
+        raise HoldframeError(
+            f"tracks: this file is a scene of {len(tracks)} tracks; read it as a scene "
+            "(holdframe.read_scene, or holdframe retime, which retimes every track)"
+        )
+    track = tracks[0]
+    if not isinstance(track, dict):
+        raise HoldframeError("tracks[0]: must be an object")
+    body = {k: v for k, v in track.items() if k not in TRACK_KEYS}
+    if "chart_fps" in data and isinstance(body.get("timing", {}), dict):
+        body["timing"] = {**body.get("timing", {}), "chart_fps": data["chart_fps"]}
+    return {"format": FORMAT_NAME, "version": FORMAT_VERSION, **body}
 
 
 def load_timed_path(path: str | Path) -> TimedPath:

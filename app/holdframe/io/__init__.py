@@ -49,6 +49,8 @@ class Export:
         bvh: for motion capture, the parsed capture (the BVH writer needs it).
         angle: for a rigid body, its angle (radians) at each original sample, if known; else
             the angle is the third coordinate / ``angle_scale``.
+        name: the track's name (layer and element names in the exports).
+        offset: where the track starts on the scene timeline, seconds.
     """
 
     original: Trajectory
@@ -61,6 +63,8 @@ class Export:
     angle_scale: float | None = None
     bvh: Any = None
     angle: FloatArray | None = None
+    name: str = "sprite"
+    offset: float = 0.0
 
     @property
     def rate(self) -> float:

@@ -1,8 +1,14 @@
-"""The editor's document: the one source of truth that every view observes.
+"""The editor's document: a thin Qt adapter over a scene of tracks (`holdframe.scene`).
 
-It holds the original motion, the selected method and every method's settings, the current
-result, the playhead and the file it belongs to. Every edit goes through the undo stack. Views
-never run a filter; they listen to the signals and read the state.
+The scene (immutable, no Qt) is the one source of truth; every edit makes a new scene and
+pushes it as one generic undo step (`SetSceneCommand`: the scene before and after, merged while
+one control is dragged). One track is *current*: the panel, the timing tools and most of the
+canvas act on it, and the properties ``motion``, ``method``, ``settings``, ``timing``,
+``result``, ``holds`` … are that track's. Results come from the pipeline
+(`holdframe.scene.pipeline`), the same functions the command line and the API call; the
+current track's method runs off the GUI thread when it would take longer than a frame, and
+its figures are measured in the background. Views never run a filter; they listen to the
+signals and read the state.
 """
 
 from __future__ import annotations
@@ -10,7 +16,7 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -27,7 +33,6 @@ from holdframe.core.methods import (
     filter_params,
     fresh_work,
     method,
-    run_method,
 )
 from holdframe.core.metrics import (
     TimingFigures,
@@ -36,39 +41,35 @@ from holdframe.core.metrics import (
     timing_figures,
     timing_reference,
 )
-from holdframe.core.timed_path import (
-    TimedPath,
-    read_text,
-    write_json_atomic,
-)
+from holdframe.core.timed_path import TimedPath, parse_json_text, write_json_atomic
 from holdframe.core.timing import (
     MAX_INSERTED_FRAMES,
-    TIMING_KEY,
     Hold,
     TimingEdits,
     frames_in,
     source_tolerance,
-    timed_result,
-    timing_from_json,
     with_inserted,
     with_pin,
     with_weight,
     without_pin,
 )
-from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory, frame_times
+from holdframe.core.trajectory import FloatArray, Trajectory, frame_times
 from holdframe.motion import (  # noqa: F401  (Motion and the mocap helpers re-exported)
     RIGID,
     Motion,
     MotionKind,
-    kind_extra,
-    kind_keys,
     kind_named,
     mocap_column_label,
     mocap_forward_column,
-    motion_from_timed_path,
 )
-from holdframe.snapshot import ABF, EDITOR_KEY, DocumentSnapshot, extra_json, snapshot_json
-from holdframe.sources.bvh import BVH
+from holdframe.scene.file import (
+    read_scene,
+    scene_from_json,
+    track_from_timed_path,
+)
+from holdframe.scene.model import Scene, Track, check_name, check_offset
+from holdframe.scene.pipeline import TrackResult, apply_edits, evaluate, run_base, track_export
+from holdframe.snapshot import ABF, SceneSnapshot, snapshot_json
 from holdframe.ui.background import LatestJob
 from holdframe.workers import run_in_worker
 
@@ -93,28 +94,8 @@ LIVE_FIGURES_MAX_VALUES = 30_000
 #: one arrives: 10 passes on the one-minute capture took 0.5 s a change, the image bilateral
 #: filter 0.15 s. A 20,000-sample sketch's second pass (40,000) still runs within the change.
 LIVE_WORK_MAX_VALUES = 40_000
-
-
-@dataclass(frozen=True)
-class _Opened:
-    """A document's new contents, decoded, validated and computed, not yet shown."""
-
-    motion: Motion | None
-    method: str
-    settings: dict[str, dict[str, Any]]
-    result: MethodResult | None
-    figures: TimingFigures | None
-    reference: TimingReference | None
-    timing: TimingEdits = field(default_factory=TimingEdits)
-    chart_fps: float = CHART_FPS
-    base_result: MethodResult | None = None  # the method's result before the timing edits
-    holds: tuple[Hold, ...] = ()
-    extremes: FloatArray = field(default_factory=lambda: np.zeros(0))
-
-
-def _units_for(motion: Motion | None, current: dict[str, str]) -> dict[str, str]:
-    """The units a document of ``motion`` writes (``current`` without a motion)."""
-    return current if motion is None else motion.spec.units
+#: What a track is called when its kind gives it a name.
+TRACK_NAMES = {"sketch": "stroke", "keyframes": "keys", "rigid": "body", "mocap": "capture"}
 
 
 @contextlib.contextmanager
@@ -138,132 +119,81 @@ def default_settings() -> dict[str, dict[str, Any]]:
 
 
 def copy_settings(settings: dict[str, dict[str, Any]]) -> dict[str, dict[str, Any]]:
-    """A copy of per-method settings (each method's a flat dict of numbers, strings and None,
-    as its parameters validate them): what undo keeps, without ``copy.deepcopy``'s bookkeeping
-    per value on every step of a drag."""
+    """A copy of per-method settings (each method's a flat dict of numbers, strings and None)."""
     return {name: dict(values) for name, values in settings.items()}
 
 
-class SetMotionCommand(QUndoCommand):
-    """Replace the original motion (recording, clearing, keyframe edits, simulating).
+@dataclass(frozen=True)
+class _Prepared:
+    """A document's new contents, validated and computed, not yet shown."""
 
-    Commands with the same ``merge`` key in one interactive edit merge into one undo step.
+    scene: Scene
+    results: dict[str, TrackResult]
+
+
+class SetSceneCommand(QUndoCommand):
+    """Replace the scene (and the current track): the one undo command of the editor.
+
+    Commands with the same ``merge`` key within one interactive edit (`Document.edit_serial`)
+    merge into one undo step: a drag of a control, a key or a track's offset is one step.
     """
 
-    ID = 1002
+    ID = 1001
 
     def __init__(
         self,
         doc: Document,
-        motion: Motion | None,
+        scene: Scene,
+        current: str | None,
         text: str,
         merge: str | None = None,
-        keep_timing: bool = False,
     ) -> None:
         super().__init__(text)
         self._doc = doc
-        self._new = motion
-        self._old = doc.motion
-        self._old_timing = doc.timing
-        # a new motion starts with no timing edits (they name poses of the old one)
-        self._new_timing = doc.timing if keep_timing else TimingEdits()
+        self._old = (doc.scene, doc.current_id)
+        self._new = (scene, current)
         self._merge = (merge, doc.edit_serial) if merge else None
 
     def id(self) -> int:
         return self.ID if self._merge else -1
 
     def mergeWith(self, other: QUndoCommand) -> bool:
-        if not isinstance(other, SetMotionCommand) or other._merge != self._merge:
+        if not isinstance(other, SetSceneCommand) or other._merge != self._merge:
             return False
         self._new = other._new
         return True
 
     def redo(self) -> None:
-        self._doc.timing = self._new_timing
-        self._doc._apply_motion(self._new)
+        self._doc._apply_scene(*self._new)
 
     def undo(self) -> None:
-        self._doc.timing = self._old_timing
-        self._doc._apply_motion(self._old)
-
-
-class SetTimingCommand(QUndoCommand):
-    """Change the timing edits or the chart rate. Changes with one ``merge`` key merge."""
-
-    ID = 1003
-
-    def __init__(
-        self, doc: Document, edits: TimingEdits, fps: float, text: str, merge: str | None
-    ) -> None:
-        super().__init__(text)
-        self._doc = doc
-        self._old = (doc.timing, doc.chart_fps)
-        self._new = (edits, float(fps))
-        self._merge = (merge, doc.edit_serial) if merge else None
-
-    def id(self) -> int:
-        return self.ID if self._merge else -1
-
-    def mergeWith(self, other: QUndoCommand) -> bool:
-        if not isinstance(other, SetTimingCommand) or other._merge != self._merge:
-            return False
-        self._new = other._new
-        return True
-
-    def redo(self) -> None:
-        self._doc._apply_timing(*self._new)
-
-    def undo(self) -> None:
-        self._doc._apply_timing(*self._old)
-
-
-class SetSettingsCommand(QUndoCommand):
-    """Change the method or its parameters. Changes of one control in one drag merge."""
-
-    ID = 1001
-
-    def __init__(self, doc: Document, method_name: str, settings: dict, key: str) -> None:
-        super().__init__(f"Change {key}")
-        self._doc = doc
-        self._old = (doc.method, copy_settings(doc.settings))
-        self._new = (method_name, settings)
-        self._key = (key, doc.edit_serial)
-
-    def id(self) -> int:
-        return self.ID
-
-    def mergeWith(self, other: QUndoCommand) -> bool:
-        if not isinstance(other, SetSettingsCommand) or other._key != self._key:
-            return False
-        self._new = other._new
-        return True
-
-    def redo(self) -> None:
-        self._doc._apply_settings(*self._new)
-
-    def undo(self) -> None:
-        self._doc._apply_settings(*self._old)
+        self._doc._apply_scene(*self._old)
 
 
 class Document(QObject):
-    """The open motion, the methods' settings and result, the playhead and the file.
+    """The open scene, its current track's result and figures, the playhead and the file.
 
     Signals:
-        motionChanged: the original motion was replaced (or cleared).
-        paramsChanged: the method or a parameter changed.
-        timingChanged: the timing edits or the chart rate changed (resultChanged follows).
-        resultChanged: the result was recomputed. Its figures follow: until then `figures`
+        sceneChanged: a track was added, removed, reordered, renamed, shown, hidden, locked,
+            soloed or moved on the timeline (or the scene was replaced).
+        currentTrackChanged: another track became the current one.
+        trackResultChanged(str): the result of the track with that id was recomputed (any
+            track; the current track's also emits resultChanged).
+        motionChanged: the current track's motion was replaced (or there is none now).
+        paramsChanged: its method or a parameter changed.
+        timingChanged: its timing edits or the chart rate changed (resultChanged follows).
+        resultChanged: its result was recomputed. Its figures follow: until then `figures`
             still holds the last result's (a new motion's are pending).
         filteringChanged(bool): a change's method started (True) or finished (False) running
             off the GUI thread (`filtering`); meanwhile the last result stays shown.
-        figuresChanged: the figures were measured (the quick ones `QUICK_FIGURES_DELAY_MS`
-            after a change; a method that moves poses off the path, or a motion too large to
-            measure within a frame, is measured off the GUI thread shortly after the last
-            change, not during a drag).
-        playheadChanged(float): the playhead moved, seconds.
+        figuresChanged: the figures were measured.
+        playheadChanged(float): the playhead moved, seconds on the scene timeline.
         fileChanged: the file path or the modified state changed.
     """
 
+    sceneChanged = Signal()
+    currentTrackChanged = Signal()
+    trackResultChanged = Signal(str)
     motionChanged = Signal()
     paramsChanged = Signal()
     timingChanged = Signal()
@@ -276,17 +206,15 @@ class Document(QObject):
     def __init__(self, parent: QObject | None = None) -> None:
         super().__init__(parent)
         self.undo_stack = QUndoStack(self)
-        self.motion: Motion | None = None
-        self.method = ABF
-        self.settings = default_settings()
+        self.scene = Scene()
+        #: the id of the current track (None without tracks)
+        self.current_id: str | None = None
+        #: every other track's result, by track id (the current track's is `result`)
+        self._results: dict[str, TrackResult] = {}
         self.result: MethodResult | None = None
-        #: the animator's hold weights, inserted holds and pinned frames (retiming methods)
-        self.timing = TimingEdits()
-        #: frames per second of ticks, onion skin, frame stepping and export
-        self.chart_fps = float(CHART_FPS)
         #: the holds of the shown result after the timing edits (empty for other methods)
         self.holds: tuple[Hold, ...] = ()
-        #: original times (s) of the motion's extreme poses
+        #: original times (s) of the current motion's extreme poses
         self.extremes: FloatArray = np.zeros(0)
         self._base_result: MethodResult | None = None  # the method's result before the edits
         self._base_key: tuple | None = None
@@ -295,16 +223,14 @@ class Document(QObject):
         self.filter_job = LatestJob(self)
         self._source_tolerance = 1e-6
         self.figures: TimingFigures | None = None
-        #: what `figures` measure: the result, and the motion and method (whose last figures
-        #: are shown for a moment while the next result's are measured)
         self._figures_result: MethodResult | None = None
         self._figures_of: tuple[Trajectory, str] | None = None
         self._reference: TimingReference | None = None
         self.path: Path | None = None
         #: the capture a BVH document was opened from (saving never writes over it)
         self.source_path: Path | None = None
-        self.extra: dict[str, Any] = {}
-        self.units: dict[str, str] = {"time": "s", "space": "px"}
+        #: the version of the file opened (1 or 2; 0 for a capture, None for a new document)
+        self.opened_version: int | None = None
         self.playhead = 0.0
         #: bumped when a drag or edit of a control ends, so the next change is its own undo step
         self.edit_serial = 0
@@ -322,6 +248,56 @@ class Document(QObject):
         self._prepared: tuple[Trajectory, bool, float] | None = None
 
     # -- reading state -------------------------------------------------------------------------
+    @property
+    def track(self) -> Track | None:
+        """The current track."""
+        if self.current_id is None:
+            return None
+        for t in self.scene.tracks:
+            if t.id == self.current_id:
+                return t
+        return None
+
+    @property
+    def tracks(self) -> tuple[Track, ...]:
+        return self.scene.tracks
+
+    @property
+    def motion(self) -> Motion | None:
+        track = self.track
+        return track.motion if track else None
+
+    @property
+    def method(self) -> str:
+        track = self.track
+        return track.method if track else ABF
+
+    @property
+    def settings(self) -> dict[str, dict[str, Any]]:
+        track = self.track
+        return track.settings if track else default_settings()
+
+    @property
+    def timing(self) -> TimingEdits:
+        track = self.track
+        return track.timing if track else TimingEdits()
+
+    @property
+    def chart_fps(self) -> float:
+        """Frames per second of ticks, onion skin, frame stepping and export."""
+        return self.scene.chart_fps
+
+    @property
+    def units(self) -> dict[str, str]:
+        track = self.track
+        return dict(track.units) if track else {"time": "s", "space": "px"}
+
+    @property
+    def offset(self) -> float:
+        """Where the current track starts on the scene timeline, seconds."""
+        track = self.track
+        return track.offset if track else 0.0
+
     @property
     def original(self) -> Trajectory | None:
         return self.motion.trajectory if self.motion else None
@@ -355,12 +331,38 @@ class Document(QObject):
         return self.path.name if self.path else "Untitled"
 
     def time_range(self) -> tuple[float, float]:
-        """Start and end of the motion, seconds ((0, 0) without a motion)."""
-        if self.original is None:
-            return 0.0, 0.0
-        return self.original.start, self.original.end
+        """Start and end of the scene timeline, seconds ((0, 0) without a motion)."""
+        return self.scene.time_range()
+
+    def local_time(self, seconds: float | None = None) -> float:
+        """Scene time ``seconds`` (default: the playhead) in the current track's own time."""
+        return (self.playhead if seconds is None else seconds) - self.offset
+
+    def track_result(self, track_id: str) -> MethodResult | None:
+        """The result shown for any track (the current one's is `result`)."""
+        if track_id == self.current_id:
+            return self.result
+        known = self._results.get(track_id)
+        return known.result if known else None
+
+    def results(self) -> dict[str, MethodResult | None]:
+        """Every track's shown result by id."""
+        return {t.id: self.track_result(t.id) for t in self.scene.tracks}
+
+    def shown_tracks(self) -> tuple[Track, ...]:
+        """The tracks drawn and played (visible; only the soloed while any is)."""
+        return self.scene.shown()
 
     # -- edits (all undoable) ------------------------------------------------------------------
+    def _push(
+        self, scene: Scene, text: str, merge: str | None = None, current: str | None = ...
+    ) -> None:
+        target = self.current_id if current is ... else current
+        self.undo_stack.push(SetSceneCommand(self, scene, target, text, merge))
+
+    def _push_track(self, track: Track, text: str, merge: str | None = None) -> None:
+        self._push(self.scene.with_track(track), text, merge)
+
     def set_motion(
         self,
         motion: Motion | None,
@@ -368,13 +370,25 @@ class Document(QObject):
         merge: str | None = None,
         keep_timing: bool | None = None,
     ) -> None:
-        """Replace the motion (undoable); ``merge`` names a control whose drag is one step.
+        """Replace the current track's motion (undoable); ``merge`` names a control whose drag
+        is one step. Without a track, the motion becomes a new track.
 
         The timing edits are cleared with it unless ``keep_timing`` (default: kept while one
-        control is dragged, i.e. when ``merge`` is given).
+        control is dragged, i.e. when ``merge`` is given). None removes the current track.
         """
+        track = self.track
+        if motion is None:
+            if track is not None:
+                self.remove_track(track.id, text)
+            return
+        if track is None:
+            self.add_track(motion, text=text)
+            return
+        if track.locked:
+            return
         keep = merge is not None if keep_timing is None else keep_timing
-        self.undo_stack.push(SetMotionCommand(self, motion, text, merge, keep))
+        changed = replace(track, motion=motion, timing=track.timing if keep else TimingEdits())
+        self._push_track(changed, text, merge)
 
     def clear_motion(self) -> None:
         if self.motion is not None:
@@ -386,20 +400,103 @@ class Document(QObject):
 
     def set_method_params(self, name: str, key: str, **changes: Any) -> None:
         """Change parameters of method ``name``; ``key`` names the control (for undo merging)."""
-        new = copy_settings(self.settings)
-        new[name] = method(name).validate({**self.settings[name], **changes})
-        if new != self.settings:
-            self.undo_stack.push(SetSettingsCommand(self, self.method, new, key))
+        track = self.track
+        if track is None:
+            return
+        changed = track.with_settings(name, **changes)
+        if changed.settings != track.settings:
+            self._push_track(changed, f"Change {key}", merge=f"settings:{key}")
 
     def set_method(self, name: str) -> None:
-        """Show method ``name``'s result (undoable)."""
+        """Time the current track with method ``name`` (undoable)."""
         method(name)
-        if name != self.method:
+        track = self.track
+        if track is not None and name != track.method:
             self.seal_edits()
-            self.undo_stack.push(
-                SetSettingsCommand(self, name, copy_settings(self.settings), "Method")
+            self._push_track(replace(track, method=name), "Method")
+            self.seal_edits()
+
+    # -- tracks (undoable) ---------------------------------------------------------------------
+    def add_track(
+        self, motion: Motion, name: str | None = None, text: str = "Add Track", **fields: Any
+    ) -> Track:
+        """Add a track of ``motion`` on top of the others and make it current."""
+        base = name or TRACK_NAMES.get(motion.kind, "track")
+        track = Track(name=self.scene.unique_name(base), motion=motion, **fields)
+        self._push(self.scene.adding(track), text, current=track.id)
+        return track
+
+    def duplicate_track(self, track_id: str) -> Track:
+        """A copy of a track (its motion, settings and timing) just above it, made current."""
+        source = self.scene.track(track_id)
+        copy = source.copy(self.scene.unique_name(f"{source.name} copy"))
+        at = self.scene.index(track_id) + 1
+        self._push(self.scene.adding(copy, at), "Duplicate Track", current=copy.id)
+        return copy
+
+    def remove_track(self, track_id: str, text: str = "Delete Track") -> None:
+        i = self.scene.index(track_id)
+        scene = self.scene.removing(track_id)
+        current = self.current_id
+        if current == track_id:
+            current = scene.tracks[min(i, len(scene.tracks) - 1)].id if scene.tracks else None
+        self._push(scene, text, current=current)
+
+    def rename_track(self, track_id: str, name: str) -> None:
+        """Rename a track (`HoldframeError` for an empty or overlong name)."""
+        track = self.scene.track(track_id)
+        name = check_name(name)
+        if name != track.name:
+            self._push(self.scene.with_track(replace(track, name=name)), "Rename Track")
+
+    def move_track(self, track_id: str, to: int) -> None:
+        """Move a track to position ``to`` of the stacking order (0 is the bottom)."""
+        if self.scene.index(track_id) != to:
+            self._push(self.scene.moving(track_id, to), "Reorder Tracks")
+
+    def set_track_flag(self, track_id: str, flag: str, value: bool) -> None:
+        """Show or hide (``visible``), lock or unlock (``locked``), solo or unsolo (``solo``)."""
+        if flag not in ("visible", "locked", "solo"):
+            raise HoldframeError(f"unknown track flag {flag!r}")
+        track = self.scene.track(track_id)
+        if getattr(track, flag) != bool(value):
+            words = {"visible": ("Show", "Hide"), "locked": ("Lock", "Unlock")}
+            on, off = words.get(flag, ("Solo", "Unsolo"))
+            text = f"{on if value else off} Track"
+            self._push(self.scene.with_track(replace(track, **{flag: bool(value)})), text)
+
+    def set_track_offset(self, track_id: str, offset: float, merge: str | None = None) -> None:
+        """Where a track starts on the scene timeline, seconds; a drag (``merge``) is one step."""
+        track = self.scene.track(track_id)
+        offset = check_offset(float(offset))
+        if offset != track.offset:
+            self._push(self.scene.with_track(replace(track, offset=offset)), "Move Track", merge)
+
+    def copy_timing(self, source_id: str, target_ids: list[str]) -> None:
+        """Give the tracks ``target_ids`` the method, settings and timing edits of another."""
+        source = self.scene.track(source_id)
+        scene = self.scene
+        for target_id in target_ids:
+            if target_id == source_id:
+                continue
+            target = scene.track(target_id)
+            changed = replace(
+                target,
+                method=source.method,
+                settings=copy_settings(source.settings),
+                timing=source.timing,
             )
-            self.seal_edits()
+            scene = scene.with_track(changed)
+        if scene is not self.scene:
+            self._push(scene, "Copy Timing")
+
+    def select_track(self, track_id: str | None) -> None:
+        """Make another track current (not an undo step of its own)."""
+        if track_id == self.current_id:
+            return
+        if track_id is not None:
+            self.scene.index(track_id)
+        self._apply_scene(self.scene, track_id)
 
     # -- timing edits (undoable) ---------------------------------------------------------------
     @property
@@ -416,8 +513,13 @@ class Document(QObject):
     ) -> None:
         """Replace the timing edits (and the chart rate with ``fps``), undoable."""
         fps = self.chart_fps if fps is None else float(fps)
-        if edits != self.timing or fps != self.chart_fps:
-            self.undo_stack.push(SetTimingCommand(self, edits, fps, text, merge))
+        track = self.track
+        if edits == self.timing and fps == self.chart_fps:
+            return
+        scene = replace(self.scene, chart_fps=fps)
+        if track is not None and edits != track.timing:
+            scene = scene.with_track(replace(track, timing=edits))
+        self._push(scene, text, merge)
 
     def set_chart_fps(self, fps: float) -> None:
         """Frames per second of the timing chart (undoable)."""
@@ -449,13 +551,12 @@ class Document(QObject):
         inserted = tuple(
             (s, frames if i == index else n) for i, (s, n) in enumerate(self.timing.inserted)
         )
-        edits = TimingEdits(self.timing.weights, inserted, self.timing.pins)
+        edits = replace(self.timing, inserted=inserted)
         self.set_timing(edits, "Change Inserted Hold", merge)
 
     def remove_inserted(self, index: int) -> None:
         inserted = tuple(x for i, x in enumerate(self.timing.inserted) if i != index)
-        edits = TimingEdits(self.timing.weights, inserted, self.timing.pins)
-        self.set_timing(edits, "Remove Inserted Hold")
+        self.set_timing(replace(self.timing, inserted=inserted), "Remove Inserted Hold")
 
     def pin_frame(self, out_t: float, source: float, merge: str | None = None) -> None:
         """Make the frame at output time ``out_t`` show the pose at original time ``source``."""
@@ -493,36 +594,111 @@ class Document(QObject):
         self.edit_serial += 1
 
     def set_playhead(self, seconds: float) -> None:
+        """Move the playhead (seconds on the scene timeline), kept within the scene."""
         start, end = self.time_range()
         seconds = float(min(max(seconds, start), end))
         if seconds != self.playhead:
             self.playhead = seconds
             self.playheadChanged.emit(seconds)
 
-    # -- applying (called by undo commands) ----------------------------------------------------
-    def _apply_motion(self, motion: Motion | None) -> None:
-        self.motion = motion
+    # -- applying a scene (called by the undo command) -----------------------------------------
+    def _apply_scene(self, scene: Scene, current: str | None) -> None:
+        """Make ``scene`` the document's, with track ``current`` current; recompute what
+        changed (the pipeline, per track) and tell the views."""
+        old_track, old_chart = self.track, self.scene.chart_fps
+        ids = [t.id for t in scene.tracks]
+        if current not in ids:
+            current = ids[-1] if ids else None
+        switched = current != self.current_id
+        keep = old_track is not None and old_track.id in ids and self._pending_key is None
+        if switched and keep and self._base_result is not None and self.result is not None:
+            self._results[old_track.id] = TrackResult(
+                old_track,
+                self._base_result,
+                self.result,
+                self.holds,
+                self.extremes,
+                old_chart,
+            )
+        self.scene = scene
+        self.current_id = current
+        self._update_others(scene, old_chart)
+        track = self.track
+        if switched:
+            self._stop_filtering()
+            self._enter_track(track)
+            self.currentTrackChanged.emit()
+            self.timingChanged.emit()
+            self.paramsChanged.emit()
+            self.motionChanged.emit()
+            self._refilter()
+        elif track is None:
+            if old_track is not None:
+                self._enter_track(None)
+                self.motionChanged.emit()
+                self._refilter()
+        elif old_track is not None and track is not old_track:
+            new_motion = track.motion is not old_track.motion
+            new_params = track.method != old_track.method or track.settings != old_track.settings
+            new_timing = track.timing != old_track.timing or scene.chart_fps != old_chart
+            if new_timing:
+                self.timingChanged.emit()
+            if new_motion:
+                self._enter_track(track)
+                self.motionChanged.emit()
+            if new_params:
+                self.paramsChanged.emit()
+            if new_motion or new_params or new_timing:
+                self._refilter()
+        elif scene.chart_fps != old_chart:
+            self.timingChanged.emit()
+            self._refilter()
+        self.sceneChanged.emit()
+        start, end = self.time_range()
+        self.set_playhead(min(max(self.playhead, start), end))
+
+    def _enter_track(self, track: Track | None) -> None:
+        """The current track's per-motion state: its reference figures, extremes, tolerance,
+        and what is known of its result (from the other tracks' results)."""
+        motion = track.motion if track else None
         self._reference = timing_reference(motion.trajectory) if motion else None
         self.extremes = extreme_times(motion.trajectory) if motion else np.zeros(0)
         self._source_tolerance = source_tolerance(motion.trajectory) if motion else 1e-6
         self._base_key = None
-        self.units = _units_for(motion, self.units)
-        self.motionChanged.emit()
-        self._refilter()
-        start, end = self.time_range()
-        self.set_playhead(min(max(self.playhead, start), end))
+        self._base_result = None
+        known = self._results.pop(track.id, None) if track else None
+        if known is not None and known.track.motion is motion:
+            self._base_result = known.base
+            self._base_key = (
+                track.id,
+                known.track.method,
+                repr(known.track.settings[known.track.method]),
+                id(motion.trajectory),
+            )
+            self.result, self.holds = known.result, known.holds
 
-    def _apply_timing(self, edits: TimingEdits, fps: float) -> None:
-        self.timing = edits
-        self.chart_fps = float(fps)
-        self.timingChanged.emit()
-        self._refilter()
-
-    def _apply_settings(self, method_name: str, settings: dict) -> None:
-        self.method = method_name
-        self.settings = copy_settings(settings)
-        self.paramsChanged.emit()
-        self._refilter()
+    def _update_others(self, scene: Scene, old_chart: float) -> None:
+        """Recompute the result of every track but the current one whose track changed."""
+        ids = {t.id for t in scene.tracks}
+        for gone in [k for k in self._results if k not in ids]:
+            del self._results[gone]
+        for track in scene.tracks:
+            if track.id == self.current_id:
+                continue
+            known = self._results.get(track.id)
+            if known is not None and known.track is track and scene.chart_fps == old_chart:
+                continue
+            same_base = (
+                known is not None
+                and known.track.motion is track.motion
+                and known.track.method == track.method
+                and known.track.settings == track.settings
+            )
+            if same_base:
+                self._results[track.id] = apply_edits(track, known.base, scene.chart_fps)
+            else:
+                self._results[track.id] = evaluate(track, scene.chart_fps)
+            self.trackResultChanged.emit(track.id)
 
     @property
     def filtering(self) -> bool:
@@ -531,13 +707,15 @@ class Document(QObject):
         return self._pending_key is not None
 
     def _method_key(self) -> tuple:
-        return (self.method, repr(self.settings[self.method]), id(self.original))
+        track = self.track
+        return (track.id, track.method, repr(track.values), id(track.motion.trajectory))
 
     def _refilter(self) -> None:
         self.figures_job.cancel()
         if self.original is None:
             self._stop_filtering()
             self.result = None
+            self._base_result = self._base_key = None
             self.figures = self._figures_result = self._figures_of = None
             self._quick_figures_timer.stop()
             self.holds = ()
@@ -547,20 +725,21 @@ class Document(QObject):
         if self._base_key != key:  # a timing edit alone does not re-run the method
             if key == self._pending_key:
                 return  # already running: its result shows the timing edits as they are then
-            same_motion = self._base_key is not None and self._base_key[2] == key[2]
+            same_motion = self._base_key is not None and self._base_key[3] == key[3]
             values = dict(self.settings[self.method])
             work = fresh_work(self.method, self.original, values)
             if same_motion and work > LIVE_WORK_MAX_VALUES:
-                self._filter_in_background(key, values)
+                self._filter_in_background(key)
                 return
             self._filter_now(key)
         else:
             self._stop_filtering()  # back to what is shown (an undo): the run is not needed
         self._show_base_result()
 
-    def _filter_in_background(self, key: tuple, values: dict[str, Any]) -> None:
-        """Run the method for ``key`` off the GUI thread; a newer change supersedes it."""
-        name, traj = self.method, self.original
+    def _filter_in_background(self, key: tuple) -> None:
+        """Run the track's method for ``key`` off the GUI thread; a newer change supersedes it."""
+        track = self.track
+        traj = track.motion.trajectory
         started = self._pending_key is None
         self._pending_key = key
 
@@ -576,9 +755,7 @@ class Document(QObject):
                 self._stop_filtering()
             raise error
 
-        self.filter_job.submit(
-            lambda _report, _cancelled: run_method(name, traj, values), done, on_error=failed
-        )
+        self.filter_job.submit(lambda _report, _cancelled: run_base(track), done, on_error=failed)
         if started:
             self.filteringChanged.emit(True)
 
@@ -596,23 +773,16 @@ class Document(QObject):
             self._show_base_result()
 
     def _filter_now(self, key: tuple) -> None:
-        """Run the method for ``key`` (the current settings) here, superseding any run off the
-        GUI thread."""
+        """Run the track's method for ``key`` (the current settings) here, superseding any run
+        off the GUI thread."""
         self._stop_filtering()
-        self._base_result = run_method(self.method, self.original, self.settings[self.method])
+        self._base_result = run_base(self.track)
         self._base_key = key
 
     def _show_base_result(self) -> None:
         """The method's result with the timing edits applied becomes the shown result."""
-        result = self._base_result
-        retimes = method(self.method).retimes
-        self.holds = ()
-        if retimes:
-            result, holds = timed_result(
-                result, self.timing, extremes=self.extremes, fps=self.chart_fps
-            )
-            self.holds = tuple(holds)
-        self.result = result
+        evaluated = apply_edits(self.track, self._base_result, self.chart_fps)
+        self.result, self.holds = evaluated.result, evaluated.holds
         if self.method == ABF:
             self._prepare_ahead()
         kept = self._figures_of  # the last figures stay for the same motion and method
@@ -625,6 +795,7 @@ class Document(QObject):
         elif not self._quick_figures_timer.isActive():
             self._quick_figures_timer.start()  # not restarted: they follow a drag
         self.resultChanged.emit()
+        self.trackResultChanged.emit(self.current_id)
 
     def _prepare_ahead(self) -> None:
         """Compute the filter's pair distances for σs up to `PREPARE_AHEAD` × the current one,
@@ -724,213 +895,129 @@ class Document(QObject):
             QCoreApplication.processEvents()
 
     # -- files ---------------------------------------------------------------------------------
-    def snapshot(self) -> DocumentSnapshot:
-        """What a save writes, taken cheaply (no encoding): the motion, result and arrays are
-        immutable and shared; settings and the extra keys are copied. Encode it anywhere, even
-        on another thread, with `snapshot_json`. A change still filtering off the GUI thread
-        is finished first, so the result saved is that of the settings saved."""
+    def snapshot(self) -> SceneSnapshot:
+        """What a save writes, taken cheaply (no encoding): the scene and the results are
+        immutable and shared. Encode it anywhere, even in another process, with
+        `snapshot_json`. A change still filtering off the GUI thread is finished first, so the
+        result saved is that of the settings saved."""
         self.finish_filtering()
-        return DocumentSnapshot(
-            motion=self.motion,
-            method=self.method,
-            settings=copy_settings(self.settings),
-            result=self.result,
-            units=dict(self.units),
-            extra=dict(self.extra),
-            path=self.path,
-            timing=self.timing,
-            chart_fps=self.chart_fps,
-            extremes=self.extremes,
-        )
+        return SceneSnapshot(self.scene, self.results(), self.path)
 
-    def to_json(self, fps: float | None = None, result: str | None = None) -> dict[str, Any]:
-        """The document as a timed-path object.
-
-        ``retimed`` and ``filter`` hold the animation bilateral filter's result for a save, or
-        the shown method's (``result="shown"``) for an export.
-        """
-        return snapshot_json(self.snapshot(), fps, result)
+    def to_json(self, fps: float | None = None) -> dict[str, Any]:
+        """The document as a timed-path object (version 2: every track with its result)."""
+        return snapshot_json(self.snapshot(), fps)
 
     def load(self, path: str | Path) -> None:
-        """Replace the document with a file's contents (timed-path JSON or BVH).
+        """Replace the document with a file's contents (a timed path of any version, or BVH).
 
-        A transaction: the file is read, decoded and validated completely and its result
-        computed before anything changes. On any failure it raises `HoldframeError` naming
-        what is wrong, and the document, its path, its undo history and its modified state
-        are exactly as they were.
+        A transaction: the file is read, decoded and validated completely and every track's
+        result computed before anything changes. On any failure it raises `HoldframeError`
+        naming what is wrong, and the document, its path, its undo history and its modified
+        state are exactly as they were.
         """
-        from holdframe import io
-
         path = Path(path)
         with _as_holdframe_error(path.name):
-            text = read_text(path)
-            fmt = io.reader_for(path, text)  # by suffix, else by content (the format table)
-            data = fmt.read(text, str(path))
-            if isinstance(data, BVH):
-                # saving writes a timed path, never over the capture: no path, only a source
-                opened = self._prepare(Motion.from_bvh(data), ABF, default_settings())
-                self._commit(opened, None, {}, source_path=path)
-                return
-            if not isinstance(data, TimedPath):
-                raise HoldframeError(f"{path.name}: {fmt.label} cannot be opened in the editor")
-            doc = data
-            opened = self._prepare_timed_path(doc)
-        self._commit(opened, path, dict(doc.extra))
+            read = read_scene(path)
+            prepared = self._prepare(read.scene)
+        if read.capture is not None:  # saving writes a timed path, never over the capture
+            self._commit(prepared, None, source_path=path, version=0)
+        else:
+            self._commit(prepared, path, version=read.version)
 
-    def replace_with(self, doc: TimedPath, path: Path | None, modified: bool = False) -> None:
-        """Replace everything with ``doc`` (a fresh history); ``modified`` marks it unsaved.
+    def replace_with(
+        self, doc: TimedPath | Scene | dict, path: Path | None, modified: bool = False
+    ) -> None:
+        """Replace everything with ``doc`` (a scene, a version-1 `TimedPath` or a parsed file
+        of any version); a fresh history; ``modified`` marks it unsaved.
 
         Validated and computed completely first: a `HoldframeError` leaves everything as it was.
         """
-        with _as_holdframe_error(path.name if path else "file"):
-            opened = self._prepare_timed_path(doc)
-        self._commit(opened, path, dict(doc.extra))
+        name = path.name if path else "file"
+        version = 2
+        with _as_holdframe_error(name):
+            if isinstance(doc, Scene):
+                scene = doc
+            elif isinstance(doc, TimedPath):
+                stem = path.stem if path else "stroke"
+                scene, version = Scene((track_from_timed_path(doc, name=stem),)), 1
+            else:
+                read = scene_from_json(doc, str(path) if path else "")
+                scene, version = read.scene, read.version
+            prepared = self._prepare(scene)
+        self._commit(prepared, path, version=version)
         if modified:
             self.undo_stack.resetClean()  # unsaved until the next save, nothing to undo
 
-    def _prepare_timed_path(self, doc: TimedPath) -> _Opened:
-        """Decode a timed path's motion, method and every method's settings, and run it."""
-        motion = motion_from_timed_path(doc)
-        settings = default_settings()
-        if doc.filter is not None:
-            f = doc.filter
-            settings[ABF] = method(ABF).validate(
-                {
-                    "sigma_s": f.sigma_s,
-                    "sigma_v": f.sigma_v,
-                    "passes": f.passes,
-                    "strength": f.strength,
-                    "ease": f.ease,
-                }
-            )
-        method_name = ABF
-        if EDITOR_KEY in doc.extra:
-            editor = doc.extra[EDITOR_KEY]
-            if not isinstance(editor, dict):
-                raise HoldframeError(f"{EDITOR_KEY}: must be an object")
-            stored = editor.get("settings", {})
-            if stored is None:
-                stored = {}
-            if not isinstance(stored, dict):
-                raise HoldframeError(f"{EDITOR_KEY}.settings: must be an object of methods")
-            for name, values in stored.items():
-                if name not in METHODS:
-                    continue  # a method of a later version: ignored, like unknown keys
-                if name == ABF and isinstance(values, dict) and "ease" not in values:
-                    values = {**values, "ease": settings[ABF].get("ease", 0.0)}  # saved before
-                try:
-                    settings[name] = method(name).validate(values)
-                except HoldframeError as exc:
-                    raise HoldframeError(f"{EDITOR_KEY}.settings.{exc}") from None
-            chosen = editor.get("method", ABF)
-            if chosen is not None and chosen not in METHODS:
-                raise HoldframeError(
-                    f"{EDITOR_KEY}.method: unknown method {str(chosen)[:40]!r}; "
-                    f"choose from {', '.join(METHODS)}"
-                )
-            method_name = chosen or ABF
-        timing = timing_from_json(doc.extra.get(TIMING_KEY))
-        return self._prepare(motion, method_name, settings, timing)
+    def open_text(self, text: str, name: str = "file") -> None:
+        """Replace everything with a timed path's JSON text (an example, a restored autosave)."""
+        with _as_holdframe_error(name):
+            data = parse_json_text(text, name)
+        self.replace_with(data, None)
 
-    def _prepare(
-        self,
-        motion: Motion | None,
-        method_name: str,
-        settings: dict,
-        timing: tuple[TimingEdits, float] | None = None,
-    ) -> _Opened:
-        """Everything a new document shows, computed without touching this one."""
-        edits, chart_fps = timing or (TimingEdits(), CHART_FPS)
-        if motion is None:
-            return _Opened(None, method_name, settings, None, None, None, edits, chart_fps)
-        reference = timing_reference(motion.trajectory)
-        extremes = extreme_times(motion.trajectory)
-        base = run_method(method_name, motion.trajectory, settings[method_name])
-        result, holds = base, ()
-        retimes = method(method_name).retimes
-        if retimes:
-            result, holds = timed_result(base, edits, extremes=extremes, fps=chart_fps)
-        figures = timing_figures(
-            motion.trajectory,
-            result.motion,
-            result.source_t,
-            on_path=retimes,
-            reference=reference,
-            measure_path=retimes,
-        )
-        return _Opened(
-            motion,
-            method_name,
-            settings,
-            result,
-            figures,
-            reference,
-            edits,
-            chart_fps,
-            base,
-            tuple(holds),
-            extremes,
-        )
+    def _prepare(self, scene: Scene) -> _Prepared:
+        """Every track's result, computed without touching this document."""
+        return _Prepared(scene, {t.id: evaluate(t, scene.chart_fps) for t in scene.tracks})
 
     def _commit(
         self,
-        opened: _Opened,
+        prepared: _Prepared,
         path: Path | None,
-        extra: dict[str, Any],
         source_path: Path | None = None,
+        version: int | None = None,
     ) -> None:
-        """Make ``opened`` the document (nothing here can fail on the file's contents)."""
+        """Make a prepared scene the document (nothing here can fail on the file's contents)."""
+        scene = prepared.scene
         self._stop_filtering()
         self._figures_timer.stop()
         self._quick_figures_timer.stop()
         self.figures_job.cancel()
         self.undo_stack.clear()
-        self.timing, self.chart_fps = opened.timing, float(opened.chart_fps)
-        self._base_result, self.holds = opened.base_result, opened.holds
-        self.extremes = opened.extremes
-        motion = opened.motion
-        self._source_tolerance = source_tolerance(motion.trajectory) if motion else 1e-6
-        self._base_key = (
-            (opened.method, repr(opened.settings[opened.method]), id(motion.trajectory))
-            if motion
-            else None
-        )
-        self.timingChanged.emit()
         self.path = path
         self.source_path = source_path
-        self.extra = extra
-        self.method = opened.method
-        self.settings = opened.settings
-        self.motion = opened.motion
-        self._reference = opened.reference
-        self.result = opened.result
-        self.figures = opened.figures
-        self._figures_result = opened.result
-        self._figures_of = (opened.motion.trajectory, opened.method) if opened.motion else None
-        # a new document starts in sheet pixels, not in the previous document's units
-        self.units = _units_for(opened.motion, {"time": "s", "space": "px"})
-        self.playhead = opened.motion.trajectory.start if opened.motion else 0.0
+        self.opened_version = version
+        self._results = dict(prepared.results)
+        self.scene = scene
+        self.current_id = scene.tracks[-1].id if scene.tracks else None
+        track = self.track
+        self.result, self.holds = None, ()
+        self._enter_track(track)
+        if track is not None:
+            ready = prepared.results[track.id]
+            self._figures_result = ready.result
+            self._figures_of = (track.motion.trajectory, track.method)
+            self.figures = timing_figures(
+                track.motion.trajectory,
+                ready.result.motion,
+                ready.result.source_t,
+                on_path=track.retimes,
+                reference=self._reference,
+                measure_path=track.retimes,
+            )
+        else:
+            self.figures = self._figures_result = self._figures_of = None
+        self.playhead = self.time_range()[0]
+        self.sceneChanged.emit()
+        self.currentTrackChanged.emit()
+        self.timingChanged.emit()
         self.paramsChanged.emit()
         self.motionChanged.emit()
         self.resultChanged.emit()
-        if opened.result is not None and not method(opened.method).retimes:
+        for t in scene.tracks:
+            self.trackResultChanged.emit(t.id)
+        if self.result is not None and not self.retimes:
             self._figures_timer.start()
         self.playheadChanged.emit(self.playhead)
         self.fileChanged.emit()
 
-    def _replace(self, motion: Motion | None, method_name, settings, path: Path | None) -> None:
-        self._commit(
-            self._prepare(motion, method_name or ABF, settings or default_settings()), path, {}
-        )
-
     def new(self) -> None:
         """An empty, untitled document with default settings."""
-        self._replace(None, ABF, default_settings(), None)
+        self._commit(self._prepare(Scene()), None)
 
     def save(self, path: str | Path) -> None:
-        """Write the document atomically to ``path`` and mark it saved."""
+        """Write the document atomically to ``path`` (version 2) and mark it saved."""
         write_json_atomic(path, self.to_json())
         self.path = Path(path)
+        self.opened_version = 2
         self.undo_stack.setClean()
         self.fileChanged.emit()
 
@@ -942,43 +1029,31 @@ class Document(QObject):
         io.write(self.export_data(fps), path, format)
 
     def export_data(self, fps: float | None = None) -> Any:
-        """The shown result as a `holdframe.io.Export` (of the settings shown: a change still
-        filtering off the GUI thread is finished first)."""
-        from holdframe import io
-
+        """The current track's shown result as a `holdframe.io.Export` (of the settings shown:
+        a change still filtering off the GUI thread is finished first)."""
         self.finish_filtering()
-        m = self.motion
-        if self.original is None or self.result is None or m is None:
+        track = self.track
+        if track is None or self.result is None:
             raise HoldframeError("there is no motion to export")
-        rigid = m.spec is RIGID
-        return io.Export(
-            original=self.original,
-            result=self.result,
-            fps=fps,
-            units=dict(self.units),
-            extra=extra_json(self.snapshot()),
-            pressure=m.pressure,
-            auto_sigma_v=self.settings[self.result.name].get("sigma_v", 0) is None,
-            angle_scale=float(m.rigid.get("angle_scale", 0.0)) if rigid else None,
-            angle=np.asarray(m.rigid["angle"], dtype=float) if rigid else None,
-            bvh=m.bvh,
-        )
+        return track_export(track, self.result, fps, self.chart_fps)
 
     # -- frames --------------------------------------------------------------------------------
     def chart_times(self) -> FloatArray:
-        """Frame times of the timing chart (every 1/``chart_fps`` s from the start), seconds."""
-        start, end = self.time_range()
-        if end <= start:
+        """Frame times of the timing chart in the current track's own time (every
+        1/``chart_fps`` s from its start), seconds."""
+        o = self.original
+        if o is None or o.end <= o.start:
             return np.zeros(0)
-        return frame_times(start, end, self.chart_fps)
+        return frame_times(o.start, o.end, self.chart_fps)
 
     def frame_of(self, seconds: float) -> int:
-        """The chart frame nearest to ``seconds`` (0 at the start)."""
+        """The chart frame nearest to scene time ``seconds`` (0 at the scene's start)."""
         return round((seconds - self.time_range()[0]) * self.chart_fps)
 
     def hold_frames(self, hold: Hold) -> int:
         """How many chart frames the shown result rests in ``hold``."""
-        return frames_in(hold, self.time_range()[0], self.chart_fps)
+        o = self.original
+        return frames_in(hold, o.start if o is not None else 0.0, self.chart_fps)
 
 
 def figures_pending(f: TimingFigures) -> bool:

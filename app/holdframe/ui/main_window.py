@@ -37,7 +37,12 @@ from PySide6.QtWidgets import (
 
 from holdframe import io
 from holdframe.core.errors import HoldframeError
-from holdframe.core.timed_path import load_timed_path, write_text_atomic
+from holdframe.core.timed_path import (
+    load_timed_path,
+    parse_json_text,
+    read_text,
+    write_text_atomic,
+)
 from holdframe.motion import RIGID, kind_named
 from holdframe.resources import asset
 from holdframe.snapshot import AUTOSAVE_KEY, autosave_json
@@ -671,8 +676,9 @@ class MainWindow(QMainWindow):
             remove_orphan(newest)
             return False
         try:
-            restored = load_timed_path(newest)
-            info = restored.extra.pop(AUTOSAVE_KEY, {}) or {}
+            restored = parse_json_text(read_text(newest), newest.name)
+            info = restored.pop(AUTOSAVE_KEY, {}) if isinstance(restored, dict) else {}
+            info = info or {}
             path = info.get("path") if isinstance(info, dict) else None
             self.doc.replace_with(
                 restored, Path(path) if isinstance(path, str) else None, modified=True

@@ -1,0 +1,318 @@
+"""A scene of tracks: several objects on one timeline. No Qt.
+
+A `Track` is the unit of work: one object's motion (any kind: a sketch, keyframes, a rigid
+body, a capture), the method that times it and every method's settings, the animator's timing
+edits, where it starts on the scene's timeline and whether it is shown, locked or soloed. A
+`Scene` holds tracks in their stacking order (the first is drawn first, under the others) and
+the chart rate they are timed on.
+
+Both are immutable: an edit makes a new scene (`Scene.with_track`, `dataclasses.replace`), so an
+undo step is the scene before and the scene after, and a scene handed to another thread or
+process never changes under it. Every value is checked by one validator here (`check_name`,
+`check_offset`, `check_chart_fps`, `Track.__post_init__`), which the file reader, the command line,
+the API and the editor all reach through these classes.
+"""
+
+from __future__ import annotations
+
+import math
+import uuid
+from dataclasses import dataclass, field, replace
+from typing import Any
+
+from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import MAX_TIME
+from holdframe.core.methods import METHODS, filter_params, method
+from holdframe.core.timing import MAX_CHART_RATE, TimingEdits
+from holdframe.core.trajectory import CHART_FPS
+from holdframe.motion import Motion
+
+#: The method a new track is timed with.
+ABF = "animation-bilateral"
+#: Longest track name, characters.
+MAX_NAME_CHARS = 200
+#: Most tracks one scene may hold (each is a whole motion; the file budget bounds them too).
+MAX_TRACKS = 1000
+#: Slowest chart rate, frames per second (a frame a minute; slower is not a chart).
+MIN_CHART_RATE = 1.0 / 60.0
+
+
+def default_settings() -> dict[str, dict[str, Any]]:
+    """Every method's default settings, by method name."""
+    return {name: spec.defaults() for name, spec in METHODS.items()}
+
+
+def check_name(value: object, where: str = "name") -> str:
+    """A track name: a non-empty line of text of at most `MAX_NAME_CHARS` characters."""
+    if not isinstance(value, str):
+        raise HoldframeError(f"{where}: must be text, got {_short(value)}")
+    text = value.strip()
+    if not text:
+        raise HoldframeError(f"{where}: must not be empty")
+    if len(text) > MAX_NAME_CHARS:
+        raise HoldframeError(f"{where}: is {len(text)} characters, at most {MAX_NAME_CHARS}")
+    if any(ord(c) < 32 for c in text) or any(0xD800 <= ord(c) <= 0xDFFF for c in text):
+        raise HoldframeError(f"{where}: must be one line of printable text")
+    return text
+
+
+def check_offset(value: object, where: str = "offset") -> float:
+    """A start offset on the scene timeline, seconds: finite, within ±`MAX_TIME`."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise HoldframeError(f"{where}: must be a number of seconds, got {_short(value)}")
+    if not (math.isfinite(value) and abs(value) <= MAX_TIME):
+        raise HoldframeError(f"{where}: must be between {-MAX_TIME:g} and {MAX_TIME:g} s")
+    return float(value)
+
+
+def check_chart_fps(value: object, where: str = "chart_fps") -> float:
+    """A chart rate, frames per second: `MIN_CHART_RATE` … `MAX_CHART_RATE`."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise HoldframeError(f"{where}: must be a number of frames per second")
+    if not (math.isfinite(value) and MIN_CHART_RATE <= value <= MAX_CHART_RATE):
+        raise HoldframeError(
+            f"{where}: must be between {MIN_CHART_RATE:g} and {MAX_CHART_RATE:g} frames per "
+            f"second, got {value:g}"
+        )
+    return float(value)
+
+
+def check_flag(value: object, where: str) -> bool:
+    if not isinstance(value, bool):
+        raise HoldframeError(f"{where}: must be true or false, got {_short(value)}")
+    return value
+
+
+def check_settings(values: object, where: str = "settings") -> dict[str, dict[str, Any]]:
+    """Every method's settings (defaults filled in), each checked by its method's validator."""
+    if not isinstance(values, dict):
+        raise HoldframeError(f"{where}: must be an object of methods")
+    out = default_settings()
+    for name, settings in values.items():
+        if name not in METHODS:
+            raise HoldframeError(f"{where}: unknown method {_short(name)}")
+        try:
+            out[name] = method(name).validate(settings)
+        except HoldframeError as exc:
+            raise HoldframeError(f"{where}.{exc}") from None
+    return out
+
+
+def new_track_id() -> str:
+    """A fresh identity for a track (stable through edits, renames and reordering)."""
+    return uuid.uuid4().hex[:12]
+
+
+@dataclass(frozen=True, eq=False)
+class Track:
+    """One object's motion and how it is timed.
+
+    Attributes:
+        name: what the tracks panel, the exports' layers and the CLI call it.
+        motion: the original motion and what it was made from (`holdframe.motion.Motion`).
+        method: the name of the method that times it (`core.methods.METHODS`).
+        settings: every method's settings by name (switching methods keeps each one's).
+        timing: the animator's hold weights, inserted holds and pins (`core.timing`).
+        offset: where the track starts on the scene timeline, seconds (its motion's own
+            times are shifted by this much; negative starts it before the scene's zero).
+        visible: whether it is drawn, played and exported.
+        locked: whether the canvas may edit it.
+        solo: whether it is soloed (while any track is, only soloed tracks are shown).
+        units: the timed path's ``units`` (the kind's, and e.g. ``space: "cm"`` kept as given).
+        extra: the track's keys that Holdframe does not read, kept through every save.
+        id: identity within the editor (not meaningful across files).
+
+    Tracks compare by identity (an edit makes a new one), never by their arrays.
+    """
+
+    name: str
+    motion: Motion
+    method: str = ABF
+    settings: dict[str, dict[str, Any]] = field(default_factory=default_settings)
+    timing: TimingEdits = field(default_factory=TimingEdits)
+    offset: float = 0.0
+    visible: bool = True
+    locked: bool = False
+    solo: bool = False
+    units: dict[str, str] = field(default_factory=dict)
+    extra: dict[str, Any] = field(default_factory=dict)
+    id: str = field(default_factory=new_track_id, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "name", check_name(self.name))
+        object.__setattr__(self, "offset", check_offset(self.offset))
+        method(self.method)
+        for flag in ("visible", "locked", "solo"):
+            check_flag(getattr(self, flag), flag)
+        if not isinstance(self.motion, Motion):
+            raise HoldframeError("motion: must be a Motion")
+        if not isinstance(self.timing, TimingEdits):
+            raise HoldframeError("timing: must be TimingEdits")
+        units = {**self.motion.spec.units, **(self.units or {})}
+        # the kind decides the pose layout; the space unit is the file's own ("cm", "px"…)
+        for key, value in self.motion.spec.units.items():
+            if key != "space":
+                units[key] = value
+        object.__setattr__(self, "units", units)
+
+    @property
+    def kind(self) -> str:
+        """The motion's kind name ('sketch', 'keyframes', 'rigid', 'mocap')."""
+        return self.motion.kind
+
+    @property
+    def values(self) -> dict[str, Any]:
+        """The settings of the track's own method."""
+        return self.settings[self.method]
+
+    @property
+    def retimes(self) -> bool:
+        """Whether its method is a pure retiming (the timing edits apply to it)."""
+        return method(self.method).retimes
+
+    @property
+    def start(self) -> float:
+        """Where its motion starts on the scene timeline, seconds."""
+        return self.motion.trajectory.start + self.offset
+
+    def with_settings(self, name: str, **changes: Any) -> Track:
+        """This track with method ``name``'s settings changed (validated)."""
+        settings = {k: dict(v) for k, v in self.settings.items()}
+        settings[name] = method(name).validate({**self.settings[name], **changes})
+        return replace(self, settings=settings)
+
+    def filter_params(self):
+        """The animation bilateral filter's settings (`core.bilateral.FilterParams`)."""
+        return filter_params(self.settings[ABF])
+
+    def copy(self, name: str | None = None) -> Track:
+        """A copy with a new identity (a duplicate), optionally renamed."""
+        return replace(self, name=name or self.name, id=new_track_id())
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Tracks on one timeline, in stacking order (the first drawn first), timed at one chart
+    rate.
+
+    Attributes:
+        tracks: the tracks.
+        chart_fps: frames per second of the timing chart: ticks, onion skin, frame stepping,
+            hold lengths and the exports' default rate.
+        background: the reference image traced over, or None: ``{"path": str, "opacity":
+            0–1}`` (and where it sits: ``"x"``, ``"y"``, ``"scale"`` in sheet px).
+        extra: top-level keys Holdframe does not read, kept through every save.
+    """
+
+    tracks: tuple[Track, ...] = ()
+    chart_fps: float = CHART_FPS
+    background: dict[str, Any] | None = None
+    extra: dict[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "tracks", tuple(self.tracks))
+        object.__setattr__(self, "chart_fps", check_chart_fps(self.chart_fps))
+        if len(self.tracks) > MAX_TRACKS:
+            raise HoldframeError(f"tracks: {len(self.tracks)} tracks, at most {MAX_TRACKS}")
+        ids = [t.id for t in self.tracks]
+        if len(set(ids)) != len(ids):
+            raise HoldframeError("tracks: two tracks share one identity")
+        if self.background is not None:
+            object.__setattr__(self, "background", check_background(self.background))
+
+    def __len__(self) -> int:
+        return len(self.tracks)
+
+    def index(self, track_id: str) -> int:
+        """The position of the track with ``track_id``; `HoldframeError` if there is none."""
+        for i, t in enumerate(self.tracks):
+            if t.id == track_id:
+                return i
+        raise HoldframeError(f"no track with id {track_id!r}")
+
+    def track(self, track_id: str) -> Track:
+        return self.tracks[self.index(track_id)]
+
+    def named(self, name: str) -> Track:
+        """The first track called ``name``."""
+        for t in self.tracks:
+            if t.name == name:
+                return t
+        raise HoldframeError(f"no track named {name!r}")
+
+    def with_track(self, track: Track) -> Scene:
+        """This scene with the track of ``track.id`` replaced by ``track``."""
+        i = self.index(track.id)
+        return replace(self, tracks=(*self.tracks[:i], track, *self.tracks[i + 1 :]))
+
+    def adding(self, track: Track, at: int | None = None) -> Scene:
+        """This scene with ``track`` inserted at ``at`` (default: on top, last)."""
+        at = len(self.tracks) if at is None else max(0, min(at, len(self.tracks)))
+        return replace(self, tracks=(*self.tracks[:at], track, *self.tracks[at:]))
+
+    def removing(self, track_id: str) -> Scene:
+        i = self.index(track_id)
+        return replace(self, tracks=(*self.tracks[:i], *self.tracks[i + 1 :]))
+
+    def moving(self, track_id: str, to: int) -> Scene:
+        """This scene with the track moved to position ``to`` (clamped)."""
+        i = self.index(track_id)
+        rest = [*self.tracks[:i], *self.tracks[i + 1 :]]
+        to = max(0, min(to, len(rest)))
+        return replace(self, tracks=(*rest[:to], self.tracks[i], *rest[to:]))
+
+    def shown(self) -> tuple[Track, ...]:
+        """The tracks drawn, played and exported: the visible ones, and while any visible track
+        is soloed, only the soloed ones."""
+        visible = [t for t in self.tracks if t.visible]
+        solo = [t for t in visible if t.solo]
+        return tuple(solo or visible)
+
+    def unique_name(self, base: str) -> str:
+        """``base``, or ``base 2``, ``base 3`` … whichever no track has yet."""
+        names = {t.name for t in self.tracks}
+        if base not in names:
+            return base
+        n = 2
+        while f"{base} {n}" in names:
+            n += 1
+        return f"{base} {n}"
+
+    def time_range(self) -> tuple[float, float]:
+        """Start and end of the scene timeline (s): from the earliest track start to the latest
+        end of a motion (offsets included), or (0, 0) without tracks."""
+        if not self.tracks:
+            return 0.0, 0.0
+        starts = [t.start for t in self.tracks]
+        ends = [t.motion.trajectory.end + t.offset for t in self.tracks]
+        return min(starts), max(ends)
+
+
+def check_background(value: object) -> dict[str, Any]:
+    """A background (reference image): ``path`` (text), ``opacity`` 0–1, and optionally where
+    it sits, ``x``/``y`` (sheet px) and ``scale`` (sheet px per image pixel, > 0)."""
+    if not isinstance(value, dict):
+        raise HoldframeError("background: must be an object with 'path'")
+    path = value.get("path")
+    if not isinstance(path, str) or not path or "\0" in path:
+        raise HoldframeError("background.path: must be the image's file name")
+    out: dict[str, Any] = {"path": path}
+    opacity = value.get("opacity", 0.5)
+    if isinstance(opacity, bool) or not isinstance(opacity, int | float):
+        raise HoldframeError("background.opacity: must be a number from 0 to 1")
+    if not (math.isfinite(opacity) and 0.0 <= opacity <= 1.0):
+        raise HoldframeError(f"background.opacity: must be from 0 to 1, got {opacity:g}")
+    out["opacity"] = float(opacity)
+    for key, default in (("x", 0.0), ("y", 0.0), ("scale", 1.0)):
+        v = value.get(key, default)
+        if isinstance(v, bool) or not isinstance(v, int | float) or not math.isfinite(v):
+            raise HoldframeError(f"background.{key}: must be a finite number")
+        if abs(v) > 1e9 or (key == "scale" and v <= 0):
+            raise HoldframeError(f"background.{key}: is out of range")
+        out[key] = float(v)
+    return out
+
+
+def _short(value: object) -> str:
+    text = repr(value).replace("\n", " ")
+    return text if len(text) <= 40 else text[:37] + "…"

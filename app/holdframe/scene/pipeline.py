@@ -1,0 +1,151 @@
+"""The pipeline: what turns a track into its result, written once.
+
+    evaluate(track) = apply_edits(track, run_base(track))
+
+`run_base` runs the track's method on its motion; `apply_edits` applies the animator's timing
+edits to a retiming (hold weights, inserted holds, pins). The command line, the API and the
+editor all call these, so a track's result is the same wherever it is computed. The editor calls
+the two steps apart: a timing edit does not re-run the method, and a slow method runs off the
+GUI thread.
+
+`track_export` and `track_json` turn a track and its result into what the writers take: an
+`holdframe.io.Export`, or a version-1 timed-path object (the keys each track of a version-2 file
+has). No Qt here.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from holdframe.core.errors import HoldframeError
+from holdframe.core.methods import MethodResult, method, run_method
+from holdframe.core.metrics import extreme_times
+from holdframe.core.timing import TIMING_KEY, Hold, timed_result, timing_json
+from holdframe.core.trajectory import CHART_FPS, FloatArray
+from holdframe.motion import RIGID, kind_extra
+from holdframe.scene.model import ABF, Track
+
+#: The extra key holding the editor's per-track state: the track's method and the other
+#: methods' settings.
+EDITOR_KEY = "holdframe_editor"
+
+
+@dataclass(frozen=True)
+class TrackResult:
+    """A track's result.
+
+    Attributes:
+        track: the track it is the result of.
+        base: its method's result before the timing edits.
+        result: the result shown, played and exported (the timing edits applied to a
+            retiming; ``base`` itself otherwise).
+        holds: the holds of ``result`` (output times, seconds; empty unless a retiming).
+        extremes: original times (s) of the motion's extreme poses.
+        chart_fps: the chart rate the edits were applied at (inserted holds count its frames).
+    """
+
+    track: Track
+    base: MethodResult
+    result: MethodResult
+    holds: tuple[Hold, ...]
+    extremes: FloatArray
+    chart_fps: float = CHART_FPS
+
+
+def run_base(track: Track) -> MethodResult:
+    """Run the track's method on its motion with its settings."""
+    return run_method(track.method, track.motion.trajectory, track.values)
+
+
+def apply_edits(track: Track, base: MethodResult, chart_fps: float = CHART_FPS) -> TrackResult:
+    """The track's result from its method's result ``base``: the timing edits applied when the
+    method is a retiming (other methods make new poses; edits do not apply to them)."""
+    extremes = extreme_times(track.motion.trajectory)
+    if not method(base.name).retimes:
+        return TrackResult(track, base, base, (), extremes, chart_fps)
+    result, holds = timed_result(base, track.timing, extremes=extremes, fps=chart_fps)
+    return TrackResult(track, base, result, tuple(holds), extremes, chart_fps)
+
+
+def evaluate(track: Track, chart_fps: float = CHART_FPS) -> TrackResult:
+    """The track's result: its method, then its timing edits."""
+    return apply_edits(track, run_base(track), chart_fps)
+
+
+def edits_allowed(track: Track) -> None:
+    """Refuse (`HoldframeError`) timing edits on a track whose method makes new poses."""
+    if not track.timing.empty and not track.retimes:
+        raise HoldframeError(
+            f"{track.name}: timing edits need a retiming method, not {track.method!r}"
+        )
+
+
+def track_extra(track: Track, chart_fps: float = CHART_FPS) -> dict[str, Any]:
+    """The extra top-level keys a track's timed path holds: its own unknown keys, the timing
+    edits, its kind's key (keyframes, rigid_body, mocap) and the editor's state."""
+    own = kind_extra(track.motion)
+    # another kind's key that the file also held stays as it was (it is not this track's kind)
+    extra = {k: v for k, v in track.extra.items() if k not in (*own, EDITOR_KEY, TIMING_KEY)}
+    if not track.timing.empty or chart_fps != CHART_FPS:
+        extra[TIMING_KEY] = timing_json(track.timing, chart_fps)
+    extra.update(own)
+    others = {k: dict(v) for k, v in track.settings.items() if k != ABF}
+    editor = {"method": track.method, "settings": others}
+    if track.method != ABF:
+        editor["settings"][ABF] = dict(track.settings[ABF])
+    extra[EDITOR_KEY] = editor
+    return extra
+
+
+def track_export(
+    track: Track,
+    result: MethodResult | None,
+    fps: float | None = None,
+    chart_fps: float = CHART_FPS,
+):
+    """The `holdframe.io.Export` of a track and its result (``fps``: the export's frame rate)."""
+    from holdframe import io
+
+    motion = track.motion
+    rigid = motion.spec is RIGID
+    auto = track.settings[result.name].get("sigma_v", 0) is None if result is not None else False
+    return io.Export(
+        original=motion.trajectory,
+        result=result,
+        fps=fps,
+        units=dict(track.units),
+        extra=track_extra(track, chart_fps),
+        pressure=motion.pressure,
+        auto_sigma_v=auto,
+        angle_scale=float(motion.rigid.get("angle_scale", 0.0)) if rigid else None,
+        angle=np.asarray(motion.rigid["angle"], dtype=float) if rigid else None,
+        bvh=motion.bvh,
+        name=track.name,
+        offset=track.offset,
+    )
+
+
+def track_json(
+    track: Track,
+    result: MethodResult | None,
+    fps: float | None = None,
+    chart_fps: float = CHART_FPS,
+    arrays: bool = False,
+) -> dict[str, Any]:
+    """A track as a version-1 timed-path object: ``original``, ``retimed`` (its result),
+    ``filter``, ``units`` and the extra keys (`track_extra`)."""
+    from holdframe.core.timed_path import timed_path_json
+
+    return timed_path_json(
+        track.motion.trajectory,
+        result,
+        fps=fps,
+        auto_sigma_v=track.settings[result.name].get("sigma_v", 0) is None if result else False,
+        units=track.units,
+        extra=track_extra(track, chart_fps),
+        pressure=track.motion.pressure,
+        arrays=arrays,
+    )
