@@ -341,7 +341,7 @@ def cmd_retime(args: argparse.Namespace) -> int:
         names = ", ".join(t.name for t in tracks)
         raise HoldframeError(
             f"{args.output}: {fmt.label} holds one track and this scene has {len(tracks)} "
-            f"({names}); write .json, or one file per track"
+            f"tracks ({names}); write .json, or one file per track"
         )
     track = tracks[0]
     fmt.write(track_export(track, results[track.id], args.fps, scene.chart_fps), args.output)

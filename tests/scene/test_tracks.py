@@ -1,0 +1,220 @@
+"""Scenes of tracks without Qt: the model, the one pipeline, the version-2 file and its upgrade
+from version 1, and the command line retiming every track as it would be alone."""
+
+import json
+from dataclasses import replace
+
+import jsonschema
+import numpy as np
+import pytest
+
+from holdframe.cli import main
+from holdframe.core.errors import HoldframeError
+from holdframe.core.timed_path import load_timed_path, only_track, timed_path_from_json
+from holdframe.core.timing import TimingEdits
+from holdframe.motion import Motion
+from holdframe.resources import asset
+from holdframe.scene.file import UPGRADES, read_scene, scene_from_json, scene_json
+from holdframe.scene.model import Scene, Track
+from holdframe.scene.pipeline import evaluate
+from holdframe.sources.bvh import load_bvh
+from tests.test_reliability import assert_one_line_error, cli
+
+SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
+STROKE = asset("examples/stroke.json")
+WAVE = asset("examples/wave.json")
+HOP = asset("examples/mocap/cmu_131_03_start_hop_stop.bvh")
+
+
+def three_track_scene() -> Scene:
+    """A stroke with a hold weight, a keyframe track offset by 0.5 s with the ease off, and a
+    capture starting 1.25 s later, hidden and locked."""
+    stroke = load_timed_path(STROKE).original
+    keys = Motion.from_keys(np.array([[100.0, 300.0], [300.0, 100.0], [500.0, 300.0]]), 0.5)
+    ball = Track(
+        name="ball", motion=Motion(stroke, "sketch"), timing=TimingEdits(inserted=((0.8, 6),))
+    )
+    shadow = Track(name="shadow", motion=keys, offset=0.5).with_settings(
+        "animation-bilateral", ease=0.0, sigma_s=0.2
+    )
+    walker = Track(
+        name="walker",
+        motion=Motion.from_bvh(load_bvh(HOP)),
+        offset=1.25,
+        visible=False,
+        locked=True,
+    )
+    return Scene((ball, shadow, walker), chart_fps=30.0)
+
+
+def test_track_scene_round_trips_through_the_version_2_file(tmp_path):
+    scene = three_track_scene()
+    results = {t.id: evaluate(t, scene.chart_fps).result for t in scene.tracks}
+    data = scene_json(scene, results)
+    jsonschema.validate(data, SCHEMA)
+    assert data["version"] == 2 and [t["name"] for t in data["tracks"]] == [
+        "ball",
+        "shadow",
+        "walker",
+    ]
+    again = scene_from_json(json.loads(json.dumps(data))).scene
+    assert again.chart_fps == 30.0
+    for a, b in zip(scene.tracks, again.tracks, strict=True):
+        assert (a.name, a.offset, a.visible, a.locked, a.solo) == (
+            b.name,
+            b.offset,
+            b.visible,
+            b.locked,
+            b.solo,
+        )
+        assert a.kind == b.kind and a.method == b.method and a.settings == b.settings
+        assert a.timing == b.timing
+        np.testing.assert_array_equal(a.motion.trajectory.t, b.motion.trajectory.t)
+        np.testing.assert_allclose(a.motion.trajectory.points, b.motion.trajectory.points)
+    # each track's result, recomputed from the file, is the one written
+    for track, written in zip(again.tracks, data["tracks"], strict=True):
+        src = evaluate(track, again.chart_fps).result.source_t
+        np.testing.assert_allclose(written["retimed"]["source_t"], src, atol=1e-9)
+
+
+def test_track_of_a_version_1_file_is_its_only_track_through_one_upgrade():
+    data = json.loads(STROKE.read_text())
+    assert data["version"] == 1 and 1 in UPGRADES
+    upgraded = UPGRADES[1](data, str(STROKE))
+    assert upgraded["version"] == 2 and len(upgraded["tracks"]) == 1
+    read = read_scene(STROKE)
+    assert read.version == 1 and len(read.scene.tracks) == 1
+    track = read.scene.tracks[0]
+    assert track.name == "stroke" and track.offset == 0.0 and track.visible
+    doc = timed_path_from_json(data)
+    np.testing.assert_array_equal(track.motion.trajectory.points, doc.original.points)
+    data["filter"] = {"sigma_s": 0.3, "ease": 0.1}  # a file's filter settings become the track's
+    track = scene_from_json(data).scene.tracks[0]
+    assert (track.filter_params().sigma_s, track.filter_params().ease) == (0.3, 0.1)
+
+
+def test_track_errors_name_the_track_and_field():
+    scene = three_track_scene()
+    data = scene_json(scene)
+    data["tracks"][1]["original"]["t"][2] = data["tracks"][1]["original"]["t"][1]
+    with pytest.raises(
+        HoldframeError, match=r"^tracks\[1\]\.original\.t\[2\]: times must strictly"
+    ):
+        scene_from_json(data)
+    data = scene_json(scene)
+    data["tracks"][2]["offset"] = "soon"
+    with pytest.raises(HoldframeError, match=r"^tracks\[2\]\.offset: must be a number"):
+        scene_from_json(data)
+    data = scene_json(scene)
+    data["tracks"][0]["name"] = ""
+    with pytest.raises(HoldframeError, match=r"^tracks\[0\]\.name: must not be empty"):
+        scene_from_json(data)
+    # a version-1 file's errors name its own fields, as before scenes
+    v1 = json.loads(STROKE.read_text())
+    v1["filter"] = {"sigma_s": -1}
+    with pytest.raises(HoldframeError, match=r"^filter\.sigma_s"):
+        scene_from_json(v1)
+
+
+def test_track_each_retimed_by_the_cli_exactly_as_alone(tmp_path):
+    scene = three_track_scene()
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene_json(scene)))
+    out = tmp_path / "out.json"
+    assert main(["retime", str(path), "-o", str(out), "--sigma-s", "0.25"]) == 0
+    written = json.loads(out.read_text())
+    jsonschema.validate(written, SCHEMA)
+    assert written["version"] == 2 and len(written["tracks"]) == 3
+    for i, track in enumerate(scene.tracks):
+        alone = tmp_path / f"alone{i}.json"
+        alone.write_text(json.dumps(scene_json(Scene((track,), scene.chart_fps), version=1)))
+        single = tmp_path / f"single{i}.json"
+        assert main(["retime", str(alone), "-o", str(single), "--sigma-s", "0.25"]) == 0
+        one = json.loads(single.read_text())
+        assert one["version"] == 1  # a one-motion file stays a one-motion file
+        np.testing.assert_array_equal(
+            written["tracks"][i]["retimed"]["source_t"], one["retimed"]["source_t"]
+        )
+        assert written["tracks"][i]["offset"] == track.offset
+
+
+def test_track_scene_to_a_one_track_format_is_a_clear_error(tmp_path):
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene_json(three_track_scene())))
+    out = tmp_path / "out.csv"
+    status, err = cli("retime", path, "-o", out)
+    assert_one_line_error(status, err, "3 tracks")
+    assert not out.exists()
+
+
+def test_track_shown_respects_visibility_and_solo():
+    scene = three_track_scene()
+    ball, shadow, walker = scene.tracks
+    assert scene.shown() == (ball, shadow)
+    solo = scene.with_track(replace(shadow, solo=True))
+    assert [t.name for t in solo.shown()] == ["shadow"]
+    assert scene.unique_name("ball") == "ball 2" and scene.unique_name("prop") == "prop"
+    moved = scene.moving(walker.id, 0)
+    assert [t.name for t in moved.tracks] == ["walker", "ball", "shadow"]
+
+
+def test_track_validators_are_one_per_value():
+    stroke = load_timed_path(STROKE).original
+    for bad, message in (
+        (dict(name=" "), "name: must not be empty"),
+        (dict(name="a\nb"), "one line"),
+        (dict(offset=float("nan")), "offset"),
+        (dict(visible="yes"), "visible: must be true or false"),
+        (dict(method="magic"), "unknown method"),
+    ):
+        with pytest.raises(HoldframeError, match=message):
+            Track(**{"name": "t", "motion": Motion(stroke), **bad})
+    with pytest.raises(HoldframeError, match="chart_fps"):
+        Scene(chart_fps=0.0)
+
+
+# -- what opening and saving keeps (issue 23) ----------------------------------------------------
+
+
+def _round_trip(data: dict) -> dict:
+    """Open a file's object as a scene and write it again (what the editor saves)."""
+    scene = scene_from_json(data).scene
+    return only_track(scene_json(scene))
+
+
+def test_track_keeps_its_space_unit_and_pose_layout_through_a_save():
+    data = json.loads(WAVE.read_text())
+    data["units"] = {"time": "s", "space": "cm"}
+    assert _round_trip(data)["units"] == {"time": "s", "space": "cm"}
+    hop = Scene((Track(name="hop", motion=Motion.from_bvh(load_bvh(HOP))),))
+    capture = _round_trip(json.loads(json.dumps(scene_json(hop, version=1))))
+    assert capture["units"] == {"time": "s", "space": "bvh", "pose": "bvh-joints"}
+
+
+def test_track_keeps_another_kinds_key_it_does_not_use():
+    data = json.loads(STROKE.read_text())
+    data["keyframes"] = {"keys": [[0, 0], [100, 50]], "spacing": 0.5}
+    data["rigid_body"] = {"scene": "bounce", "angle_scale": 30.0}
+    saved = _round_trip(data)
+    assert saved["rigid_body"] == data["rigid_body"]  # kept as it was, not dropped
+    assert saved["keyframes"]["keys"] == [[0.0, 0.0], [100.0, 50.0]]
+
+
+@pytest.mark.parametrize(
+    ("scale", "ok"), [(0.0, True), (1000.0, True), (5000.0, False), (-1, False)]
+)
+def test_track_angle_scale_is_checked_alike_by_the_cli_and_the_editor(tmp_path, scale, ok):
+    from holdframe.ui.document import Document  # the editor's model (no window needed)
+
+    src = tmp_path / "tumble.json"
+    assert main(["simulate", "tumble", "--no-retime", "-o", str(src)]) == 0
+    data = json.loads(src.read_text())
+    data["rigid_body"]["angle_scale"] = scale
+    src.write_text(json.dumps(data))
+    status, err = cli("retime", src, "-o", tmp_path / "t.svg")
+    opened = True
+    try:
+        Document().load(src)
+    except HoldframeError:
+        opened = False
+    assert (status == 0) == ok == opened, err
