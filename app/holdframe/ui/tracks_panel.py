@@ -1,0 +1,240 @@
+"""The tracks panel: the scene's tracks as layers, top of the stack first.
+
+Each row shows whether the track is shown, locked and soloed (click the boxes), its name
+(double-click or F2 to rename), its kind and where it starts on the scene timeline (type
+seconds, or drag the track's bar on the timeline). The buttons add a track (the next stroke
+recorded on the canvas becomes it), duplicate, delete and reorder the current one, and copy its
+timing to others. Every change goes to the document as an undoable edit; the panel only shows
+what the document holds.
+"""
+
+from __future__ import annotations
+
+from PySide6.QtCore import QSignalBlocker, Qt, Signal
+from PySide6.QtGui import QKeySequence, QShortcut
+from PySide6.QtWidgets import (
+    QAbstractItemView,
+    QDialog,
+    QDialogButtonBox,
+    QHBoxLayout,
+    QHeaderView,
+    QListWidget,
+    QListWidgetItem,
+    QMessageBox,
+    QPushButton,
+    QTableWidget,
+    QTableWidgetItem,
+    QVBoxLayout,
+    QWidget,
+)
+
+from holdframe.core.errors import HoldframeError
+from holdframe.scene.model import Track
+from holdframe.ui.document import Document
+
+#: Table columns, left to right.
+SHOW, LOCK, SOLO, NAME, KIND, START = range(6)
+HEADERS = ("Show", "Lock", "Solo", "Name", "Kind", "Start (s)")
+KIND_LABELS = {"sketch": "stroke", "keyframes": "keys", "rigid": "rigid body", "mocap": "capture"}
+
+
+class TracksPanel(QWidget):
+    """The scene's tracks, for choosing, showing, locking, soloing, renaming, reordering and
+    timing them.
+
+    Signals:
+        addRequested: the user asked for a new track (the window arms the canvas to record it).
+    """
+
+    addRequested = Signal()
+
+    def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.doc = doc
+        self.table = QTableWidget(0, len(HEADERS), self)
+        self.table.setHorizontalHeaderLabels(HEADERS)
+        self.table.verticalHeader().hide()
+        self.table.setSelectionBehavior(QAbstractItemView.SelectionBehavior.SelectRows)
+        self.table.setSelectionMode(QAbstractItemView.SelectionMode.SingleSelection)
+        self.table.setEditTriggers(
+            QAbstractItemView.EditTrigger.DoubleClicked
+            | QAbstractItemView.EditTrigger.EditKeyPressed
+        )
+        header = self.table.horizontalHeader()
+        for column in (SHOW, LOCK, SOLO, KIND, START):
+            header.setSectionResizeMode(column, QHeaderView.ResizeMode.ResizeToContents)
+        header.setSectionResizeMode(NAME, QHeaderView.ResizeMode.Stretch)
+        self.table.setMinimumHeight(90)
+        self.table.itemChanged.connect(self._item_changed)
+        self.table.currentCellChanged.connect(self._current_changed)
+
+        self.add_button = QPushButton("Add", self)
+        self.add_button.setToolTip("Add a track: the next stroke you draw on the canvas becomes it")
+        self.duplicate_button = QPushButton("Duplicate", self)
+        self.delete_button = QPushButton("Delete", self)
+        self.up_button = QPushButton("Up", self)
+        self.up_button.setToolTip("Move the track up the stack (drawn over the ones below)")
+        self.down_button = QPushButton("Down", self)
+        self.copy_button = QPushButton("Copy Timing…", self)
+        self.copy_button.setToolTip(
+            "Give other tracks this track's method, settings and timing edits"
+        )
+        self.add_button.clicked.connect(self.addRequested.emit)
+        self.duplicate_button.clicked.connect(self.duplicate)
+        self.delete_button.clicked.connect(self.delete)
+        self.up_button.clicked.connect(lambda: self.move(+1))
+        self.down_button.clicked.connect(lambda: self.move(-1))
+        self.copy_button.clicked.connect(self.copy_timing_dialog)
+        buttons = QHBoxLayout()
+        buttons.setContentsMargins(0, 0, 0, 0)
+        for b in (
+            self.add_button,
+            self.duplicate_button,
+            self.delete_button,
+            self.up_button,
+            self.down_button,
+            self.copy_button,
+        ):
+            buttons.addWidget(b)
+        buttons.addStretch(1)
+        layout = QVBoxLayout(self)
+        layout.setContentsMargins(0, 0, 0, 0)
+        layout.addWidget(self.table)
+        layout.addLayout(buttons)
+        rename = QShortcut(QKeySequence(Qt.Key.Key_F2), self.table)
+        rename.activated.connect(self.rename_current)
+        doc.sceneChanged.connect(self.refresh)
+        doc.currentTrackChanged.connect(self.refresh)
+        self.refresh()
+
+    # -- showing ---------------------------------------------------------------------------------
+    def rows(self) -> list[Track]:
+        """The tracks as the rows show them: the top of the stack first."""
+        return list(reversed(self.doc.scene.tracks))
+
+    def row_of(self, track_id: str) -> int:
+        return next(i for i, t in enumerate(self.rows()) if t.id == track_id)
+
+    def refresh(self) -> None:
+        """Show the document's tracks (nothing is sent back to the document meanwhile)."""
+        rows = self.rows()
+        with QSignalBlocker(self.table):
+            self.table.setRowCount(len(rows))
+            for r, track in enumerate(rows):
+                for column, on in ((SHOW, track.visible), (LOCK, track.locked), (SOLO, track.solo)):
+                    item = QTableWidgetItem()
+                    item.setFlags(
+                        Qt.ItemFlag.ItemIsEnabled
+                        | Qt.ItemFlag.ItemIsUserCheckable
+                        | Qt.ItemFlag.ItemIsSelectable
+                    )
+                    item.setCheckState(Qt.CheckState.Checked if on else Qt.CheckState.Unchecked)
+                    item.setToolTip(HEADERS[column])
+                    self.table.setItem(r, column, item)
+                name = QTableWidgetItem(track.name)
+                name.setData(Qt.ItemDataRole.UserRole, track.id)
+                self.table.setItem(r, NAME, name)
+                kind = QTableWidgetItem(KIND_LABELS.get(track.kind, track.kind))
+                kind.setFlags(Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable)
+                self.table.setItem(r, KIND, kind)
+                self.table.setItem(r, START, QTableWidgetItem(f"{track.offset:.3f}"))
+            if self.doc.current_id is not None and rows:
+                self.table.setCurrentCell(self.row_of(self.doc.current_id), NAME)
+        has = self.doc.track is not None
+        for b in (self.duplicate_button, self.delete_button, self.copy_button):
+            b.setEnabled(has)
+        self.copy_button.setEnabled(has and len(rows) > 1)
+        index = self.doc.scene.index(self.doc.current_id) if has else 0
+        self.up_button.setEnabled(has and index < len(rows) - 1)
+        self.down_button.setEnabled(has and index > 0)
+
+    # -- editing ---------------------------------------------------------------------------------
+    def _track_at(self, row: int) -> Track | None:
+        rows = self.rows()
+        return rows[row] if 0 <= row < len(rows) else None
+
+    def _current_changed(self, row: int, _column: int, _old_row: int, _old_column: int) -> None:
+        track = self._track_at(row)
+        if track is not None and track.id != self.doc.current_id:
+            self.doc.select_track(track.id)
+
+    def _item_changed(self, item: QTableWidgetItem) -> None:
+        track = self._track_at(item.row())
+        if track is None:
+            return
+        column = item.column()
+        try:
+            if column in (SHOW, LOCK, SOLO):
+                flag = {SHOW: "visible", LOCK: "locked", SOLO: "solo"}[column]
+                self.doc.set_track_flag(track.id, flag, item.checkState() == Qt.CheckState.Checked)
+            elif column == NAME:
+                self.doc.rename_track(track.id, item.text())
+            elif column == START:
+                self.doc.set_track_offset(track.id, float(item.text()))
+        except (HoldframeError, ValueError) as exc:
+            message = str(exc) if isinstance(exc, HoldframeError) else "must be a number"
+            what = HEADERS[column].lower()
+            QMessageBox.warning(self, "Cannot change the track", f"{what}: {message}")
+        self.refresh()
+
+    def rename_current(self) -> None:
+        if self.doc.current_id is not None:
+            item = self.table.item(self.row_of(self.doc.current_id), NAME)
+            self.table.editItem(item)
+
+    def duplicate(self) -> None:
+        if self.doc.current_id is not None:
+            self.doc.duplicate_track(self.doc.current_id)
+
+    def delete(self) -> None:
+        if self.doc.current_id is not None:
+            self.doc.remove_track(self.doc.current_id)
+
+    def move(self, step: int) -> None:
+        """Move the current track ``step`` places up (+) or down (−) the stack."""
+        if self.doc.current_id is None:
+            return
+        index = self.doc.scene.index(self.doc.current_id)
+        to = min(max(index + step, 0), len(self.doc.scene.tracks) - 1)
+        self.doc.move_track(self.doc.current_id, to)
+
+    def copy_timing_dialog(self) -> None:
+        """Ask which tracks get the current track's timing, and give it to them."""
+        source = self.doc.track
+        if source is None:
+            return
+        dialog = CopyTimingDialog(self, source, [t for t in self.rows() if t.id != source.id])
+        if dialog.exec() == QDialog.DialogCode.Accepted and dialog.chosen():
+            self.doc.copy_timing(source.id, dialog.chosen())
+
+
+class CopyTimingDialog(QDialog):
+    """Tick the tracks that get ``source``'s method, settings and timing edits."""
+
+    def __init__(self, parent: QWidget, source: Track, others: list[Track]) -> None:
+        super().__init__(parent)
+        self.setWindowTitle(f"Copy the timing of {source.name}")
+        self.list = QListWidget(self)
+        for track in others:
+            item = QListWidgetItem(track.name)
+            item.setData(Qt.ItemDataRole.UserRole, track.id)
+            item.setFlags(item.flags() | Qt.ItemFlag.ItemIsUserCheckable)
+            item.setCheckState(Qt.CheckState.Checked)
+            self.list.addItem(item)
+        box = QDialogButtonBox(
+            QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel, self
+        )
+        box.accepted.connect(self.accept)
+        box.rejected.connect(self.reject)
+        layout = QVBoxLayout(self)
+        layout.addWidget(self.list)
+        layout.addWidget(box)
+
+    def chosen(self) -> list[str]:
+        """The ids of the ticked tracks."""
+        out = []
+        for i in range(self.list.count()):
+            item = self.list.item(i)
+            if item.checkState() == Qt.CheckState.Checked:
+                out.append(item.data(Qt.ItemDataRole.UserRole))
+        return out
