@@ -14,6 +14,7 @@ from holdframe.core.methods import METHODS, run_method
 from holdframe.core.trajectory import Trajectory
 from holdframe.resources import asset
 from holdframe.sources.physics import SCENES, SHEET_HEIGHT, SHEET_WIDTH, simulate
+from holdframe.ui import theme
 from holdframe.ui.dialogs import SimulateDialog
 from holdframe.ui.document import Motion
 
@@ -148,7 +149,7 @@ def test_pendulum_stays_on_the_sheet_and_draws_its_rod_and_pivot(window):
     def colour(p: QPointF) -> QColor:
         return image.pixelColor(round(p.x() * ratio), round(p.y() * ratio))
 
-    paper = QColor("#fbfaf6")
+    paper = QColor(theme.PAPER)
     assert colour(mid) != paper, "no rod between the pivot and the body"
     ring = QPointF(hub.x() + 6, hub.y())
     assert colour(ring) != paper, "no pivot"

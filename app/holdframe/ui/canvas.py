@@ -1,7 +1,8 @@
 """The canvas: record a motion by dragging or by keyframes, and watch it played.
 
 Coordinates: motions live in *sheet pixels* of a fixed sheet (`SHEET_WIDTH` × `SHEET_HEIGHT`,
-y down, as on screen); the sheet is scaled uniformly to fit the widget. Motion capture is drawn
+y down, as on screen); the sheet is scaled uniformly to fit the widget, centred, and the paper
+fills the whole widget around it. Motion capture is drawn
 as two stick figures side by side, projected from the front or the side.
 """
 
@@ -26,9 +27,11 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from holdframe.core.trajectory import FloatArray, Trajectory, from_events
+from holdframe.ui import theme
 from holdframe.ui.document import Document, Motion
 from holdframe.ui.lines import LineSegments
 from holdframe.ui.sprite import Sprite
+from holdframe.ui.theme import qcolor
 from holdframe.ui.timing_overlay import (
     MIN_STROKE_PX,
     PX_PER_FRAME,
@@ -49,16 +52,16 @@ SHEET_HEIGHT = 640.0
 #: How close (widget px) a click must be to a keyframe to pick it up.
 PICK_RADIUS = 12.0
 
-ORIGINAL_COLOUR = QColor("#2f7fd0")
-RETIMED_COLOUR = QColor("#e8641b")
-PATH_COLOUR = QColor("#9aa3ad")
-INK_COLOUR = QColor("#2b2b2b")
-PAPER_COLOUR = QColor("#fbfaf6")
+ORIGINAL_COLOUR = qcolor(theme.ORIGINAL)
+RETIMED_COLOUR = qcolor(theme.RESULT)
+PATH_COLOUR = qcolor(theme.PATH)
+INK_COLOUR = qcolor(theme.INK)
+PAPER_COLOUR = qcolor(theme.PAPER)
 #: Above this many frame ticks the result's ticks are drawn without antialiasing.
 MANY_TICKS = 1200
 #: A pendulum's rod and pivot.
-ROD_COLOUR = QColor("#5b5f66")
-KEY_COLOUR = QColor("#6a3fb5")
+ROD_COLOUR = qcolor(theme.ROD)
+KEY_COLOUR = qcolor(theme.KEY)
 # Qt's raster engine strokes round joins and caps of wide antialiased pens 20–40× slower than
 # bevel joins and flat caps, which at these widths look the same.
 PATH_PEN = (Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap, Qt.PenJoinStyle.BevelJoin)
@@ -199,6 +202,11 @@ class MotionCanvas(QWidget):
             w, h = SHEET_WIDTH * scale, SHEET_HEIGHT * scale
             self._sheet = (size, QRectF((size[0] - w) / 2, (size[1] - h) / 2, w, h))
         return QRectF(self._sheet[1])  # a copy: a caller may adjust it
+
+    def paper_rect(self) -> QRectF:
+        """The paper the canvas shows, widget pixels: all of the widget (the sheet's scale
+        fits the sheet in it; the paper goes on to the edges, and a motion may too)."""
+        return QRectF(self.rect())
 
     def scale(self) -> float:
         return self.sheet_rect().width() / SHEET_WIDTH
@@ -671,11 +679,9 @@ class MotionCanvas(QWidget):
         pixmap.setDevicePixelRatio(ratio)
         painter = QPainter(pixmap)
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-        painter.fillRect(self.rect(), QColor("#d9dcdf"))
-        sheet = self.sheet_rect()
-        painter.fillRect(sheet, PAPER_COLOUR)
-        painter.setPen(QPen(QColor("#b9bec4"), 1))
-        painter.drawRect(sheet)
+        # paper to every edge: the sheet only fixes the scale, it is not a page on a grey desk
+        painter.fillRect(self.rect(), PAPER_COLOUR)
+        paper = self.paper_rect()
         doc = self.doc
         if self.keyframe_mode and self._drag_keys is not None and len(self._drag_keys) >= 2:
             from holdframe.sources.keyframes import keyframe_trajectory
@@ -686,9 +692,9 @@ class MotionCanvas(QWidget):
             painter.drawPath(self._polyline(preview.points))
         elif doc.motion is None:
             if not self.pending_keys:
-                self._draw_hint(painter, sheet)
+                self._draw_hint(painter, paper)
         elif not self.draws_path and not doc.motion.spec.draws_skeleton:
-            self._draw_hint(painter, sheet, "This motion has one coordinate: see its plots.")
+            self._draw_hint(painter, paper, "This motion has one coordinate: see its plots.")
         elif self.draws_path:
             traj = doc.original
             if doc.motion.spec.turns:  # a rigid body: its scene
@@ -703,12 +709,12 @@ class MotionCanvas(QWidget):
         if self.keyframe_mode or (doc.motion is not None and doc.motion.spec.keyed):
             self._draw_keys(painter)
         if doc.motion is not None:
-            self._draw_legend(painter, sheet)
+            self._draw_legend(painter, paper)
         elif self.keyframe_mode:
             self._draw_caption(
                 painter,
                 "Keyframe mode: click to add keys, drag to move, Delete removes the selected key",
-                sheet,
+                paper,
             )
         painter.end()
         self._base = pixmap
@@ -720,10 +726,10 @@ class MotionCanvas(QWidget):
         painter.drawPixmap(0, 0, self._base_layer())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         if self._recorder is not None and len(self._recorder.points) > 1:
-            painter.fillRect(self.sheet_rect(), PAPER_COLOUR)
+            painter.fillRect(self.rect(), PAPER_COLOUR)
             painter.setPen(QPen(INK_COLOUR, 3.0, *PATH_PEN))
             painter.drawPath(self._polyline(np.asarray(self._recorder.points)))
-            self._draw_caption(painter, "Recording… release to finish", self.sheet_rect())
+            self._draw_caption(painter, "Recording… release to finish", self.paper_rect())
             return
         doc = self.doc
         if doc.motion is None or doc.result is None or self._drag_keys is not None:
@@ -757,8 +763,8 @@ class MotionCanvas(QWidget):
                 if self.insert_frames is not None
                 else "Retime mode: drag a frame along the path; right-click or Delete unpins"
             )
-            sheet = self.sheet_rect()
-            self._draw_caption(painter, text, sheet.adjusted(0, sheet.height() - 34, 0, 0))
+            paper = self.paper_rect()
+            self._draw_caption(painter, text, paper.adjusted(0, paper.height() - 34, 0, 0))
 
     # -- sprites -------------------------------------------------------------------------------
     def sprite_poses(self) -> tuple[FloatArray, FloatArray] | None:
@@ -894,7 +900,7 @@ class MotionCanvas(QWidget):
             (1, doc.result.at(tau)[0], RETIMED_COLOUR, "result"),
         ):
             pts = self.skeleton_points(pose, half)
-            painter.setPen(QPen(QColor("#c9ccd0"), 2))
+            painter.setPen(QPen(qcolor(theme.GROUND), 2))
             ground = sheet.bottom() - 38
             x0 = sheet.left() + half * sheet.width() / 2 + 10
             painter.drawLine(QPointF(x0, ground), QPointF(x0 + sheet.width() / 2 - 20, ground))
@@ -909,7 +915,7 @@ class MotionCanvas(QWidget):
             painter.setPen(INK_COLOUR)
             painter.drawText(QPointF(x0 + 6, sheet.top() + 20), label)
         view = "side" if self.side_view else "front"
-        painter.setPen(QColor("#6b7178"))
+        painter.setPen(qcolor(theme.MUTED))
         painter.drawText(
             QPointF(sheet.left() + 12, sheet.bottom() - 12),
             f"motion capture, {view} view (View ▸ Motion Capture Side View)",
@@ -920,7 +926,7 @@ class MotionCanvas(QWidget):
         """The fixed geometry of a physics scene (floor, walls, steps)."""
         painter.save()
         painter.setClipRect(self.sheet_rect())
-        painter.setPen(QPen(QColor("#b8aa92"), 4.0, *PATH_PEN))
+        painter.setPen(QPen(qcolor(theme.SCENERY), 4.0, *PATH_PEN))
         for seg in segments:
             if len(seg) == 4:
                 painter.drawLine(self.to_widget(seg[0], seg[1]), self.to_widget(seg[2], seg[3]))
@@ -934,21 +940,21 @@ class MotionCanvas(QWidget):
         for i, k in enumerate(keys):
             c = self.to_widget(*k)
             selected = i == self.selected_key
-            painter.setPen(QPen(QColor("white"), 2))
-            painter.setBrush(KEY_COLOUR if not selected else QColor("#e8641b"))
+            painter.setPen(QPen(qcolor(theme.WHITE), 2))
+            painter.setBrush(KEY_COLOUR if not selected else RETIMED_COLOUR)
             painter.drawEllipse(c, 7.5, 7.5)
-            painter.setPen(QColor("white"))
+            painter.setPen(qcolor(theme.WHITE))
             painter.drawText(
                 QRectF(c.x() - 8, c.y() - 8, 16, 16), Qt.AlignmentFlag.AlignCenter, str(i + 1)
             )
         painter.setBrush(Qt.BrushStyle.NoBrush)
 
-    def _draw_legend(self, painter: QPainter, sheet: QRectF) -> None:
+    def _draw_legend(self, painter: QPainter, paper: QRectF) -> None:
         font = QFont(self.font())
         font.setPointSizeF(max(font.pointSizeF(), 9.0))
         painter.setFont(font)
-        x = sheet.left() + 12
-        y = sheet.top() + 20
+        x = paper.left() + 12
+        y = paper.top() + 20
         if self.doc.motion is not None and self.doc.motion.spec.draws_skeleton:
             return
         for label, colour in (("original", ORIGINAL_COLOUR), ("result", RETIMED_COLOUR)):
@@ -959,26 +965,26 @@ class MotionCanvas(QWidget):
             painter.drawText(QPointF(x + 15, y), label)
             x += 15 + painter.fontMetrics().horizontalAdvance(label) + 18
         painter.setBrush(Qt.BrushStyle.NoBrush)
-        painter.setPen(QColor("#6b7178"))
+        painter.setPen(qcolor(theme.MUTED))
         painter.drawText(QPointF(x, y), f"ticks: one per frame at {self.doc.chart_fps:g} fps")
 
-    def _draw_hint(self, painter: QPainter, sheet: QRectF, text: str | None = None) -> None:
+    def _draw_hint(self, painter: QPainter, paper: QRectF, text: str | None = None) -> None:
         if text is None:
             text = (
                 "Click to place keyframes; drag a key to move it."
                 if self.keyframe_mode
                 else "Press and drag to draw a motion.\nPause while dragging to make a hold."
             )
-        painter.setPen(QColor("#7a8088"))
+        painter.setPen(qcolor(theme.HINT))
         font = QFont(self.font())
         font.setPointSizeF(font.pointSizeF() * 1.4)
         painter.setFont(font)
-        painter.drawText(sheet, Qt.AlignmentFlag.AlignCenter, text)
+        painter.drawText(paper, Qt.AlignmentFlag.AlignCenter, text)
 
-    def _draw_caption(self, painter: QPainter, text: str, sheet: QRectF) -> None:
-        painter.setPen(QColor("#7a8088"))
+    def _draw_caption(self, painter: QPainter, text: str, paper: QRectF) -> None:
+        painter.setPen(qcolor(theme.HINT))
         painter.drawText(
-            sheet.adjusted(12, 8, -12, -8),
+            paper.adjusted(12, 8, -12, -8),
             Qt.AlignmentFlag.AlignTop | Qt.AlignmentFlag.AlignLeft,
             text,
         )

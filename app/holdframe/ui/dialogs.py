@@ -22,17 +22,11 @@ from PySide6.QtWidgets import (
 from holdframe.core.methods import METHODS, MethodSummary, compare_summary
 from holdframe.core.metrics import timing_reference
 from holdframe.sources.physics import COMMON, SCENES
+from holdframe.ui import theme
 from holdframe.ui.background import LatestJob
 from holdframe.ui.document import Document
 from holdframe.ui.panel import cache_axes, fast_curve, hold_edge_text, path_decimated
 from holdframe.workers import run_in_worker
-
-METHOD_COLOURS = {
-    "animation-bilateral": "#e8641b",
-    "image-bilateral": "#8e44ad",
-    "keyframe-ease": "#27ae60",
-    "cartoon": "#c0392b",
-}
 
 
 class SimulateDialog(QDialog):
@@ -121,7 +115,7 @@ class CompareWindow(QDialog):
         self.setWindowTitle("Compare Methods — Holdframe")
         self.resize(900, 640)
         layout = QVBoxLayout(self)
-        self.plot = pg.PlotWidget(background="w")
+        self.plot = pg.PlotWidget(background=theme.WHITE)
         self.plot.addLegend(offset=(10, 10))
         self.plot.showGrid(x=True, y=True, alpha=0.15)
         cache_axes(self.plot.getPlotItem())
@@ -135,7 +129,7 @@ class CompareWindow(QDialog):
         layout.addWidget(self.table)
         self.note = QLabel()
         self.note.setWordWrap(True)
-        self.note.setStyleSheet("color: #6b7178;")
+        self.note.setStyleSheet(f"color: {theme.MUTED};")
         layout.addWidget(self.note)
         self.note.setText(
             "Each method runs with its settings from the panel. Time near extreme poses counts "
@@ -263,7 +257,7 @@ class CompareWindow(QDialog):
             self._original_curve = self.plot.plot(
                 *path_decimated(traj.points[:, 0], traj.points[:, 1]),
                 name="original path",
-                pen=pg.mkPen("#9aa3ad", width=4),
+                pen=pg.mkPen(theme.PATH, width=4),
             )
         else:
             column = self._column()
@@ -277,12 +271,12 @@ class CompareWindow(QDialog):
                     traj.t,
                     traj.points[:, column],
                     name="original",
-                    pen=pg.mkPen("#2f7fd0", width=2),
+                    pen=pg.mkPen(theme.ORIGINAL, width=2),
                 )
             )
         for name, spec in METHODS.items():
             curve = self.plot.plot(
-                [], [], name=spec.label, pen=pg.mkPen(METHOD_COLOURS[name], width=2)
+                [], [], name=spec.label, pen=pg.mkPen(theme.METHOD_COLOURS[name], width=2)
             )
             # a path's x is not time: binning it by x would tear the path apart
             self._curves[name] = curve if path_like else fast_curve(curve)
@@ -329,8 +323,8 @@ class CompareWindow(QDialog):
             item = QTableWidgetItem(text)
             if c:
                 item.setTextAlignment(Qt.AlignmentFlag.AlignCenter)
-            if name in METHOD_COLOURS and c == 0:
-                item.setForeground(pg.mkColor(METHOD_COLOURS[name]))
+            if name in theme.METHOD_COLOURS and c == 0:
+                item.setForeground(pg.mkColor(theme.METHOD_COLOURS[name]))
             self.table.setItem(r, c, item)
 
     def figures_table(self) -> list[list[str]]:

@@ -14,12 +14,13 @@ import shiboken6
 from PySide6.QtCore import QPointF, Qt
 from PySide6.QtGui import QPainter, QPixmap, QPolygonF
 
+from holdframe.ui import theme
 from holdframe.ui.document import Document
 from holdframe.ui.lines import DataItem
 from holdframe.ui.timing_overlay import shown_holds
 
-BRUSH = pg.mkBrush("#c0392b")
-PEN = pg.mkPen("w", width=1)
+BRUSH = pg.mkBrush(theme.HOLD)
+PEN = pg.mkPen(theme.WHITE, width=1)
 #: A marker's height and width (device pixels).
 MARKER_PX = 11
 #: Room a hold's label ("×18") takes along the warp plot's time axis, device pixels: of labels
@@ -125,7 +126,7 @@ class HoldPlotMarkers:
         )
         # labels are kept and reused: making and removing items costs more than the drawing
         while len(self.labels) < len(shown):
-            text = pg.TextItem("", color="#c0392b", anchor=(0, 1))
+            text = pg.TextItem("", color=theme.HOLD, anchor=(0, 1))
             panel.warp_plot.addItem(text, ignoreBounds=True)
             self.labels.append(text)
         for label, (caption, x, y, _frames) in zip(self.labels, shown, strict=False):

@@ -9,13 +9,15 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt, Signal
-from PySide6.QtGui import QColor, QMouseEvent, QPainter, QPen
+from PySide6.QtGui import QMouseEvent, QPainter, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
+from holdframe.ui import theme
 from holdframe.ui.document import Document
+from holdframe.ui.theme import qcolor
 
-KEY_COLOUR = QColor("#6a3fb5")
-SELECTED_COLOUR = QColor("#e8641b")
+KEY_COLOUR = qcolor(theme.KEY)
+SELECTED_COLOUR = qcolor(theme.RESULT)
 
 
 class KeyStrip(QWidget):
@@ -64,17 +66,17 @@ class KeyStrip(QWidget):
     def paintEvent(self, _event) -> None:
         painter = QPainter(self)
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-        painter.fillRect(self.rect(), QColor("#f1f2f4"))
+        painter.fillRect(self.rect(), qcolor(theme.STRIP))
         mid = self.height() / 2
-        painter.setPen(QPen(QColor("#b9bec4"), 1))
+        painter.setPen(QPen(qcolor(theme.RULE), 1))
         painter.drawLine(QPointF(10, mid), QPointF(self.width() - 10, mid))
         timing = self._timing()
         if timing is None:
-            painter.setPen(QColor("#7a8088"))
+            painter.setPen(qcolor(theme.HINT))
             painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, "key times (keyframes)")
             return
         px = self.x_of(self.doc.playhead)
-        painter.setPen(QPen(QColor("#2b2b2b"), 1.5))
+        painter.setPen(QPen(qcolor(theme.INK), 1.5))
         painter.drawLine(QPointF(px, 2), QPointF(px, self.height() - 2))
         for i, (t, h) in enumerate(zip(*timing, strict=True)):
             colour = SELECTED_COLOUR if i == self.selected else KEY_COLOUR
@@ -84,7 +86,7 @@ class KeyStrip(QWidget):
             painter.setPen(Qt.PenStyle.NoPen)
             painter.setBrush(colour)
             painter.drawEllipse(QPointF(x, mid), 7, 7)
-            painter.setPen(QColor("white"))
+            painter.setPen(qcolor(theme.WHITE))
             painter.drawText(
                 QRectF(x - 7, mid - 7, 14, 14), Qt.AlignmentFlag.AlignCenter, str(i + 1)
             )

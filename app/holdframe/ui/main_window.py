@@ -42,6 +42,7 @@ from holdframe.motion import RIGID, kind_named
 from holdframe.resources import asset
 from holdframe.snapshot import AUTOSAVE_KEY, autosave_json
 from holdframe.sources.physics import rigid_body_info, simulate
+from holdframe.ui import theme
 from holdframe.ui.autosave import Autosaver, orphaned_autosaves, remove_orphan
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.dialogs import CompareWindow, SimulateDialog
@@ -358,9 +359,9 @@ class MainWindow(QMainWindow):
 
     def _show_mode(self, *_args) -> None:
         if self.canvas.retime_mode:
-            self.mode_label.setText("<b style='color:#e8641b'>Retime mode</b>")
+            self.mode_label.setText(f"<b style='color:{theme.RESULT}'>Retime mode</b>")
         elif self.canvas.keyframe_mode:
-            self.mode_label.setText("<b style='color:#6a3fb5'>Keyframe mode</b>")
+            self.mode_label.setText(f"<b style='color:{theme.KEY}'>Keyframe mode</b>")
         else:
             self.mode_label.setText("Record mode")
 

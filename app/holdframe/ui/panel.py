@@ -40,15 +40,16 @@ from holdframe.core.params import Param
 from holdframe.core.speed import retimed_speed_curve, speed_curve
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.motion import RIGID
+from holdframe.ui import theme
 from holdframe.ui.document import ABF, Document
 from holdframe.ui.lines import Curve
 
-ORIGINAL_PEN = {"color": "#2f7fd0", "width": 2}
-RETIMED_PEN = {"color": "#e8641b", "width": 2}
-IDENTITY_PEN = {"color": "#9aa3ad", "width": 1.5, "style": Qt.PenStyle.DashLine}
-PLAYHEAD_PEN = {"color": "#2b2b2b", "width": 1.5}
+ORIGINAL_PEN = {"color": theme.ORIGINAL, "width": 2}
+RETIMED_PEN = {"color": theme.RESULT, "width": 2}
+IDENTITY_PEN = {"color": theme.PATH, "width": 1.5, "style": Qt.PenStyle.DashLine}
+PLAYHEAD_PEN = {"color": theme.INK, "width": 1.5}
 #: The result's figures while they are the last result's, shown until the new ones are measured.
-STALE_FIGURE_COLOUR = "#9aa3ad"
+STALE_FIGURE_COLOUR = theme.PATH
 #: How long (ms) after a change the last result's figures turn grey if the new ones have not
 #: arrived (quick figures arrive sooner, and would only flash grey).
 STALE_FIGURES_GREY_MS = 60
@@ -428,7 +429,7 @@ class MethodControls(QWidget):
             form.addRow(p.label, self._make(p, space))
         note = QLabel(self.spec.description)
         note.setWordWrap(True)
-        note.setStyleSheet("color: #6b7178;")
+        note.setStyleSheet(f"color: {theme.MUTED};")
         form.addRow(note)
 
     def _make(self, p: Param, space: str) -> QWidget:
@@ -543,7 +544,7 @@ class FilterPanel(QWidget):
         layout.setContentsMargins(6, 6, 6, 6)
         layout.addWidget(self._build_controls())
         self.plots = PlotGrid()
-        self.plots.setBackground("w")
+        self.plots.setBackground(theme.WHITE)
         self.plots.setMinimumHeight(360)
         layout.addWidget(self.plots, 1)
         self.figures = FiguresView()
@@ -773,8 +774,8 @@ class FilterPanel(QWidget):
             self._layout_key = key
         self._columns = [c for _, c in columns]
         if self._layout_key != self._titled:  # titles re-lay out: once
-            self._row_plots[0].setTitle("Original", color="#2f7fd0")
-            self.plots.getItem(0, 1).setTitle("Result", color="#e8641b")
+            self._row_plots[0].setTitle("Original", color=theme.ORIGINAL)
+            self.plots.getItem(0, 1).setTitle("Result", color=theme.RESULT)
             self._titled = self._layout_key
         motion = result.motion
         # the original's curves change only with the motion (not on every control change)
@@ -801,8 +802,8 @@ class FilterPanel(QWidget):
         if result.grid_warp is not None:
             show(self.warp_curve, result.grid_t, result.grid_warp)
             title = (
-                "warp t'(t) <span style='color:#e8641b'>result</span> · "
-                "<span style='color:#9aa3ad'>identity</span> · flat = hold"
+                f"warp t'(t) <span style='color:{theme.RESULT}'>result</span> · "
+                f"<span style='color:{theme.PATH}'>identity</span> · flat = hold"
             )
         else:  # a short title: a long one widens the layout past the panel
             show(self.warp_curve, np.zeros(0), np.zeros(0))
@@ -916,7 +917,7 @@ class FilterPanel(QWidget):
             measured = not math.isnan(f.path_deviation)
             distance = f"{f.path_deviation:,.1f} {space}" if measured else "measuring…"
             backwards = {True: "yes", False: "no", None: "…"}[f.runs_backwards]
-            colour = STALE_FIGURE_COLOUR if grey else "#c0392b"
+            colour = STALE_FIGURE_COLOUR if grey else theme.HOLD
             off_path = (
                 f"<tr><td>Largest distance from the path</td><td colspan='3'>"
                 f"<b style='color:{colour}'>{distance}</b> · time runs backwards: "
@@ -929,7 +930,7 @@ class FilterPanel(QWidget):
         pending = math.isnan(share)  # measured off the GUI thread, arriving shortly
         edge_after = "…" if pending else hold_edge_text(f.hold_edge_speed_after)
         spikes_after = "…" if pending else f"{100 * f.speed_spikes_after:.1f}%"
-        after = STALE_FIGURE_COLOUR if grey else "#e8641b"
+        after = STALE_FIGURE_COLOUR if grey else theme.RESULT
         self.figures.setText(
             "<table cellspacing='6'>"
             f"<tr><td>Duration</td><td><b>{f.duration:.2f} s</b></td>"

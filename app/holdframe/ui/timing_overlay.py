@@ -11,7 +11,7 @@ All positions here are widget pixels unless named otherwise; times are seconds.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
@@ -19,9 +19,40 @@ from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
 
 from holdframe.core.timing import Hold
 from holdframe.core.trajectory import FloatArray, Trajectory
+from holdframe.ui import theme
+from holdframe.ui.theme import qcolor
 
 if TYPE_CHECKING:
-    from holdframe.ui.canvas import MotionCanvas
+    from holdframe.ui.document import Document
+    from holdframe.ui.sprite import Sprite
+
+
+class CanvasView(Protocol):
+    """What the overlay reads of the canvas it draws on and picks in (`canvas.MotionCanvas`).
+
+    Named here, so that this module needs nothing of the canvas's: the canvas uses the
+    overlay, never the other way round.
+    """
+
+    doc: Document
+    sprite: Sprite
+    onion_every: int
+    onion_count: int
+    show_original_sprite: bool
+
+    @property
+    def draws_path(self) -> bool: ...
+
+    def to_widget(self, x: float, y: float) -> QPointF: ...
+
+    def sheet_rect(self) -> QRectF: ...
+
+    def paper_rect(self) -> QRectF: ...
+
+    def scale(self) -> float: ...
+
+    def font(self) -> QFont: ...
+
 
 #: How far (widget px) above its pose a hold marker sits.
 MARKER_OFFSET = 42.0
@@ -36,10 +67,12 @@ MIN_STROKE_PX = 4.0
 #: How close (widget px) a press must be to a frame handle or marker to pick it.
 HANDLE_RADIUS = 9.0
 
-HOLD_COLOUR = QColor("#c0392b")
-INSERTED_COLOUR = QColor("#8e44ad")
-PIN_COLOUR = QColor("#1e8449")
-HANDLE_COLOUR = QColor("#e8641b")
+HOLD_COLOUR = qcolor(theme.HOLD)
+INSERTED_COLOUR = qcolor(theme.INSERTED)
+PIN_COLOUR = qcolor(theme.PIN)
+HANDLE_COLOUR = qcolor(theme.RESULT)
+WHITE = qcolor(theme.WHITE)
+INK_COLOUR = qcolor(theme.INK)
 
 
 @dataclass(frozen=True)
@@ -70,20 +103,20 @@ def shown_holds(doc) -> list[Hold]:
     return [h for h in doc.holds if h.length > 0 or start + tolerance < h.source < end - tolerance]
 
 
-def hold_markers(canvas: MotionCanvas) -> list[HoldMarker]:
+def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
     """The markers of the document's holds (`shown_holds`), at the poses they rest at."""
     doc = canvas.doc
     if doc.original is None or not canvas.draws_path:
         return []
     markers = []
-    sheet = canvas.sheet_rect()
+    paper = canvas.paper_rect()
     tolerance = doc._tolerance()
     holds = shown_holds(doc)
     poses = doc.original.at(np.array([h.source for h in holds])) if holds else []
     for hold, pose in zip(holds, poses, strict=True):
         frames = doc.hold_frames(hold)
         anchor = canvas.to_widget(pose[0], pose[1])
-        above = anchor.y() - MARKER_OFFSET > sheet.top() + MARKER_SIZE
+        above = anchor.y() - MARKER_OFFSET > paper.top() + MARKER_SIZE
         at = QPointF(anchor.x(), anchor.y() + (-MARKER_OFFSET if above else MARKER_OFFSET))
         for _ in range(len(markers)):  # markers of poses at one place stack upwards
             if not any(
@@ -111,7 +144,7 @@ def marker_at(markers: list[HoldMarker], pos: QPointF) -> HoldMarker | None:
     return best
 
 
-def frame_handles(canvas: MotionCanvas) -> tuple[FloatArray, FloatArray]:
+def frame_handles(canvas: CanvasView) -> tuple[FloatArray, FloatArray]:
     """Output times of the result's chart frames and their poses (N × 2, widget px)."""
     doc = canvas.doc
     frames = doc.chart_times()
@@ -125,7 +158,7 @@ def frame_handles(canvas: MotionCanvas) -> tuple[FloatArray, FloatArray]:
     return frames, np.c_[r.left() + poses[:, 0] * s, r.top() + poses[:, 1] * s]
 
 
-def handle_at(canvas: MotionCanvas, pos: QPointF) -> float | None:
+def handle_at(canvas: CanvasView, pos: QPointF) -> float | None:
     """Output time of the frame handle under ``pos``; in a hold, the one nearest the playhead."""
     times, xy = frame_handles(canvas)
     if not len(times):
@@ -182,7 +215,7 @@ def _diamond(c: QPointF, r: float) -> QPolygonF:
 
 
 def draw_hold_markers(
-    painter: QPainter, canvas: MotionCanvas, markers: list[HoldMarker], selected: float | None
+    painter: QPainter, canvas: CanvasView, markers: list[HoldMarker], selected: float | None
 ) -> None:
     """Diamonds above the held poses with their length in frames and weight."""
     font = QFont(canvas.font())
@@ -193,11 +226,11 @@ def draw_hold_markers(
     for m in markers:
         colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
         is_selected = selected is not None and abs(m.hold.source - selected) <= doc._tolerance()
-        painter.setPen(QPen(QColor("white") if not is_selected else QColor("#2b2b2b"), 2))
+        painter.setPen(QPen(WHITE if not is_selected else INK_COLOUR, 2))
         painter.setBrush(colour)
         if m.frames == 0:  # an extreme passed without a rest: hollow, drag up to hold it
             painter.setPen(QPen(colour, 2))
-            painter.setBrush(QColor("white"))
+            painter.setBrush(WHITE)
         painter.drawPolygon(_diamond(m.at, MARKER_SIZE + (2 if is_selected else 0)))
         if m.frames == 0 and not is_selected:
             continue
@@ -230,7 +263,7 @@ def _label_image(text: str, colour: QColor, font: QFont, ratio: float) -> QPixma
         p.setRenderHint(QPainter.RenderHint.Antialiasing)
         p.setFont(font)
         box = QRectF(1, 1, 90, 18)
-        p.setPen(QColor("white"))
+        p.setPen(WHITE)
         for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1)):
             p.drawText(box.translated(dx, dy), Qt.AlignmentFlag.AlignVCenter, text)
         p.setPen(colour)
@@ -248,7 +281,7 @@ def draw_hold_leaders(painter: QPainter, markers: list[HoldMarker]) -> None:
         painter.drawLine(m.anchor, m.at)
 
 
-def draw_frame_handles(painter: QPainter, canvas: MotionCanvas, retime_mode: bool) -> None:
+def draw_frame_handles(painter: QPainter, canvas: CanvasView, retime_mode: bool) -> None:
     """Pinned frames as green squares; in Retime mode every frame as a small round handle."""
     doc = canvas.doc
     if not retime_mode and not doc.timing.pins:
@@ -258,10 +291,10 @@ def draw_frame_handles(painter: QPainter, canvas: MotionCanvas, retime_mode: boo
         return
     if retime_mode:
         painter.setPen(QPen(HANDLE_COLOUR, 1.5))
-        painter.setBrush(QColor("white"))
+        painter.setBrush(WHITE)
         for x, y in xy:
             painter.drawEllipse(QPointF(x, y), 3.5, 3.5)
-    painter.setPen(QPen(QColor("white"), 1.5))
+    painter.setPen(QPen(WHITE, 1.5))
     painter.setBrush(PIN_COLOUR)
     for out_t, _source in doc.timing.pins:
         i = int(np.argmin(np.abs(times - out_t)))
@@ -269,7 +302,7 @@ def draw_frame_handles(painter: QPainter, canvas: MotionCanvas, retime_mode: boo
     painter.setBrush(Qt.BrushStyle.NoBrush)
 
 
-def onion_frames(canvas: MotionCanvas) -> list[tuple[str, float, float, int]]:
+def onion_frames(canvas: CanvasView) -> list[tuple[str, float, float, int]]:
     """The onion skin's ghosts: (which, output time, opacity, frames held) per ghost.
 
     Every ``onion_every``-th chart frame, ``onion_count`` before and after the playhead, of the
@@ -302,7 +335,7 @@ def onion_frames(canvas: MotionCanvas) -> list[tuple[str, float, float, int]]:
     return out
 
 
-def draw_onion_skin(painter: QPainter, canvas: MotionCanvas, colours: dict[str, QColor]) -> None:
+def draw_onion_skin(painter: QPainter, canvas: CanvasView, colours: dict[str, QColor]) -> None:
     """Ghost sprites of the frames `onion_frames` names; a held ghost is labelled "×N"."""
     doc = canvas.doc
     size = canvas.sprite.size * min(max(canvas.scale(), 0.6), 1.6) * 0.8
