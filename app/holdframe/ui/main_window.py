@@ -182,7 +182,8 @@ class MainWindow(QMainWindow):
 
         self._build_menus()
         # Enter in a number box: the keyboard goes back to the canvas (Space plays, ←/→ step)
-        self.panel.entered.connect(lambda: self.canvas.setFocus(Qt.FocusReason.OtherFocusReason))
+        for controls in (self.panel, self.timing_panel):
+            controls.entered.connect(lambda: self.canvas.setFocus(Qt.FocusReason.OtherFocusReason))
         self.doc.fileChanged.connect(self._update_title)
         self.doc.undo_stack.indexChanged.connect(self._edited)
         self.canvas.recordingChanged.connect(self._recording_changed)
@@ -239,7 +240,10 @@ class MainWindow(QMainWindow):
         undo = self.doc.undo_stack.createUndoAction(self, "&Undo")
         undo.setShortcut(QKeySequence.StandardKey.Undo)
         redo = self.doc.undo_stack.createRedoAction(self, "&Redo")
-        redo.setShortcuts([QKeySequence(QKeySequence.StandardKey.Redo), QKeySequence("Ctrl+Y")])
+        # the README's Ctrl+Shift+Z and Ctrl+Y on every platform, and the platform's own
+        redo_keys = [QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")]
+        platform = QKeySequence.keyBindings(QKeySequence.StandardKey.Redo)
+        redo.setShortcuts(redo_keys + [k for k in platform if k not in redo_keys])
         edit.addAction(undo)
         edit.addAction(redo)
         self.addAction(undo)

@@ -15,7 +15,6 @@ import numpy as np
 import pyqtgraph as pg
 from PySide6.QtCore import QRectF, Qt, QTimer, Signal
 from PySide6.QtWidgets import (
-    QAbstractSpinBox,
     QCheckBox,
     QComboBox,
     QDoubleSpinBox,
@@ -25,7 +24,6 @@ from PySide6.QtWidgets import (
     QGroupBox,
     QHBoxLayout,
     QLabel,
-    QLineEdit,
     QSlider,
     QSpinBox,
     QStackedWidget,
@@ -43,6 +41,7 @@ from holdframe.motion import RIGID
 from holdframe.ui import theme
 from holdframe.ui.document import ABF, Document
 from holdframe.ui.lines import Curve
+from holdframe.ui.number_boxes import wire_number_boxes
 
 ORIGINAL_PEN = {"color": theme.ORIGINAL, "width": 2}
 RETIMED_PEN = {"color": theme.RESULT, "width": 2}
@@ -577,10 +576,7 @@ class FilterPanel(QWidget):
         doc.figuresChanged.connect(self._show_figures)
         self._show_params()
         self.refresh()
-        for spin in self.findChildren(QAbstractSpinBox):
-            edit = spin.findChild(QLineEdit)
-            if edit is not None:
-                edit.returnPressed.connect(self.entered)
+        wire_number_boxes(self, self.entered.emit)
 
     # -- controls ------------------------------------------------------------------------------
     def _build_controls(self) -> QWidget:

@@ -3,7 +3,7 @@ playback stepping and onion skin. Every edit goes to the document (undoable); it
 
 from __future__ import annotations
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import Qt, Signal
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
@@ -29,6 +29,7 @@ from holdframe.core.timing import (
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.document import Document
 from holdframe.ui.key_strip import KeyStrip
+from holdframe.ui.number_boxes import wire_number_boxes
 from holdframe.ui.panel import shows
 from holdframe.ui.player import Player
 from holdframe.ui.timing_overlay import shown_holds
@@ -59,7 +60,14 @@ class _Row(QHBoxLayout):
 
 
 class TimingPanel(QWidget):
-    """Direct timing controls for one document, its canvas and its player."""
+    """Direct timing controls for one document, its canvas and its player.
+
+    Signals:
+        entered: Enter was pressed in one of its number boxes (the value is taken); the window
+            gives the keyboard back to the player then, as for the filter panel's.
+    """
+
+    entered = Signal()
 
     def __init__(
         self, doc: Document, canvas: MotionCanvas, player: Player, parent: QWidget | None = None
@@ -208,6 +216,7 @@ class TimingPanel(QWidget):
         doc.resultChanged.connect(self.refresh)
         doc.timingChanged.connect(self.refresh)
         canvas.holdSelected.connect(self.select_hold)
+        wire_number_boxes(self, self.entered.emit)
         self.refresh()
         self._show_keys()
 
