@@ -2,9 +2,25 @@
 
 from __future__ import annotations
 
+import pyqtgraph as pg
 import pytest
-from PySide6.QtCore import Qt
-from PySide6.QtWidgets import QApplication
+from PySide6.QtCore import QPoint, QRect, Qt
+from PySide6.QtGui import QColor
+from PySide6.QtWidgets import (
+    QAbstractButton,
+    QAbstractScrollArea,
+    QAbstractSpinBox,
+    QApplication,
+    QComboBox,
+    QLabel,
+    QLineEdit,
+    QSlider,
+    QTextEdit,
+    QWidget,
+)
+
+from holdframe.resources import asset
+from holdframe.ui import theme
 
 CTRL = Qt.KeyboardModifier.ControlModifier
 CTRL_SHIFT = Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier
@@ -72,3 +88,145 @@ def test_ctrl_z_while_typing_undoes_the_typing_not_the_document(window, qtbot):
     qtbot.keyClick(spin, Qt.Key.Key_Z, CTRL)
     assert window.doc.undo_stack.count() == steps  # nothing was taken, nothing undone
     assert spin.lineEdit().text() != text
+
+
+# -- the window at 1024 × 700 and 1600 × 1000 ------------------------------------------------
+
+WALK = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
+SIZES = [(1024, 700), (1600, 1000)]
+CONTROLS = (QAbstractSpinBox, QAbstractButton, QComboBox, QSlider, QLineEdit, QLabel)
+
+
+def show_kind(window, qtbot, kind: str) -> None:
+    if kind == "sketch":
+        window.open_example("stroke")
+    elif kind == "keyframes":
+        window.new_keyframes()
+        for x, y in ((200, 400), (480, 200), (760, 420)):
+            window.canvas.add_key(x, y)
+        assert window.timing_panel.keys_box.isVisible()
+    elif kind == "rigid":
+        assert window.simulate("tumble", {})
+    else:
+        assert window.open_file(WALK)
+    QApplication.processEvents()
+
+
+def window_rect(widget, window) -> QRect:
+    return QRect(widget.mapTo(window, QPoint(0, 0)), widget.size())
+
+
+def cut_off(window) -> list[str]:
+    """The visible controls and plots of ``window`` that are not shown whole: partly outside
+    an ancestor (except below a scroll area's fold: it scrolls) or narrower than they need."""
+    found = []
+    shown = [
+        w
+        for w in window.findChildren(QWidget)
+        if isinstance(w, (*CONTROLS, pg.GraphicsView, QTextEdit)) and w.isVisibleTo(window)
+    ]
+    for w in shown:
+        if isinstance(w, QLineEdit) and isinstance(w.parentWidget(), QAbstractSpinBox):
+            continue  # a spin box's own line: the spin box is checked
+        rect = window_rect(w, window)
+        name = f"{type(w).__name__} {getattr(w, 'text', lambda: '')()!r}"
+        if isinstance(w, QAbstractSpinBox):  # its text fits beside its arrows
+            edit = w.lineEdit()
+            if edit.fontMetrics().horizontalAdvance(w.text()) > edit.width() - 2:
+                found.append(f"{name}: its text is wider than its box")
+        elif isinstance(w, QComboBox | QAbstractButton | QSlider):
+            least = w.minimumSizeHint()
+            if w.width() < least.width() or w.height() < least.height():
+                found.append(f"{name}: {w.size().toTuple()} < {least.toTuple()}")
+        a = w.parentWidget()
+        while a is not None and a is not window:
+            outer = window_rect(a, window)
+            scrolls = isinstance(a.parentWidget(), QAbstractScrollArea) and (
+                a is a.parentWidget().viewport()
+            )
+            if scrolls:  # only up and down, and then with a scroll bar
+                inside = outer.left() <= rect.left() and rect.right() <= outer.right()
+                area = a.parentWidget()
+                if rect.bottom() > outer.bottom() and not area.verticalScrollBar().isVisible():
+                    found.append(f"{name}: below {type(area).__name__} without a scroll bar")
+            else:
+                inside = outer.contains(rect)
+            if not inside:
+                found.append(f"{name}: {rect.getRect()} outside {type(a).__name__}")
+                break
+            if scrolls:
+                rect = rect.intersected(outer)  # what the scroll area shows of it
+                if rect.isEmpty():
+                    break  # all of it below the fold: scrolled to
+            a = a.parentWidget()
+    length = window.timing_panel.length
+    if length.isVisibleTo(window):
+        text_width = length.fontMetrics().horizontalAdvance(length.text())
+        if text_width > length.contentsRect().width() - 4:
+            found.append(f"the hold's length {length.text()!r} is cut off")
+    return found
+
+
+@pytest.mark.parametrize("size", SIZES, ids=lambda s: f"{s[0]}x{s[1]}")
+@pytest.mark.parametrize("kind", ["sketch", "keyframes", "rigid", "mocap"])
+def test_nothing_is_cut_off(window, qtbot, kind, size):
+    show_kind(window, qtbot, kind)
+    window.resize(*size)
+    qtbot.waitUntil(lambda: window.size().toTuple() == size, timeout=2000)
+    QApplication.processEvents()
+    assert cut_off(window) == []
+    # the canvas keeps a useful size, and the plots show their Result column
+    assert window.canvas.width() >= 480 and window.canvas.height() >= 300
+    result = window.panel.plots.getItem(0, 1)
+    assert result.sceneBoundingRect().right() <= window.panel.plots.viewport().width() + 1
+
+
+def test_the_panel_is_never_squeezed_past_its_controls(window, qtbot):
+    window.open_example("stroke")
+    window.resize(1024, 700)
+    splitter = window.centralWidget()
+    splitter.setSizes([2000, 10])  # the user drags the handle all the way right
+    QApplication.processEvents()
+    assert cut_off(window) == []
+    splitter.setSizes([10, 2000])
+    QApplication.processEvents()
+    assert cut_off(window) == []
+    assert window.canvas.width() >= 480
+
+
+@pytest.mark.parametrize("size", SIZES, ids=lambda s: f"{s[0]}x{s[1]}")
+def test_the_paper_fills_the_canvas(window, qtbot, size):
+    window.open_example("stroke")
+    window.resize(*size)
+    QApplication.processEvents()
+    image = window.canvas.grab().toImage()
+    w, h = image.width(), image.height()
+    paper = QColor(theme.PAPER).rgb()
+    edges = [(x, y) for x in (1, w // 2, w - 2) for y in (1, h - 2)]
+    edges += [(1, h // 2), (w - 2, h // 2)]
+    assert [image.pixelColor(x, y).name() for x, y in edges if image.pixel(x, y) != paper] == []
+
+
+# -- keyframes land under the click ----------------------------------------------------------
+
+
+@pytest.mark.parametrize("start", ["empty", "example"])
+def test_each_key_lands_exactly_under_its_click(window, qtbot, start):
+    if start == "example":
+        window.open_example("stroke")
+    else:
+        window.new_document()
+    canvas = window.canvas
+    qtbot.keyClick(canvas, Qt.Key.Key_K)
+    assert canvas.keyframe_mode
+    QApplication.processEvents()  # a user's next click comes after the window is laid out
+    clicks = [QPoint(140, 300), QPoint(300, 120), QPoint(420, 330), QPoint(250, 260)]
+    for n, click in enumerate(clicks, start=1):
+        qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=click)
+        QApplication.processEvents()
+        keys = canvas.keys()
+        assert len(keys) == n
+        for key, placed in zip(keys, clicks[:n], strict=True):
+            shown = canvas.to_widget(*key)
+            assert abs(shown.x() - placed.x()) <= 1 and abs(shown.y() - placed.y()) <= 1
+    assert window.timing_panel.keys_box.isVisible()

@@ -8,7 +8,7 @@ import os
 from collections.abc import Iterator
 from pathlib import Path
 
-from PySide6.QtCore import QStandardPaths, Qt, QTimer, Signal
+from PySide6.QtCore import QSize, QStandardPaths, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
     QActionGroup,
@@ -128,6 +128,20 @@ class ExportDialog(QDialog):
         return io.format_named(self.format.currentData())
 
 
+class PanelScroll(QScrollArea):
+    """The filter panel's scroll area: as narrow as the panel's least width and its scroll bar,
+    never narrower (it scrolls up and down, never sideways, so nothing of it is cut off)."""
+
+    def minimumSizeHint(self) -> QSize:
+        hint = super().minimumSizeHint()
+        inner = self.widget()
+        if inner is None:
+            return hint
+        bar = self.verticalScrollBar().sizeHint().width()
+        width = inner.minimumSizeHint().width() + bar + 2 * self.frameWidth()
+        return QSize(max(width, hint.width()), hint.height())
+
+
 class MainWindow(QMainWindow):
     """Holdframe's window. ``data_dir`` holds the autosaves and the recent-files list.
 
@@ -164,12 +178,13 @@ class MainWindow(QMainWindow):
         splitter = QSplitter(Qt.Orientation.Horizontal)
         splitter.addWidget(left)
         # the panel scrolls when the window is too short for its controls and readable plots
-        self.panel_scroll = QScrollArea()
+        self.panel_scroll = PanelScroll()
         self.panel_scroll.setWidgetResizable(True)
         self.panel_scroll.setFrameShape(QScrollArea.Shape.NoFrame)
         self.panel_scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.panel_scroll.setWidget(self.panel)
         splitter.addWidget(self.panel_scroll)
+        splitter.setChildrenCollapsible(False)  # neither side is ever squeezed past its least
         splitter.setStretchFactor(0, 3)
         splitter.setStretchFactor(1, 2)
         splitter.setSizes([760, 560])
@@ -196,6 +211,8 @@ class MainWindow(QMainWindow):
         self._autosave_timer.timeout.connect(self.autosave_now)
         self._autosave_timer.start()
         self._update_title()
+        # the keys start with the player (Space plays, ←/→ step), not in the first number box
+        self.canvas.setFocus(Qt.FocusReason.OtherFocusReason)
 
     # -- menus ---------------------------------------------------------------------------------
     def _action(self, menu, text: str, slot, shortcut=None, checkable=False, checked=False):

@@ -3,18 +3,20 @@ playback stepping and onion skin. Every edit goes to the document (undoable); it
 
 from __future__ import annotations
 
-from PySide6.QtCore import Qt, Signal
+from PySide6.QtCore import QSize, Qt, Signal
+from PySide6.QtGui import QResizeEvent
 from PySide6.QtWidgets import (
     QCheckBox,
     QComboBox,
     QDoubleSpinBox,
-    QGridLayout,
     QGroupBox,
     QHBoxLayout,
     QLabel,
+    QLayout,
     QLineEdit,
     QPushButton,
     QSpinBox,
+    QVBoxLayout,
     QWidget,
 )
 
@@ -41,6 +43,27 @@ STEPPING = (
     ("Play on twos", 2),
     ("Play on threes", 3),
 )
+
+
+#: How the groups are laid out under the canvas, widest first: the first whose rows fit the
+#: width is used (two rows in a wide window, three at 1024 px, one group a row at the least).
+ARRANGEMENTS: tuple[tuple[tuple[str, ...], ...], ...] = (
+    (("chart", "frames", "onion"), ("hold", "insert")),
+    (("chart", "frames"), ("onion", "insert"), ("hold",)),
+    (("chart",), ("frames",), ("onion",), ("insert",), ("hold",)),
+)
+#: The longest text the hold's Length shows: its field is made wide enough for it.
+LONGEST_LENGTH_TEXT = "10000 frames = 9999.99 s (inserted)"
+
+
+def length_text(frames: int, fps: float, inserted: bool) -> str:
+    """A hold's length as the Hold row shows it: its frames and the time they are on screen
+    (``frames`` / ``fps`` seconds: 12 frames at 24 fps are half a second), or that the result
+    passes the extreme without resting."""
+    if frames == 0:  # a hollow diamond
+        return "no rest: a weight above 1 holds it"
+    text = f"{frames} frames = {frames / fps:.2f} s"
+    return f"{text} (inserted)" if inserted else text
 
 
 class _Row(QHBoxLayout):
@@ -74,9 +97,14 @@ class TimingPanel(QWidget):
     ) -> None:
         super().__init__(parent)
         self.doc, self.canvas, self.player = doc, canvas, player
-        layout = QGridLayout(self)  # four compact groups, two by two, under the canvas
+        layout = QVBoxLayout(self)  # compact groups under the canvas, in rows that fit
         layout.setContentsMargins(4, 0, 4, 2)
         layout.setSpacing(4)
+        # the rows follow the width (`_arrange`): the least width is one group's, not a row's
+        layout.setSizeConstraint(QLayout.SizeConstraint.SetNoConstraint)
+        self._rows_box = QVBoxLayout()
+        self._rows_box.setSpacing(4)
+        layout.addLayout(self._rows_box)
 
         chart = QGroupBox("Chart")
         form = _Row(chart)
@@ -97,7 +125,7 @@ class TimingPanel(QWidget):
             lambda i: player.set_stepping(self.stepping.itemData(i))
         )
         form.addRow("", self.stepping)
-        layout.addWidget(chart, 0, 0)
+        form.addStretch(1)  # a group wider than its controls keeps them together
         self.chart_group = chart
 
         hold = QGroupBox("Hold")
@@ -124,10 +152,16 @@ class TimingPanel(QWidget):
         self.length.setFrame(False)
         self.length.setFocusPolicy(Qt.FocusPolicy.NoFocus)
         self.length.setStyleSheet("QLineEdit { background: transparent; }")
+        self.length.setToolTip(
+            "How many chart frames the result shows the held pose, and for how long"
+        )
+        widest = self.length.fontMetrics().horizontalAdvance(LONGEST_LENGTH_TEXT)
+        self.length.setMinimumWidth(widest + 8)
         form.addRow("Length", self.length)
-        row = QWidget()
-        h = QHBoxLayout(row)
-        h.setContentsMargins(0, 0, 0, 0)
+        self.hold_group = hold
+
+        insert = QGroupBox("New hold")
+        form = _Row(insert)
         self.insert_frames = QSpinBox()
         self.insert_frames.setRange(1, MAX_INSERTED_FRAMES)
         self.insert_frames.setValue(12)
@@ -137,11 +171,10 @@ class TimingPanel(QWidget):
         self.insert_button.setCheckable(True)
         self.insert_button.clicked.connect(self._insert_clicked)
         canvas.insertPickChanged.connect(self.insert_button.setChecked)
-        h.addWidget(self.insert_frames)
-        h.addWidget(self.insert_button)
-        form.addRow("New hold", row)
-        layout.addWidget(hold, 1, 0, 1, 3)
-        self.hold_group = hold
+        form.addRow("", self.insert_frames)
+        form.addRow("", self.insert_button)
+        form.addStretch(1)
+        self.insert_group = insert
 
         pins = QGroupBox("Frames")
         form = _Row(pins)
@@ -158,7 +191,7 @@ class TimingPanel(QWidget):
         h.addWidget(self.clear_pins)
         h.addWidget(self.reset)
         form.addRow(buttons)
-        layout.addWidget(pins, 0, 1)
+        form.addStretch(1)  # a group wider than its controls keeps them together
         self.pins_group = pins
 
         onion = QGroupBox("Onion skin")
@@ -179,7 +212,7 @@ class TimingPanel(QWidget):
         self.onion_count.setSuffix(" ghosts")
         self.onion_count.valueChanged.connect(self._onion_changed)
         form.addRow("", self.onion_count)
-        layout.addWidget(onion, 0, 2)
+        form.addStretch(1)  # a group wider than its controls keeps them together
         self.onion_group = onion
 
         keys = QGroupBox("Keyframe timing")
@@ -210,15 +243,73 @@ class TimingPanel(QWidget):
         self.key_strip.keySelected.connect(lambda i: self.key_index.setValue(i + 1))
         form.addWidget(self.key_strip, 1)
         self.keys_box = keys
-        layout.addWidget(keys, 2, 0, 1, 3)
+        layout.addWidget(keys)
+        #: the groups' rows as last arranged (`_arrange`)
+        self._arrangement: list[list[QGroupBox]] = []
+        self._arrange(10**6)
 
         doc.motionChanged.connect(self._show_keys)
+        # shown as Keyframe mode starts, not at the first key: the canvas is re-fitted to the
+        # room left before a key is placed, so no key moves from under its click
+        canvas.keyframeModeChanged.connect(self._show_keys)
         doc.resultChanged.connect(self.refresh)
         doc.timingChanged.connect(self.refresh)
         canvas.holdSelected.connect(self.select_hold)
         wire_number_boxes(self, self.entered.emit)
         self.refresh()
         self._show_keys()
+
+    # -- layout --------------------------------------------------------------------------------
+    def groups(self) -> dict[str, QGroupBox]:
+        """The groups `ARRANGEMENTS` names (the keyframe timing, when shown, is under them)."""
+        return {
+            "chart": self.chart_group,
+            "frames": self.pins_group,
+            "onion": self.onion_group,
+            "hold": self.hold_group,
+            "insert": self.insert_group,
+        }
+
+    def _row_width(self, row: tuple[str, ...]) -> int:
+        """The least width (px) of one row of groups."""
+        groups = self.groups()
+        widths = [groups[name].minimumSizeHint().width() for name in row]
+        return sum(widths) + self._rows_box.spacing() * (len(row) - 1)
+
+    def _arrange(self, width: int) -> None:
+        """Lay the groups out in the first of `ARRANGEMENTS` whose rows all fit ``width`` px."""
+        margins = self.layout().contentsMargins()
+        room = width - margins.left() - margins.right()
+        chosen = next(
+            (a for a in ARRANGEMENTS if all(self._row_width(row) <= room for row in a)),
+            ARRANGEMENTS[-1],
+        )
+        groups = self.groups()
+        rows = [[groups[name] for name in row] for row in chosen]
+        if rows == self._arrangement:
+            return
+        spacing = self._rows_box.spacing()
+        self._arrangement = rows
+        while self._rows_box.count():
+            row = self._rows_box.takeAt(0).layout()
+            while row is not None and row.count():
+                row.takeAt(0)
+        for groups in rows:
+            row = QHBoxLayout()
+            row.setSpacing(spacing)
+            for group in groups:
+                row.addWidget(group, 1)
+            self._rows_box.addLayout(row)
+
+    def minimumSizeHint(self) -> QSize:
+        hint = super().minimumSizeHint()
+        margins = self.layout().contentsMargins()
+        widest = max(self._row_width(row) for row in ARRANGEMENTS[-1])
+        return QSize(widest + margins.left() + margins.right(), hint.height())
+
+    def resizeEvent(self, event: QResizeEvent) -> None:
+        self._arrange(event.size().width())
+        super().resizeEvent(event)
 
     # -- showing -------------------------------------------------------------------------------
     def refresh(self) -> None:
@@ -305,9 +396,7 @@ class TimingPanel(QWidget):
             weight = self.doc.hold_weight(hold.source)
             if not shows(self.weight, weight):
                 self.weight.setValue(weight)
-            frames = self.doc.hold_frames(hold)
-            kind = "inserted, " if inserted else ""
-            text = f"{frames} frames ({kind}{hold.length:.2f} s at {self.doc.chart_fps:g} fps)"
+            text = length_text(self.doc.hold_frames(hold), self.doc.chart_fps, inserted)
             if self.length.text() != text:
                 self.length.setText(text)
         self.weight.blockSignals(False)
@@ -315,8 +404,11 @@ class TimingPanel(QWidget):
     def _show_keys(self) -> None:
         m = self.doc.motion
         keyframes = m is not None and m.spec.keyed and m.key_times is not None
-        self.keys_box.setVisible(keyframes)
+        self.keys_box.setVisible(keyframes or self.canvas.keyframe_mode)
+        for w in (self.key_index, self.key_time, self.key_hold):
+            w.setEnabled(keyframes)
         if not keyframes:
+            self.key_strip.update()
             return
         for w in (self.key_index, self.key_time, self.key_hold):
             w.blockSignals(True)
