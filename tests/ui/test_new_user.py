@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import re
+
 import pyqtgraph as pg
 import pytest
 from PySide6.QtCore import QPoint, QRect, Qt
@@ -14,6 +16,7 @@ from PySide6.QtWidgets import (
     QComboBox,
     QLabel,
     QLineEdit,
+    QMessageBox,
     QSlider,
     QTextEdit,
     QWidget,
@@ -21,6 +24,8 @@ from PySide6.QtWidgets import (
 
 from holdframe.resources import asset
 from holdframe.ui import theme
+
+from .test_editor import draw_stroke, zigzag
 
 CTRL = Qt.KeyboardModifier.ControlModifier
 CTRL_SHIFT = Qt.KeyboardModifier.ControlModifier | Qt.KeyboardModifier.ShiftModifier
@@ -230,3 +235,87 @@ def test_each_key_lands_exactly_under_its_click(window, qtbot, start):
             shown = canvas.to_widget(*key)
             assert abs(shown.x() - placed.x()) <= 1 and abs(shown.y() - placed.y()) <= 1
     assert window.timing_panel.keys_box.isVisible()
+
+
+# -- what the title and the hold's length say ------------------------------------------------
+
+
+def title(window) -> str:
+    """The window's title as the window manager shows it ("[*]" becomes "*" when modified)."""
+    return window.windowTitle().replace("[*]", "*" if window.isWindowModified() else "")
+
+
+def record(window) -> None:
+    points, times = zigzag()
+    draw_stroke(window.canvas, points, times)
+
+
+def test_recording_over_the_example_makes_an_untitled_document(window, qtbot):
+    window.open_example("stroke")
+    assert title(window) == "Example: stroke — Holdframe"
+    window.panel.sigma_s.spin.setValue(200)  # an edit of the example is still the example
+    assert title(window) == "Example: stroke* — Holdframe"
+    record(window)
+    assert window.canvas.recorded
+    assert title(window) == "Untitled* — Holdframe"
+    qtbot.keyClick(window.canvas, Qt.Key.Key_Z, CTRL)  # the example's motion is back
+    assert title(window) == "Example: stroke* — Holdframe"
+    assert window.simulate("bounce", {})
+    assert title(window) == "Untitled* — Holdframe"
+
+
+@pytest.fixture
+def second(qtbot, window):
+    from holdframe.ui.main_window import MainWindow
+
+    w = MainWindow(data_dir=window.data_dir)
+    w.show()
+    qtbot.waitExposed(w)
+    yield w
+    w.doc.undo_stack.setClean()
+    w.close()
+    w.deleteLater()
+
+
+def crash_and_restore(window, second, monkeypatch) -> None:
+    window.autosave_now()
+    assert window.autosaver.wait() and window.autosave_path.is_file()
+    window.autosaver.release_lock()  # the first window's process dies: the OS drops its lock
+    yes = QMessageBox.StandardButton.Yes
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: yes)
+    assert second.offer_recovery()
+
+
+def test_a_restored_autosave_says_so(window, second, monkeypatch):
+    window.open_example("stroke")
+    record(window)
+    crash_and_restore(window, second, monkeypatch)
+    assert title(second) == "Restored autosave* — Holdframe"
+    assert second.display_name() == "Restored autosave"
+
+
+def test_a_restored_autosave_of_a_saved_file_names_the_file(window, second, monkeypatch, tmp_path):
+    record(window)
+    assert window.save_to(tmp_path / "hop.json")
+    window.panel.sigma_s.spin.setValue(250)
+    crash_and_restore(window, second, monkeypatch)
+    assert title(second) == "hop.json* — Holdframe"
+    assert second.doc.params.sigma_s == pytest.approx(0.25)
+
+
+@pytest.mark.parametrize("fps", [24, 12, 30])
+def test_a_holds_seconds_are_its_frames_at_the_chart_rate(window, qtbot, fps):
+    window.open_example("stroke")
+    window.doc.set_chart_fps(fps)
+    QApplication.processEvents()
+    canvas = window.canvas
+    held = [m for m in canvas.markers() if m.frames > 1]
+    assert held
+    for marker in held:
+        qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=marker.at.toPoint())
+        text = window.timing_panel.length.text()
+        match = re.fullmatch(r"(\d+) frames = (\d+\.\d\d) s", text)
+        assert match, text
+        frames, seconds = int(match[1]), float(match[2])
+        assert frames == marker.frames  # the diamond's ×N
+        assert seconds == pytest.approx(frames / fps, abs=0.005)

@@ -166,7 +166,11 @@ class MainWindow(QMainWindow):
         self.transport = TransportBar(self.doc, self.player)
         self.timing_panel = TimingPanel(self.doc, self.canvas, self.player)
         self.hold_plot_markers = HoldPlotMarkers(self.doc, self.panel)
+        #: the example shown ("Example: stroke"), named while its motion is the one shown
         self.example_name: str | None = None
+        self._example_motion: Motion | None = None
+        #: the document is a crash's autosave, restored and not saved since
+        self.restored = False
         self.compare_window: CompareWindow | None = None
 
         left = QWidget()
@@ -388,13 +392,24 @@ class MainWindow(QMainWindow):
 
     # -- title and state -----------------------------------------------------------------------
     def display_name(self) -> str:
-        """What the window calls the document: its file, its capture or its example."""
-        if self.doc.path or not self.example_name:
-            name = self.doc.title
-            if self.doc.path is None and self.doc.source_path is not None:
-                name = f"{self.doc.source_path.name} (capture)"
-            return name
-        return self.example_name
+        """What the window calls the document: its file; else its example while the example's
+        motion is shown (not once a new one is recorded over it); else its capture; else a
+        restored autosave; else "Untitled"."""
+        doc = self.doc
+        if doc.path is not None:
+            return doc.title
+        if self.example_name and doc.motion is self._example_motion:
+            return self.example_name
+        if doc.source_path is not None:
+            return f"{doc.source_path.name} (capture)"
+        return "Restored autosave" if self.restored else doc.title
+
+    def _set_example(self, name: str | None) -> None:
+        """Name the document after an example (None: it is no example's)."""
+        self.example_name = name
+        self._example_motion = self.doc.motion if name else None
+        self.restored = False
+        self._update_title()
 
     def _update_title(self) -> None:
         self.setWindowTitle(f"{self.display_name()}[*] — Holdframe")
@@ -450,8 +465,8 @@ class MainWindow(QMainWindow):
     def new_document(self) -> None:
         if self.maybe_save():
             self.player.pause()
-            self.example_name = None
             self.doc.new()
+            self._set_example(None)
             self.remove_autosave()
 
     def open_dialog(self) -> None:
@@ -473,8 +488,7 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot open file", str(exc))
             return False
         self.canvas.set_keyframe_mode(self.doc.spec.keyed)
-        self.example_name = None
-        self._update_title()
+        self._set_example(None)
         self.add_recent(Path(path))
         self.remove_autosave()
         self.statusBar().showMessage(f"Opened {path}", 4000)
@@ -483,15 +497,14 @@ class MainWindow(QMainWindow):
     def open_capture_example(self, which: str) -> None:
         names = {"walk": "cmu_131_01_start_walk_stop.bvh", "hop": "cmu_131_03_start_hop_stop.bvh"}
         if self.maybe_save() and self.open_file(asset(f"examples/mocap/{names[which]}"), False):
-            self.example_name = f"Example: {which} (CMU mocap)"
-            self._update_title()
+            self._set_example(f"Example: {which} (CMU mocap)")
 
     def new_keyframes(self) -> None:
         """An empty document in keyframe mode."""
         if self.maybe_save():
             self.player.pause()
-            self.example_name = None
             self.doc.new()
+            self._set_example(None)
             self.canvas.set_keyframe_mode(True)
 
     def simulate_dialog(self) -> None:
@@ -531,8 +544,7 @@ class MainWindow(QMainWindow):
         doc = load_timed_path(asset(f"examples/{name}.json"))
         self.player.pause()
         self.doc.replace_with(doc, None)
-        self.example_name = f"Example: {name}"
-        self._update_title()
+        self._set_example(f"Example: {name}")
 
     #: The status bar's message while a change's method runs off the GUI thread.
     FILTERING_MESSAGE = "Filtering… the result follows"
@@ -563,8 +575,7 @@ class MainWindow(QMainWindow):
         except (HoldframeError, ValueError) as exc:
             self.show_error("Cannot save", str(exc))
             return False
-        self.example_name = None
-        self._update_title()
+        self._set_example(None)
         self.add_recent(Path(path))
         self.remove_autosave()
         self.statusBar().showMessage(f"Saved {path}", 4000)
@@ -704,6 +715,8 @@ class MainWindow(QMainWindow):
             return False
         remove_orphan(newest)  # this window autosaves the restored work under its own name
         self._autosave_pending = True
+        self._set_example(None)
+        self.restored = True
         self._update_title()
         return True
 
