@@ -3,11 +3,12 @@
 from __future__ import annotations
 
 import re
+import shutil
 
 import pyqtgraph as pg
 import pytest
-from PySide6.QtCore import QPoint, QRect, Qt
-from PySide6.QtGui import QColor
+from PySide6.QtCore import QMimeData, QPoint, QPointF, QRect, Qt, QUrl
+from PySide6.QtGui import QColor, QDragEnterEvent, QDragMoveEvent, QDropEvent
 from PySide6.QtWidgets import (
     QAbstractButton,
     QAbstractScrollArea,
@@ -319,3 +320,46 @@ def test_a_holds_seconds_are_its_frames_at_the_chart_rate(window, qtbot, fps):
         frames, seconds = int(match[1]), float(match[2])
         assert frames == marker.frames  # the diamond's ×N
         assert seconds == pytest.approx(frames / fps, abs=0.005)
+
+
+# -- a dropped file is copied, never moved ---------------------------------------------------
+
+
+def drag_a_file(window, path, actions, modifiers) -> list[tuple]:
+    """Drag ``path`` onto the canvas and drop it, as a file manager does: enter, move, drop
+    (a drop reaches only the widget that took the drag when it entered). For each event:
+    (the action proposed, whether it was accepted, the action the source is told)."""
+    data = QMimeData()
+    data.setUrls([QUrl.fromLocalFile(str(path))])
+    pos = window.canvas.mapTo(window, QPoint(100, 100))
+    button = Qt.MouseButton.LeftButton
+    events = [
+        QDragEnterEvent(pos, actions, data, button, modifiers),
+        QDragMoveEvent(pos + QPoint(5, 5), actions, data, button, modifiers),
+        QDropEvent(QPointF(pos + QPoint(5, 5)), actions, data, button, modifiers),
+    ]
+    told = []
+    for event in events:
+        proposed = event.proposedAction()
+        QApplication.sendEvent(window, event)
+        told.append((proposed, event.isAccepted(), event.dropAction()))
+    return told
+
+
+def test_a_dropped_file_is_taken_as_a_copy(window, tmp_path):
+    path = tmp_path / "wave.json"
+    shutil.copy(asset("examples/wave.json"), path)
+    both = Qt.DropAction.CopyAction | Qt.DropAction.MoveAction
+    shift = Qt.KeyboardModifier.ShiftModifier  # the drag source proposes a move
+    move, copy = Qt.DropAction.MoveAction, Qt.DropAction.CopyAction
+    assert drag_a_file(window, path, both, shift) == [(move, True, copy)] * 3
+    assert window.doc.path == path and path.is_file()
+
+
+def test_a_drag_that_can_only_move_the_file_is_refused(window, tmp_path):
+    path = tmp_path / "wave.json"
+    shutil.copy(asset("examples/wave.json"), path)
+    move = Qt.DropAction.MoveAction
+    told = drag_a_file(window, path, move, Qt.KeyboardModifier.NoModifier)
+    assert [accepted for _, accepted, _ in told[:2]] == [False, False]
+    assert window.doc.path is None and path.is_file()

@@ -14,6 +14,7 @@ from PySide6.QtGui import (
     QActionGroup,
     QCloseEvent,
     QDragEnterEvent,
+    QDragMoveEvent,
     QDropEvent,
     QKeySequence,
 )
@@ -733,16 +734,32 @@ class MainWindow(QMainWindow):
         else:
             event.ignore()
 
-    def dragEnterEvent(self, event: QDragEnterEvent) -> None:
+    @staticmethod
+    def _accept_as_copy(event: QDropEvent) -> str | None:
+        """Take a dragged local file as a copy, never as a move (a file manager deletes a
+        file it moved); the file's path, or None when the drag is refused."""
         urls = event.mimeData().urls()
-        if urls and urls[0].isLocalFile():
-            event.acceptProposedAction()
+        if not urls or not urls[0].isLocalFile():
+            event.ignore()
+            return None
+        for action in (Qt.DropAction.CopyAction, Qt.DropAction.LinkAction):
+            if event.possibleActions() & action:
+                event.setDropAction(action)
+                event.accept()
+                return urls[0].toLocalFile()
+        event.ignore()  # only a move is offered: the file stays where it is
+        return None
+
+    def dragEnterEvent(self, event: QDragEnterEvent) -> None:
+        self._accept_as_copy(event)
+
+    def dragMoveEvent(self, event: QDragMoveEvent) -> None:
+        self._accept_as_copy(event)
 
     def dropEvent(self, event: QDropEvent) -> None:
-        urls = event.mimeData().urls()
-        if urls and urls[0].isLocalFile():
-            event.acceptProposedAction()
-            self.open_file(urls[0].toLocalFile())
+        path = self._accept_as_copy(event)
+        if path is not None:
+            self.open_file(path)
 
     # -- help ----------------------------------------------------------------------------------
     def show_quick_start(self) -> None:
