@@ -2,13 +2,15 @@
 
 from __future__ import annotations
 
+import itertools
 import re
 import shutil
 
+import numpy as np
 import pyqtgraph as pg
 import pytest
-from PySide6.QtCore import QMimeData, QPoint, QPointF, QRect, Qt, QUrl
-from PySide6.QtGui import QColor, QDragEnterEvent, QDragMoveEvent, QDropEvent
+from PySide6.QtCore import QEvent, QMimeData, QPoint, QPointF, QRect, Qt, QUrl
+from PySide6.QtGui import QColor, QDragEnterEvent, QDragMoveEvent, QDropEvent, QHelpEvent
 from PySide6.QtWidgets import (
     QAbstractButton,
     QAbstractScrollArea,
@@ -20,6 +22,7 @@ from PySide6.QtWidgets import (
     QMessageBox,
     QSlider,
     QTextEdit,
+    QToolTip,
     QWidget,
 )
 
@@ -363,3 +366,70 @@ def test_a_drag_that_can_only_move_the_file_is_refused(window, tmp_path):
     told = drag_a_file(window, path, move, Qt.KeyboardModifier.NoModifier)
     assert [accepted for _, accepted, _ in told[:2]] == [False, False]
     assert window.doc.path is None and path.is_file()
+
+
+# -- the diamonds explain themselves ----------------------------------------------------------
+
+
+def markers_by_kind(window):
+    markers = window.canvas.markers()
+    hollow = next(m for m in markers if m.frames == 0 and m.inserted is None)
+    solid = next(m for m in markers if m.frames > 1 and m.inserted is None)
+    return hollow, solid
+
+
+def test_hovering_a_diamond_says_what_it_is_in_the_status_bar(window, qtbot):
+    window.open_example("stroke")
+    window.player.pause()
+    QApplication.processEvents()
+    canvas, bar = window.canvas, window.statusBar()
+    hollow, solid = markers_by_kind(window)
+    qtbot.mouseMove(canvas, hollow.at.toPoint())
+    assert bar.currentMessage().startswith("Hollow diamond: an extreme pose the result passes")
+    assert "Drag it up" in bar.currentMessage()
+    qtbot.mouseMove(canvas, solid.at.toPoint())
+    message = bar.currentMessage()
+    assert message.startswith(f"Solid diamond: a hold, the pose shows for ×{solid.frames} frames")
+    qtbot.mouseMove(canvas, QPoint(canvas.width() - 5, canvas.height() - 5))  # off the markers
+    assert bar.currentMessage() == ""
+
+
+def test_a_diamonds_tooltip_says_what_it_is(window, qtbot):
+    window.open_example("stroke")
+    window.player.pause()
+    QApplication.processEvents()
+    canvas = window.canvas
+    hollow, solid = markers_by_kind(window)
+    for marker, start in ((hollow, "Hollow diamond"), (solid, "Solid diamond")):
+        pos = marker.at.toPoint()
+        QApplication.sendEvent(
+            canvas, QHelpEvent(QEvent.Type.ToolTip, pos, canvas.mapToGlobal(pos))
+        )
+        assert QToolTip.isVisible() and QToolTip.text().startswith(start)
+    QToolTip.hideText()
+
+
+def test_the_legend_draws_a_solid_and_a_hollow_diamond(window, qtbot):
+    window.open_example("stroke")
+    window.player.pause()
+    window.doc.set_playhead(0.0)
+    QApplication.processEvents()
+    image = window.canvas.grab().toImage()
+    hold, white = QColor(theme.HOLD), QColor(theme.WHITE)
+
+    def near(c: QColor, target: QColor) -> bool:
+        return max(abs(c.red() - target.red()), abs(c.green() - target.green()),
+                   abs(c.blue() - target.blue())) < 40  # fmt: skip
+
+    y = 36  # the legend's second line: diamonds centred 4 px above its baseline at 40
+    row = [image.pixelColor(x, y) for x in range(0, 320)]
+    red = [x for x, c in enumerate(row) if near(c, hold)]
+    assert red, "no diamond in the legend"
+    runs = np.split(np.array(red), np.flatnonzero(np.diff(red) > 1) + 1)
+    solid = [r for r in runs if len(r) >= 6]  # a filled diamond: one run across
+    hollow = [
+        (a, b)
+        for a, b in itertools.pairwise(runs)
+        if 3 <= b[0] - a[-1] <= 12 and all(near(row[x], white) for x in range(a[-1] + 2, b[0] - 1))
+    ]
+    assert solid and hollow

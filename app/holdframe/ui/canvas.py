@@ -16,15 +16,17 @@ from PySide6.QtCore import QEvent, QLineF, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QColor,
     QFont,
+    QHelpEvent,
     QMouseEvent,
     QPainter,
     QPainterPath,
     QPaintEvent,
     QPen,
     QPixmap,
+    QStatusTipEvent,
     QTabletEvent,
 )
-from PySide6.QtWidgets import QSizePolicy, QWidget
+from PySide6.QtWidgets import QApplication, QSizePolicy, QToolTip, QWidget
 
 from holdframe.core.trajectory import FloatArray, Trajectory, from_events
 from holdframe.ui import theme
@@ -40,10 +42,12 @@ from holdframe.ui.timing_overlay import (
     draw_frame_handles,
     draw_hold_leaders,
     draw_hold_markers,
+    draw_marker_legend,
     draw_onion_skin,
     handle_at,
     hold_markers,
     marker_at,
+    marker_explanation,
     project_on_path,
 )
 
@@ -168,6 +172,7 @@ class MotionCanvas(QWidget):
         self.selected_key: int | None = None
         self._drag_keys: FloatArray | None = None  # keys while one is being dragged
         self._recorder: Recorder | None = None
+        self._status_tip = ""  # the hovered marker's explanation, as last said
         self._skeleton_box: tuple[FloatArray, FloatArray] | None = None
         self.setMinimumSize(480, 320)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
@@ -493,10 +498,40 @@ class MotionCanvas(QWidget):
         self.update()
         return None
 
+    def marker_tip(self, pos: QPointF) -> str:
+        """What the hold marker under ``pos`` (widget px) is and does; "" when there is none."""
+        if self.doc.original is None or not self.draws_path:
+            return ""
+        marker = marker_at(self.markers(), pos)
+        return "" if marker is None else marker_explanation(self.doc, marker)
+
+    def _show_status_tip(self, tip: str) -> None:
+        """Say ``tip`` in the window's status bar (Qt's status tips), once per marker hovered."""
+        if tip != self._status_tip:
+            self._status_tip = tip
+            QApplication.sendEvent(self, QStatusTipEvent(tip.replace("\n", " ")))
+
+    def event(self, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.ToolTip and isinstance(event, QHelpEvent):
+            tip = self.marker_tip(QPointF(event.pos()))
+            if tip:
+                QToolTip.showText(event.globalPos(), tip, self)
+            else:
+                QToolTip.hideText()
+                event.ignore()
+            return True
+        return super().event(event)
+
+    def leaveEvent(self, event: QEvent) -> None:
+        self._show_status_tip("")
+        super().leaveEvent(event)
+
     def _hover(self, pos: QPointF) -> None:
-        """The cursor says what a press would do: drag a hold marker or a frame handle."""
+        """The cursor says what a press would do: drag a hold marker or a frame handle; the
+        status bar says what a hovered marker is."""
         if self.doc.original is None or not self.draws_path or self.insert_frames is not None:
             return
+        self._show_status_tip(self.marker_tip(pos))
         if marker_at(self.markers(), pos) is not None:
             shape = Qt.CursorShape.SizeVerCursor
         elif self.retime_mode:
@@ -752,6 +787,9 @@ class MotionCanvas(QWidget):
         if self.onion_skin:
             draw_onion_skin(painter, self, {"original": ORIGINAL_COLOUR, "result": RETIMED_COLOUR})
         markers = self.markers()
+        if markers:  # under the legend: what the diamonds are
+            paper = self.paper_rect()
+            draw_marker_legend(painter, markers, QPointF(paper.left() + 12, paper.top() + 40))
         draw_hold_leaders(painter, markers)
         self._draw_sprites(painter)
         # above the sprites, so a hold is visible when the playhead rests in it

@@ -134,6 +134,51 @@ def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
     return markers
 
 
+#: What each kind of hold marker is, as the canvas's legend names it.
+SOLID_LEGEND = "hold (×frames)"
+HOLLOW_LEGEND = "extreme, no rest"
+INSERTED_LEGEND = "inserted hold"
+
+
+def marker_explanation(doc, marker: HoldMarker) -> str:
+    """What ``marker`` is, a line break, and what dragging it does: its tooltip (the status
+    bar shows it on one line)."""
+    frames = marker.frames
+    seconds = frames / doc.chart_fps
+    if marker.inserted is not None:
+        return (
+            f"Inserted hold (purple): the pose shows for ×{frames} frames ({seconds:.2f} s).\n"
+            "Drag up or down for more or fewer frames; right-click removes it."
+        )
+    if frames == 0:
+        return (
+            "Hollow diamond: an extreme pose the result passes without resting.\n"
+            "Drag it up (a weight above 1) to give it a hold."
+        )
+    weight = doc.hold_weight(marker.hold.source)
+    return (
+        f"Solid diamond: a hold, the pose shows for ×{frames} frames ({seconds:.2f} s).\n"
+        f"Drag up or down to change its weight (now {weight:.1f}; 0 removes the hold)."
+    )
+
+
+def draw_marker_legend(painter: QPainter, markers: list[HoldMarker], at: QPointF) -> None:
+    """A line naming the kinds of diamond shown, from ``at`` (the text's baseline, widget px)."""
+    entries = [(HOLD_COLOUR, True, SOLID_LEGEND), (HOLD_COLOUR, False, HOLLOW_LEGEND)]
+    if any(m.inserted is not None for m in markers):
+        entries.append((INSERTED_COLOUR, True, INSERTED_LEGEND))
+    x, y = at.x(), at.y()
+    for colour, solid, text in entries:
+        centre = QPointF(x + MARKER_SIZE, y - 4)
+        painter.setPen(QPen(colour, 2))
+        painter.setBrush(colour if solid else WHITE)
+        painter.drawPolygon(_diamond(centre, MARKER_SIZE - 1.5))
+        painter.setPen(qcolor(theme.MUTED))
+        painter.drawText(QPointF(x + 2 * MARKER_SIZE + 4, y), text)
+        x += 2 * MARKER_SIZE + 4 + painter.fontMetrics().horizontalAdvance(text) + 16
+    painter.setBrush(Qt.BrushStyle.NoBrush)
+
+
 def marker_at(markers: list[HoldMarker], pos: QPointF) -> HoldMarker | None:
     """The marker under ``pos`` (widget px), if any."""
     best, best_d = None, HANDLE_RADIUS
