@@ -1,0 +1,255 @@
+"""Take the README's screenshots of the editor: the real window under Xvfb, driven with
+xdotool (real X key presses, clicks and drags), taken with ImageMagick's ``import``.
+
+    Xvfb :99 -screen 0 1920x1200x24 &
+    DISPLAY=:99 python tools/screenshots.py docs/            # every shot
+    DISPLAY=:99 python tools/screenshots.py docs/ editor-1024x700
+
+Where a shot presses on something (a hold marker, a frame, a key's box), its place is found
+by laying out the same window offscreen (this script run with ``--probe``): the layout is the
+same code at the same size, and the window sits at the screen's top left (no window manager).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+STROKE = ROOT / "assets" / "examples" / "stroke.json"
+HOP = ROOT / "assets" / "examples" / "mocap" / "cmu_131_03_start_hop_stop.bvh"
+
+
+# -- what the offscreen probe reports ----------------------------------------------------------
+
+
+def probe(what: str, width: int, height: int) -> dict:
+    """Places (window px) in a window of ``width`` × ``height`` showing what ``what`` needs."""
+    os.environ["QT_QPA_PLATFORM"] = "offscreen"
+    from PySide6.QtCore import QPoint
+
+    from holdframe.ui.app import make_application
+
+    app = make_application()
+    from holdframe.ui.main_window import MainWindow
+    from holdframe.ui.timing_overlay import frame_handles
+
+    window = MainWindow(data_dir=Path(tempfile.mkdtemp()))
+    window.resize(width, height)
+    window.show()
+    if what == "keys":
+        window.new_keyframes()
+    else:
+        window.open_example("stroke")
+    for _ in range(20):
+        app.processEvents()
+    canvas = window.canvas
+
+    def at(widget, x: float, y: float) -> list[int]:
+        p = widget.mapTo(window, QPoint(round(x), round(y)))
+        return [p.x(), p.y()]
+
+    def centre(widget) -> list[int]:
+        return at(widget, widget.width() / 2, widget.height() / 2)
+
+    out: dict = {}
+    if what == "holds":
+        longest = max(canvas.markers(), key=lambda m: m.frames)
+        out["marker"] = at(canvas, longest.at.x(), longest.at.y())
+    elif what == "retime":
+        times, xy = frame_handles(canvas)
+        warp = window.doc.result.warp(times)
+        later = window.doc.original.at(warp[12] + 0.2)[0]
+        target = canvas.to_widget(later[0], later[1])
+        out["frame"] = at(canvas, *xy[12])
+        out["to"] = at(canvas, target.x(), target.y())
+    elif what == "keys":
+        keys = [(150, 470), (330, 170), (560, 420), (790, 200)]
+        out["keys"] = [at(canvas, canvas.to_widget(x, y).x(), canvas.to_widget(x, y).y())
+                       for x, y in keys]  # fmt: skip
+        panel = window.timing_panel
+        out["key_index"] = centre(panel.key_index)
+        out["key_hold"] = centre(panel.key_hold)
+    return out
+
+
+# -- driving the real window ---------------------------------------------------------------------
+
+
+def xdotool(*args: object) -> str:
+    return subprocess.run(
+        ["xdotool", *map(str, args)], check=True, capture_output=True, text=True
+    ).stdout
+
+
+def settle(seconds: float = 0.4) -> None:
+    time.sleep(seconds)
+
+
+class Editor:
+    """``holdframe`` with ``args``, its window ``width`` × ``height`` at the screen's top left."""
+
+    def __init__(self, args: list[str], width: int, height: int) -> None:
+        self.size = (width, height)
+        env = {**os.environ, "HOLDFRAME_DATA_DIR": tempfile.mkdtemp(prefix="holdframe-shots-")}
+        env.pop("QT_QPA_PLATFORM", None)
+        self.process = subprocess.Popen(["holdframe", *args], env=env)
+        self.started = time.monotonic()
+        self.window = xdotool("search", "--sync", "--name", " — Holdframe$").split()[0]
+        xdotool("windowsize", self.window, width, height)
+        xdotool("windowmove", self.window, 0, 0)
+        xdotool("windowfocus", self.window)
+        settle(2.0)
+
+    def keys(self, *keys: str) -> None:
+        for k in keys:
+            xdotool("key", k)  # to the focused window: real key events, not sent ones
+            settle(0.1)
+        settle()
+
+    def type(self, text: str) -> None:
+        xdotool("type", "--delay", 60, text)
+        settle()
+
+    def click(self, x: int, y: int) -> None:
+        xdotool("mousemove", x, y)
+        settle(0.1)
+        xdotool("click", 1)
+        settle()
+
+    def drag(self, start: list[int], end: list[int], steps: int = 12) -> None:
+        xdotool("mousemove", *start)
+        settle(0.2)
+        xdotool("mousedown", 1)
+        for i in range(1, steps + 1):
+            x = start[0] + (end[0] - start[0]) * i / steps
+            y = start[1] + (end[1] - start[1]) * i / steps
+            xdotool("mousemove", round(x), round(y))
+            settle(0.05)
+        xdotool("mouseup", 1)
+        settle()
+
+    def park_pointer(self) -> None:
+        """The pointer off the window (no hover hint, no tooltip in the shot)."""
+        xdotool("mousemove", self.size[0] + 50, self.size[1] + 50)
+        settle(0.6)
+
+    def shoot(self, path: Path) -> None:
+        # the status bar's passing messages ("Opened …", 4 s) are gone
+        settle(max(0.0, self.started + 5.0 - time.monotonic()))
+        w, h = self.size
+        crop = f"{w}x{h}+0+0"
+        subprocess.run(["import", "-window", "root", "-crop", crop, str(path)], check=True)
+        print(f"wrote {path}")
+
+    def close(self) -> None:
+        self.process.terminate()
+        self.process.wait(timeout=10)
+
+
+def at_frame(editor: Editor, frame: int) -> None:
+    """At ``frame`` of the chart rate (Home, then → ``frame`` times)."""
+    editor.keys("Home", *["Right"] * frame)
+
+
+def probed(what: str, width: int, height: int) -> dict:
+    out = subprocess.run(
+        [sys.executable, __file__, "--probe", what, str(width), str(height)],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    return json.loads(out.strip().splitlines()[-1])
+
+
+# -- the shots -----------------------------------------------------------------------------------
+
+
+def first_start(out: Path, width: int, height: int, frame: int = 15) -> None:
+    editor = Editor([], width, height)  # the example, playing
+    editor.keys("space")  # pause
+    at_frame(editor, frame)
+    editor.park_pointer()
+    editor.shoot(out)
+    editor.close()
+
+
+def holds(out: Path) -> None:
+    places = probed("holds", 1400, 860)
+    editor = Editor([str(STROKE)], 1400, 860)
+    marker = places["marker"]
+    editor.drag(marker, [marker[0], marker[1] - 60])  # weight 1 → 2
+    editor.keys("o")  # onion skin
+    at_frame(editor, 44)
+    editor.park_pointer()
+    editor.shoot(out)
+    editor.close()
+
+
+def retime(out: Path) -> None:
+    places = probed("retime", 1400, 860)
+    editor = Editor([str(STROKE)], 1400, 860)
+    editor.keys("r", "o")  # Retime mode, onion skin
+    editor.drag(places["frame"], places["to"])
+    editor.park_pointer()
+    editor.shoot(out)
+    editor.close()
+
+
+def keys(out: Path) -> None:
+    places = probed("keys", 1400, 860)
+    editor = Editor([str(STROKE)], 1400, 860)
+    editor.keys("ctrl+shift+k")  # File ▸ New Keyframe Animation
+    for x, y in places["keys"]:
+        editor.click(x, y)
+    editor.click(*places["key_index"])
+    editor.keys("ctrl+a")
+    editor.type("2")
+    editor.keys("Return")
+    editor.click(*places["key_hold"])
+    editor.keys("ctrl+a")
+    editor.type("7")  # 7 frames at 24 fps
+    editor.keys("Return", "Home")
+    editor.park_pointer()
+    editor.shoot(out)
+    editor.close()
+
+
+def mocap(out: Path) -> None:
+    editor = Editor([str(HOP)], 1400, 860)
+    at_frame(editor, 160)  # in the hop
+    editor.park_pointer()
+    editor.shoot(out)
+    editor.close()
+
+
+SHOTS = {
+    "editor-1024x700": lambda d: first_start(d / "editor-1024x700.png", 1024, 700),
+    "editor-1600x1000": lambda d: first_start(d / "editor-1600x1000.png", 1600, 1000),
+    "screenshot": lambda d: first_start(d / "screenshot.png", 1400, 860),
+    "ease": lambda d: first_start(d / "ease.png", 1600, 1000, frame=40),  # the figures too
+    "timing-holds": lambda d: holds(d / "timing-holds.png"),
+    "timing-retime": lambda d: retime(d / "timing-retime.png"),
+    "timing-keys": lambda d: keys(d / "timing-keys.png"),
+    "mocap": lambda d: mocap(d / "mocap.png"),
+}
+
+
+def main(argv: list[str]) -> None:
+    if argv[:1] == ["--probe"]:
+        print(json.dumps(probe(argv[1], int(argv[2]), int(argv[3]))))
+        os._exit(0)  # no teardown of the offscreen window needed
+    if not argv or "DISPLAY" not in os.environ:
+        sys.exit(__doc__)
+    folder = Path(argv[0])
+    for name in argv[1:] or list(SHOTS):
+        SHOTS[name](folder)
+
+
+if __name__ == "__main__":
+    main(sys.argv[1:])
