@@ -8,12 +8,13 @@ import os
 from collections.abc import Iterator
 from pathlib import Path
 
-from PySide6.QtCore import QStandardPaths, Qt, QTimer, Signal
+from PySide6.QtCore import QSize, QStandardPaths, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
     QActionGroup,
     QCloseEvent,
     QDragEnterEvent,
+    QDragMoveEvent,
     QDropEvent,
     QKeySequence,
 )
@@ -47,6 +48,7 @@ from holdframe.motion import RIGID, kind_named
 from holdframe.resources import asset
 from holdframe.snapshot import AUTOSAVE_KEY, autosave_json
 from holdframe.sources.physics import rigid_body_info, simulate
+from holdframe.ui import theme
 from holdframe.ui.autosave import Autosaver, orphaned_autosaves, remove_orphan
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.dialogs import CompareWindow, SimulateDialog
@@ -132,6 +134,20 @@ class ExportDialog(QDialog):
         return io.format_named(self.format.currentData())
 
 
+class PanelScroll(QScrollArea):
+    """The filter panel's scroll area: as narrow as the panel's least width and its scroll bar,
+    never narrower (it scrolls up and down, never sideways, so nothing of it is cut off)."""
+
+    def minimumSizeHint(self) -> QSize:
+        hint = super().minimumSizeHint()
+        inner = self.widget()
+        if inner is None:
+            return hint
+        bar = self.verticalScrollBar().sizeHint().width()
+        width = inner.minimumSizeHint().width() + bar + 2 * self.frameWidth()
+        return QSize(max(width, hint.width()), hint.height())
+
+
 class MainWindow(QMainWindow):
     """Holdframe's window. ``data_dir`` holds the autosaves and the recent-files list.
 
@@ -156,7 +172,11 @@ class MainWindow(QMainWindow):
         self.transport = TransportBar(self.doc, self.player)
         self.timing_panel = TimingPanel(self.doc, self.canvas, self.player)
         self.hold_plot_markers = HoldPlotMarkers(self.doc, self.panel)
+        #: the example shown ("Example: stroke"), named while its motion is the one shown
         self.example_name: str | None = None
+        self._example_motion: Motion | None = None
+        #: the document is a crash's autosave, restored and not saved since
+        self.restored = False
         self.compare_window: CompareWindow | None = None
 
         left = QWidget()
@@ -168,12 +188,13 @@ class MainWindow(QMainWindow):
         splitter = QSplitter(Qt.Orientation.Horizontal)
         splitter.addWidget(left)
         # the panel scrolls when the window is too short for its controls and readable plots
-        self.panel_scroll = QScrollArea()
+        self.panel_scroll = PanelScroll()
         self.panel_scroll.setWidgetResizable(True)
         self.panel_scroll.setFrameShape(QScrollArea.Shape.NoFrame)
         self.panel_scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.panel_scroll.setWidget(self.panel)
         splitter.addWidget(self.panel_scroll)
+        splitter.setChildrenCollapsible(False)  # neither side is ever squeezed past its least
         splitter.setStretchFactor(0, 3)
         splitter.setStretchFactor(1, 2)
         splitter.setSizes([760, 560])
@@ -186,7 +207,8 @@ class MainWindow(QMainWindow):
 
         self._build_menus()
         # Enter in a number box: the keyboard goes back to the canvas (Space plays, ←/→ step)
-        self.panel.entered.connect(lambda: self.canvas.setFocus(Qt.FocusReason.OtherFocusReason))
+        for controls in (self.panel, self.timing_panel):
+            controls.entered.connect(lambda: self.canvas.setFocus(Qt.FocusReason.OtherFocusReason))
         self.doc.fileChanged.connect(self._update_title)
         self.doc.undo_stack.indexChanged.connect(self._edited)
         self.canvas.recordingChanged.connect(self._recording_changed)
@@ -199,6 +221,8 @@ class MainWindow(QMainWindow):
         self._autosave_timer.timeout.connect(self.autosave_now)
         self._autosave_timer.start()
         self._update_title()
+        # the keys start with the player (Space plays, ←/→ step), not in the first number box
+        self.canvas.setFocus(Qt.FocusReason.OtherFocusReason)
 
     # -- menus ---------------------------------------------------------------------------------
     def _action(self, menu, text: str, slot, shortcut=None, checkable=False, checked=False):
@@ -243,7 +267,10 @@ class MainWindow(QMainWindow):
         undo = self.doc.undo_stack.createUndoAction(self, "&Undo")
         undo.setShortcut(QKeySequence.StandardKey.Undo)
         redo = self.doc.undo_stack.createRedoAction(self, "&Redo")
-        redo.setShortcuts([QKeySequence(QKeySequence.StandardKey.Redo), QKeySequence("Ctrl+Y")])
+        # the README's Ctrl+Shift+Z and Ctrl+Y on every platform, and the platform's own
+        redo_keys = [QKeySequence("Ctrl+Shift+Z"), QKeySequence("Ctrl+Y")]
+        platform = QKeySequence.keyBindings(QKeySequence.StandardKey.Redo)
+        redo.setShortcuts(redo_keys + [k for k in platform if k not in redo_keys])
         edit.addAction(undo)
         edit.addAction(redo)
         self.addAction(undo)
@@ -363,21 +390,32 @@ class MainWindow(QMainWindow):
 
     def _show_mode(self, *_args) -> None:
         if self.canvas.retime_mode:
-            self.mode_label.setText("<b style='color:#e8641b'>Retime mode</b>")
+            self.mode_label.setText(f"<b style='color:{theme.RESULT}'>Retime mode</b>")
         elif self.canvas.keyframe_mode:
-            self.mode_label.setText("<b style='color:#6a3fb5'>Keyframe mode</b>")
+            self.mode_label.setText(f"<b style='color:{theme.KEY}'>Keyframe mode</b>")
         else:
             self.mode_label.setText("Record mode")
 
     # -- title and state -----------------------------------------------------------------------
     def display_name(self) -> str:
-        """What the window calls the document: its file, its capture or its example."""
-        if self.doc.path or not self.example_name:
-            name = self.doc.title
-            if self.doc.path is None and self.doc.source_path is not None:
-                name = f"{self.doc.source_path.name} (capture)"
-            return name
-        return self.example_name
+        """What the window calls the document: its file; else its example while the example's
+        motion is shown (not once a new one is recorded over it); else its capture; else a
+        restored autosave; else "Untitled"."""
+        doc = self.doc
+        if doc.path is not None:
+            return doc.title
+        if self.example_name and doc.motion is self._example_motion:
+            return self.example_name
+        if doc.source_path is not None:
+            return f"{doc.source_path.name} (capture)"
+        return "Restored autosave" if self.restored else doc.title
+
+    def _set_example(self, name: str | None) -> None:
+        """Name the document after an example (None: it is no example's)."""
+        self.example_name = name
+        self._example_motion = self.doc.motion if name else None
+        self.restored = False
+        self._update_title()
 
     def _update_title(self) -> None:
         self.setWindowTitle(f"{self.display_name()}[*] — Holdframe")
@@ -433,8 +471,8 @@ class MainWindow(QMainWindow):
     def new_document(self) -> None:
         if self.maybe_save():
             self.player.pause()
-            self.example_name = None
             self.doc.new()
+            self._set_example(None)
             self.remove_autosave()
 
     def open_dialog(self) -> None:
@@ -456,8 +494,7 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot open file", str(exc))
             return False
         self.canvas.set_keyframe_mode(self.doc.spec.keyed)
-        self.example_name = None
-        self._update_title()
+        self._set_example(None)
         self.add_recent(Path(path))
         self.remove_autosave()
         self.statusBar().showMessage(f"Opened {path}", 4000)
@@ -466,15 +503,14 @@ class MainWindow(QMainWindow):
     def open_capture_example(self, which: str) -> None:
         names = {"walk": "cmu_131_01_start_walk_stop.bvh", "hop": "cmu_131_03_start_hop_stop.bvh"}
         if self.maybe_save() and self.open_file(asset(f"examples/mocap/{names[which]}"), False):
-            self.example_name = f"Example: {which} (CMU mocap)"
-            self._update_title()
+            self._set_example(f"Example: {which} (CMU mocap)")
 
     def new_keyframes(self) -> None:
         """An empty document in keyframe mode."""
         if self.maybe_save():
             self.player.pause()
-            self.example_name = None
             self.doc.new()
+            self._set_example(None)
             self.canvas.set_keyframe_mode(True)
 
     def simulate_dialog(self) -> None:
@@ -514,8 +550,7 @@ class MainWindow(QMainWindow):
         doc = load_timed_path(asset(f"examples/{name}.json"))
         self.player.pause()
         self.doc.replace_with(doc, None)
-        self.example_name = f"Example: {name}"
-        self._update_title()
+        self._set_example(f"Example: {name}")
 
     #: The status bar's message while a change's method runs off the GUI thread.
     FILTERING_MESSAGE = "Filtering… the result follows"
@@ -546,8 +581,7 @@ class MainWindow(QMainWindow):
         except (HoldframeError, ValueError) as exc:
             self.show_error("Cannot save", str(exc))
             return False
-        self.example_name = None
-        self._update_title()
+        self._set_example(None)
         self.add_recent(Path(path))
         self.remove_autosave()
         self.statusBar().showMessage(f"Saved {path}", 4000)
@@ -688,6 +722,8 @@ class MainWindow(QMainWindow):
             return False
         remove_orphan(newest)  # this window autosaves the restored work under its own name
         self._autosave_pending = True
+        self._set_example(None)
+        self.restored = True
         self._update_title()
         return True
 
@@ -704,16 +740,32 @@ class MainWindow(QMainWindow):
         else:
             event.ignore()
 
-    def dragEnterEvent(self, event: QDragEnterEvent) -> None:
+    @staticmethod
+    def _accept_as_copy(event: QDropEvent) -> str | None:
+        """Take a dragged local file as a copy, never as a move (a file manager deletes a
+        file it moved); the file's path, or None when the drag is refused."""
         urls = event.mimeData().urls()
-        if urls and urls[0].isLocalFile():
-            event.acceptProposedAction()
+        if not urls or not urls[0].isLocalFile():
+            event.ignore()
+            return None
+        for action in (Qt.DropAction.CopyAction, Qt.DropAction.LinkAction):
+            if event.possibleActions() & action:
+                event.setDropAction(action)
+                event.accept()
+                return urls[0].toLocalFile()
+        event.ignore()  # only a move is offered: the file stays where it is
+        return None
+
+    def dragEnterEvent(self, event: QDragEnterEvent) -> None:
+        self._accept_as_copy(event)
+
+    def dragMoveEvent(self, event: QDragMoveEvent) -> None:
+        self._accept_as_copy(event)
 
     def dropEvent(self, event: QDropEvent) -> None:
-        urls = event.mimeData().urls()
-        if urls and urls[0].isLocalFile():
-            event.acceptProposedAction()
-            self.open_file(urls[0].toLocalFile())
+        path = self._accept_as_copy(event)
+        if path is not None:
+            self.open_file(path)
 
     # -- help ----------------------------------------------------------------------------------
     def show_quick_start(self) -> None:
