@@ -111,7 +111,8 @@ def test_insert_hold_at_a_picked_pose_lasts_the_asked_frames(window, qtbot):
     assert canvas.insert_frames is None and doc.undo_stack.count() == count + 1
     assert doc.motion is not None and len(doc.timing.inserted) == 1
     picked, frames = doc.timing.inserted[0]
-    assert frames == 18 and picked == pytest.approx(source, abs=0.02)
+    # the wave passes this pose every 2 s: the hold is at the clicked pose, on one of them
+    assert frames == 18 and np.linalg.norm(doc.original.at(picked)[0] - pose) < 2.0
     # 18 chart frames show the picked pose, the next ones move on
     chart = doc.chart_times()
     shown = doc.result.warp(chart)

@@ -1,9 +1,15 @@
 """The canvas: record a motion by dragging or by keyframes, and watch it played.
 
 Coordinates: motions live in *sheet pixels* of a fixed sheet (`SHEET_WIDTH` × `SHEET_HEIGHT`,
-y down, as on screen); the sheet is scaled uniformly to fit the widget, centred, and the paper
-fills the whole widget around it. Motion capture is drawn
-as two stick figures side by side, projected from the front or the side.
+y down, as on screen); the sheet is scaled uniformly to fit the widget, centred, then zoomed and
+panned by the view (wheel, middle drag, View ▸ Fit), and the paper fills the whole widget
+around it. Motion capture is drawn as two stick figures side by side, projected from the front
+or the side.
+
+Every shown track is drawn: the current one with its frame ticks, hold markers and both sprites
+(original and result), the others with their path and their result's sprite, in their own
+colour, at the playhead less their offset. A reference image (File ▸ Load Background…) lies
+under everything.
 """
 
 from __future__ import annotations
@@ -17,6 +23,7 @@ from PySide6.QtGui import (
     QColor,
     QFont,
     QHelpEvent,
+    QImage,
     QMouseEvent,
     QPainter,
     QPainterPath,
@@ -25,6 +32,7 @@ from PySide6.QtGui import (
     QPixmap,
     QStatusTipEvent,
     QTabletEvent,
+    QWheelEvent,
 )
 from PySide6.QtWidgets import QApplication, QSizePolicy, QToolTip, QWidget
 
@@ -65,6 +73,10 @@ PAPER_COLOUR = qcolor(theme.PAPER)
 MANY_TICKS = 1200
 #: A pendulum's rod and pivot.
 ROD_COLOUR = qcolor(theme.ROD)
+#: Zoom limits of the view (1 = the sheet fits the widget).
+MIN_ZOOM, MAX_ZOOM = 0.1, 40.0
+#: Zoom factor per wheel notch (120 units of angle delta).
+ZOOM_STEP = 1.15
 KEY_COLOUR = qcolor(theme.KEY)
 # Qt's raster engine strokes round joins and caps of wide antialiased pens 20–40× slower than
 # bevel joins and flat caps, which at these widths look the same.
@@ -190,7 +202,19 @@ class MotionCanvas(QWidget):
         self._rings: dict[tuple, QPixmap] = {}
         #: paint events handled so far (tests and benchmarks: a change is painted once)
         self.paint_count = 0
+        #: the view: zoom about the widget's centre and pan (widget px) on top of the fit
+        self.zoom = 1.0
+        self.pan = QPointF(0.0, 0.0)
+        self._panning: QPointF | None = None  # where a middle-button drag last was
+        #: the next stroke recorded becomes a new track (the tracks panel's Add)
+        self.record_new_track = False
+        #: the reference image, loaded once per file name
+        self._background: tuple[str, QImage | None] | None = None
+        #: each other track's path, as a painter path, per track and motion (`_other_paths`)
+        self._paths: dict[str, tuple[object, QPainterPath]] = {}
         doc.motionChanged.connect(self._motion_changed)
+        doc.sceneChanged.connect(self.invalidate)
+        doc.trackResultChanged.connect(self._track_result_changed)
         doc.resultChanged.connect(self._result_changed)
         doc.playheadChanged.connect(self.update)
 
@@ -198,15 +222,69 @@ class MotionCanvas(QWidget):
     def sheet_rect(self) -> QRectF:
         """Where the sheet sits in the widget, widget pixels (found once per widget size: a
         change's paint asks for it two dozen times)."""
-        size = (self.width(), self.height())
+        size = (self.width(), self.height(), self.zoom, self.pan.x(), self.pan.y())
         if self._sheet is None or self._sheet[0] != size:
             margin = 8.0
             avail_w = max(size[0] - 2 * margin, 1.0)
             avail_h = max(size[1] - 2 * margin, 1.0)
-            scale = min(avail_w / SHEET_WIDTH, avail_h / SHEET_HEIGHT)
+            scale = min(avail_w / SHEET_WIDTH, avail_h / SHEET_HEIGHT) * self.zoom
             w, h = SHEET_WIDTH * scale, SHEET_HEIGHT * scale
-            self._sheet = (size, QRectF((size[0] - w) / 2, (size[1] - h) / 2, w, h))
+            left = (size[0] - w) / 2 + self.pan.x()
+            top = (size[1] - h) / 2 + self.pan.y()
+            self._sheet = (size, QRectF(left, top, w, h))
         return QRectF(self._sheet[1])  # a copy: a caller may adjust it
+
+    # -- the view: zoom and pan ----------------------------------------------------------------
+    def zoom_at(self, factor: float, pos: QPointF | None = None) -> None:
+        """Zoom by ``factor`` keeping the sheet point under ``pos`` (widget px; default the
+        centre) where it is."""
+        pos = QPointF(self.width() / 2, self.height() / 2) if pos is None else QPointF(pos)
+        anchor = self.to_scene(pos)
+        self.zoom = float(min(max(self.zoom * factor, MIN_ZOOM), MAX_ZOOM))
+        self._sheet = None
+        moved = self.to_widget(anchor.x(), anchor.y())
+        self.pan += pos - moved
+        self._view_changed()
+
+    def pan_by(self, dx: float, dy: float) -> None:
+        """Move the view by (dx, dy) widget px."""
+        self.pan += QPointF(dx, dy)
+        self._view_changed()
+
+    def fit(self) -> None:
+        """Frame every shown track's path (View ▸ Fit); the whole sheet without any."""
+        self.zoom, self.pan = 1.0, QPointF(0.0, 0.0)
+        self._sheet = None
+        boxes = []
+        for track in self.doc.shown_tracks():
+            traj = track.motion.trajectory
+            if track.motion.spec.draws_path and traj.dim >= 2:
+                boxes.append((traj.points[:, :2].min(axis=0), traj.points[:, :2].max(axis=0)))
+        if boxes:
+            low = np.min([b[0] for b in boxes], axis=0) - 30.0
+            high = np.max([b[1] for b in boxes], axis=0) + 30.0
+            span = np.maximum(high - low, 1.0)
+            fit = min(
+                (self.width() - 16) / (span[0] * self.scale()),
+                (self.height() - 16) / (span[1] * self.scale()),
+            )
+            self.zoom = float(min(max(fit, MIN_ZOOM), MAX_ZOOM))
+            self._sheet = None
+            centre = (low + high) / 2
+            at = self.to_widget(float(centre[0]), float(centre[1]))
+            self.pan = QPointF(self.width() / 2 - at.x(), self.height() / 2 - at.y())
+        self._view_changed()
+
+    def _view_changed(self) -> None:
+        self._sheet = None
+        self._paths.clear()
+        self.invalidate()
+
+    def wheelEvent(self, event: QWheelEvent) -> None:
+        notches = event.angleDelta().y() / 120.0
+        if notches:
+            self.zoom_at(ZOOM_STEP**notches, event.position())
+        event.accept()
 
     def paper_rect(self) -> QRectF:
         """The paper the canvas shows, widget pixels: all of the widget (the sheet's scale
@@ -280,7 +358,7 @@ class MotionCanvas(QWidget):
         if self._drag_keys is not None:
             return self._drag_keys
         m = self.doc.motion
-        if m is not None and m.spec.keyed:
+        if m is not None and m.spec.keyed and not self.pending_keys and not self.record_new_track:
             return m.keys
         return np.asarray(self.pending_keys, dtype=float).reshape(-1, 2)
 
@@ -326,7 +404,12 @@ class MotionCanvas(QWidget):
             self.invalidate()
             return
         self.pending_keys = []
-        self.doc.set_motion(motion, text, keep_timing=False)
+        track = self.doc.track
+        if track is None or not track.motion.spec.keyed or track.locked or self.record_new_track:
+            self.record_new_track = False
+            self.doc.add_track(motion, text=text)  # keys of their own: a new track
+        else:
+            self.doc.set_motion(motion, text, keep_timing=False)
 
     def _spacing(self) -> float:
         m = self.doc.motion
@@ -370,7 +453,14 @@ class MotionCanvas(QWidget):
             motion = recorder.motion(MIN_STROKE_PX / max(self.scale(), 1e-9))
             self.recorded = motion is not None
             if motion is not None:
-                self.doc.set_motion(motion, "Record Motion")
+                track = self.doc.track
+                if track is None:
+                    self.doc.add_track(motion, text="Record Motion")
+                elif self.record_new_track or track.locked:
+                    self.doc.add_track(motion, text="Record Track")
+                else:
+                    self.doc.set_motion(motion, "Record Motion")
+                self.record_new_track = False
         self.recordingChanged.emit(False)
         self.update()
 
@@ -436,7 +526,7 @@ class MotionCanvas(QWidget):
                 doc.seal_edits()
                 self._frame_drag = (out_t, lo, hi)
                 self.selected_pin = out_t
-                doc.set_playhead(out_t)
+                doc.set_local_playhead(out_t)
                 self.setCursor(Qt.CursorShape.ClosedHandCursor)
             return True  # Retime mode never records
         return False
@@ -461,7 +551,7 @@ class MotionCanvas(QWidget):
                 self.doc.original, np.array([p.x(), p.y()]), lo, hi, shown, slack
             )
             self.doc.pin_frame(out_t, source, "drag-frame")
-            self.doc.set_playhead(out_t)
+            self.doc.set_local_playhead(out_t)
             return True
         return False
 
@@ -475,6 +565,11 @@ class MotionCanvas(QWidget):
         return True
 
     def mousePressEvent(self, event: QMouseEvent) -> None:
+        if event.button() == Qt.MouseButton.MiddleButton:
+            self._panning = event.position()
+            self.setCursor(Qt.CursorShape.ClosedHandCursor)
+            event.accept()
+            return None
         if self._timing_press(event):
             event.accept()
             return None
@@ -545,6 +640,12 @@ class MotionCanvas(QWidget):
             self.setCursor(shape)
 
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
+        if self._panning is not None:
+            delta = event.position() - self._panning
+            self._panning = event.position()
+            self.pan_by(delta.x(), delta.y())
+            event.accept()
+            return None
         if self._timing_move(event):
             event.accept()
             return None
@@ -565,6 +666,11 @@ class MotionCanvas(QWidget):
         return None
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
+        if event.button() == Qt.MouseButton.MiddleButton and self._panning is not None:
+            self._panning = None
+            self.setCursor(Qt.CursorShape.CrossCursor)
+            event.accept()
+            return None
         if self._timing_release():
             event.accept()
             return None
@@ -718,6 +824,8 @@ class MotionCanvas(QWidget):
         painter.fillRect(self.rect(), PAPER_COLOUR)
         paper = self.paper_rect()
         doc = self.doc
+        self._draw_background(painter)
+        self._draw_other_paths(painter)
         if self.keyframe_mode and self._drag_keys is not None and len(self._drag_keys) >= 2:
             from holdframe.sources.keyframes import keyframe_trajectory
 
@@ -767,6 +875,7 @@ class MotionCanvas(QWidget):
             self._draw_caption(painter, "Recording… release to finish", self.paper_rect())
             return
         doc = self.doc
+        self._draw_other_sprites(painter)
         if doc.motion is None or doc.result is None or self._drag_keys is not None:
             return
         if doc.motion.spec.draws_skeleton:
@@ -804,13 +913,116 @@ class MotionCanvas(QWidget):
             paper = self.paper_rect()
             self._draw_caption(painter, text, paper.adjusted(0, paper.height() - 34, 0, 0))
 
+    # -- the other tracks and the background ---------------------------------------------------
+    def other_tracks(self) -> list:
+        """The shown tracks but the current one, bottom of the stack first, that draw as a path
+        on the sheet."""
+        current = self.doc.current_id
+        return [
+            t
+            for t in self.doc.shown_tracks()
+            if t.id != current and t.motion.spec.draws_path and t.motion.trajectory.dim >= 2
+        ]
+
+    def track_colour(self, track_id: str) -> QColor:
+        """A track's own colour (the current track's are the original's blue and the result's
+        orange; the others take the track palette in stacking order)."""
+        index = self.doc.scene.index(track_id)
+        return qcolor(theme.TRACK_COLOURS[index % len(theme.TRACK_COLOURS)])
+
+    def _track_result_changed(self, track_id: str) -> None:
+        if track_id != self.doc.current_id:
+            self.invalidate()
+
+    def _draw_other_paths(self, painter: QPainter) -> None:
+        if not self.show_path:
+            return
+        for track in self.other_tracks():
+            colour = QColor(self.track_colour(track.id))
+            colour.setAlphaF(0.45)
+            painter.setPen(QPen(colour, 2.0, *PATH_PEN))
+            known = self._paths.get(track.id)
+            traj = track.motion.trajectory
+            if known is None or known[0] is not traj:
+                known = (traj, self._polyline(traj.points))
+                self._paths[track.id] = known
+            painter.drawPath(known[1])
+
+    def other_sprite(self, track) -> tuple[FloatArray, float] | None:
+        """Where another track's result sprite is at the playhead (its own time: the playhead
+        less its offset, held at its first and last pose outside it), and its angle (degrees)."""
+        result = self.doc.track_result(track.id)
+        if result is None:
+            return None
+        traj = track.motion.trajectory
+        local = float(np.clip(self.doc.playhead - track.offset, traj.start, traj.end))
+        pose = result.at(local)[0]
+        angle = 0.0
+        motion = track.motion
+        if motion.spec.turns:
+            warp = result.warp(local)
+            source = float(warp[0]) if warp is not None else local
+            angle = float(np.degrees(np.interp(source, traj.t, motion.rigid["angle"])))
+        return pose, angle
+
+    def _draw_other_sprites(self, painter: QPainter) -> None:
+        others = self.other_tracks()
+        if not others:
+            return
+        size = self.sprite.size * min(max(self.scale(), 0.6), 1.6) * 0.85
+        font = QFont(self.font())
+        font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
+        painter.setFont(font)
+        for track in others:
+            at = self.other_sprite(track)
+            if at is None:
+                continue
+            pose, angle = at
+            colour = self.track_colour(track.id)
+            centre = self.to_widget(pose[0], pose[1])
+            ring = self._ring(colour, size * 0.58)
+            half = ring.width() / ring.devicePixelRatio() / 2
+            painter.drawPixmap(QPointF(centre.x() - half, centre.y() - half), ring)
+            self.sprite.draw(painter, centre, size, angle)
+            painter.setPen(colour)
+            painter.drawText(QPointF(centre.x() + half + 2, centre.y() - half), track.name)
+
+    def background_image(self) -> QImage | None:
+        """The scene's reference image (None without one, or when its file cannot be read)."""
+        background = self.doc.scene.background
+        if background is None:
+            return None
+        path = background["path"]
+        if self._background is None or self._background[0] != path:
+            image = QImage(path)
+            if image.isNull() and self.doc.path is not None:  # next to the scene's file
+                from pathlib import Path
+
+                image = QImage(str(self.doc.path.parent / Path(path).name))
+            self._background = (path, None if image.isNull() else image)
+        return self._background[1]
+
+    def _draw_background(self, painter: QPainter) -> None:
+        image = self.background_image()
+        if image is None:
+            return
+        b = self.doc.scene.background
+        top_left = self.to_widget(b["x"], b["y"])
+        s = self.scale() * b["scale"]
+        painter.save()
+        painter.setOpacity(b["opacity"])
+        painter.drawImage(
+            QRectF(top_left.x(), top_left.y(), image.width() * s, image.height() * s), image
+        )
+        painter.restore()
+
     # -- sprites -------------------------------------------------------------------------------
     def sprite_poses(self) -> tuple[FloatArray, FloatArray] | None:
         """Where the two sprites are at the playhead: (original, result) poses."""
         doc = self.doc
         if doc.original is None or doc.result is None:
             return None
-        tau = doc.playhead
+        tau = doc.local_time()
         return doc.original.at(tau)[0], doc.result.at(tau)[0]
 
     def sprite_angles(self) -> tuple[float, float]:
@@ -818,7 +1030,7 @@ class MotionCanvas(QWidget):
         m = self.doc.motion
         if m is None or not m.spec.turns or self.doc.result is None:
             return 0.0, 0.0
-        tau = self.doc.playhead
+        tau = self.doc.local_time()
         angle = m.rigid["angle"]
 
         def at(source: float) -> float:
@@ -932,7 +1144,7 @@ class MotionCanvas(QWidget):
         bvh = doc.motion.bvh
         parents = [j.parent for j in bvh.joints]
         sheet = self.sheet_rect()
-        tau = doc.playhead
+        tau = doc.local_time()
         for half, pose, colour, label in (
             (0, doc.original.at(tau)[0], ORIGINAL_COLOUR, "original"),
             (1, doc.result.at(tau)[0], RETIMED_COLOUR, "result"),

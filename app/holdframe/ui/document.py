@@ -338,6 +338,17 @@ class Document(QObject):
         """Scene time ``seconds`` (default: the playhead) in the current track's own time."""
         return (self.playhead if seconds is None else seconds) - self.offset
 
+    def set_local_playhead(self, seconds: float) -> None:
+        """Move the playhead to the current track's own time ``seconds``."""
+        self.set_playhead(seconds + self.offset)
+
+    def local_frame(self, seconds: float | None = None) -> int:
+        """The current track's chart frame (0 at its start) at scene time ``seconds`` (default:
+        the playhead)."""
+        o = self.original
+        start = o.start if o is not None else 0.0
+        return round((self.local_time(seconds) - start) * self.chart_fps)
+
     def track_result(self, track_id: str) -> MethodResult | None:
         """The result shown for any track (the current one's is `result`)."""
         if track_id == self.current_id:
@@ -490,6 +501,12 @@ class Document(QObject):
         if scene is not self.scene:
             self._push(scene, "Copy Timing")
 
+    def set_background(self, background: dict[str, Any] | None, text: str = "Background") -> None:
+        """The reference image traced over (`scene.model.check_background`), or None."""
+        scene = replace(self.scene, background=background)
+        if scene.background != self.scene.background:
+            self._push(scene, text, merge="background" if text == "Background Opacity" else None)
+
     def select_track(self, track_id: str | None) -> None:
         """Make another track current (not an undo step of its own)."""
         if track_id == self.current_id:
@@ -605,7 +622,7 @@ class Document(QObject):
     def _apply_scene(self, scene: Scene, current: str | None) -> None:
         """Make ``scene`` the document's, with track ``current`` current; recompute what
         changed (the pipeline, per track) and tell the views."""
-        old_track, old_chart = self.track, self.scene.chart_fps
+        old_scene, old_track, old_chart = self.scene, self.track, self.scene.chart_fps
         ids = [t.id for t in scene.tracks]
         if current not in ids:
             current = ids[-1] if ids else None
@@ -653,7 +670,8 @@ class Document(QObject):
         elif scene.chart_fps != old_chart:
             self.timingChanged.emit()
             self._refilter()
-        self.sceneChanged.emit()
+        if switched or _layout_changed(old_scene, scene, current):
+            self.sceneChanged.emit()
         start, end = self.time_range()
         self.set_playhead(min(max(self.playhead, start), end))
 
@@ -1054,6 +1072,29 @@ class Document(QObject):
         """How many chart frames the shown result rests in ``hold``."""
         o = self.original
         return frames_in(hold, o.start if o is not None else 0.0, self.chart_fps)
+
+
+def _layout_changed(old: Scene, new: Scene, current: str | None) -> bool:
+    """Whether anything but the current track's motion, method, settings and timing changed:
+    the tracks, their order, names, switches and offsets, another track, the background."""
+    if [t.id for t in old.tracks] != [t.id for t in new.tracks]:
+        return True
+    if old.background != new.background or old.chart_fps != new.chart_fps:
+        return True
+    for a, b in zip(old.tracks, new.tracks, strict=True):
+        if a is b:
+            continue
+        if a.id != current:
+            return True
+        if (a.name, a.offset, a.visible, a.locked, a.solo) != (
+            b.name,
+            b.offset,
+            b.visible,
+            b.locked,
+            b.solo,
+        ):
+            return True
+    return False
 
 
 def figures_pending(f: TimingFigures) -> bool:

@@ -75,7 +75,7 @@ class KeyStrip(QWidget):
             painter.setPen(qcolor(theme.HINT))
             painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, "key times (keyframes)")
             return
-        px = self.x_of(self.doc.playhead)
+        px = self.x_of(self.doc.local_time())
         painter.setPen(QPen(qcolor(theme.INK), 1.5))
         painter.drawLine(QPointF(px, 2), QPointF(px, self.height() - 2))
         for i, (t, h) in enumerate(zip(*timing, strict=True)):

@@ -1,4 +1,4 @@
-"""The editor's main window: canvas, filter panel and player around one document."""
+"""The editor's main window: canvas, filter panel, player and the tracks around one document."""
 
 from __future__ import annotations
 
@@ -58,6 +58,8 @@ from holdframe.ui.panel import FilterPanel
 from holdframe.ui.player import SPEEDS, Player
 from holdframe.ui.sprite import Sprite, sprite_file_filter
 from holdframe.ui.timing_panel import STEPPING, TimingPanel
+from holdframe.ui.track_timeline import TrackTimeline
+from holdframe.ui.tracks_panel import TracksPanel
 from holdframe.ui.transport import TransportBar
 
 JSON_FILTER = "Timed paths (*.json);;All files (*)"
@@ -172,6 +174,9 @@ class MainWindow(QMainWindow):
         self.transport = TransportBar(self.doc, self.player)
         self.timing_panel = TimingPanel(self.doc, self.canvas, self.player)
         self.hold_plot_markers = HoldPlotMarkers(self.doc, self.panel)
+        self.tracks_panel = TracksPanel(self.doc)
+        self.track_timeline = TrackTimeline(self.doc)
+        self.tracks_panel.addRequested.connect(self.arm_new_track)
         #: the example shown ("Example: stroke"), named while its motion is the one shown
         self.example_name: str | None = None
         self._example_motion: Motion | None = None
@@ -193,7 +198,23 @@ class MainWindow(QMainWindow):
         self.panel_scroll.setFrameShape(QScrollArea.Shape.NoFrame)
         self.panel_scroll.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.panel_scroll.setWidget(self.panel)
-        splitter.addWidget(self.panel_scroll)
+        # the tracks, as layers with their bars on the scene timeline, above the filter panel
+        # (which acts on the current track); the canvas keeps its size as tracks come and go
+        self.tracks_box = QWidget()
+        tracks_layout = QVBoxLayout(self.tracks_box)
+        tracks_layout.setContentsMargins(4, 4, 4, 0)
+        tracks_layout.setSpacing(2)
+        tracks_layout.addWidget(self.tracks_panel, 3)
+        tracks_layout.addWidget(self.track_timeline, 2)
+        right = QSplitter(Qt.Orientation.Vertical)
+        right.addWidget(self.tracks_box)
+        right.addWidget(self.panel_scroll)
+        right.setChildrenCollapsible(False)
+        right.setStretchFactor(0, 1)
+        right.setStretchFactor(1, 4)
+        right.setSizes([190, 670])
+        self.right_splitter = right
+        splitter.addWidget(right)
         splitter.setChildrenCollapsible(False)  # neither side is ever squeezed past its least
         splitter.setStretchFactor(0, 3)
         splitter.setStretchFactor(1, 2)
@@ -259,6 +280,8 @@ class MainWindow(QMainWindow):
         self._action(file_menu, "&Export…", self.export_dialog, "Ctrl+E")
         file_menu.addSeparator()
         self._action(file_menu, "Load S&prite…", self.load_sprite_dialog)
+        self._action(file_menu, "Load &Background…", self.load_background_dialog)
+        self._action(file_menu, "Clear Bac&kground", lambda: self.doc.set_background(None))
         file_menu.addSeparator()
         self._action(file_menu, "&Quit", self.close, QKeySequence.StandardKey.Quit)
         self._refresh_recent_menu()
@@ -296,8 +319,25 @@ class MainWindow(QMainWindow):
         self.mode_bar.addAction(self.keyframe_action)
         self.mode_bar.addAction(self.retime_action)
 
+        track = bar.addMenu("&Track")
+        self._action(track, "&Add Track (record it)", self.arm_new_track, "Ctrl+Shift+N")
+        self._action(track, "&Duplicate Track", self.tracks_panel.duplicate, "Ctrl+D")
+        self._action(track, "De&lete Track", self.tracks_panel.delete, "Ctrl+Shift+Delete")
+        self._action(track, "&Rename Track…", self.tracks_panel.rename_current, "F2")
+        self._action(track, "Move Track &Up", lambda: self.tracks_panel.move(+1), "Ctrl+]")
+        self._action(track, "Move Track Do&wn", lambda: self.tracks_panel.move(-1), "Ctrl+[")
+        self._action(track, "&Copy Timing to…", self.tracks_panel.copy_timing_dialog)
+        track.addSeparator()
+        self._action(track, "&Previous Track", lambda: self.select_neighbour(-1), "Ctrl+Up")
+        self._action(track, "&Next Track", lambda: self.select_neighbour(+1), "Ctrl+Down")
+
         view = bar.addMenu("&View")
         c = self.canvas
+        self._action(view, "Zoom &In", lambda: c.zoom_at(1.25), QKeySequence.StandardKey.ZoomIn)
+        self._action(view, "Zoom &Out", lambda: c.zoom_at(0.8), QKeySequence.StandardKey.ZoomOut)
+        self._action(view, "&Fit", c.fit, "Ctrl+0")
+        self._action(view, "T&racks", self.tracks_box.setVisible, "Ctrl+Shift+T", True, True)
+        view.addSeparator()
         self._action(view, "Show &Path", self._set_view("show_path"), None, True, c.show_path)
         self._action(
             view,
@@ -531,8 +571,13 @@ class MainWindow(QMainWindow):
             return False
         self.canvas.set_keyframe_mode(False)
         info = rigid_body_info(sim)
-        self.doc.set_motion(Motion.from_rigid(sim.angle, sim.xy, sim.t, info), f"Simulate {scene}")
-        self.doc.set_playhead(0.0)
+        body = Motion.from_rigid(sim.angle, sim.xy, sim.t, info)
+        track = self.doc.track
+        if track is not None and track.motion.spec is RIGID and not track.locked:
+            self.doc.set_motion(body, f"Simulate {scene}")  # simulated again: the same track
+        else:
+            self.doc.add_track(body, name=scene, text=f"Simulate {scene}")
+        self.doc.set_playhead(self.doc.track.start)
         self.statusBar().showMessage(
             f"Simulated {scene}: {len(sim.t):,} frames over {sim.t[-1]:.2f} s", 4000
         )
@@ -632,6 +677,40 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot load sprite", str(exc))
             return False
         self.canvas.update()
+        return True
+
+    # -- tracks --------------------------------------------------------------------------------
+    def arm_new_track(self) -> None:
+        """The next stroke drawn (or keys placed, in Keyframe mode) becomes a new track."""
+        self.canvas.record_new_track = True
+        self.canvas.set_retime_mode(False)
+        self.statusBar().showMessage(
+            "New track: draw its stroke on the canvas (in Keyframe mode, click its keys)", 6000
+        )
+
+    def select_neighbour(self, step: int) -> None:
+        """Make the track ``step`` rows down (+) or up (−) the tracks panel current."""
+        rows = self.tracks_panel.rows()
+        if not rows or self.doc.current_id is None:
+            return
+        row = self.tracks_panel.row_of(self.doc.current_id)
+        self.doc.select_track(rows[min(max(row + step, 0), len(rows) - 1)].id)
+
+    def load_background_dialog(self) -> None:
+        path, _ = QFileDialog.getOpenFileName(
+            self, "Load Background", "", "Images (*.png *.jpg *.jpeg *.bmp *.gif *.webp)"
+        )
+        if path:
+            self.load_background(path)
+
+    def load_background(self, path: str | Path, opacity: float = 0.5) -> bool:
+        """Trace over the image at ``path`` (saved with the scene; undoable)."""
+        from PySide6.QtGui import QImage
+
+        if QImage(str(path)).isNull():
+            self.show_error("Cannot load background", f"{Path(path).name}: not an image Qt reads")
+            return False
+        self.doc.set_background({"path": str(Path(path).resolve()), "opacity": opacity})
         return True
 
     def show_error(self, title: str, message: str) -> None:

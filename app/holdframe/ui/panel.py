@@ -673,7 +673,7 @@ class FilterPanel(QWidget):
                 plot = self.plots.addPlot(
                     row=row,
                     col=col,
-                    viewBox=ScrubViewBox(self.doc.set_playhead),
+                    viewBox=ScrubViewBox(self.doc.set_local_playhead),
                     axisItems=grid_axes(),
                 )
                 plot.showGrid(x=True, y=True, alpha=0.15)
@@ -704,7 +704,7 @@ class FilterPanel(QWidget):
             row=len(labels),
             col=0,
             colspan=2,
-            viewBox=ScrubViewBox(self.doc.set_playhead),
+            viewBox=ScrubViewBox(self.doc.set_local_playhead),
             axisItems=grid_axes(),
         )
         warp.setLabel("left", "source t' (s)")
@@ -747,7 +747,7 @@ class FilterPanel(QWidget):
 
     def _add_playhead(self, plot: pg.PlotItem) -> None:
         line = pg.InfiniteLine(angle=90, movable=True, pen=pg.mkPen(**PLAYHEAD_PEN))
-        line.sigDragged.connect(lambda ln: self.doc.set_playhead(ln.value()))
+        line.sigDragged.connect(lambda ln: self.doc.set_local_playhead(ln.value()))
         plot.addItem(line, ignoreBounds=True)
         self._playheads.append(line)
 
@@ -890,9 +890,10 @@ class FilterPanel(QWidget):
         return float(np.min(values)), float(np.max(values))
 
     def _move_playhead(self, seconds: float) -> None:
+        local = self.doc.local_time(seconds)  # the plots are in the current track's own time
         for line in self._playheads:
             line.blockSignals(True)
-            line.setValue(seconds)
+            line.setValue(local)
             line.blockSignals(False)
 
     def _show_figures(self, keep_grey: bool = False) -> None:

@@ -51,6 +51,10 @@ ROD = "#5b5f66"
 #: background.
 WHITE = "#ffffff"
 
+#: The other tracks' colours on the canvas and the timeline, in stacking order (the current
+#: track is drawn in the original's and the result's colours).
+TRACK_COLOURS = ("#16a085", "#b7950b", "#a04000", "#2c3e50", "#c2185b", "#5d6d7e", "#117a65")
+
 #: Each method's colour in the comparison window.
 METHOD_COLOURS = {
     "animation-bilateral": RESULT,

@@ -214,7 +214,7 @@ def handle_at(canvas: CanvasView, pos: QPointF) -> float | None:
         return None
     pinned = [i for i in near if any(abs(times[i] - t) < 1e-6 for t, _ in canvas.doc.timing.pins)]
     pool = np.asarray(pinned) if pinned else near
-    return float(times[pool[np.argmin(np.abs(times[pool] - canvas.doc.playhead))]])
+    return float(times[pool[np.argmin(np.abs(times[pool] - canvas.doc.local_time()))]])
 
 
 def project_on_path(
@@ -359,7 +359,7 @@ def onion_frames(canvas: CanvasView) -> list[tuple[str, float, float, int]]:
     if not len(frames) or doc.result is None:
         return []
     every, count = max(1, canvas.onion_every), max(0, canvas.onion_count)
-    now = doc.frame_of(doc.playhead)
+    now = doc.local_frame()
     out: list[tuple[str, float, float, int]] = []
     seen_holds: set[int] = set()
     for j in range(1, count + 1):

@@ -18,12 +18,14 @@ from PySide6.QtWidgets import (
     QDialogButtonBox,
     QHBoxLayout,
     QHeaderView,
+    QLabel,
     QListWidget,
     QListWidgetItem,
     QMessageBox,
-    QPushButton,
+    QSlider,
     QTableWidget,
     QTableWidgetItem,
+    QToolButton,
     QVBoxLayout,
     QWidget,
 )
@@ -64,20 +66,26 @@ class TracksPanel(QWidget):
         for column in (SHOW, LOCK, SOLO, KIND, START):
             header.setSectionResizeMode(column, QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(NAME, QHeaderView.ResizeMode.Stretch)
+        header.setMinimumSectionSize(24)
         self.table.setMinimumHeight(90)
         self.table.itemChanged.connect(self._item_changed)
         self.table.currentCellChanged.connect(self._current_changed)
 
-        self.add_button = QPushButton("Add", self)
-        self.add_button.setToolTip("Add a track: the next stroke you draw on the canvas becomes it")
-        self.duplicate_button = QPushButton("Duplicate", self)
-        self.delete_button = QPushButton("Delete", self)
-        self.up_button = QPushButton("Up", self)
-        self.up_button.setToolTip("Move the track up the stack (drawn over the ones below)")
-        self.down_button = QPushButton("Down", self)
-        self.copy_button = QPushButton("Copy Timing…", self)
-        self.copy_button.setToolTip(
-            "Give other tracks this track's method, settings and timing edits"
+        def button(text: str, tip: str) -> QToolButton:
+            b = QToolButton(self)
+            b.setText(text)
+            b.setToolTip(tip)
+            return b
+
+        self.add_button = button(
+            "Add", "Add a track: the next stroke you draw (or keys you place) becomes it"
+        )
+        self.duplicate_button = button("Duplicate", "Duplicate the track (Ctrl+D)")
+        self.delete_button = button("Delete", "Delete the track (undoable)")
+        self.up_button = button("▲", "Move the track up the stack: drawn over the ones below")
+        self.down_button = button("▼", "Move the track down the stack")
+        self.copy_button = button(
+            "Copy Timing…", "Give other tracks this track's method, settings and timing edits"
         )
         self.add_button.clicked.connect(self.addRequested.emit)
         self.duplicate_button.clicked.connect(self.duplicate)
@@ -97,6 +105,15 @@ class TracksPanel(QWidget):
         ):
             buttons.addWidget(b)
         buttons.addStretch(1)
+        self.opacity_label = QLabel("Background", self)
+        self.opacity = QSlider(Qt.Orientation.Horizontal, self)
+        self.opacity.setRange(0, 100)
+        self.opacity.setFixedWidth(70)
+        self.opacity.setToolTip("The reference image's opacity (File ▸ Load Background…)")
+        self.opacity.valueChanged.connect(self._opacity_changed)
+        self.opacity.sliderReleased.connect(doc.seal_edits)
+        buttons.addWidget(self.opacity_label)
+        buttons.addWidget(self.opacity)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.table)
@@ -147,6 +164,17 @@ class TracksPanel(QWidget):
         index = self.doc.scene.index(self.doc.current_id) if has else 0
         self.up_button.setEnabled(has and index < len(rows) - 1)
         self.down_button.setEnabled(has and index > 0)
+        background = self.doc.scene.background
+        for w in (self.opacity, self.opacity_label):
+            w.setVisible(background is not None)
+        if background is not None:
+            with QSignalBlocker(self.opacity):
+                self.opacity.setValue(round(background["opacity"] * 100))
+
+    def _opacity_changed(self, value: int) -> None:
+        background = self.doc.scene.background
+        if background is not None:
+            self.doc.set_background({**background, "opacity": value / 100}, "Background Opacity")
 
     # -- editing ---------------------------------------------------------------------------------
     def _track_at(self, row: int) -> Track | None:

@@ -1,0 +1,178 @@
+"""The scene timeline: one bar per track from where it starts to where it ends, a tick per chart
+frame, the holds of each track's result, and the playhead.
+
+Drag a bar sideways to move its track on the scene timeline (its start offset; one drag is one
+undo step), click a bar to make its track current, click or drag on the ruler to scrub. The
+axis stays put while a bar is dragged, so the bar follows the hand.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from PySide6.QtCore import QPointF, QRectF, QSize, Qt
+from PySide6.QtGui import QMouseEvent, QPainter, QPaintEvent, QPen
+from PySide6.QtWidgets import QSizePolicy, QWidget
+
+from holdframe.ui import theme
+from holdframe.ui.document import Document
+from holdframe.ui.lines import LineSegments
+from holdframe.ui.theme import qcolor
+
+#: Height of the ruler (frame ticks and seconds) and of one track's row, px.
+RULER = 18
+ROW = 16
+#: Margin left and right of the time axis, px.
+MARGIN = 8
+
+
+class TrackTimeline(QWidget):
+    """Every track's extent on the scene timeline, draggable to stagger or overlap them."""
+
+    def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.doc = doc
+        self._drag: tuple[str, float, float] | None = None  # (track id, press x, offset then)
+        self._frozen: tuple[float, float] | None = None  # the axis while a bar is dragged
+        self._scrubbing = False
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
+        self.setMouseTracking(True)
+        for signal in (doc.sceneChanged, doc.resultChanged, doc.timingChanged):
+            signal.connect(self.update)
+        doc.trackResultChanged.connect(lambda _id: self.update())
+        doc.playheadChanged.connect(lambda _t: self.update())
+
+    def sizeHint(self) -> QSize:
+        # constant: a track added must not resize the canvas under the hand
+        return QSize(400, RULER + ROW * 5 + 4)
+
+    def minimumSizeHint(self) -> QSize:
+        return QSize(120, RULER + ROW + 4)
+
+    # -- geometry ----------------------------------------------------------------------------
+    def axis(self) -> tuple[float, float]:
+        """The seconds shown, start and end (the scene's, frozen during a drag)."""
+        if self._frozen is not None:
+            return self._frozen
+        start, end = self.doc.time_range()
+        return (start, end if end > start else start + 1.0)
+
+    def x_of(self, seconds: float) -> float:
+        start, end = self.axis()
+        return MARGIN + (seconds - start) / (end - start) * max(self.width() - 2 * MARGIN, 1)
+
+    def time_at(self, x: float) -> float:
+        start, end = self.axis()
+        return start + (x - MARGIN) / max(self.width() - 2 * MARGIN, 1) * (end - start)
+
+    def rows(self) -> list:
+        """Tracks by row: the top of the stack first, as in the tracks panel."""
+        return list(reversed(self.doc.tracks))
+
+    def bar_rect(self, row: int) -> QRectF:
+        track = self.rows()[row]
+        traj = track.motion.trajectory
+        x0, x1 = self.x_of(traj.start + track.offset), self.x_of(traj.end + track.offset)
+        return QRectF(x0, RULER + row * ROW + 2, max(x1 - x0, 3.0), ROW - 4)
+
+    def track_at(self, pos: QPointF) -> str | None:
+        for row in range(len(self.rows())):
+            if self.bar_rect(row).adjusted(-3, -1, 3, 1).contains(pos):
+                return self.rows()[row].id
+        return None
+
+    # -- input -------------------------------------------------------------------------------
+    def mousePressEvent(self, event: QMouseEvent) -> None:
+        if event.button() != Qt.MouseButton.LeftButton:
+            return super().mousePressEvent(event)
+        pos = event.position()
+        if pos.y() < RULER:
+            self._scrubbing = True
+            self.doc.set_playhead(self.time_at(pos.x()))
+        else:
+            track_id = self.track_at(pos)
+            if track_id is not None:
+                self.doc.select_track(track_id)
+                track = self.doc.scene.track(track_id)
+                self.doc.seal_edits()
+                self._frozen = self.axis()
+                self._drag = (track_id, pos.x(), track.offset)
+                self.setCursor(Qt.CursorShape.ClosedHandCursor)
+        event.accept()
+
+    def mouseMoveEvent(self, event: QMouseEvent) -> None:
+        pos = event.position()
+        if self._scrubbing:
+            self.doc.set_playhead(self.time_at(pos.x()))
+        elif self._drag is not None:
+            track_id, x0, offset0 = self._drag
+            start, end = self.axis()
+            seconds = (pos.x() - x0) / max(self.width() - 2 * MARGIN, 1) * (end - start)
+            fps = self.doc.chart_fps  # offsets snap to whole chart frames
+            offset = offset0 + round(seconds * fps) / fps
+            self.doc.set_track_offset(track_id, offset, merge=f"offset-{track_id}")
+        else:
+            over = pos.y() >= RULER and self.track_at(pos) is not None
+            self.setCursor(Qt.CursorShape.OpenHandCursor if over else Qt.CursorShape.ArrowCursor)
+        event.accept()
+
+    def mouseReleaseEvent(self, event: QMouseEvent) -> None:
+        if self._drag is not None:
+            self.doc.seal_edits()
+        self._drag, self._frozen, self._scrubbing = None, None, False
+        self.setCursor(Qt.CursorShape.ArrowCursor)
+        self.update()
+        event.accept()
+
+    # -- painting ----------------------------------------------------------------------------
+    def paintEvent(self, event: QPaintEvent) -> None:
+        painter = QPainter(self)
+        painter.fillRect(self.rect(), qcolor(theme.STRIP))
+        start, end = self.axis()
+        fps = self.doc.chart_fps
+        # a tick per chart frame (every 5th taller), thinned when they would touch
+        frames = math.floor((end - start) * fps + 1e-9)
+        per_px = frames / max(self.width() - 2 * MARGIN, 1)
+        every = 1 if per_px < 0.25 else 5 if per_px < 1.25 else 10 if per_px < 2.5 else 30
+        k = np.arange(0, frames + 1, every)
+        xs = np.array([self.x_of(start + i / fps) for i in k])
+        tall = (k % (5 * every)) == 0
+        segments = np.c_[xs, np.where(tall, 4.0, 9.0), xs, np.full(len(xs), RULER - 2.0)]
+        painter.setPen(QPen(qcolor(theme.RULE), 1))
+        LineSegments(segments).draw(painter)
+        painter.setPen(qcolor(theme.MUTED))
+        for seconds in range(math.ceil(start), math.floor(end) + 1):
+            painter.drawText(QPointF(self.x_of(seconds) + 2, 10), f"{seconds} s")
+        current = self.doc.current_id
+        for row, track in enumerate(self.rows()):
+            rect = self.bar_rect(row)
+            if track.id == current:
+                colour = qcolor(theme.RESULT)
+            else:
+                index = self.doc.scene.index(track.id)
+                colour = qcolor(theme.TRACK_COLOURS[index % len(theme.TRACK_COLOURS)])
+            fill = colour.lighter(150 if track.visible else 190)
+            painter.fillRect(rect, fill)
+            if track.id == current:
+                painter.setPen(QPen(qcolor(theme.INK), 1.5))
+                painter.drawRect(rect)
+            self._draw_holds(painter, track, rect)
+            painter.setPen(qcolor(theme.INK) if track.visible else qcolor(theme.HINT))
+            label = track.name + (" (locked)" if track.locked else "")
+            painter.drawText(rect.adjusted(4, 0, 0, 0), Qt.AlignmentFlag.AlignVCenter, label)
+        x = self.x_of(self.doc.playhead)
+        painter.setPen(QPen(qcolor(theme.INK), 1.5))
+        painter.drawLine(QPointF(x, 0), QPointF(x, self.height()))
+
+    def _draw_holds(self, painter: QPainter, track, rect: QRectF) -> None:
+        """The current track's holds as darker stretches of its bar."""
+        if track.id != self.doc.current_id:
+            return
+        colour = qcolor(theme.HOLD)
+        for hold in self.doc.holds:
+            if hold.length <= 0:
+                continue
+            x0 = self.x_of(hold.start + track.offset)
+            x1 = self.x_of(hold.end + track.offset)
+            painter.fillRect(QRectF(x0, rect.bottom() - 3, max(x1 - x0, 1.5), 3), colour)
