@@ -212,7 +212,7 @@ class MainWindow(QMainWindow):
         right.setChildrenCollapsible(False)
         right.setStretchFactor(0, 1)
         right.setStretchFactor(1, 4)
-        right.setSizes([190, 670])
+        right.setSizes([230, 630])
         self.right_splitter = right
         splitter.addWidget(right)
         splitter.setChildrenCollapsible(False)  # neither side is ever squeezed past its least

@@ -67,7 +67,12 @@ class TracksPanel(QWidget):
             header.setSectionResizeMode(column, QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(NAME, QHeaderView.ResizeMode.Stretch)
         header.setMinimumSectionSize(24)
-        self.table.setMinimumHeight(90)
+        rows = self.table.verticalHeader()
+        rows.setSectionResizeMode(QHeaderView.ResizeMode.Fixed)
+        rows.setMinimumSectionSize(self.fontMetrics().height() + 4)
+        rows.setDefaultSectionSize(self.fontMetrics().height() + 8)
+        header_height = self.table.horizontalHeader().sizeHint().height()
+        self.table.setMinimumHeight(header_height + 3 * rows.defaultSectionSize() + 4)
         self.table.itemChanged.connect(self._item_changed)
         self.table.currentCellChanged.connect(self._current_changed)
 
@@ -133,30 +138,27 @@ class TracksPanel(QWidget):
         return next(i for i, t in enumerate(self.rows()) if t.id == track_id)
 
     def refresh(self) -> None:
-        """Show the document's tracks (nothing is sent back to the document meanwhile)."""
+        """Show the document's tracks (nothing is sent back to the document meanwhile). Items
+        are updated in place, so an edit or a double-click in progress is not cut short."""
         rows = self.rows()
         with QSignalBlocker(self.table):
-            self.table.setRowCount(len(rows))
+            if self.table.rowCount() != len(rows):
+                self.table.setRowCount(len(rows))
             for r, track in enumerate(rows):
                 for column, on in ((SHOW, track.visible), (LOCK, track.locked), (SOLO, track.solo)):
-                    item = QTableWidgetItem()
-                    item.setFlags(
-                        Qt.ItemFlag.ItemIsEnabled
-                        | Qt.ItemFlag.ItemIsUserCheckable
-                        | Qt.ItemFlag.ItemIsSelectable
-                    )
-                    item.setCheckState(Qt.CheckState.Checked if on else Qt.CheckState.Unchecked)
-                    item.setToolTip(HEADERS[column])
-                    self.table.setItem(r, column, item)
-                name = QTableWidgetItem(track.name)
-                name.setData(Qt.ItemDataRole.UserRole, track.id)
-                self.table.setItem(r, NAME, name)
-                kind = QTableWidgetItem(KIND_LABELS.get(track.kind, track.kind))
-                kind.setFlags(Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable)
-                self.table.setItem(r, KIND, kind)
-                self.table.setItem(r, START, QTableWidgetItem(f"{track.offset:.3f}"))
+                    item = self._item(r, column, editable=False, checkable=True)
+                    state = Qt.CheckState.Checked if on else Qt.CheckState.Unchecked
+                    if item.checkState() != state:
+                        item.setCheckState(state)
+                self._text(r, NAME, track.name, editable=True).setData(
+                    Qt.ItemDataRole.UserRole, track.id
+                )
+                self._text(r, KIND, KIND_LABELS.get(track.kind, track.kind), editable=False)
+                self._text(r, START, f"{track.offset:.3f}", editable=True)
             if self.doc.current_id is not None and rows:
-                self.table.setCurrentCell(self.row_of(self.doc.current_id), NAME)
+                row = self.row_of(self.doc.current_id)
+                if self.table.currentRow() != row:
+                    self.table.setCurrentCell(row, NAME)
         has = self.doc.track is not None
         for b in (self.duplicate_button, self.delete_button, self.copy_button):
             b.setEnabled(has)
@@ -176,12 +178,35 @@ class TracksPanel(QWidget):
         if background is not None:
             self.doc.set_background({**background, "opacity": value / 100}, "Background Opacity")
 
+    def _item(self, row: int, column: int, editable: bool, checkable: bool = False):
+        item = self.table.item(row, column)
+        if item is None:
+            item = QTableWidgetItem()
+            flags = Qt.ItemFlag.ItemIsEnabled | Qt.ItemFlag.ItemIsSelectable
+            if editable:
+                flags |= Qt.ItemFlag.ItemIsEditable
+            if checkable:
+                flags |= Qt.ItemFlag.ItemIsUserCheckable
+                item.setCheckState(Qt.CheckState.Unchecked)  # a box is shown only once set
+                item.setToolTip(HEADERS[column])
+            item.setFlags(flags)
+            self.table.setItem(row, column, item)
+        return item
+
+    def _text(self, row: int, column: int, text: str, editable: bool) -> QTableWidgetItem:
+        item = self._item(row, column, editable)
+        if item.text() != text:
+            item.setText(text)
+        return item
+
     # -- editing ---------------------------------------------------------------------------------
     def _track_at(self, row: int) -> Track | None:
         rows = self.rows()
         return rows[row] if 0 <= row < len(rows) else None
 
-    def _current_changed(self, row: int, _column: int, _old_row: int, _old_column: int) -> None:
+    def _current_changed(self, row: int, column: int, _old_row: int, _old_column: int) -> None:
+        if column in (SHOW, LOCK, SOLO):
+            return  # a switch flipped: the current track stays current
         track = self._track_at(row)
         if track is not None and track.id != self.doc.current_id:
             self.doc.select_track(track.id)

@@ -1,0 +1,331 @@
+"""The editor with several tracks, driven by real mouse and key events: the tracks panel, the
+scene timeline, every track on the canvas, zoom and pan, the background, undo of every track
+edit, and saving and opening scenes."""
+
+import json
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtGui import QImage, QWheelEvent
+from PySide6.QtWidgets import QApplication, QDialog
+
+from holdframe.core.timed_path import load_timed_path
+from holdframe.resources import asset
+from holdframe.ui import theme
+from holdframe.ui.tracks_panel import LOCK, NAME, SHOW, SOLO, START, CopyTimingDialog
+from tests.ui.events import draw_stroke
+
+SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
+
+
+def stroke(window, y: float, t0: int = 10_000) -> None:
+    """Draw a left-to-right stroke at widget height ``y`` with real mouse events."""
+    xs = np.linspace(120, 520, 60)
+    draw_stroke(
+        window.canvas, [(x, y + 20 * np.sin(x / 60)) for x in xs], [t0 + 12 * i for i in range(60)]
+    )
+
+
+def click_cell(qtbot, table, row: int, column: int, double: bool = False) -> None:
+    rect = table.visualItemRect(table.item(row, column))
+    if column in (SHOW, LOCK, SOLO):  # the check box sits at the cell's left
+        pos = QPoint(rect.left() + 10, rect.center().y())
+    else:
+        pos = rect.center()
+    viewport = table.viewport()
+    qtbot.mouseClick(viewport, Qt.MouseButton.LeftButton, pos=pos)
+    if double:  # a double-click is a click and then the double-click event (as a mouse sends)
+        qtbot.mouseDClick(viewport, Qt.MouseButton.LeftButton, pos=pos)
+
+
+def editor_of(table):
+    """The line edit the table opened on its cell (a child of its viewport)."""
+    from PySide6.QtWidgets import QLineEdit
+
+    editors = [e for e in table.viewport().findChildren(QLineEdit) if e.isVisible()]
+    assert len(editors) == 1, editors
+    return editors[0]
+
+
+def three_tracks(window, qtbot):
+    """The example stroke, then two tracks added with the panel's Add and a stroke each."""
+    window.open_example("stroke")
+    panel = window.tracks_panel
+    for y, t0 in ((180.0, 50_000), (330.0, 90_000)):
+        qtbot.mouseClick(panel.add_button, Qt.MouseButton.LeftButton)
+        assert window.canvas.record_new_track
+        stroke(window, y, t0)
+    return window.doc
+
+
+def test_track_added_by_recording_a_new_stroke(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    assert [t.name for t in doc.tracks] == ["stroke", "stroke 2", "stroke 3"]
+    assert doc.current_id == doc.tracks[-1].id  # the new track is current
+    assert window.tracks_panel.table.rowCount() == 3
+    # the panel shows the top of the stack first
+    assert window.tracks_panel.table.item(0, NAME).text() == "stroke 3"
+    # a stroke without Add replaces the current track's motion (one track stays one track)
+    before = doc.track.motion
+    stroke(window, 260.0, 130_000)
+    assert len(doc.tracks) == 3 and doc.track.motion is not before
+    for _ in range(3):  # undo the replacement and both additions
+        doc.undo_stack.undo()
+    assert [t.name for t in doc.tracks] == ["stroke"]
+
+
+def test_track_panel_edits_are_each_one_undo_step(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    table = window.tracks_panel.table
+    states = [doc.scene]
+
+    def step(action):
+        action()
+        QApplication.processEvents()
+        assert doc.scene is not states[-1]
+        states.append(doc.scene)
+
+    step(lambda: click_cell(qtbot, table, 1, SHOW))  # hide "stroke 2"
+    assert not doc.scene.named("stroke 2").visible
+    step(lambda: click_cell(qtbot, table, 2, LOCK))  # lock "stroke"
+    assert doc.scene.named("stroke").locked
+    step(lambda: click_cell(qtbot, table, 0, SOLO))  # solo "stroke 3"
+    assert [t.name for t in doc.shown_tracks()] == ["stroke 3"]
+
+    def rename():
+        click_cell(qtbot, table, 0, NAME, double=True)
+        editor = editor_of(table)
+        editor.selectAll()
+        qtbot.keyClicks(editor, "ball")
+        qtbot.keyClick(editor, Qt.Key.Key_Return)
+        QApplication.processEvents()  # the delegate commits on the next turn of the loop
+
+    step(rename)
+    assert doc.track.name == "ball"
+
+    def move_up():  # select "stroke" (bottom row) and move it up one place
+        click_cell(qtbot, table, 2, NAME)
+        qtbot.mouseClick(window.tracks_panel.up_button, Qt.MouseButton.LeftButton)
+
+    step(move_up)
+    assert [t.name for t in doc.tracks] == ["stroke 2", "stroke", "ball"]
+    step(lambda: qtbot.mouseClick(window.tracks_panel.duplicate_button, Qt.MouseButton.LeftButton))
+    assert [t.name for t in doc.tracks] == ["stroke 2", "stroke", "stroke copy", "ball"]
+    assert doc.track.name == "stroke copy" and doc.track.motion is doc.scene.named("stroke").motion
+    step(lambda: qtbot.mouseClick(window.tracks_panel.delete_button, Qt.MouseButton.LeftButton))
+    assert [t.name for t in doc.tracks] == ["stroke 2", "stroke", "ball"]
+    # Ctrl+Z walks back through every one of them
+    window.canvas.setFocus()
+    for expected in reversed(states[:-1]):
+        qtbot.keyClick(window.canvas, Qt.Key.Key_Z, Qt.KeyboardModifier.ControlModifier)
+        assert [(t.name, t.visible, t.locked, t.solo) for t in doc.tracks] == [
+            (t.name, t.visible, t.locked, t.solo) for t in expected.tracks
+        ]
+
+
+def test_track_offset_typed_and_dragged_on_the_timeline(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    table = window.tracks_panel.table
+    click_cell(qtbot, table, 1, START, double=True)
+    editor = editor_of(table)
+    editor.selectAll()
+    qtbot.keyClicks(editor, "0.5")
+    qtbot.keyClick(editor, Qt.Key.Key_Return)
+    QApplication.processEvents()  # the delegate commits on the next turn of the loop
+    assert doc.scene.named("stroke 2").offset == pytest.approx(0.5)
+    # drag the bottom track's bar 60 px to the right on the scene timeline: one undo step
+    timeline = window.track_timeline
+    timeline.resize(600, 100)
+    row = [t.name for t in timeline.rows()].index("stroke")
+    bar = timeline.bar_rect(row)
+    start = bar.center().toPoint()
+    count = doc.undo_stack.count()
+    qtbot.mousePress(timeline, Qt.MouseButton.LeftButton, pos=start)
+    axis = timeline.axis()
+    for dx in range(10, 70, 10):
+        qtbot.mouseMove(timeline, start + QPoint(dx, 0))
+    qtbot.mouseRelease(timeline, Qt.MouseButton.LeftButton, pos=start + QPoint(60, 0))
+    seconds = 60 / (timeline.width() - 16) * (axis[1] - axis[0])
+    moved = doc.scene.named("stroke").offset
+    assert moved == pytest.approx(seconds, abs=1 / doc.chart_fps)
+    assert doc.undo_stack.count() == count + 1
+    assert doc.current_id == doc.scene.named("stroke").id  # the dragged track is current
+    # the scene timeline grows to hold it; the player plays it at its offset
+    assert doc.time_range()[1] == pytest.approx(doc.track.motion.trajectory.end + moved)
+    doc.undo_stack.undo()
+    assert doc.scene.named("stroke").offset == 0.0
+
+
+def test_track_every_shown_track_is_drawn_at_its_time(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    canvas = window.canvas
+    other = doc.tracks[0]  # not current: drawn in its own colour at the playhead less its offset
+    doc.set_track_offset(other.id, 0.4)
+    doc.set_playhead(1.0)
+    QApplication.processEvents()
+    pose, _angle = canvas.other_sprite(doc.scene.track(other.id))
+    result = doc.track_result(other.id)
+    np.testing.assert_allclose(pose, result.at(0.6)[0])
+    image = canvas.grab().toImage()
+    at = canvas.to_widget(*pose)
+    ring = canvas.sprite.size * min(max(canvas.scale(), 0.6), 1.6) * 0.85 * 0.58
+    colour = canvas.track_colour(other.id)
+    assert any(
+        _near(image.pixelColor(round(at.x() + dx), round(at.y())), colour)
+        for dx in np.arange(ring - 3, ring + 3, 0.5)
+    )
+    # hidden, it is not drawn
+    doc.set_track_flag(other.id, "visible", False)
+    assert doc.scene.track(other.id) not in canvas.other_tracks()
+
+
+def _near(pixel, colour, tolerance=60) -> bool:
+    from PySide6.QtGui import QColor
+
+    colour = QColor(colour)
+    return (
+        sum(abs(a - b) for a, b in zip(pixel.getRgb()[:3], colour.getRgb()[:3], strict=True))
+        < tolerance
+    )
+
+
+def test_track_copy_timing_to_others(window, qtbot, monkeypatch):
+    doc = three_tracks(window, qtbot)
+    source = doc.track
+    doc.set_params("sigma", sigma_s=0.3)
+    doc.set_hold_weight(float(doc.extremes[1]), 2.0)
+    monkeypatch.setattr(CopyTimingDialog, "exec", lambda self: QDialog.DialogCode.Accepted)
+    qtbot.mouseClick(window.tracks_panel.copy_button, Qt.MouseButton.LeftButton)
+    for track in doc.tracks:
+        assert track.settings == doc.scene.track(source.id).settings
+        assert track.timing == doc.scene.track(source.id).timing
+    doc.undo_stack.undo()
+    assert doc.tracks[0].settings["animation-bilateral"]["sigma_s"] != 0.3
+
+
+def test_track_locked_is_not_recorded_over(window, qtbot):
+    window.open_example("stroke")
+    doc = window.doc
+    doc.set_track_flag(doc.current_id, "locked", True)
+    locked = doc.track
+    stroke(window, 250.0)
+    assert doc.scene.track(locked.id).motion is locked.motion  # kept; the stroke is a new track
+    assert len(doc.tracks) == 2
+
+
+def test_track_canvas_zooms_pans_and_fits(window, qtbot):
+    window.open_example("stroke")
+    canvas = window.canvas
+    point = QPointF(300, 200)
+    under = canvas.to_scene(point)
+    event = QWheelEvent(
+        point,
+        canvas.mapToGlobal(point),
+        QPoint(0, 0),
+        QPoint(0, 240),  # two notches
+        Qt.MouseButton.NoButton,
+        Qt.KeyboardModifier.NoModifier,
+        Qt.ScrollPhase.NoScrollPhase,
+        False,
+    )
+    QApplication.sendEvent(canvas, event)
+    assert canvas.zoom == pytest.approx(1.15**2)
+    after = canvas.to_scene(point)
+    assert (after.x(), after.y()) == pytest.approx((under.x(), under.y()), abs=1e-6)
+    # a middle-button drag pans by the drag
+    before = canvas.to_widget(400, 300)
+    qtbot.mousePress(canvas, Qt.MouseButton.MiddleButton, pos=QPoint(200, 200))
+    qtbot.mouseMove(canvas, QPoint(260, 230))
+    qtbot.mouseRelease(canvas, Qt.MouseButton.MiddleButton, pos=QPoint(260, 230))
+    moved = canvas.to_widget(400, 300)
+    assert (moved.x() - before.x(), moved.y() - before.y()) == pytest.approx((60, 30), abs=1.5)
+    assert window.doc.undo_stack.count() == 0  # viewing is not an edit, and nothing was drawn
+    canvas.fit()  # the stroke fills the view
+    points = window.doc.original.points
+    corners = [
+        canvas.to_widget(*points[:, :2].min(axis=0)),
+        canvas.to_widget(*points[:, :2].max(axis=0)),
+    ]
+    for c in corners:
+        assert 0 <= c.x() <= canvas.width() and 0 <= c.y() <= canvas.height()
+    span = corners[1] - corners[0]
+    assert max(span.x() / canvas.width(), span.y() / canvas.height()) > 0.7
+
+
+def test_track_background_is_drawn_saved_and_undone(window, qtbot, tmp_path):
+    image = QImage(200, 100, QImage.Format.Format_RGB32)
+    image.fill(Qt.GlobalColor.red)
+    path = tmp_path / "layout.png"
+    image.save(str(path))
+    window.open_example("stroke")
+    assert window.load_background(path, opacity=1.0)
+    canvas = window.canvas
+    QApplication.processEvents()
+    grabbed = canvas.grab().toImage()
+    inside = canvas.to_widget(10, 10)
+    assert _near(grabbed.pixelColor(round(inside.x()), round(inside.y())), Qt.GlobalColor.red)
+    window.tracks_panel.opacity.setValue(30)
+    assert window.doc.scene.background["opacity"] == pytest.approx(0.3)
+    saved = tmp_path / "scene.json"
+    assert window.save_to(saved)
+    data = json.loads(saved.read_text())
+    assert (
+        data["background"]["path"] == str(path.resolve()) and data["background"]["opacity"] == 0.3
+    )
+    window.doc.undo_stack.undo()
+    window.doc.undo_stack.undo()
+    assert window.doc.scene.background is None
+
+
+def test_track_scene_of_three_saves_and_opens(window, qtbot, tmp_path):
+    doc = three_tracks(window, qtbot)
+    doc.set_track_offset(doc.tracks[1].id, 0.25)
+    doc.rename_track(doc.tracks[2].id, "ball")
+    doc.set_track_flag(doc.tracks[0].id, "locked", True)
+    path = tmp_path / "scene.json"
+    assert window.save_to(path)
+    import jsonschema
+
+    data = json.loads(path.read_text())
+    jsonschema.validate(data, SCHEMA)
+    assert data["version"] == 2 and [t["name"] for t in data["tracks"]] == [
+        "stroke",
+        "stroke 2",
+        "ball",
+    ]
+    saved = [(t.name, t.offset, t.locked, t.motion.trajectory) for t in doc.tracks]
+    window.new_document()
+    assert window.open_file(path, ask=False)
+    assert not doc.is_modified
+    for (name, offset, locked, traj), track in zip(saved, doc.tracks, strict=True):
+        assert (track.name, track.offset, track.locked) == (name, offset, locked)
+        np.testing.assert_array_equal(track.motion.trajectory.points, traj.points)
+    for track in doc.tracks:  # each track's saved result is the one the pipeline gives it
+        written = next(t for t in data["tracks"] if t["name"] == track.name)
+        np.testing.assert_allclose(
+            written["retimed"]["source_t"], doc.track_result(track.id).source_t, atol=1e-9
+        )
+
+
+def test_track_version_1_file_opens_as_one_track_and_is_upgraded_only_when_saved(window, tmp_path):
+    path = tmp_path / "wave.json"
+    path.write_bytes(asset("examples/wave.json").read_bytes())
+    before = path.read_bytes()
+    assert window.open_file(path, ask=False)
+    doc = window.doc
+    assert len(doc.tracks) == 1 and doc.track.name == "wave" and doc.opened_version == 1
+    assert not doc.is_modified
+    window.autosave_now()
+    assert path.read_bytes() == before and not window.autosave_path.exists()
+    doc.set_params("sigma", sigma_s=0.2)
+    assert window.save()
+    data = json.loads(path.read_text())
+    assert data["version"] == 2 and data["tracks"][0]["name"] == "wave"
+    assert load_timed_path(path).filter.sigma_s == 0.2  # the one-motion reader reads it too
+
+
+def test_track_colours_come_from_the_theme(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    colours = {window.canvas.track_colour(t.id).name() for t in doc.tracks}
+    assert colours <= set(theme.TRACK_COLOURS) and len(colours) == 3
