@@ -179,7 +179,7 @@ def test_timing_json_round_trips_and_the_schema_describes_it():
     ("obj", "message"),
     [
         ([], "timing: must be an object"),
-        ({"chart_fps": 0}, "timing.chart_fps: must be above 0"),
+        ({"chart_fps": 0}, "timing.chart_fps: must be between"),
         ({"chart_fps": "24"}, "timing.chart_fps: must be a number"),
         ({"weights": {}}, "timing.weights: must be a list"),
         ({"weights": [[1.0]]}, "timing.weights[0]: must be a [time, value] pair"),

@@ -34,6 +34,10 @@ MAX_COORDINATE = 1e100
 MAX_FPS = 0.1 / MIN_TIME_STEP
 #: Lowest fixed frame rate: one frame per `MAX_TIME` (a BVH frame time reads back).
 MIN_FPS = 1.0 / MAX_TIME
+#: Lowest chart rate (frames per second of the timing chart) a file or the panel may set: the
+#: chart's frames are a fixed-rate sampling like ``--fps``, and one chart frame (1/rate s) must
+#: stay a finite time (5e-324 fps made it infinite, and the timing edits NaN).
+MIN_CHART_FPS = MIN_FPS
 
 #: The memory budget, as numbers in one motion file (times, coordinates, source times, BVH
 #: channel values). A writer refuses up front to produce more; every file within it reads back.

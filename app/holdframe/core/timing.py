@@ -28,6 +28,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.limits import MIN_CHART_FPS
 from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory
 
 #: A result rests where its speed along the path is below this share of the typical speed.
@@ -545,9 +546,10 @@ def timing_from_json(obj: object) -> tuple[TimingEdits, float]:
         raise HoldframeError("timing: must be an object")
     fps = obj.get("chart_fps", CHART_FPS)
     fps = _number(fps, "timing.chart_fps")
-    if not 0 < fps <= MAX_CHART_RATE:
+    if not MIN_CHART_FPS <= fps <= MAX_CHART_RATE:
         raise HoldframeError(
-            f"timing.chart_fps: must be above 0 and at most {MAX_CHART_RATE:g}, got {fps:g}"
+            f"timing.chart_fps: must be between {MIN_CHART_FPS:g} and {MAX_CHART_RATE:g} "
+            f"frames per second, got {fps:g}"
         )
     weights = []
     for i, (source, weight) in enumerate(_pairs(obj.get("weights", []), "timing.weights")):

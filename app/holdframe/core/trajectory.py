@@ -268,8 +268,9 @@ def frame_times(start: float, end: float, fps: float, values_per_frame: int = 1)
     since evaluation clamps to the last pose). A duration that is a whole number of frames (to
     within 1 ns) ends exactly at ``end``. This is the one source of frame times for ``--fps``,
     BVH and every export. Refused up front (`HoldframeError`) when the frames ×
-    ``values_per_frame`` numbers they lead to would exceed the memory budget `MAX_VALUES`, or
-    ``fps`` lies outside `MIN_FPS` … `MAX_FPS`.
+    ``values_per_frame`` numbers they lead to would exceed the memory budget `MAX_VALUES`,
+    ``fps`` lies outside `MIN_FPS` … `MAX_FPS`, ``start`` and ``end`` are not times within
+    ±`MAX_TIME` in order, or the last frame would lie beyond `MAX_TIME`.
     """
     if not np.isfinite(fps) or fps <= 0:
         raise HoldframeError(f"frame rate must be a positive number, got {fps}")
@@ -277,6 +278,13 @@ def frame_times(start: float, end: float, fps: float, values_per_frame: int = 1)
         raise HoldframeError(
             f"frame rate must be between {MIN_FPS:g} and {MAX_FPS:g} fps, got {fps:g}"
         )
+    for name, value in (("start", start), ("end", end)):
+        if not (np.isfinite(value) and abs(value) <= MAX_TIME):
+            raise HoldframeError(
+                f"frame times: {name} must be a time within ±{MAX_TIME:g} s, got {value}"
+            )
+    if end < start:
+        raise HoldframeError(f"frame times: end {end:g} s is before start {start:g} s")
     frames = (end - start) * fps
     if frames > MAX_FRAMES or (frames + 2) * values_per_frame > MAX_VALUES:
         raise HoldframeError(
@@ -284,8 +292,14 @@ def frame_times(start: float, end: float, fps: float, values_per_frame: int = 1)
             f"of {values_per_frame} numbers, more than the {MAX_VALUES:,} numbers a motion "
             "file may hold; choose a lower frame rate"
         )
-    count = int(np.ceil(frames - 1e-9 * fps)) + 1
-    return start + np.arange(max(count, 1)) / fps
+    count = max(int(np.ceil(frames - 1e-9 * fps)) + 1, 1)
+    last = start + (count - 1) / fps
+    if last > MAX_TIME:  # the frame that shows the end pose would be a time no file may hold
+        raise HoldframeError(
+            f"{fps:g} frames per second from {start:g} s put the last frame at {last:g} s, "
+            f"beyond the {MAX_TIME:g} s a time may reach; choose a higher frame rate"
+        )
+    return start + np.arange(count) / fps
 
 
 def from_events(times: ArrayLike, points: ArrayLike, *, hold_gap: float = 0.1) -> Trajectory:
