@@ -6,6 +6,7 @@ import json
 import numpy as np
 import pytest
 
+from holdframe import io
 from holdframe.core import limits
 from holdframe.core.errors import HoldframeError
 from holdframe.core.metrics import extreme_times
@@ -13,6 +14,7 @@ from holdframe.core.timed_path import load_timed_path
 from holdframe.core.timing import CHART_RATES, MAX_CHART_RATE, timing_from_json
 from holdframe.core.trajectory import frame_times
 from holdframe.resources import asset
+from tests.exports import check_reads_back
 from tests.test_reliability import assert_one_line_error, cli
 
 STROKE = asset("examples/stroke.json")
@@ -86,3 +88,58 @@ def test_frame_times_at_the_edges_of_the_limits_are_finite_and_in_range():
         times = frame_times(start, end, fps)
         assert np.isfinite(times).all() and np.abs(times).max() <= limits.MAX_TIME
         assert times[0] == start and times[-1] >= end
+
+
+# -- 2. every fixed-rate sampling has at least two frames ----------------------------------------
+
+NS_BVH = (
+    "HIERARCHY\nROOT r\n{\nOFFSET 0 0 0\nCHANNELS 3 Xposition Yposition Zposition\n}\n"
+    "MOTION\nFrames: 2\nFrame Time: 1e-9\n0 0 0\n1 2 3\n"
+)
+
+
+@pytest.mark.parametrize(
+    ("start", "end", "fps"),
+    [
+        (0.0, limits.MIN_TIME_STEP, 24.0),
+        (0.0, limits.MIN_TIME_STEP, limits.MAX_FPS),
+        (-5.0, -5.0 + limits.MIN_TIME_STEP, limits.MIN_FPS),
+        (0.0, 0.0, 24.0),
+    ],
+)
+def test_frame_times_gives_at_least_two_frames_the_last_at_or_after_the_end(start, end, fps):
+    times = frame_times(start, end, fps)
+    assert len(times) == 2 and times[0] == start and times[-1] >= end
+    assert times[1] - times[0] == pytest.approx(1.0 / fps)
+
+
+@pytest.fixture(scope="module")
+def nanosecond_inputs(tmp_path_factory):
+    folder = tmp_path_factory.mktemp("ns")
+    sketch = folder / "ns.json"
+    sketch.write_text(
+        json.dumps(
+            {
+                "format": "holdframe.timed-path",
+                "version": 1,
+                "original": {"t": [0.0, 1e-9], "points": [[0.0, 0.0], [10.0, 5.0]]},
+            }
+        )
+    )
+    capture = folder / "ns.bvh"
+    capture.write_text(NS_BVH)
+    return {"sketch": sketch, "capture": capture}
+
+
+@pytest.mark.parametrize("fmt", sorted(io.FORMATS))
+@pytest.mark.parametrize("kind", ["sketch", "capture"])
+def test_every_writer_at_24_fps_on_a_nanosecond_motion_reads_back(
+    nanosecond_inputs, tmp_path, kind, fmt
+):
+    out = tmp_path / f"out{io.FORMATS[fmt].suffixes[0]}"
+    status, err = cli("retime", nanosecond_inputs[kind], "-o", out, "--format", fmt, "--fps", "24")
+    if status == 0:
+        check_reads_back(out, fmt)
+    else:  # a format this motion has no place in (BVH of a sketch, a 2-D export of a capture)
+        assert_one_line_error(status, err)
+        assert not out.exists()

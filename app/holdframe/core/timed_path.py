@@ -381,8 +381,8 @@ def check_output_budget(
         if fps is None:
             frames = len(original)
         else:
-            frame_times(original.start, original.end, fps, original.dim + 2)  # checks the rate
-            frames = int((original.end - original.start) * fps) + 2
+            # checks the rate and the budget of the frames alone before counting them
+            frames = len(frame_times(original.start, original.end, fps, original.dim + 2))
         count += frames * (original.dim + 2)
     check_value_count(count, "the output")
 

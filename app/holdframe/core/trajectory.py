@@ -266,7 +266,9 @@ def frame_times(start: float, end: float, fps: float, values_per_frame: int = 1)
     Frame k is at ``start + k / fps``: every frame is exactly 1/fps after the one before, and the
     last frame is the first at or after ``end`` (a motion evaluated there shows its end pose,
     since evaluation clamps to the last pose). A duration that is a whole number of frames (to
-    within 1 ns) ends exactly at ``end``. This is the one source of frame times for ``--fps``,
+    within 1 ns) ends exactly at ``end``. There are always at least two frames: a motion
+    shorter than one frame (two samples 1 ns apart) gets its first and its last pose, 1/fps
+    apart. This is the one source of frame times for ``--fps``,
     BVH and every export. Refused up front (`HoldframeError`) when the frames ×
     ``values_per_frame`` numbers they lead to would exceed the memory budget `MAX_VALUES`,
     ``fps`` lies outside `MIN_FPS` … `MAX_FPS`, ``start`` and ``end`` are not times within
@@ -292,7 +294,9 @@ def frame_times(start: float, end: float, fps: float, values_per_frame: int = 1)
             f"of {values_per_frame} numbers, more than the {MAX_VALUES:,} numbers a motion "
             "file may hold; choose a lower frame rate"
         )
-    count = max(int(np.ceil(frames - 1e-9 * fps)) + 1, 1)
+    # at least two frames: a motion is two samples or more (its reader refuses one), and a
+    # player needs a duration (one frame made the web exports divide 0 by 0)
+    count = max(int(np.ceil(frames - 1e-9 * fps)) + 1, 2)
     last = start + (count - 1) / fps
     if last > MAX_TIME:  # the frame that shows the end pose would be a time no file may hold
         raise HoldframeError(
