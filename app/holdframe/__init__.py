@@ -8,6 +8,8 @@ The pipeline API (numpy arrays in, numpy arrays out; never Qt):
 * `frame_times` — exact frame times at a frame rate;
 * `read` and `write` — any file format of the table (`holdframe.io`): timed paths, BVH, Lottie,
   SVG, CSS, WAAPI, CSV, frame lists, GIF and MP4;
+* `Capture` — a BVH capture as `read` gives it, with its frame times, pose vectors and joint
+  positions as arrays; `retime`, `run` and `write` take one in place of ``(t, points)``;
 * `HoldframeError` — the one error type, with a one-line message naming what is wrong.
 
 They are imported on first use, so ``import holdframe`` (and the command line) stays fast.
@@ -25,6 +27,7 @@ _API = {
     "methods": "holdframe.api",
     "frame_times": "holdframe.api",
     "Retimed": "holdframe.api",
+    "Capture": "holdframe.api",
     "read": "holdframe.api",
     "write": "holdframe.api",
     "HoldframeError": "holdframe.core.errors",

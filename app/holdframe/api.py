@@ -7,13 +7,93 @@ pipeline script pays no editor start-up.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike
 
+from holdframe import api_args as args
+from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import FloatArray, Trajectory
+from holdframe.sources.bvh import BVH
+
+
+@dataclass
+class Capture(BVH):
+    """A motion capture read from a BVH file, with its motion as arrays.
+
+    It is the parsed capture itself (hierarchy ``joints``, ``frame_time`` and channel values
+    ``frames``), so `retime`, `run` and `write` take it in place of ``(t, points)``; its
+    properties are the arrays a pipeline wants, without internal imports.
+
+    Attributes
+    ----------
+    t : ndarray, shape (F,)
+        Frame times, seconds from 0 (frame k at k · ``frame_time``).
+    poses : ndarray, shape (F, 3J)
+        The pose vector the filter sees at each frame: the position of every joint but the
+        root relative to the root, then the root's position, in the file's units.
+    joint_names : tuple of str
+        The J joints (End Sites included) in file order, the root first.
+    frames : ndarray, shape (F, C)
+        The channel values as in the file (rotations in degrees, positions in file units).
+    frame_time : float
+        Seconds between frames.
+
+    Examples
+    --------
+    >>> import holdframe
+    >>> from holdframe.resources import asset
+    >>> walk = holdframe.read(asset("examples/mocap/cmu_131_01_start_walk_stop.bvh"))
+    >>> walk.t.shape == (len(walk.frames),), walk.poses.shape[1] == 3 * len(walk.joint_names)
+    (True, True)
+    >>> walk.joint_positions().shape[1:]
+    (38, 3)
+    """
+
+    @property
+    def t(self) -> FloatArray:
+        """Frame times, seconds from 0, shape (F,)."""
+        return self.times
+
+    @cached_property
+    def poses(self) -> FloatArray:
+        """Pose vectors (F × 3J, file units): joints relative to the root, then the root."""
+        from holdframe.sources.bvh import pose_vectors
+
+        return pose_vectors(self)
+
+    @property
+    def joint_names(self) -> tuple[str, ...]:
+        """Every joint's name (End Sites included), in file order."""
+        return tuple(joint.name for joint in self.joints)
+
+    def joint_positions(self) -> FloatArray:
+        """World position of every joint at every frame, shape (F, J, 3), file units."""
+        from holdframe.sources.bvh import joint_positions
+
+        return joint_positions(self)
+
+
+def _capture(doc: Any) -> Any:
+    """A parsed BVH as a `Capture`; any other document as it is."""
+    if isinstance(doc, BVH) and not isinstance(doc, Capture):
+        return Capture(doc.joints, doc.frame_time, doc.frames)
+    return doc
+
+
+def _motion(t: Any, points: Any) -> tuple[FloatArray, FloatArray, Capture | None]:
+    """``(times, poses, capture)`` of a call's motion: arrays, or a `Capture` as ``t``."""
+    if isinstance(t, BVH):
+        if points is not None:
+            raise HoldframeError("points: a capture brings its own poses; leave points out")
+        capture = _capture(t)
+        return capture.t, capture.poses, capture
+    if points is None:
+        raise HoldframeError("points: missing (give the poses, or a Capture as the first argument)")
+    return args.times(t), args.poses(points), None
 
 
 @dataclass(frozen=True)
@@ -31,17 +111,23 @@ class Retimed:
         t'(t): the original time (seconds) whose pose is shown at each time; non-decreasing.
     sigma_v : float
         The σv used, space units (resolved when it was automatic).
+    capture : Capture or None
+        For a capture input: the capture played through the retiming (same hierarchy; frame
+        i shows the original pose at ``source_t[i]``; ``frame_time`` 1/``fps`` with ``fps``),
+        ready for `write`. None otherwise.
     """
 
     t: FloatArray
     points: FloatArray
     source_t: FloatArray
     sigma_v: float
+    capture: Capture | None = None
 
 
+@args.checked
 def retime(
-    t: ArrayLike,
-    points: ArrayLike,
+    t: ArrayLike | Capture,
+    points: ArrayLike | None = None,
     *,
     sigma_s: float = 0.15,
     sigma_v: float | None = None,
@@ -54,10 +140,13 @@ def retime(
 
     Parameters
     ----------
-    t : array_like, shape (N,)
-        Sample times in seconds, strictly increasing, N ≥ 2 (irregular spacing is fine).
+    t : array_like, shape (N,), or Capture
+        Sample times in seconds, strictly increasing, N ≥ 2 (irregular spacing is fine);
+        ``timedelta64`` times by their unit, ``datetime64`` times as seconds after the first.
+        Or a `Capture` (from `read`), whose frame times and pose vectors are the motion.
     points : array_like, shape (N, D) or (N,)
         The pose at each time: (x, y) in pixels for a sketch, any pose vector otherwise.
+        Real numbers only: complex, masked or text values are refused. Left out for a capture.
     sigma_s : float, optional
         How far in time a hold reaches, seconds (> 0).
     sigma_v : float or None, optional
@@ -74,12 +163,14 @@ def retime(
     Returns
     -------
     Retimed
-        Output times, poses and source times as numpy arrays.
+        Output times, poses and source times as numpy arrays (and, for a capture, the
+        retimed capture).
 
     Raises
     ------
     holdframe.HoldframeError
-        With a one-line message naming the bad argument or sample.
+        With a one-line message naming the bad argument or sample (any odd argument: a
+        string for a number, an unknown keyword, a masked or complex array).
 
     Examples
     --------
@@ -90,6 +181,10 @@ def retime(
     >>> bool(np.all(np.diff(out.source_t) >= 0)), out.points.shape
     (True, (241, 2))
     """
+    t, points, capture = _motion(t, points)
+    sigma_s, sigma_v, passes, strength, fps, options = _filter_args(
+        sigma_s, sigma_v, passes, strength, fps, options
+    )
     from holdframe.core.bilateral import FilterParams
     from holdframe.core.bilateral import retime as run_filter
 
@@ -100,16 +195,45 @@ def retime(
     else:
         times = frame_times(traj.start, traj.end, fps)
         source_t = result.warp(times)
-    return Retimed(times, traj.at(source_t), source_t, float(result.params.sigma_v))
+    retimed = None
+    if capture is not None:
+        from holdframe.sources.bvh import through_warp
+
+        retimed = through_warp(capture, result, fps)
+    return Retimed(times, traj.at(source_t), source_t, float(result.params.sigma_v), retimed)
 
 
+def _filter_args(
+    sigma_s: object,
+    sigma_v: object,
+    passes: object,
+    strength: object,
+    fps: object,
+    options: dict[str, Any],
+) -> tuple[float, float | None, int, float, float | None, dict[str, Any]]:
+    """The filter's arguments of `retime` and `write`, each as the type the core checks."""
+    return (
+        args.number(sigma_s, "sigma_s"),
+        args.number(sigma_v, "sigma_v", optional=True),
+        args.whole(passes, "passes"),
+        args.number(strength, "strength"),
+        args.number(fps, "fps", optional=True),
+        args.filter_options(options, ("sigma_s", "sigma_v", "passes", "strength")),
+    )
+
+
+@args.checked
 def frame_times(start: float, end: float, fps: float) -> FloatArray:
-    """Frame times (seconds) every 1/``fps`` from ``start``; the last is the first ≥ ``end``."""
+    """Frame times (seconds) every 1/``fps`` from ``start``; the last is the first ≥ ``end``
+    (at least two frames)."""
+    start, end = args.number(start, "start"), args.number(end, "end")
+    fps = args.number(fps, "fps")
     from holdframe.core.trajectory import frame_times as exact_frame_times
 
     return exact_frame_times(start, end, fps)
 
 
+@args.checked
 def methods() -> dict[str, str]:
     """The method registry: name → one-line description of every method `run` accepts.
 
@@ -124,14 +248,17 @@ def methods() -> dict[str, str]:
     return {name: spec.description for name, spec in METHODS.items()}
 
 
-def run(name: str, t: ArrayLike, points: ArrayLike, **params: Any) -> tuple[FloatArray, FloatArray]:
+@args.checked
+def run(
+    name: str, t: ArrayLike | Capture, points: ArrayLike | None = None, **params: Any
+) -> tuple[FloatArray, FloatArray]:
     """Run one method of the registry (see `methods`) and return its output poses.
 
     Parameters
     ----------
     name : str
         A method's name, e.g. ``"image-bilateral"`` or ``"keyframe-ease"``.
-    t, points : array_like
+    t, points : array_like, or a Capture and no points
         As for `retime`.
     **params
         The method's parameters by key (seconds for times, space units for distances);
@@ -150,6 +277,9 @@ def run(name: str, t: ArrayLike, points: ArrayLike, **params: Any) -> tuple[Floa
     >>> p.shape
     (121, 2)
     """
+    name = args.text(name, "name")
+    t, points, _ = _motion(t, points)
+    params = args.method_params(params)
     from holdframe.core.methods import run_method
 
     traj = Trajectory(t, points, field="input")
@@ -157,21 +287,24 @@ def run(name: str, t: ArrayLike, points: ArrayLike, **params: Any) -> tuple[Floa
     return np.asarray(result.motion.t), np.asarray(result.motion.points)
 
 
-def read(path: str | Path, format: str | None = None) -> Any:
+@args.checked
+def read(path: str | bytes | Path, format: str | None = None) -> Any:
     """Read a motion file through the format table (`holdframe.io`).
 
     Parameters
     ----------
-    path : str or Path
-        A timed-path JSON file or a BVH capture (``"-"`` reads stdin, by content).
+    path : str, bytes or Path
+        A timed-path JSON file or a BVH capture (``"-"`` reads stdin, by content). A file
+        descriptor is refused (reading it would close it).
     format : str or None, optional
         A format name of the table (``"json"``, ``"bvh"``) instead of the suffix.
 
     Returns
     -------
-    TimedPath or BVH
+    TimedPath or Capture
         A timed path: ``.original.t`` (s) and ``.original.points`` as arrays, ``.retimed``,
-        ``.filter`` and the extra keys; a capture: the parsed hierarchy and frames.
+        ``.filter`` and the extra keys; a capture: a `Capture` (the parsed hierarchy and
+        frames, with ``.t``, ``.poses`` and ``.joint_positions()`` as arrays).
 
     Examples
     --------
@@ -181,15 +314,17 @@ def read(path: str | Path, format: str | None = None) -> Any:
     >>> doc.original.points.shape[1]
     2
     """
+    path, format = args.path(path), args.text(format, "format", optional=True)
     from holdframe import io
 
-    return io.read(path, format)
+    return _capture(io.read(path, format))
 
 
+@args.checked
 def write(
-    path: str | Path,
-    t: ArrayLike,
-    points: ArrayLike,
+    path: str | bytes | Path,
+    t: ArrayLike | Capture,
+    points: ArrayLike | None = None,
     *,
     format: str | None = None,
     fps: float | None = None,
@@ -205,9 +340,9 @@ def write(
     ----------
     path : str or Path
         The output file; its suffix picks the format (``.json`` timed path, ``.lottie.json``,
-        ``.svg``, ``.css``, ``.js``, ``.csv``, ``.frames.txt``, ``.gif``, ``.mp4``), or ``"-"``
-        for stdout.
-    t, points : array_like
+        ``.svg``, ``.css``, ``.js``, ``.csv``, ``.frames.txt``, ``.gif``, ``.mp4``, ``.bvh``
+        for a capture), or ``"-"`` for stdout; str, bytes or Path.
+    t, points : array_like, or a Capture and no points
         As for `retime` (seconds; space units).
     format : str or None, optional
         A format name (see ``holdframe.io.FORMATS``) instead of the suffix.
@@ -229,6 +364,11 @@ def write(
     >>> holdframe.write(out, t, np.c_[200 * t, 50 * np.sin(6 * t)], fps=24)
     'svg'
     """
+    path, format = args.path(path), args.text(format, "format", optional=True)
+    t, points, capture = _motion(t, points)
+    sigma_s, sigma_v, passes, strength, fps, options = _filter_args(
+        sigma_s, sigma_v, passes, strength, fps, options
+    )
     from holdframe import io
     from holdframe.core.bilateral import FilterParams
     from holdframe.core.bilateral import retime as run_filter
@@ -236,5 +376,12 @@ def write(
     traj = Trajectory(t, points, field="input")
     params = FilterParams(sigma_s, sigma_v, passes, strength, **options)
     result = run_filter(traj, params)
-    export = io.Export(traj, result, fps, auto_sigma_v=sigma_v is None)
+    if capture is None:
+        export = io.Export(traj, result, fps, auto_sigma_v=sigma_v is None)
+    else:
+        from holdframe.motion import MOCAP
+
+        export = io.Export(
+            traj, result, fps, MOCAP.units, bvh=capture, auto_sigma_v=sigma_v is None
+        )
     return io.write(export, path, format).name
