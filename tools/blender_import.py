@@ -15,17 +15,29 @@ Options: ``--fps F`` (the frame rate for a timed path that was not written with 
 24), ``--scale S``, ``--save OUT.blend``, ``--dump OUT.json`` (every frame's evaluated location
 and rotation, for tests). Frame k (at k / F s) is Blender frame 1 + k, as Blender's BVH importer
 numbers them, at ``fps`` = round(F) with ``fps_base`` = round(F) / F, so the rate is exactly F.
+
+Bad input (a rate or scale that is not a positive finite number, a file that is not a timed path,
+NaN or infinite numbers, more frames than Blender's timeline holds) is one line on stderr,
+``blender_import.py: error: …``, and exit status 2, before Blender's scene is touched.
 """
 
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
+import math
 import sys
 
-import bpy
-
 CHART_FPS = 24.0
+#: Blender's last timeline frame (MAXFRAME): the most keys one import can make.
+MAX_FRAMES = 1_048_574
+
+
+def fail(message: str) -> None:
+    """One line on stderr and exit status 2 (Blender's scene untouched)."""
+    print(f"blender_import.py: error: {message}", file=sys.stderr)
+    sys.exit(2)
 
 
 def _args() -> argparse.Namespace:
@@ -36,7 +48,12 @@ def _args() -> argparse.Namespace:
     parser.add_argument("--scale", type=float, default=0.01)
     parser.add_argument("--save")
     parser.add_argument("--dump")
-    return parser.parse_args(argv)
+    args = parser.parse_args(argv)
+    for name in ("fps", "scale"):
+        value = getattr(args, name)
+        if value is not None and not (math.isfinite(value) and value > 0):
+            fail(f"--{name}: must be a positive finite number, got {value}")
+    return args
 
 
 def _set_rate(scene, fps: float) -> None:
@@ -62,25 +79,85 @@ def _interp(t: list[float], values: list[float], q: float) -> float:
     return values[lo] * (1 - u) + values[hi] * u
 
 
+def _finite(text: str) -> float:
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"{text} is out of range (numbers must be finite)")
+    return value
+
+
+def _not_a_number(name: str) -> float:
+    raise ValueError(f"{name} is not allowed (numbers must be finite)")
+
+
+def load_timed_path(path: str) -> dict:
+    """The file's JSON, refusing NaN, infinity and numbers beyond float range (one line)."""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            return json.load(fh, parse_float=_finite, parse_constant=_not_a_number)
+    except OSError as exc:
+        fail(f"{path}: {exc.strerror or exc}")
+    except json.JSONDecodeError as exc:
+        fail(f"{path}: not JSON ({exc.msg}, line {exc.lineno})")
+    except ValueError as exc:  # the hooks above, or text that is not UTF-8
+        fail(f"{path}: {exc}")
+
+
+def _is_number(value: object) -> bool:
+    """A finite int or float (a JSON integer may be beyond float range)."""
+    return isinstance(value, int | float) and not isinstance(value, bool) and -1e308 < value < 1e308
+
+
+def _motion(data: object) -> tuple[list[float], list[list[float]], float | None]:
+    """The times (s), poses and written frame rate of the file's retimed (else original)
+    motion; anything else is one line."""
+    motion = data.get("retimed") or data.get("original") if isinstance(data, dict) else None
+    if not isinstance(motion, dict):
+        fail("not a Holdframe timed path (no retimed or original motion)")
+    t, points = motion.get("t"), motion.get("points")
+    if not (isinstance(t, list) and isinstance(points, list) and len(t) == len(points) >= 2):
+        fail("the motion needs t and points, one row per time, at least two")
+    if not all(_is_number(v) for v in t):
+        fail("the motion's times must be finite numbers")
+    if not all(b > a for a, b in itertools.pairwise(t)):
+        fail("the motion's times must increase")
+    width = len(points[0]) if isinstance(points[0], list) else 0
+    if width < 2 or not all(isinstance(p, list) and len(p) == width for p in points):
+        fail("the motion's points must be rows of one length, at least (x, y)")
+    if not all(_is_number(v) for p in points for v in p):
+        fail("the motion's points must be finite numbers")
+    fps = motion.get("fps")
+    if fps is not None and not (isinstance(fps, int | float) and fps > 0):
+        fail(f"the motion's fps must be a positive number, got {fps!r}")
+    return t, points, fps
+
+
 def _frames(data: dict, fps: float | None) -> tuple[float, list[list[float]]]:
     """The frame rate and the retimed pose at each frame (k / fps from the start)."""
-    motion = data.get("retimed") or data["original"]
-    t, points = motion["t"], motion["points"]
-    if "fps" in motion and fps in (None, motion["fps"]):
-        return float(motion["fps"]), points
+    t, points, written = _motion(data)
+    if written is not None and fps in (None, written):
+        return float(written), points
     fps = fps or CHART_FPS
-    frames, k = [], 0
-    while True:
+    # frames k / fps up to the first at or after the end (to within 1 ns); at least two, as
+    # holdframe's frame_times makes them
+    count = max(math.ceil((t[-1] - t[0]) * fps - 1e-9 * fps) + 1, 2)
+    if count > MAX_FRAMES:
+        fail(
+            f"{fps:g} fps over {t[-1] - t[0]:g} s is {count:,} frames, more than Blender's "
+            f"timeline holds ({MAX_FRAMES:,}); choose a lower --fps"
+        )
+    columns = [[p[i] for p in points] for i in range(len(points[0]))]
+    frames = []
+    for k in range(count):
         q = t[0] + k / fps
-        frames.append([_interp(t, [p[i] for p in points], q) for i in range(len(points[0]))])
-        if q >= t[-1] - 1e-9:
-            return fps, frames
-        k += 1
+        frames.append([_interp(t, column, q) for column in columns])
+    return fps, frames
 
 
 def import_timed_path(path: str, fps: float | None, scale: float):
-    with open(path, encoding="utf-8") as fh:
-        data = json.load(fh)
+    import bpy
+
+    data = load_timed_path(path)
     rate, frames = _frames(data, fps)
     rigid = data.get("units", {}).get("pose") == "rigid-2d" and len(frames[0]) == 3
     angle_scale = float(data.get("rigid_body", {}).get("angle_scale", 30.0)) if rigid else 1.0
@@ -109,6 +186,7 @@ def import_bvh(path: str, scale: float):
     importer opens files with mode 'rU', which Python 3.11 refuses, so its ``open`` is given
     plain 'r'. The rate is 1 / Frame Time, rounded to a whole rate when within 0.001 fps (BVH
     stores the frame time to 7 decimals: 1/24 s is 0.0416667)."""
+    import bpy
     from io_anim_bvh import import_bvh as importer
 
     real_open = open
@@ -142,6 +220,8 @@ def import_bvh(path: str, scale: float):
 
 
 def dump(obj, path: str) -> None:
+    import bpy
+
     scene = bpy.context.scene
     rows = []
     for frame in range(scene.frame_start, scene.frame_end + 1):
@@ -173,6 +253,10 @@ def dump(obj, path: str) -> None:
 
 def main() -> None:
     args = _args()
+    if not args.input.lower().endswith(".bvh"):
+        _frames(load_timed_path(args.input), args.fps)  # every check, before the scene changes
+    import bpy  # Blender's own module: the checks above run in any Python
+
     bpy.ops.wm.read_factory_settings(use_empty=True)
     if args.input.lower().endswith(".bvh"):
         obj = import_bvh(args.input, args.scale)
@@ -186,4 +270,5 @@ def main() -> None:
     print(f"holdframe: imported {args.input} as {obj.name!r}, {count} frames")
 
 
-main()
+if __name__ == "__main__":  # Blender runs a --python script as __main__
+    main()

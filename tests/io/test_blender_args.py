@@ -1,0 +1,55 @@
+"""tools/blender_import.py refuses a rate or a file it cannot import in one line, before it needs
+Blender (run here with plain Python, as Blender would run it: as ``__main__``). Before, a NaN end
+time or ``--fps NaN`` looped forever."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+TOOL = Path(__file__).resolve().parents[2] / "tools" / "blender_import.py"
+MOTION = {"t": [0.0, 0.5, 1.0], "points": [[0.0, 0.0], [10.0, 5.0], [20.0, 0.0]]}
+
+
+def timed_path(tmp_path: Path, text_of_end: str = "1.0", **motion) -> Path:
+    data = {"format": "holdframe.timed-path", "version": 1, "original": {**MOTION, **motion}}
+    path = tmp_path / "in.json"
+    path.write_text(json.dumps(data).replace("1.0]", f"{text_of_end}]", 1))
+    return path
+
+
+def run_tool(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, str(TOOL), "--", *args], capture_output=True, text=True, timeout=60
+    )
+
+
+@pytest.mark.parametrize(
+    ("end", "options", "fragment"),
+    [
+        ("NaN", [], "NaN is not allowed"),
+        ("Infinity", [], "Infinity is not allowed"),
+        ("1e400", [], "out of range"),
+        ("1.0", ["--fps", "nan"], "--fps"),
+        ("1.0", ["--fps", "inf"], "--fps"),
+        ("1.0", ["--fps", "0"], "--fps"),
+        ("1.0", ["--fps", "-24"], "--fps"),
+        ("1.0", ["--fps", "1e9"], "timeline"),
+        ("1.0", ["--scale", "nan"], "--scale"),
+    ],
+)
+def test_a_rate_or_time_it_cannot_import_is_one_line_and_exit_2(tmp_path, end, options, fragment):
+    done = run_tool(str(timed_path(tmp_path, end)), *options)
+    assert done.returncode == 2, done.stderr
+    assert done.stderr.startswith("blender_import.py: error: ") and done.stderr.count("\n") == 1
+    assert fragment in done.stderr and "Traceback" not in done.stderr
+
+
+def test_a_valid_file_passes_every_check_and_goes_on_to_blender(tmp_path):
+    done = run_tool(str(timed_path(tmp_path)), "--fps", "24")
+    # plain Python has no bpy: the checks passed and the tool reached Blender's module
+    assert "No module named 'bpy'" in done.stderr
