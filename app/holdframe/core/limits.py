@@ -45,6 +45,12 @@ MIN_CHART_FPS = MIN_FPS
 MAX_VALUES = 8_000_000
 #: The most frames any fixed-rate sampling may produce (one number per frame at the least).
 MAX_FRAMES = MAX_VALUES
+#: The most JSON values (numbers, strings, lists, objects) a motion file may hold, counted in
+#: its text before it is parsed: every number of `MAX_VALUES` with the row around it, and as
+#: much again for the extra keys. A parsed value costs about 100 bytes at most, so no file
+#: takes more than ~1.6 GB to read, whatever its extra keys hold (a 245 MiB file of empty
+#: lists would have taken 6.3 GB).
+MAX_JSON_VALUES = 2 * MAX_VALUES
 #: The longest JSON text of one number with its separator: ``-2.2250738585072014e-308,`` plus
 #: the brackets of a one-coordinate row.
 BYTES_PER_VALUE = 28

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import itertools
 import math
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -125,8 +126,42 @@ def share_near(
 ) -> float:
     """Share of time (0..1) that ``traj`` spends within ``radius`` of any of ``poses``."""
     _, pts = sampled or _sampled(traj)
-    distance, _ = cKDTree(poses).query(pts, distance_upper_bound=radius * (1 + 1e-12))
-    return float(np.mean(np.isfinite(distance)))
+    return float(np.mean(_within(cKDTree(poses), pts, radius * (1 + 1e-12))))
+
+
+#: `_within` measures every this many samples exactly; the path between bounds the rest.
+ANCHOR_EVERY = 16
+
+
+def _within(tree: cKDTree, pts: FloatArray, radius: float) -> np.ndarray:
+    """Whether each of ``pts`` — consecutive samples of a motion — lies within ``radius`` of a
+    point of ``tree`` (strictly closer, as a k-d tree's bounded query counts it). Exact.
+
+    Every `ANCHOR_EVERY`-th sample's nearest distance is measured; a sample's distance differs
+    from an anchor's by at most the path length between them, so most samples are settled by
+    the two anchors around them, and only those the bounds leave undecided are queried. A query
+    bounded by ``radius`` costs as many leaves as lie near that radius, which grows with the
+    number of points (extremes) in the tree; this way the count of such queries stays small.
+    """
+    count = len(pts)
+    anchors = np.unique(np.r_[np.arange(0, count, ANCHOR_EVERY), count - 1])
+    anchor_d, _ = tree.query(pts[anchors])
+    arc = np.r_[0.0, np.cumsum(np.linalg.norm(np.diff(pts, axis=0), axis=1))]
+    after = np.minimum(np.searchsorted(anchors, np.arange(count)), len(anchors) - 1)
+    before = np.maximum(after - 1, 0)
+    lower = np.full(count, -np.inf)
+    upper = np.full(count, np.inf)
+    for side in (before, after):
+        gap = np.abs(arc - arc[anchors[side]])
+        lower = np.maximum(lower, anchor_d[side] - gap)
+        upper = np.minimum(upper, anchor_d[side] + gap)
+    margin = 1e-9 * (radius + np.abs(anchor_d[after]) + arc[-1])  # rounding of the bounds
+    near = upper < radius - margin
+    unsure = np.flatnonzero(~near & (lower < radius + margin))
+    if unsure.size:
+        found, _ = tree.query(pts[unsure], distance_upper_bound=radius)
+        near[unsure] = np.isfinite(found)
+    return near
 
 
 def peak_speed(traj: Trajectory, sampled: tuple[FloatArray, FloatArray] | None = None) -> float:
@@ -205,6 +240,179 @@ SPLIT_BUDGET = 2
 LENGTH_GROUPS = 12
 #: Pairs (point, segment) measured at once; bounds the temporaries to a few tens of MB.
 PAIR_BLOCK = 1 << 16
+#: Candidate pieces gathered at once by the ball queries (each a Python int in scipy's lists):
+#: the rows queried together shrink or grow to keep near this many, so a point inside a
+#: stretch the path passes thousands of times costs memory for its own candidates only.
+CANDIDATE_BLOCK = 1 << 20
+#: Points measured exactly in the first step of `max_distance_to_path` (the next ones double).
+DEVIATION_BATCH = 32
+#: `max_distance_to_path` is exact to this share of the path's size (1 µm on a 10 cm stroke,
+#: 0.01 px on a 1,000 px one: the precision the editor shows): a point whose bound is within it
+#: of the largest distance measured is not measured, where the path passes the same place so
+#: often that proving it would cost the square of the samples.
+DEVIATION_TOLERANCE = 1e-5
+#: Up to this many dimensions (sketches, rigid bodies) k-d trees find near pieces in O(log N),
+#: so `max_distance_to_path` tightens bounds with the nearest pieces; in more (captures) a k-d
+#: tree query costs nearly O(N), and the hinted bound is the only one.
+NEAR_DIMENSIONS = 3
+
+
+class PathIndex:
+    """A polyline (N × D vertices) prepared for exact distance queries (`distances`).
+
+    1. Long segments are split (the polyline stays the same; at most `SPLIT_BUDGET` × N pieces,
+       so one huge segment cannot explode the count); repeated pieces (a hold is many copies of
+       one zero-length segment) are kept once.
+    2. A k-d tree of the pieces' midpoints gives each point an upper bound: its distance to the
+       piece with the nearest midpoint (and to the hinted segments, if given).
+    3. The pieces are grouped by length (typical ones together, longer ones in groups 4× apart,
+       `LENGTH_GROUPS` at most), with a k-d tree of midpoints per group (the one tree, when all
+       are typical): a piece of group g with half-length ≤ h_g can only beat the bound b if its
+       midpoint lies within b + h_g, so a ball query per group finds every candidate; each is
+       measured exactly.
+
+    Building costs O(N log N) time and O(N · D) memory (the pieces, at most 2N, and their
+    midpoints' trees), once per path.
+    """
+
+    def __init__(self, path: FloatArray) -> None:
+        self.path = np.asarray(path, dtype=np.float64)
+        if len(self.path) < 2:
+            return
+        sa, sab = _split_segments(self.path)
+        keep = _distinct_rows(sa, sab)
+        self.sa, self.sab = sa[keep], sab[keep]
+        del sa, sab
+        mids = self.sa + self.sab / 2
+        self.mids = cKDTree(mids)
+        half = np.linalg.norm(self.sab, axis=1) / 2
+        top = float(half.max())
+        self.groups: list[tuple[np.ndarray, float, cKDTree]] = []
+        if top == 0.0:  # every piece a point: the nearest midpoint is the nearest piece
+            return
+        # group 0: pieces up to twice the typical length (all of them, on most paths); longer
+        # ones 4× apart, so a few long pieces do not widen the search around every point
+        base = max(2.0 * float(np.median(half)), top * 4.0 ** -(LENGTH_GROUPS - 1))
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            group = np.ceil(np.log(np.maximum(half, base) / base) / np.log(4.0))
+        group = np.clip(np.nan_to_num(group, nan=0.0), 0, LENGTH_GROUPS - 1).astype(int)
+        groups = np.unique(group)
+        if len(groups) == 1:
+            self.groups.append((np.arange(len(mids)), top, self.mids))
+            return
+        for g in groups:
+            members = np.flatnonzero(group == g)
+            self.groups.append((members, float(half[members].max()), cKDTree(mids[members])))
+
+    def hint_bound(self, points: FloatArray, hint: np.ndarray) -> FloatArray:
+        """Each point's distance to the segments ``hint[i] − 1 … hint[i] + 1`` of the path: an
+        upper bound of its distance to the path, O(D) per point."""
+        path = self.path
+        if len(path) < 2:
+            return np.linalg.norm(points - path[0], axis=1)
+        a, ab = path[:-1], np.diff(path, axis=0)
+        every = np.arange(len(points))
+        bound = np.full(len(points), np.inf)
+        for shift in (-1, 0, 1):
+            j = np.clip(np.asarray(hint, dtype=np.int64) + shift, 0, len(a) - 1)
+            bound = np.minimum(bound, _pair_distances(points, a, ab, every, j))
+        return bound
+
+    def near_bound(self, points: FloatArray, k: int) -> FloatArray:
+        """Each point's distance to the ``k`` pieces with the nearest midpoints: an upper bound
+        of its distance to the path (tight where passes of the path overlap), O(k log N)."""
+        if len(self.path) < 2:
+            return np.linalg.norm(points - self.path[0], axis=1)
+        k = min(k, self.mids.n)
+        out = np.empty(len(points))
+        step = max(1, PAIR_BLOCK // k)  # rows at a time: k × rows pairs, a few MB
+        for lo in range(0, len(points), step):
+            rows = points[lo : lo + step]
+            _, near = self.mids.query(rows, k=k)
+            near = np.asarray(near).reshape(len(rows), k)
+            every = np.arange(len(rows))
+            out[lo : lo + step] = np.minimum.reduce(
+                [_pair_distances(rows, self.sa, self.sab, every, near[:, i]) for i in range(k)]
+            )
+        return out
+
+    def distances(self, points: FloatArray, hint: np.ndarray | None = None) -> FloatArray:
+        """The exact smallest distance from each of ``points`` (M × D) to the polyline."""
+        points = np.asarray(points, dtype=np.float64)
+        if len(self.path) == 1 or len(points) == 0:
+            return np.linalg.norm(points - self.path[0], axis=1)
+        bound = np.full(len(points), np.inf) if hint is None else self.hint_bound(points, hint)
+        sa, sab = self.sa, self.sab
+        best = np.minimum(bound, self.near_bound(points, 1))
+        for members, reach, tree in self.groups:  # every piece that could be closer
+            radius = best * (1 + 1e-12) + reach * (1 + 1e-12) + 1e-300
+            for rows, found in _ball_queries(tree, points, radius):
+                sizes = np.fromiter(map(len, found), dtype=np.int64, count=len(found))
+                total = int(sizes.sum())
+                if not total:
+                    continue
+                pi = np.repeat(rows, sizes)
+                flat = np.fromiter(itertools.chain.from_iterable(found), np.int64, total)
+                del found
+                si = members[flat]
+                for c in range(0, len(pi), PAIR_BLOCK):
+                    p_rows, s_rows = pi[c : c + PAIR_BLOCK], si[c : c + PAIR_BLOCK]
+                    d = _pair_distances(points, sa, sab, p_rows, s_rows)
+                    starts = np.flatnonzero(np.r_[True, p_rows[1:] != p_rows[:-1]])  # sorted
+                    who = p_rows[starts]
+                    best[who] = np.minimum(best[who], np.minimum.reduceat(d, starts))
+        return best
+
+
+def _distinct_rows(*columns: FloatArray) -> np.ndarray:
+    """Indices of the first copy of every distinct row of ``columns`` side by side, in order:
+    O(N · D + N log N) time, O(N) memory beyond the input (each row hashed to one number and
+    the hashes sorted; only rows that share a hash are compared in full)."""
+    rng = np.random.default_rng(0)
+    hashed = sum(c @ rng.uniform(1.0, 2.0, c.shape[1]) for c in columns)
+    order = np.argsort(hashed, kind="stable")  # copies of a row: equal hashes, in row order
+    sorted_hash = hashed[order]
+    starts = np.r_[True, sorted_hash[1:] != sorted_hash[:-1]]
+    first = order[np.maximum.accumulate(np.where(starts, np.arange(len(order)), 0))]
+    copy = np.zeros(len(order), dtype=bool)
+    maybe = np.flatnonzero(~starts)
+    for lo in range(0, len(maybe), PAIR_BLOCK):
+        k = maybe[lo : lo + PAIR_BLOCK]
+        same = np.ones(len(k), dtype=bool)
+        for c in columns:
+            same &= np.all(c[order[k]] == c[first[k]], axis=1)
+        copy[k] = same
+    return np.sort(order[~copy])
+
+
+#: The index of the last path measured, kept while that motion lives: a comparison measures
+#: every method against the same original.
+_LAST_INDEX: tuple[weakref.ref, PathIndex] | None = None
+
+
+def path_index(original: Trajectory) -> PathIndex:
+    """The `PathIndex` of ``original``'s path, built once per motion."""
+    global _LAST_INDEX
+    kept = _LAST_INDEX
+    if kept is not None and kept[0]() is original:
+        return kept[1]
+    index = PathIndex(original.points)
+    _LAST_INDEX = (weakref.ref(original), index)
+    return index
+
+
+def _ball_queries(tree: cKDTree, points: FloatArray, radius: FloatArray):
+    """``(rows, candidates per row)`` for consecutive rows of ``points``, as many rows at a time
+    as keep the candidates near `CANDIDATE_BLOCK` (one row at the least)."""
+    lo, step = 0, 64
+    while lo < len(points):
+        rows = np.arange(lo, min(lo + step, len(points)))
+        found = tree.query_ball_point(points[rows], radius[rows], return_sorted=False)
+        total = sum(map(len, found))
+        yield rows, found
+        lo += len(rows)
+        grow = CANDIDATE_BLOCK / max(total, 1) * len(rows)
+        step = int(min(max(grow, 1), 4 * len(rows), 65536))
 
 
 def distance_to_path(
@@ -213,78 +421,58 @@ def distance_to_path(
     """Smallest distance from each of ``points`` (M × D) to the polyline ``path`` (N × D).
 
     Exact, and near-linear in M + N for paths as they come (drawn, simulated, captured),
-    including paths of mostly zero-length segments and paths with a far outlier:
+    including paths of mostly zero-length segments and paths with a far outlier (see
+    `PathIndex`). ``hint[i]`` names the segment point i came from (e.g. by its time): a tight
+    first bound makes the search cheap. Memory is O(M + N) plus `CANDIDATE_BLOCK` candidates.
+    """
+    return PathIndex(path).distances(points, hint)
 
-    1. Long segments are split (the polyline stays the same; at most `SPLIT_BUDGET` × N pieces,
-       so one huge segment cannot explode the count).
-    2. An upper bound per point: the distance to the pieces at its nearest piece ends (k-d
-       trees), and to the segments ``hint[i] − 1 … hint[i] + 1`` of ``path`` if given (the
-       segment a pose came from, e.g. by its time: a tight bound makes step 3 cheap).
-    3. The pieces are grouped by length (typical ones together, longer ones in groups 4× apart,
-       `LENGTH_GROUPS` at most). A piece of group g with
-       half-length ≤ h_g can only beat the bound b if its midpoint lies within b + h_g, so a ball
-       query per group finds every candidate; each is measured exactly.
+
+def max_distance_to_path(
+    points: FloatArray,
+    path: FloatArray,
+    hint: np.ndarray,
+    *,
+    tolerance: float = DEVIATION_TOLERANCE,
+    index: PathIndex | None = None,
+) -> float:
+    """The largest distance from any of ``points`` to the polyline ``path``:
+    ``distance_to_path(points, path, hint).max()`` to within ``tolerance`` × the path's size
+    (its bounding-box diagonal), measuring only the points that could be the farthest.
+
+    Every point has an upper bound: its distance to the segments its ``hint`` names (O(D) per
+    point). The points with the highest bounds are measured exactly (`DEVIATION_BATCH` first);
+    the largest distance measured is a floor, and a point whose bound is at most the floor
+    (plus the tolerance) cannot be farther. The bounds of the points left are tightened by
+    their nearest pieces (8, 32, 128 and 512 of them, in up to `NEAR_DIMENSIONS` dimensions),
+    each round dropping more, and the rest measured exactly in batches that double. The value
+    returned is a distance measured exactly, never more than the tolerance below the true
+    largest one (0 asks for the exact largest, which may cost O(M · overlap) on a stretch the
+    path passes thousands of times). A pure retiming (every pose on its own segment) is
+    settled by the first batch. Memory O(M + N).
     """
     points = np.asarray(points, dtype=np.float64)
-    path = np.asarray(path, dtype=np.float64)
-    if len(path) == 1 or len(points) == 0:
-        return np.linalg.norm(points - path[0], axis=1)
-    bound = np.full(len(points), np.inf)
-    if hint is not None:
-        a, ab = path[:-1], np.diff(path, axis=0)
-        every = np.arange(len(points))
-        for shift in (-1, 0, 1):
-            j = np.clip(np.asarray(hint, dtype=np.int64) + shift, 0, len(a) - 1)
-            bound = np.minimum(bound, _pair_distances(points, a, ab, every, j))
-    sa, sab = _split_segments(path)
-    # repeated pieces (a hold is many copies of one zero-length segment) are measured once
-    _, keep = np.unique(np.hstack([sa, sab]), axis=0, return_index=True)
-    keep.sort()
-    sa, sab = sa[keep], sab[keep]
-    # 2. upper bound from the nearest piece start (and the nearest piece end)
-    every = np.arange(len(points))
-    _, near_start = cKDTree(sa).query(points, k=1)
-    _, near_end = cKDTree(sa + sab).query(points, k=1)
-    best = np.minimum.reduce(
-        [
-            bound,
-            _pair_distances(points, sa, sab, every, np.asarray(near_start).reshape(-1)),
-            _pair_distances(points, sa, sab, every, np.asarray(near_end).reshape(-1)),
-        ]
-    )
-    # 3. every piece that could be closer, group by group
-    half = np.linalg.norm(sab, axis=1) / 2
-    top = float(half.max())
-    if top == 0.0:
-        return best
-    # group 0: pieces up to twice the typical length (all of them, on most paths); longer ones
-    # 4× apart, so a few long pieces do not widen the search around every point
-    base = max(2.0 * float(np.median(half)), top * 4.0 ** -(LENGTH_GROUPS - 1))
-    with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
-        group = np.ceil(np.log(np.maximum(half, base) / base) / np.log(4.0))
-    group = np.clip(np.nan_to_num(group, nan=0.0), 0, LENGTH_GROUPS - 1).astype(int)
-    mids = sa + sab / 2
-    for g in np.unique(group):
-        members = np.flatnonzero(group == g)
-        reach = float(half[members].max())
-        tree = cKDTree(mids[members])
-        radius = best * (1 + 1e-12) + reach * (1 + 1e-12) + 1e-300
-        for lo in range(0, len(points), 4096):
-            rows = np.arange(lo, min(lo + 4096, len(points)))
-            found = tree.query_ball_point(points[rows], radius[rows], return_sorted=False)
-            sizes = np.fromiter(map(len, found), dtype=np.int64, count=len(found))
-            if not sizes.sum():
-                continue
-            pi = np.repeat(rows, sizes)
-            flat = np.fromiter(itertools.chain.from_iterable(found), np.int64, int(sizes.sum()))
-            si = members[flat]
-            for c in range(0, len(pi), PAIR_BLOCK):
-                p_rows, s_rows = pi[c : c + PAIR_BLOCK], si[c : c + PAIR_BLOCK]
-                d = _pair_distances(points, sa, sab, p_rows, s_rows)
-                starts = np.flatnonzero(np.r_[True, p_rows[1:] != p_rows[:-1]])  # rows sorted
-                who = p_rows[starts]
-                best[who] = np.minimum(best[who], np.minimum.reduceat(d, starts))
-    return best
+    if len(points) == 0:
+        return 0.0
+    hint = np.asarray(hint)
+    index = index or PathIndex(path)
+    slack = tolerance * float(np.linalg.norm(np.ptp(index.path, axis=0)))
+    bound = index.hint_bound(points, hint)
+    tighten = [8, 32, 128, 512] if points.shape[1] <= NEAR_DIMENSIONS else []
+    farthest, size = 0.0, DEVIATION_BATCH
+    left = np.arange(len(points))
+    while left.size:
+        top = left[np.argsort(-bound[left], kind="stable")[:size]]
+        bound[top] = index.distances(points[top], hint[top])  # exact: at most `farthest` now
+        farthest = max(farthest, float(bound[top].max()))
+        left = left[bound[left] > farthest + slack]
+        if tighten and left.size:
+            near = index.near_bound(points[left], tighten.pop(0))
+            bound[left] = np.minimum(bound[left], near)
+            left = left[bound[left] > farthest + slack]
+        else:
+            size *= 2
+    return farthest
 
 
 def _split_segments(path: FloatArray) -> tuple[FloatArray, FloatArray]:
@@ -328,28 +516,37 @@ def path_times(result: Trajectory, original: Trajectory, window: float = 0.25) -
 
     The search is limited to segments within about ±``window`` seconds of the pose's own time, so
     a path that crosses itself does not make the match jump to the other pass. Seconds, shape
-    len(result). Runs as a band: one vectorised step per segment offset, not per pose.
+    len(result). Runs as a band: one vectorised step per segment offset, not per pose, over
+    `PAIR_BLOCK` poses at a time: O(M · W · D) time for W segments in the window (at most
+    1,025), O(N · D) memory.
     """
     a = original.points[:-1]
     ab = original.points[1:] - a
-    denom = np.maximum((ab * ab).sum(-1), 1e-300)
+    denom = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
     seg_start, seg_end = original.t[:-1], original.t[1:]
     base = np.clip(np.searchsorted(seg_start, result.t, side="right") - 1, 0, len(a) - 1)
     reach = min(math.ceil(window / max(float(np.median(np.diff(original.t))), 1e-9)), 512)
-    best_d2 = np.full(len(result), np.inf)
-    best_t = result.t.astype(float, copy=True)
-    p = result.points
-    for offset in range(-reach, reach + 1):
-        j = base + offset
-        valid = (j >= 0) & (j < len(a))
-        j = np.clip(j, 0, len(a) - 1)
-        u = np.clip(((p - a[j]) * ab[j]).sum(-1) / denom[j], 0.0, 1.0)
-        d2 = ((p - (a[j] + u[:, None] * ab[j])) ** 2).sum(-1)
-        seg_t = seg_start[j] + u * (seg_end[j] - seg_start[j])
-        better = valid & (d2 < best_d2)
-        best_d2 = np.where(better, d2, best_d2)
-        best_t = np.where(better, seg_t, best_t)
-    return best_t
+    out = result.t.astype(float, copy=True)
+    points = result.points
+    for lo in range(0, len(out), PAIR_BLOCK):
+        p, rows = points[lo : lo + PAIR_BLOCK], base[lo : lo + PAIR_BLOCK]
+        best_d2 = np.full(len(p), np.inf)
+        best_t = out[lo : lo + PAIR_BLOCK]
+        for offset in range(-reach, reach + 1):
+            j = rows + offset
+            valid = (j >= 0) & (j < len(a))
+            j = np.clip(j, 0, len(a) - 1)
+            diff = p - a[j]
+            along = np.einsum("ij,ij->i", diff, ab[j])
+            u = np.clip(along / denom[j], 0.0, 1.0)
+            # |diff − u·ab|², expanded: one temporary of the rows' size instead of four
+            d2 = np.einsum("ij,ij->i", diff, diff) - 2 * u * along + u * u * denom[j]
+            better = valid & (d2 < best_d2)
+            best_d2[better] = d2[better]
+            best_t[better] = seg_start[j[better]] + u[better] * (
+                seg_end[j[better]] - seg_start[j[better]]
+            )
+    return out
 
 
 @dataclass(frozen=True)
@@ -426,7 +623,9 @@ def timing_figures(
         # hint: the segment each pose's own time (or source time) falls in
         times = result.t if source_t is None else source_t
         hint = np.searchsorted(original.t, times, side="right") - 1
-        deviation = float(distance_to_path(result.points, original.points, hint).max())
+        deviation = max_distance_to_path(
+            result.points, original.points, hint, index=path_index(original)
+        )
     else:
         deviation = math.nan
     if source_t is not None:

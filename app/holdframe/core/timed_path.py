@@ -14,6 +14,8 @@ never leaves a half-written file or clobbers the old one.
 from __future__ import annotations
 
 import contextlib
+import gc
+import itertools
 import json
 import math
 import os
@@ -30,7 +32,7 @@ import numpy as np
 
 from holdframe.core.bilateral import FilterParams, RetimeResult
 from holdframe.core.errors import HoldframeError
-from holdframe.core.limits import MAX_FILE_BYTES, MAX_VALUES
+from holdframe.core.limits import MAX_FILE_BYTES, MAX_JSON_VALUES, MAX_VALUES
 from holdframe.core.methods import METHODS, MethodResult, filter_params
 from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, frame_times
 
@@ -88,6 +90,16 @@ def parse_json_text(text: str, source: str = "input") -> Any:
     The standard library's parser, not orjson's: on a 10⁶-sample file orjson's objects take
     40 % more memory (376 against 270 MiB), and reading is not what a retime waits for.
     """
+    # what the parse will allocate, bounded before it does: every value but the first in a list
+    # or object follows a comma, and every list or object opens with a bracket
+    values = text.count(",") + text.count("[") + text.count("{")
+    if values > MAX_JSON_VALUES:
+        raise HoldframeError(
+            f"{source}: holds about {values:,} JSON values, more than a motion file may "
+            f"({MAX_JSON_VALUES:,})"
+        )
+    collecting = gc.isenabled()
+    gc.disable()  # parsing makes no cycles; a collection per 700 lists made it 7× slower
     try:
         return json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
     except HoldframeError as exc:
@@ -98,6 +110,9 @@ def parse_json_text(text: str, source: str = "input") -> Any:
         ) from None
     except RecursionError:
         raise HoldframeError(f"{source}: JSON is nested too deeply") from None
+    finally:
+        if collecting:
+            gc.enable()
 
 
 def read_text(path: str | Path) -> str:
@@ -465,6 +480,8 @@ def encode_chunks(data: dict[str, Any]) -> Iterator[bytes]:
         yield b"\n"
     except ValueError as exc:
         raise HoldframeError(f"cannot write a number that is not finite ({exc})") from None
+    except RecursionError:
+        raise HoldframeError("cannot write values nested this deeply") from None
 
 
 #: Elements of a list encoded per call of the encoder (see `encode_chunks`).
@@ -474,33 +491,69 @@ _ENCODE_SLICE = 2048
 def _chunks(value: Any) -> Iterator[bytes]:
     if isinstance(value, np.ndarray):
         yield from _array_chunks(value)
+    elif isinstance(value, dict) and len(value) > _ENCODE_SLICE:  # an extra key's big object
+        members = iter(value.items())
+        yield b"{"
+        sep = b""
+        while piece := list(itertools.islice(members, _ENCODE_SLICE)):
+            yield sep + _members(piece)
+            sep = b","
+        yield b"}"
     elif isinstance(value, dict):
         yield b"{"
         for i, (k, v) in enumerate(value.items()):
             yield (b"," if i else b"") + _encode_leaf(str(k)) + b":"
             yield from _chunks(v)
         yield b"}"
-    elif isinstance(value, list) and value and _is_table(value):
-        row = len(value[0]) if isinstance(value[0], list) else 1
-        step = max(1, _ENCODE_SLICE // max(row, 1))  # rows of a table: a slice of ~2048 numbers
+    elif isinstance(value, list) and value:
+        first = value[0]
+        row = len(first) if isinstance(first, list) and first else 1
+        step = max(1, _ENCODE_SLICE // row)  # rows of a table: a slice of ~2048 numbers
         yield b"["
         for i in range(0, len(value), step):
-            yield (b"," if i else b"") + _encode_leaf(value[i : i + step])[1:-1]
-        yield b"]"
-    elif isinstance(value, list) and value:
-        yield b"["
-        for i, v in enumerate(value):
-            if i:
-                yield b","
-            yield from _chunks(v)
+            yield (b"," if i else b"") + _elements(value[i : i + step])
         yield b"]"
     else:
         yield _encode_leaf(value)
 
 
-def _is_table(value: list) -> bool:
-    """A list of numbers, or of lists of numbers: encoded in slices, with no recursion."""
-    return all(isinstance(v, int | float) or _is_numbers(v) for v in value)
+def _members(items: list[tuple[Any, Any]]) -> bytes:
+    """Some members of an object as JSON, comma-separated: one encoder call (see `_elements`),
+    or member by member where a numpy array is inside."""
+    plain = _plain(dict(items))
+    if plain is not None:
+        return plain[1:-1]
+    return b",".join(_encode_leaf(str(k)) + b":" + b"".join(_chunks(v)) for k, v in items)
+
+
+def _plain(value: Any) -> bytes | None:
+    """``value`` by the standard library's C encoder (it refuses NaN itself), or None when
+    it holds what that encoder cannot write (a numpy array)."""
+    try:
+        text = json.dumps(value, allow_nan=False, separators=(",", ":"), ensure_ascii=False)
+    except TypeError:
+        return None
+    try:
+        return text.encode("utf-8")
+    except UnicodeEncodeError:  # a lone surrogate: escaped, so the file is UTF-8 and reads back
+        return json.dumps(value, allow_nan=False, separators=(",", ":")).encode("ascii")
+
+
+def _elements(items: list) -> bytes:
+    """A slice of a list's elements as JSON, comma-separated, in one encoder call: numbers
+    and rows of numbers by orjson, other plain values (an extra key's lists and objects) by the
+    standard library's C encoder, which refuses NaN itself. No Python step per element, so a
+    list of millions of empty lists costs what their text does."""
+    try:
+        kind = np.asarray(items).dtype.kind
+    except (ValueError, OverflowError):  # ragged rows, integers beyond 64 bits
+        kind = "O"
+    if kind in "iuf":
+        return _encode_leaf(items)[1:-1]
+    plain = _plain(items)
+    if plain is not None:
+        return plain[1:-1]
+    return b",".join(b"".join(_chunks(v)) for v in items)  # a numpy array inside
 
 
 def _array_chunks(values: FloatArray) -> Iterator[bytes]:
@@ -516,10 +569,6 @@ def _array_chunks(values: FloatArray) -> Iterator[bytes]:
         piece = orjson.dumps(flat[i : i + step], option=orjson.OPT_SERIALIZE_NUMPY)[1:-1]
         yield (b"," if i else b"") + piece
     yield b"]"
-
-
-def _is_numbers(value: Any) -> bool:
-    return all(isinstance(v, int | float) for v in value) if isinstance(value, list) else False
 
 
 def _encode_leaf(value: Any) -> bytes:
