@@ -30,7 +30,7 @@ F = TypeVar("F", bound=Callable[..., Any])
 
 def _show(value: object) -> str:
     """A short description of an argument for a message: its type and a clipped repr."""
-    text = repr(value)
+    text = " ".join(repr(value).split())  # one line, whatever the repr of an array makes
     if len(text) > 40:
         text = text[:37] + "..."
     return f"{type(value).__name__} {text}"
