@@ -114,7 +114,8 @@ class Retimed:
     capture : Capture or None
         For a capture input: the capture played through the retiming (same hierarchy; frame
         i shows the original pose at ``source_t[i]``; ``frame_time`` 1/``fps`` with ``fps``),
-        ready for `write`. None otherwise.
+        its channel values in ``frames``. None otherwise. (`write` of the input capture writes
+        the same frames as BVH.)
     """
 
     t: FloatArray
