@@ -34,6 +34,10 @@ MAX_COORDINATE = 1e100
 MAX_FPS = 0.1 / MIN_TIME_STEP
 #: Lowest fixed frame rate: one frame per `MAX_TIME` (a BVH frame time reads back).
 MIN_FPS = 1.0 / MAX_TIME
+#: Lowest chart rate (frames per second of the timing chart) a file or the panel may set: the
+#: chart's frames are a fixed-rate sampling like ``--fps``, and one chart frame (1/rate s) must
+#: stay a finite time (5e-324 fps made it infinite, and the timing edits NaN).
+MIN_CHART_FPS = MIN_FPS
 
 #: The memory budget, as numbers in one motion file (times, coordinates, source times, BVH
 #: channel values). A writer refuses up front to produce more; every file within it reads back.
@@ -41,6 +45,12 @@ MIN_FPS = 1.0 / MAX_TIME
 MAX_VALUES = 8_000_000
 #: The most frames any fixed-rate sampling may produce (one number per frame at the least).
 MAX_FRAMES = MAX_VALUES
+#: The most JSON values (numbers, strings, lists, objects) a motion file may hold, counted in
+#: its text before it is parsed: every number of `MAX_VALUES` with the row around it, and as
+#: much again for the extra keys. A parsed value costs about 100 bytes at most, so no file
+#: takes more than ~1.6 GB to read, whatever its extra keys hold (a 245 MiB file of empty
+#: lists would have taken 6.3 GB).
+MAX_JSON_VALUES = 2 * MAX_VALUES
 #: The longest JSON text of one number with its separator: ``-2.2250738585072014e-308,`` plus
 #: the brackets of a one-coordinate row.
 BYTES_PER_VALUE = 28

@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from holdframe.core.errors import HoldframeError
-from holdframe.core.limits import MAX_TIME
+from holdframe.core.limits import MAX_TIME, MIN_CHART_FPS
 from holdframe.core.methods import METHODS, filter_params, method
 from holdframe.core.timing import MAX_CHART_RATE, TimingEdits
 from holdframe.core.trajectory import CHART_FPS
@@ -33,8 +33,8 @@ ABF = "animation-bilateral"
 MAX_NAME_CHARS = 200
 #: Most tracks one scene may hold (each is a whole motion; the file budget bounds them too).
 MAX_TRACKS = 1000
-#: Slowest chart rate, frames per second (a frame a minute; slower is not a chart).
-MIN_CHART_RATE = 1.0 / 60.0
+#: Slowest chart rate, frames per second (the one bound `core.timing.timing_from_json` reads).
+MIN_CHART_RATE = MIN_CHART_FPS
 
 
 def default_settings() -> dict[str, dict[str, Any]]:
