@@ -28,13 +28,21 @@ from typing import Any
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.methods import METHODS, MethodResult, method
-from holdframe.core.timed_path import FORMAT_NAME, TRACK_KEYS, TimedPath, timed_path_from_json
+from holdframe.core.timed_path import (
+    FORMAT_NAME,
+    TRACK_KEYS,
+    TimedPath,
+    timed_path_from_json,
+    timed_path_json,
+)
 from holdframe.core.timing import TIMING_KEY, timing_from_json
 from holdframe.core.trajectory import CHART_FPS
-from holdframe.motion import Motion, motion_from_timed_path
+from holdframe.motion import Motion, kind_extra, motion_from_timed_path
 from holdframe.scene.model import (
     ABF,
+    Look,
     Scene,
+    Take,
     Track,
     check_chart_fps,
     check_flag,
@@ -47,6 +55,8 @@ from holdframe.sources.bvh import BVH
 
 #: The version this Holdframe writes.
 SCENE_VERSION = 2
+#: A track's keys for its takes and its look (read by `track_from_timed_path`).
+TAKES_KEY, ACTIVE_TAKE_KEY, LOOK_KEY = "takes", "active_take", "look"
 #: Top-level keys of a version-2 file that are not kept as unknown extras.
 SCENE_KEYS = ("format", "version", "chart_fps", "tracks", "background")
 
@@ -188,8 +198,17 @@ def track_from_timed_path(doc: TimedPath, name: str = "track", **fields: Any) ->
     motion = motion_from_timed_path(doc)
     settings, chosen = settings_from_timed_path(doc)
     edits, _chart = timing_from_json(doc.extra.get(TIMING_KEY))  # the scene holds the rate
+    takes = takes_from_json(doc.extra.get(TAKES_KEY))
+    active = doc.extra.get(ACTIVE_TAKE_KEY)
+    if active is not None and (
+        isinstance(active, bool) or not isinstance(active, int) or not 0 <= active < len(takes)
+    ):
+        raise HoldframeError(
+            f"{ACTIVE_TAKE_KEY}: must be the index of one of its {len(takes)} takes"
+        )
+    look = look_from_json(doc.extra.get(LOOK_KEY))
     own = motion.spec.extra_key
-    read = {TIMING_KEY, EDITOR_KEY, *((own,) if own else ())}
+    read = {TIMING_KEY, EDITOR_KEY, TAKES_KEY, ACTIVE_TAKE_KEY, LOOK_KEY, *((own,) if own else ())}
     extra = {k: v for k, v in doc.extra.items() if k not in read}
     return Track(
         name=name,
@@ -198,9 +217,77 @@ def track_from_timed_path(doc: TimedPath, name: str = "track", **fields: Any) ->
         settings=settings,
         timing=edits,
         units=dict(doc.units),
+        takes=takes,
+        active_take=active,
+        look=look,
         extra=extra,
         **fields,
     )
+
+
+def takes_from_json(value: Any) -> tuple[Take, ...]:
+    """A track's ``takes``: each ``{"how", "when", "speed", "units", "original", kind key}``."""
+    if value is None:
+        return ()
+    if not isinstance(value, list):
+        raise HoldframeError(f"{TAKES_KEY}: must be a list of takes")
+    out = []
+    for i, obj in enumerate(value):
+        where = f"{TAKES_KEY}[{i}]"
+        if not isinstance(obj, dict):
+            raise HoldframeError(f"{where}: must be an object")
+        try:
+            body = {k: v for k, v in obj.items() if k not in ("how", "when", "speed")}
+            doc = timed_path_from_json({"format": FORMAT_NAME, "version": 1, **body})
+            out.append(
+                Take(
+                    motion_from_timed_path(doc),
+                    obj.get("how", "record"),
+                    obj.get("when", ""),
+                    obj.get("speed", 1.0),
+                )
+            )
+        except HoldframeError as exc:
+            raise HoldframeError(f"{where}.{exc}") from None
+    return tuple(out)
+
+
+def take_json(take: Take, arrays: bool = False) -> dict[str, Any]:
+    """A take as the track's file holds it (its motion as a version-1 object's keys)."""
+    motion = take.motion
+    body = timed_path_json(
+        motion.trajectory,
+        units=motion.spec.units,
+        extra=kind_extra(motion),
+        pressure=motion.pressure,
+        arrays=arrays,
+    )
+    body.pop("format")
+    body.pop("version")
+    return {"how": take.how, "when": take.when, "speed": take.speed, **body}
+
+
+def look_from_json(value: Any) -> Look:
+    """A track's ``look``: ``{"sprite", "anchor", "size", "orient", "squash"}`` (all optional)."""
+    if value is None:
+        return Look()
+    if not isinstance(value, dict):
+        raise HoldframeError(f"{LOOK_KEY}: must be an object")
+    known = {"sprite", "anchor", "size", "orient", "squash"}
+    fields = {k: v for k, v in value.items() if k in known}
+    if "anchor" in fields and isinstance(fields["anchor"], list):
+        fields["anchor"] = tuple(fields["anchor"])
+    return Look(**fields)
+
+
+def look_json(look: Look) -> dict[str, Any]:
+    return {
+        "sprite": look.sprite,
+        "anchor": list(look.anchor),
+        "size": look.size,
+        "orient": look.orient,
+        "squash": look.squash,
+    }
 
 
 def settings_from_timed_path(doc: TimedPath) -> tuple[dict[str, dict[str, Any]], str]:
@@ -278,6 +365,7 @@ def scene_json(
             )
         track = scene.tracks[0]
         data = track_json(track, results.get(track.id), fps, scene.chart_fps, arrays)
+        data.update(track_keys(track, arrays))
         for key, value in scene.extra.items():
             data.setdefault(key, value)
         return data
@@ -286,6 +374,7 @@ def scene_json(
         body = track_json(track, results.get(track.id), fps, scene.chart_fps, arrays)
         body.pop("format")
         body.pop("version")
+        body.update(track_keys(track, arrays))
         head = {
             "name": track.name,
             "offset": track.offset,
@@ -305,6 +394,17 @@ def scene_json(
     for key, value in scene.extra.items():
         data.setdefault(key, value)
     return data
+
+
+def track_keys(track: Track, arrays: bool = False) -> dict[str, Any]:
+    """A track's takes and look, as its file holds them (absent while they are defaults)."""
+    out: dict[str, Any] = {}
+    if track.takes:
+        out[TAKES_KEY] = [take_json(t, arrays) for t in track.takes]
+        out[ACTIVE_TAKE_KEY] = track.active_take
+    if track.look != Look():
+        out[LOOK_KEY] = look_json(track.look)
+    return out
 
 
 def read_scene(path: str | Path, explicit: str | None = None) -> SceneFile:

@@ -98,6 +98,99 @@ def check_settings(values: object, where: str = "settings") -> dict[str, dict[st
     return out
 
 
+#: How a take was made: drawn on the canvas, or acted out along the track's path.
+TAKE_KINDS = ("record", "perform")
+#: Capture speeds a take may be recorded at (a drag at ½× real time has speed 0.5).
+CAPTURE_SPEEDS = (0.25, 0.5, 1.0, 2.0, 4.0)
+#: Most takes one track keeps.
+MAX_TAKES = 100
+#: A sprite's size range, sheet px.
+MIN_SPRITE_SIZE, MAX_SPRITE_SIZE = 2.0, 2000.0
+
+
+@dataclass(frozen=True, eq=False)
+class Take:
+    """One recording or performance of a track: the motion it gave the track.
+
+    Attributes:
+        motion: the motion (of the track's kind) this take made.
+        how: ``"record"`` (drawn) or ``"perform"`` (acted out along the path), `TAKE_KINDS`.
+        when: when it was made, ISO 8601 local time ("" when unknown).
+        speed: the capture speed it was made at (`CAPTURE_SPEEDS`): its timestamps were
+            scaled by it, so the motion plays at 1×.
+    """
+
+    motion: Motion
+    how: str = "record"
+    when: str = ""
+    speed: float = 1.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.motion, Motion):
+            raise HoldframeError("take: its motion must be a Motion")
+        if self.how not in TAKE_KINDS:
+            raise HoldframeError(f"how: must be one of {list(TAKE_KINDS)}, got {_short(self.how)}")
+        if not isinstance(self.when, str) or len(self.when) > 64:
+            raise HoldframeError("when: must be a date and time (ISO 8601 text)")
+        if isinstance(self.speed, bool) or self.speed not in CAPTURE_SPEEDS:
+            raise HoldframeError(
+                f"speed: must be one of {', '.join(f'{v:g}' for v in CAPTURE_SPEEDS)}, got "
+                f"{_short(self.speed)}"
+            )
+
+    @property
+    def duration(self) -> float:
+        """Seconds."""
+        return self.motion.trajectory.duration
+
+
+@dataclass(frozen=True)
+class Look:
+    """How a track's object looks: its picture, and how it turns and deforms with its motion.
+
+    Attributes:
+        sprite: a PNG or SVG file drawn for the object, or None for the built-in disc.
+        anchor: the point of the picture placed on the path, as fractions (0–1) of its width
+            and height from its top left.
+        size: the picture's larger side, sheet px.
+        orient: whether its +x axis follows the direction of travel.
+        squash: squash and stretch amount, 0 (none) to 1.
+    """
+
+    sprite: str | None = None
+    anchor: tuple[float, float] = (0.5, 0.5)
+    size: float = 24.0
+    orient: bool = False
+    squash: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.sprite is not None and (
+            not isinstance(self.sprite, str) or not self.sprite or "\0" in self.sprite
+        ):
+            raise HoldframeError("look.sprite: must be an image's file name, or null")
+        anchor = self.anchor
+        if (
+            not isinstance(anchor, tuple | list)
+            or len(anchor) != 2
+            or not all(_finite(v) and 0.0 <= v <= 1.0 for v in anchor)
+        ):
+            raise HoldframeError("look.anchor: must be two fractions from 0 to 1")
+        object.__setattr__(self, "anchor", (float(anchor[0]), float(anchor[1])))
+        if not (_finite(self.size) and MIN_SPRITE_SIZE <= self.size <= MAX_SPRITE_SIZE):
+            raise HoldframeError(
+                f"look.size: must be from {MIN_SPRITE_SIZE:g} to {MAX_SPRITE_SIZE:g} px"
+            )
+        check_flag(self.orient, "look.orient")
+        if not (_finite(self.squash) and 0.0 <= self.squash <= 1.0):
+            raise HoldframeError("look.squash: must be from 0 to 1")
+        object.__setattr__(self, "size", float(self.size))
+        object.__setattr__(self, "squash", float(self.squash))
+
+
+def _finite(value: object) -> bool:
+    return not isinstance(value, bool) and isinstance(value, int | float) and math.isfinite(value)
+
+
 def new_track_id() -> str:
     """A fresh identity for a track (stable through edits, renames and reordering)."""
     return uuid.uuid4().hex[:12]
@@ -119,6 +212,9 @@ class Track:
         locked: whether the canvas may edit it.
         solo: whether it is soloed (while any track is, only soloed tracks are shown).
         units: the timed path's ``units`` (the kind's, and e.g. ``space: "cm"`` kept as given).
+        takes: every recording and performance kept with the track (`Take`), oldest first.
+        active_take: which of them ``motion`` is (an index into ``takes``), or None.
+        look: the object's picture, orientation and squash and stretch (`Look`).
         extra: the track's keys that Holdframe does not read, kept through every save.
         id: identity within the editor (not meaningful across files).
 
@@ -135,6 +231,9 @@ class Track:
     locked: bool = False
     solo: bool = False
     units: dict[str, str] = field(default_factory=dict)
+    takes: tuple[Take, ...] = ()
+    active_take: int | None = None
+    look: Look = field(default_factory=Look)
     extra: dict[str, Any] = field(default_factory=dict)
     id: str = field(default_factory=new_track_id, compare=False)
 
@@ -148,6 +247,21 @@ class Track:
             raise HoldframeError("motion: must be a Motion")
         if not isinstance(self.timing, TimingEdits):
             raise HoldframeError("timing: must be TimingEdits")
+        object.__setattr__(self, "takes", tuple(self.takes))
+        if len(self.takes) > MAX_TAKES:
+            raise HoldframeError(f"takes: {len(self.takes)} takes, at most {MAX_TAKES}")
+        if not all(isinstance(t, Take) for t in self.takes):
+            raise HoldframeError("takes: must be Takes")
+        if self.active_take is not None and not (
+            isinstance(self.active_take, int)
+            and not isinstance(self.active_take, bool)
+            and 0 <= self.active_take < len(self.takes)
+        ):
+            raise HoldframeError(
+                f"active_take: must be the index of one of its {len(self.takes)} takes"
+            )
+        if not isinstance(self.look, Look):
+            raise HoldframeError("look: must be a Look")
         units = {**self.motion.spec.units, **(self.units or {})}
         # the kind decides the pose layout; the space unit is the file's own ("cm", "px"…)
         for key, value in self.motion.spec.units.items():
@@ -184,6 +298,20 @@ class Track:
     def filter_params(self):
         """The animation bilateral filter's settings (`core.bilateral.FilterParams`)."""
         return filter_params(self.settings[ABF])
+
+    def with_take(self, take: Take) -> Track:
+        """This track with ``take`` kept (the oldest dropped past `MAX_TAKES`) and made the
+        active one: its motion becomes the take's; the timing edits, which name poses of the
+        old motion, start afresh."""
+        takes = (*self.takes, take)[-MAX_TAKES:]
+        return replace(
+            self, motion=take.motion, takes=takes, active_take=len(takes) - 1, timing=TimingEdits()
+        )
+
+    def choosing_take(self, index: int) -> Track:
+        """This track with take ``index`` active (its motion the take's)."""
+        take = self.takes[index]
+        return replace(self, motion=take.motion, active_take=index, timing=TimingEdits())
 
     def copy(self, name: str | None = None) -> Track:
         """A copy with a new identity (a duplicate), optionally renamed."""
