@@ -81,7 +81,7 @@ def settle(app, window, ms: int = 30) -> None:
     while True:
         app.processEvents()
         doc = window.doc
-        busy = doc.figures_job.busy or doc._figures_timer.isActive()
+        busy = doc.figures_job.busy or doc.scheduler.quiet_timer.isActive()
         # a change filtering off the GUI thread, and the pair distances prepared ahead
         busy = busy or doc.filter_job.busy or doc.prepare_job.busy
         if window.compare_window is not None and window.compare_window.isVisible():

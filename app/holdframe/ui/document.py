@@ -21,12 +21,11 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-from PySide6.QtCore import QObject, QTimer, Signal
+from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
-from holdframe.core.bilateral import FilterParams, prepare_pairs
+from holdframe.core.bilateral import FilterParams
 from holdframe.core.errors import HoldframeError
-from holdframe.core.limits import SIGMA_S_MAX
 from holdframe.core.methods import (
     METHODS,
     MethodResult,
@@ -71,21 +70,9 @@ from holdframe.scene.model import Scene, Track, check_name, check_offset
 from holdframe.scene.pipeline import TrackResult, apply_edits, evaluate, run_base, track_export
 from holdframe.snapshot import ABF, SceneSnapshot, snapshot_json
 from holdframe.ui.background import LatestJob
+from holdframe.ui.scheduler import Scheduler
 from holdframe.workers import run_in_worker
 
-#: Quiet time (ms) after the last change before a method that moves poses is measured.
-FIGURES_DELAY_MS = 120
-#: Time (ms) after a change before its quick figures are measured: the curves and the canvas are
-#: redrawn first, within the frame, and the figures follow; a drag measures them at most this
-#: often (the last change's figures always are).
-QUICK_FIGURES_DELAY_MS = 30
-#: The filter's kept pair distances are computed ahead, off the GUI thread, for σs up to this
-#: multiple of the current σs: a σs drag upwards then finds them ready instead of computing
-#: each new offset in the drag (≈ 1 ms an offset on a 114-value capture, 60–160 ms a step).
-#: They are prepared again once σs passes `PREPARE_AGAIN` × the σs prepared for (in jumps,
-#: not on every step of the drag).
-PREPARE_AHEAD = 2.0
-PREPARE_AGAIN = 0.75
 #: Poses × dimensions above which even the quick figures are measured off the GUI thread
 #: (a 114-value capture pose makes the "near an extreme pose" test a 114-D k-d tree query).
 LIVE_FIGURES_MAX_VALUES = 30_000
@@ -220,7 +207,8 @@ class Document(QObject):
         self._base_key: tuple | None = None
         #: the key (as `_base_key`) of the method run off the GUI thread, while it runs
         self._pending_key: tuple | None = None
-        self.filter_job = LatestJob(self)
+        #: when work runs: the method off the GUI thread, figures, distances ahead (`ui.scheduler`)
+        self.scheduler = Scheduler(self, self._measure_quick_figures, self.complete_figures)
         self._source_tolerance = 1e-6
         self.figures: TimingFigures | None = None
         self._figures_result: MethodResult | None = None
@@ -235,17 +223,19 @@ class Document(QObject):
         #: bumped when a drag or edit of a control ends, so the next change is its own undo step
         self.edit_serial = 0
         self.undo_stack.cleanChanged.connect(lambda _clean: self.fileChanged.emit())
-        self._figures_timer = QTimer(self)
-        self._figures_timer.setSingleShot(True)
-        self._figures_timer.setInterval(FIGURES_DELAY_MS)
-        self._figures_timer.timeout.connect(self.complete_figures)
-        self._quick_figures_timer = QTimer(self)
-        self._quick_figures_timer.setSingleShot(True)
-        self._quick_figures_timer.setInterval(QUICK_FIGURES_DELAY_MS)
-        self._quick_figures_timer.timeout.connect(self._measure_quick_figures)
-        self.figures_job = LatestJob(self)
-        self.prepare_job = LatestJob(self)
-        self._prepared: tuple[Trajectory, bool, float] | None = None
+
+    @property
+    def filter_job(self) -> LatestJob:
+        """The current track's method running off the GUI thread (`Scheduler.method_job`)."""
+        return self.scheduler.method_job
+
+    @property
+    def figures_job(self) -> LatestJob:
+        return self.scheduler.figures_job
+
+    @property
+    def prepare_job(self) -> LatestJob:
+        return self.scheduler.prepare_job
 
     # -- reading state -------------------------------------------------------------------------
     @property
@@ -729,13 +719,13 @@ class Document(QObject):
         return (track.id, track.method, repr(track.values), id(track.motion.trajectory))
 
     def _refilter(self) -> None:
-        self.figures_job.cancel()
+        self.scheduler.stop_figures(timers=False)
         if self.original is None:
             self._stop_filtering()
             self.result = None
             self._base_result = self._base_key = None
             self.figures = self._figures_result = self._figures_of = None
-            self._quick_figures_timer.stop()
+            self.scheduler.quick_timer.stop()
             self.holds = ()
             self.resultChanged.emit()
             return
@@ -773,14 +763,14 @@ class Document(QObject):
                 self._stop_filtering()
             raise error
 
-        self.filter_job.submit(lambda _report, _cancelled: run_base(track), done, on_error=failed)
+        self.scheduler.run(lambda: run_base(track), done, failed)
         if started:
             self.filteringChanged.emit(True)
 
     def _stop_filtering(self) -> None:
         if self._pending_key is not None:
             self._pending_key = None
-            self.filter_job.cancel()
+            self.scheduler.cancel_run()
             self.filteringChanged.emit(False)
 
     def finish_filtering(self) -> None:
@@ -802,33 +792,15 @@ class Document(QObject):
         evaluated = apply_edits(self.track, self._base_result, self.chart_fps)
         self.result, self.holds = evaluated.result, evaluated.holds
         if self.method == ABF:
-            self._prepare_ahead()
+            self.scheduler.prepare_ahead(self.original, self.params)
         kept = self._figures_of  # the last figures stay for the same motion and method
         if kept is None or kept[0] is not self.original or kept[1] != self.method:
             # a new motion's (or method's) figures show as "measuring…" until measured
             self.figures = pending_figures(self.original, self._reference)
             self._figures_of, self._figures_result = (self.original, self.method), None
-        if self.figures_are_heavy():
-            self._figures_timer.start()  # restarted: measured when the hand rests
-        elif not self._quick_figures_timer.isActive():
-            self._quick_figures_timer.start()  # not restarted: they follow a drag
+        self.scheduler.figures_soon(heavy=self.figures_are_heavy())
         self.resultChanged.emit()
         self.trackResultChanged.emit(self.current_id)
-
-    def _prepare_ahead(self) -> None:
-        """Compute the filter's pair distances for σs up to `PREPARE_AHEAD` × the current one,
-        in the background (once per motion, ease on or off, and reach)."""
-        traj, params = self.original, self.params
-        target = min(SIGMA_S_MAX, PREPARE_AHEAD * params.sigma_s)
-        known = self._prepared
-        same = known is not None and known[0] is traj and known[1] == (params.ease > 0)
-        if same and params.sigma_s <= PREPARE_AGAIN * known[2]:
-            return
-        self._prepared = (traj, params.ease > 0, target)
-        self.prepare_job.submit(
-            lambda _report, _cancelled: prepare_pairs(traj, params, target),
-            on_error=lambda _error: None,  # only a head start: the change computes what it needs
-        )
 
     def _measure_quick_figures(self) -> None:
         """The shown result's figures, but for its distance from the path (a method that moves
@@ -847,7 +819,7 @@ class Document(QObject):
         self._figures_result = self.result
         self.figuresChanged.emit()
         if not retimes:
-            self._figures_timer.start()
+            self.scheduler.measure_later()
 
     @property
     def figures_current(self) -> bool:
@@ -862,7 +834,7 @@ class Document(QObject):
 
     def complete_figures(self) -> None:
         """Measure the shown result's distance from the path and whether it runs backwards."""
-        self._figures_timer.stop()
+        self.scheduler.quiet_timer.stop()
         if self.result is None or self.original is None:
             return
         measured = self._figures_result is self.result and self.figures is not None
@@ -875,7 +847,7 @@ class Document(QObject):
         result, original, reference = self.result, self.original, self._reference
         on_path = method(self.method).retimes
 
-        def measure(_report, _cancelled) -> TimingFigures | None:
+        def measure() -> TimingFigures | None:
             try:  # in a worker process: a 114-D k-d tree query would take the GUI's GIL
                 return run_in_worker(
                     timing_figures,
@@ -893,24 +865,19 @@ class Document(QObject):
                 self.figures, self._figures_result = figures, result
                 self.figuresChanged.emit()
 
-        self.figures_job.submit(measure, done)
+        self.scheduler.measure(measure, done)
 
     def wait_for_figures(self, msecs: int = 30_000) -> None:
         """Block until a change filtering off the GUI thread and then the background figures
         have arrived (tests, benchmarks)."""
-        from PySide6.QtCore import QCoreApplication
-
-        while self.filter_job.busy:
-            self.filter_job.wait(msecs)
-            QCoreApplication.processEvents()
-        if self._quick_figures_timer.isActive():
-            self._quick_figures_timer.stop()
+        scheduler = self.scheduler
+        scheduler.wait_for(scheduler.method_job, msecs)
+        if scheduler.quick_timer.isActive():
+            scheduler.quick_timer.stop()
             self._measure_quick_figures()
-        if self._figures_timer.isActive():
+        if scheduler.quiet_timer.isActive():
             self.complete_figures()
-        while self.figures_job.busy:
-            self.figures_job.wait(msecs)
-            QCoreApplication.processEvents()
+        scheduler.wait_for(scheduler.figures_job, msecs)
 
     # -- files ---------------------------------------------------------------------------------
     def snapshot(self) -> SceneSnapshot:
@@ -986,9 +953,7 @@ class Document(QObject):
         """Make a prepared scene the document (nothing here can fail on the file's contents)."""
         scene = prepared.scene
         self._stop_filtering()
-        self._figures_timer.stop()
-        self._quick_figures_timer.stop()
-        self.figures_job.cancel()
+        self.scheduler.stop_figures()
         self.undo_stack.clear()
         self.path = path
         self.source_path = source_path
@@ -1023,7 +988,7 @@ class Document(QObject):
         for t in scene.tracks:
             self.trackResultChanged.emit(t.id)
         if self.result is not None and not self.retimes:
-            self._figures_timer.start()
+            self.scheduler.measure_later()
         self.playheadChanged.emit(self.playhead)
         self.fileChanged.emit()
 
