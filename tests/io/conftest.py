@@ -1,11 +1,14 @@
 """Motions the export tests play back: a sketch with a hold, a tumbling rigid body (rotation) and
-a keyframe animation, each retimed by the CLI; and the real players (headless Chromium)."""
+a keyframe animation, each retimed by the CLI at 12, 24 and 30 fps; and the real players
+(headless Chromium and Firefox, one of each per session)."""
 
 from __future__ import annotations
 
 import json
 import math
 import os
+import select
+import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -17,8 +20,12 @@ from holdframe.core.trajectory import from_events
 from holdframe.sources.keyframes import keyframe_trajectory
 
 FPS = 24.0
+#: The rates every player is checked at.
+RATES = (12.0, 24.0, 30.0)
+CASES = ("sketch", "rigid", "keyframes")
 PLAYERS = Path(__file__).resolve().parents[1] / "players"
 CHROMIUM = "/usr/bin/chromium"
+FIREFOX = "/usr/bin/firefox-esr"
 CHROMIUM_ARGS = [
     "--no-sandbox",
     "--headless",
@@ -32,14 +39,20 @@ CHROMIUM_ARGS = [
 
 @dataclass
 class Case:
-    """One motion: its input file and the retimed motion at every 1/24 s frame (the reference
-    the exports are compared with), as the timed-path JSON the CLI writes with --fps 24."""
+    """One motion: its input file and the retimed motion at every 1/F s frame (the reference
+    the exports are compared with), as the timed-path JSON the CLI writes with --fps F."""
 
     name: str
     source: Path
     t: np.ndarray  # frame times, s, from the motion's start
     xy: np.ndarray  # F × 2, px
     angle: np.ndarray | None  # radians, rigid body only
+    fps: float = FPS
+
+    @property
+    def options(self) -> tuple[str, ...]:
+        """The CLI options that export this case's frame rate."""
+        return ("--fps", f"{self.fps:g}")
 
     def holds(self) -> np.ndarray:
         """Indices k ≥ 1 of frames that repeat frame k − 1 (to 1e-6 px and rad)."""
@@ -86,26 +99,42 @@ def _make_sources(folder: Path) -> dict[str, Path]:
 
 
 @pytest.fixture(scope="session")
-def cases(tmp_path_factory) -> dict[str, Case]:
-    folder = tmp_path_factory.mktemp("motions")
-    out = {}
-    for name, source in _make_sources(folder).items():
-        ref = folder / f"{name}-ref.json"
-        assert main(["retime", str(source), "-o", str(ref), "--fps", str(FPS)]) == 0
-        data = json.loads(ref.read_text())
-        t = np.asarray(data["retimed"]["t"])
-        p = np.asarray(data["retimed"]["points"])
-        angle = None
-        if data["units"].get("pose") == "rigid-2d":
-            angle = p[:, 2] / data["rigid_body"]["angle_scale"]
-        out[name] = Case(name, source, t - t[0], p[:, :2], angle)
-    return out
+def sources(tmp_path_factory) -> dict[str, Path]:
+    return _make_sources(tmp_path_factory.mktemp("motions"))
 
 
 @pytest.fixture(scope="session")
-def exported(cases, tmp_path_factory):
-    """``exported(case_name, suffix_or_format)``: the path of that motion exported by the CLI
-    (cached per session)."""
+def motion(sources, tmp_path_factory):
+    """``motion(name, fps)``: the `Case` of that motion retimed at ``fps`` (cached)."""
+    folder = tmp_path_factory.mktemp("references")
+    made: dict[tuple[str, float], Case] = {}
+
+    def case(name: str, fps: float = FPS) -> Case:
+        if (name, fps) not in made:
+            ref = folder / f"{name}-{fps:g}.json"
+            assert main(["retime", str(sources[name]), "-o", str(ref), "--fps", f"{fps:g}"]) == 0
+            data = json.loads(ref.read_text())
+            t = np.asarray(data["retimed"]["t"])
+            p = np.asarray(data["retimed"]["points"])
+            angle = None
+            if data["units"].get("pose") == "rigid-2d":
+                angle = p[:, 2] / data["rigid_body"]["angle_scale"]
+            made[name, fps] = Case(name, sources[name], t - t[0], p[:, :2], angle, fps)
+        return made[name, fps]
+
+    return case
+
+
+@pytest.fixture(scope="session")
+def cases(motion) -> dict[str, Case]:
+    """The three motions at 24 fps."""
+    return {name: motion(name) for name in CASES}
+
+
+@pytest.fixture(scope="session")
+def exported(sources, tmp_path_factory):
+    """``exported(case_name, suffix_or_format, *options)``: the path of that motion exported by
+    the CLI with those options (cached per session)."""
     folder = tmp_path_factory.mktemp("exports")
     made: dict[tuple[str, str], Path] = {}
 
@@ -113,7 +142,7 @@ def exported(cases, tmp_path_factory):
         key = (name, suffix + "".join(options))
         if key not in made:
             out = folder / f"{name}-{len(made)}{suffix}"
-            argv = ["retime", str(cases[name].source), "-o", str(out), *options]
+            argv = ["retime", str(sources[name]), "-o", str(out), *options]
             assert main(argv) == 0
             made[key] = out
         return made[key]
@@ -145,6 +174,69 @@ def browser():
         b.close()
 
 
+def _absent(what: str) -> None:
+    """Skip (fail on CI, which installs every player) because ``what`` is missing."""
+    if os.environ.get("CI"):
+        pytest.fail(what + ", so on CI it must be there")
+    pytest.skip(what)
+
+
+class Firefox:
+    """Debian's firefox-esr driven by puppeteer-core over WebDriver BiDi (tests/players/
+    firefox.mjs): one browser and page per session, requests as JSON lines."""
+
+    def __init__(self) -> None:
+        script = PLAYERS / "firefox.mjs"
+        self.proc = subprocess.Popen(
+            ["node", str(script), FIREFOX],
+            cwd=PLAYERS,
+            stdin=subprocess.PIPE,
+            stdout=subprocess.PIPE,
+            text=True,
+        )
+        self.version = self._reply(120.0)["ready"]
+
+    def _reply(self, timeout: float) -> dict:
+        ready, _, _ = select.select([self.proc.stdout], [], [], timeout)
+        line = self.proc.stdout.readline() if ready else ""
+        if not line:
+            self.close()
+            raise RuntimeError(f"firefox-esr did not answer within {timeout:g} s")
+        return json.loads(line)
+
+    def evaluate(self, fn: str, arg=None, content: str | None = None, script=None):
+        """``fn(arg)`` (JS source) evaluated in the page, after setting its content and adding
+        the script file, when given."""
+        request = {"content": content, "script": str(script) if script else None}
+        self.proc.stdin.write(json.dumps({**request, "fn": fn, "arg": arg}) + "\n")
+        self.proc.stdin.flush()
+        reply = self._reply(120.0)
+        if "error" in reply:
+            raise AssertionError("in firefox-esr: " + reply["error"])
+        return reply["ok"]
+
+    def close(self) -> None:
+        if self.proc.poll() is None:
+            self.proc.stdin.close()
+            try:
+                self.proc.wait(timeout=20)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+
+
+@pytest.fixture(scope="session")
+def firefox():
+    """One firefox-esr for the session; skips only when firefox-esr or puppeteer-core is absent."""
+    if not Path(FIREFOX).exists():
+        _absent(f"firefox-esr is not installed ({FIREFOX}); .ci/run installs it with apt-get")
+    if not (PLAYERS / "node_modules" / "puppeteer-core").exists():
+        _absent("puppeteer-core is missing: run `npm ci` in tests/players (.ci/run does)")
+    fx = Firefox()
+    yield fx
+    fx.close()
+
+
 @pytest.fixture
 def page(browser):
     p = browser.new_page()
@@ -154,7 +246,7 @@ def page(browser):
 
 def half_frames(case: Case) -> np.ndarray:
     """Times (s) of every frame and of the middle between frames: 0, ½/F, 1/F, …"""
-    return np.arange(2 * len(case.t) - 1) / (2 * FPS)
+    return np.arange(2 * len(case.t) - 1) / (2 * case.fps)
 
 
 def assert_plays_like(case: Case, xy, angle_deg=None, hold_slack=None) -> None:
@@ -185,7 +277,7 @@ def assert_plays_like(case: Case, xy, angle_deg=None, hold_slack=None) -> None:
 def smil_slack(case: Case) -> np.ndarray:
     """Chromium's SMIL clock is good to about 1 µs, so a frame next to a moving one may be off
     by speed × 1 µs: allow speed × 2 µs (the fastest segment touching frames k − 1 or k)."""
-    seg = np.linalg.norm(np.diff(case.xy, axis=0), axis=1) * FPS  # seg[j]: frame j to j + 1
+    seg = np.linalg.norm(np.diff(case.xy, axis=0), axis=1) * case.fps  # seg[j]: frame j → j + 1
     pad = np.r_[0.0, 0.0, seg, 0.0]  # pad[k + 2] = seg[k]
     n = len(case.xy)
     # frames k − 1 and k touch segments k − 2, k − 1 and k

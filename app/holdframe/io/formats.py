@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.trajectory import FloatArray
 from holdframe.io import Export, Format, atomic_file, register, write_bytes_atomic
 
 #: Margin (px) around the motion's bounding box in the web exports and previews.
@@ -100,12 +101,63 @@ def _bounds(export: Export) -> tuple[float, float, float, float]:
 
 # -- Lottie -----------------------------------------------------------------------------------
 
+#: The notch of the Lottie sprite (px, in the sprite's frame: x along its angle): a slot from
+#: the centre towards the rim, wholly inside the disc so that the hole is the same under any
+#: fill rule and path direction a renderer applies.
+NOTCH_X = (SPRITE_SIZE / 24, SPRITE_SIZE * 9 / 24)
+NOTCH_HALF_WIDTH = SPRITE_SIZE / 12
+
+
+def lottie_sprite_paths() -> list[dict[str, Any]]:
+    """The sprite's two paths: a disc of `SPRITE_SIZE` px drawn clockwise (``"d": 1``) and the
+    notch drawn the other way (``"d": 3``), so the fill (non-zero or even-odd) leaves the notch
+    empty in lottie-web, rlottie and ThorVG alike (rlottie filled it when the rectangle's
+    direction was left to the renderer)."""
+    d = SPRITE_SIZE
+    (a, b), half = NOTCH_X, NOTCH_HALF_WIDTH
+    return [
+        {"ty": "el", "nm": "body", "d": 1, "p": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [d, d]}},
+        {
+            "ty": "rc",
+            "nm": "notch",
+            "d": 3,
+            "p": {"a": 0, "k": [(a + b) / 2, 0]},
+            "s": {"a": 0, "k": [b - a, 2 * half]},
+            "r": {"a": 0, "k": 0},
+        },
+    ]
+
+
+def _lottie_fill_and_transform() -> list[dict[str, Any]]:
+    return [
+        {
+            "ty": "fl",
+            "nm": "fill",
+            "c": {"a": 0, "k": [*RETIMED_RGB, 1]},
+            "o": {"a": 0, "k": 100},
+            "r": 2,  # even-odd: the notch is a hole whatever the paths' directions
+        },
+        {
+            "ty": "tr",
+            "a": {"a": 0, "k": [0, 0]},
+            "p": {"a": 0, "k": [0, 0]},
+            "s": {"a": 0, "k": [100, 100]},
+            "r": {"a": 0, "k": 0},
+            "o": {"a": 0, "k": 100},
+        },
+    ]
+
 
 def lottie_json(export: Export) -> dict[str, Any]:
     """A Lottie animation: a null layer "sheet" placing the sheet's origin, and the sprite (a
     shape layer, parented to it) with one position key (and rotation key, for a rigid body) per
     frame at the export's rate; a frame the next one repeats is a hold key. The sprite layer's
-    position is the retimed pose in sheet px."""
+    position is the retimed pose in sheet px.
+
+    Written for every renderer, not only lottie-web: ``"ddd": 0`` explicit and first in each
+    layer (rlottie reads a layer's keys in order and ignored rotation keys without it), hold
+    keys where the pose holds, linear ``i``/``o`` easing on every other key and no spatial
+    tangents (``to``/``ti``) at all, rather than null ones."""
     times, xy, angle = export.planar()
     x0, y0, w, h = _bounds(export)
     n = len(times)
@@ -136,41 +188,17 @@ def lottie_json(export: Export) -> dict[str, Any]:
     }
     if angle is not None:
         ks["r"] = {"a": 1, "k": keys([[round(math.degrees(float(a)), 6)] for a in angle])}
-    d = SPRITE_SIZE
     sprite_shapes = [
         {
             "ty": "gr",
             "nm": "sprite",
-            "it": [
-                {"ty": "el", "nm": "body", "p": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [d, d]}},
-                # a notch so the turn of a rigid body shows
-                {
-                    "ty": "rc",
-                    "nm": "notch",
-                    "p": {"a": 0, "k": [d / 4, 0]},
-                    "s": {"a": 0, "k": [d / 2, d / 6]},
-                    "r": {"a": 0, "k": 0},
-                },
-                {
-                    "ty": "fl",
-                    "nm": "fill",
-                    "c": {"a": 0, "k": [*RETIMED_RGB, 1]},
-                    "o": {"a": 0, "k": 100},
-                },
-                {
-                    "ty": "tr",
-                    "a": {"a": 0, "k": [0, 0]},
-                    "p": {"a": 0, "k": [0, 0]},
-                    "s": {"a": 0, "k": [100, 100]},
-                    "r": {"a": 0, "k": 0},
-                    "o": {"a": 0, "k": 100},
-                },
-            ],
+            "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform()],
         }
     ]
     still = {"a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]}, "o": {"a": 0, "k": 100}}
     return {
         "v": "5.7.0",
+        "ddd": 0,
         "nm": "Holdframe retimed motion",
         "fr": fr,
         "ip": 0,
@@ -180,6 +208,7 @@ def lottie_json(export: Export) -> dict[str, Any]:
         "assets": [],
         "layers": [
             {
+                "ddd": 0,
                 "ty": 4,
                 "nm": "sprite",
                 "ind": 2,
@@ -191,6 +220,7 @@ def lottie_json(export: Export) -> dict[str, Any]:
                 "shapes": sprite_shapes,
             },
             {
+                "ddd": 0,
                 "ty": 3,
                 "nm": "sheet",
                 "ind": 1,
@@ -204,29 +234,98 @@ def lottie_json(export: Export) -> dict[str, Any]:
 
 
 def _lottie(export: Export) -> str:
-    return json.dumps(lottie_json(export), separators=(",", ":")) + "\n"
+    return json.dumps(lottie_json(export), separators=(",", ":"), allow_nan=False) + "\n"
+
+
+#: The animation's id inside a dotLottie container.
+DOTLOTTIE_ID = "holdframe"
+
+
+def dotlottie_bytes(export: Export) -> bytes:
+    """A dotLottie 2.0 container (``.lottie``): a zip of ``manifest.json`` (version "2", one
+    animation) and ``a/holdframe.json``, the `lottie_json` animation (2.0 keeps animations in
+    ``a/``; dotlottie-web silently refuses a version-2 manifest with 1.0's ``animations/``).
+    Deterministic: fixed entry dates, so the same motion gives the same bytes."""
+    import io as _io
+    import zipfile
+
+    from holdframe import __version__
+
+    manifest = {
+        "version": "2",
+        "generator": f"Holdframe {__version__}",
+        "animations": [{"id": DOTLOTTIE_ID}],
+    }
+    entries = {
+        "manifest.json": json.dumps(manifest, indent=1),
+        f"a/{DOTLOTTIE_ID}.json": _lottie(export),
+    }
+    buf = _io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as zf:
+        for name, text in entries.items():
+            info = zipfile.ZipInfo(name, date_time=(2024, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            zf.writestr(info, text.encode("utf-8"))
+    return buf.getvalue()
+
+
+def _write_dotlottie(export: Export, path: str) -> None:
+    """The dotLottie container of `dotlottie_bytes`, written atomically."""
+    write_bytes_atomic(path, dotlottie_bytes(export))
 
 
 # -- SVG with SMIL ----------------------------------------------------------------------------
 
 
+#: Half the time (s) each frame's pose is held still around its frame time in the SVG: a
+#: player that rounds the seek time to whole milliseconds (Firefox) is within 0.5 ms of it.
+SMIL_PLATEAU = 0.001
+
+
+def smil_timing(times: FloatArray, rate: float) -> tuple[float, FloatArray, np.ndarray]:
+    """The SVG's clock: ``(dur, key_times, frame_of_key)``.
+
+    ``dur`` (s) is a whole number of milliseconds (a player that rounds it to whole ms, as
+    Firefox does, keeps it exactly), at least the last frame's time plus the plateau. Frame k's
+    pose is held over [k/F − h, k/F + h], h = min(`SMIL_PLATEAU`, ¼/F), and moves linearly from
+    one plateau to the next, so a seek rounded to the millisecond still shows frame k exactly
+    (for F up to 500 fps), the middle between two frames is still the middle pose, and a held
+    pose stands exactly still. ``key_times`` are the keys' times in s (divide by ``dur`` for
+    SMIL's ``keyTimes``); ``frame_of_key`` the frame whose pose each key shows.
+    """
+    times = np.asarray(times, dtype=np.float64)
+    half = min(SMIL_PLATEAU, 0.25 / rate)
+    dur = math.ceil((float(times[-1]) + half) * 1000.0 - 1e-6) / 1000.0
+    n = len(times)
+    starts = np.maximum(times - half, 0.0)
+    ends = np.minimum(times + half, dur)
+    starts[0], ends[-1] = 0.0, dur
+    key_times = np.column_stack([starts, ends]).ravel()
+    frame_of_key = np.repeat(np.arange(n), 2)
+    if not (np.all(np.isfinite(key_times)) and math.isfinite(dur) and dur > 0):
+        raise HoldframeError("SVG export: the frame times are not finite numbers")
+    return dur, key_times, frame_of_key
+
+
 def _svg(export: Export) -> str:
-    """SVG whose sprite moves by SMIL ``<animateMotion>`` (``calcMode="linear"`` with one
-    ``keyTimes`` entry per frame; rigid bodies add an ``<animateTransform type="rotate">``).
-    User units are sheet px; the viewBox starts at the box's corner."""
+    """SVG whose sprite moves by SMIL ``<animateMotion>`` (``calcMode="linear"``, each frame's
+    pose held over a plateau around its time, `smil_timing`; rigid bodies add an
+    ``<animateTransform type="rotate">`` on the same keys). User units are sheet px; the
+    viewBox starts at the box's corner."""
     times, xy, angle = export.planar()
     x0, y0, w, h = _bounds(export)
-    dur = float(times[-1])
-    key_times = ";".join(_num(t / dur, 9) for t in times)
-    values = ";".join(f"{_num(a)},{_num(b)}" for a, b in xy)
+    dur, key_s, frame = smil_timing(times, export.rate)
+    places = 9 + max(0, math.ceil(math.log10(dur)))  # keys within 1 ns of their times
+    key_times = ";".join(_num(t, places) for t in np.minimum(key_s / dur, 1.0))
+    values = ";".join(f"{_num(xy[k, 0])},{_num(xy[k, 1])}" for k in frame)
     r = SPRITE_SIZE / 2
     fill = "#" + "".join(f"{round(c * 255):02x}" for c in RETIMED_RGB)
     rotate = ""
     if angle is not None:
-        degs = ";".join(_num(math.degrees(a)) for a in angle)
+        degs = ";".join(_num(math.degrees(angle[k])) for k in frame)
         rotate = (
             '\n      <animateTransform attributeName="transform" type="rotate"'
-            f' dur="{_num(dur, 9)}s" calcMode="linear" keyTimes="{key_times}"'
+            f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}"'
             f' values="{degs}" fill="freeze"/>'
         )
     return (
@@ -235,7 +334,7 @@ def _svg(export: Export) -> str:
         f'viewBox="{_num(x0)} {_num(y0)} {_num(w)} {_num(h)}">\n'
         f"  <title>Holdframe retimed motion, {export.rate:g} fps, {len(times)} frames</title>\n"
         f'  <g id="sprite">\n'
-        f'    <animateMotion dur="{_num(dur, 9)}s" calcMode="linear" keyTimes="{key_times}" '
+        f'    <animateMotion dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}" '
         f'values="{values}" fill="freeze"/>\n'
         f'    <g id="body">{rotate}\n'
         f'      <circle r="{_num(r)}" fill="{fill}"/>\n'
@@ -523,6 +622,7 @@ def register_all() -> None:
         Format("json", "Timed paths", (".json",), _write_json, _read_json, _is_json),
         Format("bvh", "Motion capture (BVH)", (".bvh",), _write_bvh, _read_bvh, _is_bvh, "mocap"),
         Format("lottie", "Lottie animation", (".lottie.json",), text(_lottie), needs="planar"),
+        Format("dotlottie", "dotLottie animation", (".lottie",), _write_dotlottie, needs="planar"),
         Format("svg", "SVG with SMIL animation", (".svg",), text(_svg), needs="planar"),
         Format("css", "CSS @keyframes", (".css",), text(_css), needs="planar"),
         Format("waapi", "Web Animations (JavaScript)", (".js",), text(_waapi_js), needs="planar"),
