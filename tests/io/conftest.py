@@ -249,40 +249,35 @@ def half_frames(case: Case) -> np.ndarray:
     return np.arange(2 * len(case.t) - 1) / (2 * case.fps)
 
 
-def assert_plays_like(case: Case, xy, angle_deg=None, hold_slack=None) -> None:
-    """Player positions ``xy`` (px) at `half_frames`: at every frame within 0.5 px of the
-    retimed motion and hold frames exactly still (or within ``hold_slack[k]`` px); between two
-    frames, within 0.5 px of their midpoint (linear timing, not an ease); rotation within 0.05°.
-    """
+def assert_plays_like(
+    case: Case, xy, angle_deg=None, within: float = 0.5, clock: float = 0.0
+) -> None:
+    """Player positions ``xy`` (px) at `half_frames`: at every frame within ``within`` px of
+    the retimed motion and hold frames exactly still; between two frames, within 0.5 px of their
+    midpoint (linear timing, not an ease) plus the distance the motion covers there in
+    ``clock`` s (a player that rounds the seek to its clock's resolution); rotation within
+    0.05° at every frame."""
     both = np.asarray(xy, dtype=float)
     assert len(both) == 2 * len(case.xy) - 1, f"{case.name}: {len(both)} samples"
     xy, mid = both[::2], both[1::2]
     err = np.linalg.norm(xy - case.xy, axis=1)
-    assert err.max() <= 0.5, f"{case.name}: frame {err.argmax()} is {err.max():.3f} px off"
+    assert err.max() <= within, f"{case.name}: frame {err.argmax()} is {err.max():.4f} px off"
     mid_err = np.linalg.norm(mid - (case.xy[1:] + case.xy[:-1]) / 2, axis=1)
-    assert mid_err.max() <= 0.5, f"{case.name}: between frames {mid_err.argmax()} and the next"
+    speed = np.linalg.norm(np.diff(case.xy, axis=0), axis=1) * case.fps  # px/s, frame to frame
+    # 2 × speed: the segment between two frames' poses is run in less than 1/F (see smil_timing)
+    late = mid_err - 0.5 - 2 * speed * clock
+    k = late.argmax()
+    assert late[k] <= 0, f"{case.name}: between frames {k} and {k + 1}: {mid_err[k]:.3f} px off"
     holds = case.holds()
     if case.name == "sketch":
         assert len(holds) >= 5, "the sketch must hold for several frames"
     moved = np.linalg.norm(xy[holds] - xy[holds - 1], axis=1)
-    slack = np.zeros(len(holds)) if hold_slack is None else np.asarray(hold_slack)[holds]
-    assert np.all(moved <= slack), f"{case.name}: a hold frame moves by {moved.max():g} px"
+    assert np.all(moved == 0), f"{case.name}: a hold frame moves by {moved.max():g} px"
     if case.angle is not None:
         assert angle_deg is not None, "a rigid body's export must turn the sprite"
         diff = (np.asarray(angle_deg)[::2] - np.degrees(case.angle) + 180) % 360 - 180
         assert np.abs(diff).max() <= 0.05
         assert np.ptp(np.degrees(case.angle)) > 30, "the tumble must turn"
-
-
-def smil_slack(case: Case) -> np.ndarray:
-    """Chromium's SMIL clock is good to about 1 µs, so a frame next to a moving one may be off
-    by speed × 1 µs: allow speed × 2 µs (the fastest segment touching frames k − 1 or k)."""
-    seg = np.linalg.norm(np.diff(case.xy, axis=0), axis=1) * case.fps  # seg[j]: frame j → j + 1
-    pad = np.r_[0.0, 0.0, seg, 0.0]  # pad[k + 2] = seg[k]
-    n = len(case.xy)
-    # frames k − 1 and k touch segments k − 2, k − 1 and k
-    near = np.max([pad[0:n], pad[1 : n + 1], pad[2 : n + 2]], axis=0)
-    return near * 2e-6
 
 
 def degrees_of(a: float, b: float) -> float:

@@ -1,5 +1,6 @@
 """Lottie (lottie-web), SVG SMIL, CSS @keyframes and Web Animations exports played in headless
-Chromium: the sprite's position (and rotation) at every frame against the retimed motion."""
+Chromium, and the SVG in Firefox ESR too: the sprite's position (and rotation) at every frame and
+between frames against the retimed motion, at 12, 24 and 30 fps."""
 
 from __future__ import annotations
 
@@ -11,15 +12,15 @@ import numpy as np
 import pytest
 
 from tests.io.conftest import (
-    FPS,
+    CASES,
     PLAYERS,
+    RATES,
     assert_plays_like,
     degrees_of,
     half_frames,
-    smil_slack,
 )
 
-CASES = ["sketch", "rigid", "keyframes"]
+ALL = [(name, fps) for name in CASES for fps in RATES]
 LOTTIE_JS = PLAYERS / "node_modules" / "lottie-web" / "build" / "player" / "lottie_svg.min.js"
 VALIDATOR = (
     PLAYERS
@@ -31,6 +32,19 @@ VALIDATOR = (
 )
 
 pytestmark = pytest.mark.browser
+#: The SVG's frames in both browsers: within this of the pose (px), holds exactly still.
+SVG_WITHIN = 0.05
+#: Firefox's SMIL clock: seeks are rounded to whole milliseconds.
+FIREFOX_CLOCK = 0.0005
+
+
+def _ids(param) -> str:
+    return f"{param[0]}-{param[1]:g}fps"
+
+
+def _case(motion, exported, param, suffix):
+    case = motion(*param)
+    return case, exported(param[0], suffix, *case.options)
 
 
 def _need(path):
@@ -51,13 +65,12 @@ def _matrices(page, count: int, js_frame: str) -> np.ndarray:
     return np.asarray(got, dtype=float)
 
 
-@pytest.mark.parametrize("name", CASES)
-def test_lottie_plays_in_lottie_web(page, cases, exported, name):
+@pytest.mark.parametrize("param", ALL, ids=_ids)
+def test_lottie_plays_in_lottie_web(page, motion, exported, param):
     _need(LOTTIE_JS)
-    case = cases[name]
-    path = exported(name, ".json", "--format", "lottie")
+    case, path = _case(motion, exported, param, ".lottie.json")
     data = json.loads(path.read_text())
-    assert data["fr"] == FPS and data["op"] == len(case.t)
+    assert data["fr"] == case.fps and data["op"] == len(case.t)
     # holds are hold keys: the key before each held frame says "h": 1
     sprite = next(layer for layer in data["layers"] if layer["nm"] == "sprite")
     keys = sprite["ks"]["p"]["k"]
@@ -102,22 +115,34 @@ def test_lottie_validates_against_the_community_schema(exported, name):
     assert run.returncode == 0 and not errors, errors[:3]
 
 
-@pytest.mark.parametrize("name", CASES)
-def test_svg_smil_plays_in_chromium(page, cases, exported, name):
-    case = cases[name]
-    path = exported(name, ".svg")
-    page.set_content(path.read_text().split("?>", 1)[1])
-    page.evaluate("() => document.querySelector('svg').pauseAnimations()")
-    times = json.dumps(half_frames(case).tolist())
-    m = _matrices(
-        page,
-        2 * len(case.t) - 1,
-        f"""(k) => {{ const svg = document.querySelector('svg'); svg.setCurrentTime({times}[k]);
-             const body = document.getElementById('body');
-             const m = svg.getScreenCTM().inverse().multiply(body.getScreenCTM());
-             return [m.e, m.f, Math.atan2(m.b, m.a) * 180 / Math.PI]; }}""",
-    )
-    assert_plays_like(case, m[:, :2], m[:, 2], hold_slack=smil_slack(case))
+#: JS: the SVG's sprite at each of ``times`` (s): [x, y, degrees] in user units.
+SVG_POSES = """(times) => { const svg = document.querySelector('svg'); svg.pauseAnimations();
+  const body = document.getElementById('body');
+  return times.map((t) => { svg.setCurrentTime(t);
+    const m = svg.getScreenCTM().inverse().multiply(body.getScreenCTM());
+    return [m.e, m.f, Math.atan2(m.b, m.a) * 180 / Math.PI]; }); }"""
+
+
+def _svg(motion, exported, param):
+    case, path = _case(motion, exported, param, ".svg")
+    return case, path.read_text().split("?>", 1)[1]
+
+
+@pytest.mark.parametrize("param", ALL, ids=_ids)
+def test_svg_smil_plays_in_chromium(page, motion, exported, param):
+    case, svg = _svg(motion, exported, param)
+    page.set_content(svg)
+    m = np.asarray(page.evaluate(SVG_POSES, half_frames(case).tolist()))
+    assert_plays_like(case, m[:, :2], m[:, 2], within=SVG_WITHIN)
+
+
+@pytest.mark.parametrize("param", ALL, ids=_ids)
+def test_svg_smil_plays_in_firefox(firefox, motion, exported, param):
+    """Firefox rounds the SVG's duration and every seek to whole milliseconds: the file's
+    clock is chosen so each frame still shows its pose and holds stand exactly still."""
+    case, svg = _svg(motion, exported, param)
+    m = np.asarray(firefox.evaluate(SVG_POSES, half_frames(case).tolist(), content=svg))
+    assert_plays_like(case, m[:, :2], m[:, 2], within=SVG_WITHIN, clock=FIREFOX_CLOCK)
 
 
 def _css_page(page, html_head: str) -> None:
@@ -142,19 +167,21 @@ def _computed_transforms(page, case, setup: str) -> np.ndarray:
     )
 
 
-@pytest.mark.parametrize("name", CASES)
-def test_css_keyframes_play_in_chromium(page, cases, exported, name):
-    case = cases[name]
-    css = exported(name, ".css").read_text()
+@pytest.mark.parametrize("param", ALL, ids=_ids)
+def test_css_keyframes_play_in_chromium(page, motion, exported, param):
+    case = motion(*param)
+    name = param[0]
+    css = exported(name, ".css", *case.options).read_text()
     _css_page(page, f"<style>{css}</style>")
     m = _computed_transforms(page, case, "window.a = document.getAnimations()[0]")
     assert_plays_like(case, m[:, :2], m[:, 2])
 
 
-@pytest.mark.parametrize("name", CASES)
-def test_waapi_module_plays_in_chromium(page, cases, exported, name):
-    case = cases[name]
-    js = exported(name, ".js").read_text()
+@pytest.mark.parametrize("param", ALL, ids=_ids)
+def test_waapi_module_plays_in_chromium(page, motion, exported, param):
+    case = motion(*param)
+    name = param[0]
+    js = exported(name, ".js", *case.options).read_text()
     _css_page(page, "")
     page.add_script_tag(content=js + "\nwindow.hf = {animateHoldframe};\n", type="module")
     page.wait_for_function("() => window.hf !== undefined")
@@ -164,10 +191,11 @@ def test_waapi_module_plays_in_chromium(page, cases, exported, name):
     assert_plays_like(case, m[:, :2], m[:, 2])
 
 
-@pytest.mark.parametrize("name", CASES)
-def test_waapi_keyframe_list_plays_in_chromium(page, cases, exported, name):
-    case = cases[name]
-    data = json.loads(exported(name, ".waapi.json").read_text())
+@pytest.mark.parametrize("param", ALL, ids=_ids)
+def test_waapi_keyframe_list_plays_in_chromium(page, motion, exported, param):
+    case = motion(*param)
+    name = param[0]
+    data = json.loads(exported(name, ".waapi.json", *case.options).read_text())
     _css_page(page, "")
     page.evaluate("(d) => { window.d = d; }", data)
     m = _computed_transforms(

@@ -308,10 +308,12 @@ def smil_timing(times: FloatArray, rate: float) -> tuple[float, FloatArray, np.n
 
 
 def _svg(export: Export) -> str:
-    """SVG whose sprite moves by SMIL ``<animateMotion>`` (``calcMode="linear"``, each frame's
-    pose held over a plateau around its time, `smil_timing`; rigid bodies add an
-    ``<animateTransform type="rotate">`` on the same keys). User units are sheet px; the
-    viewBox starts at the box's corner."""
+    """SVG whose sprite moves by SMIL ``<animateTransform type="translate">`` (``calcMode=
+    "linear"``, each frame's pose held over a plateau around its time, `smil_timing`; rigid
+    bodies add an ``<animateTransform type="rotate">`` on the same keys). Not
+    ``<animateMotion>``: it places the sprite by distance along the path in single precision,
+    so in Firefox a hold drifted by 10⁻⁵ px; a translate interpolates the values themselves.
+    User units are sheet px; the viewBox starts at the box's corner."""
     times, xy, angle = export.planar()
     x0, y0, w, h = _bounds(export)
     dur, key_s, frame = smil_timing(times, export.rate)
@@ -334,8 +336,9 @@ def _svg(export: Export) -> str:
         f'viewBox="{_num(x0)} {_num(y0)} {_num(w)} {_num(h)}">\n'
         f"  <title>Holdframe retimed motion, {export.rate:g} fps, {len(times)} frames</title>\n"
         f'  <g id="sprite">\n'
-        f'    <animateMotion dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}" '
-        f'values="{values}" fill="freeze"/>\n'
+        '    <animateTransform attributeName="transform" type="translate"'
+        f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}" values="{values}"'
+        ' fill="freeze"/>\n'
         f'    <g id="body">{rotate}\n'
         f'      <circle r="{_num(r)}" fill="{fill}"/>\n'
         f'      <rect x="0" y="{_num(-r / 6)}" width="{_num(r)}" height="{_num(r / 3)}" '
