@@ -27,6 +27,7 @@ _API = {
     "Retimed": "holdframe.api",
     "read": "holdframe.api",
     "write": "holdframe.api",
+    "batch": "holdframe.api",
     "HoldframeError": "holdframe.core.errors",
 }
 __all__ = ["__version__", *_API]

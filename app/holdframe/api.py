@@ -238,3 +238,96 @@ def write(
     result = run_filter(traj, params)
     export = io.Export(traj, result, fps, auto_sigma_v=sigma_v is None)
     return io.write(export, path, format).name
+
+
+def batch(
+    inputs: str | Path | list[str | Path],
+    outdir: str | Path,
+    *,
+    format: str | None = None,
+    fps: float | None = None,
+    sigma_s: float | None = None,
+    sigma_v: float | str | None = None,
+    passes: int | None = None,
+    strength: float | None = None,
+    ease: float | None = None,
+    jobs: int | None = None,
+    scheduler: str | None = None,
+    force: bool = False,
+    progress: bool = False,
+    summary: str | Path | None = None,
+) -> Any:
+    """Retime many motion files into a folder, each exactly as ``holdframe retime`` would.
+
+    Parameters
+    ----------
+    inputs : str, Path or list of them
+        Motion files and folders (searched recursively for ``.json`` and ``.bvh`` files).
+    outdir : str or Path
+        The output folder (made if missing); subfolders of an input folder are kept.
+    format : str or None, optional
+        Write every output in this format (default: a BVH stays BVH, a timed path JSON).
+    fps : float or None, optional
+        Sample each retimed motion at exactly this many frames per second.
+    sigma_s, sigma_v, passes, strength, ease : optional
+        The filter's settings; None keeps each file's own (else the defaults);
+        ``sigma_v="auto"`` chooses σv automatically.
+    jobs : int or None, optional
+        Local worker processes (default: the CPU count; 1 runs in this process).
+    scheduler : str or None, optional
+        ``"tcp://HOST:PORT"`` of a Dask scheduler to run on instead (the ``dask`` extra).
+    force : bool, optional
+        Retime every file, even when its output is newer than it (default: keep those).
+    progress : bool, optional
+        Show a progress bar on stderr.
+    summary : str, Path or None, optional
+        Where to write the JSON summary (default ``OUTDIR/holdframe-batch.json``).
+
+    Returns
+    -------
+    holdframe.batch.BatchSummary
+        ``.files``: per file ``input``, ``output``, ``status`` (``"retimed"``, ``"kept"``,
+        ``"failed"``), ``seconds``, ``error`` and ``figures``; ``.failed``; ``.counts``.
+        A file that fails does not raise: it is in ``.failed`` with its one-line error.
+
+    Examples
+    --------
+    >>> import holdframe, tempfile
+    >>> from holdframe.resources import asset
+    >>> out = tempfile.mkdtemp()
+    >>> run = holdframe.batch([asset("examples/stroke.json")], out, fps=24, jobs=1)
+    >>> run.counts
+    {'retimed': 1, 'kept': 0, 'failed': 0}
+    """
+    import importlib
+    import os
+
+    from holdframe.core.errors import HoldframeError
+
+    # the module (``holdframe.batch`` is this function until the module is imported)
+    batching = importlib.import_module("holdframe.batch")
+
+    if isinstance(inputs, str | Path):
+        inputs = [inputs]
+    if isinstance(jobs, bool) or not (jobs is None or (isinstance(jobs, int) and jobs >= 1)):
+        raise HoldframeError(f"jobs: must be a whole number ≥ 1, got {jobs!r:.40}")
+    if scheduler is not None and not isinstance(scheduler, str):
+        raise HoldframeError(f"scheduler: must be a tcp://HOST:PORT address, got {scheduler!r:.30}")
+    options = batching.retime_options(format, fps, sigma_s, sigma_v, passes, strength, ease)
+    batching.check_options(options)
+    if os.path.exists(outdir) and not os.path.isdir(outdir):
+        raise HoldframeError(f"{outdir}: is not a folder")
+    jobs_list = batching.plan(inputs, outdir, format)
+    os.makedirs(outdir, exist_ok=True)
+    bar = batching.Progress(len(jobs_list)) if progress else None
+    result = batching.run(
+        jobs_list,
+        options,
+        workers=jobs or os.cpu_count() or 1,
+        scheduler=scheduler,
+        force=force,
+        on_result=bar.update if bar else None,
+        outdir=str(outdir),
+    )
+    batching.write_summary(result, summary or os.path.join(outdir, batching.SUMMARY_NAME))
+    return result

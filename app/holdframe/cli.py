@@ -4,6 +4,7 @@
     holdframe retime IN -o OUT [options]  retime a motion file (timed-path JSON or BVH)
     holdframe simulate SCENE -o OUT.json  record a rigid-body simulation (and retime it)
     holdframe compare IN -o REPORT.json   every method on one motion, measured alike
+    holdframe batch IN... -o OUTDIR       retime many files (folders expanded), locally or on Dask
 
 Bad input exits with status 2 and one line on stderr: ``holdframe: error: <what is wrong>``.
 """
@@ -228,7 +229,111 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="METHOD.KEY=VALUE",
         help="a method's parameter, e.g. --set cartoon.amount=2 (repeatable)",
     )
+    _add_batch_parser(sub)
     return parser
+
+
+def _add_batch_parser(sub) -> None:
+    batch = sub.add_parser(
+        "batch",
+        help="retime many motion files",
+        description="Retime every IN (folders: their .json and .bvh files, recursively) into "
+        "OUTDIR, each exactly as 'holdframe retime' would, on a local pool of processes or a "
+        "Dask cluster. An output newer than its input is kept (rerun to resume). A file that "
+        "fails is one line on stderr naming it while the others go on; the exit status is 1 "
+        "when any failed. Writes a JSON summary (per file: status, seconds, figures).",
+    )
+    batch.add_argument("inputs", metavar="IN", nargs="+", help="motion files or folders")
+    batch.add_argument("-o", "--output", metavar="OUTDIR", required=True, help="output folder")
+    batch.add_argument(
+        "--format",
+        metavar="NAME",
+        help="write every output in this format (default: a BVH stays BVH, a timed path JSON)",
+    )
+    batch.add_argument(
+        "--fps", type=_fps, metavar="F", help="sample each retimed motion at exactly F fps"
+    )
+    add_filter_options(batch)
+    batch.add_argument(
+        "--jobs",
+        type=_number(whole=True, minimum=1, maximum=1024),
+        metavar="N",
+        help="local worker processes (default: the CPU count)",
+    )
+    batch.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run on the Dask cluster whose scheduler is at ADDRESS, e.g. tcp://10.0.0.5:8786 "
+        "(needs the 'dask' extra; every worker must have holdframe and see the paths)",
+    )
+    batch.add_argument(
+        "--force", action="store_true", help="retime every file, even when its output is newer"
+    )
+    batch.add_argument(
+        "--summary",
+        metavar="FILE",
+        help="where the JSON summary goes (default OUTDIR/holdframe-batch.json; - for stdout)",
+    )
+    progress = batch.add_mutually_exclusive_group()
+    progress.add_argument(
+        "--progress",
+        dest="progress",
+        action="store_true",
+        default=None,
+        help="show a progress bar on stderr (the default when stderr is a terminal)",
+    )
+    progress.add_argument(
+        "--no-progress", dest="progress", action="store_false", help="no progress bar"
+    )
+
+
+def cmd_batch(args: argparse.Namespace) -> int:
+    """Retime every input into OUTDIR (see holdframe.batch); exit 1 when any file failed."""
+    import importlib
+
+    batch = importlib.import_module("holdframe.batch")  # the module, not the API function
+
+    outdir = args.output
+    if os.path.exists(outdir) and not os.path.isdir(outdir):
+        fail(f"{outdir}: is not a folder (-o names the output folder)")
+    jobs = batch.plan(args.inputs, outdir, args.format)
+    sigma_v = getattr(args, "sigma_v", ...)
+    options = batch.retime_options(
+        args.format,
+        args.fps,
+        args.sigma_s,
+        None if sigma_v is ... else ("auto" if sigma_v is None else sigma_v),
+        args.passes,
+        args.strength,
+        args.ease,
+    )
+    show = sys.stderr.isatty() if args.progress is None else args.progress
+    bar = batch.Progress(len(jobs)) if show else None
+
+    def report(result) -> None:
+        if result.status == batch.FAILED:
+            message = result.error.removeprefix(f"{PROG}: error: ")
+            if bar is not None:
+                _stderr_line("")
+            _stderr_line(f"{PROG}: failed: {result.input}: {message}")
+        if bar is not None:
+            bar.update(result)
+
+    try:
+        os.makedirs(outdir, exist_ok=True)
+    except OSError as exc:
+        fail(f"{outdir}: cannot make the folder ({exc.strerror or exc})")
+    summary = batch.run(
+        jobs,
+        options,
+        workers=args.jobs or os.cpu_count() or 1,
+        scheduler=args.scheduler,
+        force=args.force,
+        on_result=report,
+        outdir=outdir,
+    )
+    batch.write_summary(summary, args.summary or os.path.join(outdir, batch.SUMMARY_NAME))
+    return 1 if summary.failed else 0
 
 
 def params_from_args(args: argparse.Namespace, base: FilterParams | None) -> FilterParams:
@@ -434,7 +539,12 @@ def cmd_edit(file: str | None) -> int:
     return run_editor(file)
 
 
-COMMANDS = {"retime": cmd_retime, "simulate": cmd_simulate, "compare": cmd_compare}
+COMMANDS = {
+    "retime": cmd_retime,
+    "simulate": cmd_simulate,
+    "compare": cmd_compare,
+    "batch": cmd_batch,
+}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -1,0 +1,500 @@
+"""Retime a library of motion files: ``holdframe batch IN... -o OUTDIR`` and `holdframe.batch`.
+
+Each file is retimed exactly as ``holdframe retime IN -o OUT [options]`` would retime it: the
+worker calls `holdframe.cli.main` with that command line, in its own process, and keeps the
+one-line error of a file that fails while the others go on. The work runs in the calling
+process (one job), on a local pool of processes (``jobs``), or on a Dask cluster
+(``scheduler="tcp://HOST:PORT"``, the ``dask`` extra). A file whose output is newer than it is
+kept (the run can be resumed after an interruption), unless ``force``.
+
+No Qt here.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import math
+import os
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterable, Sequence
+from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+from holdframe.core.errors import HoldframeError
+
+#: The summary's file name in OUTDIR (skipped when OUTDIR's folders are inputs again).
+SUMMARY_NAME = "holdframe-batch.json"
+#: Statuses of a file in the summary.
+RETIMED, KEPT, FAILED = "retimed", "kept", "failed"
+
+
+@dataclass(frozen=True)
+class Job:
+    """One file to retime: its input and output paths."""
+
+    source: str
+    output: str
+
+
+@dataclass
+class FileResult:
+    """What became of one file.
+
+    Attributes:
+        input, output: the paths.
+        status: ``"retimed"``, ``"kept"`` (its output was newer) or ``"failed"``.
+        seconds: wall time of its retiming, s (0 when kept).
+        error: the one-line error of a failed file (``holdframe: error: …``), else None.
+        figures: for a retimed file: ``samples`` and ``duration`` (s) of the input,
+            ``bytes`` of the output and, where the output reads back (timed path, BVH),
+            ``frames`` and, for a timed path, the timing figures of the retimed motion
+            (``share_near_extremes_before``/``after``, ``peak_speed_before``/``after``,
+            ``hold_edge_speed_before``/``after``, ``speed_spikes_before``/``after``).
+    """
+
+    input: str
+    output: str
+    status: str
+    seconds: float = 0.0
+    error: str | None = None
+    figures: dict[str, Any] = field(default_factory=dict)
+
+
+@dataclass
+class BatchSummary:
+    """The run: every file's `FileResult` in input order, and totals."""
+
+    files: list[FileResult]
+    outdir: str
+    options: list[str]
+    workers: int
+    scheduler: str | None
+    seconds: float
+
+    @property
+    def counts(self) -> dict[str, int]:
+        out = {RETIMED: 0, KEPT: 0, FAILED: 0}
+        for f in self.files:
+            out[f.status] += 1
+        return out
+
+    @property
+    def failed(self) -> list[FileResult]:
+        return [f for f in self.files if f.status == FAILED]
+
+    def as_json(self) -> dict[str, Any]:
+        """The JSON summary (``holdframe.batch-summary``, version 1)."""
+        return {
+            "format": "holdframe.batch-summary",
+            "version": 1,
+            "outdir": self.outdir,
+            "options": self.options,
+            "workers": self.workers,
+            "scheduler": self.scheduler,
+            "seconds": self.seconds,
+            "counts": self.counts,
+            "files": [asdict(f) for f in self.files],
+        }
+
+
+# -- planning -----------------------------------------------------------------------------------
+
+
+def _readable(path: Path) -> bool:
+    from holdframe import io as formats
+
+    fmt = formats.format_for_path(path)
+    return fmt is not None and fmt.read is not None
+
+
+def expand(inputs: Iterable[str | os.PathLike[str]], outdir: str | Path) -> list[tuple[Path, Path]]:
+    """Input files as ``(file, relative output stem)``: files as given (stem = their name),
+    folders searched recursively for files a reader takes (``.json``, ``.bvh``; sorted; stem =
+    the path under the folder), skipping OUTDIR and hidden files. A missing input is a
+    `HoldframeError`."""
+    out_root = Path(outdir).resolve()
+    found: list[tuple[Path, Path]] = []
+    for item in inputs:
+        path = Path(item)
+        if path.is_dir():
+            for file in sorted(path.rglob("*")):
+                rel = file.relative_to(path)
+                if any(part.startswith(".") for part in rel.parts) or not file.is_file():
+                    continue
+                resolved = file.resolve()
+                if resolved.is_relative_to(out_root) or file.name == SUMMARY_NAME:
+                    continue
+                if _readable(file):
+                    found.append((file, rel))
+        elif path.exists():
+            found.append((path, Path(path.name)))
+        else:
+            raise HoldframeError(f"{item}: no such file or folder")
+    return found
+
+
+def _stem(rel: Path) -> Path:
+    """``rel`` without the suffix its reader chose it by (``walk.bvh`` → ``walk``)."""
+    from holdframe import io as formats
+
+    fmt = formats.format_for_path(rel)
+    name = rel.name
+    if fmt is not None:
+        for suffix in fmt.suffixes:
+            if name.lower().endswith(suffix):
+                return rel.with_name(name[: -len(suffix)])
+    return rel.with_suffix("")
+
+
+def plan(
+    inputs: Iterable[str | os.PathLike[str]], outdir: str | Path, format: str | None = None
+) -> list[Job]:
+    """The jobs: each input file and its output in ``outdir`` (subfolders kept), named by
+    ``format``'s suffix, else the input's own (a BVH stays BVH, a timed path JSON), as
+    ``holdframe retime`` chooses. Two inputs that would write one output are a
+    `HoldframeError` naming both; so is finding no input file."""
+    from holdframe import io as formats
+
+    if format is not None:
+        fmt = formats.writer_for("", format)
+    jobs: list[Job] = []
+    seen: dict[Path, Path] = {}
+    root = Path(outdir)
+    for source, rel in expand(inputs, outdir):
+        if format is None:
+            fmt = formats.format_for_path(source)
+            fmt = fmt if fmt is not None and fmt.write is not None else formats.FORMATS["json"]
+        output = root / fmt.suggested_name(_stem(rel))
+        if output in seen:
+            raise HoldframeError(
+                f"{seen[output]} and {source} would both be written to {output} "
+                "(give their folder instead, which keeps subfolders apart)"
+            )
+        seen[output] = source
+        jobs.append(Job(str(source), str(output)))
+    if not jobs:
+        raise HoldframeError("no motion files (.json, .bvh) found in the inputs")
+    return jobs
+
+
+def is_current(job: Job) -> bool:
+    """Whether ``job``'s output exists and is newer than its input (the run is resumed)."""
+    try:
+        return os.stat(job.output).st_mtime_ns > os.stat(job.source).st_mtime_ns
+    except OSError:
+        return False
+
+
+# -- one file -----------------------------------------------------------------------------------
+
+
+class _ThreadStderr(io.TextIOBase):
+    """sys.stderr that sends each thread's writes to that thread's capture, if it has one (a
+    Dask worker runs several files at once in threads of one process)."""
+
+    def __init__(self, real: Any) -> None:
+        self.real = real
+        self.local = threading.local()
+
+    def write(self, text: str) -> int:
+        target = getattr(self.local, "buffer", None)
+        return (target or self.real).write(text)
+
+    def flush(self) -> None:
+        target = getattr(self.local, "buffer", None)
+        (target or self.real).flush()
+
+
+_install_lock = threading.Lock()
+
+
+@contextlib.contextmanager
+def _captured_stderr():
+    with _install_lock:
+        if not isinstance(sys.stderr, _ThreadStderr):
+            sys.stderr = _ThreadStderr(sys.stderr)
+    proxy = sys.stderr
+    buffer = io.StringIO()
+    proxy.local.buffer = buffer
+    try:
+        yield buffer
+    finally:
+        proxy.local.buffer = None
+
+
+def retime_file(source: str, output: str, options: Sequence[str] = ()) -> dict[str, Any]:
+    """Retime one file as ``holdframe retime SOURCE -o OUTPUT OPTIONS…`` does (in this process)
+    and measure it: a `FileResult` as a dict. Never raises for a bad file: its one-line error
+    is the result."""
+    from holdframe.cli import main
+
+    start = time.perf_counter()
+    with _captured_stderr() as err:
+        try:
+            code = main(["retime", source, "-o", output, *options])
+        except SystemExit as exc:
+            code = exc.code if isinstance(exc.code, int) else 2
+        except Exception as exc:  # a bug, not the file's fault: still one line, still one file
+            code = 2
+            err.write(f"holdframe: error: {type(exc).__name__}: {exc}\n")
+    seconds = time.perf_counter() - start
+    message = " ".join(err.getvalue().split())
+    if code != 0:
+        message = message or f"holdframe: error: retime exited with status {code}"
+        return asdict(FileResult(source, output, FAILED, seconds, message))
+    return asdict(FileResult(source, output, RETIMED, seconds, None, _figures(source, output)))
+
+
+def _figures(source: str, output: str) -> dict[str, Any]:
+    """A retimed file's figures (see `FileResult`); what cannot be measured is left out."""
+    from holdframe import io as formats
+    from holdframe.core.timed_path import TimedPath
+    from holdframe.sources.bvh import BVH
+
+    figures: dict[str, Any] = {}
+    with contextlib.suppress(OSError):
+        figures["bytes"] = os.path.getsize(output)
+    try:
+        doc = formats.read(source)
+        if isinstance(doc, BVH):
+            figures.update(samples=len(doc.frames), duration=float(doc.duration))
+        else:
+            figures.update(samples=len(doc.original), duration=float(doc.original.duration))
+        back = formats.read(output) if _readable(Path(output)) else None
+    except HoldframeError:
+        return figures
+    if isinstance(back, BVH):
+        figures["frames"] = len(back.frames)
+    elif isinstance(back, TimedPath) and back.retimed is not None:
+        from holdframe.core.metrics import timing_figures
+
+        figures["frames"] = len(back.retimed)
+        if back.original.dim == back.retimed.dim:
+            measured = timing_figures(back.original, back.retimed, back.source_t, on_path=True)
+            for key in (
+                "share_near_extremes_before",
+                "share_near_extremes_after",
+                "peak_speed_before",
+                "peak_speed_after",
+                "hold_edge_speed_before",
+                "hold_edge_speed_after",
+                "speed_spikes_before",
+                "speed_spikes_after",
+            ):
+                value = float(getattr(measured, key))
+                figures[key] = value if math.isfinite(value) else None
+    return figures
+
+
+def _retime_job(job: Job, options: Sequence[str]) -> dict[str, Any]:
+    return retime_file(job.source, job.output, options)
+
+
+# -- the run ------------------------------------------------------------------------------------
+
+
+class Progress:
+    """A one-line progress bar on a text stream: ``[####....] 12/200 files, 1 failed, 3.4/s``."""
+
+    def __init__(self, total: int, stream: Any = None, width: int = 30) -> None:
+        self.total, self.stream, self.width = total, stream or sys.stderr, width
+        self.done = self.failed = 0
+        self.start = time.perf_counter()
+
+    def update(self, result: FileResult) -> None:
+        self.done += 1
+        self.failed += result.status == FAILED
+        filled = round(self.width * self.done / max(self.total, 1))
+        rate = self.done / max(time.perf_counter() - self.start, 1e-9)
+        line = (
+            f"\r[{'#' * filled}{'.' * (self.width - filled)}] {self.done}/{self.total} files"
+            f"{f', {self.failed} failed' if self.failed else ''}, {rate:.1f}/s"
+        )
+        with contextlib.suppress(Exception):
+            self.stream.write(line)
+            if self.done == self.total:
+                self.stream.write("\n")
+            self.stream.flush()
+
+
+def retime_options(
+    format: str | None = None,
+    fps: float | None = None,
+    sigma_s: float | None = None,
+    sigma_v: float | str | None = None,
+    passes: int | None = None,
+    strength: float | None = None,
+    ease: float | None = None,
+) -> list[str]:
+    """The ``holdframe retime`` options of these settings (None: the file's or the default;
+    ``sigma_v="auto"``: automatic). Numbers are written with all their digits."""
+    out: list[str] = []
+    if format is not None:
+        out += ["--format", str(format)]
+    for flag, value in (
+        ("--fps", fps),
+        ("--sigma-s", sigma_s),
+        ("--passes", passes),
+        ("--strength", strength),
+        ("--ease", ease),
+    ):
+        if value is not None:
+            out += [flag, repr(value) if isinstance(value, float) else str(value)]
+    if sigma_v is not None:
+        out += ["--sigma-v", sigma_v if isinstance(sigma_v, str) else repr(float(sigma_v))]
+    return out
+
+
+def run(
+    jobs: Sequence[Job],
+    options: Sequence[str] = (),
+    *,
+    workers: int = 1,
+    scheduler: str | None = None,
+    force: bool = False,
+    on_result: Callable[[FileResult], None] | None = None,
+    outdir: str = "",
+) -> BatchSummary:
+    """Retime ``jobs`` with the ``holdframe retime`` ``options``: in this process (one worker),
+    on ``workers`` local processes, or on the Dask cluster at ``scheduler``. ``on_result`` is
+    called as each file finishes (kept ones first)."""
+    start = time.perf_counter()
+    results: dict[int, FileResult] = {}
+    todo: list[int] = []
+    for i, job in enumerate(jobs):
+        if not force and is_current(job):
+            results[i] = FileResult(job.source, job.output, KEPT)
+            if on_result:
+                on_result(results[i])
+        else:
+            todo.append(i)
+    for job in jobs:
+        Path(job.output).parent.mkdir(parents=True, exist_ok=True)
+
+    def finish(i: int, raw: dict[str, Any]) -> None:
+        results[i] = FileResult(**raw)
+        if on_result:
+            on_result(results[i])
+
+    if scheduler is not None:
+        workers = _run_dask(scheduler, jobs, todo, options, finish)
+    elif workers <= 1 or len(todo) <= 1:
+        for i in todo:
+            finish(i, _retime_job(jobs[i], options))
+    else:
+        _run_pool(workers, jobs, todo, options, finish)
+    return BatchSummary(
+        [results[i] for i in range(len(jobs))],
+        outdir,
+        list(options),
+        workers,
+        scheduler,
+        time.perf_counter() - start,
+    )
+
+
+def _run_pool(workers, jobs, todo, options, finish) -> None:
+    import multiprocessing
+
+    # forkserver: workers start from a clean process (no threads or open files of the caller)
+    method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
+    ctx = multiprocessing.get_context(method)
+    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+        pending: dict[Future, int] = {pool.submit(_retime_job, jobs[i], options): i for i in todo}
+        try:
+            while pending:
+                done, _ = wait(pending, return_when=FIRST_COMPLETED)
+                for fut in done:
+                    i = pending.pop(fut)
+                    finish(i, _result_of(fut, jobs[i]))
+        except BaseException:
+            for fut in pending:
+                fut.cancel()
+            raise
+
+
+def _result_of(fut: Future, job: Job) -> dict[str, Any]:
+    try:
+        return fut.result()
+    except Exception as exc:  # the worker process died (out of memory, killed)
+        message = f"holdframe: error: {job.source}: the worker stopped ({type(exc).__name__})"
+        return asdict(FileResult(job.source, job.output, FAILED, 0.0, message))
+
+
+def _dask_client(scheduler: str):
+    try:
+        from distributed import Client
+    except ImportError:
+        raise HoldframeError(
+            "--scheduler needs Dask's distributed scheduler: pip install 'holdframe[dask]'"
+        ) from None
+    try:
+        return Client(scheduler, timeout=10, set_as_default=False)
+    except (OSError, TimeoutError) as exc:
+        raise HoldframeError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+    except ValueError as exc:
+        raise HoldframeError(f"--scheduler {scheduler!r}: not an address ({exc})") from None
+
+
+def _run_dask(scheduler, jobs, todo, options, finish) -> int:
+    """Run the files on the cluster; returns its number of workers."""
+    from distributed import as_completed
+
+    with _dask_client(scheduler) as client:
+        workers = len(client.scheduler_info(n_workers=-1).get("workers", {}))
+        futures = {client.submit(_retime_job, jobs[i], list(options), pure=False): i for i in todo}
+        for fut in as_completed(list(futures), loop=client.loop):
+            i = futures[fut]
+            try:
+                raw = fut.result()
+            except Exception as exc:
+                message = f"holdframe: error: {jobs[i].source}: the worker failed ({exc})"
+                raw = asdict(FileResult(jobs[i].source, jobs[i].output, FAILED, 0.0, message))
+            finish(i, raw)
+    return workers
+
+
+def write_summary(summary: BatchSummary, path: str | Path) -> None:
+    """Write the JSON summary atomically (``-``: stdout)."""
+    import json
+
+    from holdframe.core.timed_path import write_text_atomic
+
+    write_text_atomic(path, json.dumps(summary.as_json(), indent=1, allow_nan=False) + "\n")
+
+
+def check_options(options: Sequence[str]) -> None:
+    """Refuse bad ``holdframe retime`` options up front (a `HoldframeError` with the CLI's
+    message, the option named as the API's keyword: ``fps: must be …``), rather than failing
+    every file with the same error."""
+    import re
+
+    from holdframe.cli import PROG, build_parser
+
+    with _captured_stderr() as err:
+        try:
+            build_parser().parse_args(["retime", "-", "-o", "-", *options])
+        except SystemExit:
+            message = " ".join(err.getvalue().split()).removeprefix(f"{PROG}: error: ")
+            message = re.sub(
+                r"argument --([a-z-]+)", lambda m: m.group(1).replace("-", "_"), message
+            )
+            raise HoldframeError(message or "bad options") from None
+
+
+class _CallableModule(type(sys)):
+    """``holdframe.batch(...)`` is the API function (`holdframe.api.batch`) even once this
+    module is imported, which makes ``holdframe.batch`` the module."""
+
+    def __call__(self, *args: Any, **kwargs: Any) -> BatchSummary:
+        from holdframe.api import batch
+
+        return batch(*args, **kwargs)
+
+
+sys.modules[__name__].__class__ = _CallableModule
