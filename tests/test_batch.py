@@ -1,0 +1,283 @@
+"""`holdframe batch` and `holdframe.batch`: every file retimed exactly as `holdframe retime`
+retimes it, locally and on a real Dask scheduler with workers on 127.0.0.1; failures named one
+per line while the rest complete; resumable; a JSON summary."""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import sys
+from pathlib import Path
+
+import pytest
+
+import holdframe
+from holdframe.cli import main
+from holdframe.resources import asset
+from tests.test_cli import run
+
+MOCAP = sorted(Path(asset("examples/mocap")).glob("*.bvh"))
+STROKE = Path(asset("examples/stroke.json"))
+
+
+def _call(capsys, *args) -> tuple[int, str, str]:
+    try:
+        code = main([str(a) for a in args])
+    except SystemExit as exc:
+        code = exc.code
+    out = capsys.readouterr()
+    return code, out.out, out.err
+
+
+@pytest.fixture
+def library(tmp_path) -> Path:
+    """A folder like a capture library: two BVH clips, a sketch in a subfolder, a hidden file."""
+    root = tmp_path / "library"
+    (root / "sketches").mkdir(parents=True)
+    for clip in MOCAP:
+        shutil.copy(clip, root / clip.name)
+    shutil.copy(STROKE, root / "sketches" / "stroke.json")
+    (root / ".hidden.json").write_text("not a motion")
+    (root / "notes.txt").write_text("not a motion either")
+    return root
+
+
+def _expected(library: Path, out: Path) -> dict[str, str]:
+    """Output (relative to OUTDIR) → input, for the library fixture."""
+    return {
+        **{clip.name: str(library / clip.name) for clip in MOCAP},
+        "sketches/stroke.json": str(library / "sketches" / "stroke.json"),
+    }
+
+
+def _summary(out: Path, name: str = "holdframe-batch.json") -> dict:
+    return json.loads((out / name).read_text())
+
+
+def _assert_like_retime(library, out, tmp_path, *options) -> None:
+    """Each output is byte for byte what `holdframe retime IN -o X OPTIONS` writes."""
+    for rel, source in _expected(library, out).items():
+        ref = tmp_path / "ref" / rel
+        ref.parent.mkdir(parents=True, exist_ok=True)
+        assert main(["retime", source, "-o", str(ref), *options]) == 0
+        assert (out / rel).read_bytes() == ref.read_bytes(), rel
+
+
+def test_batch_retimes_each_file_exactly_as_retime_does(library, tmp_path, capsys):
+    out = tmp_path / "out"
+    code, _, err = _call(capsys, "batch", library, "-o", out, "--fps", "30", "--sigma-s", "0.2",
+                         "--jobs", "2")  # fmt: skip
+    assert code == 0, err
+    assert err == ""  # no progress bar when stderr is not a terminal, no failures
+    _assert_like_retime(library, out, tmp_path, "--fps", "30", "--sigma-s", "0.2")
+    written = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()}
+    assert written == {*_expected(library, out), "holdframe-batch.json"}
+    summary = _summary(out)
+    assert summary["counts"] == {"retimed": 3, "kept": 0, "failed": 0}
+    assert summary["workers"] == 2 and summary["scheduler"] is None
+    for entry in summary["files"]:
+        assert entry["status"] == "retimed" and entry["error"] is None
+        assert entry["seconds"] > 0
+        figures = entry["figures"]
+        assert figures["bytes"] == Path(entry["output"]).stat().st_size
+        if entry["output"].endswith(".json"):
+            retimed = json.loads(Path(entry["output"]).read_text())["retimed"]
+            assert figures["frames"] == len(retimed["t"])
+            assert figures["samples"] == len(json.loads(STROKE.read_text())["original"]["t"])
+            assert 0 <= figures["share_near_extremes_after"] <= 1
+        else:
+            lines = Path(entry["output"]).read_text().splitlines()
+            frames = next(int(x.split(":")[1]) for x in lines if x.startswith("Frames:"))
+            assert figures["frames"] == frames
+
+
+def test_a_failing_file_is_one_line_and_the_rest_complete(library, tmp_path, capsys):
+    (library / "sketches" / "broken.json").write_text('{"format": "holdframe.timed-path"}')
+    (library / "truncated.bvh").write_text("HIERARCHY\nROOT hips\n")
+    out = tmp_path / "out"
+    code, _, err = _call(capsys, "batch", library, "-o", out, "--jobs", "2")
+    assert code == 1
+    lines = err.splitlines()
+    assert len(lines) == 2, err
+    assert any(f"{library / 'sketches' / 'broken.json'}: " in line for line in lines)
+    assert any(f"{library / 'truncated.bvh'}: " in line for line in lines)
+    assert all(line.startswith("holdframe: failed: ") for line in lines)
+    summary = _summary(out)
+    assert summary["counts"] == {"retimed": 3, "kept": 0, "failed": 2}
+    failed = {Path(f["input"]).name: f for f in summary["files"] if f["status"] == "failed"}
+    assert set(failed) == {"broken.json", "truncated.bvh"}
+    assert all(f["error"].startswith("holdframe: error: ") for f in failed.values())
+    assert not (out / "sketches" / "broken.json").exists()  # nothing half-written
+    _assert_like_retime(library, out, tmp_path)
+
+
+def test_a_rerun_keeps_newer_outputs_and_redoes_changed_inputs(library, tmp_path, capsys):
+    out = tmp_path / "out"
+    assert _call(capsys, "batch", library, "-o", out, "--jobs", "1")[0] == 0
+    stamps = {p: p.stat().st_mtime_ns for p in out.rglob("*.bvh")}
+    assert _call(capsys, "batch", library, "-o", out, "--jobs", "1")[0] == 0
+    assert _summary(out)["counts"] == {"retimed": 0, "kept": 3, "failed": 0}
+    assert {p: p.stat().st_mtime_ns for p in out.rglob("*.bvh")} == stamps
+    # an input edited after its output was written is retimed again
+    changed = library / MOCAP[0].name
+    later = (out / MOCAP[0].name).stat().st_mtime_ns + 10**9
+    os.utime(changed, ns=(later, later))
+    assert _call(capsys, "batch", library, "-o", out, "--jobs", "1")[0] == 0
+    summary = _summary(out)
+    assert summary["counts"] == {"retimed": 1, "kept": 2, "failed": 0}
+    redone = [f for f in summary["files"] if f["status"] == "retimed"]
+    assert [f["input"] for f in redone] == [str(changed)]
+    assert _call(capsys, "batch", library, "-o", out, "--jobs", "1", "--force")[0] == 0
+    assert _summary(out)["counts"]["retimed"] == 3
+
+
+def test_files_and_a_format_and_a_summary_elsewhere(tmp_path, capsys):
+    out, summary = tmp_path / "svgs", tmp_path / "run.json"
+    code, _, err = _call(capsys, "batch", STROKE, "-o", out, "--format", "svg", "--jobs", "1",
+                         "--summary", summary)  # fmt: skip
+    assert code == 0, err
+    assert [p.name for p in out.iterdir()] == ["stroke.svg"]
+    data = json.loads(summary.read_text())
+    assert data["options"] == ["--format", "svg"]
+    assert data["files"][0]["figures"]["samples"] == len(
+        json.loads(STROKE.read_text())["original"]["t"]
+    )
+
+
+def test_progress_bar_on_request(library, tmp_path, capsys):
+    code, _, err = _call(capsys, "batch", library, "-o", tmp_path / "o", "--jobs", "1",
+                         "--progress")  # fmt: skip
+    assert code == 0
+    assert err.count("\r[") == 3 and "3/3 files" in err and err.endswith("\n")
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (("missing-folder",), "missing-folder: no such file or folder"),
+        (("EMPTY",), "no motion files (.json, .bvh) found"),
+        (("STROKE", "STROKE2"), "would both be written to"),
+        (("STROKE", "--fps", "0"), "argument --fps: must be between"),
+        (("STROKE", "--format", "flash"), "unknown format 'flash'"),
+        (("STROKE", "--scheduler", "bogus://x"), "--scheduler"),
+    ],
+)
+def test_bad_requests_are_one_line_errors(tmp_path, capsys, args, message):
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "two").mkdir()
+    shutil.copy(STROKE, tmp_path / "two" / "stroke.json")
+    names = {
+        "EMPTY": tmp_path / "empty",
+        "STROKE": STROKE,
+        "STROKE2": tmp_path / "two" / "stroke.json",
+    }
+    code, _, err = _call(capsys, "batch", *[names.get(a, a) for a in args], "-o", tmp_path / "o")
+    assert code == 2
+    assert err.count("\n") == 1 and err.startswith("holdframe: error: ") and message in err, err
+
+
+def test_outdir_must_be_a_folder(tmp_path, capsys):
+    file = tmp_path / "out"
+    file.write_text("keep me")
+    code, _, err = _call(capsys, "batch", STROKE, "-o", file)
+    assert code == 2 and "is not a folder" in err and file.read_text() == "keep me"
+
+
+def test_the_api_runs_a_batch_like_the_command(library, tmp_path):
+    out = tmp_path / "api"
+    result = holdframe.batch(library, out, fps=24, jobs=1)
+    assert result.counts == {"retimed": 3, "kept": 0, "failed": 0}
+    assert [f.status for f in result.files] == ["retimed"] * 3
+    _assert_like_retime(library, out, tmp_path, "--fps", "24")
+    assert holdframe.batch([library], out, fps=24, jobs=1).counts["kept"] == 3
+    for bad in ({"fps": -1}, {"jobs": 0}, {"sigma_s": "wide"}, {"format": "flash"}):
+        with pytest.raises(holdframe.HoldframeError) as info:
+            holdframe.batch(library, tmp_path / "bad", **bad)
+        assert "\n" not in str(info.value)
+    with pytest.raises(holdframe.HoldframeError, match=r"^fps: must be between"):
+        holdframe.batch(library, tmp_path / "bad", fps=0)
+
+
+def test_the_installed_command_exits_1_when_a_file_fails(library, tmp_path):
+    (library / "bad.json").write_text("{")
+    proc = run("batch", library, "-o", tmp_path / "out", "--jobs", "2")
+    assert proc.returncode == 1
+    assert proc.stderr.startswith("holdframe: failed: ") and proc.stderr.count("\n") == 1
+    assert "bad.json" in proc.stderr
+
+
+@pytest.fixture(scope="module")
+def dask_cluster():
+    """A real Dask scheduler and two single-threaded worker processes on 127.0.0.1."""
+    distributed = pytest.importorskip("distributed", reason="the dask extra is in the test extra")
+    cluster = distributed.LocalCluster(
+        n_workers=2,
+        threads_per_worker=1,
+        processes=True,
+        host="127.0.0.1",
+        dashboard_address=None,
+        worker_dashboard_address=None,
+    )
+    yield cluster
+    cluster.close()
+
+
+def test_batch_on_a_dask_cluster_equals_the_local_run(dask_cluster, library, tmp_path, capsys):
+    (library / "bad.json").write_text("[]")
+    local, remote = tmp_path / "local", tmp_path / "dask"
+    options = ("--fps", "24", "--ease", "0.1")
+    assert _call(capsys, "batch", library, "-o", local, *options, "--jobs", "2")[0] == 1
+    code, _, err = _call(capsys, "batch", library, "-o", remote, *options,
+                         "--scheduler", dask_cluster.scheduler_address)  # fmt: skip
+    assert code == 1 and err.count("\n") == 1 and "bad.json" in err
+    files = sorted(
+        p.relative_to(local) for p in local.rglob("*") if p.name != "holdframe-batch.json"
+    )
+    assert files == sorted(
+        p.relative_to(remote) for p in remote.rglob("*") if p.name != "holdframe-batch.json"
+    )
+    for rel in files:
+        if (local / rel).is_file():
+            assert (local / rel).read_bytes() == (remote / rel).read_bytes(), rel
+    a, b = _summary(local), _summary(remote)
+    assert b["scheduler"] == dask_cluster.scheduler_address and b["workers"] == 2
+    assert a["counts"] == b["counts"] == {"retimed": 3, "kept": 0, "failed": 1}
+    for x, y in zip(a["files"], b["files"], strict=True):
+        assert (x["status"], x["error"], x["figures"]) == (y["status"], y["error"], y["figures"])
+    # the API on the cluster too
+    again = holdframe.batch(library, tmp_path / "api", fps=24, ease=0.1,
+                            scheduler=dask_cluster.scheduler_address)  # fmt: skip
+    assert again.counts == b["counts"]
+
+
+def test_a_worker_thread_captures_only_its_own_errors():
+    """On a Dask worker with several threads, each file's one-line error is its own."""
+    import threading
+
+    from holdframe.batch import retime_file
+
+    results = {}
+
+    def work(name: str, text: str) -> None:
+        path = Path(os.environ.get("TMPDIR", "/tmp")) / f"hf-thread-{os.getpid()}-{name}.json"
+        path.write_text(text)
+        try:
+            results[name] = retime_file(str(path), str(path) + ".out.svg")
+        finally:
+            path.unlink()
+
+    threads = [
+        threading.Thread(target=work, args=(f"t{i}", "{" if i % 2 else "[]")) for i in range(6)
+    ]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(results) == 6
+    for name, result in results.items():
+        odd = int(name[1:]) % 2
+        assert result["status"] == "failed" and result["error"].count("holdframe: error:") == 1
+        # "{" is not JSON; "[]" is JSON but not an object: each thread got its own message
+        assert ("must be a JSON object" in result["error"]) != bool(odd), result["error"]
+    assert sys.stderr is not None
