@@ -8,8 +8,10 @@ export's frame rate, else the timing chart's 24 fps), with holds made exactly st
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
+import os
 from typing import Any
 
 import numpy as np
@@ -23,6 +25,9 @@ MARGIN = 40.0
 #: The sprite's diameter (px) in the exports that draw one.
 SPRITE_SIZE = 24.0
 RETIMED_RGB = (0.93, 0.45, 0.13)
+#: Largest side (px) of a GIF or MP4 preview frame (both panels side by side): an H.264 frame
+#: of 8192 px is what common decoders take, and a frame stays 200 MB of RGB at the most.
+MAX_PREVIEW_SIDE = 8192
 ORIGINAL_RGB = (0.22, 0.46, 0.80)
 
 
@@ -39,8 +44,51 @@ def _text_writer(fn):
 
 
 def _num(value: float, places: int = 6) -> str:
+    """``value`` in plain decimals; a non-finite one is a `HoldframeError`, never ``nan``."""
+    if not math.isfinite(value):
+        raise HoldframeError(f"export: a value to write is not a finite number ({value})")
     text = f"{value:.{places}f}".rstrip("0").rstrip(".")
     return "0" if text in ("-0", "", "-") else text
+
+
+def _json(data: Any, **options: Any) -> str:
+    """JSON text of ``data``; NaN or infinity is a `HoldframeError` (never JSON's ``NaN``)."""
+    try:
+        return json.dumps(data, allow_nan=False, **options)
+    except ValueError:
+        raise HoldframeError("export: a value to write is not a finite number") from None
+
+
+def _finite(table: Any, what: str) -> None:
+    if not np.all(np.isfinite(np.asarray(table, dtype=np.float64))):
+        raise HoldframeError(f"{what} export: a value to write is not a finite number")
+
+
+def _fractions(times: FloatArray, what: str) -> tuple[float, FloatArray]:
+    """The duration (s) of frames ``times`` (from 0) and each frame's share of it (0–1), for
+    the exports that place keyframes by fraction (CSS, Web Animations). A motion of one frame
+    (shorter than a frame at the export's rate) has no fractions: a `HoldframeError`."""
+    dur = float(times[-1])
+    if not (math.isfinite(dur) and dur > 0) or len(times) < 2:
+        raise HoldframeError(
+            f"{what} export needs at least two frames; the motion lasts {dur:g} s, less than "
+            "one frame at this rate (choose a higher --fps)"
+        )
+    fractions = np.asarray(times, dtype=np.float64) / dur
+    _finite(fractions, what)
+    return dur, fractions
+
+
+def unit_text(unit: str) -> str:
+    """A unit name as it may stand in a CSV header or a comment line: characters that are not
+    printable text there (lone surrogates, controls, spaces, commas, quotes, ``#``) written as
+    ``\\uXXXX``, so the file is valid UTF-8 whose header splits into its columns."""
+    out = []
+    for c in str(unit):
+        code = ord(c)
+        bad = 0xD800 <= code <= 0xDFFF or not c.isprintable() or c.isspace() or c in ',"#\\'
+        out.append(f"\\u{code:04x}" if bad else c)
+    return "".join(out)
 
 
 # -- timed-path JSON and BVH: the existing functions ------------------------------------------
@@ -234,7 +282,7 @@ def lottie_json(export: Export) -> dict[str, Any]:
 
 
 def _lottie(export: Export) -> str:
-    return json.dumps(lottie_json(export), separators=(",", ":"), allow_nan=False) + "\n"
+    return _json(lottie_json(export), separators=(",", ":")) + "\n"
 
 
 #: The animation's id inside a dotLottie container.
@@ -257,7 +305,7 @@ def dotlottie_bytes(export: Export) -> bytes:
         "animations": [{"id": DOTLOTTIE_ID}],
     }
     entries = {
-        "manifest.json": json.dumps(manifest, indent=1),
+        "manifest.json": _json(manifest, indent=1),
         f"a/{DOTLOTTIE_ID}.json": _lottie(export),
     }
     buf = _io.BytesIO()
@@ -369,15 +417,14 @@ def _css(export: Export) -> str:
     distort the timing). The transform is the pose in sheet px; put the element's centre at
     its origin."""
     times, tfs = _transforms(export)
-    dur = float(times[-1])
+    dur, share = _fractions(times, "CSS")
     lines = [
         f"/* Holdframe retimed motion: {len(times)} frames at {export.rate:g} fps; "
         "transform = the pose in sheet px (centre the element on its origin). */",
         "@keyframes holdframe-motion {",
     ]
     lines += [
-        f"  {_num(100 * t / dur, 7)}% {{ transform: {tf}; }}"
-        for t, tf in zip(times, tfs, strict=True)
+        f"  {_num(100 * u, 7)}% {{ transform: {tf}; }}" for u, tf in zip(share, tfs, strict=True)
     ]
     lines += [
         "}",
@@ -392,11 +439,11 @@ def waapi_keyframes(export: Export) -> dict[str, Any]:
     """``{"keyframes": [{"offset", "transform"}, …], "timing": {…}}`` for
     ``element.animate(keyframes, timing)`` (duration in ms, linear easing)."""
     times, tfs = _transforms(export)
-    dur = float(times[-1])
+    dur, share = _fractions(times, "Web Animations")
     return {
         "keyframes": [
-            {"offset": round(float(t / dur), 12), "transform": tf}
-            for t, tf in zip(times, tfs, strict=True)
+            {"offset": round(float(u), 12), "transform": tf}
+            for u, tf in zip(share, tfs, strict=True)
         ],
         "timing": {"duration": dur * 1000, "easing": "linear", "fill": "both", "iterations": 1},
         "fps": export.rate,
@@ -404,7 +451,7 @@ def waapi_keyframes(export: Export) -> dict[str, Any]:
 
 
 def _waapi_json(export: Export) -> str:
-    return json.dumps(waapi_keyframes(export), indent=1) + "\n"
+    return _json(waapi_keyframes(export), indent=1) + "\n"
 
 
 def _waapi_js(export: Export) -> str:
@@ -413,8 +460,8 @@ def _waapi_js(export: Export) -> str:
         f"// Holdframe retimed motion: {len(data['keyframes'])} frames at {export.rate:g} fps.\n"
         "// animateHoldframe(element) plays it with the Web Animations API; the transform is\n"
         "// the pose in sheet px (centre the element on its origin).\n"
-        f"export const keyframes = {json.dumps(data['keyframes'])};\n"
-        f"export const timing = {json.dumps(data['timing'])};\n"
+        f"export const keyframes = {_json(data['keyframes'])};\n"
+        f"export const timing = {_json(data['timing'])};\n"
         "export function animateHoldframe(element) {\n"
         "  return element.animate(keyframes, timing);\n"
         "}\n"
@@ -427,7 +474,7 @@ def _waapi_js(export: Export) -> str:
 def _columns(export: Export) -> tuple[list[str], np.ndarray]:
     result = export._require_result("CSV")
     times = export.frame_times()
-    space = export.units.get("space", "px")
+    space = unit_text(export.units.get("space", "px"))
     warp = result.warp(times)
     if export.original.dim == 2 or export.rigid:
         _, xy, angle = export.planar()
@@ -446,6 +493,7 @@ def _columns(export: Export) -> tuple[list[str], np.ndarray]:
     if warp is not None:
         cols.append("source_t_s")
         table = np.c_[table, warp]
+    _finite(table, "CSV")
     return cols, table
 
 
@@ -488,6 +536,16 @@ def preview_layout(export: Export) -> dict[str, Any]:
     (original left, retimed right); sheet point (x, y) is at pixel (x − x0 + panel·width, y − y0).
     """
     x0, y0, w, h = _bounds(export)
+    if (
+        not (math.isfinite(w) and math.isfinite(h))
+        or 2 * w > MAX_PREVIEW_SIDE
+        or h > MAX_PREVIEW_SIDE
+    ):
+        raise HoldframeError(
+            f"the preview would be {2 * w:.3g} × {h:.3g} px, larger than {MAX_PREVIEW_SIDE} px a "
+            "side (the motion spans more sheet px than a video frame holds); export .json, .csv "
+            "or a web format instead"
+        )
     w, h = int(w) + int(w) % 2, int(h) + int(h) % 2
     return {"x0": x0, "y0": y0, "width": w, "height": h, "radius": SPRITE_SIZE / 2}
 
@@ -551,34 +609,90 @@ def _gif_palette() -> Any:
     return palette
 
 
-def _write_gif(export: Export, path: str) -> None:
-    """An animated GIF of both motions side by side, looping, delays as `gif_delays`."""
+def _gif_frame_blocks(image: Any, palette_rgb: bytes) -> tuple[bytes, bytes | None]:
+    """One P-mode image as GIF blocks: its LZW-coded image data (from the image descriptor's
+    packed byte on: local table flag, LZW code size, sub-blocks) encoded by Pillow, and its
+    colour table when it is not ``palette_rgb``."""
     import io as _io
+
+    buf = _io.BytesIO()
+    image.save(buf, format="GIF", optimize=False, interlace=False)
+    data = buf.getvalue()
+    packed = data[10]
+    pos = 13
+    table = None
+    if packed & 0x80:
+        size = 3 << ((packed & 7) + 1)
+        table = data[pos : pos + size]
+        pos += size
+    while data[pos] == 0x21:  # extensions: label, then sub-blocks up to a zero length
+        pos += 2
+        while data[pos]:
+            pos += data[pos] + 1
+        pos += 1
+    if data[pos] != 0x2C:
+        raise HoldframeError("GIF export: the encoder wrote an unexpected block")
+    local = data[pos + 9]
+    if local & 0x80:  # already a local table
+        size = 3 << ((local & 7) + 1)
+        table = data[pos + 10 : pos + 10 + size]
+        body = data[pos + 10 + size : -1]
+    else:
+        body = data[pos + 10 : -1]  # LZW code size and sub-blocks, without the trailer
+    return body, (None if table == palette_rgb else table)
+
+
+def _write_gif(export: Export, path: str) -> None:
+    """An animated GIF of both motions side by side, looping, delays as `gif_delays`.
+
+    Streamed: each frame is drawn, mapped to the fixed palette, cut to the box that changed
+    since the frame before ("do not dispose", as every player composes them) and written to
+    the file before the next is drawn, so memory stays that of a few frames however long the
+    motion (Pillow's own multi-frame writer keeps every frame until the end)."""
+    import struct
 
     from PIL import Image
 
+    if path == "-":
+        raise HoldframeError("a GIF cannot be written to stdout; name a file")
+    layout = preview_layout(export)
+    width, height = 2 * layout["width"], layout["height"]
     palette = _gif_palette()
-    frames = [
-        Image.fromarray(f).quantize(palette=palette, dither=Image.Dither.NONE)
-        for f in preview_frames(export)
-    ]
-    delays = gif_delays(len(frames), export.rate)
-    buf = _io.BytesIO()
-    frames[0].save(
-        buf,
-        format="GIF",
-        save_all=True,
-        append_images=frames[1:],
-        duration=[d * 10 for d in delays],
-        loop=0,
-        disposal=1,
-        optimize=False,
-    )
-    write_bytes_atomic(path, buf.getvalue())
+    table = bytes(palette.getpalette()[: 3 * 256])
+    table += bytes(768 - len(table))
+    delays = gif_delays(len(export.frame_times()), export.rate)
+    with atomic_file(path) as tmp, open(tmp, "wb") as fh:
+        fh.write(b"GIF89a" + struct.pack("<HHBBB", width, height, 0xF7, 0, 0) + table)
+        fh.write(b"\x21\xff\x0bNETSCAPE2.0\x03\x01\x00\x00\x00")  # loop for ever
+        previous = None
+        for k, frame in enumerate(preview_frames(export)):
+            indexed = np.asarray(
+                Image.fromarray(frame).quantize(palette=palette, dither=Image.Dither.NONE)
+            )
+            if previous is None:
+                x0, y0, x1, y1 = 0, 0, width, height
+            else:
+                ys, xs = np.nonzero(indexed != previous)
+                if xs.size:
+                    x0, y0, x1, y1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
+                else:
+                    x0, y0, x1, y1 = 0, 0, 1, 1
+            previous = indexed
+            crop = Image.fromarray(np.ascontiguousarray(indexed[y0:y1, x0:x1]), mode="P")
+            crop.putpalette(table)
+            body, own_table = _gif_frame_blocks(crop, table)
+            # graphic control: disposal 1 (keep), the delay in centiseconds
+            fh.write(b"\x21\xf9\x04" + struct.pack("<BHBB", 1 << 2, delays[k], 0, 0))
+            flags = 0 if own_table is None else 0x80 | (len(own_table).bit_length() - 3)
+            fh.write(b"\x2c" + struct.pack("<HHHHB", x0, y0, x1 - x0, y1 - y0, flags))
+            fh.write((own_table or b"") + body)
+        fh.write(b"\x3b")
 
 
 def _write_mp4(export: Export, path: str) -> None:
-    """An H.264 MP4 (yuv420p) of both motions side by side at exactly the export's rate."""
+    """An H.264 MP4 (yuv420p) of both motions side by side at exactly the export's rate,
+    streamed to imageio-ffmpeg's own ffmpeg frame by frame. H.264 is lossy: a held frame is
+    not an exact repeat of the one before (see README, Formats; the GIF's are)."""
     import imageio_ffmpeg
 
     if path == "-":
@@ -588,7 +702,7 @@ def _write_mp4(export: Export, path: str) -> None:
     fps = export.rate
     with atomic_file(path) as tmp:
         writer = imageio_ffmpeg.write_frames(
-            tmp,
+            str(tmp),
             size,
             fps=fps,
             codec="libx264",
@@ -599,12 +713,31 @@ def _write_mp4(export: Export, path: str) -> None:
             ffmpeg_log_level="error",
             output_params=["-crf", "18", "-f", "mp4"],
         )
-        writer.send(None)
         try:
+            writer.send(None)
             for frame in preview_frames(export):
                 writer.send(np.ascontiguousarray(frame))
-        finally:
             writer.close()
+        except (OSError, RuntimeError, ValueError) as exc:
+            writer.close()
+            raise _ffmpeg_error(path, tmp, exc) from None
+
+
+def _ffmpeg_error(path: str, tmp: Any, exc: BaseException) -> HoldframeError:
+    """One line for an encoder that failed: the disk (full, read-only) when that is why, else
+    ffmpeg's own last line."""
+    import errno
+    import shutil
+
+    text = str(exc)
+    with contextlib.suppress(OSError):
+        if shutil.disk_usage(os.path.dirname(os.path.abspath(tmp))).free < 1 << 20:
+            return HoldframeError(f"{path}: could not write ({os.strerror(errno.ENOSPC)})")
+    if "No space left" in text or getattr(exc, "errno", None) == errno.ENOSPC:
+        return HoldframeError(f"{path}: could not write ({os.strerror(errno.ENOSPC)})")
+    lines = [line.strip() for line in text.splitlines() if line.strip()]
+    detail = next((line for line in reversed(lines) if "rror" in line), lines[-1] if lines else "")
+    return HoldframeError(f"{path}: ffmpeg could not encode the preview ({detail[:200]})")
 
 
 # -- the table ---------------------------------------------------------------------------------
