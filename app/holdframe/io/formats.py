@@ -692,35 +692,47 @@ def _write_gif(export: Export, path: str) -> None:
 def _write_mp4(export: Export, path: str) -> None:
     """An H.264 MP4 (yuv420p) of both motions side by side at exactly the export's rate,
     streamed to imageio-ffmpeg's own ffmpeg frame by frame. H.264 is lossy: a held frame is
-    not an exact repeat of the one before (see README, Formats; the GIF's are)."""
+    not an exact repeat of the one before (see README, Formats; the GIF's are).
+
+    ffmpeg runs with its messages captured: a failure (a full disk while it writes the file's
+    index, say) is one line, never ffmpeg's own lines or a truncated file."""
+    import subprocess
+    import tempfile
+    from fractions import Fraction
+
     import imageio_ffmpeg
 
     if path == "-":
         raise HoldframeError("an MP4 cannot be written to stdout; name a file")
     layout = preview_layout(export)
-    size = (2 * layout["width"], layout["height"])
-    fps = export.rate
-    with atomic_file(path) as tmp:
-        writer = imageio_ffmpeg.write_frames(
-            str(tmp),
-            size,
-            fps=fps,
-            codec="libx264",
-            pix_fmt_in="rgb24",
-            pix_fmt_out="yuv420p",
-            macro_block_size=2,
-            quality=None,
-            ffmpeg_log_level="error",
-            output_params=["-crf", "18", "-f", "mp4"],
-        )
+    width, height = 2 * layout["width"], layout["height"]
+    rate = Fraction(export.rate).limit_denominator(1_000_000)
+    with atomic_file(path) as tmp, tempfile.TemporaryFile() as log:
+        cmd = [
+            imageio_ffmpeg.get_ffmpeg_exe(),
+            "-nostdin", "-y", "-loglevel", "error",
+            "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{width}x{height}",
+            "-r", f"{rate.numerator}/{rate.denominator}", "-i", "-",
+            "-an", "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18",
+            "-f", "mp4", str(tmp),
+        ]  # fmt: skip
+        proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=log)
+        broken = None
         try:
-            writer.send(None)
             for frame in preview_frames(export):
-                writer.send(np.ascontiguousarray(frame))
-            writer.close()
-        except (OSError, RuntimeError, ValueError) as exc:
-            writer.close()
-            raise _ffmpeg_error(path, tmp, exc) from None
+                proc.stdin.write(np.ascontiguousarray(frame).tobytes())
+            proc.stdin.close()
+        except (BrokenPipeError, OSError) as exc:  # ffmpeg stopped: its log says why
+            broken = exc
+        except BaseException:
+            proc.kill()
+            proc.wait()
+            raise
+        code = proc.wait()
+        if code != 0 or broken is not None:
+            log.seek(0)
+            text = log.read().decode("utf-8", "replace") or str(broken or f"status {code}")
+            raise _ffmpeg_error(path, tmp, RuntimeError(text))
 
 
 def _ffmpeg_error(path: str, tmp: Any, exc: BaseException) -> HoldframeError:
