@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import csv
 import json
+import math
 
 import numpy as np
 import pytest
@@ -12,9 +13,15 @@ from PIL import Image
 
 from holdframe.cli import main
 from holdframe.resources import asset
-from tests.io.conftest import FPS, expected_frame_count
+from tests.io.conftest import FPS, RATES, expected_frame_count
 
 CASES = ["sketch", "rigid", "keyframes"]
+#: The previews at every rate on the sketch (a hold), the other motions at 24 fps.
+PREVIEWS = [("sketch", fps) for fps in RATES] + [("rigid", FPS), ("keyframes", FPS)]
+#: What README (Formats, mp4) says of an MP4's held frames: H.264 is lossy, so a held frame
+#: of the retimed panel differs from the one before by at most this per channel (of 255) and
+#: its sprite's centroid moves by at most MP4_HOLD_PX.
+MP4_HOLD_LEVELS, MP4_HOLD_PX = 16, 0.1
 
 
 @pytest.mark.parametrize("name", CASES)
@@ -81,35 +88,58 @@ def _check_preview(case, frames: list[np.ndarray]) -> None:
     assert np.abs(centres[:, 0] - centres[:, 1]).max() > 5
 
 
-@pytest.mark.parametrize("name", ["sketch", "rigid"])
-def test_gif_preview_decodes_with_exact_timing(cases, exported, name):
-    case = cases[name]
-    with Image.open(exported(name, ".gif")) as gif:
+@pytest.mark.parametrize(("name", "fps"), PREVIEWS[:-1])
+def test_gif_preview_decodes_with_exact_timing(motion, exported, name, fps):
+    case = motion(name, fps)
+    with Image.open(exported(name, ".gif", *case.options)) as gif:
         assert gif.n_frames == len(case.t)
         frames, delays = [], []
         for k in range(gif.n_frames):
             gif.seek(k)
             delays.append(gif.info["duration"])
             frames.append(np.asarray(gif.convert("RGB")))
-    assert set(delays) <= {40, 50}
-    # every frame ends within 5 ms (half a centisecond) of k/24 s: the total is exact
+    per_frame = 100 / fps  # centiseconds
+    assert set(delays) <= {10 * math.floor(per_frame), 10 * math.ceil(per_frame)}
+    # every frame ends within 5 ms (half a centisecond) of k/F s: the total is exact
     ends = np.cumsum(delays) / 1000
-    np.testing.assert_allclose(ends, np.arange(1, len(delays) + 1) / FPS, atol=0.005 + 1e-9)
+    np.testing.assert_allclose(ends, np.arange(1, len(delays) + 1) / fps, atol=0.005 + 1e-9)
     _check_preview(case, frames)
-
-
-@pytest.mark.parametrize("name", ["sketch", "keyframes"])
-def test_mp4_preview_decodes_at_the_frame_rate(cases, exported, name):
+    # a second decoder (ffmpeg's) composes the same frames
     import imageio_ffmpeg
 
-    case = cases[name]
-    path = exported(name, ".mp4")
+    reader = imageio_ffmpeg.read_frames(str(exported(name, ".gif", *case.options)))
+    meta = next(reader)
+    other = [
+        np.frombuffer(b, np.uint8).reshape(meta["size"][1], meta["size"][0], 3) for b in reader
+    ]
+    assert len(other) == len(frames)
+    for mine, theirs in zip(frames, other, strict=True):
+        assert np.abs(mine.astype(int) - theirs.astype(int)).max() <= 2
+    # GIF is lossless: the retimed panel of a held frame repeats the frame before exactly
+    half = frames[0].shape[1] // 2 + 2
+    for k in case.holds():
+        np.testing.assert_array_equal(frames[k][:, half:], frames[k - 1][:, half:])
+
+
+@pytest.mark.parametrize(("name", "fps"), PREVIEWS)
+def test_mp4_preview_decodes_at_the_frame_rate(motion, exported, name, fps):
+    import imageio_ffmpeg
+
+    case = motion(name, fps)
+    path = exported(name, ".mp4", *case.options)
     reader = imageio_ffmpeg.read_frames(str(path))
     meta = next(reader)
-    assert meta["fps"] == FPS
+    assert meta["fps"] == fps
     w, h = meta["size"]
     frames = [np.frombuffer(b, np.uint8).reshape(h, w, 3) for b in reader]
     _check_preview(case, frames)
+    # what the README says of held frames: close to, not exactly, the frame before
+    half = w // 2 + 2
+    for k in case.holds():
+        step = np.abs(frames[k][:, half:].astype(int) - frames[k - 1][:, half:].astype(int))
+        assert step.max() <= MP4_HOLD_LEVELS, f"frame {k}: {step.max()} levels"
+        moved = _sprite_centres(frames[k])[1] - _sprite_centres(frames[k - 1])[1]
+        assert np.hypot(*moved) <= MP4_HOLD_PX, f"frame {k}: the held sprite moves"
 
 
 def test_bvh_export_reads_in_bvhio_at_exact_frames(tmp_path):
