@@ -138,32 +138,6 @@ def _need(path):
         pytest.skip(f"{path.name} is missing: run `npm ci` in tests/players (.ci/run does)")
 
 
-@pytest.mark.browser
-@pytest.mark.parametrize("param", ALL, ids=_ids)
-def test_lottie_draws_alike_in_lottie_web_canvas(page, motion, exported, param):
-    _need(LOTTIE_CANVAS_JS)
-    case, path = _lottie(exported, motion, *param)
-    data = json.loads(path.read_text())
-    page.set_content(f'<canvas id="c" width="{data["w"]}" height="{data["h"]}"></canvas>')
-    page.add_script_tag(path=str(LOTTIE_CANVAS_JS))
-    crops = page.evaluate(
-        f"""(data) => {{
-          const canvas = document.getElementById('c');
-          const ctx = canvas.getContext('2d', {{willReadFrequently: true}});
-          const anim = lottie.loadAnimation({{renderer: 'canvas', loop: false, autoplay: false,
-            animationData: data, rendererSettings: {{context: ctx, clearCanvas: true}}}});
-          const crop = {CROP_JS}, out = [];
-          for (let k = 0; k < {len(case.xy)}; k++) {{
-            anim.goToAndStop(k, true);
-            out.push(crop(canvas));
-          }}
-          return out; }}""",
-        data,
-    )
-    drawn = [sprite_of_crop(c) for c in crops]
-    assert_draws_sprites(case, drawn, _sheet_offset(data), SKIA_WITHIN, SKIA_TURNED_WITHIN)
-
-
 def _serve_players(page) -> None:
     """dotlottie-web (its module and its WebAssembly) served to the page from tests/players."""
 
@@ -182,6 +156,59 @@ def _serve_players(page) -> None:
     page.goto(ORIGIN + "/index.html")
 
 
+@pytest.fixture(scope="module")
+def players_page(browser):
+    """One page for this module's browser renderers: lottie-web's canvas player loaded, and
+    dotlottie-web's module and WebAssembly served from tests/players and started once."""
+    _need(LOTTIE_CANVAS_JS)
+    _need(DOTLOTTIE / "dotlottie-player.wasm")
+    page = browser.new_page()
+    _serve_players(page)
+    page.add_script_tag(path=str(LOTTIE_CANVAS_JS))
+    page.evaluate(
+        f"""async () => {{ const {{DotLottie}} = await import('{ORIGIN}/index.js');
+          DotLottie.setWasmUrl('{ORIGIN}/dotlottie-player.wasm');
+          window.DotLottie = DotLottie; }}"""
+    )
+    yield page
+    page.close()
+
+
+def _fresh_canvas(page, w: int, h: int) -> None:
+    page.evaluate(
+        """([w, h]) => { document.body.replaceChildren();
+          const canvas = Object.assign(document.createElement('canvas'), {id: 'c', width: w,
+            height: h});
+          document.body.appendChild(canvas); }""",
+        [w, h],
+    )
+
+
+@pytest.mark.browser
+@pytest.mark.parametrize("param", ALL, ids=_ids)
+def test_lottie_draws_alike_in_lottie_web_canvas(players_page, motion, exported, param):
+    case, path = _lottie(exported, motion, *param)
+    data = json.loads(path.read_text())
+    _fresh_canvas(players_page, data["w"], data["h"])
+    crops = players_page.evaluate(
+        f"""(data) => {{
+          const canvas = document.getElementById('c');
+          const ctx = canvas.getContext('2d', {{willReadFrequently: true}});
+          const anim = lottie.loadAnimation({{renderer: 'canvas', loop: false, autoplay: false,
+            animationData: data, rendererSettings: {{context: ctx, clearCanvas: true}}}});
+          const crop = {CROP_JS}, out = [];
+          for (let k = 0; k < {len(case.xy)}; k++) {{
+            anim.goToAndStop(k, true);
+            out.push(crop(canvas));
+          }}
+          anim.destroy();
+          return out; }}""",
+        data,
+    )
+    drawn = [sprite_of_crop(c) for c in crops]
+    assert_draws_sprites(case, drawn, _sheet_offset(data), SKIA_WITHIN, SKIA_TURNED_WITHIN)
+
+
 @pytest.mark.browser
 @pytest.mark.parametrize(
     ("param", "suffix"),
@@ -189,8 +216,7 @@ def _serve_players(page) -> None:
     [(p, ".lottie") for p in ALL] + [((name, 24.0), ".lottie.json") for name in CASES],
     ids=lambda v: _ids(v) if isinstance(v, tuple) else v,
 )
-def test_lottie_draws_alike_in_dotlottie_web(page, motion, exported, param, suffix):
-    _need(DOTLOTTIE / "dotlottie-player.wasm")
+def test_lottie_draws_alike_in_dotlottie_web(players_page, motion, exported, param, suffix):
     case, path = _lottie(exported, motion, *param, suffix=suffix)
     raw = path.read_bytes()
     if suffix == ".lottie":
@@ -200,17 +226,13 @@ def test_lottie_draws_alike_in_dotlottie_web(page, motion, exported, param, suff
         assert manifest["version"] == "2"
     else:
         data = json.loads(raw)
-    _serve_players(page)
-    crops = page.evaluate(
+    _fresh_canvas(players_page, data["w"], data["h"])
+    crops = players_page.evaluate(
         f"""async ([bytes, w, h, n, binary]) => {{
-          const {{DotLottie}} = await import('{ORIGIN}/index.js');
-          DotLottie.setWasmUrl('{ORIGIN}/dotlottie-player.wasm');
-          const canvas = document.createElement('canvas');
-          canvas.width = w; canvas.height = h;
-          document.body.appendChild(canvas);
+          const canvas = document.getElementById('c');
           const src = binary ? new Uint8Array(bytes).buffer : new TextDecoder().decode(
               new Uint8Array(bytes));
-          const player = new DotLottie({{canvas, data: src, autoplay: false, loop: false,
+          const player = new window.DotLottie({{canvas, data: src, autoplay: false, loop: false,
             useFrameInterpolation: false,
             renderConfig: {{devicePixelRatio: 1, autoResize: false, freezeOnOffscreen: false}}}});
           const loaded = await Promise.race([
@@ -223,6 +245,7 @@ def test_lottie_draws_alike_in_dotlottie_web(page, motion, exported, param, suff
             player.setFrame(k);
             out.push(crop(canvas));
           }}
+          player.destroy();
           return out; }}""",
         [list(raw), data["w"], data["h"], len(case.xy), suffix == ".lottie"],
     )
