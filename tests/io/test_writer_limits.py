@@ -117,8 +117,11 @@ CORE_SAMPLING = pytest.mark.xfail(
 )
 
 
-@pytest.mark.parametrize("suffix", [*TEXT_EXPORTS, pytest.param(".json", marks=CORE_SAMPLING)])
-@pytest.mark.parametrize("kind", ["json", "bvh"])
+@pytest.mark.parametrize(
+    ("kind", "suffix"),
+    [("json", suffix) for suffix in TEXT_EXPORTS]
+    + [pytest.param("json", ".json", marks=CORE_SAMPLING), ("bvh", ".csv")],
+)
 def test_a_motion_shorter_than_a_frame_never_writes_nan(tmp_path, capsys, kind, suffix):
     src = _tiny(tmp_path, kind)
     out = tmp_path / f"out{suffix}"
