@@ -82,6 +82,24 @@ def test_lottie_follows_the_renderers_compatibility_rules(cases, exported, name)
     assert {body["d"], notch["d"]} == {1, 3}, "the notch must run against the disc"
 
 
+def test_dotlottie_is_a_deterministic_zip_of_a_manifest_and_the_animation(tmp_path):
+    from holdframe.cli import main
+
+    src = tmp_path / "t.json"
+    assert main(["simulate", "tumble", "--no-retime", "-o", str(src)]) == 0
+    a, b = tmp_path / "a.lottie", tmp_path / "b.lottie"
+    assert main(["retime", str(src), "-o", str(a)]) == 0
+    assert main(["retime", str(src), "-o", str(b), "--format", "dotlottie"]) == 0
+    assert a.read_bytes() == b.read_bytes()
+    with zipfile.ZipFile(a) as zf:
+        assert zf.testzip() is None
+        assert zf.namelist() == ["manifest.json", "a/holdframe.json"]
+        manifest = json.loads(zf.read("manifest.json"))
+        assert manifest["animations"] == [{"id": "holdframe"}]
+        assert manifest["generator"].startswith("Holdframe")
+        assert json.loads(zf.read("a/holdframe.json"))["layers"][0]["nm"] == "sprite"
+
+
 @pytest.fixture(scope="module")
 def rlottie():
     return pytest.importorskip("rlottie_python", reason="rlottie-python is in the test extra")
@@ -224,6 +242,8 @@ def test_lottie_draws_alike_in_dotlottie_web(players_page, motion, exported, par
             manifest = json.loads(zf.read("manifest.json"))
             data = json.loads(zf.read(f"a/{manifest['animations'][0]['id']}.json"))
         assert manifest["version"] == "2"
+        # the container holds exactly the Lottie export (validated against the schema)
+        assert data == json.loads(_lottie(exported, motion, *param)[1].read_text())
     else:
         data = json.loads(raw)
     _fresh_canvas(players_page, data["w"], data["h"])

@@ -23,6 +23,7 @@ HOP = asset("examples/mocap/cmu_131_03_start_hop_stop.bvh")
     [
         ("a.json", "json"),
         ("A.LOTTIE.JSON", "lottie"),
+        ("a.lottie", "dotlottie"),
         ("b.waapi.json", "waapi-json"),
         ("c.svg", "svg"),
         ("c.css", "css"),
@@ -82,7 +83,13 @@ def test_the_installed_command_writes_by_suffix(tmp_path):
 
 @pytest.mark.parametrize(
     ("suffix", "starts"),
-    [(".lottie.json", b'{"v":'), (".gif", b"GIF89a"), (".css", b"/*"), (".js", b"// ")],
+    [
+        (".lottie.json", b'{"v":'),
+        (".lottie", b"PK\x03\x04"),
+        (".gif", b"GIF89a"),
+        (".css", b"/*"),
+        (".js", b"// "),
+    ],
 )
 def test_retime_writes_each_suffix(cli, tmp_path, suffix, starts):
     out = tmp_path / f"stroke{suffix}"
