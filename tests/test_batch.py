@@ -177,6 +177,14 @@ def test_bad_requests_are_one_line_errors(tmp_path, capsys, args, message):
     assert err.count("\n") == 1 and err.startswith("holdframe: error: ") and message in err, err
 
 
+def test_no_output_replaces_an_input(library, capsys):
+    before = {p: p.read_bytes() for p in library.rglob("*") if p.is_file()}
+    for outdir in (library, library / "sketches"):
+        code, _, err = _call(capsys, "batch", library / "sketches", library, "-o", outdir)
+        assert code == 2 and err.count("\n") == 1 and "is an input" in err, err
+    assert {p: p.read_bytes() for p in library.rglob("*") if p.is_file()} == before
+
+
 def test_outdir_must_be_a_folder(tmp_path, capsys):
     file = tmp_path / "out"
     file.write_text("keep me")

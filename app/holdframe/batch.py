@@ -115,24 +115,33 @@ def _readable(path: Path) -> bool:
 def expand(inputs: Iterable[str | os.PathLike[str]], outdir: str | Path) -> list[tuple[Path, Path]]:
     """Input files as ``(file, relative output stem)``: files as given (stem = their name),
     folders searched recursively for files a reader takes (``.json``, ``.bvh``; sorted; stem =
-    the path under the folder), skipping OUTDIR and hidden files. A missing input is a
-    `HoldframeError`."""
+    the path under the folder), skipping OUTDIR and hidden files; a file named twice is taken
+    once. A missing input is a `HoldframeError`."""
     out_root = Path(outdir).resolve()
     found: list[tuple[Path, Path]] = []
+    taken: set[Path] = set()
+
+    def take(file: Path, rel: Path) -> None:
+        if file.resolve() not in taken:
+            taken.add(file.resolve())
+            found.append((file, rel))
+
     for item in inputs:
         path = Path(item)
         if path.is_dir():
+            # OUTDIR inside the folder: its files are outputs of an earlier run, not inputs
+            skip_out = out_root != path.resolve() and out_root.is_relative_to(path.resolve())
             for file in sorted(path.rglob("*")):
                 rel = file.relative_to(path)
                 if any(part.startswith(".") for part in rel.parts) or not file.is_file():
                     continue
                 resolved = file.resolve()
-                if resolved.is_relative_to(out_root) or file.name == SUMMARY_NAME:
+                if (skip_out and resolved.is_relative_to(out_root)) or file.name == SUMMARY_NAME:
                     continue
                 if _readable(file):
-                    found.append((file, rel))
+                    take(file, rel)
         elif path.exists():
-            found.append((path, Path(path.name)))
+            take(path, Path(path.name))
         else:
             raise HoldframeError(f"{item}: no such file or folder")
     return found
@@ -165,7 +174,9 @@ def plan(
     jobs: list[Job] = []
     seen: dict[Path, Path] = {}
     root = Path(outdir)
-    for source, rel in expand(inputs, outdir):
+    found = expand(inputs, outdir)
+    sources = {source.resolve() for source, _ in found}
+    for source, rel in found:
         if format is None:
             fmt = formats.format_for_path(source)
             fmt = fmt if fmt is not None and fmt.write is not None else formats.FORMATS["json"]
@@ -174,6 +185,11 @@ def plan(
             raise HoldframeError(
                 f"{seen[output]} and {source} would both be written to {output} "
                 "(give their folder instead, which keeps subfolders apart)"
+            )
+        if output.resolve() in sources:
+            raise HoldframeError(
+                f"{output}: is an input; OUTDIR must not be where the inputs are "
+                "(an output would replace a capture or motion)"
             )
         seen[output] = source
         jobs.append(Job(str(source), str(output)))
