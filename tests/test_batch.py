@@ -15,6 +15,7 @@ import pytest
 import holdframe
 from holdframe.cli import main
 from holdframe.resources import asset
+from tests.io.conftest import _absent
 from tests.test_cli import run
 
 MOCAP = sorted(Path(asset("examples/mocap")).glob("*.bvh"))
@@ -218,7 +219,10 @@ def test_the_installed_command_exits_1_when_a_file_fails(library, tmp_path):
 @pytest.fixture(scope="module")
 def dask_cluster():
     """A real Dask scheduler and two single-threaded worker processes on 127.0.0.1."""
-    distributed = pytest.importorskip("distributed", reason="the dask extra is in the test extra")
+    try:
+        import distributed
+    except ImportError as exc:
+        _absent(f"dask's distributed is not installed ({exc}); it is in the test extra")
     cluster = distributed.LocalCluster(
         n_workers=2,
         threads_per_worker=1,

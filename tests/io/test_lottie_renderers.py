@@ -8,6 +8,7 @@ does not check."""
 
 from __future__ import annotations
 
+import importlib
 import io as _io
 import json
 import zipfile
@@ -15,7 +16,7 @@ import zipfile
 import numpy as np
 import pytest
 
-from tests.io.conftest import CASES, PLAYERS, RATES
+from tests.io.conftest import CASES, PLAYERS, RATES, _absent
 from tests.io.pixels import CROP_JS, assert_draws_sprites, sprite, sprite_of_crop
 
 LOTTIE_CANVAS_JS = PLAYERS / "node_modules" / "lottie-web" / "build" / "player"
@@ -102,7 +103,7 @@ def test_dotlottie_is_a_deterministic_zip_of_a_manifest_and_the_animation(tmp_pa
 
 @pytest.fixture(scope="module")
 def rlottie():
-    return pytest.importorskip("rlottie_python", reason="rlottie-python is in the test extra")
+    return _module("rlottie_python")
 
 
 @pytest.mark.parametrize("param", ALL, ids=_ids)
@@ -121,7 +122,7 @@ def test_lottie_draws_alike_in_rlottie(rlottie, motion, exported, param):
 
 @pytest.fixture(scope="module")
 def thorvg():
-    tvg = pytest.importorskip("thorvg_python", reason="thorvg-python is in the test extra")
+    tvg = _module("thorvg_python")
     engine = tvg.Engine()
     yield tvg, engine
     engine.term()
@@ -153,7 +154,15 @@ def test_lottie_draws_alike_in_thorvg(thorvg, motion, exported, param):
 
 def _need(path):
     if not path.exists():
-        pytest.skip(f"{path.name} is missing: run `npm ci` in tests/players (.ci/run does)")
+        _absent(f"{path.name} is missing: run `npm ci` in tests/players (.ci/run does)")
+
+
+def _module(name: str):
+    """An installed player module; absent: skip (fail on CI, whose test extra installs it)."""
+    try:
+        return importlib.import_module(name)
+    except ImportError as exc:
+        _absent(f"{name} is not installed ({exc}); it is in the test extra")
 
 
 def _serve_players(page) -> None:
