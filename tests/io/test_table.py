@@ -140,3 +140,18 @@ def test_bvh_to_json_still_writes_a_timed_path(cli, tmp_path):
     assert cli("retime", HOP, "-o", out, "--fps", "30")[0] == 0
     data = json.loads(out.read_text())
     assert data["units"]["pose"] == "bvh-joints" and data["retimed"]["fps"] == 30
+
+
+def test_a_gif_goes_to_stdout_too(capfdbinary):
+    import subprocess
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "holdframe", "retime", str(STROKE), "-o", "-", "--format", "gif"],
+        capture_output=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    from PIL import Image
+
+    with Image.open(_io.BytesIO(proc.stdout)) as gif:
+        assert gif.format == "GIF" and gif.n_frames > 10

@@ -649,44 +649,57 @@ def _write_gif(export: Export, path: str) -> None:
     since the frame before ("do not dispose", as every player composes them) and written to
     the file before the next is drawn, so memory stays that of a few frames however long the
     motion (Pillow's own multi-frame writer keeps every frame until the end)."""
+    if path == "-":  # stdout: the file in memory (not its frames), then checked writes
+        import io as _io
+
+        from holdframe.core.timed_path import write_stdout
+
+        buf = _io.BytesIO()
+        _gif_stream(export, buf)
+        write_stdout(buf.getvalue())
+        return
+    layout = preview_layout(export)  # refuses an oversized preview before the file is made
+    with atomic_file(path) as tmp, open(tmp, "wb") as fh:
+        _gif_stream(export, fh, layout)
+
+
+def _gif_stream(export: Export, fh: Any, layout: dict[str, Any] | None = None) -> None:
+    """Write the GIF of `_write_gif` to the binary file ``fh``, a frame at a time."""
     import struct
 
     from PIL import Image
 
-    if path == "-":
-        raise HoldframeError("a GIF cannot be written to stdout; name a file")
-    layout = preview_layout(export)
+    layout = layout or preview_layout(export)
     width, height = 2 * layout["width"], layout["height"]
     palette = _gif_palette()
     table = bytes(palette.getpalette()[: 3 * 256])
     table += bytes(768 - len(table))
     delays = gif_delays(len(export.frame_times()), export.rate)
-    with atomic_file(path) as tmp, open(tmp, "wb") as fh:
-        fh.write(b"GIF89a" + struct.pack("<HHBBB", width, height, 0xF7, 0, 0) + table)
-        fh.write(b"\x21\xff\x0bNETSCAPE2.0\x03\x01\x00\x00\x00")  # loop for ever
-        previous = None
-        for k, frame in enumerate(preview_frames(export)):
-            indexed = np.asarray(
-                Image.fromarray(frame).quantize(palette=palette, dither=Image.Dither.NONE)
-            )
-            if previous is None:
-                x0, y0, x1, y1 = 0, 0, width, height
+    fh.write(b"GIF89a" + struct.pack("<HHBBB", width, height, 0xF7, 0, 0) + table)
+    fh.write(b"\x21\xff\x0bNETSCAPE2.0\x03\x01\x00\x00\x00")  # loop for ever
+    previous = None
+    for k, frame in enumerate(preview_frames(export)):
+        indexed = np.asarray(
+            Image.fromarray(frame).quantize(palette=palette, dither=Image.Dither.NONE)
+        )
+        if previous is None:
+            x0, y0, x1, y1 = 0, 0, width, height
+        else:
+            ys, xs = np.nonzero(indexed != previous)
+            if xs.size:
+                x0, y0, x1, y1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
             else:
-                ys, xs = np.nonzero(indexed != previous)
-                if xs.size:
-                    x0, y0, x1, y1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
-                else:
-                    x0, y0, x1, y1 = 0, 0, 1, 1
-            previous = indexed
-            crop = Image.fromarray(np.ascontiguousarray(indexed[y0:y1, x0:x1]), mode="P")
-            crop.putpalette(table)
-            body, own_table = _gif_frame_blocks(crop, table)
-            # graphic control: disposal 1 (keep), the delay in centiseconds
-            fh.write(b"\x21\xf9\x04" + struct.pack("<BHBB", 1 << 2, delays[k], 0, 0))
-            flags = 0 if own_table is None else 0x80 | (len(own_table).bit_length() - 3)
-            fh.write(b"\x2c" + struct.pack("<HHHHB", x0, y0, x1 - x0, y1 - y0, flags))
-            fh.write((own_table or b"") + body)
-        fh.write(b"\x3b")
+                x0, y0, x1, y1 = 0, 0, 1, 1
+        previous = indexed
+        crop = Image.fromarray(np.ascontiguousarray(indexed[y0:y1, x0:x1]), mode="P")
+        crop.putpalette(table)
+        body, own_table = _gif_frame_blocks(crop, table)
+        # graphic control: disposal 1 (keep), the delay in centiseconds
+        fh.write(b"\x21\xf9\x04" + struct.pack("<BHBB", 1 << 2, delays[k], 0, 0))
+        flags = 0 if own_table is None else 0x80 | (len(own_table).bit_length() - 3)
+        fh.write(b"\x2c" + struct.pack("<HHHHB", x0, y0, x1 - x0, y1 - y0, flags))
+        fh.write((own_table or b"") + body)
+    fh.write(b"\x3b")
 
 
 def _write_mp4(export: Export, path: str) -> None:
