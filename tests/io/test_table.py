@@ -142,7 +142,7 @@ def test_bvh_to_json_still_writes_a_timed_path(cli, tmp_path):
     assert data["units"]["pose"] == "bvh-joints" and data["retimed"]["fps"] == 30
 
 
-def test_a_gif_goes_to_stdout_too(capfdbinary):
+def test_a_gif_goes_to_stdout_too():
     import subprocess
 
     proc = subprocess.run(
