@@ -263,8 +263,8 @@ def _add_batch_parser(sub) -> None:
     batch.add_argument(
         "--scheduler",
         metavar="ADDRESS",
-        help="run on the Dask cluster whose scheduler is at ADDRESS, e.g. tcp://10.0.0.5:8786 "
-        "(needs the 'dask' extra; every worker must have holdframe and see the paths)",
+        help="run on the Dask cluster whose scheduler is at ADDRESS (tcp://HOST:PORT; needs "
+        "the 'dask' extra; every worker must have holdframe and see the paths)",
     )
     batch.add_argument(
         "--force", action="store_true", help="retime every file, even when its output is newer"
