@@ -50,6 +50,15 @@ def check_reads_back(path: Path, fmt: str) -> None:
             meta = next(reader)
             assert meta["fps"] > 0 and sum(1 for _ in reader) >= 1
         return
+    if fmt == "dotlottie":  # a zip: its manifest names the animation inside, which is Lottie
+        import zipfile
+
+        with zipfile.ZipFile(path) as archive:
+            manifest = _strict_json(archive.read("manifest.json").decode("utf-8"))
+            first = manifest["animations"][0]["id"]
+            data = _strict_json(archive.read(f"a/{first}.json").decode("utf-8"))
+        assert isinstance(data, dict) and data.get("layers")
+        return
     text = path.read_text(encoding="utf-8")
     if fmt in ("lottie", "waapi-json"):
         data = _strict_json(text)

@@ -653,15 +653,7 @@ CATEGORIES = [
     "capture",
 ]
 #: (format, category) → why that writer still fails it (io/ is another helper's; see report).
-SURROGATE = "a lone surrogate in units.space: UnicodeEncodeError in the writer"
-HUGE = "coordinates near ±1e100: ValueError from the preview (an image too large or empty)"
-KNOWN_WRITER_BUGS: dict[tuple[str, str], str] = {
-    ("csv", "odd units"): SURROGATE,
-    ("frames", "odd units"): SURROGATE,
-    ("gif", "huge coordinates"): HUGE,
-    ("mp4", "huge coordinates"): HUGE,
-    ("mp4", "nanosecond steps"): "an MP4 at 10⁸ fps: its decoder finds no frame rate or frames",
-}
+KNOWN_WRITER_BUGS: dict[tuple[str, str], str] = {}  # every writer holds (issue 21 fixed them)
 
 
 def export_cases():

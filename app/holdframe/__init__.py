@@ -31,6 +31,7 @@ _API = {
     "read": "holdframe.api",
     "read_scene": "holdframe.api",
     "write": "holdframe.api",
+    "batch": "holdframe.api",
     "HoldframeError": "holdframe.core.errors",
 }
 __all__ = ["__version__", *_API]

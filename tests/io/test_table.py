@@ -23,6 +23,7 @@ HOP = asset("examples/mocap/cmu_131_03_start_hop_stop.bvh")
     [
         ("a.json", "json"),
         ("A.LOTTIE.JSON", "lottie"),
+        ("a.lottie", "dotlottie"),
         ("b.waapi.json", "waapi-json"),
         ("c.svg", "svg"),
         ("c.css", "css"),
@@ -82,7 +83,13 @@ def test_the_installed_command_writes_by_suffix(tmp_path):
 
 @pytest.mark.parametrize(
     ("suffix", "starts"),
-    [(".lottie.json", b'{"v":'), (".gif", b"GIF89a"), (".css", b"/*"), (".js", b"// ")],
+    [
+        (".lottie.json", b'{"v":'),
+        (".lottie", b"PK\x03\x04"),
+        (".gif", b"GIF89a"),
+        (".css", b"/*"),
+        (".js", b"// "),
+    ],
 )
 def test_retime_writes_each_suffix(cli, tmp_path, suffix, starts):
     out = tmp_path / f"stroke{suffix}"
@@ -133,3 +140,18 @@ def test_bvh_to_json_still_writes_a_timed_path(cli, tmp_path):
     assert cli("retime", HOP, "-o", out, "--fps", "30")[0] == 0
     data = json.loads(out.read_text())
     assert data["units"]["pose"] == "bvh-joints" and data["retimed"]["fps"] == 30
+
+
+def test_a_gif_goes_to_stdout_too():
+    import subprocess
+
+    proc = subprocess.run(
+        [sys.executable, "-m", "holdframe", "retime", str(STROKE), "-o", "-", "--format", "gif"],
+        capture_output=True,
+        timeout=120,
+    )
+    assert proc.returncode == 0, proc.stderr
+    from PIL import Image
+
+    with Image.open(_io.BytesIO(proc.stdout)) as gif:
+        assert gif.format == "GIF" and gif.n_frames > 10

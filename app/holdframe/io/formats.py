@@ -8,13 +8,16 @@ export's frame rate, else the timing chart's 24 fps), with holds made exactly st
 
 from __future__ import annotations
 
+import contextlib
 import json
 import math
+import os
 from typing import Any
 
 import numpy as np
 
 from holdframe.core.errors import HoldframeError
+from holdframe.core.trajectory import FloatArray
 from holdframe.io import Export, Format, atomic_file, register, write_bytes_atomic
 
 #: Margin (px) around the motion's bounding box in the web exports and previews.
@@ -22,6 +25,11 @@ MARGIN = 40.0
 #: The sprite's diameter (px) in the exports that draw one.
 SPRITE_SIZE = 24.0
 RETIMED_RGB = (0.93, 0.45, 0.13)
+#: Largest side (px) of a GIF or MP4 preview frame (both panels side by side): an H.264 frame
+#: of 8192 px is what common decoders take, and a frame stays 200 MB of RGB at the most.
+MAX_PREVIEW_SIDE = 8192
+#: Highest frame rate of an MP4: H.264 players (and ffmpeg's demuxer) lose the rate above it.
+MAX_MP4_FPS = 1000.0
 ORIGINAL_RGB = (0.22, 0.46, 0.80)
 
 
@@ -38,8 +46,51 @@ def _text_writer(fn):
 
 
 def _num(value: float, places: int = 6) -> str:
+    """``value`` in plain decimals; a non-finite one is a `HoldframeError`, never ``nan``."""
+    if not math.isfinite(value):
+        raise HoldframeError(f"export: a value to write is not a finite number ({value})")
     text = f"{value:.{places}f}".rstrip("0").rstrip(".")
     return "0" if text in ("-0", "", "-") else text
+
+
+def _json(data: Any, **options: Any) -> str:
+    """JSON text of ``data``; NaN or infinity is a `HoldframeError` (never JSON's ``NaN``)."""
+    try:
+        return json.dumps(data, allow_nan=False, **options)
+    except ValueError:
+        raise HoldframeError("export: a value to write is not a finite number") from None
+
+
+def _finite(table: Any, what: str) -> None:
+    if not np.all(np.isfinite(np.asarray(table, dtype=np.float64))):
+        raise HoldframeError(f"{what} export: a value to write is not a finite number")
+
+
+def _fractions(times: FloatArray, what: str) -> tuple[float, FloatArray]:
+    """The duration (s) of frames ``times`` (from 0) and each frame's share of it (0–1), for
+    the exports that place keyframes by fraction (CSS, Web Animations). A motion of one frame
+    (shorter than a frame at the export's rate) has no fractions: a `HoldframeError`."""
+    dur = float(times[-1])
+    if not (math.isfinite(dur) and dur > 0) or len(times) < 2:
+        raise HoldframeError(
+            f"{what} export needs at least two frames; the motion lasts {dur:g} s, less than "
+            "one frame at this rate (choose a higher --fps)"
+        )
+    fractions = np.asarray(times, dtype=np.float64) / dur
+    _finite(fractions, what)
+    return dur, fractions
+
+
+def unit_text(unit: str) -> str:
+    """A unit name as it may stand in a CSV header or a comment line: characters that are not
+    printable text there (lone surrogates, controls, spaces, commas, quotes, ``#``) written as
+    ``\\uXXXX``, so the file is valid UTF-8 whose header splits into its columns."""
+    out = []
+    for c in str(unit):
+        code = ord(c)
+        bad = 0xD800 <= code <= 0xDFFF or not c.isprintable() or c.isspace() or c in ',"#\\'
+        out.append(f"\\u{code:04x}" if bad else c)
+    return "".join(out)
 
 
 # -- timed-path JSON and BVH: the existing functions ------------------------------------------
@@ -100,12 +151,63 @@ def _bounds(export: Export) -> tuple[float, float, float, float]:
 
 # -- Lottie -----------------------------------------------------------------------------------
 
+#: The notch of the Lottie sprite (px, in the sprite's frame: x along its angle): a slot from
+#: the centre towards the rim, wholly inside the disc so that the hole is the same under any
+#: fill rule and path direction a renderer applies.
+NOTCH_X = (SPRITE_SIZE / 24, SPRITE_SIZE * 9 / 24)
+NOTCH_HALF_WIDTH = SPRITE_SIZE / 12
+
+
+def lottie_sprite_paths() -> list[dict[str, Any]]:
+    """The sprite's two paths: a disc of `SPRITE_SIZE` px drawn clockwise (``"d": 1``) and the
+    notch drawn the other way (``"d": 3``), so the fill (non-zero or even-odd) leaves the notch
+    empty in lottie-web, rlottie and ThorVG alike (rlottie filled it when the rectangle's
+    direction was left to the renderer)."""
+    d = SPRITE_SIZE
+    (a, b), half = NOTCH_X, NOTCH_HALF_WIDTH
+    return [
+        {"ty": "el", "nm": "body", "d": 1, "p": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [d, d]}},
+        {
+            "ty": "rc",
+            "nm": "notch",
+            "d": 3,
+            "p": {"a": 0, "k": [(a + b) / 2, 0]},
+            "s": {"a": 0, "k": [b - a, 2 * half]},
+            "r": {"a": 0, "k": 0},
+        },
+    ]
+
+
+def _lottie_fill_and_transform() -> list[dict[str, Any]]:
+    return [
+        {
+            "ty": "fl",
+            "nm": "fill",
+            "c": {"a": 0, "k": [*RETIMED_RGB, 1]},
+            "o": {"a": 0, "k": 100},
+            "r": 2,  # even-odd: the notch is a hole whatever the paths' directions
+        },
+        {
+            "ty": "tr",
+            "a": {"a": 0, "k": [0, 0]},
+            "p": {"a": 0, "k": [0, 0]},
+            "s": {"a": 0, "k": [100, 100]},
+            "r": {"a": 0, "k": 0},
+            "o": {"a": 0, "k": 100},
+        },
+    ]
+
 
 def lottie_json(export: Export) -> dict[str, Any]:
     """A Lottie animation: a null layer "sheet" placing the sheet's origin, and the sprite (a
     shape layer, parented to it) with one position key (and rotation key, for a rigid body) per
     frame at the export's rate; a frame the next one repeats is a hold key. The sprite layer's
-    position is the retimed pose in sheet px."""
+    position is the retimed pose in sheet px.
+
+    Written for every renderer, not only lottie-web: ``"ddd": 0`` explicit and first in each
+    layer (rlottie reads a layer's keys in order and ignored rotation keys without it), hold
+    keys where the pose holds, linear ``i``/``o`` easing on every other key and no spatial
+    tangents (``to``/``ti``) at all, rather than null ones."""
     times, xy, angle = export.planar()
     x0, y0, w, h = _bounds(export)
     n = len(times)
@@ -136,41 +238,17 @@ def lottie_json(export: Export) -> dict[str, Any]:
     }
     if angle is not None:
         ks["r"] = {"a": 1, "k": keys([[round(math.degrees(float(a)), 6)] for a in angle])}
-    d = SPRITE_SIZE
     sprite_shapes = [
         {
             "ty": "gr",
             "nm": "sprite",
-            "it": [
-                {"ty": "el", "nm": "body", "p": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [d, d]}},
-                # a notch so the turn of a rigid body shows
-                {
-                    "ty": "rc",
-                    "nm": "notch",
-                    "p": {"a": 0, "k": [d / 4, 0]},
-                    "s": {"a": 0, "k": [d / 2, d / 6]},
-                    "r": {"a": 0, "k": 0},
-                },
-                {
-                    "ty": "fl",
-                    "nm": "fill",
-                    "c": {"a": 0, "k": [*RETIMED_RGB, 1]},
-                    "o": {"a": 0, "k": 100},
-                },
-                {
-                    "ty": "tr",
-                    "a": {"a": 0, "k": [0, 0]},
-                    "p": {"a": 0, "k": [0, 0]},
-                    "s": {"a": 0, "k": [100, 100]},
-                    "r": {"a": 0, "k": 0},
-                    "o": {"a": 0, "k": 100},
-                },
-            ],
+            "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform()],
         }
     ]
     still = {"a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]}, "o": {"a": 0, "k": 100}}
     return {
         "v": "5.7.0",
+        "ddd": 0,
         "nm": "Holdframe retimed motion",
         "fr": fr,
         "ip": 0,
@@ -180,6 +258,7 @@ def lottie_json(export: Export) -> dict[str, Any]:
         "assets": [],
         "layers": [
             {
+                "ddd": 0,
                 "ty": 4,
                 "nm": "sprite",
                 "ind": 2,
@@ -191,6 +270,7 @@ def lottie_json(export: Export) -> dict[str, Any]:
                 "shapes": sprite_shapes,
             },
             {
+                "ddd": 0,
                 "ty": 3,
                 "nm": "sheet",
                 "ind": 1,
@@ -204,29 +284,100 @@ def lottie_json(export: Export) -> dict[str, Any]:
 
 
 def _lottie(export: Export) -> str:
-    return json.dumps(lottie_json(export), separators=(",", ":")) + "\n"
+    return _json(lottie_json(export), separators=(",", ":")) + "\n"
+
+
+#: The animation's id inside a dotLottie container.
+DOTLOTTIE_ID = "holdframe"
+
+
+def dotlottie_bytes(export: Export) -> bytes:
+    """A dotLottie 2.0 container (``.lottie``): a zip of ``manifest.json`` (version "2", one
+    animation) and ``a/holdframe.json``, the `lottie_json` animation (2.0 keeps animations in
+    ``a/``; dotlottie-web silently refuses a version-2 manifest with 1.0's ``animations/``).
+    Deterministic: fixed entry dates, so the same motion gives the same bytes."""
+    import io as _io
+    import zipfile
+
+    from holdframe import __version__
+
+    manifest = {
+        "version": "2",
+        "generator": f"Holdframe {__version__}",
+        "animations": [{"id": DOTLOTTIE_ID}],
+    }
+    entries = {
+        "manifest.json": _json(manifest, indent=1),
+        f"a/{DOTLOTTIE_ID}.json": _lottie(export),
+    }
+    buf = _io.BytesIO()
+    with zipfile.ZipFile(buf, "w", zipfile.ZIP_DEFLATED) as zf:
+        for name, text in entries.items():
+            info = zipfile.ZipInfo(name, date_time=(2024, 1, 1, 0, 0, 0))
+            info.compress_type = zipfile.ZIP_DEFLATED
+            zf.writestr(info, text.encode("utf-8"))
+    return buf.getvalue()
+
+
+def _write_dotlottie(export: Export, path: str) -> None:
+    """The dotLottie container of `dotlottie_bytes`, written atomically."""
+    write_bytes_atomic(path, dotlottie_bytes(export))
 
 
 # -- SVG with SMIL ----------------------------------------------------------------------------
 
 
+#: Half the time (s) each frame's pose is held still around its frame time in the SVG: a
+#: player that rounds the seek time to whole milliseconds (Firefox) is within 0.5 ms of it.
+SMIL_PLATEAU = 0.001
+
+
+def smil_timing(times: FloatArray, rate: float) -> tuple[float, FloatArray, np.ndarray]:
+    """The SVG's clock: ``(dur, key_times, frame_of_key)``.
+
+    ``dur`` (s) is a whole number of milliseconds (a player that rounds it to whole ms, as
+    Firefox does, keeps it exactly), at least the last frame's time plus the plateau. Frame k's
+    pose is held over [k/F − h, k/F + h], h = min(`SMIL_PLATEAU`, ¼/F), and moves linearly from
+    one plateau to the next, so a seek rounded to the millisecond still shows frame k exactly
+    (for F up to 500 fps), the middle between two frames is still the middle pose, and a held
+    pose stands exactly still. ``key_times`` are the keys' times in s (divide by ``dur`` for
+    SMIL's ``keyTimes``); ``frame_of_key`` the frame whose pose each key shows.
+    """
+    times = np.asarray(times, dtype=np.float64)
+    half = min(SMIL_PLATEAU, 0.25 / rate)
+    dur = math.ceil((float(times[-1]) + half) * 1000.0 - 1e-6) / 1000.0
+    n = len(times)
+    starts = np.maximum(times - half, 0.0)
+    ends = np.minimum(times + half, dur)
+    starts[0], ends[-1] = 0.0, dur
+    key_times = np.column_stack([starts, ends]).ravel()
+    frame_of_key = np.repeat(np.arange(n), 2)
+    if not (np.all(np.isfinite(key_times)) and math.isfinite(dur) and dur > 0):
+        raise HoldframeError("SVG export: the frame times are not finite numbers")
+    return dur, key_times, frame_of_key
+
+
 def _svg(export: Export) -> str:
-    """SVG whose sprite moves by SMIL ``<animateMotion>`` (``calcMode="linear"`` with one
-    ``keyTimes`` entry per frame; rigid bodies add an ``<animateTransform type="rotate">``).
+    """SVG whose sprite moves by SMIL ``<animateTransform type="translate">`` (``calcMode=
+    "linear"``, each frame's pose held over a plateau around its time, `smil_timing`; rigid
+    bodies add an ``<animateTransform type="rotate">`` on the same keys). Not
+    ``<animateMotion>``: it places the sprite by distance along the path in single precision,
+    so in Firefox a hold drifted by 10⁻⁵ px; a translate interpolates the values themselves.
     User units are sheet px; the viewBox starts at the box's corner."""
     times, xy, angle = export.planar()
     x0, y0, w, h = _bounds(export)
-    dur = float(times[-1])
-    key_times = ";".join(_num(t / dur, 9) for t in times)
-    values = ";".join(f"{_num(a)},{_num(b)}" for a, b in xy)
+    dur, key_s, frame = smil_timing(times, export.rate)
+    places = 9 + max(0, math.ceil(math.log10(dur)))  # keys within 1 ns of their times
+    key_times = ";".join(_num(t, places) for t in np.minimum(key_s / dur, 1.0))
+    values = ";".join(f"{_num(xy[k, 0])},{_num(xy[k, 1])}" for k in frame)
     r = SPRITE_SIZE / 2
     fill = "#" + "".join(f"{round(c * 255):02x}" for c in RETIMED_RGB)
     rotate = ""
     if angle is not None:
-        degs = ";".join(_num(math.degrees(a)) for a in angle)
+        degs = ";".join(_num(math.degrees(angle[k])) for k in frame)
         rotate = (
             '\n      <animateTransform attributeName="transform" type="rotate"'
-            f' dur="{_num(dur, 9)}s" calcMode="linear" keyTimes="{key_times}"'
+            f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}"'
             f' values="{degs}" fill="freeze"/>'
         )
     return (
@@ -235,8 +386,9 @@ def _svg(export: Export) -> str:
         f'viewBox="{_num(x0)} {_num(y0)} {_num(w)} {_num(h)}">\n'
         f"  <title>Holdframe retimed motion, {export.rate:g} fps, {len(times)} frames</title>\n"
         f'  <g id="sprite">\n'
-        f'    <animateMotion dur="{_num(dur, 9)}s" calcMode="linear" keyTimes="{key_times}" '
-        f'values="{values}" fill="freeze"/>\n'
+        '    <animateTransform attributeName="transform" type="translate"'
+        f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}" values="{values}"'
+        ' fill="freeze"/>\n'
         f'    <g id="body">{rotate}\n'
         f'      <circle r="{_num(r)}" fill="{fill}"/>\n'
         f'      <rect x="0" y="{_num(-r / 6)}" width="{_num(r)}" height="{_num(r / 3)}" '
@@ -267,15 +419,14 @@ def _css(export: Export) -> str:
     distort the timing). The transform is the pose in sheet px; put the element's centre at
     its origin."""
     times, tfs = _transforms(export)
-    dur = float(times[-1])
+    dur, share = _fractions(times, "CSS")
     lines = [
         f"/* Holdframe retimed motion: {len(times)} frames at {export.rate:g} fps; "
         "transform = the pose in sheet px (centre the element on its origin). */",
         "@keyframes holdframe-motion {",
     ]
     lines += [
-        f"  {_num(100 * t / dur, 7)}% {{ transform: {tf}; }}"
-        for t, tf in zip(times, tfs, strict=True)
+        f"  {_num(100 * u, 7)}% {{ transform: {tf}; }}" for u, tf in zip(share, tfs, strict=True)
     ]
     lines += [
         "}",
@@ -290,11 +441,11 @@ def waapi_keyframes(export: Export) -> dict[str, Any]:
     """``{"keyframes": [{"offset", "transform"}, …], "timing": {…}}`` for
     ``element.animate(keyframes, timing)`` (duration in ms, linear easing)."""
     times, tfs = _transforms(export)
-    dur = float(times[-1])
+    dur, share = _fractions(times, "Web Animations")
     return {
         "keyframes": [
-            {"offset": round(float(t / dur), 12), "transform": tf}
-            for t, tf in zip(times, tfs, strict=True)
+            {"offset": round(float(u), 12), "transform": tf}
+            for u, tf in zip(share, tfs, strict=True)
         ],
         "timing": {"duration": dur * 1000, "easing": "linear", "fill": "both", "iterations": 1},
         "fps": export.rate,
@@ -302,7 +453,7 @@ def waapi_keyframes(export: Export) -> dict[str, Any]:
 
 
 def _waapi_json(export: Export) -> str:
-    return json.dumps(waapi_keyframes(export), indent=1) + "\n"
+    return _json(waapi_keyframes(export), indent=1) + "\n"
 
 
 def _waapi_js(export: Export) -> str:
@@ -311,8 +462,8 @@ def _waapi_js(export: Export) -> str:
         f"// Holdframe retimed motion: {len(data['keyframes'])} frames at {export.rate:g} fps.\n"
         "// animateHoldframe(element) plays it with the Web Animations API; the transform is\n"
         "// the pose in sheet px (centre the element on its origin).\n"
-        f"export const keyframes = {json.dumps(data['keyframes'])};\n"
-        f"export const timing = {json.dumps(data['timing'])};\n"
+        f"export const keyframes = {_json(data['keyframes'])};\n"
+        f"export const timing = {_json(data['timing'])};\n"
         "export function animateHoldframe(element) {\n"
         "  return element.animate(keyframes, timing);\n"
         "}\n"
@@ -325,7 +476,7 @@ def _waapi_js(export: Export) -> str:
 def _columns(export: Export) -> tuple[list[str], np.ndarray]:
     result = export._require_result("CSV")
     times = export.frame_times()
-    space = export.units.get("space", "px")
+    space = unit_text(export.units.get("space", "px"))
     warp = result.warp(times)
     if export.original.dim == 2 or export.rigid:
         _, xy, angle = export.planar()
@@ -344,6 +495,7 @@ def _columns(export: Export) -> tuple[list[str], np.ndarray]:
     if warp is not None:
         cols.append("source_t_s")
         table = np.c_[table, warp]
+    _finite(table, "CSV")
     return cols, table
 
 
@@ -386,6 +538,16 @@ def preview_layout(export: Export) -> dict[str, Any]:
     (original left, retimed right); sheet point (x, y) is at pixel (x − x0 + panel·width, y − y0).
     """
     x0, y0, w, h = _bounds(export)
+    if (
+        not (math.isfinite(w) and math.isfinite(h))
+        or 2 * w > MAX_PREVIEW_SIDE
+        or h > MAX_PREVIEW_SIDE
+    ):
+        raise HoldframeError(
+            f"the preview would be {2 * w:.3g} × {h:.3g} px, larger than {MAX_PREVIEW_SIDE} px a "
+            "side (the motion spans more sheet px than a video frame holds); export .json, .csv "
+            "or a web format instead"
+        )
     w, h = int(w) + int(w) % 2, int(h) + int(h) % 2
     return {"x0": x0, "y0": y0, "width": w, "height": h, "radius": SPRITE_SIZE / 2}
 
@@ -449,60 +611,165 @@ def _gif_palette() -> Any:
     return palette
 
 
-def _write_gif(export: Export, path: str) -> None:
-    """An animated GIF of both motions side by side, looping, delays as `gif_delays`."""
+def _gif_frame_blocks(image: Any, palette_rgb: bytes) -> tuple[bytes, bytes | None]:
+    """One P-mode image as GIF blocks: its LZW-coded image data (from the image descriptor's
+    packed byte on: local table flag, LZW code size, sub-blocks) encoded by Pillow, and its
+    colour table when it is not ``palette_rgb``."""
     import io as _io
+
+    buf = _io.BytesIO()
+    image.save(buf, format="GIF", optimize=False, interlace=False)
+    data = buf.getvalue()
+    packed = data[10]
+    pos = 13
+    table = None
+    if packed & 0x80:
+        size = 3 << ((packed & 7) + 1)
+        table = data[pos : pos + size]
+        pos += size
+    while data[pos] == 0x21:  # extensions: label, then sub-blocks up to a zero length
+        pos += 2
+        while data[pos]:
+            pos += data[pos] + 1
+        pos += 1
+    if data[pos] != 0x2C:
+        raise HoldframeError("GIF export: the encoder wrote an unexpected block")
+    local = data[pos + 9]
+    if local & 0x80:  # already a local table
+        size = 3 << ((local & 7) + 1)
+        table = data[pos + 10 : pos + 10 + size]
+        body = data[pos + 10 + size : -1]
+    else:
+        body = data[pos + 10 : -1]  # LZW code size and sub-blocks, without the trailer
+    return body, (None if table == palette_rgb else table)
+
+
+def _write_gif(export: Export, path: str) -> None:
+    """An animated GIF of both motions side by side, looping, delays as `gif_delays`.
+
+    Streamed: each frame is drawn, mapped to the fixed palette, cut to the box that changed
+    since the frame before ("do not dispose", as every player composes them) and written to
+    the file before the next is drawn, so memory stays that of a few frames however long the
+    motion (Pillow's own multi-frame writer keeps every frame until the end)."""
+    if path == "-":  # stdout: the file in memory (not its frames), then checked writes
+        import io as _io
+
+        from holdframe.core.timed_path import write_stdout
+
+        buf = _io.BytesIO()
+        _gif_stream(export, buf)
+        write_stdout(buf.getvalue())
+        return
+    layout = preview_layout(export)  # refuses an oversized preview before the file is made
+    with atomic_file(path) as tmp, open(tmp, "wb") as fh:
+        _gif_stream(export, fh, layout)
+
+
+def _gif_stream(export: Export, fh: Any, layout: dict[str, Any] | None = None) -> None:
+    """Write the GIF of `_write_gif` to the binary file ``fh``, a frame at a time."""
+    import struct
 
     from PIL import Image
 
+    layout = layout or preview_layout(export)
+    width, height = 2 * layout["width"], layout["height"]
     palette = _gif_palette()
-    frames = [
-        Image.fromarray(f).quantize(palette=palette, dither=Image.Dither.NONE)
-        for f in preview_frames(export)
-    ]
-    delays = gif_delays(len(frames), export.rate)
-    buf = _io.BytesIO()
-    frames[0].save(
-        buf,
-        format="GIF",
-        save_all=True,
-        append_images=frames[1:],
-        duration=[d * 10 for d in delays],
-        loop=0,
-        disposal=1,
-        optimize=False,
-    )
-    write_bytes_atomic(path, buf.getvalue())
+    table = bytes(palette.getpalette()[: 3 * 256])
+    table += bytes(768 - len(table))
+    delays = gif_delays(len(export.frame_times()), export.rate)
+    fh.write(b"GIF89a" + struct.pack("<HHBBB", width, height, 0xF7, 0, 0) + table)
+    fh.write(b"\x21\xff\x0bNETSCAPE2.0\x03\x01\x00\x00\x00")  # loop for ever
+    previous = None
+    for k, frame in enumerate(preview_frames(export)):
+        indexed = np.asarray(
+            Image.fromarray(frame).quantize(palette=palette, dither=Image.Dither.NONE)
+        )
+        if previous is None:
+            x0, y0, x1, y1 = 0, 0, width, height
+        else:
+            ys, xs = np.nonzero(indexed != previous)
+            if xs.size:
+                x0, y0, x1, y1 = xs.min(), ys.min(), xs.max() + 1, ys.max() + 1
+            else:
+                x0, y0, x1, y1 = 0, 0, 1, 1
+        previous = indexed
+        crop = Image.fromarray(np.ascontiguousarray(indexed[y0:y1, x0:x1]), mode="P")
+        crop.putpalette(table)
+        body, own_table = _gif_frame_blocks(crop, table)
+        # graphic control: disposal 1 (keep), the delay in centiseconds
+        fh.write(b"\x21\xf9\x04" + struct.pack("<BHBB", 1 << 2, delays[k], 0, 0))
+        flags = 0 if own_table is None else 0x80 | (len(own_table).bit_length() - 3)
+        fh.write(b"\x2c" + struct.pack("<HHHHB", x0, y0, x1 - x0, y1 - y0, flags))
+        fh.write((own_table or b"") + body)
+    fh.write(b"\x3b")
 
 
 def _write_mp4(export: Export, path: str) -> None:
-    """An H.264 MP4 (yuv420p) of both motions side by side at exactly the export's rate."""
+    """An H.264 MP4 (yuv420p) of both motions side by side at exactly the export's rate,
+    streamed to imageio-ffmpeg's own ffmpeg frame by frame. H.264 is lossy: a held frame is
+    not an exact repeat of the one before (see README, Formats; the GIF's are).
+
+    ffmpeg runs with its messages captured: a failure (a full disk while it writes the file's
+    index, say) is one line, never ffmpeg's own lines or a truncated file."""
+    import subprocess
+    import tempfile
+    from fractions import Fraction
+
     import imageio_ffmpeg
 
     if path == "-":
         raise HoldframeError("an MP4 cannot be written to stdout; name a file")
-    layout = preview_layout(export)
-    size = (2 * layout["width"], layout["height"])
-    fps = export.rate
-    with atomic_file(path) as tmp:
-        writer = imageio_ffmpeg.write_frames(
-            tmp,
-            size,
-            fps=fps,
-            codec="libx264",
-            pix_fmt_in="rgb24",
-            pix_fmt_out="yuv420p",
-            macro_block_size=2,
-            quality=None,
-            ffmpeg_log_level="error",
-            output_params=["-crf", "18", "-f", "mp4"],
+    if export.rate > MAX_MP4_FPS:  # players and ffmpeg's own demuxer lose such a rate
+        raise HoldframeError(
+            f"an MP4 plays at most {MAX_MP4_FPS:g} frames per second, not {export.rate:g}; "
+            "give --fps (or write a GIF or a frame list)"
         )
-        writer.send(None)
+    layout = preview_layout(export)
+    width, height = 2 * layout["width"], layout["height"]
+    rate = Fraction(export.rate).limit_denominator(1_000_000)
+    with atomic_file(path) as tmp, tempfile.TemporaryFile() as log:
+        cmd = [
+            imageio_ffmpeg.get_ffmpeg_exe(),
+            "-nostdin", "-y", "-loglevel", "error",
+            "-f", "rawvideo", "-pix_fmt", "rgb24", "-s", f"{width}x{height}",
+            "-r", f"{rate.numerator}/{rate.denominator}", "-i", "-",
+            "-an", "-c:v", "libx264", "-pix_fmt", "yuv420p", "-crf", "18",
+            "-f", "mp4", str(tmp),
+        ]  # fmt: skip
+        proc = subprocess.Popen(cmd, stdin=subprocess.PIPE, stdout=subprocess.DEVNULL, stderr=log)
+        broken = None
         try:
             for frame in preview_frames(export):
-                writer.send(np.ascontiguousarray(frame))
-        finally:
-            writer.close()
+                proc.stdin.write(np.ascontiguousarray(frame).tobytes())
+            proc.stdin.close()
+        except (BrokenPipeError, OSError) as exc:  # ffmpeg stopped: its log says why
+            broken = exc
+        except BaseException:
+            proc.kill()
+            proc.wait()
+            raise
+        code = proc.wait()
+        if code != 0 or broken is not None:
+            log.seek(0)
+            text = log.read().decode("utf-8", "replace") or str(broken or f"status {code}")
+            raise _ffmpeg_error(path, tmp, RuntimeError(text))
+
+
+def _ffmpeg_error(path: str, tmp: Any, exc: BaseException) -> HoldframeError:
+    """One line for an encoder that failed: the disk (full, read-only) when that is why, else
+    ffmpeg's own last line."""
+    import errno
+    import shutil
+
+    text = str(exc)
+    with contextlib.suppress(OSError):
+        if shutil.disk_usage(os.path.dirname(os.path.abspath(tmp))).free < 1 << 20:
+            return HoldframeError(f"{path}: could not write ({os.strerror(errno.ENOSPC)})")
+    if "No space left" in text or getattr(exc, "errno", None) == errno.ENOSPC:
+        return HoldframeError(f"{path}: could not write ({os.strerror(errno.ENOSPC)})")
+    lines = [line.strip() for line in text.splitlines() if line.strip()]
+    detail = next((line for line in reversed(lines) if "rror" in line), lines[-1] if lines else "")
+    return HoldframeError(f"{path}: ffmpeg could not encode the preview ({detail[:200]})")
 
 
 # -- the table ---------------------------------------------------------------------------------
@@ -523,6 +790,7 @@ def register_all() -> None:
         Format("json", "Timed paths", (".json",), _write_json, _read_json, _is_json),
         Format("bvh", "Motion capture (BVH)", (".bvh",), _write_bvh, _read_bvh, _is_bvh, "mocap"),
         Format("lottie", "Lottie animation", (".lottie.json",), text(_lottie), needs="planar"),
+        Format("dotlottie", "dotLottie animation", (".lottie",), _write_dotlottie, needs="planar"),
         Format("svg", "SVG with SMIL animation", (".svg",), text(_svg), needs="planar"),
         Format("css", "CSS @keyframes", (".css",), text(_css), needs="planar"),
         Format("waapi", "Web Animations (JavaScript)", (".js",), text(_waapi_js), needs="planar"),
