@@ -71,10 +71,17 @@ class Export:
         """The frame rate of the frame exports, frames per second."""
         return float(self.fps) if self.fps is not None else CHART_FPS
 
+    @property
+    def end(self) -> float:
+        """When the shown motion ends, in its own time (s): the result's end (a timing edit may
+        lengthen the shot), else the original's."""
+        end = getattr(self.result, "end", None)
+        return float(end) if end is not None else self.original.end
+
     def frame_times(self) -> FloatArray:
         """Frame times (seconds) at `rate` from the motion's start: exactly 1/rate apart, the
         last the first at or after the end."""
-        return frame_times(self.original.start, self.original.end, self.rate)
+        return frame_times(self.original.start, self.end, self.rate)
 
     def _require_result(self, what: str) -> Any:
         if self.result is None:
@@ -86,9 +93,13 @@ class Export:
         """Whether the motion is a rigid body: poses (x, y, angle · L)."""
         return self.original.dim == 3 and (self.angle_scale is not None or self.angle is not None)
 
-    def planar(self, which: str = "retimed") -> tuple[FloatArray, FloatArray, FloatArray | None]:
+    def planar(
+        self, which: str = "retimed", at: FloatArray | None = None
+    ) -> tuple[FloatArray, FloatArray, FloatArray | None]:
         """Frame times (s, from 0), positions (F × 2, px) and angles (radians, clockwise on a
-        y-down sheet; None unless a rigid body) of the ``"retimed"`` or ``"original"`` motion.
+        y-down sheet; None unless a rigid body) of the ``"retimed"`` or ``"original"`` motion,
+        at its own frame times or at its own times ``at`` (held at its first and last pose
+        outside them: a track of a scene before it starts and after it ends).
 
         Consecutive frames within `HOLD_TOLERANCE` of each other are made exactly equal, so a
         hold is exactly still in every player.
@@ -99,7 +110,7 @@ class Export:
                 f"this export needs a 2-D motion (x, y) or a rigid body; this one has {dim} "
                 "coordinates per pose (write .json, .csv or .bvh instead)"
             )
-        times = self.frame_times()
+        times = self.frame_times() if at is None else np.asarray(at, dtype=np.float64)
         if which == "original":
             poses, source = self.original.at(times), times
         else:
@@ -117,6 +128,90 @@ class Export:
         snapped = snap_holds(np.column_stack(columns))
         angles = snapped[:, 2] if self.rigid else None
         return times - times[0], snapped[:, :2], angles
+
+
+@dataclass(frozen=True)
+class SceneExport:
+    """Several tracks for one file (each an `Export` with its name and its offset on the scene
+    timeline), sampled on one frame grid: frame k at the scene's start + k / rate.
+
+    Attributes:
+        tracks: the tracks, bottom of the stack first.
+        fps: frames per second asked for, or None (the chart rate, `CHART_FPS`).
+    """
+
+    tracks: tuple[Export, ...]
+    fps: float | None = None
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "tracks", tuple(self.tracks))
+        if not self.tracks:
+            raise HoldframeError("there is no track to export (every track is hidden?)")
+
+    @property
+    def rate(self) -> float:
+        return float(self.fps) if self.fps is not None else CHART_FPS
+
+    @property
+    def start(self) -> float:
+        """The scene's start, seconds: the earliest track start (offsets included)."""
+        return min(e.original.start + e.offset for e in self.tracks)
+
+    @property
+    def end(self) -> float:
+        """The scene's end, seconds: the latest track end (offsets included)."""
+        return max(e.end + e.offset for e in self.tracks)
+
+    def frame_times(self) -> FloatArray:
+        """Scene frame times (s): exactly 1/rate apart from `start`, the last at or after
+        `end`."""
+        dim = max(e.original.dim for e in self.tracks) + 2
+        return frame_times(self.start, self.end, self.rate, dim * len(self.tracks))
+
+    @property
+    def single(self) -> Export | None:
+        """The one track's export, when there is one track."""
+        return self.tracks[0] if len(self.tracks) == 1 else None
+
+
+def as_scene(export: Export | SceneExport) -> SceneExport:
+    """A scene export of ``export`` (one track, at its own frame rate) or ``export`` itself."""
+    if isinstance(export, SceneExport):
+        return export
+    return SceneExport((export,), export.fps)
+
+
+@dataclass(frozen=True)
+class Layer:
+    """One track of an export on the scene's frame grid (see `layers`).
+
+    Attributes:
+        export: the track's export.
+        times: frame times from the scene's start, seconds.
+        xy: the shown pose per frame (F × 2, sheet px), holds exact.
+        angle: the rigid body's angle per frame (radians, clockwise), or None.
+    """
+
+    export: Export
+    times: FloatArray
+    xy: FloatArray
+    angle: FloatArray | None
+
+    @property
+    def name(self) -> str:
+        return self.export.name
+
+
+def layers(export: Export | SceneExport, which: str = "retimed") -> list[Layer]:
+    """Every track of ``export`` sampled at the scene's frames (each at the frame time less
+    its offset, held before it starts and after it ends): what the frame exports write."""
+    scene = as_scene(export)
+    grid = scene.frame_times()
+    out = []
+    for track in scene.tracks:
+        _, xy, angle = track.planar(which, grid - track.offset)
+        out.append(Layer(track, grid - grid[0], xy, angle))
+    return out
 
 
 def snap_holds(poses: FloatArray, tolerance: float = HOLD_TOLERANCE) -> FloatArray:
@@ -279,8 +374,11 @@ def read(path: str | Path, explicit: str | None = None) -> Any:
     return fmt.read(text, "stdin" if str(path) == "-" else str(path))
 
 
-def write(export: Export, path: str | Path, explicit: str | None = None) -> Format:
-    """Write ``export`` to ``path`` in ``explicit``'s format or the one its suffix names."""
+def write(
+    export: Export | SceneExport, path: str | Path, explicit: str | None = None
+) -> Format:
+    """Write ``export`` (one track, or a `SceneExport` of several) to ``path`` in
+    ``explicit``'s format or the one its suffix names."""
     fmt = writer_for(path, explicit)
     fmt.write(export, str(path))
     return fmt
