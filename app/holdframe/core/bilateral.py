@@ -22,16 +22,19 @@ Implementation notes:
 * Work is O(N·W·D) with W = 2K + 1 taps, K = ⌈3σs/h⌉. The pose distance for offset k is shared
   by the +k and −k taps, and memory stays O(N·D): rows are processed in blocks.
 
-Beyond the paper, with ``ease`` > 0 (the default; ``ease`` = 0 is the paper's filter exactly as
-Holdframe had it before):
+Beyond the paper (unless ease, exaggeration and accent are all 0: then this is the paper's
+filter exactly as Holdframe first had it, `FilterParams.plain`):
 
 * The ends are point-reflected (the motion continues through its first and last pose), not
   mirrored: a mirror makes every start and end look like a reversal and holds it, however fast
   the motion moves there (a looping wave stutters at its seam). t'(start) = start still holds.
+  With ``ends="loop"`` the motion continues into its next cycle instead (`padding.loop_pad`),
+  and the result is shifted in output time so that it starts on the first pose.
 * The pose distance also counts the path between the two poses, PATH_GATE · |S(t) − S(s)| with S
   the arc length: a later pass through the same pose (a loop, a return, the next cycle) is not
   the same moment, so a long σs reaches further instead of mixing cycles.
-* The spacing is eased into and out of every hold (`ease_warp`).
+* The warp is shaped as an animator times a shot (`core.shaping`): holds kept and exaggerated,
+  eases into and out of them, accents at turns, ends from rest, no pops.
 """
 
 from __future__ import annotations
@@ -39,13 +42,22 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
+from functools import partial
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import ArrayLike
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import (
+    ACCENT_DEFAULT,
+    ACCENT_MAX,
+    ACCENT_MIN,
     DEFAULT_EASE,
+    ENDS_CHOICES,
+    ENDS_DEFAULT,
+    EXAGGERATION_DEFAULT,
+    EXAGGERATION_MAX,
+    EXAGGERATION_MIN,
     MAX_EASE,
     MAX_PASSES,
     MAX_STRENGTH,
@@ -54,13 +66,16 @@ from holdframe.core.limits import (
     SIGMA_V_MAX,
     SIGMA_V_MIN,
 )
+from holdframe.core.padding import mirror_pad, pad_for
 from holdframe.core.pair_cache import (
     PairDistances,
     grid_distances,
     kept_distances,
+    motion_facts,
     offset_squared_distances,
     pose_columns,
 )
+from holdframe.core.shaping import Shape, Source, shape_warp, source_facts
 from holdframe.core.trajectory import FloatArray, ResampledTrajectory, Trajectory
 
 #: Grid points × dimensions processed together; bounds the temporaries (and keeps them in cache).
@@ -76,16 +91,12 @@ MAX_HALF_WINDOW = 4096
 MAX_KERNEL_OFFSETS = 256
 #: Automatic σv is the distance the motion covers at its typical moving speed in this time (s).
 SIGMA_V_TIME = 0.075
-#: Weight of the path length between two poses in their distance (with ease on).
+#: Weight of the path length between two poses in their distance (beyond the paper's filter).
 PATH_GATE = 0.25
-#: The ease kernel is a Gaussian cut at this many σe (the hold it protects erodes exactly that far).
-EASE_TRUNCATE = 2.5
-#: A pose rests while it moves slower than this share of the typical moving speed.
-REST_FRACTION = 1e-3
-#: Shortest drawn pause the ease keeps as a hold, seconds (one frame at 24 fps).
-MIN_HOLD = 1 / 24
-#: A move next to a hold is played at most this many times faster to make room for the ease.
-MAX_SQUEEZE = 4.0
+#: Accents at turns are made for motions of at most this many dimensions (paths in space).
+ACCENT_MAX_DIM = 3
+#: The shaping stage runs on a grid at least this fine, seconds (an ease halves every frame).
+SHAPE_STEP = 1 / 120
 
 
 @dataclass(frozen=True)
@@ -100,8 +111,19 @@ class FilterParams:
         passes: how many times the filter is applied (≥ 1); more passes, stronger holds.
         strength: blend α of the warp, t + α·(t' − t); 0 is the identity, 1 the full filter,
             up to 2 to exaggerate (the result is kept monotone).
-        ease: σe, seconds (0 … `MAX_EASE`): how long the motion takes to slow into a hold and
-            speed out of it (`ease_warp`). 0 is the paper's filter as Holdframe had it before.
+        ease: σe, seconds (0 … `MAX_EASE`): how far the speed of a move is smoothed
+            (`core.shaping`: its slope dt'/dt, so a drawn flick keeps its snap), which removes
+            speed spikes and pops.
+        exaggeration: how much cartoon timing (`EXAGGERATION_MIN` … `EXAGGERATION_MAX`):
+            scales the depth of the eases into and out of holds and the length of the holds
+            together; 0 adds none.
+        accent: how much a sharp turn is slowed at its corner (`ACCENT_MIN` … `ACCENT_MAX`;
+            0: not at all).
+        ends: "rest" (the motion starts from rest and comes to rest), "continue" (keeps the
+            drawn speed at its ends) or "loop" (a cycle: the last frame flows into the first).
+
+    With ease, exaggeration and accent all 0 (and ends not "loop") this is the paper's filter
+    exactly as Holdframe first had it (mirrored ends; `plain`).
     """
 
     sigma_s: float = 0.15
@@ -109,6 +131,16 @@ class FilterParams:
     passes: int = 1
     strength: float = 1.0
     ease: float = DEFAULT_EASE
+    exaggeration: float = EXAGGERATION_DEFAULT
+    accent: float = ACCENT_DEFAULT
+    ends: str = ENDS_DEFAULT
+
+    @property
+    def plain(self) -> bool:
+        """True for the paper's filter: no ease, exaggeration or accent, ends not "loop"."""
+        return (
+            self.ease == 0 and self.exaggeration == 0 and self.accent == 0 and self.ends != "loop"
+        )
 
     def __post_init__(self) -> None:
         check_positive("sigma_s", self.sigma_s)
@@ -132,6 +164,20 @@ class FilterParams:
             raise HoldframeError(f"ease: must be a number of seconds, got {ease!r}")
         if not (math.isfinite(ease) and 0.0 <= ease <= MAX_EASE):
             raise HoldframeError(f"ease: must be between 0 and {MAX_EASE:g} s, got {ease!r}")
+        check_number("exaggeration", self.exaggeration, EXAGGERATION_MIN, EXAGGERATION_MAX)
+        check_number("accent", self.accent, ACCENT_MIN, ACCENT_MAX)
+        if not (isinstance(self.ends, str) and self.ends in ENDS_CHOICES):
+            raise HoldframeError(
+                f"ends: must be one of {', '.join(ENDS_CHOICES)}, got {self.ends!r}"
+            )
+
+
+def check_number(name: str, value: object, low: float, high: float) -> None:
+    """Raise `HoldframeError` unless ``value`` is a number within [low, high]."""
+    if isinstance(value, bool) or not isinstance(value, int | float | np.floating):
+        raise HoldframeError(f"{name}: must be a number, got {value!r}")
+    if not (math.isfinite(value) and low <= value <= high):
+        raise HoldframeError(f"{name}: must be between {low:g} and {high:g}, got {value!r}")
 
 
 def check_positive(name: str, value: object) -> None:
@@ -180,6 +226,17 @@ class RetimeResult:
         return self.original.at(self.warp(times))
 
     at = retimed_at  # the interface every method's result shares (see core.methods)
+
+    @property
+    def start(self) -> float:
+        """First output time, seconds."""
+        return float(self.grid_t[0])
+
+    @property
+    def end(self) -> float:
+        """Last output time, seconds (the filter keeps the original's; a timing edit that
+        lengthens the shot moves it)."""
+        return float(self.grid_t[-1])
 
     @property
     def motion(self) -> Trajectory:
@@ -289,7 +346,7 @@ def _bilateral_weights(
             w *= taps[k - 1]
             yield 0, m, k, w[k:], w[:m]
         return
-    padded = _mirror_pad(poses, half)
+    padded = mirror_pad(poses, half)
     columns = pose_columns(padded)
     block = max(1024, BLOCK_ELEMENTS // dim)
     for a in range(0, m, block):
@@ -359,7 +416,7 @@ def bilateral_values(
     """
     m = len(poses)
     half = _half_window(h, sigma_s)
-    padded = _mirror_pad(values, max(half, 1))
+    padded = mirror_pad(values, max(half, 1))
     offset = max(half, 1)
     num = values.astype(np.float64, copy=True)
     den = np.ones(m)
@@ -370,17 +427,6 @@ def bilateral_values(
         num[rows] += forward[:, None] * padded[offset + a + k : offset + a + k + n]
         num[rows] += backward[:, None] * padded[offset + a - k : offset + a - k + n]
     return num / den[:, None]
-
-
-def _mirror_pad(poses: FloatArray, half: int) -> FloatArray:
-    """Mirror ``poses`` about both ends as often as needed to add ``half`` rows on each side."""
-    m = len(poses)
-    if m == 1:
-        return np.repeat(poses, 2 * half + 1, axis=0)
-    period = 2 * (m - 1)
-    idx = np.arange(-half, m + half) % period
-    idx = np.where(idx >= m, period - idx, idx)
-    return poses[idx]
 
 
 def monotone_warp(warp: FloatArray, start: float, end: float) -> FloatArray:
@@ -400,188 +446,139 @@ def monotone_warp(warp: FloatArray, start: float, end: float) -> FloatArray:
     return out
 
 
-def _point_pad(values: FloatArray, half: int) -> FloatArray:
-    """``values`` (M × D) continued ``half`` rows past both ends by point reflection.
-
-    Row −k is 2·v₀ − v_k and row M−1+k is 2·v_end − v_{M−1−k}: the motion runs on through its
-    first and last pose (repeated, with the drift that implies, for very short motions).
-    """
-    m = len(values)
-    if m == 1:
-        return np.repeat(values, 2 * half + 1, axis=0)
-    out = np.empty((m + 2 * half, values.shape[1]))
-    out[half : half + m] = values
-    if half == 0:
-        return out
-    period = 2 * (m - 1)
-    q, r = np.divmod(np.r_[np.arange(-half, 0), np.arange(m, m + half)], period)
-    first, last = values[0], values[-1]
-    inside = (r <= m - 1)[:, None]
-    base = np.where(
-        inside, values[np.minimum(r, m - 1)], 2 * last - values[np.clip(period - r, 0, m - 1)]
-    )
-    rows = base + (2 * q)[:, None] * (last - first)
-    out[:half] = rows[:half]
-    out[half + m :] = rows[half:]
-    return out
-
-
-def _point_offsets(
+def _padded_offsets(
     poses: FloatArray,
     h: float,
     sigma_s: float,
     sigma_v: float,
     distances: PairDistances | None = None,
+    *,
+    padding: str = "point",
 ) -> FloatArray:
-    """`_bilateral_offsets` with the poses point-reflected at both ends instead of mirrored.
+    """`_bilateral_offsets` with the poses continued past both ends by ``padding`` ("point":
+    point reflection, "loop": the next cycle; see `core.padding`) instead of mirrored.
 
-    ``distances``: the cached pair distances of these poses, point-reflected (same values).
+    ``distances``: the cached pair distances of these poses, padded the same way (same values).
     """
     half = _half_window(h, sigma_s)
     if half < 1:
         return np.zeros(len(poses))
     if distances is not None and distances.fits(half):
         return _bilateral_offsets(poses, h, sigma_s, sigma_v, distances)
-    padded = _point_pad(poses, half)
+    padded = pad_for(padding)(poses, half)
     return _bilateral_offsets(padded, h, sigma_s, sigma_v)[half : half + len(poses)]
 
 
-def _gated_poses(traj: Trajectory) -> Callable[[FloatArray], FloatArray]:
+def _gated_poses(traj: Trajectory, loop: bool = False) -> Callable[[FloatArray], FloatArray]:
     """Poses at given times with one more coordinate, `PATH_GATE` · arc length (space units).
 
     The distance of two poses then grows with the path travelled between them, so a later pass
-    through the same place is not taken for the same moment.
+    through the same place is not taken for the same moment. With ``loop`` a time past either
+    end shows the pose of the next (or previous) cycle, moved by the end-to-end displacement,
+    as `padding.loop_pad` continues a motion.
     """
     arc = traj.arc_length()
+    start, period = traj.start, traj.duration
+    drift = np.r_[traj.points[-1] - traj.points[0], PATH_GATE * arc[-1]]
 
     def poses(times: FloatArray) -> FloatArray:
-        return np.column_stack([traj.at(times), PATH_GATE * np.interp(times, traj.t, arc)])
+        times = np.asarray(times, dtype=np.float64)
+        if not loop:
+            return np.column_stack([traj.at(times), PATH_GATE * np.interp(times, traj.t, arc)])
+        cycle = np.floor((times - start) / period)
+        local = times - cycle * period
+        out = np.column_stack([traj.at(local), PATH_GATE * np.interp(local, traj.t, arc)])
+        return out + cycle[:, None] * drift
 
     return poses
 
 
-def _runs(mask: NDArray[np.bool_]) -> tuple[NDArray[np.intp], NDArray[np.intp]]:
-    """Start and stop (exclusive) indices of the runs of True in ``mask``."""
-    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
-    return np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+def kernel_kind(params: FilterParams) -> str:
+    """How the filter's kernel continues the motion past its ends, as `core.pair_cache` names it:
+    "mirror" (the paper's filter: ease, exaggeration and accent all 0), "loop-gated" (ends
+    "loop") or "point-gated" (otherwise)."""
+    if params.ends == "loop":
+        return "loop-gated"
+    return "mirror" if params.plain else "point-gated"
 
 
-def _make_room_for_holds(
-    spacing: FloatArray,
-    traj: Trajectory,
-    arc: FloatArray,
-    grid: FloatArray,
-    warp: FloatArray,
-    reach: float,
-) -> FloatArray:
-    """The output arc length ``spacing`` (on ``grid``) with every drawn hold widened by what the
-    ease will take from it, so that after easing each hold lasts at least as long as drawn.
+def _periodic_interp(x: FloatArray, grid: FloatArray, values: FloatArray) -> FloatArray:
+    """``values`` on ``grid`` (values − grid periodic over the grid's span) at any times ``x``."""
+    start, period = float(grid[0]), float(grid[-1] - grid[0])
+    cycle = np.floor((x - start) / period)
+    return np.interp(x - cycle * period, grid, values) + cycle * period
 
-    A hold is a run of the grid where the output rests (slower than `REST_FRACTION` of its typical
-    moving speed) on a pose where the original rested for at least `MIN_HOLD`. The ease kernel
-    eats exactly ``reach`` seconds into each side of a hold that borders motion, so each such
-    side is first widened by ``reach`` (and by what the hold lacks of its drawn length, should the
-    filter have shortened it): after easing the hold lasts as long as the filter made it, and
-    never less than drawn. The time comes from the neighbouring moves, which are played
-    proportionally faster (at most `MAX_SQUEEZE` times), so their own timing — slow parts and
-    all — keeps its shape.
+
+def _monotone_loop(warp: FloatArray) -> FloatArray:
+    """``warp`` made non-decreasing without clipping or pinning its ends (a cycle's warp)."""
+    if np.any(np.diff(warp) < 0):
+        from scipy.optimize import isotonic_regression  # on first need: a slow import
+
+        return isotonic_regression(warp).x
+    return warp
+
+
+def _pin_loop(grid: FloatArray, warp: FloatArray) -> FloatArray:
+    """A cycle's warp shifted in output time so that it shows the start at the start.
+
+    ``warp`` − ``grid`` is periodic; the result is the same timing begun at the output time φ
+    where the warp shows the first pose, so it still flows seamlessly from its last frame into
+    its first.
     """
+    start, end = float(grid[0]), float(grid[-1])
+    period = end - start
+    # φ: the output time (within a cycle of the start) at which the warp shows `start`
+    wide = np.r_[grid[:-1] - period, grid]
+    values = np.r_[warp[:-1] - period, warp]
+    lo = int(np.searchsorted(values, start, side="left"))
+    lo = min(max(lo, 1), len(values) - 1)
+    w0, w1 = values[lo - 1], values[lo]
+    u = (start - w0) / (w1 - w0) if w1 > w0 else 0.0
+    phi = wide[lo - 1] + u * (wide[lo] - wide[lo - 1]) - start
+    out = _periodic_interp(grid + phi, grid, warp)
+    out = np.clip(np.maximum.accumulate(out), start, end)
+    out[0], out[-1] = start, end
+    return out
+
+
+def shaping_facts(traj: Trajectory, grid: FloatArray) -> Source:
+    """`shaping.Source` of ``traj`` at the times of the uniform ``grid``, kept per motion and
+    grid (`pair_cache.motion_facts`)."""
+    key = ("shaping", len(grid), float(grid[0]), float(grid[-1]))
+    return motion_facts(traj, key, lambda: source_facts(grid, traj.at(grid), traj.t, traj.points))
+
+
+def _shape(traj: Trajectory, grid: FloatArray, warp: FloatArray, params: FilterParams):
+    """The shaping stage (`core.shaping`) on the bilateral warp: (grid, warp) it returns.
+
+    The stage runs on a grid no coarser than `SHAPE_STEP`; for "loop" ends on three cycles of
+    the motion (each end's moves and holds continue into the next cycle), of which the middle
+    one is kept.
+    """
+    h = float(grid[1] - grid[0])
+    loop = params.ends == "loop"
+    if h > SHAPE_STEP * (1 + 1e-9):
+        fine = uniform_grid(traj, SHAPE_STEP)
+        warp = _periodic_interp(fine, grid, warp) if loop else np.interp(fine, grid, warp)
+        grid = fine
+    src = shaping_facts(traj, grid)
+    # turns are turns of a path in space: of a sketch, keyframes or a rigid body, not of a
+    # capture's pose vector (it changes direction with every step of every limb)
+    accent = params.accent if traj.dim <= ACCENT_MAX_DIM else 0.0
+    shape = Shape(params.ease, params.exaggeration, accent, params.ends)
+    if not loop:
+        return grid, shape_warp(grid, warp, src, shape)
     m = len(grid)
-    duration = traj.duration
-    speed = np.diff(spacing) / np.diff(grid)
-    mean = float(arc[-1]) / duration
-    moving = speed[speed > 0.05 * mean]
-    typical = float(np.median(moving)) if moving.size else mean
-    starts, stops = _runs(speed <= REST_FRACTION * typical)
-    step = float(grid[1] - grid[0])
-    tol = REST_FRACTION * typical * step
-    holds = []  # [first grid index, last grid index, room wanted before, room wanted after]
-    for i0, i1 in zip(starts.tolist(), stops.tolist(), strict=True):
-        level = np.interp(warp[[i0, i1]], traj.t, arc)
-        j0 = int(np.searchsorted(arc, level[0] - tol, "left"))
-        j1 = int(np.searchsorted(arc, level[1] + tol, "right")) - 1
-        drawn = float(traj.t[j1] - traj.t[j0]) if j1 > j0 else 0.0
-        sides = (i0 > 0) + (i1 < m - 1)
-        if drawn < MIN_HOLD or sides == 0:
-            continue
-        # one grid step more: the kernel works on grid points, the widened edges fall between
-        room = reach + step + max(0.0, drawn - (grid[i1] - grid[i0])) / sides
-        holds.append([i0, i1, room if i0 > 0 else 0.0, room if i1 < m - 1 else 0.0])
-    if not holds:
-        return spacing
-    # each move between two holds (or a hold and an end) gives up at most 1 − 1/MAX_SQUEEZE
-    for k in range(len(holds) + 1):
-        lo = grid[holds[k - 1][1]] if k > 0 else grid[0]
-        hi = grid[holds[k][0]] if k < len(holds) else grid[-1]
-        give = (holds[k - 1][3] if k > 0 else 0.0) + (holds[k][2] if k < len(holds) else 0.0)
-        limit = (hi - lo) * (1.0 - 1.0 / MAX_SQUEEZE)
-        if give > limit:
-            scale = limit / give
-            if k > 0:
-                holds[k - 1][3] *= scale
-            if k < len(holds):
-                holds[k][2] *= scale
-    new_t, old_t = [grid[0]], [grid[0]]
-    for i0, i1, before, after in holds:
-        for new, old in ((grid[i0] - before, grid[i0]), (grid[i1] + after, grid[i1])):
-            if old_t[-1] < old < grid[-1]:
-                new_t.append(new)
-                old_t.append(old)
-    new_t.append(grid[-1])
-    old_t.append(grid[-1])
-    return np.interp(np.interp(grid, new_t, old_t), grid, spacing)
-
-
-def _smooth_point_reflected(values: FloatArray, sigma: float, radius: int) -> FloatArray:
-    """Gaussian of ``sigma`` samples cut at ``radius``, values point-reflected at both ends.
-
-    A straight line stays exactly a straight line, and the first and last values are kept.
-    """
-    taps = np.exp(-0.5 * (np.arange(-radius, radius + 1) / sigma) ** 2)
-    taps /= taps.sum()
-    padded = _point_pad(values[:, None], radius)[:, 0]
-    if radius > 64:
-        from scipy.signal import oaconvolve  # on first need: a slow import
-
-        return oaconvolve(padded, taps, mode="valid")
-    return np.convolve(padded, taps, mode="valid")
-
-
-def ease_warp(traj: Trajectory, grid: FloatArray, warp: FloatArray, sigma_e: float) -> FloatArray:
-    """Ease the warp ``warp`` (t' on the uniform ``grid``) into and out of every hold.
-
-    The spacing of the retimed motion is its arc length as a function of output time,
-    s(t) = S(t'(t)) with S the original's arc length: non-decreasing, flat where it holds. It is
-    smoothed by a Gaussian of width ``sigma_e`` seconds (cut at `EASE_TRUNCATE` σe, point-reflected
-    at both ends so the first and last pose stay put), and mapped back to original times through
-    S: t''(t) = S⁻¹(s̃(t)). The result is again a warp of the original, so every pose stays on the
-    path and time never runs backwards; a stop that was abrupt now slows in over a few frames,
-    and isolated speed spikes (from noise in the pose distances or plateaus of the monotone
-    projection) are smoothed away. Before smoothing, each drawn hold is widened by what the
-    smoothing will take from it (`_make_room_for_holds`), so no hold ends up shorter than drawn.
-    """
-    arc = traj.arc_length()
-    total = float(arc[-1])
-    m = len(grid)
-    if sigma_e <= 0 or m < 3 or not total > 0:
-        return warp
-    h = (grid[-1] - grid[0]) / (m - 1)
-    radius = int(EASE_TRUNCATE * sigma_e / h + 0.5)
-    if radius < 1:
-        return warp
-    # arc length that creeps by a hair while resting: strictly increasing, so S⁻¹ is one-valued
-    # and walks through a rest at the pace the warp gave it
-    arc_up = arc + (1e-9 * total / traj.duration) * (traj.t - traj.start)
-    spacing = np.interp(warp, traj.t, arc_up)
-    spacing = _make_room_for_holds(spacing, traj, arc, grid, warp, radius * h)
-    smooth = _smooth_point_reflected(spacing, sigma_e / h, radius)
-    smooth = np.clip(np.maximum.accumulate(smooth), arc_up[0], arc_up[-1])
-    return monotone_warp(np.interp(smooth, arc_up, traj.t), traj.start, traj.end)
+    period = traj.duration
+    three = np.r_[grid[:-1] - period, grid[:-1], grid + period]
+    warp3 = np.r_[warp[:-1] - period, warp[:-1], warp + period]
+    shaped = shape_warp(three, warp3, src.cycles(), replace(shape, ends="continue"))
+    return grid, shaped[m - 1 : 2 * m - 1]
 
 
 def prepare_pairs(traj: Trajectory, params: FilterParams, sigma_s: float) -> None:
     """Compute ahead what `retime` keeps for ``traj`` (`core.pair_cache`), for any σs up to
-    ``sigma_s`` (seconds) with ``params``' ease, so a later change of σs finds it computed.
+    ``sigma_s`` (seconds) with ``params``' kernel, so a later change of σs finds it computed.
 
     Meant for a background thread: it is safe from any thread, and its work is numpy arithmetic
     that mostly runs without the GIL. Does nothing when the distances would not be kept.
@@ -589,9 +586,9 @@ def prepare_pairs(traj: Trajectory, params: FilterParams, sigma_s: float) -> Non
     sigma_s = float(sigma_s)
     grid = uniform_grid(traj, grid_step(traj, sigma_s))
     h = float(grid[1] - grid[0])
-    eased = params.ease > 0
-    kind = "point-gated" if eased else "mirror"
-    cached = grid_distances(traj, grid, kind, _gated_poses(traj) if eased else traj.at)
+    kind = kernel_kind(params)
+    poses_at = traj.at if kind == "mirror" else _gated_poses(traj, kind == "loop-gated")
+    cached = grid_distances(traj, grid, kind, poses_at)
     half = _half_window(h, sigma_s)
     if half >= 1 and cached.fits(half):
         cached.tables(half)
@@ -603,7 +600,7 @@ def pairs_kept(traj: Trajectory, params: FilterParams) -> bool:
     grid = uniform_grid(traj, grid_step(traj, params.sigma_s))
     h = float(grid[1] - grid[0])
     half = _half_window(h, params.sigma_s)
-    kept = kept_distances(traj, grid, "point-gated" if params.ease > 0 else "mirror")
+    kept = kept_distances(traj, grid, kernel_kind(params))
     return half < 1 or (kept is not None and kept.fits(half) and kept.has(half))
 
 
@@ -611,32 +608,41 @@ def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult
     """Re-time ``traj`` with the animation bilateral filter.
 
     Each pass filters the motion produced by the previous one; the warps compose, so the result is
-    always x(t'(t)) of the original motion. With ``ease`` > 0 the passes use point-reflected ends
-    and path-gated pose distances, and the composed warp is eased (`ease_warp`). Strength then
-    blends the warp with the identity.
+    always x(t'(t)) of the original motion. Unless the parameters ask for the paper's filter
+    (`FilterParams.plain`), the passes use point-reflected (or, for "loop" ends, cyclic) ends and
+    path-gated pose distances, and the composed warp is shaped (`core.shaping`: holds, eases,
+    accents, ends). Strength then blends the warp with the identity.
     """
     params = params or FilterParams()
     sigma_v = params.sigma_v if params.sigma_v is not None else auto_sigma_v(traj, params.sigma_s)
     grid = uniform_grid(traj, grid_step(traj, params.sigma_s))
     h = float(grid[1] - grid[0])
-    eased = params.ease > 0
-    poses_at = _gated_poses(traj) if eased else traj.at
-    offsets_of = _point_offsets if eased else _bilateral_offsets
+    kind = kernel_kind(params)
+    loop = kind == "loop-gated"
+    poses_at = traj.at if kind == "mirror" else _gated_poses(traj, loop)
+    if kind == "mirror":
+        offsets_of = _bilateral_offsets
+    else:
+        offsets_of = partial(_padded_offsets, padding="loop" if loop else "point")
     warp = grid.copy()
     # the first pass's poses and pair distances are kept per motion (core.pair_cache)
-    kind = "point-gated" if eased else "mirror"
     cached = grid_distances(traj, grid, kind, poses_at)
     current = cached.poses
     for n in range(params.passes):
         first = cached if n == 0 else None
         offsets = offsets_of(current, h, params.sigma_s, sigma_v, first)
-        step_warp = monotone_warp(grid + offsets, traj.start, traj.end)
-        # t'_total(t) = t'_prev(t'_this(t)); the first pass's t'_prev is the identity
-        warp = step_warp if n == 0 else np.interp(step_warp, grid, warp)
+        if loop:
+            step_warp = _monotone_loop(grid + offsets)
+            warp = step_warp if n == 0 else _periodic_interp(step_warp, grid, warp)
+        else:
+            step_warp = monotone_warp(grid + offsets, traj.start, traj.end)
+            # t'_total(t) = t'_prev(t'_this(t)); the first pass's t'_prev is the identity
+            warp = step_warp if n == 0 else np.interp(step_warp, grid, warp)
         if n + 1 < params.passes:
             current = poses_at(warp)
-    if eased:
-        warp = ease_warp(traj, grid, warp, params.ease)
+    if kind != "mirror":
+        grid, warp = _shape(traj, grid, warp, params)
+        warp = _pin_loop(grid, warp) if loop else monotone_warp(warp, traj.start, traj.end)
     if params.strength != 1.0:
         warp = monotone_warp(grid + params.strength * (warp - grid), traj.start, traj.end)
     source_t = np.interp(traj.t, grid, warp)

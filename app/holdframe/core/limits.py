@@ -53,3 +53,17 @@ MAX_BVH_DEPTH = 200
 #: Longest ease σe a user may ask for, seconds (core, CLI and panel), and its default.
 MAX_EASE = 0.5
 DEFAULT_EASE = 0.06
+
+#: Exaggeration of the cartoon timing (`core.shaping`): 0 = none (holds as the filter makes
+#: them, no eases added), 1 = the default (eases of four halvings, holds a quarter longer),
+#: 2 = strong.
+EXAGGERATION_MIN = 0.0
+EXAGGERATION_MAX = 2.0
+EXAGGERATION_DEFAULT = 1.0
+#: Accent on turns: 0 = none, 1 = the default depth, 2 = twice as deep.
+ACCENT_MIN = 0.0
+ACCENT_MAX = 2.0
+ACCENT_DEFAULT = 1.0
+#: How a motion begins and ends: from and to rest, at the drawn speed, or as a seamless cycle.
+ENDS_CHOICES = ("rest", "continue", "loop")
+ENDS_DEFAULT = "rest"

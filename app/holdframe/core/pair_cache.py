@@ -20,7 +20,11 @@ from collections.abc import Callable
 
 import numpy as np
 
+from holdframe.core.padding import pad_for
 from holdframe.core.trajectory import FloatArray, Trajectory
+
+#: How each kind of kept distances continues the poses past the ends (`core.padding`).
+KIND_PADDING = {"mirror": "mirror", "point-gated": "point", "loop-gated": "loop"}
 
 
 def pose_columns(padded: FloatArray) -> list[FloatArray] | None:
@@ -69,8 +73,9 @@ class PairDistances:
         poses.flags.writeable = False
         self.grid = grid
         self.poses = poses
-        #: how the poses continue past both ends: "mirror" (`_mirror_pad`) or "point-gated"
-        #: (`_point_pad`, the eased filter's point reflection)
+        #: how the poses continue past both ends (`KIND_PADDING`): "mirror" (`mirror_pad`),
+        #: "point-gated" (`point_pad`, the cartoon filter's point reflection) or "loop-gated"
+        #: (`loop_pad`, the next cycle)
         self.kind = kind
         self._tables: list[FloatArray] = []
         self._speeds: FloatArray | None = None
@@ -174,11 +179,8 @@ class PairDistances:
 
     def _compute(self, have: int, half: int) -> list[FloatArray]:
         """The tables for k = ``have`` + 1 … ``half``."""
-        from holdframe.core.bilateral import _mirror_pad, _point_pad
-
         m = len(self.poses)
-        pad = _point_pad if self.kind == "point-gated" else _mirror_pad
-        padded = pad(self.poses, half)
+        padded = pad_for(KIND_PADDING[self.kind])(self.poses, half)
         columns = pose_columns(padded)
         grown = []
         for k in range(have + 1, half + 1):
@@ -243,3 +245,38 @@ def grid_distances(
         grids.insert(0, (key, found))
         del grids[GRIDS_PER_MOTION:]
     return found
+
+
+#: Facts derived from a motion on some grid (`motion_facts`), for the last few motions.
+_facts: dict[int, tuple[weakref.ref, dict[tuple, object]]] = {}
+#: Facts kept per motion (a few grids' worth).
+FACTS_PER_MOTION = 4
+
+
+def motion_facts(traj: Trajectory, key: tuple, compute: Callable[[], object]) -> object:
+    """``compute()``'s value for ``traj`` and ``key``, computed once while ``traj`` lives.
+
+    For what a control change never alters (e.g. the shaping stage's de-trembled arc length on
+    a grid); safe from any thread (two threads may both compute it; the values are the same).
+    """
+    ident = id(traj)
+    with _lock:
+        entry = _facts.get(ident)
+        if entry is not None and entry[0]() is traj and key in entry[1]:
+            return entry[1][key]
+    value = compute()
+    with _lock:
+        entry = _facts.get(ident)
+        if entry is None or entry[0]() is not traj:
+            entry = (weakref.ref(traj, lambda _ref: _forget_facts(ident)), {})
+            _facts[ident] = entry
+        kept = entry[1]
+        kept[key] = value
+        while len(kept) > FACTS_PER_MOTION:
+            kept.pop(next(iter(kept)))
+    return value
+
+
+def _forget_facts(key: int) -> None:
+    with _lock:
+        _facts.pop(key, None)

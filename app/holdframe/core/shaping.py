@@ -1,0 +1,658 @@
+"""Cartoon timing on top of the bilateral warp: clear holds, deep eases, accents, snappy moves.
+
+The bilateral filter (`core.bilateral`) makes a warp t'(t) that lingers where poses cluster.
+This stage shapes it the way an animator times a shot, without ever leaving the drawn path:
+
+1. **Holds and moves.** The output rests (a *hold*) where it moves slower than `HOLD_SPEED` of
+   its typical moving speed for at least `MIN_HOLD`; everything between holds is a *move*.
+   Speeds are measured on a de-trembled path (the poses smoothed over `TREMOR_SIGMA`), so the
+   tremor of a resting hand does not count as motion.
+2. **No pops.** Within each move the warp's slope dt'/dt is smoothed (a Gaussian of σe, cut at
+   the move's ends) and the move's own time is kept. Smoothing the *slope* rather than the
+   spacing keeps the drawing's own speed (x'(t') · dt'/dt): a flick stays a flick.
+3. **Holds grow** by `HOLD_GAIN` · exaggeration of their length, the time taken from the moves
+   beside them (each played at most `MAX_SQUEEZE` times faster).
+4. **Eases, accents, ends.** Within each move the speed is capped: near a hold by
+   V · 2^(d/`HALVING_TIME` − n), d the time to the hold, so the spacing roughly halves every
+   frame (24 fps) into a hold and doubles out of it, and the frame touching the hold moves about
+   1.44 · 2⁻ⁿ of the typical spacing (n = `EASE_HALVINGS` · exaggeration); at a turn by
+   m(θ) × the local cruising speed (`accent_factor`); at the ends too when they rest. Then the
+   move's speed is scaled up until it covers its path in its time again (exactly).
+
+Every step moves only *where along the drawn path* the output is at each time, and keeps each
+move's start and end, so the result is again a non-decreasing warp of the original: every pose
+stays on the path (P1), the ends stay put (P2) and time never runs backwards (P3).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from holdframe.core.trajectory import FloatArray
+
+#: An ease halves the spacing every this many seconds (one frame at 24 fps).
+HALVING_TIME = 1 / 24
+#: Halvings of an ease into a hold at exaggeration 1 (the frame touching the hold then moves
+#: about 1.44 · 2⁻⁴ ≈ 9 % of the typical spacing).
+EASE_HALVINGS = 4.0
+#: Where the motion starts from or comes to rest, it eases from its pace over its first (last)
+#: END_REACH seconds down to END_SHARE of the typical speed (the first and last frame then move
+#: about 1.44 · 15 % ≈ 22 % of the typical spacing); an end already that slow is left alone.
+END_SHARE = 0.15
+END_REACH = 0.15
+#: An ease takes at most this share of its move on each side (shorter moves, shallower eases).
+EASE_SHARE = 0.4
+#: … but is at least this many halvings deep (a short move then eases from a faster pace).
+MIN_HALVINGS = 1.0
+#: Holds grow by this share of their length per unit of exaggeration.
+HOLD_GAIN = 0.25
+#: The output holds where it moves slower than this share of its typical moving speed …
+HOLD_SPEED = 0.03
+#: … for at least this long, seconds.
+MIN_HOLD = 1 / 24
+#: A move never plays more than this many times faster than drawn (where it moves) …
+MAX_MOVE_SQUEEZE = 1.25
+#: … and a move drawn moving for at most SHORT_MOVE seconds (a flick) plays at its drawn rate: its
+#: frames keep their drawn shape (squeezed into fewer frames, or unevenly, a flick pops). From
+#: LONG_MOVE seconds on the filter times a move freely; between, the two blend.
+SHORT_MOVE = 0.2
+LONG_MOVE = 0.4
+#: Hand tremor is smoothed out of the speeds with a Gaussian of this width, seconds.
+TREMOR_SIGMA = 0.015
+#: The pose displacement over this many seconds before and after a moment gives its turn angle.
+TURN_WINDOW = 0.05
+#: At accent 1 the speed at a turn of θ is capped to 1 − ACCENT_DEPTH · sin(θ/2) of cruising.
+ACCENT_DEPTH = 0.8
+#: A move's cruising speed, which its eases slow from: this quantile of its speeds.
+CRUISE_QUANTILE = 0.9
+#: Cruising speed around a turn: the fastest output speed within this many seconds of it.
+CRUISE_REACH = 0.1
+#: Turns gentler than this many degrees get no accent (a hand never draws quite straight).
+ACCENT_FROM_DEGREES = 20.0
+#: Ends: "rest" (from rest, to rest), "continue" (at the drawn speed), "loop" (cyclic).
+ENDS = ("rest", "continue", "loop")
+
+IntArray = NDArray[np.intp]
+
+
+@dataclass(frozen=True)
+class Source:
+    """What the shaping stage needs of the original motion, at the uniform times ``t`` (s).
+
+    Attributes:
+        t: source times, seconds (uniform).
+        arc_t, arc: arc length of the path (space units) at the original's own sample times
+            ``arc_t`` (exact for the polyline), strictly increasing by a hair so that its
+            inverse is one-valued through a rest.
+        calm: arc length of the path with hand tremor smoothed out (`TREMOR_SIGMA`): a resting
+            hand's jitter adds almost nothing to it. Only tells holds from moves.
+        turn: `turn_profile` (0 … 1).
+        busy: seconds of source time, from the first, in which the source moves (its calm
+            speed above `HOLD_SPEED` of its typical speed): how long a stretch of it was drawn
+            moving.
+    """
+
+    t: FloatArray
+    arc_t: FloatArray
+    arc: FloatArray
+    calm: FloatArray
+    turn: FloatArray
+    busy: FloatArray
+
+    def cycles(self) -> Source:
+        """Three cycles of a looping motion: the one before, this one, the one after."""
+        period = float(self.t[-1] - self.t[0])
+
+        def three(v: FloatArray, step: float) -> FloatArray:
+            return np.r_[v[:-1] - step, v[:-1], v + step]
+
+        def span(v: FloatArray) -> float:
+            return float(v[-1] - v[0])
+
+        return Source(
+            three(self.t, period),
+            three(self.arc_t, period),
+            three(self.arc, span(self.arc)),
+            three(self.calm, span(self.calm)),
+            np.r_[self.turn[:-1], self.turn[:-1], self.turn],
+            three(self.busy, span(self.busy)),
+        )
+
+
+def source_facts(
+    t: FloatArray, poses: FloatArray, sample_t: FloatArray, samples: FloatArray
+) -> Source:
+    """`Source` of a motion: its poses ``poses`` (M × D) at the uniform times ``t`` (s), and
+    its own samples ``samples`` at times ``sample_t``."""
+    h = float(t[1] - t[0])
+
+    def arc_of(times: FloatArray, p: FloatArray) -> tuple[FloatArray, FloatArray]:
+        steps = np.linalg.norm(np.diff(p, axis=0), axis=1)
+        arc = np.concatenate([[0.0], np.cumsum(steps)])
+        duration = float(times[-1] - times[0])
+        arc += (1e-9 * max(float(arc[-1]), 1e-300) / duration) * (times - times[0])
+        return arc, steps
+
+    arc, _ = arc_of(sample_t, samples)
+    _, steps = arc_of(t, poses)
+    smooth = smooth_rows(poses, TREMOR_SIGMA / h)
+    calm, calm_steps = arc_of(t, smooth)
+    turn = turn_profile(t, smooth, typical_speed(steps / h))
+    # moving: neither the calm path nor the path itself (an exact rest, sharp at its edges)
+    # slower than HOLD_SPEED of its typical speed
+    moving = (calm_steps > HOLD_SPEED * typical_speed(calm_steps)) & (
+        steps > HOLD_SPEED * typical_speed(steps)
+    )
+    busy = np.concatenate([[0.0], np.cumsum(np.where(moving, h, 0.0))])
+    for v in (arc, calm, turn, busy):
+        v.flags.writeable = False
+    return Source(t, sample_t, arc, calm, turn, busy)
+
+
+def smooth_rows(values: FloatArray, sigma: float) -> FloatArray:
+    """``values`` (M × D) smoothed along the rows by three box passes of variance σ² (in rows),
+    each renormalised at both ends."""
+    width = int(round(math.sqrt(4.0 * sigma * sigma + 1.0)))
+    if width < 2:
+        return values
+    m = len(values)
+    idx = np.arange(m)
+    lo = np.maximum(idx - (width - 1) // 2, 0)
+    hi = np.minimum(idx + width // 2, m - 1)
+    count = (hi - lo + 1).astype(np.float64)[:, None]
+    out = values
+    for _ in range(3):
+        total = np.concatenate([np.zeros((1, values.shape[1])), np.cumsum(out, axis=0)])
+        out = (total[hi + 1] - total[lo]) / count
+    return out
+
+
+@dataclass(frozen=True)
+class Shape:
+    """What the shaping stage is asked for.
+
+    Attributes:
+        sigma_e: width of the slope smoothing, seconds (0: none).
+        exaggeration: 0 (none: no eases, holds as the filter makes them) … 2 (strong).
+        accent: strength of the slow-down at turns (0: none, 1: the default depth).
+        ends: one of `ENDS`.
+    """
+
+    sigma_e: float
+    exaggeration: float
+    accent: float
+    ends: str
+
+    @property
+    def idle(self) -> bool:
+        """True when the stage changes nothing."""
+        return self.sigma_e <= 0 and self.exaggeration <= 0 and self.accent <= 0 and (
+            self.ends != "rest"
+        )
+
+
+def runs(mask: NDArray[np.bool_]) -> tuple[IntArray, IntArray]:
+    """Start and stop (exclusive) indices of the runs of True in ``mask``."""
+    edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
+    return np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+
+
+def typical_speed(speed: FloatArray) -> float:
+    """Median of the speeds above 5 % of their mean (the typical moving speed); 0 if none."""
+    mean = float(speed.mean()) if speed.size else 0.0
+    moving = speed[speed > 0.05 * mean]
+    return float(np.median(moving)) if mean > 0 and moving.size else 0.0
+
+
+def segment_quantile(values: FloatArray, label: IntArray, q: float) -> FloatArray:
+    """Per label (0 … max), the ``q`` quantile (0 … 1, lower value) of its ``values``."""
+    count = int(label.max()) + 1 if len(label) else 0
+    order = np.lexsort((values, label))
+    sizes = np.bincount(label, minlength=count)
+    first = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    pick = first + np.floor(q * np.maximum(sizes - 1, 0)).astype(np.intp)
+    out = values[order][np.minimum(pick, len(values) - 1)]
+    return np.where(sizes > 0, out, 0.0)
+
+
+def segment_smooth(values: FloatArray, segment: IntArray, sigma: float) -> FloatArray:
+    """``values`` smoothed by a near-Gaussian of ``sigma`` samples without mixing segments.
+
+    ``segment`` labels each value (equal labels in one contiguous run); the kernel is three box
+    passes of the same variance, each cut at its run's ends and renormalised there, so a value
+    next to a run's end is averaged over its own run only.
+    """
+    width = int(round(math.sqrt(4.0 * sigma * sigma + 1.0)))  # three boxes of this width
+    if width < 2:
+        return values.astype(np.float64, copy=True)
+    n = len(values)
+    idx = np.arange(n)
+    change = np.flatnonzero(np.diff(segment) != 0) + 1
+    first = np.repeat(np.r_[0, change], np.diff(np.r_[0, change, n]))
+    last = np.repeat(np.r_[change, n] - 1, np.diff(np.r_[0, change, n]))
+    lo_off, hi_off = (width - 1) // 2, width // 2
+    lo = np.maximum(idx - lo_off, first)
+    hi = np.minimum(idx + hi_off, last)
+    count = (hi - lo + 1).astype(np.float64)
+    out = values.astype(np.float64, copy=True)
+    for _ in range(3):
+        total = np.concatenate([[0.0], np.cumsum(out)])
+        out = (total[hi + 1] - total[lo]) / count
+    return out
+
+
+def turn_profile(grid: FloatArray, poses: FloatArray, speed_scale: float) -> FloatArray:
+    """sin(θ/2) of the turn at each of the uniform ``grid``'s times (0 straight on, 1 back),
+    weighted by how clearly the motion moves there (0 … 1).
+
+    θ is the angle between the displacement over the last `TURN_WINDOW` seconds and over the
+    next; a displacement shorter than ¼ of ``speed_scale`` · `TURN_WINDOW` (a pose that barely
+    moves: its direction is tremor) fades the turn out.
+    """
+    m = len(grid)
+    h = float(grid[1] - grid[0]) if m > 1 else 1.0
+    reach = max(1, int(round(TURN_WINDOW / h)))
+    out = np.zeros(m)
+    if m <= 2 * reach + 1 or speed_scale <= 0:
+        return out
+    before = poses[reach:-reach] - poses[: -2 * reach]
+    after = poses[2 * reach :] - poses[reach:-reach]
+    nb = np.linalg.norm(before, axis=1)
+    na = np.linalg.norm(after, axis=1)
+    cos = np.einsum("ij,ij->i", before, after) / np.maximum(nb * na, 1e-300)
+    half_angle = np.sqrt(np.clip(0.5 * (1.0 - cos), 0.0, 1.0))  # sin(θ/2)
+    floor = 0.25 * speed_scale * TURN_WINDOW
+    moving = np.clip(np.minimum(nb, na) / floor - 1.0, 0.0, 1.0)
+    out[reach:-reach] = half_angle * moving
+    return out
+
+
+def accent_factor(turn: FloatArray, accent: float) -> FloatArray:
+    """The cap on speed at turns, as a share of cruising speed: 1 − accent · depth · g(θ), where
+    g rises from 0 at `ACCENT_FROM_DEGREES` to 1 straight back (``turn`` is sin(θ/2))."""
+    low = math.sin(math.radians(ACCENT_FROM_DEGREES) / 2)
+    sharp = np.clip((turn - low) / (1.0 - low), 0.0, 1.0)
+    return np.clip(1.0 - accent * ACCENT_DEPTH * sharp, 0.05, 1.0)
+
+
+def sliding_max(values: FloatArray, reach: int) -> FloatArray:
+    """The largest of ``values`` within ``reach`` places of each (ends included)."""
+    padded = np.concatenate([np.full(reach, -np.inf), values, np.full(reach, -np.inf)])
+    return np.lib.stride_tricks.sliding_window_view(padded, 2 * reach + 1).max(axis=1)
+
+
+def _holds(resting: NDArray[np.bool_], h: float) -> tuple[IntArray, IntArray]:
+    """Runs of ``resting`` intervals (start, stop) that last at least `MIN_HOLD` s."""
+    starts, stops = runs(resting)
+    keep = (stops - starts) * h >= MIN_HOLD - 1e-12
+    return starts[keep], stops[keep]
+
+
+def _labels(n: int, starts: IntArray, stops: IntArray) -> tuple[IntArray, NDArray[np.bool_]]:
+    """Per interval: the index of its segment (moves and holds in order, as `_bounds` lists
+    them), and whether it is held."""
+    bounds = _bounds(n, starts, stops)
+    label = np.searchsorted(bounds, np.arange(n), side="right") - 1
+    held = np.zeros(n, dtype=bool)
+    for a, b in zip(starts.tolist(), stops.tolist(), strict=True):
+        held[a:b] = True
+    return label, held
+
+
+def _bounds(n: int, starts: IntArray, stops: IntArray) -> IntArray:
+    """Grid indices where segments (moves and holds) begin and end, first 0 and last ``n``."""
+    return np.unique(np.r_[0, starts, stops, n]).astype(np.intp)
+
+
+def _smooth_spacing(
+    arc: FloatArray,
+    label: IntArray,
+    held: NDArray[np.bool_],
+    short: FloatArray,
+    sigma: float,
+) -> FloatArray:
+    """The output arc length ``arc`` with the spacing of each move smoothed (σ in grid steps;
+    within the move only, which keeps its path and time): speed spikes and the filter's abrupt
+    changes of pace go. A short move (``short`` → 1) keeps its drawn spacing: smoothed, a
+    flick's slow start and end would leak into its rests."""
+    inc = np.diff(arc)
+    want = np.bincount(label, weights=inc)
+
+    def smoothed(width: float) -> FloatArray:
+        out = segment_smooth(inc, label, width)
+        have = np.bincount(label, weights=out)
+        return out * np.divide(want, have, out=np.ones_like(want), where=have > 0)[label]
+
+    weight = np.where(held, 0.0, 1.0 - short[label])
+    if not np.any(weight > 0):
+        return arc
+    new = inc + weight * (smoothed(sigma) - inc)
+    out = np.empty_like(arc)
+    out[0] = arc[0]
+    np.cumsum(new, out=out[1:])
+    out[1:] += arc[0]
+    return out
+
+
+def _segment_lengths(
+    length: FloatArray, floor: FloatArray, want: FloatArray, total: float
+) -> FloatArray:
+    """New lengths (s) of consecutive segments that add up to ``total``: each as close to
+    ``want`` as the others allow, never below ``floor`` (unless even the floors do not fit:
+    then the floors scaled down alike).
+
+    Segments above their floor give up time in proportion to what they have above it.
+    """
+    new = np.maximum(want, floor)
+    over = float(new.sum()) - total
+    if over <= 0:
+        # (only when every segment wants less than it has): the rest goes to all alike
+        return new * (total / float(new.sum())) if new.sum() > 0 else length
+    spare = new - floor
+    room = float(spare.sum())
+    if room >= over:
+        return new - spare * (over / room)
+    return floor * (total / float(floor.sum())) if floor.sum() > 0 else length
+
+
+def _budget(
+    grid: FloatArray,
+    warp: FloatArray,
+    starts: IntArray,
+    stops: IntArray,
+    gain: float,
+    src: Source,
+) -> tuple[FloatArray, IntArray, IntArray]:
+    """The time of every hold and move, rebalanced: the new warp on ``grid`` and the new holds'
+    start and stop grid indices.
+
+    Holds grow by ``gain`` × their length and are never shorter than the drawn time they show;
+    a short move (a flick) never plays faster than drawn. The ends stay put.
+    """
+    m = len(grid) - 1
+    h = float(grid[1] - grid[0])
+    # segment boundaries (grid indices): alternating moves and holds
+    bounds = _bounds(m, starts, stops)
+    held = np.isin(bounds[:-1], starts)
+    t = grid[bounds]
+    length = np.diff(t)
+    drawn = np.diff(warp[bounds])
+    busy = np.diff(np.interp(warp[bounds], src.t, src.busy))
+    short = np.where(held, 0.0, _shortness(busy))
+    fastest = _fastest(short)
+    want = np.where(held, length * (1.0 + gain), np.maximum(length, busy / fastest))
+    floor = np.where(held, np.minimum(drawn, want), busy / fastest)
+    new = _segment_lengths(length, floor, want, float(t[-1] - t[0]))
+    # new boundaries on grid points: a hold then ends exactly where it ends (between grid
+    # points the remapped warp is interpolated, which would blur a drawn restart into it)
+    moved = np.round(np.r_[0.0, np.cumsum(new)] / h).astype(np.intp)
+    moved[-1] = m
+    moved = np.minimum(np.maximum.accumulate(moved), m)
+    index_of = {int(b): i for i, b in enumerate(bounds)}
+    new_starts = moved[[index_of[int(x)] for x in starts]]
+    new_stops = moved[[index_of[int(x)] for x in stops]]
+    if np.array_equal(moved, bounds):
+        return warp, new_starts, new_stops
+    keep = np.r_[True, np.diff(moved) > 0]
+    old_index = np.interp(np.arange(m + 1), moved[keep], bounds[keep].astype(np.float64))
+    warp = np.interp(old_index, np.arange(m + 1), warp)
+    return warp, new_starts, new_stops
+
+
+def _as_drawn(
+    warp: FloatArray,
+    h: float,
+    label: IntArray,
+    held: NDArray[np.bool_],
+    short: FloatArray,
+    src: Source,
+) -> FloatArray:
+    """Short moves played as drawn: where the source moves, the warp's slope kept within
+    [short, 1/short] of 1 (exactly 1 for a flick), each move's rests taking up the difference.
+
+    A flick squeezed into fewer frames, or unevenly, pops; played at its drawn rate its frames
+    keep their drawn shape, and the time the filter gave it goes into its rests.
+    """
+    per = short[label]
+    inc = np.diff(warp)
+    busy = np.diff(np.interp(warp, src.t, src.busy))
+    moving = (busy > 0.5 * inc) & ~held
+    lo = np.where(moving, per * h, 0.0)
+    hi = np.where(moving, _fastest(per) * h, np.inf)
+    if not np.any(inc > hi) and not np.any(inc < lo):
+        return warp
+    want = np.bincount(label, weights=inc)
+    new = _clamped(inc, lo, hi, label, want)
+    new[held] = inc[held]
+    out = np.empty_like(warp)
+    out[0] = warp[0]
+    np.cumsum(new, out=out[1:])
+    out[1:] += warp[0]
+    return out
+
+
+def _clamped(
+    values: FloatArray, lo: FloatArray, hi: FloatArray, label: IntArray, want: FloatArray
+) -> FloatArray:
+    """clip(c · values, lo, hi) with c per label such that each label sums to ``want`` (as
+    near as its bounds allow), found by bisection on log c."""
+    count = len(want)
+    log_lo = np.full(count, -60.0)
+    log_hi = np.full(count, 60.0)
+    for _ in range(64):
+        mid = 0.5 * (log_lo + log_hi)
+        got = np.bincount(
+            label, weights=np.clip(values * np.exp2(mid)[label], lo, hi), minlength=count
+        )
+        up = got < want
+        log_lo = np.where(up, mid, log_lo)
+        log_hi = np.where(up, log_hi, mid)
+    out = np.clip(values * np.exp2(0.5 * (log_lo + log_hi))[label], lo, hi)
+    total = np.bincount(label, weights=out, minlength=count)
+    return out * np.divide(want, total, out=np.ones(count), where=total > 0)[label]
+
+
+def _move_shortness(
+    warp: FloatArray, starts: IntArray, stops: IntArray, src: Source
+) -> FloatArray:
+    """`_shortness` of every segment (0 for holds) of the warp ``warp``."""
+    m = len(warp) - 1
+    bounds = _bounds(m, starts, stops)
+    held = np.isin(bounds[:-1], starts)
+    busy = np.diff(np.interp(warp[bounds], src.t, src.busy))
+    return np.where(held, 0.0, _shortness(busy))
+
+
+def _fastest(short: FloatArray) -> FloatArray:
+    """How many times faster than drawn a move may play where it moves: 1 for a flick, up to
+    `MAX_MOVE_SQUEEZE` for a long move."""
+    return np.minimum(MAX_MOVE_SQUEEZE, 1.0 / np.maximum(short, 1e-12))
+
+
+def _shortness(drawn: FloatArray) -> FloatArray:
+    """1 for a move drawn in at most `SHORT_MOVE` s, 0 from `LONG_MOVE` s on, linear between."""
+    return np.clip((LONG_MOVE - drawn) / (LONG_MOVE - SHORT_MOVE), 0.0, 1.0)
+
+
+def _solve_scale(
+    speed: FloatArray, cap: FloatArray, label: IntArray, want: FloatArray
+) -> FloatArray:
+    """Per label the factor c with Σ min(c · speed, cap) = want (Newton from below: the sum is
+    concave and piecewise linear in c, so the iterates rise to the root and stop on it)."""
+    count = len(want)
+    c = np.ones(count)
+    for _ in range(60):
+        free = speed * c[label] < cap
+        got = np.bincount(label, weights=np.where(free, speed * c[label], cap), minlength=count)
+        slope = np.bincount(label, weights=np.where(free, speed, 0.0), minlength=count)
+        short = want - got
+        if not np.any(short > 1e-12 * np.maximum(want, 1e-300)):
+            break
+        step = np.divide(short, slope, out=np.zeros(count), where=slope > 0)
+        c = c + np.maximum(step, 0.0)
+    return c
+
+
+def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) -> FloatArray:
+    """Shape the warp ``warp`` (source times on the uniform output ``grid``, seconds) of the
+    motion ``src`` describes; see the module docstring. The ends of ``warp`` are kept."""
+    m = len(grid) - 1
+    if m < 2 or shape.idle:
+        return warp
+    h = float(grid[1] - grid[0])
+    calm = np.diff(np.interp(warp, src.t, src.calm)) / h
+    raw = np.diff(np.interp(warp, src.arc_t, src.arc)) / h
+    typical = typical_speed(calm)
+    if typical <= 0:
+        return warp
+    # at rest: the calm path or the path itself (an exact rest: sharp edges) slower than
+    # HOLD_SPEED of its typical speed, or showing nothing but a drawn rest
+    busy = np.diff(np.interp(warp, src.t, src.busy))
+    resting = (
+        (calm <= HOLD_SPEED * typical)
+        | (raw <= HOLD_SPEED * typical_speed(raw))
+        | (busy <= 0.02 * np.diff(warp))
+    )
+    starts, stops = _holds(resting, h)
+    label, held = _labels(m, starts, stops)
+    gain = HOLD_GAIN * shape.exaggeration
+    warp, starts, stops = _budget(grid, warp, starts, stops, gain, src)
+    keep = stops > starts  # (a hold squeezed to nothing is gone)
+    starts, stops = starts[keep], stops[keep]
+    label, held = _labels(m, starts, stops)
+    short = _move_shortness(warp, starts, stops, src)
+    warp = _as_drawn(warp, h, label, held, short, src)
+    drawn_arc = np.interp(warp, src.arc_t, src.arc)
+    arc = drawn_arc
+    if shape.sigma_e > 0:
+        arc = _smooth_spacing(arc, label, held, short, shape.sigma_e / h)
+    speed = np.diff(arc) / h
+    turn = src.turn if shape.accent > 0 else None
+    cap = _caps(grid, warp, speed, starts, stops, label, held, short, src.t, turn, shape)
+    inc = np.diff(arc)
+    want = np.bincount(label, weights=inc)
+    new_inc = inc if cap is None else _capped(inc, cap * h, label, held, want)
+    if arc is drawn_arc and new_inc is inc:
+        return warp
+    new_arc = np.empty_like(arc)
+    new_arc[0] = arc[0]
+    np.cumsum(new_inc, out=new_arc[1:])
+    new_arc[1:] += arc[0]
+    out = np.interp(new_arc, src.arc, src.arc_t)
+    inside = np.r_[held, False] | np.r_[False, held]  # grid points of holds
+    out[inside] = warp[inside]  # (the same up to rounding)
+    return np.maximum.accumulate(out)
+
+
+def _capped(
+    inc: FloatArray,
+    limit: FloatArray,
+    label: IntArray,
+    held: NDArray[np.bool_],
+    want: FloatArray,
+) -> FloatArray:
+    """Arc increments ``inc`` kept under ``limit`` (per interval) outside holds, each move then
+    scaled up until it covers its arc ``want`` again (exactly)."""
+    limit = np.where(held, np.inf, limit)
+    room = np.bincount(label, weights=np.where(inc > 0, np.minimum(limit, 1e300), 0.0))
+    # a move too short for its caps keeps the shape of its caps (scaled to cover its path)
+    tight = room < want * (1 + 1e-9)
+    if np.any(tight):
+        boost = np.divide(want, room, out=np.ones_like(want), where=room > 0) * 1.000001
+        limit = np.where(tight[label], limit * boost[label], limit)
+    c = _solve_scale(inc, limit, label, want)
+    out = np.minimum(inc * c[label], limit)
+    out[held] = inc[held]
+    total = np.bincount(label, weights=out)
+    out *= np.divide(want, total, out=np.ones_like(want), where=total > 0)[label]
+    return out
+
+
+def _caps(
+    grid: FloatArray,
+    warp: FloatArray,
+    speed: FloatArray,
+    starts: IntArray,
+    stops: IntArray,
+    label: IntArray,
+    held: NDArray[np.bool_],
+    short: FloatArray,
+    src_t: FloatArray,
+    turn: FloatArray | None,
+    shape: Shape,
+) -> FloatArray | None:
+    """The speed cap of every interval (space units per second; inf: none), or None if none."""
+    m = len(speed)
+    h = float(grid[1] - grid[0])
+    cap = np.full(m, np.inf)
+    any_cap = False
+    mid = (np.arange(m) + 0.5) * h  # interval midpoints, seconds from the start
+    own = segment_quantile(speed, label, CRUISE_QUANTILE)  # each move's own pace
+    typical = typical_speed(speed[~held]) if np.any(~held) else 0.0
+    # halvings that fit in EASE_SHARE of each move
+    zone = EASE_SHARE * np.bincount(label, minlength=len(own)) * h / HALVING_TIME
+    halvings = EASE_HALVINGS * shape.exaggeration
+    if halvings > 0 and len(starts):
+        # a long move eases from the typical pace of the whole motion (from its own if
+        # slower), so that the frame touching a hold moves the same small share of the
+        # typical spacing after a fast move as after a slow one; a short move from its own
+        # pace (a flick would otherwise be flattened into an even tween)
+        pace = own * short + np.minimum(own, typical) * (1.0 - short)
+        left = np.full(m + 1, -np.inf)
+        left[stops] = stops * h
+        right = np.full(m + 1, np.inf)
+        right[starts] = starts * h
+        since = mid - np.maximum.accumulate(left)[:m]
+        until = np.minimum.accumulate(right[::-1])[::-1][:m] - mid
+        dist = np.minimum(since, until)
+        cap = np.minimum(cap, _ease_cap(dist, label, pace, own, zone, halvings))
+        any_cap = True
+    if shape.ends == "rest":
+        reach = max(1, int(round(END_REACH / h)))
+        for first, dist in ((0, mid), (m - 1, mid[-1] + 0.5 * h - mid)):
+            if held[first]:
+                continue  # the motion already rests there
+            k = label[first]
+            inside = label == k
+            near = speed[:reach] if first == 0 else speed[-reach:]
+            pace = float(near.max())
+            if pace <= END_SHARE * typical or pace <= 0:
+                continue
+            depth = min(math.log2(pace / (END_SHARE * typical)), float(zone[k]))
+            power = np.minimum(dist / HALVING_TIME - depth, 60.0)
+            cap = np.where(inside, np.minimum(cap, pace * np.exp2(power)), cap)
+            any_cap = True
+    if turn is not None and shape.accent > 0:
+        at = np.interp(0.5 * (warp[:-1] + warp[1:]), src_t, turn)
+        factor = accent_factor(at, shape.accent)
+        if np.any(factor < 1.0):
+            cruise = sliding_max(speed, max(1, int(round(CRUISE_REACH / h))))
+            cap = np.minimum(cap, np.where(factor < 1.0, factor * cruise, np.inf))
+            any_cap = True
+    return cap if any_cap else None
+
+
+def _ease_cap(
+    dist: FloatArray,
+    label: IntArray,
+    pace: FloatArray,
+    own: FloatArray,
+    zone: FloatArray,
+    halvings: float,
+) -> FloatArray:
+    """pace · 2^(d/`HALVING_TIME` − n) for intervals ``dist`` seconds from a hold.
+
+    n is ``halvings``, shallower where the ease would not reach the move's ``own`` pace within
+    its ``zone`` (halvings), never below `MIN_HALVINGS`; a move that cannot fit even those
+    eases from a faster pace.
+    """
+    climb = np.log2(np.maximum(own / np.maximum(pace, 1e-300), 1.0))
+    room = zone - climb
+    depth = np.minimum(halvings, np.maximum(room, MIN_HALVINGS))
+    start = pace * np.exp2(np.maximum(MIN_HALVINGS - room, 0.0))
+    power = np.minimum(dist / HALVING_TIME - depth[label], 60.0)
+    return np.where(np.isfinite(dist), start[label] * np.exp2(power), np.inf)
