@@ -77,7 +77,10 @@ def move_pause_move(
     pause: float = 0.5, move: float = 0.6, distance: float = 400.0, seed: int = 0, **kw
 ) -> Trajectory:
     """A move, a rest of ``pause`` s, a move on at an angle: each move from rest to rest."""
-    subs = [Sub(0.0, move, distance, 0.2 * distance), Sub(move + pause, move, 0.3 * distance, distance)]
+    subs = [
+        Sub(0.0, move, distance, 0.2 * distance),
+        Sub(move + pause, move, 0.3 * distance, distance),
+    ]
     return stroke(subs, seed=seed, **kw)
 
 
@@ -114,15 +117,15 @@ def polyline_at_speed(
 
 def zig_zag(
     legs: int = 5,
-    angle_deg: float = 90.0,
+    turn_deg: float = 90.0,
     leg_px: float = 200.0,
     speed: float = 800.0,
     seed: int = 0,
     **kw,
 ) -> Trajectory:
-    """A zig-zag of ``legs`` straight legs turning by ``angle_deg`` at every corner, drawn at a
-    constant ``speed``."""
-    half = np.radians(90.0 - angle_deg / 2)  # each leg's tilt from the mean direction
+    """A zig-zag of ``legs`` straight legs, the direction turning by ``turn_deg`` at every
+    corner, drawn at a constant ``speed``."""
+    half = np.radians(turn_deg / 2)  # each leg's tilt from the mean direction
     pts = [np.zeros(2)]
     for k in range(legs):
         tilt = half if k % 2 == 0 else -half

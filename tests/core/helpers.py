@@ -23,16 +23,16 @@ def share_near_extremes(values: np.ndarray, amplitude: float, centre: float = 0.
 
 
 def spike_share(times: np.ndarray, poses: np.ndarray, window: float = 0.25) -> float:
-    """Share of frames faster than twice the median speed of the frames within ±window seconds.
+    """Share of frames faster than twice the median speed of the frames within ±window seconds
+    (cut at the ends of the motion).
 
     ``times`` must be uniform. Frames that barely move (under 1 % of the median moving speed)
     never count, so rounding noise inside a hold is not a spike.
     """
     speed = np.linalg.norm(np.diff(poses, axis=0), axis=1) / np.diff(times)
     half = round(window / (times[1] - times[0]))
-    padded = np.concatenate([np.full(half, speed[0]), speed, np.full(half, speed[-1])])
-    windows = np.lib.stride_tricks.sliding_window_view(padded, 2 * half + 1)
-    local = np.median(windows, axis=1)
+    # the frames within ±window that exist (near an end the window is cut at the end)
+    local = np.array([np.median(speed[max(i - half, 0) : i + half + 1]) for i in range(len(speed))])
     moving = speed[speed > 0.05 * speed.mean()]
     floor = 0.01 * np.median(moving)
     return float(np.mean((speed > 2 * local) & (speed > floor)))

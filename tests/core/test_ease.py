@@ -1,4 +1,7 @@
-"""Issue 7: the ease (P8), smooth spacing (P9), a σs that reaches further, ease 0 = old filter."""
+"""Issue 7: the ease (P8), smooth spacing (P9), a σs that reaches further, ease 0 = old filter.
+
+(Issue 17's cartoon timing — exaggeration, accents, ends — is tested in test_cartoon_timing.py;
+"the paper's filter" here is `PLAIN`: ease, exaggeration and accent all 0.)"""
 
 from pathlib import Path
 
@@ -20,6 +23,10 @@ from .make_old_filter_reference import CASES
 
 EXAMPLES = Path(__file__).resolve().parents[2] / "assets" / "examples"
 RATE = 120.0
+#: How far time near extremes may dip (a share of the duration) as σs grows.
+NEAR_TOLERANCE = 0.01
+#: The paper's filter as Holdframe first had it (mirrored ends, plain pose distance).
+PLAIN = {"ease": 0.0, "exaggeration": 0.0, "accent": 0.0}
 
 
 def move_pause_move(speed=600.0, leg=1.0, rest=0.8, rate=RATE):
@@ -88,7 +95,7 @@ def test_move_pause_move_keeps_the_drawn_hold_the_path_and_the_ends():
 def test_without_ease_the_same_motion_stops_dead():
     # the contrast the ease removes: the plain filter arrives at full speed (issue 7)
     traj = move_pause_move()
-    result = retime(traj, FilterParams(ease=0.0))
+    result = retime(traj, FilterParams(**PLAIN))
     worst = 0.0
     for phase in (0.0, 1 / 3, 2 / 3):
         spacing = frame_spacing(result.retimed_at, traj.start, traj.end, phase=phase)
@@ -129,7 +136,7 @@ def test_capture_retimed_with_defaults_has_no_speed_spikes_and_holds_longer(name
     frames = np.linspace(traj.start, traj.end, int(traj.duration * RATE) + 1)
     assert spike_share(frames, traj.at(frames)) <= 0.01  # the capture itself is smooth
     assert spike_share(frames, result.retimed_at(frames)) <= 0.01
-    plain = retime(traj, FilterParams(ease=0.0))
+    plain = retime(traj, FilterParams(**PLAIN))
     assert spike_share(frames, plain.retimed_at(frames)) > 0.03  # what the ease fixes
     ref = timing_reference(traj)
     assert share_near(result.retimed, ref.poses, ref.radius) > ref.share_near_extremes
@@ -189,7 +196,9 @@ def test_time_near_extremes_does_not_fall_as_sigma_s_grows(name):
         share_near(retime(traj, FilterParams(sigma_s)).retimed, ref.poses, ref.radius)
         for sigma_s in (0.05, 0.1, 0.2, 0.4, 0.8, 1.0)
     ]
-    assert np.all(np.diff(shares) >= 0), shares
+    # never falls by more than NEAR_TOLERANCE (issue 17: the cartoon stage's holds and moves
+    # shift by a frame here and there as σs moves their edges)
+    assert np.all(np.diff(shares) >= -NEAR_TOLERANCE), shares
     assert shares[-1] > ref.share_near_extremes
 
 
@@ -200,16 +209,23 @@ def test_time_near_extremes_does_not_fall_as_sigma_s_grows(name):
 def test_ease_zero_reproduces_the_filter_before_the_ease(case):
     reference = np.load(Path(__file__).parent / "data" / "old_filter.npz")[case]
     name, kwargs = CASES[case]
-    result = retime(example(name), FilterParams(**kwargs, ease=0.0))
+    result = retime(example(name), FilterParams(**kwargs, **PLAIN))
     # within a microsecond: the kept range weights are float32 (pair_cache.RANGE_ROW_DTYPE)
     np.testing.assert_allclose(result.source_t, reference, rtol=0, atol=1e-6)
 
 
 def test_the_wave_still_loops_seamlessly():
-    # the wave ends where and as it starts; mirrored ends held both (first frame 7 px, not 36)
+    # the wave ends where and as it starts: as a loop (and at its drawn speed, "continue") its
+    # ends keep their spacing; resting ends start and stop it (issue 17), and the paper's
+    # mirrored ends held both (first frame 7 px, not 36)
     traj = example("wave")
     drawn = frame_spacing(traj.at, traj.start, traj.end)
-    for ease, seamless in ((DEFAULT_EASE, True), (0.0, False)):
-        spacing = frame_spacing(retime(traj, FilterParams(ease=ease)).retimed_at, 0, traj.end)
+    for params, seamless in (
+        (FilterParams(ends="loop"), True),
+        (FilterParams(ends="continue"), True),
+        (FilterParams(), False),
+        (FilterParams(**PLAIN), False),
+    ):
+        spacing = frame_spacing(retime(traj, params).retimed_at, 0, traj.end)
         ends = spacing[[0, 1, -2, -1]] / drawn[[0, 1, -2, -1]]
-        assert np.all(np.abs(ends - 1) < 0.1) == seamless, ends
+        assert np.all(np.abs(ends - 1) < 0.1) == seamless, (params, ends)

@@ -123,24 +123,27 @@ def test_p4_constant_speed_straight_line_is_unchanged_in_the_interior():
     t = np.arange(0, 3 + 1e-9, 1 / RATE)
     traj = Trajectory(t, np.c_[50 * t + 10, -20 * t])
     sigma_s = 0.2
-    result = retime(traj, FilterParams(sigma_s=sigma_s, sigma_v=5.0, ease=0.0))
+    plain = {"ease": 0.0, "exaggeration": 0.0, "accent": 0.0}
+    result = retime(traj, FilterParams(sigma_s=sigma_s, sigma_v=5.0, **plain))
     interior = (t > 3 * sigma_s) & (t < t[-1] - 3 * sigma_s)
     np.testing.assert_allclose(result.source_t[interior], t[interior], atol=1e-9)
 
 
 @pytest.mark.parametrize("ease", [0.03, 0.06, MAX_EASE])
 def test_p4_with_ease_a_constant_speed_line_is_unchanged_everywhere(ease):
-    # point-reflected ends: the line runs on through its ends, so not even the ends are held
+    # point-reflected ends: the line runs on through its ends, so with ends "continue" not even
+    # the ends are held (resting ends, the default, start and stop it: test_cartoon_timing)
     t = np.arange(0, 3 + 1e-9, 1 / RATE)
     traj = Trajectory(t, np.c_[50 * t + 10, -20 * t])
-    result = retime(traj, FilterParams(sigma_s=0.2, sigma_v=5.0, ease=ease))
+    result = retime(traj, FilterParams(sigma_s=0.2, sigma_v=5.0, ease=ease, ends="continue"))
     np.testing.assert_allclose(result.source_t, t, atol=1e-9)
 
 
 @settings(max_examples=40, deadline=None)
 @given(random_paths(), st.floats(0.01, 0.5))
 def test_p4_huge_sigma_v_is_the_identity(traj, sigma_s):
-    result = retime(traj, FilterParams(sigma_s=sigma_s, sigma_v=1e12, ease=0.0))
+    plain = {"ease": 0.0, "exaggeration": 0.0, "accent": 0.0}
+    result = retime(traj, FilterParams(sigma_s=sigma_s, sigma_v=1e12, **plain))
     np.testing.assert_allclose(result.source_t, traj.t, atol=1e-9 * max(1.0, traj.duration))
 
 
@@ -148,9 +151,10 @@ def test_p4_huge_sigma_v_is_the_identity(traj, sigma_s):
 def test_p4_with_ease_huge_sigma_v_leaves_evenly_spaced_motion_alone(ease):
     # σv → ∞ makes the bilateral stage the identity; the ease then only smooths the spacing,
     # which on a circle at constant speed is already smooth: nothing changes, ends included
+    # (ends "continue"; the gentle curve is no turn to accent)
     t = np.arange(0, 2 + 1e-9, 1 / RATE)
     traj = Trajectory(t, np.c_[100 * np.cos(3 * t), 100 * np.sin(3 * t)])
-    result = retime(traj, FilterParams(sigma_s=0.2, sigma_v=1e12, ease=ease))
+    result = retime(traj, FilterParams(sigma_s=0.2, sigma_v=1e12, ease=ease, ends="continue"))
     np.testing.assert_allclose(result.source_t, t, atol=1e-7)
 
 

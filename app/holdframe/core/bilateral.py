@@ -557,8 +557,10 @@ def _shape(traj: Trajectory, grid: FloatArray, warp: FloatArray, params: FilterP
     """
     h = float(grid[1] - grid[0])
     loop = params.ends == "loop"
-    if h > SHAPE_STEP * (1 + 1e-9):
-        fine = uniform_grid(traj, SHAPE_STEP)
+    # never more grid points per input sample than the kernel's own grid may have
+    step = max(SHAPE_STEP, traj.duration / (MAX_GRID_PER_SAMPLE * len(traj) + 1024))
+    if h > step * (1 + 1e-9):
+        fine = uniform_grid(traj, step)
         warp = _periodic_interp(fine, grid, warp) if loop else np.interp(fine, grid, warp)
         grid = fine
     src = shaping_facts(traj, grid)

@@ -182,7 +182,8 @@ def hold_edge_speed(traj: Trajectory) -> float:
 
 
 def speed_spikes(traj: Trajectory) -> float:
-    """Share of frames (0..1) faster than twice the median speed of their surrounding ±0.25 s.
+    """Share of frames (0..1) faster than twice the median speed of their surrounding ±0.25 s
+    (the frames there are: near an end the window is cut at the end).
 
     Frames at `SPIKE_RATE` per second (fewer for very long motions, like the other measures);
     a frame must also move more than `REST_SPACING` of the typical speed to count, so rounding
@@ -194,6 +195,12 @@ def speed_spikes(traj: Trajectory) -> float:
     rate = (count - 1) / traj.duration
     half = min(max(1, round(SPIKE_WINDOW * rate)), len(speed))
     local = median_filter(speed, size=2 * half + 1, mode="nearest")
+    # near the ends the window holds only the frames there are: padding it with the first
+    # (last) frame's speed counted a start from rest as ±0.25 s of rest, so every frame of the
+    # ease out of it looked like a spike
+    for i in range(min(half, len(speed))):
+        local[i] = np.median(speed[: i + half + 1])
+        local[-1 - i] = np.median(speed[max(len(speed) - 1 - i - half, 0) :])
     floor = REST_SPACING * _typical(speed)
     return float(np.mean((speed > SPIKE_FACTOR * local) & (speed > floor)))
 

@@ -64,9 +64,11 @@ LONG_MOVE = 0.4
 #: Hand tremor is smoothed out of the speeds with a Gaussian of this width, seconds.
 TREMOR_SIGMA = 0.015
 #: The pose displacement over this many seconds before and after a moment gives its turn angle.
-TURN_WINDOW = 0.05
-#: At accent 1 the speed at a turn of θ is capped to 1 − ACCENT_DEPTH · sin(θ/2) of cruising.
-ACCENT_DEPTH = 0.8
+TURN_WINDOW = 0.04
+#: At accent 1 a reversal is capped to 1 − ACCENT_DEPTH of the cruising speed (`accent_factor`).
+ACCENT_DEPTH = 0.7
+#: What a move's caps take goes to its fast stretches: fast over this many seconds (σ).
+PACE_SIGMA = 0.1
 #: A move's cruising speed, which its eases slow from: this quantile of its speeds.
 CRUISE_QUANTILE = 0.9
 #: Cruising speed around a turn: the fastest output speed within this many seconds of it.
@@ -190,8 +192,11 @@ class Shape:
     @property
     def idle(self) -> bool:
         """True when the stage changes nothing."""
-        return self.sigma_e <= 0 and self.exaggeration <= 0 and self.accent <= 0 and (
-            self.ends != "rest"
+        return (
+            self.sigma_e <= 0
+            and self.exaggeration <= 0
+            and self.accent <= 0
+            and (self.ends != "rest")
         )
 
 
@@ -273,9 +278,10 @@ def turn_profile(grid: FloatArray, poses: FloatArray, speed_scale: float) -> Flo
 
 def accent_factor(turn: FloatArray, accent: float) -> FloatArray:
     """The cap on speed at turns, as a share of cruising speed: 1 − accent · depth · g(θ), where
-    g rises from 0 at `ACCENT_FROM_DEGREES` to 1 straight back (``turn`` is sin(θ/2))."""
+    g rises from 0 at `ACCENT_FROM_DEGREES` to 1 straight back (``turn`` is sin(θ/2)); at the
+    default accent a 60° turn is capped near 0.56, 90° 0.44, a reversal 0.3."""
     low = math.sin(math.radians(ACCENT_FROM_DEGREES) / 2)
-    sharp = np.clip((turn - low) / (1.0 - low), 0.0, 1.0)
+    sharp = np.sqrt(np.clip((turn - low) / (1.0 - low), 0.0, 1.0))
     return np.clip(1.0 - accent * ACCENT_DEPTH * sharp, 0.05, 1.0)
 
 
@@ -397,10 +403,58 @@ def _budget(
     new_stops = moved[[index_of[int(x)] for x in stops]]
     if np.array_equal(moved, bounds):
         return warp, new_starts, new_stops
-    keep = np.r_[True, np.diff(moved) > 0]
-    old_index = np.interp(np.arange(m + 1), moved[keep], bounds[keep].astype(np.float64))
+    # where each old grid point lands (in new grid steps): holds stretch evenly; a move gives
+    # (or takes) its time in its fast parts, so its slow ones — soft extremes — keep theirs
+    speed = np.diff(np.interp(warp, src.arc_t, src.arc))
+    label = np.searchsorted(bounds, np.arange(m), side="right") - 1
+    weight = np.where(
+        held[label], 0.0, speed / np.maximum(segment_max(speed, label), 1e-300)[label]
+    )
+    steps = _steps_to_fit(weight, label, np.diff(moved).astype(np.float64))
+    landing = np.concatenate([[0.0], np.cumsum(steps)])
+    landing[bounds] = moved  # exact at the boundaries
+    old_index = np.interp(np.arange(m + 1), landing, np.arange(m + 1, dtype=np.float64))
     warp = np.interp(old_index, np.arange(m + 1), warp)
     return warp, new_starts, new_stops
+
+
+def segment_max(values: FloatArray, label: IntArray) -> FloatArray:
+    """Per label (0 … max), the largest of its ``values`` (0 for none)."""
+    out = np.zeros(int(label.max()) + 1 if len(label) else 0)
+    np.maximum.at(out, label, values)
+    return out
+
+
+def _steps_to_fit(weight: FloatArray, label: IntArray, lengths: FloatArray) -> FloatArray:
+    """New durations (in grid steps) of unit intervals, 1 / (1 + κ · weight) with κ per label
+    such that each label's durations add up to ``lengths``: a label of zero weights (a hold)
+    stretches evenly; otherwise the heavy intervals give or take the most.
+    """
+    count = len(lengths)
+    have = np.bincount(label, minlength=count).astype(np.float64)
+    heavy = np.bincount(label, weights=weight, minlength=count) > 0
+    even = lengths / np.maximum(have, 1.0)
+    out = even[label].copy()
+    if not np.any(heavy & (np.abs(lengths - have) > 1e-9)):
+        return out
+    top = segment_max(weight, label)
+    # κ in (−1/top, ∞): shorter with larger κ; bisection on a bounded transform of κ
+    lo = np.where(top > 0, -1.0 / np.maximum(top, 1e-300) * (1 - 1e-9), 0.0)
+    hi = np.full(count, 1e6)
+    rows = heavy[label]
+    for _ in range(60):
+        mid = np.where(np.isfinite(hi), 0.5 * (lo + hi), lo + 1.0)
+        got = np.bincount(
+            label[rows], weights=1.0 / (1.0 + mid[label[rows]] * weight[rows]), minlength=count
+        )
+        longer = got > lengths  # too long: κ up
+        lo = np.where(longer, mid, lo)
+        hi = np.where(longer, hi, mid)
+    kappa = 0.5 * (lo + hi)
+    fitted = 1.0 / (1.0 + kappa[label] * weight)
+    total = np.bincount(label, weights=fitted, minlength=count)
+    fitted *= np.divide(lengths, total, out=np.ones(count), where=total > 0)[label]
+    return np.where(rows, fitted, out)
 
 
 def _as_drawn(
@@ -423,11 +477,27 @@ def _as_drawn(
     moving = (busy > 0.5 * inc) & ~held
     lo = np.where(moving, per * h, 0.0)
     hi = np.where(moving, _fastest(per) * h, np.inf)
-    if not np.any(inc > hi) and not np.any(inc < lo):
+    outside = (inc > hi) | (inc < lo)
+    if not np.any(outside):
         return warp
     want = np.bincount(label, weights=inc)
-    new = _clamped(inc, lo, hi, label, want)
-    new[held] = inc[held]
+    new = inc.copy()
+    # only the moves with a slope out of bounds are solved; those with only an upper bound by
+    # the quicker concave solver
+    count = len(want)
+    bad = np.bincount(label, weights=outside, minlength=count) > 0
+    floor = np.bincount(label, weights=lo, minlength=count) > 0
+    for subset, solve in ((bad & ~floor, "capped"), (bad & floor, "clamped")):
+        rows = subset[label] & ~held
+        if not np.any(rows):
+            continue
+        sub = np.searchsorted(np.flatnonzero(subset), label[rows])
+        target = want[subset]
+        if solve == "capped":
+            c = _solve_scale(inc[rows], hi[rows], sub, target)
+            new[rows] = np.minimum(inc[rows] * c[sub], hi[rows])
+        else:
+            new[rows] = _clamped(inc[rows], lo[rows], hi[rows], sub, target)
     out = np.empty_like(warp)
     out[0] = warp[0]
     np.cumsum(new, out=out[1:])
@@ -456,9 +526,7 @@ def _clamped(
     return out * np.divide(want, total, out=np.ones(count), where=total > 0)[label]
 
 
-def _move_shortness(
-    warp: FloatArray, starts: IntArray, stops: IntArray, src: Source
-) -> FloatArray:
+def _move_shortness(warp: FloatArray, starts: IntArray, stops: IntArray, src: Source) -> FloatArray:
     """`_shortness` of every segment (0 for holds) of the warp ``warp``."""
     m = len(warp) - 1
     bounds = _bounds(m, starts, stops)
@@ -479,22 +547,33 @@ def _shortness(drawn: FloatArray) -> FloatArray:
 
 
 def _solve_scale(
-    speed: FloatArray, cap: FloatArray, label: IntArray, want: FloatArray
+    speed: FloatArray,
+    cap: FloatArray,
+    label: IntArray,
+    want: FloatArray,
+    gain: FloatArray | None = None,
 ) -> FloatArray:
-    """Per label the factor c with Σ min(c · speed, cap) = want (Newton from below: the sum is
-    concave and piecewise linear in c, so the iterates rise to the root and stop on it)."""
+    """Per label the κ with Σ min(speed + κ · gain, cap) = want, returned as the factor
+    c = 1 + κ when ``gain`` is ``speed`` (the default); else κ itself.
+
+    Newton from below: the sum is concave and piecewise linear in κ, so the iterates rise to
+    the root and stop on it.
+    """
+    uniform = gain is None
+    gain = speed if gain is None else gain
     count = len(want)
-    c = np.ones(count)
+    k = np.zeros(count)
     for _ in range(60):
-        free = speed * c[label] < cap
-        got = np.bincount(label, weights=np.where(free, speed * c[label], cap), minlength=count)
-        slope = np.bincount(label, weights=np.where(free, speed, 0.0), minlength=count)
+        value = speed + k[label] * gain
+        free = value < cap
+        got = np.bincount(label, weights=np.where(free, value, cap), minlength=count)
+        slope = np.bincount(label, weights=np.where(free, gain, 0.0), minlength=count)
         short = want - got
         if not np.any(short > 1e-12 * np.maximum(want, 1e-300)):
             break
         step = np.divide(short, slope, out=np.zeros(count), where=slope > 0)
-        c = c + np.maximum(step, 0.0)
-    return c
+        k = k + np.maximum(step, 0.0)
+    return 1.0 + k if uniform else k
 
 
 def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) -> FloatArray:
@@ -535,7 +614,7 @@ def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) ->
     cap = _caps(grid, warp, speed, starts, stops, label, held, short, src.t, turn, shape)
     inc = np.diff(arc)
     want = np.bincount(label, weights=inc)
-    new_inc = inc if cap is None else _capped(inc, cap * h, label, held, want)
+    new_inc = inc if cap is None else _capped(inc, cap * h, label, held, want, h)
     if arc is drawn_arc and new_inc is inc:
         return warp
     new_arc = np.empty_like(arc)
@@ -554,6 +633,7 @@ def _capped(
     label: IntArray,
     held: NDArray[np.bool_],
     want: FloatArray,
+    step: float,
 ) -> FloatArray:
     """Arc increments ``inc`` kept under ``limit`` (per interval) outside holds, each move then
     scaled up until it covers its arc ``want`` again (exactly)."""
@@ -564,8 +644,13 @@ def _capped(
     if np.any(tight):
         boost = np.divide(want, room, out=np.ones_like(want), where=room > 0) * 1.000001
         limit = np.where(tight[label], limit * boost[label], limit)
-    c = _solve_scale(inc, limit, label, want)
-    out = np.minimum(inc * c[label], limit)
+    # the arc the caps took goes to each move's fast stretches (its in-betweens), so its slow
+    # ones — the soft extremes it favours — keep their time; "fast" over a tenth of a second,
+    # not frame by frame (a lone fast frame between two capped ones would grow into a pop)
+    pace = segment_smooth(inc, label, PACE_SIGMA / step)
+    gain = inc * pace / np.maximum(segment_max(pace, label), 1e-300)[label]
+    k = _solve_scale(inc, limit, label, want, gain)
+    out = np.minimum(inc + k[label] * gain, limit)
     out[held] = inc[held]
     total = np.bincount(label, weights=out)
     out *= np.divide(want, total, out=np.ones_like(want), where=total > 0)[label]
