@@ -75,7 +75,9 @@ def test_weight_zero_shortens_the_hold_and_weights_order_the_lengths():
     for weight in (0.0, 0.5, 1.0, 2.0, 3.0):
         edits = TimingEdits(weights=((target.source, weight),))
         holds = apply_timing(traj, grid, warp, edits, extremes=extremes, fps=FPS).holds
-        lengths.append(next(h.length for h in holds if abs(h.source - target.source) < 1e-9))
+        # weight 0 removes the hold (issue 17): it is no longer listed
+        kept = [h.length for h in holds if abs(h.source - target.source) < 1e-9]
+        lengths.append(kept[0] if kept else 0.0)
     assert lengths == sorted(lengths) and lengths[0] < 0.5 * lengths[2] < lengths[4] / 2
 
 
@@ -140,8 +142,9 @@ def test_any_edits_stay_on_the_path_monotone_with_ends_kept(data, kind, sigma_s)
     assert np.all(np.diff(out.grid_t) > 0)
     assert np.all(np.diff(out.warp) >= 0)
     assert out.warp[0] == traj.start and out.warp[-1] == traj.end
-    assert out.grid_t[0] == traj.start and out.grid_t[-1] == traj.end
-    poses = traj.at(out.at(np.linspace(traj.start, traj.end, 997)))
+    # the shot grows (or shrinks) with its holds (issue 17); it starts where it did
+    assert out.grid_t[0] == traj.start and out.grid_t[-1] > traj.start
+    poses = traj.at(out.at(np.linspace(traj.start, out.end, 997)))
     assert distance_to_polyline(poses, traj.points).max() <= 1e-6
 
 

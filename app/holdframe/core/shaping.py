@@ -32,6 +32,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from holdframe.core.padding import point_pad
 from holdframe.core.trajectory import FloatArray
 
 #: An ease halves the spacing every this many seconds (one frame at 24 fps).
@@ -157,20 +158,19 @@ def source_facts(
 
 def smooth_rows(values: FloatArray, sigma: float) -> FloatArray:
     """``values`` (M × D) smoothed along the rows by three box passes of variance σ² (in rows),
-    each renormalised at both ends."""
-    width = int(round(math.sqrt(4.0 * sigma * sigma + 1.0)))
-    if width < 2:
+    continued past both ends by point reflection (so motion at an end is not slowed there)."""
+    width = round(math.sqrt(4.0 * sigma * sigma + 1.0))
+    if width < 2 or len(values) < 2:
         return values
-    m = len(values)
-    idx = np.arange(m)
-    lo = np.maximum(idx - (width - 1) // 2, 0)
-    hi = np.minimum(idx + width // 2, m - 1)
-    count = (hi - lo + 1).astype(np.float64)[:, None]
-    out = values
+    pad = 3 * width
+    out = point_pad(values, pad)
     for _ in range(3):
         total = np.concatenate([np.zeros((1, values.shape[1])), np.cumsum(out, axis=0)])
-        out = (total[hi + 1] - total[lo]) / count
-    return out
+        lo = np.arange(len(out)) - (width - 1) // 2
+        lo = np.clip(lo, 0, len(out))
+        hi = np.clip(lo + width, 0, len(out))
+        out = (total[hi] - total[lo]) / np.maximum(hi - lo, 1)[:, None]
+    return out[pad : pad + len(values)]
 
 
 @dataclass(frozen=True)

@@ -1,29 +1,38 @@
 """Direct timing: hold weights, inserted holds and pinned frames on top of a warp.
 
 The filter makes a warp t'(t): output time t (seconds) → the original time whose pose is shown.
-An animator then times it by hand, pose by pose. Every edit here is one *output-time remap*
-h (new output time → old output time), and the edited warp is t''(t) = t'(h(t)):
+An animator then times it by hand, pose by pose. The hold edits are one *output-time remap*
+h (new output time → old output time), the pins a second one g on top, and the edited warp is
+t''(t) = t'(h(g(t))):
 
 * a **hold** is a run of output time in which the result rests near an extreme pose (its speed
-  along the path stays under `HOLD_SPEED_FRACTION` of the original's typical moving speed);
-* a **hold weight** w stretches that run: its new length is L₀ + w·(L − L₀), where L is the
-  filter's length and L₀ the time the same stretch of path takes at the typical speed (so
-  0 = no hold, 1 = as the filter makes it, 3 = exaggerated);
-* an **inserted hold** of N frames shows one picked pose for exactly N frames of the chart rate;
+  along the path — the path with hand tremor smoothed out — stays under `HOLD_SPEED_FRACTION`
+  of the original's typical moving speed);
+* a **hold weight** w scales that run: weight 2 holds it twice as long, weight 0 removes it —
+  the motion then passes through the pose without stopping, its speed going evenly from the
+  pace it arrives at to the pace it leaves at (no hitch); weights between blend the two. An
+  extreme the result passes without resting is held for (w − 1) · `EXTREME_HOLD_FRAMES`
+  frames when w > 1;
+* an **inserted hold** of N frames shows one picked pose on exactly N frames of the chart rate;
 * a **pin** makes the frame at output time tₚ show the pose at original time sₚ.
 
-The moving time between holds is scaled uniformly to keep the duration, every hold start keeps
-its phase against the frame grid (so an untouched hold keeps its length in frames), and h is a
-monotone cubic (`scipy.interpolate.PchipInterpolator`) through the knots that these rules give.
-Because h and t' are non-decreasing and h fixes both ends, t'' never runs backwards, keeps the
-first and last pose, and shows only original poses (every pose stays on the path).
+Timing edits change the shot's length by the time they add or take (rounded to whole chart
+frames, so every hold after an edit keeps its frames), and every move keeps its spacing
+(P13). With ``keep_duration`` the moves give or take that time instead, each played evenly
+faster or slower. Because h and g and t' are non-decreasing and fix both ends of their ranges,
+t'' never runs backwards, keeps the first and last pose, and shows only original poses.
+
+Edits name what they change by original times, which depend only on the drawn motion: a
+weight names the hold whose shown original times contain it (or the nearest extreme within
+`NAME_TOLERANCE`). `check_edits` says, in one line, which entry names nothing.
 """
 
 from __future__ import annotations
 
+import bisect
 import math
 import weakref
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
 
@@ -32,7 +41,7 @@ from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory
 
 #: A result rests where its speed along the path is below this share of the typical speed.
 HOLD_SPEED_FRACTION = 0.1
-#: Hold weights a user may set: 0 = no hold, 1 = as the filter makes it, 3 = exaggerated.
+#: Hold weights a user may set: 0 = no hold, 1 = as the filter makes it, 3 = three times as long.
 MIN_HOLD_WEIGHT = 0.0
 MAX_HOLD_WEIGHT = 3.0
 #: An extreme the filter passes without resting gets a hold of this many chart frames per unit
@@ -40,13 +49,21 @@ MAX_HOLD_WEIGHT = 3.0
 EXTREME_HOLD_FRAMES = 4
 #: Most frames one inserted hold may last.
 MAX_INSERTED_FRAMES = 10_000
-#: Holds never take more than this share of the duration; the rest is left for moving.
+#: With ``keep_duration``, holds never take more than this share of the duration.
 MAX_HOLD_SHARE = 0.9
-#: Knots of the remap closer than this share of the duration are one knot (a steeper slope
-#: than that is a jump to the eye anyway, and it keeps the cubic's slopes finite).
+#: Knots of the pin remap closer than this share of the duration are one knot.
 KNOT_GAP = 1e-7
 #: Chart rates (frames per second) the editor offers; any positive rate works in the core.
 CHART_RATES = (12.0, 24.0, 25.0, 30.0, 60.0)
+#: A weight names the nearest extreme within this many seconds when no hold contains its time.
+NAME_TOLERANCE = 0.05
+#: A hold removed by weight < 1 takes its slow-in and slow-out with it: the stretch of output
+#: time before and after it that moves slower than this share of the nearby pace …
+PASS_PACE = 0.7
+#: … but at most this many seconds on each side (and never past halfway to the next hold).
+PASS_REACH = 0.3
+#: Hand tremor is smoothed out of the speeds that find holds with a Gaussian of this width (s).
+TREMOR_SIGMA = 0.015
 
 
 @dataclass(frozen=True)
@@ -74,16 +91,20 @@ class TimingEdits:
     """The animator's edits, all in seconds; part of the document and of the file format.
 
     Attributes:
-        weights: (original time of an extreme pose, hold weight) pairs. An extreme is matched by
-            its original time, which depends only on the drawn motion, so weights survive any
-            change of the filter's controls.
+        weights: (original time naming a hold or extreme, hold weight) pairs. A hold is named by
+            any original time it shows (or its extreme's, within `NAME_TOLERANCE`), which
+            depends only on the drawn motion, so weights survive any change of the filter's
+            controls.
         inserted: (original time of the held pose, frames at the chart rate) pairs.
         pins: (output time of a frame, original time whose pose it shows) pairs.
+        keep_duration: the shot keeps its length: the moves give the time the holds take (and
+            take the time they give). Off, the shot grows and shrinks with its holds.
     """
 
     weights: tuple[tuple[float, float], ...] = ()
     inserted: tuple[tuple[float, int], ...] = ()
     pins: tuple[tuple[float, float], ...] = field(default=())
+    keep_duration: bool = False
 
     def __post_init__(self) -> None:
         for source, weight in self.weights:
@@ -107,6 +128,10 @@ class TimingEdits:
         for out_t, source in self.pins:
             _check_finite("timing.pins", out_t)
             _check_finite("timing.pins", source)
+        if not isinstance(self.keep_duration, bool | np.bool_):
+            raise HoldframeError(
+                f"timing.keep_duration: must be true or false, got {self.keep_duration!r}"
+            )
 
     @property
     def empty(self) -> bool:
@@ -132,26 +157,55 @@ def _arc(original: Trajectory) -> FloatArray:
     return _facts(original)[0]
 
 
+def _calm(original: Trajectory) -> tuple[FloatArray, FloatArray, float]:
+    """Times, arc length of the path with hand tremor smoothed out (`TREMOR_SIGMA`) on a
+    uniform grid, and the typical moving speed along it."""
+    return _facts(original)[2]
+
+
 #: Per-motion arc lengths and typical speeds, kept for the last few motions: every timing edit
 #: and every control change asks for them again.
-_FACTS: dict[int, tuple[weakref.ref, FloatArray, float]] = {}
+_FACTS: dict[int, tuple[weakref.ref, tuple]] = {}
 _FACTS_KEPT = 4
 
 
-def _facts(original: Trajectory) -> tuple[FloatArray, float]:
+def _facts(original: Trajectory) -> tuple:
     kept = _FACTS.get(id(original))
     if kept is not None and kept[0]() is original:
-        return kept[1], kept[2]
+        return kept[1]
     steps = np.linalg.norm(np.diff(original.points, axis=0), axis=1)
     arc = np.concatenate([[0.0], np.cumsum(steps)])
     speed = steps / np.diff(original.t)
     mean = arc[-1] / original.duration
     moving = speed[speed > 0.05 * mean] if mean > 0 else speed[:0]
     typical = float(np.median(moving)) if moving.size else 0.0
+    calm = _calm_arc(original)
     while len(_FACTS) >= _FACTS_KEPT:
         _FACTS.pop(next(iter(_FACTS)))
-    _FACTS[id(original)] = (weakref.ref(original), arc, typical)
-    return arc, typical
+    facts = (arc, typical, calm)
+    _FACTS[id(original)] = (weakref.ref(original), facts)
+    return facts
+
+
+def _calm_arc(original: Trajectory) -> tuple[FloatArray, FloatArray, float]:
+    from holdframe.core.shaping import smooth_rows
+
+    step = max(
+        min(float(np.median(np.diff(original.t))), 1 / 120),
+        original.duration / (8 * len(original) + 1024),
+    )
+    count = max(math.ceil(original.duration / step - 1e-9), 1) + 1
+    t = np.linspace(original.start, original.end, count)
+    h = float(t[1] - t[0])
+    calm_steps = np.linalg.norm(
+        np.diff(smooth_rows(original.at(t), TREMOR_SIGMA / h), axis=0), axis=1
+    )
+    calm = np.concatenate([[0.0], np.cumsum(calm_steps)])
+    speed = calm_steps / h
+    mean = float(speed.mean()) if speed.size else 0.0
+    moving = speed[speed > 0.05 * mean] if mean > 0 else speed[:0]
+    typical = float(np.median(moving)) if moving.size else 0.0
+    return t, calm, typical
 
 
 def _output_times_of(sources: FloatArray, grid_t: FloatArray, warp: FloatArray) -> FloatArray:
@@ -175,6 +229,12 @@ def _output_time_of(source: float, grid_t: FloatArray, warp: FloatArray) -> floa
     return float(_output_times_of(np.array([source]), grid_t, warp)[0])
 
 
+def _speeds(original: Trajectory, grid_t: FloatArray, warp: FloatArray) -> FloatArray:
+    """Speed (space units per second) of x(warp(t)) between grid points, along the calm path."""
+    t, calm, _ = _calm(original)
+    return np.abs(np.diff(np.interp(warp, t, calm))) / np.diff(grid_t)
+
+
 def find_holds(
     original: Trajectory, grid_t: FloatArray, warp: FloatArray, extremes: FloatArray
 ) -> list[Hold]:
@@ -182,15 +242,15 @@ def find_holds(
 
     ``grid_t`` and ``warp`` are the warp on a grid of output times (s). Each extreme gets the run
     of output time around the moment it is shown in which the result moves slower than
-    `HOLD_SPEED_FRACTION` × the original's typical speed. Extremes that share a run share one
+    `HOLD_SPEED_FRACTION` × the original's typical speed (both along the path with hand tremor
+    smoothed out, so a resting hand's jitter is no motion). Extremes that share a run share one
     hold (the first one names it).
     """
     sources = np.asarray(extremes, dtype=np.float64)
     if not len(sources):
         return []
-    arc = np.interp(warp, original.t, _arc(original))
-    speed = np.abs(np.diff(arc)) / np.diff(grid_t)
-    slow = speed < HOLD_SPEED_FRACTION * typical_speed(original)
+    speed = _speeds(original, grid_t, warp)
+    slow = speed < HOLD_SPEED_FRACTION * _calm(original)[2]
     # runs of equal `slow`: each step's run, and each run's first and last step
     change = np.r_[True, slow[1:] != slow[:-1]]
     run_of = np.cumsum(change) - 1
@@ -228,31 +288,56 @@ def _disjoint(holds: list[Hold]) -> list[Hold]:
 
 
 def source_tolerance(original: Trajectory) -> float:
-    """How far (s) two original times may be apart and name the same extreme: half a sample."""
+    """How far (s) two original times may be apart and be one edit's: half a sample."""
     return 0.5 * float(np.median(np.diff(original.t)))
 
 
-def weight_of(hold: Hold, weights: tuple[tuple[float, float], ...], tolerance: float) -> float:
-    """The weight set for ``hold`` (matched by the original time of its extreme), else 1."""
+def _shown(hold: Hold, grid_t: FloatArray | None, warp: FloatArray | None) -> tuple[float, float]:
+    """The original times (s) a hold shows: from its start to its end (its extreme's alone when
+    no warp is given or the hold has no length)."""
+    if grid_t is None or warp is None or hold.length <= 0:
+        return hold.source, hold.source
+    a, b = np.interp([hold.start, hold.end], grid_t, warp)
+    return float(min(a, hold.source)), float(max(b, hold.source))
+
+
+def names(hold: Hold, source: float, grid_t=None, warp=None) -> bool:
+    """Whether original time ``source`` (s) names ``hold``: it is one the hold shows, or within
+    `NAME_TOLERANCE` of its extreme."""
+    lo, hi = _shown(hold, grid_t, warp)
+    return lo - 1e-9 <= source <= hi + 1e-9 or abs(source - hold.source) <= NAME_TOLERANCE
+
+
+def _named(
+    holds: list[Hold], source: float, grid_t=None, warp=None
+) -> int | None:
+    """Index of the hold ``source`` names (the nearest by its extreme if several), or None."""
+    best, gap = None, math.inf
+    for i, hold in enumerate(holds):
+        if names(hold, source, grid_t, warp):
+            distance = abs(source - hold.source)
+            if distance < gap:
+                best, gap = i, distance
+    return best
+
+
+def weight_of(
+    hold: Hold,
+    weights: tuple[tuple[float, float], ...],
+    tolerance: float,
+    grid_t=None,
+    warp=None,
+) -> float:
+    """The weight set for ``hold`` (named by any original time it shows, or by its extreme's
+    within `NAME_TOLERANCE` or ``tolerance``; the last such entry wins), else 1.
+
+    ``grid_t``, ``warp``: the warp the hold is in (without them only its extreme names it).
+    """
+    found = 1.0
     for source, weight in weights:
-        if abs(source - hold.source) <= tolerance:
-            return float(weight)
-    return 1.0
-
-
-@dataclass(frozen=True)
-class _Stretch:
-    """A stretch of output time before the edits, and its length after them (seconds)."""
-
-    old_start: float
-    old_end: float
-    new_length: float
-    source: float | None  # the held pose's original time; None for a moving stretch
-    phase: float | None  # a held stretch starts on this time's phase of the frame grid
-
-    @property
-    def held(self) -> bool:
-        return self.source is not None
+        if names(hold, source, grid_t, warp) or abs(source - hold.source) <= tolerance:
+            found = float(weight)
+    return found
 
 
 @dataclass(frozen=True)
@@ -260,7 +345,8 @@ class TimedWarp:
     """A warp after the timing edits, on a grid of output times (s).
 
     Attributes:
-        grid_t: output times, strictly increasing; they include every knot of the remap.
+        grid_t: output times, strictly increasing, from the start to the shot's new end; they
+            include every knot of the remaps.
         warp: the original time shown at each of them, non-decreasing.
         holds: the holds after the edits, in output time, each with the original time of the pose
             it rests at; inserted holds are included.
@@ -269,6 +355,11 @@ class TimedWarp:
     grid_t: FloatArray
     warp: FloatArray
     holds: tuple[Hold, ...]
+
+    @property
+    def end(self) -> float:
+        """The shot's last output time, seconds."""
+        return float(self.grid_t[-1])
 
     def at(self, times) -> FloatArray:
         """The edited warp at output times ``times`` (s)."""
@@ -280,6 +371,27 @@ def frames_in(hold: Hold, start: float, fps: float) -> int:
     first = math.ceil((hold.start - start) * fps - 1e-9)
     last = math.floor((hold.end - start) * fps + 1e-9)
     return max(0, last - first + 1)
+
+
+def _check_fps(fps: object) -> None:
+    if not (isinstance(fps, int | float) and math.isfinite(fps) and fps > 0):
+        raise HoldframeError(
+            f"chart rate: must be a positive number of frames per second, got {fps!r}"
+        )
+
+
+@dataclass
+class _Piece:
+    """One stretch of old output time [old_a, old_b] and how it plays after the edits: for new
+    times 0 … length after its start, the old times ``old_at`` (seconds; None: evenly)."""
+
+    old_a: float
+    old_b: float
+    length: float
+    old_at: tuple[FloatArray, FloatArray] | None = None  # (new offsets, old times) knots
+    hold: Hold | None = None  # the hold it plays (None for a move)
+    gone: bool = False  # a hold removed (weight 0)
+    snap: bool = False  # an added hold: starts on a frame (the moves around give or take)
 
 
 def apply_timing(
@@ -294,174 +406,345 @@ def apply_timing(
     """Apply ``edits`` to the warp ``warp`` (on output times ``grid_t``) of ``original``.
 
     ``extremes`` are the original times of its extreme poses (`core.metrics.extreme_times`);
-    ``fps`` is the chart rate that inserted holds count frames in. See the module docstring.
+    ``fps`` is the chart rate that inserted holds count frames in, and the unit the time an edit
+    adds is rounded to. See the module docstring. Entries that name nothing are left out here
+    (`check_edits` names them).
     """
-    if not (isinstance(fps, int | float) and math.isfinite(fps) and fps > 0):
-        raise HoldframeError(
-            f"chart rate: must be a positive number of frames per second, got {fps!r}"
-        )
+    _check_fps(fps)
     grid_t = np.asarray(grid_t, dtype=np.float64)
     warp = np.asarray(warp, dtype=np.float64)
     base_holds = find_holds(original, grid_t, warp, extremes)
     if edits.empty:
         return TimedWarp(grid_t, warp, tuple(base_holds))
+    frame = 1.0 / fps
+    pieces = _pieces(original, grid_t, warp, base_holds, edits, frame)
+    if edits.keep_duration:
+        _keep_duration(pieces, float(grid_t[-1] - grid_t[0]))
+    _snap(pieces, float(grid_t[0]), frame)
+    new_x, old_y = _remap(pieces, float(grid_t[0]))
+    out_t, new_warp = _resample(grid_t, warp, new_x, old_y)
+    holds = _holds_after(pieces, new_x, old_y, grid_t[0])
+    holds += _unedited(base_holds, pieces, new_x, old_y)
+    if edits.pins:
+        out_t, new_warp, holds = _pin(out_t, new_warp, holds, edits.pins)
+    new_warp[0], new_warp[-1] = warp[0], warp[-1]
+    return TimedWarp(out_t, new_warp, tuple(sorted(holds, key=lambda h: (h.start, h.end))))
+
+
+def _pieces(
+    original: Trajectory,
+    grid_t: FloatArray,
+    warp: FloatArray,
+    base_holds: list[Hold],
+    edits: TimingEdits,
+    frame: float,
+) -> list[_Piece]:
+    """The old output time cut into moves and (edited) holds, in order, with inserts."""
     start, end = float(grid_t[0]), float(grid_t[-1])
-    stretches = _stretches(original, base_holds, edits, grid_t, warp, 1.0 / fps)
-    xs, ys, holds = _knots(stretches, start, end, 1.0 / fps)
-    xs, ys = _add_pins(xs, ys, edits.pins, grid_t, warp)
+    tolerance = source_tolerance(original)
+    speed = _speeds(original, grid_t, warp)
+    # what each weight entry names: the hold that contains its time, else the nearest extreme
+    weight_for: dict[int, float] = {}
+    for source, weight in edits.weights:
+        i = _named(base_holds, float(source), grid_t, warp)
+        if i is None:
+            near = [abs(h.source - source) for h in base_holds]
+            if near and min(near) <= tolerance:
+                i = int(np.argmin(near))
+        if i is not None:
+            weight_for[i] = float(weight)  # the last entry for a hold wins
+    edited: list[_Piece] = []
+    for i, hold in enumerate(base_holds):
+        weight = weight_for.get(i, 1.0)
+        if weight == 1.0:
+            continue
+        if hold.length < frame and weight > 1.0 or hold.length <= 0:
+            if weight > 1.0:  # exaggerate a passing extreme: hold it, in whole frames
+                length = round((weight - 1.0) * EXTREME_HOLD_FRAMES) * frame
+                at = _output_time_of(hold.source, grid_t, warp)
+                held = Hold(hold.source, at, at)
+                edited.append(_Piece(at, at, length, None, held, snap=True))
+            continue
+        if weight > 1.0:
+            extra = round((weight - 1.0) * hold.length / frame) * frame
+            edited.append(_Piece(hold.start, hold.end, hold.length + extra, None, hold))
+        else:
+            edited.append(_pass_through(hold, weight, grid_t, warp, speed, base_holds, frame))
+    for source, frames in edits.inserted:
+        source = float(np.clip(source, original.start, original.end))
+        at = _output_time_of(source, grid_t, warp)
+        held = Hold(source, at, at)
+        edited.append(_Piece(at, at, (frames - 1) * frame, None, held, snap=True))
+    edited.sort(key=lambda p: (p.old_a, p.old_b))
+    out: list[_Piece] = []
+    cursor = start
+    for piece in edited:
+        if piece.old_a < cursor - 1e-12:
+            # an insert inside a hold (or a passing extreme's hold there): it adds to it
+            host = next((p for p in reversed(out) if p.hold is not None), None)
+            if host is not None and piece.old_a == piece.old_b:
+                host.length += piece.length
+                continue
+            piece.old_a = cursor  # (overlapping pass-through reaches: the later gives way)
+            if piece.old_b < piece.old_a:
+                piece.old_b = piece.old_a
+        if piece.old_a > cursor:
+            out.append(_Piece(cursor, piece.old_a, piece.old_a - cursor))
+        out.append(piece)
+        cursor = piece.old_b
+    if end > cursor:
+        out.append(_Piece(cursor, end, end - cursor))
+    return out
+
+
+def _pass_through(
+    hold: Hold,
+    weight: float,
+    grid_t: FloatArray,
+    warp: FloatArray,
+    speed: FloatArray,
+    holds: list[Hold],
+    frame: float,
+) -> _Piece:
+    """A hold of weight < 1: the hold and its slow-in and slow-out, [p, q], played in less time
+    — at weight 0 at a speed that goes evenly from the pace it arrives at to the pace it leaves
+    at (so nothing stops and nothing jumps), in between a blend of that and the timing as it
+    was (blended so that the speed still meets its neighbours' at both ends)."""
+    start, end = float(grid_t[0]), float(grid_t[-1])
+    index = holds.index(hold)
+    prev_end = holds[index - 1].end if index > 0 else start
+    next_start = holds[index + 1].start if index + 1 < len(holds) else end
+    lo_limit = hold.start - min(PASS_REACH, 0.5 * (hold.start - prev_end))
+    hi_limit = hold.end + min(PASS_REACH, 0.5 * (next_start - hold.end))
+    mids = 0.5 * (grid_t[:-1] + grid_t[1:])
+    near = speed[(mids >= lo_limit - PASS_REACH) & (mids <= hi_limit + PASS_REACH)]
+    pace = float(near.max()) if near.size else 0.0
+    fast = speed >= PASS_PACE * pace
+    i0 = int(np.searchsorted(grid_t, hold.start, side="right")) - 1
+    i1 = int(np.searchsorted(grid_t, hold.end, side="left"))
+    a = i0
+    while a > 0 and grid_t[a] > lo_limit and not fast[a - 1]:
+        a -= 1
+    b = i1
+    while b < len(grid_t) - 1 and grid_t[b] < hi_limit and not fast[b]:
+        b += 1
+    p, q = float(grid_t[a]), float(grid_t[b])
+    old = grid_t[a : b + 1]
+    arc = np.concatenate([[0.0], np.cumsum(speed[a:b] * np.diff(old))])
+    v_in = float(speed[a - 1]) if a > 0 else float(speed[a])
+    v_out = float(speed[b]) if b < len(speed) else float(speed[b - 1])
+    if v_in <= 0 and v_out <= 0:
+        v_in = v_out = max(pace, 1e-300)
+    elif v_in <= 0:
+        v_in = v_out
+    elif v_out <= 0:
+        v_out = v_in
+    total = float(arc[-1])
+    d_old = q - p
+    d_pass = 2.0 * total / (v_in + v_out) if total > 0 else 0.0
+    d_pass = min(d_pass, d_old)
+    # time of each old grid point when the path [p, q] is run at a speed going evenly from
+    # v_in to v_out in d_pass seconds: s(u) = v_in u + (v_out − v_in) u² / (2 d_pass)
+    if d_pass > 0:
+        k = (v_out - v_in) / (2.0 * d_pass)
+        if abs(k) < 1e-12 * max(v_in, v_out) / max(d_pass, 1e-300):
+            u_pass = arc / v_in
+        else:
+            u_pass = (-v_in + np.sqrt(np.maximum(v_in * v_in + 4.0 * k * arc, 0.0))) / (2.0 * k)
+        u_pass = np.clip(u_pass, 0.0, d_pass)
+    else:
+        u_pass = np.zeros_like(arc)
+    # the harmonic blend keeps the speed at both ends (see the module notes); rounded to frames
+    if d_pass <= 0 or weight <= 0:
+        length = d_pass
+    else:
+        length = 1.0 / ((1.0 - weight) / d_pass + weight / d_old)
+    length = d_old - round((d_old - length) / frame) * frame
+    length = max(length, 0.0)
+    identity = old - p
+    if length <= 0:
+        offsets = np.zeros_like(old)
+    else:
+        scale_pass = length / d_pass if d_pass > 0 else 0.0
+        offsets = (1.0 - weight) * u_pass * scale_pass + weight * identity * (length / d_old)
+    offsets = np.maximum.accumulate(offsets)
+    gone = weight <= 0
+    kept = None if gone else hold
+    return _Piece(p, q, length, (offsets, old), kept, gone)
+
+
+def _keep_duration(pieces: list[_Piece], duration: float) -> None:
+    """Scale the moves' lengths so that all the pieces add up to ``duration`` again."""
+    edited = [p for p in pieces if p.hold is not None or p.gone]
+    moves = [p for p in pieces if p.hold is None and not p.gone]
+    held = sum(p.length for p in edited)
+    moving_old = sum(p.old_b - p.old_a for p in moves)
+    if not moves or moving_old <= 0:
+        return
+    if held > MAX_HOLD_SHARE * duration:
+        for p in edited:
+            p.length *= MAX_HOLD_SHARE * duration / held
+        held = MAX_HOLD_SHARE * duration
+    factor = (duration - held) / moving_old
+    for p in moves:
+        p.length = (p.old_b - p.old_a) * factor
+
+
+def _snap(pieces: list[_Piece], start: float, frame: float) -> None:
+    """Start every added hold on a frame of the chart (counted from ``start``), so it lasts its
+    frames exactly: the move before it plays a fraction of a frame longer, the move after it as
+    much shorter (everything after keeps its frames)."""
+    x = start
+    for i, piece in enumerate(pieces):
+        if piece.snap and 0 < i < len(pieces) - 1:
+            before, after = pieces[i - 1], pieces[i + 1]
+            shift = math.ceil((x - start) / frame - 1e-9) * frame + start - x
+            moves = before.hold is None and after.hold is None
+            if moves and not before.gone and not after.gone and after.length > shift:
+                before.length += shift
+                after.length -= shift
+                x += shift
+        x += piece.length
+
+
+def _remap(pieces: list[_Piece], start: float) -> tuple[FloatArray, FloatArray]:
+    """Knots (new output time, old output time) of the piecewise-linear remap h."""
+    xs: list[FloatArray] = [np.array([start])]
+    ys: list[FloatArray] = [np.array([start])]
+    x = start
+    for piece in pieces:
+        if piece.old_at is not None:
+            offsets, old = piece.old_at
+            xs.append(x + offsets[1:])
+            ys.append(old[1:])
+        else:
+            xs.append(np.array([x + piece.length]))
+            ys.append(np.array([piece.old_b]))
+        x += piece.length
+        xs[-1][-1] = x
+    new_x = np.concatenate(xs)
+    old_y = np.maximum.accumulate(np.concatenate(ys))
+    return new_x, old_y
+
+
+def _resample(
+    grid_t: FloatArray, warp: FloatArray, new_x: FloatArray, old_y: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The edited warp t'(h(t)) on new output times: the knots of h and the images of the old
+    grid's points (strictly increasing)."""
+    rising = np.r_[True, np.diff(old_y) > 0]
+    # where h rises, each old grid point has one new time (in a flat piece, an insert, none)
+    keep = rising & np.r_[np.diff(new_x) > 0, True]
+    x_of = np.interp(grid_t, old_y[keep], new_x[keep])
+    times = np.union1d(new_x, x_of)
+    step = (times[-1] - times[0]) * KNOT_GAP
+    times = times[np.r_[True, np.diff(times) > step]]
+    times[-1] = new_x[-1]
+    old = np.interp(times, new_x, old_y)
+    return times, np.maximum.accumulate(np.interp(old, grid_t, warp))
+
+
+def _holds_after(
+    pieces: list[_Piece], new_x: FloatArray, old_y: FloatArray, start: float
+) -> list[Hold]:
+    """Every hold in new output time: the edited ones where their pieces now lie, the others
+    where the remap moved them; removed ones are gone."""
+    holds: list[Hold] = []
+    x = float(start)
+    for piece in pieces:
+        if piece.hold is not None:
+            a, b = x, x + piece.length
+            if piece.old_at is not None:  # the hold within its slow-in and slow-out
+                offsets, old = piece.old_at
+                a, b = x + np.interp([piece.hold.start, piece.hold.end], old, offsets)
+            holds.append(Hold(piece.hold.source, float(a), float(b)))
+        x += piece.length
+    return holds
+
+
+def _unedited(base: list[Hold], pieces: list[_Piece], new_x, old_y) -> list[Hold]:
+    """The holds no piece edits, moved to where the remap puts them."""
+    edited = [p.hold for p in pieces if p.hold is not None]
+    out = []
+    for hold in base:
+        if any(e is hold or e.source == hold.source for e in edited):
+            continue
+        if any(p.gone and p.old_a <= hold.start and hold.end <= p.old_b for p in pieces):
+            continue
+        a, b = _new_times_of(np.array([hold.start, hold.end]), new_x, old_y)
+        out.append(Hold(hold.source, float(a), float(b)))
+    return out
+
+
+def _new_times_of(old: FloatArray, new_x: FloatArray, old_y: FloatArray) -> FloatArray:
+    """New output times whose old time is ``old`` (the first one, through a flat piece)."""
+    idx = np.searchsorted(old_y, old, side="left")
+    idx = np.clip(idx, 1, len(old_y) - 1)
+    y0, y1 = old_y[idx - 1], old_y[idx]
+    x0, x1 = new_x[idx - 1], new_x[idx]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        u = np.where(y1 > y0, (old - y0) / (y1 - y0), 1.0)
+    return x0 + np.clip(u, 0.0, 1.0) * (x1 - x0)
+
+
+def _pin(
+    times: FloatArray,
+    warp: FloatArray,
+    holds: list[Hold],
+    pins: tuple[tuple[float, float], ...],
+) -> tuple[FloatArray, FloatArray, list[Hold]]:
+    """The pins applied as a second remap g (new output time → output time before the pins):
+    a monotone cubic through (tₚ, the time that shows sₚ) for every pin, the ends fixed."""
+    start, end = float(times[0]), float(times[-1])
+    gap = KNOT_GAP * (end - start)
+    inside = [(float(t), float(src)) for t, src in pins if start + gap < t < end - gap]
+    if not inside:
+        return times, warp, holds
+    sources = np.clip(np.array([src for _, src in inside]), warp[0], warp[-1])
+    shows = _output_times_of(sources, times, warp)
+    xs, ys = resolve_pins([t for t, _ in inside], shows.tolist(), start, end, gap)
     from scipy.interpolate import PchipInterpolator  # on first need: a slow import
 
     with np.errstate(over="ignore", divide="ignore"):  # denormal slopes: pchip's slope is 0 then
         remap = PchipInterpolator(np.asarray(xs), np.asarray(ys))
-    out_t = np.union1d(grid_t, xs)
-    old_t = np.maximum.accumulate(np.clip(remap(out_t), start, end))  # absorbs rounding only
-    new_warp = np.interp(old_t, grid_t, warp)
-    new_warp[0], new_warp[-1] = warp[0], warp[-1]
-    # extremes still passed without a rest keep a zero-length hold, where the remap moved them
-    tolerance = source_tolerance(original)
-    for hold in base_holds:
-        if hold.length <= 0 and all(abs(h.source - hold.source) > tolerance for h in holds):
-            at = float(np.interp(hold.start, old_t, out_t))
-            holds.append(Hold(hold.source, at, at))
-    holds.sort(key=lambda h: (h.start, h.end))
-    return TimedWarp(out_t, new_warp, tuple(holds))
+    out_t = np.union1d(times, xs)
+    old_t = np.maximum.accumulate(np.clip(remap(out_t), start, end))
+    new_warp = np.interp(old_t, times, warp)
+    # holds where the pins moved them
+    back = np.r_[True, np.diff(old_t) > 0]
+    moved = [
+        Hold(h.source, *np.interp([h.start, h.end], old_t[back], out_t[back]).tolist())
+        for h in holds
+    ]
+    return out_t, np.maximum.accumulate(new_warp), moved
 
 
-def _stretches(
-    original: Trajectory,
-    base_holds: list[Hold],
-    edits: TimingEdits,
-    grid_t: FloatArray,
-    warp: FloatArray,
-    frame: float,
-) -> list[_Stretch]:
-    """Held and moving stretches of output time, in order, with their lengths after the edits."""
-    start, end = float(grid_t[0]), float(grid_t[-1])
-    tolerance = source_tolerance(original)
-    speed = typical_speed(original)
-    arc = _arc(original)
-    held: list[list] = []  # [old_start, old_end, new_length, source, phase]
-    for hold in base_holds:
-        weight = weight_of(hold, edits.weights, tolerance)
-        if hold.length <= 0:
-            if weight > 1.0:  # exaggerate a passing extreme: hold it, on the frame grid
-                length = (weight - 1.0) * EXTREME_HOLD_FRAMES * frame
-                held.append([hold.start, hold.start, length, hold.source, start])
-            continue
-        shown = np.interp([hold.start, hold.end], grid_t, warp)
-        covered = float(abs(np.diff(np.interp(shown, original.t, arc))[0]))
-        rest = min(covered / speed, hold.length) if speed > 0 else 0.0
-        new_length = rest + weight * (hold.length - rest)
-        # never collapse a stretch of path into an instant (that would be a jump)
-        new_length = max(new_length, min(hold.length, 0.25 * frame))
-        held.append([hold.start, hold.end, new_length, hold.source, hold.start])
-    for source, frames in edits.inserted:
-        source = float(np.clip(source, original.start, original.end))
-        at = _output_time_of(source, grid_t, warp)
-        held.append([at, at, (frames - 1) * frame, source, start])
-    held.sort(key=lambda h: (h[0], h[1]))
-    merged: list[list] = []
-    for h in held:  # an inserted hold inside a hold adds to it
-        if merged and h[0] < merged[-1][1]:
-            merged[-1][1] = max(merged[-1][1], h[1])
-            merged[-1][2] += h[2]
-        else:
-            merged.append(h)
-    duration = end - start
-    held_new = sum(h[2] for h in merged)
-    if held_new > MAX_HOLD_SHARE * duration:
-        for h in merged:
-            h[2] *= MAX_HOLD_SHARE * duration / held_new
-        held_new = MAX_HOLD_SHARE * duration
-    moving_old = duration - sum(h[1] - h[0] for h in merged)
-    factor = (duration - held_new) / moving_old if moving_old > 0 else 0.0
-    out: list[_Stretch] = []
-    cursor = start
-    for old_a, old_b, new_length, source, phase in merged:
-        if old_a > cursor:
-            out.append(_Stretch(cursor, old_a, (old_a - cursor) * factor, None, None))
-        out.append(_Stretch(old_a, old_b, new_length, source, phase))
-        cursor = old_b
-    if end > cursor:
-        out.append(_Stretch(cursor, end, (end - cursor) * factor, None, None))
-    return out
-
-
-def _knots(
-    stretches: list[_Stretch], start: float, end: float, frame: float
-) -> tuple[list[float], list[float], list[Hold]]:
-    """Knots (new output time, old output time) of the remap, and the holds after it.
-
-    A held stretch starts on its phase of the frame grid (the nearest such time), the moving
-    stretch after it giving or taking the difference, so an untouched hold keeps its frames.
-    """
-    gap = KNOT_GAP * (end - start)
-    lengths = [s.new_length for s in stretches]
-    starts: list[float] = []
-    x = start
-    for i, s in enumerate(stretches):
-        if s.held and s.phase is not None and i > 0 and not stretches[i - 1].held:
-            snapped = s.phase + round((x - s.phase) / frame) * frame
-            shift = snapped - x
-            before = starts[i - 1]
-            after_ok = i + 1 < len(stretches) and not stretches[i + 1].held
-            if after_ok and snapped > before and lengths[i + 1] - shift > 0:
-                lengths[i - 1] += shift
-                lengths[i + 1] -= shift
-                x = snapped
-        starts.append(x)
-        x += lengths[i]
-    xs, ys = [start], [start]
-    holds: list[Hold] = []
-    for s, a, length in zip(stretches, starts, lengths, strict=True):
-        b = min(a + length, end)
-        if s.held:
-            _knot(xs, ys, a, s.old_start, gap)
-            holds.append(Hold(float(s.source), a, b))
-        _knot(xs, ys, b, s.old_end, gap)
-    if xs[-1] < end - gap:
-        xs.append(end)
-        ys.append(end)
-    xs[-1], ys[-1] = end, end
-    return xs, ys, holds
-
-
-def _knot(xs: list[float], ys: list[float], x: float, y: float, gap: float) -> None:
-    """Add a knot, keeping new times apart by ``gap`` and old times weakly increasing."""
-    y = max(y, ys[-1])
-    if x > xs[-1] + gap:
-        xs.append(x)
-        ys.append(y)
-    elif len(xs) > 1:  # the same new time: the later old time wins
-        ys[-1] = y
-
-
-def _add_pins(
-    xs: list[float],
-    ys: list[float],
-    pins: tuple[tuple[float, float], ...],
-    grid_t: FloatArray,
-    warp: FloatArray,
+def resolve_pins(
+    out_times: list[float], shown: list[float], start: float, end: float, gap: float
 ) -> tuple[list[float], list[float]]:
-    """Add a knot per pin; knots that would make the remap run backwards give way to the pin.
+    """Knots (x: a pin's output time, y: the output time that shows its pose) with the ends
+    (start, start) and (end, end), every knot kept making y rise with x: a pin that contradicts
+    earlier ones (y falling where x rises) removes them — later pins win.
 
-    Later pins win over earlier ones they contradict. Pins at or beyond the ends are ignored
-    (the ends are always pinned to the first and last pose).
+    O(n log n) for n pins: the kept knots stay sorted and monotone in both, so the knots a new
+    pin contradicts are one contiguous run beside where it goes (found by bisection), and each
+    knot is removed at most once. Pins within ``gap`` of a kept knot replace it.
     """
-    start, end = xs[0], xs[-1]
-    gap = KNOT_GAP * (end - start)
-    knots = list(zip(xs, ys, [False] * len(xs), strict=True))
-    for out_t, source in pins:
-        if not start + gap < out_t < end - gap:
-            continue
-        y = _output_time_of(float(np.clip(source, warp[0], warp[-1])), grid_t, warp)
-        kept = [
-            (x, yy, pin)
-            for x, yy, pin in knots
-            if x in (start, end) or (x < out_t - gap and yy <= y) or (x > out_t + gap and yy >= y)
-        ]
-        knots = sorted([*kept, (out_t, y, True)])
-    return [k[0] for k in knots], [k[1] for k in knots]
+    xs = [start, end]
+    ys = [start, end]
+    for x, y in zip(out_times, shown, strict=True):
+        y = min(max(y, start), end)
+        i = bisect.bisect_left(xs, x - gap)  # first knot at or after x (within gap)
+        j = bisect.bisect_right(xs, x + gap)  # first knot after x
+        # knots left of x must show earlier, knots right of x later: the contradicting ones
+        # are the end of the left side (y' > y) and the start of the right side (y' < y)
+        lo = bisect.bisect_right(ys, y, 1, i)  # left knots with y' <= y stay (ends excepted)
+        hi = bisect.bisect_left(ys, y, j, len(ys) - 1)  # right knots with y' >= y stay
+        del xs[lo:hi]
+        del ys[lo:hi]
+        xs.insert(lo, x)
+        ys.insert(lo, y)
+    return xs, ys
 
 
 # -- results and files ------------------------------------------------------------------------
@@ -472,21 +755,16 @@ TIMING_KEY = "timing"
 MAX_CHART_RATE = 1000.0
 
 
-def timed_result(result, edits: TimingEdits, *, extremes: FloatArray, fps: float):
-    """``result`` (a retiming: `MethodResult` or `bilateral.RetimeResult`) with ``edits`` applied.
-
-    Returns ``(MethodResult, holds)``: the result whose warp (on its grid, seconds), motion and
-    ``source_t`` are the edited ones, and the holds after the edits. Parameters are kept.
-    """
+def _as_method_result(result):
+    """``result`` as a `methods.MethodResult` (a `bilateral.RetimeResult` is converted)."""
     from holdframe.core.bilateral import RetimeResult
     from holdframe.core.methods import MethodResult
 
-    original = result.original
     if isinstance(result, RetimeResult):
         params = asdict(result.params)  # every filter setting, the ease included
-        result = MethodResult(
+        return MethodResult(
             "animation-bilateral",
-            original,
+            result.original,
             result.retimed,
             result.source_t,
             result.grid_t,
@@ -495,13 +773,30 @@ def timed_result(result, edits: TimingEdits, *, extremes: FloatArray, fps: float
         )
     if result.grid_warp is None:
         raise HoldframeError(f"{result.name}: timing edits need a retiming method")
+    return result
+
+
+def timed_result(result, edits: TimingEdits, *, extremes: FloatArray, fps: float):
+    """``result`` (a retiming: `MethodResult` or `bilateral.RetimeResult`) with ``edits`` applied.
+
+    Returns ``(MethodResult, holds)``: the result whose warp (on its grid, seconds), motion and
+    ``source_t`` are the edited ones, and the holds after the edits. Parameters are kept. The
+    result's own times run from the start to its ``end``, which an edit may have moved (the
+    shot grows with its holds): its motion is sampled at the edited times of the original's
+    samples and at every edge of an edited hold.
+    """
+    result = _as_method_result(result)
+    original = result.original
     timed = apply_timing(
         original, result.grid_t, result.grid_warp, edits, extremes=extremes, fps=fps
     )
     if edits.empty:
         return result, timed.holds
-    source_t = timed.at(original.t)
-    motion = Trajectory(original.t, original.at(source_t), field="result")
+    from holdframe.core.methods import MethodResult
+
+    times = _sample_times(original, result, timed)
+    source_t = timed.at(times)
+    motion = Trajectory(times, original.at(source_t), field="result")
     out = MethodResult(
         result.name,
         original,
@@ -512,6 +807,119 @@ def timed_result(result, edits: TimingEdits, *, extremes: FloatArray, fps: float
         params=result.params,
     )
     return out, timed.holds
+
+
+def _sample_times(original: Trajectory, result, timed: TimedWarp) -> FloatArray:
+    """Output times for an edited result's motion: where the edited warp shows what the result
+    showed at the original's sample times, and the edges of every hold (strictly increasing)."""
+    shown = np.interp(original.t, result.grid_t, result.grid_warp)
+    times = np.interp(shown, *_rising(timed.warp, timed.grid_t))
+    edges = [t for h in timed.holds for t in (h.start, h.end)]
+    times = np.union1d(times, np.clip(edges, timed.grid_t[0], timed.grid_t[-1]))
+    times = np.union1d(times, timed.grid_t[[0, -1]])
+    from holdframe.core.limits import MIN_TIME_STEP
+
+    return times[np.r_[True, np.diff(times) >= MIN_TIME_STEP]]
+
+
+def _rising(values: FloatArray, at: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """(values, at) with repeated values dropped (the first kept): an inverse to interpolate."""
+    keep = np.r_[True, np.diff(values) > 0]
+    return values[keep], at[keep]
+
+
+def check_edits(
+    original: Trajectory,
+    grid_t: FloatArray,
+    warp: FloatArray,
+    edits: TimingEdits,
+    *,
+    extremes: FloatArray,
+) -> None:
+    """Raise a one-line `HoldframeError` naming the first edit entry that names nothing.
+
+    A weight must name a hold or extreme of the warp ``warp`` (on output times ``grid_t``; see
+    `names`); an inserted hold's time must lie within the motion; a pin's output time within
+    the shot (its ends are the first and last pose anyway) and its original time within the
+    motion. ``extremes``: `core.metrics.extreme_times` of ``original``.
+    """
+    holds = find_holds(original, np.asarray(grid_t, float), np.asarray(warp, float), extremes)
+    tolerance = source_tolerance(original)
+    start, end = original.start, original.end
+    for i, (source, _weight) in enumerate(edits.weights):
+        if _named(holds, float(source), grid_t, warp) is None and not any(
+            abs(h.source - source) <= tolerance for h in holds
+        ):
+            nearest = min(holds, key=lambda h: abs(h.source - source), default=None)
+            near = f" (the nearest extreme is at {nearest.source:.3f} s)" if nearest else ""
+            raise HoldframeError(
+                f"timing.weights[{i}]: {source:g} s names no hold or extreme of the motion{near}"
+            )
+    for i, (source, _frames) in enumerate(edits.inserted):
+        if not start <= source <= end:
+            raise HoldframeError(
+                f"timing.inserted[{i}]: {source:g} s is outside the motion ({start:g}–{end:g} s)"
+            )
+    for i, (out_t, source) in enumerate(edits.pins):
+        if not start <= source <= end:
+            raise HoldframeError(
+                f"timing.pins[{i}]: original time {source:g} s is outside the motion "
+                f"({start:g}–{end:g} s)"
+            )
+        if not start <= out_t <= float(grid_t[-1]) + 1e-9:
+            raise HoldframeError(
+                f"timing.pins[{i}]: output time {out_t:g} s is outside the shot "
+                f"({start:g}–{float(grid_t[-1]):g} s)"
+            )
+
+
+def holds_report(
+    result,
+    *,
+    extremes: FloatArray,
+    edits: TimingEdits | None = None,
+    fps: float = CHART_FPS,
+) -> list[dict]:
+    """The extremes and holds of ``result`` (a retiming) after ``edits``, in output order.
+
+    One dict each: ``kind`` ("hold": the result rests there; "extreme": it passes the extreme
+    pose without resting), ``source`` (original time of the extreme, s: what a weight names),
+    ``source_start`` and ``source_end`` (the original times the hold shows — any of them names
+    it), ``start`` and ``end`` (output times, s), ``frames`` (chart frames at ``fps`` in it,
+    counted from the start) and ``weight`` (the weight ``edits`` give it, 1 when none). For a
+    pipeline that weights holds by name (`holdframe.holds` / ``holdframe holds``).
+    """
+    _check_fps(fps)
+    result = _as_method_result(result)
+    edits = edits or TimingEdits()
+    timed = apply_timing(
+        result.original, result.grid_t, result.grid_warp, edits, extremes=extremes, fps=fps
+    )
+    base = find_holds(result.original, result.grid_t, result.grid_warp, extremes)
+    start = float(timed.grid_t[0])
+    tolerance = source_tolerance(result.original)
+    out = []
+    for hold in timed.holds:
+        lo, hi = _shown(hold, timed.grid_t, timed.warp)
+        origin = next((b for b in base if abs(b.source - hold.source) <= tolerance), None)
+        weight = (
+            weight_of(origin, edits.weights, tolerance, result.grid_t, result.grid_warp)
+            if origin is not None
+            else 1.0
+        )
+        out.append(
+            {
+                "kind": "hold" if hold.length > 0 else "extreme",
+                "source": float(hold.source),
+                "source_start": lo,
+                "source_end": hi,
+                "start": float(hold.start),
+                "end": float(hold.end),
+                "frames": frames_in(hold, start, fps) if hold.length > 0 else 0,
+                "weight": weight,
+            }
+        )
+    return out
 
 
 def _pairs(value: object, where: str) -> list[tuple[object, object]]:
@@ -592,26 +1000,25 @@ def with_weight(edits: TimingEdits, source: float, weight: float, tolerance: flo
     """``edits`` with the hold at original time ``source`` (± ``tolerance`` s) set to ``weight``."""
     weight = float(min(max(weight, MIN_HOLD_WEIGHT), MAX_HOLD_WEIGHT))
     kept = tuple((s, w) for s, w in edits.weights if abs(s - source) > tolerance)
-    return TimingEdits((*kept, (float(source), weight)), edits.inserted, edits.pins)
+    return replace(edits, weights=(*kept, (float(source), weight)))
 
 
 def with_pin(edits: TimingEdits, out_t: float, source: float, tolerance: float) -> TimingEdits:
     """``edits`` with the frame at output time ``out_t`` pinned to original time ``source``."""
     kept = tuple((t, s) for t, s in edits.pins if abs(t - out_t) > tolerance)
     pins = tuple(sorted((*kept, (float(out_t), float(source)))))
-    return TimingEdits(edits.weights, edits.inserted, pins)
+    return replace(edits, pins=pins)
 
 
 def without_pin(edits: TimingEdits, out_t: float, tolerance: float) -> TimingEdits:
     """``edits`` without the pin at output time ``out_t`` (± ``tolerance`` s)."""
     pins = tuple((t, s) for t, s in edits.pins if abs(t - out_t) > tolerance)
-    return TimingEdits(edits.weights, edits.inserted, pins)
+    return replace(edits, pins=pins)
 
 
 def with_inserted(edits: TimingEdits, source: float, frames: int) -> TimingEdits:
     """``edits`` with a hold of ``frames`` frames inserted at original time ``source``."""
-    inserted = (*edits.inserted, (float(source), int(frames)))
-    return TimingEdits(edits.weights, inserted, edits.pins)
+    return replace(edits, inserted=(*edits.inserted, (float(source), int(frames))))
 
 
 def pin_bounds(edits: TimingEdits, out_t: float, start: float, end: float) -> tuple[float, float]:
