@@ -34,7 +34,20 @@ from holdframe.core.bilateral import (
     uniform_grid,
 )
 from holdframe.core.errors import HoldframeError
-from holdframe.core.limits import SIGMA_S_MAX, SIGMA_S_MIN, SIGMA_V_MAX, SIGMA_V_MIN
+from holdframe.core.limits import (
+    ACCENT_DEFAULT,
+    ACCENT_MAX,
+    ACCENT_MIN,
+    ENDS_CHOICES,
+    ENDS_DEFAULT,
+    EXAGGERATION_DEFAULT,
+    EXAGGERATION_MAX,
+    EXAGGERATION_MIN,
+    SIGMA_S_MAX,
+    SIGMA_S_MIN,
+    SIGMA_V_MAX,
+    SIGMA_V_MIN,
+)
 from holdframe.core.pair_cache import grid_distances
 from holdframe.core.params import Param, validate_params
 from holdframe.core.trajectory import FloatArray, ResampledTrajectory, Trajectory
@@ -64,6 +77,19 @@ SIGMA_V = Param(
     "sigma_v", "Same pose σv", "space", None, SIGMA_V_MIN, SIGMA_V_MAX, 0.5, 4, auto=True
 )
 EASE = Param("ease", "Ease", "s", DEFAULT_EASE, 0.0, MAX_EASE, 0.005, 3)
+#: Cartoon timing (`core.shaping`): how strong, accents on turns, and how the motion ends.
+EXAGGERATION = Param(
+    "exaggeration",
+    "Exaggeration",
+    "",
+    EXAGGERATION_DEFAULT,
+    EXAGGERATION_MIN,
+    EXAGGERATION_MAX,
+    0.05,
+    2,
+)
+ACCENT = Param("accent", "Accent on turns", "", ACCENT_DEFAULT, ACCENT_MIN, ACCENT_MAX, 0.05, 2)
+ENDS = Param("ends", "Ends", "", ENDS_DEFAULT, choices=ENDS_CHOICES)
 
 METHODS: dict[str, Method] = {
     m.name: m
@@ -78,6 +104,9 @@ METHODS: dict[str, Method] = {
                 Param("passes", "Passes", "", 1, 1, MAX_PASSES, 1, 0, integer=True),
                 Param("strength", "Strength", "", 1.0, 0.0, MAX_STRENGTH, 0.05, 2),
                 EASE,
+                EXAGGERATION,
+                ACCENT,
+                ENDS,
             ),
             retimes=True,
         ),
@@ -145,6 +174,17 @@ class MethodResult:
     params: dict[str, Any] = field(default_factory=dict)
 
     @property
+    def start(self) -> float:
+        """First output time, seconds."""
+        return float(self.grid_t[0])
+
+    @property
+    def end(self) -> float:
+        """Last output time, seconds: the original's for a method, later or earlier once a
+        timing edit has lengthened or shortened the shot (`core.timing`)."""
+        return float(self.grid_t[-1])
+
+    @property
     def grid(self) -> Trajectory:
         """The output on the method's grid (derived from the warp for a retiming)."""
         if self.grid_motion is not None:
@@ -195,7 +235,14 @@ def ease_curve(u: FloatArray, curve: str) -> FloatArray:
 def filter_params(values: dict[str, Any]) -> FilterParams:
     """The animation bilateral filter's `FilterParams` from its validated settings."""
     return FilterParams(
-        values["sigma_s"], values["sigma_v"], values["passes"], values["strength"], values["ease"]
+        values["sigma_s"],
+        values["sigma_v"],
+        values["passes"],
+        values["strength"],
+        values["ease"],
+        values["exaggeration"],
+        values["accent"],
+        values["ends"],
     )
 
 

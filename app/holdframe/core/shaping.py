@@ -159,6 +159,8 @@ def source_facts(
 def smooth_rows(values: FloatArray, sigma: float) -> FloatArray:
     """``values`` (M × D) smoothed along the rows by three box passes of variance σ² (in rows),
     continued past both ends by point reflection (so motion at an end is not slowed there)."""
+    # (a kernel wider than the motion is no wider than the motion: nothing beyond it to mix)
+    sigma = min(sigma, float(len(values)))
     width = round(math.sqrt(4.0 * sigma * sigma + 1.0))
     if width < 2 or len(values) < 2:
         return values
@@ -231,7 +233,8 @@ def segment_smooth(values: FloatArray, segment: IntArray, sigma: float) -> Float
     passes of the same variance, each cut at its run's ends and renormalised there, so a value
     next to a run's end is averaged over its own run only.
     """
-    width = int(round(math.sqrt(4.0 * sigma * sigma + 1.0)))  # three boxes of this width
+    sigma = min(sigma, float(len(values)))
+    width = round(math.sqrt(4.0 * sigma * sigma + 1.0))  # three boxes of this width
     if width < 2:
         return values.astype(np.float64, copy=True)
     n = len(values)

@@ -423,10 +423,11 @@ def timed_path_json(
     if pressure is not None:
         data["original"]["pressure"] = listed(np.asarray(pressure, dtype=float))
     if result is not None:
-        if fps is None:
-            times, points, src = original.t, result.motion.points, result.source_t
+        if fps is None:  # the result's own times (a timing edit may have moved its end)
+            times, points, src = result.motion.t, result.motion.points, result.source_t
         else:
-            times = frame_times(original.start, original.end, fps, original.dim + 2)
+            end = float(result.grid_t[-1])  # the result's last time, not the original's
+            times = frame_times(original.start, end, fps, original.dim + 2)
             points, src = result.at(times), result.warp(times)
         data["retimed"] = {"t": listed(times), "points": listed(points)}
         if src is not None:
