@@ -91,16 +91,18 @@ class Motion:
     def with_key_timing(self, index: int, time: float | None, hold: float | None) -> Motion:
         """This keyframe motion with key ``index`` at ``time`` s and/or held ``hold`` s.
 
-        A time is clamped between its neighbours (and their holds); a hold that reaches the
-        next key pushes it and the keys after it later. Raises `HoldframeError` for a timing
-        the keys cannot have (longer than `MAX_SPACING` per key).
+        A time is clamped between its neighbours (and their holds). A hold pushes every later
+        key by what it adds (a shorter one pulls them back by what it takes), so the moves after
+        it keep their timing and the curve through the held key its shape; the shot grows with
+        the hold. Raises `HoldframeError` for a timing the keys cannot have (longer than
+        `MAX_SPACING` per key).
         """
         times, holds = self.key_times.copy(), self.key_holds.copy()
         if hold is not None:
-            holds[index] = max(0.0, float(hold))
-            if index + 1 < len(times):  # a longer hold pushes the later keys later
-                need = times[index] + holds[index] + MIN_SPACING - times[index + 1]
-                times[index + 1 :] += max(0.0, need)
+            new_hold = max(0.0, float(hold))
+            if index + 1 < len(times):  # the later keys move with the hold's end
+                times[index + 1 :] += new_hold - holds[index]
+            holds[index] = new_hold
         if time is not None and index > 0:
             lo = times[index - 1] + holds[index - 1] + MIN_SPACING
             hi = times[index + 1] - holds[index] - MIN_SPACING if index + 1 < len(times) else None

@@ -68,8 +68,10 @@ TREMOR_SIGMA = 0.015
 TURN_WINDOW = 0.04
 #: At accent 1 a reversal is capped to 1 − ACCENT_DEPTH of the cruising speed (`accent_factor`).
 ACCENT_DEPTH = 0.7
-#: What a move's caps take goes to its fast stretches: fast over this many seconds (σ).
+#: What a move's caps take goes to its fast stretches: fast over this many seconds (σ), …
 PACE_SIGMA = 0.1
+#: … near what took it: the share falls by e every this many seconds away.
+BORROW_REACH = 0.25
 #: A move's cruising speed, which its eases slow from: this quantile of its speeds.
 CRUISE_QUANTILE = 0.9
 #: Cruising speed around a turn: the fastest output speed within this many seconds of it.
@@ -393,7 +395,11 @@ def _budget(
     busy = np.diff(np.interp(warp[bounds], src.t, src.busy))
     short = np.where(held, 0.0, _shortness(busy))
     fastest = _fastest(short)
-    want = np.where(held, length * (1.0 + gain), np.maximum(length, busy / fastest))
+    # a hold grows by `gain` of what the filter made of it beyond the rest drawn there (the
+    # drawn time of a hold typed on a key, or a recorded pause, is the animator's own)
+    rest = np.maximum(drawn - busy, 0.0)
+    grown = length + gain * np.maximum(length - rest, 0.0)
+    want = np.where(held, grown, np.maximum(length, busy / fastest))
     floor = np.where(held, np.minimum(drawn, want), busy / fastest)
     new = _segment_lengths(length, floor, want, float(t[-1] - t[0]))
     # new boundaries on grid points: a hold then ends exactly where it ends (between grid
@@ -617,7 +623,8 @@ def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) ->
     cap = _caps(grid, warp, speed, starts, stops, label, held, short, src.t, turn, shape)
     inc = np.diff(arc)
     want = np.bincount(label, weights=inc)
-    new_inc = inc if cap is None else _capped(inc, cap * h, label, held, want, h)
+    turning = np.interp(0.5 * (warp[:-1] + warp[1:]), src.t, src.turn)
+    new_inc = inc if cap is None else _capped(inc, cap * h, label, held, want, h, turning)
     if arc is drawn_arc and new_inc is inc:
         return warp
     new_arc = np.empty_like(arc)
@@ -637,9 +644,11 @@ def _capped(
     held: NDArray[np.bool_],
     want: FloatArray,
     step: float,
+    turning: FloatArray | None = None,
 ) -> FloatArray:
     """Arc increments ``inc`` kept under ``limit`` (per interval) outside holds, each move then
-    scaled up until it covers its arc ``want`` again (exactly)."""
+    scaled up until it covers its arc ``want`` again (exactly). ``turning`` (0 … 1 per
+    interval): how much each turns (`turn_profile`); turns get none of the arc back."""
     limit = np.where(held, np.inf, limit)
     room = np.bincount(label, weights=np.where(inc > 0, np.minimum(limit, 1e300), 0.0))
     # a move too short for its caps keeps the shape of its caps (scaled to cover its path)
@@ -652,12 +661,29 @@ def _capped(
     # not frame by frame (a lone fast frame between two capped ones would grow into a pop)
     pace = segment_smooth(inc, label, PACE_SIGMA / step)
     gain = inc * pace / np.maximum(segment_max(pace, label), 1e-300)[label]
+    if turning is not None:  # and not to its turns, which are extremes too
+        gain *= 1.0 - np.clip(turning, 0.0, 1.0)
+    # … and mostly to the stretch beside what took it: an ease at one end of a long move
+    # borrows from the frames after it, not from the far end of the move
+    gain *= np.exp(-_distance_to(inc > limit, step) / BORROW_REACH)
+    gain = np.maximum(gain, 1e-12 * inc)  # (every moving interval may still take a little)
     k = _solve_scale(inc, limit, label, want, gain)
     out = np.minimum(inc + k[label] * gain, limit)
     out[held] = inc[held]
     total = np.bincount(label, weights=out)
     out *= np.divide(want, total, out=np.ones_like(want), where=total > 0)[label]
     return out
+
+
+def _distance_to(mask: NDArray[np.bool_], step: float) -> FloatArray:
+    """Seconds from each interval to the nearest one ``mask`` marks (inf if none)."""
+    n = len(mask)
+    idx = np.arange(n, dtype=np.float64)
+    before = np.where(mask, idx, -np.inf)
+    before = np.maximum.accumulate(before)
+    after = np.where(mask, idx, np.inf)
+    after = np.minimum.accumulate(after[::-1])[::-1]
+    return np.minimum(idx - before, after - idx) * step
 
 
 def _caps(

@@ -40,7 +40,7 @@ from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory
 
 #: A result rests where its speed along the path is below this share of the typical speed.
-HOLD_SPEED_FRACTION = 0.1
+HOLD_SPEED_FRACTION = 0.05
 #: Hold weights a user may set: 0 = no hold, 1 = as the filter makes it, 3 = three times as long.
 MIN_HOLD_WEIGHT = 0.0
 MAX_HOLD_WEIGHT = 3.0

@@ -49,6 +49,17 @@ def check_keys(keys: ArrayLike, spacing: float) -> FloatArray:
     return k
 
 
+def hold_seconds(frames: int, fps: float) -> float:
+    """How long (s) a key held on ``frames`` frames of a chart at ``fps`` is held: the key is
+    shown on its own frame and ``frames`` − 1 more (0 frames: not held)."""
+    return max(int(frames) - 1, 0) / float(fps) if frames > 0 else 0.0
+
+
+def hold_frames(seconds: float, fps: float) -> int:
+    """The frames a key held ``seconds`` s shows on at ``fps`` (the inverse of `hold_seconds`)."""
+    return 0 if seconds <= 0 else round(float(seconds) * float(fps)) + 1
+
+
 def default_times(count: int, spacing: float = DEFAULT_SPACING) -> FloatArray:
     """Key times (s) of ``count`` evenly spaced keys: 0, spacing, 2 · spacing, …"""
     return np.arange(count, dtype=np.float64) * spacing
