@@ -37,6 +37,9 @@ from holdframe.core.trajectory import FloatArray
 
 #: An ease halves the spacing every this many seconds (one frame at 24 fps).
 HALVING_TIME = 1 / 24
+#: A long move's ease into a hold starts from this share of the typical speed (its own pace if
+#: slower).
+EASE_PACE = 0.75
 #: Halvings of an ease into a hold at exaggeration 1 (the frame touching the hold then moves
 #: about 1.44 · 2⁻⁴ ≈ 9 % of the typical spacing).
 EASE_HALVINGS = 4.0
@@ -46,9 +49,11 @@ EASE_HALVINGS = 4.0
 END_SHARE = 0.15
 END_REACH = 0.15
 #: An ease takes at most this share of its move on each side (shorter moves, shallower eases).
-EASE_SHARE = 0.4
+EASE_SHARE = 0.5
 #: … but is at least this many halvings deep (a short move then eases from a faster pace).
 MIN_HALVINGS = 1.0
+#: A source step this much slower than its typical one is an exact rest (no motion at all).
+EXACT_REST = 1e-6
 #: Holds grow by this share of their length per unit of exaggeration.
 HOLD_GAIN = 0.25
 #: The output holds where it moves slower than this share of its typical moving speed …
@@ -64,6 +69,8 @@ SHORT_MOVE = 0.2
 LONG_MOVE = 0.4
 #: Hand tremor is smoothed out of the speeds with a Gaussian of this width, seconds.
 TREMOR_SIGMA = 0.015
+#: The hand clearly moves from this share of its typical speed on (see `Source.arc`).
+CLEAR_MOTION = 0.2
 #: The pose displacement over this many seconds before and after a moment gives its turn angle.
 TURN_WINDOW = 0.04
 #: At accent 1 a reversal is capped to 1 − ACCENT_DEPTH of the cruising speed (`accent_factor`).
@@ -90,15 +97,18 @@ class Source:
 
     Attributes:
         t: source times, seconds (uniform).
-        arc_t, arc: arc length of the path (space units) at the original's own sample times
-            ``arc_t`` (exact for the polyline), strictly increasing by a hair so that its
-            inverse is one-valued through a rest.
+        arc_t, arc: path length (space units) at the original's own sample times ``arc_t``:
+            each sample step's length where the hand clearly moves (`CLEAR_MOTION`), the calm
+            path's where it rests, strictly increasing by a hair so that its inverse is
+            one-valued through a rest.
         calm: arc length of the path with hand tremor smoothed out (`TREMOR_SIGMA`): a resting
             hand's jitter adds almost nothing to it. Only tells holds from moves.
         turn: `turn_profile` (0 … 1).
         busy: seconds of source time, from the first, in which the source moves (its calm
             speed above `HOLD_SPEED` of its typical speed): how long a stretch of it was drawn
             moving.
+        still: seconds of source time, from the first, in which the source does not move at
+            all (an exact rest: a key held, a recorded pause): held as drawn.
     """
 
     t: FloatArray
@@ -107,6 +117,7 @@ class Source:
     calm: FloatArray
     turn: FloatArray
     busy: FloatArray
+    still: FloatArray
 
     def cycles(self) -> Source:
         """Three cycles of a looping motion: the one before, this one, the one after."""
@@ -125,6 +136,7 @@ class Source:
             three(self.calm, span(self.calm)),
             np.r_[self.turn[:-1], self.turn[:-1], self.turn],
             three(self.busy, span(self.busy)),
+            three(self.still, span(self.still)),
         )
 
 
@@ -142,10 +154,21 @@ def source_facts(
         arc += (1e-9 * max(float(arc[-1]), 1e-300) / duration) * (times - times[0])
         return arc, steps
 
-    arc, _ = arc_of(sample_t, samples)
     _, steps = arc_of(t, poses)
     smooth = smooth_rows(poses, TREMOR_SIGMA / h)
     calm, calm_steps = arc_of(t, smooth)
+    # the path length the spacing is measured in: where the hand clearly moves, the samples'
+    # own (exact for the polyline, sharp at an abrupt stop); where it barely moves, the calm
+    # path's (a resting hand's tremor walks a long way in no time and shows as nothing on a
+    # chart); between, a blend
+    _, sample_steps = arc_of(sample_t, samples)
+    calm_steps_at = np.diff(np.interp(sample_t, t, calm))
+    calm_rate = calm_steps_at / np.diff(sample_t)
+    clear = np.clip(calm_rate / (CLEAR_MOTION * typical_speed(calm_steps / h)), 0.0, 1.0)
+    blend = clear * sample_steps + (1.0 - clear) * calm_steps_at
+    arc = np.concatenate([[0.0], np.cumsum(blend)])
+    duration = float(sample_t[-1] - sample_t[0])
+    arc += (1e-9 * max(float(arc[-1]), 1e-300) / duration) * (sample_t - sample_t[0])
     turn = turn_profile(t, smooth, typical_speed(steps / h))
     # moving: neither the calm path nor the path itself (an exact rest, sharp at its edges)
     # slower than HOLD_SPEED of its typical speed
@@ -153,9 +176,11 @@ def source_facts(
         steps > HOLD_SPEED * typical_speed(steps)
     )
     busy = np.concatenate([[0.0], np.cumsum(np.where(moving, h, 0.0))])
-    for v in (arc, calm, turn, busy):
+    exact = steps <= EXACT_REST * typical_speed(steps)
+    still = np.concatenate([[0.0], np.cumsum(np.where(exact, h, 0.0))])
+    for v in (arc, calm, turn, busy, still):
         v.flags.writeable = False
-    return Source(t, sample_t, arc, calm, turn, busy)
+    return Source(t, sample_t, arc, calm, turn, busy, still)
 
 
 def smooth_rows(values: FloatArray, sigma: float) -> FloatArray:
@@ -395,10 +420,10 @@ def _budget(
     busy = np.diff(np.interp(warp[bounds], src.t, src.busy))
     short = np.where(held, 0.0, _shortness(busy))
     fastest = _fastest(short)
-    # a hold grows by `gain` of what the filter made of it beyond the rest drawn there (the
-    # drawn time of a hold typed on a key, or a recorded pause, is the animator's own)
-    rest = np.maximum(drawn - busy, 0.0)
-    grown = length + gain * np.maximum(length - rest, 0.0)
+    # a hold grows by `gain`, but not where it shows an exact rest (a key held for so many
+    # frames, a recorded pause): the animator's own timing
+    exact = np.diff(np.interp(warp[bounds], src.t, src.still))
+    grown = length + gain * np.maximum(length - exact, 0.0)
     want = np.where(held, grown, np.maximum(length, busy / fastest))
     floor = np.where(held, np.minimum(drawn, want), busy / fastest)
     new = _segment_lengths(length, floor, want, float(t[-1] - t[0]))
@@ -715,7 +740,7 @@ def _caps(
         # slower), so that the frame touching a hold moves the same small share of the
         # typical spacing after a fast move as after a slow one; a short move from its own
         # pace (a flick would otherwise be flattened into an even tween)
-        pace = own * short + np.minimum(own, typical) * (1.0 - short)
+        pace = own * short + np.minimum(own, EASE_PACE * typical) * (1.0 - short)
         left = np.full(m + 1, -np.inf)
         left[stops] = stops * h
         right = np.full(m + 1, np.inf)

@@ -49,8 +49,8 @@ MAX_HOLD_WEIGHT = 3.0
 EXTREME_HOLD_FRAMES = 4
 #: Most frames one inserted hold may last.
 MAX_INSERTED_FRAMES = 10_000
-#: With ``keep_duration``, holds never take more than this share of the duration.
-MAX_HOLD_SHARE = 0.9
+#: With ``keep_duration``, the moves are never played more than this many times faster.
+MAX_KEEP_SQUEEZE = 1.5
 #: Knots of the pin remap closer than this share of the duration are one knot.
 KNOT_GAP = 1e-7
 #: Chart rates (frames per second) the editor offers; any positive rate works in the core.
@@ -574,18 +574,26 @@ def _pass_through(
 
 
 def _keep_duration(pieces: list[_Piece], duration: float) -> None:
-    """Scale the moves' lengths so that all the pieces add up to ``duration`` again."""
+    """Scale the moves' lengths so that all the pieces add up to ``duration`` again.
+
+    The moves are played evenly faster (or slower), never more than `MAX_KEEP_SQUEEZE` times
+    faster (squeezed further, a move's fast frame pops): when the holds ask for more, they get
+    proportionally less of what they asked.
+    """
     edited = [p for p in pieces if p.hold is not None or p.gone]
     moves = [p for p in pieces if p.hold is None and not p.gone]
-    held = sum(p.length for p in edited)
     moving_old = sum(p.old_b - p.old_a for p in moves)
     if not moves or moving_old <= 0:
         return
-    if held > MAX_HOLD_SHARE * duration:
+    asked = sum(p.length for p in edited)
+    had = sum(p.old_b - p.old_a for p in edited)
+    room = duration - moving_old / MAX_KEEP_SQUEEZE  # the most the holds may take
+    if asked > room and asked > had:
+        share = max(room - had, 0.0) / (asked - had)
         for p in edited:
-            p.length *= MAX_HOLD_SHARE * duration / held
-        held = MAX_HOLD_SHARE * duration
-    factor = (duration - held) / moving_old
+            p.length = (p.old_b - p.old_a) + share * (p.length - (p.old_b - p.old_a))
+        asked = sum(p.length for p in edited)
+    factor = (duration - asked) / moving_old
     for p in moves:
         p.length = (p.old_b - p.old_a) * factor
 
