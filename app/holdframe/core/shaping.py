@@ -39,15 +39,17 @@ from holdframe.core.trajectory import FloatArray
 HALVING_TIME = 1 / 24
 #: A long move's ease into a hold starts from this share of the typical speed (its own pace if
 #: slower).
-EASE_PACE = 0.75
+EASE_PACE = 0.6
 #: Halvings of an ease into a hold at exaggeration 1 (the frame touching the hold then moves
 #: about 1.44 · 2⁻⁴ ≈ 9 % of the typical spacing).
-EASE_HALVINGS = 4.0
+EASE_HALVINGS = 4.5
 #: Where the motion starts from or comes to rest, it eases from its pace over its first (last)
 #: END_REACH seconds down to END_SHARE of the typical speed (the first and last frame then move
 #: about 1.44 · 15 % ≈ 22 % of the typical spacing); an end already that slow is left alone.
 END_SHARE = 0.15
-END_REACH = 0.15
+END_REACH = 1 / 24
+#: A first (last) frame drawn moving at most this share of the typical speed already rests.
+END_DRAWN_REST = 0.25
 #: An ease takes at most this share of its move on each side (shorter moves, shallower eases).
 EASE_SHARE = 0.5
 #: … but is at least this many halvings deep (a short move then eases from a faster pace).
@@ -65,8 +67,8 @@ MAX_MOVE_SQUEEZE = 1.25
 #: … and a move drawn moving for at most SHORT_MOVE seconds (a flick) plays at its drawn rate: its
 #: frames keep their drawn shape (squeezed into fewer frames, or unevenly, a flick pops). From
 #: LONG_MOVE seconds on the filter times a move freely; between, the two blend.
-SHORT_MOVE = 0.2
-LONG_MOVE = 0.4
+SHORT_MOVE = 0.25
+LONG_MOVE = 0.5
 #: Hand tremor is smoothed out of the speeds with a Gaussian of this width, seconds.
 TREMOR_SIGMA = 0.015
 #: The hand clearly moves from this share of its typical speed on (see `Source.arc`).
@@ -74,7 +76,7 @@ CLEAR_MOTION = 0.2
 #: The pose displacement over this many seconds before and after a moment gives its turn angle.
 TURN_WINDOW = 0.04
 #: At accent 1 a reversal is capped to 1 − ACCENT_DEPTH of the cruising speed (`accent_factor`).
-ACCENT_DEPTH = 0.7
+ACCENT_DEPTH = 0.6
 #: What a move's caps take goes to its fast stretches: fast over this many seconds (σ), …
 PACE_SIGMA = 0.1
 #: … near what took it: the share falls by e every this many seconds away.
@@ -83,6 +85,10 @@ BORROW_REACH = 0.25
 CRUISE_QUANTILE = 0.9
 #: Cruising speed around a turn: the fastest output speed within this many seconds of it.
 CRUISE_REACH = 0.1
+#: How quickly the accent deepens past `ACCENT_FROM_DEGREES` (an exponent below 1: quickly).
+ACCENT_CURVE = 0.35
+#: Passes that settle where the accents fall (see `shape_warp`).
+ACCENT_PASSES = 3
 #: Turns gentler than this many degrees get no accent (a hand never draws quite straight).
 ACCENT_FROM_DEGREES = 20.0
 #: Ends: "rest" (from rest, to rest), "continue" (at the drawn speed), "loop" (cyclic).
@@ -188,7 +194,7 @@ def smooth_rows(values: FloatArray, sigma: float) -> FloatArray:
     continued past both ends by point reflection (so motion at an end is not slowed there)."""
     # (a kernel wider than the motion is no wider than the motion: nothing beyond it to mix)
     sigma = min(sigma, float(len(values)))
-    width = round(math.sqrt(4.0 * sigma * sigma + 1.0))
+    width = round(math.sqrt(4.0 * sigma * sigma + 1.0)) | 1  # odd: centred, nothing shifts
     if width < 2 or len(values) < 2:
         return values
     pad = 3 * width
@@ -309,9 +315,9 @@ def turn_profile(grid: FloatArray, poses: FloatArray, speed_scale: float) -> Flo
 def accent_factor(turn: FloatArray, accent: float) -> FloatArray:
     """The cap on speed at turns, as a share of cruising speed: 1 − accent · depth · g(θ), where
     g rises from 0 at `ACCENT_FROM_DEGREES` to 1 straight back (``turn`` is sin(θ/2)); at the
-    default accent a 60° turn is capped near 0.56, 90° 0.44, a reversal 0.3."""
+    default accent a 60° turn is capped near 0.46, 90° 0.36, a reversal 0.25."""
     low = math.sin(math.radians(ACCENT_FROM_DEGREES) / 2)
-    sharp = np.sqrt(np.clip((turn - low) / (1.0 - low), 0.0, 1.0))
+    sharp = np.clip((turn - low) / (1.0 - low), 0.0, 1.0) ** ACCENT_CURVE
     return np.clip(1.0 - accent * ACCENT_DEPTH * sharp, 0.05, 1.0)
 
 
@@ -424,8 +430,10 @@ def _budget(
     # frames, a recorded pause): the animator's own timing
     exact = np.diff(np.interp(warp[bounds], src.t, src.still))
     grown = length + gain * np.maximum(length - exact, 0.0)
-    want = np.where(held, grown, np.maximum(length, busy / fastest))
-    floor = np.where(held, np.minimum(drawn, want), busy / fastest)
+    # a short move keeps its drawn time, rests and all (its holds cannot push it about)
+    least = short * drawn + (1.0 - short) * busy / fastest
+    want = np.where(held, grown, np.maximum(length, least))
+    floor = np.where(held, np.minimum(drawn, want), least)
     new = _segment_lengths(length, floor, want, float(t[-1] - t[0]))
     # new boundaries on grid points: a hold then ends exactly where it ends (between grid
     # points the remapped warp is interpolated, which would blur a drawn restart into it)
@@ -508,7 +516,7 @@ def _as_drawn(
     per = short[label]
     inc = np.diff(warp)
     busy = np.diff(np.interp(warp, src.t, src.busy))
-    moving = (busy > 0.5 * inc) & ~held
+    moving = (busy > 0.05 * inc) & ~held
     lo = np.where(moving, per * h, 0.0)
     hi = np.where(moving, _fastest(per) * h, np.inf)
     outside = (inc > hi) | (inc < lo)
@@ -644,22 +652,31 @@ def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) ->
     if shape.sigma_e > 0:
         arc = _smooth_spacing(arc, label, held, short, shape.sigma_e / h)
     speed = np.diff(arc) / h
-    turn = src.turn if shape.accent > 0 else None
-    cap = _caps(grid, warp, speed, starts, stops, label, held, short, src.t, turn, shape)
     inc = np.diff(arc)
     want = np.bincount(label, weights=inc)
-    turning = np.interp(0.5 * (warp[:-1] + warp[1:]), src.t, src.turn)
-    new_inc = inc if cap is None else _capped(inc, cap * h, label, held, want, h, turning)
-    if arc is drawn_arc and new_inc is inc:
+    new_arc, new_inc = arc, inc
+    shown = np.interp(arc, src.arc, src.arc_t)
+    caps = _caps(grid, shown, speed, starts, stops, label, held, short, src.t, None, shape)
+    if caps is not None:
+        cap, eased = caps
+        turning = np.interp(0.5 * (shown[:-1] + shown[1:]), src.t, src.turn)
+        new_inc = _capped(inc, cap * h, label, held, want, h, turning, eased * h)
+        new_arc = np.empty_like(arc)
+        new_arc[0] = arc[0]
+        np.cumsum(new_inc, out=new_arc[1:])
+        new_arc[1:] += arc[0]
+    if arc is drawn_arc and new_inc is inc and shape.accent <= 0:
         return warp
-    new_arc = np.empty_like(arc)
-    new_arc[0] = arc[0]
-    np.cumsum(new_inc, out=new_arc[1:])
-    new_arc[1:] += arc[0]
     out = np.interp(new_arc, src.arc, src.arc_t)
     inside = np.r_[held, False] | np.r_[False, held]  # grid points of holds
     out[inside] = warp[inside]  # (the same up to rounding)
-    return np.maximum.accumulate(out)
+    out = np.maximum.accumulate(out)
+    if shape.accent > 0:
+        # last, in time: where the original turns, wherever the eases and smoothing put it (the
+        # eased frames keep their time; the accents' comes from the rest of each move)
+        fixed = np.zeros(m, dtype=bool) if caps is None else new_inc < inc * (1 - 1e-6)
+        out = _accent(out, label, held, short, src, shape.accent, fixed)
+    return out
 
 
 def _capped(
@@ -670,10 +687,12 @@ def _capped(
     want: FloatArray,
     step: float,
     turning: FloatArray | None = None,
+    eased: FloatArray | None = None,
 ) -> FloatArray:
     """Arc increments ``inc`` kept under ``limit`` (per interval) outside holds, each move then
     scaled up until it covers its arc ``want`` again (exactly). ``turning`` (0 … 1 per
-    interval): how much each turns (`turn_profile`); turns get none of the arc back."""
+    interval): how much each turns (`turn_profile`); turns get none of the arc back.
+    ``eased``: the part of ``limit`` the eases make (their arc is given back near them)."""
     limit = np.where(held, np.inf, limit)
     room = np.bincount(label, weights=np.where(inc > 0, np.minimum(limit, 1e300), 0.0))
     # a move too short for its caps keeps the shape of its caps (scaled to cover its path)
@@ -688,9 +707,11 @@ def _capped(
     gain = inc * pace / np.maximum(segment_max(pace, label), 1e-300)[label]
     if turning is not None:  # and not to its turns, which are extremes too
         gain *= 1.0 - np.clip(turning, 0.0, 1.0)
-    # … and mostly to the stretch beside what took it: an ease at one end of a long move
-    # borrows from the frames after it, not from the far end of the move
-    gain *= np.exp(-_distance_to(inc > limit, step) / BORROW_REACH)
+    # … and what an ease took mostly to the stretch beside it: an ease at one end of a long
+    # move borrows from the frames after it, not from the far end of the move (an accent's
+    # from anywhere: beside the corner it would only speed the corner's own frame up)
+    if eased is not None and np.any(inc > eased):
+        gain *= np.exp(-_distance_to(inc > eased, step) / BORROW_REACH)
     gain = np.maximum(gain, 1e-12 * inc)  # (every moving interval may still take a little)
     k = _solve_scale(inc, limit, label, want, gain)
     out = np.minimum(inc + k[label] * gain, limit)
@@ -698,6 +719,43 @@ def _capped(
     total = np.bincount(label, weights=out)
     out *= np.divide(want, total, out=np.ones_like(want), where=total > 0)[label]
     return out
+
+
+def _accent(
+    warp: FloatArray,
+    label: IntArray,
+    held: NDArray[np.bool_],
+    short: FloatArray,
+    src: Source,
+    accent: float,
+    fixed: NDArray[np.bool_],
+) -> FloatArray:
+    """The warp with every sharp turn slowed to `accent_factor` of its pace: each output
+    interval lasts 1/factor times longer where it shows a turn (the factor looked up at the
+    original times it shows, so the accent sits on the corner), and each move then plays its
+    straighter stretches a little faster to keep its time. Holds and short moves as they were.
+    """
+    mids = 0.5 * (warp[:-1] + warp[1:])
+    factor = accent_factor(np.interp(mids, src.t, src.turn), accent)
+    factor = np.where(held | (short[label] >= 1.0), 1.0, factor)
+    if not np.any(factor < 1.0):
+        return warp
+    m = len(warp) - 1
+    count = int(label.max()) + 1
+    steps = 1.0 / factor
+    free = ~fixed & (factor >= 1.0)  # what gives the accents their time
+    extra = np.bincount(label, weights=steps - 1.0, minlength=count)
+    room = np.bincount(label, weights=free.astype(np.float64), minlength=count)
+    # each free interval of a move gives an equal share, at most half its own time
+    give = np.minimum(np.divide(extra, room, out=np.zeros(count), where=room > 0), 0.5)
+    steps = np.where(free, 1.0 - give[label], steps)
+    length = np.bincount(label, minlength=count).astype(np.float64)
+    steps *= (length / np.bincount(label, weights=steps, minlength=count))[label]
+    landing = np.concatenate([[0.0], np.cumsum(steps)])
+    ends = np.flatnonzero(np.diff(np.r_[label, -1]) != 0) + 1  # a segment's last point
+    landing[ends] = ends  # exact at the boundaries
+    old_index = np.interp(np.arange(m + 1), landing, np.arange(m + 1, dtype=np.float64))
+    return np.interp(old_index, np.arange(m + 1), warp)
 
 
 def _distance_to(mask: NDArray[np.bool_], step: float) -> FloatArray:
@@ -723,8 +781,9 @@ def _caps(
     src_t: FloatArray,
     turn: FloatArray | None,
     shape: Shape,
-) -> FloatArray | None:
-    """The speed cap of every interval (space units per second; inf: none), or None if none."""
+) -> tuple[FloatArray, FloatArray] | None:
+    """The speed cap of every interval (space units per second; inf: none), and the part of
+    it the eases into holds and ends make (without the accents); None if there is none."""
     m = len(speed)
     h = float(grid[1] - grid[0])
     cap = np.full(m, np.inf)
@@ -748,7 +807,10 @@ def _caps(
         since = mid - np.maximum.accumulate(left)[:m]
         until = np.minimum.accumulate(right[::-1])[::-1][:m] - mid
         dist = np.minimum(since, until)
-        cap = np.minimum(cap, _ease_cap(dist, label, pace, own, zone, halvings))
+        # (a short move — a flick — is played as drawn, its own slow start and end included)
+        dist = np.where(short[label] >= 1.0, np.inf, dist)
+        depth = halvings * (1.0 - short)
+        cap = np.minimum(cap, _ease_cap(dist, label, pace, own, zone, depth))
         any_cap = True
     if shape.ends == "rest":
         reach = max(1, int(round(END_REACH / h)))
@@ -759,20 +821,17 @@ def _caps(
             inside = label == k
             near = speed[:reach] if first == 0 else speed[-reach:]
             pace = float(near.max())
-            if pace <= END_SHARE * typical or pace <= 0:
-                continue
+            if float(near.mean()) <= END_DRAWN_REST * typical or pace <= 0:
+                continue  # the drawing already starts (ends) from rest
+            # (a short move — a flick — is played as drawn: it starts and ends as drawn too)
             depth = min(math.log2(pace / (END_SHARE * typical)), float(zone[k]))
+            depth *= 1.0 - float(short[k])
+            if depth <= 0:
+                continue
             power = np.minimum(dist / HALVING_TIME - depth, 60.0)
             cap = np.where(inside, np.minimum(cap, pace * np.exp2(power)), cap)
             any_cap = True
-    if turn is not None and shape.accent > 0:
-        at = np.interp(0.5 * (warp[:-1] + warp[1:]), src_t, turn)
-        factor = accent_factor(at, shape.accent)
-        if np.any(factor < 1.0):
-            cruise = sliding_max(speed, max(1, int(round(CRUISE_REACH / h))))
-            cap = np.minimum(cap, np.where(factor < 1.0, factor * cruise, np.inf))
-            any_cap = True
-    return cap if any_cap else None
+    return (cap, cap) if any_cap else None
 
 
 def _ease_cap(
@@ -781,11 +840,11 @@ def _ease_cap(
     pace: FloatArray,
     own: FloatArray,
     zone: FloatArray,
-    halvings: float,
+    halvings: FloatArray,
 ) -> FloatArray:
     """pace · 2^(d/`HALVING_TIME` − n) for intervals ``dist`` seconds from a hold.
 
-    n is ``halvings``, shallower where the ease would not reach the move's ``own`` pace within
+    n is ``halvings`` (per move), shallower where the ease would not reach the move's ``own`` pace within
     its ``zone`` (halvings), never below `MIN_HALVINGS`; a move that cannot fit even those
     eases from a faster pace.
     """

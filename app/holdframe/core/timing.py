@@ -50,7 +50,7 @@ EXTREME_HOLD_FRAMES = 4
 #: Most frames one inserted hold may last.
 MAX_INSERTED_FRAMES = 10_000
 #: With ``keep_duration``, the moves are never played more than this many times faster.
-MAX_KEEP_SQUEEZE = 1.5
+MAX_KEEP_SQUEEZE = 1.25
 #: Knots of the pin remap closer than this share of the duration are one knot.
 KNOT_GAP = 1e-7
 #: Chart rates (frames per second) the editor offers; any positive rate works in the core.
