@@ -87,10 +87,8 @@ CRUISE_QUANTILE = 0.9
 CRUISE_REACH = 0.1
 #: How quickly the accent deepens past `ACCENT_FROM_DEGREES` (an exponent below 1: quickly).
 ACCENT_CURVE = 0.35
-#: Passes that settle where the accents fall (see `shape_warp`).
-ACCENT_PASSES = 3
 #: Turns gentler than this many degrees get no accent (a hand never draws quite straight).
-ACCENT_FROM_DEGREES = 20.0
+ACCENT_FROM_DEGREES = 30.0
 #: Ends: "rest" (from rest, to rest), "continue" (at the drawn speed), "loop" (cyclic).
 ENDS = ("rest", "continue", "loop")
 
