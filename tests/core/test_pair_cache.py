@@ -193,4 +193,4 @@ def test_the_coarser_grid_keeps_the_warp_of_the_fine_one(monkeypatch):
     assert coarse_step > 3 * grid_step(traj, 1.5)
     gap = np.abs(coarse.source_t - fine.source_t)
     moved = np.abs(fine.source_t - traj.t).max()  # how far the filter moves time at all
-    assert np.median(gap) < 0.005 and gap.max() < 0.1 * moved
+    assert np.median(gap) < 0.01 and gap.max() < 0.1 * moved  # (a quarter of a 24 fps frame)

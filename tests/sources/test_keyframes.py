@@ -69,3 +69,28 @@ def test_each_key_has_its_own_time_and_can_be_held():
 def test_bad_key_times_are_refused(times, holds, message):
     with pytest.raises(HoldframeError, match=message):
         keyframe_trajectory([[0, 0], [1, 1], [2, 0]], times=times, holds=holds)
+
+
+def test_a_key_hold_pushes_every_later_key_by_what_it_adds_and_keeps_the_curve():
+    from holdframe.motion import Motion
+    from holdframe.sources.keyframes import hold_frames, hold_seconds
+
+    keys = np.array([[0, 0], [100, 0], [100, 100], [0, 100], [50, 50]], dtype=float)
+    motion = Motion.from_keys(keys, 0.5)
+    held = motion.with_key_timing(1, None, hold_seconds(20, 24.0))  # 20 frames: 19/24 s
+    added = 19 / 24
+    np.testing.assert_allclose(held.key_times[2:], motion.key_times[2:] + added)
+    assert held.trajectory.duration == pytest.approx(motion.trajectory.duration + added)
+    # the moves keep their timing: each later move lasts as long as before
+    np.testing.assert_allclose(np.diff(held.key_times[2:]), np.diff(motion.key_times[2:]))
+    # the curve through the held key keeps its shape: the same path, point for point
+    before = motion.trajectory.at(np.linspace(0.5, 1.0, 50))
+    after = held.trajectory.at(np.linspace(0.5, 1.0, 50) + added)
+    np.testing.assert_allclose(after, before, atol=1e-9)
+    # a hold typed as N frames shows the key on N frames; shortening it pulls the keys back
+    frames = np.arange(0.0, held.trajectory.end + 1e-9, 1 / 24)
+    at_key = np.all(np.abs(held.trajectory.at(frames) - keys[1]) < 1e-9, axis=1)
+    assert at_key.sum() == 20 == hold_frames(held.key_holds[1], 24.0)
+    back = held.with_key_timing(1, None, 0.0)
+    np.testing.assert_allclose(back.key_times, motion.key_times)
+    assert hold_seconds(0, 24.0) == 0.0 and hold_frames(0.0, 24.0) == 0
