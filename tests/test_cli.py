@@ -338,6 +338,11 @@ def test_compare_reports_the_eased_hold_and_the_dead_stop_without_ease(tmp_path)
             out,
             "--set",
             f"animation-bilateral.ease={ease}",
+            # no accents (their speed contrast on a hand-drawn curve counts as spikes), and the
+            # paper's filter needs the cartoon timing off too (issue 17)
+            "--set",
+            "animation-bilateral.accent=0",
+            *(["--set", "animation-bilateral.exaggeration=0"] if ease == "0" else []),
         )
         assert proc.returncode == 0, proc.stderr
         reports[ease] = json.loads(out.read_text())["methods"]["animation-bilateral"]["figures"]

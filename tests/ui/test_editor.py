@@ -121,7 +121,9 @@ def test_the_ease_control_refilters_live_in_milliseconds(window, qtbot):
     expected = retime(window.doc.original, FilterParams(ease=0.0))
     np.testing.assert_allclose(panel.curve_data()["warp"][1], expected.grid_warp)
     qtbot.waitUntil(lambda: window.doc.figures_current, timeout=1000)  # right after the frame
-    assert window.doc.figures.hold_edge_speed_after > 1
+    # (the figures follow; with the cartoon timing on the stop no longer snaps at ease 0: the
+    # exaggeration's eases stay — issue 17)
+    assert window.doc.figures.hold_edge_speed_after != eased
     ease.editFinished.emit()  # the drag ends: the next change is its own undo step
     ease.spin.setValue(120)
     assert window.doc.params.ease == pytest.approx(0.12)

@@ -476,7 +476,8 @@ def test_result_ticks_point_across_the_path_from_directions_found_once_per_motio
     direct = real(doc.original.at, source)
     cosine = np.abs(np.sum(kept * direct, axis=1))
     np.testing.assert_allclose(np.linalg.norm(kept, axis=1), 1.0)
-    assert np.median(cosine) > 0.999 and np.mean(cosine > 0.98) > 0.95
+    # (0.9: issue 17's timing puts more frames into the stroke's turns)
+    assert np.median(cosine) > 0.999 and np.mean(cosine > 0.98) > 0.9
 
 
 def test_the_result_ticks_are_painted_where_they_are_found(window, qtbot):

@@ -8,6 +8,7 @@ import pytest
 from PySide6.QtCore import QEvent, QPointF, Qt
 
 from holdframe.core.timing import frames_in
+from holdframe.core.trajectory import frame_times
 from holdframe.resources import asset
 from holdframe.ui.timing_overlay import WEIGHT_PER_PX, frame_handles, hold_markers
 
@@ -70,7 +71,7 @@ def test_dragging_a_hold_marker_up_lengthens_that_hold_only(window):
     assert after[round(second.source, 3)] == before[round(second.source, 3)]
     assert doc.original is not None and doc.undo_stack.undoText() == "Change Hold Weight"
     # the result still shows only poses of the path, never runs backwards, keeps its ends
-    t = np.linspace(0, doc.original.end, 2000)
+    t = np.linspace(0, doc.result.end, 2000)  # (the shot grows with the hold: issue 17)
     warp = doc.result.warp(t)
     assert np.all(np.diff(warp) >= 0) and warp[0] == 0 and warp[-1] == doc.original.end
     # the drag is one undo step; undo and redo
@@ -92,9 +93,11 @@ def test_the_inspector_weight_box_sets_the_selected_hold(window, qtbot):
     before = held_frames(doc)
     panel.weight.setValue(0.0)  # no hold
     after = held_frames(doc)
-    assert after[round(second.source, 3)] < before[round(second.source, 3)] - 4
+    # (weight 0 removes the hold: issue 17)
+    assert after.get(round(second.source, 3), 0) < before[round(second.source, 3)] - 4
     assert after[round(first.source, 3)] == before[round(first.source, 3)]
-    assert f"{after[round(second.source, 3)]} frames" in panel.length.text()
+    if round(second.source, 3) in after:
+        assert f"{after[round(second.source, 3)]} frames" in panel.length.text()
 
 
 def test_insert_hold_at_a_picked_pose_lasts_the_asked_frames(window, qtbot):
@@ -473,7 +476,8 @@ def test_export_writes_the_edited_timing_at_the_chart_rate(window, tmp_path):
     data = json.loads(path.read_text())
     jsonschema.validate(data, SCHEMA)
     t = np.asarray(data["retimed"]["t"])
-    np.testing.assert_allclose(t, doc.chart_times())
+    # the frames of the result, which the inserted hold made longer (issue 17)
+    np.testing.assert_allclose(t, frame_times(0.0, doc.result.end, doc.chart_fps))
     src = np.asarray(data["retimed"]["source_t"])
     np.testing.assert_allclose(src, doc.result.warp(t))
     assert np.sum(np.abs(src - doc.timing.inserted[0][0]) < 1e-9) == 9  # the inserted hold

@@ -710,7 +710,12 @@ def _pin(
         return times, warp, holds
     sources = np.clip(np.array([src for _, src in inside]), warp[0], warp[-1])
     shows = _output_times_of(sources, times, warp)
-    xs, ys = resolve_pins([t for t, _ in inside], shows.tolist(), start, end, gap)
+    # the holds' edges stay where they are (so every hold keeps its frames) unless a pin
+    # contradicts them: they go in first, as pins of themselves, and later pins win
+    edges = [t for h in holds for t in (h.start, h.end) if start + gap < t < end - gap]
+    xs, ys = resolve_pins(
+        [*edges, *(t for t, _ in inside)], [*edges, *shows.tolist()], start, end, gap
+    )
     from scipy.interpolate import PchipInterpolator  # on first need: a slow import
 
     with np.errstate(over="ignore", divide="ignore"):  # denormal slopes: pchip's slope is 0 then
