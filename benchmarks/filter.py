@@ -3,8 +3,9 @@
     python benchmarks/filter.py [--quick]
 
 N samples at 120 Hz, σs = 0.2 s (W = 145 taps), D = 2 (a sketch) and D = 93 (a 31-joint pose).
-For each size: milliseconds per call of the paper's filter (ease 0) and of the default filter
-(ease 0.06 s: point-reflected ends, path-gated distances, the ease stage), nanoseconds per
+For each size: milliseconds per call of the paper's filter (ease, exaggeration and accent 0)
+and of the default filter (everything on: point-reflected ends, path-gated distances, the
+cartoon shaping stage — holds, eases, accents, resting ends), nanoseconds per
 (sample, neighbour) pair of the plain filter, peak extra memory of the default filter
 (tracemalloc, which sees numpy's buffers), and the plain filter's speed-up over a per-sample
 Python loop of Eq. (2) measured in this same run (on the sizes where that loop finishes in
@@ -22,11 +23,13 @@ from dataclasses import replace
 
 import numpy as np
 
-from holdframe.core.bilateral import FilterParams, ease_warp, retime
+from holdframe.core.bilateral import FilterParams, retime
 from holdframe.core.trajectory import Trajectory
 
 RATE = 120.0
 SIGMA_S = 0.2
+#: The paper's filter as Holdframe first had it.
+PLAIN = {"ease": 0.0, "exaggeration": 0.0, "accent": 0.0}
 
 
 def motion(n: int, dim: int, seed: int = 0) -> Trajectory:
@@ -85,21 +88,23 @@ def main() -> None:
     args = ap.parse_args()
     sizes = [1_000, 10_000, 100_000] + ([] if args.quick else [1_000_000])
     sketch = motion(5_000, 2)
-    eased = FilterParams(SIGMA_S, sigma_v=25.0)
-    plain = replace(eased, ease=0.0)
+    eased = FilterParams(SIGMA_S, sigma_v=25.0)  # the defaults: everything on
+    plain = replace(eased, **PLAIN)
+    no_shaping = replace(eased, ease=1e-9, exaggeration=0.0, accent=0.0, ends="continue")
     ms = best_of(lambda: retime(sketch, eased), 20) * 1e3
     ms_plain = best_of(lambda: retime(sketch, plain), 20) * 1e3
-    grid = retime(sketch, eased)
-    stage = best_of(lambda: ease_warp(sketch, grid.grid_t, grid.grid_warp, eased.ease), 20) * 1e3
+    ms_kernel = best_of(lambda: retime(sketch, no_shaping), 20) * 1e3
     print(
-        f"5,000-sample 2-D sketch: {ms:.2f} ms per call with the default ease "
-        f"(target ≤ 8 ms); {ms_plain:.2f} ms with ease 0; the ease stage alone {stage:.2f} ms\n"
+        f"5,000-sample 2-D sketch: {ms:.2f} ms per call with everything on (target ≤ 8 ms), "
+        f"{ms / ms_plain:.2f}× the paper's filter in this run ({ms_plain:.2f} ms); the cartoon "
+        f"kernel with the shaping stage idle {ms_kernel:.2f} ms, so the stage takes "
+        f"≈ {ms - ms_kernel:.2f} ms\n"
     )
     half = math.ceil(3 * SIGMA_S * RATE - 1e-9)
     width = 2 * half + 1
     print(f"σs = {SIGMA_S} s at {RATE:g} Hz: W = {width} taps\n")
     print(
-        "| D | N | ms / call, ease 0 | ms / call, default | ns / pair | peak extra memory | "
+        "| D | N | ms / call, paper's | ms / call, default | ns / pair | peak extra memory | "
         "input size | vs Python loop |"
     )
     print("|---|---|---|---|---|---|---|---|")
@@ -107,7 +112,7 @@ def main() -> None:
         for n in sizes:
             traj = motion(n, dim)
             eased = FilterParams(SIGMA_S, sigma_v=25.0 if dim == 2 else 20.0)
-            params = replace(eased, ease=0.0)
+            params = replace(eased, **PLAIN)
             repeats = 5 if n <= 10_000 else (3 if n <= 100_000 else 1)
             retime(traj, params)  # warm-up
             seconds = best_of(lambda traj=traj, params=params: retime(traj, params), repeats)

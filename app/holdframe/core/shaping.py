@@ -478,19 +478,27 @@ def _steps_to_fit(weight: FloatArray, label: IntArray, lengths: FloatArray) -> F
     if not np.any(heavy & (np.abs(lengths - have) > 1e-9)):
         return out
     top = segment_max(weight, label)
-    # κ in (−1/top, ∞): shorter with larger κ; bisection on a bounded transform of κ
+    # κ in (−1/top, ∞): Σ 1/(1 + κ w) falls and is convex in κ, so Newton's steps from below
+    # the root rise to it; a step past the bracket (from above) is halved back into it
     lo = np.where(top > 0, -1.0 / np.maximum(top, 1e-300) * (1 - 1e-9), 0.0)
-    hi = np.full(count, 1e6)
+    hi = np.full(count, 1e9)
+    kappa = np.zeros(count)
     rows = heavy[label]
-    for _ in range(60):
-        mid = np.where(np.isfinite(hi), 0.5 * (lo + hi), lo + 1.0)
-        got = np.bincount(
-            label[rows], weights=1.0 / (1.0 + mid[label[rows]] * weight[rows]), minlength=count
-        )
-        longer = got > lengths  # too long: κ up
-        lo = np.where(longer, mid, lo)
-        hi = np.where(longer, hi, mid)
-    kappa = 0.5 * (lo + hi)
+    sub, w = label[rows], weight[rows]
+    for _ in range(40):
+        denom = 1.0 + kappa[sub] * w
+        got = np.bincount(sub, weights=1.0 / denom, minlength=count)
+        slope = -np.bincount(sub, weights=w / (denom * denom), minlength=count)
+        error = got - lengths
+        longer = error > 0
+        lo = np.where(longer, np.maximum(lo, kappa), lo)
+        hi = np.where(longer, hi, np.minimum(hi, kappa))
+        if np.all(np.abs(error[heavy]) <= 1e-9 * np.maximum(lengths[heavy], 1.0)):
+            break
+        step = np.divide(error, slope, out=np.zeros(count), where=slope < 0)
+        kappa = kappa - step
+        outside = (kappa <= lo) | (kappa >= hi)
+        kappa = np.where(outside, 0.5 * (lo + np.minimum(hi, lo + 1e6)), kappa)
     fitted = 1.0 / (1.0 + kappa[label] * weight)
     total = np.bincount(label, weights=fitted, minlength=count)
     fitted *= np.divide(lengths, total, out=np.ones(count), where=total > 0)[label]
