@@ -130,7 +130,7 @@ def zig_zag(
     for k in range(legs):
         tilt = half if k % 2 == 0 else -half
         pts.append(pts[-1] + leg_px * np.array([np.cos(tilt), np.sin(tilt)]))
-    return polyline_at_speed(np.array(pts) + [100.0, 300.0], speed, seed, **kw)
+    return polyline_at_speed(np.array(pts) + np.array([100.0, 300.0]), speed, seed, **kw)
 
 
 def loop(
@@ -151,7 +151,8 @@ def loop(
 
 
 def chart(at, start: float, end: float, fps: float = 24.0, phase: float = 0.0) -> np.ndarray:
-    """Spacing (px moved) of each frame at ``fps`` from ``start`` (+ ``phase`` frames) to ``end``."""
+    """Spacing (px moved) of each frame at ``fps`` from ``start`` (+ ``phase`` frames) to
+    ``end``."""
     t = np.arange(start + phase / fps, end + 1e-9, 1 / fps)
     return np.linalg.norm(np.diff(at(t), axis=0), axis=1)
 

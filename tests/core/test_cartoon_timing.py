@@ -405,7 +405,7 @@ def test_edits_that_name_nothing_are_one_line_errors(edits, message):
 
 
 def test_holds_report_lists_extremes_and_holds_a_pipeline_can_weight():
-    traj, result, extremes, hold = pause_and_hold(0.5, 0)
+    _, result, extremes, hold = pause_and_hold(0.5, 0)
     report = holds_report(result, extremes=extremes, fps=FPS)
     assert [r["start"] for r in report] == sorted(r["start"] for r in report)
     assert {r["kind"] for r in report} <= {"hold", "extreme"}
@@ -459,7 +459,8 @@ def test_many_pins_apply_to_a_motion_and_keep_its_promises():
     result = retime(traj)
     rng = np.random.default_rng(1)
     out_t = np.sort(rng.uniform(traj.start, traj.end, 2_000))
-    pins = tuple(zip(out_t.tolist(), np.sort(rng.uniform(0, traj.end, 2_000)).tolist()))
+    sources = np.sort(rng.uniform(0, traj.end, 2_000))
+    pins = tuple(zip(out_t.tolist(), sources.tolist(), strict=True))
     out = apply_timing(
         traj, result.grid_t, result.grid_warp, TimingEdits(pins=pins), extremes=extreme_times(traj)
     )

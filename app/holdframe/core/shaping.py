@@ -294,7 +294,7 @@ def turn_profile(grid: FloatArray, poses: FloatArray, speed_scale: float) -> Flo
     """
     m = len(grid)
     h = float(grid[1] - grid[0]) if m > 1 else 1.0
-    reach = max(1, int(round(TURN_WINDOW / h)))
+    reach = max(1, round(TURN_WINDOW / h))
     out = np.zeros(m)
     if m <= 2 * reach + 1 or speed_scale <= 0:
         return out
@@ -749,7 +749,7 @@ def _accent(
     m = len(warp) - 1
     count = int(label.max()) + 1
     steps = 1.0 / factor
-    free = ~fixed & (factor >= 1.0)  # what gives the accents their time
+    free = ~fixed & ~held & (factor >= 1.0)  # what gives the accents their time
     extra = np.bincount(label, weights=steps - 1.0, minlength=count)
     room = np.bincount(label, weights=free.astype(np.float64), minlength=count)
     # each free interval of a move gives an equal share, at most half its own time
@@ -819,7 +819,7 @@ def _caps(
         cap = np.minimum(cap, _ease_cap(dist, label, pace, own, zone, depth))
         any_cap = True
     if shape.ends == "rest":
-        reach = max(1, int(round(END_REACH / h)))
+        reach = max(1, round(END_REACH / h))
         for first, dist in ((0, mid), (m - 1, mid[-1] + 0.5 * h - mid)):
             if held[first]:
                 continue  # the motion already rests there
@@ -850,9 +850,9 @@ def _ease_cap(
 ) -> FloatArray:
     """pace · 2^(d/`HALVING_TIME` − n) for intervals ``dist`` seconds from a hold.
 
-    n is ``halvings`` (per move), shallower where the ease would not reach the move's ``own`` pace within
-    its ``zone`` (halvings), never below `MIN_HALVINGS`; a move that cannot fit even those
-    eases from a faster pace.
+    n is ``halvings`` (per move), shallower where the ease would not reach the move's ``own``
+    pace within its ``zone`` (halvings), never below `MIN_HALVINGS`; a move that cannot fit
+    even those eases from a faster pace.
     """
     climb = np.log2(np.maximum(own / np.maximum(pace, 1e-300), 1.0))
     room = zone - climb

@@ -308,9 +308,7 @@ def names(hold: Hold, source: float, grid_t=None, warp=None) -> bool:
     return lo - 1e-9 <= source <= hi + 1e-9 or abs(source - hold.source) <= NAME_TOLERANCE
 
 
-def _named(
-    holds: list[Hold], source: float, grid_t=None, warp=None
-) -> int | None:
+def _named(holds: list[Hold], source: float, grid_t=None, warp=None) -> int | None:
     """Index of the hold ``source`` names (the nearest by its extreme if several), or None."""
     best, gap = None, math.inf
     for i, hold in enumerate(holds):
@@ -458,7 +456,7 @@ def _pieces(
         weight = weight_for.get(i, 1.0)
         if weight == 1.0:
             continue
-        if hold.length < frame and weight > 1.0 or hold.length <= 0:
+        if (hold.length < frame and weight > 1.0) or hold.length <= 0:
             if weight > 1.0:  # exaggerate a passing extreme: hold it, in whole frames
                 length = round((weight - 1.0) * EXTREME_HOLD_FRAMES) * frame
                 at = _output_time_of(hold.source, grid_t, warp)
