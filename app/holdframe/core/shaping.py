@@ -1,27 +1,32 @@
 """Cartoon timing on top of the bilateral warp: clear holds, deep eases, accents, snappy moves.
 
 The bilateral filter (`core.bilateral`) makes a warp t'(t) that lingers where poses cluster.
-This stage shapes it the way an animator times a shot, without ever leaving the drawn path:
+This stage shapes it the way an animator times a shot, without ever leaving the drawn path.
+Speeds are measured along the path with a resting hand's tremor left out (`Source`).
 
 1. **Holds and moves.** The output rests (a *hold*) where it moves slower than `HOLD_SPEED` of
-   its typical moving speed for at least `MIN_HOLD`; everything between holds is a *move*.
-   Speeds are measured on a de-trembled path (the poses smoothed over `TREMOR_SIGMA`), so the
-   tremor of a resting hand does not count as motion.
-2. **No pops.** Within each move the warp's slope dt'/dt is smoothed (a Gaussian of σe, cut at
-   the move's ends) and the move's own time is kept. Smoothing the *slope* rather than the
-   spacing keeps the drawing's own speed (x'(t') · dt'/dt): a flick stays a flick.
-3. **Holds grow** by `HOLD_GAIN` · exaggeration of their length, the time taken from the moves
-   beside them (each played at most `MAX_SQUEEZE` times faster).
-4. **Eases, accents, ends.** Within each move the speed is capped: near a hold by
-   V · 2^(d/`HALVING_TIME` − n), d the time to the hold, so the spacing roughly halves every
-   frame (24 fps) into a hold and doubles out of it, and the frame touching the hold moves about
-   1.44 · 2⁻ⁿ of the typical spacing (n = `EASE_HALVINGS` · exaggeration); at a turn by
-   m(θ) × the local cruising speed (`accent_factor`); at the ends too when they rest. Then the
-   move's speed is scaled up until it covers its path in its time again (exactly).
+   its typical speed, or shows nothing but a drawn rest, for at least `MIN_HOLD`; everything
+   between holds is a *move*.
+2. **Time.** Holds grow by `HOLD_GAIN` · exaggeration of what the filter made of them (an
+   exact drawn rest — a key held so many frames, a recorded pause — keeps its length), the
+   time taken from the moves beside them, fast stretches first (`_budget`): a long move is
+   never played more than `MAX_MOVE_SQUEEZE` times faster than drawn, and a short one (a
+   flick, drawn moving for at most `SHORT_MOVE` s) keeps its drawn time and is played at its
+   drawn rate where it moves (`_as_drawn`): squeezed, or unevenly, a flick's one fast frame
+   pops.
+3. **Spacing.** Within each long move the spacing is smoothed (σe; `_smooth_spacing`): no speed
+   spikes. Then it is capped: near a hold by V · 2^(d/`HALVING_TIME` − n), d the time to the
+   hold, so the spacing halves every frame (24 fps) into a hold and doubles out of it and the
+   frame touching it moves about 1.44 · 2⁻ⁿ of V (n = `EASE_HALVINGS` · exaggeration; V a share
+   of the typical speed, `EASE_PACE`); at an end that rests the same way from its first
+   frame's pace. What the caps take goes back to the move's fast stretches nearby
+   (`_capped`), each move covering its path in its time again, exactly.
+4. **Accents** (`_accent`, last): where the original turns sharply the output lingers 1/m(θ)
+   times longer (`accent_factor`), the rest of the move (not its eases) a little faster.
 
 Every step moves only *where along the drawn path* the output is at each time, and keeps each
-move's start and end, so the result is again a non-decreasing warp of the original: every pose
-stays on the path (P1), the ends stay put (P2) and time never runs backwards (P3).
+segment's start and end, so the result is again a non-decreasing warp of the original: every
+pose stays on the path (P1), the ends stay put (P2) and time never runs backwards (P3).
 """
 
 from __future__ import annotations
@@ -83,8 +88,6 @@ PACE_SIGMA = 0.1
 BORROW_REACH = 0.25
 #: A move's cruising speed, which its eases slow from: this quantile of its speeds.
 CRUISE_QUANTILE = 0.9
-#: Cruising speed around a turn: the fastest output speed within this many seconds of it.
-CRUISE_REACH = 0.1
 #: How quickly the accent deepens past `ACCENT_FROM_DEGREES` (an exponent below 1: quickly).
 ACCENT_CURVE = 0.35
 #: Turns gentler than this many degrees get no accent (a hand never draws quite straight).
@@ -317,12 +320,6 @@ def accent_factor(turn: FloatArray, accent: float) -> FloatArray:
     low = math.sin(math.radians(ACCENT_FROM_DEGREES) / 2)
     sharp = np.clip((turn - low) / (1.0 - low), 0.0, 1.0) ** ACCENT_CURVE
     return np.clip(1.0 - accent * ACCENT_DEPTH * sharp, 0.05, 1.0)
-
-
-def sliding_max(values: FloatArray, reach: int) -> FloatArray:
-    """The largest of ``values`` within ``reach`` places of each (ends included)."""
-    padded = np.concatenate([np.full(reach, -np.inf), values, np.full(reach, -np.inf)])
-    return np.lib.stride_tricks.sliding_window_view(padded, 2 * reach + 1).max(axis=1)
 
 
 def _holds(resting: NDArray[np.bool_], h: float) -> tuple[IntArray, IntArray]:
