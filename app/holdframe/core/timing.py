@@ -638,9 +638,9 @@ def _resample(
 ) -> tuple[FloatArray, FloatArray]:
     """The edited warp t'(h(t)) on new output times: the knots of h and the images of the old
     grid's points (strictly increasing)."""
-    rising = np.r_[True, np.diff(old_y) > 0]
-    # where h rises, each old grid point has one new time (in a flat piece, an insert, none)
-    keep = rising & np.r_[np.diff(new_x) > 0, True]
+    # each old grid point's new time: where h first reaches it (a flat piece, an insert, holds
+    # one old time for a while: it maps to the piece's start)
+    keep = np.r_[True, np.diff(old_y) > 0]
     x_of = np.interp(grid_t, old_y[keep], new_x[keep])
     times = np.union1d(new_x, x_of)
     step = (times[-1] - times[0]) * KNOT_GAP
