@@ -830,7 +830,9 @@ def _sample_times(original: Trajectory, result, timed: TimedWarp) -> FloatArray:
     times = np.union1d(times, timed.grid_t[[0, -1]])
     from holdframe.core.limits import MIN_TIME_STEP
 
-    return times[np.r_[True, np.diff(times) >= MIN_TIME_STEP]]
+    times = times[np.r_[True, np.diff(times) >= MIN_TIME_STEP]]
+    times[-1] = timed.grid_t[-1]  # (the end itself, not a sample a hair before it)
+    return times
 
 
 def _rising(values: FloatArray, at: FloatArray) -> tuple[FloatArray, FloatArray]:
