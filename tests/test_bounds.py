@@ -47,10 +47,17 @@ def test_a_tiny_chart_rate_is_one_line_and_writes_nothing(tmp_path, fps):
 
 def test_the_lowest_chart_rate_is_accepted_and_its_result_reads_back(tmp_path):
     out = tmp_path / "out.json"
-    status, err = cli("retime", stroke_with_chart_rate(tmp_path, limits.MIN_CHART_FPS), "-o", out)
+    path = stroke_with_chart_rate(tmp_path, limits.MIN_CHART_FPS)
+    data = json.loads(path.read_text())
+    data["timing"] = {"chart_fps": limits.MIN_CHART_FPS, "pins": [[1.0, 1.1]]}
+    path.write_text(json.dumps(data))
+    status, err = cli("retime", path, "-o", out)
     assert status == 0, err
     back = load_timed_path(out)
     assert np.isfinite(back.retimed.points).all() and np.isfinite(back.source_t).all()
+    # held frames of a day each: the shot would outlast any time a motion may have
+    status, err = cli("retime", stroke_with_chart_rate(tmp_path, limits.MIN_CHART_FPS), "-o", out)
+    assert_one_line_error(status, err, "choose a higher chart rate")
 
 
 def test_the_chart_rates_the_panel_offers_and_the_schema_are_within_the_limits():

@@ -374,9 +374,7 @@ def read(path: str | Path, explicit: str | None = None) -> Any:
     return fmt.read(text, "stdin" if str(path) == "-" else str(path))
 
 
-def write(
-    export: Export | SceneExport, path: str | Path, explicit: str | None = None
-) -> Format:
+def write(export: Export | SceneExport, path: str | Path, explicit: str | None = None) -> Format:
     """Write ``export`` (one track, or a `SceneExport` of several) to ``path`` in
     ``explicit``'s format or the one its suffix names."""
     fmt = writer_for(path, explicit)

@@ -24,6 +24,7 @@ from PySide6.QtWidgets import (
     QGroupBox,
     QHBoxLayout,
     QLabel,
+    QSizePolicy,
     QSlider,
     QSpinBox,
     QStackedWidget,
@@ -434,8 +435,11 @@ class MethodControls(QWidget):
     def _make(self, p: Param, space: str) -> QWidget:
         if p.choices:
             box = QComboBox()
+            # its own height, never squeezed by a short panel (the panel scrolls instead)
+            box.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
             for c in p.choices:
                 box.addItem(c, c)
+            box.setMinimumHeight(box.minimumSizeHint().height())
             box.currentIndexChanged.connect(
                 lambda i, p=p, box=box: self.doc.set_method_params(
                     self.name, p.key, **{p.key: box.itemData(i)}
@@ -583,6 +587,7 @@ class FilterPanel(QWidget):
         box = QGroupBox("Method")
         outer = QVBoxLayout(box)
         self.method_box = QComboBox()
+        self.method_box.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
         for name, spec in METHODS.items():
             self.method_box.addItem(spec.label, name)
         self.method_box.setToolTip(
