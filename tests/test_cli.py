@@ -69,6 +69,12 @@ def test_retime_options_reach_the_filter(tmp_path):
         "0.1",
         "--ease",
         "0.12",
+        "--exaggeration",
+        "1.5",
+        "--accent",
+        "0.25",
+        "--ends",
+        "loop",
     )
     assert proc.returncode == 0, proc.stderr
     assert json.loads(out.read_text())["filter"] == {
@@ -78,7 +84,27 @@ def test_retime_options_reach_the_filter(tmp_path):
         "passes": 2,
         "strength": 0.5,
         "ease": 0.12,
+        "exaggeration": 1.5,
+        "accent": 0.25,
+        "ends": "loop",
     }
+
+
+def test_a_filter_written_before_cartoon_timing_replays_as_it_was_made(tmp_path):
+    """A ``filter`` without exaggeration, accent and ends means 0, 0 and "continue"."""
+    made = tmp_path / "made.json"
+    options = ["--exaggeration", "0", "--accent", "0", "--ends", "continue"]
+    assert run("retime", asset("examples/stroke.json"), "-o", made, *options).returncode == 0
+    data = json.loads(made.read_text())
+    for key in ("exaggeration", "accent", "ends"):
+        del data["filter"][key]
+    old = tmp_path / "old.json"
+    old.write_text(json.dumps(data))
+    again = tmp_path / "again.json"
+    assert run("retime", old, "-o", again).returncode == 0
+    replayed = json.loads(again.read_text())
+    assert replayed["filter"]["exaggeration"] == 0 and replayed["filter"]["ends"] == "continue"
+    assert replayed["retimed"]["source_t"] == data["retimed"]["source_t"]
 
 
 def test_ease_defaults_on_and_a_file_without_it_replays_without_it(tmp_path):

@@ -85,6 +85,17 @@ def test_the_schema_ranges_are_the_limits_the_code_enforces():
     assert f["passes"]["maximum"] == MAX_PASSES
     assert f["strength"]["maximum"] == MAX_STRENGTH
     assert f["ease"]["maximum"] == MAX_EASE
+    from holdframe.core import limits
+
+    assert (f["exaggeration"]["minimum"], f["exaggeration"]["maximum"]) == (
+        limits.EXAGGERATION_MIN,
+        limits.EXAGGERATION_MAX,
+    )
+    assert (f["accent"]["minimum"], f["accent"]["maximum"]) == (
+        limits.ACCENT_MIN,
+        limits.ACCENT_MAX,
+    )
+    assert f["ends"]["enum"] == list(limits.ENDS_CHOICES)
     # every method's settings (editor) and parameters (report): the ranges of its controls
     for name, spec in METHODS.items():
         for schema in (TIMED["$defs"][f"settings-{name}"], COMPARISON["$defs"][f"params-{name}"]):

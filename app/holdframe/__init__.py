@@ -30,6 +30,7 @@ _API = {
     "Capture": "holdframe.api",
     "read": "holdframe.api",
     "read_scene": "holdframe.api",
+    "holds": "holdframe.api",
     "write": "holdframe.api",
     "batch": "holdframe.api",
     "HoldframeError": "holdframe.core.errors",

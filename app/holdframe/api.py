@@ -334,6 +334,60 @@ def read(path: str | bytes | Path, format: str | None = None) -> Any:
 
 
 @args.checked
+def holds(
+    t: ArrayLike | Capture,
+    points: ArrayLike | None = None,
+    *,
+    sigma_s: float = 0.15,
+    sigma_v: float | None = None,
+    passes: int = 1,
+    strength: float = 1.0,
+    chart_fps: float = 24.0,
+    **options: Any,
+) -> list[dict[str, Any]]:
+    """The extreme poses and holds of a motion's retiming, in output order.
+
+    A pipeline weights holds by naming them: a ``timing.weights`` entry names a hold by its
+    ``source`` time, or any time from ``source_start`` to ``source_end``.
+
+    Parameters
+    ----------
+    t, points : array_like, or a Capture
+        As for `retime` (seconds; space units).
+    sigma_s, sigma_v, passes, strength, **options
+        The filter's settings, as for `retime`.
+    chart_fps : float, optional
+        Frames per second of the timing chart that ``frames`` counts in.
+
+    Returns
+    -------
+    list of dict
+        One per extreme and hold: ``kind`` (``"hold"``: the result rests there; ``"extreme"``:
+        it passes the pose without resting), ``source``, ``source_start``, ``source_end``
+        (original times, s), ``start``, ``end`` (output times, s), ``frames`` and ``weight``.
+
+    Examples
+    --------
+    >>> import numpy as np, holdframe
+    >>> t = np.linspace(0.0, 2.0, 241)
+    >>> found = holdframe.holds(t, np.c_[100 * np.sin(np.pi * t), 0 * t], sigma_s=0.2)
+    >>> sorted({h["kind"] for h in found}) <= ["extreme", "hold"], found[0]["source"]
+    (True, 0.0)
+    """
+    t, points, capture = _motion(t, points)
+    sigma_s, sigma_v, passes, strength, _fps, options = _filter_args(
+        sigma_s, sigma_v, passes, strength, None, options
+    )
+    chart_fps = args.number(chart_fps, "chart_fps")
+    from holdframe.scene.model import check_chart_fps
+    from holdframe.scene.pipeline import holds as track_holds
+
+    traj = Trajectory(t, points, field="input")
+    settings = dict(sigma_s=sigma_s, sigma_v=sigma_v, passes=passes, strength=strength, **options)
+    return track_holds(_track(traj, settings, capture), check_chart_fps(chart_fps))
+
+
+@args.checked
 def read_scene(path: str | Path) -> Any:
     """Read a scene of tracks from a timed-path file of any version or a BVH capture.
 

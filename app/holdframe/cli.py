@@ -4,6 +4,7 @@
     holdframe retime IN -o OUT [options]  retime a motion file (timed-path JSON or BVH)
     holdframe simulate SCENE -o OUT.json  record a rigid-body simulation (and retime it)
     holdframe compare IN -o REPORT.json   every method on one motion, measured alike
+    holdframe holds IN                    the extremes and holds of every track, as JSON lines
     holdframe batch IN... -o OUTDIR       retime many files (folders expanded), locally or on Dask
 
 Bad input exits with status 2 and one line on stderr: ``holdframe: error: <what is wrong>``.
@@ -269,6 +270,21 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="METHOD.KEY=VALUE",
         help="a method's parameter, e.g. --set cartoon.amount=2 (repeatable)",
     )
+    holds = sub.add_parser(
+        "holds",
+        help="list the extremes and holds of a motion, as JSON lines",
+        description="Retime every track of IN (or --track NAME) and print one JSON object per "
+        "extreme pose and hold of its result, in output order: track, kind ('hold': it rests "
+        "there; 'extreme': it passes the pose without resting), source (the original time, s, "
+        "that a timing.weights entry names; any time from source_start to source_end names it "
+        "too), start and end (output times, s), frames (at the chart rate) and weight.",
+    )
+    holds.add_argument("input", metavar="IN", help="timed-path JSON or BVH, or - for stdin")
+    holds.add_argument("--track", metavar="NAME", help="only this track (default: every track)")
+    holds.add_argument(
+        "-o", "--output", metavar="OUT", default="-", help="where the lines go (default stdout)"
+    )
+    add_filter_options(holds)
     _add_batch_parser(sub)
     return parser
 
@@ -432,7 +448,7 @@ def cmd_retime(args: argparse.Namespace) -> int:
     for track in tracks:
         edits_allowed(track)
         _check_budget(track, args.fps)  # before any work
-    results = {t.id: evaluate(t, scene.chart_fps).result for t in tracks}
+    results = {t.id: evaluate(t, scene.chart_fps, strict=True).result for t in tracks}
     from dataclasses import replace
 
     scene = replace(scene, tracks=tuple(tracks))
@@ -575,6 +591,27 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_holds(args: argparse.Namespace) -> int:
+    """Print the extremes and holds of every track (or one) as JSON lines."""
+    import json
+
+    from holdframe.core.timed_path import write_text_atomic
+    from holdframe.scene.file import read_scene
+    from holdframe.scene.pipeline import edits_allowed, holds
+
+    refuse_overwriting_inputs([args.input], args.output)
+    scene = read_scene(args.input).scene
+    tracks = [scene.named(args.track)] if args.track else list(scene.tracks)
+    lines = []
+    for track in tracks:
+        track = _apply_options(track, args)
+        edits_allowed(track)
+        for item in holds(track, scene.chart_fps):
+            lines.append(json.dumps({"track": track.name, **item}, allow_nan=False))
+    write_text_atomic(args.output, "".join(line + "\n" for line in lines))
+    return 0
+
+
 def _finite_or_none(value: float) -> float | None:
     """``value``, or None (JSON null) when it is NaN: a figure that does not apply."""
     return None if math.isnan(value) else value
@@ -589,6 +626,7 @@ def cmd_edit(file: str | None) -> int:
 
 
 COMMANDS = {
+    "holds": cmd_holds,
     "retime": cmd_retime,
     "simulate": cmd_simulate,
     "compare": cmd_compare,

@@ -235,7 +235,8 @@ def test_comparison_view_shows_every_method_measured_alike(window, qtbot):
     assert by_name["cartoon"][1] != "0"
     # it follows the document
     window.doc.set_method_params("cartoon", "amount", amount=3.0)
-    qtbot.waitUntil(lambda: window.compare_window.report["cartoon"].params["amount"] == 3.0)
+    window.compare_window.wait_until_done()  # its refresh, however long it takes: no clock
+    assert window.compare_window.report["cartoon"].params["amount"] == 3.0
     window.compare_window.close()
 
 

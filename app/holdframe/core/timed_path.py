@@ -271,7 +271,9 @@ def _filter_params(obj: Any) -> FilterParams | None:
     """The animation bilateral filter's settings; None for another known method's.
 
     A ``filter`` without ``ease`` was written before the ease existed: it means ease 0, the
-    filter it was made with, so the file replays as it did.
+    filter it was made with, so the file replays as it did. Likewise a ``filter`` without
+    ``exaggeration``, ``accent`` or ``ends`` was written before cartoon timing: 0, 0 and
+    "continue", the timing it was made with.
     """
     if not isinstance(obj, dict):
         raise HoldframeError("filter: must be an object")
@@ -289,6 +291,9 @@ def _filter_params(obj: Any) -> FilterParams | None:
         if key in obj:
             kwargs[key] = obj[key]
     kwargs["ease"] = obj.get("ease", 0.0)
+    kwargs["exaggeration"] = obj.get("exaggeration", 0.0)
+    kwargs["accent"] = obj.get("accent", 0.0)
+    kwargs["ends"] = obj.get("ends", "continue")
     sigma_v = obj.get("sigma_v")
     if obj.get("sigma_v_auto") is True or sigma_v in (None, "auto"):
         kwargs["sigma_v"] = None
@@ -398,6 +403,9 @@ def filter_json(params: FilterParams, auto_sigma_v: bool = False) -> dict[str, A
         "passes": int(params.passes),
         "strength": float(params.strength),
         "ease": float(params.ease),
+        "exaggeration": float(params.exaggeration),
+        "accent": float(params.accent),
+        "ends": str(params.ends),
     }
     if out["sigma_v"] is None:
         out["sigma_v"] = "auto"

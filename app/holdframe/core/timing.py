@@ -1003,7 +1003,10 @@ def timing_from_json(obj: object) -> tuple[TimingEdits, float]:
     for i, (out_t, source) in enumerate(_pairs(obj.get("pins", []), "timing.pins")):
         where = f"timing.pins[{i}]"
         pins.append((_number(out_t, f"{where}[0]"), _number(source, f"{where}[1]")))
-    edits = TimingEdits(tuple(weights), tuple(inserted), tuple(pins))
+    keep = obj.get("keep_duration", False)
+    if not isinstance(keep, bool):
+        raise HoldframeError(f"timing.keep_duration: must be true or false, got {str(keep)[:40]!r}")
+    edits = TimingEdits(tuple(weights), tuple(inserted), tuple(pins), keep_duration=keep)
     return edits, fps
 
 
@@ -1014,6 +1017,7 @@ def timing_json(edits: TimingEdits, chart_fps: float) -> dict:
         "weights": [[float(s), float(w)] for s, w in edits.weights],
         "inserted": [[float(s), int(n)] for s, n in edits.inserted],
         "pins": [[float(t), float(s)] for t, s in edits.pins],
+        "keep_duration": bool(edits.keep_duration),
     }
 
 

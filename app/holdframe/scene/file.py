@@ -333,6 +333,9 @@ def settings_from_timed_path(doc: TimedPath) -> tuple[dict[str, dict[str, Any]],
                 "passes": f.passes,
                 "strength": f.strength,
                 "ease": f.ease,
+                "exaggeration": f.exaggeration,
+                "accent": f.accent,
+                "ends": f.ends,
             }
         )
     return settings, chosen

@@ -23,7 +23,14 @@ import numpy as np
 from holdframe.core.errors import HoldframeError
 from holdframe.core.methods import MethodResult, method, run_method
 from holdframe.core.metrics import extreme_times
-from holdframe.core.timing import TIMING_KEY, Hold, timed_result, timing_json
+from holdframe.core.timing import (
+    TIMING_KEY,
+    Hold,
+    check_edits,
+    holds_report,
+    timed_result,
+    timing_json,
+)
 from holdframe.core.trajectory import CHART_FPS, FloatArray
 from holdframe.motion import RIGID, kind_extra
 from holdframe.scene.model import ABF, Track
@@ -60,19 +67,47 @@ def run_base(track: Track) -> MethodResult:
     return run_method(track.method, track.motion.trajectory, track.values)
 
 
-def apply_edits(track: Track, base: MethodResult, chart_fps: float = CHART_FPS) -> TrackResult:
+def apply_edits(
+    track: Track, base: MethodResult, chart_fps: float = CHART_FPS, strict: bool = False
+) -> TrackResult:
     """The track's result from its method's result ``base``: the timing edits applied when the
-    method is a retiming (other methods make new poses; edits do not apply to them)."""
+    method is a retiming (other methods make new poses; edits do not apply to them).
+
+    ``strict``: an edit entry that names no hold, extreme or time of the motion is a one-line
+    `HoldframeError` naming it (a file's or a script's edits; the editor's name what they
+    were made on).
+    """
     extremes = extreme_times(track.motion.trajectory)
     if not method(base.name).retimes:
         return TrackResult(track, base, base, (), extremes, chart_fps)
+    if strict and not track.timing.empty:
+        check_edits(
+            track.motion.trajectory,
+            base.grid_t,
+            base.grid_warp,
+            track.timing,
+            extremes=extremes,
+        )
     result, holds = timed_result(base, track.timing, extremes=extremes, fps=chart_fps)
     return TrackResult(track, base, result, tuple(holds), extremes, chart_fps)
 
 
-def evaluate(track: Track, chart_fps: float = CHART_FPS) -> TrackResult:
-    """The track's result: its method, then its timing edits."""
-    return apply_edits(track, run_base(track), chart_fps)
+def evaluate(track: Track, chart_fps: float = CHART_FPS, strict: bool = False) -> TrackResult:
+    """The track's result: its method, then its timing edits (``strict``: see `apply_edits`)."""
+    return apply_edits(track, run_base(track), chart_fps, strict)
+
+
+def holds(track: Track, chart_fps: float = CHART_FPS) -> list[dict[str, Any]]:
+    """The extremes and holds of the track's result, in output order, each a dict: ``kind``
+    ("hold" or "extreme"), ``source`` (the original time a weight names, s),
+    ``source_start``/``source_end``, ``start``/``end`` (output times, s), ``frames`` (at the
+    chart rate) and ``weight`` (`core.timing.holds_report`). Empty for a method that makes new
+    poses."""
+    base = run_base(track)
+    if not method(base.name).retimes:
+        return []
+    extremes = extreme_times(track.motion.trajectory)
+    return holds_report(base, extremes=extremes, edits=track.timing, fps=chart_fps)
 
 
 def edits_allowed(track: Track) -> None:

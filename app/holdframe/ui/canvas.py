@@ -955,7 +955,7 @@ class MotionCanvas(QWidget):
         if result is None:
             return None
         traj = track.motion.trajectory
-        local = float(np.clip(self.doc.playhead - track.offset, traj.start, traj.end))
+        local = float(np.clip(self.doc.playhead - track.offset, traj.start, result.end))
         pose = result.at(local)[0]
         angle = 0.0
         motion = track.motion

@@ -321,8 +321,20 @@ class Document(QObject):
         return self.path.name if self.path else "Untitled"
 
     def time_range(self) -> tuple[float, float]:
-        """Start and end of the scene timeline, seconds ((0, 0) without a motion)."""
-        return self.scene.time_range()
+        """Start and end of the scene timeline, seconds ((0, 0) without a motion): from the
+        earliest track start to the latest end of a track's result (a timing edit may lengthen
+        a shot), offsets included."""
+        spans = [self.track_span(t) for t in self.scene.tracks]
+        if not spans:
+            return 0.0, 0.0
+        return min(a for a, _ in spans), max(b for _, b in spans)
+
+    def track_span(self, track: Track) -> tuple[float, float]:
+        """Where a track's shown result starts and ends on the scene timeline, seconds."""
+        traj = track.motion.trajectory
+        result = self.track_result(track.id)
+        end = result.end if result is not None else traj.end
+        return traj.start + track.offset, end + track.offset
 
     def local_time(self, seconds: float | None = None) -> float:
         """Scene time ``seconds`` (default: the playhead) in the current track's own time."""
@@ -1025,9 +1037,10 @@ class Document(QObject):
         """Frame times of the timing chart in the current track's own time (every
         1/``chart_fps`` s from its start), seconds."""
         o = self.original
-        if o is None or o.end <= o.start:
+        end = self.result.end if self.result is not None else o.end if o is not None else 0.0
+        if o is None or end <= o.start:
             return np.zeros(0)
-        return frame_times(o.start, o.end, self.chart_fps)
+        return frame_times(o.start, end, self.chart_fps)
 
     def frame_of(self, seconds: float) -> int:
         """The chart frame nearest to scene time ``seconds`` (0 at the scene's start)."""

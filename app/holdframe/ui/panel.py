@@ -811,7 +811,7 @@ class FilterPanel(QWidget):
             title = "no warp: this method makes new poses"
         if self.warp_plot.titleLabel.text != title:
             self.warp_plot.setTitle(title, size="9pt")
-        self._fit_ranges(traj.start, traj.end)
+        self._fit_ranges(traj.start, max(traj.end, result.end))  # a lengthened shot shows whole
         self._move_playhead(doc.playhead)
         self._show_params()
         # not greyed within the change (a text layout, ≈ 1.5 ms): a moment later, if the new

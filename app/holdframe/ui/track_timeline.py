@@ -71,9 +71,8 @@ class TrackTimeline(QWidget):
         return list(reversed(self.doc.tracks))
 
     def bar_rect(self, row: int) -> QRectF:
-        track = self.rows()[row]
-        traj = track.motion.trajectory
-        x0, x1 = self.x_of(traj.start + track.offset), self.x_of(traj.end + track.offset)
+        start, end = self.doc.track_span(self.rows()[row])
+        x0, x1 = self.x_of(start), self.x_of(end)
         return QRectF(x0, RULER + row * ROW + 2, max(x1 - x0, 3.0), ROW - 4)
 
     def track_at(self, pos: QPointF) -> str | None:
