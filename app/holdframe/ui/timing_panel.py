@@ -28,6 +28,7 @@ from holdframe.core.timing import (
     MIN_HOLD_WEIGHT,
     TimingEdits,
 )
+from holdframe.sources.keyframes import hold_frames, hold_seconds
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.document import Document
 from holdframe.ui.key_strip import KeyStrip
@@ -236,7 +237,9 @@ class TimingPanel(QWidget):
         self.key_hold.setSuffix(" frames")
         self.key_hold.setToolTip("Hold this key for this many chart frames (0: no hold)")
         self.key_hold.setKeyboardTracking(False)
-        self.key_hold.valueChanged.connect(lambda n: self._set_key(hold=n / doc.chart_fps))
+        self.key_hold.valueChanged.connect(
+            lambda n: self._set_key(hold=hold_seconds(n, doc.chart_fps))
+        )
         self.key_hold.editingFinished.connect(doc.seal_edits)
         form.addRow("hold", self.key_hold)
         self.key_strip = KeyStrip(doc)
@@ -416,7 +419,7 @@ class TimingPanel(QWidget):
         i = self.key_index.value() - 1
         self.key_time.setValue(float(m.key_times[i]))
         self.key_time.setEnabled(i > 0)
-        self.key_hold.setValue(round(float(m.key_holds[i]) * self.doc.chart_fps))
+        self.key_hold.setValue(hold_frames(float(m.key_holds[i]), self.doc.chart_fps))
         for w in (self.key_index, self.key_time, self.key_hold):
             w.blockSignals(False)
         self.key_strip.selected = i
