@@ -360,17 +360,19 @@ def test_keyframe_times_drag_on_the_strip_type_a_hold_save_and_reopen(window, qt
     press_move_release(strip, start, [QPointF(strip.x_of(1.4), strip.height() / 2)])
     assert doc.motion.key_times[1] < doc.motion.key_times[2]
     doc.undo_stack.undo()
-    # type a hold of 12 frames for key 2
+    # type a hold of 12 frames for key 2: the key shows on its own frame and 11 more
     panel.key_index.setValue(2)
     panel.key_hold.setValue(12)
     m = doc.motion
-    assert m.key_holds[1] == pytest.approx(0.5)
+    assert m.key_holds[1] == pytest.approx(11 / 24)
     t = m.key_times[1]
-    np.testing.assert_allclose(doc.original.at(np.linspace(t, t + 0.5, 7)), [m.keys[1]] * 7)
+    held = doc.original.at(t + np.arange(12) / 24)
+    np.testing.assert_allclose(held, [m.keys[1]] * 12)
+    assert panel.key_hold.value() == 12  # and it reads back as typed
     path = tmp_path / "keys.json"
     assert window.save_to(path)
     stored = only_track(json.loads(path.read_text()))["keyframes"]
-    assert stored["times"][1] == pytest.approx(t) and stored["holds"][1] == pytest.approx(0.5)
+    assert stored["times"][1] == pytest.approx(t) and stored["holds"][1] == pytest.approx(11 / 24)
     window.new_document()
     assert window.open_file(path, ask=False)
     np.testing.assert_allclose(doc.motion.key_times, m.key_times)
