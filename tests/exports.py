@@ -78,7 +78,8 @@ def check_reads_back(path: Path, fmt: str) -> None:
         rows = list(csv.reader(text.splitlines()))
         assert len(rows) >= 3, "a header and at least two frames"
         assert all(len(row) == len(rows[0]) for row in rows)
-        assert all(math.isfinite(float(v)) for row in rows[1:] for v in row)
+        assert rows[0][0] == "track" and all(row[0] for row in rows[1:])
+        assert all(math.isfinite(float(v)) for row in rows[1:] for v in row[1:])
     elif fmt == "frames":
         lines = [line for line in text.splitlines() if not line.startswith("#")]
         assert len(lines) >= 2

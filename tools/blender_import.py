@@ -7,7 +7,10 @@ Run it with Blender (headless or not)::
 IN is a timed-path JSON file (``holdframe retime … -o IN.json``): an object "Holdframe sprite"
 gets one location key per frame (and a rotation key, for a rigid body) showing the retimed
 motion; sheet px map to Blender metres by --scale (default 0.01 m per px) on the front (XZ)
-plane, x right and y down → −Z, clockwise turns → +Y rotation. Or IN is a BVH file (``holdframe
+plane, x right and y down → −Z, clockwise turns → +Y rotation. A scene (version 2) makes one
+object per visible track, named after it, each at its offset on the one timeline (held at its
+first and last pose outside it); a capture track is left out (export it as BVH with
+``holdframe retime IN --track NAME -o capture.bvh``). Or IN is a BVH file (``holdframe
 retime capture.bvh -o IN.bvh``): Blender's own BVH importer makes the armature, one key per
 frame at the file's rate.
 
@@ -108,6 +111,33 @@ def _is_number(value: object) -> bool:
     return isinstance(value, int | float) and not isinstance(value, bool) and -1e308 < value < 1e308
 
 
+def _tracks(data: object) -> list[tuple[str, float, dict]]:
+    """(name, offset s, the track's version-1 object) of each planar track to import: the file
+    itself for version 1, the visible tracks but captures for version 2."""
+    if not isinstance(data, dict):
+        fail("not a Holdframe timed path")
+    if data.get("version") != 2:
+        return [("Holdframe sprite", 0.0, data)]
+    tracks = data.get("tracks")
+    if not isinstance(tracks, list) or not tracks:
+        fail("a version-2 timed path needs a list of tracks")
+    out = []
+    for i, track in enumerate(tracks):
+        if not isinstance(track, dict):
+            fail(f"tracks[{i}]: must be an object")
+        if track.get("visible", True) is False or "mocap" in track:
+            continue
+        name, offset = track.get("name", f"track {i + 1}"), track.get("offset", 0.0)
+        if not isinstance(name, str) or not name:
+            fail(f"tracks[{i}].name: must be text")
+        if not _is_number(offset):
+            fail(f"tracks[{i}].offset: must be a finite number of seconds")
+        out.append((name, float(offset), track))
+    if not out:
+        fail("the scene has no visible track to import (captures import as BVH)")
+    return out
+
+
 def _motion(data: object) -> tuple[list[float], list[list[float]], float | None]:
     """The times (s), poses and written frame rate of the file's retimed (else original)
     motion; anything else is one line."""
@@ -154,19 +184,50 @@ def _frames(data: dict, fps: float | None) -> tuple[float, list[list[float]]]:
     return fps, frames
 
 
+def scene_frames(data: dict, fps: float | None) -> tuple[float, list[tuple[str, dict, list]]]:
+    """The frame rate and, per track to import, (name, its object, its pose at each scene frame
+    k / rate from the scene's start: at the frame time less its offset, held outside it)."""
+    tracks = _tracks(data)
+    if len(tracks) == 1 and tracks[0][1] == 0.0:
+        rate, frames = _frames(tracks[0][2], fps)
+        return rate, [(tracks[0][0], tracks[0][2], frames)]
+    motions = [(name, offset, obj, _motion(obj)) for name, offset, obj in tracks]
+    written = {m[3][2] for m in motions}
+    rate = fps or (written.pop() if len(written) == 1 and None not in written else CHART_FPS)
+    start = min(offset + m[0][0] for _, offset, _, m in motions)
+    end = max(offset + m[0][-1] for _, offset, _, m in motions)
+    count = max(math.ceil((end - start) * rate - 1e-9 * rate) + 1, 2)
+    if count > MAX_FRAMES:
+        fail(f"{rate:g} fps over {end - start:g} s is {count:,} frames, more than Blender holds")
+    out = []
+    for name, offset, obj, (t, points, _) in motions:
+        columns = [[p[i] for p in points] for i in range(len(points[0]))]
+        poses = [[_interp(t, c, start + k / rate - offset) for c in columns] for k in range(count)]
+        out.append((name, obj, poses))
+    return float(rate), out
+
+
 def import_timed_path(path: str, fps: float | None, scale: float):
+    """One object per track (its location, and rotation for a rigid body, keyed per frame);
+    returns the objects."""
     import bpy
 
-    data = load_timed_path(path)
-    rate, frames = _frames(data, fps)
-    rigid = data.get("units", {}).get("pose") == "rigid-2d" and len(frames[0]) == 3
-    angle_scale = float(data.get("rigid_body", {}).get("angle_scale", 30.0)) if rigid else 1.0
+    rate, tracks = scene_frames(load_timed_path(path), fps)
     scene = bpy.context.scene
     _set_rate(scene, rate)
-    scene.frame_start, scene.frame_end = 1, len(frames)
+    scene.frame_start, scene.frame_end = 1, len(tracks[0][2])
+    return [_import_track(name, data, frames, scale) for name, data, frames in tracks]
+
+
+def _import_track(name: str, data: dict, frames: list, scale: float):
+    import bpy
+
+    rigid = data.get("units", {}).get("pose") == "rigid-2d" and len(frames[0]) == 3
+    angle_scale = float(data.get("rigid_body", {}).get("angle_scale", 30.0)) if rigid else 1.0
+    angle_scale = angle_scale or 1.0
     bpy.ops.mesh.primitive_uv_sphere_add(radius=12 * scale)
     obj = bpy.context.active_object
-    obj.name = "Holdframe sprite"
+    obj.name = name
     for k, pose in enumerate(frames):
         obj.location = (pose[0] * scale, 0.0, -pose[1] * scale)
         obj.keyframe_insert("location", frame=1 + k)
@@ -219,7 +280,7 @@ def import_bvh(path: str, scale: float):
     return bpy.context.active_object
 
 
-def dump(obj, path: str) -> None:
+def _evaluated(obj) -> list[dict]:
     import bpy
 
     scene = bpy.context.scene
@@ -232,6 +293,18 @@ def dump(obj, path: str) -> None:
                 "rotation": list(obj.matrix_world.to_euler("XYZ")),
             }
         )
+    return rows
+
+
+def dump(objects, path: str) -> None:
+    """Every frame's evaluated location and rotation: of the first object at the top level
+    (``object``, ``frames``), and of each in ``objects``."""
+    import bpy
+
+    objects = objects if isinstance(objects, list) else [objects]
+    obj = objects[0]
+    scene = bpy.context.scene
+    rows = _evaluated(obj)
     out = {
         "fps": scene.render.fps / scene.render.fps_base,
         "frame_start": scene.frame_start,
@@ -239,6 +312,9 @@ def dump(obj, path: str) -> None:
         "object": obj.name,
         "type": obj.type,
         "frames": rows,
+        "objects": [
+            {"object": o.name, "frames": rows if o is obj else _evaluated(o)} for o in objects
+        ],
     }
     if obj.type == "ARMATURE":
         out["bones"] = [b.name for b in obj.pose.bones]
@@ -254,7 +330,7 @@ def dump(obj, path: str) -> None:
 def main() -> None:
     args = _args()
     if not args.input.lower().endswith(".bvh"):
-        _frames(load_timed_path(args.input), args.fps)  # every check, before the scene changes
+        scene_frames(load_timed_path(args.input), args.fps)  # every check, before the scene
     import bpy  # Blender's own module: the checks above run in any Python
 
     bpy.ops.wm.read_factory_settings(use_empty=True)
@@ -267,7 +343,8 @@ def main() -> None:
     if args.save:
         bpy.ops.wm.save_as_mainfile(filepath=args.save)
     count = bpy.context.scene.frame_end - bpy.context.scene.frame_start + 1
-    print(f"holdframe: imported {args.input} as {obj.name!r}, {count} frames")
+    names = ", ".join(repr(o.name) for o in (obj if isinstance(obj, list) else [obj]))
+    print(f"holdframe: imported {args.input} as {names}, {count} frames")
 
 
 if __name__ == "__main__":  # Blender runs a --python script as __main__

@@ -212,6 +212,11 @@ def build_parser() -> argparse.ArgumentParser:
         + " (see README, Formats)",
     )
     retime.add_argument(
+        "--track",
+        metavar="NAME",
+        help="write only this track (default: every shown track; a timed path keeps them all)",
+    )
+    retime.add_argument(
         "--method",
         metavar="NAME",
         help="time every track with this method (default: each track's own, else the animation "
@@ -438,7 +443,7 @@ def cmd_retime(args: argparse.Namespace) -> int:
     """Retime every track of IN and write OUT in the format the table (holdframe.io) picks."""
     from holdframe import io
     from holdframe.scene.file import read_scene, scene_json
-    from holdframe.scene.pipeline import edits_allowed, evaluate, track_export
+    from holdframe.scene.pipeline import edits_allowed, evaluate, scene_export
 
     refuse_overwriting_inputs([args.input], args.output)
     read = read_scene(args.input)
@@ -452,6 +457,8 @@ def cmd_retime(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     scene = replace(scene, tracks=tuple(tracks))
+    if args.track:
+        scene.named(args.track)  # named before any work: a one-line error otherwise
     if fmt.name == "json":
         version = 1 if read.version < 2 and len(tracks) == 1 else 2
         from holdframe.core.timed_path import write_json_atomic
@@ -459,14 +466,8 @@ def cmd_retime(args: argparse.Namespace) -> int:
         data = scene_json(scene, results, fps=args.fps, version=version, arrays=True)
         write_json_atomic(args.output, data)
         return 0
-    if len(tracks) != 1:
-        names = ", ".join(t.name for t in tracks)
-        raise HoldframeError(
-            f"{args.output}: {fmt.label} holds one track and this scene has {len(tracks)} "
-            f"tracks ({names}); write .json, or one file per track"
-        )
-    track = tracks[0]
-    fmt.write(track_export(track, results[track.id], args.fps, scene.chart_fps), args.output)
+    chosen = [scene.named(args.track)] if args.track else None
+    fmt.save(scene_export(scene, results, args.fps, chosen), args.output)
     return 0
 
 

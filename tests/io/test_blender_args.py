@@ -9,6 +9,7 @@ import subprocess
 import sys
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 TOOL = Path(__file__).resolve().parents[2] / "tools" / "blender_import.py"
@@ -53,3 +54,33 @@ def test_a_valid_file_passes_every_check_and_goes_on_to_blender(tmp_path):
     done = run_tool(str(timed_path(tmp_path)), "--fps", "24")
     # plain Python has no bpy: the checks passed and the tool reached Blender's module
     assert "No module named 'bpy'" in done.stderr
+
+
+def test_track_scene_frames_put_each_track_at_its_offset(tmp_path):
+    """A scene imports as one object per visible track (captures apart), each track's pose at
+    scene frame k its retimed pose at k / F less its offset, held outside its own time."""
+    import importlib.util
+
+    from holdframe.cli import main
+    from holdframe.scene.file import scene_json
+    from tests.scene.test_tracks import three_track_scene
+
+    spec = importlib.util.spec_from_file_location("blender_import", TOOL)
+    tool = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(tool)
+    scene = tmp_path / "scene.json"
+    scene.write_text(json.dumps(scene_json(three_track_scene())))
+    out = tmp_path / "out.json"
+    assert main(["retime", str(scene), "-o", str(out), "--fps", "24"]) == 0
+    data = json.loads(out.read_text())
+    rate, tracks = tool.scene_frames(data, None)
+    assert rate == 24 and [name for name, _, _ in tracks] == ["ball", "shadow"]  # walker: hidden
+    starts = [t["offset"] + t["retimed"]["t"][0] for t in data["tracks"][:2]]
+    start = min(starts)
+    for (_name, obj, frames), track in zip(tracks, data["tracks"][:2], strict=True):
+        t = np.asarray(obj["retimed"]["t"])
+        xy = np.asarray(obj["retimed"]["points"])
+        for k in (0, 5, len(frames) // 2, len(frames) - 1):
+            local = np.clip(start + k / 24 - track["offset"], t[0], t[-1])
+            expected = [np.interp(local, t, xy[:, 0]), np.interp(local, t, xy[:, 1])]
+            np.testing.assert_allclose(frames[k][:2], expected, atol=1e-9)

@@ -72,7 +72,7 @@ def test_lottie_plays_in_lottie_web(page, motion, exported, param):
     data = json.loads(path.read_text())
     assert data["fr"] == case.fps and data["op"] == len(case.t)
     # holds are hold keys: the key before each held frame says "h": 1
-    sprite = next(layer for layer in data["layers"] if layer["nm"] == "sprite")
+    sprite = next(layer for layer in data["layers"] if layer["ty"] == 4)  # the one track
     keys = sprite["ks"]["p"]["k"]
     assert [k["t"] for k in keys] == list(range(len(case.t)))
     assert all(keys[k - 1].get("h") == 1 for k in case.holds())
@@ -87,7 +87,7 @@ def test_lottie_plays_in_lottie_web(page, motion, exported, param):
         page,
         2 * len(case.t) - 1,
         """(k) => { anim.goToAndStop(k / 2, true);
-             const el = anim.renderer.elements.find(e => e && e.data.nm === 'sprite');
+             const el = anim.renderer.elements.find(e => e && e.data.ty === 4);
              const p = el.finalTransform.mProp.p.v, r = el.finalTransform.mProp.r.v;
              const ctm = el.layerElement.getCTM();
              return [p[0], p[1], r * 180 / Math.PI, ctm.a, ctm.b, ctm.e, ctm.f]; }""",
@@ -117,7 +117,7 @@ def test_lottie_validates_against_the_community_schema(exported, name):
 
 #: JS: the SVG's sprite at each of ``times`` (s): [x, y, degrees] in user units.
 SVG_POSES = """(times) => { const svg = document.querySelector('svg'); svg.pauseAnimations();
-  const body = document.getElementById('body');
+  const body = document.getElementById('sprite-body');
   return times.map((t) => { svg.setCurrentTime(t);
     const m = svg.getScreenCTM().inverse().multiply(body.getScreenCTM());
     return [m.e, m.f, Math.atan2(m.b, m.a) * 180 / Math.PI]; }); }"""

@@ -29,7 +29,8 @@ def test_csv_has_a_row_per_frame_with_units_in_the_header(cases, exported, name)
     case = cases[name]
     with exported(name, ".csv").open(newline="") as fh:
         rows = list(csv.reader(fh))
-    header, body = rows[0], np.asarray(rows[1:], dtype=float)
+    assert rows[0][0] == "track" and {row[0] for row in rows[1:]} == {case.source.stem}
+    header, body = rows[0][1:], np.asarray([row[1:] for row in rows[1:]], dtype=float)
     expected = ["frame", "t_s", "x_px", "y_px"]
     if case.angle is not None:
         expected.append("angle_rad")
@@ -57,7 +58,7 @@ def test_frame_list_has_one_line_per_frame_at_the_chart_rate(cases, exported, na
 def test_csv_at_another_rate_keeps_exact_frame_steps(cases, exported):
     t = json.loads(cases["sketch"].source.read_text())["original"]["t"]
     with exported("sketch", ".csv", "--fps", "30").open() as fh:
-        body = np.asarray(list(csv.reader(fh))[1:], dtype=float)
+        body = np.asarray([row[1:] for row in list(csv.reader(fh))[1:]], dtype=float)
     assert len(body) == expected_frame_count(t[-1] - t[0], 30)
     np.testing.assert_allclose(np.diff(body[:, 1]), 1 / 30, rtol=0, atol=1e-12)
     assert body[-2, 1] < t[-1] <= body[-1, 1]

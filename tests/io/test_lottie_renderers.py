@@ -65,7 +65,7 @@ def test_lottie_follows_the_renderers_compatibility_rules(cases, exported, name)
         assert next(iter(layer)) == "ddd" and layer["ddd"] == 0
     nulls = [path for path, value in _walk(data) if value is None]
     assert not nulls, nulls[:3]
-    sprite_layer = next(layer for layer in data["layers"] if layer["nm"] == "sprite")
+    sprite_layer = next(layer for layer in data["layers"] if layer["ty"] == 4)  # the one track
     for prop in ("p", "r"):
         keys = sprite_layer["ks"][prop]["k"]
         if not isinstance(keys, list) or not isinstance(keys[0], dict):
@@ -98,7 +98,8 @@ def test_dotlottie_is_a_deterministic_zip_of_a_manifest_and_the_animation(tmp_pa
         manifest = json.loads(zf.read("manifest.json"))
         assert manifest["animations"] == [{"id": "holdframe"}]
         assert manifest["generator"].startswith("Holdframe")
-        assert json.loads(zf.read("a/holdframe.json"))["layers"][0]["nm"] == "sprite"
+        sprite = json.loads(zf.read("a/holdframe.json"))["layers"][0]
+        assert sprite["ty"] == 4 and sprite["nm"]  # the track's sprite, named after it
 
 
 @pytest.fixture(scope="module")

@@ -103,7 +103,7 @@ def test_format_option_overrides_the_suffix_and_stdout_works(cli):
     assert json.loads(out)["fr"] == 24
     code, out, err = cli("retime", "-", "-o", "-", "--format", "csv", stdin=HOP.read_text())
     assert code == 0, err
-    assert out.startswith("frame,t_s,p0_bvh,")
+    assert out.startswith("track,frame,t_s,p0_bvh,")
 
 
 @pytest.mark.parametrize(

@@ -59,8 +59,8 @@ def test_odd_space_units_give_valid_csv_and_frame_lists(tmp_path, capsys, space)
         text = out.read_bytes().decode("utf-8")  # valid UTF-8, whatever the unit
         if suffix == ".csv":
             rows = list(csv.reader(text.splitlines()))
-            assert len(rows[0]) == len(rows[1]) == 5  # frame, t, x, y, source_t
-            assert rows[0][2].startswith("x_")
+            assert len(rows[0]) == len(rows[1]) == 6  # track, frame, t, x, y, source_t
+            assert rows[0][3].startswith("x_")
         else:
             comments = [line for line in text.splitlines() if line.startswith("#")]
             assert len(comments) == 2 and len(comments[1].split()) == 3  # "#", x_…, y_…

@@ -138,13 +138,29 @@ def test_track_each_retimed_by_the_cli_exactly_as_alone(tmp_path):
         assert written["tracks"][i]["offset"] == track.offset
 
 
-def test_track_scene_to_a_one_track_format_is_a_clear_error(tmp_path):
+def test_track_column_in_the_csv_of_a_scene_and_a_clear_error_for_mixed_layouts(tmp_path):
+    import csv
+
+    scene = three_track_scene()  # the capture is hidden: two planar tracks are shown
     path = tmp_path / "scene.json"
-    path.write_text(json.dumps(scene_json(three_track_scene())))
+    path.write_text(json.dumps(scene_json(scene)))
     out = tmp_path / "out.csv"
+    assert main(["retime", str(path), "-o", str(out)]) == 0
+    rows = list(csv.reader(out.read_text().splitlines()))
+    assert rows[0][:3] == ["track", "frame", "t_s"]
+    names = [row[0] for row in rows[1:]]
+    assert names[0] == "ball" and set(names) == {"ball", "shadow"}
+    assert names.count("ball") == names.count("shadow")  # one row per scene frame each
+    # every track shown, the capture too: its pose vector does not fit the planar columns
+    shown = scene.with_track(replace(scene.tracks[2], visible=True))
+    path.write_text(json.dumps(scene_json(shown)))
+    out.unlink()
     status, err = cli("retime", path, "-o", out)
-    assert_one_line_error(status, err, "3 tracks")
+    assert_one_line_error(status, err, "walker")
     assert not out.exists()
+    # one track of it, by name
+    assert main(["retime", str(path), "-o", str(out), "--track", "walker"]) == 0
+    assert list(csv.reader(out.read_text().splitlines()))[1][0] == "walker"
 
 
 def test_track_shown_respects_visibility_and_solo():

@@ -72,7 +72,7 @@ def test_export_offers_the_formats_that_fit_the_motion(window):
 
 def test_editor_export_by_suffix_writes_each_format(window, tmp_path):
     window.doc.load(asset("examples/stroke.json"))
-    for suffix, starts in ((".svg", "<?xml"), (".lottie.json", '{"v":'), (".csv", "frame,")):
+    for suffix, starts in ((".svg", "<?xml"), (".lottie.json", '{"v":'), (".csv", "track,frame,")):
         out = tmp_path / f"x{suffix}"
         assert window.export_to(out, 24)
         assert out.read_text().startswith(starts)
@@ -86,5 +86,24 @@ def test_a_method_that_makes_new_poses_exports_to_the_web_formats(window, tmp_pa
     out = tmp_path / "wave.csv"
     assert window.export_to(out, 30)
     header, first = out.read_text().splitlines()[:2]
-    assert header == "frame,t_s,x_px,y_px" and first.startswith("0,0.0,")
+    assert header == "track,frame,t_s,x_px,y_px" and first.startswith("wave,0,0.0,")
     assert window.export_to(tmp_path / "wave.svg", None)
+
+
+def test_track_a_one_track_format_refuses_a_scene_and_takes_a_named_track(fake_format, tmp_path):
+    """A writer registered without ``scenes`` gets one track's Export, as it always did: a scene
+    showing several is a one-line error naming them, and --track picks one."""
+    import json
+
+    from holdframe.scene.file import scene_json
+    from tests.scene.test_tracks import three_track_scene
+    from tests.test_reliability import assert_one_line_error, cli
+
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene_json(three_track_scene())))
+    out = tmp_path / "s.fake.txt"
+    status, err = cli("retime", path, "-o", out)
+    assert_one_line_error(status, err, "ball, shadow")
+    assert not out.exists()
+    assert main(["retime", str(path), "-o", str(out), "--track", "shadow"]) == 0
+    assert out.read_text().startswith("FAKE ")

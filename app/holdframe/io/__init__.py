@@ -138,10 +138,12 @@ class SceneExport:
     Attributes:
         tracks: the tracks, bottom of the stack first.
         fps: frames per second asked for, or None (the chart rate, `CHART_FPS`).
+        document: the whole scene as a timed-path object (version 2), for the JSON writer.
     """
 
     tracks: tuple[Export, ...]
     fps: float | None = None
+    document: dict[str, Any] | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "tracks", tuple(self.tracks))
@@ -282,6 +284,8 @@ class Format:
         sniff: ``sniff(text)`` is True when stdin text is in this format (readers only).
         needs: what the writer needs, for the editor to offer it: ``"any"``, ``"planar"``
             (2-D or rigid body) or ``"mocap"``.
+        scenes: whether ``write`` takes a `SceneExport` of several tracks (the built-in
+            writers); a writer without it is given one track's `Export` (`Format.save`).
     """
 
     name: str
@@ -291,6 +295,25 @@ class Format:
     read: Reader | None = None
     sniff: Callable[[str], bool] | None = None
     needs: str = "any"
+    scenes: bool = False
+
+    def save(self, export: Export | SceneExport, path: str | Path) -> None:
+        """Write ``export`` (one track, or several) with this format's writer: a writer of
+        scenes gets them all; any other gets the one track, and a scene of several is a
+        one-line `HoldframeError` naming them."""
+        if self.write is None:
+            raise HoldframeError(f"format {self.name!r} cannot be written")
+        if self.scenes:
+            self.write(as_scene(export), str(path))
+            return
+        scene = as_scene(export)
+        if scene.single is None:
+            names = ", ".join(e.name for e in scene.tracks)
+            raise HoldframeError(
+                f"{self.label} holds one track and this scene shows {len(scene.tracks)} "
+                f"({names}); export one (holdframe retime --track NAME, or solo it)"
+            )
+        self.write(scene.single, str(path))
 
     @property
     def file_filter(self) -> str:
@@ -378,7 +401,7 @@ def write(export: Export | SceneExport, path: str | Path, explicit: str | None =
     """Write ``export`` (one track, or a `SceneExport` of several) to ``path`` in
     ``explicit``'s format or the one its suffix names."""
     fmt = writer_for(path, explicit)
-    fmt.write(export, str(path))
+    fmt.save(export, path)
     return fmt
 
 

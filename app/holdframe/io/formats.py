@@ -12,13 +12,24 @@ import contextlib
 import json
 import math
 import os
+from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import FloatArray
-from holdframe.io import Export, Format, atomic_file, register, write_bytes_atomic
+from holdframe.io import (
+    Export,
+    Format,
+    Layer,
+    SceneExport,
+    as_scene,
+    atomic_file,
+    layers,
+    register,
+    write_bytes_atomic,
+)
 
 #: Margin (px) around the motion's bounding box in the web exports and previews.
 MARGIN = 40.0
@@ -31,12 +42,41 @@ MAX_PREVIEW_SIDE = 8192
 #: Highest frame rate of an MP4: H.264 players (and ffmpeg's demuxer) lose the rate above it.
 MAX_MP4_FPS = 1000.0
 ORIGINAL_RGB = (0.22, 0.46, 0.80)
+#: Each track's sprite colour in the exports, in stacking order (the first is the result's).
+TRACK_RGB = (
+    RETIMED_RGB,
+    (0.09, 0.63, 0.52),
+    (0.72, 0.58, 0.04),
+    (0.63, 0.25, 0.0),
+    (0.17, 0.24, 0.31),
+    (0.76, 0.09, 0.36),
+)
+
+
+def track_rgb(index: int) -> tuple[float, float, float]:
+    """The sprite colour of the track at ``index`` of the stacking order."""
+    return TRACK_RGB[index % len(TRACK_RGB)]
+
+
+def slug(name: str, taken: set[str]) -> str:
+    """An id-safe, unique form of a track's name (``"ball 2"`` → ``"ball-2"``), added to
+    ``taken``."""
+    import re
+
+    base = re.sub(r"[^A-Za-z0-9_-]+", "-", name).strip("-").lower() or "track"
+    if base[0].isdigit():
+        base = "t-" + base
+    out, n = base, 2
+    while out in taken:
+        out, n = f"{base}-{n}", n + 1
+    taken.add(out)
+    return out
 
 
 def _text_writer(fn):
     """A writer from ``fn(export) -> str``: the text is written atomically."""
 
-    def write(export: Export, path: str) -> None:
+    def write(export: Export | SceneExport, path: str) -> None:
         from holdframe.core.timed_path import write_text_atomic
 
         write_text_atomic(path, fn(export))
@@ -102,9 +142,16 @@ def _read_json(text: str, source: str):
     return timed_path_from_json(parse_json_text(text, source))
 
 
-def _write_json(export: Export, path: str) -> None:
+def _write_json(export: Export | SceneExport, path: str) -> None:
     from holdframe.core.timed_path import save_timed_path, timed_path_json
 
+    scene = as_scene(export)
+    if scene.single is None:  # a scene: the version-2 file of its tracks
+        if scene.document is None:
+            raise HoldframeError("a timed path of several tracks needs the scene (save it)")
+        save_timed_path(path, scene.document)
+        return
+    export = scene.single
     data = timed_path_json(
         export.original,
         export.result,
@@ -124,11 +171,24 @@ def _read_bvh(text: str, source: str):
     return parse_bvh(text, source)
 
 
-def _write_bvh(export: Export, path: str) -> None:
+def _write_bvh(export: Export | SceneExport, path: str) -> None:
     from holdframe.core.timed_path import write_text_atomic
     from holdframe.sources.bvh import bvh_text, through_warp
 
-    if export.bvh is None or export.result is None:
+    scene = as_scene(export)
+    captures = [e for e in scene.tracks if e.bvh is not None]
+    if not captures:
+        raise HoldframeError(
+            "only motion capture can be exported as BVH, and this has no capture track"
+        )
+    if len(captures) > 1:
+        names = ", ".join(e.name for e in captures)
+        raise HoldframeError(
+            f"a BVH holds one capture and this scene has {len(captures)} ({names}); "
+            "export one (holdframe retime --track NAME)"
+        )
+    export = captures[0]
+    if export.result is None:
         raise HoldframeError("only motion capture can be exported as BVH")
     if export.result.source_t is None:
         raise HoldframeError(
@@ -141,9 +201,12 @@ def _write_bvh(export: Export, path: str) -> None:
 # -- geometry shared by the web exports and previews ------------------------------------------
 
 
-def _bounds(export: Export) -> tuple[float, float, float, float]:
-    """x0, y0, width, height (px) of a box holding both motions with `MARGIN` around."""
-    pts = np.vstack([export.original.points[:, :2], export.planar()[1]])
+def _bounds(export: Export | SceneExport) -> tuple[float, float, float, float]:
+    """x0, y0, width, height (px) of a box holding every track's motions with `MARGIN` around."""
+    scene = as_scene(export)
+    pts = np.vstack(
+        [e.original.points[:, :2] for e in scene.tracks] + [layer.xy for layer in layers(scene)]
+    )
     lo = np.floor(pts.min(axis=0) - MARGIN)
     hi = np.ceil(pts.max(axis=0) + MARGIN)
     return float(lo[0]), float(lo[1]), float(hi[0] - lo[0]), float(hi[1] - lo[1])
@@ -178,12 +241,12 @@ def lottie_sprite_paths() -> list[dict[str, Any]]:
     ]
 
 
-def _lottie_fill_and_transform() -> list[dict[str, Any]]:
+def _lottie_fill_and_transform(rgb: tuple[float, float, float] = RETIMED_RGB) -> list[dict]:
     return [
         {
             "ty": "fl",
             "nm": "fill",
-            "c": {"a": 0, "k": [*RETIMED_RGB, 1]},
+            "c": {"a": 0, "k": [*rgb, 1]},
             "o": {"a": 0, "k": 100},
             "r": 2,  # even-odd: the notch is a hole whatever the paths' directions
         },
@@ -198,77 +261,93 @@ def _lottie_fill_and_transform() -> list[dict[str, Any]]:
     ]
 
 
-def lottie_json(export: Export) -> dict[str, Any]:
-    """A Lottie animation: a null layer "sheet" placing the sheet's origin, and the sprite (a
-    shape layer, parented to it) with one position key (and rotation key, for a rigid body) per
-    frame at the export's rate; a frame the next one repeats is a hold key. The sprite layer's
-    position is the retimed pose in sheet px.
+def _lottie_keys(values: list[list[float]], holds: np.ndarray) -> list[dict[str, Any]]:
+    """Keyframes, one per frame: a hold key where the next frame repeats the pose, linear
+    easing (explicit ``i``/``o``, no spatial tangents) elsewhere."""
+    n = len(values)
+    out = []
+    for k, v in enumerate(values):
+        key: dict[str, Any] = {"t": k, "s": v}
+        if k < n - 1:
+            if holds[k]:
+                key["h"] = 1
+            else:
+                key["o"] = {"x": [0.0], "y": [0.0]}
+                key["i"] = {"x": [1.0], "y": [1.0]}
+        out.append(key)
+    return out
 
-    Written for every renderer, not only lottie-web: ``"ddd": 0`` explicit and first in each
-    layer (rlottie reads a layer's keys in order and ignored rotation keys without it), hold
-    keys where the pose holds, linear ``i``/``o`` easing on every other key and no spatial
-    tangents (``to``/``ti``) at all, rather than null ones."""
-    times, xy, angle = export.planar()
-    x0, y0, w, h = _bounds(export)
-    n = len(times)
-    fr = export.rate
+
+def _lottie_sprite_layer(layer: Layer, index: int, n: int) -> dict[str, Any]:
+    """A track's sprite: a shape layer (parented to the sheet) named after the track, one
+    position key (and rotation key, for a rigid body) per frame."""
+    xy, angle = layer.xy, layer.angle
     holds = np.r_[np.all(xy[1:] == xy[:-1], axis=1), False]
     if angle is not None:
         holds &= np.r_[angle[1:] == angle[:-1], False]
-
-    def keys(values: list[list[float]]) -> list[dict[str, Any]]:
-        out = []
-        for k, v in enumerate(values):
-            key: dict[str, Any] = {"t": k, "s": v}
-            if k < n - 1:
-                if holds[k]:
-                    key["h"] = 1
-                else:
-                    key["o"] = {"x": [0.0], "y": [0.0]}
-                    key["i"] = {"x": [1.0], "y": [1.0]}
-            out.append(key)
-        return out
-
     ks: dict[str, Any] = {
         "a": {"a": 0, "k": [0, 0]},
-        "p": {"a": 1, "k": keys([[round(float(a), 6), round(float(b), 6)] for a, b in xy])},
+        "p": {
+            "a": 1,
+            "k": _lottie_keys([[round(float(a), 6), round(float(b), 6)] for a, b in xy], holds),
+        },
         "s": {"a": 0, "k": [100, 100]},
         "o": {"a": 0, "k": 100},
         "r": {"a": 0, "k": 0},
     }
     if angle is not None:
-        ks["r"] = {"a": 1, "k": keys([[round(math.degrees(float(a)), 6)] for a in angle])}
-    sprite_shapes = [
+        degrees = [[round(math.degrees(float(a)), 6)] for a in angle]
+        ks["r"] = {"a": 1, "k": _lottie_keys(degrees, holds)}
+    shapes = [
         {
             "ty": "gr",
             "nm": "sprite",
-            "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform()],
+            "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform(track_rgb(index))],
         }
     ]
+    return {
+        "ddd": 0,
+        "ty": 4,
+        "nm": layer.name,
+        "ind": index + 2,
+        "parent": 1,
+        "ip": 0,
+        "op": n,
+        "st": 0,
+        "ks": ks,
+        "shapes": shapes,
+    }
+
+
+def lottie_json(export: Export | SceneExport) -> dict[str, Any]:
+    """A Lottie animation: a null layer "sheet" placing the sheet's origin, and one sprite per
+    track (a shape layer named after it, parented to the sheet; the top track first, as Lottie
+    draws its first layer on top) with one position key (and rotation key, for a rigid body) per
+    frame at the export's rate, each at its track's offset on the scene timeline; a frame the
+    next one repeats is a hold key. Positions are the retimed poses in sheet px.
+
+    Written for every renderer, not only lottie-web: ``"ddd": 0`` explicit and first in each
+    layer (rlottie reads a layer's keys in order and ignored rotation keys without it), hold
+    keys where the pose holds, linear ``i``/``o`` easing on every other key and no spatial
+    tangents (``to``/``ti``) at all, rather than null ones."""
+    scene = as_scene(export)
+    tracks = layers(scene)
+    x0, y0, w, h = _bounds(scene)
+    n = len(tracks[0].times)
+    sprites = [_lottie_sprite_layer(layer, i, n) for i, layer in enumerate(tracks)]
     still = {"a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]}, "o": {"a": 0, "k": 100}}
     return {
         "v": "5.7.0",
         "ddd": 0,
         "nm": "Holdframe retimed motion",
-        "fr": fr,
+        "fr": scene.rate,
         "ip": 0,
         "op": n,
         "w": int(w),
         "h": int(h),
         "assets": [],
         "layers": [
-            {
-                "ddd": 0,
-                "ty": 4,
-                "nm": "sprite",
-                "ind": 2,
-                "parent": 1,
-                "ip": 0,
-                "op": n,
-                "st": 0,
-                "ks": ks,
-                "shapes": sprite_shapes,
-            },
+            *reversed(sprites),
             {
                 "ddd": 0,
                 "ty": 3,
@@ -283,7 +362,7 @@ def lottie_json(export: Export) -> dict[str, Any]:
     }
 
 
-def _lottie(export: Export) -> str:
+def _lottie(export: Export | SceneExport) -> str:
     return _json(lottie_json(export), separators=(",", ":")) + "\n"
 
 
@@ -291,7 +370,7 @@ def _lottie(export: Export) -> str:
 DOTLOTTIE_ID = "holdframe"
 
 
-def dotlottie_bytes(export: Export) -> bytes:
+def dotlottie_bytes(export: Export | SceneExport) -> bytes:
     """A dotLottie 2.0 container (``.lottie``): a zip of ``manifest.json`` (version "2", one
     animation) and ``a/holdframe.json``, the `lottie_json` animation (2.0 keeps animations in
     ``a/``; dotlottie-web silently refuses a version-2 manifest with 1.0's ``animations/``).
@@ -319,7 +398,7 @@ def dotlottie_bytes(export: Export) -> bytes:
     return buf.getvalue()
 
 
-def _write_dotlottie(export: Export, path: str) -> None:
+def _write_dotlottie(export: Export | SceneExport, path: str) -> None:
     """The dotLottie container of `dotlottie_bytes`, written atomically."""
     write_bytes_atomic(path, dotlottie_bytes(export))
 
@@ -357,169 +436,271 @@ def smil_timing(times: FloatArray, rate: float) -> tuple[float, FloatArray, np.n
     return dur, key_times, frame_of_key
 
 
-def _svg(export: Export) -> str:
-    """SVG whose sprite moves by SMIL ``<animateTransform type="translate">`` (``calcMode=
+def _svg(export: Export | SceneExport) -> str:
+    """SVG whose sprites move by SMIL ``<animateTransform type="translate">`` (``calcMode=
     "linear"``, each frame's pose held over a plateau around its time, `smil_timing`; rigid
-    bodies add an ``<animateTransform type="rotate">`` on the same keys). Not
-    ``<animateMotion>``: it places the sprite by distance along the path in single precision,
-    so in Firefox a hold drifted by 10⁻⁵ px; a translate interpolates the values themselves.
-    User units are sheet px; the viewBox starts at the box's corner."""
-    times, xy, angle = export.planar()
-    x0, y0, w, h = _bounds(export)
-    dur, key_s, frame = smil_timing(times, export.rate)
+    bodies add an ``<animateTransform type="rotate">`` on the same keys): one ``<g>`` per track,
+    its ``data-track`` the track's name (``id="sprite"`` for one track, ``sprite-NAME`` for
+    several), all on one clock. Not ``<animateMotion>``: it places the sprite by distance along
+    the path in single precision, so in Firefox a hold drifted by 10⁻⁵ px; a translate
+    interpolates the values themselves. User units are sheet px; the viewBox starts at the box's
+    corner."""
+    from xml.sax.saxutils import quoteattr
+
+    scene = as_scene(export)
+    tracks = layers(scene)
+    x0, y0, w, h = _bounds(scene)
+    times = tracks[0].times
+    dur, key_s, frame = smil_timing(times, scene.rate)
     places = 9 + max(0, math.ceil(math.log10(dur)))  # keys within 1 ns of their times
     key_times = ";".join(_num(t, places) for t in np.minimum(key_s / dur, 1.0))
-    values = ";".join(f"{_num(xy[k, 0])},{_num(xy[k, 1])}" for k in frame)
     r = SPRITE_SIZE / 2
-    fill = "#" + "".join(f"{round(c * 255):02x}" for c in RETIMED_RGB)
-    rotate = ""
-    if angle is not None:
-        degs = ";".join(_num(math.degrees(angle[k])) for k in frame)
-        rotate = (
-            '\n      <animateTransform attributeName="transform" type="rotate"'
-            f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}"'
-            f' values="{degs}" fill="freeze"/>'
+    taken: set[str] = set()
+    groups = []
+    for index, layer in enumerate(tracks):
+        xy, angle = layer.xy, layer.angle
+        values = ";".join(f"{_num(xy[k, 0])},{_num(xy[k, 1])}" for k in frame)
+        fill = "#" + "".join(f"{round(c * 255):02x}" for c in track_rgb(index))
+        rotate = ""
+        if angle is not None:
+            degs = ";".join(_num(math.degrees(angle[k])) for k in frame)
+            rotate = (
+                '\n      <animateTransform attributeName="transform" type="rotate"'
+                f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}"'
+                f' values="{degs}" fill="freeze"/>'
+            )
+        ident = "sprite" if len(tracks) == 1 else f"sprite-{slug(layer.name, taken)}"
+        groups.append(
+            f'  <g id="{ident}" data-track={quoteattr(layer.name)}>\n'
+            '    <animateTransform attributeName="transform" type="translate"'
+            f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}" values="{values}"'
+            ' fill="freeze"/>\n'
+            f'    <g id="{ident}-body">{rotate}\n'
+            f'      <circle r="{_num(r)}" fill="{fill}"/>\n'
+            f'      <rect x="0" y="{_num(-r / 6)}" width="{_num(r)}" height="{_num(r / 3)}" '
+            'fill="#fff"/>\n'
+            "    </g>\n"
+            "  </g>\n"
         )
     return (
         '<?xml version="1.0" encoding="UTF-8"?>\n'
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{_num(w)}" height="{_num(h)}" '
         f'viewBox="{_num(x0)} {_num(y0)} {_num(w)} {_num(h)}">\n'
-        f"  <title>Holdframe retimed motion, {export.rate:g} fps, {len(times)} frames</title>\n"
-        f'  <g id="sprite">\n'
-        '    <animateTransform attributeName="transform" type="translate"'
-        f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}" values="{values}"'
-        ' fill="freeze"/>\n'
-        f'    <g id="body">{rotate}\n'
-        f'      <circle r="{_num(r)}" fill="{fill}"/>\n'
-        f'      <rect x="0" y="{_num(-r / 6)}" width="{_num(r)}" height="{_num(r / 3)}" '
-        'fill="#fff"/>\n'
-        "    </g>\n"
-        "  </g>\n"
-        "</svg>\n"
+        f"  <title>Holdframe retimed motion, {scene.rate:g} fps, {len(times)} frames</title>\n"
+        + "".join(groups)
+        + "</svg>\n"
     )
 
 
 # -- CSS @keyframes and Web Animations ---------------------------------------------------------
 
 
-def _transforms(export: Export) -> tuple[Any, list[str]]:
-    times, xy, angle = export.planar()
+def _transforms(layer: Layer) -> list[str]:
     out = []
-    for k, (a, b) in enumerate(xy):
+    for k, (a, b) in enumerate(layer.xy):
         tf = f"translate({_num(a)}px, {_num(b)}px)"
-        if angle is not None:
-            tf += f" rotate({_num(math.degrees(angle[k]))}deg)"
+        if layer.angle is not None:
+            tf += f" rotate({_num(math.degrees(layer.angle[k]))}deg)"
         out.append(tf)
-    return times, out
+    return out
 
 
-def _css(export: Export) -> str:
-    """A CSS snippet: ``@keyframes holdframe-motion`` with one keyframe per frame and the
-    ``.holdframe-sprite`` rule playing it with ``linear`` timing (CSS's default ``ease`` would
-    distort the timing). The transform is the pose in sheet px; put the element's centre at
-    its origin."""
-    times, tfs = _transforms(export)
-    dur, share = _fractions(times, "CSS")
+def _web_names(tracks: list[Layer]) -> list[str]:
+    """Each track's name in the CSS and Web Animations exports: ``motion`` alone (the names a
+    one-track file always had), else ``motion-NAME``."""
+    if len(tracks) == 1:
+        return ["motion"]
+    taken: set[str] = set()
+    return [f"motion-{slug(layer.name, taken)}" for layer in tracks]
+
+
+def _css(export: Export | SceneExport) -> str:
+    """A CSS snippet: per track, ``@keyframes holdframe-motion`` (``holdframe-motion-NAME`` for
+    each of several tracks) with one keyframe per frame of the scene, and a rule playing it with
+    ``linear`` timing (CSS's default ``ease`` would distort the timing) on ``.holdframe-sprite``
+    (``.holdframe-sprite-NAME``). All share one clock: a track's frames before it starts and
+    after it ends hold its first and last pose. The transform is the pose in sheet px; put the
+    element's centre at its origin."""
+    scene = as_scene(export)
+    tracks = layers(scene)
+    dur, share = _fractions(tracks[0].times, "CSS")
     lines = [
-        f"/* Holdframe retimed motion: {len(times)} frames at {export.rate:g} fps; "
+        f"/* Holdframe retimed motion: {len(share)} frames at {scene.rate:g} fps; "
         "transform = the pose in sheet px (centre the element on its origin). */",
-        "@keyframes holdframe-motion {",
     ]
-    lines += [
-        f"  {_num(100 * u, 7)}% {{ transform: {tf}; }}" for u, tf in zip(share, tfs, strict=True)
-    ]
-    lines += [
-        "}",
-        ".holdframe-sprite {",
-        f"  animation: holdframe-motion {_num(dur * 1000, 6)}ms linear 0s 1 normal both;",
-        "}",
-    ]
+    for layer, name in zip(tracks, _web_names(tracks), strict=True):
+        rule = "sprite" + name.removeprefix("motion")
+        if len(tracks) > 1:
+            lines.append(f"/* track: {unit_text(layer.name)} */")
+        lines.append(f"@keyframes holdframe-{name} {{")
+        lines += [
+            f"  {_num(100 * u, 7)}% {{ transform: {tf}; }}"
+            for u, tf in zip(share, _transforms(layer), strict=True)
+        ]
+        lines += [
+            "}",
+            f".holdframe-{rule} {{",
+            f"  animation: holdframe-{name} {_num(dur * 1000, 6)}ms linear 0s 1 normal both;",
+            "}",
+        ]
     return "\n".join(lines) + "\n"
 
 
-def waapi_keyframes(export: Export) -> dict[str, Any]:
+def waapi_keyframes(export: Export | SceneExport) -> dict[str, Any]:
     """``{"keyframes": [{"offset", "transform"}, …], "timing": {…}}`` for
-    ``element.animate(keyframes, timing)`` (duration in ms, linear easing)."""
-    times, tfs = _transforms(export)
-    dur, share = _fractions(times, "Web Animations")
-    return {
-        "keyframes": [
+    ``element.animate(keyframes, timing)`` (duration in ms, linear easing), of the first track;
+    with several tracks also ``"tracks": [{"name", "keyframes", "timing"}, …]``, one animation
+    each, on one clock."""
+    scene = as_scene(export)
+    tracks = layers(scene)
+    dur, share = _fractions(tracks[0].times, "Web Animations")
+    timing = {"duration": dur * 1000, "easing": "linear", "fill": "both", "iterations": 1}
+
+    def keyframes(layer: Layer) -> list[dict[str, Any]]:
+        return [
             {"offset": round(float(u), 12), "transform": tf}
-            for u, tf in zip(share, tfs, strict=True)
-        ],
-        "timing": {"duration": dur * 1000, "easing": "linear", "fill": "both", "iterations": 1},
-        "fps": export.rate,
-    }
+            for u, tf in zip(share, _transforms(layer), strict=True)
+        ]
+
+    out: dict[str, Any] = {"keyframes": keyframes(tracks[0]), "timing": timing}
+    if len(tracks) > 1:
+        out["tracks"] = [
+            {"name": layer.name, "keyframes": keyframes(layer), "timing": timing}
+            for layer in tracks
+        ]
+    out["fps"] = scene.rate
+    return out
 
 
-def _waapi_json(export: Export) -> str:
+def _waapi_json(export: Export | SceneExport) -> str:
     return _json(waapi_keyframes(export), indent=1) + "\n"
 
 
-def _waapi_js(export: Export) -> str:
+def _waapi_js(export: Export | SceneExport) -> str:
     data = waapi_keyframes(export)
-    return (
-        f"// Holdframe retimed motion: {len(data['keyframes'])} frames at {export.rate:g} fps.\n"
+    head = (
+        f"// Holdframe retimed motion: {len(data['keyframes'])} frames at {data['fps']:g} fps.\n"
         "// animateHoldframe(element) plays it with the Web Animations API; the transform is\n"
         "// the pose in sheet px (centre the element on its origin).\n"
-        f"export const keyframes = {_json(data['keyframes'])};\n"
-        f"export const timing = {_json(data['timing'])};\n"
-        "export function animateHoldframe(element) {\n"
-        "  return element.animate(keyframes, timing);\n"
-        "}\n"
+    )
+    if "tracks" not in data:
+        return (
+            head
+            + f"export const keyframes = {_json(data['keyframes'])};\n"
+            + f"export const timing = {_json(data['timing'])};\n"
+            + "export function animateHoldframe(element) {\n"
+            + "  return element.animate(keyframes, timing);\n"
+            + "}\n"
+        )
+    return (
+        head.replace(
+            "animateHoldframe(element) plays it",
+            "animateHoldframe(elements) plays every track (elements[name])",
+        )
+        + f"export const tracks = {_json(data['tracks'])};\n"
+        + "export const keyframes = tracks[0].keyframes;\n"
+        + "export const timing = tracks[0].timing;\n"
+        + "export function animateHoldframe(elements) {\n"
+        + "  return tracks.map((t) => elements[t.name].animate(t.keyframes, t.timing));\n"
+        + "}\n"
     )
 
 
 # -- CSV and the frame list --------------------------------------------------------------------
 
 
-def _columns(export: Export) -> tuple[list[str], np.ndarray]:
+def _track_table(
+    export: Export, grid: FloatArray, space: str, with_angle: bool = False
+) -> tuple[list[str], np.ndarray]:
+    """One track's columns at scene frame times ``grid`` (its own: less its offset);
+    ``with_angle``: an ``angle_rad`` column even for a sprite that does not turn (0)."""
     result = export._require_result("CSV")
-    times = export.frame_times()
-    space = unit_text(export.units.get("space", "px"))
-    warp = result.warp(times)
+    local = grid - export.offset
+    warp = result.warp(local)
     if export.original.dim == 2 or export.rigid:
-        _, xy, angle = export.planar()
+        _, xy, angle = export.planar("retimed", local)
         names = [f"x_{space}", f"y_{space}"]
-        poses = xy
+        if angle is None and with_angle:  # a table with a rigid body: a sprite that never turns
+            angle = np.zeros(len(xy))
+        poses = xy if angle is None else np.c_[xy, angle]
         if angle is not None:
             names.append("angle_rad")
-            poses = np.c_[xy, angle]
     else:
         from holdframe.io import snap_holds
 
-        poses = snap_holds(np.asarray(result.at(times), dtype=np.float64))
+        poses = snap_holds(np.asarray(result.at(local), dtype=np.float64))
         names = [f"p{i}_{space}" for i in range(export.original.dim)]
-    cols = ["frame", "t_s", *names]
-    table = np.c_[np.arange(len(times)), times, poses]
+    table = np.c_[np.arange(len(grid)), grid, poses]
     if warp is not None:
-        cols.append("source_t_s")
+        names.append("source_t_s")
         table = np.c_[table, warp]
-    _finite(table, "CSV")
-    return cols, table
+    return ["frame", "t_s", *names], table
 
 
-def _csv(export: Export) -> str:
-    """CSV: ``frame,t_s,x_px,y_px[,angle_rad],source_t_s`` — one row per frame at the export's
-    rate; the header names each column's unit."""
-    cols, table = _columns(export)
-    rows = [",".join(cols)]
-    for row in table:
-        rows.append(",".join([str(int(row[0]))] + [repr(float(v)) for v in row[1:]]))
+def _columns(export: Export | SceneExport) -> tuple[list[str], list[tuple[str, np.ndarray]]]:
+    """The frame tables' header and, per track, its name and rows (frame, scene time, pose…,
+    source time). Every track of one table has the same columns."""
+    scene = as_scene(export)
+    single = scene.single
+    grid = scene.frame_times() if single is None else single.frame_times() + single.offset
+    space = unit_text(scene.tracks[0].units.get("space", "px"))
+    header: list[str] | None = None
+    out = []
+    turns = any(t.rigid for t in scene.tracks)
+    for track in scene.tracks:
+        cols, table = _track_table(track, grid, space, with_angle=turns)
+        if header is None:
+            header = cols
+        elif cols != header:
+            raise HoldframeError(
+                f"a table holds tracks of one layout; {track.name!r} has columns "
+                f"{', '.join(cols[2:])} and the first {', '.join(header[2:])} (export them apart)"
+            )
+        _finite(table, "CSV")
+        out.append((track.name, table))
+    return header or [], out
+
+
+def _csv(export: Export | SceneExport) -> str:
+    """CSV: ``track,frame,t_s,x_px,y_px[,angle_rad],source_t_s`` — per track, one row per frame
+    of the scene at the export's rate (t_s the scene time; the track's own time is
+    ``t_s − offset``); the header names each column's unit."""
+    cols, tracks = _columns(export)
+    rows = [",".join(["track", *cols])]
+    for name, table in tracks:
+        cell = _csv_cell(name)
+        for row in table:
+            rows.append(",".join([cell, str(int(row[0]))] + [repr(float(v)) for v in row[1:]]))
     return "\n".join(rows) + "\n"
 
 
-def _frames(export: Export) -> str:
-    """A plain frame list: a comment header, then one line per frame: the pose's coordinates
-    (space units; angle in radians for a rigid body), separated by spaces."""
-    cols, table = _columns(export)
+def _csv_cell(text: str) -> str:
+    """A CSV field: quoted when it holds a comma, a quote or a line break (RFC 4180)."""
+    text = unit_text(text) if any(0xD800 <= ord(c) <= 0xDFFF for c in text) else text
+    if any(c in text for c in ',"\n\r'):
+        return '"' + text.replace('"', '""') + '"'
+    return text
+
+
+def _frames(export: Export | SceneExport) -> str:
+    """A plain frame list: a comment header, then per track (a ``# track:`` line before each
+    of several) one line per frame: the pose's coordinates (space units; angle in radians for
+    a rigid body), separated by spaces."""
+    scene = as_scene(export)
+    cols, tracks = _columns(scene)
     names = [c for c in cols[2:] if c != "source_t_s"]
+    first = tracks[0][1]
+    start = first[0, 1] if len(first) else scene.start
     head = [
-        f"# holdframe frame list: {len(table)} frames at {export.rate:g} fps "
-        f"(frame k at {_num(export.original.start)} + k/{export.rate:g} s)",
+        f"# holdframe frame list: {len(first)} frames at {scene.rate:g} fps "
+        f"(frame k at {_num(float(start))} + k/{scene.rate:g} s)",
         "# " + " ".join(names),
     ]
-    lines = [" ".join(repr(float(v)) for v in row[2 : 2 + len(names)]) for row in table]
+    lines: list[str] = []
+    for name, table in tracks:
+        if len(tracks) > 1:
+            lines.append(f"# track: {unit_text(name)}")
+        lines += [" ".join(repr(float(v)) for v in row[2 : 2 + len(names)]) for row in table]
     return "\n".join(head + lines) + "\n"
 
 
@@ -533,7 +714,7 @@ def gif_delays(count: int, fps: float) -> list[int]:
     return np.diff(np.r_[0, ends]).tolist()
 
 
-def preview_layout(export: Export) -> dict[str, Any]:
+def preview_layout(export: Export | SceneExport) -> dict[str, Any]:
     """Where the previews draw: each motion in its own panel of ``width`` × ``height`` px
     (original left, retimed right); sheet point (x, y) is at pixel (x − x0 + panel·width, y − y0).
     """
@@ -552,31 +733,34 @@ def preview_layout(export: Export) -> dict[str, Any]:
     return {"x0": x0, "y0": y0, "width": w, "height": h, "radius": SPRITE_SIZE / 2}
 
 
-def preview_frames(export: Export):
-    """The preview's frames as RGB arrays (H × 2W × 3, uint8), one per frame: each sprite an
+def preview_frames(export: Export | SceneExport):
+    """The preview's frames as RGB arrays (H × 2W × 3, uint8), one per frame: every track's
+    original on the left, its result on the right (in its track's colour), each sprite an
     anti-aliased disc (coverage from the exact distance to its centre, so its centroid is the
     pose to a fraction of a pixel), a rigid body's with a white stripe along its angle."""
-    layout = preview_layout(export)
+    scene = as_scene(export)
+    layout = preview_layout(scene)
     w, h, r = layout["width"], layout["height"], layout["radius"]
-    _, orig, oa = export.planar("original")
-    _, ret, ra = export.planar("retimed")
-    colours = [
-        np.asarray([round(c * 255) for c in rgb], float) for rgb in (ORIGINAL_RGB, RETIMED_RGB)
-    ]
+    sprites = []  # (panel, layer, colour): originals first, so results are drawn over them
+    original = np.asarray([round(c * 255) for c in ORIGINAL_RGB], float)
+    for layer in layers(scene, "original"):
+        sprites.append((0, layer, original))
+    for index, layer in enumerate(layers(scene, "retimed")):
+        sprites.append((1, layer, np.asarray([round(c * 255) for c in track_rgb(index)], float)))
     background = np.full((h, 2 * w, 3), 255, dtype=np.uint8)
     background[:, w - 1 : w + 1] = 200
-    bits = max(len(orig) - 1, 1).bit_length()
+    count = len(sprites[0][1].xy)
+    bits = max(count - 1, 1).bit_length()
     size = math.ceil(r) + 2
-    for k in range(len(orig)):
+    for k in range(count):
         img = background.copy()
         # the frame number in grey bits at the bottom left: every frame differs from the last,
         # so encoders keep held frames as frames of their own
         for bit in range(bits):
             if (k >> bit) & 1:
                 img[h - 6 : h - 3, 4 + 4 * bit : 7 + 4 * bit] = 160
-        for panel, (poses, angles, colour) in enumerate(
-            ((orig, oa, colours[0]), (ret, ra, colours[1]))
-        ):
+        for panel, layer, colour in sprites:
+            poses, angles = layer.xy, layer.angle
             cx = poses[k, 0] - layout["x0"] + panel * w
             cy = poses[k, 1] - layout["y0"]
             x_lo, y_lo = max(int(cx) - size, 0), max(int(cy) - size, 0)
@@ -601,7 +785,7 @@ def _gif_palette() -> Any:
     from PIL import Image
 
     colours = [(255, 255, 255), (200, 200, 200), (160, 160, 160)]
-    for rgb in (ORIGINAL_RGB, RETIMED_RGB):
+    for rgb in (ORIGINAL_RGB, *TRACK_RGB):
         full = np.asarray([round(c * 255) for c in rgb], dtype=float)
         for u in np.linspace(0.0, 1.0, 32)[1:]:
             colours.append(tuple(round(v) for v in 255 + (full - 255) * u))
@@ -644,7 +828,7 @@ def _gif_frame_blocks(image: Any, palette_rgb: bytes) -> tuple[bytes, bytes | No
     return body, (None if table == palette_rgb else table)
 
 
-def _write_gif(export: Export, path: str) -> None:
+def _write_gif(export: Export | SceneExport, path: str) -> None:
     """An animated GIF of both motions side by side, looping, delays as `gif_delays`.
 
     Streamed: each frame is drawn, mapped to the fixed palette, cut to the box that changed
@@ -665,7 +849,9 @@ def _write_gif(export: Export, path: str) -> None:
         _gif_stream(export, fh, layout)
 
 
-def _gif_stream(export: Export, fh: Any, layout: dict[str, Any] | None = None) -> None:
+def _gif_stream(
+    export: Export | SceneExport, fh: Any, layout: dict[str, Any] | None = None
+) -> None:
     """Write the GIF of `_write_gif` to the binary file ``fh``, a frame at a time."""
     import struct
 
@@ -676,7 +862,7 @@ def _gif_stream(export: Export, fh: Any, layout: dict[str, Any] | None = None) -
     palette = _gif_palette()
     table = bytes(palette.getpalette()[: 3 * 256])
     table += bytes(768 - len(table))
-    delays = gif_delays(len(export.frame_times()), export.rate)
+    delays = gif_delays(len(layers(export)[0].times), as_scene(export).rate)
     fh.write(b"GIF89a" + struct.pack("<HHBBB", width, height, 0xF7, 0, 0) + table)
     fh.write(b"\x21\xff\x0bNETSCAPE2.0\x03\x01\x00\x00\x00")  # loop for ever
     previous = None
@@ -704,7 +890,7 @@ def _gif_stream(export: Export, fh: Any, layout: dict[str, Any] | None = None) -
     fh.write(b"\x3b")
 
 
-def _write_mp4(export: Export, path: str) -> None:
+def _write_mp4(export: Export | SceneExport, path: str) -> None:
     """An H.264 MP4 (yuv420p) of both motions side by side at exactly the export's rate,
     streamed to imageio-ffmpeg's own ffmpeg frame by frame. H.264 is lossy: a held frame is
     not an exact repeat of the one before (see README, Formats; the GIF's are).
@@ -806,4 +992,4 @@ def register_all() -> None:
         Format("gif", "GIF preview", (".gif",), _write_gif, needs="planar"),
         Format("mp4", "MP4 preview", (".mp4",), _write_mp4, needs="planar"),
     ):
-        register(fmt)
+        register(replace(fmt, scenes=True))  # every built-in writer writes every track

@@ -163,6 +163,29 @@ def track_export(
     )
 
 
+def scene_export(
+    scene,
+    results: dict[str, MethodResult | None],
+    fps: float | None = None,
+    tracks: list[Track] | None = None,
+):
+    """The `holdframe.io.SceneExport` of a scene's shown tracks (or ``tracks``): each track's
+    export with its name and offset, and the version-2 document of them for the JSON writer.
+    ``results[track.id]`` is each track's result."""
+    from dataclasses import replace
+
+    from holdframe import io
+    from holdframe.scene.file import scene_json
+
+    chosen = list(scene.shown() if tracks is None else tracks)
+    if not chosen:
+        raise HoldframeError("there is no track to export: every track is hidden")
+    exports = [track_export(t, results.get(t.id), fps, scene.chart_fps) for t in chosen]
+    part = replace(scene, tracks=tuple(chosen))
+    document = scene_json(part, results, fps=fps, arrays=True) if len(chosen) > 1 else None
+    return io.SceneExport(tuple(exports), fps, document)
+
+
 def track_json(
     track: Track,
     result: MethodResult | None,

@@ -67,7 +67,7 @@ from holdframe.scene.file import (
     track_from_timed_path,
 )
 from holdframe.scene.model import Scene, Track, check_name, check_offset
-from holdframe.scene.pipeline import TrackResult, apply_edits, evaluate, run_base, track_export
+from holdframe.scene.pipeline import TrackResult, apply_edits, evaluate, run_base, scene_export
 from holdframe.snapshot import ABF, SceneSnapshot, snapshot_json
 from holdframe.ui.background import LatestJob
 from holdframe.ui.scheduler import Scheduler
@@ -1017,20 +1017,20 @@ class Document(QObject):
         self.fileChanged.emit()
 
     def export(self, path: str | Path, fps: float | None, format: str | None = None) -> None:
-        """Write the shown result in ``format`` (a name in `holdframe.io.FORMATS`; else the one
-        ``path``'s suffix names), optionally at a fixed frame rate."""
+        """Write every shown track's result in ``format`` (a name in `holdframe.io.FORMATS`;
+        else the one ``path``'s suffix names), optionally at a fixed frame rate: one layer,
+        element or animation per track, each at its offset."""
         from holdframe import io
 
         io.write(self.export_data(fps), path, format)
 
     def export_data(self, fps: float | None = None) -> Any:
-        """The current track's shown result as a `holdframe.io.Export` (of the settings shown:
-        a change still filtering off the GUI thread is finished first)."""
+        """The shown tracks' results as a `holdframe.io.SceneExport` (of the settings shown: a
+        change still filtering off the GUI thread is finished first)."""
         self.finish_filtering()
-        track = self.track
-        if track is None or self.result is None:
+        if self.track is None or self.result is None:
             raise HoldframeError("there is no motion to export")
-        return track_export(track, self.result, fps, self.chart_fps)
+        return scene_export(self.scene, self.results(), fps)
 
     # -- frames --------------------------------------------------------------------------------
     def chart_times(self) -> FloatArray:

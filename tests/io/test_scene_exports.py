@@ -1,0 +1,260 @@
+"""Every export of a scene of three tracks carries every track, each at its own timing on the
+scene timeline (its offset included), played in its real player: Lottie in lottie-web, SVG, CSS
+and Web Animations in Chromium, GIF and MP4 decoded, CSV read back, within 0.5 px."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+
+from holdframe.cli import main
+from holdframe.core.timed_path import load_timed_path
+from holdframe.core.timing import TimingEdits
+from holdframe.io.formats import SPRITE_SIZE, track_rgb
+from holdframe.motion import Motion
+from holdframe.resources import asset
+from holdframe.scene.file import read_scene, scene_json
+from holdframe.scene.model import Scene, Track
+from tests.io.conftest import PLAYERS
+
+FPS = 24.0
+OFFSETS = {"ball": 0.0, "keys": 0.5, "body": 0.25}
+LOTTIE_JS = PLAYERS / "node_modules" / "lottie-web" / "build" / "player" / "lottie_svg.min.js"
+
+
+@pytest.fixture(scope="module")
+def scene_files(tmp_path_factory):
+    """The scene (a stroke with an inserted hold, keyframes 0.5 s later, a tumbling body 0.25 s
+    later), its retimed scene at 24 fps (the reference) and a function exporting it."""
+    d = tmp_path_factory.mktemp("scene")
+    stroke = load_timed_path(asset("examples/stroke.json")).original
+    keys = Motion.from_keys(np.array([[120.0, 560.0], [420.0, 470.0], [820.0, 580.0]]), 0.6)
+    body_file = d / "tumble.json"
+    assert main(["simulate", "tumble", "--no-retime", "-o", str(body_file)]) == 0
+    body = read_scene(body_file).scene.tracks[0].motion
+    tracks = (
+        Track(name="ball", motion=Motion(stroke), timing=TimingEdits(inserted=((1.3, 5),))),
+        Track(name="keys", motion=keys, offset=OFFSETS["keys"]),
+        Track(name="body", motion=body, offset=OFFSETS["body"]),
+    )
+    source = d / "scene.json"
+    source.write_text(json.dumps(scene_json(Scene(tracks))))
+    reference = d / "reference.json"
+    assert main(["retime", str(source), "-o", str(reference), "--fps", f"{FPS:g}"]) == 0
+
+    def export(suffix: str) -> str:
+        out = d / f"scene{suffix}"
+        if not out.exists():
+            assert main(["retime", str(source), "-o", str(out), "--fps", f"{FPS:g}"]) == 0
+        return out
+
+    return json.loads(reference.read_text()), export
+
+
+def expected(reference: dict) -> tuple[np.ndarray, dict[str, tuple[np.ndarray, np.ndarray]]]:
+    """Scene frame times from 0 and, per track, its pose (F × 2) and angle (radians or None)
+    at each: its retimed motion at the frame time less its offset, held outside it."""
+    tracks = reference["tracks"]
+    start = min(t["offset"] + t["retimed"]["t"][0] for t in tracks)
+    end = max(t["offset"] + t["retimed"]["t"][-1] for t in tracks)
+    count = int(np.ceil((end - start) * FPS - 1e-9 * FPS)) + 1
+    grid = start + np.arange(count) / FPS
+    out = {}
+    for t in tracks:
+        times = np.asarray(t["retimed"]["t"])
+        pts = np.asarray(t["retimed"]["points"])
+        local = np.clip(grid - t["offset"], times[0], times[-1])
+        xy = np.c_[np.interp(local, times, pts[:, 0]), np.interp(local, times, pts[:, 1])]
+        angle = None
+        if t.get("units", {}).get("pose") == "rigid-2d":
+            rigid = t["rigid_body"]
+            source = np.interp(local, times, np.asarray(t["retimed"]["source_t"]))
+            angle = np.interp(source, np.asarray(t["original"]["t"]), np.asarray(rigid["angle"]))
+        out[t["name"]] = (xy, angle)
+    return grid - grid[0], out
+
+
+def assert_tracks(got: dict[str, np.ndarray], want: dict, within: float = 0.5, angles=None):
+    for name, (xy, angle) in want.items():
+        err = np.linalg.norm(got[name] - xy, axis=1)
+        assert err.max() <= within, f"{name}: frame {err.argmax()} is {err.max():.3f} px off"
+        if angle is not None and angles is not None:
+            diff = (angles[name] - np.degrees(angle) + 180) % 360 - 180
+            assert np.abs(diff).max() <= 0.05, f"{name}: turned {np.abs(diff).max():.3f}° off"
+
+
+@pytest.mark.browser
+def test_track_lottie_has_a_layer_per_track_each_at_its_timing(page, scene_files):
+    reference, export = scene_files
+    data = json.loads(export(".lottie.json").read_text())
+    times, want = expected(reference)
+    names = [layer["nm"] for layer in data["layers"] if layer["ty"] == 4]
+    assert names == ["body", "keys", "ball"]  # the top of the stack first, as Lottie draws
+    assert data["op"] == len(times)
+    if not LOTTIE_JS.exists():
+        pytest.skip("lottie-web is missing: run `npm ci` in tests/players")
+    page.set_content(f'<div id="c" style="width:{data["w"]}px;height:{data["h"]}px"></div>')
+    page.add_script_tag(path=str(LOTTIE_JS))
+    page.evaluate(
+        """(data) => { window.anim = lottie.loadAnimation({container: document.getElementById('c'),
+             renderer: 'svg', loop: false, autoplay: false, animationData: data}); }""",
+        data,
+    )
+    got = page.evaluate(
+        """(n) => { const out = {};
+             for (let k = 0; k < n; k++) { anim.goToAndStop(k, true);
+               for (const el of anim.renderer.elements) { if (!el || el.data.ty !== 4) continue;
+                 const p = el.finalTransform.mProp.p.v, r = el.finalTransform.mProp.r.v;
+                 (out[el.data.nm] = out[el.data.nm] || []).push([p[0], p[1], r * 180 / Math.PI]);
+               } }
+             return out; }""",
+        len(times),
+    )
+    got = {k: np.asarray(v) for k, v in got.items()}
+    assert_tracks({k: v[:, :2] for k, v in got.items()}, want, angles={"body": got["body"][:, 2]})
+
+
+@pytest.mark.browser
+def test_track_svg_has_an_element_per_track_each_at_its_timing(page, scene_files):
+    reference, export = scene_files
+    svg = export(".svg").read_text().split("?>", 1)[1]
+    times, want = expected(reference)
+    page.set_content(svg)
+    got = page.evaluate(
+        """(times) => { const svg = document.querySelector('svg'); svg.pauseAnimations();
+             const out = {};
+             for (const g of document.querySelectorAll('g[data-track]')) {
+               const body = document.getElementById(g.id + '-body');
+               out[g.dataset.track] = times.map((t) => { svg.setCurrentTime(t);
+                 const m = svg.getScreenCTM().inverse().multiply(body.getScreenCTM());
+                 return [m.e, m.f, Math.atan2(m.b, m.a) * 180 / Math.PI]; }); }
+             return out; }""",
+        times.tolist(),
+    )
+    got = {k: np.asarray(v) for k, v in got.items()}
+    assert set(got) == set(want)
+    assert_tracks({k: v[:, :2] for k, v in got.items()}, want, angles={"body": got["body"][:, 2]})
+
+
+def _elements_page(page, names: list[str], head: str = "") -> None:
+    divs = "".join(
+        f'<div id="{n}" class="holdframe-sprite-{n}" style="position:absolute;left:0;top:0;'
+        'width:10px;height:10px;transform-origin:0 0"></div>'
+        for n in names
+    )
+    page.set_content(f"<html><head>{head}</head><body>{divs}</body></html>")
+
+
+READ_TRANSFORMS = """(args) => { const [names, times] = args; const out = {};
+  for (const n of names) { const el = document.getElementById(n);
+    const a = el.getAnimations()[0]; a.pause();
+    out[n] = times.map((t) => { a.currentTime = t * 1000;
+      const tf = getComputedStyle(el).transform;
+      const v = tf === 'none' ? [1, 0, 0, 1, 0, 0]
+        : tf.slice(tf.indexOf('(') + 1, -1).split(',').map(Number);
+      return [v[4], v[5], Math.atan2(v[1], v[0]) * 180 / Math.PI]; }); }
+  return out; }"""
+
+
+@pytest.mark.browser
+def test_track_css_has_an_animation_per_track_each_at_its_timing(page, scene_files):
+    reference, export = scene_files
+    css = export(".css").read_text()
+    times, want = expected(reference)
+    names = list(want)
+    _elements_page(page, names, f"<style>{css}</style>")
+    got = page.evaluate(READ_TRANSFORMS, [names, times.tolist()])
+    got = {k: np.asarray(v) for k, v in got.items()}
+    assert_tracks({k: v[:, :2] for k, v in got.items()}, want, angles={"body": got["body"][:, 2]})
+
+
+@pytest.mark.browser
+def test_track_web_animations_module_plays_every_track(page, scene_files):
+    reference, export = scene_files
+    js = export(".js").read_text()
+    times, want = expected(reference)
+    names = list(want)
+    _elements_page(page, names)
+    page.add_script_tag(content=js + "\nwindow.hf = {animateHoldframe};\n", type="module")
+    page.wait_for_function("() => window.hf !== undefined")
+    page.evaluate(
+        "(names) => { const els = {}; for (const n of names) els[n] = document.getElementById(n);"
+        " window.hf.animateHoldframe(els); }",
+        names,
+    )
+    got = page.evaluate(READ_TRANSFORMS, [names, times.tolist()])
+    got = {k: np.asarray(v) for k, v in got.items()}
+    assert_tracks({k: v[:, :2] for k, v in got.items()}, want, angles={"body": got["body"][:, 2]})
+    data = json.loads(export(".waapi.json").read_text())
+    assert [t["name"] for t in data["tracks"]] == ["ball", "keys", "body"]
+
+
+def test_track_csv_has_a_track_column_at_scene_time(scene_files):
+    reference, export = scene_files
+    times, want = expected(reference)
+    with export(".csv").open(newline="") as fh:
+        rows = list(csv.reader(fh))
+    assert rows[0][:5] == ["track", "frame", "t_s", "x_px", "y_px"]
+    for name, (xy, _angle) in want.items():
+        body = np.asarray([row[1:5] for row in rows[1:] if row[0] == name], dtype=float)
+        np.testing.assert_allclose(body[:, 1] - body[0, 1], times, atol=1e-9)
+        np.testing.assert_allclose(body[:, 2:4], xy, atol=1e-6)
+
+
+def _centre(
+    frame: np.ndarray, colour, tolerance: float, near: np.ndarray | None, core: float = 0.02
+) -> tuple:
+    """Centroid (px, pixel centres at +½) and weight of the right panel's pixels of one track's
+    colour (how much of it a pixel holds, along the line from white to it), within two sprite
+    sizes of ``near`` (panel px) when given: other tracks' faint edges stay out."""
+    rgb = np.asarray([round(c * 255) for c in colour], float)
+    panel = frame[:, frame.shape[1] // 2 :].astype(float)
+    direction = rgb - 255.0
+    share = ((panel - 255.0) @ direction) / (direction @ direction)
+    off_line = np.linalg.norm(panel - 255.0 - share[..., None] * direction, axis=-1)
+    share = np.where((off_line < tolerance) & (share > core), np.clip(share, 0, 1), 0.0)
+    if near is not None:
+        reach = SPRITE_SIZE  # the disc and its edge (radius ½ of it); others are farther
+        ys, xs = np.mgrid[0 : share.shape[0], 0 : share.shape[1]]
+        share = np.where((np.abs(xs - near[0]) < reach) & (np.abs(ys - near[1]) < reach), share, 0)
+    ys, xs = np.nonzero(share)
+    w = share[ys, xs]
+    return np.asarray([(xs + 0.5) @ w / w.sum(), (ys + 0.5) @ w / w.sum()]), w.sum()
+
+
+@pytest.mark.parametrize("suffix", [".gif", ".mp4"])
+def test_track_previews_draw_every_track_at_its_timing(scene_files, suffix):
+    import imageio_ffmpeg
+
+    reference, export = scene_files
+    times, want = expected(reference)
+    reader = imageio_ffmpeg.read_frames(str(export(suffix)))
+    meta = next(reader)
+    frames = [
+        np.frombuffer(b, np.uint8).reshape(meta["size"][1], meta["size"][0], 3) for b in reader
+    ]
+    assert len(frames) == len(times)
+    tolerance = 12.0 if suffix == ".gif" else 40.0
+    area = np.pi * (SPRITE_SIZE / 2) ** 2
+    for index, (name, (xy, _angle)) in enumerate(want.items()):
+        measured = []  # (frame, centre) where the track's sprite stands clear of the others
+        for k, frame in enumerate(frames):
+            others = [v[0][k] for n, v in want.items() if n != name]
+            if any(np.linalg.norm(xy[k] - o) < 2 * SPRITE_SIZE + 4 for o in others):
+                continue  # overlapping sprites: not measured on this frame
+            if measured:  # where the motion says it is, from the first frame measured
+                near = measured[0][1] + xy[k] - xy[measured[0][0]]
+            else:  # the disc's own core first (other tracks' faint edges are far from it)
+                near = _centre(frame, track_rgb(index), tolerance, None, core=0.6)[0]
+            centre, weight = _centre(frame, track_rgb(index), tolerance, near)
+            assert weight > 0.5 * area * (0.8 if name == "body" else 1.0), (name, k, weight)
+            measured.append((k, centre))
+        assert len(measured) > len(frames) / 3, f"{name}: too few frames clear of the others"
+        k0, c0 = measured[0]
+        got = np.asarray([c for _, c in measured]) - c0
+        ref = np.asarray([xy[k] for k, _ in measured]) - xy[k0]
+        err = np.linalg.norm(got - ref, axis=1)
+        assert err.max() <= 0.5, f"{name}: frame {measured[err.argmax()][0]} {err.max():.3f} px"
