@@ -63,3 +63,12 @@ MAX_BVH_DEPTH = 200
 #: Longest ease σe a user may ask for, seconds (core, CLI and panel), and its default.
 MAX_EASE = 0.5
 DEFAULT_EASE = 0.06
+
+#: Path edits (`core.path_edit`): the radius of a smoothing, of a dragged point's falloff and
+#: how near the path a redrawn section must start and end, space units (sheet px for strokes).
+MIN_PATH_RADIUS = 0.5
+MAX_PATH_RADIUS = 5000.0
+#: Performance timing (`core.perform`): the capture speeds a take may be recorded at are
+#: `scene.model.CAPTURE_SPEEDS`; the most a pen's pressure lengthens a hold (×, at full
+#: pressure) is this.
+MAX_EMPHASIS = 3.0
