@@ -54,8 +54,12 @@ MAX_GRID, MIN_GRID = 4000, 200
 #: A take whose median distance from the path exceeds this share of the path's length is not
 #: "along the path".
 MAX_TAKE_DISTANCE = 0.25
+#: A take must cover at least this share of the path (it is then stretched to all of it).
+MIN_TAKE_COVER = 0.25
 #: A take pause shorter than this (s) is not a hold a keyframe keeps.
 MIN_KEY_HOLD = 0.04
+#: A pause within this share of the path's length of a key is that key's hold.
+KEY_REACH = 0.03
 
 
 @dataclass(frozen=True)
@@ -110,7 +114,9 @@ def project_progress(path: FloatArray, take: FloatArray) -> FloatArray:
     s_of = arc_lengths(path)
     length = float(s_of[-1])
     m = len(take)
-    count = int(min(MAX_GRID, max(MIN_GRID, 2 * len(path)), max(MIN_GRID, MAX_PROJECTION_CELLS // m)))
+    count = int(
+        min(MAX_GRID, max(MIN_GRID, 2 * len(path)), max(MIN_GRID, MAX_PROJECTION_CELLS // m))
+    )
     grid = np.linspace(0.0, length, count)
     q = point_at(path, s_of, grid)
     cost = np.sum((q - take[0]) ** 2, axis=1)
@@ -184,7 +190,9 @@ def performance(
     path = traj.points[:, cols]
     length = float(arc_lengths(path)[-1])
     if length <= HOLD_EPS:
-        raise HoldframeError("perform: the motion's path does not move; there is nothing to act out")
+        raise HoldframeError(
+            "perform: the motion's path does not move; there is nothing to act out"
+        )
     drawn = take.points[:, :2]
     # the rough take's distance from the path: a take drawn elsewhere is a mistake, said so
     from holdframe.core.path_edit import closest_on_path
@@ -198,8 +206,12 @@ def performance(
         )
     progress = project_progress(path, drawn)
     low, high = float(progress[0]), float(progress[-1])
-    if high - low <= 1e-6 * length:
-        raise HoldframeError("timing take: does not move along the path")
+    if high - low < MIN_TAKE_COVER * length:
+        share = 100 * (high - low) / length
+        raise HoldframeError(
+            f"timing take: does not move along the path (it covers {share:.0f} % of it); drag "
+            "it from the path's start to its end"
+        )
     progress = np.clip((progress - low) / (high - low) * length, 0.0, length)
     progress[0], progress[-1] = 0.0, length
     t = (take.t - take.t[0]) * speed
@@ -208,9 +220,7 @@ def performance(
     t = traj.start + t
     steps = np.diff(t)
     if np.any(steps < MIN_TIME_STEP):
-        raise HoldframeError(
-            "timing take: its samples are too close in time at this capture speed"
-        )
+        raise HoldframeError("timing take: its samples are too close in time at this capture speed")
     tau = source_times(path, traj.t, progress)
     tau = np.maximum.accumulate(np.clip(tau, traj.start, traj.end))
     tau[0], tau[-1] = traj.start, traj.end
@@ -279,21 +289,26 @@ def _performed_keys(motion, perf: Performance):
     traj = motion.trajectory
     path = traj.points[:, :2]
     key_t = np.asarray(motion.key_times, dtype=float)
-    key_h = np.asarray(motion.key_holds, dtype=float)
     # each key's arc length on the in-betweened path (it is there at its time)
     key_s = np.interp(key_t, traj.t, arc_lengths(path))
     out_t = perf.t - perf.t[0]
-    tol = 1e-3 * perf.length
-    times = np.empty(len(key_t))
+    progress = perf.progress
+    # arrival: the moment the take's progress first reaches the key
+    after = np.clip(np.searchsorted(progress, key_s, side="left"), 1, len(progress) - 1)
+    p0, p1 = progress[after - 1], progress[after]
+    u = np.where(p1 > p0, (key_s - p0) / np.where(p1 > p0, p1 - p0, 1.0), 1.0)
+    times = out_t[after - 1] + np.clip(u, 0.0, 1.0) * (out_t[after] - out_t[after - 1])
     holds = np.zeros(len(key_t))
-    for i, s in enumerate(key_s):
-        reached = np.flatnonzero(perf.progress >= s - tol)
-        arrive = out_t[reached[0]] if len(reached) else out_t[-1]
-        left = np.flatnonzero(perf.progress > s + tol)
-        leave = out_t[left[0] - 1] if len(left) and left[0] > 0 else out_t[-1]
-        times[i] = arrive
-        if leave - arrive >= MIN_KEY_HOLD:
-            holds[i] = leave - arrive
+    # a pause of the take near a key is that key's hold (from when the pause starts)
+    rests = np.diff(progress) <= 0
+    edges = np.flatnonzero(np.diff(np.r_[0, rests.astype(int), 0]))
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        if out_t[b] - out_t[a] < MIN_KEY_HOLD:
+            continue
+        j = int(np.argmin(np.abs(key_s - progress[a])))
+        if abs(key_s[j] - progress[a]) <= KEY_REACH * perf.length:
+            times[j] = min(times[j], out_t[a])
+            holds[j] += out_t[b] - out_t[a]
     times[0] = 0.0
     for i in range(1, len(times)):  # each key after the one before and its hold
         times[i] = max(times[i], times[i - 1] + holds[i - 1] + MIN_SPACING)
@@ -301,7 +316,6 @@ def _performed_keys(motion, perf: Performance):
     cap = MAX_SPACING * max(len(times) - 1, 1)
     if total > cap:
         raise HoldframeError(f"perform: keyframes may take at most {MAX_SPACING:g} s per key")
-    del key_h
     performed = Motion.from_keys(motion.keys, motion.spacing, times, holds)
     assert performed is not None
     return performed
