@@ -8,6 +8,8 @@ The pipeline API (numpy arrays in, numpy arrays out; never Qt):
 * `frame_times` — exact frame times at a frame rate;
 * `read` and `write` — any file format of the table (`holdframe.io`): timed paths, BVH, Lottie,
   SVG, CSS, WAAPI, CSV, frame lists, GIF and MP4;
+* `perform` — time a motion by acting it out: a rough take along its path gives it its timing
+  (`Performed`);
 * `Capture` — a BVH capture as `read` gives it, with its frame times, pose vectors and joint
   positions as arrays; `retime`, `run` and `write` take one in place of ``(t, points)``;
 * `HoldframeError` — the one error type, with a one-line message naming what is wrong.
@@ -31,6 +33,8 @@ _API = {
     "read": "holdframe.api",
     "read_scene": "holdframe.api",
     "write": "holdframe.api",
+    "perform": "holdframe.api",
+    "Performed": "holdframe.api",
     "HoldframeError": "holdframe.core.errors",
 }
 __all__ = ["__version__", *_API]

@@ -417,3 +417,118 @@ def write(
     track = _track(traj, settings, capture)
     export = track_export(track, evaluate(track).result, fps)
     return io.write(export, path, format).name
+
+
+# -- performance timing (issue 19) ----------------------------------------------------------------
+
+
+@dataclass(frozen=True)
+class Performed:
+    """A motion timed by a performance, as arrays.
+
+    Attributes
+    ----------
+    t : ndarray, shape (N,)
+        Output times, seconds: the take's (scaled by the capture speed), from the motion's
+        start, with one more wherever the motion passes one of its own samples (or frames
+        at ``fps``).
+    points : ndarray, shape (N, D)
+        The pose at each time: every one an original pose, on the motion's path.
+    source_t : ndarray, shape (N,)
+        The original time (seconds) whose pose is shown at each time; non-decreasing.
+    capture : Capture or None
+        For a capture: the capture played with the performance's timing (same hierarchy and
+        frame rate). None otherwise.
+    """
+
+    t: FloatArray
+    points: FloatArray
+    source_t: FloatArray
+    capture: Capture | None = None
+
+
+@args.checked
+def perform(
+    t: ArrayLike | Capture,
+    points: ArrayLike | None = None,
+    *,
+    take_t: ArrayLike,
+    take_points: ArrayLike,
+    speed: float = 1.0,
+    pressure: ArrayLike | None = None,
+    emphasis: float = 0.0,
+    fps: float | None = None,
+) -> Performed:
+    """Time a motion by acting it out (performance timing, Terra & Metoyer 2004).
+
+    The take — a timed path dragged roughly along the motion's path — gives the motion its
+    timing: its progress along the path (projected, never backwards; where it rests, a hold)
+    becomes the motion's, and every pose stays an original pose on the path.
+
+    Parameters
+    ----------
+    t, points : array_like, or a Capture and no points
+        The motion, as for `retime` (seconds; space units). Its path is its first two
+        coordinates, or a capture's root in the ground plane (x, z).
+    take_t : array_like, shape (M,)
+        The take's times, seconds, strictly increasing.
+    take_points : array_like, shape (M, 2)
+        The take's (x, y) points, in the motion's space units, drawn roughly along its path
+        from its start to its end.
+    speed : float, optional
+        The capture speed the take was made at (0.25, 0.5, 1, 2 or 4): a take dragged at
+        0.25 of real time plays four times faster.
+    pressure : array_like or None, optional
+        Pen pressure per take sample (0–1), for ``emphasis``.
+    emphasis : float, optional
+        Pauses lengthened by up to this many times where the pen pressed harder (0: off).
+    fps : float or None, optional
+        Sample the result at exactly ``fps`` frames per second.
+
+    Returns
+    -------
+    Performed
+        Output times, poses and source times (and, for a capture, the performed capture).
+
+    Raises
+    ------
+    holdframe.HoldframeError
+        With a one-line message: a take not drawn along the path, a speed not offered, any
+        odd argument.
+
+    Examples
+    --------
+    >>> import numpy as np, holdframe
+    >>> t = np.linspace(0.0, 1.0, 101)
+    >>> path = np.c_[100 + 300 * t, 200 + 0 * t]
+    >>> take_t = np.linspace(0.0, 2.0, 201)
+    >>> take = np.c_[100 + 300 * np.minimum(take_t, 1.0), 202 + 0 * take_t]  # then it rests
+    >>> out = holdframe.perform(t, path, take_t=take_t, take_points=take)
+    >>> float(out.t[-1]), bool(np.allclose(out.points[:, 1], 200.0))
+    (2.0, True)
+    """
+    t, points, capture = _motion(t, points)
+    take = Trajectory(args.times(take_t, "take_t"), args.poses(take_points, "take_points"))
+    speed = args.number(speed, "speed")
+    emphasis = args.number(emphasis, "emphasis")
+    fps = args.number(fps, "fps", optional=True)
+    if pressure is not None:
+        pressure = args.poses(pressure, "pressure")[:, 0]
+    from holdframe.core.perform import performance, performed_motion, with_corners
+    from holdframe.motion import Motion
+
+    traj = Trajectory(t, points, field="input")
+    motion = Motion.from_bvh(capture) if capture is not None else Motion(traj, "sketch")
+    perf = performance(motion, take, speed, pressure, emphasis)
+    performed = None
+    if capture is not None:
+        performed = _capture(performed_motion(motion, perf).bvh)
+        times = performed.t
+    else:
+        times, source = with_corners(perf, traj.t)
+    if fps is not None:
+        from holdframe.core.trajectory import frame_times as exact_frame_times
+
+        times = exact_frame_times(float(times[0]), float(times[-1]), fps)
+    source = perf.warp(times) if capture is not None or fps is not None else source
+    return Performed(np.asarray(times, dtype=float), traj.at(source), source, performed)

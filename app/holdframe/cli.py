@@ -4,6 +4,7 @@
     holdframe retime IN -o OUT [options]  retime a motion file (timed-path JSON or BVH)
     holdframe simulate SCENE -o OUT.json  record a rigid-body simulation (and retime it)
     holdframe compare IN -o REPORT.json   every method on one motion, measured alike
+    holdframe perform PATH --timing TAKE -o OUT   time a motion by a rough take along its path
 
 Bad input exits with status 2 and one line on stderr: ``holdframe: error: <what is wrong>``.
 """
@@ -258,7 +259,54 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="METHOD.KEY=VALUE",
         help="a method's parameter, e.g. --set cartoon.amount=2 (repeatable)",
     )
+    add_perform_parser(sub)
     return parser
+
+
+def add_perform_parser(sub) -> None:
+    """``holdframe perform``: act out a track's timing (issue 19)."""
+    from holdframe.core.limits import MAX_EMPHASIS
+
+    perform = sub.add_parser(
+        "perform",
+        help="time a motion by acting it out: a rough take along its path",
+        description="Give a track of PATH the timing of TAKE, a timed path dragged roughly along "
+        "its path (performance timing, Terra & Metoyer 2004): the take's progress along the "
+        "path, never backwards, its pauses as holds, becomes the motion's timing; every pose "
+        "stays on the path. A capture's take is drawn along its root in the ground plane (x, "
+        "z). OUT holds the scene with the performance kept as the track's active take (and its "
+        "result), or the track in another format its suffix names.",
+    )
+    perform.add_argument("input", metavar="PATH", help="timed-path JSON or BVH, or - for stdin")
+    perform.add_argument(
+        "--timing",
+        metavar="TAKE",
+        required=True,
+        help="a timed path drawn roughly along PATH's path (its first track's original: times "
+        "in seconds and (x, y) points, with pen pressure if it has any)",
+    )
+    perform.add_argument("-o", "--output", metavar="OUT", required=True, help="output file or -")
+    perform.add_argument("--format", metavar="NAME", help="write in this format (see retime)")
+    perform.add_argument("--track", metavar="NAME", help="the track to perform (default: first)")
+    perform.add_argument(
+        "--fps", type=_fps, metavar="F", help="sample the result at exactly F frames per second"
+    )
+    perform.add_argument(
+        "--speed",
+        type=_number(positive=True),
+        default=1.0,
+        metavar="S",
+        help="the capture speed TAKE was made at: 0.25, 0.5, 1, 2 or 4 (a take dragged at "
+        "0.25 of real time plays four times faster; default 1)",
+    )
+    perform.add_argument(
+        "--emphasis",
+        type=_number(minimum=0.0, maximum=MAX_EMPHASIS),
+        default=0.0,
+        metavar="X",
+        help=f"pen pressure lengthens the take's pauses by up to X times (0 to {MAX_EMPHASIS:g};"
+        " default 0, off)",
+    )
 
 
 def io_format_names() -> list[str]:
@@ -474,6 +522,52 @@ def _finite_or_none(value: float) -> float | None:
     return None if math.isnan(value) else value
 
 
+def cmd_perform(args: argparse.Namespace) -> int:
+    """Give a track of PATH the timing of the take TAKE; write the scene (or the track)."""
+    from datetime import datetime
+
+    from holdframe import io
+    from holdframe.core.perform import perform_track
+    from holdframe.core.timed_path import write_json_atomic
+    from holdframe.scene.file import read_scene, scene_json
+    from holdframe.scene.pipeline import evaluate, track_export
+
+    if args.input == "-" and args.timing == "-":
+        raise HoldframeError("PATH and --timing TAKE cannot both be standard input")
+    refuse_overwriting_inputs([args.input, args.timing], args.output)
+    read = read_scene(args.input)
+    scene = read.scene
+    fmt = io.writer_for(args.output, args.format, default="bvh" if read.capture else "json")
+    takes = read_scene(args.timing).scene
+    if read_scene_is_capture(takes):
+        raise HoldframeError(f"{args.timing}: TAKE must be a timed path, not a capture")
+    take = takes.tracks[0].motion
+    track = scene.named(args.track) if args.track else scene.tracks[0]
+    when = datetime.now().isoformat(timespec="seconds")
+    try:
+        performed = perform_track(
+            track, take.trajectory, args.speed, take.pressure, args.emphasis, when
+        )
+    except HoldframeError as exc:
+        raise HoldframeError(f"{track.name}: {exc}") from None
+    _check_budget(performed, args.fps)
+    scene = scene.with_track(performed)
+    if fmt.name == "json":
+        results = {t.id: evaluate(t, scene.chart_fps).result for t in scene.tracks}
+        version = 1 if read.version < 2 and len(scene.tracks) == 1 else 2
+        data = scene_json(scene, results, fps=args.fps, version=version, arrays=True)
+        write_json_atomic(args.output, data)
+        return 0
+    result = evaluate(performed, scene.chart_fps).result
+    fmt.write(track_export(performed, result, args.fps, scene.chart_fps), args.output)
+    return 0
+
+
+def read_scene_is_capture(scene) -> bool:
+    """Whether a scene's first track is a capture (a take is drawn, never captured)."""
+    return scene.tracks[0].motion.spec.draws_skeleton
+
+
 def cmd_edit(file: str | None) -> int:
     try:
         from holdframe.ui.app import run_editor
@@ -482,7 +576,12 @@ def cmd_edit(file: str | None) -> int:
     return run_editor(file)
 
 
-COMMANDS = {"retime": cmd_retime, "simulate": cmd_simulate, "compare": cmd_compare}
+COMMANDS = {
+    "retime": cmd_retime,
+    "simulate": cmd_simulate,
+    "compare": cmd_compare,
+    "perform": cmd_perform,
+}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -90,6 +90,9 @@ def test_perform_a_stroke_stays_on_its_path_and_follows_the_take(seed, shape, st
     traj = out.trajectory
     assert out.kind == "sketch"
     check_performance(path.points, traj.points, traj.t, take, progress, rest)
+    # between its samples too: its polyline passes through every corner of the path
+    mid = traj.at(0.5 * (traj.t[:-1] + traj.t[1:]))
+    assert max(closest_on_path(path.points, p)[1] for p in mid) <= 1e-6
 
 
 @settings(max_examples=10, deadline=None)

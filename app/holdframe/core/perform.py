@@ -56,6 +56,8 @@ MAX_GRID, MIN_GRID = 4000, 200
 MAX_TAKE_DISTANCE = 0.25
 #: A take must cover at least this share of the path (it is then stretched to all of it).
 MIN_TAKE_COVER = 0.25
+#: An original sample that would come this close (s) to a take sample is left out.
+CORNER_GAP = 1e-6
 #: A take pause shorter than this (s) is not a hold a keyframe keeps.
 MIN_KEY_HOLD = 0.04
 #: A pause within this share of the path's length of a key is that key's hold.
@@ -257,7 +259,6 @@ def performed_motion(motion, perf: Performance):
     from holdframe.motion import Motion
 
     traj = motion.trajectory
-    tau = perf.source_t
     if motion.kind == "keyframes":
         return _performed_keys(motion, perf)
     if motion.spec.draws_skeleton and motion.bvh is not None:
@@ -269,15 +270,38 @@ def performed_motion(motion, perf: Performance):
             times = np.r_[times, times[-1] + bvh.frame_time]
         source = perf.warp(times + perf.t[0])
         return Motion.from_bvh(bvh.with_frames(frames_at(bvh, source - traj.start)))
-    performed = Trajectory(perf.t, traj.at(tau), field="performance")
+    t, tau = with_corners(perf, traj.t)
+    performed = Trajectory(t, traj.at(tau), field="performance")
     if motion.kind == "rigid":
         angle = np.interp(tau, traj.t, np.asarray(motion.rigid["angle"], dtype=float))
         info = {k: v for k, v in motion.rigid.items() if k != "angle"}
-        return Motion.from_rigid(angle, performed.points[:, :2], perf.t, info)
+        return Motion.from_rigid(angle, performed.points[:, :2], t, info)
     pressure = None
     if motion.pressure is not None:
         pressure = np.interp(tau, traj.t, np.asarray(motion.pressure, dtype=float))
     return Motion(performed, motion.kind, pressure=pressure, data=dict(motion.data))
+
+
+def with_corners(perf: Performance, original_t: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """The performance's (output time, source time) pairs with one more at every original
+    sample it passes between two of its own: the performed motion's polyline then runs through
+    every corner of the original path (between its own samples it would cut them)."""
+    tau = perf.source_t
+    inner = original_t[(original_t > tau[0]) & (original_t < tau[-1])]
+    k = np.clip(np.searchsorted(tau, inner, side="right") - 1, 0, len(tau) - 2)
+    span = tau[k + 1] - tau[k]
+    passing = span > 0
+    inner, k, span = inner[passing], k[passing], span[passing]
+    out = perf.t[k] + (inner - tau[k]) / span * (perf.t[k + 1] - perf.t[k])
+    if not len(out):
+        return perf.t, tau
+    # a corner as close to a take sample (or to the corner before) as `CORNER_GAP` is left out
+    j = np.clip(np.searchsorted(perf.t, out), 1, len(perf.t) - 1)
+    near = np.minimum(np.abs(out - perf.t[j - 1]), np.abs(perf.t[j] - out))
+    keep = (near > CORNER_GAP) & (np.diff(np.r_[-np.inf, out]) > CORNER_GAP)
+    t = np.r_[perf.t, out[keep]]
+    order = np.argsort(t, kind="stable")
+    return t[order], np.r_[tau, inner[keep]][order]
 
 
 def _performed_keys(motion, perf: Performance):
@@ -330,3 +354,23 @@ def perform(
 ):
     """``motion`` (any kind) timed by ``take``: `performance` then `performed_motion`."""
     return performed_motion(motion, performance(motion, take, speed, pressure, emphasis))
+
+
+def perform_track(
+    track,
+    take: Trajectory,
+    speed: float = 1.0,
+    pressure: ArrayLike | None = None,
+    emphasis: float = 0.0,
+    when: str = "",
+):
+    """``track`` (a `holdframe.scene.model.Track`) performed by ``take``: the performed motion
+    kept as a new take (``how="perform"``) and made the active one. A track without takes
+    first keeps the motion it had as its first take, so the performance can be undone by
+    choosing it again."""
+    from holdframe.scene.model import Take
+
+    if not track.takes:
+        track = track.with_take(Take(track.motion, "record", "", 1.0))
+    motion = perform(track.motion, take, speed, pressure, emphasis)
+    return track.with_take(Take(motion, "perform", when, check_speed(speed)))
