@@ -452,14 +452,8 @@ class MotionCanvas(QWidget):
         if recorder is not None:
             motion = recorder.motion(MIN_STROKE_PX / max(self.scale(), 1e-9))
             self.recorded = motion is not None
-            if motion is not None:
-                track = self.doc.track
-                if track is None:
-                    self.doc.add_track(motion, text="Record Motion")
-                elif self.record_new_track or track.locked:
-                    self.doc.add_track(motion, text="Record Track")
-                else:
-                    self.doc.set_motion(motion, "Record Motion")
+            if motion is not None:  # a take of the track, at the capture speed (issue 19)
+                self.doc.record_take(motion, new_track=self.record_new_track)
                 self.record_new_track = False
         self.recordingChanged.emit(False)
         self.update()

@@ -1055,6 +1055,137 @@ class Document(QObject):
             raise HoldframeError("there is no motion to export")
         return track_export(track, self.result, fps, self.chart_fps)
 
+    # -- path edits, performances and takes (issue 19) ------------------------------------------
+    #: the capture speed changed (`capture_speed`)
+    captureSpeedChanged = Signal(float)
+    #: the take shown as a ghost beside the current one changed (`ghost`)
+    ghostChanged = Signal()
+    #: the capture speed the next record or performance is made at (`CAPTURE_SPEEDS`): its
+    #: timestamps are scaled by it, so playback shows the result at 1×
+    capture_speed: float = 1.0
+    _ghost: tuple[str, Any, MethodResult] | None = None  # (track id, take, its result)
+
+    def set_capture_speed(self, speed: float) -> None:
+        """Record and perform at ``speed`` × real time (one of `CAPTURE_SPEEDS`)."""
+        from holdframe.core.perform import check_speed
+
+        speed = check_speed(speed)
+        if speed != self.capture_speed:
+            self.capture_speed = speed
+            self.captureSpeedChanged.emit(speed)
+
+    def _editable_track(self) -> Track:
+        track = self.track
+        if track is None:
+            raise HoldframeError("there is no track to edit")
+        if track.locked:
+            raise HoldframeError(f"{track.name}: is locked (unlock it in the tracks panel)")
+        return track
+
+    def record_take(self, motion: Motion, new_track: bool = False) -> Track:
+        """A stroke recorded on the canvas (its timestamps as the events gave them): scaled by
+        the capture speed and kept as a take of the current track, made the active one — or
+        of a new track (``new_track``, no track yet, or the current one locked). One undo step.
+        """
+        from holdframe.scene.model import Take
+
+        speed = self.capture_speed
+        if speed != 1.0:
+            traj = motion.trajectory
+            scaled = Trajectory(traj.start + (traj.t - traj.start) * speed, traj.points)
+            motion = replace(motion, trajectory=scaled)
+        take = Take(motion, "record", _now(), speed)
+        track = self.track
+        if track is None or new_track or track.locked:
+            text = "Record Motion" if track is None else "Record Track"
+            return self.add_track(motion, text=text, takes=(take,), active_take=0)
+        changed = track.with_take(take)
+        self._push_track(changed, "Record Motion")
+        return changed
+
+    def _set_path(self, traj: Trajectory, text: str, merge: str | None = None, base=None) -> None:
+        from holdframe.core.path_edit import edited_motion
+
+        track = self._editable_track()
+        motion = edited_motion(base if base is not None else track.motion, traj)
+        # the timestamps are kept, so the timing edits (which name original times) stay
+        self._push_track(replace(track, motion=motion), text, merge)
+
+    def smooth_path(self, radius: float) -> None:
+        """Smooth the current track's path, ``radius`` sheet px (`core.path_edit.smooth_path`)."""
+        from holdframe.core.path_edit import smooth_path
+
+        track = self._editable_track()
+        self.seal_edits()
+        self._set_path(smooth_path(track.motion.trajectory, radius), "Smooth Path")
+
+    def drag_path(self, base: Motion, s0: float, delta, radius: float) -> None:
+        """Drag the point at arc length ``s0`` of ``base`` (the motion when the drag began) by
+        ``delta`` sheet px with a falloff of ``radius`` px; a whole drag is one undo step."""
+        from holdframe.core.path_edit import drag_point
+
+        traj = drag_point(base.trajectory, s0, delta, radius)
+        self._set_path(traj, "Drag Path", merge="drag-path", base=base)
+
+    def redraw_path(self, points, reach: float) -> None:
+        """Redraw the stretch of the path between where the stroke ``points`` (sheet px)
+        starts and ends (`core.path_edit.redraw_section`, within ``reach`` px of the path)."""
+        from holdframe.core.path_edit import redraw_section
+
+        track = self._editable_track()
+        self.seal_edits()
+        self._set_path(redraw_section(track.motion.trajectory, points, reach), "Redraw Path")
+
+    def perform(self, take: Trajectory, pressure=None, emphasis: float = 0.0) -> None:
+        """Give the current track the timing of ``take`` (a drag along its path, its
+        timestamps as the events gave them), at the capture speed; kept as a new take."""
+        from holdframe.core.perform import perform_track
+
+        track = self._editable_track()
+        performed = perform_track(track, take, self.capture_speed, pressure, emphasis, when=_now())
+        self.seal_edits()
+        self._push_track(performed, "Perform")
+
+    def choose_take(self, index: int) -> None:
+        """Make take ``index`` of the current track the active one (its motion the track's)."""
+        track = self._editable_track()
+        if not 0 <= index < len(track.takes):
+            raise HoldframeError(f"no take {index + 1}: the track has {len(track.takes)}")
+        if index != track.active_take:
+            self._push_track(track.choosing_take(index), f"Choose Take {index + 1}")
+
+    def delete_take(self, index: int) -> None:
+        """Forget take ``index`` of the current track (the motion shown stays)."""
+        track = self._editable_track()
+        takes = tuple(t for i, t in enumerate(track.takes) if i != index)
+        active = track.active_take
+        if active is not None:
+            active = None if active == index else active - (active > index)
+        self._push_track(replace(track, takes=takes, active_take=active), "Delete Take")
+
+    def set_ghost_take(self, index: int | None) -> None:
+        """Show take ``index`` of the current track as a ghost beside the active one (its
+        result with the track's method and settings), or none."""
+        track = self.track
+        if index is None or track is None:
+            self._ghost = None
+        else:
+            take = track.takes[index]
+            ghost = replace(track.choosing_take(index), id=track.id)
+            self._ghost = (track.id, take, evaluate(ghost, self.chart_fps).result)
+        self.ghostChanged.emit()
+
+    def ghost(self) -> tuple[int, MethodResult] | None:
+        """The ghost take's index and its result, while it is still a take of the current
+        track (and not the active one)."""
+        track = self.track
+        if self._ghost is None or track is None or self._ghost[0] != track.id:
+            return None
+        for i, take in enumerate(track.takes):
+            if take is self._ghost[1] and i != track.active_take:
+                return i, self._ghost[2]
+        return None
+
     # -- frames --------------------------------------------------------------------------------
     def chart_times(self) -> FloatArray:
         """Frame times of the timing chart in the current track's own time (every
@@ -1072,6 +1203,13 @@ class Document(QObject):
         """How many chart frames the shown result rests in ``hold``."""
         o = self.original
         return frames_in(hold, o.start if o is not None else 0.0, self.chart_fps)
+
+
+def _now() -> str:
+    """The local time, ISO 8601 to the second (when a take was made)."""
+    from datetime import datetime
+
+    return datetime.now().isoformat(timespec="seconds")
 
 
 def _layout_changed(old: Scene, new: Scene, current: str | None) -> bool:

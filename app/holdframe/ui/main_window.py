@@ -24,6 +24,7 @@ from PySide6.QtWidgets import (
     QComboBox,
     QDialog,
     QDialogButtonBox,
+    QDockWidget,
     QDoubleSpinBox,
     QFileDialog,
     QHBoxLayout,
@@ -55,8 +56,10 @@ from holdframe.ui.dialogs import CompareWindow, SimulateDialog
 from holdframe.ui.document import Document, Motion
 from holdframe.ui.hold_plots import HoldPlotMarkers
 from holdframe.ui.panel import FilterPanel
+from holdframe.ui.path_tools import PathToolBar, PathTools
 from holdframe.ui.player import SPEEDS, Player
 from holdframe.ui.sprite import Sprite, sprite_file_filter
+from holdframe.ui.takes_panel import TakesPanel
 from holdframe.ui.timing_panel import STEPPING, TimingPanel
 from holdframe.ui.track_timeline import TrackTimeline
 from holdframe.ui.tracks_panel import TracksPanel
@@ -225,6 +228,7 @@ class MainWindow(QMainWindow):
         self.statusBar().addPermanentWidget(self.mode_label)
         self.setAcceptDrops(True)
         self.resize(1400, 860)
+        self._build_path_tools()
 
         self._build_menus()
         # Enter in a number box: the keyboard goes back to the canvas (Space plays, ←/→ step)
@@ -318,6 +322,7 @@ class MainWindow(QMainWindow):
         self.mode_bar.setObjectName("mode")
         self.mode_bar.addAction(self.keyframe_action)
         self.mode_bar.addAction(self.retime_action)
+        self._build_path_menu(edit)
 
         track = bar.addMenu("&Track")
         self._action(track, "&Add Track (record it)", self.arm_new_track, "Ctrl+Shift+N")
@@ -337,6 +342,10 @@ class MainWindow(QMainWindow):
         self._action(view, "Zoom &Out", lambda: c.zoom_at(0.8), QKeySequence.StandardKey.ZoomOut)
         self._action(view, "&Fit", c.fit, "Ctrl+0")
         self._action(view, "T&racks", self.tracks_box.setVisible, "Ctrl+Shift+T", True, True)
+        self.takes_action = self._action(
+            view, "Ta&kes", self.takes_dock.setVisible, "Ctrl+Shift+R", True, False
+        )
+        self.takes_dock.visibilityChanged.connect(self.takes_action.setChecked)
         view.addSeparator()
         self._action(view, "Show &Path", self._set_view("show_path"), None, True, c.show_path)
         self._action(
@@ -429,12 +438,57 @@ class MainWindow(QMainWindow):
             act.setChecked(True)
 
     def _show_mode(self, *_args) -> None:
-        if self.canvas.retime_mode:
+        if self.path_tools.performing:
+            self.mode_label.setText(f"<b style='color:{theme.RESULT}'>Perform</b>")
+        elif self.path_tools.path_mode:
+            self.mode_label.setText(f"<b style='color:{theme.KEY}'>Path mode</b>")
+        elif self.canvas.retime_mode:
             self.mode_label.setText(f"<b style='color:{theme.RESULT}'>Retime mode</b>")
         elif self.canvas.keyframe_mode:
             self.mode_label.setText(f"<b style='color:{theme.KEY}'>Keyframe mode</b>")
         else:
             self.mode_label.setText("Record mode")
+
+    # -- path mode, perform and takes (issue 19) ------------------------------------------------
+    def _build_path_tools(self) -> None:
+        """Path mode and Perform on the canvas, their bar, and the takes panel (a dock)."""
+        self.path_tools = PathTools(self.canvas)
+        self.path_bar = PathToolBar(self.path_tools)
+        bar = self.addToolBar("Path")
+        bar.setObjectName("path")
+        bar.addWidget(self.path_bar)
+        self.path_tools.message.connect(lambda text: self.statusBar().showMessage(text, 6000))
+        self.path_tools.pathModeChanged.connect(self._show_mode)
+        self.path_tools.performingChanged.connect(self._show_mode)
+        self.takes_panel = TakesPanel(self.doc)
+        self.takes_dock = QDockWidget("Takes", self)
+        self.takes_dock.setObjectName("takes")
+        self.takes_dock.setWidget(self.takes_panel)
+        self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.takes_dock)
+        self.takes_dock.hide()
+        # the first retake shows the panel: there is now something to choose between
+        self.doc.undo_stack.indexChanged.connect(self._maybe_show_takes)
+
+    def _build_path_menu(self, edit) -> None:
+        edit.addSeparator()
+        self.path_action = self._action(
+            edit, "&Path Mode", self.path_tools.set_path_mode, "P", True, False
+        )
+        self.path_action.setToolTip("Pull, redraw or smooth the drawn path; its timing stays")
+        self.path_tools.pathModeChanged.connect(self.path_action.setChecked)
+        self.perform_action = self._action(
+            edit, "Per&form…", lambda: self.path_tools.set_performing(True), "Shift+P"
+        )
+        self.perform_action.setToolTip(
+            "Drag roughly along the path: its timing becomes the motion's"
+        )
+        self._action(edit, "S&mooth Path", self.path_tools.smooth)
+        self.mode_bar.addAction(self.path_action)
+
+    def _maybe_show_takes(self, _index: int) -> None:
+        track = self.doc.track
+        if track is not None and len(track.takes) == 2 and not self.takes_dock.isVisible():
+            self.takes_dock.show()
 
     # -- title and state -----------------------------------------------------------------------
     def display_name(self) -> str:
