@@ -1,0 +1,287 @@
+"""Path mode, Perform, capture speed and takes in the editor, driven by real mouse and pen events
+on the canvas (issue 19): each edit keeps the timing, is one undo step and is filtered live."""
+
+import json
+
+import numpy as np
+import pytest
+from PySide6.QtCore import QEvent, QPointF, Qt
+from PySide6.QtWidgets import QApplication
+
+from holdframe.core.path_edit import arc_lengths, closest_on_path, point_at
+from holdframe.resources import asset
+from tests.ui.events import draw_pen_stroke, draw_stroke, send_mouse
+
+SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
+
+
+def widget_at(canvas, xy) -> tuple[float, float]:
+    p = canvas.to_widget(float(xy[0]), float(xy[1]))
+    return p.x(), p.y()
+
+
+def straight_track(window, y: float = 300.0):
+    """A stroke drawn with real mouse events: left to right at constant speed, 1.2 s."""
+    canvas = window.canvas
+    xs = np.linspace(150, 750, 121)
+    pts = [widget_at(canvas, (x, y)) for x in xs]
+    draw_stroke(canvas, pts, [20_000 + 10 * i for i in range(len(pts))])
+    return window.doc
+
+
+def take_along(canvas, path_xy, fractions, times_ms, off=2.5):
+    """Widget points of a rough take at arc ``fractions`` of the path, ``off`` px off it."""
+    s_of = arc_lengths(path_xy)
+    pts = point_at(path_xy, s_of, np.asarray(fractions) * s_of[-1]) + off
+    return [widget_at(canvas, p) for p in pts], [int(t) for t in times_ms]
+
+
+def test_path_edit_pull_moves_the_path_with_its_falloff_and_keeps_the_timing(window, qtbot):
+    doc = window.doc
+    window.open_example("wave")
+    before = doc.motion
+    traj = before.trajectory
+    qtbot.keyClick(window.canvas, Qt.Key.Key_P)  # Edit ▸ Path Mode
+    assert window.path_tools.path_mode and window.path_action.isChecked()
+    window.path_bar.radius.setValue(80)
+    canvas = window.canvas
+    i = len(traj) // 2
+    start = widget_at(canvas, traj.points[i])
+    scale = canvas.scale()
+    send_mouse(canvas, QEvent.Type.MouseButtonPress, QPointF(*start), 1000)
+    results = []
+    for k in range(1, 11):
+        send_mouse(canvas, QEvent.Type.MouseMove, QPointF(start[0], start[1] - 4 * k), 1000 + k)
+        results.append(doc.result)
+    send_mouse(canvas, QEvent.Type.MouseButtonRelease, QPointF(start[0], start[1] - 40), 1020)
+    after = doc.motion.trajectory
+    assert np.array_equal(after.t, traj.t)  # every timestamp
+    moved = after.points - traj.points
+    s = arc_lengths(traj.points)
+    s0, _ = closest_on_path(traj.points, traj.points[i])
+    assert moved[i, 1] == pytest.approx(-40 / scale, abs=0.5 / scale)
+    assert np.all(moved[np.abs(s - s0) >= 80] == 0)  # beyond the falloff, nothing
+    assert len({id(r) for r in results}) == 10  # the filter ran live on every move
+    assert doc.result.original is doc.motion.trajectory
+    # the whole drag is one undo step
+    doc.undo_stack.undo()
+    assert doc.motion is before
+
+
+def test_smooth_path_button_keeps_timestamps_and_moves_no_point_past_the_radius(window, qtbot):
+    doc = window.doc
+    window.open_example("stroke")
+    traj = doc.motion.trajectory
+    window.path_bar.radius.setValue(25)
+    qtbot.mouseClick(window.path_bar.smooth_button, Qt.MouseButton.LeftButton)
+    out = doc.motion.trajectory
+    assert np.array_equal(out.t, traj.t)
+    assert np.hypot(*(out.points - traj.points).T).max() <= 25 + 1e-9
+    assert not np.array_equal(out.points, traj.points)
+    assert doc.undo_stack.undoText() == "Smooth Path"
+    doc.undo_stack.undo()
+    assert doc.motion.trajectory is traj
+
+
+def test_redraw_a_section_with_real_mouse_events(window, qtbot):
+    doc = straight_track(window)
+    traj = doc.motion.trajectory
+    tools = window.path_tools
+    tools.set_path_mode(True)
+    qtbot.mouseClick(window.path_bar.tool_buttons["redraw"], Qt.MouseButton.LeftButton)
+    assert tools.tool == "redraw"
+    canvas = window.canvas
+    xs = np.linspace(300, 600, 40)
+    bump = [widget_at(canvas, (x, 303 - 90 * np.sin(np.pi * (x - 300) / 300))) for x in xs]
+    draw_stroke(canvas, bump, [40_000 + 15 * i for i in range(len(bump))])
+    out = doc.motion.trajectory
+    assert set(traj.t.tolist()) <= set(out.t.tolist())  # every timestamp kept
+    assert out.points[:, 1].min() < 300 - 80  # the stretch took the bump's shape
+    assert out.duration == traj.duration
+    outside = (traj.points[:, 0] < 295) | (traj.points[:, 0] > 605)
+    kept = np.isin(out.t, traj.t[outside])
+    assert np.array_equal(out.points[kept], traj.points[outside])
+    assert doc.undo_stack.undoText() == "Redraw Path"
+
+
+def test_redraw_that_misses_the_path_says_so_and_changes_nothing(window, qtbot):
+    doc = straight_track(window)
+    before = doc.motion
+    window.path_tools.set_path_mode(True)
+    window.path_tools.set_tool("redraw")
+    canvas = window.canvas
+    pts = [widget_at(canvas, (x, 450)) for x in np.linspace(300, 600, 20)]
+    draw_stroke(canvas, pts, [50_000 + 15 * i for i in range(20)])
+    assert doc.motion is before
+    assert "start the stroke on the path" in window.statusBar().currentMessage()
+
+
+def test_perform_with_real_mouse_events_times_the_track_and_keeps_a_take(window, qtbot):
+    doc = straight_track(window)
+    path = doc.motion.trajectory
+    assert len(doc.track.takes) == 1  # the recording is the first take
+    qtbot.keyClick(window.canvas, Qt.Key.Key_P, Qt.KeyboardModifier.ShiftModifier)  # Perform…
+    assert window.path_tools.performing
+    canvas = window.canvas
+    # fast to a third, a pause of 0.5 s, then slowly to the end: 2.0 s in all
+    times = np.arange(0, 2001, 10)
+    frac = np.interp(times, [0, 400, 900, 2000], [0, 1 / 3, 1 / 3, 1])
+    pts, stamps = take_along(canvas, path.points, frac, 60_000 + times)
+    draw_stroke(canvas, pts, stamps)
+    assert not window.path_tools.performing  # one take per Perform
+    track = doc.track
+    assert [t.how for t in track.takes] == ["record", "perform"] and track.active_take == 1
+    out = track.motion.trajectory
+    assert out.duration == pytest.approx(2.0, abs=1e-6)
+    assert max(closest_on_path(path.points, p)[1] for p in out.points) <= 1e-6
+    resting = (out.t >= 0.42) & (out.t <= 0.88)
+    assert np.ptp(out.points[resting], axis=0).max() == 0  # the pause is a hold
+    assert doc.result.original is out  # and the filter retimed the performed motion
+    assert window.takes_dock.isVisible()  # the second take shows the takes panel
+    doc.undo_stack.undo()
+    assert doc.motion.trajectory is path and len(doc.track.takes) == 1
+
+
+@pytest.mark.parametrize(("label", "speed"), [("¼×", 0.25), ("2×", 2.0)])
+def test_capture_speed_scales_a_recording_and_a_performance(window, qtbot, label, speed):
+    window.path_bar.speed.setCurrentText(label)
+    assert window.doc.capture_speed == speed
+    doc = straight_track(window)
+    take = doc.track.takes[-1]
+    assert take.speed == speed
+    assert doc.motion.trajectory.duration == pytest.approx(1.2 * speed)
+    window.path_tools.set_performing(True)
+    times = np.arange(0, 1001, 10)
+    pts, stamps = take_along(window.canvas, doc.motion.trajectory.points, times / 1000, times)
+    draw_stroke(window.canvas, pts, stamps)
+    assert doc.motion.trajectory.duration == pytest.approx(1.0 * speed)
+    assert doc.track.takes[-1].speed == speed
+
+
+def test_perform_with_pressure_holds_lengthens_a_pressed_pause(window, qtbot):
+    doc = straight_track(window)
+    path = doc.motion.trajectory.points
+    qtbot.mouseClick(window.path_bar.emphasis, Qt.MouseButton.LeftButton)
+    assert window.path_tools.emphasis > 0
+    window.path_tools.set_performing(True)
+    times = np.arange(0, 1501, 10)
+    frac = np.interp(times, [0, 500, 1000, 1500], [0, 0.5, 0.5, 1])
+    pts, stamps = take_along(window.canvas, path, frac, 70_000 + times)
+    pressure = np.where((times > 500) & (times < 1000), 0.95, 0.3)
+    # a pen at rest reports its pressure without moving: the pause is a run of one position
+    draw_pen_stroke(window.canvas, pts, stamps, pressure.tolist())
+    out = doc.motion.trajectory
+    assert out.duration > 1.5 + 0.3  # the pressed pause grew
+
+
+def test_retake_panel_lists_uses_and_ghosts_takes(window, qtbot):
+    doc = straight_track(window, 250.0)
+    straight_track(window, 350.0)  # a second stroke: a retake of the same track
+    track = doc.track
+    assert len(doc.tracks) == 1 and len(track.takes) == 2 and track.active_take == 1
+    panel = window.takes_panel
+    assert panel.table.rowCount() == 2
+    assert panel.table.item(1, 0).text() == "▶"
+    assert panel.table.item(0, 1).text() == "1 drawn"
+    assert panel.table.item(0, 2).text() == f"{track.takes[0].duration:.2f}"
+    # double-click the first: it becomes the track's motion (one undo step)
+    rect = panel.table.visualItemRect(panel.table.item(0, 1))
+    qtbot.mouseClick(panel.table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())
+    qtbot.mouseDClick(panel.table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())
+    assert doc.track.active_take == 0 and doc.motion is track.takes[0].motion
+    assert doc.result.original is doc.motion.trajectory
+    assert panel.table.item(0, 0).text() == "▶"
+    # ghost the other: it plays beside the active one on the canvas
+    panel.table.setCurrentCell(1, 1)
+    qtbot.mouseClick(panel.ghost_button, Qt.MouseButton.LeftButton)
+    index, result = doc.ghost()
+    assert index == 1
+    doc.set_playhead(0.6)
+    QApplication.processEvents()
+    pose = result.at(0.6)[0]
+    assert pose[1] == pytest.approx(350.0, abs=1.0)  # the second stroke's path
+    image = window.path_tools.overlay.grab().toImage()
+    x, y = widget_at(window.canvas, pose)
+    ring = window.canvas.sprite.size * 0.58 * min(max(window.canvas.scale(), 0.6), 1.6)
+    found = any(
+        image.pixelColor(int(x + dx), int(y)).red() > 80
+        and image.pixelColor(int(x + dx), int(y)).alpha() > 0
+        for dx in np.arange(ring - 3, ring + 4)
+    )
+    assert found, "the ghost's ring is drawn where the other take is"
+    doc.undo_stack.undo()
+    assert doc.track.active_take == 1
+
+
+def test_retake_takes_are_saved_and_opened_again(window, qtbot, tmp_path):
+    import jsonschema
+
+    doc = straight_track(window)
+    window.path_tools.set_performing(True)
+    times = np.arange(0, 1001, 10)
+    pts, stamps = take_along(window.canvas, doc.motion.trajectory.points, times / 1000, times)
+    draw_stroke(window.canvas, pts, stamps)
+    path = tmp_path / "takes.json"
+    assert window.save_to(path)
+    data = json.loads(path.read_text())
+    jsonschema.validate(data, SCHEMA)
+    saved = data["tracks"][0]
+    assert [t["how"] for t in saved["takes"]] == ["record", "perform"]
+    assert saved["active_take"] == 1
+    window.doc.load(path)
+    track = window.doc.track
+    assert len(track.takes) == 2 and track.active_take == 1
+    assert track.takes[1].motion.trajectory.duration == pytest.approx(1.0)
+    assert window.takes_panel.table.rowCount() == 2
+
+
+def test_path_edit_refuses_a_locked_track_and_keyframes(window, qtbot):
+    doc = straight_track(window)
+    doc.set_track_flag(doc.current_id, "locked", True)
+    before = doc.motion
+    qtbot.mouseClick(window.path_bar.smooth_button, Qt.MouseButton.LeftButton)
+    assert doc.motion is before
+    assert "locked" in window.statusBar().currentMessage()
+    doc.undo_stack.setClean()  # no "save the changes?" before the new document
+    window.new_keyframes()
+    for x in (200, 400, 600):
+        qtbot.mouseClick(
+            window.canvas, Qt.MouseButton.LeftButton, pos=window.canvas.to_widget(x, 300).toPoint()
+        )
+    keys = window.doc.motion
+    assert keys.kind == "keyframes"
+    qtbot.mouseClick(window.path_bar.smooth_button, Qt.MouseButton.LeftButton)
+    assert window.doc.motion is keys
+    assert "Keyframe mode" in window.statusBar().currentMessage()
+
+
+def test_perform_on_keyframes_times_the_keys(window, qtbot):
+    window.new_keyframes()
+    canvas = window.canvas
+    for x in (200, 450, 700):
+        qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=canvas.to_widget(x, 300).toPoint())
+    doc = window.doc
+    path = doc.motion.trajectory.points
+    window.path_tools.set_performing(True)
+    assert not canvas.keyframe_mode
+    times = np.arange(0, 2001, 10)
+    frac = np.interp(times, [0, 1500, 2000], [0, 0.5, 1])
+    pts, stamps = take_along(canvas, path, frac, 90_000 + times)
+    draw_stroke(canvas, pts, stamps)
+    m = doc.motion
+    assert m.kind == "keyframes"
+    assert m.key_times[1] == pytest.approx(1.5, abs=0.05)
+    assert m.key_times[2] == pytest.approx(2.0, abs=0.05)
+
+
+def test_path_mode_and_the_canvas_modes_exclude_each_other(window, qtbot):
+    window.open_example("stroke")
+    tools = window.path_tools
+    tools.set_path_mode(True)
+    assert "Path mode" in window.mode_label.text()
+    qtbot.keyClick(window.canvas, Qt.Key.Key_R)  # Retime mode
+    assert window.canvas.retime_mode and not tools.path_mode
+    qtbot.keyClick(window.canvas, Qt.Key.Key_P)
+    assert tools.path_mode and not window.canvas.retime_mode
+    window.takes_action.trigger()
+    assert window.takes_dock.isVisible()
