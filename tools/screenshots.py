@@ -58,6 +58,25 @@ def probe(what: str, width: int, height: int) -> dict:
         return at(widget, widget.width() / 2, widget.height() / 2)
 
     out: dict = {}
+    if what in ("path", "perform", "takes"):  # issue 19: points along the stroke's path
+        from holdframe.core.path_edit import arc_lengths, point_at
+
+        xy = window.doc.original.points
+        s_of = arc_lengths(xy)
+        along = point_at(xy, s_of, s_of[-1] * __import__("numpy").linspace(0, 1, 60))
+        out["along"] = [at(canvas, canvas.to_widget(*p).x(), canvas.to_widget(*p).y())
+                        for p in along.tolist()]  # fmt: skip
+    if what == "takes":
+        from holdframe.core.trajectory import Trajectory
+
+        window.path_tools.set_performing(True)
+        window.doc.perform(Trajectory(range(60), along))  # a second take: the panel shows
+        for _ in range(20):
+            app.processEvents()
+        panel = window.takes_panel
+        rect = panel.table.visualItemRect(panel.table.item(0, 1))
+        out["row0"] = at(panel.table.viewport(), rect.center().x(), rect.center().y())
+        out["ghost"] = centre(panel.ghost_button)
     if what == "holds":
         longest = max(canvas.markers(), key=lambda m: m.frames)
         out["marker"] = at(canvas, longest.at.x(), longest.at.y())
@@ -228,6 +247,66 @@ def mocap(out: Path) -> None:
     editor.close()
 
 
+def path_mode(out: Path) -> None:
+    """Path mode: a pull in progress, its falloff shown."""
+    places = probed("path", 1400, 860)
+    editor = Editor([str(STROKE)], 1400, 860)
+    editor.keys("Home", "p")  # at the start, Path mode
+    grab = places["along"][40]
+    xdotool("mousemove", *grab)
+    settle(0.2)
+    xdotool("mousedown", 1)
+    for i in range(1, 13):
+        xdotool("mousemove", grab[0] + 3 * i, grab[1] - 5 * i)
+        settle(0.05)
+    settle(0.6)
+    editor.shoot(out)
+    xdotool("mouseup", 1)
+    editor.close()
+
+
+def perform(out: Path) -> None:
+    """Perform: a take being dragged along the path (the ink, dashed)."""
+    places = probed("perform", 1400, 860)
+    editor = Editor([str(STROKE)], 1400, 860)
+    editor.keys("Home", "shift+p")
+    along = places["along"]
+    xdotool("mousemove", along[0][0] + 3, along[0][1] + 3)
+    settle(0.2)
+    xdotool("mousedown", 1)
+    for p in along[1:38]:
+        xdotool("mousemove", p[0] + 3, p[1] + 3)
+        settle(0.04)
+    settle(0.6)
+    editor.shoot(out)
+    for p in along[38:]:
+        xdotool("mousemove", p[0] + 3, p[1] + 3)
+        settle(0.02)
+    xdotool("mouseup", 1)
+    editor.close()
+
+
+def takes(out: Path) -> None:
+    """The takes panel after a performance: the drawn take as a ghost beside the performed."""
+    places = probed("takes", 1400, 860)
+    editor = Editor([str(STROKE)], 1400, 860)
+    editor.keys("Home", "shift+p")
+    along = places["along"]
+    xdotool("mousemove", along[0][0] + 3, along[0][1] + 3)
+    xdotool("mousedown", 1)
+    for i, p in enumerate(along[1:]):
+        xdotool("mousemove", p[0] + 3, p[1] + 3)
+        settle(0.09 if 20 < i < 30 else 0.03)  # slow through the middle
+    xdotool("mouseup", 1)
+    settle(1.0)
+    editor.click(*places["row0"])
+    editor.click(*places["ghost"])
+    at_frame(editor, 30)
+    editor.park_pointer()
+    editor.shoot(out)
+    editor.close()
+
+
 SHOTS = {
     "editor-1024x700": lambda d: first_start(d / "editor-1024x700.png", 1024, 700),
     "editor-1600x1000": lambda d: first_start(d / "editor-1600x1000.png", 1600, 1000),
@@ -237,6 +316,9 @@ SHOTS = {
     "timing-retime": lambda d: retime(d / "timing-retime.png"),
     "timing-keys": lambda d: keys(d / "timing-keys.png"),
     "mocap": lambda d: mocap(d / "mocap.png"),
+    "path-mode": lambda d: path_mode(d / "path-mode.png"),
+    "perform": lambda d: perform(d / "perform.png"),
+    "takes": lambda d: takes(d / "takes.png"),
 }
 
 

@@ -117,13 +117,9 @@ class PathTools(QObject):
         canvas.installEventFilter(self)
         canvas.keyframeModeChanged.connect(lambda on: on and self.set_path_mode(False))
         canvas.retimeModeChanged.connect(lambda on: on and self.set_path_mode(False))
-        for signal in (
-            self.doc.playheadChanged,
-            self.doc.resultChanged,
-            self.doc.ghostChanged,
-            self.doc.motionChanged,
-        ):
-            signal.connect(self.overlay.update)
+        # the overlay is repainted with the canvas (it lies over it); only what the canvas
+        # does not draw asks for a paint of its own (each repaints the canvas under it too)
+        self.doc.ghostChanged.connect(self.overlay.update)
 
     # -- modes ---------------------------------------------------------------------------------
     def set_path_mode(self, on: bool) -> None:

@@ -100,7 +100,7 @@ class TakesPanel(QWidget):
                 f"{row + 1} {HOW_LABELS.get(take.how, take.how)}",
                 f"{take.duration:.2f}",
                 SPEED_LABELS.get(take.speed, f"{take.speed:g}×"),
-                take.when.replace("T", " ") or "—",
+                take.when[11:19] if len(take.when) >= 19 else (take.when or "—"),
             )
             for column, text in enumerate(cells):
                 item = self.table.item(row, column)
@@ -110,6 +110,7 @@ class TakesPanel(QWidget):
                     self.table.setItem(row, column, item)
                 item.setText(text)
                 item.setFont(bold if active else self.font())
+                item.setToolTip(take.when.replace("T", " ") if column == WHEN else "")
         if takes:
             row = keep if 0 <= keep < len(takes) else len(takes) - 1
             self.table.setCurrentCell(row, NAME)
