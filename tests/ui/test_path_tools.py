@@ -213,6 +213,19 @@ def test_retake_panel_lists_uses_and_ghosts_takes(window, qtbot):
     assert doc.track.active_take == 1
 
 
+def test_retake_of_an_opened_motion_keeps_the_motion_it_had(window, qtbot):
+    window.open_example("wave")
+    doc = window.doc
+    before = doc.motion
+    assert doc.track.takes == ()
+    straight_track(window)
+    track = doc.track
+    assert len(track.takes) == 2 and track.takes[0].motion is before
+    assert track.active_take == 1 and track.motion is track.takes[1].motion
+    window.takes_panel.use(0)
+    assert doc.motion is before
+
+
 def test_retake_takes_are_saved_and_opened_again(window, qtbot, tmp_path):
     import jsonschema
 
@@ -274,7 +287,25 @@ def test_perform_on_keyframes_times_the_keys(window, qtbot):
     assert m.key_times[2] == pytest.approx(2.0, abs=0.05)
 
 
-def test_path_mode_and_the_canvas_modes_exclude_each_other(window, qtbot):
+def test_perform_a_capture_along_its_root_seen_from_above(window, qtbot):
+    window.open_capture_example("walk")
+    doc = window.doc
+    bvh = doc.motion.bvh
+    tools = window.path_tools
+    qtbot.keyClick(window.canvas, Qt.Key.Key_P, Qt.KeyboardModifier.ShiftModifier)
+    assert tools.performing
+    root, corner, k = tools._root_map()  # where the root path is drawn over the figures
+    sheet = (root - corner) * k
+    times = np.arange(0, 2501, 10)
+    pts, stamps = take_along(window.canvas, sheet, times / 2500, 5_000 + times)
+    draw_stroke(window.canvas, pts, stamps)
+    m = doc.motion
+    assert m.kind == "mocap" and m.bvh.frame_time == bvh.frame_time
+    assert 2.5 <= m.trajectory.duration <= 2.5 + bvh.frame_time + 1e-9
+    assert [t.how for t in doc.track.takes] == ["record", "perform"]
+
+
+def test_path_edit_mode_and_the_canvas_modes_exclude_each_other(window, qtbot):
     window.open_example("stroke")
     tools = window.path_tools
     tools.set_path_mode(True)

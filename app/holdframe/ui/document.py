@@ -1085,7 +1085,8 @@ class Document(QObject):
     def record_take(self, motion: Motion, new_track: bool = False) -> Track:
         """A stroke recorded on the canvas (its timestamps as the events gave them): scaled by
         the capture speed and kept as a take of the current track, made the active one — or
-        of a new track (``new_track``, no track yet, or the current one locked). One undo step.
+        of a new track (``new_track``, no track yet, or the current one locked). A track
+        without takes keeps the motion it had as its first. One undo step.
         """
         from holdframe.scene.model import Take
 
@@ -1099,6 +1100,8 @@ class Document(QObject):
         if track is None or new_track or track.locked:
             text = "Record Motion" if track is None else "Record Track"
             return self.add_track(motion, text=text, takes=(take,), active_take=0)
+        if not track.takes:  # the motion it had stays a take: a retake never loses it
+            track = track.with_take(Take(track.motion, "record", "", 1.0))
         changed = track.with_take(take)
         self._push_track(changed, "Record Motion")
         return changed

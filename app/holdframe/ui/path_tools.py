@@ -8,6 +8,8 @@
   and every timestamp stay (`core.path_edit`).
 * **Perform** (Edit ▸ Perform…, Shift+P): the next drag, roughly along the path from its start
   to its end, gives the track its timing (`core.perform`); pause to hold. It is kept as a take.
+  A capture is performed along its root's path seen from above, drawn over the stick figures
+  while Perform waits.
 
 `PathTools` takes the canvas's left-button mouse and pen events while one of them is on (an
 event filter: the canvas itself is not changed), and draws over it on a transparent overlay:
@@ -154,11 +156,8 @@ class PathTools(QObject):
             if self.doc.track is None:
                 self.message.emit("Perform: draw or open a motion first")
                 on = False
-            elif not self._has_path():
-                self.message.emit(
-                    "Perform: this track's path is not drawn on the canvas; perform a capture "
-                    "with holdframe perform (a take along its root) or the API"
-                )
+            elif not (self._has_path() or self._root_map() is not None):
+                self.message.emit("Perform: this track has no path to act along")
                 on = False
         if on and self.path_mode:
             self.set_path_mode(False)
@@ -193,6 +192,25 @@ class PathTools(QObject):
 
     def _sheet(self, pos: QPointF) -> QPointF:
         return self.canvas.to_scene(pos)
+
+    def _root_map(self) -> tuple[np.ndarray, np.ndarray, float] | None:
+        """For a capture: its root's ground path (x, z, seen from above) laid over the sheet,
+        as (root path, low corner, sheet px per capture unit); None for other kinds."""
+        m = self.doc.motion
+        if m is None or not m.spec.draws_skeleton:
+            return None
+        d = m.trajectory.dim
+        root = m.trajectory.points[:, [d - 3, d - 1]]
+        low, high = root.min(axis=0), root.max(axis=0)
+        span = float(np.max(high - low))
+        if span <= 0:
+            return None
+        from holdframe.ui.canvas import SHEET_HEIGHT, SHEET_WIDTH
+
+        k = 0.8 * min(SHEET_WIDTH, SHEET_HEIGHT) / span
+        centre = (low + high) / 2
+        corner = centre - np.array([SHEET_WIDTH, SHEET_HEIGHT]) / 2 / k
+        return root, corner, k
 
     def _path_xy(self):
         m = self.doc.motion
@@ -292,7 +310,11 @@ class PathTools(QObject):
         if len(set(ink.times)) < 2:
             self.message.emit("Perform: drag along the path (a click is not a take)")
             return
-        data = np.c_[np.asarray(ink.points), np.asarray(ink.pressure)]
+        points = np.asarray(ink.points)
+        laid = self._root_map()
+        if laid is not None and not self._has_path():  # a capture: back into its units
+            points = points / laid[2] + laid[1]
+        data = np.c_[points, np.asarray(ink.pressure)]
         events = from_events(ink.times, data)  # a pause is kept as a repeated pose: a hold
         take = type(events)(events.t, events.points[:, :2])
         pressure = events.points[:, 2] if ink.pen else None
@@ -308,6 +330,8 @@ class PathTools(QObject):
         """Draw the tools over the canvas (widget px)."""
         canvas = self.canvas
         self._paint_ghost(painter)
+        if self.performing:
+            self._paint_root(painter)
         if self.path_mode and self.tool == PULL:
             self._paint_pull(painter)
         if self._ink is not None and len(self._ink.points) > 1:
@@ -340,6 +364,23 @@ class PathTools(QObject):
                 f"Path mode · Pull: drag the path (falloff {self.radius:g} px); Smooth in the bar"
             )
         return "Path mode · Redraw: draw over a stretch, from the path to the path"
+
+    def _paint_root(self, painter: QPainter) -> None:
+        """A capture's root path from above, over the stick figures, to act along."""
+        laid = self._root_map()
+        if laid is None or self._has_path():
+            return
+        root, corner, k = laid
+        sheet = (root - corner) * k
+        colour = QColor(qcolor(theme.PATH))
+        painter.setPen(QPen(colour, 4.0, Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
+        painter.drawPolyline([self.canvas.to_widget(x, y) for x, y in sheet[::2].tolist()])
+        painter.setBrush(qcolor(theme.ORIGINAL))
+        painter.drawEllipse(self.canvas.to_widget(*sheet[0]), 6.0, 6.0)
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.setPen(qcolor(theme.MUTED))
+        start = self.canvas.to_widget(*sheet[0])
+        painter.drawText(QPointF(start.x() + 9, start.y() - 9), "root path from above: start")
 
     def _paint_pull(self, painter: QPainter) -> None:
         canvas = self.canvas
