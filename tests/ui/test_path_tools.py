@@ -316,3 +316,12 @@ def test_path_edit_mode_and_the_canvas_modes_exclude_each_other(window, qtbot):
     assert tools.path_mode and not window.canvas.retime_mode
     window.takes_action.trigger()
     assert window.takes_dock.isVisible()
+    # Esc leaves Perform, then Path mode
+    qtbot.keyClick(window.canvas, Qt.Key.Key_P, Qt.KeyboardModifier.ShiftModifier)
+    assert tools.performing and not tools.path_mode
+    window.canvas.setFocus()
+    qtbot.keyClick(window.canvas, Qt.Key.Key_Escape)
+    assert not tools.performing
+    tools.set_path_mode(True)
+    qtbot.keyClick(window.canvas, Qt.Key.Key_Escape)
+    assert not tools.path_mode

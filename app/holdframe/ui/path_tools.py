@@ -224,6 +224,15 @@ class PathTools(QObject):
             return False
         if not self.active:
             return False
+        if kind == QEvent.Type.KeyPress and event.key() == Qt.Key.Key_Escape:
+            if self._ink is not None or self._drag is not None:
+                self._ink = self._drag = None  # the stroke or take in progress is dropped
+            elif self.performing:
+                self.set_performing(False)
+            else:
+                self.set_path_mode(False)
+            self.overlay.update()
+            return True
         if isinstance(event, QTabletEvent):
             return self._tablet(event)
         if not isinstance(event, QMouseEvent):
@@ -355,7 +364,7 @@ class PathTools(QObject):
         if self.performing:
             return (
                 f"Perform at {speed}: drag roughly along the path from its start to its end; "
-                "pause to hold"
+                "pause to hold (Esc cancels)"
             )
         if not self.path_mode:
             return ""
