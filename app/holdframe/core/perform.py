@@ -26,7 +26,8 @@ How each kind is represented after a performance (`performed_motion`):
 * a capture: the capture played through the warp, as `sources.bvh.through_warp` does: the same
   hierarchy and frame rate, frame i the original pose at τ(i · frame time);
 * keyframes: still keyframes, each key at the moment the take reaches it and held as long as
-  the take rests at it (the in-betweening between keys stays even); their path is unchanged.
+  the take rests at it (the in-betweening between keys stays even, so a pause away from every
+  key is not kept: keys are timed, not frames); their path is unchanged and they stay editable.
 
 The capture speed (`scene.model.CAPTURE_SPEEDS`) scales the take's timestamps: a drag at ¼×
 real time plays four times faster. With pen pressure and an ``emphasis``, every pause is
