@@ -53,7 +53,6 @@ REDRAW_REACH_PX = 24.0
 #: How much pressure emphasis the bar's check box asks for (`core.perform`).
 EMPHASIS = 1.0
 SPEED_LABELS = {0.25: "¼×", 0.5: "½×", 1.0: "1×", 2.0: "2×", 4.0: "4×"}
-GHOST_COLOUR = "#7d3c98"
 
 
 class _Ink:
@@ -432,7 +431,7 @@ class PathTools(QObject):
         local = float(np.clip(self.doc.local_time(), traj.start, traj.end))
         pose = result.at(local)[0]
         centre = self.canvas.to_widget(pose[0], pose[1])
-        colour = QColor(GHOST_COLOUR)
+        colour = QColor(qcolor(theme.GHOST))
         colour.setAlphaF(0.8)
         painter.setPen(QPen(colour, 3.0, Qt.PenStyle.DashLine))
         radius = self.canvas.sprite.size * 0.58 * min(max(self.canvas.scale(), 0.6), 1.6)

@@ -55,6 +55,9 @@ WHITE = "#ffffff"
 #: track is drawn in the original's and the result's colours).
 TRACK_COLOURS = ("#16a085", "#b7950b", "#a04000", "#2c3e50", "#c2185b", "#5d6d7e", "#117a65")
 
+#: Another take played beside the active one (the takes panel's Ghost), as a dashed ring.
+GHOST = "#7d3c98"
+
 #: Each method's colour in the comparison window.
 METHOD_COLOURS = {
     "animation-bilateral": RESULT,
