@@ -290,6 +290,9 @@ def test_perform_on_keyframes_times_the_keys(window, qtbot):
 def test_perform_a_capture_along_its_root_seen_from_above(window, qtbot):
     window.open_capture_example("walk")
     doc = window.doc
+    # a capture's figures are measured in a worker process: each is waited for, so none is
+    # left running for the tests after this one
+    doc.wait_for_figures()
     bvh = doc.motion.bvh
     tools = window.path_tools
     qtbot.keyClick(window.canvas, Qt.Key.Key_P, Qt.KeyboardModifier.ShiftModifier)
@@ -303,6 +306,7 @@ def test_perform_a_capture_along_its_root_seen_from_above(window, qtbot):
     assert m.kind == "mocap" and m.bvh.frame_time == bvh.frame_time
     assert 2.5 <= m.trajectory.duration <= 2.5 + bvh.frame_time + 1e-9
     assert [t.how for t in doc.track.takes] == ["record", "perform"]
+    doc.wait_for_figures()
 
 
 def test_path_edit_mode_and_the_canvas_modes_exclude_each_other(window, qtbot):
