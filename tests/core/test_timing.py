@@ -159,13 +159,16 @@ def test_timing_json_round_trips_and_the_schema_describes_it():
     from holdframe.core.timing import timing_from_json, timing_json
     from holdframe.resources import asset
 
-    edits = TimingEdits(weights=((0.75, 2.5),), inserted=((1.1, 18),), pins=((0.5, 0.4),))
+    edits = TimingEdits(
+        weights=((0.75, 2.5),), inserted=((1.1, 18),), pins=((0.5, 0.4),), keep_duration=True
+    )
     obj = json.loads(json.dumps(timing_json(edits, 30.0)))
     assert obj == {
         "chart_fps": 30.0,
         "weights": [[0.75, 2.5]],
         "inserted": [[1.1, 18]],
         "pins": [[0.5, 0.4]],
+        "keep_duration": True,
     }
     assert timing_from_json(obj) == (edits, 30.0)
     assert timing_from_json(None) == (TimingEdits(), 24.0)
@@ -174,6 +177,12 @@ def test_timing_json_round_trips_and_the_schema_describes_it():
     doc["original"] = {"t": [0, 1], "points": [[0, 0], [1, 1]]}
     jsonschema.Draft202012Validator(schema).validate(doc)
     bad = {**doc, "timing": {**obj, "weights": [[0.75, 4]]}}
+    with pytest.raises(jsonschema.ValidationError):  # keep_duration is true or false
+        jsonschema.Draft202012Validator(schema).validate(
+            {**doc, "timing": {**obj, "keep_duration": "yes"}}
+        )
+    with pytest.raises(HoldframeError, match="keep_duration"):
+        timing_from_json({**obj, "keep_duration": "yes"})
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.Draft202012Validator(schema).validate(bad)
 

@@ -429,15 +429,20 @@ def test_stepped_playback_shows_whole_drawings_of_the_chart(window, qtbot):
     index = window.timing_panel.stepping.findData(2)
     window.timing_panel.stepping.setCurrentIndex(index)  # on twos at 24 fps
     assert player.stepping == 2
+    # every clock position shows a whole drawing: one every 2/24 s (no clock in the test)
+    clock = np.linspace(0.0, doc.time_range()[1], 997)
+    frames = np.asarray([player.shown_position(tau) for tau in clock]) * 12
+    assert np.allclose(frames, np.round(frames), atol=1e-6)
+    assert len(set(np.round(frames).tolist())) >= 20  # and it moves on, drawing by drawing
+    # and playing shows them: however long the machine takes to get there
     shown = []
     doc.playheadChanged.connect(shown.append)
     doc.set_playhead(0.0)
     player.play()
-    qtbot.waitUntil(lambda: len(shown) >= 3, timeout=3000)
+    qtbot.waitUntil(lambda: len(shown) >= 3, timeout=60_000)
     player.pause()
-    frames = np.asarray(shown) * 12  # drawings every 2/24 s
-    assert len(frames) >= 2 and np.allclose(frames, np.round(frames), atol=1e-6)
-    assert len(set(np.round(frames).tolist())) >= 2  # it moved on
+    played = np.asarray(shown) * 12
+    assert np.allclose(played, np.round(played), atol=1e-6)
 
 
 def test_a_pen_press_on_a_hold_marker_records_no_stroke(window):

@@ -77,3 +77,11 @@ ACCENT_DEFAULT = 1.0
 #: How a motion begins and ends: from and to rest, at the drawn speed, or as a seamless cycle.
 ENDS_CHOICES = ("rest", "continue", "loop")
 ENDS_DEFAULT = "rest"
+#: Path edits (`core.path_edit`): the radius of a smoothing, of a dragged point's falloff and
+#: how near the path a redrawn section must start and end, space units (sheet px for strokes).
+MIN_PATH_RADIUS = 0.5
+MAX_PATH_RADIUS = 5000.0
+#: Performance timing (`core.perform`): the capture speeds a take may be recorded at are
+#: `scene.model.CAPTURE_SPEEDS`; the most a pen's pressure lengthens a hold (×, at full
+#: pressure) is this.
+MAX_EMPHASIS = 3.0
