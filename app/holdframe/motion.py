@@ -370,6 +370,10 @@ def _decode_rigid(doc: TimedPath, rigid: Any) -> Motion | None:
     for i, seg in enumerate(rigid.get("segments") or []):
         if not (isinstance(seg, list) and len(seg) == 4 and all(number(v) for v in seg)):
             raise HoldframeError(f"rigid_body.segments[{i}]: must be 4 numbers (x0, y0, x1, y1)")
+    if "contacts" in rigid:  # the physics engine's contacts (`core.deform` squashes on them)
+        from holdframe.core.deform import check_contacts
+
+        check_contacts(rigid["contacts"])
     angle = rigid.get("angle")
     if angle is not None:
         if not isinstance(angle, list) or len(angle) != len(doc.original):

@@ -77,3 +77,8 @@ ACCENT_DEFAULT = 1.0
 #: How a motion begins and ends: from and to rest, at the drawn speed, or as a seamless cycle.
 ENDS_CHOICES = ("rest", "continue", "loop")
 ENDS_DEFAULT = "rest"
+
+#: Squash and stretch amount of a track's look (`core.deform`): 0 = none, 1 = the most (a
+#: sprite stretched up to 1.5 × along its travel).
+SQUASH_MIN = 0.0
+SQUASH_MAX = 1.0

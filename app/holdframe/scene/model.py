@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any
 
 from holdframe.core.errors import HoldframeError
-from holdframe.core.limits import MAX_TIME, MIN_CHART_FPS
+from holdframe.core.limits import MAX_TIME, MIN_CHART_FPS, SQUASH_MAX, SQUASH_MIN
 from holdframe.core.methods import METHODS, filter_params, method
 from holdframe.core.timing import MAX_CHART_RATE, TimingEdits
 from holdframe.core.trajectory import CHART_FPS
@@ -181,8 +181,8 @@ class Look:
                 f"look.size: must be from {MIN_SPRITE_SIZE:g} to {MAX_SPRITE_SIZE:g} px"
             )
         check_flag(self.orient, "look.orient")
-        if not (_finite(self.squash) and 0.0 <= self.squash <= 1.0):
-            raise HoldframeError("look.squash: must be from 0 to 1")
+        if not (_finite(self.squash) and SQUASH_MIN <= self.squash <= SQUASH_MAX):
+            raise HoldframeError(f"look.squash: must be from {SQUASH_MIN:g} to {SQUASH_MAX:g}")
         object.__setattr__(self, "size", float(self.size))
         object.__setattr__(self, "squash", float(self.squash))
 

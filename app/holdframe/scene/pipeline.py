@@ -8,6 +8,9 @@ editor all call these, so a track's result is the same wherever it is computed. 
 the two steps apart: a timing edit does not re-run the method, and a slow method runs off the
 GUI thread.
 
+`track_deformation` is the sprite's rotation and squash and stretch on a track's shown result
+(its look, `core.deform`): the canvas, the onion skin and every writer read it, from here.
+
 `track_export` and `track_json` turn a track and its result into what the writers take: an
 `holdframe.io.Export`, or a version-1 timed-path object (the keys each track of a version-2 file
 has). No Qt here.
@@ -16,10 +19,13 @@ has). No Qt here.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from holdframe.core.deform import Deformation, Pose, deformation
 from holdframe.core.errors import HoldframeError
 from holdframe.core.methods import MethodResult, method, run_method
 from holdframe.core.metrics import extreme_times
@@ -60,6 +66,53 @@ class TrackResult:
     holds: tuple[Hold, ...]
     extremes: FloatArray
     chart_fps: float = CHART_FPS
+
+    @cached_property
+    def deformation(self) -> Deformation:
+        """The sprite's rotation and squash and stretch on ``result`` (`track_deformation`)."""
+        return track_deformation(self.track, self.result, self.chart_fps)
+
+    def deform(self, times: ArrayLike) -> Pose:
+        """The sprite's rotation and deformation at output ``times`` (the track's own time, s)."""
+        return self.deformation.at(times)
+
+
+def rigid_angle(track: Track, result: MethodResult, times: ArrayLike) -> FloatArray:
+    """A rigid body's own rotation (radians, clockwise) in ``result`` at output ``times``: its
+    angle at the original time shown (a retiming), else the method's filtered angle."""
+    motion = track.motion
+    t = np.atleast_1d(np.asarray(times, dtype=np.float64))
+    angle = np.asarray(motion.rigid["angle"], dtype=np.float64)
+    warp = result.warp(t)
+    if warp is not None:
+        return np.interp(warp, motion.trajectory.t, angle)
+    scale = float(motion.rigid.get("angle_scale", 0.0))
+    if scale > 0:  # a method that filters the scaled angle itself
+        return np.asarray(result.at(t), dtype=np.float64)[:, 2] / scale
+    return np.interp(t, motion.trajectory.t, angle)
+
+
+def track_deformation(track: Track, result: MethodResult, chart_fps: float = CHART_FPS):
+    """The rotation and squash and stretch of a track's sprite on its shown ``result``, by its
+    look (`scene.model.Look`: orient, squash, size), counted in frames of ``chart_fps``; a
+    rigid body keeps its own rotation and squashes on its recorded contacts. The one place
+    this is computed: the editor draws it and every writer writes it."""
+    look = track.look
+    motion = track.motion
+    rigid = motion.spec.turns and "angle" in motion.rigid
+    own = (lambda t: rigid_angle(track, result, t)) if rigid else None
+    if not motion.spec.planar or motion.trajectory.dim < 2:
+        return deformation(result, fps=chart_fps, size=look.size)
+    contacts = motion.rigid.get("contacts") if rigid else None
+    return deformation(
+        result,
+        fps=chart_fps,
+        size=look.size,
+        orient=look.orient,
+        squash=look.squash,
+        own_angle=own,
+        contacts=contacts,
+    )
 
 
 def run_base(track: Track) -> MethodResult:

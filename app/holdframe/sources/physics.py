@@ -28,6 +28,11 @@ SHEET_HEIGHT = 640.0
 RECORD_RATE = 120.0
 SUBSTEPS = 4
 GRAVITY = 900.0  # px/s², pymunk's y axis points up
+#: A contact whose impulse (the body's change of velocity along the normal) is under this,
+#: px/s, is not recorded: it squashes nothing visibly (a ball settling, a box's corner grazing).
+MIN_CONTACT_IMPULSE = 10.0
+#: The most contacts one simulation records (the first ones).
+MAX_CONTACTS = 10_000
 
 
 COMMON = (
@@ -180,6 +185,10 @@ class Simulation:
     segments: tuple[tuple[float, float, float, float], ...] = ()
     #: where a rod holds the body (sheet pixels), for drawing the pivot and the rod
     pivot: tuple[float, float] | None = None
+    #: each time the body started touching something: (t s, nx, ny, impulse px/s) — the
+    #: normal (sheet axes, y down) points from the surface to the body, the impulse is the
+    #: body's change of velocity along it (the impulse per unit mass)
+    contacts: tuple[tuple[float, float, float, float], ...] = ()
 
     def trajectory(self, angle_scale: float | None = None) -> Trajectory:
         """The motion as poses (x, y, angle · L), L in px (default: the scene's setting)."""
@@ -200,10 +209,26 @@ def simulate(name: str, values: dict[str, Any] | None = None) -> Simulation:
     xy = np.empty((frames, 2))
     angle = np.empty(frames)
     dt = 1.0 / (RECORD_RATE * SUBSTEPS)
+    clock = [0.0]
+    contacts: list[tuple[float, float, float, float]] = []
+
+    def touched(arbiter: pymunk.Arbiter, _space: pymunk.Space, _data: Any) -> None:
+        """Record a contact of the body when it begins (its first step's impulse)."""
+        a, b = (shape.body for shape in arbiter.shapes)
+        if body not in (a, b) or not arbiter.is_first_contact or len(contacts) >= MAX_CONTACTS:
+            return
+        impulse = arbiter.total_impulse.length / body.mass
+        if impulse < MIN_CONTACT_IMPULSE:
+            return
+        n = arbiter.normal if body is b else -arbiter.normal  # from the surface to the body
+        contacts.append((round(clock[0], 9), float(n.x), -float(n.y), float(impulse)))
+
+    space.on_collision(post_solve=touched)
     for i in range(frames):
         if i:
             for _ in range(SUBSTEPS):
                 space.step(dt)
+                clock[0] += dt
         x, y = body.position
         xy[i] = (x, SHEET_HEIGHT - y)  # sheet pixels are y-down
         angle[i] = -body.angle  # and so clockwise on screen is positive
@@ -221,7 +246,7 @@ def simulate(name: str, values: dict[str, Any] | None = None) -> Simulation:
         if isinstance(c, pymunk.PivotJoint) and c.a is space.static_body
     ]
     pivot = pivots[0] if pivots else None
-    return Simulation(name, p, times, xy, np.unwrap(angle), segments, pivot)
+    return Simulation(name, p, times, xy, np.unwrap(angle), segments, pivot, tuple(contacts))
 
 
 def rigid_body_info(sim: Simulation) -> dict[str, Any]:
@@ -232,4 +257,5 @@ def rigid_body_info(sim: Simulation) -> dict[str, Any]:
         "angle_scale": sim.params["angle_scale"],
         "segments": [list(seg) for seg in sim.segments],
         **({"pivot": list(sim.pivot)} if sim.pivot is not None else {}),
+        "contacts": [[c[0], round(c[1], 6), round(c[2], 6), round(c[3], 3)] for c in sim.contacts],
     }
