@@ -365,14 +365,21 @@ def test_sprite_png_can_be_loaded_and_bad_sprite_is_refused(window, tmp_path, mo
     image = QImage(20, 10, QImage.Format.Format_ARGB32)
     image.fill(QColor("red"))
     image.save(str(png))
-    assert window.load_sprite(png)
-    assert window.canvas.sprite.width == pytest.approx(2 * window.canvas.sprite.height)
     shown = []
     monkeypatch.setattr(QMessageBox, "warning", lambda *a: shown.append(a[2]))
+    assert not window.load_sprite(png)  # no track to give it to
+    assert "no track" in shown.pop()
+    draw_stroke(window.canvas, *zigzag())
+    assert window.load_sprite(png)
+    assert window.doc.track.look.sprite == str(png.resolve())  # saved with the track's look
+    assert window.canvas.sprite.width == pytest.approx(2 * window.canvas.sprite.height)
     junk = tmp_path / "junk.png"
     junk.write_text("not a picture")
     assert not window.load_sprite(junk)
     assert shown
+    assert window.doc.track.look.sprite == str(png.resolve())
+    window.doc.undo_stack.undo()  # loading a sprite is one undo step
+    assert window.doc.track.look.sprite is None
 
 
 def test_dropping_a_json_file_opens_it(window, tmp_path):

@@ -169,7 +169,7 @@ def test_track_every_shown_track_is_drawn_at_its_time(window, qtbot):
     np.testing.assert_allclose(pose, result.at(0.6)[0])
     image = canvas.grab().toImage()
     at = canvas.to_widget(*pose)
-    ring = canvas.sprite.size * min(max(canvas.scale(), 0.6), 1.6) * 0.85 * 0.58
+    ring = canvas.sprite_size(doc.scene.track(other.id)) * 0.58
     colour = canvas.track_colour(other.id)
     assert any(
         _near(image.pixelColor(round(at.x() + dx), round(at.y())), colour)

@@ -32,10 +32,12 @@ from PySide6.QtGui import (
     QPixmap,
     QStatusTipEvent,
     QTabletEvent,
+    QTransform,
     QWheelEvent,
 )
 from PySide6.QtWidgets import QApplication, QSizePolicy, QToolTip, QWidget
 
+from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import FloatArray, Trajectory, from_events
 from holdframe.ui import theme
 from holdframe.ui.document import Document, Motion
@@ -158,7 +160,9 @@ class MotionCanvas(QWidget):
     def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
         self.doc = doc
-        self.sprite = Sprite()
+        #: the built-in sprite, and each loaded picture by its file name (None: unreadable)
+        self.builtin_sprite = Sprite()
+        self._sprites: dict[str, Sprite | None] = {}
         self.show_path = True
         self.show_original_ticks = True
         self.show_retimed_ticks = True
@@ -217,6 +221,7 @@ class MotionCanvas(QWidget):
         doc.trackResultChanged.connect(self._track_result_changed)
         doc.resultChanged.connect(self._result_changed)
         doc.playheadChanged.connect(self.update)
+        doc.lookChanged.connect(self.update)
 
     # -- geometry ------------------------------------------------------------------------------
     def sheet_rect(self) -> QRectF:
@@ -950,26 +955,27 @@ class MotionCanvas(QWidget):
 
     def other_sprite(self, track) -> tuple[FloatArray, float] | None:
         """Where another track's result sprite is at the playhead (its own time: the playhead
-        less its offset, held at its first and last pose outside it), and its angle (degrees)."""
+        less its offset, held at its first and last pose outside it), and its angle (degrees
+        clockwise: `Document.pose`)."""
         result = self.doc.track_result(track.id)
         if result is None:
             return None
-        traj = track.motion.trajectory
-        local = float(np.clip(self.doc.playhead - track.offset, traj.start, result.end))
+        local = self.other_local_time(track)
         pose = result.at(local)[0]
-        angle = 0.0
-        motion = track.motion
-        if motion.spec.turns:
-            warp = result.warp(local)
-            source = float(warp[0]) if warp is not None else local
-            angle = float(np.degrees(np.interp(source, traj.t, motion.rigid["angle"])))
-        return pose, angle
+        shape = self.doc.pose(track.id, local)
+        return pose, float(np.degrees(shape.angle[0])) if shape is not None else 0.0
+
+    def other_local_time(self, track) -> float:
+        """Another track's own time at the playhead (held at its first and last pose), s."""
+        result = self.doc.track_result(track.id)
+        traj = track.motion.trajectory
+        end = result.end if result is not None else traj.end
+        return float(np.clip(self.doc.playhead - track.offset, traj.start, end))
 
     def _draw_other_sprites(self, painter: QPainter) -> None:
         others = self.other_tracks()
         if not others:
             return
-        size = self.sprite.size * min(max(self.scale(), 0.6), 1.6) * 0.85
         font = QFont(self.font())
         font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
         painter.setFont(font)
@@ -978,12 +984,12 @@ class MotionCanvas(QWidget):
             if at is None:
                 continue
             pose, angle = at
+            size = self.sprite_size(track)
+            matrix = self.sprite_matrix(track, self.other_local_time(track))
             colour = self.track_colour(track.id)
             centre = self.to_widget(pose[0], pose[1])
-            ring = self._ring(colour, size * 0.58)
-            half = ring.width() / ring.devicePixelRatio() / 2
-            painter.drawPixmap(QPointF(centre.x() - half, centre.y() - half), ring)
-            self.sprite.draw(painter, centre, size, angle)
+            half = self._draw_ring(painter, centre, colour, size * 0.58, matrix)
+            self.sprite_of(track).draw(painter, centre, size, angle, matrix, track.look.anchor)
             painter.setPen(colour)
             painter.drawText(QPointF(centre.x() + half + 2, centre.y() - half), track.name)
 
@@ -1017,6 +1023,49 @@ class MotionCanvas(QWidget):
         painter.restore()
 
     # -- sprites -------------------------------------------------------------------------------
+    @property
+    def sprite(self) -> Sprite:
+        """The current track's picture (`sprite_of`)."""
+        track = self.doc.track
+        return self.sprite_of(track) if track is not None else self.builtin_sprite
+
+    def sprite_of(self, track) -> Sprite:
+        """A track's picture: its look's file (found as named, else beside the scene's file),
+        or the built-in sprite without one or when it cannot be read."""
+        name = track.look.sprite
+        if name is None:
+            return self.builtin_sprite
+        if name not in self._sprites:
+            from pathlib import Path
+
+            picture = None
+            candidates = [Path(name)]
+            if self.doc.path is not None:
+                candidates.append(self.doc.path.parent / Path(name).name)
+            for path in candidates:
+                if path.is_file():
+                    try:
+                        picture = Sprite(path, track.look.size)
+                        break
+                    except HoldframeError:
+                        continue
+            if len(self._sprites) >= 32:
+                self._sprites.clear()
+            self._sprites[name] = picture
+        return self._sprites[name] or self.builtin_sprite
+
+    def sprite_size(self, track) -> float:
+        """How long a track's picture is drawn, widget px: its look's size on the sheet."""
+        return max(track.look.size * self.scale(), 4.0)
+
+    def sprite_matrix(self, track, local: float) -> FloatArray | None:
+        """The linear map of a track's result sprite at its own time ``local`` (s), or None when
+        it neither turns nor deforms (`Document.pose`)."""
+        deformation = self.doc.deformation(track.id)
+        if deformation is None or deformation.identity:
+            return None
+        return deformation.at(local).matrix()[0]
+
     def sprite_poses(self) -> tuple[FloatArray, FloatArray] | None:
         """Where the two sprites are at the playhead: (original, result) poses."""
         doc = self.doc
@@ -1026,30 +1075,30 @@ class MotionCanvas(QWidget):
         return doc.original.at(tau)[0], doc.result.at(tau)[0]
 
     def sprite_angles(self) -> tuple[float, float]:
-        """Rotation of the two sprites at the playhead, degrees clockwise (rigid bodies)."""
-        m = self.doc.motion
-        if m is None or not m.spec.turns or self.doc.result is None:
+        """Rotation of the two sprites at the playhead, degrees clockwise: the original's its
+        rigid body's own angle, the result's its pose's (`Document.pose`: the body's angle,
+        and the direction of travel when its look orients it)."""
+        doc = self.doc
+        m = doc.motion
+        if m is None or doc.result is None:
             return 0.0, 0.0
-        tau = self.doc.local_time()
-        angle = m.rigid["angle"]
-
-        def at(source: float) -> float:
-            return float(np.degrees(np.interp(source, m.trajectory.t, angle)))
-
-        warp = self.doc.result.warp(tau)
-        if warp is not None:
-            return at(tau), at(float(warp[0]))
-        scale = m.rigid.get("angle_scale", 0.0)
-        if scale > 0:  # a method that filters the scaled angle itself
-            return at(tau), float(np.degrees(self.doc.result.at(tau)[0, 2] / scale))
-        return at(tau), at(tau)
+        tau = doc.local_time()
+        original = 0.0
+        if m.spec.turns:
+            original = float(np.degrees(np.interp(tau, m.trajectory.t, m.rigid["angle"])))
+        pose = doc.pose(doc.current_id, tau)
+        return original, float(np.degrees(pose.angle[0])) if pose is not None else 0.0
 
     def _draw_sprites(self, painter: QPainter) -> None:
         poses = self.sprite_poses()
         if poses is None:
             return
         angles = self.sprite_angles()
-        size = self.sprite.size * min(max(self.scale(), 0.6), 1.6)
+        track = self.doc.track
+        sprite = self.sprite_of(track)
+        size = self.sprite_size(track)
+        anchor = track.look.anchor
+        matrix = self.sprite_matrix(track, self.doc.local_time())
         m = self.doc.motion
         pivot = m.rigid.get("pivot") if m is not None and m.spec.turns else None
         if pivot is not None and len(pivot) == 2:  # a pendulum: its rod and pivot
@@ -1068,19 +1117,40 @@ class MotionCanvas(QWidget):
             painter.setBrush(PAPER_COLOUR)
             painter.drawEllipse(hub, 6.0, 6.0)
             painter.setBrush(Qt.BrushStyle.NoBrush)
-        for pose, angle, colour, opacity in (
-            (poses[0], angles[0], ORIGINAL_COLOUR, 0.55),
-            (poses[1], angles[1], RETIMED_COLOUR, 1.0),
+        for pose, angle, colour, opacity, shape in (
+            (poses[0], angles[0], ORIGINAL_COLOUR, 0.55, None),
+            (poses[1], angles[1], RETIMED_COLOUR, 1.0, matrix),
         ):
             if colour is ORIGINAL_COLOUR and not self.show_original_sprite:
                 continue
             centre = self.to_widget(pose[0], pose[1])
             painter.setOpacity(opacity)
-            ring = self._ring(colour, size * 0.58)
-            half = ring.width() / ring.devicePixelRatio() / 2
-            painter.drawPixmap(QPointF(centre.x() - half, centre.y() - half), ring)
-            self.sprite.draw(painter, centre, size, angle)
+            self._draw_ring(painter, centre, colour, size * 0.58, shape)
+            sprite.draw(painter, centre, size, angle, shape, anchor)
             painter.setOpacity(1.0)
+
+    def _draw_ring(
+        self,
+        painter: QPainter,
+        centre: QPointF,
+        colour: QColor,
+        radius: float,
+        matrix: FloatArray | None = None,
+    ) -> float:
+        """The ring around a sprite (squashed with it by ``matrix``); its half width, px."""
+        ring = self._ring(colour, radius)
+        half = ring.width() / ring.devicePixelRatio() / 2
+        if matrix is None:
+            painter.drawPixmap(QPointF(centre.x() - half, centre.y() - half), ring)
+            return half
+        painter.save()
+        painter.translate(centre)
+        m = matrix
+        painter.setTransform(QTransform(m[0, 0], m[1, 0], m[0, 1], m[1, 1], 0, 0), True)
+        painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform)
+        painter.drawPixmap(QPointF(-half, -half), ring)
+        painter.restore()
+        return half
 
     def _ring(self, colour: QColor, radius: float) -> QPixmap:
         """The 3-px antialiased ring around a sprite, ``radius`` px, as a pixmap: stroking it

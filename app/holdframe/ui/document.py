@@ -25,6 +25,7 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from holdframe.core.bilateral import FilterParams
+from holdframe.core.deform import Deformation, Pose
 from holdframe.core.errors import HoldframeError
 from holdframe.core.methods import (
     METHODS,
@@ -66,8 +67,15 @@ from holdframe.scene.file import (
     scene_from_json,
     track_from_timed_path,
 )
-from holdframe.scene.model import Scene, Track, check_name, check_offset
-from holdframe.scene.pipeline import TrackResult, apply_edits, evaluate, run_base, track_export
+from holdframe.scene.model import Look, Scene, Track, check_name, check_offset
+from holdframe.scene.pipeline import (
+    TrackResult,
+    apply_edits,
+    evaluate,
+    run_base,
+    track_deformation,
+    track_export,
+)
 from holdframe.snapshot import ABF, SceneSnapshot, snapshot_json
 from holdframe.ui.background import LatestJob
 from holdframe.ui.scheduler import Scheduler
@@ -189,6 +197,8 @@ class Document(QObject):
     figuresChanged = Signal()
     playheadChanged = Signal(float)
     fileChanged = Signal()
+    #: the current track's look changed (its sprite, orientation or squash and stretch)
+    lookChanged = Signal()
 
     def __init__(self, parent: QObject | None = None) -> None:
         super().__init__(parent)
@@ -222,6 +232,8 @@ class Document(QObject):
         self.playhead = 0.0
         #: bumped when a drag or edit of a control ends, so the next change is its own undo step
         self.edit_serial = 0
+        #: each track's deformation with what it was computed from (`deformation`)
+        self._deforms: dict[str, tuple[tuple, Deformation]] = {}
         self.undo_stack.cleanChanged.connect(lambda _clean: self.fileChanged.emit())
 
     @property
@@ -358,6 +370,28 @@ class Document(QObject):
         known = self._results.get(track_id)
         return known.result if known else None
 
+    def deformation(self, track_id: str) -> Deformation | None:
+        """A track's sprite rotation and squash and stretch on its shown result
+        (`scene.pipeline.track_deformation`), kept until its result or its look changes; None
+        without a result."""
+        result = self.track_result(track_id)
+        if result is None:
+            return None
+        track = self.scene.track(track_id)
+        key = (id(result), track.look, self.chart_fps, id(track.motion))
+        known = self._deforms.get(track_id)
+        if known is None or known[0] != key:
+            if len(self._deforms) > 4 * len(self.scene.tracks) + 8:
+                self._deforms.clear()
+            known = (key, track_deformation(track, result, self.chart_fps))
+            self._deforms[track_id] = known
+        return known[1]
+
+    def pose(self, track_id: str, seconds: float | FloatArray) -> Pose | None:
+        """A track's sprite rotation and deformation at its own output time(s) ``seconds``."""
+        deformation = self.deformation(track_id)
+        return deformation.at(seconds) if deformation is not None else None
+
     def results(self) -> dict[str, MethodResult | None]:
         """Every track's shown result by id."""
         return {t.id: self.track_result(t.id) for t in self.scene.tracks}
@@ -419,6 +453,20 @@ class Document(QObject):
         changed = track.with_settings(name, **changes)
         if changed.settings != track.settings:
             self._push_track(changed, f"Change {key}", merge=f"settings:{key}")
+
+    def set_look(self, look: Look, text: str = "Change Look", merge: str | None = None) -> None:
+        """Give the current track ``look`` (undoable); ``merge`` names a control whose drag is
+        one step."""
+        track = self.track
+        if track is not None and look != track.look:
+            self._push_track(replace(track, look=look), text, merge)
+
+    def change_look(self, key: str, **changes: Any) -> None:
+        """Change fields of the current track's look (``squash=0.5``; `HoldframeError` for a
+        bad value); ``key`` names the control (for undo merging)."""
+        track = self.track
+        if track is not None:
+            self.set_look(replace(track.look, **changes), f"Change {key}", merge=f"look:{key}")
 
     def set_method(self, name: str) -> None:
         """Time the current track with method ``name`` (undoable)."""
@@ -647,6 +695,7 @@ class Document(QObject):
             self._stop_filtering()
             self._enter_track(track)
             self.currentTrackChanged.emit()
+            self.lookChanged.emit()
             self.timingChanged.emit()
             self.paramsChanged.emit()
             self.motionChanged.emit()
@@ -669,6 +718,8 @@ class Document(QObject):
                 self.paramsChanged.emit()
             if new_motion or new_params or new_timing:
                 self._refilter()
+            if track.look != old_track.look:
+                self.lookChanged.emit()
         elif scene.chart_fps != old_chart:
             self.timingChanged.emit()
             self._refilter()
@@ -996,6 +1047,7 @@ class Document(QObject):
         self.timingChanged.emit()
         self.paramsChanged.emit()
         self.motionChanged.emit()
+        self.lookChanged.emit()
         self.resultChanged.emit()
         for t in scene.tracks:
             self.trackResultChanged.emit(t.id)

@@ -6,6 +6,7 @@ import contextlib
 import json
 import os
 from collections.abc import Iterator
+from dataclasses import replace
 from pathlib import Path
 
 from PySide6.QtCore import QSize, QStandardPaths, Qt, QTimer, Signal
@@ -280,6 +281,7 @@ class MainWindow(QMainWindow):
         self._action(file_menu, "&Export…", self.export_dialog, "Ctrl+E")
         file_menu.addSeparator()
         self._action(file_menu, "Load S&prite…", self.load_sprite_dialog)
+        self._action(file_menu, "B&uilt-in Sprite", self.builtin_sprite)
         self._action(file_menu, "Load &Background…", self.load_background_dialog)
         self._action(file_menu, "Clear Bac&kground", lambda: self.doc.set_background(None))
         file_menu.addSeparator()
@@ -671,13 +673,27 @@ class MainWindow(QMainWindow):
             self.load_sprite(path)
 
     def load_sprite(self, path: str | Path) -> bool:
+        """Make a PNG or SVG picture the current track's sprite (undoable; saved with the
+        track's look); an unreadable picture, or no track, is a dialog and changes nothing."""
+        track = self.doc.track
+        if track is None:
+            self.show_error("Cannot load sprite", "There is no track: draw or open a motion first.")
+            return False
         try:
-            self.canvas.sprite = Sprite(path)
+            Sprite(path)
         except HoldframeError as exc:
             self.show_error("Cannot load sprite", str(exc))
             return False
-        self.canvas.update()
+        look = replace(track.look, sprite=str(Path(path).resolve()))
+        self.doc.set_look(look, "Load Sprite")
+        self.statusBar().showMessage(f"{track.name}: sprite {Path(path).name}", 4000)
         return True
+
+    def builtin_sprite(self) -> None:
+        """Give the current track the built-in sprite again (undoable)."""
+        track = self.doc.track
+        if track is not None and track.look.sprite is not None:
+            self.doc.set_look(replace(track.look, sprite=None), "Built-in Sprite")
 
     # -- tracks --------------------------------------------------------------------------------
     def arm_new_track(self) -> None:

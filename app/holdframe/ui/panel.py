@@ -33,12 +33,13 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from holdframe.core.limits import ANGLE_SCALE_MAX
+from holdframe.core.limits import ANGLE_SCALE_MAX, SQUASH_MAX, SQUASH_MIN
 from holdframe.core.methods import METHODS, method
 from holdframe.core.params import Param
 from holdframe.core.speed import retimed_speed_curve, speed_curve
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.motion import RIGID
+from holdframe.scene.model import Look
 from holdframe.ui import theme
 from holdframe.ui.document import ABF, Document
 from holdframe.ui.lines import Curve
@@ -546,6 +547,7 @@ class FilterPanel(QWidget):
         layout = QVBoxLayout(self)
         layout.setContentsMargins(6, 6, 6, 6)
         layout.addWidget(self._build_controls())
+        layout.addWidget(self._build_look())
         self.plots = PlotGrid()
         self.plots.setBackground(theme.WHITE)
         self.plots.setMinimumHeight(360)
@@ -578,7 +580,10 @@ class FilterPanel(QWidget):
         doc.motionChanged.connect(self._rebuild_controls_units)
         doc.playheadChanged.connect(self._move_playhead)
         doc.figuresChanged.connect(self._show_figures)
+        doc.lookChanged.connect(self._show_look)
+        doc.motionChanged.connect(self._show_look)
         self._show_params()
+        self._show_look()
         self.refresh()
         wire_number_boxes(self, self.entered.emit)
 
@@ -623,6 +628,45 @@ class FilterPanel(QWidget):
         self.passes: QSpinBox = abf["passes"]
         self.strength: SliderSpin = abf["strength"]
         return box
+
+    def _build_look(self) -> QWidget:
+        """The current track's look: orientation along the path and squash and stretch."""
+        box = QGroupBox("Look")
+        row = QHBoxLayout(box)
+        self.orient = QCheckBox("Orient along path")
+        self.orient.setToolTip(
+            "The sprite's +x axis follows the direction of travel (kept through holds; a rigid "
+            "body adds it to its own rotation)"
+        )
+        self.orient.toggled.connect(self._orient_toggled)
+        row.addWidget(self.orient)
+        row.addSpacing(12)
+        row.addWidget(QLabel("Squash"))
+        self.squash = SliderSpin(SQUASH_MIN, SQUASH_MAX, 0.05, 2, "")
+        self.squash.setToolTip(
+            "Squash and stretch: the sprite stretches along its travel with speed and squashes "
+            "as it slows (a rigid body: on its contacts), keeping its area; 0 = none"
+        )
+        self.squash.valueChanged.connect(lambda v: self.doc.change_look("Squash", squash=v))
+        self.squash.editFinished.connect(self.doc.seal_edits)
+        row.addWidget(self.squash, 1)
+        self.look_box = box
+        return box
+
+    def _orient_toggled(self, on: bool) -> None:
+        self.doc.seal_edits()
+        self.doc.change_look("Orient", orient=on)
+        self.doc.seal_edits()
+
+    def _show_look(self) -> None:
+        """Show the current track's look (after an edit, an undo or a change of track)."""
+        track = self.doc.track
+        self.look_box.setEnabled(track is not None and track.motion.spec.planar)
+        look = track.look if track is not None else Look()
+        self.orient.blockSignals(True)
+        self.orient.setChecked(look.orient)
+        self.orient.blockSignals(False)
+        self.squash.set_value(look.squash)
 
     def _angle_scale_changed(self, value: float) -> None:
         m = self.doc.motion

@@ -23,6 +23,7 @@ from holdframe.ui import theme
 from holdframe.ui.theme import qcolor
 
 if TYPE_CHECKING:
+    from holdframe.scene.model import Track
     from holdframe.ui.document import Document
     from holdframe.ui.sprite import Sprite
 
@@ -35,7 +36,6 @@ class CanvasView(Protocol):
     """
 
     doc: Document
-    sprite: Sprite
     onion_every: int
     onion_count: int
     show_original_sprite: bool
@@ -52,6 +52,12 @@ class CanvasView(Protocol):
     def scale(self) -> float: ...
 
     def font(self) -> QFont: ...
+
+    def sprite_of(self, track: Track) -> Sprite: ...
+
+    def sprite_size(self, track: Track) -> float: ...
+
+    def sprite_matrix(self, track: Track, local: float) -> FloatArray | None: ...
 
 
 #: How far (widget px) above its pose a hold marker sits.
@@ -381,21 +387,26 @@ def onion_frames(canvas: CanvasView) -> list[tuple[str, float, float, int]]:
 
 
 def draw_onion_skin(painter: QPainter, canvas: CanvasView, colours: dict[str, QColor]) -> None:
-    """Ghost sprites of the frames `onion_frames` names; a held ghost is labelled "×N"."""
+    """Ghost sprites of the frames `onion_frames` names, the result's turned and squashed as
+    their frames are; a held ghost is labelled "×N"."""
     doc = canvas.doc
-    size = canvas.sprite.size * min(max(canvas.scale(), 0.6), 1.6) * 0.8
+    track = doc.track
+    sprite = canvas.sprite_of(track)
+    size = canvas.sprite_size(track) * 0.8
     for which, t, opacity, held in onion_frames(canvas):
+        matrix = None
         if which == "original":
             if not canvas.show_original_sprite:
                 continue
             pose = doc.original.at(t)[0]
         else:
             pose = doc.result.at(t)[0]
+            matrix = canvas.sprite_matrix(track, t)
         centre = canvas.to_widget(pose[0], pose[1])
         painter.setOpacity(opacity)
         painter.setPen(QPen(colours[which], 2.0))
         painter.drawEllipse(centre, size * 0.5, size * 0.5)
-        canvas.sprite.draw(painter, centre, size)
+        sprite.draw(painter, centre, size, 0.0, matrix, track.look.anchor)
         if held > 1:
             painter.setOpacity(min(1.0, opacity + 0.4))
             painter.setPen(colours[which])
