@@ -75,6 +75,9 @@ CONTACT_REF = 0.5
 CONTACT_FRAMES = 1.0
 #: Gaussians are cut at this many σ, so a still motion is exactly round beyond their reach.
 TRUNCATE = 3.0
+#: A stretch (log sx) smaller than this is none: a hold whose poses differ by rounding is
+#: exactly round, as exports make such a hold exactly still (`io.HOLD_TOLERANCE`).
+MIN_STRETCH = 1e-6
 
 
 class Shown(Protocol):
@@ -294,7 +297,7 @@ def deformation(
     magnitude = np.hypot(lam_vec[:, 0], lam_vec[:, 1])
     phi = 0.5 * np.arctan2(lam_vec[:, 1], lam_vec[:, 0])
     axis, lam = _nearest_axis(phi, magnitude, travel)
-    round_ = magnitude == 0.0
+    round_ = magnitude < MIN_STRETCH
     axis[round_], lam[round_] = travel[round_], 0.0
     return Deformation(t, travel, axis, lam, orient, own_angle)
 

@@ -39,7 +39,7 @@ from holdframe.core.params import Param
 from holdframe.core.speed import retimed_speed_curve, speed_curve
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.motion import RIGID
-from holdframe.scene.model import Look
+from holdframe.scene.model import MAX_SPRITE_SIZE, MIN_SPRITE_SIZE, Look
 from holdframe.ui import theme
 from holdframe.ui.document import ABF, Document
 from holdframe.ui.lines import Curve
@@ -650,6 +650,17 @@ class FilterPanel(QWidget):
         self.squash.valueChanged.connect(lambda v: self.doc.change_look("Squash", squash=v))
         self.squash.editFinished.connect(self.doc.seal_edits)
         row.addWidget(self.squash, 1)
+        row.addSpacing(12)
+        row.addWidget(QLabel("Size"))
+        self.sprite_size = QDoubleSpinBox()
+        self.sprite_size.setRange(MIN_SPRITE_SIZE, MAX_SPRITE_SIZE)
+        self.sprite_size.setDecimals(0)
+        self.sprite_size.setSuffix(" px")
+        self.sprite_size.setKeyboardTracking(False)
+        self.sprite_size.setToolTip("The sprite's larger side on the sheet (and in the exports)")
+        self.sprite_size.valueChanged.connect(lambda v: self.doc.change_look("Size", size=v))
+        self.sprite_size.editingFinished.connect(self.doc.seal_edits)
+        row.addWidget(self.sprite_size)
         self.look_box = box
         return box
 
@@ -667,6 +678,10 @@ class FilterPanel(QWidget):
         self.orient.setChecked(look.orient)
         self.orient.blockSignals(False)
         self.squash.set_value(look.squash)
+        if not shows(self.sprite_size, look.size):
+            self.sprite_size.blockSignals(True)
+            self.sprite_size.setValue(look.size)
+            self.sprite_size.blockSignals(False)
 
     def _angle_scale_changed(self, value: float) -> None:
         m = self.doc.motion
