@@ -218,6 +218,9 @@ def build_parser() -> argparse.ArgumentParser:
         "bilateral filter; the filter options below choose it)",
     )
     add_filter_options(retime)
+    from holdframe.look_options import add_look_options
+
+    add_look_options(retime)
     retime.add_argument(
         "--fps",
         type=_fps,
@@ -431,7 +434,9 @@ def _apply_options(track, args: argparse.Namespace):
     if chosen:
         method(chosen)
         track = replace(track, method=chosen)
-    return track
+    from holdframe.look_options import with_look_options
+
+    return with_look_options(track, args)
 
 
 def cmd_retime(args: argparse.Namespace) -> int:

@@ -259,7 +259,7 @@ def test_squash_on_the_contacts_of_a_bounce_against_their_normal():
     np.testing.assert_allclose(result.deform([later]).sx, same.at([later]).sx, rtol=1e-9)
 
 
-def test_contacts_in_a_file_are_checked():
+def test_squash_contacts_in_a_file_are_checked():
     _scene, data = _bounce_scene()
     for bad, message in (
         ("nope", "rigid_body.contacts: must be a list"),

@@ -129,7 +129,7 @@ def test_squash_slider_drag_stretches_the_drawn_sprite_as_the_pose_says(window, 
     np.testing.assert_allclose(shape_of(window), np.eye(2), atol=1e-12)
 
 
-def test_a_track_look_survives_save_and_reopen(window, qtbot, tmp_path):
+def test_a_track_look_squash_and_orient_survive_save_and_reopen(window, qtbot, tmp_path):
     stroke(window)
     doc = window.doc
     png = red_square(tmp_path)
