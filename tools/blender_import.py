@@ -7,9 +7,14 @@ Run it with Blender (headless or not)::
 IN is a timed-path JSON file (``holdframe retime … -o IN.json``): an object "Holdframe sprite"
 gets one location key per frame (and a rotation key, for a rigid body) showing the retimed
 motion; sheet px map to Blender metres by --scale (default 0.01 m per px) on the front (XZ)
-plane, x right and y down → −Z, clockwise turns → +Y rotation. Or IN is a BVH file (``holdframe
-retime capture.bvh -o IN.bvh``): Blender's own BVH importer makes the armature, one key per
-frame at the file's rate.
+plane, x right and y down → −Z, clockwise turns → +Y rotation. When the track's look turns or
+squashes its sprite (``--orient``, ``--squash``: the file's ``retimed.deform``), "Holdframe
+sprite" is an empty keyed with the location, the squash axis (rotation) and the squash (scale
+sx along its local X, 1 / sx along Z), and the sphere "Holdframe sprite body" its child keyed
+with the rest of the turn (angle − axis): their product is Holdframe's map
+R(axis) · diag(sx, 1/sx) · R(angle − axis). Or IN is a BVH file (``holdframe retime capture.bvh
+-o IN.bvh``): Blender's own BVH importer makes the armature, one key per frame at the file's
+rate.
 
 Options: ``--fps F`` (the frame rate for a timed path that was not written with --fps; default
 24), ``--scale S``, ``--save OUT.blend``, ``--dump OUT.json`` (every frame's evaluated location
@@ -132,9 +137,26 @@ def _motion(data: object) -> tuple[list[float], list[list[float]], float | None]
     return t, points, fps
 
 
+def _deform(data: dict, count: int) -> list[list[float]] | None:
+    """The retimed motion's ``deform`` rows (angle, axis, sx) per time, or None."""
+    deform = (data.get("retimed") or {}).get("deform") if data.get("retimed") else None
+    if deform is None:
+        return None
+    columns = [deform.get(k) if isinstance(deform, dict) else None for k in ("angle", "axis", "sx")]
+    if not all(isinstance(c, list) and len(c) == count for c in columns):
+        fail("retimed.deform needs angle, axis and sx, one value per retimed time")
+    if not all(_is_number(v) for c in columns for v in c) or min(columns[2]) <= 0:
+        fail("retimed.deform: angles must be finite numbers and sx positive")
+    return [list(row) for row in zip(*columns, strict=True)]
+
+
 def _frames(data: dict, fps: float | None) -> tuple[float, list[list[float]]]:
-    """The frame rate and the retimed pose at each frame (k / fps from the start)."""
+    """The frame rate and the retimed pose at each frame (k / fps from the start), with the
+    sprite's (angle, axis, sx) after it when the file has them (`_deform`)."""
     t, points, written = _motion(data)
+    deform = _deform(data, len(points))
+    if deform is not None:
+        points = [[*p, *d] for p, d in zip(points, deform, strict=True)]
     if written is not None and fps in (None, written):
         return float(written), points
     fps = fps or CHART_FPS
@@ -159,25 +181,45 @@ def import_timed_path(path: str, fps: float | None, scale: float):
 
     data = load_timed_path(path)
     rate, frames = _frames(data, fps)
-    rigid = data.get("units", {}).get("pose") == "rigid-2d" and len(frames[0]) == 3
+    deformed = bool((data.get("retimed") or {}).get("deform"))  # checked by _frames
+    width = len(frames[0]) - (3 if deformed else 0)
+    rigid = data.get("units", {}).get("pose") == "rigid-2d" and width == 3
     angle_scale = float(data.get("rigid_body", {}).get("angle_scale", 30.0)) if rigid else 1.0
+    size = float((data.get("look") or {}).get("size", 24.0))
     scene = bpy.context.scene
     _set_rate(scene, rate)
     scene.frame_start, scene.frame_end = 1, len(frames)
-    bpy.ops.mesh.primitive_uv_sphere_add(radius=12 * scale)
-    obj = bpy.context.active_object
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=size / 2 * scale)
+    body = bpy.context.active_object
+    obj = body
+    if deformed:  # the squash on an empty, the rest of the turn on the sphere, its child
+        bpy.ops.object.empty_add(type="PLAIN_AXES")
+        obj = bpy.context.active_object
+        body.parent = obj
+        body.name = "Holdframe sprite body"
     obj.name = "Holdframe sprite"
     for k, pose in enumerate(frames):
         obj.location = (pose[0] * scale, 0.0, -pose[1] * scale)
         obj.keyframe_insert("location", frame=1 + k)
-        if rigid:
+        if deformed:
+            angle, axis, sx = pose[width:]
+            obj.rotation_euler = (0.0, axis, 0.0)
+            obj.scale = (sx, 1.0, 1.0 / sx)
+            obj.keyframe_insert("rotation_euler", frame=1 + k)
+            obj.keyframe_insert("scale", frame=1 + k)
+            body.rotation_euler = (0.0, angle - axis, 0.0)
+            body.keyframe_insert("rotation_euler", frame=1 + k)
+        elif rigid:
             obj.rotation_euler = (0.0, pose[2] / angle_scale, 0.0)
             obj.keyframe_insert("rotation_euler", frame=1 + k)
-    for curve in obj.animation_data.action.fcurves:
-        points = curve.keyframe_points
-        for i, key in enumerate(points):
-            nxt = points[i + 1].co[1] if i + 1 < len(points) else None
-            key.interpolation = "CONSTANT" if nxt == key.co[1] else "LINEAR"
+    for keyed in {obj, body}:
+        if keyed.animation_data is None:
+            continue
+        for curve in keyed.animation_data.action.fcurves:
+            points = curve.keyframe_points
+            for i, key in enumerate(points):
+                nxt = points[i + 1].co[1] if i + 1 < len(points) else None
+                key.interpolation = "CONSTANT" if nxt == key.co[1] else "LINEAR"
     return obj
 
 
@@ -224,12 +266,16 @@ def dump(obj, path: str) -> None:
 
     scene = bpy.context.scene
     rows = []
+    shape = obj.children[0] if obj.type == "EMPTY" and obj.children else obj
     for frame in range(scene.frame_start, scene.frame_end + 1):
         scene.frame_set(frame)
+        m = shape.matrix_world
         rows.append(
             {
                 "location": list(obj.matrix_world.translation),
                 "rotation": list(obj.matrix_world.to_euler("XYZ")),
+                # the sprite's map on the XZ plane (sheet axes: x, −z), for tests
+                "xz": [[m[0][0], m[0][2]], [m[2][0], m[2][2]]],
             }
         )
     out = {

@@ -85,3 +85,20 @@ def test_bvh_imports_as_an_armature_at_its_frame_rate(tmp_path):
     # BVH is Y-up; Blender is Z-up: (x, y, z) → (x, −z, y), scaled
     head = np.asarray(got["root_head"]) / SCALE
     np.testing.assert_allclose(np.c_[head[:, 0], head[:, 2], -head[:, 1]], expected, atol=0.05)
+
+
+def test_squash_and_orient_import_as_scale_and_rotation_keys(cases, tmp_path):
+    """The sprite's map in Blender (an empty's squash, its child's turn) is the file's pose
+    R(axis) · diag(sx, 1/sx) · R(angle − axis) at every frame, within 1° and 1 %."""
+    from holdframe.core.deform import Pose
+
+    path = tmp_path / "squash.json"
+    options = ["--fps", "24", "--orient", "--squash", "1"]
+    assert main(["retime", str(cases["sketch"].source), "-o", str(path), *options]) == 0
+    deform = json.loads(path.read_text())["retimed"]["deform"]
+    sx = np.asarray(deform["sx"])
+    want = Pose(np.asarray(deform["angle"]), np.asarray(deform["axis"]), sx, 1 / sx).matrix()
+    got = _blender(path, tmp_path)
+    flip = np.diag([1.0, -1.0])  # sheet (x, y down) is Blender's (x, −z)
+    drawn = np.asarray([flip @ np.asarray(f["xz"]) @ flip for f in got["frames"]])
+    np.testing.assert_allclose(drawn, want, atol=0.01)

@@ -53,3 +53,24 @@ def test_a_valid_file_passes_every_check_and_goes_on_to_blender(tmp_path):
     done = run_tool(str(timed_path(tmp_path)), "--fps", "24")
     # plain Python has no bpy: the checks passed and the tool reached Blender's module
     assert "No module named 'bpy'" in done.stderr
+
+
+@pytest.mark.parametrize(
+    ("deform", "fragment"),
+    [
+        ({"angle": [0, 0, 0], "axis": [0, 0]}, "retimed.deform needs angle, axis and sx"),
+        ({"angle": [0, 0, 0], "axis": [0, 0, 0], "sx": [1, 0, 1]}, "sx positive"),
+    ],
+)
+def test_a_squash_and_orient_pose_it_cannot_import_is_one_line(tmp_path, deform, fragment):
+    data = {
+        "format": "holdframe.timed-path",
+        "version": 1,
+        "original": MOTION,
+        "retimed": {**MOTION, "deform": deform},
+    }
+    path = tmp_path / "in.json"
+    path.write_text(json.dumps(data))
+    done = run_tool(str(path))
+    assert done.returncode == 2 and fragment in done.stderr, done.stderr
+    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr

@@ -51,6 +51,10 @@ class Export:
             the angle is the third coordinate / ``angle_scale``.
         name: the track's name (layer and element names in the exports).
         offset: where the track starts on the scene timeline, seconds.
+        look: the track's look (`scene.model.Look`: sprite file, anchor, size, orient,
+            squash), or None for the built-in disc at `formats.SPRITE_SIZE`.
+        deformation: the sprite's rotation and squash and stretch on ``result``
+            (`core.deform.Deformation`, from `scene.pipeline.track_deformation`), or None.
     """
 
     original: Trajectory
@@ -65,6 +69,8 @@ class Export:
     angle: FloatArray | None = None
     name: str = "sprite"
     offset: float = 0.0
+    look: Any = None
+    deformation: Any = None
 
     @property
     def rate(self) -> float:
@@ -92,6 +98,22 @@ class Export:
     def rigid(self) -> bool:
         """Whether the motion is a rigid body: poses (x, y, angle · L)."""
         return self.original.dim == 3 and (self.angle_scale is not None or self.angle is not None)
+
+    def pose(self, at: FloatArray | None = None) -> Any:
+        """The retimed sprite's rotation and deformation (`core.deform.Pose`) at its own frame
+        times, or at its own times ``at`` (held outside them); None when it neither turns
+        (beyond a rigid body's own angle, which `planar` gives) nor deforms. Values within
+        `HOLD_TOLERANCE` of the frame before repeat it exactly, as `planar`'s poses do."""
+        d = self.deformation
+        if d is None or not (d.orient or d.deforms):
+            return None
+        from holdframe.core.deform import Pose
+
+        times = self.frame_times() if at is None else np.asarray(at, dtype=np.float64)
+        pose = d.at(times)
+        lam = np.log(pose.sx)
+        table = snap_holds(np.column_stack([pose.angle, pose.axis, lam]))
+        return Pose(table[:, 0], table[:, 1], np.exp(table[:, 2]), np.exp(-table[:, 2]))
 
     def planar(
         self, which: str = "retimed", at: FloatArray | None = None
@@ -190,12 +212,16 @@ class Layer:
         times: frame times from the scene's start, seconds.
         xy: the shown pose per frame (F × 2, sheet px), holds exact.
         angle: the rigid body's angle per frame (radians, clockwise), or None.
+        pose: the sprite's rotation and squash and stretch per frame (`Export.pose`: the
+            angle includes a rigid body's own), or None when its look neither turns nor
+            deforms it.
     """
 
     export: Export
     times: FloatArray
     xy: FloatArray
     angle: FloatArray | None
+    pose: Any = None
 
     @property
     def name(self) -> str:
@@ -210,7 +236,8 @@ def layers(export: Export | SceneExport, which: str = "retimed") -> list[Layer]:
     out = []
     for track in scene.tracks:
         _, xy, angle = track.planar(which, grid - track.offset)
-        out.append(Layer(track, grid - grid[0], xy, angle))
+        pose = track.pose(grid - track.offset) if which == "retimed" else None
+        out.append(Layer(track, grid - grid[0], xy, angle, pose))
     return out
 
 

@@ -213,6 +213,8 @@ def track_export(
         bvh=motion.bvh,
         name=track.name,
         offset=track.offset,
+        look=track.look,
+        deformation=track_deformation(track, result, chart_fps) if result is not None else None,
     )
 
 
@@ -227,7 +229,7 @@ def track_json(
     ``filter``, ``units`` and the extra keys (`track_extra`)."""
     from holdframe.core.timed_path import timed_path_json
 
-    return timed_path_json(
+    data = timed_path_json(
         track.motion.trajectory,
         result,
         fps=fps,
@@ -237,3 +239,23 @@ def track_json(
         pressure=track.motion.pressure,
         arrays=arrays,
     )
+    look = track.look
+    if result is not None and (look.orient or look.squash > 0) and track.motion.spec.planar:
+        data["retimed"][DEFORM_KEY] = deform_json(
+            track_deformation(track, result, chart_fps), data["retimed"]["t"], arrays
+        )
+    return data
+
+
+#: The key of ``retimed`` holding the sprite's rotation and squash and stretch at its times
+#: (written when the track's look orients or squashes it; readers may ignore it).
+DEFORM_KEY = "deform"
+
+
+def deform_json(deformation: Deformation, times: ArrayLike, arrays: bool = False) -> dict:
+    """The sprite's pose at ``times`` (s) as written in ``retimed.deform``: ``angle`` (its
+    rotation, radians clockwise, a rigid body's own included), ``axis`` (the direction its
+    ``sx`` scales along, radians) and ``sx`` (sy = 1 / sx), one value per time."""
+    pose = deformation.at(np.asarray(times, dtype=np.float64))
+    columns = {"angle": pose.angle, "axis": pose.axis, "sx": pose.sx}
+    return {k: (np.asarray(v) if arrays else np.asarray(v).tolist()) for k, v in columns.items()}
