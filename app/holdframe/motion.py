@@ -370,6 +370,8 @@ def _decode_rigid(doc: TimedPath, rigid: Any) -> Motion | None:
     for i, seg in enumerate(rigid.get("segments") or []):
         if not (isinstance(seg, list) and len(seg) == 4 and all(number(v) for v in seg)):
             raise HoldframeError(f"rigid_body.segments[{i}]: must be 4 numbers (x0, y0, x1, y1)")
+    if "size" in rigid and not (number(rigid["size"]) and 0 < rigid["size"] <= 1e6):
+        raise HoldframeError("rigid_body.size: must be the body's size, a positive number (px)")
     if "contacts" in rigid:  # the physics engine's contacts (`core.deform` squashes on them)
         from holdframe.core.deform import check_contacts
 

@@ -40,6 +40,8 @@ from holdframe.core.trajectory import CHART_FPS
 from holdframe.motion import Motion, kind_extra, motion_from_timed_path
 from holdframe.scene.model import (
     ABF,
+    MAX_SPRITE_SIZE,
+    MIN_SPRITE_SIZE,
     Look,
     Scene,
     Take,
@@ -207,6 +209,8 @@ def track_from_timed_path(doc: TimedPath, name: str = "track", **fields: Any) ->
             f"{ACTIVE_TAKE_KEY}: must be the index of one of its {len(takes)} takes"
         )
     look = look_from_json(doc.extra.get(LOOK_KEY))
+    if LOOK_KEY not in doc.extra:
+        look = default_look(motion)
     own = motion.spec.extra_key
     read = {TIMING_KEY, EDITOR_KEY, TAKES_KEY, ACTIVE_TAKE_KEY, LOOK_KEY, *((own,) if own else ())}
     extra = {k: v for k, v in doc.extra.items() if k not in read}
@@ -265,6 +269,14 @@ def take_json(take: Take, arrays: bool = False) -> dict[str, Any]:
     body.pop("format")
     body.pop("version")
     return {"how": take.how, "when": take.when, "speed": take.speed, **body}
+
+
+def default_look(motion: Motion) -> Look:
+    """A new track's look: the built-in sprite, at a simulated body's own size."""
+    size = motion.rigid.get("size") if motion.spec.turns else None
+    if size is not None:
+        return Look(size=float(min(max(size, MIN_SPRITE_SIZE), MAX_SPRITE_SIZE)))
+    return Look()
 
 
 def look_from_json(value: Any) -> Look:
@@ -405,7 +417,7 @@ def track_keys(track: Track, arrays: bool = False) -> dict[str, Any]:
     if track.takes:
         out[TAKES_KEY] = [take_json(t, arrays) for t in track.takes]
         out[ACTIVE_TAKE_KEY] = track.active_take
-    if track.look != Look():
+    if track.look != default_look(track.motion):
         out[LOOK_KEY] = look_json(track.look)
     return out
 

@@ -47,6 +47,8 @@ class Scene:
     description: str
     params: tuple[Param, ...]
     build: Callable[[pymunk.Space, dict[str, float]], pymunk.Body]
+    #: the body's size, px: a ball's diameter, a box's side (its sprite's size)
+    size: float = 48.0
 
     def validate(self, values: dict[str, Any]) -> dict[str, float]:
         """The scene's parameters (its own and `COMMON`), defaults filled in, ranges checked."""
@@ -141,6 +143,7 @@ SCENES: dict[str, Scene] = {
                 Param("spin", "Spin", "rad/s", 2.0, -50.0, 50.0),
             ),
             _bounce,
+            48.0,
         ),
         Scene(
             "tumble",
@@ -151,6 +154,7 @@ SCENES: dict[str, Scene] = {
                 Param("spin", "Spin", "rad/s", 1.0, -50.0, 50.0),
             ),
             _tumble,
+            44.0,
         ),
         Scene(
             "pendulum",
@@ -160,6 +164,7 @@ SCENES: dict[str, Scene] = {
                 Param("speed", "Start speed", "px/s", 0.0, -3000.0, 3000.0),
             ),
             _pendulum,
+            40.0,
         ),
     )
 }
@@ -256,6 +261,7 @@ def rigid_body_info(sim: Simulation) -> dict[str, Any]:
         "params": sim.params,
         "angle_scale": sim.params["angle_scale"],
         "segments": [list(seg) for seg in sim.segments],
+        "size": SCENES[sim.scene].size,
         **({"pivot": list(sim.pivot)} if sim.pivot is not None else {}),
         "contacts": [[c[0], round(c[1], 6), round(c[2], 6), round(c[3], 3)] for c in sim.contacts],
     }
