@@ -228,6 +228,24 @@ def mocap(out: Path) -> None:
     editor.close()
 
 
+def look(out: Path, frame: int = 34) -> None:
+    """The cartoon look: a simulated bounce, oriented along its path and squashed, onion skin on,
+    at the first bounce."""
+    folder = Path(tempfile.mkdtemp(prefix="holdframe-look-"))
+    ball, shown = folder / "ball.json", folder / "ball-look.json"
+    subprocess.run(["holdframe", "simulate", "bounce", "-o", str(ball)], check=True)
+    subprocess.run(
+        ["holdframe", "retime", str(ball), "-o", str(shown), "--orient", "--squash", "1"],
+        check=True,
+    )
+    editor = Editor([str(shown)], 1400, 860)
+    editor.keys("o")  # onion skin
+    at_frame(editor, frame)
+    editor.park_pointer()
+    editor.shoot(out)
+    editor.close()
+
+
 SHOTS = {
     "editor-1024x700": lambda d: first_start(d / "editor-1024x700.png", 1024, 700),
     "editor-1600x1000": lambda d: first_start(d / "editor-1600x1000.png", 1600, 1000),
@@ -237,6 +255,7 @@ SHOTS = {
     "timing-retime": lambda d: retime(d / "timing-retime.png"),
     "timing-keys": lambda d: keys(d / "timing-keys.png"),
     "mocap": lambda d: mocap(d / "mocap.png"),
+    "look": lambda d: look(d / "look.png"),
 }
 
 

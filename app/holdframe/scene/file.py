@@ -40,8 +40,6 @@ from holdframe.core.trajectory import CHART_FPS
 from holdframe.motion import Motion, kind_extra, motion_from_timed_path
 from holdframe.scene.model import (
     ABF,
-    MAX_SPRITE_SIZE,
-    MIN_SPRITE_SIZE,
     Look,
     Scene,
     Take,
@@ -50,6 +48,7 @@ from holdframe.scene.model import (
     check_flag,
     check_name,
     check_offset,
+    default_look,
     default_settings,
 )
 from holdframe.scene.pipeline import EDITOR_KEY, track_json
@@ -208,9 +207,7 @@ def track_from_timed_path(doc: TimedPath, name: str = "track", **fields: Any) ->
         raise HoldframeError(
             f"{ACTIVE_TAKE_KEY}: must be the index of one of its {len(takes)} takes"
         )
-    look = look_from_json(doc.extra.get(LOOK_KEY))
-    if LOOK_KEY not in doc.extra:
-        look = default_look(motion)
+    look = look_from_json(doc.extra[LOOK_KEY]) if LOOK_KEY in doc.extra else None
     own = motion.spec.extra_key
     read = {TIMING_KEY, EDITOR_KEY, TAKES_KEY, ACTIVE_TAKE_KEY, LOOK_KEY, *((own,) if own else ())}
     extra = {k: v for k, v in doc.extra.items() if k not in read}
@@ -269,14 +266,6 @@ def take_json(take: Take, arrays: bool = False) -> dict[str, Any]:
     body.pop("format")
     body.pop("version")
     return {"how": take.how, "when": take.when, "speed": take.speed, **body}
-
-
-def default_look(motion: Motion) -> Look:
-    """A new track's look: the built-in sprite, at a simulated body's own size."""
-    size = motion.rigid.get("size") if motion.spec.turns else None
-    if size is not None:
-        return Look(size=float(min(max(size, MIN_SPRITE_SIZE), MAX_SPRITE_SIZE)))
-    return Look()
 
 
 def look_from_json(value: Any) -> Look:

@@ -187,6 +187,15 @@ class Look:
         object.__setattr__(self, "squash", float(self.squash))
 
 
+def default_look(motion: Motion) -> Look:
+    """A track's look unless it has its own: the built-in sprite, at a simulated body's size
+    (``rigid_body.size``)."""
+    size = motion.rigid.get("size") if motion.spec.turns else None
+    if isinstance(size, int | float) and not isinstance(size, bool) and math.isfinite(size):
+        return Look(size=float(min(max(size, MIN_SPRITE_SIZE), MAX_SPRITE_SIZE)))
+    return Look()
+
+
 def _finite(value: object) -> bool:
     return not isinstance(value, bool) and isinstance(value, int | float) and math.isfinite(value)
 
@@ -214,7 +223,8 @@ class Track:
         units: the timed path's ``units`` (the kind's, and e.g. ``space: "cm"`` kept as given).
         takes: every recording and performance kept with the track (`Take`), oldest first.
         active_take: which of them ``motion`` is (an index into ``takes``), or None.
-        look: the object's picture, orientation and squash and stretch (`Look`).
+        look: the object's picture, orientation and squash and stretch (`Look`; default: the
+            built-in sprite, at a simulated body's own size, `default_look`).
         extra: the track's keys that Holdframe does not read, kept through every save.
         id: identity within the editor (not meaningful across files).
 
@@ -233,7 +243,7 @@ class Track:
     units: dict[str, str] = field(default_factory=dict)
     takes: tuple[Take, ...] = ()
     active_take: int | None = None
-    look: Look = field(default_factory=Look)
+    look: Look | None = None
     extra: dict[str, Any] = field(default_factory=dict)
     id: str = field(default_factory=new_track_id, compare=False)
 
@@ -260,6 +270,8 @@ class Track:
             raise HoldframeError(
                 f"active_take: must be the index of one of its {len(self.takes)} takes"
             )
+        if self.look is None:
+            object.__setattr__(self, "look", default_look(self.motion))
         if not isinstance(self.look, Look):
             raise HoldframeError("look: must be a Look")
         units = {**self.motion.spec.units, **(self.units or {})}

@@ -63,7 +63,6 @@ from holdframe.motion import (  # noqa: F401  (Motion and the mocap helpers re-e
     mocap_forward_column,
 )
 from holdframe.scene.file import (
-    default_look,
     read_scene,
     scene_from_json,
     track_from_timed_path,
@@ -484,7 +483,6 @@ class Document(QObject):
     ) -> Track:
         """Add a track of ``motion`` on top of the others and make it current."""
         base = name or TRACK_NAMES.get(motion.kind, "track")
-        fields.setdefault("look", default_look(motion))
         track = Track(name=self.scene.unique_name(base), motion=motion, **fields)
         self._push(self.scene.adding(track), text, current=track.id)
         return track
