@@ -630,28 +630,19 @@ class FilterPanel(QWidget):
         return box
 
     def _build_look(self) -> QWidget:
-        """The current track's look: orientation along the path and squash and stretch."""
+        """The current track's look: orientation along the path, squash and stretch, size."""
         box = QGroupBox("Look")
-        row = QHBoxLayout(box)
+        form = QFormLayout(box)
+        top = QHBoxLayout()
         self.orient = QCheckBox("Orient along path")
         self.orient.setToolTip(
             "The sprite's +x axis follows the direction of travel (kept through holds; a rigid "
             "body adds it to its own rotation)"
         )
         self.orient.toggled.connect(self._orient_toggled)
-        row.addWidget(self.orient)
-        row.addSpacing(12)
-        row.addWidget(QLabel("Squash"))
-        self.squash = SliderSpin(SQUASH_MIN, SQUASH_MAX, 0.05, 2, "")
-        self.squash.setToolTip(
-            "Squash and stretch: the sprite stretches along its travel with speed and squashes "
-            "as it slows (a rigid body: on its contacts), keeping its area; 0 = none"
-        )
-        self.squash.valueChanged.connect(lambda v: self.doc.change_look("Squash", squash=v))
-        self.squash.editFinished.connect(self.doc.seal_edits)
-        row.addWidget(self.squash, 1)
-        row.addSpacing(12)
-        row.addWidget(QLabel("Size"))
+        top.addWidget(self.orient)
+        top.addStretch(1)
+        top.addWidget(QLabel("Size"))
         self.sprite_size = QDoubleSpinBox()
         self.sprite_size.setRange(MIN_SPRITE_SIZE, MAX_SPRITE_SIZE)
         self.sprite_size.setDecimals(0)
@@ -660,7 +651,16 @@ class FilterPanel(QWidget):
         self.sprite_size.setToolTip("The sprite's larger side on the sheet (and in the exports)")
         self.sprite_size.valueChanged.connect(lambda v: self.doc.change_look("Size", size=v))
         self.sprite_size.editingFinished.connect(self.doc.seal_edits)
-        row.addWidget(self.sprite_size)
+        top.addWidget(self.sprite_size)
+        form.addRow(top)
+        self.squash = SliderSpin(SQUASH_MIN, SQUASH_MAX, 0.05, 2, "")
+        self.squash.setToolTip(
+            "Squash and stretch: the sprite stretches along its travel with speed and squashes "
+            "as it slows (a rigid body: on its contacts), keeping its area; 0 = none"
+        )
+        self.squash.valueChanged.connect(lambda v: self.doc.change_look("Squash", squash=v))
+        self.squash.editFinished.connect(self.doc.seal_edits)
+        form.addRow("Squash", self.squash)
         self.look_box = box
         return box
 
