@@ -16,7 +16,6 @@ sheet px as R(axis) · diag(sx, sy) · R(angle − axis), about its anchor at th
 from __future__ import annotations
 
 import base64
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -123,11 +122,3 @@ def matrices(layer: Any) -> np.ndarray:
 def css_transform(x: str, y: str, axis: str, sx: str, sy: str, inner: str) -> str:
     """The CSS transform of one frame (numbers already written)."""
     return f"translate({x}px, {y}px) rotate({axis}deg) scale({sx}, {sy}) rotate({inner}deg)"
-
-
-def fmt(value: float) -> float:
-    return round(float(value), 6)
-
-
-def degrees_of(a: float) -> float:
-    return math.degrees(a)

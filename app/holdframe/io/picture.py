@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import base64
 import io as _io
-import math
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -139,8 +138,3 @@ def read_picture(path: str | Path) -> Picture:
         _PICTURES.clear()
     _PICTURES[key] = picture
     return picture
-
-
-def raster_size(width: float, height: float) -> tuple[int, int]:
-    """Whole pixels for drawing a picture ``width`` × ``height`` px (at least 1 each)."""
-    return max(1, math.ceil(width)), max(1, math.ceil(height))
