@@ -7,7 +7,12 @@ Run it with Blender (headless or not)::
 IN is a timed-path JSON file (``holdframe retime … -o IN.json``): an object "Holdframe sprite"
 gets one location key per frame (and a rotation key, for a rigid body) showing the retimed
 motion; sheet px map to Blender metres by --scale (default 0.01 m per px) on the front (XZ)
-plane, x right and y down → −Z, clockwise turns → +Y rotation. A scene (version 2) makes one
+plane, x right and y down → −Z, clockwise turns → +Y rotation. When a track's look turns or
+squashes its sprite (``--orient``, ``--squash``: the file's ``retimed.deform``), its object is
+an empty keyed with the location, the squash axis (rotation) and the squash (scale sx along its
+local X, 1 / sx along Z), and a sphere ("NAME body") its child keyed with the rest of the turn
+(angle − axis): their product is Holdframe's map R(axis) · diag(sx, 1/sx) · R(angle − axis).
+A scene (version 2) makes one
 object per visible track, named after it, each at its offset on the one timeline (held at its
 first and last pose outside it); a capture track is left out (export it as BVH with
 ``holdframe retime IN --track NAME -o capture.bvh``). Or IN is a BVH file (``holdframe
@@ -159,7 +164,24 @@ def _motion(data: object) -> tuple[list[float], list[list[float]], float | None]
     fps = motion.get("fps")
     if fps is not None and not (isinstance(fps, int | float) and fps > 0):
         fail(f"the motion's fps must be a positive number, got {fps!r}")
+    deform = _deform(data, len(points))
+    if deform is not None:  # the sprite's (angle, axis, sx) after the pose's own columns
+        points = [[*p, *d] for p, d in zip(points, deform, strict=True)]
     return t, points, fps
+
+
+def _deform(data: dict, count: int) -> list[list[float]] | None:
+    """The retimed motion's ``deform`` rows (angle, axis, sx) per time, or None."""
+    retimed = data.get("retimed")
+    deform = retimed.get("deform") if isinstance(retimed, dict) else None
+    if deform is None:
+        return None
+    columns = [deform.get(k) if isinstance(deform, dict) else None for k in ("angle", "axis", "sx")]
+    if not all(isinstance(c, list) and len(c) == count for c in columns):
+        fail("retimed.deform needs angle, axis and sx, one value per retimed time")
+    if not all(_is_number(v) for c in columns for v in c) or min(columns[2]) <= 0:
+        fail("retimed.deform: angles must be finite numbers and sx positive")
+    return [list(row) for row in zip(*columns, strict=True)]
 
 
 def _frames(data: dict, fps: float | None) -> tuple[float, list[list[float]]]:
@@ -222,23 +244,42 @@ def import_timed_path(path: str, fps: float | None, scale: float):
 def _import_track(name: str, data: dict, frames: list, scale: float):
     import bpy
 
-    rigid = data.get("units", {}).get("pose") == "rigid-2d" and len(frames[0]) == 3
+    deformed = bool((data.get("retimed") or {}).get("deform"))  # checked by _motion
+    width = len(frames[0]) - (3 if deformed else 0)
+    rigid = data.get("units", {}).get("pose") == "rigid-2d" and width == 3
     angle_scale = float(data.get("rigid_body", {}).get("angle_scale", 30.0)) if rigid else 1.0
     angle_scale = angle_scale or 1.0
-    bpy.ops.mesh.primitive_uv_sphere_add(radius=12 * scale)
-    obj = bpy.context.active_object
+    size = float((data.get("look") or {}).get("size", 24.0))
+    bpy.ops.mesh.primitive_uv_sphere_add(radius=size / 2 * scale)
+    body = obj = bpy.context.active_object
+    if deformed:  # the squash on an empty, the rest of the turn on the sphere, its child
+        bpy.ops.object.empty_add(type="PLAIN_AXES")
+        obj = bpy.context.active_object
+        body.parent = obj
+        body.name = f"{name} body"
     obj.name = name
     for k, pose in enumerate(frames):
         obj.location = (pose[0] * scale, 0.0, -pose[1] * scale)
         obj.keyframe_insert("location", frame=1 + k)
-        if rigid:
+        if deformed:
+            angle, axis, sx = pose[width:]
+            obj.rotation_euler = (0.0, axis, 0.0)
+            obj.scale = (sx, 1.0, 1.0 / sx)
+            obj.keyframe_insert("rotation_euler", frame=1 + k)
+            obj.keyframe_insert("scale", frame=1 + k)
+            body.rotation_euler = (0.0, angle - axis, 0.0)
+            body.keyframe_insert("rotation_euler", frame=1 + k)
+        elif rigid:
             obj.rotation_euler = (0.0, pose[2] / angle_scale, 0.0)
             obj.keyframe_insert("rotation_euler", frame=1 + k)
-    for curve in obj.animation_data.action.fcurves:
-        points = curve.keyframe_points
-        for i, key in enumerate(points):
-            nxt = points[i + 1].co[1] if i + 1 < len(points) else None
-            key.interpolation = "CONSTANT" if nxt == key.co[1] else "LINEAR"
+    for keyed in {obj, body}:
+        if keyed.animation_data is None:
+            continue
+        for curve in keyed.animation_data.action.fcurves:
+            points = curve.keyframe_points
+            for i, key in enumerate(points):
+                nxt = points[i + 1].co[1] if i + 1 < len(points) else None
+                key.interpolation = "CONSTANT" if nxt == key.co[1] else "LINEAR"
     return obj
 
 
@@ -285,12 +326,16 @@ def _evaluated(obj) -> list[dict]:
 
     scene = bpy.context.scene
     rows = []
+    shape = obj.children[0] if obj.type == "EMPTY" and obj.children else obj
     for frame in range(scene.frame_start, scene.frame_end + 1):
         scene.frame_set(frame)
+        m = shape.matrix_world
         rows.append(
             {
                 "location": list(obj.matrix_world.translation),
                 "rotation": list(obj.matrix_world.to_euler("XYZ")),
+                # the sprite's map on the XZ plane (sheet axes: x, −z), for tests
+                "xz": [[m[0][0], m[0][2]], [m[2][0], m[2][2]]],
             }
         )
     return rows

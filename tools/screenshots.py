@@ -302,6 +302,21 @@ def takes(out: Path) -> None:
     editor.click(*places["row0"])
     editor.click(*places["ghost"])
     at_frame(editor, 30)
+
+
+def look(out: Path, frame: int = 34) -> None:
+    """The cartoon look: a simulated bounce, oriented along its path and squashed, onion skin on,
+    at the first bounce."""
+    folder = Path(tempfile.mkdtemp(prefix="holdframe-look-"))
+    ball, shown = folder / "ball.json", folder / "ball-look.json"
+    subprocess.run(["holdframe", "simulate", "bounce", "-o", str(ball)], check=True)
+    subprocess.run(
+        ["holdframe", "retime", str(ball), "-o", str(shown), "--orient", "--squash", "1"],
+        check=True,
+    )
+    editor = Editor([str(shown)], 1400, 860)
+    editor.keys("o")  # onion skin
+    at_frame(editor, frame)
     editor.park_pointer()
     editor.shoot(out)
     editor.close()
@@ -319,6 +334,7 @@ SHOTS = {
     "path-mode": lambda d: path_mode(d / "path-mode.png"),
     "perform": lambda d: perform(d / "perform.png"),
     "takes": lambda d: takes(d / "takes.png"),
+    "look": lambda d: look(d / "look.png"),
 }
 
 

@@ -84,3 +84,24 @@ def test_track_scene_frames_put_each_track_at_its_offset(tmp_path):
             local = np.clip(start + k / 24 - track["offset"], t[0], t[-1])
             expected = [np.interp(local, t, xy[:, 0]), np.interp(local, t, xy[:, 1])]
             np.testing.assert_allclose(frames[k][:2], expected, atol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("deform", "fragment"),
+    [
+        ({"angle": [0, 0, 0], "axis": [0, 0]}, "retimed.deform needs angle, axis and sx"),
+        ({"angle": [0, 0, 0], "axis": [0, 0, 0], "sx": [1, 0, 1]}, "sx positive"),
+    ],
+)
+def test_a_squash_and_orient_pose_it_cannot_import_is_one_line(tmp_path, deform, fragment):
+    data = {
+        "format": "holdframe.timed-path",
+        "version": 1,
+        "original": MOTION,
+        "retimed": {**MOTION, "deform": deform},
+    }
+    path = tmp_path / "in.json"
+    path.write_text(json.dumps(data))
+    done = run_tool(str(path))
+    assert done.returncode == 2 and fragment in done.stderr, done.stderr
+    assert done.stderr.count("\n") == 1 and "Traceback" not in done.stderr

@@ -85,3 +85,8 @@ MAX_PATH_RADIUS = 5000.0
 #: `scene.model.CAPTURE_SPEEDS`; the most a pen's pressure lengthens a hold (×, at full
 #: pressure) is this.
 MAX_EMPHASIS = 3.0
+
+#: Squash and stretch amount of a track's look (`core.deform`): 0 = none, 1 = the most (a
+#: sprite stretched up to 1.5 × along its travel).
+SQUASH_MIN = 0.0
+SQUASH_MAX = 1.0

@@ -296,10 +296,23 @@ def with_corners(perf: Performance, original_t: FloatArray) -> tuple[FloatArray,
     out = perf.t[k] + (inner - tau[k]) / span * (perf.t[k + 1] - perf.t[k])
     if not len(out):
         return perf.t, tau
-    # a corner as close to a take sample (or to the corner before) as `CORNER_GAP` is left out
+    # a corner as close to a take sample as `CORNER_GAP` moves that sample onto it (two times so
+    # close cannot both be samples, and the polyline must still pass the corner); of corners
+    # closer together than that, the first is kept
+    tau = tau.copy()
     j = np.clip(np.searchsorted(perf.t, out), 1, len(perf.t) - 1)
-    near = np.minimum(np.abs(out - perf.t[j - 1]), np.abs(perf.t[j] - out))
-    keep = (near > CORNER_GAP) & (np.diff(np.r_[-np.inf, out]) > CORNER_GAP)
+    before, after = np.abs(out - perf.t[j - 1]), np.abs(perf.t[j] - out)
+    near = np.minimum(before, after)
+    apart = np.diff(np.r_[-np.inf, out]) > CORNER_GAP
+    nearest = np.where(before <= after, j - 1, j)
+    # the first and last samples keep their poses (the ends' poses are fixed)
+    snap = (near <= CORNER_GAP) & apart & (nearest > 0) & (nearest < len(tau) - 1)
+    nearest, inner_snap = nearest[snap], inner[snap]
+    # keep time running forwards: a sample moves only between its neighbours' source times
+    lo = tau[np.maximum(nearest - 1, 0)]
+    hi = tau[np.minimum(nearest + 1, len(tau) - 1)]
+    tau[nearest] = np.clip(inner_snap, lo, hi)
+    keep = (near > CORNER_GAP) & apart
     t = np.r_[perf.t, out[keep]]
     order = np.argsort(t, kind="stable")
     return t[order], np.r_[tau, inner[keep]][order]

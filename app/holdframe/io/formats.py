@@ -30,6 +30,7 @@ from holdframe.io import (
     register,
     write_bytes_atomic,
 )
+from holdframe.io.look import draws_look
 
 #: Margin (px) around the motion's bounding box in the web exports and previews.
 MARGIN = 40.0
@@ -319,6 +320,90 @@ def _lottie_sprite_layer(layer: Layer, index: int, n: int) -> dict[str, Any]:
     }
 
 
+#: Lottie ``ind`` of the null layer carrying track i's pose: past every sprite's (i + 2).
+POSE_LAYER_IND = 100_000
+
+
+def _lottie_look_layers(
+    layer: Layer, index: int, n: int
+) -> tuple[list[dict[str, Any]], dict[str, Any] | None]:
+    """A track whose look turns or squashes its sprite, or draws a picture (`io.look`): the null
+    layer ``NAME pose`` (parented to the sheet: position, rotation = the squash axis, scale =
+    sx, sy) and the sprite ``NAME`` as its child (rotation = the rest of the turn) — a shape
+    layer with the disc, or an image layer of the picture (an embedded PNG asset, its anchor
+    at the origin, scaled to its size). Hold keys where the whole pose repeats. Returns the
+    layers (the sprite first: it draws) and the asset, if any."""
+    from holdframe.io.look import pose_columns, sprite_spec
+
+    axis, sx, sy, inner = pose_columns(layer)
+    xy = layer.xy
+    table = np.column_stack([xy, axis, sx, sy, inner])
+    holds = np.r_[np.all(table[1:] == table[:-1], axis=1), False]
+    pose_ind = POSE_LAYER_IND + index
+
+    def keyed(rows: list[list[float]]) -> dict[str, Any]:
+        return {"a": 1, "k": _lottie_keys(rows, holds)}
+
+    pose = {
+        "ddd": 0,
+        "ty": 3,
+        "nm": f"{layer.name} pose",
+        "ind": pose_ind,
+        "parent": 1,
+        "ip": 0,
+        "op": n,
+        "st": 0,
+        "ks": {
+            "a": {"a": 0, "k": [0, 0]},
+            "p": keyed([[round(float(a), 6), round(float(b), 6)] for a, b in xy]),
+            "r": keyed([[round(float(v), 6)] for v in axis]),
+            "s": keyed(
+                [
+                    [round(100 * float(a), 6), round(100 * float(b), 6)]
+                    for a, b in zip(sx, sy, strict=True)
+                ]
+            ),
+            "o": {"a": 0, "k": 100},
+        },
+    }
+    spec = sprite_spec(layer)
+    ks: dict[str, Any] = {
+        "a": {"a": 0, "k": [0, 0]},
+        "p": {"a": 0, "k": [0, 0]},
+        "s": {"a": 0, "k": [100, 100]},
+        "r": keyed([[round(float(v), 6)] for v in inner]),
+        "o": {"a": 0, "k": 100},
+    }
+    sprite: dict[str, Any] = {
+        "ddd": 0,
+        "ty": 4 if spec.picture is None else 2,
+        "nm": layer.name,
+        "ind": index + 2,
+        "parent": pose_ind,
+        "ip": 0,
+        "op": n,
+        "st": 0,
+        "ks": ks,
+    }
+    asset = None
+    if spec.picture is None:
+        sprite["shapes"] = [
+            {
+                "ty": "gr",
+                "nm": "sprite",
+                "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform(track_rgb(index))],
+            }
+        ]
+    else:
+        pw, ph = spec.embedded_size()
+        uri = spec.png_data_uri()
+        asset = {"id": f"sprite-{index}", "w": pw, "h": ph, "u": "", "p": uri, "e": 1}
+        sprite["refId"] = asset["id"]
+        ks["a"] = {"a": 0, "k": [spec.anchor[0] * pw, spec.anchor[1] * ph]}
+        ks["s"] = {"a": 0, "k": [100 * spec.width / pw, 100 * spec.height / ph]}
+    return [sprite, pose], asset
+
+
 def lottie_json(export: Export | SceneExport) -> dict[str, Any]:
     """A Lottie animation: a null layer "sheet" placing the sheet's origin, and one sprite per
     track (a shape layer named after it, parented to the sheet; the top track first, as Lottie
@@ -334,7 +419,14 @@ def lottie_json(export: Export | SceneExport) -> dict[str, Any]:
     tracks = layers(scene)
     x0, y0, w, h = _bounds(scene)
     n = len(tracks[0].times)
-    sprites = [_lottie_sprite_layer(layer, i, n) for i, layer in enumerate(tracks)]
+    sprites, assets = [], []
+    for i, layer in enumerate(tracks):
+        if draws_look(layer):
+            made, asset = _lottie_look_layers(layer, i, n)
+            sprites.append(made)
+            assets += [asset] if asset else []
+        else:
+            sprites.append([_lottie_sprite_layer(layer, i, n)])
     still = {"a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]}, "o": {"a": 0, "k": 100}}
     return {
         "v": "5.7.0",
@@ -345,9 +437,9 @@ def lottie_json(export: Export | SceneExport) -> dict[str, Any]:
         "op": n,
         "w": int(w),
         "h": int(h),
-        "assets": [],
+        "assets": assets,
         "layers": [
-            *reversed(sprites),
+            *(one for track in reversed(sprites) for one in track),
             {
                 "ddd": 0,
                 "ty": 3,
@@ -470,16 +562,21 @@ def _svg(export: Export | SceneExport) -> str:
                 f' values="{degs}" fill="freeze"/>'
             )
         ident = "sprite" if len(tracks) == 1 else f"sprite-{slug(layer.name, taken)}"
+        disc = (
+            f'      <circle r="{_num(r)}" fill="{fill}"/>\n'
+            f'      <rect x="0" y="{_num(-r / 6)}" width="{_num(r)}" height="{_num(r / 3)}" '
+            'fill="#fff"/>\n'
+        )
+        if draws_look(layer):
+            body = _svg_look(layer, ident, disc, dur, key_times, frame)
+        else:
+            body = f'    <g id="{ident}-body">{rotate}\n{disc}    </g>\n'
         groups.append(
             f'  <g id="{ident}" data-track={quoteattr(layer.name)}>\n'
             '    <animateTransform attributeName="transform" type="translate"'
             f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}" values="{values}"'
             ' fill="freeze"/>\n'
-            f'    <g id="{ident}-body">{rotate}\n'
-            f'      <circle r="{_num(r)}" fill="{fill}"/>\n'
-            f'      <rect x="0" y="{_num(-r / 6)}" width="{_num(r)}" height="{_num(r / 3)}" '
-            'fill="#fff"/>\n'
-            "    </g>\n"
+            f"{body}"
             "  </g>\n"
         )
     return (
@@ -492,11 +589,70 @@ def _svg(export: Export | SceneExport) -> str:
     )
 
 
+def _svg_look(
+    layer: Layer, ident: str, disc: str, dur: float, key_times: str, frame: np.ndarray
+) -> str:
+    """A track's sprite turned and squashed by its pose (`io.look`): groups ``ident-axis``
+    (rotate: the squash axis), ``ident-squash`` (scale sx, sy) and ``ident-body`` (rotate: the
+    rest of the turn), each with its own ``animateTransform`` on the translate's keys; the
+    picture an ``<image>`` (a data URI) with its anchor at the origin, else the disc."""
+    from holdframe.io.look import pose_columns, sprite_spec
+
+    axis, sx, sy, inner = pose_columns(layer)
+    spec = sprite_spec(layer)
+
+    def animate(kind: str, values: str) -> str:
+        return (
+            f'<animateTransform attributeName="transform" type="{kind}"'
+            f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}"'
+            f' values="{values}" fill="freeze"/>'
+        )
+
+    rotate_axis = animate("rotate", ";".join(_num(axis[k]) for k in frame))
+    scale = animate("scale", ";".join(f"{_num(sx[k], 7)} {_num(sy[k], 7)}" for k in frame))
+    rotate_rest = animate("rotate", ";".join(_num(inner[k]) for k in frame))
+    if spec.picture is None:
+        picture = disc
+    else:
+        ox, oy = spec.offset
+        picture = (
+            f'      <image x="{_num(ox)}" y="{_num(oy)}" width="{_num(spec.width)}" '
+            f'height="{_num(spec.height)}" preserveAspectRatio="none" '
+            f'href="{spec.picture.data_uri()}"/>\n'
+        )
+    return (
+        f'    <g id="{ident}-axis">{rotate_axis}\n'
+        f'    <g id="{ident}-squash">{scale}\n'
+        f'    <g id="{ident}-body">{rotate_rest}\n'
+        f"{picture}"
+        "    </g></g></g>\n"
+    )
+
+
 # -- CSS @keyframes and Web Animations ---------------------------------------------------------
 
 
 def _transforms(layer: Layer) -> list[str]:
+    """Each frame's CSS transform: the position, then (a look that turns or squashes the
+    sprite) its squash axis, squash and the rest of its turn (`io.look`), else a rigid body's
+    rotation."""
     out = []
+    if layer.pose is not None:
+        from holdframe.io.look import css_transform, pose_columns
+
+        axis, sx, sy, inner = pose_columns(layer)
+        for k, (a, b) in enumerate(layer.xy):
+            out.append(
+                css_transform(
+                    _num(a),
+                    _num(b),
+                    _num(axis[k]),
+                    _num(sx[k], 7),
+                    _num(sy[k], 7),
+                    _num(inner[k]),
+                )
+            )
+        return out
     for k, (a, b) in enumerate(layer.xy):
         tf = f"translate({_num(a)}px, {_num(b)}px)"
         if layer.angle is not None:
@@ -763,6 +919,9 @@ def preview_frames(export: Export | SceneExport):
             poses, angles = layer.xy, layer.angle
             cx = poses[k, 0] - layout["x0"] + panel * w
             cy = poses[k, 1] - layout["y0"]
+            if draws_look(layer):  # turned and squashed by its pose, or a picture
+                _draw_look(img, layer, k, cx, cy, colour, r)
+                continue
             x_lo, y_lo = max(int(cx) - size, 0), max(int(cy) - size, 0)
             x_hi, y_hi = min(int(cx) + size + 1, 2 * w), min(int(cy) + size + 1, h)
             # pixel (i, j) covers [i, i + 1) × [j, j + 1): its centre is at (i + ½, j + ½)
@@ -779,16 +938,47 @@ def preview_frames(export: Export | SceneExport):
         yield img
 
 
-def _gif_palette() -> Any:
+def _draw_look(
+    img: np.ndarray, layer: Layer, k: int, cx: float, cy: float, colour: Any, r: float
+) -> None:
+    """Frame k of a layer drawn through its map (`io.look.matrices`, `io.raster`): its picture,
+    else the disc (with a stripe along its +x axis when it turns)."""
+    from holdframe.io.look import matrices, sprite_spec
+    from holdframe.io.raster import draw_disc, draw_picture
+
+    spec = sprite_spec(layer)
+    m = matrices(layer)[k]
+    if spec.picture is None:
+        turns = layer.angle is not None or (layer.pose is not None and layer.export.look.orient)
+        draw_disc(img, cx, cy, r, colour, m, stripe=turns)
+        return
+    size = (max(1, math.ceil(spec.width)), max(1, math.ceil(spec.height)))
+    draw_picture(img, cx, cy, spec.picture.rgba(*size), (spec.width, spec.height), spec.anchor, m)
+
+
+def _gif_palette(export: Export | SceneExport | None = None) -> Any:
     """A fixed palette: white, the greys, and each sprite colour blended with white in 32 steps
-    (the anti-aliased edges), so frames map to it quickly and every frame shares it."""
+    (the anti-aliased edges), so frames map to it quickly and every frame shares it. A track
+    drawn with a picture has its colours too: the palette is then made from a few of the
+    preview's own frames (the greys and white kept exact)."""
     from PIL import Image
 
     colours = [(255, 255, 255), (200, 200, 200), (160, 160, 160)]
-    for rgb in (ORIGINAL_RGB, *TRACK_RGB):
-        full = np.asarray([round(c * 255) for c in rgb], dtype=float)
-        for u in np.linspace(0.0, 1.0, 32)[1:]:
-            colours.append(tuple(round(v) for v in 255 + (full - 255) * u))
+    pictured = export is not None and any(
+        e.look is not None and e.look.sprite is not None for e in as_scene(export).tracks
+    )
+    if pictured:
+        step = max(1, len(layers(export)[0].times) // 12)
+        pick = [f for k, f in enumerate(preview_frames(export)) if k % step == 0][:12]
+        mosaic = Image.fromarray(np.concatenate(pick, axis=0))
+        adaptive = mosaic.quantize(256 - len(colours), method=Image.Quantize.MEDIANCUT)
+        found = adaptive.getpalette()[: 3 * (256 - len(colours))]
+        colours += [tuple(found[i : i + 3]) for i in range(0, len(found), 3)]
+    else:
+        for rgb in (ORIGINAL_RGB, *TRACK_RGB):
+            full = np.asarray([round(c * 255) for c in rgb], dtype=float)
+            for u in np.linspace(0.0, 1.0, 32)[1:]:
+                colours.append(tuple(round(v) for v in 255 + (full - 255) * u))
     flat = [v for c in colours for v in c]
     palette = Image.new("P", (1, 1))
     palette.putpalette(flat + flat[:3] * (256 - len(colours)))
@@ -859,7 +1049,7 @@ def _gif_stream(
 
     layout = layout or preview_layout(export)
     width, height = 2 * layout["width"], layout["height"]
-    palette = _gif_palette()
+    palette = _gif_palette(export)
     table = bytes(palette.getpalette()[: 3 * 256])
     table += bytes(768 - len(table))
     delays = gif_delays(len(layers(export)[0].times), as_scene(export).rate)

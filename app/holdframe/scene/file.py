@@ -48,6 +48,7 @@ from holdframe.scene.model import (
     check_flag,
     check_name,
     check_offset,
+    default_look,
     default_settings,
 )
 from holdframe.scene.pipeline import EDITOR_KEY, track_json
@@ -206,7 +207,7 @@ def track_from_timed_path(doc: TimedPath, name: str = "track", **fields: Any) ->
         raise HoldframeError(
             f"{ACTIVE_TAKE_KEY}: must be the index of one of its {len(takes)} takes"
         )
-    look = look_from_json(doc.extra.get(LOOK_KEY))
+    look = look_from_json(doc.extra[LOOK_KEY]) if LOOK_KEY in doc.extra else None
     own = motion.spec.extra_key
     read = {TIMING_KEY, EDITOR_KEY, TAKES_KEY, ACTIVE_TAKE_KEY, LOOK_KEY, *((own,) if own else ())}
     extra = {k: v for k, v in doc.extra.items() if k not in read}
@@ -405,7 +406,7 @@ def track_keys(track: Track, arrays: bool = False) -> dict[str, Any]:
     if track.takes:
         out[TAKES_KEY] = [take_json(t, arrays) for t in track.takes]
         out[ACTIVE_TAKE_KEY] = track.active_take
-    if track.look != Look():
+    if track.look != default_look(track.motion):
         out[LOOK_KEY] = look_json(track.look)
     return out
 

@@ -8,6 +8,9 @@ editor all call these, so a track's result is the same wherever it is computed. 
 the two steps apart: a timing edit does not re-run the method, and a slow method runs off the
 GUI thread.
 
+`track_deformation` is the sprite's rotation and squash and stretch on a track's shown result
+(its look, `core.deform`): the canvas, the onion skin and every writer read it, from here.
+
 `track_export` and `track_json` turn a track and its result into what the writers take: an
 `holdframe.io.Export`, or a version-1 timed-path object (the keys each track of a version-2 file
 has). No Qt here.
@@ -16,10 +19,13 @@ has). No Qt here.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from holdframe.core.deform import Deformation, Pose, deformation
 from holdframe.core.errors import HoldframeError
 from holdframe.core.methods import MethodResult, method, run_method
 from holdframe.core.metrics import extreme_times
@@ -60,6 +66,53 @@ class TrackResult:
     holds: tuple[Hold, ...]
     extremes: FloatArray
     chart_fps: float = CHART_FPS
+
+    @cached_property
+    def deformation(self) -> Deformation:
+        """The sprite's rotation and squash and stretch on ``result`` (`track_deformation`)."""
+        return track_deformation(self.track, self.result, self.chart_fps)
+
+    def deform(self, times: ArrayLike) -> Pose:
+        """The sprite's rotation and deformation at output ``times`` (the track's own time, s)."""
+        return self.deformation.at(times)
+
+
+def rigid_angle(track: Track, result: MethodResult, times: ArrayLike) -> FloatArray:
+    """A rigid body's own rotation (radians, clockwise) in ``result`` at output ``times``: its
+    angle at the original time shown (a retiming), else the method's filtered angle."""
+    motion = track.motion
+    t = np.atleast_1d(np.asarray(times, dtype=np.float64))
+    angle = np.asarray(motion.rigid["angle"], dtype=np.float64)
+    warp = result.warp(t)
+    if warp is not None:
+        return np.interp(warp, motion.trajectory.t, angle)
+    scale = float(motion.rigid.get("angle_scale", 0.0))
+    if scale > 0:  # a method that filters the scaled angle itself
+        return np.asarray(result.at(t), dtype=np.float64)[:, 2] / scale
+    return np.interp(t, motion.trajectory.t, angle)
+
+
+def track_deformation(track: Track, result: MethodResult, chart_fps: float = CHART_FPS):
+    """The rotation and squash and stretch of a track's sprite on its shown ``result``, by its
+    look (`scene.model.Look`: orient, squash, size), counted in frames of ``chart_fps``; a
+    rigid body keeps its own rotation and squashes on its recorded contacts. The one place
+    this is computed: the editor draws it and every writer writes it."""
+    look = track.look
+    motion = track.motion
+    rigid = motion.spec.turns and "angle" in motion.rigid
+    own = (lambda t: rigid_angle(track, result, t)) if rigid else None
+    if not motion.spec.planar or motion.trajectory.dim < 2:
+        return deformation(result, fps=chart_fps, size=look.size)
+    contacts = motion.rigid.get("contacts") if rigid else None
+    return deformation(
+        result,
+        fps=chart_fps,
+        size=look.size,
+        orient=look.orient,
+        squash=look.squash,
+        own_angle=own,
+        contacts=contacts,
+    )
 
 
 def run_base(track: Track) -> MethodResult:
@@ -160,6 +213,8 @@ def track_export(
         bvh=motion.bvh,
         name=track.name,
         offset=track.offset,
+        look=track.look,
+        deformation=track_deformation(track, result, chart_fps) if result is not None else None,
     )
 
 
@@ -197,7 +252,7 @@ def track_json(
     ``filter``, ``units`` and the extra keys (`track_extra`)."""
     from holdframe.core.timed_path import timed_path_json
 
-    return timed_path_json(
+    data = timed_path_json(
         track.motion.trajectory,
         result,
         fps=fps,
@@ -207,3 +262,23 @@ def track_json(
         pressure=track.motion.pressure,
         arrays=arrays,
     )
+    look = track.look
+    if result is not None and (look.orient or look.squash > 0) and track.motion.spec.planar:
+        data["retimed"][DEFORM_KEY] = deform_json(
+            track_deformation(track, result, chart_fps), data["retimed"]["t"], arrays
+        )
+    return data
+
+
+#: The key of ``retimed`` holding the sprite's rotation and squash and stretch at its times
+#: (written when the track's look orients or squashes it; readers may ignore it).
+DEFORM_KEY = "deform"
+
+
+def deform_json(deformation: Deformation, times: ArrayLike, arrays: bool = False) -> dict:
+    """The sprite's pose at ``times`` (s) as written in ``retimed.deform``: ``angle`` (its
+    rotation, radians clockwise, a rigid body's own included), ``axis`` (the direction its
+    ``sx`` scales along, radians) and ``sx`` (sy = 1 / sx), one value per time."""
+    pose = deformation.at(np.asarray(times, dtype=np.float64))
+    columns = {"angle": pose.angle, "axis": pose.axis, "sx": pose.sx}
+    return {k: (np.asarray(v) if arrays else np.asarray(v).tolist()) for k, v in columns.items()}

@@ -28,6 +28,11 @@ SHEET_HEIGHT = 640.0
 RECORD_RATE = 120.0
 SUBSTEPS = 4
 GRAVITY = 900.0  # px/s², pymunk's y axis points up
+#: A contact whose impulse (the body's change of velocity along the normal) is under this,
+#: px/s, is not recorded: it squashes nothing visibly (a ball settling, a box's corner grazing).
+MIN_CONTACT_IMPULSE = 10.0
+#: The most contacts one simulation records (the first ones).
+MAX_CONTACTS = 10_000
 
 
 COMMON = (
@@ -42,6 +47,8 @@ class Scene:
     description: str
     params: tuple[Param, ...]
     build: Callable[[pymunk.Space, dict[str, float]], pymunk.Body]
+    #: the body's size, px: a ball's diameter, a box's side (its sprite's size)
+    size: float = 48.0
 
     def validate(self, values: dict[str, Any]) -> dict[str, float]:
         """The scene's parameters (its own and `COMMON`), defaults filled in, ranges checked."""
@@ -136,6 +143,7 @@ SCENES: dict[str, Scene] = {
                 Param("spin", "Spin", "rad/s", 2.0, -50.0, 50.0),
             ),
             _bounce,
+            48.0,
         ),
         Scene(
             "tumble",
@@ -146,6 +154,7 @@ SCENES: dict[str, Scene] = {
                 Param("spin", "Spin", "rad/s", 1.0, -50.0, 50.0),
             ),
             _tumble,
+            44.0,
         ),
         Scene(
             "pendulum",
@@ -155,6 +164,7 @@ SCENES: dict[str, Scene] = {
                 Param("speed", "Start speed", "px/s", 0.0, -3000.0, 3000.0),
             ),
             _pendulum,
+            40.0,
         ),
     )
 }
@@ -180,6 +190,10 @@ class Simulation:
     segments: tuple[tuple[float, float, float, float], ...] = ()
     #: where a rod holds the body (sheet pixels), for drawing the pivot and the rod
     pivot: tuple[float, float] | None = None
+    #: each time the body started touching something: (t s, nx, ny, impulse px/s) — the
+    #: normal (sheet axes, y down) points from the surface to the body, the impulse is the
+    #: body's change of velocity along it (the impulse per unit mass)
+    contacts: tuple[tuple[float, float, float, float], ...] = ()
 
     def trajectory(self, angle_scale: float | None = None) -> Trajectory:
         """The motion as poses (x, y, angle · L), L in px (default: the scene's setting)."""
@@ -200,10 +214,26 @@ def simulate(name: str, values: dict[str, Any] | None = None) -> Simulation:
     xy = np.empty((frames, 2))
     angle = np.empty(frames)
     dt = 1.0 / (RECORD_RATE * SUBSTEPS)
+    clock = [0.0]
+    contacts: list[tuple[float, float, float, float]] = []
+
+    def touched(arbiter: pymunk.Arbiter, _space: pymunk.Space, _data: Any) -> None:
+        """Record a contact of the body when it begins (its first step's impulse)."""
+        a, b = (shape.body for shape in arbiter.shapes)
+        if body not in (a, b) or not arbiter.is_first_contact or len(contacts) >= MAX_CONTACTS:
+            return
+        impulse = arbiter.total_impulse.length / body.mass
+        if impulse < MIN_CONTACT_IMPULSE:
+            return
+        n = arbiter.normal if body is b else -arbiter.normal  # from the surface to the body
+        contacts.append((round(clock[0], 9), float(n.x), -float(n.y), float(impulse)))
+
+    space.on_collision(post_solve=touched)
     for i in range(frames):
         if i:
             for _ in range(SUBSTEPS):
                 space.step(dt)
+                clock[0] += dt
         x, y = body.position
         xy[i] = (x, SHEET_HEIGHT - y)  # sheet pixels are y-down
         angle[i] = -body.angle  # and so clockwise on screen is positive
@@ -221,7 +251,7 @@ def simulate(name: str, values: dict[str, Any] | None = None) -> Simulation:
         if isinstance(c, pymunk.PivotJoint) and c.a is space.static_body
     ]
     pivot = pivots[0] if pivots else None
-    return Simulation(name, p, times, xy, np.unwrap(angle), segments, pivot)
+    return Simulation(name, p, times, xy, np.unwrap(angle), segments, pivot, tuple(contacts))
 
 
 def rigid_body_info(sim: Simulation) -> dict[str, Any]:
@@ -231,5 +261,7 @@ def rigid_body_info(sim: Simulation) -> dict[str, Any]:
         "params": sim.params,
         "angle_scale": sim.params["angle_scale"],
         "segments": [list(seg) for seg in sim.segments],
+        "size": SCENES[sim.scene].size,
         **({"pivot": list(sim.pivot)} if sim.pivot is not None else {}),
+        "contacts": [[c[0], round(c[1], 6), round(c[2], 6), round(c[3], 3)] for c in sim.contacts],
     }
