@@ -1218,6 +1218,33 @@ class Document(QObject):
                 return i, self._ghost[2]
         return None
 
+    # -- the spacing chart ---------------------------------------------------------------------
+    def spacing_chart(self):
+        """The current track's spacing chart (`core.chart.spacing_chart`) at the chart rate,
+        kept until its result or the chart rate changes; None without a result."""
+        if self.result is None or self.original is None:
+            return None
+        key = (id(self.result), self.chart_fps)
+        known = getattr(self, "_chart", None)
+        if known is None or known[0] != key or known[2] is not self.result:
+            from holdframe.core.chart import spacing_chart
+
+            o = self.original
+            frames = frame_times(o.start, o.end, self.chart_fps)
+            chart = spacing_chart(o, self.result, frames, self.extremes, self.chart_times())
+            known = (key, chart, self.result)
+            self._chart = known
+        return known[1]
+
+    def key_places(self) -> FloatArray:
+        """Where along the current path (0–1, by arc length) a keyframe track's keys are."""
+        m = self.motion
+        if m is None or not m.spec.keyed or m.key_times is None:
+            return np.zeros(0)
+        arc = m.trajectory.arc_length()
+        total = float(arc[-1]) if arc[-1] > 0 else 1.0
+        return np.interp(np.asarray(m.key_times, float), m.trajectory.t, arc) / total
+
     # -- frames --------------------------------------------------------------------------------
     def chart_times(self) -> FloatArray:
         """Frame times of the timing chart in the current track's own time (every

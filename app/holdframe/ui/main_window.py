@@ -61,6 +61,7 @@ from holdframe.ui.path_tools import PathToolBar, PathTools
 from holdframe.ui.player import SPEEDS, Player
 from holdframe.ui.sprite import Sprite, sprite_file_filter
 from holdframe.ui.takes_panel import TakesPanel
+from holdframe.ui.timing_chart import TimingChart
 from holdframe.ui.timing_panel import STEPPING, TimingPanel
 from holdframe.ui.track_timeline import TrackTimeline
 from holdframe.ui.tracks_panel import TracksPanel
@@ -180,6 +181,7 @@ class MainWindow(QMainWindow):
         self.hold_plot_markers = HoldPlotMarkers(self.doc, self.panel)
         self.tracks_panel = TracksPanel(self.doc)
         self.track_timeline = TrackTimeline(self.doc)
+        self.timing_chart = TimingChart(self.doc)
         self.tracks_panel.addRequested.connect(self.arm_new_track)
         #: the example shown ("Example: stroke"), named while its motion is the one shown
         self.example_name: str | None = None
@@ -210,6 +212,7 @@ class MainWindow(QMainWindow):
         tracks_layout.setSpacing(2)
         tracks_layout.addWidget(self.tracks_panel, 3)
         tracks_layout.addWidget(self.track_timeline, 2)
+        tracks_layout.addWidget(self.timing_chart)
         right = QSplitter(Qt.Orientation.Vertical)
         right.addWidget(self.tracks_box)
         right.addWidget(self.panel_scroll)

@@ -1,10 +1,14 @@
-"""The transport's timeline: a slider whose groove jumps to the clicked time."""
+"""The transport's timeline: a slider whose groove jumps to the clicked time, with a tick per
+frame of the chart (every 5th, 10th … when they would touch)."""
 
 from __future__ import annotations
 
-from PySide6.QtCore import Qt
-from PySide6.QtGui import QMouseEvent
+from PySide6.QtCore import QPointF, Qt
+from PySide6.QtGui import QMouseEvent, QPainter, QPaintEvent, QPen
 from PySide6.QtWidgets import QSlider, QStyle, QStyleOptionSlider
+
+from holdframe.ui import theme
+from holdframe.ui.theme import qcolor
 
 
 class JumpSlider(QSlider):
@@ -13,6 +17,45 @@ class JumpSlider(QSlider):
 
     def __init__(self, parent=None) -> None:
         super().__init__(Qt.Orientation.Horizontal, parent)
+        #: chart frames over the slider's range (0: no ticks)
+        self.frames = 0
+
+    def set_frames(self, frames: int) -> None:
+        """Show a tick per chart frame: ``frames`` of them over the whole range."""
+        if frames != self.frames:
+            self.frames = max(int(frames), 0)
+            self.update()
+
+    def tick_positions(self) -> tuple[list[float], int]:
+        """The widget x of each tick drawn, and how many frames apart they are."""
+        if self.frames <= 0:
+            return [], 0
+        option = QStyleOptionSlider()
+        self.initStyleOption(option)
+        style = self.style()
+        groove = style.subControlRect(
+            QStyle.ComplexControl.CC_Slider, option, QStyle.SubControl.SC_SliderGroove, self
+        )
+        handle = style.subControlRect(
+            QStyle.ComplexControl.CC_Slider, option, QStyle.SubControl.SC_SliderHandle, self
+        )
+        left = groove.x() + handle.width() / 2
+        span = max(groove.width() - handle.width(), 1)
+        every = next(e for e in (1, 2, 5, 10, 25, 50, 100, 250, 1000) if span / self.frames * e >= 3
+                     or e == 1000)  # fmt: skip
+        return [left + span * k / self.frames for k in range(0, self.frames + 1, every)], every
+
+    def paintEvent(self, event: QPaintEvent) -> None:
+        super().paintEvent(event)
+        xs, every = self.tick_positions()
+        if not xs:
+            return
+        painter = QPainter(self)
+        painter.setPen(QPen(qcolor(theme.RULE), 1))
+        bottom = self.height() - 1
+        for i, x in enumerate(xs):
+            tall = (i * every) % (5 * every) == 0
+            painter.drawLine(QPointF(x, bottom - (5 if tall else 2)), QPointF(x, bottom))
 
     def value_at(self, x: float) -> int:
         """The slider value under widget x (px)."""

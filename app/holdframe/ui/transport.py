@@ -63,6 +63,8 @@ class TransportBar(QWidget):
         doc.playheadChanged.connect(self._show_time)
         doc.motionChanged.connect(lambda: self._show_time(doc.playhead))
         doc.timingChanged.connect(lambda: self._show_time(doc.playhead))
+        doc.sceneChanged.connect(lambda: self._show_time(doc.playhead))
+        doc.resultChanged.connect(lambda: self._show_time(doc.playhead))
         player.playingChanged.connect(self._show_playing)
         player.loopChanged.connect(self.loop_button.setChecked)
         player.speedChanged.connect(
@@ -86,6 +88,7 @@ class TransportBar(QWidget):
         fps = self.doc.chart_fps
         frame = round((seconds - start) * fps)
         last = round((end - start) * fps)
+        self.timeline.set_frames(last)
         self.time_label.setText(
             f"{seconds - start:5.2f} / {end - start:.2f} s  ·  f{frame} / {last}"
         )

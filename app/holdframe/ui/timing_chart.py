@@ -1,0 +1,116 @@
+"""The spacing chart of the current track, as an animator draws one: the path as a line from its
+start to its end, a tick per frame of the chart rate where that frame's pose is, for the drawing
+(top) and the result (bottom), the extremes marked across both, each hold a diamond labelled
+with its frames (×N), each key of a keyframe track a square. Ticks bunched near a mark are a
+slow-in or a slow-out; evenly spread ticks an even move. It follows every control: the document
+computes it (`Document.spacing_chart`), the chart only draws it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from PySide6.QtCore import QPointF, QRectF, QSize, Qt
+from PySide6.QtGui import QPainter, QPaintEvent, QPen, QPolygonF
+from PySide6.QtWidgets import QSizePolicy, QWidget
+
+from holdframe.ui import theme
+from holdframe.ui.document import Document
+from holdframe.ui.lines import LineSegments
+from holdframe.ui.theme import qcolor
+
+#: Left margin for the rows' names, and the other margins, px.
+LABEL_WIDTH = 46
+MARGIN = 8
+
+
+class TimingChart(QWidget):
+    """Two rows of frame ticks along the current track's path: drawn, and result."""
+
+    def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
+        super().__init__(parent)
+        self.doc = doc
+        self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Fixed)
+        self.setToolTip(
+            "Spacing chart: a tick per frame where its pose lies along the path (drawn above, "
+            "result below); bunched ticks ease, a diamond holds (×frames), dashed lines mark "
+            "the extremes"
+        )
+        for signal in (doc.resultChanged, doc.motionChanged, doc.timingChanged):
+            signal.connect(self.update)
+        doc.currentTrackChanged.connect(self.update)
+
+    def sizeHint(self) -> QSize:
+        return QSize(400, 3 * self.fontMetrics().height() + 22)
+
+    def minimumSizeHint(self) -> QSize:
+        return QSize(160, self.sizeHint().height())
+
+    def x_of(self, place: float) -> float:
+        """Widget x of a place along the path (0–1)."""
+        width = max(self.width() - LABEL_WIDTH - 2 * MARGIN, 1)
+        return LABEL_WIDTH + MARGIN + place * width
+
+    def rows(self) -> tuple[float, float]:
+        """The two rows' y (drawn, result), px."""
+        h = self.height()
+        return h * 0.33, h * 0.78
+
+    def paintEvent(self, event: QPaintEvent) -> None:
+        painter = QPainter(self)
+        painter.fillRect(self.rect(), qcolor(theme.STRIP))
+        chart = self.doc.spacing_chart()
+        if chart is None:
+            painter.setPen(qcolor(theme.HINT))
+            painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, "spacing chart")
+            return
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        top, bottom = self.rows()
+        half = 0.16 * self.height()
+        # the extremes, across both rows
+        pen = QPen(qcolor(theme.HOLD), 1, Qt.PenStyle.DashLine)
+        painter.setPen(pen)
+        for place in chart.extremes:
+            x = self.x_of(float(place))
+            painter.drawLine(QPointF(x, top - half), QPointF(x, bottom + half))
+        for y, row, colour, name in (
+            (top, chart.original, theme.ORIGINAL, "drawn"),
+            (bottom, chart.result, theme.RESULT, "result"),
+        ):
+            painter.setPen(QPen(qcolor(theme.RULE), 1))
+            painter.drawLine(QPointF(self.x_of(0.0), y), QPointF(self.x_of(1.0), y))
+            painter.setPen(qcolor(theme.MUTED))
+            painter.drawText(
+                QRectF(2, y - half, LABEL_WIDTH, 2 * half),
+                Qt.AlignmentFlag.AlignVCenter | Qt.AlignmentFlag.AlignLeft,
+                name,
+            )
+            xs = np.asarray([self.x_of(float(p)) for p in row.positions])
+            ticks = np.c_[xs, np.full(len(xs), y - half), xs, np.full(len(xs), y + half)]
+            painter.setPen(QPen(qcolor(colour), 1.5))
+            LineSegments(ticks).draw(painter)
+            for place, frames in row.holds:
+                self._hold(painter, self.x_of(place), y - half - 1, frames)
+        self._keys(painter, top, half)
+
+    def _hold(self, painter: QPainter, x: float, y: float, frames: int) -> None:
+        r = 4.0
+        diamond = QPolygonF(
+            [QPointF(x, y - 2 * r), QPointF(x + r, y - r), QPointF(x, y), QPointF(x - r, y - r)]
+        )
+        painter.setPen(QPen(qcolor(theme.WHITE), 1))
+        painter.setBrush(qcolor(theme.HOLD))
+        painter.drawPolygon(diamond)
+        painter.setBrush(Qt.BrushStyle.NoBrush)
+        painter.setPen(qcolor(theme.HOLD))
+        painter.drawText(QPointF(x + r + 1, y - r + 3), f"×{frames}")
+
+    def _keys(self, painter: QPainter, top: float, half: float) -> None:
+        keys = self.doc.key_places()
+        if not len(keys):
+            return
+        painter.setPen(QPen(qcolor(theme.WHITE), 1))
+        painter.setBrush(qcolor(theme.KEY))
+        for place in keys:
+            x = self.x_of(float(place))
+            painter.drawRect(QRectF(x - 3.5, top + half - 3.5, 7, 7))
+        painter.setBrush(Qt.BrushStyle.NoBrush)

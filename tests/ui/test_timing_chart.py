@@ -1,0 +1,37 @@
+"""The spacing chart in the editor follows every control, and the timeline has a tick per frame."""
+
+import numpy as np
+from PySide6.QtWidgets import QApplication
+
+
+def test_the_spacing_chart_follows_a_control(window, qtbot):
+    window.open_example("stroke")
+    chart_widget = window.timing_chart
+    assert chart_widget.isVisible()
+    before = window.doc.spacing_chart()
+    image_before = chart_widget.grab().toImage()
+    window.panel.sigma_s.spin.setValue(400)  # the control, as typed: σs 0.4 s
+    QApplication.processEvents()
+    after = window.doc.spacing_chart()
+    assert after is not before
+    assert not np.allclose(
+        after.result.positions[: len(before.result.positions)],
+        before.result.positions[: len(after.result.positions)],
+    )
+    np.testing.assert_array_equal(after.original.positions, before.original.positions)
+    assert chart_widget.grab().toImage() != image_before  # and it is drawn again
+    # every hold of the result is a diamond on its row: the chart's holds are the result's
+    frames = {n for _, n in after.result.holds}
+    assert max(frames) >= 4
+
+
+def test_the_timeline_has_a_tick_per_chart_frame(window):
+    window.open_example("stroke")
+    timeline = window.transport.timeline
+    start, end = window.doc.time_range()
+    assert timeline.frames == round((end - start) * window.doc.chart_fps)
+    xs, every = timeline.tick_positions()
+    assert every >= 1 and len(xs) == timeline.frames // every + 1
+    assert np.all(np.diff(xs) > 0)
+    window.doc.set_chart_fps(12.0)
+    assert timeline.frames == round((end - start) * 12)
