@@ -13,7 +13,7 @@ be evaluated at any time (for the player) and measured with the same figures.
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -58,11 +58,22 @@ if TYPE_CHECKING:
 
 @dataclass(frozen=True)
 class Method:
+    """One retiming method: its name and labels, its parameters (the panel builds its controls
+    and the CLI its options from them), whether it is a pure retiming, and how it runs.
+
+    Attributes:
+        run: ``run(traj, values) -> MethodResult`` with ``values`` validated (every parameter
+            present); see `_from_warp` (a retiming) and `_from_poses` (new poses).
+    """
+
     name: str
     label: str
     description: str
     params: tuple[Param, ...]
     retimes: bool  # True when every output pose is an original pose (a pure retiming)
+    run: Callable[[Trajectory, dict[str, Any]], MethodResult] | None = field(
+        default=None, compare=False, repr=False
+    )
 
     def defaults(self) -> dict[str, Any]:
         return {p.key: p.default for p in self.params}
@@ -91,6 +102,64 @@ EXAGGERATION = Param(
 ACCENT = Param("accent", "Accent on turns", "", ACCENT_DEFAULT, ACCENT_MIN, ACCENT_MAX, 0.05, 2)
 ENDS = Param("ends", "Ends", "", ENDS_DEFAULT, choices=ENDS_CHOICES)
 
+# -- the methods' runners (each is its Method's ``run``) ------------------------------------
+
+
+def _run_animation_bilateral(traj: Trajectory, p: dict[str, Any]) -> MethodResult:
+    result = retime(traj, filter_params(p))
+    used = {**p, "sigma_v": result.params.sigma_v}
+    return MethodResult(
+        "animation-bilateral",
+        traj,
+        result.retimed,
+        result.source_t,
+        result.grid_t,
+        result.grid_warp,
+        params=used,
+    )
+
+
+def _run_image_bilateral(traj: Trajectory, p: dict[str, Any]) -> MethodResult:
+    sigma_s = p["sigma_s"]
+    sigma_v = p["sigma_v"] if p["sigma_v"] is not None else auto_sigma_v(traj, sigma_s)
+    grid = uniform_grid(traj, grid_step(traj, sigma_s))
+    cached = grid_distances(traj, grid)  # poses and pair distances kept per motion
+    h = float(grid[1] - grid[0])
+    out = bilateral_values(cached.poses, cached.poses, h, sigma_s, sigma_v, cached)
+    return _from_poses("image-bilateral", traj, grid, out, {**p, "sigma_v": sigma_v})
+
+
+def _run_keyframe_ease(traj: Trajectory, p: dict[str, Any]) -> MethodResult:
+    from holdframe.core.metrics import extreme_times
+
+    keys = extreme_times(traj)
+    grid = uniform_grid(traj, grid_step(traj, 12 / 120))  # at least 120 per second
+    seg = np.clip(np.searchsorted(keys, grid, side="right") - 1, 0, len(keys) - 2)
+    a, b = keys[seg], keys[seg + 1]
+    eased = a + (b - a) * ease_curve((grid - a) / np.maximum(b - a, 1e-12), p["curve"])
+    warp = grid + p["strength"] * (eased - grid)
+    warp[0], warp[-1] = traj.start, traj.end
+    params = {**p, "keys": keys.tolist()}
+    return _from_warp("keyframe-ease", traj, grid, np.maximum.accumulate(warp), params)
+
+
+def _run_cartoon(traj: Trajectory, p: dict[str, Any]) -> MethodResult:
+    from scipy.ndimage import gaussian_filter1d
+
+    sigma, amount = p["sigma"], p["amount"]
+    grid = uniform_grid(traj, grid_step(traj, sigma))
+    h = float(grid[1] - grid[0])
+    poses = traj.at(grid)
+    # σ²·(x ⊛ G″σ) is dimensionless in time, so A means the same at any frame rate. A kernel far
+    # longer than the motion is cut at the motion's length (it is flat there anyway).
+    width = sigma / h
+    truncate = min(4.0, max(len(grid) / width, 1e-3))
+    second = (
+        gaussian_filter1d(poses, width, axis=0, order=2, mode="nearest", truncate=truncate) / h**2
+    )
+    return _from_poses("cartoon", traj, grid, poses - amount * sigma**2 * second, p)
+
+
 METHODS: dict[str, Method] = {
     m.name: m
     for m in (
@@ -109,6 +178,7 @@ METHODS: dict[str, Method] = {
                 ENDS,
             ),
             retimes=True,
+            run=_run_animation_bilateral,
         ),
         Method(
             "image-bilateral",
@@ -116,6 +186,7 @@ METHODS: dict[str, Method] = {
             "Averages the poses themselves: slows at extremes, but poses leave the path.",
             (SIGMA_S, SIGMA_V),
             retimes=False,
+            run=_run_image_bilateral,
         ),
         Method(
             "keyframe-ease",
@@ -126,6 +197,7 @@ METHODS: dict[str, Method] = {
                 Param("strength", "Strength", "", 1.0, 0.0, 1.0, 0.05, 2),
             ),
             retimes=True,
+            run=_run_keyframe_ease,
         ),
         Method(
             "cartoon",
@@ -136,6 +208,7 @@ METHODS: dict[str, Method] = {
                 Param("amount", "Amount A", "", 1.0, 0.0, 5.0, 0.05, 2),
             ),
             retimes=False,
+            run=_run_cartoon,
         ),
     )
 }
@@ -266,57 +339,7 @@ def fresh_work(name: str, traj: Trajectory, values: dict[str, Any] | None = None
 def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None) -> MethodResult:
     """Run method ``name`` on ``traj`` with parameter ``values`` (defaults for missing ones)."""
     spec = method(name)
-    p = spec.validate(values or {})
-    if name == "animation-bilateral":
-        result = retime(traj, filter_params(p))
-        used = {**p, "sigma_v": result.params.sigma_v}
-        return MethodResult(
-            name,
-            traj,
-            result.retimed,
-            result.source_t,
-            result.grid_t,
-            result.grid_warp,
-            params=used,
-        )
-    if name == "image-bilateral":
-        sigma_s = p["sigma_s"]
-        sigma_v = p["sigma_v"] if p["sigma_v"] is not None else auto_sigma_v(traj, sigma_s)
-        grid = uniform_grid(traj, grid_step(traj, sigma_s))
-        cached = grid_distances(traj, grid)  # poses and pair distances kept per motion
-        h = float(grid[1] - grid[0])
-        out = bilateral_values(cached.poses, cached.poses, h, sigma_s, sigma_v, cached)
-        return _from_poses(name, traj, grid, out, {**p, "sigma_v": sigma_v})
-    if name == "keyframe-ease":
-        from holdframe.core.metrics import extreme_times
-
-        keys = extreme_times(traj)
-        grid = uniform_grid(traj, grid_step(traj, 12 / 120))  # at least 120 per second
-        seg = np.clip(np.searchsorted(keys, grid, side="right") - 1, 0, len(keys) - 2)
-        a, b = keys[seg], keys[seg + 1]
-        eased = a + (b - a) * ease_curve((grid - a) / np.maximum(b - a, 1e-12), p["curve"])
-        warp = grid + p["strength"] * (eased - grid)
-        warp[0], warp[-1] = traj.start, traj.end
-        return _from_warp(
-            name, traj, grid, np.maximum.accumulate(warp), {**p, "keys": keys.tolist()}
-        )
-    if name == "cartoon":
-        from scipy.ndimage import gaussian_filter1d
-
-        sigma, amount = p["sigma"], p["amount"]
-        grid = uniform_grid(traj, grid_step(traj, sigma))
-        h = float(grid[1] - grid[0])
-        poses = traj.at(grid)
-        # σ²·(x ⊛ G″σ) is dimensionless in time, so A means the same at any frame rate. A kernel
-        # far longer than the motion is cut at the motion's length (it is flat there anyway).
-        width = sigma / h
-        truncate = min(4.0, max(len(grid) / width, 1e-3))
-        second = (
-            gaussian_filter1d(poses, width, axis=0, order=2, mode="nearest", truncate=truncate)
-            / h**2
-        )
-        return _from_poses(name, traj, grid, poses - amount * sigma**2 * second, p)
-    raise HoldframeError(f"unknown method {name!r}")  # pragma: no cover - METHODS is closed
+    return spec.run(traj, spec.validate(values or {}))
 
 
 def compare(

@@ -276,7 +276,7 @@ class CompareWindow(QDialog):
             )
         for name, spec in METHODS.items():
             curve = self.plot.plot(
-                [], [], name=spec.label, pen=pg.mkPen(theme.METHOD_COLOURS[name], width=2)
+                [], [], name=spec.label, pen=pg.mkPen(theme.method_colour(name), width=2)
             )
             # a path's x is not time: binning it by x would tear the path apart
             self._curves[name] = curve if path_like else fast_curve(curve)
@@ -323,8 +323,8 @@ class CompareWindow(QDialog):
             item = QTableWidgetItem(text)
             if c:
                 item.setTextAlignment(Qt.AlignmentFlag.AlignCenter)
-            if name in theme.METHOD_COLOURS and c == 0:
-                item.setForeground(pg.mkColor(theme.METHOD_COLOURS[name]))
+            if name in METHODS and c == 0:
+                item.setForeground(pg.mkColor(theme.method_colour(name)))
             self.table.setItem(r, c, item)
 
     def figures_table(self) -> list[list[str]]:

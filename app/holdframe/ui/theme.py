@@ -67,6 +67,17 @@ METHOD_COLOURS = {
 }
 
 
+def method_colour(name: str) -> str:
+    """A method's colour in the comparison window: its own, else the next spare track colour
+    (a method added to the registry needs no colour to be shown)."""
+    if name in METHOD_COLOURS:
+        return METHOD_COLOURS[name]
+    from holdframe.core.methods import METHODS
+
+    spare = [n for n in METHODS if n not in METHOD_COLOURS]
+    return TRACK_COLOURS[spare.index(name) % len(TRACK_COLOURS)] if name in spare else INK
+
+
 def qcolor(colour: str) -> QColor:
     """``colour`` (a name of this module's palette, e.g. `ORIGINAL`) as a `QColor`."""
     return QColor(colour)
