@@ -71,4 +71,6 @@ def test_a_registered_method_is_offered_by_the_panel_and_compared(linger, qtbot,
 
     colour = theme.method_colour("linger")
     assert colour not in theme.METHOD_COLOURS.values() and colour.startswith("#")
+    window.doc.wait_for_figures()  # nothing left to run once the method is unregistered
     window.doc.undo_stack.setClean()
+    window.close()
