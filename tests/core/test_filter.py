@@ -188,6 +188,26 @@ def test_p5_rigid_motions_and_scaled_sigma_v_leave_the_warp_unchanged(
     )
 
 
+@pytest.mark.parametrize("seed", [19, 94, 165, 716, 839, 996])
+def test_p5_holds_where_rounding_once_flipped_a_decision(seed):
+    # random walks on which a 1e-16 change of the poses once changed the warp by up to 0.06 s:
+    # a rest showing no source time, a hold squeezed to nothing, a solver stopped early
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(8, 160))
+    t = np.concatenate([[0.0], np.cumsum(rng.uniform(0.002, 0.05, n - 1))])
+    scale = rng.uniform(0.1, 500)
+    walk = np.cumsum(rng.normal(0, 1, (n, 2)) * rng.uniform(0, 2, (n, 1)), axis=0) * scale
+    sigma_s, angle = rng.uniform(0.02, 0.5), rng.uniform(0, 6.28)
+    shift, k = rng.uniform(-1000, 1000), rng.uniform(0.1, 10)
+    sigma_v = float(np.ptp(walk)) * 0.1 + 1e-3
+    base = retime(Trajectory(t, walk), FilterParams(sigma_s, sigma_v)).source_t
+    rot = np.array([[np.cos(angle), -np.sin(angle)], [np.sin(angle), np.cos(angle)]])
+    moved = retime(Trajectory(t, walk @ rot.T + shift), FilterParams(sigma_s, sigma_v)).source_t
+    scaled = retime(Trajectory(t, walk * k), FilterParams(sigma_s, sigma_v * k)).source_t
+    np.testing.assert_allclose(moved, base, atol=1e-6)
+    np.testing.assert_allclose(scaled, base, atol=1e-6)
+
+
 def test_p5_automatic_sigma_v_scales_with_space():
     traj = figure_eight()
     scaled = Trajectory(traj.t, traj.points * 3)

@@ -449,8 +449,17 @@ def _budget(
     )
     steps = _steps_to_fit(weight, label, np.diff(moved).astype(np.float64))
     landing = np.concatenate([[0.0], np.cumsum(steps)])
-    landing[bounds] = moved  # exact at the boundaries
-    old_index = np.interp(np.arange(m + 1), landing, np.arange(m + 1, dtype=np.float64))
+    # exact at the boundaries, and inside its bounds: a segment squeezed to nothing lands all
+    # its points on one, and the grid point there shows its last (where the motion goes on),
+    # whatever the rounding in its steps
+    landing[:-1] = np.clip(landing[:-1], moved[:-1][label], moved[1:][label])
+    landing[bounds] = moved
+    landing = np.maximum.accumulate(landing)
+    last = np.clip(np.searchsorted(landing, np.arange(m + 1), side="right") - 1, 0, m - 1)
+    span = landing[last + 1] - landing[last]
+    frac = np.divide(np.arange(m + 1) - landing[last], span, out=np.zeros(m + 1), where=span > 0)
+    old_index = last + np.clip(frac, 0.0, 1.0)
+    old_index[[0, -1]] = 0, m  # the ends stay put
     warp = np.interp(old_index, np.arange(m + 1), warp)
     return warp, new_starts, new_stops
 
@@ -490,7 +499,7 @@ def _steps_to_fit(weight: FloatArray, label: IntArray, lengths: FloatArray) -> F
         longer = error > 0
         lo = np.where(longer, np.maximum(lo, kappa), lo)
         hi = np.where(longer, hi, np.minimum(hi, kappa))
-        if np.all(np.abs(error[heavy]) <= 1e-9 * np.maximum(lengths[heavy], 1.0)):
+        if np.all(np.abs(error[heavy]) <= 1e-12 * np.maximum(lengths[heavy], 1.0)):
             break
         step = np.divide(error, slope, out=np.zeros(count), where=slope < 0)
         kappa = kappa - step
@@ -519,7 +528,8 @@ def _as_drawn(
     per = short[label]
     inc = np.diff(warp)
     busy = np.diff(np.interp(warp, src.t, src.busy))
-    moving = (busy > 0.05 * inc) & ~held
+    # (an interval that shows no source time at all is a rest, whatever the rounding left in it)
+    moving = (busy > 0.05 * inc) & (inc > 1e-6 * h) & ~held
     lo = np.where(moving, per * h, 0.0)
     hi = np.where(moving, _fastest(per) * h, np.inf)
     outside = (inc > hi) | (inc < lo)
@@ -538,11 +548,17 @@ def _as_drawn(
             continue
         sub = np.searchsorted(np.flatnonzero(subset), label[rows])
         target = want[subset]
+        # a rest showing no source time takes a share too (else which of several such rests
+        # takes up the difference would hang on rounding)
+        give = np.where(moving[rows], inc[rows], np.maximum(inc[rows], 1e-6 * h))
         if solve == "capped":
-            c = _solve_scale(inc[rows], hi[rows], sub, target)
-            new[rows] = np.minimum(inc[rows] * c[sub], hi[rows])
+            c = _solve_scale(give, hi[rows], sub, target)
+            got = np.minimum(give * c[sub], hi[rows])
+            total = np.bincount(sub, weights=got, minlength=len(target))
+            got *= np.divide(target, total, out=np.ones_like(target), where=total > 0)[sub]
+            new[rows] = got
         else:
-            new[rows] = _clamped(inc[rows], lo[rows], hi[rows], sub, target)
+            new[rows] = _clamped(give, lo[rows], hi[rows], sub, target)
     out = np.empty_like(warp)
     out[0] = warp[0]
     np.cumsum(new, out=out[1:])
