@@ -65,7 +65,9 @@ def slow_and_large():
 if __name__ == "__main__":
     run_in_worker(os.getpid)
     threading.Thread(target=run_in_worker, args=(slow_and_large,), daemon=True).start()
-    time.sleep(0.3)
+    deadline = time.monotonic() + 30  # wait for the pool's workers, however slow the machine
+    while not multiprocessing.active_children() and time.monotonic() < deadline:
+        time.sleep(0.01)
     print(" ".join(str(p.pid) for p in multiprocessing.active_children()), flush=True)
     os._exit(0)  # as a killed editor would: the pool is never shut down, the job still runs
 """

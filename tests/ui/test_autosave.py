@@ -2,10 +2,8 @@
 
 import json
 import threading
-import time
 
 import pytest
-from PySide6.QtCore import QElapsedTimer, QTimer
 from PySide6.QtWidgets import QMessageBox
 
 from holdframe.core.timed_path import load_timed_path
@@ -134,31 +132,24 @@ def test_the_autosave_is_never_half_written(window):
     assert seen_bad == []
 
 
-def test_gui_thread_block_during_an_autosave_of_the_walk(window, qtbot, capsys):
+def test_an_autosave_of_the_walk_is_encoded_and_written_off_the_gui_thread(window, monkeypatch):
+    from holdframe.ui import autosave
+
     assert window.open_file(WALK, ask=False)
     window.panel.sigma_s.spin.setValue(250)  # unsaved: an autosave is due
-    gaps, clock = [], QElapsedTimer()
-    ticker = QTimer()
-    ticker.setInterval(1)
-    ticker.timeout.connect(lambda: gaps.append(clock.restart()))
+    window.doc.wait_for_figures()  # (while the change filters, the autosave waits its turn)
+    gate, threads = threading.Event(), []
+    real = autosave.run_in_worker
 
-    clock.start()
-    ticker.start()
-    qtbot.wait(400)  # the event loop's own gaps on this machine, without an autosave
-    baseline = max(gaps[1:], default=0)
-    gaps.clear()
-    started = time.perf_counter()
-    window.autosave_now()
-    gui_call_ms = (time.perf_counter() - started) * 1000
-    qtbot.waitUntil(lambda: window.autosaver.wait(0.0), timeout=30_000)
-    qtbot.wait(20)
-    ticker.stop()
-    worst = max(gaps, default=0)
-    with capsys.disabled():
-        print(
-            f"\nautosave of the {len(window.doc.original)}-frame walk: "
-            f"GUI call {gui_call_ms:.1f} ms,"
-            f" largest GUI-thread gap {worst} ms (idle baseline {baseline} ms)"
-        )
-    assert gui_call_ms < 50
+    def held_back(fn, path, encode, item):  # the encoding and writing, held until released
+        threads.append(threading.current_thread())
+        assert gate.wait(30)
+        real(fn, path, encode, item)
+
+    monkeypatch.setattr(autosave, "run_in_worker", held_back)
+    window.autosave_now()  # returns while the whole write is still held back
+    assert not window.autosaver.wait(0.0)
+    gate.set()
+    assert window.autosaver.wait()
+    assert threads and threads[0] is not threading.main_thread()
     assert load_timed_path(window.autosave_path).original is not None

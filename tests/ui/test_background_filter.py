@@ -12,6 +12,7 @@ from holdframe.core.timed_path import only_track
 from holdframe.resources import asset
 from holdframe.sources.bvh import load_bvh
 from holdframe.ui.document import LIVE_WORK_MAX_VALUES, Motion
+from tests.ui.settle import settle
 
 WALK = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
 
@@ -54,8 +55,7 @@ def test_a_newer_change_supersedes_one_still_filtering(walk, qtbot):
     for passes in (3, 5, 6):
         panel.passes.setValue(passes)
     qtbot.waitUntil(lambda: not doc.filtering, timeout=30_000)
-    doc.filter_job.wait()
-    qtbot.wait(50)  # anything superseded would have arrived by now
+    settle(doc)  # anything superseded would have arrived by now
     assert shown == [6]  # the runs overtaken (running or waiting) never showed
 
 
@@ -66,8 +66,7 @@ def test_undo_while_filtering_returns_to_the_shown_result(walk, qtbot):
     assert doc.filtering
     doc.undo_stack.undo()
     assert not doc.filtering and doc.result.params["passes"] == 1
-    doc.filter_job.wait()
-    qtbot.wait(50)
+    settle(doc)
     assert doc.result.params["passes"] == 1  # the run that was under way never shows
     np.testing.assert_array_equal(doc.result.grid_warp, before.grid_warp)
 
@@ -100,8 +99,7 @@ def test_a_run_under_way_never_shows_on_another_document_or_method(walk, qtbot):
     assert doc.filtering
     doc.set_method("cartoon")  # another method (itself heavy on a capture: in the background)
     qtbot.waitUntil(lambda: not doc.filtering, timeout=20_000)
-    doc.filter_job.wait()
-    qtbot.wait(50)
+    settle(doc)
     assert doc.result.name == "cartoon"
     doc.set_method("animation-bilateral")
     panel.passes.setValue(6)
@@ -110,6 +108,5 @@ def test_a_run_under_way_never_shows_on_another_document_or_method(walk, qtbot):
     walk.open_example("stroke")  # a new document while the capture's run is under way
     assert not doc.filtering
     stroke = doc.result
-    doc.filter_job.wait()
-    qtbot.wait(50)
+    settle(doc)
     assert doc.result is stroke and doc.result.original is doc.original

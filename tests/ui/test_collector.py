@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import gc
-import time
 import weakref
 
 import pytest
@@ -28,7 +27,7 @@ def collector(window):
 def test_opening_a_document_collects_the_last_ones_cycles_and_freezes_the_rest(
     window, qtbot, collector
 ):
-    qtbot.waitUntil(lambda: gc.get_freeze_count() > 0, timeout=2000)  # settled at start
+    qtbot.waitUntil(lambda: gc.get_freeze_count() > 0, timeout=30_000)  # settled at start
     gc.disable()  # no automatic collection may free it: only the settle after the open
     try:
         garbage = Node()
@@ -36,7 +35,7 @@ def test_opening_a_document_collects_the_last_ones_cycles_and_freezes_the_rest(
         del garbage
         window.open_example("stroke")
         assert gone() is not None  # the open itself does not collect
-        qtbot.waitUntil(lambda: gone() is None, timeout=2000)
+        qtbot.waitUntil(lambda: gone() is None, timeout=30_000)
     finally:
         gc.enable()
     assert gc.get_freeze_count() > 10_000  # the editor's objects: not scanned again
@@ -44,13 +43,13 @@ def test_opening_a_document_collects_the_last_ones_cycles_and_freezes_the_rest(
 
 def test_a_collection_after_the_settle_skips_the_documents_objects(window, qtbot, collector):
     window.open_example("wave")
-    qtbot.waitUntil(lambda: gc.get_freeze_count() > 10_000, timeout=2000)
-    qtbot.wait(50)
-    start = time.perf_counter()
-    gc.collect()  # what the interpreter does now and then, in a drag too
-    short = time.perf_counter() - start
+    qtbot.waitUntil(lambda: not collector._timer.isActive(), timeout=30_000)  # settled
+    assert gc.get_freeze_count() > 10_000
+    # what a collection scans (now and then, in a drag too): the objects in its generations
+    scanned = gc.get_objects()
+    doc, scene = window.doc, window.doc.scene
+    assert not any(o is doc or o is scene for o in scanned)  # frozen: never scanned again
     gc.unfreeze()
-    start = time.perf_counter()
-    gc.collect()
-    full = time.perf_counter() - start
-    assert short < full / 3
+    everything = gc.get_objects()
+    assert any(o is scene for o in everything)
+    assert len(scanned) < len(everything) / 3

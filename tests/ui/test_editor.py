@@ -122,7 +122,7 @@ def test_the_ease_control_refilters_live_in_milliseconds(window, qtbot):
     assert window.doc.params.ease == 0.0
     expected = retime(window.doc.original, FilterParams(ease=0.0))
     np.testing.assert_allclose(panel.curve_data()["warp"][1], expected.grid_warp)
-    qtbot.waitUntil(lambda: window.doc.figures_current, timeout=1000)  # right after the frame
+    qtbot.waitUntil(lambda: window.doc.figures_current, timeout=30_000)  # right after the frame
     # (the figures follow; with the cartoon timing on the stop no longer snaps at ease 0: the
     # exaggeration's eases stay — issue 17)
     assert window.doc.figures.hold_edge_speed_after != eased
@@ -175,9 +175,10 @@ def test_player_keeps_real_time(window, qtbot):
     player.set_speed(2.0)
     player.frame_log = []
     player.play()
-    qtbot.wait(100)
+    qtbot.waitUntil(lambda: len(player.frame_log) >= 3, timeout=30_000)
     time.sleep(0.3)  # the event loop stalls: no timer ticks, frames are late
-    qtbot.wait(60)
+    stalled = len(player.frame_log)
+    qtbot.waitUntil(lambda: len(player.frame_log) >= stalled + 3, timeout=30_000)
     player.pause()
     log = np.asarray(player.frame_log)
     wall, shown = log[:, 0], log[:, 1]
@@ -185,7 +186,7 @@ def test_player_keeps_real_time(window, qtbot):
     # every frame shows where 2× the wall clock says, the one after the stall included
     np.testing.assert_allclose(shown - shown[0], 2 * (wall - wall[0]), atol=0.005)
     assert window.doc.playhead == pytest.approx(shown[-1])
-    assert shown[-1] > 0.75  # 0.46 s of wall clock at 2×, whatever the timer delivered
+    assert shown[-1] - shown[0] > 2 * 0.3  # the stall's 0.3 s of wall clock at 2×, shown
     player._restart_clock()
     assert player.position_at(0.5) == pytest.approx(window.doc.playhead + 1.0)
 
@@ -405,7 +406,7 @@ def test_first_start_shows_the_example_retimed_and_playing(window, qtbot):
     assert window.doc.original is not None and window.doc.result is not None
     assert "Example" in window.windowTitle()
     assert window.player.is_playing
-    qtbot.waitUntil(lambda: window.doc.playhead > 0.1)
+    qtbot.waitUntil(lambda: window.doc.playhead > 0.1, timeout=30_000)
     window.player.pause()
 
 

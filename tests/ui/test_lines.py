@@ -73,7 +73,7 @@ def test_a_grid_axis_keeps_the_bounds_pyqtgraph_measures_through_layout_changes(
 
     assert same()
     widget.resize(640, 220)  # the view and the axes move and grow
-    qtbot.waitUntil(lambda: plot.getViewBox().width() > 500)
+    qtbot.waitUntil(lambda: plot.getViewBox().width() > 500, timeout=30_000)
     assert same()
     plot.showGrid(x=False, y=False)  # without a grid the bounds are the axis's own
     assert same()

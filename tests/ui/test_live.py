@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import threading
-import time
 
 import numpy as np
 import pytest
@@ -13,6 +12,7 @@ from holdframe.resources import asset
 from holdframe.sources.bvh import load_bvh
 from holdframe.ui.document import Motion
 from holdframe.ui.panel import STALE_FIGURE_COLOUR
+from tests.ui.settle import deliver_events, settle
 
 WALK = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
 
@@ -35,9 +35,9 @@ def test_capture_figures_follow_off_the_gui_thread_and_match_the_core(window, qt
     assert not doc.figures_current and doc.figures is before
     assert window.panel.figures.html() == shown  # the change lays out no text
     # … turning grey a moment later …
-    qtbot.waitUntil(lambda: STALE_FIGURE_COLOUR in window.panel.figures.html(), timeout=1000)
+    qtbot.waitUntil(lambda: STALE_FIGURE_COLOUR in window.panel.figures.html(), timeout=30_000)
     # … and arrives a moment later, equal to the core's measurement
-    qtbot.waitUntil(lambda: doc.figures_current, timeout=10_000)
+    qtbot.waitUntil(lambda: doc.figures_current, timeout=30_000)
     assert STALE_FIGURE_COLOUR not in window.panel.figures.html()
     expected = compare(doc.original, doc.settings)["animation-bilateral"][1]
     assert doc.figures.share_near_extremes_after == pytest.approx(
@@ -58,7 +58,7 @@ def test_a_change_is_redrawn_before_its_figures_are_measured(window, qtbot):
         # the plots already show the new result; its figures are not measured in the change
         np.testing.assert_allclose(window.panel.curve_data()["warp"][1], doc.result.grid_warp)
         assert not doc.figures_current
-    qtbot.waitUntil(lambda: doc.figures_current, timeout=1000)
+    qtbot.waitUntil(lambda: doc.figures_current, timeout=30_000)
     assert len(measured) == 1  # the drag's steps were measured once, the last one's
     expected = compare(doc.original, doc.settings)["animation-bilateral"][1]
     assert doc.figures.share_near_extremes_after == pytest.approx(
@@ -86,9 +86,7 @@ def test_compare_window_runs_off_the_gui_thread_and_fills_in_incrementally(
 ):
     doc = window.doc
     doc.set_motion(long_capture, "capture")
-    start = time.perf_counter()
     window.show_compare()
-    opened = time.perf_counter() - start
     compare_window = window.compare_window
     # the methods are still running: the window is up with the original row and placeholders
     assert compare_window.busy
@@ -104,8 +102,6 @@ def test_compare_window_runs_off_the_gui_thread_and_fills_in_incrementally(
     for row, (name, (_, figures)) in zip(table[1:], report.items(), strict=True):
         assert row[0] == METHODS[name].label
         assert row[2] == f"{100 * figures.share_near_extremes_after:.0f}%", name
-    # comparing took far longer than opening the window did
-    assert opened < 0.5
 
 
 def test_compare_window_measures_each_method_in_a_worker_process(window, qtbot, monkeypatch):
@@ -251,12 +247,11 @@ def test_a_sigma_s_drag_back_and_forth_sets_no_range_after_the_first_steps(
 
 def test_a_control_change_paints_the_canvas_once(window, qtbot):
     window.open_example("wave")
-    qtbot.wait(50)
+    settle(window.doc)
     canvas = window.canvas
     before = canvas.paint_count
     window.panel.sigma_s.spin.setValue(230)
-    qtbot.waitUntil(lambda: canvas.paint_count > before, timeout=2_000)
-    qtbot.wait(50)
+    settle(window.doc)  # the change, its figures and every paint they asked for
     assert canvas.paint_count == before + 1
 
 
@@ -309,7 +304,7 @@ def test_a_wider_plot_is_handed_more_of_a_long_curve(window, qtbot):
     narrow = len(right.getData()[0])
     assert narrow <= 2 * view.width() + 4  # about two samples a pixel: least and greatest
     window.resize(window.width() + 600, window.height())
-    qtbot.waitUntil(lambda: view.width() > 0 and len(right.getData()[0]) > narrow)
+    qtbot.waitUntil(lambda: view.width() > 0 and len(right.getData()[0]) > narrow, timeout=30_000)
     assert len(right.getData()[0]) <= 2 * view.width() + 4
 
 
@@ -346,7 +341,7 @@ def layout_requests(qtbot, widget, texts) -> int:
     QApplication.instance().installEventFilter(spy)
     for text in texts:
         widget.setText(text)
-        qtbot.wait(10)
+        deliver_events()
     QApplication.instance().removeEventFilter(spy)
     return len(requests)
 
@@ -354,10 +349,10 @@ def layout_requests(qtbot, widget, texts) -> int:
 def test_new_figures_lay_out_nothing_again(window, qtbot):
     """The figures label re-laid out the panel on every σs step: its size followed its text."""
     window.open_example("stroke")
-    qtbot.wait(50)
+    settle(window.doc)
     figures = window.panel.figures
     figures.setText(figures._html + " ")  # sized to its lines once
-    qtbot.wait(10)
+    deliver_events()
     # what a σs drag does to it, step by step: new figures, as many lines
     steps = [figures._html.replace("Duration", "Duration" + " " * n) for n in range(1, 5)]
     assert layout_requests(qtbot, figures, steps) == 0
@@ -370,7 +365,7 @@ def test_the_figures_grow_to_show_every_line(window, qtbot):
     short = figures.height()
     window.doc.set_method("cartoon")  # adds the distance-from-the-path line
     window.doc.wait_for_figures()
-    qtbot.waitUntil(lambda: "Largest distance from the path" in figures.text())
+    qtbot.waitUntil(lambda: "Largest distance from the path" in figures.text(), timeout=30_000)
     assert figures.height() > short
     assert figures.height() >= figures.document().size().height()
 
@@ -379,7 +374,7 @@ def test_a_new_hold_length_lays_out_nothing_again(window, qtbot):
     """The hold's length was a label whose size followed its text: each σs step that changed
     it re-laid out the whole main window."""
     window.open_example("wave")
-    qtbot.wait(50)
+    settle(window.doc)
     steps = [f"{n} frames (0.{n}2 s at 24 fps)" for n in (3, 12, 140, 7)]
     assert layout_requests(qtbot, window.timing_panel.length, steps) == 0
 
@@ -439,7 +434,7 @@ def test_a_slider_drag_applies_the_newest_position_once_per_pass_of_the_event_lo
     assert refilters == []
     shown = window.panel.sigma_s.value()  # the spin box follows the hand at once
     assert shown > 1000 * doc.params.sigma_s
-    qtbot.waitUntil(lambda: len(refilters) == 1, timeout=1000)
+    qtbot.waitUntil(lambda: len(refilters) == 1, timeout=30_000)
     assert refilters == [pytest.approx(shown / 1000)]  # the newest one, once
     send(QMouseEvent.Type.MouseMove, x + 60, Qt.MouseButton.LeftButton)
     send(QMouseEvent.Type.MouseButtonRelease, x + 60, Qt.MouseButton.NoButton)

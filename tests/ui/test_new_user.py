@@ -181,7 +181,7 @@ def cut_off(window) -> list[str]:
 def test_nothing_is_cut_off(window, qtbot, kind, size):
     show_kind(window, qtbot, kind)
     window.resize(*size)
-    qtbot.waitUntil(lambda: window.size().toTuple() == size, timeout=2000)
+    qtbot.waitUntil(lambda: window.size().toTuple() == size, timeout=30_000)
     QApplication.processEvents()
     assert cut_off(window) == []
     # the canvas keeps a useful size, and the plots show their Result column

@@ -320,7 +320,7 @@ def test_the_warp_plot_marks_each_hold_where_the_warp_rests(window):
 def test_the_hold_markers_are_painted_where_their_holds_are(window, qtbot):
     two_pause_stroke(window)
     panel = window.panel
-    qtbot.waitUntil(lambda: panel.plots.paint_count > 0)
+    qtbot.waitUntil(lambda: panel.plots.paint_count > 0, timeout=30_000)
     image = panel.plots.grab().toImage()
     x, y = window.hold_plot_markers.data()
     assert len(x) >= 2
