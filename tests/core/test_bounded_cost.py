@@ -1,12 +1,30 @@
 """Bounded cost of the figures (issue 11): exact distances, near-linear time, bounded memory."""
 
-import time
 import tracemalloc
 
 import numpy as np
 import pytest
 
+from holdframe.core import metrics
 from holdframe.core.metrics import distance_to_path
+
+#: Near-linear: at most this many point–segment distances per point and path vertex (all
+#: pairs, quadratic, would be thousands).
+PAIRS_PER_SAMPLE = 25
+
+
+@pytest.fixture
+def pairs(monkeypatch):
+    """The number of point–segment distances measured (the search's work, on any machine)."""
+    counted = [0]
+    real = metrics._pair_distances
+
+    def counting(points, sa, sab, p_rows, s_rows):
+        counted[0] += len(p_rows)
+        return real(points, sa, sab, p_rows, s_rows)
+
+    monkeypatch.setattr(metrics, "_pair_distances", counting)
+    return counted
 
 
 def brute_force(points, path):
@@ -39,38 +57,33 @@ def test_distance_to_path_is_exact_on_mixed_paths(seed):
     ],
     ids=["far-outlier", "zero-length-segments"],
 )
-def test_degenerate_paths_cost_little_memory_and_time(path):
+def test_degenerate_paths_cost_little_memory_and_time(path, pairs):
     points = path + np.array([0.5, -0.5])
     tracemalloc.start()
-    started = time.process_time()
     got = distance_to_path(points, path)
-    took = time.process_time() - started
     peak = tracemalloc.get_traced_memory()[1]
     tracemalloc.stop()
-    assert took < 2.0 and peak < 200 * 2**20
+    assert pairs[0] <= PAIRS_PER_SAMPLE * (len(points) + len(path)) and peak < 200 * 2**20
     sample = np.random.default_rng(0).integers(0, len(points), 50)
     np.testing.assert_allclose(got[sample], brute_force(points[sample], path), rtol=1e-9)
 
 
-def test_distance_to_path_on_1e5_samples_is_near_linear():
+def test_distance_to_path_on_1e5_samples_is_near_linear(pairs):
     # a long wandering stroke at 120 Hz (14 minutes), and a result that leaves it by a few px
     rng = np.random.default_rng(2)
     heading = np.cumsum(rng.normal(0, 0.05, 100_000))
     path = np.cumsum(np.c_[np.cos(heading), np.sin(heading)] * 2.0, axis=0)
     moved = path + rng.normal(size=path.shape) * 3
-    started = time.process_time()
-    for _ in range(4):  # one per method of a comparison
-        got = distance_to_path(moved, path)
-    assert time.process_time() - started < 5.0
+    got = distance_to_path(moved, path)
+    assert pairs[0] <= PAIRS_PER_SAMPLE * (len(moved) + len(path))
     sample = np.random.default_rng(0).integers(0, len(moved), 30)
     np.testing.assert_allclose(got[sample], brute_force(moved[sample], path), rtol=1e-9)
 
 
-def test_distance_to_path_in_50_dimensions():
+def test_distance_to_path_in_50_dimensions(pairs):
     walk = np.cumsum(np.random.default_rng(0).normal(size=(20_000, 50)), axis=0)
     moved = walk + np.random.default_rng(1).normal(size=walk.shape) * 0.3
-    started = time.process_time()
     got = distance_to_path(moved, walk)
-    assert time.process_time() - started < 5.0
+    assert pairs[0] <= PAIRS_PER_SAMPLE * (len(moved) + len(walk))
     sample = np.random.default_rng(0).integers(0, len(moved), 20)
     np.testing.assert_allclose(got[sample], brute_force(moved[sample], walk), rtol=1e-9)
