@@ -12,6 +12,8 @@ squashes its sprite (``--orient``, ``--squash``: the file's ``retimed.deform``),
 an empty keyed with the location, the squash axis (rotation) and the squash (scale sx along its
 local X, 1 / sx along Z), and a sphere ("NAME body") its child keyed with the rest of the turn
 (angle − axis): their product is Holdframe's map R(axis) · diag(sx, 1/sx) · R(angle − axis).
+A track whose look has a PNG sprite is a textured plane showing it (alpha kept) at its size,
+its anchor on the path; an SVG sprite is the disc (Blender reads no SVG pictures).
 A scene (version 2) makes one
 object per visible track, named after it, each at its offset on the one timeline (held at its
 first and last pose outside it); a capture track is left out (export it as BVH with
@@ -238,10 +240,10 @@ def import_timed_path(path: str, fps: float | None, scale: float):
     scene = bpy.context.scene
     _set_rate(scene, rate)
     scene.frame_start, scene.frame_end = 1, len(tracks[0][2])
-    return [_import_track(name, data, frames, scale) for name, data, frames in tracks]
+    return [_import_track(name, data, frames, scale, path) for name, data, frames in tracks]
 
 
-def _import_track(name: str, data: dict, frames: list, scale: float):
+def _import_track(name: str, data: dict, frames: list, scale: float, source: str):
     import bpy
 
     deformed = bool((data.get("retimed") or {}).get("deform"))  # checked by _motion
@@ -249,9 +251,15 @@ def _import_track(name: str, data: dict, frames: list, scale: float):
     rigid = data.get("units", {}).get("pose") == "rigid-2d" and width == 3
     angle_scale = float(data.get("rigid_body", {}).get("angle_scale", 30.0)) if rigid else 1.0
     angle_scale = angle_scale or 1.0
-    size = float((data.get("look") or {}).get("size", 24.0))
-    bpy.ops.mesh.primitive_uv_sphere_add(radius=size / 2 * scale)
-    body = obj = bpy.context.active_object
+    look = data.get("look") or {}
+    size = float(look.get("size", 24.0))
+    picture = _sprite_file(name, look, source)
+    if picture is None:
+        bpy.ops.mesh.primitive_uv_sphere_add(radius=size / 2 * scale)
+        body = obj = bpy.context.active_object
+    else:
+        anchor = look.get("anchor") or (0.5, 0.5)
+        body = obj = _textured_plane(name, picture, size, anchor, scale)
     if deformed:  # the squash on an empty, the rest of the turn on the sphere, its child
         bpy.ops.object.empty_add(type="PLAIN_AXES")
         obj = bpy.context.active_object
@@ -280,6 +288,69 @@ def _import_track(name: str, data: dict, frames: list, scale: float):
             for i, key in enumerate(points):
                 nxt = points[i + 1].co[1] if i + 1 < len(points) else None
                 key.interpolation = "CONSTANT" if nxt == key.co[1] else "LINEAR"
+    return obj
+
+
+def _sprite_file(name: str, look: dict, source: str) -> str | None:
+    """The track's sprite as a PNG file Blender can texture a plane with (a relative name is
+    looked up beside ``source``, then in the working folder), or None for the disc (an SVG or
+    a picture that is gone: said in one line)."""
+    import os
+
+    sprite = look.get("sprite")
+    if not isinstance(sprite, str) or not sprite:
+        return None
+    candidates = [sprite] if os.path.isabs(sprite) else [
+        os.path.join(os.path.dirname(os.path.abspath(source)), sprite),
+        os.path.abspath(sprite),
+    ]  # fmt: skip
+    for candidate in candidates:
+        try:
+            with open(candidate, "rb") as fh:
+                head = fh.read(8)
+        except OSError:
+            continue
+        if head == b"\x89PNG\r\n\x1a\n":
+            return candidate
+        print(f"holdframe: {name}: {sprite} is not a PNG; Blender draws it as the disc")
+        return None
+    print(f"holdframe: {name}: cannot read the sprite {sprite}; Blender draws it as the disc")
+    return None
+
+
+def _textured_plane(name: str, picture: str, size: float, anchor, scale: float):
+    """A plane on the front (XZ) plane showing the PNG ``picture`` (its alpha kept), its larger
+    side ``size`` sheet px, the ``anchor`` (fractions of width and height from its top left) at
+    the object's origin, as Holdframe places the sprite on the path."""
+    import bpy
+
+    image = bpy.data.images.load(picture, check_existing=True)
+    w_px, h_px = image.size
+    k = size / max(w_px, h_px, 1)
+    w, h = w_px * k * scale, h_px * k * scale
+    ax, ay = float(anchor[0]), float(anchor[1])
+    corners = [(0.0, 1.0), (1.0, 1.0), (1.0, 0.0), (0.0, 0.0)]  # (u, v from the top)
+    verts = [((u - ax) * w, 0.0, -(v - ay) * h) for u, v in corners]
+    mesh = bpy.data.meshes.new(f"{name} sprite")
+    mesh.from_pydata(verts, [], [(0, 1, 2, 3)])
+    uv = mesh.uv_layers.new(name="UVMap")
+    for loop in mesh.loops:
+        u, v = corners[loop.vertex_index]
+        uv.data[loop.index].uv = (u, 1.0 - v)
+    material = bpy.data.materials.new(f"{name} sprite")
+    material.use_nodes = True
+    material.blend_method = "BLEND"
+    nodes = material.node_tree.nodes
+    shader = nodes.get("Principled BSDF")
+    texture = nodes.new("ShaderNodeTexImage")
+    texture.image = image
+    links = material.node_tree.links
+    links.new(texture.outputs["Color"], shader.inputs["Base Color"])
+    links.new(texture.outputs["Alpha"], shader.inputs["Alpha"])
+    mesh.materials.append(material)
+    obj = bpy.data.objects.new(name, mesh)
+    bpy.context.collection.objects.link(obj)
+    bpy.context.view_layer.objects.active = obj
     return obj
 
 
@@ -338,6 +409,12 @@ def _evaluated(obj) -> list[dict]:
                 "xz": [[m[0][0], m[0][2]], [m[2][0], m[2][2]]],
             }
         )
+        if shape.type == "MESH" and len(shape.data.vertices) == 4:  # a sprite's plane
+            rows[-1]["corners"] = [list(m @ v.co) for v in shape.data.vertices]
+            texture = next(
+                n for n in shape.active_material.node_tree.nodes if n.type == "TEX_IMAGE"
+            )
+            rows[-1]["image"] = [texture.image.filepath, *texture.image.size]
     return rows
 
 

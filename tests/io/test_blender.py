@@ -4,6 +4,7 @@ positions against the retimed motion. Marked `blender`: `pytest -m blender` runs
 from __future__ import annotations
 
 import json
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -23,6 +24,8 @@ SCALE = 0.01  # m per px, the tool's default
 def _blender(path: Path, tmp_path: Path) -> dict:
     exe = shutil.which("blender")
     if exe is None:
+        if os.environ.get("CI"):
+            pytest.fail("blender is not installed (.ci/run installs it)")
         pytest.skip("blender is not installed (Debian: apt-get install blender)")
     dump = tmp_path / f"{path.stem}-blender.json"
     run = subprocess.run(
@@ -102,3 +105,39 @@ def test_squash_and_orient_import_as_scale_and_rotation_keys(cases, tmp_path):
     flip = np.diag([1.0, -1.0])  # sheet (x, y down) is Blender's (x, −z)
     drawn = np.asarray([flip @ np.asarray(f["xz"]) @ flip for f in got["frames"]])
     np.testing.assert_allclose(drawn, want, atol=0.01)
+
+
+@pytest.mark.parametrize("deform", [[], ["--orient", "--squash", "1"]], ids=["plain", "squashed"])
+def test_a_png_sprite_imports_as_a_textured_plane_placed_as_holdframe_places_it(
+    cases, tmp_path, deform
+):
+    """The plane shows the picture at its size, its anchor on the path, through the file's pose
+    (R(axis) · diag(sx, 1/sx) · R(angle − axis)) at every frame."""
+    from PIL import Image
+
+    from holdframe.core.deform import Pose
+
+    picture = tmp_path / "ship.png"
+    Image.new("RGBA", (40, 20), (200, 40, 40, 255)).save(picture)
+    path = tmp_path / "sprite.json"
+    options = ["--fps", "24", "--sprite", str(picture), *deform]
+    assert main(["retime", str(cases["sketch"].source), "-o", str(path), *options]) == 0
+    data = json.loads(path.read_text())
+    data["look"]["anchor"], data["look"]["size"] = [0.25, 0.75], 30.0
+    path.write_text(json.dumps(data))
+    got = _blender(path, tmp_path)
+    frames = got["frames"]
+    assert frames[0]["image"] == [str(picture), 40, 20]
+    w, h = 30.0, 15.0  # the larger side at the look's size, the picture's proportions
+    local = np.array([[-0.25 * w, 0.25 * h], [0.75 * w, 0.25 * h], [0.75 * w, -0.75 * h],
+                      [-0.25 * w, -0.75 * h]])  # fmt: skip
+    if deform:
+        d = data["retimed"]["deform"]
+        sx = np.asarray(d["sx"])
+        maps = Pose(np.asarray(d["angle"]), np.asarray(d["axis"]), sx, 1 / sx).matrix()
+    else:
+        maps = np.broadcast_to(np.eye(2), (len(frames), 2, 2))
+    want = cases["sketch"].xy[:, None, :] + np.einsum("kij,cj->kci", maps, local)
+    corners = np.asarray([f["corners"] for f in frames])  # Blender metres on the XZ plane
+    drawn = np.stack([corners[..., 0], -corners[..., 2]], axis=-1) / SCALE
+    np.testing.assert_allclose(drawn, want, atol=0.05)
