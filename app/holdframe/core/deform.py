@@ -39,7 +39,6 @@ from typing import Any, Protocol
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.ndimage import gaussian_filter1d
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import SQUASH_MAX, SQUASH_MIN
@@ -274,6 +273,8 @@ def deformation(
         return Deformation(out.t, out.travel, out.axis, out.stretch, orient, own_angle)
     xy = poses[:, :2]
     sigma = SMOOTH_FRAMES / fps / h  # samples
+    from scipy.ndimage import gaussian_filter1d  # on first need: a slow import
+
     v = gaussian_filter1d(np.gradient(xy, h, axis=0), sigma, axis=0, mode="nearest",
                           truncate=TRUNCATE)  # fmt: skip
     speed = np.hypot(v[:, 0], v[:, 1])

@@ -10,12 +10,15 @@ import itertools
 import math
 import weakref
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
-from scipy.ndimage import median_filter, uniform_filter1d
-from scipy.spatial import cKDTree
 
+from holdframe.core.peaks import find_peaks, uniform_filter_nearest
 from holdframe.core.trajectory import FloatArray, Trajectory
+
+if TYPE_CHECKING:
+    from scipy.spatial import cKDTree
 
 #: Samples per second used to measure shares of time.
 MEASURE_RATE = 240.0
@@ -73,13 +76,11 @@ def _extreme_times(traj: Trajectory) -> FloatArray:
     speed = np.linalg.norm(np.gradient(pts, grid, axis=0), axis=1)
     rate = (len(grid) - 1) / traj.duration
     size = min(max(3, int(0.1 * rate)), len(grid))
-    smooth = uniform_filter1d(speed, size=size, mode="nearest")
+    smooth = uniform_filter_nearest(speed, size)
     moving = smooth[smooth > 0.05 * smooth.mean()] if smooth.mean() > 0 else smooth
     typical = float(np.median(moving)) if moving.size else 0.0
-    from scipy.signal import find_peaks  # here: importing scipy.signal takes ~1 s
-
     apart = max(1, int(0.15 * rate))
-    minima, _ = find_peaks(-smooth, prominence=max(0.3 * typical, 1e-12), distance=apart)
+    minima = find_peaks(-smooth, prominence=max(0.3 * typical, 1e-12), distance=apart)
     idx = np.unique(np.r_[0, minima, _corners(pts, rate, typical, apart), len(grid) - 1])
     if len(idx) > 2:  # a corner right beside a speed minimum is the same extreme
         keep = np.r_[True, np.diff(idx) >= apart // 2]
@@ -90,8 +91,6 @@ def _extreme_times(traj: Trajectory) -> FloatArray:
 
 def _corners(pts: FloatArray, rate: float, typical: float, apart: int) -> FloatArray:
     """Grid indices where the direction of motion turns sharply while moving."""
-    from scipy.signal import find_peaks
-
     reach = max(1, int(CORNER_SECONDS * rate))
     if len(pts) <= 2 * reach + 2 or typical <= 0:
         return np.zeros(0, dtype=int)
@@ -103,7 +102,7 @@ def _corners(pts: FloatArray, rate: float, typical: float, apart: int) -> FloatA
     cos = np.einsum("ij,ij->i", before, after) / np.maximum(nb * na, 1e-300)
     turn = np.where(moving, 1.0 - cos, 0.0)  # 0 straight on, 2 straight back
     threshold = 1.0 - math.cos(math.radians(CORNER_DEGREES))
-    peaks, _ = find_peaks(turn, height=threshold, distance=apart)
+    peaks = find_peaks(turn, height=threshold, distance=apart)
     return peaks + reach
 
 
@@ -126,7 +125,14 @@ def share_near(
 ) -> float:
     """Share of time (0..1) that ``traj`` spends within ``radius`` of any of ``poses``."""
     _, pts = sampled or _sampled(traj)
-    return float(np.mean(_within(cKDTree(poses), pts, radius * (1 + 1e-12))))
+    return float(np.mean(_within(_kd_tree(poses), pts, radius * (1 + 1e-12))))
+
+
+def _kd_tree(points: FloatArray) -> cKDTree:
+    """scipy's k-d tree of ``points`` (scipy.spatial imported on first need: a slow import)."""
+    from scipy.spatial import cKDTree
+
+    return cKDTree(points)
 
 
 #: `_within` measures every this many samples exactly; the path between bounds the rest.
@@ -229,6 +235,8 @@ def speed_spikes(traj: Trajectory) -> float:
     speed = np.linalg.norm(np.diff(traj.at(t), axis=0), axis=1) / np.diff(t)
     rate = (count - 1) / traj.duration
     half = min(max(1, round(SPIKE_WINDOW * rate)), len(speed))
+    from scipy.ndimage import median_filter  # on first need: a slow import
+
     local = median_filter(speed, size=2 * half + 1, mode="nearest")
     # near the ends the window holds only the frames there are: padding it with the first
     # (last) frame's speed counted a start from rest as ±0.25 s of rest, so every frame of the
@@ -291,7 +299,7 @@ class PathIndex:
         self.sa, self.sab = sa[keep], sab[keep]
         del sa, sab
         mids = self.sa + self.sab / 2
-        self.mids = cKDTree(mids)
+        self.mids = _kd_tree(mids)
         half = np.linalg.norm(self.sab, axis=1) / 2
         top = float(half.max())
         self.groups: list[tuple[np.ndarray, float, cKDTree]] = []
@@ -309,7 +317,7 @@ class PathIndex:
             return
         for g in groups:
             members = np.flatnonzero(group == g)
-            self.groups.append((members, float(half[members].max()), cKDTree(mids[members])))
+            self.groups.append((members, float(half[members].max()), _kd_tree(mids[members])))
 
     def hint_bound(self, points: FloatArray, hint: np.ndarray) -> FloatArray:
         """Each point's distance to the segments ``hint[i] − 1 … hint[i] + 1`` of the path: an
