@@ -15,9 +15,6 @@ import numpy as np
 
 from holdframe.core.trajectory import FloatArray
 
-#: Peaks × offsets looked at together while finding how far each peak's bases reach.
-SEARCH_ELEMENTS = 1 << 18
-
 
 def uniform_filter_nearest(x: FloatArray, size: int) -> FloatArray:
     """The running mean of ``x`` over ``size`` samples, the ends continued by their first and
@@ -72,44 +69,77 @@ def select_by_distance(peaks: np.ndarray, priority: FloatArray, distance: float)
     return keep
 
 
-def _base_minimum(x: FloatArray, peaks: np.ndarray, step: int) -> FloatArray:
-    """For each peak, the least value from it (included) in direction ``step`` (−1 or +1) up to
-    the first sample that is not ≤ the peak's value, or the end of ``x``."""
-    n = len(x)
-    top = x[peaks]
-    low = top.copy()
-    pending = np.arange(len(peaks))
-    start = peaks.copy()  # the next sample to look at is start + step
-    width = 64
-    while pending.size:
-        width = min(width, n)
-        rows = max(1, SEARCH_ELEMENTS // width)
-        still = []
-        for a in range(0, pending.size, rows):
-            group = pending[a : a + rows]
-            idx = start[group, None] + step * np.arange(1, width + 1)
-            outside = (idx < 0) | (idx >= n)
-            values = x[np.clip(idx, 0, n - 1)]
-            stop = outside | ~(values <= top[group, None])
-            stopped = stop.any(axis=1)
-            first = np.where(stopped, stop.argmax(axis=1), width)
-            before = np.arange(width) < first[:, None]
-            low[group] = np.minimum(low[group], np.where(before, values, np.inf).min(axis=1))
-            start[group] += step * width
-            still.append(group[~stopped])
-        pending = np.concatenate(still) if still else pending[:0]
-        width *= 4
-    return low
+def _pyramid(values: FloatArray, fill: float, op: np.ufunc) -> list[FloatArray]:
+    """``values`` padded with ``fill`` to a power of two, then ``op`` of pairs, level by level:
+    level j, element i covers the samples [i·2^j, (i + 1)·2^j)."""
+    size = 1 << max(1, (len(values) - 1).bit_length())
+    base = np.full(size, fill)
+    base[: len(values)] = values
+    levels = [base]
+    while len(levels[-1]) > 1:
+        below = levels[-1]
+        levels.append(op(below[0::2], below[1::2]))
+    return levels
+
+
+def _last_above(highest: list[FloatArray], before: np.ndarray, value: FloatArray) -> np.ndarray:
+    """For each i, the last index j < ``before[i]`` whose sample exceeds ``value[i]``, or −1,
+    from the pyramid of maxima ``highest``: every query walks up and down the pyramid in
+    O(log N), all queries together."""
+    pos = before.copy()
+    node = np.full(len(pos), -1)
+    level = np.full(len(pos), -1)
+    found = np.zeros(len(pos), dtype=bool)
+    for j, maxima in enumerate(highest[:-1]):
+        # the aligned block of 2^j samples that ends at pos, where pos has bit j set
+        here = (((pos >> j) & 1) == 1) & ~found
+        block = (pos >> j) - 1
+        hit = here & (maxima[np.where(here, block, 0)] > value)
+        node[hit], level[hit] = block[hit], j
+        found |= hit
+        pos = np.where(here & ~hit, pos - (1 << j), pos)
+    for j in range(len(highest) - 2, 0, -1):  # down into each block found: its last sample above
+        down = level == j
+        if down.any():
+            right = 2 * node[down] + 1
+            node[down] = np.where(highest[j - 1][right] > value[down], right, right - 1)
+            level[down] = j - 1
+    return np.where(found, node, -1)
+
+
+def _range_min(lowest: list[FloatArray], lo: np.ndarray, hi: np.ndarray) -> FloatArray:
+    """The least sample in [lo[i], hi[i]) for each i (hi > lo), from the pyramid of minima."""
+    out = np.full(len(lo), np.inf)
+    lo, hi = lo.copy(), hi.copy()
+    for minima in lowest:
+        open_ = lo < hi
+        if not open_.any():
+            break
+        left = open_ & ((lo & 1) == 1)
+        out[left] = np.minimum(out[left], minima[lo[left]])
+        lo = np.where(left, lo + 1, lo)
+        right = open_ & ((hi & 1) == 1) & (lo < hi)
+        out[right] = np.minimum(out[right], minima[hi[right] - 1])
+        hi = np.where(right, hi - 1, hi)
+        lo, hi = lo >> 1, hi >> 1
+    return out
 
 
 def prominences(x: FloatArray, peaks: np.ndarray) -> FloatArray:
     """How far each peak rises above the higher of its two bases: the least values on either
-    side before the signal climbs above the peak (scipy's `peak_prominences` without a window)."""
+    side before the signal climbs above the peak (scipy's `peak_prominences` without a window),
+    in O((N + peaks) log N)."""
     if peaks.size == 0:
         return np.zeros(0)
-    left = _base_minimum(x, peaks, -1)
-    right = _base_minimum(x, peaks, 1)
-    return x[peaks] - np.maximum(left, right)
+    n = len(x)
+    top = x[peaks]
+    stops = np.where(np.isnan(x), np.inf, x)  # a NaN ends a base's reach as a higher sample
+    left_stop = _last_above(_pyramid(stops, -np.inf, np.maximum), peaks, top)
+    right_stop = _last_above(_pyramid(stops[::-1], -np.inf, np.maximum), n - 1 - peaks, top)
+    lowest = _pyramid(x, np.inf, np.minimum)
+    left = _range_min(lowest, left_stop + 1, peaks + 1)
+    right = _range_min(lowest, peaks, np.where(right_stop < 0, n, n - 1 - right_stop))
+    return top - np.maximum(left, right)
 
 
 def find_peaks(
