@@ -10,12 +10,14 @@ vectorised over the samples with a loop over the offsets (mirrored ends, both ta
 computed as they come, σv as Holdframe's automatic one), write t' with json. Holdframe does
 more (its own σv, point-reflected and path-gated ends, the shaping stage, a file that keeps
 the original, validation of every number) and must still be quicker. The stages of one
-in-process retime (imports, read, filter, write) are printed beside it.
+in-process retime (imports, read, filter, write) are printed beside it. Holdframe's modules
+are byte-compiled first, as an installed package's are.
 """
 
 from __future__ import annotations
 
 import argparse
+import compileall
 import json
 import shutil
 import statistics
@@ -26,6 +28,8 @@ import time
 from pathlib import Path
 
 import numpy as np
+
+import holdframe
 
 BASELINE = r"""
 import json, math, sys
@@ -80,7 +84,7 @@ print(imported - start, read - imported, filtered - read, written - filtered)
 """
 
 
-def holdframe() -> list[str]:
+def holdframe_command() -> list[str]:
     exe = shutil.which("holdframe")
     return [exe] if exe else [sys.executable, "-m", "holdframe"]
 
@@ -112,11 +116,14 @@ def main() -> None:
     parser.add_argument("--json", action="store_true", help="print the figures as JSON")
     args = parser.parse_args()
     sigma = repr(args.sigma_s)
+    # bytecode as an installed package has it (pip compiles it; PYTHONDONTWRITEBYTECODE, set
+    # on this project's machines, would otherwise make every run compile every module)
+    compileall.compile_dir(Path(holdframe.__file__).parent, quiet=1)
     with tempfile.TemporaryDirectory() as tmp:
         src, out, ref = Path(tmp, "in.json"), Path(tmp, "out.json"), Path(tmp, "ref.json")
         write_input(src, args.samples)
         baseline_cmd = [sys.executable, "-c", BASELINE, str(src), str(ref), sigma]
-        retime_cmd = [*holdframe(), "retime", str(src), "-o", str(out), "--sigma-s", sigma]
+        retime_cmd = [*holdframe_command(), "retime", str(src), "-o", str(out), "--sigma-s", sigma]
         wall(baseline_cmd), wall(retime_cmd)  # warm the file cache and the bytecode
         base, ours = [], []
         for _ in range(args.repeat):

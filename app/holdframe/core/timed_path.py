@@ -93,8 +93,11 @@ def _parse_int(text: str) -> int:
 def parse_json_text(text: str, source: str = "input") -> Any:
     """Parse JSON text, turning syntax errors into one-line `HoldframeError`s.
 
-    The standard library's parser, not orjson's: on a 10⁶-sample file orjson's objects take
-    40 % more memory (376 against 270 MiB), and reading is not what a retime waits for.
+    Texts up to `FAST_PARSE_MAX_CHARS` are parsed by orjson (3× faster: 13 against 40 ms on a
+    50,000-sample file) when it reads them as the standard library would; anything else — a
+    larger file (on a 10⁶-sample file orjson's objects take 40 % more memory, 376 against
+    270 MiB), any error, an integer of 20 or more digits (orjson reads those as floats) — goes
+    through the standard library's parser, so values and messages are the same either way.
     """
     # what the parse will allocate, bounded before it does: every value but the first in a list
     # or object follows a comma, and every list or object opens with a bracket
@@ -107,6 +110,9 @@ def parse_json_text(text: str, source: str = "input") -> Any:
     collecting = gc.isenabled()
     gc.disable()  # parsing makes no cycles; a collection per 700 lists made it 7× slower
     try:
+        fast = _orjson_parse(text)
+        if fast is not _UNPARSED:
+            return fast
         return json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
     except HoldframeError as exc:
         raise HoldframeError(f"{source}: {exc}") from None
@@ -119,6 +125,24 @@ def parse_json_text(text: str, source: str = "input") -> Any:
     finally:
         if collecting:
             gc.enable()
+
+
+#: Longest text (characters) parsed by orjson; longer ones by the standard library (memory).
+FAST_PARSE_MAX_CHARS = 16 * 2**20
+_UNPARSED = object()
+_DIGITS_TO_ZERO = str.maketrans("123456789", "000000000")
+
+
+def _orjson_parse(text: str) -> Any:
+    """orjson's parse of ``text`` where it equals the standard library's, else `_UNPARSED`."""
+    if len(text) > FAST_PARSE_MAX_CHARS or "0" * 20 in text.translate(_DIGITS_TO_ZERO):
+        return _UNPARSED
+    import orjson  # on first need
+
+    try:
+        return orjson.loads(text)
+    except orjson.JSONDecodeError:  # the standard library's parser names what is wrong
+        return _UNPARSED
 
 
 def read_text(path: str | Path) -> str:
@@ -180,8 +204,8 @@ def _fast_numbers(value: list, ndim: int) -> FloatArray | None:
         return None
     if arr.ndim != ndim or arr.dtype.kind not in "iuf" or arr.size == 0:
         return None
-    flat = value if ndim == 1 else (v for row in value for v in row)
-    if any(v is True or v is False for v in flat):
+    flat = value if ndim == 1 else itertools.chain.from_iterable(value)
+    if bool in set(map(type, flat)):
         return None
     return arr.astype(np.float64, copy=False)
 

@@ -1,0 +1,81 @@
+"""Reading a timed path fast (orjson) gives what the standard library's parser gives: the same
+values of the same types, and the same one-line errors."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from holdframe.core.errors import HoldframeError
+from holdframe.core.timed_path import (
+    _UNPARSED,
+    FAST_PARSE_MAX_CHARS,
+    _fast_numbers,
+    _orjson_parse,
+    parse_json_text,
+)
+
+json_values = st.recursive(
+    st.none()
+    | st.booleans()
+    | st.integers(-(2**70), 2**70)  # beyond 64 bits too: orjson would read those as floats
+    | st.floats(allow_nan=False, allow_infinity=False)
+    | st.text(max_size=8),
+    lambda inner: st.lists(inner, max_size=6) | st.dictionaries(st.text(max_size=4), inner),
+    max_leaves=40,
+)
+
+
+def same(a, b) -> bool:
+    """Equal values of equal types, all the way down (1 and 1.0 and True differ)."""
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, dict):
+        return list(a) == list(b) and all(same(a[k], b[k]) for k in a)
+    if isinstance(a, list):
+        return len(a) == len(b) and all(same(x, y) for x, y in zip(a, b, strict=True))
+    if isinstance(a, float):
+        return a == b and math.copysign(1, a) == math.copysign(1, b)
+    return a == b
+
+
+@settings(max_examples=300, deadline=None)
+@given(json_values)
+def test_parse_is_the_standard_librarys(value):
+    text = json.dumps(value)
+    assert same(parse_json_text(text), json.loads(text))
+
+
+def test_the_fast_parser_is_used_and_steps_aside_for_long_integers():
+    assert _orjson_parse('{"t": [0.0, 0.5]}') == {"t": [0.0, 0.5]}
+    assert _orjson_parse('{"version": 100000000000000000000000}') is _UNPARSED
+    assert parse_json_text('{"version": 100000000000000000000000}') == {"version": 10**23}
+    assert _orjson_parse(" " * (FAST_PARSE_MAX_CHARS + 1) + "1") is _UNPARSED
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ('{"t": [0, NaN]}', "NaN is not allowed"),
+        ('{"t": [1e400]}', None),  # read as infinity, refused later by the number checks
+        ('{"t": [0, 1', "not valid JSON"),
+        ('{"a": "\\ud800"}', None),
+        ("[" * 100_000 + "]" * 100_000, "nested too deeply"),
+    ],
+)
+def test_what_orjson_refuses_is_read_or_refused_as_before(text, expected):
+    if expected is None:
+        assert same(parse_json_text(text), json.loads(text))
+    else:
+        with pytest.raises(HoldframeError, match=expected):
+            parse_json_text(text)
+
+
+def test_booleans_in_number_lists_are_still_found():
+    assert _fast_numbers([0.0, True, 2.0], 1) is None
+    assert _fast_numbers([[0.0, 1.0], [False, 2.0]], 2) is None
+    assert _fast_numbers([[0.0, 1.0], [3, 2.0]], 2).tolist() == [[0.0, 1.0], [3.0, 2.0]]
