@@ -79,3 +79,33 @@ def test_booleans_in_number_lists_are_still_found():
     assert _fast_numbers([0.0, True, 2.0], 1) is None
     assert _fast_numbers([[0.0, 1.0], [False, 2.0]], 2) is None
     assert _fast_numbers([[0.0, 1.0], [3, 2.0]], 2).tolist() == [[0.0, 1.0], [3.0, 2.0]]
+
+
+def test_rows_read_straight_equal_what_numpy_reads():
+    rows = [[0.5, 1], [2, -3.25], [10**20, 0.0]]
+    assert _fast_numbers(rows, 2).tolist() == [[0.5, 1.0], [2.0, -3.25], [1e20, 0.0]]
+    assert _fast_numbers([(0.5, 1.0), (2.0, 3.0)], 2).tolist() == [[0.5, 1.0], [2.0, 3.0]]
+    assert _fast_numbers([[0.5, 1.0], [2.0]], 2) is None  # ragged: the caller names the row
+    assert _fast_numbers([[0.5, "1"], [2.0, 3.0]], 2) is None
+    assert _fast_numbers([1.0, 10**400], 1) is None  # beyond floats: named by the caller
+
+
+def test_a_version_1_file_converts_each_list_once(monkeypatch):
+    """A version-1 file is checked as itself and as the scene it upgrades to, reading each
+    list of numbers once; the scene is the same as read without the memo."""
+    from holdframe.core import timed_path
+    from holdframe.scene.file import scene_from_json
+
+    doc = {
+        "format": "holdframe.timed-path",
+        "version": 1,
+        "original": {"t": [0.0, 0.5, 1.0], "points": [[0.0, 0.0], [1.0, 2.0], [3.0, 1.0]]},
+    }
+    calls = []
+    plain = timed_path._plain_numbers
+    monkeypatch.setattr(
+        timed_path, "_plain_numbers", lambda v, n: calls.append(id(v)) or plain(v, n)
+    )
+    scene = scene_from_json(doc).scene
+    assert sorted(calls) == sorted({id(doc["original"]["t"]), id(doc["original"]["points"])})
+    assert scene.tracks[0].motion.trajectory.points.tolist() == doc["original"]["points"]

@@ -24,6 +24,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Iterator
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -195,9 +196,42 @@ def _require(obj: dict[str, Any], key: str, where: str) -> Any:
     return obj[key]
 
 
+#: Lists of numbers already converted while `same_lists_read_once` is open, by identity.
+_converted: ContextVar[dict[int, tuple[list, FloatArray]] | None] = ContextVar(
+    "converted", default=None
+)
+
+
+@contextlib.contextmanager
+def same_lists_read_once() -> Iterator[None]:
+    """Within: a list of numbers is converted and checked once, however often it is read (a
+    version-1 file is checked as itself, then as the track of the scene it upgrades to)."""
+    token = _converted.set({})
+    try:
+        yield
+    finally:
+        _converted.reset(token)
+
+
 def _fast_numbers(value: list, ndim: int) -> FloatArray | None:
     """``value`` as floats when it is plainly ``ndim``-D numbers (no bools); else None, and the
     caller's element-by-element check names what is wrong."""
+    known = _converted.get()
+    if known is not None:
+        seen = known.get(id(value))
+        if seen is not None and seen[0] is value and seen[1].ndim == ndim:
+            return seen[1].copy()  # each reader gets its own, as without the memo
+        arr = _plain_numbers(value, ndim)
+        if arr is not None:
+            known[id(value)] = (value, arr)  # the list is kept, so its id is not reused
+        return arr
+    return _plain_numbers(value, ndim)
+
+
+def _plain_numbers(value: list, ndim: int) -> FloatArray | None:
+    rows = _plain_rows(value, ndim)
+    if rows is not None:
+        return rows
     try:
         arr = np.array(value)
     except (ValueError, OverflowError):
@@ -208,6 +242,31 @@ def _fast_numbers(value: list, ndim: int) -> FloatArray | None:
     if bool in set(map(type, flat)):
         return None
     return arr.astype(np.float64, copy=False)
+
+
+def _plain_rows(value: list, ndim: int) -> FloatArray | None:
+    """`_plain_numbers` of JSON's lists — of numbers, or of rows of as many numbers — read
+    straight into an array (twice as fast as ``np.array`` discovering the shape); None for
+    anything else, which ``np.array`` then sorts out."""
+    if not value:
+        return None
+    if ndim == 1:
+        width = 1
+    else:
+        if ndim != 2 or set(map(type, value)) != {list}:
+            return None
+        widths = set(map(len, value))
+        if len(widths) != 1:
+            return None
+        (width,) = widths
+    numbers = (lambda: value) if ndim == 1 else (lambda: itertools.chain.from_iterable(value))
+    if width == 0 or not set(map(type, numbers())) <= {float, int}:
+        return None  # (booleans are their own type)
+    try:
+        flat = np.fromiter(numbers(), np.float64, len(value) * width)
+    except (OverflowError, ValueError, TypeError):
+        return None
+    return flat.reshape(-1, width) if ndim == 2 else flat
 
 
 def _number_list(value: Any, where: str) -> FloatArray:

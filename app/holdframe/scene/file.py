@@ -32,6 +32,7 @@ from holdframe.core.timed_path import (
     FORMAT_NAME,
     TRACK_KEYS,
     TimedPath,
+    same_lists_read_once,
     timed_path_from_json,
     timed_path_json,
 )
@@ -141,12 +142,13 @@ def scene_from_json(data: Any, source: str = "") -> SceneFile:
     if version < 1:
         raise HoldframeError(f"version: must be 1 or more, got {version}")
     read_as = version
-    if version == 1:
-        timed_path_from_json(data)  # the whole file checked as the version it is, first
-    while version < SCENE_VERSION:
-        data = UPGRADES[version](data, source)
-        version += 1
-    return SceneFile(_scene_v2(data, upgraded=read_as < 2), read_as)
+    with same_lists_read_once():  # the upgraded file's lists are the same lists
+        if version == 1:
+            timed_path_from_json(data)  # the whole file checked as the version it is, first
+        while version < SCENE_VERSION:
+            data = UPGRADES[version](data, source)
+            version += 1
+        return SceneFile(_scene_v2(data, upgraded=read_as < 2), read_as)
 
 
 def _scene_v2(data: dict[str, Any], upgraded: bool) -> Scene:
