@@ -194,3 +194,43 @@ def test_the_coarser_grid_keeps_the_warp_of_the_fine_one(monkeypatch):
     gap = np.abs(coarse.source_t - fine.source_t)
     moved = np.abs(fine.source_t - traj.t).max()  # how far the filter moves time at all
     assert np.median(gap) < 0.01 and gap.max() < 0.1 * moved  # (a quarter of a 24 fps frame)
+
+
+# -- distances of many dimensions from matrix products ---------------------------------------------
+
+
+@pytest.mark.parametrize("dim", [8, 31, 115])
+def test_the_matrix_product_distances_are_the_differences_distances(dim):
+    """‖a‖² + ‖b‖² − 2a·b (`distance_band`, D ≥ `GRAM_MIN_DIM`) against ‖a − b‖² computed
+    from the differences in float64, on a walk far from the origin with a hold (a pose
+    repeated): within 10⁻¹² of the largest distance, never negative."""
+    rng = np.random.default_rng(dim)
+    poses = np.cumsum(rng.normal(size=(300, dim)), axis=0) + rng.uniform(-500, 500, dim)
+    poses[100:140] = poses[100]  # a hold: the same pose again and again
+    half = 50
+    padded = pair_cache.pad_for("point")(poses, half)
+    band = pair_cache.distance_band(padded, half, -half, len(poses), 1, half)
+    for k in range(1, half + 1):
+        diff = padded[k:] - padded[:-k]
+        direct = np.einsum("ij,ij->i", diff, diff)[: len(poses) + half]
+        np.testing.assert_allclose(band[:, k - 1], direct, rtol=0, atol=1e-12 * direct.max())
+    assert band.min() >= 0.0
+
+
+def test_the_kernel_of_many_dimensions_matches_the_differences_kernel(monkeypatch):
+    """The retime of a 114-D capture with distances from matrix products, against the same
+    retime with every distance from the differences (`GRAM_MIN_DIM` out of reach): the
+    warp within 10⁻⁹ s, the poses within 10⁻⁶."""
+    traj = motion(114, n=700, seed=8)
+    params = [FilterParams(0.2, 3.0, ease=0.0), FilterParams(0.2, 3.0), FilterParams(0.3, 3.0, 2)]
+    fast = [retime(traj, p) for p in params]
+    fast_uncached = bilateral._bilateral_offsets(traj.points, 0.01, 0.2, 3.0)
+    monkeypatch.setattr(pair_cache, "GRAM_MIN_DIM", 10**6)
+    monkeypatch.setattr(bilateral, "GRAM_MIN_DIM", 10**6)
+    slow_traj = Trajectory(traj.t, traj.points)  # nothing kept from the first runs
+    for p, got in zip(params, fast, strict=True):
+        want = retime(slow_traj, p)
+        np.testing.assert_allclose(got.grid_warp, want.grid_warp, rtol=0, atol=1e-9)
+        np.testing.assert_allclose(got.retimed.points, want.retimed.points, rtol=0, atol=1e-6)
+    slow_uncached = bilateral._bilateral_offsets(traj.points, 0.01, 0.2, 3.0)
+    np.testing.assert_allclose(fast_uncached, slow_uncached, rtol=0, atol=1e-12)

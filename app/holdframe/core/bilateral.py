@@ -68,7 +68,10 @@ from holdframe.core.limits import (
 )
 from holdframe.core.padding import mirror_pad, pad_for
 from holdframe.core.pair_cache import (
+    BAND_VALUES,
+    GRAM_MIN_DIM,
     PairDistances,
+    distance_band,
     grid_distances,
     kept_distances,
     motion_facts,
@@ -347,6 +350,21 @@ def _bilateral_weights(
             yield 0, m, k, w[k:], w[:m]
         return
     padded = mirror_pad(poses, half)
+    if dim >= GRAM_MIN_DIM:
+        # the distances of a block's pairs as one band of matrix products (`distance_band`)
+        block = max(1024, BAND_VALUES // half)
+        buffer = np.empty(block + half)
+        for a in range(0, m, block):
+            n = min(a + block, m) - a
+            band = distance_band(padded, half, a - half, a + n, 1, half)
+            for k in range(1, half + 1):
+                # w[j] is the weight of the pair (a−k+j, a+j), j = 0 .. n+k−1, as above
+                w = buffer[: n + k]
+                np.multiply(band[half - k :, k - 1], inv_two_var, out=w)
+                np.exp(w, out=w)
+                w *= taps[k - 1]
+                yield a, n, k, w[k:], w[:n]
+        return
     columns = pose_columns(padded)
     block = max(1024, BLOCK_ELEMENTS // dim)
     for a in range(0, m, block):

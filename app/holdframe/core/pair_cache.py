@@ -19,6 +19,7 @@ import weakref
 from collections.abc import Callable
 
 import numpy as np
+from numpy.lib.stride_tricks import as_strided
 
 from holdframe.core.padding import pad_for
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -49,6 +50,78 @@ def offset_squared_distances(
         return w
     diff = padded[lo + k : lo + 2 * k + n] - padded[lo : lo + k + n]
     return np.einsum("ij,ij->i", diff, diff)
+
+
+#: From this many pose dimensions on (a capture's 114), pair distances come from matrix
+#: products (`distance_band`); below it from the differences themselves.
+GRAM_MIN_DIM = 8
+#: Rows × offsets of one tile of `distance_band`. Small: a tile is one matrix product that
+#: BLAS runs on one thread (larger ones it splits over threads, which stalls when the other core
+#: is busy), and a band's tiles compute (rows + offsets) / offsets times the pairs it needs.
+TILE_ROWS = 8
+TILE_OFFSETS = 36
+#: Rows of a band that share one reference pose (and its temporaries).
+SLAB_ROWS = 1024
+#: Grid points × offsets of a band computed at a time by the uncached kernel.
+BAND_VALUES = 1 << 20
+
+
+def distance_band(
+    padded: FloatArray, pad: int, lo: int, hi: int, k_lo: int, k_hi: int
+) -> FloatArray:
+    """Squared pose distances ‖x[r + k] − x[r]‖² for rows r ∈ [lo, hi) and offsets
+    k ∈ [k_lo, k_hi], shape (hi − lo, k_hi − k_lo + 1) (space units²).
+
+    ``padded`` holds the poses continued past both ends, row r of the motion at ``pad + r``,
+    with ``pad`` ≥ ``k_hi``; every pair asked for lies within it. Computed as
+    ‖a‖² + ‖b‖² − 2 a·b (clipped at 0), the dot products by matrix products (BLAS) over tiles
+    of `TILE_ROWS` rows × `TILE_OFFSETS` offsets: at D = 114 several times faster than
+    subtracting the poses. The poses are first moved by one of them every `SLAB_ROWS` rows, so
+    the rounding error is that of the motion's local extent (≈ 10⁻¹⁵ of its square), not of
+    its distance from the origin. Every tile and slab has the same shape, rows and offsets
+    whoever asks (aligned to the motion's row 0 and offset 1), so a pair's distance has the
+    same bits in every caller, cached or not.
+    """
+    dim = padded.shape[1]
+    k0 = 1 + ((k_lo - 1) // TILE_OFFSETS) * TILE_OFFSETS
+    k1 = k0 - 1 + -(-(k_hi - k0 + 1) // TILE_OFFSETS) * TILE_OFFSETS
+    out = np.empty((hi - lo, k_hi - k_lo + 1))
+    width = TILE_ROWS + TILE_OFFSETS - 1
+    for start in range((lo // SLAB_ROWS) * SLAB_ROWS, hi, SLAB_ROWS):
+        r0 = max(start, (lo // TILE_ROWS) * TILE_ROWS)
+        r1 = min(start + SLAB_ROWS, -(-hi // TILE_ROWS) * TILE_ROWS)
+        # the slab's rows and those its pairs reach, less a pose every caller has (the slab's
+        # first, or the motion's first for a slab of padding); zero where the padding ends
+        # (pairs no one asked for)
+        first, last = pad + r0, pad + r1 + k1
+        rows = np.zeros((last - first, dim))
+        inside = slice(max(first, 0), min(last, len(padded)))
+        rows[inside.start - first : inside.stop - first] = padded[inside]
+        rows[inside.start - first : inside.stop - first] -= padded[pad + max(start, 0)]
+        norms = np.einsum("ij,ij->i", rows, rows)
+        tiles = (r1 - r0) // TILE_ROWS
+        step, item = rows.strides
+        a = as_strided(rows, (tiles, TILE_ROWS, dim), (TILE_ROWS * step, step, item))
+        near = norms[: r1 - r0].reshape(tiles, TILE_ROWS, 1)
+        # the part of `out` this slab fills
+        o0, o1 = max(r0, lo), min(r1, hi)
+        for k in range(k0, k1 + 1, TILE_OFFSETS):
+            c0, c1 = max(k, k_lo), min(k + TILE_OFFSETS - 1, k_hi)
+            if c0 > c1:
+                continue
+            b = as_strided(rows[k:], (tiles, width, dim), (TILE_ROWS * step, step, item))
+            dots = np.matmul(a, b.transpose(0, 2, 1))  # (tiles, rows, rows + offsets − 1)
+            g = dots.strides
+            band = as_strided(dots, (tiles, TILE_ROWS, TILE_OFFSETS), (g[0], g[1] + g[2], g[2]))
+            far = as_strided(norms[k:], (tiles, TILE_ROWS, TILE_OFFSETS), (TILE_ROWS * 8, 8, 8))
+            d2 = near + far
+            d2 -= 2.0 * band
+            np.maximum(d2, 0.0, out=d2)
+            d2 = d2.reshape(-1, TILE_OFFSETS)
+            out[o0 - lo : o1 - lo, c0 - k_lo : c1 - k_lo + 1] = d2[
+                o0 - r0 : o1 - r0, c0 - k : c1 - k + 1
+            ]
+    return out
 
 
 #: Largest distance table kept for one grid, in values (float64: 8 bytes each; 64 MiB).
@@ -181,8 +254,18 @@ class PairDistances:
         """The tables for k = ``have`` + 1 … ``half``."""
         m = len(self.poses)
         padded = pad_for(KIND_PADDING[self.kind])(self.poses, half)
-        columns = pose_columns(padded)
         grown = []
+        if padded.shape[1] >= GRAM_MIN_DIM:
+            for k_lo in range(have + 1, half + 1, TILE_OFFSETS):
+                k_hi = min(k_lo + TILE_OFFSETS - 1, half)
+                band = distance_band(padded, half, -half, m, k_lo, k_hi)
+                for k in range(k_lo, k_hi + 1):
+                    # pairs (r, r + k) for r = −k … M − 1: the table's element r + k
+                    w = np.ascontiguousarray(band[half - k :, k - k_lo])
+                    w.flags.writeable = False
+                    grown.append(w)
+            return grown
+        columns = pose_columns(padded)
         for k in range(have + 1, half + 1):
             # the same arithmetic as the uncached kernel (one block of all M points)
             w = offset_squared_distances(padded, columns, half - k, k, m)
