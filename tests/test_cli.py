@@ -453,3 +453,29 @@ def test_retime_applies_a_files_timing_edits_and_names_a_bad_one(tmp_path):
     assert proc.returncode == 2
     assert proc.stderr.strip().count("\n") == 0 and "timing.pins[0][1]" in proc.stderr
     assert not out.exists()
+
+
+@pytest.mark.parametrize(
+    ("argv", "opened"),
+    [([], None), (["scene.json"], "scene.json"), (["edit"], None), (["edit", "a.json"], "a.json")],
+)
+def test_the_editor_starts_without_building_the_parser(monkeypatch, argv, opened):
+    """`holdframe [FILE]` opens the editor at once: the full parser (which imports the filter
+    and every format) is not built; anything more goes through it, with its usual errors."""
+    import holdframe.cli as cli
+    import holdframe.ui.app as ui_app
+
+    seen = []
+    monkeypatch.setattr(ui_app, "run_editor", lambda file=None: seen.append(file) or 0)
+    monkeypatch.setattr(cli, "build_parser", lambda: pytest.fail("the parser was built"))
+    assert cli.main(argv) == 0
+    assert seen == [opened]
+
+
+def test_more_than_a_file_for_the_editor_is_the_parsers_one_line_error(capsys):
+    from holdframe.cli import main
+
+    with pytest.raises(SystemExit) as exit_:
+        main(["a.json", "b.json"])
+    assert exit_.value.code == 2
+    assert capsys.readouterr().err.strip() == "holdframe: error: unrecognized arguments: b.json"

@@ -738,10 +738,18 @@ COMMANDS = {
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `holdframe` console script; returns the exit status."""
     args_list = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser()
     first = args_list[0] if args_list else ""
     if first not in {"edit", *COMMANDS} and not first.startswith("-"):
         args_list.insert(0, "edit")
+    if (
+        args_list[0] == "edit"
+        and len(args_list) <= 2
+        and not any(a.startswith("-") for a in args_list)
+    ):
+        # `holdframe [FILE]`: nothing for the parser to check, and building it imports the
+        # filter and every format (numpy included) before the editor's window could show
+        return cmd_edit(args_list[1] if len(args_list) == 2 else None)
+    parser = build_parser()
     args = parser.parse_args(args_list)
     if args.command in (None, "edit"):
         return cmd_edit(getattr(args, "file", None))

@@ -30,7 +30,6 @@ import math
 
 import numpy as np
 from numpy.typing import ArrayLike
-from scipy.ndimage import gaussian_filter1d
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import MAX_PATH_RADIUS, MIN_PATH_RADIUS, MIN_TIME_STEP
@@ -128,6 +127,8 @@ def smooth_path(traj: Trajectory, radius: float) -> Trajectory:
     head = 2 * on_grid[0] - on_grid[1 : pad + 1][::-1]
     tail = 2 * on_grid[-1] - on_grid[-pad - 1 : -1][::-1]
     padded = np.vstack([head, on_grid, tail])
+    from scipy.ndimage import gaussian_filter1d  # on first need: a slow import
+
     smooth = gaussian_filter1d(padded, sigma, axis=0, mode="nearest", truncate=3.0)
     smooth = smooth[pad : pad + count]
     target = np.c_[np.interp(s, grid, smooth[:, 0]), np.interp(s, grid, smooth[:, 1])]

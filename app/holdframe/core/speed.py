@@ -15,8 +15,8 @@ import threading
 import weakref
 
 import numpy as np
-from scipy.ndimage import uniform_filter1d
 
+from holdframe.core.peaks import uniform_filter_nearest
 from holdframe.core.trajectory import FloatArray, Trajectory
 
 #: Speed curves sample at most this many points per second …
@@ -43,7 +43,8 @@ def _grid(start: float, end: float, samples: int) -> FloatArray:
 def _smooth(times: FloatArray, values: FloatArray) -> FloatArray:
     step = (times[-1] - times[0]) / max(len(times) - 1, 1)
     size = max(1, min(round(SMOOTH_SECONDS / step) | 1, len(values)))
-    return uniform_filter1d(values, size=size, mode="nearest") if size > 1 else values
+    # scipy.ndimage.uniform_filter1d(mode="nearest") bit for bit, without importing scipy
+    return uniform_filter_nearest(values, size) if size > 1 else values
 
 
 def speed_curve(traj: Trajectory) -> tuple[FloatArray, FloatArray]:

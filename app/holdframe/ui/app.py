@@ -1,12 +1,26 @@
-"""Start the editor."""
+"""Start the editor: a window on screen at once, the editor in its place once it is built.
+
+The editor's window needs pyqtgraph, numpy, scipy's filters and all of its views imported, and
+its first motion (the example, a file or a restored autosave) loaded: 1–2 s. Nothing would be
+on screen meanwhile. So `Startup` first shows a plain window of the editor's title, size and
+background (`StartWindow`, which needs nothing but Qt's widgets) and paints it; only then, from
+a zero timer, does it import and build the editor window, give it its first motion while it is
+still hidden, and show it in the start window's place — so the first thing the editor shows is
+the editor with its motion, never an empty editor that fills in.
+"""
 
 from __future__ import annotations
 
 import sys
 from pathlib import Path
 
-from PySide6.QtCore import QCoreApplication, Qt, QTimer
-from PySide6.QtWidgets import QApplication
+from PySide6.QtCore import QCoreApplication, QEvent, QObject, Qt, QTimer, Signal
+from PySide6.QtGui import QCloseEvent, QPainter, QPaintEvent
+from PySide6.QtWidgets import QApplication, QWidget
+
+#: The editor window's first size (pixels); the start window has the same.
+EDITOR_SIZE = (1400, 860)
+TITLE = "Holdframe"
 
 
 def make_application(argv: list[str] | None = None) -> QApplication:
@@ -20,14 +34,118 @@ def make_application(argv: list[str] | None = None) -> QApplication:
     return app
 
 
+class StartWindow(QWidget):
+    """The window shown while the editor starts: the editor's title, size and background."""
+
+    #: the window has painted for the first time
+    painted = Signal()
+    #: the user closed it before the editor was up
+    closed = Signal()
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.setWindowTitle(TITLE)
+        self.resize(*EDITOR_SIZE)
+        self._painted = False
+
+    def paintEvent(self, event: QPaintEvent) -> None:
+        painter = QPainter(self)
+        painter.fillRect(event.rect(), self.palette().window())
+        painter.end()
+        if not self._painted:
+            self._painted = True
+            self.painted.emit()
+
+    def closeEvent(self, event: QCloseEvent) -> None:
+        self.closed.emit()
+        super().closeEvent(event)
+
+
+class _FirstPaint(QObject):
+    """Calls ``then`` once, after the first paint of any widget of ``window``."""
+
+    def __init__(self, window: QWidget, then) -> None:
+        super().__init__(window)
+        self.window, self.then = window, then
+        QApplication.instance().installEventFilter(self)
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
+        if (
+            event.type() == QEvent.Type.Paint
+            and isinstance(obj, QWidget)
+            and obj.window() is self.window
+        ):
+            QApplication.instance().removeEventFilter(self)
+            QTimer.singleShot(0, self.then)  # after this paint has been flushed
+        return False
+
+
+class Startup(QObject):
+    """The editor's start: `StartWindow` first, then the editor window built and shown in its
+    place with its first motion (`MainWindow.start`: a restored autosave, ``file`` or the
+    example). ``data_dir``: the editor's (tests give a temporary one).
+
+    Attributes:
+        start_window: the window shown first (None once replaced).
+        window: the editor window, None until built.
+    """
+
+    #: the editor window is shown, with its first motion
+    ready = Signal()
+
+    def __init__(self, file: str | Path | None = None, data_dir: Path | None = None) -> None:
+        super().__init__()
+        self.file = Path(file) if file else None
+        self.data_dir = data_dir
+        self.start_window: StartWindow | None = StartWindow()
+        self.window = None
+        self._cancelled = False
+        self.start_window.painted.connect(lambda: QTimer.singleShot(0, self._build))
+        self.start_window.closed.connect(self._cancel)
+
+    def show(self) -> None:
+        """Show the start window; the rest follows from the event loop."""
+        self.start_window.show()
+
+    def _cancel(self) -> None:
+        if self.window is None:
+            self._cancelled = True
+
+    def _build(self) -> None:
+        if self._cancelled or self.window is not None:
+            return
+        from holdframe.ui.collector import QuietCollector
+        from holdframe.ui.main_window import MainWindow
+
+        shown = self.start_window
+        window = MainWindow(data_dir=self.data_dir)
+        QuietCollector(window.doc, window)  # full collections when a document opens, not in a drag
+        self.window = window
+        window.move(shown.pos())
+        window.resize(shown.size())
+        window.setWindowState(shown.windowState())
+        window.layout().activate()  # its views at their sizes before the first motion arrives
+        window.start(self.file)  # its first motion, before it is on screen
+        if self._cancelled:  # closed meanwhile (a dialog of the start may take a while)
+            window.doc.undo_stack.setClean()
+            window.close()
+            return
+        _FirstPaint(window, self._replace)
+        window.show()
+
+    def _replace(self) -> None:
+        """The editor has painted in the start window's place: the start window goes."""
+        shown, self.start_window = self.start_window, None
+        if shown is not None:
+            shown.closed.disconnect(self._cancel)
+            shown.close()
+            shown.deleteLater()
+        self.ready.emit()
+
+
 def run_editor(file: str | None = None) -> int:
     """Open the editor (on ``file`` if given) and run until it closes; returns the exit status."""
     app = make_application()
-    from holdframe.ui.collector import QuietCollector
-    from holdframe.ui.main_window import MainWindow
-
-    window = MainWindow()
-    QuietCollector(window.doc, window)  # full collections when a document opens, not in a drag
-    window.show()
-    QTimer.singleShot(0, lambda: window.start(Path(file) if file else None))
+    startup = Startup(file)
+    startup.show()
     return app.exec()
