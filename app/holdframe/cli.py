@@ -756,7 +756,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     with _terminate_like_interrupt():
         try:
             with np_errstate():
-                return COMMANDS[args.command](args)
+                status = COMMANDS[args.command](args)
+            if argv is None and args.command in EXIT_AT_ONCE:
+                _exit_at_once(status)
+            return status
         except HoldframeError as exc:
             fail(str(exc))
         except MemoryError:
@@ -771,6 +774,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         except Terminated:
             _stderr_line(f"{PROG}: terminated")
             return 128 + signal.SIGTERM
+
+
+#: Commands that, run as the `holdframe` command, end the process as soon as their output is
+#: written: nothing is left to clean up (every file is closed and renamed into place), and the
+#: interpreter's own teardown — freeing every module and array one by one — took 40 ms of a
+#: 0.45 s retime. (`batch` shuts its workers down first; called as a function, `main` returns.)
+EXIT_AT_ONCE = frozenset({"retime", "holds", "compare", "perform", "simulate"})
+
+
+def _exit_at_once(status: int) -> NoReturn:
+    """Flush what the command printed and end the process with ``status``, skipping teardown."""
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            if stream is not None:
+                stream.flush()
+    os._exit(status)
 
 
 def _stderr_line(line: str) -> None:
