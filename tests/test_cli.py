@@ -479,3 +479,19 @@ def test_more_than_a_file_for_the_editor_is_the_parsers_one_line_error(capsys):
         main(["a.json", "b.json"])
     assert exit_.value.code == 2
     assert capsys.readouterr().err.strip() == "holdframe: error: unrecognized arguments: b.json"
+
+
+@pytest.mark.parametrize("example", ["examples/stroke.json", "examples/mocap/cmu_131_01_start_walk_stop.bvh"])
+def test_a_retime_without_edits_is_the_pipelines_result(example):
+    """`holdframe retime` skips the extremes and holds a track without timing edits does not
+    use; what it writes is still the pipeline's result, array for array."""
+    from holdframe.cli import _result
+    from holdframe.scene.file import read_scene
+    from holdframe.scene.pipeline import evaluate
+
+    track = read_scene(asset(example)).scene.tracks[0]
+    assert track.timing.empty
+    got, want = _result(track, 24.0), evaluate(track, 24.0, strict=True).result
+    for name in ("grid_t", "grid_warp", "source_t"):
+        np.testing.assert_array_equal(getattr(got, name), getattr(want, name))
+    np.testing.assert_array_equal(got.motion.points, want.motion.points)

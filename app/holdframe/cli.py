@@ -496,7 +496,7 @@ def cmd_retime(args: argparse.Namespace) -> int:
     """Retime every track of IN and write OUT in the format the table (holdframe.io) picks."""
     from holdframe import io
     from holdframe.scene.file import read_scene, scene_json
-    from holdframe.scene.pipeline import edits_allowed, evaluate, scene_export
+    from holdframe.scene.pipeline import edits_allowed, scene_export
 
     refuse_overwriting_inputs([args.input], args.output)
     read = read_scene(args.input)
@@ -506,7 +506,7 @@ def cmd_retime(args: argparse.Namespace) -> int:
     for track in tracks:
         edits_allowed(track)
         _check_budget(track, args.fps)  # before any work
-    results = {t.id: evaluate(t, scene.chart_fps, strict=True).result for t in tracks}
+    results = {t.id: _result(t, scene.chart_fps) for t in tracks}
     from dataclasses import replace
 
     scene = replace(scene, tracks=tuple(tracks))
@@ -522,6 +522,17 @@ def cmd_retime(args: argparse.Namespace) -> int:
     chosen = [scene.named(args.track)] if args.track else None
     fmt.save(scene_export(scene, results, args.fps, chosen), args.output)
     return 0
+
+
+def _result(track, chart_fps: float):
+    """The track's result (`scene.pipeline.evaluate`, its edits checked strictly). Without
+    timing edits that is its method's result as it is: `evaluate` would find the motion's
+    extremes and holds (50 ms on 50,000 samples) only to leave it unchanged."""
+    from holdframe.scene.pipeline import evaluate, run_base
+
+    if track.timing.empty:
+        return run_base(track)
+    return evaluate(track, chart_fps, strict=True).result
 
 
 def _check_budget(track, fps: float | None) -> None:
