@@ -66,15 +66,14 @@ from holdframe.cli import main
 import holdframe.scene.file, holdframe.scene.pipeline, holdframe.core.timed_path
 imported = time.perf_counter()
 from holdframe.scene.file import read_scene, scene_json
-from holdframe.scene.pipeline import evaluate
 from holdframe.core.timed_path import write_json_atomic
-from holdframe.cli import build_parser, _apply_options
+from holdframe.cli import build_parser, _apply_options, _result
 args = build_parser().parse_args(["retime", sys.argv[1], "-o", sys.argv[2],
                                   "--sigma-s", sys.argv[3]])
 scene = read_scene(sys.argv[1]).scene
 read = time.perf_counter()
 track = _apply_options(scene.tracks[0], args)
-result = evaluate(track, scene.chart_fps, strict=True).result
+result = _result(track, scene.chart_fps)
 filtered = time.perf_counter()
 from dataclasses import replace
 scene = replace(scene, tracks=(track,))

@@ -764,6 +764,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     args = parser.parse_args(args_list)
     if args.command in (None, "edit"):
         return cmd_edit(getattr(args, "file", None))
+    if argv is None and args.command in EXIT_AT_ONCE:
+        # a process that ends with the command: no cycles worth collecting in between (the
+        # collector's passes over a parsed file's lists took 12 ms of a 0.45 s retime)
+        import gc
+
+        gc.disable()
     with _terminate_like_interrupt():
         try:
             with np_errstate():

@@ -43,10 +43,14 @@ def offset_squared_distances(
     the kernel, cached or not, so both give bit-identical weights.
     """
     if columns is not None:
-        w = np.zeros(n + k)
-        for col in columns:
-            diff = col[lo + k : lo + 2 * k + n] - col[lo : lo + k + n]
-            w += diff * diff
+        # (0 + d₀²) + d₁² + …, as a sum from zero adds them, without the zeros and temporaries
+        w = np.subtract(columns[0][lo + k : lo + 2 * k + n], columns[0][lo : lo + k + n])
+        np.multiply(w, w, out=w)
+        diff = np.empty(n + k)
+        for col in columns[1:]:
+            np.subtract(col[lo + k : lo + 2 * k + n], col[lo : lo + k + n], out=diff)
+            np.multiply(diff, diff, out=diff)
+            w += diff
         return w
     diff = padded[lo + k : lo + 2 * k + n] - padded[lo : lo + k + n]
     return np.einsum("ij,ij->i", diff, diff)
