@@ -481,7 +481,9 @@ def test_more_than_a_file_for_the_editor_is_the_parsers_one_line_error(capsys):
     assert capsys.readouterr().err.strip() == "holdframe: error: unrecognized arguments: b.json"
 
 
-@pytest.mark.parametrize("example", ["examples/stroke.json", "examples/mocap/cmu_131_01_start_walk_stop.bvh"])
+@pytest.mark.parametrize(
+    "example", ["examples/stroke.json", "examples/mocap/cmu_131_01_start_walk_stop.bvh"]
+)
 def test_a_retime_without_edits_is_the_pipelines_result(example):
     """`holdframe retime` skips the extremes and holds a track without timing edits does not
     use; what it writes is still the pipeline's result, array for array."""

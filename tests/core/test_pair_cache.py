@@ -213,7 +213,7 @@ def test_the_matrix_product_distances_are_the_differences_distances(dim):
     for k in range(1, half + 1):
         diff = padded[k:] - padded[:-k]
         direct = np.einsum("ij,ij->i", diff, diff)[: len(poses) + half]
-        np.testing.assert_allclose(band[:, k - 1], direct, rtol=0, atol=1e-12 * direct.max())
+        np.testing.assert_allclose(band[k - 1], direct, rtol=0, atol=1e-12 * direct.max())
     assert band.min() >= 0.0
 
 

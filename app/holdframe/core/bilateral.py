@@ -360,7 +360,7 @@ def _bilateral_weights(
             for k in range(1, half + 1):
                 # w[j] is the weight of the pair (a−k+j, a+j), j = 0 .. n+k−1, as above
                 w = buffer[: n + k]
-                np.multiply(band[half - k :, k - 1], inv_two_var, out=w)
+                np.multiply(band[k - 1, half - k :], inv_two_var, out=w)
                 np.exp(w, out=w)
                 w *= taps[k - 1]
                 yield a, n, k, w[k:], w[:n]

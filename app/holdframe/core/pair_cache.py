@@ -73,8 +73,9 @@ BAND_VALUES = 1 << 20
 def distance_band(
     padded: FloatArray, pad: int, lo: int, hi: int, k_lo: int, k_hi: int
 ) -> FloatArray:
-    """Squared pose distances ‖x[r + k] − x[r]‖² for rows r ∈ [lo, hi) and offsets
-    k ∈ [k_lo, k_hi], shape (hi − lo, k_hi − k_lo + 1) (space units²).
+    """Squared pose distances ‖x[r + k] − x[r]‖² for offsets k ∈ [k_lo, k_hi] and rows
+    r ∈ [lo, hi), shape (k_hi − k_lo + 1, hi − lo): one contiguous row per offset (space
+    units²).
 
     ``padded`` holds the poses continued past both ends, row r of the motion at ``pad + r``,
     with ``pad`` ≥ ``k_hi``; every pair asked for lies within it. Computed as
@@ -89,7 +90,7 @@ def distance_band(
     dim = padded.shape[1]
     k0 = 1 + ((k_lo - 1) // TILE_OFFSETS) * TILE_OFFSETS
     k1 = k0 - 1 + -(-(k_hi - k0 + 1) // TILE_OFFSETS) * TILE_OFFSETS
-    out = np.empty((hi - lo, k_hi - k_lo + 1))
+    out = np.empty((k_hi - k_lo + 1, hi - lo))
     width = TILE_ROWS + TILE_OFFSETS - 1
     for start in range((lo // SLAB_ROWS) * SLAB_ROWS, hi, SLAB_ROWS):
         r0 = max(start, (lo // TILE_ROWS) * TILE_ROWS)
@@ -121,9 +122,10 @@ def distance_band(
             d2 = near + far
             d2 -= 2.0 * band
             np.maximum(d2, 0.0, out=d2)
-            d2 = d2.reshape(-1, TILE_OFFSETS)
-            out[o0 - lo : o1 - lo, c0 - k_lo : c1 - k_lo + 1] = d2[
-                o0 - r0 : o1 - r0, c0 - k : c1 - k + 1
+            # offsets × rows, while the slab's tiles are still in the cache
+            d2 = d2.transpose(2, 0, 1).reshape(TILE_OFFSETS, -1)
+            out[c0 - k_lo : c1 - k_lo + 1, o0 - lo : o1 - lo] = d2[
+                c0 - k : c1 - k + 1, o0 - r0 : o1 - r0
             ]
     return out
 
@@ -263,11 +265,9 @@ class PairDistances:
             for k_lo in range(have + 1, half + 1, TILE_OFFSETS):
                 k_hi = min(k_lo + TILE_OFFSETS - 1, half)
                 band = distance_band(padded, half, -half, m, k_lo, k_hi)
-                for k in range(k_lo, k_hi + 1):
-                    # pairs (r, r + k) for r = −k … M − 1: the table's element r + k
-                    w = np.ascontiguousarray(band[half - k :, k - k_lo])
-                    w.flags.writeable = False
-                    grown.append(w)
+                band.flags.writeable = False
+                # pairs (r, r + k) for r = −k … M − 1: the table's element r + k
+                grown += [band[k - k_lo, half - k :] for k in range(k_lo, k_hi + 1)]
             return grown
         columns = pose_columns(padded)
         for k in range(have + 1, half + 1):
