@@ -53,6 +53,8 @@ def test_parse_is_the_standard_librarys(value):
 def test_the_fast_parser_is_used_and_steps_aside_for_long_integers():
     assert _orjson_parse('{"t": [0.0, 0.5]}') == {"t": [0.0, 0.5]}
     assert _orjson_parse('{"version": 100000000000000000000000}') is _UNPARSED
+    assert _orjson_parse("-9223372036854775809") is _UNPARSED  # below int64: a float to orjson
+    assert parse_json_text("-9223372036854775809") == -9223372036854775809
     assert parse_json_text('{"version": 100000000000000000000000}') == {"version": 10**23}
     assert _orjson_parse(" " * (FAST_PARSE_MAX_CHARS + 1) + "1") is _UNPARSED
 

@@ -97,7 +97,8 @@ def parse_json_text(text: str, source: str = "input") -> Any:
     Texts up to `FAST_PARSE_MAX_CHARS` are parsed by orjson (3× faster: 13 against 40 ms on a
     50,000-sample file) when it reads them as the standard library would; anything else — a
     larger file (on a 10⁶-sample file orjson's objects take 40 % more memory, 376 against
-    270 MiB), any error, an integer of 20 or more digits (orjson reads those as floats) — goes
+    270 MiB), any error, a run of 19 or more digits (orjson reads integers beyond 64 bits as
+    floats; a float's shortest form has at most 17 digits) — goes
     through the standard library's parser, so values and messages are the same either way.
     """
     # what the parse will allocate, bounded before it does: every value but the first in a list
@@ -136,7 +137,7 @@ _DIGITS_TO_ZERO = str.maketrans("123456789", "000000000")
 
 def _orjson_parse(text: str) -> Any:
     """orjson's parse of ``text`` where it equals the standard library's, else `_UNPARSED`."""
-    if len(text) > FAST_PARSE_MAX_CHARS or "0" * 20 in text.translate(_DIGITS_TO_ZERO):
+    if len(text) > FAST_PARSE_MAX_CHARS or "0" * 19 in text.translate(_DIGITS_TO_ZERO):
         return _UNPARSED
     import orjson  # on first need
 
