@@ -139,3 +139,19 @@ def test_the_holdframe_command_paints_before_any_heavy_import(tmp_path):
     assert done.returncode == 0, done.stderr[-2000:]
     report = json.loads(done.stdout.strip().splitlines()[-1])
     assert report == {"imported": [], "example": "Example: stroke"}
+
+
+def test_the_editor_replaces_the_start_window_even_if_its_start_fails(qtbot, startup, monkeypatch):
+    from holdframe.ui.main_window import MainWindow
+
+    def broken(self, file=None):
+        raise RuntimeError("the first motion could not be made")
+
+    monkeypatch.setattr(MainWindow, "start", broken)
+    s = startup()
+    errors = []
+    monkeypatch.setattr(sys, "excepthook", lambda *exc: errors.append(exc[1]))
+    with qtbot.waitSignal(s.ready, timeout=30_000):
+        s.show()
+    assert s.window.isVisible() and s.start_window is None
+    assert [str(e) for e in errors] == ["the first motion could not be made"]

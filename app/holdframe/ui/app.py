@@ -125,13 +125,16 @@ class Startup(QObject):
         window.resize(shown.size())
         window.setWindowState(shown.windowState())
         window.layout().activate()  # its views at their sizes before the first motion arrives
-        window.start(self.file)  # its first motion, before it is on screen
-        if self._cancelled:  # closed meanwhile (a dialog of the start may take a while)
-            window.doc.undo_stack.setClean()
-            window.close()
-            return
-        _FirstPaint(window, self._replace)
-        window.show()
+        try:
+            window.start(self.file)  # its first motion, before it is on screen
+        finally:  # (and should that fail, the editor still replaces the start window)
+            if self._cancelled:  # closed meanwhile (a dialog of the start may take a while)
+                window.doc.undo_stack.setClean()
+                window.close()
+            else:
+                _FirstPaint(window, self._replace)
+                window.show()
+                window.activateWindow()
 
     def _replace(self) -> None:
         """The editor has painted in the start window's place: the start window goes."""
