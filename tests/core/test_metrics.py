@@ -116,3 +116,39 @@ def test_figures_report_the_new_measures_before_and_after():
     assert figures.hold_edge_speed_after < 0.25
     assert figures.speed_spikes_before == 0.0
     assert figures.speed_spikes_after <= 0.01
+
+
+@pytest.mark.parametrize("dim", [1, 2, 3, 5, 8, 31, 114])
+def test_nearest_poses_answer_as_the_k_d_tree_does(dim):
+    """`NearestPoses` (brute force, so the editor's first figure needs no scipy.spatial) gives
+    scipy's k-d tree's distances bit for bit, bounded or not, ties at the bound included; and
+    share_near is the same number either way."""
+    from scipy.spatial import cKDTree
+
+    from holdframe.core.metrics import NearestPoses, _within
+
+    rng = np.random.default_rng(dim)
+    poses = rng.normal(size=(int(rng.integers(1, 150)), dim)) * 40 + 300
+    pts = rng.normal(size=(2000, dim)) * 40 + 300
+    tree, brute = cKDTree(poses), NearestPoses(poses)
+    plain = tree.query(pts)[0]
+    np.testing.assert_array_equal(brute.query(pts)[0], plain)
+    for radius in (float(np.median(plain)), float(plain[7]), 1e-9):  # plain[7]: a tie
+        np.testing.assert_array_equal(
+            brute.query(pts, distance_upper_bound=radius)[0],
+            tree.query(pts, distance_upper_bound=radius)[0],
+        )
+        np.testing.assert_array_equal(_within(brute, pts, radius), _within(tree, pts, radius))
+
+
+def test_nearest_poses_hand_a_large_query_to_the_k_d_tree(monkeypatch):
+    from scipy.spatial import cKDTree
+
+    from holdframe.core import metrics
+
+    rng = np.random.default_rng(3)
+    poses, pts = rng.normal(size=(40, 3)), rng.normal(size=(500, 3))
+    monkeypatch.setattr(metrics, "BRUTE_PAIRS", 100)
+    nearest = metrics.NearestPoses(poses)
+    np.testing.assert_array_equal(nearest.query(pts)[0], cKDTree(poses).query(pts)[0])
+    assert nearest._tree is not None

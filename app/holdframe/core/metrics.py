@@ -125,7 +125,65 @@ def share_near(
 ) -> float:
     """Share of time (0..1) that ``traj`` spends within ``radius`` of any of ``poses``."""
     _, pts = sampled or _sampled(traj)
-    return float(np.mean(_within(_kd_tree(poses), pts, radius * (1 + 1e-12))))
+    return float(np.mean(_within(NearestPoses(poses), pts, radius * (1 + 1e-12))))
+
+
+#: `NearestPoses` measures up to this many (point, pose) distances at once by brute force;
+#: beyond, it builds scipy's k-d tree.
+BRUTE_PAIRS = 1 << 21
+
+
+class NearestPoses:
+    """Distances to the nearest of a few poses, as scipy's k-d tree answers `query` (with or
+    without ``distance_upper_bound``), the same values: the squares summed in the order the
+    tree sums them, the bound compared with them squared, as the tree compares it.
+
+    For the few extreme poses of a motion, brute force in numpy — importing scipy.spatial took
+    0.4 s of the editor's start, for the first figure of the example; a query of more than
+    `BRUTE_PAIRS` distances goes to the k-d tree, built on first need.
+    """
+
+    def __init__(self, poses: FloatArray) -> None:
+        self.poses = np.asarray(poses, dtype=np.float64)
+        self._tree = None
+
+    def query(self, points: FloatArray, distance_upper_bound: float = np.inf):
+        """``(distances, None)``: each point's distance to its nearest pose; ∞ where that is
+        not below ``distance_upper_bound``."""
+        points = np.asarray(points, dtype=np.float64)
+        if len(points) * len(self.poses) > BRUTE_PAIRS:
+            if self._tree is None:
+                self._tree = _kd_tree(self.poses)
+            return self._tree.query(points, distance_upper_bound=distance_upper_bound)[0], None
+        nearest = np.empty(len(points))
+        rows = max(1, BRUTE_PAIRS // (8 * max(len(self.poses), 1)))
+        for a in range(0, len(points), rows):
+            nearest[a : a + rows] = self._squares(points[a : a + rows]).min(axis=1)
+        out = np.sqrt(nearest)
+        if np.isfinite(distance_upper_bound):  # the tree compares squares, strictly
+            out[~(nearest < distance_upper_bound * distance_upper_bound)] = np.inf
+        return out, None
+
+    def _squares(self, block: FloatArray) -> FloatArray:
+        """Squared distances of ``block``'s points to every pose, summed in the tree's order:
+        four running sums over the coordinates 4i + 0 … 4i + 3, added up, then the rest."""
+        dim = self.poses.shape[1]
+
+        def square(j: int) -> FloatArray:
+            diff = block[:, j, None] - self.poses[None, :, j]
+            return diff * diff
+
+        whole = dim - dim % 4
+        if whole:
+            sums = [square(j) for j in range(4)]
+            for j in range(4, whole):
+                sums[j % 4] += square(j)
+            total = ((sums[0] + sums[1]) + sums[2]) + sums[3]
+        else:
+            total = np.zeros((len(block), len(self.poses)))
+        for j in range(whole, dim):
+            total += square(j)
+        return total
 
 
 def _kd_tree(points: FloatArray) -> cKDTree:
