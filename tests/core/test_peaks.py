@@ -70,3 +70,14 @@ def test_long_signal_with_far_bases():
     for signal_ in (x, -x, x[::-1]):
         expected, _ = scipy_find_peaks(signal_, prominence=0.5, distance=30)
         assert find_peaks(signal_, prominence=0.5, distance=30).tolist() == expected.tolist()
+
+
+@settings(max_examples=200, deadline=None)
+@given(signal(), st.integers(0, 40))
+def test_running_median_is_scipys(x, half):
+    from scipy.ndimage import median_filter
+
+    from holdframe.core.peaks import running_median_nearest
+
+    size = 2 * half + 1
+    assert np.array_equal(running_median_nearest(x, size), median_filter(x, size, mode="nearest"))

@@ -14,7 +14,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from holdframe.core.peaks import find_peaks, uniform_filter_nearest
+from holdframe.core.peaks import find_peaks, running_median_nearest, uniform_filter_nearest
 from holdframe.core.trajectory import FloatArray, Trajectory
 
 if TYPE_CHECKING:
@@ -293,9 +293,7 @@ def speed_spikes(traj: Trajectory) -> float:
     speed = np.linalg.norm(np.diff(traj.at(t), axis=0), axis=1) / np.diff(t)
     rate = (count - 1) / traj.duration
     half = min(max(1, round(SPIKE_WINDOW * rate)), len(speed))
-    from scipy.ndimage import median_filter  # on first need: a slow import
-
-    local = median_filter(speed, size=2 * half + 1, mode="nearest")
+    local = running_median_nearest(speed, 2 * half + 1)
     # near the ends the window holds only the frames there are: padding it with the first
     # (last) frame's speed counted a start from rest as ±0.25 s of rest, so every frame of the
     # ease out of it looked like a spike

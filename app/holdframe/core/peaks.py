@@ -1,4 +1,4 @@
-"""Peaks and running means of 1-D signals in numpy alone, equal to scipy's to the last bit.
+"""Peaks, running means and medians of 1-D signals in numpy, equal to scipy's to the last bit.
 
 `core.metrics` finds a motion's extremes with these on every retime. scipy's
 `scipy.signal.find_peaks` and `scipy.ndimage.uniform_filter1d` compute the same values, but
@@ -29,6 +29,29 @@ def uniform_filter_nearest(x: FloatArray, size: int) -> FloatArray:
     steps[0] = np.add.accumulate(ext[:size])[-1]  # accumulate: left to right, as scipy sums
     np.subtract(ext[size : size + n - 1], ext[: n - 1], out=steps[1:])
     return np.add.accumulate(steps) / size
+
+
+#: `running_median_nearest` sorts at most this many window values itself; beyond, scipy's
+#: median filter (in C) is faster than importing it is slow.
+MEDIAN_VALUES = 1 << 21
+
+
+def running_median_nearest(x: FloatArray, size: int) -> FloatArray:
+    """The median of ``x`` over an odd ``size`` of samples around each, the ends continued by
+    their first and last value: `scipy.ndimage.median_filter(x, size, mode="nearest")`, the
+    same values (a median of an odd count is one of them, whoever finds it). Long signals go
+    to scipy's filter itself."""
+    x = np.asarray(x, dtype=np.float64)
+    if size % 2 != 1:
+        raise ValueError("size must be odd")
+    if len(x) * size > MEDIAN_VALUES:
+        from scipy.ndimage import median_filter  # on first need: a slow import
+
+        return median_filter(x, size=size, mode="nearest")
+    half = size // 2
+    ext = np.concatenate([np.full(half, x[0]), x, np.full(half, x[-1])])
+    windows = np.lib.stride_tricks.sliding_window_view(ext, size)
+    return np.partition(windows, half, axis=1)[:, half]
 
 
 def local_maxima(x: FloatArray) -> np.ndarray:
