@@ -63,8 +63,9 @@ GRAM_MIN_DIM = 8
 #: BLAS runs on one thread (larger ones it splits over threads, which stalls when the other core
 #: is busy), and a band's tiles compute (rows + offsets) / offsets times the pairs it needs.
 TILE_ROWS = 8
-TILE_OFFSETS = 36
-#: Rows of a band that share one reference pose (and its temporaries).
+TILE_OFFSETS = 72
+#: Rows of a band that share one reference pose (and its temporaries); a multiple of
+#: `TILE_ROWS`.
 SLAB_ROWS = 1024
 #: Grid points × offsets of a band computed at a time by the uncached kernel.
 BAND_VALUES = 1 << 20
@@ -262,8 +263,11 @@ class PairDistances:
         padded = pad_for(KIND_PADDING[self.kind])(self.poses, half)
         grown = []
         if padded.shape[1] >= GRAM_MIN_DIM:
-            for k_lo in range(have + 1, half + 1, TILE_OFFSETS):
-                k_hi = min(k_lo + TILE_OFFSETS - 1, half)
+            # as many offsets a call as keep the band near BAND_VALUES (each call prepares
+            # the poses again)
+            step = max(1, BAND_VALUES // ((m + half) * TILE_OFFSETS)) * TILE_OFFSETS
+            for k_lo in range(have + 1, half + 1, step):
+                k_hi = min(k_lo + step - 1, half)
                 band = distance_band(padded, half, -half, m, k_lo, k_hi)
                 band.flags.writeable = False
                 # pairs (r, r + k) for r = −k … M − 1: the table's element r + k
