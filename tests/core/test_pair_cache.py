@@ -234,3 +234,20 @@ def test_the_kernel_of_many_dimensions_matches_the_differences_kernel(monkeypatc
         np.testing.assert_allclose(got.retimed.points, want.retimed.points, rtol=0, atol=1e-6)
     slow_uncached = bilateral._bilateral_offsets(traj.points, 0.01, 0.2, 3.0)
     np.testing.assert_allclose(fast_uncached, slow_uncached, rtol=0, atol=1e-12)
+
+
+def test_tables_of_many_dimensions_grow_a_tile_of_offsets_at_a_time(monkeypatch):
+    """A band computes whole tiles of offsets, so the tables keep them all: growing by one
+    offset afterwards computes nothing, and the tables asked for are those asked for."""
+    traj = motion(114, seed=6)
+    grid = uniform_grid(traj, grid_step(traj, 0.2))
+    cached = pair_cache.PairDistances(grid, traj.at(grid))
+    assert len(cached.tables(5)) == 5
+    assert cached.has(pair_cache.TILE_OFFSETS)
+    computed = []
+    monkeypatch.setattr(pair_cache, "distance_band", lambda *a: computed.append(1))
+    assert len(cached.tables(6)) == 6 and computed == []
+    fresh = pair_cache.PairDistances(grid, traj.at(grid))
+    monkeypatch.undo()
+    for got, want in zip(cached.tables(30), fresh.tables(30), strict=True):
+        np.testing.assert_array_equal(got, want)

@@ -258,11 +258,17 @@ class PairDistances:
             return sums[:half], diffs[:half]
 
     def _compute(self, have: int, half: int) -> list[FloatArray]:
-        """The tables for k = ``have`` + 1 … ``half``."""
+        """The tables for k = ``have`` + 1 … ``half`` — for poses of many dimensions up to the
+        end of `TILE_OFFSETS` (a band computes whole tiles of offsets; a σs drag that grows
+        the tables a few offsets at a time then finds the next ones computed)."""
         m = len(self.poses)
+        gram = self.poses.shape[1] >= GRAM_MIN_DIM
+        whole = -(-half // TILE_OFFSETS) * TILE_OFFSETS
+        if gram and self.fits(whole):
+            half = whole
         padded = pad_for(KIND_PADDING[self.kind])(self.poses, half)
         grown = []
-        if padded.shape[1] >= GRAM_MIN_DIM:
+        if gram:
             # as many offsets a call as keep the band near BAND_VALUES (each call prepares
             # the poses again)
             step = max(1, BAND_VALUES // ((m + half) * TILE_OFFSETS)) * TILE_OFFSETS
