@@ -496,7 +496,7 @@ def cmd_retime(args: argparse.Namespace) -> int:
     """Retime every track of IN and write OUT in the format the table (holdframe.io) picks."""
     from holdframe import io
     from holdframe.scene.file import read_scene, scene_json
-    from holdframe.scene.pipeline import edits_allowed, evaluate, scene_export
+    from holdframe.scene.pipeline import edits_allowed, scene_export
 
     refuse_overwriting_inputs([args.input], args.output)
     read = read_scene(args.input)
@@ -506,7 +506,7 @@ def cmd_retime(args: argparse.Namespace) -> int:
     for track in tracks:
         edits_allowed(track)
         _check_budget(track, args.fps)  # before any work
-    results = {t.id: evaluate(t, scene.chart_fps, strict=True).result for t in tracks}
+    results = {t.id: _result(t, scene.chart_fps) for t in tracks}
     from dataclasses import replace
 
     scene = replace(scene, tracks=tuple(tracks))
@@ -522,6 +522,17 @@ def cmd_retime(args: argparse.Namespace) -> int:
     chosen = [scene.named(args.track)] if args.track else None
     fmt.save(scene_export(scene, results, args.fps, chosen), args.output)
     return 0
+
+
+def _result(track, chart_fps: float):
+    """The track's result (`scene.pipeline.evaluate`, its edits checked strictly). Without
+    timing edits that is its method's result as it is: `evaluate` would find the motion's
+    extremes and holds (50 ms on 50,000 samples) only to leave it unchanged."""
+    from holdframe.scene.pipeline import evaluate, run_base
+
+    if track.timing.empty:
+        return run_base(track)
+    return evaluate(track, chart_fps, strict=True).result
 
 
 def _check_budget(track, fps: float | None) -> None:
@@ -738,17 +749,34 @@ COMMANDS = {
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `holdframe` console script; returns the exit status."""
     args_list = list(sys.argv[1:] if argv is None else argv)
-    parser = build_parser()
     first = args_list[0] if args_list else ""
     if first not in {"edit", *COMMANDS} and not first.startswith("-"):
         args_list.insert(0, "edit")
+    if (
+        args_list[0] == "edit"
+        and len(args_list) <= 2
+        and not any(a.startswith("-") for a in args_list)
+    ):
+        # `holdframe [FILE]`: nothing for the parser to check, and building it imports the
+        # filter and every format (numpy included) before the editor's window could show
+        return cmd_edit(args_list[1] if len(args_list) == 2 else None)
+    parser = build_parser()
     args = parser.parse_args(args_list)
     if args.command in (None, "edit"):
         return cmd_edit(getattr(args, "file", None))
+    if argv is None and args.command in EXIT_AT_ONCE:
+        # a process that ends with the command: no cycles worth collecting in between (the
+        # collector's passes over a parsed file's lists took 12 ms of a 0.45 s retime)
+        import gc
+
+        gc.disable()
     with _terminate_like_interrupt():
         try:
             with np_errstate():
-                return COMMANDS[args.command](args)
+                status = COMMANDS[args.command](args)
+            if argv is None and args.command in EXIT_AT_ONCE:
+                _exit_at_once(status)
+            return status
         except HoldframeError as exc:
             fail(str(exc))
         except MemoryError:
@@ -763,6 +791,22 @@ def main(argv: Sequence[str] | None = None) -> int:
         except Terminated:
             _stderr_line(f"{PROG}: terminated")
             return 128 + signal.SIGTERM
+
+
+#: Commands that, run as the `holdframe` command, end the process as soon as their output is
+#: written: nothing is left to clean up (every file is closed and renamed into place), and the
+#: interpreter's own teardown — freeing every module and array one by one — took 40 ms of a
+#: 0.45 s retime. (`batch` shuts its workers down first; called as a function, `main` returns.)
+EXIT_AT_ONCE = frozenset({"retime", "holds", "compare", "perform", "simulate"})
+
+
+def _exit_at_once(status: int) -> NoReturn:
+    """Flush what the command printed and end the process with ``status``, skipping teardown."""
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            if stream is not None:
+                stream.flush()
+    os._exit(status)
 
 
 def _stderr_line(line: str) -> None:

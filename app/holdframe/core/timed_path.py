@@ -24,6 +24,7 @@ import sys
 import tempfile
 import time
 from collections.abc import Iterator
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -93,8 +94,12 @@ def _parse_int(text: str) -> int:
 def parse_json_text(text: str, source: str = "input") -> Any:
     """Parse JSON text, turning syntax errors into one-line `HoldframeError`s.
 
-    The standard library's parser, not orjson's: on a 10⁶-sample file orjson's objects take
-    40 % more memory (376 against 270 MiB), and reading is not what a retime waits for.
+    Texts up to `FAST_PARSE_MAX_CHARS` are parsed by orjson (3× faster: 13 against 40 ms on a
+    50,000-sample file) when it reads them as the standard library would; anything else — a
+    larger file (on a 10⁶-sample file orjson's objects take 40 % more memory, 376 against
+    270 MiB), any error, a run of 19 or more digits (orjson reads integers beyond 64 bits as
+    floats; a float's shortest form has at most 17 digits) — goes
+    through the standard library's parser, so values and messages are the same either way.
     """
     # what the parse will allocate, bounded before it does: every value but the first in a list
     # or object follows a comma, and every list or object opens with a bracket
@@ -107,6 +112,9 @@ def parse_json_text(text: str, source: str = "input") -> Any:
     collecting = gc.isenabled()
     gc.disable()  # parsing makes no cycles; a collection per 700 lists made it 7× slower
     try:
+        fast = _orjson_parse(text)
+        if fast is not _UNPARSED:
+            return fast
         return json.loads(text, parse_constant=_reject_constant, parse_int=_parse_int)
     except HoldframeError as exc:
         raise HoldframeError(f"{source}: {exc}") from None
@@ -119,6 +127,24 @@ def parse_json_text(text: str, source: str = "input") -> Any:
     finally:
         if collecting:
             gc.enable()
+
+
+#: Longest text (characters) parsed by orjson; longer ones by the standard library (memory).
+FAST_PARSE_MAX_CHARS = 16 * 2**20
+_UNPARSED = object()
+_DIGITS_TO_ZERO = str.maketrans("123456789", "000000000")
+
+
+def _orjson_parse(text: str) -> Any:
+    """orjson's parse of ``text`` where it equals the standard library's, else `_UNPARSED`."""
+    if len(text) > FAST_PARSE_MAX_CHARS or "0" * 19 in text.translate(_DIGITS_TO_ZERO):
+        return _UNPARSED
+    import orjson  # on first need
+
+    try:
+        return orjson.loads(text)
+    except orjson.JSONDecodeError:  # the standard library's parser names what is wrong
+        return _UNPARSED
 
 
 def read_text(path: str | Path) -> str:
@@ -171,19 +197,77 @@ def _require(obj: dict[str, Any], key: str, where: str) -> Any:
     return obj[key]
 
 
+#: Lists of numbers already converted while `same_lists_read_once` is open, by identity.
+_converted: ContextVar[dict[int, tuple[list, FloatArray]] | None] = ContextVar(
+    "converted", default=None
+)
+
+
+@contextlib.contextmanager
+def same_lists_read_once() -> Iterator[None]:
+    """Within: a list of numbers is converted and checked once, however often it is read (a
+    version-1 file is checked as itself, then as the track of the scene it upgrades to)."""
+    token = _converted.set({})
+    try:
+        yield
+    finally:
+        _converted.reset(token)
+
+
 def _fast_numbers(value: list, ndim: int) -> FloatArray | None:
     """``value`` as floats when it is plainly ``ndim``-D numbers (no bools); else None, and the
     caller's element-by-element check names what is wrong."""
+    known = _converted.get()
+    if known is not None:
+        seen = known.get(id(value))
+        if seen is not None and seen[0] is value and seen[1].ndim == ndim:
+            return seen[1].copy()  # each reader gets its own, as without the memo
+        arr = _plain_numbers(value, ndim)
+        if arr is not None:
+            known[id(value)] = (value, arr)  # the list is kept, so its id is not reused
+        return arr
+    return _plain_numbers(value, ndim)
+
+
+def _plain_numbers(value: list, ndim: int) -> FloatArray | None:
+    rows = _plain_rows(value, ndim)
+    if rows is not None:
+        return rows
     try:
         arr = np.array(value)
     except (ValueError, OverflowError):
         return None
     if arr.ndim != ndim or arr.dtype.kind not in "iuf" or arr.size == 0:
         return None
-    flat = value if ndim == 1 else (v for row in value for v in row)
-    if any(v is True or v is False for v in flat):
+    flat = value if ndim == 1 else itertools.chain.from_iterable(value)
+    if bool in set(map(type, flat)):
         return None
     return arr.astype(np.float64, copy=False)
+
+
+def _plain_rows(value: list, ndim: int) -> FloatArray | None:
+    """`_plain_numbers` of JSON's lists — of numbers, or of rows of as many numbers — read
+    straight into an array (twice as fast as ``np.array`` discovering the shape); None for
+    anything else, which ``np.array`` then sorts out."""
+    if not value:
+        return None
+    if ndim == 1:
+        width = 1
+    else:
+        if ndim != 2 or set(map(type, value)) != {list}:
+            return None
+        widths = set(map(len, value))
+        if len(widths) != 1:
+            return None
+        (width,) = widths
+    numbers = (lambda: value) if ndim == 1 else (lambda: itertools.chain.from_iterable(value))
+    if width == 0 or not set(map(type, numbers())) <= {float, int}:
+        return None  # (booleans are their own type)
+    try:
+        flat = np.fromiter(numbers(), np.float64, len(value) * width)
+    except (OverflowError, ValueError, TypeError):
+        return None
+    return flat.reshape(-1, width) if ndim == 2 else flat
 
 
 def _number_list(value: Any, where: str) -> FloatArray:
