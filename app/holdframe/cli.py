@@ -801,11 +801,18 @@ EXIT_AT_ONCE = frozenset({"retime", "holds", "compare", "perform", "simulate"})
 
 
 def _exit_at_once(status: int) -> NoReturn:
-    """Flush what the command printed and end the process with ``status``, skipping teardown."""
-    for stream in (sys.stdout, sys.stderr):
-        with contextlib.suppress(Exception):
-            if stream is not None:
-                stream.flush()
+    """Flush what the command printed and end the process with ``status``, skipping teardown
+    (output that cannot be flushed is the usual one-line error and status 2, never lost)."""
+    try:
+        if sys.stdout is not None:
+            sys.stdout.flush()
+    except (OSError, ValueError) as exc:
+        reason = getattr(exc, "strerror", None) or exc
+        _stderr_line(f"{PROG}: error: stdout: could not write ({reason})")
+        status = 2
+    with contextlib.suppress(Exception):
+        if sys.stderr is not None:
+            sys.stderr.flush()
     os._exit(status)
 
 
