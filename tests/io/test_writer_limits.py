@@ -111,16 +111,9 @@ def _tiny(tmp_path: Path, kind: str) -> Path:
     return write_timed_path(tmp_path / "tiny.json", [0.0, 1e-9], [[0.0, 0.0], [5.0, 3.0]])
 
 
-CORE_SAMPLING = pytest.mark.xfail(
-    reason="a one-frame 'retimed' is the core's frame sampling (issue 23, another change)",
-    strict=False,
-)
-
-
 @pytest.mark.parametrize(
     ("kind", "suffix"),
-    [("json", suffix) for suffix in TEXT_EXPORTS]
-    + [pytest.param("json", ".json", marks=CORE_SAMPLING), ("bvh", ".csv")],
+    [("json", suffix) for suffix in TEXT_EXPORTS] + [("json", ".json"), ("bvh", ".csv")],
 )
 def test_a_motion_shorter_than_a_frame_never_writes_nan(tmp_path, capsys, kind, suffix):
     src = _tiny(tmp_path, kind)
