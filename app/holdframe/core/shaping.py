@@ -82,6 +82,8 @@ CLEAR_MOTION = 0.2
 TURN_WINDOW = 0.04
 #: At accent 1 a reversal is capped to 1 − ACCENT_DEPTH of the cruising speed (`accent_factor`).
 ACCENT_DEPTH = 0.6
+#: Newton steps for a move's speed scale before the moves still short are solved exactly.
+NEWTON_STEPS = 12
 #: What a move's caps take goes to its fast stretches: fast over this many seconds (σ), …
 PACE_SIGMA = 0.1
 #: … near what took it: the share falls by e every this many seconds away.
@@ -607,6 +609,36 @@ def _shortness(drawn: FloatArray) -> FloatArray:
     return np.clip((LONG_MOVE - drawn) / (LONG_MOVE - SHORT_MOVE), 0.0, 1.0)
 
 
+def segment_cumsum(
+    values: FloatArray, label: IntArray, first: IntArray, sizes: IntArray
+) -> FloatArray:
+    """Running sums of ``values`` (N, or N × K columns) within each label (sorted ``label``;
+    each label's ``first`` index and its ``sizes``), each from 0 at its label's start: no
+    label's sums carry another's rounding (a running total over all of them would lose a small
+    label after a huge one).
+
+    Labels are summed in groups of similar size, each group as rows of one padded array, so
+    the padding is less than the values and the cost O(N) per group.
+    """
+    out = np.empty(values.shape)
+    if not len(values):
+        return out
+    place = np.arange(len(values)) - first[label]
+    width_class = np.ceil(np.log2(np.maximum(sizes, 1))).astype(np.intp)
+    row_class = width_class[label]
+    for cls in np.flatnonzero(np.bincount(row_class)):
+        rows = np.flatnonzero(row_class == cls)
+        members = np.flatnonzero((width_class == cls) & (sizes > 0))
+        row_of = np.empty(len(sizes), dtype=np.intp)
+        row_of[members] = np.arange(len(members))
+        grid = np.zeros((len(members), 1 << int(cls), *values.shape[1:]))
+        r, c = row_of[label[rows]], place[rows]
+        grid[r, c] = values[rows]
+        np.cumsum(grid, axis=1, out=grid)
+        out[rows] = grid[r, c]
+    return out
+
+
 def _solve_scale(
     speed: FloatArray,
     cap: FloatArray,
@@ -614,27 +646,92 @@ def _solve_scale(
     want: FloatArray,
     gain: FloatArray | None = None,
 ) -> FloatArray:
-    """Per label the κ with Σ min(speed + κ · gain, cap) = want, returned as the factor
-    c = 1 + κ when ``gain`` is ``speed`` (the default); else κ itself.
+    """Per label the least κ ≥ 0 with Σ min(speed + κ · gain, cap) = want, returned as the
+    factor c = 1 + κ when ``gain`` is ``speed`` (the default); else κ itself. κ = 0 where the
+    sum already reaches ``want``; the κ that caps every term where even that falls short.
 
     Newton from below: the sum is concave and piecewise linear in κ, so the iterates rise to
-    the root and stop on it.
+    the root and stop on it, usually within a few steps; the labels still short after
+    `NEWTON_STEPS` (a root past many bends) are solved exactly (`_solve_exactly`).
     """
     uniform = gain is None
     gain = speed if gain is None else gain
     count = len(want)
     k = np.zeros(count)
-    for _ in range(60):
+    short = np.zeros(count, dtype=bool)
+    for _ in range(NEWTON_STEPS):
         value = speed + k[label] * gain
         free = value < cap
         got = np.bincount(label, weights=np.where(free, value, cap), minlength=count)
         slope = np.bincount(label, weights=np.where(free, gain, 0.0), minlength=count)
-        short = want - got
-        if not np.any(short > 1e-12 * np.maximum(want, 1e-300)):
+        gap = want - got
+        short = (gap > 1e-12 * np.maximum(want, 1e-300)) & (slope > 0)
+        if not np.any(short):
             break
-        step = np.divide(short, slope, out=np.zeros(count), where=slope > 0)
+        step = np.divide(gap, slope, out=np.zeros(count), where=short)
         k = k + np.maximum(step, 0.0)
+    else:
+        rows = short[label]
+        left = np.flatnonzero(short)
+        sub = np.searchsorted(left, label[rows])
+        k[left] = _solve_exactly(speed[rows], cap[rows], sub, want[left], gain[rows])
     return 1.0 + k if uniform else k
+
+
+def _solve_exactly(
+    speed: FloatArray,
+    cap: FloatArray,
+    label: IntArray,
+    want: FloatArray,
+    gain: FloatArray | None = None,
+) -> FloatArray:
+    """`_solve_scale` exactly, in one sort: the sum is piecewise linear and concave in κ,
+    bending where a term reaches its cap, so it is evaluated at those bends (in order, per
+    label) and solved on the piece that crosses ``want``.
+    """
+    uniform = gain is None
+    gain = speed if gain is None else gain
+    count = len(want)
+    start = np.bincount(label, weights=np.minimum(speed, cap), minlength=count)
+    # a term at or above its cap from the start stays there
+    over = speed >= cap
+    speed, gain = np.where(over, cap, speed), np.where(over, 0.0, gain)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        bend = np.where(gain > 0, (cap - speed) / gain, np.where(speed < cap, np.inf, 0.0))
+    bend = np.maximum(np.nan_to_num(bend, nan=np.inf, posinf=np.inf), 0.0)
+    order = np.lexsort((bend, label))
+    lab, k = label[order], bend[order]
+    finite = np.isfinite(k)
+    c = np.where(finite, cap[order], 0.0)
+    s, g = speed[order], gain[order]
+    first = np.searchsorted(lab, np.arange(count))
+    sizes = np.bincount(lab, minlength=count)
+
+    # sums within each label, up to and including each bend
+    capped_sum, speed_so_far, gain_so_far = segment_cumsum(np.c_[c, s, g], lab, first, sizes).T
+    total_s = np.bincount(lab, weights=s, minlength=count)
+    total_g = np.bincount(lab, weights=g, minlength=count)
+    speed_rest = total_s[lab] - speed_so_far
+    gain_rest = total_g[lab] - gain_so_far
+    with np.errstate(invalid="ignore"):
+        at_bend = np.where(finite, capped_sum + speed_rest + k * gain_rest, np.inf)
+    short = at_bend < want[lab]
+    crossing = np.bincount(lab, weights=short, minlength=count).astype(np.intp)  # first ≥ want
+    # the piece before the crossing bend: the terms before it capped, the rest still growing
+    before = first + crossing - 1
+    has_before = crossing > 0
+    pick = np.clip(before, 0, max(len(lab) - 1, 0))
+    base_c = np.where(has_before, capped_sum[pick] if len(lab) else 0.0, 0.0)
+    base_s = np.where(has_before, speed_rest[pick] if len(lab) else 0.0, total_s)
+    base_g = np.where(has_before, gain_rest[pick] if len(lab) else 0.0, total_g)
+    bend_before = np.where(has_before, k[pick] if len(lab) else 0.0, 0.0)
+    # (no growth left on that piece: every term that can grow is capped at its bend)
+    kappa = np.divide(want - base_c - base_s, base_g, out=bend_before.copy(), where=base_g > 0)
+    reaches = crossing < sizes  # else every term caps below want: κ where the last one does
+    last_bend = np.where(sizes > 0, k[np.clip(first + sizes - 1, 0, max(len(k) - 1, 0))], 0.0)
+    kappa = np.where(reaches, kappa, np.where(np.isfinite(last_bend), last_bend, 0.0))
+    kappa = np.where(start >= want, 0.0, np.maximum(kappa, 0.0))
+    return 1.0 + kappa if uniform else kappa
 
 
 def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) -> FloatArray:
