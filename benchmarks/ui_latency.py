@@ -1,36 +1,48 @@
-"""Editor latency, offscreen: a control change to the finished redraw, and playback frame times.
+"""Editor latency, offscreen: a control change to the finished redraw, drags, and playback.
 
-    python benchmarks/ui_latency.py [--seconds 10] [--drag-seconds 10] [--json]
+    python benchmarks/ui_latency.py [--cases NAME,...] [--input FILE] [--repeats 22]
+                                    [--seconds 10] [--drag-seconds 10] [--autosave] [--json]
 
-Cases (rows keyed by case in ``--json``):
+Cases (rows keyed by case in ``--json``; ``--cases`` picks some, by name or shell pattern,
+e.g. ``stroke-*``):
 
-* sketches of 1,000, 5,000 and 20,000 samples (120 Hz), and the 20,000-sample sketch with the
-  Compare Methods window open;
-* motion captures of 1,000 and 7,200 frames (the CMU walk, 31 joints, 114 values a pose, played
-  forwards and backwards; 7,200 frames is one minute at 120 Hz).
+* ``stroke-N``: hand-drawn strokes that pause about every second (`strokes.paused_stroke`) of
+  1,000, 5,000, 20,000, 50,000 and 100,000 input events; ``stroke-20000-sweep``: the same
+  20,000-event stroke with σs set across its whole range (1 ms … 10 s, log-spaced);
+  ``stroke-20000-compare-open``: with the Compare Methods window open;
+* ``capture-1min``, ``capture-5min``, ``capture-10min``: motion captures of 7,200, 36,000 and
+  72,000 frames (the CMU walk, 31 joints, 114 values a pose, played forwards and backwards);
+* ``hold-weight-N``: a hold's weight dragged (direct timing; the filter does not re-run);
+* ``scene-10x5000``: ten tracks of 5,000-event strokes, σs changed on one of them; and
+  ``playback-scene-10x5000``: all ten played for ``--seconds``;
+* ``drag-stroke-100000``: σs dragged on the 100,000-event stroke (a move every 16 ms, resting
+  0.4 s every 1.5 s): the largest block of the GUI thread, and how long after the last move of
+  each burst its result was drawn; ``drag-capture-1min-compare`` (``-autosave`` with
+  ``--autosave``): the same on the one-minute capture with Compare Methods open;
+* ``idle-event-loop``: the same block measure with nothing to do (this machine's own stalls);
+* ``playback-5000``: the 5,000-event stroke played for ``--seconds``.
 
-Each moves the σs control and times until the filter has re-run and the plots and the canvas
-have repainted (the event loop runs until both have painted). The baseline, measured in the
-same run, is the filter call alone: the ratio shows what the views add. Figures that follow a
-moment later (off the GUI thread) are not part of a change.
+``--input FILE`` runs the rows on a motion of your own instead (any file the editor opens: a
+timed path of any version, a scene, BVH): ``input`` (σs changes), ``input-sweep``,
+``input-hold-weight`` (a path with holds), ``input-drag`` and ``input-playback``.
 
-Then a drag: σs moved every 16 ms for ``--drag-seconds`` on the 7,200-frame capture with the
-compare window open, resting 0.4 s every 1.5 s, while the event loop runs; reports the largest
-block of the GUI thread (the longest gap between two 1 ms timer ticks). The same measure of an
-idle event loop, in the same run, shows how much of that is the machine's own stalls (row
-``idle-event-loop``). On Linux these rows also give the host's steal time during them
-(``steal_ms``: CPU time of this virtual machine given to another guest, all CPUs) and the
-largest block with no steal in it (``largest_block_without_steal_ms``): the editor's own.
-``--autosave`` adds the same drag with the autosave timer running every second (row
-``drag-capture-7200-compare-autosave``). A hold-weight drag (direct timing) is timed like a
-σs change, within the same budget (rows ``hold-weight-N``). Then plays the 5,000-sample
-sketch for ``--seconds`` and reports frame intervals (mean, 95th percentile, frames later
-than 1.5 × the 60 Hz frame time) and how far the playhead drifted from the wall clock.
+A change is timed from setting the control until the result of the new value is shown and the
+plots **and** the canvas have painted it, the event loop running as in the editor (a change
+computed off the GUI thread counts until its result arrives and is painted). The baseline,
+measured in the same run, is the filter alone (`pipeline.evaluate` of the track: the method,
+its cartoon timing and the timing edits): ``ratio_to_filter`` shows what the views add. Each
+row also gives the hold markers of the result (``holds``) and the GUI thread's own CPU time.
+Figures that follow a moment later (off the GUI thread) are not part of a change.
+
+A block is the longest gap between two ticks of a 1 ms timer while the event loop runs. On
+Linux the block rows also give the host's steal time (``steal_ms``: CPU time of this virtual
+machine given to another guest) and the largest block with no steal in it.
 """
 
 from __future__ import annotations
 
 import argparse
+import fnmatch
 import json
 import os
 import statistics
@@ -38,28 +50,33 @@ import sys
 import tempfile
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
 
 os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
+sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np
 from PySide6.QtCore import QElapsedTimer, QTimer
 
-from holdframe.core.methods import run_method
-from holdframe.core.trajectory import Trajectory
+from holdframe.core.limits import SIGMA_S_MAX, SIGMA_S_MIN
 from holdframe.resources import asset
+from holdframe.scene.pipeline import evaluate
 from holdframe.sources.bvh import load_bvh
 from holdframe.ui.app import make_application
 from holdframe.ui.collector import QuietCollector
 from holdframe.ui.document import Motion
+from strokes import paused_stroke
+
+#: Frames of the captures (120 Hz): one, five and ten minutes.
+CAPTURES = {"capture-1min": 7_200, "capture-5min": 36_000, "capture-10min": 72_000}
+STROKES = (1_000, 5_000, 20_000, 50_000, 100_000)
+#: σs values of a control change (ms), alternating.
+SIGMA_STEPS = (150, 190)
 
 
-def sketch(n: int) -> Trajectory:
-    t = np.arange(n) / 120.0
-    u = t / t[-1] * 2 * np.pi
-    x = 480 + 380 * np.sin(3 * u) * np.cos(u)
-    y = 320 + 240 * np.sin(2 * u)
-    return Trajectory(t, np.c_[x, y])
+def stroke(n: int, seed: int = 0) -> Motion:
+    return Motion(paused_stroke(n, seed))
 
 
 def capture(frames: int) -> Motion:
@@ -78,12 +95,12 @@ def settle(app, window, ms: int = 30) -> None:
     update request, which would otherwise land in (and be timed with) the next change.
     """
     clock = QElapsedTimer()
-    while True:
+    deadline = QElapsedTimer()
+    deadline.start()
+    while deadline.elapsed() < 120_000:
         app.processEvents()
         doc = window.doc
-        busy = doc.figures_job.busy or doc.scheduler.quiet_timer.isActive()
-        # a change filtering off the GUI thread, and the pair distances prepared ahead
-        busy = busy or doc.filter_job.busy or doc.prepare_job.busy
+        busy = doc.scheduler.busy()
         if window.compare_window is not None and window.compare_window.isVisible():
             busy = busy or window.compare_window.busy
         if busy:
@@ -95,51 +112,56 @@ def settle(app, window, ms: int = 30) -> None:
         time.sleep(0.002)
 
 
-def repaint(app, window) -> None:
-    """Run the event loop until the plots and the canvas have painted the change, as the editor
-    does.
+class Shown:
+    """Counts the results the document shows, and the paints of canvas and plots after each."""
+
+    def __init__(self, window) -> None:
+        self.window = window
+        self.results = 0
+        self.at: tuple[int, int] = (0, 0)
+        window.doc.resultChanged.connect(self._result)
+
+    def _result(self) -> None:
+        self.results += 1
+        self.at = (self.window.canvas.paint_count, self.window.panel.plots.paint_count)
+
+    def painted(self) -> bool:
+        """Whether canvas and plots have both painted since the last result was shown."""
+        w = self.window
+        return w.canvas.paint_count > self.at[0] and w.panel.plots.paint_count > self.at[1]
+
+
+def redrawn(app, window, shown: Shown, results_before: int, limit_ms: int = 60_000) -> None:
+    """Run the event loop until a new result is shown, no change is still filtering, and the
+    plots and the canvas have painted it, as the editor does.
 
     The plots are a graphics scene: a change to its items is processed in a queued call and
-    then painted, so a synchronous ``repaint()`` right after the change would miss it (an
-    earlier version of this benchmark did, and left the plots' painting out of the figure).
+    then painted, so a synchronous ``repaint()`` right after the change would miss it.
     """
-    canvas, plots = window.canvas.paint_count, window.panel.plots.paint_count
     clock = QElapsedTimer()
     clock.start()
-    while clock.elapsed() < 2000 and (
-        window.canvas.paint_count == canvas or window.panel.plots.paint_count == plots
-    ):
+    doc = window.doc
+    while clock.elapsed() < limit_ms:
+        if shown.results > results_before and not doc.filtering and shown.painted():
+            return
         app.processEvents()
 
 
-def control_latency(app, window, motion: Motion, repeats: int, with_compare: bool) -> dict:
-    """Median and 95th percentile of σs change → redrawn, and the filter alone (ms)."""
-    window.doc.set_motion(motion, "bench")
-    if with_compare:
-        window.show_compare()
-    settle(app, window)
-    filter_ms, redraw_ms, cpu_ms = [], [], []
-    for i in range(repeats):
-        value = 150 + (i % 2) * 40  # σs alternating 150 / 190 ms
-        settings = dict(window.doc.settings["animation-bilateral"], sigma_s=value / 1000)
-        start = time.perf_counter()
-        run_method("animation-bilateral", motion.trajectory, settings)
-        filter_ms.append((time.perf_counter() - start) * 1e3)
-        start, cpu = time.perf_counter(), time.thread_time()
-        window.panel.sigma_s.spin.setValue(value)
-        repaint(app, window)
-        redraw_ms.append((time.perf_counter() - start) * 1e3)
-        cpu_ms.append((time.thread_time() - cpu) * 1e3)
-        settle(app, window)
-    if with_compare:
-        window.compare_window.close()
-    # the first two changes fill the per-motion caches (one per σs value)
-    filter_ms, redraw_ms, cpu_ms = filter_ms[2:], redraw_ms[2:], cpu_ms[2:]
+def filter_alone(doc) -> float:
+    """The current track's pipeline (method, cartoon timing, timing edits) alone, ms."""
+    track = doc.track
+    start = time.perf_counter()
+    evaluate(track, doc.chart_fps)
+    return (time.perf_counter() - start) * 1e3
+
+
+def _summary(doc, filter_ms: list[float], redraw_ms: list[float], cpu_ms: list[float]) -> dict:
     med = statistics.median(redraw_ms)
     base = statistics.median(filter_ms)
     return {
-        "samples": len(motion.trajectory),
-        "dim": motion.trajectory.dim,
+        "samples": len(doc.original),
+        "dim": doc.original.dim,
+        "holds": len(doc.holds),
         "filter_ms": round(base, 2),
         "redrawn_median_ms": round(med, 2),
         "redrawn_p95_ms": round(float(np.percentile(redraw_ms, 95)), 2),
@@ -148,6 +170,42 @@ def control_latency(app, window, motion: Motion, repeats: int, with_compare: boo
         # the time this shared machine gives to others
         "gui_cpu_median_ms": round(statistics.median(cpu_ms), 2),
     }
+
+
+def sigma_latency(app, window, shown: Shown, values_ms: list[float]) -> dict:
+    """σs set to each of ``values_ms`` in turn: median and 95th percentile of change →
+    redrawn, and the filter alone for the same settings (ms)."""
+    doc = window.doc
+    filter_ms, redraw_ms, cpu_ms = [], [], []
+    for value in values_ms:
+        settle(app, window)
+        before = shown.results
+        start, cpu = time.perf_counter(), time.thread_time()
+        window.panel.sigma_s.spin.setValue(value)
+        redrawn(app, window, shown, before)
+        redraw_ms.append((time.perf_counter() - start) * 1e3)
+        cpu_ms.append((time.thread_time() - cpu) * 1e3)
+        settle(app, window)
+        filter_ms.append(filter_alone(doc))
+    return _summary(doc, filter_ms, redraw_ms, cpu_ms)
+
+
+def control_latency(app, window, shown: Shown, repeats: int) -> dict:
+    """σs alternating between `SIGMA_STEPS`; the first two changes, which fill the per-motion
+    caches (one per σs value), are left out."""
+    values = [SIGMA_STEPS[i % 2] for i in range(repeats + 2)]
+    sigma_latency(app, window, shown, values[:2])
+    return sigma_latency(app, window, shown, values[2:])
+
+
+def sweep_latency(app, window, shown: Shown, repeats: int) -> dict:
+    """σs across its whole range, log-spaced, up and down (each value met twice: the second
+    time its distances are kept)."""
+    up = np.geomspace(max(SIGMA_S_MIN * 1000, 1.0), SIGMA_S_MAX * 1000, max(repeats // 2, 4))
+    values = [float(v) for v in np.r_[up, up[::-1]]]
+    row = sigma_latency(app, window, shown, values)
+    row["sigma_s_ms"] = [round(values[0], 1), round(max(values), 1)]
+    return row
 
 
 class StealSampler:
@@ -249,16 +307,21 @@ def idle_block(app, seconds: float) -> dict:
     return {"seconds": seconds, **blocks(app, seconds)}
 
 
-def drag_block(app, window, motion: Motion, seconds: float, autosave: bool) -> dict:
-    """Largest GUI-thread block (ms) while σs is dragged with the compare window open.
+def drag_block(
+    app, window, shown: Shown, seconds: float, compare: bool = False, autosave: bool = False
+) -> dict:
+    """Largest GUI-thread block (ms) while σs is dragged, and how soon each burst's last value
+    is drawn.
 
     σs moves every 16 ms, and every 1.5 s the drag rests for 0.4 s, as a hand does: long enough
     for the compare window (150 ms) and the figures (120 ms) to start their background work,
-    which the next move supersedes. ``autosave``: the editor's autosave timer runs too, every
-    second (else it is stopped).
+    which the next move supersedes. ``follow_ms`` is, per rest, the time from the last move
+    until the result of its value has been shown and painted. ``autosave``: the editor's
+    autosave timer runs too, every second (else it is stopped).
     """
-    window.doc.set_motion(motion, "bench")
-    window.show_compare()
+    doc = window.doc
+    if compare:
+        window.show_compare()
     settle(app, window)
     window._bench_autosaves = 0
     if autosave:
@@ -271,50 +334,68 @@ def drag_block(app, window, motion: Motion, seconds: float, autosave: bool) -> d
     values = iter(np.tile(np.r_[np.linspace(120, 300, 40), np.linspace(300, 120, 40)], 1000))
     clock = QElapsedTimer()
     clock.start()
+    state = {"last": None, "value": None, "follow": []}
 
     def move() -> None:
         if clock.elapsed() % 1500 < 1100:  # else the hand rests
-            window.panel.sigma_s.spin.setValue(float(next(values)))
+            value = float(next(values))
+            window.panel.sigma_s.spin.setValue(value)
+            state["last"], state["value"] = time.perf_counter(), value
+        elif state["last"] is not None:
+            shown_value = doc.settings["animation-bilateral"]["sigma_s"] * 1000
+            drawn = not doc.filtering and shown.painted()
+            if drawn and abs(shown_value - state["value"]) < 1e-6:
+                state["follow"].append((time.perf_counter() - state["last"]) * 1e3)
+                state["last"] = None
 
     step.timeout.connect(move)
     figures = blocks(app, seconds, step)
     window._autosave_timer.stop()
-    window.compare_window.close()
+    if compare:
+        window.compare_window.close()
     settle(app, window)
+    follow = state["follow"]
     return {
         "seconds": seconds,
-        "samples": len(motion.trajectory),
+        "samples": len(doc.original),
+        "holds": len(doc.holds),
         **figures,
+        "follow_median_ms": round(statistics.median(follow), 1) if follow else None,
+        "follow_max_ms": round(max(follow), 1) if follow else None,
         "autosaves": int(window._bench_autosaves),
     }
 
 
-def hold_weight_latency(app, window, n: int) -> dict:
+def hold_weight_latency(app, window, shown: Shown, repeats: int = 30) -> dict | None:
     """A hold-weight drag: the edited warp is applied, plots and canvas redraw (ms).
 
-    The filter does not re-run: only the timing changed. Same budget as a σs change.
+    The filter does not re-run: only the timing changed. Same budget as a σs change. None when
+    the motion has no hold inside it.
     """
-    window.doc.set_motion(Motion(sketch(n)), "bench")
     settle(app, window)
     doc = window.doc
     inner = [h.source for h in doc.holds if doc.original.start < h.source < doc.original.end]
+    if not inner or not doc.retimes:
+        return None
     source = inner[len(inner) // 2]
     drag_ms = []
-    for i in range(30):
+    for i in range(repeats):
+        before = shown.results
         start = time.perf_counter()
         doc.set_hold_weight(source, 1.0 + 0.05 * (i % 20), merge="bench")
-        repaint(app, window)
+        redrawn(app, window, shown, before)
         drag_ms.append((time.perf_counter() - start) * 1e3)
         app.processEvents()
     return {
-        "samples": n,
+        "samples": len(doc.original),
+        "holds": len(doc.holds),
         "redrawn_median_ms": round(statistics.median(drag_ms), 2),
         "redrawn_p95_ms": round(float(np.percentile(drag_ms, 95)), 2),
     }
 
 
 def playback(app, window, seconds: float) -> dict:
-    window.doc.set_motion(Motion(sketch(5_000)), "bench")
+    """Play the document for ``seconds``: frame intervals and drift from the wall clock."""
     settle(app, window)
     player = window.player
     player.set_loop(True)
@@ -330,15 +411,18 @@ def playback(app, window, seconds: float) -> dict:
         app.processEvents()
     player.pause()
     log = np.asarray(player.frame_log)
+    player.frame_log = None
     stamps, heads = log[:, 0], log[:, 1]
     intervals = np.diff(stamps) * 1e3
     frame = 1000 / 60
     # how far each shown position is from where the wall clock says it should be (looping)
-    duration = window.doc.original.duration
+    start, end = window.doc.time_range()
+    duration = end - start
     error = (heads - heads[0]) - (stamps - stamps[0])
     error = (error + duration / 2) % duration - duration / 2
     return {
         "seconds": seconds,
+        "tracks": len(window.doc.shown_tracks()),
         "frames": len(stamps),
         "interval_mean_ms": round(float(intervals.mean()), 1),
         "interval_p95_ms": round(float(np.percentile(intervals, 95)), 1),
@@ -357,11 +441,142 @@ def _steal_text(row: dict) -> str:
     )
 
 
+def open_motion(app, window, motion: Motion) -> None:
+    window.doc.replace_with(_one_track(motion), None)
+    settle(app, window)
+
+
+def _one_track(motion: Motion):
+    from holdframe.scene.model import Scene, Track
+
+    return Scene((Track(name="bench", motion=motion),))
+
+
+def open_scene(app, window, tracks: int, samples: int) -> None:
+    """A scene of ``tracks`` strokes of ``samples`` events each (different strokes), the
+    middle one current."""
+    from holdframe.scene.model import Scene, Track
+
+    scene = Scene(
+        tuple(Track(name=f"stroke {i + 1}", motion=stroke(samples, i)) for i in range(tracks))
+    )
+    window.doc.replace_with(scene, None)
+    window.doc.select_track(scene.tracks[tracks // 2].id)
+    settle(app, window)
+
+
+def control_text(name: str, row: dict) -> str:
+    return (
+        f"| {name} | {row['samples']:,} × {row['dim']} | {row['holds']} | {row['filter_ms']:.1f} "
+        f"| {row['redrawn_median_ms']:.1f} | {row['redrawn_p95_ms']:.1f} "
+        f"| {row['ratio_to_filter']:.1f}× | {row['gui_cpu_median_ms']:.1f} |"
+    )
+
+
+CONTROL_HEADER = (
+    "| case | samples × D | holds | filter alone (ms) | control → redrawn (ms), median "
+    "| 95th pct | × filter | GUI-thread CPU (ms), median |\n|---|---|---|---|---|---|---|---|"
+)
+
+
+def block_text(name: str, row: dict) -> str:
+    follow = ""
+    if row.get("follow_median_ms") is not None:
+        follow = (
+            f"; result drawn {row['follow_median_ms']:.0f} ms after the last move "
+            f"(median; at most {row['follow_max_ms']:.0f})"
+        )
+    return (
+        f"{name} for {row['seconds']:g} s: largest GUI-thread block "
+        f"{row['largest_block_ms']:.1f} ms, 99th pct {row['p99_block_ms']:.1f} ms, "
+        f"{row['blocks_over_50_ms']} over 50 ms{follow}{_steal_text(row)}"
+    )
+
+
+def playback_text(name: str, row: dict) -> str:
+    return (
+        f"{name}: {row['tracks']} track(s), {row['seconds']:g} s, {row['frames']} frames, "
+        f"interval mean {row['interval_mean_ms']:.1f} ms, 95th pct "
+        f"{row['interval_p95_ms']:.1f} ms, max {row['interval_max_ms']:.1f} ms, late (> 25 ms) "
+        f"{row['late_frames']}, largest playhead error {row['largest_playhead_error_ms']:.2f} ms"
+    )
+
+
+def plan(args) -> list[tuple[str, Callable[[], tuple[str, dict | None]]]]:
+    """The cases to run, in order: (name, run) with run() → (kind of row, row)."""
+    app, window, shown = args.app, args.window, args.shown
+    rep = args.repeats
+
+    def control(make: Callable[[], None], sweep: bool = False, compare: bool = False):
+        def run():
+            make()
+            if compare:
+                window.show_compare()
+            row = (sweep_latency if sweep else control_latency)(app, window, shown, rep)
+            if compare:
+                window.compare_window.close()
+            return "control", row
+
+        return run
+
+    def weight(make):
+        return lambda: (make(), ("weight", hold_weight_latency(app, window, shown)))[1]
+
+    def drag(make, compare=False, autosave=False):
+        def run():
+            make()
+            return "block", drag_block(app, window, shown, args.drag_seconds, compare, autosave)
+
+        return run
+
+    def play(make):
+        return lambda: (make(), ("play", playback(app, window, args.seconds)))[1]
+
+    if args.input:
+
+        def opened() -> None:
+            window.doc.load(args.input)
+            settle(app, window)
+
+        return [
+            ("input", control(opened)),
+            ("input-sweep", control(opened, sweep=True)),
+            ("input-hold-weight", weight(opened)),
+            ("input-drag", drag(opened)),
+            ("input-playback", play(opened)),
+        ]
+    cases: list[tuple[str, Callable]] = []
+    for n in STROKES:
+        cases.append((f"stroke-{n}", control(lambda n=n: open_motion(app, window, stroke(n)))))
+    s20 = lambda: open_motion(app, window, stroke(20_000))  # noqa: E731
+    cases.append(("stroke-20000-sweep", control(s20, sweep=True)))
+    cases.append(("stroke-20000-compare-open", control(s20, compare=True)))
+    for name, frames in CAPTURES.items():
+        cases.append((name, control(lambda f=frames: open_motion(app, window, capture(f)))))
+    for n in (1_000, 5_000, 20_000):
+        cases.append((f"hold-weight-{n}", weight(lambda n=n: open_motion(app, window, stroke(n)))))
+    scene = lambda: open_scene(app, window, 10, 5_000)  # noqa: E731
+    cases.append(("scene-10x5000", control(scene)))
+    cases.append(("playback-scene-10x5000", play(scene)))
+    cases.append(("idle-event-loop", lambda: ("block", idle_block(app, args.drag_seconds))))
+    s100 = lambda: open_motion(app, window, stroke(100_000))  # noqa: E731
+    cases.append(("drag-stroke-100000", drag(s100)))
+    c1 = lambda: open_motion(app, window, capture(7_200))  # noqa: E731
+    cases.append(("drag-capture-1min-compare", drag(c1, compare=True)))
+    if args.autosave:
+        cases.append(("drag-capture-1min-compare-autosave", drag(c1, True, True)))
+    s5 = lambda: open_motion(app, window, stroke(5_000))  # noqa: E731
+    cases.append(("playback-5000", play(s5)))
+    return cases
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--seconds", type=float, default=10.0, help="playback time to measure")
     ap.add_argument("--drag-seconds", type=float, default=10.0, help="drag time to measure")
     ap.add_argument("--repeats", type=int, default=22, help="σs changes per case")
+    ap.add_argument("--cases", default="", help="comma-separated case names or patterns")
+    ap.add_argument("--input", type=Path, help="run the rows on this motion file instead")
     ap.add_argument("--json", action="store_true", help="print one JSON object instead")
     ap.add_argument(
         "--autosave",
@@ -369,6 +584,8 @@ def main() -> None:
         help="also drag with the autosave timer running (every 1 s)",
     )
     args = ap.parse_args()
+    if args.input is not None and not args.input.is_file():
+        ap.error(f"{args.input}: no such file")
     app = make_application()
     from holdframe.ui.main_window import MainWindow
 
@@ -386,73 +603,30 @@ def main() -> None:
 
     window._autosave_timer.timeout.disconnect()
     window._autosave_timer.timeout.connect(counted_autosave)
+    args.app, args.window, args.shown = app, window, Shown(window)
     out = sys.stdout if not args.json else open(os.devnull, "w")  # noqa: SIM115
-    cases = {
-        "sketch-1000": (Motion(sketch(1_000)), False),
-        "sketch-5000": (Motion(sketch(5_000)), False),
-        "sketch-20000": (Motion(sketch(20_000)), False),
-        "sketch-20000-compare-open": (Motion(sketch(20_000)), True),
-        "capture-1000": (capture(1_000), False),
-        "capture-7200": (capture(7_200), False),
-    }
-    rows = {}
-    print(
-        "| case | samples × D | filter alone (ms) | control → redrawn (ms), median | 95th pct "
-        "| × filter | GUI-thread CPU (ms), median |",
-        file=out,
-    )
-    print("|---|---|---|---|---|---|---|", file=out)
-    for name, (motion, with_compare) in cases.items():
-        row = control_latency(app, window, motion, args.repeats, with_compare)
+    wanted = [c for c in args.cases.split(",") if c]
+    rows: dict[str, dict | None] = {}
+    header_done = False
+    for name, run in plan(args):
+        if wanted and not any(fnmatch.fnmatchcase(name, w) for w in wanted):
+            continue
+        kind, row = run()
         rows[name] = row
-        print(
-            f"| {name} | {row['samples']:,} × {row['dim']} | {row['filter_ms']:.1f} "
-            f"| {row['redrawn_median_ms']:.1f} | {row['redrawn_p95_ms']:.1f} "
-            f"| {row['ratio_to_filter']:.1f}× | {row['gui_cpu_median_ms']:.1f} |",
-            file=out,
-            flush=True,
-        )
-    print("\n| samples | hold-weight drag → redrawn (ms), median | 95th pct |", file=out)
-    print("|---|---|---|", file=out)
-    for n in (1_000, 5_000, 20_000):
-        row = hold_weight_latency(app, window, n)
-        rows[f"hold-weight-{n}"] = row
-        print(
-            f"| {n:,} | {row['redrawn_median_ms']:.1f} | {row['redrawn_p95_ms']:.1f} |",
-            file=out,
-            flush=True,
-        )
-    idle = idle_block(app, args.drag_seconds)
-    rows["idle-event-loop"] = idle
-    print(
-        f"\nidle event loop for {idle['seconds']:g} s (this machine's own stalls): largest block "
-        f"{idle['largest_block_ms']:.1f} ms, 99th pct {idle['p99_block_ms']:.1f} ms, "
-        f"{idle['blocks_over_50_ms']} over 50 ms{_steal_text(idle)}",
-        file=out,
-        flush=True,
-    )
-    for autosave in (False, True) if args.autosave else (False,):
-        drag = drag_block(app, window, cases["capture-7200"][0], args.drag_seconds, autosave)
-        key = "drag-capture-7200-compare" + ("-autosave" if autosave else "")
-        rows[key] = drag
-        saving = f", autosave every 1 s ({drag['autosaves']} ticks)" if autosave else ""
-        print(
-            f"\ndrag σs for {drag['seconds']:g} s on the 7,200-frame capture, compare window "
-            f"open{saving}: largest GUI-thread block {drag['largest_block_ms']:.1f} ms, "
-            f"99th pct {drag['p99_block_ms']:.1f} ms, {drag['blocks_over_50_ms']} over 50 ms"
-            f"{_steal_text(drag)}",
-            file=out,
-            flush=True,
-        )
-    play = playback(app, window, args.seconds)
-    rows["playback-5000"] = play
-    print(
-        f"\nplayback, 5,000 samples, {play['seconds']:g} s: {play['frames']} frames, interval "
-        f"mean {play['interval_mean_ms']:.1f} ms, 95th pct {play['interval_p95_ms']:.1f} ms, "
-        f"max {play['interval_max_ms']:.1f} ms, late (> 25 ms) {play['late_frames']}, "
-        f"largest playhead error vs the wall clock {play['largest_playhead_error_ms']:.2f} ms",
-        file=out,
-    )
+        if row is None:
+            print(f"{name}: nothing to measure (no hold)", file=out, flush=True)
+        elif kind in ("control", "weight"):
+            if kind == "weight":
+                row = {**row, "dim": 2, "filter_ms": float("nan"), "ratio_to_filter": 0.0}
+                row.setdefault("gui_cpu_median_ms", float("nan"))
+            if not header_done:
+                print(CONTROL_HEADER, file=out)
+                header_done = True
+            print(control_text(name, row), file=out, flush=True)
+        elif kind == "block":
+            print(block_text(name, row), file=out, flush=True)
+        else:
+            print(playback_text(name, row), file=out, flush=True)
     if args.json:
         print(json.dumps({"unit": "ms", "cases": rows}, indent=2))
     window.doc.undo_stack.setClean()
