@@ -57,7 +57,7 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np
-from PySide6.QtCore import QElapsedTimer, QTimer
+from PySide6.QtCore import QElapsedTimer, QEventLoop, QTimer
 
 from holdframe.core.limits import SIGMA_S_MAX, SIGMA_S_MIN
 from holdframe.resources import asset
@@ -131,6 +131,21 @@ class Shown:
         return w.canvas.paint_count > self.at[0] and w.panel.plots.paint_count > self.at[1]
 
 
+_WAKE = None
+
+
+def wait(app) -> None:
+    """Process events, sleeping until the next one arrives, as the editor's event loop does
+    (a loop that spins would take the GIL from a change filtering off the GUI thread); a
+    1 ms timer wakes it to look again."""
+    global _WAKE
+    if _WAKE is None:
+        _WAKE = QTimer()
+        _WAKE.setInterval(1)
+        _WAKE.start()
+    app.processEvents(QEventLoop.ProcessEventsFlag.WaitForMoreEvents)
+
+
 def redrawn(app, window, shown: Shown, results_before: int, limit_ms: int = 60_000) -> None:
     """Run the event loop until a new result is shown, no change is still filtering, and the
     plots and the canvas have painted it, as the editor does.
@@ -144,7 +159,7 @@ def redrawn(app, window, shown: Shown, results_before: int, limit_ms: int = 60_0
     while clock.elapsed() < limit_ms:
         if shown.results > results_before and not doc.filtering and shown.painted():
             return
-        app.processEvents()
+        wait(app)
 
 
 def filter_alone(doc) -> float:
@@ -270,7 +285,7 @@ def _ticks(app, seconds: float, during: QTimer | None = None) -> list[float]:
     clock = QElapsedTimer()
     clock.start()
     while clock.elapsed() < seconds * 1000:
-        app.processEvents()
+        wait(app)
     if during is not None:
         during.stop()
     heartbeat.stop()
@@ -403,12 +418,12 @@ def playback(app, window, seconds: float) -> dict:
     warm = QElapsedTimer()
     warm.start()
     while warm.elapsed() < 500:  # first paints after a new motion build the cached layers
-        app.processEvents()
+        wait(app)
     player.frame_log = []
     clock = QElapsedTimer()
     clock.start()
     while clock.elapsed() < seconds * 1000:
-        app.processEvents()
+        wait(app)
     player.pause()
     log = np.asarray(player.frame_log)
     player.frame_log = None

@@ -110,34 +110,91 @@ def shown_holds(doc) -> list[Hold]:
 
 
 def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
-    """The markers of the document's holds (`shown_holds`), at the poses they rest at."""
+    """The markers of the document's holds (`shown_holds`), at the poses they rest at.
+
+    O(holds) for holds at distinct places (`stack_markers`), O(holds · log inserted) for
+    finding the inserted ones.
+    """
     doc = canvas.doc
     if doc.original is None or not canvas.draws_path:
         return []
-    markers = []
     paper = canvas.paper_rect()
     tolerance = doc._tolerance()
     holds = shown_holds(doc)
-    poses = doc.original.at(np.array([h.source for h in holds])) if holds else []
-    for hold, pose in zip(holds, poses, strict=True):
-        frames = doc.hold_frames(hold)
-        anchor = canvas.to_widget(pose[0], pose[1])
-        above = anchor.y() - MARKER_OFFSET > paper.top() + MARKER_SIZE
-        at = QPointF(anchor.x(), anchor.y() + (-MARKER_OFFSET if above else MARKER_OFFSET))
-        for _ in range(len(markers)):  # markers of poses at one place stack upwards
-            if not any(
-                abs(m.at.x() - at.x()) < 2 * MARKER_SIZE
-                and abs(m.at.y() - at.y()) < 2 * MARKER_SIZE
-                for m in markers
-            ):
-                break
-            at = QPointF(at.x(), at.y() - 2.5 * MARKER_SIZE)
-        inserted = None
-        for i, (source, _n) in enumerate(doc.timing.inserted):
-            if abs(source - hold.source) <= tolerance:
-                inserted = i
-        markers.append(HoldMarker(hold, anchor, at, frames, inserted))
-    return markers
+    if not holds:
+        return []
+    poses = doc.original.at(np.array([h.source for h in holds]))
+    anchors = [canvas.to_widget(pose[0], pose[1]) for pose in poses]
+    top = paper.top() + MARKER_SIZE
+    xs = [a.x() for a in anchors]
+    ys = [
+        a.y() + (-MARKER_OFFSET if a.y() - MARKER_OFFSET > top else MARKER_OFFSET) for a in anchors
+    ]
+    placed = stack_markers(xs, ys)
+    inserted = _inserted_index(doc.timing.inserted, [h.source for h in holds], tolerance)
+    return [
+        HoldMarker(hold, anchor, QPointF(x, y), doc.hold_frames(hold), i)
+        for hold, anchor, x, y, i in zip(holds, anchors, xs, placed, inserted, strict=True)
+    ]
+
+
+def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
+    """Where markers preferred at (``xs``, ``ys``) (widget px) go, in order: a marker that
+    would overlap one placed before it (closer than two marker sizes in both x and y) moves
+    up by 2.5 marker sizes until it does not (at most once per marker placed before it), so
+    markers of poses at one place stack upwards. Returns their y (widget px).
+
+    The placed markers are kept in a grid of two marker sizes, so a test looks at the 3 × 3
+    cells around a place; a marker preferred where an earlier one was starts above where
+    that one went (every place between is taken). Linear in the markers unless many stack
+    at places near but not equal to each other.
+    """
+    cell = 2 * MARKER_SIZE
+    step = 2.5 * MARKER_SIZE
+    grid: dict[tuple[int, int], list[tuple[float, float]]] = {}
+    last: dict[tuple[float, float], tuple[float, int]] = {}  # preferred place → (y, moves)
+
+    def overlaps(x: float, y: float) -> bool:
+        cx, cy = int(np.floor(x / cell)), int(np.floor(y / cell))
+        for gx in (cx - 1, cx, cx + 1):
+            for gy in (cy - 1, cy, cy + 1):
+                for px, py in grid.get((gx, gy), ()):
+                    if abs(px - x) < cell and abs(py - y) < cell:
+                        return True
+        return False
+
+    out = []
+    for placed_before, (x, y0) in enumerate(zip(xs, ys, strict=True)):
+        y, moves = y0, 0
+        known = last.get((x, y0))
+        if known is not None:
+            y, moves = known[0] - step, known[1] + 1
+        while moves < placed_before and overlaps(x, y):
+            y -= step
+            moves += 1
+        last[(x, y0)] = (y, moves)
+        grid.setdefault((int(np.floor(x / cell)), int(np.floor(y / cell))), []).append((x, y))
+        out.append(y)
+    return out
+
+
+def _inserted_index(
+    inserted: list[tuple[float, int]], sources: list[float], tolerance: float
+) -> list[int | None]:
+    """For each original time of ``sources`` (s), the index of the last inserted hold within
+    ``tolerance`` of it, or None."""
+    if not inserted:
+        return [None] * len(sources)
+    at = np.array([source for source, _n in inserted])
+    order = np.argsort(at, kind="stable")
+    sorted_at = at[order]
+    lo = np.searchsorted(sorted_at, np.asarray(sources) - tolerance, side="left")
+    hi = np.searchsorted(sorted_at, np.asarray(sources) + tolerance, side="right")
+    out: list[int | None] = []
+    for source, a, b in zip(sources, lo, hi, strict=True):
+        near = [int(i) for i in order[a:b] if abs(at[i] - source) <= tolerance]
+        out.append(max(near) if near else None)
+    return out
 
 
 #: What each kind of hold marker is, as the canvas's legend names it.
