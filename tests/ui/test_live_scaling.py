@@ -15,8 +15,7 @@ def _stack_reference(xs: list[float], ys: list[float]) -> list[float]:
     for x, y in zip(xs, ys, strict=True):
         for _ in range(len(placed)):
             if not any(
-                abs(px - x) < 2 * MARKER_SIZE and abs(py - y) < 2 * MARKER_SIZE
-                for px, py in placed
+                abs(px - x) < 2 * MARKER_SIZE and abs(py - y) < 2 * MARKER_SIZE for px, py in placed
             ):
                 break
             y -= 2.5 * MARKER_SIZE
