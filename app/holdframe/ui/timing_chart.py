@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, QSize, Qt
-from PySide6.QtGui import QPainter, QPaintEvent, QPen, QPolygonF
+from PySide6.QtGui import QPainter, QPaintEvent, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from holdframe.ui import theme
 from holdframe.ui.document import Document
 from holdframe.ui.lines import LineSegments
 from holdframe.ui.theme import qcolor
+from holdframe.ui.timing_overlay import diamond_image, draw_centred
 
 #: Left margin for the rows' names, and the other margins, px.
 LABEL_WIDTH = 46
@@ -84,25 +85,39 @@ class TimingChart(QWidget):
                 Qt.AlignmentFlag.AlignVCenter | Qt.AlignmentFlag.AlignLeft,
                 name,
             )
-            xs = np.asarray([self.x_of(float(p)) for p in row.positions])
+            xs = self.xs_of(row.positions)
             ticks = np.c_[xs, np.full(len(xs), y - half), xs, np.full(len(xs), y + half)]
             painter.setPen(QPen(qcolor(colour), 1.5))
             LineSegments(ticks).draw(painter)
-            for place, frames in row.holds:
-                self._hold(painter, self.x_of(place), y - half - 1, frames)
+            self._holds(painter, row.holds, y - half - 1)
         self._keys(painter, top, half)
 
-    def _hold(self, painter: QPainter, x: float, y: float, frames: int) -> None:
+    def xs_of(self, places) -> np.ndarray:
+        """`x_of` of many places (0–1) at once, widget px."""
+        width = max(self.width() - LABEL_WIDTH - 2 * MARGIN, 1)
+        return LABEL_WIDTH + MARGIN + np.asarray(places, dtype=np.float64) * width
+
+    def _holds(self, painter: QPainter, holds: tuple[tuple[float, int], ...], y: float) -> None:
+        """Each hold a diamond at its place (a stamp); its label (×frames) where it does
+        not run into the label before it (at minutes of motion, holds crowd the chart)."""
+        if not holds:
+            return
         r = 4.0
-        diamond = QPolygonF(
-            [QPointF(x, y - 2 * r), QPointF(x + r, y - r), QPointF(x, y), QPointF(x - r, y - r)]
-        )
-        painter.setPen(QPen(qcolor(theme.WHITE), 1))
-        painter.setBrush(qcolor(theme.HOLD))
-        painter.drawPolygon(diamond)
-        painter.setBrush(Qt.BrushStyle.NoBrush)
+        xs = self.xs_of([place for place, _frames in holds])
+        ratio = painter.device().devicePixelRatioF()
+        image = diamond_image(qcolor(theme.HOLD), qcolor(theme.WHITE), r, 1, ratio)
+        for x in xs.tolist():
+            draw_centred(painter, image, QPointF(x, y - r))
         painter.setPen(qcolor(theme.HOLD))
-        painter.drawText(QPointF(x + r + 1, y - r + 3), f"×{frames}")
+        metrics = painter.fontMetrics()
+        free = -np.inf  # where the last label drawn ends, px
+        for x, (_place, frames) in zip(xs.tolist(), holds, strict=True):
+            left = x + r + 1
+            if left < free:
+                continue
+            text = f"×{frames}"
+            painter.drawText(QPointF(left, y - r + 3), text)
+            free = left + metrics.horizontalAdvance(text) + 2
 
     def _keys(self, painter: QPainter, top: float, half: float) -> None:
         keys = self.doc.key_places()

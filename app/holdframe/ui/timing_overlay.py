@@ -20,6 +20,7 @@ from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
 from holdframe.core.timing import Hold
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.ui import theme
+from holdframe.ui.lines import LineSegments
 from holdframe.ui.theme import qcolor
 
 if TYPE_CHECKING:
@@ -124,13 +125,13 @@ def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
     if not holds:
         return []
     poses = doc.original.at(np.array([h.source for h in holds]))
-    anchors = [canvas.to_widget(pose[0], pose[1]) for pose in poses]
-    top = paper.top() + MARKER_SIZE
-    xs = [a.x() for a in anchors]
-    ys = [
-        a.y() + (-MARKER_OFFSET if a.y() - MARKER_OFFSET > top else MARKER_OFFSET) for a in anchors
-    ]
-    placed = stack_markers(xs, ys)
+    sheet, scale = canvas.sheet_rect(), canvas.scale()
+    ax = sheet.left() + poses[:, 0] * scale
+    ay = sheet.top() + poses[:, 1] * scale
+    above = ay - MARKER_OFFSET > paper.top() + MARKER_SIZE
+    xs = ax.tolist()
+    placed = stack_markers(xs, np.where(above, ay - MARKER_OFFSET, ay + MARKER_OFFSET).tolist())
+    anchors = [QPointF(x, y) for x, y in zip(xs, ay.tolist(), strict=True)]
     inserted = _inserted_index(doc.timing.inserted, [h.source for h in holds], tolerance)
     return [
         HoldMarker(hold, anchor, QPointF(x, y), doc.hold_frames(hold), i)
@@ -325,31 +326,87 @@ def _diamond(c: QPointF, r: float) -> QPolygonF:
 def draw_hold_markers(
     painter: QPainter, canvas: CanvasView, markers: list[HoldMarker], selected: float | None
 ) -> None:
-    """Diamonds above the held poses with their length in frames and weight."""
+    """Diamonds above the held poses with their length in frames and weight.
+
+    Each diamond is a stamp drawn once per look (`diamond_image`): hundreds of holds are
+    redrawn on every change, and stroking as many antialiased polygons costs ten times as
+    much. The selected one is drawn over the others, larger.
+    """
     font = QFont(canvas.font())
     font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
     font.setBold(True)
     painter.setFont(font)
     doc = canvas.doc
+    tolerance = doc._tolerance()
+    ratio = painter.device().devicePixelRatioF()
+    chosen: HoldMarker | None = None
     for m in markers:
-        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
-        is_selected = selected is not None and abs(m.hold.source - selected) <= doc._tolerance()
-        painter.setPen(QPen(WHITE if not is_selected else INK_COLOUR, 2))
-        painter.setBrush(colour)
-        if m.frames == 0:  # an extreme passed without a rest: hollow, drag up to hold it
-            painter.setPen(QPen(colour, 2))
-            painter.setBrush(WHITE)
-        painter.drawPolygon(_diamond(m.at, MARKER_SIZE + (2 if is_selected else 0)))
-        if m.frames == 0 and not is_selected:
+        if selected is not None and abs(m.hold.source - selected) <= tolerance:
+            chosen = m  # drawn last, over the others
             continue
+        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
+        solid = m.frames > 0
+        image = diamond_image(
+            colour if solid else WHITE, WHITE if solid else colour, MARKER_SIZE, 2, ratio
+        )
+        draw_centred(painter, image, m.at)
+    if chosen is not None:
+        colour = INSERTED_COLOUR if chosen.inserted is not None else HOLD_COLOUR
+        solid = chosen.frames > 0
+        image = diamond_image(
+            colour if solid else WHITE, INK_COLOUR if solid else colour, MARKER_SIZE + 2, 2, ratio
+        )
+        draw_centred(painter, image, chosen.at)
+    for m in markers:
+        if m.frames == 0 and m is not chosen:
+            continue
+        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
         label = f"×{m.frames}"
         if m.inserted is None:
             weight = doc.hold_weight(m.hold.source)
             if weight != 1.0:
                 label += f"  w{weight:.1f}"
-        image = _label_image(label, colour, font, painter.device().devicePixelRatioF())
+        image = _label_image(label, colour, font, ratio)
         painter.drawPixmap(QPointF(m.at.x() + MARKER_SIZE + 2, m.at.y() - 10), image)
     painter.setBrush(Qt.BrushStyle.NoBrush)
+
+
+#: Diamonds drawn so far, by look and pixel ratio.
+_diamond_images: dict[tuple, QPixmap] = {}
+
+
+def diamond_image(
+    fill: QColor, outline: QColor, radius: float, pen: float, ratio: float
+) -> QPixmap:
+    """A diamond of half-width ``radius`` (px) filled with ``fill`` and outlined ``pen`` px
+    wide, on a transparent square of `stamp_size` px; drawn once, then reused."""
+    key = (fill.rgba(), outline.rgba(), radius, pen, ratio)
+    image = _diamond_images.get(key)
+    if image is None:
+        side = stamp_size(radius, pen)
+        image = QPixmap(round(side * ratio), round(side * ratio))
+        image.setDevicePixelRatio(ratio)
+        image.fill(Qt.GlobalColor.transparent)
+        p = QPainter(image)
+        p.setRenderHint(QPainter.RenderHint.Antialiasing)
+        p.setPen(QPen(outline, pen))
+        p.setBrush(fill)
+        p.drawPolygon(_diamond(QPointF(side / 2, side / 2), radius))
+        p.end()
+        _diamond_images[key] = image
+    return image
+
+
+def stamp_size(radius: float, pen: float) -> int:
+    """The side (px) of a stamp holding a shape of half-width ``radius`` outlined ``pen`` px
+    wide."""
+    return 2 * int(np.ceil(radius + pen)) + 2
+
+
+def draw_centred(painter: QPainter, image: QPixmap, at: QPointF) -> None:
+    """Draw ``image`` (a stamp) centred on ``at`` (px)."""
+    half = image.width() / image.devicePixelRatio() / 2
+    painter.drawPixmap(QPointF(at.x() - half, at.y() - half), image)
 
 
 #: Hold labels drawn so far, by text, colour, font and pixel ratio (a drag repaints them often).
@@ -382,11 +439,17 @@ def _label_image(text: str, colour: QColor, font: QFont, ratio: float) -> QPixma
 
 
 def draw_hold_leaders(painter: QPainter, markers: list[HoldMarker]) -> None:
-    """Dashed leaders from each held pose to its marker (drawn under the sprites)."""
-    for m in markers:
-        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
-        painter.setPen(QPen(colour, 1.5, Qt.PenStyle.DashLine))
-        painter.drawLine(m.anchor, m.at)
+    """Dashed leaders from each held pose to its marker (drawn under the sprites), one
+    painter call per colour."""
+    for inserted, colour in ((False, HOLD_COLOUR), (True, INSERTED_COLOUR)):
+        ends = [
+            (m.anchor.x(), m.anchor.y(), m.at.x(), m.at.y())
+            for m in markers
+            if (m.inserted is not None) == inserted
+        ]
+        if ends:
+            painter.setPen(QPen(colour, 1.5, Qt.PenStyle.DashLine))
+            LineSegments(np.asarray(ends, dtype=np.float64)).draw(painter)
 
 
 def draw_frame_handles(painter: QPainter, canvas: CanvasView, retime_mode: bool) -> None:

@@ -15,6 +15,7 @@ from PySide6.QtCore import QPointF, QRectF, QSize, Qt
 from PySide6.QtGui import QMouseEvent, QPainter, QPaintEvent, QPen
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
+from holdframe.core.trajectory import FloatArray
 from holdframe.ui import theme
 from holdframe.ui.document import Document
 from holdframe.ui.lines import LineSegments
@@ -25,6 +26,9 @@ RULER = 18
 ROW = 16
 #: Margin left and right of the time axis, px.
 MARGIN = 8
+#: Room a ruler label ("120 s") is given, px, and the steps (s) the labels may come at.
+LABEL_PX = 40
+LABEL_STEPS = (1, 2, 5, 10, 15, 30, 60, 120, 300, 600, 1800, 3600)
 
 
 class TrackTimeline(QWidget):
@@ -61,6 +65,19 @@ class TrackTimeline(QWidget):
     def x_of(self, seconds: float) -> float:
         start, end = self.axis()
         return MARGIN + (seconds - start) / (end - start) * max(self.width() - 2 * MARGIN, 1)
+
+    def xs_of(self, seconds: FloatArray) -> FloatArray:
+        """`x_of` of many times (s) at once, widget px."""
+        start, end = self.axis()
+        width = max(self.width() - 2 * MARGIN, 1)
+        return MARGIN + (np.asarray(seconds, dtype=np.float64) - start) / (end - start) * width
+
+    def label_step(self) -> int:
+        """Seconds between the ruler's labels: every second, or fewer when they would touch
+        (a label is given `LABEL_PX`)."""
+        start, end = self.axis()
+        px_per_second = max(self.width() - 2 * MARGIN, 1) / (end - start)
+        return next((s for s in LABEL_STEPS if s * px_per_second >= LABEL_PX), LABEL_STEPS[-1])
 
     def time_at(self, x: float) -> float:
         start, end = self.axis()
@@ -135,13 +152,14 @@ class TrackTimeline(QWidget):
         per_px = frames / max(self.width() - 2 * MARGIN, 1)
         every = 1 if per_px < 0.25 else 5 if per_px < 1.25 else 10 if per_px < 2.5 else 30
         k = np.arange(0, frames + 1, every)
-        xs = np.array([self.x_of(start + i / fps) for i in k])
+        xs = self.xs_of(start + k / fps)
         tall = (k % (5 * every)) == 0
         segments = np.c_[xs, np.where(tall, 4.0, 9.0), xs, np.full(len(xs), RULER - 2.0)]
         painter.setPen(QPen(qcolor(theme.RULE), 1))
         LineSegments(segments).draw(painter)
         painter.setPen(qcolor(theme.MUTED))
-        for seconds in range(math.ceil(start), math.floor(end) + 1):
+        step = self.label_step()
+        for seconds in range(math.ceil(start / step) * step, math.floor(end) + 1, step):
             painter.drawText(QPointF(self.x_of(seconds) + 2, 10), f"{seconds} s")
         current = self.doc.current_id
         for row, track in enumerate(self.rows()):
@@ -169,9 +187,23 @@ class TrackTimeline(QWidget):
         if track.id != self.doc.current_id:
             return
         colour = qcolor(theme.HOLD)
-        for hold in self.doc.holds:
-            if hold.length <= 0:
-                continue
-            x0 = self.x_of(hold.start + track.offset)
-            x1 = self.x_of(hold.end + track.offset)
-            painter.fillRect(QRectF(x0, rect.bottom() - 3, max(x1 - x0, 1.5), 3), colour)
+        for x0, x1 in hold_spans(self.doc.holds, track.offset, self.xs_of):
+            painter.fillRect(QRectF(x0, rect.bottom() - 3, x1 - x0, 3), colour)
+
+
+def hold_spans(holds, offset: float, xs_of) -> list[tuple[float, float]]:
+    """The stretches (x0, x1, widget px) the holds of a result (its own times, s) cover on a
+    timeline where its track starts at ``offset`` (s), ``xs_of`` mapping times to x: each hold
+    at least 1.5 px wide, holds that meet or overlap on screen joined into one (at minutes of
+    motion a pixel holds several). Linear in the holds."""
+    held = [(h.start, h.end) for h in holds if h.length > 0]
+    if not held:
+        return []
+    times = np.asarray(held, dtype=np.float64) + offset
+    x0, x1 = xs_of(times[:, 0]), xs_of(times[:, 1])
+    x1 = np.maximum(x1, x0 + 1.5)
+    reach = np.maximum.accumulate(x1)  # holds come in time order; a long one may cover others
+    first = np.r_[True, x0[1:] > reach[:-1]]
+    starts = np.flatnonzero(first)
+    ends = np.r_[starts[1:], len(x0)] - 1
+    return [(float(x0[a]), float(reach[b])) for a, b in zip(starts, ends, strict=True)]
