@@ -193,6 +193,8 @@ def sigma_latency(app, window, shown: Shown, values_ms: list[float]) -> dict:
     doc = window.doc
     filter_ms, redraw_ms, cpu_ms = [], [], []
     for value in values_ms:
+        if abs(window.panel.sigma_s.spin.value() - value) < 1e-9:
+            continue  # shown already: setting it changes nothing, no result would come
         settle(app, window)
         before = shown.results
         start, cpu = time.perf_counter(), time.thread_time()
