@@ -48,7 +48,7 @@ READY = "x_input ready:"
 def child(args) -> None:
     """Run the editor on the display, open the motion, report where things are, then serve."""
     sys.path.insert(0, str(HERE))
-    from PySide6.QtCore import QPoint, QTimer
+    from PySide6.QtCore import QPoint
     from PySide6.QtTest import QTest
     from PySide6.QtWidgets import QStyle, QStyleOptionSlider
 
@@ -98,13 +98,11 @@ def child(args) -> None:
     }
     print(READY, json.dumps(report), flush=True)
     # the probe ends us by closing stdin
-    QTimer.singleShot(0, lambda: None)
     import threading
 
     def wait_stdin() -> None:
         sys.stdin.read()
-        window.doc.undo_stack.setClean()
-        QTimer.singleShot(0, app.quit)
+        os._exit(0)  # a benchmark's window: nothing to save
 
     threading.Thread(target=wait_stdin, daemon=True).start()
     app.exec()
@@ -330,7 +328,11 @@ def main() -> None:
         finally:
             with contextlib.suppress(OSError):
                 editor.stdin.close()
-            editor.wait(30)
+            try:
+                editor.wait(10)
+            except subprocess.TimeoutExpired:
+                editor.kill()
+                editor.wait()
     offscreen = where["offscreen"]
     row = {
         "samples": where["samples"],

@@ -89,6 +89,10 @@ LIVE_FIGURES_MAX_VALUES = 30_000
 #: one arrives: 10 passes on the one-minute capture took 0.5 s a change, the image bilateral
 #: filter 0.15 s. A 20,000-sample sketch's second pass (40,000) still runs within the change.
 LIVE_WORK_MAX_VALUES = 40_000
+#: Samples above which every change runs its method off the GUI thread, even with nothing to
+#: compute from scratch: its cartoon timing and the timing edits pass over every sample on
+#: each change (≈ 35 ms at 20,000 samples, 190 ms at 100,000), which would block a drag.
+LIVE_SAMPLES_MAX = 20_000
 #: What a track is called when its kind gives it a name.
 TRACK_NAMES = {"sketch": "stroke", "keyframes": "keys", "rigid": "body", "mocap": "capture"}
 
@@ -799,7 +803,8 @@ class Document(QObject):
             same_motion = self._base_key is not None and self._base_key[3] == key[3]
             values = dict(self.settings[self.method])
             work = fresh_work(self.method, self.original, values)
-            if same_motion and work > LIVE_WORK_MAX_VALUES:
+            heavy = work > LIVE_WORK_MAX_VALUES or len(self.original) > LIVE_SAMPLES_MAX
+            if same_motion and heavy:
                 self._filter_in_background(key)
                 return
             self._filter_now(key)
@@ -811,22 +816,31 @@ class Document(QObject):
         """Run the track's method for ``key`` off the GUI thread; a newer change supersedes it."""
         track = self.track
         traj = track.motion.trajectory
+        chart_fps = self.chart_fps
         started = self._pending_key is None
         self._pending_key = key
 
-        def done(result: MethodResult) -> None:
+        def work() -> tuple[MethodResult, TrackResult]:
+            # the timing edits too (a pass over every sample): the GUI thread only shows it
+            base = run_base(track)
+            return base, apply_edits(track, base, chart_fps)
+
+        def done(out: tuple[MethodResult, TrackResult]) -> None:
+            result, evaluated = out
             if self._pending_key == key and self.original is traj:
                 self._pending_key = None
                 self._base_result, self._base_key = result, key
                 self.filteringChanged.emit(False)
-                self._show_base_result()
+                # edited meanwhile (a timing edit, the chart rate): applied again here
+                same = self.track is track and self.chart_fps == chart_fps
+                self._show_base_result(evaluated if same else None)
 
         def failed(error: Exception) -> None:
             if self._pending_key == key:
                 self._stop_filtering()
             raise error
 
-        self.scheduler.run(lambda: run_base(track), done, failed)
+        self.scheduler.run(work, done, failed)
         if started:
             self.filteringChanged.emit(True)
 
@@ -850,9 +864,11 @@ class Document(QObject):
         self._base_result = run_base(self.track)
         self._base_key = key
 
-    def _show_base_result(self) -> None:
-        """The method's result with the timing edits applied becomes the shown result."""
-        evaluated = apply_edits(self.track, self._base_result, self.chart_fps)
+    def _show_base_result(self, evaluated: TrackResult | None = None) -> None:
+        """The method's result with the timing edits applied (``evaluated``, when they were
+        applied already) becomes the shown result."""
+        if evaluated is None:
+            evaluated = apply_edits(self.track, self._base_result, self.chart_fps)
         self.result, self.holds = evaluated.result, evaluated.holds
         if self.method == ABF:
             self.scheduler.prepare_ahead(self.original, self.params)
