@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
 
+from holdframe.core.trajectory import Trajectory
+from holdframe.scene.pipeline import evaluate
+from holdframe.ui.document import LIVE_SAMPLES_MAX, Motion
 from holdframe.ui.timing_overlay import MARKER_SIZE, stack_markers
+from holdframe.ui.track_timeline import LABEL_PX
 
 
 def _stack_reference(xs: list[float], ys: list[float]) -> list[float]:
@@ -41,3 +46,47 @@ def test_markers_at_one_place_stack_into_one_column():
     ys = stack_markers([50.0] * 400, [300.0] * 400)
     assert ys == _stack_reference([50.0] * 400, [300.0] * 400)
     assert len(set(ys)) == 400 and max(ys) == 300.0  # each one above the last
+
+
+def test_the_timelines_hold_spans_cover_every_hold_once():
+    from holdframe.core.timing import Hold
+    from holdframe.ui.track_timeline import hold_spans
+
+    holds = [Hold(0.5, 0.0, 1.0), Hold(1.2, 1.001, 1.5), Hold(4.0, 4.0, 4.0), Hold(7.0, 6.0, 9.0)]
+    to_x = lambda t: np.asarray(t) * 10.0  # noqa: E731  10 px a second
+    spans = hold_spans(holds, 2.0, to_x)
+    # the first two meet on screen (0.1 px apart): one span; the one with no rest is not drawn
+    assert spans == [(20.0, 35.0), (80.0, 110.0)]
+    for h in holds:
+        if h.length > 0:
+            x0, x1 = to_x(h.start + 2.0), to_x(h.end + 2.0)
+            assert any(a <= x0 and x1 <= b for a, b in spans)
+
+
+def test_ruler_labels_never_touch(window):
+    timeline = window.track_timeline
+    for seconds in (5, 60, 600):
+        window.doc.set_motion(stroke_of(seconds), "long")
+        step = timeline.label_step()
+        start, _end = timeline.axis()
+        assert timeline.x_of(start + step) - timeline.x_of(start) >= LABEL_PX
+
+
+def test_a_change_past_the_live_samples_runs_off_the_gui_thread(window, qtbot):
+    doc = window.doc
+    doc.set_motion(stroke_of(LIVE_SAMPLES_MAX / 120 + 10), "long")
+    doc.wait_for_figures()
+    before = doc.result
+    window.panel.sigma_s.spin.setValue(210)
+    assert doc.filtering and doc.result is before  # the change returned at once
+    qtbot.waitUntil(lambda: not doc.filtering, timeout=30_000)
+    expected = evaluate(doc.track, doc.chart_fps)
+    np.testing.assert_array_equal(doc.result.grid_warp, expected.result.grid_warp)
+    assert doc.holds == expected.holds
+
+
+def stroke_of(seconds: float) -> Motion:
+    """A 120 Hz stroke of ``seconds`` along a slow spiral, resting now and then."""
+    t = np.arange(0.0, seconds, 1 / 120)
+    u = np.cumsum(np.where(np.sin(t * 2.1) > 0.6, 0.0, 1.0)) / 120
+    return Motion(Trajectory(t, np.c_[480 + 200 * np.cos(u), 320 + 200 * np.sin(u)]))

@@ -194,7 +194,8 @@ class TrackTimeline(QWidget):
 def hold_spans(holds, offset: float, xs_of) -> list[tuple[float, float]]:
     """The stretches (x0, x1, widget px) the holds of a result (its own times, s) cover on a
     timeline where its track starts at ``offset`` (s), ``xs_of`` mapping times to x: each hold
-    at least 1.5 px wide, holds that meet or overlap on screen joined into one (at minutes of
+    at least 1.5 px wide, holds that meet (within half a pixel) or overlap on screen
+    joined into one (at minutes of
     motion a pixel holds several). Linear in the holds."""
     held = [(h.start, h.end) for h in holds if h.length > 0]
     if not held:
@@ -203,7 +204,7 @@ def hold_spans(holds, offset: float, xs_of) -> list[tuple[float, float]]:
     x0, x1 = xs_of(times[:, 0]), xs_of(times[:, 1])
     x1 = np.maximum(x1, x0 + 1.5)
     reach = np.maximum.accumulate(x1)  # holds come in time order; a long one may cover others
-    first = np.r_[True, x0[1:] > reach[:-1]]
+    first = np.r_[True, x0[1:] > reach[:-1] + 0.5]  # within half a pixel: one
     starts = np.flatnonzero(first)
     ends = np.r_[starts[1:], len(x0)] - 1
     return [(float(x0[a]), float(reach[b])) for a, b in zip(starts, ends, strict=True)]
