@@ -9,16 +9,17 @@ from hypothesis import strategies as st
 from holdframe.core.trajectory import Trajectory
 from holdframe.scene.pipeline import evaluate
 from holdframe.ui.document import LIVE_SAMPLES_MAX, Motion
-from holdframe.ui.timing_overlay import MARKER_SIZE, stack_markers
+from holdframe.ui.timing_overlay import MARKER_SIZE, MAX_STACK, stack_markers
 from holdframe.ui.track_timeline import LABEL_PX
 
 
 def _stack_reference(xs: list[float], ys: list[float]) -> list[float]:
     """The stacking rule, checked against every marker placed before: a marker moves up by
-    2.5 marker sizes while it overlaps one (at most once per marker before it)."""
+    2.5 marker sizes while it overlaps one (at most once per marker before it, at most
+    `MAX_STACK` times)."""
     placed: list[tuple[float, float]] = []
     for x, y in zip(xs, ys, strict=True):
-        for _ in range(len(placed)):
+        for _ in range(min(len(placed), MAX_STACK)):
             if not any(
                 abs(px - x) < 2 * MARKER_SIZE and abs(py - y) < 2 * MARKER_SIZE for px, py in placed
             ):
@@ -45,7 +46,8 @@ def test_markers_stack_as_the_rule_says(points):
 def test_markers_at_one_place_stack_into_one_column():
     ys = stack_markers([50.0] * 400, [300.0] * 400)
     assert ys == _stack_reference([50.0] * 400, [300.0] * 400)
-    assert len(set(ys)) == 400 and max(ys) == 300.0  # each one above the last
+    column = 300.0 - 2.5 * MARKER_SIZE * np.arange(MAX_STACK + 1)
+    assert ys[: MAX_STACK + 1] == column.tolist()  # each one above the last, up to the cap
 
 
 def test_the_timelines_hold_spans_cover_every_hold_once():

@@ -884,7 +884,11 @@ class MotionCanvas(QWidget):
             return
         if self.show_retimed_ticks:
             if self._retimed_ticks is None:
-                self._retimed_ticks = self._result_ticks()
+                ticks = self._result_ticks()
+                if ticks.count > MANY_TICKS:
+                    # the frames of a hold are one tick drawn over and over: drawn once
+                    ticks = LineSegments(np.unique(np.round(ticks.segments * 2) / 2, axis=0))
+                self._retimed_ticks = ticks
             # thousands of ticks (minutes of motion) are redrawn on every change: without
             # antialiasing they cost a third, and at that density they overlap anyway
             many = self._retimed_ticks.count > MANY_TICKS

@@ -86,9 +86,14 @@ class TimingChart(QWidget):
                 name,
             )
             xs = self.xs_of(row.positions)
+            many = len(xs) > self.width()
+            if many:  # minutes of motion: a tick per pixel column shows the same, unsmoothed
+                xs = np.unique(np.round(xs))
             ticks = np.c_[xs, np.full(len(xs), y - half), xs, np.full(len(xs), y + half)]
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, not many)
             painter.setPen(QPen(qcolor(colour), 1.5))
             LineSegments(ticks).draw(painter)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
             self._holds(painter, row.holds, y - half - 1)
         self._keys(painter, top, half)
 

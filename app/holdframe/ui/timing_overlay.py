@@ -65,6 +65,8 @@ class CanvasView(Protocol):
 MARKER_OFFSET = 42.0
 #: Half the width of a hold marker's diamond (widget px).
 MARKER_SIZE = 7.0
+#: The most times a hold marker moves up out of the way of the markers placed before it.
+MAX_STACK = 8
 #: Hold weight gained per widget pixel of upward drag (60 px = one step of weight).
 WEIGHT_PER_PX = 1.0 / 60.0
 #: Widget pixels of vertical drag per frame of an inserted hold.
@@ -142,8 +144,9 @@ def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
 def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
     """Where markers preferred at (``xs``, ``ys``) (widget px) go, in order: a marker that
     would overlap one placed before it (closer than two marker sizes in both x and y) moves
-    up by 2.5 marker sizes until it does not (at most once per marker placed before it), so
-    markers of poses at one place stack upwards. Returns their y (widget px).
+    up by 2.5 marker sizes until it does not (at most once per marker placed before it, and at
+    most `MAX_STACK` times: where more crowd together than that, a pile of them could not be
+    read anyway), so markers of poses at one place stack upwards. Returns their y (widget px).
 
     The placed markers are kept in a grid of two marker sizes, so a test looks at the 3 × 3
     cells around a place; a marker preferred where an earlier one was starts above where
@@ -168,9 +171,9 @@ def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
     for placed_before, (x, y0) in enumerate(zip(xs, ys, strict=True)):
         y, moves = y0, 0
         known = last.get((x, y0))
-        if known is not None:
-            y, moves = known[0] - step, known[1] + 1
-        while moves < placed_before and overlaps(x, y):
+        if known is not None:  # every place from here to where that one went is taken
+            y, moves = (known[0] - step, known[1] + 1) if known[1] < MAX_STACK else known
+        while moves < min(placed_before, MAX_STACK) and overlaps(x, y):
             y -= step
             moves += 1
         last[(x, y0)] = (y, moves)
