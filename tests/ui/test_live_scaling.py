@@ -92,3 +92,24 @@ def stroke_of(seconds: float) -> Motion:
     t = np.arange(0.0, seconds, 1 / 120)
     u = np.cumsum(np.where(np.sin(t * 2.1) > 0.6, 0.0, 1.0)) / 120
     return Motion(Trajectory(t, np.c_[480 + 200 * np.cos(u), 320 + 200 * np.sin(u)]))
+
+
+@given(
+    st.lists(st.tuples(st.floats(0.0, 2.0), st.floats(0.0, 1.0)), max_size=30),
+    st.lists(st.floats(-1.0, 100.0), min_size=1, max_size=20),
+)
+def test_the_onion_skin_finds_a_frames_hold_by_binary_search(runs, times):
+    from holdframe.core.timing import Hold
+    from holdframe.ui.timing_overlay import _hold_at
+
+    holds, clock = [], 0.0
+    for gap, length in runs:  # in time order, apart or touching
+        clock += gap
+        holds.append(Hold(clock, clock, clock + length))
+        clock += length
+    starts = [h.start for h in holds]
+    for t in times + [h.end for h in holds] + starts:
+        expected = next(
+            (i for i, h in enumerate(holds) if h.start - 1e-9 <= t <= h.end + 1e-9), None
+        )
+        assert _hold_at(holds, starts, t) == expected

@@ -8,6 +8,8 @@ markers are re-attached after every refresh.
 
 from __future__ import annotations
 
+import bisect
+
 import numpy as np
 import pyqtgraph as pg
 import shiboken6
@@ -145,14 +147,20 @@ class HoldPlotMarkers:
 
     def _apart(self, labels: list[tuple[str, float, float, int]]) -> list:
         """Of ``labels`` (caption, output time, source time, frames), those at least
-        `LABEL_ROOM_PX` apart on the warp plot, the longer holds first; in time order."""
+        `LABEL_ROOM_PX` apart on the warp plot, the longer holds first; in time order.
+        O(holds · log holds)."""
         seconds_per_px = self.panel.warp_plot.getViewBox().viewPixelSize()[0]
         if not seconds_per_px > 0 or len(labels) < 2:
             return labels
         room = LABEL_ROOM_PX * seconds_per_px
         kept: list[tuple[str, float, float, int]] = []
+        at: list[float] = []  # the kept labels' times, sorted: a label looks at two neighbours
         for label in sorted(labels, key=lambda one: -one[3]):
-            if all(abs(label[1] - other[1]) >= room for other in kept):
+            i = bisect.bisect_left(at, label[1])
+            if (i == 0 or label[1] - at[i - 1] >= room) and (
+                i == len(at) or at[i] - label[1] >= room
+            ):
+                at.insert(i, label[1])
                 kept.append(label)
         return sorted(kept, key=lambda one: one[1])
 

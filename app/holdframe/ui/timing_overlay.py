@@ -10,6 +10,7 @@ All positions here are widget pixels unless named otherwise; times are seconds.
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
@@ -491,6 +492,7 @@ def onion_frames(canvas: CanvasView) -> list[tuple[str, float, float, int]]:
     now = doc.local_frame()
     out: list[tuple[str, float, float, int]] = []
     seen_holds: set[int] = set()
+    starts = [h.start for h in doc.holds]
     for j in range(1, count + 1):
         opacity = 0.45 * (1.0 - (j - 1) / count)
         for k in (now - j * every, now + j * every):
@@ -498,15 +500,27 @@ def onion_frames(canvas: CanvasView) -> list[tuple[str, float, float, int]]:
                 continue
             t = float(frames[k])
             out.append(("original", t, opacity, 1))
-            hold = next(
-                (i for i, h in enumerate(doc.holds) if h.start - 1e-9 <= t <= h.end + 1e-9), None
-            )
+            hold = _hold_at(doc.holds, starts, t)
             if hold is None:
                 out.append(("result", t, opacity, 1))
             elif hold not in seen_holds:
                 seen_holds.add(hold)
                 out.append(("result", t, opacity, max(1, doc.hold_frames(doc.holds[hold]))))
     return out
+
+
+def _hold_at(holds, starts: list[float], t: float) -> int | None:
+    """The index of the first of ``holds`` (in time order, ``starts`` their output starts)
+    whose run takes in output time ``t`` (s, within 1 ns), or None: a binary search."""
+    i = bisect.bisect_right(starts, t + 1e-9)
+    # holds do not overlap, but one resting no time may share its time with its neighbour
+    first = i
+    while first > 0 and holds[first - 1].end + 1e-9 >= t:
+        first -= 1
+    for k in range(first, i):
+        if holds[k].start - 1e-9 <= t <= holds[k].end + 1e-9:
+            return k
+    return None
 
 
 def draw_onion_skin(painter: QPainter, canvas: CanvasView, colours: dict[str, QColor]) -> None:
