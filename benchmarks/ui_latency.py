@@ -332,8 +332,9 @@ def drag_block(
 
     σs moves every 16 ms, and every 1.5 s the drag rests for 0.4 s, as a hand does: long enough
     for the compare window (150 ms) and the figures (120 ms) to start their background work,
-    which the next move supersedes. ``follow_ms`` is, per rest, the time from the last move
-    until the result of its value has been shown and painted. ``autosave``: the editor's
+    which the next move supersedes. ``follow_ms`` is, per rest (and at the end of the drag),
+    the time from the last move until the result of its value has been shown and painted; a
+    rest that ends before it is drawn counts nothing. ``autosave``: the editor's
     autosave timer runs too, every second (else it is stopped).
     """
     doc = window.doc
@@ -367,6 +368,14 @@ def drag_block(
 
     step.timeout.connect(move)
     figures = blocks(app, seconds, step)
+    if state["last"] is not None:  # the drag ended in a burst: its last value, drawn
+        clock.restart()
+        while clock.elapsed() < 30_000:
+            shown_value = doc.settings["animation-bilateral"]["sigma_s"] * 1000
+            if not doc.filtering and shown.painted() and abs(shown_value - state["value"]) < 1e-6:
+                state["follow"].append((time.perf_counter() - state["last"]) * 1e3)
+                break
+            wait(app)
     window._autosave_timer.stop()
     if compare:
         window.compare_window.close()
