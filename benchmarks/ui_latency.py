@@ -358,11 +358,12 @@ def drag_block(
         if clock.elapsed() % 1500 < 1100:  # else the hand rests
             value = float(next(values))
             window.panel.sigma_s.spin.setValue(value)
-            state["last"], state["value"] = time.perf_counter(), value
+            # the value as the control rounds it, which the document is given
+            state["last"], state["value"] = time.perf_counter(), window.panel.sigma_s.value()
         elif state["last"] is not None:
             shown_value = doc.settings["animation-bilateral"]["sigma_s"] * 1000
             drawn = not doc.filtering and shown.painted()
-            if drawn and abs(shown_value - state["value"]) < 1e-6:
+            if drawn and abs(shown_value - state["value"]) < 1e-6 * max(1.0, shown_value):
                 state["follow"].append((time.perf_counter() - state["last"]) * 1e3)
                 state["last"] = None
 
@@ -372,7 +373,8 @@ def drag_block(
         clock.restart()
         while clock.elapsed() < 30_000:
             shown_value = doc.settings["animation-bilateral"]["sigma_s"] * 1000
-            if not doc.filtering and shown.painted() and abs(shown_value - state["value"]) < 1e-6:
+            same = abs(shown_value - state["value"]) < 1e-6 * max(1.0, shown_value)
+            if not doc.filtering and shown.painted() and same:
                 state["follow"].append((time.perf_counter() - state["last"]) * 1e3)
                 break
             wait(app)

@@ -48,7 +48,7 @@ READY = "x_input ready:"
 def child(args) -> None:
     """Run the editor on the display, open the motion, report where things are, then serve."""
     sys.path.insert(0, str(HERE))
-    from PySide6.QtCore import QPoint
+    from PySide6.QtCore import QEvent, QObject, QPoint
     from PySide6.QtTest import QTest
     from PySide6.QtWidgets import QStyle, QStyleOptionSlider
 
@@ -91,11 +91,37 @@ def child(args) -> None:
         "px_per_step": slider.width() / max(slider.maximum() - slider.minimum(), 1),
         "canvas": [c0.x(), c0.y(), canvas.width(), canvas.height()],
         "chart": [g0.x(), g0.y(), chart.width(), max(4, round(0.32 * chart.height()))],
+        "plots": [*_global(window.panel.plots)],
         "samples": len(window.doc.original),
         "holds": len(window.doc.holds),
         "offscreen": offscreen,
         "platform": app.platformName(),
     }
+    trace = os.environ.get("X_INPUT_TRACE")
+    if trace:  # when each stage of a move happens here (perf_counter: the probe's clock too)
+        log = open(trace, "w")  # noqa: SIM115
+
+        def mark(what: str):
+            return lambda *_a: print(f"{time.perf_counter():.6f} {what}", file=log, flush=True)
+
+        class Moves(QObject):
+            def eventFilter(self, obj, event):
+                if event.type() == QEvent.Type.MouseMove:
+                    mark("mouse-move")()
+                return False
+
+        moves = Moves()
+        slider.installEventFilter(moves)
+        slider.valueChanged.connect(mark("slider-value"))
+        spin.valueChanged.connect(mark("value-applied"))
+        window.doc.resultChanged.connect(mark("result"))
+        paint = type(canvas).paintEvent
+
+        def painted(self, event):
+            paint(self, event)
+            mark("canvas-painted")()
+
+        type(canvas).paintEvent = painted
     print(READY, json.dumps(report), flush=True)
     # the probe ends us by closing stdin
     import threading
@@ -106,6 +132,14 @@ def child(args) -> None:
 
     threading.Thread(target=wait_stdin, daemon=True).start()
     app.exec()
+
+
+def _global(widget) -> tuple[int, int, int, int]:
+    """A widget's rectangle on the screen (x, y, width, height), px."""
+    from PySide6.QtCore import QPoint
+
+    at = widget.mapToGlobal(QPoint(0, 0))
+    return at.x(), at.y(), widget.width(), widget.height()
 
 
 def _ready(editor: subprocess.Popen) -> dict:
@@ -185,10 +219,14 @@ def probe(screen: Screen, where: dict, moves: int) -> dict:
     # single moves, resting between them
     step_ms, paints = [], []
     pos = x
+    name = os.environ.get("X_INPUT_TRACE")
+    trace = open(name + ".probe", "w") if name else None  # noqa: SIM115
     for i in range(10):
         pos += step_px if i % 2 == 0 else -step_px
         start = screen.move(pos, y)
         changes, base = watch(screen, regions, base, start + 3)
+        if trace:
+            print(f"{start:.6f} probe-move", *(f"{c:.6f}" for c in changes), file=trace)
         if changes:
             step_ms.append((changes[-1] - start) * 1e3)
             paints.append(len(changes))
@@ -233,12 +271,16 @@ def probe(screen: Screen, where: dict, moves: int) -> dict:
 
 
 def _regions(where: dict) -> list[list[int]]:
-    """A piece of the canvas (its middle, 360 × 260 px) and the chart's result row."""
+    """A piece of the canvas (its middle, 360 × 260 px), the chart's result row and the
+    plots' result column (its upper half): a capture's canvas shows one pose, unchanged by
+    σs, and no chart."""
     cx, cy, cw, ch = where["canvas"]
     w, h = min(360, cw), min(260, ch)
     canvas = [cx + (cw - w) // 2, cy + (ch - h) // 2, w, h]
     gx, gy, gw, gh = where["chart"]
-    return [canvas, [gx + 50, gy, max(8, gw - 60), gh]]
+    px, py, pw, ph = where["plots"]
+    plots = [px + pw // 2, py, max(8, pw // 2 - 4), max(8, min(ph // 2, 200))]
+    return [canvas, [gx + 50, gy, max(8, gw - 60), gh], plots]
 
 
 def _pct(values: list[float], q: float) -> float:
