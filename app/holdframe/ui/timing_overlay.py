@@ -10,6 +10,7 @@ All positions here are widget pixels unless named otherwise; times are seconds.
 
 from __future__ import annotations
 
+import bisect
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
@@ -20,6 +21,7 @@ from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
 from holdframe.core.timing import Hold
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.ui import theme
+from holdframe.ui.lines import LineSegments
 from holdframe.ui.theme import qcolor
 
 if TYPE_CHECKING:
@@ -64,6 +66,8 @@ class CanvasView(Protocol):
 MARKER_OFFSET = 42.0
 #: Half the width of a hold marker's diamond (widget px).
 MARKER_SIZE = 7.0
+#: The most times a hold marker moves up out of the way of the markers placed before it.
+MAX_STACK = 8
 #: Hold weight gained per widget pixel of upward drag (60 px = one step of weight).
 WEIGHT_PER_PX = 1.0 / 60.0
 #: Widget pixels of vertical drag per frame of an inserted hold.
@@ -110,34 +114,92 @@ def shown_holds(doc) -> list[Hold]:
 
 
 def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
-    """The markers of the document's holds (`shown_holds`), at the poses they rest at."""
+    """The markers of the document's holds (`shown_holds`), at the poses they rest at.
+
+    O(holds) for holds at distinct places (`stack_markers`), O(holds · log inserted) for
+    finding the inserted ones.
+    """
     doc = canvas.doc
     if doc.original is None or not canvas.draws_path:
         return []
-    markers = []
     paper = canvas.paper_rect()
     tolerance = doc._tolerance()
     holds = shown_holds(doc)
-    poses = doc.original.at(np.array([h.source for h in holds])) if holds else []
-    for hold, pose in zip(holds, poses, strict=True):
-        frames = doc.hold_frames(hold)
-        anchor = canvas.to_widget(pose[0], pose[1])
-        above = anchor.y() - MARKER_OFFSET > paper.top() + MARKER_SIZE
-        at = QPointF(anchor.x(), anchor.y() + (-MARKER_OFFSET if above else MARKER_OFFSET))
-        for _ in range(len(markers)):  # markers of poses at one place stack upwards
-            if not any(
-                abs(m.at.x() - at.x()) < 2 * MARKER_SIZE
-                and abs(m.at.y() - at.y()) < 2 * MARKER_SIZE
-                for m in markers
-            ):
-                break
-            at = QPointF(at.x(), at.y() - 2.5 * MARKER_SIZE)
-        inserted = None
-        for i, (source, _n) in enumerate(doc.timing.inserted):
-            if abs(source - hold.source) <= tolerance:
-                inserted = i
-        markers.append(HoldMarker(hold, anchor, at, frames, inserted))
-    return markers
+    if not holds:
+        return []
+    poses = doc.original.at(np.array([h.source for h in holds]))
+    sheet, scale = canvas.sheet_rect(), canvas.scale()
+    ax = sheet.left() + poses[:, 0] * scale
+    ay = sheet.top() + poses[:, 1] * scale
+    above = ay - MARKER_OFFSET > paper.top() + MARKER_SIZE
+    xs = ax.tolist()
+    placed = stack_markers(xs, np.where(above, ay - MARKER_OFFSET, ay + MARKER_OFFSET).tolist())
+    anchors = [QPointF(x, y) for x, y in zip(xs, ay.tolist(), strict=True)]
+    inserted = _inserted_index(doc.timing.inserted, [h.source for h in holds], tolerance)
+    return [
+        HoldMarker(hold, anchor, QPointF(x, y), doc.hold_frames(hold), i)
+        for hold, anchor, x, y, i in zip(holds, anchors, xs, placed, inserted, strict=True)
+    ]
+
+
+def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
+    """Where markers preferred at (``xs``, ``ys``) (widget px) go, in order: a marker that
+    would overlap one placed before it (closer than two marker sizes in both x and y) moves
+    up by 2.5 marker sizes until it does not (at most once per marker placed before it, and at
+    most `MAX_STACK` times: where more crowd together than that, a pile of them could not be
+    read anyway), so markers of poses at one place stack upwards. Returns their y (widget px).
+
+    The placed markers are kept in a grid of two marker sizes, so a test looks at the 3 × 3
+    cells around a place; a marker preferred where an earlier one was starts above where
+    that one went (every place between is taken). Linear in the markers unless many stack
+    at places near but not equal to each other.
+    """
+    cell = 2 * MARKER_SIZE
+    step = 2.5 * MARKER_SIZE
+    grid: dict[tuple[int, int], list[tuple[float, float]]] = {}
+    last: dict[tuple[float, float], tuple[float, int]] = {}  # preferred place → (y, moves)
+
+    def overlaps(x: float, y: float) -> bool:
+        cx, cy = int(np.floor(x / cell)), int(np.floor(y / cell))
+        for gx in (cx - 1, cx, cx + 1):
+            for gy in (cy - 1, cy, cy + 1):
+                for px, py in grid.get((gx, gy), ()):
+                    if abs(px - x) < cell and abs(py - y) < cell:
+                        return True
+        return False
+
+    out = []
+    for placed_before, (x, y0) in enumerate(zip(xs, ys, strict=True)):
+        y, moves = y0, 0
+        known = last.get((x, y0))
+        if known is not None:  # every place from here to where that one went is taken
+            y, moves = (known[0] - step, known[1] + 1) if known[1] < MAX_STACK else known
+        while moves < min(placed_before, MAX_STACK) and overlaps(x, y):
+            y -= step
+            moves += 1
+        last[(x, y0)] = (y, moves)
+        grid.setdefault((int(np.floor(x / cell)), int(np.floor(y / cell))), []).append((x, y))
+        out.append(y)
+    return out
+
+
+def _inserted_index(
+    inserted: list[tuple[float, int]], sources: list[float], tolerance: float
+) -> list[int | None]:
+    """For each original time of ``sources`` (s), the index of the last inserted hold within
+    ``tolerance`` of it, or None."""
+    if not inserted:
+        return [None] * len(sources)
+    at = np.array([source for source, _n in inserted])
+    order = np.argsort(at, kind="stable")
+    sorted_at = at[order]
+    lo = np.searchsorted(sorted_at, np.asarray(sources) - tolerance, side="left")
+    hi = np.searchsorted(sorted_at, np.asarray(sources) + tolerance, side="right")
+    out: list[int | None] = []
+    for source, a, b in zip(sources, lo, hi, strict=True):
+        near = [int(i) for i in order[a:b] if abs(at[i] - source) <= tolerance]
+        out.append(max(near) if near else None)
+    return out
 
 
 #: What each kind of hold marker is, as the canvas's legend names it.
@@ -268,31 +330,87 @@ def _diamond(c: QPointF, r: float) -> QPolygonF:
 def draw_hold_markers(
     painter: QPainter, canvas: CanvasView, markers: list[HoldMarker], selected: float | None
 ) -> None:
-    """Diamonds above the held poses with their length in frames and weight."""
+    """Diamonds above the held poses with their length in frames and weight.
+
+    Each diamond is a stamp drawn once per look (`diamond_image`): hundreds of holds are
+    redrawn on every change, and stroking as many antialiased polygons costs ten times as
+    much. The selected one is drawn over the others, larger.
+    """
     font = QFont(canvas.font())
     font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
     font.setBold(True)
     painter.setFont(font)
     doc = canvas.doc
+    tolerance = doc._tolerance()
+    ratio = painter.device().devicePixelRatioF()
+    chosen: HoldMarker | None = None
     for m in markers:
-        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
-        is_selected = selected is not None and abs(m.hold.source - selected) <= doc._tolerance()
-        painter.setPen(QPen(WHITE if not is_selected else INK_COLOUR, 2))
-        painter.setBrush(colour)
-        if m.frames == 0:  # an extreme passed without a rest: hollow, drag up to hold it
-            painter.setPen(QPen(colour, 2))
-            painter.setBrush(WHITE)
-        painter.drawPolygon(_diamond(m.at, MARKER_SIZE + (2 if is_selected else 0)))
-        if m.frames == 0 and not is_selected:
+        if selected is not None and abs(m.hold.source - selected) <= tolerance:
+            chosen = m  # drawn last, over the others
             continue
+        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
+        solid = m.frames > 0
+        image = diamond_image(
+            colour if solid else WHITE, WHITE if solid else colour, MARKER_SIZE, 2, ratio
+        )
+        draw_centred(painter, image, m.at)
+    if chosen is not None:
+        colour = INSERTED_COLOUR if chosen.inserted is not None else HOLD_COLOUR
+        solid = chosen.frames > 0
+        image = diamond_image(
+            colour if solid else WHITE, INK_COLOUR if solid else colour, MARKER_SIZE + 2, 2, ratio
+        )
+        draw_centred(painter, image, chosen.at)
+    for m in markers:
+        if m.frames == 0 and m is not chosen:
+            continue
+        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
         label = f"×{m.frames}"
         if m.inserted is None:
             weight = doc.hold_weight(m.hold.source)
             if weight != 1.0:
                 label += f"  w{weight:.1f}"
-        image = _label_image(label, colour, font, painter.device().devicePixelRatioF())
+        image = _label_image(label, colour, font, ratio)
         painter.drawPixmap(QPointF(m.at.x() + MARKER_SIZE + 2, m.at.y() - 10), image)
     painter.setBrush(Qt.BrushStyle.NoBrush)
+
+
+#: Diamonds drawn so far, by look and pixel ratio.
+_diamond_images: dict[tuple, QPixmap] = {}
+
+
+def diamond_image(
+    fill: QColor, outline: QColor, radius: float, pen: float, ratio: float
+) -> QPixmap:
+    """A diamond of half-width ``radius`` (px) filled with ``fill`` and outlined ``pen`` px
+    wide, on a transparent square of `stamp_size` px; drawn once, then reused."""
+    key = (fill.rgba(), outline.rgba(), radius, pen, ratio)
+    image = _diamond_images.get(key)
+    if image is None:
+        side = stamp_size(radius, pen)
+        image = QPixmap(round(side * ratio), round(side * ratio))
+        image.setDevicePixelRatio(ratio)
+        image.fill(Qt.GlobalColor.transparent)
+        p = QPainter(image)
+        p.setRenderHint(QPainter.RenderHint.Antialiasing)
+        p.setPen(QPen(outline, pen))
+        p.setBrush(fill)
+        p.drawPolygon(_diamond(QPointF(side / 2, side / 2), radius))
+        p.end()
+        _diamond_images[key] = image
+    return image
+
+
+def stamp_size(radius: float, pen: float) -> int:
+    """The side (px) of a stamp holding a shape of half-width ``radius`` outlined ``pen`` px
+    wide."""
+    return 2 * int(np.ceil(radius + pen)) + 2
+
+
+def draw_centred(painter: QPainter, image: QPixmap, at: QPointF) -> None:
+    """Draw ``image`` (a stamp) centred on ``at`` (px)."""
+    half = image.width() / image.devicePixelRatio() / 2
+    painter.drawPixmap(QPointF(at.x() - half, at.y() - half), image)
 
 
 #: Hold labels drawn so far, by text, colour, font and pixel ratio (a drag repaints them often).
@@ -325,11 +443,17 @@ def _label_image(text: str, colour: QColor, font: QFont, ratio: float) -> QPixma
 
 
 def draw_hold_leaders(painter: QPainter, markers: list[HoldMarker]) -> None:
-    """Dashed leaders from each held pose to its marker (drawn under the sprites)."""
-    for m in markers:
-        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
-        painter.setPen(QPen(colour, 1.5, Qt.PenStyle.DashLine))
-        painter.drawLine(m.anchor, m.at)
+    """Dashed leaders from each held pose to its marker (drawn under the sprites), one
+    painter call per colour."""
+    for inserted, colour in ((False, HOLD_COLOUR), (True, INSERTED_COLOUR)):
+        ends = [
+            (m.anchor.x(), m.anchor.y(), m.at.x(), m.at.y())
+            for m in markers
+            if (m.inserted is not None) == inserted
+        ]
+        if ends:
+            painter.setPen(QPen(colour, 1.5, Qt.PenStyle.DashLine))
+            LineSegments(np.asarray(ends, dtype=np.float64)).draw(painter)
 
 
 def draw_frame_handles(painter: QPainter, canvas: CanvasView, retime_mode: bool) -> None:
@@ -368,6 +492,7 @@ def onion_frames(canvas: CanvasView) -> list[tuple[str, float, float, int]]:
     now = doc.local_frame()
     out: list[tuple[str, float, float, int]] = []
     seen_holds: set[int] = set()
+    starts = [h.start for h in doc.holds]
     for j in range(1, count + 1):
         opacity = 0.45 * (1.0 - (j - 1) / count)
         for k in (now - j * every, now + j * every):
@@ -375,15 +500,27 @@ def onion_frames(canvas: CanvasView) -> list[tuple[str, float, float, int]]:
                 continue
             t = float(frames[k])
             out.append(("original", t, opacity, 1))
-            hold = next(
-                (i for i, h in enumerate(doc.holds) if h.start - 1e-9 <= t <= h.end + 1e-9), None
-            )
+            hold = _hold_at(doc.holds, starts, t)
             if hold is None:
                 out.append(("result", t, opacity, 1))
             elif hold not in seen_holds:
                 seen_holds.add(hold)
                 out.append(("result", t, opacity, max(1, doc.hold_frames(doc.holds[hold]))))
     return out
+
+
+def _hold_at(holds, starts: list[float], t: float) -> int | None:
+    """The index of the first of ``holds`` (in time order, ``starts`` their output starts)
+    whose run takes in output time ``t`` (s, within 1 ns), or None: a binary search."""
+    i = bisect.bisect_right(starts, t + 1e-9)
+    # holds do not overlap, but one resting no time may share its time with its neighbour
+    first = i
+    while first > 0 and holds[first - 1].end + 1e-9 >= t:
+        first -= 1
+    for k in range(first, i):
+        if holds[k].start - 1e-9 <= t <= holds[k].end + 1e-9:
+            return k
+    return None
 
 
 def draw_onion_skin(painter: QPainter, canvas: CanvasView, colours: dict[str, QColor]) -> None:
