@@ -27,9 +27,8 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
-
 import holdframe
+from strokes import write_wandering_stroke
 
 BASELINE = r"""
 import json, math, sys
@@ -88,19 +87,6 @@ def holdframe_command() -> list[str]:
     return [exe] if exe else [sys.executable, "-m", "holdframe"]
 
 
-def write_input(path: Path, n: int) -> None:
-    """A timed path of ``n`` samples at 120 Hz: the wandering 2-D stroke of benchmarks/io.py."""
-    t = np.arange(n) / 120.0
-    x = 300 * np.sin(0.7 * t) + 40 * np.sin(3.1 * t)
-    y = 200 * np.cos(1.3 * t)
-    doc = {
-        "format": "holdframe.timed-path",
-        "version": 1,
-        "original": {"t": t.tolist(), "points": np.c_[x, y].tolist()},
-    }
-    path.write_text(json.dumps(doc))
-
-
 def wall(cmd: list[str]) -> float:
     start = time.perf_counter()
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
@@ -120,7 +106,7 @@ def main() -> None:
     compileall.compile_dir(Path(holdframe.__file__).parent, quiet=1)
     with tempfile.TemporaryDirectory() as tmp:
         src, out, ref = Path(tmp, "in.json"), Path(tmp, "out.json"), Path(tmp, "ref.json")
-        write_input(src, args.samples)
+        write_wandering_stroke(src, args.samples)
         baseline_cmd = [sys.executable, "-c", BASELINE, str(src), str(ref), sigma]
         retime_cmd = [*holdframe_command(), "retime", str(src), "-o", str(out), "--sigma-s", sigma]
         wall(baseline_cmd), wall(retime_cmd)  # warm the file cache and the bytecode

@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
+from strokes import write_wandering_stroke
 
 FLOOR = [sys.executable, "-c", "import numpy, json, argparse"]
 
@@ -31,19 +31,6 @@ FLOOR = [sys.executable, "-c", "import numpy, json, argparse"]
 def holdframe() -> list[str]:
     exe = shutil.which("holdframe")
     return [exe] if exe else [sys.executable, "-m", "holdframe"]
-
-
-def write_input(path: Path, n: int) -> None:
-    """A timed path of ``n`` samples at 120 Hz: a wandering 2-D stroke with pauses."""
-    t = np.arange(n) / 120.0
-    x = 300 * np.sin(0.7 * t) + 40 * np.sin(3.1 * t)
-    y = 200 * np.cos(1.3 * t)
-    doc = {
-        "format": "holdframe.timed-path",
-        "version": 1,
-        "original": {"t": t.tolist(), "points": np.c_[x, y].tolist()},
-    }
-    path.write_text(json.dumps(doc))
 
 
 def run(cmd: list[str], repeat: int) -> tuple[float, float]:
@@ -72,7 +59,7 @@ def main() -> None:
         for n in sizes:
             src = Path(tmp, f"in{n}.json")
             out = Path(tmp, f"out{n}.json")
-            write_input(src, n)
+            write_wandering_stroke(src, n)
             reps = 1 if n >= 1_000_000 else repeat
             # the peak of a big case must not be the floor's or a small case's: measure it alone
             cmd = [*holdframe(), "retime", str(src), "-o", str(out)]

@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -71,6 +72,20 @@ def write_timed_path(traj: Trajectory, path: str) -> None:
     }
     with open(path, "w", encoding="utf-8") as f:
         json.dump(doc, f)
+
+
+def write_wandering_stroke(path: Path, n: int) -> None:
+    """A timed path of ``n`` samples at 120 Hz: a wandering 2-D stroke, sums of sines (the
+    command-line and I/O benchmarks' input)."""
+    t = np.arange(n) / 120.0
+    x = 300 * np.sin(0.7 * t) + 40 * np.sin(3.1 * t)
+    y = 200 * np.cos(1.3 * t)
+    doc = {
+        "format": "holdframe.timed-path",
+        "version": 1,
+        "original": {"t": t.tolist(), "points": np.c_[x, y].tolist()},
+    }
+    path.write_text(json.dumps(doc))
 
 
 if __name__ == "__main__":
