@@ -3,7 +3,7 @@ frame of the chart (every 5th, 10th … when they would touch)."""
 
 from __future__ import annotations
 
-from PySide6.QtCore import QPointF, Qt
+from PySide6.QtCore import QPointF, QRect, Qt
 from PySide6.QtGui import QMouseEvent, QPainter, QPaintEvent, QPen
 from PySide6.QtWidgets import QSlider, QStyle, QStyleOptionSlider
 
@@ -26,19 +26,22 @@ class JumpSlider(QSlider):
             self.frames = max(int(frames), 0)
             self.update()
 
+    def _groove_and_handle(self) -> tuple[QRect, QRect]:
+        """The style's groove and handle rectangles of this slider (widget px)."""
+        option = QStyleOptionSlider()
+        self.initStyleOption(option)
+        style = self.style()
+        control = QStyle.ComplexControl.CC_Slider
+        return (
+            style.subControlRect(control, option, QStyle.SubControl.SC_SliderGroove, self),
+            style.subControlRect(control, option, QStyle.SubControl.SC_SliderHandle, self),
+        )
+
     def tick_positions(self) -> tuple[list[float], int]:
         """The widget x of each tick drawn, and how many frames apart they are."""
         if self.frames <= 0:
             return [], 0
-        option = QStyleOptionSlider()
-        self.initStyleOption(option)
-        style = self.style()
-        groove = style.subControlRect(
-            QStyle.ComplexControl.CC_Slider, option, QStyle.SubControl.SC_SliderGroove, self
-        )
-        handle = style.subControlRect(
-            QStyle.ComplexControl.CC_Slider, option, QStyle.SubControl.SC_SliderHandle, self
-        )
+        groove, handle = self._groove_and_handle()
         left = groove.x() + handle.width() / 2
         span = max(groove.width() - handle.width(), 1)
         every = next(e for e in (1, 2, 5, 10, 25, 50, 100, 250, 1000) if span / self.frames * e >= 3
@@ -59,15 +62,7 @@ class JumpSlider(QSlider):
 
     def value_at(self, x: float) -> int:
         """The slider value under widget x (px)."""
-        option = QStyleOptionSlider()
-        self.initStyleOption(option)
-        style = self.style()
-        groove = style.subControlRect(
-            QStyle.ComplexControl.CC_Slider, option, QStyle.SubControl.SC_SliderGroove, self
-        )
-        handle = style.subControlRect(
-            QStyle.ComplexControl.CC_Slider, option, QStyle.SubControl.SC_SliderHandle, self
-        )
+        groove, handle = self._groove_and_handle()
         span = max(groove.width() - handle.width(), 1)
         pos = round(x - groove.x() - handle.width() / 2)
         return QStyle.sliderValueFromPosition(
