@@ -34,3 +34,17 @@ def window(qtbot, tmp_path, monkeypatch):
     w.doc.undo_stack.setClean()  # no close prompt at teardown
     w.close()
     w.deleteLater()
+
+
+@pytest.fixture
+def second(qtbot, window):
+    """Another editor window sharing ``window``'s data folder (autosaves, recent files)."""
+    from holdframe.ui.main_window import MainWindow
+
+    w = MainWindow(data_dir=window.data_dir)
+    w.show()
+    qtbot.waitExposed(w)
+    yield w
+    w.doc.undo_stack.setClean()
+    w.close()
+    w.deleteLater()

@@ -9,22 +9,10 @@ from PySide6.QtWidgets import QMessageBox
 from holdframe.core.timed_path import load_timed_path
 from holdframe.resources import asset
 from holdframe.ui.autosave import orphaned_autosaves
-from holdframe.ui.main_window import MainWindow
 
 from .test_editor import draw_stroke, zigzag
 
 WALK = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
-
-
-@pytest.fixture
-def second(qtbot, window):
-    w = MainWindow(data_dir=window.data_dir)
-    w.show()
-    qtbot.waitExposed(w)
-    yield w
-    w.doc.undo_stack.setClean()
-    w.close()
-    w.deleteLater()
 
 
 def edit(window):

@@ -268,19 +268,6 @@ def test_recording_over_the_example_makes_an_untitled_document(window, qtbot):
     assert title(window) == "Untitled* — Holdframe"
 
 
-@pytest.fixture
-def second(qtbot, window):
-    from holdframe.ui.main_window import MainWindow
-
-    w = MainWindow(data_dir=window.data_dir)
-    w.show()
-    qtbot.waitExposed(w)
-    yield w
-    w.doc.undo_stack.setClean()
-    w.close()
-    w.deleteLater()
-
-
 def crash_and_restore(window, second, monkeypatch) -> None:
     window.autosave_now()
     assert window.autosaver.wait() and window.autosave_path.is_file()
