@@ -227,15 +227,20 @@ OPTIONS = st.lists(
 )
 
 
-def check(args, out: Path, kind: str) -> None:
-    out.write_text(SENTINEL)
+def run_quietly(args: list[str]) -> tuple[int, str]:
+    """Run the CLI in-process, its output dropped: (status, stderr)."""
     err = io.StringIO()
     with redirect_stderr(err), redirect_stdout(io.StringIO()):
         try:
             status = main(args)
         except SystemExit as exc:
             status = exc.code
-    message = err.getvalue()
+    return status, err.getvalue()
+
+
+def check(args, out: Path, kind: str) -> None:
+    out.write_text(SENTINEL)
+    status, message = run_quietly(args)
     assert "Traceback" not in message, message
     if status == 0:
         assert message == "", message
@@ -668,13 +673,7 @@ def export_cases():
 
 def check_export(args: list[str], out: Path, fmt: str) -> None:
     out.write_bytes(SENTINEL_BYTES)
-    err = io.StringIO()
-    with redirect_stderr(err), redirect_stdout(io.StringIO()):
-        try:
-            status = main(args)
-        except SystemExit as exc:
-            status = exc.code
-    message = err.getvalue()
+    status, message = run_quietly(args)
     assert "Traceback" not in message, message
     if status == 0:
         assert message == "", message
