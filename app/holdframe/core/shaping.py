@@ -84,6 +84,8 @@ TURN_WINDOW = 0.04
 ACCENT_DEPTH = 0.6
 #: Newton steps for a move's speed scale before the moves still short are solved exactly.
 NEWTON_STEPS = 12
+#: At most this many steps (Newton's, or bisections of log c) fit a move's clamped rates.
+CLAMP_STEPS = 130
 #: What a move's caps take goes to its fast stretches: fast over this many seconds (σ), …
 PACE_SIGMA = 0.1
 #: … near what took it: the share falls by e every this many seconds away.
@@ -492,21 +494,36 @@ def _steps_to_fit(weight: FloatArray, label: IntArray, lengths: FloatArray) -> F
     hi = np.full(count, 1e9)
     kappa = np.zeros(count)
     rows = heavy[label]
-    sub, w = label[rows], weight[rows]
+    # only the labels not yet solved are worked on (a solved one left in would be bisected
+    # away from its root: its error 0 counts as "too short")
+    active = np.flatnonzero(heavy)
+    index = np.full(count, -1)
+    index[active] = np.arange(len(active))
+    where = np.flatnonzero(rows)
+    sub, w = index[label[where]], weight[where]
     for _ in range(40):
-        denom = 1.0 + kappa[sub] * w
-        got = np.bincount(sub, weights=1.0 / denom, minlength=count)
-        slope = -np.bincount(sub, weights=w / (denom * denom), minlength=count)
-        error = got - lengths
+        k = kappa[active]
+        denom = 1.0 + k[sub] * w
+        got = np.bincount(sub, weights=1.0 / denom, minlength=len(active))
+        slope = -np.bincount(sub, weights=w / (denom * denom), minlength=len(active))
+        error = got - lengths[active]
+        done = np.abs(error) <= 1e-12 * np.maximum(lengths[active], 1.0)
         longer = error > 0
-        lo = np.where(longer, np.maximum(lo, kappa), lo)
-        hi = np.where(longer, hi, np.minimum(hi, kappa))
-        if np.all(np.abs(error[heavy]) <= 1e-12 * np.maximum(lengths[heavy], 1.0)):
+        a_lo = np.where(longer, np.maximum(lo[active], k), lo[active])
+        a_hi = np.where(longer, hi[active], np.minimum(hi[active], k))
+        lo[active], hi[active] = a_lo, a_hi
+        step = np.divide(error, slope, out=np.zeros(len(active)), where=slope < 0)
+        nxt = k - step
+        outside = (nxt <= a_lo) | (nxt >= a_hi)
+        nxt = np.where(outside, 0.5 * (a_lo + np.minimum(a_hi, a_lo + 1e6)), nxt)
+        kappa[active] = np.where(done, k, nxt)
+        if np.all(done):
             break
-        step = np.divide(error, slope, out=np.zeros(count), where=slope < 0)
-        kappa = kappa - step
-        outside = (kappa <= lo) | (kappa >= hi)
-        kappa = np.where(outside, 0.5 * (lo + np.minimum(hi, lo + 1e6)), kappa)
+        keep = ~done
+        renumber = np.cumsum(keep) - 1
+        row_keep = keep[sub]
+        sub, w = renumber[sub[row_keep]], w[row_keep]
+        active = active[keep]
     fitted = 1.0 / (1.0 + kappa[label] * weight)
     total = np.bincount(label, weights=fitted, minlength=count)
     fitted *= np.divide(lengths, total, out=np.ones(count), where=total > 0)[label]
@@ -572,19 +589,52 @@ def _clamped(
     values: FloatArray, lo: FloatArray, hi: FloatArray, label: IntArray, want: FloatArray
 ) -> FloatArray:
     """clip(c · values, lo, hi) with c per label such that each label sums to ``want`` (as
-    near as its bounds allow), found by bisection on log c."""
+    near as its bounds allow).
+
+    The sum is piecewise linear and non-decreasing in c, so Newton's steps land on the root
+    once they are on its piece; a step out of the bracket known so far (or off a flat piece)
+    bisects it instead, on log c. Only the labels not yet solved are worked on.
+    """
     count = len(want)
     log_lo = np.full(count, -60.0)
     log_hi = np.full(count, 60.0)
-    for _ in range(64):
-        mid = 0.5 * (log_lo + log_hi)
-        got = np.bincount(
-            label, weights=np.clip(values * np.exp2(mid)[label], lo, hi), minlength=count
-        )
-        up = got < want
-        log_lo = np.where(up, mid, log_lo)
-        log_hi = np.where(up, log_hi, mid)
-    out = np.clip(values * np.exp2(0.5 * (log_lo + log_hi))[label], lo, hi)
+    log_c = np.zeros(count)
+    # a label its bounds keep from its sum takes the nearest bound everywhere
+    top = np.bincount(label, weights=np.where(values > 0, hi, lo), minlength=count)
+    bottom = np.bincount(label, weights=lo, minlength=count)
+    log_c[want >= top] = 60.0
+    log_c[want <= bottom] = -60.0
+    active = np.flatnonzero((want < top) & (want > bottom))
+    index = np.full(count, -1)
+    index[active] = np.arange(len(active))
+    rows = np.flatnonzero(index[label] >= 0)
+    sub = index[label[rows]]
+    for _ in range(CLAMP_STEPS if len(active) else 0):
+        c = np.exp2(log_c[active])
+        scaled = values[rows] * c[sub]
+        free = (scaled > lo[rows]) & (scaled < hi[rows])
+        got = np.bincount(sub, weights=np.clip(scaled, lo[rows], hi[rows]), minlength=len(active))
+        slope = np.bincount(sub, weights=np.where(free, values[rows], 0.0), minlength=len(active))
+        gap = want[active] - got
+        done = np.abs(gap) <= 1e-11 * np.maximum(np.abs(want[active]), 1e-300)
+        up = gap > 0
+        a_lo = np.where(up, log_c[active], log_lo[active])
+        a_hi = np.where(up, log_hi[active], log_c[active])
+        log_lo[active], log_hi[active] = a_lo, a_hi
+        with np.errstate(divide="ignore", invalid="ignore"):
+            newton = np.log2(np.maximum(c + gap / slope, 1e-300))
+        inside = (slope > 0) & (newton > a_lo) & (newton < a_hi)
+        nxt = np.where(inside, newton, 0.5 * (a_lo + a_hi))
+        done |= a_hi - a_lo <= 1e-15 * np.maximum(np.abs(a_lo), 1.0)
+        log_c[active] = np.where(done, log_c[active], nxt)
+        if np.all(done):
+            break
+        keep = ~done
+        new_index = np.cumsum(keep) - 1
+        row_keep = keep[sub]
+        rows, sub = rows[row_keep], new_index[sub[row_keep]]
+        active = active[keep]
+    out = np.clip(values * np.exp2(log_c)[label], lo, hi)
     total = np.bincount(label, weights=out, minlength=count)
     return out * np.divide(want, total, out=np.ones(count), where=total > 0)[label]
 
@@ -658,23 +708,27 @@ def _solve_scale(
     gain = speed if gain is None else gain
     count = len(want)
     k = np.zeros(count)
-    short = np.zeros(count, dtype=bool)
+    # the labels still short, and their rows (each step works on those only)
+    active = np.arange(count)
+    rows = np.arange(len(label))
+    sub = label
     for _ in range(NEWTON_STEPS):
-        value = speed + k[label] * gain
-        free = value < cap
-        got = np.bincount(label, weights=np.where(free, value, cap), minlength=count)
-        slope = np.bincount(label, weights=np.where(free, gain, 0.0), minlength=count)
-        gap = want - got
-        short = (gap > 1e-12 * np.maximum(want, 1e-300)) & (slope > 0)
+        value = speed[rows] + k[active][sub] * gain[rows]
+        free = value < cap[rows]
+        got = np.bincount(sub, weights=np.where(free, value, cap[rows]), minlength=len(active))
+        slope = np.bincount(sub, weights=np.where(free, gain[rows], 0.0), minlength=len(active))
+        gap = want[active] - got
+        short = (gap > 1e-12 * np.maximum(want[active], 1e-300)) & (slope > 0)
         if not np.any(short):
             break
-        step = np.divide(gap, slope, out=np.zeros(count), where=short)
-        k = k + np.maximum(step, 0.0)
+        step = np.divide(gap, slope, out=np.zeros(len(active)), where=short)
+        k[active] += np.maximum(step, 0.0)
+        renumber = np.cumsum(short) - 1
+        row_keep = short[sub]
+        rows, sub = rows[row_keep], renumber[sub[row_keep]]
+        active = active[short]
     else:
-        rows = short[label]
-        left = np.flatnonzero(short)
-        sub = np.searchsorted(left, label[rows])
-        k[left] = _solve_exactly(speed[rows], cap[rows], sub, want[left], gain[rows])
+        k[active] = _solve_exactly(speed[rows], cap[rows], sub, want[active], gain[rows])
     return 1.0 + k if uniform else k
 
 
