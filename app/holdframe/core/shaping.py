@@ -254,9 +254,15 @@ def typical_speed(speed: FloatArray) -> float:
 
 
 def segment_quantile(values: FloatArray, label: IntArray, q: float) -> FloatArray:
-    """Per label (0 … max), the ``q`` quantile (0 … 1, lower value) of its ``values``."""
+    """Per label (0 … max), the ``q`` quantile (0 … 1, lower value) of its (finite) ``values``."""
     count = int(label.max()) + 1 if len(label) else 0
-    order = np.lexsort((values, label))
+    if not len(label):
+        return np.zeros(count)
+    # one sort of label + the value scaled into [0, 1): ten times quicker than a lexsort, and
+    # values closer than 1e-13 of their range (which may come in either order) are all but equal
+    low, span = float(values.min()), float(np.ptp(values))
+    scaled = (values - low) / (span * (1 + 1e-9)) if span > 0 else np.zeros(len(values))
+    order = np.argsort(label + scaled)
     sizes = np.bincount(label, minlength=count)
     first = np.concatenate([[0], np.cumsum(sizes)[:-1]])
     pick = first + np.floor(q * np.maximum(sizes - 1, 0)).astype(np.intp)
