@@ -290,10 +290,13 @@ def segment_smooth(values: FloatArray, segment: IntArray, sigma: float) -> Float
     lo = np.maximum(idx - lo_off, first)
     hi = np.minimum(idx + hi_off, last)
     count = (hi - lo + 1).astype(np.float64)
+    top = hi + 1
     out = values.astype(np.float64, copy=True)
+    total = np.zeros(n + 1)
     for _ in range(3):
-        total = np.concatenate([[0.0], np.cumsum(out)])
-        out = (total[hi + 1] - total[lo]) / count
+        np.cumsum(out, out=total[1:])
+        np.subtract(total.take(top), total.take(lo), out=out)
+        out /= count
     return out
 
 
@@ -343,11 +346,18 @@ def _labels(n: int, starts: IntArray, stops: IntArray) -> tuple[IntArray, NDArra
     """Per interval: the index of its segment (moves and holds in order, as `_bounds` lists
     them), and whether it is held."""
     bounds = _bounds(n, starts, stops)
-    label = np.searchsorted(bounds, np.arange(n), side="right") - 1
-    held = np.zeros(n, dtype=bool)
-    for a, b in zip(starts.tolist(), stops.tolist(), strict=True):
-        held[a:b] = True
+    sizes = np.diff(bounds)
+    label = np.repeat(np.arange(len(sizes)), sizes)
+    held = np.repeat(_is_hold(bounds, starts), sizes)
     return label, held
+
+
+def _is_hold(bounds: IntArray, starts: IntArray) -> NDArray[np.bool_]:
+    """Per segment of ``bounds`` (`_bounds`): whether it is a hold (begins at a hold's start)."""
+    if not len(starts):
+        return np.zeros(len(bounds) - 1, dtype=bool)
+    at = np.minimum(np.searchsorted(starts, bounds[:-1]), len(starts) - 1)
+    return starts[at] == bounds[:-1]
 
 
 def _bounds(n: int, starts: IntArray, stops: IntArray) -> IntArray:
@@ -424,7 +434,7 @@ def _budget(
     h = float(grid[1] - grid[0])
     # segment boundaries (grid indices): alternating moves and holds
     bounds = _bounds(m, starts, stops)
-    held = np.isin(bounds[:-1], starts)
+    held = _is_hold(bounds, starts)
     t = grid[bounds]
     length = np.diff(t)
     drawn = np.diff(warp[bounds])
@@ -453,7 +463,7 @@ def _budget(
     # where each old grid point lands (in new grid steps): holds stretch evenly; a move gives
     # (or takes) its time in its fast parts, so its slow ones — soft extremes — keep theirs
     speed = np.diff(np.interp(warp, src.arc_t, src.arc))
-    label = np.searchsorted(bounds, np.arange(m), side="right") - 1
+    label = np.repeat(np.arange(len(bounds) - 1), np.diff(bounds))
     weight = np.where(
         held[label], 0.0, speed / np.maximum(segment_max(speed, label), 1e-300)[label]
     )
@@ -649,7 +659,7 @@ def _move_shortness(warp: FloatArray, starts: IntArray, stops: IntArray, src: So
     """`_shortness` of every segment (0 for holds) of the warp ``warp``."""
     m = len(warp) - 1
     bounds = _bounds(m, starts, stops)
-    held = np.isin(bounds[:-1], starts)
+    held = _is_hold(bounds, starts)
     busy = np.diff(np.interp(warp[bounds], src.t, src.busy))
     return np.where(held, 0.0, _shortness(busy))
 
