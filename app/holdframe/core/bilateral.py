@@ -47,6 +47,7 @@ from functools import partial
 import numpy as np
 from numpy.typing import ArrayLike
 
+from holdframe.core.cancel import checkpoint
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import (
     ACCENT_DEFAULT,
@@ -649,6 +650,7 @@ def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult
     cached = grid_distances(traj, grid, kind, poses_at)
     current = cached.poses
     for n in range(params.passes):
+        checkpoint()  # (a superseded change stops here, or between the shaping's stages)
         first = cached if n == 0 else None
         offsets = offsets_of(current, h, params.sigma_s, sigma_v, first)
         if loop:
@@ -661,6 +663,7 @@ def retime(traj: Trajectory, params: FilterParams | None = None) -> RetimeResult
         if n + 1 < params.passes:
             current = poses_at(warp)
     if kind != "mirror":
+        checkpoint()
         grid, warp = _shape(traj, grid, warp, params)
         warp = _pin_loop(grid, warp) if loop else monotone_warp(warp, traj.start, traj.end)
     if params.strength != 1.0:

@@ -37,6 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from holdframe.core.cancel import checkpoint
 from holdframe.core.padding import point_pad
 from holdframe.core.trajectory import FloatArray
 
@@ -828,11 +829,13 @@ def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) ->
     label, held = _labels(m, starts, stops)
     gain = HOLD_GAIN * shape.exaggeration
     warp, starts, stops = _budget(grid, warp, starts, stops, gain, src)
+    checkpoint()  # (between the stages: a superseded change stops sooner)
     keep = stops > starts  # (a hold squeezed to nothing is gone)
     starts, stops = starts[keep], stops[keep]
     label, held = _labels(m, starts, stops)
     short = _move_shortness(warp, starts, stops, src)
     warp = _as_drawn(warp, h, label, held, short, src)
+    checkpoint()
     drawn_arc = np.interp(warp, src.arc_t, src.arc)
     arc = drawn_arc
     if shape.sigma_e > 0:
@@ -843,6 +846,7 @@ def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) ->
     new_arc, new_inc = arc, inc
     shown = np.interp(arc, src.arc, src.arc_t)
     caps = _caps(grid, shown, speed, starts, stops, label, held, short, src.t, None, shape)
+    checkpoint()
     if caps is not None:
         cap, eased = caps
         turning = np.interp(0.5 * (shown[:-1] + shown[1:]), src.t, src.turn)
@@ -857,6 +861,7 @@ def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) ->
     inside = np.r_[held, False] | np.r_[False, held]  # grid points of holds
     out[inside] = warp[inside]  # (the same up to rounding)
     out = np.maximum.accumulate(out)
+    checkpoint()
     if shape.accent > 0:
         # last, in time: where the original turns, wherever the eases and smoothing put it (the
         # eased frames keep their time; the accents' comes from the rest of each move)
