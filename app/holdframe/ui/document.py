@@ -227,6 +227,8 @@ class Document(QObject):
         self.figures: TimingFigures | None = None
         self._figures_result: MethodResult | None = None
         self._figures_of: tuple[Trajectory, str] | None = None
+        #: figures measured and shown since the document was made (tests: a drag's are once)
+        self.figure_measurements = 0
         self._reference: TimingReference | None = None
         self.path: Path | None = None
         #: the capture a BVH document was opened from (saving never writes over it)
@@ -883,22 +885,13 @@ class Document(QObject):
 
     def _measure_quick_figures(self) -> None:
         """The shown result's figures, but for its distance from the path (a method that moves
-        poses has that measured off the GUI thread, a moment later)."""
+        poses has that measured a moment later), measured off the GUI thread: at every size a
+        change draws its frame first and its figures land when measured (the panel shows the
+        last ones, greyed, until then); a newer change supersedes them."""
         if self.result is None or self.original is None:
             return
         retimes = method(self.method).retimes
-        self.figures = timing_figures(
-            self.original,
-            self.result.motion,
-            self.result.source_t,
-            on_path=retimes,
-            reference=self._reference,
-            measure_path=retimes,
-        )
-        self._figures_result = self.result
-        self.figuresChanged.emit()
-        if not retimes:
-            self.scheduler.measure_later()
+        self._measure_in_background(measure_path=retimes, then_complete=not retimes)
 
     @property
     def figures_current(self) -> bool:
@@ -921,8 +914,12 @@ class Document(QObject):
             return
         self._measure_in_background()
 
-    def _measure_in_background(self) -> None:
-        """Every figure of the current result, measured off the GUI thread (superseded: dropped)."""
+    def _measure_in_background(
+        self, measure_path: bool = True, then_complete: bool = False
+    ) -> None:
+        """The current result's figures (with ``measure_path``, its distance from the path too),
+        measured off the GUI thread (superseded: dropped); ``then_complete`` measures the rest
+        once the hand rests."""
         result, original, reference = self.result, self.original, self._reference
         on_path = method(self.method).retimes
 
@@ -935,6 +932,7 @@ class Document(QObject):
                     result.source_t,
                     on_path=on_path,
                     reference=reference,
+                    measure_path=measure_path,
                 )
             except (HoldframeError, MemoryError):
                 return None  # the figures stay "not measured"; the result itself is shown
@@ -942,7 +940,10 @@ class Document(QObject):
         def done(figures: TimingFigures | None) -> None:
             if figures is not None and self.result is result:
                 self.figures, self._figures_result = figures, result
+                self.figure_measurements += 1
                 self.figuresChanged.emit()
+                if then_complete:
+                    self.scheduler.measure_later()
 
         self.scheduler.measure(measure, done)
 
@@ -951,12 +952,16 @@ class Document(QObject):
         have arrived (tests, benchmarks)."""
         scheduler = self.scheduler
         scheduler.wait_for(scheduler.method_job, msecs)
-        if scheduler.quick_timer.isActive():
-            scheduler.quick_timer.stop()
-            self._measure_quick_figures()
-        if scheduler.quiet_timer.isActive():
-            self.complete_figures()
-        scheduler.wait_for(scheduler.figures_job, msecs)
+        while True:
+            if scheduler.quick_timer.isActive():
+                scheduler.quick_timer.stop()
+                self._measure_quick_figures()
+            elif scheduler.quiet_timer.isActive():
+                self.complete_figures()
+            scheduler.wait_for(scheduler.figures_job, msecs)
+            # quick figures of a method that moves poses ask for the rest once they land
+            if not (scheduler.quick_timer.isActive() or scheduler.quiet_timer.isActive()):
+                break
 
     # -- files ---------------------------------------------------------------------------------
     def snapshot(self) -> SceneSnapshot:

@@ -967,9 +967,8 @@ class FilterPanel(QWidget):
         if f is None:
             return
         doc = self.doc
-        # the off-path distance, and a large motion's figures, are measured in the background
-        slow = doc.figures_are_heavy() or doc.result.source_t is None
-        grey = self._figures_grey if keep_grey else not doc.figures_current and slow
+        # every change's figures are measured in the background: the last ones, grey, until then
+        grey = self._figures_grey if keep_grey else not doc.figures_current
         self._figures_grey = grey
         space = self.doc.units.get("space", "px")
         if self.doc.result.source_t is not None:
