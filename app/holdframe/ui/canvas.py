@@ -140,6 +140,11 @@ def path_directions(pose_at: Callable[[FloatArray], FloatArray], times: FloatArr
     return np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), [1.0, 0.0])
 
 
+def _same_objects(a: tuple, b: tuple) -> bool:
+    """Whether two tuples hold the very same objects, in order (compared by identity)."""
+    return len(a) == len(b) and all(x is y for x, y in zip(a, b, strict=True))
+
+
 class MotionCanvas(QWidget):
     """Draw-to-record canvas, keyframe editor and the player's stage.
 
@@ -197,6 +202,12 @@ class MotionCanvas(QWidget):
         self.setCursor(Qt.CursorShape.CrossCursor)
         self.setMouseTracking(True)  # the cursor shows what a press on a marker or frame does
         self._base: QPixmap | None = None
+        #: the base layer with the other tracks' sprites on it, and what it shows (`_under_layer`)
+        self._under: tuple[tuple, float, QPixmap] | None = None
+        self._last_playhead: float | None = None
+        #: how often the other tracks' sprites were drawn (tests: not again for a change of
+        #: the current track alone)
+        self.other_sprite_draws = 0
         self._retimed_ticks: LineSegments | None = None
         self._markers: list[HoldMarker] | None = None
         self._sheet: tuple[tuple[int, int], QRectF] | None = None  # `sheet_rect`, per size
@@ -865,7 +876,8 @@ class MotionCanvas(QWidget):
     def paintEvent(self, event: QPaintEvent) -> None:
         self.paint_count += 1
         painter = QPainter(self)
-        painter.drawPixmap(0, 0, self._base_layer())
+        under = self._under_layer()
+        painter.drawPixmap(0, 0, under if under is not None else self._base_layer())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         if self._recorder is not None and len(self._recorder.points) > 1:
             painter.fillRect(self.rect(), PAPER_COLOUR)
@@ -874,7 +886,8 @@ class MotionCanvas(QWidget):
             self._draw_caption(painter, "Recording… release to finish", self.paper_rect())
             return
         doc = self.doc
-        self._draw_other_sprites(painter)
+        if under is None:  # the playhead moves (playback, a scrub): drawn afresh each frame
+            self._draw_other_sprites(painter)
         if doc.motion is None or doc.result is None or self._drag_keys is not None:
             return
         if doc.motion.spec.draws_skeleton:
@@ -970,10 +983,37 @@ class MotionCanvas(QWidget):
         end = result.end if result is not None else traj.end
         return float(np.clip(self.doc.playhead - track.offset, traj.start, end))
 
+    def _under_layer(self) -> QPixmap | None:
+        """The base layer with the other tracks' sprites at the playhead drawn on it, kept while
+        the playhead, the view and the other tracks' results stay (a change of the current
+        track redraws only its own drawing); None while the playhead moves from paint to paint
+        (playback, a scrub), when they are drawn straight onto the canvas instead."""
+        base = self._base_layer()
+        others = self.other_tracks()
+        if not others:
+            return base
+        playhead = self.doc.playhead
+        still, self._last_playhead = playhead == self._last_playhead, playhead
+        parts = (base, *others, *(self.doc.track_result(t.id) for t in others))
+        known = self._under
+        if known is not None and known[1] == playhead and _same_objects(known[0], parts):
+            return known[2]
+        if not still:
+            self._under = None
+            return None
+        pixmap = QPixmap(base)
+        painter = QPainter(pixmap)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        self._draw_other_sprites(painter)
+        painter.end()
+        self._under = (parts, playhead, pixmap)
+        return pixmap
+
     def _draw_other_sprites(self, painter: QPainter) -> None:
         others = self.other_tracks()
         if not others:
             return
+        self.other_sprite_draws += 1
         font = QFont(self.font())
         font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
         painter.setFont(font)

@@ -229,6 +229,10 @@ class Document(QObject):
         self._figures_of: tuple[Trajectory, str] | None = None
         #: figures measured and shown since the document was made (tests: a drag's are once)
         self.figure_measurements = 0
+        #: the tracks' spans on the scene timeline with what they were found from (`_spans`)
+        self._span_cache: tuple | None = None
+        #: how often the spans were found (tests: once per scene or result, not per paint)
+        self.span_computations = 0
         self._reference: TimingReference | None = None
         self.path: Path | None = None
         #: the capture a BVH document was opened from (saving never writes over it)
@@ -342,17 +346,40 @@ class Document(QObject):
         """Start and end of the scene timeline, seconds ((0, 0) without a motion): from the
         earliest track start to the latest end of a track's result (a timing edit may lengthen
         a shot), offsets included."""
-        spans = [self.track_span(t) for t in self.scene.tracks]
-        if not spans:
-            return 0.0, 0.0
-        return min(a for a, _ in spans), max(b for _, b in spans)
+        return self._spans()[1]
 
     def track_span(self, track: Track) -> tuple[float, float]:
         """Where a track's shown result starts and ends on the scene timeline, seconds."""
+        known = self._spans()[0].get(track.id)
+        if known is not None and known[0] is track:
+            return known[1]
+        return self._span_of(track)  # a track not (or no longer) in the scene
+
+    def _span_of(self, track: Track) -> tuple[float, float]:
         traj = track.motion.trajectory
         result = self.track_result(track.id)
         end = result.end if result is not None else traj.end
         return traj.start + track.offset, end + track.offset
+
+    def _spans(self) -> tuple[dict[str, tuple[Track, tuple[float, float]]], tuple[float, float]]:
+        """Every track's span and the scene's time range, found once per scene and results (a
+        timeline's paint and every playhead move ask for them, for every track)."""
+        parts = (self.scene, self.result, *self._results.values())
+        known = self._span_cache
+        same = known is not None and len(known[0]) == len(parts)
+        if not same or any(a is not b for a, b in zip(known[0], parts, strict=True)):
+            self.span_computations += 1
+            spans = {t.id: (t, self._span_of(t)) for t in self.scene.tracks}
+            if spans:
+                extent = (
+                    min(a for _, (a, _) in spans.values()),
+                    max(b for _, (_, b) in spans.values()),
+                )
+            else:
+                extent = (0.0, 0.0)
+            known = (parts, spans, extent)
+            self._span_cache = known
+        return known[1], known[2]
 
     def local_time(self, seconds: float | None = None) -> float:
         """Scene time ``seconds`` (default: the playhead) in the current track's own time."""
