@@ -38,7 +38,7 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import QApplication, QSizePolicy, QToolTip, QWidget
 
 from holdframe.core.errors import HoldframeError
-from holdframe.core.trajectory import FloatArray, Trajectory, from_events
+from holdframe.core.trajectory import FloatArray, Trajectory, frame_times, from_events
 from holdframe.ui import theme
 from holdframe.ui.document import Document, Motion
 from holdframe.ui.lines import LineSegments
@@ -49,6 +49,7 @@ from holdframe.ui.timing_overlay import (
     PX_PER_FRAME,
     WEIGHT_PER_PX,
     HoldMarker,
+    MarkerPlace,
     draw_frame_handles,
     draw_hold_leaders,
     draw_hold_markers,
@@ -58,6 +59,8 @@ from holdframe.ui.timing_overlay import (
     hold_markers,
     marker_at,
     marker_explanation,
+    marker_place,
+    place_markers,
     project_on_path,
 )
 
@@ -138,6 +141,64 @@ def path_directions(pose_at: Callable[[FloatArray], FloatArray], times: FloatArr
         tangent[missing] = pose_at(t + delta)[:, :2] - pose_at(t - delta)[:, :2]
     norm = np.linalg.norm(tangent, axis=1, keepdims=True)
     return np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), [1.0, 0.0])
+
+
+def ticks_across(
+    poses: FloatArray, tangent: FloatArray, side: float, place: MarkerPlace
+) -> LineSegments:
+    """Frame ticks across the path at ``poses`` (N × D, sheet px), perpendicular to the unit
+    directions ``tangent`` (N × 2), with the sheet at ``place``; ``side`` (±1) picks the side."""
+    if len(poses) == 0:
+        return LineSegments(np.zeros((0, 4)))
+    normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
+    s = place.scale
+    centre = np.c_[place.left + poses[:, 0] * s, place.top + poses[:, 1] * s]
+    return LineSegments(np.hstack([centre + normal * 2.0, centre + normal * 9.0]))
+
+
+def on_original(
+    traj: Trajectory, samples: Trajectory | None, times: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The original's poses (N × 2, sheet px) and unit directions (`path_directions`) at
+    ``times`` (seconds).
+
+    Both are interpolated between the samples' own (``samples``: positions and directions at
+    the original's samples, found once per motion; None for fewer than two): a change redraws
+    thousands of ticks on the original path, and only their times change. They are read from
+    one trajectory of both (`Trajectory.at`: one lookup, the original's own poses).
+    """
+    if samples is None:
+        return traj.at(times)[:, :2], path_directions(traj.at, times)
+    rows = samples.at(times)
+    poses, tangent = rows[:, :2], rows[:, 2:]
+    norm = np.linalg.norm(tangent, axis=1, keepdims=True)
+    turning = norm[:, 0] < 0.1  # between samples that point apart (a cusp): look there
+    if turning.any():
+        tangent[turning] = path_directions(traj.at, times[turning])
+        norm[turning] = 1.0
+    return poses, tangent / norm
+
+
+def result_ticks(
+    result, original: Trajectory, samples: Trajectory | None, fps: float, place: MarkerPlace
+) -> LineSegments:
+    """A result's frame ticks at the chart rate ``fps``, with the sheet at ``place``: a
+    retiming's at the original poses of its source times (no widget: runs off the GUI thread
+    too)."""
+    end = result.end
+    frames = frame_times(original.start, end, fps) if end > original.start else np.zeros(0)
+    warp = result.warp(frames)
+    if warp is not None:
+        return ticks_across(*on_original(original, samples, warp), +1.0, place)
+    return ticks_across(result.at(frames), path_directions(result.at, frames), +1.0, place)
+
+
+def shown_ticks(ticks: LineSegments) -> LineSegments:
+    """Ticks as drawn: past `MANY_TICKS`, the frames of a hold (one tick drawn over and over)
+    once."""
+    if ticks.count > MANY_TICKS:
+        return LineSegments(np.unique(np.round(ticks.segments * 2) / 2, axis=0))
+    return ticks
 
 
 def _same_objects(a: tuple, b: tuple) -> bool:
@@ -233,6 +294,7 @@ class MotionCanvas(QWidget):
         doc.resultChanged.connect(self._result_changed)
         doc.playheadChanged.connect(self.update)
         doc.lookChanged.connect(self.update)
+        doc.add_result_view("canvas", self._prepare_result_view)
 
     # -- geometry ------------------------------------------------------------------------------
     def sheet_rect(self) -> QRectF:
@@ -761,7 +823,8 @@ class MotionCanvas(QWidget):
         """The hold markers (`hold_markers`), kept until the result, the view or the size
         changes: every paint and every hover over the canvas asks for them."""
         if self._markers is None:
-            self._markers = hold_markers(self)
+            data = self._view_data()
+            self._markers = data[1] if data is not None else hold_markers(self)
         return self._markers
 
     # -- painting helpers ----------------------------------------------------------------------
@@ -775,46 +838,59 @@ class MotionCanvas(QWidget):
     def _ticks(self, poses: FloatArray, tangent: FloatArray, side: float) -> LineSegments:
         """Frame ticks across the path at ``poses`` (N × D, sheet px), perpendicular to the unit
         directions ``tangent`` (N × 2); ``side`` (±1) picks the side."""
-        if len(poses) == 0:
-            return LineSegments(np.zeros((0, 4)))
-        normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
-        r = self.sheet_rect()
-        s = self.scale()
-        centre = np.c_[r.left() + poses[:, 0] * s, r.top() + poses[:, 1] * s]
-        return LineSegments(np.hstack([centre + normal * 2.0, centre + normal * 9.0]))
+        return ticks_across(poses, tangent, side, marker_place(self))
 
     def _result_ticks(self) -> LineSegments:
         doc = self.doc
-        frames = doc.chart_times()
-        warp = doc.result.warp(frames)
-        if warp is not None:  # a retiming: ticks at the original poses of the source times
-            return self._ticks(*self._on_original(warp), +1.0)
-        return self._ticks(doc.result.at(frames), path_directions(doc.result.at, frames), +1.0)
+        samples, fps = self._tick_samples(), doc.chart_fps
+        return result_ticks(doc.result, doc.original, samples, fps, marker_place(self))
 
-    def _on_original(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """The original's poses (N × 2, sheet px) and unit directions (`path_directions`) at
-        ``times`` (seconds).
-
-        Both are interpolated between the samples' own, found once per motion: a change redraws
-        thousands of ticks on the original path, and only their times change. They are read
-        from one trajectory of both (`Trajectory.at`: one lookup, the original's own poses).
-        """
+    def _tick_samples(self) -> Trajectory | None:
+        """The original's positions and unit directions at its samples, as one trajectory
+        (None for a motion of fewer than two samples), found once per motion."""
         traj = self.doc.original
         if len(traj) < 2:
-            return traj.at(times)[:, :2], path_directions(traj.at, times)
+            return None
         known = self._samples
         if known is None or known[0] is not traj:
             table = np.hstack([traj.points[:, :2], path_directions(traj.at, traj.t)])
             known = (traj, Trajectory(traj.t, table, field="tick samples"))
             self._samples = known
-        rows = known[1].at(times)
-        poses, tangent = rows[:, :2], rows[:, 2:]
-        norm = np.linalg.norm(tangent, axis=1, keepdims=True)
-        turning = norm[:, 0] < 0.1  # between samples that point apart (a cusp): look there
-        if turning.any():
-            tangent[turning] = path_directions(traj.at, times[turning])
-            norm[turning] = 1.0
-        return poses, tangent / norm
+        return known[1]
+
+    def _on_original(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The original's poses (N × 2, sheet px) and unit directions (`path_directions`) at
+        ``times`` (seconds) (`on_original`)."""
+        return on_original(self.doc.original, self._tick_samples(), times)
+
+    def _prepare_result_view(self, doc: Document):
+        """The markers and the result's ticks of a result computed off the GUI thread, made
+        there with it (`Document.add_result_view`): at 100,000 samples placing 4,600 markers
+        and finding the ticks took 60 ms of the GUI thread when the result landed."""
+        if doc.original is None or not self.draws_path or self.width() <= 0:
+            return None
+        place = marker_place(self)
+        original, samples = doc.original, self._tick_samples()
+        inserted, tolerance = doc.timing.inserted, doc._tolerance()
+        with_ticks, fps = self.show_retimed_ticks, doc.chart_fps
+
+        def job(evaluated, table):
+            markers = place_markers(table, original, place, inserted, tolerance)
+            ticks = None
+            if with_ticks:
+                found = result_ticks(evaluated.result, original, samples, fps, place)
+                ticks = shown_ticks(found)
+            return place, markers, ticks
+
+        return job
+
+    def _view_data(self) -> tuple | None:
+        """What `_prepare_result_view` made for the shown result, if the sheet is where it was
+        then (else None: found here)."""
+        data = self.doc.view_data("canvas")
+        if data is None or not self.draws_path or data[0] != marker_place(self):
+            return None
+        return data
 
     def _base_layer(self) -> QPixmap:
         """Paper, path, the original's timing ticks, keys and legend, cached per motion.
@@ -897,11 +973,11 @@ class MotionCanvas(QWidget):
             return
         if self.show_retimed_ticks:
             if self._retimed_ticks is None:
-                ticks = self._result_ticks()
-                if ticks.count > MANY_TICKS:
-                    # the frames of a hold are one tick drawn over and over: drawn once
-                    ticks = LineSegments(np.unique(np.round(ticks.segments * 2) / 2, axis=0))
-                self._retimed_ticks = ticks
+                data = self._view_data()
+                ready = data[2] if data is not None else None
+                self._retimed_ticks = (
+                    ready if ready is not None else shown_ticks(self._result_ticks())
+                )
             # thousands of ticks (minutes of motion) are redrawn on every change: without
             # antialiasing they cost a third, and at that density they overlap anyway
             many = self._retimed_ticks.count > MANY_TICKS

@@ -123,6 +123,34 @@ def copy_settings(settings: dict[str, dict[str, Any]]) -> dict[str, dict[str, An
 
 
 @dataclass(frozen=True)
+class HoldTable:
+    """The holds a result shows as objects (`shown_holds`) and how many chart frames it rests
+    in each: what the canvas, the plots and the timing panel list, found once per result."""
+
+    holds: tuple[Hold, ...]
+    frames: tuple[int, ...]
+
+
+def hold_table(
+    holds: tuple[Hold, ...], original: Trajectory, tolerance: float, fps: float
+) -> HoldTable:
+    """Every extreme inside the motion and the ends where they rest (the ends that do not
+    rest are no objects to time), with their frames at the chart rate ``fps`` (as
+    `timing.frames_in`, counted from the original's start). No Qt: runs off the GUI thread."""
+    start, end = original.start, original.end
+    shown = tuple(
+        h for h in holds if h.length > 0 or start + tolerance < h.source < end - tolerance
+    )
+    if not shown:
+        return HoldTable((), ())
+    edges = np.array([(h.start, h.end) for h in shown], dtype=np.float64) - start
+    first = np.ceil(edges[:, 0] * fps - 1e-9)
+    last = np.floor(edges[:, 1] * fps + 1e-9)
+    frames = np.maximum(0, last - first + 1).astype(int)
+    return HoldTable(shown, tuple(frames.tolist()))
+
+
+@dataclass(frozen=True)
 class _Prepared:
     """A document's new contents, validated and computed, not yet shown."""
 
@@ -229,6 +257,11 @@ class Document(QObject):
         self._figures_of: tuple[Trajectory, str] | None = None
         #: figures measured and shown since the document was made (tests: a drag's are once)
         self.figure_measurements = 0
+        #: views' work on a result done with the method off the GUI thread (`add_result_view`)
+        self._result_views: dict[str, Any] = {}
+        #: what those jobs made, for the result they were made for: (result, {name: data})
+        self._view_data: tuple[MethodResult, dict[str, Any]] | None = None
+        self._hold_table: tuple[tuple, HoldTable] | None = None
         #: the tracks' spans on the scene timeline with what they were found from (`_spans`)
         self._span_cache: tuple | None = None
         #: how often the spans were found (tests: once per scene or result, not per paint)
@@ -849,19 +882,33 @@ class Document(QObject):
         started = self._pending_key is None
         self._pending_key = key
 
-        def work() -> tuple[MethodResult, TrackResult]:
+        tolerance = self._source_tolerance
+        chart = self._chart_job(track, chart_fps)
+        # what the views need of the result (markers, ticks, …), made with it: landing costs
+        # the GUI thread only the drawing
+        jobs = {name: prepare(self) for name, prepare in self._result_views.items()}
+
+        def work() -> tuple[MethodResult, TrackResult, HoldTable, Any, dict[str, Any]]:
             # the timing edits too (a pass over every sample): the GUI thread only shows it
             base = run_base(track)
-            return base, apply_edits(track, base, chart_fps)
+            evaluated = apply_edits(track, base, chart_fps)
+            table = hold_table(evaluated.holds, traj, tolerance, chart_fps)
+            views = {n: job(evaluated, table) for n, job in jobs.items() if job is not None}
+            return base, evaluated, table, chart(evaluated.result), views
 
-        def done(out: tuple[MethodResult, TrackResult]) -> None:
-            result, evaluated = out
+        def done(out: tuple[MethodResult, TrackResult, HoldTable, Any, dict[str, Any]]) -> None:
+            result, evaluated, table, spacing, views = out
             if self._pending_key == key and self.original is traj:
                 self._pending_key = None
                 self._base_result, self._base_key = result, key
                 self.filteringChanged.emit(False)
                 # edited meanwhile (a timing edit, the chart rate): applied again here
                 same = self.track is track and self.chart_fps == chart_fps
+                if same:
+                    shown = evaluated.result
+                    self._hold_table = ((shown, chart_fps, traj), table)
+                    self._chart = ((id(shown), chart_fps), spacing, shown)
+                    self._view_data = (shown, views)
                 self._show_base_result(evaluated if same else None)
 
         def failed(error: Exception) -> None:
@@ -872,6 +919,50 @@ class Document(QObject):
         self.scheduler.run(work, done, failed)
         if started:
             self.filteringChanged.emit(True)
+
+    def add_result_view(self, name: str, prepare: Any) -> None:
+        """Let a view do its work on a result off the GUI thread, with the method that makes
+        it: ``prepare(doc)`` is called on the GUI thread when such a run starts (to read what
+        the work needs: the view's geometry, the timing edits) and returns ``job`` (or None),
+        and ``job(evaluated, table)`` (`TrackResult`, `HoldTable`; no Qt widgets) runs in the
+        background after the method. What it returns is `view_data(name)` once the result is
+        shown. Changes computed on the GUI thread have none: the view does its work then."""
+        self._result_views[name] = prepare
+
+    def view_data(self, name: str) -> Any:
+        """What view ``name``'s job made for the shown result (None: made for another, or
+        none)."""
+        known = self._view_data
+        if known is None or known[0] is not self.result:
+            return None
+        return known[1].get(name)
+
+    def hold_table(self) -> HoldTable:
+        """The shown result's holds as objects and their frames (`hold_table`), found once per
+        result (with a change run off the GUI thread: in the background, with the method)."""
+        o = self.original
+        if self.result is None or o is None:
+            return HoldTable((), ())
+        key = (self.result, self.chart_fps, o)
+        known = self._hold_table
+        if known is None or any(a is not b for a, b in zip(known[0], key, strict=True)):
+            known = (key, hold_table(self.holds, o, self._source_tolerance, self.chart_fps))
+            self._hold_table = known
+        return known[1]
+
+    def _chart_job(self, track: Track, chart_fps: float) -> Any:
+        """The spacing chart of a result of ``track`` (`core.chart.spacing_chart`), as a
+        function of the result to run off the GUI thread."""
+        from holdframe.core.chart import spacing_chart
+
+        o, extremes = track.motion.trajectory, self.extremes
+
+        def chart(result: MethodResult) -> Any:
+            end = result.end
+            times = frame_times(o.start, end, chart_fps) if end > o.start else np.zeros(0)
+            return spacing_chart(o, result, frame_times(o.start, o.end, chart_fps), extremes, times)
+
+        return chart
 
     def _stop_filtering(self) -> None:
         if self._pending_key is not None:

@@ -19,7 +19,6 @@ from PySide6.QtGui import QPainter, QPixmap, QPolygonF
 from holdframe.ui import theme
 from holdframe.ui.document import Document
 from holdframe.ui.lines import DataItem
-from holdframe.ui.timing_overlay import shown_holds
 
 BRUSH = pg.mkBrush(theme.HOLD)
 PEN = pg.mkPen(theme.WHITE, width=1)
@@ -113,7 +112,8 @@ class HoldPlotMarkers:
             for label in self.labels:
                 label.hide()
             return
-        holds = shown_holds(doc)
+        table = doc.hold_table()
+        holds = table.holds
         mid = np.array([0.5 * (h.start + h.end) for h in holds])
         # on the warp curve itself (a hold's warp creeps near its extreme's time)
         source = doc.result.warp(mid) if len(mid) else np.zeros(0)
@@ -122,8 +122,8 @@ class HoldPlotMarkers:
         shown = self._apart(
             [
                 (f"×{frames}", x, y, frames)
-                for h, x, y in zip(holds, mid, source, strict=True)
-                if (frames := doc.hold_frames(h)) >= 2
+                for frames, x, y in zip(table.frames, mid.tolist(), source.tolist(), strict=True)
+                if frames >= 2
             ]
         )
         # labels are kept and reused: making and removing items costs more than the drawing

@@ -106,11 +106,23 @@ class HoldMarker:
 
 def shown_holds(doc) -> list[Hold]:
     """The holds shown as objects: every extreme inside the motion, the ends when they rest."""
-    if doc.original is None:
-        return []
-    tolerance = doc._tolerance()
-    start, end = doc.original.start, doc.original.end
-    return [h for h in doc.holds if h.length > 0 or start + tolerance < h.source < end - tolerance]
+    return list(doc.hold_table().holds)
+
+
+@dataclass(frozen=True)
+class MarkerPlace:
+    """Where the canvas's sheet sits when its markers are placed: the sheet's top left corner
+    (widget px), its scale (widget px per sheet px) and the paper's top (widget px)."""
+
+    left: float
+    top: float
+    scale: float
+    paper_top: float
+
+
+def marker_place(canvas: CanvasView) -> MarkerPlace:
+    sheet = canvas.sheet_rect()
+    return MarkerPlace(sheet.left(), sheet.top(), canvas.scale(), canvas.paper_rect().top())
 
 
 def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
@@ -122,23 +134,33 @@ def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
     doc = canvas.doc
     if doc.original is None or not canvas.draws_path:
         return []
-    paper = canvas.paper_rect()
-    tolerance = doc._tolerance()
-    holds = shown_holds(doc)
+    table = doc.hold_table()
+    return place_markers(
+        table, doc.original, marker_place(canvas), doc.timing.inserted, doc._tolerance()
+    )
+
+
+def place_markers(
+    table, original: Trajectory, place: MarkerPlace, inserted, tolerance: float
+) -> list[HoldMarker]:
+    """`hold_markers` of a `document.HoldTable` on ``original`` with the sheet at ``place``
+    and the timing edits' ``inserted`` holds (needs no widget: runs off the GUI thread too)."""
+    holds = table.holds
     if not holds:
         return []
-    poses = doc.original.at(np.array([h.source for h in holds]))
-    sheet, scale = canvas.sheet_rect(), canvas.scale()
-    ax = sheet.left() + poses[:, 0] * scale
-    ay = sheet.top() + poses[:, 1] * scale
-    above = ay - MARKER_OFFSET > paper.top() + MARKER_SIZE
+    poses = original.at(np.array([h.source for h in holds]))
+    ax = place.left + poses[:, 0] * place.scale
+    ay = place.top + poses[:, 1] * place.scale
+    above = ay - MARKER_OFFSET > place.paper_top + MARKER_SIZE
     xs = ax.tolist()
     placed = stack_markers(xs, np.where(above, ay - MARKER_OFFSET, ay + MARKER_OFFSET).tolist())
     anchors = [QPointF(x, y) for x, y in zip(xs, ay.tolist(), strict=True)]
-    inserted = _inserted_index(doc.timing.inserted, [h.source for h in holds], tolerance)
+    found = _inserted_index(inserted, [h.source for h in holds], tolerance)
     return [
-        HoldMarker(hold, anchor, QPointF(x, y), doc.hold_frames(hold), i)
-        for hold, anchor, x, y, i in zip(holds, anchors, xs, placed, inserted, strict=True)
+        HoldMarker(hold, anchor, QPointF(x, y), frames, i)
+        for hold, anchor, x, y, frames, i in zip(
+            holds, anchors, xs, placed, table.frames, found, strict=True
+        )
     ]
 
 

@@ -35,7 +35,6 @@ from holdframe.ui.key_strip import KeyStrip
 from holdframe.ui.number_boxes import wire_number_boxes
 from holdframe.ui.panel import shows
 from holdframe.ui.player import Player
-from holdframe.ui.timing_overlay import shown_holds
 
 #: Playback choices: (label, frames each drawing is held; 0 = continuous).
 STEPPING = (
@@ -325,8 +324,10 @@ class TimingPanel(QWidget):
         self.chart_rate.setCurrentIndex(index)
         self.chart_rate.blockSignals(False)
         self.hold_box.blockSignals(True)
+        table = doc.hold_table()
         items = [
-            (f"at {h.source:.2f} s (×{doc.hold_frames(h)})", h.source) for h in shown_holds(doc)
+            (f"at {h.source:.2f} s (×{frames})", h.source)
+            for h, frames in zip(table.holds, table.frames, strict=True)
         ]
         if len(items) != self.hold_box.count():  # else edited in place: no re-layout per change
             self.hold_box.clear()
