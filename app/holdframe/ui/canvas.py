@@ -59,9 +59,12 @@ from holdframe.ui.timing_overlay import (
     hold_markers,
     marker_at,
     marker_explanation,
+    marker_font,
     marker_place,
+    marker_stamps,
     place_markers,
     project_on_path,
+    render_marker_layers,
 )
 
 SHEET_WIDTH = 960.0
@@ -199,6 +202,13 @@ def shown_ticks(ticks: LineSegments) -> LineSegments:
     if ticks.count > MANY_TICKS:
         return LineSegments(np.unique(np.round(ticks.segments * 2) / 2, axis=0))
     return ticks
+
+
+def _many(ticks: LineSegments) -> bool:
+    """Whether ticks are so many they are drawn without antialiasing: thousands of them
+    (minutes of motion) are redrawn on every change; without it they cost a third, and at
+    that density they overlap anyway."""
+    return ticks.count > MANY_TICKS
 
 
 def _same_objects(a: tuple, b: tuple) -> bool:
@@ -873,6 +883,11 @@ class MotionCanvas(QWidget):
         original, samples = doc.original, self._tick_samples()
         inserted, tolerance = doc.timing.inserted, doc._tolerance()
         with_ticks, fps = self.show_retimed_ticks, doc.chart_fps
+        ratio = self.devicePixelRatioF()
+        layers_key = self._layers_key()
+        weights, font = doc.timing.weights, marker_font(self.font())
+        stamps = marker_stamps(ratio)
+        width, height = self.width(), self.height()
 
         def job(evaluated, table):
             markers = place_markers(table, original, place, inserted, tolerance)
@@ -880,9 +895,35 @@ class MotionCanvas(QWidget):
             if with_ticks:
                 found = result_ticks(evaluated.result, original, samples, fps, place)
                 ticks = shown_ticks(found)
-            return place, markers, ticks
+            pen = QPen(RETIMED_COLOUR, 2.0, *TICK_PEN)
+            drawn = None if ticks is None else (ticks, pen, not _many(ticks))
+            selected = layers_key[0]
+            under, over = render_marker_layers(
+                width, height, ratio, drawn, markers, selected, tolerance, weights, font, stamps
+            )
+            return place, markers, ticks, (layers_key, under, over)
 
         return job
+
+    def _layers_key(self) -> tuple:
+        """What the result's layers made off the GUI thread show besides the result: the
+        selected hold, the ticks shown or not, the size and pixel ratio."""
+        return (
+            self.selected_hold,
+            self.show_retimed_ticks,
+            self.width(),
+            self.height(),
+            self.devicePixelRatioF(),
+        )
+
+    def _layers(self) -> tuple[QImage, QImage] | None:
+        """The result's ticks and leaders (under the sprites) and markers (over them) drawn
+        off the GUI thread with the result, while they show what the canvas would draw."""
+        data = self._view_data()
+        if data is None or self.retime_mode or self._drag_keys is not None:
+            return None
+        key, under, over = data[3]
+        return (under, over) if key == self._layers_key() else None
 
     def _view_data(self) -> tuple | None:
         """What `_prepare_result_view` made for the shown result, if the sheet is where it was
@@ -971,17 +1012,17 @@ class MotionCanvas(QWidget):
             return
         if not self.draws_path:
             return
-        if self.show_retimed_ticks:
+        layers = self._layers()
+        if layers is not None:
+            painter.drawImage(QPointF(0, 0), layers[0])
+        elif self.show_retimed_ticks:
             if self._retimed_ticks is None:
                 data = self._view_data()
                 ready = data[2] if data is not None else None
                 self._retimed_ticks = (
                     ready if ready is not None else shown_ticks(self._result_ticks())
                 )
-            # thousands of ticks (minutes of motion) are redrawn on every change: without
-            # antialiasing they cost a third, and at that density they overlap anyway
-            many = self._retimed_ticks.count > MANY_TICKS
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing, not many)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, not _many(self._retimed_ticks))
             painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
             self._retimed_ticks.draw(painter)
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
@@ -991,11 +1032,15 @@ class MotionCanvas(QWidget):
         if markers:  # under the legend: what the diamonds are
             paper = self.paper_rect()
             draw_marker_legend(painter, markers, QPointF(paper.left() + 12, paper.top() + 40))
-        draw_hold_leaders(painter, markers)
+        if layers is None:
+            draw_hold_leaders(painter, markers)
         self._draw_sprites(painter)
         # above the sprites, so a hold is visible when the playhead rests in it
         draw_frame_handles(painter, self, self.retime_mode)
-        draw_hold_markers(painter, self, markers, self.selected_hold)
+        if layers is not None:
+            painter.drawImage(QPointF(0, 0), layers[1])
+        else:
+            draw_hold_markers(painter, self, markers, self.selected_hold)
         if self.retime_mode or self.insert_frames is not None:
             text = (
                 f"Insert Hold: click the path where the {self.insert_frames}-frame hold goes"

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
+from PySide6.QtGui import QColor, QFont, QImage, QPainter, QPen, QPixmap, QPolygonF
 
 from holdframe.core.timing import Hold
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -358,12 +358,41 @@ def draw_hold_markers(
     redrawn on every change, and stroking as many antialiased polygons costs ten times as
     much. The selected one is drawn over the others, larger.
     """
-    font = QFont(canvas.font())
+    doc = canvas.doc
+    paint_markers(
+        painter,
+        markers,
+        selected,
+        doc._tolerance(),
+        doc.hold_weight,
+        marker_font(canvas.font()),
+        diamond_image,
+        _label_image,
+    )
+
+
+def marker_font(base: QFont) -> QFont:
+    """The font of the markers' labels: the canvas's, smaller and bold."""
+    font = QFont(base)
     font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
     font.setBold(True)
+    return font
+
+
+def paint_markers(
+    painter: QPainter,
+    markers: list[HoldMarker],
+    selected: float | None,
+    tolerance: float,
+    weight_of,
+    font: QFont,
+    stamp,
+    label_of,
+) -> None:
+    """`draw_hold_markers` with what it reads given: ``weight_of(source)`` a hold's weight,
+    ``stamp(fill, outline, radius, pen, ratio)`` and ``label_of(text, colour, font, ratio)``
+    the images drawn (pixmaps on the GUI thread, images off it)."""
     painter.setFont(font)
-    doc = canvas.doc
-    tolerance = doc._tolerance()
     ratio = painter.device().devicePixelRatioF()
     chosen: HoldMarker | None = None
     for m in markers:
@@ -372,14 +401,12 @@ def draw_hold_markers(
             continue
         colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
         solid = m.frames > 0
-        image = diamond_image(
-            colour if solid else WHITE, WHITE if solid else colour, MARKER_SIZE, 2, ratio
-        )
+        image = stamp(colour if solid else WHITE, WHITE if solid else colour, MARKER_SIZE, 2, ratio)
         draw_centred(painter, image, m.at)
     if chosen is not None:
         colour = INSERTED_COLOUR if chosen.inserted is not None else HOLD_COLOUR
         solid = chosen.frames > 0
-        image = diamond_image(
+        image = stamp(
             colour if solid else WHITE, INK_COLOUR if solid else colour, MARKER_SIZE + 2, 2, ratio
         )
         draw_centred(painter, image, chosen.at)
@@ -389,12 +416,124 @@ def draw_hold_markers(
         colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
         label = f"×{m.frames}"
         if m.inserted is None:
-            weight = doc.hold_weight(m.hold.source)
+            weight = weight_of(m.hold.source)
             if weight != 1.0:
                 label += f"  w{weight:.1f}"
-        image = _label_image(label, colour, font, ratio)
-        painter.drawPixmap(QPointF(m.at.x() + MARKER_SIZE + 2, m.at.y() - 10), image)
+        image = label_of(label, colour, font, ratio)
+        draw_at(painter, image, m.at.x() + MARKER_SIZE + 2, m.at.y() - 10)
     painter.setBrush(Qt.BrushStyle.NoBrush)
+
+
+def marker_stamps(ratio: float) -> dict[tuple, QImage]:
+    """Every diamond `paint_markers` draws at pixel ratio ``ratio``, as images (made on the GUI
+    thread, drawn off it), by the arguments of `diamond_image`."""
+    out: dict[tuple, QImage] = {}
+    for colour in (HOLD_COLOUR, INSERTED_COLOUR):
+        for fill, outline, radius in (
+            (colour, WHITE, MARKER_SIZE),
+            (WHITE, colour, MARKER_SIZE),
+            (colour, INK_COLOUR, MARKER_SIZE + 2),
+            (WHITE, colour, MARKER_SIZE + 2),
+        ):
+            key = (fill.rgba(), outline.rgba(), radius, 2, ratio)
+            out[key] = diamond_image(fill, outline, radius, 2, ratio).toImage()
+    return out
+
+
+def render_marker_layers(
+    width: int,
+    height: int,
+    ratio: float,
+    ticks: tuple[LineSegments, QPen, bool] | None,
+    markers: list[HoldMarker],
+    selected: float | None,
+    tolerance: float,
+    weights: tuple[tuple[float, float], ...],
+    font: QFont,
+    stamps: dict[tuple, QImage],
+) -> tuple[QImage, QImage]:
+    """The result's ticks (with their pen, antialiased or not) and the markers' leaders drawn
+    on one transparent image of ``width`` × ``height`` widget px, the markers on another:
+    what the canvas draws of a result under and over its sprites. Made off the GUI thread
+    (images only, no pixmap) with a result that lands from there: at 100,000 samples drawing
+    4,600 markers took 35 ms of the GUI thread."""
+
+    def weight_of(source: float) -> float:
+        for s, w in weights:
+            if abs(s - source) <= tolerance:
+                return float(w)
+        return 1.0
+
+    def stamp(fill, outline, radius, pen, r):
+        return stamps[(fill.rgba(), outline.rgba(), radius, pen, r)]
+
+    layers = []
+    for _ in range(2):
+        image = QImage(
+            max(1, round(width * ratio)),
+            max(1, round(height * ratio)),
+            QImage.Format.Format_ARGB32_Premultiplied,
+        )
+        image.setDevicePixelRatio(ratio)
+        image.fill(0)
+        layers.append(image)
+    painter = QPainter(layers[0])
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    if ticks is not None:
+        segments, pen, smooth = ticks
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, smooth)
+        painter.setPen(pen)
+        segments.draw(painter)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    draw_hold_leaders(painter, markers)
+    painter.end()
+    painter = QPainter(layers[1])
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    paint_markers(painter, markers, selected, tolerance, weight_of, font, stamp, _worker_label)
+    painter.end()
+    return layers[0], layers[1]
+
+
+#: Labels drawn off the GUI thread (by the one thread that runs a change's method), as images.
+_worker_labels: dict[tuple, QImage] = {}
+
+
+def _worker_label(text: str, colour: QColor, font: QFont, ratio: float) -> QImage:
+    key = (text, colour.rgba(), font.key(), ratio)
+    image = _worker_labels.get(key)
+    if image is None:
+        if len(_worker_labels) > 512:
+            _worker_labels.clear()
+        image = QImage(
+            round(92 * ratio), round(20 * ratio), QImage.Format.Format_ARGB32_Premultiplied
+        )
+        image.setDevicePixelRatio(ratio)
+        image.fill(0)
+        _paint_label(image, text, colour, font)
+        _worker_labels[key] = image
+    return image
+
+
+def _paint_label(device, text: str, colour: QColor, font: QFont) -> None:
+    """A hold's label, in ``colour`` with a white halo that keeps it readable on ink."""
+    p = QPainter(device)
+    p.setRenderHint(QPainter.RenderHint.Antialiasing)
+    p.setFont(font)
+    box = QRectF(1, 1, 90, 18)
+    p.setPen(WHITE)
+    for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+        p.drawText(box.translated(dx, dy), Qt.AlignmentFlag.AlignVCenter, text)
+    p.setPen(colour)
+    p.drawText(box, Qt.AlignmentFlag.AlignVCenter, text)
+    p.end()
+
+
+def draw_at(painter: QPainter, image, x: float, y: float) -> None:
+    """Draw a pixmap or an image with its top left corner at (x, y) px."""
+    if isinstance(image, QImage):
+        painter.drawImage(QPointF(x, y), image)
+    else:
+        painter.drawPixmap(QPointF(x, y), image)
 
 
 #: Diamonds drawn so far, by look and pixel ratio.
@@ -429,10 +568,10 @@ def stamp_size(radius: float, pen: float) -> int:
     return 2 * int(np.ceil(radius + pen)) + 2
 
 
-def draw_centred(painter: QPainter, image: QPixmap, at: QPointF) -> None:
+def draw_centred(painter: QPainter, image: QPixmap | QImage, at: QPointF) -> None:
     """Draw ``image`` (a stamp) centred on ``at`` (px)."""
     half = image.width() / image.devicePixelRatio() / 2
-    painter.drawPixmap(QPointF(at.x() - half, at.y() - half), image)
+    draw_at(painter, image, at.x() - half, at.y() - half)
 
 
 #: Hold labels drawn so far, by text, colour, font and pixel ratio (a drag repaints them often).
@@ -450,16 +589,7 @@ def _label_image(text: str, colour: QColor, font: QFont, ratio: float) -> QPixma
         image = QPixmap(round(92 * ratio), round(20 * ratio))
         image.setDevicePixelRatio(ratio)
         image.fill(Qt.GlobalColor.transparent)
-        p = QPainter(image)
-        p.setRenderHint(QPainter.RenderHint.Antialiasing)
-        p.setFont(font)
-        box = QRectF(1, 1, 90, 18)
-        p.setPen(WHITE)
-        for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1)):
-            p.drawText(box.translated(dx, dy), Qt.AlignmentFlag.AlignVCenter, text)
-        p.setPen(colour)
-        p.drawText(box, Qt.AlignmentFlag.AlignVCenter, text)
-        p.end()
+        _paint_label(image, text, colour, font)
         _label_images[key] = image
     return image
 
