@@ -1,0 +1,168 @@
+"""Per control change the GUI thread does only what the frame needs: figures off it and
+coalesced, other tracks' drawing and the timeline's spans reused, a result computed off the GUI
+thread landing with what its views draw."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+import pytest
+from PySide6.QtGui import QImage
+
+from holdframe.core.metrics import timing_figures
+from holdframe.core.trajectory import Trajectory
+from holdframe.scene.model import Scene, Track
+from holdframe.scene.pipeline import evaluate
+from holdframe.ui import document as document_module
+from holdframe.ui.canvas import shown_ticks
+from holdframe.ui.document import LIVE_SAMPLES_MAX, Motion, hold_table
+from holdframe.ui.timing_overlay import hold_markers
+from holdframe.ui.track_timeline import TrackTimeline
+from tests.ui.settle import deliver_events, settle
+from tests.ui.test_live_scaling import stroke_of
+
+
+def test_a_small_changes_figures_are_measured_off_the_gui_thread_and_the_latest_wins(
+    window, qtbot, monkeypatch
+):
+    window.open_example("stroke")
+    doc = window.doc
+    settle(doc)
+    threads: list[threading.Thread] = []
+    real = document_module.timing_figures
+
+    def spy(*args, **kwargs):  # a local function: run_in_worker runs it in its calling thread
+        threads.append(threading.current_thread())
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(document_module, "timing_figures", spy)
+    measured = doc.figure_measurements
+    for value in (160, 200, 240, 280):  # a drag
+        window.panel.sigma_s.spin.setValue(value)
+        assert not doc.figures_current  # the change itself measured nothing
+    settle(doc)
+    assert threads and threading.main_thread() not in threads
+    assert doc.figure_measurements == measured + 1  # one measurement landed: the last change's
+    assert doc.figures_current and doc.result.params["sigma_s"] == pytest.approx(0.28)
+    expected = timing_figures(doc.original, doc.result.motion, doc.result.source_t, on_path=True)
+    assert doc.figures.peak_speed_after == pytest.approx(expected.peak_speed_after)
+    assert doc.figures.share_near_extremes_after == pytest.approx(
+        expected.share_near_extremes_after
+    )
+
+
+def _scene_of(window, tracks: int = 4) -> None:
+    t = np.arange(0.0, 4.0, 1 / 120)
+    scene = Scene(
+        tuple(
+            Track(
+                name=f"t{i}",
+                motion=Motion(
+                    Trajectory(
+                        t, np.c_[100 + 150 * i + 60 * np.cos(t * (1 + i)), 300 + 80 * np.sin(t)]
+                    )
+                ),
+            )
+            for i in range(tracks)
+        )
+    )
+    window.doc.replace_with(scene, None)
+    window.doc.select_track(scene.tracks[1].id)
+    settle(window.doc)
+
+
+def test_other_tracks_sprites_are_drawn_once_while_only_the_current_track_changes(window, qtbot):
+    _scene_of(window)
+    doc, canvas = window.doc, window.canvas
+    doc.set_playhead(doc.time_range()[0] + 1.0)
+    for _ in range(2):  # a paint at the new playhead, and one more that keeps its drawing
+        canvas.repaint()
+    drawn = canvas.other_sprite_draws
+    for value in (160, 200, 240):
+        window.panel.sigma_s.spin.setValue(value)
+        settle(doc)
+        canvas.repaint()
+    assert canvas.other_sprite_draws == drawn  # the current track's changes: reused
+    other = doc.scene.tracks[0]
+    doc.set_track_offset(other.id, 0.5)  # another track changed: drawn again
+    settle(doc)
+    canvas.repaint()
+    assert canvas.other_sprite_draws == drawn + 1
+
+
+def test_the_other_tracks_reused_drawing_is_what_drawing_afresh_paints(window, qtbot):
+    _scene_of(window)
+    doc, canvas = window.doc, window.canvas
+    doc.set_playhead(doc.time_range()[0] + 1.5)
+    canvas.repaint()
+    fresh = canvas.grab().toImage()  # the playhead just moved: drawn straight on the canvas
+    canvas.repaint()
+    kept = canvas.grab().toImage()  # from the kept layer
+    assert canvas._under is not None
+    assert kept == fresh
+
+
+def test_the_timelines_spans_are_found_once_per_scene_change_not_per_paint(window, qtbot):
+    _scene_of(window, tracks=6)
+    doc = window.doc
+    timeline = window.findChild(TrackTimeline)
+    found = doc.span_computations
+    for _ in range(5):
+        doc.time_range()
+        for track in doc.tracks:
+            doc.track_span(track)
+        timeline.repaint()
+    assert doc.span_computations == found
+    window.panel.sigma_s.spin.setValue(230)
+    settle(doc)
+    spans = [doc.track_span(t) for t in doc.tracks]
+    assert doc.span_computations == found + 1
+    for track, span in zip(doc.tracks, spans, strict=True):  # and they are the tracks' own
+        result = doc.track_result(track.id)
+        traj = track.motion.trajectory
+        assert span == (traj.start + track.offset, result.end + track.offset)
+
+
+def test_hold_table_frames_are_those_the_document_counts(window):
+    window.open_example("stroke")
+    doc = window.doc
+    settle(doc)
+    table = hold_table(doc.holds, doc.original, doc._tolerance(), doc.chart_fps)
+    assert table.holds
+    assert list(table.frames) == [doc.hold_frames(h) for h in table.holds]
+
+
+def test_a_result_from_off_the_gui_thread_lands_with_its_markers_and_ticks_made_there(
+    window, qtbot
+):
+    doc, canvas = window.doc, window.canvas
+    doc.set_motion(stroke_of(LIVE_SAMPLES_MAX / 120 + 10))
+    settle(doc)
+    canvas.repaint()
+    window.panel.sigma_s.spin.setValue(230)
+    assert doc.filtering
+    qtbot.waitUntil(lambda: not doc.filtering, timeout=30_000)
+    deliver_events()
+    data = doc.view_data("canvas")
+    assert data is not None  # made off the GUI thread, with the result
+    canvas.repaint()
+    assert canvas._markers is data[1]  # shown as made, not placed again here
+    # and they are what the canvas would place and draw itself
+    expected = evaluate(doc.track, doc.chart_fps)
+    assert doc.holds == expected.holds
+    own = hold_markers(canvas)
+    assert [(m.at.x(), m.at.y(), m.frames) for m in own] == [
+        (m.at.x(), m.at.y(), m.frames) for m in data[1]
+    ]
+    assert canvas._layers() is not None  # drawn from the images made with them
+    np.testing.assert_array_equal(shown_ticks(canvas._result_ticks()).segments, data[2].segments)
+    layered = canvas.grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
+    doc._view_data = None  # drawn here instead
+    canvas._markers = canvas._retimed_ticks = None
+    canvas.repaint()
+    drawn = canvas.grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
+    a = np.frombuffer(layered.constBits(), np.uint8).astype(int)
+    b = np.frombuffer(drawn.constBits(), np.uint8).astype(int)
+    # the same picture but where antialiased edges meet in another order
+    assert np.mean(np.abs(a - b) > 40) < 0.002
