@@ -863,9 +863,12 @@ class Document(QObject):
             if key == self._pending_key:
                 return  # already running: its result shows the timing edits as they are then
             same_motion = self._base_key is not None and self._base_key[3] == key[3]
-            values = dict(self.settings[self.method])
-            work = fresh_work(self.method, self.original, values)
-            heavy = work > LIVE_WORK_MAX_VALUES or len(self.original) > LIVE_SAMPLES_MAX
+            # past the live samples every change runs off the GUI thread: its work is not
+            # asked for (≈ 2 ms a step of a drag at 100,000 samples)
+            heavy = len(self.original) > LIVE_SAMPLES_MAX or (
+                fresh_work(self.method, self.original, dict(self.settings[self.method]))
+                > LIVE_WORK_MAX_VALUES
+            )
             if same_motion and heavy:
                 self._filter_in_background(key)
                 return

@@ -424,10 +424,18 @@ def paint_markers(
     painter.setBrush(Qt.BrushStyle.NoBrush)
 
 
+#: `marker_stamps` made so far, by pixel ratio (read off the GUI thread, never changed there).
+_stamp_images: dict[float, dict[tuple, QImage]] = {}
+
+
 def marker_stamps(ratio: float) -> dict[tuple, QImage]:
     """Every diamond `paint_markers` draws at pixel ratio ``ratio``, as images (made on the GUI
     thread, drawn off it), by the arguments of `diamond_image`."""
+    known = _stamp_images.get(ratio)
+    if known is not None:
+        return known
     out: dict[tuple, QImage] = {}
+    _stamp_images[ratio] = out
     for colour in (HOLD_COLOUR, INSERTED_COLOUR):
         for fill, outline, radius in (
             (colour, WHITE, MARKER_SIZE),
