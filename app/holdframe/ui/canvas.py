@@ -57,6 +57,7 @@ from holdframe.ui.timing_overlay import (
     draw_onion_skin,
     handle_at,
     hold_markers,
+    label_image,
     marker_at,
     marker_explanation,
     marker_font,
@@ -279,6 +280,11 @@ class MotionCanvas(QWidget):
         #: how often the other tracks' sprites were drawn (tests: not again for a change of
         #: the current track alone)
         self.other_sprite_draws = 0
+        #: the result's layers made here (`_layers`): what they show, and the two images
+        self._own_layers: tuple[tuple, tuple, tuple[QImage, QImage]] | None = None
+        self._painted: object | None = None  # the result painted last
+        #: how often those layers were made here (tests: once per result, not per frame)
+        self.layer_builds = 0
         self._retimed_ticks: LineSegments | None = None
         self._markers: list[HoldMarker] | None = None
         self._sheet: tuple[tuple[int, int], QRectF] | None = None  # `sheet_rect`, per size
@@ -916,14 +922,58 @@ class MotionCanvas(QWidget):
             self.devicePixelRatioF(),
         )
 
+    def _shown_result_ticks(self) -> LineSegments:
+        """The result's ticks as drawn (`shown_ticks`), kept until the result or the view
+        changes (made off the GUI thread with a result that lands from there)."""
+        if self._retimed_ticks is None:
+            data = self._view_data()
+            ready = data[2] if data is not None else None
+            self._retimed_ticks = ready if ready is not None else shown_ticks(self._result_ticks())
+        return self._retimed_ticks
+
     def _layers(self) -> tuple[QImage, QImage] | None:
-        """The result's ticks and leaders (under the sprites) and markers (over them) drawn
-        off the GUI thread with the result, while they show what the canvas would draw."""
-        data = self._view_data()
-        if data is None or self.retime_mode or self._drag_keys is not None:
+        """The result's ticks and leaders (under the sprites) and markers (over them) on two
+        images, while they show what the canvas would draw: made off the GUI thread with a
+        result that lands from there, else here at the second paint of a result (the first,
+        a change's, draws them straight: each is drawn once) and kept for the paints that
+        follow (playback, hovering). None: drawn straight onto the canvas."""
+        if self.retime_mode or self._drag_keys is not None:
             return None
-        key, under, over = data[3]
-        return (under, over) if key == self._layers_key() else None
+        key = self._layers_key()
+        data = self._view_data()
+        if data is not None and data[3][0] == key:
+            return data[3][1], data[3][2]
+        markers = self.markers()
+        ticks = self._shown_result_ticks() if self.show_retimed_ticks else None
+        parts = (self.doc.result, markers, ticks)
+        known = self._own_layers
+        if known is not None and _same_objects(known[0], parts) and known[1] == key:
+            return known[2]
+        if self._painted is not self.doc.result:
+            self._painted = self.doc.result
+            return None
+        doc = self.doc
+        drawn = (
+            None
+            if ticks is None
+            else (ticks, QPen(RETIMED_COLOUR, 2.0, *TICK_PEN), not _many(ticks))
+        )
+        layers = render_marker_layers(
+            self.width(),
+            self.height(),
+            self.devicePixelRatioF(),
+            drawn,
+            markers,
+            self.selected_hold,
+            doc._tolerance(),
+            doc.timing.weights,
+            marker_font(self.font()),
+            marker_stamps(self.devicePixelRatioF()),
+            label_of=label_image,
+        )
+        self.layer_builds += 1
+        self._own_layers = (parts, key, layers)
+        return layers
 
     def _view_data(self) -> tuple | None:
         """What `_prepare_result_view` made for the shown result, if the sheet is where it was
@@ -1016,15 +1066,10 @@ class MotionCanvas(QWidget):
         if layers is not None:
             painter.drawImage(QPointF(0, 0), layers[0])
         elif self.show_retimed_ticks:
-            if self._retimed_ticks is None:
-                data = self._view_data()
-                ready = data[2] if data is not None else None
-                self._retimed_ticks = (
-                    ready if ready is not None else shown_ticks(self._result_ticks())
-                )
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing, not _many(self._retimed_ticks))
+            ticks = self._shown_result_ticks()
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, not _many(ticks))
             painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
-            self._retimed_ticks.draw(painter)
+            ticks.draw(painter)
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         if self.onion_skin:
             draw_onion_skin(painter, self, {"original": ORIGINAL_COLOUR, "result": RETIMED_COLOUR})
@@ -1138,13 +1183,23 @@ class MotionCanvas(QWidget):
         font = QFont(self.font())
         font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
         painter.setFont(font)
+        doc = self.doc
         for track in others:
-            at = self.other_sprite(track)
-            if at is None:
+            result = doc.track_result(track.id)
+            if result is None:
                 continue
-            pose, angle = at
+            # as `other_sprite` and `sprite_matrix`, with one lookup of each a frame
+            traj = track.motion.trajectory
+            local = min(max(doc.playhead - track.offset, traj.start), result.end)
+            pose = result.at(local)[0]
+            deformation = doc.deformation(track.id)
+            angle, matrix = 0.0, None
+            if deformation is not None:
+                shape = deformation.at(local)
+                angle = float(np.degrees(shape.angle[0]))
+                if not deformation.identity:
+                    matrix = shape.matrix()[0]
             size = self.sprite_size(track)
-            matrix = self.sprite_matrix(track, self.other_local_time(track))
             colour = self.track_colour(track.id)
             centre = self.to_widget(pose[0], pose[1])
             half = self._draw_ring(painter, centre, colour, size * 0.58, matrix)

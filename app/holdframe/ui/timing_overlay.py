@@ -367,7 +367,7 @@ def draw_hold_markers(
         doc.hold_weight,
         marker_font(canvas.font()),
         diamond_image,
-        _label_image,
+        label_image,
     )
 
 
@@ -459,12 +459,14 @@ def render_marker_layers(
     weights: tuple[tuple[float, float], ...],
     font: QFont,
     stamps: dict[tuple, QImage],
+    label_of=None,
 ) -> tuple[QImage, QImage]:
     """The result's ticks (with their pen, antialiased or not) and the markers' leaders drawn
     on one transparent image of ``width`` × ``height`` widget px, the markers on another:
     what the canvas draws of a result under and over its sprites. Made off the GUI thread
-    (images only, no pixmap) with a result that lands from there: at 100,000 samples drawing
-    4,600 markers took 35 ms of the GUI thread."""
+    (images only, no pixmap: ``label_of`` None) with a result that lands from there: at
+    100,000 samples drawing 4,600 markers took 35 ms of the GUI thread; on the GUI thread
+    (``label_of``: `label_image`) for the frames of a playback."""
 
     def weight_of(source: float) -> float:
         for s, w in weights:
@@ -497,7 +499,8 @@ def render_marker_layers(
     painter.end()
     painter = QPainter(layers[1])
     painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-    paint_markers(painter, markers, selected, tolerance, weight_of, font, stamp, _worker_label)
+    labels = _worker_label if label_of is None else label_of
+    paint_markers(painter, markers, selected, tolerance, weight_of, font, stamp, labels)
     painter.end()
     return layers[0], layers[1]
 
@@ -586,7 +589,7 @@ def draw_centred(painter: QPainter, image: QPixmap | QImage, at: QPointF) -> Non
 _label_images: dict[tuple, QPixmap] = {}
 
 
-def _label_image(text: str, colour: QColor, font: QFont, ratio: float) -> QPixmap:
+def label_image(text: str, colour: QColor, font: QFont, ratio: float) -> QPixmap:
     """A hold's label, in ``colour`` with a white halo that keeps it readable on ink; drawn
     once (five text draws each) and then reused."""
     key = (text, colour.rgba(), font.key(), ratio)

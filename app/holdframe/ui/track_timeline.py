@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, QSize, Qt
-from PySide6.QtGui import QMouseEvent, QPainter, QPaintEvent, QPen
+from PySide6.QtGui import QMouseEvent, QPainter, QPaintEvent, QPen, QPixmap
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from holdframe.core.trajectory import FloatArray
@@ -40,6 +40,10 @@ class TrackTimeline(QWidget):
         self._drag: tuple[str, float, float] | None = None  # (track id, press x, offset then)
         self._frozen: tuple[float, float] | None = None  # the axis while a bar is dragged
         self._scrubbing = False
+        #: everything drawn but the playhead, with what it shows (`_still_layer`)
+        self._still: tuple | None = None
+        #: how often it was drawn (tests: not on every frame of a playback)
+        self.still_draws = 0
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
         self.setMouseTracking(True)
         for signal in (doc.sceneChanged, doc.resultChanged, doc.timingChanged):
@@ -144,6 +148,43 @@ class TrackTimeline(QWidget):
     # -- painting ----------------------------------------------------------------------------
     def paintEvent(self, event: QPaintEvent) -> None:
         painter = QPainter(self)
+        painter.drawPixmap(0, 0, self._still_layer())
+        x = self.x_of(self.doc.playhead)
+        painter.setPen(QPen(qcolor(theme.INK), 1.5))
+        painter.drawLine(QPointF(x, 0), QPointF(x, self.height()))
+
+    def _still_layer(self) -> QPixmap:
+        """Everything but the playhead (the ruler, the bars, the holds), drawn once per scene,
+        results, axis and size: a playback moves only the playhead (redrawing it all cost
+        3 ms a frame with ten tracks)."""
+        doc = self.doc
+        objects = (doc.scene, doc.result)
+        values = (
+            self.width(),
+            self.height(),
+            self.devicePixelRatioF(),
+            self.axis(),
+            doc.current_id,
+            tuple(doc.track_span(t) for t in doc.tracks),
+        )
+        known = self._still
+        if (
+            known is not None
+            and known[1] == values
+            and all(a is b for a, b in zip(known[0], objects, strict=True))
+        ):
+            return known[2]
+        ratio = self.devicePixelRatioF()
+        pixmap = QPixmap(max(1, round(self.width() * ratio)), max(1, round(self.height() * ratio)))
+        pixmap.setDevicePixelRatio(ratio)
+        painter = QPainter(pixmap)
+        self._draw_still(painter)
+        painter.end()
+        self.still_draws += 1
+        self._still = (objects, values, pixmap)
+        return pixmap
+
+    def _draw_still(self, painter: QPainter) -> None:
         painter.fillRect(self.rect(), qcolor(theme.STRIP))
         start, end = self.axis()
         fps = self.doc.chart_fps
@@ -178,9 +219,6 @@ class TrackTimeline(QWidget):
             painter.setPen(qcolor(theme.INK) if track.visible else qcolor(theme.HINT))
             label = track.name + (" (locked)" if track.locked else "")
             painter.drawText(rect.adjusted(4, 0, 0, 0), Qt.AlignmentFlag.AlignVCenter, label)
-        x = self.x_of(self.doc.playhead)
-        painter.setPen(QPen(qcolor(theme.INK), 1.5))
-        painter.drawLine(QPointF(x, 0), QPointF(x, self.height()))
 
     def _draw_holds(self, painter: QPainter, track, rect: QRectF) -> None:
         """The current track's holds as darker stretches of its bar."""
