@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, QSize, Qt
-from PySide6.QtGui import QPainter, QPaintEvent, QPen
+from PySide6.QtGui import QPainter, QPaintEvent, QPen, QPixmap
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from holdframe.ui import theme
@@ -39,6 +39,10 @@ class TimingChart(QWidget):
         for signal in (doc.resultChanged, doc.motionChanged, doc.timingChanged):
             signal.connect(self.update)
         doc.currentTrackChanged.connect(self.update)
+        #: the part a control change leaves as it is, with what it shows (`_drawn_layer`)
+        self._drawn: tuple | None = None
+        #: how often that part was drawn (tests: once per motion, not per change)
+        self.drawn_layer_draws = 0
 
     def sizeHint(self) -> QSize:
         return QSize(400, 3 * self.fontMetrics().height() + 22)
@@ -58,25 +62,43 @@ class TimingChart(QWidget):
 
     def paintEvent(self, event: QPaintEvent) -> None:
         painter = QPainter(self)
-        painter.fillRect(self.rect(), qcolor(theme.STRIP))
         chart = self.doc.spacing_chart()
         if chart is None:
+            painter.fillRect(self.rect(), qcolor(theme.STRIP))
             painter.setPen(qcolor(theme.HINT))
             painter.drawText(self.rect(), Qt.AlignmentFlag.AlignCenter, "spacing chart")
             return
+        painter.drawPixmap(0, 0, self._drawn_layer(chart))
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         top, bottom = self.rows()
         half = 0.16 * self.height()
-        # the extremes, across both rows
-        pen = QPen(qcolor(theme.HOLD), 1, Qt.PenStyle.DashLine)
-        painter.setPen(pen)
-        for place in chart.extremes:
-            x = self.x_of(float(place))
-            painter.drawLine(QPointF(x, top - half), QPointF(x, bottom + half))
-        for y, row, colour, name in (
-            (top, chart.original, theme.ORIGINAL, "drawn"),
-            (bottom, chart.result, theme.RESULT, "result"),
-        ):
+        self._row(painter, bottom, chart.result, theme.RESULT, half)
+        self._keys(painter, top, half)
+
+    def _drawn_layer(self, chart) -> QPixmap:
+        """The strip, the extremes, both rows' lines and names and the drawing's row: what a
+        control change leaves as it is, drawn once per motion, chart rate and size (a change
+        draws only the result's row)."""
+        doc = self.doc
+        values = (self.width(), self.height(), self.devicePixelRatioF(), doc.chart_fps)
+        known = self._drawn
+        if known is not None and known[0] is doc.original and known[1] == values:
+            return known[2]
+        ratio = values[2]
+        pixmap = QPixmap(max(1, round(self.width() * ratio)), max(1, round(self.height() * ratio)))
+        pixmap.setDevicePixelRatio(ratio)
+        painter = QPainter(pixmap)
+        painter.fillRect(self.rect(), qcolor(theme.STRIP))
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        top, bottom = self.rows()
+        half = 0.16 * self.height()
+        # the extremes, across both rows: one call
+        xs = self.xs_of(chart.extremes)
+        painter.setPen(QPen(qcolor(theme.HOLD), 1, Qt.PenStyle.DashLine))
+        if len(xs):
+            lines = np.c_[xs, np.full(len(xs), top - half), xs, np.full(len(xs), bottom + half)]
+            LineSegments(lines).draw(painter)
+        for y, name in ((top, "drawn"), (bottom, "result")):
             painter.setPen(QPen(qcolor(theme.RULE), 1))
             painter.drawLine(QPointF(self.x_of(0.0), y), QPointF(self.x_of(1.0), y))
             painter.setPen(qcolor(theme.MUTED))
@@ -85,17 +107,24 @@ class TimingChart(QWidget):
                 Qt.AlignmentFlag.AlignVCenter | Qt.AlignmentFlag.AlignLeft,
                 name,
             )
-            xs = self.xs_of(row.positions)
-            many = len(xs) > self.width()
-            if many:  # minutes of motion: a tick per pixel column shows the same, unsmoothed
-                xs = np.unique(np.round(xs))
-            ticks = np.c_[xs, np.full(len(xs), y - half), xs, np.full(len(xs), y + half)]
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing, not many)
-            painter.setPen(QPen(qcolor(colour), 1.5))
-            LineSegments(ticks).draw(painter)
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-            self._holds(painter, row.holds, y - half - 1)
-        self._keys(painter, top, half)
+        self._row(painter, top, chart.original, theme.ORIGINAL, half)
+        painter.end()
+        self.drawn_layer_draws += 1
+        self._drawn = (doc.original, values, pixmap)
+        return pixmap
+
+    def _row(self, painter: QPainter, y: float, row, colour: str, half: float) -> None:
+        """A row's frame ticks at height ``y`` (px) and its holds."""
+        xs = self.xs_of(row.positions)
+        many = len(xs) > self.width()
+        if many:  # minutes of motion: a tick per pixel column shows the same, unsmoothed
+            xs = np.unique(np.round(xs))
+        ticks = np.c_[xs, np.full(len(xs), y - half), xs, np.full(len(xs), y + half)]
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, not many)
+        painter.setPen(QPen(qcolor(colour), 1.5))
+        LineSegments(ticks).draw(painter)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        self._holds(painter, row.holds, y - half - 1)
 
     def xs_of(self, places) -> np.ndarray:
         """`x_of` of many places (0–1) at once, widget px."""
