@@ -131,12 +131,26 @@ class HoldPlotMarkers:
             text = pg.TextItem("", color=theme.HOLD, anchor=(0, 1))
             panel.warp_plot.addItem(text, ignoreBounds=True)
             self.labels.append(text)
-        for label, (caption, x, y, _frames) in zip(self.labels, shown, strict=False):
-            if label.toPlainText() != caption:  # setting a text lays it out again
-                label.setText(caption)
+        # a label keeps its text where it can (setting a text lays it out again): a change that
+        # adds or drops one hold would otherwise shift every caption to another label
+        free: dict[str, list[pg.TextItem]] = {}
+        for label in self.labels:
+            free.setdefault(label.toPlainText(), []).append(label)
+        unplaced = []
+        for caption, x, y, _frames in shown:
+            same = free.get(caption)
+            if same:
+                label = same.pop()
+                label.setPos(x, y)
+                label.show()
+            else:
+                unplaced.append((caption, x, y))
+        rest = [label for labels in free.values() for label in labels]
+        for label, (caption, x, y) in zip(rest, unplaced, strict=False):
+            label.setText(caption)
             label.setPos(x, y)
             label.show()
-        for label in self.labels[len(shown) :]:
+        for label in rest[len(unplaced) :]:
             label.hide()
         poses = doc.original.at(source) if len(source) else np.zeros((0, doc.original.dim))
         for row, column in enumerate(panel._columns):
