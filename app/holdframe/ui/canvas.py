@@ -198,11 +198,14 @@ def result_ticks(
 
 
 def shown_ticks(ticks: LineSegments) -> LineSegments:
-    """Ticks as drawn: past `MANY_TICKS`, the frames of a hold (one tick drawn over and over)
-    once."""
-    if ticks.count > MANY_TICKS:
-        return LineSegments(np.unique(np.round(ticks.segments * 2) / 2, axis=0))
-    return ticks
+    """Ticks as drawn: past `MANY_TICKS`, the frames of a hold (one tick drawn over and over,
+    frame after frame) once, to half a pixel. Linear: a sort of the rows took 11 ms at
+    100,000 samples, and without antialiasing a tick drawn twice paints the same pixels."""
+    if ticks.count <= MANY_TICKS:
+        return ticks
+    rows = np.round(ticks.segments * 2) / 2
+    new = np.r_[True, np.any(rows[1:] != rows[:-1], axis=1)]
+    return LineSegments(rows[new])
 
 
 def _many(ticks: LineSegments) -> bool:

@@ -891,9 +891,11 @@ class Document(QObject):
         # the GUI thread only the drawing
         jobs = {name: prepare(self) for name, prepare in self._result_views.items()}
 
-        def work() -> tuple[MethodResult, TrackResult, HoldTable, Any, dict[str, Any]]:
+        def work(cancelled) -> tuple[MethodResult, TrackResult, HoldTable, Any, dict] | None:
             # the timing edits too (a pass over every sample): the GUI thread only shows it
             base = run_base(track)
+            if cancelled():  # superseded: the newer change starts sooner
+                return None
             evaluated = apply_edits(track, base, chart_fps)
             table = hold_table(evaluated.holds, traj, tolerance, chart_fps)
             views = {n: job(evaluated, table) for n, job in jobs.items() if job is not None}

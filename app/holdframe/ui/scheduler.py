@@ -66,12 +66,13 @@ class Scheduler(QObject):
     # -- the method --------------------------------------------------------------------------
     def run(
         self,
-        fn: Callable[[], Any],
+        fn: Callable[[Callable[[], bool]], Any],
         done: Callable[[Any], None],
         failed: Callable[[Exception], None],
     ) -> None:
-        """Run ``fn()`` off the GUI thread; ``done(result)`` follows on it unless superseded."""
-        self.method_job.submit(lambda _report, _cancelled: fn(), done, on_error=failed)
+        """Run ``fn(cancelled)`` off the GUI thread; ``done(result)`` follows on it unless
+        superseded (``cancelled()`` turns true then: a long job may stop between its steps)."""
+        self.method_job.submit(lambda _report, cancelled: fn(cancelled), done, on_error=failed)
 
     def cancel_run(self) -> None:
         self.method_job.cancel()

@@ -11,6 +11,7 @@ All positions here are widget pixels unless named otherwise; times are seconds.
 from __future__ import annotations
 
 import bisect
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
@@ -182,7 +183,7 @@ def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
     last: dict[tuple[float, float], tuple[float, int]] = {}  # preferred place → (y, moves)
 
     def overlaps(x: float, y: float) -> bool:
-        cx, cy = int(np.floor(x / cell)), int(np.floor(y / cell))
+        cx, cy = math.floor(x / cell), math.floor(y / cell)
         for gx in (cx - 1, cx, cx + 1):
             for gy in (cy - 1, cy, cy + 1):
                 for px, py in grid.get((gx, gy), ()):
@@ -200,7 +201,7 @@ def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
             y -= step
             moves += 1
         last[(x, y0)] = (y, moves)
-        grid.setdefault((int(np.floor(x / cell)), int(np.floor(y / cell))), []).append((x, y))
+        grid.setdefault((math.floor(x / cell), math.floor(y / cell)), []).append((x, y))
         out.append(y)
     return out
 
