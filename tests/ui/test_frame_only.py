@@ -4,6 +4,7 @@ thread landing with what its views draw."""
 
 from __future__ import annotations
 
+import itertools
 import threading
 
 import numpy as np
@@ -166,3 +167,19 @@ def test_a_result_from_off_the_gui_thread_lands_with_its_markers_and_ticks_made_
     b = np.frombuffer(drawn.constBits(), np.uint8).astype(int)
     # the same picture but where antialiased edges meet in another order
     assert np.mean(np.abs(a - b) > 40) < 0.002
+
+
+def test_stamps_on_one_pixel_are_copied_once_and_every_pixel_keeps_one():
+    from holdframe.ui.lines import distinct_pixels
+
+    rng = np.random.default_rng(3)
+    x = np.sort(rng.uniform(0, 50, 400))  # holds crowding a short stretch, in time order
+    y = np.where(rng.random(400) < 0.5, 10.2, 20.7)
+    kept_x, kept_y = distinct_pixels(x, y)
+    assert len(kept_x) < len(x)
+    # every pixel a stamp landed on still gets one, and none twice in a row
+    assert {(round(a), round(b)) for a, b in zip(x, y, strict=True)} == {
+        (round(a), round(b)) for a, b in zip(kept_x, kept_y, strict=True)
+    }
+    pixels = [(round(a), round(b)) for a, b in zip(kept_x, kept_y, strict=True)]
+    assert all(p != q for p, q in itertools.pairwise(pixels))

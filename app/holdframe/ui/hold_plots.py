@@ -18,7 +18,7 @@ from PySide6.QtGui import QPainter, QPixmap, QPolygonF
 
 from holdframe.ui import theme
 from holdframe.ui.document import Document
-from holdframe.ui.lines import DataItem
+from holdframe.ui.lines import DataItem, distinct_pixels
 
 BRUSH = pg.mkBrush(theme.HOLD)
 PEN = pg.mkPen(theme.WHITE, width=1)
@@ -80,8 +80,8 @@ class Diamonds(DataItem):
         half = (MARKER_PX + 2) / 2
         painter.save()
         painter.resetTransform()
-        for px, py in zip(x.tolist(), y.tolist(), strict=True):
-            painter.drawPixmap(QPointF(px - half, py - half), pixmap)
+        for px, py in zip(*distinct_pixels(x * ratio, y * ratio), strict=True):
+            painter.drawPixmap(QPointF(px / ratio - half, py / ratio - half), pixmap)
         painter.restore()
 
 

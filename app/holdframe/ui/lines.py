@@ -153,3 +153,15 @@ class Curve(DataItem):
             painter.setRenderHint(QPainter.RenderHint.Antialiasing, False)
             painter.setPen(self._pen)
             self._lines.draw(painter)
+
+
+def distinct_pixels(x: FloatArray, y: FloatArray) -> tuple[list[float], list[float]]:
+    """Of points (x, y) (device px) in order, the first of each run on one pixel: a stamp
+    copied there again paints nothing new (Qt copies a pixmap to whole pixels), and at
+    minutes of motion thousands of holds crowd a plot a thousand pixels wide. Linear."""
+    x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+    if len(x) < 2:
+        return x.tolist(), y.tolist()
+    px, py = np.round(x), np.round(y)
+    new = np.r_[True, (px[1:] != px[:-1]) | (py[1:] != py[:-1])]
+    return x[new].tolist(), y[new].tolist()

@@ -15,7 +15,7 @@ from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from holdframe.ui import theme
 from holdframe.ui.document import Document
-from holdframe.ui.lines import LineSegments
+from holdframe.ui.lines import LineSegments, distinct_pixels
 from holdframe.ui.theme import qcolor
 from holdframe.ui.timing_overlay import diamond_image, draw_centred
 
@@ -140,8 +140,8 @@ class TimingChart(QWidget):
         xs = self.xs_of([place for place, _frames in holds])
         ratio = painter.device().devicePixelRatioF()
         image = diamond_image(qcolor(theme.HOLD), qcolor(theme.WHITE), r, 1, ratio)
-        for x in xs.tolist():
-            draw_centred(painter, image, QPointF(x, y - r))
+        for x, _y in zip(*distinct_pixels(xs * ratio, np.zeros(len(xs))), strict=True):
+            draw_centred(painter, image, QPointF(x / ratio, y - r))
         painter.setPen(qcolor(theme.HOLD))
         metrics = painter.fontMetrics()
         free = -np.inf  # where the last label drawn ends, px
