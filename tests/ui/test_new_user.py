@@ -28,6 +28,7 @@ from PySide6.QtWidgets import (
 
 from holdframe.resources import asset
 from holdframe.ui import theme
+from tests.ui.settle import settle
 
 from .test_editor import draw_stroke, zigzag
 
@@ -118,7 +119,7 @@ def show_kind(window, qtbot, kind: str) -> None:
         assert window.simulate("tumble", {})
     else:
         assert window.open_file(WALK)
-    QApplication.processEvents()
+    settle(window.doc)  # every change's figures land from off the GUI thread, re-laid out
 
 
 def window_rect(widget, window) -> QRect:
