@@ -18,6 +18,7 @@ from holdframe.scene.pipeline import evaluate
 from holdframe.ui import document as document_module
 from holdframe.ui.canvas import shown_ticks
 from holdframe.ui.document import LIVE_SAMPLES_MAX, Motion, hold_table
+from holdframe.ui.panel import reduced_curve
 from holdframe.ui.timing_overlay import hold_markers
 from holdframe.ui.track_timeline import TrackTimeline
 from tests.ui.settle import deliver_events, settle
@@ -157,6 +158,17 @@ def test_a_result_from_off_the_gui_thread_lands_with_its_markers_and_ticks_made_
         (m.at.x(), m.at.y(), m.frames) for m in data[1]
     ]
     assert canvas._layers() is not None  # drawn from the images made with them
+    # the plots' curves too: whole as the result's, reduced as the panel reduces them itself
+    assert doc.view_data("panel") is not None
+    panel = window.panel
+    whole = panel.curve_data()
+    np.testing.assert_array_equal(whole["retimed 0"][1], doc.result.motion.column(0))
+    np.testing.assert_array_equal(whole["warp"][1], doc.result.grid_warp)
+    right = panel._rows[0][1]
+    shown_x, shown_y = right.getData()
+    reduced_x, reduced_y = reduced_curve(*whole["retimed 0"], *panel._reduction(right))
+    np.testing.assert_array_equal(shown_x, reduced_x)
+    np.testing.assert_array_equal(shown_y, reduced_y)
     np.testing.assert_array_equal(shown_ticks(canvas._result_ticks()).segments, data[2].segments)
     layered = canvas.grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
     doc._view_data = None  # drawn here instead

@@ -526,6 +526,33 @@ def hold_edge_text(share: float) -> str:
     return "no hold" if math.isnan(share) else f"{100 * share:.0f}%"
 
 
+def result_curves(result, traj: Trajectory, columns: list[int]) -> dict[str, tuple]:
+    """The result's curves the plots show, whole: each column's ("row i"), its speed
+    ("speed") and its warp ("warp", a retiming's only). No Qt: runs off the GUI thread too."""
+    motion = result.motion
+    curves = {f"row {i}": (motion.t, motion.column(c)) for i, c in enumerate(columns)}
+    if result.grid_warp is not None:
+        curves["speed"] = retimed_speed_curve(traj, result.grid_t, result.grid_warp)
+        curves["warp"] = (result.grid_t, result.grid_warp)
+    else:
+        curves["speed"] = speed_curve(result.grid)
+    return curves
+
+
+def reduced_curve(
+    x: FloatArray, y: FloatArray, bins: int, shown: tuple[float, float] | None
+) -> tuple[FloatArray, FloatArray]:
+    """The part of a curve (``x`` increasing) in the ``shown`` time range (and the samples
+    just outside), reduced to ``bins`` bins' least and greatest values (`peak_decimated`)."""
+    x, y = np.asarray(x), np.asarray(y)
+    if shown is not None and len(x) > 2 * bins + 2:
+        x0, x1 = shown
+        i0 = max(int(np.searchsorted(x, x0)) - 1, 0)
+        i1 = min(int(np.searchsorted(x, x1, side="right")) + 1, len(x))
+        x, y = x[i0:i1], y[i0:i1]
+    return peak_decimated(x, y, bins)
+
+
 def plot_columns(doc: Document, traj: Trajectory) -> list[tuple[str, int]]:
     """(axis label, pose column) of the coordinates to plot for the document's kind of motion."""
     return doc.spec.plot_columns(traj, doc.units.get("space", "px"))
@@ -577,6 +604,7 @@ class FilterPanel(QWidget):
         # a parameter change is always followed by resultChanged: refresh shows the values then,
         # with automatic ones as resolved
         doc.resultChanged.connect(self.refresh)
+        doc.add_result_view("panel", self._prepare_result_view)
         doc.motionChanged.connect(self._rebuild_controls_units)
         doc.playheadChanged.connect(self._move_playhead)
         doc.figuresChanged.connect(self._show_figures)
@@ -837,14 +865,23 @@ class FilterPanel(QWidget):
             self._row_plots[0].setTitle("Original", color=theme.ORIGINAL)
             self.plots.getItem(0, 1).setTitle("Result", color=theme.RESULT)
             self._titled = self._layout_key
-        motion = result.motion
+        # the result's curves, reduced for their views, made off the GUI thread with a result
+        # that lands from there (`_prepare_result_view`)
+        ready = doc.view_data("panel")
+        if ready is not None and ready[0] != self._columns:
+            ready = None
+        curves = ready[1] if ready is not None else result_curves(result, traj, self._columns)
+        reduced = ready[2] if ready is not None else {}
+
+        def show(curve: Curve, x: FloatArray, y: FloatArray, name: str | None = None) -> None:
+            self._show_curve(curve, x, y, reduced.get(name) if name else None)
+
         # the original's curves change only with the motion (not on every control change)
         new_original = self._shown_original != (id(traj), self._layout_key)
-        show = self._show_curve
-        for (left, right), c in zip(self._rows[:-1], self._columns, strict=True):
+        for i, ((left, right), c) in enumerate(zip(self._rows[:-1], self._columns, strict=True)):
             if new_original:
                 show(left, traj.t, traj.points[:, c])
-            show(right, motion.t, motion.column(c))
+            show(right, *curves[f"row {i}"], f"row {i}")
         speed_left, speed_right = self._rows[-1]
         # measured on a uniform grid and smoothed (raw input events make jagged steps)
         if new_original:
@@ -853,14 +890,11 @@ class FilterPanel(QWidget):
             self._original_ranges = [self._data_range(left) for left, _ in self._rows]
             self._shown_original = (id(traj), self._layout_key)
             self._shown_traj = traj  # keeps id(traj) from being reused while shown
-        if result.grid_warp is not None:
-            show(speed_right, *retimed_speed_curve(traj, result.grid_t, result.grid_warp))
-        else:
-            show(speed_right, *speed_curve(result.grid))
+        show(speed_right, *curves["speed"], "speed")
         if new_original:  # the identity changes only with the motion
             self.identity_curve.setData([traj.start, traj.end], [traj.start, traj.end])
         if result.grid_warp is not None:
-            show(self.warp_curve, result.grid_t, result.grid_warp)
+            show(self.warp_curve, *curves["warp"], "warp")
             title = (
                 f"warp t'(t) <span style='color:{theme.RESULT}'>result</span> · "
                 f"<span style='color:{theme.PATH}'>identity</span> · flat = hold"
@@ -879,25 +913,53 @@ class FilterPanel(QWidget):
         if not doc.figures_current:
             self._grey_timer.start()
 
-    def _show_curve(self, curve: Curve, x: FloatArray, y: FloatArray) -> None:
-        """Plot ``(x, y)`` (``x`` increasing) on ``curve``, peak-decimated (`_decimate`); the
-        whole data stay readable through `curve_data`."""
+    def _show_curve(
+        self, curve: Curve, x: FloatArray, y: FloatArray, reduced: tuple | None = None
+    ) -> None:
+        """Plot ``(x, y)`` (``x`` increasing) on ``curve``, peak-decimated (`_decimate`; or
+        ``reduced``: (`_reduction` it was made for, its points), when it still is the view's);
+        the whole data stay readable through `curve_data`."""
         self._full[curve] = (np.asarray(x), np.asarray(y))
-        self._decimate(curve)
+        if reduced is not None and reduced[0] == self._reduction(curve):
+            curve.setData(*reduced[1])
+        else:
+            self._decimate(curve)
+
+    def _reduction(self, curve: Curve) -> tuple[int, tuple[float, float] | None]:
+        """How ``curve``'s view reduces a curve (`reduced_curve`): its bins and its shown time
+        range (None: no view)."""
+        view = curve.getViewBox()
+        width = int(view.width()) if view is not None else 0
+        bins = width if width > 0 else MIN_DISPLAY_BINS
+        shown = tuple(view.viewRange()[0]) if view is not None else None
+        return bins, shown
 
     def _decimate(self, curve: Curve) -> None:
         """Hand ``curve`` the part of its whole data in its plot's shown time range, reduced to
         each pixel's least and greatest value (`peak_decimated`), and the samples just outside."""
-        x, y = self._full[curve]
-        view = curve.getViewBox()
-        width = int(view.width()) if view is not None else 0
-        bins = width if width > 0 else MIN_DISPLAY_BINS
-        if view is not None and len(x) > 2 * bins + 2:
-            (x0, x1), _ = view.viewRange()
-            i0 = max(int(np.searchsorted(x, x0)) - 1, 0)
-            i1 = min(int(np.searchsorted(x, x1, side="right")) + 1, len(x))
-            x, y = x[i0:i1], y[i0:i1]
-        curve.setData(*peak_decimated(x, y, bins))
+        curve.setData(*reduced_curve(*self._full[curve], *self._reduction(curve)))
+
+    def _prepare_result_view(self, doc: Document):
+        """The result's curves, reduced for their views, made off the GUI thread with a result
+        that lands from there (`Document.add_result_view`): at 100,000 samples they took
+        ≈ 13 ms of the GUI thread when it landed."""
+        if not self._rows or doc.original is None:
+            return None
+        traj, columns = doc.original, list(self._columns)
+        right = {f"row {i}": r for i, (_l, r) in enumerate(self._rows[:-1])}
+        right["speed"], right["warp"] = self._rows[-1][1], self.warp_curve
+        how = {name: self._reduction(curve) for name, curve in right.items()}
+
+        def job(evaluated, _table):
+            curves = result_curves(evaluated.result, traj, columns)
+            reduced = {
+                name: (how[name], reduced_curve(*xy, *how[name]))
+                for name, xy in curves.items()
+                if name in how
+            }
+            return columns, curves, reduced
+
+        return job
 
     def _fit_ranges(self, start: float, end: float) -> None:
         """Time axis over the motion; each row's value axis over both of its curves.
