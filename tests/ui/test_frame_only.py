@@ -105,6 +105,26 @@ def test_the_other_tracks_reused_drawing_is_what_drawing_afresh_paints(window, q
     assert kept == fresh
 
 
+def test_other_tracks_stamps_paint_what_drawing_them_paints(window, qtbot, monkeypatch):
+    from holdframe.ui import canvas as canvas_module
+
+    _scene_of(window)
+    doc, canvas = window.doc, window.canvas
+    doc.set_playhead(doc.time_range()[0] + 1.2)
+    canvas.repaint()
+    stamped = canvas.grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
+    assert canvas._other_stamps  # copied as stamps
+    monkeypatch.setattr(canvas_module, "STAMP_OTHERS", False)
+    canvas._under = None
+    doc.set_playhead(doc.time_range()[0] + 1.2 + 1e-9)  # the same frame, drawn afresh
+    canvas.repaint()
+    drawn = canvas.grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
+    a = np.frombuffer(stamped.constBits(), np.uint8).astype(int)
+    b = np.frombuffer(drawn.constBits(), np.uint8).astype(int)
+    # a stamp is copied to whole pixels: edges at most half a pixel from where they were drawn
+    assert np.mean(np.abs(a - b) > 40) < 0.003
+
+
 def test_the_timelines_spans_are_found_once_per_scene_change_not_per_paint(window, qtbot):
     _scene_of(window, tracks=6)
     doc = window.doc

@@ -22,6 +22,7 @@ from PySide6.QtCore import QEvent, QLineF, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QColor,
     QFont,
+    QFontMetricsF,
     QHelpEvent,
     QImage,
     QMouseEvent,
@@ -78,6 +79,9 @@ RETIMED_COLOUR = qcolor(theme.RESULT)
 PATH_COLOUR = qcolor(theme.PATH)
 INK_COLOUR = qcolor(theme.INK)
 PAPER_COLOUR = qcolor(theme.PAPER)
+#: Whether another track's sprite that neither turns nor deforms is copied as one stamp (its
+#: ring, picture and name drawn once) rather than drawn afresh each frame.
+STAMP_OTHERS = True
 #: Above this many frame ticks the result's ticks are drawn without antialiasing.
 MANY_TICKS = 1200
 #: A pendulum's rod and pivot.
@@ -283,6 +287,8 @@ class MotionCanvas(QWidget):
         #: how often the other tracks' sprites were drawn (tests: not again for a change of
         #: the current track alone)
         self.other_sprite_draws = 0
+        #: each other track's ring, picture and name as one pixmap (`_other_stamp`)
+        self._other_stamps: dict[str, tuple] = {}
         #: the result's layers made here (`_layers`): what they show, and the two images
         self._own_layers: tuple[tuple, tuple, tuple[QImage, QImage]] | None = None
         self._painted: object | None = None  # the result painted last
@@ -1205,10 +1211,49 @@ class MotionCanvas(QWidget):
             size = self.sprite_size(track)
             colour = self.track_colour(track.id)
             centre = self.to_widget(pose[0], pose[1])
-            half = self._draw_ring(painter, centre, colour, size * 0.58, matrix)
-            self.sprite_of(track).draw(painter, centre, size, angle, matrix, track.look.anchor)
-            painter.setPen(colour)
-            painter.drawText(QPointF(centre.x() + half + 2, centre.y() - half), track.name)
+            if STAMP_OTHERS and matrix is None and angle == 0.0:  # ring, picture, name: one copy
+                stamp, corner = self._other_stamp(track, size, colour, font)
+                painter.drawPixmap(centre + corner, stamp)
+                continue
+            self._draw_other(painter, track, centre, size, colour, angle, matrix)
+
+    def _draw_other(
+        self, painter: QPainter, track, centre: QPointF, size: float, colour, angle, matrix
+    ) -> None:
+        """Another track's ring, picture and name at ``centre`` (widget px)."""
+        half = self._draw_ring(painter, centre, colour, size * 0.58, matrix)
+        self.sprite_of(track).draw(painter, centre, size, angle, matrix, track.look.anchor)
+        painter.setPen(colour)
+        painter.drawText(QPointF(centre.x() + half + 2, centre.y() - half), track.name)
+
+    def _other_stamp(self, track, size: float, colour: QColor, font: QFont):
+        """Another track's ring, picture and name drawn once on a pixmap (while it neither
+        turns nor deforms), and where its corner is from the sprite's centre (px): a playback
+        frame copies it instead of drawing the three (≈ 0.3 ms a track a frame)."""
+        ratio = self.devicePixelRatioF()
+        key = (track.id, track.name, track.look, self.sprite_of(track), size, colour.rgba())
+        key += (font.key(), ratio)
+        known = self._other_stamps.get(track.id)
+        if known is not None and known[0] == key:
+            return known[1], known[2]
+        half = self._ring(colour, size * 0.58).width() / ratio / 2
+        text = QFontMetricsF(font).boundingRect(track.name)
+        bounds = QRectF(-half - 2, -half - 2, 2 * half + 4, 2 * half + 4)
+        bounds = bounds.united(QRectF(-size, -size, 2 * size, 2 * size))  # any anchor
+        bounds = bounds.united(text.translated(half + 2, -half).adjusted(-2, -2, 2, 2))
+        bounds = QRectF(bounds.toAlignedRect())
+        pixmap = QPixmap(round(bounds.width() * ratio), round(bounds.height() * ratio))
+        pixmap.setDevicePixelRatio(ratio)
+        pixmap.fill(Qt.GlobalColor.transparent)
+        painter = QPainter(pixmap)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        painter.setFont(font)
+        self._draw_other(painter, track, -bounds.topLeft(), size, colour, 0.0, None)
+        painter.end()
+        if len(self._other_stamps) > 64:
+            self._other_stamps.clear()
+        self._other_stamps[track.id] = (key, pixmap, bounds.topLeft())
+        return pixmap, bounds.topLeft()
 
     def background_image(self) -> QImage | None:
         """The scene's reference image (None without one, or when its file cannot be read)."""
