@@ -32,7 +32,9 @@ computed off the GUI thread counts until its result arrives and is painted). The
 measured in the same run, is the filter alone (`pipeline.evaluate` of the track: the method,
 its cartoon timing and the timing edits): ``ratio_to_filter`` shows what the views add. Each
 row also gives the hold markers of the result (``holds``) and the GUI thread's own CPU time.
-Figures that follow a moment later (off the GUI thread) are not part of a change.
+Figures that follow a moment later (off the GUI thread) are not part of a change; the GUI
+thread's CPU time "until idle" counts everything a change costs it, what follows included (the
+figures landing, the paints after), until the editor rests again.
 
 A block is the longest gap between two ticks of a 1 ms timer while the event loop runs. On
 Linux the block rows also give the host's steal time (``steal_ms``: CPU time of this virtual
@@ -191,7 +193,7 @@ def sigma_latency(app, window, shown: Shown, values_ms: list[float]) -> dict:
     """σs set to each of ``values_ms`` in turn: median and 95th percentile of change →
     redrawn, and the filter alone for the same settings (ms)."""
     doc = window.doc
-    filter_ms, redraw_ms, cpu_ms = [], [], []
+    filter_ms, redraw_ms, cpu_ms, all_cpu_ms = [], [], [], []
     for value in values_ms:
         if abs(window.panel.sigma_s.spin.value() - value) < 1e-9:
             continue  # shown already: setting it changes nothing, no result would come
@@ -203,8 +205,13 @@ def sigma_latency(app, window, shown: Shown, values_ms: list[float]) -> dict:
         redraw_ms.append((time.perf_counter() - start) * 1e3)
         cpu_ms.append((time.thread_time() - cpu) * 1e3)
         settle(app, window)
+        # with what followed the change on the GUI thread (its figures landing, the paints
+        # after it) until the editor was idle again
+        all_cpu_ms.append((time.thread_time() - cpu) * 1e3)
         filter_ms.append(filter_alone(doc))
-    return _summary(doc, filter_ms, redraw_ms, cpu_ms)
+    row = _summary(doc, filter_ms, redraw_ms, cpu_ms)
+    row["gui_cpu_until_idle_median_ms"] = round(statistics.median(all_cpu_ms), 2)
+    return row
 
 
 def control_latency(app, window, shown: Shown, repeats: int) -> dict:
@@ -497,13 +504,15 @@ def control_text(name: str, row: dict) -> str:
     return (
         f"| {name} | {row['samples']:,} × {row['dim']} | {row['holds']} | {row['filter_ms']:.1f} "
         f"| {row['redrawn_median_ms']:.1f} | {row['redrawn_p95_ms']:.1f} "
-        f"| {row['ratio_to_filter']:.1f}× | {row['gui_cpu_median_ms']:.1f} |"
+        f"| {row['ratio_to_filter']:.1f}× | {row['gui_cpu_median_ms']:.1f} "
+        f"| {row.get('gui_cpu_until_idle_median_ms', float('nan')):.1f} |"
     )
 
 
 CONTROL_HEADER = (
     "| case | samples × D | holds | filter alone (ms) | control → redrawn (ms), median "
-    "| 95th pct | × filter | GUI-thread CPU (ms), median |\n|---|---|---|---|---|---|---|---|"
+    "| 95th pct | × filter | GUI-thread CPU (ms), median | GUI-thread CPU until idle (ms), "
+    "median |\n|---|---|---|---|---|---|---|---|---|"
 )
 
 
