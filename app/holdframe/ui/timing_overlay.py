@@ -436,7 +436,6 @@ def marker_stamps(ratio: float) -> dict[tuple, QImage]:
     if known is not None:
         return known
     out: dict[tuple, QImage] = {}
-    _stamp_images[ratio] = out
     for colour in (HOLD_COLOUR, INSERTED_COLOUR):
         for fill, outline, radius in (
             (colour, WHITE, MARKER_SIZE),
@@ -446,6 +445,7 @@ def marker_stamps(ratio: float) -> dict[tuple, QImage]:
         ):
             key = (fill.rgba(), outline.rgba(), radius, 2, ratio)
             out[key] = diamond_image(fill, outline, radius, 2, ratio).toImage()
+    _stamp_images[ratio] = out  # whole before any job reads it
     return out
 
 
