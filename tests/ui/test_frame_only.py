@@ -215,3 +215,48 @@ def test_stamps_on_one_pixel_are_copied_once_and_every_pixel_keeps_one():
     }
     pixels = [(round(a), round(b)) for a, b in zip(kept_x, kept_y, strict=True)]
     assert all(p != q for p, q in itertools.pairwise(pixels))
+
+
+def test_frames_of_a_playback_reuse_the_results_drawing(window, qtbot):
+    """The canvas's result layers, the timeline's bars and ruler: made once, not per frame."""
+    _scene_of(window)
+    doc, canvas = window.doc, window.canvas
+    timeline = window.findChild(TrackTimeline)
+    start = doc.time_range()[0]
+    for _ in range(2):  # a result's first paint draws straight, the second makes its layers
+        canvas.repaint()
+        timeline.repaint()
+    builds, still = canvas.layer_builds, timeline.still_draws
+    assert builds >= 1
+    for i in range(1, 6):  # five frames of a playback
+        doc.set_playhead(start + 0.1 * i)
+        canvas.repaint()
+        timeline.repaint()
+    assert canvas.layer_builds == builds  # copied, not made again
+    assert timeline.still_draws == still
+    assert canvas._own_layers is not None and canvas._own_layers[0][0] is doc.result
+    window.panel.sigma_s.spin.setValue(230)  # a new result: made again once painted twice
+    settle(doc)
+    for _ in range(3):
+        canvas.repaint()
+    assert canvas.layer_builds == builds + 1
+
+
+def test_a_change_redraws_only_the_spacing_charts_result_row(window, qtbot):
+    from holdframe.ui.timing_chart import TimingChart
+
+    window.open_example("stroke")
+    doc = window.doc
+    settle(doc)
+    chart = window.findChild(TimingChart)
+    chart.repaint()
+    drawn = chart.drawn_layer_draws
+    for value in (160, 200, 240):
+        window.panel.sigma_s.spin.setValue(value)
+        settle(doc)
+        chart.repaint()
+    assert chart.drawn_layer_draws == drawn
+    doc.set_chart_fps(12)  # the drawing's row has other frames now: drawn again
+    settle(doc)
+    chart.repaint()
+    assert chart.drawn_layer_draws == drawn + 1
