@@ -1193,6 +1193,9 @@ class MotionCanvas(QWidget):
         font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
         painter.setFont(font)
         doc = self.doc
+        # what every track's sprite reads of the view, found once a paint
+        sheet, scale = self.sheet_rect(), self.scale()
+        look_of = (font.key(), self.devicePixelRatioF())
         for track in others:
             result = doc.track_result(track.id)
             if result is None:
@@ -1208,13 +1211,13 @@ class MotionCanvas(QWidget):
                 angle = float(np.degrees(shape.angle[0]))
                 if not deformation.identity:
                     matrix = shape.matrix()[0]
-            size = self.sprite_size(track)
-            colour = self.track_colour(track.id)
-            centre = self.to_widget(pose[0], pose[1])
+            size = max(track.look.size * scale, 4.0)  # `sprite_size`
+            centre = QPointF(sheet.left() + pose[0] * scale, sheet.top() + pose[1] * scale)
             if STAMP_OTHERS and matrix is None and angle == 0.0:  # ring, picture, name: one copy
-                stamp, corner = self._other_stamp(track, size, colour, font)
+                stamp, corner = self._other_stamp(track, size, font, look_of)
                 painter.drawPixmap(centre + corner, stamp)
                 continue
+            colour = self.track_colour(track.id)
             self._draw_other(painter, track, centre, size, colour, angle, matrix)
 
     def _draw_other(
@@ -1226,16 +1229,16 @@ class MotionCanvas(QWidget):
         painter.setPen(colour)
         painter.drawText(QPointF(centre.x() + half + 2, centre.y() - half), track.name)
 
-    def _other_stamp(self, track, size: float, colour: QColor, font: QFont):
+    def _other_stamp(self, track, size: float, font: QFont, look_of: tuple):
         """Another track's ring, picture and name drawn once on a pixmap (while it neither
         turns nor deforms), and where its corner is from the sprite's centre (px): a playback
-        frame copies it instead of drawing the three (≈ 0.3 ms a track a frame)."""
-        ratio = self.devicePixelRatioF()
-        key = (track.id, track.name, track.look, self.sprite_of(track), size, colour.rgba())
-        key += (font.key(), ratio)
+        frame copies it instead of drawing the three (≈ 0.3 ms a track a frame). Kept per
+        track, colour, size, font and pixel ratio (``look_of``)."""
+        colour = self.track_colour(track.id)
         known = self._other_stamps.get(track.id)
-        if known is not None and known[0] == key:
-            return known[1], known[2]
+        if known is not None and known[0] is track and known[1] == (colour.rgba(), size, look_of):
+            return known[2], known[3]
+        ratio = look_of[1]
         half = self._ring(colour, size * 0.58).width() / ratio / 2
         text = QFontMetricsF(font).boundingRect(track.name)
         bounds = QRectF(-half - 2, -half - 2, 2 * half + 4, 2 * half + 4)
@@ -1252,7 +1255,12 @@ class MotionCanvas(QWidget):
         painter.end()
         if len(self._other_stamps) > 64:
             self._other_stamps.clear()
-        self._other_stamps[track.id] = (key, pixmap, bounds.topLeft())
+        self._other_stamps[track.id] = (
+            track,
+            (colour.rgba(), size, look_of),
+            pixmap,
+            bounds.topLeft(),
+        )
         return pixmap, bounds.topLeft()
 
     def background_image(self) -> QImage | None:
