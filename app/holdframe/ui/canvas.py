@@ -22,6 +22,7 @@ from PySide6.QtCore import QEvent, QLineF, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QColor,
     QFont,
+    QFontMetricsF,
     QHelpEvent,
     QImage,
     QMouseEvent,
@@ -38,7 +39,7 @@ from PySide6.QtGui import (
 from PySide6.QtWidgets import QApplication, QSizePolicy, QToolTip, QWidget
 
 from holdframe.core.errors import HoldframeError
-from holdframe.core.trajectory import FloatArray, Trajectory, from_events
+from holdframe.core.trajectory import FloatArray, Trajectory, frame_times, from_events
 from holdframe.ui import theme
 from holdframe.ui.document import Document, Motion
 from holdframe.ui.lines import LineSegments
@@ -49,6 +50,7 @@ from holdframe.ui.timing_overlay import (
     PX_PER_FRAME,
     WEIGHT_PER_PX,
     HoldMarker,
+    MarkerPlace,
     draw_frame_handles,
     draw_hold_leaders,
     draw_hold_markers,
@@ -56,9 +58,15 @@ from holdframe.ui.timing_overlay import (
     draw_onion_skin,
     handle_at,
     hold_markers,
+    label_image,
     marker_at,
     marker_explanation,
+    marker_font,
+    marker_place,
+    marker_stamps,
+    place_markers,
     project_on_path,
+    render_marker_layers,
 )
 
 SHEET_WIDTH = 960.0
@@ -71,6 +79,9 @@ RETIMED_COLOUR = qcolor(theme.RESULT)
 PATH_COLOUR = qcolor(theme.PATH)
 INK_COLOUR = qcolor(theme.INK)
 PAPER_COLOUR = qcolor(theme.PAPER)
+#: Whether another track's sprite that neither turns nor deforms is copied as one stamp (its
+#: ring, picture and name drawn once) rather than drawn afresh each frame.
+STAMP_OTHERS = True
 #: Above this many frame ticks the result's ticks are drawn without antialiasing.
 MANY_TICKS = 1200
 #: A pendulum's rod and pivot.
@@ -140,6 +151,79 @@ def path_directions(pose_at: Callable[[FloatArray], FloatArray], times: FloatArr
     return np.where(norm > 1e-9, tangent / np.maximum(norm, 1e-12), [1.0, 0.0])
 
 
+def ticks_across(
+    poses: FloatArray, tangent: FloatArray, side: float, place: MarkerPlace
+) -> LineSegments:
+    """Frame ticks across the path at ``poses`` (N × D, sheet px), perpendicular to the unit
+    directions ``tangent`` (N × 2), with the sheet at ``place``; ``side`` (±1) picks the side."""
+    if len(poses) == 0:
+        return LineSegments(np.zeros((0, 4)))
+    normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
+    s = place.scale
+    centre = np.c_[place.left + poses[:, 0] * s, place.top + poses[:, 1] * s]
+    return LineSegments(np.hstack([centre + normal * 2.0, centre + normal * 9.0]))
+
+
+def on_original(
+    traj: Trajectory, samples: Trajectory | None, times: FloatArray
+) -> tuple[FloatArray, FloatArray]:
+    """The original's poses (N × 2, sheet px) and unit directions (`path_directions`) at
+    ``times`` (seconds).
+
+    Both are interpolated between the samples' own (``samples``: positions and directions at
+    the original's samples, found once per motion; None for fewer than two): a change redraws
+    thousands of ticks on the original path, and only their times change. They are read from
+    one trajectory of both (`Trajectory.at`: one lookup, the original's own poses).
+    """
+    if samples is None:
+        return traj.at(times)[:, :2], path_directions(traj.at, times)
+    rows = samples.at(times)
+    poses, tangent = rows[:, :2], rows[:, 2:]
+    norm = np.linalg.norm(tangent, axis=1, keepdims=True)
+    turning = norm[:, 0] < 0.1  # between samples that point apart (a cusp): look there
+    if turning.any():
+        tangent[turning] = path_directions(traj.at, times[turning])
+        norm[turning] = 1.0
+    return poses, tangent / norm
+
+
+def result_ticks(
+    result, original: Trajectory, samples: Trajectory | None, fps: float, place: MarkerPlace
+) -> LineSegments:
+    """A result's frame ticks at the chart rate ``fps``, with the sheet at ``place``: a
+    retiming's at the original poses of its source times (no widget: runs off the GUI thread
+    too)."""
+    end = result.end
+    frames = frame_times(original.start, end, fps) if end > original.start else np.zeros(0)
+    warp = result.warp(frames)
+    if warp is not None:
+        return ticks_across(*on_original(original, samples, warp), +1.0, place)
+    return ticks_across(result.at(frames), path_directions(result.at, frames), +1.0, place)
+
+
+def shown_ticks(ticks: LineSegments) -> LineSegments:
+    """Ticks as drawn: past `MANY_TICKS`, the frames of a hold (one tick drawn over and over,
+    frame after frame) once, to half a pixel. Linear: a sort of the rows took 11 ms at
+    100,000 samples, and without antialiasing a tick drawn twice paints the same pixels."""
+    if ticks.count <= MANY_TICKS:
+        return ticks
+    rows = np.round(ticks.segments * 2) / 2
+    new = np.r_[True, np.any(rows[1:] != rows[:-1], axis=1)]
+    return LineSegments(rows[new])
+
+
+def _many(ticks: LineSegments) -> bool:
+    """Whether ticks are so many they are drawn without antialiasing: thousands of them
+    (minutes of motion) are redrawn on every change; without it they cost a third, and at
+    that density they overlap anyway."""
+    return ticks.count > MANY_TICKS
+
+
+def _same_objects(a: tuple, b: tuple) -> bool:
+    """Whether two tuples hold the very same objects, in order (compared by identity)."""
+    return len(a) == len(b) and all(x is y for x, y in zip(a, b, strict=True))
+
+
 class MotionCanvas(QWidget):
     """Draw-to-record canvas, keyframe editor and the player's stage.
 
@@ -197,6 +281,19 @@ class MotionCanvas(QWidget):
         self.setCursor(Qt.CursorShape.CrossCursor)
         self.setMouseTracking(True)  # the cursor shows what a press on a marker or frame does
         self._base: QPixmap | None = None
+        #: the base layer with the other tracks' sprites on it, and what it shows (`_under_layer`)
+        self._under: tuple[tuple, float, QPixmap] | None = None
+        self._last_playhead: float | None = None
+        #: how often the other tracks' sprites were drawn (tests: not again for a change of
+        #: the current track alone)
+        self.other_sprite_draws = 0
+        #: each other track's ring, picture and name as one pixmap (`_other_stamp`)
+        self._other_stamps: dict[str, tuple] = {}
+        #: the result's layers made here (`_layers`): what they show, and the two images
+        self._own_layers: tuple[tuple, tuple, tuple[QImage, QImage]] | None = None
+        self._painted: object | None = None  # the result painted last
+        #: how often those layers were made here (tests: once per result, not per frame)
+        self.layer_builds = 0
         self._retimed_ticks: LineSegments | None = None
         self._markers: list[HoldMarker] | None = None
         self._sheet: tuple[tuple[int, int], QRectF] | None = None  # `sheet_rect`, per size
@@ -222,6 +319,7 @@ class MotionCanvas(QWidget):
         doc.resultChanged.connect(self._result_changed)
         doc.playheadChanged.connect(self.update)
         doc.lookChanged.connect(self.update)
+        doc.add_result_view("canvas", self._prepare_result_view)
 
     # -- geometry ------------------------------------------------------------------------------
     def sheet_rect(self) -> QRectF:
@@ -750,7 +848,8 @@ class MotionCanvas(QWidget):
         """The hold markers (`hold_markers`), kept until the result, the view or the size
         changes: every paint and every hover over the canvas asks for them."""
         if self._markers is None:
-            self._markers = hold_markers(self)
+            data = self._view_data()
+            self._markers = data[1] if data is not None else hold_markers(self)
         return self._markers
 
     # -- painting helpers ----------------------------------------------------------------------
@@ -764,46 +863,134 @@ class MotionCanvas(QWidget):
     def _ticks(self, poses: FloatArray, tangent: FloatArray, side: float) -> LineSegments:
         """Frame ticks across the path at ``poses`` (N × D, sheet px), perpendicular to the unit
         directions ``tangent`` (N × 2); ``side`` (±1) picks the side."""
-        if len(poses) == 0:
-            return LineSegments(np.zeros((0, 4)))
-        normal = np.c_[-tangent[:, 1], tangent[:, 0]] * side
-        r = self.sheet_rect()
-        s = self.scale()
-        centre = np.c_[r.left() + poses[:, 0] * s, r.top() + poses[:, 1] * s]
-        return LineSegments(np.hstack([centre + normal * 2.0, centre + normal * 9.0]))
+        return ticks_across(poses, tangent, side, marker_place(self))
 
     def _result_ticks(self) -> LineSegments:
         doc = self.doc
-        frames = doc.chart_times()
-        warp = doc.result.warp(frames)
-        if warp is not None:  # a retiming: ticks at the original poses of the source times
-            return self._ticks(*self._on_original(warp), +1.0)
-        return self._ticks(doc.result.at(frames), path_directions(doc.result.at, frames), +1.0)
+        samples, fps = self._tick_samples(), doc.chart_fps
+        return result_ticks(doc.result, doc.original, samples, fps, marker_place(self))
 
-    def _on_original(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
-        """The original's poses (N × 2, sheet px) and unit directions (`path_directions`) at
-        ``times`` (seconds).
-
-        Both are interpolated between the samples' own, found once per motion: a change redraws
-        thousands of ticks on the original path, and only their times change. They are read
-        from one trajectory of both (`Trajectory.at`: one lookup, the original's own poses).
-        """
+    def _tick_samples(self) -> Trajectory | None:
+        """The original's positions and unit directions at its samples, as one trajectory
+        (None for a motion of fewer than two samples), found once per motion."""
         traj = self.doc.original
         if len(traj) < 2:
-            return traj.at(times)[:, :2], path_directions(traj.at, times)
+            return None
         known = self._samples
         if known is None or known[0] is not traj:
             table = np.hstack([traj.points[:, :2], path_directions(traj.at, traj.t)])
             known = (traj, Trajectory(traj.t, table, field="tick samples"))
             self._samples = known
-        rows = known[1].at(times)
-        poses, tangent = rows[:, :2], rows[:, 2:]
-        norm = np.linalg.norm(tangent, axis=1, keepdims=True)
-        turning = norm[:, 0] < 0.1  # between samples that point apart (a cusp): look there
-        if turning.any():
-            tangent[turning] = path_directions(traj.at, times[turning])
-            norm[turning] = 1.0
-        return poses, tangent / norm
+        return known[1]
+
+    def _on_original(self, times: FloatArray) -> tuple[FloatArray, FloatArray]:
+        """The original's poses (N × 2, sheet px) and unit directions (`path_directions`) at
+        ``times`` (seconds) (`on_original`)."""
+        return on_original(self.doc.original, self._tick_samples(), times)
+
+    def _prepare_result_view(self, doc: Document):
+        """The markers and the result's ticks of a result computed off the GUI thread, made
+        there with it (`Document.add_result_view`): at 100,000 samples placing 4,600 markers
+        and finding the ticks took 60 ms of the GUI thread when the result landed."""
+        if doc.original is None or not self.draws_path or self.width() <= 0:
+            return None
+        place = marker_place(self)
+        original, samples = doc.original, self._tick_samples()
+        inserted, tolerance = doc.timing.inserted, doc._tolerance()
+        with_ticks, fps = self.show_retimed_ticks, doc.chart_fps
+        ratio = self.devicePixelRatioF()
+        layers_key = self._layers_key()
+        weights, font = doc.timing.weights, marker_font(self.font())
+        stamps = marker_stamps(ratio)
+        width, height = self.width(), self.height()
+
+        def job(evaluated, table):
+            markers = place_markers(table, original, place, inserted, tolerance)
+            ticks = None
+            if with_ticks:
+                found = result_ticks(evaluated.result, original, samples, fps, place)
+                ticks = shown_ticks(found)
+            pen = QPen(RETIMED_COLOUR, 2.0, *TICK_PEN)
+            drawn = None if ticks is None else (ticks, pen, not _many(ticks))
+            selected = layers_key[0]
+            under, over = render_marker_layers(
+                width, height, ratio, drawn, markers, selected, tolerance, weights, font, stamps
+            )
+            return place, markers, ticks, (layers_key, under, over)
+
+        return job
+
+    def _layers_key(self) -> tuple:
+        """What the result's layers made off the GUI thread show besides the result: the
+        selected hold, the ticks shown or not, the size and pixel ratio."""
+        return (
+            self.selected_hold,
+            self.show_retimed_ticks,
+            self.width(),
+            self.height(),
+            self.devicePixelRatioF(),
+        )
+
+    def _shown_result_ticks(self) -> LineSegments:
+        """The result's ticks as drawn (`shown_ticks`), kept until the result or the view
+        changes (made off the GUI thread with a result that lands from there)."""
+        if self._retimed_ticks is None:
+            data = self._view_data()
+            ready = data[2] if data is not None else None
+            self._retimed_ticks = ready if ready is not None else shown_ticks(self._result_ticks())
+        return self._retimed_ticks
+
+    def _layers(self) -> tuple[QImage, QImage] | None:
+        """The result's ticks and leaders (under the sprites) and markers (over them) on two
+        images, while they show what the canvas would draw: made off the GUI thread with a
+        result that lands from there, else here at the second paint of a result (the first,
+        a change's, draws them straight: each is drawn once) and kept for the paints that
+        follow (playback, hovering). None: drawn straight onto the canvas."""
+        if self.retime_mode or self._drag_keys is not None:
+            return None
+        key = self._layers_key()
+        data = self._view_data()
+        if data is not None and data[3][0] == key:
+            return data[3][1], data[3][2]
+        markers = self.markers()
+        ticks = self._shown_result_ticks() if self.show_retimed_ticks else None
+        parts = (self.doc.result, markers, ticks)
+        known = self._own_layers
+        if known is not None and _same_objects(known[0], parts) and known[1] == key:
+            return known[2]
+        if self._painted is not self.doc.result:
+            self._painted = self.doc.result
+            return None
+        doc = self.doc
+        drawn = (
+            None
+            if ticks is None
+            else (ticks, QPen(RETIMED_COLOUR, 2.0, *TICK_PEN), not _many(ticks))
+        )
+        layers = render_marker_layers(
+            self.width(),
+            self.height(),
+            self.devicePixelRatioF(),
+            drawn,
+            markers,
+            self.selected_hold,
+            doc._tolerance(),
+            doc.timing.weights,
+            marker_font(self.font()),
+            marker_stamps(self.devicePixelRatioF()),
+            label_of=label_image,
+        )
+        self.layer_builds += 1
+        self._own_layers = (parts, key, layers)
+        return layers
+
+    def _view_data(self) -> tuple | None:
+        """What `_prepare_result_view` made for the shown result, if the sheet is where it was
+        then (else None: found here)."""
+        data = self.doc.view_data("canvas")
+        if data is None or not self.draws_path or data[0] != marker_place(self):
+            return None
+        return data
 
     def _base_layer(self) -> QPixmap:
         """Paper, path, the original's timing ticks, keys and legend, cached per motion.
@@ -865,7 +1052,8 @@ class MotionCanvas(QWidget):
     def paintEvent(self, event: QPaintEvent) -> None:
         self.paint_count += 1
         painter = QPainter(self)
-        painter.drawPixmap(0, 0, self._base_layer())
+        under = self._under_layer()
+        painter.drawPixmap(0, 0, under if under is not None else self._base_layer())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         if self._recorder is not None and len(self._recorder.points) > 1:
             painter.fillRect(self.rect(), PAPER_COLOUR)
@@ -874,7 +1062,8 @@ class MotionCanvas(QWidget):
             self._draw_caption(painter, "Recording… release to finish", self.paper_rect())
             return
         doc = self.doc
-        self._draw_other_sprites(painter)
+        if under is None:  # the playhead moves (playback, a scrub): drawn afresh each frame
+            self._draw_other_sprites(painter)
         if doc.motion is None or doc.result is None or self._drag_keys is not None:
             return
         if doc.motion.spec.draws_skeleton:
@@ -882,19 +1071,14 @@ class MotionCanvas(QWidget):
             return
         if not self.draws_path:
             return
-        if self.show_retimed_ticks:
-            if self._retimed_ticks is None:
-                ticks = self._result_ticks()
-                if ticks.count > MANY_TICKS:
-                    # the frames of a hold are one tick drawn over and over: drawn once
-                    ticks = LineSegments(np.unique(np.round(ticks.segments * 2) / 2, axis=0))
-                self._retimed_ticks = ticks
-            # thousands of ticks (minutes of motion) are redrawn on every change: without
-            # antialiasing they cost a third, and at that density they overlap anyway
-            many = self._retimed_ticks.count > MANY_TICKS
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing, not many)
+        layers = self._layers()
+        if layers is not None:
+            painter.drawImage(QPointF(0, 0), layers[0])
+        elif self.show_retimed_ticks:
+            ticks = self._shown_result_ticks()
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing, not _many(ticks))
             painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
-            self._retimed_ticks.draw(painter)
+            ticks.draw(painter)
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         if self.onion_skin:
             draw_onion_skin(painter, self, {"original": ORIGINAL_COLOUR, "result": RETIMED_COLOUR})
@@ -902,11 +1086,15 @@ class MotionCanvas(QWidget):
         if markers:  # under the legend: what the diamonds are
             paper = self.paper_rect()
             draw_marker_legend(painter, markers, QPointF(paper.left() + 12, paper.top() + 40))
-        draw_hold_leaders(painter, markers)
+        if layers is None:
+            draw_hold_leaders(painter, markers)
         self._draw_sprites(painter)
         # above the sprites, so a hold is visible when the playhead rests in it
         draw_frame_handles(painter, self, self.retime_mode)
-        draw_hold_markers(painter, self, markers, self.selected_hold)
+        if layers is not None:
+            painter.drawImage(QPointF(0, 0), layers[1])
+        else:
+            draw_hold_markers(painter, self, markers, self.selected_hold)
         if self.retime_mode or self.insert_frames is not None:
             text = (
                 f"Insert Hold: click the path where the {self.insert_frames}-frame hold goes"
@@ -970,26 +1158,110 @@ class MotionCanvas(QWidget):
         end = result.end if result is not None else traj.end
         return float(np.clip(self.doc.playhead - track.offset, traj.start, end))
 
+    def _under_layer(self) -> QPixmap | None:
+        """The base layer with the other tracks' sprites at the playhead drawn on it, kept while
+        the playhead, the view and the other tracks' results stay (a change of the current
+        track redraws only its own drawing); None while the playhead moves from paint to paint
+        (playback, a scrub), when they are drawn straight onto the canvas instead."""
+        base = self._base_layer()
+        others = self.other_tracks()
+        if not others:
+            return base
+        playhead = self.doc.playhead
+        still, self._last_playhead = playhead == self._last_playhead, playhead
+        parts = (base, *others, *(self.doc.track_result(t.id) for t in others))
+        known = self._under
+        if known is not None and known[1] == playhead and _same_objects(known[0], parts):
+            return known[2]
+        if not still:
+            self._under = None
+            return None
+        pixmap = QPixmap(base)
+        painter = QPainter(pixmap)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        self._draw_other_sprites(painter)
+        painter.end()
+        self._under = (parts, playhead, pixmap)
+        return pixmap
+
     def _draw_other_sprites(self, painter: QPainter) -> None:
         others = self.other_tracks()
         if not others:
             return
+        self.other_sprite_draws += 1
         font = QFont(self.font())
         font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
         painter.setFont(font)
+        doc = self.doc
+        # what every track's sprite reads of the view, found once a paint
+        sheet, scale = self.sheet_rect(), self.scale()
+        look_of = (font.key(), self.devicePixelRatioF())
         for track in others:
-            at = self.other_sprite(track)
-            if at is None:
+            result = doc.track_result(track.id)
+            if result is None:
                 continue
-            pose, angle = at
-            size = self.sprite_size(track)
-            matrix = self.sprite_matrix(track, self.other_local_time(track))
+            # as `other_sprite` and `sprite_matrix`, with one lookup of each a frame
+            traj = track.motion.trajectory
+            local = min(max(doc.playhead - track.offset, traj.start), result.end)
+            pose = result.at(local)[0]
+            deformation = doc.deformation(track.id)
+            angle, matrix = 0.0, None
+            if deformation is not None:
+                shape = deformation.at(local)
+                angle = float(np.degrees(shape.angle[0]))
+                if not deformation.identity:
+                    matrix = shape.matrix()[0]
+            size = max(track.look.size * scale, 4.0)  # `sprite_size`
+            centre = QPointF(sheet.left() + pose[0] * scale, sheet.top() + pose[1] * scale)
+            if STAMP_OTHERS and matrix is None and angle == 0.0:  # ring, picture, name: one copy
+                stamp, corner = self._other_stamp(track, size, font, look_of)
+                painter.drawPixmap(centre + corner, stamp)
+                continue
             colour = self.track_colour(track.id)
-            centre = self.to_widget(pose[0], pose[1])
-            half = self._draw_ring(painter, centre, colour, size * 0.58, matrix)
-            self.sprite_of(track).draw(painter, centre, size, angle, matrix, track.look.anchor)
-            painter.setPen(colour)
-            painter.drawText(QPointF(centre.x() + half + 2, centre.y() - half), track.name)
+            self._draw_other(painter, track, centre, size, colour, angle, matrix)
+
+    def _draw_other(
+        self, painter: QPainter, track, centre: QPointF, size: float, colour, angle, matrix
+    ) -> None:
+        """Another track's ring, picture and name at ``centre`` (widget px)."""
+        half = self._draw_ring(painter, centre, colour, size * 0.58, matrix)
+        self.sprite_of(track).draw(painter, centre, size, angle, matrix, track.look.anchor)
+        painter.setPen(colour)
+        painter.drawText(QPointF(centre.x() + half + 2, centre.y() - half), track.name)
+
+    def _other_stamp(self, track, size: float, font: QFont, look_of: tuple):
+        """Another track's ring, picture and name drawn once on a pixmap (while it neither
+        turns nor deforms), and where its corner is from the sprite's centre (px): a playback
+        frame copies it instead of drawing the three (≈ 0.3 ms a track a frame). Kept per
+        track, colour, size, font and pixel ratio (``look_of``)."""
+        colour = self.track_colour(track.id)
+        known = self._other_stamps.get(track.id)
+        if known is not None and known[0] is track and known[1] == (colour.rgba(), size, look_of):
+            return known[2], known[3]
+        ratio = look_of[1]
+        half = self._ring(colour, size * 0.58).width() / ratio / 2
+        text = QFontMetricsF(font).boundingRect(track.name)
+        bounds = QRectF(-half - 2, -half - 2, 2 * half + 4, 2 * half + 4)
+        bounds = bounds.united(QRectF(-size, -size, 2 * size, 2 * size))  # any anchor
+        bounds = bounds.united(text.translated(half + 2, -half).adjusted(-2, -2, 2, 2))
+        bounds = QRectF(bounds.toAlignedRect())
+        pixmap = QPixmap(round(bounds.width() * ratio), round(bounds.height() * ratio))
+        pixmap.setDevicePixelRatio(ratio)
+        pixmap.fill(Qt.GlobalColor.transparent)
+        painter = QPainter(pixmap)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        painter.setFont(font)
+        self._draw_other(painter, track, -bounds.topLeft(), size, colour, 0.0, None)
+        painter.end()
+        if len(self._other_stamps) > 64:
+            self._other_stamps.clear()
+        self._other_stamps[track.id] = (
+            track,
+            (colour.rgba(), size, look_of),
+            pixmap,
+            bounds.topLeft(),
+        )
+        return pixmap, bounds.topLeft()
 
     def background_image(self) -> QImage | None:
         """The scene's reference image (None without one, or when its file cannot be read)."""

@@ -123,6 +123,34 @@ def copy_settings(settings: dict[str, dict[str, Any]]) -> dict[str, dict[str, An
 
 
 @dataclass(frozen=True)
+class HoldTable:
+    """The holds a result shows as objects (`shown_holds`) and how many chart frames it rests
+    in each: what the canvas, the plots and the timing panel list, found once per result."""
+
+    holds: tuple[Hold, ...]
+    frames: tuple[int, ...]
+
+
+def hold_table(
+    holds: tuple[Hold, ...], original: Trajectory, tolerance: float, fps: float
+) -> HoldTable:
+    """Every extreme inside the motion and the ends where they rest (the ends that do not
+    rest are no objects to time), with their frames at the chart rate ``fps`` (as
+    `timing.frames_in`, counted from the original's start). No Qt: runs off the GUI thread."""
+    start, end = original.start, original.end
+    shown = tuple(
+        h for h in holds if h.length > 0 or start + tolerance < h.source < end - tolerance
+    )
+    if not shown:
+        return HoldTable((), ())
+    edges = np.array([(h.start, h.end) for h in shown], dtype=np.float64) - start
+    first = np.ceil(edges[:, 0] * fps - 1e-9)
+    last = np.floor(edges[:, 1] * fps + 1e-9)
+    frames = np.maximum(0, last - first + 1).astype(int)
+    return HoldTable(shown, tuple(frames.tolist()))
+
+
+@dataclass(frozen=True)
 class _Prepared:
     """A document's new contents, validated and computed, not yet shown."""
 
@@ -227,6 +255,17 @@ class Document(QObject):
         self.figures: TimingFigures | None = None
         self._figures_result: MethodResult | None = None
         self._figures_of: tuple[Trajectory, str] | None = None
+        #: figures measured and shown since the document was made (tests: a drag's are once)
+        self.figure_measurements = 0
+        #: views' work on a result done with the method off the GUI thread (`add_result_view`)
+        self._result_views: dict[str, Any] = {}
+        #: what those jobs made, for the result they were made for: (result, {name: data})
+        self._view_data: tuple[MethodResult, dict[str, Any]] | None = None
+        self._hold_table: tuple[tuple, HoldTable] | None = None
+        #: the tracks' spans on the scene timeline with what they were found from (`_spans`)
+        self._span_cache: tuple | None = None
+        #: how often the spans were found (tests: once per scene or result, not per paint)
+        self.span_computations = 0
         self._reference: TimingReference | None = None
         self.path: Path | None = None
         #: the capture a BVH document was opened from (saving never writes over it)
@@ -340,17 +379,40 @@ class Document(QObject):
         """Start and end of the scene timeline, seconds ((0, 0) without a motion): from the
         earliest track start to the latest end of a track's result (a timing edit may lengthen
         a shot), offsets included."""
-        spans = [self.track_span(t) for t in self.scene.tracks]
-        if not spans:
-            return 0.0, 0.0
-        return min(a for a, _ in spans), max(b for _, b in spans)
+        return self._spans()[1]
 
     def track_span(self, track: Track) -> tuple[float, float]:
         """Where a track's shown result starts and ends on the scene timeline, seconds."""
+        known = self._spans()[0].get(track.id)
+        if known is not None and known[0] is track:
+            return known[1]
+        return self._span_of(track)  # a track not (or no longer) in the scene
+
+    def _span_of(self, track: Track) -> tuple[float, float]:
         traj = track.motion.trajectory
         result = self.track_result(track.id)
         end = result.end if result is not None else traj.end
         return traj.start + track.offset, end + track.offset
+
+    def _spans(self) -> tuple[dict[str, tuple[Track, tuple[float, float]]], tuple[float, float]]:
+        """Every track's span and the scene's time range, found once per scene and results (a
+        timeline's paint and every playhead move ask for them, for every track)."""
+        parts = (self.scene, self.result, *self._results.values())
+        known = self._span_cache
+        same = known is not None and len(known[0]) == len(parts)
+        if not same or any(a is not b for a, b in zip(known[0], parts, strict=True)):
+            self.span_computations += 1
+            spans = {t.id: (t, self._span_of(t)) for t in self.scene.tracks}
+            if spans:
+                extent = (
+                    min(a for _, (a, _) in spans.values()),
+                    max(b for _, (_, b) in spans.values()),
+                )
+            else:
+                extent = (0.0, 0.0)
+            known = (parts, spans, extent)
+            self._span_cache = known
+        return known[1], known[2]
 
     def local_time(self, seconds: float | None = None) -> float:
         """Scene time ``seconds`` (default: the playhead) in the current track's own time."""
@@ -801,9 +863,12 @@ class Document(QObject):
             if key == self._pending_key:
                 return  # already running: its result shows the timing edits as they are then
             same_motion = self._base_key is not None and self._base_key[3] == key[3]
-            values = dict(self.settings[self.method])
-            work = fresh_work(self.method, self.original, values)
-            heavy = work > LIVE_WORK_MAX_VALUES or len(self.original) > LIVE_SAMPLES_MAX
+            # past the live samples every change runs off the GUI thread: its work is not
+            # asked for (≈ 2 ms a step of a drag at 100,000 samples)
+            heavy = len(self.original) > LIVE_SAMPLES_MAX or (
+                fresh_work(self.method, self.original, dict(self.settings[self.method]))
+                > LIVE_WORK_MAX_VALUES
+            )
             if same_motion and heavy:
                 self._filter_in_background(key)
                 return
@@ -820,19 +885,35 @@ class Document(QObject):
         started = self._pending_key is None
         self._pending_key = key
 
-        def work() -> tuple[MethodResult, TrackResult]:
+        tolerance = self._source_tolerance
+        chart = self._chart_job(track, chart_fps)
+        # what the views need of the result (markers, ticks, …), made with it: landing costs
+        # the GUI thread only the drawing
+        jobs = {name: prepare(self) for name, prepare in self._result_views.items()}
+
+        def work(cancelled) -> tuple[MethodResult, TrackResult, HoldTable, Any, dict] | None:
             # the timing edits too (a pass over every sample): the GUI thread only shows it
             base = run_base(track)
-            return base, apply_edits(track, base, chart_fps)
+            if cancelled():  # superseded: the newer change starts sooner
+                return None
+            evaluated = apply_edits(track, base, chart_fps)
+            table = hold_table(evaluated.holds, traj, tolerance, chart_fps)
+            views = {n: job(evaluated, table) for n, job in jobs.items() if job is not None}
+            return base, evaluated, table, chart(evaluated.result), views
 
-        def done(out: tuple[MethodResult, TrackResult]) -> None:
-            result, evaluated = out
+        def done(out: tuple[MethodResult, TrackResult, HoldTable, Any, dict[str, Any]]) -> None:
+            result, evaluated, table, spacing, views = out
             if self._pending_key == key and self.original is traj:
                 self._pending_key = None
                 self._base_result, self._base_key = result, key
                 self.filteringChanged.emit(False)
                 # edited meanwhile (a timing edit, the chart rate): applied again here
                 same = self.track is track and self.chart_fps == chart_fps
+                if same:
+                    shown = evaluated.result
+                    self._hold_table = ((shown, chart_fps, traj), table)
+                    self._chart = ((id(shown), chart_fps), spacing, shown)
+                    self._view_data = (shown, views)
                 self._show_base_result(evaluated if same else None)
 
         def failed(error: Exception) -> None:
@@ -843,6 +924,50 @@ class Document(QObject):
         self.scheduler.run(work, done, failed)
         if started:
             self.filteringChanged.emit(True)
+
+    def add_result_view(self, name: str, prepare: Any) -> None:
+        """Let a view do its work on a result off the GUI thread, with the method that makes
+        it: ``prepare(doc)`` is called on the GUI thread when such a run starts (to read what
+        the work needs: the view's geometry, the timing edits) and returns ``job`` (or None),
+        and ``job(evaluated, table)`` (`TrackResult`, `HoldTable`; no Qt widgets) runs in the
+        background after the method. What it returns is `view_data(name)` once the result is
+        shown. Changes computed on the GUI thread have none: the view does its work then."""
+        self._result_views[name] = prepare
+
+    def view_data(self, name: str) -> Any:
+        """What view ``name``'s job made for the shown result (None: made for another, or
+        none)."""
+        known = self._view_data
+        if known is None or known[0] is not self.result:
+            return None
+        return known[1].get(name)
+
+    def hold_table(self) -> HoldTable:
+        """The shown result's holds as objects and their frames (`hold_table`), found once per
+        result (with a change run off the GUI thread: in the background, with the method)."""
+        o = self.original
+        if self.result is None or o is None:
+            return HoldTable((), ())
+        key = (self.result, self.chart_fps, o)
+        known = self._hold_table
+        if known is None or any(a is not b for a, b in zip(known[0], key, strict=True)):
+            known = (key, hold_table(self.holds, o, self._source_tolerance, self.chart_fps))
+            self._hold_table = known
+        return known[1]
+
+    def _chart_job(self, track: Track, chart_fps: float) -> Any:
+        """The spacing chart of a result of ``track`` (`core.chart.spacing_chart`), as a
+        function of the result to run off the GUI thread."""
+        from holdframe.core.chart import spacing_chart
+
+        o, extremes = track.motion.trajectory, self.extremes
+
+        def chart(result: MethodResult) -> Any:
+            end = result.end
+            times = frame_times(o.start, end, chart_fps) if end > o.start else np.zeros(0)
+            return spacing_chart(o, result, frame_times(o.start, o.end, chart_fps), extremes, times)
+
+        return chart
 
     def _stop_filtering(self) -> None:
         if self._pending_key is not None:
@@ -883,22 +1008,13 @@ class Document(QObject):
 
     def _measure_quick_figures(self) -> None:
         """The shown result's figures, but for its distance from the path (a method that moves
-        poses has that measured off the GUI thread, a moment later)."""
+        poses has that measured a moment later), measured off the GUI thread: at every size a
+        change draws its frame first and its figures land when measured (the panel shows the
+        last ones, greyed, until then); a newer change supersedes them."""
         if self.result is None or self.original is None:
             return
         retimes = method(self.method).retimes
-        self.figures = timing_figures(
-            self.original,
-            self.result.motion,
-            self.result.source_t,
-            on_path=retimes,
-            reference=self._reference,
-            measure_path=retimes,
-        )
-        self._figures_result = self.result
-        self.figuresChanged.emit()
-        if not retimes:
-            self.scheduler.measure_later()
+        self._measure_in_background(measure_path=retimes, then_complete=not retimes)
 
     @property
     def figures_current(self) -> bool:
@@ -921,8 +1037,12 @@ class Document(QObject):
             return
         self._measure_in_background()
 
-    def _measure_in_background(self) -> None:
-        """Every figure of the current result, measured off the GUI thread (superseded: dropped)."""
+    def _measure_in_background(
+        self, measure_path: bool = True, then_complete: bool = False
+    ) -> None:
+        """The current result's figures (with ``measure_path``, its distance from the path too),
+        measured off the GUI thread (superseded: dropped); ``then_complete`` measures the rest
+        once the hand rests."""
         result, original, reference = self.result, self.original, self._reference
         on_path = method(self.method).retimes
 
@@ -935,6 +1055,7 @@ class Document(QObject):
                     result.source_t,
                     on_path=on_path,
                     reference=reference,
+                    measure_path=measure_path,
                 )
             except (HoldframeError, MemoryError):
                 return None  # the figures stay "not measured"; the result itself is shown
@@ -942,7 +1063,10 @@ class Document(QObject):
         def done(figures: TimingFigures | None) -> None:
             if figures is not None and self.result is result:
                 self.figures, self._figures_result = figures, result
+                self.figure_measurements += 1
                 self.figuresChanged.emit()
+                if then_complete:
+                    self.scheduler.measure_later()
 
         self.scheduler.measure(measure, done)
 
@@ -951,12 +1075,16 @@ class Document(QObject):
         have arrived (tests, benchmarks)."""
         scheduler = self.scheduler
         scheduler.wait_for(scheduler.method_job, msecs)
-        if scheduler.quick_timer.isActive():
-            scheduler.quick_timer.stop()
-            self._measure_quick_figures()
-        if scheduler.quiet_timer.isActive():
-            self.complete_figures()
-        scheduler.wait_for(scheduler.figures_job, msecs)
+        while True:
+            if scheduler.quick_timer.isActive():
+                scheduler.quick_timer.stop()
+                self._measure_quick_figures()
+            elif scheduler.quiet_timer.isActive():
+                self.complete_figures()
+            scheduler.wait_for(scheduler.figures_job, msecs)
+            # quick figures of a method that moves poses ask for the rest once they land
+            if not (scheduler.quick_timer.isActive() or scheduler.quiet_timer.isActive()):
+                break
 
     # -- files ---------------------------------------------------------------------------------
     def snapshot(self) -> SceneSnapshot:

@@ -18,8 +18,7 @@ from PySide6.QtGui import QPainter, QPixmap, QPolygonF
 
 from holdframe.ui import theme
 from holdframe.ui.document import Document
-from holdframe.ui.lines import DataItem
-from holdframe.ui.timing_overlay import shown_holds
+from holdframe.ui.lines import DataItem, distinct_pixels
 
 BRUSH = pg.mkBrush(theme.HOLD)
 PEN = pg.mkPen(theme.WHITE, width=1)
@@ -81,8 +80,8 @@ class Diamonds(DataItem):
         half = (MARKER_PX + 2) / 2
         painter.save()
         painter.resetTransform()
-        for px, py in zip(x.tolist(), y.tolist(), strict=True):
-            painter.drawPixmap(QPointF(px - half, py - half), pixmap)
+        for px, py in zip(*distinct_pixels(x * ratio, y * ratio), strict=True):
+            painter.drawPixmap(QPointF(px / ratio - half, py / ratio - half), pixmap)
         painter.restore()
 
 
@@ -113,7 +112,8 @@ class HoldPlotMarkers:
             for label in self.labels:
                 label.hide()
             return
-        holds = shown_holds(doc)
+        table = doc.hold_table()
+        holds = table.holds
         mid = np.array([0.5 * (h.start + h.end) for h in holds])
         # on the warp curve itself (a hold's warp creeps near its extreme's time)
         source = doc.result.warp(mid) if len(mid) else np.zeros(0)
@@ -122,8 +122,8 @@ class HoldPlotMarkers:
         shown = self._apart(
             [
                 (f"×{frames}", x, y, frames)
-                for h, x, y in zip(holds, mid, source, strict=True)
-                if (frames := doc.hold_frames(h)) >= 2
+                for frames, x, y in zip(table.frames, mid.tolist(), source.tolist(), strict=True)
+                if frames >= 2
             ]
         )
         # labels are kept and reused: making and removing items costs more than the drawing
@@ -131,12 +131,26 @@ class HoldPlotMarkers:
             text = pg.TextItem("", color=theme.HOLD, anchor=(0, 1))
             panel.warp_plot.addItem(text, ignoreBounds=True)
             self.labels.append(text)
-        for label, (caption, x, y, _frames) in zip(self.labels, shown, strict=False):
-            if label.toPlainText() != caption:  # setting a text lays it out again
-                label.setText(caption)
+        # a label keeps its text where it can (setting a text lays it out again): a change that
+        # adds or drops one hold would otherwise shift every caption to another label
+        free: dict[str, list[pg.TextItem]] = {}
+        for label in self.labels:
+            free.setdefault(label.toPlainText(), []).append(label)
+        unplaced = []
+        for caption, x, y, _frames in shown:
+            same = free.get(caption)
+            if same:
+                label = same.pop()
+                label.setPos(x, y)
+                label.show()
+            else:
+                unplaced.append((caption, x, y))
+        rest = [label for labels in free.values() for label in labels]
+        for label, (caption, x, y) in zip(rest, unplaced, strict=False):
+            label.setText(caption)
             label.setPos(x, y)
             label.show()
-        for label in self.labels[len(shown) :]:
+        for label in rest[len(unplaced) :]:
             label.hide()
         poses = doc.original.at(source) if len(source) else np.zeros((0, doc.original.dim))
         for row, column in enumerate(panel._columns):

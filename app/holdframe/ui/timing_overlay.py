@@ -11,12 +11,13 @@ All positions here are widget pixels unless named otherwise; times are seconds.
 from __future__ import annotations
 
 import bisect
+import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QPainter, QPen, QPixmap, QPolygonF
+from PySide6.QtGui import QColor, QFont, QImage, QPainter, QPen, QPixmap, QPolygonF
 
 from holdframe.core.timing import Hold
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -106,11 +107,23 @@ class HoldMarker:
 
 def shown_holds(doc) -> list[Hold]:
     """The holds shown as objects: every extreme inside the motion, the ends when they rest."""
-    if doc.original is None:
-        return []
-    tolerance = doc._tolerance()
-    start, end = doc.original.start, doc.original.end
-    return [h for h in doc.holds if h.length > 0 or start + tolerance < h.source < end - tolerance]
+    return list(doc.hold_table().holds)
+
+
+@dataclass(frozen=True)
+class MarkerPlace:
+    """Where the canvas's sheet sits when its markers are placed: the sheet's top left corner
+    (widget px), its scale (widget px per sheet px) and the paper's top (widget px)."""
+
+    left: float
+    top: float
+    scale: float
+    paper_top: float
+
+
+def marker_place(canvas: CanvasView) -> MarkerPlace:
+    sheet = canvas.sheet_rect()
+    return MarkerPlace(sheet.left(), sheet.top(), canvas.scale(), canvas.paper_rect().top())
 
 
 def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
@@ -122,23 +135,33 @@ def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
     doc = canvas.doc
     if doc.original is None or not canvas.draws_path:
         return []
-    paper = canvas.paper_rect()
-    tolerance = doc._tolerance()
-    holds = shown_holds(doc)
+    table = doc.hold_table()
+    return place_markers(
+        table, doc.original, marker_place(canvas), doc.timing.inserted, doc._tolerance()
+    )
+
+
+def place_markers(
+    table, original: Trajectory, place: MarkerPlace, inserted, tolerance: float
+) -> list[HoldMarker]:
+    """`hold_markers` of a `document.HoldTable` on ``original`` with the sheet at ``place``
+    and the timing edits' ``inserted`` holds (needs no widget: runs off the GUI thread too)."""
+    holds = table.holds
     if not holds:
         return []
-    poses = doc.original.at(np.array([h.source for h in holds]))
-    sheet, scale = canvas.sheet_rect(), canvas.scale()
-    ax = sheet.left() + poses[:, 0] * scale
-    ay = sheet.top() + poses[:, 1] * scale
-    above = ay - MARKER_OFFSET > paper.top() + MARKER_SIZE
+    poses = original.at(np.array([h.source for h in holds]))
+    ax = place.left + poses[:, 0] * place.scale
+    ay = place.top + poses[:, 1] * place.scale
+    above = ay - MARKER_OFFSET > place.paper_top + MARKER_SIZE
     xs = ax.tolist()
     placed = stack_markers(xs, np.where(above, ay - MARKER_OFFSET, ay + MARKER_OFFSET).tolist())
     anchors = [QPointF(x, y) for x, y in zip(xs, ay.tolist(), strict=True)]
-    inserted = _inserted_index(doc.timing.inserted, [h.source for h in holds], tolerance)
+    found = _inserted_index(inserted, [h.source for h in holds], tolerance)
     return [
-        HoldMarker(hold, anchor, QPointF(x, y), doc.hold_frames(hold), i)
-        for hold, anchor, x, y, i in zip(holds, anchors, xs, placed, inserted, strict=True)
+        HoldMarker(hold, anchor, QPointF(x, y), frames, i)
+        for hold, anchor, x, y, frames, i in zip(
+            holds, anchors, xs, placed, table.frames, found, strict=True
+        )
     ]
 
 
@@ -160,7 +183,7 @@ def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
     last: dict[tuple[float, float], tuple[float, int]] = {}  # preferred place → (y, moves)
 
     def overlaps(x: float, y: float) -> bool:
-        cx, cy = int(np.floor(x / cell)), int(np.floor(y / cell))
+        cx, cy = math.floor(x / cell), math.floor(y / cell)
         for gx in (cx - 1, cx, cx + 1):
             for gy in (cy - 1, cy, cy + 1):
                 for px, py in grid.get((gx, gy), ()):
@@ -178,7 +201,7 @@ def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
             y -= step
             moves += 1
         last[(x, y0)] = (y, moves)
-        grid.setdefault((int(np.floor(x / cell)), int(np.floor(y / cell))), []).append((x, y))
+        grid.setdefault((math.floor(x / cell), math.floor(y / cell)), []).append((x, y))
         out.append(y)
     return out
 
@@ -336,12 +359,41 @@ def draw_hold_markers(
     redrawn on every change, and stroking as many antialiased polygons costs ten times as
     much. The selected one is drawn over the others, larger.
     """
-    font = QFont(canvas.font())
+    doc = canvas.doc
+    paint_markers(
+        painter,
+        markers,
+        selected,
+        doc._tolerance(),
+        doc.hold_weight,
+        marker_font(canvas.font()),
+        diamond_image,
+        label_image,
+    )
+
+
+def marker_font(base: QFont) -> QFont:
+    """The font of the markers' labels: the canvas's, smaller and bold."""
+    font = QFont(base)
     font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
     font.setBold(True)
+    return font
+
+
+def paint_markers(
+    painter: QPainter,
+    markers: list[HoldMarker],
+    selected: float | None,
+    tolerance: float,
+    weight_of,
+    font: QFont,
+    stamp,
+    label_of,
+) -> None:
+    """`draw_hold_markers` with what it reads given: ``weight_of(source)`` a hold's weight,
+    ``stamp(fill, outline, radius, pen, ratio)`` and ``label_of(text, colour, font, ratio)``
+    the images drawn (pixmaps on the GUI thread, images off it)."""
     painter.setFont(font)
-    doc = canvas.doc
-    tolerance = doc._tolerance()
     ratio = painter.device().devicePixelRatioF()
     chosen: HoldMarker | None = None
     for m in markers:
@@ -350,14 +402,12 @@ def draw_hold_markers(
             continue
         colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
         solid = m.frames > 0
-        image = diamond_image(
-            colour if solid else WHITE, WHITE if solid else colour, MARKER_SIZE, 2, ratio
-        )
+        image = stamp(colour if solid else WHITE, WHITE if solid else colour, MARKER_SIZE, 2, ratio)
         draw_centred(painter, image, m.at)
     if chosen is not None:
         colour = INSERTED_COLOUR if chosen.inserted is not None else HOLD_COLOUR
         solid = chosen.frames > 0
-        image = diamond_image(
+        image = stamp(
             colour if solid else WHITE, INK_COLOUR if solid else colour, MARKER_SIZE + 2, 2, ratio
         )
         draw_centred(painter, image, chosen.at)
@@ -367,12 +417,135 @@ def draw_hold_markers(
         colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
         label = f"×{m.frames}"
         if m.inserted is None:
-            weight = doc.hold_weight(m.hold.source)
+            weight = weight_of(m.hold.source)
             if weight != 1.0:
                 label += f"  w{weight:.1f}"
-        image = _label_image(label, colour, font, ratio)
-        painter.drawPixmap(QPointF(m.at.x() + MARKER_SIZE + 2, m.at.y() - 10), image)
+        image = label_of(label, colour, font, ratio)
+        draw_at(painter, image, m.at.x() + MARKER_SIZE + 2, m.at.y() - 10)
     painter.setBrush(Qt.BrushStyle.NoBrush)
+
+
+#: `marker_stamps` made so far, by pixel ratio (read off the GUI thread, never changed there).
+_stamp_images: dict[float, dict[tuple, QImage]] = {}
+
+
+def marker_stamps(ratio: float) -> dict[tuple, QImage]:
+    """Every diamond `paint_markers` draws at pixel ratio ``ratio``, as images (made on the GUI
+    thread, drawn off it), by the arguments of `diamond_image`."""
+    known = _stamp_images.get(ratio)
+    if known is not None:
+        return known
+    out: dict[tuple, QImage] = {}
+    for colour in (HOLD_COLOUR, INSERTED_COLOUR):
+        for fill, outline, radius in (
+            (colour, WHITE, MARKER_SIZE),
+            (WHITE, colour, MARKER_SIZE),
+            (colour, INK_COLOUR, MARKER_SIZE + 2),
+            (WHITE, colour, MARKER_SIZE + 2),
+        ):
+            key = (fill.rgba(), outline.rgba(), radius, 2, ratio)
+            out[key] = diamond_image(fill, outline, radius, 2, ratio).toImage()
+    _stamp_images[ratio] = out  # whole before any job reads it
+    return out
+
+
+def render_marker_layers(
+    width: int,
+    height: int,
+    ratio: float,
+    ticks: tuple[LineSegments, QPen, bool] | None,
+    markers: list[HoldMarker],
+    selected: float | None,
+    tolerance: float,
+    weights: tuple[tuple[float, float], ...],
+    font: QFont,
+    stamps: dict[tuple, QImage],
+    label_of=None,
+) -> tuple[QImage, QImage]:
+    """The result's ticks (with their pen, antialiased or not) and the markers' leaders drawn
+    on one transparent image of ``width`` × ``height`` widget px, the markers on another:
+    what the canvas draws of a result under and over its sprites. Made off the GUI thread
+    (images only, no pixmap: ``label_of`` None) with a result that lands from there: at
+    100,000 samples drawing 4,600 markers took 35 ms of the GUI thread; on the GUI thread
+    (``label_of``: `label_image`) for the frames of a playback."""
+
+    def weight_of(source: float) -> float:
+        for s, w in weights:
+            if abs(s - source) <= tolerance:
+                return float(w)
+        return 1.0
+
+    def stamp(fill, outline, radius, pen, r):
+        return stamps[(fill.rgba(), outline.rgba(), radius, pen, r)]
+
+    layers = []
+    for _ in range(2):
+        image = QImage(
+            max(1, round(width * ratio)),
+            max(1, round(height * ratio)),
+            QImage.Format.Format_ARGB32_Premultiplied,
+        )
+        image.setDevicePixelRatio(ratio)
+        image.fill(0)
+        layers.append(image)
+    painter = QPainter(layers[0])
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    if ticks is not None:
+        segments, pen, smooth = ticks
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, smooth)
+        painter.setPen(pen)
+        segments.draw(painter)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    draw_hold_leaders(painter, markers)
+    painter.end()
+    painter = QPainter(layers[1])
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    labels = _worker_label if label_of is None else label_of
+    paint_markers(painter, markers, selected, tolerance, weight_of, font, stamp, labels)
+    painter.end()
+    return layers[0], layers[1]
+
+
+#: Labels drawn off the GUI thread (by the one thread that runs a change's method), as images.
+_worker_labels: dict[tuple, QImage] = {}
+
+
+def _worker_label(text: str, colour: QColor, font: QFont, ratio: float) -> QImage:
+    key = (text, colour.rgba(), font.key(), ratio)
+    image = _worker_labels.get(key)
+    if image is None:
+        if len(_worker_labels) > 512:
+            _worker_labels.clear()
+        image = QImage(
+            round(92 * ratio), round(20 * ratio), QImage.Format.Format_ARGB32_Premultiplied
+        )
+        image.setDevicePixelRatio(ratio)
+        image.fill(0)
+        _paint_label(image, text, colour, font)
+        _worker_labels[key] = image
+    return image
+
+
+def _paint_label(device, text: str, colour: QColor, font: QFont) -> None:
+    """A hold's label, in ``colour`` with a white halo that keeps it readable on ink."""
+    p = QPainter(device)
+    p.setRenderHint(QPainter.RenderHint.Antialiasing)
+    p.setFont(font)
+    box = QRectF(1, 1, 90, 18)
+    p.setPen(WHITE)
+    for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+        p.drawText(box.translated(dx, dy), Qt.AlignmentFlag.AlignVCenter, text)
+    p.setPen(colour)
+    p.drawText(box, Qt.AlignmentFlag.AlignVCenter, text)
+    p.end()
+
+
+def draw_at(painter: QPainter, image, x: float, y: float) -> None:
+    """Draw a pixmap or an image with its top left corner at (x, y) px."""
+    if isinstance(image, QImage):
+        painter.drawImage(QPointF(x, y), image)
+    else:
+        painter.drawPixmap(QPointF(x, y), image)
 
 
 #: Diamonds drawn so far, by look and pixel ratio.
@@ -407,17 +580,17 @@ def stamp_size(radius: float, pen: float) -> int:
     return 2 * int(np.ceil(radius + pen)) + 2
 
 
-def draw_centred(painter: QPainter, image: QPixmap, at: QPointF) -> None:
+def draw_centred(painter: QPainter, image: QPixmap | QImage, at: QPointF) -> None:
     """Draw ``image`` (a stamp) centred on ``at`` (px)."""
     half = image.width() / image.devicePixelRatio() / 2
-    painter.drawPixmap(QPointF(at.x() - half, at.y() - half), image)
+    draw_at(painter, image, at.x() - half, at.y() - half)
 
 
 #: Hold labels drawn so far, by text, colour, font and pixel ratio (a drag repaints them often).
 _label_images: dict[tuple, QPixmap] = {}
 
 
-def _label_image(text: str, colour: QColor, font: QFont, ratio: float) -> QPixmap:
+def label_image(text: str, colour: QColor, font: QFont, ratio: float) -> QPixmap:
     """A hold's label, in ``colour`` with a white halo that keeps it readable on ink; drawn
     once (five text draws each) and then reused."""
     key = (text, colour.rgba(), font.key(), ratio)
@@ -428,16 +601,7 @@ def _label_image(text: str, colour: QColor, font: QFont, ratio: float) -> QPixma
         image = QPixmap(round(92 * ratio), round(20 * ratio))
         image.setDevicePixelRatio(ratio)
         image.fill(Qt.GlobalColor.transparent)
-        p = QPainter(image)
-        p.setRenderHint(QPainter.RenderHint.Antialiasing)
-        p.setFont(font)
-        box = QRectF(1, 1, 90, 18)
-        p.setPen(WHITE)
-        for dx, dy in ((-1, 0), (1, 0), (0, -1), (0, 1)):
-            p.drawText(box.translated(dx, dy), Qt.AlignmentFlag.AlignVCenter, text)
-        p.setPen(colour)
-        p.drawText(box, Qt.AlignmentFlag.AlignVCenter, text)
-        p.end()
+        _paint_label(image, text, colour, font)
         _label_images[key] = image
     return image
 
