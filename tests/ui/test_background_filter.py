@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 import json
+import threading
 
 import numpy as np
 import pytest
 
+from holdframe.core.cancel import Cancelled
 from holdframe.core.methods import fresh_work, run_method
 from holdframe.core.timed_path import only_track
 from holdframe.resources import asset
@@ -110,3 +112,34 @@ def test_a_run_under_way_never_shows_on_another_document_or_method(walk, qtbot):
     stroke = doc.result
     settle(doc)
     assert doc.result is stroke and doc.result.original is doc.original
+
+
+def test_a_change_superseded_while_filtering_stops_inside_its_method(walk, qtbot, monkeypatch):
+    import holdframe.ui.document as document
+
+    doc, panel = walk.doc, walk.panel
+    real = document.run_base
+    entered, superseded = threading.Event(), threading.Event()
+    stopped = []
+
+    def run_base(track):
+        if track.values["passes"] == 3:
+            entered.set()
+            superseded.wait(30)  # held until the newer change has come
+        try:
+            return real(track)
+        except Cancelled:
+            stopped.append(track.values["passes"])
+            raise
+
+    monkeypatch.setattr(document, "run_base", run_base)
+    shown = []
+    doc.resultChanged.connect(lambda: shown.append(doc.result.params["passes"]))
+    panel.passes.setValue(3)
+    qtbot.waitUntil(entered.is_set, timeout=30_000)  # its method has started
+    panel.passes.setValue(5)
+    superseded.set()
+    qtbot.waitUntil(lambda: not doc.filtering, timeout=30_000)
+    settle(doc)
+    assert stopped == [3]  # stopped at its filter's first step, not run to its end
+    assert shown == [5]

@@ -25,6 +25,7 @@ from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
 from holdframe.core.bilateral import FilterParams
+from holdframe.core.cancel import Cancelled, stoppable
 from holdframe.core.deform import Deformation, Pose
 from holdframe.core.errors import HoldframeError
 from holdframe.core.methods import (
@@ -893,8 +894,12 @@ class Document(QObject):
 
         def work(cancelled) -> tuple[MethodResult, TrackResult, HoldTable, Any, dict] | None:
             # the timing edits too (a pass over every sample): the GUI thread only shows it
-            base = run_base(track)
-            if cancelled():  # superseded: the newer change starts sooner
+            try:  # superseded, it stops between the filter's steps: the newer change starts sooner
+                with stoppable(cancelled):
+                    base = run_base(track)
+            except Cancelled:
+                return None
+            if cancelled():
                 return None
             evaluated = apply_edits(track, base, chart_fps)
             table = hold_table(evaluated.holds, traj, tolerance, chart_fps)
