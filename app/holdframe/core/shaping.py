@@ -811,6 +811,7 @@ def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) ->
     m = len(grid) - 1
     if m < 2 or shape.idle:
         return warp
+    checkpoint()
     h = float(grid[1] - grid[0])
     calm = np.diff(np.interp(warp, src.t, src.calm)) / h
     raw = np.diff(np.interp(warp, src.arc_t, src.arc)) / h
