@@ -143,3 +143,16 @@ def test_a_change_superseded_while_filtering_stops_inside_its_method(walk, qtbot
     settle(doc)
     assert stopped == [3]  # stopped at its filter's first step, not run to its end
     assert shown == [5]
+
+
+def test_returning_to_the_shown_value_while_filtering_shows_its_result_again_at_once(walk):
+    doc, panel = walk.doc, walk.panel
+    shown, applied = doc.result, doc.edits_applied
+    panel.passes.setValue(4)  # filters in the background …
+    assert doc.filtering
+    panel.passes.setValue(1)  # … and the hand comes back to the value shown
+    assert not doc.filtering
+    # nothing to compute: the result shown is that of the method's result and edits kept
+    assert doc.edits_applied == applied
+    np.testing.assert_array_equal(doc.result.source_t, shown.source_t)
+    assert doc.result is shown and doc.track.values["passes"] == 1

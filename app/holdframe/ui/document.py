@@ -198,6 +198,11 @@ class SetSceneCommand(QUndoCommand):
         self._doc._apply_scene(*self._old)
 
 
+def _same_inputs(a: tuple, b: tuple) -> bool:
+    """Whether two (objects …, number) keys name the same objects (by identity) and number."""
+    return all(x is y for x, y in zip(a[:-1], b[:-1], strict=True)) and a[-1] == b[-1]
+
+
 class Document(QObject):
     """The open scene, its current track's result and figures, the playhead and the file.
 
@@ -263,6 +268,10 @@ class Document(QObject):
         #: what those jobs made, for the result they were made for: (result, {name: data})
         self._view_data: tuple[MethodResult, dict[str, Any]] | None = None
         self._hold_table: tuple[tuple, HoldTable] | None = None
+        #: the timing edits last applied: (base result, edits, motion, chart rate), TrackResult
+        self._edited: tuple[tuple, TrackResult] | None = None
+        #: how often the timing edits were applied on the GUI thread (tests)
+        self.edits_applied = 0
         #: the tracks' spans on the scene timeline with what they were found from (`_spans`)
         self._span_cache: tuple | None = None
         #: how often the spans were found (tests: once per scene or result, not per paint)
@@ -997,8 +1006,21 @@ class Document(QObject):
     def _show_base_result(self, evaluated: TrackResult | None = None) -> None:
         """The method's result with the timing edits applied (``evaluated``, when they were
         applied already) becomes the shown result."""
+        track, base = self.track, self._base_result
+        key = (base, track.timing, track.motion, self.chart_fps)
         if evaluated is None:
-            evaluated = apply_edits(self.track, self._base_result, self.chart_fps)
+            known = self._edited
+            if known is not None and _same_inputs(known[0], key):
+                # the same method result and edits (a drag back to a value shown last, an
+                # undo of a look change): its timed result again, with this track
+                was = known[1]
+                evaluated = TrackResult(
+                    track, base, was.result, was.holds, was.extremes, was.chart_fps
+                )
+            else:
+                evaluated = apply_edits(track, base, self.chart_fps)
+                self.edits_applied += 1
+        self._edited = (key, evaluated)
         self.result, self.holds = evaluated.result, evaluated.holds
         if self.method == ABF:
             self.scheduler.prepare_ahead(self.original, self.params)
