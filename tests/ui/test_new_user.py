@@ -169,6 +169,11 @@ def cut_off(window) -> list[str]:
                 if rect.isEmpty():
                     break  # all of it below the fold: scrolled to
             a = a.parentWidget()
+    clock = window.transport.time_label
+    if clock.isVisibleTo(window) and (
+        clock.fontMetrics().horizontalAdvance(clock.text()) > clock.contentsRect().width()
+    ):
+        found.append(f"the player's time {clock.text()!r} is cut off")
     length = window.timing_panel.length
     if length.isVisibleTo(window):
         text_width = length.fontMetrics().horizontalAdvance(length.text())

@@ -89,9 +89,13 @@ class TransportBar(QWidget):
         frame = round((seconds - start) * fps)
         last = round((end - start) * fps)
         self.timeline.set_frames(last)
-        self.time_label.setText(
-            f"{seconds - start:5.2f} / {end - start:.2f} s  ·  f{frame} / {last}"
-        )
+        text = f"{seconds - start:5.2f} / {end - start:.2f} s  ·  f{frame} / {last}"
+        self.time_label.setText(text)
+        # never narrower than its text (a row squeezed by a wider panel beside it clipped the
+        # first digit); the timeline gives up the width
+        need = self.time_label.fontMetrics().horizontalAdvance(text) + 6
+        if need > self.time_label.minimumWidth():
+            self.time_label.setMinimumWidth(need)
         self.setEnabled(end > start)
 
     def _show_playing(self, playing: bool) -> None:
