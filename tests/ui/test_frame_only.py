@@ -54,6 +54,14 @@ def test_a_small_changes_figures_are_measured_off_the_gui_thread_and_the_latest_
     )
 
 
+def _sigma_changes(window, view) -> None:
+    """Three σs changes, each settled and ``view`` painted after it."""
+    for value in (160, 200, 240):
+        window.panel.sigma_s.spin.setValue(value)
+        settle(window.doc)
+        view.repaint()
+
+
 def _scene_of(window, tracks: int = 4) -> None:
     t = np.arange(0.0, 4.0, 1 / 120)
     scene = Scene(
@@ -81,10 +89,7 @@ def test_other_tracks_sprites_are_drawn_once_while_only_the_current_track_change
     for _ in range(2):  # a paint at the new playhead, and one more that keeps its drawing
         canvas.repaint()
     drawn = canvas.other_sprite_draws
-    for value in (160, 200, 240):
-        window.panel.sigma_s.spin.setValue(value)
-        settle(doc)
-        canvas.repaint()
+    _sigma_changes(window, canvas)
     assert canvas.other_sprite_draws == drawn  # the current track's changes: reused
     other = doc.scene.tracks[0]
     doc.set_track_offset(other.id, 0.5)  # another track changed: drawn again
@@ -251,10 +256,7 @@ def test_a_change_redraws_only_the_spacing_charts_result_row(window, qtbot):
     chart = window.findChild(TimingChart)
     chart.repaint()
     drawn = chart.drawn_layer_draws
-    for value in (160, 200, 240):
-        window.panel.sigma_s.spin.setValue(value)
-        settle(doc)
-        chart.repaint()
+    _sigma_changes(window, chart)
     assert chart.drawn_layer_draws == drawn
     doc.set_chart_fps(12)  # the drawing's row has other frames now: drawn again
     settle(doc)
