@@ -492,6 +492,17 @@ def segment_max(values: FloatArray, label: IntArray) -> FloatArray:
     return out
 
 
+def _still_open(
+    keep: NDArray[np.bool_], active: IntArray, sub: IntArray, *rows: NDArray
+) -> tuple[NDArray, ...]:
+    """The labels of ``active`` that ``keep`` marks (a solver's moves not solved yet), the
+    labels ``sub`` of their rows renumbered among them, and each array of ``rows`` (one value
+    per row) cut to their rows."""
+    renumber = np.cumsum(keep) - 1
+    row_keep = keep[sub]
+    return (active[keep], renumber[sub[row_keep]], *(r[row_keep] for r in rows))
+
+
 def _steps_to_fit(weight: FloatArray, label: IntArray, lengths: FloatArray) -> FloatArray:
     """New durations (in grid steps) of unit intervals, 1 / (1 + κ · weight) with κ per label
     such that each label's durations add up to ``lengths``: a label of zero weights (a hold)
@@ -536,11 +547,7 @@ def _steps_to_fit(weight: FloatArray, label: IntArray, lengths: FloatArray) -> F
         kappa[active] = np.where(done, k, nxt)
         if np.all(done):
             break
-        keep = ~done
-        renumber = np.cumsum(keep) - 1
-        row_keep = keep[sub]
-        sub, w = renumber[sub[row_keep]], w[row_keep]
-        active = active[keep]
+        active, sub, w = _still_open(~done, active, sub, w)
     fitted = 1.0 / (1.0 + kappa[label] * weight)
     total = np.bincount(label, weights=fitted, minlength=count)
     fitted *= np.divide(lengths, total, out=np.ones(count), where=total > 0)[label]
@@ -646,11 +653,7 @@ def _clamped(
         log_c[active] = np.where(done, log_c[active], nxt)
         if np.all(done):
             break
-        keep = ~done
-        new_index = np.cumsum(keep) - 1
-        row_keep = keep[sub]
-        rows, sub = rows[row_keep], new_index[sub[row_keep]]
-        active = active[keep]
+        active, sub, rows = _still_open(~done, active, sub, rows)
     out = np.clip(values * np.exp2(log_c)[label], lo, hi)
     total = np.bincount(label, weights=out, minlength=count)
     return out * np.divide(want, total, out=np.ones(count), where=total > 0)[label]
@@ -740,10 +743,7 @@ def _solve_scale(
             break
         step = np.divide(gap, slope, out=np.zeros(len(active)), where=short)
         k[active] += np.maximum(step, 0.0)
-        renumber = np.cumsum(short) - 1
-        row_keep = short[sub]
-        rows, sub = rows[row_keep], renumber[sub[row_keep]]
-        active = active[short]
+        active, sub, rows = _still_open(short, active, sub, rows)
     else:
         k[active] = _solve_exactly(speed[rows], cap[rows], sub, want[active], gain[rows])
     return 1.0 + k if uniform else k
