@@ -524,11 +524,7 @@ def _steps_to_fit(weight: FloatArray, label: IntArray, lengths: FloatArray) -> F
     rows = heavy[label]
     # only the labels not yet solved are worked on (a solved one left in would be bisected
     # away from its root: its error 0 counts as "too short")
-    active = np.flatnonzero(heavy)
-    index = np.full(count, -1)
-    index[active] = np.arange(len(active))
-    where = np.flatnonzero(rows)
-    sub, w = index[label[where]], weight[where]
+    active, sub, w = _still_open(heavy, np.arange(count), label, weight)
     for _ in range(40):
         k = kappa[active]
         denom = 1.0 + k[sub] * w
@@ -628,11 +624,8 @@ def _clamped(
     bottom = np.bincount(label, weights=lo, minlength=count)
     log_c[want >= top] = 60.0
     log_c[want <= bottom] = -60.0
-    active = np.flatnonzero((want < top) & (want > bottom))
-    index = np.full(count, -1)
-    index[active] = np.arange(len(active))
-    rows = np.flatnonzero(index[label] >= 0)
-    sub = index[label[rows]]
+    open_ = (want < top) & (want > bottom)
+    active, sub, rows = _still_open(open_, np.arange(count), label, np.arange(len(values)))
     for _ in range(CLAMP_STEPS if len(active) else 0):
         c = np.exp2(log_c[active])
         scaled = values[rows] * c[sub]
