@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import time
 import tracemalloc
 from dataclasses import replace
 
@@ -25,6 +24,7 @@ import numpy as np
 
 from holdframe.core.bilateral import FilterParams, retime
 from holdframe.core.trajectory import Trajectory
+from measure import best_of
 
 RATE = 120.0
 SIGMA_S = 0.2
@@ -63,15 +63,6 @@ def python_loop_warp(traj: Trajectory, sigma_s: float, sigma_v: float) -> list[f
             den += w
         out.append(num / den)
     return out
-
-
-def best_of(fn, repeats: int) -> float:
-    best = math.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def peak_memory(fn) -> int:

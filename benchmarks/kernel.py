@@ -24,11 +24,9 @@ from __future__ import annotations
 import argparse
 import ctypes
 import json
-import math
 import shutil
 import subprocess
 import tempfile
-import time
 from pathlib import Path
 
 import numpy as np
@@ -36,6 +34,7 @@ import numpy as np
 from holdframe.core import bilateral
 from holdframe.core.padding import mirror_pad
 from holdframe.core.pair_cache import PairDistances
+from measure import best_of
 
 RATE = 120.0
 SIGMA_S = 0.2
@@ -130,15 +129,6 @@ def capture_poses(n: int, dim: int, seed: int = 0) -> np.ndarray:
     freq = rng.uniform(0.3, 3.0, dim)
     walk = np.where(np.arange(dim) % 3 == 0, 120.0 * t[:, None], 0.0)
     return 10 * np.sin(np.outer(t, freq) + phase) + walk + rng.uniform(-50, 150, dim)
-
-
-def best_of(fn, repeat: int) -> float:
-    best = math.inf
-    for _ in range(repeat):
-        start = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def main() -> None:
