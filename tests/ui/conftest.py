@@ -16,17 +16,21 @@ def qapp_cls():
 
 
 @pytest.fixture
-def window(qtbot, tmp_path, monkeypatch):
-    # dialogs must never block a test: fail loudly if one is opened unexpectedly
+def no_dialogs(monkeypatch):
+    """Dialogs must never block a test: one opened unexpectedly fails it loudly."""
     from PySide6.QtWidgets import QMessageBox
-
-    from holdframe.ui.main_window import MainWindow
 
     def unexpected(*args, **kwargs):
         raise AssertionError(f"unexpected dialog: {args[1:3]}")
 
     monkeypatch.setattr(QMessageBox, "question", unexpected)
     monkeypatch.setattr(QMessageBox, "warning", unexpected)
+
+
+@pytest.fixture
+def window(qtbot, tmp_path, no_dialogs):
+    from holdframe.ui.main_window import MainWindow
+
     w = MainWindow(data_dir=tmp_path / "data")
     w.show()
     qtbot.waitExposed(w)

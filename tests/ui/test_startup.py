@@ -10,18 +10,12 @@ import sys
 
 import pytest
 import shiboken6
-from PySide6.QtWidgets import QMessageBox
 
 from holdframe.ui.app import EDITOR_SIZE, TITLE, Startup, StartWindow
 
 
 @pytest.fixture
-def startup(qtbot, tmp_path, monkeypatch):
-    def unexpected(*args, **kwargs):
-        raise AssertionError(f"unexpected dialog: {args[1:3]}")
-
-    monkeypatch.setattr(QMessageBox, "question", unexpected)
-    monkeypatch.setattr(QMessageBox, "warning", unexpected)
+def startup(qtbot, tmp_path, no_dialogs):
     made: list[Startup] = []
 
     def make(file=None) -> Startup:
