@@ -287,7 +287,8 @@ class Document(QObject):
         self.edit_serial = 0
         #: each track's deformation with what it was computed from (`deformation`)
         self._deforms: dict[str, tuple[tuple, Deformation]] = {}
-        self.undo_stack.cleanChanged.connect(lambda _clean: self.fileChanged.emit())
+        # (signal to signal: Qt drops the link when either side goes, a lambda would outlive it)
+        self.undo_stack.cleanChanged.connect(self.fileChanged)
 
     @property
     def filter_job(self) -> LatestJob:
