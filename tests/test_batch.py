@@ -16,6 +16,7 @@ import holdframe
 from holdframe.cli import main
 from holdframe.resources import asset
 from tests.io.conftest import _absent
+from tests.same_bytes import assert_same_bytes
 from tests.test_cli import run
 
 MOCAP = sorted(Path(asset("examples/mocap")).glob("*.bvh"))
@@ -62,7 +63,7 @@ def _assert_like_retime(library, out, tmp_path, *options) -> None:
         ref = tmp_path / "ref" / rel
         ref.parent.mkdir(parents=True, exist_ok=True)
         assert main(["retime", source, "-o", str(ref), *options]) == 0
-        assert (out / rel).read_bytes() == ref.read_bytes(), rel
+        assert_same_bytes(out / rel, ref, rel)
 
 
 def test_batch_retimes_each_file_exactly_as_retime_does(library, tmp_path, capsys):
@@ -251,7 +252,7 @@ def test_batch_on_a_dask_cluster_equals_the_local_run(dask_cluster, library, tmp
     )
     for rel in files:
         if (local / rel).is_file():
-            assert (local / rel).read_bytes() == (remote / rel).read_bytes(), rel
+            assert_same_bytes(local / rel, remote / rel, rel)
     a, b = _summary(local), _summary(remote)
     assert b["scheduler"] == dask_cluster.scheduler_address and b["workers"] == 2
     assert a["counts"] == b["counts"] == {"retimed": 3, "kept": 0, "failed": 1}

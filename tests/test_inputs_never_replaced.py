@@ -12,6 +12,7 @@ from holdframe.cli import main
 from holdframe.resources import asset
 from holdframe.scene.file import read_scene
 from holdframe.sources.bvh import load_bvh
+from tests.same_bytes import assert_same_bytes
 from tests.test_reliability import assert_one_line_error, cli
 
 STROKE = asset("examples/stroke.json")
@@ -39,7 +40,7 @@ def test_retime_never_writes_over_its_input(tmp_path, source, how, fmt):
     before = original.read_bytes()
     status, err = cli("retime", original, "-o", out, *(["--format", fmt] if fmt else []))
     assert_one_line_error(status, err, "replace the input")
-    assert original.read_bytes() == before
+    assert_same_bytes(original, before, original)
 
 
 def test_a_symlink_given_as_input_is_seen_as_its_target(tmp_path):
@@ -48,7 +49,7 @@ def test_a_symlink_given_as_input_is_seen_as_its_target(tmp_path):
     link.symlink_to(original)
     status, err = cli("retime", link, "-o", original, "--format", "json")
     assert_one_line_error(status, err, "replace the input")
-    assert original.read_bytes() == HOP.read_bytes()
+    assert_same_bytes(original, HOP, original)
 
 
 @pytest.mark.parametrize("source", [STROKE, HOP], ids=["timed path", "capture"])
@@ -64,7 +65,7 @@ def test_stdin_redirected_from_the_output_is_refused(tmp_path, source):
             timeout=120,
         )
     assert_one_line_error(proc.returncode, proc.stderr, "standard input")
-    assert original.read_bytes() == before
+    assert_same_bytes(original, before, original)
 
 
 @pytest.mark.parametrize("source", [WAVE, HOP], ids=["timed path", "capture"])
@@ -73,7 +74,7 @@ def test_compare_never_writes_its_report_over_the_motion(tmp_path, source):
     before = original.read_bytes()
     status, err = cli("compare", original, "-o", original)
     assert_one_line_error(status, err, "replace the input")
-    assert original.read_bytes() == before
+    assert_same_bytes(original, before, original)
 
 
 def test_a_json_written_from_a_capture_keeps_the_capture(tmp_path):

@@ -18,6 +18,7 @@ from holdframe.core.path_edit import arc_lengths, closest_on_path, point_at
 from holdframe.core.timed_path import timed_path_json, write_json_atomic
 from holdframe.core.trajectory import Trajectory
 from holdframe.resources import asset
+from tests.same_bytes import assert_same_bytes
 from tests.test_cli import run
 
 SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
@@ -204,7 +205,7 @@ def test_perform_cli_never_writes_over_its_take(files, capsys):
             "perform", tmp / "path.json", "--timing", tmp / "take.json", "-o", tmp / "take.json"
         )
     assert "would replace the input" in capsys.readouterr().err
-    assert (tmp / "take.json").read_bytes() == before
+    assert_same_bytes(tmp / "take.json", before, "take.json")
 
 
 def test_perform_through_the_installed_command(files):

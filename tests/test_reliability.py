@@ -20,6 +20,7 @@ from holdframe.core import limits
 from holdframe.core.timed_path import load_timed_path, remove_stale_temporaries
 from holdframe.resources import asset
 from holdframe.sources.bvh import load_bvh
+from tests.same_bytes import assert_same_bytes
 
 STROKE = asset("examples/stroke.json")
 HOP = asset("examples/mocap/cmu_131_03_start_hop_stop.bvh")
@@ -216,7 +217,7 @@ def test_bvh_in_equal_to_out_keeps_the_capture(tmp_path):
         for options in ([], ["--format", "json"], ["--format", "csv"]):
             status, err = cli("retime", capture, "-o", out, *options)
             assert_one_line_error(status, err, "replace the input")
-    assert capture.read_bytes() == HOP.read_bytes()
+    assert_same_bytes(capture, HOP, capture)
     json_out = tmp_path / "hop.json"
     assert cli("retime", capture, "-o", json_out) == (0, "")
 

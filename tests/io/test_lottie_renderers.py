@@ -18,6 +18,7 @@ import pytest
 
 from tests.io.conftest import CASES, PLAYERS, RATES, _absent
 from tests.io.pixels import CROP_JS, assert_draws_sprites, sprite, sprite_of_crop
+from tests.same_bytes import assert_same_bytes
 
 LOTTIE_CANVAS_JS = PLAYERS / "node_modules" / "lottie-web" / "build" / "player"
 LOTTIE_CANVAS_JS = LOTTIE_CANVAS_JS / "lottie_canvas.min.js"
@@ -91,7 +92,7 @@ def test_dotlottie_is_a_deterministic_zip_of_a_manifest_and_the_animation(tmp_pa
     a, b = tmp_path / "a.lottie", tmp_path / "b.lottie"
     assert main(["retime", str(src), "-o", str(a)]) == 0
     assert main(["retime", str(src), "-o", str(b), "--format", "dotlottie"]) == 0
-    assert a.read_bytes() == b.read_bytes()
+    assert_same_bytes(a, b, a)
     with zipfile.ZipFile(a) as zf:
         assert zf.testzip() is None
         assert zf.namelist() == ["manifest.json", "a/holdframe.json"]
