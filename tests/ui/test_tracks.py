@@ -7,12 +7,13 @@ import json
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QPointF, Qt
-from PySide6.QtGui import QImage, QWheelEvent
+from PySide6.QtGui import QColor, QImage, QWheelEvent
 from PySide6.QtWidgets import QApplication, QDialog
 
 from holdframe.core.timed_path import load_timed_path
 from holdframe.resources import asset
 from holdframe.ui import theme
+from holdframe.ui.canvas import PAPER_COLOUR
 from holdframe.ui.tracks_panel import LOCK, NAME, SHOW, SOLO, START, CopyTimingDialog
 from tests.ui.events import draw_stroke
 
@@ -178,6 +179,26 @@ def test_track_every_shown_track_is_drawn_at_its_time(window, qtbot):
     # hidden, it is not drawn
     doc.set_track_flag(other.id, "visible", False)
     assert doc.scene.track(other.id) not in canvas.other_tracks()
+
+
+def test_track_other_paths_follow_the_canvas_size(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    canvas = window.canvas
+    other = doc.scene.track(doc.tracks[0].id)
+    assert other in canvas.other_tracks()
+    canvas.grab()  # (drawn once at the first size: kept for the paints after)
+    window.resize(window.width() + 300, window.height() + 200)
+    QApplication.processEvents()
+    image = canvas.grab().toImage()
+    ratio = image.devicePixelRatio()
+    paper = QColor(PAPER_COLOUR)
+    points = other.motion.trajectory.points[5:-5:7]
+    on_path = 0
+    for x, y in points:
+        at = canvas.to_widget(float(x), float(y))
+        pixel = image.pixelColor(round(at.x() * ratio), round(at.y() * ratio))
+        on_path += not _near(pixel, paper, tolerance=12)
+    assert on_path >= 0.8 * len(points)
 
 
 def _near(pixel, colour, tolerance=60) -> bool:

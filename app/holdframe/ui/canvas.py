@@ -311,8 +311,9 @@ class MotionCanvas(QWidget):
         self.record_new_track = False
         #: the reference image, loaded once per file name
         self._background: tuple[str, QImage | None] | None = None
-        #: each other track's path, as a painter path, per track and motion (`_other_paths`)
-        self._paths: dict[str, tuple[object, QPainterPath]] = {}
+        #: each other track's path as a painter path, per track, with the motion and the view
+        #: (sheet rectangle, scale) it was made for (`_draw_other_paths`)
+        self._paths: dict[str, tuple[object, tuple, QPainterPath]] = {}
         doc.motionChanged.connect(self._motion_changed)
         doc.sceneChanged.connect(self.invalidate)
         doc.trackResultChanged.connect(self._track_result_changed)
@@ -1134,10 +1135,12 @@ class MotionCanvas(QWidget):
             painter.setPen(QPen(colour, 2.0, *PATH_PEN))
             known = self._paths.get(track.id)
             traj = track.motion.trajectory
-            if known is None or known[0] is not traj:
-                known = (traj, self._polyline(traj.points))
+            # (in the canvas's pixels: a new size or view moves it)
+            view = (self.sheet_rect(), self.scale())
+            if known is None or known[0] is not traj or known[1] != view:
+                known = (traj, view, self._polyline(traj.points))
                 self._paths[track.id] = known
-            painter.drawPath(known[1])
+            painter.drawPath(known[2])
 
     def other_sprite(self, track) -> tuple[FloatArray, float] | None:
         """Where another track's result sprite is at the playhead (its own time: the playhead
