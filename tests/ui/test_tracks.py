@@ -125,6 +125,23 @@ def test_track_panel_edits_are_each_one_undo_step(window, qtbot):
         ]
 
 
+@pytest.mark.parametrize("where", ["table", "canvas"])
+def test_track_f2_renames_the_current_track(window, qtbot, where):
+    doc = three_tracks(window, qtbot)
+    table = window.tracks_panel.table
+    if where == "table":
+        click_cell(qtbot, table, 1, NAME)
+    target = table if where == "table" else window.canvas
+    target.setFocus()
+    qtbot.keyClick(target, Qt.Key.Key_F2)  # (one shortcut owns it: two made it ambiguous)
+    editor = editor_of(table)
+    editor.selectAll()
+    qtbot.keyClicks(editor, "shadow")
+    qtbot.keyClick(editor, Qt.Key.Key_Return)
+    QApplication.processEvents()
+    assert doc.track.name == "shadow"
+
+
 def test_track_offset_typed_and_dragged_on_the_timeline(window, qtbot):
     doc = three_tracks(window, qtbot)
     table = window.tracks_panel.table

@@ -11,7 +11,6 @@ what the document holds.
 from __future__ import annotations
 
 from PySide6.QtCore import QSignalBlocker, Qt, Signal
-from PySide6.QtGui import QKeySequence, QShortcut
 from PySide6.QtWidgets import (
     QAbstractItemView,
     QDialog,
@@ -123,8 +122,6 @@ class TracksPanel(QWidget):
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.table)
         layout.addLayout(buttons)
-        rename = QShortcut(QKeySequence(Qt.Key.Key_F2), self.table)
-        rename.activated.connect(self.rename_current)
         doc.sceneChanged.connect(self.refresh)
         doc.currentTrackChanged.connect(self.refresh)
         self.refresh()
