@@ -2,6 +2,7 @@
 scene timeline, every track on the canvas, zoom and pan, the background, undo of every track
 edit, and saving and opening scenes."""
 
+import itertools
 import json
 
 import numpy as np
@@ -173,6 +174,30 @@ def test_track_offset_typed_and_dragged_on_the_timeline(window, qtbot):
     assert doc.time_range()[1] == pytest.approx(doc.track.motion.trajectory.end + moved)
     doc.undo_stack.undo()
     assert doc.scene.named("stroke").offset == 0.0
+
+
+def test_track_every_bar_is_in_view_and_draggable_at_the_editor_size(window, qtbot):
+    from holdframe.ui.app import EDITOR_SIZE
+
+    doc = three_tracks(window, qtbot)
+    qtbot.mouseClick(window.tracks_panel.add_button, Qt.MouseButton.LeftButton)
+    stroke(window, 400.0, 130_000)
+    window.resize(*EDITOR_SIZE)
+    QApplication.processEvents()
+    timeline = window.track_timeline
+    rows = timeline.rows()
+    assert len(rows) == 4
+    bars = [timeline.bar_rect(row) for row in range(len(rows))]
+    assert all(bar.bottom() <= timeline.height() and bar.height() >= 2 for bar in bars)
+    assert all(a.bottom() <= b.top() for a, b in itertools.pairwise(bars))
+    # the last row's bar takes a drag like any
+    name = rows[-1].name
+    start = bars[-1].center().toPoint()
+    qtbot.mousePress(timeline, Qt.MouseButton.LeftButton, pos=start)
+    for dx in range(10, 50, 10):
+        qtbot.mouseMove(timeline, start + QPoint(dx, 0))
+    qtbot.mouseRelease(timeline, Qt.MouseButton.LeftButton, pos=start + QPoint(40, 0))
+    assert doc.scene.named(name).offset > 0
 
 
 def test_track_every_shown_track_is_drawn_at_its_time(window, qtbot):

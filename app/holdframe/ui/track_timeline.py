@@ -21,9 +21,13 @@ from holdframe.ui.document import Document
 from holdframe.ui.lines import LineSegments
 from holdframe.ui.theme import qcolor
 
-#: Height of the ruler (frame ticks and seconds) and of one track's row, px.
+#: Height of the ruler (frame ticks and seconds) and of one track's row, px …
 RULER = 18
 ROW = 16
+#: … rows narrowing to this when there are more tracks than fit (every bar stays in view).
+MIN_ROW = 6
+#: Rows the timeline keeps room for however the window squeezes it.
+MIN_ROWS = 3
 #: Margin left and right of the time axis, px.
 MARGIN = 8
 #: Room a ruler label ("120 s") is given, px, and the steps (s) the labels may come at.
@@ -56,7 +60,12 @@ class TrackTimeline(QWidget):
         return QSize(400, RULER + ROW * 5 + 4)
 
     def minimumSizeHint(self) -> QSize:
-        return QSize(120, RULER + ROW + 4)
+        return QSize(120, RULER + ROW * MIN_ROWS + 4)
+
+    def row_height(self) -> float:
+        """Each track's row, px: `ROW`, or less when the tracks would not all fit."""
+        count = max(len(self.doc.tracks), 1)
+        return min(ROW, max(MIN_ROW, (self.height() - RULER - 4) / count))
 
     # -- geometry ----------------------------------------------------------------------------
     def axis(self) -> tuple[float, float]:
@@ -94,7 +103,9 @@ class TrackTimeline(QWidget):
     def bar_rect(self, row: int) -> QRectF:
         start, end = self.doc.track_span(self.rows()[row])
         x0, x1 = self.x_of(start), self.x_of(end)
-        return QRectF(x0, RULER + row * ROW + 2, max(x1 - x0, 3.0), ROW - 4)
+        height = self.row_height()
+        gap = min(4.0, height / 4)  # between rows
+        return QRectF(x0, RULER + row * height + gap / 2, max(x1 - x0, 3.0), height - gap)
 
     def track_at(self, pos: QPointF) -> str | None:
         for row in range(len(self.rows())):
@@ -216,6 +227,8 @@ class TrackTimeline(QWidget):
                 painter.setPen(QPen(qcolor(theme.INK), 1.5))
                 painter.drawRect(rect)
             self._draw_holds(painter, track, rect)
+            if rect.height() < painter.fontMetrics().height() - 4:
+                continue  # (too thin for its name: the tracks panel beside names it)
             painter.setPen(qcolor(theme.INK) if track.visible else qcolor(theme.HINT))
             label = track.name + (" (locked)" if track.locked else "")
             painter.drawText(rect.adjusted(4, 0, 0, 0), Qt.AlignmentFlag.AlignVCenter, label)
