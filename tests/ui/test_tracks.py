@@ -314,6 +314,16 @@ def test_track_canvas_zooms_pans_and_fits(window, qtbot):
         assert 0 <= c.x() <= canvas.width() and 0 <= c.y() <= canvas.height()
     span = corners[1] - corners[0]
     assert max(span.x() / canvas.width(), span.y() / canvas.height()) > 0.7
+    # the keys zoom in and out: Ctrl+= (no Shift needed), Ctrl++ and Ctrl+-
+    canvas.setFocus()
+    for key, modifiers, factor in (
+        (Qt.Key.Key_Equal, Qt.KeyboardModifier.ControlModifier, 1.25),
+        (Qt.Key.Key_Plus, Qt.KeyboardModifier.ControlModifier, 1.25),
+        (Qt.Key.Key_Minus, Qt.KeyboardModifier.ControlModifier, 0.8),
+    ):
+        zoom = canvas.zoom
+        qtbot.keyClick(canvas, key, modifiers)
+        assert canvas.zoom == pytest.approx(zoom * factor), key
 
 
 def test_track_background_is_drawn_saved_and_undone(window, qtbot, tmp_path):

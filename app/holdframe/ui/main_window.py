@@ -343,7 +343,11 @@ class MainWindow(QMainWindow):
 
         view = bar.addMenu("&View")
         c = self.canvas
-        self._action(view, "Zoom &In", lambda: c.zoom_at(1.25), QKeySequence.StandardKey.ZoomIn)
+        zoom_in = self._action(view, "Zoom &In", lambda: c.zoom_at(1.25))
+        # Ctrl++ needs Shift on most keyboards: Ctrl+= (the same key) zooms in too
+        zoom_in.setShortcuts(
+            [QKeySequence(QKeySequence.StandardKey.ZoomIn), QKeySequence("Ctrl+=")]
+        )
         self._action(view, "Zoom &Out", lambda: c.zoom_at(0.8), QKeySequence.StandardKey.ZoomOut)
         self._action(view, "&Fit", c.fit, "Ctrl+0")
         self._action(view, "T&racks", self.tracks_box.setVisible, "Ctrl+Shift+T", True, True)
