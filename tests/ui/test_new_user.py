@@ -169,6 +169,11 @@ def cut_off(window) -> list[str]:
                 if rect.isEmpty():
                     break  # all of it below the fold: scrolled to
             a = a.parentWidget()
+    for label in window.findChildren(QLabel):
+        if not (label.wordWrap() and label.isVisibleTo(window)):
+            continue
+        if label.height() < label.heightForWidth(label.width()):
+            found.append(f"QLabel {label.text()[:30]!r}: its lines are cut through")
     clock = window.transport.time_label
     if clock.isVisibleTo(window) and (
         clock.fontMetrics().horizontalAdvance(clock.text()) > clock.contentsRect().width()
@@ -194,6 +199,18 @@ def test_nothing_is_cut_off(window, qtbot, kind, size):
     assert window.canvas.width() >= 480 and window.canvas.height() >= 300
     result = window.panel.plots.getItem(0, 1)
     assert result.sceneBoundingRect().right() <= window.panel.plots.viewport().width() + 1
+
+
+def test_nothing_is_cut_off_with_the_takes_open(window, qtbot):
+    from holdframe.ui.app import EDITOR_SIZE
+
+    window.resize(*EDITOR_SIZE)
+    window.open_example("stroke")
+    settle(window.doc)
+    window.takes_action.setChecked(True)  # (it opens by itself at a second take)
+    for _ in range(5):  # (the dock's and then the scroll area's layout)
+        QApplication.processEvents()
+    assert cut_off(window) == []
 
 
 def test_the_panel_is_never_squeezed_past_its_controls(window, qtbot):

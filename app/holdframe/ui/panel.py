@@ -260,6 +260,21 @@ class FiguresView(QTextEdit):
             self.setFixedHeight(height)
 
 
+class WrappedLabel(QLabel):
+    """A word-wrapped label that keeps the height its lines need at its width: a form in a
+    scroll area gave it the height of a wider one, cutting its lines through the middle."""
+
+    def __init__(self, text: str) -> None:
+        super().__init__(text)
+        self.setWordWrap(True)
+
+    def resizeEvent(self, event) -> None:
+        super().resizeEvent(event)
+        need = self.heightForWidth(self.width())
+        if need > 0 and need != self.minimumHeight():
+            self.setMinimumHeight(need)
+
+
 class PlotGrid(pg.GraphicsLayoutWidget):
     """The panel's plots; counts its paints (benchmarks time a change until they are done)."""
 
@@ -428,8 +443,7 @@ class MethodControls(QWidget):
         form.setFieldGrowthPolicy(QFormLayout.FieldGrowthPolicy.AllNonFixedFieldsGrow)
         for p in self.spec.params:
             form.addRow(p.label, self._make(p, space))
-        note = QLabel(self.spec.description)
-        note.setWordWrap(True)
+        note = WrappedLabel(self.spec.description)
         note.setStyleSheet(f"color: {theme.MUTED};")
         form.addRow(note)
 
