@@ -253,6 +253,24 @@ def _near(pixel, colour, tolerance=60) -> bool:
     )
 
 
+def test_track_soloed_plays_and_exports_the_same_range(window, qtbot, tmp_path):
+    doc = three_tracks(window, qtbot)
+    short = doc.scene.named("stroke 3")
+    doc.set_track_offset(short.id, 0.25)
+    all_range = doc.time_range()
+    click_cell(qtbot, window.tracks_panel.table, 0, SOLO)  # "stroke 3" alone
+    assert [t.name for t in doc.shown_tracks()] == ["stroke 3"]
+    span = doc.track_span(doc.scene.named("stroke 3"))
+    assert doc.time_range() == pytest.approx(span) and span != pytest.approx(all_range)
+    seconds = span[1] - span[0]
+    assert f"/ {seconds:.2f} s" in window.transport.time_label.text()
+    # what an export of the scene covers: the same range
+    export = doc.export_data()
+    assert (export.start, export.end) == pytest.approx(span, abs=1e-9)
+    # the scene timeline still shows (and lets one drag) every track
+    assert window.track_timeline.axis() == pytest.approx(all_range)
+
+
 def test_track_copy_timing_to_others(window, qtbot, monkeypatch):
     doc = three_tracks(window, qtbot)
     source = doc.track

@@ -198,6 +198,14 @@ class SetSceneCommand(QUndoCommand):
         self._doc._apply_scene(*self._old)
 
 
+def _extent(spans) -> tuple[float, float]:
+    """The earliest start and latest end of (track, (start, end)) spans, s; (0, 0) for none."""
+    spans = list(spans)
+    if not spans:
+        return 0.0, 0.0
+    return min(a for _, (a, _) in spans), max(b for _, (_, b) in spans)
+
+
 def _same_inputs(a: tuple, b: tuple) -> bool:
     """Whether two (objects …, number) keys name the same objects (by identity) and number."""
     return all(x is y for x, y in zip(a[:-1], b[:-1], strict=True)) and a[-1] == b[-1]
@@ -387,9 +395,15 @@ class Document(QObject):
         return self.path.name if self.path else "Untitled"
 
     def time_range(self) -> tuple[float, float]:
-        """Start and end of the scene timeline, seconds ((0, 0) without a motion): from the
-        earliest track start to the latest end of a track's result (a timing edit may lengthen
-        a shot), offsets included."""
+        """Start and end of what plays, seconds ((0, 0) without a motion): from the earliest
+        start to the latest end of a shown track's result (a timing edit may lengthen a shot),
+        offsets included; the range an export of the scene covers. Of every track when none
+        is shown."""
+        return self._spans()[2]
+
+    def timeline_range(self) -> tuple[float, float]:
+        """`time_range` of every track, shown or not (the scene timeline, where each track's
+        bar is dragged), seconds."""
         return self._spans()[1]
 
     def track_span(self, track: Track) -> tuple[float, float]:
@@ -405,25 +419,24 @@ class Document(QObject):
         end = result.end if result is not None else traj.end
         return traj.start + track.offset, end + track.offset
 
-    def _spans(self) -> tuple[dict[str, tuple[Track, tuple[float, float]]], tuple[float, float]]:
-        """Every track's span and the scene's time range, found once per scene and results (a
-        timeline's paint and every playhead move ask for them, for every track)."""
+    def _spans(
+        self,
+    ) -> tuple[
+        dict[str, tuple[Track, tuple[float, float]]], tuple[float, float], tuple[float, float]
+    ]:
+        """Every track's span, and the time range of every track and of the shown ones, found
+        once per scene and results (a timeline's paint and every playhead move ask for them,
+        for every track)."""
         parts = (self.scene, self.result, *self._results.values())
         known = self._span_cache
         same = known is not None and len(known[0]) == len(parts)
         if not same or any(a is not b for a, b in zip(known[0], parts, strict=True)):
             self.span_computations += 1
             spans = {t.id: (t, self._span_of(t)) for t in self.scene.tracks}
-            if spans:
-                extent = (
-                    min(a for _, (a, _) in spans.values()),
-                    max(b for _, (_, b) in spans.values()),
-                )
-            else:
-                extent = (0.0, 0.0)
-            known = (parts, spans, extent)
+            shown = [spans[t.id] for t in self.shown_tracks()] or list(spans.values())
+            known = (parts, spans, _extent(spans.values()), _extent(shown))
             self._span_cache = known
-        return known[1], known[2]
+        return known[1], known[2], known[3]
 
     def local_time(self, seconds: float | None = None) -> float:
         """Scene time ``seconds`` (default: the playhead) in the current track's own time."""

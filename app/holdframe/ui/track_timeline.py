@@ -72,7 +72,7 @@ class TrackTimeline(QWidget):
         """The seconds shown, start and end (the scene's, frozen during a drag)."""
         if self._frozen is not None:
             return self._frozen
-        start, end = self.doc.time_range()
+        start, end = self.doc.timeline_range()
         return (start, end if end > start else start + 1.0)
 
     def x_of(self, seconds: float) -> float:
