@@ -295,6 +295,42 @@ def test_track_locked_is_not_recorded_over(window, qtbot):
     assert len(doc.tracks) == 2
 
 
+def test_track_locked_keeps_its_settings_and_timing(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    table = window.tracks_panel.table
+    click_cell(qtbot, table, 1, NAME)  # "stroke 2" current
+    click_cell(qtbot, table, 1, LOCK)
+    locked = doc.track
+    assert locked.locked and locked.name == "stroke 2"
+    panel, timing = window.panel, window.timing_panel
+    # its controls show its values but take no edit; the chart rate (the scene's) still does
+    assert not panel.pages.isEnabled() and not panel.method_box.isEnabled()
+    assert not timing.hold_group.isEnabled() and not timing.insert_group.isEnabled()
+    assert timing.chart_group.isEnabled()
+    # and the document refuses edits made another way (a script, a shortcut)
+    doc.set_params("sigma", sigma_s=0.4)
+    doc.set_hold_weight(float(doc.extremes[1]), 2.0)
+    source = doc.scene.named("stroke")
+    doc.copy_timing(source.id, [locked.id])
+    assert doc.scene.track(locked.id) == locked
+    # unlocked, it is edited again
+    click_cell(qtbot, table, 1, LOCK)
+    assert panel.pages.isEnabled() and timing.hold_group.isEnabled()
+    doc.set_params("sigma", sigma_s=0.4)
+    assert doc.track.settings["animation-bilateral"]["sigma_s"] == 0.4
+
+
+def test_timing_edits_are_disabled_on_an_empty_document(window, qtbot):
+    window.open_example("stroke")
+    timing = window.timing_panel
+    assert timing.insert_group.isEnabled() and timing.pins_group.isEnabled()
+    window.doc.undo_stack.setClean()  # (no prompt to save the example)
+    window.new_document()
+    assert window.doc.original is None
+    assert not timing.insert_group.isEnabled() and not timing.pins_group.isEnabled()
+    assert not timing.hold_group.isEnabled()
+
+
 def test_track_canvas_zooms_pans_and_fits(window, qtbot):
     window.open_example("stroke")
     canvas = window.canvas

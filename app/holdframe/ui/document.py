@@ -497,7 +497,18 @@ class Document(QObject):
         target = self.current_id if current is ... else current
         self.undo_stack.push(SetSceneCommand(self, scene, target, text, merge))
 
+    @property
+    def editable(self) -> bool:
+        """Whether the current track may be edited: there is one, and it is not locked."""
+        track = self.track
+        return track is not None and not track.locked
+
     def _push_track(self, track: Track, text: str, merge: str | None = None) -> None:
+        """Push the track changed (undoable); a locked track keeps what it has (its motion,
+        method, settings, look, takes and timing: a lock protects the layer, as in an
+        editor of layers)."""
+        if self.scene.track(track.id).locked:
+            return
         self._push(self.scene.with_track(track), text, merge)
 
     def set_motion(
@@ -628,9 +639,9 @@ class Document(QObject):
         source = self.scene.track(source_id)
         scene = self.scene
         for target_id in target_ids:
-            if target_id == source_id:
-                continue
             target = scene.track(target_id)
+            if target_id == source_id or target.locked:  # (a locked track keeps its own)
+                continue
             changed = replace(
                 target,
                 method=source.method,
@@ -675,7 +686,11 @@ class Document(QObject):
             return
         scene = replace(self.scene, chart_fps=fps)
         if track is not None and edits != track.timing:
-            scene = scene.with_track(replace(track, timing=edits))
+            if track.locked:  # (the chart rate is the scene's: it may change)
+                if fps == self.chart_fps:
+                    return
+            else:
+                scene = scene.with_track(replace(track, timing=edits))
         self._push(scene, text, merge)
 
     def set_chart_fps(self, fps: float) -> None:

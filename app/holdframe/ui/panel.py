@@ -624,6 +624,8 @@ class FilterPanel(QWidget):
         doc.figuresChanged.connect(self._show_figures)
         doc.lookChanged.connect(self._show_look)
         doc.motionChanged.connect(self._show_look)
+        doc.sceneChanged.connect(self._show_look)  # (a track locked or unlocked)
+        doc.currentTrackChanged.connect(self._show_look)
         self._show_params()
         self._show_look()
         self.refresh()
@@ -632,6 +634,7 @@ class FilterPanel(QWidget):
     # -- controls ------------------------------------------------------------------------------
     def _build_controls(self) -> QWidget:
         box = QGroupBox("Method")
+        self.controls_box = box
         outer = QVBoxLayout(box)
         self.method_box = QComboBox()
         self.method_box.setSizePolicy(QSizePolicy.Policy.Preferred, QSizePolicy.Policy.Fixed)
@@ -712,9 +715,16 @@ class FilterPanel(QWidget):
         self.doc.seal_edits()
 
     def _show_look(self) -> None:
-        """Show the current track's look (after an edit, an undo or a change of track)."""
+        """Show the current track's look, and whether its method, settings and look may be
+        edited (after an edit, an undo, a lock or a change of track)."""
         track = self.doc.track
-        self.look_box.setEnabled(track is not None and track.motion.spec.planar)
+        editable = self.doc.editable
+        self.look_box.setEnabled(editable and track.motion.spec.planar)
+        # a locked track's method and settings are shown, not edited
+        for part in (self.method_box, self.pages, self.rigid_box):
+            part.setEnabled(editable or track is None)
+        tip = "Locked: unlock the track in the tracks panel to edit it" if track else ""
+        self.controls_box.setToolTip(tip if track is not None and track.locked else "")
         look = track.look if track is not None else Look()
         self.orient.blockSignals(True)
         self.orient.setChecked(look.orient)

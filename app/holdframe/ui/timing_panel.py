@@ -256,6 +256,7 @@ class TimingPanel(QWidget):
         canvas.keyframeModeChanged.connect(self._show_keys)
         doc.resultChanged.connect(self.refresh)
         doc.timingChanged.connect(self.refresh)
+        doc.sceneChanged.connect(self.refresh)  # (a track locked or unlocked)
         canvas.holdSelected.connect(self.select_hold)
         wire_number_boxes(self, self.entered.emit)
         self.refresh()
@@ -316,6 +317,14 @@ class TimingPanel(QWidget):
     # -- showing -------------------------------------------------------------------------------
     def refresh(self) -> None:
         doc = self.doc
+        # holds and pins edit a retiming of a track that is not locked; the chart and the
+        # onion skin work for every method (and a locked track)
+        has_motion = doc.original is not None
+        for box in (self.hold_group, self.pins_group, self.insert_group):
+            box.setEnabled(has_motion and doc.retimes and doc.editable)
+        for box in (self.chart_group, self.onion_group):
+            box.setEnabled(has_motion)
+        self.keys_box.setEnabled(doc.editable or doc.track is None)
         index = self.chart_rate.findData(doc.chart_fps)
         if index < 0:  # a file's own rate
             self.chart_rate.addItem(f"{doc.chart_fps:g} fps", doc.chart_fps)
@@ -349,12 +358,6 @@ class TimingPanel(QWidget):
         self.pins_label.setText(f"{len(doc.timing.pins)} pinned")
         self.clear_pins.setEnabled(bool(doc.timing.pins))
         self.reset.setEnabled(not doc.timing.empty)
-        # holds and pins edit a retiming; the chart, onion skin and keys work for every method
-        has_motion = doc.original is not None
-        for box in (self.hold_group, self.pins_group):
-            box.setEnabled(has_motion and doc.retimes)
-        for box in (self.chart_group, self.onion_group):
-            box.setEnabled(has_motion)
 
     def _index_of(self, source: float) -> int:
         tol = self.doc._tolerance()
