@@ -70,6 +70,9 @@ def test_ctrl_z_undoes_a_value_typed_and_entered(window, qtbot, which):
     type_value(qtbot, spin, text)
     qtbot.keyClick(spin, Qt.Key.Key_Return)
     assert value() == pytest.approx(typed)
+    if which != "weight":  # the step is named as the panel names the control
+        label = {"sigma_s": "Hold reach σs", "ease": "Ease"}[which]
+        assert window.doc.undo_stack.undoText() == f"Change {label}"
     qtbot.keyClick(focused(window), Qt.Key.Key_Z, CTRL)
     assert value() == pytest.approx(before)
     shown = 1 if which == "weight" else 1000  # σs and ease are shown in ms

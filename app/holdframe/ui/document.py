@@ -553,7 +553,9 @@ class Document(QObject):
             return
         changed = track.with_settings(name, **changes)
         if changed.settings != track.settings:
-            self._push_track(changed, f"Change {key}", merge=f"settings:{key}")
+            # the undo step is named as the panel names the control ("Change Hold reach σs")
+            labels = {p.key: p.label for p in method(name).params}
+            self._push_track(changed, f"Change {labels.get(key, key)}", merge=f"settings:{key}")
 
     def set_look(self, look: Look, text: str = "Change Look", merge: str | None = None) -> None:
         """Give the current track ``look`` (undoable); ``merge`` names a control whose drag is
