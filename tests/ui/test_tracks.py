@@ -386,7 +386,9 @@ def test_track_background_is_drawn_saved_and_undone(window, qtbot, tmp_path):
     path = tmp_path / "layout.png"
     image.save(str(path))
     window.open_example("stroke")
+    assert not window.clear_background_action.isEnabled()  # nothing to clear yet
     assert window.load_background(path, opacity=1.0)
+    assert window.clear_background_action.isEnabled()
     canvas = window.canvas
     QApplication.processEvents()
     grabbed = canvas.grab().toImage()
@@ -403,6 +405,7 @@ def test_track_background_is_drawn_saved_and_undone(window, qtbot, tmp_path):
     window.doc.undo_stack.undo()
     window.doc.undo_stack.undo()
     assert window.doc.scene.background is None
+    assert not window.clear_background_action.isEnabled()
 
 
 def test_track_scene_of_three_saves_and_opens(window, qtbot, tmp_path):

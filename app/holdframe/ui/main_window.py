@@ -290,7 +290,14 @@ class MainWindow(QMainWindow):
         self._action(file_menu, "Load S&prite…", self.load_sprite_dialog)
         self._action(file_menu, "B&uilt-in Sprite", self.builtin_sprite)
         self._action(file_menu, "Load &Background…", self.load_background_dialog)
-        self._action(file_menu, "Clear Bac&kground", lambda: self.doc.set_background(None))
+        clear = self._action(file_menu, "Clear Bac&kground", lambda: self.doc.set_background(None))
+        self.clear_background_action = clear
+
+        def show_clear() -> None:  # only with a background to clear
+            clear.setEnabled(self.doc.scene.background is not None)
+
+        self.doc.sceneChanged.connect(show_clear)
+        show_clear()
         file_menu.addSeparator()
         self._action(file_menu, "&Quit", self.close, QKeySequence.StandardKey.Quit)
         self._refresh_recent_menu()
