@@ -25,6 +25,19 @@ def test_the_spacing_chart_follows_a_control(window, qtbot):
     assert max(frames) >= 4
 
 
+def test_the_spacing_chart_counts_each_hold_as_the_rest_of_the_editor(window, qtbot):
+    window.open_example("stroke")
+    for sigma_ms in (150, 400):  # (at its first value and after a change)
+        window.panel.sigma_s.spin.setValue(sigma_ms)
+        QApplication.processEvents()
+        doc = window.doc
+        table = doc.hold_table()
+        # the frames the canvas's diamonds, the plots and the timing panel's Hold list give
+        listed = sorted(n for n in table.frames if n >= 2)
+        assert listed and sorted(n for _, n in doc.spacing_chart().result.holds) == listed
+        assert [doc.hold_frames(h) for h in table.holds] == list(table.frames)
+
+
 def test_the_timeline_has_a_tick_per_chart_frame(window):
     window.open_example("stroke")
     timeline = window.transport.timeline

@@ -10,6 +10,7 @@ up pose for pose and their spacing can be compared at a glance. No Qt.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -64,10 +65,14 @@ def spacing_chart(
     frames: FloatArray,
     extremes: FloatArray,
     result_frames: FloatArray | None = None,
+    result_holds: Sequence[tuple[float, int]] | None = None,
 ) -> SpacingChart:
     """The chart of ``original`` (sampled at chart frame times ``frames``, s) and of ``result``
     (a method's result, at ``result_frames``, its own frame times: a timing edit may lengthen
     the shot; default ``frames``). ``extremes``: original times (s) of the extreme poses.
+    ``result_holds``: the result's holds as (original time of the pose held, s; frames), as
+    the editor counts them everywhere else; without them the result's rests are found on its
+    frames as the drawing's are (a frame eased to within `REST_SHARE` of a hold counts then).
 
     A retiming's frames are placed by the original time they show; a method that moves poses
     off the path is measured along its own path instead."""
@@ -88,4 +93,8 @@ def spacing_chart(
         shown = own / (own[-1] if own[-1] > 0 else 1.0)
     else:
         shown = np.zeros(0)
-    return SpacingChart(_row(place(frames)), _row(shown), place(np.asarray(extremes, float)))
+    row = _row(shown)
+    if result_holds is not None and warp is not None:
+        held = [(float(place(np.array([t]))[0]), n) for t, n in result_holds if n >= 2]
+        row = ChartRow(row.positions, tuple(held))
+    return SpacingChart(_row(place(frames)), row, place(np.asarray(extremes, float)))

@@ -206,6 +206,12 @@ def _extent(spans) -> tuple[float, float]:
     return min(a for _, (a, _) in spans), max(b for _, (_, b) in spans)
 
 
+def _chart_holds(table: HoldTable) -> list[tuple[float, int]]:
+    """The holds of a `HoldTable` as the spacing chart labels them: (original time of the
+    pose held, s; frames), the same frames the canvas and the timing panel give."""
+    return [(h.source, n) for h, n in zip(table.holds, table.frames, strict=True)]
+
+
 def _same_inputs(a: tuple, b: tuple) -> bool:
     """Whether two (objects …, number) keys name the same objects (by identity) and number."""
     return all(x is y for x, y in zip(a[:-1], b[:-1], strict=True)) and a[-1] == b[-1]
@@ -944,7 +950,7 @@ class Document(QObject):
             evaluated = apply_edits(track, base, chart_fps)
             table = hold_table(evaluated.holds, traj, tolerance, chart_fps)
             views = {n: job(evaluated, table) for n, job in jobs.items() if job is not None}
-            return base, evaluated, table, chart(evaluated.result), views
+            return base, evaluated, table, chart(evaluated.result, table), views
 
         def done(out: tuple[MethodResult, TrackResult, HoldTable, Any, dict[str, Any]]) -> None:
             result, evaluated, table, spacing, views = out
@@ -1007,10 +1013,11 @@ class Document(QObject):
 
         o, extremes = track.motion.trajectory, self.extremes
 
-        def chart(result: MethodResult) -> Any:
+        def chart(result: MethodResult, table: HoldTable) -> Any:
             end = result.end
             times = frame_times(o.start, end, chart_fps) if end > o.start else np.zeros(0)
-            return spacing_chart(o, result, frame_times(o.start, o.end, chart_fps), extremes, times)
+            frames = frame_times(o.start, o.end, chart_fps)
+            return spacing_chart(o, result, frames, extremes, times, _chart_holds(table))
 
         return chart
 
@@ -1433,7 +1440,14 @@ class Document(QObject):
 
             o = self.original
             frames = frame_times(o.start, o.end, self.chart_fps)
-            chart = spacing_chart(o, self.result, frames, self.extremes, self.chart_times())
+            chart = spacing_chart(
+                o,
+                self.result,
+                frames,
+                self.extremes,
+                self.chart_times(),
+                _chart_holds(self.hold_table()),
+            )
             known = (key, chart, self.result)
             self._chart = known
         return known[1]
