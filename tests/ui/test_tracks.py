@@ -7,7 +7,7 @@ import json
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, QPointF, Qt
+from PySide6.QtCore import QPoint, QPointF, QRect, Qt
 from PySide6.QtGui import QColor, QImage, QWheelEvent
 from PySide6.QtWidgets import QApplication, QDialog
 
@@ -251,6 +251,32 @@ def _near(pixel, colour, tolerance=60) -> bool:
         sum(abs(a - b) for a, b in zip(pixel.getRgb()[:3], colour.getRgb()[:3], strict=True))
         < tolerance
     )
+
+
+def test_track_names_leave_the_legend_its_font(window, qtbot):
+    from dataclasses import replace
+
+    from holdframe.core.trajectory import Trajectory
+
+    window.open_example("stroke")
+    canvas, doc = window.canvas, window.doc
+    paper = canvas.paper_rect()
+    strip = QRect(round(paper.left()), round(paper.top()) + 26, 420, 22)  # the diamonds' line
+
+    def legend() -> QImage:
+        QApplication.processEvents()
+        return canvas.grab(strip).toImage()
+
+    alone = legend()
+    traj = doc.original
+    below = Trajectory(traj.t, traj.points + np.array([0.0, 250.0]))  # far from the legend
+    doc.add_track(replace(doc.motion, trajectory=below), name="shadow")
+    doc.select_track(doc.tracks[0].id)  # the example current again, "shadow" another track
+    assert [t.name for t in canvas.other_tracks()] == ["shadow"]
+    assert legend() == alone
+    for t in (0.5, 0.6, 0.7):  # played: the other sprites are drawn straight on the canvas
+        doc.set_playhead(t)  # (and painted at once: the first paint at a new playhead)
+        assert canvas.grab(strip).toImage() == alone
 
 
 def test_track_soloed_plays_and_exports_the_same_range(window, qtbot, tmp_path):

@@ -1086,6 +1086,7 @@ class MotionCanvas(QWidget):
         markers = self.markers()
         if markers:  # under the legend: what the diamonds are
             paper = self.paper_rect()
+            painter.setFont(self._legend_font())
             draw_marker_legend(painter, markers, QPointF(paper.left() + 12, paper.top() + 40))
         if layers is None:
             draw_hold_leaders(painter, markers)
@@ -1194,7 +1195,14 @@ class MotionCanvas(QWidget):
         self.other_sprite_draws += 1
         font = QFont(self.font())
         font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
-        painter.setFont(font)
+        painter.save()  # (the names' font is theirs: the legend drawn after keeps its own)
+        try:
+            painter.setFont(font)
+            self._draw_other_sprites_with(painter, others, font)
+        finally:
+            painter.restore()
+
+    def _draw_other_sprites_with(self, painter: QPainter, others, font: QFont) -> None:
         doc = self.doc
         # what every track's sprite reads of the view, found once a paint
         sheet, scale = self.sheet_rect(), self.scale()
@@ -1542,10 +1550,14 @@ class MotionCanvas(QWidget):
             )
         painter.setBrush(Qt.BrushStyle.NoBrush)
 
-    def _draw_legend(self, painter: QPainter, paper: QRectF) -> None:
+    def _legend_font(self) -> QFont:
+        """The legend's font (both its lines)."""
         font = QFont(self.font())
         font.setPointSizeF(max(font.pointSizeF(), 9.0))
-        painter.setFont(font)
+        return font
+
+    def _draw_legend(self, painter: QPainter, paper: QRectF) -> None:
+        painter.setFont(self._legend_font())
         x = paper.left() + 12
         y = paper.top() + 20
         if self.doc.motion is not None and self.doc.motion.spec.draws_skeleton:
