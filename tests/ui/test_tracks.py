@@ -406,6 +406,21 @@ def test_track_canvas_zooms_pans_and_fits(window, qtbot):
         assert canvas.zoom == pytest.approx(zoom * factor), key
 
 
+def test_a_file_whose_paths_run_past_the_sheet_opens_framed(window, qtbot, tmp_path):
+    data = json.loads(asset("examples/stroke.json").read_text())
+    points = data["original"]["points"]
+    data["original"]["points"] = [[x * 1.6 + 400.0, y] for x, y in points]  # past the right
+    path = tmp_path / "wide.json"
+    path.write_text(json.dumps(data))
+    canvas = window.canvas
+    assert window.open_file(path, ask=False)
+    QApplication.processEvents()
+    view = canvas.rect()
+    for x, y in window.doc.original.points[::10]:
+        at = canvas.to_widget(float(x), float(y))
+        assert view.contains(at.toPoint()), (x, y)
+
+
 def test_track_background_is_drawn_saved_and_undone(window, qtbot, tmp_path):
     image = QImage(200, 100, QImage.Format.Format_RGB32)
     image.fill(Qt.GlobalColor.red)

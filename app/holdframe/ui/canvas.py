@@ -355,15 +355,30 @@ class MotionCanvas(QWidget):
         self.pan += QPointF(dx, dy)
         self._view_changed()
 
+    def _path_boxes(self) -> list[tuple[FloatArray, FloatArray]]:
+        """Each shown track's path's bounding box (lowest and highest corner, sheet px)."""
+        boxes = []
+        for track in self.doc.shown_tracks():
+            traj = track.motion.trajectory
+            if track.motion.spec.draws_path and traj.dim >= 2 and len(traj):
+                boxes.append((traj.points[:, :2].min(axis=0), traj.points[:, :2].max(axis=0)))
+        return boxes
+
+    def fit_if_outside(self) -> None:
+        """`fit` when a shown track's path runs outside the view (a file just opened), else
+        leave the view as it is."""
+        view = QRectF(self.rect())
+        for low, high in self._path_boxes():
+            corners = (self.to_widget(*map(float, low)), self.to_widget(*map(float, high)))
+            if not all(view.contains(c) for c in corners):
+                self.fit()
+                return
+
     def fit(self) -> None:
         """Frame every shown track's path (View ▸ Fit); the whole sheet without any."""
         self.zoom, self.pan = 1.0, QPointF(0.0, 0.0)
         self._sheet = None
-        boxes = []
-        for track in self.doc.shown_tracks():
-            traj = track.motion.trajectory
-            if track.motion.spec.draws_path and traj.dim >= 2:
-                boxes.append((traj.points[:, :2].min(axis=0), traj.points[:, :2].max(axis=0)))
+        boxes = self._path_boxes()
         if boxes:
             low = np.min([b[0] for b in boxes], axis=0) - 30.0
             high = np.max([b[1] for b in boxes], axis=0) + 30.0

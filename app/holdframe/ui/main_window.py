@@ -604,6 +604,7 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot open file", str(exc))
             return False
         self.canvas.set_keyframe_mode(self.doc.spec.keyed)
+        self.canvas.fit_if_outside()  # (a path drawn past the sheet's edge is framed)
         self._set_example(None)
         self.add_recent(Path(path))
         self.remove_autosave()
