@@ -155,6 +155,11 @@ class PanelScroll(QScrollArea):
         return QSize(max(width, hint.width()), hint.height())
 
 
+def _the(name: str) -> str:
+    """A document's name as a question reads it: "the restored autosave", a file's as it is."""
+    return "the restored autosave" if name == "Restored autosave" else name
+
+
 class MainWindow(QMainWindow):
     """Holdframe's window. ``data_dir`` holds the autosaves and the recent-files list.
 
@@ -568,7 +573,7 @@ class MainWindow(QMainWindow):
         answer = QMessageBox.question(
             self,
             "Unsaved changes",
-            f"Save the changes to {self.display_name()}?",
+            f"Save the changes to {_the(self.display_name())}?",
             QMessageBox.StandardButton.Save
             | QMessageBox.StandardButton.Discard
             | QMessageBox.StandardButton.Cancel,
