@@ -60,6 +60,26 @@ def test_a_fake_format_reaches_file_export(fake_format, window, tmp_path, monkey
     assert (tmp_path / "out.fake.txt").read_text().endswith("at 12 fps\n")
 
 
+def test_the_export_dialog_offers_the_format_last_exported(window, tmp_path, monkeypatch):
+    window.doc.load(asset("examples/stroke.json"))
+    offered = []
+
+    def exec_dialog(dialog: ExportDialog) -> int:
+        offered.append(dialog.format.currentData())
+        dialog.format.setCurrentIndex(dialog.format.findData("svg"))
+        return QDialog.DialogCode.Accepted
+
+    monkeypatch.setattr(ExportDialog, "exec", exec_dialog)
+    monkeypatch.setattr(
+        QFileDialog, "getSaveFileName", lambda *a: (str(tmp_path / "out.svg"), a[3])
+    )
+    window.export_dialog()
+    window.export_dialog()
+    assert offered[0] == window.doc.spec.default_export != "svg"
+    assert offered[1] == "svg"  # the choice is remembered
+    assert (tmp_path / "out.svg").read_text().startswith("<?xml")
+
+
 def test_export_offers_the_formats_that_fit_the_motion(window):
     window.doc.load(asset("examples/stroke.json"))
     names = [f.name for f in export_formats(window.doc.kind)]

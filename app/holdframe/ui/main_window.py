@@ -193,6 +193,8 @@ class MainWindow(QMainWindow):
         self._example_motion: Motion | None = None
         #: the document is a crash's autosave, restored and not saved since
         self.restored = False
+        #: per kind of motion, the format it was last exported to (the Export dialog's choice)
+        self._last_export: dict[str, str] = {}
         self.compare_window: CompareWindow | None = None
 
         left = QWidget()
@@ -714,12 +716,14 @@ class MainWindow(QMainWindow):
             return
         formats = export_formats(self.doc.kind)
         dialog = ExportDialog(self, formats)
-        default = self.doc.spec.default_export
+        # the format last exported for this kind of motion, else the kind's own
+        default = self._last_export.get(self.doc.kind, self.doc.spec.default_export)
         dialog.format.setCurrentIndex(max(dialog.format.findData(default), 0))
         dialog.fps.setValue(self.doc.chart_fps)
         if dialog.exec() != QDialog.DialogCode.Accepted:
             return
         fmt = dialog.chosen_format()
+        self._last_export[self.doc.kind] = fmt.name
         # next to the document's file, or the capture it was opened from
         origin = self.doc.path or self.doc.source_path
         base = origin.with_suffix("") if origin else Path.home() / "motion"
