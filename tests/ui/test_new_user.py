@@ -412,6 +412,15 @@ def test_hovering_a_diamond_says_what_it_is_in_the_status_bar(window, qtbot):
     qtbot.mouseMove(canvas, solid.at.toPoint())
     message = bar.currentMessage()
     assert message.startswith(f"Solid diamond: a hold, the pose shows for ×{solid.frames} frames")
+    # its hold weighted meanwhile (a drag of it, the Weight box): what it says follows
+    doc = window.doc
+    doc.set_hold_weight(solid.hold.source, 2.0)
+    QApplication.processEvents()
+    grown = next(m for m in canvas.markers() if m.hold.source == solid.hold.source)
+    assert grown.frames > solid.frames
+    assert (grown.at - solid.at).manhattanLength() < 3  # (still under the cursor)
+    assert f"×{grown.frames} frames" in bar.currentMessage()
+    assert "now 2.0" in bar.currentMessage()
     qtbot.mouseMove(canvas, QPoint(canvas.width() - 5, canvas.height() - 5))  # off the markers
     assert bar.currentMessage() == ""
 

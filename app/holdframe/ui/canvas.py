@@ -21,6 +21,7 @@ import pyqtgraph as pg
 from PySide6.QtCore import QEvent, QLineF, QPointF, QRectF, Qt, Signal
 from PySide6.QtGui import (
     QColor,
+    QCursor,
     QFont,
     QFontMetricsF,
     QHelpEvent,
@@ -854,6 +855,9 @@ class MotionCanvas(QWidget):
         # the path and the original's ticks stay as they are
         self._retimed_ticks = self._markers = None
         self.update()
+        if self._status_tip:  # a marker is hovered: say what it is now (a drag changed it)
+            pos = QPointF(self.mapFromGlobal(QCursor.pos()))
+            self._show_status_tip(self.marker_tip(pos))
 
     def resizeEvent(self, event) -> None:
         self._base = None
