@@ -166,6 +166,8 @@ class MotionKind:
             sheet with a sprite, when its poses have two coordinates or more).
         turns: whether the canvas's sprite turns with the body's angle (and the canvas draws
             the body's scene: its segments and pivot).
+        made: how a motion of this kind is made, as a list of takes says it ("drawn",
+            "keyed", "simulated", "captured").
         keyed: whether it is made of keys the canvas and the key strip edit.
         exports_bvh: whether it can be written as BVH (File ▸ Export's default then).
         plot: ``plot(traj, space)`` is the (axis label, pose column) pairs the panel plots.
@@ -176,6 +178,7 @@ class MotionKind:
 
     name: str
     label: str
+    made: str = "drawn"
     unit_values: tuple[tuple[str, str], ...] = (("time", "s"), ("space", "px"))
     pose_layout: str = "xy"
     extra_key: str | None = None
@@ -447,6 +450,7 @@ KEYFRAMES = register_kind(
     MotionKind(
         name="keyframes",
         label="keyframes",
+        made="keyed",
         extra_key="keyframes",
         encode=_encode_keyframes,
         decode=_decode_keyframes,
@@ -458,6 +462,7 @@ RIGID = register_kind(
     MotionKind(
         name="rigid",
         label="rigid body",
+        made="simulated",
         unit_values=(("time", "s"), ("space", "px"), ("pose", "rigid-2d")),
         pose_layout="xy-angle",
         extra_key="rigid_body",
@@ -472,6 +477,7 @@ MOCAP = register_kind(
     MotionKind(
         name="mocap",
         label="motion capture",
+        made="captured",
         unit_values=(("time", "s"), ("space", "bvh"), ("pose", "bvh-joints")),
         pose_layout="bvh-joints",
         extra_key="mocap",

@@ -285,6 +285,12 @@ def test_perform_on_keyframes_times_the_keys(window, qtbot):
     assert m.kind == "keyframes"
     assert m.key_times[1] == pytest.approx(1.5, abs=0.05)
     assert m.key_times[2] == pytest.approx(2.0, abs=0.05)
+    # the takes: the keys as placed, then the performance
+    table = window.takes_panel.table
+    assert [table.item(row, 1).text() for row in range(table.rowCount())] == [
+        "1 keyed",
+        "2 performed",
+    ]
 
 
 def test_perform_a_capture_along_its_root_seen_from_above(window, qtbot):

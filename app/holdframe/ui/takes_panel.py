@@ -30,7 +30,14 @@ from holdframe.ui.path_tools import SPEED_LABELS
 
 HEADERS = ("", "Take", "Length (s)", "Speed", "When")
 ACTIVE, NAME, LENGTH, SPEED, WHEN = range(5)
-HOW_LABELS = {"record": "drawn", "perform": "performed"}
+HOW_LABELS = {"perform": "performed"}
+
+
+def take_label(take) -> str:
+    """How a take was made: performed, or as its kind of motion is (drawn, keyed, …)."""
+    if take.how == "record":
+        return take.motion.spec.made
+    return HOW_LABELS.get(take.how, take.how)
 
 
 class TakesPanel(QWidget):
@@ -97,7 +104,7 @@ class TakesPanel(QWidget):
             marker = "▶" if active else ("◌" if ghost is not None and ghost[0] == row else "")
             cells = (
                 marker,
-                f"{row + 1} {HOW_LABELS.get(take.how, take.how)}",
+                f"{row + 1} {take_label(take)}",
                 f"{take.duration:.2f}",
                 SPEED_LABELS.get(take.speed, f"{take.speed:g}×"),
                 take.when[11:19] if len(take.when) >= 19 else (take.when or "—"),
