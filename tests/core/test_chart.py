@@ -2,9 +2,11 @@
 of frames on one place, the drawing's row and the result's row on one scale."""
 
 import numpy as np
+from hypothesis import given
+from hypothesis import strategies as st
 
 from holdframe.core.bilateral import FilterParams, retime
-from holdframe.core.chart import spacing_chart
+from holdframe.core.chart import REST_SHARE, _row, spacing_chart
 from holdframe.core.metrics import extreme_times
 from holdframe.core.trajectory import Trajectory, frame_times
 
@@ -44,3 +46,20 @@ def test_the_result_row_is_placed_by_the_original_time_each_frame_shows():
     drawn_step = np.diff(chart.original.positions)
     result_step = np.diff(chart.result.positions)
     assert result_step[result_step > 1e-6].min() < drawn_step[drawn_step > 1e-6].min()
+
+
+@given(st.lists(st.sampled_from([0.0, 0.00005, 0.2, 0.5]), min_size=0, max_size=40))
+def test_a_rows_holds_are_its_runs_of_resting_frames(steps):
+    """Every run of frames within `REST_SHARE` of the one before, as the plain rule finds it."""
+    positions = np.cumsum(np.r_[0.0, steps])
+    want, k = [], 0
+    while k < len(steps):  # the plain rule: walk the frames
+        j = k
+        while j < len(steps) and abs(positions[j + 1] - positions[j]) <= REST_SHARE:
+            j += 1
+        if j > k:
+            want.append((positions[k], j - k + 1))
+            k = j
+        else:
+            k += 1
+    assert _row(positions).holds == tuple(want)

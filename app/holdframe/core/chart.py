@@ -45,18 +45,11 @@ class SpacingChart:
 
 def _row(positions: FloatArray) -> ChartRow:
     still = np.abs(np.diff(positions)) <= REST_SHARE
-    holds = []
-    k, n = 0, len(still)
-    while k < n:
-        if still[k]:
-            j = k
-            while j < n and still[j]:
-                j += 1
-            holds.append((float(positions[k]), j - k + 1))
-            k = j
-        else:
-            k += 1
-    return ChartRow(positions, tuple(holds))
+    # runs of still steps: a run of n steps is n + 1 frames resting at its first place
+    edges = np.diff(np.r_[0, still.astype(np.int8), 0])
+    first, after = np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)
+    places, frames = positions[first].tolist(), (after - first + 1).tolist()
+    return ChartRow(positions, tuple(zip(places, frames, strict=True)))
 
 
 def spacing_chart(
@@ -95,6 +88,7 @@ def spacing_chart(
         shown = np.zeros(0)
     row = _row(shown)
     if result_holds is not None and warp is not None:
-        held = [(float(place(np.array([t]))[0]), n) for t, n in result_holds if n >= 2]
-        row = ChartRow(row.positions, tuple(held))
+        kept = [(t, n) for t, n in result_holds if n >= 2]
+        at = place(np.array([t for t, _ in kept], dtype=np.float64)).tolist()
+        row = ChartRow(row.positions, tuple(zip(at, (n for _, n in kept), strict=True)))
     return SpacingChart(_row(place(frames)), row, place(np.asarray(extremes, float)))
