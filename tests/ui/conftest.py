@@ -28,6 +28,21 @@ def no_dialogs(monkeypatch):
 
 
 @pytest.fixture
+def questions_cancelled(monkeypatch) -> list[tuple[str, str]]:
+    """Every question dialog asked from now on, as (title, text), each answered Cancel."""
+    from PySide6.QtWidgets import QMessageBox
+
+    asked: list[tuple[str, str]] = []
+
+    def cancel(*args, **kwargs):
+        asked.append((args[1], args[2]))
+        return QMessageBox.StandardButton.Cancel
+
+    monkeypatch.setattr(QMessageBox, "question", cancel)
+    return asked
+
+
+@pytest.fixture
 def window(qtbot, tmp_path, no_dialogs):
     from holdframe.ui.main_window import MainWindow
 

@@ -329,18 +329,11 @@ def test_saving_removes_the_autosave(window, tmp_path):
     assert not window.autosave_path.exists()
 
 
-def test_closing_with_unsaved_work_asks_first(window, monkeypatch):
+def test_closing_with_unsaved_work_asks_first(window, questions_cancelled):
     points, times = zigzag()
     draw_stroke(window.canvas, points, times)
-    asked = []
-
-    def cancel(*args, **kwargs):
-        asked.append(args[1])
-        return QMessageBox.StandardButton.Cancel
-
-    monkeypatch.setattr(QMessageBox, "question", cancel)
     assert not window.close()
-    assert asked == ["Unsaved changes"]
+    assert [title for title, _ in questions_cancelled] == ["Unsaved changes"]
     assert window.isVisible()
 
 

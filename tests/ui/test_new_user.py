@@ -303,21 +303,15 @@ def crash_and_restore(window, second, monkeypatch) -> None:
     assert second.offer_recovery()
 
 
-def test_a_restored_autosave_says_so(window, second, monkeypatch):
+def test_a_restored_autosave_says_so(window, second, monkeypatch, request):
     window.open_example("stroke")
     record(window)
     crash_and_restore(window, second, monkeypatch)
     assert title(second) == "Restored autosave* — Holdframe"
     assert second.display_name() == "Restored autosave"
-    asked = []
-
-    def answer(*args, **kwargs):
-        asked.append(args[2])
-        return QMessageBox.StandardButton.Cancel
-
-    monkeypatch.setattr(QMessageBox, "question", answer)
+    asked = request.getfixturevalue("questions_cancelled")  # (after the restore's own)
     assert not second.maybe_save()
-    assert asked == ["Save the changes to the restored autosave?"]
+    assert [text for _, text in asked] == ["Save the changes to the restored autosave?"]
 
 
 def test_a_restored_autosave_of_a_saved_file_names_the_file(window, second, monkeypatch, tmp_path):

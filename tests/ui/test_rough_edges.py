@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from PySide6.QtCore import QPointF, Qt
 from PySide6.QtGui import QColor
-from PySide6.QtWidgets import QApplication, QDialog, QFileDialog, QMessageBox
+from PySide6.QtWidgets import QApplication, QDialog, QFileDialog
 
 from holdframe.core.methods import METHODS, run_method
 from holdframe.core.trajectory import Trajectory
@@ -246,24 +246,16 @@ def test_keyframe_ease_eases_into_every_corner_of_a_zigzag(window):
 # -- files -------------------------------------------------------------------------------------
 
 
-def test_quitting_after_opening_an_example_asks_nothing_and_names_it_when_edited(
-    window, monkeypatch
-):
+def test_quitting_after_opening_an_example_asks_nothing_and_names_it_when_edited(window, request):
     window.start()  # the first start: the example stroke, playing
     window.open_example("wave")
-    assert window.close()  # nothing was changed: no question
+    assert window.close()  # nothing was changed: no question (else no_dialogs fails it)
     window.show()
     window.open_example("wave")
     window.panel.sigma_s.spin.setValue(250)
-    asked = []
-
-    def answer(*args, **kwargs):
-        asked.append(args[2])
-        return QMessageBox.StandardButton.Cancel
-
-    monkeypatch.setattr(QMessageBox, "question", answer)
+    asked = request.getfixturevalue("questions_cancelled")
     assert not window.close()
-    assert asked == ["Save the changes to Example: wave?"]
+    assert [text for _, text in asked] == ["Save the changes to Example: wave?"]
 
 
 def test_bvh_export_suggests_a_name_next_to_the_capture(window, tmp_path, monkeypatch):
