@@ -216,6 +216,17 @@ def test_nothing_is_cut_off_with_the_takes_open(window, qtbot):
     assert cut_off(window) == []
 
 
+def test_no_slider_is_squeezed_to_its_handle_in_the_narrowest_window(window, qtbot):
+    from holdframe.ui.panel import SLIDER_MIN_PX
+
+    window.open_example("stroke")
+    window.resize(600, 500)  # (the window keeps its least size)
+    QApplication.processEvents()
+    sliders = [s for s in window.panel.findChildren(QSlider) if s.isVisibleTo(window)]
+    assert sliders
+    assert min(s.width() for s in sliders) >= SLIDER_MIN_PX
+
+
 def test_the_panel_is_never_squeezed_past_its_controls(window, qtbot):
     window.open_example("stroke")
     window.resize(1024, 700)

@@ -287,6 +287,10 @@ class PlotGrid(pg.GraphicsLayoutWidget):
         super().paintEvent(event)
 
 
+#: A slider's least width beside its value box, px.
+SLIDER_MIN_PX = 60
+
+
 class SliderSpin(QWidget):
     """A slider and a spin box showing one value, in ``unit``; emits ``valueChanged`` live.
 
@@ -314,6 +318,8 @@ class SliderSpin(QWidget):
         self.slider = QSlider(Qt.Orientation.Horizontal)
         self.slider.setRange(0, self._steps)
         self.slider.setPageStep(max(1, self._steps // 20))
+        # never squeezed to its handle alone (in a narrow window it read as a check box)
+        self.slider.setMinimumWidth(SLIDER_MIN_PX)
         self.spin = QDoubleSpinBox()
         self.spin.setRange(minimum, maximum)
         self.spin.setDecimals(decimals)
