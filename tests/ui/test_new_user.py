@@ -151,6 +151,10 @@ def cut_off(window) -> list[str]:
             least = w.minimumSizeHint()
             if w.width() < least.width() or w.height() < least.height():
                 found.append(f"{name}: {w.size().toTuple()} < {least.toTuple()}")
+            if isinstance(w, QComboBox):  # its choice shows whole beside its arrow
+                text = w.fontMetrics().horizontalAdvance(w.currentText())
+                if text > w.width() - 24:
+                    found.append(f"QComboBox {w.currentText()!r}: cut off")
         a = w.parentWidget()
         while a is not None and a is not window:
             outer = window_rect(a, window)

@@ -15,6 +15,7 @@ from PySide6.QtWidgets import (
     QLayout,
     QLineEdit,
     QPushButton,
+    QSizePolicy,
     QSpinBox,
     QVBoxLayout,
     QWidget,
@@ -131,6 +132,9 @@ class TimingPanel(QWidget):
         hold = QGroupBox("Hold")
         form = _Row(hold)
         self.hold_box = QComboBox()
+        # as wide as its longest item ("at 12.34 s (×18)") whenever the items change
+        self.hold_box.setSizeAdjustPolicy(QComboBox.SizeAdjustPolicy.AdjustToContents)
+        self.hold_box.setSizePolicy(QSizePolicy.Policy.Minimum, QSizePolicy.Policy.Fixed)
         #: the hold box's items as (text, original time of the hold's pose, s), as last shown
         self._shown_items: list[tuple[str, float]] = []
         self.hold_box.setToolTip("The holds of the result; click a marker on the canvas to pick")
