@@ -200,6 +200,19 @@ def test_track_every_bar_is_in_view_and_draggable_at_the_editor_size(window, qtb
     assert doc.scene.named(name).offset > 0
 
 
+def test_track_timeline_labels_stay_inside_it(window):
+    timeline = window.track_timeline
+    window.doc.undo_stack.setClean()
+    window.new_document()  # an empty timeline: 0 … 1 s
+    for motion in (None, "stroke"):
+        if motion:
+            window.open_example(motion)
+        labels = timeline.ruler_labels()
+        assert labels
+        metrics = timeline.fontMetrics()
+        assert all(x + metrics.horizontalAdvance(t) <= timeline.width() for x, t in labels)
+
+
 def test_track_every_shown_track_is_drawn_at_its_time(window, qtbot):
     doc = three_tracks(window, qtbot)
     canvas = window.canvas

@@ -92,6 +92,19 @@ class TrackTimeline(QWidget):
         px_per_second = max(self.width() - 2 * MARGIN, 1) / (end - start)
         return next((s for s in LABEL_STEPS if s * px_per_second >= LABEL_PX), LABEL_STEPS[-1])
 
+    def ruler_labels(self) -> list[tuple[float, str]]:
+        """The ruler's second labels and where each starts (widget px): beside its tick, or
+        ending at the right edge where it would run past it."""
+        start, end = self.axis()
+        step = self.label_step()
+        metrics = self.fontMetrics()
+        out = []
+        for seconds in range(math.ceil(start / step) * step, math.floor(end) + 1, step):
+            text = f"{seconds} s"
+            room = self.width() - 2 - metrics.horizontalAdvance(text)
+            out.append((min(self.x_of(seconds) + 2, room), text))
+        return out
+
     def time_at(self, x: float) -> float:
         start, end = self.axis()
         return start + (x - MARGIN) / max(self.width() - 2 * MARGIN, 1) * (end - start)
@@ -189,6 +202,7 @@ class TrackTimeline(QWidget):
         pixmap = QPixmap(max(1, round(self.width() * ratio)), max(1, round(self.height() * ratio)))
         pixmap.setDevicePixelRatio(ratio)
         painter = QPainter(pixmap)
+        painter.setFont(self.font())  # (the one its labels are measured in)
         self._draw_still(painter)
         painter.end()
         self.still_draws += 1
@@ -210,9 +224,8 @@ class TrackTimeline(QWidget):
         painter.setPen(QPen(qcolor(theme.RULE), 1))
         LineSegments(segments).draw(painter)
         painter.setPen(qcolor(theme.MUTED))
-        step = self.label_step()
-        for seconds in range(math.ceil(start / step) * step, math.floor(end) + 1, step):
-            painter.drawText(QPointF(self.x_of(seconds) + 2, 10), f"{seconds} s")
+        for x, text in self.ruler_labels():
+            painter.drawText(QPointF(x, 10), text)
         current = self.doc.current_id
         for row, track in enumerate(self.rows()):
             rect = self.bar_rect(row)
