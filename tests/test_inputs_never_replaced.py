@@ -43,6 +43,27 @@ def test_retime_never_writes_over_its_input(tmp_path, source, how, fmt):
     assert_same_bytes(original, before, original)
 
 
+@pytest.mark.parametrize("given", ["option", "file"])
+def test_retime_never_writes_over_a_tracks_sprite(tmp_path, given):
+    from PySide6.QtGui import QImage
+
+    sprite = tmp_path / "ball.png"
+    image = QImage(8, 8, QImage.Format.Format_ARGB32)
+    image.fill(0xFFFF0000)
+    assert image.save(str(sprite))
+    before = sprite.read_bytes()
+    source = _copy(STROKE, tmp_path / "in.json")
+    if given == "file":  # the sprite the file's look names
+        with_sprite = tmp_path / "with-sprite.json"
+        assert main(["retime", str(source), "-o", str(with_sprite), "--sprite", str(sprite)]) == 0
+        args = ["retime", with_sprite, "-o", sprite]
+    else:
+        args = ["retime", source, "-o", sprite, "--sprite", sprite]
+    status, err = cli(*args)
+    assert_one_line_error(status, err, "a track's sprite")
+    assert_same_bytes(sprite, before, sprite)
+
+
 def test_a_symlink_given_as_input_is_seen_as_its_target(tmp_path):
     original = _copy(HOP, tmp_path / "hop.bvh")
     link = tmp_path / "link.json"  # named like a timed path, pointing at the capture

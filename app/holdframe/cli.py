@@ -446,9 +446,10 @@ def io_format_names() -> list[str]:
     return list(io.FORMATS)
 
 
-def refuse_overwriting_inputs(inputs: Sequence[str], output: str) -> None:
+def refuse_overwriting_inputs(inputs: Sequence[str], output: str, what: str = "IN") -> None:
     """Refuse (`HoldframeError`) an output that is one of the inputs, whatever the name: the
     same path, a link to it, a hard link, or a file that standard input is redirected from.
+    ``what`` names the inputs in the message ("IN", "a track's sprite").
 
     No command ever replaces what it reads: a timed path written over its own input would
     still hold the original motion, but a capture, a report or an export would not, and a
@@ -466,9 +467,9 @@ def refuse_overwriting_inputs(inputs: Sequence[str], output: str) -> None:
         except (OSError, ValueError, AttributeError):
             continue
         if (info.st_dev, info.st_ino) == (out.st_dev, out.st_ino):
-            what = "standard input's file" if name == "-" else "IN"
+            which = "standard input's file" if name == "-" else what
             raise HoldframeError(
-                f"{output}: is {what}; writing there would replace the input (write to "
+                f"{output}: is {which}; writing there would replace the input (write to "
                 "another file)"
             )
 
@@ -503,6 +504,9 @@ def cmd_retime(args: argparse.Namespace) -> int:
     scene = read.scene
     fmt = io.writer_for(args.output, args.format, default="bvh" if read.capture else "json")
     tracks = [_apply_options(t, args) for t in scene.tracks]
+    # a track's picture (--sprite, or the file's look) is read by the writer: never written over
+    sprites = sorted({t.look.sprite for t in tracks if t.look is not None and t.look.sprite})
+    refuse_overwriting_inputs(sprites, args.output, what="a track's sprite")
     for track in tracks:
         edits_allowed(track)
         _check_budget(track, args.fps)  # before any work
