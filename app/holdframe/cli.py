@@ -19,7 +19,7 @@ import math
 import os
 import signal
 import sys
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any, NoReturn
 
 from holdframe import __version__
@@ -510,7 +510,10 @@ def cmd_retime(args: argparse.Namespace) -> int:
     for track in tracks:
         edits_allowed(track)
         _check_budget(track, args.fps)  # before any work
-    results = {t.id: _result(t, scene.chart_fps) for t in tracks}
+    results = {}
+    for index, track in enumerate(tracks):
+        with _about_track(index, len(tracks)):
+            results[track.id] = _result(track, scene.chart_fps)
     from dataclasses import replace
 
     scene = replace(scene, tracks=tuple(tracks))
@@ -526,6 +529,20 @@ def cmd_retime(args: argparse.Namespace) -> int:
     chosen = [scene.named(args.track)] if args.track else None
     fmt.save(scene_export(scene, results, args.fps, chosen), args.output)
     return 0
+
+
+@contextlib.contextmanager
+def _about_track(index: int, count: int) -> Iterator[None]:
+    """An error about a track of a scene of several names it as the file does
+    (``tracks[1].timing.weights[0]: …``); a one-track file's as they are."""
+    try:
+        yield
+    except HoldframeError as exc:
+        if count < 2:
+            raise
+        text = str(exc)
+        joiner = "." if text.startswith("timing.") else ": "
+        raise HoldframeError(f"tracks[{index}]{joiner}{text}") from exc
 
 
 def _result(track, chart_fps: float):
@@ -675,7 +692,9 @@ def cmd_holds(args: argparse.Namespace) -> int:
     for track in tracks:
         track = _apply_options(track, args)
         edits_allowed(track)
-        for item in holds(track, scene.chart_fps):
+        with _about_track(scene.index(track.id), len(scene.tracks)):
+            found = holds(track, scene.chart_fps)
+        for item in found:
             lines.append(json.dumps({"track": track.name, **item}, allow_nan=False))
     write_text_atomic(args.output, "".join(line + "\n" for line in lines))
     return 0

@@ -116,6 +116,39 @@ def test_track_errors_name_the_track_and_field():
         scene_from_json(v1)
 
 
+@pytest.mark.parametrize("command", ["retime", "holds"])
+@pytest.mark.parametrize(
+    ("timing", "message"),
+    [
+        ({"weights": [[0.25, 2.0]]}, r"timing\.weights\[0\]: 0\.25 s names no hold"),
+        ({"pins": [[0.5, 99.0]]}, r"timing\.pins\[0\]: original time 99 s is outside"),
+    ],
+    ids=["weight naming nothing", "pin outside"],
+)
+def test_track_timing_edits_naming_nothing_are_refused_by_retime_and_holds(
+    tmp_path, command, timing, message
+):
+    import re
+
+    scene = three_track_scene()
+    data = scene_json(scene)
+    data["tracks"][1]["timing"] = timing  # the keyframe track's (its first key is at 0 s)
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(data))
+    status, err = cli(command, path, "-o", tmp_path / "out.txt")
+    assert_one_line_error(status, err)
+    # the error names the track as the file does, then the entry
+    assert re.match(r"holdframe: error: tracks\[1\]\." + message, err), err
+    assert not (tmp_path / "out.txt").exists()
+    # a one-motion file names the entry alone, as the file spells it
+    one = json.loads(STROKE.read_text())
+    one["timing"] = timing
+    path.write_text(json.dumps(one))
+    status, err = cli(command, path, "-o", tmp_path / "out.txt")
+    assert_one_line_error(status, err)
+    assert re.match(r"holdframe: error: " + message, err), err
+
+
 def test_track_each_retimed_by_the_cli_exactly_as_alone(tmp_path):
     scene = three_track_scene()
     path = tmp_path / "scene.json"

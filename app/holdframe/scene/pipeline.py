@@ -133,14 +133,8 @@ def apply_edits(
     extremes = extreme_times(track.motion.trajectory)
     if not method(base.name).retimes:
         return TrackResult(track, base, base, (), extremes, chart_fps)
-    if strict and not track.timing.empty:
-        check_edits(
-            track.motion.trajectory,
-            base.grid_t,
-            base.grid_warp,
-            track.timing,
-            extremes=extremes,
-        )
+    if strict:
+        _check_edits(track, base, extremes)
     result, holds = timed_result(base, track.timing, extremes=extremes, fps=chart_fps)
     return TrackResult(track, base, result, tuple(holds), extremes, chart_fps)
 
@@ -150,17 +144,27 @@ def evaluate(track: Track, chart_fps: float = CHART_FPS, strict: bool = False) -
     return apply_edits(track, run_base(track), chart_fps, strict)
 
 
-def holds(track: Track, chart_fps: float = CHART_FPS) -> list[dict[str, Any]]:
+def holds(track: Track, chart_fps: float = CHART_FPS, strict: bool = True) -> list[dict[str, Any]]:
     """The extremes and holds of the track's result, in output order, each a dict: ``kind``
     ("hold" or "extreme"), ``source`` (the original time a weight names, s),
     ``source_start``/``source_end``, ``start``/``end`` (output times, s), ``frames`` (at the
     chart rate) and ``weight`` (`core.timing.holds_report`). Empty for a method that makes new
-    poses."""
+    poses. ``strict``: its timing edits are checked as `evaluate` checks them."""
     base = run_base(track)
     if not method(base.name).retimes:
         return []
     extremes = extreme_times(track.motion.trajectory)
+    if strict:
+        _check_edits(track, base, extremes)
     return holds_report(base, extremes=extremes, edits=track.timing, fps=chart_fps)
+
+
+def _check_edits(track: Track, base: MethodResult, extremes) -> None:
+    """Refuse (one-line `HoldframeError`) a timing edit of ``track`` that names no hold,
+    extreme or time of its motion (`core.timing.check_edits`)."""
+    if not track.timing.empty:
+        traj = track.motion.trajectory
+        check_edits(traj, base.grid_t, base.grid_warp, track.timing, extremes=extremes)
 
 
 def edits_allowed(track: Track) -> None:
