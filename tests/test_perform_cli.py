@@ -240,6 +240,14 @@ def test_perform_api_on_arrays_and_a_capture(files):
     )
     assert isinstance(moved.capture, holdframe.Capture)
     assert moved.capture.frame_time == walk.frame_time
+    # pen pressure, one value per take sample (as a column too): a pressed rest lasts longer
+    pressed = np.where(np.abs(take.t - take.t[len(take.t) // 2]) < 0.2, 1.0, 0.2)
+    for given in (pressed, pressed[:, None]):
+        emphasised = holdframe.perform(
+            path.t, path.points, take_t=take.t, take_points=take.points, pressure=given,
+            emphasis=1.0,
+        )  # fmt: skip
+        assert np.all(np.diff(emphasised.source_t) >= 0)
 
 
 @pytest.mark.parametrize(
@@ -249,6 +257,9 @@ def test_perform_api_on_arrays_and_a_capture(files):
         {"take_t": [0, 1], "take_points": [[0, 0], [1, 1]], "speed": "1"},
         {"take_t": [0, 1], "take_points": [[0, 0], [1, 1]], "wobble": 2},
         {"take_points": [[0, 0], [1, 1]]},
+        {"take_t": [0, 1], "take_points": [[0, 0], [1, 1]], "pressure": [0.5]},
+        {"take_t": [0, 1], "take_points": [[0, 0], [1, 1]], "pressure": [0.5, 7.0]},
+        {"take_t": [0, 1], "take_points": [[0, 0], [1, 1]], "pressure": [[0.5, 1], [1, 1]]},
     ],
 )
 def test_perform_api_odd_arguments_are_one_line_errors(files, kwargs):

@@ -660,7 +660,7 @@ def perform(
     emphasis = args.number(emphasis, "emphasis")
     fps = args.number(fps, "fps", optional=True)
     if pressure is not None:
-        pressure = args.poses(pressure, "pressure")[:, 0]
+        pressure = args.pressure(pressure, len(take.t))
     from holdframe.core.perform import performance, performed_motion, with_corners
     from holdframe.motion import Motion
 

@@ -187,6 +187,22 @@ def poses(values: object, name: str = "points") -> FloatArray:
     return arr.astype(np.float64)
 
 
+def pressure(values: object, count: int, name: str = "pressure") -> FloatArray:
+    """Pen pressure, one value (0–1) per take sample (``count`` of them; a column of them
+    too)."""
+    arr = poses(values, name)
+    if arr.ndim == 2 and arr.shape[1] == 1:
+        arr = arr[:, 0]
+    if arr.shape != (count,):
+        raise HoldframeError(
+            f"{name}: must be one value per take sample ({count}), got shape {arr.shape}"
+        )
+    bad = np.flatnonzero(~((arr >= 0.0) & (arr <= 1.0)))
+    if bad.size:
+        raise HoldframeError(f"{name}[{bad[0]}]: must be between 0 and 1, got {arr[bad[0]]:g}")
+    return arr
+
+
 # -- the filter's and the methods' settings ----------------------------------------------------
 
 
