@@ -323,6 +323,8 @@ def test_the_editor_exports_another_methods_result_that_validates(editor_files, 
 BAD_VALUES = [
     ("pressure", "original.pressure", "abc", True),
     ("pressure", "original.pressure.3", "0.5", True),
+    ("pressure", "original.pressure.3", 7.0, True),
+    ("pressure", "original.pressure.3", -0.5, True),
     ("pressure", "units.pose", 3, True),
     ("pressure", "units.extra", 1.0, True),
     ("pressure", "holdframe_editor", [], True),

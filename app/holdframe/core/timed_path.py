@@ -424,6 +424,11 @@ def timed_path_from_json(data: Any) -> TimedPath:
             raise HoldframeError(
                 f"original.pressure: has {len(pressure)} values but original.t has {len(original)}"
             )
+        bad = np.flatnonzero(~((pressure >= 0.0) & (pressure <= 1.0)))
+        if bad.size:
+            raise HoldframeError(
+                f"original.pressure[{bad[0]}]: must be between 0 and 1, got {pressure[bad[0]]:g}"
+            )
         doc.pressure = pressure
     if "filter" in data:
         doc.filter = _filter_params(data["filter"])
