@@ -139,6 +139,18 @@ def test_exact_numbers_of_any_kind_are_taken_as_numbers():
         (lambda t, p: holdframe.run("keyframe-ease", t, p, curve=np.array([1, 2])), "curve"),
         (lambda t, p: holdframe.retime(t, p, ease=10**400), "ease"),
         (lambda t, p: holdframe.retime(t), "points"),
+        (lambda t, p: holdframe.write("x.json", t, p, "json"), "holdframe.write"),
+        (lambda t, p: holdframe.write(), "holdframe.write"),
+        (lambda t, p: holdframe.batch([WAVE], "out", "json"), "holdframe.batch"),
+        (lambda t, p: holdframe.batch([WAVE], "out", foo=1), "holdframe.batch"),
+        (lambda t, p: holdframe.batch(5, "out"), "inputs"),
+        (lambda t, p: holdframe.batch([None], "out"), r"inputs\[0\]"),
+        (lambda t, p: holdframe.batch([WAVE], None), "outdir"),
+        (lambda t, p: holdframe.batch([WAVE], 7), "outdir"),
+        (lambda t, p: holdframe.batch([WAVE], "out", summary=5), "summary"),
+        (lambda t, p: holdframe.batch([WAVE], "out", force="no"), "force"),
+        (lambda t, p: holdframe.batch([WAVE], "out", ends="sideways"), "ends"),
+        (lambda t, p: holdframe.batch([WAVE], "out", accent=-1), "accent"),
     ],
 )
 def test_odd_calls_raise_holdframe_error_naming_the_argument(tmp_path, monkeypatch, call, fragment):

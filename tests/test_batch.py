@@ -207,6 +207,12 @@ def test_the_api_runs_a_batch_like_the_command(library, tmp_path):
         assert "\n" not in str(info.value)
     with pytest.raises(holdframe.HoldframeError, match=r"^fps: must be between"):
         holdframe.batch(library, tmp_path / "bad", fps=0)
+    # the cartoon timing's settings, as the command takes them
+    cartoon = tmp_path / "cartoon"
+    options = {"exaggeration": 0.5, "accent": 0.0, "ends": "continue"}
+    assert holdframe.batch(library, cartoon, jobs=1, **options).counts["retimed"] == 3
+    flags = ["--exaggeration", "0.5", "--accent", "0.0", "--ends", "continue"]
+    _assert_like_retime(library, cartoon, tmp_path, *flags)
 
 
 def test_the_installed_command_exits_1_when_a_file_fails(library, tmp_path):

@@ -415,6 +415,7 @@ def read_scene(path: str | Path) -> Any:
     return read(args.path(path)).scene
 
 
+@args.checked
 def write(
     path: str | bytes | Path,
     t: ArrayLike | Capture,
@@ -473,6 +474,7 @@ def write(
     return io.write(export, path, format).name
 
 
+@args.checked
 def batch(
     inputs: str | Path | list[str | Path],
     outdir: str | Path,
@@ -484,6 +486,9 @@ def batch(
     passes: int | None = None,
     strength: float | None = None,
     ease: float | None = None,
+    exaggeration: float | None = None,
+    accent: float | None = None,
+    ends: str | None = None,
     jobs: int | None = None,
     scheduler: str | None = None,
     force: bool = False,
@@ -502,9 +507,9 @@ def batch(
         Write every output in this format (default: a BVH stays BVH, a timed path JSON).
     fps : float or None, optional
         Sample each retimed motion at exactly this many frames per second.
-    sigma_s, sigma_v, passes, strength, ease : optional
-        The filter's settings; None keeps each file's own (else the defaults);
-        ``sigma_v="auto"`` chooses σv automatically.
+    sigma_s, sigma_v, passes, strength, ease, exaggeration, accent, ends : optional
+        The filter's settings, as ``holdframe retime`` takes them; None keeps each file's own
+        (else the defaults); ``sigma_v="auto"`` chooses σv automatically.
     jobs : int or None, optional
         Local worker processes (default: the CPU count; 1 runs in this process).
     scheduler : str or None, optional
@@ -540,13 +545,26 @@ def batch(
     # the module (``holdframe.batch`` is this function until the module is imported)
     batching = importlib.import_module("holdframe.batch")
 
-    if isinstance(inputs, str | Path):
+    if isinstance(inputs, str | bytes | os.PathLike):
         inputs = [inputs]
+    if not isinstance(inputs, list | tuple):
+        raise HoldframeError(
+            f"inputs: must be a file or folder name, or a list of them, got {inputs!r:.40}"
+        )
+    inputs = [args.path(name, f"inputs[{i}]") for i, name in enumerate(inputs)]
+    outdir = args.path(outdir, "outdir")
+    if summary is not None:
+        summary = args.path(summary, "summary")
+    for name, value in (("force", force), ("progress", progress)):
+        if not isinstance(value, bool):
+            raise HoldframeError(f"{name}: must be True or False, got {value!r:.40}")
     if isinstance(jobs, bool) or not (jobs is None or (isinstance(jobs, int) and jobs >= 1)):
         raise HoldframeError(f"jobs: must be a whole number ≥ 1, got {jobs!r:.40}")
     if scheduler is not None and not isinstance(scheduler, str):
         raise HoldframeError(f"scheduler: must be a tcp://HOST:PORT address, got {scheduler!r:.30}")
-    options = batching.retime_options(format, fps, sigma_s, sigma_v, passes, strength, ease)
+    options = batching.retime_options(
+        format, fps, sigma_s, sigma_v, passes, strength, ease, exaggeration, accent, ends
+    )
     batching.check_options(options)
     if os.path.exists(outdir) and not os.path.isdir(outdir):
         raise HoldframeError(f"{outdir}: is not a folder")

@@ -346,18 +346,25 @@ def retime_options(
     passes: int | None = None,
     strength: float | None = None,
     ease: float | None = None,
+    exaggeration: float | None = None,
+    accent: float | None = None,
+    ends: str | None = None,
 ) -> list[str]:
     """The ``holdframe retime`` options of these settings (None: the file's or the default;
     ``sigma_v="auto"``: automatic). Numbers are written with all their digits."""
     out: list[str] = []
     if format is not None:
         out += ["--format", str(format)]
+    if ends is not None:
+        out += ["--ends", str(ends)]
     for flag, value in (
         ("--fps", fps),
         ("--sigma-s", sigma_s),
         ("--passes", passes),
         ("--strength", strength),
         ("--ease", ease),
+        ("--exaggeration", exaggeration),
+        ("--accent", accent),
     ):
         if value is not None:
             out += [flag, repr(value) if isinstance(value, float) else str(value)]
