@@ -6,9 +6,9 @@ import math
 import jsonschema
 import numpy as np
 import pytest
-from PySide6.QtCore import Qt
+from PySide6.QtCore import QPoint, Qt
 from PySide6.QtGui import QAction
-from PySide6.QtWidgets import QMessageBox
+from PySide6.QtWidgets import QApplication, QMessageBox
 
 from holdframe.core.methods import METHODS, compare, run_method
 from holdframe.core.timed_path import only_track
@@ -51,6 +51,35 @@ def test_keyframe_mode_places_moves_and_deletes_keys(window, qtbot):
     np.testing.assert_allclose(window.doc.motion.keys, [[100, 400], [500, 400]], atol=1.0)
     window.doc.undo_stack.undo()
     assert len(window.doc.motion.keys) == 3
+
+
+def test_a_key_clicked_or_wiggled_back_leaves_the_canvas_as_it_was(window, qtbot):
+    canvas = window.canvas
+    qtbot.keyClick(window, Qt.Key.Key_K)
+    for x, y in [(100, 400), (300, 200), (500, 400), (700, 250)]:
+        click(qtbot, canvas, x, y)
+    key = canvas.to_widget(300, 200).toPoint()
+    click(qtbot, canvas, 300, 200)  # selects key 2
+    assert canvas.selected_key == 1
+    QApplication.processEvents()
+    before, steps = canvas.grab().toImage(), window.doc.undo_stack.count()
+    # a press (painted as a drag: the result hidden) and a release where it was: the canvas
+    # paints again, with the result
+    qtbot.mousePress(canvas, Qt.MouseButton.LeftButton, pos=key)
+    QApplication.processEvents()
+    painted = canvas.paint_count
+    qtbot.mouseRelease(canvas, Qt.MouseButton.LeftButton, pos=key)
+    QApplication.processEvents()
+    assert canvas.paint_count > painted
+    assert canvas.grab().toImage() == before
+    # pressed, moved 2 px and back: no edit, and nothing of the drag left on the canvas
+    qtbot.mousePress(canvas, Qt.MouseButton.LeftButton, pos=key)
+    qtbot.mouseMove(canvas, key + QPoint(2, 0))
+    qtbot.mouseMove(canvas, key)
+    qtbot.mouseRelease(canvas, Qt.MouseButton.LeftButton, pos=key)
+    QApplication.processEvents()
+    assert window.doc.undo_stack.count() == steps
+    assert canvas.grab().toImage() == before
 
 
 def test_keyframes_are_retimed_and_save_and_load(window, tmp_path):

@@ -791,13 +791,16 @@ class MotionCanvas(QWidget):
         if event.button() != Qt.MouseButton.LeftButton:
             return super().mouseReleaseEvent(event)
         if self.keyframe_mode:
-            if self._drag_keys is not None and self.selected_key is not None:
+            dragged = self._drag_keys is not None
+            if dragged and self.selected_key is not None:
                 keys, self._drag_keys = self._drag_keys, None
                 p = self.to_scene(event.position())
                 keys[self.selected_key] = (p.x(), p.y())
                 if not np.array_equal(keys, self.keys()):
                     self._commit_keys(keys, "Move Keyframe")
             self._drag_keys = None
+            if dragged:  # (a click, or a drag back to where it began: drawn as it was)
+                self.invalidate()
             event.accept()
             return None
         if self._recorder is None:
