@@ -94,11 +94,16 @@ def test_the_inspector_weight_box_sets_the_selected_hold(window, qtbot):
     before = held_frames(doc)
     panel.weight.setValue(0.0)  # no hold
     after = held_frames(doc)
-    # (weight 0 removes the hold: issue 17)
-    assert after.get(round(second.source, 3), 0) < before[round(second.source, 3)] - 4
+    # weight 0 removes the hold (issue 17); the extreme stays, passed without resting (a
+    # hollow diamond, listed: a higher weight brings the hold back)
+    assert after[round(second.source, 3)] == 0
     assert after[round(first.source, 3)] == before[round(first.source, 3)]
-    if round(second.source, 3) in after:
-        assert f"{after[round(second.source, 3)]} frames" in panel.length.text()
+    assert panel.selected_source() == second.source
+    assert panel.length.text().startswith("no rest at weight 0")
+    hollow = [m for m in hold_markers(window.canvas) if m.hold.source == second.source]
+    assert len(hollow) == 1 and hollow[0].frames == 0
+    panel.weight.setValue(1.0)  # and back
+    assert held_frames(doc)[round(second.source, 3)] == before[round(second.source, 3)]
 
 
 def test_insert_hold_at_a_picked_pose_lasts_the_asked_frames(window, qtbot):
@@ -515,3 +520,13 @@ def test_holds_and_pins_are_for_retimings_the_chart_for_every_method(window):
     assert panel.chart_group.isEnabled() and panel.onion_group.isEnabled()
     window.doc.set_method("keyframe-ease")  # a retiming: its holds are objects too
     assert window.doc.holds and panel.hold_group.isEnabled()
+
+
+def test_a_holds_length_reads_as_words():
+    from holdframe.ui.timing_panel import length_text
+
+    assert length_text(12, 24.0, False) == "12 frames = 0.50 s"
+    assert length_text(1, 24.0, False) == "1 frame = 0.04 s"
+    assert length_text(6, 24.0, True) == "6 frames = 0.25 s (inserted)"
+    assert length_text(0, 24.0, False) == "no rest: a weight above 1 holds it"
+    assert length_text(0, 24.0, False, 0.0).startswith("no rest at weight 0:")

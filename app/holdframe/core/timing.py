@@ -433,7 +433,20 @@ def apply_timing(
     if edits.pins:
         out_t, new_warp, holds = _pin(out_t, new_warp, holds, edits.pins)
     new_warp[0], new_warp[-1] = warp[0], warp[-1]
+    holds += _passed(base_holds, holds, out_t, new_warp)
     return TimedWarp(out_t, new_warp, tuple(sorted(holds, key=lambda h: (h.start, h.end))))
+
+
+def _passed(base: list[Hold], holds: list[Hold], out_t: FloatArray, warp: FloatArray) -> list[Hold]:
+    """An extreme whose hold the edits removed (weight 0, squeezed out) as a hold of no length
+    where the edited warp passes its pose (s): it is still an extreme, one a weight above 1
+    gives a hold again, so it stays listed (and on the canvas, hollow)."""
+    listed = {h.source for h in holds}
+    gone = [h.source for h in base if h.source not in listed]
+    if not gone:
+        return []
+    at = np.interp(gone, *_rising(warp, out_t))
+    return [Hold(source, float(t), float(t)) for source, t in zip(gone, at.tolist(), strict=True)]
 
 
 def _pieces(

@@ -57,13 +57,15 @@ ARRANGEMENTS: tuple[tuple[tuple[str, ...], ...], ...] = (
 LONGEST_LENGTH_TEXT = "10000 frames = 9999.99 s (inserted)"
 
 
-def length_text(frames: int, fps: float, inserted: bool) -> str:
+def length_text(frames: int, fps: float, inserted: bool, weight: float = 1.0) -> str:
     """A hold's length as the Hold row shows it: its frames and the time they are on screen
     (``frames`` / ``fps`` seconds: 12 frames at 24 fps are half a second), or that the result
-    passes the extreme without resting."""
+    passes the extreme without resting (at its ``weight``: what brings a hold back)."""
     if frames == 0:  # a hollow diamond
+        if weight < 1.0:  # a hold weighted away
+            return f"no rest at weight {weight:g}: a higher weight holds it again"
         return "no rest: a weight above 1 holds it"
-    text = f"{frames} frames = {frames / fps:.2f} s"
+    text = f"{frames} frame{'s' if frames != 1 else ''} = {frames / fps:.2f} s"
     return f"{text} (inserted)" if inserted else text
 
 
@@ -407,7 +409,8 @@ class TimingPanel(QWidget):
             weight = self.doc.hold_weight(hold.source)
             if not shows(self.weight, weight):
                 self.weight.setValue(weight)
-            text = length_text(self.doc.hold_frames(hold), self.doc.chart_fps, inserted)
+            frames = self.doc.hold_frames(hold)
+            text = length_text(frames, self.doc.chart_fps, inserted, weight)
             if self.length.text() != text:
                 self.length.setText(text)
         self.weight.blockSignals(False)
