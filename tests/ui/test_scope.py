@@ -80,6 +80,14 @@ def test_a_key_clicked_or_wiggled_back_leaves_the_canvas_as_it_was(window, qtbot
     QApplication.processEvents()
     assert window.doc.undo_stack.count() == steps
     assert canvas.grab().toImage() == before
+    # a click a pixel off the key's centre (a hand's jitter) moves it not at all: the redo
+    # an undo left stays
+    window.doc.undo_stack.undo()
+    keys = window.doc.motion.keys.copy()
+    qtbot.mousePress(canvas, Qt.MouseButton.LeftButton, pos=key + QPoint(1, 1))
+    qtbot.mouseRelease(canvas, Qt.MouseButton.LeftButton, pos=key + QPoint(1, 1))
+    np.testing.assert_array_equal(window.doc.motion.keys, keys)
+    assert window.doc.undo_stack.canRedo()
 
 
 def test_keyframes_are_retimed_and_save_and_load(window, tmp_path):

@@ -272,6 +272,7 @@ class MotionCanvas(QWidget):
         self.pending_keys: list[tuple[float, float]] = []  # a first key, before there is a motion
         self.selected_key: int | None = None
         self._drag_keys: FloatArray | None = None  # keys while one is being dragged
+        self._key_press: tuple[QPointF, bool] | None = None  # `_past_a_click`
         self._recorder: Recorder | None = None
         self._status_tip = ""  # the hovered marker's explanation, as last said
         self._skeleton_box: tuple[FloatArray, FloatArray] | None = None
@@ -700,12 +701,24 @@ class MotionCanvas(QWidget):
             else:
                 self.selected_key = hit
                 self._drag_keys = self.keys().copy()
+                self._key_press = (event.position(), False)  # (where, moved past a click)
                 self.update()
             return None
         self._begin()
         self._recorder.add(event.timestamp(), self.to_scene(event.position()))
         self.update()
         return None
+
+    def _past_a_click(self, pos: QPointF) -> bool:
+        """Whether the pointer pressed on a key has moved farther than a click's jitter
+        (`QApplication.startDragDistance`) since the press, ever: else the key stays put."""
+        if self._key_press is None:
+            return True
+        start, moved = self._key_press
+        if not moved and (pos - start).manhattanLength() >= QApplication.startDragDistance():
+            moved = True
+            self._key_press = (start, True)
+        return moved
 
     def marker_tip(self, pos: QPointF) -> str:
         """What the hold marker under ``pos`` (widget px) is and does; "" when there is none."""
@@ -767,6 +780,9 @@ class MotionCanvas(QWidget):
             self._hover(event.position())
             return super().mouseMoveEvent(event)
         if self.keyframe_mode and self._drag_keys is not None and self.selected_key is not None:
+            if not self._past_a_click(event.position()):
+                event.accept()  # (a hand's jitter in a click moves no key)
+                return None
             p = self.to_scene(event.position())
             self._drag_keys[self.selected_key] = (p.x(), p.y())
             self.invalidate()
@@ -792,13 +808,13 @@ class MotionCanvas(QWidget):
             return super().mouseReleaseEvent(event)
         if self.keyframe_mode:
             dragged = self._drag_keys is not None
-            if dragged and self.selected_key is not None:
+            if dragged and self.selected_key is not None and self._past_a_click(event.position()):
                 keys, self._drag_keys = self._drag_keys, None
                 p = self.to_scene(event.position())
                 keys[self.selected_key] = (p.x(), p.y())
                 if not np.array_equal(keys, self.keys()):
                     self._commit_keys(keys, "Move Keyframe")
-            self._drag_keys = None
+            self._drag_keys = self._key_press = None
             if dragged:  # (a click, or a drag back to where it began: drawn as it was)
                 self.invalidate()
             event.accept()
