@@ -213,6 +213,21 @@ def test_retake_panel_lists_uses_and_ghosts_takes(window, qtbot):
     assert doc.track.active_take == 1
 
 
+def test_deleting_the_active_take_shows_the_one_before_it(window, qtbot):
+    doc = straight_track(window, 250.0)
+    straight_track(window, 350.0)  # a retake: take 2 active
+    first, second = doc.track.takes
+    panel = window.takes_panel
+    panel.table.setCurrentCell(1, 1)
+    qtbot.mouseClick(panel.delete_button, Qt.MouseButton.LeftButton)
+    track = doc.track
+    assert track.takes == (first,) and track.active_take == 0
+    assert doc.motion is first.motion  # what plays is a take the track still has
+    assert panel.table.item(0, 0).text() == "▶"
+    doc.undo_stack.undo()
+    assert doc.track.takes == (first, second) and doc.motion is second.motion
+
+
 def test_retake_of_an_opened_motion_keeps_the_motion_it_had(window, qtbot):
     window.open_example("wave")
     doc = window.doc

@@ -1396,13 +1396,21 @@ class Document(QObject):
             self._push_track(track.choosing_take(index), f"Choose Take {index + 1}")
 
     def delete_take(self, index: int) -> None:
-        """Forget take ``index`` of the current track (the motion shown stays)."""
+        """Forget take ``index`` of the current track. The active take's place goes to the one
+        before it (the first, for the first): the track shows a take it still has. The last
+        take forgotten, the motion shown stays."""
         track = self._editable_track()
         takes = tuple(t for i, t in enumerate(track.takes) if i != index)
         active = track.active_take
-        if active is not None:
-            active = None if active == index else active - (active > index)
-        self._push_track(replace(track, takes=takes, active_take=active), "Delete Take")
+        if active == index and takes:
+            shown = max(index - 1, 0)
+            changed = replace(
+                track, takes=takes, active_take=shown, motion=takes[shown].motion
+            ).choosing_take(shown)
+        else:
+            shifted = None if active is None or active == index else active - (active > index)
+            changed = replace(track, takes=takes, active_take=shifted)
+        self._push_track(changed, "Delete Take")
 
     def set_ghost_take(self, index: int | None) -> None:
         """Show take ``index`` of the current track as a ghost beside the active one (its

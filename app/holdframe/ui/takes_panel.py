@@ -75,7 +75,9 @@ class TakesPanel(QWidget):
         )
         self.ghost_button.clicked.connect(self._ghost_clicked)
         self.delete_button = QPushButton("Delete")
-        self.delete_button.setToolTip("Forget the selected take (the motion shown stays)")
+        self.delete_button.setToolTip(
+            "Forget the selected take (the active one: the take before it is shown)"
+        )
         self.delete_button.clicked.connect(lambda: self.delete(self.table.currentRow()))
         for b in (self.use_button, self.ghost_button, self.delete_button):
             buttons.addWidget(b)
