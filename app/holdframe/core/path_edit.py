@@ -186,7 +186,7 @@ def redraw_section(traj: Trajectory, stroke: ArrayLike, reach: float) -> Traject
     if da > reach or db > reach:
         which = "start" if da > reach else "end"
         raise HoldframeError(
-            f"redraw: {which} the stroke on the path (within {reach:g} px of it; it was "
+            f"redraw: {which} the stroke on the path (within {reach:.3g} px of it; it was "
             f"{max(da, db):.3g} px away)"
         )
     if sa > sb:
