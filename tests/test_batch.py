@@ -105,6 +105,9 @@ def test_a_failing_file_is_one_line_and_the_rest_complete(library, tmp_path, cap
     assert any(f"{library / 'sketches' / 'broken.json'}: " in line for line in lines)
     assert any(f"{library / 'truncated.bvh'}: " in line for line in lines)
     assert all(line.startswith("holdframe: failed: ") for line in lines)
+    for line in lines:  # each names its file once
+        name = line.removeprefix("holdframe: failed: ").split(": ")[0]
+        assert line.count(name) == 1, line
     summary = _summary(out)
     assert summary["counts"] == {"retimed": 3, "kept": 0, "failed": 2}
     failed = {Path(f["input"]).name: f for f in summary["files"] if f["status"] == "failed"}

@@ -370,9 +370,11 @@ def cmd_batch(args: argparse.Namespace) -> int:
     def report(result) -> None:
         if result.status == batch.FAILED:
             message = result.error.removeprefix(f"{PROG}: error: ")
+            if not message.startswith(f"{result.input}:"):  # (most errors name the file)
+                message = f"{result.input}: {message}"
             if bar is not None:
                 _stderr_line("")
-            _stderr_line(f"{PROG}: failed: {result.input}: {message}")
+            _stderr_line(f"{PROG}: failed: {message}")
         if bar is not None:
             bar.update(result)
 
