@@ -460,6 +460,11 @@ def _dask_client(scheduler: str):
         return Client(scheduler, timeout=10, set_as_default=False)
     except (OSError, TimeoutError) as exc:
         raise HoldframeError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
+    except MemoryError:  # what answered is no Dask scheduler: its reply read as a huge message
+        raise HoldframeError(
+            f"--scheduler {scheduler}: cannot connect (what answered there is not a Dask "
+            "scheduler)"
+        ) from None
     except ValueError as exc:
         raise HoldframeError(f"--scheduler {scheduler!r}: not an address ({exc})") from None
 
