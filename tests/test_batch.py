@@ -303,3 +303,11 @@ def test_a_worker_thread_captures_only_its_own_errors():
         # "{" is not JSON; "[]" is JSON but not an object: each thread got its own message
         assert ("must be a JSON object" in result["error"]) != bool(odd), result["error"]
     assert sys.stderr is not None
+
+
+@pytest.mark.parametrize("address", ["bogus", "http://127.0.0.1:8786", "tcp://", "tcp://a b:1"])
+def test_a_scheduler_that_is_no_address_is_a_one_line_error(library, tmp_path, capsys, address):
+    code, _, err = _call(capsys, "batch", library, "-o", tmp_path / "out", "--scheduler", address)
+    assert code == 2 and err.count("\n") == 1, err
+    assert err.startswith("holdframe: error: --scheduler") and "not an address" in err, err
+    assert not (tmp_path / "out").exists()

@@ -562,6 +562,7 @@ def batch(
         raise HoldframeError(f"jobs: must be a whole number ≥ 1, got {jobs!r:.40}")
     if scheduler is not None and not isinstance(scheduler, str):
         raise HoldframeError(f"scheduler: must be a tcp://HOST:PORT address, got {scheduler!r:.30}")
+    batching.check_scheduler(scheduler)
     options = batching.retime_options(
         format, fps, sigma_s, sigma_v, passes, strength, ease, exaggeration, accent, ends
     )

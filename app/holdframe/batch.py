@@ -449,6 +449,16 @@ def _result_of(fut: Future, job: Job) -> dict[str, Any]:
         return asdict(FileResult(job.source, job.output, FAILED, 0.0, message))
 
 
+def check_scheduler(scheduler: str | None) -> None:
+    """Refuse (`HoldframeError`) a ``--scheduler`` that is no scheduler's address, before any
+    folder is made for the run (None: no scheduler)."""
+    import re
+
+    address = r"(tcp|tls|inproc|ucx|ws|wss)://[^\s/:]+(:\d+)?/?"
+    if scheduler is not None and not re.fullmatch(address, scheduler):
+        raise HoldframeError(f"--scheduler {scheduler!r}: not an address (give tcp://HOST:PORT)")
+
+
 def _dask_client(scheduler: str):
     try:
         from distributed import Client
@@ -456,17 +466,33 @@ def _dask_client(scheduler: str):
         raise HoldframeError(
             "--scheduler needs Dask's distributed scheduler: pip install 'holdframe[dask]'"
         ) from None
+    check_scheduler(scheduler)
     try:
         return Client(scheduler, timeout=10, set_as_default=False)
     except (OSError, TimeoutError) as exc:
         raise HoldframeError(f"--scheduler {scheduler}: cannot connect ({exc})") from None
-    except MemoryError:  # what answered is no Dask scheduler: its reply read as a huge message
+    except (MemoryError, ValueError):  # what answered is not a Dask scheduler (its reply
+        # was read as a message of absurd size or shape); the half-made client, collected
+        # later, would print a traceback of its own: it is told to go quietly
+        _quiet_client_teardown()
         raise HoldframeError(
-            f"--scheduler {scheduler}: cannot connect (what answered there is not a Dask "
-            "scheduler)"
+            f"--scheduler {scheduler}: cannot connect (what answered there is not a Dask scheduler)"
         ) from None
-    except ValueError as exc:
-        raise HoldframeError(f"--scheduler {scheduler!r}: not an address ({exc})") from None
+
+
+def _quiet_client_teardown() -> None:
+    """Drop the "Exception ignored in Client.__del__" report of a client that never
+    connected (its teardown times out); any other unraisable report is printed as before."""
+    import sys
+
+    before = sys.unraisablehook
+
+    def hook(info) -> None:
+        where = getattr(info.object, "__qualname__", "")
+        if where != "Client.__del__":
+            before(info)
+
+    sys.unraisablehook = hook
 
 
 def _run_dask(scheduler, jobs, todo, options, finish) -> int:

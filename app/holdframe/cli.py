@@ -362,6 +362,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
     outdir = args.output
     if os.path.exists(outdir) and not os.path.isdir(outdir):
         fail(f"{outdir}: is not a folder (-o names the output folder)")
+    batch.check_scheduler(args.scheduler)
     jobs = batch.plan(args.inputs, outdir, args.format)
     options = batch.retime_options(args.format, args.fps) + filter_argv(args)
     show = sys.stderr.isatty() if args.progress is None else args.progress
