@@ -385,6 +385,26 @@ def test_keyframe_times_drag_on_the_strip_type_a_hold_save_and_reopen(window, qt
     doc.undo_stack.setClean()
 
 
+def test_one_key_is_picked_on_the_canvas_the_strip_and_the_box(window, qtbot):
+    canvas, panel = window.canvas, window.timing_panel
+    canvas.set_keyframe_mode(True)
+    for x, y in [(100, 400), (300, 200), (500, 400), (700, 250)]:
+        qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=canvas.to_widget(x, y).toPoint())
+    assert canvas.selected_key == 3 and panel.key_index.value() == 4  # the key just placed
+    # picked on the canvas: the box shows it
+    qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=canvas.to_widget(300, 200).toPoint())
+    assert canvas.selected_key == 1 and panel.key_index.value() == 2
+    # picked on the strip: the canvas's Delete removes that one
+    strip = panel.key_strip
+    at = QPointF(strip.x_of(float(window.doc.motion.key_times[2])), strip.height() / 2)
+    press_move_release(strip, at, [at])
+    assert panel.key_index.value() == 3 and canvas.selected_key == 2
+    kept = window.doc.motion.keys[[0, 1, 3]].copy()
+    assert canvas.delete_selected_key()
+    np.testing.assert_allclose(window.doc.motion.keys, kept)
+    assert panel.key_index.value() == canvas.selected_key + 1
+
+
 def test_keyframe_files_with_only_a_spacing_still_open(window, tmp_path):
     data = {
         "format": "holdframe.timed-path",

@@ -239,6 +239,8 @@ class MotionCanvas(QWidget):
     retimeModeChanged = Signal(bool)
     #: a hold marker was picked: the original time (s) of its pose
     holdSelected = Signal(float)
+    #: the key picked on the canvas (index), which the Keyframe timing group shows
+    keySelected = Signal(int)
     #: the point picked for Insert Hold was used (or the pick was cancelled)
     insertPickChanged = Signal(bool)
 
@@ -541,6 +543,7 @@ class MotionCanvas(QWidget):
         keys = np.vstack([self.keys(), [[x, y]]])
         self.selected_key = len(keys) - 1
         self._commit_keys(keys, "Add Keyframe")
+        self.keySelected.emit(self.selected_key)
 
     def move_key(self, index: int, x: float, y: float) -> None:
         keys = self.keys().copy()
@@ -560,6 +563,8 @@ class MotionCanvas(QWidget):
             times = times - times[0]  # the first key stays at 0 s
         self.selected_key = min(index, len(keys) - 1) if len(keys) else None
         self._commit_keys(keys, "Delete Keyframe", times, holds)
+        if self.selected_key is not None:
+            self.keySelected.emit(self.selected_key)
         return True
 
     # -- input ---------------------------------------------------------------------------------
@@ -700,6 +705,7 @@ class MotionCanvas(QWidget):
                 self.add_key(p.x(), p.y())
             else:
                 self.selected_key = hit
+                self.keySelected.emit(hit)
                 self._drag_keys = self.keys().copy()
                 self._key_press = (event.position(), False)  # (where, moved past a click)
                 self.update()

@@ -249,6 +249,8 @@ class TimingPanel(QWidget):
         form.addRow("hold", self.key_hold)
         self.key_strip = KeyStrip(doc)
         self.key_strip.keySelected.connect(lambda i: self.key_index.setValue(i + 1))
+        # one key is picked, whether on the canvas, on the strip or in the box
+        canvas.keySelected.connect(lambda i: self.key_index.setValue(i + 1))
         form.addWidget(self.key_strip, 1)
         self.keys_box = keys
         layout.addWidget(keys)
@@ -443,7 +445,12 @@ class TimingPanel(QWidget):
             self.key_hold.setToolTip(str(exc))
         self._show_keys()
 
-    def _key_picked(self, _value: int) -> None:
+    def _key_picked(self, value: int) -> None:
+        m = self.doc.motion
+        keyed = m is not None and m.spec.keyed and 0 <= value - 1 < len(m.keys)
+        if keyed and self.canvas.selected_key != value - 1:
+            self.canvas.selected_key = value - 1
+            self.canvas.update()
         self._show_keys()
 
     # -- editing -------------------------------------------------------------------------------
