@@ -149,6 +149,20 @@ def test_track_timing_edits_naming_nothing_are_refused_by_retime_and_holds(
     assert re.match(r"holdframe: error: " + message, err), err
 
 
+@pytest.mark.parametrize("command", ["retime", "holds", "compare"])
+def test_track_named_by_two_tracks_is_no_pick(tmp_path, command):
+    scene = three_track_scene()
+    data = scene_json(scene)
+    data["tracks"][2]["name"] = "ball"  # as the first
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(data))
+    status, err = cli(command, path, "-o", tmp_path / "out.json", "--track", "ball")
+    assert_one_line_error(status, err, "2 tracks are named 'ball' (tracks[0], tracks[2])")
+    assert not (tmp_path / "out.json").exists()
+    # a name only one has still picks it
+    assert cli(command, path, "-o", tmp_path / "out.json", "--track", "shadow")[0] == 0
+
+
 def test_track_each_retimed_by_the_cli_exactly_as_alone(tmp_path):
     scene = three_track_scene()
     path = tmp_path / "scene.json"

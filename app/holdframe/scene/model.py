@@ -374,11 +374,16 @@ class Scene:
         return self.tracks[self.index(track_id)]
 
     def named(self, name: str) -> Track:
-        """The first track called ``name``."""
-        for t in self.tracks:
-            if t.name == name:
-                return t
-        raise HoldframeError(f"no track named {name!r}")
+        """The track called ``name`` (a name two tracks share names neither: an error)."""
+        found = [t for t in self.tracks if t.name == name]
+        if not found:
+            raise HoldframeError(f"no track named {name!r}")
+        if len(found) > 1:
+            where = ", ".join(f"tracks[{self.index(t.id)}]" for t in found)
+            raise HoldframeError(
+                f"{len(found)} tracks are named {name!r} ({where}): rename one to pick it"
+            )
+        return found[0]
 
     def with_track(self, track: Track) -> Scene:
         """This scene with the track of ``track.id`` replaced by ``track``."""
