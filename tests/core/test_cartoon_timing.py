@@ -396,6 +396,10 @@ def test_a_weight_names_its_hold_by_any_time_inside_it_or_its_extreme_nearby():
         (TimingEdits(inserted=((99.0, 3),)), r"^timing\.inserted\[0\]: 99 s is outside"),
         (TimingEdits(pins=((99.0, 0.5),)), r"^timing\.pins\[0\]: output time 99 s"),
         (TimingEdits(pins=((0.5, -3.0),)), r"^timing\.pins\[0\]: original time -3 s"),
+        (
+            TimingEdits(pins=((0.5, 0.61), (0.6, 0.3))),
+            r"^timing\.pins\[1\]: shows original time 0\.3 s after timing\.pins\[0\] .*backwards",
+        ),
     ],
 )
 def test_edits_that_name_nothing_are_one_line_errors(edits, message):

@@ -30,6 +30,7 @@ weight names the hold whose shown original times contain it (or the nearest extr
 from __future__ import annotations
 
 import bisect
+import itertools
 import math
 import weakref
 from dataclasses import asdict, dataclass, field, replace
@@ -903,6 +904,14 @@ def check_edits(
             raise HoldframeError(
                 f"timing.pins[{i}]: output time {out_t:g} s is outside the shot "
                 f"({start:g}–{float(grid_t[-1]):g} s)"
+            )
+    # pins in output order show the motion in its own order: else time would run backwards
+    order = sorted(range(len(edits.pins)), key=lambda k: edits.pins[k][0])
+    for a, b in itertools.pairwise(order):
+        if edits.pins[b][1] < edits.pins[a][1]:
+            raise HoldframeError(
+                f"timing.pins[{b}]: shows original time {edits.pins[b][1]:g} s after "
+                f"timing.pins[{a}] shows {edits.pins[a][1]:g} s: time would run backwards"
             )
 
 
