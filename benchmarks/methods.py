@@ -8,13 +8,12 @@ the same run; the live target is one 60 Hz frame (16.7 ms) for the method and it
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 
 from holdframe.core.methods import METHODS, run_method
 from holdframe.core.metrics import timing_figures, timing_reference
 from holdframe.core.trajectory import Trajectory
+from measure import best_of
 
 
 def sketch(n: int = 5_000) -> Trajectory:
@@ -24,13 +23,9 @@ def sketch(n: int = 5_000) -> Trajectory:
 
 
 def best(fn, repeats: int = 20) -> float:
+    """`measure.best_of` after one call that fills the caches, seconds."""
     fn()
-    out = np.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        out = min(out, time.perf_counter() - start)
-    return out
+    return best_of(fn, repeats)
 
 
 def main() -> None:

@@ -197,9 +197,9 @@ def pressure(values: object, count: int, name: str = "pressure") -> FloatArray:
         raise HoldframeError(
             f"{name}: must be one value per take sample ({count}), got shape {arr.shape}"
         )
-    bad = np.flatnonzero(~((arr >= 0.0) & (arr <= 1.0)))
-    if bad.size:
-        raise HoldframeError(f"{name}[{bad[0]}]: must be between 0 and 1, got {arr[bad[0]]:g}")
+    from holdframe.core.timed_path import check_pressure
+
+    check_pressure(arr, name)
     return arr
 
 

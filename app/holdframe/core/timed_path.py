@@ -389,6 +389,16 @@ def _filter_params(obj: Any) -> FilterParams | None:
         raise HoldframeError(f"filter.{exc}") from None
 
 
+def check_pressure(pressure: FloatArray, where: str) -> None:
+    """Refuse (one-line `HoldframeError`) pen pressure outside 0–1, naming the first value
+    (``where[i]``): a file's and the API's alike."""
+    bad = np.flatnonzero(~((pressure >= 0.0) & (pressure <= 1.0)))
+    if bad.size:
+        raise HoldframeError(
+            f"{where}[{bad[0]}]: must be between 0 and 1, got {pressure[bad[0]]:g}"
+        )
+
+
 def timed_path_from_json(data: Any) -> TimedPath:
     """Validate parsed JSON ``data`` and build a `TimedPath`; errors name the field at fault."""
     if not isinstance(data, dict):
@@ -424,11 +434,7 @@ def timed_path_from_json(data: Any) -> TimedPath:
             raise HoldframeError(
                 f"original.pressure: has {len(pressure)} values but original.t has {len(original)}"
             )
-        bad = np.flatnonzero(~((pressure >= 0.0) & (pressure <= 1.0)))
-        if bad.size:
-            raise HoldframeError(
-                f"original.pressure[{bad[0]}]: must be between 0 and 1, got {pressure[bad[0]]:g}"
-            )
+        check_pressure(pressure, "original.pressure")
         doc.pressure = pressure
     if "filter" in data:
         doc.filter = _filter_params(data["filter"])

@@ -1266,7 +1266,7 @@ class MotionCanvas(QWidget):
                 angle = float(np.degrees(shape.angle[0]))
                 if not deformation.identity:
                     matrix = shape.matrix()[0]
-            size = max(track.look.size * scale, 4.0)  # `sprite_size`
+            size = self.sprite_size(track, scale)
             centre = QPointF(sheet.left() + pose[0] * scale, sheet.top() + pose[1] * scale)
             if STAMP_OTHERS and matrix is None and angle == 0.0:  # ring, picture, name: one copy
                 stamp, corner = self._other_stamp(track, size, font, look_of)
@@ -1379,9 +1379,10 @@ class MotionCanvas(QWidget):
             self._sprites[name] = picture
         return self._sprites[name] or self.builtin_sprite
 
-    def sprite_size(self, track) -> float:
-        """How long a track's picture is drawn, widget px: its look's size on the sheet."""
-        return max(track.look.size * self.scale(), 4.0)
+    def sprite_size(self, track, scale: float | None = None) -> float:
+        """How long a track's picture is drawn, widget px: its look's size on the sheet
+        (``scale``: the view's, when the caller has it already)."""
+        return max(track.look.size * (self.scale() if scale is None else scale), 4.0)
 
     def sprite_matrix(self, track, local: float) -> FloatArray | None:
         """The linear map of a track's result sprite at its own time ``local`` (s), or None when

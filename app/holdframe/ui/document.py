@@ -1403,10 +1403,7 @@ class Document(QObject):
         takes = tuple(t for i, t in enumerate(track.takes) if i != index)
         active = track.active_take
         if active == index and takes:
-            shown = max(index - 1, 0)
-            changed = replace(
-                track, takes=takes, active_take=shown, motion=takes[shown].motion
-            ).choosing_take(shown)
+            changed = replace(track, takes=takes, active_take=None).choosing_take(max(index - 1, 0))
         else:
             shifted = None if active is None or active == index else active - (active > index)
             changed = replace(track, takes=takes, active_take=shifted)
@@ -1444,18 +1441,7 @@ class Document(QObject):
         key = (id(self.result), self.chart_fps)
         known = getattr(self, "_chart", None)
         if known is None or known[0] != key or known[2] is not self.result:
-            from holdframe.core.chart import spacing_chart
-
-            o = self.original
-            frames = frame_times(o.start, o.end, self.chart_fps)
-            chart = spacing_chart(
-                o,
-                self.result,
-                frames,
-                self.extremes,
-                self.chart_times(),
-                _chart_holds(self.hold_table()),
-            )
+            chart = self._chart_job(self.track, self.chart_fps)(self.result, self.hold_table())
             known = (key, chart, self.result)
             self._chart = known
         return known[1]

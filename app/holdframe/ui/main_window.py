@@ -155,9 +155,13 @@ class PanelScroll(QScrollArea):
         return QSize(max(width, hint.width()), hint.height())
 
 
+#: What the window calls a crash's autosave restored and not saved since.
+RESTORED_NAME = "Restored autosave"
+
+
 def _the(name: str) -> str:
     """A document's name as a question reads it: "the restored autosave", a file's as it is."""
-    return "the restored autosave" if name == "Restored autosave" else name
+    return "the restored autosave" if name == RESTORED_NAME else name
 
 
 class MainWindow(QMainWindow):
@@ -525,7 +529,7 @@ class MainWindow(QMainWindow):
             return self.example_name
         if doc.source_path is not None:
             return f"{doc.source_path.name} (capture)"
-        return "Restored autosave" if self.restored else doc.title
+        return RESTORED_NAME if self.restored else doc.title
 
     def _set_example(self, name: str | None) -> None:
         """Name the document after an example (None: it is no example's)."""

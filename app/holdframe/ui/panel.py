@@ -729,8 +729,10 @@ class FilterPanel(QWidget):
         # a locked track's method and settings are shown, not edited
         for part in (self.method_box, self.pages, self.rigid_box):
             part.setEnabled(editable or track is None)
-        tip = "Locked: unlock the track in the tracks panel to edit it" if track else ""
-        self.controls_box.setToolTip(tip if track is not None and track.locked else "")
+        locked = track is not None and track.locked
+        self.controls_box.setToolTip(
+            "Locked: unlock the track in the tracks panel to edit it" if locked else ""
+        )
         look = track.look if track is not None else Look()
         self.orient.blockSignals(True)
         self.orient.setChecked(look.orient)
