@@ -497,3 +497,37 @@ def test_a_retime_without_edits_is_the_pipelines_result(example):
     for name in ("grid_t", "grid_warp", "source_t"):
         np.testing.assert_array_equal(getattr(got, name), getattr(want, name))
     np.testing.assert_array_equal(got.motion.points, want.motion.points)
+
+
+@pytest.mark.parametrize("name", ["out.svgg", "out.xyz", "take.final"])
+def test_an_output_suffix_that_names_no_format_is_refused(tmp_path, capsys, name):
+    """A typo in OUT's suffix wrote a timed-path JSON under the name meant for another format."""
+    from holdframe.cli import main
+
+    out = tmp_path / name
+    with pytest.raises(SystemExit) as exit_:
+        main(["retime", str(asset("examples/stroke.json")), "-o", str(out)])
+    assert exit_.value.code == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and out.suffix in err and "--format" in err, err
+    assert not out.exists()
+    # --format names it; a name without a suffix is the input's own format
+    assert main(["retime", str(asset("examples/stroke.json")), "-o", str(out), "--format", "svg"]) == 0
+    assert out.read_text().lstrip().startswith("<")
+    plain = tmp_path / "plain"
+    assert main(["retime", str(asset("examples/stroke.json")), "-o", str(plain)]) == 0
+    assert json.loads(plain.read_text())["retimed"]
+
+
+def test_simulate_writes_the_format_its_output_names(tmp_path, capsys):
+    """`simulate -o ball.svg` wrote a timed-path JSON named .svg."""
+    from holdframe.cli import main
+
+    svg = tmp_path / "ball.svg"
+    assert main(["simulate", "bounce", "--duration", "1", "-o", str(svg)]) == 0
+    assert "<animateMotion" in svg.read_text() or "<animate" in svg.read_text()
+    typo = tmp_path / "ball.jsn"
+    with pytest.raises(SystemExit) as exit_:
+        main(["simulate", "bounce", "--duration", "1", "-o", str(typo)])
+    assert exit_.value.code == 2 and "'.jsn'" in capsys.readouterr().err
+    assert not typo.exists()

@@ -59,6 +59,7 @@ def test_retime_never_writes_over_a_tracks_sprite(tmp_path, given):
         args = ["retime", with_sprite, "-o", sprite]
     else:
         args = ["retime", source, "-o", sprite, "--sprite", sprite]
+    args += ["--format", "json"]  # (else ".png" names no format: refused before the sprite)
     status, err = cli(*args)
     assert_one_line_error(status, err, "a track's sprite")
     assert_same_bytes(sprite, before, sprite)

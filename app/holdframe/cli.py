@@ -244,7 +244,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     simulate.add_argument("scene", metavar="SCENE", nargs="?", help="scene name (see --list)")
     simulate.add_argument("--list", action="store_true", help="list the scenes and exit")
-    simulate.add_argument("-o", "--output", metavar="OUT", help="output file, or - for stdout")
+    simulate.add_argument(
+        "-o",
+        "--output",
+        metavar="OUT",
+        help="output file, or - for stdout; its suffix chooses the format, as for retime",
+    )
+    simulate.add_argument("--format", metavar="NAME", help="write in this format (see retime)")
     seen: set[str] = set()
     for spec in [*SCENES.values()]:
         for p in spec.params + COMMON:
@@ -573,11 +579,12 @@ def _check_budget(track, fps: float | None) -> None:
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
+    from holdframe import io
     from holdframe.core.timed_path import write_json_atomic
     from holdframe.motion import Motion
     from holdframe.scene.file import scene_json
     from holdframe.scene.model import Scene, Track
-    from holdframe.scene.pipeline import evaluate
+    from holdframe.scene.pipeline import evaluate, scene_export
     from holdframe.sources.physics import COMMON, SCENES, rigid_body_info, scene, simulate
 
     if args.list:
@@ -604,12 +611,15 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         if getattr(args, key, None) is not None:
             fail(f"simulate: scene {spec.name!r} has no option --{key.replace('_', '-')}")
     refuse_overwriting_inputs([], args.output)
+    fmt = io.writer_for(args.output, args.format)
     sim = simulate(spec.name, values)
     body = Motion.from_rigid(sim.angle, sim.xy, sim.t, rigid_body_info(sim))
     track = _apply_options(Track(name=spec.name, motion=body), args)
     results = {} if args.no_retime else {track.id: evaluate(track).result}
-    data = scene_json(Scene((track,)), results, version=1, arrays=True)
-    write_json_atomic(args.output, data)
+    if fmt.name == "json":
+        write_json_atomic(args.output, scene_json(Scene((track,)), results, version=1, arrays=True))
+    else:
+        fmt.save(scene_export(Scene((track,)), results or {track.id: None}), args.output)
     return 0
 
 

@@ -135,16 +135,16 @@ def test_track_timing_edits_naming_nothing_are_refused_by_retime_and_holds(
     data["tracks"][1]["timing"] = timing  # the keyframe track's (its first key is at 0 s)
     path = tmp_path / "scene.json"
     path.write_text(json.dumps(data))
-    status, err = cli(command, path, "-o", tmp_path / "out.txt")
+    status, err = cli(command, path, "-o", tmp_path / "out.json")
     assert_one_line_error(status, err)
     # the error names the track as the file does, then the entry
     assert re.match(r"holdframe: error: tracks\[1\]\." + message, err), err
-    assert not (tmp_path / "out.txt").exists()
+    assert not (tmp_path / "out.json").exists()
     # a one-motion file names the entry alone, as the file spells it
     one = json.loads(STROKE.read_text())
     one["timing"] = timing
     path.write_text(json.dumps(one))
-    status, err = cli(command, path, "-o", tmp_path / "out.txt")
+    status, err = cli(command, path, "-o", tmp_path / "out.json")
     assert_one_line_error(status, err)
     assert re.match(r"holdframe: error: " + message, err), err
 

@@ -391,7 +391,16 @@ def format_for_path(path: str | Path, default: str | None = None) -> Format | No
 
 def writer_for(path: str | Path, explicit: str | None = None, default: str = "json") -> Format:
     """The format to write ``path`` in: ``explicit`` (``--format``), else by suffix, else
-    ``default``. Raises `HoldframeError` if that format cannot be written."""
+    ``default`` (for standard output, ``-``, and a name without a suffix). Raises
+    `HoldframeError` if that format cannot be written, or if the suffix names none: a typo such
+    as ``x.svgg`` would otherwise write another format than the one meant."""
+    if not explicit and str(path) not in ("", "-") and format_for_path(path) is None:
+        suffix = Path(str(path)).suffix
+        if suffix:
+            known = " ".join(s for f in FORMATS.values() if f.write for s in f.suffixes[:1])
+            raise HoldframeError(
+                f"{path}: no format is written as {suffix!r} (one of {known}, or --format NAME)"
+            )
     fmt = format_named(explicit) if explicit else format_for_path(path, default)
     if fmt is None or fmt.write is None:
         raise HoldframeError(f"format {fmt.name if fmt else path!r} cannot be written")
