@@ -512,7 +512,8 @@ def test_an_output_suffix_that_names_no_format_is_refused(tmp_path, capsys, name
     assert len(err.splitlines()) == 1 and out.suffix in err and "--format" in err, err
     assert not out.exists()
     # --format names it; a name without a suffix is the input's own format
-    assert main(["retime", str(asset("examples/stroke.json")), "-o", str(out), "--format", "svg"]) == 0
+    stroke = str(asset("examples/stroke.json"))
+    assert main(["retime", stroke, "-o", str(out), "--format", "svg"]) == 0
     assert out.read_text().lstrip().startswith("<")
     plain = tmp_path / "plain"
     assert main(["retime", str(asset("examples/stroke.json")), "-o", str(plain)]) == 0
