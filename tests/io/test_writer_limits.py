@@ -156,7 +156,7 @@ def test_a_preview_onto_a_full_disk_is_one_line_about_the_disk(full_disk, tmp_pa
 
 
 def _peak_rss_mib(tmp_path: Path, seconds: float) -> float:
-    """Peak memory (MiB) of a process that writes a GIF of a ``seconds``-long motion at 60 fps."""
+    """Peak memory (MiB) of a process that writes a GIF of a ``seconds``-long motion at 50 fps."""
     n = int(seconds * 120) + 1
     t = np.linspace(0, seconds, n)
     src = write_timed_path(tmp_path / f"m{seconds:g}.json", t,
@@ -164,7 +164,7 @@ def _peak_rss_mib(tmp_path: Path, seconds: float) -> float:
     code = (
         "import resource, sys\n"
         "from holdframe.cli import main\n"
-        f"assert main(['retime', {str(src)!r}, '-o', {str(src) + '.gif'!r}, '--fps', '60']) == 0\n"
+        f"assert main(['retime', {str(src)!r}, '-o', {str(src) + '.gif'!r}, '--fps', '50']) == 0\n"
         "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)\n"
     )
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
@@ -172,7 +172,27 @@ def _peak_rss_mib(tmp_path: Path, seconds: float) -> float:
 
 
 def test_gif_memory_does_not_grow_with_the_number_of_frames(tmp_path):
-    short = _peak_rss_mib(tmp_path, 5.0)  # 301 frames
-    long = _peak_rss_mib(tmp_path, 20.0)  # 1201 frames of ≈ 460 × 380 px: 900 more frames
-    # frames kept until the end would cost ≥ 0.17 MiB each (one byte a pixel): ≥ 150 MiB more
+    short = _peak_rss_mib(tmp_path, 5.0)  # 251 frames
+    long = _peak_rss_mib(tmp_path, 20.0)  # 1001 frames of ≈ 460 × 380 px: 750 more frames
+    # frames kept until the end would cost ≥ 0.17 MiB each (one byte a pixel): ≥ 125 MiB more
     assert long - short < 40, (short, long)
+
+
+def test_a_gif_above_50_fps_is_refused_and_at_50_every_delay_is_2_cs(tmp_path, capsys):
+    """GIF delays are whole centiseconds and browsers show a frame of 1 cs for 10 cs: a 60 fps
+    GIF (delays 2, 2, 1, …) stuttered and ran slow in Chromium and Firefox."""
+    from PIL import Image
+
+    source = write_timed_path(tmp_path / "in.json", STROKE_T, STROKE_P)
+    fast = tmp_path / "fast.gif"
+    code, err = _call(capsys, "retime", source, "-o", fast, "--fps", "60")
+    assert code == 2 and "50 frames per second" in err and len(err.splitlines()) == 1
+    assert not fast.exists()
+    ok = tmp_path / "ok.gif"
+    assert _call(capsys, "retime", source, "-o", ok, "--fps", "50")[0] == 0
+    with Image.open(ok) as im:
+        delays = []
+        for k in range(im.n_frames):
+            im.seek(k)
+            delays.append(im.info["duration"])
+    assert set(delays) == {20}, delays

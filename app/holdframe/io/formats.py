@@ -42,6 +42,9 @@ RETIMED_RGB = (0.93, 0.45, 0.13)
 MAX_PREVIEW_SIDE = 8192
 #: Highest frame rate of an MP4: H.264 players (and ffmpeg's demuxer) lose the rate above it.
 MAX_MP4_FPS = 1000.0
+#: Highest frame rate of a GIF: its delays are whole centiseconds, and browsers show a frame of
+#: 1 cs or less for 10 cs (Chromium, Firefox), so above 50 fps a GIF stutters and drags.
+MAX_GIF_FPS = 50.0
 ORIGINAL_RGB = (0.22, 0.46, 0.80)
 #: Each track's sprite colour in the exports, in stacking order (the first is the result's).
 TRACK_RGB = (
@@ -1025,6 +1028,13 @@ def _write_gif(export: Export | SceneExport, path: str) -> None:
     since the frame before ("do not dispose", as every player composes them) and written to
     the file before the next is drawn, so memory stays that of a few frames however long the
     motion (Pillow's own multi-frame writer keeps every frame until the end)."""
+    rate = as_scene(export).rate
+    if rate > MAX_GIF_FPS:
+        raise HoldframeError(
+            f"a GIF plays at most {MAX_GIF_FPS:g} frames per second, not {rate:g} (browsers "
+            f"show shorter frames for a tenth of a second); give --fps {MAX_GIF_FPS:g} or "
+            "less, or write an MP4"
+        )
     if path == "-":  # stdout: the file in memory (not its frames), then checked writes
         import io as _io
 
