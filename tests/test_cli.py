@@ -128,6 +128,24 @@ def test_ease_defaults_on_and_a_file_without_it_replays_without_it(tmp_path):
     np.testing.assert_allclose(replay["retimed"]["source_t"], plain.source_t, atol=1e-12)
 
 
+def test_a_hand_written_filter_block_gets_todays_defaults_for_what_it_leaves_out(tmp_path):
+    """``{"sigma_s": 0.3}`` was read as a file of an old Holdframe: no ease, no cartoon timing."""
+    from holdframe.cli import main
+
+    data = json.loads(asset("examples/stroke.json").read_text())
+    data["filter"] = {"sigma_s": 0.3}
+    given = tmp_path / "given.json"
+    given.write_text(json.dumps(data))
+    out = tmp_path / "out.json"
+    assert main(["retime", str(given), "-o", str(out)]) == 0
+    written = json.loads(out.read_text())["filter"]
+    defaults = FilterParams()
+    assert written["sigma_s"] == 0.3
+    assert written["ease"] == defaults.ease > 0
+    assert written["exaggeration"] == defaults.exaggeration > 0
+    assert written["ends"] == defaults.ends == "rest"
+
+
 @pytest.mark.parametrize("value", ["0.6", "soon"])
 def test_bad_ease_is_refused_in_one_line(tmp_path, value):
     out = tmp_path / "o.json"

@@ -350,6 +350,7 @@ BAD_VALUES = [
     ("keyframes", "keyframes.holds", {"1": 0.3}, True),
     ("keyframes", "keyframes.holds.1", -0.3, True),
     ("rigid", "rigid_body", "bounce", True),
+    ("pressure", "rigid_body", 5, True),  # (a sketch's: the value is checked whatever the poses)
     ("rigid", "rigid_body.scene", 3, True),
     ("rigid", "rigid_body.params", [1, 2], True),
     ("rigid", "rigid_body.params.speed", "fast", True),

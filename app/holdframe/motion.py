@@ -340,10 +340,10 @@ def _decode_rigid(doc: TimedPath, rigid: Any) -> Motion | None:
     unless the poses are (x, y, angle · L) (``units.pose == "rigid-2d"``)."""
     from holdframe.core.limits import ANGLE_SCALE_MAX
 
+    if not isinstance(rigid, dict):  # (whatever the poses: the schema's rule)
+        raise HoldframeError("rigid_body: must be an object")
     if doc.units.get("pose") != "rigid-2d" or doc.original.dim != 3:
         return None
-    if not isinstance(rigid, dict):
-        raise HoldframeError("rigid_body: must be an object")
     scale = rigid.get("angle_scale", 30.0)
     if (
         isinstance(scale, bool)

@@ -357,7 +357,9 @@ def _filter_params(obj: Any) -> FilterParams | None:
     A ``filter`` without ``ease`` was written before the ease existed: it means ease 0, the
     filter it was made with, so the file replays as it did. Likewise a ``filter`` without
     ``exaggeration``, ``accent`` or ``ends`` was written before cartoon timing: 0, 0 and
-    "continue", the timing it was made with.
+    "continue", the timing it was made with. Every Holdframe wrote ``sigma_s``, ``sigma_v``,
+    ``passes`` and ``strength`` together: a block without one of them was written by hand
+    (``{"sigma_s": 0.3}``), and what it leaves out has today's defaults.
     """
     if not isinstance(obj, dict):
         raise HoldframeError("filter: must be an object")
@@ -374,10 +376,11 @@ def _filter_params(obj: Any) -> FilterParams | None:
     for key in ("sigma_s", "passes", "strength"):
         if key in obj:
             kwargs[key] = obj[key]
-    kwargs["ease"] = obj.get("ease", 0.0)
-    kwargs["exaggeration"] = obj.get("exaggeration", 0.0)
-    kwargs["accent"] = obj.get("accent", 0.0)
-    kwargs["ends"] = obj.get("ends", "continue")
+    written = all(key in obj for key in ("sigma_s", "sigma_v", "passes", "strength"))
+    then = {"ease": 0.0, "exaggeration": 0.0, "accent": 0.0, "ends": "continue"}
+    for key, before in then.items():
+        if key in obj or written:
+            kwargs[key] = obj.get(key, before)
     sigma_v = obj.get("sigma_v")
     if obj.get("sigma_v_auto") is True or sigma_v in (None, "auto"):
         kwargs["sigma_v"] = None
