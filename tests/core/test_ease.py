@@ -232,3 +232,17 @@ def test_the_wave_still_loops_seamlessly():
         spacing = frame_spacing(retime(traj, params).retimed_at, 0, traj.end)
         ends = spacing[[0, 1, -2, -1]] / drawn[[0, 1, -2, -1]]
         assert np.all(np.abs(ends - 1) < 0.1) == seamless, (params, ends)
+
+
+def test_the_first_start_example_eases_into_its_hold_at_least_as_gently_as_issue_7s_ease():
+    """Issue 17's bar: the README's figures for the first-start example stay at least as good
+    as with issue 7's ease, whose speed at the hold's edges was 11.8 % (measured then, with
+    `hold_edge_speed`). Its moves of 0.43 and 0.46 s between two holds had to squeeze their
+    eases: the frame touching the hold moved 17 % of the typical spacing."""
+    from holdframe.core.metrics import hold_edge_speed
+
+    traj = example("stroke")
+    result = retime(traj)
+    assert hold_edge_speed(result.retimed) <= 0.118
+    ref = timing_reference(traj)
+    assert share_near(result.retimed, ref.poses, ref.radius) > ref.share_near_extremes + 0.1

@@ -152,3 +152,22 @@ def test_nearest_poses_hand_a_large_query_to_the_k_d_tree(monkeypatch):
     nearest = metrics.NearestPoses(poses)
     np.testing.assert_array_equal(nearest.query(pts)[0], cKDTree(poses).query(pts)[0])
     assert nearest._tree is not None
+
+
+@pytest.mark.parametrize("move", [0.3, 0.43])
+def test_the_spike_share_counts_a_textbook_ease_in_a_short_move_between_holds(move):
+    """Why the first-start example's spike share cannot fall back to issue 7's 3.2 % while its
+    0.43 and 0.46 s moves ease into holds at both ends, halving every frame (issue 17): the
+    ±0.25 s window around such a move's middle is mostly ease and hold, so its median is far
+    below the middle's speed. A move of 0.6 s or more has none."""
+    rate = 1000.0
+
+    def eased(length: float) -> Trajectory:
+        t = np.arange(0.0, 1.0 + length + 1e-9, 1.0 / rate)
+        d = np.minimum(t - 0.5, 0.5 + length - t)  # seconds from the nearer of two 0.5 s holds
+        speed = np.where(d > 0, np.exp2(np.minimum(24.0 * d, 4.5)), 0.0)  # halving a frame
+        x = np.concatenate([[0.0], np.cumsum(speed[:-1] / rate)])
+        return Trajectory(t, np.c_[x, np.zeros_like(x)])
+
+    assert speed_spikes(eased(move)) > 0.1
+    assert speed_spikes(eased(0.6)) == 0.0

@@ -471,8 +471,11 @@ def test_result_ticks_point_across_the_path_from_directions_found_once_per_motio
     direct = real(doc.original.at, source)
     cosine = np.abs(np.sum(kept * direct, axis=1))
     np.testing.assert_allclose(np.linalg.norm(kept, axis=1), 1.0)
-    # (0.9: issue 17's timing puts more frames into the stroke's turns)
-    assert np.median(cosine) > 0.999 and np.mean(cosine > 0.98) > 0.9
+    # where a frame crawls (under 2 px a frame: the eases' last frames, the holds) the path's
+    # direction is the hand's tremor (0.5 px), which the two sample at different places
+    step = np.linalg.norm(np.diff(poses, axis=0), axis=1)
+    moving = np.r_[step[0], np.minimum(step[:-1], step[1:]), step[-1]] >= 2.0
+    assert np.median(cosine) > 0.999 and np.mean(cosine[moving] > 0.98) > 0.9
 
 
 def test_the_result_ticks_are_painted_where_they_are_found(window, qtbot):

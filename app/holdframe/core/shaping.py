@@ -10,7 +10,8 @@ Speeds are measured along the path with a resting hand's tremor left out (`Sourc
 2. **Time.** Holds grow by `HOLD_GAIN` · exaggeration of what the filter made of them (an
    exact drawn rest — a key held so many frames, a recorded pause — keeps its length), the
    time taken from the moves beside them, fast stretches first (`_budget`): a long move is
-   never played more than `MAX_MOVE_SQUEEZE` times faster than drawn, and a short one (a
+   never played more than `MAX_MOVE_SQUEEZE` times faster than drawn and asks back the drawn
+   time the filter took from it (up to `KEEP_MOVE`: its eases' room), and a short one (a
    flick, drawn moving for at most `SHORT_MOVE` s) keeps its drawn time and is played at its
    drawn rate where it moves (`_as_drawn`): squeezed, or unevenly, a flick's one fast frame
    pops.
@@ -18,7 +19,8 @@ Speeds are measured along the path with a resting hand's tremor left out (`Sourc
    spikes. Then it is capped: near a hold by V · 2^(d/`HALVING_TIME` − n), d the time to the
    hold, so the spacing halves every frame (24 fps) into a hold and doubles out of it and the
    frame touching it moves about 1.44 · 2⁻ⁿ of V (n = `EASE_HALVINGS` · exaggeration; V a share
-   of the typical speed, `EASE_PACE`); at an end that rests the same way from its first
+   of the typical speed, `EASE_PACE`; a move too short for that halves faster, up to
+   `MAX_EASE_STEEPNESS` halvings a frame); at an end that rests the same way from its first
    frame's pace. What the caps take goes back to the move's fast stretches nearby
    (`_capped`), each move covering its path in its time again, exactly.
 4. **Accents** (`_accent`, last): where the original turns sharply the output lingers 1/m(θ)
@@ -58,6 +60,10 @@ END_REACH = 1 / 24
 END_DRAWN_REST = 0.25
 #: An ease takes at most this share of its move on each side (shorter moves, shallower eases).
 EASE_SHARE = 0.5
+#: … halving up to this many times a frame (2^1.1 ≈ 2.1) where it would not fit otherwise, or
+#: where its caps would leave less room than `EASE_ROOM` times what its speeds need …
+MAX_EASE_STEEPNESS = 1.1
+EASE_ROOM = 1.25
 #: … but is at least this many halvings deep (a short move then eases from a faster pace).
 MIN_HALVINGS = 1.0
 #: A source step this much slower than its typical one is an exact rest (no motion at all).
@@ -75,6 +81,9 @@ MAX_MOVE_SQUEEZE = 1.25
 #: LONG_MOVE seconds on the filter times a move freely; between, the two blend.
 SHORT_MOVE = 0.25
 LONG_MOVE = 0.5
+#: With exaggeration, a move asks back the drawn time the filter took from it, up to this many
+#: seconds (the room its eases need), giving it up only where its holds need it.
+KEEP_MOVE = 0.6
 #: Hand tremor is smoothed out of the speeds with a Gaussian of this width, seconds.
 TREMOR_SIGMA = 0.015
 #: The hand clearly moves from this share of its typical speed on (see `Source.arc`).
@@ -448,7 +457,11 @@ def _budget(
     grown = length + gain * np.maximum(length - exact, 0.0)
     # a short move keeps its drawn time, rests and all (its holds cannot push it about)
     least = short * drawn + (1.0 - short) * busy / fastest
-    want = np.where(held, grown, np.maximum(length, least))
+    # … and with exaggeration a move wants back the drawn time the filter took from it, up to
+    # KEEP_MOVE s, so that it has the room for its eases; it gives that up (down to `least`)
+    # only where the holds need it
+    keep = np.minimum(drawn, KEEP_MOVE) if gain > 0 else 0.0
+    want = np.where(held, grown, np.maximum(length, np.maximum(least, keep)))
     floor = np.where(held, np.minimum(drawn, want), least)
     new = _segment_lengths(length, floor, want, float(t[-1] - t[0]))
     # new boundaries on grid points: a hold then ends exactly where it ends (between grid
@@ -995,7 +1008,10 @@ def _caps(
         # (a short move — a flick — is played as drawn, its own slow start and end included)
         dist = np.where(short[label] >= 1.0, np.inf, dist)
         depth = halvings * (1.0 - short)
-        cap = np.minimum(cap, _ease_cap(dist, label, pace, own, zone, depth))
+        want = np.bincount(
+            label, weights=np.where(np.isfinite(dist), speed, 0.0), minlength=len(own)
+        )
+        cap = np.minimum(cap, _ease_cap(dist, label, pace, own, zone, depth, want))
         any_cap = True
     if shape.ends == "rest":
         reach = max(1, round(END_REACH / h))
@@ -1026,16 +1042,33 @@ def _ease_cap(
     own: FloatArray,
     zone: FloatArray,
     halvings: FloatArray,
+    want: FloatArray,
 ) -> FloatArray:
-    """pace · 2^(d/`HALVING_TIME` − n) for intervals ``dist`` seconds from a hold.
+    """pace · 2^(s · d/`HALVING_TIME` − n) for intervals ``dist`` seconds from a hold.
 
-    n is ``halvings`` (per move), shallower where the ease would not reach the move's ``own``
-    pace within its ``zone`` (halvings), never below `MIN_HALVINGS`; a move that cannot fit
-    even those eases from a faster pace.
+    n is ``halvings`` (per move); s (halvings a frame) is 1, or up to `MAX_EASE_STEEPNESS`
+    where a move is too short for its ease: where the ease would not reach the move's ``own``
+    pace within its ``zone`` (frames), or where the caps would leave less room than the
+    move's speeds ``want`` (summed per move) — then the in-betweens would have to be pushed
+    up and the ease with them. Past that the ease is shallower, never below `MIN_HALVINGS`,
+    and a move that cannot fit even those eases from a faster pace.
     """
     climb = np.log2(np.maximum(own / np.maximum(pace, 1e-300), 1.0))
-    room = zone - climb
-    depth = np.minimum(halvings, np.maximum(room, MIN_HALVINGS))
-    start = pace * np.exp2(np.maximum(MIN_HALVINGS - room, 0.0))
-    power = np.minimum(dist / HALVING_TIME - depth[label], 60.0)
-    return np.where(np.isfinite(dist), start[label] * np.exp2(power), np.inf)
+    fits = np.clip((halvings + climb) / np.maximum(zone, 1e-300), 1.0, MAX_EASE_STEEPNESS)
+    near = np.isfinite(dist)
+
+    def cap(steep: FloatArray) -> FloatArray:
+        room = steep * zone - climb
+        depth = np.minimum(halvings, np.maximum(room, MIN_HALVINGS))
+        start = pace * np.exp2(np.maximum(MIN_HALVINGS - room, 0.0))
+        power = np.minimum(steep[label] * dist / HALVING_TIME - depth[label], 60.0)
+        return np.where(near, start[label] * np.exp2(power), np.inf)
+
+    steep = fits
+    for candidate in np.linspace(1.0, MAX_EASE_STEEPNESS, 6)[1:]:
+        room = np.bincount(label, weights=np.where(near, cap(steep), 0.0), minlength=len(want))
+        short_of_room = room < want * EASE_ROOM
+        if not np.any(short_of_room):
+            break
+        steep = np.where(short_of_room, np.maximum(steep, candidate), steep)
+    return cap(steep)
