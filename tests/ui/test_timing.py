@@ -550,3 +550,32 @@ def test_a_holds_length_reads_as_words():
     assert length_text(6, 24.0, True) == "6 frames = 0.25 s (inserted)"
     assert length_text(0, 24.0, False) == "no rest: a weight above 1 holds it"
     assert length_text(0, 24.0, False, 0.0).startswith("no rest at weight 0:")
+
+
+def test_a_weight_naming_a_hold_by_a_time_inside_it_shows_and_edits_as_that_holds(
+    window, qtbot, tmp_path
+):
+    """A file may name a hold by any time inside it (issue 17): the pipeline weighted it, but
+    the editor looked only near the extreme, showed weight 1 (box and label), and a drag then
+    added a second entry for the same hold."""
+    from holdframe.scene.file import read_scene
+    from holdframe.scene.pipeline import holds as holds_of
+
+    track = read_scene(asset("examples/stroke.json")).scene.tracks[0]
+    holds = [h for h in holds_of(track) if h["kind"] == "hold"]
+    hold = max(holds, key=lambda h: h["source_end"] - h["source_start"])
+    inside = hold["source_start"] + 0.9 * (hold["source_end"] - hold["source_start"])
+    assert abs(inside - hold["source"]) > 0.05  # not within 50 ms of its extreme
+    data = json.loads(asset("examples/stroke.json").read_text())
+    data["timing"] = {"weights": [[inside, 2.0]]}
+    path = tmp_path / "weighted.json"
+    path.write_text(json.dumps(data))
+    assert window.open_file(path, ask=False)
+    doc = window.doc
+    assert doc.hold_weight(hold["source"]) == 2.0
+    marker = next(m for m in hold_markers(window.canvas) if m.hold.source == hold["source"])
+    qtbot.mouseClick(window.canvas, Qt.MouseButton.LeftButton, pos=marker.at.toPoint())
+    assert window.timing_panel.weight.value() == 2.0
+    window.timing_panel.weight.setValue(3.0)
+    assert doc.timing.weights == ((hold["source"], 3.0),)  # the file's entry gave way
+    assert doc.hold_weight(hold["source"]) == 3.0

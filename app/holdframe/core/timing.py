@@ -76,11 +76,13 @@ class Hold:
         source: original time (s) of the extreme pose the hold rests at.
         start, end: output times (s) of the run in which the result rests there; equal when the
             result passes the extreme without resting.
+        weight: the weight the timing edits give it (1: none; see `weight_targets`).
     """
 
     source: float
     start: float
     end: float
+    weight: float = 1.0
 
     @property
     def length(self) -> float:
@@ -321,23 +323,46 @@ def _named(holds: list[Hold], source: float, grid_t=None, warp=None) -> int | No
     return best
 
 
-def weight_of(
-    hold: Hold,
+def weight_targets(
+    holds: list[Hold],
     weights: tuple[tuple[float, float], ...],
+    grid_t: FloatArray,
+    warp: FloatArray,
     tolerance: float,
-    grid_t=None,
-    warp=None,
-) -> float:
-    """The weight set for ``hold`` (named by any original time it shows, or by its extreme's
-    within `NAME_TOLERANCE` or ``tolerance``; the last such entry wins), else 1.
+) -> list[int | None]:
+    """For each weight entry, the index in ``holds`` (found in the warp ``warp`` on output
+    times ``grid_t``) of the hold it names: the one that shows its time (`names`), else the
+    extreme within ``tolerance`` s of it; None when it names none."""
+    out: list[int | None] = []
+    for source, _weight in weights:
+        i = _named(holds, float(source), grid_t, warp)
+        if i is None:
+            near = [abs(h.source - source) for h in holds]
+            if near and min(near) <= tolerance:
+                i = int(np.argmin(near))
+        out.append(i)
+    return out
 
-    ``grid_t``, ``warp``: the warp the hold is in (without them only its extreme names it).
-    """
-    found = 1.0
-    for source, weight in weights:
-        if names(hold, source, grid_t, warp) or abs(source - hold.source) <= tolerance:
-            found = float(weight)
-    return found
+
+def with_hold_weight(
+    edits: TimingEdits,
+    holds: list[Hold],
+    grid_t: FloatArray,
+    warp: FloatArray,
+    tolerance: float,
+    source: float,
+    weight: float,
+) -> TimingEdits:
+    """``edits`` with the hold at the extreme at original time ``source`` weighted ``weight``:
+    every entry that names that hold (``holds`` as for `weight_targets`) gives way to one at
+    its extreme, so a file never keeps two entries for one hold."""
+    target = next((i for i, h in enumerate(holds) if abs(h.source - source) <= tolerance), None)
+    edits = with_weight(edits, source, weight, tolerance)
+    if target is None:
+        return edits
+    named = weight_targets(holds, edits.weights[:-1], grid_t, warp, tolerance)
+    kept = tuple(e for e, i in zip(edits.weights[:-1], named, strict=True) if i != target)
+    return replace(edits, weights=(*kept, edits.weights[-1]))
 
 
 @dataclass(frozen=True)
@@ -435,6 +460,13 @@ def apply_timing(
         out_t, new_warp, holds = _pin(out_t, new_warp, holds, edits.pins)
     new_warp[0], new_warp[-1] = warp[0], warp[-1]
     holds += _passed(base_holds, holds, out_t, new_warp)
+    if edits.weights:  # each hold with the weight the edits give it
+        tolerance = source_tolerance(original)
+        by_source = {
+            base_holds[i].source: w
+            for i, w in _weight_for(base_holds, edits, grid_t, warp, tolerance).items()
+        }
+        holds = [replace(h, weight=by_source.get(h.source, 1.0)) for h in holds]
     return TimedWarp(out_t, new_warp, tuple(sorted(holds, key=lambda h: (h.start, h.end))))
 
 
@@ -450,6 +482,14 @@ def _passed(base: list[Hold], holds: list[Hold], out_t: FloatArray, warp: FloatA
     return [Hold(source, float(t), float(t)) for source, t in zip(gone, at.tolist(), strict=True)]
 
 
+def _weight_for(
+    holds: list[Hold], edits: TimingEdits, grid_t: FloatArray, warp: FloatArray, tolerance: float
+) -> dict[int, float]:
+    """Index in ``holds`` → the weight the edits give it (the last entry naming it wins)."""
+    targets = weight_targets(holds, edits.weights, grid_t, warp, tolerance)
+    return {i: float(w) for i, (_s, w) in zip(targets, edits.weights, strict=True) if i is not None}
+
+
 def _pieces(
     original: Trajectory,
     grid_t: FloatArray,
@@ -462,16 +502,7 @@ def _pieces(
     start, end = float(grid_t[0]), float(grid_t[-1])
     tolerance = source_tolerance(original)
     speed = _speeds(original, grid_t, warp)
-    # what each weight entry names: the hold that contains its time, else the nearest extreme
-    weight_for: dict[int, float] = {}
-    for source, weight in edits.weights:
-        i = _named(base_holds, float(source), grid_t, warp)
-        if i is None:
-            near = [abs(h.source - source) for h in base_holds]
-            if near and min(near) <= tolerance:
-                i = int(np.argmin(near))
-        if i is not None:
-            weight_for[i] = float(weight)  # the last entry for a hold wins
+    weight_for = _weight_for(base_holds, edits, grid_t, warp, tolerance)
     edited: list[_Piece] = []
     for i, hold in enumerate(base_holds):
         weight = weight_for.get(i, 1.0)
@@ -937,18 +968,10 @@ def holds_report(
     timed = apply_timing(
         result.original, result.grid_t, result.grid_warp, edits, extremes=extremes, fps=fps
     )
-    base = find_holds(result.original, result.grid_t, result.grid_warp, extremes)
     start = float(timed.grid_t[0])
-    tolerance = source_tolerance(result.original)
     out = []
     for hold in timed.holds:
         lo, hi = _shown(hold, timed.grid_t, timed.warp)
-        origin = next((b for b in base if abs(b.source - hold.source) <= tolerance), None)
-        weight = (
-            weight_of(origin, edits.weights, tolerance, result.grid_t, result.grid_warp)
-            if origin is not None
-            else 1.0
-        )
         out.append(
             {
                 "kind": "hold" if hold.length > 0 else "extreme",
@@ -958,7 +981,7 @@ def holds_report(
                 "start": float(hold.start),
                 "end": float(hold.end),
                 "frames": frames_in(hold, start, fps) if hold.length > 0 else 0,
-                "weight": weight,
+                "weight": hold.weight,
             }
         )
     return out

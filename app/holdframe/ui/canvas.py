@@ -945,7 +945,7 @@ class MotionCanvas(QWidget):
         with_ticks, fps = self.show_retimed_ticks, doc.chart_fps
         ratio = self.devicePixelRatioF()
         layers_key = self._layers_key()
-        weights, font = doc.timing.weights, marker_font(self.font())
+        font = marker_font(self.font())
         stamps = marker_stamps(ratio)
         width, height = self.width(), self.height()
 
@@ -959,7 +959,7 @@ class MotionCanvas(QWidget):
             drawn = None if ticks is None else (ticks, pen, not _many(ticks))
             selected = layers_key[0]
             under, over = render_marker_layers(
-                width, height, ratio, drawn, markers, selected, tolerance, weights, font, stamps
+                width, height, ratio, drawn, markers, selected, tolerance, font, stamps
             )
             return place, markers, ticks, (layers_key, under, over)
 
@@ -1020,7 +1020,6 @@ class MotionCanvas(QWidget):
             markers,
             self.selected_hold,
             doc._tolerance(),
-            doc.timing.weights,
             marker_font(self.font()),
             marker_stamps(self.devicePixelRatioF()),
             label_of=label_image,

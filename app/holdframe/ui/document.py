@@ -47,8 +47,10 @@ from holdframe.core.timing import (
     MAX_INSERTED_FRAMES,
     Hold,
     TimingEdits,
+    find_holds,
     frames_in,
     source_tolerance,
+    with_hold_weight,
     with_inserted,
     with_pin,
     with_weight,
@@ -710,13 +712,25 @@ class Document(QObject):
         return self._source_tolerance
 
     def set_hold_weight(self, source: float, weight: float, merge: str | None = None) -> None:
-        """Weight (0–3) of the hold at the extreme at original time ``source`` (s)."""
-        edits = with_weight(self.timing, source, weight, self._tolerance())
+        """Weight (0–3) of the hold at the extreme at original time ``source`` (s); an entry
+        that named it another way (a time inside it, from a file) gives way."""
+        base = self._base_result
+        if base is None or self.original is None:
+            edits = with_weight(self.timing, source, weight, self._tolerance())
+        else:
+            holds = find_holds(self.original, base.grid_t, base.grid_warp, self.extremes)
+            edits = with_hold_weight(
+                self.timing, holds, base.grid_t, base.grid_warp, self._tolerance(), source, weight
+            )
         self.set_timing(edits, "Change Hold Weight", merge)
 
     def hold_weight(self, source: float) -> float:
-        """The weight set for the extreme at original time ``source`` (1 when none is set)."""
-        for s, w in self.timing.weights:
+        """The weight the timing edits give the hold at the extreme at original time ``source``
+        (1 when none), as the pipeline applied it (`core.timing.Hold.weight`)."""
+        for hold in self.holds:
+            if abs(hold.source - source) <= self._tolerance():
+                return float(hold.weight)
+        for s, w in self.timing.weights:  # (no result yet)
             if abs(s - source) <= self._tolerance():
                 return float(w)
         return 1.0

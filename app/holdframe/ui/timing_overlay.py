@@ -365,7 +365,6 @@ def draw_hold_markers(
         markers,
         selected,
         doc._tolerance(),
-        doc.hold_weight,
         marker_font(canvas.font()),
         diamond_image,
         label_image,
@@ -385,14 +384,14 @@ def paint_markers(
     markers: list[HoldMarker],
     selected: float | None,
     tolerance: float,
-    weight_of,
     font: QFont,
     stamp,
     label_of,
 ) -> None:
-    """`draw_hold_markers` with what it reads given: ``weight_of(source)`` a hold's weight,
-    ``stamp(fill, outline, radius, pen, ratio)`` and ``label_of(text, colour, font, ratio)``
-    the images drawn (pixmaps on the GUI thread, images off it)."""
+    """`draw_hold_markers` with what it reads given (each hold's weight is its own,
+    `core.timing.Hold.weight`): ``stamp(fill, outline, radius, pen, ratio)`` and
+    ``label_of(text, colour, font, ratio)`` the images drawn (pixmaps on the GUI thread,
+    images off it)."""
     painter.setFont(font)
     ratio = painter.device().devicePixelRatioF()
     chosen: HoldMarker | None = None
@@ -416,10 +415,8 @@ def paint_markers(
             continue
         colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
         label = f"×{m.frames}"
-        if m.inserted is None:
-            weight = weight_of(m.hold.source)
-            if weight != 1.0:
-                label += f"  w{weight:.1f}"
+        if m.inserted is None and m.hold.weight != 1.0:
+            label += f"  w{m.hold.weight:.1f}"
         image = label_of(label, colour, font, ratio)
         draw_at(painter, image, m.at.x() + MARKER_SIZE + 2, m.at.y() - 10)
     painter.setBrush(Qt.BrushStyle.NoBrush)
@@ -457,7 +454,6 @@ def render_marker_layers(
     markers: list[HoldMarker],
     selected: float | None,
     tolerance: float,
-    weights: tuple[tuple[float, float], ...],
     font: QFont,
     stamps: dict[tuple, QImage],
     label_of=None,
@@ -468,12 +464,6 @@ def render_marker_layers(
     (images only, no pixmap: ``label_of`` None) with a result that lands from there: at
     100,000 samples drawing 4,600 markers took 35 ms of the GUI thread; on the GUI thread
     (``label_of``: `label_image`) for the frames of a playback."""
-
-    def weight_of(source: float) -> float:
-        for s, w in weights:
-            if abs(s - source) <= tolerance:
-                return float(w)
-        return 1.0
 
     def stamp(fill, outline, radius, pen, r):
         return stamps[(fill.rgba(), outline.rgba(), radius, pen, r)]
@@ -501,7 +491,7 @@ def render_marker_layers(
     painter = QPainter(layers[1])
     painter.setRenderHint(QPainter.RenderHint.Antialiasing)
     labels = _worker_label if label_of is None else label_of
-    paint_markers(painter, markers, selected, tolerance, weight_of, font, stamp, labels)
+    paint_markers(painter, markers, selected, tolerance, font, stamp, labels)
     painter.end()
     return layers[0], layers[1]
 
