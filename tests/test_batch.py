@@ -273,6 +273,34 @@ def test_batch_on_a_dask_cluster_equals_the_local_run(dask_cluster, library, tmp
     assert again.counts == b["counts"]
 
 
+def test_relative_paths_reach_dask_workers_in_another_folder(
+    dask_cluster, library, tmp_path, capsys, monkeypatch
+):
+    """The workers run in the folder the cluster was started from; relative paths given here
+    named files there (every file "no such file")."""
+    monkeypatch.chdir(tmp_path)  # (the workers stay where they were started)
+    code, _, err = _call(capsys, "batch", "library", "-o", "out",
+                         "--scheduler", dask_cluster.scheduler_address)  # fmt: skip
+    assert code == 0, err
+    summary = _summary(tmp_path / "out")
+    assert summary["counts"]["retimed"] == 3
+    assert {f["input"] for f in summary["files"]} == {
+        os.path.join("library", name) for name in (*(c.name for c in MOCAP), "sketches/stroke.json")
+    }
+
+
+@pytest.mark.parametrize("onto", ["an input", "an output"])
+def test_the_summary_never_replaces_an_input_or_an_output(library, tmp_path, capsys, onto):
+    source = library / "sketches" / "stroke.json"
+    before = source.read_bytes()
+    out = tmp_path / "out"
+    summary = source if onto == "an input" else out / "sketches" / "stroke.json"
+    code, _, err = _call(capsys, "batch", library, "-o", out, "--summary", summary)
+    assert code == 2 and err.count("\n") == 1 and onto in err, err
+    assert source.read_bytes() == before
+    assert not out.exists()  # refused before any work
+
+
 def test_a_worker_thread_captures_only_its_own_errors():
     """On a Dask worker with several threads, each file's one-line error is its own."""
     import threading

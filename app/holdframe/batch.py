@@ -495,17 +495,31 @@ def _quiet_client_teardown() -> None:
     sys.unraisablehook = hook
 
 
+def _absolute(job: Job) -> Job:
+    """``job`` with absolute paths (resolved against this process's folder)."""
+    return Job(os.path.abspath(job.source), os.path.abspath(job.output))
+
+
 def _run_dask(scheduler, jobs, todo, options, finish) -> int:
     """Run the files on the cluster; returns its number of workers."""
     from distributed import as_completed
 
     with _dask_client(scheduler) as client:
         workers = len(client.scheduler_info(n_workers=-1).get("workers", {}))
-        futures = {client.submit(_retime_job, jobs[i], list(options), pure=False): i for i in todo}
+        # a worker runs in a folder of its own: it is given the paths whole (results name the
+        # files as they were given)
+        futures = {
+            client.submit(_retime_job, _absolute(jobs[i]), list(options), pure=False): i
+            for i in todo
+        }
         for fut in as_completed(list(futures), loop=client.loop):
             i = futures[fut]
             try:
                 raw = fut.result()
+                whole = _absolute(jobs[i])
+                raw["input"], raw["output"] = jobs[i].source, jobs[i].output
+                if raw.get("error"):
+                    raw["error"] = raw["error"].replace(whole.source, jobs[i].source)
             except Exception as exc:
                 message = f"holdframe: error: {jobs[i].source}: the worker failed ({exc})"
                 raw = asdict(FileResult(jobs[i].source, jobs[i].output, FAILED, 0.0, message))
