@@ -398,7 +398,8 @@ def test_a_weight_names_its_hold_by_any_time_inside_it_or_its_extreme_nearby():
         (TimingEdits(pins=((0.5, -3.0),)), r"^timing\.pins\[0\]: original time -3 s"),
         (
             TimingEdits(pins=((0.5, 0.61), (0.6, 0.3))),
-            r"^timing\.pins\[1\]: shows original time 0\.3 s after timing\.pins\[0\] .*backwards",
+            r"^timing\.pins\[1\]: at output time 0\.6 s it shows original time 0\.3 s, earlier "
+            r"than timing\.pins\[0\] shows at 0\.5 s \(0\.61 s\): time would run backwards$",
         ),
     ],
 )
@@ -472,3 +473,29 @@ def test_many_pins_apply_to_a_motion_and_keep_its_promises():
     assert out.warp[0] == traj.start and out.warp[-1] == traj.end
     # with pins that agree with each other, every one is met
     np.testing.assert_allclose(out.at(out_t[::97]), np.array(pins)[::97, 1], atol=1e-6)
+
+
+def test_a_pin_on_the_part_of_the_shot_a_heavier_hold_added_is_accepted():
+    """Pins are made on the shot the other edits give: the editor saved a pin at 3.25 s of a
+    shot a weight had lengthened to 3.6 s, and `holdframe retime` refused the file (it checked
+    the pin against the 2.1 s the shot lasted before)."""
+    from dataclasses import replace
+
+    from holdframe.resources import asset
+    from holdframe.scene.file import read_scene
+    from holdframe.scene.pipeline import evaluate
+
+    track = read_scene(asset("examples/stroke.json")).scene.tracks[0]
+    plain = evaluate(track)
+    hold = max(plain.holds, key=lambda h: h.length)
+    heavier = replace(track, timing=TimingEdits(weights=((hold.source, 3.0),)))
+    longer = evaluate(heavier).result.motion.end
+    assert longer > plain.result.motion.end + 0.3
+    out_t = plain.result.motion.end + 0.2  # past the old end, inside the new one
+    source = float(evaluate(heavier).result.warp([out_t])[0])
+    pinned = replace(heavier, timing=replace(heavier.timing, pins=((out_t, source - 0.05),)))
+    result = evaluate(pinned, strict=True).result
+    assert float(result.warp([out_t])[0]) == pytest.approx(source - 0.05, abs=1e-6)
+    past = replace(heavier, timing=replace(heavier.timing, pins=((longer + 1.0, source),)))
+    with pytest.raises(HoldframeError, match=r"^timing\.pins\[0\]: output time .* outside"):
+        evaluate(past, strict=True)

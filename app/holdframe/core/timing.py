@@ -900,6 +900,7 @@ def check_edits(
     edits: TimingEdits,
     *,
     extremes: FloatArray,
+    fps: float = CHART_FPS,
 ) -> None:
     """Raise a one-line `HoldframeError` naming the first edit entry that names nothing.
 
@@ -931,18 +932,25 @@ def check_edits(
                 f"timing.pins[{i}]: original time {source:g} s is outside the motion "
                 f"({start:g}–{end:g} s)"
             )
-        if not start <= out_t <= float(grid_t[-1]) + 1e-9:
+        if i == 0:  # pins are made on the shot the other edits give (holds lengthen it)
+            unpinned = replace(edits, pins=())
+            shot_end = float(
+                apply_timing(original, grid_t, warp, unpinned, extremes=extremes, fps=fps).end
+            )
+        if not start <= out_t <= shot_end + 1e-9:
             raise HoldframeError(
                 f"timing.pins[{i}]: output time {out_t:g} s is outside the shot "
-                f"({start:g}–{float(grid_t[-1]):g} s)"
+                f"({start:g}–{shot_end:g} s)"
             )
     # pins in output order show the motion in its own order: else time would run backwards
     order = sorted(range(len(edits.pins)), key=lambda k: edits.pins[k][0])
     for a, b in itertools.pairwise(order):
         if edits.pins[b][1] < edits.pins[a][1]:
+            (ta, sa), (tb, sb) = edits.pins[a], edits.pins[b]
             raise HoldframeError(
-                f"timing.pins[{b}]: shows original time {edits.pins[b][1]:g} s after "
-                f"timing.pins[{a}] shows {edits.pins[a][1]:g} s: time would run backwards"
+                f"timing.pins[{b}]: at output time {tb:g} s it shows original time {sb:g} s, "
+                f"earlier than timing.pins[{a}] shows at {ta:g} s ({sa:g} s): time would run "
+                "backwards"
             )
 
 

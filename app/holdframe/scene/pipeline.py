@@ -134,7 +134,7 @@ def apply_edits(
     if not method(base.name).retimes:
         return TrackResult(track, base, base, (), extremes, chart_fps)
     if strict:
-        _check_edits(track, base, extremes)
+        _check_edits(track, base, extremes, chart_fps)
     result, holds = timed_result(base, track.timing, extremes=extremes, fps=chart_fps)
     return TrackResult(track, base, result, tuple(holds), extremes, chart_fps)
 
@@ -155,16 +155,18 @@ def holds(track: Track, chart_fps: float = CHART_FPS, strict: bool = True) -> li
         return []
     extremes = extreme_times(track.motion.trajectory)
     if strict:
-        _check_edits(track, base, extremes)
+        _check_edits(track, base, extremes, chart_fps)
     return holds_report(base, extremes=extremes, edits=track.timing, fps=chart_fps)
 
 
-def _check_edits(track: Track, base: MethodResult, extremes) -> None:
+def _check_edits(track: Track, base: MethodResult, extremes, chart_fps: float) -> None:
     """Refuse (one-line `HoldframeError`) a timing edit of ``track`` that names no hold,
     extreme or time of its motion (`core.timing.check_edits`)."""
     if not track.timing.empty:
         traj = track.motion.trajectory
-        check_edits(traj, base.grid_t, base.grid_warp, track.timing, extremes=extremes)
+        check_edits(
+            traj, base.grid_t, base.grid_warp, track.timing, extremes=extremes, fps=chart_fps
+        )
 
 
 def edits_allowed(track: Track) -> None:
