@@ -319,7 +319,8 @@ def test_track_copy_timing_to_others(window, qtbot, monkeypatch):
     qtbot.mouseClick(window.tracks_panel.copy_button, Qt.MouseButton.LeftButton)
     for track in doc.tracks:
         assert track.settings == doc.scene.track(source.id).settings
-        assert track.timing == doc.scene.track(source.id).timing
+    # "stroke 2" was drawn as "stroke 3" was, lower down: the weight names its extreme too
+    assert doc.scene.named("stroke 2").timing == doc.scene.track(source.id).timing
     doc.undo_stack.undo()
     assert doc.tracks[0].settings["animation-bilateral"]["sigma_s"] != 0.3
 
@@ -513,3 +514,31 @@ def test_track_colours_come_from_the_theme(window, qtbot):
     doc = three_tracks(window, qtbot)
     colours = {window.canvas.track_colour(t.id).name() for t in doc.tracks}
     assert colours <= set(theme.TRACK_COLOURS) and len(colours) == 3
+
+
+def test_track_copy_timing_leaves_out_edits_that_name_nothing_there(
+    window, qtbot, monkeypatch, tmp_path
+):
+    """Copy Timing gave a hold weight to a track with no hold there, and the saved scene was
+    then refused by `holdframe retime` (the weight names nothing of that track's motion)."""
+    from holdframe.cli import main
+
+    window.open_example("stroke")
+    doc = window.doc
+    source = doc.track
+    hold = max((h for h in doc.holds if h.length > 0), key=lambda h: h.length)
+    doc.set_hold_weight(hold.source, 2.0)
+    qtbot.mouseClick(window.tracks_panel.add_button, Qt.MouseButton.LeftButton)
+    stroke(window, 250.0)  # a second track: a short straight stroke of its own
+    other = doc.track
+    assert other.id != source.id
+    doc.select_track(source.id)
+    monkeypatch.setattr(CopyTimingDialog, "exec", lambda self: QDialog.DialogCode.Accepted)
+    qtbot.mouseClick(window.tracks_panel.copy_button, Qt.MouseButton.LeftButton)
+    copied = doc.scene.track(other.id)
+    assert copied.settings == doc.scene.track(source.id).settings
+    assert copied.timing.weights == ()  # the weight named nothing there
+    assert "left out" in window.statusBar().currentMessage()
+    path, out = tmp_path / "scene.json", tmp_path / "out.json"
+    assert window.save_to(path)
+    assert main(["retime", str(path), "-o", str(out)]) == 0

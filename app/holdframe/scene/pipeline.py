@@ -18,7 +18,7 @@ has). No Qt here.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 from typing import Any
 
@@ -32,6 +32,7 @@ from holdframe.core.metrics import extreme_times
 from holdframe.core.timing import (
     TIMING_KEY,
     Hold,
+    TimingEdits,
     check_edits,
     holds_report,
     timed_result,
@@ -157,6 +158,31 @@ def holds(track: Track, chart_fps: float = CHART_FPS, strict: bool = True) -> li
     if strict:
         _check_edits(track, base, extremes, chart_fps)
     return holds_report(base, extremes=extremes, edits=track.timing, fps=chart_fps)
+
+
+def edits_that_apply(track: Track, chart_fps: float = CHART_FPS) -> tuple[TimingEdits, int]:
+    """The track's timing edits without those that name nothing of its own motion (`check_edits`
+    would refuse them: edits copied from another track), and how many were left out."""
+    edits = track.timing
+    if edits.empty:
+        return edits, 0
+    base = run_base(track)
+    entries = len(edits.weights) + len(edits.inserted) + len(edits.pins)
+    if not method(base.name).retimes:
+        return replace(edits, weights=(), inserted=(), pins=()), entries
+    extremes = extreme_times(track.motion.trajectory)
+    kept = replace(edits, weights=(), inserted=(), pins=())
+    dropped = 0
+    for field_name in ("weights", "inserted", "pins"):
+        for entry in getattr(edits, field_name):
+            trial = replace(kept, **{field_name: (*getattr(kept, field_name), entry)})
+            try:
+                _check_edits(replace(track, timing=trial), base, extremes, chart_fps)
+            except HoldframeError:
+                dropped += 1
+                continue
+            kept = trial
+    return kept, dropped
 
 
 def _check_edits(track: Track, base: MethodResult, extremes, chart_fps: float) -> None:

@@ -74,6 +74,7 @@ from holdframe.scene.model import Look, Scene, Track, check_name, check_offset
 from holdframe.scene.pipeline import (
     TrackResult,
     apply_edits,
+    edits_that_apply,
     evaluate,
     run_base,
     scene_export,
@@ -644,10 +645,15 @@ class Document(QObject):
         if offset != track.offset:
             self._push(self.scene.with_track(replace(track, offset=offset)), "Move Track", merge)
 
-    def copy_timing(self, source_id: str, target_ids: list[str]) -> None:
-        """Give the tracks ``target_ids`` the method, settings and timing edits of another."""
+    def copy_timing(self, source_id: str, target_ids: list[str]) -> dict[str, int]:
+        """Give the tracks ``target_ids`` the method, settings and timing edits of another.
+
+        An edit that names nothing of a target's own motion (a hold it does not have, a time
+        past its end) is left out there, as a file could not keep it; returns, per target
+        name, how many were left out (only those with any)."""
         source = self.scene.track(source_id)
         scene = self.scene
+        left_out: dict[str, int] = {}
         for target_id in target_ids:
             target = scene.track(target_id)
             if target_id == source_id or target.locked:  # (a locked track keeps its own)
@@ -658,9 +664,13 @@ class Document(QObject):
                 settings=copy_settings(source.settings),
                 timing=source.timing,
             )
-            scene = scene.with_track(changed)
+            kept, dropped = edits_that_apply(changed, self.chart_fps)
+            if dropped:
+                left_out[target.name] = dropped
+            scene = scene.with_track(replace(changed, timing=kept))
         if scene is not self.scene:
             self._push(scene, "Copy Timing")
+        return left_out
 
     def set_background(self, background: dict[str, Any] | None, text: str = "Background") -> None:
         """The reference image traced over (`scene.model.check_background`), or None."""

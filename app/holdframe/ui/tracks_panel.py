@@ -255,7 +255,15 @@ class TracksPanel(QWidget):
             return
         dialog = CopyTimingDialog(self, source, [t for t in self.rows() if t.id != source.id])
         if dialog.exec() == QDialog.DialogCode.Accepted and dialog.chosen():
-            self.doc.copy_timing(source.id, dialog.chosen())
+            left_out = self.doc.copy_timing(source.id, dialog.chosen())
+            window = self.window()
+            if left_out and hasattr(window, "statusBar"):
+                parts = ", ".join(f"{n} on {name}" for name, n in left_out.items())
+                window.statusBar().showMessage(
+                    f"Copy Timing: edits that name nothing of the other motion were left out "
+                    f"({parts})",
+                    8000,
+                )
 
 
 class CopyTimingDialog(QDialog):
@@ -264,12 +272,23 @@ class CopyTimingDialog(QDialog):
     def __init__(self, parent: QWidget, source: Track, others: list[Track]) -> None:
         super().__init__(parent)
         self.setWindowTitle(f"Copy the timing of {source.name}")
+        about = QLabel(
+            f"The ticked tracks get {source.name}'s method, its settings and its timing edits "
+            "(hold weights, inserted holds, pins); an edit that names nothing of a track's own "
+            "motion is left out there. A locked track keeps its own.",
+            self,
+        )
+        about.setWordWrap(True)
         self.list = QListWidget(self)
         for track in others:
-            item = QListWidgetItem(track.name)
+            item = QListWidgetItem(f"{track.name} (locked)" if track.locked else track.name)
             item.setData(Qt.ItemDataRole.UserRole, track.id)
-            item.setFlags(item.flags() | Qt.ItemFlag.ItemIsUserCheckable)
-            item.setCheckState(Qt.CheckState.Checked)
+            if track.locked:
+                item.setFlags(item.flags() & ~Qt.ItemFlag.ItemIsEnabled)
+                item.setCheckState(Qt.CheckState.Unchecked)
+            else:
+                item.setFlags(item.flags() | Qt.ItemFlag.ItemIsUserCheckable)
+                item.setCheckState(Qt.CheckState.Checked)
             self.list.addItem(item)
         box = QDialogButtonBox(
             QDialogButtonBox.StandardButton.Ok | QDialogButtonBox.StandardButton.Cancel, self
@@ -277,6 +296,7 @@ class CopyTimingDialog(QDialog):
         box.accepted.connect(self.accept)
         box.rejected.connect(self.reject)
         layout = QVBoxLayout(self)
+        layout.addWidget(about)
         layout.addWidget(self.list)
         layout.addWidget(box)
 
