@@ -133,3 +133,48 @@ def test_angles_are_unwrapped_before_interpolating():
 def test_broken_bvh_gets_a_clear_error(text, message):
     with pytest.raises(HoldframeError, match=message):
         parse_bvh(text, "broken.bvh")
+
+
+@pytest.mark.parametrize("fps", [None, 30.0])
+def test_a_capture_lengthened_by_a_heavier_hold_is_written_whole_as_bvh(tmp_path, fps):
+    """A weight that lengthens the shot made a BVH of the capture's frame count with the
+    result's uneven samples written as even frames (the hold one frame long), or with --fps a
+    file that stopped short of the last pose."""
+    import json
+
+    from holdframe.cli import main
+    from holdframe.sources.bvh import load_bvh
+
+    walk = asset("examples/mocap/cmu_131_01_start_walk_stop.bvh")
+    first = tmp_path / "walk.json"
+    assert main(["retime", str(walk), "-o", str(first)]) == 0
+    data = json.loads(first.read_text())
+    extremes = [h for h in _holds(first) if 1.0 < h["start"] < 7.0]
+    data["timing"] = {"weights": [[extremes[0]["source"], 3.0]]}  # held where it only passed
+    weighted = tmp_path / "weighted.json"
+    weighted.write_text(json.dumps(data))
+    hold = max(_holds(weighted), key=lambda h: h["end"] - h["start"])
+    assert hold["end"] - hold["start"] > 0.2
+    out, csv = tmp_path / "out.bvh", tmp_path / "out.json"
+    rate = ["--fps", str(fps)] if fps else []
+    assert main(["retime", str(weighted), "-o", str(out), *rate]) == 0
+    assert main(["retime", str(weighted), "-o", str(csv)]) == 0
+    result = json.loads(csv.read_text())["retimed"]
+    duration = result["t"][-1] - result["t"][0]
+    original = load_bvh(walk)
+    written = load_bvh(out)
+    step = 1.0 / fps if fps else original.frame_time
+    assert duration > original.duration + 0.2  # the heavier hold lengthened the shot
+    assert written.frame_time == pytest.approx(step)
+    assert written.duration >= duration - 1e-9 and written.duration < duration + step
+    np.testing.assert_allclose(written.frames[-1], original.frames[-1], atol=1e-6)
+    still = np.all(np.abs(np.diff(written.frames, axis=0)) < 1e-9, axis=1)
+    longest = max((len(r) for r in np.split(still, np.flatnonzero(~still)) if len(r)), default=0)
+    assert longest * step >= hold["end"] - hold["start"] - 2 * step  # the hold, held
+
+
+def _holds(path):
+    from holdframe.scene.file import read_scene
+    from holdframe.scene.pipeline import holds
+
+    return holds(read_scene(path).scene.tracks[0])

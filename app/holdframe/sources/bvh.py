@@ -317,10 +317,17 @@ def frames_at(bvh: BVH, source_times: FloatArray) -> FloatArray:
 def through_warp(bvh: BVH, result, fps: float | None = None) -> BVH:
     """The capture played through a retiming ``result`` (anything with ``source_t`` and
     ``warp(times)``): same hierarchy; frame i is the original pose at t'(t_i). ``fps`` resamples
-    to exactly that many frames per second; otherwise the frame rate stays."""
+    to exactly that many frames per second; otherwise the frame rate stays. The frames cover the
+    result's own duration: timing edits that lengthen the shot (a heavier hold) lengthen the
+    capture, whose frames are then the result's at the capture's rate (a BVH's frames are
+    evenly spaced; the result's own samples are not)."""
+    motion = getattr(result, "motion", None) or getattr(result, "retimed", None)
+    duration = float(motion.t[-1] - motion.t[0]) if motion is not None else bvh.duration
     if fps is None:
-        return bvh.with_frames(frames_at(bvh, result.source_t))
-    times = frame_times(0.0, bvh.duration, fps, max(bvh.channel_count, 3 * len(bvh.joints)))
+        if len(result.source_t) == len(bvh.frames) and abs(duration - bvh.duration) <= 1e-9:
+            return bvh.with_frames(frames_at(bvh, result.source_t))
+        fps = 1.0 / bvh.frame_time
+    times = frame_times(0.0, duration, fps, max(bvh.channel_count, 3 * len(bvh.joints)))
     return replace(bvh.with_frames(frames_at(bvh, result.warp(times))), frame_time=1.0 / fps)
 
 
