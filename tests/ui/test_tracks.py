@@ -174,6 +174,17 @@ def test_track_offset_typed_and_dragged_on_the_timeline(window, qtbot):
     assert doc.time_range()[1] == pytest.approx(doc.track.motion.trajectory.end + moved)
     doc.undo_stack.undo()
     assert doc.scene.named("stroke").offset == 0.0
+    # a locked track is selected by its bar but not moved (a locked layer stays put)
+    locked = doc.scene.named("stroke")
+    doc.set_track_flag(locked.id, "locked", True)
+    count = doc.undo_stack.count()
+    qtbot.mousePress(timeline, Qt.MouseButton.LeftButton, pos=start)
+    for dx in range(10, 70, 10):
+        qtbot.mouseMove(timeline, start + QPoint(dx, 0))
+    qtbot.mouseRelease(timeline, Qt.MouseButton.LeftButton, pos=start + QPoint(60, 0))
+    assert doc.scene.named("stroke").offset == 0.0 and doc.undo_stack.count() == count
+    doc.set_track_offset(locked.id, 1.0)  # nor another way
+    assert doc.scene.named("stroke").offset == 0.0
 
 
 def test_track_every_bar_is_in_view_and_draggable_at_the_editor_size(window, qtbot):

@@ -639,10 +639,11 @@ class Document(QObject):
             self._push(self.scene.with_track(replace(track, **{flag: bool(value)})), text)
 
     def set_track_offset(self, track_id: str, offset: float, merge: str | None = None) -> None:
-        """Where a track starts on the scene timeline, seconds; a drag (``merge``) is one step."""
+        """Where a track starts on the scene timeline, seconds; a drag (``merge``) is one step.
+        A locked track stays where it is (as a locked layer does)."""
         track = self.scene.track(track_id)
         offset = check_offset(float(offset))
-        if offset != track.offset:
+        if offset != track.offset and not track.locked:
             self._push(self.scene.with_track(replace(track, offset=offset)), "Move Track", merge)
 
     def copy_timing(self, source_id: str, target_ids: list[str]) -> dict[str, int]:

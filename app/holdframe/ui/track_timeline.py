@@ -139,10 +139,11 @@ class TrackTimeline(QWidget):
             if track_id is not None:
                 self.doc.select_track(track_id)
                 track = self.doc.scene.track(track_id)
-                self.doc.seal_edits()
-                self._frozen = self.axis()
-                self._drag = (track_id, pos.x(), track.offset)
-                self.setCursor(Qt.CursorShape.ClosedHandCursor)
+                if not track.locked:  # (a locked track is selected, not moved)
+                    self.doc.seal_edits()
+                    self._frozen = self.axis()
+                    self._drag = (track_id, pos.x(), track.offset)
+                    self.setCursor(Qt.CursorShape.ClosedHandCursor)
         event.accept()
 
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
