@@ -550,3 +550,31 @@ def test_simulate_writes_the_format_its_output_names(tmp_path, capsys):
         main(["simulate", "bounce", "--duration", "1", "-o", str(typo)])
     assert exit_.value.code == 2 and "'.jsn'" in capsys.readouterr().err
     assert not typo.exists()
+
+
+def test_a_mistyped_command_is_named_not_opened_in_the_editor(capsys):
+    """`holdframe retme IN -o OUT` said "unrecognized arguments: IN -o OUT" (it took retme for
+    the editor's file); `holdframe nope` started the editor on a file that is not there."""
+    from holdframe.cli import main
+
+    for argv, said in (
+        (["retme", "s.json", "-o", "x.json"], "unknown command 'retme'"),
+        (["nope"], "'nope' is no command and no file"),
+    ):
+        with pytest.raises(SystemExit) as exit_:
+            main(argv)
+        err = capsys.readouterr().err
+        assert exit_.value.code == 2 and said in err and "retime" in err, err
+        assert len(err.strip().splitlines()) == 1
+
+
+def test_the_editor_without_a_display_is_one_line_not_an_abort(tmp_path):
+    """Without DISPLAY (an ssh session, a container) Qt printed six lines and aborted (134)."""
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    env.pop("QT_QPA_PLATFORM", None)
+    proc = subprocess.run(
+        [*holdframe_command(), str(asset("examples/stroke.json"))],
+        capture_output=True, text=True, env=env, timeout=60,
+    )  # fmt: skip
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.strip().splitlines() == [proc.stderr.strip()] and "display" in proc.stderr

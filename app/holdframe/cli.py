@@ -783,6 +783,20 @@ def read_scene_is_capture(scene) -> bool:
 
 
 def cmd_edit(file: str | None) -> int:
+    if file is not None and not os.path.exists(file) and file != "-":
+        stem = os.path.basename(file)
+        if "." not in stem and os.sep not in file:  # a word, not a file name: a mistyped command
+            commands = ", ".join(["edit", *COMMANDS])
+            fail(f"{file!r} is no command and no file (the commands: {commands})")
+    if (
+        sys.platform.startswith("linux")
+        and not os.environ.get("QT_QPA_PLATFORM")
+        and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
+    ):
+        fail(
+            "the editor needs a display (neither DISPLAY nor WAYLAND_DISPLAY is set); "
+            "retime, holds, batch and the other commands need none"
+        )
     try:
         from holdframe.ui.app import run_editor
     except ImportError as exc:
@@ -805,6 +819,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     args_list = list(sys.argv[1:] if argv is None else argv)
     first = args_list[0] if args_list else ""
     if first not in {"edit", *COMMANDS} and not first.startswith("-"):
+        if len(args_list) > 1 and "." not in first and os.sep not in first:
+            # `holdframe retme IN -o OUT`: not a file for the editor with stray arguments
+            commands = ", ".join(["edit", *COMMANDS])
+            fail(f"unknown command {first!r} (the commands: {commands})")
         args_list.insert(0, "edit")
     if (
         args_list[0] == "edit"
