@@ -578,3 +578,32 @@ def test_the_editor_without_a_display_is_one_line_not_an_abort(tmp_path):
     )  # fmt: skip
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.strip().splitlines() == [proc.stderr.strip()] and "display" in proc.stderr
+
+
+def test_holds_marks_an_inserted_hold_which_no_weight_names(tmp_path, capsys):
+    """`holds` listed an inserted hold like any other, but a weight naming its source time is
+    refused: a pipeline could not tell which entries it may weight."""
+    from holdframe.cli import main
+
+    data = json.loads(asset("examples/stroke.json").read_text())
+    data["timing"] = {"inserted": [[0.9, 6]]}
+    path = tmp_path / "inserted.json"
+    path.write_text(json.dumps(data))
+    capsys.readouterr()
+    assert main(["holds", str(path)]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    inserted = [r for r in rows if r["inserted"]]
+    assert [r["source"] for r in inserted] == [0.9] and inserted[0]["frames"] >= 5
+    assert all(r["inserted"] is False for r in rows if r is not inserted[0])
+
+
+def test_holds_of_a_method_that_makes_new_poses_says_why_there_are_none(tmp_path, capsys):
+    from holdframe.cli import main
+
+    made = tmp_path / "cartoon.json"
+    assert main(["retime", str(asset("examples/stroke.json")), "--method", "cartoon",
+                 "-o", str(made)]) == 0  # fmt: skip
+    capsys.readouterr()
+    assert main(["holds", str(made)]) == 0
+    out = capsys.readouterr()
+    assert out.out == "" and "cartoon method" in out.err and len(out.err.splitlines()) == 1

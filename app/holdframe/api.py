@@ -364,7 +364,8 @@ def holds(
     list of dict
         One per extreme and hold: ``kind`` (``"hold"``: the result rests there; ``"extreme"``:
         it passes the pose without resting), ``source``, ``source_start``, ``source_end``
-        (original times, s), ``start``, ``end`` (output times, s), ``frames`` and ``weight``.
+        (original times, s), ``start``, ``end`` (output times, s), ``frames``, ``weight`` and
+        ``inserted`` (a hold an inserted-hold edit made: no weight names it).
 
     Examples
     --------

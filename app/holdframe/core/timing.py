@@ -77,12 +77,15 @@ class Hold:
         start, end: output times (s) of the run in which the result rests there; equal when the
             result passes the extreme without resting.
         weight: the weight the timing edits give it (1: none; see `weight_targets`).
+        inserted: whether a timing edit inserted it (``TimingEdits.inserted``): no weight
+            names it (its pose may be passed elsewhere without a hold).
     """
 
     source: float
     start: float
     end: float
     weight: float = 1.0
+    inserted: bool = False
 
     @property
     def length(self) -> float:
@@ -466,7 +469,9 @@ def apply_timing(
             base_holds[i].source: w
             for i, w in _weight_for(base_holds, edits, grid_t, warp, tolerance).items()
         }
-        holds = [replace(h, weight=by_source.get(h.source, 1.0)) for h in holds]
+        holds = [
+            h if h.inserted else replace(h, weight=by_source.get(h.source, 1.0)) for h in holds
+        ]
     return TimedWarp(out_t, new_warp, tuple(sorted(holds, key=lambda h: (h.start, h.end))))
 
 
@@ -523,7 +528,7 @@ def _pieces(
     for source, frames in edits.inserted:
         source = float(np.clip(source, original.start, original.end))
         at = _output_time_of(source, grid_t, warp)
-        held = Hold(source, at, at)
+        held = Hold(source, at, at, inserted=True)
         edited.append(_Piece(at, at, (frames - 1) * frame, None, held, snap=True))
     edited.sort(key=lambda p: (p.old_a, p.old_b))
     out: list[_Piece] = []
@@ -715,7 +720,7 @@ def _holds_after(
             if piece.old_at is not None:  # the hold within its slow-in and slow-out
                 offsets, old = piece.old_at
                 a, b = x + np.interp([piece.hold.start, piece.hold.end], old, offsets)
-            holds.append(Hold(piece.hold.source, float(a), float(b)))
+            holds.append(replace(piece.hold, start=float(a), end=float(b)))
         x += piece.length
     return holds
 
@@ -776,7 +781,16 @@ def _pin(
     # holds where the pins moved them
     back = np.r_[True, np.diff(old_t) > 0]
     moved = [
-        Hold(h.source, *np.interp([h.start, h.end], old_t[back], out_t[back]).tolist())
+        replace(
+            h,
+            **dict(
+                zip(
+                    ("start", "end"),
+                    np.interp([h.start, h.end], old_t[back], out_t[back]).tolist(),
+                    strict=True,
+                )
+            ),
+        )
         for h in holds
     ]
     return out_t, np.maximum.accumulate(new_warp), moved
@@ -967,7 +981,8 @@ def holds_report(
     pose without resting), ``source`` (original time of the extreme, s: what a weight names),
     ``source_start`` and ``source_end`` (the original times the hold shows — any of them names
     it), ``start`` and ``end`` (output times, s), ``frames`` (chart frames at ``fps`` in it,
-    counted from the start) and ``weight`` (the weight ``edits`` give it, 1 when none). For a
+    counted from the start), ``weight`` (the weight ``edits`` give it, 1 when none) and
+    ``inserted`` (a hold an inserted-hold edit made: no weight names it). For a
     pipeline that weights holds by name (`holdframe.holds` / ``holdframe holds``).
     """
     _check_fps(fps)
@@ -990,6 +1005,7 @@ def holds_report(
                 "end": float(hold.end),
                 "frames": frames_in(hold, start, fps) if hold.length > 0 else 0,
                 "weight": hold.weight,
+                "inserted": hold.inserted,
             }
         )
     return out
