@@ -127,3 +127,19 @@ def test_track_a_one_track_format_refuses_a_scene_and_takes_a_named_track(fake_f
     assert not out.exists()
     assert main(["retime", str(path), "-o", str(out), "--track", "shadow"]) == 0
     assert out.read_text().startswith("FAKE ")
+
+
+def test_an_export_name_decides_its_format_or_gets_the_chosen_suffix():
+    """File ▸ Export with SVG picked wrote SVG text into "noext" and into "wrong.gif"."""
+    from holdframe import io
+    from holdframe.ui.main_window import export_formats, export_target
+
+    formats = export_formats("sketch")
+    svg, gif = io.FORMATS["svg"], io.FORMATS["gif"]
+    assert export_target("/x/noext", svg, formats) == ("/x/noext.svg", svg)
+    assert export_target("/x/wrong.gif", svg, formats) == ("/x/wrong.gif", gif)  # as the CLI
+    assert export_target("/x/take.final", svg, formats) == ("/x/take.final.svg", svg)
+    assert export_target("/x/a.lottie.json", svg, formats)[1] is io.FORMATS["lottie"]
+    bvh = io.FORMATS["bvh"]
+    assert bvh not in formats  # a sketch cannot be a BVH: the name gets the chosen suffix
+    assert export_target("/x/a.bvh", svg, formats) == ("/x/a.bvh.svg", svg)

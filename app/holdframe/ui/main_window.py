@@ -91,6 +91,16 @@ def default_data_dir() -> Path:
     return Path(location or Path.home() / ".holdframe")
 
 
+def export_target(path: str, chosen: io.Format, formats: list[io.Format]) -> tuple[str, io.Format]:
+    """The file and format an export typed as ``path`` with ``chosen`` picked goes to: a
+    suffix naming one of ``formats`` picks that one (as on the command line: ``x.gif`` is a
+    GIF); a name without one, or with another, gets ``chosen``'s suffix added."""
+    named = io.format_for_path(path)
+    if named is not None and named in formats:
+        return path, named
+    return path + chosen.suffixes[0], chosen
+
+
 def export_formats(kind: str | None) -> list[io.Format]:
     """The formats File ▸ Export offers for a motion of ``kind`` (a `holdframe.motion.KINDS`
     name; None without a motion), from `holdframe.io`."""
@@ -732,11 +742,20 @@ class MainWindow(QMainWindow):
         origin = self.doc.path or self.doc.source_path
         base = origin.with_suffix("") if origin else Path.home() / "motion"
         others = [f for f in formats if f is not fmt]
-        path, _ = QFileDialog.getSaveFileName(
+        path, chosen_filter = QFileDialog.getSaveFileName(
             self, "Export", fmt.suggested_name(f"{base}-retimed"), io.file_filters([fmt, *others])
         )
-        if path:
-            self.export_to(path, dialog.frame_rate(), fmt.name)
+        if not path:
+            return
+        chosen = next((f for f in formats if f.file_filter == chosen_filter), fmt)
+        named, fmt = export_target(path, chosen, formats)
+        if named != path and Path(named).exists():  # (the dialog asked about the name typed)
+            answer = QMessageBox.question(
+                self, "Export", f"{Path(named).name} already exists. Replace it?"
+            )
+            if answer != QMessageBox.StandardButton.Yes:
+                return
+        self.export_to(named, dialog.frame_rate(), fmt.name)
 
     def export_to(self, path: str | Path, fps: float | None, format: str | None = None) -> bool:
         try:
