@@ -553,3 +553,31 @@ def test_track_copy_timing_leaves_out_edits_that_name_nothing_there(
     path, out = tmp_path / "scene.json", tmp_path / "out.json"
     assert window.save_to(path)
     assert main(["retime", str(path), "-o", str(out)]) == 0
+
+
+def _result_coloured_pixels(canvas) -> int:
+    """Pixels of the result's colour (its ticks and sprite) on the canvas as painted."""
+    image = canvas.grab().toImage().convertToFormat(QImage.Format.Format_RGB32)
+    pixels = np.frombuffer(image.constBits(), np.uint8).reshape(image.height(), -1, 4)
+    rgb = pixels[:, : image.width(), 2::-1].astype(int)
+    want = np.array(QColor(theme.RESULT).getRgb()[:3])
+    return int(np.sum(np.abs(rgb - want).sum(axis=2) < 30))
+
+
+def test_track_hidden_or_not_soloed_is_not_drawn_while_current(window, qtbot):
+    """The current track stayed drawn in full (ticks, sprites, diamonds) while hidden, or while
+    another track was soloed, though the timeline and the player left it out."""
+    doc = three_tracks(window, qtbot)
+    table = window.tracks_panel.table
+    click_cell(qtbot, table, 2, NAME)  # "stroke", the example, current
+    assert doc.track.name == "stroke"
+    shown = _result_coloured_pixels(window.canvas)
+    assert shown > 200
+    click_cell(qtbot, table, 2, SHOW)  # hide it
+    assert not doc.track.visible
+    assert _result_coloured_pixels(window.canvas) < 0.15 * shown  # (the legend keeps its swatch)
+    click_cell(qtbot, table, 2, SHOW)  # shown again
+    assert _result_coloured_pixels(window.canvas) > 0.9 * shown
+    click_cell(qtbot, table, 0, SOLO)  # another soloed
+    assert doc.track.name == "stroke"
+    assert _result_coloured_pixels(window.canvas) < 0.15 * shown  # (the legend keeps its swatch)

@@ -83,6 +83,8 @@ PAPER_COLOUR = qcolor(theme.PAPER)
 #: Whether another track's sprite that neither turns nor deforms is copied as one stamp (its
 #: ring, picture and name drawn once) rather than drawn afresh each frame.
 STAMP_OTHERS = True
+#: Opacity of the current track's path when it is hidden (or another track is soloed).
+HIDDEN_OPACITY = 0.25
 #: Above this many frame ticks the result's ticks are drawn without antialiasing.
 MANY_TICKS = 1200
 #: A pendulum's rod and pivot.
@@ -1072,13 +1074,16 @@ class MotionCanvas(QWidget):
             traj = doc.original
             if doc.motion.spec.turns:  # a rigid body: its scene
                 self._draw_scene(painter, doc.motion.rigid.get("segments") or [])
+            if not self.current_shown():  # hidden (or another soloed): a faint path only
+                painter.setOpacity(HIDDEN_OPACITY)
             if self.show_path:
                 painter.setPen(QPen(PATH_COLOUR, 3.0, *PATH_PEN))
                 painter.drawPath(self._polyline(traj.points))
-            if self.show_original_ticks:
+            if self.show_original_ticks and self.current_shown():
                 painter.setPen(QPen(ORIGINAL_COLOUR, 2.0, *TICK_PEN))
                 ticks = self._ticks(*self._on_original(doc.chart_times()), -1.0)
                 ticks.draw(painter)
+            painter.setOpacity(1.0)
         if self.keyframe_mode or (doc.motion is not None and doc.motion.spec.keyed):
             self._draw_keys(painter)
         if doc.motion is not None:
@@ -1109,6 +1114,13 @@ class MotionCanvas(QWidget):
         if under is None:  # the playhead moves (playback, a scrub): drawn afresh each frame
             self._draw_other_sprites(painter)
         if doc.motion is None or doc.result is None or self._drag_keys is not None:
+            return
+        if not self.current_shown():  # (its faint path is on the base layer)
+            why = "hidden (tick Show)" if not doc.track.visible else "not soloed (another is)"
+            paper = self.paper_rect()
+            self._draw_caption(
+                painter, f"{doc.track.name} is {why}", paper.adjusted(0, paper.height() - 34, 0, 0)
+            )
             return
         if doc.motion.spec.draws_skeleton:
             self._draw_skeletons(painter)
@@ -1150,6 +1162,12 @@ class MotionCanvas(QWidget):
             self._draw_caption(painter, text, paper.adjusted(0, paper.height() - 34, 0, 0))
 
     # -- the other tracks and the background ---------------------------------------------------
+    def current_shown(self) -> bool:
+        """Whether the current track is drawn and played (shown; soloed when any track is):
+        else the canvas draws only its path, faint, to edit it by."""
+        track = self.doc.track
+        return track is None or any(t.id == track.id for t in self.doc.shown_tracks())
+
     def other_tracks(self) -> list:
         """The shown tracks but the current one, bottom of the stack first, that draw as a path
         on the sheet."""
