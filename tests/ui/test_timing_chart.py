@@ -48,3 +48,29 @@ def test_the_timeline_has_a_tick_per_chart_frame(window):
     assert np.all(np.diff(xs) > 0)
     window.doc.set_chart_fps(12.0)
     assert timeline.frames == round((end - start) * 12)
+
+
+def test_a_hold_label_at_the_end_of_the_chart_is_drawn_whole(window, qtbot, monkeypatch):
+    """A hold at the end of the path had its ×N label drawn past the chart's right edge."""
+    from PySide6.QtGui import QPainter
+
+    window.open_example("stroke")
+    doc = window.doc
+    last = max(doc.holds, key=lambda h: h.source)
+    doc.set_hold_weight(last.source, 3.0)  # the rest at the end made a hold of whole frames
+    QApplication.processEvents()
+    chart = window.timing_chart
+    drawn = []
+    real = QPainter.drawText
+
+    def record(painter, *args):
+        if len(args) == 2 and isinstance(args[1], str) and args[1].startswith("×"):
+            drawn.append((args[0].x(), painter.fontMetrics().horizontalAdvance(args[1])))
+        return real(painter, *args)
+
+    monkeypatch.setattr(QPainter, "drawText", record)
+    chart.resize(chart.width() + 1, chart.height())  # drawn afresh
+    chart.grab()
+    assert drawn
+    rightmost = max(drawn)
+    assert rightmost[0] + rightmost[1] <= chart.width()

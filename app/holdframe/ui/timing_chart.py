@@ -146,12 +146,15 @@ class TimingChart(QWidget):
         metrics = painter.fontMetrics()
         free = -np.inf  # where the last label drawn ends, px
         for x, (_place, frames) in zip(xs.tolist(), holds, strict=True):
+            text = f"×{frames}"
+            advance = metrics.horizontalAdvance(text)
             left = x + r + 1
+            if left + advance > self.width() - 1:  # (a hold at the end: its label before it)
+                left = x - r - 1 - advance
             if left < free:
                 continue
-            text = f"×{frames}"
             painter.drawText(QPointF(left, y - r + 3), text)
-            free = left + metrics.horizontalAdvance(text) + 2
+            free = left + advance + 2
 
     def _keys(self, painter: QPainter, top: float, half: float) -> None:
         keys = self.doc.key_places()
