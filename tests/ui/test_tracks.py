@@ -462,6 +462,9 @@ def test_track_background_is_drawn_saved_and_undone(window, qtbot, tmp_path):
     assert _near(grabbed.pixelColor(round(inside.x()), round(inside.y())), Qt.GlobalColor.red)
     window.tracks_panel.opacity.setValue(30)
     assert window.doc.scene.background["opacity"] == pytest.approx(0.3)
+    assert window.tracks_panel.opacity_value.text() == "30 %"
+    # the opacity control does not widen the window past the smallest size it promises
+    assert window.minimumSizeHint().width() <= 1024
     saved = tmp_path / "scene.json"
     assert window.save_to(saved)
     data = json.loads(saved.read_text())

@@ -109,19 +109,28 @@ class TracksPanel(QWidget):
         ):
             buttons.addWidget(b)
         buttons.addStretch(1)
-        self.opacity_label = QLabel("Background", self)
+        # the background's opacity on a row of its own: beside the buttons it widened the
+        # window past 1024 px, and its value is shown as a number too
+        background = QHBoxLayout()
+        background.setContentsMargins(0, 0, 0, 0)
+        self.opacity_label = QLabel("Background opacity", self)
         self.opacity = QSlider(Qt.Orientation.Horizontal, self)
         self.opacity.setRange(0, 100)
-        self.opacity.setFixedWidth(70)
         self.opacity.setToolTip("The reference image's opacity (File ▸ Load Background…)")
         self.opacity.valueChanged.connect(self._opacity_changed)
         self.opacity.sliderReleased.connect(doc.seal_edits)
-        buttons.addWidget(self.opacity_label)
-        buttons.addWidget(self.opacity)
+        self.opacity_value = QLabel("", self)
+        self.opacity_value.setMinimumWidth(self.fontMetrics().horizontalAdvance("100 %") + 4)
+        background.addWidget(self.opacity_label)
+        background.addWidget(self.opacity, 1)
+        background.addWidget(self.opacity_value)
+        self.background_row = QWidget(self)
+        self.background_row.setLayout(background)
         layout = QVBoxLayout(self)
         layout.setContentsMargins(0, 0, 0, 0)
         layout.addWidget(self.table)
         layout.addLayout(buttons)
+        layout.addWidget(self.background_row)
         doc.sceneChanged.connect(self.refresh)
         doc.currentTrackChanged.connect(self.refresh)
         self.refresh()
@@ -164,11 +173,13 @@ class TracksPanel(QWidget):
         self.up_button.setEnabled(has and index < len(rows) - 1)
         self.down_button.setEnabled(has and index > 0)
         background = self.doc.scene.background
-        for w in (self.opacity, self.opacity_label):
+        self.background_row.setVisible(background is not None)
+        for w in (self.opacity, self.opacity_label):  # (tests and the status tips ask these)
             w.setVisible(background is not None)
         if background is not None:
             with QSignalBlocker(self.opacity):
                 self.opacity.setValue(round(background["opacity"] * 100))
+            self.opacity_value.setText(f"{round(background['opacity'] * 100)} %")
 
     def _opacity_changed(self, value: int) -> None:
         background = self.doc.scene.background
