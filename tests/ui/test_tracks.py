@@ -584,3 +584,16 @@ def test_track_hidden_or_not_soloed_is_not_drawn_while_current(window, qtbot):
     click_cell(qtbot, table, 0, SOLO)  # another soloed
     assert doc.track.name == "stroke"
     assert _result_coloured_pixels(window.canvas) < 0.15 * shown  # (the legend keeps its swatch)
+
+
+def test_track_offset_moves_the_plots_playhead_with_it(window, qtbot):
+    """After a track's start was dragged, the plots' playhead stayed at the old local time
+    (and out of sight) until the playhead moved."""
+    doc = three_tracks(window, qtbot)
+    doc.set_playhead(0.9)
+    track = doc.track
+    doc.set_track_offset(track.id, 0.25)
+    lines = window.panel._playheads
+    assert lines and all(line.value() == pytest.approx(0.9 - 0.25) for line in lines), [
+        line.value() for line in lines
+    ]

@@ -627,6 +627,9 @@ class FilterPanel(QWidget):
         doc.add_result_view("panel", self._prepare_result_view)
         doc.motionChanged.connect(self._rebuild_controls_units)
         doc.playheadChanged.connect(self._move_playhead)
+        # the plots are in the current track's own time: a new offset or track moves the line
+        doc.sceneChanged.connect(lambda: self._move_playhead(doc.playhead))
+        doc.currentTrackChanged.connect(lambda: self._move_playhead(doc.playhead))
         doc.figuresChanged.connect(self._show_figures)
         doc.lookChanged.connect(self._show_look)
         doc.motionChanged.connect(self._show_look)
