@@ -597,3 +597,26 @@ def test_track_offset_moves_the_plots_playhead_with_it(window, qtbot):
     assert lines and all(line.value() == pytest.approx(0.9 - 0.25) for line in lines), [
         line.value() for line in lines
     ]
+
+
+def test_track_of_strokes_shows_no_keys_of_another_track(window, qtbot):
+    """The greyed Keyframe timing boxes kept the keys track's "key 2 at 0.714 s, hold 6
+    frames" after a stroke track was made current."""
+    window.open_example("stroke")
+    doc, canvas, panel = window.doc, window.canvas, window.timing_panel
+    stroke_id = doc.current_id
+    qtbot.mouseClick(window.tracks_panel.add_button, Qt.MouseButton.LeftButton)
+    canvas.set_keyframe_mode(True)
+    for x, y in [(100, 400), (300, 200), (500, 400)]:
+        qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=canvas.to_widget(x, y).toPoint())
+    assert doc.motion.spec.keyed and doc.current_id != stroke_id
+    panel.key_index.setValue(2)
+    panel.key_hold.setValue(6)
+    assert panel.key_time.value() > 0
+    doc.select_track(stroke_id)
+    assert not panel.key_time.isEnabled()
+    assert (panel.key_index.value(), panel.key_time.value(), panel.key_hold.value()) == (
+        panel.key_index.minimum(),
+        panel.key_time.minimum(),
+        panel.key_hold.minimum(),
+    )

@@ -3,7 +3,7 @@ playback stepping and onion skin. Every edit goes to the document (undoable); it
 
 from __future__ import annotations
 
-from PySide6.QtCore import QSize, Qt, Signal
+from PySide6.QtCore import QSignalBlocker, QSize, Qt, Signal
 from PySide6.QtGui import QResizeEvent
 from PySide6.QtWidgets import (
     QCheckBox,
@@ -423,7 +423,10 @@ class TimingPanel(QWidget):
         self.keys_box.setVisible(keyframes or self.canvas.keyframe_mode)
         for w in (self.key_index, self.key_time, self.key_hold):
             w.setEnabled(keyframes)
-        if not keyframes:
+        if not keyframes:  # (no other track's values left in the greyed boxes)
+            for w in (self.key_index, self.key_time, self.key_hold):
+                with QSignalBlocker(w):
+                    w.setValue(w.minimum())
             self.key_strip.update()
             return
         for w in (self.key_index, self.key_time, self.key_hold):
