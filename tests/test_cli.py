@@ -607,3 +607,32 @@ def test_holds_of_a_method_that_makes_new_poses_says_why_there_are_none(tmp_path
     assert main(["holds", str(made)]) == 0
     out = capsys.readouterr()
     assert out.out == "" and "cartoon method" in out.err and len(out.err.splitlines()) == 1
+
+
+def test_compare_measures_the_files_own_settings_and_timing_edits(tmp_path):
+    """`compare` ran the filter at its defaults and without the file's timing edits, so its
+    figures were not those of the file's result (`retime`, and batch's summary)."""
+    from holdframe.cli import main
+
+    data = json.loads(asset("examples/stroke.json").read_text())
+    data["filter"] = {"sigma_s": 0.4, "sigma_v": "auto", "passes": 2, "strength": 1.0}
+    settings = tmp_path / "settings.json"
+    settings.write_text(json.dumps(data))
+    report = tmp_path / "report.json"
+    assert main(["compare", str(settings), "-o", str(report)]) == 0
+    params = json.loads(report.read_text())["methods"]["animation-bilateral"]["params"]
+    assert (params["sigma_s"], params["passes"]) == (0.4, 2)
+    # with a heavier hold the filter's row measures more time near the extremes
+    del data["filter"]
+    plain, weighted = tmp_path / "plain.json", tmp_path / "weighted.json"
+    plain.write_text(json.dumps(data))
+    holds = [json.loads(line) for line in run("holds", plain).stdout.splitlines()]
+    hold = max((h for h in holds if h["kind"] == "hold"), key=lambda h: h["end"] - h["start"])
+    data["timing"] = {"weights": [[hold["source"], 3.0]]}
+    weighted.write_text(json.dumps(data))
+    near = []
+    for path in (plain, weighted):
+        assert main(["compare", str(path), "-o", str(report)]) == 0
+        figures = json.loads(report.read_text())["methods"]["animation-bilateral"]["figures"]
+        near.append(figures["share_near_extremes_after"])
+    assert near[1] > near[0] + 0.02

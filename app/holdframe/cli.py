@@ -673,7 +673,23 @@ def cmd_compare(args: argparse.Namespace) -> int:
     scene = read_scene(args.input).scene
     track = scene.named(args.track) if args.track else scene.tracks[0]
     motion = track.motion.trajectory
+    # each method with the file's settings for it (its filter block, the editor's), --set over
+    settings = {
+        name: {**track.settings.get(name, {}), **settings.get(name, {})}
+        for name in {*track.settings, *settings}
+    }
     report = compare(motion, settings)
+    if not track.timing.empty and track.method in report:
+        # the file's timing edits are its own method's: that row measures the result they give
+        from holdframe.core.metrics import timing_figures, timing_reference
+        from holdframe.scene.pipeline import apply_edits
+
+        base, _ = report[track.method]
+        edited = apply_edits(track, base, scene.chart_fps).result
+        figures = timing_figures(
+            motion, edited.motion, edited.source_t, reference=timing_reference(motion)
+        )
+        report[track.method] = (base, figures)
     data = {
         "format": "holdframe.comparison",
         "version": 1,
