@@ -339,3 +339,30 @@ def test_a_scheduler_that_is_no_address_is_a_one_line_error(library, tmp_path, c
     assert code == 2 and err.count("\n") == 1, err
     assert err.startswith("holdframe: error: --scheduler") and "not an address" in err, err
     assert not (tmp_path / "out").exists()
+
+
+def test_a_scene_of_tracks_gets_its_figures_per_track(tmp_path, capsys):
+    """A version-2 scene's summary entry had its size and nothing else."""
+    stroke = json.loads(STROKE.read_text())
+    body = {k: v for k, v in stroke.items() if k not in ("format", "version")}
+    scene = {
+        "format": stroke["format"],
+        "version": 2,
+        "tracks": [
+            {**body, "name": "ball"},
+            {**body, "name": "shadow", "offset": 0.5},
+            {**body, "name": "late", "offset": 1.0},
+        ],
+    }
+    folder = tmp_path / "in"
+    folder.mkdir()
+    (folder / "scene.json").write_text(json.dumps(scene))
+    out = tmp_path / "out"
+    assert _call(capsys, "batch", folder, "-o", out)[0] == 0
+    (entry,) = _summary(out)["files"]
+    figures = entry["figures"]
+    assert [t["name"] for t in figures["tracks"]] == ["ball", "shadow", "late"]
+    assert figures["samples"] == 3 * len(stroke["original"]["t"])
+    for track in figures["tracks"]:
+        assert track["frames"] > 0
+        assert track["share_near_extremes_after"] > track["share_near_extremes_before"]

@@ -267,7 +267,9 @@ def retime_file(source: str, output: str, options: Sequence[str] = ()) -> dict[s
 
 
 def _figures(source: str, output: str) -> dict[str, Any]:
-    """A retimed file's figures (see `FileResult`); what cannot be measured is left out."""
+    """A retimed file's figures (see `FileResult`); what cannot be measured is left out. A
+    scene of several tracks gets them per track too (``tracks``: each with its ``name``),
+    with the samples summed and the longest duration."""
     from holdframe import io as formats
     from holdframe.core.timed_path import TimedPath
     from holdframe.sources.bvh import BVH
@@ -275,6 +277,15 @@ def _figures(source: str, output: str) -> dict[str, Any]:
     figures: dict[str, Any] = {}
     with contextlib.suppress(OSError):
         figures["bytes"] = os.path.getsize(output)
+    scene = _scene_tracks(output)
+    if scene is not None:
+        tracks = [{"name": name, **_timed_figures(doc)} for name, doc in scene]
+        figures.update(
+            samples=sum(len(doc.original) for _name, doc in scene),
+            duration=max(float(doc.original.duration) for _name, doc in scene),
+            tracks=tracks,
+        )
+        return figures
     try:
         doc = formats.read(source)
         if isinstance(doc, BVH):
@@ -286,24 +297,58 @@ def _figures(source: str, output: str) -> dict[str, Any]:
         return figures
     if isinstance(back, BVH):
         figures["frames"] = len(back.frames)
-    elif isinstance(back, TimedPath) and back.retimed is not None:
-        from holdframe.core.metrics import timing_figures
+    elif isinstance(back, TimedPath):
+        figures.update(_timed_figures(back))
+    return figures
 
-        figures["frames"] = len(back.retimed)
-        if back.original.dim == back.retimed.dim:
-            measured = timing_figures(back.original, back.retimed, back.source_t, on_path=True)
-            for key in (
-                "share_near_extremes_before",
-                "share_near_extremes_after",
-                "peak_speed_before",
-                "peak_speed_after",
-                "hold_edge_speed_before",
-                "hold_edge_speed_after",
-                "speed_spikes_before",
-                "speed_spikes_after",
-            ):
-                value = float(getattr(measured, key))
-                figures[key] = value if math.isfinite(value) else None
+
+def _scene_tracks(output: str) -> list[tuple[str, Any]] | None:
+    """Each track of a written scene of several tracks as (name, `TimedPath`); None for any
+    other file (a one-motion file, an export, an unreadable one)."""
+    from holdframe.core.timed_path import (
+        only_track,
+        parse_json_text,
+        read_text,
+        timed_path_from_json,
+    )
+
+    if not output.endswith(".json") or not _readable(Path(output)):
+        return None
+    try:
+        data = parse_json_text(read_text(output), output)
+        tracks = data.get("tracks") if isinstance(data, dict) else None
+        if not isinstance(tracks, list) or len(tracks) < 2:
+            return None
+        return [
+            (str(t.get("name", "")), timed_path_from_json(only_track({**data, "tracks": [t]})))
+            for t in tracks
+        ]
+    except (HoldframeError, AttributeError):
+        return None
+
+
+def _timed_figures(back) -> dict[str, Any]:
+    """The timing figures of a retimed `TimedPath` (none when it has no result)."""
+    figures: dict[str, Any] = {"samples": len(back.original), "duration": back.original.duration}
+    if back.retimed is None:
+        return figures
+    from holdframe.core.metrics import timing_figures
+
+    figures["frames"] = len(back.retimed)
+    if back.original.dim == back.retimed.dim:
+        measured = timing_figures(back.original, back.retimed, back.source_t, on_path=True)
+        for key in (
+            "share_near_extremes_before",
+            "share_near_extremes_after",
+            "peak_speed_before",
+            "peak_speed_after",
+            "hold_edge_speed_before",
+            "hold_edge_speed_after",
+            "speed_spikes_before",
+            "speed_spikes_after",
+        ):
+            value = float(getattr(measured, key))
+            figures[key] = value if math.isfinite(value) else None
     return figures
 
 
