@@ -317,3 +317,29 @@ def test_retake_reader_refuses_an_active_take_beyond_the_takes(with_takes):
     bad = dict(with_takes, active_take=5)
     with pytest.raises(HoldframeError, match="active_take"):
         scene_from_json(bad)
+
+
+def test_perform_says_when_it_drops_the_tracks_timing_edits(tmp_path, capsys):
+    """A track's hold weights and inserted holds vanished with no word (they name the old
+    timing's poses, so they cannot carry over)."""
+    import json
+
+    from holdframe.cli import main
+    from holdframe.resources import asset
+
+    data = json.loads(asset("examples/stroke.json").read_text())
+    data["timing"] = {"inserted": [[0.9, 6]]}
+    path = tmp_path / "edited.json"
+    path.write_text(json.dumps(data))
+    take = tmp_path / "take.json"
+    original = data["original"]
+    json.dump(
+        {"format": data["format"], "version": 1,
+         "original": {"t": [2 * t for t in original["t"]], "points": original["points"]}},
+        take.open("w"),
+    )  # fmt: skip
+    out = tmp_path / "out.json"
+    capsys.readouterr()
+    assert main(["perform", str(path), "--timing", str(take), "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "timing edits were dropped" in err and len(err.splitlines()) == 1

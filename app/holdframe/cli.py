@@ -786,6 +786,11 @@ def cmd_perform(args: argparse.Namespace) -> int:
         )
     except HoldframeError as exc:
         raise HoldframeError(f"{track.name}: {exc}") from None
+    if not track.timing.empty and performed.timing.empty:
+        _stderr_line(
+            f"{PROG}: note: {track.name}: its timing edits were dropped (they named poses of "
+            "the timing the performance replaces)"
+        )
     _check_budget(performed, args.fps)
     scene = scene.with_track(performed)
     if fmt.name == "json":
