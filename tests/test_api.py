@@ -84,3 +84,18 @@ def test_import_holdframe_loads_no_scipy_or_qt():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "[]"
+
+
+def test_the_api_shows_its_functions_and_takes_auto_for_sigma_v():
+    """dir(holdframe) listed none of the functions (tab completion showed nothing), and
+    sigma_v="auto", as files and the CLI take it, was refused."""
+    import numpy as np
+
+    import holdframe
+
+    assert {"retime", "holds", "write", "batch", "HoldframeError"} <= set(dir(holdframe))
+    t = np.linspace(0.0, 1.0, 121)
+    points = np.c_[200 * t, 50 * np.sin(6 * t)]
+    auto = holdframe.retime(t, points, sigma_v="auto")
+    none = holdframe.retime(t, points, sigma_v=None)
+    np.testing.assert_array_equal(auto.source_t, none.source_t)

@@ -636,3 +636,23 @@ def test_compare_measures_the_files_own_settings_and_timing_edits(tmp_path):
         figures = json.loads(report.read_text())["methods"]["animation-bilateral"]["figures"]
         near.append(figures["share_near_extremes_after"])
     assert near[1] > near[0] + 0.02
+
+
+def test_a_version_written_as_a_float_reads_and_a_far_weight_names_the_nearest_extreme(
+    tmp_path, capsys
+):
+    """`"version": 1.0` (a writer's float) was refused; a weight at 1e308 s said the nearest
+    extreme was the first (at 0 s), not the last."""
+    from holdframe.cli import main
+
+    data = json.loads(asset("examples/stroke.json").read_text())
+    data["version"] = 1.0
+    path = tmp_path / "float.json"
+    path.write_text(json.dumps(data))
+    assert main(["retime", str(path), "-o", str(tmp_path / "out.json")]) == 0
+    data["timing"] = {"weights": [[1e308, 2.0]]}
+    path.write_text(json.dumps(data))
+    with pytest.raises(SystemExit):
+        main(["retime", str(path), "-o", str(tmp_path / "far.json")])
+    end = data["original"]["t"][-1]
+    assert f"the nearest extreme is at {end:.3f} s" in capsys.readouterr().err

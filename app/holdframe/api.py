@@ -227,7 +227,7 @@ def _filter_args(
     """The filter's arguments of `retime` and `write`, each as the type the core checks."""
     return (
         args.number(sigma_s, "sigma_s"),
-        args.number(sigma_v, "sigma_v", optional=True),
+        args.number(None if sigma_v == "auto" else sigma_v, "sigma_v", optional=True),
         args.whole(passes, "passes"),
         args.number(strength, "strength"),
         args.number(fps, "fps", optional=True),

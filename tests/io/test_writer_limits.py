@@ -196,3 +196,12 @@ def test_a_gif_above_50_fps_is_refused_and_at_50_every_delay_is_2_cs(tmp_path, c
             im.seek(k)
             delays.append(im.info["duration"])
     assert set(delays) == {20}, delays
+
+
+def test_a_motion_that_is_not_planar_is_pointed_at_formats_it_can_be_written_in(tmp_path, capsys):
+    """A 1-D motion's SVG refusal suggested .bvh, which only a capture can be written as."""
+    t = np.linspace(0.0, 1.0, 61)
+    source = write_timed_path(tmp_path / "one.json", t, np.c_[np.sin(3 * t)])
+    code, err = _call(capsys, "retime", source, "-o", tmp_path / "one.svg")
+    assert code == 2 and ".json or .csv" in err and ".bvh" not in err, err
+    assert _call(capsys, "retime", source, "-o", tmp_path / "one.csv")[0] == 0

@@ -410,6 +410,8 @@ def timed_path_from_json(data: Any) -> TimedPath:
     if fmt != FORMAT_NAME:
         raise HoldframeError(f"format: expected {FORMAT_NAME!r}, got {json.dumps(fmt)[:60]}")
     version = _require(data, "version", "")
+    if isinstance(version, float) and version.is_integer():  # (1.0: a writer's float)
+        version = int(version)
     if isinstance(version, bool) or not isinstance(version, int):
         raise HoldframeError(f"version: must be a whole number, got {json.dumps(version)[:40]}")
     if version > NEWEST_VERSION:

@@ -930,7 +930,8 @@ def check_edits(
         if _named(holds, float(source), grid_t, warp) is None and not any(
             abs(h.source - source) <= tolerance for h in holds
         ):
-            nearest = min(holds, key=lambda h: abs(h.source - source), default=None)
+            target = min(max(float(source), start), end)  # (1e308 is nearest the end)
+            nearest = min(holds, key=lambda h: abs(h.source - target), default=None)
             near = f" (the nearest extreme is at {nearest.source:.3f} s)" if nearest else ""
             raise HoldframeError(
                 f"timing.weights[{i}]: {source:g} s names no hold or extreme of the motion{near}"

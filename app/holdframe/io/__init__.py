@@ -128,9 +128,10 @@ class Export:
         """
         dim = self.original.dim
         if dim != 2 and not self.rigid:
+            other = ".json, .csv or .bvh" if self.bvh is not None else ".json or .csv"
             raise HoldframeError(
                 f"this export needs a 2-D motion (x, y) or a rigid body; this one has {dim} "
-                "coordinates per pose (write .json, .csv or .bvh instead)"
+                f"coordinates per pose (write {other} instead)"
             )
         times = self.frame_times() if at is None else np.asarray(at, dtype=np.float64)
         if which == "original":

@@ -132,6 +132,8 @@ def scene_from_json(data: Any, source: str = "") -> SceneFile:
     if data.get("format") != FORMAT_NAME or "version" not in data:
         timed_path_from_json(data)  # its message names what is missing or wrong
     version = data["version"]
+    if isinstance(version, float) and version.is_integer():  # (1.0: a writer's float)
+        version = int(version)
     if isinstance(version, bool) or not isinstance(version, int):
         raise HoldframeError(f"version: must be a whole number, got {str(version)[:40]!r}")
     if version > SCENE_VERSION:
