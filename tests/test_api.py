@@ -99,3 +99,43 @@ def test_the_api_shows_its_functions_and_takes_auto_for_sigma_v():
     auto = holdframe.retime(t, points, sigma_v="auto")
     none = holdframe.retime(t, points, sigma_v=None)
     np.testing.assert_array_equal(auto.source_t, none.source_t)
+
+
+def test_the_api_applies_timing_edits_as_a_file_does():
+    """retime, holds and write took no timing edits: a pipeline had to write JSON and run the
+    CLI to weight the holds `holds` lists."""
+    import json
+    import tempfile
+    from pathlib import Path
+
+    import numpy as np
+    import pytest
+
+    import holdframe
+    from holdframe.resources import asset
+
+    data = json.loads(asset("examples/stroke.json").read_text())
+    t, points = np.array(data["original"]["t"]), np.array(data["original"]["points"])
+    listed = holdframe.holds(t, points)
+    hold = max((h for h in listed if h["kind"] == "hold"), key=lambda h: h["end"] - h["start"])
+    timing = {"weights": [[hold["source"], 3.0]]}
+    plain = holdframe.retime(t, points)
+    heavier = holdframe.retime(t, points, timing=timing)
+    assert heavier.t[-1] > plain.t[-1] + 0.2  # the heavier hold lengthened the result
+    # as the command line gives it for the same file
+    data["timing"] = timing
+    folder = Path(tempfile.mkdtemp())
+    (folder / "in.json").write_text(json.dumps(data))
+    from holdframe.cli import main
+
+    assert main(["retime", str(folder / "in.json"), "-o", str(folder / "o.json")]) == 0
+    written = json.loads((folder / "o.json").read_text())["retimed"]
+    np.testing.assert_allclose(heavier.t, written["t"])
+    np.testing.assert_allclose(heavier.source_t, written["source_t"])
+    after = holdframe.holds(t, points, timing=timing)
+    assert any(h["weight"] == 3.0 and h["source"] == hold["source"] for h in after)
+    assert holdframe.write(folder / "o.svg", t, points, timing=timing, fps=24) == "svg"
+    with pytest.raises(holdframe.HoldframeError, match=r"^timing\.weights\[0\]: 99 s names no"):
+        holdframe.retime(t, points, timing={"weights": [[99.0, 2.0]]})
+    with pytest.raises(holdframe.HoldframeError, match="^timing: must be a dict"):
+        holdframe.retime(t, points, timing=[[1.0, 2.0]])

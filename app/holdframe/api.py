@@ -135,6 +135,7 @@ def retime(
     passes: int = 1,
     strength: float = 1.0,
     fps: float | None = None,
+    timing: dict[str, Any] | None = None,
     **options: Any,
 ) -> Retimed:
     """Re-time a motion with the animation bilateral filter (Kwon & Lee 2011).
@@ -157,7 +158,13 @@ def retime(
     strength : float, optional
         Blend α of the warp, t + α·(t' − t), 0–2.
     fps : float or None, optional
-        Sample the result at exactly ``fps`` frames per second instead of at ``t``.
+        Sample the result at exactly ``fps`` frames per second instead of at its own times.
+    timing : dict or None, optional
+        Timing edits, as a file's ``timing`` object: ``weights`` ([source time, weight] pairs
+        naming holds as `holds` lists them), ``inserted`` ([source time, frames]), ``pins``
+        ([output time, source time]), ``keep_duration`` and ``chart_fps``. A heavier hold
+        lengthens the result: its times then run past ``t``'s end. An entry that names
+        nothing is a `HoldframeError` naming it.
     **options
         Further `holdframe.core.bilateral.FilterParams` fields (e.g. ``ease`` in seconds).
 
@@ -190,11 +197,12 @@ def retime(
 
     traj = Trajectory(t, points, field="input")
     settings = dict(sigma_s=sigma_s, sigma_v=sigma_v, passes=passes, strength=strength, **options)
-    result = evaluate(_track(traj, settings, capture)).result
+    track, chart_fps = _timed(_track(traj, settings, capture), timing)
+    result = evaluate(track, chart_fps, strict=True).result
     if fps is None:
-        times, source_t = traj.t, result.source_t
+        times, source_t = result.motion.t, result.source_t
     else:
-        times = frame_times(traj.start, traj.end, fps)
+        times = frame_times(float(result.motion.t[0]), float(result.motion.t[-1]), fps)
         source_t = result.warp(times)
     retimed = None
     if capture is not None:
@@ -214,6 +222,25 @@ def _track(traj: Trajectory, settings: dict[str, Any], capture: Any = None):
     motion = Motion.from_bvh(capture) if capture is not None else Motion(traj, "sketch")
     track = Track(name="motion", motion=motion)
     return track.with_settings("animation-bilateral", **settings)
+
+
+def _timed(track, timing: object):
+    """``track`` with the timing edits ``timing`` (a file's ``timing`` object, or None) and
+    the chart rate they count frames in."""
+    from dataclasses import replace
+
+    from holdframe.core.timing import timing_from_json
+    from holdframe.core.trajectory import CHART_FPS
+
+    if timing is None:
+        return track, CHART_FPS
+    if not isinstance(timing, dict):
+        raise HoldframeError(
+            f"timing: must be a dict as a file's 'timing' (weights, inserted, pins), got "
+            f"{type(timing).__name__}"
+        )
+    edits, chart_fps = timing_from_json(timing)
+    return replace(track, timing=edits), chart_fps
 
 
 def _filter_args(
@@ -343,6 +370,7 @@ def holds(
     passes: int = 1,
     strength: float = 1.0,
     chart_fps: float = 24.0,
+    timing: dict[str, Any] | None = None,
     **options: Any,
 ) -> list[dict[str, Any]]:
     """The extreme poses and holds of a motion's retiming, in output order.
@@ -358,6 +386,9 @@ def holds(
         The filter's settings, as for `retime`.
     chart_fps : float, optional
         Frames per second of the timing chart that ``frames`` counts in.
+    timing : dict or None, optional
+        Timing edits, as for `retime`: the holds listed are those after them (each entry's
+        ``weight`` the one they give it).
 
     Returns
     -------
@@ -385,7 +416,8 @@ def holds(
 
     traj = Trajectory(t, points, field="input")
     settings = dict(sigma_s=sigma_s, sigma_v=sigma_v, passes=passes, strength=strength, **options)
-    return track_holds(_track(traj, settings, capture), check_chart_fps(chart_fps))
+    track, _rate = _timed(_track(traj, settings, capture), timing)
+    return track_holds(track, check_chart_fps(chart_fps))
 
 
 @args.checked
@@ -428,6 +460,7 @@ def write(
     sigma_v: float | None = None,
     passes: int = 1,
     strength: float = 1.0,
+    timing: dict[str, Any] | None = None,
     **options: Any,
 ) -> str:
     """Retime a motion and write it in any format of the table, atomically.
@@ -444,8 +477,8 @@ def write(
         A format name (see ``holdframe.io.FORMATS``) instead of the suffix.
     fps : float or None, optional
         Frames per second of the frame exports and of ``retimed`` in a timed path.
-    sigma_s, sigma_v, passes, strength, **options
-        The filter's settings, as for `retime`.
+    sigma_s, sigma_v, passes, strength, timing, **options
+        The filter's settings and timing edits, as for `retime`.
 
     Returns
     -------
@@ -470,8 +503,8 @@ def write(
 
     traj = Trajectory(t, points, field="input")
     settings = dict(sigma_s=sigma_s, sigma_v=sigma_v, passes=passes, strength=strength, **options)
-    track = _track(traj, settings, capture)
-    export = track_export(track, evaluate(track).result, fps)
+    track, chart_fps = _timed(_track(traj, settings, capture), timing)
+    export = track_export(track, evaluate(track, chart_fps, strict=True).result, fps, chart_fps)
     return io.write(export, path, format).name
 
 
