@@ -137,5 +137,5 @@ def test_the_api_applies_timing_edits_as_a_file_does():
     assert holdframe.write(folder / "o.svg", t, points, timing=timing, fps=24) == "svg"
     with pytest.raises(holdframe.HoldframeError, match=r"^timing\.weights\[0\]: 99 s names no"):
         holdframe.retime(t, points, timing={"weights": [[99.0, 2.0]]})
-    with pytest.raises(holdframe.HoldframeError, match="^timing: must be a dict"):
+    with pytest.raises(holdframe.HoldframeError, match=r"^timing: must be a dict"):
         holdframe.retime(t, points, timing=[[1.0, 2.0]])
