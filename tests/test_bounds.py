@@ -152,3 +152,14 @@ def test_every_writer_at_24_fps_on_a_nanosecond_motion_reads_back(
     else:  # a format this motion has no place in (BVH of a sketch, a 2-D export of a capture)
         assert_one_line_error(status, err)
         assert not out.exists()
+
+
+def test_a_pose_interpolated_between_two_at_the_limit_reads_back():
+    """a·(1 − u) + b·u of two poses at 1e100 rounds to 1.0000000000000002e100: the retimed file
+    of such a capture was refused when read again ("1e+100 is out of range")."""
+    from holdframe.core.limits import MAX_COORDINATE
+    from holdframe.core.trajectory import Trajectory
+
+    edge = Trajectory([0.0, 1.0], [[MAX_COORDINATE, 0.0], [MAX_COORDINATE, 0.0]])
+    between = edge.at(np.linspace(0.0, 1.0, 101))
+    Trajectory(np.linspace(0.0, 1.0, 101), between)  # accepted as it is written

@@ -69,7 +69,9 @@ def check_samples(t: FloatArray, p: FloatArray, field: str = "trajectory") -> No
     if big_t.size:
         i = big_t[0]
         raise HoldframeError(f"{field}.t[{i}]: {t[i]:g} s is out of range (at most {MAX_TIME:g})")
-    big_p = np.argwhere(np.abs(p) > MAX_COORDINATE)
+    # (a few ulps over: a pose interpolated between two at the limit, a·(1 − u) + b·u, may round
+    # past it, and every file Holdframe writes must read back)
+    big_p = np.argwhere(np.abs(p) > MAX_COORDINATE * (1.0 + 1e-12))
     if big_p.size:
         i, j = big_p[0]
         raise HoldframeError(
