@@ -656,3 +656,23 @@ def test_a_version_written_as_a_float_reads_and_a_far_weight_names_the_nearest_e
         main(["retime", str(path), "-o", str(tmp_path / "far.json")])
     end = data["original"]["t"][-1]
     assert f"the nearest extreme is at {end:.3f} s" in capsys.readouterr().err
+
+
+def test_holds_of_a_scene_say_where_each_track_starts(tmp_path, capsys):
+    """`holds` gave each track's times in its own time with nothing saying where it starts, so
+    they did not line up with a scene export (the CSV is in scene time)."""
+    from holdframe.cli import main
+
+    stroke = json.loads(asset("examples/stroke.json").read_text())
+    body = {k: v for k, v in stroke.items() if k not in ("format", "version")}
+    scene = {"format": stroke["format"], "version": 2,
+             "tracks": [{**body, "name": "a"}, {**body, "name": "b", "offset": 0.5}]}  # fmt: skip
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene))
+    capsys.readouterr()
+    assert main(["holds", str(path)]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert {r["track"]: r["offset"] for r in rows} == {"a": 0.0, "b": 0.5}
+    a = [r["start"] for r in rows if r["track"] == "a"]
+    b = [r["start"] for r in rows if r["track"] == "b"]
+    assert a == b  # each in its own time: the offset places it

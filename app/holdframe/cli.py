@@ -292,8 +292,9 @@ def build_parser() -> argparse.ArgumentParser:
         "extreme pose and hold of its result, in output order: track, kind ('hold': it rests "
         "there; 'extreme': it passes the pose without resting), source (the original time, s, "
         "that a timing.weights entry names; any time from source_start to source_end names it "
-        "too), start and end (output times, s), frames (at the chart rate), weight, and "
-        "inserted (true for a hold a timing.inserted entry made: no weight names it).",
+        "too), start and end (output times, s, in the track's own time; offset: where the track "
+        "starts on the scene timeline), frames (at the chart rate), weight, and inserted (true "
+        "for a hold a timing.inserted entry made: no weight names it).",
     )
     holds.add_argument("input", metavar="IN", help="timed-path JSON or BVH, or - for stdin")
     holds.add_argument("--track", metavar="NAME", help="only this track (default: every track)")
@@ -747,8 +748,9 @@ def cmd_holds(args: argparse.Namespace) -> int:
                 f"{PROG}: note: track {track.name!r} uses the {track.method} method, which makes "
                 "new poses: it has no holds to list (--method animation-bilateral lists them)"
             )
-        for item in found:
-            lines.append(json.dumps({"track": track.name, **item}, allow_nan=False))
+        for item in found:  # (start and end in the track's own time; offset: where it starts)
+            row = {"track": track.name, "offset": track.offset, **item}
+            lines.append(json.dumps(row, allow_nan=False))
     write_text_atomic(args.output, "".join(line + "\n" for line in lines))
     return 0
 
