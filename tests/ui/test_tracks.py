@@ -620,3 +620,21 @@ def test_track_of_strokes_shows_no_keys_of_another_track(window, qtbot):
         panel.key_time.minimum(),
         panel.key_hold.minimum(),
     )
+
+
+def test_track_keeps_its_colour_when_the_stack_changes(window, qtbot):
+    """Colours followed the stacking order, so reordering or duplicating one track repainted
+    the others (a sprite no longer recognisable by its colour)."""
+    doc = three_tracks(window, qtbot)
+    canvas = window.canvas
+    before = {t.id: canvas.track_colour(t.id).name() for t in doc.tracks}
+    assert len(set(before.values())) == 3
+    doc.move_track(doc.tracks[0].id, 2)  # the bottom track to the top
+    assert {t.id: canvas.track_colour(t.id).name() for t in doc.tracks} == before
+    doc.select_track(doc.scene.named("stroke 2").id)
+    qtbot.keyClick(window, Qt.Key.Key_D, Qt.KeyboardModifier.ControlModifier)  # Duplicate
+    assert len(doc.tracks) == 4
+    after = {t.id: canvas.track_colour(t.id).name() for t in doc.tracks}
+    assert {k: after[k] for k in before} == before
+    (new,) = set(after) - set(before)
+    assert after[new] not in before.values()

@@ -14,6 +14,7 @@ signals and read the state.
 from __future__ import annotations
 
 import contextlib
+import itertools
 import math
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
@@ -269,6 +270,7 @@ class Document(QObject):
         #: original times (s) of the current motion's extreme poses
         self.extremes: FloatArray = np.zeros(0)
         self._base_result: MethodResult | None = None  # the method's result before the edits
+        self._colour_indices: dict[str, int] = {}  # track id → its place in the track palette
         self._base_key: tuple | None = None
         #: the key (as `_base_key`) of the method run off the GUI thread, while it runs
         self._pending_key: tuple | None = None
@@ -494,6 +496,20 @@ class Document(QObject):
     def results(self) -> dict[str, MethodResult | None]:
         """Every track's shown result by id."""
         return {t.id: self.track_result(t.id) for t in self.scene.tracks}
+
+    def colour_index(self, track_id: str) -> int:
+        """A track's place in the track palette (`ui.theme.TRACK_COLOURS`, modulo its length):
+        given in stacking order when the document first sees the track, the lowest one free,
+        and kept through reorders, so a track keeps its colour."""
+        known = self._colour_indices
+        live = [t.id for t in self.scene.tracks]
+        for gone in [k for k in known if k not in live]:
+            del known[gone]
+        for tid in live:
+            if tid not in known:
+                used = set(known.values())
+                known[tid] = next(i for i in itertools.count() if i not in used)
+        return known[track_id]
 
     def shown_tracks(self) -> tuple[Track, ...]:
         """The tracks drawn and played (visible; only the soloed while any is)."""

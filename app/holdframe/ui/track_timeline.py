@@ -233,7 +233,7 @@ class TrackTimeline(QWidget):
             if track.id == current:
                 colour = qcolor(theme.RESULT)
             else:
-                index = self.doc.scene.index(track.id)
+                index = self.doc.colour_index(track.id)
                 colour = qcolor(theme.TRACK_COLOURS[index % len(theme.TRACK_COLOURS)])
             fill = colour.lighter(150 if track.visible else 190)
             painter.fillRect(rect, fill)
