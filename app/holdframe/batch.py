@@ -314,6 +314,12 @@ def _scene_tracks(output: str) -> list[tuple[str, Any]] | None:
 
     if not output.endswith(".json") or not _readable(Path(output)):
         return None
+    try:  # (a one-motion file is read once, by the caller: only a scene's head says "tracks")
+        with open(output, "rb") as fh:
+            if b'"tracks"' not in fh.read(512):
+                return None
+    except OSError:
+        return None
     try:
         data = parse_json_text(read_text(output), output)
         tracks = data.get("tracks") if isinstance(data, dict) else None
