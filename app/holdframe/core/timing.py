@@ -926,10 +926,9 @@ def check_edits(
     holds = find_holds(original, np.asarray(grid_t, float), np.asarray(warp, float), extremes)
     tolerance = source_tolerance(original)
     start, end = original.start, original.end
-    for i, (source, _weight) in enumerate(edits.weights):
-        if _named(holds, float(source), grid_t, warp) is None and not any(
-            abs(h.source - source) <= tolerance for h in holds
-        ):
+    targets = weight_targets(holds, edits.weights, grid_t, warp, tolerance)
+    for i, ((source, _weight), named) in enumerate(zip(edits.weights, targets, strict=True)):
+        if named is None:
             target = min(max(float(source), start), end)  # (1e308 is nearest the end)
             nearest = min(holds, key=lambda h: abs(h.source - target), default=None)
             near = f" (the nearest extreme is at {nearest.source:.3f} s)" if nearest else ""
