@@ -134,6 +134,15 @@ def test_the_api_applies_timing_edits_as_a_file_does():
     np.testing.assert_allclose(heavier.source_t, written["source_t"])
     after = holdframe.holds(t, points, timing=timing)
     assert any(h["weight"] == 3.0 and h["source"] == hold["source"] for h in after)
+    # the chart rate the edits are timed on counts the frames, as in a file
+    at30 = holdframe.holds(t, points, timing={**timing, "chart_fps": 30})
+    data["timing"] = {**timing, "chart_fps": 30}
+    (folder / "in30.json").write_text(json.dumps(data))
+    from holdframe.scene.file import read_scene
+    from holdframe.scene.pipeline import holds as track_holds
+
+    scene = read_scene(folder / "in30.json").scene
+    assert at30 == track_holds(scene.tracks[0], scene.chart_fps)
     assert holdframe.write(folder / "o.svg", t, points, timing=timing, fps=24) == "svg"
     with pytest.raises(holdframe.HoldframeError, match=r"^timing\.weights\[0\]: 99 s names no"):
         holdframe.retime(t, points, timing={"weights": [[99.0, 2.0]]})

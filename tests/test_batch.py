@@ -358,11 +358,16 @@ def test_a_scene_of_tracks_gets_its_figures_per_track(tmp_path, capsys):
     folder.mkdir()
     (folder / "scene.json").write_text(json.dumps(scene))
     out = tmp_path / "out"
-    assert _call(capsys, "batch", folder, "-o", out)[0] == 0
-    (entry,) = _summary(out)["files"]
+    # (a summary kept among the inputs is not taken for a motion the next run)
+    summary = folder / "last-run.json"
+    assert _call(capsys, "batch", folder, "-o", out, "--summary", summary)[0] == 0
+    assert _call(capsys, "batch", folder, "-o", tmp_path / "again", "--force")[0] == 0
+    (entry,) = json.loads(summary.read_text())["files"]
     figures = entry["figures"]
     assert [t["name"] for t in figures["tracks"]] == ["ball", "shadow", "late"]
     assert figures["samples"] == 3 * len(stroke["original"]["t"])
+    span = stroke["original"]["t"][-1] - stroke["original"]["t"][0] + 1.0  # the last starts at 1
+    assert figures["duration"] == pytest.approx(span)
     for track in figures["tracks"]:
         assert track["frames"] > 0
         assert track["share_near_extremes_after"] > track["share_near_extremes_before"]

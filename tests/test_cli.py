@@ -578,6 +578,13 @@ def test_the_editor_without_a_display_is_one_line_not_an_abort(tmp_path):
     )  # fmt: skip
     assert proc.returncode == 2, proc.stderr
     assert proc.stderr.strip().splitlines() == [proc.stderr.strip()] and "display" in proc.stderr
+    # a DISPLAY with no X server behind it (a stale ssh -X session) is one line too
+    stale = {**env, "DISPLAY": ":987"}
+    proc = subprocess.run(
+        [*holdframe_command(), str(asset("examples/stroke.json"))],
+        capture_output=True, text=True, env=stale, timeout=60,
+    )  # fmt: skip
+    assert proc.returncode == 2 and "no X server at DISPLAY=:987" in proc.stderr, proc.stderr
 
 
 def test_holds_marks_an_inserted_hold_which_no_weight_names(tmp_path, capsys):
@@ -676,3 +683,13 @@ def test_holds_of_a_scene_say_where_each_track_starts(tmp_path, capsys):
     a = [r["start"] for r in rows if r["track"] == "a"]
     b = [r["start"] for r in rows if r["track"] == "b"]
     assert a == b  # each in its own time: the offset places it
+
+
+def test_simulate_without_retiming_into_an_export_says_what_to_do(tmp_path, capsys):
+    from holdframe.cli import main
+
+    out = tmp_path / "raw.svg"
+    with pytest.raises(SystemExit) as exit_:
+        main(["simulate", "bounce", "--duration", "1", "--no-retime", "-o", str(out)])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and "leave --no-retime out" in err and not out.exists()

@@ -416,7 +416,13 @@ def holds(
 
     traj = Trajectory(t, points, field="input")
     settings = dict(sigma_s=sigma_s, sigma_v=sigma_v, passes=passes, strength=strength, **options)
-    track, _rate = _timed(_track(traj, settings, capture), timing)
+    track, rate = _timed(_track(traj, settings, capture), timing)
+    if isinstance(timing, dict) and "chart_fps" in timing:  # (the rate the edits are timed on)
+        if chart_fps != 24.0 and float(chart_fps) != rate:
+            raise HoldframeError(
+                f"chart_fps: {chart_fps:g} differs from the timing's chart_fps ({rate:g})"
+            )
+        chart_fps = rate
     return track_holds(track, check_chart_fps(chart_fps))
 
 

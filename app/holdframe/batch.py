@@ -138,13 +138,25 @@ def expand(inputs: Iterable[str | os.PathLike[str]], outdir: str | Path) -> list
                 resolved = file.resolve()
                 if (skip_out and resolved.is_relative_to(out_root)) or file.name == SUMMARY_NAME:
                     continue
-                if _readable(file):
+                if _readable(file) and not _is_summary(file):
                     take(file, rel)
         elif path.exists():
             take(path, Path(path.name))
         else:
             raise HoldframeError(f"{item}: no such file or folder")
     return found
+
+
+def _is_summary(file: Path) -> bool:
+    """Whether ``file`` is a batch summary (an earlier run's ``--summary`` in a folder of
+    inputs: not a motion to retime)."""
+    if file.suffix.lower() != ".json":
+        return False
+    try:
+        with open(file, "rb") as fh:
+            return b'"holdframe.batch-summary"' in fh.read(256)
+    except OSError:
+        return False
 
 
 def _stem(rel: Path) -> Path:
@@ -279,10 +291,12 @@ def _figures(source: str, output: str) -> dict[str, Any]:
         figures["bytes"] = os.path.getsize(output)
     scene = _scene_tracks(output)
     if scene is not None:
-        tracks = [{"name": name, **_timed_figures(doc)} for name, doc in scene]
+        tracks = [{"name": name, **_timed_figures(doc)} for name, _offset, doc in scene]
+        starts = [offset + doc.original.start for _name, offset, doc in scene]
+        ends = [offset + doc.original.end for _name, offset, doc in scene]
         figures.update(
-            samples=sum(len(doc.original) for _name, doc in scene),
-            duration=max(float(doc.original.duration) for _name, doc in scene),
+            samples=sum(len(doc.original) for _name, _offset, doc in scene),
+            duration=float(max(ends) - min(starts)),  # the scene's span, offsets included
             tracks=tracks,
         )
         return figures
@@ -302,9 +316,9 @@ def _figures(source: str, output: str) -> dict[str, Any]:
     return figures
 
 
-def _scene_tracks(output: str) -> list[tuple[str, Any]] | None:
-    """Each track of a written scene of several tracks as (name, `TimedPath`); None for any
-    other file (a one-motion file, an export, an unreadable one)."""
+def _scene_tracks(output: str) -> list[tuple[str, float, Any]] | None:
+    """Each track of a written scene of several tracks as (name, offset s, `TimedPath`); None
+    for any other file (a one-motion file, an export, an unreadable one)."""
     from holdframe.core.timed_path import (
         only_track,
         parse_json_text,
@@ -326,10 +340,14 @@ def _scene_tracks(output: str) -> list[tuple[str, Any]] | None:
         if not isinstance(tracks, list) or len(tracks) < 2:
             return None
         return [
-            (str(t.get("name", "")), timed_path_from_json(only_track({**data, "tracks": [t]})))
+            (
+                str(t.get("name", "")),
+                float(t.get("offset", 0.0)),
+                timed_path_from_json(only_track({**data, "tracks": [t]})),
+            )
             for t in tracks
         ]
-    except (HoldframeError, AttributeError):
+    except (HoldframeError, AttributeError, TypeError, ValueError):
         return None
 
 

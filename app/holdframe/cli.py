@@ -17,6 +17,7 @@ import argparse
 import contextlib
 import math
 import os
+import re
 import signal
 import sys
 from collections.abc import Callable, Iterator, Sequence
@@ -632,6 +633,11 @@ def cmd_simulate(args: argparse.Namespace) -> int:
             fail(f"simulate: scene {spec.name!r} has no option --{key.replace('_', '-')}")
     refuse_overwriting_inputs([], args.output)
     fmt = io.writer_for(args.output, args.format)
+    if args.no_retime and fmt.name != "json":
+        fail(
+            f"simulate: --no-retime writes the simulated motion alone, as a timed path (.json); "
+            f"a {fmt.name} export shows a retimed one (leave --no-retime out)"
+        )
     sim = simulate(spec.name, values)
     body = Motion.from_rigid(sim.angle, sim.xy, sim.t, rigid_body_info(sim))
     track = _apply_options(Track(name=spec.name, motion=body), args)
@@ -746,7 +752,8 @@ def cmd_holds(args: argparse.Namespace) -> int:
         if not found and track.method != ABF:
             _stderr_line(
                 f"{PROG}: note: track {track.name!r} uses the {track.method} method, which makes "
-                "new poses: it has no holds to list (--method animation-bilateral lists them)"
+                "new poses: it has no holds to list (retime it with --method "
+                "animation-bilateral first, or give a filter option such as --sigma-s)"
             )
         for item in found:  # (start and end in the track's own time; offset: where it starts)
             row = {"track": track.name, "offset": track.offset, **item}
@@ -817,15 +824,20 @@ def cmd_edit(file: str | None) -> int:
         if "." not in stem and os.sep not in file:  # a word, not a file name: a mistyped command
             commands = ", ".join(["edit", *COMMANDS])
             fail(f"{file!r} is no command and no file (the commands: {commands})")
-    if (
-        sys.platform.startswith("linux")
-        and not os.environ.get("QT_QPA_PLATFORM")
-        and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY"))
-    ):
-        fail(
-            "the editor needs a display (neither DISPLAY nor WAYLAND_DISPLAY is set); "
-            "retime, holds, batch and the other commands need none"
-        )
+    if sys.platform.startswith("linux") and not os.environ.get("QT_QPA_PLATFORM"):
+        display = os.environ.get("DISPLAY", "")
+        local = re.fullmatch(r":(\d+)(\.\d+)?", display)
+        if not (display or os.environ.get("WAYLAND_DISPLAY")):
+            fail(
+                "the editor needs a display (neither DISPLAY nor WAYLAND_DISPLAY is set); "
+                "retime, holds, batch and the other commands need none"
+            )
+        if (
+            local
+            and not os.environ.get("WAYLAND_DISPLAY")
+            and not os.path.exists(f"/tmp/.X11-unix/X{local.group(1)}")
+        ):
+            fail(f"the editor needs a display, and there is no X server at DISPLAY={display}")
     try:
         from holdframe.ui.app import run_editor
     except ImportError as exc:

@@ -205,3 +205,17 @@ def test_a_motion_that_is_not_planar_is_pointed_at_formats_it_can_be_written_in(
     code, err = _call(capsys, "retime", source, "-o", tmp_path / "one.svg")
     assert code == 2 and ".json or .csv" in err and ".bvh" not in err, err
     assert _call(capsys, "retime", source, "-o", tmp_path / "one.csv")[0] == 0
+
+
+def test_a_files_chart_rate_is_its_frame_exports_rate(tmp_path, capsys):
+    """A file timed on a 30 fps chart was exported at 24 fps without --fps, though the chart
+    rate is the export's default rate."""
+    source = write_timed_path(tmp_path / "c.json", STROKE_T, STROKE_P)
+    data = json.loads(source.read_text())
+    data["timing"] = {"chart_fps": 30}
+    source.write_text(json.dumps(data))
+    out = tmp_path / "c.csv"
+    assert _call(capsys, "retime", source, "-o", out)[0] == 0
+    with out.open() as fh:
+        times = [float(row["t_s"]) for row in csv.DictReader(fh)]
+    assert np.diff(times) == pytest.approx(1 / 30)

@@ -39,7 +39,9 @@ class Export:
         result: the shown method's result (``at(times)``, ``warp(times)``, ``source_t``,
             ``motion``, ``name``), or None to write the original motion only.
         fps: frames per second asked for, or None (timed-path JSON and BVH then keep the
-            original times; the frame exports use `CHART_FPS`).
+            original times; the frame exports use ``chart_fps``).
+        chart_fps: the document's chart rate, frames per second: the frame exports' rate when
+            ``fps`` is None.
         units: the timed path's ``units`` object.
         extra: the timed path's extra top-level keys (keyframes, rigid_body, …).
         pressure: pen pressure per original sample, 0–1, if any.
@@ -71,11 +73,12 @@ class Export:
     offset: float = 0.0
     look: Any = None
     deformation: Any = None
+    chart_fps: float = CHART_FPS
 
     @property
     def rate(self) -> float:
         """The frame rate of the frame exports, frames per second."""
-        return float(self.fps) if self.fps is not None else CHART_FPS
+        return float(self.fps) if self.fps is not None else float(self.chart_fps)
 
     @property
     def end(self) -> float:
@@ -160,13 +163,15 @@ class SceneExport:
 
     Attributes:
         tracks: the tracks, bottom of the stack first.
-        fps: frames per second asked for, or None (the chart rate, `CHART_FPS`).
+        fps: frames per second asked for, or None (the chart rate, ``chart_fps``).
         document: the whole scene as a timed-path object (version 2), for the JSON writer.
+        chart_fps: the scene's chart rate, frames per second.
     """
 
     tracks: tuple[Export, ...]
     fps: float | None = None
     document: dict[str, Any] | None = None
+    chart_fps: float = CHART_FPS
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "tracks", tuple(self.tracks))
@@ -175,7 +180,7 @@ class SceneExport:
 
     @property
     def rate(self) -> float:
-        return float(self.fps) if self.fps is not None else CHART_FPS
+        return float(self.fps) if self.fps is not None else float(self.chart_fps)
 
     @property
     def start(self) -> float:

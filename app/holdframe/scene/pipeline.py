@@ -247,6 +247,7 @@ def track_export(
         offset=track.offset,
         look=track.look,
         deformation=track_deformation(track, result, chart_fps) if result is not None else None,
+        chart_fps=chart_fps,
     )
 
 
@@ -270,7 +271,7 @@ def scene_export(
     exports = [track_export(t, results.get(t.id), fps, scene.chart_fps) for t in chosen]
     part = replace(scene, tracks=tuple(chosen))
     document = scene_json(part, results, fps=fps, arrays=True) if len(chosen) > 1 else None
-    return io.SceneExport(tuple(exports), fps, document)
+    return io.SceneExport(tuple(exports), fps, document, scene.chart_fps)
 
 
 def track_json(
