@@ -693,3 +693,22 @@ def test_simulate_without_retiming_into_an_export_says_what_to_do(tmp_path, caps
         main(["simulate", "bounce", "--duration", "1", "--no-retime", "-o", str(out)])
     err = capsys.readouterr().err
     assert exit_.value.code == 2 and "leave --no-retime out" in err and not out.exists()
+
+
+def test_a_file_another_method_made_is_retimed_with_that_method(tmp_path):
+    """A file `retime --method cartoon` wrote, read without the editor's key, was retimed with
+    the animation bilateral filter: its filter block's method and settings were dropped."""
+    from holdframe.cli import main
+
+    made = tmp_path / "cartoon.json"
+    assert main(["retime", str(asset("examples/stroke.json")), "--method", "cartoon",
+                 "-o", str(made)]) == 0  # fmt: skip
+    data = json.loads(made.read_text())
+    data.pop("holdframe_editor", None)
+    data["filter"]["amount"] = 1.5
+    bare = tmp_path / "bare.json"
+    bare.write_text(json.dumps(data))
+    again = tmp_path / "again.json"
+    assert main(["retime", str(bare), "-o", str(again)]) == 0
+    written = json.loads(again.read_text())["filter"]
+    assert written["method"] == "cartoon" and written["amount"] == 1.5

@@ -63,6 +63,8 @@ class TimedPath:
         pressure: pen pressure per original sample (0..1), if recorded with a tablet.
         units: time and space units, e.g. ``{"time": "s", "space": "px"}``.
         extra: top-level keys this reader does not know, kept so a re-save does not drop them.
+        other_filter: the ``filter`` block of another method than the animation bilateral
+            filter (``method`` and its parameters, as written), else None.
     """
 
     original: Trajectory
@@ -72,6 +74,7 @@ class TimedPath:
     pressure: FloatArray | None = None
     units: dict[str, str] = field(default_factory=lambda: {"time": "s", "space": "px"})
     extra: dict[str, Any] = field(default_factory=dict)
+    other_filter: dict[str, Any] | None = None
 
 
 # -- reading ----------------------------------------------------------------------------------
@@ -443,6 +446,8 @@ def timed_path_from_json(data: Any) -> TimedPath:
         doc.pressure = pressure
     if "filter" in data:
         doc.filter = _filter_params(data["filter"])
+        if doc.filter is None:  # another known method's settings
+            doc.other_filter = dict(data["filter"])
     if "retimed" in data:
         retimed, obj = _trajectory(data["retimed"], "retimed")
         if retimed.dim != original.dim:

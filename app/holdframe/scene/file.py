@@ -329,6 +329,14 @@ def settings_from_timed_path(doc: TimedPath) -> tuple[dict[str, dict[str, Any]],
                 f"choose from {', '.join(METHODS)}"
             )
         chosen = picked or ABF
+    elif doc.other_filter is not None:  # a file another method made, without the editor's key
+        name = doc.other_filter["method"]
+        values = {k: v for k, v in doc.other_filter.items() if k != "method"}
+        try:
+            settings[name] = method(name).validate(values)
+        except HoldframeError as exc:
+            raise HoldframeError(f"filter.{exc}") from None
+        chosen = name
     if doc.filter is not None:
         f = doc.filter
         settings[ABF] = method(ABF).validate(
