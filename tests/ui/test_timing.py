@@ -579,3 +579,27 @@ def test_a_weight_naming_a_hold_by_a_time_inside_it_shows_and_edits_as_that_hold
     window.timing_panel.weight.setValue(3.0)
     assert doc.timing.weights == ((hold["source"], 3.0),)  # the file's entry gave way
     assert doc.hold_weight(hold["source"]) == 3.0
+
+
+def test_a_pin_past_the_end_of_a_shortened_shot_is_let_go(window, tmp_path):
+    """A pin made on the time a heavier hold added stayed when the hold was lightened again,
+    past the shot's end: the editor saved it and `holdframe retime` refused the file."""
+    from holdframe.cli import main
+
+    window.open_example("stroke")
+    doc = window.doc
+    hold = max((h for h in doc.holds if h.length > 0), key=lambda h: h.length)
+    short_end = doc.result.motion.end
+    doc.set_hold_weight(hold.source, 3.0)
+    long_end = doc.result.motion.end
+    assert long_end > short_end + 0.3
+    out_t = long_end - 0.2
+    doc.pin_frame(out_t, float(doc.result.warp([out_t])[0]) - 0.02)
+    assert len(doc.timing.pins) == 1
+    doc.set_hold_weight(hold.source, 1.0)  # the shot shrinks back: the pin is past its end
+    assert doc.timing.pins == ()
+    path = tmp_path / "saved.json"
+    assert window.save_to(path)
+    assert main(["retime", str(path), "-o", str(tmp_path / "out.json")]) == 0
+    doc.undo_stack.undo()  # and undo brings the pin back with the heavier hold
+    assert len(doc.timing.pins) == 1

@@ -48,6 +48,7 @@ from holdframe.core.timing import (
     MAX_INSERTED_FRAMES,
     Hold,
     TimingEdits,
+    apply_timing,
     find_holds,
     frames_in,
     source_tolerance,
@@ -716,9 +717,12 @@ class Document(QObject):
         merge: str | None = None,
         fps: float | None = None,
     ) -> None:
-        """Replace the timing edits (and the chart rate with ``fps``), undoable."""
+        """Replace the timing edits (and the chart rate with ``fps``), undoable. A pin the
+        other edits leave past the shot's end (a lighter hold shortened it) is let go: no
+        file may keep it (`core.timing.check_edits` refuses it)."""
         fps = self.chart_fps if fps is None else float(fps)
         track = self.track
+        edits = self._pins_within_the_shot(edits, fps)
         if edits == self.timing and fps == self.chart_fps:
             return
         scene = replace(self.scene, chart_fps=fps)
@@ -729,6 +733,18 @@ class Document(QObject):
             else:
                 scene = scene.with_track(replace(track, timing=edits))
         self._push(scene, text, merge)
+
+    def _pins_within_the_shot(self, edits: TimingEdits, fps: float) -> TimingEdits:
+        """``edits`` without the pins past the end of the shot the other edits give."""
+        base = self._base_result
+        if not edits.pins or base is None or self.original is None:
+            return edits
+        unpinned = replace(edits, pins=())
+        end = apply_timing(
+            self.original, base.grid_t, base.grid_warp, unpinned, extremes=self.extremes, fps=fps
+        ).end
+        kept = tuple(p for p in edits.pins if p[0] <= end + 1e-9)
+        return edits if len(kept) == len(edits.pins) else replace(edits, pins=kept)
 
     def set_chart_fps(self, fps: float) -> None:
         """Frames per second of the timing chart (undoable)."""
