@@ -292,3 +292,21 @@ def test_hold_labels_on_the_warp_plot_never_overlap_and_keep_the_longest(window)
     assert np.all(np.diff(shown) / seconds_per_px >= 30 - 1e-6)
     longest = max(holds, key=doc.hold_frames)
     assert any(abs(x - 0.5 * (longest.start + longest.end)) < 1e-9 for x in shown)
+
+
+def test_export_to_a_name_of_a_format_the_motion_cannot_take_is_refused(
+    window, tmp_path, monkeypatch
+):
+    """Typing stroke.bvh for a stroke wrote stroke.bvh.svg without a word (the command line
+    refuses a BVH of a stroke)."""
+    from PySide6.QtWidgets import QDialog, QFileDialog, QMessageBox
+
+    window.open_example("stroke")
+    typed = tmp_path / "stroke.bvh"
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a, **k: (str(typed), ""))
+    monkeypatch.setattr(QDialog, "exec", lambda self: QDialog.DialogCode.Accepted)
+    said = []
+    monkeypatch.setattr(QMessageBox, "warning", lambda *a, **k: said.append(a[1:3]))
+    window.export_dialog()
+    assert said and "BVH" in said[0][1]
+    assert list(tmp_path.iterdir()) == []  # nothing written

@@ -638,3 +638,30 @@ def test_track_keeps_its_colour_when_the_stack_changes(window, qtbot):
     assert {k: after[k] for k in before} == before
     (new,) = set(after) - set(before)
     assert after[new] not in before.values()
+
+
+def test_track_not_soloed_has_a_pale_bar_as_a_hidden_one(window, qtbot):
+    """While another track was soloed, a track's bar kept its full colour, though it is
+    neither shown, played nor exported (a hidden track's bar is pale)."""
+    doc = three_tracks(window, qtbot)
+    timeline = window.track_timeline
+    timeline.resize(600, 160)
+    names = [t.name for t in timeline.rows()]
+    row = names.index("stroke 2")
+
+    def lightness() -> float:
+        image = timeline.grab().toImage()
+        centre = timeline.bar_rect(row).center().toPoint()
+        ratio = image.devicePixelRatio()
+        return image.pixelColor(round(centre.x() * ratio), round(centre.y() * ratio)).lightnessF()
+
+    doc.select_track(doc.scene.named("stroke").id)
+    full = lightness()
+    click_cell(
+        qtbot,
+        window.tracks_panel.table,
+        [t.name for t in window.tracks_panel.rows()].index("stroke 3"),
+        SOLO,
+    )
+    assert not any(t.name == "stroke 2" for t in doc.shown_tracks())
+    assert lightness() > full + 0.03

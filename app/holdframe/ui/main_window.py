@@ -748,6 +748,14 @@ class MainWindow(QMainWindow):
         if not path:
             return
         chosen = next((f for f in formats if f.file_filter == chosen_filter), fmt)
+        typed = io.format_for_path(path)
+        if typed is not None and typed.write is not None and typed not in formats:
+            self.show_error(
+                "Cannot export",
+                f"{Path(path).name} names the {typed.label} format, which this motion cannot be "
+                "written in.",
+            )
+            return
         named, fmt = export_target(path, chosen, formats)
         if named != path and Path(named).exists():  # (the dialog asked about the name typed)
             answer = QMessageBox.question(

@@ -228,6 +228,7 @@ class TrackTimeline(QWidget):
         for x, text in self.ruler_labels():
             painter.drawText(QPointF(x, 10), text)
         current = self.doc.current_id
+        shown = {t.id for t in self.doc.shown_tracks()}
         for row, track in enumerate(self.rows()):
             rect = self.bar_rect(row)
             if track.id == current:
@@ -235,7 +236,7 @@ class TrackTimeline(QWidget):
             else:
                 index = self.doc.colour_index(track.id)
                 colour = qcolor(theme.TRACK_COLOURS[index % len(theme.TRACK_COLOURS)])
-            fill = colour.lighter(150 if track.visible else 190)
+            fill = colour.lighter(150 if track.id in shown else 190)  # (hidden, or not soloed)
             painter.fillRect(rect, fill)
             if track.id == current:
                 painter.setPen(QPen(qcolor(theme.INK), 1.5))
