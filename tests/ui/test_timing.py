@@ -603,3 +603,17 @@ def test_a_pin_past_the_end_of_a_shortened_shot_is_let_go(window, tmp_path):
     assert main(["retime", str(path), "-o", str(tmp_path / "out.json")]) == 0
     doc.undo_stack.undo()  # and undo brings the pin back with the heavier hold
     assert len(doc.timing.pins) == 1
+
+
+def test_a_locked_tracks_frame_drag_says_why_it_makes_no_pin(window, qtbot):
+    """In Retime mode a locked track's handle drag jumped the playhead and did nothing, with
+    no word (Path mode says it refuses)."""
+    window.open_example("wave")
+    doc, canvas = window.doc, window.canvas
+    doc.set_track_flag(doc.current_id, "locked", True)
+    qtbot.keyClick(window, Qt.Key.Key_R)
+    _times, xy = frame_handles(canvas)
+    start = QPointF(*xy[30])
+    press_move_release(canvas, start, [start + QPointF(12, 0)])
+    assert doc.timing.pins == ()
+    assert "locked" in window.statusBar().currentMessage()

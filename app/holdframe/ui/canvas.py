@@ -641,6 +641,10 @@ class MotionCanvas(QWidget):
             return True
         if self.retime_mode:
             out_t = handle_at(self, pos)
+            if out_t is not None and not doc.editable:  # (the document refuses it anyway)
+                doc.set_local_playhead(out_t)
+                self._show_status_tip(f"{doc.track.name} is locked: unlock it to pin its frames")
+                return True
             if out_t is not None:
                 from holdframe.core.timing import pin_bounds
 
