@@ -685,17 +685,17 @@ def cmd_compare(args: argparse.Namespace) -> int:
         name: {**track.settings.get(name, {}), **settings.get(name, {})}
         for name in {*track.settings, *settings}
     }
-    report = compare(motion, settings)
+    from holdframe.core.metrics import timing_figures, timing_reference
+
+    reference = timing_reference(motion)  # (measured once, for every row)
+    report = compare(motion, settings, reference)
     if not track.timing.empty and track.method in report:
         # the file's timing edits are its own method's: that row measures the result they give
-        from holdframe.core.metrics import timing_figures, timing_reference
         from holdframe.scene.pipeline import apply_edits
 
         base, _ = report[track.method]
         edited = apply_edits(track, base, scene.chart_fps).result
-        figures = timing_figures(
-            motion, edited.motion, edited.source_t, reference=timing_reference(motion)
-        )
+        figures = timing_figures(motion, edited.motion, edited.source_t, reference=reference)
         report[track.method] = (base, figures)
     data = {
         "format": "holdframe.comparison",
@@ -819,11 +819,8 @@ def read_scene_is_capture(scene) -> bool:
 
 
 def cmd_edit(file: str | None) -> int:
-    if file is not None and not os.path.exists(file) and file != "-":
-        stem = os.path.basename(file)
-        if "." not in stem and os.sep not in file:  # a word, not a file name: a mistyped command
-            commands = ", ".join(["edit", *COMMANDS])
-            fail(f"{file!r} is no command and no file (the commands: {commands})")
+    if file is not None and not os.path.exists(file) and _a_word(file):
+        fail(f"{file!r} is no command and no file (the commands: {_command_names()})")
     if sys.platform.startswith("linux") and not os.environ.get("QT_QPA_PLATFORM"):
         display = os.environ.get("DISPLAY", "")
         local = re.fullmatch(r":(\d+)(\.\d+)?", display)
@@ -855,15 +852,24 @@ COMMANDS = {
 }
 
 
+def _a_word(name: str) -> bool:
+    """Whether ``name`` reads as a word (a command, mistyped) rather than a file's name: no
+    suffix, no folder (``-`` is standard input)."""
+    return name != "-" and "." not in os.path.basename(name) and os.sep not in name
+
+
+def _command_names() -> str:
+    return ", ".join(["edit", *COMMANDS])
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     """Entry point of the `holdframe` console script; returns the exit status."""
     args_list = list(sys.argv[1:] if argv is None else argv)
     first = args_list[0] if args_list else ""
     if first not in {"edit", *COMMANDS} and not first.startswith("-"):
-        if len(args_list) > 1 and "." not in first and os.sep not in first:
+        if len(args_list) > 1 and _a_word(first):
             # `holdframe retme IN -o OUT`: not a file for the editor with stray arguments
-            commands = ", ".join(["edit", *COMMANDS])
-            fail(f"unknown command {first!r} (the commands: {commands})")
+            fail(f"unknown command {first!r} (the commands: {_command_names()})")
         args_list.insert(0, "edit")
     if (
         args_list[0] == "edit"

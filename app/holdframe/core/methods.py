@@ -343,13 +343,16 @@ def run_method(name: str, traj: Trajectory, values: dict[str, Any] | None = None
 
 
 def compare(
-    traj: Trajectory, settings: dict[str, dict[str, Any]] | None = None
+    traj: Trajectory,
+    settings: dict[str, dict[str, Any]] | None = None,
+    reference: TimingReference | None = None,
 ) -> dict[str, tuple[MethodResult, TimingFigures]]:
-    """Every method on one motion with ``settings[name]`` (defaults otherwise), measured alike.
+    """Every method on one motion with ``settings[name]`` (defaults otherwise), measured alike
+    (``reference``: the original's figures, measured here when not given).
 
     Distances from the path are measured for every method, the pure retimings included.
     """
-    return {name: pair for name, *pair in compare_each(traj, settings)}
+    return {name: pair for name, *pair in compare_each(traj, settings, reference)}
 
 
 def compare_one(
@@ -405,13 +408,15 @@ def compare_summary(
 
 
 def compare_each(
-    traj: Trajectory, settings: dict[str, dict[str, Any]] | None = None
+    traj: Trajectory,
+    settings: dict[str, dict[str, Any]] | None = None,
+    reference: TimingReference | None = None,
 ) -> Iterator[tuple[str, MethodResult, TimingFigures]]:
     """`compare` one method at a time: yields (name, result, figures) as each is measured."""
     settings = settings or {}
     from holdframe.core.metrics import timing_reference
 
-    reference = timing_reference(traj)
+    reference = reference or timing_reference(traj)
     for name in METHODS:
         result, figures = compare_one(traj, name, settings.get(name), reference)
         yield name, result, figures
