@@ -281,7 +281,7 @@ def retime_file(source: str, output: str, options: Sequence[str] = ()) -> dict[s
 def _figures(source: str, output: str) -> dict[str, Any]:
     """A retimed file's figures (see `FileResult`); what cannot be measured is left out. A
     scene of several tracks gets them per track too (``tracks``: each with its ``name``),
-    with the samples summed and the longest duration."""
+    with the samples summed and the scene's span (offsets included) as its duration."""
     from holdframe import io as formats
     from holdframe.core.timed_path import TimedPath
     from holdframe.sources.bvh import BVH
@@ -577,18 +577,15 @@ def _run_dask(scheduler, jobs, todo, options, finish) -> int:
         workers = len(client.scheduler_info(n_workers=-1).get("workers", {}))
         # a worker runs in a folder of its own: it is given the paths whole (results name the
         # files as they were given)
-        futures = {
-            client.submit(_retime_job, _absolute(jobs[i]), list(options), pure=False): i
-            for i in todo
-        }
+        whole = {i: _absolute(jobs[i]) for i in todo}
+        futures = {client.submit(_retime_job, whole[i], list(options), pure=False): i for i in todo}
         for fut in as_completed(list(futures), loop=client.loop):
             i = futures[fut]
             try:
                 raw = fut.result()
-                whole = _absolute(jobs[i])
                 raw["input"], raw["output"] = jobs[i].source, jobs[i].output
                 if raw.get("error"):
-                    raw["error"] = raw["error"].replace(whole.source, jobs[i].source)
+                    raw["error"] = raw["error"].replace(whole[i].source, jobs[i].source)
             except Exception as exc:
                 message = f"holdframe: error: {jobs[i].source}: the worker failed ({exc})"
                 raw = asdict(FileResult(jobs[i].source, jobs[i].output, FAILED, 0.0, message))

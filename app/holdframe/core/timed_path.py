@@ -405,6 +405,14 @@ def check_pressure(pressure: FloatArray, where: str) -> None:
         )
 
 
+def whole_version(version: Any) -> Any:
+    """A file's ``version`` as an int when it is a whole number written as a float (``1.0``,
+    as some writers give it); anything else as it is, for the caller to check."""
+    if isinstance(version, float) and version.is_integer():
+        return int(version)
+    return version
+
+
 def timed_path_from_json(data: Any) -> TimedPath:
     """Validate parsed JSON ``data`` and build a `TimedPath`; errors name the field at fault."""
     if not isinstance(data, dict):
@@ -412,9 +420,7 @@ def timed_path_from_json(data: Any) -> TimedPath:
     fmt = _require(data, "format", "")
     if fmt != FORMAT_NAME:
         raise HoldframeError(f"format: expected {FORMAT_NAME!r}, got {json.dumps(fmt)[:60]}")
-    version = _require(data, "version", "")
-    if isinstance(version, float) and version.is_integer():  # (1.0: a writer's float)
-        version = int(version)
+    version = whole_version(_require(data, "version", ""))
     if isinstance(version, bool) or not isinstance(version, int):
         raise HoldframeError(f"version: must be a whole number, got {json.dumps(version)[:40]}")
     if version > NEWEST_VERSION:

@@ -35,6 +35,7 @@ from holdframe.core.timed_path import (
     same_lists_read_once,
     timed_path_from_json,
     timed_path_json,
+    whole_version,
 )
 from holdframe.core.timing import TIMING_KEY, timing_from_json
 from holdframe.core.trajectory import CHART_FPS
@@ -131,9 +132,7 @@ def scene_from_json(data: Any, source: str = "") -> SceneFile:
         raise HoldframeError("top level: must be a JSON object")
     if data.get("format") != FORMAT_NAME or "version" not in data:
         timed_path_from_json(data)  # its message names what is missing or wrong
-    version = data["version"]
-    if isinstance(version, float) and version.is_integer():  # (1.0: a writer's float)
-        version = int(version)
+    version = whole_version(data["version"])
     if isinstance(version, bool) or not isinstance(version, int):
         raise HoldframeError(f"version: must be a whole number, got {str(version)[:40]!r}")
     if version > SCENE_VERSION:

@@ -167,11 +167,10 @@ def edits_that_apply(track: Track, chart_fps: float = CHART_FPS) -> tuple[Timing
     if edits.empty:
         return edits, 0
     base = run_base(track)
-    entries = len(edits.weights) + len(edits.inserted) + len(edits.pins)
-    if not method(base.name).retimes:
-        return replace(edits, weights=(), inserted=(), pins=()), entries
-    extremes = extreme_times(track.motion.trajectory)
     kept = replace(edits, weights=(), inserted=(), pins=())
+    if not method(base.name).retimes:
+        return kept, len(edits.weights) + len(edits.inserted) + len(edits.pins)
+    extremes = extreme_times(track.motion.trajectory)
     dropped = 0
     for field_name in ("weights", "inserted", "pins"):
         for entry in getattr(edits, field_name):
