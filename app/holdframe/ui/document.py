@@ -272,6 +272,7 @@ class Document(QObject):
         self.extremes: FloatArray = np.zeros(0)
         self._base_result: MethodResult | None = None  # the method's result before the edits
         self._colour_indices: dict[str, int] = {}  # track id → its place in the track palette
+        self._base_holds_of: tuple[MethodResult, list[Hold]] | None = None  # `_base_holds`
         self._base_key: tuple | None = None
         #: the key (as `_base_key`) of the method run off the GUI thread, while it runs
         self._pending_key: tuple | None = None
@@ -761,11 +762,21 @@ class Document(QObject):
         if base is None or self.original is None:
             edits = with_weight(self.timing, source, weight, self._tolerance())
         else:
-            holds = find_holds(self.original, base.grid_t, base.grid_warp, self.extremes)
+            holds = self._base_holds(base)
             edits = with_hold_weight(
                 self.timing, holds, base.grid_t, base.grid_warp, self._tolerance(), source, weight
             )
         self.set_timing(edits, "Change Hold Weight", merge)
+
+    def _base_holds(self, base: MethodResult) -> list[Hold]:
+        """The holds of the method's result ``base`` before the edits (what a weight names),
+        found once per result: a weight's drag asks on every step."""
+        known = self._base_holds_of
+        if known is None or known[0] is not base:
+            holds = find_holds(self.original, base.grid_t, base.grid_warp, self.extremes)
+            known = (base, holds)
+            self._base_holds_of = known
+        return known[1]
 
     def hold_weight(self, source: float) -> float:
         """The weight the timing edits give the hold at the extreme at original time ``source``
