@@ -5,10 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pyqtgraph as pg
 import pytest
-from PySide6.QtGui import QImage
+from PySide6.QtCore import Qt
+from PySide6.QtGui import QColor, QImage, QPainter, QPen
 from PySide6.QtWidgets import QApplication
 
-from holdframe.ui.lines import Curve, LineSegments
+from holdframe.ui.lines import STROKE_PIECE, Curve, LineSegments, Polyline
 
 
 def rendered(qtbot, make_item, x, y) -> np.ndarray:
@@ -80,3 +81,50 @@ def test_a_grid_axis_keeps_the_bounds_pyqtgraph_measures_through_layout_changes(
     plot.setLabel("left", "a label")  # the layout makes room
     QApplication.processEvents()
     assert same()
+
+
+def _stroked(draw, ratio: float = 1.0, opacity: float = 1.0) -> np.ndarray:
+    image = QImage(
+        round(300 * ratio), round(200 * ratio), QImage.Format.Format_ARGB32_Premultiplied
+    )
+    image.setDevicePixelRatio(ratio)
+    image.fill(QColor("white"))
+    painter = QPainter(image)
+    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+    painter.setOpacity(opacity)
+    draw(painter)
+    painter.end()
+    return np.frombuffer(image.constBits(), np.uint8).reshape(image.height(), -1).copy()
+
+
+@pytest.mark.parametrize(
+    ("alpha", "opacity", "ratio"),
+    [(1.0, 1.0, 1.0), (0.45, 1.0, 1.0), (1.0, 0.25, 1.0), (0.45, 1.0, 2.0)],
+)
+def test_a_polyline_in_pieces_has_the_pixels_of_one_path(qtbot, alpha, opacity, ratio):
+    # a loop that crosses itself, long enough for several pieces: drawn translucent, the
+    # pieces must not darken where they meet or where the line crosses itself (one path
+    # does not)
+    u = np.linspace(0, 6 * np.pi, 7 * STROKE_PIECE)
+    x, y = 150 + 110 * np.sin(u), 100 + 80 * np.sin(2.3 * u)
+    colour = QColor(200, 50, 50)
+    colour.setAlphaF(alpha)
+    pen = QPen(
+        colour, 3.0, Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap, Qt.PenJoinStyle.BevelJoin
+    )
+    line = Polyline(x, y)
+    assert len(line.pieces) == 7
+
+    def whole(painter):
+        painter.setPen(pen)
+        painter.drawPath(pg.arrayToQPath(x, y))
+
+    ours = _stroked(lambda p: line.draw(p, pen), ratio, opacity).astype(int)
+    theirs = _stroked(whole, ratio, opacity).astype(int)
+    assert (theirs != 255).sum() > 1000  # the line is there
+    # where two pieces meet, their antialiased ends cover an edge pixel twice (a few pixels a
+    # joint, up to 50 levels for an opaque pen); anything a piece drawn on top of another
+    # would darken (a translucent pen's joints and crossings) is hundreds of pixels
+    differ = np.abs(ours - theirs) > 24
+    assert differ.sum() <= 0.01 * (theirs != 255).sum()
+    assert np.abs(ours - theirs).mean() < 0.5

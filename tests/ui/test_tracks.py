@@ -267,6 +267,89 @@ def test_track_other_paths_follow_the_canvas_size(window, qtbot):
     assert on_path >= 0.8 * len(points)
 
 
+def _share_on_paths(canvas, image, tracks) -> float:
+    """Of points along the tracks' paths inside the canvas, the share drawn (not paper)."""
+    ratio = image.devicePixelRatio()
+    paper = QColor(PAPER_COLOUR)
+    seen = drawn = 0
+    for track in tracks:
+        for x, y in track.motion.trajectory.points[5:-5:5]:
+            at = canvas.to_widget(float(x), float(y))
+            if not (4 <= at.x() < canvas.width() - 4 and 4 <= at.y() < canvas.height() - 4):
+                continue
+            seen += 1
+            drawn += not _near(
+                image.pixelColor(round(at.x() * ratio), round(at.y() * ratio)), paper, 12
+            )
+    assert seen >= 20
+    return drawn / seen
+
+
+def test_track_canvas_zoom_moves_the_drawing_at_once_and_draws_it_afresh_at_rest(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    canvas = window.canvas
+    canvas.repaint()
+    drawn = canvas.base_draws
+    point = QPointF(300, 200)
+    for _ in range(4):  # a burst of wheel steps, each painted, with no rest between them
+        QApplication.sendEvent(canvas, _wheel(canvas, point, 120))
+        canvas.repaint()
+    assert canvas.zoom == pytest.approx(1.15**4)
+    # stroking every path again takes longer than a frame on long motions: not per step
+    assert canvas.base_draws == drawn
+    tracks = [doc.scene.track(t.id) for t in doc.tracks]
+    moving = canvas.grab().toImage()
+    assert _share_on_paths(canvas, moving, tracks) >= 0.8  # each path where the new view has it
+    qtbot.waitUntil(lambda: canvas.base_draws == drawn + 1)  # at rest: drawn afresh, once
+    assert _share_on_paths(canvas, canvas.grab().toImage(), tracks) >= 0.8
+    assert canvas.base_draws == drawn + 1
+    # a pan moves it the same way, and an edit while the view moves draws it afresh at once
+    canvas.pan_by(40, 25)
+    canvas.repaint()
+    assert canvas.base_draws == drawn + 1
+    assert _share_on_paths(canvas, canvas.grab().toImage(), tracks) >= 0.8
+    doc.set_track_flag(doc.tracks[0].id, "visible", False)
+    canvas.repaint()
+    assert canvas.base_draws == drawn + 2
+
+
+def test_track_a_recording_shows_the_whole_stroke_so_far_on_every_move(window, qtbot):
+    from PySide6.QtCore import QEvent
+
+    from tests.ui.events import send_mouse
+
+    window.open_example("stroke")
+    canvas = window.canvas
+    canvas.record_new_track = True
+    xs = np.linspace(100, 600, 240)
+    points = [QPointF(x, 300 + 80 * np.sin(x / 45)) for x in xs]
+    send_mouse(canvas, QEvent.Type.MouseButtonPress, points[0], 1_000)
+    paper = QColor(PAPER_COLOUR)
+    for i, p in enumerate(points[1:], start=1):
+        send_mouse(canvas, QEvent.Type.MouseMove, p, 1_000 + 8 * i)
+        if i % 60 == 0:  # the stroke so far, from its first point to the newest
+            image = canvas.grab().toImage()
+            ratio = image.devicePixelRatio()
+            for q in (points[2], points[i // 2], points[i - 1]):
+                pixel = image.pixelColor(round(q.x() * ratio), round(q.y() * ratio))
+                assert not _near(pixel, paper, 12), (i, q)
+    send_mouse(canvas, QEvent.Type.MouseButtonRelease, points[-1], 1_000 + 8 * len(points))
+    assert len(window.doc.tracks) == 2
+
+
+def _wheel(canvas, point: QPointF, delta: int) -> QWheelEvent:
+    return QWheelEvent(
+        point,
+        canvas.mapToGlobal(point),
+        QPoint(0, 0),
+        QPoint(0, delta),
+        Qt.MouseButton.NoButton,
+        Qt.KeyboardModifier.NoModifier,
+        Qt.ScrollPhase.NoScrollPhase,
+        False,
+    )
+
+
 def _near(pixel, colour, tolerance=60) -> bool:
     from PySide6.QtGui import QColor
 

@@ -17,8 +17,7 @@ from __future__ import annotations
 from collections.abc import Callable
 
 import numpy as np
-import pyqtgraph as pg
-from PySide6.QtCore import QEvent, QLineF, QPointF, QRectF, Qt, Signal
+from PySide6.QtCore import QEvent, QLineF, QPointF, QRectF, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QColor,
     QCursor,
@@ -28,7 +27,6 @@ from PySide6.QtGui import (
     QImage,
     QMouseEvent,
     QPainter,
-    QPainterPath,
     QPaintEvent,
     QPen,
     QPixmap,
@@ -43,7 +41,7 @@ from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import FloatArray, Trajectory, frame_times, from_events
 from holdframe.ui import theme
 from holdframe.ui.document import Document, Motion
-from holdframe.ui.lines import LineSegments
+from holdframe.ui.lines import LineSegments, Polyline
 from holdframe.ui.sprite import Sprite
 from holdframe.ui.theme import qcolor
 from holdframe.ui.timing_overlay import (
@@ -85,6 +83,9 @@ PAPER_COLOUR = qcolor(theme.PAPER)
 STAMP_OTHERS = True
 #: Opacity of the current track's path when it is hidden (or another track is soloed).
 HIDDEN_OPACITY = 0.25
+#: how long the view rests before it is drawn afresh (ms): a zoom or pan shows the last
+#: drawing moved and scaled until then (`MotionCanvas._view_changed`)
+VIEW_REST_MS = 150
 #: Above this many frame ticks the result's ticks are drawn without antialiasing.
 MANY_TICKS = 1200
 #: A pendulum's rod and pivot.
@@ -278,6 +279,8 @@ class MotionCanvas(QWidget):
         self._drag_keys: FloatArray | None = None  # keys while one is being dragged
         self._key_press: tuple[QPointF, bool] | None = None  # `_past_a_click`
         self._recorder: Recorder | None = None
+        #: the stroke being recorded, drawn so far: [view, layer, points stroked on it]
+        self._ink: list | None = None
         self._status_tip = ""  # the hovered marker's explanation, as last said
         self._skeleton_box: tuple[FloatArray, FloatArray] | None = None
         self.setMinimumSize(480, 320)
@@ -287,6 +290,17 @@ class MotionCanvas(QWidget):
         self.setCursor(Qt.CursorShape.CrossCursor)
         self.setMouseTracking(True)  # the cursor shows what a press on a marker or frame does
         self._base: QPixmap | None = None
+        #: the base layer without its legend, and the sheet rectangle it was drawn for
+        self._content: tuple[QPixmap, QRectF] | None = None
+        #: while the view moves (`_view_changed`): the last content drawn, shown moved and
+        #: scaled to the new view until the view rests for `VIEW_REST_MS`
+        self._preview: tuple[QPixmap, QRectF] | None = None
+        self._view_rest = QTimer(self)
+        self._view_rest.setSingleShot(True)
+        self._view_rest.setInterval(VIEW_REST_MS)
+        self._view_rest.timeout.connect(self.settle_view)
+        #: how often the base layer was drawn (tests: not on every step of a zoom or pan)
+        self.base_draws = 0
         #: the base layer with the other tracks' sprites on it, and what it shows (`_under_layer`)
         self._under: tuple[tuple, float, QPixmap] | None = None
         self._last_playhead: float | None = None
@@ -319,7 +333,7 @@ class MotionCanvas(QWidget):
         self._background: tuple[str, QImage | None] | None = None
         #: each other track's path as a painter path, per track, with the motion and the view
         #: (sheet rectangle, scale) it was made for (`_draw_other_paths`)
-        self._paths: dict[str, tuple[object, tuple, QPainterPath]] = {}
+        self._paths: dict[str, tuple[object, tuple, Polyline]] = {}
         doc.motionChanged.connect(self._motion_changed)
         doc.sceneChanged.connect(self.invalidate)
         doc.trackResultChanged.connect(self._track_result_changed)
@@ -401,9 +415,22 @@ class MotionCanvas(QWidget):
         self._view_changed()
 
     def _view_changed(self) -> None:
+        # Stroking the paths again takes longer than a frame on long motions (tens of ms for
+        # 20,000 points): while the view moves, the last drawing is shown moved and scaled.
+        preview = self._preview or self._content
         self._sheet = None
         self._paths.clear()
         self.invalidate()
+        if preview is not None:
+            self._preview = preview
+            self._view_rest.start()
+
+    def settle_view(self) -> None:
+        """Draw the view afresh (it is shown moved and scaled while it moves)."""
+        self._view_rest.stop()
+        if self._preview is not None:
+            self._preview = None
+            self.update()
 
     def wheelEvent(self, event: QWheelEvent) -> None:
         notches = event.angleDelta().y() / 120.0
@@ -572,6 +599,7 @@ class MotionCanvas(QWidget):
     # -- input ---------------------------------------------------------------------------------
     def _begin(self) -> None:
         self._recorder = Recorder()
+        self._ink = None
         self.recordingChanged.emit(True)
 
     def _finish(self) -> None:
@@ -868,7 +896,7 @@ class MotionCanvas(QWidget):
     # -- caching -------------------------------------------------------------------------------
     def invalidate(self) -> None:
         """Forget the cached drawing (after a new motion, a resize or a view toggle)."""
-        self._base = None
+        self._base = self._content = self._preview = None
         self._retimed_ticks = self._markers = None
         self.update()
 
@@ -891,7 +919,7 @@ class MotionCanvas(QWidget):
             self._show_status_tip(self.marker_tip(pos))
 
     def resizeEvent(self, event) -> None:
-        self._base = None
+        self._base = self._content = self._preview = None
         self._retimed_ticks = self._markers = None
         super().resizeEvent(event)
 
@@ -904,12 +932,11 @@ class MotionCanvas(QWidget):
         return self._markers
 
     # -- painting helpers ----------------------------------------------------------------------
-    def _polyline(self, points: FloatArray) -> QPainterPath:
-        if len(points) == 0:
-            return QPainterPath()
+    def _polyline(self, points: FloatArray) -> Polyline:
+        """The polyline through ``points`` (N × ≥2, sheet px), in widget px."""
         r = self.sheet_rect()
         s = self.scale()
-        return pg.arrayToQPath(r.left() + points[:, 0] * s, r.top() + points[:, 1] * s)
+        return Polyline(r.left() + points[:, 0] * s, r.top() + points[:, 1] * s)
 
     def _ticks(self, poses: FloatArray, tangent: FloatArray, side: float) -> LineSegments:
         """Frame ticks across the path at ``poses`` (N × D, sheet px), perpendicular to the unit
@@ -1051,6 +1078,7 @@ class MotionCanvas(QWidget):
         if self._base is not None and self._base_fps == self.doc.chart_fps:
             return self._base
         self._base_fps = self.doc.chart_fps
+        self.base_draws += 1
         ratio = self.devicePixelRatioF()
         pixmap = QPixmap(round(self.width() * ratio), round(self.height() * ratio))
         pixmap.setDevicePixelRatio(ratio)
@@ -1067,8 +1095,7 @@ class MotionCanvas(QWidget):
 
             times, holds = self.key_timing()
             preview = keyframe_trajectory(self._drag_keys, self._spacing(), 60, times, holds)
-            painter.setPen(QPen(PATH_COLOUR, 3.0, *PATH_PEN))
-            painter.drawPath(self._polyline(preview.points))
+            self._polyline(preview.points).draw(painter, QPen(PATH_COLOUR, 3.0, *PATH_PEN))
         elif doc.motion is None:
             if not self.pending_keys:
                 self._draw_hint(painter, paper)
@@ -1081,8 +1108,7 @@ class MotionCanvas(QWidget):
             if not self.current_shown():  # hidden (or another soloed): a faint path only
                 painter.setOpacity(HIDDEN_OPACITY)
             if self.show_path:
-                painter.setPen(QPen(PATH_COLOUR, 3.0, *PATH_PEN))
-                painter.drawPath(self._polyline(traj.points))
+                self._polyline(traj.points).draw(painter, QPen(PATH_COLOUR, 3.0, *PATH_PEN))
             if self.show_original_ticks and self.current_shown():
                 painter.setPen(QPen(ORIGINAL_COLOUR, 2.0, *TICK_PEN))
                 ticks = self._ticks(*self._on_original(doc.chart_times()), -1.0)
@@ -1090,6 +1116,7 @@ class MotionCanvas(QWidget):
             painter.setOpacity(1.0)
         if self.keyframe_mode or (doc.motion is not None and doc.motion.spec.keyed):
             self._draw_keys(painter)
+        self._content = (QPixmap(pixmap), self.sheet_rect())
         if doc.motion is not None:
             self._draw_legend(painter, paper)
         elif self.keyframe_mode:
@@ -1105,13 +1132,15 @@ class MotionCanvas(QWidget):
     def paintEvent(self, event: QPaintEvent) -> None:
         self.paint_count += 1
         painter = QPainter(self)
+        if self._preview is not None and self._recorder is None:
+            self._paint_preview(painter)
+            return
         under = self._under_layer()
         painter.drawPixmap(0, 0, under if under is not None else self._base_layer())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         if self._recorder is not None and len(self._recorder.points) > 1:
             painter.fillRect(self.rect(), PAPER_COLOUR)
-            painter.setPen(QPen(INK_COLOUR, 3.0, *PATH_PEN))
-            painter.drawPath(self._polyline(np.asarray(self._recorder.points)))
+            painter.drawImage(QPointF(0, 0), self._recording_ink())
             self._draw_caption(painter, "Recording… release to finish", self.paper_rect())
             return
         doc = self.doc
@@ -1165,6 +1194,53 @@ class MotionCanvas(QWidget):
             paper = self.paper_rect()
             self._draw_caption(painter, text, paper.adjusted(0, paper.height() - 34, 0, 0))
 
+    def _paint_preview(self, painter: QPainter) -> None:
+        """The last drawing, moved and scaled from the sheet it was drawn for to the current
+        one, with the legend and the sprites where they are now."""
+        content, was = self._preview
+        now = self.sheet_rect()
+        k = now.width() / max(was.width(), 1e-9)
+        painter.fillRect(self.rect(), PAPER_COLOUR)
+        painter.save()
+        painter.translate(now.left() - was.left() * k, now.top() - was.top() * k)
+        painter.scale(k, k)
+        painter.setRenderHint(QPainter.RenderHint.SmoothPixmapTransform)
+        painter.drawPixmap(0, 0, content)
+        painter.restore()
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        doc = self.doc
+        if doc.motion is None:
+            return
+        self._draw_legend(painter, self.paper_rect())
+        self._draw_other_sprites(painter)
+        if doc.result is not None and self.current_shown() and self.draws_path:
+            self._draw_sprites(painter)
+
+    def _recording_ink(self) -> QImage:
+        """The stroke being recorded, on a layer of its own that each paint adds only the new
+        points to: stroked whole, a minute's recording took longer than a frame a move."""
+        points = self._recorder.points
+        ratio = self.devicePixelRatioF()
+        view = (self.width(), self.height(), ratio, self.zoom, self.pan.x(), self.pan.y())
+        if self._ink is None or self._ink[0] != view:
+            layer = QImage(
+                round(self.width() * ratio),
+                round(self.height() * ratio),
+                QImage.Format.Format_ARGB32_Premultiplied,
+            )
+            layer.setDevicePixelRatio(ratio)
+            layer.fill(0)
+            self._ink = [view, layer, 0]
+        layer, stroked = self._ink[1], self._ink[2]
+        if len(points) > stroked:
+            painter = QPainter(layer)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            new = np.asarray(points[max(stroked - 1, 0) :])  # from the last point stroked
+            self._polyline(new).draw(painter, QPen(INK_COLOUR, 3.0, *PATH_PEN))
+            painter.end()
+            self._ink[2] = len(points)
+        return layer
+
     # -- the other tracks and the background ---------------------------------------------------
     def current_shown(self) -> bool:
         """Whether the current track is drawn and played (shown; soloed when any track is):
@@ -1198,7 +1274,6 @@ class MotionCanvas(QWidget):
         for track in self.other_tracks():
             colour = QColor(self.track_colour(track.id))
             colour.setAlphaF(0.45)
-            painter.setPen(QPen(colour, 2.0, *PATH_PEN))
             known = self._paths.get(track.id)
             traj = track.motion.trajectory
             # (in the canvas's pixels: a new size or view moves it)
@@ -1206,7 +1281,7 @@ class MotionCanvas(QWidget):
             if known is None or known[0] is not traj or known[1] != view:
                 known = (traj, view, self._polyline(traj.points))
                 self._paths[track.id] = known
-            painter.drawPath(known[2])
+            known[2].draw(painter, QPen(colour, 2.0, *PATH_PEN))
 
     def other_sprite(self, track) -> tuple[FloatArray, float] | None:
         """Where another track's result sprite is at the playhead (its own time: the playhead

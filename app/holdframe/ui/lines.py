@@ -1,4 +1,5 @@
-"""Line segments drawn in one painter call: the canvas's frame ticks and the panel's curves.
+"""Line segments drawn in one painter call (the canvas's frame ticks and the panel's curves),
+and wide polylines stroked in pieces (the canvas's paths).
 
 Both are redrawn on every change of the result. pyqtgraph's buffer of Qt lines
 (``PrimitiveArray``) is filled straight from a numpy array and drawn by one
@@ -9,10 +10,12 @@ as a painter path, with the same pixels.
 
 from __future__ import annotations
 
+from math import ceil
+
 import numpy as np
 import pyqtgraph as pg
-from PySide6.QtCore import QLineF, QRectF
-from PySide6.QtGui import QPainter, QPainterPath, QPen
+from PySide6.QtCore import QLineF, QPointF, QRectF
+from PySide6.QtGui import QColor, QImage, QPainter, QPainterPath, QPen, QTransform
 
 from holdframe.core.trajectory import FloatArray
 
@@ -51,6 +54,81 @@ class LineSegments:
             painter.drawPath(self._path)
         elif self.count:
             painter.drawLines(*self._lines.drawargs())
+
+
+#: Points per stroked piece of a `Polyline`. Qt strokes a wide antialiased path in a time that
+#: grows faster than its points: a hand's 5,000-point stroke, which crosses itself, took
+#: 45–65 ms as one path and 12 ms in pieces of 64 (about as fast as pieces of 32 or 256).
+STROKE_PIECE = 64
+
+
+class Polyline:
+    """A wide polyline through (``x[i]``, ``y[i]``) (the painter's coordinates), stroked as
+    pieces of `STROKE_PIECE` points that share their end points.
+
+    Pieces drawn one by one would overlap where they meet, which shows with a translucent pen
+    or painter opacity: those are stroked opaque on a layer of their own, and the layer is
+    drawn at the pen's alpha and the painter's opacity, as one path would be.
+    """
+
+    def __init__(self, x: FloatArray, y: FloatArray) -> None:
+        x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+        self.count = len(x)
+        self.pieces: list[QPainterPath] = []
+        for start in range(0, max(self.count - 1, 1), STROKE_PIECE):
+            stop = min(start + STROKE_PIECE + 1, self.count)
+            if stop - start >= 1:
+                self.pieces.append(pg.arrayToQPath(x[start:stop], y[start:stop]))
+        self.bounds = (
+            QRectF(QPointF(float(x.min()), float(y.min())), QPointF(float(x.max()), float(y.max())))
+            if self.count
+            else QRectF()
+        )
+
+    def draw(self, painter: QPainter, pen: QPen) -> None:
+        """Stroke the polyline with ``pen`` at the painter's opacity."""
+        if not self.pieces:
+            return
+        alpha = pen.color().alphaF() * painter.opacity()
+        if len(self.pieces) == 1 or alpha >= 1.0:
+            painter.setPen(pen)
+            for piece in self.pieces:
+                painter.drawPath(piece)
+            return
+        self._draw_on_layer(painter, pen, alpha)
+
+    def _draw_on_layer(self, painter: QPainter, pen: QPen, alpha: float) -> None:
+        device = painter.device()
+        ratio = device.devicePixelRatioF()
+        reach = pen.widthF() + 2.0
+        area = painter.transform().mapRect(self.bounds).adjusted(-reach, -reach, reach, reach)
+        area = area.intersected(QRectF(0, 0, device.width() / ratio, device.height() / ratio))
+        if area.isEmpty():
+            return
+        left, top = float(np.floor(area.left())), float(np.floor(area.top()))
+        layer = QImage(
+            ceil((area.right() - left) * ratio) + 1,
+            ceil((area.bottom() - top) * ratio) + 1,
+            QImage.Format.Format_ARGB32_Premultiplied,
+        )
+        layer.setDevicePixelRatio(ratio)
+        layer.fill(0)
+        opaque = QPen(pen)
+        colour = QColor(pen.color())
+        colour.setAlphaF(1.0)
+        opaque.setColor(colour)
+        on_layer = QPainter(layer)
+        on_layer.setRenderHints(painter.renderHints())
+        on_layer.setTransform(painter.transform() * QTransform.fromTranslate(-left, -top))
+        on_layer.setPen(opaque)
+        for piece in self.pieces:
+            on_layer.drawPath(piece)
+        on_layer.end()
+        painter.save()
+        painter.resetTransform()
+        painter.setOpacity(alpha)
+        painter.drawImage(QPointF(left, top), layer)
+        painter.restore()
 
 
 class DataItem(pg.GraphicsObject):
