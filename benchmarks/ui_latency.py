@@ -15,6 +15,9 @@ e.g. ``stroke-*``):
 * ``hold-weight-N``: a hold's weight dragged (direct timing; the filter does not re-run);
 * ``scene-10x5000``: ten tracks of 5,000-event strokes, σs changed on one of them; and
   ``playback-scene-10x5000``: all ten played for ``--seconds``;
+* ``view-scene-10x5000``, ``view-stroke-20000``: the canvas zoomed and panned as a hand does
+  (bursts of wheel steps and pan moves 40 ms apart): a step → painted, and the fresh drawing
+  once the view rests;
 * ``drag-stroke-100000``: σs dragged on the 100,000-event stroke (a move every 16 ms, resting
   0.4 s every 1.5 s): the largest block of the GUI thread, and how long after the last move of
   each burst its result was drawn; ``drag-capture-1min-compare`` (``-autosave`` with
@@ -24,7 +27,7 @@ e.g. ``stroke-*``):
 
 ``--input FILE`` runs the rows on a motion of your own instead (any file the editor opens: a
 timed path of any version, a scene, BVH): ``input`` (σs changes), ``input-sweep``,
-``input-hold-weight`` (a path with holds), ``input-drag`` and ``input-playback``.
+``input-hold-weight`` (a path with holds), ``input-drag``, ``input-playback`` and ``input-view``.
 
 A change is timed from setting the control until the result of the new value is shown and the
 plots **and** the canvas have painted it, the event loop running as in the editor (a change
@@ -429,6 +432,72 @@ def hold_weight_latency(app, window, shown: Shown, repeats: int = 30) -> dict | 
     }
 
 
+def _wheel_at(canvas, point, notches: float):
+    from PySide6.QtCore import QPoint, Qt
+    from PySide6.QtGui import QWheelEvent
+
+    return QWheelEvent(
+        point,
+        canvas.mapToGlobal(point),
+        QPoint(0, 0),
+        QPoint(0, round(120 * notches)),
+        Qt.MouseButton.NoButton,
+        Qt.KeyboardModifier.NoModifier,
+        Qt.ScrollPhase.NoScrollPhase,
+        False,
+    )
+
+
+def view_latency(app, window, bursts: int = 6, steps: int = 6) -> dict:
+    """Zoom and pan the canvas as a hand does: bursts of wheel steps (and middle-button pan
+    moves) 40 ms apart, each timed from the event to the canvas's paint, and the fresh drawing
+    once the view rests (from the rest to its paint), ms."""
+    from PySide6.QtCore import QPointF
+    from PySide6.QtWidgets import QApplication
+
+    settle(app, window)
+    canvas = window.canvas
+    step_ms, rest_ms = [], []
+    point = QPointF(canvas.width() * 0.4, canvas.height() * 0.45)
+    for burst in range(bursts):
+        for i in range(steps):
+            painted = canvas.paint_count
+            start = time.perf_counter()
+            if burst % 2 == 0:  # in on one burst, out on the next
+                QApplication.sendEvent(
+                    canvas, _wheel_at(canvas, point, 1 if burst % 4 == 0 else -1)
+                )
+            else:
+                canvas.pan_by(6.0 if i % 2 else -6.0, 3.0)
+            while canvas.paint_count == painted:
+                wait(app)
+            step_ms.append((time.perf_counter() - start) * 1e3)
+            pause = QElapsedTimer()
+            pause.start()
+            while pause.elapsed() < 40:
+                wait(app)
+        drawn, painted = canvas.base_draws, canvas.paint_count
+        while canvas.base_draws == drawn:  # the view rests: drawn afresh
+            wait(app)
+        rest_ms.append(canvas.last_paint_ms)
+        settle(app, window, 60)
+    return {
+        "samples": sum(len(t.motion.trajectory) for t in window.doc.tracks),
+        "tracks": len(window.doc.tracks),
+        "step_median_ms": round(statistics.median(step_ms), 2),
+        "step_p95_ms": round(float(np.percentile(step_ms, 95)), 2),
+        "rest_redraw_median_ms": round(statistics.median(rest_ms), 2),
+    }
+
+
+def view_text(name: str, row: dict) -> str:
+    return (
+        f"{name}: {row['tracks']} track(s), {row['samples']:,} samples: a zoom or pan step → "
+        f"painted {row['step_median_ms']:.1f} ms median ({row['step_p95_ms']:.1f} 95th pct); "
+        f"drawn afresh at rest in {row['rest_redraw_median_ms']:.1f} ms"
+    )
+
+
 def playback(app, window, seconds: float) -> dict:
     """Play the document for ``seconds``: frame intervals and drift from the wall clock."""
     settle(app, window)
@@ -569,6 +638,9 @@ def plan(args) -> list[tuple[str, Callable[[], tuple[str, dict | None]]]]:
     def play(make):
         return lambda: (make(), ("play", playback(app, window, args.seconds)))[1]
 
+    def view(make):
+        return lambda: (make(), ("view", view_latency(app, window)))[1]
+
     if args.input:
 
         def opened() -> None:
@@ -581,6 +653,7 @@ def plan(args) -> list[tuple[str, Callable[[], tuple[str, dict | None]]]]:
             ("input-hold-weight", weight(opened)),
             ("input-drag", drag(opened)),
             ("input-playback", play(opened)),
+            ("input-view", view(opened)),
         ]
     cases: list[tuple[str, Callable]] = []
     for n in STROKES:
@@ -595,6 +668,8 @@ def plan(args) -> list[tuple[str, Callable[[], tuple[str, dict | None]]]]:
     scene = lambda: open_scene(app, window, 10, 5_000)  # noqa: E731
     cases.append(("scene-10x5000", control(scene)))
     cases.append(("playback-scene-10x5000", play(scene)))
+    cases.append(("view-scene-10x5000", view(scene)))
+    cases.append(("view-stroke-20000", view(s20)))
     cases.append(("idle-event-loop", lambda: ("block", idle_block(app, args.drag_seconds))))
     s100 = lambda: open_motion(app, window, stroke(100_000))  # noqa: E731
     cases.append(("drag-stroke-100000", drag(s100)))
@@ -662,6 +737,8 @@ def main() -> None:
             print(control_text(name, row), file=out, flush=True)
         elif kind == "block":
             print(block_text(name, row), file=out, flush=True)
+        elif kind == "view":
+            print(view_text(name, row), file=out, flush=True)
         else:
             print(playback_text(name, row), file=out, flush=True)
     if args.json:

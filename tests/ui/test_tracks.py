@@ -313,6 +313,29 @@ def test_track_canvas_zoom_moves_the_drawing_at_once_and_draws_it_afresh_at_rest
     assert canvas.base_draws == drawn + 2
 
 
+def test_track_edits_that_leave_the_paths_as_they_are_stroke_no_path_again(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    canvas = window.canvas
+    canvas.repaint()
+    strokes, drawn = canvas.path_strokes, canvas.base_draws
+    assert strokes >= 3
+    other = doc.tracks[0].id
+    doc.set_track_offset(other, 0.3)  # in time only: the paths stay
+    canvas.repaint()
+    doc.set_track_flag(other, "visible", False)
+    canvas.repaint()
+    doc.set_track_flag(other, "visible", True)
+    canvas.repaint()
+    assert canvas.base_draws > drawn  # (the scene changed: the base layer was drawn again)
+    assert canvas.path_strokes == strokes
+    assert _share_on_paths(canvas, canvas.grab().toImage(), [doc.scene.track(other)]) >= 0.8
+    canvas.settle_view()
+    canvas.zoom_at(1.3)
+    canvas.settle_view()
+    canvas.repaint()
+    assert canvas.path_strokes == strokes + 3  # a new view strokes each path once
+
+
 def test_track_a_recording_shows_the_whole_stroke_so_far_on_every_move(window, qtbot):
     from PySide6.QtCore import QEvent
 

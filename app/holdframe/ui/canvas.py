@@ -14,6 +14,7 @@ under everything.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Callable
 
 import numpy as np
@@ -41,7 +42,7 @@ from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import FloatArray, Trajectory, frame_times, from_events
 from holdframe.ui import theme
 from holdframe.ui.document import Document, Motion
-from holdframe.ui.lines import LineSegments, Polyline
+from holdframe.ui.lines import LineSegments, Polyline, draw_layer
 from holdframe.ui.sprite import Sprite
 from holdframe.ui.theme import qcolor
 from holdframe.ui.timing_overlay import (
@@ -299,8 +300,9 @@ class MotionCanvas(QWidget):
         self._view_rest.setSingleShot(True)
         self._view_rest.setInterval(VIEW_REST_MS)
         self._view_rest.timeout.connect(self.settle_view)
-        #: how often the base layer was drawn (tests: not on every step of a zoom or pan)
-        self.base_draws = 0
+        #: how often the base layer was drawn (tests: not on every step of a zoom or pan), and
+        #: how often a path was stroked for it (not again for an edit that leaves it as it is)
+        self.base_draws = self.path_strokes = 0
         #: the base layer with the other tracks' sprites on it, and what it shows (`_under_layer`)
         self._under: tuple[tuple, float, QPixmap] | None = None
         self._last_playhead: float | None = None
@@ -321,8 +323,10 @@ class MotionCanvas(QWidget):
         self._samples: tuple[Trajectory, Trajectory] | None = None
         #: the sprites' rings, rendered once per colour, radius and pixel ratio (`_ring`)
         self._rings: dict[tuple, QPixmap] = {}
-        #: paint events handled so far (tests and benchmarks: a change is painted once)
+        #: paint events handled so far (tests and benchmarks: a change is painted once), and
+        #: how long the last one took (ms; benchmarks)
         self.paint_count = 0
+        self.last_paint_ms = 0.0
         #: the view: zoom about the widget's centre and pan (widget px) on top of the fit
         self.zoom = 1.0
         self.pan = QPointF(0.0, 0.0)
@@ -331,9 +335,10 @@ class MotionCanvas(QWidget):
         self.record_new_track = False
         #: the reference image, loaded once per file name
         self._background: tuple[str, QImage | None] | None = None
-        #: each other track's path as a painter path, per track, with the motion and the view
-        #: (sheet rectangle, scale) it was made for (`_draw_other_paths`)
-        self._paths: dict[str, tuple[object, tuple, Polyline]] = {}
+        #: each path the base layer draws, stroked on a layer of its own, by track id: with the
+        #: trajectory and the view and pen it was stroked for (`_draw_path`). A scene edit
+        #: (an offset, a name, a track shown) then draws the base layer again in a few ms.
+        self._path_layers: dict[str, tuple[object, tuple, tuple[QImage, QPointF] | None]] = {}
         doc.motionChanged.connect(self._motion_changed)
         doc.sceneChanged.connect(self.invalidate)
         doc.trackResultChanged.connect(self._track_result_changed)
@@ -419,7 +424,6 @@ class MotionCanvas(QWidget):
         # 20,000 points): while the view moves, the last drawing is shown moved and scaled.
         preview = self._preview or self._content
         self._sheet = None
-        self._paths.clear()
         self.invalidate()
         if preview is not None:
             self._preview = preview
@@ -1089,6 +1093,9 @@ class MotionCanvas(QWidget):
         paper = self.paper_rect()
         doc = self.doc
         self._draw_background(painter)
+        ids = {t.id for t in doc.tracks}
+        for gone in [k for k in self._path_layers if k not in ids]:
+            del self._path_layers[gone]
         self._draw_other_paths(painter)
         if self.keyframe_mode and self._drag_keys is not None and len(self._drag_keys) >= 2:
             from holdframe.sources.keyframes import keyframe_trajectory
@@ -1108,7 +1115,7 @@ class MotionCanvas(QWidget):
             if not self.current_shown():  # hidden (or another soloed): a faint path only
                 painter.setOpacity(HIDDEN_OPACITY)
             if self.show_path:
-                self._polyline(traj.points).draw(painter, QPen(PATH_COLOUR, 3.0, *PATH_PEN))
+                self._draw_path(painter, doc.current_id, traj, QPen(PATH_COLOUR, 3.0, *PATH_PEN))
             if self.show_original_ticks and self.current_shown():
                 painter.setPen(QPen(ORIGINAL_COLOUR, 2.0, *TICK_PEN))
                 ticks = self._ticks(*self._on_original(doc.chart_times()), -1.0)
@@ -1131,7 +1138,13 @@ class MotionCanvas(QWidget):
 
     def paintEvent(self, event: QPaintEvent) -> None:
         self.paint_count += 1
+        start = time.perf_counter()
         painter = QPainter(self)
+        self._paint(painter)
+        painter.end()
+        self.last_paint_ms = (time.perf_counter() - start) * 1e3
+
+    def _paint(self, painter: QPainter) -> None:
         if self._preview is not None and self._recorder is None:
             self._paint_preview(painter)
             return
@@ -1274,14 +1287,27 @@ class MotionCanvas(QWidget):
         for track in self.other_tracks():
             colour = QColor(self.track_colour(track.id))
             colour.setAlphaF(0.45)
-            known = self._paths.get(track.id)
-            traj = track.motion.trajectory
-            # (in the canvas's pixels: a new size or view moves it)
-            view = (self.sheet_rect(), self.scale())
-            if known is None or known[0] is not traj or known[1] != view:
-                known = (traj, view, self._polyline(traj.points))
-                self._paths[track.id] = known
-            known[2].draw(painter, QPen(colour, 2.0, *PATH_PEN))
+            self._draw_path(
+                painter, track.id, track.motion.trajectory, QPen(colour, 2.0, *PATH_PEN)
+            )
+
+    def _draw_path(self, painter: QPainter, track_id: str, traj: Trajectory, pen: QPen) -> None:
+        """A track's path, stroked with ``pen`` on a layer kept per track, trajectory, view and
+        pen (its alpha, and the painter's opacity, are the layer's opacity)."""
+        view = (
+            self.sheet_rect(),
+            self.width(),
+            self.height(),
+            self.devicePixelRatioF(),
+            pen.color().rgb(),
+            pen.widthF(),
+        )
+        known = self._path_layers.get(track_id)
+        if known is None or known[0] is not traj or known[1] != view:
+            self.path_strokes += 1
+            known = (traj, view, self._polyline(traj.points).layer(painter, pen))
+            self._path_layers[track_id] = known
+        draw_layer(painter, known[2], pen.color().alphaF())
 
     def other_sprite(self, track) -> tuple[FloatArray, float] | None:
         """Where another track's result sprite is at the playhead (its own time: the playhead

@@ -95,40 +95,52 @@ class Polyline:
             for piece in self.pieces:
                 painter.drawPath(piece)
             return
-        self._draw_on_layer(painter, pen, alpha)
+        draw_layer(painter, self.layer(painter, pen), pen.color().alphaF())
 
-    def _draw_on_layer(self, painter: QPainter, pen: QPen, alpha: float) -> None:
+    def layer(self, painter: QPainter, pen: QPen) -> tuple[QImage, QPointF] | None:
+        """The polyline stroked with ``pen`` made opaque, on a transparent image just large
+        enough for it on ``painter``'s device, and where that image goes (device-independent
+        px, untransformed); None when none of it is on the device. `draw_layer` draws it."""
+        if not self.pieces:
+            return None
         device = painter.device()
         ratio = device.devicePixelRatioF()
         reach = pen.widthF() + 2.0
         area = painter.transform().mapRect(self.bounds).adjusted(-reach, -reach, reach, reach)
         area = area.intersected(QRectF(0, 0, device.width() / ratio, device.height() / ratio))
         if area.isEmpty():
-            return
+            return None
         left, top = float(np.floor(area.left())), float(np.floor(area.top()))
-        layer = QImage(
+        image = QImage(
             ceil((area.right() - left) * ratio) + 1,
             ceil((area.bottom() - top) * ratio) + 1,
             QImage.Format.Format_ARGB32_Premultiplied,
         )
-        layer.setDevicePixelRatio(ratio)
-        layer.fill(0)
+        image.setDevicePixelRatio(ratio)
+        image.fill(0)
         opaque = QPen(pen)
         colour = QColor(pen.color())
         colour.setAlphaF(1.0)
         opaque.setColor(colour)
-        on_layer = QPainter(layer)
+        on_layer = QPainter(image)
         on_layer.setRenderHints(painter.renderHints())
         on_layer.setTransform(painter.transform() * QTransform.fromTranslate(-left, -top))
         on_layer.setPen(opaque)
         for piece in self.pieces:
             on_layer.drawPath(piece)
         on_layer.end()
-        painter.save()
-        painter.resetTransform()
-        painter.setOpacity(alpha)
-        painter.drawImage(QPointF(left, top), layer)
-        painter.restore()
+        return image, QPointF(left, top)
+
+
+def draw_layer(painter: QPainter, layer: tuple[QImage, QPointF] | None, alpha: float) -> None:
+    """Draw a `Polyline.layer` at ``alpha`` times the painter's opacity."""
+    if layer is None:
+        return
+    painter.save()
+    painter.resetTransform()
+    painter.setOpacity(painter.opacity() * alpha)
+    painter.drawImage(layer[1], layer[0])
+    painter.restore()
 
 
 class DataItem(pg.GraphicsObject):
