@@ -451,13 +451,14 @@ def _wheel_at(canvas, point, notches: float):
 def view_latency(app, window, bursts: int = 6, steps: int = 6) -> dict:
     """Zoom and pan the canvas as a hand does: bursts of wheel steps (and middle-button pan
     moves) 40 ms apart, each timed from the event to the canvas's paint, and the fresh drawing
-    once the view rests (from the rest to its paint), ms."""
+    once the view rests: how long after the last step it is painted, its paint, and the
+    largest block of the GUI thread meanwhile (its paths are stroked off it), ms."""
     from PySide6.QtCore import QPointF
     from PySide6.QtWidgets import QApplication
 
     settle(app, window)
     canvas = window.canvas
-    step_ms, rest_ms = [], []
+    step_ms, rest_ms, fresh_ms, block_ms = [], [], [], []
     point = QPointF(canvas.width() * 0.4, canvas.height() * 0.45)
     for burst in range(bursts):
         for i in range(steps):
@@ -476,9 +477,14 @@ def view_latency(app, window, bursts: int = 6, steps: int = 6) -> dict:
             pause.start()
             while pause.elapsed() < 40:
                 wait(app)
-        drawn, painted = canvas.base_draws, canvas.paint_count
+        drawn = canvas.base_draws
+        rested = last = time.perf_counter()
         while canvas.base_draws == drawn:  # the view rests: drawn afresh
             wait(app)
+            now = time.perf_counter()
+            block_ms.append((now - last) * 1e3)
+            last = now
+        fresh_ms.append((time.perf_counter() - rested) * 1e3)
         rest_ms.append(canvas.last_paint_ms)
         settle(app, window, 60)
     return {
@@ -487,6 +493,8 @@ def view_latency(app, window, bursts: int = 6, steps: int = 6) -> dict:
         "step_median_ms": round(statistics.median(step_ms), 2),
         "step_p95_ms": round(float(np.percentile(step_ms, 95)), 2),
         "rest_redraw_median_ms": round(statistics.median(rest_ms), 2),
+        "fresh_after_rest_median_ms": round(statistics.median(fresh_ms), 1),
+        "largest_block_at_rest_ms": round(max(block_ms), 1),
     }
 
 
@@ -494,7 +502,9 @@ def view_text(name: str, row: dict) -> str:
     return (
         f"{name}: {row['tracks']} track(s), {row['samples']:,} samples: a zoom or pan step → "
         f"painted {row['step_median_ms']:.1f} ms median ({row['step_p95_ms']:.1f} 95th pct); "
-        f"drawn afresh at rest in {row['rest_redraw_median_ms']:.1f} ms"
+        f"drawn afresh {row['fresh_after_rest_median_ms']:.0f} ms after the last step (its "
+        f"paint {row['rest_redraw_median_ms']:.1f} ms; largest GUI-thread block meanwhile "
+        f"{row['largest_block_at_rest_ms']:.1f} ms)"
     )
 
 

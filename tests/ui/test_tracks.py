@@ -300,7 +300,9 @@ def test_track_canvas_zoom_moves_the_drawing_at_once_and_draws_it_afresh_at_rest
     tracks = [doc.scene.track(t.id) for t in doc.tracks]
     moving = canvas.grab().toImage()
     assert _share_on_paths(canvas, moving, tracks) >= 0.8  # each path where the new view has it
+    landed = canvas.strokes_landed
     qtbot.waitUntil(lambda: canvas.base_draws == drawn + 1)  # at rest: drawn afresh, once
+    assert canvas.strokes_landed == landed + 3  # its three paths stroked off the GUI thread
     assert _share_on_paths(canvas, canvas.grab().toImage(), tracks) >= 0.8
     assert canvas.base_draws == drawn + 1
     # a pan moves it the same way, and an edit while the view moves draws it afresh at once

@@ -41,6 +41,7 @@ from PySide6.QtWidgets import QApplication, QSizePolicy, QToolTip, QWidget
 from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import FloatArray, Trajectory, frame_times, from_events
 from holdframe.ui import theme
+from holdframe.ui.background import LatestJob
 from holdframe.ui.document import Document, Motion
 from holdframe.ui.lines import LineSegments, Polyline, draw_layer
 from holdframe.ui.sprite import Sprite
@@ -299,10 +300,13 @@ class MotionCanvas(QWidget):
         self._view_rest = QTimer(self)
         self._view_rest.setSingleShot(True)
         self._view_rest.setInterval(VIEW_REST_MS)
-        self._view_rest.timeout.connect(self.settle_view)
+        self._view_rest.timeout.connect(self._stroke_at_rest)
+        self._stroke_job = LatestJob(self)
         #: how often the base layer was drawn (tests: not on every step of a zoom or pan), and
         #: how often a path was stroked for it (not again for an edit that leaves it as it is)
         self.base_draws = self.path_strokes = 0
+        #: of those, how many were stroked off the GUI thread (a view at rest)
+        self.strokes_landed = 0
         #: the base layer with the other tracks' sprites on it, and what it shows (`_under_layer`)
         self._under: tuple[tuple, float, QPixmap] | None = None
         self._last_playhead: float | None = None
@@ -430,8 +434,10 @@ class MotionCanvas(QWidget):
             self._view_rest.start()
 
     def settle_view(self) -> None:
-        """Draw the view afresh (it is shown moved and scaled while it moves)."""
+        """Draw the view afresh now (it is shown moved and scaled while it moves, and drawn
+        afresh when it rests and its paths are stroked)."""
         self._view_rest.stop()
+        self._stroke_job.cancel()
         if self._preview is not None:
             self._preview = None
             self.update()
@@ -1282,19 +1288,32 @@ class MotionCanvas(QWidget):
             self.invalidate()
 
     def _draw_other_paths(self, painter: QPainter) -> None:
+        for track_id, traj, pen in self._other_path_pens():
+            self._draw_path(painter, track_id, traj, pen)
+
+    def _other_path_pens(self) -> list[tuple[str, Trajectory, QPen]]:
+        """The other tracks' paths the base layer draws: (track id, trajectory, pen)."""
         if not self.show_path:
-            return
+            return []
+        out = []
         for track in self.other_tracks():
             colour = QColor(self.track_colour(track.id))
             colour.setAlphaF(0.45)
-            self._draw_path(
-                painter, track.id, track.motion.trajectory, QPen(colour, 2.0, *PATH_PEN)
-            )
+            out.append((track.id, track.motion.trajectory, QPen(colour, 2.0, *PATH_PEN)))
+        return out
 
-    def _draw_path(self, painter: QPainter, track_id: str, traj: Trajectory, pen: QPen) -> None:
-        """A track's path, stroked with ``pen`` on a layer kept per track, trajectory, view and
-        pen (its alpha, and the painter's opacity, are the layer's opacity)."""
-        view = (
+    def _path_pens(self) -> list[tuple[str, Trajectory, QPen]]:
+        """Every path the base layer draws (the other tracks', then the current one's)."""
+        doc = self.doc
+        out = self._other_path_pens()
+        drawn = doc.motion is not None and self.draws_path and self.show_path
+        if drawn and not (self.keyframe_mode and self._drag_keys is not None):
+            out.append((doc.current_id, doc.original, QPen(PATH_COLOUR, 3.0, *PATH_PEN)))
+        return out
+
+    def _path_view(self, pen: QPen) -> tuple:
+        """What a path's layer depends on besides its trajectory: the view and the pen."""
+        return (
             self.sheet_rect(),
             self.width(),
             self.height(),
@@ -1302,12 +1321,59 @@ class MotionCanvas(QWidget):
             pen.color().rgb(),
             pen.widthF(),
         )
+
+    def _draw_path(self, painter: QPainter, track_id: str, traj: Trajectory, pen: QPen) -> None:
+        """A track's path, stroked with ``pen`` on a layer kept per track, trajectory, view and
+        pen (its alpha, and the painter's opacity, are the layer's opacity)."""
+        view = self._path_view(pen)
         known = self._path_layers.get(track_id)
         if known is None or known[0] is not traj or known[1] != view:
             self.path_strokes += 1
             known = (traj, view, self._polyline(traj.points).layer(painter, pen))
             self._path_layers[track_id] = known
         draw_layer(painter, known[2], pen.color().alphaF())
+
+    def _stroke_at_rest(self) -> None:
+        """The view rests: the paths it needs are stroked off the GUI thread (tens of ms each
+        on long motions), and the view is drawn afresh when they have landed."""
+        if self._preview is None:
+            return
+        wanted = []
+        for track_id, traj, pen in self._path_pens():
+            view = self._path_view(pen)
+            known = self._path_layers.get(track_id)
+            if known is None or known[0] is not traj or known[1] != view:
+                wanted.append((track_id, traj, view, pen))
+        if not wanted:
+            self.settle_view()
+            return
+        sheet, scale = self.sheet_rect(), self.scale()
+        size, ratio = (float(self.width()), float(self.height())), self.devicePixelRatioF()
+
+        def stroke(_report, cancelled) -> list | None:
+            out = []
+            for track_id, traj, view, pen in wanted:
+                if cancelled():
+                    return None
+                points = traj.points
+                line = Polyline(
+                    sheet.left() + points[:, 0] * scale, sheet.top() + points[:, 1] * scale
+                )
+                out.append((track_id, traj, view, line.layer_for(pen, size, ratio)))
+            return out
+
+        self._stroke_job.submit(stroke, self._strokes_landed)
+
+    def _strokes_landed(self, layers: list | None) -> None:
+        if layers is None:
+            return
+        for track_id, traj, view, layer in layers:
+            if view[0] == self.sheet_rect() and view[1:4] == self._path_view(QPen())[1:4]:
+                self.path_strokes += 1
+                self.strokes_landed += 1
+                self._path_layers[track_id] = (traj, view, layer)
+        if not self._view_rest.isActive():  # (moved again meanwhile: its rest strokes again)
+            self._stroke_at_rest()
 
     def other_sprite(self, track) -> tuple[FloatArray, float] | None:
         """Where another track's result sprite is at the playhead (its own time: the playhead

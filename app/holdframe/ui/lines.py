@@ -101,13 +101,27 @@ class Polyline:
         """The polyline stroked with ``pen`` made opaque, on a transparent image just large
         enough for it on ``painter``'s device, and where that image goes (device-independent
         px, untransformed); None when none of it is on the device. `draw_layer` draws it."""
-        if not self.pieces:
-            return None
         device = painter.device()
         ratio = device.devicePixelRatioF()
+        size = (device.width() / ratio, device.height() / ratio)
+        return self.layer_for(pen, size, ratio, painter.transform(), painter.renderHints())
+
+    def layer_for(
+        self,
+        pen: QPen,
+        size: tuple[float, float],
+        ratio: float,
+        transform: QTransform | None = None,
+        hints: QPainter.RenderHint = QPainter.RenderHint.Antialiasing,
+    ) -> tuple[QImage, QPointF] | None:
+        """`layer` for a device of ``size`` (device-independent px) at pixel ratio ``ratio``,
+        drawn through ``transform``: needs no painter (runs off the GUI thread too)."""
+        if not self.pieces:
+            return None
+        transform = QTransform() if transform is None else transform
         reach = pen.widthF() + 2.0
-        area = painter.transform().mapRect(self.bounds).adjusted(-reach, -reach, reach, reach)
-        area = area.intersected(QRectF(0, 0, device.width() / ratio, device.height() / ratio))
+        area = transform.mapRect(self.bounds).adjusted(-reach, -reach, reach, reach)
+        area = area.intersected(QRectF(0, 0, *size))
         if area.isEmpty():
             return None
         left, top = float(np.floor(area.left())), float(np.floor(area.top()))
@@ -123,8 +137,8 @@ class Polyline:
         colour.setAlphaF(1.0)
         opaque.setColor(colour)
         on_layer = QPainter(image)
-        on_layer.setRenderHints(painter.renderHints())
-        on_layer.setTransform(painter.transform() * QTransform.fromTranslate(-left, -top))
+        on_layer.setRenderHints(hints)
+        on_layer.setTransform(transform * QTransform.fromTranslate(-left, -top))
         on_layer.setPen(opaque)
         for piece in self.pieces:
             on_layer.drawPath(piece)
