@@ -106,6 +106,10 @@ def test_track_errors_name_the_track_and_field():
     with pytest.raises(HoldframeError, match=r"^tracks\[2\]\.offset: must be a number"):
         scene_from_json(data)
     data = scene_json(scene)
+    data["tracks"][1]["colour"] = "#12345g"
+    with pytest.raises(HoldframeError, match=r'^tracks\[1\]\.colour: must be a colour "#rrggbb"'):
+        scene_from_json(data)
+    data = scene_json(scene)
     data["tracks"][0]["name"] = ""
     with pytest.raises(HoldframeError, match=r"^tracks\[0\]\.name: must not be empty"):
         scene_from_json(data)
@@ -221,6 +225,32 @@ def test_track_shown_respects_visibility_and_solo():
     assert [t.name for t in moved.tracks] == ["walker", "ball", "shadow"]
 
 
+def test_track_colour_is_kept_by_both_file_versions_and_checked_by_the_schema(tmp_path):
+    scene = three_track_scene()
+    coloured = scene.with_track(replace(scene.tracks[1], colour="#ABCDEF"))
+    data = json.loads(json.dumps(scene_json(coloured)))
+    assert data["tracks"][1]["colour"] == "#abcdef"
+    assert "colour" not in data["tracks"][0]  # (none of its own: the editor's palette gives one)
+    jsonschema.validate(data, SCHEMA)
+    back = scene_from_json(data).scene
+    assert [t.colour for t in back.tracks] == [None, "#abcdef", None]
+    bad = json.loads(json.dumps(data))
+    bad["tracks"][1]["colour"] = "teal"
+    with pytest.raises(jsonschema.ValidationError):
+        jsonschema.validate(bad, SCHEMA)
+    one = Scene((replace(scene.tracks[0], colour="#102030"),))
+    v1 = json.loads(json.dumps(scene_json(one, version=1)))
+    assert v1["colour"] == "#102030"
+    assert scene_from_json(v1).scene.tracks[0].colour == "#102030"
+    # the command line keeps it, and refuses a bad one in one line
+    path, out = tmp_path / "scene.json", tmp_path / "out.json"
+    path.write_text(json.dumps(data))
+    assert main(["retime", str(path), "-o", str(out)]) == 0
+    assert json.loads(out.read_text())["tracks"][1]["colour"] == "#abcdef"
+    path.write_text(json.dumps(bad))
+    assert_one_line_error(*cli("retime", str(path), "-o", str(tmp_path / "x.json")), "colour")
+
+
 def test_track_validators_are_one_per_value():
     stroke = load_timed_path(STROKE).original
     for bad, message in (
@@ -228,6 +258,8 @@ def test_track_validators_are_one_per_value():
         (dict(name="a\nb"), "one line"),
         (dict(offset=float("nan")), "offset"),
         (dict(visible="yes"), "visible: must be true or false"),
+        (dict(colour="red"), 'colour: must be a colour "#rrggbb"'),
+        (dict(colour="#12345"), "colour: must be"),
         (dict(method="magic"), "unknown method"),
     ):
         with pytest.raises(HoldframeError, match=message):

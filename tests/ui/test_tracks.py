@@ -615,6 +615,57 @@ def test_track_scene_of_three_saves_and_opens(window, qtbot, tmp_path):
         )
 
 
+def test_track_colours_survive_reorder_save_and_reopen_and_one_is_chosen(
+    window, qtbot, tmp_path, monkeypatch
+):
+    from PySide6.QtWidgets import QColorDialog
+
+    doc = three_tracks(window, qtbot)
+    panel = window.tracks_panel
+    bottom = doc.tracks[0].id
+    doc.move_track(bottom, 2)  # to the top of the stack: it keeps its colour
+    before = {t.name: doc.track_colour(t.id) for t in doc.tracks}
+    assert len(set(before.values())) == 3  # each its own
+    # the chosen colour: Track ▸ Track Colour… (the dialog answers teal), one undo step
+    doc.select_track(doc.tracks[1].id)
+    monkeypatch.setattr(QColorDialog, "getColor", lambda *a, **k: QColor("#008080"))
+    action = next(
+        a
+        for m in window.menuBar().actions()
+        if m.menu()
+        for a in m.menu().actions()
+        if a.text().replace("&", "") == "Track Colour…"
+    )
+    action.trigger()
+    chosen = doc.tracks[1]
+    assert doc.track_colour(chosen.id) == "#008080"
+    QApplication.processEvents()
+    row = panel.row_of(chosen.id)
+    assert panel.table.item(row, NAME).data(Qt.ItemDataRole.DecorationRole) == QColor("#008080")
+    doc.undo_stack.undo()
+    assert doc.track_colour(chosen.id) == before[chosen.name]
+    doc.undo_stack.redo()
+    before[chosen.name] = "#008080"
+    path = tmp_path / "coloured.json"
+    assert window.save_to(path)
+    import jsonschema
+
+    data = json.loads(path.read_text())
+    jsonschema.validate(data, SCHEMA)
+    assert {t["name"]: t["colour"] for t in data["tracks"]} == before
+    window.new_document()
+    assert window.open_file(path, ask=False)
+    assert {t.name: doc.track_colour(t.id) for t in doc.tracks} == before
+    # a duplicate gets a colour of its own
+    copy = doc.duplicate_track(doc.tracks[0].id)
+    assert doc.track_colour(copy.id) not in before.values()
+    assert canvas_colour(window, copy.id) == QColor(doc.track_colour(copy.id))
+
+
+def canvas_colour(window, track_id: str) -> QColor:
+    return window.canvas.track_colour(track_id)
+
+
 def test_track_version_1_file_opens_as_one_track_and_is_upgraded_only_when_saved(window, tmp_path):
     path = tmp_path / "wave.json"
     path.write_bytes(asset("examples/wave.json").read_bytes())

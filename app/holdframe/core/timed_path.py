@@ -44,7 +44,7 @@ FORMAT_VERSION = 1
 #: this reader reads a version-2 file of one track as that track.
 NEWEST_VERSION = 2
 #: The keys a track of a version-2 file has besides the version-1 ones.
-TRACK_KEYS = ("name", "offset", "visible", "locked", "solo")
+TRACK_KEYS = ("name", "offset", "visible", "locked", "solo", "colour")
 #: Longest integer literal read (digits); longer ones are far beyond the float range anyway.
 MAX_INT_DIGITS = 400
 #: Largest finite double: integers beyond it cannot be a coordinate or a time.

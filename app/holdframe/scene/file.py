@@ -47,6 +47,7 @@ from holdframe.scene.model import (
     Take,
     Track,
     check_chart_fps,
+    check_colour,
     check_flag,
     check_name,
     check_offset,
@@ -173,7 +174,7 @@ def _scene_v2(data: dict[str, Any], upgraded: bool) -> Scene:
 
 
 def track_from_json(obj: Any, where: str = "") -> Track:
-    """Read one track (the version-1 keys plus name, offset, visible, locked, solo)."""
+    """Read one track (the version-1 keys plus name, offset, visible, locked, solo, colour)."""
     if not isinstance(obj, dict):
         raise HoldframeError(f"{where.rstrip('.') or 'track'}: must be an object")
     fields = {}
@@ -182,6 +183,8 @@ def track_from_json(obj: Any, where: str = "") -> Track:
         fields["offset"] = check_offset(obj.get("offset", 0.0), f"{where}offset")
         for flag, default in (("visible", True), ("locked", False), ("solo", False)):
             fields[flag] = check_flag(obj.get(flag, default), f"{where}{flag}")
+        if obj.get("colour") is not None:
+            fields["colour"] = check_colour(obj["colour"], f"{where}colour")  # (named here)
         v1 = {
             "format": FORMAT_NAME,
             "version": 1,
@@ -381,6 +384,8 @@ def scene_json(
         track = scene.tracks[0]
         data = track_json(track, results.get(track.id), fps, scene.chart_fps, arrays)
         data.update(track_keys(track, arrays))
+        if track.colour is not None:
+            data["colour"] = track.colour
         for key, value in scene.extra.items():
             data.setdefault(key, value)
         return data
@@ -397,6 +402,8 @@ def scene_json(
             "locked": track.locked,
             "solo": track.solo,
         }
+        if track.colour is not None:
+            head["colour"] = track.colour
         tracks.append({**head, **body})
     data: dict[str, Any] = {
         "format": FORMAT_NAME,

@@ -16,6 +16,7 @@ the API and the editor all reach through these classes.
 from __future__ import annotations
 
 import math
+import re
 import uuid
 from dataclasses import dataclass, field, replace
 from typing import Any
@@ -75,6 +76,13 @@ def check_chart_fps(value: object, where: str = "chart_fps") -> float:
             f"second, got {value:g}"
         )
     return float(value)
+
+
+def check_colour(value: object, where: str = "colour") -> str:
+    """A track's colour: ``"#rrggbb"`` (hexadecimal), returned in lower case."""
+    if not (isinstance(value, str) and re.fullmatch(r"#[0-9a-fA-F]{6}", value)):
+        raise HoldframeError(f'{where}: must be a colour "#rrggbb", got {_short(value)}')
+    return value.lower()
 
 
 def check_flag(value: object, where: str) -> bool:
@@ -220,6 +228,8 @@ class Track:
         visible: whether it is drawn, played and exported.
         locked: whether the canvas may edit it.
         solo: whether it is soloed (while any track is, only soloed tracks are shown).
+        colour: its colour on the canvas and the scene timeline, ``"#rrggbb"`` (None: the
+            editor gives it one of its palette's, and saves it).
         units: the timed path's ``units`` (the kind's, and e.g. ``space: "cm"`` kept as given).
         takes: every recording and performance kept with the track (`Take`), oldest first.
         active_take: which of them ``motion`` is (an index into ``takes``), or None.
@@ -240,6 +250,7 @@ class Track:
     visible: bool = True
     locked: bool = False
     solo: bool = False
+    colour: str | None = None
     units: dict[str, str] = field(default_factory=dict)
     takes: tuple[Take, ...] = ()
     active_take: int | None = None
@@ -253,6 +264,8 @@ class Track:
         method(self.method)
         for flag in ("visible", "locked", "solo"):
             check_flag(getattr(self, flag), flag)
+        if self.colour is not None:
+            object.__setattr__(self, "colour", check_colour(self.colour))
         if not isinstance(self.motion, Motion):
             raise HoldframeError("motion: must be a Motion")
         if not isinstance(self.timing, TimingEdits):

@@ -1279,9 +1279,8 @@ class MotionCanvas(QWidget):
 
     def track_colour(self, track_id: str) -> QColor:
         """A track's own colour (the current track's are the original's blue and the result's
-        orange; the others keep theirs from the track palette: `Document.colour_index`)."""
-        index = self.doc.colour_index(track_id)
-        return qcolor(theme.TRACK_COLOURS[index % len(theme.TRACK_COLOURS)])
+        orange; the others keep theirs: `Document.track_colour`)."""
+        return qcolor(self.doc.track_colour(track_id))
 
     def _track_result_changed(self, track_id: str) -> None:
         if track_id != self.doc.current_id:

@@ -72,7 +72,7 @@ from holdframe.scene.file import (
     scene_from_json,
     track_from_timed_path,
 )
-from holdframe.scene.model import Look, Scene, Track, check_name, check_offset
+from holdframe.scene.model import Look, Scene, Track, check_colour, check_name, check_offset
 from holdframe.scene.pipeline import (
     TrackResult,
     apply_edits,
@@ -85,6 +85,7 @@ from holdframe.scene.pipeline import (
 from holdframe.snapshot import ABF, SceneSnapshot, snapshot_json
 from holdframe.ui.background import LatestJob
 from holdframe.ui.scheduler import Scheduler
+from holdframe.ui.theme import TRACK_COLOURS
 from holdframe.workers import run_in_worker
 
 #: Poses × dimensions above which even the quick figures are measured off the GUI thread
@@ -501,17 +502,42 @@ class Document(QObject):
 
     def colour_index(self, track_id: str) -> int:
         """A track's place in the track palette (`ui.theme.TRACK_COLOURS`, modulo its length):
-        given in stacking order when the document first sees the track, the lowest one free,
-        and kept through reorders, so a track keeps its colour."""
+        given in stacking order when the document first sees a track without a colour of its
+        own (`Track.colour`), the lowest one no track has, and kept through reorders, so a
+        track keeps its colour."""
         known = self._colour_indices
-        live = [t.id for t in self.scene.tracks]
+        live = [t.id for t in self.scene.tracks if t.colour is None]
         for gone in [k for k in known if k not in live]:
             del known[gone]
+        palette = [c.lower() for c in TRACK_COLOURS]
+        own = {palette.index(t.colour) for t in self.scene.tracks if t.colour in palette}
         for tid in live:
             if tid not in known:
-                used = set(known.values())
+                used = set(known.values()) | own
                 known[tid] = next(i for i in itertools.count() if i not in used)
         return known[track_id]
+
+    def track_colour(self, track_id: str) -> str:
+        """A track's colour, ``"#rrggbb"``: its own (`Track.colour`: read from its file, or
+        chosen), else the palette's at its `colour_index`."""
+        colour = self.scene.track(track_id).colour
+        if colour is not None:
+            return colour
+        return TRACK_COLOURS[self.colour_index(track_id) % len(TRACK_COLOURS)].lower()
+
+    def set_track_colour(self, track_id: str, colour: str) -> None:
+        """Give a track a colour of its own, ``"#rrggbb"`` (one undo step)."""
+        track = self.scene.track(track_id)
+        colour = check_colour(colour)
+        if colour != self.track_colour(track_id) or track.colour is None:
+            self._push(self.scene.with_track(replace(track, colour=colour)), "Track Colour")
+
+    def _coloured(self, scene: Scene) -> Scene:
+        """``scene`` with every track's colour written into it (a save keeps the colours)."""
+        for track in scene.tracks:
+            if track.colour is None:
+                scene = scene.with_track(replace(track, colour=self.track_colour(track.id)))
+        return scene
 
     def shown_tracks(self) -> tuple[Track, ...]:
         """The tracks drawn and played (visible; only the soloed while any is)."""
@@ -618,9 +644,10 @@ class Document(QObject):
         return track
 
     def duplicate_track(self, track_id: str) -> Track:
-        """A copy of a track (its motion, settings and timing) just above it, made current."""
+        """A copy of a track (its motion, settings and timing) just above it, made current, in
+        a colour of its own (the palette's next)."""
         source = self.scene.track(track_id)
-        copy = source.copy(self.scene.unique_name(f"{source.name} copy"))
+        copy = replace(source.copy(self.scene.unique_name(f"{source.name} copy")), colour=None)
         at = self.scene.index(track_id) + 1
         self._push(self.scene.adding(copy, at), "Duplicate Track", current=copy.id)
         return copy
@@ -1226,7 +1253,7 @@ class Document(QObject):
         `snapshot_json`. A change still filtering off the GUI thread is finished first, so the
         result saved is that of the settings saved."""
         self.finish_filtering()
-        return SceneSnapshot(self.scene, self.results(), self.path)
+        return SceneSnapshot(self._coloured(self.scene), self.results(), self.path)
 
     def to_json(self, fps: float | None = None) -> dict[str, Any]:
         """The document as a timed-path object (version 2: every track with its result)."""
@@ -1552,7 +1579,8 @@ def _now() -> str:
 
 def _layout_changed(old: Scene, new: Scene, current: str | None) -> bool:
     """Whether anything but the current track's motion, method, settings and timing changed:
-    the tracks, their order, names, switches and offsets, another track, the background."""
+    the tracks, their order, names, switches, offsets and colours, another track, the
+    background."""
     if [t.id for t in old.tracks] != [t.id for t in new.tracks]:
         return True
     if old.background != new.background or old.chart_fps != new.chart_fps:
@@ -1562,12 +1590,13 @@ def _layout_changed(old: Scene, new: Scene, current: str | None) -> bool:
             continue
         if a.id != current:
             return True
-        if (a.name, a.offset, a.visible, a.locked, a.solo) != (
+        if (a.name, a.offset, a.visible, a.locked, a.solo, a.colour) != (
             b.name,
             b.offset,
             b.visible,
             b.locked,
             b.solo,
+            b.colour,
         ):
             return True
     return False

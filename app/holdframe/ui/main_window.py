@@ -365,6 +365,7 @@ class MainWindow(QMainWindow):
         self._action(track, "Move Track &Up", lambda: self.tracks_panel.move(+1), "Ctrl+]")
         self._action(track, "Move Track Do&wn", lambda: self.tracks_panel.move(-1), "Ctrl+[")
         self._action(track, "&Copy Timing to…", self.tracks_panel.copy_timing_dialog)
+        self._action(track, "Track C&olour…", self.tracks_panel.choose_colour)
         track.addSeparator()
         self._action(track, "&Previous Track", lambda: self.select_neighbour(-1), "Ctrl+Up")
         self._action(track, "&Next Track", lambda: self.select_neighbour(+1), "Ctrl+Down")

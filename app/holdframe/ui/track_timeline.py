@@ -234,8 +234,7 @@ class TrackTimeline(QWidget):
             if track.id == current:
                 colour = qcolor(theme.RESULT)
             else:
-                index = self.doc.colour_index(track.id)
-                colour = qcolor(theme.TRACK_COLOURS[index % len(theme.TRACK_COLOURS)])
+                colour = qcolor(self.doc.track_colour(track.id))
             fill = colour.lighter(150 if track.id in shown else 190)  # (hidden, or not soloed)
             painter.fillRect(rect, fill)
             if track.id == current:

@@ -11,8 +11,10 @@ what the document holds.
 from __future__ import annotations
 
 from PySide6.QtCore import QSignalBlocker, Qt, Signal
+from PySide6.QtGui import QColor
 from PySide6.QtWidgets import (
     QAbstractItemView,
+    QColorDialog,
     QDialog,
     QDialogButtonBox,
     QHBoxLayout,
@@ -156,9 +158,11 @@ class TracksPanel(QWidget):
                     state = Qt.CheckState.Checked if on else Qt.CheckState.Unchecked
                     if item.checkState() != state:
                         item.setCheckState(state)
-                self._text(r, NAME, track.name, editable=True).setData(
-                    Qt.ItemDataRole.UserRole, track.id
-                )
+                name = self._text(r, NAME, track.name, editable=True)
+                name.setData(Qt.ItemDataRole.UserRole, track.id)
+                colour = QColor(self.doc.track_colour(track.id))
+                if name.data(Qt.ItemDataRole.DecorationRole) != colour:  # its swatch
+                    name.setData(Qt.ItemDataRole.DecorationRole, colour)
                 self._text(r, KIND, KIND_LABELS.get(track.kind, track.kind), editable=False)
                 self._text(r, START, f"{track.offset:.3f}", editable=True)
             if self.doc.current_id is not None and rows:
@@ -242,6 +246,17 @@ class TracksPanel(QWidget):
         if self.doc.current_id is not None:
             item = self.table.item(self.row_of(self.doc.current_id), NAME)
             self.table.editItem(item)
+
+    def choose_colour(self) -> None:
+        """Track ▸ Track Colour…: pick the current track's colour."""
+        track_id = self.doc.current_id
+        if track_id is None:
+            return
+        chosen = QColorDialog.getColor(
+            QColor(self.doc.track_colour(track_id)), self, "Track Colour"
+        )
+        if chosen.isValid():
+            self.doc.set_track_colour(track_id, chosen.name())
 
     def duplicate(self) -> None:
         if self.doc.current_id is not None:
