@@ -211,6 +211,24 @@ def test_track_every_bar_is_in_view_and_draggable_at_the_editor_size(window, qtb
     assert doc.scene.named(name).offset > 0
 
 
+def test_track_bars_too_thin_for_names_say_them_when_hovered(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    for _ in range(3):  # six tracks in a short timeline: bars too thin for their names
+        doc.duplicate_track(doc.tracks[0].id)
+    timeline = window.track_timeline
+    timeline.resize(600, 60)
+    assert timeline.row_height() < timeline.fontMetrics().height() - 4
+    doc.set_track_offset(doc.tracks[1].id, 0.5)
+    row = [t.id for t in timeline.rows()].index(doc.tracks[1].id)
+    qtbot.mouseMove(timeline, timeline.bar_rect(row).center().toPoint())
+    track = doc.tracks[1]
+    start, end = doc.track_span(track)
+    assert timeline.toolTip().startswith(f"{track.name}: 0.500 s to {end:.3f} s")
+    assert start == pytest.approx(0.5)
+    qtbot.mouseMove(timeline, QPoint(300, 3))  # the ruler: no bar
+    assert timeline.toolTip() == ""
+
+
 def test_track_timeline_labels_stay_inside_it(window):
     timeline = window.track_timeline
     window.doc.undo_stack.setClean()

@@ -158,9 +158,19 @@ class TrackTimeline(QWidget):
             offset = offset0 + round(seconds * fps) / fps
             self.doc.set_track_offset(track_id, offset, merge=f"offset-{track_id}")
         else:
-            over = pos.y() >= RULER and self.track_at(pos) is not None
+            over = self.track_at(pos) if pos.y() >= RULER else None
             self.setCursor(Qt.CursorShape.OpenHandCursor if over else Qt.CursorShape.ArrowCursor)
+            self.setToolTip(self.bar_tip(over) if over is not None else "")
         event.accept()
+
+    def bar_tip(self, track_id: str) -> str:
+        """What a track's bar is (its tooltip: the bars are too thin for names with many
+        tracks): its name, where it starts and ends on the scene timeline, and what a drag
+        does."""
+        track = self.doc.scene.track(track_id)
+        start, end = self.doc.track_span(track)
+        does = "locked: it stays where it is" if track.locked else "drag it to move it in time"
+        return f"{track.name}: {start:.3f} s to {end:.3f} s — {does}"
 
     def mouseReleaseEvent(self, event: QMouseEvent) -> None:
         if self._drag is not None:
