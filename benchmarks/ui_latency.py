@@ -479,12 +479,13 @@ def view_latency(app, window, bursts: int = 6, steps: int = 6) -> dict:
                 wait(app)
         drawn = canvas.base_draws
         rested = last = time.perf_counter()
-        while canvas.base_draws == drawn:  # the view rests: drawn afresh
+        # the view rests: drawn afresh (a light one was, on every step)
+        while canvas.moving_view and canvas.base_draws == drawn:
             wait(app)
             now = time.perf_counter()
             block_ms.append((now - last) * 1e3)
             last = now
-        fresh_ms.append((time.perf_counter() - rested) * 1e3)
+        fresh_ms.append((time.perf_counter() - rested) * 1e3 if block_ms else 0.0)
         rest_ms.append(canvas.last_paint_ms)
         settle(app, window, 60)
     return {
@@ -494,7 +495,7 @@ def view_latency(app, window, bursts: int = 6, steps: int = 6) -> dict:
         "step_p95_ms": round(float(np.percentile(step_ms, 95)), 2),
         "rest_redraw_median_ms": round(statistics.median(rest_ms), 2),
         "fresh_after_rest_median_ms": round(statistics.median(fresh_ms), 1),
-        "largest_block_at_rest_ms": round(max(block_ms), 1),
+        "largest_block_at_rest_ms": round(max(block_ms, default=0.0), 1),
     }
 
 

@@ -303,11 +303,27 @@ def _share_on_paths(canvas, image, tracks) -> float:
     return drawn / seen
 
 
+def _count_near(image, colour, tolerance=40) -> int:
+    """How many pixels of ``image`` are within ``tolerance`` (summed over R, G, B) of
+    ``colour``."""
+    rgb = image.convertToFormat(QImage.Format.Format_RGB32)
+    pixels = np.frombuffer(rgb.constBits(), np.uint8).reshape(rgb.height(), -1, 4)[..., :3]
+    target = np.array(QColor(colour).getRgb()[:3])[::-1]  # (stored B, G, R)
+    return int((np.abs(pixels.astype(int) - target).sum(axis=2) < tolerance).sum())
+
+
 def test_track_canvas_zoom_moves_the_drawing_at_once_and_draws_it_afresh_at_rest(window, qtbot):
+    from holdframe.ui.canvas import RETIMED_COLOUR
+    from holdframe.ui.timing_overlay import HOLD_COLOUR
+
     doc = three_tracks(window, qtbot)
+    doc.select_track(doc.tracks[0].id)  # the example: its holds have markers
     canvas = window.canvas
+    canvas.preview_after_ms = -1.0  # as for paths that take longer than a frame to stroke
     canvas.repaint()
+    canvas.repaint()  # (a result's ticks and markers go on their layers at its second paint)
     drawn = canvas.base_draws
+    settled = canvas.grab().toImage()
     point = QPointF(300, 200)
     for _ in range(4):  # a burst of wheel steps, each painted, with no rest between them
         QApplication.sendEvent(canvas, _wheel(canvas, point, 120))
@@ -318,6 +334,9 @@ def test_track_canvas_zoom_moves_the_drawing_at_once_and_draws_it_afresh_at_rest
     tracks = [doc.scene.track(t.id) for t in doc.tracks]
     moving = canvas.grab().toImage()
     assert _share_on_paths(canvas, moving, tracks) >= 0.8  # each path where the new view has it
+    # and the current track's result ticks and hold markers move with it (scaled up)
+    for colour in (RETIMED_COLOUR, HOLD_COLOUR):
+        assert _count_near(moving, colour) >= 0.5 * _count_near(settled, colour) > 0, colour
     landed = canvas.strokes_landed
     qtbot.waitUntil(lambda: canvas.base_draws == drawn + 1)  # at rest: drawn afresh, once
     assert canvas.strokes_landed == landed + 3  # its three paths stroked off the GUI thread
@@ -331,6 +350,46 @@ def test_track_canvas_zoom_moves_the_drawing_at_once_and_draws_it_afresh_at_rest
     doc.set_track_flag(doc.tracks[0].id, "visible", False)
     canvas.repaint()
     assert canvas.base_draws == drawn + 2
+
+
+def test_track_canvas_quick_to_draw_is_drawn_afresh_on_every_zoom_step(window, qtbot):
+    three_tracks(window, qtbot)
+    canvas = window.canvas
+    canvas.preview_after_ms = 1e9  # as for paths drawn afresh in well under a frame
+    canvas.repaint()
+    drawn = canvas.base_draws
+    for step in range(1, 4):
+        QApplication.sendEvent(canvas, _wheel(canvas, QPointF(300, 200), 120))
+        canvas.repaint()
+        assert canvas.base_draws == drawn + step
+
+
+def test_track_view_holds_still_while_a_stroke_is_recorded(window, qtbot):
+    from PySide6.QtCore import QEvent
+
+    from tests.ui.events import send_mouse
+
+    window.open_example("stroke")
+    canvas = window.canvas
+    canvas.record_new_track = True
+    zoom, pan = canvas.zoom, QPointF(canvas.pan)
+    points = [QPointF(150 + 4 * i, 300 + 40 * np.sin(i / 8)) for i in range(80)]
+    send_mouse(canvas, QEvent.Type.MouseButtonPress, points[0], 1_000)
+    for i, p in enumerate(points[1:40], start=1):
+        send_mouse(canvas, QEvent.Type.MouseMove, p, 1_000 + 10 * i)
+    # a wheel notch, a pan and a new window size mid-stroke leave the sheet where it was
+    QApplication.sendEvent(canvas, _wheel(canvas, points[39], 240))
+    canvas.pan_by(50, 30)
+    window.resize(window.width() - 120, window.height() - 80)
+    QApplication.processEvents()
+    assert (canvas.zoom, canvas.pan) == (zoom, pan)
+    for i, p in enumerate(points[40:-1], start=40):
+        send_mouse(canvas, QEvent.Type.MouseMove, p, 1_000 + 10 * i)
+    send_mouse(canvas, QEvent.Type.MouseButtonRelease, points[-1], 1_000 + 10 * len(points))
+    recorded = window.doc.track.motion.trajectory.points
+    steps = np.hypot(*np.diff(recorded, axis=0).T)
+    drawn = np.hypot(*np.diff([(p.x(), p.y()) for p in points], axis=0).T) / canvas.scale()
+    assert steps.max() <= 1.5 * drawn.max()  # no jump the hand did not make
 
 
 def test_track_edits_that_leave_the_paths_as_they_are_stroke_no_path_again(window, qtbot):

@@ -88,6 +88,9 @@ HIDDEN_OPACITY = 0.25
 #: how long the view rests before it is drawn afresh (ms): a zoom or pan shows the last
 #: drawing moved and scaled until then (`MotionCanvas._view_changed`)
 VIEW_REST_MS = 150
+#: a view whose paths took longer than this to stroke (ms) is shown moved and scaled while
+#: it moves; a lighter one is drawn afresh on every step
+VIEW_FRESH_MS = 10.0
 #: Above this many frame ticks the result's ticks are drawn without antialiasing.
 MANY_TICKS = 1200
 #: A pendulum's rod and pivot.
@@ -294,9 +297,19 @@ class MotionCanvas(QWidget):
         self._base: QPixmap | None = None
         #: the base layer without its legend, and the sheet rectangle it was drawn for
         self._content: tuple[QPixmap, QRectF] | None = None
-        #: while the view moves (`_view_changed`): the last content drawn, shown moved and
-        #: scaled to the new view until the view rests for `VIEW_REST_MS`
-        self._preview: tuple[QPixmap, QRectF] | None = None
+        #: while the view moves (`_view_changed`): the last drawing (the base layer and the
+        #: result's ticks, markers and handles), the sheet rectangle it was drawn for and its
+        #: markers, shown moved and scaled to the new view until the view rests
+        self._preview: tuple[QPixmap, QRectF, list] | None = None
+        #: how long the last paint that stroked the paths took (ms), and above what a moving
+        #: view is shown moved and scaled rather than drawn afresh on every step
+        self.fresh_paint_ms = 0.0
+        self.preview_after_ms = VIEW_FRESH_MS
+        #: the result's layers the last paint drew, with the sheet and result they were for
+        self._painted_layers: tuple | None = None
+        #: where the sheet was when the stroke being recorded began (the view holds still
+        #: while a stroke is recorded: each point is where the hand was on the sheet)
+        self._recording_sheet: QRectF | None = None
         self._view_rest = QTimer(self)
         self._view_rest.setSingleShot(True)
         self._view_rest.setInterval(VIEW_REST_MS)
@@ -355,6 +368,8 @@ class MotionCanvas(QWidget):
     def sheet_rect(self) -> QRectF:
         """Where the sheet sits in the widget, widget pixels (found once per widget size: a
         change's paint asks for it two dozen times)."""
+        if self._recording_sheet is not None:
+            return QRectF(self._recording_sheet)
         size = (self.width(), self.height(), self.zoom, self.pan.x(), self.pan.y())
         if self._sheet is None or self._sheet[0] != size:
             margin = 8.0
@@ -371,6 +386,9 @@ class MotionCanvas(QWidget):
     def zoom_at(self, factor: float, pos: QPointF | None = None) -> None:
         """Zoom by ``factor`` keeping the sheet point under ``pos`` (widget px; default the
         centre) where it is."""
+        if self._recorder is not None:
+            return  # (the view holds still while a stroke is recorded)
+        self._begin_view_change()
         pos = QPointF(self.width() / 2, self.height() / 2) if pos is None else QPointF(pos)
         anchor = self.to_scene(pos)
         self.zoom = float(min(max(self.zoom * factor, MIN_ZOOM), MAX_ZOOM))
@@ -381,6 +399,9 @@ class MotionCanvas(QWidget):
 
     def pan_by(self, dx: float, dy: float) -> None:
         """Move the view by (dx, dy) widget px."""
+        if self._recorder is not None:
+            return
+        self._begin_view_change()
         self.pan += QPointF(dx, dy)
         self._view_changed()
 
@@ -405,6 +426,9 @@ class MotionCanvas(QWidget):
 
     def fit(self) -> None:
         """Frame every shown track's path (View ▸ Fit); the whole sheet without any."""
+        if self._recorder is not None:
+            return
+        self._begin_view_change()
         self.zoom, self.pan = 1.0, QPointF(0.0, 0.0)
         self._sheet = None
         boxes = self._path_boxes()
@@ -423,15 +447,58 @@ class MotionCanvas(QWidget):
             self.pan = QPointF(self.width() / 2 - at.x(), self.height() / 2 - at.y())
         self._view_changed()
 
+    def _begin_view_change(self) -> None:
+        """Before the view moves: keep the last drawing to show moved and scaled while it
+        moves, when stroking its paths again takes longer than a frame (tens of ms for 20,000
+        points), that is when the last fresh paint took longer than `preview_after_ms` (a few
+        short strokes are drawn afresh on every step instead)."""
+        heavy = self.fresh_paint_ms > self.preview_after_ms
+        if heavy and self._preview is None and self._content is not None:
+            self._preview = self._last_drawing()
+
+    def _last_drawing(self) -> tuple[QPixmap, QRectF, list] | None:
+        """The base layer (without its legend) with the current track's ticks, leaders, hold
+        markers and frame handles on it, as the last paint drew them, and its sheet."""
+        content, sheet = self._content
+        if sheet != self.sheet_rect():
+            return None
+        pixmap = QPixmap(content)
+        doc = self.doc
+        markers: list = []
+        drawn = doc.result is not None and self.draws_path and self.current_shown()
+        if drawn and self._drag_keys is None and not doc.motion.spec.draws_skeleton:
+            painter = QPainter(pixmap)
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            markers = self.markers()
+            known = self._painted_layers
+            if known is not None and known[1] == sheet and known[2] is doc.result:
+                painter.drawImage(QPointF(0, 0), known[0][0])
+                painter.drawImage(QPointF(0, 0), known[0][1])
+            else:
+                if self.show_retimed_ticks:
+                    ticks = self._shown_result_ticks()
+                    painter.setRenderHint(QPainter.RenderHint.Antialiasing, not _many(ticks))
+                    painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
+                    ticks.draw(painter)
+                    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+                draw_hold_leaders(painter, markers)
+                draw_hold_markers(painter, self, markers, self.selected_hold)
+            draw_frame_handles(painter, self, self.retime_mode)
+            painter.end()
+        return pixmap, sheet, markers
+
     def _view_changed(self) -> None:
-        # Stroking the paths again takes longer than a frame on long motions (tens of ms for
-        # 20,000 points): while the view moves, the last drawing is shown moved and scaled.
-        preview = self._preview or self._content
+        preview = self._preview
         self._sheet = None
         self.invalidate()
         if preview is not None:
             self._preview = preview
             self._view_rest.start()
+
+    @property
+    def moving_view(self) -> bool:
+        """Whether the canvas shows its last drawing moved and scaled (the view moves)."""
+        return self._preview is not None
 
     def settle_view(self) -> None:
         """Draw the view afresh now (it is shown moved and scaled while it moves, and drawn
@@ -608,12 +675,14 @@ class MotionCanvas(QWidget):
 
     # -- input ---------------------------------------------------------------------------------
     def _begin(self) -> None:
+        self._recording_sheet = self.sheet_rect()
         self._recorder = Recorder()
         self._ink = None
         self.recordingChanged.emit(True)
 
     def _finish(self) -> None:
         recorder, self._recorder = self._recorder, None
+        self._recording_sheet, self._sheet = None, None
         self.recorded = False
         if recorder is not None:
             motion = recorder.motion(MIN_STROKE_PX / max(self.scale(), 1e-9))
@@ -1144,35 +1213,34 @@ class MotionCanvas(QWidget):
 
     def paintEvent(self, event: QPaintEvent) -> None:
         self.paint_count += 1
-        start = time.perf_counter()
+        start, strokes = time.perf_counter(), self.path_strokes
         painter = QPainter(self)
         self._paint(painter)
         painter.end()
         self.last_paint_ms = (time.perf_counter() - start) * 1e3
+        if self.path_strokes > strokes:  # (its paths stroked: a new view or motion)
+            self.fresh_paint_ms = self.last_paint_ms
 
     def _paint(self, painter: QPainter) -> None:
-        if self._preview is not None and self._recorder is None:
+        if self._recorder is not None and len(self._recorder.points) > 1:
+            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+            painter.fillRect(self.rect(), PAPER_COLOUR)
+            painter.drawImage(QPointF(0, 0), self._recording_ink())
+            self._draw_caption(painter, "Recording… release to finish", self.paper_rect())
+            return
+        if self._preview is not None:
             self._paint_preview(painter)
             return
         under = self._under_layer()
         painter.drawPixmap(0, 0, under if under is not None else self._base_layer())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-        if self._recorder is not None and len(self._recorder.points) > 1:
-            painter.fillRect(self.rect(), PAPER_COLOUR)
-            painter.drawImage(QPointF(0, 0), self._recording_ink())
-            self._draw_caption(painter, "Recording… release to finish", self.paper_rect())
-            return
         doc = self.doc
         if under is None:  # the playhead moves (playback, a scrub): drawn afresh each frame
             self._draw_other_sprites(painter)
         if doc.motion is None or doc.result is None or self._drag_keys is not None:
             return
         if not self.current_shown():  # (its faint path is on the base layer)
-            why = "hidden (tick Show)" if not doc.track.visible else "not soloed (another is)"
-            paper = self.paper_rect()
-            self._draw_caption(
-                painter, f"{doc.track.name} is {why}", paper.adjusted(0, paper.height() - 34, 0, 0)
-            )
+            self._draw_captions(painter)
             return
         if doc.motion.spec.draws_skeleton:
             self._draw_skeletons(painter)
@@ -1180,6 +1248,7 @@ class MotionCanvas(QWidget):
         if not self.draws_path:
             return
         layers = self._layers()
+        self._painted_layers = (layers, self.sheet_rect(), doc.result) if layers else None
         if layers is not None:
             painter.drawImage(QPointF(0, 0), layers[0])
         elif self.show_retimed_ticks:
@@ -1204,19 +1273,27 @@ class MotionCanvas(QWidget):
             painter.drawImage(QPointF(0, 0), layers[1])
         else:
             draw_hold_markers(painter, self, markers, self.selected_hold)
-        if self.retime_mode or self.insert_frames is not None:
-            text = (
-                f"Insert Hold: click the path where the {self.insert_frames}-frame hold goes"
-                if self.insert_frames is not None
-                else "Retime mode: drag a frame along the path; right-click or Delete unpins"
-            )
+        self._draw_captions(painter)
+
+    def _draw_captions(self, painter: QPainter) -> None:
+        """The caption at the bottom: why the current track is not drawn, or the mode."""
+        doc = self.doc
+        text = None
+        if doc.track is not None and not self.current_shown():
+            why = "hidden (tick Show)" if not doc.track.visible else "not soloed (another is)"
+            text = f"{doc.track.name} is {why}"
+        elif self.insert_frames is not None:
+            text = f"Insert Hold: click the path where the {self.insert_frames}-frame hold goes"
+        elif self.retime_mode:
+            text = "Retime mode: drag a frame along the path; right-click or Delete unpins"
+        if text is not None:
             paper = self.paper_rect()
             self._draw_caption(painter, text, paper.adjusted(0, paper.height() - 34, 0, 0))
 
     def _paint_preview(self, painter: QPainter) -> None:
         """The last drawing, moved and scaled from the sheet it was drawn for to the current
         one, with the legend and the sprites where they are now."""
-        content, was = self._preview
+        content, was, markers = self._preview
         now = self.sheet_rect()
         k = now.width() / max(was.width(), 1e-9)
         painter.fillRect(self.rect(), PAPER_COLOUR)
@@ -1230,10 +1307,15 @@ class MotionCanvas(QWidget):
         doc = self.doc
         if doc.motion is None:
             return
-        self._draw_legend(painter, self.paper_rect())
+        paper = self.paper_rect()
+        self._draw_legend(painter, paper)
+        if markers:
+            painter.setFont(self._legend_font())
+            draw_marker_legend(painter, markers, QPointF(paper.left() + 12, paper.top() + 40))
         self._draw_other_sprites(painter)
         if doc.result is not None and self.current_shown() and self.draws_path:
             self._draw_sprites(painter)
+        self._draw_captions(painter)
 
     def _recording_ink(self) -> QImage:
         """The stroke being recorded, on a layer of its own that each paint adds only the new
