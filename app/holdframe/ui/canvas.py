@@ -88,8 +88,11 @@ HIDDEN_OPACITY = 0.25
 #: how long the view rests before it is drawn afresh (ms): a zoom or pan shows the last
 #: drawing moved and scaled until then (`MotionCanvas._view_changed`)
 VIEW_REST_MS = 150
-#: a view whose paths took longer than this to stroke (ms) is shown moved and scaled while
-#: it moves; a lighter one is drawn afresh on every step
+#: how often the paths are stroked again while the view keeps moving (ms): a long pan shows
+#: what it brings into view
+VIEW_REFRESH_MS = 400
+#: a canvas whose last fresh paint took longer than this (ms) is shown moved and scaled
+#: while its view moves; a quicker one is drawn afresh on every step
 VIEW_FRESH_MS = 10.0
 #: Above this many frame ticks the result's ticks are drawn without antialiasing.
 MANY_TICKS = 1200
@@ -314,6 +317,11 @@ class MotionCanvas(QWidget):
         self._view_rest.setSingleShot(True)
         self._view_rest.setInterval(VIEW_REST_MS)
         self._view_rest.timeout.connect(self._stroke_at_rest)
+        #: while the view keeps moving, its paths are stroked again this often
+        self._view_refresh = QTimer(self)
+        self._view_refresh.setSingleShot(True)
+        self._view_refresh.setInterval(VIEW_REFRESH_MS)
+        self._view_refresh.timeout.connect(self._stroke_at_rest)
         self._stroke_job = LatestJob(self)
         #: how often the base layer was drawn (tests: not on every step of a zoom or pan), and
         #: how often a path was stroked for it (not again for an edit that leaves it as it is)
@@ -455,6 +463,8 @@ class MotionCanvas(QWidget):
         heavy = self.fresh_paint_ms > self.preview_after_ms
         if heavy and self._preview is None and self._content is not None:
             self._preview = self._last_drawing()
+            if self._preview is not None:
+                self._view_refresh.start()
 
     def _last_drawing(self) -> tuple[QPixmap, QRectF, list] | None:
         """The base layer (without its legend) with the current track's ticks, leaders, hold
@@ -504,6 +514,7 @@ class MotionCanvas(QWidget):
         """Draw the view afresh now (it is shown moved and scaled while it moves, and drawn
         afresh when it rests and its paths are stroked)."""
         self._view_rest.stop()
+        self._view_refresh.stop()
         self._stroke_job.cancel()
         if self._preview is not None:
             self._preview = None
@@ -1415,8 +1426,9 @@ class MotionCanvas(QWidget):
         draw_layer(painter, known[2], pen.color().alphaF())
 
     def _stroke_at_rest(self) -> None:
-        """The view rests: the paths it needs are stroked off the GUI thread (tens of ms each
-        on long motions), and the view is drawn afresh when they have landed."""
+        """The view rests (or has moved for `VIEW_REFRESH_MS`): the paths it needs are stroked
+        off the GUI thread (tens of ms each on long motions); when they have landed the view
+        is drawn afresh, or, still moving, drawn afresh where it was to move on from."""
         if self._preview is None:
             return
         wanted = []
@@ -1430,8 +1442,9 @@ class MotionCanvas(QWidget):
             return
         sheet, scale = self.sheet_rect(), self.scale()
         size, ratio = (float(self.width()), float(self.height())), self.devicePixelRatioF()
+        where = (self.zoom, QPointF(self.pan), self.width(), self.height())
 
-        def stroke(_report, cancelled) -> list | None:
+        def stroke(_report, cancelled) -> tuple | None:
             out = []
             for track_id, traj, view, pen in wanted:
                 if cancelled():
@@ -1441,20 +1454,40 @@ class MotionCanvas(QWidget):
                     sheet.left() + points[:, 0] * scale, sheet.top() + points[:, 1] * scale
                 )
                 out.append((track_id, traj, view, line.layer_for(pen, size, ratio)))
-            return out
+            return where, out
 
         self._stroke_job.submit(stroke, self._strokes_landed)
 
-    def _strokes_landed(self, layers: list | None) -> None:
-        if layers is None:
+    def _strokes_landed(self, landed: tuple | None) -> None:
+        if landed is None:
             return
+        where, layers = landed
         for track_id, traj, view, layer in layers:
-            if view[0] == self.sheet_rect() and view[1:4] == self._path_view(QPen())[1:4]:
-                self.path_strokes += 1
-                self.strokes_landed += 1
-                self._path_layers[track_id] = (traj, view, layer)
-        if not self._view_rest.isActive():  # (moved again meanwhile: its rest strokes again)
+            self.path_strokes += 1
+            self.strokes_landed += 1
+            self._path_layers[track_id] = (traj, view, layer)
+        if self._preview is None:
+            return
+        if not self._view_rest.isActive():  # at rest: drawn afresh (or stroked again first)
             self._stroke_at_rest()
+        elif where[2:] == (self.width(), self.height()):
+            self._preview_from(where[0], where[1])
+            self._view_refresh.start()
+
+    def _preview_from(self, zoom: float, pan: QPointF) -> None:
+        """While the view moves on: draw it afresh where it was at zoom ``zoom`` and pan
+        ``pan`` (its paths have just been stroked there), to show moved and scaled from now."""
+        moving_to = (self.zoom, QPointF(self.pan))
+        preview = self._preview
+        self.zoom, self.pan = zoom, QPointF(pan)
+        self._sheet = None
+        self.invalidate()
+        self._base_layer()
+        fresh = self._last_drawing()
+        self.zoom, self.pan = moving_to
+        self._sheet = None
+        self.invalidate()
+        self._preview = fresh or preview
 
     def other_sprite(self, track) -> tuple[FloatArray, float] | None:
         """Where another track's result sprite is at the playhead (its own time: the playhead
