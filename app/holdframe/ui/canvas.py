@@ -485,12 +485,7 @@ class MotionCanvas(QWidget):
                 painter.drawImage(QPointF(0, 0), known[0][0])
                 painter.drawImage(QPointF(0, 0), known[0][1])
             else:
-                if self.show_retimed_ticks:
-                    ticks = self._shown_result_ticks()
-                    painter.setRenderHint(QPainter.RenderHint.Antialiasing, not _many(ticks))
-                    painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
-                    ticks.draw(painter)
-                    painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+                self._draw_result_ticks(painter)
                 draw_hold_leaders(painter, markers)
                 draw_hold_markers(painter, self, markers, self.selected_hold)
             draw_frame_handles(painter, self, self.retime_mode)
@@ -1262,12 +1257,8 @@ class MotionCanvas(QWidget):
         self._painted_layers = (layers, self.sheet_rect(), doc.result) if layers else None
         if layers is not None:
             painter.drawImage(QPointF(0, 0), layers[0])
-        elif self.show_retimed_ticks:
-            ticks = self._shown_result_ticks()
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing, not _many(ticks))
-            painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
-            ticks.draw(painter)
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        else:
+            self._draw_result_ticks(painter)
         if self.onion_skin:
             draw_onion_skin(painter, self, {"original": ORIGINAL_COLOUR, "result": RETIMED_COLOUR})
         markers = self.markers()
@@ -1285,6 +1276,16 @@ class MotionCanvas(QWidget):
         else:
             draw_hold_markers(painter, self, markers, self.selected_hold)
         self._draw_captions(painter)
+
+    def _draw_result_ticks(self, painter: QPainter) -> None:
+        """The current track's result ticks, straight onto ``painter`` (when shown)."""
+        if not self.show_retimed_ticks:
+            return
+        ticks = self._shown_result_ticks()
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing, not _many(ticks))
+        painter.setPen(QPen(RETIMED_COLOUR, 2.0, *TICK_PEN))
+        ticks.draw(painter)
+        painter.setRenderHint(QPainter.RenderHint.Antialiasing)
 
     def _draw_captions(self, painter: QPainter) -> None:
         """The caption at the bottom: why the current track is not drawn, or the mode."""
