@@ -128,3 +128,26 @@ def test_a_polyline_in_pieces_has_the_pixels_of_one_path(qtbot, alpha, opacity, 
     differ = np.abs(ours - theirs) > 24
     assert differ.sum() <= 0.01 * (theirs != 255).sum()
     assert np.abs(ours - theirs).mean() < 0.5
+
+
+@pytest.mark.parametrize("inserted", [False, True])
+def test_the_marker_legend_copied_has_the_pixels_it_has_drawn(qtbot, inserted):
+    from PySide6.QtCore import QPointF
+
+    from holdframe.ui.timing_overlay import _draw_legend_line, draw_marker_legend
+
+    class Marker:  # what the legend reads of a marker
+        def __init__(self, index):
+            self.inserted = index
+
+    markers = [Marker(None), Marker(0 if inserted else None)]
+
+    def legend(draw):
+        return _stroked(lambda p: (p.setFont(QApplication.font()), draw(p)))
+
+    copied = legend(lambda p: draw_marker_legend(p, markers, QPointF(12, 40)))
+    drawn = legend(lambda p: _draw_legend_line(p, inserted, QPointF(12, 40)))
+    assert (drawn != 255).sum() > 200  # the line is there
+    assert np.abs(copied.astype(int) - drawn.astype(int)).max() <= 2
+    again = legend(lambda p: draw_marker_legend(p, markers, QPointF(12, 40)))  # (copied)
+    np.testing.assert_array_equal(again, copied)

@@ -17,7 +17,7 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QImage, QPainter, QPen, QPixmap, QPolygonF
+from PySide6.QtGui import QColor, QFont, QFontMetricsF, QImage, QPainter, QPen, QPixmap, QPolygonF
 
 from holdframe.core.timing import Hold
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -253,10 +253,45 @@ def marker_explanation(doc, marker: HoldMarker) -> str:
     )
 
 
+#: The marker legend drawn once per kinds shown, font and pixel ratio (`draw_marker_legend`).
+_legend_stamps: dict[tuple, tuple[QPixmap, float]] = {}
+
+
 def draw_marker_legend(painter: QPainter, markers: list[HoldMarker], at: QPointF) -> None:
-    """A line naming the kinds of diamond shown, from ``at`` (the text's baseline, widget px)."""
+    """A line naming the kinds of diamond shown, from ``at`` (the text's baseline, widget px).
+
+    Drawn once per kinds shown, font and pixel ratio and copied after: every paint of the
+    canvas (each frame of a playback) shows it."""
+    inserted = any(m.inserted is not None for m in markers)
+    ratio = painter.device().devicePixelRatioF()
+    key = (inserted, painter.font().key(), ratio)
+    known = _legend_stamps.get(key)
+    if known is None:
+        metrics = QFontMetricsF(painter.font())
+        above = max(metrics.ascent(), MARKER_SIZE + 6) + 2
+        height = above + max(metrics.descent(), 4.0) + 2
+        width = sum(2 * MARKER_SIZE + 4 + metrics.horizontalAdvance(t) + 16 for t in _LEGEND)
+        width += metrics.horizontalAdvance(INSERTED_LEGEND) + 2 * MARKER_SIZE + 20
+        stamp = QPixmap(math.ceil(width * ratio), math.ceil(height * ratio))
+        stamp.setDevicePixelRatio(ratio)
+        stamp.fill(Qt.GlobalColor.transparent)
+        on = QPainter(stamp)
+        on.setRenderHints(painter.renderHints())
+        on.setFont(painter.font())
+        _draw_legend_line(on, inserted, QPointF(0, above))
+        on.end()
+        if len(_legend_stamps) > 16:
+            _legend_stamps.clear()
+        known = _legend_stamps[key] = (stamp, above)
+    painter.drawPixmap(QPointF(at.x(), at.y() - known[1]), known[0])
+
+
+_LEGEND = (SOLID_LEGEND, HOLLOW_LEGEND)
+
+
+def _draw_legend_line(painter: QPainter, inserted: bool, at: QPointF) -> None:
     entries = [(HOLD_COLOUR, True, SOLID_LEGEND), (HOLD_COLOUR, False, HOLLOW_LEGEND)]
-    if any(m.inserted is not None for m in markers):
+    if inserted:
         entries.append((INSERTED_COLOUR, True, INSERTED_LEGEND))
     x, y = at.x(), at.y()
     for colour, solid, text in entries:
