@@ -92,7 +92,7 @@ def test_a_bad_value_in_a_new_kinds_key_is_the_one_line_dialog(
     monkeypatch.setattr(QMessageBox, "warning", lambda *a, **k: shown.append(a[2]))
     before = window.doc.motion
     assert not window.open_file(bad, ask=False)
-    assert shown == ["tracks[0].pulse.label: must be text"]
+    assert shown == ["bad.json: tracks[0].pulse.label: must be text"]
     assert window.doc.motion is before and window.doc.path == good
 
 

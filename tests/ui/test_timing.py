@@ -244,7 +244,7 @@ def test_a_bad_timing_key_is_refused_with_its_name(window, tmp_path, monkeypatch
     shown = []
     monkeypatch.setattr(window, "show_error", lambda title, message: shown.append(message))
     assert not window.open_file(path, ask=False)
-    assert shown and shown[0].startswith("timing.weights[0][1]")
+    assert shown and shown[0].startswith("bad.json: timing.weights[0][1]")  # (the file named)
 
 
 def test_chart_rate_drives_ticks_stepping_and_the_timeline(window, qtbot):

@@ -440,6 +440,62 @@ def test_track_edits_that_leave_the_paths_as_they_are_stroke_no_path_again(windo
     assert canvas.path_strokes == strokes + 3  # a new view strokes each path once
 
 
+def _mouse(canvas, kind, pos: QPointF, button, buttons, timestamp_ms: int) -> None:
+    from PySide6.QtGui import QMouseEvent
+
+    event = QMouseEvent(
+        kind, pos, canvas.mapToGlobal(pos), button, buttons, Qt.KeyboardModifier.NoModifier
+    )
+    event.setTimestamp(timestamp_ms)
+    QApplication.sendEvent(canvas, event)
+
+
+@pytest.mark.parametrize("middle_first", [False, True])
+def test_track_recording_keeps_every_move_with_the_middle_button_down(window, qtbot, middle_first):
+    from PySide6.QtCore import QEvent
+
+    doc = three_tracks(window, qtbot)
+    canvas = window.canvas
+    canvas.record_new_track = True
+    left, middle = Qt.MouseButton.LeftButton, Qt.MouseButton.MiddleButton
+    both = left | middle
+    move, press, release = (
+        QEvent.Type.MouseMove,
+        QEvent.Type.MouseButtonPress,
+        QEvent.Type.MouseButtonRelease,
+    )
+    points = [QPointF(150 + 5 * i, 260.0) for i in range(20)]  # right, then down, then right
+    points += [QPointF(245.0, 260 + 5 * i) for i in range(1, 21)]
+    points += [QPointF(245 + 5 * i, 360.0) for i in range(1, 21)]
+    t = iter(range(1_000, 10_000, 10))
+    if middle_first:  # a pan under way when the stroke begins
+        _mouse(canvas, press, points[0], middle, middle, next(t))
+        _mouse(canvas, move, points[0] + QPointF(3, 0), Qt.MouseButton.NoButton, middle, next(t))
+    _mouse(canvas, press, points[0], left, both if middle_first else left, next(t))
+    for i, p in enumerate(points[1:-1], start=1):
+        if i == 20 and not middle_first:
+            _mouse(canvas, press, p, middle, both, next(t))  # the middle button, mid-stroke
+        held = both if (middle_first or 20 <= i < 40) else left
+        _mouse(canvas, move, p, Qt.MouseButton.NoButton, held, next(t))
+        if i == 40 and not middle_first:
+            _mouse(canvas, release, p, middle, left, next(t))
+        if i == 30:  # the other tracks and the paper stay under the ink while it records
+            others = [doc.scene.track(x.id) for x in doc.tracks]
+            assert _share_on_paths(canvas, canvas.grab().toImage(), others) >= 0.6
+    _mouse(
+        canvas,
+        release,
+        points[-1],
+        left,
+        middle if middle_first else Qt.MouseButton.NoButton,
+        next(t),
+    )
+    recorded = doc.track.motion.trajectory.points
+    assert len(recorded) >= len(points) - 2  # every move kept
+    steps = np.hypot(*np.diff(recorded, axis=0).T)
+    assert steps.max() <= 1.5 * 5 / canvas.scale()  # no jump the hand did not make
+
+
 def test_track_a_recording_shows_the_whole_stroke_so_far_on_every_move(window, qtbot):
     from PySide6.QtCore import QEvent
 
@@ -762,6 +818,36 @@ def test_track_colours_survive_reorder_save_and_reopen_and_one_is_chosen(
     copy = doc.duplicate_track(doc.tracks[0].id)
     assert doc.track_colour(copy.id) not in before.values()
     assert canvas_colour(window, copy.id) == QColor(doc.track_colour(copy.id))
+
+
+def test_track_colour_of_a_file_refused_names_the_file_and_field(window, tmp_path, monkeypatch):
+    data = json.loads(asset("examples/stroke.json").read_text())
+    data["colour"] = 5
+    path = tmp_path / "bad colour.json"
+    path.write_text(json.dumps(data))
+    shown = []
+    monkeypatch.setattr(window, "show_error", lambda title, message: shown.append(message))
+    assert not window.open_file(path, ask=False)
+    assert shown == ['bad colour.json: colour: must be a colour "#rrggbb", got 5']
+
+
+def test_track_colours_never_repeat_in_a_scene_of_many_tracks(window, qtbot):
+    doc = three_tracks(window, qtbot)
+    for _ in range(12):
+        doc.duplicate_track(doc.tracks[-1].id)
+    colours = [doc.track_colour(t.id) for t in doc.tracks]
+    assert len(colours) == 15 and len(set(colours)) == 15
+    # and the current track's bar on the timeline is in its own colour (outlined)
+    doc.set_track_colour(doc.track.id, "#ff0000")
+    timeline = window.track_timeline
+    timeline.resize(600, 400)
+    image = timeline.grab().toImage()
+    row = [t.id for t in timeline.rows()].index(doc.track.id)
+    bar = timeline.bar_rect(row)
+    ratio = image.devicePixelRatio()
+    along = np.linspace(bar.left() + 4, bar.right() - 4, 40)
+    pixels = [image.pixelColor(round(x * ratio), round(bar.center().y() * ratio)) for x in along]
+    assert sum(_near(p, QColor("#ff0000").lighter(150), 60) for p in pixels) >= 10
 
 
 def canvas_colour(window, track_id: str) -> QColor:

@@ -681,6 +681,7 @@ class MotionCanvas(QWidget):
 
     # -- input ---------------------------------------------------------------------------------
     def _begin(self) -> None:
+        self._panning = None  # (a pan under way ends: the view holds still while recording)
         self._recording_sheet = self.sheet_rect()
         self._recorder = Recorder()
         self._ink = None
@@ -805,6 +806,9 @@ class MotionCanvas(QWidget):
 
     def mousePressEvent(self, event: QMouseEvent) -> None:
         if event.button() == Qt.MouseButton.MiddleButton:
+            if self._recorder is not None:  # (the view holds still while a stroke records)
+                event.accept()
+                return None
             self._panning = event.position()
             self.setCursor(Qt.CursorShape.ClosedHandCursor)
             event.accept()
@@ -892,6 +896,11 @@ class MotionCanvas(QWidget):
             self.setCursor(shape)
 
     def mouseMoveEvent(self, event: QMouseEvent) -> None:
+        if self._recorder is not None and event.buttons() & Qt.MouseButton.LeftButton:
+            self._recorder.add(event.timestamp(), self.to_scene(event.position()))
+            self.update()
+            event.accept()
+            return None
         if self._panning is not None:
             delta = event.position() - self._panning
             self._panning = event.position()
@@ -1229,8 +1238,10 @@ class MotionCanvas(QWidget):
 
     def _paint(self, painter: QPainter) -> None:
         if self._recorder is not None and len(self._recorder.points) > 1:
+            # over everything at rest (a reference image, the other tracks: traced over)
+            under = self._under_layer()
+            painter.drawPixmap(0, 0, under if under is not None else self._base_layer())
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-            painter.fillRect(self.rect(), PAPER_COLOUR)
             painter.drawImage(QPointF(0, 0), self._recording_ink())
             self._draw_caption(painter, "Recording… release to finish", self.paper_rect())
             return

@@ -85,7 +85,7 @@ from holdframe.scene.pipeline import (
 from holdframe.snapshot import ABF, SceneSnapshot, snapshot_json
 from holdframe.ui.background import LatestJob
 from holdframe.ui.scheduler import Scheduler
-from holdframe.ui.theme import TRACK_COLOURS
+from holdframe.ui.theme import TRACK_COLOURS, track_colour
 from holdframe.workers import run_in_worker
 
 #: Poses × dimensions above which even the quick figures are measured off the GUI thread
@@ -501,7 +501,7 @@ class Document(QObject):
         return {t.id: self.track_result(t.id) for t in self.scene.tracks}
 
     def colour_index(self, track_id: str) -> int:
-        """A track's place in the track palette (`ui.theme.TRACK_COLOURS`, modulo its length):
+        """A track's place in the track palette (`ui.theme.track_colour`):
         given in stacking order when the document first sees a track without a colour of its
         own (`Track.colour`), the lowest one no track has, and kept through reorders, so a
         track keeps its colour."""
@@ -523,7 +523,7 @@ class Document(QObject):
         colour = self.scene.track(track_id).colour
         if colour is not None:
             return colour
-        return TRACK_COLOURS[self.colour_index(track_id) % len(TRACK_COLOURS)].lower()
+        return track_colour(self.colour_index(track_id)).lower()
 
     def set_track_colour(self, track_id: str, colour: str) -> None:
         """Give a track a colour of its own, ``"#rrggbb"`` (one undo step)."""

@@ -623,7 +623,10 @@ class MainWindow(QMainWindow):
             with busy_cursor():
                 self.doc.load(path)  # a transaction: on failure nothing has changed
         except HoldframeError as exc:
-            self.show_error("Cannot open file", str(exc))
+            message, name = str(exc), Path(path).name
+            if name not in message:  # (a field's error: which file's)
+                message = f"{name}: {message}"
+            self.show_error("Cannot open file", message)
             return False
         self.canvas.set_keyframe_mode(self.doc.spec.keyed)
         self.canvas.fit_if_outside()  # (a path drawn past the sheet's edge is framed)

@@ -55,6 +55,16 @@ WHITE = "#ffffff"
 #: track is drawn in the original's and the result's colours).
 TRACK_COLOURS = ("#16a085", "#b7950b", "#a04000", "#2c3e50", "#c2185b", "#5d6d7e", "#117a65")
 
+
+def track_colour(index: int) -> str:
+    """The ``index``-th track colour, ``"#rrggbb"``: `TRACK_COLOURS`, then hues a golden angle
+    apart, so no two tracks of a scene share one."""
+    if index < len(TRACK_COLOURS):
+        return TRACK_COLOURS[index]
+    hue = (0.08 + (index - len(TRACK_COLOURS)) * 0.618034) % 1.0
+    return QColor.fromHsvF(hue, 0.7, 0.6).name()
+
+
 #: Another take played beside the active one (the takes panel's Ghost), as a dashed ring.
 GHOST = "#7d3c98"
 

@@ -241,10 +241,7 @@ class TrackTimeline(QWidget):
         shown = {t.id for t in self.doc.shown_tracks()}
         for row, track in enumerate(self.rows()):
             rect = self.bar_rect(row)
-            if track.id == current:
-                colour = qcolor(theme.RESULT)
-            else:
-                colour = qcolor(self.doc.track_colour(track.id))
+            colour = qcolor(self.doc.track_colour(track.id))  # (the current one: outlined)
             fill = colour.lighter(150 if track.id in shown else 190)  # (hidden, or not soloed)
             painter.fillRect(rect, fill)
             if track.id == current:
