@@ -697,6 +697,20 @@ def test_track_canvas_zooms_pans_and_fits(window, qtbot):
         assert canvas.zoom == pytest.approx(zoom * factor), key
 
 
+def test_track_fit_leaves_room_for_the_other_tracks_names(window, qtbot):
+    from PySide6.QtGui import QFontMetricsF
+
+    doc = three_tracks(window, qtbot)
+    doc.rename_track(doc.tracks[0].id, "a rather long track name")
+    canvas = window.canvas
+    canvas.fit()
+    metrics = QFontMetricsF(canvas._name_font())
+    for track in canvas.other_tracks():
+        x = float(track.motion.trajectory.points[:, 0].max())
+        right = canvas.to_widget(x, 0.0).x() + 0.58 * canvas.sprite_size(track)
+        assert right + metrics.horizontalAdvance(track.name) <= canvas.width(), track.name
+
+
 def test_a_file_whose_paths_run_past_the_sheet_opens_framed(window, qtbot, tmp_path):
     data = json.loads(asset("examples/stroke.json").read_text())
     points = data["original"]["points"]

@@ -444,15 +444,21 @@ class MotionCanvas(QWidget):
             low = np.min([b[0] for b in boxes], axis=0) - 30.0
             high = np.max([b[1] for b in boxes], axis=0) + 30.0
             span = np.maximum(high - low, 1.0)
+            # room on the right for the other tracks' names beside their sprites (widget px)
+            metrics = QFontMetricsF(self._name_font())
+            room = max(
+                (metrics.horizontalAdvance(t.name) + 8 for t in self.other_tracks()), default=0.0
+            )
+            room = min(room, self.width() / 4)
             fit = min(
-                (self.width() - 16) / (span[0] * self.scale()),
+                (self.width() - 16 - room) / (span[0] * self.scale()),
                 (self.height() - 16) / (span[1] * self.scale()),
             )
             self.zoom = float(min(max(fit, MIN_ZOOM), MAX_ZOOM))
             self._sheet = None
             centre = (low + high) / 2
             at = self.to_widget(float(centre[0]), float(centre[1]))
-            self.pan = QPointF(self.width() / 2 - at.x(), self.height() / 2 - at.y())
+            self.pan = QPointF((self.width() - room) / 2 - at.x(), self.height() / 2 - at.y())
         self._view_changed()
 
     def _begin_view_change(self) -> None:
@@ -1551,14 +1557,19 @@ class MotionCanvas(QWidget):
         if not others:
             return
         self.other_sprite_draws += 1
-        font = QFont(self.font())
-        font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
+        font = self._name_font()
         painter.save()  # (the names' font is theirs: the legend drawn after keeps its own)
         try:
             painter.setFont(font)
             self._draw_other_sprites_with(painter, others, font)
         finally:
             painter.restore()
+
+    def _name_font(self) -> QFont:
+        """The other tracks' names beside their sprites."""
+        font = QFont(self.font())
+        font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
+        return font
 
     def _draw_other_sprites_with(self, painter: QPainter, others, font: QFont) -> None:
         doc = self.doc
