@@ -360,21 +360,21 @@ def test_track_canvas_long_pan_shows_what_it_brings_into_view(window, qtbot):
         canvas.zoom_at(1.6, QPointF(60, canvas.height() / 2))
     canvas.settle_view()
     canvas.repaint()
-    first = None
+    # a pan that never rests (however slow this machine is): only the refresh draws afresh
+    canvas._view_rest.setInterval(10**7)
     landed = canvas.strokes_landed
-    clock = 0
-    while canvas.strokes_landed == landed and clock < 5_000:  # a pan that keeps going
+    canvas.pan_by(-6, 0)
+    first = canvas._preview[1]
+    for _ in range(40):
         canvas.pan_by(-6, 0)
-        if first is None:
-            first = canvas._preview[1]
-        qtbot.wait(30)
-        clock += 30
-    assert canvas.strokes_landed > landed and canvas.moving_view
+    qtbot.waitUntil(lambda: canvas.strokes_landed > landed, timeout=20_000)
+    assert canvas.moving_view
     assert canvas._preview[1] != first  # drawn afresh where the pan had got to
     for _ in range(3):
         canvas.pan_by(-6, 0)
     tracks = [doc.scene.track(t.id) for t in doc.tracks]
     assert _share_on_paths(canvas, canvas.grab().toImage(), tracks) >= 0.8
+    canvas.settle_view()
 
 
 def test_track_canvas_quick_to_draw_is_drawn_afresh_on_every_zoom_step(window, qtbot):
