@@ -17,7 +17,17 @@ from typing import TYPE_CHECKING, Protocol
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, Qt
-from PySide6.QtGui import QColor, QFont, QFontMetricsF, QImage, QPainter, QPen, QPixmap, QPolygonF
+from PySide6.QtGui import (
+    QColor,
+    QFont,
+    QFontMetrics,
+    QFontMetricsF,
+    QImage,
+    QPainter,
+    QPen,
+    QPixmap,
+    QPolygonF,
+)
 
 from holdframe.core.timing import Hold
 from holdframe.core.trajectory import FloatArray, Trajectory
@@ -270,8 +280,8 @@ def draw_marker_legend(painter: QPainter, markers: list[HoldMarker], at: QPointF
         metrics = QFontMetricsF(painter.font())
         above = max(metrics.ascent(), MARKER_SIZE + 6) + 2
         height = above + max(metrics.descent(), 4.0) + 2
-        width = sum(2 * MARKER_SIZE + 4 + metrics.horizontalAdvance(t) + 16 for t in _LEGEND)
-        width += metrics.horizontalAdvance(INSERTED_LEGEND) + 2 * MARKER_SIZE + 20
+        steps = painter.fontMetrics()  # (whole px, as the line is drawn)
+        width = sum(_legend_step(steps, text) for _, _, text in _legend_entries(inserted))
         stamp = QPixmap(math.ceil(width * ratio), math.ceil(height * ratio))
         stamp.setDevicePixelRatio(ratio)
         stamp.fill(Qt.GlobalColor.transparent)
@@ -286,22 +296,30 @@ def draw_marker_legend(painter: QPainter, markers: list[HoldMarker], at: QPointF
     painter.drawPixmap(QPointF(at.x(), at.y() - known[1]), known[0])
 
 
-_LEGEND = (SOLID_LEGEND, HOLLOW_LEGEND)
-
-
-def _draw_legend_line(painter: QPainter, inserted: bool, at: QPointF) -> None:
+def _legend_entries(inserted: bool) -> list[tuple[QColor, bool, str]]:
+    """The legend's diamonds: (colour, solid, what it names), the inserted kind when shown."""
     entries = [(HOLD_COLOUR, True, SOLID_LEGEND), (HOLD_COLOUR, False, HOLLOW_LEGEND)]
     if inserted:
         entries.append((INSERTED_COLOUR, True, INSERTED_LEGEND))
+    return entries
+
+
+def _legend_step(metrics: QFontMetrics, text: str) -> float:
+    """How far (px) a legend entry naming ``text`` reaches, with the gap after it."""
+    return 2 * MARKER_SIZE + 4 + metrics.horizontalAdvance(text) + 16
+
+
+def _draw_legend_line(painter: QPainter, inserted: bool, at: QPointF) -> None:
+    metrics = painter.fontMetrics()
     x, y = at.x(), at.y()
-    for colour, solid, text in entries:
+    for colour, solid, text in _legend_entries(inserted):
         centre = QPointF(x + MARKER_SIZE, y - 4)
         painter.setPen(QPen(colour, 2))
         painter.setBrush(colour if solid else WHITE)
         painter.drawPolygon(_diamond(centre, MARKER_SIZE - 1.5))
         painter.setPen(qcolor(theme.MUTED))
         painter.drawText(QPointF(x + 2 * MARKER_SIZE + 4, y), text)
-        x += 2 * MARKER_SIZE + 4 + painter.fontMetrics().horizontalAdvance(text) + 16
+        x += _legend_step(metrics, text)
     painter.setBrush(Qt.BrushStyle.NoBrush)
 
 
