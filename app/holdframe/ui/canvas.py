@@ -224,6 +224,11 @@ def shown_ticks(ticks: LineSegments) -> LineSegments:
     return LineSegments(rows[new])
 
 
+def _current_path_pen() -> QPen:
+    """The current track's path on the base layer."""
+    return QPen(PATH_COLOUR, 3.0, *PATH_PEN)
+
+
 def _many(ticks: LineSegments) -> bool:
     """Whether ticks are so many they are drawn without antialiasing: thousands of them
     (minutes of motion) are redrawn on every change; without it they cost a third, and at
@@ -1211,7 +1216,7 @@ class MotionCanvas(QWidget):
             if not self.current_shown():  # hidden (or another soloed): a faint path only
                 painter.setOpacity(HIDDEN_OPACITY)
             if self.show_path:
-                self._draw_path(painter, doc.current_id, traj, QPen(PATH_COLOUR, 3.0, *PATH_PEN))
+                self._draw_path(painter, doc.current_id, traj, _current_path_pen())
             if self.show_original_ticks and self.current_shown():
                 painter.setPen(QPen(ORIGINAL_COLOUR, 2.0, *TICK_PEN))
                 ticks = self._ticks(*self._on_original(doc.chart_times()), -1.0)
@@ -1243,20 +1248,17 @@ class MotionCanvas(QWidget):
             self.fresh_paint_ms = self.last_paint_ms
 
     def _paint(self, painter: QPainter) -> None:
-        if self._recorder is not None and len(self._recorder.points) > 1:
-            # over everything at rest (a reference image, the other tracks: traced over)
-            under = self._under_layer()
-            painter.drawPixmap(0, 0, under if under is not None else self._base_layer())
-            painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-            painter.drawImage(QPointF(0, 0), self._recording_ink())
-            self._draw_caption(painter, "Recording… release to finish", self.paper_rect())
-            return
-        if self._preview is not None:
+        recording = self._recorder is not None and len(self._recorder.points) > 1
+        if self._preview is not None and not recording:
             self._paint_preview(painter)
             return
         under = self._under_layer()
         painter.drawPixmap(0, 0, under if under is not None else self._base_layer())
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
+        if recording:  # over everything at rest (a reference image, the other tracks)
+            painter.drawImage(QPointF(0, 0), self._recording_ink())
+            self._draw_caption(painter, "Recording… release to finish", self.paper_rect())
+            return
         doc = self.doc
         if under is None:  # the playhead moves (playback, a scrub): drawn afresh each frame
             self._draw_other_sprites(painter)
@@ -1418,7 +1420,7 @@ class MotionCanvas(QWidget):
         out = self._other_path_pens()
         drawn = doc.motion is not None and self.draws_path and self.show_path
         if drawn and not (self.keyframe_mode and self._drag_keys is not None):
-            out.append((doc.current_id, doc.original, QPen(PATH_COLOUR, 3.0, *PATH_PEN)))
+            out.append((doc.current_id, doc.original, _current_path_pen()))
         return out
 
     def _path_view(self, pen: QPen) -> tuple:
@@ -1432,12 +1434,17 @@ class MotionCanvas(QWidget):
             pen.widthF(),
         )
 
+    def _kept_path(self, track_id: str, traj: Trajectory, view: tuple) -> tuple | None:
+        """The layer kept for a track's path when it was stroked for ``traj`` and ``view``."""
+        known = self._path_layers.get(track_id)
+        return known if known is not None and known[0] is traj and known[1] == view else None
+
     def _draw_path(self, painter: QPainter, track_id: str, traj: Trajectory, pen: QPen) -> None:
         """A track's path, stroked with ``pen`` on a layer kept per track, trajectory, view and
         pen (its alpha, and the painter's opacity, are the layer's opacity)."""
         view = self._path_view(pen)
-        known = self._path_layers.get(track_id)
-        if known is None or known[0] is not traj or known[1] != view:
+        known = self._kept_path(track_id, traj, view)
+        if known is None:
             self.path_strokes += 1
             known = (traj, view, self._polyline(traj.points).layer(painter, pen))
             self._path_layers[track_id] = known
@@ -1452,8 +1459,7 @@ class MotionCanvas(QWidget):
         wanted = []
         for track_id, traj, pen in self._path_pens():
             view = self._path_view(pen)
-            known = self._path_layers.get(track_id)
-            if known is None or known[0] is not traj or known[1] != view:
+            if self._kept_path(track_id, traj, view) is None:
                 wanted.append((track_id, traj, view, pen))
         if not wanted:
             self.settle_view()
