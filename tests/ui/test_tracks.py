@@ -831,7 +831,7 @@ def test_track_colours_survive_reorder_save_and_reopen_and_one_is_chosen(
     # a duplicate gets a colour of its own
     copy = doc.duplicate_track(doc.tracks[0].id)
     assert doc.track_colour(copy.id) not in before.values()
-    assert canvas_colour(window, copy.id) == QColor(doc.track_colour(copy.id))
+    assert window.canvas.track_colour(copy.id) == QColor(doc.track_colour(copy.id))
 
 
 def test_track_colour_of_a_file_refused_names_the_file_and_field(window, tmp_path, monkeypatch):
@@ -862,10 +862,6 @@ def test_track_colours_never_repeat_in_a_scene_of_many_tracks(window, qtbot):
     along = np.linspace(bar.left() + 4, bar.right() - 4, 40)
     pixels = [image.pixelColor(round(x * ratio), round(bar.center().y() * ratio)) for x in along]
     assert sum(_near(p, QColor("#ff0000").lighter(150), 60) for p in pixels) >= 10
-
-
-def canvas_colour(window, track_id: str) -> QColor:
-    return window.canvas.track_colour(track_id)
 
 
 def test_track_version_1_file_opens_as_one_track_and_is_upgraded_only_when_saved(window, tmp_path):
