@@ -2,27 +2,51 @@
 
 from __future__ import annotations
 
-from PySide6.QtCore import QEvent, QPointF, Qt
-from PySide6.QtGui import QMouseEvent
+from PySide6.QtCore import QEvent, QPoint, QPointF, Qt
+from PySide6.QtGui import QMouseEvent, QWheelEvent
 from PySide6.QtWidgets import QApplication, QWidget
 
 
-def send_mouse(widget: QWidget, kind: QEvent.Type, pos: QPointF, timestamp_ms: int) -> None:
-    buttons = (
-        Qt.MouseButton.NoButton
-        if kind == QEvent.Type.MouseButtonRelease
-        else Qt.MouseButton.LeftButton
-    )
+def send_mouse(
+    widget: QWidget,
+    kind: QEvent.Type,
+    pos: QPointF,
+    timestamp_ms: int,
+    button: Qt.MouseButton | None = None,
+    buttons: Qt.MouseButton | None = None,
+) -> None:
+    """A mouse event of ``kind`` at ``pos``: by default the left button's (pressed, moved
+    with it held, released); ``button`` (the one that changed) and ``buttons`` (those held)
+    for any other."""
+    if buttons is None:
+        buttons = (
+            Qt.MouseButton.NoButton
+            if kind == QEvent.Type.MouseButtonRelease
+            else Qt.MouseButton.LeftButton
+        )
+    if button is None:
+        button = (
+            Qt.MouseButton.LeftButton if kind != QEvent.Type.MouseMove else Qt.MouseButton.NoButton
+        )
     event = QMouseEvent(
-        kind,
-        pos,
-        widget.mapToGlobal(pos),
-        Qt.MouseButton.LeftButton if kind != QEvent.Type.MouseMove else Qt.MouseButton.NoButton,
-        buttons,
-        Qt.KeyboardModifier.NoModifier,
+        kind, pos, widget.mapToGlobal(pos), button, buttons, Qt.KeyboardModifier.NoModifier
     )
     event.setTimestamp(timestamp_ms)
     QApplication.sendEvent(widget, event)
+
+
+def wheel_event(widget: QWidget, pos: QPointF, delta: int) -> QWheelEvent:
+    """A wheel turn of ``delta`` eighths of a degree (120 a notch) at ``pos`` over ``widget``."""
+    return QWheelEvent(
+        pos,
+        widget.mapToGlobal(pos),
+        QPoint(0, 0),
+        QPoint(0, delta),
+        Qt.MouseButton.NoButton,
+        Qt.KeyboardModifier.NoModifier,
+        Qt.ScrollPhase.NoScrollPhase,
+        False,
+    )
 
 
 def draw_stroke(widget: QWidget, points: list[tuple[float, float]], times_ms: list[int]) -> None:

@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QPointF, QRect, Qt
-from PySide6.QtGui import QColor, QImage, QWheelEvent
+from PySide6.QtGui import QColor, QImage
 from PySide6.QtWidgets import QApplication, QDialog
 
 from holdframe.core.timed_path import load_timed_path
@@ -16,7 +16,7 @@ from holdframe.resources import asset
 from holdframe.ui import theme
 from holdframe.ui.canvas import PAPER_COLOUR
 from holdframe.ui.tracks_panel import LOCK, NAME, SHOW, SOLO, START, CopyTimingDialog
-from tests.ui.events import draw_stroke
+from tests.ui.events import draw_stroke, send_mouse, wheel_event
 
 SCHEMA = json.loads(asset("timed-path.schema.json").read_text())
 
@@ -326,7 +326,7 @@ def test_track_canvas_zoom_moves_the_drawing_at_once_and_draws_it_afresh_at_rest
     settled = canvas.grab().toImage()
     point = QPointF(300, 200)
     for _ in range(4):  # a burst of wheel steps, each painted, with no rest between them
-        QApplication.sendEvent(canvas, _wheel(canvas, point, 120))
+        QApplication.sendEvent(canvas, wheel_event(canvas, point, 120))
         canvas.repaint()
     assert canvas.zoom == pytest.approx(1.15**4)
     # stroking every path again takes longer than a frame on long motions: not per step
@@ -384,15 +384,13 @@ def test_track_canvas_quick_to_draw_is_drawn_afresh_on_every_zoom_step(window, q
     canvas.repaint()
     drawn = canvas.base_draws
     for step in range(1, 4):
-        QApplication.sendEvent(canvas, _wheel(canvas, QPointF(300, 200), 120))
+        QApplication.sendEvent(canvas, wheel_event(canvas, QPointF(300, 200), 120))
         canvas.repaint()
         assert canvas.base_draws == drawn + step
 
 
 def test_track_view_holds_still_while_a_stroke_is_recorded(window, qtbot):
     from PySide6.QtCore import QEvent
-
-    from tests.ui.events import send_mouse
 
     window.open_example("stroke")
     canvas = window.canvas
@@ -403,7 +401,7 @@ def test_track_view_holds_still_while_a_stroke_is_recorded(window, qtbot):
     for i, p in enumerate(points[1:40], start=1):
         send_mouse(canvas, QEvent.Type.MouseMove, p, 1_000 + 10 * i)
     # a wheel notch, a pan and a new window size mid-stroke leave the sheet where it was
-    QApplication.sendEvent(canvas, _wheel(canvas, points[39], 240))
+    QApplication.sendEvent(canvas, wheel_event(canvas, points[39], 240))
     canvas.pan_by(50, 30)
     window.resize(window.width() - 120, window.height() - 80)
     QApplication.processEvents()
@@ -440,16 +438,6 @@ def test_track_edits_that_leave_the_paths_as_they_are_stroke_no_path_again(windo
     assert canvas.path_strokes == strokes + 3  # a new view strokes each path once
 
 
-def _mouse(canvas, kind, pos: QPointF, button, buttons, timestamp_ms: int) -> None:
-    from PySide6.QtGui import QMouseEvent
-
-    event = QMouseEvent(
-        kind, pos, canvas.mapToGlobal(pos), button, buttons, Qt.KeyboardModifier.NoModifier
-    )
-    event.setTimestamp(timestamp_ms)
-    QApplication.sendEvent(canvas, event)
-
-
 @pytest.mark.parametrize("middle_first", [False, True])
 def test_track_recording_keeps_every_move_with_the_middle_button_down(window, qtbot, middle_first):
     from PySide6.QtCore import QEvent
@@ -469,26 +457,28 @@ def test_track_recording_keeps_every_move_with_the_middle_button_down(window, qt
     points += [QPointF(245 + 5 * i, 360.0) for i in range(1, 21)]
     t = iter(range(1_000, 10_000, 10))
     if middle_first:  # a pan under way when the stroke begins
-        _mouse(canvas, press, points[0], middle, middle, next(t))
-        _mouse(canvas, move, points[0] + QPointF(3, 0), Qt.MouseButton.NoButton, middle, next(t))
-    _mouse(canvas, press, points[0], left, both if middle_first else left, next(t))
+        send_mouse(canvas, press, points[0], next(t), middle, middle)
+        send_mouse(
+            canvas, move, points[0] + QPointF(3, 0), next(t), Qt.MouseButton.NoButton, middle
+        )
+    send_mouse(canvas, press, points[0], next(t), left, both if middle_first else left)
     for i, p in enumerate(points[1:-1], start=1):
         if i == 20 and not middle_first:
-            _mouse(canvas, press, p, middle, both, next(t))  # the middle button, mid-stroke
+            send_mouse(canvas, press, p, next(t), middle, both)  # the middle button, mid-stroke
         held = both if (middle_first or 20 <= i < 40) else left
-        _mouse(canvas, move, p, Qt.MouseButton.NoButton, held, next(t))
+        send_mouse(canvas, move, p, next(t), Qt.MouseButton.NoButton, held)
         if i == 40 and not middle_first:
-            _mouse(canvas, release, p, middle, left, next(t))
+            send_mouse(canvas, release, p, next(t), middle, left)
         if i == 30:  # the other tracks and the paper stay under the ink while it records
             others = [doc.scene.track(x.id) for x in doc.tracks]
             assert _share_on_paths(canvas, canvas.grab().toImage(), others) >= 0.6
-    _mouse(
+    send_mouse(
         canvas,
         release,
         points[-1],
+        next(t),
         left,
         middle if middle_first else Qt.MouseButton.NoButton,
-        next(t),
     )
     recorded = doc.track.motion.trajectory.points
     assert len(recorded) >= len(points) - 2  # every move kept
@@ -498,8 +488,6 @@ def test_track_recording_keeps_every_move_with_the_middle_button_down(window, qt
 
 def test_track_a_recording_shows_the_whole_stroke_so_far_on_every_move(window, qtbot):
     from PySide6.QtCore import QEvent
-
-    from tests.ui.events import send_mouse
 
     window.open_example("stroke")
     canvas = window.canvas
@@ -518,19 +506,6 @@ def test_track_a_recording_shows_the_whole_stroke_so_far_on_every_move(window, q
                 assert not _near(pixel, paper, 12), (i, q)
     send_mouse(canvas, QEvent.Type.MouseButtonRelease, points[-1], 1_000 + 8 * len(points))
     assert len(window.doc.tracks) == 2
-
-
-def _wheel(canvas, point: QPointF, delta: int) -> QWheelEvent:
-    return QWheelEvent(
-        point,
-        canvas.mapToGlobal(point),
-        QPoint(0, 0),
-        QPoint(0, delta),
-        Qt.MouseButton.NoButton,
-        Qt.KeyboardModifier.NoModifier,
-        Qt.ScrollPhase.NoScrollPhase,
-        False,
-    )
 
 
 def _near(pixel, colour, tolerance=60) -> bool:
@@ -653,17 +628,7 @@ def test_track_canvas_zooms_pans_and_fits(window, qtbot):
     canvas = window.canvas
     point = QPointF(300, 200)
     under = canvas.to_scene(point)
-    event = QWheelEvent(
-        point,
-        canvas.mapToGlobal(point),
-        QPoint(0, 0),
-        QPoint(0, 240),  # two notches
-        Qt.MouseButton.NoButton,
-        Qt.KeyboardModifier.NoModifier,
-        Qt.ScrollPhase.NoScrollPhase,
-        False,
-    )
-    QApplication.sendEvent(canvas, event)
+    QApplication.sendEvent(canvas, wheel_event(canvas, point, 240))  # two notches
     assert canvas.zoom == pytest.approx(1.15**2)
     after = canvas.to_scene(point)
     assert (after.x(), after.y()) == pytest.approx((under.x(), under.y()), abs=1e-6)
