@@ -449,10 +449,11 @@ def _wheel_at(canvas, point, notches: float):
 
 
 def view_latency(app, window, bursts: int = 6, steps: int = 6) -> dict:
-    """Zoom and pan the canvas as a hand does: bursts of wheel steps (and middle-button pan
-    moves) 40 ms apart, each timed from the event to the canvas's paint, and the fresh drawing
-    once the view rests: how long after the last step it is painted, its paint, and the
-    largest block of the GUI thread meanwhile (its paths are stroked off it), ms."""
+    """Zoom and pan the canvas as a hand does: bursts of wheel steps (and of pan moves, as a
+    middle-button drag makes them: `MotionCanvas.pan_by`) 40 ms apart, each timed from the
+    event to the canvas's paint, and the fresh drawing once the view rests: how long after
+    the last step it is painted, its paint, and the largest block of the GUI thread meanwhile
+    (its paths are stroked off it), ms."""
     from PySide6.QtCore import QPointF
     from PySide6.QtWidgets import QApplication
 
