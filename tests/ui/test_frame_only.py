@@ -20,7 +20,7 @@ from holdframe.ui.canvas import shown_ticks
 from holdframe.ui.document import LIVE_SAMPLES_MAX, Motion, hold_table
 from holdframe.ui.panel import reduced_curve
 from holdframe.ui.timing_overlay import hold_markers
-from holdframe.ui.track_timeline import TrackTimeline
+from holdframe.ui.track_timeline import TrackTimeline, hold_spans
 from tests.ui.settle import deliver_events, settle
 from tests.ui.test_live_scaling import stroke_of
 
@@ -245,6 +245,39 @@ def test_frames_of_a_playback_reuse_the_results_drawing(window, qtbot):
     for _ in range(3):
         canvas.repaint()
     assert canvas.layer_builds == builds + 1
+
+
+def test_a_change_redraws_only_the_timelines_holds(window, qtbot):
+    """A control change moves the current track's holds on the timeline; its ruler and bars
+    are kept."""
+    window.open_example("stroke")
+    doc = window.doc
+    settle(doc)
+    timeline = window.findChild(TrackTimeline)
+    timeline.resize(600, 80)
+    timeline.repaint()
+    drawn = timeline.still_draws
+    strip = [timeline._hold_rects()]
+    for value in (60, 400):
+        window.panel.sigma_s.spin.setValue(value)
+        settle(doc)
+        timeline.repaint()
+        strip.append(timeline._hold_rects())
+    assert timeline.still_draws == drawn
+    # the strip is the new result's: its holds where hold_spans puts them, painted dark
+    bar = timeline.bar_rect(0)
+    spans = [(r.left(), r.right()) for r in strip[-1]]
+    expected = hold_spans(doc.holds, doc.track.offset, timeline.xs_of)
+    assert np.allclose(spans, expected)
+    assert spans != [(r.left(), r.right()) for r in strip[1]]
+    image = timeline.grab().toImage()
+    x0, x1 = spans[0]
+    middle = QImage.pixelColor(image, round((x0 + x1) / 2), round(bar.bottom() - 1.5))
+    beside = QImage.pixelColor(image, round(x0 - 3), round(bar.bottom() - 1.5))
+    assert middle.lightness() < beside.lightness() - 20
+    doc.rename_track(doc.current_id, "renamed")  # what a bar shows: drawn again
+    timeline.repaint()
+    assert timeline.still_draws == drawn + 1
 
 
 def test_a_change_redraws_only_the_spacing_charts_result_row(window, qtbot):

@@ -46,6 +46,8 @@ class TrackTimeline(QWidget):
         self._scrubbing = False
         #: everything drawn but the playhead, with what it shows (`_still_layer`)
         self._still: tuple | None = None
+        #: the current track's hold stretches, with the result and geometry they are for
+        self._holds: tuple | None = None
         #: how often it was drawn (tests: not on every frame of a playback)
         self.still_draws = 0
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Preferred)
@@ -184,31 +186,39 @@ class TrackTimeline(QWidget):
     def paintEvent(self, event: QPaintEvent) -> None:
         painter = QPainter(self)
         painter.drawPixmap(0, 0, self._still_layer())
+        colour = qcolor(theme.HOLD)
+        for rect in self._hold_rects():
+            painter.fillRect(rect, colour)
         x = self.x_of(self.doc.playhead)
         painter.setPen(QPen(qcolor(theme.INK), 1.5))
         painter.drawLine(QPointF(x, 0), QPointF(x, self.height()))
 
-    def _still_layer(self) -> QPixmap:
-        """Everything but the playhead (the ruler, the bars, the holds), drawn once per scene,
-        results, axis and size: a playback moves only the playhead (redrawing it all cost
-        3 ms a frame with ten tracks)."""
+    def _geometry(self) -> tuple:
+        """What places everything on the timeline: its size, pixel ratio, axis and every
+        track's span."""
         doc = self.doc
-        objects = (doc.scene, doc.result)
-        values = (
+        return (
             self.width(),
             self.height(),
             self.devicePixelRatioF(),
             self.axis(),
-            doc.current_id,
             tuple(doc.track_span(t) for t in doc.tracks),
         )
+
+    def _still_layer(self) -> QPixmap:
+        """The ruler and the bars, drawn once per what they show: a playback moves only the
+        playhead (redrawing it all cost 3 ms a frame with ten tracks), and a control change
+        only the current track's holds (`_hold_rects`), drawn over it."""
+        doc = self.doc
+        shown = {t.id for t in doc.shown_tracks()}
+        bars = tuple(
+            (t.id, t.name, t.locked, t.visible, t.id in shown, doc.track_colour(t.id))
+            for t in doc.tracks
+        )
+        values = (self._geometry(), doc.chart_fps, doc.current_id, bars, self.font().key())
         known = self._still
-        if (
-            known is not None
-            and known[1] == values
-            and all(a is b for a, b in zip(known[0], objects, strict=True))
-        ):
-            return known[2]
+        if known is not None and known[0] == values:
+            return known[1]
         ratio = self.devicePixelRatioF()
         pixmap = QPixmap(max(1, round(self.width() * ratio)), max(1, round(self.height() * ratio)))
         pixmap.setDevicePixelRatio(ratio)
@@ -217,8 +227,26 @@ class TrackTimeline(QWidget):
         self._draw_still(painter)
         painter.end()
         self.still_draws += 1
-        self._still = (objects, values, pixmap)
+        self._still = (values, pixmap)
         return pixmap
+
+    def _hold_rects(self) -> list[QRectF]:
+        """The current track's holds as darker stretches along the bottom of its bar, kept
+        per result and geometry."""
+        doc = self.doc
+        values = (self._geometry(), doc.current_id)
+        known = self._holds
+        if known is not None and known[0] is doc.result and known[1] == values:
+            return known[2]
+        rects: list[QRectF] = []
+        rows = self.rows()
+        row = next((i for i, t in enumerate(rows) if t.id == doc.current_id), None)
+        if row is not None:
+            bottom = self.bar_rect(row).bottom()
+            spans = hold_spans(doc.holds, rows[row].offset, self.xs_of)
+            rects = [QRectF(x0, bottom - 3, x1 - x0, 3) for x0, x1 in spans]
+        self._holds = (doc.result, values, rects)
+        return rects
 
     def _draw_still(self, painter: QPainter) -> None:
         painter.fillRect(self.rect(), qcolor(theme.STRIP))
@@ -247,20 +275,11 @@ class TrackTimeline(QWidget):
             if track.id == current:
                 painter.setPen(QPen(qcolor(theme.INK), 1.5))
                 painter.drawRect(rect)
-            self._draw_holds(painter, track, rect)
             if rect.height() < painter.fontMetrics().height() - 4:
                 continue  # (too thin for its name: the tracks panel beside names it)
             painter.setPen(qcolor(theme.INK) if track.visible else qcolor(theme.HINT))
             label = track.name + (" (locked)" if track.locked else "")
             painter.drawText(rect.adjusted(4, 0, 0, 0), Qt.AlignmentFlag.AlignVCenter, label)
-
-    def _draw_holds(self, painter: QPainter, track, rect: QRectF) -> None:
-        """The current track's holds as darker stretches of its bar."""
-        if track.id != self.doc.current_id:
-            return
-        colour = qcolor(theme.HOLD)
-        for x0, x1 in hold_spans(self.doc.holds, track.offset, self.xs_of):
-            painter.fillRect(QRectF(x0, rect.bottom() - 3, x1 - x0, 3), colour)
 
 
 def hold_spans(holds, offset: float, xs_of) -> list[tuple[float, float]]:
