@@ -138,7 +138,13 @@ def test_perform_with_real_mouse_events_times_the_track_and_keeps_a_take(window,
     assert np.ptp(out.points[resting], axis=0).max() == 0  # the pause is a hold
     assert doc.result.original is out  # and the filter retimed the performed motion
     assert window.takes_dock.isVisible()  # the second take shows the takes panel
-    doc.undo_stack.undo()
+    window.takes_action.trigger()  # closed by hand, it stays closed through other edits
+    doc.rename_track(doc.current_id, "retaken")
+    window.panel.sigma_s.spin.setValue(250)
+    doc.wait_for_figures()
+    assert not window.takes_dock.isVisible()
+    for _ in range(3):
+        doc.undo_stack.undo()
     assert doc.motion.trajectory is path and len(doc.track.takes) == 1
 
 

@@ -505,7 +505,9 @@ class MainWindow(QMainWindow):
         self.addDockWidget(Qt.DockWidgetArea.RightDockWidgetArea, self.takes_dock)
         self.takes_dock.hide()
         # the first retake shows the panel: there is now something to choose between
+        self._takes_seen: dict[str, int] = {}  # takes per track at the last edit or open
         self.doc.undo_stack.indexChanged.connect(self._maybe_show_takes)
+        self.doc.fileChanged.connect(self._count_takes)
 
     def _build_path_menu(self, edit) -> None:
         edit.addSeparator()
@@ -524,9 +526,19 @@ class MainWindow(QMainWindow):
         self.mode_bar.addAction(self.path_action)
 
     def _maybe_show_takes(self, _index: int) -> None:
+        """Show the takes panel when the current track has just got its second take (not on
+        every edit of a track that has two: a closed panel stays closed)."""
         track = self.doc.track
-        if track is not None and len(track.takes) == 2 and not self.takes_dock.isVisible():
+        before = self._takes_seen
+        self._count_takes()
+        if track is None:
+            return
+        count = len(track.takes)
+        if before.get(track.id, 0) < 2 <= count and not self.takes_dock.isVisible():
             self.takes_dock.show()
+
+    def _count_takes(self) -> None:
+        self._takes_seen = {t.id: len(t.takes) for t in self.doc.tracks}
 
     # -- title and state -----------------------------------------------------------------------
     def display_name(self) -> str:
