@@ -13,7 +13,7 @@ import pytest
 from holdframe.cli import main
 from holdframe.core.timed_path import load_timed_path
 from holdframe.core.timing import TimingEdits
-from holdframe.io.formats import SPRITE_SIZE, track_rgb
+from holdframe.io.formats import SPRITE_SIZE
 from holdframe.motion import Motion
 from holdframe.resources import asset
 from holdframe.scene.file import read_scene, scene_json
@@ -22,7 +22,14 @@ from tests.io.conftest import PLAYERS
 
 FPS = 24.0
 OFFSETS = {"ball": 0.0, "keys": 0.5, "body": 0.25}
+#: Each track's sprite colour: its own (ball, body), else the track palette's at its place
+#: (keys, the second track: the palette's second colour)
+COLOURS = {"ball": "#c2185b", "keys": "#b7950b", "body": "#117a65"}
 LOTTIE_JS = PLAYERS / "node_modules" / "lottie-web" / "build" / "player" / "lottie_svg.min.js"
+
+
+def _rgb(colour: str) -> tuple[float, float, float]:
+    return tuple(int(colour[i : i + 2], 16) / 255 for i in (1, 3, 5))
 
 
 @pytest.fixture(scope="module")
@@ -36,9 +43,14 @@ def scene_files(tmp_path_factory):
     assert main(["simulate", "tumble", "--no-retime", "-o", str(body_file)]) == 0
     body = read_scene(body_file).scene.tracks[0].motion
     tracks = (
-        Track(name="ball", motion=Motion(stroke), timing=TimingEdits(inserted=((1.3, 5),))),
-        Track(name="keys", motion=keys, offset=OFFSETS["keys"]),
-        Track(name="body", motion=body, offset=OFFSETS["body"]),
+        Track(
+            name="ball",
+            motion=Motion(stroke),
+            timing=TimingEdits(inserted=((1.3, 5),)),
+            colour=COLOURS["ball"],
+        ),
+        Track(name="keys", motion=keys, offset=OFFSETS["keys"]),  # (the palette's second)
+        Track(name="body", motion=body, offset=OFFSETS["body"], colour=COLOURS["body"]),
     )
     source = d / "scene.json"
     source.write_text(json.dumps(scene_json(Scene(tracks))))
@@ -137,6 +149,41 @@ def test_track_svg_has_an_element_per_track_each_at_its_timing(page, scene_files
     got = {k: np.asarray(v) for k, v in got.items()}
     assert set(got) == set(want)
     assert_tracks({k: v[:, :2] for k, v in got.items()}, want, angles={"body": got["body"][:, 2]})
+
+
+def test_track_exports_draw_each_track_in_its_colour(page, scene_files):
+    """Each track in its own colour, or the palette's at its place: in the SVG as Chromium
+    draws it and in the Lottie layers' fills (the timed-path JSON keeps the file's own)."""
+    reference, export = scene_files
+    own = {t["name"]: t.get("colour") for t in reference["tracks"]}
+    assert own == {**COLOURS, "keys": None}
+    page.set_content(export(".svg").read_text().split("?>", 1)[1])
+    fills = page.evaluate(
+        """() => Object.fromEntries([...document.querySelectorAll('g[data-track]')].map((g) =>
+             [g.dataset.track,
+               getComputedStyle(document.querySelector('#' + g.id + '-body circle')).fill]))"""
+    )
+    rgb = {
+        n: "rgb({}, {}, {})".format(*(int(c[i : i + 2], 16) for i in (1, 3, 5)))
+        for n, c in COLOURS.items()
+    }
+    assert fills == rgb
+    lottie = json.loads(export(".lottie.json").read_text())
+    sprites = {layer["nm"]: layer for layer in lottie["layers"] if layer["nm"] in COLOURS}
+
+    def fill(node):
+        if isinstance(node, dict):
+            if node.get("ty") == "fl":
+                return node["c"]["k"][:3]
+            node = list(node.values())
+        for child in node if isinstance(node, list) else []:
+            found = fill(child)
+            if found is not None:
+                return found
+        return None
+
+    for name, colour in COLOURS.items():
+        assert fill(sprites[name]) == pytest.approx(_rgb(colour), abs=1e-6), name
 
 
 def _elements_page(page, names: list[str], head: str = "") -> None:
@@ -239,7 +286,7 @@ def test_track_previews_draw_every_track_at_its_timing(scene_files, suffix):
     assert len(frames) == len(times)
     tolerance = 12.0 if suffix == ".gif" else 40.0
     area = np.pi * (SPRITE_SIZE / 2) ** 2
-    for index, (name, (xy, _angle)) in enumerate(want.items()):
+    for name, (xy, _angle) in want.items():
         measured = []  # (frame, centre) where the track's sprite stands clear of the others
         for k, frame in enumerate(frames):
             others = [v[0][k] for n, v in want.items() if n != name]
@@ -248,8 +295,8 @@ def test_track_previews_draw_every_track_at_its_timing(scene_files, suffix):
             if measured:  # where the motion says it is, from the first frame measured
                 near = measured[0][1] + xy[k] - xy[measured[0][0]]
             else:  # the disc's own core first (other tracks' faint edges are far from it)
-                near = _centre(frame, track_rgb(index), tolerance, None, core=0.6)[0]
-            centre, weight = _centre(frame, track_rgb(index), tolerance, near)
+                near = _centre(frame, _rgb(COLOURS[name]), tolerance, None, core=0.6)[0]
+            centre, weight = _centre(frame, _rgb(COLOURS[name]), tolerance, near)
             assert weight > 0.5 * area * (0.8 if name == "body" else 1.0), (name, k, weight)
             measured.append((k, centre))
         assert len(measured) > len(frames) / 3, f"{name}: too few frames clear of the others"

@@ -799,6 +799,25 @@ def test_track_colours_survive_reorder_save_and_reopen_and_one_is_chosen(
     assert window.canvas.track_colour(copy.id) == QColor(doc.track_colour(copy.id))
 
 
+def test_track_colours_the_editor_gave_are_in_its_exports(window, qtbot, tmp_path):
+    """A JSON export keeps every colour shown (reopened, the tracks look the same after a
+    reorder), and an SVG export draws each track's sprite in it."""
+    doc = three_tracks(window, qtbot)
+    doc.move_track(doc.tracks[0].id, 2)  # the palette's colours no longer in stacking order
+    shown = {t.name: doc.track_colour(t.id) for t in doc.tracks}
+    assert all(t.colour is None for t in doc.tracks)  # given by the editor, not chosen
+    assert window.export_to(tmp_path / "out.json", None, "json")
+    data = json.loads((tmp_path / "out.json").read_text())
+    assert {t["name"]: t["colour"] for t in data["tracks"]} == shown
+    assert window.open_file(tmp_path / "out.json", ask=False)
+    assert {t.name: doc.track_colour(t.id) for t in doc.tracks} == shown
+    assert window.export_to(tmp_path / "out.svg", None, "svg")
+    svg = (tmp_path / "out.svg").read_text()
+    for name, colour in shown.items():
+        element = svg.split(f'data-track="{name}"', 1)[1]
+        assert element.split('<circle r="12" fill="', 1)[1].startswith(colour), name
+
+
 def test_track_colour_of_a_file_refused_names_the_file_and_field(window, tmp_path, monkeypatch):
     data = json.loads(asset("examples/stroke.json").read_text())
     data["colour"] = 5

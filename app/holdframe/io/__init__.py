@@ -57,6 +57,8 @@ class Export:
             squash), or None for the built-in disc at `formats.SPRITE_SIZE`.
         deformation: the sprite's rotation and squash and stretch on ``result``
             (`core.deform.Deformation`, from `scene.pipeline.track_deformation`), or None.
+        colour: the track's colour, ``"#rrggbb"`` (its sprite's in a scene of several
+            tracks; `formats.layer_rgb`), or None for the palette's at its place.
     """
 
     original: Trajectory
@@ -74,6 +76,7 @@ class Export:
     look: Any = None
     deformation: Any = None
     chart_fps: float = CHART_FPS
+    colour: str | None = None
 
     @property
     def rate(self) -> float:

@@ -12,11 +12,13 @@ import contextlib
 import json
 import math
 import os
+from collections.abc import Sequence
 from dataclasses import replace
 from typing import Any
 
 import numpy as np
 
+from holdframe.colours import palette_colour
 from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import FloatArray
 from holdframe.io import (
@@ -46,20 +48,21 @@ MAX_MP4_FPS = 1000.0
 #: 1 cs or less for 10 cs (Chromium, Firefox), so above 50 fps a GIF stutters and drags.
 MAX_GIF_FPS = 50.0
 ORIGINAL_RGB = (0.22, 0.46, 0.80)
-#: Each track's sprite colour in the exports, in stacking order (the first is the result's).
-TRACK_RGB = (
-    RETIMED_RGB,
-    (0.09, 0.63, 0.52),
-    (0.72, 0.58, 0.04),
-    (0.63, 0.25, 0.0),
-    (0.17, 0.24, 0.31),
-    (0.76, 0.09, 0.36),
-)
 
 
-def track_rgb(index: int) -> tuple[float, float, float]:
-    """The sprite colour of the track at ``index`` of the stacking order."""
-    return TRACK_RGB[index % len(TRACK_RGB)]
+def hex_rgb(colour: str) -> tuple[float, float, float]:
+    """``"#rrggbb"`` as red, green and blue, 0 … 1."""
+    return tuple(int(colour[i : i + 2], 16) / 255 for i in (1, 3, 5))  # type: ignore[return-value]
+
+
+def layer_rgb(tracks: Sequence[Any], index: int) -> tuple[float, float, float]:
+    """The result sprite's colour of track ``index`` of ``tracks`` (each a `Layer` or an
+    `Export`), as the editor draws it: a lone track in the result's colour; in a scene of
+    several, each in its track's colour (`Export.colour`; else the palette's at its place)."""
+    if len(tracks) == 1:
+        return RETIMED_RGB
+    export = getattr(tracks[index], "export", tracks[index])
+    return hex_rgb(export.colour or palette_colour(index))
 
 
 def slug(name: str, taken: set[str]) -> str:
@@ -282,9 +285,11 @@ def _lottie_keys(values: list[list[float]], holds: np.ndarray) -> list[dict[str,
     return out
 
 
-def _lottie_sprite_layer(layer: Layer, index: int, n: int) -> dict[str, Any]:
-    """A track's sprite: a shape layer (parented to the sheet) named after the track, one
-    position key (and rotation key, for a rigid body) per frame."""
+def _lottie_sprite_layer(
+    layer: Layer, index: int, n: int, rgb: tuple[float, float, float]
+) -> dict[str, Any]:
+    """A track's sprite (a disc of colour ``rgb``): a shape layer (parented to the sheet) named
+    after the track, one position key (and rotation key, for a rigid body) per frame."""
     xy, angle = layer.xy, layer.angle
     holds = np.r_[np.all(xy[1:] == xy[:-1], axis=1), False]
     if angle is not None:
@@ -306,7 +311,7 @@ def _lottie_sprite_layer(layer: Layer, index: int, n: int) -> dict[str, Any]:
         {
             "ty": "gr",
             "nm": "sprite",
-            "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform(track_rgb(index))],
+            "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform(rgb)],
         }
     ]
     return {
@@ -328,7 +333,7 @@ POSE_LAYER_IND = 100_000
 
 
 def _lottie_look_layers(
-    layer: Layer, index: int, n: int
+    layer: Layer, index: int, n: int, rgb: tuple[float, float, float]
 ) -> tuple[list[dict[str, Any]], dict[str, Any] | None]:
     """A track whose look turns or squashes its sprite, or draws a picture (`io.look`): the null
     layer ``NAME pose`` (parented to the sheet: position, rotation = the squash axis, scale =
@@ -394,7 +399,7 @@ def _lottie_look_layers(
             {
                 "ty": "gr",
                 "nm": "sprite",
-                "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform(track_rgb(index))],
+                "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform(rgb)],
             }
         ]
     else:
@@ -424,12 +429,13 @@ def lottie_json(export: Export | SceneExport) -> dict[str, Any]:
     n = len(tracks[0].times)
     sprites, assets = [], []
     for i, layer in enumerate(tracks):
+        rgb = layer_rgb(tracks, i)
         if draws_look(layer):
-            made, asset = _lottie_look_layers(layer, i, n)
+            made, asset = _lottie_look_layers(layer, i, n, rgb)
             sprites.append(made)
             assets += [asset] if asset else []
         else:
-            sprites.append([_lottie_sprite_layer(layer, i, n)])
+            sprites.append([_lottie_sprite_layer(layer, i, n, rgb)])
     still = {"a": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [100, 100]}, "o": {"a": 0, "k": 100}}
     return {
         "v": "5.7.0",
@@ -555,7 +561,7 @@ def _svg(export: Export | SceneExport) -> str:
     for index, layer in enumerate(tracks):
         xy, angle = layer.xy, layer.angle
         values = ";".join(f"{_num(xy[k, 0])},{_num(xy[k, 1])}" for k in frame)
-        fill = "#" + "".join(f"{round(c * 255):02x}" for c in track_rgb(index))
+        fill = "#" + "".join(f"{round(c * 255):02x}" for c in layer_rgb(tracks, index))
         rotate = ""
         if angle is not None:
             degs = ";".join(_num(math.degrees(angle[k])) for k in frame)
@@ -904,8 +910,10 @@ def preview_frames(export: Export | SceneExport):
     original = np.asarray([round(c * 255) for c in ORIGINAL_RGB], float)
     for layer in layers(scene, "original"):
         sprites.append((0, layer, original))
-    for index, layer in enumerate(layers(scene, "retimed")):
-        sprites.append((1, layer, np.asarray([round(c * 255) for c in track_rgb(index)], float)))
+    results = layers(scene, "retimed")
+    for index, layer in enumerate(results):
+        rgb = layer_rgb(results, index)
+        sprites.append((1, layer, np.asarray([round(c * 255) for c in rgb], float)))
     background = np.full((h, 2 * w, 3), 255, dtype=np.uint8)
     background[:, w - 1 : w + 1] = 200
     count = len(sprites[0][1].xy)
@@ -978,9 +986,13 @@ def _gif_palette(export: Export | SceneExport | None = None) -> Any:
         found = adaptive.getpalette()[: 3 * (256 - len(colours))]
         colours += [tuple(found[i : i + 3]) for i in range(0, len(found), 3)]
     else:
-        for rgb in (ORIGINAL_RGB, *TRACK_RGB):
+        tracks = as_scene(export).tracks if export is not None else ()
+        sprites = {ORIGINAL_RGB, *(layer_rgb(tracks, i) for i in range(len(tracks)))}
+        sprites = sorted(sprites) if export is not None else [ORIGINAL_RGB, RETIMED_RGB]
+        steps = max(4, min(32, (256 - len(colours)) // len(sprites) + 1))
+        for rgb in sprites:
             full = np.asarray([round(c * 255) for c in rgb], dtype=float)
-            for u in np.linspace(0.0, 1.0, 32)[1:]:
+            for u in np.linspace(0.0, 1.0, steps)[1:]:
                 colours.append(tuple(round(v) for v in 255 + (full - 255) * u))
     flat = [v for c in colours for v in c]
     palette = Image.new("P", (1, 1))

@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from holdframe.colours import palette_colour
 from holdframe.core.deform import Deformation, Pose, deformation
 from holdframe.core.errors import HoldframeError
 from holdframe.core.methods import MethodResult, method, run_method
@@ -247,6 +248,7 @@ def track_export(
         look=track.look,
         deformation=track_deformation(track, result, chart_fps) if result is not None else None,
         chart_fps=chart_fps,
+        colour=track.colour,
     )
 
 
@@ -267,6 +269,13 @@ def scene_export(
     chosen = list(scene.shown() if tracks is None else tracks)
     if not chosen:
         raise HoldframeError("there is no track to export: every track is hidden")
+    # a track without a colour of its own is drawn in the palette's at its place in the stack,
+    # as the editor first gives it (`palette_colour`)
+    place = {t.id: i for i, t in enumerate(scene.tracks)}
+    chosen = [
+        t if t.colour else replace(t, colour=palette_colour(place.get(t.id, i)))
+        for i, t in enumerate(chosen)
+    ]
     exports = [track_export(t, results.get(t.id), fps, scene.chart_fps) for t in chosen]
     part = replace(scene, tracks=tuple(chosen))
     document = scene_json(part, results, fps=fps, arrays=True) if len(chosen) > 1 else None

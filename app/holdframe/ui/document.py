@@ -1386,7 +1386,8 @@ class Document(QObject):
         self.finish_filtering()
         if self.track is None or self.result is None:
             raise HoldframeError("there is no motion to export")
-        return scene_export(self.scene, self.results(), fps)
+        # (every track's colour written in: the exports draw each track in the colour shown)
+        return scene_export(self._coloured(self.scene), self.results(), fps)
 
     # -- path edits, performances and takes (issue 19) ------------------------------------------
     #: the capture speed changed (`capture_speed`)

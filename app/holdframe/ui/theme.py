@@ -10,6 +10,9 @@ from __future__ import annotations
 
 from PySide6.QtGui import QColor
 
+from holdframe.colours import TRACK_COLOURS as _TRACK_COLOURS
+from holdframe.colours import palette_colour
+
 # -- the two motions ------------------------------------------------------------------------------
 #: The motion as drawn: its frame ticks, its sprite's ring, its plots.
 ORIGINAL = "#2f7fd0"
@@ -52,17 +55,13 @@ ROD = "#5b5f66"
 WHITE = "#ffffff"
 
 #: The other tracks' colours on the canvas and the timeline, in stacking order (the current
-#: track is drawn in the original's and the result's colours).
-TRACK_COLOURS = ("#16a085", "#b7950b", "#a04000", "#2c3e50", "#c2185b", "#5d6d7e", "#117a65")
+#: track is drawn in the original's and the result's colours): the scene model's palette.
+TRACK_COLOURS = _TRACK_COLOURS
 
 
 def track_colour(index: int) -> str:
-    """The ``index``-th track colour, ``"#rrggbb"``: `TRACK_COLOURS`, then hues a golden angle
-    apart, so no two tracks of a scene share one."""
-    if index < len(TRACK_COLOURS):
-        return TRACK_COLOURS[index]
-    hue = (0.08 + (index - len(TRACK_COLOURS)) * 0.618034) % 1.0
-    return QColor.fromHsvF(hue, 0.7, 0.6).name()
+    """The ``index``-th track colour, ``"#rrggbb"`` (`scene.model.palette_colour`)."""
+    return palette_colour(index)
 
 
 #: Another take played beside the active one (the takes panel's Ghost), as a dashed ring.

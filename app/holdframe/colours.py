@@ -1,0 +1,19 @@
+"""Track colours, ``"#rrggbb"``: the palette a track without a colour of its own is given
+(`scene.model.Track.colour`), for the editor and the exports alike (no Qt here)."""
+
+from __future__ import annotations
+
+import colorsys
+
+#: Track colours in stacking order, for tracks without one of their own (`Track.colour`): the
+#: tracks list's swatches, the timeline's bars, other tracks on the canvas, the exports.
+TRACK_COLOURS = ("#16a085", "#b7950b", "#a04000", "#2c3e50", "#c2185b", "#5d6d7e", "#117a65")
+
+
+def palette_colour(index: int) -> str:
+    """The ``index``-th track colour, ``"#rrggbb"``: `TRACK_COLOURS`, then hues a golden angle
+    apart (saturation 0.7, value 0.6), so no two tracks of a scene share one."""
+    if index < len(TRACK_COLOURS):
+        return TRACK_COLOURS[index]
+    hue = (0.08 + (index - len(TRACK_COLOURS)) * 0.618034) % 1.0
+    return "#" + "".join(f"{round(c * 255):02x}" for c in colorsys.hsv_to_rgb(hue, 0.7, 0.6))
