@@ -845,7 +845,12 @@ def test_track_colours_never_repeat_in_a_scene_of_many_tracks(window, qtbot):
     ratio = image.devicePixelRatio()
     along = np.linspace(bar.left() + 4, bar.right() - 4, 40)
     pixels = [image.pixelColor(round(x * ratio), round(bar.center().y() * ratio)) for x in along]
-    assert sum(_near(p, QColor("#ff0000").lighter(150), 60) for p in pixels) >= 10
+    assert sum(_near(p, QColor("#ff0000"), 12) for p in pixels) >= 10
+    # every bar in its swatch's colour (the tracks list's), names readable on it
+    for row, track in enumerate(timeline.rows()):
+        bar = timeline.bar_rect(row)
+        pixel = image.pixelColor(round((bar.left() + 2) * ratio), round(bar.top() + 2) * ratio)
+        assert _near(pixel, QColor(doc.track_colour(track.id)), 12), track.name
 
 
 def test_track_version_1_file_opens_as_one_track_and_is_upgraded_only_when_saved(window, tmp_path):

@@ -12,7 +12,7 @@ import math
 
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, QSize, Qt
-from PySide6.QtGui import QMouseEvent, QPainter, QPaintEvent, QPen, QPixmap
+from PySide6.QtGui import QColor, QMouseEvent, QPainter, QPaintEvent, QPen, QPixmap
 from PySide6.QtWidgets import QSizePolicy, QWidget
 
 from holdframe.core.trajectory import FloatArray
@@ -269,17 +269,27 @@ class TrackTimeline(QWidget):
         shown = {t.id for t in self.doc.shown_tracks()}
         for row, track in enumerate(self.rows()):
             rect = self.bar_rect(row)
-            colour = qcolor(self.doc.track_colour(track.id))  # (the current one: outlined)
-            fill = colour.lighter(150 if track.id in shown else 190)  # (hidden, or not soloed)
+            # in its swatch's colour; pale when hidden (or not soloed); the current one outlined
+            fill = qcolor(self.doc.track_colour(track.id))
+            if track.id not in shown:
+                fill = fill.lighter(190)
             painter.fillRect(rect, fill)
             if track.id == current:
                 painter.setPen(QPen(qcolor(theme.INK), 1.5))
                 painter.drawRect(rect)
             if rect.height() < painter.fontMetrics().height() - 4:
                 continue  # (too thin for its name: the tracks panel beside names it)
-            painter.setPen(qcolor(theme.INK) if track.visible else qcolor(theme.HINT))
+            painter.setPen(qcolor(bar_text_colour(fill, track.visible)))
             label = track.name + (" (locked)" if track.locked else "")
             painter.drawText(rect.adjusted(4, 0, 0, 0), Qt.AlignmentFlag.AlignVCenter, label)
+
+
+def bar_text_colour(fill: QColor, visible: bool) -> str:
+    """A bar's name in ink on a light bar, white on a dark one (hinted when hidden)."""
+    dark = 0.299 * fill.redF() + 0.587 * fill.greenF() + 0.114 * fill.blueF() < 0.55
+    if not visible:
+        return theme.HINT
+    return theme.WHITE if dark else theme.INK
 
 
 def hold_spans(holds, offset: float, xs_of) -> list[tuple[float, float]]:
