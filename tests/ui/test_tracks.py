@@ -7,8 +7,8 @@ import json
 
 import numpy as np
 import pytest
-from PySide6.QtCore import QPoint, QPointF, QRect, Qt
-from PySide6.QtGui import QColor, QImage
+from PySide6.QtCore import QPoint, QPointF, QRect, QRectF, Qt
+from PySide6.QtGui import QColor, QImage, QPainter
 from PySide6.QtWidgets import QApplication, QDialog
 
 from holdframe.core.timed_path import load_timed_path
@@ -263,6 +263,78 @@ def test_track_every_shown_track_is_drawn_at_its_time(window, qtbot):
     # hidden, it is not drawn
     doc.set_track_flag(other.id, "visible", False)
     assert doc.scene.track(other.id) not in canvas.other_tracks()
+
+
+def _coloured_pixels(image: QImage, colour: QColor, box: QRectF) -> int:
+    ratio = image.devicePixelRatio()
+    return sum(
+        _near(image.pixelColor(round(x * ratio), round(y * ratio)), colour, 40)
+        for x in np.arange(max(box.left(), 0), min(box.right(), image.width() / ratio - 1), 1.0)
+        for y in np.arange(max(box.top(), 0), box.bottom(), 1.0)
+    )
+
+
+def test_track_names_at_the_canvas_edge_go_left_of_their_sprite(window, qtbot):
+    """Another track's name is never cut at the canvas's right edge (cut, "stroke 3" read
+    "stroke", another track's name): there it goes left of its sprite. Where the name is
+    drawn: the pixels that change when it is renamed."""
+    doc = three_tracks(window, qtbot)
+    canvas = window.canvas
+    other_id = doc.tracks[0].id
+    doc.set_playhead(0.0)
+    for near_edge in (False, True):
+        other = doc.scene.track(other_id)
+        pose, _angle = canvas.other_sprite(other)
+        at = canvas.to_widget(*pose)
+        goal = canvas.width() - 14 if near_edge else canvas.width() / 2
+        canvas.pan_by(goal - at.x(), 0)
+        canvas.settle_view()
+        at = canvas.to_widget(*pose)
+        shots = []
+        for name in ("i", "WWWWWW"):
+            doc.rename_track(other_id, name)
+            QApplication.processEvents()
+            shots.append(canvas.grab().toImage())
+        ratio = shots[0].devicePixelRatio()
+        a, b = (
+            np.frombuffer(img.constBits(), np.uint8).reshape(img.height(), img.width(), 4)
+            for img in shots
+        )
+        _ys, xs = np.nonzero(np.any(a != b, axis=2))
+        assert len(xs) > 50
+        ring = canvas.sprite_size(other) * 0.58
+        xs = xs / ratio
+        if near_edge:  # left of the sprite, all of it in the canvas
+            assert xs.max() < at.x() - ring and xs.min() > 0
+        else:
+            assert xs.min() > at.x() + ring
+
+
+def test_track_hold_labels_at_the_canvas_edge_go_left_of_their_diamond():
+    from holdframe.core.timing import Hold
+    from holdframe.ui.timing_overlay import (
+        HOLD_COLOUR,
+        MARKER_SIZE,
+        HoldMarker,
+        diamond_image,
+        label_image,
+        marker_font,
+        paint_markers,
+    )
+
+    font = marker_font(QApplication.font())
+    for x in (100.0, 295.0):  # in the middle, and by the right edge of a 300 px canvas
+        image = QImage(300, 60, QImage.Format.Format_ARGB32_Premultiplied)
+        image.fill(QColor("white"))
+        hold = Hold(start=1.0, end=1.5, source=1.0)
+        marker = HoldMarker(hold, QPointF(x, 50), QPointF(x, 30), 12, None)
+        painter = QPainter(image)
+        paint_markers(painter, [marker], None, 1e-6, font, diamond_image, label_image, 300)
+        painter.end()
+        box = QRectF(0, 18, 0, 12)
+        right = _coloured_pixels(image, HOLD_COLOUR, box.adjusted(x + MARKER_SIZE + 2, 0, 300, 0))
+        left = _coloured_pixels(image, HOLD_COLOUR, box.adjusted(0, 0, x - MARKER_SIZE - 1, 0))
+        assert (left > 10 and right < 3) if x > 200 else (right > 10 and left < 3)
 
 
 def test_track_other_paths_follow_the_canvas_size(window, qtbot):

@@ -1582,6 +1582,7 @@ class MotionCanvas(QWidget):
         # what every track's sprite reads of the view, found once a paint
         sheet, scale = self.sheet_rect(), self.scale()
         look_of = (font.key(), self.devicePixelRatioF())
+        metrics = QFontMetricsF(font)
         for track in others:
             result = doc.track_result(track.id)
             if result is None:
@@ -1599,37 +1600,54 @@ class MotionCanvas(QWidget):
                     matrix = shape.matrix()[0]
             size = self.sprite_size(track, scale)
             centre = QPointF(sheet.left() + pose[0] * scale, sheet.top() + pose[1] * scale)
+            # the name goes right of the ring, or left of it where it would be cut at the edge
+            left = centre.x() + size + metrics.horizontalAdvance(track.name) > self.width()
             if STAMP_OTHERS and matrix is None and angle == 0.0:  # ring, picture, name: one copy
-                stamp, corner = self._other_stamp(track, size, font, look_of)
+                stamp, corner = self._other_stamp(track, size, font, look_of, left)
                 painter.drawPixmap(centre + corner, stamp)
                 continue
             colour = self.track_colour(track.id)
-            self._draw_other(painter, track, centre, size, colour, angle, matrix)
+            self._draw_other(painter, track, centre, size, colour, angle, matrix, left)
 
     def _draw_other(
-        self, painter: QPainter, track, centre: QPointF, size: float, colour, angle, matrix
+        self,
+        painter: QPainter,
+        track,
+        centre: QPointF,
+        size: float,
+        colour,
+        angle,
+        matrix,
+        left: bool = False,
     ) -> None:
-        """Another track's ring, picture and name at ``centre`` (widget px)."""
+        """Another track's ring, picture and name at ``centre`` (widget px); the name right
+        of the ring, or left of it (``left``)."""
         half = self._draw_ring(painter, centre, colour, size * 0.58, matrix)
         self.sprite_of(track).draw(painter, centre, size, angle, matrix, track.look.anchor)
         painter.setPen(colour)
-        painter.drawText(QPointF(centre.x() + half + 2, centre.y() - half), track.name)
+        x = centre.x() + half + 2
+        if left:
+            x = centre.x() - half - 2 - painter.fontMetrics().horizontalAdvance(track.name)
+        painter.drawText(QPointF(x, centre.y() - half), track.name)
 
-    def _other_stamp(self, track, size: float, font: QFont, look_of: tuple):
+    def _other_stamp(self, track, size: float, font: QFont, look_of: tuple, left: bool = False):
         """Another track's ring, picture and name drawn once on a pixmap (while it neither
         turns nor deforms), and where its corner is from the sprite's centre (px): a playback
         frame copies it instead of drawing the three (≈ 0.3 ms a track a frame). Kept per
         track, colour, size, font and pixel ratio (``look_of``)."""
         colour = self.track_colour(track.id)
         known = self._other_stamps.get(track.id)
-        if known is not None and known[0] is track and known[1] == (colour.rgba(), size, look_of):
+        look = (colour.rgba(), size, look_of, left)
+        if known is not None and known[0] is track and known[1] == look:
             return known[2], known[3]
         ratio = look_of[1]
         half = self._ring(colour, size * 0.58).width() / ratio / 2
-        text = QFontMetricsF(font).boundingRect(track.name)
+        metrics = QFontMetricsF(font)
+        text = metrics.boundingRect(track.name)
+        x = -half - 2 - metrics.horizontalAdvance(track.name) if left else half + 2
         bounds = QRectF(-half - 2, -half - 2, 2 * half + 4, 2 * half + 4)
         bounds = bounds.united(QRectF(-size, -size, 2 * size, 2 * size))  # any anchor
-        bounds = bounds.united(text.translated(half + 2, -half).adjusted(-2, -2, 2, 2))
+        bounds = bounds.united(text.translated(x, -half).adjusted(-2, -2, 2, 2))
         bounds = QRectF(bounds.toAlignedRect())
         pixmap = QPixmap(round(bounds.width() * ratio), round(bounds.height() * ratio))
         pixmap.setDevicePixelRatio(ratio)
@@ -1637,13 +1655,13 @@ class MotionCanvas(QWidget):
         painter = QPainter(pixmap)
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         painter.setFont(font)
-        self._draw_other(painter, track, -bounds.topLeft(), size, colour, 0.0, None)
+        self._draw_other(painter, track, -bounds.topLeft(), size, colour, 0.0, None, left)
         painter.end()
         if len(self._other_stamps) > 64:
             self._other_stamps.clear()
         self._other_stamps[track.id] = (
             track,
-            (colour.rgba(), size, look_of),
+            look,
             pixmap,
             bounds.topLeft(),
         )

@@ -421,6 +421,7 @@ def draw_hold_markers(
         marker_font(canvas.font()),
         diamond_image,
         label_image,
+        canvas.width(),
     )
 
 
@@ -440,12 +441,15 @@ def paint_markers(
     font: QFont,
     stamp,
     label_of,
+    right: float,
 ) -> None:
     """`draw_hold_markers` with what it reads given (each hold's weight is its own,
     `core.timing.Hold.weight`): ``stamp(fill, outline, radius, pen, ratio)`` and
     ``label_of(text, colour, font, ratio)`` the images drawn (pixmaps on the GUI thread,
-    images off it)."""
+    images off it). A label goes right of its diamond, or left of it where it would run
+    past ``right`` (the canvas's right edge, px), so it is never cut."""
     painter.setFont(font)
+    metrics = QFontMetricsF(font)
     ratio = painter.device().devicePixelRatioF()
     chosen: HoldMarker | None = None
     for m in markers:
@@ -471,7 +475,11 @@ def paint_markers(
         if m.inserted is None and m.hold.weight != 1.0:
             label += f"  w{m.hold.weight:.1f}"
         image = label_of(label, colour, font, ratio)
-        draw_at(painter, image, m.at.x() + MARKER_SIZE + 2, m.at.y() - 10)
+        width = metrics.horizontalAdvance(label) + 3  # (the text and its halo)
+        x = m.at.x() + MARKER_SIZE + 2
+        if x + width > right:
+            x = m.at.x() - MARKER_SIZE - 2 - width
+        draw_at(painter, image, x, m.at.y() - 10)
     painter.setBrush(Qt.BrushStyle.NoBrush)
 
 
@@ -544,7 +552,7 @@ def render_marker_layers(
     painter = QPainter(layers[1])
     painter.setRenderHint(QPainter.RenderHint.Antialiasing)
     labels = _worker_label if label_of is None else label_of
-    paint_markers(painter, markers, selected, tolerance, font, stamp, labels)
+    paint_markers(painter, markers, selected, tolerance, font, stamp, labels, width)
     painter.end()
     return layers[0], layers[1]
 
