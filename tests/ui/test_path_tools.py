@@ -190,6 +190,16 @@ def test_retake_panel_lists_uses_and_ghosts_takes(window, qtbot):
     assert panel.table.item(1, 0).text() == "▶"
     assert panel.table.item(0, 1).text() == "1 drawn"
     assert panel.table.item(0, 2).text() == f"{track.takes[0].duration:.2f}"
+    # shown in its dock, no column is cut: each as wide as its widest text
+    assert window.takes_dock.isVisible()
+    QApplication.processEvents()
+    metrics = panel.table.fontMetrics()
+    for column in range(panel.table.columnCount()):
+        widest = max(
+            metrics.horizontalAdvance(panel.table.item(r, column).text()) for r in range(2)
+        )
+        assert panel.table.columnWidth(column) >= widest, column
+    assert panel.table.viewport().width() >= panel.table.horizontalHeader().length()
     # double-click the first: it becomes the track's motion (one undo step)
     rect = panel.table.visualItemRect(panel.table.item(0, 1))
     qtbot.mouseClick(panel.table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())

@@ -60,7 +60,8 @@ class TakesPanel(QWidget):
         for column in (ACTIVE, LENGTH, SPEED):
             header.setSectionResizeMode(column, QHeaderView.ResizeMode.ResizeToContents)
         header.setSectionResizeMode(NAME, QHeaderView.ResizeMode.ResizeToContents)
-        header.setSectionResizeMode(WHEN, QHeaderView.ResizeMode.Stretch)
+        header.setSectionResizeMode(WHEN, QHeaderView.ResizeMode.ResizeToContents)
+        self.table.setHorizontalScrollBarPolicy(Qt.ScrollBarPolicy.ScrollBarAlwaysOff)
         self.table.cellDoubleClicked.connect(lambda row, _col: self.use(row))
         self.table.currentCellChanged.connect(lambda *_: self._update_buttons())
         layout.addWidget(self.table, 1)
@@ -120,11 +121,20 @@ class TakesPanel(QWidget):
                 item.setText(text)
                 item.setFont(bold if active else self.font())
                 item.setToolTip(take.when.replace("T", " ") if column == WHEN else "")
+        self._fit_columns()
         if takes:
             row = keep if 0 <= keep < len(takes) else len(takes) - 1
             self.table.setCurrentCell(row, NAME)
         self.ghost_button.setChecked(ghost is not None)
         self._update_buttons()
+
+    def _fit_columns(self) -> None:
+        """The panel at least as wide as its columns' contents: no column is cut (the time a
+        take was made read "08:…")."""
+        self.table.resizeColumnsToContents()
+        length = self.table.horizontalHeader().length()
+        scroll = self.table.verticalScrollBar().sizeHint().width()
+        self.table.setMinimumWidth(length + 2 * self.table.frameWidth() + scroll)
 
     def _update_buttons(self) -> None:
         track = self.doc.track
