@@ -99,6 +99,47 @@ def test_editor_export_by_suffix_writes_each_format(window, tmp_path):
     assert main_window.io is io
 
 
+def test_editor_export_writes_off_the_gui_thread_while_the_window_paints(
+    window, tmp_path, monkeypatch
+):
+    """A GIF export (seconds for a long scene) is written on a thread of its own while the
+    event loop runs: a timer of the window fires during the write, and the file is written."""
+    import threading
+
+    from PySide6.QtCore import QTimer
+
+    window.doc.load(asset("examples/stroke.json"))
+    real_write = io.write
+    ticked = threading.Event()
+    seen = {}
+
+    def write(data, path, format=None):
+        seen["thread"] = threading.current_thread()
+        seen["ticked"] = ticked.wait(10.0)  # set by the GUI thread's timer, if its loop runs
+        return real_write(data, path, format)
+
+    monkeypatch.setattr(io, "write", write)
+    timer = QTimer()
+    timer.setInterval(5)
+    timer.timeout.connect(ticked.set)
+    timer.start()
+    out = tmp_path / "x.gif"
+    assert window.export_to(out, 12)
+    timer.stop()
+    assert seen["thread"] is not threading.main_thread() and seen["ticked"]
+    assert out.read_bytes()[:6] == b"GIF89a"
+
+    # a writer's error is the editor's one-line dialog, as before (raised on the GUI thread)
+    def refuse(data, path, format=None):
+        raise ValueError("the disc is full")
+
+    shown = []
+    monkeypatch.setattr(io, "write", refuse)
+    monkeypatch.setattr(window, "show_error", lambda *message: shown.append(message))
+    assert not window.export_to(tmp_path / "y.gif", 12)
+    assert shown == [("Cannot export", "the disc is full")]
+
+
 def test_a_method_that_makes_new_poses_exports_to_the_web_formats(window, tmp_path):
     window.doc.load(asset("examples/wave.json"))
     window.doc.set_method("cartoon")

@@ -66,6 +66,7 @@ from holdframe.ui.timing_panel import STEPPING, TimingPanel
 from holdframe.ui.track_timeline import TrackTimeline
 from holdframe.ui.tracks_panel import TracksPanel
 from holdframe.ui.transport import TransportBar
+from holdframe.ui.waiting import wait_for
 
 JSON_FILTER = "Timed paths (*.json);;All files (*)"
 AUTOSAVE_SECONDS = 5
@@ -782,9 +783,11 @@ class MainWindow(QMainWindow):
         self.export_to(named, dialog.frame_rate(), fmt.name)
 
     def export_to(self, path: str | Path, fps: float | None, format: str | None = None) -> bool:
+        """Export the shown tracks to ``path``; the file is written off the GUI thread (a
+        GIF or MP4 of a long scene takes seconds), the window painting meanwhile."""
         try:
-            with busy_cursor():
-                self.doc.export(path, fps, format)
+            data = self.doc.export_data(fps)
+            wait_for(self, f"Exporting {Path(path).name}…", lambda: io.write(data, path, format))
         except (HoldframeError, ValueError) as exc:
             self.show_error("Cannot export", str(exc))
             return False
