@@ -11,7 +11,7 @@ import sys
 import pytest
 import shiboken6
 
-from holdframe.ui.app import EDITOR_SIZE, TITLE, Startup, StartWindow
+from holdframe.ui.app import EDITOR_SIZE, TITLE, WARM_MODULES, Startup, StartWindow
 
 
 @pytest.fixture
@@ -112,6 +112,8 @@ def noted(self, *args, **kwargs):
     built(self, *args, **kwargs)
     def ready():
         report["example"] = self.window.example_name
+        self.warming.join(120)
+        report["warmed"] = [m for m in start.WARM_MODULES if m in sys.modules]
         print(json.dumps(report), flush=True)
         os._exit(0)
     self.ready.connect(ready)
@@ -125,14 +127,37 @@ main([])
 def test_the_holdframe_command_paints_before_any_heavy_import(tmp_path):
     """The `holdframe` command (no arguments) in a fresh process: when its first window
     paints, neither pyqtgraph, scipy, the editor's window nor the filter is imported yet; then
-    the editor shows the example."""
+    the editor shows the example, and the modules the core imports on first need follow in
+    the background."""
     env = dict(os.environ, QT_QPA_PLATFORM="offscreen", HOLDFRAME_DATA_DIR=str(tmp_path))
     done = subprocess.run(
         [sys.executable, "-c", LAUNCH], env=env, capture_output=True, text=True, timeout=120
     )
     assert done.returncode == 0, done.stderr[-2000:]
     report = json.loads(done.stdout.strip().splitlines()[-1])
-    assert report == {"imported": [], "example": "Example: stroke"}
+    assert report == {"imported": [], "example": "Example: stroke", "warmed": list(WARM_MODULES)}
+
+
+def test_every_module_imported_on_first_need_is_warmed():
+    """Each scipy module the package imports inside a function (a slow import on first need)
+    is one `WARM_MODULES` imports in the background."""
+    import ast
+    from pathlib import Path
+
+    import holdframe
+
+    lazy = set()
+    for path in Path(holdframe.__file__).parent.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef):
+                for inner in ast.walk(node):
+                    if isinstance(inner, ast.ImportFrom) and (inner.module or "").startswith(
+                        "scipy"
+                    ):
+                        lazy.add(inner.module)
+                    elif isinstance(inner, ast.Import):
+                        lazy |= {a.name for a in inner.names if a.name.startswith("scipy")}
+    assert lazy and lazy <= set(WARM_MODULES), lazy - set(WARM_MODULES)
 
 
 def test_the_editor_replaces_the_start_window_even_if_its_start_fails(qtbot, startup, monkeypatch):

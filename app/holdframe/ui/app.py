@@ -7,20 +7,44 @@ background (`StartWindow`, which needs nothing but Qt's widgets) and paints it; 
 a zero timer, does it import and build the editor window, give it its first motion while it is
 still hidden, and show it in the start window's place — so the first thing the editor shows is
 the editor with its motion, never an empty editor that fills in.
+
+Then the modules the core imports only on first need (`WARM_MODULES`) are imported on a
+background thread, so the first timing edit does not freeze the window while scipy loads.
 """
 
 from __future__ import annotations
 
+import contextlib
+import importlib
 import sys
+import threading
 from pathlib import Path
 
 from PySide6.QtCore import QCoreApplication, QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QCloseEvent, QPainter, QPaintEvent
 from PySide6.QtWidgets import QApplication, QWidget
 
+#: Modules the core imports on first need, each slow to import (0.2–0.5 s after the editor's
+#: own): a timing edit's interpolation, a warp's monotone fix, the figures' nearest points, the
+#: cartoon method's filter. Imported in the background once the editor has painted.
+WARM_MODULES = ("scipy.interpolate", "scipy.optimize", "scipy.spatial", "scipy.ndimage")
+
 #: The editor window's first size (pixels); the start window has the same.
 EDITOR_SIZE = (1400, 860)
 TITLE = "Holdframe"
+
+
+def warm_imports(modules: tuple[str, ...] = WARM_MODULES) -> threading.Thread:
+    """Import ``modules`` on a background thread (started; join it to wait)."""
+
+    def run() -> None:
+        for name in modules:
+            with contextlib.suppress(ImportError):  # (then the first need says what is missing)
+                importlib.import_module(name)
+
+    thread = threading.Thread(target=run, name="holdframe-imports", daemon=True)
+    thread.start()
+    return thread
 
 
 def make_application(argv: list[str] | None = None) -> QApplication:
@@ -99,6 +123,8 @@ class Startup(QObject):
         self.data_dir = data_dir
         self.start_window: StartWindow | None = StartWindow()
         self.window = None
+        #: the background import of `WARM_MODULES`, once the editor has painted
+        self.warming: threading.Thread | None = None
         self._cancelled = False
         self.start_window.painted.connect(lambda: QTimer.singleShot(0, self._build))
         self.start_window.closed.connect(self._cancel)
@@ -143,6 +169,7 @@ class Startup(QObject):
             shown.closed.disconnect(self._cancel)
             shown.close()
             shown.deleteLater()
+        self.warming = warm_imports()
         self.ready.emit()
 
 
