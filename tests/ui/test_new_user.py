@@ -415,6 +415,9 @@ def test_hovering_a_diamond_says_what_it_is_in_the_status_bar(window, qtbot):
     QApplication.processEvents()
     canvas, bar = window.canvas, window.statusBar()
     hollow, solid = markers_by_kind(window)
+    # (from elsewhere first: a move to where the pointer already is, left there by an earlier
+    # test's window of the same size, is no event)
+    qtbot.mouseMove(canvas, QPoint(2, canvas.height() - 2))
     qtbot.mouseMove(canvas, hollow.at.toPoint())
     assert bar.currentMessage().startswith("Hollow diamond: an extreme pose the result passes")
     assert "Drag it up" in bar.currentMessage()
