@@ -310,3 +310,34 @@ def test_export_to_a_name_of_a_format_the_motion_cannot_take_is_refused(
     window.export_dialog()
     assert said and "BVH" in said[0][1]
     assert list(tmp_path.iterdir()) == []  # nothing written
+
+
+def test_the_wheel_scrolls_the_filter_panel_over_its_controls_until_one_is_clicked(window):
+    """A wheel over the filter panel scrolls it, also where it passes over a slider or a number
+    box: those change only once they have the keyboard (it set Ease and Accent to 0, silently)."""
+    from PySide6.QtCore import QPointF
+    from PySide6.QtWidgets import QApplication
+
+    from tests.ui.events import wheel_event
+
+    window.open_example("stroke")
+    window.resize(1000, 560)  # short: the panel scrolls
+    QApplication.processEvents()
+    scroll = window.panel_scroll
+    bar = scroll.verticalScrollBar()
+    assert bar.maximum() > 0
+    slider = window.panel.sigma_s.slider
+    spin = window.panel.sigma_s.spin
+    settings = dict(window.doc.settings["animation-bilateral"])
+    for control in (slider, spin):
+        before = bar.value()
+        centre = QPointF(control.width() / 2, control.height() / 2)
+        QApplication.sendEvent(control, wheel_event(control, centre, -120))
+        assert bar.value() > before  # scrolled down
+        bar.setValue(0)
+    assert window.doc.settings["animation-bilateral"] == settings
+    assert window.doc.undo_stack.count() == 0 or not window.doc.undo_stack.canUndo()
+    spin.setFocus()  # clicked or tabbed to: now it is the spin box's
+    QApplication.processEvents()
+    QApplication.sendEvent(spin, wheel_event(spin, QPointF(5, 5), 120))
+    assert window.doc.settings["animation-bilateral"]["sigma_s"] > settings["sigma_s"]

@@ -9,7 +9,7 @@ from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
 
-from PySide6.QtCore import QSize, QStandardPaths, Qt, QTimer, Signal
+from PySide6.QtCore import QEvent, QObject, QSize, QStandardPaths, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
     QActionGroup,
@@ -20,6 +20,8 @@ from PySide6.QtGui import (
     QKeySequence,
 )
 from PySide6.QtWidgets import (
+    QAbstractSlider,
+    QAbstractSpinBox,
     QApplication,
     QCheckBox,
     QComboBox,
@@ -154,7 +156,21 @@ class ExportDialog(QDialog):
 
 class PanelScroll(QScrollArea):
     """The filter panel's scroll area: as narrow as the panel's least width and its scroll bar,
-    never narrower (it scrolls up and down, never sideways, so nothing of it is cut off)."""
+    never narrower (it scrolls up and down, never sideways, so nothing of it is cut off).
+
+    The wheel scrolls it, also over its sliders, number boxes and lists: those take the wheel
+    only once they have the keyboard (clicked or tabbed to). A wheel meant to scroll the panel
+    otherwise changed the settings it passed over (Ease to 0, Accent to 0), silently.
+    """
+
+    def setWidget(self, widget: QWidget) -> None:
+        super().setWidget(widget)
+        self._wheel_guard = _WheelToScroll(self)
+        for control in widget.findChildren(QWidget):
+            if isinstance(control, QAbstractSlider | QAbstractSpinBox | QComboBox):
+                control.installEventFilter(self._wheel_guard)
+                if control.focusPolicy() == Qt.FocusPolicy.WheelFocus:
+                    control.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
 
     def minimumSizeHint(self) -> QSize:
         hint = super().minimumSizeHint()
@@ -164,6 +180,20 @@ class PanelScroll(QScrollArea):
         bar = self.verticalScrollBar().sizeHint().width()
         width = inner.minimumSizeHint().width() + bar + 2 * self.frameWidth()
         return QSize(max(width, hint.width()), hint.height())
+
+
+class _WheelToScroll(QObject):
+    """Hands the wheel over an unfocused control to its scroll area (`PanelScroll`)."""
+
+    def __init__(self, scroll: QScrollArea) -> None:
+        super().__init__(scroll)
+        self.scroll = scroll
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.Wheel and isinstance(obj, QWidget) and not obj.hasFocus():
+            QApplication.sendEvent(self.scroll.verticalScrollBar(), event)
+            return True
+        return False
 
 
 #: What the window calls a crash's autosave restored and not saved since.
