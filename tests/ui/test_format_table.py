@@ -184,3 +184,48 @@ def test_an_export_name_decides_its_format_or_gets_the_chosen_suffix():
     bvh = io.FORMATS["bvh"]
     assert bvh not in formats  # a sketch cannot be a BVH: the name gets the chosen suffix
     assert export_target("/x/a.bvh", svg, formats) == ("/x/a.bvh.svg", svg)
+
+
+def test_the_export_dialog_stays_until_the_export_is_written(window, tmp_path, monkeypatch):
+    """Esc and a close do not take the export's dialog away while the file is written (it went,
+    and the window took edits that the file being written did not have)."""
+    import threading
+
+    from PySide6.QtCore import QEvent, Qt, QTimer
+    from PySide6.QtGui import QCloseEvent, QKeyEvent
+    from PySide6.QtWidgets import QApplication
+
+    from holdframe.ui.waiting import WaitDialog
+
+    window.doc.load(asset("examples/stroke.json"))
+    real_write = io.write
+    tried = threading.Event()
+    seen = []
+
+    def write(data, path, format=None):
+        tried.wait(30.0)
+        return real_write(data, path, format)
+
+    def try_to_dismiss() -> None:
+        dialogs = [d for d in window.findChildren(WaitDialog) if d.isVisible()]
+        if not dialogs:
+            return  # not shown yet: it shows after a moment
+        dialog = dialogs[0]
+        QApplication.sendEvent(
+            dialog,
+            QKeyEvent(QEvent.Type.KeyPress, Qt.Key.Key_Escape, Qt.KeyboardModifier.NoModifier),
+        )
+        QApplication.sendEvent(dialog, QCloseEvent())
+        QApplication.processEvents()
+        seen.append(dialog.isVisible() and QApplication.activeModalWidget() is dialog)
+        poke.stop()
+        tried.set()
+
+    monkeypatch.setattr(io, "write", write)
+    poke = QTimer()
+    poke.setInterval(20)
+    poke.timeout.connect(try_to_dismiss)
+    poke.start()
+    assert window.export_to(tmp_path / "x.svg", None)
+    assert seen == [True]
+    assert not [d for d in window.findChildren(WaitDialog) if d.isVisible()]  # gone once written

@@ -14,6 +14,7 @@ from collections.abc import Callable
 from typing import Any, TypeVar
 
 from PySide6.QtCore import QEventLoop, Qt, QTimer
+from PySide6.QtGui import QCloseEvent
 from PySide6.QtWidgets import QProgressDialog, QWidget
 
 T = TypeVar("T")
@@ -22,6 +23,17 @@ T = TypeVar("T")
 SHOW_AFTER_MS = 400
 #: How often the loop looks whether the work has finished, and the dialog's time is updated (ms).
 POLL_MS = 30
+
+
+class WaitDialog(QProgressDialog):
+    """A busy bar that stays until the work is done: Esc and a window manager's close do not
+    take it away (the work would go on, unseen, and the window be open to edits meanwhile)."""
+
+    def reject(self) -> None:
+        pass
+
+    def closeEvent(self, event: QCloseEvent) -> None:
+        event.ignore()
 
 
 def wait_for(parent: QWidget, label: str, fn: Callable[[], T]) -> T:
@@ -37,7 +49,7 @@ def wait_for(parent: QWidget, label: str, fn: Callable[[], T]) -> T:
             outcome["error"] = exc
 
     worker = threading.Thread(target=run, name="holdframe-wait", daemon=True)
-    dialog = QProgressDialog(label, "", 0, 0, parent)
+    dialog = WaitDialog(label, "", 0, 0, parent)
     dialog.setWindowTitle("Holdframe")
     dialog.setCancelButton(None)  # (a file half-written is never kept, but is not cancelled)
     dialog.setWindowModality(Qt.WindowModality.ApplicationModal)
@@ -65,7 +77,7 @@ def wait_for(parent: QWidget, label: str, fn: Callable[[], T]) -> T:
         worker.join()
     finally:
         timer.stop()
-        dialog.close()
+        dialog.hide()
         dialog.deleteLater()
     if "error" in outcome:
         raise outcome["error"]
