@@ -923,6 +923,17 @@ def test_track_colours_never_repeat_in_a_scene_of_many_tracks(window, qtbot):
         bar = timeline.bar_rect(row)
         pixel = image.pixelColor(round((bar.left() + 2) * ratio), round(bar.top() + 2) * ratio)
         assert _near(pixel, QColor(doc.track_colour(track.id)), 12), track.name
+    # a hidden track's bar: its colour mixed with white, the same hue (a brown one turned
+    # the result's orange, a teal one aqua)
+    doc.set_track_colour(doc.tracks[0].id, "#a04000")
+    doc.set_track_flag(doc.tracks[0].id, "visible", False)
+    image = timeline.grab().toImage()
+    row = [t.id for t in timeline.rows()].index(doc.tracks[0].id)
+    bar = timeline.bar_rect(row)
+    pixel = image.pixelColor(round((bar.left() + 2) * ratio), round(bar.top() + 2) * ratio)
+    brown = QColor("#a04000")
+    assert abs(pixel.hslHueF() - brown.hslHueF()) < 0.02 and pixel.lightness() > 160
+    assert pixel.hslSaturationF() < 0.8 * brown.hslSaturationF()
 
 
 def test_track_version_1_file_opens_as_one_track_and_is_upgraded_only_when_saved(window, tmp_path):

@@ -272,7 +272,7 @@ class TrackTimeline(QWidget):
             # in its swatch's colour; pale when hidden (or not soloed); the current one outlined
             fill = qcolor(self.doc.track_colour(track.id))
             if track.id not in shown:
-                fill = fill.lighter(190)
+                fill = pale(fill)
             painter.fillRect(rect, fill)
             if track.id == current:
                 painter.setPen(QPen(qcolor(theme.INK), 1.5))
@@ -282,6 +282,12 @@ class TrackTimeline(QWidget):
             painter.setPen(qcolor(bar_text_colour(fill, track.visible)))
             label = track.name + (" (locked)" if track.locked else "")
             painter.drawText(rect.adjusted(4, 0, 0, 0), Qt.AlignmentFlag.AlignVCenter, label)
+
+
+def pale(colour: QColor, share: float = 0.35) -> QColor:
+    """``colour`` mixed with white, ``share`` of it left: the same hue, paler (`QColor.lighter`
+    scales the value and turned a strong brown into the result's orange)."""
+    return QColor.fromRgbF(*(1.0 - share * (1.0 - c) for c in colour.getRgbF()[:3]))
 
 
 def bar_text_colour(fill: QColor, visible: bool) -> str:
