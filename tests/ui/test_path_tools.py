@@ -146,6 +146,8 @@ def test_perform_with_real_mouse_events_times_the_track_and_keeps_a_take(window,
     for _ in range(3):
         doc.undo_stack.undo()
     assert doc.motion.trajectory is path and len(doc.track.takes) == 1
+    doc.undo_stack.redo()  # the second take back: an undo and a redo leave the panel as it is
+    assert len(doc.track.takes) == 2 and not window.takes_dock.isVisible()
 
 
 @pytest.mark.parametrize(("label", "speed"), [("¼×", 0.25), ("2×", 2.0)])

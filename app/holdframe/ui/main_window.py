@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import weakref
 from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
@@ -537,6 +538,7 @@ class MainWindow(QMainWindow):
         self.takes_dock.hide()
         # the first retake shows the panel: there is now something to choose between
         self._takes_seen: dict[str, int] = {}  # takes per track at the last edit or open
+        self._edits_seen: weakref.WeakSet = weakref.WeakSet()  # the undo commands met so far
         self.doc.undo_stack.indexChanged.connect(self._maybe_show_takes)
         self.doc.fileChanged.connect(self._count_takes)
 
@@ -556,13 +558,19 @@ class MainWindow(QMainWindow):
         self._action(edit, "S&mooth Path", self.path_tools.smooth)
         self.mode_bar.addAction(self.path_action)
 
-    def _maybe_show_takes(self, _index: int) -> None:
-        """Show the takes panel when the current track has just got its second take (not on
-        every edit of a track that has two: a closed panel stays closed)."""
+    def _maybe_show_takes(self, index: int) -> None:
+        """Show the takes panel when an edit has just given the current track its second take
+        (not on every edit of a track that has two, nor on an undo or a redo: a panel closed
+        by hand stays closed)."""
         track = self.doc.track
         before = self._takes_seen
         self._count_takes()
-        if track is None:
+        stack = self.doc.undo_stack
+        command = stack.command(index - 1) if index > 0 else None
+        new = command is not None and index == stack.count() and command not in self._edits_seen
+        if command is not None:
+            self._edits_seen.add(command)
+        if track is None or not new:
             return
         count = len(track.takes)
         if before.get(track.id, 0) < 2 <= count and not self.takes_dock.isVisible():
