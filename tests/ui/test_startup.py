@@ -174,3 +174,16 @@ def test_the_editor_replaces_the_start_window_even_if_its_start_fails(qtbot, sta
         s.show()
     assert s.window.isVisible() and s.start_window is None
     assert [str(e) for e in errors] == ["the first motion could not be made"]
+
+
+def test_the_first_window_fits_a_small_screen():
+    """On a screen smaller than the editor's size, the first window takes what the screen has
+    room for (a 1366 × 768 laptop showed a window wider and taller than it)."""
+    from PySide6.QtCore import QRect
+
+    from holdframe.ui.app import SCREEN_MARGIN, first_size
+
+    assert first_size(QRect(0, 0, 2560, 1440)) == EDITOR_SIZE
+    width, height = first_size(QRect(0, 0, 1366, 740))  # a laptop less its panel
+    assert (width, height) == (1366 - SCREEN_MARGIN[0], 740 - SCREEN_MARGIN[1])
+    assert width < EDITOR_SIZE[0] and height < EDITOR_SIZE[1]

@@ -54,6 +54,7 @@ from holdframe.resources import asset
 from holdframe.snapshot import AUTOSAVE_KEY, autosave_json
 from holdframe.sources.physics import rigid_body_info, simulate
 from holdframe.ui import theme
+from holdframe.ui.app import first_size
 from holdframe.ui.autosave import Autosaver, orphaned_autosaves, remove_orphan
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.dialogs import CompareWindow, SimulateDialog
@@ -284,7 +285,7 @@ class MainWindow(QMainWindow):
         self.mode_label.setToolTip("The canvas mode (Edit ▸ Keyframe Mode / Retime Mode)")
         self.statusBar().addPermanentWidget(self.mode_label)
         self.setAcceptDrops(True)
-        self.resize(1400, 860)
+        self.resize(*first_size())
         self._build_path_tools()
 
         self._build_menus()
