@@ -229,3 +229,31 @@ def test_the_export_dialog_stays_until_the_export_is_written(window, tmp_path, m
     assert window.export_to(tmp_path / "x.svg", None)
     assert seen == [True]
     assert not [d for d in window.findChildren(WaitDialog) if d.isVisible()]  # gone once written
+
+
+def test_an_export_leaves_no_dialog_behind(window, tmp_path, qtbot, monkeypatch):
+    """Once an export is written its dialog is gone for good, whether it showed or not: the
+    window's shortcuts work again (a dialog left behind kept them from the window)."""
+    import time
+
+    from PySide6.QtCore import Qt
+    from PySide6.QtWidgets import QApplication
+
+    from holdframe.ui.waiting import SHOW_AFTER_MS, WaitDialog
+
+    window.doc.load(asset("examples/stroke.json"))
+    real_write = io.write
+
+    def slow(data, path, format=None):
+        time.sleep(SHOW_AFTER_MS / 1000 + 0.3)  # (long enough for the dialog to show)
+        return real_write(data, path, format)
+
+    for write in (real_write, slow):
+        monkeypatch.setattr(io, "write", write)
+        assert window.export_to(tmp_path / "x.svg", None)
+        qtbot.wait(SHOW_AFTER_MS + 200)
+        assert not [d for d in window.findChildren(WaitDialog) if d.isVisible()]
+        assert QApplication.activeModalWidget() is None
+        tracks = len(window.doc.tracks)
+        qtbot.keyClick(window, Qt.Key.Key_D, Qt.KeyboardModifier.ControlModifier)  # Duplicate
+        assert len(window.doc.tracks) == tracks + 1

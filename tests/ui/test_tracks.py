@@ -8,7 +8,7 @@ import json
 import numpy as np
 import pytest
 from PySide6.QtCore import QPoint, QPointF, QRect, QRectF, Qt
-from PySide6.QtGui import QColor, QImage, QPainter
+from PySide6.QtGui import QColor, QIcon, QImage, QPainter
 from PySide6.QtWidgets import QApplication, QDialog
 
 from holdframe.core.timed_path import load_timed_path
@@ -850,7 +850,11 @@ def test_track_colours_survive_reorder_save_and_reopen_and_one_is_chosen(
     assert doc.track_colour(chosen.id) == "#008080"
     QApplication.processEvents()
     row = panel.row_of(chosen.id)
-    assert panel.table.item(row, NAME).data(Qt.ItemDataRole.DecorationRole) == QColor("#008080")
+    # its swatch, also in its selected row (the selection tinted it)
+    swatch = panel.table.item(row, NAME).data(Qt.ItemDataRole.DecorationRole)
+    for mode in (QIcon.Mode.Normal, QIcon.Mode.Selected):
+        image = swatch.pixmap(12, 12, mode).toImage()
+        assert image.pixelColor(6, 6) == QColor("#008080"), mode
     doc.undo_stack.undo()
     assert doc.track_colour(chosen.id) == before[chosen.name]
     doc.undo_stack.redo()

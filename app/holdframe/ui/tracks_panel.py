@@ -11,7 +11,7 @@ what the document holds.
 from __future__ import annotations
 
 from PySide6.QtCore import QSignalBlocker, Qt, Signal
-from PySide6.QtGui import QColor
+from PySide6.QtGui import QColor, QIcon, QPixmap
 from PySide6.QtWidgets import (
     QAbstractItemView,
     QColorDialog,
@@ -39,6 +39,26 @@ from holdframe.ui.document import Document
 SHOW, LOCK, SOLO, NAME, KIND, START = range(6)
 HEADERS = ("Show", "Lock", "Solo", "Name", "Kind", "Start (s)")
 KIND_LABELS = {"sketch": "stroke", "keyframes": "keys", "rigid": "rigid body", "mocap": "capture"}
+#: A name cell's role holding its swatch's colour, ``"#rrggbb"``.
+SWATCH_ROLE = Qt.ItemDataRole.UserRole + 1
+#: The swatch's side, px.
+SWATCH_PX = 12
+_swatches: dict[str, QIcon] = {}
+
+
+def swatch_icon(colour: str) -> QIcon:
+    """A track's swatch: a square of its colour, the same in a selected row (a colour given as
+    the decoration was tinted by the selection, so the current track's swatch did not match its
+    bar)."""
+    icon = _swatches.get(colour)
+    if icon is None:
+        pixmap = QPixmap(SWATCH_PX, SWATCH_PX)
+        pixmap.fill(QColor(colour))
+        icon = QIcon()
+        for mode in (QIcon.Mode.Normal, QIcon.Mode.Selected, QIcon.Mode.Active):
+            icon.addPixmap(pixmap, mode)
+        _swatches[colour] = icon
+    return icon
 
 
 class TracksPanel(QWidget):
@@ -160,9 +180,10 @@ class TracksPanel(QWidget):
                         item.setCheckState(state)
                 name = self._text(r, NAME, track.name, editable=True)
                 name.setData(Qt.ItemDataRole.UserRole, track.id)
-                colour = QColor(self.doc.track_colour(track.id))
-                if name.data(Qt.ItemDataRole.DecorationRole) != colour:  # its swatch
-                    name.setData(Qt.ItemDataRole.DecorationRole, colour)
+                colour = self.doc.track_colour(track.id)
+                if name.data(SWATCH_ROLE) != colour:  # its swatch
+                    name.setData(SWATCH_ROLE, colour)
+                    name.setData(Qt.ItemDataRole.DecorationRole, swatch_icon(colour))
                 self._text(r, KIND, KIND_LABELS.get(track.kind, track.kind), editable=False)
                 self._text(r, START, f"{track.offset:.3f}", editable=True)
             if self.doc.current_id is not None and rows:

@@ -77,8 +77,12 @@ def wait_for(parent: QWidget, label: str, fn: Callable[[], T]) -> T:
         worker.join()
     finally:
         timer.stop()
+        dialog.reset()  # (stops its own timer: else it showed itself later, after quick work)
+        shown = dialog.isVisible()
         dialog.hide()
         dialog.deleteLater()
+        if shown:  # the window takes the keyboard back (its shortcuts were the dialog's)
+            parent.window().activateWindow()
     if "error" in outcome:
         raise outcome["error"]
     return outcome["value"]
