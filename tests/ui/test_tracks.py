@@ -14,7 +14,7 @@ from PySide6.QtWidgets import QApplication, QDialog
 from holdframe.core.timed_path import load_timed_path
 from holdframe.resources import asset
 from holdframe.ui import theme
-from holdframe.ui.canvas import PAPER_COLOUR
+from holdframe.ui.canvas import LEGEND_ROOM, PAPER_COLOUR
 from holdframe.ui.tracks_panel import LOCK, NAME, SHOW, SOLO, START, CopyTimingDialog
 from tests.ui.events import draw_stroke, send_mouse, wheel_event
 
@@ -1098,3 +1098,26 @@ def test_track_not_soloed_has_a_pale_bar_as_a_hidden_one(window, qtbot):
     )
     assert not any(t.name == "stroke 2" for t in doc.shown_tracks())
     assert lightness() > full + 0.03
+
+
+def test_track_fit_leaves_room_for_the_legend(window, qtbot, tmp_path):
+    """After View ▸ Fit in a small window the paths and their hold markers stay below the
+    legend's two lines (they covered them)."""
+    data = json.loads(asset("examples/stroke.json").read_text())
+    points = data["original"]["points"]
+    data["original"]["points"] = [[y, x] for x, y in points]  # on end: taller than wide
+    path = tmp_path / "tall.json"
+    path.write_text(json.dumps(data))
+    assert window.open_file(path, ask=False)
+    window.resize(960, 700)
+    QApplication.processEvents()
+    canvas = window.canvas
+    canvas.fit()
+    canvas.settle_view()
+    QApplication.processEvents()
+    top = float(window.doc.original.points[:, 1].min())
+    assert canvas.to_widget(0.0, top).y() >= LEGEND_ROOM
+    markers = canvas.markers()
+    assert markers and min(m.at.y() for m in markers) - 6 >= 0  # inside the canvas
+    legend = QRectF(0, 0, canvas.width() / 2, LEGEND_ROOM - 4)
+    assert not any(legend.contains(m.at) for m in markers)

@@ -100,6 +100,8 @@ MANY_TICKS = 1200
 ROD_COLOUR = qcolor(theme.ROD)
 #: Zoom limits of the view (1 = the sheet fits the widget).
 MIN_ZOOM, MAX_ZOOM = 0.1, 40.0
+#: Room the legend's two lines take at the top of the canvas, px: View ▸ Fit leaves it.
+LEGEND_ROOM = 48.0
 #: Zoom factor per wheel notch (120 units of angle delta).
 ZOOM_STEP = 1.15
 KEY_COLOUR = qcolor(theme.KEY)
@@ -455,15 +457,20 @@ class MotionCanvas(QWidget):
                 (metrics.horizontalAdvance(t.name) + 8 for t in self.other_tracks()), default=0.0
             )
             room = min(room, self.width() / 4)
+            # … and at the top for the legend's two lines, which the paths and their markers
+            # covered after a fit in a small window
+            skeleton = self.doc.motion is not None and self.doc.motion.spec.draws_skeleton
+            top = 0.0 if skeleton else LEGEND_ROOM
             fit = min(
                 (self.width() - 16 - room) / (span[0] * self.scale()),
-                (self.height() - 16) / (span[1] * self.scale()),
+                (self.height() - 16 - top) / (span[1] * self.scale()),
             )
             self.zoom = float(min(max(fit, MIN_ZOOM), MAX_ZOOM))
             self._sheet = None
             centre = (low + high) / 2
             at = self.to_widget(float(centre[0]), float(centre[1]))
-            self.pan = QPointF((self.width() - room) / 2 - at.x(), self.height() / 2 - at.y())
+            middle = QPointF((self.width() - room) / 2, (self.height() + top) / 2)
+            self.pan = middle - at
         self._view_changed()
 
     def _begin_view_change(self) -> None:
