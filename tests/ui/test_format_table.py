@@ -257,3 +257,33 @@ def test_an_export_leaves_no_dialog_behind(window, tmp_path, qtbot, monkeypatch)
         tracks = len(window.doc.tracks)
         qtbot.keyClick(window, Qt.Key.Key_D, Qt.KeyboardModifier.ControlModifier)  # Duplicate
         assert len(window.doc.tracks) == tracks + 1
+
+
+def test_the_window_takes_no_input_while_an_export_is_written(window, tmp_path, monkeypatch):
+    """Before its dialog shows, too: a shortcut pressed while the file is written does
+    nothing (it could start a second export, or quit mid-write)."""
+    import threading
+
+    from PySide6.QtCore import QEvent, Qt, QTimer
+    from PySide6.QtGui import QKeyEvent
+    from PySide6.QtWidgets import QApplication
+
+    window.doc.load(asset("examples/stroke.json"))
+    real_write = io.write
+    pressed = threading.Event()
+
+    def write(data, path, format=None):
+        pressed.wait(30.0)
+        return real_write(data, path, format)
+
+    def press() -> None:
+        for kind in (QEvent.Type.KeyPress, QEvent.Type.KeyRelease):
+            event = QKeyEvent(kind, Qt.Key.Key_D, Qt.KeyboardModifier.ControlModifier)
+            QApplication.sendEvent(window.canvas, event)
+        pressed.set()
+
+    monkeypatch.setattr(io, "write", write)
+    QTimer.singleShot(30, press)
+    tracks = len(window.doc.tracks)
+    assert window.export_to(tmp_path / "x.svg", None)
+    assert pressed.is_set() and len(window.doc.tracks) == tracks

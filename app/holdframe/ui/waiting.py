@@ -13,7 +13,7 @@ import time
 from collections.abc import Callable
 from typing import Any, TypeVar
 
-from PySide6.QtCore import QEventLoop, Qt, QTimer
+from PySide6.QtCore import QCoreApplication, QEvent, QEventLoop, QObject, Qt, QTimer
 from PySide6.QtGui import QCloseEvent
 from PySide6.QtWidgets import QProgressDialog, QWidget
 
@@ -34,6 +34,36 @@ class WaitDialog(QProgressDialog):
 
     def closeEvent(self, event: QCloseEvent) -> None:
         event.ignore()
+
+
+#: The user's input, held from the window while the work runs (the dialog is modal only once
+#: it shows: before, a key could start a second export, or a close quit mid-write).
+_INPUT = {
+    QEvent.Type.MouseButtonPress,
+    QEvent.Type.MouseButtonRelease,
+    QEvent.Type.MouseButtonDblClick,
+    QEvent.Type.KeyPress,
+    QEvent.Type.KeyRelease,
+    QEvent.Type.ShortcutOverride,
+    QEvent.Type.Shortcut,
+    QEvent.Type.Wheel,
+    QEvent.Type.Drop,
+    QEvent.Type.Close,
+}
+
+
+class _HoldInput(QObject):
+    """Swallows the user's input to everything but ``dialog`` (an application event filter)."""
+
+    def __init__(self, dialog: QWidget) -> None:
+        super().__init__(dialog)
+        self.dialog = dialog
+
+    def eventFilter(self, obj: QObject, event: QEvent) -> bool:
+        if event.type() not in _INPUT:
+            return False
+        inside = isinstance(obj, QWidget) and (obj is self.dialog or self.dialog.isAncestorOf(obj))
+        return not inside
 
 
 def wait_for(parent: QWidget, label: str, fn: Callable[[], T]) -> T:
@@ -57,6 +87,9 @@ def wait_for(parent: QWidget, label: str, fn: Callable[[], T]) -> T:
     dialog.setAutoClose(False)
     dialog.setAutoReset(False)
     loop = QEventLoop()
+    held = _HoldInput(dialog)
+    app = QCoreApplication.instance()
+    app.installEventFilter(held)
     started = time.perf_counter()
 
     def poll() -> None:
@@ -76,6 +109,7 @@ def wait_for(parent: QWidget, label: str, fn: Callable[[], T]) -> T:
             loop.exec()
         worker.join()
     finally:
+        app.removeEventFilter(held)
         timer.stop()
         dialog.reset()  # (stops its own timer: else it showed itself later, after quick work)
         shown = dialog.isVisible()
