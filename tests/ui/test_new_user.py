@@ -209,7 +209,7 @@ def test_nothing_is_cut_off(window, qtbot, kind, size):
 
 
 def test_nothing_is_cut_off_with_the_takes_open(window, qtbot):
-    from holdframe.ui.app import EDITOR_SIZE
+    from holdframe.ui.screen import EDITOR_SIZE
 
     window.resize(*EDITOR_SIZE)
     window.open_example("stroke")

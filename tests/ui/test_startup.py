@@ -11,7 +11,8 @@ import sys
 import pytest
 import shiboken6
 
-from holdframe.ui.app import EDITOR_SIZE, TITLE, WARM_MODULES, Startup, StartWindow
+from holdframe.ui.app import TITLE, WARM_MODULES, Startup, StartWindow
+from holdframe.ui.screen import EDITOR_SIZE
 
 
 @pytest.fixture
@@ -181,7 +182,7 @@ def test_the_first_window_fits_a_small_screen():
     room for (a 1366 × 768 laptop showed a window wider and taller than it)."""
     from PySide6.QtCore import QRect
 
-    from holdframe.ui.app import SCREEN_MARGIN, first_size
+    from holdframe.ui.screen import SCREEN_MARGIN, first_size
 
     assert first_size(QRect(0, 0, 2560, 1440)) == EDITOR_SIZE
     width, height = first_size(QRect(0, 0, 1366, 740))  # a laptop less its panel

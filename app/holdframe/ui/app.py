@@ -20,39 +20,18 @@ import sys
 import threading
 from pathlib import Path
 
-from PySide6.QtCore import QCoreApplication, QEvent, QObject, QRect, Qt, QTimer, Signal
+from PySide6.QtCore import QCoreApplication, QEvent, QObject, Qt, QTimer, Signal
 from PySide6.QtGui import QCloseEvent, QPainter, QPaintEvent
 from PySide6.QtWidgets import QApplication, QWidget
+
+from holdframe.ui.screen import first_size
 
 #: Modules the core imports on first need, each slow to import (0.2–0.5 s after the editor's
 #: own): a timing edit's interpolation, a warp's monotone fix, the figures' nearest points, the
 #: cartoon method's filter. Imported in the background once the editor has painted.
 WARM_MODULES = ("scipy.interpolate", "scipy.optimize", "scipy.spatial", "scipy.ndimage")
 
-#: The editor window's first size (pixels); the start window has the same. On a smaller
-#: screen, the screen's room (`first_size`).
-EDITOR_SIZE = (1400, 860)
-#: Room left around a first window on a screen smaller than `EDITOR_SIZE` (px): the window's
-#: frame and title.
-SCREEN_MARGIN = (16, 48)
 TITLE = "Holdframe"
-
-
-def first_size(room: QRect | None = None) -> tuple[int, int]:
-    """The editor window's first size: `EDITOR_SIZE`, or what the screen has room for (its
-    available geometry ``room``, by default the primary screen's, less `SCREEN_MARGIN`),
-    whichever is smaller in each direction. On a 1366 × 768 laptop the editor opened wider
-    and taller than the screen. (The offscreen platform's screen is no one's: its windows keep
-    the editor's size.)"""
-    if room is None:
-        screen = QApplication.primaryScreen()
-        if screen is None or QApplication.platformName() == "offscreen":
-            return EDITOR_SIZE
-        room = screen.availableGeometry()
-    return (
-        min(EDITOR_SIZE[0], room.width() - SCREEN_MARGIN[0]),
-        min(EDITOR_SIZE[1], room.height() - SCREEN_MARGIN[1]),
-    )
 
 
 def warm_imports(modules: tuple[str, ...] = WARM_MODULES) -> threading.Thread:

@@ -54,7 +54,6 @@ from holdframe.resources import asset
 from holdframe.snapshot import AUTOSAVE_KEY, autosave_json
 from holdframe.sources.physics import rigid_body_info, simulate
 from holdframe.ui import theme
-from holdframe.ui.app import first_size
 from holdframe.ui.autosave import Autosaver, orphaned_autosaves, remove_orphan
 from holdframe.ui.canvas import MotionCanvas
 from holdframe.ui.dialogs import CompareWindow, SimulateDialog
@@ -63,6 +62,7 @@ from holdframe.ui.hold_plots import HoldPlotMarkers
 from holdframe.ui.panel import FilterPanel
 from holdframe.ui.path_tools import PathToolBar, PathTools
 from holdframe.ui.player import SPEEDS, Player
+from holdframe.ui.screen import first_size
 from holdframe.ui.sprite import Sprite, sprite_file_filter
 from holdframe.ui.takes_panel import TakesPanel
 from holdframe.ui.timing_chart import TimingChart
