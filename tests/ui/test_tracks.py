@@ -188,7 +188,7 @@ def test_track_offset_typed_and_dragged_on_the_timeline(window, qtbot):
 
 
 def test_track_every_bar_is_in_view_and_draggable_at_the_editor_size(window, qtbot):
-    from holdframe.ui.app import EDITOR_SIZE
+    from holdframe.ui.screen import EDITOR_SIZE
 
     doc = three_tracks(window, qtbot)
     qtbot.mouseClick(window.tracks_panel.add_button, Qt.MouseButton.LeftButton)
@@ -1121,3 +1121,25 @@ def test_track_fit_leaves_room_for_the_legend(window, qtbot, tmp_path):
     assert markers and min(m.at.y() for m in markers) - 6 >= 0  # inside the canvas
     legend = QRectF(0, 0, canvas.width() / 2, LEGEND_ROOM - 4)
     assert not any(legend.contains(m.at) for m in markers)
+
+
+def test_track_names_go_where_they_cover_no_sprite_and_no_other_name():
+    """A name is placed beside its ring where it covers no sprite and no name placed before it,
+    inside the canvas ("stroke" read "strok" under another track's sprite)."""
+    from PySide6.QtGui import QFont, QFontMetricsF
+
+    from holdframe.ui.canvas import name_box, place_name
+
+    metrics = QFontMetricsF(QFont())
+    view = QRectF(0, 0, 400, 300)
+    centre, half, width = QPointF(200, 150), 10.0, 60.0
+    assert place_name(centre, half, width, metrics, [], view) == 0  # right and above
+    right_up = name_box(centre, half, width, metrics, 0)
+    sprite = QRectF(right_up.center() - QPointF(8, 8), right_up.center() + QPointF(8, 8))
+    corner = place_name(centre, half, width, metrics, [sprite], view)
+    assert corner == 1 and not name_box(centre, half, width, metrics, 1).intersects(sprite)
+    # every corner taken: the first inside the canvas, and at the top edge one below
+    boxes = [name_box(centre, half, width, metrics, c) for c in range(4)]
+    assert place_name(centre, half, width, metrics, boxes, view) == 0
+    top = QPointF(200, 12)
+    assert place_name(top, half, width, metrics, [], view) == 2  # above would be cut

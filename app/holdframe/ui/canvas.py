@@ -243,6 +243,34 @@ def _same_objects(a: tuple, b: tuple) -> bool:
     return len(a) == len(b) and all(x is y for x, y in zip(a, b, strict=True))
 
 
+#: Where another track's name goes beside its ring, in the order tried: right and above, left
+#: and above, right and below, left and below (x and y signs).
+NAME_CORNERS = ((1, -1), (-1, -1), (1, 1), (-1, 1))
+
+
+def name_box(centre: QPointF, half: float, width: float, metrics, corner: int) -> QRectF:
+    """The box (widget px) of a name ``width`` px wide at ``corner`` (`NAME_CORNERS`) of a ring
+    of radius ``half`` around ``centre``, in the font ``metrics`` measure."""
+    sx, sy = NAME_CORNERS[corner]
+    x = centre.x() + half + 2 if sx > 0 else centre.x() - half - 2 - width
+    baseline = centre.y() - half if sy < 0 else centre.y() + half + metrics.ascent()
+    top = baseline - metrics.ascent()
+    return QRectF(x, top, width, metrics.ascent() + metrics.descent())
+
+
+def place_name(
+    centre: QPointF, half: float, width: float, metrics, taken: list[QRectF], view: QRectF
+) -> int:
+    """The first corner (`NAME_CORNERS`) where a name is inside ``view`` and covers nothing
+    ``taken`` (sprites, names placed before); else the first inside ``view``; else the first."""
+    boxes = [name_box(centre, half, width, metrics, c) for c in range(len(NAME_CORNERS))]
+    inside = [c for c, box in enumerate(boxes) if view.contains(box)]
+    for c in inside:
+        if not any(boxes[c].intersects(t) for t in taken):
+            return c
+    return inside[0] if inside else 0
+
+
 class MotionCanvas(QWidget):
     """Draw-to-record canvas, keyframe editor and the player's stage.
 
@@ -1590,6 +1618,7 @@ class MotionCanvas(QWidget):
         sheet, scale = self.sheet_rect(), self.scale()
         look_of = (font.key(), self.devicePixelRatioF())
         metrics = QFontMetricsF(font)
+        sprites = []  # (track, centre, size, angle, matrix)
         for track in others:
             result = doc.track_result(track.id)
             if result is None:
@@ -1607,14 +1636,28 @@ class MotionCanvas(QWidget):
                     matrix = shape.matrix()[0]
             size = self.sprite_size(track, scale)
             centre = QPointF(sheet.left() + pose[0] * scale, sheet.top() + pose[1] * scale)
-            # the name goes right of the ring, or left of it where it would be cut at the edge
-            left = centre.x() + size + metrics.horizontalAdvance(track.name) > self.width()
+            sprites.append((track, centre, size, angle, matrix))
+        # each name beside its ring where it covers no sprite and no name placed before it,
+        # inside the canvas (right and above first; cut at the edge, "stroke 3" read "stroke")
+        taken = [QRectF(c.x() - s, c.y() - s, 2 * s, 2 * s) for _, c, s, _, _ in sprites]
+        poses = self.sprite_poses()
+        if poses is not None:
+            size = self.sprite_size(doc.track, scale)
+            for pose in poses:
+                at = self.to_widget(float(pose[0]), float(pose[1]))
+                taken.append(QRectF(at.x() - size, at.y() - size, 2 * size, 2 * size))
+        view = QRectF(self.rect())
+        for track, centre, size, angle, matrix in sprites:
+            half = size * 0.58 + 1.5
+            width = metrics.horizontalAdvance(track.name)
+            corner = place_name(centre, half, width, metrics, taken, view)
+            taken.append(name_box(centre, half, width, metrics, corner))
             if STAMP_OTHERS and matrix is None and angle == 0.0:  # ring, picture, name: one copy
-                stamp, corner = self._other_stamp(track, size, font, look_of, left)
-                painter.drawPixmap(centre + corner, stamp)
+                stamp, at = self._other_stamp(track, size, font, look_of, corner)
+                painter.drawPixmap(centre + at, stamp)
                 continue
             colour = self.track_colour(track.id)
-            self._draw_other(painter, track, centre, size, colour, angle, matrix, left)
+            self._draw_other(painter, track, centre, size, colour, angle, matrix, corner)
 
     def _draw_other(
         self,
@@ -1625,36 +1668,35 @@ class MotionCanvas(QWidget):
         colour,
         angle,
         matrix,
-        left: bool = False,
+        corner: int = 0,
     ) -> None:
-        """Another track's ring, picture and name at ``centre`` (widget px); the name right
-        of the ring, or left of it (``left``)."""
+        """Another track's ring, picture and name at ``centre`` (widget px); the name at
+        ``corner`` of the ring (`NAME_CORNERS`)."""
         half = self._draw_ring(painter, centre, colour, size * 0.58, matrix)
         self.sprite_of(track).draw(painter, centre, size, angle, matrix, track.look.anchor)
         painter.setPen(colour)
-        x = centre.x() + half + 2
-        if left:
-            x = centre.x() - half - 2 - painter.fontMetrics().horizontalAdvance(track.name)
-        painter.drawText(QPointF(x, centre.y() - half), track.name)
+        metrics = QFontMetricsF(painter.font())
+        box = name_box(centre, half, metrics.horizontalAdvance(track.name), metrics, corner)
+        painter.drawText(QPointF(box.left(), box.top() + metrics.ascent()), track.name)
 
-    def _other_stamp(self, track, size: float, font: QFont, look_of: tuple, left: bool = False):
+    def _other_stamp(self, track, size: float, font: QFont, look_of: tuple, corner: int = 0):
         """Another track's ring, picture and name drawn once on a pixmap (while it neither
         turns nor deforms), and where its corner is from the sprite's centre (px): a playback
         frame copies it instead of drawing the three (≈ 0.3 ms a track a frame). Kept per
         track, colour, size, font and pixel ratio (``look_of``)."""
         colour = self.track_colour(track.id)
         known = self._other_stamps.get(track.id)
-        look = (colour.rgba(), size, look_of, left)
+        look = (colour.rgba(), size, look_of, corner)
         if known is not None and known[0] is track and known[1] == look:
             return known[2], known[3]
         ratio = look_of[1]
         half = self._ring(colour, size * 0.58).width() / ratio / 2
         metrics = QFontMetricsF(font)
-        text = metrics.boundingRect(track.name)
-        x = -half - 2 - metrics.horizontalAdvance(track.name) if left else half + 2
+        width = metrics.horizontalAdvance(track.name)
+        text = name_box(QPointF(0, 0), half, width, metrics, corner)
         bounds = QRectF(-half - 2, -half - 2, 2 * half + 4, 2 * half + 4)
         bounds = bounds.united(QRectF(-size, -size, 2 * size, 2 * size))  # any anchor
-        bounds = bounds.united(text.translated(x, -half).adjusted(-2, -2, 2, 2))
+        bounds = bounds.united(text.adjusted(-2, -2, 2, 2))
         bounds = QRectF(bounds.toAlignedRect())
         pixmap = QPixmap(round(bounds.width() * ratio), round(bounds.height() * ratio))
         pixmap.setDevicePixelRatio(ratio)
@@ -1662,7 +1704,7 @@ class MotionCanvas(QWidget):
         painter = QPainter(pixmap)
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
         painter.setFont(font)
-        self._draw_other(painter, track, -bounds.topLeft(), size, colour, 0.0, None, left)
+        self._draw_other(painter, track, -bounds.topLeft(), size, colour, 0.0, None, corner)
         painter.end()
         if len(self._other_stamps) > 64:
             self._other_stamps.clear()
