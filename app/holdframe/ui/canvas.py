@@ -1296,7 +1296,7 @@ class MotionCanvas(QWidget):
             return
         doc = self.doc
         if under is None:  # the playhead moves (playback, a scrub): drawn afresh each frame
-            self._draw_other_sprites(painter)
+            self._draw_other_sprites(painter, avoid=False)
         if doc.motion is None or doc.result is None or self._drag_keys is not None:
             return
         if not self.current_shown():  # (its faint path is on the base layer)
@@ -1593,7 +1593,10 @@ class MotionCanvas(QWidget):
         self._under = (parts, playhead, pixmap)
         return pixmap
 
-    def _draw_other_sprites(self, painter: QPainter) -> None:
+    def _draw_other_sprites(self, painter: QPainter, avoid: bool = True) -> None:
+        """The other tracks' rings, pictures and names at the playhead; ``avoid``: each name
+        where it covers no sprite or other name (else, while the playhead moves, only inside
+        the canvas: names that hopped from side to side as sprites passed, at a cost a frame)."""
         others = self.other_tracks()
         if not others:
             return
@@ -1602,7 +1605,7 @@ class MotionCanvas(QWidget):
         painter.save()  # (the names' font is theirs: the legend drawn after keeps its own)
         try:
             painter.setFont(font)
-            self._draw_other_sprites_with(painter, others, font)
+            self._draw_other_sprites_with(painter, others, font, avoid)
         finally:
             painter.restore()
 
@@ -1612,7 +1615,9 @@ class MotionCanvas(QWidget):
         font.setPointSizeF(max(font.pointSizeF() * 0.85, 7.0))
         return font
 
-    def _draw_other_sprites_with(self, painter: QPainter, others, font: QFont) -> None:
+    def _draw_other_sprites_with(
+        self, painter: QPainter, others, font: QFont, avoid: bool = True
+    ) -> None:
         doc = self.doc
         # what every track's sprite reads of the view, found once a paint
         sheet, scale = self.sheet_rect(), self.scale()
@@ -1640,7 +1645,9 @@ class MotionCanvas(QWidget):
         # each name beside its ring where it covers no sprite and no name placed before it,
         # inside the canvas (right and above first; cut at the edge, "stroke 3" read "stroke")
         taken = [QRectF(c.x() - s, c.y() - s, 2 * s, 2 * s) for _, c, s, _, _ in sprites]
-        poses = self.sprite_poses()
+        poses = self.sprite_poses() if avoid else None
+        if not avoid:
+            taken = []
         if poses is not None:
             size = self.sprite_size(doc.track, scale)
             for pose in poses:
@@ -1651,7 +1658,8 @@ class MotionCanvas(QWidget):
             half = size * 0.58 + 1.5
             width = metrics.horizontalAdvance(track.name)
             corner = place_name(centre, half, width, metrics, taken, view)
-            taken.append(name_box(centre, half, width, metrics, corner))
+            if avoid:
+                taken.append(name_box(centre, half, width, metrics, corner))
             if STAMP_OTHERS and matrix is None and angle == 0.0:  # ring, picture, name: one copy
                 stamp, at = self._other_stamp(track, size, font, look_of, corner)
                 painter.drawPixmap(centre + at, stamp)
