@@ -74,3 +74,37 @@ def test_a_hold_label_at_the_end_of_the_chart_is_drawn_whole(window, qtbot, monk
     assert drawn
     rightmost = max(drawn)
     assert rightmost[0] + rightmost[1] <= chart.width()
+
+
+def test_a_hold_label_never_runs_into_the_next_diamond(window, monkeypatch):
+    """Holds close together: a label that would run into the next hold's diamond is left out
+    ("×4" with a diamond in it read "◆×◆4")."""
+    from PySide6.QtGui import QPainter
+
+    from holdframe.ui import timing_chart
+
+    window.open_example("stroke")
+    chart = window.timing_chart
+    chart.resize(150, chart.height())  # narrow: the holds crowd together
+    QApplication.processEvents()
+    labels, diamonds = [], []
+    real_text, real_stamp = QPainter.drawText, timing_chart.draw_centred
+
+    def text(painter, *args):
+        if len(args) == 2 and isinstance(args[1], str) and args[1].startswith("×"):
+            at = args[0]
+            labels.append((at.x(), at.y(), painter.fontMetrics().horizontalAdvance(args[1])))
+        return real_text(painter, *args)
+
+    def stamp(painter, image, at):
+        diamonds.append((at.x(), at.y()))
+        return real_stamp(painter, image, at)
+
+    monkeypatch.setattr(QPainter, "drawText", text)
+    monkeypatch.setattr(timing_chart, "draw_centred", stamp)
+    chart.grab()
+    assert labels and len(diamonds) > len(labels)  # (some labels left out)
+    r = 4.0
+    for left, y, advance in labels:
+        row = [x for x, dy in diamonds if abs(dy - (y - 3)) < 0.5 and x - r > left]
+        assert all(x - r >= left + advance for x in row), (left, advance, row)

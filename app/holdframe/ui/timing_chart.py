@@ -8,6 +8,8 @@ computes it (`Document.spacing_chart`), the chart only draws it.
 
 from __future__ import annotations
 
+import bisect
+
 import numpy as np
 from PySide6.QtCore import QPointF, QRectF, QSize, Qt
 from PySide6.QtGui import QPainter, QPaintEvent, QPen, QPixmap
@@ -133,7 +135,8 @@ class TimingChart(QWidget):
 
     def _holds(self, painter: QPainter, holds: tuple[tuple[float, int], ...], y: float) -> None:
         """Each hold a diamond at its place (a stamp); its label (×frames) where it does
-        not run into the label before it (at minutes of motion, holds crowd the chart)."""
+        not run into the label before it nor the next diamond (at minutes of motion, holds
+        crowd the chart; "×4" with a diamond in it read "◆×◆4")."""
         if not holds:
             return
         r = 4.0
@@ -145,13 +148,15 @@ class TimingChart(QWidget):
         painter.setPen(qcolor(theme.HOLD))
         metrics = painter.fontMetrics()
         free = -np.inf  # where the last label drawn ends, px
-        for x, (_place, frames) in zip(xs.tolist(), holds, strict=True):
+        places = xs.tolist()
+        for i, (x, (_place, frames)) in enumerate(zip(places, holds, strict=True)):
             text = f"×{frames}"
             advance = metrics.horizontalAdvance(text)
             left = x + r + 1
             if left + advance > self.width() - 1:  # (a hold at the end: its label before it)
                 left = x - r - 1 - advance
-            if left < free:
+            after = bisect.bisect_right(places, x + 0.5, lo=i + 1)  # the next diamond
+            if left < free or (after < len(places) and left + advance > places[after] - r - 1):
                 continue
             painter.drawText(QPointF(left, y - r + 3), text)
             free = left + advance + 2
