@@ -280,6 +280,7 @@ def test_the_window_takes_no_input_while_an_export_is_written(window, tmp_path, 
         for kind in (QEvent.Type.KeyPress, QEvent.Type.KeyRelease):
             event = QKeyEvent(kind, Qt.Key.Key_D, Qt.KeyboardModifier.ControlModifier)
             QApplication.sendEvent(window.canvas, event)
+        window.close()  # File ▸ Quit, or the window manager's close
         pressed.set()
 
     monkeypatch.setattr(io, "write", write)
@@ -287,3 +288,4 @@ def test_the_window_takes_no_input_while_an_export_is_written(window, tmp_path, 
     tracks = len(window.doc.tracks)
     assert window.export_to(tmp_path / "x.svg", None)
     assert pressed.is_set() and len(window.doc.tracks) == tracks
+    assert window.isVisible()  # not closed mid-write

@@ -48,18 +48,23 @@ _INPUT = {
     QEvent.Type.Shortcut,
     QEvent.Type.Wheel,
     QEvent.Type.Drop,
-    QEvent.Type.Close,
 }
 
 
 class _HoldInput(QObject):
-    """Swallows the user's input to everything but ``dialog`` (an application event filter)."""
+    """Swallows the user's input to everything but ``dialog``, and a close of ``window`` (an
+    application event filter)."""
 
-    def __init__(self, dialog: QWidget) -> None:
+    def __init__(self, dialog: QWidget, window: QWidget) -> None:
         super().__init__(dialog)
-        self.dialog = dialog
+        self.dialog, self.window = dialog, window
 
     def eventFilter(self, obj: QObject, event: QEvent) -> bool:
+        if event.type() == QEvent.Type.Close:
+            if obj is not self.window:
+                return False
+            event.ignore()  # (a close that is not ignored closes, delivered or not)
+            return True
         if event.type() not in _INPUT:
             return False
         inside = isinstance(obj, QWidget) and (obj is self.dialog or self.dialog.isAncestorOf(obj))
@@ -87,7 +92,7 @@ def wait_for(parent: QWidget, label: str, fn: Callable[[], T]) -> T:
     dialog.setAutoClose(False)
     dialog.setAutoReset(False)
     loop = QEventLoop()
-    held = _HoldInput(dialog)
+    held = _HoldInput(dialog, parent.window())
     app = QCoreApplication.instance()
     app.installEventFilter(held)
     started = time.perf_counter()
@@ -111,8 +116,8 @@ def wait_for(parent: QWidget, label: str, fn: Callable[[], T]) -> T:
     finally:
         app.removeEventFilter(held)
         timer.stop()
-        dialog.reset()  # (stops its own timer: else it showed itself later, after quick work)
         shown = dialog.isVisible()
+        dialog.reset()  # (stops its own timer: else it showed itself later, after quick work)
         dialog.hide()
         dialog.deleteLater()
         if shown:  # the window takes the keyboard back (its shortcuts were the dialog's)
