@@ -248,7 +248,9 @@ def _same_objects(a: tuple, b: tuple) -> bool:
 NAME_CORNERS = ((1, -1), (-1, -1), (1, 1), (-1, 1))
 
 
-def name_box(centre: QPointF, half: float, width: float, metrics, corner: int) -> QRectF:
+def name_box(
+    centre: QPointF, half: float, width: float, metrics: QFontMetricsF, corner: int
+) -> QRectF:
     """The box (widget px) of a name ``width`` px wide at ``corner`` (`NAME_CORNERS`) of a ring
     of radius ``half`` around ``centre``, in the font ``metrics`` measure."""
     sx, sy = NAME_CORNERS[corner]
@@ -259,7 +261,12 @@ def name_box(centre: QPointF, half: float, width: float, metrics, corner: int) -
 
 
 def place_name(
-    centre: QPointF, half: float, width: float, metrics, taken: list[QRectF], view: QRectF
+    centre: QPointF,
+    half: float,
+    width: float,
+    metrics: QFontMetricsF,
+    taken: list[QRectF],
+    view: QRectF,
 ) -> int:
     """The first corner (`NAME_CORNERS`) where a name is inside ``view`` and covers nothing
     ``taken`` (sprites, names placed before); else the first inside ``view``; else the first."""
