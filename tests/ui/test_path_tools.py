@@ -183,6 +183,7 @@ def test_perform_with_pressure_holds_lengthens_a_pressed_pause(window, qtbot):
 
 
 def test_retake_panel_lists_uses_and_ghosts_takes(window, qtbot):
+    least = window.takes_panel.table.minimumWidth()  # (before any take)
     doc = straight_track(window, 250.0)
     straight_track(window, 350.0)  # a second stroke: a retake of the same track
     track = doc.track
@@ -202,6 +203,8 @@ def test_retake_panel_lists_uses_and_ghosts_takes(window, qtbot):
         )
         assert panel.table.columnWidth(column) >= widest, column
     assert panel.table.viewport().width() >= panel.table.horizontalHeader().length()
+    # … and as wide as before its takes came (a panel that grew moved the canvas under the hand)
+    assert panel.table.minimumWidth() == least
     # double-click the first: it becomes the track's motion (one undo step)
     rect = panel.table.visualItemRect(panel.table.item(0, 1))
     qtbot.mouseClick(panel.table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())

@@ -31,6 +31,8 @@ from holdframe.ui.path_tools import SPEED_LABELS
 HEADERS = ("", "Take", "Length (s)", "Speed", "When")
 ACTIVE, NAME, LENGTH, SPEED, WHEN = range(5)
 HOW_LABELS = {"perform": "performed"}
+#: The widest a row usually gets, column by column: the panel is made as wide.
+WIDEST_ROW = ("▶", "99 performed", "9999.99", "0.25×", "00:00:00")
 
 
 def take_label(take) -> str:
@@ -84,6 +86,7 @@ class TakesPanel(QWidget):
             buttons.addWidget(b)
         buttons.addStretch(1)
         layout.addLayout(buttons)
+        self._fit_columns()
         doc.undo_stack.indexChanged.connect(lambda _i: self.refresh())
         doc.currentTrackChanged.connect(self.refresh)
         doc.sceneChanged.connect(self.refresh)
@@ -121,7 +124,6 @@ class TakesPanel(QWidget):
                 item.setText(text)
                 item.setFont(bold if active else self.font())
                 item.setToolTip(take.when.replace("T", " ") if column == WHEN else "")
-        self._fit_columns()
         if takes:
             row = keep if 0 <= keep < len(takes) else len(takes) - 1
             self.table.setCurrentCell(row, NAME)
@@ -129,12 +131,18 @@ class TakesPanel(QWidget):
         self._update_buttons()
 
     def _fit_columns(self) -> None:
-        """The panel at least as wide as its columns' contents: no column is cut (the time a
-        take was made read "08:…")."""
+        """The panel at least as wide as its columns with their widest usual contents
+        (`WIDEST_ROW`), so no column is cut (the time a take was made read "08:…"); found
+        once: a panel that grew with its takes moved the canvas, and the keys on it, under
+        the hand."""
+        self.table.setRowCount(1)
+        for column, text in enumerate(WIDEST_ROW):
+            self.table.setItem(0, column, QTableWidgetItem(text))
         self.table.resizeColumnsToContents()
         length = self.table.horizontalHeader().length()
         scroll = self.table.verticalScrollBar().sizeHint().width()
         self.table.setMinimumWidth(length + 2 * self.table.frameWidth() + scroll)
+        self.table.setRowCount(0)
 
     def _update_buttons(self) -> None:
         track = self.doc.track
