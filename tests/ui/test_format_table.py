@@ -289,3 +289,30 @@ def test_the_window_takes_no_input_while_an_export_is_written(window, tmp_path, 
     assert window.export_to(tmp_path / "x.svg", None)
     assert pressed.is_set() and len(window.doc.tracks) == tracks
     assert window.isVisible()  # not closed mid-write
+
+
+def test_a_capture_exported_to_bvh_keeps_its_frame_rate(window, tmp_path, monkeypatch):
+    """The Export dialog leaves the fixed rate off for a format that keeps the motion's own
+    times (BVH, timed-path JSON) and on for the frame formats: a capture's BVH export came out
+    at 24 fps, not its 120."""
+    from holdframe.sources.bvh import load_bvh
+
+    source = asset("examples/mocap/cmu_131_03_start_hop_stop.bvh")
+    window.doc.load(source)
+    fixed = {}
+
+    def exec_dialog(dialog: ExportDialog) -> int:
+        for name in ("csv", "bvh"):  # the defaults, whatever was chosen before
+            dialog.format.setCurrentIndex(dialog.format.findData(name))
+            fixed[name] = dialog.fixed.isChecked()
+        return QDialog.DialogCode.Accepted
+
+    monkeypatch.setattr(ExportDialog, "exec", exec_dialog)
+    monkeypatch.setattr(
+        QFileDialog, "getSaveFileName", lambda *a: (str(tmp_path / "hop.bvh"), a[3])
+    )
+    window.export_dialog()
+    assert fixed == {"csv": True, "bvh": False}
+    out, original = load_bvh(tmp_path / "hop.bvh"), load_bvh(source)
+    assert out.frame_time == pytest.approx(original.frame_time)
+    assert len(out.frames) == len(original.frames)

@@ -322,6 +322,9 @@ class Format:
             (2-D or rigid body) or ``"mocap"``.
         scenes: whether ``write`` takes a `SceneExport` of several tracks (the built-in
             writers); a writer without it is given one track's `Export` (`Format.save`).
+        keeps_times: whether, without a fixed frame rate, the file keeps the motion's own
+            times (timed-path JSON; BVH its capture's rate): the editor's Export then leaves
+            its fixed rate off by default.
     """
 
     name: str
@@ -332,6 +335,7 @@ class Format:
     sniff: Callable[[str], bool] | None = None
     needs: str = "any"
     scenes: bool = False
+    keeps_times: bool = False
 
     def save(self, export: Export | SceneExport, path: str | Path) -> None:
         """Write ``export`` (one track, or several) with this format's writer: a writer of

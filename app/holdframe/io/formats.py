@@ -1185,8 +1185,19 @@ def register_all() -> None:
     """Fill `holdframe.io.FORMATS` with the built-in formats, in file-dialog order."""
     text = _text_writer
     for fmt in (
-        Format("json", "Timed paths", (".json",), _write_json, _read_json, _is_json),
-        Format("bvh", "Motion capture (BVH)", (".bvh",), _write_bvh, _read_bvh, _is_bvh, "mocap"),
+        Format(
+            "json", "Timed paths", (".json",), _write_json, _read_json, _is_json, keeps_times=True
+        ),
+        Format(
+            "bvh",
+            "Motion capture (BVH)",
+            (".bvh",),
+            _write_bvh,
+            _read_bvh,
+            _is_bvh,
+            "mocap",
+            keeps_times=True,
+        ),
         Format("lottie", "Lottie animation", (".lottie.json",), text(_lottie), needs="planar"),
         Format("dotlottie", "dotLottie animation", (".lottie",), _write_dotlottie, needs="planar"),
         Format("svg", "SVG with SMIL animation", (".svg",), text(_svg), needs="planar"),

@@ -148,6 +148,14 @@ class ExportDialog(QDialog):
         buttons.accepted.connect(self.accept)
         buttons.rejected.connect(self.reject)
         layout.addWidget(buttons)
+        # a format that keeps the motion's own times (a capture's BVH its 120 Hz) does so by
+        # default; the frame formats sample at the rate (a BVH export came out at 24 fps)
+        self.format.currentIndexChanged.connect(self._rate_for_format)
+        self._rate_for_format()
+
+    def _rate_for_format(self) -> None:
+        self.fixed.setChecked(not self.chosen_format().keeps_times)
+        self.fps.setEnabled(self.fixed.isChecked())
 
     def frame_rate(self) -> float | None:
         return self.fps.value() if self.fixed.isChecked() else None
