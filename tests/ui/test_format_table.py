@@ -316,3 +316,22 @@ def test_a_capture_exported_to_bvh_keeps_its_frame_rate(window, tmp_path, monkey
     out, original = load_bvh(tmp_path / "hop.bvh"), load_bvh(source)
     assert out.frame_time == pytest.approx(original.frame_time)
     assert len(out.frames) == len(original.frames)
+
+
+def test_saving_a_capture_suggests_a_timed_path_beside_it(window, tmp_path, monkeypatch):
+    """Save of a document opened from a BVH suggests NAME.json beside the capture (it suggested
+    ~/motion.json), never the capture itself."""
+    import shutil
+
+    capture = tmp_path / "hop.bvh"
+    shutil.copy(asset("examples/mocap/cmu_131_03_start_hop_stop.bvh"), capture)
+    window.doc.load(capture)
+    suggested = []
+
+    def save_name(parent, caption, name, filters):
+        suggested.append(name)
+        return "", ""
+
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", save_name)
+    assert not window.save_as_dialog()
+    assert suggested == [str(tmp_path / "hop.json")]

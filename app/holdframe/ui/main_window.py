@@ -772,7 +772,10 @@ class MainWindow(QMainWindow):
         if self.doc.original is None:
             self.show_error("Nothing to save", "Draw or open a motion first.")
             return False
-        suggested = str(self.doc.path or Path.home() / "motion.json")
+        # its file; else beside the capture it was opened from (never over it: .json)
+        source = self.doc.source_path
+        beside = source.with_suffix(".json") if source is not None else None
+        suggested = str(self.doc.path or beside or Path.home() / "motion.json")
         path, _ = QFileDialog.getSaveFileName(self, "Save Timed Path", suggested, JSON_FILTER)
         return self.save_to(path) if path else False
 
