@@ -408,6 +408,18 @@ def test_compare_bad_setting_is_refused(tmp_path):
     assert not out.exists()
 
 
+def test_compare_refuses_a_report_named_as_another_format(tmp_path, capsys):
+    """The report is JSON: `-o report.csv` wrote JSON into a .csv file, silently."""
+    from holdframe.cli import main
+
+    out = tmp_path / "report.csv"
+    with pytest.raises(SystemExit) as stop:
+        main(["compare", str(asset("examples/wave.json")), "-o", str(out)])
+    assert stop.value.code == 2 and not out.exists()
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "report.csv" in line and ".json" in line
+
+
 def test_retime_bvh_writes_bvh_with_the_same_hierarchy_and_rate(tmp_path):
     out = tmp_path / "walk-retimed.bvh"
     proc = run("retime", WALK, "-o", out, "--sigma-s", "0.2")
