@@ -408,6 +408,28 @@ def test_compare_bad_setting_is_refused(tmp_path):
     assert not out.exists()
 
 
+@pytest.mark.parametrize("bad", ['{"tracks": 5}', "[1, 2]"], ids=["a field", "top level"])
+def test_a_file_of_the_wrong_shape_is_named_in_its_error(tmp_path, capsys, bad):
+    """Every error of a file's shape names the file, as its other errors do (`perform`'s
+    PATH and TAKE gave the same nameless line)."""
+    from holdframe.cli import main
+
+    wrong = tmp_path / "wrong.json"
+    wrong.write_text(bad)
+    stroke = str(asset("examples/stroke.json"))
+    for argv in (
+        ["retime", str(wrong), "-o", str(tmp_path / "a.json")],
+        ["perform", stroke, "--timing", str(wrong), "-o", str(tmp_path / "b.json")],
+        ["perform", str(wrong), "--timing", stroke, "-o", str(tmp_path / "c.json")],
+    ):
+        with pytest.raises(SystemExit) as stop:
+            main(argv)
+        assert stop.value.code == 2
+        (line,) = capsys.readouterr().err.strip().splitlines()
+        assert line.startswith("holdframe: error: wrong.json: "), line
+    assert not list(tmp_path.glob("[abc].json"))
+
+
 def test_compare_refuses_a_report_named_as_another_format(tmp_path, capsys):
     """The report is JSON: `-o report.csv` wrote JSON into a .csv file, silently."""
     from holdframe.cli import main

@@ -676,10 +676,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
             except ValueError:
                 fail(f"--set {item!r}: {value!r} is not a number")
         settings.setdefault(name, {})[key] = parsed
+    refuse_overwriting_inputs([args.input], args.output)
     if args.output != "-" and not args.output.lower().endswith(".json"):
         # (the report is JSON: a report.csv of JSON would mislead a pipeline)
         fail(f"{args.output}: the comparison is a JSON report; name it .json (or - for stdout)")
-    refuse_overwriting_inputs([args.input], args.output)
     scene = read_scene(args.input).scene
     track = scene.named(args.track) if args.track else scene.tracks[0]
     motion = track.motion.trajectory

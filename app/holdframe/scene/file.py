@@ -439,7 +439,14 @@ def read_scene(path: str | Path, explicit: str | None = None) -> SceneFile:
     fmt = io.reader_for(path, text, explicit)
     source = "stdin" if str(path) == "-" else str(path)
     if fmt.name == "json":
-        return scene_from_json(parse_json_text(text, source), source)
+        data = parse_json_text(text, source)
+        try:
+            return scene_from_json(data, source)
+        except HoldframeError as exc:  # (a field's error: which file's, as every other says)
+            name = Path(source).name if source != "stdin" else source
+            if name in str(exc):
+                raise
+            raise HoldframeError(f"{name}: {exc}") from None
     data = fmt.read(text, source)
     if isinstance(data, BVH):
         stem = Path(source).stem if source != "stdin" else "capture"
