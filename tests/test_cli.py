@@ -746,3 +746,21 @@ def test_a_file_another_method_made_is_retimed_with_that_method(tmp_path):
     assert main(["retime", str(bare), "-o", str(again)]) == 0
     written = json.loads(again.read_text())["filter"]
     assert written["method"] == "cartoon" and written["amount"] == 1.5
+
+
+def test_a_bvh_of_a_scene_says_which_tracks_it_leaves_out(tmp_path, capsys):
+    """A BVH holds the capture track only: the other tracks are named on stderr (they were
+    left out silently)."""
+    from holdframe.cli import main
+    from holdframe.scene.file import read_scene, scene_json
+    from holdframe.scene.model import Scene
+
+    capture = read_scene(asset("examples/mocap/cmu_131_03_start_hop_stop.bvh")).scene.tracks[0]
+    stroke = read_scene(asset("examples/stroke.json")).scene.tracks[0]
+    source = tmp_path / "mixed.json"
+    source.write_text(json.dumps(scene_json(Scene((capture, stroke)))))
+    out = tmp_path / "mixed.bvh"
+    assert main(["retime", str(source), "-o", str(out)]) == 0
+    assert out.read_text().startswith("HIERARCHY")
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert "note" in line and f"left out: {stroke.name}" in line

@@ -557,8 +557,22 @@ def cmd_retime(args: argparse.Namespace) -> int:
         write_json_atomic(args.output, data)
         return 0
     chosen = [scene.named(args.track)] if args.track else None
-    fmt.save(scene_export(scene, results, args.fps, chosen), args.output)
+    export = scene_export(scene, results, args.fps, chosen)
+    fmt.save(export, args.output)
+    _note_left_out(fmt.name, export, args.output)
     return 0
+
+
+def _note_left_out(format_name: str, export, output: str) -> None:
+    """Say on stderr which tracks the file written does not hold (a BVH: all but its
+    capture), so none goes missing silently."""
+    from holdframe.io.formats import left_out
+
+    names = left_out(format_name, export)
+    if names:
+        _stderr_line(
+            f"{PROG}: note: {output} holds the capture track only; left out: {', '.join(names)}"
+        )
 
 
 @contextlib.contextmanager

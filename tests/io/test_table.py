@@ -130,7 +130,8 @@ def test_a_bad_angle_scale_is_a_one_line_error(cli, tmp_path):
     code, _, err = cli("retime", src, "-o", tmp_path / "t.svg")
     assert code == 2
     assert err == (
-        "holdframe: error: rigid_body.angle_scale: must be a number from 0 to 1000 px, got 'abc'\n"
+        "holdframe: error: tumble.json: rigid_body.angle_scale: must be a number from 0 to 1000 "
+        "px, got 'abc'\n"
     )
     assert not (tmp_path / "t.svg").exists()
 

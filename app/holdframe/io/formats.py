@@ -178,6 +178,14 @@ def _read_bvh(text: str, source: str):
     return parse_bvh(text, source)
 
 
+def left_out(format_name: str, export: Export | SceneExport) -> list[str]:
+    """The names of the tracks of ``export`` that a file of format ``format_name`` does not
+    hold (a BVH holds its capture track only), for the command line and the editor to say."""
+    if format_name != "bvh":
+        return []
+    return [e.name for e in as_scene(export).tracks if e.bvh is None]
+
+
 def _write_bvh(export: Export | SceneExport, path: str) -> None:
     from holdframe.core.timed_path import write_text_atomic
     from holdframe.sources.bvh import bvh_text, through_warp

@@ -49,6 +49,7 @@ from holdframe.core.timed_path import (
     read_text,
     write_text_atomic,
 )
+from holdframe.io.formats import left_out
 from holdframe.motion import RIGID, kind_named
 from holdframe.resources import asset
 from holdframe.snapshot import AUTOSAVE_KEY, autosave_json
@@ -842,7 +843,10 @@ class MainWindow(QMainWindow):
             self.show_error("Cannot export", str(exc))
             return False
         rate = f" at {fps:g} fps" if fps else ""
-        self.statusBar().showMessage(f"Exported {path}{rate}", 4000)
+        name = io.writer_for(str(path), format).name
+        others = left_out(name, data)
+        missing = f" (the capture track only; left out: {', '.join(others)})" if others else ""
+        self.statusBar().showMessage(f"Exported {path}{rate}{missing}", 8000 if others else 4000)
         return True
 
     def load_sprite_dialog(self) -> None:
