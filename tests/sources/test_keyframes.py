@@ -94,3 +94,24 @@ def test_a_key_hold_pushes_every_later_key_by_what_it_adds_and_keeps_the_curve()
     back = held.with_key_timing(1, None, 0.0)
     np.testing.assert_allclose(back.key_times, motion.key_times)
     assert hold_seconds(0, 24.0) == 0.0 and hold_frames(0.0, 24.0) == 0
+
+
+def _off_polyline(points: np.ndarray, curve: np.ndarray) -> float:
+    """The largest distance (px) from ``curve``'s points to the polyline through ``points``."""
+    a, b = points[:-1], points[1:]
+    ab = b - a
+    worst = 0.0
+    for p in curve:
+        t = np.clip(((p - a) * ab).sum(axis=1) / np.maximum((ab * ab).sum(axis=1), 1e-12), 0, 1)
+        worst = max(worst, float(np.min(np.linalg.norm(p - (a + t[:, None] * ab), axis=1))))
+    return worst
+
+
+@pytest.mark.parametrize("third", [1.208, 1.6, 1.698])
+def test_moving_a_key_in_time_keeps_the_path(third):
+    """A change of timing changes the timing only: with a key moved to 10 ms before the next,
+    the in-between is still the spline, not a chord (it was 6.7 px off it)."""
+    keys = np.array([[100.0, 100.0], [300.0, 200.0], [500.0, 100.0], [700.0, 300.0]])
+    traj = keyframe_trajectory(keys, times=[0.0, 0.5, third, 1.708])
+    curve = catmull_rom(keys, np.linspace(0.0, 3.0, 601))
+    assert _off_polyline(traj.points, curve) < 0.25

@@ -16,6 +16,8 @@ from holdframe.core.limits import MAX_COORDINATE, MAX_VALUES, MIN_TIME_STEP
 from holdframe.core.trajectory import FloatArray, Trajectory
 
 SAMPLE_RATE = 120.0
+#: Each in-between (key to key) has at least this many samples, however short in time.
+SEGMENT_SAMPLES = 24
 DEFAULT_SPACING = 0.5
 MIN_SPACING = 0.01
 MAX_SPACING = 60.0
@@ -140,7 +142,15 @@ def keyframe_trajectory(
     knots_u = np.repeat(np.arange(len(k), dtype=np.float64), 2)
     duration = float(knots_t[-1])
     count = max(round(duration * rate), 1) + 1
-    t = np.union1d(np.linspace(0.0, duration, count), knots_t)
+    # … and every in-between at least SEGMENT_SAMPLES samples, however short in time: sampled
+    # at the rate alone, a key moved close to the next one turned its curve into a chord (a
+    # change of timing changed the path)
+    moves = [
+        np.linspace(a, b, SEGMENT_SAMPLES + 1)
+        for a, b in zip(knots_t[1:-1:2], knots_t[2::2], strict=True)
+        if b > a
+    ]
+    t = np.union1d(np.linspace(0.0, duration, count), np.concatenate([knots_t, *moves]))
     # a key time a rounding error away from a grid time is that time (samples must be apart)
     t = t[np.r_[True, np.diff(t) >= MIN_TIME_STEP]]
     t[-1] = duration
