@@ -335,3 +335,19 @@ def test_saving_a_capture_suggests_a_timed_path_beside_it(window, tmp_path, monk
     monkeypatch.setattr(QFileDialog, "getSaveFileName", save_name)
     assert not window.save_as_dialog()
     assert suggested == [str(tmp_path / "hop.json")]
+
+
+def test_export_with_one_key_placed_says_to_place_a_second(window, monkeypatch, qtbot):
+    """One key in Keyframe mode is no motion yet: Export says what makes one (it said "Draw or
+    open a motion first" beside the key)."""
+    from PySide6.QtCore import QPoint, Qt
+
+    window.new_keyframes()
+    qtbot.mouseClick(window.canvas, Qt.MouseButton.LeftButton, pos=QPoint(200, 200))
+    assert len(window.canvas.pending_keys) == 1
+    shown = []
+    monkeypatch.setattr(window, "show_error", lambda *message: shown.append(message))
+    window.export_dialog()
+    assert shown == [
+        ("Nothing to export", "Place a second key: a keyframe animation needs at least two.")
+    ]

@@ -771,7 +771,7 @@ class MainWindow(QMainWindow):
 
     def save_as_dialog(self) -> bool:
         if self.doc.original is None:
-            self.show_error("Nothing to save", "Draw or open a motion first.")
+            self.show_error("Nothing to save", self._nothing_yet())
             return False
         # its file; else beside the capture it was opened from (never over it: .json)
         source = self.doc.source_path
@@ -792,9 +792,15 @@ class MainWindow(QMainWindow):
         self.statusBar().showMessage(f"Saved {path}", 4000)
         return True
 
+    def _nothing_yet(self) -> str:
+        """Why there is no motion to save or export yet, and what makes one."""
+        if self.canvas.pending_keys:  # (one key placed: a keyframe animation needs two)
+            return "Place a second key: a keyframe animation needs at least two."
+        return "Draw or open a motion first."
+
     def export_dialog(self) -> None:
         if self.doc.original is None:
-            self.show_error("Nothing to export", "Draw or open a motion first.")
+            self.show_error("Nothing to export", self._nothing_yet())
             return
         formats = export_formats(self.doc.kind)
         dialog = ExportDialog(self, formats)
