@@ -102,6 +102,8 @@ ROD_COLOUR = qcolor(theme.ROD)
 MIN_ZOOM, MAX_ZOOM = 0.1, 40.0
 #: Room the legend's two lines take at the top of the canvas, px: View ▸ Fit leaves it.
 LEGEND_ROOM = 48.0
+#: Room around a sprite's ring on its pixmap, px: the ring's half width is its radius and this.
+RING_MARGIN = 3.0
 #: Zoom factor per wheel notch (120 units of angle delta).
 ZOOM_STEP = 1.15
 KEY_COLOUR = qcolor(theme.KEY)
@@ -1651,18 +1653,16 @@ class MotionCanvas(QWidget):
             sprites.append((track, centre, size, angle, matrix))
         # each name beside its ring where it covers no sprite and no name placed before it,
         # inside the canvas (right and above first; cut at the edge, "stroke 3" read "stroke")
-        taken = [QRectF(c.x() - s, c.y() - s, 2 * s, 2 * s) for _, c, s, _, _ in sprites]
-        poses = self.sprite_poses() if avoid else None
-        if not avoid:
-            taken = []
-        if poses is not None:
-            size = self.sprite_size(doc.track, scale)
-            for pose in poses:
-                at = self.to_widget(float(pose[0]), float(pose[1]))
-                taken.append(QRectF(at.x() - size, at.y() - size, 2 * size, 2 * size))
+        taken: list[QRectF] = []
+        if avoid:
+            centres = [(c, s) for _, c, s, _, _ in sprites]
+            own = self.sprite_size(doc.track, scale) if doc.track is not None else 0.0
+            for pose in self.sprite_poses() or ():
+                centres.append((self.to_widget(float(pose[0]), float(pose[1])), own))
+            taken = [QRectF(c.x() - s, c.y() - s, 2 * s, 2 * s) for c, s in centres]
         view = QRectF(self.rect())
         for track, centre, size, angle, matrix in sprites:
-            half = size * 0.58 + 1.5
+            half = size * 0.58 + RING_MARGIN  # (the ring's half width, as `_ring` draws it)
             width = metrics.horizontalAdvance(track.name)
             corner = place_name(centre, half, width, metrics, taken, view)
             if avoid:
@@ -1898,7 +1898,7 @@ class MotionCanvas(QWidget):
         key = (colour.rgba(), round(radius, 2), ratio)
         ring = self._rings.get(key)
         if ring is None:
-            side = 2 * radius + 6
+            side = 2 * (radius + RING_MARGIN)
             ring = QPixmap(round(side * ratio), round(side * ratio))
             ring.setDevicePixelRatio(ratio)
             ring.fill(Qt.GlobalColor.transparent)
