@@ -568,11 +568,9 @@ def _note_left_out(format_name: str, export, output: str) -> None:
     capture), so none goes missing silently."""
     from holdframe.io.formats import left_out
 
-    names = left_out(format_name, export)
-    if names:
-        _stderr_line(
-            f"{PROG}: note: {output} holds the capture track only; left out: {', '.join(names)}"
-        )
+    note = left_out(format_name, export)
+    if note:
+        _stderr_line(f"{PROG}: note: {output} holds {note}")
 
 
 @contextlib.contextmanager

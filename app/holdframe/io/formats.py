@@ -178,12 +178,13 @@ def _read_bvh(text: str, source: str):
     return parse_bvh(text, source)
 
 
-def left_out(format_name: str, export: Export | SceneExport) -> list[str]:
-    """The names of the tracks of ``export`` that a file of format ``format_name`` does not
-    hold (a BVH holds its capture track only), for the command line and the editor to say."""
+def left_out(format_name: str, export: Export | SceneExport) -> str | None:
+    """What a file of format ``format_name`` leaves out of ``export``, for the command line
+    and the editor to say (a BVH holds its capture track only), or None."""
     if format_name != "bvh":
-        return []
-    return [e.name for e in as_scene(export).tracks if e.bvh is None]
+        return None
+    names = [e.name for e in as_scene(export).tracks if e.bvh is None]
+    return f"the capture track only; left out: {', '.join(names)}" if names else None
 
 
 def _write_bvh(export: Export | SceneExport, path: str) -> None:
@@ -994,9 +995,10 @@ def _gif_palette(export: Export | SceneExport | None = None) -> Any:
         found = adaptive.getpalette()[: 3 * (256 - len(colours))]
         colours += [tuple(found[i : i + 3]) for i in range(0, len(found), 3)]
     else:
-        tracks = as_scene(export).tracks if export is not None else ()
-        sprites = {ORIGINAL_RGB, *(layer_rgb(tracks, i) for i in range(len(tracks)))}
-        sprites = sorted(sprites) if export is not None else [ORIGINAL_RGB, RETIMED_RGB]
+        sprites = [ORIGINAL_RGB, RETIMED_RGB]
+        if export is not None:  # (each colour once, whichever tracks share it)
+            tracks = as_scene(export).tracks
+            sprites = sorted({ORIGINAL_RGB, *(layer_rgb(tracks, i) for i in range(len(tracks)))})
         steps = max(4, min(32, (256 - len(colours)) // len(sprites) + 1))
         for rgb in sprites:
             full = np.asarray([round(c * 255) for c in rgb], dtype=float)

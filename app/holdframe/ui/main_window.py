@@ -155,8 +155,7 @@ class ExportDialog(QDialog):
         self._rate_for_format()
 
     def _rate_for_format(self) -> None:
-        self.fixed.setChecked(not self.chosen_format().keeps_times)
-        self.fps.setEnabled(self.fixed.isChecked())
+        self.fixed.setChecked(not self.chosen_format().keeps_times)  # (toggled: the rate box)
 
     def frame_rate(self) -> float | None:
         return self.fps.value() if self.fixed.isChecked() else None
@@ -850,9 +849,9 @@ class MainWindow(QMainWindow):
             return False
         rate = f" at {fps:g} fps" if fps else ""
         name = io.writer_for(str(path), format).name
-        others = left_out(name, data)
-        missing = f" (the capture track only; left out: {', '.join(others)})" if others else ""
-        self.statusBar().showMessage(f"Exported {path}{rate}{missing}", 8000 if others else 4000)
+        note = left_out(name, data)
+        missing = f" ({note})" if note else ""
+        self.statusBar().showMessage(f"Exported {path}{rate}{missing}", 8000 if note else 4000)
         return True
 
     def load_sprite_dialog(self) -> None:
