@@ -55,12 +55,12 @@ ROD = "#5b5f66"
 WHITE = "#ffffff"
 
 #: The other tracks' colours on the canvas and the timeline, in stacking order (the current
-#: track is drawn in the original's and the result's colours): the scene model's palette.
+#: track is drawn in the original's and the result's colours): `holdframe.colours`' palette.
 TRACK_COLOURS = _TRACK_COLOURS
 
 
 def track_colour(index: int) -> str:
-    """The ``index``-th track colour, ``"#rrggbb"`` (`scene.model.palette_colour`)."""
+    """The ``index``-th track colour, ``"#rrggbb"`` (`holdframe.colours.palette_colour`)."""
     return palette_colour(index)
 
 
