@@ -51,6 +51,7 @@ def window(qtbot, tmp_path, no_dialogs):
     qtbot.waitExposed(w)
     yield w
     w.doc.undo_stack.setClean()  # no close prompt at teardown
+    w.canvas.pending_keys.clear()
     w.close()
     w.deleteLater()
 

@@ -351,3 +351,33 @@ def test_export_with_one_key_placed_says_to_place_a_second(window, monkeypatch, 
     assert shown == [
         ("Nothing to export", "Place a second key: a keyframe animation needs at least two.")
     ]
+
+
+def test_one_key_placed_is_unsaved_work(window, questions_cancelled, qtbot):
+    """One key placed is no motion yet, but it is the user's work: the title shows it unsaved,
+    and closing asks before the key is lost (it closed without asking)."""
+    from PySide6.QtCore import QPoint, Qt
+
+    window.new_keyframes()
+    assert not window.isWindowModified()
+    qtbot.mouseClick(window.canvas, Qt.MouseButton.LeftButton, pos=QPoint(200, 200))
+    assert window.isWindowModified()
+    assert not window.close()
+    assert [title for title, _ in questions_cancelled] == ["Unsaved key"]
+    assert len(window.canvas.pending_keys) == 1
+    window.canvas.delete_selected_key()
+    assert not window.canvas.pending_keys and not window.isWindowModified()
+    assert window.close()
+
+
+def test_a_key_placed_goes_with_the_document_it_was_placed_in(window, qtbot, monkeypatch):
+    """Discarding a lone key for a new document leaves no key on the new one."""
+    from PySide6.QtCore import QPoint, Qt
+    from PySide6.QtWidgets import QMessageBox
+
+    window.new_keyframes()
+    qtbot.mouseClick(window.canvas, Qt.MouseButton.LeftButton, pos=QPoint(200, 200))
+    monkeypatch.setattr(QMessageBox, "question", lambda *a: QMessageBox.StandardButton.Discard)
+    window.open_example("wave")
+    assert not window.canvas.pending_keys and not window.isWindowModified()
+    assert len(window.canvas.keys()) == 0

@@ -298,6 +298,8 @@ class MotionCanvas(QWidget):
     keySelected = Signal(int)
     #: the point picked for Insert Hold was used (or the pick was cancelled)
     insertPickChanged = Signal(bool)
+    #: keys placed that are no motion yet (`pending_keys`) came or went
+    pendingKeysChanged = Signal()
 
     def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -414,6 +416,7 @@ class MotionCanvas(QWidget):
         doc.resultChanged.connect(self._result_changed)
         doc.playheadChanged.connect(self.update)
         doc.lookChanged.connect(self.update)
+        doc.replaced.connect(self._drop_pending_keys)
         doc.add_result_view("canvas", self._prepare_result_view)
 
     # -- geometry ------------------------------------------------------------------------------
@@ -638,7 +641,7 @@ class MotionCanvas(QWidget):
             self.set_retime_mode(False)
         self.keyframe_mode = bool(on)
         self.selected_key = None
-        self.pending_keys = []
+        self._set_pending([])
         self.setCursor(Qt.CursorShape.PointingHandCursor if on else Qt.CursorShape.CrossCursor)
         self.keyframeModeChanged.emit(self.keyframe_mode)
         self.invalidate()
@@ -688,18 +691,31 @@ class MotionCanvas(QWidget):
                 holds = np.r_[old_h, np.zeros(n - len(old_h))]
         motion = Motion.from_keys(keys, self._spacing(), times, holds)
         if motion is None:
-            self.pending_keys = [tuple(k) for k in keys]
+            self._set_pending([tuple(k) for k in keys])
             if self.doc.motion is not None and self.doc.motion.spec.keyed:
                 self.doc.set_motion(None, text)
             self.invalidate()
             return
-        self.pending_keys = []
+        self._set_pending([])
         track = self.doc.track
         if track is None or not track.motion.spec.keyed or track.locked or self.record_new_track:
             self.record_new_track = False
             self.doc.add_track(motion, text=text)  # keys of their own: a new track
         else:
             self.doc.set_motion(motion, text, keep_timing=False)
+
+    def _drop_pending_keys(self) -> None:
+        """Keys placed for the document before it was replaced are not its own."""
+        if self.pending_keys:
+            self.selected_key = None
+            self._set_pending([])
+            self.invalidate()
+
+    def _set_pending(self, keys: list[tuple[float, float]]) -> None:
+        had = bool(self.pending_keys)
+        self.pending_keys = keys
+        if had != bool(keys):
+            self.pendingKeysChanged.emit()
 
     def _spacing(self) -> float:
         m = self.doc.motion

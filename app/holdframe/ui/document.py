@@ -242,6 +242,7 @@ class Document(QObject):
         figuresChanged: the figures were measured.
         playheadChanged(float): the playhead moved, seconds on the scene timeline.
         fileChanged: the file path or the modified state changed.
+        replaced: another scene became the document (new, opened, restored), history and all.
     """
 
     sceneChanged = Signal()
@@ -255,6 +256,7 @@ class Document(QObject):
     figuresChanged = Signal()
     playheadChanged = Signal(float)
     fileChanged = Signal()
+    replaced = Signal()
     #: the current track's look changed (its sprite, orientation or squash and stretch)
     lookChanged = Signal()
 
@@ -1359,6 +1361,7 @@ class Document(QObject):
             self.scheduler.measure_later()
         self.playheadChanged.emit(self.playhead)
         self.fileChanged.emit()
+        self.replaced.emit()
 
     def new(self) -> None:
         """An empty, untitled document with default settings."""

@@ -304,6 +304,7 @@ class MainWindow(QMainWindow):
         self.doc.undo_stack.indexChanged.connect(self._edited)
         self.canvas.recordingChanged.connect(self._recording_changed)
         self.canvas.keyframeModeChanged.connect(self._show_mode)
+        self.canvas.pendingKeysChanged.connect(self._update_title)
         self.canvas.retimeModeChanged.connect(self._show_mode)
         self._show_mode()
         self._autosave_pending = False
@@ -611,7 +612,7 @@ class MainWindow(QMainWindow):
 
     def _update_title(self) -> None:
         self.setWindowTitle(f"{self.display_name()}[*] — Holdframe")
-        self.setWindowModified(self.doc.is_modified)
+        self.setWindowModified(self.doc.is_modified or bool(self.canvas.pending_keys))
 
     def _edited(self, _index: int) -> None:
         self._autosave_pending = True
@@ -645,12 +646,27 @@ class MainWindow(QMainWindow):
     # -- documents -----------------------------------------------------------------------------
     def maybe_save(self) -> bool:
         """Ask about unsaved changes; True when it is fine to replace or close the document."""
+        if self.canvas.pending_keys and not (self.doc.is_modified and self.doc.original):
+            # (one key is no motion yet: nothing to save, but a key placed is work)
+            answer = QMessageBox.question(
+                self,
+                "Unsaved key",
+                "Discard the key you placed? A keyframe animation needs a second key.",
+                QMessageBox.StandardButton.Discard | QMessageBox.StandardButton.Cancel,
+                QMessageBox.StandardButton.Cancel,
+            )
+            return answer == QMessageBox.StandardButton.Discard
         if not self.doc.is_modified or self.doc.original is None:
             return True
         answer = QMessageBox.question(
             self,
             "Unsaved changes",
-            f"Save the changes to {_the(self.display_name())}?",
+            f"Save the changes to {_the(self.display_name())}?"
+            + (
+                " (The one key placed is not kept: it needs a second.)"
+                if self.canvas.pending_keys
+                else ""
+            ),
             QMessageBox.StandardButton.Save
             | QMessageBox.StandardButton.Discard
             | QMessageBox.StandardButton.Cancel,
