@@ -13,6 +13,7 @@ from PySide6.QtWidgets import QApplication, QDialog
 
 from holdframe.core.timed_path import load_timed_path
 from holdframe.resources import asset
+from holdframe.scene.model import MAX_NAME_CHARS
 from holdframe.ui import theme
 from holdframe.ui.canvas import LEGEND_ROOM, PAPER_COLOUR
 from holdframe.ui.tracks_panel import LOCK, NAME, SHOW, SOLO, START, CopyTimingDialog
@@ -141,6 +142,31 @@ def test_track_f2_renames_the_current_track(window, qtbot, where):
     qtbot.keyClick(editor, Qt.Key.Key_Return)
     QApplication.processEvents()
     assert doc.track.name == "shadow"
+
+
+def test_track_renamed_to_a_name_another_has_gets_a_number(window, qtbot):
+    """Two tracks of one name could not be told apart (``--track`` refused the name, the CSV's
+    track column repeated it): a taken name gets a number, as a Blender object's does."""
+    doc = three_tracks(window, qtbot)
+    table = window.tracks_panel.table
+    click_cell(qtbot, table, 0, NAME)  # the top track, "stroke 3"
+    qtbot.keyClick(table, Qt.Key.Key_F2)
+    editor = editor_of(table)
+    editor.selectAll()
+    qtbot.keyClicks(editor, "stroke 2")
+    qtbot.keyClick(editor, Qt.Key.Key_Return)
+    QApplication.processEvents()
+    assert [t.name for t in doc.tracks] == ["stroke", "stroke 2", "stroke 3"]
+    assert table.item(0, NAME).text() == "stroke 3"  # (its own name is no other's)
+    doc.rename_track(doc.tracks[2].id, "stroke")
+    assert doc.tracks[2].name == "stroke 3"
+    doc.rename_track(doc.tracks[1].id, "stroke")
+    assert [t.name for t in doc.tracks] == ["stroke", "stroke 2", "stroke 3"]
+    doc.rename_track(doc.tracks[2].id, "x" * MAX_NAME_CHARS)
+    doc.rename_track(doc.tracks[1].id, "x" * MAX_NAME_CHARS)
+    assert doc.tracks[1].name == "x" * (MAX_NAME_CHARS - 2) + " 2"
+    doc.undo_stack.undo()
+    assert doc.tracks[1].name == "stroke 2"
 
 
 def test_track_offset_typed_and_dragged_on_the_timeline(window, qtbot):

@@ -426,15 +426,18 @@ class Scene:
         solo = [t for t in visible if t.solo]
         return tuple(solo or visible)
 
-    def unique_name(self, base: str) -> str:
-        """``base``, or ``base 2``, ``base 3`` … whichever no track has yet."""
-        names = {t.name for t in self.tracks}
+    def unique_name(self, base: str, renaming: str | None = None) -> str:
+        """``base``, or ``base 2``, ``base 3`` … whichever no track has yet (but the one of id
+        ``renaming``, which is to take it). A taken ``ball 2`` numbers on: ``ball 3``."""
+        names = {t.name for t in self.tracks if t.id != renaming}
         if base not in names:
             return base
+        numbered = re.fullmatch(r"(.*\S) \d+", base)
+        base = numbered.group(1) if numbered else base
         n = 2
-        while f"{base} {n}" in names:
+        while (name := f"{base[: MAX_NAME_CHARS - len(str(n)) - 1]} {n}") in names:
             n += 1
-        return f"{base} {n}"
+        return name
 
     def time_range(self) -> tuple[float, float]:
         """Start and end of the scene timeline (s): from the earliest track start to the latest

@@ -663,9 +663,11 @@ class Document(QObject):
         self._push(scene, text, current=current)
 
     def rename_track(self, track_id: str, name: str) -> None:
-        """Rename a track (`HoldframeError` for an empty or overlong name)."""
+        """Rename a track (`HoldframeError` for an empty or overlong name). A name another
+        track has gets a number (``ball 2``), as a layer's does in Blender: each name picks one
+        track (``--track``, the CSV's track column)."""
         track = self.scene.track(track_id)
-        name = check_name(name)
+        name = self.scene.unique_name(check_name(name), renaming=track_id)
         if name != track.name:
             self._push(self.scene.with_track(replace(track, name=name)), "Rename Track")
 
