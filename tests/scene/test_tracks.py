@@ -207,11 +207,26 @@ def test_track_column_in_the_csv_of_a_scene_and_a_clear_error_for_mixed_layouts(
     path.write_text(json.dumps(scene_json(shown)))
     out.unlink()
     status, err = cli("retime", path, "-o", out)
-    assert_one_line_error(status, err, "walker")
+    # (the line named every one of the capture's 114 columns)
+    assert_one_line_error(status, err, "'walker' has 114 pose columns (p0_px … p113_px)")
+    assert "'ball' has x_px, y_px" in err and len(err) < 200, err
     assert not out.exists()
     # one track of it, by name
     assert main(["retime", str(path), "-o", str(out), "--track", "walker"]) == 0
     assert list(csv.reader(out.read_text().splitlines()))[1][0] == "walker"
+
+
+@pytest.mark.parametrize("suffix", [".svg", ".lottie.json", ".css", ".gif"])
+def test_track_a_2d_export_of_a_scene_with_a_capture_names_the_capture(tmp_path, suffix):
+    """It said "this one has 114 coordinates", of a scene whose other tracks are 2-D."""
+    scene = three_track_scene()
+    shown = scene.with_track(replace(scene.tracks[2], visible=True))
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene_json(shown)))
+    out = tmp_path / f"out{suffix}"
+    status, err = cli("retime", path, "-o", out)
+    assert_one_line_error(status, err, "track 'walker' has 114 coordinates per pose")
+    assert not out.exists()
 
 
 def test_track_shown_respects_visibility_and_solo():

@@ -243,6 +243,14 @@ def layers(export: Export | SceneExport, which: str = "retimed") -> list[Layer]:
     """Every track of ``export`` sampled at the scene's frames (each at the frame time less
     its offset, held before it starts and after it ends): what the frame exports write."""
     scene = as_scene(export)
+    if len(scene.tracks) > 1:
+        for track in scene.tracks:
+            if track.original.dim != 2 and not track.rigid:
+                raise HoldframeError(
+                    "this export needs 2-D motions (x, y) or rigid bodies; track "
+                    f"{track.name!r} has {track.original.dim} coordinates per pose (leave it "
+                    "out, or write .json or .bvh)"
+                )
     grid = scene.frame_times()
     out = []
     for track in scene.tracks:

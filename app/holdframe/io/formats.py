@@ -811,6 +811,15 @@ def _track_table(
     return ["frame", "t_s", *names], table
 
 
+def _listed(header: list[str]) -> str:
+    """A table's pose columns in a few words: ``x_px, y_px``, or ``114 pose columns (p0_px …
+    p113_px)``."""
+    pose_columns = [c for c in header[2:] if c != "source_t_s"]
+    if len(pose_columns) <= 4:
+        return ", ".join(pose_columns)
+    return f"{len(pose_columns)} pose columns ({pose_columns[0]} … {pose_columns[-1]})"
+
+
 def _columns(export: Export | SceneExport) -> tuple[list[str], list[tuple[str, np.ndarray]]]:
     """The frame tables' header and, per track, its name and rows (frame, scene time, pose…,
     source time). Every track of one table has the same columns."""
@@ -827,8 +836,9 @@ def _columns(export: Export | SceneExport) -> tuple[list[str], list[tuple[str, n
             header = cols
         elif cols != header:
             raise HoldframeError(
-                f"a table holds tracks of one layout; {track.name!r} has columns "
-                f"{', '.join(cols[2:])} and the first {', '.join(header[2:])} (export them apart)"
+                f"a table holds tracks of one layout; {track.name!r} has "
+                f"{_listed(cols)} and {scene.tracks[0].name!r} has {_listed(header)} "
+                "(leave one out, or export them apart)"
             )
         _finite(table, "CSV")
         out.append((track.name, table))
