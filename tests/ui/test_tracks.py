@@ -1169,3 +1169,41 @@ def test_track_names_go_where_they_cover_no_sprite_and_no_other_name():
     assert place_name(centre, half, width, metrics, boxes, view) == 0
     top = QPointF(200, 12)
     assert place_name(top, half, width, metrics, [], view) == 2  # above would be cut
+
+
+def test_track_capture_not_current_is_drawn_in_an_inset(window, qtbot, tmp_path):
+    """A capture is drawn in a view of its own, so with a 2-D track current it was not drawn
+    at all; now its figure shows in an inset of the sheet, in its colour, moving with the
+    playhead, and goes when it is hidden."""
+    from dataclasses import replace
+
+    from holdframe.scene.file import scene_json
+    from tests.scene.test_tracks import three_track_scene
+
+    scene = three_track_scene()
+    walker = replace(scene.tracks[2], visible=True, locked=False)
+    path = tmp_path / "mixed.json"
+    path.write_text(json.dumps(scene_json(scene.with_track(walker))))
+    assert window.open_file(path, ask=False)
+    doc, canvas = window.doc, window.canvas
+    doc.select_track(doc.scene.named("ball").id)
+    QApplication.processEvents()
+    ((track, box),) = canvas.capture_insets()
+    assert track.name == "walker" and canvas.rect().contains(box.toRect())
+    colour = canvas.track_colour(track.id)
+
+    def inset(at: float) -> QImage:
+        doc.set_playhead(at)
+        QApplication.processEvents()
+        ratio = canvas.devicePixelRatioF()
+        return canvas.grab().toImage().copy(QRect(*(round(v * ratio) for v in box.getRect())))
+
+    early, late = inset(1.5), inset(4.0)
+    assert _count_near(early, colour) > 100  # the figure, in its track's colour
+    a = np.frombuffer(early.constBits(), np.uint8)
+    b = np.frombuffer(late.constBits(), np.uint8)
+    assert np.count_nonzero(a != b) > 100  # it walks with the playhead
+    doc.set_track_flag(track.id, "visible", False)
+    QApplication.processEvents()
+    assert canvas.capture_insets() == []
+    assert _count_near(inset(4.0), colour) < 10

@@ -104,6 +104,12 @@ MIN_ZOOM, MAX_ZOOM = 0.1, 40.0
 LEGEND_ROOM = 48.0
 #: Room around a sprite's ring on its pixmap, px: the ring's half width is its radius and this.
 RING_MARGIN = 3.0
+#: Another capture track's inset (`MotionCanvas.capture_insets`): this share of the sheet's
+#: height, at most INSET_MAX_PX px, INSET_ASPECT times as wide, INSET_GAP px from the edges.
+INSET_HEIGHT = 0.3
+INSET_MAX_PX = 200.0
+INSET_ASPECT = 0.75
+INSET_GAP = 10.0
 #: Zoom factor per wheel notch (120 units of angle delta).
 ZOOM_STEP = 1.15
 KEY_COLOUR = qcolor(theme.KEY)
@@ -337,6 +343,8 @@ class MotionCanvas(QWidget):
         self._ink: list | None = None
         self._status_tip = ""  # the hovered marker's explanation, as last said
         self._skeleton_box: tuple[FloatArray, FloatArray] | None = None
+        #: other capture tracks' `_capture_box`es: (projection and motion, motion, box)
+        self._capture_boxes: dict[str, tuple] = {}
         self.setMinimumSize(480, 320)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
         self.setAttribute(Qt.WidgetAttribute.WA_OpaquePaintEvent)
@@ -1440,6 +1448,78 @@ class MotionCanvas(QWidget):
         track = self.doc.track
         return track is None or any(t.id == track.id for t in self.doc.shown_tracks())
 
+    def other_captures(self) -> list:
+        """The shown capture tracks but the current one, bottom of the stack first: each drawn
+        as a figure in an inset of its own (`capture_insets`), not on the sheet's pixels."""
+        current = self.doc.current_id
+        return [
+            t for t in self.doc.shown_tracks() if t.id != current and t.motion.spec.draws_skeleton
+        ]
+
+    def capture_insets(self) -> list[tuple[object, QRectF]]:
+        """Each other capture track and its inset (widget px): along the sheet's bottom edge
+        from the right, `INSET_HEIGHT` of the sheet high (at most `INSET_MAX_PX`)."""
+        sheet = self.sheet_rect()
+        height = min(sheet.height() * INSET_HEIGHT, INSET_MAX_PX)
+        width = height * INSET_ASPECT
+        out = []
+        right = sheet.right() - INSET_GAP
+        for track in reversed(self.other_captures()):
+            box = QRectF(right - width, sheet.bottom() - INSET_GAP - height, width, height)
+            out.append((track, box))
+            right = box.left() - INSET_GAP
+        return out
+
+    def _capture_box(self, track) -> tuple[FloatArray, FloatArray]:
+        """`skeleton_layout` of another capture track, kept per motion and projection."""
+        traj = track.motion.trajectory
+        key = (self._projection(), id(traj))
+        known = self._capture_boxes.get(track.id)
+        if known is None or known[0] != key or known[1] is not traj:
+            h, v = self._projection()
+            joints = skeleton_positions(traj.points[::4])
+            flat = joints[..., [h, v]]
+            flat[..., 0] -= joints[:, :1, h]
+            flat = flat.reshape(-1, 2)
+            known = (key, traj, (flat.min(axis=0), flat.max(axis=0)))
+            self._capture_boxes[track.id] = known
+        return known[2]
+
+    def _draw_other_captures(self, painter: QPainter, font: QFont) -> None:
+        """Every other capture track's result figure at the playhead in its inset, in its
+        colour and named: a scene's captures are seen whichever track is current."""
+        doc = self.doc
+        h, v = self._projection()
+        metrics = QFontMetricsF(font)
+        for track, box in self.capture_insets():
+            result = doc.track_result(track.id)
+            if result is None:
+                continue
+            colour = self.track_colour(track.id)
+            painter.setPen(QPen(colour, 1.0))
+            paper = QColor(PAPER_COLOUR)
+            paper.setAlphaF(0.85)
+            painter.setBrush(paper)
+            painter.drawRoundedRect(box, 4.0, 4.0)
+            painter.setBrush(Qt.BrushStyle.NoBrush)
+            low, high = self._capture_box(track)
+            pose = result.at(self.other_local_time(track))[0]
+            joints = skeleton_positions(pose)[0][:, [h, v]]
+            joints[:, 0] -= joints[0, 0]
+            inner = box.adjusted(6.0, metrics.height() + 4.0, -6.0, -6.0)
+            span = np.maximum(high - low, 1e-9)
+            s = min(inner.width() / span[0], inner.height() / span[1])
+            left = inner.left() + (inner.width() - span[0] * s) / 2
+            x = left + (joints[:, 0] - low[0]) * s
+            y = inner.bottom() - (joints[:, 1] - low[1]) * s
+            xy = np.c_[x, y].tolist()
+            parents = [j.parent for j in track.motion.bvh.joints]
+            painter.setPen(QPen(colour, 2.0, *TICK_PEN))
+            painter.drawLines([QLineF(*xy[p], *xy[j]) for j, p in enumerate(parents) if p >= 0])
+            painter.setPen(colour)
+            name = metrics.elidedText(track.name, Qt.TextElideMode.ElideRight, box.width() - 10)
+            painter.drawText(QPointF(box.left() + 5, box.top() + 2 + metrics.ascent()), name)
+
     def other_tracks(self) -> list:
         """The shown tracks but the current one, bottom of the stack first, that draw as a path
         on the sheet."""
@@ -1598,7 +1678,7 @@ class MotionCanvas(QWidget):
         track redraws only its own drawing); None while the playhead moves from paint to paint
         (playback, a scrub), when they are drawn straight onto the canvas instead."""
         base = self._base_layer()
-        others = self.other_tracks()
+        others = self.other_tracks() + self.other_captures()
         if not others:
             return base
         playhead = self.doc.playhead
@@ -1622,8 +1702,8 @@ class MotionCanvas(QWidget):
         """The other tracks' rings, pictures and names at the playhead; ``avoid``: each name
         where it covers no sprite or other name (else, while the playhead moves, only inside
         the canvas: names that hopped from side to side as sprites passed, at a cost a frame)."""
-        others = self.other_tracks()
-        if not others:
+        others, captures = self.other_tracks(), self.other_captures()
+        if not (others or captures):
             return
         self.other_sprite_draws += 1
         font = self._name_font()
@@ -1631,6 +1711,8 @@ class MotionCanvas(QWidget):
         try:
             painter.setFont(font)
             self._draw_other_sprites_with(painter, others, font, avoid)
+            if captures:
+                self._draw_other_captures(painter, font)
         finally:
             painter.restore()
 
