@@ -15,7 +15,6 @@ import numpy as np
 
 from holdframe.io.formats import NOTCH_HALF_WIDTH, NOTCH_X, SPRITE_SIZE
 
-RADIUS = SPRITE_SIZE / 2
 #: The notch's area, px².
 NOTCH_AREA = (NOTCH_X[1] - NOTCH_X[0]) * 2 * NOTCH_HALF_WIDTH
 
@@ -33,11 +32,16 @@ class Sprite:
     hole: float
 
 
-def sprite(alpha: np.ndarray, origin: tuple[float, float] = (0, 0), scale: float = 1.0) -> Sprite:
-    """Measure the sprite in an H × W coverage image (0–1 or 0–255) whose top-left pixel is at
-    ``origin`` (a crop of a larger image), drawn ``scale`` image px per animation px (the
-    result is in animation px)."""
-    radius = RADIUS * scale
+def sprite(
+    alpha: np.ndarray,
+    origin: tuple[float, float] = (0, 0),
+    scale: float = 1.0,
+    size: float = SPRITE_SIZE,
+) -> Sprite:
+    """Measure the sprite, a disc ``size`` px across, in an H × W coverage image (0–1 or 0–255)
+    whose top-left pixel is at ``origin`` (a crop of a larger image), drawn ``scale`` image px
+    per animation px (the result is in animation px)."""
+    radius = size / 2 * scale
     a = np.asarray(alpha, dtype=np.float64)
     a = a / 255.0 if a.max() > 1.0 else a
     ys, xs = np.nonzero(a > 0.02)
@@ -93,16 +97,31 @@ CROP_JS = """(canvas) => {
 }"""
 
 
-def sprite_of_crop(values, scale: float = 1.0) -> Sprite:
+def sprite_of_crop(values, scale: float = 1.0, size: float = SPRITE_SIZE) -> Sprite:
     """`sprite` of one `CROP_JS` result, drawn at ``scale``."""
     x0, y0, w, h = (int(v) for v in values[:4])
     assert w * h > 0, "nothing drawn"
     alpha = np.asarray(values[4:], dtype=np.float64).reshape(h, w) / 255.0
-    return sprite(alpha, (x0, y0), scale)
+    return sprite(alpha, (x0, y0), scale, size)
+
+
+def disc_size(data: dict) -> float:
+    """The diameter (px) of the disc of a one-track Lottie animation's sprite."""
+    for layer in data["layers"]:
+        for group in layer.get("shapes", ()):
+            for item in group.get("it", ()):
+                if item["ty"] == "el":
+                    return float(item["s"]["k"][0])
+    raise AssertionError("no disc in the animation")
 
 
 def assert_draws_sprites(
-    case, drawn: list[Sprite], offset, within: float = 0.1, turned_within: float = 0.5
+    case,
+    drawn: list[Sprite],
+    offset,
+    within: float = 0.1,
+    turned_within: float = 0.5,
+    size: float = SPRITE_SIZE,
 ) -> None:
     """Every frame's sprite (``drawn[k]``, image px; the sheet's point p is at image p +
     ``offset``) where the retimed motion puts it (``within`` px), a disc of the right size with
@@ -117,8 +136,10 @@ def assert_draws_sprites(
     assert err.max() <= within, f"{case.name}: frame {err.argmax()} is drawn {err.max():.3f} px off"
     areas = np.asarray([s.area for s in drawn])
     holes = np.asarray([s.hole for s in drawn])
-    np.testing.assert_allclose(areas, np.pi * RADIUS**2, rtol=0.02, err_msg="disc size")
-    np.testing.assert_allclose(holes, NOTCH_AREA, atol=0.1 * NOTCH_AREA, err_msg="notch filled")
+    scale = size / SPRITE_SIZE  # (the notch scales with the disc)
+    np.testing.assert_allclose(areas, np.pi * (size / 2) ** 2, rtol=0.02, err_msg="disc size")
+    notch = NOTCH_AREA * scale**2
+    np.testing.assert_allclose(holes, notch, atol=0.1 * notch, err_msg="notch filled")
     angles = np.asarray([s.angle for s in drawn])
     expected = np.zeros(len(drawn)) if case.angle is None else np.degrees(case.angle)
     diff = (angles - expected + 180) % 360 - 180

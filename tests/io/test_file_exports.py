@@ -178,3 +178,25 @@ def test_json_fps_frames_are_exactly_uniform(cases, tmp_path):
     assert t[-2] < end <= t[-1]
     # the last frame shows the end pose
     np.testing.assert_allclose(data["retimed"]["points"][-1], data["original"]["points"][-1])
+
+
+def test_the_exports_draw_the_disc_at_the_look_s_size(tmp_path):
+    """The editor draws the built-in disc at the look's size (a simulated ball's 48 px); every
+    export drew it 24 px across whatever the size."""
+    data = json.loads(asset("examples/stroke.json").read_text())
+    data["look"] = {"size": 60}
+    src = tmp_path / "big.json"
+    src.write_text(json.dumps(data))
+    svg, lottie, gif = (tmp_path / f"big{s}" for s in (".svg", ".lottie.json", ".gif"))
+    for out in (svg, lottie, gif):
+        assert main(["retime", str(src), "-o", str(out)]) == 0
+    assert '<circle r="30"' in svg.read_text()
+    (layer,) = [x for x in json.loads(lottie.read_text())["layers"] if x["ty"] == 4]
+    body = layer["shapes"][0]["it"][0]
+    assert body["ty"] == "el" and body["s"]["k"] == [60.0, 60.0]
+    with Image.open(gif) as image:
+        frame = np.asarray(image.convert("RGB"))
+    r, g, b = (frame[..., i].astype(np.int16) for i in range(3))
+    coloured = (np.maximum(np.maximum(r, g), b) - np.minimum(np.minimum(r, g), b)) > 80
+    right = coloured[:, frame.shape[1] // 2 :]  # the result's disc (the notch-free preview)
+    assert right.sum() == pytest.approx(math.pi * 30**2, rel=0.1)

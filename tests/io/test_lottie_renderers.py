@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 from tests.io.conftest import CASES, PLAYERS, RATES, _absent
-from tests.io.pixels import CROP_JS, assert_draws_sprites, sprite, sprite_of_crop
+from tests.io.pixels import CROP_JS, assert_draws_sprites, disc_size, sprite, sprite_of_crop
 from tests.same_bytes import assert_same_bytes
 
 LOTTIE_CANVAS_JS = PLAYERS / "node_modules" / "lottie-web" / "build" / "player"
@@ -118,8 +118,8 @@ def test_lottie_draws_alike_in_rlottie(rlottie, motion, exported, param):
     drawn = []
     for k in range(len(case.xy)):
         rgba = np.asarray(anim.render_pillow_frame(frame_num=k))
-        drawn.append(sprite(rgba[..., 3]))
-    assert_draws_sprites(case, drawn, _sheet_offset(data))
+        drawn.append(sprite(rgba[..., 3], size=disc_size(data)))
+    assert_draws_sprites(case, drawn, _sheet_offset(data), size=disc_size(data))
 
 
 @pytest.fixture(scope="module")
@@ -149,9 +149,9 @@ def test_lottie_draws_alike_in_thorvg(thorvg, motion, exported, param):
         canvas.update()
         canvas.draw(True)
         canvas.sync()
-        drawn.append(sprite(np.asarray(canvas.get_pillow())[..., 3]))
+        drawn.append(sprite(np.asarray(canvas.get_pillow())[..., 3], size=disc_size(data)))
     canvas.destroy()
-    assert_draws_sprites(case, drawn, _sheet_offset(data))
+    assert_draws_sprites(case, drawn, _sheet_offset(data), size=disc_size(data))
 
 
 def _need(path):
@@ -234,8 +234,11 @@ def test_lottie_draws_alike_in_lottie_web_canvas(players_page, motion, exported,
           return out; }}""",
         data,
     )
-    drawn = [sprite_of_crop(c) for c in crops]
-    assert_draws_sprites(case, drawn, _sheet_offset(data), SKIA_WITHIN, SKIA_TURNED_WITHIN)
+    size = disc_size(data)
+    drawn = [sprite_of_crop(c, size=size) for c in crops]
+    assert_draws_sprites(
+        case, drawn, _sheet_offset(data), SKIA_WITHIN, SKIA_TURNED_WITHIN, size=size
+    )
 
 
 @pytest.mark.browser
@@ -283,5 +286,5 @@ def test_lottie_draws_alike_in_dotlottie_web(players_page, motion, exported, par
     total, crops = crops[0], crops[1:]
     assert total != -1, "dotlottie-web did not load the file"
     assert total == len(case.xy)
-    drawn = [sprite_of_crop(c) for c in crops]
-    assert_draws_sprites(case, drawn, _sheet_offset(data))
+    drawn = [sprite_of_crop(c, size=disc_size(data)) for c in crops]
+    assert_draws_sprites(case, drawn, _sheet_offset(data), size=disc_size(data))

@@ -32,7 +32,7 @@ from holdframe.io import (
     register,
     write_bytes_atomic,
 )
-from holdframe.io.look import draws_look
+from holdframe.io.look import disc_size, draws_look
 
 #: Margin (px) around the motion's bounding box in the web exports and previews.
 MARGIN = 40.0
@@ -218,13 +218,15 @@ def _write_bvh(export: Export | SceneExport, path: str) -> None:
 
 
 def _bounds(export: Export | SceneExport) -> tuple[float, float, float, float]:
-    """x0, y0, width, height (px) of a box holding every track's motions with `MARGIN` around."""
+    """x0, y0, width, height (px) of a box holding every track's motions with `MARGIN` around
+    (more for a disc larger than that: it is never cut at the edge)."""
     scene = as_scene(export)
     pts = np.vstack(
         [e.original.points[:, :2] for e in scene.tracks] + [layer.xy for layer in layers(scene)]
     )
-    lo = np.floor(pts.min(axis=0) - MARGIN)
-    hi = np.ceil(pts.max(axis=0) + MARGIN)
+    margin = max(MARGIN, *(disc_size(e) / 2 + 8.0 for e in scene.tracks))
+    lo = np.floor(pts.min(axis=0) - margin)
+    hi = np.ceil(pts.max(axis=0) + margin)
     return float(lo[0]), float(lo[1]), float(hi[0] - lo[0]), float(hi[1] - lo[1])
 
 
@@ -233,17 +235,18 @@ def _bounds(export: Export | SceneExport) -> tuple[float, float, float, float]:
 #: The notch of the Lottie sprite (px, in the sprite's frame: x along its angle): a slot from
 #: the centre towards the rim, wholly inside the disc so that the hole is the same under any
 #: fill rule and path direction a renderer applies.
+#: (For a disc of `SPRITE_SIZE` px; a disc of another size scales them.)
 NOTCH_X = (SPRITE_SIZE / 24, SPRITE_SIZE * 9 / 24)
 NOTCH_HALF_WIDTH = SPRITE_SIZE / 12
 
 
-def lottie_sprite_paths() -> list[dict[str, Any]]:
-    """The sprite's two paths: a disc of `SPRITE_SIZE` px drawn clockwise (``"d": 1``) and the
+def lottie_sprite_paths(size: float = SPRITE_SIZE) -> list[dict[str, Any]]:
+    """The sprite's two paths: a disc of ``size`` px drawn clockwise (``"d": 1``) and the
     notch drawn the other way (``"d": 3``), so the fill (non-zero or even-odd) leaves the notch
     empty in lottie-web, rlottie and ThorVG alike (rlottie filled it when the rectangle's
     direction was left to the renderer)."""
-    d = SPRITE_SIZE
-    (a, b), half = NOTCH_X, NOTCH_HALF_WIDTH
+    d, k = size, size / SPRITE_SIZE
+    (a, b), half = (NOTCH_X[0] * k, NOTCH_X[1] * k), NOTCH_HALF_WIDTH * k
     return [
         {"ty": "el", "nm": "body", "d": 1, "p": {"a": 0, "k": [0, 0]}, "s": {"a": 0, "k": [d, d]}},
         {
@@ -320,7 +323,7 @@ def _lottie_sprite_layer(
         {
             "ty": "gr",
             "nm": "sprite",
-            "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform(rgb)],
+            "it": [*lottie_sprite_paths(disc_size(layer.export)), *_lottie_fill_and_transform(rgb)],
         }
     ]
     return {
@@ -408,7 +411,7 @@ def _lottie_look_layers(
             {
                 "ty": "gr",
                 "nm": "sprite",
-                "it": [*lottie_sprite_paths(), *_lottie_fill_and_transform(rgb)],
+                "it": [*lottie_sprite_paths(spec.width), *_lottie_fill_and_transform(rgb)],
             }
         ]
     else:
@@ -564,11 +567,11 @@ def _svg(export: Export | SceneExport) -> str:
     dur, key_s, frame = smil_timing(times, scene.rate)
     places = 9 + max(0, math.ceil(math.log10(dur)))  # keys within 1 ns of their times
     key_times = ";".join(_num(t, places) for t in np.minimum(key_s / dur, 1.0))
-    r = SPRITE_SIZE / 2
     taken: set[str] = set()
     groups = []
     for index, layer in enumerate(tracks):
         xy, angle = layer.xy, layer.angle
+        r = disc_size(layer.export) / 2
         values = ";".join(f"{_num(xy[k, 0])},{_num(xy[k, 1])}" for k in frame)
         fill = "#" + "".join(f"{round(c * 255):02x}" for c in layer_rgb(tracks, index))
         rotate = ""
@@ -924,7 +927,7 @@ def preview_frames(export: Export | SceneExport):
     pose to a fraction of a pixel), a rigid body's with a white stripe along its angle."""
     scene = as_scene(export)
     layout = preview_layout(scene)
-    w, h, r = layout["width"], layout["height"], layout["radius"]
+    w, h = layout["width"], layout["height"]
     sprites = []  # (panel, layer, colour): originals first, so results are drawn over them
     original = np.asarray([round(c * 255) for c in ORIGINAL_RGB], float)
     for layer in layers(scene, "original"):
@@ -937,7 +940,6 @@ def preview_frames(export: Export | SceneExport):
     background[:, w - 1 : w + 1] = 200
     count = len(sprites[0][1].xy)
     bits = max(count - 1, 1).bit_length()
-    size = math.ceil(r) + 2
     for k in range(count):
         img = background.copy()
         # the frame number in grey bits at the bottom left: every frame differs from the last,
@@ -949,6 +951,8 @@ def preview_frames(export: Export | SceneExport):
             poses, angles = layer.xy, layer.angle
             cx = poses[k, 0] - layout["x0"] + panel * w
             cy = poses[k, 1] - layout["y0"]
+            r = disc_size(layer.export) / 2
+            size = math.ceil(r) + 2
             if draws_look(layer):  # turned and squashed by its pose, or a picture
                 _draw_look(img, layer, k, cx, cy, colour, r)
                 continue

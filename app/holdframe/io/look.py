@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-#: The built-in disc's diameter (px) in the exports (`formats.SPRITE_SIZE`).
+#: The built-in disc's diameter (px) in the exports of a track without a look (`disc_size`).
 DISC_SIZE = 24.0
 #: Pixels of an embedded PNG per px of the sprite on the sheet (sharp when zoomed twice).
 EMBED_SCALE = 2.0
@@ -73,13 +73,20 @@ class SpriteSpec:
         return max(1, round(self.width * EMBED_SCALE)), max(1, round(self.height * EMBED_SCALE))
 
 
+def disc_size(export: Any) -> float:
+    """The built-in disc's diameter for a track (px): its look's size, as the editor draws it,
+    else `DISC_SIZE`."""
+    look = getattr(export, "look", None)
+    return float(look.size) if look is not None else DISC_SIZE
+
+
 def sprite_spec(layer: Any) -> SpriteSpec:
     """The picture a layer's track is drawn with (its look's sprite at its size; a picture that
     cannot be read is a one-line `HoldframeError` naming it)."""
     look = getattr(layer.export, "look", None)
     if look is None or look.sprite is None:
-        anchor = (0.5, 0.5)
-        return SpriteSpec(None, DISC_SIZE, DISC_SIZE, anchor)
+        size = disc_size(layer.export)
+        return SpriteSpec(None, size, size, (0.5, 0.5))
     from holdframe.io.picture import read_picture
 
     picture = read_picture(look.sprite)
