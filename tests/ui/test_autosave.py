@@ -46,6 +46,17 @@ def test_only_the_autosave_of_a_crashed_window_is_offered(window, second, monkey
     assert orphaned_autosaves(window.data_dir, own=second.autosaver) == [window.autosave_path]
 
 
+def test_a_lock_left_without_an_autosave_is_swept(window):
+    """A window killed after taking its lock but before its first autosave left the lock file
+    in the data folder for ever."""
+    stale = window.data_dir / "autosave-99999-deadbeef.lock"
+    stale.parent.mkdir(parents=True, exist_ok=True)
+    stale.write_text("")
+    edit(window)  # (the live window's own lock stays)
+    assert orphaned_autosaves(window.data_dir, own=window.autosaver) == []
+    assert not stale.exists() and window.autosaver.lock_path.exists()
+
+
 def encode_with_pid(item):
     """The autosave object and the id of the process that encoded it (picklable: module-level)."""
     import os

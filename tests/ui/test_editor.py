@@ -307,12 +307,18 @@ def test_autosave_and_recovery_after_a_crash(window, qtbot, tmp_path, monkeypatc
     # the "crashed" window is gone without closing (the OS drops its lock); a new one starts
     window.autosaver.release_lock()
     monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Yes)
+    crashed = window.autosave_path
     fresh = MainWindow(data_dir=window.data_dir)
     try:
         assert fresh.offer_recovery()
         np.testing.assert_array_equal(fresh.doc.original.points, recorded.points)
         assert fresh.doc.params.passes == 2
         assert fresh.doc.is_modified
+        # the restored work is on disk under the new window's name before the old autosave
+        # goes: a second crash straight after the restore loses nothing (it lost it all)
+        assert fresh.autosave_path.is_file() and not crashed.exists()
+        again = load_timed_path(fresh.autosave_path)
+        np.testing.assert_array_equal(again.original.points, recorded.points)
     finally:
         fresh.doc.undo_stack.setClean()
         fresh.close()

@@ -175,9 +175,22 @@ def encode_and_write(path: Path, encode: Callable[[Any], dict[str, Any]], snapsh
 
 
 def orphaned_autosaves(folder: Path, own: Autosaver | None = None) -> list[Path]:
-    """Autosaves in ``folder`` whose window is gone (their lock is free), newest first."""
+    """Autosaves in ``folder`` whose window is gone (their lock is free), newest first.
+
+    Lock files left by windows that are gone without an autosave (one killed before its
+    first write) are removed on the way."""
     found = []
     with contextlib.suppress(OSError):
+        for lock in Path(folder).glob(f"{PREFIX}*.lock"):
+            if (own is not None and lock == own.lock_path) or lock.with_suffix(".json").exists():
+                continue
+            fd = None
+            with contextlib.suppress(OSError):
+                fd = _try_lock(lock)
+            if fd is not None:  # no window holds it
+                os.close(fd)
+                with contextlib.suppress(OSError):
+                    lock.unlink()
         for path in Path(folder).glob(f"{PREFIX}*.json"):
             if own is not None and path == own.path:
                 continue

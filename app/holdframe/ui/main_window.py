@@ -1018,11 +1018,16 @@ class MainWindow(QMainWindow):
         except HoldframeError as exc:
             self.show_error("Cannot restore", str(exc))
             return False
-        remove_orphan(newest)  # this window autosaves the restored work under its own name
-        self._autosave_pending = True
         self._set_example(None)
         self.restored = True
         self._update_title()
+        # this window autosaves the restored work under its own name; the old autosave goes
+        # only once that is on disk (a crash in between would otherwise lose the work)
+        self.autosaver.submit((self.doc.snapshot(), str(self.doc.path) if self.doc.path else None))
+        if self.autosaver.wait() and self.autosave_path.is_file():
+            remove_orphan(newest)
+        else:  # (kept, and offered again after a crash; a later autosave retries)
+            self._autosave_pending = True
         return True
 
     # -- window events -------------------------------------------------------------------------
