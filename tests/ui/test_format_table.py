@@ -381,3 +381,31 @@ def test_a_key_placed_goes_with_the_document_it_was_placed_in(window, qtbot, mon
     window.open_example("wave")
     assert not window.canvas.pending_keys and not window.isWindowModified()
     assert len(window.canvas.keys()) == 0
+
+
+def test_an_export_never_replaces_the_files_the_document_was_read_from(window, tmp_path):
+    """Export onto the open scene's own file wrote only its shown tracks over it, and a BVH
+    export onto the capture it was opened from replaced the capture: both are refused, and
+    the files are left as they were."""
+    import shutil
+
+    from holdframe.resources import asset
+
+    scene = tmp_path / "scene.json"
+    window.open_example("stroke")
+    assert window.save_to(scene)
+    before = scene.read_bytes()
+    shown = []
+    window.show_error = lambda *message: shown.append(message)
+    assert not window.export_to(str(scene), None, "json")
+    assert scene.read_bytes() == before
+    assert "scene.json is this scene's own file" in shown[-1][1]
+    capture = tmp_path / "walk.bvh"
+    shutil.copy(asset("examples/mocap/cmu_131_01_start_walk_stop.bvh"), capture)
+    raw = capture.read_bytes()
+    assert window.open_file(capture, ask=False)
+    assert not window.export_to(str(capture), None, "bvh")
+    assert capture.read_bytes() == raw
+    assert "the capture this motion was opened from" in shown[-1][1]
+    other = tmp_path / "walk-retimed.bvh"
+    assert window.export_to(str(other), None, "bvh") and other.is_file()

@@ -16,6 +16,7 @@ from __future__ import annotations
 import contextlib
 import itertools
 import math
+import os
 from collections.abc import Iterator
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -1383,7 +1384,39 @@ class Document(QObject):
         element or animation per track, each at its offset."""
         from holdframe import io
 
+        self.check_export_target(path)
         io.write(self.export_data(fps), path, format)
+
+    def files_read(self) -> list[tuple[Path, str]]:
+        """The files the document was read from or draws, each with what it is: its own file,
+        the capture it was opened from, the background picture and the tracks' sprites (each
+        as written, and beside the document's file, where the editor also looks for it)."""
+        out: list[tuple[Path, str]] = []
+        if self.path is not None:
+            out.append((self.path, "this scene's own file"))
+        if self.source_path is not None:
+            out.append((self.source_path, "the capture this motion was opened from"))
+        pictures = [(t.look.sprite, f"the sprite of {t.name!r}") for t in self.scene.tracks]
+        if self.scene.background is not None:
+            pictures.append((self.scene.background["path"], "the background picture"))
+        for name, what in pictures:
+            if name:
+                out.append((Path(name), what))
+                if self.path is not None:
+                    out.append((self.path.parent / Path(name).name, what))
+        return out
+
+    def check_export_target(self, path: str | Path) -> None:
+        """Refuse (`HoldframeError`) an export over a file the document was read from or draws
+        (`files_read`): it would be replaced by the export (a scene by its shown tracks only,
+        a capture by its retimed copy), as no command of the CLI writes over its input."""
+        for known, what in self.files_read():
+            with contextlib.suppress(OSError):
+                if os.path.samefile(path, known):
+                    raise HoldframeError(
+                        f"{Path(path).name} is {what}; an export there would replace it "
+                        "(export to another file)"
+                    )
 
     def export_data(self, fps: float | None = None) -> Any:
         """The shown tracks' results as a `holdframe.io.SceneExport` (of the settings shown: a

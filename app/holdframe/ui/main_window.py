@@ -858,6 +858,7 @@ class MainWindow(QMainWindow):
         """Export the shown tracks to ``path``; the file is written off the GUI thread (a
         GIF or MP4 of a long scene takes seconds), the window painting meanwhile."""
         try:
+            self.doc.check_export_target(path)
             data = self.doc.export_data(fps)
             wait_for(self, f"Exporting {Path(path).name}…", lambda: io.write(data, path, format))
         except (HoldframeError, ValueError) as exc:
