@@ -409,3 +409,32 @@ def test_an_export_never_replaces_the_files_the_document_was_read_from(window, t
     assert "the capture this motion was opened from" in shown[-1][1]
     other = tmp_path / "walk-retimed.bvh"
     assert window.export_to(str(other), None, "bvh") and other.is_file()
+
+
+def test_saving_over_a_file_changed_since_it_was_opened_asks(window, tmp_path, monkeypatch):
+    """Another window's save of the same file was overwritten without a word."""
+    import os
+
+    from PySide6.QtWidgets import QMessageBox
+
+    path = tmp_path / "shared.json"
+    window.open_example("stroke")
+    assert window.save_to(path)
+    window.doc.set_track_flag(window.doc.current_id, "solo", True)
+    theirs = path.read_bytes() + b"\n"  # another program's save since
+    path.write_bytes(theirs)
+    os.utime(path, ns=(1, 1))
+    asked = []
+    monkeypatch.setattr(
+        QMessageBox,
+        "question",
+        lambda *a, **k: asked.append(a[1]) or QMessageBox.StandardButton.Cancel,
+    )
+    assert not window.save()
+    assert asked == ["File changed"] and path.read_bytes() == theirs
+    assert window.isWindowModified()
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Save)
+    assert window.save() and path.read_bytes() != theirs
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: pytest.fail("asked again"))
+    window.doc.set_track_flag(window.doc.current_id, "solo", False)
+    assert window.save()  # its own save since: not asked again

@@ -303,6 +303,7 @@ class Document(QObject):
         self.span_computations = 0
         self._reference: TimingReference | None = None
         self.path: Path | None = None
+        self._stamp: tuple[int, int] | None = None  # the file's as opened or saved here
         #: the capture a BVH document was opened from (saving never writes over it)
         self.source_path: Path | None = None
         #: the version of the file opened (1 or 2; 0 for a capture, None for a new document)
@@ -1328,6 +1329,7 @@ class Document(QObject):
         self.scheduler.stop_figures()
         self.undo_stack.clear()
         self.path = path
+        self._stamp = _disk_stamp(path)
         self.source_path = source_path
         self.opened_version = version
         self._results = dict(prepared.results)
@@ -1374,6 +1376,7 @@ class Document(QObject):
         """Write the document atomically to ``path`` (version 2) and mark it saved."""
         write_json_atomic(path, self.to_json())
         self.path = Path(path)
+        self._stamp = _disk_stamp(self.path)
         self.opened_version = 2
         self.undo_stack.setClean()
         self.fileChanged.emit()
@@ -1405,6 +1408,11 @@ class Document(QObject):
                 if self.path is not None:
                     out.append((self.path.parent / Path(name).name, what))
         return out
+
+    def changed_on_disk(self) -> bool:
+        """Whether the document's file was written by someone else (another window, another
+        program) since it was opened or saved here: its time or size is not what they were."""
+        return self.path is not None and _disk_stamp(self.path) != self._stamp
 
     def check_export_target(self, path: str | Path) -> None:
         """Refuse (`HoldframeError`) an export over a file the document was read from or draws
@@ -1662,3 +1670,12 @@ def pending_figures(original: Trajectory, reference: TimingReference) -> TimingF
         speed_spikes_before=reference.speed_spikes,
         speed_spikes_after=math.nan,
     )
+
+
+def _disk_stamp(path: Path | None) -> tuple[int, int] | None:
+    """A file's modification time (ns) and size, or None (no file, or none there)."""
+    try:
+        info = os.stat(path) if path is not None else None
+    except OSError:
+        return None
+    return (info.st_mtime_ns, info.st_size) if info is not None else None

@@ -796,6 +796,17 @@ class MainWindow(QMainWindow):
         return self.save_to(path) if path else False
 
     def save_to(self, path: str | Path) -> bool:
+        if self.doc.path is not None and Path(path) == self.doc.path and self.doc.changed_on_disk():
+            answer = QMessageBox.question(
+                self,
+                "File changed",
+                f"{self.doc.path.name} was changed by another window or program since it was "
+                "opened here. Save over it (its changes are lost)?",
+                QMessageBox.StandardButton.Save | QMessageBox.StandardButton.Cancel,
+                QMessageBox.StandardButton.Cancel,
+            )
+            if answer != QMessageBox.StandardButton.Save:
+                return False
         try:
             self.doc.save(path)
         except (HoldframeError, ValueError) as exc:
