@@ -57,6 +57,29 @@ def test_a_lock_left_without_an_autosave_is_swept(window):
     assert not stale.exists() and window.autosaver.lock_path.exists()
 
 
+def test_a_restored_keyframe_animation_is_in_keyframe_mode(window, qtbot, monkeypatch):
+    """Opening a keyframe file turns Keyframe mode on; restoring one left the canvas recording,
+    so a drag drew a stroke over the keys."""
+    from PySide6.QtCore import QPoint, Qt
+
+    from holdframe.ui.main_window import MainWindow
+
+    window.new_keyframes()
+    for x in (150, 300, 450):
+        qtbot.mouseClick(window.canvas, Qt.MouseButton.LeftButton, pos=QPoint(x, 250))
+    window.autosave_now()
+    assert window.autosaver.wait() and window.autosave_path.is_file()
+    window.autosaver.release_lock()
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Yes)
+    fresh = MainWindow(data_dir=window.data_dir)
+    try:
+        assert fresh.offer_recovery()
+        assert len(fresh.doc.motion.keys) == 3 and fresh.canvas.keyframe_mode
+    finally:
+        fresh.doc.undo_stack.setClean()
+        fresh.close()
+
+
 def encode_with_pid(item):
     """The autosave object and the id of the process that encoded it (picklable: module-level)."""
     import os

@@ -78,9 +78,13 @@ def test_smooth_path_button_keeps_timestamps_and_moves_no_point_past_the_radius(
     assert np.array_equal(out.t, traj.t)
     assert np.hypot(*(out.points - traj.points).T).max() <= 25 + 1e-9
     assert not np.array_equal(out.points, traj.points)
+    # the example edited is still the example (it became "Untitled"); a stroke over it is not
+    assert window.display_name() == "Example: stroke"
     assert doc.undo_stack.undoText() == "Smooth Path"
     doc.undo_stack.undo()
     assert doc.motion.trajectory is traj
+    draw_stroke(window.canvas, [(200 + 5 * i, 300.0) for i in range(40)], list(range(0, 400, 10)))
+    assert window.display_name() == "Untitled"
 
 
 def test_redraw_a_section_with_real_mouse_events(window, qtbot):

@@ -10,6 +10,7 @@ from collections.abc import Iterator
 from dataclasses import replace
 from pathlib import Path
 
+import numpy as np
 from PySide6.QtCore import QEvent, QObject, QSize, QStandardPaths, Qt, QTimer, Signal
 from PySide6.QtGui import (
     QAction,
@@ -597,11 +598,21 @@ class MainWindow(QMainWindow):
         doc = self.doc
         if doc.path is not None:
             return doc.title
-        if self.example_name and doc.motion is self._example_motion:
+        if self.example_name and self._shows_example(doc.motion):
             return self.example_name
         if doc.source_path is not None:
             return f"{doc.source_path.name} (capture)"
         return RESTORED_NAME if self.restored else doc.title
+
+    def _shows_example(self, motion) -> bool:
+        """Whether ``motion`` is the example's, or its path edited (a pull, a redraw or a
+        smoothing keeps every timestamp; a recording, a performance or a simulation does not)."""
+        example = self._example_motion
+        if motion is example:
+            return True
+        if motion is None or example is None or motion.kind != example.kind:
+            return False
+        return np.array_equal(motion.trajectory.t, example.trajectory.t)
 
     def _set_example(self, name: str | None) -> None:
         """Name the document after an example (None: it is no example's)."""
@@ -1012,8 +1023,9 @@ class MainWindow(QMainWindow):
         answer = QMessageBox.question(
             self,
             "Restore unsaved work?",
-            "Holdframe did not close normally last time. Restore the unsaved motion?",
-            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.No,
+            "Holdframe did not close normally last time. Restore the unsaved work?\n\n"
+            "Discard deletes it for good.",
+            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.Discard,
             QMessageBox.StandardButton.Yes,
         )
         if answer != QMessageBox.StandardButton.Yes:
@@ -1030,6 +1042,7 @@ class MainWindow(QMainWindow):
         except HoldframeError as exc:
             self.show_error("Cannot restore", str(exc))
             return False
+        self.canvas.set_keyframe_mode(self.doc.spec.keyed)  # (as opening the file would)
         self._set_example(None)
         self.restored = True
         self._update_title()
