@@ -169,6 +169,24 @@ def test_track_renamed_to_a_name_another_has_gets_a_number(window, qtbot):
     assert doc.tracks[1].name == "stroke 2"
 
 
+def test_track_empty_name_is_refused_in_one_plain_line(window, qtbot, monkeypatch):
+    from PySide6.QtWidgets import QMessageBox
+
+    doc = three_tracks(window, qtbot)
+    shown = []
+    monkeypatch.setattr(QMessageBox, "warning", lambda *a: shown.append(a[2]))
+    table = window.tracks_panel.table
+    click_cell(qtbot, table, 0, NAME)
+    qtbot.keyClick(table, Qt.Key.Key_F2)
+    editor = editor_of(table)
+    editor.selectAll()
+    qtbot.keyClicks(editor, "   ")
+    qtbot.keyClick(editor, Qt.Key.Key_Return)
+    QApplication.processEvents()
+    assert shown == ["name: must not be empty"]  # (it said "name: name: …")
+    assert doc.tracks[2].name == "stroke 3" and table.item(0, NAME).text() == "stroke 3"
+
+
 def test_track_offset_typed_and_dragged_on_the_timeline(window, qtbot):
     doc = three_tracks(window, qtbot)
     table = window.tracks_panel.table
@@ -334,6 +352,33 @@ def test_track_names_at_the_canvas_edge_go_left_of_their_sprite(window, qtbot):
             assert xs.max() < at.x() - ring and xs.min() > 0
         else:
             assert xs.min() > at.x() + ring
+
+
+def test_track_long_name_is_cut_beside_its_sprite(window, qtbot):
+    """A 116-character name ran across the whole canvas, over other tracks' drawings."""
+    from holdframe.ui.canvas import NAME_MAX_PX
+
+    doc = three_tracks(window, qtbot)
+    canvas = window.canvas
+    other_id = doc.tracks[0].id
+    doc.set_playhead(0.0)
+    pose, _angle = canvas.other_sprite(doc.scene.track(other_id))
+    at = canvas.to_widget(*pose)
+    canvas.pan_by(canvas.width() / 3 - at.x(), 0)
+    canvas.settle_view()
+    shots = []
+    for name in ("i", "W" * 116):
+        doc.rename_track(other_id, name)
+        QApplication.processEvents()
+        shots.append(canvas.grab().toImage())
+    ratio = shots[0].devicePixelRatio()
+    a, b = (
+        np.frombuffer(img.constBits(), np.uint8).reshape(img.height(), img.width(), 4)
+        for img in shots
+    )
+    _ys, xs = np.nonzero(np.any(a != b, axis=2))
+    assert len(xs) > 50
+    assert (xs.max() - xs.min()) / ratio <= NAME_MAX_PX + 12
 
 
 def test_track_hold_labels_at_the_canvas_edge_go_left_of_their_diamond():

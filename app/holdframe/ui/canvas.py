@@ -104,6 +104,8 @@ MIN_ZOOM, MAX_ZOOM = 0.1, 40.0
 LEGEND_ROOM = 48.0
 #: Room around a sprite's ring on its pixmap, px: the ring's half width is its radius and this.
 RING_MARGIN = 3.0
+#: Widest a track's name is drawn beside its sprite, px (`shown_name`).
+NAME_MAX_PX = 160.0
 #: Another capture track's inset (`MotionCanvas.capture_insets`): this share of the sheet's
 #: height, at most INSET_MAX_PX px, INSET_ASPECT times as wide, INSET_GAP px from the edges.
 INSET_HEIGHT = 0.3
@@ -254,6 +256,12 @@ def _same_objects(a: tuple, b: tuple) -> bool:
 #: Where another track's name goes beside its ring, in the order tried: right and above, left
 #: and above, right and below, left and below (x and y signs).
 NAME_CORNERS = ((1, -1), (-1, -1), (1, 1), (-1, 1))
+
+
+def shown_name(name: str, metrics: QFontMetricsF) -> str:
+    """A track's name as drawn beside its sprite: cut with "…" past `NAME_MAX_PX` (a long name
+    ran across the canvas; the tracks list shows it whole)."""
+    return metrics.elidedText(name, Qt.TextElideMode.ElideRight, NAME_MAX_PX)
 
 
 def name_box(
@@ -1498,7 +1506,7 @@ class MotionCanvas(QWidget):
             colour = self.track_colour(track.id)
             painter.setPen(QPen(colour, 1.0))
             paper = QColor(PAPER_COLOUR)
-            paper.setAlphaF(0.85)
+            paper.setAlphaF(0.6)  # (what it covers still shows through)
             painter.setBrush(paper)
             painter.drawRoundedRect(box, 4.0, 4.0)
             painter.setBrush(Qt.BrushStyle.NoBrush)
@@ -1761,7 +1769,7 @@ class MotionCanvas(QWidget):
         view = QRectF(self.rect())
         for track, centre, size, angle, matrix in sprites:
             half = size * 0.58 + RING_MARGIN  # (the ring's half width, as `_ring` draws it)
-            width = metrics.horizontalAdvance(track.name)
+            width = metrics.horizontalAdvance(shown_name(track.name, metrics))
             corner = place_name(centre, half, width, metrics, taken, view)
             if avoid:
                 taken.append(name_box(centre, half, width, metrics, corner))
@@ -1789,8 +1797,9 @@ class MotionCanvas(QWidget):
         self.sprite_of(track).draw(painter, centre, size, angle, matrix, track.look.anchor)
         painter.setPen(colour)
         metrics = QFontMetricsF(painter.font())
-        box = name_box(centre, half, metrics.horizontalAdvance(track.name), metrics, corner)
-        painter.drawText(QPointF(box.left(), box.top() + metrics.ascent()), track.name)
+        name = shown_name(track.name, metrics)
+        box = name_box(centre, half, metrics.horizontalAdvance(name), metrics, corner)
+        painter.drawText(QPointF(box.left(), box.top() + metrics.ascent()), name)
 
     def _other_stamp(self, track, size: float, font: QFont, look_of: tuple, corner: int = 0):
         """Another track's ring, picture and name drawn once on a pixmap (while it neither
@@ -1805,7 +1814,7 @@ class MotionCanvas(QWidget):
         ratio = look_of[1]
         half = self._ring(colour, size * 0.58).width() / ratio / 2
         metrics = QFontMetricsF(font)
-        width = metrics.horizontalAdvance(track.name)
+        width = metrics.horizontalAdvance(shown_name(track.name, metrics))
         text = name_box(QPointF(0, 0), half, width, metrics, corner)
         bounds = QRectF(-half - 2, -half - 2, 2 * half + 4, 2 * half + 4)
         bounds = bounds.united(QRectF(-size, -size, 2 * size, 2 * size))  # any anchor

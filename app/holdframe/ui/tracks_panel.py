@@ -259,6 +259,8 @@ class TracksPanel(QWidget):
                 self.doc.set_track_offset(track.id, float(item.text()))
         except (HoldframeError, ValueError) as exc:
             message = str(exc) if isinstance(exc, HoldframeError) else "must be a number"
+            # (named by the column, not by the validator's own word: "name: name: …")
+            message = message.split(": ", 1)[1] if ": " in message[:20] else message
             what = HEADERS[column].lower()
             QMessageBox.warning(self, "Cannot change the track", f"{what}: {message}")
         self.refresh()
