@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 from hypothesis import given
 from hypothesis import strategies as st
@@ -72,6 +74,14 @@ def test_ruler_labels_never_touch(window):
         step = timeline.label_step()
         start, _end = timeline.axis()
         assert timeline.x_of(start + step) - timeline.x_of(start) >= LABEL_PX
+    # a track started 100,000 s late: labels past the hour steps, each clear of the next (at
+    # 3,600 s steps they ran into one smear)
+    window.doc.set_track_offset(window.doc.current_id, 100_000.0)
+    labels = timeline.ruler_labels()
+    metrics = timeline.fontMetrics()
+    assert len(labels) >= 2
+    for (x0, text), (x1, _) in itertools.pairwise(labels):
+        assert x0 + metrics.horizontalAdvance(text) < x1
 
 
 def test_a_change_past_the_live_samples_runs_off_the_gui_thread(window, qtbot):

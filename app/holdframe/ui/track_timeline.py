@@ -8,6 +8,7 @@ axis stays put while a bar is dragged, so the bar follows the hand.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -92,7 +93,15 @@ class TrackTimeline(QWidget):
         (a label is given `LABEL_PX`)."""
         start, end = self.axis()
         px_per_second = max(self.width() - 2 * MARGIN, 1) / (end - start)
-        return next((s for s in LABEL_STEPS if s * px_per_second >= LABEL_PX), LABEL_STEPS[-1])
+        # (room for the longest label: "1000000 s" is wider than LABEL_PX)
+        longest = f"{math.ceil(max(abs(start), abs(end)))} s"
+        room = max(LABEL_PX, self.fontMetrics().horizontalAdvance(longest) + 8)
+        # past an hour, hours at 1, 2, 5 × a power of ten
+        steps = itertools.chain(
+            LABEL_STEPS,
+            (LABEL_STEPS[-1] * m * 10**e for e in itertools.count() for m in (2, 5, 10)),
+        )
+        return next(s for s in steps if s * px_per_second >= room)
 
     def ruler_labels(self) -> list[tuple[float, str]]:
         """The ruler's second labels and where each starts (widget px): beside its tick, or
