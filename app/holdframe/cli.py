@@ -277,7 +277,10 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument("input", metavar="IN", help="timed-path JSON or BVH, or - for stdin")
     compare.add_argument("-o", "--output", metavar="OUT", required=True, help="report JSON")
     compare.add_argument(
-        "--track", metavar="NAME", help="the track to compare (default: the first)"
+        "--track",
+        metavar="NAME",
+        help="the track to compare (default: the first in the file: the bottom row of the "
+        "editor's Tracks list)",
     )
     compare.add_argument(
         "--set",
@@ -447,7 +450,12 @@ def add_perform_parser(sub) -> None:
     )
     perform.add_argument("-o", "--output", metavar="OUT", required=True, help="output file or -")
     perform.add_argument("--format", metavar="NAME", help="write in this format (see retime)")
-    perform.add_argument("--track", metavar="NAME", help="the track to perform (default: first)")
+    perform.add_argument(
+        "--track",
+        metavar="NAME",
+        help="the track to perform (default: the first in the file: the bottom row of the "
+        "editor's Tracks list)",
+    )
     perform.add_argument(
         "--fps", type=_fps, metavar="F", help="sample the result at exactly F frames per second"
     )
@@ -474,6 +482,18 @@ def io_format_names() -> list[str]:
     from holdframe import io
 
     return list(io.FORMATS)
+
+
+def _read_scene(path: str, explicit: str | None = None) -> Any:
+    """`scene.file.read_scene`, with a note on stderr where tracks were read under another
+    name (two of one name: the second numbered)."""
+    from holdframe.scene.file import read_scene
+
+    read = read_scene(path, explicit)
+    note = read.renamed_note()
+    if note:
+        _stderr_line(f"{PROG}: note: {os.path.basename(path) if path != '-' else 'stdin'}: {note}")
+    return read
 
 
 def refuse_overwriting_inputs(inputs: Sequence[str], output: str, what: str = "IN") -> None:
@@ -526,11 +546,11 @@ def _apply_options(track, args: argparse.Namespace):
 def cmd_retime(args: argparse.Namespace) -> int:
     """Retime every track of IN and write OUT in the format the table (holdframe.io) picks."""
     from holdframe import io
-    from holdframe.scene.file import read_scene, scene_json
+    from holdframe.scene.file import scene_json
     from holdframe.scene.pipeline import edits_allowed, scene_export
 
     refuse_overwriting_inputs([args.input], args.output)
-    read = read_scene(args.input)
+    read = _read_scene(args.input)
     scene = read.scene
     fmt = io.writer_for(args.output, args.format, default="bvh" if read.capture else "json")
     tracks = [_apply_options(t, args) for t in scene.tracks]
@@ -666,7 +686,6 @@ def cmd_compare(args: argparse.Namespace) -> int:
 
     from holdframe.core.methods import compare, method
     from holdframe.core.timed_path import write_text_atomic
-    from holdframe.scene.file import read_scene
 
     settings: dict[str, dict[str, object]] = {}
     for item in args.set:
@@ -692,7 +711,7 @@ def cmd_compare(args: argparse.Namespace) -> int:
     if args.output != "-" and not args.output.lower().endswith(".json"):
         # (the report is JSON: a report.csv of JSON would mislead a pipeline)
         fail(f"{args.output}: the comparison is a JSON report; name it .json (or - for stdout)")
-    scene = read_scene(args.input).scene
+    scene = _read_scene(args.input).scene
     track = scene.named(args.track) if args.track else scene.tracks[0]
     motion = track.motion.trajectory
     # each method with the file's settings for it (its filter block, the editor's), --set over
@@ -752,11 +771,10 @@ def cmd_holds(args: argparse.Namespace) -> int:
     import json
 
     from holdframe.core.timed_path import write_text_atomic
-    from holdframe.scene.file import read_scene
     from holdframe.scene.pipeline import edits_allowed, holds
 
     refuse_overwriting_inputs([args.input], args.output)
-    scene = read_scene(args.input).scene
+    scene = _read_scene(args.input).scene
     tracks = [scene.named(args.track)] if args.track else list(scene.tracks)
     lines = []
     for track in tracks:
@@ -789,16 +807,16 @@ def cmd_perform(args: argparse.Namespace) -> int:
     from holdframe import io
     from holdframe.core.perform import perform_track
     from holdframe.core.timed_path import write_json_atomic
-    from holdframe.scene.file import read_scene, scene_json
+    from holdframe.scene.file import scene_json
     from holdframe.scene.pipeline import evaluate, track_export
 
     if args.input == "-" and args.timing == "-":
         raise HoldframeError("PATH and --timing TAKE cannot both be standard input")
     refuse_overwriting_inputs([args.input, args.timing], args.output)
-    read = read_scene(args.input)
+    read = _read_scene(args.input)
     scene = read.scene
     fmt = io.writer_for(args.output, args.format, default="bvh" if read.capture else "json")
-    takes = read_scene(args.timing).scene
+    takes = _read_scene(args.timing).scene
     if read_scene_is_capture(takes):
         raise HoldframeError(f"{args.timing}: TAKE must be a timed path, not a capture")
     take = takes.tracks[0].motion

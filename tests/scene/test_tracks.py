@@ -154,15 +154,18 @@ def test_track_timing_edits_naming_nothing_are_refused_by_retime_and_holds(
 
 
 @pytest.mark.parametrize("command", ["retime", "holds", "compare"])
-def test_track_named_by_two_tracks_is_no_pick(tmp_path, command):
+def test_track_named_as_another_reads_numbered_and_picks_by_it(tmp_path, command):
     scene = three_track_scene()
     data = scene_json(scene)
     data["tracks"][2]["name"] = "ball"  # as the first
     path = tmp_path / "scene.json"
     path.write_text(json.dumps(data))
-    status, err = cli(command, path, "-o", tmp_path / "out.json", "--track", "ball")
-    assert_one_line_error(status, err, "2 tracks are named 'ball' (tracks[0], tracks[2])")
-    assert not (tmp_path / "out.json").exists()
+    # the second is read as "ball 2" (each name picks one track), and the command says so
+    status, err = cli(command, path, "-o", tmp_path / "out.json", "--track", "ball 2")
+    assert status == 0, err
+    note = "holdframe: note: scene.json: tracks share a name: tracks[2] 'ball' reads as 'ball 2'"
+    assert err == note + "\n"
+    assert "ball 2" in (tmp_path / "out.json").read_text()  # what it wrote names its pick
     # a name only one has still picks it
     assert cli(command, path, "-o", tmp_path / "out.json", "--track", "shadow")[0] == 0
 
@@ -328,3 +331,22 @@ def test_track_angle_scale_is_checked_alike_by_the_cli_and_the_editor(tmp_path, 
     except HoldframeError:
         opened = False
     assert (status == 0) == ok == opened, err
+
+
+def test_track_names_a_file_shares_are_numbered_when_read(tmp_path):
+    """A file whose tracks share a name (written by hand, or before renames were numbered)
+    gave a CSV whose track column could not tell them apart; they read as "ball", "ball 2"."""
+    import csv
+
+    scene = three_track_scene()
+    _ball, shadow, _walker = scene.tracks
+    data = scene_json(scene.with_track(replace(shadow, name="ball")))
+    path = tmp_path / "twins.json"
+    path.write_text(json.dumps(data))
+    read = read_scene(path).scene
+    assert [t.name for t in read.tracks] == ["ball", "ball 2", "walker"]
+    out = tmp_path / "twins.csv"
+    assert main(["retime", str(path), "-o", str(out)]) == 0
+    names = {row[0] for row in list(csv.reader(out.read_text().splitlines()))[1:]}
+    assert names == {"ball", "ball 2"}
+    assert main(["retime", str(path), "-o", str(tmp_path / "b2.csv"), "--track", "ball 2"]) == 0

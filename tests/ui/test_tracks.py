@@ -169,6 +169,20 @@ def test_track_renamed_to_a_name_another_has_gets_a_number(window, qtbot):
     assert doc.tracks[1].name == "stroke 2"
 
 
+def test_track_names_a_file_shares_are_numbered_on_open(window, tmp_path):
+    doc = window.doc
+    window.open_example("stroke")
+    doc.duplicate_track(doc.current_id)
+    path = tmp_path / "twins.json"
+    assert window.save_to(path)
+    data = json.loads(path.read_text())
+    data["tracks"][1]["name"] = data["tracks"][0]["name"]  # as a hand-edited file may have
+    path.write_text(json.dumps(data))
+    assert window.open_file(path, ask=False)
+    assert [t.name for t in doc.tracks] == ["stroke", "stroke 2"]
+    assert "tracks[1] 'stroke' reads as 'stroke 2'" in window.statusBar().currentMessage()
+
+
 def test_track_empty_name_is_refused_in_one_plain_line(window, qtbot, monkeypatch):
     from PySide6.QtWidgets import QMessageBox
 

@@ -22,7 +22,7 @@ file it reads.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -117,11 +117,21 @@ class SceneFile:
         scene: the scene.
         version: the file's version before any upgrade (1 or 2); 0 for a BVH capture.
         capture: the parsed BVH when the file was one.
+        renamed: the tracks read under another name than the file gives, as (index, the
+            file's name, the name read): a name an earlier track has gets a number.
     """
 
     scene: Scene
     version: int
     capture: BVH | None = None
+    renamed: tuple[tuple[int, str, str], ...] = ()
+
+    def renamed_note(self) -> str | None:
+        """What `renamed` says in one line, or None."""
+        if not self.renamed:
+            return None
+        said = "; ".join(f"tracks[{i}] {old!r} reads as {new!r}" for i, old, new in self.renamed)
+        return f"tracks share a name: {said}"
 
 
 def scene_from_json(data: Any, source: str = "") -> SceneFile:
@@ -150,10 +160,13 @@ def scene_from_json(data: Any, source: str = "") -> SceneFile:
         while version < SCENE_VERSION:
             data = UPGRADES[version](data, source)
             version += 1
-        return SceneFile(_scene_v2(data, upgraded=read_as < 2), read_as)
+        scene, renamed = _scene_v2(data, upgraded=read_as < 2)
+        return SceneFile(scene, read_as, renamed=renamed)
 
 
-def _scene_v2(data: dict[str, Any], upgraded: bool) -> Scene:
+def _scene_v2(
+    data: dict[str, Any], upgraded: bool
+) -> tuple[Scene, tuple[tuple[int, str, str], ...]]:
     where = "timing.chart_fps" if upgraded else "chart_fps"
     chart = check_chart_fps(data.get("chart_fps", CHART_FPS), where)
     tracks = data.get("tracks")
@@ -161,14 +174,22 @@ def _scene_v2(data: dict[str, Any], upgraded: bool) -> Scene:
         raise HoldframeError("tracks: must be a list of tracks")
     if not tracks:
         raise HoldframeError("tracks: a scene file holds at least one track")
-    out = []
+    out: list[Track] = []
+    renamed = []
     for i, obj in enumerate(tracks):
         where = "" if upgraded else f"tracks[{i}]."
-        out.append(track_from_json(obj, where))
+        track = track_from_json(obj, where)
+        # a name an earlier track has gets a number, as the editor gives it: each name picks
+        # one track (`--track`, a table's track column, a layer)
+        name = Scene(tuple(out)).unique_name(track.name)
+        if name != track.name:
+            renamed.append((i, track.name, name))
+            track = replace(track, name=name)
+        out.append(track)
     background = data.get("background")
     extra = {k: v for k, v in data.items() if k not in SCENE_KEYS and not k.startswith("_")}
     try:
-        return Scene(tuple(out), chart, background, extra)
+        return Scene(tuple(out), chart, background, extra), tuple(renamed)
     except HoldframeError as exc:
         raise HoldframeError(str(exc)) from None
 

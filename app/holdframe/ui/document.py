@@ -304,6 +304,8 @@ class Document(QObject):
         self._reference: TimingReference | None = None
         self.path: Path | None = None
         self._stamp: tuple[int, int] | None = None  # the file's as opened or saved here
+        #: what the last file opened was read as beyond what it says (`SceneFile.renamed`)
+        self.read_note: str | None = None
         #: the capture a BVH document was opened from (saving never writes over it)
         self.source_path: Path | None = None
         #: the version of the file opened (1 or 2; 0 for a capture, None for a new document)
@@ -1281,6 +1283,7 @@ class Document(QObject):
             self._commit(prepared, None, source_path=path, version=0)
         else:
             self._commit(prepared, path, version=read.version)
+        self.read_note = read.renamed_note()
 
     def replace_with(
         self, doc: TimedPath | Scene | dict, path: Path | None, modified: bool = False

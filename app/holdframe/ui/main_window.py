@@ -720,7 +720,8 @@ class MainWindow(QMainWindow):
         self._set_example(None)
         self.add_recent(Path(path))
         self.remove_autosave()
-        self.statusBar().showMessage(f"Opened {path}", 4000)
+        note = self.doc.read_note
+        self.statusBar().showMessage(f"Opened {path}" + (f" ({note})" if note else ""), 8000)
         return True
 
     def open_capture_example(self, which: str) -> None:
