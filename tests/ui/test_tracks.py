@@ -701,6 +701,21 @@ def test_track_names_leave_the_legend_its_font(window, qtbot):
         assert canvas.grab(strip).toImage() == alone
 
 
+def test_track_before_zero_the_clock_reads_scene_time_as_the_ruler(window, qtbot):
+    """With a track starting at −0.5 s the clock read 1.50 s where the ruler and the Start
+    column said 1 s: it counted from the scene's first frame."""
+    doc = three_tracks(window, qtbot)
+    doc.set_track_offset(doc.tracks[0].id, -0.5)
+    timeline = window.track_timeline
+    timeline.resize(600, 100)
+    x = round(float(timeline.x_of(1.0)))
+    qtbot.mouseClick(timeline, Qt.MouseButton.LeftButton, pos=QPoint(x, 6))  # on the ruler
+    assert doc.playhead == pytest.approx(1.0, abs=0.02)
+    text = window.transport.time_label.text()
+    assert text.lstrip().startswith(f"{doc.playhead:.2f} / ")
+    assert f"f{round((doc.playhead + 0.5) * doc.chart_fps)} /" in text  # frames from the first
+
+
 def test_track_soloed_plays_and_exports_the_same_range(window, qtbot, tmp_path):
     doc = three_tracks(window, qtbot)
     short = doc.scene.named("stroke 3")
@@ -710,8 +725,7 @@ def test_track_soloed_plays_and_exports_the_same_range(window, qtbot, tmp_path):
     assert [t.name for t in doc.shown_tracks()] == ["stroke 3"]
     span = doc.track_span(doc.scene.named("stroke 3"))
     assert doc.time_range() == pytest.approx(span) and span != pytest.approx(all_range)
-    seconds = span[1] - span[0]
-    assert f"/ {seconds:.2f} s" in window.transport.time_label.text()
+    assert f"/ {span[1]:.2f} s" in window.transport.time_label.text()  # (scene time)
     # what an export of the scene covers: the same range
     export = doc.export_data()
     assert (export.start, export.end) == pytest.approx(span, abs=1e-9)

@@ -89,7 +89,9 @@ class TransportBar(QWidget):
         frame = round((seconds - start) * fps)
         last = round((end - start) * fps)
         self.timeline.set_frames(last)
-        text = f"{seconds - start:5.2f} / {end - start:.2f} s  ·  f{frame} / {last}"
+        # scene time, as the ruler, the Start column and a CSV's t_s give it; frames from the
+        # scene's first, as the exports number them
+        text = f"{seconds:5.2f} / {end:.2f} s  ·  f{frame} / {last}"
         self.time_label.setText(text)
         # never narrower than its text (a row squeezed by a wider panel beside it clipped the
         # first digit); the timeline gives up the width
