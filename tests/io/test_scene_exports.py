@@ -305,3 +305,38 @@ def test_track_previews_draw_every_track_at_its_timing(scene_files, suffix):
         ref = np.asarray([xy[k] for k, _ in measured]) - xy[k0]
         err = np.linalg.norm(got - ref, axis=1)
         assert err.max() <= 0.5, f"{name}: frame {measured[err.argmax()][0]} {err.max():.3f} px"
+
+
+@pytest.mark.browser
+def test_track_names_of_any_script_keep_their_letters_in_ids_and_classes(page, tmp_path):
+    """ "猫" and "犬" became sprite-track and sprite-track-2, "Kätzchen" sprite-k-tzchen, and
+    the CSS comments wrote spaces as \\u0020; the ids and classes work in Chromium."""
+    stroke = load_timed_path(asset("examples/stroke.json")).original
+    names = ["猫", "Kätzchen ➜ é"]
+    scene = Scene(
+        tuple(Track(name=n, motion=Motion(stroke), offset=i * 0.2) for i, n in enumerate(names))
+    )
+    source = tmp_path / "cats.json"
+    source.write_text(json.dumps(scene_json(scene)))
+    svg, css = tmp_path / "cats.svg", tmp_path / "cats.css"
+    for out in (svg, css):
+        assert main(["retime", str(source), "-o", str(out)]) == 0
+    text = css.read_text()
+    assert "/* track: Kätzchen ➜ é */" in text
+    assert ".holdframe-sprite-猫 {" in text and ".holdframe-sprite-kätzchen-é {" in text
+    page.set_content(f"<html><body>{svg.read_text().split('?>', 1)[1]}</body></html>")
+    found = page.evaluate(
+        """() => [document.getElementById('sprite-猫') !== null,
+                  document.getElementById('sprite-kätzchen-é').dataset.track]"""
+    )
+    assert found == [True, "Kätzchen ➜ é"]
+    _elements_page(page, [], f"<style>{text}</style>")
+    page.evaluate(
+        """() => { for (const c of ['holdframe-sprite-猫', 'holdframe-sprite-kätzchen-é']) {
+                     const d = document.createElement('div'); d.className = c;
+                     document.body.appendChild(d); } }"""
+    )
+    playing = page.evaluate(
+        "() => [...document.querySelectorAll('div')].map((d) => d.getAnimations().length)"
+    )
+    assert playing == [1, 1]

@@ -70,7 +70,9 @@ def slug(name: str, taken: set[str]) -> str:
     ``taken``."""
     import re
 
-    base = re.sub(r"[^A-Za-z0-9_-]+", "-", name).strip("-").lower() or "track"
+    # letters of any script stay ("猫", "kätzchen"): an SVG id and a CSS class may hold them
+    kept = "".join(c if _id_char(c) else "-" for c in name)
+    base = re.sub(r"-+", "-", kept).strip("-").lower() or "track"
     if base[0].isdigit():
         base = "t-" + base
     out, n = base, 2
@@ -78,6 +80,19 @@ def slug(name: str, taken: set[str]) -> str:
         out, n = f"{base}-{n}", n + 1
     taken.add(out)
     return out
+
+
+def _id_char(c: str) -> bool:
+    """Whether ``c`` may stand in an id made from a name: ASCII letters, digits, "_" and "-",
+    and letters from U+00C0 on (XML's names and CSS's identifiers both take them)."""
+    return (c.isascii() and (c.isalnum() or c in "_-")) or (ord(c) >= 0xC0 and c.isalpha())
+
+
+def comment_text(name: str) -> str:
+    """A track's name as it may stand in a comment line of a CSS or frame-list file: as
+    typed, but a lone surrogate (not UTF-8) and a CSS comment's end written ``\\uXXXX``."""
+    out = "".join(f"\\u{ord(c):04x}" if 0xD800 <= ord(c) <= 0xDFFF else c for c in name)
+    return out.replace("*/", "*\\u002f")
 
 
 def _text_writer(fn):
@@ -708,7 +723,7 @@ def _css(export: Export | SceneExport) -> str:
     for layer, name in zip(tracks, _web_names(tracks), strict=True):
         rule = "sprite" + name.removeprefix("motion")
         if len(tracks) > 1:
-            lines.append(f"/* track: {unit_text(layer.name)} */")
+            lines.append(f"/* track: {comment_text(layer.name)} */")
         lines.append(f"@keyframes holdframe-{name} {{")
         lines += [
             f"  {_num(100 * u, 7)}% {{ transform: {tf}; }}"
@@ -886,7 +901,7 @@ def _frames(export: Export | SceneExport) -> str:
     lines: list[str] = []
     for name, table in tracks:
         if len(tracks) > 1:
-            lines.append(f"# track: {unit_text(name)}")
+            lines.append(f"# track: {comment_text(name)}")
         lines += [" ".join(repr(float(v)) for v in row[2 : 2 + len(names)]) for row in table]
     return "\n".join(head + lines) + "\n"
 
