@@ -211,7 +211,7 @@ def test_track_column_in_the_csv_of_a_scene_and_a_clear_error_for_mixed_layouts(
     out.unlink()
     status, err = cli("retime", path, "-o", out)
     # (the line named every one of the capture's 114 columns)
-    assert_one_line_error(status, err, "'walker' has 114 pose columns (p0_px … p113_px)")
+    assert_one_line_error(status, err, "'walker' has 114 pose columns (p0_bvh … p113_bvh)")
     assert "'ball' has x_px, y_px" in err and len(err) < 200, err
     assert not out.exists()
     # one track of it, by name

@@ -844,11 +844,11 @@ def _columns(export: Export | SceneExport) -> tuple[list[str], list[tuple[str, n
     scene = as_scene(export)
     single = scene.single
     grid = scene.frame_times() if single is None else single.frame_times() + single.offset
-    space = unit_text(scene.tracks[0].units.get("space", "px"))
     header: list[str] | None = None
     out = []
     turns = any(t.rigid for t in scene.tracks)
     for track in scene.tracks:
+        space = unit_text(track.units.get("space", "px"))  # (each its own: a header names it)
         cols, table = _track_table(track, grid, space, with_angle=turns)
         if header is None:
             header = cols
