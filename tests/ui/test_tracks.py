@@ -183,6 +183,20 @@ def test_track_names_a_file_shares_are_numbered_on_open(window, tmp_path):
     assert "tracks[1] 'stroke' reads as 'stroke 2'" in window.statusBar().currentMessage()
 
 
+def test_track_box_grows_to_show_every_track_whole(window, qtbot):
+    """At four tracks the list showed three rows and the timeline's bars were too thin for
+    their names; the box above the filter panel now grows for them (up to five)."""
+    from holdframe.ui.track_timeline import ROW
+
+    window.resize(1215, 745)
+    doc = three_tracks(window, qtbot)
+    doc.duplicate_track(doc.current_id)
+    qtbot.wait(50)  # (the box is fitted once the scene's change is through)
+    assert window.tracks_panel.table.verticalScrollBar().maximum() == 0  # every row shows
+    assert window.track_timeline.row_height() == ROW
+    assert window.right_splitter.sizes()[1] > 300  # the filter panel keeps most of the column
+
+
 def test_track_empty_name_is_refused_in_one_plain_line(window, qtbot, monkeypatch):
     from PySide6.QtWidgets import QMessageBox
 
@@ -273,10 +287,11 @@ def test_track_bars_too_thin_for_names_say_them_when_hovered(window, qtbot):
     doc = three_tracks(window, qtbot)
     for _ in range(3):  # six tracks in a short timeline: bars too thin for their names
         doc.duplicate_track(doc.tracks[0].id)
+    doc.set_track_offset(doc.tracks[1].id, 0.5)
+    qtbot.wait(50)  # (the tracks box has grown for them, as far as it grows)
     timeline = window.track_timeline
     timeline.resize(600, 60)
     assert timeline.row_height() < timeline.fontMetrics().height() - 4
-    doc.set_track_offset(doc.tracks[1].id, 0.5)
     row = [t.id for t in timeline.rows()].index(doc.tracks[1].id)
     qtbot.mouseMove(timeline, timeline.bar_rect(row).center().toPoint())
     track = doc.tracks[1]

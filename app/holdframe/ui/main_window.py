@@ -69,6 +69,8 @@ from holdframe.ui.sprite import Sprite, sprite_file_filter
 from holdframe.ui.takes_panel import TakesPanel
 from holdframe.ui.timing_chart import TimingChart
 from holdframe.ui.timing_panel import STEPPING, TimingPanel
+from holdframe.ui.track_timeline import ROW as TIMELINE_ROW
+from holdframe.ui.track_timeline import RULER as TIMELINE_RULER
 from holdframe.ui.track_timeline import TrackTimeline
 from holdframe.ui.tracks_panel import TracksPanel
 from holdframe.ui.transport import TransportBar
@@ -77,6 +79,10 @@ from holdframe.ui.waiting import wait_for
 JSON_FILTER = "Timed paths (*.json);;All files (*)"
 AUTOSAVE_SECONDS = 5
 MAX_RECENT = 8
+#: The tracks box grows to show this many tracks whole (list rows and timeline bars), taking
+#: at most this share of the right column from the filter panel (`MainWindow._fit_tracks_box`).
+TRACKS_BOX_ROWS = 5
+TRACKS_BOX_SHARE = 0.45
 
 
 @contextlib.contextmanager
@@ -284,6 +290,7 @@ class MainWindow(QMainWindow):
         right.setStretchFactor(1, 4)
         right.setSizes([230, 630])
         self.right_splitter = right
+        self.doc.sceneChanged.connect(lambda: QTimer.singleShot(0, self._fit_tracks_box))
         splitter.addWidget(right)
         splitter.setChildrenCollapsible(False)  # neither side is ever squeezed past its least
         splitter.setStretchFactor(0, 3)
@@ -589,6 +596,28 @@ class MainWindow(QMainWindow):
 
     def _count_takes(self) -> None:
         self._takes_seen = {t.id: len(t.takes) for t in self.doc.tracks}
+
+    def _fit_tracks_box(self) -> None:
+        """Grow the tracks box (above the filter panel, which scrolls) until the list shows
+        every track and the timeline a full row for each, up to `TRACKS_BOX_ROWS` tracks and
+        `TRACKS_BOX_SHARE` of the column: at four tracks the list showed three and the bars
+        were too thin for their names. It never shrinks what the user gave it."""
+        right = self.right_splitter
+        rows = min(len(self.doc.tracks), TRACKS_BOX_ROWS)
+        if not rows or not self.isVisible():
+            return
+        table = self.tracks_panel.table
+        row_px = table.verticalHeader().defaultSectionSize()
+        header = table.horizontalHeader().height()
+        for _ in range(4):  # (the box's layout shares what it gains between list and timeline)
+            need = max(header + rows * row_px + 2 * table.frameWidth() + 4 - table.height(), 0)
+            need += max(TIMELINE_RULER + TIMELINE_ROW * rows + 4 - self.track_timeline.height(), 0)
+            top, bottom = right.sizes()
+            grow = min(need, round(TRACKS_BOX_SHARE * (top + bottom)) - top)
+            if grow <= 0:
+                return
+            right.setSizes([top + grow, bottom - grow])
+            self.tracks_box.layout().activate()
 
     # -- title and state -----------------------------------------------------------------------
     def display_name(self) -> str:

@@ -283,9 +283,11 @@ class TrackTimeline(QWidget):
             if track.id not in shown:
                 fill = pale(fill)
             painter.fillRect(rect, fill)
-            if track.id == current:
+            if track.id == current:  # ink outside, white inside: seen on any colour
                 painter.setPen(QPen(qcolor(theme.INK), 1.5))
-                painter.drawRect(rect)
+                painter.drawRect(rect.adjusted(-1.0, -1.0, 1.0, 1.0))
+                painter.setPen(QPen(qcolor(theme.WHITE), 1.0))
+                painter.drawRect(rect.adjusted(0.5, 0.5, -0.5, -0.5))
             if rect.height() < painter.fontMetrics().height() - 4:
                 continue  # (too thin for its name: the tracks panel beside names it)
             painter.setPen(qcolor(bar_text_colour(fill, track.visible)))
