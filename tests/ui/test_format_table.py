@@ -438,3 +438,28 @@ def test_saving_over_a_file_changed_since_it_was_opened_asks(window, tmp_path, m
     monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: pytest.fail("asked again"))
     window.doc.set_track_flag(window.doc.current_id, "solo", False)
     assert window.save()  # its own save since: not asked again
+
+
+def test_export_offers_what_every_shown_track_can_be_written_in(window, tmp_path):
+    """A scene of a capture and 2-D tracks was offered CSV, the frame list and the 2-D formats
+    (by its current track's kind), and each then failed."""
+    import json
+    from dataclasses import replace
+
+    from holdframe.scene.file import scene_json
+    from tests.scene.test_tracks import three_track_scene
+
+    scene = three_track_scene()
+    walker = replace(scene.tracks[2], visible=True)
+    path = tmp_path / "mixed.json"
+    path.write_text(json.dumps(scene_json(scene.with_track(walker))))
+    assert window.open_file(path, ask=False)
+    window.doc.select_track(window.doc.scene.named("ball").id)
+    kinds = [t.motion.kind for t in window.doc.shown_tracks()]
+    assert sorted(f.name for f in export_formats(kinds)) == ["bvh", "json"]
+    assert "csv" in [f.name for f in export_formats(["sketch", "keyframes"])]
+    assert "bvh" not in [f.name for f in export_formats(["sketch", "keyframes"])]
+    # every format offered writes the scene
+    for fmt in export_formats(kinds):
+        out = tmp_path / f"out{fmt.suffixes[0]}"
+        assert window.export_to(str(out), None, fmt.name) and out.is_file()

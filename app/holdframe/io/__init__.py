@@ -333,6 +333,8 @@ class Format:
         keeps_times: whether, without a fixed frame rate, the file keeps the motion's own
             times (timed-path JSON; BVH its capture's rate): the editor's Export then leaves
             its fixed rate off by default.
+        one_layout: whether every track of a scene must have the same pose columns (a table:
+            CSV, the frame list), so a scene of a capture and a 2-D track is not offered it.
     """
 
     name: str
@@ -344,6 +346,7 @@ class Format:
     needs: str = "any"
     scenes: bool = False
     keeps_times: bool = False
+    one_layout: bool = False
 
     def save(self, export: Export | SceneExport, path: str | Path) -> None:
         """Write ``export`` (one track, or several) with this format's writer: a writer of

@@ -1249,8 +1249,8 @@ def register_all() -> None:
             text(_waapi_json),
             needs="planar",
         ),
-        Format("csv", "CSV table", (".csv",), text(_csv)),
-        Format("frames", "Frame list", (".frames.txt",), text(_frames)),
+        Format("csv", "CSV table", (".csv",), text(_csv), one_layout=True),
+        Format("frames", "Frame list", (".frames.txt",), text(_frames), one_layout=True),
         Format("gif", "GIF preview", (".gif",), _write_gif, needs="planar"),
         Format("mp4", "MP4 preview", (".mp4",), _write_mp4, needs="planar"),
     ):

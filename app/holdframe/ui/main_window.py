@@ -114,10 +114,21 @@ def export_target(path: str, chosen: io.Format, formats: list[io.Format]) -> tup
     return path + chosen.suffixes[0], chosen
 
 
-def export_formats(kind: str | None) -> list[io.Format]:
-    """The formats File ▸ Export offers for a motion of ``kind`` (a `holdframe.motion.KINDS`
-    name; None without a motion), from `holdframe.io`."""
-    return io.writable(kind_named(kind).fits)
+def export_formats(kinds: str | list[str] | None) -> list[io.Format]:
+    """The formats File ▸ Export offers for motions of ``kinds`` (`holdframe.motion.KINDS`
+    names, the shown tracks'; one name; None without a motion), from `holdframe.io`: those
+    every one fits (BVH: those with a capture, which it writes, naming the rest left out), a
+    table only for tracks of one layout."""
+    named = [kind_named(k) for k in ([kinds] if kinds is None or isinstance(kinds, str) else kinds)]
+    named = named or [kind_named(None)]
+    layouts = {k.planar for k in named}
+
+    def offered(needs: str) -> bool:
+        if needs == "mocap":
+            return any(k.fits(needs) for k in named)
+        return all(k.fits(needs) for k in named)
+
+    return [f for f in io.writable(offered) if not (f.one_layout and len(layouts) > 1)]
 
 
 class ExportDialog(QDialog):
@@ -869,7 +880,7 @@ class MainWindow(QMainWindow):
         if self.doc.original is None:
             self.show_error("Nothing to export", self._nothing_yet())
             return
-        formats = export_formats(self.doc.kind)
+        formats = export_formats([t.motion.kind for t in self.doc.shown_tracks()])
         dialog = ExportDialog(self, formats)
         # the format last exported for this kind of motion, else the kind's own
         default = self._last_export.get(self.doc.kind, self.doc.spec.default_export)
