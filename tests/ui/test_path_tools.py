@@ -288,6 +288,33 @@ def test_retake_takes_are_saved_and_opened_again(window, qtbot, tmp_path):
     assert window.takes_panel.table.rowCount() == 2
 
 
+def test_retake_keeps_the_path_fixes_and_timing_edits_of_the_take_left(window, qtbot, tmp_path):
+    """Choosing another take and then this one again gave back the take as first drawn: a
+    pull and a hold weight made on it were gone (only undo had them)."""
+    import jsonschema
+
+    doc = straight_track(window)
+    first = doc.motion
+    doc.smooth_path(40.0)  # a path fix on take 1 …
+    doc.insert_hold(0.6, 12)  # … and a timing edit
+    fixed, edits = doc.motion, doc.timing
+    assert fixed is not first and edits.inserted
+    straight_track(window, y=420.0)  # take 2
+    assert doc.track.active_take == 1 and doc.timing.inserted == ()
+    window.takes_panel.use(0)
+    assert doc.motion is fixed and doc.timing == edits
+    window.takes_panel.use(1)
+    path = tmp_path / "takes.json"
+    assert window.save_to(path)
+    jsonschema.validate(json.loads(path.read_text()), SCHEMA)
+    doc.load(path)
+    window.takes_panel.use(0)
+    np.testing.assert_array_equal(doc.motion.trajectory.points, fixed.trajectory.points)
+    assert doc.timing == edits
+    doc.undo_stack.undo()  # one step: back on take 2, as it was
+    assert doc.track.active_take == 1 and doc.timing.inserted == ()
+
+
 def test_path_edit_refuses_a_locked_track_and_keyframes(window, qtbot):
     doc = straight_track(window)
     doc.set_track_flag(doc.current_id, "locked", True)

@@ -385,6 +385,6 @@ def perform_track(
     from holdframe.scene.model import Take
 
     if not track.takes:
-        track = track.with_take(Take(track.motion, "record", "", 1.0))
+        track = track.with_take(Take(track.motion, "record", "", 1.0, track.timing))
     motion = perform(track.motion, take, speed, pressure, emphasis)
     return track.with_take(Take(motion, "perform", when, check_speed(speed)))

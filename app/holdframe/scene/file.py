@@ -37,7 +37,7 @@ from holdframe.core.timed_path import (
     timed_path_json,
     whole_version,
 )
-from holdframe.core.timing import TIMING_KEY, timing_from_json
+from holdframe.core.timing import TIMING_KEY, TimingEdits, timing_from_json, timing_json
 from holdframe.core.trajectory import CHART_FPS
 from holdframe.motion import Motion, kind_extra, motion_from_timed_path
 from holdframe.scene.model import (
@@ -267,12 +267,14 @@ def takes_from_json(value: Any) -> tuple[Take, ...]:
         try:
             body = {k: v for k, v in obj.items() if k not in ("how", "when", "speed")}
             doc = timed_path_from_json({"format": FORMAT_NAME, "version": 1, **body})
+            edits, _rate = timing_from_json(obj.get(TIMING_KEY))
             out.append(
                 Take(
                     motion_from_timed_path(doc),
                     obj.get("how", "record"),
                     obj.get("when", ""),
                     obj.get("speed", 1.0),
+                    edits,
                 )
             )
         except HoldframeError as exc:
@@ -292,6 +294,8 @@ def take_json(take: Take, arrays: bool = False) -> dict[str, Any]:
     )
     body.pop("format")
     body.pop("version")
+    if take.timing != TimingEdits():  # (its edits, once another take was chosen)
+        body[TIMING_KEY] = timing_json(take.timing, CHART_FPS)
     return {"how": take.how, "when": take.when, "speed": take.speed, **body}
 
 

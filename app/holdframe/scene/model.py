@@ -126,12 +126,16 @@ class Take:
         when: when it was made, ISO 8601 local time ("" when unknown).
         speed: the capture speed it was made at (`CAPTURE_SPEEDS`): its timestamps were
             scaled by it, so the motion plays at 1×.
+        timing: the timing edits the track had on this take when another was chosen (its
+            motion then as the track had it too, path fixes and all): choosing it again
+            brings both back.
     """
 
     motion: Motion
     how: str = "record"
     when: str = ""
     speed: float = 1.0
+    timing: TimingEdits = field(default_factory=TimingEdits)
 
     def __post_init__(self) -> None:
         if not isinstance(self.motion, Motion):
@@ -140,6 +144,8 @@ class Take:
             raise HoldframeError(f"how: must be one of {list(TAKE_KINDS)}, got {_short(self.how)}")
         if not isinstance(self.when, str) or len(self.when) > 64:
             raise HoldframeError("when: must be a date and time (ISO 8601 text)")
+        if not isinstance(self.timing, TimingEdits):
+            raise HoldframeError("take: its timing must be TimingEdits")
         if isinstance(self.speed, bool) or self.speed not in CAPTURE_SPEEDS:
             raise HoldframeError(
                 f"speed: must be one of {', '.join(f'{v:g}' for v in CAPTURE_SPEEDS)}, got "
@@ -324,19 +330,31 @@ class Track:
         """The animation bilateral filter's settings (`core.bilateral.FilterParams`)."""
         return filter_params(self.settings[ABF])
 
+    def kept_takes(self) -> tuple[Take, ...]:
+        """The takes, the active one holding the track's motion and timing edits as they are
+        now (a path pulled, a hold weighted since it was made), so that choosing it again
+        after another brings them back."""
+        i = self.active_take
+        if i is None or not 0 <= i < len(self.takes):
+            return self.takes
+        now = replace(self.takes[i], motion=self.motion, timing=self.timing)
+        return (*self.takes[:i], now, *self.takes[i + 1 :])
+
     def with_take(self, take: Take) -> Track:
         """This track with ``take`` kept (the oldest dropped past `MAX_TAKES`) and made the
-        active one: its motion becomes the take's; the timing edits, which name poses of the
-        old motion, start afresh."""
-        takes = (*self.takes, take)[-MAX_TAKES:]
+        active one: its motion and timing edits become the take's (the edits of the take left,
+        which name poses of its motion, stay with it: `kept_takes`)."""
+        takes = (*self.kept_takes(), take)[-MAX_TAKES:]
         return replace(
-            self, motion=take.motion, takes=takes, active_take=len(takes) - 1, timing=TimingEdits()
+            self, motion=take.motion, takes=takes, active_take=len(takes) - 1, timing=take.timing
         )
 
     def choosing_take(self, index: int) -> Track:
-        """This track with take ``index`` active (its motion the take's)."""
-        take = self.takes[index]
-        return replace(self, motion=take.motion, active_take=index, timing=TimingEdits())
+        """This track with take ``index`` active: its motion and timing edits the take's, as
+        the track last had them on it (`kept_takes`)."""
+        takes = self.kept_takes()
+        take = takes[index]
+        return replace(self, motion=take.motion, takes=takes, active_take=index, timing=take.timing)
 
     def copy(self, name: str | None = None) -> Track:
         """A copy with a new identity (a duplicate), optionally renamed."""

@@ -1484,7 +1484,7 @@ class Document(QObject):
             text = "Record Motion" if track is None else "Record Track"
             return self.add_track(motion, text=text, takes=(take,), active_take=0)
         if not track.takes:  # the motion it had stays a take: a retake never loses it
-            track = track.with_take(Take(track.motion, "record", "", 1.0))
+            track = track.with_take(Take(track.motion, "record", "", 1.0, track.timing))
         changed = track.with_take(take)
         self._push_track(changed, "Record Motion")
         return changed
