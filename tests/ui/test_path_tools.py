@@ -315,6 +315,26 @@ def test_retake_keeps_the_path_fixes_and_timing_edits_of_the_take_left(window, q
     assert doc.track.active_take == 1 and doc.timing.inserted == ()
 
 
+def test_perform_ends_with_esc_anywhere_and_with_a_new_document(window, qtbot):
+    """Esc did not end Perform once the tracks list had the keyboard, and File ▸ New Keyframe
+    Animation left Perform waiting: it ate every click meant for a key."""
+    from PySide6.QtCore import QPoint
+
+    doc = straight_track(window)
+    tools = window.path_tools
+    tools.set_performing(True)
+    table = window.tracks_panel.table
+    table.setFocus()
+    qtbot.keyClick(table, Qt.Key.Key_Escape)
+    assert not tools.performing
+    tools.set_performing(True)
+    doc.undo_stack.setClean()  # (no question before the new document)
+    window.new_keyframes()
+    assert not tools.performing and not tools.path_mode
+    qtbot.mouseClick(window.canvas, Qt.MouseButton.LeftButton, pos=QPoint(200, 200))
+    assert len(window.canvas.pending_keys) == 1  # the click placed a key
+
+
 def test_path_edit_refuses_a_locked_track_and_keyframes(window, qtbot):
     doc = straight_track(window)
     doc.set_track_flag(doc.current_id, "locked", True)

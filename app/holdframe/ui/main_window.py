@@ -20,6 +20,7 @@ from PySide6.QtGui import (
     QDragMoveEvent,
     QDropEvent,
     QKeySequence,
+    QShortcut,
 )
 from PySide6.QtWidgets import (
     QAbstractSlider,
@@ -557,6 +558,15 @@ class MainWindow(QMainWindow):
         bar.setObjectName("path")
         bar.addWidget(self.path_bar)
         self.path_tools.message.connect(lambda text: self.statusBar().showMessage(text, 6000))
+        # Esc ends Perform and Path mode wherever the keyboard is (the tracks list, the
+        # Takes panel), not only on the canvas
+        escape = QShortcut(QKeySequence(Qt.Key.Key_Escape), self)
+        escape.setContext(Qt.ShortcutContext.WindowShortcut)
+        escape.setEnabled(False)
+        escape.activated.connect(self.path_tools.escape)
+        for changed in (self.path_tools.pathModeChanged, self.path_tools.performingChanged):
+            changed.connect(lambda _on: escape.setEnabled(self.path_tools.active))
+        self.path_escape = escape
         self.path_tools.pathModeChanged.connect(self._show_mode)
         self.path_tools.performingChanged.connect(self._show_mode)
         self.takes_panel = TakesPanel(self.doc)

@@ -116,8 +116,9 @@ class PathTools(QObject):
         self._hover: QPointF | None = None
         self.overlay = _Overlay(self)
         canvas.installEventFilter(self)
-        canvas.keyframeModeChanged.connect(lambda on: on and self.set_path_mode(False))
-        canvas.retimeModeChanged.connect(lambda on: on and self.set_path_mode(False))
+        canvas.keyframeModeChanged.connect(lambda on: on and self.leave())
+        canvas.retimeModeChanged.connect(lambda on: on and self.leave())
+        self.doc.replaced.connect(self.leave)  # (a new or opened document ends them)
         # the overlay is repainted with the canvas (it lies over it); only what the canvas
         # does not draw asks for a paint of its own (each repaints the canvas under it too)
         self.doc.ghostChanged.connect(self.overlay.update)
@@ -167,6 +168,21 @@ class PathTools(QObject):
             self.performing = on
             self._ink = None
             self.performingChanged.emit(on)
+        self.overlay.update()
+
+    def leave(self) -> None:
+        """End Path mode and Perform (another mode, or another document)."""
+        self.set_performing(False)
+        self.set_path_mode(False)
+
+    def escape(self) -> None:
+        """Esc: drop the stroke or take in progress, else end Perform, else Path mode."""
+        if self._ink is not None or self._drag is not None:
+            self._ink = self._drag = None
+        elif self.performing:
+            self.set_performing(False)
+        else:
+            self.set_path_mode(False)
         self.overlay.update()
 
     def smooth(self) -> None:
@@ -224,13 +240,7 @@ class PathTools(QObject):
         if not self.active:
             return False
         if kind == QEvent.Type.KeyPress and event.key() == Qt.Key.Key_Escape:
-            if self._ink is not None or self._drag is not None:
-                self._ink = self._drag = None  # the stroke or take in progress is dropped
-            elif self.performing:
-                self.set_performing(False)
-            else:
-                self.set_path_mode(False)
-            self.overlay.update()
+            self.escape()
             return True
         if isinstance(event, QTabletEvent):
             return self._tablet(event)
