@@ -371,3 +371,66 @@ def test_a_scene_of_tracks_gets_its_figures_per_track(tmp_path, capsys):
     for track in figures["tracks"]:
         assert track["frames"] > 0
         assert track["share_near_extremes_after"] > track["share_near_extremes_before"]
+
+
+def _long_strokes(folder: Path, count: int) -> None:
+    """``count`` 30 s strokes: a GIF of each takes seconds to write."""
+    import numpy as np
+
+    folder.mkdir()
+    t = np.arange(0.0, 30.0, 1 / 120)
+    xy = np.c_[400 + 300 * np.cos(t), 300 + 200 * np.sin(1.3 * t)]
+    original = {"t": t.tolist(), "points": xy.tolist()}
+    doc = {"format": "holdframe.timed-path", "version": 1, "original": original}
+    for k in range(count):
+        (folder / f"s{k}.json").write_text(json.dumps(doc))
+
+
+def _interrupted_batch(src: Path, out: Path, *extra: str):
+    """Run ``holdframe batch`` to GIFs, send it SIGINT once its first output is there, and
+    return (exit status, stderr, what OUT holds then)."""
+    import signal
+    import subprocess
+    import time
+
+    from tests.test_cli import holdframe_command
+
+    cmd = [*holdframe_command(), "batch", str(src), "-o", str(out), "--format", "gif", *extra]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        while not list(out.glob("*.gif")) and proc.poll() is None:
+            time.sleep(0.05)
+        proc.send_signal(signal.SIGINT)
+        _out, err = proc.communicate(timeout=120)
+    finally:
+        proc.kill()
+    return proc.returncode, err, sorted(p.name for p in out.iterdir())
+
+
+def test_batch_interrupted_on_a_cluster_leaves_nothing_being_written(dask_cluster, tmp_path):
+    """On a Dask cluster the command exited at once and the files being written appeared
+    seconds later; now nothing queued starts and it waits for those being written."""
+    src, out = tmp_path / "in", tmp_path / "out"
+    _long_strokes(src, 6)
+    status, err, left = _interrupted_batch(src, out, "--scheduler", dask_cluster.scheduler_address)
+    assert status == 130, err
+    assert not [name for name in left if name.endswith(".tmp")], left  # none still being made
+    assert len(left) < 6  # the queued never started
+
+
+def test_batch_interrupted_stops_at_once_and_keeps_only_finished_files(tmp_path):
+    """Ctrl+C (here SIGINT to the command alone, as a parent process may send it) let the
+    files already queued to the workers run on for half a minute; now the files being made
+    stop and clean up, nothing queued starts, and every output left is whole."""
+    from PIL import Image
+
+    src, out = tmp_path / "in", tmp_path / "out"
+    _long_strokes(src, 5)
+    status, err, left = _interrupted_batch(src, out, "--jobs", "2")
+    assert status == 130, err
+    assert "Traceback" not in err, err
+    assert not [name for name in left if not name.endswith(".gif")], left  # no temporaries
+    assert 1 <= len(left) <= 2  # the first, and one finishing with it; the queued never ran
+    for gif in (out / name for name in left):
+        with Image.open(gif) as image:
+            assert image.n_frames == 721  # (every frame up to the end at 24 fps)

@@ -376,8 +376,36 @@ def _timed_figures(back) -> dict[str, Any]:
     return figures
 
 
+#: In a pool worker: whether the run was interrupted (`_stop`), and whether a file is being
+#: retimed now (an interruption between files must not raise out of the pool's own loop).
+_stopping = False
+_in_job = False
+
+
+def _start_pool_worker() -> None:
+    """A pool worker's start: Ctrl+C (or the run's own SIGINT, `_run_pool`) stops the file
+    being retimed, which cleans up as the command does, and every file queued after it."""
+    import signal
+
+    signal.signal(signal.SIGINT, _stop)
+
+
+def _stop(_signum, _frame) -> None:
+    global _stopping
+    first, _stopping = not _stopping, True
+    if first and _in_job:
+        raise KeyboardInterrupt
+
+
 def _retime_job(job: Job, options: Sequence[str]) -> dict[str, Any]:
-    return retime_file(job.source, job.output, options)
+    global _in_job
+    if _stopping:  # (queued before the interruption: not started)
+        return asdict(FileResult(job.source, job.output, FAILED, 0.0, "holdframe: interrupted"))
+    _in_job = True
+    try:
+        return retime_file(job.source, job.output, options)
+    finally:
+        _in_job = False
 
 
 # -- the run ------------------------------------------------------------------------------------
@@ -496,7 +524,9 @@ def _run_pool(workers, jobs, todo, options, finish) -> None:
     # forkserver: workers start from a clean process (no threads or open files of the caller)
     method = "forkserver" if "forkserver" in multiprocessing.get_all_start_methods() else "spawn"
     ctx = multiprocessing.get_context(method)
-    with ProcessPoolExecutor(max_workers=workers, mp_context=ctx) as pool:
+    with ProcessPoolExecutor(
+        max_workers=workers, mp_context=ctx, initializer=_start_pool_worker
+    ) as pool:
         pending: dict[Future, int] = {pool.submit(_retime_job, jobs[i], options): i for i in todo}
         try:
             while pending:
@@ -505,9 +535,22 @@ def _run_pool(workers, jobs, todo, options, finish) -> None:
                     i = pending.pop(fut)
                     finish(i, _result_of(fut, jobs[i]))
         except BaseException:
+            # interrupted (Ctrl+C, SIGTERM): nothing queued starts, and the files being
+            # retimed stop and clean up, so the run ends at once (queued files ran on for
+            # half a minute) and every output there is was finished before it
             for fut in pending:
                 fut.cancel()
+            _interrupt_workers(pool)
             raise
+
+
+def _interrupt_workers(pool: ProcessPoolExecutor) -> None:
+    """Send each of the pool's worker processes SIGINT (`_stop`)."""
+    import signal
+
+    for process in list(getattr(pool, "_processes", {}).values()):
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            os.kill(process.pid, signal.SIGINT)
 
 
 def _result_of(fut: Future, job: Job) -> dict[str, Any]:
@@ -578,19 +621,54 @@ def _run_dask(scheduler, jobs, todo, options, finish) -> int:
         # a worker runs in a folder of its own: it is given the paths whole (results name the
         # files as they were given)
         whole = {i: _absolute(jobs[i]) for i in todo}
-        futures = {client.submit(_retime_job, whole[i], list(options), pure=False): i for i in todo}
-        for fut in as_completed(list(futures), loop=client.loop):
-            i = futures[fut]
-            try:
-                raw = fut.result()
-                raw["input"], raw["output"] = jobs[i].source, jobs[i].output
-                if raw.get("error"):
-                    raw["error"] = raw["error"].replace(whole[i].source, jobs[i].source)
-            except Exception as exc:
-                message = f"holdframe: error: {jobs[i].source}: the worker failed ({exc})"
-                raw = asdict(FileResult(jobs[i].source, jobs[i].output, FAILED, 0.0, message))
-            finish(i, raw)
+        stop = f"holdframe-stop-{os.getpid()}-{time.time_ns()}"
+        futures = {
+            client.submit(_dask_job, whole[i], list(options), stop, pure=False): i for i in todo
+        }
+        try:
+            for fut in as_completed(list(futures), loop=client.loop):
+                i = futures[fut]
+                try:
+                    raw = fut.result()
+                    raw["input"], raw["output"] = jobs[i].source, jobs[i].output
+                    if raw.get("error"):
+                        raw["error"] = raw["error"].replace(whole[i].source, jobs[i].source)
+                except Exception as exc:
+                    message = f"holdframe: error: {jobs[i].source}: the worker failed ({exc})"
+                    raw = asdict(FileResult(jobs[i].source, jobs[i].output, FAILED, 0.0, message))
+                finish(i, raw)
+        except BaseException:
+            _stop_cluster_run(client, stop, list(futures))
+            raise
     return workers
+
+
+def _dask_job(job: Job, options: Sequence[str], stop: str) -> dict[str, Any]:
+    """`_retime_job` on a Dask worker: not started once the run is stopped (``stop``, the
+    name of its `distributed.Event`)."""
+    from distributed import Event
+
+    if Event(stop).is_set():
+        return asdict(FileResult(job.source, job.output, FAILED, 0.0, "holdframe: interrupted"))
+    return _retime_job(job, options)
+
+
+def _stop_cluster_run(client, stop: str, futures: list) -> None:
+    """An interrupted run on a cluster: no file not yet started starts, and the command waits
+    for the files being written (a worker cannot be stopped half-way), so none appears after
+    it has exited. A second Ctrl+C leaves them to the cluster."""
+    from distributed import Event
+
+    with contextlib.suppress(Exception):
+        Event(stop, client=client).set()
+        left = [f for f in futures if not f.done()]
+        if left:
+            sys.stderr.write(
+                "holdframe: interrupted: waiting for the files the cluster is writing "
+                "(Ctrl+C again leaves them)\n"
+            )
+            sys.stderr.flush()
+            client.gather(left, errors="skip")
 
 
 def write_summary(summary: BatchSummary, path: str | Path) -> None:
