@@ -434,3 +434,23 @@ def test_batch_interrupted_stops_at_once_and_keeps_only_finished_files(tmp_path)
     for gif in (out / name for name in left):
         with Image.open(gif) as image:
             assert image.n_frames == 721  # (every frame up to the end at 24 fps)
+
+
+def test_batch_from_a_script_without_a_main_guard_still_retimes(tmp_path, library):
+    """A script calling holdframe.batch(jobs=2) at its top level failed every file: each
+    starting worker imports the script, whose call then tried to start workers of its own."""
+    import subprocess
+
+    script = tmp_path / "noguard.py"
+    script.write_text(
+        "import holdframe\n"
+        f"run = holdframe.batch([{str(library)!r}], {str(tmp_path / 'out')!r}, jobs=2)\n"
+        "print(run.counts)\n"
+    )
+    proc = subprocess.run(
+        [sys.executable, str(script)], capture_output=True, text=True, cwd=tmp_path, timeout=300
+    )
+    assert proc.returncode == 0, proc.stderr
+    assert "Traceback" not in proc.stderr, proc.stderr
+    counts = proc.stdout.strip().splitlines()[-1]  # the script's own run (workers print {…0…})
+    assert "'failed': 0" in counts and "'retimed': 0" not in counts, proc.stdout

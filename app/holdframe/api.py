@@ -585,6 +585,11 @@ def batch(
     # the module (``holdframe.batch`` is this function until the module is imported)
     batching = importlib.import_module("holdframe.batch")
 
+    if batching.in_starting_worker():
+        # a script without ``if __name__ == "__main__":`` runs again in each worker process
+        # as it starts (Python's multiprocessing imports it there): its call does nothing
+        # there, so the workers start and the script's own run goes on (it failed every file)
+        return batching.BatchSummary([], str(outdir), [], 0, None, 0.0)
     if isinstance(inputs, str | bytes | os.PathLike):
         inputs = [inputs]
     if not isinstance(inputs, list | tuple):

@@ -518,6 +518,13 @@ def run(
     )
 
 
+def in_starting_worker() -> bool:
+    """Whether this process is a worker still starting (importing the caller's script)."""
+    import multiprocessing
+
+    return bool(getattr(multiprocessing.current_process(), "_inheriting", False))
+
+
 def _run_pool(workers, jobs, todo, options, finish) -> None:
     import multiprocessing
 
