@@ -148,3 +148,35 @@ def test_the_api_applies_timing_edits_as_a_file_does():
         holdframe.retime(t, points, timing={"weights": [[99.0, 2.0]]})
     with pytest.raises(holdframe.HoldframeError, match=r"^timing: must be a dict"):
         holdframe.retime(t, points, timing=[[1.0, 2.0]])
+
+
+def test_a_typo_in_the_api_s_timing_edits_is_refused():
+    """{"wieghts": …} gave the unedited shot, and "Keep_duration" was dropped, silently."""
+    import numpy as np
+    import pytest
+
+    import holdframe
+
+    t = np.linspace(0.0, 2.0, 241)
+    points = np.c_[100 * np.sin(np.pi * t), 20 * t]
+    for typo in ({"wieghts": [[0.5, 2.0]]}, {"weights": [[0.5, 2.0]], "Keep_duration": True}):
+        with pytest.raises(holdframe.HoldframeError, match="timing: unknown key"):
+            holdframe.retime(t, points, timing=typo)
+    holdframe.retime(t, points, timing={"weights": [[0.5, 2.0]], "keep_duration": True})
+
+
+def test_a_motion_that_never_moves_gives_no_numpy_warning():
+    """It printed "RuntimeWarning: divide by zero" (an exception under -W error)."""
+    import warnings
+
+    import numpy as np
+
+    import holdframe
+
+    t = np.linspace(0.0, 2.0, 200)
+    still = np.full((200, 2), 5.0)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        out = holdframe.retime(t, still)
+        holdframe.holds(t, still)
+    assert np.all(out.points == 5.0)

@@ -239,6 +239,13 @@ def _timed(track, timing: object):
             f"timing: must be a dict as a file's 'timing' (weights, inserted, pins), got "
             f"{type(timing).__name__}"
         )
+    # (a file's unknown keys are kept for other tools; a script's are typos: "wieghts")
+    known = ("chart_fps", "weights", "inserted", "pins", "keep_duration")
+    unknown = [k for k in timing if k not in known]
+    if unknown:
+        raise HoldframeError(
+            f"timing: unknown key {str(unknown[0])[:40]!r} (known: {', '.join(known)})"
+        )
     edits, chart_fps = timing_from_json(timing)
     return replace(track, timing=edits), chart_fps
 

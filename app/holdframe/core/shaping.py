@@ -185,7 +185,11 @@ def source_facts(
     _, sample_steps = arc_of(sample_t, samples)
     calm_steps_at = np.diff(np.interp(sample_t, t, calm))
     calm_rate = calm_steps_at / np.diff(sample_t)
-    clear = np.clip(calm_rate / (CLEAR_MOTION * typical_speed(calm_steps / h)), 0.0, 1.0)
+    typical = typical_speed(calm_steps / h)
+    # (a motion that never moves: nothing clearly moves in it)
+    clear = (
+        np.clip(calm_rate / (CLEAR_MOTION * typical), 0.0, 1.0) if typical > 0 else 0.0 * calm_rate
+    )
     blend = clear * sample_steps + (1.0 - clear) * calm_steps_at
     arc = np.concatenate([[0.0], np.cumsum(blend)])
     duration = float(sample_t[-1] - sample_t[0])
