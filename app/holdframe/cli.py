@@ -175,6 +175,15 @@ def filter_argv(args: argparse.Namespace) -> list[str]:
     return out
 
 
+class _Once(argparse.Action):
+    """An option given at most once (a second ``--track`` silently replaced the first)."""
+
+    def __call__(self, parser, namespace, values, option_string=None) -> None:
+        if getattr(namespace, self.dest, None) is not None:
+            parser.error(f"{option_string}: given twice (it picks one track)")
+        setattr(namespace, self.dest, values)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog=PROG,
@@ -216,6 +225,7 @@ def build_parser() -> argparse.ArgumentParser:
     retime.add_argument(
         "--track",
         metavar="NAME",
+        action=_Once,
         help="write only this track (default: every shown track; a timed path keeps them all)",
     )
     retime.add_argument(
@@ -279,6 +289,7 @@ def build_parser() -> argparse.ArgumentParser:
     compare.add_argument(
         "--track",
         metavar="NAME",
+        action=_Once,
         help="the track to compare (default: the first in the file: the bottom row of the "
         "editor's Tracks list)",
     )
@@ -301,7 +312,9 @@ def build_parser() -> argparse.ArgumentParser:
         "for a hold a timing.inserted entry made: no weight names it).",
     )
     holds.add_argument("input", metavar="IN", help="timed-path JSON or BVH, or - for stdin")
-    holds.add_argument("--track", metavar="NAME", help="only this track (default: every track)")
+    holds.add_argument(
+        "--track", metavar="NAME", action=_Once, help="only this track (default: every track)"
+    )
     holds.add_argument(
         "-o", "--output", metavar="OUT", default="-", help="where the lines go (default stdout)"
     )
@@ -453,6 +466,7 @@ def add_perform_parser(sub) -> None:
     perform.add_argument(
         "--track",
         metavar="NAME",
+        action=_Once,
         help="the track to perform (default: the first in the file: the bottom row of the "
         "editor's Tracks list)",
     )

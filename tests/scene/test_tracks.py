@@ -350,3 +350,14 @@ def test_track_names_a_file_shares_are_numbered_when_read(tmp_path):
     names = {row[0] for row in list(csv.reader(out.read_text().splitlines()))[1:]}
     assert names == {"ball", "ball 2"}
     assert main(["retime", str(path), "-o", str(tmp_path / "b2.csv"), "--track", "ball 2"]) == 0
+
+
+@pytest.mark.parametrize("command", ["retime", "holds", "compare"])
+def test_track_option_given_twice_is_refused(tmp_path, command):
+    """The second --track silently replaced the first: one track was written, exit 0."""
+    path = tmp_path / "scene.json"
+    path.write_text(json.dumps(scene_json(three_track_scene())))
+    out = tmp_path / "out.json"
+    status, err = cli(command, path, "-o", out, "--track", "ball", "--track", "shadow")
+    assert_one_line_error(status, err, "--track: given twice")
+    assert not out.exists()

@@ -249,7 +249,7 @@ def layers(export: Export | SceneExport, which: str = "retimed") -> list[Layer]:
                 raise HoldframeError(
                     "this export needs 2-D motions (x, y) or rigid bodies; track "
                     f"{track.name!r} has {track.original.dim} coordinates per pose (leave it "
-                    "out, or write .json or .bvh)"
+                    'out: hide it, or "visible": false in the file; or write .json or .bvh)'
                 )
     grid = scene.frame_times()
     out = []
