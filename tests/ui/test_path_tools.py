@@ -63,6 +63,8 @@ def test_path_edit_pull_moves_the_path_with_its_falloff_and_keeps_the_timing(win
     assert np.all(moved[np.abs(s - s0) >= 80] == 0)  # beyond the falloff, nothing
     assert len({id(r) for r in results}) == 10  # the filter ran live on every move
     assert doc.result.original is doc.motion.trajectory
+    # (a pull, a redraw or a smoothing said nothing when it worked)
+    assert window.statusBar().currentMessage().startswith("Pulled the path")
     # the whole drag is one undo step
     doc.undo_stack.undo()
     assert doc.motion is before
@@ -75,6 +77,7 @@ def test_smooth_path_button_keeps_timestamps_and_moves_no_point_past_the_radius(
     window.path_bar.radius.setValue(25)
     qtbot.mouseClick(window.path_bar.smooth_button, Qt.MouseButton.LeftButton)
     out = doc.motion.trajectory
+    assert window.statusBar().currentMessage().startswith("Smoothed the path within 25 px")
     assert np.array_equal(out.t, traj.t)
     assert np.hypot(*(out.points - traj.points).T).max() <= 25 + 1e-9
     assert not np.array_equal(out.points, traj.points)
@@ -106,6 +109,7 @@ def test_redraw_a_section_with_real_mouse_events(window, qtbot):
     kept = np.isin(out.t, traj.t[outside])
     assert np.array_equal(out.points[kept], traj.points[outside])
     assert doc.undo_stack.undoText() == "Redraw Path"
+    assert window.statusBar().currentMessage().startswith("Redrew a stretch of the path")
 
 
 def test_redraw_that_misses_the_path_says_so_and_changes_nothing(window, qtbot):
@@ -117,7 +121,13 @@ def test_redraw_that_misses_the_path_says_so_and_changes_nothing(window, qtbot):
     pts = [widget_at(canvas, (x, 450)) for x in np.linspace(300, 600, 20)]
     draw_stroke(canvas, pts, [50_000 + 15 * i for i in range(20)])
     assert doc.motion is before
-    assert "start the stroke on the path" in window.statusBar().currentMessage()
+    # in the px on screen the README gives (it said 38.5 px: sheet px at this zoom)
+    said = window.statusBar().currentMessage()
+    away = round((450 - 300) * canvas.scale())
+    assert said == (
+        "Redraw: start the stroke on the path (within 24 px of it on screen; it was "
+        f"{away} px away)"
+    )
 
 
 def test_perform_with_real_mouse_events_times_the_track_and_keeps_a_take(window, qtbot):
@@ -303,6 +313,7 @@ def test_retake_keeps_the_path_fixes_and_timing_edits_of_the_take_left(window, q
     assert doc.track.active_take == 1 and doc.timing.inserted == ()
     window.takes_panel.use(0)
     assert doc.motion is fixed and doc.timing == edits
+    assert window.statusBar().currentMessage().startswith("Using take 1")
     window.takes_panel.use(1)
     path = tmp_path / "takes.json"
     assert window.save_to(path)

@@ -55,6 +55,22 @@ def check_radius(radius: object, what: str = "radius") -> float:
     return value
 
 
+class OffPath(HoldframeError):
+    """A redraw's stroke that starts (or ends) farther from the path than it may.
+
+    Attributes:
+        which: ``"start"`` or ``"end"``.
+        distance, reach: how far it is from the path, and how far it may be (sheet px).
+    """
+
+    def __init__(self, which: str, distance: float, reach: float) -> None:
+        self.which, self.distance, self.reach = which, float(distance), float(reach)
+        super().__init__(
+            f"redraw: {which} the stroke on the path (within {reach:.3g} px of it; it was "
+            f"{distance:.3g} px away)"
+        )
+
+
 def _planar(traj: Trajectory) -> FloatArray:
     if traj.dim < 2:
         raise HoldframeError("path edits need a path of two coordinates (x, y)")
@@ -185,10 +201,7 @@ def redraw_section(traj: Trajectory, stroke: ArrayLike, reach: float) -> Traject
     sb, db = closest_on_path(xy, pts[-1])
     if da > reach or db > reach:
         which = "start" if da > reach else "end"
-        raise HoldframeError(
-            f"redraw: {which} the stroke on the path (within {reach:.3g} px of it; it was "
-            f"{max(da, db):.3g} px away)"
-        )
+        raise OffPath(which, da if which == "start" else db, reach)
     if sa > sb:
         pts, sa, sb = pts[::-1], sb, sa
     if sb - sa <= max(1e-6 * s[-1], HOLD_EPS):

@@ -570,6 +570,7 @@ class MainWindow(QMainWindow):
         self.path_tools.pathModeChanged.connect(self._show_mode)
         self.path_tools.performingChanged.connect(self._show_mode)
         self.takes_panel = TakesPanel(self.doc)
+        self.takes_panel.message.connect(lambda text: self.statusBar().showMessage(text, 6000))
         self.takes_dock = QDockWidget("Takes", self)
         self.takes_dock.setObjectName("takes")
         self.takes_dock.setWidget(self.takes_panel)

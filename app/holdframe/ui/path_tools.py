@@ -38,7 +38,7 @@ from PySide6.QtWidgets import (
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import MAX_PATH_RADIUS
-from holdframe.core.path_edit import arc_lengths, closest_on_path, falloff
+from holdframe.core.path_edit import OffPath, arc_lengths, closest_on_path, falloff
 from holdframe.core.trajectory import from_events
 from holdframe.scene.model import CAPTURE_SPEEDS
 from holdframe.ui import theme
@@ -187,7 +187,10 @@ class PathTools(QObject):
 
     def smooth(self) -> None:
         """Smooth the current track's path with the radius (one undo step)."""
-        self._try(lambda: self.doc.smooth_path(self.radius))
+        if self._try(lambda: self.doc.smooth_path(self.radius)):
+            self.message.emit(
+                f"Smoothed the path within {self.radius:g} px: its timing stays (Ctrl+Z undoes)"
+            )
 
     @property
     def active(self) -> bool:
@@ -311,18 +314,34 @@ class PathTools(QObject):
     def _release(self, pos: QPointF, stamp: int, pressure: float = 1.0) -> None:
         ink, self._ink = self._ink, None
         if self._drag is not None:
+            base = self._drag[0]
             self._move(pos, stamp)
             self._drag = None
             self.doc.seal_edits()
+            if self.doc.motion is not base:
+                self.message.emit("Pulled the path: its timing stays (Ctrl+Z undoes)")
         elif ink is not None:
             ink.add(stamp, self._sheet(pos), pressure)
             if self.performing:
                 self._perform(ink)
             else:
-                reach = REDRAW_REACH_PX / max(self.canvas.scale(), 1e-9)
-                points = np.asarray(ink.points)
-                self._try(lambda: self.doc.redraw_path(points, reach))
+                self._redraw(np.asarray(ink.points))
         self.overlay.update()
+
+    def _redraw(self, points: np.ndarray) -> None:
+        scale = max(self.canvas.scale(), 1e-9)
+        try:
+            self.doc.redraw_path(points, REDRAW_REACH_PX / scale)
+        except OffPath as exc:  # (said in the px on screen the hand measures by)
+            self.message.emit(
+                f"Redraw: {exc.which} the stroke on the path (within {REDRAW_REACH_PX:g} px of "
+                f"it on screen; it was {exc.distance * scale:.0f} px away)"
+            )
+            return
+        except HoldframeError as exc:
+            self.message.emit(str(exc))
+            return
+        self.message.emit("Redrew a stretch of the path: its timing stays (Ctrl+Z undoes)")
 
     def _perform(self, ink: _Ink) -> None:
         if len(set(ink.times)) < 2:

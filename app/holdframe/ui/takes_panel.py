@@ -9,7 +9,7 @@ document; the panel only shows what the document holds.
 
 from __future__ import annotations
 
-from PySide6.QtCore import Qt
+from PySide6.QtCore import Qt, Signal
 from PySide6.QtGui import QFont
 from PySide6.QtWidgets import (
     QAbstractItemView,
@@ -44,6 +44,9 @@ def take_label(take) -> str:
 
 class TakesPanel(QWidget):
     """The current track's takes, to pick the active one and compare two."""
+
+    #: what a take's edit did, for the status bar
+    message = Signal(str)
 
     def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -155,12 +158,17 @@ class TakesPanel(QWidget):
 
     def use(self, row: int) -> None:
         """Make take ``row`` the active one."""
-        self._try(lambda: self.doc.choose_take(row))
+        track = self.doc.track
+        if track is not None and row == track.active_take:
+            return
+        if self._try(lambda: self.doc.choose_take(row)):
+            self.message.emit(f"Using take {row + 1}, with what was done on it (Ctrl+Z undoes)")
 
     def delete(self, row: int) -> None:
         track = self.doc.track
-        if track is not None and 0 <= row < len(track.takes):
-            self._try(lambda: self.doc.delete_take(row))
+        exists = track is not None and 0 <= row < len(track.takes)
+        if exists and self._try(lambda: self.doc.delete_take(row)):
+            self.message.emit(f"Deleted take {row + 1} (Ctrl+Z brings it back)")
 
     def ghost(self, row: int | None) -> None:
         """Play take ``row`` beside the active one (None: no ghost)."""
@@ -169,8 +177,10 @@ class TakesPanel(QWidget):
     def _ghost_clicked(self, on: bool) -> None:
         self.ghost(self.table.currentRow() if on else None)
 
-    def _try(self, edit) -> None:
+    def _try(self, edit) -> bool:
         try:
             edit()
         except HoldframeError as exc:
             QMessageBox.warning(self, "Takes", str(exc))
+            return False
+        return True
