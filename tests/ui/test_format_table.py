@@ -337,6 +337,27 @@ def test_saving_a_capture_suggests_a_timed_path_beside_it(window, tmp_path, monk
     assert suggested == [str(tmp_path / "hop.json")]
 
 
+def test_an_example_capture_with_a_track_added_saves_at_home(window, monkeypatch, tmp_path):
+    """A track added to the hop example named the window after the install folder's BVH,
+    and Save suggested writing into the install folder."""
+    from pathlib import Path
+
+    window.open_capture_example("hop")
+    assert window.display_name() == "Example: hop (CMU mocap)"
+    from holdframe.core.timed_path import load_timed_path
+    from holdframe.motion import Motion
+
+    stroke = Motion(load_timed_path(asset("examples/stroke.json")).original)
+    window.doc.add_track(stroke, text="Add")  # another track, current
+    assert window.display_name() == "Untitled"  # (a scene of the user's own now)
+    suggested = []
+    monkeypatch.setattr(
+        QFileDialog, "getSaveFileName", lambda *a: suggested.append(a[2]) or ("", "")
+    )
+    window.save_as_dialog()
+    assert suggested == [str(Path.home() / "cmu_131_03_start_hop_stop.json")]
+
+
 def test_export_with_one_key_placed_says_to_place_a_second(window, monkeypatch, qtbot):
     """One key in Keyframe mode is no motion yet: Export says what makes one (it said "Draw or
     open a motion first" beside the key)."""

@@ -651,7 +651,7 @@ class MainWindow(QMainWindow):
             return doc.title
         if self.example_name and self._shows_example(doc.motion):
             return self.example_name
-        if doc.source_path is not None:
+        if doc.source_path is not None and not self.example_name:  # (an example's is no name)
             return f"{doc.source_path.name} (capture)"
         return RESTORED_NAME if self.restored else doc.title
 
@@ -854,6 +854,8 @@ class MainWindow(QMainWindow):
         # its file; else beside the capture it was opened from (never over it: .json)
         source = self.doc.source_path
         beside = source.with_suffix(".json") if source is not None else None
+        if self.example_name:  # (an example's capture is in the install folder: not there)
+            beside = Path.home() / beside.name if beside is not None else None
         suggested = str(self.doc.path or beside or Path.home() / "motion.json")
         path, _ = QFileDialog.getSaveFileName(self, "Save Timed Path", suggested, JSON_FILTER)
         return self.save_to(path) if path else False
