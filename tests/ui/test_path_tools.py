@@ -130,6 +130,24 @@ def test_redraw_that_misses_the_path_says_so_and_changes_nothing(window, qtbot):
     )
 
 
+def test_perform_of_part_of_the_path_says_it_was_stretched(window, qtbot):
+    """A take that stopped two thirds of the way was stretched over the whole path without a
+    word (the status bar said only how long it was)."""
+    doc = straight_track(window)
+    path = doc.motion.trajectory
+    window.path_tools.set_performing(True)
+    times = np.arange(0, 1001, 10)
+    pts, stamps = take_along(window.canvas, path.points, times / 1000 * 0.64, 70_000 + times)
+    draw_stroke(window.canvas, pts, stamps)
+    said = window.statusBar().currentMessage()
+    assert said.startswith("Performed: a take of 1.00 s; it covered 6")  # (64 % of the path)
+    assert said.endswith("% of the path, stretched to all of it")
+    window.path_tools.set_performing(True)
+    pts, stamps = take_along(window.canvas, path.points, times / 1000, 80_000 + times)
+    draw_stroke(window.canvas, pts, stamps)
+    assert "covered" not in window.statusBar().currentMessage()  # the whole path: as drawn
+
+
 def test_perform_with_real_mouse_events_times_the_track_and_keeps_a_take(window, qtbot):
     doc = straight_track(window)
     path = doc.motion.trajectory

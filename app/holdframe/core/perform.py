@@ -75,12 +75,15 @@ class Performance:
         source_t: τ(t): the original time whose pose is shown at each output time.
         progress: the arc length along the path (space units) at each output time.
         length: the path's length, space units.
+        cover: the share of the path the take covered as drawn (0 … 1), before it was
+            stretched to all of it.
     """
 
     t: FloatArray
     source_t: FloatArray
     progress: FloatArray
     length: float
+    cover: float = 1.0
 
     @property
     def duration(self) -> float:
@@ -204,8 +207,8 @@ def performance(
     median = float(np.median([closest_on_path(path, p)[1] for p in sample]))
     if median > MAX_TAKE_DISTANCE * length:
         raise HoldframeError(
-            f"timing take: is not drawn along the path (its median distance from it is "
-            f"{median:.3g}, the path is {length:.3g} long)"
+            f"timing take: is not drawn along the path (it runs {median:,.0f} units from it "
+            f"on the whole, on a path {length:,.0f} long); drag along the path"
         )
     progress = project_progress(path, drawn)
     low, high = float(progress[0]), float(progress[-1])
@@ -227,7 +230,7 @@ def performance(
     tau = source_times(path, traj.t, progress)
     tau = np.maximum.accumulate(np.clip(tau, traj.start, traj.end))
     tau[0], tau[-1] = traj.start, traj.end
-    return Performance(t, tau, progress, length)
+    return Performance(t, tau, progress, length, min((high - low) / length, 1.0))
 
 
 def _check_emphasis(value: object) -> float:
@@ -382,9 +385,23 @@ def perform_track(
     kept as a new take (``how="perform"``) and made the active one. A track without takes
     first keeps the motion it had as its first take, so the performance can be undone by
     choosing it again."""
+    return performed_track(track, take, speed, pressure, emphasis, when)[0]
+
+
+def performed_track(
+    track,
+    take: Trajectory,
+    speed: float = 1.0,
+    pressure: ArrayLike | None = None,
+    emphasis: float = 0.0,
+    when: str = "",
+):
+    """`perform_track`, and the `Performance` it made (how much of the path the take
+    covered, `Performance.cover`)."""
     from holdframe.scene.model import Take
 
     if not track.takes:
         track = track.with_take(Take(track.motion, "record", "", 1.0, track.timing))
-    motion = perform(track.motion, take, speed, pressure, emphasis)
-    return track.with_take(Take(motion, "perform", when, check_speed(speed)))
+    timing = performance(track.motion, take, speed, pressure, emphasis)
+    motion = performed_motion(track.motion, timing)
+    return track.with_take(Take(motion, "perform", when, check_speed(speed))), timing

@@ -1522,15 +1522,19 @@ class Document(QObject):
         self.seal_edits()
         self._set_path(redraw_section(track.motion.trajectory, points, reach), "Redraw Path")
 
-    def perform(self, take: Trajectory, pressure=None, emphasis: float = 0.0) -> None:
+    def perform(self, take: Trajectory, pressure=None, emphasis: float = 0.0) -> float:
         """Give the current track the timing of ``take`` (a drag along its path, its
-        timestamps as the events gave them), at the capture speed; kept as a new take."""
-        from holdframe.core.perform import perform_track
+        timestamps as the events gave them), at the capture speed; kept as a new take.
+        Returns the share of the path the take covered (it is stretched to all of it)."""
+        from holdframe.core.perform import performed_track
 
         track = self._editable_track()
-        performed = perform_track(track, take, self.capture_speed, pressure, emphasis, when=_now())
+        performed, timing = performed_track(
+            track, take, self.capture_speed, pressure, emphasis, when=_now()
+        )
         self.seal_edits()
         self._push_track(performed, "Perform")
+        return timing.cover
 
     def choose_take(self, index: int) -> None:
         """Make take ``index`` of the current track the active one (its motion the track's)."""

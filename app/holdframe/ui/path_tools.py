@@ -88,6 +88,10 @@ class _Overlay(QWidget):
         painter.end()
 
 
+#: A take covering less of the path than this share is said to be stretched over all of it.
+TAKE_COVER_SAID = 0.95
+
+
 class PathTools(QObject):
     """Path mode and Perform for one canvas (see the module).
 
@@ -356,11 +360,13 @@ class PathTools(QObject):
         take = type(events)(events.t, events.points[:, :2])
         pressure = events.points[:, 2] if ink.pen else None
         emphasis = self.emphasis if ink.pen else 0.0
-        if self._try(lambda: self.doc.perform(take, pressure, emphasis)):
+        covered: list[float] = []
+        if self._try(lambda: covered.append(self.doc.perform(take, pressure, emphasis))):
             self.set_performing(False)
-            self.message.emit(
-                f"Performed: a take of {take.duration * self.doc.capture_speed:.2f} s"
-            )
+            said = f"Performed: a take of {take.duration * self.doc.capture_speed:.2f} s"
+            if covered[0] < TAKE_COVER_SAID:  # (said: the take was stretched to the whole path)
+                said += f"; it covered {100 * covered[0]:.0f} % of the path, stretched to all of it"
+            self.message.emit(said)
 
     # -- drawing -------------------------------------------------------------------------------
     def paint(self, painter: QPainter) -> None:
