@@ -180,3 +180,25 @@ def test_a_motion_that_never_moves_gives_no_numpy_warning():
         out = holdframe.retime(t, still)
         holdframe.holds(t, still)
     assert np.all(out.points == 5.0)
+
+
+def test_a_capture_built_by_hand_is_checked_as_a_file_is():
+    """holdframe.Capture with frames as a list, too few channels or a frame time in text gave
+    TypeError and IndexError tracebacks from inside the BVH code."""
+    import numpy as np
+    import pytest
+
+    import holdframe
+    from holdframe.resources import asset
+
+    walk = holdframe.read(asset("examples/mocap/cmu_131_01_start_walk_stop.bvh"))
+    listed = holdframe.Capture(walk.joints, walk.frame_time, walk.frames.tolist())
+    np.testing.assert_array_equal(holdframe.retime(listed).points, holdframe.retime(walk).points)
+    for bad, message in (
+        (holdframe.Capture(walk.joints, walk.frame_time, walk.frames[:, :90]), "96 channels"),
+        (holdframe.Capture(walk.joints, "0.01", walk.frames), "frame_time: must be a number"),
+        (holdframe.Capture([], 0.0, np.zeros((0, 0))), "capture.joints"),
+    ):
+        for call in (holdframe.retime, holdframe.holds):
+            with pytest.raises(holdframe.HoldframeError, match=message):
+                call(bad)

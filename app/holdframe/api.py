@@ -84,12 +84,42 @@ def _capture(doc: Any) -> Any:
     return doc
 
 
+def _checked(capture: Capture) -> Capture:
+    """A `Capture` built by hand checked as the reader checks a file (a list of frames, text
+    for the frame time or too few channels gave bare tracebacks from deep inside)."""
+    from holdframe.sources.bvh import Joint
+
+    joints = capture.joints
+    if not (
+        isinstance(joints, list | tuple) and joints and all(isinstance(j, Joint) for j in joints)
+    ):
+        raise HoldframeError("capture.joints: must be the hierarchy's joints (as read from a BVH)")
+    ft = capture.frame_time
+    if isinstance(ft, bool) or not isinstance(ft, int | float | np.integer | np.floating):
+        raise HoldframeError(f"capture.frame_time: must be a number of seconds, got {ft!r:.40}")
+    try:
+        frames = np.asarray(capture.frames, dtype=np.float64)
+    except (TypeError, ValueError):
+        raise HoldframeError(
+            "capture.frames: must be a table of numbers (frames × channels)"
+        ) from None
+    channels = sum(len(j.channels) for j in joints)
+    if frames.ndim != 2 or len(frames) < 1 or frames.shape[1] != channels:
+        raise HoldframeError(
+            f"capture.frames: must be F frames × {channels} channels (its joints'), got shape "
+            f"{tuple(frames.shape)}"
+        )
+    if frames is capture.frames and isinstance(ft, float):
+        return capture
+    return Capture(list(joints), float(ft), frames)
+
+
 def _motion(t: Any, points: Any) -> tuple[FloatArray, FloatArray, Capture | None]:
     """``(times, poses, capture)`` of a call's motion: arrays, or a `Capture` as ``t``."""
     if isinstance(t, BVH):
         if points is not None:
             raise HoldframeError("points: a capture brings its own poses; leave points out")
-        capture = _capture(t)
+        capture = _checked(_capture(t))
         return capture.t, capture.poses, capture
     if points is None:
         raise HoldframeError("points: missing (give the poses, or a Capture as the first argument)")
