@@ -105,14 +105,14 @@ def test_a_failing_file_is_one_line_and_the_rest_complete(library, tmp_path, cap
     assert any(f"{library / 'sketches' / 'broken.json'}: " in line for line in lines)
     assert any(f"{library / 'truncated.bvh'}: " in line for line in lines)
     assert all(line.startswith("holdframe: failed: ") for line in lines)
-    for line in lines:  # each names its file once
+    for line in lines:  # each names its file once ("…/broken.json: broken.json: format: …")
         name = line.removeprefix("holdframe: failed: ").split(": ")[0]
-        assert line.count(name) == 1, line
+        assert line.count(name) == 1 and line.count(Path(name).name) == 1, line
     summary = _summary(out)
     assert summary["counts"] == {"retimed": 3, "kept": 0, "failed": 2}
     failed = {Path(f["input"]).name: f for f in summary["files"] if f["status"] == "failed"}
     assert set(failed) == {"broken.json", "truncated.bvh"}
-    assert all(f["error"].startswith("holdframe: error: ") for f in failed.values())
+    assert all(f["error"].startswith(f"holdframe: error: {f['input']}: ") for f in failed.values())
     assert not (out / "sketches" / "broken.json").exists()  # nothing half-written
     _assert_like_retime(library, out, tmp_path)
 

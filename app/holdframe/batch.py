@@ -272,6 +272,11 @@ def retime_file(source: str, output: str, options: Sequence[str] = ()) -> dict[s
             err.write(f"holdframe: error: {type(exc).__name__}: {exc}\n")
     seconds = time.perf_counter() - start
     message = " ".join(err.getvalue().split())
+    # a reader names the file by its name alone: the summary and the failure line give the
+    # path (two folders' files of one name are told apart, and the name is not said twice)
+    named = f"holdframe: error: {os.path.basename(source)}: "
+    if message.startswith(named) and os.path.basename(source) != source:
+        message = f"holdframe: error: {source}: " + message.removeprefix(named)
     if code != 0:
         message = message or f"holdframe: error: retime exited with status {code}"
         return asdict(FileResult(source, output, FAILED, seconds, message))
