@@ -366,6 +366,14 @@ BAD_VALUES = [
     ("timing", "timing.chart_fps", "30", True),
     ("timing", "timing.pins.0", [1.5, "1.2"], True),
     ("timing", "timing.inserted.0", [0.2, 2.5], True),
+    # (the reader took these, or the schema did: the two disagreed)
+    ("pressure", "filter.sigma_v", -1.0, True),
+    ("pressure", "filter.sigma_v", 0, True),
+    ("pressure", "retimed.fps", 0, True),
+    ("pressure", "retimed.fps", "x", True),
+    ("pressure", "filter.method", "nope", True),
+    ("pressure", "colour", "red", True),
+    ("pressure", "colour", "#12345g", True),
 ]
 
 

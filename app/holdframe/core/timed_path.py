@@ -33,7 +33,7 @@ import numpy as np
 
 from holdframe.core.bilateral import FilterParams, RetimeResult
 from holdframe.core.errors import HoldframeError
-from holdframe.core.limits import MAX_FILE_BYTES, MAX_JSON_VALUES, MAX_VALUES
+from holdframe.core.limits import MAX_FILE_BYTES, MAX_FPS, MAX_JSON_VALUES, MAX_VALUES, MIN_FPS
 from holdframe.core.methods import METHODS, MethodResult, filter_params
 from holdframe.core.trajectory import FloatArray, Trajectory, check_samples, frame_times
 
@@ -385,6 +385,12 @@ def _filter_params(obj: Any) -> FilterParams | None:
         if key in obj or written:
             kwargs[key] = obj.get(key, before)
     sigma_v = obj.get("sigma_v")
+    if obj.get("sigma_v_auto") is True and sigma_v not in (None, "auto"):
+        # (the automatic σv it had: a σv still, checked as the schema checks it)
+        try:
+            FilterParams(sigma_v=sigma_v)
+        except HoldframeError as exc:
+            raise HoldframeError(f"filter.{exc}") from None
     if obj.get("sigma_v_auto") is True or sigma_v in (None, "auto"):
         kwargs["sigma_v"] = None
     else:
@@ -470,6 +476,17 @@ def timed_path_from_json(data: Any) -> TimedPath:
             if bad.size:
                 raise HoldframeError(f"retimed.source_t[{bad[0]}]: must be finite")
             doc.source_t = src
+        if "fps" in obj:  # (the fixed rate it was exported at: a rate, as the schema says)
+            fps = obj["fps"]
+            if (
+                isinstance(fps, bool)
+                or not isinstance(fps, int | float)
+                or not (MIN_FPS <= fps <= MAX_FPS)
+            ):
+                raise HoldframeError(
+                    f"retimed.fps: must be a frame rate from {MIN_FPS:g} to {MAX_FPS:g}, got "
+                    f"{str(fps)[:40]!r}"
+                )
         doc.retimed = retimed
     known = {"format", "version", "units", "original", "retimed", "filter"}
     doc.extra = {k: v for k, v in data.items() if k not in known}
