@@ -202,3 +202,19 @@ def test_a_capture_built_by_hand_is_checked_as_a_file_is():
         for call in (holdframe.retime, holdframe.holds):
             with pytest.raises(holdframe.HoldframeError, match=message):
                 call(bad)
+
+
+def test_a_document_given_for_a_motion_names_its_arrays():
+    """A scene, a track or a timed path given to retime said "points: missing"."""
+    import pytest
+
+    import holdframe
+    from holdframe.resources import asset
+
+    scene = holdframe.read_scene(asset("examples/stroke.json"))
+    doc = holdframe.read(asset("examples/stroke.json"))
+    for given, says in ((scene, "a Scene"), (scene.tracks[0], "a Track"), (doc, "a TimedPath")):
+        with pytest.raises(holdframe.HoldframeError, match=f"t: {says} is not a motion's arrays"):
+            holdframe.retime(given)
+    out = holdframe.retime(doc.original.t, doc.original.points)  # as the message says
+    assert len(out.t) > 0
