@@ -837,7 +837,7 @@ def cmd_perform(args: argparse.Namespace) -> int:
     track = scene.named(args.track) if args.track else scene.tracks[0]
     when = datetime.now().isoformat(timespec="seconds")
     try:
-        performed = perform_track(
+        performed, _timing = perform_track(
             track, take.trajectory, args.speed, take.pressure, args.emphasis, when
         )
     except HoldframeError as exc:

@@ -144,18 +144,23 @@ def test_track_f2_renames_the_current_track(window, qtbot, where):
     assert doc.track.name == "shadow"
 
 
+def type_name(qtbot, table, row: int, text: str) -> None:
+    """Rename the track in ``row`` as a user does: click it, F2, type, Return."""
+    click_cell(qtbot, table, row, NAME)
+    qtbot.keyClick(table, Qt.Key.Key_F2)
+    editor = editor_of(table)
+    editor.selectAll()
+    qtbot.keyClicks(editor, text)
+    qtbot.keyClick(editor, Qt.Key.Key_Return)
+    QApplication.processEvents()  # the delegate commits on the next turn of the loop
+
+
 def test_track_renamed_to_a_name_another_has_gets_a_number(window, qtbot):
     """Two tracks of one name could not be told apart (``--track`` refused the name, the CSV's
     track column repeated it): a taken name gets a number, as a Blender object's does."""
     doc = three_tracks(window, qtbot)
     table = window.tracks_panel.table
-    click_cell(qtbot, table, 0, NAME)  # the top track, "stroke 3"
-    qtbot.keyClick(table, Qt.Key.Key_F2)
-    editor = editor_of(table)
-    editor.selectAll()
-    qtbot.keyClicks(editor, "stroke 2")
-    qtbot.keyClick(editor, Qt.Key.Key_Return)
-    QApplication.processEvents()
+    type_name(qtbot, table, 0, "stroke 2")  # the top track, "stroke 3"
     assert [t.name for t in doc.tracks] == ["stroke", "stroke 2", "stroke 3"]
     assert table.item(0, NAME).text() == "stroke 3"  # (its own name is no other's)
     doc.rename_track(doc.tracks[2].id, "stroke")
@@ -204,13 +209,7 @@ def test_track_empty_name_is_refused_in_one_plain_line(window, qtbot, monkeypatc
     shown = []
     monkeypatch.setattr(QMessageBox, "warning", lambda *a: shown.append(a[2]))
     table = window.tracks_panel.table
-    click_cell(qtbot, table, 0, NAME)
-    qtbot.keyClick(table, Qt.Key.Key_F2)
-    editor = editor_of(table)
-    editor.selectAll()
-    qtbot.keyClicks(editor, "   ")
-    qtbot.keyClick(editor, Qt.Key.Key_Return)
-    QApplication.processEvents()
+    type_name(qtbot, table, 0, "   ")
     assert shown == ["name: must not be empty"]  # (it said "name: name: …")
     assert doc.tracks[2].name == "stroke 3" and table.item(0, NAME).text() == "stroke 3"
 
@@ -347,6 +346,22 @@ def _coloured_pixels(image: QImage, colour: QColor, box: QRectF) -> int:
     )
 
 
+def _renamed_columns(canvas, track_id: str, before: str, after: str) -> np.ndarray:
+    """Where a track's name is drawn: the x (widget px) of every pixel of the canvas that
+    changes when the track named ``before`` is renamed ``after``."""
+    shots = []
+    for name in (before, after):
+        canvas.doc.rename_track(track_id, name)
+        QApplication.processEvents()
+        shots.append(canvas.grab().toImage())
+    a, b = (
+        np.frombuffer(img.constBits(), np.uint8).reshape(img.height(), img.width(), 4)
+        for img in shots
+    )
+    _ys, xs = np.nonzero(np.any(a != b, axis=2))
+    return xs / shots[0].devicePixelRatio()
+
+
 def test_track_names_at_the_canvas_edge_go_left_of_their_sprite(window, qtbot):
     """Another track's name is never cut at the canvas's right edge (cut, "stroke 3" read
     "stroke", another track's name): there it goes left of its sprite. Where the name is
@@ -363,20 +378,9 @@ def test_track_names_at_the_canvas_edge_go_left_of_their_sprite(window, qtbot):
         canvas.pan_by(goal - at.x(), 0)
         canvas.settle_view()
         at = canvas.to_widget(*pose)
-        shots = []
-        for name in ("i", "WWWWWW"):
-            doc.rename_track(other_id, name)
-            QApplication.processEvents()
-            shots.append(canvas.grab().toImage())
-        ratio = shots[0].devicePixelRatio()
-        a, b = (
-            np.frombuffer(img.constBits(), np.uint8).reshape(img.height(), img.width(), 4)
-            for img in shots
-        )
-        _ys, xs = np.nonzero(np.any(a != b, axis=2))
+        xs = _renamed_columns(canvas, other_id, "i", "WWWWWW")
         assert len(xs) > 50
         ring = canvas.sprite_size(other) * 0.58
-        xs = xs / ratio
         if near_edge:  # left of the sprite, all of it in the canvas
             assert xs.max() < at.x() - ring and xs.min() > 0
         else:
@@ -395,19 +399,9 @@ def test_track_long_name_is_cut_beside_its_sprite(window, qtbot):
     at = canvas.to_widget(*pose)
     canvas.pan_by(canvas.width() / 3 - at.x(), 0)
     canvas.settle_view()
-    shots = []
-    for name in ("i", "W" * 116):
-        doc.rename_track(other_id, name)
-        QApplication.processEvents()
-        shots.append(canvas.grab().toImage())
-    ratio = shots[0].devicePixelRatio()
-    a, b = (
-        np.frombuffer(img.constBits(), np.uint8).reshape(img.height(), img.width(), 4)
-        for img in shots
-    )
-    _ys, xs = np.nonzero(np.any(a != b, axis=2))
+    xs = _renamed_columns(canvas, other_id, "i", "W" * 116)
     assert len(xs) > 50
-    assert (xs.max() - xs.min()) / ratio <= NAME_MAX_PX + 12
+    assert xs.max() - xs.min() <= NAME_MAX_PX + 12
 
 
 def test_track_hold_labels_at_the_canvas_edge_go_left_of_their_diamond():

@@ -382,22 +382,10 @@ def perform_track(
     when: str = "",
 ):
     """``track`` (a `holdframe.scene.model.Track`) performed by ``take``: the performed motion
-    kept as a new take (``how="perform"``) and made the active one. A track without takes
+    kept as a new take (``how="perform"``) and made the active one; and the `Performance` it
+    made (how much of the path the take covered: `Performance.cover`). A track without takes
     first keeps the motion it had as its first take, so the performance can be undone by
     choosing it again."""
-    return performed_track(track, take, speed, pressure, emphasis, when)[0]
-
-
-def performed_track(
-    track,
-    take: Trajectory,
-    speed: float = 1.0,
-    pressure: ArrayLike | None = None,
-    emphasis: float = 0.0,
-    when: str = "",
-):
-    """`perform_track`, and the `Performance` it made (how much of the path the take
-    covered, `Performance.cover`)."""
     from holdframe.scene.model import Take
 
     if not track.takes:

@@ -1526,10 +1526,10 @@ class Document(QObject):
         """Give the current track the timing of ``take`` (a drag along its path, its
         timestamps as the events gave them), at the capture speed; kept as a new take.
         Returns the share of the path the take covered (it is stretched to all of it)."""
-        from holdframe.core.perform import performed_track
+        from holdframe.core.perform import perform_track
 
         track = self._editable_track()
-        performed, timing = performed_track(
+        performed, timing = perform_track(
             track, take, self.capture_speed, pressure, emphasis, when=_now()
         )
         self.seal_edits()
