@@ -157,6 +157,17 @@ def skeleton_positions(poses: FloatArray) -> FloatArray:
     return np.concatenate([root[:, None, :], relative + root[:, None, :]], axis=1)
 
 
+def skeleton_box(poses: FloatArray, projection: tuple[int, int]) -> tuple[FloatArray, FloatArray]:
+    """(low corner, high corner) of a capture's joints over every 4th frame, seen along
+    ``projection`` (the across and up axes), across relative to the root (`skeleton_layout`)."""
+    h, v = projection
+    joints = skeleton_positions(poses[::4])
+    flat = joints[..., [h, v]]
+    flat[..., 0] -= joints[:, :1, h]
+    flat = flat.reshape(-1, 2)
+    return flat.min(axis=0), flat.max(axis=0)
+
+
 def path_directions(pose_at: Callable[[FloatArray], FloatArray], times: FloatArray) -> FloatArray:
     """Unit direction (N × 2) of the path through ``pose_at`` at ``times`` (seconds).
 
@@ -1484,12 +1495,7 @@ class MotionCanvas(QWidget):
         key = (self._projection(), id(traj))
         known = self._capture_boxes.get(track.id)
         if known is None or known[0] != key or known[1] is not traj:
-            h, v = self._projection()
-            joints = skeleton_positions(traj.points[::4])
-            flat = joints[..., [h, v]]
-            flat[..., 0] -= joints[:, :1, h]
-            flat = flat.reshape(-1, 2)
-            known = (key, traj, (flat.min(axis=0), flat.max(axis=0)))
+            known = (key, traj, skeleton_box(traj.points, self._projection()))
             self._capture_boxes[track.id] = known
         return known[2]
 
@@ -2031,12 +2037,7 @@ class MotionCanvas(QWidget):
         shrink it to a few pixels at one side); the plots show the root's travel.
         """
         if self._skeleton_box is None:
-            joints = skeleton_positions(self.doc.original.points[::4])
-            h, v = self._projection()
-            flat = joints[..., [h, v]]
-            flat[..., 0] -= joints[:, :1, h]
-            flat = flat.reshape(-1, 2)
-            self._skeleton_box = (flat.min(axis=0), flat.max(axis=0))
+            self._skeleton_box = skeleton_box(self.doc.original.points, self._projection())
         return self._skeleton_box
 
     def skeleton_points(self, pose: FloatArray, half: int) -> FloatArray:
