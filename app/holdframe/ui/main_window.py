@@ -708,7 +708,9 @@ class MainWindow(QMainWindow):
     # -- documents -----------------------------------------------------------------------------
     def maybe_save(self) -> bool:
         """Ask about unsaved changes; True when it is fine to replace or close the document."""
-        if self.canvas.pending_keys and not (self.doc.is_modified and self.doc.original):
+        if self.canvas.pending_keys and not (
+            self.doc.is_modified and self.doc.original is not None
+        ):
             # (one key is no motion yet: nothing to save, but a key placed is work)
             answer = QMessageBox.question(
                 self,
