@@ -396,7 +396,17 @@ def _interrupted_batch(src: Path, out: Path, *extra: str):
     from tests.test_cli import holdframe_command
 
     cmd = [*holdframe_command(), "batch", str(src), "-o", str(out), "--format", "gif", *extra]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+
+    def as_from_a_terminal() -> None:  # (a test runner's worker may ignore SIGINT: its
+        signal.signal(signal.SIGINT, signal.SIG_DFL)  # children would inherit that)
+
+    proc = subprocess.Popen(
+        cmd,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        preexec_fn=as_from_a_terminal,
+    )
     try:
         while not list(out.glob("*.gif")) and proc.poll() is None:
             time.sleep(0.05)
