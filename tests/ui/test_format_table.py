@@ -430,6 +430,11 @@ def test_an_export_never_replaces_the_files_the_document_was_read_from(window, t
     assert "the capture this motion was opened from" in shown[-1][1]
     other = tmp_path / "walk-retimed.bvh"
     assert window.export_to(str(other), None, "bvh") and other.is_file()
+    # nor does a save: File ▸ Save typed over the capture wrote JSON into walk.bvh
+    assert not window.save_to(capture)
+    assert capture.read_bytes() == raw
+    assert "walk.bvh is the capture this motion was opened from; a save" in shown[-1][1]
+    assert window.save_to(tmp_path / "walk.json")
 
 
 def test_saving_over_a_file_changed_since_it_was_opened_asks(window, tmp_path, monkeypatch):

@@ -1376,7 +1376,10 @@ class Document(QObject):
         self._commit(self._prepare(Scene()), None)
 
     def save(self, path: str | Path) -> None:
-        """Write the document atomically to ``path`` (version 2) and mark it saved."""
+        """Write the document atomically to ``path`` (version 2) and mark it saved; never over
+        a file it was read from or draws but its own (`check_export_target`): a save over the
+        capture it was opened from replaced the capture with JSON."""
+        self.check_export_target(path, "a save", keep_own=True)
         write_json_atomic(path, self.to_json())
         self.path = Path(path)
         self._stamp = _disk_stamp(self.path)
@@ -1417,16 +1420,21 @@ class Document(QObject):
         program) since it was opened or saved here: its time or size is not what they were."""
         return self.path is not None and _disk_stamp(self.path) != self._stamp
 
-    def check_export_target(self, path: str | Path) -> None:
-        """Refuse (`HoldframeError`) an export over a file the document was read from or draws
-        (`files_read`): it would be replaced by the export (a scene by its shown tracks only,
-        a capture by its retimed copy), as no command of the CLI writes over its input."""
+    def check_export_target(
+        self, path: str | Path, writing: str = "an export", keep_own: bool = False
+    ) -> None:
+        """Refuse (`HoldframeError`) ``writing`` over a file the document was read from or
+        draws (`files_read`; ``keep_own``: but its own file, which a save is for): it would be
+        replaced (a scene by its shown tracks only, a capture by its retimed copy or by JSON),
+        as no command of the CLI writes over its input."""
         for known, what in self.files_read():
+            if keep_own and known == self.path:
+                continue
             with contextlib.suppress(OSError):
                 if os.path.samefile(path, known):
                     raise HoldframeError(
-                        f"{Path(path).name} is {what}; an export there would replace it "
-                        "(export to another file)"
+                        f"{Path(path).name} is {what}; {writing} there would replace it "
+                        "(write to another file)"
                     )
 
     def export_data(self, fps: float | None = None) -> Any:
