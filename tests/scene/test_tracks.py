@@ -350,6 +350,13 @@ def test_track_names_a_file_shares_are_numbered_when_read(tmp_path):
     names = {row[0] for row in list(csv.reader(out.read_text().splitlines()))[1:]}
     assert names == {"ball", "ball 2"}
     assert main(["retime", str(path), "-o", str(tmp_path / "b2.csv"), "--track", "ball 2"]) == 0
+    # a track the file itself names "ball 2" keeps that name: the second "ball" takes the next
+    walker = read_scene(path).scene.tracks[2]
+    data["tracks"][2]["name"] = "ball 2"
+    path.write_text(json.dumps(data))
+    names = [t.name for t in read_scene(path).scene.tracks]
+    assert names == ["ball", "ball 3", "ball 2"], names
+    assert read_scene(path).scene.named("ball 2").motion.kind == walker.motion.kind
 
 
 @pytest.mark.parametrize("command", ["retime", "holds", "compare"])

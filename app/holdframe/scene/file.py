@@ -53,6 +53,7 @@ from holdframe.scene.model import (
     check_offset,
     default_look,
     default_settings,
+    free_name,
 )
 from holdframe.scene.pipeline import EDITOR_KEY, track_json
 from holdframe.sources.bvh import BVH
@@ -174,15 +175,19 @@ def _scene_v2(
         raise HoldframeError("tracks: must be a list of tracks")
     if not tracks:
         raise HoldframeError("tracks: a scene file holds at least one track")
+    read = [
+        track_from_json(obj, "" if upgraded else f"tracks[{i}].") for i, obj in enumerate(tracks)
+    ]
+    # a name an earlier track has gets a number, as the editor gives it, one no track of the
+    # file has (a track named "ball 2" keeps its name): each name picks one track
+    # (`--track`, a table's track column, a layer)
     out: list[Track] = []
     renamed = []
-    for i, obj in enumerate(tracks):
-        where = "" if upgraded else f"tracks[{i}]."
-        track = track_from_json(obj, where)
-        # a name an earlier track has gets a number, as the editor gives it: each name picks
-        # one track (`--track`, a table's track column, a layer)
-        name = Scene(tuple(out)).unique_name(track.name)
-        if name != track.name:
+    taken = {t.name for t in read}
+    for i, track in enumerate(read):
+        if any(t.name == track.name for t in out):
+            name = free_name(track.name, taken)
+            taken.add(name)
             renamed.append((i, track.name, name))
             track = replace(track, name=name)
         out.append(track)

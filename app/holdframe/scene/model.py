@@ -447,15 +447,7 @@ class Scene:
     def unique_name(self, base: str, renaming: str | None = None) -> str:
         """``base``, or ``base 2``, ``base 3`` … whichever no track has yet (but the one of id
         ``renaming``, which is to take it). A taken ``ball 2`` numbers on: ``ball 3``."""
-        names = {t.name for t in self.tracks if t.id != renaming}
-        if base not in names:
-            return base
-        numbered = re.fullmatch(r"(.*\S) \d+", base)
-        base = numbered.group(1) if numbered else base
-        n = 2
-        while (name := f"{base[: MAX_NAME_CHARS - len(str(n)) - 1]} {n}") in names:
-            n += 1
-        return name
+        return free_name(base, {t.name for t in self.tracks if t.id != renaming})
 
     def time_range(self) -> tuple[float, float]:
         """Start and end of the scene timeline (s): from the earliest track start to the latest
@@ -465,6 +457,19 @@ class Scene:
         starts = [t.start for t in self.tracks]
         ends = [t.motion.trajectory.end + t.offset for t in self.tracks]
         return min(starts), max(ends)
+
+
+def free_name(base: str, names: set[str]) -> str:
+    """``base``, or ``base 2``, ``base 3`` … whichever ``names`` does not hold (a taken
+    ``ball 2`` numbers on: ``ball 3``), at most `MAX_NAME_CHARS` long."""
+    if base not in names:
+        return base
+    numbered = re.fullmatch(r"(.*\S) \d+", base)
+    base = numbered.group(1) if numbered else base
+    n = 2
+    while (name := f"{base[: MAX_NAME_CHARS - len(str(n)) - 1]} {n}") in names:
+        n += 1
+    return name
 
 
 def check_background(value: object) -> dict[str, Any]:
