@@ -464,3 +464,24 @@ def test_batch_from_a_script_without_a_main_guard_still_retimes(tmp_path, librar
     assert "Traceback" not in proc.stderr, proc.stderr
     counts = proc.stdout.strip().splitlines()[-1]  # the script's own run (workers print {…0…})
     assert "'failed': 0" in counts and "'retimed': 0" not in counts, proc.stdout
+
+
+def test_a_failing_file_s_line_holds_its_error_only(tmp_path, capsys):
+    """A file whose run printed a note before failing gave "failed: a.json: holdframe: note:
+    … holdframe: error: …" (the notes and the error run together)."""
+    import json as _json
+
+    from holdframe.scene.file import scene_json
+    from tests.scene.test_tracks import three_track_scene
+
+    src = tmp_path / "in"
+    src.mkdir()
+    scene = three_track_scene()
+    data = scene_json(scene)
+    data["tracks"][1]["name"] = "ball"  # a note: read as "ball 2"
+    data["tracks"][2]["visible"] = False  # and no capture shown: BVH fails
+    (src / "a.json").write_text(_json.dumps(data))
+    code, _, err = _call(capsys, "batch", src, "-o", tmp_path / "out", "--format", "bvh")
+    assert code == 1
+    (line,) = err.splitlines()
+    assert line.startswith(f"holdframe: failed: {src / 'a.json'}: ") and "note" not in line, line

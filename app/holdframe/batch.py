@@ -271,7 +271,9 @@ def retime_file(source: str, output: str, options: Sequence[str] = ()) -> dict[s
             code = 2
             err.write(f"holdframe: error: {type(exc).__name__}: {exc}\n")
     seconds = time.perf_counter() - start
-    message = " ".join(err.getvalue().split())
+    # what went wrong, without the notes a run prints beside it (tracks renamed, left out)
+    said = [line for line in err.getvalue().splitlines() if not line.startswith("holdframe: note:")]
+    message = " ".join(" ".join(said).split())
     # a reader names the file by its name alone: the summary and the failure line give the
     # path (two folders' files of one name are told apart, and the name is not said twice)
     named = f"holdframe: error: {os.path.basename(source)}: "
