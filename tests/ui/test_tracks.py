@@ -202,6 +202,23 @@ def test_track_box_grows_to_show_every_track_whole(window, qtbot):
     assert window.right_splitter.sizes()[1] > 300  # the filter panel keeps most of the column
 
 
+def test_track_switch_clicked_keeps_the_current_row_highlighted(window, qtbot):
+    """A click in a Solo or Show cell (beside its box) highlighted that row, while the panel,
+    the timeline and the canvas went on acting on the current track."""
+    from holdframe.ui.tracks_panel import SOLO
+
+    doc = three_tracks(window, qtbot)
+    table = window.tracks_panel.table
+    current = doc.current_id
+    rect = table.visualItemRect(table.item(2, SOLO))  # beside its box, not on it
+    qtbot.mouseClick(
+        table.viewport(), Qt.MouseButton.LeftButton, pos=QPoint(rect.right() - 2, rect.center().y())
+    )
+    qtbot.wait(20)
+    assert doc.current_id == current
+    assert table.currentRow() == window.tracks_panel.row_of(current)
+
+
 def test_track_empty_name_is_refused_in_one_plain_line(window, qtbot, monkeypatch):
     from PySide6.QtWidgets import QMessageBox
 

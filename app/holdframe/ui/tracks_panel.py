@@ -10,7 +10,7 @@ what the document holds.
 
 from __future__ import annotations
 
-from PySide6.QtCore import QSignalBlocker, Qt, Signal
+from PySide6.QtCore import QSignalBlocker, Qt, QTimer, Signal
 from PySide6.QtGui import QColor, QIcon, QPixmap
 from PySide6.QtWidgets import (
     QAbstractItemView,
@@ -239,7 +239,10 @@ class TracksPanel(QWidget):
 
     def _current_changed(self, row: int, column: int, _old_row: int, _old_column: int) -> None:
         if column in (SHOW, LOCK, SOLO):
-            return  # a switch flipped: the current track stays current
+            # a switch flipped: the current track stays current, and so does its highlight
+            # (a click beside a box highlighted another row than the one the panel acts on)
+            QTimer.singleShot(0, self.refresh)
+            return
         track = self._track_at(row)
         if track is not None and track.id != self.doc.current_id:
             self.doc.select_track(track.id)
