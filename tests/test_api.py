@@ -194,14 +194,18 @@ def test_a_capture_built_by_hand_is_checked_as_a_file_is():
     walk = holdframe.read(asset("examples/mocap/cmu_131_01_start_walk_stop.bvh"))
     listed = holdframe.Capture(walk.joints, walk.frame_time, walk.frames.tolist())
     np.testing.assert_array_equal(holdframe.retime(listed).points, holdframe.retime(walk).points)
-    for bad, message in (
-        (holdframe.Capture(walk.joints, walk.frame_time, walk.frames[:, :90]), "96 channels"),
-        (holdframe.Capture(walk.joints, "0.01", walk.frames), "frame_time: must be a number"),
-        (holdframe.Capture([], 0.0, np.zeros((0, 0))), "capture.joints"),
+    assert listed.poses.shape == walk.poses.shape  # (its properties worked on arrays only)
+    nan = walk.frames.copy()
+    nan[3, 5] = np.nan
+    for args, message in (
+        ((walk.joints, walk.frame_time, walk.frames[:, :90]), "96 channels"),
+        ((walk.joints, "0.01", walk.frames), "frame_time: must be a number"),
+        ((walk.joints, 0.0, walk.frames), "frame_time: must be a positive number"),
+        ((walk.joints, walk.frame_time, nan), r"capture.frames\[3\]\[5\]: must be finite"),
+        (([], 0.0, np.zeros((0, 0))), "capture.joints"),
     ):
-        for call in (holdframe.retime, holdframe.holds):
-            with pytest.raises(holdframe.HoldframeError, match=message):
-                call(bad)
+        with pytest.raises(holdframe.HoldframeError, match=message):
+            holdframe.Capture(*args)
 
 
 def test_a_document_given_for_a_motion_names_its_arrays():

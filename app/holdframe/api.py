@@ -6,6 +6,7 @@ pipeline script pays no editor start-up.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -53,6 +54,43 @@ class Capture(BVH):
     (38, 3)
     """
 
+    def __init__(self, joints: Any, frame_time: Any, frames: Any) -> None:
+        """Checked as a file is (one `HoldframeError` naming what is wrong: a capture built by
+        hand gave TypeError and IndexError tracebacks from deep inside)."""
+        from holdframe.sources.bvh import Joint
+
+        if not (
+            isinstance(joints, list | tuple)
+            and joints
+            and all(isinstance(j, Joint) for j in joints)
+        ):
+            raise HoldframeError(
+                "capture.joints: must be the hierarchy's joints (as read from a BVH)"
+            )
+        ft = frame_time
+        if isinstance(ft, bool) or not isinstance(ft, int | float | np.integer | np.floating):
+            raise HoldframeError(f"capture.frame_time: must be a number of seconds, got {ft!r:.40}")
+        if not (math.isfinite(ft) and ft > 0):
+            raise HoldframeError(
+                f"capture.frame_time: must be a positive number of seconds, got {ft!r:.40}"
+            )
+        try:
+            table = np.asarray(frames, dtype=np.float64)
+        except (TypeError, ValueError):
+            raise HoldframeError(
+                "capture.frames: must be a table of numbers (frames × channels)"
+            ) from None
+        channels = sum(len(j.channels) for j in joints)
+        if table.ndim != 2 or len(table) < 1 or table.shape[1] != channels:
+            raise HoldframeError(
+                f"capture.frames: must be F frames × {channels} channels (its joints'), got "
+                f"shape {tuple(table.shape)}"
+            )
+        bad = np.argwhere(~np.isfinite(table))
+        if len(bad):
+            raise HoldframeError(f"capture.frames[{bad[0][0]}][{bad[0][1]}]: must be finite")
+        super().__init__(list(joints), float(ft), table)
+
     @property
     def t(self) -> FloatArray:
         """Frame times, seconds from 0, shape (F,)."""
@@ -84,42 +122,12 @@ def _capture(doc: Any) -> Any:
     return doc
 
 
-def _checked(capture: Capture) -> Capture:
-    """A `Capture` built by hand checked as the reader checks a file (a list of frames, text
-    for the frame time or too few channels gave bare tracebacks from deep inside)."""
-    from holdframe.sources.bvh import Joint
-
-    joints = capture.joints
-    if not (
-        isinstance(joints, list | tuple) and joints and all(isinstance(j, Joint) for j in joints)
-    ):
-        raise HoldframeError("capture.joints: must be the hierarchy's joints (as read from a BVH)")
-    ft = capture.frame_time
-    if isinstance(ft, bool) or not isinstance(ft, int | float | np.integer | np.floating):
-        raise HoldframeError(f"capture.frame_time: must be a number of seconds, got {ft!r:.40}")
-    try:
-        frames = np.asarray(capture.frames, dtype=np.float64)
-    except (TypeError, ValueError):
-        raise HoldframeError(
-            "capture.frames: must be a table of numbers (frames × channels)"
-        ) from None
-    channels = sum(len(j.channels) for j in joints)
-    if frames.ndim != 2 or len(frames) < 1 or frames.shape[1] != channels:
-        raise HoldframeError(
-            f"capture.frames: must be F frames × {channels} channels (its joints'), got shape "
-            f"{tuple(frames.shape)}"
-        )
-    if frames is capture.frames and isinstance(ft, float):
-        return capture
-    return Capture(list(joints), float(ft), frames)
-
-
 def _motion(t: Any, points: Any) -> tuple[FloatArray, FloatArray, Capture | None]:
     """``(times, poses, capture)`` of a call's motion: arrays, or a `Capture` as ``t``."""
     if isinstance(t, BVH):
         if points is not None:
             raise HoldframeError("points: a capture brings its own poses; leave points out")
-        capture = _checked(_capture(t))
+        capture = _capture(t)
         return capture.t, capture.poses, capture
     if points is None:
         kind = type(t).__name__
