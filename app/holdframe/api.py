@@ -134,13 +134,13 @@ def _motion(t: Any, points: Any) -> tuple[FloatArray, FloatArray, Capture | None
         arrays = {
             "Scene": "each track's .motion.trajectory.t and .points",
             "SceneFile": "each track's .motion.trajectory.t and .points",
-            "Track": ".motion.trajectory.t and .points",
-            "Motion": ".trajectory.t and .points",
-            "TimedPath": ".original.t and .original.points",
+            "Track": "its .motion.trajectory.t and .points",
+            "Motion": "its .trajectory.t and .points",
+            "TimedPath": "its .original.t and .original.points",
         }
         if kind in arrays:  # (a document: its arrays are the motion)
             raise HoldframeError(
-                f"t: a {kind} is not a motion's arrays; give its {arrays[kind]} (a scene file "
+                f"t: a {kind} is not a motion's arrays; give {arrays[kind]} (a scene file "
                 "is retimed whole by `holdframe retime SCENE -o OUT`)"
             )
         raise HoldframeError("points: missing (give the poses, or a Capture as the first argument)")

@@ -466,7 +466,7 @@ def test_saving_over_a_file_changed_since_it_was_opened_asks(window, tmp_path, m
     assert window.save()  # its own save since: not asked again
 
 
-def test_export_offers_what_every_shown_track_can_be_written_in(window, tmp_path):
+def test_export_offers_what_every_shown_track_can_be_written_in(window, tmp_path, monkeypatch):
     """A scene of a capture and 2-D tracks was offered CSV, the frame list and the 2-D formats
     (by its current track's kind), and each then failed."""
     import json
@@ -485,6 +485,15 @@ def test_export_offers_what_every_shown_track_can_be_written_in(window, tmp_path
     assert sorted(f.name for f in export_formats(kinds)) == ["bvh", "json"]
     assert "csv" in [f.name for f in export_formats(["sketch", "keyframes"])]
     assert "bvh" not in [f.name for f in export_formats(["sketch", "keyframes"])]
+    # a name typed for a format the capture cannot take names the capture (it said "this
+    # motion", of a scene whose current track is 2-D)
+    shown = []
+    window.show_error = lambda *message: shown.append(message)
+    monkeypatch.setattr(ExportDialog, "exec", lambda dialog: QDialog.DialogCode.Accepted)
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a: (str(tmp_path / "m.svg"), a[3]))
+    window.export_dialog()
+    assert "which track 'walker' cannot be written in (hide it" in shown[-1][1]
+    assert not (tmp_path / "m.svg").exists()
     # every format offered writes the scene
     for fmt in export_formats(kinds):
         out = tmp_path / f"out{fmt.suffixes[0]}"

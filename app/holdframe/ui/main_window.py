@@ -917,10 +917,19 @@ class MainWindow(QMainWindow):
         chosen = next((f for f in formats if f.file_filter == chosen_filter), fmt)
         typed = io.format_for_path(path)
         if typed is not None and typed.write is not None and typed not in formats:
+            shown = self.doc.shown_tracks()
+            blocking = [t for t in shown if typed not in export_formats(t.motion.kind)]
+            if len(shown) > 1 and blocking:  # (a scene: which track, and how to leave it out)
+                why = (
+                    f"which track {blocking[0].name!r} cannot be written in (hide it to leave it "
+                    "out)"
+                )
+            elif len(shown) > 1:
+                why = "which holds tracks of one layout only (hide the others to leave them out)"
+            else:
+                why = "which this motion cannot be written in"
             self.show_error(
-                "Cannot export",
-                f"{Path(path).name} names the {typed.label} format, which this motion cannot be "
-                "written in.",
+                "Cannot export", f"{Path(path).name} names the {typed.label} format, {why}."
             )
             return
         named, fmt = export_target(path, chosen, formats)
