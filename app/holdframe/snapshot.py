@@ -36,7 +36,12 @@ def snapshot_json(snap: SceneSnapshot, fps: float | None = None) -> dict[str, An
     return scene_json(snap.scene, snap.results, fps=fps)
 
 
-def autosave_json(item: tuple[SceneSnapshot, str | None]) -> dict[str, Any]:
-    """The autosave object of ``(snapshot, path of its file or None)``."""
-    snapshot, path = item
-    return {**snapshot_json(snapshot), AUTOSAVE_KEY: {"path": path}}
+def autosave_json(item: tuple) -> dict[str, Any]:
+    """The autosave object of ``(snapshot, path of its file or None[, the names of the
+    autosaves it is a copy of])``: a restored autosave's copy names the one it was restored
+    from, so that one is never offered again once this one is restored or discarded."""
+    snapshot, path, *rest = item
+    info: dict[str, Any] = {"path": path}
+    if rest and rest[0]:
+        info["copies_of"] = list(rest[0])
+    return {**snapshot_json(snapshot), AUTOSAVE_KEY: info}

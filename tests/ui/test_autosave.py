@@ -57,6 +57,37 @@ def test_a_lock_left_without_an_autosave_is_swept(window):
     assert not stale.exists() and window.autosaver.lock_path.exists()
 
 
+def test_a_copy_restored_and_then_crashed_is_not_offered_twice(window, monkeypatch):
+    """Killed between writing the restored work under its own name and removing the autosave
+    it came from, the editor left two copies: after the next restore (or Discard) the older
+    was offered again, for work already restored and then discarded."""
+    from holdframe.ui import main_window as mw
+    from holdframe.ui.main_window import MainWindow
+
+    edit(window)
+    first = window.autosave_path
+    window.autosaver.release_lock()  # the first editor crashes
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Yes)
+    keep = mw.remove_orphan
+    monkeypatch.setattr(mw, "remove_orphan", lambda path: None)  # it crashes before removing
+    second = MainWindow(data_dir=window.data_dir)
+    try:
+        assert second.offer_recovery()
+        assert first.is_file() and second.autosave_path.is_file()  # two copies of one work
+    finally:
+        second.autosaver.release_lock()  # … and the second crashes too
+        second.doc.undo_stack.setClean()
+    monkeypatch.setattr(mw, "remove_orphan", keep)
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Discard)
+    third = MainWindow(data_dir=window.data_dir)
+    try:
+        assert not third.offer_recovery()  # the newest copy discarded …
+        assert orphaned_autosaves(window.data_dir, own=third.autosaver) == []  # … with its
+    finally:  # copy: nothing is offered again
+        third.close()
+        second.close()
+
+
 def test_a_restored_keyframe_animation_is_in_keyframe_mode(window, qtbot, monkeypatch):
     """Opening a keyframe file turns Keyframe mode on; restoring one left the canvas recording,
     so a drag drew a stroke over the keys."""

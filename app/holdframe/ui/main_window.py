@@ -267,6 +267,8 @@ class MainWindow(QMainWindow):
         self._example_motion: Motion | None = None
         #: the document is a crash's autosave, restored and not saved since
         self.restored = False
+        #: the autosaves this window's autosave is a copy of (`offer_recovery`)
+        self._copies_of: tuple[str, ...] = ()
         #: per kind of motion, the format it was last exported to (the Export dialog's choice)
         self._last_export: dict[str, str] = {}
         self.compare_window: CompareWindow | None = None
@@ -1070,10 +1072,11 @@ class MainWindow(QMainWindow):
                 self.remove_autosave()
             return
         path = str(self.doc.path) if self.doc.path else None
-        self.autosaver.submit((self.doc.snapshot(), path))
+        self.autosaver.submit((self.doc.snapshot(), path, self._copies_of))
 
     def remove_autosave(self) -> None:
         self._autosave_pending = False
+        self._copies_of = ()  # (saved, new or opened: no longer a restored copy)
         self.autosaver.discard()
 
     def offer_recovery(self) -> bool:
@@ -1093,14 +1096,25 @@ class MainWindow(QMainWindow):
             QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.Discard,
             QMessageBox.StandardButton.Yes,
         )
-        if answer != QMessageBox.StandardButton.Yes:
-            remove_orphan(newest)
-            return False
+        failed: HoldframeError | None = None
         try:
             restored = parse_json_text(read_text(newest), newest.name)
-            info = restored.pop(AUTOSAVE_KEY, {}) if isinstance(restored, dict) else {}
-            info = info or {}
-            path = info.get("path") if isinstance(info, dict) else None
+        except HoldframeError as exc:
+            restored, failed = None, exc
+        info = restored.pop(AUTOSAVE_KEY, {}) if isinstance(restored, dict) else {}
+        info = info if isinstance(info, dict) else {}
+        # the autosaves it is a copy of (it was restored from them, and a crash came before
+        # they were removed): they go with it, never offered again
+        named = info.get("copies_of", [])
+        copies = [o for o in orphans[1:] if isinstance(named, list) and o.name in named]
+        if answer != QMessageBox.StandardButton.Yes:
+            for gone in (newest, *copies):
+                remove_orphan(gone)
+            return False
+        try:
+            if failed is not None:
+                raise failed
+            path = info.get("path")
             self.doc.replace_with(
                 restored, Path(path) if isinstance(path, str) else None, modified=True
             )
@@ -1113,9 +1127,12 @@ class MainWindow(QMainWindow):
         self._update_title()
         # this window autosaves the restored work under its own name; the old autosave goes
         # only once that is on disk (a crash in between would otherwise lose the work)
-        self.autosaver.submit((self.doc.snapshot(), str(self.doc.path) if self.doc.path else None))
+        self._copies_of = (newest.name, *(c.name for c in copies))
+        path = str(self.doc.path) if self.doc.path else None
+        self.autosaver.submit((self.doc.snapshot(), path, self._copies_of))
         if self.autosaver.wait() and self.autosave_path.is_file():
-            remove_orphan(newest)
+            for gone in (newest, *copies):
+                remove_orphan(gone)
         else:  # (kept, and offered again after a crash; a later autosave retries)
             self._autosave_pending = True
         return True
