@@ -168,6 +168,27 @@ def skeleton_box(poses: FloatArray, projection: tuple[int, int]) -> tuple[FloatA
     return flat.min(axis=0), flat.max(axis=0)
 
 
+def fit_skeleton(
+    pose: FloatArray,
+    projection: tuple[int, int],
+    box: tuple[FloatArray, FloatArray],
+    area: QRectF,
+) -> FloatArray:
+    """Widget positions (J × 2) of one pose's joints in ``area`` (widget px): the figure
+    root-relative across, scaled so ``box`` (`skeleton_box`) fits, centred across and standing
+    on the area's bottom."""
+    low, high = box
+    h, v = projection
+    joints = skeleton_positions(pose)[0][:, [h, v]]
+    joints[:, 0] -= joints[0, 0]  # root-relative across, as in the box
+    span = np.maximum(high - low, 1e-9)
+    s = min(area.width() / span[0], area.height() / span[1])
+    left = area.left() + (area.width() - span[0] * s) / 2
+    x = left + (joints[:, 0] - low[0]) * s
+    y = area.bottom() - (joints[:, 1] - low[1]) * s
+    return np.c_[x, y]
+
+
 def path_directions(pose_at: Callable[[FloatArray], FloatArray], times: FloatArray) -> FloatArray:
     """Unit direction (N × 2) of the path through ``pose_at`` at ``times`` (seconds).
 
@@ -362,7 +383,7 @@ class MotionCanvas(QWidget):
         self._ink: list | None = None
         self._status_tip = ""  # the hovered marker's explanation, as last said
         self._skeleton_box: tuple[FloatArray, FloatArray] | None = None
-        #: other capture tracks' `_capture_box`es: (projection and motion, motion, box)
+        #: other capture tracks' `_capture_box`es: (projection, motion, box)
         self._capture_boxes: dict[str, tuple] = {}
         self.setMinimumSize(480, 320)
         self.setSizePolicy(QSizePolicy.Policy.Expanding, QSizePolicy.Policy.Expanding)
@@ -1491,11 +1512,10 @@ class MotionCanvas(QWidget):
 
     def _capture_box(self, track) -> tuple[FloatArray, FloatArray]:
         """`skeleton_layout` of another capture track, kept per motion and projection."""
-        traj = track.motion.trajectory
-        key = (self._projection(), id(traj))
+        traj, projection = track.motion.trajectory, self._projection()
         known = self._capture_boxes.get(track.id)
-        if known is None or known[0] != key or known[1] is not traj:
-            known = (key, traj, skeleton_box(traj.points, self._projection()))
+        if known is None or known[0] != projection or known[1] is not traj:
+            known = (projection, traj, skeleton_box(traj.points, projection))
             self._capture_boxes[track.id] = known
         return known[2]
 
@@ -1503,7 +1523,7 @@ class MotionCanvas(QWidget):
         """Every other capture track's result figure at the playhead in its inset, in its
         colour and named: a scene's captures are seen whichever track is current."""
         doc = self.doc
-        h, v = self._projection()
+        projection = self._projection()
         metrics = QFontMetricsF(font)
         for track, box in self.capture_insets():
             result = doc.track_result(track.id)
@@ -1516,17 +1536,9 @@ class MotionCanvas(QWidget):
             painter.setBrush(paper)
             painter.drawRoundedRect(box, 4.0, 4.0)
             painter.setBrush(Qt.BrushStyle.NoBrush)
-            low, high = self._capture_box(track)
             pose = result.at(self.other_local_time(track))[0]
-            joints = skeleton_positions(pose)[0][:, [h, v]]
-            joints[:, 0] -= joints[0, 0]
             inner = box.adjusted(6.0, metrics.height() + 4.0, -6.0, -6.0)
-            span = np.maximum(high - low, 1e-9)
-            s = min(inner.width() / span[0], inner.height() / span[1])
-            left = inner.left() + (inner.width() - span[0] * s) / 2
-            x = left + (joints[:, 0] - low[0]) * s
-            y = inner.bottom() - (joints[:, 1] - low[1]) * s
-            xy = np.c_[x, y].tolist()
+            xy = fit_skeleton(pose, projection, self._capture_box(track), inner).tolist()
             parents = [j.parent for j in track.motion.bvh.joints]
             painter.setPen(QPen(colour, 2.0, *TICK_PEN))
             painter.drawLines([QLineF(*xy[p], *xy[j]) for j, p in enumerate(parents) if p >= 0])
@@ -2042,19 +2054,11 @@ class MotionCanvas(QWidget):
 
     def skeleton_points(self, pose: FloatArray, half: int) -> FloatArray:
         """Widget positions (J × 2) of one pose's joints in the left (0) or right (1) half."""
-        low, high = self.skeleton_layout()
-        h, v = self._projection()
-        joints = skeleton_positions(pose)[0][:, [h, v]]
-        joints[:, 0] -= joints[0, 0]  # root-relative across, as in the layout
         sheet = self.sheet_rect()
         box_w, box_h = sheet.width() / 2 - 30, sheet.height() - 90
-        span = np.maximum(high - low, 1e-9)
-        s = min(box_w / span[0], box_h / span[1])
-        left = sheet.left() + half * sheet.width() / 2 + 15 + (box_w - span[0] * s) / 2
-        bottom = sheet.bottom() - 40
-        x = left + (joints[:, 0] - low[0]) * s
-        y = bottom - (joints[:, 1] - low[1]) * s
-        return np.c_[x, y]
+        left = sheet.left() + half * sheet.width() / 2 + 15
+        area = QRectF(left, sheet.bottom() - 40 - box_h, box_w, box_h)
+        return fit_skeleton(pose, self._projection(), self.skeleton_layout(), area)
 
     def _draw_skeletons(self, painter: QPainter) -> None:
         doc = self.doc
