@@ -943,14 +943,16 @@ def preview_frames(export: Export | SceneExport):
     scene = as_scene(export)
     layout = preview_layout(scene)
     w, h = layout["width"], layout["height"]
-    sprites = []  # (panel, layer, colour): originals first, so results are drawn over them
+    # (panel, layer, colour, disc radius): originals first, so results are drawn over them
+    sprites = []
     original = np.asarray([round(c * 255) for c in ORIGINAL_RGB], float)
     for layer in layers(scene, "original"):
-        sprites.append((0, layer, original))
+        sprites.append((0, layer, original, disc_size(layer.export) / 2))
     results = layers(scene, "retimed")
     for index, layer in enumerate(results):
         rgb = layer_rgb(results, index)
-        sprites.append((1, layer, np.asarray([round(c * 255) for c in rgb], float)))
+        colour = np.asarray([round(c * 255) for c in rgb], float)
+        sprites.append((1, layer, colour, disc_size(layer.export) / 2))
     background = np.full((h, 2 * w, 3), 255, dtype=np.uint8)
     background[:, w - 1 : w + 1] = 200
     count = len(sprites[0][1].xy)
@@ -962,11 +964,10 @@ def preview_frames(export: Export | SceneExport):
         for bit in range(bits):
             if (k >> bit) & 1:
                 img[h - 6 : h - 3, 4 + 4 * bit : 7 + 4 * bit] = 160
-        for panel, layer, colour in sprites:
+        for panel, layer, colour, r in sprites:
             poses, angles = layer.xy, layer.angle
             cx = poses[k, 0] - layout["x0"] + panel * w
             cy = poses[k, 1] - layout["y0"]
-            r = disc_size(layer.export) / 2
             size = math.ceil(r) + 2
             if draws_look(layer):  # turned and squashed by its pose, or a picture
                 _draw_look(img, layer, k, cx, cy, colour, r)
