@@ -384,12 +384,10 @@ def perform_track(
     """``track`` (a `holdframe.scene.model.Track`) performed by ``take``: the performed motion
     kept as a new take (``how="perform"``) and made the active one; and the `Performance` it
     made (how much of the path the take covered: `Performance.cover`). A track without takes
-    first keeps the motion it had as its first take, so the performance can be undone by
-    choosing it again."""
+    first keeps the motion it had as its first take (`Track.with_take`), so the performance
+    can be undone by choosing it again."""
     from holdframe.scene.model import Take
 
-    if not track.takes:
-        track = track.with_take(Take(track.motion, "record", "", 1.0, track.timing))
     timing = performance(track.motion, take, speed, pressure, emphasis)
     motion = performed_motion(track.motion, timing)
     return track.with_take(Take(motion, "perform", when, check_speed(speed))), timing

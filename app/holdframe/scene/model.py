@@ -343,8 +343,11 @@ class Track:
     def with_take(self, take: Take) -> Track:
         """This track with ``take`` kept (the oldest dropped past `MAX_TAKES`) and made the
         active one: its motion and timing edits become the take's (the edits of the take left,
-        which name poses of its motion, stay with it: `kept_takes`)."""
-        takes = (*self.kept_takes(), take)[-MAX_TAKES:]
+        which name poses of its motion, stay with it: `kept_takes`). A track without takes
+        first keeps the motion it had as its first take: a retake never loses it, and
+        choosing that take again undoes the retake."""
+        kept = self.kept_takes() or (Take(self.motion, "record", "", 1.0, self.timing),)
+        takes = (*kept, take)[-MAX_TAKES:]
         return replace(
             self, motion=take.motion, takes=takes, active_take=len(takes) - 1, timing=take.timing
         )

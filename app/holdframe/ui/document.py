@@ -1491,9 +1491,7 @@ class Document(QObject):
         if track is None or new_track or track.locked:
             text = "Record Motion" if track is None else "Record Track"
             return self.add_track(motion, text=text, takes=(take,), active_take=0)
-        if not track.takes:  # the motion it had stays a take: a retake never loses it
-            track = track.with_take(Take(track.motion, "record", "", 1.0, track.timing))
-        changed = track.with_take(take)
+        changed = track.with_take(take)  # (the motion it had stays a take)
         self._push_track(changed, "Record Motion")
         return changed
 
@@ -1689,8 +1687,10 @@ def pending_figures(original: Trajectory, reference: TimingReference) -> TimingF
 
 def _disk_stamp(path: Path | None) -> tuple[int, int] | None:
     """A file's modification time (ns) and size, or None (no file, or none there)."""
+    if path is None:
+        return None
     try:
-        info = os.stat(path) if path is not None else None
+        info = os.stat(path)
     except OSError:
         return None
-    return (info.st_mtime_ns, info.st_size) if info is not None else None
+    return info.st_mtime_ns, info.st_size
