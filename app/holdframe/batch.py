@@ -404,10 +404,15 @@ def _stop(_signum, _frame) -> None:
         raise KeyboardInterrupt
 
 
+def _interrupted(job: Job) -> dict[str, Any]:
+    """The result of a file queued before the run was interrupted: not started."""
+    return asdict(FileResult(job.source, job.output, FAILED, 0.0, "holdframe: interrupted"))
+
+
 def _retime_job(job: Job, options: Sequence[str]) -> dict[str, Any]:
     global _in_job
-    if _stopping:  # (queued before the interruption: not started)
-        return asdict(FileResult(job.source, job.output, FAILED, 0.0, "holdframe: interrupted"))
+    if _stopping:
+        return _interrupted(job)
     _in_job = True
     try:
         return retime_file(job.source, job.output, options)
@@ -662,9 +667,7 @@ def _dask_job(job: Job, options: Sequence[str], stop: str) -> dict[str, Any]:
     name of its `distributed.Event`)."""
     from distributed import Event
 
-    if Event(stop).is_set():
-        return asdict(FileResult(job.source, job.output, FAILED, 0.0, "holdframe: interrupted"))
-    return _retime_job(job, options)
+    return _interrupted(job) if Event(stop).is_set() else _retime_job(job, options)
 
 
 def _stop_cluster_run(client, stop: str, futures: list) -> None:
