@@ -1071,6 +1071,10 @@ class MainWindow(QMainWindow):
             if not self.doc.is_modified:
                 self.remove_autosave()
             return
+        self._submit_autosave()
+
+    def _submit_autosave(self) -> None:
+        """Hand the document to the autosave thread (its file's path, and what it copies)."""
         path = str(self.doc.path) if self.doc.path else None
         self.autosaver.submit((self.doc.snapshot(), path, self._copies_of))
 
@@ -1111,15 +1115,16 @@ class MainWindow(QMainWindow):
             for gone in (newest, *copies):
                 remove_orphan(gone)
             return False
+        path = info.get("path")
         try:
-            if failed is not None:
-                raise failed
-            path = info.get("path")
-            self.doc.replace_with(
-                restored, Path(path) if isinstance(path, str) else None, modified=True
-            )
+            if failed is None:
+                self.doc.replace_with(
+                    restored, Path(path) if isinstance(path, str) else None, modified=True
+                )
         except HoldframeError as exc:
-            self.show_error("Cannot restore", str(exc))
+            failed = exc
+        if failed is not None:
+            self.show_error("Cannot restore", str(failed))
             return False
         self.canvas.set_keyframe_mode(self.doc.spec.keyed)  # (as opening the file would)
         self._set_example(None)
@@ -1128,8 +1133,7 @@ class MainWindow(QMainWindow):
         # this window autosaves the restored work under its own name; the old autosave goes
         # only once that is on disk (a crash in between would otherwise lose the work)
         self._copies_of = (newest.name, *(c.name for c in copies))
-        path = str(self.doc.path) if self.doc.path else None
-        self.autosaver.submit((self.doc.snapshot(), path, self._copies_of))
+        self._submit_autosave()
         if self.autosaver.wait() and self.autosave_path.is_file():
             for gone in (newest, *copies):
                 remove_orphan(gone)
