@@ -262,8 +262,15 @@ def test_retake_panel_lists_uses_and_ghosts_takes(window, qtbot):
         for dx in np.arange(ring - 3, ring + 4)
     )
     assert found, "the ghost's ring is drawn where the other take is"
-    doc.undo_stack.undo()
+    window.undo_action.trigger()  # Ctrl+Z: the choice undone
     assert doc.track.active_take == 1
+    # … and nothing still says it was made: the status bar says what was undone, the take
+    # made active again is the one selected
+    assert window.statusBar().currentMessage() == "Undid: Choose Take 1"
+    assert panel.table.currentRow() == 1
+    window.redo_action.trigger()
+    assert window.statusBar().currentMessage() == "Redid: Choose Take 1"
+    assert panel.table.currentRow() == 0
 
 
 def test_deleting_the_active_take_shows_the_one_before_it(window, qtbot):

@@ -339,6 +339,12 @@ class MainWindow(QMainWindow):
         self.canvas.setFocus(Qt.FocusReason.OtherFocusReason)
 
     # -- menus ---------------------------------------------------------------------------------
+    def _said_undo(self, done: str, text: str) -> None:
+        """Say in the status bar what Undo or Redo did: a message about the edit itself
+        ("Using take 2") would otherwise stay up, saying the opposite."""
+        if text:
+            self.statusBar().showMessage(f"{done}: {text}", 4000)
+
     def _action(self, menu, text: str, slot, shortcut=None, checkable=False, checked=False):
         action = QAction(text, self)
         if shortcut is not None:
@@ -400,6 +406,10 @@ class MainWindow(QMainWindow):
         self.addAction(undo)
         self.addAction(redo)
         self.undo_action, self.redo_action = undo, redo
+        # (after the stack's own slot: what was undone is now the redo text, and back)
+        stack = self.doc.undo_stack
+        undo.triggered.connect(lambda: self._said_undo("Undid", stack.redoText()))
+        redo.triggered.connect(lambda: self._said_undo("Redid", stack.undoText()))
         edit.addSeparator()
         self._action(edit, "&Clear Motion", self.doc.clear_motion, "Ctrl+Backspace")
         edit.addSeparator()

@@ -90,6 +90,8 @@ class TakesPanel(QWidget):
         buttons.addStretch(1)
         layout.addLayout(buttons)
         self._fit_columns()
+        #: (track id, active take) as last shown
+        self._shown_active: tuple[object, int | None] | None = None
         doc.undo_stack.indexChanged.connect(lambda _i: self.refresh())
         doc.currentTrackChanged.connect(self.refresh)
         doc.sceneChanged.connect(self.refresh)
@@ -129,6 +131,12 @@ class TakesPanel(QWidget):
                 item.setToolTip(take.when.replace("T", " ") if column == WHEN else "")
         if takes:
             row = keep if 0 <= keep < len(takes) else len(takes) - 1
+            # a take made active elsewhere (undo, redo, a new take) is the one selected: the
+            # highlight stayed on the take the undo had just left
+            shown = (track.id, track.active_take)
+            if shown != self._shown_active and track.active_take is not None:
+                row = track.active_take
+            self._shown_active = shown
             self.table.setCurrentCell(row, NAME)
         self.ghost_button.setChecked(ghost is not None)
         self._update_buttons()
