@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from PySide6.QtWidgets import QDialog, QFileDialog
+from PySide6.QtWidgets import QDialog, QFileDialog, QMessageBox
 
 from holdframe import io
 from holdframe.cli import main
@@ -47,7 +47,7 @@ def test_a_fake_format_reaches_file_export(fake_format, window, tmp_path, monkey
         dialog.fps.setValue(12)
         return QDialog.DialogCode.Accepted
 
-    def save_name(parent, caption, suggested, filters):
+    def save_name(parent, caption, suggested, filters, **options):
         seen["suggested"], seen["filters"] = suggested, filters
         return str(tmp_path / "out.fake.txt"), filters.split(";;")[0]
 
@@ -71,9 +71,11 @@ def test_the_export_dialog_offers_the_format_last_exported(window, tmp_path, mon
 
     monkeypatch.setattr(ExportDialog, "exec", exec_dialog)
     monkeypatch.setattr(
-        QFileDialog, "getSaveFileName", lambda *a: (str(tmp_path / "out.svg"), a[3])
+        QFileDialog, "getSaveFileName", lambda *a, **k: (str(tmp_path / "out.svg"), a[3])
     )
     window.export_dialog()
+    # (the second over the first: the editor asks, as the file dialog is told not to)
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Yes)
     window.export_dialog()
     assert offered[0] == window.doc.spec.default_export != "svg"
     assert offered[1] == "svg"  # the choice is remembered
@@ -309,7 +311,7 @@ def test_a_capture_exported_to_bvh_keeps_its_frame_rate(window, tmp_path, monkey
 
     monkeypatch.setattr(ExportDialog, "exec", exec_dialog)
     monkeypatch.setattr(
-        QFileDialog, "getSaveFileName", lambda *a: (str(tmp_path / "hop.bvh"), a[3])
+        QFileDialog, "getSaveFileName", lambda *a, **k: (str(tmp_path / "hop.bvh"), a[3])
     )
     window.export_dialog()
     assert fixed == {"csv": True, "bvh": False}
@@ -328,7 +330,7 @@ def test_saving_a_capture_suggests_a_timed_path_beside_it(window, tmp_path, monk
     window.doc.load(capture)
     suggested = []
 
-    def save_name(parent, caption, name, filters):
+    def save_name(parent, caption, name, filters, **options):
         suggested.append(name)
         return "", ""
 
@@ -352,7 +354,7 @@ def test_an_example_capture_with_a_track_added_saves_at_home(window, monkeypatch
     assert window.display_name() == "Untitled"  # (a scene of the user's own now)
     suggested = []
     monkeypatch.setattr(
-        QFileDialog, "getSaveFileName", lambda *a: suggested.append(a[2]) or ("", "")
+        QFileDialog, "getSaveFileName", lambda *a, **k: suggested.append(a[2]) or ("", "")
     )
     window.save_as_dialog()
     assert suggested == [str(Path.home() / "cmu_131_03_start_hop_stop.json")]
@@ -437,6 +439,48 @@ def test_an_export_never_replaces_the_files_the_document_was_read_from(window, t
     assert window.save_to(tmp_path / "walk.json")
 
 
+def test_the_dialogs_refuse_a_file_read_here_before_asking_to_replace_it(
+    window, tmp_path, monkeypatch
+):
+    """Qt's file dialog asked "replace it?" for the open scene's own file, and then the
+    export was refused: the refusal comes first, with no question; an ordinary existing file
+    is asked about once, by the editor, the dialog told not to ask."""
+    from PySide6.QtWidgets import QDialog, QFileDialog, QMessageBox
+
+    scene = tmp_path / "scene.json"
+    window.open_example("stroke")
+    assert window.save_to(scene)
+    before = scene.read_bytes()
+    options = []
+
+    def save_name(parent, caption, name, filters, **k):
+        options.append(k.get("options"))
+        return str(target), filters.split(";;")[0]
+
+    monkeypatch.setattr(QFileDialog, "getSaveFileName", save_name)
+    monkeypatch.setattr(ExportDialog, "exec", lambda self: QDialog.DialogCode.Accepted)
+    asked, shown = [], []
+    monkeypatch.setattr(
+        QMessageBox, "question", lambda *a, **k: asked.append(a[2]) or QMessageBox.StandardButton.No
+    )
+    window.show_error = lambda *message: shown.append(message)
+    target = scene
+    window.export_dialog()
+    assert asked == [] and "scene.json is this scene's own file" in shown[-1][1]
+    assert scene.read_bytes() == before
+    assert all(o & QFileDialog.Option.DontConfirmOverwrite for o in options)
+    # an ordinary file that exists: asked once, kept on No
+    target = tmp_path / "other.json"
+    target.write_text("{}")
+    window.export_dialog()
+    assert asked == ["other.json already exists. Replace it?"]
+    assert target.read_text() == "{}"
+    window.save_as_dialog()
+    assert len(asked) == 2 and target.read_text() == "{}"
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Yes)
+    assert window.save_as_dialog() and target.read_text() != "{}"
+
+
 def test_saving_over_a_file_changed_since_it_was_opened_asks(window, tmp_path, monkeypatch):
     """Another window's save of the same file was overwritten without a word."""
     import os
@@ -490,7 +534,9 @@ def test_export_offers_what_every_shown_track_can_be_written_in(window, tmp_path
     shown = []
     window.show_error = lambda *message: shown.append(message)
     monkeypatch.setattr(ExportDialog, "exec", lambda dialog: QDialog.DialogCode.Accepted)
-    monkeypatch.setattr(QFileDialog, "getSaveFileName", lambda *a: (str(tmp_path / "m.svg"), a[3]))
+    monkeypatch.setattr(
+        QFileDialog, "getSaveFileName", lambda *a, **k: (str(tmp_path / "m.svg"), a[3])
+    )
     window.export_dialog()
     assert "which track 'walker' cannot be written in (hide it" in shown[-1][1]
     assert not (tmp_path / "m.svg").exists()

@@ -265,7 +265,7 @@ def test_bvh_export_suggests_a_name_next_to_the_capture(window, tmp_path, monkey
     assert window.open_file(capture)
     suggested = []
 
-    def save_name(parent, caption, name, *args):
+    def save_name(parent, caption, name, *args, **options):
         suggested.append(name)
         return "", ""
 

@@ -871,8 +871,28 @@ class MainWindow(QMainWindow):
         if self.example_name:  # (an example's capture is in the install folder: not there)
             beside = Path.home() / beside.name if beside is not None else None
         suggested = str(self.doc.path or beside or Path.home() / "motion.json")
-        path, _ = QFileDialog.getSaveFileName(self, "Save Timed Path", suggested, JSON_FILTER)
-        return self.save_to(path) if path else False
+        path, _ = QFileDialog.getSaveFileName(
+            self, "Save Timed Path", suggested, JSON_FILTER, options=self.OWN_REPLACE_QUESTION
+        )
+        if not path:
+            return False
+        try:  # (refused before the question: "replace it?" for a file that cannot be)
+            self.doc.check_export_target(path, "a save", keep_own=True)
+        except HoldframeError as exc:
+            self.show_error("Cannot save", str(exc))
+            return False
+        return self._may_replace(path, "Save") and self.save_to(path)
+
+    #: The file dialogs leave the "replace?" question to Holdframe, which first refuses a
+    #: file that must not be written over (Qt asked first, then the refusal came)
+    OWN_REPLACE_QUESTION = QFileDialog.Option.DontConfirmOverwrite
+
+    def _may_replace(self, path: str | Path, title: str) -> bool:
+        """Whether ``path`` may be written: it does not exist, or the user says to replace it."""
+        if not Path(path).exists():
+            return True
+        answer = QMessageBox.question(self, title, f"{Path(path).name} already exists. Replace it?")
+        return answer == QMessageBox.StandardButton.Yes
 
     def save_to(self, path: str | Path) -> bool:
         if self.doc.path is not None and Path(path) == self.doc.path and self.doc.changed_on_disk():
@@ -922,7 +942,11 @@ class MainWindow(QMainWindow):
         base = origin.with_suffix("") if origin else Path.home() / "motion"
         others = [f for f in formats if f is not fmt]
         path, chosen_filter = QFileDialog.getSaveFileName(
-            self, "Export", fmt.suggested_name(f"{base}-retimed"), io.file_filters([fmt, *others])
+            self,
+            "Export",
+            fmt.suggested_name(f"{base}-retimed"),
+            io.file_filters([fmt, *others]),
+            options=self.OWN_REPLACE_QUESTION,
         )
         if not path:
             return
@@ -945,13 +969,13 @@ class MainWindow(QMainWindow):
             )
             return
         named, fmt = export_target(path, chosen, formats)
-        if named != path and Path(named).exists():  # (the dialog asked about the name typed)
-            answer = QMessageBox.question(
-                self, "Export", f"{Path(named).name} already exists. Replace it?"
-            )
-            if answer != QMessageBox.StandardButton.Yes:
-                return
-        self.export_to(named, dialog.frame_rate(), fmt.name)
+        try:  # (refused before the question: "replace it?" for a file that cannot be)
+            self.doc.check_export_target(named)
+        except HoldframeError as exc:
+            self.show_error("Cannot export", str(exc))
+            return
+        if self._may_replace(named, "Export"):
+            self.export_to(named, dialog.frame_rate(), fmt.name)
 
     def export_to(self, path: str | Path, fps: float | None, format: str | None = None) -> bool:
         """Export the shown tracks to ``path``; the file is written off the GUI thread (a
