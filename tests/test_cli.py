@@ -539,9 +539,9 @@ def test_more_than_a_file_for_the_editor_is_the_parsers_one_line_error(capsys):
 def test_a_retime_without_edits_is_the_pipelines_result(example):
     """`holdframe retime` skips the extremes and holds a track without timing edits does not
     use; what it writes is still the pipeline's result, array for array."""
-    from holdframe.cli import _result
     from holdframe.scene.file import read_scene
     from holdframe.scene.pipeline import evaluate
+    from holdframe.scene.retime import track_result as _result
 
     track = read_scene(asset(example)).scene.tracks[0]
     assert track.timing.empty

@@ -8,6 +8,8 @@ The pipeline API (numpy arrays in, numpy arrays out; never Qt):
 * `frame_times` — exact frame times at a frame rate;
 * `read` and `write` — any file format of the table (`holdframe.io`): timed paths, BVH, Lottie,
   SVG, CSS, WAAPI, CSV, frame lists, GIF and MP4;
+* `read_scene`, `retime_scene` and `write_scene` — a scene of tracks read, each track retimed
+  with its own settings and edits, and written as `holdframe retime SCENE -o OUT` writes it;
 * `perform` — time a motion by acting it out: a rough take along its path gives it its timing
   (`Performed`);
 * `Capture` — a BVH capture as `read` gives it, with its frame times, pose vectors and joint
@@ -32,6 +34,8 @@ _API = {
     "Capture": "holdframe.api",
     "read": "holdframe.api",
     "read_scene": "holdframe.api",
+    "retime_scene": "holdframe.api",
+    "write_scene": "holdframe.api",
     "holds": "holdframe.api",
     "write": "holdframe.api",
     "batch": "holdframe.api",

@@ -7,6 +7,7 @@ pipeline script pays no editor start-up.
 from __future__ import annotations
 
 import math
+import os
 from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
@@ -140,8 +141,8 @@ def _motion(t: Any, points: Any) -> tuple[FloatArray, FloatArray, Capture | None
         }
         if kind in arrays:  # (a document: its arrays are the motion)
             raise HoldframeError(
-                f"t: a {kind} is not a motion's arrays; give {arrays[kind]} (a scene file "
-                "is retimed whole by `holdframe retime SCENE -o OUT`)"
+                f"t: a {kind} is not a motion's arrays; give {arrays[kind]} (a scene is "
+                "retimed whole by holdframe.retime_scene or holdframe.write_scene)"
             )
         raise HoldframeError("points: missing (give the poses, or a Capture as the first argument)")
     return args.times(t), args.poses(points), None
@@ -161,7 +162,8 @@ class Retimed:
     source_t : ndarray, shape (N,)
         t'(t): the original time (seconds) whose pose is shown at each time; non-decreasing.
     sigma_v : float
-        The σv used, space units (resolved when it was automatic).
+        The σv used, space units (resolved when it was automatic; NaN for a scene's track
+        timed by a method without one).
     capture : Capture or None
         For a capture input: the capture played through the retiming (same hierarchy; frame
         i shows the original pose at ``source_t[i]``; ``frame_time`` 1/``fps`` with ``fps``),
@@ -249,7 +251,12 @@ def retime(
     traj = Trajectory(t, points, field="input")
     settings = dict(sigma_s=sigma_s, sigma_v=sigma_v, passes=passes, strength=strength, **options)
     track, chart_fps = _timed(_track(traj, settings, capture), timing)
-    result = evaluate(track, chart_fps, strict=True).result
+    return _retimed(traj, capture, evaluate(track, chart_fps, strict=True).result, fps)
+
+
+def _retimed(traj: Trajectory, capture: Any, result: Any, fps: float | None) -> Retimed:
+    """A motion's result (``traj``, or the BVH ``capture`` it is the pose vectors of) as
+    arrays, at its own times or at ``fps`` frames a second."""
     if fps is None:
         times, source_t = result.motion.t, result.source_t
     else:
@@ -260,7 +267,14 @@ def retime(
         from holdframe.sources.bvh import through_warp
 
         retimed = through_warp(capture, result, fps)
-    return Retimed(times, traj.at(source_t), source_t, float(result.params["sigma_v"]), retimed)
+    sigma_v = result.params.get("sigma_v")
+    return Retimed(
+        times,
+        traj.at(source_t),
+        source_t,
+        float("nan") if sigma_v is None else float(sigma_v),
+        retimed,
+    )
 
 
 def _track(traj: Trajectory, settings: dict[str, Any], capture: Any = None):
@@ -510,6 +524,127 @@ def read_scene(path: str | Path) -> Any:
     from holdframe.scene.file import read_scene as read
 
     return read(args.path(path)).scene
+
+
+def _scene_of(scene: Any) -> tuple[Any, str | None, int, str]:
+    """A `Scene`, or the scene file ``scene`` names read: the scene, the file's name (None
+    for a Scene given), the version to write it as and the format of a name without a suffix
+    (`holdframe retime`'s: version 1 for one track read from a version-1 file, else 2; BVH
+    for a BVH read, else JSON)."""
+    from holdframe.scene.model import Scene
+
+    if isinstance(scene, Scene):
+        return scene, None, 2, "json"
+    if not isinstance(scene, str | bytes | os.PathLike):
+        raise HoldframeError(
+            f"scene: must be a Scene (holdframe.read_scene) or a scene file's name, got "
+            f"{type(scene).__name__}"
+        )
+    from holdframe.scene.file import read_scene as read
+
+    name = args.path(scene, "scene")
+    found = read(name)
+    version = 1 if found.version < 2 and len(found.scene.tracks) == 1 else 2
+    return found.scene, name, version, "bvh" if found.capture is not None else "json"
+
+
+@args.checked
+def retime_scene(scene: Any, *, fps: float | None = None) -> dict[str, Retimed]:
+    """Retime every track of a scene, each with its own method, settings and timing edits,
+    exactly as it would be alone (and as `holdframe retime SCENE` does).
+
+    Parameters
+    ----------
+    scene : Scene, str or Path
+        A scene as `read_scene` gives it (its tracks may be changed with
+        ``dataclasses.replace`` or ``Track.with_settings``), or a scene file's name.
+    fps : float or None, optional
+        Sample every result at exactly ``fps`` frames per second instead of at its own times.
+
+    Returns
+    -------
+    dict of str to Retimed
+        Each track's result by its name, in the scene's order. ``t`` is on the track's own
+        clock (seconds): add the track's ``offset`` for the scene's.
+
+    Examples
+    --------
+    >>> import holdframe
+    >>> from holdframe.resources import asset
+    >>> out = holdframe.retime_scene(asset("examples/wave.json"), fps=24)
+    >>> list(out), round(float(out["wave"].t[1]), 4)
+    (['wave'], 0.0417)
+    """
+    from holdframe.scene.retime import retime_scene as retime_all
+
+    fps = args.number(fps, "fps", optional=True)
+    found = _scene_of(scene)[0]
+    results = retime_all(found, fps)
+    return {
+        track.name: _retimed(track.motion.trajectory, track.motion.bvh, results[track.id], fps)
+        for track in found.tracks
+    }
+
+
+@args.checked
+def write_scene(
+    path: str | bytes | Path,
+    scene: Any,
+    *,
+    format: str | None = None,
+    fps: float | None = None,
+    track: str | None = None,
+) -> str:
+    """Retime every track of a scene and write it, atomically: what
+    ``holdframe retime SCENE -o PATH`` writes, byte for byte.
+
+    Parameters
+    ----------
+    path : str or Path
+        The output file; its suffix picks the format, as for `write` (a timed path of every
+        track, or an export of the shown tracks: one layer, element or object per track).
+    scene : Scene, str or Path
+        As for `retime_scene`. A scene file is never written over (nor any picture a track
+        draws).
+    format : str or None, optional
+        A format name instead of the suffix.
+    fps : float or None, optional
+        Frames per second of the frame exports and of ``retimed`` in a timed path.
+    track : str or None, optional
+        Export this track alone (by name).
+
+    Returns
+    -------
+    str
+        The name of the format written.
+
+    Examples
+    --------
+    >>> import holdframe, tempfile, os
+    >>> from holdframe.resources import asset
+    >>> out = os.path.join(tempfile.mkdtemp(), "wave.svg")
+    >>> holdframe.write_scene(out, asset("examples/wave.json"), fps=24)
+    'svg'
+    """
+    from holdframe import io
+    from holdframe.cli import refuse_overwriting_inputs
+    from holdframe.scene.retime import retime_scene as retime_all
+    from holdframe.scene.retime import write_retimed
+
+    path, format = args.path(path), args.text(format, "format", optional=True)
+    fps = args.number(fps, "fps", optional=True)
+    track = args.text(track, "track", optional=True)
+    found, name, version, default = _scene_of(scene)
+    if name is not None:
+        refuse_overwriting_inputs([name], path, what="the scene file")
+    sprites = sorted({t.look.sprite for t in found.tracks if t.look is not None and t.look.sprite})
+    refuse_overwriting_inputs(sprites, path, what="a track's sprite")
+    fmt = io.writer_for(path, format, default=default)
+    if track:
+        found.named(track)  # before any work
+    results = retime_all(found, fps)
+    write_retimed(found, results, path, fmt, fps, track, version)
+    return fmt.name
 
 
 @args.checked

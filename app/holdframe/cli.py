@@ -20,7 +20,7 @@ import os
 import re
 import signal
 import sys
-from collections.abc import Callable, Iterator, Sequence
+from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
 from holdframe import __version__
@@ -559,41 +559,25 @@ def _apply_options(track, args: argparse.Namespace):
 
 def cmd_retime(args: argparse.Namespace) -> int:
     """Retime every track of IN and write OUT in the format the table (holdframe.io) picks."""
+    from dataclasses import replace
+
     from holdframe import io
-    from holdframe.scene.file import scene_json
-    from holdframe.scene.pipeline import edits_allowed, scene_export
+    from holdframe.scene.retime import retime_scene, write_retimed
 
     refuse_overwriting_inputs([args.input], args.output)
     read = _read_scene(args.input)
-    scene = read.scene
     fmt = io.writer_for(args.output, args.format, default="bvh" if read.capture else "json")
-    tracks = [_apply_options(t, args) for t in scene.tracks]
+    scene = replace(read.scene, tracks=tuple(_apply_options(t, args) for t in read.scene.tracks))
     # a track's picture (--sprite, or the file's look) is read by the writer: never written over
-    sprites = sorted({t.look.sprite for t in tracks if t.look is not None and t.look.sprite})
+    sprites = sorted({t.look.sprite for t in scene.tracks if t.look is not None and t.look.sprite})
     refuse_overwriting_inputs(sprites, args.output, what="a track's sprite")
-    for track in tracks:
-        edits_allowed(track)
-        _check_budget(track, args.fps)  # before any work
-    results = {}
-    for index, track in enumerate(tracks):
-        with _about_track(index, len(tracks)):
-            results[track.id] = _result(track, scene.chart_fps)
-    from dataclasses import replace
-
-    scene = replace(scene, tracks=tuple(tracks))
     if args.track:
-        scene.named(args.track)  # named before any work: a one-line error otherwise
-    if fmt.name == "json":
-        version = 1 if read.version < 2 and len(tracks) == 1 else 2
-        from holdframe.core.timed_path import write_json_atomic
-
-        data = scene_json(scene, results, fps=args.fps, version=version, arrays=True)
-        write_json_atomic(args.output, data)
-        return 0
-    chosen = [scene.named(args.track)] if args.track else None
-    export = scene_export(scene, results, args.fps, chosen)
-    fmt.save(export, args.output)
-    _note_left_out(fmt.name, export, args.output)
+        scene.named(args.track)  # before any work
+    results = retime_scene(scene, args.fps)
+    version = 1 if read.version < 2 and len(scene.tracks) == 1 else 2
+    export = write_retimed(scene, results, args.output, fmt, args.fps, args.track, version)
+    if export is not None:
+        _note_left_out(fmt.name, export, args.output)
     return 0
 
 
@@ -605,44 +589,6 @@ def _note_left_out(format_name: str, export, output: str) -> None:
     note = left_out(format_name, export)
     if note:
         _stderr_line(f"{PROG}: note: {output} holds {note}")
-
-
-@contextlib.contextmanager
-def _about_track(index: int, count: int) -> Iterator[None]:
-    """An error about a track of a scene of several names it as the file does
-    (``tracks[1].timing.weights[0]: …``); a one-track file's as they are."""
-    try:
-        yield
-    except HoldframeError as exc:
-        if count < 2:
-            raise
-        text = str(exc)
-        joiner = "." if text.startswith("timing.") else ": "
-        raise HoldframeError(f"tracks[{index}]{joiner}{text}") from exc
-
-
-def _result(track, chart_fps: float):
-    """The track's result (`scene.pipeline.evaluate`, its edits checked strictly). Without
-    timing edits that is its method's result as it is: `evaluate` would find the motion's
-    extremes and holds (50 ms on 50,000 samples) only to leave it unchanged."""
-    from holdframe.scene.pipeline import evaluate, run_base
-
-    if track.timing.empty:
-        return run_base(track)
-    return evaluate(track, chart_fps, strict=True).result
-
-
-def _check_budget(track, fps: float | None) -> None:
-    """Refuse up front an output beyond the memory budget (`core.limits.MAX_VALUES`)."""
-    from holdframe.core.timed_path import check_output_budget
-    from holdframe.core.trajectory import frame_times
-
-    motion = track.motion
-    if motion.bvh is not None and fps is not None:
-        bvh = motion.bvh
-        frame_times(0.0, bvh.duration, fps, max(bvh.channel_count, 3 * len(bvh.joints)))
-    elif motion.bvh is None:
-        check_output_budget(motion.trajectory, True, fps)
 
 
 def cmd_simulate(args: argparse.Namespace) -> int:
@@ -786,6 +732,7 @@ def cmd_holds(args: argparse.Namespace) -> int:
 
     from holdframe.core.timed_path import write_text_atomic
     from holdframe.scene.pipeline import edits_allowed, holds
+    from holdframe.scene.retime import about_track
 
     refuse_overwriting_inputs([args.input], args.output)
     scene = _read_scene(args.input).scene
@@ -794,7 +741,7 @@ def cmd_holds(args: argparse.Namespace) -> int:
     for track in tracks:
         track = _apply_options(track, args)
         edits_allowed(track)
-        with _about_track(scene.index(track.id), len(scene.tracks)):
+        with about_track(scene.index(track.id), len(scene.tracks)):
             found = holds(track, scene.chart_fps)
         if not found and track.method != ABF:
             _stderr_line(
@@ -847,7 +794,9 @@ def cmd_perform(args: argparse.Namespace) -> int:
             f"{PROG}: note: {track.name}: its timing edits were dropped (they named poses of "
             "the timing the performance replaces)"
         )
-    _check_budget(performed, args.fps)
+    from holdframe.scene.retime import check_budget
+
+    check_budget(performed, args.fps)
     scene = scene.with_track(performed)
     if fmt.name == "json":
         results = {t.id: evaluate(t, scene.chart_fps).result for t in scene.tracks}

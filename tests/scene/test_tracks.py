@@ -368,3 +368,46 @@ def test_track_option_given_twice_is_refused(tmp_path, command):
     status, err = cli(command, path, "-o", out, "--track", "ball", "--track", "shadow")
     assert_one_line_error(status, err, "--track: given twice")
     assert not out.exists()
+
+
+def test_track_scene_api_writes_what_the_command_writes(tmp_path):
+    """A script could retime a track's arrays but not a scene: `write_scene` writes what
+    `holdframe retime SCENE -o OUT` writes, byte for byte, and `retime_scene` gives each
+    track's result as it is alone."""
+    import holdframe
+    from holdframe.cli import main
+
+    scene = three_track_scene()
+    source = tmp_path / "scene.json"
+    results = {t.id: evaluate(t, scene.chart_fps).result for t in scene.tracks}
+    source.write_text(json.dumps(scene_json(scene, results)))
+    for name in ("out.json", "out.svg", "out.csv"):
+        by_command, by_script = tmp_path / f"cli-{name}", tmp_path / f"api-{name}"
+        args = ["--track", "ball"] if name == "out.csv" else []
+        assert main(["retime", str(source), "-o", str(by_command), "--fps", "24", *args]) == 0
+        track = "ball" if args else None
+        written = holdframe.write_scene(by_script, source, fps=24, track=track)
+        assert written == name.split(".")[1]
+        assert by_script.read_bytes() == by_command.read_bytes(), name
+    # a Scene read and changed in the script: only the track changed retimes otherwise
+    read = holdframe.read_scene(source)
+    ball, shadow, walker = read.tracks
+    slower = replace(
+        read, tracks=(ball.with_settings("animation-bilateral", sigma_s=0.6), shadow, walker)
+    )
+    before, after = holdframe.retime_scene(read, fps=24), holdframe.retime_scene(slower, fps=24)
+    assert list(after) == ["ball", "shadow", "walker"]
+    assert not np.allclose(before["ball"].source_t, after["ball"].source_t)
+    np.testing.assert_array_equal(before["shadow"].source_t, after["shadow"].source_t)
+    # each as it is alone: the shadow's keys retimed by `retime` on its arrays
+    alone = holdframe.retime(
+        shadow.motion.trajectory.t, shadow.motion.trajectory.points, fps=24, ease=0.0, sigma_s=0.2
+    )
+    np.testing.assert_allclose(after["shadow"].source_t, alone.source_t, atol=1e-12)
+    assert after["walker"].capture is not None  # the capture, played through its retiming
+    # never over the scene it reads, in one line
+    with pytest.raises(holdframe.HoldframeError, match="is the scene file; writing there"):
+        holdframe.write_scene(source, source)
+    with pytest.raises(holdframe.HoldframeError, match="no track named 'cat'"):
+        holdframe.write_scene(tmp_path / "x.svg", read, track="cat")
+    assert not (tmp_path / "x.svg").exists()
