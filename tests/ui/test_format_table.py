@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 from PySide6.QtWidgets import QDialog, QFileDialog, QMessageBox
 
@@ -391,6 +392,35 @@ def test_one_key_placed_is_unsaved_work(window, questions_cancelled, qtbot):
     window.canvas.delete_selected_key()
     assert not window.canvas.pending_keys and not window.isWindowModified()
     assert window.close()
+
+
+def test_a_lone_key_is_undone_and_redone_as_any_key_edit(window, qtbot):
+    """Undo went from two keys straight to none: the first key placed, no motion yet, is a
+    step of its own, and the second key's step brings it back when undone."""
+    from PySide6.QtCore import QPoint, Qt
+
+    window.new_keyframes()
+    canvas = window.canvas
+    qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=QPoint(200, 200))
+    first = canvas.keys().copy()
+    qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=QPoint(420, 260))
+    assert window.doc.motion is not None and len(canvas.keys()) == 2
+    window.undo_action.trigger()  # the second key: the first is shown again, as placed
+    assert window.doc.motion is None and len(canvas.pending_keys) == 1
+    np.testing.assert_array_equal(canvas.keys(), first)
+    assert window.isWindowModified()  # (a key placed is unsaved work)
+    window.undo_action.trigger()  # the first key
+    assert len(canvas.keys()) == 0 and not window.isWindowModified()
+    window.redo_action.trigger()
+    np.testing.assert_array_equal(canvas.keys(), first)
+    window.redo_action.trigger()
+    assert window.doc.motion is not None and len(canvas.keys()) == 2 and not canvas.pending_keys
+    # deleting down to one key and undoing that: the two keys' motion again, no key left over
+    canvas.selected_key = 1
+    assert canvas.delete_selected_key()
+    assert window.doc.motion is None and len(canvas.pending_keys) == 1
+    window.undo_action.trigger()
+    assert window.doc.motion is not None and len(canvas.keys()) == 2 and not canvas.pending_keys
 
 
 def test_a_key_placed_goes_with_the_document_it_was_placed_in(window, qtbot, monkeypatch):

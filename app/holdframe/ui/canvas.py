@@ -34,6 +34,7 @@ from PySide6.QtGui import (
     QStatusTipEvent,
     QTabletEvent,
     QTransform,
+    QUndoCommand,
     QWheelEvent,
 )
 from PySide6.QtWidgets import QApplication, QSizePolicy, QToolTip, QWidget
@@ -324,6 +325,24 @@ def place_name(
         if not any(boxes[c].intersects(t) for t in taken):
             return c
     return inside[0] if inside else 0
+
+
+class _PendingKeysCommand(QUndoCommand):
+    """The keys placed that are no motion yet (a first key) set to ``keys``: undone, they are
+    what they were (undo went from two keys straight to none)."""
+
+    def __init__(self, canvas: MotionCanvas, keys: list[tuple[float, float]], text: str) -> None:
+        super().__init__(text)
+        self._canvas = canvas
+        self._old, self._new = list(canvas.pending_keys), keys
+
+    def redo(self) -> None:
+        self._canvas._set_pending(self._new)
+        self._canvas.invalidate()
+
+    def undo(self) -> None:
+        self._canvas._set_pending(self._old)
+        self._canvas.invalidate()
 
 
 class MotionCanvas(QWidget):
@@ -738,19 +757,28 @@ class MotionCanvas(QWidget):
                 times = np.r_[old_t, extra]
                 holds = np.r_[old_h, np.zeros(n - len(old_h))]
         motion = Motion.from_keys(keys, self._spacing(), times, holds)
-        if motion is None:
-            self._set_pending([tuple(k) for k in keys])
+        stack = self.doc.undo_stack
+        if motion is None:  # a lone key: undoable as any key edit, though it is no motion yet
+            stack.beginMacro(text)
             if self.doc.motion is not None and self.doc.motion.spec.keyed:
                 self.doc.set_motion(None, text)
+            stack.push(_PendingKeysCommand(self, [tuple(k) for k in keys], text))
+            stack.endMacro()
             self.invalidate()
             return
-        self._set_pending([])
+        # (one step with the lone key it replaces; without one, as it is: a key's drag merges)
+        pending = bool(self.pending_keys)
+        if pending:
+            stack.beginMacro(text)
+            stack.push(_PendingKeysCommand(self, [], text))
         track = self.doc.track
         if track is None or not track.motion.spec.keyed or track.locked or self.record_new_track:
             self.record_new_track = False
             self.doc.add_track(motion, text=text)  # keys of their own: a new track
         else:
             self.doc.set_motion(motion, text, keep_timing=False)
+        if pending:
+            stack.endMacro()
 
     def _drop_pending_keys(self) -> None:
         """Keys placed for the document before it was replaced are not its own."""

@@ -686,7 +686,9 @@ class MainWindow(QMainWindow):
 
     def _update_title(self) -> None:
         self.setWindowTitle(f"{self.display_name()}[*] — Holdframe")
-        self.setWindowModified(self.doc.is_modified or bool(self.canvas.pending_keys))
+        # (as `maybe_save` asks: edits that leave no motion are nothing to save)
+        unsaved = self.doc.is_modified and self.doc.original is not None
+        self.setWindowModified(unsaved or bool(self.canvas.pending_keys))
 
     def _edited(self, _index: int) -> None:
         self._autosave_pending = True
