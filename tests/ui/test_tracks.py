@@ -331,6 +331,35 @@ def test_track_timeline_labels_stay_inside_it(window):
         assert all(x + metrics.horizontalAdvance(t) <= timeline.width() for x, t in labels)
 
 
+def test_track_current_bar_name_is_written_over_its_holds(window, qtbot, monkeypatch):
+    """The current track's hold stretches were drawn over its bar's name, cutting its
+    letters' feet off: the name is written over them."""
+    from PySide6.QtGui import QColor
+
+    from holdframe.ui import theme
+
+    window.open_example("stroke")
+    window.doc.rename_track(window.doc.current_id, "jumpy gig")  # (letters with feet)
+    timeline = window.track_timeline
+    bar = timeline.bar_rect(0)
+    assert bar.height() >= timeline.fontMetrics().height() - 4  # (tall enough for its name)
+    under = QRectF(bar.left(), bar.bottom() - 3, bar.width(), 3)  # a hold under all of it
+    monkeypatch.setattr(timeline, "_hold_rects", lambda: [under])
+    timeline.update()
+    image = timeline.grab().toImage()
+    hold = QColor(theme.HOLD)
+    name = QRectF(
+        bar.left() + 4, under.top(), timeline.fontMetrics().horizontalAdvance("stroke"), 3
+    )
+    ratio = image.devicePixelRatio()
+    letters = sum(  # (pixel rows inside the stretch: its bottom row is the bar's outline)
+        abs(image.pixelColor(int(x * ratio), int(y * ratio)).lightness() - hold.lightness()) > 60
+        for x in range(int(name.left()), int(name.right()))
+        for y in range(int(name.top()), int(name.bottom()))
+    )
+    assert letters > 0, "the name's letters show over the hold stretch"
+
+
 def test_track_every_shown_track_is_drawn_at_its_time(window, qtbot):
     doc = three_tracks(window, qtbot)
     canvas = window.canvas

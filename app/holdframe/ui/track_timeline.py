@@ -198,6 +198,13 @@ class TrackTimeline(QWidget):
         colour = qcolor(theme.HOLD)
         for rect in self._hold_rects():
             painter.fillRect(rect, colour)
+        # the current track's name over its hold stretches (they ran over the name)
+        rows = self.rows()
+        row = next((i for i, t in enumerate(rows) if t.id == self.doc.current_id), None)
+        if row is not None:
+            track = rows[row]
+            shown = {t.id for t in self.doc.shown_tracks()}
+            self._draw_name(painter, row, track, self._bar_fill(track.id, shown))
         x = self.x_of(self.doc.playhead)
         painter.setPen(QPen(qcolor(theme.INK), 1.5))
         painter.drawLine(QPointF(x, 0), QPointF(x, self.height()))
@@ -279,20 +286,30 @@ class TrackTimeline(QWidget):
         for row, track in enumerate(self.rows()):
             rect = self.bar_rect(row)
             # in its swatch's colour; pale when hidden (or not soloed); the current one outlined
-            fill = qcolor(self.doc.track_colour(track.id))
-            if track.id not in shown:
-                fill = pale(fill)
+            fill = self._bar_fill(track.id, shown)
             painter.fillRect(rect, fill)
             if track.id == current:  # ink outside, white inside: seen on any colour
                 painter.setPen(QPen(qcolor(theme.INK), 1.5))
                 painter.drawRect(rect.adjusted(-1.0, -1.0, 1.0, 1.0))
                 painter.setPen(QPen(qcolor(theme.WHITE), 1.0))
                 painter.drawRect(rect.adjusted(0.5, 0.5, -0.5, -0.5))
-            if rect.height() < painter.fontMetrics().height() - 4:
-                continue  # (too thin for its name: the tracks panel beside names it)
-            painter.setPen(qcolor(bar_text_colour(fill, track.visible)))
-            label = track.name + (" (locked)" if track.locked else "")
-            painter.drawText(rect.adjusted(4, 0, 0, 0), Qt.AlignmentFlag.AlignVCenter, label)
+            if track.id != current:  # (the current one's over its holds, in `paintEvent`)
+                self._draw_name(painter, row, track, fill)
+
+    def _bar_fill(self, track_id: str, shown: set[str]) -> QColor:
+        """A bar's colour: its track's, pale when the track is not ``shown``."""
+        fill = qcolor(self.doc.track_colour(track_id))
+        return fill if track_id in shown else pale(fill)
+
+    def _draw_name(self, painter: QPainter, row: int, track, fill: QColor) -> None:
+        """Write ``track``'s name on its bar ``row`` (filled ``fill``), if the bar is tall
+        enough for it (the tracks panel beside names it)."""
+        rect = self.bar_rect(row)
+        if rect.height() < painter.fontMetrics().height() - 4:
+            return
+        painter.setPen(qcolor(bar_text_colour(fill, track.visible)))
+        label = track.name + (" (locked)" if track.locked else "")
+        painter.drawText(rect.adjusted(4, 0, 0, 0), Qt.AlignmentFlag.AlignVCenter, label)
 
 
 def pale(colour: QColor, share: float = 0.35) -> QColor:
