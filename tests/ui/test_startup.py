@@ -188,3 +188,32 @@ def test_the_first_window_fits_a_small_screen():
     width, height = first_size(QRect(0, 0, 1366, 740))  # a laptop less its panel
     assert (width, height) == (1366 - SCREEN_MARGIN[0], 740 - SCREEN_MARGIN[1])
     assert width < EDITOR_SIZE[0] and height < EDITOR_SIZE[1]
+
+
+def test_a_crash_s_work_is_offered_over_the_painted_editor(qtbot, startup, tmp_path, monkeypatch):
+    """The restore question stood over the start window, the editor not painted behind it:
+    it is asked once the editor is on screen in the start window's place, and the start
+    goes on from the answer (Discard: the example, as on any first start)."""
+    from PySide6.QtWidgets import QMessageBox
+
+    from holdframe.resources import asset
+    from holdframe.ui.autosave import PREFIX
+
+    data = tmp_path / "data"
+    data.mkdir()
+    (data / f"{PREFIX}crashed.json").write_text(asset("examples/wave.json").read_text())
+    s = startup()
+    seen = []
+
+    def answer(*args, **kwargs):
+        window = s.window
+        # (the start window goes once the editor has painted in its place)
+        seen.append((args[1], s.start_window is None, window.isVisible()))
+        return QMessageBox.StandardButton.Discard
+
+    monkeypatch.setattr(QMessageBox, "question", answer)
+    with qtbot.waitSignal(s.ready, timeout=30_000):
+        s.show()
+    assert seen == [("Restore unsaved work?", True, True)]
+    assert s.window.example_name == "Example: stroke"
+    assert not (data / f"{PREFIX}crashed.json").exists()

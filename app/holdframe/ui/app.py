@@ -126,6 +126,8 @@ class Startup(QObject):
         #: the background import of `WARM_MODULES`, once the editor has painted
         self.warming: threading.Thread | None = None
         self._cancelled = False
+        #: a crash's autosave is offered once the editor has painted
+        self._recovering = False
         self.start_window.painted.connect(lambda: QTimer.singleShot(0, self._build))
         self.start_window.closed.connect(self._cancel)
 
@@ -151,8 +153,12 @@ class Startup(QObject):
         window.resize(shown.size())
         window.setWindowState(shown.windowState())
         window.layout().activate()  # its views at their sizes before the first motion arrives
+        # a crash's work to offer: asked over the editor once it is on screen (the question
+        # stood over the start window, the editor not yet painted behind it)
+        self._recovering = window.has_recovery()
         try:
-            window.start(self.file)  # its first motion, before it is on screen
+            if not self._recovering:
+                window.start(self.file)  # its first motion, before it is on screen
         finally:  # (and should that fail, the editor still replaces the start window)
             if self._cancelled:  # closed meanwhile (a dialog of the start may take a while)
                 window.doc.undo_stack.setClean()
@@ -169,8 +175,20 @@ class Startup(QObject):
             shown.closed.disconnect(self._cancel)
             shown.close()
             shown.deleteLater()
+        if self._recovering:
+            window = self.window
+            QTimer.singleShot(0, lambda: self._start_after_paint(window))
+            return
         self.warming = warm_imports()
         self.ready.emit()
+
+    def _start_after_paint(self, window) -> None:
+        """The editor's start (the question about a crash's work first) over the painted editor."""
+        try:
+            window.start(self.file)
+        finally:
+            self.warming = warm_imports()
+            self.ready.emit()
 
 
 def run_editor(file: str | None = None) -> int:

@@ -1119,6 +1119,10 @@ class MainWindow(QMainWindow):
         self._copies_of = ()  # (saved, new or opened: no longer a restored copy)
         self.autosaver.discard()
 
+    def has_recovery(self) -> bool:
+        """Whether an autosave survived a crash (`offer_recovery` would offer it)."""
+        return bool(orphaned_autosaves(self.data_dir, own=self.autosaver))
+
     def offer_recovery(self) -> bool:
         """If an autosave survived a crash (its window is gone), offer to restore it.
 
