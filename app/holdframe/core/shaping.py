@@ -1061,18 +1061,27 @@ def _ease_cap(
     fits = np.clip((halvings + climb) / np.maximum(zone, 1e-300), 1.0, MAX_EASE_STEEPNESS)
     near = np.isfinite(dist)
 
-    def cap(steep: FloatArray) -> FloatArray:
+    def cap(steep: FloatArray, label: IntArray, dist: FloatArray) -> FloatArray:
         room = steep * zone - climb
         depth = np.minimum(halvings, np.maximum(room, MIN_HALVINGS))
         start = pace * np.exp2(np.maximum(MIN_HALVINGS - room, 0.0))
         power = np.minimum(steep[label] * dist / HALVING_TIME - depth[label], 60.0)
-        return np.where(near, start[label] * np.exp2(power), np.inf)
+        return start[label] * np.exp2(power)
 
     steep = fits
+    # the intervals near a hold of the moves still to be checked: a move with room enough
+    # keeps its steepness, so each round looks at the moves short of room in the last only
+    rows = np.flatnonzero(near)
     for candidate in np.linspace(1.0, MAX_EASE_STEEPNESS, 6)[1:]:
-        room = np.bincount(label, weights=np.where(near, cap(steep), 0.0), minlength=len(want))
-        short_of_room = room < want * EASE_ROOM
+        sub = label[rows]
+        room = np.bincount(sub, weights=cap(steep, sub, dist[rows]), minlength=len(want))
+        short_of_room = np.zeros(len(want), dtype=bool)
+        short_of_room[sub] = True  # (checked this round)
+        short_of_room &= room < want * EASE_ROOM
         if not np.any(short_of_room):
             break
         steep = np.where(short_of_room, np.maximum(steep, candidate), steep)
-    return cap(steep)
+        rows = rows[short_of_room[sub]]
+    out = np.full(len(dist), np.inf)
+    out[near] = cap(steep, label[near], dist[near])
+    return out
