@@ -323,6 +323,26 @@ def test_hold_weight_0_removes_the_hold_without_a_hitch_or_a_hold_elsewhere(seed
         assert pop_ratio(spacing) <= 2.0
 
 
+@pytest.mark.parametrize("seed", [0, 1, 2])
+def test_a_hold_weight_below_1_shortens_the_hold_in_proportion(seed):
+    """Weight 0.9 left 5 of a hold's 15 frames (a harmonic blend of its length and the pass's):
+    a weight w below 1 keeps about w of the hold, through 1 without a jump, no move popping."""
+    traj, result, extremes, hold = pause_and_hold(0.5, seed)
+    frames = {}
+    for weight in (0.25, 0.5, 0.75, 0.9, 1.0):
+        edits = TimingEdits(weights=((hold.source, weight),))
+        timed, holds = timed_result(result, edits, extremes=extremes, fps=FPS)
+        held = [h for h in holds if h.source == hold.source and h.length > 0]
+        frames[weight] = round(held[0].length * FPS) if held else 0
+        for spacing in charts(timed.at, 0, timed.end):
+            assert pop_ratio(spacing) <= 2.0, (weight, spacing)
+    full = frames[1.0]
+    assert full >= 8, frames
+    for weight in (0.5, 0.75, 0.9):
+        assert frames[weight] == pytest.approx(weight * full, abs=0.15 * full + 1), frames
+    assert list(frames.values()) == sorted(frames.values())
+
+
 def test_keep_duration_redistributes_without_pops():
     traj, result, extremes, hold = pause_and_hold(0.5, 0)
     for weight in (0.0, 2.0, 3.0):

@@ -65,9 +65,13 @@ def test_the_export_dialog_offers_the_format_last_exported(window, tmp_path, mon
     window.doc.load(asset("examples/stroke.json"))
     offered = []
 
+    rates = []
+
     def exec_dialog(dialog: ExportDialog) -> int:
         offered.append(dialog.format.currentData())
+        rates.append(dialog.fps.value())
         dialog.format.setCurrentIndex(dialog.format.findData("svg"))
+        dialog.fps.setValue(30.0)  # a fixed rate typed
         return QDialog.DialogCode.Accepted
 
     monkeypatch.setattr(ExportDialog, "exec", exec_dialog)
@@ -80,6 +84,7 @@ def test_the_export_dialog_offers_the_format_last_exported(window, tmp_path, mon
     window.export_dialog()
     assert offered[0] == window.doc.spec.default_export != "svg"
     assert offered[1] == "svg"  # the choice is remembered
+    assert rates == [24.0, 30.0]  # and so is the fixed rate (it went back to the chart's)
     assert (tmp_path / "out.svg").read_text().startswith("<?xml")
 
 

@@ -10,7 +10,8 @@ t''(t) = t'(h(g(t))):
   of the original's typical moving speed);
 * a **hold weight** w scales that run: weight 2 holds it twice as long, weight 0 removes it —
   the motion then passes through the pose without stopping, its speed going evenly from the
-  pace it arrives at to the pace it leaves at (no hitch); weights between blend the two. An
+  pace it arrives at to the pace it leaves at (no hitch); a weight between keeps that share of
+  the time the hold and its eases take (0.5: about half), blending the two. An
   extreme the result passes without resting is held for (w − 1) · `EXTREME_HOLD_FRAMES`
   frames when w > 1;
 * an **inserted hold** of N frames shows one picked pose on exactly N frames of the chart rate;
@@ -609,19 +610,22 @@ def _pass_through(
         u_pass = np.clip(u_pass, 0.0, d_pass)
     else:
         u_pass = np.zeros_like(arc)
-    # the harmonic blend keeps the speed at both ends (see the module notes); rounded to frames
-    if d_pass <= 0 or weight <= 0:
-        length = d_pass
-    else:
-        length = 1.0 / ((1.0 - weight) / d_pass + weight / d_old)
-    length = d_old - round((d_old - length) / frame) * frame
-    length = max(length, 0.0)
+    # the weight scales the time: d_pass + w · (d_old − d_pass), rounded to whole frames (0.9
+    # holds 15 frames for about 14; a harmonic blend of the two lengths gave 5)
+    length = d_pass if d_pass <= 0 or weight <= 0 else d_pass + weight * (d_old - d_pass)
+    length = max(d_old - round((d_old - length) / frame) * frame, 0.0)
     identity = old - p
     if length <= 0:
         offsets = np.zeros_like(old)
     else:
+        # a blend of the pass and the timing as it was, its share the one whose harmonic mean
+        # of their lengths is ``length``: the speed then meets its neighbours' at both ends
+        share = 1.0
+        if 0 < d_pass < d_old:
+            share = (1.0 / d_pass - 1.0 / length) / (1.0 / d_pass - 1.0 / d_old)
+        share = min(max(share, 0.0), 1.0) if weight > 0 else 0.0
         scale_pass = length / d_pass if d_pass > 0 else 0.0
-        offsets = (1.0 - weight) * u_pass * scale_pass + weight * identity * (length / d_old)
+        offsets = (1.0 - share) * u_pass * scale_pass + share * identity * (length / d_old)
     offsets = np.maximum.accumulate(offsets)
     gone = weight <= 0
     kept = None if gone else hold

@@ -271,6 +271,8 @@ class MainWindow(QMainWindow):
         self._copies_of: tuple[str, ...] = ()
         #: per kind of motion, the format it was last exported to (the Export dialog's choice)
         self._last_export: dict[str, str] = {}
+        #: the fixed frame rate of the last export at one (frames per second)
+        self._last_export_fps: float | None = None
         self.compare_window: CompareWindow | None = None
 
         left = QWidget()
@@ -934,11 +936,15 @@ class MainWindow(QMainWindow):
         # the format last exported for this kind of motion, else the kind's own
         default = self._last_export.get(self.doc.kind, self.doc.spec.default_export)
         dialog.format.setCurrentIndex(max(dialog.format.findData(default), 0))
-        dialog.fps.setValue(self.doc.chart_fps)
+        # the fixed rate last exported at, else the chart's (the box stayed ticked, the rate
+        # typed went back to the chart's)
+        dialog.fps.setValue(self._last_export_fps or self.doc.chart_fps)
         if dialog.exec() != QDialog.DialogCode.Accepted:
             return
         fmt = dialog.chosen_format()
         self._last_export[self.doc.kind] = fmt.name
+        if dialog.frame_rate() is not None:
+            self._last_export_fps = dialog.frame_rate()
         # next to the document's file, or the capture it was opened from
         origin = self.doc.path or self.doc.source_path
         base = origin.with_suffix("") if origin else Path.home() / "motion"
