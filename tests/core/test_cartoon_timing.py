@@ -327,7 +327,7 @@ def test_hold_weight_0_removes_the_hold_without_a_hitch_or_a_hold_elsewhere(seed
 def test_a_hold_weight_below_1_shortens_the_hold_in_proportion(seed):
     """Weight 0.9 left 5 of a hold's 15 frames (a harmonic blend of its length and the pass's):
     a weight w below 1 keeps about w of the hold, through 1 without a jump, no move popping."""
-    traj, result, extremes, hold = pause_and_hold(0.5, seed)
+    _traj, result, extremes, hold = pause_and_hold(0.5, seed)
     frames = {}
     for weight in (0.25, 0.5, 0.75, 0.9, 1.0):
         edits = TimingEdits(weights=((hold.source, weight),))
