@@ -104,6 +104,10 @@ def test_the_inspector_weight_box_sets_the_selected_hold(window, qtbot):
     assert len(hollow) == 1 and hollow[0].frames == 0
     panel.weight.setValue(1.0)  # and back
     assert held_frames(doc)[round(second.source, 3)] == before[round(second.source, 3)]
+    panel.weight.setValue(2.0)
+    # a new document has no hold: its greyed box shows no weight of the one before
+    window.new_keyframes()
+    assert not panel.weight.isEnabled() and panel.weight.value() == 1.0
 
 
 def test_insert_hold_at_a_picked_pose_lasts_the_asked_frames(window, qtbot):

@@ -402,8 +402,10 @@ class TimingPanel(QWidget):
     def _show_hold(self) -> None:
         hold = self._hold()
         self.weight.blockSignals(True)
-        if hold is None:
+        if hold is None:  # (no other document's weight left in the greyed box)
             self.weight.setEnabled(False)
+            if not shows(self.weight, 1.0):
+                self.weight.setValue(1.0)
             self.length.setText("—")
         else:
             inserted = self._is_inserted(hold.source)
