@@ -106,6 +106,7 @@ def test_the_inspector_weight_box_sets_the_selected_hold(window, qtbot):
     assert held_frames(doc)[round(second.source, 3)] == before[round(second.source, 3)]
     panel.weight.setValue(2.0)
     # a new document has no hold: its greyed box shows no weight of the one before
+    doc.undo_stack.setClean()
     window.new_keyframes()
     assert not panel.weight.isEnabled() and panel.weight.value() == 1.0
 
