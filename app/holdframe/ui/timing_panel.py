@@ -114,7 +114,10 @@ class TimingPanel(QWidget):
         self.chart_rate = QComboBox()
         for fps in CHART_RATES:
             self.chart_rate.addItem(f"{fps:g} fps", fps)
-        self.chart_rate.setToolTip("Frames per second of ticks, onion skin, stepping and export")
+        self.chart_rate.setToolTip(
+            "Frames per second of ticks, onion skin, stepping and export; inserted holds last "
+            "their frames at this rate"
+        )
         self.chart_rate.activated.connect(lambda i: doc.set_chart_fps(self.chart_rate.itemData(i)))
         form.addRow("", self.chart_rate)
         self.stepping = QComboBox()
