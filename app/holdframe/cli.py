@@ -679,18 +679,16 @@ def cmd_compare(args: argparse.Namespace) -> int:
         name: {**track.settings.get(name, {}), **settings.get(name, {})}
         for name in {*track.settings, *settings}
     }
-    from holdframe.core.metrics import timing_figures, timing_reference
+    from holdframe.core.metrics import timing_reference
 
     reference = timing_reference(motion)  # (measured once, for every row)
     report = compare(motion, settings, reference)
     if not track.timing.empty and track.method in report:
         # the file's timing edits are its own method's: that row measures the result they give
-        from holdframe.scene.pipeline import apply_edits
+        from holdframe.scene.pipeline import with_edits
 
         base, _ = report[track.method]
-        edited = apply_edits(track, base, scene.chart_fps).result
-        figures = timing_figures(motion, edited.motion, edited.source_t, reference=reference)
-        report[track.method] = (base, figures)
+        report[track.method] = (base, with_edits(track, base, reference, scene.chart_fps)[1])
     data = {
         "format": "holdframe.comparison",
         "version": 1,

@@ -118,8 +118,8 @@ def test_compare_window_measures_each_method_in_a_worker_process(window, qtbot, 
     window.open_example("wave")
     window.show_compare()
     window.compare_window.wait_until_done()
-    assert [name for fn, name in sent if fn is dialogs.compare_summary] == list(METHODS)
-    assert dialogs.compare_summary.__module__ == "holdframe.core.methods"  # picklable by name
+    assert [name for fn, name in sent if fn is dialogs.compared_summary] == list(METHODS)
+    assert dialogs.compared_summary.__module__ == "holdframe.scene.pipeline"  # picklable by name
     window.compare_window.close()
 
 
@@ -149,6 +149,35 @@ def test_a_capture_comparison_hands_back_only_what_it_shows(
     column = window.doc.spec.value_column(window.doc.original)
     np.testing.assert_array_equal(shown.columns[column], window.doc.result.motion.column(column))
     window.compare_window.close()
+
+
+def test_compare_window_measures_the_track_s_own_method_with_its_timing_edits(
+    window, qtbot, tmp_path
+):
+    """With a hold weighted, the filter's row left the edits out: it read other figures than
+    the panel below it and `holdframe compare` of the saved file."""
+    import json
+
+    from holdframe.cli import main
+
+    window.open_example("stroke")
+    doc = window.doc
+    hold = next(h for h in doc.holds if h.length > 0 and h.start > 0)
+    doc.set_hold_weight(hold.source, 2.5)
+    assert not doc.timing.empty
+    window.show_compare()
+    compare_window = window.compare_window
+    compare_window.wait_until_done()
+    row = compare_window.figures_table()[list(METHODS).index(doc.track.method) + 1]
+    path = tmp_path / "weighted.json"
+    assert window.save_to(path)
+    report = tmp_path / "report.json"
+    assert main(["compare", str(path), "-o", str(report)]) == 0
+    cli = json.loads(report.read_text())["methods"][doc.track.method]["figures"]
+    assert row[2] == f"{100 * cli['share_near_extremes_after']:.0f}%"
+    doc.wait_for_figures()  # (the panel's are measured off the GUI thread too)
+    assert row[2] == f"{100 * doc.figures.share_near_extremes_after:.0f}%"  # as the panel's
+    compare_window.close()
 
 
 def test_compare_window_keeps_only_the_newest_settings(window, qtbot):

@@ -402,6 +402,13 @@ def compare_summary(
     tens of MB, and unpickling it holds the receiving process's interpreter lock throughout.
     """
     result, figures = compare_one(traj, name, settings, reference)
+    return summary_of(name, result, figures, columns)
+
+
+def summary_of(
+    name: str, result: MethodResult, figures: TimingFigures, columns: tuple[int, ...]
+) -> MethodSummary:
+    """The `MethodSummary` of method ``name``'s ``result`` and its ``figures``."""
     motion = result.motion
     shown = {c: np.array(motion.column(c)) for c in columns}
     return MethodSummary(name, dict(result.params), np.array(motion.t), shown, figures)

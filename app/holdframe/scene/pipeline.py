@@ -146,6 +146,36 @@ def evaluate(track: Track, chart_fps: float = CHART_FPS, strict: bool = False) -
     return apply_edits(track, run_base(track), chart_fps, strict)
 
 
+def with_edits(track: Track, base: MethodResult, reference, chart_fps: float = CHART_FPS):
+    """A comparison's row of the track's own method, from its result ``base``: the result its
+    timing edits give (the one shown and exported) and its figures, measured against the
+    original's ``reference`` (`core.metrics.TimingReference`)."""
+    from holdframe.core.metrics import timing_figures
+
+    traj = track.motion.trajectory
+    edited = base if track.timing.empty else apply_edits(track, base, chart_fps).result
+    return edited, timing_figures(traj, edited.motion, edited.source_t, reference=reference)
+
+
+def compared_summary(
+    track: Track,
+    name: str,
+    columns: tuple[int, ...],
+    settings: dict[str, Any] | None,
+    reference,
+    chart_fps: float = CHART_FPS,
+):
+    """Method ``name``'s row of a comparison of ``track`` (``settings``: that method's) as a
+    `core.methods.MethodSummary`; the track's own method's with its timing edits (`with_edits`),
+    as the command line's `compare` measures it."""
+    from holdframe.core.methods import compare_one, summary_of
+
+    result, figures = compare_one(track.motion.trajectory, name, settings, reference)
+    if name == track.method and not track.timing.empty:
+        result, figures = with_edits(track, result, reference, chart_fps)
+    return summary_of(name, result, figures, columns)
+
+
 def holds(track: Track, chart_fps: float = CHART_FPS, strict: bool = True) -> list[dict[str, Any]]:
     """The extremes and holds of the track's result, in output order, each a dict: ``kind``
     ("hold" or "extreme"), ``source`` (the original time a weight names, s),

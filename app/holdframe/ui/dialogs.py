@@ -19,8 +19,9 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
-from holdframe.core.methods import METHODS, MethodSummary, compare_summary
+from holdframe.core.methods import METHODS, MethodSummary
 from holdframe.core.metrics import timing_reference
+from holdframe.scene.pipeline import compared_summary
 from holdframe.sources.physics import COMMON, SCENES
 from holdframe.ui import theme
 from holdframe.ui.background import LatestJob
@@ -198,6 +199,7 @@ class CompareWindow(QDialog):
             self._report_of = traj
         reference = doc.reference
         columns = (0, 1) if self._path_like() else (self._column(),)
+        track, chart_fps = doc.track, doc.chart_fps
 
         def run(report, cancelled):
             # in a worker process: comparing is Python work that would take the GIL from the
@@ -206,10 +208,16 @@ class CompareWindow(QDialog):
             nonlocal reference
             if reference is None:
                 reference = run_in_worker(timing_reference, traj)
-            for name in METHODS:
+            for name in METHODS:  # (the track's own method with its timing edits: as shown)
                 report(
                     run_in_worker(
-                        compare_summary, traj, name, columns, settings.get(name), reference
+                        compared_summary,
+                        track,
+                        name,
+                        columns,
+                        settings.get(name),
+                        reference,
+                        chart_fps,
                     )
                 )
                 if cancelled():
