@@ -337,6 +337,18 @@ def test_the_wheel_scrolls_the_filter_panel_over_its_controls_until_one_is_click
         bar.setValue(0)
     assert window.doc.settings["animation-bilateral"] == settings
     assert window.doc.undo_stack.count() == 0 or not window.doc.undo_stack.canUndo()
+    # over the plots too (they never zoom by the wheel: it did nothing there)
+    # (under real input a plot's view box took the wheel after the first step: the panel
+    # stopped scrolling under the mouse; the plots never see it now)
+    plots = window.panel.plots
+    viewport = plots.viewport()
+    box = window.panel.warp_plot.getViewBox()
+    seen = []
+    box.wheelEvent = lambda event, axis=None: seen.append(event)
+    centre = plots.mapFromScene(box.mapToScene(box.boundingRect().center()))
+    QApplication.sendEvent(viewport, wheel_event(viewport, QPointF(centre), -120))
+    assert bar.value() > 0 and not seen
+    bar.setValue(0)
     spin.setFocus()  # clicked or tabbed to: now it is the spin box's
     QApplication.processEvents()
     QApplication.sendEvent(spin, wheel_event(spin, QPointF(5, 5), 120))

@@ -33,6 +33,7 @@ from PySide6.QtWidgets import (
     QDockWidget,
     QDoubleSpinBox,
     QFileDialog,
+    QGraphicsView,
     QHBoxLayout,
     QLabel,
     QMainWindow,
@@ -200,6 +201,8 @@ class PanelScroll(QScrollArea):
                 control.installEventFilter(self._wheel_guard)
                 if control.focusPolicy() == Qt.FocusPolicy.WheelFocus:
                     control.setFocusPolicy(Qt.FocusPolicy.StrongFocus)
+            elif isinstance(control, QGraphicsView):  # the plots: they never zoom by the wheel
+                control.viewport().installEventFilter(self._wheel_guard)
 
     def minimumSizeHint(self) -> QSize:
         hint = super().minimumSizeHint()
@@ -219,7 +222,12 @@ class _WheelToScroll(QObject):
         self.scroll = scroll
 
     def eventFilter(self, obj: QObject, event: QEvent) -> bool:
-        if event.type() == QEvent.Type.Wheel and isinstance(obj, QWidget) and not obj.hasFocus():
+        plot = isinstance(obj.parent(), QGraphicsView)  # (a plot's viewport: always handed on)
+        if (
+            event.type() == QEvent.Type.Wheel
+            and isinstance(obj, QWidget)
+            and (plot or not obj.hasFocus())
+        ):
             QApplication.sendEvent(self.scroll.verticalScrollBar(), event)
             return True
         return False
