@@ -329,6 +329,8 @@ def test_the_warp_plot_marks_each_hold_where_the_warp_rests(window):
 
 def test_the_hold_markers_are_painted_where_their_holds_are(window, qtbot):
     two_pause_stroke(window)
+    first, _second = inner_holds(window.doc)
+    window.doc.set_hold_weight(first.source, 0.0)  # an extreme passed without resting
     panel = window.panel
     qtbot.waitUntil(lambda: panel.plots.paint_count > 0, timeout=30_000)
     image = panel.plots.grab().toImage()
@@ -344,8 +346,14 @@ def test_the_hold_markers_are_painted_where_their_holds_are(window, qtbot):
         rgb = (colour.red(), colour.green(), colour.blue())
         return sum(abs(a - b) for a, b in zip(rgb, (0xC0, 0x39, 0x2B), strict=True)) < 40
 
-    for mx, my in zip(x, y, strict=True):
-        assert is_marker(pixel(mx, my)), pixel(mx, my).name()
+    _x, _y, kinds = window.hold_plot_markers.marked()
+    assert {"hold", "extreme"} <= set(kinds)
+    for mx, my, kind in zip(x, y, kinds, strict=True):
+        if kind == "hold":
+            assert is_marker(pixel(mx, my)), pixel(mx, my).name()
+        else:  # an extreme passed without resting: hollow, as on the canvas (it was solid)
+            assert kind == "extreme" and pixel(mx, my).lightness() > 200, pixel(mx, my).name()
+            assert any(is_marker(pixel(mx, my, dx)) for dx in range(-5, -2))  # its outline
         assert not is_marker(pixel(mx, my, dx=-12))  # past its 11 px: the curve or the grid
 
 

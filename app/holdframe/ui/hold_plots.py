@@ -20,8 +20,13 @@ from holdframe.ui import theme
 from holdframe.ui.document import Document
 from holdframe.ui.lines import DataItem, distinct_pixels
 
-BRUSH = pg.mkBrush(theme.HOLD)
-PEN = pg.mkPen(theme.WHITE, width=1)
+#: How each kind of marker is drawn (pen, fill), as on the canvas: a hold solid, an extreme
+#: passed without resting hollow, an inserted hold in its own colour.
+STYLES = {
+    "hold": (pg.mkPen(theme.WHITE, width=1), pg.mkBrush(theme.HOLD)),
+    "extreme": (pg.mkPen(theme.HOLD, width=1.5), pg.mkBrush(theme.WHITE)),
+    "inserted": (pg.mkPen(theme.WHITE, width=1), pg.mkBrush(theme.INSERTED)),
+}
 #: A marker's height and width (device pixels).
 MARKER_PX = 11
 #: Room a hold's label ("×18") takes along the warp plot's time axis, device pixels: of labels
@@ -37,9 +42,10 @@ class Diamonds(DataItem):
     The diamond is drawn once as a pixmap and copied to each point.
     """
 
-    def __init__(self) -> None:
+    def __init__(self, style: str = "hold") -> None:
         super().__init__()
         self._pixmap: QPixmap | None = None
+        self.style = style
 
     def margin_px(self) -> float:
         return MARKER_PX  # a whole marker on each side: its half and the antialiased pen
@@ -52,8 +58,9 @@ class Diamonds(DataItem):
             pixmap.fill(Qt.GlobalColor.transparent)
             painter = QPainter(pixmap)
             painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-            painter.setPen(PEN)
-            painter.setBrush(BRUSH)
+            pen, brush = STYLES[self.style]
+            painter.setPen(pen)
+            painter.setBrush(brush)
             c, h = side / 2, MARKER_PX / 2  # pyqtgraph's "d": 0.8 as wide as high
             painter.drawPolygon(
                 QPolygonF(
@@ -91,18 +98,24 @@ class HoldPlotMarkers:
     def __init__(self, doc: Document, panel) -> None:
         self.doc = doc
         self.panel = panel
-        self.items: dict[int, Diamonds] = {}
+        self.items: dict[tuple[int, str], Diamonds] = {}
         self.labels: list[pg.TextItem] = []
         doc.resultChanged.connect(self.refresh)
         self.refresh()
 
-    def _markers_of(self, plot) -> Diamonds:
-        item = self.items.get(id(plot))
+    def _markers_of(self, plot, style: str) -> Diamonds:
+        item = self.items.get((id(plot), style))
         if item is None or not shiboken6.isValid(item) or item.scene() is not plot.scene():
-            item = Diamonds()
+            item = Diamonds(style)
             plot.addItem(item, ignoreBounds=True)
-            self.items[id(plot)] = item
+            self.items[(id(plot), style)] = item
         return item
+
+    def _set_markers(self, plot, x: np.ndarray, y: np.ndarray, kinds: np.ndarray) -> None:
+        """Show the markers at (``x``, ``y``) on ``plot``, each drawn as its kind says."""
+        for style in STYLES:
+            at = kinds == style
+            self._markers_of(plot, style).setData(x[at], y[at])
 
     def refresh(self) -> None:
         doc, panel = self.doc, self.panel
@@ -117,8 +130,14 @@ class HoldPlotMarkers:
         mid = np.array([0.5 * (h.start + h.end) for h in holds])
         # on the warp curve itself (a hold's warp creeps near its extreme's time)
         source = doc.result.warp(mid) if len(mid) else np.zeros(0)
-        warp = self._markers_of(panel.warp_plot)
-        warp.setData(mid, source)
+        kinds = np.array(
+            [
+                "inserted" if h.inserted else "hold" if frames > 0 else "extreme"
+                for h, frames in zip(holds, table.frames, strict=True)
+            ],
+            dtype=object,
+        )
+        self._set_markers(panel.warp_plot, mid, source, kinds)
         shown = self._apart(
             [
                 (f"×{frames}", x, y, frames)
@@ -157,7 +176,8 @@ class HoldPlotMarkers:
             plot = panel.plots.getItem(row, 1)
             if plot is None:
                 continue
-            self._markers_of(plot).setData(mid, poses[:, column] if len(poses) else [])
+            values = poses[:, column] if len(poses) else np.zeros(0)
+            self._set_markers(plot, mid, values, kinds)
 
     def _apart(self, labels: list[tuple[str, float, float, int]]) -> list:
         """Of ``labels`` (caption, output time, source time, frames), those at least
@@ -179,6 +199,19 @@ class HoldPlotMarkers:
         return sorted(kept, key=lambda one: one[1])
 
     def data(self) -> tuple[np.ndarray, np.ndarray]:
-        """The warp plot's markers (output time, original time), for tests."""
-        item = self.items.get(id(self.panel.warp_plot))
-        return item.getData() if item is not None else (np.zeros(0), np.zeros(0))
+        """The warp plot's markers (output time, original time) in time order, for tests."""
+        x, y, _kinds = self.marked()
+        return x, y
+
+    def marked(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The warp plot's markers and the kind each is drawn as (`STYLES`), in time order."""
+        parts = [
+            (*item.getData(), np.full(len(item.getData()[0]), style, dtype=object))
+            for style in STYLES
+            if (item := self.items.get((id(self.panel.warp_plot), style))) is not None
+        ]
+        if not parts:
+            return np.zeros(0), np.zeros(0), np.zeros(0, dtype=object)
+        x, y, kinds = (np.concatenate(column) for column in zip(*parts, strict=True))
+        order = np.argsort(x, kind="stable")
+        return x[order], y[order], kinds[order]
