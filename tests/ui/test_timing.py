@@ -630,3 +630,35 @@ def test_a_locked_tracks_frame_drag_says_why_it_makes_no_pin(window, qtbot):
     press_move_release(canvas, start, [start + QPointF(12, 0)])
     assert doc.timing.pins == ()
     assert "locked" in window.statusBar().currentMessage()
+
+
+def test_a_pin_after_a_hold_moves_with_the_frames_when_the_hold_changes(window):
+    """A pin stayed at its output time when a hold before it was weighted: the frames between
+    were squeezed to reach the pose it asked for (a 121 px jump, the next hold gone). It
+    ripples with them now, as on a dope sheet; undo puts it back."""
+    two_pause_stroke(window)
+    doc = window.doc
+    first, second = inner_holds(doc)
+    after_second = second.end + 0.2  # a frame in the last move, pinned a little later in it
+    shows = float(doc.result.warp([after_second])[0])
+    doc.pin_frame(after_second, shows + 0.02)
+    pinned = doc.timing.pins[0]
+    before = held_frames(doc)
+
+    def largest_step() -> float:
+        frames = np.arange(0.0, doc.result.motion.t[-1], 1 / doc.chart_fps)
+        poses = doc.original.at(doc.result.warp(frames))
+        return float(np.linalg.norm(np.diff(poses, axis=0), axis=1).max())
+
+    step = largest_step()
+    doc.set_hold_weight(first.source, 2.0)
+    moved = doc.timing.pins[0]
+    added = held_frames(doc)[round(first.source, 3)] - before[round(first.source, 3)]
+    assert added >= 4
+    assert moved[1] == pinned[1]  # the same pose …
+    assert moved[0] == pytest.approx(pinned[0] + added / doc.chart_fps, abs=1.5 / doc.chart_fps)
+    assert doc.result.warp([moved[0]])[0] == pytest.approx(moved[1], abs=1e-6)  # … shown there
+    assert held_frames(doc)[round(second.source, 3)] == before[round(second.source, 3)]
+    assert largest_step() <= 1.1 * step  # no frame jumps to reach the pin
+    doc.undo_stack.undo()
+    assert doc.timing.pins == (pinned,)

@@ -1101,6 +1101,36 @@ def with_weight(edits: TimingEdits, source: float, weight: float, tolerance: flo
     return replace(edits, weights=(*kept, (float(source), weight)))
 
 
+def rippled_pins(
+    pins: tuple[tuple[float, float], ...], before: TimedWarp, after: TimedWarp
+) -> tuple[tuple[float, float], ...]:
+    """``pins`` moved with what another edit moved, as a dope sheet ripples: each pin's output
+    time goes where the shot ``before`` the edit showed at it is in the shot ``after`` it (both
+    without the pins; at the same share of a hold where it rests), so a pin after a hold made
+    heavier or lighter moves with the frames after it. (A pin kept at its time asked for the
+    pose it was moved from: the frames between it and the hold were squeezed to reach it.)"""
+
+    def stretch(shot: TimedWarp, source: float) -> tuple[float, float]:
+        """The output times (s) at which ``shot`` starts and stops showing ``source``."""
+        t, warp = shot.grid_t, shot.warp
+        i = int(np.searchsorted(warp, source, side="left"))
+        j = int(np.searchsorted(warp, source, side="right"))
+        first = float(t[min(i, len(t) - 1)])
+        if 0 < i < len(t) and warp[i] > source:  # between two grid points
+            first = float(np.interp(source, warp[i - 1 : i + 1], t[i - 1 : i + 1]))
+        last = float(t[max(j - 1, 0)]) if j > i else first
+        return first, last
+
+    moved = []
+    for out_t, source in pins:
+        shown = float(before.at([out_t])[0])
+        lo, hi = stretch(before, shown)
+        share = (out_t - lo) / (hi - lo) if hi > lo else 0.0
+        new_lo, new_hi = stretch(after, shown)
+        moved.append((new_lo + min(max(share, 0.0), 1.0) * (new_hi - new_lo), source))
+    return tuple(moved)
+
+
 def with_pin(edits: TimingEdits, out_t: float, source: float, tolerance: float) -> TimingEdits:
     """``edits`` with the frame at output time ``out_t`` pinned to original time ``source``."""
     kept = tuple((t, s) for t, s in edits.pins if abs(t - out_t) > tolerance)

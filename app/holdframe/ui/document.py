@@ -52,6 +52,7 @@ from holdframe.core.timing import (
     apply_timing,
     find_holds,
     frames_in,
+    rippled_pins,
     source_tolerance,
     with_hold_weight,
     with_inserted,
@@ -758,6 +759,7 @@ class Document(QObject):
         file may keep it (`core.timing.check_edits` refuses it)."""
         fps = self.chart_fps if fps is None else float(fps)
         track = self.track
+        edits = self._pins_rippled(edits, fps)
         edits = self._pins_within_the_shot(edits, fps)
         if edits == self.timing and fps == self.chart_fps:
             return
@@ -769,6 +771,29 @@ class Document(QObject):
             else:
                 scene = scene.with_track(replace(track, timing=edits))
         self._push(scene, text, merge)
+
+    def _pins_rippled(self, edits: TimingEdits, fps: float) -> TimingEdits:
+        """``edits`` with its pins moved along with what its other edits (a hold's weight, an
+        inserted hold, the chart rate) move, when the pins themselves are as they were
+        (`core.timing.rippled_pins`)."""
+        base, current = self._base_result, self.timing
+        if not edits.pins or edits.pins != current.pins or base is None or self.original is None:
+            return edits
+        if replace(edits, pins=()) == replace(current, pins=()) and fps == self.chart_fps:
+            return edits
+
+        def shot(timing: TimingEdits, rate: float):
+            return apply_timing(
+                self.original,
+                base.grid_t,
+                base.grid_warp,
+                replace(timing, pins=()),
+                extremes=self.extremes,
+                fps=rate,
+            )
+
+        before, after = shot(current, self.chart_fps), shot(edits, fps)
+        return replace(edits, pins=rippled_pins(edits.pins, before, after))
 
     def _pins_within_the_shot(self, edits: TimingEdits, fps: float) -> TimingEdits:
         """``edits`` without the pins past the end of the shot the other edits give."""
