@@ -186,3 +186,19 @@ def test_path_edit_keeps_a_strokes_pressure_at_new_samples():
     out = edited_motion(stroke, new)
     assert len(out.pressure) == len(out.trajectory)
     assert np.allclose(out.pressure, np.interp(out.trajectory.t, t, pressure))
+
+
+def test_a_redraw_from_a_drawn_pause_keeps_the_pause_whole():
+    """A corner of the stroke just past a pause got a time inside the pause (the time at an
+    arc length was its first sample's): the pose left the pause and came back within it, and
+    its hold shrank from ×11 to ×2."""
+    t = np.r_[np.linspace(0, 1, 11), np.linspace(1.5, 2.5, 11)]
+    x = np.r_[np.linspace(0, 100, 11), np.linspace(100, 200, 11)]
+    traj = Trajectory(t, np.c_[x, np.zeros_like(x)])  # at x = 100 from 1.0 s to 1.5 s
+    sx = np.linspace(100, 150, 11)
+    out = redraw_section(traj, np.c_[sx, 20 * np.sin(np.pi * (sx - 100) / 50)], reach=24)
+    during = (out.t >= 1.0) & (out.t <= 1.5)
+    assert not np.any((out.t > 1.0) & (out.t < 1.5))  # nothing new inside the pause …
+    np.testing.assert_array_equal(out.points[during], [[100.0, 0.0], [100.0, 0.0]])
+    assert np.all(np.diff(out.points[out.t > 1.5, 0]) > 0)  # … and the redraw after it
+    assert np.abs(out.points[:, 1]).max() > 15  # (the bump is there)

@@ -218,9 +218,16 @@ def redraw_section(traj: Trajectory, stroke: ArrayLike, reach: float) -> Traject
     inside = (s >= sa) & (s <= sb)
     new_xy = xy.copy()
     new_xy[inside] = on_shape((s[inside] - sa) / (sb - sa))
-    # the time at each arc length (a hold's arc length: the time it starts resting)
-    first = np.r_[True, np.diff(s) > 0]
-    time_at = np.interp(np.r_[sa, sa + g[1:-1] * (sb - sa), sb], s[first], traj.t[first])
+    # the time at each arc length: past a drawn pause's arc length, from the time it stops
+    # resting (from the time it starts, a corner just past the pause got a time inside it,
+    # and the pose left the pause and came back within it); at it, the time it starts
+    moves = np.diff(s) > 0
+    first, last = np.r_[True, moves], np.r_[moves, True]
+    ends_of_runs = first | last
+    arcs = np.r_[sa, sa + g[1:-1] * (sb - sa), sb]
+    time_at = np.interp(arcs, s[ends_of_runs], traj.t[ends_of_runs])
+    on_a_run = np.isin(arcs, s[first])  # exactly at a sample's arc length: its first time
+    time_at[on_a_run] = np.interp(arcs[on_a_run], s[first], traj.t[first])
     shape_at = np.vstack([shape[:1], shape[1:-1], shape[-1:]])
     far = np.min(np.abs(time_at[:, None] - traj.t[None, :]), axis=1) >= INSERT_GAP
     new_t = time_at[far]
