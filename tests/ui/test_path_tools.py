@@ -70,6 +70,29 @@ def test_path_edit_pull_moves_the_path_with_its_falloff_and_keeps_the_timing(win
     assert doc.motion is before
 
 
+def test_a_path_edit_lets_go_of_timing_edits_that_name_what_it_removed(window, qtbot, tmp_path):
+    """A weight on an extreme the smoothing took away was kept: the editor saved a file that
+    `holdframe retime` refused (names no hold or extreme). It is let go, said so, and undone."""
+    from holdframe.cli import main
+
+    doc = window.doc
+    window.open_example("stroke")
+    corner = next(h for h in doc.holds if h.length == 0 and h.source > 0.1)  # a passing turn
+    held = next(h for h in doc.holds if h.length > 0)
+    doc.set_hold_weight(corner.source, 2.0)
+    doc.set_hold_weight(held.source, 1.5)
+    window.path_bar.radius.setValue(40)
+    qtbot.mouseClick(window.path_bar.smooth_button, Qt.MouseButton.LeftButton)
+    assert [w for w, _ in doc.timing.weights] == [held.source]  # the turn's weight let go
+    said = window.statusBar().currentMessage()
+    assert "1 timing edit naming a hold or pose the path no longer has: let go" in said
+    path = tmp_path / "smoothed.json"
+    assert window.save_to(path)
+    assert main(["retime", str(path), "-o", str(tmp_path / "out.json")]) == 0
+    doc.undo_stack.undo()
+    assert len(doc.timing.weights) == 2
+
+
 def test_smooth_path_button_keeps_timestamps_and_moves_no_point_past_the_radius(window, qtbot):
     doc = window.doc
     window.open_example("stroke")

@@ -1520,38 +1520,59 @@ class Document(QObject):
         self._push_track(changed, "Record Motion")
         return changed
 
-    def _set_path(self, traj: Trajectory, text: str, merge: str | None = None, base=None) -> None:
+    def _set_path(
+        self,
+        traj: Trajectory,
+        text: str,
+        merge: str | None = None,
+        base=None,
+        last: bool = True,
+    ) -> int:
+        """The current track's path edited to ``traj``; returns how many timing edits it let
+        go (``last``: the edit's last step; a drag's others keep them all)."""
         from holdframe.core.path_edit import edited_motion
 
         track = self._editable_track()
         motion = edited_motion(base if base is not None else track.motion, traj)
-        # the timestamps are kept, so the timing edits (which name original times) stay
-        self._push_track(replace(track, motion=motion), text, merge)
+        # the timestamps are kept, so the timing edits (which name original times) stay — but
+        # for an edit naming a hold or extreme the new path no longer has: it goes (a file
+        # saved with it was refused by `holdframe retime`)
+        changed = replace(track, motion=motion)
+        dropped = 0
+        if last and not track.timing.empty:
+            kept, dropped = edits_that_apply(changed, self.chart_fps)
+            changed = replace(changed, timing=kept)
+        self._push_track(changed, text, merge)
+        return dropped
 
-    def smooth_path(self, radius: float) -> None:
-        """Smooth the current track's path, ``radius`` sheet px (`core.path_edit.smooth_path`)."""
+    def smooth_path(self, radius: float) -> int:
+        """Smooth the current track's path, ``radius`` sheet px (`core.path_edit.smooth_path`);
+        returns how many timing edits it let go (they named what the path no longer has)."""
         from holdframe.core.path_edit import smooth_path
 
         track = self._editable_track()
         self.seal_edits()
-        self._set_path(smooth_path(track.motion.trajectory, radius), "Smooth Path")
+        return self._set_path(smooth_path(track.motion.trajectory, radius), "Smooth Path")
 
-    def drag_path(self, base: Motion, s0: float, delta, radius: float) -> None:
+    def drag_path(self, base: Motion, s0: float, delta, radius: float, last: bool = False) -> int:
         """Drag the point at arc length ``s0`` of ``base`` (the motion when the drag began) by
-        ``delta`` sheet px with a falloff of ``radius`` px; a whole drag is one undo step."""
+        ``delta`` sheet px with a falloff of ``radius`` px; a whole drag is one undo step, its
+        ``last`` step letting go of the timing edits that name what the path no longer has
+        (returns how many)."""
         from holdframe.core.path_edit import drag_point
 
         traj = drag_point(base.trajectory, s0, delta, radius)
-        self._set_path(traj, "Drag Path", merge="drag-path", base=base)
+        return self._set_path(traj, "Drag Path", merge="drag-path", base=base, last=last)
 
-    def redraw_path(self, points, reach: float) -> None:
+    def redraw_path(self, points, reach: float) -> int:
         """Redraw the stretch of the path between where the stroke ``points`` (sheet px)
-        starts and ends (`core.path_edit.redraw_section`, within ``reach`` px of the path)."""
+        starts and ends (`core.path_edit.redraw_section`, within ``reach`` px of the path);
+        returns how many timing edits it let go."""
         from holdframe.core.path_edit import redraw_section
 
         track = self._editable_track()
         self.seal_edits()
-        self._set_path(redraw_section(track.motion.trajectory, points, reach), "Redraw Path")
+        return self._set_path(redraw_section(track.motion.trajectory, points, reach), "Redraw Path")
 
     def perform(self, take: Trajectory, pressure=None, emphasis: float = 0.0) -> float:
         """Give the current track the timing of ``take`` (a drag along its path, its

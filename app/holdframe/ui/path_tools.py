@@ -191,9 +191,11 @@ class PathTools(QObject):
 
     def smooth(self) -> None:
         """Smooth the current track's path with the radius (one undo step)."""
-        if self._try(lambda: self.doc.smooth_path(self.radius)):
+        dropped = []
+        if self._try(lambda: dropped.append(self.doc.smooth_path(self.radius))):
             self.message.emit(
-                f"Smoothed the path within {self.radius:g} px: its timing stays (Ctrl+Z undoes)"
+                f"Smoothed the path within {self.radius:g} px: its timing stays"
+                + _let_go(dropped[0])
             )
 
     @property
@@ -318,12 +320,19 @@ class PathTools(QObject):
     def _release(self, pos: QPointF, stamp: int, pressure: float = 1.0) -> None:
         ink, self._ink = self._ink, None
         if self._drag is not None:
-            base = self._drag[0]
-            self._move(pos, stamp)
+            base, s0, start = self._drag
+            self._hover = QPointF(pos)
+            p = self._sheet(pos)
+            delta = (p.x() - start.x(), p.y() - start.y())
+            dropped = []
+            self._try(
+                lambda: dropped.append(self.doc.drag_path(base, s0, delta, self.radius, True))
+            )
             self._drag = None
             self.doc.seal_edits()
             if self.doc.motion is not base:
-                self.message.emit("Pulled the path: its timing stays (Ctrl+Z undoes)")
+                said = _let_go(dropped[0]) if dropped else " (Ctrl+Z undoes)"
+                self.message.emit("Pulled the path: its timing stays" + said)
         elif ink is not None:
             ink.add(stamp, self._sheet(pos), pressure)
             if self.performing:
@@ -335,7 +344,7 @@ class PathTools(QObject):
     def _redraw(self, points: np.ndarray) -> None:
         scale = max(self.canvas.scale(), 1e-9)
         try:
-            self.doc.redraw_path(points, REDRAW_REACH_PX / scale)
+            dropped = self.doc.redraw_path(points, REDRAW_REACH_PX / scale)
         except OffPath as exc:  # (said in the px on screen the hand measures by)
             self.message.emit(
                 f"Redraw: {exc.which} the stroke on the path (within {REDRAW_REACH_PX:g} px of "
@@ -345,7 +354,7 @@ class PathTools(QObject):
         except HoldframeError as exc:
             self.message.emit(str(exc))
             return
-        self.message.emit("Redrew a stretch of the path: its timing stays (Ctrl+Z undoes)")
+        self.message.emit("Redrew a stretch of the path: its timing stays" + _let_go(dropped))
 
     def _perform(self, ink: _Ink) -> None:
         if len(set(ink.times)) < 2:
@@ -558,3 +567,14 @@ class PathToolBar(QWidget):
         self.tools.set_tool(tool)
         if not self.tools.path_mode:
             self.tools.set_path_mode(True)
+
+
+def _let_go(dropped: int) -> str:
+    """How a path edit's status message ends: what it did to the timing edits, and the undo."""
+    if not dropped:
+        return " (Ctrl+Z undoes)"
+    edits = "timing edit" if dropped == 1 else "timing edits"
+    return (
+        f", but for {dropped} {edits} naming a hold or pose the path no longer has: let go "
+        "(Ctrl+Z undoes)"
+    )
