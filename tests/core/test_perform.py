@@ -111,6 +111,28 @@ def test_perform_a_rigid_body_keeps_its_orientation_on_its_poses(seed, start):
     assert full <= 1e-6
 
 
+def test_perform_a_rigid_body_moves_its_contacts_to_where_the_take_reaches_them():
+    """The contacts kept the simulation's clock: performed slower, the body squashed in mid-air
+    at the old times and barely on the floor."""
+    path = drawn_path(3, "wave")
+    angle = np.zeros(len(path))
+    contacts = [[float(path.t[40]), 0.0, 1.0, 5.0], [float(path.t[-30]), 0.0, 1.0, 3.0]]
+    body = Motion.from_rigid(
+        angle, path.points, path.t, {"angle_scale": 30.0, "contacts": contacts}
+    )
+    # a take twice as slow as drawn, along the whole path
+    slow = Trajectory(path.t[0] + 2 * (path.t - path.t[0]), path.points + 1.5)
+    out = perform(body, slow)
+    moved = out.rigid["contacts"]
+    assert len(moved) == 2
+    for (t_old, *rest), (t_new, *kept) in zip(contacts, moved, strict=True):
+        assert kept == rest
+        # at its new time the performed body is where the simulated one touched
+        at_new = out.trajectory.at([t_new])[0, :2]
+        assert np.linalg.norm(at_new - path.at([t_old])[0]) <= 2.0
+        assert t_new > t_old + 0.3  # (later: the take is slower)
+
+
 def closest_on_path_nd(poly, p):
     a, b = poly[:-1], poly[1:]
     d = b - a

@@ -279,11 +279,32 @@ def performed_motion(motion, perf: Performance):
     if motion.kind == "rigid":
         angle = np.interp(tau, traj.t, np.asarray(motion.rigid["angle"], dtype=float))
         info = {k: v for k, v in motion.rigid.items() if k != "angle"}
+        if "contacts" in info:  # on the performed clock (the squash fired at the old times)
+            info["contacts"] = contacts_at(info["contacts"], t, tau)
         return Motion.from_rigid(angle, performed.points[:, :2], t, info)
     pressure = None
     if motion.pressure is not None:
         pressure = np.interp(tau, traj.t, np.asarray(motion.pressure, dtype=float))
     return Motion(performed, motion.kind, pressure=pressure, data=dict(motion.data))
+
+
+def contacts_at(contacts, t: FloatArray, tau: FloatArray) -> list[list[float]]:
+    """A rigid body's contacts ``[[t, nx, ny, impulse], …]`` (t its original time, s) at the
+    times ``t`` a performance shows their poses (``tau``: the original time shown at each,
+    non-decreasing): each at the first moment the performance reaches it; those it never
+    reaches are left out."""
+    rows = np.asarray(contacts, dtype=float).reshape(-1, 4)
+    out = []
+    for tc, nx, ny, impulse in rows.tolist():
+        if not tau[0] <= tc <= tau[-1]:
+            continue
+        i = int(np.searchsorted(tau, tc, side="left"))
+        if i == 0 or tau[i] == tc:
+            at = float(t[i])
+        else:  # between two samples: the moment on the straight stretch between them
+            at = float(t[i - 1] + (tc - tau[i - 1]) / (tau[i] - tau[i - 1]) * (t[i] - t[i - 1]))
+        out.append([at, nx, ny, impulse])
+    return out
 
 
 def with_corners(perf: Performance, original_t: FloatArray) -> tuple[FloatArray, FloatArray]:
