@@ -813,6 +813,27 @@ def test_track_locked_is_not_recorded_over(window, qtbot):
     assert len(doc.tracks) == 2
 
 
+def test_track_locked_is_not_deleted_or_cleared(window, qtbot):
+    """Edit ▸ Clear Motion and the panel's Delete removed a locked track, and its takes,
+    without a word: both are refused in the status bar; an unlocked one goes, said so."""
+    doc = three_tracks(window, qtbot)
+    table = window.tracks_panel.table
+    click_cell(qtbot, table, 1, NAME)  # "stroke 2" current
+    click_cell(qtbot, table, 1, LOCK)
+    names = [t.name for t in doc.tracks]
+    window.canvas.setFocus()
+    qtbot.keyClick(window.canvas, Qt.Key.Key_Backspace, Qt.KeyboardModifier.ControlModifier)
+    assert [t.name for t in doc.tracks] == names
+    assert window.statusBar().currentMessage() == "stroke 2 is locked: unlock it to delete it"
+    qtbot.mouseClick(window.tracks_panel.delete_button, Qt.MouseButton.LeftButton)
+    assert [t.name for t in doc.tracks] == names
+    click_cell(qtbot, table, 1, LOCK)  # unlocked: it goes, and the status bar says what went
+    window.canvas.setFocus()
+    qtbot.keyClick(window.canvas, Qt.Key.Key_Backspace, Qt.KeyboardModifier.ControlModifier)
+    assert "stroke 2" not in [t.name for t in doc.tracks]
+    assert window.statusBar().currentMessage().startswith("Cleared stroke 2: the track and its")
+
+
 def test_track_locked_keeps_its_settings_and_timing(window, qtbot):
     doc = three_tracks(window, qtbot)
     table = window.tracks_panel.table

@@ -586,7 +586,7 @@ class Document(QObject):
         """
         track = self.track
         if motion is None:
-            if track is not None:
+            if track is not None and not track.locked:
                 self.remove_track(track.id, text)
             return
         if track is None:
@@ -599,8 +599,10 @@ class Document(QObject):
         self._push_track(changed, text, merge)
 
     def clear_motion(self) -> None:
+        """Remove the current track (its motion and takes); undoable. A locked one is refused
+        (`HoldframeError`): a lock protects the layer."""
         if self.motion is not None:
-            self.set_motion(None, "Clear Motion")
+            self.remove_track(self.current_id, "Clear Motion")
 
     def set_params(self, key: str, **changes: Any) -> None:
         """Change the animation bilateral filter's parameters (``sigma_s=0.2``)."""
@@ -652,14 +654,21 @@ class Document(QObject):
 
     def duplicate_track(self, track_id: str) -> Track:
         """A copy of a track (its motion, settings and timing) just above it, made current, in
-        a colour of its own (the palette's next)."""
+        a colour of its own (the palette's next), unlocked: a locked track's copy is the one to
+        work on."""
         source = self.scene.track(track_id)
-        copy = replace(source.copy(self.scene.unique_name(f"{source.name} copy")), colour=None)
+        copy = source.copy(self.scene.unique_name(f"{source.name} copy"))
+        copy = replace(copy, colour=None, locked=False)
         at = self.scene.index(track_id) + 1
         self._push(self.scene.adding(copy, at), "Duplicate Track", current=copy.id)
         return copy
 
     def remove_track(self, track_id: str, text: str = "Delete Track") -> None:
+        """Remove a track (undoable); a locked one is refused (`HoldframeError`), as a locked
+        layer is in an editor of layers: it was deleted without a word."""
+        locked = self.scene.track(track_id)
+        if locked.locked:
+            raise HoldframeError(f"{locked.name} is locked: unlock it to delete it")
         i = self.scene.index(track_id)
         scene = self.scene.removing(track_id)
         current = self.current_id

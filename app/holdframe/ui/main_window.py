@@ -270,6 +270,7 @@ class MainWindow(QMainWindow):
         self.track_timeline = TrackTimeline(self.doc)
         self.timing_chart = TimingChart(self.doc)
         self.tracks_panel.addRequested.connect(self.arm_new_track)
+        self.tracks_panel.message.connect(lambda text: self.statusBar().showMessage(text, 6000))
         #: the example shown ("Example: stroke"), named while its motion is the one shown
         self.example_name: str | None = None
         self._example_motion: Motion | None = None
@@ -421,7 +422,7 @@ class MainWindow(QMainWindow):
         undo.triggered.connect(lambda: self._said_undo("Undid", stack.redoText()))
         redo.triggered.connect(lambda: self._said_undo("Redid", stack.undoText()))
         edit.addSeparator()
-        self._action(edit, "&Clear Motion", self.doc.clear_motion, "Ctrl+Backspace")
+        self._action(edit, "&Clear Motion", self.clear_motion, "Ctrl+Backspace")
         edit.addSeparator()
         self.keyframe_action = self._action(
             edit, "&Keyframe Mode", self.canvas.set_keyframe_mode, "K", True, False
@@ -928,6 +929,21 @@ class MainWindow(QMainWindow):
         self.remove_autosave()
         self.statusBar().showMessage(f"Saved {path}", 4000)
         return True
+
+    def clear_motion(self) -> None:
+        """Edit ▸ Clear Motion: the current track goes, with its takes (said, and undoable); a
+        locked one is refused in the status bar."""
+        track = self.doc.track
+        if track is None:
+            return
+        try:
+            self.doc.clear_motion()
+        except HoldframeError as exc:
+            self.statusBar().showMessage(str(exc), 6000)
+            return
+        self.statusBar().showMessage(
+            f"Cleared {track.name}: the track and its takes (Ctrl+Z brings them back)", 6000
+        )
 
     def _nothing_yet(self) -> str:
         """Why there is no motion to save or export yet, and what makes one."""

@@ -70,6 +70,8 @@ class TracksPanel(QWidget):
     """
 
     addRequested = Signal()
+    #: what an edit did or why it was refused, for the status bar
+    message = Signal(str)
 
     def __init__(self, doc: Document, parent: QWidget | None = None) -> None:
         super().__init__(parent)
@@ -289,8 +291,15 @@ class TracksPanel(QWidget):
             self.doc.duplicate_track(self.doc.current_id)
 
     def delete(self) -> None:
-        if self.doc.current_id is not None:
-            self.doc.remove_track(self.doc.current_id)
+        track = self.doc.track
+        if track is None:
+            return
+        try:
+            self.doc.remove_track(track.id)
+        except HoldframeError as exc:
+            self.message.emit(str(exc))
+            return
+        self.message.emit(f"Deleted {track.name} (Ctrl+Z brings it back)")
 
     def move(self, step: int) -> None:
         """Move the current track ``step`` places up (+) or down (−) the stack."""
