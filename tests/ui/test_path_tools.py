@@ -93,6 +93,38 @@ def test_a_path_edit_lets_go_of_timing_edits_that_name_what_it_removed(window, q
     assert len(doc.timing.weights) == 2
 
 
+def test_pull_draws_its_handle_where_the_pointer_holds_the_path(window, qtbot):
+    """Mid-drag the handle and its ring stayed ~50 px back along the path (found on the pulled
+    path at the arc length pressed on the old one) until the release."""
+    from PySide6.QtGui import QColor
+
+    from holdframe.ui import theme
+
+    doc = window.doc
+    window.open_example("wave")
+    traj = doc.motion.trajectory
+    qtbot.keyClick(window.canvas, Qt.Key.Key_P)
+    window.path_bar.radius.setValue(80)
+    canvas = window.canvas
+    start = widget_at(canvas, traj.points[len(traj) // 2])
+    send_mouse(canvas, QEvent.Type.MouseButtonPress, QPointF(*start), 1000)
+    for k in range(1, 11):  # sideways, well off the path
+        send_mouse(
+            canvas, QEvent.Type.MouseMove, QPointF(start[0] + 7 * k, start[1] - 7 * k), 1000 + k
+        )
+    window.path_tools.overlay.repaint()
+    image = window.path_tools.overlay.grab().toImage()
+    ratio = image.devicePixelRatio()
+    held = QPointF(start[0] + 70, start[1] - 70)
+    dot = image.pixelColor(round(held.x() * ratio), round(held.y() * ratio))
+    key = QColor(theme.KEY)
+    assert (
+        abs(dot.red() - key.red()) + abs(dot.green() - key.green()) + abs(dot.blue() - key.blue())
+        < 60
+    )
+    send_mouse(canvas, QEvent.Type.MouseButtonRelease, held, 1020)
+
+
 def test_smooth_path_button_keeps_timestamps_and_moves_no_point_past_the_radius(window, qtbot):
     doc = window.doc
     window.open_example("stroke")

@@ -439,8 +439,15 @@ class PathTools(QObject):
         xy = self._path_xy()
         if xy is None:
             return
+        s = arc_lengths(xy)
         if self._drag is not None:
-            s0 = self._drag[1]
+            base, s0, _start = self._drag
+            # s0 is an arc length of the path the drag began on: the pulled stretch and the
+            # point held are found there, and drawn where they are now (they stayed behind,
+            # found on the pulled path, until the release)
+            before = base.trajectory.points[:, :2]
+            if len(before) == len(xy):
+                s = arc_lengths(before)
         elif self._hover is not None:
             p = self._sheet(self._hover)
             s0, dist = closest_on_path(xy, (p.x(), p.y()))
@@ -448,15 +455,15 @@ class PathTools(QObject):
                 return
         else:
             return
-        s = arc_lengths(xy)
         reach = falloff(np.abs(s - s0), self.radius) > 0
         colour = QColor(qcolor(theme.KEY))
         colour.setAlphaF(0.55)
         painter.setPen(QPen(colour, 6.0, Qt.PenStyle.SolidLine, Qt.PenCapStyle.RoundCap))
         if reach.sum() >= 2:
             painter.drawPolyline([canvas.to_widget(x, y) for x, y in xy[reach].tolist()])
-        i = int(np.argmin(np.abs(s - s0)))
-        centre = canvas.to_widget(*xy[i])
+        centre = canvas.to_widget(
+            float(np.interp(s0, s, xy[:, 0])), float(np.interp(s0, s, xy[:, 1]))
+        )
         r = self.radius * canvas.scale()
         painter.setPen(QPen(qcolor(theme.KEY), 1.5, Qt.PenStyle.DashLine))
         painter.drawEllipse(centre, r, r)
