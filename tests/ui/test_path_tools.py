@@ -225,6 +225,8 @@ def test_perform_with_real_mouse_events_times_the_track_and_keeps_a_take(window,
     assert np.ptp(out.points[resting], axis=0).max() == 0  # the pause is a hold
     assert doc.result.original is out  # and the filter retimed the performed motion
     assert window.takes_dock.isVisible()  # the second take shows the takes panel
+    # … with the new take selected: Delete right after a bad take deleted an older one
+    assert window.takes_panel.table.currentRow() == 1
     window.takes_action.trigger()  # closed by hand, it stays closed through other edits
     doc.rename_track(doc.current_id, "retaken")
     window.panel.sigma_s.spin.setValue(250)
