@@ -229,9 +229,12 @@ def test_timing_edits_survive_save_and_reopen(window, tmp_path):
     jsonschema.validate(data, SCHEMA)
     assert data["chart_fps"] == 30.0
     data = only_track(data)
-    assert data["timing"]["chart_fps"] == 30.0 and data["timing"]["pins"] == [[1.5, 1.2]]
+    # (the pin moved with its frames when the chart rate shortened the inserted hold before it)
+    pinned = edits.pins[0][0]
+    assert 1.4 < pinned < 1.5
+    assert data["timing"]["chart_fps"] == 30.0 and data["timing"]["pins"] == [[pinned, 1.2]]
     np.testing.assert_allclose(
-        np.interp(1.5, data["retimed"]["t"], data["retimed"]["source_t"]), 1.2, atol=0.05
+        np.interp(pinned, data["retimed"]["t"], data["retimed"]["source_t"]), 1.2, atol=0.05
     )
     window.new_document()
     assert doc.timing.empty and doc.chart_fps == 24.0
@@ -594,9 +597,10 @@ def test_a_weight_naming_a_hold_by_a_time_inside_it_shows_and_edits_as_that_hold
     assert doc.hold_weight(hold["source"]) == 3.0
 
 
-def test_a_pin_past_the_end_of_a_shortened_shot_is_let_go(window, tmp_path):
+def test_a_pin_near_the_end_of_a_shortened_shot_moves_back_with_its_frames(window, tmp_path):
     """A pin made on the time a heavier hold added stayed when the hold was lightened again,
-    past the shot's end: the editor saved it and `holdframe retime` refused the file."""
+    past the shot's end: the editor saved it and `holdframe retime` refused the file. It moves
+    back with the frames around it now (and one still past the end would be let go)."""
     from holdframe.cli import main
 
     window.open_example("stroke")
@@ -609,13 +613,16 @@ def test_a_pin_past_the_end_of_a_shortened_shot_is_let_go(window, tmp_path):
     out_t = long_end - 0.2
     doc.pin_frame(out_t, float(doc.result.warp([out_t])[0]) - 0.02)
     assert len(doc.timing.pins) == 1
-    doc.set_hold_weight(hold.source, 1.0)  # the shot shrinks back: the pin is past its end
-    assert doc.timing.pins == ()
+    pin = doc.timing.pins[0]
+    doc.set_hold_weight(hold.source, 1.0)  # the shot shrinks back: the pin with its frames
+    (moved,) = doc.timing.pins
+    assert moved[1] == pin[1] and moved[0] < doc.result.motion.end
+    assert moved[0] == pytest.approx(pin[0] - (long_end - short_end), abs=1.5 / doc.chart_fps)
     path = tmp_path / "saved.json"
     assert window.save_to(path)
     assert main(["retime", str(path), "-o", str(tmp_path / "out.json")]) == 0
     doc.undo_stack.undo()  # and undo brings the pin back with the heavier hold
-    assert len(doc.timing.pins) == 1
+    assert doc.timing.pins == (pin,)
 
 
 def test_a_locked_tracks_frame_drag_says_why_it_makes_no_pin(window, qtbot):
