@@ -299,6 +299,12 @@ def test_the_summary_never_replaces_an_input_or_an_output(library, tmp_path, cap
     assert code == 2 and err.count("\n") == 1 and onto in err, err
     assert source.read_bytes() == before
     assert not out.exists()  # refused before any work
+    # … nor from a script: the API's batch wrote the summary over the stroke
+    import holdframe
+
+    with pytest.raises(holdframe.HoldframeError, match=f"summary .*: is {onto} of the batch"):
+        holdframe.batch([library], out, jobs=1, summary=summary)
+    assert source.read_bytes() == before and not out.exists()
 
 
 def test_a_worker_thread_captures_only_its_own_errors():

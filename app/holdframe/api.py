@@ -808,6 +808,8 @@ def batch(
     if os.path.exists(outdir) and not os.path.isdir(outdir):
         raise HoldframeError(f"{outdir}: is not a folder")
     jobs_list = batching.plan(inputs, outdir, format)
+    summary = summary or os.path.join(outdir, batching.SUMMARY_NAME)
+    batching.refuse_summary_over_files(summary, jobs_list)  # (it replaced an input)
     os.makedirs(outdir, exist_ok=True)
     bar = batching.Progress(len(jobs_list)) if progress else None
     result = batching.run(
@@ -819,7 +821,7 @@ def batch(
         on_result=bar.update if bar else None,
         outdir=str(outdir),
     )
-    batching.write_summary(result, summary or os.path.join(outdir, batching.SUMMARY_NAME))
+    batching.write_summary(result, summary)
     return result
 
 

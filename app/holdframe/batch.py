@@ -688,6 +688,25 @@ def _stop_cluster_run(client, stop: str, futures: list) -> None:
             client.gather(left, errors="skip")
 
 
+def refuse_summary_over_files(summary: str, jobs: Sequence[Job], name: str = "summary") -> None:
+    """Refuse (`HoldframeError`) a summary path that is one of the batch's inputs or outputs
+    (a motion, or a result the next run would keep as current), by name or by file (a link,
+    a hard link). ``name``: what the message calls the path (the CLI's ``--summary``)."""
+    from holdframe.cli import refuse_overwriting_inputs
+
+    if summary == "-":
+        return
+    where = os.path.realpath(summary)
+    for job in jobs:
+        for path, what in ((job.source, "an input"), (job.output, "an output")):
+            if os.path.realpath(path) == where:
+                raise HoldframeError(
+                    f"{name} {summary}: is {what} of the batch ({path}); writing the "
+                    "summary there would replace it"
+                )
+    refuse_overwriting_inputs([j.source for j in jobs], summary, what="an input of the batch")
+
+
 def write_summary(summary: BatchSummary, path: str | Path) -> None:
     """Write the JSON summary atomically (``-``: stdout)."""
     import json

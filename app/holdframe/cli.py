@@ -390,7 +390,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
     batch.check_scheduler(args.scheduler)
     jobs = batch.plan(args.inputs, outdir, args.format)
     summary_path = args.summary or os.path.join(outdir, batch.SUMMARY_NAME)
-    _refuse_summary_over_files(summary_path, jobs)
+    batch.refuse_summary_over_files(summary_path, jobs, "--summary")
     options = batch.retime_options(args.format, args.fps) + filter_argv(args)
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = batch.Progress(len(jobs)) if show else None
@@ -421,22 +421,6 @@ def cmd_batch(args: argparse.Namespace) -> int:
     )
     batch.write_summary(summary, summary_path)
     return 1 if summary.failed else 0
-
-
-def _refuse_summary_over_files(summary: str, jobs) -> None:
-    """Refuse a summary path that is one of the batch's inputs or outputs (a motion, or a
-    result the next run would keep as current), by name or by file."""
-    if summary == "-":
-        return
-    where = os.path.realpath(summary)
-    for job in jobs:
-        for path, what in ((job.source, "an input"), (job.output, "an output")):
-            if os.path.realpath(path) == where:
-                fail(
-                    f"--summary {summary}: is {what} of the batch ({path}); writing the "
-                    "summary there would replace it"
-                )
-    refuse_overwriting_inputs([j.source for j in jobs], summary, what="an input of the batch")
 
 
 def add_perform_parser(sub) -> None:
