@@ -531,10 +531,16 @@ def _scene_of(scene: Any) -> tuple[Any, str | None, int, str]:
     for a Scene given), the version to write it as and the format of a name without a suffix
     (`holdframe retime`'s: version 1 for one track read from a version-1 file, else 2; BVH
     for a BVH read, else JSON)."""
-    from holdframe.scene.model import Scene
+    from dataclasses import replace
+
+    from holdframe.scene.model import Scene, names_apart
 
     if isinstance(scene, Scene):
-        return scene, None, 2, "json"
+        if not scene.tracks:
+            raise HoldframeError("scene: has no track (a scene file holds at least one)")
+        # two of one name are numbered, as a file's are read (one was lost in the results)
+        tracks, _renamed = names_apart(scene.tracks)
+        return replace(scene, tracks=tracks), None, 2, "json"
     if not isinstance(scene, str | bytes | os.PathLike):
         raise HoldframeError(
             f"scene: must be a Scene (holdframe.read_scene) or a scene file's name, got "
@@ -564,8 +570,9 @@ def retime_scene(scene: Any, *, fps: float | None = None) -> dict[str, Retimed]:
     Returns
     -------
     dict of str to Retimed
-        Each track's result by its name, in the scene's order. ``t`` is on the track's own
-        clock (seconds): add the track's ``offset`` for the scene's.
+        Each track's result by its name, in the scene's order (a name an earlier track has
+        is numbered, ``ball 2``, as a file's are read). ``t`` is on the track's own clock
+        (seconds): add the track's ``offset`` for the scene's.
 
     Examples
     --------
@@ -605,7 +612,8 @@ def write_scene(
         track, or an export of the shown tracks: one layer, element or object per track).
     scene : Scene, str or Path
         As for `retime_scene`. A scene file is never written over (nor any picture a track
-        draws).
+        draws). A Scene is written as version 2 (a file of version 1, given by its name, as
+        `holdframe retime` writes it: version 1 while it has one track).
     format : str or None, optional
         A format name instead of the suffix.
     fps : float or None, optional

@@ -411,3 +411,18 @@ def test_track_scene_api_writes_what_the_command_writes(tmp_path):
     with pytest.raises(holdframe.HoldframeError, match="no track named 'cat'"):
         holdframe.write_scene(tmp_path / "x.svg", read, track="cat")
     assert not (tmp_path / "x.svg").exists()
+    # two tracks of one name: numbered as a file's are read (the first's result was lost)
+    twins = replace(
+        read, tracks=(ball, ball.copy().with_settings("animation-bilateral", sigma_s=0.6))
+    )
+    assert list(holdframe.retime_scene(twins)) == ["ball", "ball 2"]
+    # what a file could not hold is refused in one line, before anything is written
+    for bad, says in (
+        (lambda: Scene(), "scene: has no track"),
+        (lambda: replace(read, tracks=(ball, "walker")), r"tracks\[1\]: must be a Track"),
+        (lambda: replace(read, tracks=(replace(ball, settings=None),)), "settings: must be"),
+        (lambda: replace(read, tracks=(replace(ball, units={"space": 5}),)), "units: must be"),
+    ):
+        with pytest.raises(holdframe.HoldframeError, match=says):
+            holdframe.write_scene(tmp_path / "bad.json", bad())
+    assert not (tmp_path / "bad.json").exists()

@@ -22,7 +22,7 @@ file it reads.
 from __future__ import annotations
 
 from collections.abc import Callable
-from dataclasses import dataclass, replace
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
@@ -53,7 +53,7 @@ from holdframe.scene.model import (
     check_offset,
     default_look,
     default_settings,
-    free_name,
+    names_apart,
 )
 from holdframe.scene.pipeline import EDITOR_KEY, track_json
 from holdframe.sources.bvh import BVH
@@ -181,16 +181,7 @@ def _scene_v2(
     # a name an earlier track has gets a number, as the editor gives it, one no track of the
     # file has (a track named "ball 2" keeps its name): each name picks one track
     # (`--track`, a table's track column, a layer)
-    out: list[Track] = []
-    renamed = []
-    taken = {t.name for t in read}
-    for i, track in enumerate(read):
-        if any(t.name == track.name for t in out):
-            name = free_name(track.name, taken)
-            taken.add(name)
-            renamed.append((i, track.name, name))
-            track = replace(track, name=name)
-        out.append(track)
+    out, renamed = names_apart(read)
     background = data.get("background")
     extra = {k: v for k, v in data.items() if k not in SCENE_KEYS and not k.startswith("_")}
     try:

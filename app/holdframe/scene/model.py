@@ -18,6 +18,7 @@ from __future__ import annotations
 import math
 import re
 import uuid
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from typing import Any
 
@@ -276,6 +277,11 @@ class Track:
             raise HoldframeError("motion: must be a Motion")
         if not isinstance(self.timing, TimingEdits):
             raise HoldframeError("timing: must be TimingEdits")
+        # (a script's `replace(track, settings=None)` failed later, deep in the pipeline)
+        if not isinstance(self.settings, dict) or any(
+            not isinstance(self.settings.get(name), dict) for name in METHODS
+        ):
+            object.__setattr__(self, "settings", check_settings(self.settings))
         object.__setattr__(self, "takes", tuple(self.takes))
         if len(self.takes) > MAX_TAKES:
             raise HoldframeError(f"takes: {len(self.takes)} takes, at most {MAX_TAKES}")
@@ -293,6 +299,10 @@ class Track:
             object.__setattr__(self, "look", default_look(self.motion))
         if not isinstance(self.look, Look):
             raise HoldframeError("look: must be a Look")
+        if not isinstance(self.units, dict) or not all(
+            isinstance(k, str) and isinstance(v, str) for k, v in self.units.items()
+        ):
+            raise HoldframeError("units: must be an object of unit names (text)")
         units = {**self.motion.spec.units, **(self.units or {})}
         # the kind decides the pose layout; the space unit is the file's own ("cm", "px"…)
         for key, value in self.motion.spec.units.items():
@@ -385,6 +395,9 @@ class Scene:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "tracks", tuple(self.tracks))
+        for i, track in enumerate(self.tracks):
+            if not isinstance(track, Track):
+                raise HoldframeError(f"tracks[{i}]: must be a Track, got {type(track).__name__}")
         object.__setattr__(self, "chart_fps", check_chart_fps(self.chart_fps))
         if len(self.tracks) > MAX_TRACKS:
             raise HoldframeError(f"tracks: {len(self.tracks)} tracks, at most {MAX_TRACKS}")
@@ -460,6 +473,27 @@ class Scene:
         starts = [t.start for t in self.tracks]
         ends = [t.motion.trajectory.end + t.offset for t in self.tracks]
         return min(starts), max(ends)
+
+
+def names_apart(
+    tracks: Sequence[Track],
+) -> tuple[tuple[Track, ...], tuple[tuple[int, str, str], ...]]:
+    """``tracks`` with each name that an earlier track has numbered (``ball 2``, skipping
+    every name they have), and the (index, old name, new name) of each renamed: each name
+    then picks one track (``--track``, a table's track column, a layer)."""
+    out: list[Track] = []
+    renamed = []
+    taken = {t.name for t in tracks}
+    seen: set[str] = set()
+    for i, track in enumerate(tracks):
+        if track.name in seen:
+            name = free_name(track.name, taken)
+            taken.add(name)
+            renamed.append((i, track.name, name))
+            track = replace(track, name=name)
+        seen.add(track.name)
+        out.append(track)
+    return tuple(out), tuple(renamed)
 
 
 def free_name(base: str, names: set[str]) -> str:
