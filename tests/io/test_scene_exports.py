@@ -340,3 +340,27 @@ def test_track_names_of_any_script_keep_their_letters_in_ids_and_classes(page, t
         "() => [...document.querySelectorAll('div')].map((d) => d.getAnimations().length)"
     )
     assert playing == [1, 1]
+
+
+def test_track_table_of_a_retimed_and_a_moved_track_leaves_the_source_time_empty(tmp_path):
+    """A track of a method that makes new poses (no source time) beside a retimed one: the
+    CSV and the frame list were refused naming two equal layouts ("x_px, y_px and x_px,
+    y_px"). The moved track's source time cells are empty; the frame list has none."""
+    import dataclasses
+
+    import holdframe
+    from holdframe.resources import asset
+
+    scene = holdframe.read_scene(asset("examples/stroke.json"))
+    stroke = scene.tracks[0]
+    moved = dataclasses.replace(stroke.copy("moved"), method="cartoon")
+    mixed = dataclasses.replace(scene, tracks=(stroke, moved))
+    holdframe.write_scene(tmp_path / "m.csv", mixed, fps=24)
+    with (tmp_path / "m.csv").open(newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    assert {r["track"] for r in rows} == {"stroke", "moved"}
+    assert all(r["source_t_s"] == "" for r in rows if r["track"] == "moved")
+    assert all(float(r["source_t_s"]) >= 0 for r in rows if r["track"] == "stroke")
+    holdframe.write_scene(tmp_path / "m.frames.txt", mixed, fps=24)
+    lines = (tmp_path / "m.frames.txt").read_text().splitlines()
+    assert "# x_px y_px" in lines and "# track: moved" in lines

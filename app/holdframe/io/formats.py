@@ -847,9 +847,20 @@ def _columns(export: Export | SceneExport) -> tuple[list[str], list[tuple[str, n
     header: list[str] | None = None
     out = []
     turns = any(t.rigid for t in scene.tracks)
+    tables = []
     for track in scene.tracks:
         space = unit_text(track.units.get("space", "px"))  # (each its own: a header names it)
-        cols, table = _track_table(track, grid, space, with_angle=turns)
+        tables.append((track, *_track_table(track, grid, space, with_angle=turns)))
+    # a track of a method that makes new poses has no source time: its cells are left empty
+    # where another's are filled (such a scene was refused, naming two equal layouts)
+    if any(c[-1] == "source_t_s" for _, c, _ in tables):
+        tables = [
+            (t, c, table)
+            if c[-1] == "source_t_s"
+            else (t, [*c, "source_t_s"], np.c_[table, np.full(len(table), np.nan)])
+            for t, c, table in tables
+        ]
+    for track, cols, table in tables:
         if header is None:
             header = cols
         elif cols != header:
@@ -858,7 +869,7 @@ def _columns(export: Export | SceneExport) -> tuple[list[str], list[tuple[str, n
                 f"{_listed(cols)} and {scene.tracks[0].name!r} has {_listed(header)} "
                 "(leave one out, or export them apart)"
             )
-        _finite(table, "CSV")
+        _finite(table[:, :-1] if cols[-1] == "source_t_s" else table, "CSV")
         out.append((track.name, table))
     return header or [], out
 
@@ -872,7 +883,8 @@ def _csv(export: Export | SceneExport) -> str:
     for name, table in tracks:
         cell = _csv_cell(name)
         for row in table:
-            rows.append(",".join([cell, str(int(row[0]))] + [repr(float(v)) for v in row[1:]]))
+            values = [repr(float(v)) if v == v else "" for v in row[1:]]  # (NaN: no value)
+            rows.append(",".join([cell, str(int(row[0])), *values]))
     return "\n".join(rows) + "\n"
 
 
