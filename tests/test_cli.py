@@ -650,6 +650,21 @@ def test_holds_of_a_method_that_makes_new_poses_says_why_there_are_none(tmp_path
     assert out.out == "" and "cartoon method" in out.err and len(out.err.splitlines()) == 1
 
 
+def test_holds_writes_its_json_lines_only_to_a_file_named_for_them(tmp_path, capsys):
+    """`holds -o h.svg` wrote JSON Lines into an .svg file, exit 0."""
+    from holdframe.cli import main
+
+    for name in ("h.svg", "h.csv"):
+        with pytest.raises(SystemExit) as exit_:
+            main(["holds", str(asset("examples/stroke.json")), "-o", str(tmp_path / name)])
+        assert exit_.value.code == 2 and not (tmp_path / name).exists()
+        err = capsys.readouterr().err
+        assert len(err.splitlines()) == 1 and "JSON Lines; name it .jsonl" in err
+    assert main(["holds", str(asset("examples/stroke.json")), "-o", str(tmp_path / "h.jsonl")]) == 0
+    lines = (tmp_path / "h.jsonl").read_text().splitlines()
+    assert lines and all(json.loads(line)["kind"] in ("hold", "extreme") for line in lines)
+
+
 def test_compare_measures_the_files_own_settings_and_timing_edits(tmp_path):
     """`compare` ran the filter at its defaults and without the file's timing edits, so its
     figures were not those of the file's result (`retime`, and batch's summary)."""

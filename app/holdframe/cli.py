@@ -708,6 +708,10 @@ def cmd_compare(args: argparse.Namespace) -> int:
     return 0
 
 
+#: What `holds` may write its JSON Lines to (a file named for another format is refused).
+HOLDS_SUFFIXES = (".jsonl", ".ndjson", ".json", ".txt")
+
+
 def cmd_holds(args: argparse.Namespace) -> int:
     """Print the extremes and holds of every track (or one) as JSON lines."""
     import json
@@ -717,6 +721,13 @@ def cmd_holds(args: argparse.Namespace) -> int:
     from holdframe.scene.retime import about_track
 
     refuse_overwriting_inputs([args.input], args.output)
+    suffix = os.path.splitext(args.output)[1].lower()
+    if args.output != "-" and suffix not in HOLDS_SUFFIXES:
+        # (JSON Lines in h.svg or h.csv would mislead a pipeline, as a report does)
+        fail(
+            f"{args.output}: the holds are JSON Lines; name it {' or '.join(HOLDS_SUFFIXES)} "
+            "(or - for stdout)"
+        )
     scene = _read_scene(args.input).scene
     tracks = [scene.named(args.track)] if args.track else list(scene.tracks)
     lines = []
