@@ -222,3 +222,22 @@ def test_a_document_given_for_a_motion_names_its_arrays():
             holdframe.retime(given)
     out = holdframe.retime(doc.original.t, doc.original.points)  # as the message says
     assert len(out.t) > 0
+
+
+def test_write_never_replaces_the_capture_it_was_given(tmp_path):
+    """`write("cap.bvh", read("cap.bvh"))` replaced the capture with its retimed copy, which
+    `holdframe retime cap.bvh -o cap.bvh` refuses."""
+    import shutil
+
+    import pytest
+
+    from holdframe.resources import asset
+
+    capture = tmp_path / "cap.bvh"
+    shutil.copy(asset("examples/mocap/cmu_131_03_start_hop_stop.bvh"), capture)
+    raw = capture.read_bytes()
+    walk = holdframe.read(capture)
+    with pytest.raises(holdframe.HoldframeError, match="is the capture this one was read from"):
+        holdframe.write(capture, walk)
+    assert capture.read_bytes() == raw
+    assert holdframe.write(tmp_path / "retimed.bvh", walk) == "bvh"

@@ -429,7 +429,10 @@ def read(path: str | bytes | Path, format: str | None = None) -> Any:
     path, format = args.path(path), args.text(format, "format", optional=True)
     from holdframe import io
 
-    return _capture(io.read(path, format))
+    doc = _capture(io.read(path, format))
+    if isinstance(doc, Capture) and path != "-":
+        doc.read_from = path  # (`write` never writes over it)
+    return doc
 
 
 @args.checked
@@ -701,6 +704,11 @@ def write(
     'svg'
     """
     path, format = args.path(path), args.text(format, "format", optional=True)
+    read_from = getattr(t, "read_from", None) if isinstance(t, Capture) else None
+    if read_from is not None:  # (the retimed capture replaced the one read, as no command does)
+        from holdframe.cli import refuse_overwriting_inputs
+
+        refuse_overwriting_inputs([read_from], path, what="the capture this one was read from")
     t, points, capture = _motion(t, points)
     sigma_s, sigma_v, passes, strength, fps, options = _filter_args(
         sigma_s, sigma_v, passes, strength, fps, options
