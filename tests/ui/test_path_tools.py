@@ -68,6 +68,13 @@ def test_path_edit_pull_moves_the_path_with_its_falloff_and_keeps_the_timing(win
     # the whole drag is one undo step
     doc.undo_stack.undo()
     assert doc.motion is before
+    # a click without a move pulls nothing: no undo step, nothing unsaved, nothing said
+    count = doc.undo_stack.count()
+    window.statusBar().clearMessage()
+    send_mouse(canvas, QEvent.Type.MouseButtonPress, QPointF(*start), 2000)
+    send_mouse(canvas, QEvent.Type.MouseButtonRelease, QPointF(*start), 2001)
+    assert doc.motion is before and doc.undo_stack.count() == count
+    assert window.statusBar().currentMessage() == ""
 
 
 def test_a_path_edit_lets_go_of_timing_edits_that_name_what_it_removed(window, qtbot, tmp_path):

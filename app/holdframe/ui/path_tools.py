@@ -325,9 +325,11 @@ class PathTools(QObject):
             p = self._sheet(pos)
             delta = (p.x() - start.x(), p.y() - start.y())
             dropped = []
-            self._try(
-                lambda: dropped.append(self.doc.drag_path(base, s0, delta, self.radius, True))
-            )
+            clicked = self.doc.motion is base and delta == (0.0, 0.0)  # (a click pulls nothing)
+            if not clicked:
+                self._try(
+                    lambda: dropped.append(self.doc.drag_path(base, s0, delta, self.radius, True))
+                )
             self._drag = None
             self.doc.seal_edits()
             if self.doc.motion is not base:
