@@ -337,6 +337,19 @@ def test_retake_panel_lists_uses_and_ghosts_takes(window, qtbot):
     assert panel.table.currentRow() == 0
 
 
+def test_a_locked_tracks_take_double_clicked_is_refused_in_the_status_bar(window, qtbot):
+    """It opened a modal warning box (no_dialogs fails the test if one opens)."""
+    doc = straight_track(window, 250.0)
+    straight_track(window, 350.0)
+    doc.set_track_flag(doc.current_id, "locked", True)
+    panel = window.takes_panel
+    rect = panel.table.visualItemRect(panel.table.item(0, 1))
+    qtbot.mouseClick(panel.table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())
+    qtbot.mouseDClick(panel.table.viewport(), Qt.MouseButton.LeftButton, pos=rect.center())
+    assert doc.track.active_take == 1
+    assert "is locked" in window.statusBar().currentMessage()
+
+
 def test_deleting_the_active_take_shows_the_one_before_it(window, qtbot):
     doc = straight_track(window, 250.0)
     straight_track(window, 350.0)  # a retake: take 2 active

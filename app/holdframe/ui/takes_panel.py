@@ -16,7 +16,6 @@ from PySide6.QtWidgets import (
     QHBoxLayout,
     QHeaderView,
     QLabel,
-    QMessageBox,
     QPushButton,
     QTableWidget,
     QTableWidgetItem,
@@ -186,9 +185,11 @@ class TakesPanel(QWidget):
         self.ghost(self.table.currentRow() if on else None)
 
     def _try(self, edit) -> bool:
+        """Run ``edit``; a refusal (a locked track's take double-clicked) goes to the status
+        bar, as every refusal of a locked track does (it was a modal box)."""
         try:
             edit()
         except HoldframeError as exc:
-            QMessageBox.warning(self, "Takes", str(exc))
+            self.message.emit(str(exc))
             return False
         return True
