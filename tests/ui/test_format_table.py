@@ -399,6 +399,34 @@ def test_one_key_placed_is_unsaved_work(window, questions_cancelled, qtbot):
     assert window.close()
 
 
+def test_a_locked_keyframe_tracks_keys_are_not_edited_or_copied(window, qtbot):
+    """Delete on a locked keyframe track made a phantom lone key; a click over it made a new
+    track of copies of its keys and the click; with Add armed, a first key over an unlocked
+    keyframe track removed that track."""
+    from PySide6.QtCore import QPoint, Qt
+
+    window.new_keyframes()
+    canvas, doc = window.canvas, window.doc
+    for at in (QPoint(200, 200), QPoint(420, 260)):
+        qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=at)
+    keyed = doc.track
+    doc.set_track_flag(keyed.id, "locked", True)
+    canvas.selected_key = 1
+    assert canvas.delete_selected_key()
+    assert doc.scene.track(keyed.id).motion is keyed.motion and not canvas.pending_keys
+    assert window.statusBar().currentMessage() == "keys is locked: unlock it to edit its keys"
+    qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=QPoint(300, 400))
+    assert len(canvas.pending_keys) == 1 and len(doc.tracks) == 1  # a new track's first key
+    qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=QPoint(500, 420))
+    assert len(doc.tracks) == 2 and len(doc.track.motion.keys) == 2  # its own two keys only
+    # Add armed over an unlocked keyframe track: its first key leaves that track as it is
+    unlocked = doc.track
+    window.arm_new_track()
+    qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=QPoint(250, 480))
+    assert doc.scene.track(unlocked.id).motion is unlocked.motion and len(doc.tracks) == 2
+    assert len(canvas.pending_keys) == 1
+
+
 def test_a_lone_key_is_undone_and_redone_as_any_key_edit(window, qtbot):
     """Undo went from two keys straight to none: the first key placed, no motion yet, is a
     step of its own, and the second key's step brings it back when undone."""
@@ -420,12 +448,13 @@ def test_a_lone_key_is_undone_and_redone_as_any_key_edit(window, qtbot):
     np.testing.assert_array_equal(canvas.keys(), first)
     window.redo_action.trigger()
     assert window.doc.motion is not None and len(canvas.keys()) == 2 and not canvas.pending_keys
-    # deleting down to one key and undoing that: the two keys' motion again, no key left over
+    # deleting down to one key is refused (the track went, with its name, start and settings,
+    # and the next key made another track)
+    track = window.doc.track
     canvas.selected_key = 1
     assert canvas.delete_selected_key()
-    assert window.doc.motion is None and len(canvas.pending_keys) == 1
-    window.undo_action.trigger()
-    assert window.doc.motion is not None and len(canvas.keys()) == 2 and not canvas.pending_keys
+    assert window.doc.track is track and len(canvas.keys()) == 2 and not canvas.pending_keys
+    assert window.statusBar().currentMessage().startswith("A keyframe animation needs two keys")
 
 
 def test_a_key_placed_goes_with_the_document_it_was_placed_in(window, qtbot, monkeypatch):

@@ -759,11 +759,8 @@ class MotionCanvas(QWidget):
         motion = Motion.from_keys(keys, self._spacing(), times, holds)
         stack = self.doc.undo_stack
         if motion is None:  # a lone key: undoable as any key edit, though it is no motion yet
-            stack.beginMacro(text)
-            if self.doc.motion is not None and self.doc.motion.spec.keyed:
-                self.doc.set_motion(None, text)
+            # (a new track's first: never the current track's last, `delete_selected_key`)
             stack.push(_PendingKeysCommand(self, [tuple(k) for k in keys], text))
-            stack.endMacro()
             self.invalidate()
             return
         # (one step with the lone key it replaces; without one, as it is: a key's drag merges)
@@ -797,14 +794,36 @@ class MotionCanvas(QWidget):
         m = self.doc.motion
         return m.spacing if m is not None and m.spec.keyed else 0.5
 
+    def _locked_keys(self) -> bool:
+        """Whether the keys shown are a locked track's (they are not edited: a new key starts
+        a track of its own)."""
+        track = self.doc.track
+        return (
+            not self.pending_keys
+            and track is not None
+            and track.motion.spec.keyed
+            and track.locked
+            and not self.record_new_track
+        )
+
+    def _refuse_locked_keys(self) -> bool:
+        """Say so in the status bar and return True when the keys shown are a locked track's."""
+        if not self._locked_keys():
+            return False
+        self._show_status_tip(f"{self.doc.track.name} is locked: unlock it to edit its keys")
+        return True
+
     def add_key(self, x: float, y: float) -> None:
-        """Append a keyframe at sheet position (x, y)."""
-        keys = np.vstack([self.keys(), [[x, y]]])
+        """Append a keyframe at sheet position (x, y); over a locked keyframe track, the first
+        key of a new one (its keys were copied into it)."""
+        keys = np.vstack([np.zeros((0, 2)) if self._locked_keys() else self.keys(), [[x, y]]])
         self.selected_key = len(keys) - 1
         self._commit_keys(keys, "Add Keyframe")
         self.keySelected.emit(self.selected_key)
 
     def move_key(self, index: int, x: float, y: float) -> None:
+        if self._refuse_locked_keys():
+            return
         keys = self.keys().copy()
         keys[index] = (x, y)
         self._commit_keys(keys, "Move Keyframe")
@@ -814,6 +833,16 @@ class MotionCanvas(QWidget):
         keys = self.keys()
         if self.selected_key is None or not 0 <= self.selected_key < len(keys):
             return False
+        if self._refuse_locked_keys():
+            return True
+        if len(keys) <= 2 and not self.pending_keys and self.doc.motion is not None:
+            # (down to one key the track went, name, start and settings, and a new key made
+            # another track)
+            self._show_status_tip(
+                "A keyframe animation needs two keys: move this one, or Edit ▸ Clear Motion "
+                "removes the track"
+            )
+            return True
         times, holds = self.key_timing()
         index = self.selected_key
         keys = np.delete(keys, index, axis=0)
