@@ -669,3 +669,27 @@ def test_a_pin_after_a_hold_moves_with_the_frames_when_the_hold_changes(window):
     assert largest_step() <= 1.1 * step  # no frame jumps to reach the pin
     doc.undo_stack.undo()
     assert doc.timing.pins == (pinned,)
+
+
+def test_a_chart_rate_change_ripples_every_tracks_pins(window, qtbot):
+    """The chart rate is the scene's, but only the current track's pins moved with its
+    inserted holds: another track's pin stayed, squeezing its frames and cutting its hold."""
+    two_pause_stroke(window)
+    doc = window.doc
+    _first, second = inner_holds(doc)
+    doc.insert_hold(0.15, 12)
+    after_second = second.end + 0.2
+    doc.pin_frame(after_second, float(doc.result.warp([after_second])[0]) + 0.02)
+    other = doc.track
+    pinned = other.timing.pins[0]
+    held = held_frames(doc)[round(second.source, 3)]
+    doc.add_track(doc.motion, text="Second Track")  # another track current
+    assert doc.current_id != other.id
+    doc.set_chart_fps(12.0)  # the inserted hold: 12 frames at 12 fps, 0.5 s longer
+    moved = doc.scene.track(other.id).timing.pins[0]
+    assert moved[1] == pinned[1]
+    assert moved[0] == pytest.approx(pinned[0] + 0.5, abs=1.5 / 12)
+    doc.select_track(other.id)
+    assert held_frames(doc)[round(second.source, 3)] == pytest.approx(held / 2, abs=1)
+    doc.undo_stack.undo()
+    assert doc.scene.track(other.id).timing.pins == (pinned,)

@@ -773,6 +773,11 @@ class Document(QObject):
         if edits == self.timing and fps == self.chart_fps:
             return
         scene = replace(self.scene, chart_fps=fps)
+        if fps != self.chart_fps:  # (the rate is the scene's: every track's pins move with it)
+            for other in self.scene.tracks:
+                moved = self._others_pins_rippled(other, fps)
+                if other.id != self.current_id and moved is not other.timing:
+                    scene = scene.with_track(replace(other, timing=moved))
         if track is not None and edits != track.timing:
             if track.locked:  # (the chart rate is the scene's: it may change)
                 if fps == self.chart_fps:
@@ -803,6 +808,26 @@ class Document(QObject):
 
         before, after = shot(current, self.chart_fps), shot(edits, fps)
         return replace(edits, pins=rippled_pins(edits.pins, before, after))
+
+    def _others_pins_rippled(self, track: Track, fps: float) -> TimingEdits:
+        """``track``'s timing edits with its pins moved along with its inserted holds at the
+        chart rate ``fps`` (as `_pins_rippled` moves the current track's)."""
+        edits = track.timing
+        known = self._results.get(track.id)
+        if not edits.pins or not edits.inserted or known is None:
+            return edits
+        base = known.base
+        if not method(base.name).retimes:
+            return edits
+        original, extremes = track.motion.trajectory, known.extremes
+
+        def shot(rate: float):
+            unpinned = replace(edits, pins=())
+            return apply_timing(
+                original, base.grid_t, base.grid_warp, unpinned, extremes=extremes, fps=rate
+            )
+
+        return replace(edits, pins=rippled_pins(edits.pins, shot(self.chart_fps), shot(fps)))
 
     def _pins_within_the_shot(self, edits: TimingEdits, fps: float) -> TimingEdits:
         """``edits`` without the pins past the end of the shot the other edits give."""
