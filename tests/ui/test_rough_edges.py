@@ -353,3 +353,19 @@ def test_the_wheel_scrolls_the_filter_panel_over_its_controls_until_one_is_click
     QApplication.processEvents()
     QApplication.sendEvent(spin, wheel_event(spin, QPointF(5, 5), 120))
     assert window.doc.settings["animation-bilateral"]["sigma_s"] > settings["sigma_s"]
+
+
+def test_plot_time_axes_read_seconds_on_a_short_motion(window):
+    """On a half-second keyframe motion the speed and warp plots read "time (s) (x0.001)" with
+    ticks 200 and 400 (pyqtgraph's own unit prefix); the labels name their units."""
+    from PySide6.QtWidgets import QApplication
+
+    window.new_keyframes()
+    window.canvas.add_key(100, 100)
+    window.canvas.add_key(300, 200)
+    QApplication.processEvents()
+    plots = [*window.panel._row_plots, window.panel.warp_plot]
+    for plot in plots:
+        for side in ("bottom", "left"):
+            axis = plot.getAxis(side)
+            assert axis.autoSIPrefixScale == 1.0 and "(x" not in axis.labelString(), side

@@ -152,6 +152,9 @@ class GridAxis(pg.AxisItem):
         super().__init__(orientation)
         self._bounds_of: tuple | None = None
         self._bounds = QRectF()
+        # the labels name their units ("time (s)"): pyqtgraph's prefix made a half-second
+        # motion's ticks 200 and 400 with "(x0.001)" after the label
+        self.enableAutoSIPrefix(False)
 
     def boundingRect(self) -> QRectF:
         view = self.linkedView()
