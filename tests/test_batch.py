@@ -53,7 +53,10 @@ def _expected(library: Path, out: Path) -> dict[str, str]:
     }
 
 
-def _summary(out: Path, name: str = "holdframe-batch.json") -> dict:
+SUMMARY = "holdframe-batch.json"
+
+
+def _summary(out: Path, name: str = SUMMARY) -> dict:
     return json.loads((out / name).read_text())
 
 
@@ -420,7 +423,8 @@ def _interrupted_batch(src: Path, out: Path, *extra: str):
         _out, err = proc.communicate(timeout=120)
     finally:
         proc.kill()
-    return proc.returncode, err, sorted(p.name for p in out.iterdir())
+    # (what OUT holds but its summary, which says what the run did)
+    return proc.returncode, err, sorted(p.name for p in out.iterdir() if p.name != SUMMARY)
 
 
 def test_batch_interrupted_on_a_cluster_leaves_nothing_being_written(dask_cluster, tmp_path):
@@ -450,6 +454,12 @@ def test_batch_interrupted_stops_at_once_and_keeps_only_finished_files(tmp_path)
     for gif in (out / name for name in left):
         with Image.open(gif) as image:
             assert image.n_frames == 721  # (every frame up to the end at 24 fps)
+    # the summary is this run's, interrupted (a run before's stayed, as if it were this one's)
+    summary = _summary(out)
+    assert summary["interrupted"] is True
+    done = [f for f in summary["files"] if f["status"] == "retimed"]
+    assert len(done) == len(left) and summary["counts"]["failed"] == 5 - len(left)
+    assert all(f["error"] == "holdframe: interrupted" for f in summary["files"] if f not in done)
 
 
 def test_batch_from_a_script_without_a_main_guard_still_retimes(tmp_path, library):

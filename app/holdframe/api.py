@@ -836,6 +836,7 @@ def batch(
         force=force,
         on_result=bar.update if bar else None,
         outdir=str(outdir),
+        on_interrupted=lambda done: batching.write_summary(done, summary),
     )
     batching.write_summary(result, summary)
     return result

@@ -75,6 +75,9 @@ class BatchSummary:
     workers: int
     scheduler: str | None
     seconds: float
+    #: whether the run was interrupted (Ctrl+C, SIGTERM): the files not done are failed,
+    #: "holdframe: interrupted"
+    interrupted: bool = False
 
     @property
     def counts(self) -> dict[str, int]:
@@ -97,6 +100,7 @@ class BatchSummary:
             "workers": self.workers,
             "scheduler": self.scheduler,
             "seconds": self.seconds,
+            "interrupted": self.interrupted,
             "counts": self.counts,
             "files": [asdict(f) for f in self.files],
         }
@@ -491,10 +495,12 @@ def run(
     force: bool = False,
     on_result: Callable[[FileResult], None] | None = None,
     outdir: str = "",
+    on_interrupted: Callable[[BatchSummary], None] | None = None,
 ) -> BatchSummary:
     """Retime ``jobs`` with the ``holdframe retime`` ``options``: in this process (one worker),
     on ``workers`` local processes, or on the Dask cluster at ``scheduler``. ``on_result`` is
-    called as each file finishes (kept ones first)."""
+    called as each file finishes (kept ones first); ``on_interrupted`` with the summary of what
+    was done when the run is interrupted (then the interruption goes on up)."""
     start = time.perf_counter()
     results: dict[int, FileResult] = {}
     todo: list[int] = []
@@ -513,21 +519,37 @@ def run(
         if on_result:
             on_result(results[i])
 
-    if scheduler is not None:
-        workers = _run_dask(scheduler, jobs, todo, options, finish)
-    elif workers <= 1 or len(todo) <= 1:
-        for i in todo:
-            finish(i, _retime_job(jobs[i], options))
-    else:
-        _run_pool(workers, jobs, todo, options, finish)
-    return BatchSummary(
-        [results[i] for i in range(len(jobs))],
-        outdir,
-        list(options),
-        workers,
-        scheduler,
-        time.perf_counter() - start,
-    )
+    began_ns = time.time_ns()
+
+    def unfinished(job: Job) -> FileResult:
+        """A file with no result when the run was interrupted: retimed if its output was
+        written in this run (whole: it is written atomically), else not done."""
+        with contextlib.suppress(OSError):
+            if os.stat(job.output).st_mtime_ns >= began_ns:
+                return FileResult(job.source, job.output, RETIMED)
+        return FileResult(**_interrupted(job))
+
+    def summary(interrupted: bool = False) -> BatchSummary:
+        files = [results[i] if i in results else unfinished(jobs[i]) for i in range(len(jobs))]
+        seconds = time.perf_counter() - start
+        return BatchSummary(files, outdir, list(options), workers, scheduler, seconds, interrupted)
+
+    try:
+        if scheduler is not None:
+            workers = _run_dask(scheduler, jobs, todo, options, finish)
+        elif workers <= 1 or len(todo) <= 1:
+            for i in todo:
+                finish(i, _retime_job(jobs[i], options))
+        else:
+            _run_pool(workers, jobs, todo, options, finish)
+    except BaseException as exc:
+        # interrupted (Ctrl+C; SIGTERM, the command's `Terminated`): the summary says what this
+        # run did (the last run's stayed, as if it were this one's)
+        if on_interrupted is not None and not isinstance(exc, Exception):
+            with contextlib.suppress(Exception):
+                on_interrupted(summary(interrupted=True))
+        raise
+    return summary()
 
 
 def in_starting_worker() -> bool:

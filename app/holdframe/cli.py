@@ -418,6 +418,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
         force=args.force,
         on_result=report,
         outdir=outdir,
+        on_interrupted=lambda done: batch.write_summary(done, summary_path),
     )
     batch.write_summary(summary, summary_path)
     return 1 if summary.failed else 0
