@@ -241,3 +241,18 @@ def test_write_never_replaces_the_capture_it_was_given(tmp_path):
         holdframe.write(capture, walk)
     assert capture.read_bytes() == raw
     assert holdframe.write(tmp_path / "retimed.bvh", walk) == "bvh"
+
+
+def test_a_frame_rate_and_a_value_just_out_of_range_are_named_as_given(tmp_path):
+    """fps=0 for a scene was blamed on its first track ("tracks[0]: frame rate …"); a value
+    just past a limit read as the limit ("must be between 0 and 0.5 s, got 0.5")."""
+    import pytest
+
+    from holdframe.resources import asset
+
+    with pytest.raises(holdframe.HoldframeError, match=r"^fps: must be a frame rate from"):
+        holdframe.write_scene(tmp_path / "w.svg", asset("examples/wave.json"), fps=0)
+    t, pts = sketch()
+    with pytest.raises(holdframe.HoldframeError, match=r"got 0\.5000001$"):
+        holdframe.retime(t, pts, ease=0.5000001)
+    assert not (tmp_path / "w.svg").exists()

@@ -329,7 +329,7 @@ def _filter_args(
         args.number(None if sigma_v == "auto" else sigma_v, "sigma_v", optional=True),
         args.whole(passes, "passes"),
         args.number(strength, "strength"),
-        args.number(fps, "fps", optional=True),
+        args.frame_rate(fps),
         args.filter_options(options, ("sigma_s", "sigma_v", "passes", "strength")),
     )
 
@@ -587,7 +587,7 @@ def retime_scene(scene: Any, *, fps: float | None = None) -> dict[str, Retimed]:
     """
     from holdframe.scene.retime import retime_scene as retime_all
 
-    fps = args.number(fps, "fps", optional=True)
+    fps = args.frame_rate(fps)
     found = _scene_of(scene)[0]
     results = retime_all(found, fps)
     return {
@@ -643,7 +643,7 @@ def write_scene(
     from holdframe.scene.retime import write_retimed
 
     path, format = args.path(path), args.text(format, "format", optional=True)
-    fps = args.number(fps, "fps", optional=True)
+    fps = args.frame_rate(fps)
     track = args.text(track, "track", optional=True)
     found, name, version, default = _scene_of(scene)
     if name is not None:
@@ -934,7 +934,7 @@ def perform(
     take = Trajectory(args.times(take_t, "take_t"), args.poses(take_points, "take_points"))
     speed = args.number(speed, "speed")
     emphasis = args.number(emphasis, "emphasis")
-    fps = args.number(fps, "fps", optional=True)
+    fps = args.frame_rate(fps)
     if pressure is not None:
         pressure = args.pressure(pressure, len(take.t))
     from holdframe.core.perform import performance, performed_motion, with_corners

@@ -83,6 +83,19 @@ def number(value: object, name: str, *, optional: bool = False) -> float | None:
         raise HoldframeError(f"{name}: {str(real)[:12]}… is beyond the range of numbers") from None
 
 
+def frame_rate(value: object, name: str = "fps") -> float | None:
+    """A frame rate (frames per second) in the core's range, or None: named as the call's
+    argument (a scene's was blamed on its first track)."""
+    from holdframe.core.limits import MAX_FPS, MIN_FPS
+
+    rate = number(value, name, optional=True)
+    if rate is not None and not MIN_FPS <= rate <= MAX_FPS:
+        raise HoldframeError(
+            f"{name}: must be a frame rate from {MIN_FPS:g} to {MAX_FPS:g} fps, got {rate:g}"
+        )
+    return rate
+
+
 def whole(value: object, name: str) -> int:
     """A whole number as an int (numpy integers too; 3.0 is not one)."""
     real = _real(value)

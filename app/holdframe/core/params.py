@@ -68,7 +68,7 @@ def validate_params(
                 unit = f" {p.unit}" if p.unit not in ("", "space") else ""
                 raise HoldframeError(
                     f"{owner}.{p.key}: must be between {p.minimum:g} and {p.maximum:g}{unit}, "
-                    f"got {v:g}"
+                    f"got {_shown(v, p.minimum, p.maximum)}"
                 )
             v = int(v) if p.integer else float(v)
         out[p.key] = v
@@ -79,3 +79,12 @@ def _repr(value: Any) -> str:
     """A short one-line representation of a bad value for an error message."""
     text = repr(value).replace("\n", " ")
     return text if len(text) <= 40 else text[:37] + "…"
+
+
+def _shown(value: float, low: float, high: float) -> str:
+    """``value`` as short as it reads, but with the digits that put it outside [low, high]
+    (0.5000001 read "got 0.5" against a maximum of 0.5)."""
+    text = f"{value:g}"
+    if low <= float(text) <= high:
+        text = repr(float(value))
+    return text
