@@ -17,3 +17,20 @@ def palette_colour(index: int) -> str:
         return TRACK_COLOURS[index]
     hue = (0.08 + (index - len(TRACK_COLOURS)) * 0.618034) % 1.0
     return "#" + "".join(f"{round(c * 255):02x}" for c in colorsys.hsv_to_rgb(hue, 0.7, 0.6))
+
+
+def scene_colours(own: list[str | None]) -> list[str]:
+    """Each track's colour, in stacking order, from its own (``own``; None for none): a track
+    without one gets the palette's lowest that no track has, as the editor gives them
+    (`ui.document.Document.colour_index`), so no two tracks of a scene share one (an export
+    of a file with some colours saved drew two tracks alike)."""
+    palette = [c.lower() for c in TRACK_COLOURS]
+    used = {palette.index(c.lower()) for c in own if c is not None and c.lower() in palette}
+    out = []
+    for colour in own:
+        if colour is None:
+            index = next(i for i in range(len(own) + len(palette)) if i not in used)
+            used.add(index)
+            colour = palette_colour(index)
+        out.append(colour)
+    return out

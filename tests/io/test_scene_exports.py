@@ -22,9 +22,9 @@ from tests.io.conftest import PLAYERS
 
 FPS = 24.0
 OFFSETS = {"ball": 0.0, "keys": 0.5, "body": 0.25}
-#: Each track's sprite colour: its own (ball, body), else the track palette's at its place
-#: (keys, the second track: the palette's second colour)
-COLOURS = {"ball": "#c2185b", "keys": "#b7950b", "body": "#117a65"}
+#: Each track's sprite colour: its own (ball, body), else the track palette's lowest that no
+#: track has, as the editor gives it (keys: the palette's first)
+COLOURS = {"ball": "#c2185b", "keys": "#16a085", "body": "#8e44ad"}
 LOTTIE_JS = PLAYERS / "node_modules" / "lottie-web" / "build" / "player" / "lottie_svg.min.js"
 
 
@@ -152,7 +152,7 @@ def test_track_svg_has_an_element_per_track_each_at_its_timing(page, scene_files
 
 
 def test_track_exports_draw_each_track_in_its_colour(page, scene_files):
-    """Each track in its own colour, or the palette's at its place: in the SVG as Chromium
+    """Each track in its own colour, or the palette's the editor gives it: in the SVG as Chromium
     draws it and in the Lottie layers' fills (the timed-path JSON keeps the file's own)."""
     reference, export = scene_files
     own = {t["name"]: t.get("colour") for t in reference["tracks"]}
@@ -364,3 +364,24 @@ def test_track_table_of_a_retimed_and_a_moved_track_leaves_the_source_time_empty
     holdframe.write_scene(tmp_path / "m.frames.txt", mixed, fps=24)
     lines = (tmp_path / "m.frames.txt").read_text().splitlines()
     assert "# x_px y_px" in lines and "# track: moved" in lines
+
+
+def test_track_colours_of_a_file_with_some_saved_stay_apart_in_every_export(tmp_path):
+    """A file with only some track colours saved drew two tracks in one colour in its SVG,
+    GIF and MP4 (the palette's at their places, taken or not); they get the colours the
+    editor gives them: the palette's lowest no track has."""
+    import dataclasses
+    import re
+
+    import holdframe
+    from holdframe.colours import TRACK_COLOURS
+    from holdframe.resources import asset
+
+    scene = holdframe.read_scene(asset("examples/stroke.json"))
+    stroke = dataclasses.replace(scene.tracks[0], colour=None)
+    keys = dataclasses.replace(stroke.copy("keys"), colour=TRACK_COLOURS[0])
+    third = dataclasses.replace(stroke.copy("third"), colour=None)
+    three = dataclasses.replace(scene, tracks=(stroke, keys, third))
+    holdframe.write_scene(tmp_path / "three.svg", three, fps=24)
+    fills = re.findall(r'fill="(#[0-9a-f]{6})"', (tmp_path / "three.svg").read_text())
+    assert fills[:3] == [TRACK_COLOURS[1], TRACK_COLOURS[0], TRACK_COLOURS[2]]

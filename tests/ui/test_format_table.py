@@ -403,12 +403,13 @@ def test_a_locked_keyframe_tracks_keys_are_not_edited_or_copied(window, qtbot):
     """Delete on a locked keyframe track made a phantom lone key; a click over it made a new
     track of copies of its keys and the click; with Add armed, a first key over an unlocked
     keyframe track removed that track."""
-    from PySide6.QtCore import QPoint, Qt
+    from PySide6.QtCore import QPoint, QPointF, Qt
 
     window.new_keyframes()
     canvas, doc = window.canvas, window.doc
     for at in (QPoint(200, 200), QPoint(420, 260)):
         qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=at)
+    doc.set_key_timing(1, hold=0.25)  # (a held key: a new track took its hold)
     keyed = doc.track
     doc.set_track_flag(keyed.id, "locked", True)
     canvas.selected_key = 1
@@ -419,7 +420,19 @@ def test_a_locked_keyframe_tracks_keys_are_not_edited_or_copied(window, qtbot):
     assert len(canvas.pending_keys) == 1 and len(doc.tracks) == 1  # a new track's first key
     qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=QPoint(500, 420))
     assert len(doc.tracks) == 2 and len(doc.track.motion.keys) == 2  # its own two keys only
+    # … timed afresh: not at the locked track's key times and holds
+    np.testing.assert_allclose(doc.track.motion.key_times, [0.0, 0.5])
+    np.testing.assert_array_equal(doc.track.motion.key_holds, [0.0, 0.0])
+    # a locked key dragged is refused, not copied into a new track
+    doc.select_track(keyed.id)
+    at = canvas.to_widget(*keyed.motion.keys[1])
+    qtbot.mousePress(canvas, Qt.MouseButton.LeftButton, pos=at.toPoint())
+    qtbot.mouseMove(canvas, (at + QPointF(0, 60)).toPoint())
+    qtbot.mouseRelease(canvas, Qt.MouseButton.LeftButton, pos=(at + QPointF(0, 60)).toPoint())
+    assert len(doc.tracks) == 2 and doc.scene.track(keyed.id).motion is keyed.motion
+    assert window.statusBar().currentMessage() == "keys is locked: unlock it to edit its keys"
     # Add armed over an unlocked keyframe track: its first key leaves that track as it is
+    doc.select_track(doc.tracks[-1].id)
     unlocked = doc.track
     window.arm_new_track()
     qtbot.mouseClick(canvas, Qt.MouseButton.LeftButton, pos=QPoint(250, 480))

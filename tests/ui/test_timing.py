@@ -693,3 +693,10 @@ def test_a_chart_rate_change_ripples_every_tracks_pins(window, qtbot):
     assert held_frames(doc)[round(second.source, 3)] == pytest.approx(held / 2, abs=1)
     doc.undo_stack.undo()
     assert doc.scene.track(other.id).timing.pins == (pinned,)
+    # … and a locked current track's, as when another is current (they stayed)
+    doc.select_track(other.id)
+    assert doc.current_id == other.id
+    doc.set_track_flag(other.id, "locked", True)
+    doc.set_chart_fps(12.0)
+    moved = doc.scene.track(other.id).timing.pins[0]
+    assert moved[0] == pytest.approx(pinned[0] + 0.5, abs=1.5 / 12)

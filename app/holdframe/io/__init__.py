@@ -58,7 +58,7 @@ class Export:
         deformation: the sprite's rotation and squash and stretch on ``result``
             (`core.deform.Deformation`, from `scene.pipeline.track_deformation`), or None.
         colour: the track's colour, ``"#rrggbb"`` (its sprite's in a scene of several
-            tracks; `formats.layer_rgb`), or None for the palette's at its place.
+            tracks; `formats.layer_rgb`), or None for the palette's the editor gives it.
     """
 
     original: Trajectory

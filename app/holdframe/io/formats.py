@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from holdframe.colours import palette_colour
+from holdframe.colours import scene_colours
 from holdframe.core.errors import HoldframeError
 from holdframe.core.trajectory import FloatArray
 from holdframe.io import (
@@ -58,11 +58,11 @@ def hex_rgb(colour: str) -> tuple[float, float, float]:
 def layer_rgb(tracks: Sequence[Any], index: int) -> tuple[float, float, float]:
     """The result sprite's colour of track ``index`` of ``tracks`` (each a `Layer` or an
     `Export`), as the editor draws it: a lone track in the result's colour; in a scene of
-    several, each in its track's colour (`Export.colour`; else the palette's at its place)."""
+    several, each in its track's colour (`Export.colour`; else `colours.scene_colours`)."""
     if len(tracks) == 1:
         return RETIMED_RGB
-    export = getattr(tracks[index], "export", tracks[index])
-    return hex_rgb(export.colour or palette_colour(index))
+    exports = [getattr(t, "export", t) for t in tracks]
+    return hex_rgb(scene_colours([e.colour for e in exports])[index])
 
 
 def slug(name: str, taken: set[str]) -> str:

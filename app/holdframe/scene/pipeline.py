@@ -25,7 +25,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from holdframe.colours import palette_colour
+from holdframe.colours import palette_colour, scene_colours
 from holdframe.core.deform import Deformation, Pose, deformation
 from holdframe.core.errors import HoldframeError
 from holdframe.core.methods import MethodResult, method, run_method
@@ -299,11 +299,17 @@ def scene_export(
     chosen = list(scene.shown() if tracks is None else tracks)
     if not chosen:
         raise HoldframeError("there is no track to export: every track is hidden")
-    # a track without a colour of its own is drawn in the palette's at its place in the stack,
-    # as the editor first gives it (`palette_colour`)
-    place = {t.id: i for i, t in enumerate(scene.tracks)}
+    # a track without a colour of its own is drawn in the palette's lowest no track has, as
+    # the editor first gives it (`scene_colours`)
+    colours = dict(
+        zip(
+            (t.id for t in scene.tracks),
+            scene_colours([t.colour for t in scene.tracks]),
+            strict=True,
+        )
+    )
     chosen = [
-        t if t.colour else replace(t, colour=palette_colour(place.get(t.id, i)))
+        t if t.colour else replace(t, colour=colours.get(t.id) or palette_colour(i))
         for i, t in enumerate(chosen)
     ]
     exports = [track_export(t, results.get(t.id), fps, scene.chart_fps) for t in chosen]

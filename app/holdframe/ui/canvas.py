@@ -732,9 +732,11 @@ class MotionCanvas(QWidget):
         return i if d[i] <= PICK_RADIUS else None
 
     def key_timing(self) -> tuple[FloatArray, FloatArray]:
-        """Per-key times and holds (s) of the keyframe motion (even spacing before there is one)."""
+        """Per-key times and holds (s) of the keyframe motion (even spacing before there is one:
+        a new track's keys are timed afresh, not as the track shown)."""
         m = self.doc.motion
-        if m is not None and m.spec.keyed and m.key_times is not None:
+        own = not self.pending_keys and not self.record_new_track
+        if own and m is not None and m.spec.keyed and m.key_times is not None:
             return m.key_times, m.key_holds
         count = len(self.keys())
         return np.arange(count) * self._spacing(), np.zeros(count)
@@ -792,7 +794,8 @@ class MotionCanvas(QWidget):
 
     def _spacing(self) -> float:
         m = self.doc.motion
-        return m.spacing if m is not None and m.spec.keyed else 0.5
+        own = not self.pending_keys and not self.record_new_track and not self._locked_keys()
+        return m.spacing if own and m is not None and m.spec.keyed else 0.5
 
     def _locked_keys(self) -> bool:
         """Whether the keys shown are a locked track's (they are not edited: a new key starts
@@ -816,9 +819,13 @@ class MotionCanvas(QWidget):
     def add_key(self, x: float, y: float) -> None:
         """Append a keyframe at sheet position (x, y); over a locked keyframe track, the first
         key of a new one (its keys were copied into it)."""
-        keys = np.vstack([np.zeros((0, 2)) if self._locked_keys() else self.keys(), [[x, y]]])
+        fresh = self._locked_keys()
+        keys = np.vstack([np.zeros((0, 2)) if fresh else self.keys(), [[x, y]]])
         self.selected_key = len(keys) - 1
-        self._commit_keys(keys, "Add Keyframe")
+        if fresh:  # (a new track's first key: at 0 s, held for no frame)
+            self._commit_keys(keys, "Add Keyframe", np.zeros(1), np.zeros(1))
+        else:
+            self._commit_keys(keys, "Add Keyframe")
         self.keySelected.emit(self.selected_key)
 
     def move_key(self, index: int, x: float, y: float) -> None:
@@ -1005,8 +1012,10 @@ class MotionCanvas(QWidget):
             else:
                 self.selected_key = hit
                 self.keySelected.emit(hit)
-                self._drag_keys = self.keys().copy()
-                self._key_press = (event.position(), False)  # (where, moved past a click)
+                # (a locked track's key is picked, not dragged: a drag copied the track)
+                if not self._refuse_locked_keys():
+                    self._drag_keys = self.keys().copy()
+                    self._key_press = (event.position(), False)  # (where, moved past a click)
                 self.update()
             return None
         self._begin()

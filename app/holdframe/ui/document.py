@@ -779,9 +779,12 @@ class Document(QObject):
                 if other.id != self.current_id and moved is not other.timing:
                     scene = scene.with_track(replace(other, timing=moved))
         if track is not None and edits != track.timing:
-            if track.locked:  # (the chart rate is the scene's: it may change)
-                if fps == self.chart_fps:
+            if track.locked:  # (the chart rate is the scene's: it may change, and a locked
+                if fps == self.chart_fps:  # track's pins move with its inserted holds)
                     return
+                moved = self._others_pins_rippled(track, fps)
+                if moved is not track.timing:
+                    scene = scene.with_track(replace(track, timing=moved))
             else:
                 scene = scene.with_track(replace(track, timing=edits))
         self._push(scene, text, merge)
@@ -813,13 +816,16 @@ class Document(QObject):
         """``track``'s timing edits with its pins moved along with its inserted holds at the
         chart rate ``fps`` (as `_pins_rippled` moves the current track's)."""
         edits = track.timing
-        known = self._results.get(track.id)
-        if not edits.pins or not edits.inserted or known is None:
+        if not edits.pins or not edits.inserted:
             return edits
-        base = known.base
-        if not method(base.name).retimes:
+        if track.id == self.current_id:  # (the current track's result is kept apart)
+            base, extremes = self._base_result, self.extremes
+        else:
+            known = self._results.get(track.id)
+            base, extremes = (None, None) if known is None else (known.base, known.extremes)
+        if base is None or not method(base.name).retimes:
             return edits
-        original, extremes = track.motion.trajectory, known.extremes
+        original = track.motion.trajectory
 
         def shot(rate: float):
             unpinned = replace(edits, pins=())
