@@ -654,7 +654,15 @@ def write_scene(
     if track:
         found.named(track)  # before any work
     results = retime_all(found, fps)
-    write_retimed(found, results, path, fmt, fps, track, version)
+    export = write_retimed(found, results, path, fmt, fps, track, version)
+    if export is not None:  # (a BVH holds the capture track only: said, as the command says)
+        from holdframe.io.formats import left_out
+
+        note = left_out(fmt.name, export)
+        if note:
+            import warnings
+
+            warnings.warn(f"{path} holds {note}", UserWarning, stacklevel=2)
     return fmt.name
 
 

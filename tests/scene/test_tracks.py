@@ -405,6 +405,13 @@ def test_track_scene_api_writes_what_the_command_writes(tmp_path):
     )
     np.testing.assert_allclose(after["shadow"].source_t, alone.source_t, atol=1e-12)
     assert after["walker"].capture is not None  # the capture, played through its retiming
+    # a BVH holds the capture track only: the script is told which it left out, as the
+    # command's stderr tells (it dropped them silently)
+    with pytest.warns(UserWarning, match="holds the capture track only; left out: ball, shadow"):
+        holdframe.write_scene(
+            tmp_path / "walker.bvh",
+            replace(read, tracks=(ball, shadow, replace(walker, visible=True))),
+        )
     # never over the scene it reads, in one line
     with pytest.raises(holdframe.HoldframeError, match="is the scene file; writing there"):
         holdframe.write_scene(source, source)
