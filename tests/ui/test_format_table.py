@@ -621,3 +621,18 @@ def test_export_offers_what_every_shown_track_can_be_written_in(window, tmp_path
     for fmt in export_formats(kinds):
         out = tmp_path / f"out{fmt.suffixes[0]}"
         assert window.export_to(str(out), None, fmt.name) and out.is_file()
+
+
+def test_export_of_an_example_suggests_the_home_folder(window, monkeypatch):
+    """Export of the hop example suggested writing into the install's assets folder."""
+    from pathlib import Path
+
+    window.open_capture_example("hop")
+    suggested = []
+    monkeypatch.setattr(ExportDialog, "exec", lambda dialog: QDialog.DialogCode.Accepted)
+    monkeypatch.setattr(
+        QFileDialog, "getSaveFileName", lambda *a, **k: suggested.append(a[2]) or ("", "")
+    )
+    window.export_dialog()
+    assert Path(suggested[0]).parent == Path.home()
+    assert Path(suggested[0]).name.startswith("cmu_131_03_start_hop_stop-retimed")

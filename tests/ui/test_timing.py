@@ -111,6 +111,27 @@ def test_the_inspector_weight_box_sets_the_selected_hold(window, qtbot):
     assert not panel.weight.isEnabled() and panel.weight.value() == 1.0
 
 
+def test_insert_hold_is_refused_on_a_capture_and_ends_with_its_document(window, qtbot):
+    """Armed on a capture the pick waited (nothing said, Esc did not end it) and put a hold
+    on the next track or document clicked."""
+    panel, canvas = window.timing_panel, window.canvas
+    window.open_capture_example("hop")
+    qtbot.mouseClick(panel.insert_button, Qt.MouseButton.LeftButton)
+    assert canvas.insert_frames is None and not panel.insert_button.isChecked()
+    assert window.statusBar().currentMessage().startswith("Insert Hold: this track has no path")
+    # armed on a stroke, a new document ends it; Esc does too, wherever the keyboard is
+    window.doc.undo_stack.setClean()
+    window.open_example("wave")
+    qtbot.mouseClick(panel.insert_button, Qt.MouseButton.LeftButton)
+    assert canvas.insert_frames is not None
+    window.open_example("stroke")
+    assert canvas.insert_frames is None and not panel.insert_button.isChecked()
+    qtbot.mouseClick(panel.insert_button, Qt.MouseButton.LeftButton)
+    window.tracks_panel.table.setFocus()
+    qtbot.keyClick(window.tracks_panel.table, Qt.Key.Key_Escape)
+    assert canvas.insert_frames is None and window.doc.timing.empty
+
+
 def test_insert_hold_at_a_picked_pose_lasts_the_asked_frames(window, qtbot):
     window.open_example("wave")
     doc, canvas, panel = window.doc, window.canvas, window.timing_panel

@@ -907,6 +907,16 @@ def test_track_canvas_zooms_pans_and_fits(window, qtbot):
         zoom = canvas.zoom
         qtbot.keyClick(canvas, key, modifiers)
         assert canvas.zoom == pytest.approx(zoom * factor), key
+    # a document opened next is framed: a capture (no path to fit) was off screen, blank
+    qtbot.mousePress(canvas, Qt.MouseButton.MiddleButton, pos=QPoint(200, 200))
+    qtbot.mouseMove(canvas, QPoint(900, 700))
+    qtbot.mouseRelease(canvas, Qt.MouseButton.MiddleButton, pos=QPoint(900, 700))
+    window.doc.undo_stack.setClean()
+    window.open_example("wave")
+    points = window.doc.original.points
+    for corner in (points[:, :2].min(axis=0), points[:, :2].max(axis=0)):
+        at = canvas.to_widget(*corner)
+        assert 0 <= at.x() <= canvas.width() and 0 <= at.y() <= canvas.height()
 
 
 def test_track_fit_leaves_room_for_the_other_tracks_names(window, qtbot):

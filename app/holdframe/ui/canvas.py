@@ -484,6 +484,9 @@ class MotionCanvas(QWidget):
         doc.playheadChanged.connect(self.update)
         doc.lookChanged.connect(self.update)
         doc.replaced.connect(self._drop_pending_keys)
+        doc.replaced.connect(self._frame_new_document)
+        doc.replaced.connect(self._cancel_insert_pick)
+        doc.currentTrackChanged.connect(self._cancel_insert_pick)
         doc.add_result_view("canvas", self._prepare_result_view)
 
     # -- geometry ------------------------------------------------------------------------------
@@ -535,6 +538,14 @@ class MotionCanvas(QWidget):
             if track.motion.spec.draws_path and traj.dim >= 2 and len(traj):
                 boxes.append((traj.points[:, :2].min(axis=0), traj.points[:, :2].max(axis=0)))
         return boxes
+
+    def _frame_new_document(self) -> None:
+        """A new or opened document is framed: a view moved for the one before left the
+        canvas blank (a capture, which has no path to fit to, was off screen)."""
+        if self.zoom != 1.0 or self.pan != QPointF(0.0, 0.0):
+            self.fit()
+        else:
+            self.fit_if_outside()
 
     def fit_if_outside(self) -> None:
         """`fit` when a shown track's path runs outside the view (a file just opened), else
@@ -691,10 +702,24 @@ class MotionCanvas(QWidget):
         self.update()
 
     def begin_insert_pick(self, frames: int) -> None:
-        """The next click on the path inserts a hold of ``frames`` chart frames there."""
+        """The next click on the path inserts a hold of ``frames`` chart frames there. A track
+        with no path drawn (a capture) is refused in the status bar: armed, the pick waited and
+        put the hold on the next track or document clicked."""
+        if self.doc.original is None or not self.draws_path:
+            self._show_status_tip(
+                "Insert Hold: this track has no path drawn on the canvas to pick a pose on"
+            )
+            self.insertPickChanged.emit(False)
+            return
         self.insert_frames = int(frames)
         self.setCursor(Qt.CursorShape.PointingHandCursor)
         self.insertPickChanged.emit(True)
+
+    def _cancel_insert_pick(self) -> None:
+        """A pick armed for the track or document before ends (it was carried over)."""
+        if self.insert_frames is not None:
+            self._end_insert_pick()
+            self.update()
 
     def _end_insert_pick(self) -> None:
         self.insert_frames = None
@@ -1003,6 +1028,8 @@ class MotionCanvas(QWidget):
             return super().mousePressEvent(event)
         event.accept()
         if self.retime_mode:
+            if self.doc.original is not None and not self.draws_path:  # (it said nothing)
+                self._show_status_tip("Retime mode: this track has no path drawn on the canvas")
             return None
         if self.keyframe_mode:
             hit = self._key_at(event.position())

@@ -586,9 +586,24 @@ class MainWindow(QMainWindow):
         escape = QShortcut(QKeySequence(Qt.Key.Key_Escape), self)
         escape.setContext(Qt.ShortcutContext.WindowShortcut)
         escape.setEnabled(False)
-        escape.activated.connect(self.path_tools.escape)
-        for changed in (self.path_tools.pathModeChanged, self.path_tools.performingChanged):
-            changed.connect(lambda _on: escape.setEnabled(self.path_tools.active))
+
+        def on_escape() -> None:  # (and an Insert Hold pick armed: it did not end)
+            if self.canvas.insert_frames is not None:
+                self.canvas._cancel_insert_pick()
+            else:
+                self.path_tools.escape()
+
+        escape.activated.connect(on_escape)
+        for changed in (
+            self.path_tools.pathModeChanged,
+            self.path_tools.performingChanged,
+            self.canvas.insertPickChanged,
+        ):
+            changed.connect(
+                lambda _on: escape.setEnabled(
+                    self.path_tools.active or self.canvas.insert_frames is not None
+                )
+            )
         self.path_escape = escape
         self.path_tools.pathModeChanged.connect(self._show_mode)
         self.path_tools.performingChanged.connect(self._show_mode)
@@ -969,9 +984,12 @@ class MainWindow(QMainWindow):
         self._last_export[self.doc.kind] = fmt.name
         if dialog.frame_rate() is not None:
             self._last_export_fps = dialog.frame_rate()
-        # next to the document's file, or the capture it was opened from
+        # next to the document's file, or the capture it was opened from (an example's is in
+        # the install folder: the home folder instead, as Save suggests)
         origin = self.doc.path or self.doc.source_path
         base = origin.with_suffix("") if origin else Path.home() / "motion"
+        if self.example_name and origin is not None and self.doc.path is None:
+            base = Path.home() / base.name
         others = [f for f in formats if f is not fmt]
         path, chosen_filter = QFileDialog.getSaveFileName(
             self,
