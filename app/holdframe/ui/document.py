@@ -206,6 +206,26 @@ class SetSceneCommand(QUndoCommand):
         self._doc._apply_scene(*self._old)
 
 
+def _rippled(
+    original: Trajectory,
+    base: MethodResult,
+    extremes: FloatArray,
+    before: tuple[TimingEdits, float],
+    after: tuple[TimingEdits, float],
+) -> tuple[tuple[float, float], ...]:
+    """The pins of ``after``'s edits moved with what the edits and chart rate ``after`` move
+    against ``before`` (each (edits, chart fps)), on the method's result ``base`` of
+    ``original`` (`core.timing.rippled_pins`)."""
+
+    def shot(timing: TimingEdits, rate: float):
+        unpinned = replace(timing, pins=())
+        return apply_timing(
+            original, base.grid_t, base.grid_warp, unpinned, extremes=extremes, fps=rate
+        )
+
+    return rippled_pins(after[0].pins, shot(*before), shot(*after))
+
+
 def _extent(spans) -> tuple[float, float]:
     """The earliest start and latest end of (track, (start, end)) spans, s; (0, 0) for none."""
     spans = list(spans)
@@ -798,19 +818,10 @@ class Document(QObject):
             return edits
         if replace(edits, pins=()) == replace(current, pins=()) and fps == self.chart_fps:
             return edits
-
-        def shot(timing: TimingEdits, rate: float):
-            return apply_timing(
-                self.original,
-                base.grid_t,
-                base.grid_warp,
-                replace(timing, pins=()),
-                extremes=self.extremes,
-                fps=rate,
-            )
-
-        before, after = shot(current, self.chart_fps), shot(edits, fps)
-        return replace(edits, pins=rippled_pins(edits.pins, before, after))
+        moved = _rippled(
+            self.original, base, self.extremes, (current, self.chart_fps), (edits, fps)
+        )
+        return replace(edits, pins=moved)
 
     def _others_pins_rippled(self, track: Track, fps: float) -> TimingEdits:
         """``track``'s timing edits with its pins moved along with its inserted holds at the
@@ -825,15 +836,10 @@ class Document(QObject):
             base, extremes = (None, None) if known is None else (known.base, known.extremes)
         if base is None or not method(base.name).retimes:
             return edits
-        original = track.motion.trajectory
-
-        def shot(rate: float):
-            unpinned = replace(edits, pins=())
-            return apply_timing(
-                original, base.grid_t, base.grid_warp, unpinned, extremes=extremes, fps=rate
-            )
-
-        return replace(edits, pins=rippled_pins(edits.pins, shot(self.chart_fps), shot(fps)))
+        moved = _rippled(
+            track.motion.trajectory, base, extremes, (edits, self.chart_fps), (edits, fps)
+        )
+        return replace(edits, pins=moved)
 
     def _pins_within_the_shot(self, edits: TimingEdits, fps: float) -> TimingEdits:
         """``edits`` without the pins past the end of the shot the other edits give."""
