@@ -172,6 +172,40 @@ def _motion(data: object) -> tuple[list[float], list[list[float]], float | None]
     return t, points, fps
 
 
+def _pose_at(data: dict, t: list[float], points: list[list[float]]):
+    """A function of time q (s) giving the pose shown then, as Holdframe gives it: the
+    original's pose at the original time the warp shows (``retimed.source_t``), so between
+    two stored samples the pose stays on the drawn path (a line between them cut it, 3.7 px
+    on the example stroke); without a warp, the samples' own line. Columns past the pose's
+    (the sprite's deform) are interpolated as stored."""
+    columns = [[p[i] for p in points] for i in range(len(points[0]))]
+    retimed, original = data.get("retimed"), data.get("original")
+    source = retimed.get("source_t") if isinstance(retimed, dict) else None
+    drawn_t = original.get("t") if isinstance(original, dict) else None
+    drawn = original.get("points") if isinstance(original, dict) else None
+    usable = (
+        isinstance(source, list)
+        and len(source) == len(t)
+        and all(_is_number(v) for v in source)
+        and isinstance(drawn_t, list)
+        and isinstance(drawn, list)
+        and len(drawn_t) == len(drawn) >= 2
+        and all(isinstance(p, list) and p for p in drawn)
+    )
+    width = len(drawn[0]) if usable else 0
+    usable = usable and width <= len(columns) and all(len(p) == width for p in drawn)
+    if not usable:
+        return lambda q: [_interp(t, column, q) for column in columns]
+    pose = [[p[i] for p in drawn] for i in range(width)]
+    rest = columns[width:]
+
+    def at(q: float) -> list[float]:
+        shown = _interp(t, source, q)
+        return [_interp(drawn_t, c, shown) for c in pose] + [_interp(t, c, q) for c in rest]
+
+    return at
+
+
 def _deform(data: dict, count: int) -> list[list[float]] | None:
     """The retimed motion's ``deform`` rows (angle, axis, sx) per time, or None."""
     retimed = data.get("retimed")
@@ -200,12 +234,8 @@ def _frames(data: dict, fps: float | None) -> tuple[float, list[list[float]]]:
             f"{fps:g} fps over {t[-1] - t[0]:g} s is {count:,} frames, more than Blender's "
             f"timeline holds ({MAX_FRAMES:,}); choose a lower --fps"
         )
-    columns = [[p[i] for p in points] for i in range(len(points[0]))]
-    frames = []
-    for k in range(count):
-        q = t[0] + k / fps
-        frames.append([_interp(t, column, q) for column in columns])
-    return fps, frames
+    at = _pose_at(data, t, points)
+    return fps, [at(t[0] + k / fps) for k in range(count)]
 
 
 def scene_frames(data: dict, fps: float | None) -> tuple[float, list[tuple[str, dict, list]]]:
@@ -225,9 +255,8 @@ def scene_frames(data: dict, fps: float | None) -> tuple[float, list[tuple[str, 
         fail(f"{rate:g} fps over {end - start:g} s is {count:,} frames, more than Blender holds")
     out = []
     for name, offset, obj, (t, points, _) in motions:
-        columns = [[p[i] for p in points] for i in range(len(points[0]))]
-        poses = [[_interp(t, c, start + k / rate - offset) for c in columns] for k in range(count)]
-        out.append((name, obj, poses))
+        at = _pose_at(obj, t, points)
+        out.append((name, obj, [at(start + k / rate - offset) for k in range(count)]))
     return float(rate), out
 
 

@@ -141,3 +141,25 @@ def test_a_png_sprite_imports_as_a_textured_plane_placed_as_holdframe_places_it(
     corners = np.asarray([f["corners"] for f in frames])  # Blender metres on the XZ plane
     drawn = np.stack([corners[..., 0], -corners[..., 2]], axis=-1) / SCALE
     np.testing.assert_allclose(drawn, want, atol=0.05)
+
+
+def test_a_timed_path_written_at_its_own_times_imports_on_the_drawn_path(tmp_path):
+    """Without --fps the script drew a line between two stored retimed samples: 3.7 px off the
+    path holdframe shows on the example stroke; it takes the pose the stored warp shows there
+    (on the path; the file holds the warp at its own samples only: within ~1 px of the frames
+    holdframe writes at --fps, which are exact)."""
+    import csv
+
+    path, table = tmp_path / "own.json", tmp_path / "own.csv"
+    assert main(["retime", str(asset("examples/stroke.json")), "-o", str(path)]) == 0
+    assert (
+        main(["retime", str(asset("examples/stroke.json")), "-o", str(table), "--fps", "24"]) == 0
+    )
+    with table.open(newline="") as fh:
+        want = np.asarray([[float(r["x_px"]), float(r["y_px"])] for r in csv.DictReader(fh)])
+    got = _blender(path, tmp_path)
+    loc = np.asarray([f["location"] for f in got["frames"]])
+    xy = np.c_[loc[:, 0], -loc[:, 2]] / SCALE
+    assert len(xy) == len(want)
+    err = np.linalg.norm(xy - want, axis=1)
+    assert err.max() <= 1.5, f"frame {err.argmax()} is {err.max():.3f} px off"
