@@ -553,7 +553,9 @@ def _scene_of(scene: Any) -> tuple[Any, str | None, int, str]:
 
     name = args.path(scene, "scene")
     found = read(name)
-    version = 1 if found.version < 2 and len(found.scene.tracks) == 1 else 2
+    from holdframe.scene.retime import written_version
+
+    version = written_version(found.version, len(found.scene.tracks))
     return found.scene, name, version, "bvh" if found.capture is not None else "json"
 
 
@@ -639,8 +641,7 @@ def write_scene(
     """
     from holdframe import io
     from holdframe.cli import refuse_overwriting_inputs
-    from holdframe.scene.retime import retime_scene as retime_all
-    from holdframe.scene.retime import write_retimed
+    from holdframe.scene.retime import retime_and_write
 
     path, format = args.path(path), args.text(format, "format", optional=True)
     fps = args.frame_rate(fps)
@@ -648,13 +649,8 @@ def write_scene(
     found, name, version, default = _scene_of(scene)
     if name is not None:
         refuse_overwriting_inputs([name], path, what="the scene file")
-    sprites = sorted({t.look.sprite for t in found.tracks if t.look is not None and t.look.sprite})
-    refuse_overwriting_inputs(sprites, path, what="a track's sprite")
     fmt = io.writer_for(path, format, default=default)
-    if track:
-        found.named(track)  # before any work
-    results = retime_all(found, fps)
-    export = write_retimed(found, results, path, fmt, fps, track, version)
+    export = retime_and_write(found, path, fmt, fps, track, version)
     if export is not None:  # (a BVH holds the capture track only: said, as the command says)
         from holdframe.io.formats import left_out
 

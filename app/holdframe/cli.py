@@ -547,20 +547,14 @@ def cmd_retime(args: argparse.Namespace) -> int:
     from dataclasses import replace
 
     from holdframe import io
-    from holdframe.scene.retime import retime_scene, write_retimed
+    from holdframe.scene.retime import retime_and_write, written_version
 
     refuse_overwriting_inputs([args.input], args.output)
     read = _read_scene(args.input)
     fmt = io.writer_for(args.output, args.format, default="bvh" if read.capture else "json")
     scene = replace(read.scene, tracks=tuple(_apply_options(t, args) for t in read.scene.tracks))
-    # a track's picture (--sprite, or the file's look) is read by the writer: never written over
-    sprites = sorted({t.look.sprite for t in scene.tracks if t.look is not None and t.look.sprite})
-    refuse_overwriting_inputs(sprites, args.output, what="a track's sprite")
-    if args.track:
-        scene.named(args.track)  # before any work
-    results = retime_scene(scene, args.fps)
-    version = 1 if read.version < 2 and len(scene.tracks) == 1 else 2
-    export = write_retimed(scene, results, args.output, fmt, args.fps, args.track, version)
+    version = written_version(read.version, len(scene.tracks))
+    export = retime_and_write(scene, args.output, fmt, args.fps, args.track, version)
     if export is not None:
         _note_left_out(fmt.name, export, args.output)
     return 0
@@ -794,7 +788,9 @@ def cmd_perform(args: argparse.Namespace) -> int:
     scene = scene.with_track(performed)
     if fmt.name == "json":
         results = {t.id: evaluate(t, scene.chart_fps).result for t in scene.tracks}
-        version = 1 if read.version < 2 and len(scene.tracks) == 1 else 2
+        from holdframe.scene.retime import written_version
+
+        version = written_version(read.version, len(scene.tracks))
         data = scene_json(scene, results, fps=args.fps, version=version, arrays=True)
         write_json_atomic(args.output, data)
         return 0

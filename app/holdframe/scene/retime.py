@@ -101,3 +101,31 @@ def write_retimed(
     export = scene_export(scene, results, fps, chosen)
     format.save(export, output)
     return export
+
+
+def written_version(read_version: int, tracks: int) -> int:
+    """The timed-path version a retimed scene is written as: 1 for one track read from a
+    version-1 file (its readers keep reading it), else 2."""
+    return 1 if read_version < 2 and tracks == 1 else 2
+
+
+def retime_and_write(
+    scene: Scene,
+    output: str,
+    format: Any,
+    fps: float | None = None,
+    track: str | None = None,
+    version: int = 2,
+) -> Any:
+    """`retime_scene` then `write_retimed`, what `holdframe retime` and
+    `holdframe.write_scene` do after reading: no picture a track draws is written over, and
+    ``track`` is named before any work. Returns what `write_retimed` returns."""
+    from holdframe.cli import refuse_overwriting_inputs
+
+    # a track's picture (--sprite, or the file's look) is read by the writer: never written over
+    sprites = sorted({t.look.sprite for t in scene.tracks if t.look is not None and t.look.sprite})
+    refuse_overwriting_inputs(sprites, output, what="a track's sprite")
+    if track:
+        scene.named(track)  # before any work
+    results = retime_scene(scene, fps)
+    return write_retimed(scene, results, output, format, fps, track, version)

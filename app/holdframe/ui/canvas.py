@@ -485,8 +485,8 @@ class MotionCanvas(QWidget):
         doc.lookChanged.connect(self.update)
         doc.replaced.connect(self._drop_pending_keys)
         doc.replaced.connect(self._frame_new_document)
-        doc.replaced.connect(self._cancel_insert_pick)
-        doc.currentTrackChanged.connect(self._cancel_insert_pick)
+        doc.replaced.connect(self.cancel_insert_pick)
+        doc.currentTrackChanged.connect(self.cancel_insert_pick)
         doc.add_result_view("canvas", self._prepare_result_view)
 
     # -- geometry ------------------------------------------------------------------------------
@@ -715,7 +715,7 @@ class MotionCanvas(QWidget):
         self.setCursor(Qt.CursorShape.PointingHandCursor)
         self.insertPickChanged.emit(True)
 
-    def _cancel_insert_pick(self) -> None:
+    def cancel_insert_pick(self) -> None:
         """A pick armed for the track or document before ends (it was carried over)."""
         if self.insert_frames is not None:
             self._end_insert_pick()
@@ -738,13 +738,19 @@ class MotionCanvas(QWidget):
         self.keyframeModeChanged.emit(self.keyframe_mode)
         self.invalidate()
 
+    def _track_keys(self) -> bool:
+        """Whether the keys shown are the current keyframe track's: no first key of a new
+        track placed, no new track armed (`arm_new_track`)."""
+        m = self.doc.motion
+        own = not self.pending_keys and not self.record_new_track
+        return own and m is not None and m.spec.keyed
+
     def keys(self) -> FloatArray:
         """The keyframes shown: being dragged, of the motion, or the first one placed (K × 2)."""
         if self._drag_keys is not None:
             return self._drag_keys
-        m = self.doc.motion
-        if m is not None and m.spec.keyed and not self.pending_keys and not self.record_new_track:
-            return m.keys
+        if self._track_keys():
+            return self.doc.motion.keys
         return np.asarray(self.pending_keys, dtype=float).reshape(-1, 2)
 
     def _key_at(self, pos: QPointF) -> int | None:
@@ -760,8 +766,7 @@ class MotionCanvas(QWidget):
         """Per-key times and holds (s) of the keyframe motion (even spacing before there is one:
         a new track's keys are timed afresh, not as the track shown)."""
         m = self.doc.motion
-        own = not self.pending_keys and not self.record_new_track
-        if own and m is not None and m.spec.keyed and m.key_times is not None:
+        if self._track_keys() and m.key_times is not None:
             return m.key_times, m.key_holds
         count = len(self.keys())
         return np.arange(count) * self._spacing(), np.zeros(count)
@@ -818,21 +823,13 @@ class MotionCanvas(QWidget):
             self.pendingKeysChanged.emit()
 
     def _spacing(self) -> float:
-        m = self.doc.motion
-        own = not self.pending_keys and not self.record_new_track and not self._locked_keys()
-        return m.spacing if own and m is not None and m.spec.keyed else 0.5
+        own = self._track_keys() and not self._locked_keys()
+        return self.doc.motion.spacing if own else 0.5
 
     def _locked_keys(self) -> bool:
         """Whether the keys shown are a locked track's (they are not edited: a new key starts
         a track of its own)."""
-        track = self.doc.track
-        return (
-            not self.pending_keys
-            and track is not None
-            and track.motion.spec.keyed
-            and track.locked
-            and not self.record_new_track
-        )
+        return self._track_keys() and self.doc.track.locked
 
     def _refuse_locked_keys(self) -> bool:
         """Say so in the status bar and return True when the keys shown are a locked track's."""

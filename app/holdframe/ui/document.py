@@ -795,8 +795,10 @@ class Document(QObject):
         scene = replace(self.scene, chart_fps=fps)
         if fps != self.chart_fps:  # (the rate is the scene's: every track's pins move with it)
             for other in self.scene.tracks:
+                if other.id == self.current_id:  # (its pins ripple with its own edits, below)
+                    continue
                 moved = self._others_pins_rippled(other, fps)
-                if other.id != self.current_id and moved is not other.timing:
+                if moved is not other.timing:
                     scene = scene.with_track(replace(other, timing=moved))
         if track is not None and edits != track.timing:
             if track.locked:  # (the chart rate is the scene's: it may change, and a locked

@@ -270,7 +270,7 @@ class MainWindow(QMainWindow):
         self.track_timeline = TrackTimeline(self.doc)
         self.timing_chart = TimingChart(self.doc)
         self.tracks_panel.addRequested.connect(self.arm_new_track)
-        self.tracks_panel.message.connect(lambda text: self.statusBar().showMessage(text, 6000))
+        self.tracks_panel.message.connect(self.say)
         #: the example shown ("Example: stroke"), named while its motion is the one shown
         self.example_name: str | None = None
         self._example_motion: Motion | None = None
@@ -350,6 +350,10 @@ class MainWindow(QMainWindow):
         self.canvas.setFocus(Qt.FocusReason.OtherFocusReason)
 
     # -- menus ---------------------------------------------------------------------------------
+    def say(self, text: str) -> None:
+        """What an edit of a panel or tool did, or why it was refused, in the status bar."""
+        self.statusBar().showMessage(text, 6000)
+
     def _said_undo(self, done: str, text: str) -> None:
         """Say in the status bar what Undo or Redo did: a message about the edit itself
         ("Using take 2") would otherwise stay up, saying the opposite."""
@@ -580,7 +584,7 @@ class MainWindow(QMainWindow):
         bar = self.addToolBar("Path")
         bar.setObjectName("path")
         bar.addWidget(self.path_bar)
-        self.path_tools.message.connect(lambda text: self.statusBar().showMessage(text, 6000))
+        self.path_tools.message.connect(self.say)
         # Esc ends Perform and Path mode wherever the keyboard is (the tracks list, the
         # Takes panel), not only on the canvas
         escape = QShortcut(QKeySequence(Qt.Key.Key_Escape), self)
@@ -589,7 +593,7 @@ class MainWindow(QMainWindow):
 
         def on_escape() -> None:  # (and an Insert Hold pick armed: it did not end)
             if self.canvas.insert_frames is not None:
-                self.canvas._cancel_insert_pick()
+                self.canvas.cancel_insert_pick()
             else:
                 self.path_tools.escape()
 
@@ -608,7 +612,7 @@ class MainWindow(QMainWindow):
         self.path_tools.pathModeChanged.connect(self._show_mode)
         self.path_tools.performingChanged.connect(self._show_mode)
         self.takes_panel = TakesPanel(self.doc)
-        self.takes_panel.message.connect(lambda text: self.statusBar().showMessage(text, 6000))
+        self.takes_panel.message.connect(self.say)
         self.takes_dock = QDockWidget("Takes", self)
         self.takes_dock.setObjectName("takes")
         self.takes_dock.setWidget(self.takes_panel)
@@ -954,11 +958,9 @@ class MainWindow(QMainWindow):
         try:
             self.doc.clear_motion()
         except HoldframeError as exc:
-            self.statusBar().showMessage(str(exc), 6000)
+            self.say(str(exc))
             return
-        self.statusBar().showMessage(
-            f"Cleared {track.name}: the track and its takes (Ctrl+Z brings them back)", 6000
-        )
+        self.say(f"Cleared {track.name}: the track and its takes (Ctrl+Z brings them back)")
 
     def _nothing_yet(self) -> str:
         """Why there is no motion to save or export yet, and what makes one."""

@@ -309,31 +309,35 @@ class PathTools(QObject):
         self._hover = QPointF(pos)
         if self._ink is not None:
             self._ink.add(stamp, self._sheet(pos), pressure)
-        elif self._drag is not None:
-            base, s0, start = self._drag
-            p = self._sheet(pos)
-            delta = (p.x() - start.x(), p.y() - start.y())
-            if not self._try(lambda: self.doc.drag_path(base, s0, delta, self.radius)):
-                self._drag = None
+        elif self._drag is not None and self._pull(pos) is None:
+            self._drag = None
         self.overlay.update()
+
+    def _pull(self, pos: QPointF, last: bool = False) -> int | None:
+        """Pull the point pressed to ``pos`` (widget px): how many timing edits the pull let
+        go (``last``: its release, which lets them go), or None when refused or, on release,
+        when the press never moved (a click pulls nothing)."""
+        base, s0, start = self._drag
+        p = self._sheet(pos)
+        delta = (p.x() - start.x(), p.y() - start.y())
+        if last and self.doc.motion is base and delta == (0.0, 0.0):
+            return None
+        dropped: list[int] = []
+        pulled = self._try(
+            lambda: dropped.append(self.doc.drag_path(base, s0, delta, self.radius, last))
+        )
+        return dropped[0] if pulled else None
 
     def _release(self, pos: QPointF, stamp: int, pressure: float = 1.0) -> None:
         ink, self._ink = self._ink, None
         if self._drag is not None:
-            base, s0, start = self._drag
+            base = self._drag[0]
             self._hover = QPointF(pos)
-            p = self._sheet(pos)
-            delta = (p.x() - start.x(), p.y() - start.y())
-            dropped = []
-            clicked = self.doc.motion is base and delta == (0.0, 0.0)  # (a click pulls nothing)
-            if not clicked:
-                self._try(
-                    lambda: dropped.append(self.doc.drag_path(base, s0, delta, self.radius, True))
-                )
+            dropped = self._pull(pos, last=True)
             self._drag = None
             self.doc.seal_edits()
             if self.doc.motion is not base:
-                said = _let_go(dropped[0]) if dropped else " (Ctrl+Z undoes)"
+                said = _let_go(dropped) if dropped is not None else " (Ctrl+Z undoes)"
                 self.message.emit("Pulled the path: its timing stays" + said)
         elif ink is not None:
             ink.add(stamp, self._sheet(pos), pressure)
