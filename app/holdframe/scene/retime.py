@@ -86,8 +86,6 @@ def write_retimed(
     track read from a version-1 file), or an export of its shown tracks (only the one named
     ``track``, if given). Written atomically: a failure leaves ``output`` as it was. Returns
     the export written (None for a timed path), whose `left_out` the caller may note."""
-    if track:
-        scene.named(track)  # named before any work: a one-line error otherwise
     if format.name == "json":
         from holdframe.core.timed_path import write_json_atomic
         from holdframe.scene.file import scene_json
