@@ -62,7 +62,7 @@ os.environ.setdefault("QT_QPA_PLATFORM", "offscreen")
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import numpy as np
-from PySide6.QtCore import QElapsedTimer, QEventLoop, QTimer
+from PySide6.QtCore import QElapsedTimer, QEventLoop, QPoint, QTimer
 
 from holdframe.core.limits import SIGMA_S_MAX, SIGMA_S_MIN
 from holdframe.resources import asset
@@ -131,9 +131,12 @@ class Shown:
         self.at = (self.window.canvas.paint_count, self.window.panel.plots.paint_count)
 
     def painted(self) -> bool:
-        """Whether canvas and plots have both painted since the last result was shown."""
+        """Whether canvas and plots have both painted since the last result was shown (plots
+        scrolled out of view are not painted, nor waited for)."""
         w = self.window
-        return w.canvas.paint_count > self.at[0] and w.panel.plots.paint_count > self.at[1]
+        plots = w.panel.plots
+        plots_done = plots.paint_count > self.at[1] or plots.viewport().visibleRegion().isEmpty()
+        return w.canvas.paint_count > self.at[0] and plots_done
 
 
 _WAKE = None
@@ -578,6 +581,10 @@ def open_scene(app, window, tracks: int, samples: int) -> None:
     )
     window.doc.replace_with(scene, None)
     window.doc.select_track(scene.tracks[tracks // 2].id)
+    # the tracks list pushes the plots below the panel's fold; scrolled to them, so that
+    # their paint is part of what is measured (plots out of view are not painted at all)
+    bar = window.panel_scroll.verticalScrollBar()
+    bar.setValue(window.panel.plots.mapTo(window.panel, QPoint(0, 0)).y())
     settle(app, window)
 
 
