@@ -326,6 +326,14 @@ def test_stdout_failures_are_one_line_and_non_zero(redirect, fragment):
     assert proc.stderr.count("\n") == 1 and fragment in proc.stderr, proc.stderr
 
 
+@pytest.mark.parametrize("asked", ["--help", "--version", "retime --help"])
+def test_help_and_version_that_cannot_be_written_are_an_error(asked):
+    proc = shell(f'"$HF" {asked} > /dev/full; echo "status $?"')
+    assert "status 2" in proc.stdout
+    assert proc.stderr.count("\n") == 1 and "No space left" in proc.stderr, proc.stderr
+    assert "Traceback" not in proc.stderr and "Exception ignored" not in proc.stderr
+
+
 def test_closed_stdin_and_closed_or_full_stderr_give_status_2(tmp_path):
     out = tmp_path / "o.json"
     proc = shell(f'"$HF" retime - -o {out} <&-; echo "status $?"')

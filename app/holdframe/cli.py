@@ -39,6 +39,16 @@ class _Parser(argparse.ArgumentParser):
     def error(self, message: str) -> NoReturn:
         fail(message)
 
+    def _print_message(self, message: str, file=None) -> None:
+        # argparse drops a failed write of its help or version without a word (exit status 0)
+        if message and (file is None or file is sys.stdout):
+            try:
+                sys.stdout.write(message)
+            except OSError as exc:
+                _could_not_write_stdout(exc)
+        else:
+            super()._print_message(message, file)
+
 
 def fail(message: str) -> NoReturn:
     """Print the one-line error and exit with status 2 (also when stderr is closed or full)."""
@@ -866,7 +876,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         # filter and every format (numpy included) before the editor's window could show
         return cmd_edit(args_list[1] if len(args_list) == 2 else None)
     parser = build_parser()
-    args = parser.parse_args(args_list)
+    try:
+        args = parser.parse_args(args_list)
+    except SystemExit:  # --help or --version, printed: said only once it is written
+        _flush_stdout_or_fail()
+        raise
     if args.command in (None, "edit"):
         return cmd_edit(getattr(args, "file", None))
     if argv is None and args.command in EXIT_AT_ONCE:
@@ -905,16 +919,29 @@ def main(argv: Sequence[str] | None = None) -> int:
 EXIT_AT_ONCE = frozenset({"retime", "holds", "compare", "perform", "simulate"})
 
 
-def _exit_at_once(status: int) -> NoReturn:
-    """Flush what the command printed and end the process with ``status``, skipping teardown
-    (output that cannot be flushed is the usual one-line error and status 2, never lost)."""
+def _flush_stdout_or_fail() -> None:
+    """Flush what was printed; output that cannot be written is the usual one-line error and
+    status 2, never an exit status that says all went well."""
     try:
         if sys.stdout is not None:
             sys.stdout.flush()
     except (OSError, ValueError) as exc:
-        reason = getattr(exc, "strerror", None) or exc
-        _stderr_line(f"{PROG}: error: stdout: could not write ({reason})")
-        status = 2
+        _could_not_write_stdout(exc)
+
+
+def _could_not_write_stdout(exc: Exception) -> NoReturn:
+    if sys.stdout is sys.__stdout__:
+        sys.stdout = None  # (nothing left to flush at exit: the error is said once)
+    fail(f"stdout: could not write ({getattr(exc, 'strerror', None) or exc})")
+
+
+def _exit_at_once(status: int) -> NoReturn:
+    """Flush what the command printed and end the process with ``status``, skipping teardown
+    (output that cannot be flushed is the usual one-line error and status 2, never lost)."""
+    try:
+        _flush_stdout_or_fail()
+    except SystemExit as failed:
+        status = int(failed.code)
     with contextlib.suppress(Exception):
         if sys.stderr is not None:
             sys.stderr.flush()
