@@ -1366,3 +1366,34 @@ def test_track_capture_not_current_is_drawn_in_an_inset(window, qtbot, tmp_path)
     QApplication.processEvents()
     assert canvas.capture_insets() == []
     assert _count_near(inset(4.0), colour) < 10
+
+
+def test_track_a_stroke_recorded_over_a_capture_is_a_stroke_in_px(window, qtbot, tmp_path):
+    """A stroke recorded over a capture track (a retake of it) kept the capture's units
+    (space "bvh") and the tracks list still called it a capture; choosing the capture's take
+    again brings its own units back."""
+    from dataclasses import replace
+
+    from holdframe.scene.file import scene_json
+    from holdframe.ui.tracks_panel import KIND
+    from tests.scene.test_tracks import three_track_scene
+
+    scene = three_track_scene()
+    walker = replace(scene.tracks[2], visible=True, locked=False)
+    path = tmp_path / "mixed.json"
+    path.write_text(json.dumps(scene_json(scene.with_track(walker))))
+    assert window.open_file(path, ask=False)
+    doc, table = window.doc, window.tracks_panel.table
+    doc.select_track(doc.scene.named("walker").id)
+    assert doc.track.units["space"] == "bvh"
+    stroke(window, 250.0)
+    QApplication.processEvents()
+    track = doc.scene.named("walker")
+    assert track.kind == "sketch" and track.units["space"] == "px"
+    row = window.tracks_panel.row_of(track.id)
+    assert table.item(row, KIND).text() == "stroke"
+    doc.choose_take(0)
+    QApplication.processEvents()
+    track = doc.scene.named("walker")
+    assert track.kind == "mocap" and track.units["space"] == "bvh"
+    assert table.item(row, KIND).text() == "capture"

@@ -358,8 +358,8 @@ class Track:
         choosing that take again undoes the retake."""
         kept = self.kept_takes() or (Take(self.motion, "record", "", 1.0, self.timing),)
         takes = (*kept, take)[-MAX_TAKES:]
-        return replace(
-            self, motion=take.motion, takes=takes, active_take=len(takes) - 1, timing=take.timing
+        return self.with_motion(
+            take.motion, takes=takes, active_take=len(takes) - 1, timing=take.timing
         )
 
     def choosing_take(self, index: int) -> Track:
@@ -367,7 +367,15 @@ class Track:
         the track last had them on it (`kept_takes`)."""
         takes = self.kept_takes()
         take = takes[index]
-        return replace(self, motion=take.motion, takes=takes, active_take=index, timing=take.timing)
+        return self.with_motion(take.motion, takes=takes, active_take=index, timing=take.timing)
+
+    def with_motion(self, motion: Motion, **changes: Any) -> Track:
+        """This track with ``motion`` (and ``changes`` of other fields). Its units stay when
+        the motion is of the same kind; a motion of another kind (a stroke recorded over a
+        capture) brings its kind's units (a capture's "bvh" space is not a stroke's px)."""
+        if motion.kind != self.motion.kind:
+            changes.setdefault("units", motion.spec.units)
+        return replace(self, motion=motion, **changes)
 
     def copy(self, name: str | None = None) -> Track:
         """A copy with a new identity (a duplicate), optionally renamed."""

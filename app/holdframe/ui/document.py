@@ -615,7 +615,7 @@ class Document(QObject):
         if track.locked:
             return
         keep = merge is not None if keep_timing is None else keep_timing
-        changed = replace(track, motion=motion, timing=track.timing if keep else TimingEdits())
+        changed = track.with_motion(motion, timing=track.timing if keep else TimingEdits())
         self._push_track(changed, text, merge)
 
     def clear_motion(self) -> None:
@@ -1734,7 +1734,7 @@ def _now() -> str:
 def _layout_changed(old: Scene, new: Scene, current: str | None) -> bool:
     """Whether anything but the current track's motion, method, settings and timing changed:
     the tracks, their order, names, switches, offsets and colours, another track, the
-    background."""
+    background — or the current track's motion changed kind (the tracks list shows it)."""
     if [t.id for t in old.tracks] != [t.id for t in new.tracks]:
         return True
     if old.background != new.background or old.chart_fps != new.chart_fps:
@@ -1744,13 +1744,14 @@ def _layout_changed(old: Scene, new: Scene, current: str | None) -> bool:
             continue
         if a.id != current:
             return True
-        if (a.name, a.offset, a.visible, a.locked, a.solo, a.colour) != (
+        if (a.name, a.offset, a.visible, a.locked, a.solo, a.colour, a.kind) != (
             b.name,
             b.offset,
             b.visible,
             b.locked,
             b.solo,
             b.colour,
+            b.kind,
         ):
             return True
     return False
