@@ -37,6 +37,7 @@ import argparse
 import itertools
 import json
 import math
+import shlex
 import sys
 
 CHART_FPS = 24.0
@@ -143,6 +144,18 @@ def _tracks(data: object) -> list[tuple[str, float, dict]]:
     if not out:
         fail("the scene has no visible track to import (captures import as BVH)")
     return out
+
+
+def left_out_captures(data: object) -> list[str]:
+    """The names of a version-2 scene's visible capture tracks, which import as BVH instead."""
+    if not isinstance(data, dict) or data.get("version") != 2:
+        return []
+    tracks = data.get("tracks") if isinstance(data.get("tracks"), list) else []
+    return [
+        str(t.get("name", f"track {i + 1}"))
+        for i, t in enumerate(tracks)
+        if isinstance(t, dict) and "mocap" in t and t.get("visible", True) is not False
+    ]
 
 
 def _motion(data: object) -> tuple[list[float], list[list[float]], float | None]:
@@ -481,7 +494,13 @@ def dump(objects, path: str) -> None:
 def main() -> None:
     args = _args()
     if not args.input.lower().endswith(".bvh"):
-        scene_frames(load_timed_path(args.input), args.fps)  # every check, before the scene
+        data = load_timed_path(args.input)
+        scene_frames(data, args.fps)  # every check, before the scene
+        for name in left_out_captures(data):
+            print(
+                f"holdframe: left out the capture track {name!r}: import it as BVH "
+                f"(holdframe retime IN --track {shlex.quote(name)} -o capture.bvh)"
+            )
     import bpy  # Blender's own module: the checks above run in any Python
 
     bpy.ops.wm.read_factory_settings(use_empty=True)

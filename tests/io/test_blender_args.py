@@ -86,6 +86,27 @@ def test_track_scene_frames_put_each_track_at_its_offset(tmp_path):
             np.testing.assert_allclose(frames[k][:2], expected, atol=1e-9)
 
 
+def test_track_a_capture_left_out_of_the_import_is_named(tmp_path):
+    """A scene's visible capture track is not imported (BVH is its way into Blender): the
+    tool says so and how, where it used to leave it out without a word."""
+    from dataclasses import replace
+
+    from holdframe.scene.file import scene_json
+    from tests.scene.test_tracks import three_track_scene
+
+    scene = three_track_scene()
+    shown = scene.with_track(replace(scene.tracks[2], visible=True))
+    for each, said in ((scene, False), (shown, True)):
+        path = tmp_path / "scene.json"
+        path.write_text(json.dumps(scene_json(each)))
+        done = run_tool(str(path))
+        assert "No module named 'bpy'" in done.stderr  # every check passed
+        note = "left out the capture track 'walker': import it as BVH"
+        assert (note in done.stdout) is said, done.stdout
+        if said:
+            assert "--track walker -o capture.bvh" in done.stdout
+
+
 @pytest.mark.parametrize(
     ("deform", "fragment"),
     [
