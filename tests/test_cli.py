@@ -779,3 +779,32 @@ def test_a_bvh_of_a_scene_says_which_tracks_it_leaves_out(tmp_path, capsys):
     assert out.read_text().startswith("HIERARCHY")
     (line,) = capsys.readouterr().err.strip().splitlines()
     assert "note" in line and f"left out: {stroke.name}" in line
+
+
+@pytest.mark.parametrize("switch", ["visible", "solo"])
+def test_a_bvh_of_a_scene_whose_capture_is_hidden_names_it(tmp_path, capsys, switch):
+    """The scene's capture hidden (or another track soloed): the BVH export said "this has no
+    capture track"; now it names the capture and how to write it, before any work."""
+    from dataclasses import replace
+
+    from holdframe.cli import main
+    from holdframe.scene.file import read_scene, scene_json
+    from holdframe.scene.model import Scene
+
+    capture = read_scene(asset("examples/mocap/cmu_131_03_start_hop_stop.bvh")).scene.tracks[0]
+    stroke = read_scene(asset("examples/stroke.json")).scene.tracks[0]
+    if switch == "visible":
+        capture = replace(capture, visible=False)
+    else:
+        stroke = replace(stroke, solo=True)
+    source = tmp_path / "mixed.json"
+    source.write_text(json.dumps(scene_json(Scene((capture, stroke)))))
+    out = tmp_path / "mixed.bvh"
+    with pytest.raises(SystemExit) as exit_:
+        main(["retime", str(source), "-o", str(out)])
+    assert exit_.value.code == 2 and not out.exists()
+    err = capsys.readouterr().err
+    why = "hidden" if switch == "visible" else "not soloed"
+    assert f"the capture track {capture.name!r} is {why}" in err and "--track" in err
+    assert main(["retime", str(source), "-o", str(out), "--track", capture.name]) == 0
+    assert out.read_text().startswith("HIERARCHY")

@@ -636,3 +636,52 @@ def test_export_of_an_example_suggests_the_home_folder(window, monkeypatch):
     window.export_dialog()
     assert Path(suggested[0]).parent == Path.home()
     assert Path(suggested[0]).name.startswith("cmu_131_03_start_hop_stop-retimed")
+
+
+def test_bvh_is_offered_only_for_one_capture_timed_by_a_retiming(window, tmp_path, monkeypatch):
+    """BVH was offered for two shown captures, or a capture on a method that makes new poses
+    (the cartoon filter), and the writer then refused it; a name typed ``.bvh`` says why."""
+    from holdframe.scene.model import Scene
+
+    window.open_capture_example("hop")
+    doc = window.doc
+    capture = doc.track
+    assert "bvh" in [f.name for f in doc_formats(window)]
+    doc.set_method("cartoon")
+    assert "bvh" not in [f.name for f in doc_formats(window)]
+    refused = typed_export(window, tmp_path, monkeypatch, "c.bvh")
+    assert "its method makes new ones" in refused and not (tmp_path / "c.bvh").exists()
+    two = Scene((capture, capture.copy("hop 2")))
+    doc.replace_with(two, None)
+    assert "bvh" not in [f.name for f in doc_formats(window)]
+    refused = typed_export(window, tmp_path, monkeypatch, "two.bvh")
+    assert "holds one capture, and 2 are shown" in refused
+    assert not (tmp_path / "two.bvh").exists()
+    doc.set_track_flag(doc.scene.tracks[1].id, "visible", False)
+    assert "bvh" in [f.name for f in doc_formats(window)]
+
+
+def doc_formats(window) -> list:
+    """What File ▸ Export offers for the window's shown tracks."""
+    offered = []
+
+    def capture(dialog):
+        offered.extend(dialog.formats)
+        return QDialog.DialogCode.Rejected
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(ExportDialog, "exec", capture)
+        window.export_dialog()
+    return offered
+
+
+def typed_export(window, tmp_path, monkeypatch, name: str) -> str:
+    """The error File ▸ Export shows for a file name typed as ``name``."""
+    shown = []
+    monkeypatch.setattr(window, "show_error", lambda *message: shown.append(message))
+    monkeypatch.setattr(ExportDialog, "exec", lambda dialog: QDialog.DialogCode.Accepted)
+    monkeypatch.setattr(
+        QFileDialog, "getSaveFileName", lambda *a, **k: (str(tmp_path / name), a[3])
+    )
+    window.export_dialog()
+    return shown[-1][1]

@@ -96,9 +96,26 @@ def write_retimed(
     from holdframe.scene.pipeline import scene_export
 
     chosen = [scene.named(track)] if track else None
+    if format.name == "bvh" and chosen is None:
+        _refuse_hidden_capture(scene)
     export = scene_export(scene, results, fps, chosen)
     format.save(export, output)
     return export
+
+
+def _refuse_hidden_capture(scene: Scene) -> None:
+    """A BVH of the shown tracks when the scene's only captures are hidden or not soloed: an
+    error naming them (the writer's own would say the scene has no capture track)."""
+    shown = scene.shown()
+    if any(t.kind == "mocap" for t in shown):
+        return
+    apart = [t.name for t in scene.tracks if t.kind == "mocap" and t not in shown]
+    if apart:
+        why = "hidden" if not scene.named(apart[0]).visible else "not soloed"
+        raise HoldframeError(
+            f"a BVH holds a capture track, and the capture track {apart[0]!r} is {why}: "
+            f"show it, or name it as the track to write (--track {apart[0]!r})"
+        )
 
 
 def written_version(read_version: int, tracks: int) -> int:
@@ -125,5 +142,7 @@ def retime_and_write(
     refuse_overwriting_inputs(sprites, output, what="a track's sprite")
     if track:
         scene.named(track)  # before any work
+    elif format.name == "bvh":
+        _refuse_hidden_capture(scene)
     results = retime_scene(scene, fps)
     return write_retimed(scene, results, output, format, fps, track, version)

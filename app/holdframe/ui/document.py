@@ -776,6 +776,11 @@ class Document(QObject):
         """True when the shown method is a retiming (timing edits apply to it)."""
         return method(self.method).retimes
 
+    def shown_captures_retimed(self) -> bool:
+        """Whether every shown capture track is timed by a retiming method (its frames are its
+        own poses, as a BVH holds them)."""
+        return all(method(t.method).retimes for t in self.shown_tracks() if t.kind == "mocap")
+
     def set_timing(
         self,
         edits: TimingEdits,

@@ -116,18 +116,19 @@ def export_target(path: str, chosen: io.Format, formats: list[io.Format]) -> tup
     return path + chosen.suffixes[0], chosen
 
 
-def export_formats(kinds: str | list[str] | None) -> list[io.Format]:
+def export_formats(kinds: str | list[str] | None, poses_kept: bool = True) -> list[io.Format]:
     """The formats File ▸ Export offers for motions of ``kinds`` (`holdframe.motion.KINDS`
     names, the shown tracks'; one name; None without a motion), from `holdframe.io`: those
-    every one fits (BVH: those with a capture, which it writes, naming the rest left out), a
-    table only for tracks of one layout."""
+    every one fits (BVH: one capture, which it writes, naming the rest left out; not offered
+    when its method makes new poses, ``poses_kept`` False, which a BVH cannot hold), a table
+    only for tracks of one layout."""
     named = [kind_named(k) for k in ([kinds] if kinds is None or isinstance(kinds, str) else kinds)]
     named = named or [kind_named(None)]
     layouts = {k.planar for k in named}
 
     def offered(needs: str) -> bool:
         if needs == "mocap":
-            return any(k.fits(needs) for k in named)
+            return poses_kept and sum(k.fits(needs) for k in named) == 1
         return all(k.fits(needs) for k in named)
 
     return [f for f in io.writable(offered) if not (f.one_layout and len(layouts) > 1)]
@@ -972,7 +973,9 @@ class MainWindow(QMainWindow):
         if self.doc.original is None:
             self.show_error("Nothing to export", self._nothing_yet())
             return
-        formats = export_formats([t.motion.kind for t in self.doc.shown_tracks()])
+        shown = self.doc.shown_tracks()
+        kept = self.doc.shown_captures_retimed()
+        formats = export_formats([t.motion.kind for t in shown], kept)
         dialog = ExportDialog(self, formats)
         # the format last exported for this kind of motion, else the kind's own
         default = self._last_export.get(self.doc.kind, self.doc.spec.default_export)
@@ -1005,9 +1008,19 @@ class MainWindow(QMainWindow):
         chosen = next((f for f in formats if f.file_filter == chosen_filter), fmt)
         typed = io.format_for_path(path)
         if typed is not None and typed.write is not None and typed not in formats:
-            shown = self.doc.shown_tracks()
             blocking = [t for t in shown if typed not in export_formats(t.motion.kind)]
-            if len(shown) > 1 and blocking:  # (a scene: which track, and how to leave it out)
+            captures = [t for t in shown if t.motion.kind == "mocap"]
+            if typed.name == "bvh" and len(captures) > 1:
+                why = (
+                    f"which holds one capture, and {len(captures)} are shown (hide all but "
+                    "one to export it)"
+                )
+            elif typed.name == "bvh" and captures and not kept:
+                why = (
+                    "which holds the capture's own poses, and its method makes new ones "
+                    "(time it with a retiming method to export a BVH)"
+                )
+            elif len(shown) > 1 and blocking:  # (a scene: which track, and how to leave it out)
                 why = (
                     f"which track {blocking[0].name!r} cannot be written in (hide it to leave it "
                     "out)"
