@@ -19,17 +19,27 @@ def palette_colour(index: int) -> str:
     return "#" + "".join(f"{round(c * 255):02x}" for c in colorsys.hsv_to_rgb(hue, 0.7, 0.6))
 
 
+def own_indices(own: list[str | None]) -> set[int]:
+    """The palette places of the colours in ``own`` that are the palette's (None: none)."""
+    palette = [c.lower() for c in TRACK_COLOURS]
+    return {palette.index(c.lower()) for c in own if c is not None and c.lower() in palette}
+
+
+def lowest_free(used: set[int]) -> int:
+    """The lowest palette place not in ``used``: the one a track without a colour is given."""
+    return next(i for i in range(len(used) + 1) if i not in used)
+
+
 def scene_colours(own: list[str | None]) -> list[str]:
     """Each track's colour, in stacking order, from its own (``own``; None for none): a track
     without one gets the palette's lowest that no track has, as the editor gives them
     (`ui.document.Document.colour_index`), so no two tracks of a scene share one (an export
     of a file with some colours saved drew two tracks alike)."""
-    palette = [c.lower() for c in TRACK_COLOURS]
-    used = {palette.index(c.lower()) for c in own if c is not None and c.lower() in palette}
+    used = own_indices(own)
     out = []
     for colour in own:
         if colour is None:
-            index = next(i for i in range(len(own) + len(palette)) if i not in used)
+            index = lowest_free(used)
             used.add(index)
             colour = palette_colour(index)
         out.append(colour)

@@ -14,7 +14,6 @@ signals and read the state.
 from __future__ import annotations
 
 import contextlib
-import itertools
 import math
 import os
 from collections.abc import Iterator
@@ -26,6 +25,7 @@ import numpy as np
 from PySide6.QtCore import QObject, Signal
 from PySide6.QtGui import QUndoCommand, QUndoStack
 
+from holdframe.colours import lowest_free, own_indices
 from holdframe.core.bilateral import FilterParams
 from holdframe.core.cancel import Cancelled, stoppable
 from holdframe.core.deform import Deformation, Pose
@@ -87,7 +87,7 @@ from holdframe.scene.pipeline import (
 from holdframe.snapshot import ABF, SceneSnapshot, snapshot_json
 from holdframe.ui.background import LatestJob
 from holdframe.ui.scheduler import Scheduler
-from holdframe.ui.theme import TRACK_COLOURS, track_colour
+from holdframe.ui.theme import track_colour
 from holdframe.workers import run_in_worker
 
 #: Poses × dimensions above which even the quick figures are measured off the GUI thread
@@ -536,12 +536,10 @@ class Document(QObject):
         live = [t.id for t in self.scene.tracks if t.colour is None]
         for gone in [k for k in known if k not in live]:
             del known[gone]
-        palette = [c.lower() for c in TRACK_COLOURS]
-        own = {palette.index(t.colour) for t in self.scene.tracks if t.colour in palette}
+        own = own_indices([t.colour for t in self.scene.tracks])
         for tid in live:
             if tid not in known:
-                used = set(known.values()) | own
-                known[tid] = next(i for i in itertools.count() if i not in used)
+                known[tid] = lowest_free(set(known.values()) | own)
         return known[track_id]
 
     def track_colour(self, track_id: str) -> str:
