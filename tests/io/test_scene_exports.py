@@ -342,6 +342,29 @@ def test_track_names_of_any_script_keep_their_letters_in_ids_and_classes(page, t
     assert playing == [1, 1]
 
 
+def test_track_ids_never_take_the_form_another_tracks_name_gives(tmp_path):
+    """Tracks "Ball", "ball", "ball-2" and "ball 2": "ball" took ``sprite-ball-2``, the id
+    "ball-2"'s name gives, so a style written for one layer moved another. The first of names
+    alike keeps the form; the others are numbered past every track's own form."""
+    import re
+
+    stroke = load_timed_path(asset("examples/stroke.json")).original
+    names = ["Ball", "ball", "ball-2", "ball 2", "***"]
+    scene = Scene(tuple(Track(name=n, motion=Motion(stroke)) for n in names))
+    source = tmp_path / "balls.json"
+    source.write_text(json.dumps(scene_json(scene)))
+    svg, css = tmp_path / "balls.svg", tmp_path / "balls.css"
+    for out in (svg, css):
+        assert main(["retime", str(source), "-o", str(out)]) == 0
+    ids = dict(re.findall(r'id="sprite-([^"]+)" data-track="([^"]+)"', svg.read_text()))
+    assert ids["ball"] == "Ball" and ids["ball-2"] == "ball-2" and ids["track"] == "***"
+    assert ids["ball-2-2"] == "ball 2"  # (the second name whose form is "ball-2")
+    (own,) = [i for i, n in ids.items() if n == "ball"]
+    assert own not in ("ball", "ball-2", "ball-2-2", "track") and own.startswith("ball-")
+    rules = re.findall(r"\.holdframe-sprite-([^ ]+) \{", css.read_text())
+    assert sorted(rules) == sorted(ids)
+
+
 def test_track_table_of_a_retimed_and_a_moved_track_leaves_the_source_time_empty(tmp_path):
     """A track of a method that makes new poses (no source time) beside a retimed one: the
     CSV and the frame list were refused naming two equal layouts ("x_px, y_px and x_px,

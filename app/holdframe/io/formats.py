@@ -65,20 +65,30 @@ def layer_rgb(tracks: Sequence[Any], index: int) -> tuple[float, float, float]:
     return hex_rgb(scene_colours([e.colour for e in exports])[index])
 
 
-def slug(name: str, taken: set[str]) -> str:
-    """An id-safe, unique form of a track's name (``"ball 2"`` → ``"ball-2"``), added to
-    ``taken``."""
+def slugs(names: list[str]) -> list[str]:
+    """An id-safe, unique form of each track's name (``"ball 2"`` → ``"ball-2"``): the name in
+    lower case with what an id cannot hold turned into ``-`` (``track`` when nothing is left,
+    ``t-`` before a leading digit). Names that come out alike ("Ball" and "ball") keep it for
+    the first of them; the others get ``-2``, ``-3`` … skipping every form another name has,
+    so no track's id is the one its own name would give another ("ball" never takes
+    "ball 2"'s ``ball-2``)."""
     import re
 
-    # letters of any script stay ("猫", "kätzchen"): an SVG id and a CSS class may hold them
-    kept = "".join(c if _id_char(c) else "-" for c in name)
-    base = re.sub(r"-+", "-", kept).strip("-").lower() or "track"
-    if base[0].isdigit():
-        base = "t-" + base
-    out, n = base, 2
-    while out in taken:
-        out, n = f"{base}-{n}", n + 1
-    taken.add(out)
+    def form(name: str) -> str:
+        # letters of any script stay ("猫", "kätzchen"): an SVG id and a CSS class may hold them
+        kept = "".join(c if _id_char(c) else "-" for c in name)
+        base = re.sub(r"-+", "-", kept).strip("-").lower() or "track"
+        return "t-" + base if base[0].isdigit() else base
+
+    forms = [form(name) for name in names]
+    reserved, out = set(forms), []
+    taken: set[str] = set()
+    for base in forms:
+        ident, n = base, 2
+        while ident in taken or (ident != base and ident in reserved):
+            ident, n = f"{base}-{n}", n + 1
+        taken.add(ident)
+        out.append(ident)
     return out
 
 
@@ -582,7 +592,7 @@ def _svg(export: Export | SceneExport) -> str:
     dur, key_s, frame = smil_timing(times, scene.rate)
     places = 9 + max(0, math.ceil(math.log10(dur)))  # keys within 1 ns of their times
     key_times = ";".join(_num(t, places) for t in np.minimum(key_s / dur, 1.0))
-    taken: set[str] = set()
+    idents = slugs([layer.name for layer in tracks])
     groups = []
     for index, layer in enumerate(tracks):
         xy, angle = layer.xy, layer.angle
@@ -597,7 +607,7 @@ def _svg(export: Export | SceneExport) -> str:
                 f' dur="{_num(dur, 3)}s" calcMode="linear" keyTimes="{key_times}"'
                 f' values="{degs}" fill="freeze"/>'
             )
-        ident = "sprite" if len(tracks) == 1 else f"sprite-{slug(layer.name, taken)}"
+        ident = "sprite" if len(tracks) == 1 else f"sprite-{idents[index]}"
         disc = (
             f'      <circle r="{_num(r)}" fill="{fill}"/>\n'
             f'      <rect x="0" y="{_num(-r / 6)}" width="{_num(r)}" height="{_num(r / 3)}" '
@@ -702,8 +712,7 @@ def _web_names(tracks: list[Layer]) -> list[str]:
     one-track file always had), else ``motion-NAME``."""
     if len(tracks) == 1:
         return ["motion"]
-    taken: set[str] = set()
-    return [f"motion-{slug(layer.name, taken)}" for layer in tracks]
+    return [f"motion-{ident}" for ident in slugs([layer.name for layer in tracks])]
 
 
 def _css(export: Export | SceneExport) -> str:
