@@ -408,3 +408,33 @@ def test_track_colours_of_a_file_with_some_saved_stay_apart_in_every_export(tmp_
     holdframe.write_scene(tmp_path / "three.svg", three, fps=24)
     fills = re.findall(r'fill="(#[0-9a-f]{6})"', (tmp_path / "three.svg").read_text())
     assert fills[:3] == [TRACK_COLOURS[1], TRACK_COLOURS[0], TRACK_COLOURS[2]]
+
+
+def test_track_preview_originals_are_each_in_their_tracks_colour():
+    """The preview's left panel drew every track's original in the same blue: no layer could be
+    told from another. Of several tracks each original is in its track's colour, as its result;
+    a lone track keeps the original's blue."""
+    from holdframe.io.formats import ORIGINAL_RGB, preview_frames
+    from holdframe.scene.pipeline import scene_export
+    from holdframe.scene.retime import retime_scene
+
+    stroke = load_timed_path(asset("examples/stroke.json")).original
+    ball = Track(name="ball", motion=Motion(stroke), colour=COLOURS["ball"])
+    moved = Motion(type(stroke)(stroke.t, stroke.points + np.array([0.0, 150.0])))
+    keys = Track(name="keys", motion=moved, colour=COLOURS["keys"])
+
+    def left_panel(scene: Scene) -> np.ndarray:
+        export = scene_export(scene, retime_scene(scene, 24.0), 24.0)
+        frame = next(iter(preview_frames(export)))
+        return frame[:, : frame.shape[1] // 2].astype(float)
+
+    def pixels_of(panel: np.ndarray, rgb) -> int:
+        full = np.asarray([round(c * 255) for c in rgb], float)
+        return int(np.count_nonzero(np.linalg.norm(panel - full, axis=-1) < 8))
+
+    area = np.pi * (SPRITE_SIZE / 2) ** 2
+    both = left_panel(Scene((ball, keys)))
+    for name in ("ball", "keys"):
+        assert pixels_of(both, _rgb(COLOURS[name])) > 0.5 * area, name
+    assert pixels_of(both, ORIGINAL_RGB) == 0
+    assert pixels_of(left_panel(Scene((ball,))), ORIGINAL_RGB) > 0.5 * area

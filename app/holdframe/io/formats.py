@@ -958,7 +958,8 @@ def preview_layout(export: Export | SceneExport) -> dict[str, Any]:
 
 def preview_frames(export: Export | SceneExport):
     """The preview's frames as RGB arrays (H × 2W × 3, uint8), one per frame: every track's
-    original on the left, its result on the right (in its track's colour), each sprite an
+    original on the left, its result on the right (of several tracks, each in its track's
+    colour on both sides), each sprite an
     anti-aliased disc (coverage from the exact distance to its centre, so its centroid is the
     pose to a fraction of a pixel), a rigid body's with a white stripe along its angle."""
     scene = as_scene(export)
@@ -966,9 +967,13 @@ def preview_frames(export: Export | SceneExport):
     w, h = layout["width"], layout["height"]
     # (panel, layer, colour, disc radius): originals first, so results are drawn over them
     sprites = []
-    original = np.asarray([round(c * 255) for c in ORIGINAL_RGB], float)
-    for layer in layers(scene, "original"):
-        sprites.append((0, layer, original, disc_size(layer.export) / 2))
+    originals = layers(scene, "original")
+    for index, layer in enumerate(originals):
+        # a lone track's original in the original's blue; of several, each in its track's
+        # colour on both sides (four blue discs told no layer from another)
+        rgb = ORIGINAL_RGB if len(originals) == 1 else layer_rgb(originals, index)
+        colour = np.asarray([round(c * 255) for c in rgb], float)
+        sprites.append((0, layer, colour, disc_size(layer.export) / 2))
     results = layers(scene, "retimed")
     for index, layer in enumerate(results):
         rgb = layer_rgb(results, index)
