@@ -202,6 +202,31 @@ def test_track_box_grows_to_show_every_track_whole(window, qtbot):
     assert window.right_splitter.sizes()[1] > 300  # the filter panel keeps most of the column
 
 
+def test_track_box_with_a_background_still_shows_five_tracks_whole(window, qtbot, tmp_path):
+    """With a background's opacity row under the list, five tracks showed 4½ rows while the
+    timeline beside it had room to spare: the timeline takes a full row per track, no more."""
+    from holdframe.scene.model import Scene, Track
+
+    image = QImage(40, 30, QImage.Format.Format_RGB32)
+    image.fill(QColor("#cde"))
+    image.save(str(tmp_path / "bg.png"))
+    window.resize(1400, 860)
+    qtbot.wait(20)
+    doc = window.doc
+    stroke = load_timed_path(asset("examples/stroke.json")).original
+    from holdframe.motion import Motion
+
+    doc.replace_with(
+        Scene(tuple(Track(name=f"s{i}", motion=Motion(stroke)) for i in range(5))), None
+    )
+    assert window.load_background(tmp_path / "bg.png")
+    qtbot.wait(50)
+    table = window.tracks_panel.table
+    assert table.verticalScrollBar().maximum() == 0  # every row shows
+    rows = table.viewport().height() / table.verticalHeader().defaultSectionSize()
+    assert rows >= 5
+
+
 def test_track_switch_clicked_keeps_the_current_row_highlighted(window, qtbot):
     """A click in a Solo or Show cell (beside its box) highlighted that row, while the panel,
     the timeline and the canvas went on acting on the current track."""

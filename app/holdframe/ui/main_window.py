@@ -674,6 +674,11 @@ class MainWindow(QMainWindow):
         table = self.tracks_panel.table
         row_px = table.verticalHeader().defaultSectionSize()
         header = table.horizontalHeader().height()
+        # the timeline never takes more than a full row per track: what the box has past that
+        # is the list's (with a background's row it showed 4½ of 5 tracks beside spare bars)
+        timeline = self.track_timeline
+        full = TIMELINE_RULER + TIMELINE_ROW * len(self.doc.tracks) + 4
+        timeline.setMaximumHeight(max(full, timeline.minimumSizeHint().height()))
         for _ in range(4):  # (the box's layout shares what it gains between list and timeline)
             need = max(header + rows * row_px + 2 * table.frameWidth() + 4 - table.height(), 0)
             need += max(TIMELINE_RULER + TIMELINE_ROW * rows + 4 - self.track_timeline.height(), 0)
