@@ -1,5 +1,7 @@
 """Direct timing (core.timing): hold weights, inserted holds and pins keep the filter's promises."""
 
+import itertools
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -246,3 +248,63 @@ def test_a_passing_extreme_weighted_above_one_gets_a_hold_and_others_stay_listed
     assert frames_in(held, 0.0, FPS) >= 2 * EXTREME_HOLD_FRAMES + 1
     np.testing.assert_allclose(out.at([held.start, held.end]), turn.source, atol=0.01)
     assert len(out.holds) == len(base)  # the ends are still listed
+
+
+def zigzag_with_pauses(move=0.2, pause=0.5, rate=120.0):
+    """Straight moves of ``move`` s at an even speed between drawn pauses of ``pause`` s (the
+    mouse still: the same point at every event), three of each."""
+    corners = np.array([[0.0, 0.0], [300.0, 200.0], [600.0, 0.0], [900.0, 200.0]])
+    t, pts, clock = [0.0], [corners[0]], 0.0
+    for a, b in itertools.pairwise(corners):
+        steps = round(move * rate)
+        for k in range(1, steps + 1):
+            t.append(clock + k / rate)
+            pts.append(a + (b - a) * k / steps)
+        clock += move
+        for k in range(1, round(pause * rate) + 1):
+            t.append(clock + k / rate)
+            pts.append(b)
+        clock += pause
+    return Trajectory(np.array(t), np.array(pts)), pause
+
+
+def test_a_hold_lasts_the_whole_drawn_pause_it_shows():
+    """A hold ended while its pose was still: the tremor-smoothed path blurred the moves into
+    the pause's ends, so each of a drawn pause's holds came out a frame or two shorter than
+    the pause (×12 for ×13 drawn on the chart). The path itself rests there: the hold is it."""
+    traj, pause = zigzag_with_pauses()
+    result = retime(traj, FilterParams())
+    holds = find_holds(traj, result.grid_t, result.grid_warp, extreme_times(traj))
+    paused = [h for h in holds if h.source > 0.1]  # (the last pause is the end's hold)
+    assert len(paused) == 3
+    for hold in paused:
+        # (within the shaping grid's step, 1/120 s: where the warp reaches the pause)
+        assert hold.length >= pause - 1 / 120 - 1e-9, (hold.source, hold.length)
+        # every frame it counts shows the pause's pose, still
+        start, end = np.interp([hold.start, hold.end], result.grid_t, result.grid_warp)
+        shown = traj.at(np.linspace(start, end, 50))
+        assert np.ptp(shown, axis=0).max() < 1e-9
+
+
+@pytest.mark.parametrize("source", [1.05, 1.6, 2.35])
+def test_an_inserted_hold_leaves_every_other_hold_its_frames(source):
+    """Inserting a hold moved the holds before it, and those after it, off their frames (a
+    ×12 became ×13): the move before the insert was stretched evenly, holds and all, to start
+    the insert on a frame. Now only the stretch next to the insert gives or takes that
+    fraction: the holds before keep their times, those after move by whole frames."""
+    traj = back_and_forth()
+    grid, warp, extremes = retimed(traj)
+    base = [h for h in find_holds(traj, grid, warp, extremes) if h.length > 0]
+    edits = TimingEdits(inserted=((source, 6),))
+    out = apply_timing(traj, grid, warp, edits, extremes=extremes, fps=FPS)
+    after = {round(h.source, 9): h for h in out.holds if not h.inserted}
+    insert_at = next(h for h in out.holds if h.inserted).start
+    assert abs(insert_at * FPS - round(insert_at * FPS)) < 1e-6  # on a frame
+    for hold in base:
+        moved = after[round(hold.source, 9)]
+        assert frames_in(moved, 0.0, FPS) == frames_in(hold, 0.0, FPS), hold
+        shift = (moved.start - hold.start) * FPS
+        if hold.end <= insert_at:
+            assert abs(shift) < 1e-6, hold
+        else:
+            assert abs(shift - round(shift)) < 1e-6 and round(shift) == 5, (hold, shift)

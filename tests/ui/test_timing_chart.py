@@ -85,8 +85,6 @@ def test_a_hold_label_never_runs_into_the_next_diamond(window, monkeypatch):
 
     window.open_example("stroke")
     chart = window.timing_chart
-    chart.resize(150, chart.height())  # narrow: the holds crowd together
-    QApplication.processEvents()
     labels, diamonds = [], []
     real_text, real_stamp = QPainter.drawText, timing_chart.draw_centred
 
@@ -102,8 +100,15 @@ def test_a_hold_label_never_runs_into_the_next_diamond(window, monkeypatch):
 
     monkeypatch.setattr(QPainter, "drawText", text)
     monkeypatch.setattr(timing_chart, "draw_centred", stamp)
-    chart.grab()
-    assert labels and len(diamonds) > len(labels)  # (some labels left out)
+    for width in range(150, 40, -10):  # narrower until the holds crowd together
+        labels.clear()
+        diamonds.clear()
+        chart.resize(width, chart.height())
+        QApplication.processEvents()
+        chart.grab()
+        if labels and len(diamonds) > len(labels):  # (some labels left out)
+            break
+    assert labels and len(diamonds) > len(labels), width
     r = 4.0
     for left, y, advance in labels:
         row = [x for x, dy in diamonds if abs(dy - (y - 3)) < 0.5 and x - r > left]

@@ -37,6 +37,7 @@ import weakref
 from dataclasses import asdict, dataclass, field, replace
 
 import numpy as np
+from numpy.typing import NDArray
 
 from holdframe.core.errors import HoldframeError
 from holdframe.core.limits import MAX_TIME, MIN_CHART_FPS
@@ -243,6 +244,17 @@ def _speeds(original: Trajectory, grid_t: FloatArray, warp: FloatArray) -> Float
     return np.abs(np.diff(np.interp(warp, t, calm))) / np.diff(grid_t)
 
 
+def _resting(original: Trajectory, grid_t: FloatArray, warp: FloatArray) -> NDArray[np.bool_]:
+    """Between grid points, whether x(warp(t)) rests: slower than `HOLD_SPEED_FRACTION` of the
+    typical speed along the calm path, or along the path itself. (The calm path alone blurs
+    the moves beside a drawn pause into its ends: a hold ended while the pose was still,
+    a frame or two shorter than the pause it shows.)"""
+    arc, typical, (_, _, calm_typical) = _facts(original)
+    slow = _speeds(original, grid_t, warp) < HOLD_SPEED_FRACTION * calm_typical
+    raw = np.abs(np.diff(np.interp(warp, original.t, arc))) / np.diff(grid_t)
+    return slow | (raw < HOLD_SPEED_FRACTION * typical)
+
+
 def find_holds(
     original: Trajectory, grid_t: FloatArray, warp: FloatArray, extremes: FloatArray
 ) -> list[Hold]:
@@ -257,8 +269,7 @@ def find_holds(
     sources = np.asarray(extremes, dtype=np.float64)
     if not len(sources):
         return []
-    speed = _speeds(original, grid_t, warp)
-    slow = speed < HOLD_SPEED_FRACTION * _calm(original)[2]
+    slow = _resting(original, grid_t, warp)
     # runs of equal `slow`: each step's run, and each run's first and last step
     change = np.r_[True, slow[1:] != slow[:-1]]
     run_of = np.cumsum(change) - 1
@@ -449,7 +460,7 @@ def apply_timing(
     pieces = _pieces(original, grid_t, warp, base_holds, edits, frame)
     if edits.keep_duration:
         _keep_duration(pieces, float(grid_t[-1] - grid_t[0]))
-    _snap(pieces, float(grid_t[0]), frame)
+    _snap(pieces, float(grid_t[0]), frame, base_holds)
     new_x, old_y = _remap(pieces, float(grid_t[0]))
     if not abs(new_x[-1]) <= MAX_TIME:  # whole frames of a very slow chart rate add up
         raise HoldframeError(
@@ -657,21 +668,56 @@ def _keep_duration(pieces: list[_Piece], duration: float) -> None:
         p.length = (p.old_b - p.old_a) * factor
 
 
-def _snap(pieces: list[_Piece], start: float, frame: float) -> None:
+def _snap(pieces: list[_Piece], start: float, frame: float, holds: list[Hold]) -> None:
     """Start every added hold on a frame of the chart (counted from ``start``), so it lasts its
     frames exactly: the move before it plays a fraction of a frame longer, the move after it as
-    much shorter (everything after keeps its frames)."""
+    much shorter, and everything else keeps its frames — the stretch of a piece that holds
+    ``holds`` (the unedited ones, inside it) gives or takes that fraction only between its
+    last hold and the insert (its first hold and the insert, after it): stretched evenly, the
+    whole piece moved every hold before the insert off its frames (×12 became ×13)."""
     x = start
     for i, piece in enumerate(pieces):
         if piece.snap and 0 < i < len(pieces) - 1:
             before, after = pieces[i - 1], pieces[i + 1]
             shift = math.ceil((x - start) / frame - 1e-9) * frame + start - x
             moves = before.hold is None and after.hold is None
-            if moves and not before.gone and not after.gone and after.length > shift:
-                before.length += shift
-                after.length -= shift
+            if (
+                moves
+                and not before.gone
+                and not after.gone
+                and _gives(before, shift, holds, at_end=True)
+                and _gives(after, -shift, holds, at_end=False)
+            ):
                 x += shift
         x += piece.length
+
+
+def _gives(piece: _Piece, delta: float, holds: list[Hold], at_end: bool) -> bool:
+    """Lengthen the move ``piece`` by ``delta`` s (or shorten it, < 0) in its free stretch at
+    its end (``at_end``) or its start: the part after its last hold of ``holds`` (before its
+    first), the rest playing as it did. False (nothing changed) where that stretch is too
+    short, or the piece is not an evenly played move."""
+    old = piece.old_b - piece.old_a
+    if piece.old_at is not None or old <= 0 or piece.length <= 0:
+        return False
+    inside = [h for h in holds if piece.old_a < h.start and h.end < piece.old_b]
+    rate = piece.length / old  # (new s per old s: a move's own pace, or keep_duration's)
+    cut = max(h.end for h in inside) if at_end and inside else None
+    if not at_end and inside:
+        cut = min(h.start for h in inside)
+    if cut is None:  # no hold in it: evenly, as before
+        if piece.length + delta <= 0:
+            return False
+        piece.length += delta
+        return True
+    head = (cut - piece.old_a) * rate  # the new length up to the cut
+    tail = piece.length - head
+    if (tail if at_end else head) + delta <= 0:
+        return False
+    offsets = np.array([0.0, head if at_end else head + delta, piece.length + delta])
+    piece.old_at = (offsets, np.array([piece.old_a, cut, piece.old_b]))
+    piece.length += delta
+    return True
 
 
 def _remap(pieces: list[_Piece], start: float) -> tuple[FloatArray, FloatArray]:
