@@ -239,6 +239,9 @@ def test_perform_with_real_mouse_events_times_the_track_and_keeps_a_take(window,
     window.panel.sigma_s.spin.setValue(250)
     doc.wait_for_figures()
     assert not window.takes_dock.isVisible()
+    doc.duplicate_track(doc.current_id)  # a duplicate brings its takes: no take was given
+    assert len(doc.track.takes) == 2 and not window.takes_dock.isVisible()
+    doc.undo_stack.undo()
     for _ in range(3):
         doc.undo_stack.undo()
     assert doc.motion.trajectory is path and len(doc.track.takes) == 1

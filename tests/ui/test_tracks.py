@@ -1422,3 +1422,17 @@ def test_track_a_stroke_recorded_over_a_capture_is_a_stroke_in_px(window, qtbot,
     track = doc.scene.named("walker")
     assert track.kind == "mocap" and track.units["space"] == "bvh"
     assert table.item(row, KIND).text() == "capture"
+
+
+def test_track_duplicate_and_an_edit_after_an_undo_say_so(window, qtbot):
+    """Duplicate Track said nothing, and an edit that says nothing of itself (Reset Timing)
+    after an undo left "Undid: …" up, as if the undo were the last thing done."""
+    doc = three_tracks(window, qtbot)
+    bar = window.statusBar()
+    name = doc.track.name
+    window.tracks_panel.duplicate_button.click()
+    assert bar.currentMessage() == f"Duplicated {name} as {name} copy"
+    window.undo_action.trigger()
+    assert bar.currentMessage() == "Undid: Duplicate Track"
+    doc.set_params("sigma_s", sigma_s=0.3)  # an edit that writes nothing in the status bar
+    assert bar.currentMessage() == ""

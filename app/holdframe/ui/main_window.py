@@ -359,7 +359,16 @@ class MainWindow(QMainWindow):
         """Say in the status bar what Undo or Redo did: a message about the edit itself
         ("Using take 2") would otherwise stay up, saying the opposite."""
         if text:
-            self.statusBar().showMessage(f"{done}: {text}", 4000)
+            self._undo_said = f"{done}: {text}"
+            self.statusBar().showMessage(self._undo_said, 4000)
+
+    def _unsay_undo(self) -> None:
+        """An edit after an undo: "Undid: …" no longer says what was done last (an edit that
+        says nothing of itself, Reset Timing, left it up)."""
+        said = getattr(self, "_undo_said", None)
+        if said is not None and self.statusBar().currentMessage() == said:
+            self.statusBar().clearMessage()
+        self._undo_said = None
 
     def _action(self, menu, text: str, slot, shortcut=None, checkable=False, checked=False):
         action = QAction(text, self)
@@ -424,6 +433,7 @@ class MainWindow(QMainWindow):
         self.undo_action, self.redo_action = undo, redo
         # (after the stack's own slot: what was undone is now the redo text, and back)
         stack = self.doc.undo_stack
+        stack.indexChanged.connect(self._unsay_undo)  # (before Undo says what it did)
         undo.triggered.connect(lambda: self._said_undo("Undid", stack.redoText()))
         redo.triggered.connect(lambda: self._said_undo("Redid", stack.undoText()))
         edit.addSeparator()
@@ -656,7 +666,8 @@ class MainWindow(QMainWindow):
         if track is None or not new:
             return
         count = len(track.takes)
-        if before.get(track.id, 0) < 2 <= count and not self.takes_dock.isVisible():
+        # (a track that arrives with its takes — a duplicate — was given no take by the edit)
+        if track.id in before and before[track.id] < 2 <= count and not self.takes_dock.isVisible():
             self.takes_dock.show()
 
     def _count_takes(self) -> None:

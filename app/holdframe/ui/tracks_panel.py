@@ -287,8 +287,10 @@ class TracksPanel(QWidget):
             self.doc.set_track_colour(track_id, chosen.name())
 
     def duplicate(self) -> None:
-        if self.doc.current_id is not None:
-            self.doc.duplicate_track(self.doc.current_id)
+        track = self.doc.track
+        if track is not None:
+            copy = self.doc.duplicate_track(track.id)
+            self.message.emit(f"Duplicated {track.name} as {copy.name}")
 
     def delete(self) -> None:
         track = self.doc.track
