@@ -370,3 +370,23 @@ def test_a_million_sample_output_reads_back(tmp_path):
     status, err = cli("retime", source, "-o", out, "--fps", "499999.5", "--sigma-s", "0.2")
     assert status == 0, err
     assert len(load_timed_path(out).retimed) == 1_000_000
+
+
+@pytest.mark.parametrize("value", [[], {}, [1], {"a": 1}])
+@pytest.mark.parametrize("version", [1, 2])
+def test_an_editor_method_that_is_not_text_is_one_line(tmp_path, capsys, value, version):
+    """``holdframe_editor.method: []`` raised TypeError (unhashable) with a traceback."""
+    from holdframe.cli import main
+
+    data = json.loads(asset("examples/stroke.json").read_text())
+    data["holdframe_editor"] = {"method": value}
+    if version == 2:
+        track = {k: v for k, v in data.items() if k not in ("format", "version")}
+        data = {"format": data["format"], "version": 2, "tracks": [{"name": "a", **track}]}
+    source, out = tmp_path / "m.json", tmp_path / "o.json"
+    source.write_text(json.dumps(data))
+    with pytest.raises(SystemExit) as exit_:
+        main(["retime", str(source), "-o", str(out)])
+    err = capsys.readouterr().err
+    assert exit_.value.code == 2 and err.count("\n") == 1 and not out.exists()
+    assert "holdframe_editor.method: must be a method name (text)" in err

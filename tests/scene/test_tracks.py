@@ -279,6 +279,8 @@ def test_track_validators_are_one_per_value():
         (dict(colour="red"), 'colour: must be a colour "#rrggbb"'),
         (dict(colour="#12345"), "colour: must be"),
         (dict(method="magic"), "unknown method"),
+        (dict(method=["a"]), "must be a method name"),
+        (dict(method={}), "must be a method name"),
     ):
         with pytest.raises(HoldframeError, match=message):
             Track(**{"name": "t", "motion": Motion(stroke), **bad})

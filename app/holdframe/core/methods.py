@@ -215,6 +215,9 @@ METHODS: dict[str, Method] = {
 
 
 def method(name: str) -> Method:
+    """The method named ``name``; `HoldframeError` for any other value (a list, a number…)."""
+    if not isinstance(name, str):
+        raise HoldframeError(f"method: must be a method name (text), got {type(name).__name__}")
     try:
         return METHODS[name]
     except KeyError:

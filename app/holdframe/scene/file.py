@@ -346,6 +346,10 @@ def settings_from_timed_path(doc: TimedPath) -> tuple[dict[str, dict[str, Any]],
             except HoldframeError as exc:
                 raise HoldframeError(f"{EDITOR_KEY}.settings.{exc}") from None
         picked = editor.get("method", ABF)
+        if picked is not None and not isinstance(picked, str):
+            raise HoldframeError(
+                f"{EDITOR_KEY}.method: must be a method name (text), got {type(picked).__name__}"
+            )
         if picked is not None and picked not in METHODS:
             raise HoldframeError(
                 f"{EDITOR_KEY}.method: unknown method {str(picked)[:40]!r}; "
