@@ -117,6 +117,17 @@ def test_exact_numbers_of_any_kind_are_taken_as_numbers():
     same = holdframe.retime(t, pts, sigma_s=0.2, fps=24.0, passes=1)
     np.testing.assert_array_equal(out.t, same.t)
     np.testing.assert_array_equal(out.source_t, same.source_t)
+    # a whole float, as `--passes 2.0` and a file's settings take it (the API refused it)
+    two = holdframe.retime(t, pts, passes=2.0)
+    np.testing.assert_array_equal(two.source_t, holdframe.retime(t, pts, passes=2).source_t)
+
+
+@pytest.mark.parametrize("sigma_v", [np.full(5, 5.0), np.array([])])
+def test_an_array_for_sigma_v_is_named_not_a_numpy_error(sigma_v):
+    """``sigma_v=np.full(121, 5.0)`` raised numpy's "truth value of an array is ambiguous"."""
+    t, pts = sketch()
+    with pytest.raises(HoldframeError, match="sigma_v: must be a number"):
+        holdframe.retime(t, pts, sigma_v=sigma_v)
 
 
 # -- the calls the issue found raising TypeError, AttributeError or ValueError --------------------
@@ -138,6 +149,7 @@ def test_exact_numbers_of_any_kind_are_taken_as_numbers():
         (lambda t, p: holdframe.run(["cartoon"], t, p), "name"),
         (lambda t, p: holdframe.run("keyframe-ease", t, p, curve=np.array([1, 2])), "curve"),
         (lambda t, p: holdframe.retime(t, p, ease=10**400), "ease"),
+        (lambda t, p: holdframe.retime(t, p, passes=2.5), "passes: must be a whole number"),
         (lambda t, p: holdframe.retime(t), "points"),
         (lambda t, p: holdframe.write("x.json", t, p, "json"), "holdframe.write"),
         (lambda t, p: holdframe.write(), "holdframe.write"),

@@ -326,7 +326,12 @@ def _filter_args(
     """The filter's arguments of `retime` and `write`, each as the type the core checks."""
     return (
         args.number(sigma_s, "sigma_s"),
-        args.number(None if sigma_v == "auto" else sigma_v, "sigma_v", optional=True),
+        # (an array compared with "auto" has no single truth value: compared only as text)
+        args.number(
+            None if isinstance(sigma_v, str) and sigma_v == "auto" else sigma_v,
+            "sigma_v",
+            optional=True,
+        ),
         args.whole(passes, "passes"),
         args.number(strength, "strength"),
         args.frame_rate(fps),

@@ -97,8 +97,11 @@ def frame_rate(value: object, name: str = "fps") -> float | None:
 
 
 def whole(value: object, name: str) -> int:
-    """A whole number as an int (numpy integers too; 3.0 is not one)."""
+    """A whole number as an int (numpy integers too, and a whole float such as 2.0, as the
+    command line and a file's settings take it; 2.5 is not one)."""
     real = _real(value)
+    if isinstance(real, float) and real.is_integer():
+        real = int(real)
     if not isinstance(real, int):
         raise HoldframeError(f"{name}: must be a whole number, got {_show(value)}")
     return real
