@@ -638,6 +638,22 @@ def test_holds_marks_an_inserted_hold_which_no_weight_names(tmp_path, capsys):
     assert all(r["inserted"] is False for r in rows if r is not inserted[0])
 
 
+@pytest.mark.parametrize("passes", [1, 20])
+def test_holds_calls_a_rest_of_fewer_than_two_frames_an_extreme(tmp_path, capsys, passes):
+    """`holds` listed "hold" with 0 frames (the example's end) and the editor drew a solid ×1
+    diamond at 20 passes: a pose shown on one frame, as every in-between is, holds nothing.
+    A hold rests two frames or more, as the spacing chart counts; fewer passes its extreme."""
+    from holdframe.cli import main
+
+    capsys.readouterr()
+    stroke = str(asset("examples/stroke.json"))
+    assert main(["holds", stroke, "--passes", str(passes)]) == 0
+    rows = [json.loads(line) for line in capsys.readouterr().out.splitlines()]
+    assert {r["kind"] for r in rows} == {"hold", "extreme"}
+    for row in rows:
+        assert (row["kind"] == "hold") == (row["frames"] >= 2), row
+
+
 def test_holds_of_a_method_that_makes_new_poses_says_why_there_are_none(tmp_path, capsys):
     from holdframe.cli import main
 

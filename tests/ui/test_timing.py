@@ -721,3 +721,32 @@ def test_a_chart_rate_change_ripples_every_tracks_pins(window, qtbot):
     doc.set_chart_fps(12.0)
     moved = doc.scene.track(other.id).timing.pins[0]
     assert moved[0] == pytest.approx(pinned[0] + 0.5, abs=1.5 / 12)
+
+
+def test_a_hold_weighted_to_zero_keeps_its_label_when_another_is_selected(window, qtbot):
+    """A hold set to weight 0 lost its "×0  w0.0" once another hold was selected: it then
+    looked like any extreme passed without resting, with no sign it had been zeroed."""
+    from PySide6.QtGui import QImage, QPainter
+
+    from holdframe.ui import timing_overlay
+
+    window.open_example("stroke")
+    doc, canvas = window.doc, window.canvas
+    holds = [h for h in doc.holds if h.length > 0]
+    zeroed, other = holds[1], holds[0]
+    doc.set_hold_weight(zeroed.source, 0.0)
+    canvas.selected_hold = other.source
+    drawn = []
+    real = timing_overlay.label_image
+
+    def label(text, *args):
+        drawn.append(text)
+        return real(text, *args)
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(timing_overlay, "label_image", label)
+        image = QImage(canvas.size(), QImage.Format.Format_ARGB32_Premultiplied)
+        painter = QPainter(image)
+        timing_overlay.draw_hold_markers(painter, canvas, canvas.markers(), canvas.selected_hold)
+        painter.end()
+    assert any(text.endswith("w0.0") for text in drawn), drawn

@@ -45,6 +45,17 @@ from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory
 
 #: A result rests where its speed along the path is below this share of the typical speed.
 HOLD_SPEED_FRACTION = 0.05
+#: A rest shown on at least this many chart frames is a hold (a solid diamond, "hold" in
+#: `hold_list`); on fewer — a pose on one frame, as every in-between is — the result passes
+#: its extreme (hollow, "extreme"), as the spacing chart counts (runs of two or more frames).
+HOLD_MIN_FRAMES = 2
+
+
+def rests(frames: int) -> bool:
+    """Whether a hold of ``frames`` chart frames shows as a hold (`HOLD_MIN_FRAMES`)."""
+    return frames >= HOLD_MIN_FRAMES
+
+
 #: Hold weights a user may set: 0 = no hold, 1 = as the filter makes it, 3 = three times as long.
 MIN_HOLD_WEIGHT = 0.0
 MAX_HOLD_WEIGHT = 3.0
@@ -1045,15 +1056,16 @@ def holds_report(
     out = []
     for hold in timed.holds:
         lo, hi = _shown(hold, timed.grid_t, timed.warp)
+        frames = frames_in(hold, start, fps) if hold.length > 0 else 0
         out.append(
             {
-                "kind": "hold" if hold.length > 0 else "extreme",
+                "kind": "hold" if rests(frames) or hold.inserted else "extreme",
                 "source": float(hold.source),
                 "source_start": lo,
                 "source_end": hi,
                 "start": float(hold.start),
                 "end": float(hold.end),
-                "frames": frames_in(hold, start, fps) if hold.length > 0 else 0,
+                "frames": frames,
                 "weight": hold.weight,
                 "inserted": hold.inserted,
             }

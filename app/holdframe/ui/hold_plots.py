@@ -16,6 +16,7 @@ import shiboken6
 from PySide6.QtCore import QPointF, Qt
 from PySide6.QtGui import QPainter, QPixmap, QPolygonF
 
+from holdframe.core.timing import rests
 from holdframe.ui import theme
 from holdframe.ui.document import Document
 from holdframe.ui.lines import DataItem, distinct_pixels
@@ -132,7 +133,7 @@ class HoldPlotMarkers:
         source = doc.result.warp(mid) if len(mid) else np.zeros(0)
         kinds = np.array(
             [
-                "inserted" if h.inserted else "hold" if frames > 0 else "extreme"
+                "inserted" if h.inserted else "hold" if rests(frames) else "extreme"
                 for h, frames in zip(holds, table.frames, strict=True)
             ],
             dtype=object,

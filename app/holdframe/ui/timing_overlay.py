@@ -29,7 +29,7 @@ from PySide6.QtGui import (
     QPolygonF,
 )
 
-from holdframe.core.timing import Hold
+from holdframe.core.timing import Hold, rests
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.ui import theme
 from holdframe.ui.lines import LineSegments
@@ -457,18 +457,19 @@ def paint_markers(
             chosen = m  # drawn last, over the others
             continue
         colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
-        solid = m.frames > 0
+        solid = rests(m.frames) or m.inserted is not None
         image = stamp(colour if solid else WHITE, WHITE if solid else colour, MARKER_SIZE, 2, ratio)
         draw_centred(painter, image, m.at)
     if chosen is not None:
         colour = INSERTED_COLOUR if chosen.inserted is not None else HOLD_COLOUR
-        solid = chosen.frames > 0
+        solid = rests(chosen.frames) or chosen.inserted is not None
         image = stamp(
             colour if solid else WHITE, INK_COLOUR if solid else colour, MARKER_SIZE + 2, 2, ratio
         )
         draw_centred(painter, image, chosen.at)
     for m in markers:
-        if m.frames == 0 and m is not chosen:
+        # (a hold weighted keeps its label, "×0  w0.0" too: else it looked like any extreme)
+        if m.frames == 0 and m is not chosen and m.hold.weight == 1.0:
             continue
         colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
         label = f"×{m.frames}"
