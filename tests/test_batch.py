@@ -140,6 +140,26 @@ def test_a_rerun_keeps_newer_outputs_and_redoes_changed_inputs(library, tmp_path
     assert _summary(out)["counts"]["retimed"] == 3
 
 
+def test_a_rerun_with_other_options_retimes_every_file(library, tmp_path, capsys):
+    """A rerun with --sigma-s 0.5 kept every output made at the default and wrote the new
+    options into the summary: a pipeline shipped stale results without a word."""
+    out = tmp_path / "out"
+    assert _call(capsys, "batch", library, "-o", out, "--jobs", "1")[0] == 0
+    before = {p: p.read_bytes() for p in out.rglob("*.bvh")}
+    code, _, err = _call(capsys, "batch", library, "-o", out, "--jobs", "1", "--sigma-s", "0.5")
+    assert code == 0
+    assert "the last run into" in err and "had other options (none): every file is retimed" in err
+    summary = _summary(out)
+    assert summary["counts"] == {"retimed": 3, "kept": 0, "failed": 0}
+    assert summary["options"] == ["--sigma-s", "0.5"]
+    assert {p: p.read_bytes() for p in out.rglob("*.bvh")} != before
+    # the same options again: kept, without a note
+    code, _, err = _call(capsys, "batch", library, "-o", out, "--jobs", "1", "--sigma-s", "0.5")
+    assert code == 0 and err == "" and _summary(out)["counts"]["kept"] == 3
+    # the API likewise
+    assert holdframe.batch([library], out, jobs=1).counts["retimed"] == 3
+
+
 def test_files_and_a_format_and_a_summary_elsewhere(tmp_path, capsys):
     out, summary = tmp_path / "svgs", tmp_path / "run.json"
     code, _, err = _call(capsys, "batch", STROKE, "-o", out, "--format", "svg", "--jobs", "1",
@@ -166,6 +186,7 @@ def test_progress_bar_on_request(library, tmp_path, capsys):
         (("missing-folder",), "missing-folder: no such file or folder"),
         (("EMPTY",), "no motion files (.json, .bvh) found"),
         (("STROKE", "STROKE2"), "would both be written to"),
+        (("STROKE", "--format", "gif", "--fps", "60"), "a GIF plays at most 50 frames"),
         (("STROKE", "--fps", "0"), "argument --fps: must be between"),
         (("STROKE", "--format", "flash"), "unknown format 'flash'"),
         (("STROKE", "--scheduler", "bogus://x"), "--scheduler"),

@@ -830,6 +830,7 @@ def batch(
         format, fps, sigma_s, sigma_v, passes, strength, ease, exaggeration, accent, ends
     )
     batching.check_options(options)
+    batching.check_rate(format, fps)
     if os.path.exists(outdir) and not os.path.isdir(outdir):
         raise HoldframeError(f"{outdir}: is not a folder")
     jobs_list = batching.plan(inputs, outdir, format)
@@ -846,6 +847,7 @@ def batch(
         on_result=bar.update if bar else None,
         outdir=str(outdir),
         on_interrupted=lambda done: batching.write_summary(done, summary),
+        made_with=batching.last_options(summary),
     )
     batching.write_summary(result, summary)
     return result

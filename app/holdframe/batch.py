@@ -199,8 +199,9 @@ def plan(
         output = root / fmt.suggested_name(_stem(rel))
         if output in seen:
             raise HoldframeError(
-                f"{seen[output]} and {source} would both be written to {output} "
-                "(give their folder instead, which keeps subfolders apart)"
+                f"{seen[output]} and {source} would both be written to {output} (give one "
+                "folder holding both, whose subfolders are kept apart, or run each into an "
+                "OUTDIR of its own)"
             )
         if output.resolve() in sources:
             raise HoldframeError(
@@ -212,6 +213,33 @@ def plan(
     if not jobs:
         raise HoldframeError("no motion files (.json, .bvh) found in the inputs")
     return jobs
+
+
+def check_rate(format: str | None, fps: float | None) -> None:
+    """Refuse up front a fixed rate ``fps`` the output ``format`` cannot play (a GIF above 50
+    fps), which would fail every file with the same error."""
+    if format is not None and fps is not None:
+        from holdframe.io.formats import refuse_rate
+
+        refuse_rate(format, float(fps))
+
+
+def last_options(summary_path: str | Path) -> list[str] | None:
+    """The options of the run whose summary is at ``summary_path`` (the outputs there were
+    made with them), or None when there is no such summary (or it cannot be read)."""
+    import json
+
+    try:
+        with open(summary_path, encoding="utf-8") as f:
+            data = json.load(f)
+    except (OSError, ValueError):
+        return None
+    if not isinstance(data, dict) or data.get("format") != "holdframe.batch-summary":
+        return None
+    options = data.get("options")
+    if not isinstance(options, list) or not all(isinstance(o, str) for o in options):
+        return None
+    return options
 
 
 def is_current(job: Job) -> bool:
@@ -496,14 +524,19 @@ def run(
     on_result: Callable[[FileResult], None] | None = None,
     outdir: str = "",
     on_interrupted: Callable[[BatchSummary], None] | None = None,
+    made_with: Sequence[str] | None = None,
 ) -> BatchSummary:
     """Retime ``jobs`` with the ``holdframe retime`` ``options``: in this process (one worker),
     on ``workers`` local processes, or on the Dask cluster at ``scheduler``. ``on_result`` is
     called as each file finishes (kept ones first); ``on_interrupted`` with the summary of what
-    was done when the run is interrupted (then the interruption goes on up)."""
+    was done when the run is interrupted (then the interruption goes on up). ``made_with``:
+    the options the outputs already there were made with (`last_options`); when they are
+    not ``options``, no output is kept (a rerun with new settings wrote nothing new)."""
     start = time.perf_counter()
     results: dict[int, FileResult] = {}
     todo: list[int] = []
+    if made_with is not None and list(made_with) != list(options):
+        force = True
     for i, job in enumerate(jobs):
         if not force and is_current(job):
             results[i] = FileResult(job.source, job.output, KEPT)

@@ -402,6 +402,13 @@ def cmd_batch(args: argparse.Namespace) -> int:
     summary_path = args.summary or os.path.join(outdir, batch.SUMMARY_NAME)
     batch.refuse_summary_over_files(summary_path, jobs, "--summary")
     options = batch.retime_options(args.format, args.fps) + filter_argv(args)
+    batch.check_rate(args.format, args.fps)
+    made_with = batch.last_options(summary_path)
+    if made_with is not None and made_with != options and not args.force:
+        _stderr_line(
+            f"{PROG}: note: the last run into {outdir} had other options "
+            f"({' '.join(made_with) or 'none'}): every file is retimed"
+        )
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = batch.Progress(len(jobs)) if show else None
 
@@ -429,6 +436,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
         on_result=report,
         outdir=outdir,
         on_interrupted=lambda done: batch.write_summary(done, summary_path),
+        made_with=made_with,
     )
     batch.write_summary(summary, summary_path)
     return 1 if summary.failed else 0

@@ -1099,6 +1099,23 @@ def _gif_frame_blocks(image: Any, palette_rgb: bytes) -> tuple[bytes, bytes | No
     return body, (None if table == palette_rgb else table)
 
 
+def refuse_rate(format_name: str, rate: float) -> None:
+    """A `HoldframeError` for a frame rate (fps) the format cannot play: a GIF above
+    `MAX_GIF_FPS`, an MP4 above `MAX_MP4_FPS` (checked by the writers, and up front by a
+    batch given --fps, rather than failing every file)."""
+    if format_name == "gif" and rate > MAX_GIF_FPS:
+        raise HoldframeError(
+            f"a GIF plays at most {MAX_GIF_FPS:g} frames per second, not {rate:g} (browsers "
+            f"show shorter frames for a tenth of a second); give --fps {MAX_GIF_FPS:g} or "
+            "less, or write an MP4"
+        )
+    if format_name == "mp4" and rate > MAX_MP4_FPS:  # players and ffmpeg's demuxer lose it
+        raise HoldframeError(
+            f"an MP4 plays at most {MAX_MP4_FPS:g} frames per second, not {rate:g}; "
+            "give --fps (or write a GIF or a frame list)"
+        )
+
+
 def _write_gif(export: Export | SceneExport, path: str) -> None:
     """An animated GIF of both motions side by side, looping, delays as `gif_delays`.
 
@@ -1106,13 +1123,7 @@ def _write_gif(export: Export | SceneExport, path: str) -> None:
     since the frame before ("do not dispose", as every player composes them) and written to
     the file before the next is drawn, so memory stays that of a few frames however long the
     motion (Pillow's own multi-frame writer keeps every frame until the end)."""
-    rate = as_scene(export).rate
-    if rate > MAX_GIF_FPS:
-        raise HoldframeError(
-            f"a GIF plays at most {MAX_GIF_FPS:g} frames per second, not {rate:g} (browsers "
-            f"show shorter frames for a tenth of a second); give --fps {MAX_GIF_FPS:g} or "
-            "less, or write an MP4"
-        )
+    refuse_rate("gif", as_scene(export).rate)
     if path == "-":  # stdout: the file in memory (not its frames), then checked writes
         import io as _io
 
@@ -1183,11 +1194,7 @@ def _write_mp4(export: Export | SceneExport, path: str) -> None:
 
     if path == "-":
         raise HoldframeError("an MP4 cannot be written to stdout; name a file")
-    if export.rate > MAX_MP4_FPS:  # players and ffmpeg's own demuxer lose such a rate
-        raise HoldframeError(
-            f"an MP4 plays at most {MAX_MP4_FPS:g} frames per second, not {export.rate:g}; "
-            "give --fps (or write a GIF or a frame list)"
-        )
+    refuse_rate("mp4", export.rate)
     layout = preview_layout(export)
     width, height = 2 * layout["width"], layout["height"]
     rate = Fraction(export.rate).limit_denominator(1_000_000)
