@@ -390,3 +390,27 @@ def test_an_editor_method_that_is_not_text_is_one_line(tmp_path, capsys, value, 
     err = capsys.readouterr().err
     assert exit_.value.code == 2 and err.count("\n") == 1 and not out.exists()
     assert "holdframe_editor.method: must be a method name (text)" in err
+
+
+def test_messages_that_name_what_is_wrong(tmp_path, capsys, monkeypatch):
+    """`-o x.json/` said no format is written as '.json'; a CSV Holdframe wrote, or an empty
+    stdin, said "not valid JSON (Expecting value …)"."""
+    import io as stdio
+
+    from holdframe.cli import main
+
+    table = tmp_path / "s.csv"
+    assert main(["retime", str(STROKE), "-o", str(table)]) == 0
+    cases = [
+        (["retime", str(STROKE), "-o", str(tmp_path / "x.json") + "/"], "names a folder"),
+        (["retime", str(table), "-o", str(tmp_path / "y.json")], "a CSV table is an export"),
+        (["retime", "-", "-o", str(tmp_path / "z.json")], "stdin: is empty"),
+    ]
+    for argv, fragment in cases:
+        monkeypatch.setattr("sys.stdin", stdio.TextIOWrapper(stdio.BytesIO(b"")))
+        capsys.readouterr()
+        with pytest.raises(SystemExit) as exit_:
+            main(argv)
+        err = capsys.readouterr().err
+        assert exit_.value.code == 2 and err.count("\n") == 1 and fragment in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv"]

@@ -15,6 +15,7 @@ No Qt here: the editor imports this package, never the other way round.
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -418,6 +419,8 @@ def writer_for(path: str | Path, explicit: str | None = None, default: str = "js
     ``default`` (for standard output, ``-``, and a name without a suffix). Raises
     `HoldframeError` if that format cannot be written, or if the suffix names none: a typo such
     as ``x.svgg`` would otherwise write another format than the one meant."""
+    if str(path).endswith(("/", os.sep)) and str(path) != "/":
+        raise HoldframeError(f"{path}: names a folder (it ends with /); give a file name")
     if not explicit and str(path) not in ("", "-") and format_for_path(path) is None:
         suffix = Path(str(path)).suffix
         if suffix:
