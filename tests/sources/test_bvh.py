@@ -128,6 +128,11 @@ def test_angles_are_unwrapped_before_interpolating():
         (TINY.replace("Frames: 3", "Frames: 4"), "Frames says 4"),
         (TINY.replace("1 2 3 90", "1 2 x 90"), "'x' is not a number"),
         (TINY.replace("}\n}\nMOTION", "}\nMOTION"), "line"),
+        # (it was named at the pose vector's index, motion.points[1][6], without the file)
+        (
+            TINY.replace("1 2 3 90", "1 2 1e300 90"),
+            r"broken.bvh: frame \d+, channel 2: 1e\+300 is out",
+        ),
     ],
 )
 def test_broken_bvh_gets_a_clear_error(text, message):

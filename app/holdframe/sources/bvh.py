@@ -20,7 +20,13 @@ import numpy as np
 
 from holdframe.core.bilateral import FilterParams, RetimeResult, retime
 from holdframe.core.errors import HoldframeError
-from holdframe.core.limits import MAX_BVH_DEPTH, MAX_TIME, MAX_VALUES, MIN_TIME_STEP
+from holdframe.core.limits import (
+    MAX_BVH_DEPTH,
+    MAX_COORDINATE,
+    MAX_TIME,
+    MAX_VALUES,
+    MIN_TIME_STEP,
+)
 from holdframe.core.timed_path import read_text
 from holdframe.core.trajectory import FloatArray, Trajectory, frame_times
 
@@ -215,6 +221,15 @@ def parse_bvh(text: str, source: str = "input") -> BVH:
     if not np.all(np.isfinite(frames)):
         f, c = np.argwhere(~np.isfinite(frames))[0]
         raise HoldframeError(f"{source}: frame {f}, channel {c}: must be finite")
+    too_big = (
+        np.abs(frames) > MAX_COORDINATE
+    )  # (said at the file's frame and channel, not a pose's)
+    if np.any(too_big):
+        f, c = np.argwhere(too_big)[0]
+        raise HoldframeError(
+            f"{source}: frame {f}, channel {c}: {frames[f, c]:g} is out of range "
+            f"(at most {MAX_COORDINATE:g})"
+        )
     return BVH(joints, frame_time, frames)
 
 
