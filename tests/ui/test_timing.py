@@ -100,6 +100,11 @@ def test_the_inspector_weight_box_sets_the_selected_hold(window, qtbot):
     assert after[round(first.source, 3)] == before[round(first.source, 3)]
     assert panel.selected_source() == second.source
     assert panel.length.text().startswith("no rest at weight 0")
+    # the whole text fits the field, shown from its start (with the Takes panel open it
+    # showed "st at weight 0: a higher weight holds it again")
+    field = panel.length
+    assert field.fontMetrics().horizontalAdvance(field.text()) + 8 <= field.minimumWidth()
+    assert field.cursorPosition() == 0
     hollow = [m for m in hold_markers(window.canvas) if m.hold.source == second.source]
     assert len(hollow) == 1 and hollow[0].frames == 0
     panel.weight.setValue(1.0)  # and back

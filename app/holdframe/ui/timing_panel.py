@@ -63,7 +63,7 @@ def length_text(frames: int, fps: float, inserted: bool, weight: float = 1.0) ->
     passes the extreme without resting (at its ``weight``: what brings a hold back)."""
     if frames == 0:  # a hollow diamond
         if weight < 1.0:  # a hold weighted away
-            return f"no rest at weight {weight:g}: a higher weight holds it again"
+            return f"no rest at weight {weight:g}: raise it to hold"
         return "no rest: a weight above 1 holds it"
     text = f"{frames} frame{'s' if frames != 1 else ''} = {frames / fps:.2f} s"
     return f"{text} (inserted)" if inserted else text
@@ -420,6 +420,8 @@ class TimingPanel(QWidget):
             text = length_text(frames, self.doc.chart_fps, inserted, weight)
             if self.length.text() != text:
                 self.length.setText(text)
+                # its start shown when the row is narrow (a line edit shows its end)
+                self.length.setCursorPosition(0)
         self.weight.blockSignals(False)
 
     def _show_keys(self) -> None:
