@@ -113,3 +113,34 @@ def test_a_hold_label_never_runs_into_the_next_diamond(window, monkeypatch):
     for left, y, advance in labels:
         row = [x for x, dy in diamonds if abs(dy - (y - 3)) < 0.5 and x - r > left]
         assert all(x - r >= left + advance for x in row), (left, advance, row)
+
+
+def test_a_long_hold_crowded_by_a_short_one_is_labelled_before_its_diamond(window, monkeypatch):
+    """A ×13 whose label would cover a ×2's diamond just after it was left unlabelled while
+    the ×2 kept its label: the longer hold is labelled first, before its diamond if need be,
+    and no label covers a diamond."""
+    from PySide6.QtGui import QImage, QPainter
+
+    window.open_example("stroke")
+    chart = window.timing_chart
+    chart.resize(600, chart.height())
+    xs = chart.xs_of([0.0, 1.0])
+    step = 12 / (xs[1] - xs[0])  # the ×2's diamond 12 px after the ×13's: inside its label
+    holds = ((0.4, 13), (0.4 + step, 2))
+    labels = []
+    real = QPainter.drawText
+
+    def text(painter, *args):
+        if len(args) == 2 and isinstance(args[1], str) and args[1].startswith("×"):
+            labels.append((args[0].x(), args[1]))
+        return real(painter, *args)
+
+    monkeypatch.setattr(QPainter, "drawText", text)
+    image = QImage(chart.size(), QImage.Format.Format_ARGB32_Premultiplied)
+    painter = QPainter(image)
+    chart._holds(painter, holds, 30.0)
+    painter.end()
+    assert sorted(t for _, t in labels) == ["×13", "×2"]
+    xs = chart.xs_of([p for p, _ in holds])
+    (left13,) = [x for x, t in labels if t == "×13"]
+    assert left13 < xs[0]  # before its diamond, where nothing else is

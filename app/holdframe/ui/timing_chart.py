@@ -134,9 +134,11 @@ class TimingChart(QWidget):
         return LABEL_WIDTH + MARGIN + np.asarray(places, dtype=np.float64) * width
 
     def _holds(self, painter: QPainter, holds: tuple[tuple[float, int], ...], y: float) -> None:
-        """Each hold a diamond at its place (a stamp); its label (×frames) where it does
-        not run into the label before it nor the next diamond (at minutes of motion, holds
-        crowd the chart; "×4" with a diamond in it read "◆×◆4")."""
+        """Each hold a diamond at its place (a stamp); its label (×frames) after it, else
+        before it, where it runs into no other label nor diamond (at minutes of motion, holds
+        crowd the chart; "×4" with a diamond in it read "◆×◆4"). The longer holds are
+        labelled first: where labels would meet, the longest shows (the first did, and a
+        ×13 after a Pull lost its label to a ×2)."""
         if not holds:
             return
         r = 4.0
@@ -147,19 +149,30 @@ class TimingChart(QWidget):
             draw_centred(painter, image, QPointF(x / ratio, y - r))
         painter.setPen(qcolor(theme.HOLD))
         metrics = painter.fontMetrics()
-        free = -np.inf  # where the last label drawn ends, px
-        places = xs.tolist()
-        for i, (x, (_place, frames)) in enumerate(zip(places, holds, strict=True)):
-            text = f"×{frames}"
+        places = xs.tolist()  # (in order along the path)
+        starts: list[float] = []  # the labels placed, as sorted intervals [start, end) px
+        ends: list[float] = []
+
+        def free(left: float, right: float, own: int) -> bool:
+            at = bisect.bisect_left(ends, left)
+            if at < len(starts) and starts[at] < right:
+                return False  # another label
+            lo = bisect.bisect_left(places, left - r - 1)
+            hi = bisect.bisect_right(places, right + r + 1)
+            return hi == lo or (hi == lo + 1 and lo == own)  # no diamond but its own
+
+        for i in sorted(range(len(holds)), key=lambda k: (-holds[k][1], k)):
+            x, text = places[i], f"×{holds[i][1]}"
             advance = metrics.horizontalAdvance(text)
-            left = x + r + 1
-            if left + advance > self.width() - 1:  # (a hold at the end: its label before it)
-                left = x - r - 1 - advance
-            after = bisect.bisect_right(places, x + 0.5, lo=i + 1)  # the next diamond
-            if left < free or (after < len(places) and left + advance > places[after] - r - 1):
-                continue
-            painter.drawText(QPointF(left, y - r + 3), text)
-            free = left + advance + 2
+            for left in (x + r + 1, x - r - 1 - advance):
+                if left < 0 or left + advance > self.width() - 1:
+                    continue
+                if free(left, left + advance + 2, i):
+                    at = bisect.bisect_left(starts, left)
+                    starts.insert(at, left)
+                    ends.insert(at, left + advance + 2)
+                    painter.drawText(QPointF(left, y - r + 3), text)
+                    break
 
     def _keys(self, painter: QPainter, top: float, half: float) -> None:
         keys = self.doc.key_places()
