@@ -308,3 +308,25 @@ def test_an_inserted_hold_leaves_every_other_hold_its_frames(source):
             assert abs(shift) < 1e-6, hold
         else:
             assert abs(shift - round(shift)) < 1e-6 and round(shift) == 5, (hold, shift)
+
+
+@pytest.mark.parametrize("sources", [(0.6, 2.35), (0.6, 1.5, 2.3), (0.95, 1.3)])
+def test_several_inserted_holds_each_last_their_frames(sources):
+    """A second inserted hold showed 11 of its 12 frames: the move between two inserts could
+    give the first's fraction of a frame but not take the second's, which then started off
+    a frame. Each inserted pose now shows on exactly its frames, the other holds keep theirs."""
+    traj = back_and_forth()
+    grid, warp, extremes = retimed(traj)
+    base = {
+        round(h.source, 9): frames_in(h, 0.0, FPS)
+        for h in find_holds(traj, grid, warp, extremes)
+        if h.length > 0
+    }
+    edits = TimingEdits(inserted=tuple((s, 12) for s in sources))
+    out = apply_timing(traj, grid, warp, edits, extremes=extremes, fps=FPS)
+    shown = traj.at(out.at(np.arange(0.0, out.grid_t[-1] + 1e-9, 1.0 / FPS)))
+    for source in sources:
+        held = np.all(np.abs(shown - traj.at([source])[0]) < 1e-9, axis=1)
+        assert held.sum() == 12, (source, held.sum())
+    after = {round(h.source, 9): frames_in(h, 0.0, FPS) for h in out.holds if not h.inserted}
+    assert {k: after[k] for k in base} == base

@@ -692,43 +692,48 @@ def _snap(pieces: list[_Piece], start: float, frame: float, holds: list[Hold]) -
             before, after = pieces[i - 1], pieces[i + 1]
             shift = math.ceil((x - start) / frame - 1e-9) * frame + start - x
             moves = before.hold is None and after.hold is None
-            if (
-                moves
-                and not before.gone
-                and not after.gone
-                and _gives(before, shift, holds, at_end=True)
-                and _gives(after, -shift, holds, at_end=False)
-            ):
-                x += shift
+            if moves and not before.gone and not after.gone:
+                longer = _given(before, shift, holds, at_end=True)
+                shorter = _given(after, -shift, holds, at_end=False)
+                if longer is not None and shorter is not None:  # (both, or neither)
+                    for move, knots in ((before, longer), (after, shorter)):
+                        move.old_at, move.length = knots, float(knots[0][-1])
+                    x += shift
         x += piece.length
 
 
-def _gives(piece: _Piece, delta: float, holds: list[Hold], at_end: bool) -> bool:
-    """Lengthen the move ``piece`` by ``delta`` s (or shorten it, < 0) in its free stretch at
-    its end (``at_end``) or its start: the part after its last hold of ``holds`` (before its
-    first), the rest playing as it did. False (nothing changed) where that stretch is too
-    short, or the piece is not an evenly played move."""
-    old = piece.old_b - piece.old_a
-    if piece.old_at is not None or old <= 0 or piece.length <= 0:
-        return False
-    inside = [h for h in holds if piece.old_a < h.start and h.end < piece.old_b]
-    rate = piece.length / old  # (new s per old s: a move's own pace, or keep_duration's)
-    cut = max(h.end for h in inside) if at_end and inside else None
-    if not at_end and inside:
-        cut = min(h.start for h in inside)
-    if cut is None:  # no hold in it: evenly, as before
-        if piece.length + delta <= 0:
-            return False
-        piece.length += delta
-        return True
-    head = (cut - piece.old_a) * rate  # the new length up to the cut
-    tail = piece.length - head
-    if (tail if at_end else head) + delta <= 0:
-        return False
-    offsets = np.array([0.0, head if at_end else head + delta, piece.length + delta])
-    piece.old_at = (offsets, np.array([piece.old_a, cut, piece.old_b]))
-    piece.length += delta
-    return True
+def _given(
+    piece: _Piece, delta: float, holds: list[Hold], at_end: bool
+) -> tuple[FloatArray, FloatArray] | None:
+    """The knots (new offsets, old times) of the move ``piece`` lengthened by ``delta`` s (or
+    shortened, < 0) in its free stretch at its end (``at_end``) or its start: the part after
+    its last hold of ``holds`` (before its first; the whole move when it holds none), the
+    rest playing as it did. None where that stretch is too short for it."""
+    if piece.old_b - piece.old_a <= 0 or piece.length <= 0:
+        return None
+    offsets, olds = piece.old_at or (
+        np.array([0.0, piece.length]),
+        np.array([piece.old_a, piece.old_b]),
+    )
+    inside = [h.start if not at_end else h.end for h in holds]
+    inside = [t for t in inside if piece.old_a < t < piece.old_b]
+    if at_end:
+        cut = max(inside) if inside else piece.old_a
+    else:
+        cut = min(inside) if inside else piece.old_b
+    at = float(np.interp(cut, olds, offsets))
+    if not np.any(np.abs(olds - cut) <= 1e-12):  # the cut as a knot of its own
+        k = int(np.searchsorted(olds, cut))
+        offsets, olds = np.insert(offsets, k, at), np.insert(olds, k, cut)
+    if at_end:
+        span = float(offsets[-1]) - at
+        if span <= 0 or span + delta <= 0:
+            return None
+        scaled = at + (offsets - at) * ((span + delta) / span)
+        return np.where(offsets > at, scaled, offsets), olds
+    if at <= 0 or at + delta <= 0:
+        return None
+    return np.where(offsets <= at, offsets * ((at + delta) / at), offsets + delta), olds
 
 
 def _remap(pieces: list[_Piece], start: float) -> tuple[FloatArray, FloatArray]:
