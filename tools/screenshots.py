@@ -44,8 +44,8 @@ def probe(what: str, width: int, height: int) -> dict:
     window.show()
     if what == "keys":
         window.new_keyframes()
-    else:
-        window.open_example("stroke")
+    else:  # (as the shots' editor opens it: an example opened as one is placed otherwise)
+        window.open_file(STROKE, ask=False)
     for _ in range(20):
         app.processEvents()
     canvas = window.canvas
@@ -198,10 +198,28 @@ def first_start(out: Path, width: int, height: int, frame: int = 15) -> None:
     editor.close()
 
 
+def diamond_near(editor: Editor, x: int, y: int, reach: int = 60) -> list[int]:
+    """The hold diamond drawn in the window near (``x``, ``y``), found in its pixels: markers
+    keep the stacking they had (a marker placed once starts where it was), so the window's
+    may sit a row above the probe's fresh placement."""
+    import numpy as np
+    from PIL import Image
+
+    shot = Path(tempfile.mkdtemp()) / "now.png"
+    w, h = editor.size
+    subprocess.run(["import", "-window", "root", "-crop", f"{w}x{h}+0+0", str(shot)], check=True)
+    rgb = np.asarray(Image.open(shot).convert("RGB"), dtype=int)
+    hold = np.array([0xC0, 0x39, 0x2B])
+    top, left = max(y - reach, 0), max(x - 8, 0)
+    near = np.abs(rgb[top : y + 10, left : x + 9] - hold).sum(axis=2) < 40
+    rows = np.flatnonzero(near.sum(axis=1) >= 5)  # a diamond's rows (a leader is 1–2 px)
+    return [x, int(top + rows.mean())] if len(rows) else [x, y]
+
+
 def holds(out: Path) -> None:
     places = probed("holds", 1400, 860)
     editor = Editor([str(STROKE)], 1400, 860)
-    marker = places["marker"]
+    marker = diamond_near(editor, *places["marker"])
     editor.drag(marker, [marker[0], marker[1] - 60])  # weight 1 → 2
     editor.keys("o")  # onion skin
     at_frame(editor, 44)
@@ -302,6 +320,9 @@ def takes(out: Path) -> None:
     editor.click(*places["row0"])
     editor.click(*places["ghost"])
     at_frame(editor, 30)
+    editor.park_pointer()
+    editor.shoot(out)
+    editor.close()
 
 
 def look(out: Path, frame: int = 34) -> None:
