@@ -77,7 +77,8 @@ def test_batch_retimes_each_file_exactly_as_retime_does(library, tmp_path, capsy
     assert err == ""  # no progress bar when stderr is not a terminal, no failures
     _assert_like_retime(library, out, tmp_path, "--fps", "30", "--sigma-s", "0.2")
     written = {p.relative_to(out).as_posix() for p in out.rglob("*") if p.is_file()}
-    assert written == {*_expected(library, out), "holdframe-batch.json"}
+    # (and the options its outputs are made with: a rerun with others retimes them)
+    assert written == {*_expected(library, out), "holdframe-batch.json", ".holdframe-batch-options"}
     summary = _summary(out)
     assert summary["counts"] == {"retimed": 3, "kept": 0, "failed": 0}
     assert summary["workers"] == 2 and summary["scheduler"] is None
@@ -158,6 +159,15 @@ def test_a_rerun_with_other_options_retimes_every_file(library, tmp_path, capsys
     assert code == 0 and err == "" and _summary(out)["counts"]["kept"] == 3
     # the API likewise
     assert holdframe.batch([library], out, jobs=1).counts["retimed"] == 3
+    # whatever --summary names: the outputs' options are known in OUTDIR itself
+    elsewhere = tmp_path / "run.json"
+    code, _, err = _call(capsys, "batch", library, "-o", out, "--jobs", "1", "--sigma-s", "0.3",
+                         "--summary", elsewhere)  # fmt: skip
+    assert code == 0 and "every file is retimed" in err
+    assert json.loads(elsewhere.read_text())["counts"]["retimed"] == 3
+    code, _, err = _call(capsys, "batch", library, "-o", out, "--jobs", "1")
+    assert code == 0 and "every file is retimed" in err
+    assert _summary(out)["counts"]["retimed"] == 3
 
 
 def test_files_and_a_format_and_a_summary_elsewhere(tmp_path, capsys):
@@ -165,7 +175,7 @@ def test_files_and_a_format_and_a_summary_elsewhere(tmp_path, capsys):
     code, _, err = _call(capsys, "batch", STROKE, "-o", out, "--format", "svg", "--jobs", "1",
                          "--summary", summary)  # fmt: skip
     assert code == 0, err
-    assert [p.name for p in out.iterdir()] == ["stroke.svg"]
+    assert sorted(p.name for p in out.iterdir()) == [".holdframe-batch-options", "stroke.svg"]
     data = json.loads(summary.read_text())
     assert data["options"] == ["--format", "svg"]
     assert data["files"][0]["figures"]["samples"] == len(

@@ -847,8 +847,9 @@ def batch(
         on_result=bar.update if bar else None,
         outdir=str(outdir),
         on_interrupted=lambda done: batching.write_summary(done, summary),
-        made_with=batching.last_options(summary),
+        made_with=batching.last_options(outdir, summary),
     )
+    batching.record_options(outdir, options)
     batching.write_summary(result, summary)
     return result
 

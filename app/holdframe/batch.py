@@ -224,22 +224,44 @@ def check_rate(format: str | None, fps: float | None) -> None:
         refuse_rate(format, float(fps))
 
 
-def last_options(summary_path: str | Path) -> list[str] | None:
-    """The options of the run whose summary is at ``summary_path`` (the outputs there were
-    made with them), or None when there is no such summary (or it cannot be read)."""
+#: The file in OUTDIR that says which options its outputs were made with (whatever --summary
+#: named: a rerun with a summary elsewhere kept outputs made with other options).
+MADE_WITH_NAME = ".holdframe-batch-options"
+
+
+def last_options(outdir: str | Path, summary_path: str | Path | None = None) -> list[str] | None:
+    """The options the outputs in ``outdir`` were made with: from its `MADE_WITH_NAME` file,
+    else the summary at ``summary_path`` of the run that wrote them; None when neither says."""
     import json
 
-    try:
-        with open(summary_path, encoding="utf-8") as f:
-            data = json.load(f)
-    except (OSError, ValueError):
-        return None
-    if not isinstance(data, dict) or data.get("format") != "holdframe.batch-summary":
-        return None
-    options = data.get("options")
-    if not isinstance(options, list) or not all(isinstance(o, str) for o in options):
-        return None
-    return options
+    for path in (Path(outdir) / MADE_WITH_NAME, summary_path):
+        if path is None:
+            continue
+        try:
+            with open(path, encoding="utf-8") as f:
+                data = json.load(f)
+        except (OSError, ValueError):
+            continue
+        if not isinstance(data, dict) or data.get("format") not in (
+            "holdframe.batch-summary",
+            "holdframe.batch-options",
+        ):
+            continue
+        options = data.get("options")
+        if isinstance(options, list) and all(isinstance(o, str) for o in options):
+            return options
+    return None
+
+
+def record_options(outdir: str | Path, options: Sequence[str]) -> None:
+    """Write which options the outputs in ``outdir`` are made with (`MADE_WITH_NAME`)."""
+    import json
+
+    from holdframe.core.timed_path import write_text_atomic
+
+    data = {"format": "holdframe.batch-options", "version": 1, "options": list(options)}
+    with contextlib.suppress(OSError):  # (a read-only OUTDIR already failed every file)
+        write_text_atomic(Path(outdir) / MADE_WITH_NAME, json.dumps(data) + "\n")
 
 
 def is_current(job: Job) -> bool:

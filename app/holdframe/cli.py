@@ -403,7 +403,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
     batch.refuse_summary_over_files(summary_path, jobs, "--summary")
     options = batch.retime_options(args.format, args.fps) + filter_argv(args)
     batch.check_rate(args.format, args.fps)
-    made_with = batch.last_options(summary_path)
+    made_with = batch.last_options(outdir, summary_path)
     if made_with is not None and made_with != options and not args.force:
         _stderr_line(
             f"{PROG}: note: the last run into {outdir} had other options "
@@ -438,6 +438,7 @@ def cmd_batch(args: argparse.Namespace) -> int:
         on_interrupted=lambda done: batch.write_summary(done, summary_path),
         made_with=made_with,
     )
+    batch.record_options(outdir, options)
     batch.write_summary(summary, summary_path)
     return 1 if summary.failed else 0
 
