@@ -588,7 +588,10 @@ def test_a_holds_length_reads_as_words():
     from holdframe.ui.timing_panel import length_text
 
     assert length_text(12, 24.0, False) == "12 frames = 0.50 s"
-    assert length_text(1, 24.0, False) == "1 frame = 0.04 s"
+    # (a pose on one frame rests no more than an in-between: a hollow diamond, no rest)
+    assert length_text(1, 24.0, False) == "no rest: a weight above 1 holds it"
+    assert length_text(1, 24.0, True) == "1 frame = 0.04 s (inserted)"
+    assert length_text(2, 24.0, False) == "2 frames = 0.08 s"
     assert length_text(6, 24.0, True) == "6 frames = 0.25 s (inserted)"
     assert length_text(0, 24.0, False) == "no rest: a weight above 1 holds it"
     assert length_text(0, 24.0, False, 0.0).startswith("no rest at weight 0:")

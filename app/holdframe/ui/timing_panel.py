@@ -28,6 +28,7 @@ from holdframe.core.timing import (
     MAX_INSERTED_FRAMES,
     MIN_HOLD_WEIGHT,
     TimingEdits,
+    rests,
 )
 from holdframe.sources.keyframes import hold_frames, hold_seconds
 from holdframe.ui.canvas import MotionCanvas
@@ -61,7 +62,7 @@ def length_text(frames: int, fps: float, inserted: bool, weight: float = 1.0) ->
     """A hold's length as the Hold row shows it: its frames and the time they are on screen
     (``frames`` / ``fps`` seconds: 12 frames at 24 fps are half a second), or that the result
     passes the extreme without resting (at its ``weight``: what brings a hold back)."""
-    if frames == 0:  # a hollow diamond
+    if not rests(frames) and not inserted:  # a hollow diamond (one frame holds nothing)
         if weight < 1.0:  # a hold weighted away
             return f"no rest at weight {weight:g}: raise it to hold"
         return "no rest: a weight above 1 holds it"
