@@ -659,6 +659,18 @@ def test_bvh_is_offered_only_for_one_capture_timed_by_a_retiming(window, tmp_pat
     assert not (tmp_path / "two.bvh").exists()
     doc.set_track_flag(doc.scene.tracks[1].id, "visible", False)
     assert "bvh" in [f.name for f in doc_formats(window)]
+    # the capture hidden beside a stroke: a typed .bvh names it (it said "which this motion
+    # cannot be written in")
+    from dataclasses import replace
+
+    from holdframe.scene.file import read_scene
+
+    stroke = read_scene(asset("examples/stroke.json")).scene.tracks[0]
+    hidden = replace(capture, visible=False, method="animation-bilateral")
+    doc.replace_with(Scene((hidden, stroke)), None)
+    doc.select_track(hidden.id)
+    refused = typed_export(window, tmp_path, monkeypatch, "hidden.bvh")
+    assert f"the capture track {hidden.name!r} is hidden (show it" in refused
 
 
 def doc_formats(window) -> list:

@@ -468,6 +468,16 @@ class Scene:
         solo = [t for t in visible if t.solo]
         return tuple(solo or visible)
 
+    def not_shown(self, kind: str) -> list[tuple[Track, str]]:
+        """The tracks of motion ``kind`` that are not `shown`, each with why: "hidden", or
+        "not soloed" (another track is)."""
+        shown = self.shown()
+        return [
+            (t, "hidden" if not t.visible else "not soloed")
+            for t in self.tracks
+            if t.kind == kind and t not in shown
+        ]
+
     def unique_name(self, base: str, renaming: str | None = None) -> str:
         """``base``, or ``base 2``, ``base 3`` … whichever no track has yet (but the one of id
         ``renaming``, which is to take it). A taken ``ball 2`` numbers on: ``ball 3``."""

@@ -106,15 +106,14 @@ def write_retimed(
 def _refuse_hidden_capture(scene: Scene) -> None:
     """A BVH of the shown tracks when the scene's only captures are hidden or not soloed: an
     error naming them (the writer's own would say the scene has no capture track)."""
-    shown = scene.shown()
-    if any(t.kind == "mocap" for t in shown):
+    if any(t.kind == "mocap" for t in scene.shown()):
         return
-    apart = [t.name for t in scene.tracks if t.kind == "mocap" and t not in shown]
+    apart = scene.not_shown("mocap")
     if apart:
-        why = "hidden" if not scene.named(apart[0]).visible else "not soloed"
+        (track, why), *_ = apart
         raise HoldframeError(
-            f"a BVH holds a capture track, and the capture track {apart[0]!r} is {why}: "
-            f"show it, or name it as the track to write (--track {apart[0]!r})"
+            f"a BVH holds a capture track, and the capture track {track.name!r} is {why}: "
+            f"show it, or name it as the track to write (--track {track.name!r})"
         )
 
 

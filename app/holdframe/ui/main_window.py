@@ -1031,6 +1031,12 @@ class MainWindow(QMainWindow):
                     f"which holds one capture, and {len(captures)} are shown (hide all but "
                     "one to export it)"
                 )
+            elif typed.name == "bvh" and not captures and self.doc.scene.not_shown("mocap"):
+                (track, hidden), *_ = self.doc.scene.not_shown("mocap")
+                why = (
+                    f"which holds a capture track, and the capture track {track.name!r} is "
+                    f"{hidden} (show it to export it)"
+                )
             elif typed.name == "bvh" and captures and not kept:
                 why = (
                     "which holds the capture's own poses, and its method makes new ones "
