@@ -399,13 +399,18 @@ def test_messages_that_name_what_is_wrong(tmp_path, capsys, monkeypatch):
 
     from holdframe.cli import main
 
-    table = tmp_path / "s.csv"
-    assert main(["retime", str(STROKE), "-o", str(table)]) == 0
+    exports = {"s.csv": "a CSV table", "s.svg": "an SVG", "s.lottie.json": "a Lottie"}
+    for name in exports:
+        assert main(["retime", str(STROKE), "-o", str(tmp_path / name)]) == 0
     cases = [
         (["retime", str(STROKE), "-o", str(tmp_path / "x.json") + "/"], "names a folder"),
-        (["retime", str(table), "-o", str(tmp_path / "y.json")], "a CSV table is an export"),
         (["retime", "-", "-o", str(tmp_path / "z.json")], "stdin: is empty"),
     ]
+    for name, what in exports.items():  # (they said "not valid JSON", "format: missing")
+        argv = ["retime", str(tmp_path / name), "-o", str(tmp_path / "y.json")]
+        cases.append((argv, f"{what}"))
+        cases.append((argv, "is an export Holdframe writes, not reads"))
+        cases.append((["holds", str(tmp_path / name)], "is an export Holdframe writes"))
     for argv, fragment in cases:
         monkeypatch.setattr("sys.stdin", stdio.TextIOWrapper(stdio.BytesIO(b"")))
         capsys.readouterr()
@@ -413,4 +418,4 @@ def test_messages_that_name_what_is_wrong(tmp_path, capsys, monkeypatch):
             main(argv)
         err = capsys.readouterr().err
         assert exit_.value.code == 2 and err.count("\n") == 1 and fragment in err, err
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["s.csv"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(exports)

@@ -124,11 +124,6 @@ def parse_json_text(text: str, source: str = "input") -> Any:
     except json.JSONDecodeError as exc:
         if not text.strip():
             raise HoldframeError(f"{source}: is empty (no timed path in it)") from None
-        if str(source).lower().endswith(".csv"):
-            raise HoldframeError(
-                f"{source}: a CSV table is an export Holdframe writes, not reads; give a "
-                "timed-path .json (or a .bvh)"
-            ) from None
         raise HoldframeError(
             f"{source}: not valid JSON ({exc.msg} at line {exc.lineno}, column {exc.colno})"
         ) from None

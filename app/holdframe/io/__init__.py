@@ -434,6 +434,22 @@ def writer_for(path: str | Path, explicit: str | None = None, default: str = "js
     return fmt
 
 
+def refuse_export(path: str | Path, explicit: str | None = None) -> None:
+    """A `HoldframeError` for a file whose name says it is one of the exports Holdframe only
+    writes (``x.svg``, ``x.lottie.json``, ``x.csv``…), before it is read: read as a timed
+    path, such a file got "not valid JSON" or "format: missing"."""
+    fmt = None if explicit or str(path) == "-" else format_for_path(path)
+    if fmt is not None and fmt.read is None:
+        raise HoldframeError(
+            f"{path}: {_article(fmt.label)} {fmt.label} is an export Holdframe writes, not "
+            "reads; give a timed-path .json (or a .bvh)"
+        )
+
+
+def _article(label: str) -> str:
+    return "an" if label[:1].upper() in "AEIOU" or label.startswith(("MP4", "SVG")) else "a"
+
+
 def reader_for(path: str | Path, text: str, explicit: str | None = None) -> Format:
     """The format to read ``path`` (text ``text``) as: ``explicit``, else by suffix, else by
     content (stdin or an unknown suffix), else timed-path JSON."""
@@ -455,6 +471,7 @@ def read(path: str | Path, explicit: str | None = None) -> Any:
     """Read a motion file (``-`` is stdin): a `TimedPath` or a `BVH`."""
     from holdframe.core.timed_path import read_text
 
+    refuse_export(path, explicit)
     text = read_text(path)
     fmt = reader_for(path, text, explicit)
     return fmt.read(text, "stdin" if str(path) == "-" else str(path))

@@ -460,6 +460,7 @@ def read_scene(path: str | Path, explicit: str | None = None) -> SceneFile:
     from holdframe import io
     from holdframe.core.timed_path import parse_json_text, read_text
 
+    io.refuse_export(path, explicit)
     text = read_text(path)
     fmt = io.reader_for(path, text, explicit)
     source = "stdin" if str(path) == "-" else str(path)

@@ -221,9 +221,9 @@ def parse_bvh(text: str, source: str = "input") -> BVH:
     if not np.all(np.isfinite(frames)):
         f, c = np.argwhere(~np.isfinite(frames))[0]
         raise HoldframeError(f"{source}: frame {f}, channel {c}: must be finite")
-    too_big = (
-        np.abs(frames) > MAX_COORDINATE
-    )  # (said at the file's frame and channel, not a pose's)
+    # (named at the file's frame and channel; a value blended of two at the limit, as a
+    # retimed capture writes it, may pass it by its last bit)
+    too_big = np.abs(frames) > MAX_COORDINATE * (1 + 1e-9)
     if np.any(too_big):
         f, c = np.argwhere(too_big)[0]
         raise HoldframeError(
