@@ -405,6 +405,8 @@ def test_messages_that_name_what_is_wrong(tmp_path, capsys, monkeypatch):
     cases = [
         (["retime", str(STROKE), "-o", str(tmp_path / "x.json") + "/"], "names a folder"),
         (["retime", "-", "-o", str(tmp_path / "z.json")], "stdin: is empty"),
+        (["compare", str(STROKE), "-o", str(tmp_path / "r.json") + "/"], "names a folder"),
+        (["holds", str(STROKE), "-o", str(tmp_path / "h.jsonl") + "/"], "names a folder"),
     ]
     for name, what in exports.items():  # (they said "not valid JSON", "format: missing")
         argv = ["retime", str(tmp_path / name), "-o", str(tmp_path / "y.json")]

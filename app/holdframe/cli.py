@@ -892,6 +892,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         raise
     if args.command in (None, "edit"):
         return cmd_edit(getattr(args, "file", None))
+    output = getattr(args, "output", None)
+    if args.command != "batch" and isinstance(output, str) and output.endswith(("/", os.sep)):
+        fail(f"{output}: names a folder (it ends with /); give a file name")
     if argv is None and args.command in EXIT_AT_ONCE:
         # a process that ends with the command: no cycles worth collecting in between (the
         # collector's passes over a parsed file's lists took 12 ms of a 0.45 s retime)

@@ -1112,7 +1112,7 @@ def refuse_rate(format_name: str, rate: float) -> None:
     if format_name == "mp4" and rate > MAX_MP4_FPS:  # players and ffmpeg's demuxer lose it
         raise HoldframeError(
             f"an MP4 plays at most {MAX_MP4_FPS:g} frames per second, not {rate:g}; "
-            "give --fps (or write a GIF or a frame list)"
+            f"give --fps {MAX_MP4_FPS:g} or less (or write a frame list)"
         )
 
 
