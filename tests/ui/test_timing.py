@@ -758,3 +758,40 @@ def test_a_hold_weighted_to_zero_keeps_its_label_when_another_is_selected(window
         timing_overlay.draw_hold_markers(painter, canvas, canvas.markers(), canvas.selected_hold)
         painter.end()
     assert any(text.endswith("w0.0") for text in drawn), drawn
+
+
+def test_canvas_hold_labels_never_overlap_a_label_or_another_diamond(qapp):
+    """An inserted ×12 beside a ×15 printed "×12×15" over the other's diamond: labels are
+    placed longest first, and one that would cover another label or diamond is left out."""
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QFont, QImage, QPainter
+
+    from holdframe.core.timing import Hold
+    from holdframe.ui import timing_overlay as overlay
+
+    def marker(x: float, y: float, frames: int, source: float):
+        at = QPointF(x, y)
+        return overlay.HoldMarker(Hold(source, source, source + 0.5), at, at, frames, None)
+
+    drawn: list[str] = []
+
+    def label_of(text, colour, font, ratio):
+        drawn.append(text)
+        return overlay.label_image(text, colour, font, ratio)
+
+    def labels(markers) -> list[str]:
+        drawn.clear()
+        image = QImage(600, 200, QImage.Format.Format_ARGB32_Premultiplied)
+        painter = QPainter(image)
+        overlay.paint_markers(
+            painter, markers, None, 0.01, QFont(), overlay.diamond_image, label_of, 600
+        )
+        painter.end()
+        return sorted(drawn)
+
+    # the ×3's label would run over the ×15's diamond 22 px right of it
+    assert labels([marker(100, 100, 3, 1.0), marker(122, 100, 15, 2.0)]) == ["×15"]
+    # two labels that would meet (markers one above the other): the longer one shows
+    assert labels([marker(100, 100, 4, 1.0), marker(100, 106, 9, 2.0)]) == ["×9"]
+    # apart, every label shows
+    assert labels([marker(100, 100, 4, 1.0), marker(300, 100, 9, 2.0)]) == ["×4", "×9"]

@@ -715,8 +715,8 @@ def _given(
         np.array([0.0, piece.length]),
         np.array([piece.old_a, piece.old_b]),
     )
-    inside = [h.start if not at_end else h.end for h in holds]
-    inside = [t for t in inside if piece.old_a < t < piece.old_b]
+    edges = [h.end if at_end else h.start for h in holds]  # (the side facing the insert)
+    inside = [t for t in edges if piece.old_a < t < piece.old_b]
     if at_end:
         cut = max(inside) if inside else piece.old_a
     else:

@@ -283,6 +283,7 @@ class MainWindow(QMainWindow):
         self._last_export: dict[str, str] = {}
         #: the fixed frame rate of the last export at one (frames per second)
         self._last_export_fps: float | None = None
+        self._undo_said: str | None = None  # the "Undid: …" shown, until the next edit
         self.compare_window: CompareWindow | None = None
 
         left = QWidget()
@@ -365,7 +366,7 @@ class MainWindow(QMainWindow):
     def _unsay_undo(self) -> None:
         """An edit after an undo: "Undid: …" no longer says what was done last (an edit that
         says nothing of itself, Reset Timing, left it up)."""
-        said = getattr(self, "_undo_said", None)
+        said = self._undo_said
         if said is not None and self.statusBar().currentMessage() == said:
             self.statusBar().clearMessage()
         self._undo_said = None

@@ -467,7 +467,14 @@ def paint_markers(
             colour if solid else WHITE, INK_COLOUR if solid else colour, MARKER_SIZE + 2, 2, ratio
         )
         draw_centred(painter, image, chosen.at)
-    for m in markers:
+    placed = _Placed()
+    for m in markers:  # (no label over another hold's diamond: its own sits beside it)
+        r = MARKER_SIZE + 1
+        placed.add(QRectF(m.at.x() - r, m.at.y() - r, 2 * r, 2 * r))
+    # the selected hold's label first, then the longest: where two would meet, those show
+    # (an inserted ×12 beside a ×15 printed "×12×15" over the other's diamond)
+    order = sorted(markers, key=lambda m: (m is not chosen, -m.frames))
+    for m in order:
         # (a hold weighted keeps its label, "×0  w0.0" too: else it looked like any extreme)
         if m.frames == 0 and m is not chosen and m.hold.weight == 1.0:
             continue
@@ -475,13 +482,42 @@ def paint_markers(
         label = f"×{m.frames}"
         if m.inserted is None and m.hold.weight != 1.0:
             label += f"  w{m.hold.weight:.1f}"
-        image = label_of(label, colour, font, ratio)
         width = metrics.horizontalAdvance(label) + 3  # (the text and its halo)
         x = m.at.x() + MARKER_SIZE + 2
         if x + width > right:
             x = m.at.x() - MARKER_SIZE - 2 - width
-        draw_at(painter, image, x, m.at.y() - 10)
+        box = QRectF(x, m.at.y() - 10, width, metrics.height())
+        if not placed.free(box) and m is not chosen:
+            continue
+        placed.add(box)
+        draw_at(painter, label_of(label, colour, font, ratio), x, m.at.y() - 10)
     painter.setBrush(Qt.BrushStyle.NoBrush)
+
+
+class _Placed:
+    """Label boxes placed so far, in a grid of `_CELL` px cells: whether a new one would
+    overlap any costs a look at the few in its cells (hundreds of holds are labelled on
+    every change)."""
+
+    _CELL = 48.0
+
+    def __init__(self) -> None:
+        self.cells: dict[tuple[int, int], list[QRectF]] = {}
+
+    def _keys(self, box: QRectF):
+        c = self._CELL
+        for i in range(int(box.left() // c), int(box.right() // c) + 1):
+            for j in range(int(box.top() // c), int(box.bottom() // c) + 1):
+                yield i, j
+
+    def free(self, box: QRectF) -> bool:
+        return not any(
+            box.intersects(other) for key in self._keys(box) for other in self.cells.get(key, ())
+        )
+
+    def add(self, box: QRectF) -> None:
+        for key in self._keys(box):
+            self.cells.setdefault(key, []).append(box)
 
 
 #: `marker_stamps` made so far, by pixel ratio (read off the GUI thread, never changed there).
