@@ -251,7 +251,7 @@ def marker_explanation(doc, marker: HoldMarker) -> str:
             f"Inserted hold (purple): the pose shows for ×{frames} frames ({seconds:.2f} s).\n"
             "Drag up or down for more or fewer frames; right-click removes it."
         )
-    if frames == 0:
+    if not rests(frames):  # (drawn hollow: a pose on one frame rests no more than any)
         return (
             "Hollow diamond: an extreme pose the result passes without resting.\n"
             "Drag it up (a weight above 1) to give it a hold."
