@@ -412,7 +412,8 @@ def markers_by_kind(window):
 def test_hovering_a_diamond_says_what_it_is_in_the_status_bar(window, qtbot):
     window.open_example("stroke")
     window.player.pause()
-    QApplication.processEvents()
+    window.doc.wait_for_figures()  # (what lands off the GUI thread has landed: no message
+    QApplication.processEvents()  # of its own comes between the hover and the reading)
     canvas, bar = window.canvas, window.statusBar()
     hollow, solid = markers_by_kind(window)
     # (from elsewhere first: a move to where the pointer already is, left there by an earlier
