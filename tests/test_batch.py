@@ -168,6 +168,17 @@ def test_a_rerun_with_other_options_retimes_every_file(library, tmp_path, capsys
     code, _, err = _call(capsys, "batch", library, "-o", out, "--jobs", "1")
     assert code == 0 and "every file is retimed" in err
     assert _summary(out)["counts"]["retimed"] == 3
+    # fps=12 through the API and --fps 12 on the command line are the same option
+    assert holdframe.batch([library], out, jobs=1, fps=12).counts["retimed"] == 3
+    code, _, err = _call(capsys, "batch", library, "-o", out, "--jobs", "1", "--fps", "12")
+    assert code == 0 and err == "" and _summary(out)["counts"]["kept"] == 3
+    # a run in which a file failed (a rate too high for its length) leaves its outputs of
+    # mixed options: the next run retimes every file, never "keeps" the one that failed
+    code, _, _ = _call(capsys, "batch", library, "-o", out, "--jobs", "1", "--fps", "600000")
+    assert code == 1
+    code, _, err = _call(capsys, "batch", library, "-o", out, "--jobs", "1", "--fps", "600000")
+    assert "did not finish every file: every file is retimed" in err
+    assert _summary(out)["counts"]["kept"] == 0
 
 
 def test_files_and_a_format_and_a_summary_elsewhere(tmp_path, capsys):
@@ -454,8 +465,12 @@ def _interrupted_batch(src: Path, out: Path, *extra: str):
         _out, err = proc.communicate(timeout=120)
     finally:
         proc.kill()
-    # (what OUT holds but its summary, which says what the run did)
-    return proc.returncode, err, sorted(p.name for p in out.iterdir() if p.name != SUMMARY)
+    # (what OUT holds but its summary, which says what the run did, and the file that says
+    # the run did not finish)
+    kept = [p.name for p in out.iterdir() if p.name not in (SUMMARY, ".holdframe-batch-options")]
+    made = json.loads((out / ".holdframe-batch-options").read_text())
+    assert made["options"] is None  # (the next run retimes every file)
+    return proc.returncode, err, sorted(kept)
 
 
 def test_batch_interrupted_on_a_cluster_leaves_nothing_being_written(dask_cluster, tmp_path):

@@ -849,7 +849,6 @@ def batch(
         on_interrupted=lambda done: batching.write_summary(done, summary),
         made_with=batching.last_options(outdir, summary),
     )
-    batching.record_options(outdir, options)
     batching.write_summary(result, summary)
     return result
 

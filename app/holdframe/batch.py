@@ -248,18 +248,27 @@ def last_options(outdir: str | Path, summary_path: str | Path | None = None) -> 
         ):
             continue
         options = data.get("options")
+        if data.get("format") == "holdframe.batch-options" and options is None:
+            return list(UNFINISHED)  # (a run that did not finish: no options tell its outputs)
         if isinstance(options, list) and all(isinstance(o, str) for o in options):
             return options
     return None
 
 
-def record_options(outdir: str | Path, options: Sequence[str]) -> None:
-    """Write which options the outputs in ``outdir`` are made with (`MADE_WITH_NAME`)."""
+#: What `last_options` gives for OUTDIR after a run that did not finish every file (failed,
+#: interrupted): options no run has, so the next one retimes every file.
+UNFINISHED = ("(a run that did not finish)",)
+
+
+def record_options(outdir: str | Path, options: Sequence[str] | None) -> None:
+    """Write which options the outputs in ``outdir`` are made with (`MADE_WITH_NAME`); None:
+    a run is writing them, or one failed or was stopped (its outputs are of mixed options)."""
     import json
 
     from holdframe.core.timed_path import write_text_atomic
 
-    data = {"format": "holdframe.batch-options", "version": 1, "options": list(options)}
+    made = None if options is None else list(options)
+    data = {"format": "holdframe.batch-options", "version": 1, "options": made}
     with contextlib.suppress(OSError):  # (a read-only OUTDIR already failed every file)
         write_text_atomic(Path(outdir) / MADE_WITH_NAME, json.dumps(data) + "\n")
 
@@ -529,8 +538,10 @@ def retime_options(
         ("--exaggeration", exaggeration),
         ("--accent", accent),
     ):
-        if value is not None:
-            out += [flag, repr(value) if isinstance(value, float) else str(value)]
+        if value is not None:  # (fps=12 and 12.0 are one option: a rerun keeps its files)
+            number = isinstance(value, int | float) and not isinstance(value, bool)
+            text = repr(float(value)) if number and flag != "--passes" else str(value)
+            out += [flag, text]
     if sigma_v is not None:
         out += ["--sigma-v", sigma_v if isinstance(sigma_v, str) else repr(float(sigma_v))]
     return out
@@ -559,6 +570,8 @@ def run(
     todo: list[int] = []
     if made_with is not None and list(made_with) != list(options):
         force = True
+    if outdir and (force or made_with is None or list(made_with) != list(options)):
+        record_options(outdir, None)  # (until every file is done with these options)
     for i, job in enumerate(jobs):
         if not force and is_current(job):
             results[i] = FileResult(job.source, job.output, KEPT)
@@ -604,7 +617,10 @@ def run(
             with contextlib.suppress(Exception):
                 on_interrupted(summary(interrupted=True))
         raise
-    return summary()
+    done = summary()
+    if outdir:  # every file made with ``options``; else the next run redoes them all
+        record_options(outdir, None if done.failed else options)
+    return done
 
 
 def in_starting_worker() -> bool:

@@ -405,10 +405,12 @@ def cmd_batch(args: argparse.Namespace) -> int:
     batch.check_rate(args.format, args.fps)
     made_with = batch.last_options(outdir, summary_path)
     if made_with is not None and made_with != options and not args.force:
-        _stderr_line(
-            f"{PROG}: note: the last run into {outdir} had other options "
-            f"({' '.join(made_with) or 'none'}): every file is retimed"
+        why = (
+            "did not finish every file"
+            if made_with == list(batch.UNFINISHED)
+            else f"had other options ({' '.join(made_with) or 'none'})"
         )
+        _stderr_line(f"{PROG}: note: the last run into {outdir} {why}: every file is retimed")
     show = sys.stderr.isatty() if args.progress is None else args.progress
     bar = batch.Progress(len(jobs)) if show else None
 
@@ -438,7 +440,6 @@ def cmd_batch(args: argparse.Namespace) -> int:
         on_interrupted=lambda done: batch.write_summary(done, summary_path),
         made_with=made_with,
     )
-    batch.record_options(outdir, options)
     batch.write_summary(summary, summary_path)
     return 1 if summary.failed else 0
 
