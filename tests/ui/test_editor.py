@@ -187,8 +187,11 @@ def test_player_keeps_real_time(window, qtbot):
     np.testing.assert_allclose(shown - shown[0], 2 * (wall - wall[0]), atol=0.005)
     assert window.doc.playhead == pytest.approx(shown[-1])
     assert shown[-1] - shown[0] > 2 * 0.3  # the stall's 0.3 s of wall clock at 2×, shown
+    # (from a known place: on a loaded machine the frames above may have run near the end,
+    # past which a position is held at the end)
+    window.doc.set_playhead(1.0)
     player._restart_clock()
-    assert player.position_at(0.5) == pytest.approx(window.doc.playhead + 1.0)
+    assert player.position_at(0.5) == pytest.approx(2.0)
 
 
 def test_player_loops_and_stops_at_the_end(window):

@@ -416,14 +416,23 @@ def test_hovering_a_diamond_says_what_it_is_in_the_status_bar(window, qtbot):
     QApplication.processEvents()  # of its own comes between the hover and the reading)
     canvas, bar = window.canvas, window.statusBar()
     hollow, solid = markers_by_kind(window)
-    # (from elsewhere first: a move to where the pointer already is, left there by an earlier
-    # test's window of the same size, is no event)
-    qtbot.mouseMove(canvas, QPoint(2, canvas.height() - 2))
-    qtbot.mouseMove(canvas, hollow.at.toPoint())
-    assert bar.currentMessage().startswith("Hollow diamond: an extreme pose the result passes")
-    assert "Drag it up" in bar.currentMessage()
-    qtbot.mouseMove(canvas, solid.at.toPoint())
-    message = bar.currentMessage()
+
+    def hover(marker, says: str) -> str:
+        # (from elsewhere first: a move to where the pointer already is, left there by an
+        # earlier test's window of the same size, is no event; and offscreen, under a loaded
+        # machine, a stray Leave from an earlier window's tooltip can clear the bar: hovered
+        # again, it says it)
+        for _ in range(3):
+            qtbot.mouseMove(canvas, QPoint(2, canvas.height() - 2))
+            qtbot.mouseMove(canvas, marker.at.toPoint())
+            if bar.currentMessage().startswith(says):
+                break
+        return bar.currentMessage()
+
+    message = hover(hollow, "Hollow diamond: an extreme pose the result passes")
+    assert message.startswith("Hollow diamond: an extreme pose the result passes")
+    assert "Drag it up" in message
+    message = hover(solid, "Solid diamond")
     assert message.startswith(f"Solid diamond: a hold, the pose shows for ×{solid.frames} frames")
     # its hold weighted meanwhile (a drag of it, the Weight box): what it says follows
     doc = window.doc
