@@ -820,7 +820,7 @@ def test_a_bvh_of_a_scene_whose_capture_is_hidden_names_it(tmp_path, capsys, swi
         main(["retime", str(source), "-o", str(out)])
     assert exit_.value.code == 2 and not out.exists()
     err = capsys.readouterr().err
-    why = "hidden" if switch == "visible" else "not soloed"
-    assert f"the capture track {capture.name!r} is {why}" in err and "--track" in err
+    why, advice = ("hidden", "show it") if switch == "visible" else ("not soloed", "solo it")
+    assert f"the capture track {capture.name!r} is {why}: {advice}" in err and "--track" in err
     assert main(["retime", str(source), "-o", str(out), "--track", capture.name]) == 0
     assert out.read_text().startswith("HIERARCHY")

@@ -111,9 +111,10 @@ def _refuse_hidden_capture(scene: Scene) -> None:
     apart = scene.not_shown("mocap")
     if apart:
         (track, why), *_ = apart
+        advice = "show it" if why == "hidden" else "solo it too"
         raise HoldframeError(
             f"a BVH holds a capture track, and the capture track {track.name!r} is {why}: "
-            f"show it, or name it as the track to write (--track {track.name!r})"
+            f"{advice}, or name it as the track to write (--track {track.name!r})"
         )
 
 

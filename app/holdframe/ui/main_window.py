@@ -1034,9 +1034,10 @@ class MainWindow(QMainWindow):
                 )
             elif typed.name == "bvh" and not captures and self.doc.scene.not_shown("mocap"):
                 (track, hidden), *_ = self.doc.scene.not_shown("mocap")
+                advice = "show it" if hidden == "hidden" else "solo it too"
                 why = (
                     f"which holds a capture track, and the capture track {track.name!r} is "
-                    f"{hidden} (show it to export it)"
+                    f"{hidden} ({advice} to export it)"
                 )
             elif typed.name == "bvh" and captures and not kept:
                 why = (
