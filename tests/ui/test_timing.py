@@ -789,9 +789,16 @@ def test_canvas_hold_labels_never_overlap_a_label_or_another_diamond(qapp):
         painter.end()
         return sorted(drawn)
 
-    # the ×3's label would run over the ×15's diamond 22 px right of it
-    assert labels([marker(100, 100, 3, 1.0), marker(122, 100, 15, 2.0)]) == ["×15"]
-    # two labels that would meet (markers one above the other): the longer one shows
-    assert labels([marker(100, 100, 4, 1.0), marker(100, 106, 9, 2.0)]) == ["×9"]
+    # the ×3's label would run over the ×15's diamond 22 px right of it: it goes before its
+    # own diamond, where nothing is
+    assert labels([marker(100, 100, 3, 1.0), marker(122, 100, 15, 2.0)]) == ["×15", "×3"]
+    # … unless a diamond is there too: then it is left out (the ×2 before it goes before)
+    crowded = [marker(78, 100, 2, 0.5), marker(100, 100, 3, 1.0), marker(122, 100, 15, 2.0)]
+    assert labels(crowded) == ["×15", "×2"]
+    # two labels that would meet (markers one above the other): the longer one takes the
+    # place after its diamond, the other goes before its own; at the canvas's right edge,
+    # where only "before" is left, only the longer shows
+    assert labels([marker(100, 100, 4, 1.0), marker(100, 106, 9, 2.0)]) == ["×4", "×9"]
+    assert labels([marker(590, 100, 4, 1.0), marker(590, 106, 9, 2.0)]) == ["×9"]
     # apart, every label shows
     assert labels([marker(100, 100, 4, 1.0), marker(300, 100, 9, 2.0)]) == ["×4", "×9"]

@@ -483,14 +483,16 @@ def paint_markers(
         if m.inserted is None and m.hold.weight != 1.0:
             label += f"  w{m.hold.weight:.1f}"
         width = metrics.horizontalAdvance(label) + 3  # (the text and its halo)
-        x = m.at.x() + MARKER_SIZE + 2
-        if x + width > right:
-            x = m.at.x() - MARKER_SIZE - 2 - width
-        box = QRectF(x, m.at.y() - 10, width, metrics.height())
-        if not placed.free(box) and m is not chosen:
-            continue
+        after, before = m.at.x() + MARKER_SIZE + 2, m.at.x() - MARKER_SIZE - 2 - width
+        sides = (after, before) if after + width <= right else (before,)
+        boxes = [QRectF(x, m.at.y() - 10, width, metrics.height()) for x in sides]
+        box = next((b for b in boxes if placed.free(b)), None)  # after it, else before it
+        if box is None:
+            if m is not chosen:
+                continue
+            box = boxes[0]  # (the selected one's label shows, wherever it lands)
         placed.add(box)
-        draw_at(painter, label_of(label, colour, font, ratio), x, m.at.y() - 10)
+        draw_at(painter, label_of(label, colour, font, ratio), box.x(), m.at.y() - 10)
     painter.setBrush(Qt.BrushStyle.NoBrush)
 
 
