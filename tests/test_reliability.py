@@ -421,3 +421,13 @@ def test_messages_that_name_what_is_wrong(tmp_path, capsys, monkeypatch):
         err = capsys.readouterr().err
         assert exit_.value.code == 2 and err.count("\n") == 1 and fragment in err, err
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(exports)
+    # by their content too: renamed, or on stdin
+    for name, what in (("s.lottie.json", "a Lottie animation"), ("s.svg", "SVG or other XML")):
+        monkeypatch.setattr("sys.stdin", stdio.TextIOWrapper(stdio.BytesIO(
+            (tmp_path / name).read_bytes())))  # fmt: skip
+        capsys.readouterr()
+        with pytest.raises(SystemExit):
+            main(["retime", "-", "-o", str(tmp_path / "w.json")])
+        err = capsys.readouterr().err
+        assert what in err and "an export Holdframe writes, not reads" in err, err
+        assert err.count("\n") == 1

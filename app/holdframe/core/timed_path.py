@@ -124,6 +124,11 @@ def parse_json_text(text: str, source: str = "input") -> Any:
     except json.JSONDecodeError as exc:
         if not text.strip():
             raise HoldframeError(f"{source}: is empty (no timed path in it)") from None
+        if text.lstrip()[:1] == "<":  # (an SVG renamed, or on stdin)
+            raise HoldframeError(
+                f"{source}: this is SVG or other XML, an export Holdframe writes, not reads; "
+                "give a timed-path .json (or a .bvh)"
+            ) from None
         raise HoldframeError(
             f"{source}: not valid JSON ({exc.msg} at line {exc.lineno}, column {exc.colno})"
         ) from None
@@ -425,6 +430,11 @@ def timed_path_from_json(data: Any) -> TimedPath:
     """Validate parsed JSON ``data`` and build a `TimedPath`; errors name the field at fault."""
     if not isinstance(data, dict):
         raise HoldframeError("top level: must be a JSON object")
+    if "format" not in data and "layers" in data and "v" in data:  # (known by its content:
+        raise HoldframeError(  # renamed, or on stdin)
+            "this is a Lottie animation, an export Holdframe writes, not reads; give a "
+            "timed-path .json (or a .bvh)"
+        )
     fmt = _require(data, "format", "")
     if fmt != FORMAT_NAME:
         raise HoldframeError(f"format: expected {FORMAT_NAME!r}, got {json.dumps(fmt)[:60]}")
