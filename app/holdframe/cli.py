@@ -894,8 +894,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     if args.command in (None, "edit"):
         return cmd_edit(getattr(args, "file", None))
     output = getattr(args, "output", None)
-    if args.command != "batch" and isinstance(output, str) and output.endswith(("/", os.sep)):
-        fail(f"{output}: names a folder (it ends with /); give a file name")
+    if args.command != "batch" and isinstance(output, str):  # (batch's -o is its folder)
+        from holdframe.core.timed_path import refuse_folder_name
+
+        try:
+            refuse_folder_name(output)
+        except HoldframeError as exc:
+            fail(str(exc))
     if argv is None and args.command in EXIT_AT_ONCE:
         # a process that ends with the command: no cycles worth collecting in between (the
         # collector's passes over a parsed file's lists took 12 ms of a 0.45 s retime)

@@ -799,6 +799,13 @@ _TMP_NAME_CHARS = 80
 _STALE_SECONDS = 600.0
 
 
+def refuse_folder_name(path: str | Path) -> None:
+    """A `HoldframeError` for an output name ending in a slash: it names a folder, not a file
+    (said as such, rather than as a suffix no format has)."""
+    if str(path).endswith(("/", os.sep)) and str(path) != "/":
+        raise HoldframeError(f"{path}: names a folder (it ends with /); give a file name")
+
+
 def write_text_atomic(path: str | Path, text: str) -> None:
     """Write ``text`` to ``path`` atomically: a temporary file in the same folder, then rename.
 

@@ -15,7 +15,6 @@ No Qt here: the editor imports this package, never the other way round.
 from __future__ import annotations
 
 import math
-import os
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -24,7 +23,11 @@ from typing import Any
 import numpy as np
 
 from holdframe.core.errors import HoldframeError
-from holdframe.core.timed_path import atomic_file, write_bytes_atomic  # noqa: F401 (writers)
+from holdframe.core.timed_path import (  # noqa: F401 (the writers)
+    atomic_file,
+    refuse_folder_name,
+    write_bytes_atomic,
+)
 from holdframe.core.trajectory import CHART_FPS, FloatArray, Trajectory, frame_times
 
 #: Two frames whose poses differ by at most this (space units) are one held pose in exports.
@@ -419,8 +422,7 @@ def writer_for(path: str | Path, explicit: str | None = None, default: str = "js
     ``default`` (for standard output, ``-``, and a name without a suffix). Raises
     `HoldframeError` if that format cannot be written, or if the suffix names none: a typo such
     as ``x.svgg`` would otherwise write another format than the one meant."""
-    if str(path).endswith(("/", os.sep)) and str(path) != "/":
-        raise HoldframeError(f"{path}: names a folder (it ends with /); give a file name")
+    refuse_folder_name(path)
     if not explicit and str(path) not in ("", "-") and format_for_path(path) is None:
         suffix = Path(str(path)).suffix
         if suffix:

@@ -96,8 +96,6 @@ def write_retimed(
     from holdframe.scene.pipeline import scene_export
 
     chosen = [scene.named(track)] if track else None
-    if format.name == "bvh" and chosen is None:
-        _refuse_hidden_capture(scene)
     export = scene_export(scene, results, fps, chosen)
     format.save(export, output)
     return export

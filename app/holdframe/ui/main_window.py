@@ -1027,13 +1027,14 @@ class MainWindow(QMainWindow):
         if typed is not None and typed.write is not None and typed not in formats:
             blocking = [t for t in shown if typed not in export_formats(t.motion.kind)]
             captures = [t for t in shown if t.motion.kind == "mocap"]
+            apart = self.doc.scene.not_shown("mocap")
             if typed.name == "bvh" and len(captures) > 1:
                 why = (
                     f"which holds one capture, and {len(captures)} are shown (hide all but "
                     "one to export it)"
                 )
-            elif typed.name == "bvh" and not captures and self.doc.scene.not_shown("mocap"):
-                (track, hidden), *_ = self.doc.scene.not_shown("mocap")
+            elif typed.name == "bvh" and not captures and apart:
+                (track, hidden), *_ = apart
                 advice = "show it" if hidden == "hidden" else "solo it too"
                 why = (
                     f"which holds a capture track, and the capture track {track.name!r} is "
