@@ -560,7 +560,8 @@ def _steps_to_fit(weight: FloatArray, label: IntArray, lengths: FloatArray) -> F
         kappa[active] = np.where(done, k, nxt)
         if np.all(done):
             break
-        active, sub, w = _still_open(~done, active, sub, w)
+        if np.any(done):
+            active, sub, w = _still_open(~done, active, sub, w)
     fitted = 1.0 / (1.0 + kappa[label] * weight)
     total = np.bincount(label, weights=fitted, minlength=count)
     fitted *= np.divide(lengths, total, out=np.ones(count), where=total > 0)[label]
@@ -642,13 +643,14 @@ def _clamped(
     log_c[want >= top] = 60.0
     log_c[want <= bottom] = -60.0
     open_ = (want < top) & (want > bottom)
-    active, sub, rows = _still_open(open_, np.arange(count), label, np.arange(len(values)))
+    # the labels not solved yet and their rows' values (cut as labels are solved)
+    active, sub, v, v_lo, v_hi = _still_open(open_, np.arange(count), label, values, lo, hi)
     for _ in range(CLAMP_STEPS if len(active) else 0):
         c = np.exp2(log_c[active])
-        scaled = values[rows] * c[sub]
-        free = (scaled > lo[rows]) & (scaled < hi[rows])
-        got = np.bincount(sub, weights=np.clip(scaled, lo[rows], hi[rows]), minlength=len(active))
-        slope = np.bincount(sub, weights=np.where(free, values[rows], 0.0), minlength=len(active))
+        scaled = v * c[sub]
+        free = (scaled > v_lo) & (scaled < v_hi)
+        got = np.bincount(sub, weights=np.clip(scaled, v_lo, v_hi), minlength=len(active))
+        slope = np.bincount(sub, weights=np.where(free, v, 0.0), minlength=len(active))
         gap = want[active] - got
         done = np.abs(gap) <= 1e-11 * np.maximum(np.abs(want[active]), 1e-300)
         up = gap > 0
@@ -663,7 +665,8 @@ def _clamped(
         log_c[active] = np.where(done, log_c[active], nxt)
         if np.all(done):
             break
-        active, sub, rows = _still_open(~done, active, sub, rows)
+        if np.any(done):
+            active, sub, v, v_lo, v_hi = _still_open(~done, active, sub, v, v_lo, v_hi)
     out = np.clip(values * np.exp2(log_c)[label], lo, hi)
     total = np.bincount(label, weights=out, minlength=count)
     return out * np.divide(want, total, out=np.ones(count), where=total > 0)[label]
@@ -738,24 +741,25 @@ def _solve_scale(
     gain = speed if gain is None else gain
     count = len(want)
     k = np.zeros(count)
-    # the labels still short, and their rows (each step works on those only)
+    # the labels still short, and their rows' values (each step works on those only, cut as
+    # labels are solved rather than gathered again each step)
     active = np.arange(count)
-    rows = np.arange(len(label))
-    sub = label
+    sub, s, g, c = label, speed, gain, cap
     for _ in range(NEWTON_STEPS):
-        value = speed[rows] + k[active][sub] * gain[rows]
-        free = value < cap[rows]
-        got = np.bincount(sub, weights=np.where(free, value, cap[rows]), minlength=len(active))
-        slope = np.bincount(sub, weights=np.where(free, gain[rows], 0.0), minlength=len(active))
+        value = s + k[active][sub] * g
+        free = value < c
+        got = np.bincount(sub, weights=np.where(free, value, c), minlength=len(active))
+        slope = np.bincount(sub, weights=np.where(free, g, 0.0), minlength=len(active))
         gap = want[active] - got
         short = (gap > 1e-12 * np.maximum(want[active], 1e-300)) & (slope > 0)
         if not np.any(short):
             break
         step = np.divide(gap, slope, out=np.zeros(len(active)), where=short)
         k[active] += np.maximum(step, 0.0)
-        active, sub, rows = _still_open(short, active, sub, rows)
+        if not np.all(short):
+            active, sub, s, g, c = _still_open(short, active, sub, s, g, c)
     else:
-        k[active] = _solve_exactly(speed[rows], cap[rows], sub, want[active], gain[rows])
+        k[active] = _solve_exactly(s, c, sub, want[active], g)
     return 1.0 + k if uniform else k
 
 
