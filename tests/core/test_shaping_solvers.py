@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 from holdframe.core import shaping
-from holdframe.core.shaping import _solve_scale, segment_cumsum
+from holdframe.core.shaping import _at_index, _solve_scale, segment_cumsum
 
 
 @st.composite
@@ -70,3 +70,15 @@ def test_running_sums_within_labels_ignore_a_huge_label_before():
     got = segment_cumsum(values, label, first, sizes)
     for k in range(len(sizes)):
         np.testing.assert_array_equal(got[label == k], np.cumsum(values[label == k], axis=0))
+
+
+@given(
+    values=st.lists(st.floats(-1e6, 1e6, allow_nan=False), min_size=1, max_size=40),
+    fractions=st.lists(st.floats(0.0, 1.0), min_size=1, max_size=40),
+)
+def test_at_index_is_numpys_interpolation_to_the_last_bit(values, fractions):
+    v = np.array(values)
+    index = np.array(fractions) * (len(v) - 1)
+    index = np.r_[index, 0.0, len(v) - 1.0, np.floor(index)]
+    expected = np.interp(index, np.arange(len(v)), v)
+    assert np.array_equal(_at_index(v, index), expected)

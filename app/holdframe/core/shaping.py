@@ -437,9 +437,10 @@ def _budget(
     stops: IntArray,
     gain: float,
     src: Source,
+    speed: FloatArray,
 ) -> tuple[FloatArray, IntArray, IntArray]:
     """The time of every hold and move, rebalanced: the new warp on ``grid`` and the new holds'
-    start and stop grid indices.
+    start and stop grid indices (``speed``: the path length the warp shows each grid step).
 
     Holds grow by ``gain`` × their length and are never shorter than the drawn time they show;
     a short move (a flick) never plays faster than drawn. The ends stay put.
@@ -480,7 +481,6 @@ def _budget(
         return warp, new_starts, new_stops
     # where each old grid point lands (in new grid steps): holds stretch evenly; a move gives
     # (or takes) its time in its fast parts, so its slow ones — soft extremes — keep theirs
-    speed = np.diff(np.interp(warp, src.arc_t, src.arc))
     label = np.repeat(np.arange(len(bounds) - 1), np.diff(bounds))
     weight = np.where(
         held[label], 0.0, speed / np.maximum(segment_max(speed, label), 1e-300)[label]
@@ -498,8 +498,19 @@ def _budget(
     frac = np.divide(np.arange(m + 1) - landing[last], span, out=np.zeros(m + 1), where=span > 0)
     old_index = last + np.clip(frac, 0.0, 1.0)
     old_index[[0, -1]] = 0, m  # the ends stay put
-    warp = np.interp(old_index, np.arange(m + 1), warp)
-    return warp, new_starts, new_stops
+    return _at_index(warp, old_index), new_starts, new_stops
+
+
+def _at_index(values: FloatArray, index: FloatArray) -> FloatArray:
+    """``values`` linearly interpolated at the fractional ``index`` (0 … len − 1): what
+    ``np.interp(index, np.arange(len(values)), values)`` gives, to the last bit, without its
+    search."""
+    last = len(values) - 1
+    whole = np.minimum(index.astype(np.intp), max(last - 1, 0))
+    step = np.diff(values) if last > 0 else np.zeros(1)
+    out = step[whole] * (index - whole) + values[whole]
+    out[index >= last] = values[last]  # (the last value itself, not the last step added)
+    return out
 
 
 def segment_max(values: FloatArray, label: IntArray) -> FloatArray:
@@ -828,7 +839,8 @@ def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) ->
     checkpoint()
     h = float(grid[1] - grid[0])
     calm = np.diff(np.interp(warp, src.t, src.calm)) / h
-    raw = np.diff(np.interp(warp, src.arc_t, src.arc)) / h
+    drawn_inc = np.diff(np.interp(warp, src.arc_t, src.arc))  # path length per grid step
+    raw = drawn_inc / h
     typical = typical_speed(calm)
     if typical <= 0:
         return warp
@@ -843,7 +855,7 @@ def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) ->
     starts, stops = _holds(resting, h)
     label, held = _labels(m, starts, stops)
     gain = HOLD_GAIN * shape.exaggeration
-    warp, starts, stops = _budget(grid, warp, starts, stops, gain, src)
+    warp, starts, stops = _budget(grid, warp, starts, stops, gain, src, drawn_inc)
     checkpoint()  # (between the stages: a superseded change stops sooner)
     keep = stops > starts  # (a hold squeezed to nothing is gone)
     starts, stops = starts[keep], stops[keep]
