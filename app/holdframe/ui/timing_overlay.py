@@ -194,11 +194,14 @@ def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
 
     def overlaps(x: float, y: float) -> bool:
         cx, cy = math.floor(x / cell), math.floor(y / cell)
+        get = grid.get
         for gx in (cx - 1, cx, cx + 1):
             for gy in (cy - 1, cy, cy + 1):
-                for px, py in grid.get((gx, gy), ()):
-                    if abs(px - x) < cell and abs(py - y) < cell:
-                        return True
+                near = get((gx, gy))
+                if near:
+                    for px, py in near:
+                        if -cell < px - x < cell and -cell < py - y < cell:
+                            return True
         return False
 
     out = []
@@ -207,7 +210,8 @@ def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
         known = last.get((x, y0))
         if known is not None:  # every place from here to where that one went is taken
             y, moves = (known[0] - step, known[1] + 1) if known[1] < MAX_STACK else known
-        while moves < min(placed_before, MAX_STACK) and overlaps(x, y):
+        most = min(placed_before, MAX_STACK)
+        while moves < most and overlaps(x, y):
             y -= step
             moves += 1
         last[(x, y0)] = (y, moves)
@@ -452,14 +456,23 @@ def paint_markers(
     metrics = QFontMetricsF(font)
     ratio = painter.device().devicePixelRatioF()
     chosen: HoldMarker | None = None
+    # (hundreds of markers are drawn on every change: each look's stamp is found once)
+    looks: dict[tuple[bool, bool], tuple[QPixmap | QImage, float]] = {}
     for m in markers:
         if selected is not None and abs(m.hold.source - selected) <= tolerance:
             chosen = m  # drawn last, over the others
             continue
-        colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
-        solid = rests(m.frames) or m.inserted is not None
-        image = stamp(colour if solid else WHITE, WHITE if solid else colour, MARKER_SIZE, 2, ratio)
-        draw_centred(painter, image, m.at)
+        key = (m.inserted is not None, rests(m.frames))
+        look = looks.get(key)
+        if look is None:
+            colour = INSERTED_COLOUR if key[0] else HOLD_COLOUR
+            solid = key[0] or key[1]
+            look = _centred(
+                stamp(colour if solid else WHITE, WHITE if solid else colour, MARKER_SIZE, 2, ratio)
+            )
+            looks[key] = look
+        image, half = look
+        draw_at(painter, image, m.at.x() - half, m.at.y() - half)
     if chosen is not None:
         colour = INSERTED_COLOUR if chosen.inserted is not None else HOLD_COLOUR
         solid = rests(chosen.frames) or chosen.inserted is not None
@@ -468,12 +481,15 @@ def paint_markers(
         )
         draw_centred(painter, image, chosen.at)
     placed = _Placed()
+    r = MARKER_SIZE + 1
     for m in markers:  # (no label over another hold's diamond: its own sits beside it)
-        r = MARKER_SIZE + 1
-        placed.add(QRectF(m.at.x() - r, m.at.y() - r, 2 * r, 2 * r))
+        x, y = m.at.x(), m.at.y()
+        placed.add(x - r, y - r, x + r, y + r)
     # the selected hold's label first, then the longest: where two would meet, those show
     # (an inserted ×12 beside a ×15 printed "×12×15" over the other's diamond)
     order = sorted(markers, key=lambda m: (m is not chosen, -m.frames))
+    height = metrics.height()
+    widths: dict[str, float] = {}
     for m in order:
         # (a hold weighted keeps its label, "×0  w0.0" too: else it looked like any extreme)
         if m.frames == 0 and m is not chosen and m.hold.weight == 1.0:
@@ -482,43 +498,51 @@ def paint_markers(
         label = f"×{m.frames}"
         if m.inserted is None and m.hold.weight != 1.0:
             label += f"  w{m.hold.weight:.1f}"
-        width = metrics.horizontalAdvance(label) + 3  # (the text and its halo)
-        after, before = m.at.x() + MARKER_SIZE + 2, m.at.x() - MARKER_SIZE - 2 - width
+        width = widths.get(label)
+        if width is None:
+            width = widths[label] = metrics.horizontalAdvance(label) + 3  # (text and halo)
+        x, top = m.at.x(), m.at.y() - 10
+        after, before = x + MARKER_SIZE + 2, x - MARKER_SIZE - 2 - width
         sides = (after, before) if after + width <= right else (before,)
-        boxes = [QRectF(x, m.at.y() - 10, width, metrics.height()) for x in sides]
-        box = next((b for b in boxes if placed.free(b)), None)  # after it, else before it
-        if box is None:
+        # after it, else before it
+        left = next((s for s in sides if placed.free(s, top, s + width, top + height)), None)
+        if left is None:
             if m is not chosen:
                 continue
-            box = boxes[0]  # (the selected one's label shows, wherever it lands)
-        placed.add(box)
-        draw_at(painter, label_of(label, colour, font, ratio), box.x(), m.at.y() - 10)
+            left = sides[0]  # (the selected one's label shows, wherever it lands)
+        placed.add(left, top, left + width, top + height)
+        draw_at(painter, label_of(label, colour, font, ratio), left, top)
     painter.setBrush(Qt.BrushStyle.NoBrush)
 
 
 class _Placed:
-    """Label boxes placed so far, in a grid of `_CELL` px cells: whether a new one would
-    overlap any costs a look at the few in its cells (hundreds of holds are labelled on
-    every change)."""
+    """Boxes placed so far (left, top, right, bottom, px), in a grid of `_CELL` px cells:
+    whether a new one would overlap any costs a look at the few in its cells (hundreds of
+    holds are labelled on every change)."""
 
     _CELL = 48.0
 
     def __init__(self) -> None:
-        self.cells: dict[tuple[int, int], list[QRectF]] = {}
+        self.cells: dict[tuple[int, int], list[tuple[float, float, float, float]]] = {}
 
-    def _keys(self, box: QRectF):
+    def _keys(self, left: float, top: float, right: float, bottom: float) -> list[tuple[int, int]]:
         c = self._CELL
-        for i in range(int(box.left() // c), int(box.right() // c) + 1):
-            for j in range(int(box.top() // c), int(box.bottom() // c) + 1):
-                yield i, j
+        i0, i1, j0, j1 = int(left // c), int(right // c), int(top // c), int(bottom // c)
+        if i0 == i1 and j0 == j1:  # (most boxes are smaller than a cell)
+            return [(i0, j0)]
+        return [(i, j) for i in range(i0, i1 + 1) for j in range(j0, j1 + 1)]
 
-    def free(self, box: QRectF) -> bool:
-        return not any(
-            box.intersects(other) for key in self._keys(box) for other in self.cells.get(key, ())
-        )
+    def free(self, left: float, top: float, right: float, bottom: float) -> bool:
+        """Whether the box overlaps none placed (an area in common; touching edges do not)."""
+        for key in self._keys(left, top, right, bottom):
+            for a, b, c, d in self.cells.get(key, ()):
+                if a < right and left < c and b < bottom and top < d:
+                    return False
+        return True
 
-    def add(self, box: QRectF) -> None:
-        for key in self._keys(box):
+    def add(self, left: float, top: float, right: float, bottom: float) -> None:
+        box = (left, top, right, bottom)
+        for key in self._keys(left, top, right, bottom):
             self.cells.setdefault(key, []).append(box)
 
 
@@ -672,8 +696,13 @@ def stamp_size(radius: float, pen: float) -> int:
 
 def draw_centred(painter: QPainter, image: QPixmap | QImage, at: QPointF) -> None:
     """Draw ``image`` (a stamp) centred on ``at`` (px)."""
-    half = image.width() / image.devicePixelRatio() / 2
+    image, half = _centred(image)
     draw_at(painter, image, at.x() - half, at.y() - half)
+
+
+def _centred(image: QPixmap | QImage) -> tuple[QPixmap | QImage, float]:
+    """A stamp and half its width (px): how far left and up of a centre it is drawn."""
+    return image, image.width() / image.devicePixelRatio() / 2
 
 
 #: Hold labels drawn so far, by text, colour, font and pixel ratio (a drag repaints them often).
