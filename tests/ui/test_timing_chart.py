@@ -79,14 +79,13 @@ def test_a_hold_label_at_the_end_of_the_chart_is_drawn_whole(window, qtbot, monk
 def test_a_hold_label_never_runs_into_the_next_diamond(window, monkeypatch):
     """Holds close together: a label that would run into the next hold's diamond is left out
     ("×4" with a diamond in it read "◆×◆4")."""
+    from PySide6.QtCore import QPointF
     from PySide6.QtGui import QPainter
-
-    from holdframe.ui import timing_chart
 
     window.open_example("stroke")
     chart = window.timing_chart
     labels, diamonds = [], []
-    real_text, real_stamp = QPainter.drawText, timing_chart.draw_centred
+    real_text, real_pixmap = QPainter.drawText, QPainter.drawPixmap
 
     def text(painter, *args):
         if len(args) == 2 and isinstance(args[1], str) and args[1].startswith("×"):
@@ -94,12 +93,14 @@ def test_a_hold_label_never_runs_into_the_next_diamond(window, monkeypatch):
             labels.append((at.x(), at.y(), painter.fontMetrics().horizontalAdvance(args[1])))
         return real_text(painter, *args)
 
-    def stamp(painter, image, at):
-        diamonds.append((at.x(), at.y()))
-        return real_stamp(painter, image, at)
+    def stamp(painter, *args):
+        if len(args) == 2 and isinstance(args[0], QPointF):  # a diamond: its centre
+            half = args[1].width() / args[1].devicePixelRatio() / 2
+            diamonds.append((args[0].x() + half, args[0].y() + half))
+        return real_pixmap(painter, *args)
 
     monkeypatch.setattr(QPainter, "drawText", text)
-    monkeypatch.setattr(timing_chart, "draw_centred", stamp)
+    monkeypatch.setattr(QPainter, "drawPixmap", stamp)
     for width in range(150, 40, -10):  # narrower until the holds crowd together
         labels.clear()
         diamonds.clear()

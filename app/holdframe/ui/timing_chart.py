@@ -19,7 +19,7 @@ from holdframe.ui import theme
 from holdframe.ui.document import Document
 from holdframe.ui.lines import LineSegments, distinct_pixels
 from holdframe.ui.theme import qcolor
-from holdframe.ui.timing_overlay import diamond_image, draw_centred
+from holdframe.ui.timing_overlay import diamond_image
 
 #: Left margin for the rows' names, and the other margins, px.
 LABEL_WIDTH = 46
@@ -145,10 +145,15 @@ class TimingChart(QWidget):
         xs = self.xs_of([place for place, _frames in holds])
         ratio = painter.device().devicePixelRatioF()
         image = diamond_image(qcolor(theme.HOLD), qcolor(theme.WHITE), r, 1, ratio)
-        for x, _y in zip(*distinct_pixels(xs * ratio, np.zeros(len(xs))), strict=True):
-            draw_centred(painter, image, QPointF(x / ratio, y - r))
+        half = image.width() / image.devicePixelRatio() / 2
+        top = y - r - half
+        pixel_xs = np.asarray(distinct_pixels(xs * ratio, np.zeros(len(xs)))[0]) / ratio - half
+        for x in pixel_xs.tolist():
+            painter.drawPixmap(QPointF(x, top), image)
         painter.setPen(qcolor(theme.HOLD))
         metrics = painter.fontMetrics()
+        right_edge = self.width() - 1
+        widths: dict[str, int] = {}  # (hundreds of holds, a few texts)
         places = xs.tolist()  # (in order along the path)
         starts: list[float] = []  # the labels placed, as sorted intervals [start, end) px
         ends: list[float] = []
@@ -163,9 +168,11 @@ class TimingChart(QWidget):
 
         for i in sorted(range(len(holds)), key=lambda k: (-holds[k][1], k)):
             x, text = places[i], f"×{holds[i][1]}"
-            advance = metrics.horizontalAdvance(text)
+            advance = widths.get(text)
+            if advance is None:
+                advance = widths[text] = metrics.horizontalAdvance(text)
             for left in (x + r + 1, x - r - 1 - advance):
-                if left < 0 or left + advance > self.width() - 1:
+                if left < 0 or left + advance > right_edge:
                     continue
                 if free(left, left + advance + 2, i):
                     at = bisect.bisect_left(starts, left)
