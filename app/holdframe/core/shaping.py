@@ -298,8 +298,10 @@ def segment_smooth(values: FloatArray, segment: IntArray, sigma: float) -> Float
     n = len(values)
     idx = np.arange(n)
     change = np.flatnonzero(np.diff(segment) != 0) + 1
-    first = np.repeat(np.r_[0, change], np.diff(np.r_[0, change, n]))
-    last = np.repeat(np.r_[change, n] - 1, np.diff(np.r_[0, change, n]))
+    begins = np.concatenate(([0], change))
+    ends = np.concatenate((change, [n]))
+    first = np.repeat(begins, ends - begins)
+    last = np.repeat(ends - 1, ends - begins)
     lo_off, hi_off = (width - 1) // 2, width // 2
     lo = np.maximum(idx - lo_off, first)
     hi = np.minimum(idx + hi_off, last)
@@ -376,7 +378,7 @@ def _is_hold(bounds: IntArray, starts: IntArray) -> NDArray[np.bool_]:
 
 def _bounds(n: int, starts: IntArray, stops: IntArray) -> IntArray:
     """Grid indices where segments (moves and holds) begin and end, first 0 and last ``n``."""
-    return np.unique(np.r_[0, starts, stops, n]).astype(np.intp)
+    return np.unique(np.concatenate(([0], starts, stops, [n]))).astype(np.intp)
 
 
 def _smooth_spacing(
@@ -471,7 +473,7 @@ def _budget(
     new = _segment_lengths(length, floor, want, float(t[-1] - t[0]))
     # new boundaries on grid points: a hold then ends exactly where it ends (between grid
     # points the remapped warp is interpolated, which would blur a drawn restart into it)
-    moved = np.round(np.r_[0.0, np.cumsum(new)] / h).astype(np.intp)
+    moved = np.round(np.concatenate(([0.0], np.cumsum(new))) / h).astype(np.intp)
     moved[-1] = m
     moved = np.minimum(np.maximum.accumulate(moved), m)
     index_of = {int(b): i for i, b in enumerate(bounds)}
@@ -885,7 +887,9 @@ def shape_warp(grid: FloatArray, warp: FloatArray, src: Source, shape: Shape) ->
     if arc is drawn_arc and new_inc is inc and shape.accent <= 0:
         return warp
     out = np.interp(new_arc, src.arc, src.arc_t)
-    inside = np.r_[held, False] | np.r_[False, held]  # grid points of holds
+    inside = np.zeros(len(held) + 1, dtype=bool)  # grid points of holds
+    inside[:-1] |= held
+    inside[1:] |= held
     out[inside] = warp[inside]  # (the same up to rounding)
     out = np.maximum.accumulate(out)
     checkpoint()
@@ -970,10 +974,10 @@ def _accent(
     length = np.bincount(label, minlength=count).astype(np.float64)
     steps *= (length / np.bincount(label, weights=steps, minlength=count))[label]
     landing = np.concatenate([[0.0], np.cumsum(steps)])
-    ends = np.flatnonzero(np.diff(np.r_[label, -1]) != 0) + 1  # a segment's last point
+    ends = np.flatnonzero(np.diff(np.concatenate((label, [-1]))) != 0) + 1  # a segment's end
     landing[ends] = ends  # exact at the boundaries
     old_index = np.interp(np.arange(m + 1), landing, np.arange(m + 1, dtype=np.float64))
-    return np.interp(old_index, np.arange(m + 1), warp)
+    return _at_index(warp, old_index)
 
 
 def _distance_to(mask: NDArray[np.bool_], step: float) -> FloatArray:

@@ -282,10 +282,10 @@ def find_holds(
         return []
     slow = _resting(original, grid_t, warp)
     # runs of equal `slow`: each step's run, and each run's first and last step
-    change = np.r_[True, slow[1:] != slow[:-1]]
+    change = np.concatenate(([True], slow[1:] != slow[:-1]))
     run_of = np.cumsum(change) - 1
     run_first = np.flatnonzero(change)
-    run_last = np.r_[run_first[1:], len(slow)] - 1
+    run_last = np.concatenate((run_first[1:], [len(slow)])) - 1
     at = _output_times_of(sources, grid_t, warp)
     seg = np.clip(np.searchsorted(grid_t, at, side="right") - 1, 0, len(slow) - 1)
     # passing through: a hold of length zero unless the step next to it rests
