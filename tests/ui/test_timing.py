@@ -784,7 +784,14 @@ def test_canvas_hold_labels_never_overlap_a_label_or_another_diamond(qapp):
         image = QImage(600, 200, QImage.Format.Format_ARGB32_Premultiplied)
         painter = QPainter(image)
         overlay.paint_markers(
-            painter, markers, None, 0.01, QFont(), overlay.diamond_image, label_of, 600
+            painter,
+            markers,
+            None,
+            0.01,
+            QFont(),
+            overlay.diamond_image,
+            label_of,
+            overlay.LabelRoom(600, 200),
         )
         painter.end()
         return sorted(drawn)
@@ -802,3 +809,109 @@ def test_canvas_hold_labels_never_overlap_a_label_or_another_diamond(qapp):
     assert labels([marker(590, 100, 4, 1.0), marker(590, 106, 9, 2.0)]) == ["×9"]
     # apart, every label shows
     assert labels([marker(100, 100, 4, 1.0), marker(300, 100, 9, 2.0)]) == ["×4", "×9"]
+
+
+def _painted_labels(markers, room, selected=None):
+    """The labels `paint_markers` draws of ``markers`` in ``room``, with their top left."""
+    from PySide6.QtGui import QFont, QImage, QPainter
+
+    from holdframe.ui import timing_overlay as overlay
+
+    drawn: list[tuple[str, float, float]] = []
+    real = overlay.draw_at
+
+    def label_of(text, colour, font, ratio):
+        image = overlay.label_image(text, colour, font, ratio)
+        labels_made.add(image.cacheKey())
+        return image
+
+    def draw_at(painter, image, x, y):
+        if image.cacheKey() in labels_made:
+            drawn.append((names[image.cacheKey()], x, y))
+        return real(painter, image, x, y)
+
+    labels_made: set[int] = set()
+    names: dict[int, str] = {}
+
+    def named(text, colour, font, ratio):
+        image = label_of(text, colour, font, ratio)
+        names[image.cacheKey()] = text
+        return image
+
+    image = QImage(int(room.width), int(room.height), QImage.Format.Format_ARGB32_Premultiplied)
+    image.fill(0)
+    painter = QPainter(image)
+    overlay.draw_at = draw_at
+    try:
+        overlay.paint_markers(
+            painter, markers, selected, 0.01, QFont(), overlay.diamond_image, named, room
+        )
+    finally:
+        overlay.draw_at = real
+        painter.end()
+    return drawn, image
+
+
+def _marker(x: float, y: float, frames: int, source: float, inserted=None):
+    from holdframe.core.timing import Hold
+    from holdframe.ui import timing_overlay as overlay
+
+    at = QPointF(x, y)
+    return overlay.HoldMarker(Hold(source, source, source + 0.5), at, at, frames, inserted)
+
+
+def test_canvas_hold_labels_are_never_cut_at_an_edge_nor_drawn_without_their_diamond(qapp):
+    """Zoomed in, a label was drawn half off the canvas's left, right or top edge, and a
+    label showed with its diamond off the canvas."""
+    from holdframe.ui.timing_overlay import LabelRoom
+
+    room = LabelRoom(300, 200)
+    # by the left edge: only after its diamond (before it would start off the canvas)
+    drawn, _ = _painted_labels([_marker(8, 100, 15, 1.0)], room)
+    assert [(t, x >= 0) for t, x, _y in drawn] == [("×15", True)]
+    # right of the right edge, below the bottom or above the top: off the canvas, no label
+    for x, y in ((310, 100), (100, 205), (100, -4)):
+        drawn, _ = _painted_labels([_marker(x, y, 15, 1.0)], room)
+        assert drawn == [], (x, y)
+    # by the top edge: a label that would be cut there is left out
+    drawn, _ = _painted_labels([_marker(100, 4, 15, 1.0)], room)
+    assert drawn == []
+    # every label drawn lies inside the canvas
+    many = [_marker(x, y, 3 + i, float(i)) for i, (x, y) in enumerate(
+        (a, b) for a in (4, 60, 150, 296) for b in (12, 60, 190)
+    )]  # fmt: skip
+    drawn, _ = _painted_labels(many, room)
+    assert drawn
+    assert all(x >= 0 and x + 20 <= room.width and 0 <= y <= room.height for _t, x, y in drawn)
+
+
+def test_canvas_hold_labels_keep_off_the_legend(qapp):
+    """A label landed over the canvas's legend ("×5" over "hold (×frames)"): the legend's
+    boxes are kept free, the label goes before its diamond or is left out."""
+    from holdframe.ui.timing_overlay import LabelRoom
+
+    legend = (110.0, 85.0, 260.0, 105.0)
+    drawn, _ = _painted_labels([_marker(100, 100, 5, 1.0)], LabelRoom(300, 200, (legend,)))
+    assert len(drawn) == 1 and drawn[0][1] < 100  # before its diamond
+    wide = (40.0, 85.0, 260.0, 105.0)  # no room on either side
+    drawn, _ = _painted_labels([_marker(100, 100, 5, 1.0)], LabelRoom(300, 200, (wide,)))
+    assert drawn == []
+
+
+def test_selecting_one_of_two_holds_inserted_at_one_pose_keeps_the_other_drawn(qapp):
+    """Two holds inserted at the same pose stack; selecting either one hid the other's
+    diamond (only a label and its leader were left of it)."""
+    from holdframe.ui.timing_overlay import INSERTED_COLOUR, LabelRoom
+
+    lower, upper = _marker(100, 150, 11, 2.0, inserted=0), _marker(100, 115, 11, 2.0, 1)
+    _, image = _painted_labels([lower, upper], LabelRoom(300, 200), selected=2.0)
+
+    def purple_at(y: int) -> int:
+        return sum(
+            1
+            for dx in range(-4, 5)
+            for dy in range(-4, 5)
+            if image.pixelColor(100 + dx, y + dy).rgb() == INSERTED_COLOUR.rgb()
+        )
+
+    assert purple_at(150) > 10 and purple_at(115) > 10

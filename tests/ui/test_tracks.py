@@ -481,6 +481,7 @@ def test_track_hold_labels_at_the_canvas_edge_go_left_of_their_diamond():
         HOLD_COLOUR,
         MARKER_SIZE,
         HoldMarker,
+        LabelRoom,
         diamond_image,
         label_image,
         marker_font,
@@ -494,7 +495,8 @@ def test_track_hold_labels_at_the_canvas_edge_go_left_of_their_diamond():
         hold = Hold(start=1.0, end=1.5, source=1.0)
         marker = HoldMarker(hold, QPointF(x, 50), QPointF(x, 30), 12, None)
         painter = QPainter(image)
-        paint_markers(painter, [marker], None, 1e-6, font, diamond_image, label_image, 300)
+        room = LabelRoom(300, 60)
+        paint_markers(painter, [marker], None, 1e-6, font, diamond_image, label_image, room)
         painter.end()
         box = QRectF(0, 18, 0, 12)
         right = _coloured_pixels(image, HOLD_COLOUR, box.adjusted(x + MARKER_SIZE + 2, 0, 300, 0))

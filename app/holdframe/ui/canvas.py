@@ -23,6 +23,7 @@ from PySide6.QtGui import (
     QColor,
     QCursor,
     QFont,
+    QFontMetrics,
     QFontMetricsF,
     QHelpEvent,
     QImage,
@@ -52,6 +53,7 @@ from holdframe.ui.timing_overlay import (
     PX_PER_FRAME,
     WEIGHT_PER_PX,
     HoldMarker,
+    LabelRoom,
     MarkerPlace,
     draw_frame_handles,
     draw_hold_leaders,
@@ -64,6 +66,7 @@ from holdframe.ui.timing_overlay import (
     marker_at,
     marker_explanation,
     marker_font,
+    marker_legend_box,
     marker_place,
     marker_stamps,
     place_markers,
@@ -1284,6 +1287,7 @@ class MotionCanvas(QWidget):
         font = marker_font(self.font())
         stamps = marker_stamps(ratio)
         width, height = self.width(), self.height()
+        avoid = self.label_room().avoid
 
         def job(evaluated, table):
             markers = place_markers(table, original, place, inserted, tolerance)
@@ -1295,7 +1299,7 @@ class MotionCanvas(QWidget):
             drawn = None if ticks is None else (ticks, pen, not _many(ticks))
             selected = layers_key[0]
             under, over = render_marker_layers(
-                width, height, ratio, drawn, markers, selected, tolerance, font, stamps
+                width, height, ratio, drawn, markers, selected, tolerance, font, stamps, avoid
             )
             return place, markers, ticks, (layers_key, under, over)
 
@@ -1358,6 +1362,7 @@ class MotionCanvas(QWidget):
             doc._tolerance(),
             marker_font(self.font()),
             marker_stamps(self.devicePixelRatioF()),
+            self.label_room().avoid,
             label_of=label_image,
         )
         self.layer_builds += 1
@@ -2231,7 +2236,24 @@ class MotionCanvas(QWidget):
             x += 15 + painter.fontMetrics().horizontalAdvance(label) + 18
         painter.setBrush(Qt.BrushStyle.NoBrush)
         painter.setPen(qcolor(theme.MUTED))
-        painter.drawText(QPointF(x, y), f"ticks: one per frame at {self.doc.chart_fps:g} fps")
+        painter.drawText(QPointF(x, y), self._ticks_legend())
+
+    def _ticks_legend(self) -> str:
+        return f"ticks: one per frame at {self.doc.chart_fps:g} fps"
+
+    def label_room(self) -> LabelRoom:
+        """Where hold labels may go: on the canvas, off its two legend lines (`_draw_legend`
+        and the markers' `draw_marker_legend`)."""
+        paper = self.paper_rect()
+        font = self._legend_font()
+        metrics = QFontMetrics(font)
+        left, baseline = paper.left() + 12, paper.top() + 20
+        width = sum(15 + metrics.horizontalAdvance(t) + 18 for t in ("original", "result"))
+        width += metrics.horizontalAdvance(self._ticks_legend())
+        first = (left, baseline - metrics.ascent(), left + width, baseline + metrics.descent())
+        at = QPointF(paper.left() + 12, paper.top() + 40)
+        second = marker_legend_box(font, bool(self.doc.timing.inserted), at)
+        return LabelRoom(self.width(), self.height(), (first, second))
 
     def _draw_hint(self, painter: QPainter, paper: QRectF, text: str | None = None) -> None:
         if text is None:

@@ -66,6 +66,8 @@ class CanvasView(Protocol):
 
     def font(self) -> QFont: ...
 
+    def label_room(self) -> LabelRoom: ...
+
     def sprite_of(self, track: Track) -> Sprite: ...
 
     def sprite_size(self, track: Track) -> float: ...
@@ -134,6 +136,21 @@ class MarkerPlace:
 def marker_place(canvas: CanvasView) -> MarkerPlace:
     sheet = canvas.sheet_rect()
     return MarkerPlace(sheet.left(), sheet.top(), canvas.scale(), canvas.paper_rect().top())
+
+
+#: A box on the canvas: left, top, right, bottom (widget px).
+Box = tuple[float, float, float, float]
+
+
+@dataclass(frozen=True)
+class LabelRoom:
+    """Where hold labels may go: within ``width`` × ``height`` (the canvas, widget px) and
+    outside the ``avoid`` boxes (its legend lines), so that a label is never cut at an edge
+    nor printed over the legend."""
+
+    width: float
+    height: float
+    avoid: tuple[Box, ...] = ()
 
 
 def hold_markers(canvas: CanvasView) -> list[HoldMarker]:
@@ -300,6 +317,17 @@ def draw_marker_legend(painter: QPainter, markers: list[HoldMarker], at: QPointF
     painter.drawPixmap(QPointF(at.x(), at.y() - known[1]), known[0])
 
 
+def marker_legend_box(font: QFont, inserted: bool, at: QPointF) -> Box:
+    """The box `draw_marker_legend` draws in with ``font`` from ``at`` (widget px), naming
+    inserted holds too with ``inserted``."""
+    metrics = QFontMetricsF(font)
+    above = max(metrics.ascent(), MARKER_SIZE + 6) + 2
+    height = above + max(metrics.descent(), 4.0) + 2
+    steps = QFontMetrics(font)
+    width = sum(_legend_step(steps, text) for _, _, text in _legend_entries(inserted))
+    return (at.x(), at.y() - above, at.x() + width, at.y() - above + height)
+
+
 def _legend_entries(inserted: bool) -> list[tuple[QColor, bool, str]]:
     """The legend's diamonds: (colour, solid, what it names), the inserted kind when shown."""
     entries = [(HOLD_COLOUR, True, SOLID_LEGEND), (HOLD_COLOUR, False, HOLLOW_LEGEND)]
@@ -425,7 +453,7 @@ def draw_hold_markers(
         marker_font(canvas.font()),
         diamond_image,
         label_image,
-        canvas.width(),
+        canvas.label_room(),
     )
 
 
@@ -445,22 +473,28 @@ def paint_markers(
     font: QFont,
     stamp,
     label_of,
-    right: float,
+    room: LabelRoom,
 ) -> None:
     """`draw_hold_markers` with what it reads given (each hold's weight is its own,
     `core.timing.Hold.weight`): ``stamp(fill, outline, radius, pen, ratio)`` and
     ``label_of(text, colour, font, ratio)`` the images drawn (pixmaps on the GUI thread,
-    images off it). A label goes right of its diamond, or left of it where it would run
-    past ``right`` (the canvas's right edge, px), so it is never cut."""
+    images off it). A label goes right of its diamond, else left of it, and only where it
+    fits in ``room``: never cut at the canvas's edges nor over its legend; a diamond off the
+    canvas has no label."""
     painter.setFont(font)
     metrics = QFontMetricsF(font)
     ratio = painter.device().devicePixelRatioF()
+    # the selected marker (drawn last, over the others, larger): one of them, where several
+    # rest at the selected pose (two holds inserted there: the other is drawn as it is)
     chosen: HoldMarker | None = None
+    if selected is not None:
+        for m in markers:
+            if abs(m.hold.source - selected) <= tolerance:
+                chosen = m
     # (hundreds of markers are drawn on every change: each look's stamp is found once)
     looks: dict[tuple[bool, bool], tuple[QPixmap | QImage, float]] = {}
     for m in markers:
-        if selected is not None and abs(m.hold.source - selected) <= tolerance:
-            chosen = m  # drawn last, over the others
+        if m is chosen:
             continue
         key = (m.inserted is not None, rests(m.frames))
         look = looks.get(key)
@@ -481,6 +515,8 @@ def paint_markers(
         )
         draw_centred(painter, image, chosen.at)
     placed = _Placed()
+    for box in room.avoid:
+        placed.add(*box)
     r = MARKER_SIZE + 1
     for m in markers:  # (no label over another hold's diamond: its own sits beside it)
         x, y = m.at.x(), m.at.y()
@@ -502,14 +538,18 @@ def paint_markers(
         if width is None:
             width = widths[label] = metrics.horizontalAdvance(label) + 3  # (text and halo)
         x, top = m.at.x(), m.at.y() - 10
+        if not (0.0 <= x <= room.width and 0.0 <= m.at.y() <= room.height):
+            continue  # (its diamond is off the canvas: a label alone would name nothing)
         after, before = x + MARKER_SIZE + 2, x - MARKER_SIZE - 2 - width
-        sides = (after, before) if after + width <= right else (before,)
+        inside = top >= 0.0 and top + height <= room.height
+        sides = [s for s in (after, before) if inside and s >= 0.0 and s + width <= room.width]
         # after it, else before it
         left = next((s for s in sides if placed.free(s, top, s + width, top + height)), None)
         if left is None:
             if m is not chosen:
                 continue
-            left = sides[0]  # (the selected one's label shows, wherever it lands)
+            # (the selected one's label shows, wherever it lands: on the canvas if it can)
+            left = sides[0] if sides else min(max(after, 0.0), max(room.width - width, 0.0))
         placed.add(left, top, left + width, top + height)
         draw_at(painter, label_of(label, colour, font, ratio), left, top)
     painter.setBrush(Qt.BrushStyle.NoBrush)
@@ -580,10 +620,12 @@ def render_marker_layers(
     tolerance: float,
     font: QFont,
     stamps: dict[tuple, QImage],
+    avoid: tuple[Box, ...] = (),
     label_of=None,
 ) -> tuple[QImage, QImage]:
     """The result's ticks (with their pen, antialiased or not) and the markers' leaders drawn
-    on one transparent image of ``width`` × ``height`` widget px, the markers on another:
+    on one transparent image of ``width`` × ``height`` widget px, the markers on another
+    (their labels outside the ``avoid`` boxes, `LabelRoom`):
     what the canvas draws of a result under and over its sprites. Made off the GUI thread
     (images only, no pixmap: ``label_of`` None) with a result that lands from there: at
     100,000 samples drawing 4,600 markers took 35 ms of the GUI thread; on the GUI thread
@@ -615,7 +657,8 @@ def render_marker_layers(
     painter = QPainter(layers[1])
     painter.setRenderHint(QPainter.RenderHint.Antialiasing)
     labels = _worker_label if label_of is None else label_of
-    paint_markers(painter, markers, selected, tolerance, font, stamp, labels, width)
+    room = LabelRoom(width, height, avoid)
+    paint_markers(painter, markers, selected, tolerance, font, stamp, labels, room)
     painter.end()
     return layers[0], layers[1]
 
