@@ -145,3 +145,54 @@ def test_a_long_hold_crowded_by_a_short_one_is_labelled_before_its_diamond(windo
     xs = chart.xs_of([p for p, _ in holds])
     (left13,) = [x for x, t in labels if t == "×13"]
     assert left13 < xs[0]  # before its diamond, where nothing else is
+
+
+def test_holds_at_one_place_keep_their_labels_and_an_inserted_one_is_purple(window, monkeypatch):
+    """A hold inserted at the end pose beside the end's own hold: the longer one lost its
+    label (each took the other's diamond for a neighbour's), and every diamond on the chart
+    was red, the inserted ones too."""
+    from PySide6.QtCore import QPointF
+    from PySide6.QtGui import QImage, QPainter
+
+    from holdframe.ui import theme
+    from holdframe.ui.theme import qcolor
+
+    chart = window.timing_chart
+    chart.resize(400, chart.height())
+    texts = []
+    real = QPainter.drawText
+
+    def text(painter, *args):
+        if len(args) == 2 and isinstance(args[0], QPointF):
+            texts.append((args[1], painter.pen().color().name()))
+        return real(painter, *args)
+
+    monkeypatch.setattr(QPainter, "drawText", text)
+    image = QImage(chart.width(), chart.height(), QImage.Format.Format_ARGB32_Premultiplied)
+    image.fill(0)
+    painter = QPainter(image)
+    y = 30.0
+    chart._holds(painter, ((0.5, 12), (0.5, 49)), y, (True, False))
+    painter.end()
+    assert sorted(texts) == sorted(
+        [("×49", qcolor(theme.HOLD).name()), ("×12", qcolor(theme.INSERTED).name())]
+    )
+    x = round(chart.xs_of([0.5])[0])
+    colours = {
+        image.pixelColor(x + dx, round(y - 4) + dy).name() for dx in (-1, 0, 1) for dy in (-1, 0, 1)
+    }
+    assert qcolor(theme.INSERTED).name() in colours  # drawn over the red one at its place
+
+
+def test_the_chart_tells_an_inserted_hold_from_the_others(window):
+    """The chart's result row says which of its holds were inserted (drawn purple)."""
+    window.open_example("stroke")
+    doc = window.doc
+    assert not any(doc.spacing_chart().result.inserted)
+    doc.insert_hold(0.6, 8)
+    row = doc.spacing_chart().result
+    assert len(row.inserted) == len(row.holds) and sum(row.inserted) == 1
+    ((_place, frames),) = [h for h, f in zip(row.holds, row.inserted, strict=True) if f]
+    assert frames == 8
+    doc.undo_stack.undo()
+    assert not any(doc.spacing_chart().result.inserted)

@@ -28,10 +28,12 @@ class ChartRow:
     Attributes:
         positions: each chart frame's place along the path, 0 (start) to 1 (end).
         holds: (place, frames) of every run of two or more frames resting on one place.
+        inserted: per hold, whether it is a hold an animator inserted (empty: none is).
     """
 
     positions: FloatArray
     holds: tuple[tuple[float, int], ...]
+    inserted: tuple[bool, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -59,6 +61,7 @@ def spacing_chart(
     extremes: FloatArray,
     result_frames: FloatArray | None = None,
     result_holds: Sequence[tuple[float, int]] | None = None,
+    result_inserted: Sequence[bool] | None = None,
 ) -> SpacingChart:
     """The chart of ``original`` (sampled at chart frame times ``frames``, s) and of ``result``
     (a method's result, at ``result_frames``, its own frame times: a timing edit may lengthen
@@ -66,6 +69,7 @@ def spacing_chart(
     ``result_holds``: the result's holds as (original time of the pose held, s; frames), as
     the editor counts them everywhere else; without them the result's rests are found on its
     frames as the drawing's are (a frame eased to within `REST_SHARE` of a hold counts then).
+    ``result_inserted``: per result hold, whether it was inserted (`ChartRow.inserted`).
 
     A retiming's frames are placed by the original time they show; a method that moves poses
     off the path is measured along its own path instead."""
@@ -88,7 +92,10 @@ def spacing_chart(
         shown = np.zeros(0)
     row = _row(shown)
     if result_holds is not None and warp is not None:
-        kept = [(t, n) for t, n in result_holds if n >= 2]
-        at = place(np.array([t for t, _ in kept], dtype=np.float64)).tolist()
-        row = ChartRow(row.positions, tuple(zip(at, (n for _, n in kept), strict=True)))
+        flags = [False] * len(result_holds) if result_inserted is None else result_inserted
+        kept = [(t, n, f) for (t, n), f in zip(result_holds, flags, strict=True) if n >= 2]
+        at = place(np.array([t for t, _, _ in kept], dtype=np.float64)).tolist()
+        holds = tuple(zip(at, (n for _, n, _ in kept), strict=True))
+        inserted = tuple(f for _, _, f in kept) if any(f for _, _, f in kept) else ()
+        row = ChartRow(row.positions, holds, inserted)
     return SpacingChart(_row(place(frames)), row, place(np.asarray(extremes, float)))

@@ -1225,3 +1225,22 @@ def pin_bounds(edits: TimingEdits, out_t: float, start: float, end: float) -> tu
         elif t > out_t + 1e-9:
             hi = min(hi, s)
     return lo, max(lo, hi)
+
+
+def inserted_at(
+    inserted: list[tuple[float, int]], sources: list[float], tolerance: float
+) -> list[int | None]:
+    """For each original time of ``sources`` (s), the index of the last inserted hold within
+    ``tolerance`` of it, or None."""
+    if not inserted:
+        return [None] * len(sources)
+    at = np.array([source for source, _n in inserted])
+    order = np.argsort(at, kind="stable")
+    sorted_at = at[order]
+    lo = np.searchsorted(sorted_at, np.asarray(sources) - tolerance, side="left")
+    hi = np.searchsorted(sorted_at, np.asarray(sources) + tolerance, side="right")
+    out: list[int | None] = []
+    for source, a, b in zip(sources, lo, hi, strict=True):
+        near = [int(i) for i in order[a:b] if abs(at[i] - source) <= tolerance]
+        out.append(max(near) if near else None)
+    return out

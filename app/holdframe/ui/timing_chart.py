@@ -126,31 +126,42 @@ class TimingChart(QWidget):
         painter.setPen(QPen(qcolor(colour), 1.5))
         LineSegments(ticks).draw(painter)
         painter.setRenderHint(QPainter.RenderHint.Antialiasing)
-        self._holds(painter, row.holds, y - half - 1)
+        self._holds(painter, row.holds, y - half - 1, row.inserted)
 
     def xs_of(self, places) -> np.ndarray:
         """`x_of` of many places (0–1) at once, widget px."""
         width = max(self.width() - LABEL_WIDTH - 2 * MARGIN, 1)
         return LABEL_WIDTH + MARGIN + np.asarray(places, dtype=np.float64) * width
 
-    def _holds(self, painter: QPainter, holds: tuple[tuple[float, int], ...], y: float) -> None:
-        """Each hold a diamond at its place (a stamp); its label (×frames) after it, else
-        before it, where it runs into no other label nor diamond (at minutes of motion, holds
-        crowd the chart; "×4" with a diamond in it read "◆×◆4"). The longer holds are
-        labelled first: where labels would meet, the longest shows (the first did, and a
-        ×13 after a Pull lost its label to a ×2)."""
+    def _holds(
+        self,
+        painter: QPainter,
+        holds: tuple[tuple[float, int], ...],
+        y: float,
+        inserted: tuple[bool, ...] = (),
+    ) -> None:
+        """Each hold a diamond at its place (a stamp; an inserted hold's purple, as on the
+        canvas); its label (×frames) after it, else before it, where it runs into no other
+        label nor diamond (at minutes of motion, holds crowd the chart; "×4" with a diamond in
+        it read "◆×◆4"; diamonds at its own place are its own). The longer holds are labelled
+        first: where labels would meet, the longest shows (the first did, and a ×13 after a
+        Pull lost its label to a ×2)."""
         if not holds:
             return
         r = 4.0
         xs = self.xs_of([place for place, _frames in holds])
         ratio = painter.device().devicePixelRatioF()
-        image = diamond_image(qcolor(theme.HOLD), qcolor(theme.WHITE), r, 1, ratio)
-        half = image.width() / image.devicePixelRatio() / 2
-        top = y - r - half
-        pixel_xs = np.asarray(distinct_pixels(xs * ratio, np.zeros(len(xs)))[0]) / ratio - half
-        for x in pixel_xs.tolist():
-            painter.drawPixmap(QPointF(x, top), image)
-        painter.setPen(qcolor(theme.HOLD))
+        flags = np.asarray(inserted, dtype=bool) if inserted else np.zeros(len(xs), dtype=bool)
+        top = y - r
+        for kind, colour in ((False, theme.HOLD), (True, theme.INSERTED)):
+            if not np.any(flags == kind):
+                continue
+            image = diamond_image(qcolor(colour), qcolor(theme.WHITE), r, 1, ratio)
+            half = image.width() / image.devicePixelRatio() / 2
+            mine = xs[flags == kind] * ratio
+            pixel_xs = np.asarray(distinct_pixels(mine, np.zeros(len(mine)))[0]) / ratio - half
+            for x in pixel_xs.tolist():
+                painter.drawPixmap(QPointF(x, top - half), image)
         metrics = painter.fontMetrics()
         right_edge = self.width() - 1
         widths: dict[str, int] = {}  # (hundreds of holds, a few texts)
@@ -164,8 +175,11 @@ class TimingChart(QWidget):
                 return False  # another label
             lo = bisect.bisect_left(places, left - r - 1)
             hi = bisect.bisect_right(places, right + r + 1)
-            return hi == lo or (hi == lo + 1 and lo == own)  # no diamond but its own
+            # no diamond there but its own (or another at its very place: drawn as one)
+            x = places[own]
+            return hi == lo or (abs(places[lo] - x) < 0.5 and abs(places[hi - 1] - x) < 0.5)
 
+        hold_pen, inserted_pen = qcolor(theme.HOLD), qcolor(theme.INSERTED)
         for i in sorted(range(len(holds)), key=lambda k: (-holds[k][1], k)):
             x, text = places[i], f"×{holds[i][1]}"
             advance = widths.get(text)
@@ -178,6 +192,7 @@ class TimingChart(QWidget):
                     at = bisect.bisect_left(starts, left)
                     starts.insert(at, left)
                     ends.insert(at, left + advance + 2)
+                    painter.setPen(inserted_pen if flags[i] else hold_pen)
                     painter.drawText(QPointF(left, y - r + 3), text)
                     break
 

@@ -29,7 +29,7 @@ from PySide6.QtGui import (
     QPolygonF,
 )
 
-from holdframe.core.timing import Hold, rests
+from holdframe.core.timing import Hold, inserted_at, rests
 from holdframe.core.trajectory import FloatArray, Trajectory
 from holdframe.ui import theme
 from holdframe.ui.lines import LineSegments
@@ -183,7 +183,7 @@ def place_markers(
     xs = ax.tolist()
     placed = stack_markers(xs, np.where(above, ay - MARKER_OFFSET, ay + MARKER_OFFSET).tolist())
     anchors = [QPointF(x, y) for x, y in zip(xs, ay.tolist(), strict=True)]
-    found = _inserted_index(inserted, [h.source for h in holds], tolerance)
+    found = inserted_at(inserted, [h.source for h in holds], tolerance)
     return [
         HoldMarker(hold, anchor, QPointF(x, y), frames, i)
         for hold, anchor, x, y, frames, i in zip(
@@ -234,25 +234,6 @@ def stack_markers(xs: list[float], ys: list[float]) -> list[float]:
         last[(x, y0)] = (y, moves)
         grid.setdefault((math.floor(x / cell), math.floor(y / cell)), []).append((x, y))
         out.append(y)
-    return out
-
-
-def _inserted_index(
-    inserted: list[tuple[float, int]], sources: list[float], tolerance: float
-) -> list[int | None]:
-    """For each original time of ``sources`` (s), the index of the last inserted hold within
-    ``tolerance`` of it, or None."""
-    if not inserted:
-        return [None] * len(sources)
-    at = np.array([source for source, _n in inserted])
-    order = np.argsort(at, kind="stable")
-    sorted_at = at[order]
-    lo = np.searchsorted(sorted_at, np.asarray(sources) - tolerance, side="left")
-    hi = np.searchsorted(sorted_at, np.asarray(sources) + tolerance, side="right")
-    out: list[int | None] = []
-    for source, a, b in zip(sources, lo, hi, strict=True):
-        near = [int(i) for i in order[a:b] if abs(at[i] - source) <= tolerance]
-        out.append(max(near) if near else None)
     return out
 
 
