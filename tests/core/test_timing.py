@@ -330,3 +330,46 @@ def test_several_inserted_holds_each_last_their_frames(sources):
         assert held.sum() == 12, (source, held.sum())
     after = {round(h.source, 9): frames_in(h, 0.0, FPS) for h in out.holds if not h.inserted}
     assert {k: after[k] for k in base} == base
+
+
+def _paused_track(rest_after: float = 0.4):
+    """A stroke of short moves with a rest of 0.3 s after each, and one at its end."""
+    from holdframe.motion import Motion
+    from holdframe.scene.model import Track
+
+    from .hand_model import Sub, stroke
+
+    subs, t0 = [], 0.0
+    for i in range(8):
+        subs.append(Sub(t0, 0.3, 120.0 * (-1) ** i, 40.0))
+        t0 += 0.6
+    return Track("paused", Motion(stroke(subs, seed=3, rest_after=rest_after)))
+
+
+@pytest.mark.parametrize("frames", [3, 12])
+def test_an_inserted_hold_lasts_its_frames_and_every_other_hold_keeps_its_own(frames):
+    """Inserted anywhere, a hold shows its pose for exactly its frames, and every other hold
+    keeps its frames. Inserted inside a hold's rest, that hold took the inserted frames too
+    (×7 became ×18); a moment before a hold, the insert lasted a frame less (×11 for 12); at
+    the end pose, the end's hold took them, or the insert lasted a frame less."""
+    from dataclasses import replace
+
+    from holdframe.core.timing import source_tolerance, with_inserted
+    from holdframe.scene.pipeline import evaluate
+
+    track = _paused_track()
+    fps = 24.0
+    o = track.motion.trajectory
+    rests = {h.source: frames_in(h, o.start, fps) for h in evaluate(track, fps).holds}
+    assert sum(n >= 2 for n in rests.values()) >= 8
+    tolerance = source_tolerance(o)
+    for at in np.r_[np.linspace(o.start, o.end, 97), o.end]:
+        edited = replace(track, timing=with_inserted(track.timing, float(at), frames))
+        holds = evaluate(edited, fps).holds
+        (inserted,) = [h for h in holds if h.inserted]
+        assert frames_in(inserted, o.start, fps) == frames, at
+        for h in holds:
+            if not h.inserted and rests.get(h.source, 0) >= 2:
+                assert frames_in(h, o.start, fps) == rests[h.source], (at, h.source)
+        # the held pose rests there for the insert's frames at least
+        assert abs(inserted.source - at) <= tolerance

@@ -685,20 +685,35 @@ def _snap(pieces: list[_Piece], start: float, frame: float, holds: list[Hold]) -
     much shorter, and everything else keeps its frames — the stretch of a piece that holds
     ``holds`` (the unedited ones, inside it) gives or takes that fraction only between its
     last hold and the insert (its first hold and the insert, after it): stretched evenly, the
-    whole piece moved every hold before the insert off its frames (×12 became ×13)."""
+    whole piece moved every hold before the insert off its frames (×12 became ×13). It starts
+    on the next frame, or on the one before where a hold just after it leaves the move no
+    room to give the fraction up (an insert a moment before a hold lasted a frame less)."""
     x = start
     for i, piece in enumerate(pieces):
-        if piece.snap and 0 < i < len(pieces) - 1:
+        if piece.snap and i == len(pieces) - 1 and i > 0 and pieces[i - 1].hold is None:
+            # at the end: the move before it plays the fraction shorter (or else longer), the
+            # shot with it; shorter first, so that a hold it follows at once keeps its frames
+            before = pieces[i - 1]
+            later = math.ceil((x - start) / frame - 1e-9) * frame + start - x
+            for shift in (later - frame, later) if later > 1e-12 and not before.gone else ():
+                knots = _given(before, shift, holds, at_end=True)
+                if knots is not None:
+                    before.old_at, before.length = knots, float(knots[0][-1])
+                    x += shift
+                    break
+        elif piece.snap and 0 < i < len(pieces) - 1:
             before, after = pieces[i - 1], pieces[i + 1]
-            shift = math.ceil((x - start) / frame - 1e-9) * frame + start - x
+            later = math.ceil((x - start) / frame - 1e-9) * frame + start - x
+            shifts = (later, later - frame) if later > 1e-12 else (later,)
             moves = before.hold is None and after.hold is None
-            if moves and not before.gone and not after.gone:
+            for shift in shifts if moves and not before.gone and not after.gone else ():
                 longer = _given(before, shift, holds, at_end=True)
                 shorter = _given(after, -shift, holds, at_end=False)
                 if longer is not None and shorter is not None:  # (both, or neither)
                     for move, knots in ((before, longer), (after, shorter)):
                         move.old_at, move.length = knots, float(knots[0][-1])
                     x += shift
+                    break
         x += piece.length
 
 
@@ -715,7 +730,10 @@ def _given(
         np.array([0.0, piece.length]),
         np.array([piece.old_a, piece.old_b]),
     )
-    edges = [h.end if at_end else h.start for h in holds]  # (the side facing the insert)
+    # the hold edges inside it: the stretch is beyond the last (first) of them, so that every
+    # hold keeps its frames; one of a hold the insert lands in is its edge facing the insert
+    # (an extreme passed without resting has no frames to keep)
+    edges = [t for h in holds if h.end > h.start for t in (h.start, h.end)]
     inside = [t for t in edges if piece.old_a < t < piece.old_b]
     if at_end:
         cut = max(inside) if inside else piece.old_a
@@ -792,16 +810,26 @@ def _holds_after(
 
 
 def _unedited(base: list[Hold], pieces: list[_Piece], new_x, old_y) -> list[Hold]:
-    """The holds no piece edits, moved to where the remap puts them."""
+    """The holds no piece edits, moved to where the remap puts them. A hold an insert lands
+    inside keeps its own frames: the pose rests for both, the inserted frames the insert's
+    (`_holds_after`), the rest this hold's (else it grew by the insert: ×7 became ×18)."""
     edited = [p.hold for p in pieces if p.hold is not None]
     out = []
     for hold in base:
-        if any(e is hold or e.source == hold.source for e in edited):
+        # (a hold inserted at its very pose leaves it listed: both rest there)
+        if any(e is hold or (e.source == hold.source and not e.inserted) for e in edited):
             continue
         if any(p.gone and p.old_a <= hold.start and hold.end <= p.old_b for p in pieces):
             continue
         a, b = _new_times_of(np.array([hold.start, hold.end]), new_x, old_y)
-        out.append(Hold(hold.source, float(a), float(b)))
+        # (an insert at its last instant plays after it: the remap shows its end before that)
+        inserted = sum(
+            p.length
+            for p in pieces
+            if p.snap and p.hold is not None and p.hold.inserted
+            and hold.start <= p.old_a < hold.end
+        )  # fmt: skip
+        out.append(Hold(hold.source, float(a), float(max(a, b - inserted))))
     return out
 
 

@@ -52,7 +52,6 @@ from holdframe.core.timing import (
     apply_timing,
     find_holds,
     frames_in,
-    inserted_at,
     rippled_pins,
     source_tolerance,
     with_hold_weight,
@@ -1192,15 +1191,13 @@ class Document(QObject):
         from holdframe.core.chart import spacing_chart
 
         o, extremes = track.motion.trajectory, self.extremes
-        inserted, tolerance = track.timing.inserted, self._tolerance()
 
         def chart(result: MethodResult, table: HoldTable) -> Any:
             end = result.end
             times = frame_times(o.start, end, chart_fps) if end > o.start else np.zeros(0)
             frames = frame_times(o.start, o.end, chart_fps)
-            holds = _chart_holds(table)
-            flags = [i is not None for i in inserted_at(inserted, [t for t, _ in holds], tolerance)]
-            return spacing_chart(o, result, frames, extremes, times, holds, flags)
+            flags = [h.inserted for h in table.holds]
+            return spacing_chart(o, result, frames, extremes, times, _chart_holds(table), flags)
 
         return chart
 

@@ -183,7 +183,9 @@ def place_markers(
     xs = ax.tolist()
     placed = stack_markers(xs, np.where(above, ay - MARKER_OFFSET, ay + MARKER_OFFSET).tolist())
     anchors = [QPointF(x, y) for x, y in zip(xs, ay.tolist(), strict=True)]
+    # (only an inserted hold is one of the inserts: a hold at the same pose is its own)
     found = inserted_at(inserted, [h.source for h in holds], tolerance)
+    found = [i if h.inserted else None for h, i in zip(holds, found, strict=True)]
     return [
         HoldMarker(hold, anchor, QPointF(x, y), frames, i)
         for hold, anchor, x, y, frames, i in zip(
