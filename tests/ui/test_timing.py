@@ -915,3 +915,48 @@ def test_selecting_one_of_two_holds_inserted_at_one_pose_keeps_the_other_drawn(q
         )
 
     assert purple_at(150) > 10 and purple_at(115) > 10
+
+
+def test_a_take_chosen_again_after_a_chart_rate_change_pins_what_it_pinned(window):
+    """Edits on a take (a weight, an inserted hold, a pin), another take drawn, the chart rate
+    changed, the first take chosen again: its pin had stayed where it was at the old rate and
+    squeezed the weighted hold into a crawl (×6 w2.0 where the same edits read ×12)."""
+    two_pause_stroke(window)
+    doc = window.doc
+    first, _second = inner_holds(doc)
+    doc.set_hold_weight(first.source, 2.0)
+    doc.insert_hold(0.2, 6)
+    out_t = 0.5 * (first.end + doc.result.end)
+    source = float(doc.result.warp([out_t])[0])
+    doc.pin_frame(out_t, source)
+    take_motion = doc.motion
+    # the same edits at 12 fps, the take kept active: what the take must give back
+    doc.set_chart_fps(12.0)
+    expected_pins, expected = doc.timing.pins, held_frames(doc)
+    doc.undo_stack.undo()
+    assert doc.chart_fps == 24.0
+    doc.record_take(take_motion)  # another take (the same path: only the timing differs)
+    assert not doc.timing.pins
+    doc.set_chart_fps(12.0)
+    doc.choose_take(0)
+    assert len(doc.timing.pins) == len(expected_pins) == 1
+    assert doc.timing.pins[0] == pytest.approx(expected_pins[0])
+    assert held_frames(doc) == expected
+
+
+def test_a_pin_moved_by_a_chart_rate_change_lands_on_a_frame_showing_its_pose(window):
+    """A pin at frame 64 of 24 fps, behind an inserted hold, went to 3.125 s at 12 fps: frame
+    37.5, so no frame showed the pose the animator dragged there."""
+    two_pause_stroke(window)
+    doc = window.doc
+    doc.insert_hold(0.2, 12)
+    frames = doc.chart_times()
+    out_t = float(frames[(len(frames) * 2 // 3) // 2 * 2])  # (on a frame of 12 fps too)
+    source = float(doc.result.warp([out_t])[0]) - 0.05
+    doc.pin_frame(out_t, source)
+    for rate in (12.0, 30.0, 24.0):
+        doc.set_chart_fps(rate)
+        ((t, pinned),) = doc.timing.pins
+        at = (t - doc.original.start) * rate
+        assert at == pytest.approx(round(at), abs=1e-9), rate
+        assert float(doc.result.warp([t])[0]) == pytest.approx(pinned, abs=1e-6)

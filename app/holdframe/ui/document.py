@@ -223,7 +223,13 @@ def _rippled(
             original, base.grid_t, base.grid_warp, unpinned, extremes=extremes, fps=rate
         )
 
-    return rippled_pins(after[0].pins, shot(*before), shot(*after))
+    moved = rippled_pins(after[0].pins, shot(*before), shot(*after))
+    if before[1] == after[1]:
+        return moved
+    # at another chart rate, each pin on the new rate's nearest frame: a pin is a frame the
+    # animator dragged, and between frames no frame would show its pose
+    rate, start = after[1], original.start
+    return tuple((start + round((t - start) * rate) / rate, source) for t, source in moved)
 
 
 def _extent(spans) -> tuple[float, float]:
@@ -812,7 +818,34 @@ class Document(QObject):
                     scene = scene.with_track(replace(track, timing=moved))
             else:
                 scene = scene.with_track(replace(track, timing=edits))
+        if fps != self.chart_fps:  # … and so do the pins of every take not shown now
+            for other in scene.tracks:
+                rippled = self._takes_rippled(other, fps)
+                if rippled is not other:
+                    scene = scene.with_track(rippled)
         self._push(scene, text, merge)
+
+    def _takes_rippled(self, track: Track, fps: float) -> Track:
+        """``track`` with the pins of its takes other than the active one moved along with
+        their inserted holds and weights at the chart rate ``fps`` (each take's method result
+        found for it): a take chosen again after a rate change pins what it pinned (its pins
+        had stayed, and squeezed a weighted hold into a crawl)."""
+        takes = list(track.takes)
+        changed = False
+        for i, take in enumerate(takes):
+            edits = take.timing
+            if i == track.active_take or not edits.pins or not (edits.inserted or edits.weights):
+                continue
+            shown = track.with_motion(take.motion, timing=edits)
+            if not shown.retimes:
+                continue
+            base = run_base(shown)
+            traj = take.motion.trajectory
+            moved = _rippled(traj, base, extreme_times(traj), (edits, self.chart_fps), (edits, fps))
+            if moved != edits.pins:
+                takes[i] = replace(take, timing=replace(edits, pins=moved))
+                changed = True
+        return replace(track, takes=tuple(takes)) if changed else track
 
     def _pins_rippled(self, edits: TimingEdits, fps: float) -> TimingEdits:
         """``edits`` with its pins moved along with what its other edits (a hold's weight, an
