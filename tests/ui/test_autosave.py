@@ -206,3 +206,27 @@ def test_an_autosave_of_the_walk_is_encoded_and_written_off_the_gui_thread(windo
     assert window.autosaver.wait()
     assert threads and threads[0] is not threading.main_thread()
     assert load_timed_path(window.autosave_path).original is not None
+
+
+def test_a_file_opened_after_a_restored_autosave_is_not_marked_modified(
+    window, monkeypatch, tmp_path
+):
+    """After restoring an autosave every file that window opened had "*" in its title and
+    asked to be saved on closing, with nothing to undo."""
+    from holdframe.ui.main_window import MainWindow
+
+    edit(window)
+    saved = tmp_path / "clean.json"
+    window.doc.undo_stack.setClean()
+    assert window.save_to(saved)
+    edit(window)  # unsaved work, then the window's process dies
+    window.autosaver.release_lock()
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: QMessageBox.StandardButton.Yes)
+    fresh = MainWindow(data_dir=window.data_dir)
+    try:
+        assert fresh.offer_recovery() and fresh.doc.is_modified  # the restored work is unsaved
+        assert fresh.open_file(saved, ask=False)  # (as after Discard in the question)
+        assert not fresh.doc.is_modified and not fresh.isWindowModified()
+    finally:
+        fresh.doc.undo_stack.setClean()
+        fresh.close()

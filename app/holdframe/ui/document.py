@@ -1441,6 +1441,9 @@ class Document(QObject):
         self._stop_filtering()
         self.scheduler.stop_figures()
         self.undo_stack.clear()
+        # (clear() leaves a stack `resetClean` made never clean so: a restored autosave's
+        # window marked every file it opened after it modified)
+        self.undo_stack.setClean()
         self.path = path
         self._stamp = _disk_stamp(path)
         self.source_path = source_path
