@@ -960,3 +960,21 @@ def test_a_pin_moved_by_a_chart_rate_change_lands_on_a_frame_showing_its_pose(wi
         at = (t - doc.original.start) * rate
         assert at == pytest.approx(round(at), abs=1e-9), rate
         assert float(doc.result.warp([t])[0]) == pytest.approx(pinned, abs=1e-6)
+
+
+def test_a_locked_tracks_diamond_says_it_is_locked_and_a_drag_leaves_its_weight(window):
+    """On a locked track the diamond's hint offered a drag ("Drag up or down to change its
+    weight") that did nothing, and the drag said nothing either."""
+    from holdframe.ui.timing_overlay import marker_explanation
+
+    two_pause_stroke(window)
+    doc, canvas = window.doc, window.canvas
+    first, _second = inner_holds(doc)
+    doc.set_track_flag(doc.track.id, "locked", True)
+    marker = next(m for m in hold_markers(canvas) if m.hold.source == first.source)
+    hint = marker_explanation(doc, marker)
+    assert "locked" in hint and "Drag" not in hint
+    steps = [QPointF(marker.at.x(), marker.at.y() - 10 * i) for i in range(1, 7)]  # 60 px up
+    press_move_release(canvas, marker.at, steps)
+    assert doc.hold_weight(first.source) == 1.0
+    assert "locked: unlock it to change its timing" in window.statusBar().currentMessage()

@@ -951,7 +951,9 @@ class MotionCanvas(QWidget):
         if marker is not None:
             self.selected_hold = marker.hold.source
             self.holdSelected.emit(marker.hold.source)
-            if marker.inserted is not None:  # an inserted hold: the drag sets its frames
+            if not doc.editable:  # (selected, never dragged: the document refuses it anyway)
+                self._show_status_tip(f"{doc.track.name} is locked: unlock it to change its timing")
+            elif marker.inserted is not None:  # an inserted hold: the drag sets its frames
                 doc.seal_edits()
                 frames = doc.timing.inserted[marker.inserted][1]
                 self._frames_drag = (marker.inserted, pos.y(), frames)

@@ -250,20 +250,21 @@ def marker_explanation(doc, marker: HoldMarker) -> str:
     bar shows it on one line)."""
     frames = marker.frames
     seconds = frames / doc.chart_fps
+    track = doc.track
+    # (a locked track's diamonds are only selected: the hint offered a drag that did nothing)
+    locked = f"{track.name} is locked: unlock it to change its timing." if track.locked else ""
     if marker.inserted is not None:
         return (
             f"Inserted hold (purple): the pose shows for ×{frames} frames ({seconds:.2f} s).\n"
-            "Drag up or down for more or fewer frames; right-click removes it."
+            + (locked or "Drag up or down for more or fewer frames; right-click removes it.")
         )
     if not rests(frames):  # (drawn hollow: a pose on one frame rests no more than any)
-        return (
-            "Hollow diamond: an extreme pose the result passes without resting.\n"
-            "Drag it up (a weight above 1) to give it a hold."
+        return "Hollow diamond: an extreme pose the result passes without resting.\n" + (
+            locked or "Drag it up (a weight above 1) to give it a hold."
         )
     weight = doc.hold_weight(marker.hold.source)
-    return (
-        f"Solid diamond: a hold, the pose shows for ×{frames} frames ({seconds:.2f} s).\n"
-        f"Drag up or down to change its weight (now {weight:.1f}; 0 removes the hold)."
+    return f"Solid diamond: a hold, the pose shows for ×{frames} frames ({seconds:.2f} s).\n" + (
+        locked or f"Drag up or down to change its weight (now {weight:.1f}; 0 removes the hold)."
     )
 
 
