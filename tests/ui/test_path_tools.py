@@ -538,3 +538,20 @@ def test_path_edit_mode_and_the_canvas_modes_exclude_each_other(window, qtbot):
     tools.set_path_mode(True)
     qtbot.keyClick(window.canvas, Qt.Key.Key_Escape)
     assert not tools.path_mode
+
+
+def test_a_performance_over_timing_edits_says_they_stay_with_the_take_before(window, qtbot):
+    """Perform dropped the weight, inserted hold and pin from view without a word (they are
+    kept on the take before it)."""
+    doc = straight_track(window)
+    path = doc.motion.trajectory
+    doc.insert_hold(float(path.t[len(path.t) // 2]), 6)
+    assert not doc.timing.empty
+    window.path_tools.set_performing(True)
+    times = np.arange(0, 1001, 10)
+    pts, stamps = take_along(window.canvas, path.points, times / 1000, 90_000 + times)
+    draw_stroke(window.canvas, pts, stamps)
+    assert doc.timing.empty
+    said = window.statusBar().currentMessage()
+    assert said.startswith("Performed: a take of 1.00 s")
+    assert said.endswith("the timing edits stay with the take before it (Takes)")

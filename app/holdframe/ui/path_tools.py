@@ -376,11 +376,14 @@ class PathTools(QObject):
         pressure = events.points[:, 2] if ink.pen else None
         emphasis = self.emphasis if ink.pen else 0.0
         covered: list[float] = []
+        edited = not self.doc.timing.empty  # (the edits of the take shown stay with it)
         if self._try(lambda: covered.append(self.doc.perform(take, pressure, emphasis))):
             self.set_performing(False)
             said = f"Performed: a take of {take.duration * self.doc.capture_speed:.2f} s"
             if covered[0] < TAKE_COVER_SAID:  # (said: the take was stretched to the whole path)
                 said += f"; it covered {100 * covered[0]:.0f} % of the path, stretched to all of it"
+            if edited and self.doc.timing.empty:
+                said += "; the timing edits stay with the take before it (Takes)"
             self.message.emit(said)
 
     # -- drawing -------------------------------------------------------------------------------
