@@ -309,19 +309,23 @@ def test_recording_over_the_example_makes_an_untitled_document(window, qtbot):
     assert title(window) == "Untitled* — Holdframe"
 
 
-def crash_and_restore(window, second, monkeypatch) -> None:
+def crash_and_restore(window, second, monkeypatch) -> str:
+    """The first window's autosave restored in the second; what the restore question said."""
     window.autosave_now()
     assert window.autosaver.wait() and window.autosave_path.is_file()
     window.autosaver.release_lock()  # the first window's process dies: the OS drops its lock
     yes = QMessageBox.StandardButton.Yes
-    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: yes)
+    said: list[str] = []
+    monkeypatch.setattr(QMessageBox, "question", lambda *a, **k: said.append(a[2]) or yes)
     assert second.offer_recovery()
+    return said[0]
 
 
 def test_a_restored_autosave_says_so(window, second, monkeypatch, request):
     window.open_example("stroke")
     record(window)
-    crash_and_restore(window, second, monkeypatch)
+    asked = crash_and_restore(window, second, monkeypatch)
+    assert "the unsaved work on an untitled document from " in asked
     assert title(second) == "Restored autosave* — Holdframe"
     assert second.display_name() == "Restored autosave"
     asked = request.getfixturevalue("questions_cancelled")  # (after the restore's own)
@@ -333,7 +337,9 @@ def test_a_restored_autosave_of_a_saved_file_names_the_file(window, second, monk
     record(window)
     assert window.save_to(tmp_path / "hop.json")
     window.panel.sigma_s.spin.setValue(250)
-    crash_and_restore(window, second, monkeypatch)
+    asked = crash_and_restore(window, second, monkeypatch)
+    # (the question named nothing: which work, from when)
+    assert re.search(r"Restore the unsaved work on hop\.json from \d\d:\d\d\?", asked), asked
     assert title(second) == "hop.json* — Holdframe"
     assert second.doc.params.sigma_s == pytest.approx(0.25)
 

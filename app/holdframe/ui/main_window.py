@@ -8,6 +8,7 @@ import os
 import weakref
 from collections.abc import Iterator
 from dataclasses import replace
+from datetime import datetime
 from pathlib import Path
 
 import numpy as np
@@ -236,6 +237,18 @@ class _WheelToScroll(QObject):
 
 #: What the window calls a crash's autosave restored and not saved since.
 RESTORED_NAME = "Restored autosave"
+
+
+def _recovery_names(path: object, autosave: Path) -> str:
+    """What a crash's autosave holds, as its restore question names it: "on FILE" (or "on an
+    untitled document") "from HH:MM" (its last autosave, with the date when not today)."""
+    what = f"on {Path(path).name}" if isinstance(path, str) and path else "on an untitled document"
+    try:
+        when = datetime.fromtimestamp(autosave.stat().st_mtime)
+    except OSError:
+        return what
+    day = "" if when.date() == datetime.now().date() else f" on {when:%d %b %Y}"
+    return f"{what} from {when:%H:%M}{day}"
 
 
 def _the(name: str) -> str:
@@ -1220,14 +1233,6 @@ class MainWindow(QMainWindow):
         if not orphans:
             return False
         newest = orphans[0]
-        answer = QMessageBox.question(
-            self,
-            "Restore unsaved work?",
-            "Holdframe did not close normally last time. Restore the unsaved work?\n\n"
-            "Discard deletes it for good.",
-            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.Discard,
-            QMessageBox.StandardButton.Yes,
-        )
         failed: HoldframeError | None = None
         try:
             restored = parse_json_text(read_text(newest), newest.name)
@@ -1235,6 +1240,14 @@ class MainWindow(QMainWindow):
             restored, failed = None, exc
         info = restored.pop(AUTOSAVE_KEY, {}) if isinstance(restored, dict) else {}
         info = info if isinstance(info, dict) else {}
+        answer = QMessageBox.question(
+            self,
+            "Restore unsaved work?",
+            "Holdframe did not close normally last time. Restore the unsaved work "
+            f"{_recovery_names(info.get('path'), newest)}?\n\nDiscard deletes it for good.",
+            QMessageBox.StandardButton.Yes | QMessageBox.StandardButton.Discard,
+            QMessageBox.StandardButton.Yes,
+        )
         # the autosaves it is a copy of (it was restored from them, and a crash came before
         # they were removed): they go with it, never offered again
         named = info.get("copies_of", [])
