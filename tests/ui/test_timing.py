@@ -978,3 +978,21 @@ def test_a_locked_tracks_diamond_says_it_is_locked_and_a_drag_leaves_its_weight(
     press_move_release(canvas, marker.at, steps)
     assert doc.hold_weight(first.source) == 1.0
     assert "locked: unlock it to change its timing" in window.statusBar().currentMessage()
+
+
+def test_the_transport_counts_the_frames_the_exports_have(window):
+    """A 5.94 s shot at 12 fps read "f0 / 71" (72 frames) where its GIF, MP4 and Lottie have
+    73: the last frame is the first at or after the end, and shows the end pose."""
+    from holdframe.core.trajectory import frame_times
+
+    window.open_example("stroke")
+    doc = window.doc
+    for rate in (24.0, 12.0):
+        doc.set_chart_fps(rate)
+        start, end = doc.time_range()
+        assert (end - start) * rate % 1 > 0.01  # (not a whole number of frames)
+        count = len(frame_times(start, end, rate))
+        doc.set_playhead(end)
+        assert window.transport.time_label.text().endswith(f"f{count - 1} / {count - 1}")
+        doc.set_playhead(start)
+        assert window.transport.time_label.text().endswith(f"f0 / {count - 1}")

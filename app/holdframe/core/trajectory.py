@@ -262,6 +262,13 @@ class ResampledTrajectory(Trajectory):
         return found
 
 
+def frame_count(start: float, end: float, fps: float) -> int:
+    """How many frames `frame_times` gives from ``start`` to ``end`` (s) at ``fps``: up to the
+    first at or after ``end`` (1 ns of slack), at least two (a motion is two samples or more,
+    and a player needs a duration: one frame made the web exports divide 0 by 0)."""
+    return max(int(np.ceil((end - start) * fps - 1e-9 * fps)) + 1, 2)
+
+
 def frame_times(start: float, end: float, fps: float, values_per_frame: int = 1) -> FloatArray:
     """Frame times at exactly ``fps`` frames per second from ``start`` (seconds).
 
@@ -296,9 +303,7 @@ def frame_times(start: float, end: float, fps: float, values_per_frame: int = 1)
             f"of {values_per_frame} numbers, more than the {MAX_VALUES:,} numbers a motion "
             "file may hold; choose a lower frame rate"
         )
-    # at least two frames: a motion is two samples or more (its reader refuses one), and a
-    # player needs a duration (one frame made the web exports divide 0 by 0)
-    count = max(int(np.ceil(frames - 1e-9 * fps)) + 1, 2)
+    count = frame_count(start, end, fps)
     last = start + (count - 1) / fps
     if last > MAX_TIME:  # the frame that shows the end pose would be a time no file may hold
         raise HoldframeError(

@@ -11,6 +11,7 @@ from PySide6.QtWidgets import (
     QWidget,
 )
 
+from holdframe.core.trajectory import frame_count
 from holdframe.ui.document import Document
 from holdframe.ui.player import SPEEDS, Player
 from holdframe.ui.timeline import JumpSlider
@@ -86,8 +87,10 @@ class TransportBar(QWidget):
         self.timeline.setValue(round(fraction * TIMELINE_STEPS))
         self.timeline.blockSignals(False)
         fps = self.doc.chart_fps
-        frame = round((seconds - start) * fps)
-        last = round((end - start) * fps)
+        # the exports' last frame: the first at or after the end (it shows the end pose, as
+        # the playhead at the end does)
+        last = frame_count(start, end, fps) - 1 if end > start else 0
+        frame = last if seconds >= end - 1e-9 else min(round((seconds - start) * fps), last)
         self.timeline.set_frames(last)
         # scene time, as the ruler, the Start column and a CSV's t_s give it; frames from the
         # scene's first, as the exports number them
