@@ -1,6 +1,7 @@
 """The spacing chart in the editor follows every control, and the timeline has a tick per frame."""
 
 import numpy as np
+import pytest
 from PySide6.QtWidgets import QApplication
 
 
@@ -42,12 +43,18 @@ def test_the_timeline_has_a_tick_per_chart_frame(window):
     window.open_example("stroke")
     timeline = window.transport.timeline
     start, end = window.doc.time_range()
-    assert timeline.frames == round((end - start) * window.doc.chart_fps)
+    frames = (end - start) * window.doc.chart_fps  # (not a whole number of them)
+    assert timeline.frames == pytest.approx(frames) and frames % 1 > 0.01
     xs, every = timeline.tick_positions()
-    assert every >= 1 and len(xs) == timeline.frames // every + 1
+    assert every >= 1 and len(xs) == int(frames) // every + 1
     assert np.all(np.diff(xs) > 0)
+    # each tick at its frame's time: the whole range lasts `frames` of their spacings (the
+    # last tick short of the end by the part of a frame the shot lacks)
+    groove, handle = timeline._groove_and_handle()
+    per_frame = (xs[1] - xs[0]) / every
+    assert per_frame * frames == pytest.approx(max(groove.width() - handle.width(), 1))
     window.doc.set_chart_fps(12.0)
-    assert timeline.frames == round((end - start) * 12)
+    assert timeline.frames == pytest.approx((end - start) * 12)
 
 
 def test_a_hold_label_at_the_end_of_the_chart_is_drawn_whole(window, qtbot, monkeypatch):

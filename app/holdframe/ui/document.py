@@ -839,9 +839,13 @@ class Document(QObject):
             shown = track.with_motion(take.motion, timing=edits)
             if not shown.retimes:
                 continue
-            base = run_base(shown)
             traj = take.motion.trajectory
-            moved = _rippled(traj, base, extreme_times(traj), (edits, self.chart_fps), (edits, fps))
+            try:
+                base = run_base(shown)
+                before, after = (edits, self.chart_fps), (edits, fps)
+                moved = _rippled(traj, base, extreme_times(traj), before, after)
+            except HoldframeError:  # (a take its method cannot time: its pins stay)
+                continue
             if moved != edits.pins:
                 takes[i] = replace(take, timing=replace(edits, pins=moved))
                 changed = True

@@ -3,6 +3,8 @@ frame of the chart (every 5th, 10th … when they would touch)."""
 
 from __future__ import annotations
 
+import math
+
 from PySide6.QtCore import QPointF, QRect, Qt
 from PySide6.QtGui import QMouseEvent, QPainter, QPaintEvent, QPen
 from PySide6.QtWidgets import QSlider, QStyle, QStyleOptionSlider
@@ -20,10 +22,11 @@ class JumpSlider(QSlider):
         #: chart frames over the slider's range (0: no ticks)
         self.frames = 0
 
-    def set_frames(self, frames: int) -> None:
-        """Show a tick per chart frame: ``frames`` of them over the whole range."""
+    def set_frames(self, frames: float) -> None:
+        """Show a tick per chart frame: the range lasts ``frames`` frames (a shot need not
+        last a whole number of them: a tick per frame within it, each at its own time)."""
         if frames != self.frames:
-            self.frames = max(int(frames), 0)
+            self.frames = max(float(frames), 0.0)
             self.update()
 
     def _groove_and_handle(self) -> tuple[QRect, QRect]:
@@ -46,7 +49,8 @@ class JumpSlider(QSlider):
         span = max(groove.width() - handle.width(), 1)
         every = next(e for e in (1, 2, 5, 10, 25, 50, 100, 250, 1000) if span / self.frames * e >= 3
                      or e == 1000)  # fmt: skip
-        return [left + span * k / self.frames for k in range(0, self.frames + 1, every)], every
+        last = math.floor(self.frames + 1e-9)
+        return [left + span * k / self.frames for k in range(0, last + 1, every)], every
 
     def paintEvent(self, event: QPaintEvent) -> None:
         super().paintEvent(event)

@@ -91,7 +91,7 @@ class TransportBar(QWidget):
         # the playhead at the end does)
         last = frame_count(start, end, fps) - 1 if end > start else 0
         frame = last if seconds >= end - 1e-9 else min(round((seconds - start) * fps), last)
-        self.timeline.set_frames(last)
+        self.timeline.set_frames((end - start) * fps)
         # scene time, as the ruler, the Start column and a CSV's t_s give it; frames from the
         # scene's first, as the exports number them
         text = f"{seconds:5.2f} / {end:.2f} s  ·  f{frame} / {last}"
