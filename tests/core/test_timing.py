@@ -373,3 +373,23 @@ def test_an_inserted_hold_lasts_its_frames_and_every_other_hold_keeps_its_own(fr
                 assert frames_in(h, o.start, fps) == rests[h.source], (at, h.source)
         # the held pose rests there for the insert's frames at least
         assert abs(inserted.source - at) <= tolerance
+
+
+def test_holds_inserted_at_one_pose_are_one_hold_of_all_their_frames():
+    """A file's ×7 and ×3 inserted at one pose read ×6 and ×2, neither on a frame: the pose's
+    own frame was counted in both."""
+    from dataclasses import replace
+
+    from holdframe.core.timing import TimingEdits
+    from holdframe.scene.pipeline import evaluate
+
+    track = _paused_track()
+    o = track.motion.trajectory
+    fps = 30.0
+    for at in (1.0, float(o.end)):
+        for inserted in (((at, 7), (at, 3)), ((at, 3), (at + 1e-9, 7))):
+            holds = evaluate(replace(track, timing=TimingEdits(inserted=inserted)), fps).holds
+            (held,) = [h for h in holds if h.inserted]
+            assert frames_in(held, o.start, fps) == 10, (at, inserted)
+            first = (held.start - o.start) * fps
+            assert first == pytest.approx(round(first), abs=1e-6)

@@ -132,6 +132,8 @@ ESCAPES = {
     ),
     "deep BVH in mocap": (json.dumps(_stroke(mocap={"bvh": DEEP_BVH})), "nested deeper"),
     "Frames 1e400 in mocap": (json.dumps(_stroke(mocap={"bvh": FRAMES_1E400})), "Frames"),
+    # (opened, saved again, and refused by the command line)
+    "pin past the shot": (json.dumps(_stroke(timing={"pins": [[99, 1]]})), "pins[0]"),
 }
 
 

@@ -996,3 +996,31 @@ def test_the_transport_counts_the_frames_the_exports_have(window):
         assert window.transport.time_label.text().endswith(f"f{count - 1} / {count - 1}")
         doc.set_playhead(start)
         assert window.transport.time_label.text().endswith(f"f0 / {count - 1}")
+
+
+def test_inserting_again_at_an_inserted_holds_pose_adds_its_frames(window):
+    """A second Insert Hold at the pose of one made a second hold there (×6 and ×2 for ×7 and
+    ×3); it now adds its frames to the first, one undo step."""
+    two_pause_stroke(window)
+    doc = window.doc
+    doc.insert_hold(0.3, 7)
+    doc.insert_hold(0.3, 3)
+    assert doc.timing.inserted == ((0.3, 10),)
+    (held,) = [h for h in doc.holds if h.inserted]
+    assert frames_in(held, 0.0, doc.chart_fps) == 10
+    doc.undo_stack.undo()
+    assert doc.timing.inserted == ((0.3, 7),)
+
+
+def test_a_one_frame_extreme_has_no_label_and_the_selected_label_keeps_off_the_legend(qapp):
+    """A hollow diamond read "×1" after an insert at the end pose; a just-inserted (selected)
+    hold's label was printed over the legend."""
+    from holdframe.ui.timing_overlay import LabelRoom
+
+    drawn, _ = _painted_labels([_marker(100, 100, 1, 1.0)], LabelRoom(300, 200))
+    assert drawn == []
+    legend = (108.0, 85.0, 200.0, 105.0)  # just after the diamond: the label goes before it
+    drawn, _ = _painted_labels(
+        [_marker(100, 100, 7, 1.0, inserted=0)], LabelRoom(300, 200, (legend,)), selected=1.0
+    )
+    assert len(drawn) == 1 and drawn[0][1] < 100

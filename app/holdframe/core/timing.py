@@ -548,8 +548,17 @@ def _pieces(
             edited.append(_Piece(hold.start, hold.end, hold.length + extra, None, hold))
         else:
             edited.append(_pass_through(hold, weight, grid_t, warp, speed, base_holds, frame))
+    # inserts at one pose are one hold of all their frames (apart, each lost a frame: the
+    # pose's own frame was counted in both)
+    groups: list[tuple[float, int]] = []
     for source, frames in edits.inserted:
         source = float(np.clip(source, original.start, original.end))
+        near = next((k for k, (s, _n) in enumerate(groups) if abs(s - source) <= tolerance), None)
+        if near is None:
+            groups.append((source, int(frames)))
+        else:
+            groups[near] = (groups[near][0], groups[near][1] + int(frames))
+    for source, frames in groups:
         at = _output_time_of(source, grid_t, warp)
         held = Hold(source, at, at, inserted=True)
         edited.append(_Piece(at, at, (frames - 1) * frame, None, held, snap=True))

@@ -938,7 +938,17 @@ class Document(QObject):
         return 1.0
 
     def insert_hold(self, source: float, frames: int) -> None:
-        """Hold the pose at original time ``source`` (s) for ``frames`` frames."""
+        """Hold the pose at original time ``source`` (s) for ``frames`` frames; at the pose of
+        a hold inserted before, that one holds them too (two at one pose lost a frame each)."""
+        for i, (at, had) in enumerate(self.timing.inserted):
+            if abs(at - source) <= self._tolerance():
+                total = min(had + frames, MAX_INSERTED_FRAMES)
+                inserted = tuple(
+                    (s, total if j == i else n) for j, (s, n) in enumerate(self.timing.inserted)
+                )
+                edits = replace(self.timing, inserted=inserted)
+                self.set_timing(edits, f"Insert Hold ×{frames}")
+                return
         self.set_timing(with_inserted(self.timing, source, frames), f"Insert Hold ×{frames}")
 
     def set_inserted_frames(self, index: int, frames: int, merge: str | None = None) -> None:
@@ -1430,8 +1440,16 @@ class Document(QObject):
         self.replace_with(data, None)
 
     def _prepare(self, scene: Scene) -> _Prepared:
-        """Every track's result, computed without touching this document."""
-        return _Prepared(scene, {t.id: evaluate(t, scene.chart_fps) for t in scene.tracks})
+        """Every track's result, computed without touching this document; its timing edits
+        checked as the command line checks them (a pin past the shot's end opened, was saved
+        again, and the command line refused the file)."""
+        from holdframe.scene.retime import about_track
+
+        results = {}
+        for i, track in enumerate(scene.tracks):
+            with about_track(i, len(scene.tracks)):
+                results[track.id] = evaluate(track, scene.chart_fps, strict=True)
+        return _Prepared(scene, results)
 
     def _commit(
         self,

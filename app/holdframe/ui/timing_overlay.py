@@ -498,9 +498,10 @@ def paint_markers(
             colour if solid else WHITE, INK_COLOUR if solid else colour, MARKER_SIZE + 2, 2, ratio
         )
         draw_centred(painter, image, chosen.at)
-    placed = _Placed()
+    placed, legend = _Placed(), _Placed()
     for box in room.avoid:
         placed.add(*box)
+        legend.add(*box)
     r = MARKER_SIZE + 1
     for m in markers:  # (no label over another hold's diamond: its own sits beside it)
         x, y = m.at.x(), m.at.y()
@@ -511,8 +512,9 @@ def paint_markers(
     height = metrics.height()
     widths: dict[str, float] = {}
     for m in order:
-        # (a hold weighted keeps its label, "×0  w0.0" too: else it looked like any extreme)
-        if m.frames == 0 and m is not chosen and m.hold.weight == 1.0:
+        # (a hold weighted keeps its label, "×0  w0.0" too: else it looked like any extreme;
+        # an extreme on one frame rests no more than any pose, and is hollow: no "×1")
+        if not rests(m.frames) and m.inserted is None and m is not chosen and m.hold.weight == 1.0:
             continue
         colour = INSERTED_COLOUR if m.inserted is not None else HOLD_COLOUR
         label = f"×{m.frames}"
@@ -532,8 +534,11 @@ def paint_markers(
         if left is None:
             if m is not chosen:
                 continue
-            # (the selected one's label shows, wherever it lands: on the canvas if it can)
-            left = sides[0] if sides else min(max(after, 0.0), max(room.width - width, 0.0))
+            # (the selected one's label shows, wherever it lands: on the canvas and off the
+            # legend if it can)
+            clear = [s for s in sides if legend.free(s, top, s + width, top + height)]
+            fallback = min(max(after, 0.0), max(room.width - width, 0.0))
+            left = clear[0] if clear else sides[0] if sides else fallback
         placed.add(left, top, left + width, top + height)
         draw_at(painter, label_of(label, colour, font, ratio), left, top)
     painter.setBrush(Qt.BrushStyle.NoBrush)
