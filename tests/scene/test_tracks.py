@@ -435,3 +435,16 @@ def test_track_scene_api_writes_what_the_command_writes(tmp_path):
         with pytest.raises(holdframe.HoldframeError, match=says):
             holdframe.write_scene(tmp_path / "bad.json", bad())
     assert not (tmp_path / "bad.json").exists()
+
+
+def test_a_pin_that_runs_time_backwards_names_both_pins_with_their_track(tmp_path):
+    """The message named tracks[0].timing.pins[1] but the other pin as timing.pins[0]."""
+    scene = three_track_scene()
+    ball = scene.tracks[0]
+    pins = ((0.6, 1.0), (1.2, 0.5))  # (the later frame shows an earlier pose)
+    scene = scene.with_track(replace(ball, timing=replace(ball.timing, pins=pins)))
+    path = tmp_path / "backwards.json"
+    path.write_text(json.dumps(scene_json(scene)))
+    code, err = cli("retime", str(path), "-o", str(tmp_path / "out.json"))
+    assert_one_line_error(code, err)
+    assert "tracks[0].timing.pins[1]" in err and "than tracks[0].timing.pins[0] shows" in err

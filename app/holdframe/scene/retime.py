@@ -40,6 +40,8 @@ def about_track(index: int, count: int) -> Iterator[None]:
             raise
         text = str(exc)
         joiner = "." if text.startswith("timing.") else ": "
+        # (a field named again inside the message is the same track's too)
+        text = text.replace(" timing.", f" tracks[{index}].timing.")
         raise HoldframeError(f"tracks[{index}]{joiner}{text}") from exc
 
 
