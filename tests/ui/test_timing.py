@@ -873,9 +873,12 @@ def test_canvas_hold_labels_are_never_cut_at_an_edge_nor_drawn_without_their_dia
     for x, y in ((310, 100), (100, 205), (100, -4)):
         drawn, _ = _painted_labels([_marker(x, y, 15, 1.0)], room)
         assert drawn == [], (x, y)
-    # by the top edge: a label that would be cut there is left out
+    # by the top (bottom) edge: moved down (up) onto the canvas, beside its diamond (it was
+    # left out, the diamond whole)
     drawn, _ = _painted_labels([_marker(100, 4, 15, 1.0)], room)
-    assert drawn == []
+    assert [(t, y) for t, _x, y in drawn] == [("×15", 0.0)]
+    drawn, _ = _painted_labels([_marker(100, 197, 15, 1.0)], room)
+    assert len(drawn) == 1 and drawn[0][2] < 197 and drawn[0][2] + 12 <= room.height
     # every label drawn lies inside the canvas
     many = [_marker(x, y, 3 + i, float(i)) for i, (x, y) in enumerate(
         (a, b) for a in (4, 60, 150, 296) for b in (12, 60, 190)

@@ -523,11 +523,14 @@ def paint_markers(
         width = widths.get(label)
         if width is None:
             width = widths[label] = metrics.horizontalAdvance(label) + 3  # (text and halo)
-        x, top = m.at.x(), m.at.y() - 10
+        x = m.at.x()
         if not (0.0 <= x <= room.width and 0.0 <= m.at.y() <= room.height):
             continue  # (its diamond is off the canvas: a label alone would name nothing)
+        # beside its diamond, moved down (up) onto the canvas by its top (bottom) edge: a
+        # diamond just under the top edge showed whole with its label gone
+        top = min(max(m.at.y() - 10, 0.0), room.height - height)
         after, before = x + MARKER_SIZE + 2, x - MARKER_SIZE - 2 - width
-        inside = top >= 0.0 and top + height <= room.height
+        inside = top >= 0.0
         sides = [s for s in (after, before) if inside and s >= 0.0 and s + width <= room.width]
         # after it, else before it
         left = next((s for s in sides if placed.free(s, top, s + width, top + height)), None)
