@@ -1027,3 +1027,28 @@ def test_a_one_frame_extreme_has_no_label_and_the_selected_label_keeps_off_the_l
         [_marker(100, 100, 7, 1.0, inserted=0)], LabelRoom(300, 200, (legend,)), selected=1.0
     )
     assert len(drawn) == 1 and drawn[0][1] < 100
+
+
+def test_the_takes_panel_opening_never_widens_the_window(window):
+    """At 1024 × 700 a second take opened the Takes panel docked beside the others and the
+    window grew to 1,280 px, past a screen that size: it opens over the window's right edge
+    where it does not fit, docked where it does."""
+    from PySide6.QtCore import QRect
+    from PySide6.QtWidgets import QApplication
+
+    window.resize(1024, 700)
+    QApplication.processEvents()
+    two_pause_stroke(window)
+    window.doc.record_take(window.doc.motion)  # the track's second take: the panel opens
+    QApplication.processEvents()
+    dock = window.takes_dock
+    assert dock.isVisible() and dock.isFloating() and window.width() == 1024
+    assert QRect(window.geometry()).contains(dock.geometry())
+    # where it fits (View ▸ Takes), docked beside the panels as before
+    dock.hide()
+    dock.setFloating(False)
+    window.resize(1400, 700)
+    QApplication.processEvents()
+    window.takes_action.trigger()
+    QApplication.processEvents()
+    assert dock.isVisible() and not dock.isFloating() and window.width() == 1400

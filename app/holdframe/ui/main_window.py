@@ -495,7 +495,7 @@ class MainWindow(QMainWindow):
         self._action(view, "&Fit", c.fit, "Ctrl+0")
         self._action(view, "T&racks", self.tracks_box.setVisible, "Ctrl+Shift+T", True, True)
         self.takes_action = self._action(
-            view, "Ta&kes", self.takes_dock.setVisible, "Ctrl+Shift+R", True, False
+            view, "Ta&kes", self.show_takes, "Ctrl+Shift+R", True, False
         )
         self.takes_dock.visibilityChanged.connect(self.takes_action.setChecked)
         view.addSeparator()
@@ -682,7 +682,26 @@ class MainWindow(QMainWindow):
         count = len(track.takes)
         # (a track that arrives with its takes — a duplicate — was given no take by the edit)
         if track.id in before and before[track.id] < 2 <= count and not self.takes_dock.isVisible():
-            self.takes_dock.show()
+            self.show_takes(True)
+
+    def show_takes(self, visible: bool = True) -> None:
+        """Show (hide) the Takes panel: beside the window's panels where it fits, else over
+        the window's right edge (docked, it made a 1024 px window 1,280 px wide, past a
+        screen that size)."""
+        dock = self.takes_dock
+        if visible and not dock.isVisible() and not dock.isFloating():
+            need = self.centralWidget().minimumSizeHint().width() + dock.minimumSizeHint().width()
+            if need > self.width():
+                dock.setFloating(True)
+                size = dock.sizeHint().expandedTo(dock.minimumSizeHint())
+                frame = self.geometry()
+                dock.setGeometry(
+                    frame.right() - size.width() - 8,
+                    frame.top() + 60,
+                    size.width(),
+                    min(size.height(), max(frame.height() - 120, dock.minimumSizeHint().height())),
+                )
+        dock.setVisible(visible)
 
     def _count_takes(self) -> None:
         self._takes_seen = {t.id: len(t.takes) for t in self.doc.tracks}
