@@ -699,27 +699,25 @@ def _snap(pieces: list[_Piece], start: float, frame: float, holds: list[Hold]) -
     room to give the fraction up (an insert a moment before a hold lasted a frame less)."""
     x = start
     for i, piece in enumerate(pieces):
-        if piece.snap and i == len(pieces) - 1 and i > 0 and pieces[i - 1].hold is None:
-            # at the end: the move before it plays the fraction shorter (or else longer), the
-            # shot with it; shorter first, so that a hold it follows at once keeps its frames
-            before = pieces[i - 1]
+        before = pieces[i - 1] if i > 0 else None
+        if piece.snap and before is not None and before.hold is None and not before.gone:
+            after = pieces[i + 1] if i + 1 < len(pieces) else None
             later = math.ceil((x - start) / frame - 1e-9) * frame + start - x
-            for shift in (later - frame, later) if later > 1e-12 and not before.gone else ():
-                knots = _given(before, shift, holds, at_end=True)
-                if knots is not None:
-                    before.old_at, before.length = knots, float(knots[0][-1])
-                    x += shift
-                    break
-        elif piece.snap and 0 < i < len(pieces) - 1:
-            before, after = pieces[i - 1], pieces[i + 1]
-            later = math.ceil((x - start) / frame - 1e-9) * frame + start - x
-            shifts = (later, later - frame) if later > 1e-12 else (later,)
-            moves = before.hold is None and after.hold is None
-            for shift in shifts if moves and not before.gone and not after.gone else ():
-                longer = _given(before, shift, holds, at_end=True)
-                shorter = _given(after, -shift, holds, at_end=False)
-                if longer is not None and shorter is not None:  # (both, or neither)
-                    for move, knots in ((before, longer), (after, shorter)):
+            if after is None:
+                # at the end: the move before it plays the fraction shorter (or else longer),
+                # the shot with it; shorter first, so that a hold it follows at once keeps its
+                # frames
+                shifts: tuple[float, ...] = (later - frame, later) if later > 1e-12 else ()
+            elif after.hold is None and not after.gone:
+                shifts = (later, later - frame) if later > 1e-12 else (later,)
+            else:
+                shifts = ()
+            for shift in shifts:
+                moved = [(before, _given(before, shift, holds, at_end=True))]
+                if after is not None:
+                    moved.append((after, _given(after, -shift, holds, at_end=False)))
+                if all(knots is not None for _, knots in moved):  # (both, or neither)
+                    for move, knots in moved:
                         move.old_at, move.length = knots, float(knots[0][-1])
                     x += shift
                     break
