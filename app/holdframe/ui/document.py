@@ -52,6 +52,7 @@ from holdframe.core.timing import (
     apply_timing,
     find_holds,
     frames_in,
+    inserted_at,
     rippled_pins,
     source_tolerance,
     with_hold_weight,
@@ -940,25 +941,27 @@ class Document(QObject):
     def insert_hold(self, source: float, frames: int) -> None:
         """Hold the pose at original time ``source`` (s) for ``frames`` frames; at the pose of
         a hold inserted before, that one holds them too (two at one pose lost a frame each)."""
-        for i, (at, had) in enumerate(self.timing.inserted):
-            if abs(at - source) <= self._tolerance():
-                total = min(had + frames, MAX_INSERTED_FRAMES)
-                inserted = tuple(
-                    (s, total if j == i else n) for j, (s, n) in enumerate(self.timing.inserted)
-                )
-                edits = replace(self.timing, inserted=inserted)
-                self.set_timing(edits, f"Insert Hold ×{frames}")
-                return
-        self.set_timing(with_inserted(self.timing, source, frames), f"Insert Hold ×{frames}")
+        text = f"Insert Hold ×{frames}"
+        (there,) = inserted_at(self.timing.inserted, [source], self._tolerance())
+        if there is not None:
+            self.set_inserted_frames(there, self.timing.inserted[there][1] + frames, text=text)
+            return
+        self.set_timing(with_inserted(self.timing, source, frames), text)
 
-    def set_inserted_frames(self, index: int, frames: int, merge: str | None = None) -> None:
+    def set_inserted_frames(
+        self,
+        index: int,
+        frames: int,
+        merge: str | None = None,
+        text: str = "Change Inserted Hold",
+    ) -> None:
         """Make inserted hold ``index`` last ``frames`` chart frames (1–`MAX_INSERTED_FRAMES`)."""
         frames = int(min(max(frames, 1), MAX_INSERTED_FRAMES))
         inserted = tuple(
             (s, frames if i == index else n) for i, (s, n) in enumerate(self.timing.inserted)
         )
         edits = replace(self.timing, inserted=inserted)
-        self.set_timing(edits, "Change Inserted Hold", merge)
+        self.set_timing(edits, text, merge)
 
     def remove_inserted(self, index: int) -> None:
         inserted = tuple(x for i, x in enumerate(self.timing.inserted) if i != index)
