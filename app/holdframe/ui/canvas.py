@@ -272,6 +272,21 @@ def shown_ticks(ticks: LineSegments) -> LineSegments:
     return LineSegments(rows[new])
 
 
+#: The first legend line's swatches: what each colour on the canvas is.
+LEGEND_SWATCHES = (("original", ORIGINAL_COLOUR), ("result", RETIMED_COLOUR))
+
+
+def _legend_line(paper: QRectF, line: int) -> QPointF:
+    """Where legend line ``line`` (0: the colours and ticks, 1: the markers) starts: its
+    text's baseline at the paper's top left (widget px)."""
+    return QPointF(paper.left() + 12, paper.top() + 20 + 20 * line)
+
+
+def _swatch_step(metrics: QFontMetrics, label: str) -> float:
+    """How far (px) a legend swatch naming ``label`` reaches, with the gap after it."""
+    return 15 + metrics.horizontalAdvance(label) + 18
+
+
 def _current_path_pen() -> QPen:
     """The current track's path on the base layer."""
     return QPen(PATH_COLOUR, 3.0, *PATH_PEN)
@@ -1489,7 +1504,7 @@ class MotionCanvas(QWidget):
         if markers:  # under the legend: what the diamonds are
             paper = self.paper_rect()
             painter.setFont(self._legend_font())
-            draw_marker_legend(painter, markers, QPointF(paper.left() + 12, paper.top() + 40))
+            draw_marker_legend(painter, markers, _legend_line(paper, 1))
         if layers is None:
             draw_hold_leaders(painter, markers)
         self._draw_sprites(painter)
@@ -1547,7 +1562,7 @@ class MotionCanvas(QWidget):
         self._draw_legend(painter, paper)
         if markers:
             painter.setFont(self._legend_font())
-            draw_marker_legend(painter, markers, QPointF(paper.left() + 12, paper.top() + 40))
+            draw_marker_legend(painter, markers, _legend_line(paper, 1))
         self._draw_other_sprites(painter)
         if doc.result is not None and self.current_shown() and self.draws_path:
             self._draw_sprites(painter)
@@ -2225,17 +2240,17 @@ class MotionCanvas(QWidget):
 
     def _draw_legend(self, painter: QPainter, paper: QRectF) -> None:
         painter.setFont(self._legend_font())
-        x = paper.left() + 12
-        y = paper.top() + 20
+        at = _legend_line(paper, 0)
+        x, y = at.x(), at.y()
         if self.doc.motion is not None and self.doc.motion.spec.draws_skeleton:
             return
-        for label, colour in (("original", ORIGINAL_COLOUR), ("result", RETIMED_COLOUR)):
+        for label, colour in LEGEND_SWATCHES:
             painter.setPen(Qt.PenStyle.NoPen)
             painter.setBrush(colour)
             painter.drawEllipse(QPointF(x + 5, y - 4), 5, 5)
             painter.setPen(INK_COLOUR)
             painter.drawText(QPointF(x + 15, y), label)
-            x += 15 + painter.fontMetrics().horizontalAdvance(label) + 18
+            x += _swatch_step(painter.fontMetrics(), label)
         painter.setBrush(Qt.BrushStyle.NoBrush)
         painter.setPen(qcolor(theme.MUTED))
         painter.drawText(QPointF(x, y), self._ticks_legend())
@@ -2249,12 +2264,12 @@ class MotionCanvas(QWidget):
         paper = self.paper_rect()
         font = self._legend_font()
         metrics = QFontMetrics(font)
-        left, baseline = paper.left() + 12, paper.top() + 20
-        width = sum(15 + metrics.horizontalAdvance(t) + 18 for t in ("original", "result"))
+        at = _legend_line(paper, 0)
+        width = sum(_swatch_step(metrics, label) for label, _ in LEGEND_SWATCHES)
         width += metrics.horizontalAdvance(self._ticks_legend())
-        first = (left, baseline - metrics.ascent(), left + width, baseline + metrics.descent())
-        at = QPointF(paper.left() + 12, paper.top() + 40)
-        second = marker_legend_box(font, bool(self.doc.timing.inserted), at)
+        first = (at.x(), at.y() - metrics.ascent(), at.x() + width, at.y() + metrics.descent())
+        inserted = bool(self.doc.timing.inserted)
+        second = marker_legend_box(font, inserted, _legend_line(paper, 1))
         return LabelRoom(self.width(), self.height(), (first, second))
 
     def _draw_hint(self, painter: QPainter, paper: QRectF, text: str | None = None) -> None:
