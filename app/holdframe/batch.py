@@ -570,7 +570,7 @@ def run(
     todo: list[int] = []
     if made_with is not None and list(made_with) != list(options):
         force = True
-    if outdir and (force or made_with is None or list(made_with) != list(options)):
+    if outdir and (force or made_with is None):
         record_options(outdir, None)  # (until every file is done with these options)
     for i, job in enumerate(jobs):
         if not force and is_current(job):
