@@ -283,10 +283,8 @@ def draw_marker_legend(painter: QPainter, markers: list[HoldMarker], at: QPointF
     known = _legend_stamps.get(key)
     if known is None:
         metrics = QFontMetricsF(painter.font())
-        above = max(metrics.ascent(), MARKER_SIZE + 6) + 2
-        height = above + max(metrics.descent(), 4.0) + 2
-        steps = painter.fontMetrics()  # (whole px, as the line is drawn)
-        width = sum(_legend_step(steps, text) for _, _, text in _legend_entries(inserted))
+        # (its steps in whole px, as the line is drawn)
+        above, height, width = _legend_size(metrics, painter.fontMetrics(), inserted)
         stamp = QPixmap(math.ceil(width * ratio), math.ceil(height * ratio))
         stamp.setDevicePixelRatio(ratio)
         stamp.fill(Qt.GlobalColor.transparent)
@@ -304,12 +302,18 @@ def draw_marker_legend(painter: QPainter, markers: list[HoldMarker], at: QPointF
 def marker_legend_box(font: QFont, inserted: bool, at: QPointF) -> Box:
     """The box `draw_marker_legend` draws in with ``font`` from ``at`` (widget px), naming
     inserted holds too with ``inserted``."""
-    metrics = QFontMetricsF(font)
+    above, height, width = _legend_size(QFontMetricsF(font), QFontMetrics(font), inserted)
+    return (at.x(), at.y() - above, at.x() + width, at.y() - above + height)
+
+
+def _legend_size(
+    metrics: QFontMetricsF, steps: QFontMetrics, inserted: bool
+) -> tuple[float, float, float]:
+    """The markers' legend line's height above its baseline, whole height and width (px)."""
     above = max(metrics.ascent(), MARKER_SIZE + 6) + 2
     height = above + max(metrics.descent(), 4.0) + 2
-    steps = QFontMetrics(font)
     width = sum(_legend_step(steps, text) for _, _, text in _legend_entries(inserted))
-    return (at.x(), at.y() - above, at.x() + width, at.y() - above + height)
+    return above, height, width
 
 
 def _legend_entries(inserted: bool) -> list[tuple[QColor, bool, str]]:
